@@ -1,0 +1,1 @@
+"""Inbetweener's desktop editor and command line (PySide6 + pyqtgraph over ``core``)."""

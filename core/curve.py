@@ -1,0 +1,53 @@
+"""The one interface every parametric curve in ``core`` offers, and its shape conventions.
+
+A curve has a parameter ``domain`` (u0, u1) and ``evaluate(u, n=0)``: the n-th derivative with
+respect to u. A scalar u gives an array of shape (dim,); an array of shape (N,) gives (N, dim).
+Arc-length tables, frames and continuity analysis accept anything that follows this protocol.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+@runtime_checkable
+class Curve(Protocol):
+    """A parametric curve: ``domain`` and ``evaluate(u, n)`` (n-th derivative with respect to u)."""
+
+    @property
+    def domain(self) -> tuple[float, float]: ...
+
+    def evaluate(self, u: ArrayLike, n: int = 0) -> FloatArray: ...
+
+
+def as_parameter(u: ArrayLike, name: str = "u") -> tuple[FloatArray, bool]:
+    """Return (u as a 1-D float64 array, whether u was a scalar), rejecting non-finite values.
+
+    Callers evaluate on the 1-D array and hand scalars back as ``result[0]``.
+    """
+    array = np.asarray(u, dtype=np.float64)
+    scalar = array.ndim == 0
+    if array.ndim > 1:
+        raise ValueError(f"{name}: expected a scalar or a 1-D array, got shape {array.shape}")
+    array = np.atleast_1d(array)
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name}: expected finite numbers, got {array[~np.isfinite(array)][:3]}")
+    return array, scalar
+
+
+def as_points(points: ArrayLike, name: str = "points", min_count: int = 2) -> FloatArray:
+    """Return points as a (k, dim) float64 array with dim 2 or 3 and k ≥ min_count, or raise."""
+    array = np.asarray(points, dtype=np.float64)
+    if array.ndim != 2 or array.shape[1] not in (2, 3):
+        raise ValueError(f"{name}: expected shape (k, 2) or (k, 3), got {array.shape}")
+    if array.shape[0] < min_count:
+        raise ValueError(f"{name}: expected at least {min_count} points, got {array.shape[0]}")
+    if not np.all(np.isfinite(array)):
+        bad = int(np.argwhere(~np.isfinite(array))[0, 0])
+        raise ValueError(f"{name}[{bad}]: expected finite numbers, got {array[bad].tolist()}")
+    return array
