@@ -12,7 +12,8 @@ FORBIDDEN = ("PySide6", "shiboken6", "pyqtgraph", "app", "scipy")
 
 
 def test_core_has_every_module_of_the_foundation():
-    names = ("quaternion", "cubic", "bezier", "splines", "continuity", "arclength", "ease", "frames")
+    names = ("quaternion", "cubic", "bezier", "splines", "continuity")
+    names += ("arclength", "ease", "frames")
     assert {f"core.{name}" for name in names} <= set(CORE_MODULES)
 
 
