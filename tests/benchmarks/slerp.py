@@ -50,13 +50,17 @@ def main(scale: float = 1.0) -> dict:
         "scipy_s": scipy_s,
         "ours_ns_per_sample": 1e9 * ours_s / n,
         "scipy_ns_per_sample": 1e9 * scipy_s / n,
+        "time_ratio_ours_to_scipy": ours_s / scipy_s,
         "speedup_vs_scipy": scipy_s / ours_s,
         "max_angle_difference_rad": max_angle,
     }
     print(f"slerp, {n} samples between two fixed unit quaternions (best of {REPEATS})")
     print(f"  ours  {ours_s * 1e3:9.2f} ms  {result['ours_ns_per_sample']:7.1f} ns/sample")
     print(f"  scipy {scipy_s * 1e3:9.2f} ms  {result['scipy_ns_per_sample']:7.1f} ns/sample")
-    print(f"  scipy time / our time: {result['speedup_vs_scipy']:.1f}×")
+    print(
+        f"  ratio our time / scipy time: {result['time_ratio_ours_to_scipy']:.3f}"
+        f" (target ≤ 1; scipy is {result['speedup_vs_scipy']:.1f}× slower)"
+    )
     print(f"  max angle between the results: {max_angle:.3g} rad")
     return result
 
