@@ -1,0 +1,436 @@
+"""Arc length of a curve: s = G(u), u = G⁻¹(s) and advancing a parameter by a distance.
+
+``ArcLengthTable`` is built once per curve edit and answers every query with a lookup plus a
+little arithmetic. It comes in two flavours with one interface:
+
+* from a given table of (u, s) samples, as in the lecture: linear interpolation between entries
+  (``ArcLengthTable(u_samples, s_samples)``);
+* from a curve (``ArcLengthTable.from_curve``): the speed |P'(u)| is interpolated on adaptively
+  halved intervals by Chebyshev polynomials, checked between the nodes, until it is within
+  tolerance / (domain width) everywhere; integrated exactly, that makes G(u) good to the tolerance
+  at every u, not only at the breakpoints. ``length_at`` evaluates the integrated series
+  (Clenshaw) and ``u_at_length`` inverts it by safeguarded Newton; queries never touch the curve.
+
+Why not Gauss-Legendre per interval, plus Gauss-Legendre from the interval's start for a query?
+Near a (complex) root of the speed, GL's error oscillates in sign with the interval's length: the
+whole-interval rule can agree with its halves and quarters by luck while both are off, and partial
+lengths from the interval's start were off by 12× the whole interval's estimate on random paths.
+A max-norm check of the speed between the nodes bounds every partial length at once.
+
+Out-of-range arguments are clamped, never rejected, so that animation code can overshoot the ends:
+u is clamped to the table's domain and s to [0, total_length].
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from numbers import Integral
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from core.curve import Curve, FloatArray, as_parameter
+
+IndexArray = NDArray[np.intp]
+
+__all__ = ["LECTURE_TABLE", "ArcLengthTable"]
+
+LECTURE_TABLE: tuple[tuple[float, ...], tuple[float, ...]] = (
+    tuple(round(0.05 * i, 2) for i in range(21)),
+    (0.000, 0.080, 0.150, 0.230, 0.320, 0.400, 0.500, 0.600, 0.720, 0.800, 0.860,
+     0.900, 0.920, 0.932, 0.944, 0.959, 0.972, 0.984, 0.994, 0.998, 1.000),
+)  # fmt: skip
+"""The lecture's table (u_samples, s_samples): ``ArcLengthTable(*LECTURE_TABLE)``."""
+
+_ORDER = 16  # Chebyshev nodes per interval: the speed is interpolated by a degree-15 polynomial
+_THETA = np.pi * (np.arange(_ORDER) + 0.5) / _ORDER
+_NODES = np.cos(_THETA)[::-1]  # first-kind Chebyshev points on [-1, 1], ascending
+# Speed samples at the nodes → Chebyshev coefficients (a DCT-II as a matrix).
+_TO_COEFFICIENTS = (2.0 / _ORDER) * np.cos(np.outer(np.arange(_ORDER), _THETA[::-1]))
+_TO_COEFFICIENTS[0] /= 2.0
+# Check points between and outside the nodes (the extrema of T_ORDER) and the series there.
+_CHECKS = np.cos(np.pi * np.arange(_ORDER + 1) / _ORDER)[::-1]
+_AT_CHECKS = np.cos(np.outer(np.arange(_ORDER), np.arccos(_CHECKS)))
+_INITIAL_INTERVALS = 8  # for a curve without ``segment_count``
+_MAX_LEVELS = 60
+_EPS = float(np.finfo(np.float64).eps)
+_NOISE = 64.0 * _EPS  # round-off floor, relative to the curve's top speed
+_NEWTON_SHARE = 0.01  # Newton stops at |G(u) − s| ≤ this × tolerance
+_MAX_NEWTON = 100
+_BLOCK = 8192  # queries per block: fresh-page temporaries make one huge batch slower
+
+
+class ArcLengthTable:
+    """Cumulative arc length s = G(u) of a curve and its inverse, as a table built once.
+
+    Built from given samples (linear interpolation, the lecture's method) or with
+    ``from_curve`` (adaptive Chebyshev interpolation of the speed, exact to an absolute tolerance).
+    """
+
+    __slots__ = ("_s", "_series", "_tolerance", "_u", "_uniform_step")
+
+    def __init__(self, u_samples: ArrayLike, s_samples: ArrayLike) -> None:
+        """Table of G from samples: u strictly increasing, s non-decreasing from 0, same length ≥ 2.
+
+        Queries interpolate linearly between the entries.
+        """
+        u = _as_samples(u_samples, "u_samples")
+        s = _as_samples(s_samples, "s_samples")
+        if u.shape != s.shape:
+            raise ValueError(
+                f"s_samples: expected as many entries as u_samples ({u.size}), got {s.size}"
+            )
+        steps = np.diff(u)
+        if np.any(steps <= 0.0):
+            bad = int(np.argmax(steps <= 0.0)) + 1
+            raise ValueError(
+                f"u_samples[{bad}]: expected strictly increasing values, got {u[bad]!r} "
+                f"after {u[bad - 1]!r}"
+            )
+        if s[0] != 0.0:
+            raise ValueError(f"s_samples[0]: expected 0 (lengths from the start), got {s[0]!r}")
+        rises = np.diff(s)
+        if np.any(rises < 0.0):
+            bad = int(np.argmax(rises < 0.0)) + 1
+            raise ValueError(
+                f"s_samples[{bad}]: expected non-decreasing lengths, got {s[bad]!r} "
+                f"after {s[bad - 1]!r}"
+            )
+        u.flags.writeable = False
+        s.flags.writeable = False
+        self._u: FloatArray = u
+        self._s: FloatArray = s
+        # Curve-backed: row k holds coefficient k of G on every interval, in x ∈ [-1, 1].
+        self._series: FloatArray | None = None
+        self._tolerance: float | None = None
+        uniform = np.allclose(steps, steps[0], rtol=1e-9, atol=0.0)
+        self._uniform_step: float | None = float(steps[0]) if uniform else None
+
+    @classmethod
+    def from_curve(cls, curve: Curve, tolerance: float = 1e-9) -> ArcLengthTable:
+        """Table of any ``Curve`` (speed = |evaluate(u, 1)|), every length exact to ``tolerance``.
+
+        ``tolerance`` is an absolute bound on G(u) for every u, in curve units. The domain starts
+        as the curve's segments (``segment_count`` unit pieces, e.g. a PiecewiseCubic) or as 8
+        intervals; an interval is halved until the Chebyshev interpolant of the speed on it is
+        within tolerance / (domain width) at check points between its nodes, or within round-off:
+        64 eps × the curve's top speed plus the speed's change over u's own float resolution,
+        4 eps·|u|·|speed'| (so on a 10,000-segment path lengths are good to ~1e-10, not 1e-13).
+        The curve is not kept.
+        """
+        tolerance = _as_tolerance(tolerance)
+        u0, u1 = _as_domain(curve)
+        count = getattr(curve, "segment_count", None)
+        if not isinstance(count, Integral) or isinstance(count, bool) or count < 1:
+            count = _INITIAL_INTERVALS
+        edges = np.linspace(u0, u1, int(count) + 1)
+        edges[-1] = u1
+        starts, series = _adaptive_intervals(curve, edges, tolerance / (u1 - u0))
+        lengths = series.sum(axis=0)  # G at x = 1, since T_k(1) = 1
+        table = cls(np.append(starts, u1), _cumulative_sum(lengths))
+        series.flags.writeable = False
+        table._series = series
+        table._tolerance = tolerance
+        return table
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        """Parameter range (first, last entry) covered by the table."""
+        return float(self._u[0]), float(self._u[-1])
+
+    @property
+    def total_length(self) -> float:
+        """Arc length of the whole curve, G(u_end)."""
+        return float(self._s[-1])
+
+    @property
+    def breakpoints(self) -> FloatArray:
+        """The table's parameter entries u_j (read-only): given samples or adaptive intervals."""
+        return self._u
+
+    @property
+    def cumulative_lengths(self) -> FloatArray:
+        """The table's lengths s_j = G(u_j) (read-only), aligned with ``breakpoints``."""
+        return self._s
+
+    @property
+    def tolerance(self) -> float | None:
+        """Absolute length tolerance of a curve-backed table; None for a table of given samples."""
+        return self._tolerance
+
+    def length_at(self, u: ArrayLike) -> float | FloatArray:
+        """Arc length G(u) from the start; u is clamped to ``domain``.
+
+        Given samples: linear interpolation between entries. Curve-backed: the interval's
+        cumulative length plus its integrated speed series at u.
+        """
+        values, scalar = as_parameter(u, "u")
+        values = np.clip(values, self._u[0], self._u[-1])
+        if self._series is None:
+            result = np.interp(values, self._u, self._s)
+        else:
+            result = _in_blocks(self._length_from_series, values)
+        return float(result[0]) if scalar else result
+
+    def nearest_length(self, u: ArrayLike) -> float | FloatArray:
+        """The lecture's coarse lookup: s of the entry nearest u, i = int((u − u₀)/Δ + 0.5).
+
+        That formula is used when the entries are evenly spaced; otherwise (e.g. adaptive
+        breakpoints) the nearest entry is taken, a tie going to the later one as the formula does.
+        u is clamped to ``domain``.
+        """
+        values, scalar = as_parameter(u, "u")
+        values = np.clip(values, self._u[0], self._u[-1])
+        last = self._u.size - 1
+        if self._uniform_step is not None:
+            index = np.floor((values - self._u[0]) / self._uniform_step + 0.5).astype(np.intp)
+        else:
+            above = np.clip(np.searchsorted(self._u, values, side="right"), 1, last)
+            below = above - 1
+            later = values - self._u[below] >= self._u[above] - values
+            index = np.where(later, above, below)
+        result = self._s[np.clip(index, 0, last)]
+        return float(result[0]) if scalar else result
+
+    def u_at_length(self, s: ArrayLike) -> float | FloatArray:
+        """Inverse G⁻¹(s): the parameter at arc length s; s is clamped to [0, total_length].
+
+        Where G is flat (a stretch of zero speed) the smallest such u is returned. Given samples:
+        inverse linear interpolation. Curve-backed: table lookup, linear guess, then safeguarded
+        Newton (bisection when a step leaves the bracket) until |G(u) − s| ≤ tolerance / 100.
+        """
+        values, scalar = as_parameter(s, "s")
+        values = np.clip(values, 0.0, self._s[-1])
+        if self._series is None:
+            result = self._invert_linear(values)
+        else:
+            result = _in_blocks(self._invert_newton, values)
+        return float(result[0]) if scalar else result
+
+    def advance(self, u1: ArrayLike, ds: ArrayLike) -> float | FloatArray:
+        """The parameter ds further along the curve than u1: G⁻¹(G(u1) + ds).
+
+        Negative ds goes back; the result is clamped to the ends of the curve. u1 and ds broadcast.
+        """
+        start, start_scalar = as_parameter(u1, "u1")
+        distance, distance_scalar = as_parameter(ds, "ds")
+        if start.size != distance.size and 1 not in (start.size, distance.size):
+            raise ValueError(
+                f"ds: expected a scalar or as many values as u1 ({start.size}), got {distance.size}"
+            )
+        target = np.asarray(self.length_at(start)) + distance
+        result = np.atleast_1d(self.u_at_length(target))
+        return float(result[0]) if start_scalar and distance_scalar else result
+
+    def u_at_equal_lengths(self, count: int) -> FloatArray:
+        """``count`` parameters at equal arc-length spacing, both ends included (e.g. for ticks)."""
+        if not isinstance(count, Integral) or isinstance(count, bool) or count < 2:
+            raise ValueError(f"count: expected an integer ≥ 2, got {count!r}")
+        return np.asarray(self.u_at_length(np.linspace(0.0, self._s[-1], int(count))))
+
+    def __repr__(self) -> str:
+        source = "given samples" if self._series is None else f"tolerance={self._tolerance:g}"
+        return (
+            f"ArcLengthTable({self._u.size} entries, domain={self.domain}, "
+            f"total_length={self.total_length:.6g}, {source})"
+        )
+
+    def _length_from_series(self, u: FloatArray) -> FloatArray:
+        index = np.clip(np.searchsorted(self._u, u, side="right") - 1, 0, self._u.size - 2)
+        return self._length_in(u, index)[0]
+
+    def _length_in(self, u: FloatArray, index: IndexArray) -> tuple[FloatArray, FloatArray]:
+        """(G(u), G'(u)) for u inside interval ``index`` of a curve-backed table."""
+        assert self._series is not None
+        start = self._u[index]
+        width = self._u[index + 1] - start
+        x = np.clip(2.0 * (u - start) / width - 1.0, -1.0, 1.0)
+        value, slope = _clenshaw(self._series, index, x)
+        # The entries themselves exactly, so that G(u0) = 0 and G(u_end) = total_length.
+        length = np.where(x <= -1.0, self._s[index], self._s[index] + value)
+        length = np.where(x >= 1.0, self._s[index + 1], length)
+        return length, slope * (2.0 / width)
+
+    def _invert_linear(self, s: FloatArray) -> FloatArray:
+        # The first entry with s_j ≥ s: the interval before it rises strictly, so the smallest u.
+        above = np.searchsorted(self._s, s, side="left")
+        result = np.full(s.shape, self._u[0])
+        inside = above > 0
+        hi = above[inside]
+        lo = hi - 1
+        fraction = (s[inside] - self._s[lo]) / (self._s[hi] - self._s[lo])
+        result[inside] = self._u[lo] + fraction * (self._u[hi] - self._u[lo])
+        return result
+
+    def _invert_newton(self, s: FloatArray) -> FloatArray:
+        assert self._tolerance is not None
+        goal = _NEWTON_SHARE * self._tolerance
+        index = np.clip(np.searchsorted(self._s, s, side="left") - 1, 0, self._u.size - 2)
+        lo = self._u[index].copy()
+        hi = self._u[index + 1].copy()
+        rise = self._s[index + 1] - self._s[index]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fraction = np.where(rise > 0.0, (s - self._s[index]) / rise, 0.0)
+        u = lo + np.clip(fraction, 0.0, 1.0) * (hi - lo)
+        active = np.arange(s.size)
+        for _ in range(_MAX_NEWTON):
+            length, speed = self._length_in(u[active], index[active])
+            error = length - s[active]
+            keep = np.abs(error) > goal
+            active, error, speed = active[keep], error[keep], speed[keep]
+            if active.size == 0:
+                break
+            here = u[active]
+            low = error < 0.0
+            lo[active[low]] = here[low]
+            hi[active[~low]] = here[~low]
+            a, b = lo[active], hi[active]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                step = here - error / speed
+            bisect = ~((step > a) & (step < b))  # also catches speed ≤ 0 (inf / nan)
+            step[bisect] = 0.5 * (a[bisect] + b[bisect])
+            u[active] = step
+            # A bracket at float resolution cannot get better: stop there.
+            moving = (b - a) > 4.0 * _EPS * np.maximum(1.0, np.abs(here))
+            active = active[moving]
+            if active.size == 0:
+                break
+        return u
+
+
+def _as_samples(values: ArrayLike, name: str) -> FloatArray:
+    array = np.array(values, dtype=np.float64)
+    if array.ndim != 1 or array.size < 2:
+        raise ValueError(
+            f"{name}: expected a 1-D sequence of at least 2 numbers, got {array.shape}"
+        )
+    if not np.all(np.isfinite(array)):
+        bad = int(np.argmax(~np.isfinite(array)))
+        raise ValueError(f"{name}[{bad}]: expected a finite number, got {array[bad]!r}")
+    return array
+
+
+def _as_tolerance(tolerance: float) -> float:
+    try:
+        value = float(tolerance)
+    except (TypeError, ValueError):
+        raise ValueError(f"tolerance: expected a positive number, got {tolerance!r}") from None
+    if not (np.isfinite(value) and value > 0.0):
+        raise ValueError(f"tolerance: expected a positive finite number, got {tolerance!r}")
+    return value
+
+
+def _as_domain(curve: Curve) -> tuple[float, float]:
+    if not (hasattr(curve, "domain") and callable(getattr(curve, "evaluate", None))):
+        raise ValueError(f"curve: expected a Curve (domain, evaluate(u, n)), got {type(curve)!r}")
+    try:
+        u0, u1 = (float(x) for x in curve.domain)
+    except (TypeError, ValueError):
+        raise ValueError(f"curve.domain: expected (u0, u1), got {curve.domain!r}") from None
+    if not (np.isfinite(u0) and np.isfinite(u1) and u0 < u1):
+        raise ValueError(f"curve.domain: expected finite u0 < u1, got {(u0, u1)}")
+    return u0, u1
+
+
+def _speed(curve: Curve, u: FloatArray) -> FloatArray:
+    """|P'(u)| for a 1-D array u, evaluated in blocks."""
+    out = np.empty(u.size)
+    for i in range(0, u.size, _BLOCK):
+        part = u[i : i + _BLOCK]
+        derivative = np.asarray(curve.evaluate(part, 1), dtype=np.float64).reshape(part.size, -1)
+        out[i : i + _BLOCK] = np.sqrt(np.einsum("ij,ij->i", derivative, derivative))
+    if not np.all(np.isfinite(out)):
+        bad = float(u[np.argmax(~np.isfinite(out))])
+        raise ValueError(f"curve: evaluate(u, 1) is not finite at u = {bad!r}")
+    return out
+
+
+def _adaptive_intervals(
+    curve: Curve, edges: FloatArray, speed_tolerance: float
+) -> tuple[FloatArray, FloatArray]:
+    """(starts, series) of the accepted intervals, sorted; one vectorised pass per level.
+
+    ``series[k, j]`` is Chebyshev coefficient k of G − G(start_j) on interval j, in x ∈ [-1, 1].
+    An interval is accepted when its speed interpolant is within ``speed_tolerance`` at the
+    extrema of T_ORDER (between the nodes, where the interpolation error peaks, and at the ends).
+    """
+    starts, ends = edges[:-1], edges[1:]
+    done_starts: list[FloatArray] = []
+    done_series: list[FloatArray] = []
+    floor = 0.0
+    for level in range(_MAX_LEVELS + 1):
+        half = 0.5 * (ends - starts)
+        middles = starts + half
+        samples = _speed(curve, (middles[:, None] + half[:, None] * _NODES).reshape(-1))
+        coefficients = samples.reshape(-1, _ORDER) @ _TO_COEFFICIENTS.T
+        checks = middles[:, None] + half[:, None] * _CHECKS
+        # Stay inside the interval at its ends: a C0 joint's derivative belongs to the neighbour.
+        checks[:, 0] = np.nextafter(starts, ends)
+        checks[:, -1] = np.nextafter(ends, starts)
+        actual = _speed(curve, checks.reshape(-1)).reshape(checks.shape)
+        error = np.max(np.abs(actual - coefficients @ _AT_CHECKS), axis=1)
+        if level == 0:
+            # Near a cusp the derivative is a sum of terms much larger than itself: the round-off
+            # of the speed scales with the curve's top speed, not the local one.
+            floor = _NOISE * float(np.max(actual, initial=0.0))
+        # A float u carries an error of ~eps·|u|, which moves the speed by eps·|u|·|speed'|.
+        with np.errstate(divide="ignore", invalid="ignore"):  # checks a few ulps apart coincide
+            slope = np.max(np.abs(np.diff(actual, axis=1)) / np.diff(checks, axis=1), axis=1)
+        slope[~np.isfinite(slope)] = np.inf
+        resolution = 4.0 * _EPS * np.maximum(np.abs(starts), np.abs(ends)) * slope
+        allowed = np.maximum(speed_tolerance, floor + resolution)
+        accept = (error <= allowed) | (middles <= starts) | (middles >= ends)
+        if level == _MAX_LEVELS:
+            accept[:] = True
+        integral = np.polynomial.chebyshev.chebint(coefficients[accept], lbnd=-1.0, axis=1)
+        done_starts.append(starts[accept])
+        done_series.append(integral * half[accept, None])
+        split = ~accept
+        if not split.any():
+            break
+        starts, middles, ends = starts[split], middles[split], ends[split]
+        starts, ends = np.concatenate([starts, middles]), np.concatenate([middles, ends])
+    all_starts = np.concatenate(done_starts)
+    order = np.argsort(all_starts, kind="stable")
+    return all_starts[order], np.ascontiguousarray(np.concatenate(done_series)[order].T)
+
+
+def _clenshaw(
+    series: FloatArray, index: IndexArray, x: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Σ_k series[k, index]·T_k(x) and its derivative in x, by Clenshaw's recurrence."""
+    b1 = np.zeros(x.size)
+    b2 = np.zeros(x.size)
+    d1 = np.zeros(x.size)
+    d2 = np.zeros(x.size)
+    twice = 2.0 * x
+    for k in range(series.shape[0] - 1, 0, -1):
+        d1, d2 = 2.0 * b1 + twice * d1 - d2, d1
+        b1, b2 = np.take(series[k], index) + twice * b1 - b2, b1
+    value = np.take(series[0], index) + x * b1 - b2
+    slope = b1 + x * d1 - d2
+    return value, slope
+
+
+def _cumulative_sum(lengths: FloatArray) -> FloatArray:
+    """[0, l0, l0 + l1, ...] with ~one rounding of error instead of one per term.
+
+    Each length is split into a high part on a coarse binary grid, whose running sum is exact in
+    float64, and a tiny low part, whose running sum's round-off is negligible.
+    """
+    total = float(np.sum(lengths))
+    if total <= 0.0:
+        return np.zeros(lengths.size + 1)
+    quantum = 2.0 ** (np.ceil(np.log2(total)) - 40)
+    high = np.round(lengths / quantum) * quantum
+    low = lengths - high
+    result = np.zeros(lengths.size + 1)
+    result[1:] = np.cumsum(high) + np.cumsum(low)
+    return result
+
+
+def _in_blocks(func: Callable[[FloatArray], FloatArray], values: FloatArray) -> FloatArray:
+    """func applied to a 1-D array in blocks of ``_BLOCK``, results concatenated."""
+    if values.size <= _BLOCK:
+        return func(values)
+    return np.concatenate([func(values[i : i + _BLOCK]) for i in range(0, values.size, _BLOCK)])
