@@ -1,4 +1,4 @@
-"""The tree is ruff-clean (lint and format), so style never drifts between commits."""
+"""The tree is ruff-clean (lint and format) and core type-checks, so style never drifts."""
 
 import shutil
 import subprocess
@@ -10,16 +10,27 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _ruff() -> str:
-    found = shutil.which("ruff", path=str(Path(sys.executable).parent)) or shutil.which("ruff")
+def _tool(name: str) -> str:
+    found = shutil.which(name, path=str(Path(sys.executable).parent)) or shutil.which(name)
     if found is None:
-        pytest.fail("ruff is not installed: install the project with its [test] extra")
+        pytest.fail(f"{name} is not installed: install the project with its [test] extra")
     return found
 
 
 @pytest.mark.parametrize("command", [["check"], ["format", "--check"]], ids=["lint", "format"])
 def test_tree_is_ruff_clean(command):
     result = subprocess.run(
-        [_ruff(), *command, "."], cwd=ROOT, capture_output=True, text=True, check=False
+        [_tool("ruff"), *command, "."], cwd=ROOT, capture_output=True, text=True, check=False
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_core_type_checks():
+    result = subprocess.run(
+        [_tool("mypy"), "--no-incremental", "core"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
     )
     assert result.returncode == 0, result.stdout + result.stderr
