@@ -10,14 +10,13 @@ for joining curves of different degrees.
 
 from __future__ import annotations
 
-import operator
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from core.cubic import BEZIER, PiecewiseCubic
-from core.curve import FloatArray, as_parameter, as_points
+from core.curve import FloatArray, as_derivative_order, as_parameter, as_points
 
 __all__ = ["Bezier", "join_c1"]
 
@@ -67,7 +66,7 @@ class Bezier:
 
         For n > degree the derivative is zero: one zero point is returned.
         """
-        order = _order(n)
+        order = as_derivative_order(n)
         degree = self.degree
         if order > degree:
             return np.zeros((1, self.dim), dtype=np.float64)
@@ -165,18 +164,6 @@ def _as_bezier(curve: Bezier | ArrayLike, name: str) -> Bezier:
     if isinstance(curve, Bezier):
         return curve
     return Bezier(as_points(curve, name))
-
-
-def _order(n: Any) -> int:
-    if isinstance(n, bool):
-        raise ValueError(f"n: expected an integer derivative order ≥ 0, got {n!r}")
-    try:
-        order = operator.index(n)
-    except TypeError:
-        raise ValueError(f"n: expected an integer derivative order ≥ 0, got {n!r}") from None
-    if order < 0:
-        raise ValueError(f"n: expected a derivative order ≥ 0, got {order}")
-    return order
 
 
 def _unit_number(u: Any, name: str) -> float:

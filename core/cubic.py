@@ -8,12 +8,10 @@ parameter u ∈ [0, segments], segment i spanning [i, i + 1].
 
 from __future__ import annotations
 
-import operator
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from core.curve import FloatArray, as_parameter
+from core.curve import FloatArray, as_derivative_order, as_parameter
 
 __all__ = [
     "BEZIER",
@@ -120,12 +118,7 @@ class PiecewiseCubic:
 
     def evaluate(self, u: ArrayLike, n: int = 0) -> FloatArray:
         """Return the n-th derivative with respect to u: scalar u → (dim,), (N,) → (N, dim)."""
-        try:
-            order = operator.index(n)
-        except TypeError:
-            raise ValueError(f"n: expected an integer derivative order, got {n!r}") from None
-        if order < 0:
-            raise ValueError(f"n: expected a derivative order ≥ 0, got {order}")
+        order = as_derivative_order(n)
         values, scalar = as_parameter(u)
         out = np.empty((values.shape[0], self.dim), dtype=np.float64)
         if order > 3:

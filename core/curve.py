@@ -7,7 +7,8 @@ Arc-length tables, frames and continuity analysis accept anything that follows t
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+import operator
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -51,3 +52,16 @@ def as_points(points: ArrayLike, name: str = "points", min_count: int = 2) -> Fl
         bad = int(np.argwhere(~np.isfinite(array))[0, 0])
         raise ValueError(f"{name}[{bad}]: expected finite numbers, got {array[bad].tolist()}")
     return array
+
+
+def as_derivative_order(n: Any) -> int:
+    """Return n as a derivative order (an integer ≥ 0; bools and floats rejected), or raise."""
+    if isinstance(n, bool):
+        raise ValueError(f"n: expected an integer derivative order ≥ 0, got {n!r}")
+    try:
+        order = operator.index(n)
+    except TypeError:
+        raise ValueError(f"n: expected an integer derivative order ≥ 0, got {n!r}") from None
+    if order < 0:
+        raise ValueError(f"n: expected a derivative order ≥ 0, got {order}")
+    return order
