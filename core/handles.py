@@ -1,0 +1,514 @@
+"""Bézier handles of animation keys, computed the way Blender's graph editor computes them.
+
+A track is a chain of cubic Bézier segments in (frame, value); each key's tangent mode says how its
+two handles (left, right) are found. ``compute_handles`` does that for a whole track at once:
+
+- ``auto``: Blender's classic auto handles (calchandleNurb_intern, no smoothing). The direction is
+  (next − key)/Δb + (key − prev)/Δa with Δ the frame gaps, i.e. the mean of the two secant slopes;
+  each handle's frame length is its own gap / 2.5614, a gap first capped at 5× the other.
+- ``auto-clamped``: as ``auto``, then an interior key that is a local extremum (or equals a
+  neighbour's value) gets flat handles; otherwise a handle that would pass its neighbour's value is
+  clamped to it and the opposite one re-aligned collinear. End keys are not clamped.
+- ``natural``: C2 (a cubic spline in the frame) through each run of consecutive natural keys joined
+  by ``bezier`` segments of positive length; the run's first and last keys are natural ends (zero
+  second derivative). Handles sit a third of the gap away. A run of one key takes the slope of the
+  natural spline through it and its neighbours, (Δb·sa + Δa·sb)/(Δa + Δb) with sa, sb the secant
+  slopes, or the one secant next to it, or 0.
+- ``flat``: horizontal, frame lengths as ``auto`` would give. ``linear``: Blender's vector handles,
+  a third of the way to the neighbour. ``aligned`` and ``free``: the stored handles, with a handle
+  on the wrong side of its key moved onto the key's frame (its value kept), as Blender does.
+
+End keys see a phantom neighbour mirrored through them, so their auto handles point at the real
+neighbour with a frame length 0.3904·gap (and vector handles continue the line). Extrapolation:
+an ``auto``/``auto-clamped`` end key is flattened unless its side extrapolates ``linear`` (Blender
+flattens under constant extrapolation; cycles without a wrap, see below, and ``oscillate`` are
+treated like constant, which Blender's default extrapolation under a Cycles modifier is). When both
+sides cycle (``cycle`` or ``cycle-offset``) and both end keys are auto/auto-clamped, the ends are
+computed through the wrap: the first key's previous neighbour is key k−2 shifted by (first − last)
+in frame *and value*, the last key's next is key 1 shifted by (last − first), for both cycle kinds,
+exactly as Blender's BKE_fcurve_handles_recalc_ex does; then if either end key is clamped flat as an
+extremum (or the keys next to the wrap share a frame) both end keys are flattened.
+
+A single key gets flat handles one frame each side. A key whose two neighbours (real or phantom)
+share its frame gets zero-length handles (Blender would keep the previous ones); other equal frames
+count as a gap of 1 in auto handles, as in Blender, and end natural runs.
+
+Handles that reach past the neighbouring key are not changed here: ``correct_segment`` shortens
+them at evaluation (BKE_fcurve_correct_bezpart), and ``clamp_handle_frame`` limits a dragged one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from core.curve import FloatArray
+
+__all__ = [
+    "TANGENT_MODES",
+    "align_opposite",
+    "clamp_handle_frame",
+    "compute_handles",
+    "correct_segment",
+]
+
+TANGENT_MODES: tuple[str, ...] = (
+    "auto-clamped",
+    "auto",
+    "natural",
+    "flat",
+    "linear",
+    "aligned",
+    "free",
+)
+
+_EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "oscillate")
+_CYCLIC = ("cycle", "cycle-offset")
+_AUTO_FACTOR = 2.5614  # Blender's handle-length divisor: 1/2.5614 ≈ 0.3904 of a gap
+_GAP_CAP = 5.0  # a gap counts at most 5× the other one
+_SINGLE_KEY_REACH = 1.0  # frames, the handles of a lone key (Blender's insert_vert_fcurve)
+
+BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.int8]
+
+
+def compute_handles(
+    frames: ArrayLike,
+    values: ArrayLike,
+    tangents: Sequence[str],
+    interpolations: Sequence[str],
+    left: ArrayLike,
+    right: ArrayLike,
+    extrapolation: tuple[str, str] | str = ("constant", "constant"),
+) -> tuple[FloatArray, FloatArray]:
+    """Return the (left, right) handles, each (k, 2) as (frame, value), of every key of a track.
+
+    Keys are computed per their tangent mode (module docstring); aligned/free keys keep ``left`` and
+    ``right`` (only their rows are read). Frames must be non-decreasing (equal frames count as a gap
+    of 1 in auto handles, as in Blender).
+    """
+    f = _as_column(frames, "frames")
+    k = f.size
+    v = _as_column(values, "values", k)
+    codes = _as_codes(tangents, "tangents", k, TANGENT_MODES)
+    bezier = np.fromiter(
+        map("bezier".__eq__, _as_name_list(interpolations, "interpolations", k)), bool, k
+    )
+    stored_left = _as_handles(left, "left", k)
+    stored_right = _as_handles(right, "right", k)
+    before, after = _as_extrapolation(extrapolation)
+    if k > 1 and np.any(np.diff(f) < 0.0):
+        bad = int(np.argmax(np.diff(f) < 0.0))
+        raise ValueError(
+            f"frames: expected non-decreasing frames, got {f[bad]!r} before {f[bad + 1]!r}"
+        )
+
+    modes = {name: codes == code for code, name in enumerate(TANGENT_MODES)}
+    kept = modes["aligned"] | modes["free"]
+    for name, stored in (("left", stored_left), ("right", stored_right)):
+        finite = np.isfinite(stored).all(axis=1)
+        if np.any(kept & ~finite):
+            bad = int(np.argmax(kept & ~finite))
+            raise ValueError(
+                f"{name}[{bad}]: expected finite handles for an aligned or free key, "
+                f"got {stored[bad].tolist()}"
+            )
+
+    out_left = np.zeros((k, 2))
+    out_right = np.zeros((k, 2))
+    out_left[kept] = stored_left[kept]
+    out_right[kept] = stored_right[kept]
+    out_left[kept, 0] = np.minimum(out_left[kept, 0], f[kept])
+    out_right[kept, 0] = np.maximum(out_right[kept, 0], f[kept])
+
+    computed = ~kept
+    if k == 1:
+        out_left[computed] = (f[0] - _SINGLE_KEY_REACH, v[0])
+        out_right[computed] = (f[0] + _SINGLE_KEY_REACH, v[0])
+        return out_left, out_right
+
+    is_auto = modes["auto"] | modes["auto-clamped"]
+    wrap = before in _CYCLIC and after in _CYCLIC and bool(is_auto[0] and is_auto[-1])
+    px, py, nx, ny = _neighbours(f, v, wrap)
+    has_both = np.ones(k, dtype=bool)
+    if not wrap:
+        has_both[[0, -1]] = False
+
+    auto_left, auto_right, extremum = _auto_handles(
+        f, v, px, py, nx, ny, modes["auto-clamped"] & has_both
+    )
+
+    ends_flat = np.zeros(k, dtype=bool)
+    if wrap:
+        if extremum[0] or extremum[-1] or f[1] <= f[0] or f[-1] <= f[-2]:
+            ends_flat[[0, -1]] = True
+    else:
+        ends_flat[0] = is_auto[0] and before != "linear"
+        ends_flat[-1] = is_auto[-1] and after != "linear"
+    auto_left[ends_flat, 1] = v[ends_flat]
+    auto_right[ends_flat, 1] = v[ends_flat]
+
+    flat = modes["flat"]
+    auto_left[flat, 1] = v[flat]
+    auto_right[flat, 1] = v[flat]
+    use_auto = is_auto | flat
+    out_left[use_auto] = auto_left[use_auto]
+    out_right[use_auto] = auto_right[use_auto]
+
+    vector = modes["linear"]
+    out_left[vector, 0] = (f - (f - px) / 3.0)[vector]
+    out_left[vector, 1] = (v - (v - py) / 3.0)[vector]
+    out_right[vector, 0] = (f + (nx - f) / 3.0)[vector]
+    out_right[vector, 1] = (v + (ny - v) / 3.0)[vector]
+
+    natural = modes["natural"]
+    if np.any(natural):
+        slope = _natural_slopes(f, v, natural, bezier)
+        reach_left = (f - px) / 3.0
+        reach_right = (nx - f) / 3.0
+        out_left[natural, 0] = (f - reach_left)[natural]
+        out_left[natural, 1] = (v - slope * reach_left)[natural]
+        out_right[natural, 0] = (f + reach_right)[natural]
+        out_right[natural, 1] = (v + slope * reach_right)[natural]
+    return out_left, out_right
+
+
+def clamp_handle_frame(
+    key_frame: float, side: str, handle: ArrayLike, neighbour_frame: float | None = None
+) -> tuple[float, float]:
+    """Return a dragged handle with its frame limited so its segment cannot run backwards in time.
+
+    The frame is clamped into [key, neighbour] on the handle's side (a handle on the wrong side
+    lands on the key's frame, as in Blender); the value is kept, so the handle follows the pointer
+    vertically. Each handle of a segment within its span keeps x(u) monotone. ``neighbour_frame``
+    None: an end key's outer handle, limited on its side only.
+    """
+    if side not in ("left", "right"):
+        raise ValueError(f"side: expected 'left' or 'right', got {side!r}")
+    point = np.asarray(handle, dtype=np.float64)
+    if point.shape != (2,) or not np.all(np.isfinite(point)):
+        raise ValueError(f"handle: expected a finite (frame, value) pair, got {handle!r}")
+    key = float(key_frame)
+    if not np.isfinite(key):
+        raise ValueError(f"key_frame: expected a finite frame, got {key_frame!r}")
+    sign = 1.0 if side == "right" else -1.0
+    x = float(point[0])
+    if sign * (x - key) < 0.0:
+        x = key
+    if neighbour_frame is not None:
+        limit = float(neighbour_frame)
+        if not np.isfinite(limit) or sign * (limit - key) < 0.0:
+            raise ValueError(
+                f"neighbour_frame: expected a finite frame on the {side} of {key}, "
+                f"got {neighbour_frame!r}"
+            )
+        if sign * (x - limit) > 0.0:
+            x = limit
+    return x, float(point[1])
+
+
+def align_opposite(
+    key: ArrayLike, moved_handle: ArrayLike, opposite_handle: ArrayLike
+) -> FloatArray:
+    """Return the opposite handle turned collinear with the moved one, its length kept.
+
+    Lengths are Euclidean in (frame, value), as Blender's aligned handles. A moved handle on the
+    key (no direction) leaves the opposite one as it is. Broadcasts over (..., 2) arrays.
+    """
+    p = _as_pairs(key, "key")
+    moved = _as_pairs(moved_handle, "moved_handle")
+    opposite = _as_pairs(opposite_handle, "opposite_handle")
+    p, moved, opposite = np.broadcast_arrays(p, moved, opposite)
+    direction = p - moved
+    moved_length = np.hypot(direction[..., 0], direction[..., 1])
+    offset = opposite - p
+    opposite_length = np.hypot(offset[..., 0], offset[..., 1])
+    scale = np.zeros_like(moved_length)
+    usable = moved_length > 1e-12 * (1.0 + np.hypot(p[..., 0], p[..., 1]))
+    np.divide(opposite_length, moved_length, out=scale, where=usable)
+    aligned = p + scale[..., None] * direction
+    return np.where(usable[..., None], aligned, opposite)
+
+
+def correct_segment(
+    p0: ArrayLike, h0: ArrayLike, h1: ArrayLike, p1: ArrayLike
+) -> tuple[FloatArray, FloatArray]:
+    """Return (h0', h1') so the segment p0, h0, h1, p1 stays a function of the frame.
+
+    Blender's BKE_fcurve_correct_bezpart: a handle whose frame length exceeds the segment's is
+    scaled toward its key to that length (direction kept); first a handle on the wrong side of its
+    key moves onto the key's frame. Valid segments come back unchanged. Broadcasts over (..., 2).
+    """
+    a = _as_pairs(p0, "p0")
+    b = _as_pairs(h0, "h0")
+    c = _as_pairs(h1, "h1")
+    d = _as_pairs(p1, "p1")
+    a, b, c, d = np.broadcast_arrays(a, b, c, d)
+    if np.any(d[..., 0] < a[..., 0]):
+        raise ValueError("p1: expected each segment's end frame ≥ its start frame p0")
+    b = b.copy()
+    c = c.copy()
+    b[..., 0] = np.maximum(b[..., 0], a[..., 0])
+    c[..., 0] = np.minimum(c[..., 0], d[..., 0])
+    span = d[..., 0] - a[..., 0]
+    reach0 = b[..., 0] - a[..., 0]
+    reach1 = d[..., 0] - c[..., 0]
+    long0 = reach0 > span
+    long1 = reach1 > span
+    fac0 = np.ones_like(span)
+    fac1 = np.ones_like(span)
+    np.divide(span, reach0, out=fac0, where=long0)
+    np.divide(span, reach1, out=fac1, where=long1)
+    b = np.where(long0[..., None], a + fac0[..., None] * (b - a), b)
+    c = np.where(long1[..., None], d + fac1[..., None] * (c - d), c)
+    # A shortened handle ends exactly on the other key's frame, free of rounding.
+    b[..., 0] = np.where(long0, d[..., 0], b[..., 0])
+    c[..., 0] = np.where(long1, a[..., 0], c[..., 0])
+    return b, c
+
+
+# --- helpers -----------------------------------------------------------------------------------
+
+
+def _neighbours(
+    f: FloatArray, v: FloatArray, wrap: bool
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Previous and next key of every key: real ones, wrapped ones or mirrored phantoms."""
+    px = np.empty_like(f)
+    py = np.empty_like(v)
+    nx = np.empty_like(f)
+    ny = np.empty_like(v)
+    px[1:], py[1:] = f[:-1], v[:-1]
+    nx[:-1], ny[:-1] = f[1:], v[1:]
+    if wrap:
+        shift_x, shift_y = f[-1] - f[0], v[-1] - v[0]
+        px[0], py[0] = f[-2] - shift_x, v[-2] - shift_y
+        nx[-1], ny[-1] = f[1] + shift_x, v[1] + shift_y
+    else:
+        px[0], py[0] = 2.0 * f[0] - f[1], 2.0 * v[0] - v[1]
+        nx[-1], ny[-1] = 2.0 * f[-1] - f[-2], 2.0 * v[-1] - v[-2]
+    return px, py, nx, ny
+
+
+def _auto_handles(
+    f: FloatArray,
+    v: FloatArray,
+    px: FloatArray,
+    py: FloatArray,
+    nx: FloatArray,
+    ny: FloatArray,
+    clamp: BoolArray,
+) -> tuple[FloatArray, FloatArray, BoolArray]:
+    """Blender's auto handles for every key, clamped where ``clamp`` (auto-clamped, two neighbours).
+
+    Returns (left, right, extremum): extremum marks the auto-clamped keys flattened as extrema.
+    """
+    ax, ay = f - px, v - py
+    bx, by = nx - f, ny - v
+    gap_a = np.where(ax == 0.0, 1.0, ax)
+    gap_b = np.where(bx == 0.0, 1.0, bx)
+    tx = bx / gap_b + ax / gap_a
+    ty = by / gap_b + ay / gap_a
+    norm = tx * _AUTO_FACTOR
+    gap_a = np.minimum(gap_a, _GAP_CAP * gap_b)
+    gap_b = np.minimum(gap_b, _GAP_CAP * gap_a)
+    reach_a = np.zeros_like(f)
+    reach_b = np.zeros_like(f)
+    usable = norm != 0.0  # both gaps zero: zero-length handles (Blender keeps the old ones)
+    np.divide(gap_a, norm, out=reach_a, where=usable)
+    np.divide(gap_b, norm, out=reach_b, where=usable)
+    left = np.stack([f - tx * reach_a, v - ty * reach_a], axis=1)
+    right = np.stack([f + tx * reach_b, v + ty * reach_b], axis=1)
+
+    clamped = clamp & usable
+    below_a, below_b = py - v, ny - v
+    extremum = clamped & (
+        ((below_a <= 0.0) & (below_b <= 0.0)) | ((below_a >= 0.0) & (below_b >= 0.0))
+    )
+    slope_key = clamped & ~extremum
+    rising = below_a <= 0.0
+    left_y, right_y = left[:, 1], right[:, 1]
+    left_over = slope_key & np.where(rising, py > left_y, py < left_y)
+    right_over = slope_key & np.where(rising, ny < right_y, ny > right_y)
+    left_y = np.where(left_over, py, left_y)
+    right_y = np.where(right_over, ny, right_y)
+    reach_left = left[:, 0] - f  # negative
+    reach_right = f - right[:, 0]  # negative
+    realign_right = np.zeros_like(f)
+    realign_left = np.zeros_like(f)
+    np.divide(v - left_y, reach_left, out=realign_right, where=left_over)
+    np.divide(v - right_y, reach_right, out=realign_left, where=right_over)
+    right_y = np.where(left_over, v + realign_right * reach_right, right_y)
+    left_y = np.where(right_over & ~left_over, v + realign_left * reach_left, left_y)
+    left[:, 1] = np.where(extremum, v, left_y)
+    right[:, 1] = np.where(extremum, v, right_y)
+    return left, right, extremum
+
+
+def _natural_slopes(
+    f: FloatArray, v: FloatArray, natural: BoolArray, bezier: BoolArray
+) -> FloatArray:
+    """Slopes dv/dframe of the natural keys: C2 across each run, natural ends (others: 0)."""
+    k = f.size
+    gap = np.diff(f)
+    secant = np.zeros_like(gap)
+    np.divide(np.diff(v), gap, out=secant, where=gap > 0.0)
+    joined = bezier[:-1] & (gap > 0.0)  # segment i can carry a C2 joint
+    link = natural[:-1] & natural[1:] & joined
+    linked_left = np.concatenate([[False], link])
+    linked_right = np.concatenate([link, [False]])
+
+    lower = np.zeros(k)
+    diag = np.ones(k)
+    upper = np.zeros(k)
+    rhs = np.zeros(k)
+    start = linked_right & ~linked_left
+    end = linked_left & ~linked_right
+    inner = linked_left & linked_right
+    diag[start | end] = 2.0
+    upper[start] = 1.0
+    rhs[start] = 3.0 * secant[start[:-1]]
+    lower[end] = 1.0
+    rhs[end] = 3.0 * secant[end[1:]]
+    i = np.flatnonzero(inner)
+    if i.size:
+        ha, hb = gap[i - 1], gap[i]
+        total = ha + hb
+        lower[i] = hb / total
+        diag[i] = 2.0
+        upper[i] = ha / total
+        rhs[i] = 3.0 * (hb * secant[i - 1] + ha * secant[i]) / total
+    slope = _solve_tridiagonal(lower, diag, upper, rhs)
+
+    alone = natural & ~linked_left & ~linked_right
+    from_left = np.concatenate([[False], joined]) & alone
+    from_right = np.concatenate([joined, [False]]) & alone
+    both = from_left & from_right
+    slope[alone] = 0.0
+    only_left = from_left & ~both
+    only_right = from_right & ~both
+    slope[only_left] = secant[only_left[1:]]
+    slope[only_right] = secant[only_right[:-1]]
+    j = np.flatnonzero(both)
+    if j.size:
+        ha, hb = gap[j - 1], gap[j]
+        slope[j] = (hb * secant[j - 1] + ha * secant[j]) / (ha + hb)
+    return slope
+
+
+def _solve_tridiagonal(
+    lower: FloatArray, diag: FloatArray, upper: FloatArray, rhs: FloatArray
+) -> FloatArray:
+    """Solve a tridiagonal system by cyclic (odd-even) reduction: O(n) work in log n numpy steps.
+
+    Row i reads lower[i]·x[i−1] + diag[i]·x[i] + upper[i]·x[i+1] = rhs[i] (lower[0] and upper[-1]
+    ignored). Stable for diagonally dominant systems such as the natural-spline one.
+    """
+    a = lower.astype(np.float64, copy=True)
+    b = diag.astype(np.float64, copy=True)
+    c = upper.astype(np.float64, copy=True)
+    d = rhs.astype(np.float64, copy=True)
+    if b.size == 0:
+        return d
+    a[0] = 0.0
+    c[-1] = 0.0
+    levels: list[tuple[FloatArray, FloatArray, FloatArray, FloatArray]] = []
+    while b.size > 1:
+        levels.append((a, b, c, d))
+        ao, bo, co, do = a[1::2], b[1::2], c[1::2], d[1::2]
+        ae, be, ce, de = a[0::2].copy(), b[0::2].copy(), c[0::2].copy(), d[0::2].copy()
+        m, odd = be.size, bo.size
+        alpha = -ae[1:] / bo[: m - 1]
+        gamma = -ce[:odd] / bo
+        be[1:] += alpha * co[: m - 1]
+        de[1:] += alpha * do[: m - 1]
+        ae[1:] = alpha * ao[: m - 1]
+        be[:odd] += gamma * ao
+        de[:odd] += gamma * do
+        ce[:odd] = gamma * co
+        if m > odd:
+            ce[odd:] = 0.0
+        a, b, c, d = ae, be, ce, de
+    x = d / b
+    for a, b, c, d in reversed(levels):
+        n = b.size
+        full = np.empty(n)
+        full[0::2] = x
+        following = np.zeros(n // 2)
+        following[: (n - 1) // 2] = x[1:]
+        full[1::2] = (d[1::2] - a[1::2] * x[: n // 2] - c[1::2] * following) / b[1::2]
+        x = full
+    return x
+
+
+def _as_column(data: ArrayLike, name: str, length: int | None = None) -> FloatArray:
+    """Return data as a finite 1-D float64 array (of the given length), or raise."""
+    array = np.asarray(data, dtype=np.float64)
+    if array.ndim != 1 or array.size == 0:
+        raise ValueError(f"{name}: expected a non-empty 1-D array, got shape {array.shape}")
+    if length is not None and array.size != length:
+        raise ValueError(f"{name}: expected {length} entries (one per key), got {array.size}")
+    if not np.all(np.isfinite(array)):
+        bad = int(np.argmax(~np.isfinite(array)))
+        raise ValueError(f"{name}[{bad}]: expected a finite number, got {array[bad]!r}")
+    return array
+
+
+def _as_codes(data: Sequence[str], name: str, length: int, allowed: tuple[str, ...]) -> IntArray:
+    """Return one name per key as its index in ``allowed`` (int8 array), or raise."""
+    items = _as_name_list(data, name, length)
+    lookup = {item: code for code, item in enumerate(allowed)}
+    if not set(items) <= lookup.keys():
+        bad = next(i for i, item in enumerate(items) if item not in lookup)
+        raise ValueError(f"{name}[{bad}]: expected one of {allowed}, got {items[bad]!r}")
+    return np.fromiter(map(lookup.__getitem__, items), dtype=np.int8, count=length)
+
+
+def _as_name_list(data: Sequence[str], name: str, length: int) -> list[str]:
+    """Return one string per key as a list, or raise."""
+    items = [data] if isinstance(data, str) else list(data)
+    if len(items) != length:
+        raise ValueError(f"{name}: expected {length} names (one per key), got {len(items)}")
+    if not all(issubclass(kind, str) for kind in set(map(type, items))):
+        bad = next(i for i, item in enumerate(items) if not isinstance(item, str))
+        raise ValueError(f"{name}[{bad}]: expected a string, got {items[bad]!r}")
+    return items
+
+
+def _as_handles(data: ArrayLike, name: str, length: int) -> FloatArray:
+    """Return stored handles as a (k, 2) float64 array, or raise."""
+    array = np.asarray(data, dtype=np.float64)
+    if array.shape != (length, 2):
+        raise ValueError(f"{name}: expected shape ({length}, 2), got {array.shape}")
+    return array
+
+
+def _as_pairs(data: ArrayLike, name: str) -> FloatArray:
+    """Return a (..., 2) float64 array of finite (frame, value) pairs, or raise."""
+    array = np.asarray(data, dtype=np.float64)
+    if array.ndim == 0 or array.shape[-1] != 2:
+        raise ValueError(
+            f"{name}: expected (frame, value) pairs of shape (..., 2), got {array.shape}"
+        )
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name}: expected finite numbers")
+    return array
+
+
+def _as_extrapolation(extrapolation: tuple[str, str] | str) -> tuple[str, str]:
+    """Return (before, after) extrapolation names, a single name meaning both sides, or raise."""
+    pair = (extrapolation, extrapolation) if isinstance(extrapolation, str) else extrapolation
+    try:
+        before, after = pair
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"extrapolation: expected a name or a (before, after) pair, got {extrapolation!r}"
+        ) from None
+    for side, value in (("before", before), ("after", after)):
+        if value not in _EXTRAPOLATIONS:
+            raise ValueError(
+                f"extrapolation ({side}): expected one of {_EXTRAPOLATIONS}, got {value!r}"
+            )
+    return str(before), str(after)
