@@ -1,0 +1,833 @@
+"""Distance-time functions of the frame, and motion along a path timed by arc length.
+
+A *timing* maps a frame to the arc-length FRACTION s ∈ [0, 1] travelled along a path:
+``evaluate(frames, n=0)`` gives s (n = 0), ds/dframe (n = 1) or d²s/dframe² (n = 2); a scalar frame
+gives a float, a 1-D array an array. ``frame_range`` is (start, end): before the start s stays
+s(start) and after the end s(end), and the derivatives there are 0 (the object waits at rest). At
+the start and end frames themselves derivatives take their one-sided value from inside the range.
+Three kinds, one interface:
+
+* ``EaseTiming``: an ease of ``core.ease`` stretched over a frame interval (and the lecture's
+  "at rest at A, fastest at B, stopped at C" problem via ``EaseTiming.from_speed_constraints``);
+* ``TrackTiming``: a distance-time track (anything with ``evaluate(frames, n)`` and
+  ``frame_range``), evaluated only inside its keyed range;
+* ``PairTiming``: position-time pairs, a frame for some joints of the path: constant speed per
+  interval (the lecture's method) or a smooth monotone cubic.
+
+``PathMotion`` combines a path (any ``Curve``) with a timing: position(frame) =
+path(G⁻¹(s(frame) · L)) through the path's ``ArcLengthTable``, and velocity, speed and
+acceleration in path units per frame. Every timing has ``to_dict`` (plain JSON types, tagged by
+``"kind"``); ``timing_from_dict`` reads any of them back.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from numbers import Integral, Real
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from core import ease
+from core.arclength import ArcLengthTable
+from core.curve import Curve, FloatArray, as_derivative_order, as_parameter
+
+__all__ = [
+    "EASE_KINDS",
+    "TIMING_KINDS",
+    "EaseTiming",
+    "PairTiming",
+    "PathMotion",
+    "Timing",
+    "TrackTiming",
+    "timing_from_dict",
+]
+
+EASE_KINDS = ("linear", "sine", "sine_cruise", "constant_acceleration")
+"""The ease presets of ``EaseTiming`` (the distance-time functions of ``core.ease``)."""
+
+TIMING_KINDS = (*EASE_KINDS, "speed_constraints", "track", "pairs")
+"""Values of the ``"kind"`` field of a timing's ``to_dict``."""
+
+_EASE_PARAMETERS: dict[str, tuple[str, ...]] = {
+    "linear": (),
+    "sine": (),
+    "sine_cruise": ("k1", "k2"),
+    "constant_acceleration": ("t1", "t2"),
+}
+
+_HALF_PI = 0.5 * math.pi
+
+
+@runtime_checkable
+class Timing(Protocol):
+    """A distance-time function of the frame: s ∈ [0, 1] and its frame derivatives."""
+
+    @property
+    def frame_range(self) -> tuple[float, float]: ...
+
+    def evaluate(self, frames: ArrayLike, n: int = 0) -> float | FloatArray: ...
+
+
+def _as_order(n: Any) -> int:
+    order = as_derivative_order(n)
+    if order > 2:
+        raise ValueError(f"n: expected 0 (s), 1 (ds/dframe) or 2 (d²s/dframe²), got {order}")
+    return order
+
+
+def _as_number(value: Any, name: str) -> float:
+    """A finite real number as a float (bools and strings rejected), or raise naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise ValueError(f"{name}: expected a finite number, got {value!r}")
+    number = float(value)
+    if not math.isfinite(number):
+        raise ValueError(f"{name}: expected a finite number, got {value!r}")
+    return number
+
+
+class _TimingBase:
+    """Shared ``evaluate``: argument checks and scalar/array shapes around ``_evaluate``."""
+
+    __slots__ = ()
+
+    def evaluate(self, frames: ArrayLike, n: int = 0) -> float | FloatArray:
+        """s(frame) for n = 0, ds/dframe for n = 1, d²s/dframe² for n = 2; scalar or (N,)."""
+        order = _as_order(n)
+        values, scalar = as_parameter(frames, "frames")
+        out = self._evaluate(values, order)
+        return float(out[0]) if scalar else out
+
+    def _evaluate(self, frames: FloatArray, order: int) -> FloatArray:
+        raise NotImplementedError
+
+
+# --- eases --------------------------------------------------------------------------------------
+
+
+class EaseTiming(_TimingBase):
+    """An ease preset of ``core.ease`` over the frames [start, end]: s = ease((f − start) / D).
+
+    D = end − start. ``kind`` is one of ``EASE_KINDS``; "sine_cruise" takes k1, k2 and
+    "constant_acceleration" t1, t2, normalised fractions 0 ≤ first ≤ second ≤ 1 of the interval.
+    Immutable.
+    """
+
+    __slots__ = ("_ease", "_end", "_kind", "_params", "_speed_constraints", "_start")
+
+    def __init__(self, kind: str, start: float, end: float, **params: float) -> None:
+        if not isinstance(kind, str) or kind not in EASE_KINDS:
+            raise ValueError(f"kind: expected one of {', '.join(EASE_KINDS)}, got {kind!r}")
+        first = _as_number(start, "start")
+        last = _as_number(end, "end")
+        if not first < last:
+            raise ValueError(f"start, end: expected start < end, got start={start!r}, end={end!r}")
+        names = _EASE_PARAMETERS[kind]
+        unknown = sorted(set(params) - set(names))
+        if unknown:
+            allowed = ", ".join(names) if names else "none"
+            raise ValueError(
+                f"{unknown[0]}: not a parameter of the {kind!r} ease (parameters: {allowed})"
+            )
+        missing = [name for name in names if name not in params]
+        if missing:
+            raise ValueError(f"{missing[0]}: the {kind!r} ease needs {' and '.join(names)}")
+        values = {name: _as_number(params[name], name) for name in names}
+        if names:
+            a, b = (values[name] for name in names)
+            if not 0.0 <= a <= b <= 1.0:
+                raise ValueError(
+                    f"{names[0]}, {names[1]}: expected 0 ≤ {names[0]} ≤ {names[1]} ≤ 1, "
+                    f"got {names[0]}={a!r}, {names[1]}={b!r}"
+                )
+        self._kind = kind
+        self._start = first
+        self._end = last
+        self._params = values
+        self._ease = _ease_function(kind, values)
+        self._speed_constraints: tuple[float, tuple[float, float], float] | None = None
+
+    @classmethod
+    def from_speed_constraints(
+        cls, rest: float, fastest: float | Sequence[float], stop: float
+    ) -> EaseTiming:
+        """At rest at frame ``rest``, fastest at frame ``fastest`` (or from B1 to B2 for a pair),
+        stopped at frame ``stop``: a constant-acceleration ease, t1 = (B1 − A)/(C − A), t2 =
+        (B2 − A)/(C − A). The lecture's problem: ``from_speed_constraints(22, 34, 67)``.
+        """
+        a = _as_number(rest, "rest")
+        c = _as_number(stop, "stop")
+        if isinstance(fastest, np.ndarray):
+            fastest = fastest.tolist()
+        if isinstance(fastest, Real) and not isinstance(fastest, bool):
+            b1 = b2 = _as_number(fastest, "fastest")
+        elif isinstance(fastest, Sequence) and not isinstance(fastest, str) and len(fastest) == 2:
+            b1 = _as_number(fastest[0], "fastest[0]")
+            b2 = _as_number(fastest[1], "fastest[1]")
+        else:
+            raise ValueError(f"fastest: expected a frame or a (first, last) pair, got {fastest!r}")
+        if not a < c:
+            raise ValueError(f"rest, stop: expected rest < stop, got rest={rest!r}, stop={stop!r}")
+        if not a <= b1 <= b2 <= c:
+            raise ValueError(
+                f"fastest: expected rest ≤ fastest (first ≤ last) ≤ stop, got rest={rest!r}, "
+                f"fastest={fastest!r}, stop={stop!r}"
+            )
+        t1, t2 = ease.constant_acceleration_from_frames(a, b1, b2, c)
+        timing = cls("constant_acceleration", a, c, t1=t1, t2=t2)
+        timing._speed_constraints = (a, (b1, b2), c)
+        return timing
+
+    @property
+    def kind(self) -> str:
+        """The ease preset, one of ``EASE_KINDS``."""
+        return self._kind
+
+    @property
+    def start(self) -> float:
+        """First frame of the ease (s = 0 there and before)."""
+        return self._start
+
+    @property
+    def end(self) -> float:
+        """Last frame of the ease (s = 1 there and after)."""
+        return self._end
+
+    @property
+    def params(self) -> dict[str, float]:
+        """The ease's parameters (k1, k2 or t1, t2; empty for linear and sine), a copy."""
+        return dict(self._params)
+
+    @property
+    def speed_constraints(self) -> tuple[float, tuple[float, float], float] | None:
+        """(rest, (fastest_from, fastest_until), stop) if built by ``from_speed_constraints``."""
+        return self._speed_constraints
+
+    @property
+    def frame_range(self) -> tuple[float, float]:
+        """(start, end) in frames."""
+        return (self._start, self._end)
+
+    def _evaluate(self, frames: FloatArray, order: int) -> FloatArray:
+        duration = self._end - self._start
+        t = (frames - self._start) / duration
+        if order == 0:
+            return np.asarray(self._ease(t, False))
+        if order == 1:
+            return np.asarray(self._ease(t, True)) / duration
+        return _ease_second_derivative(self._kind, self._params, t) / (duration * duration)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON types: {"kind", "start", "end", params…}, or {"kind": "speed_constraints",
+        "rest", "fastest", "stop"} when built from speed constraints (kept as the user said it).
+        """
+        if self._speed_constraints is not None:
+            rest, (b1, b2), stop = self._speed_constraints
+            return {
+                "kind": "speed_constraints",
+                "rest": rest,
+                "fastest": b1 if b1 == b2 else [b1, b2],
+                "stop": stop,
+            }
+        return {"kind": self._kind, "start": self._start, "end": self._end, **self._params}
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> EaseTiming:
+        """Inverse of ``to_dict``; unknown or missing fields raise a ValueError naming them."""
+        kind = _kind_of(data)
+        if kind == "speed_constraints":
+            _check_fields(data, ("rest", "fastest", "stop"), ())
+            fastest = data["fastest"]
+            if isinstance(fastest, list):
+                fastest = tuple(fastest)
+            return cls.from_speed_constraints(data["rest"], fastest, data["stop"])
+        if kind not in EASE_KINDS:
+            raise ValueError(f"kind: expected one of {', '.join(EASE_KINDS)}, got {kind!r}")
+        names = _EASE_PARAMETERS[kind]
+        _check_fields(data, ("start", "end", *names), ())
+        return cls(kind, data["start"], data["end"], **{name: data[name] for name in names})
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, EaseTiming):
+            return NotImplemented
+        return (self._kind, self._start, self._end, self._params) == (
+            other._kind,
+            other._start,
+            other._end,
+            other._params,
+        )
+
+    def __hash__(self) -> int:
+        return hash((self._kind, self._start, self._end, tuple(sorted(self._params.items()))))
+
+    def __repr__(self) -> str:
+        params = "".join(f", {name}={value!r}" for name, value in self._params.items())
+        return f"EaseTiming({self._kind!r}, {self._start!r}, {self._end!r}{params})"
+
+
+def _ease_function(
+    kind: str, params: dict[str, float]
+) -> Callable[[FloatArray, bool], float | FloatArray]:
+    if kind == "linear":
+        return lambda t, velocity: ease.linear(t, velocity)
+    if kind == "sine":
+        return lambda t, velocity: ease.sine(t, velocity)
+    if kind == "sine_cruise":
+        k1, k2 = params["k1"], params["k2"]
+        return lambda t, velocity: ease.sine_cruise(t, k1, k2, velocity)
+    t1, t2 = params["t1"], params["t2"]
+    return lambda t, velocity: ease.constant_acceleration(t, t1, t2, velocity)
+
+
+def _ease_second_derivative(kind: str, params: dict[str, float], t: FloatArray) -> FloatArray:
+    """d²s/dt² of the ease on normalised t, 0 outside [0, 1]; pieces split as ``core.ease`` does."""
+    out = np.zeros_like(t)
+    inside = (t >= 0.0) & (t <= 1.0)
+    x = t[inside]
+    if kind == "linear":
+        return out
+    if kind == "sine":
+        out[inside] = 0.5 * math.pi * math.pi * np.cos(math.pi * x)
+        return out
+    part = np.zeros_like(x)
+    if kind == "sine_cruise":
+        k1, k2 = params["k1"], params["k2"]
+        total = k1 / _HALF_PI + (k2 - k1) + (1.0 - k2) / _HALF_PI
+        rising, falling = x < k1, x > k2
+        if k1 > 0.0:
+            part[rising] = (_HALF_PI / k1) * np.cos(_HALF_PI * x[rising] / k1) / total
+        if k2 < 1.0:
+            width = 1.0 - k2
+            part[falling] = -(_HALF_PI / width) * np.sin(_HALF_PI * (x[falling] - k2) / width)
+            part[falling] /= total
+    else:
+        t1, t2 = params["t1"], params["t2"]
+        v0 = 2.0 / (1.0 - t1 + t2)
+        if t1 > 0.0:
+            part[x < t1] = v0 / t1
+        if t2 < 1.0:
+            part[x > t2] = -v0 / (1.0 - t2)
+    out[inside] = part
+    return out
+
+
+# --- tracks -------------------------------------------------------------------------------------
+
+
+class TrackTiming(_TimingBase):
+    """A distance-time track: s(frame) = track.evaluate(frame), held outside ``frame_range``.
+
+    ``track`` is anything with ``evaluate(frames, n)`` and ``frame_range`` (a ``core.track.Track``);
+    its values are arc-length fractions and are passed through as they are (a value outside
+    [0, 1] puts ``PathMotion`` at the path's end; the track's own extrapolation is not used).
+    The track is referenced, not copied: edits to it show at once.
+    """
+
+    __slots__ = ("_track",)
+
+    def __init__(self, track: Any) -> None:
+        if not callable(getattr(track, "evaluate", None)) or not hasattr(track, "frame_range"):
+            raise ValueError(
+                f"track: expected an object with evaluate(frames, n) and frame_range, "
+                f"got {type(track).__name__}"
+            )
+        self._track = track
+        _ = self.frame_range  # checks the track's range now rather than at the first query
+
+    @property
+    def track(self) -> Any:
+        """The wrapped distance-time track."""
+        return self._track
+
+    @property
+    def frame_range(self) -> tuple[float, float]:
+        """The track's (first, last) keyed frame."""
+        try:
+            first, last = self._track.frame_range
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"track.frame_range: expected (first, last), got {self._track.frame_range!r}"
+            ) from None
+        a = _as_number(first, "track.frame_range[0]")
+        b = _as_number(last, "track.frame_range[1]")
+        if not a <= b:
+            raise ValueError(f"track.frame_range: expected first ≤ last, got {(a, b)}")
+        return (a, b)
+
+    def _evaluate(self, frames: FloatArray, order: int) -> FloatArray:
+        first, last = self.frame_range
+        clamped = np.clip(frames, first, last)
+        out = np.array(self._track.evaluate(clamped, order), dtype=np.float64).reshape(frames.shape)
+        if order > 0:
+            out[(frames < first) | (frames > last)] = 0.0
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """{"kind": "track", "track": the track's ``to_columns()`` as plain JSON types}."""
+        to_columns = getattr(self._track, "to_columns", None)
+        if not callable(to_columns):
+            raise ValueError(f"track: {type(self._track).__name__} has no to_columns()")
+        return {"kind": "track", "track": _plain(to_columns())}
+
+    @classmethod
+    def from_dict(
+        cls, data: Mapping[str, Any], track_factory: Callable[[Any], Any] | None = None
+    ) -> TrackTiming:
+        """Inverse of ``to_dict``: ``track_factory`` (default ``core.track.Track.from_columns``)
+        builds the track from the stored columns.
+        """
+        if _kind_of(data) != "track":
+            raise ValueError(f"kind: expected 'track', got {data['kind']!r}")
+        _check_fields(data, ("track",), ())
+        if track_factory is None:
+            from core.track import Track  # the track module builds on this layer's neighbours
+
+            track_factory = Track.from_columns
+        return cls(track_factory(data["track"]))
+
+    def __repr__(self) -> str:
+        return f"TrackTiming({self._track!r})"
+
+
+def _plain(value: Any) -> Any:
+    """numpy arrays and scalars, tuples and mappings turned into JSON's lists, floats and dicts."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Mapping):
+        return {str(key): _plain(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(item) for item in value]
+    return value
+
+
+# --- position-time pairs ------------------------------------------------------------------------
+
+
+class PairTiming(_TimingBase):
+    """Position-time pairs: a frame for some joints of ``path`` (u = 0, 1, …, segment_count).
+
+    ``frames`` has one entry per joint, None or NaN where the joint has no time; the first and last
+    are required and the given ones increase strictly. Each given joint j is at arc-length fraction
+    d_j = G(u_j)/L. ``smooth=False``: s is piecewise linear through the (frame, d) pairs, constant
+    speed per interval (the lecture's method: segment arc lengths / durations). ``smooth=True``:
+    the Fritsch–Carlson monotone cubic through the pairs with the Fritsch–Butland harmonic-mean
+    slopes and three-point end slopes (Moler's pchip, as scipy's ``PchipInterpolator``): velocity
+    continuous, never negative, s within each interval's end values.
+    """
+
+    __slots__ = ("_distances", "_entries", "_frames", "_path", "_slopes", "_smooth", "_table")
+
+    def __init__(
+        self,
+        path: Curve,
+        frames: Sequence[float | None] | ArrayLike,
+        smooth: bool = False,
+        *,
+        tolerance: float = 1e-9,
+        table: ArcLengthTable | None = None,
+    ) -> None:
+        _check_path(path)
+        if not isinstance(smooth, bool):
+            raise ValueError(f"smooth: expected True or False, got {smooth!r}")
+        joints = _joint_parameters(path)
+        entries = _as_joint_frames(frames, joints.size)
+        if table is None:
+            table = ArcLengthTable.from_curve(path, tolerance)
+        elif not isinstance(table, ArcLengthTable):
+            raise ValueError(f"table: expected an ArcLengthTable, got {type(table).__name__}")
+        length = table.total_length
+        if not length > 0.0:
+            raise ValueError("path: expected a path of positive length, got length 0")
+        given = ~np.isnan(entries)
+        distances = np.asarray(table.length_at(joints[given])) / length
+        distances = np.maximum.accumulate(np.clip(distances, 0.0, 1.0))
+        distances[0], distances[-1] = 0.0, 1.0
+        pair_frames = entries[given]
+        for array in (entries, pair_frames, distances):
+            array.flags.writeable = False
+        self._path = path
+        self._table = table
+        self._smooth = smooth
+        self._entries = entries
+        self._frames = pair_frames
+        self._distances = distances
+        if smooth:
+            slopes = _pchip_slopes(pair_frames, distances)
+        else:
+            slopes = np.diff(distances) / np.diff(pair_frames)
+        slopes.flags.writeable = False
+        self._slopes: FloatArray = slopes
+
+    @property
+    def path(self) -> Curve:
+        """The path whose joints the frames belong to."""
+        return self._path
+
+    @property
+    def table(self) -> ArcLengthTable:
+        """The path's arc-length table (``PathMotion`` reuses it for the same path)."""
+        return self._table
+
+    @property
+    def smooth(self) -> bool:
+        """Whether s is the monotone cubic (True) or piecewise linear (False)."""
+        return self._smooth
+
+    @property
+    def frames(self) -> list[float | None]:
+        """One entry per joint as given: a frame, or None for a joint without a time."""
+        return [None if math.isnan(f) else float(f) for f in self._entries]
+
+    @property
+    def pair_frames(self) -> FloatArray:
+        """The given frames (m,), read-only, strictly increasing."""
+        return self._frames
+
+    @property
+    def pair_distances(self) -> FloatArray:
+        """The arc-length fractions d (m,) of the joints with a frame, read-only: 0, …, 1."""
+        return self._distances
+
+    @property
+    def interval_speeds(self) -> FloatArray:
+        """Average speed in path units per frame of each interval between given frames (m − 1,):
+        its arc length / its duration; the speed of the constant-speed variant.
+        """
+        return self._table.total_length * np.diff(self._distances) / np.diff(self._frames)
+
+    @property
+    def frame_range(self) -> tuple[float, float]:
+        """(first given frame, last given frame)."""
+        return (float(self._frames[0]), float(self._frames[-1]))
+
+    def _evaluate(self, frames: FloatArray, order: int) -> FloatArray:
+        knots, d = self._frames, self._distances
+        first, last = knots[0], knots[-1]
+        inside = (frames >= first) & (frames <= last)
+        clamped = np.clip(frames, first, last)
+        index = np.clip(np.searchsorted(knots, clamped, side="right") - 1, 0, knots.size - 2)
+        start = np.take(knots, index)
+        width = np.take(knots, index + 1) - start
+        x = (clamped - start) / width
+        rise = np.take(d, index + 1) - np.take(d, index)
+        if not self._smooth:
+            if order == 0:
+                out = np.take(d, index) + x * rise
+            elif order == 1:
+                out = np.take(self._slopes, index)
+            else:
+                out = np.zeros_like(frames)
+        else:
+            m0 = np.take(self._slopes, index)
+            m1 = np.take(self._slopes, index + 1)
+            y = 1.0 - x
+            if order == 0:
+                # Bernstein form relative to d_i: a flat interval stays exactly flat.
+                e1 = width * m0 / 3.0
+                e2 = rise - width * m1 / 3.0
+                out = np.take(d, index) + 3.0 * x * y * (e1 * y + e2 * x) + rise * x**3
+            else:
+                middle = 3.0 * rise / width - m0 - m1
+                if order == 1:
+                    out = m0 * y * y + 2.0 * middle * x * y + m1 * x * x
+                else:
+                    out = 2.0 * ((middle - m0) * y + (m1 - middle) * x) / width
+        if order == 0:
+            out = np.clip(out, 0.0, 1.0)
+            out[frames <= first] = 0.0
+            out[frames >= last] = 1.0
+        else:
+            out[~inside] = 0.0
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """{"kind": "pairs", "frames": [frame or None per joint], "smooth": bool}; the path is
+        stored by its owner.
+        """
+        return {"kind": "pairs", "frames": self.frames, "smooth": self._smooth}
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], path: Curve) -> PairTiming:
+        """Inverse of ``to_dict`` for the given path."""
+        if _kind_of(data) != "pairs":
+            raise ValueError(f"kind: expected 'pairs', got {data['kind']!r}")
+        _check_fields(data, ("frames",), ("smooth",))
+        return cls(path, data["frames"], smooth=data.get("smooth", False))
+
+    def __repr__(self) -> str:
+        return f"PairTiming({self._path!r}, {self.frames!r}, smooth={self._smooth})"
+
+
+def _check_path(path: Any) -> None:
+    if not isinstance(path, Curve):
+        raise ValueError(
+            f"path: expected a Curve (domain, evaluate(u, n)), got {type(path).__name__}"
+        )
+
+
+def _joint_parameters(path: Curve) -> FloatArray:
+    """u of the path's joints: its domain cut into ``segment_count`` equal pieces (or one)."""
+    u0, u1 = (float(x) for x in path.domain)
+    count = getattr(path, "segment_count", 1)
+    if not isinstance(count, Integral) or isinstance(count, bool) or count < 1:
+        count = 1
+    joints = u0 + (u1 - u0) * np.arange(int(count) + 1) / int(count)
+    joints[-1] = u1
+    return joints
+
+
+def _as_joint_frames(frames: Any, count: int) -> FloatArray:
+    if isinstance(frames, str | bytes | Mapping) or not hasattr(frames, "__iter__"):
+        raise ValueError(f"frames: expected a sequence of frames (or None), got {frames!r}")
+    items = list(frames)
+    if len(items) != count:
+        raise ValueError(
+            f"frames: expected one entry per path joint ({count}), got {len(items)} entries"
+        )
+    entries = np.empty(count)
+    for i, item in enumerate(items):
+        if item is None:
+            entries[i] = np.nan
+        elif isinstance(item, bool) or not isinstance(item, Real):
+            raise ValueError(f"frames[{i}]: expected a frame number or None, got {item!r}")
+        elif math.isnan(float(item)):
+            entries[i] = np.nan
+        elif math.isinf(float(item)):
+            raise ValueError(f"frames[{i}]: expected a finite frame number or None, got {item!r}")
+        else:
+            entries[i] = float(item)
+    for i in (0, count - 1):
+        if math.isnan(entries[i]):
+            end = "first" if i == 0 else "last"
+            raise ValueError(f"frames[{i}]: the {end} joint needs a frame, got None")
+    given = np.flatnonzero(~np.isnan(entries))
+    steps = np.diff(entries[given])
+    if np.any(steps <= 0.0):
+        k = int(np.argmax(steps <= 0.0))
+        i, j = int(given[k]), int(given[k + 1])
+        raise ValueError(
+            f"frames[{j}]: expected given frames to increase strictly, got {entries[j]!r} "
+            f"after frames[{i}] = {entries[i]!r}"
+        )
+    return entries
+
+
+def _pchip_slopes(x: FloatArray, y: FloatArray) -> FloatArray:
+    """Monotone slopes at the knots: Fritsch–Butland weighted harmonic means inside, the
+    three-point formula clipped to the monotone range at the ends (scipy's PchipInterpolator).
+    """
+    h = np.diff(x)
+    delta = np.diff(y) / h
+    if x.size == 2:
+        return np.array([delta[0], delta[0]])
+    slopes = np.empty(x.size)
+    w1 = 2.0 * h[1:] + h[:-1]
+    w2 = h[1:] + 2.0 * h[:-1]
+    flat = (delta[1:] == 0.0) | (delta[:-1] == 0.0)  # data are non-decreasing: no sign change
+    with np.errstate(divide="ignore"):
+        mean = (w1 / delta[:-1] + w2 / delta[1:]) / (w1 + w2)
+        slopes[1:-1] = np.where(flat, 0.0, 1.0 / mean)
+    slopes[0] = _pchip_end(h[0], h[1], delta[0], delta[1])
+    slopes[-1] = _pchip_end(h[-1], h[-2], delta[-1], delta[-2])
+    return slopes
+
+
+def _pchip_end(h0: float, h1: float, m0: float, m1: float) -> float:
+    slope = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+    if np.sign(slope) != np.sign(m0):
+        return 0.0
+    if np.sign(m0) != np.sign(m1) and abs(slope) > 3.0 * abs(m0):
+        return 3.0 * m0
+    return float(slope)
+
+
+# --- reading timings back ---------------------------------------------------------------------
+
+
+def _kind_of(data: Any) -> str:
+    if not isinstance(data, Mapping):
+        raise ValueError(f"timing: expected an object with a 'kind', got {type(data).__name__}")
+    if "kind" not in data:
+        raise ValueError("kind: missing (expected one of " + ", ".join(TIMING_KINDS) + ")")
+    kind = data["kind"]
+    if not isinstance(kind, str) or kind not in TIMING_KINDS:
+        raise ValueError(f"kind: expected one of {', '.join(TIMING_KINDS)}, got {kind!r}")
+    return kind
+
+
+def _check_fields(
+    data: Mapping[str, Any], required: Sequence[str], optional: Sequence[str]
+) -> None:
+    for name in required:
+        if name not in data:
+            raise ValueError(f"{name}: missing (a {data['kind']!r} timing needs it)")
+    allowed = {"kind", *required, *optional}
+    unknown = sorted(str(key) for key in data if key not in allowed)
+    if unknown:
+        raise ValueError(f"{unknown[0]}: not a field of a {data['kind']!r} timing")
+
+
+def timing_from_dict(
+    data: Mapping[str, Any],
+    path: Curve | None = None,
+    track_factory: Callable[[Any], Any] | None = None,
+) -> EaseTiming | TrackTiming | PairTiming:
+    """Any timing from its ``to_dict`` form, by ``"kind"``; "pairs" needs the ``path``."""
+    kind = _kind_of(data)
+    if kind == "track":
+        return TrackTiming.from_dict(data, track_factory)
+    if kind == "pairs":
+        if path is None:
+            raise ValueError("path: a 'pairs' timing needs the path its frames belong to")
+        return PairTiming.from_dict(data, path)
+    return EaseTiming.from_dict(data)
+
+
+# --- motion along a path ----------------------------------------------------------------------
+
+
+class PathMotion:
+    """Motion along ``path`` timed by ``timing``: position(frame) = path(G⁻¹(s(frame) · L)).
+
+    Builds the path's ``ArcLengthTable`` once (or reuses a ``PairTiming``'s for the same path).
+    Speed and acceleration come exactly from the timing (L·s', L·s''); vectors use the path's unit
+    tangent, or the direction of P'' where P'(u) = 0 (e.g. a Bézier end on its own handle).
+    """
+
+    __slots__ = ("_length", "_path", "_table", "_timing")
+
+    def __init__(self, path: Curve, timing: Timing, tolerance: float = 1e-9) -> None:
+        _check_path(path)
+        if not callable(getattr(timing, "evaluate", None)) or not hasattr(timing, "frame_range"):
+            raise ValueError(
+                "timing: expected a timing (evaluate(frames, n), frame_range), "
+                f"got {type(timing).__name__}"
+            )
+        if (
+            isinstance(timing, PairTiming)
+            and timing.path is path
+            and timing.table.tolerance == tolerance
+        ):
+            self._table = timing.table
+        else:
+            self._table = ArcLengthTable.from_curve(path, tolerance)
+        self._path = path
+        self._timing = timing
+        self._length = self._table.total_length
+
+    @property
+    def path(self) -> Curve:
+        """The path travelled."""
+        return self._path
+
+    @property
+    def timing(self) -> Timing:
+        """The distance-time function s(frame)."""
+        return self._timing
+
+    @property
+    def table(self) -> ArcLengthTable:
+        """The path's arc-length table."""
+        return self._table
+
+    @property
+    def length(self) -> float:
+        """Arc length L of the whole path, in path units."""
+        return self._length
+
+    @property
+    def frame_range(self) -> tuple[float, float]:
+        """The timing's (start, end) frames."""
+        start, end = self._timing.frame_range
+        return (float(start), float(end))
+
+    def _timing_at(self, frames: FloatArray, n: int) -> FloatArray:
+        return np.asarray(self._timing.evaluate(frames, n), dtype=np.float64).reshape(frames.shape)
+
+    def _u(self, frames: FloatArray) -> FloatArray:
+        distance = self._timing_at(frames, 0) * self._length
+        return np.atleast_1d(np.asarray(self._table.u_at_length(distance), dtype=np.float64))
+
+    def distance(self, frames: ArrayLike) -> float | FloatArray:
+        """Arc length travelled from the path's start, s(frame) · L, in path units."""
+        values, scalar = as_parameter(frames, "frames")
+        out = self._timing_at(values, 0) * self._length
+        return float(out[0]) if scalar else out
+
+    def u_at(self, frames: ArrayLike) -> float | FloatArray:
+        """The path parameter at each frame: G⁻¹(s(frame) · L)."""
+        values, scalar = as_parameter(frames, "frames")
+        out = self._u(values)
+        return float(out[0]) if scalar else out
+
+    def position(self, frames: ArrayLike) -> FloatArray:
+        """Points on the path: scalar frame → (dim,), (N,) → (N, dim)."""
+        values, scalar = as_parameter(frames, "frames")
+        out = np.asarray(self._path.evaluate(self._u(values)), dtype=np.float64)
+        return out[0] if scalar else out
+
+    def speed(self, frames: ArrayLike) -> float | FloatArray:
+        """Speed along the path in units per frame, L · ds/dframe (exact from the timing)."""
+        values, scalar = as_parameter(frames, "frames")
+        out = self._timing_at(values, 1) * self._length
+        return float(out[0]) if scalar else out
+
+    def acceleration(self, frames: ArrayLike) -> float | FloatArray:
+        """Tangential acceleration in units per frame², L · d²s/dframe²."""
+        values, scalar = as_parameter(frames, "frames")
+        out = self._timing_at(values, 2) * self._length
+        return float(out[0]) if scalar else out
+
+    def velocity(self, frames: ArrayLike) -> FloatArray:
+        """Velocity vectors, speed × unit tangent (= P'(u) · du/dframe): (dim,) or (N, dim)."""
+        values, scalar = as_parameter(frames, "frames")
+        tangent, _ = self._tangent_and_curvature(self._u(values), curvature=False)
+        out = (self._timing_at(values, 1) * self._length)[:, np.newaxis] * tangent
+        return out[0] if scalar else out
+
+    def acceleration_vector(self, frames: ArrayLike) -> FloatArray:
+        """Full acceleration, tangential L·s''·T plus normal (L·s')²·κN: (dim,) or (N, dim).
+
+        Where P'(u) = 0 the curvature is undefined and the normal part is taken as 0.
+        """
+        values, scalar = as_parameter(frames, "frames")
+        tangent, curvature = self._tangent_and_curvature(self._u(values), curvature=True)
+        speed = self._timing_at(values, 1) * self._length
+        along = self._timing_at(values, 2) * self._length
+        out = along[:, np.newaxis] * tangent + (speed * speed)[:, np.newaxis] * curvature
+        return out[0] if scalar else out
+
+    def _tangent_and_curvature(
+        self, u: FloatArray, curvature: bool
+    ) -> tuple[FloatArray, FloatArray]:
+        """Unit tangents T (N, dim) and curvature vectors κN = dT/ds (zeros unless asked)."""
+        first = np.asarray(self._path.evaluate(u, 1), dtype=np.float64).reshape(u.size, -1)
+        norm = np.sqrt(np.einsum("ij,ij->i", first, first))
+        moving = norm > 0.0
+        tangent = np.zeros_like(first)
+        tangent[moving] = first[moving] / norm[moving, np.newaxis]
+        normal = np.zeros_like(first)
+        need_second = curvature or not moving.all()
+        if need_second:
+            second = np.asarray(self._path.evaluate(u, 2), dtype=np.float64).reshape(u.size, -1)
+            stopped = ~moving
+            if stopped.any():
+                # P' = 0: the curve leaves the point along P'' (P(u + h) − P(u) ≈ P''·h²/2).
+                towards = second[stopped]
+                size = np.sqrt(np.einsum("ij,ij->i", towards, towards))
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    tangent[stopped] = np.where(
+                        size[:, np.newaxis] > 0.0, towards / size[:, np.newaxis], 0.0
+                    )
+            if curvature:
+                t, s2, n2 = tangent[moving], second[moving], norm[moving, np.newaxis]
+                along = np.einsum("ij,ij->i", s2, t)[:, np.newaxis]
+                normal[moving] = (s2 - along * t) / (n2 * n2)
+        return tangent, normal
+
+    def __repr__(self) -> str:
+        return f"PathMotion({self._path!r}, {self._timing!r}, length={self._length:.6g})"
