@@ -238,7 +238,7 @@ class Quaternion:
 
     def to_matrix(self) -> FloatArray:
         """The 3×3 matrix M with ``M @ v == q.rotate(v)``."""
-        w, x, y, z = _unit(self.as_array(), "quaternion").tolist()
+        w, x, y, z = normalized_rows(self.as_array(), "quaternion").tolist()
         return np.array(
             [
                 [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + w * z), 2.0 * (x * z - w * y)],
@@ -291,8 +291,9 @@ def _quaternion_array(q: Quaternion | ArrayLike, name: str) -> FloatArray:
     return a
 
 
-def _unit(a: FloatArray, name: str) -> FloatArray:
-    """Rows of a scaled to unit norm; rows already unit to _UNIT_SLACK are returned unchanged."""
+def normalized_rows(a: FloatArray, name: str) -> FloatArray:
+    """Quaternion rows (..., 4) scaled to unit norm (already-unit rows unchanged); zero rows raise
+    a ValueError naming ``name``."""
     n2 = np.einsum("...i,...i->...", a, a)
     if np.any(n2 == 0.0):
         raise ValueError(f"{name}: the zero quaternion is not a rotation")
@@ -300,8 +301,8 @@ def _unit(a: FloatArray, name: str) -> FloatArray:
     return a * scale[..., None]
 
 
-def _hamilton(a: FloatArray, b: FloatArray) -> FloatArray:
-    """Row-wise Hamilton product of arrays of shape (..., 4)."""
+def multiply_rows(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Row-wise Hamilton product a·b of quaternion arrays (..., 4): rotate by a first, then b."""
     a1, b1, c1, d1 = np.moveaxis(a, -1, 0)
     a2, b2, c2, d2 = np.moveaxis(b, -1, 0)
     return np.stack(
@@ -394,8 +395,8 @@ def angular_distance(q1: Quaternion | ArrayLike, q2: Quaternion | ArrayLike) -> 
 
     A float for two single quaternions, else an (N,) array. Stable for tiny angles.
     """
-    a = _unit(_quaternion_array(q1, "q1"), "q1")
-    b = _unit(_quaternion_array(q2, "q2"), "q2")
+    a = normalized_rows(_quaternion_array(q1, "q1"), "q1")
+    b = normalized_rows(_quaternion_array(q2, "q2"), "q2")
     b = b * np.where(np.einsum("...i,...i->...", a, b) < 0.0, -1.0, 1.0)[..., None]
     result = 4.0 * np.arctan2(np.linalg.norm(b - a, axis=-1), np.linalg.norm(b + a, axis=-1))
     return float(result) if result.ndim == 0 else result
@@ -421,7 +422,7 @@ def _arc(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray, FloatArr
     return theta, perp / length[:, None], tiny
 
 
-def _slerp_rows(a: FloatArray, b: FloatArray, u: FloatArray) -> FloatArray:
+def slerp_rows(a: FloatArray, b: FloatArray, u: FloatArray) -> FloatArray:
     """Row-wise slerp of unit rows a, b (N, 4) at u (N,), along the arc as given (no flip)."""
     theta, big_b, tiny = _arc(a, b)
     angle = u * theta
@@ -443,8 +444,8 @@ def slerp(q1: Quaternion | ArrayLike, q2: Quaternion | ArrayLike, u: ArrayLike) 
     exactly −q2 (the same rotation). u = 0 gives exactly q1. u outside [0, 1] extrapolates.
     A float u gives a Quaternion; an (N,) array gives an (N, 4) array.
     """
-    a = _unit(_quaternion_array(q1, "q1"), "q1")
-    b = _unit(_quaternion_array(q2, "q2"), "q2")
+    a = normalized_rows(_quaternion_array(q1, "q1"), "q1")
+    b = normalized_rows(_quaternion_array(q2, "q2"), "q2")
     if a.ndim != 1 or b.ndim != 1:
         raise ValueError("q1, q2: expected single quaternions of shape (4,)")
     uu, scalar = as_parameter(u)
@@ -487,11 +488,11 @@ def _squad_controls(keys: FloatArray) -> FloatArray:
     if len(keys) > 2:
         q = keys[1:-1]
         inverse = _conjugate(q)
-        log_next = quaternion_log(_hamilton(inverse, keys[2:]))
-        log_prev = quaternion_log(_hamilton(inverse, keys[:-2]))
+        log_next = quaternion_log(multiply_rows(inverse, keys[2:]))
+        log_prev = quaternion_log(multiply_rows(inverse, keys[:-2]))
         tangent = -0.25 * (log_next + log_prev)
         tangent[:, 0] = 0.0  # logs of unit quaternions are pure
-        controls[1:-1] = _hamilton(q, quaternion_exp(tangent))
+        controls[1:-1] = multiply_rows(q, quaternion_exp(tangent))
     return controls
 
 
@@ -508,7 +509,7 @@ def squad(keys: Sequence[Quaternion | ArrayLike] | FloatArray, u: ArrayLike) -> 
     rows = [_quaternion_array(k, f"keys[{i}]") for i, k in enumerate(keys)]
     if len(rows) < 2 or any(r.shape != (4,) for r in rows):
         raise ValueError("keys: expected a sequence of at least 2 quaternions (w, x, y, z)")
-    q = np.array([_unit(r, f"keys[{i}]") for i, r in enumerate(rows)])
+    q = np.array([normalized_rows(r, f"keys[{i}]") for i, r in enumerate(rows)])
     for k in range(1, len(q)):
         if q[k] @ q[k - 1] < 0.0:
             q[k] = -q[k]
@@ -519,7 +520,7 @@ def squad(keys: Sequence[Quaternion | ArrayLike] | FloatArray, u: ArrayLike) -> 
         raise ValueError(f"u: expected values in [0, {last}], got {uu[(uu < 0) | (uu > last)][:3]}")
     seg = np.minimum(np.floor(uu).astype(np.intp), last - 1)
     t = uu - seg
-    outer = _slerp_rows(q[seg], q[seg + 1], t)
-    inner = _slerp_rows(s[seg], s[seg + 1], t)
-    out = _slerp_rows(outer, inner, 2.0 * t * (1.0 - t))
+    outer = slerp_rows(q[seg], q[seg + 1], t)
+    inner = slerp_rows(s[seg], s[seg + 1], t)
+    out = slerp_rows(outer, inner, 2.0 * t * (1.0 - t))
     return Quaternion(*out[0].tolist()) if scalar else out

@@ -12,9 +12,9 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from core.quaternion import (
     Quaternion,
-    _hamilton,
     _squad_controls,
     angular_distance,
+    multiply_rows,
     quaternion_exp,
     quaternion_log,
     rotate_vectors,
@@ -557,12 +557,12 @@ def test_squad_controls_are_the_same_in_either_product_order():
     inverse = keys * np.array([1, -1, -1, -1])
     for i in range(1, 5):
         tangent = -0.25 * (
-            quaternion_log(_hamilton(keys[i + 1], inverse[i]))
-            + quaternion_log(_hamilton(keys[i - 1], inverse[i]))
+            quaternion_log(multiply_rows(keys[i + 1], inverse[i]))
+            + quaternion_log(multiply_rows(keys[i - 1], inverse[i]))
         )
         tangent[0] = 0.0
         np.testing.assert_allclose(
-            controls[i], _hamilton(quaternion_exp(tangent), keys[i]), atol=1e-14
+            controls[i], multiply_rows(quaternion_exp(tangent), keys[i]), atol=1e-14
         )
     np.testing.assert_array_equal(controls[[0, -1]], keys[[0, -1]])
 
