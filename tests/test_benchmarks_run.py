@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-BENCHMARKS = ["cubic_evaluation", "arc_length", "slerp"]
+BENCHMARKS = ["cubic_evaluation", "arc_length", "slerp", "track_evaluation"]
 
 
 def _leaves(figures, prefix=""):
