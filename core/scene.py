@@ -1,0 +1,613 @@
+"""Scenes: objects in a hierarchy, a camera, and their world transforms baked over frames.
+
+A ``SceneObject`` has a position (a path motion, or the "x", "y", "z" tracks; missing channels
+are 0), an orientation mode (``core.orientation``; local axes are defined there), a uniform scale
+and named tracks. Channels layer on top of the modes: the x/y/z tracks are added to a path
+motion's position (an offset, e.g. a bob along a path), the "bank" track (degrees) adds to the
+orientation mode's own bank, and the "scale" track multiplies the constant ``scale``. Other
+channels ("wing_flap", …) are carried for scripts and files; the transforms ignore them.
+
+Hierarchy (the seed's order): a child's position, orientation and path live in its parent's
+space, so for the parent P (world position p_P, orientation q_P, uniform scale s_P)::
+
+    world_position = p_P + q_P.rotate(s_P · local_position)
+    world_q        = local_q * q_P    # so world_q.rotate(v) == q_P.rotate(local_q.rotate(v))
+    world_scale    = s_P · local_scale
+
+Look-at orientations are defined in world space (``LookAtOrientation``) and take their target's
+world position: an object's position is evaluated before its orientation, so two objects may look
+at each other; only genuine dependency cycles (a parent loop, or an object that looks at its own
+descendant) are refused, with a ValueError naming the objects.
+
+Speed (``bake``) is world speed in scene units per frame. It is analytic for objects without a
+parent (a path motion's own ``speed``, or |velocity| from the tracks' derivatives); for a child
+the world velocity v_P + (dR_P/dt)(s_P p) + R_P(ṡ_P p + s_P ṗ) is analytic except for the
+parent's rotation rate dR_P/dt, a central difference of the parent's world orientation with a
+step of ``ANGULAR_STEP`` frames (where the parent's angular velocity jumps, e.g. at a slerp key,
+it gives the mean of the two sides).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Iterable, Iterator, Mapping
+from dataclasses import dataclass
+from itertools import pairwise
+from os import PathLike
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from core.curve import FloatArray, as_parameter
+from core.orientation import (
+    FixedOrientation,
+    LookAtOrientation,
+    OrientationContext,
+    OrientationMode,
+    apply_bank,
+)
+from core.quaternion import Quaternion, multiply_rows, rotate_vectors
+
+__all__ = [
+    "ANGULAR_STEP",
+    "BANK_CHANNEL",
+    "DEFAULT_FOV",
+    "POSITION_CHANNELS",
+    "SCALE_CHANNEL",
+    "Camera",
+    "Scene",
+    "SceneObject",
+]
+
+POSITION_CHANNELS = ("x", "y", "z")
+"""Track channels giving (or offsetting) an object's position in its parent's space."""
+SCALE_CHANNEL = "scale"
+"""Track channel of the uniform scale (multiplies ``SceneObject.scale``)."""
+BANK_CHANNEL = "bank"
+"""Track channel of the bank angle in degrees (adds to the orientation mode's bank)."""
+DEFAULT_FOV = 40.0
+"""A camera's default vertical field of view in degrees (about a 33 mm lens on a 24 mm gate)."""
+ANGULAR_STEP = 1e-3
+"""Frames either side of the central difference that gives a parent's rotation rate (speed)."""
+
+
+def _check_name(name: Any, what: str = "name") -> str:
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"{what}: expected a non-empty string, got {name!r}")
+    return name
+
+
+def _positive(value: Any, name: str, upper: float = math.inf) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name}: expected a number, got {value!r}")
+    number = float(value)
+    if not (math.isfinite(number) and 0.0 < number < upper):
+        bound = "" if upper == math.inf else f" and below {upper:g}"
+        raise ValueError(f"{name}: expected a finite number above 0{bound}, got {value!r}")
+    return number
+
+
+def _channel(obj: SceneObject, channel: str, frames: FloatArray, n: int) -> FloatArray | None:
+    """Values (or n-th derivatives) of obj.tracks[channel] at frames, None if there is no track."""
+    track = obj.tracks.get(channel)
+    if track is None:
+        return None
+    values = np.asarray(track.evaluate(frames, n), dtype=np.float64).reshape(-1)
+    if values.shape != frames.shape or not np.all(np.isfinite(values)):
+        raise ValueError(
+            f"object {obj.name!r}: tracks[{channel!r}] gave {values.shape[0]} values "
+            f"(expected {frames.shape[0]} finite ones)"
+        )
+    return values
+
+
+def _padded(values: Any, count: int, name: str) -> FloatArray:
+    """(N, 2) or (N, 3) points from a path motion as (N, 3), z = 0 for a 2-D path."""
+    array = np.asarray(values, dtype=np.float64).reshape(count, -1)
+    if array.shape[1] == 2:
+        return np.concatenate([array, np.zeros((count, 1))], axis=1)
+    if array.shape[1] != 3:
+        raise ValueError(f"{name}: expected 2-D or 3-D points, got dimension {array.shape[1]}")
+    return array
+
+
+class SceneObject:
+    """A named animated object: position, orientation, uniform scale and tracks, maybe a parent."""
+
+    def __init__(
+        self,
+        name: str,
+        parent: str | None = None,
+        position: Any = None,
+        orientation: OrientationMode | None = None,
+        tracks: Mapping[str, Any] | None = None,
+        scale: float = 1.0,
+    ) -> None:
+        """position: a PathMotion (path + timing) or None (the x/y/z tracks give it); orientation:
+        a mode of core.orientation (None: fixed identity); tracks: channel → Track."""
+        self._name = _check_name(name)
+        self.parent = parent
+        self.position = position
+        self.orientation = orientation if orientation is not None else FixedOrientation()
+        self.tracks = dict(tracks) if tracks is not None else {}
+        self.scale = scale
+
+    @property
+    def name(self) -> str:
+        """The object's name, unique in its scene (read-only)."""
+        return self._name
+
+    @property
+    def parent(self) -> str | None:
+        """The parent object's name, or None for an object at the root."""
+        return self._parent
+
+    @parent.setter
+    def parent(self, value: str | None) -> None:
+        self._parent = None if value is None else _check_name(value, "parent")
+        if self._parent == self._name:
+            raise ValueError(f"parent: object {self._name!r} cannot be its own parent")
+
+    @property
+    def position(self) -> Any:
+        """The path motion giving the position, or None (then the x/y/z tracks give it)."""
+        return self._position
+
+    @position.setter
+    def position(self, value: Any) -> None:
+        if value is not None:
+            missing = [
+                a for a in ("position", "velocity", "speed", "u_at") if not hasattr(value, a)
+            ]
+            if missing or not hasattr(value, "path"):
+                raise ValueError(
+                    f"position: expected a PathMotion (path, position, velocity, speed, u_at) "
+                    f"or None, got {value!r}"
+                )
+        self._position = value
+
+    @property
+    def orientation(self) -> OrientationMode:
+        """The orientation mode (relative to the parent)."""
+        return self._orientation
+
+    @orientation.setter
+    def orientation(self, value: OrientationMode) -> None:
+        if not isinstance(value, OrientationMode):
+            raise ValueError(f"orientation: expected an orientation mode, got {value!r}")
+        self._orientation = value
+
+    @property
+    def tracks(self) -> dict[str, Any]:
+        """Channel name → Track; a plain dict scripts may change ("x", "y", "z", "scale", "bank",
+        extras)."""
+        return self._tracks
+
+    @tracks.setter
+    def tracks(self, value: Mapping[str, Any]) -> None:
+        tracks = dict(value)
+        for channel, track in tracks.items():
+            _check_name(channel, "tracks")
+            if not callable(getattr(track, "evaluate", None)):
+                raise ValueError(f"tracks[{channel!r}]: expected a Track, got {track!r}")
+        self._tracks = tracks
+
+    @property
+    def scale(self) -> float:
+        """The constant uniform scale (> 0); a "scale" track multiplies it."""
+        return self._scale
+
+    @scale.setter
+    def scale(self, value: float) -> None:
+        self._scale = _positive(value, "scale")
+
+    @property
+    def look_at_target(self) -> str | None:
+        """The name of the object this one looks at, if its orientation looks at an object."""
+        mode = self._orientation
+        if isinstance(mode, LookAtOrientation) and isinstance(mode.target, str):
+            return mode.target
+        return None
+
+    def local_position(self, frames: ArrayLike, n: int = 0) -> FloatArray:
+        """Position (n = 0) or velocity per frame (n = 1) in the parent's space, (N, 3) or (3,)."""
+        f, scalar = as_parameter(frames, "frames")
+        if n not in (0, 1):
+            raise ValueError(f"n: expected 0 (position) or 1 (velocity), got {n!r}")
+        if self._position is None:
+            out = np.zeros((f.shape[0], 3))
+        elif n == 0:
+            out = _padded(self._position.position(f), f.shape[0], "position")
+        else:
+            out = _padded(self._position.velocity(f), f.shape[0], "position")
+        for axis, channel in enumerate(POSITION_CHANNELS):
+            values = _channel(self, channel, f, n)
+            if values is not None:
+                out[:, axis] += values
+        return out[0] if scalar else out
+
+    def local_scale(self, frames: ArrayLike, n: int = 0) -> FloatArray:
+        """The uniform scale (n = 0) or its rate per frame (n = 1): scale × the "scale" track."""
+        f, scalar = as_parameter(frames, "frames")
+        values = _channel(self, SCALE_CHANNEL, f, n)
+        if values is None:
+            out = np.full(f.shape, self._scale if n == 0 else 0.0)
+        else:
+            out = self._scale * values
+        return out[0] if scalar else out
+
+    def __repr__(self) -> str:
+        parent = "" if self._parent is None else f", parent={self._parent!r}"
+        return f"{type(self).__name__}({self._name!r}{parent})"
+
+
+class Camera(SceneObject):
+    """A scene object with a vertical field of view; it looks along its local forward (−z)."""
+
+    def __init__(
+        self,
+        name: str = "camera",
+        parent: str | None = None,
+        position: Any = None,
+        orientation: OrientationMode | None = None,
+        tracks: Mapping[str, Any] | None = None,
+        scale: float = 1.0,
+        fov: float = DEFAULT_FOV,
+    ) -> None:
+        """fov: the vertical field of view in degrees, in (0, 180)."""
+        super().__init__(name, parent, position, orientation, tracks, scale)
+        self.fov = fov
+
+    @property
+    def fov(self) -> float:
+        """The vertical field of view in degrees (the horizontal one follows from the aspect)."""
+        return self._fov
+
+    @fov.setter
+    def fov(self, value: float) -> None:
+        self._fov = _positive(value, "fov", 180.0)
+
+
+@dataclass
+class _World:
+    """World transforms of every object at a set of frames (plus the local parts speed reuses)."""
+
+    position: dict[str, FloatArray]
+    orientation: dict[str, FloatArray]
+    scale: dict[str, FloatArray]
+    local_position: dict[str, FloatArray]
+    local_scale: dict[str, FloatArray]
+
+
+Node = tuple[str, str]  # ("pos" | "ori", object name)
+
+
+class Scene:
+    """Objects by name (insertion ordered), an optional camera, fps and a frame range."""
+
+    def __init__(
+        self,
+        fps: float = 24.0,
+        frame_range: tuple[float, float] = (1.0, 100.0),
+        objects: Iterable[SceneObject] | Mapping[str, SceneObject] = (),
+        camera: Camera | None = None,
+    ) -> None:
+        """objects: SceneObjects (or a name → object mapping) in any order; validated as a whole."""
+        self.fps = fps
+        self.frame_range = frame_range
+        self._objects: dict[str, SceneObject] = {}
+        items = objects.values() if isinstance(objects, Mapping) else objects
+        for obj in items:
+            self._insert(obj)
+        if camera is not None and not isinstance(camera, Camera):
+            raise ValueError(f"camera: expected a Camera or None, got {camera!r}")
+        self._camera = camera
+        self.validate()
+
+    # -- properties ---------------------------------------------------------------------------
+
+    @property
+    def fps(self) -> float:
+        """Frames per second (for playback; time is in frames everywhere else)."""
+        return self._fps
+
+    @fps.setter
+    def fps(self, value: float) -> None:
+        self._fps = _positive(value, "fps")
+
+    @property
+    def frame_range(self) -> tuple[float, float]:
+        """(first, last) frame, inclusive, first ≤ last."""
+        return self._frame_range
+
+    @frame_range.setter
+    def frame_range(self, value: tuple[float, float]) -> None:
+        try:
+            first, last = (float(v) for v in value)
+        except (TypeError, ValueError):
+            raise ValueError(f"frame_range: expected two numbers, got {value!r}") from None
+        if not (math.isfinite(first) and math.isfinite(last) and first <= last):
+            raise ValueError(f"frame_range: expected finite first ≤ last, got {value!r}")
+        self._frame_range = (first, last)
+
+    @property
+    def objects(self) -> Mapping[str, SceneObject]:
+        """Name → object, read-only (change it with add_object and remove_object)."""
+        return MappingProxyType(self._objects)
+
+    @property
+    def camera(self) -> Camera | None:
+        """The scene's camera, or None; its name is unique among the objects'."""
+        return self._camera
+
+    @camera.setter
+    def camera(self, value: Camera | None) -> None:
+        if value is not None and not isinstance(value, Camera):
+            raise ValueError(f"camera: expected a Camera or None, got {value!r}")
+        previous, self._camera = self._camera, value
+        try:
+            self.validate()
+        except ValueError:
+            self._camera = previous
+            raise
+
+    # -- editing ------------------------------------------------------------------------------
+
+    def _insert(self, obj: SceneObject) -> None:
+        if not isinstance(obj, SceneObject):
+            raise ValueError(f"objects: expected SceneObjects, got {obj!r}")
+        if obj.name in self._objects:
+            raise ValueError(f"objects: the name {obj.name!r} is already taken")
+        self._objects[obj.name] = obj
+
+    def add_object(self, obj: SceneObject) -> SceneObject:
+        """Add obj; its parent and look-at target must already be in the scene, its name new."""
+        self._insert(obj)
+        try:
+            self.validate()
+        except ValueError:
+            del self._objects[obj.name]
+            raise
+        return obj
+
+    def remove_object(self, name: str) -> SceneObject:
+        """Remove and return the object named name; refused while others depend on it."""
+        if name not in self._objects:
+            raise ValueError(f"name: no object named {name!r}")
+        users = [
+            f"{other.name!r} ({'child' if other.parent == name else 'looks at it'})"
+            for other in self._nodes()
+            if other.name != name and name in (other.parent, other.look_at_target)
+        ]
+        if users:
+            raise ValueError(f"name: cannot remove {name!r}: {', '.join(users)} depend on it")
+        return self._objects.pop(name)
+
+    def _nodes(self) -> Iterator[SceneObject]:
+        """Every object, then the camera."""
+        yield from self._objects.values()
+        if self._camera is not None:
+            yield self._camera
+
+    def _lookup(self) -> dict[str, SceneObject]:
+        nodes = dict(self._objects)
+        if self._camera is not None:
+            nodes[self._camera.name] = self._camera
+        return nodes
+
+    # -- validation and order -----------------------------------------------------------------
+
+    def validate(self) -> None:
+        """Raise ValueError unless names are unique, parents and look-at targets exist and the
+        parent/look-at dependencies have no cycle (the message names the objects in it)."""
+        self._order()
+
+    def _order(self) -> list[Node]:
+        """Evaluation order of ("pos", name) and ("ori", name): dependencies first."""
+        if self._camera is not None and self._camera.name in self._objects:
+            raise ValueError(f"camera: the name {self._camera.name!r} is already an object's")
+        nodes = self._lookup()
+        for obj in nodes.values():
+            if obj.parent is not None and obj.parent not in nodes:
+                raise ValueError(f"object {obj.name!r}: parent {obj.parent!r} is not in the scene")
+            target = obj.look_at_target
+            if target is not None and target not in nodes:
+                raise ValueError(
+                    f"object {obj.name!r}: look-at target {target!r} is not in the scene"
+                )
+            if target == obj.name:
+                raise ValueError(f"object {obj.name!r}: looks at itself")
+        depends: dict[Node, list[Node]] = {}
+        for name, obj in nodes.items():
+            up = [] if obj.parent is None else [("pos", obj.parent), ("ori", obj.parent)]
+            depends["pos", name] = up
+            own = [("pos", name)] + ([] if obj.parent is None else [("ori", obj.parent)])
+            target = obj.look_at_target
+            depends["ori", name] = own + ([] if target is None else [("pos", target)])
+        return _topological(depends, nodes)
+
+    # -- evaluation ---------------------------------------------------------------------------
+
+    def default_frames(self) -> FloatArray:
+        """Every whole frame from the first of frame_range to the last (inclusive)."""
+        first, last = self._frame_range
+        return first + np.arange(math.floor(last - first) + 1, dtype=np.float64)
+
+    def _world(self, frames: FloatArray, order: list[Node]) -> _World:
+        nodes = self._lookup()
+        world = _World({}, {}, {}, {}, {})
+        for kind, name in order:
+            obj = nodes[name]
+            parent = obj.parent
+            if kind == "pos":
+                p = obj.local_position(frames)
+                s = obj.local_scale(frames)
+                world.local_position[name], world.local_scale[name] = p, s
+                if parent is not None:
+                    ps = world.scale[parent]
+                    p = world.position[parent] + rotate_vectors(
+                        world.orientation[parent], ps[:, None] * p
+                    )
+                    s = ps * s
+                world.position[name], world.scale[name] = p, s
+                continue
+            context = OrientationContext(
+                motion=obj.position,
+                positions=world.position[name],
+                targets=MappingProxyType(world.position),
+                parent_orientations=None if parent is None else world.orientation[parent],
+            )
+            q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
+            bank = _channel(obj, BANK_CHANNEL, frames, 0)
+            if bank is not None:
+                q = apply_bank(q, bank)
+            if parent is not None:
+                q = multiply_rows(q, world.orientation[parent])
+            world.orientation[name] = q
+        return world
+
+    def _speeds(
+        self, frames: FloatArray, world: _World, order: list[Node]
+    ) -> dict[str, FloatArray]:
+        nodes = self._lookup()
+        count = frames.shape[0]
+        shifted = None
+        if any(obj.parent is not None for obj in nodes.values()):
+            both = np.concatenate([frames - ANGULAR_STEP, frames + ANGULAR_STEP])
+            shifted = self._world(both, order)
+        velocity: dict[str, FloatArray] = {}
+        rate: dict[str, FloatArray] = {}
+        speed: dict[str, FloatArray] = {}
+        for kind, name in order:
+            if kind != "pos":
+                continue
+            obj = nodes[name]
+            v = obj.local_position(frames, 1)
+            ds = obj.local_scale(frames, 1)
+            parent = obj.parent
+            if parent is None or shifted is None:
+                velocity[name], rate[name] = v, ds
+                path_only = obj.position is not None and not any(
+                    c in obj.tracks for c in POSITION_CHANNELS
+                )
+                if path_only:
+                    along = np.asarray(obj.position.speed(frames), np.float64).reshape(-1)
+                    speed[name] = np.abs(along)  # a distance-time track may run backwards
+                else:
+                    speed[name] = np.linalg.norm(v, axis=1)
+                continue
+            p = world.local_position[name]
+            ps, q = world.scale[parent], world.orientation[parent]
+            arm = ps[:, None] * p
+            q_before, q_after = (
+                shifted.orientation[parent][:count],
+                shifted.orientation[parent][count:],
+            )
+            turning = (rotate_vectors(q_after, arm) - rotate_vectors(q_before, arm)) / (
+                2.0 * ANGULAR_STEP
+            )
+            own = rate[parent][:, None] * p + ps[:, None] * v
+            velocity[name] = velocity[parent] + turning + rotate_vectors(q, own)
+            rate[name] = rate[parent] * world.local_scale[name] + ps * ds
+            speed[name] = np.linalg.norm(velocity[name], axis=1)
+        return speed
+
+    def evaluate(self, frame: float) -> dict[str, tuple[FloatArray, Quaternion]]:
+        """World position (3,) and orientation (Quaternion) of every object and the camera."""
+        f, scalar = as_parameter(frame, "frame")
+        if not scalar:
+            raise ValueError("frame: expected a single frame (bake takes many)")
+        world = self._world(f, self._order())
+        return {
+            name: (world.position[name][0], Quaternion(*world.orientation[name][0].tolist()))
+            for name in self._lookup()
+        }
+
+    def bake(self, frames: ArrayLike | None = None) -> dict[str, dict[str, FloatArray]]:
+        """World "position" (N, 3), "orientation" (N, 4), "speed" (N,) in units per frame and
+        "scale" (N,) of every object and the camera at frames (default: ``default_frames()``).
+
+        A scalar frame gives (3,), (4,) and 0-d arrays.
+        """
+        if frames is None:
+            f, scalar = self.default_frames(), False
+        else:
+            f, scalar = as_parameter(frames, "frames")
+        order = self._order()
+        world = self._world(f, order)
+        speed = self._speeds(f, world, order)
+        out: dict[str, dict[str, FloatArray]] = {}
+        for name in self._lookup():
+            baked = {
+                "position": world.position[name],
+                "orientation": world.orientation[name],
+                "speed": speed[name],
+                "scale": world.scale[name],
+            }
+            out[name] = {k: v[0] for k, v in baked.items()} if scalar else baked
+        return out
+
+    # -- files --------------------------------------------------------------------------------
+
+    @classmethod
+    def load(cls, path: str | PathLike[str]) -> Scene:
+        """Read a scene file (``core.scene_io.load_scene``)."""
+        from core.scene_io import load_scene
+
+        scene: Scene = load_scene(path)
+        return scene
+
+    def save(self, path: str | PathLike[str]) -> None:
+        """Write this scene to a file atomically (``core.scene_io.save_scene``)."""
+        from core.scene_io import save_scene
+
+        save_scene(self, path)
+
+    def __repr__(self) -> str:
+        camera = "" if self._camera is None else f", camera={self._camera.name!r}"
+        return f"Scene(fps={self._fps:g}, objects={list(self._objects)}{camera})"
+
+
+def _topological(depends: dict[Node, list[Node]], nodes: Mapping[str, SceneObject]) -> list[Node]:
+    """Nodes with every dependency before its dependents; a cycle raises a ValueError naming it."""
+    state: dict[Node, int] = {}  # 1: on the current path, 2: done
+    order: list[Node] = []
+    for start in depends:
+        if start in state:
+            continue
+        state[start] = 1
+        path = [start]
+        stack = [iter(depends[start])]
+        while stack:
+            for dep in stack[-1]:
+                if state.get(dep) == 1:
+                    raise ValueError(_cycle_message([*path[path.index(dep) :], dep], nodes))
+                if dep not in state:
+                    state[dep] = 1
+                    path.append(dep)
+                    stack.append(iter(depends[dep]))
+                    break
+            else:
+                stack.pop()
+                done = path.pop()
+                state[done] = 2
+                order.append(done)
+    return order
+
+
+def _cycle_message(cycle: list[Node], nodes: Mapping[str, SceneObject]) -> str:
+    names: list[str] = []
+    reasons: list[str] = []
+    for (_, a), (_, b) in pairwise(cycle):
+        if a not in names:
+            names.append(a)
+        if a == b:
+            continue
+        reason = f"{a!r} is a child of {b!r}" if nodes[a].parent == b else f"{a!r} looks at {b!r}"
+        if reason not in reasons:
+            reasons.append(reason)
+    listed = ", ".join(repr(n) for n in names)
+    return f"objects {listed}: dependency cycle ({'; '.join(reasons)})"
