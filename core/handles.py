@@ -47,6 +47,7 @@ from numpy.typing import ArrayLike, NDArray
 from core.curve import FloatArray
 
 __all__ = [
+    "EXTRAPOLATIONS",
     "TANGENT_MODES",
     "align_opposite",
     "clamp_handle_frame",
@@ -64,7 +65,8 @@ TANGENT_MODES: tuple[str, ...] = (
     "free",
 )
 
-_EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "oscillate")
+EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "oscillate")
+"""Extrapolation modes before the first and after the last key (one per side)."""
 _CYCLIC = ("cycle", "cycle-offset")
 _AUTO_FACTOR = 2.5614  # Blender's handle-length divisor: 1/2.5614 ≈ 0.3904 of a gap
 _GAP_CAP = 5.0  # a gap counts at most 5× the other one
@@ -507,8 +509,8 @@ def _as_extrapolation(extrapolation: tuple[str, str] | str) -> tuple[str, str]:
             f"extrapolation: expected a name or a (before, after) pair, got {extrapolation!r}"
         ) from None
     for side, value in (("before", before), ("after", after)):
-        if value not in _EXTRAPOLATIONS:
+        if value not in EXTRAPOLATIONS:
             raise ValueError(
-                f"extrapolation ({side}): expected one of {_EXTRAPOLATIONS}, got {value!r}"
+                f"extrapolation ({side}): expected one of {EXTRAPOLATIONS}, got {value!r}"
             )
     return str(before), str(after)

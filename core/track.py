@@ -76,6 +76,7 @@ from numpy.typing import ArrayLike, NDArray
 from core.curve import FloatArray, as_derivative_order, as_parameter
 from core.easing import EASING_NAMES, ease_value, resolve_easing
 from core.handles import (
+    EXTRAPOLATIONS,
     TANGENT_MODES,
     align_opposite,
     clamp_handle_frame,
@@ -95,7 +96,6 @@ __all__ = [
 ]
 
 INTERPOLATIONS: tuple[str, ...] = ("constant", "linear", "bezier", *EASING_NAMES)
-EXTRAPOLATIONS: tuple[str, ...] = ("constant", "linear", "cycle", "cycle-offset", "oscillate")
 KEY_SNAP = 1e-4
 """A frame closer than this to a key evaluates to the key's value exactly (Blender's threshold)."""
 KEY_MERGE = 1e-6
