@@ -27,6 +27,12 @@ MAX_GRID_STEPS = 10_000_000
 _MAX_LEVELS = 24
 """Refinement levels of the rotation-minimising integration grid at most."""
 
+_CARRY_STEPS_PER_UNIT = 8
+"""Grid density (per unit of u) searched for the normal that straight samples carry."""
+
+_CARRY_MAX_SAMPLES = 200_000
+"""Largest grid searched for that normal (long paths get a coarser grid)."""
+
 _DEGENERATE = 1e-8
 """A unit-vector difference or projection shorter than this has no reliable direction."""
 
@@ -137,14 +143,36 @@ def _check_tolerance(tolerance: float) -> float:
     return value
 
 
+def _carried_normals(curve: Curve, u: FloatArray, tolerance: float) -> FloatArray:
+    """Normals for straight samples at sorted u, taken from a fixed grid over the domain.
+
+    The Frenet normal of the last curved grid point at or before u (else the first after), so a
+    frame depends on u alone, never on the other queries: a single-frame evaluation equals a bake.
+    A curve straight at every grid point gets the perpendicular of its start tangent.
+    """
+    start, end = float(curve.domain[0]), float(curve.domain[1])
+    count = min(_CARRY_MAX_SAMPLES, math.ceil(max(end - start, 0.0) * _CARRY_STEPS_PER_UNIT) + 1)
+    grid = np.linspace(start, end, max(count, 2))
+    tangent, defined, bend, scale = _tangent_data(curve, grid, tolerance)
+    tangent = _fill_tangents(tangent, defined)
+    bend_size = _length(bend)
+    curved = np.flatnonzero(defined & (bend_size > tolerance * scale))
+    if curved.shape[0] == 0:
+        return np.broadcast_to(_perpendicular(tangent[:1]), (u.shape[0], 3)).copy()
+    position = np.searchsorted(grid[curved], u, side="right") - 1
+    pick = curved[np.maximum(position, 0)]
+    return np.cross(bend[pick] / bend_size[pick, None], tangent[pick])
+
+
 def frenet_frames(curve: Curve, u: ArrayLike, *, tolerance: float = TOLERANCE) -> FloatArray:
     """Frenet frames (rows T, N, B) at u: scalar → (3, 3), (N,) → (N, 3, 3); never NaN.
 
     T = P'/|P'|, B = (P' × P'')/|P' × P''|, N = B × T. Where the curvature vanishes
-    (|P' × P''| ≤ tolerance·|P'|·(|P'| + |P''|): straight parts, inflections) the normal of the
-    nearest curved sample before it in parameter order is carried (projected onto the plane ⟂ T),
-    or of the first one after it if the curve starts straight; a curve straight at every sample
-    gets the perpendicular of its first tangent made from the world axis least aligned with it.
+    (|P' × P''| ≤ tolerance·|P'|·(|P'| + |P''|): straight parts, inflections, natural ends) the
+    normal of the last curved point before it along the curve is carried (projected onto the
+    plane ⟂ T), or of the first one after it if the curve starts straight, found on a fixed grid
+    over the domain so the frame at u never depends on the other queries; a curve straight
+    everywhere gets the perpendicular of its start tangent from the least aligned world axis.
     Where P' = 0 the tangent comes from P'' or P''' (see ``_tangent_data``) or, on a stationary
     stretch, from the neighbouring sample. Unsorted u are processed in sorted order and returned
     in the given order. The frame flips at an inflection: that is the Frenet frame's nature.
@@ -157,12 +185,11 @@ def frenet_frames(curve: Curve, u: ArrayLike, *, tolerance: float = TOLERANCE) -
     tangent = _fill_tangents(tangent, defined)
     bend_size = _length(bend)
     curved = defined & (bend_size > tolerance * scale)
-    source = _carry_index(curved)
-    if source is None:
-        normal = np.broadcast_to(_perpendicular(tangent[:1]), tangent.shape).copy()
-    else:
-        binormal = bend[source] / bend_size[source, None]
-        normal = np.cross(binormal, tangent[source])
+    normal = np.empty_like(tangent)
+    normal[curved] = np.cross(bend[curved] / bend_size[curved, None], tangent[curved])
+    straight = ~curved
+    if straight.any():
+        normal[straight] = _carried_normals(curve, sorted_u[straight], tolerance)
     sorted_frames = _frames_from(tangent, normal)
     frames = np.empty_like(sorted_frames)
     frames[order] = sorted_frames

@@ -153,10 +153,21 @@ def test_an_inflection_carries_the_previous_normal_through() -> None:
     np.testing.assert_allclose(frames[1:3, 1], [[0, -1, 0]] * 2, atol=0.05)
     np.testing.assert_allclose(frames[2, 1], [0, -1, 0], atol=1e-15)
     np.testing.assert_allclose(frames[3, 1], [0, 1, 0], atol=0.05)
-    # Starting at the inflection, the first curved sample after it lends its normal.
-    np.testing.assert_allclose(frenet_frames(s_curve, [0.0, 0.1])[0, 1], [0, 1, 0], atol=1e-15)
-    # Alone, the inflection falls back to the deterministic perpendicular of its tangent.
-    np.testing.assert_allclose(frenet_frames(s_curve, 0.0)[1], [0, 1, 0], atol=1e-15)
+    # The carried normal comes from the curve, not from the other queries: alone or not, the
+    # inflection gets the same frame.
+    np.testing.assert_array_equal(frenet_frames(s_curve, [0.0, 0.1])[0], frames[2])
+    np.testing.assert_array_equal(frenet_frames(s_curve, 0.0), frames[2])
+
+
+def test_a_natural_spline_end_has_the_same_frame_alone_as_in_a_bake() -> None:
+    # P'' = 0 at a natural spline's ends: the normal is carried from the curve next to them.
+    curve = natural_cubic([[0, 0, 0], [1, 1, 0], [2, 0, 1], [3, 2, 1]])
+    u = np.linspace(0.0, 3.0, 31)
+    baked = frenet_frames(curve, u)
+    for i in (0, 15, 30):
+        np.testing.assert_array_equal(frenet_frames(curve, u[i]), baked[i])
+    near_start = frenet_frames(curve, 1e-3)
+    assert float(baked[0, 1] @ near_start[1]) > 0.99
 
 
 def test_zero_speed_ends_take_the_tangent_from_the_second_derivative() -> None:
