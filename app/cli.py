@@ -1,31 +1,609 @@
-"""The ``inbetweener`` command line: for now its version and usage; editor and headless commands
-(bake, render, validate, info) arrive with later issues."""
+"""The ``inbetweener`` command line: the headless commands ``validate``, ``info`` and ``bake``.
+
+Headless means no Qt: this module imports only the standard library and ``core`` (numpy and the
+``core`` modules lazily, inside the commands), so ``inbetweener --version`` starts in a few tens of
+milliseconds and every command runs on a machine without a display. With no command it prints its
+version and a pointer to ``--help`` (the editor arrives with a later issue).
+
+Exit codes: 0 ok; 2 bad input (a bad scene file, a missing or unwritable file, bad arguments —
+argparse's own usage errors are 2 too); 1 an internal error (an unexpected exception: a short
+message asking for a report; ``--debug`` prints the traceback).
+"""
 
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+import contextlib
+import math
+import os
+import re
+import sys
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, TextIO
 
 import core
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from core.scene import Scene
+
+__all__ = [
+    "EXIT_BAD_INPUT",
+    "EXIT_INTERNAL",
+    "EXIT_OK",
+    "MAX_BAKE_FRAMES",
+    "InputError",
+    "bake_columns",
+    "bake_data",
+    "bake_frames",
+    "build_parser",
+    "describe_scene",
+    "format_bake_csv",
+    "format_bake_json",
+    "main",
+    "parse_frame_range",
+]
+
+EXIT_OK = 0
+"""Exit code: success."""
+EXIT_INTERNAL = 1
+"""Exit code: an unexpected error inside Inbetweener (a bug to report)."""
+EXIT_BAD_INPUT = 2
+"""Exit code: bad input — a bad scene file, a missing or unwritable file, bad arguments."""
+
+MAX_BAKE_FRAMES = 10_000_000
+"""The most frames one bake may sample (a typo in --step should not exhaust memory)."""
+
+_GRID_TOLERANCE = 1e-9
+"""B belongs to the grid A, A + S, … when (B − A) / S is within this of a whole number."""
+
+
+class InputError(Exception):
+    """Bad input: each line is printed on stderr and the command exits with ``EXIT_BAD_INPUT``."""
+
+    def __init__(self, lines: str | Iterable[str]) -> None:
+        self.lines = [lines] if isinstance(lines, str) else list(lines)
+        super().__init__("\n".join(self.lines))
+
+
+# -- arguments --------------------------------------------------------------------------------
+
+
+def parse_frame_range(text: str) -> tuple[float | None, float | None]:
+    """``A:B`` (inclusive) as (A, B); either side may be left out (``A:``, ``:B``) to take the
+    scene's first or last frame. Raises argparse.ArgumentTypeError with the reason."""
+    parts = text.split(":")
+    if len(parts) != 2:
+        raise argparse.ArgumentTypeError(
+            f"expected FIRST:LAST (two frame numbers, inclusive, e.g. 1:100), got {text!r}"
+        )
+    bounds: list[float | None] = []
+    for side, part in zip(("first", "last"), parts, strict=True):
+        part = part.strip()
+        if not part:
+            bounds.append(None)
+            continue
+        try:
+            value = float(part)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected FIRST:LAST with numbers, got {text!r} (the {side} frame {part!r} "
+                "is not a number)"
+            ) from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(
+                f"expected FIRST:LAST with finite numbers, got {text!r}"
+            )
+        bounds.append(value)
+    first, last = bounds
+    if first is not None and last is not None and first > last:
+        raise argparse.ArgumentTypeError(
+            f"expected FIRST ≤ LAST, got {text!r} (the range is inclusive: {last:g}:{first:g}?)"
+        )
+    return first, last
+
+
+def _step(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of frames, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"expected a finite number above 0, got {text!r}")
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``inbetweener`` command."""
+    debug = argparse.ArgumentParser(add_help=False)
+    debug.add_argument(
+        "--debug",
+        action="store_true",
+        default=argparse.SUPPRESS,
+        help="print the traceback of an internal error",
+    )
     parser = argparse.ArgumentParser(
         prog="inbetweener",
         description="Inbetweener: a curve editor for animators, and its headless command line.",
+        epilog="Exit codes: 0 ok, 2 bad input (scene file, arguments), 1 internal error.",
     )
     parser.add_argument("--version", action="version", version=f"inbetweener {core.__version__}")
+    parser.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    validate = commands.add_parser(
+        "validate",
+        parents=[debug],
+        help="check scene files",
+        description="Check scene files: 'ok: FILE' on stdout for each good one; for a bad one, "
+        "one line per problem on stderr ('FILE: json.path: reason') and exit code 2.",
+    )
+    validate.add_argument("scenes", nargs="+", metavar="SCENE", help="a scene file (.json)")
+    validate.set_defaults(run=_run_validate)
+
+    info = commands.add_parser(
+        "info",
+        parents=[debug],
+        help="describe a scene",
+        description="Describe a scene: fps, frame range, objects (parent, position, "
+        "orientation, path length) and tracks (key counts, frame ranges).",
+    )
+    info.add_argument("scene", metavar="SCENE", help="a scene file (.json)")
+    info.set_defaults(run=_run_info)
+
+    bake = commands.add_parser(
+        "bake",
+        parents=[debug],
+        help="sample a scene's world transforms and tracks at frames",
+        description="Sample every object's world position, orientation (w, x, y, z, the seed's "
+        "convention) and speed (scene units per frame), and every track, at the frames "
+        "FIRST, FIRST + STEP, … up to LAST (inclusive).",
+    )
+    bake.add_argument("scene", metavar="SCENE", help="a scene file (.json)")
+    bake.add_argument(
+        "--frames",
+        type=parse_frame_range,
+        default=(None, None),
+        metavar="FIRST:LAST",
+        help="inclusive frame range (default: the scene's); a side may be left out (10:, :50)",
+    )
+    bake.add_argument(
+        "--step",
+        type=_step,
+        default=1.0,
+        metavar="S",
+        help="frames between samples, may be fractional (default: 1)",
+    )
+    bake.add_argument(
+        "--format", choices=("json", "csv"), default="json", help="output format (default: json)"
+    )
+    bake.add_argument(
+        "-o",
+        "--output",
+        metavar="FILE",
+        default="-",
+        help="write to FILE (atomically) instead of stdout",
+    )
+    bake.set_defaults(run=_run_bake)
     return parser
 
 
+# -- scene files ------------------------------------------------------------------------------
+
+
+def _problem_line(file: str, json_path: str, reason: str) -> str:
+    return f"{file}: {json_path}: {reason}" if json_path else f"{file}: {reason}"
+
+
+def _os_reason(error: OSError) -> str:
+    return error.strerror or str(error)
+
+
+def _load(path: str) -> Scene:
+    """The scene in ``path``; a bad or unreadable file raises InputError (one line per problem)."""
+    from core.scene_io import SceneFileError, load_scene
+
+    try:
+        return load_scene(path)
+    except SceneFileError as error:
+        problems = list(error.problems) or [("", str(error))]
+        raise InputError(_problem_line(path, p, r) for p, r in problems) from error
+    except OSError as error:
+        raise InputError(_problem_line(path, "", _os_reason(error))) from error
+
+
+def _run_validate(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from core.scene_io import validate_file
+
+    code = EXIT_OK
+    for path in args.scenes:
+        try:
+            problems = validate_file(path)
+        except OSError as error:
+            problems = [("", _os_reason(error))]
+        if problems:
+            code = EXIT_BAD_INPUT
+            for json_path, reason in problems:
+                print(_problem_line(path, json_path, reason), file=err)
+        else:
+            print(f"ok: {path}", file=out)
+    return code
+
+
+# -- info -------------------------------------------------------------------------------------
+
+
+def _number(value: float) -> str:
+    """A number for people: whole numbers without a decimal point, others to 6 digits."""
+    return f"{value:.6g}"
+
+
+def _frames(first: float, last: float) -> str:
+    return f"{_number(first)}:{_number(last)}"
+
+
+def _table(rows: Sequence[Sequence[str]], indent: str = "  ") -> list[str]:
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    return [
+        (indent + "  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True))).rstrip()
+        for row in rows
+    ]
+
+
+def _describe_path(path: Any) -> str:
+    from core.bezier import Bezier
+    from core.cubic import PiecewiseCubic
+
+    kind = getattr(path, "kind", None)
+    points = getattr(path, "points", None)
+    if isinstance(kind, str) and points is not None:
+        return f"{kind}, {len(points)} points"
+    if isinstance(path, Bezier):
+        return f"bezier, degree {path.degree}"
+    if isinstance(path, PiecewiseCubic):
+        count = path.segment_count
+        return f"cubic, {count} segment{'s' if count != 1 else ''}"
+    return type(path).__name__
+
+
+def _describe_timing(timing: Any) -> str:
+    from core.timing import EaseTiming, PairTiming, TrackTiming
+
+    first, last = (float(f) for f in timing.frame_range)
+    frames = _frames(first, last)
+    if isinstance(timing, EaseTiming):
+        if timing.speed_constraints is not None:
+            _, (b1, b2), _ = timing.speed_constraints
+            fastest = _number(b1) if b1 == b2 else _frames(b1, b2)
+            return f"speed constraints {frames} (fastest {fastest})"
+        return f"{timing.kind.replace('_', ' ')} {frames}"
+    if isinstance(timing, PairTiming):
+        return f"{'smooth ' if timing.smooth else ''}pairs {frames}"
+    if isinstance(timing, TrackTiming):
+        return f"track {frames}"
+    return f"{type(timing).__name__} {frames}"
+
+
+def _describe_position(obj: Any) -> str:
+    from core.scene import POSITION_CHANNELS
+
+    channels = [c for c in POSITION_CHANNELS if c in obj.tracks]
+    tracks = f"tracks {','.join(channels)}" if channels else ""
+    if obj.position is None:
+        return tracks or "origin"
+    motion = obj.position
+    text = f"path ({_describe_path(motion.path)}), {_describe_timing(motion.timing)}"
+    return f"{text} + {tracks}" if tracks else text
+
+
+def _describe_orientation(mode: Any) -> str:
+    name = mode.mode
+    details = ""
+    target = getattr(mode, "target", None)
+    if name == "look-at" and target is not None:
+        details = (
+            f" {target}"
+            if isinstance(target, str)
+            else " (" + ", ".join(_number(v) for v in target) + ")"
+        )
+    elif name == "keys":
+        details = f" ({len(mode.frames)}, {mode.method})"
+    elif name == "fixed":
+        q = mode.quaternion.as_array()
+        if not (q[0] == 1.0 and not q[1:].any()):
+            details = " (" + ", ".join(_number(v) for v in q) + ")"
+    if getattr(mode, "bank", None) is not None:
+        details += " + bank"
+    return name + details
+
+
+def _nodes(scene: Scene) -> list[Any]:
+    nodes = list(scene.objects.values())
+    if scene.camera is not None:
+        nodes.append(scene.camera)
+    return nodes
+
+
+def describe_scene(scene: Scene, title: str | None = None) -> str:
+    """A person's summary of a scene (``inbetweener info``): fps and frame range; per object its
+    parent, position kind, orientation mode and path length; per track its keys and frames."""
+    first, last = scene.frame_range
+    lines = [] if title is None else [f"scene: {title}"]
+    lines.append(f"fps: {_number(scene.fps)}")
+    count = math.floor(last - first) + 1
+    lines.append(f"frame range: {_frames(first, last)} ({count} frame{'s' if count != 1 else ''})")
+    nodes = _nodes(scene)
+    lines.append(f"objects: {len(nodes)}")
+    if nodes:
+        rows = [["name", "parent", "position", "orientation", "path length"]]
+        for obj in nodes:
+            name = obj.name
+            if obj is scene.camera:
+                name += f" (camera, fov {_number(obj.fov)})"
+            length = "-" if obj.position is None else _number(float(obj.position.length))
+            rows.append(
+                [
+                    name,
+                    obj.parent or "-",
+                    _describe_position(obj),
+                    _describe_orientation(obj.orientation),
+                    length,
+                ]
+            )
+        lines += _table(rows)
+    tracks = [(obj.name, channel, track) for obj in nodes for channel, track in obj.tracks.items()]
+    lines.append(f"tracks: {len(tracks)}")
+    if tracks:
+        rows = [["name", "keys", "frames", "interpolation", "extrapolation"]]
+        for owner, channel, track in tracks:
+            start, end = track.frame_range
+            kinds = list(dict.fromkeys(track.interpolations[:-1] or track.interpolations))
+            before, after = track.extrapolation
+            rows.append(
+                [
+                    f"{owner}.{channel}",
+                    str(len(track)),
+                    _frames(float(start), float(end)),
+                    ",".join(kinds),
+                    before if before == after else f"{before},{after}",
+                ]
+            )
+        lines += _table(rows)
+    return "\n".join(lines) + "\n"
+
+
+def _run_info(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    scene = _load(args.scene)
+    out.write(describe_scene(scene, args.scene))
+    return EXIT_OK
+
+
+# -- bake -------------------------------------------------------------------------------------
+
+
+def bake_frames(first: float, last: float, step: float = 1.0) -> np.ndarray:
+    """The frames first, first + step, … ≤ last (last included when it lands on the grid within
+    a relative 1e-9 of a step, and then exactly ``last``). Raises InputError for too many."""
+    import numpy as np
+
+    if not (math.isfinite(step) and step > 0.0):
+        raise InputError(f"--step: expected a finite number above 0, got {step!r}")
+    if not first <= last:
+        raise InputError(f"--frames: expected FIRST ≤ LAST, got {first!r}:{last!r}")
+    intervals = (last - first) / step
+    count = math.floor(intervals + _GRID_TOLERANCE) + 1
+    if count > MAX_BAKE_FRAMES:
+        raise InputError(
+            f"--step: {_number(first)}:{_number(last)} in steps of {step:g} is {count} frames "
+            f"(at most {MAX_BAKE_FRAMES} per bake)"
+        )
+    frames = first + step * np.arange(count, dtype=np.float64)
+    if abs(intervals - (count - 1)) <= _GRID_TOLERANCE:
+        frames[-1] = last
+    return frames
+
+
+def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
+    """The bake of ``scene`` at ``frames``: {"fps", "frames", "objects": {name: {"position" (N, 3),
+    "orientation" (N, 4), "speed" (N,)}}, "tracks": {"NAME.CHANNEL": (N,)}} as numpy arrays;
+    objects in scene order, then the camera; a track name already taken gets "#2", "#3", …"""
+    import numpy as np
+
+    baked = scene.bake(frames)
+    objects = {
+        name: {key: values[key] for key in ("position", "orientation", "speed")}
+        for name, values in baked.items()
+    }
+    tracks: dict[str, np.ndarray] = {}
+    for obj in _nodes(scene):
+        for channel, track in obj.tracks.items():
+            values = np.asarray(track.evaluate(frames), dtype=np.float64).reshape(frames.shape)
+            key, number = f"{obj.name}.{channel}", 2
+            while key in tracks:  # object "a.b" channel "c" and object "a" channel "b.c"
+                key, number = f"{obj.name}.{channel}#{number}", number + 1
+            tracks[key] = values
+    return {"fps": scene.fps, "frames": frames, "objects": objects, "tracks": tracks}
+
+
+def _json(value: Any, pad: str = "") -> str:
+    """Mappings one entry per line (indented), arrays and numbers on one line each."""
+    import json
+
+    if isinstance(value, Mapping):
+        if not value:
+            return "{}"
+        inner = pad + "  "
+        entries = [
+            f"{inner}{json.dumps(str(k), ensure_ascii=False)}: {_json(v, inner)}"
+            for k, v in value.items()
+        ]
+        return "{\n" + ",\n".join(entries) + "\n" + pad + "}"
+    if hasattr(value, "tolist"):
+        value = value.tolist()
+    return json.dumps(value, allow_nan=False)
+
+
+def format_bake_json(data: Mapping[str, Any]) -> str:
+    """The bake as JSON text, one line per array; floats exact (repr), NaN refused."""
+    ordered = {
+        "fps": float(data["fps"]),
+        "frames": data["frames"],
+        "objects": data["objects"],
+        "tracks": data["tracks"],
+    }
+    return _json(ordered) + "\n"
+
+
+_TRANSFORM_COLUMNS = ("x", "y", "z", "qw", "qx", "qy", "qz", "speed")
+
+
+def bake_columns(data: Mapping[str, Any]) -> tuple[list[str], np.ndarray]:
+    """CSV column names and a (frames, columns) table: frame; per object NAME.x, .y, .z, .qw,
+    .qx, .qy, .qz, .speed; then a column per track, NAME.CHANNEL — or NAME.tracks.CHANNEL when
+    that name is already taken (a track "x" besides the world x)."""
+    import numpy as np
+
+    names = ["frame"]
+    columns = [np.asarray(data["frames"], dtype=np.float64)[:, None]]
+    for name, baked in data["objects"].items():
+        names += [f"{name}.{suffix}" for suffix in _TRANSFORM_COLUMNS]
+        columns += [baked["position"], baked["orientation"], baked["speed"][:, None]]
+    taken = set(names)
+    for track_name, values in data["tracks"].items():
+        column = track_name
+        if column in taken:
+            owner, _, channel = track_name.partition(".")
+            column = f"{owner}.tracks.{channel}"
+            number = 2
+            while column in taken:
+                column = f"{owner}.tracks.{channel}#{number}"
+                number += 1
+        taken.add(column)
+        names.append(column)
+        columns.append(values[:, None])
+    return names, np.concatenate(columns, axis=1)
+
+
+def format_bake_csv(data: Mapping[str, Any]) -> str:
+    """The bake as CSV: a header, then one row per frame; floats exact (repr), NaN refused."""
+    import csv
+    import io
+
+    import numpy as np
+
+    names, table = bake_columns(data)
+    if not np.all(np.isfinite(table)):
+        raise ValueError("bake: non-finite values in the baked table")
+    text = io.StringIO()
+    csv.writer(text, lineterminator="\n").writerow(names)
+    text.writelines(",".join(map(repr, row)) + "\n" for row in table.tolist())
+    return text.getvalue()
+
+
+def _write_atomically(path: str, text: str) -> None:
+    """Write ``text`` to ``path`` so that it is the old file or the whole new one, never a part:
+    a temporary file in the same folder, flushed and fsynced, renamed over ``path``."""
+    import secrets
+
+    target = os.path.realpath(path)
+    folder, name = os.path.split(target)
+    temporary = os.path.join(folder, f".{name}.{secrets.token_hex(6)}.tmp")
+    handle = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # umask applies
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8", newline="") as stream:
+            stream.write(text)
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(temporary, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(temporary)
+        raise
+
+
+def _run_bake(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    scene = _load(args.scene)
+    first, last = args.frames
+    scene_first, scene_last = scene.frame_range
+    first = scene_first if first is None else first
+    last = scene_last if last is None else last
+    frames = bake_frames(first, last, args.step)
+    data = bake_data(scene, frames)
+    text = format_bake_csv(data) if args.format == "csv" else format_bake_json(data)
+    if args.output == "-":
+        out.write(text)
+        out.flush()
+        return EXIT_OK
+    try:
+        _write_atomically(args.output, text)
+    except OSError as error:
+        raise InputError(
+            _problem_line(args.output, "", f"cannot write: {_os_reason(error)}")
+        ) from error
+    return EXIT_OK
+
+
+# -- main -------------------------------------------------------------------------------------
+
+
+def _internal_error(error: BaseException, debug: bool, err: TextIO) -> None:
+    import traceback
+
+    if debug:
+        traceback.print_exception(error, file=err)
+    detail = str(error).splitlines()[0] if str(error) else ""
+    print(
+        f"inbetweener: internal error: {type(error).__name__}{': ' if detail else ''}{detail}",
+        file=err,
+    )
+    print("please report this bug with the command, the scene file and this message", file=err)
+    if not debug:
+        print("(run with --debug to see the traceback)", file=err)
+
+
+def _negative_frames(argv: Sequence[str]) -> list[str]:
+    """``--frames -10:20`` as ``--frames=-10:20``: argparse would take ``-10:20`` for an option."""
+    out: list[str] = []
+    for arg in argv:
+        if out and out[-1] == "--frames" and re.match(r"-[\d.]", arg) and "--" not in out:
+            out[-1] = f"--frames={arg}"
+        else:
+            out.append(arg)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the process exit code."""
+    """Run the command line; returns the process exit code (argparse exits 2 on bad usage)."""
     parser = build_parser()
-    parser.parse_args(argv)
-    print(f"inbetweener {core.__version__}")
-    print("The editor and the headless commands arrive with later issues; see --help.")
-    return 0
+    args = parser.parse_args(_negative_frames(sys.argv[1:] if argv is None else argv))
+    out, err = sys.stdout, sys.stderr
+    if args.command is None:
+        print(f"inbetweener {core.__version__}", file=out)
+        print(
+            "The editor arrives with a later issue; the headless commands are validate, info "
+            "and bake (see inbetweener --help).",
+            file=out,
+        )
+        return EXIT_OK
+    run: Callable[[argparse.Namespace, TextIO, TextIO], int] = args.run
+    try:
+        return run(args, out, err)
+    except InputError as error:
+        for line in error.lines:
+            print(line, file=err)
+        return EXIT_BAD_INPUT
+    except BrokenPipeError:
+        # The reader went away (``| head``): stop quietly, and point stdout at devnull so that
+        # Python's flush at exit does not complain about the closed pipe.
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_INTERNAL
+    except KeyboardInterrupt:
+        return 130
+    except Exception as error:
+        _internal_error(error, args.debug, err)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-BENCHMARKS = ["cubic_evaluation", "arc_length", "slerp", "track_evaluation"]
+BENCHMARKS = ["cubic_evaluation", "arc_length", "slerp", "track_evaluation", "bake", "scene_files"]
 
 
 def _leaves(figures, prefix=""):
