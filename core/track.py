@@ -408,6 +408,18 @@ class Track:
             "extrapolation": list(self._extrapolation),
         }
 
+    def restore(self, other: Track) -> None:
+        """Make this track, in place, an independent copy of ``other`` (undo restores snapshots
+        this way, so whoever holds this track object sees the restored keys)."""
+        fresh = other.copy()
+        for name in Track.__slots__:
+            setattr(self, name, getattr(fresh, name))
+
+    def shaping_handles(self) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+        """Masks (left, right) of the handles that shape the curve: Bézier segments' handles and
+        an end key's outer handle where it extrapolates linearly along it (editors draw these)."""
+        return _shaping_handles(self._interpolations, self._extrapolation)
+
     def copy(self) -> Track:
         """Return an independent (deep) copy."""
         self._ensure()

@@ -792,3 +792,26 @@ def test_bad_edits_and_queries_raise_value_errors():
     with pytest.raises(ValueError, match="columns: unknown column 'colour'"):
         Track.from_columns({"frames": [0.0], "values": [1.0], "colour": "red"})
     assert track == Track.from_keys([0, 10, 20], [0, 5, 0])  # failed edits changed nothing
+
+
+def test_restore_makes_the_track_an_independent_copy_in_place() -> None:
+    live = Track.from_keys([0, 10, 20], [0, 5, 1])
+    before = live.copy()
+    holder = live
+    live.move_keys([1], 2.0, 3.0)
+    live.restore(before)
+    assert holder is live and live == before
+    live.move_keys([0], 1.0, 0.0)
+    assert before.frames[0] == 0.0
+
+
+def test_shaping_handles_are_those_of_bezier_segments_and_linear_ends() -> None:
+    track = Track.from_keys(
+        [0, 10, 20, 30],
+        [0, 5, 1, 2],
+        interpolation=["bezier", "linear", "bezier", "bezier"],
+        extrapolation=("constant", "linear"),
+    )
+    left, right = track.shaping_handles()
+    assert left.tolist() == [False, True, False, True]
+    assert right.tolist() == [True, False, True, True]
