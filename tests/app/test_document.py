@@ -1,0 +1,931 @@
+"""The Document: one-shot and live edits as undo commands, exact undo, signals, files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from app import document as document_module
+from app.commands import deep_snapshot, restore_object, snapshot_object
+from app.document import (
+    Document,
+    insert_path_point,
+    interpolation_label,
+    key_count_text,
+    remove_path_point,
+    set_path_point,
+    tangent_label,
+)
+from core.cubic import PiecewiseCubic
+from core.orientation import LookAtOrientation, PathOrientation
+from core.scene import Camera, Scene, SceneObject
+from core.scene_io import SceneFileError, load_scene, make_path, save_scene, scene_to_dict
+from core.splines import natural_cubic
+from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
+from core.track import Track
+
+ROOT = Path(__file__).resolve().parents[2]
+SHOWCASE = ROOT / "resources" / "examples" / "showcase.json"
+BAD = ROOT / "tests" / "data" / "bad"
+
+SIGNALS = (
+    "sceneReplaced",
+    "trackChanged",
+    "objectChanged",
+    "sceneSettingsChanged",
+    "selectionChanged",
+    "currentFrameChanged",
+    "modifiedChanged",
+    "pathChanged",
+)
+
+
+def build_scene() -> Scene:
+    """A small scene with every path kind, pair/ease/track timings, tracks and a camera."""
+    hermite = make_path(
+        "hermite",
+        [[0, 0, 0], [4, 2, 0], [8, 0, 1], [12, 3, 0]],
+        tangents=[[2, 0, 0], [2, 1, 0], [2, -1, 0], [2, 0, 0]],
+    )
+    linear = make_path("linear", [[0, 0, 0], [3, 0, 0], [3, 4, 0], [7, 4, 0]])
+    chain = make_path(
+        "bezier-chain",
+        [[0, 0, 0], [1, 2, 0], [3, 2, 0], [4, 0, 0], [5, -2, 0], [7, -2, 0], [8, 0, 0]],
+    )
+    bezier = make_path("bezier", [[0, 0, 0], [2, 5, 0], [6, 5, 1], [8, 0, 0]])
+    natural = make_path("natural", [[0, 0, 0], [2, 1, 0], [4, 0, 2], [6, 1, 0], [8, 0, 0]])
+    rom = make_path("catmull-rom", [[0, 5, 10], [5, 6, 10], [10, 5, 12]], alpha=0.5)
+    objects = [
+        SceneObject(
+            "ball",
+            tracks={
+                "x": Track.from_keys([1, 10, 20, 30], [0.0, 2.0, 1.0, 3.0]),
+                "y": Track.from_keys([1, 15, 30], [0.0, 5.0, 0.0], interpolation="linear"),
+                "scale": Track.from_keys([1, 30], [1.0, 2.0]),
+            },
+        ),
+        SceneObject(
+            "drone",
+            position=PathMotion(hermite, PairTiming(hermite, [1, None, 30, 48], smooth=True)),
+            orientation=PathOrientation("frenet", up=[0, 1, 0]),
+            tracks={"bank": Track.from_keys([1, 24, 48], [0.0, 20.0, 0.0])},
+        ),
+        SceneObject("cart", position=PathMotion(linear, PairTiming(linear, [1, 10, 30, 48]))),
+        SceneObject("shuttle", position=PathMotion(chain, EaseTiming("sine", 1, 48))),
+        SceneObject(
+            "balloon",
+            position=PathMotion(bezier, TrackTiming(Track.from_keys([1, 24, 48], [0.0, 0.4, 1.0]))),
+        ),
+        SceneObject(
+            "comet",
+            position=PathMotion(natural, EaseTiming("sine_cruise", 1, 48, k1=0.2, k2=0.8)),
+            orientation=LookAtOrientation("ball"),
+        ),
+    ]
+    camera = Camera(
+        "camera",
+        position=PathMotion(rom, EaseTiming("linear", 1, 48)),
+        orientation=LookAtOrientation("ball"),
+        fov=35.0,
+    )
+    return Scene(fps=24.0, frame_range=(1.0, 48.0), objects=objects, camera=camera)
+
+
+class Recorder:
+    """Every signal of a document as (name, *arguments), in order."""
+
+    def __init__(self, document: Document) -> None:
+        self.events: list[tuple[object, ...]] = []
+        for name in SIGNALS:
+            getattr(document, name).connect(
+                lambda *args, _name=name: self.events.append((_name, *args))
+            )
+
+    def clear(self) -> None:
+        self.events.clear()
+
+    def named(self, *names: str) -> list[tuple[object, ...]]:
+        return [e for e in self.events if e[0] in names]
+
+
+@pytest.fixture
+def doc(qtbot):
+    document = Document(build_scene())
+    yield document
+    document.deleteLater()
+
+
+@pytest.fixture
+def rec(doc):
+    return Recorder(doc)
+
+
+def state(document: Document) -> dict:
+    return scene_to_dict(document.scene)
+
+
+def undo_texts(document: Document) -> list[str]:
+    stack = document.undo_stack
+    return [stack.text(i) for i in range(stack.count())]
+
+
+def check_undo_redo(document: Document, before: dict, after: dict) -> None:
+    """Undo gives back the before-state exactly, redo the after-state."""
+    document.undo()
+    assert state(document) == before
+    document.redo()
+    assert state(document) == after
+
+
+# --- texts ---------------------------------------------------------------------------------
+
+
+def test_labels_and_key_count_texts_read_as_menu_entries():
+    assert interpolation_label("sine-in-out") == "Sine In-Out"
+    assert interpolation_label("back-in") == "Back In"
+    assert interpolation_label("bezier") == "Bézier"
+    assert interpolation_label("constant") == "Constant"
+    assert tangent_label("auto-clamped") == "Auto Clamped"
+    assert key_count_text("Move", 3) == "Move 3 keys"
+    assert key_count_text("Delete", 1) == "Delete 1 key"
+    with pytest.raises(ValueError, match="name"):
+        interpolation_label("wobbly")
+
+
+# --- one-shot key edits --------------------------------------------------------------------
+
+
+def test_insert_key_is_one_undo_step_that_undo_restores_exactly(doc, rec):
+    track = doc.track("ball", "x")
+    before_track, before = track.copy(), state(doc)
+    on_curve = track.evaluate(14.0)
+    index = doc.insert_key("ball", "x", 14.0)
+    assert index == 2
+    assert len(track) == 5
+    assert track.values[2] == pytest.approx(on_curve, abs=1e-12)
+    assert undo_texts(doc) == ["Insert key"]
+    assert rec.named("trackChanged") == [("trackChanged", "ball", "x")]
+    after_track, after = track.copy(), state(doc)
+    doc.undo()
+    assert doc.track("ball", "x") == before_track
+    assert doc.track("ball", "x") is track  # restored in place
+    doc.redo()
+    assert track == after_track
+    check_undo_redo(doc, before, after)
+
+
+def test_insert_key_with_a_value_on_a_missing_channel_adds_a_track(doc, rec):
+    before = state(doc)
+    assert doc.insert_key("ball", "z", 5.0, 2.5) == 0
+    assert doc.track("ball", "z").values.tolist() == [2.5]
+    assert undo_texts(doc) == ["Insert key"]
+    assert rec.named("objectChanged", "trackChanged") == [("objectChanged", "ball")]
+    after = state(doc)
+    doc.undo()
+    assert "z" not in doc.scene_object("ball").tracks
+    assert state(doc) == before
+    doc.redo()
+    assert state(doc) == after
+
+
+def test_a_new_scale_track_starts_at_one(doc):
+    doc.insert_key("drone", "scale", 3.0)
+    assert doc.track("drone", "scale").values.tolist() == [1.0]
+
+
+def test_insert_key_renumbers_the_selected_keys_after_it(doc):
+    doc.set_selected_keys({("ball", "x"): [1, 3]})
+    doc.insert_key("ball", "x", 14.0)
+    assert doc.selected_keys == {("ball", "x"): frozenset({1, 4})}
+    doc.undo()
+    assert doc.selected_keys == {("ball", "x"): frozenset({1, 3})}
+
+
+def test_insert_key_on_an_existing_frame_without_a_value_pushes_nothing(doc):
+    assert doc.insert_key("ball", "x", 10.0) == 1
+    assert undo_texts(doc) == []
+    assert not doc.modified
+
+
+def test_delete_keys_in_two_channels_is_one_undo_step(doc, rec):
+    before = state(doc)
+    doc.set_selected_keys({("ball", "x"): [1, 2, 3], ("ball", "y"): [1]})
+    rec.clear()
+    doc.delete_keys({("ball", "x"): [1], ("ball", "y"): [1]})
+    assert doc.track("ball", "x").frames.tolist() == [1, 20, 30]
+    assert doc.track("ball", "y").frames.tolist() == [1, 30]
+    assert undo_texts(doc) == ["Delete 2 keys"]
+    # The deleted keys leave the selection; the others are renumbered.
+    assert doc.selected_keys == {("ball", "x"): frozenset({1, 2})}
+    assert set(rec.named("trackChanged")) == {
+        ("trackChanged", "ball", "x"),
+        ("trackChanged", "ball", "y"),
+    }
+    after = state(doc)
+    doc.undo()
+    assert state(doc) == before
+    assert doc.selected_keys == {("ball", "x"): frozenset({1, 2, 3}), ("ball", "y"): {1}}
+    doc.redo()
+    assert state(doc) == after
+    assert doc.selected_keys == {("ball", "x"): frozenset({1, 2})}
+
+
+def test_deleting_every_key_raises_and_changes_nothing(doc, rec):
+    before = state(doc)
+    with pytest.raises(ValueError, match="every key"):
+        doc.delete_keys({("ball", "x"): [0], ("ball", "y"): [0, 1, 2]})
+    assert state(doc) == before
+    assert undo_texts(doc) == []
+    assert not doc.modified
+
+
+def test_an_unknown_channel_or_index_is_refused_by_name(doc):
+    with pytest.raises(ValueError, match="channel"):
+        doc.delete_keys({("ball", "nope"): [0]})
+    with pytest.raises(ValueError, match="obj"):
+        doc.delete_keys({("ghost", "x"): [0]})
+    with pytest.raises(ValueError, match="selection index"):
+        doc.set_interpolation({("ball", "x"): [7]}, "linear")
+    assert undo_texts(doc) == []
+
+
+def test_set_interpolation_names_the_preset_and_undoes_exactly(doc, rec):
+    before = state(doc)
+    doc.set_interpolation({("ball", "x"): [0, 2]}, "sine-in-out")
+    assert doc.track("ball", "x").interpolations == (
+        "sine-in-out",
+        "bezier",
+        "sine-in-out",
+        "bezier",
+    )
+    assert undo_texts(doc) == ["Set interpolation to Sine In-Out"]
+    assert rec.named("trackChanged") == [("trackChanged", "ball", "x")]
+    check_undo_redo(doc, before, state(doc))
+
+
+def test_set_tangent_is_one_undo_step(doc):
+    before = state(doc)
+    doc.set_tangent({("ball", "x"): [1], ("drone", "bank"): [0, 1]}, "flat")
+    assert doc.track("ball", "x").tangents[1] == "flat"
+    assert doc.track("drone", "bank").tangents[:2] == ("flat", "flat")
+    assert undo_texts(doc) == ["Set tangent to Flat"]
+    check_undo_redo(doc, before, state(doc))
+
+
+def test_an_empty_selection_pushes_nothing(doc):
+    doc.delete_keys({})
+    doc.set_tangent({("ball", "x"): []}, "flat")
+    assert undo_texts(doc) == []
+
+
+def test_paste_keys_selects_the_pasted_keys(doc):
+    before = state(doc)
+    clipboard = doc.track("ball", "x").copy_keys([1, 2])
+    pasted = doc.paste_keys("ball", "y", clipboard, 40.0)
+    assert pasted == [3, 4]
+    assert doc.track("ball", "y").frames.tolist() == [1, 15, 30, 40, 50]
+    assert doc.selected_keys == {("ball", "y"): frozenset({3, 4})}
+    assert undo_texts(doc) == ["Paste 2 keys"]
+    check_undo_redo(doc, before, state(doc))
+
+
+# --- scene settings ------------------------------------------------------------------------
+
+
+def test_set_frame_range_and_fps_are_undoable_settings(doc, rec):
+    doc.set_frame_range(5, 60)
+    doc.set_fps(30)
+    assert doc.scene.frame_range == (5.0, 60.0)
+    assert doc.scene.fps == 30.0
+    assert undo_texts(doc) == ["Set frame range", "Set frame rate"]
+    assert rec.named("sceneSettingsChanged") == [("sceneSettingsChanged",)] * 2
+    rec.clear()
+    doc.undo()
+    assert doc.scene.fps == 24.0
+    doc.undo()
+    assert doc.scene.frame_range == (1.0, 48.0)
+    assert rec.named("sceneSettingsChanged") == [("sceneSettingsChanged",)] * 2
+    doc.redo()
+    assert doc.scene.frame_range == (5.0, 60.0)
+
+
+def test_bad_settings_raise_and_push_nothing(doc):
+    with pytest.raises(ValueError, match="frame_range"):
+        doc.set_frame_range(10, 5)
+    with pytest.raises(ValueError, match="fps"):
+        doc.set_fps(0)
+    with pytest.raises(ValueError, match="start"):
+        doc.set_frame_range(float("nan"), 5)
+    doc.set_frame_range(1, 48)  # unchanged: no step
+    assert undo_texts(doc) == []
+    assert doc.scene.frame_range == (1.0, 48.0)
+    assert doc.scene.fps == 24.0
+
+
+# --- live edits ----------------------------------------------------------------------------
+
+
+def test_a_drag_with_many_moves_is_one_undo_step_of_the_total_offset(doc, rec):
+    track = doc.track("ball", "x")
+    before_track = track.copy()
+    edit = doc.begin_edit("Move 2 keys", "ball", "x")
+    for step in range(1, 6):
+        assert edit.apply(lambda t, s=step: t.move_keys([1, 2], 0.5 * s, 0.1 * s))
+    assert rec.named("trackChanged") == [("trackChanged", "ball", "x")] * 5
+    assert edit.commit()
+    expected = before_track.copy()
+    expected.move_keys([1, 2], 2.5, 0.5)
+    assert track == expected  # the last total offset, not the sum of the five
+    assert undo_texts(doc) == ["Move 2 keys"]
+    doc.undo()
+    assert track == before_track
+    doc.redo()
+    assert track == expected
+
+
+def test_two_drags_are_two_undo_steps(doc):
+    track = doc.track("ball", "x")
+    first = track.copy()
+    for dframe in (1.0, 2.0):
+        edit = doc.begin_edit("Move 1 key", "ball", "x")
+        edit.apply(lambda t, d=dframe: t.move_keys([1], d, 0.0))
+        edit.commit()
+    assert undo_texts(doc) == ["Move 1 key", "Move 1 key"]
+    assert track.frames[1] == 13.0
+    doc.undo()
+    assert track.frames[1] == 11.0
+    doc.undo()
+    assert track == first
+
+
+def test_cancel_restores_the_before_state_and_pushes_nothing(doc, rec):
+    before = state(doc)
+    doc.set_selected_keys({("ball", "x"): [1]})
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    edit.apply(lambda t: t.move_keys([1], 15.0, 1.0))  # passes key 2: new index 2
+    doc.set_selected_keys({("ball", "x"): [2]})
+    rec.clear()
+    assert edit.cancel()
+    assert state(doc) == before
+    assert doc.selected_keys == {("ball", "x"): frozenset({1})}
+    assert rec.named("trackChanged") == [("trackChanged", "ball", "x")]
+    assert rec.named("selectionChanged") == [("selectionChanged",)]
+    assert undo_texts(doc) == []
+    assert not doc.modified
+    assert not edit.active
+    assert not edit.apply(lambda t: t.move_keys([1], 1.0, 0.0))
+    assert not edit.commit()
+    assert state(doc) == before
+
+
+def test_a_click_without_a_drag_or_a_drag_back_pushes_nothing(doc):
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    assert not edit.commit()
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    edit.apply(lambda t: t.move_keys([1], 3.0, 0.0))
+    edit.apply(lambda t: t.move_keys([1], 0.0, 0.0))
+    assert not edit.commit()
+    assert undo_texts(doc) == []
+
+
+def test_a_failing_apply_restores_the_before_state_and_keeps_the_edit_open(doc):
+    track = doc.track("ball", "x")
+    before = track.copy()
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    edit.apply(lambda t: t.move_keys([1], 1.0, 0.0))
+
+    def bad(t: Track) -> None:
+        t.move_keys([1], 1.0, 0.0)
+        raise ValueError("boom")
+
+    with pytest.raises(ValueError, match="boom"):
+        edit.apply(bad)
+    assert track == before
+    assert edit.active
+    edit.apply(lambda t: t.move_keys([1], 2.0, 0.0))
+    assert edit.commit()
+    assert track.frames[1] == 12.0
+
+
+def test_undo_during_a_drag_cancels_the_drag_first(doc):
+    doc.insert_key("ball", "x", 14.0)
+    after_insert = doc.track("ball", "x").copy()
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    edit.apply(lambda t: t.move_keys([0], 1.0, 0.0))
+    doc.undo_stack.undo()  # as the Undo action does, bypassing Document.undo
+    assert not edit.active
+    assert len(doc.track("ball", "x")) == 4
+    assert not edit.apply(lambda t: t.move_keys([0], 2.0, 0.0))
+    assert not edit.commit()
+    doc.redo()
+    assert doc.track("ball", "x") == after_insert
+    assert undo_texts(doc) == ["Insert key"]
+
+
+def test_a_keys_edit_over_several_channels_is_one_step(doc, rec):
+    before = state(doc)
+    edit = doc.begin_keys_edit("Move 3 keys", [("ball", "x"), ("ball", "y")])
+    for step in (1.0, 2.0):
+        edit.apply(
+            lambda tracks, s=step: (
+                tracks["ball", "x"].move_keys([1, 2], 0.0, s),
+                tracks["ball", "y"].move_keys([1], 0.0, s),
+            )
+        )
+    edit.commit()
+    assert undo_texts(doc) == ["Move 3 keys"]
+    assert doc.track("ball", "y").values[1] == 7.0
+    after = state(doc)
+    rec.clear()
+    doc.undo()
+    assert state(doc) == before
+    assert set(rec.named("trackChanged")) == {
+        ("trackChanged", "ball", "x"),
+        ("trackChanged", "ball", "y"),
+    }
+    doc.redo()
+    assert state(doc) == after
+
+
+def test_beginning_an_overlapping_edit_commits_the_open_one(doc):
+    first = doc.begin_edit("Move 1 key", "ball", "x")
+    first.apply(lambda t: t.move_keys([1], 1.0, 0.0))
+    other = doc.begin_edit("Move 1 key", "ball", "y")  # another track: both stay open
+    assert first.active and other.active
+    second = doc.begin_edit("Move 1 key", "ball", "x")
+    assert not first.active
+    assert undo_texts(doc) == ["Move 1 key"]
+    second.cancel()
+    other.cancel()
+
+
+def test_undo_and_redo_emit_the_precise_signals(doc, rec):
+    doc.insert_key("ball", "y", 20.0)
+    doc.move_path_point("cart", 1, [3.0, 1.0, 0.0])
+    rec.clear()
+    doc.undo()
+    doc.undo()
+    doc.redo()
+    doc.redo()
+    changes = rec.named("trackChanged", "objectChanged")
+    assert changes == [
+        ("objectChanged", "cart"),
+        ("trackChanged", "ball", "y"),
+        ("trackChanged", "ball", "y"),
+        ("objectChanged", "cart"),
+    ]
+    assert not rec.named("sceneReplaced", "sceneSettingsChanged")
+
+
+# --- object edits --------------------------------------------------------------------------
+
+
+def test_an_object_snapshot_restores_every_object_exactly_in_place():
+    scene = load_scene(SHOWCASE)
+    before = scene_to_dict(scene)
+    nodes = [*scene.objects.values(), scene.camera]
+    snapshots = [snapshot_object(obj) for obj in nodes]
+    for obj in nodes:
+        obj.tracks = {}
+        obj.scale = 3.0
+        if obj.position is not None:
+            set_object_timing_linear(obj)
+    assert scene_to_dict(scene) != before
+    for obj, snap in zip(nodes, snapshots, strict=True):
+        restore_object(obj, snap)
+    assert scene_to_dict(scene) == before
+    assert all(a is b for a, b in zip(nodes, [*scene.objects.values(), scene.camera], strict=True))
+
+
+def set_object_timing_linear(obj: SceneObject) -> None:
+    obj.position = PathMotion(obj.position.path, EaseTiming("linear", 1, 2))
+
+
+def test_snapshots_keep_core_arrays_read_only(doc):
+    snap = deep_snapshot(doc.scene_object("ball"))
+    assert not snap.tracks["x"].frames.flags.writeable
+    assert not deep_snapshot(doc.scene_object("cart")).position.path.points.flags.writeable
+    doc.move_path_point("cart", 0, [1.0, 0.0, 0.0])
+    doc.undo()
+    assert not doc.scene_object("cart").position.path.points.flags.writeable
+    assert not doc.track("ball", "x").frames.flags.writeable
+
+
+def test_an_object_drag_is_one_step_and_undo_restores_the_object_in_place(doc, rec):
+    cart = doc.scene_object("cart")
+    before = state(doc)
+    edit = doc.begin_edit("Move path point", "cart")
+    for y in (1.0, 2.0, 3.0):
+        edit.apply(lambda o, y=y: set_path_point(o, 2, [3.0, 4.0 + y, 0.0]))
+    assert edit.commit()
+    assert rec.named("objectChanged") == [("objectChanged", "cart")] * 3
+    assert cart.position.path.points[2].tolist() == [3.0, 7.0, 0.0]
+    assert undo_texts(doc) == ["Move path point"]
+    after = state(doc)
+    doc.undo()
+    assert doc.scene_object("cart") is cart
+    assert state(doc) == before
+    doc.redo()
+    assert state(doc) == after
+
+
+@pytest.mark.parametrize("name", ["drone", "cart", "shuttle", "balloon", "comet", "camera"])
+def test_path_point_edits_keep_the_kind_and_timing_and_undo_exactly(doc, name):
+    obj = doc.scene_object(name)
+    path = obj.position.path
+    kind = getattr(path, "kind", "bezier")
+    timing_kind = type(obj.position.timing)
+    points = path.control_points if kind == "bezier" else path.points
+    count = points.shape[0]
+    at = 3 if kind == "bezier-chain" else 1
+    before = state(doc)
+    doc.move_path_point(name, at, points[at] + 0.25)
+    doc.add_path_point(name, at, (points[at - 1] + points[at]) / 2.0 + [0.0, 0.5, 0.0])
+    new_path = doc.scene_object(name).position.path
+    new_points = new_path.control_points if kind == "bezier" else new_path.points
+    assert new_points.shape[0] == count + (3 if kind == "bezier-chain" else 1)
+    doc.delete_path_point(name, 0)
+    motion = doc.scene_object(name).position
+    assert getattr(motion.path, "kind", "bezier") == kind
+    assert type(motion.timing) is timing_kind
+    if isinstance(motion.timing, PairTiming):
+        assert motion.timing.path is motion.path
+    assert undo_texts(doc) == ["Move path point", "Add path point", "Delete path point"]
+    after = state(doc)
+    doc.undo()
+    doc.undo()
+    doc.undo()
+    assert state(doc) == before
+    doc.redo()
+    doc.redo()
+    doc.redo()
+    assert state(doc) == after
+    json.dumps(after)  # still a valid file form
+
+
+def test_pair_timing_frames_follow_inserted_and_deleted_joints(doc):
+    obj = doc.scene_object("cart")  # linear, frames [1, 10, 30, 48]
+    insert_path_point(obj, 2, [3.0, 2.0, 0.0])
+    assert obj.position.timing.frames == [1.0, 10.0, None, 30.0, 48.0]
+    insert_path_point(obj, 0, [-1.0, 0.0, 0.0])
+    assert obj.position.timing.frames == [1.0, None, 10.0, None, 30.0, 48.0]
+    insert_path_point(obj, 6, [9.0, 4.0, 0.0])
+    assert obj.position.timing.frames == [1.0, None, 10.0, None, 30.0, None, 48.0]
+    remove_path_point(obj, 6)
+    assert obj.position.timing.frames == [1.0, None, 10.0, None, 30.0, 48.0]
+    remove_path_point(obj, 0)
+    assert obj.position.timing.frames == [1.0, 10.0, None, 30.0, 48.0]
+    remove_path_point(obj, 2)
+    assert obj.position.timing.frames == [1.0, 10.0, 30.0, 48.0]
+    assert obj.position.timing.frame_range == (1.0, 48.0)
+
+
+def test_a_bezier_chain_anchor_carries_its_handles(doc):
+    obj = doc.scene_object("shuttle")
+    points = obj.position.path.points.copy()
+    up = np.array([0.0, 1.0, 0.0])
+    set_path_point(obj, 3, points[3] + up)
+    moved = obj.position.path.points
+    assert np.array_equal(moved[2:5], points[2:5] + up)
+    assert np.array_equal(moved[[0, 1, 5, 6]], points[[0, 1, 5, 6]])
+    set_path_point(obj, 1, [9.0, 9.0, 9.0])  # a handle moves alone
+    assert obj.position.path.points[1].tolist() == [9.0, 9.0, 9.0]
+    assert np.array_equal(obj.position.path.points[[0, 2]], moved[[0, 2]])
+
+
+def test_a_bezier_chain_takes_anchors_with_handles_and_keeps_two(doc):
+    obj = doc.scene_object("shuttle")
+    insert_path_point(obj, 3, [2.0, 3.0, 0.0])
+    points = obj.position.path.points
+    assert points.shape[0] == 10
+    assert points[3].tolist() == [2.0, 3.0, 0.0]
+    assert np.array_equal(points[2] + points[4], 2.0 * points[3])  # handles symmetric about it
+    insert_path_point(obj, 12, [10.0, 0.0, 0.0])  # append
+    assert obj.position.path.points[-1].tolist() == [10.0, 0.0, 0.0]
+    with pytest.raises(ValueError, match="multiple of 3"):
+        insert_path_point(obj, 4, [0.0, 0.0, 0.0])
+    for _ in range(3):
+        remove_path_point(obj, 3)
+    assert obj.position.path.points.shape[0] == 4
+    with pytest.raises(ValueError, match="2 anchors"):
+        remove_path_point(obj, 0)
+
+
+def test_path_edits_refuse_bad_arguments_without_a_step(doc):
+    before = state(doc)
+    with pytest.raises(ValueError, match="point"):
+        doc.move_path_point("cart", 1, [1.0, 2.0])
+    with pytest.raises(ValueError, match="index"):
+        doc.move_path_point("cart", 9, [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match="no path"):
+        doc.move_path_point("ball", 0, [1.0, 2.0, 3.0])
+    for _ in range(2):
+        doc.delete_path_point("cart", 0)
+    with pytest.raises(ValueError, match="at least 2"):
+        doc.delete_path_point("cart", 0)
+    doc.undo()
+    doc.undo()
+    assert state(doc) == before
+
+
+def test_a_raw_cubic_path_has_no_editable_points():
+    path = natural_cubic([[0.0, 0.0], [1.0, 2.0], [3.0, 1.0]])
+    assert type(path) is PiecewiseCubic
+    obj = SceneObject("raw", position=PathMotion(path, EaseTiming("linear", 1, 10)))
+    with pytest.raises(ValueError, match="editable"):
+        set_path_point(obj, 0, [0.0, 0.0])
+
+
+def test_set_timing_changes_the_ease_in_one_undoable_step(doc, rec):
+    before = state(doc)
+    doc.set_timing("shuttle", EaseTiming("constant_acceleration", 5, 40, t1=0.3, t2=0.6))
+    assert doc.scene_object("shuttle").position.timing.frame_range == (5.0, 40.0)
+    assert undo_texts(doc) == ["Change ease"]
+    assert rec.named("objectChanged") == [("objectChanged", "shuttle")]
+    check_undo_redo(doc, before, state(doc))
+
+
+def test_a_pair_timing_is_remade_for_the_objects_own_path(doc):
+    other = make_path("linear", [[0, 0, 0], [1, 0, 0], [2, 0, 0], [9, 0, 0]])
+    doc.set_timing("cart", PairTiming(other, [1, 5, 20, 48]))
+    motion = doc.scene_object("cart").position
+    assert motion.timing.path is motion.path
+    assert motion.timing.frames == [1.0, 5.0, 20.0, 48.0]
+    assert undo_texts(doc) == ["Change timing"]
+
+
+def test_apply_edit_edits_an_object_by_function(doc):
+    assert doc.apply_edit("Set fov", "camera", lambda cam: setattr(cam, "fov", 50.0))
+    assert doc.scene.camera.fov == 50.0
+    doc.undo()
+    assert doc.scene.camera.fov == 35.0
+    with pytest.raises(ValueError, match="fov"):
+        doc.apply_edit("Set fov", "camera", lambda cam: setattr(cam, "fov", 500.0))
+    assert doc.scene.camera.fov == 35.0
+    assert undo_texts(doc) == ["Set fov"]
+
+
+# --- modified flag and the clean state -----------------------------------------------------
+
+
+def test_modified_follows_the_undo_stacks_clean_state(doc, rec, tmp_path):
+    assert not doc.modified
+    doc.insert_key("ball", "x", 14.0)
+    assert doc.modified
+    doc.undo()
+    assert not doc.modified
+    doc.redo()
+    assert doc.modified
+    doc.save_file(tmp_path / "scene.json")
+    assert not doc.modified and doc.undo_stack.isClean()
+    doc.undo()
+    assert doc.modified
+    doc.redo()
+    assert not doc.modified
+    assert rec.named("modifiedChanged") == [
+        ("modifiedChanged", True),
+        ("modifiedChanged", False),
+        ("modifiedChanged", True),
+        ("modifiedChanged", False),
+        ("modifiedChanged", True),
+        ("modifiedChanged", False),
+    ]
+
+
+def test_a_live_edit_in_progress_does_not_count_until_committed(doc, qtbot):
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    edit.apply(lambda t: t.move_keys([1], 1.0, 0.0))
+    assert not doc.modified
+    with qtbot.waitSignal(doc.modifiedChanged, check_params_cb=lambda m: m is True):
+        edit.commit()
+    assert doc.modified
+
+
+# --- files ---------------------------------------------------------------------------------
+
+
+def test_save_then_reopen_gives_the_identical_scene(doc, rec, tmp_path):
+    doc.insert_key("ball", "x", 14.0)
+    doc.add_path_point("drone", 1, [2.0, 2.0, 0.0])
+    target = tmp_path / "saved.json"
+    doc.save_file(target)
+    assert doc.file_path == target
+    assert ("pathChanged", target) in rec.events
+    saved = state(doc)
+    other = Document()
+    other.open_file(target)
+    assert scene_to_dict(other.scene) == saved
+    assert other.file_path == target
+    assert not other.modified
+    other.deleteLater()
+
+
+def test_save_without_a_path_uses_the_documents_file(doc, tmp_path):
+    with pytest.raises(ValueError, match="path"):
+        doc.save_file()
+    target = tmp_path / "a.json"
+    doc.save_file(target)
+    doc.set_fps(25)
+    doc.save_file()
+    assert load_scene(target).fps == 25.0
+    assert not doc.modified
+
+
+def test_a_failed_save_raises_and_keeps_the_document_modified(doc, rec, tmp_path, monkeypatch):
+    doc.insert_key("ball", "x", 14.0)
+    rec.clear()
+
+    def failing(scene, path):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(document_module, "save_scene", failing)
+    with pytest.raises(OSError, match="No space"):
+        doc.save_file(tmp_path / "full.json")
+    assert doc.modified
+    assert doc.file_path is None
+    assert not (tmp_path / "full.json").exists()
+    assert rec.named("modifiedChanged", "pathChanged") == []
+
+
+def test_open_replaces_everything_and_clears_the_stack(doc, rec, tmp_path):
+    target = tmp_path / "other.json"
+    save_scene(build_scene(), target)
+    doc.insert_key("ball", "x", 14.0)
+    doc.set_selected_object("ball")
+    doc.set_selected_keys({("ball", "x"): [0]})
+    doc.set_current_frame(30.0)
+    old_scene = doc.scene
+    rec.clear()
+    doc.open_file(target)
+    assert doc.scene is not old_scene
+    assert doc.undo_stack.count() == 0
+    assert not doc.modified
+    assert doc.file_path == target
+    assert doc.selected_object is None and doc.selected_keys == {}
+    assert doc.current_frame == 1.0
+    names = [event[0] for event in rec.events]
+    assert names[names.index("sceneReplaced") :] == [
+        "sceneReplaced",
+        "pathChanged",
+        "selectionChanged",
+        "currentFrameChanged",
+    ]
+    assert ("modifiedChanged", False) in rec.events
+
+
+@pytest.mark.parametrize(
+    "name", ["truncated_json.json", "future_version.json", "parent_cycle.json", "missing_fps.json"]
+)
+def test_opening_a_bad_file_raises_and_leaves_the_document_untouched(doc, rec, tmp_path, name):
+    doc.insert_key("ball", "x", 14.0)
+    doc.set_selected_keys({("ball", "x"): [2]})
+    edit = doc.begin_edit("Move 1 key", "ball", "y")
+    edit.apply(lambda t: t.move_keys([1], 1.0, 0.0))
+    scene, before = doc.scene, state(doc)
+    rec.clear()
+    with pytest.raises(SceneFileError):
+        doc.open_file(BAD / name)
+    with pytest.raises(OSError):
+        doc.open_file(tmp_path / "missing.json")
+    assert doc.scene is scene
+    assert state(doc) == before
+    assert undo_texts(doc) == ["Insert key"]
+    assert doc.modified
+    assert doc.file_path is None
+    assert doc.selected_keys == {("ball", "x"): frozenset({2})}
+    assert edit.active
+    assert rec.events == []
+    edit.cancel()
+
+
+def test_new_scene_starts_over(doc, rec):
+    doc.insert_key("ball", "x", 14.0)
+    rec.clear()
+    doc.new_scene()
+    assert doc.scene.objects == {}
+    assert doc.undo_stack.count() == 0
+    assert not doc.modified
+    assert rec.named("sceneReplaced") == [("sceneReplaced",)]
+    fresh = build_scene()
+    doc.new_scene(fresh)
+    assert doc.scene is fresh
+
+
+# --- selection and current frame -----------------------------------------------------------
+
+
+def test_selection_setters_validate_and_emit_only_on_change(doc, rec):
+    doc.set_selected_object("camera")
+    doc.set_selected_object("camera")
+    doc.set_selected_keys({("ball", "x"): [0, 1], ("ball", "y"): []})
+    doc.set_selected_keys({("ball", "x"): {1, 0}})
+    assert rec.named("selectionChanged") == [("selectionChanged",)] * 2
+    assert doc.selected_keys == {("ball", "x"): frozenset({0, 1})}
+    with pytest.raises(ValueError, match="obj"):
+        doc.set_selected_object("ghost")
+    with pytest.raises(ValueError, match="selection index"):
+        doc.set_selected_keys({("ball", "x"): [4]})
+    with pytest.raises(ValueError, match="channel"):
+        doc.set_selected_keys({("ball", "w"): [0]})
+    copy = doc.selected_keys
+    copy.clear()
+    assert doc.selected_keys  # a copy: the document's selection is untouched
+
+
+def test_keys_that_no_longer_exist_leave_the_selection(doc, rec):
+    doc.set_selected_keys({("ball", "x"): [3]})
+    edit = doc.begin_edit("Delete 1 key", "ball", "x")
+    rec.clear()
+    edit.apply(lambda t: t.delete_keys([3]))
+    assert doc.selected_keys == {}
+    assert rec.named("selectionChanged") == [("selectionChanged",)]
+    edit.cancel()
+    assert doc.selected_keys == {("ball", "x"): frozenset({3})}
+
+
+def test_set_current_frame_emits_only_when_it_changes(doc, rec):
+    doc.set_current_frame(12.5)
+    doc.set_current_frame(12.5)
+    doc.set_current_frame(-100)  # not clamped
+    assert rec.named("currentFrameChanged") == [
+        ("currentFrameChanged", 12.5),
+        ("currentFrameChanged", -100.0),
+    ]
+    with pytest.raises(ValueError, match="frame"):
+        doc.set_current_frame(float("inf"))
+
+
+# --- properties ----------------------------------------------------------------------------
+
+EDITS = st.sampled_from(["insert", "delete", "drag", "interpolation", "path", "timing", "fps"])
+
+
+@settings(
+    deadline=None, max_examples=25, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    edits=st.lists(
+        st.tuples(EDITS, st.floats(0.0, 1.0), st.floats(-2.0, 2.0)), min_size=1, max_size=8
+    )
+)
+def test_undoing_any_edit_sequence_gives_back_the_start_and_redo_the_end(qtbot, edits):
+    doc = Document(build_scene())
+    start = state(doc)
+    pushed = 0
+    for kind, where, amount in edits:
+        track = doc.track("ball", "x")
+        key = int(where * (len(track) - 1))
+        count = doc.undo_stack.count()
+        if kind == "insert":
+            doc.insert_key("ball", "x", 1.0 + 40.0 * where, amount)
+        elif kind == "delete" and len(track) > 1:
+            doc.delete_keys({("ball", "x"): [key]})
+        elif kind == "drag":
+            edit = doc.begin_edit("Move 1 key", "ball", "x")
+            for step in (0.25, 0.5, 1.0):
+                edit.apply(lambda t, s=step * amount, k=key: t.move_keys([k], 0.0, s))
+            edit.commit()
+        elif kind == "interpolation":
+            doc.set_interpolation({("ball", "x"): [key]}, "back-in-out" if amount > 0 else "linear")
+        elif kind == "path":
+            doc.move_path_point("drone", int(where * 3), [amount, 1.0, 0.0])
+        elif kind == "timing":
+            doc.set_timing("shuttle", EaseTiming("sine", 1.0, 10.0 + 30.0 * where))
+        elif kind == "fps":
+            doc.set_fps(24.0 + amount)
+        pushed += doc.undo_stack.count() - count
+    end = state(doc)
+    assert doc.undo_stack.count() == pushed
+    while doc.undo_stack.canUndo():
+        doc.undo()
+    assert state(doc) == start
+    assert not doc.modified
+    while doc.undo_stack.canRedo():
+        doc.redo()
+    assert state(doc) == end
+    doc.deleteLater()
+
+
+def test_moving_a_point_of_every_showcase_path_undoes_exactly(qtbot):
+    doc = Document(load_scene(SHOWCASE))
+    start = state(doc)
+    nodes = [*doc.scene.objects.values(), doc.scene.camera]
+    moved = [obj.name for obj in nodes if isinstance(obj.position, PathMotion)]
+    for name in moved:
+        path = doc.scene_object(name).position.path
+        points = path.points if hasattr(path, "points") else path.control_points
+        doc.move_path_point(name, 1, points[1] + 0.5)
+    assert doc.undo_stack.count() == len(moved) >= 5
+    end = state(doc)
+    for _ in moved:
+        doc.undo()
+    assert state(doc) == start
+    for _ in moved:
+        doc.redo()
+    assert state(doc) == end
+    doc.deleteLater()
