@@ -1,9 +1,14 @@
-"""The ``inbetweener`` command line: the headless commands ``validate``, ``info`` and ``bake``.
+"""The ``inbetweener`` command line: the editor, and the headless commands ``validate``, ``info``
+and ``bake``.
+
+``inbetweener [SCENE]`` opens the editor on SCENE, or with no argument on the built-in example;
+``inbetweener --screenshot PATH [SCENE] [--size WxH]`` renders the window offscreen to a PNG and
+exits. A first argument that is not a command's name is a scene file.
 
 Headless means no Qt: this module imports only the standard library and ``core`` (numpy and the
-``core`` modules lazily, inside the commands), so ``inbetweener --version`` starts in a few tens of
-milliseconds and every command runs on a machine without a display. With no command it prints its
-version and a pointer to ``--help`` (the editor arrives with a later issue).
+``core`` modules lazily, inside the commands; ``app.editor``, and with it Qt, only when the editor
+starts), so ``inbetweener --version`` starts in a few tens of milliseconds and every command runs
+on a machine without a display.
 
 Exit codes: 0 ok; 2 bad input (a bad scene file, a missing or unwritable file, bad arguments —
 argparse's own usage errors are 2 too); 1 an internal error (an unexpected exception: a short
@@ -33,16 +38,23 @@ __all__ = [
     "EXIT_INTERNAL",
     "EXIT_OK",
     "MAX_BAKE_FRAMES",
+    "MAX_WINDOW_SIZE",
     "InputError",
     "bake_columns",
     "bake_data",
     "bake_frames",
+    "build_editor_parser",
     "build_parser",
+    "describe_orientation",
+    "describe_path",
+    "describe_position",
     "describe_scene",
+    "describe_timing",
     "format_bake_csv",
     "format_bake_json",
     "main",
     "parse_frame_range",
+    "parse_window_size",
 ]
 
 EXIT_OK = 0
@@ -54,6 +66,11 @@ EXIT_BAD_INPUT = 2
 
 MAX_BAKE_FRAMES = 10_000_000
 """The most frames one bake may sample (a typo in --step should not exhaust memory)."""
+MAX_WINDOW_SIZE = 16384
+"""The widest and tallest window --size accepts (pixels)."""
+COMMANDS = ("validate", "info", "bake")
+"""The headless commands; any other first argument is a scene file for the editor."""
+_EDITOR_OPTIONS_WITH_VALUE = ("--screenshot", "--size")
 
 _GRID_TOLERANCE = 1e-9
 """B belongs to the grid A, A + S, … when (B − A) / S is within this of a whole number."""
@@ -114,8 +131,55 @@ def _step(text: str) -> float:
     return value
 
 
+def parse_window_size(text: str) -> tuple[int, int]:
+    """``WxH`` (e.g. 1280x800) as (W, H) in pixels, each 1 … MAX_WINDOW_SIZE. Raises
+    argparse.ArgumentTypeError with the reason."""
+    match = re.fullmatch(r"\s*(\d+)\s*[xX×]\s*(\d+)\s*", text)
+    if match is None:
+        raise argparse.ArgumentTypeError(
+            f"expected WIDTHxHEIGHT in pixels (e.g. 1280x800), got {text!r}"
+        )
+    width, height = int(match[1]), int(match[2])
+    if not (1 <= width <= MAX_WINDOW_SIZE and 1 <= height <= MAX_WINDOW_SIZE):
+        raise argparse.ArgumentTypeError(
+            f"expected a width and height from 1 to {MAX_WINDOW_SIZE} pixels, got {text!r}"
+        )
+    return width, height
+
+
+def _add_editor_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--screenshot",
+        metavar="PATH",
+        help="render the editor window offscreen to the PNG file PATH and exit",
+    )
+    parser.add_argument(
+        "--size",
+        type=parse_window_size,
+        metavar="WxH",
+        help="window size in pixels, e.g. 1280x800 (the screenshot's default)",
+    )
+
+
+def build_editor_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``inbetweener [SCENE] [--screenshot PATH] [--size WxH]``."""
+    parser = argparse.ArgumentParser(
+        prog="inbetweener",
+        description="Open the Inbetweener editor on SCENE (default: the built-in example).",
+        epilog="The headless commands: inbetweener {validate,info,bake} --help.",
+    )
+    parser.add_argument("--version", action="version", version=f"inbetweener {core.__version__}")
+    parser.add_argument("--debug", action="store_true", help="print the traceback of a crash")
+    parser.add_argument(
+        "scene", nargs="?", metavar="SCENE", help="a scene file (.json) to open in the editor"
+    )
+    _add_editor_options(parser)
+    return parser
+
+
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``inbetweener`` command."""
+    """The argument parser of the ``inbetweener`` command (its headless commands; its help
+    also shows how to start the editor, which ``build_editor_parser`` parses)."""
     debug = argparse.ArgumentParser(add_help=False)
     debug.add_argument(
         "--debug",
@@ -125,11 +189,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser = argparse.ArgumentParser(
         prog="inbetweener",
-        description="Inbetweener: a curve editor for animators, and its headless command line.",
+        usage="%(prog)s [-h] [--version] [SCENE] [--screenshot PATH] [--size WxH]\n"
+        "       %(prog)s COMMAND ...",
+        description="Inbetweener: a curve editor for animators, and its headless command line. "
+        "With no COMMAND it opens the editor on SCENE (a scene file, .json), or on the built-in "
+        "example when no SCENE is given.",
         epilog="Exit codes: 0 ok, 2 bad input (scene file, arguments), 1 internal error.",
     )
     parser.add_argument("--version", action="version", version=f"inbetweener {core.__version__}")
     parser.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+    _add_editor_options(parser)
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     validate = commands.add_parser(
@@ -251,7 +320,8 @@ def _table(rows: Sequence[Sequence[str]], indent: str = "  ") -> list[str]:
     ]
 
 
-def _describe_path(path: Any) -> str:
+def describe_path(path: Any) -> str:
+    """A path in a few words: its kind and point count ("catmull-rom, 9 points")."""
     from core.bezier import Bezier
     from core.cubic import PiecewiseCubic
 
@@ -267,7 +337,8 @@ def _describe_path(path: Any) -> str:
     return type(path).__name__
 
 
-def _describe_timing(timing: Any) -> str:
+def describe_timing(timing: Any) -> str:
+    """A path timing in a few words: its kind and frames ("sine cruise 1:240")."""
     from core.timing import EaseTiming, PairTiming, TrackTiming
 
     first, last = (float(f) for f in timing.frame_range)
@@ -285,7 +356,8 @@ def _describe_timing(timing: Any) -> str:
     return f"{type(timing).__name__} {frames}"
 
 
-def _describe_position(obj: Any) -> str:
+def describe_position(obj: Any) -> str:
+    """Where an object's position comes from: its path and timing, its x/y/z tracks, or origin."""
     from core.scene import POSITION_CHANNELS
 
     channels = [c for c in POSITION_CHANNELS if c in obj.tracks]
@@ -293,11 +365,12 @@ def _describe_position(obj: Any) -> str:
     if obj.position is None:
         return tracks or "origin"
     motion = obj.position
-    text = f"path ({_describe_path(motion.path)}), {_describe_timing(motion.timing)}"
+    text = f"path ({describe_path(motion.path)}), {describe_timing(motion.timing)}"
     return f"{text} + {tracks}" if tracks else text
 
 
-def _describe_orientation(mode: Any) -> str:
+def describe_orientation(mode: Any) -> str:
+    """An orientation mode in a few words ("look-at glider", "keys (6, slerp)")."""
     name = mode.mode
     details = ""
     target = getattr(mode, "target", None)
@@ -346,8 +419,8 @@ def describe_scene(scene: Scene, title: str | None = None) -> str:
                 [
                     name,
                     obj.parent or "-",
-                    _describe_position(obj),
-                    _describe_orientation(obj.orientation),
+                    describe_position(obj),
+                    describe_orientation(obj.orientation),
                     length,
                 ]
             )
@@ -573,19 +646,77 @@ def _negative_frames(argv: Sequence[str]) -> list[str]:
     return out
 
 
+def _positionals(argv: Sequence[str]) -> list[str]:
+    """The arguments before a command's own ones that are not options: where a command name
+    would be (options' values — ``--screenshot PATH``, ``--size WxH`` — are skipped)."""
+    found: list[str] = []
+    tokens = iter(argv)
+    for token in tokens:
+        if token == "--":
+            found.extend(tokens)
+            break
+        if token in _EDITOR_OPTIONS_WITH_VALUE:
+            next(tokens, None)
+        elif not token.startswith("-") or token == "-":
+            found.append(token)
+            if token in COMMANDS:
+                break
+    return found
+
+
+def _wants_editor(argv: Sequence[str]) -> bool:
+    """No command given: start the editor (help goes to the full parser, and two or more
+    positionals without a command are a mistyped command, reported as such)."""
+    positionals = _positionals(argv)
+    if positionals and positionals[0] in COMMANDS:
+        return False
+    if not positionals:
+        return not any(token in ("-h", "--help") for token in argv)
+    return len(positionals) == 1
+
+
+def _start_editor(scene: str | None, screenshot: str | None, size: tuple[int, int] | None) -> int:
+    """Import the editor (Qt) now, and run it."""
+    from app.editor import run_editor
+
+    return run_editor(scene, screenshot=screenshot, size=size)
+
+
+def _run_editor(argv: Sequence[str], err: TextIO) -> int:
+    args = build_editor_parser().parse_args(argv)
+    if args.scene is not None:
+        if not os.path.exists(args.scene):
+            print(_problem_line(args.scene, "", "no such file"), file=err)
+            return EXIT_BAD_INPUT
+        if os.path.isdir(args.scene):
+            print(_problem_line(args.scene, "", "is a folder, not a scene file"), file=err)
+            return EXIT_BAD_INPUT
+    try:
+        return _start_editor(args.scene, args.screenshot, args.size)
+    except KeyboardInterrupt:
+        return 130
+    except ImportError as error:
+        print(f"inbetweener: the editor cannot start: {error}", file=err)
+        print("(the headless commands validate, info and bake work without it)", file=err)
+        return EXIT_INTERNAL
+    except Exception as error:
+        _internal_error(error, args.debug, err)
+        return EXIT_INTERNAL
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the process exit code (argparse exits 2 on bad usage)."""
-    parser = build_parser()
-    args = parser.parse_args(_negative_frames(sys.argv[1:] if argv is None else argv))
+    arguments = list(sys.argv[1:] if argv is None else argv)
     out, err = sys.stdout, sys.stderr
-    if args.command is None:
-        print(f"inbetweener {core.__version__}", file=out)
-        print(
-            "The editor arrives with a later issue; the headless commands are validate, info "
-            "and bake (see inbetweener --help).",
-            file=out,
-        )
-        return EXIT_OK
+    if _wants_editor(arguments):
+        return _run_editor(arguments, err)
+    parser = build_parser()
+    args = parser.parse_args(_negative_frames(arguments))
+    if args.command is None:  # only --debug, say: nothing to do
+        parser.print_usage(err)
+        return EXIT_BAD_INPUT
+    if args.screenshot is not None or args.size is not None:
+        parser.error("--screenshot and --size start the editor: leave out the command")
     run: Callable[[argparse.Namespace, TextIO, TextIO], int] = args.run
     try:
         return run(args, out, err)

@@ -1,4 +1,5 @@
-"""The ``inbetweener`` command line: version, validate, info and bake, exit codes, no Qt."""
+"""The ``inbetweener`` command line: version, editor start-up, validate, info and bake, exit
+codes, no Qt."""
 
 import csv
 import io
@@ -93,20 +94,133 @@ def test_version_flag_prints_the_package_version(capsys):
     assert out.strip() == f"inbetweener {core.__version__}"
 
 
-def test_no_arguments_prints_the_version_and_points_to_help(capsys):
-    code, out, _ = _run([], capsys)
-    assert code == 0
-    first, *rest = out.splitlines()
-    assert first == f"inbetweener {core.__version__}"
-    assert "--help" in " ".join(rest)
-
-
 def test_help_names_the_program_and_its_commands(capsys):
     code, out, _ = _run(["--help"], capsys)
     assert code == 0
     assert "usage: inbetweener" in out
     for command in ("validate", "info", "bake"):
         assert command in out
+    for editor in ("SCENE", "--screenshot", "--size"):
+        assert editor in out
+
+
+# -- starting the editor (recorded, never started here: the real start-up is tested in -------
+# -- tests/app/test_main_window.py, in a subprocess) ------------------------------------------
+
+
+@pytest.fixture
+def editor_starts(monkeypatch):
+    """Replace the editor's start with a recorder: a list of (scene, screenshot, size)."""
+    calls = []
+
+    def start(scene, screenshot, size):
+        calls.append((scene, screenshot, size))
+        return 0
+
+    monkeypatch.setattr(cli, "_start_editor", start)
+    return calls
+
+
+def test_no_arguments_starts_the_editor_on_the_built_in_example(editor_starts, capsys):
+    code, out, err = _run([], capsys)
+    assert code == 0, err
+    assert editor_starts == [(None, None, None)]
+    assert out == ""
+
+
+def test_a_scene_argument_starts_the_editor_on_it(editor_starts, capsys):
+    code, _, err = _run([str(ACCELERATE)], capsys)
+    assert code == 0, err
+    assert editor_starts == [(str(ACCELERATE), None, None)]
+
+
+def test_a_scene_named_like_no_command_is_not_taken_for_one(editor_starts, tmp_path, capsys):
+    scene = _save(Scene(), tmp_path / "information.json")
+    code, _, err = _run([str(scene)], capsys)
+    assert code == 0, err
+    assert editor_starts == [(str(scene), None, None)]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--screenshot", "shot.png", "SCENE", "--size", "640x480"],
+        ["SCENE", "--size=640x480", "--screenshot=shot.png"],
+        ["--size", "640x480", "--screenshot", "shot.png", "--", "SCENE"],
+    ],
+    ids=["options-first", "equals", "double-dash"],
+)
+def test_screenshot_takes_a_path_a_scene_and_a_size(argv, editor_starts, capsys):
+    argv = [str(ACCELERATE) if a == "SCENE" else a for a in argv]
+    code, _, err = _run(argv, capsys)
+    assert code == 0, err
+    assert editor_starts == [(str(ACCELERATE), "shot.png", (640, 480))]
+
+
+def test_screenshot_without_a_scene_shows_the_example(editor_starts, capsys):
+    code, _, err = _run(["--screenshot", "shot.png"], capsys)
+    assert code == 0, err
+    assert editor_starts == [(None, "shot.png", None)]
+
+
+def test_the_editor_exit_code_is_the_command_s(monkeypatch, capsys):
+    monkeypatch.setattr(cli, "_start_editor", lambda *_: 7)
+    assert _run([], capsys)[0] == 7
+
+
+@pytest.mark.parametrize("size", ["640", "0x480", "640x", "axb", "99999x10", "-640x480"])
+def test_a_bad_window_size_exits_2_without_starting_the_editor(size, editor_starts, capsys):
+    code, _, err = _run(["--screenshot", "shot.png", f"--size={size}"], capsys)
+    assert code == 2
+    assert "--size" in err
+    assert editor_starts == []
+
+
+def test_a_missing_scene_exits_2_without_starting_the_editor(editor_starts, tmp_path, capsys):
+    missing = tmp_path / "nowhere.json"
+    code, out, err = _run([str(missing)], capsys)
+    assert code == 2
+    assert (out, err) == ("", f"{missing}: no such file\n")
+    assert editor_starts == []
+
+
+def test_a_folder_is_not_a_scene(editor_starts, tmp_path, capsys):
+    code, _, err = _run([str(tmp_path)], capsys)
+    assert code == 2
+    assert err.startswith(f"{tmp_path}: ")
+    assert editor_starts == []
+
+
+def test_screenshot_options_do_not_go_with_a_command(editor_starts, capsys):
+    code, _, err = _run(["--screenshot", "shot.png", "info", str(ACCELERATE)], capsys)
+    assert code == 2
+    assert "leave out the command" in err
+    assert editor_starts == []
+
+
+def test_a_crash_of_the_editor_asks_for_a_report(monkeypatch, capsys):
+    monkeypatch.setattr(cli, "_start_editor", _explode)
+    code, _, err = _run([], capsys)
+    assert code == 1
+    assert "internal error: RuntimeError: kaboom" in err
+    assert "please report" in err
+
+
+def test_an_editor_that_cannot_import_says_so_and_names_the_headless_commands(monkeypatch, capsys):
+    def missing(*_):
+        raise ImportError("libEGL.so.1: cannot open shared object file")
+
+    monkeypatch.setattr(cli, "_start_editor", missing)
+    code, _, err = _run([], capsys)
+    assert code == 1
+    assert "the editor cannot start: libEGL.so.1" in err
+    assert "validate, info and bake" in err
+
+
+def test_parse_window_size_reads_width_by_height():
+    assert cli.parse_window_size("1280x800") == (1280, 800)
+    assert cli.parse_window_size(" 64 X 48 ") == (64, 48)
+    assert cli.parse_window_size("16384×1") == (16384, 1)
 
 
 def test_unknown_option_fails_with_usage(capsys):
@@ -545,6 +659,12 @@ def test_headless_commands_import_no_qt(argv):
     result = _probe(argv)
     assert result.returncode == 0, result.stderr
     assert result.stdout
+    assert result.stderr.strip().splitlines()[-1] == "QT:"
+
+
+def test_a_missing_scene_for_the_editor_is_reported_without_importing_qt(tmp_path):
+    result = _probe([str(tmp_path / "nowhere.json")])
+    assert result.returncode == 2
     assert result.stderr.strip().splitlines()[-1] == "QT:"
 
 

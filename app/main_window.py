@@ -1,0 +1,678 @@
+"""The main window: every view in a dock, the menus (File, Edit, View), files and their errors.
+
+Docks can be moved, tabbed, floated, hidden and restored; the layout (and the window's geometry
+and the recent files) is kept with QSettings (organisation and application "Inbetweener", INI
+format in the user scope, so ``QSettings.setPath`` redirects it); View → Reset Layout puts the
+docks back. The views are imported lazily: a view whose module is missing (or fails to import)
+leaves an empty dock titled with its name, listed in ``MainWindow.missing_views``.
+
+Files: New / Open / Open Recent / Save / Save As with the standard shortcuts, and a ``.json``
+dropped on the window opens it. New, Open and closing ask before discarding changes. A file that
+fails to load shows its problems (one line each, as ``SceneFileError`` lists them) and leaves the
+document as it was; a failed save says why and leaves the document modified.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtGui import QAction, QGuiApplication, QKeySequence
+from PySide6.QtWidgets import (
+    QDockWidget,
+    QFileDialog,
+    QLabel,
+    QLayout,
+    QMainWindow,
+    QMessageBox,
+    QUndoView,
+    QWidget,
+)
+
+from app import theme
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Iterable
+
+    from PySide6.QtCore import QMimeData
+    from PySide6.QtGui import QCloseEvent, QDragEnterEvent, QDragMoveEvent, QDropEvent
+
+    from app.document import Document
+    from core.scene import Scene
+
+__all__ = [
+    "APPLICATION",
+    "EXAMPLE_SCENE",
+    "LAYOUT_VERSION",
+    "MAX_RECENT_FILES",
+    "ORGANIZATION",
+    "VIEWS",
+    "MainWindow",
+    "ViewSpec",
+    "editor_settings",
+    "problem_lines",
+]
+
+ORGANIZATION = "Inbetweener"
+"""QSettings organisation name."""
+APPLICATION = "Inbetweener"
+"""QSettings application name (and the name in the window title)."""
+LAYOUT_VERSION = 1
+"""Version of the saved dock layout: bump it when the docks change, so old layouts are ignored."""
+MAX_RECENT_FILES = 10
+"""How many files File → Open Recent lists."""
+EXAMPLE_SCENE = Path(__file__).resolve().parent.parent / "resources" / "examples" / "showcase.json"
+"""The built-in example (every feature): what the editor opens when given no scene."""
+_SCENE_FILTER = "Scene files (*.json);;All files (*)"
+_MAX_PROBLEM_LINES = 30
+
+
+@dataclass(frozen=True)
+class ViewSpec:
+    """A dockable view: its key (dock object name ``KEY_dock``), title, class and tooltip."""
+
+    key: str
+    title: str
+    module: str
+    class_name: str
+    tooltip: str
+
+
+VIEWS: tuple[ViewSpec, ...] = (
+    ViewSpec("outliner", "Outliner", "app.views.outliner", "Outliner", "Objects, paths, tracks"),
+    ViewSpec(
+        "graph_editor",
+        "Graph Editor",
+        "app.views.graph_editor",
+        "GraphEditor",
+        "Keys and tangents of the selected object's tracks",
+    ),
+    ViewSpec(
+        "path_view",
+        "Path View",
+        "app.views.path_view",
+        "PathView",
+        "The motion path with a tick at every frame",
+    ),
+    ViewSpec(
+        "ease_view",
+        "Ease Profile",
+        "app.views.ease_view",
+        "EaseView",
+        "Distance and speed over time along the path",
+    ),
+    ViewSpec("viewport", "Viewport", "app.views.viewport", "Viewport", "The scene in 3D, posed"),
+    ViewSpec(
+        "inspector",
+        "Inspector",
+        "app.views.inspector",
+        "Inspector",
+        "The selected object and key, as numbers",
+    ),
+    ViewSpec(
+        "timeline",
+        "Timeline",
+        "app.views.timeline",
+        "Timeline",
+        "Frame range, current frame and playback",
+    ),
+)
+"""The views, in the order of the View menu."""
+
+
+def editor_settings() -> QSettings:
+    """The editor's settings store (INI, user scope): layout, geometry, recent files."""
+    return QSettings(
+        QSettings.Format.IniFormat, QSettings.Scope.UserScope, ORGANIZATION, APPLICATION
+    )
+
+
+def _shortcut_text(shortcut: QKeySequence) -> str:
+    return shortcut.toString(QKeySequence.SequenceFormat.NativeText)
+
+
+def problem_lines(error: BaseException) -> list[str]:
+    """The lines to show for a failed load or save: one per SceneFileError problem, or the
+    OS reason."""
+    problems = getattr(error, "problems", None)
+    if problems:
+        return [f"{path}: {reason}" if path else reason for path, reason in problems]
+    if isinstance(error, OSError):
+        return [error.strerror or str(error)]
+    return str(error).splitlines() or [type(error).__name__]
+
+
+def _scene_files(mime: QMimeData) -> list[Path]:
+    """The local ``.json`` files among dragged URLs."""
+    if not mime.hasUrls():
+        return []
+    paths = [Path(url.toLocalFile()) for url in mime.urls() if url.isLocalFile()]
+    return [p for p in paths if p.suffix.lower() == ".json"]
+
+
+class MainWindow(QMainWindow):
+    """The editor's window over one Document: docks for every view, menus, file handling.
+
+    A document without a parent becomes the window's child (deleted with it).
+
+    ``persist_layout=False`` (screenshot mode) neither reads nor writes QSettings.
+    """
+
+    def __init__(
+        self, document: Document, parent: QWidget | None = None, *, persist_layout: bool = True
+    ) -> None:
+        super().__init__(parent)
+        self._document = document
+        if document.parent() is None:
+            # The window owns its document: both go together, and with them every connection a
+            # view made to the document (a lambda there would otherwise keep the view alive).
+            document.setParent(self)
+        self._settings = editor_settings() if persist_layout else None
+        self._untitled_name = "Untitled"
+        self._recent: list[str] = self._read_recent()
+        self.docks: dict[str, QDockWidget] = {}
+        """Dock of each view (and "history", the undo history), by key."""
+        self.views: dict[str, QWidget | None] = {}
+        """Each view's widget by key; None where the view is missing."""
+        self.missing_views: dict[str, str] = {}
+        """Key → why the view could not be made (an import error)."""
+
+        self.setObjectName("mainWindow")
+        self.setAcceptDrops(True)
+        self.setDockNestingEnabled(True)
+        self.setDockOptions(
+            QMainWindow.DockOption.AnimatedDocks
+            | QMainWindow.DockOption.AllowNestedDocks
+            | QMainWindow.DockOption.AllowTabbedDocks
+        )
+        # Every view is a dock: the central widget is an empty placeholder, kept hidden.
+        placeholder = QWidget(self)
+        placeholder.setObjectName("centralPlaceholder")
+        self.setCentralWidget(placeholder)
+        placeholder.hide()
+        if QGuiApplication.platformName() == "offscreen":
+            # The offscreen platform warns on every minimum-size hint of a top-level window;
+            # there is no user to resize it there, so no size constraint is needed.
+            self.layout().setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+
+        self._make_docks()
+        self._make_actions()
+        self._make_menus()
+        self.statusBar().setSizeGripEnabled(False)
+        self.resize(1280, 800)
+        self.reset_layout()
+        self._restore_layout()
+
+        document.pathChanged.connect(self._update_title)
+        document.modifiedChanged.connect(self._update_title)
+        document.sceneReplaced.connect(self._update_title)
+        self._update_title()
+
+    # -- the document ----------------------------------------------------------------------------
+
+    @property
+    def document(self) -> Document:
+        """The document this window shows and edits."""
+        return self._document
+
+    @property
+    def display_name(self) -> str:
+        """The document's name in the title: its file name, or "Untitled" / the example's."""
+        path = self._document.file_path
+        return Path(path).name if path is not None else self._untitled_name
+
+    def _update_title(self, *_: Any) -> None:
+        self.setWindowTitle(f"{self.display_name}[*] — {APPLICATION}")
+        self.setWindowModified(bool(self._document.modified))
+
+    # -- docks -----------------------------------------------------------------------------------
+
+    def _make_view(self, spec: ViewSpec) -> QWidget | None:
+        try:
+            module = importlib.import_module(spec.module)
+            cls = getattr(module, spec.class_name)
+        except (ImportError, AttributeError) as error:
+            self.missing_views[spec.key] = f"{type(error).__name__}: {error}"
+            return None
+        widget: QWidget = cls(self._document, None)
+        return widget
+
+    def _make_docks(self) -> None:
+        for spec in VIEWS:
+            view = self._make_view(spec)
+            self.views[spec.key] = view
+            if view is None:
+                view = QLabel(f"{spec.title} is not available.")
+                view.setAlignment(Qt.AlignmentFlag.AlignCenter)
+                view.setStyleSheet(f"color: {theme.TEXT_DIM};")
+                view.setToolTip(self.missing_views[spec.key])
+            self._add_dock(spec.key, spec.title, view, spec.tooltip)
+        history = QUndoView(self._document.undo_stack)
+        history.setEmptyLabel("<original>")
+        history.setObjectName("undoHistory")
+        self._add_dock("history", "Undo History", history, "Every edit, in order: click to go back")
+
+    def _add_dock(self, key: str, title: str, widget: QWidget, tooltip: str) -> None:
+        dock = QDockWidget(title, self)
+        dock.setObjectName(f"{key}_dock")
+        dock.setWidget(widget)
+        dock.toggleViewAction().setToolTip(f"Show or hide the {title.lower()}: {tooltip.lower()}")
+        self.docks[key] = dock
+
+    def reset_layout(self) -> None:
+        """Put every dock back where it starts: the outliner over the inspector (the undo history
+        tabbed with it) down the left; on the right the graph editor beside the viewport over
+        the path view, and under them the ease profile over the timeline, which share their
+        width and so their frame axis."""
+        docks = self.docks
+        for dock in docks.values():
+            dock.setFloating(False)
+            self.removeDockWidget(dock)
+        across, down = Qt.Orientation.Horizontal, Qt.Orientation.Vertical
+        self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, docks["outliner"])
+        self.splitDockWidget(docks["outliner"], docks["graph_editor"], across)
+        self.splitDockWidget(docks["outliner"], docks["inspector"], down)
+        self.splitDockWidget(docks["graph_editor"], docks["ease_view"], down)
+        self.splitDockWidget(docks["ease_view"], docks["timeline"], down)
+        self.splitDockWidget(docks["graph_editor"], docks["viewport"], across)
+        self.splitDockWidget(docks["viewport"], docks["path_view"], down)
+        self.tabifyDockWidget(docks["inspector"], docks["history"])
+        for dock in docks.values():
+            dock.show()
+        docks["inspector"].raise_()
+        self._size_docks()
+
+    def _size_docks(self) -> None:
+        width, height = max(self.width(), 900), max(self.height(), 600)
+        docks = self.docks
+
+        def least(*keys: str) -> int:
+            return max(docks[k].minimumSizeHint().width() for k in keys)
+
+        side = max(240, round(0.2 * width), least("outliner", "inspector"))
+        right = max(round(0.4 * (width - side)), least("viewport", "path_view"))
+        self.resizeDocks(
+            [docks["outliner"], docks["graph_editor"]],
+            [side, width - side],
+            Qt.Orientation.Horizontal,
+        )
+        self.resizeDocks(
+            [docks["graph_editor"], docks["viewport"]],
+            [width - side - right, right],
+            Qt.Orientation.Horizontal,
+        )
+        body = height - 50  # menu and status bars
+        self.resizeDocks(
+            [docks["outliner"], docks["inspector"]],
+            [round(0.36 * body), round(0.64 * body)],
+            Qt.Orientation.Vertical,
+        )
+        timeline = docks["timeline"]
+        timeline_height = max(timeline.minimumSizeHint().height(), 60)
+        ease_height = round(0.28 * body)
+        top = body - ease_height - timeline_height
+        self.resizeDocks(
+            [docks["graph_editor"], docks["ease_view"], timeline],
+            [top, ease_height, timeline_height],
+            Qt.Orientation.Vertical,
+        )
+        self.resizeDocks(
+            [docks["viewport"], docks["path_view"]],
+            [round(0.5 * top), round(0.5 * top)],
+            Qt.Orientation.Vertical,
+        )
+
+    def _restore_layout(self) -> None:
+        if self._settings is None:
+            return
+        geometry = self._settings.value("window/geometry")
+        if geometry is not None:
+            self.restoreGeometry(geometry)
+        state = self._settings.value("window/state")
+        if state is not None:
+            self.restoreState(state, LAYOUT_VERSION)
+
+    def _save_layout(self) -> None:
+        if self._settings is None:
+            return
+        self._settings.setValue("window/geometry", self.saveGeometry())
+        self._settings.setValue("window/state", self.saveState(LAYOUT_VERSION))
+        self._settings.sync()
+
+    def showEvent(self, event: Any) -> None:
+        """On first show without a saved layout, size the docks for the window's real size."""
+        super().showEvent(event)
+        if not getattr(self, "_shown_once", False):
+            self._shown_once = True
+            if self._settings is None or self._settings.value("window/state") is None:
+                # A child timer, so nothing outlives the window if it closes at once.
+                timer = QTimer(self)
+                timer.setSingleShot(True)
+                timer.timeout.connect(self._size_docks)
+                timer.timeout.connect(timer.deleteLater)
+                timer.start(0)
+
+    # -- actions and menus -----------------------------------------------------------------------
+
+    def _action(
+        self,
+        text: str,
+        slot: Callable[[], Any],
+        tip: str,
+        shortcut: QKeySequence.StandardKey | str | None = None,
+    ) -> QAction:
+        action = QAction(text, self)
+        if shortcut is not None:
+            action.setShortcut(QKeySequence(shortcut))
+        self._set_tip(action, tip)
+        action.triggered.connect(lambda _checked=False: slot())
+        return action
+
+    @staticmethod
+    def _set_tip(action: QAction, tip: str) -> None:
+        keys = action.shortcut()
+        action.setToolTip(f"{tip} ({_shortcut_text(keys)})" if not keys.isEmpty() else tip)
+        action.setStatusTip(tip)
+
+    def _make_actions(self) -> None:
+        keys = QKeySequence.StandardKey
+        self.new_action = self._action("&New", self.new_document, "Start a new scene", keys.New)
+        self.open_action = self._action("&Open…", self.open_dialog, "Open a scene file", keys.Open)
+        self.save_action = self._action("&Save", self.save, "Save the scene", keys.Save)
+        self.save_as_action = self._action(
+            "Save &As…", self.save_as, "Save the scene to another file", keys.SaveAs
+        )
+        if self.save_as_action.shortcut().isEmpty():  # some platforms have no Save As key
+            self.save_as_action.setShortcut(QKeySequence("Ctrl+Shift+S"))
+            self._set_tip(self.save_as_action, "Save the scene to another file")
+        self.example_action = self._action(
+            "Open &Example", self.open_example, "Open the built-in example scene"
+        )
+        self.quit_action = self._action("&Quit", self.close, "Close the window", keys.Quit)
+        if self.quit_action.shortcut().isEmpty():
+            self.quit_action.setShortcut(QKeySequence("Ctrl+Q"))
+            self._set_tip(self.quit_action, "Close the window")
+        stack = self._document.undo_stack
+        self.undo_action = stack.createUndoAction(self, "&Undo")
+        self.undo_action.setShortcut(QKeySequence(keys.Undo))
+        self._set_tip(self.undo_action, "Undo the last edit")
+        self.redo_action = stack.createRedoAction(self, "&Redo")
+        self.redo_action.setShortcut(QKeySequence(keys.Redo))
+        self._set_tip(self.redo_action, "Redo the edit just undone")
+        self.reset_layout_action = self._action(
+            "&Reset Layout", self.reset_layout, "Put every panel back where it starts"
+        )
+        # The stack's actions keep their text ("Undo Move 3 keys") and enabled state, but go
+        # through the Document, which cancels a drag in progress before undoing.
+        for action, run in (
+            (self.undo_action, self._document.undo),
+            (self.redo_action, self._document.redo),
+        ):
+            action.triggered.disconnect()
+            action.triggered.connect(lambda _checked=False, run=run: run())
+            action.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
+            self.addAction(action)
+
+    def _make_menus(self) -> None:
+        bar = self.menuBar()
+        file_menu = bar.addMenu("&File")
+        file_menu.setToolTipsVisible(True)
+        file_menu.addAction(self.new_action)
+        file_menu.addAction(self.open_action)
+        self.recent_menu = file_menu.addMenu("Open &Recent")
+        self.recent_menu.setToolTipsVisible(True)
+        self.recent_menu.aboutToShow.connect(self._fill_recent_menu)
+        self._fill_recent_menu()
+        file_menu.addAction(self.example_action)
+        file_menu.addSeparator()
+        file_menu.addAction(self.save_action)
+        file_menu.addAction(self.save_as_action)
+        file_menu.addSeparator()
+        file_menu.addAction(self.quit_action)
+
+        edit_menu = bar.addMenu("&Edit")
+        edit_menu.setToolTipsVisible(True)
+        edit_menu.addAction(self.undo_action)
+        edit_menu.addAction(self.redo_action)
+
+        view_menu = bar.addMenu("&View")
+        view_menu.setToolTipsVisible(True)
+        for key in [spec.key for spec in VIEWS] + ["history"]:
+            view_menu.addAction(self.docks[key].toggleViewAction())
+        view_menu.addSeparator()
+        view_menu.addAction(self.reset_layout_action)
+        self.view_menu = view_menu
+
+    # -- recent files ----------------------------------------------------------------------------
+
+    def _read_recent(self) -> list[str]:
+        if self._settings is None:
+            return []
+        value = self._settings.value("recentFiles", [])
+        if isinstance(value, str):
+            value = [value]
+        return [str(v) for v in (value or [])][:MAX_RECENT_FILES]
+
+    @property
+    def recent_files(self) -> list[str]:
+        """Recently opened or saved files, newest first."""
+        return list(self._recent)
+
+    def _remember(self, path: str | Path) -> None:
+        text = str(Path(path).resolve())
+        self._recent = [text, *(p for p in self._recent if p != text)][:MAX_RECENT_FILES]
+        if self._settings is not None:
+            self._settings.setValue("recentFiles", self._recent)
+
+    def _forget(self, path: str) -> None:
+        self._recent = [p for p in self._recent if p != path]
+        if self._settings is not None:
+            self._settings.setValue("recentFiles", self._recent)
+
+    def _fill_recent_menu(self) -> None:
+        menu = self.recent_menu
+        menu.clear()
+        for number, path in enumerate(self._recent, start=1):
+            label = f"&{number} {Path(path).name}" if number < 10 else Path(path).name
+            action = menu.addAction(label)
+            action.setToolTip(path)
+            action.triggered.connect(lambda _checked=False, p=path: self._open_recent(p))
+        if not self._recent:
+            menu.addAction("(no recent files)").setEnabled(False)
+        menu.addSeparator()
+        clear = menu.addAction("&Clear Menu")
+        clear.setEnabled(bool(self._recent))
+        clear.triggered.connect(self._clear_recent)
+
+    def _clear_recent(self) -> None:
+        self._recent = []
+        if self._settings is not None:
+            self._settings.setValue("recentFiles", [])
+
+    def _open_recent(self, path: str) -> None:
+        if not self.open_path(path) and not Path(path).exists():
+            self._forget(path)
+
+    # -- files -----------------------------------------------------------------------------------
+
+    def confirm_discard(self, doing: str) -> bool:
+        """True when the document may be replaced or closed: unmodified, or the user saved it or
+        chose to discard the changes (``doing`` ends the question: "closing", …)."""
+        if not self._document.modified:
+            return True
+        buttons = QMessageBox.StandardButton
+        answer = QMessageBox.question(
+            self,
+            "Unsaved changes",
+            f"“{self.display_name}” has changes that are not saved.\nSave them before {doing}?",
+            buttons.Save | buttons.Discard | buttons.Cancel,
+            buttons.Save,
+        )
+        if answer == buttons.Save:
+            return self.save()
+        return answer == buttons.Discard
+
+    def _error(self, title: str, lead: str, lines: Iterable[str]) -> None:
+        lines = list(lines)
+        if len(lines) > _MAX_PROBLEM_LINES:
+            more = len(lines) - _MAX_PROBLEM_LINES
+            lines = [*lines[:_MAX_PROBLEM_LINES], f"… and {more} more"]
+        QMessageBox.critical(self, title, lead + "\n\n" + "\n".join(lines))
+
+    def _select_first_object(self) -> None:
+        document = self._document
+        if document.selected_object is None:
+            names = list(document.scene.objects)
+            if names:
+                document.set_selected_object(names[0])
+
+    def show_open_error(self, path: str | Path, error: BaseException) -> None:
+        """The dialog for a scene that could not be opened: one line per problem."""
+        self._error(
+            "Cannot open scene",
+            f"“{Path(path).name}” could not be opened:",
+            problem_lines(error),
+        )
+
+    def load(self, path: str | Path) -> None:
+        """Open the scene file at ``path`` without asking; a failure raises (OSError,
+        ValueError — SceneFileError lists every problem) and leaves the document as it was."""
+        self._document.open_file(Path(path))
+        self._untitled_name = "Untitled"
+        self._remember(path)
+        self._select_first_object()
+        self._update_title()
+        self.statusBar().showMessage(f"Opened {path}", 5000)
+
+    def open_path(self, path: str | Path, *, ask: bool = True) -> bool:
+        """Open the scene file at ``path`` (asking first about unsaved changes when ``ask``);
+        on failure show why and leave the document as it was. True when opened."""
+        if ask and not self.confirm_discard("opening another file"):
+            return False
+        try:
+            self.load(path)
+        except (OSError, ValueError) as error:
+            self.show_open_error(path, error)
+            return False
+        return True
+
+    def open_dialog(self) -> bool:
+        """File → Open: pick a scene file and open it."""
+        if not self.confirm_discard("opening another file"):
+            return False
+        path, _ = QFileDialog.getOpenFileName(
+            self, "Open scene", self._start_folder(), _SCENE_FILTER
+        )
+        return bool(path) and self.open_path(path, ask=False)
+
+    def new_document(self) -> bool:
+        """File → New: an empty scene (after asking about unsaved changes)."""
+        if not self.confirm_discard("starting a new scene"):
+            return False
+        self._untitled_name = "Untitled"
+        self._document.new_scene()
+        self._update_title()
+        return True
+
+    def load_example(self) -> None:
+        """The built-in example as a new, untitled scene (saving it asks for a file); a failure
+        raises like ``load``."""
+        from core.scene_io import load_scene
+
+        scene: Scene = load_scene(EXAMPLE_SCENE)
+        self._untitled_name = f"{EXAMPLE_SCENE.stem} (example)"
+        self._document.new_scene(scene)
+        self._select_first_object()
+        self._update_title()
+
+    def open_example(self, *, ask: bool = True) -> bool:
+        """File → Open Example: ``load_example`` after asking about unsaved changes."""
+        if ask and not self.confirm_discard("opening the example"):
+            return False
+        try:
+            self.load_example()
+        except (OSError, ValueError) as error:
+            self.show_open_error(EXAMPLE_SCENE, error)
+            return False
+        return True
+
+    def _start_folder(self) -> str:
+        path = self._document.file_path
+        if path is not None:
+            return str(Path(path).parent)
+        if self._recent:
+            return str(Path(self._recent[0]).parent)
+        return str(Path.home())
+
+    def save(self) -> bool:
+        """File → Save: to the document's file, or ask for one. True when saved."""
+        path = self._document.file_path
+        if path is None:
+            return self.save_as()
+        return self.save_to(path)
+
+    def save_as(self) -> bool:
+        """File → Save As: ask for a file (``.json`` added when missing) and save to it."""
+        stem = EXAMPLE_SCENE.stem if self._untitled_name.endswith("(example)") else "untitled"
+        suggested = str(Path(self._start_folder()) / f"{stem}.json")
+        if self._document.file_path is not None:
+            suggested = str(self._document.file_path)
+        path, _ = QFileDialog.getSaveFileName(self, "Save scene as", suggested, _SCENE_FILTER)
+        if not path:
+            return False
+        target = Path(path)
+        if not target.suffix:
+            target = target.with_suffix(".json")
+        return self.save_to(target)
+
+    def save_to(self, path: str | Path) -> bool:
+        """Save to ``path``; a failure shows why and leaves the document modified."""
+        try:
+            self._document.save_file(Path(path))
+        except (OSError, ValueError) as error:
+            self._error(
+                "Cannot save scene",
+                f"The scene could not be saved to “{path}”:",
+                problem_lines(error),
+            )
+            return False
+        self._remember(path)
+        self._update_title()
+        self.statusBar().showMessage(f"Saved {path}", 5000)
+        return True
+
+    # -- window events ---------------------------------------------------------------------------
+
+    def closeEvent(self, event: QCloseEvent) -> None:
+        """Ask about unsaved changes; keep the layout for next time."""
+        if not self.confirm_discard("closing"):
+            event.ignore()
+            return
+        self._save_layout()
+        event.accept()
+
+    def dragEnterEvent(self, event: QDragEnterEvent) -> None:
+        """Accept a dragged scene file (.json)."""
+        if _scene_files(event.mimeData()):
+            event.acceptProposedAction()
+        else:
+            event.ignore()
+
+    def dragMoveEvent(self, event: QDragMoveEvent) -> None:
+        """Keep accepting a dragged scene file while it moves over the window."""
+        if _scene_files(event.mimeData()):
+            event.acceptProposedAction()
+        else:
+            event.ignore()
+
+    def dropEvent(self, event: QDropEvent) -> None:
+        """Open a dropped scene file (the first .json of the drop)."""
+        files = _scene_files(event.mimeData())
+        if not files:
+            event.ignore()
+            return
+        event.acceptProposedAction()
+        self.open_path(files[0])

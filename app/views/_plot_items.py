@@ -1,0 +1,156 @@
+"""pyqtgraph pieces shared by the path view and the ease view: themed plots, draggable items.
+
+Drags report a phase ("start", "move", "finish") with the pointer position in data coordinates
+and the keyboard modifiers; the views turn that into one live edit of the Document per drag.
+"""
+
+from __future__ import annotations
+
+import weakref
+from collections.abc import Callable
+from typing import Any
+
+import pyqtgraph as pg
+from PySide6.QtCore import QPointF, Qt
+
+from app import theme
+
+DragCallback = Callable[[str, int, QPointF, QPointF, Qt.KeyboardModifier], None]
+"""(phase, index, press position, current position, modifiers); positions in data coordinates."""
+ClickCallback = Callable[[int, Qt.KeyboardModifier], None]
+LineCallback = Callable[[str, str, float, float, Qt.KeyboardModifier], None]
+"""(phase, line name, value at press, pointer value, modifiers)."""
+
+
+def _weak(callback: Callable[..., Any]) -> Callable[..., Any]:
+    """A callable that holds a bound method weakly (no item → view reference cycle: such cycles
+    between shiboken wrappers, collected in arbitrary order, crashed the collector here)."""
+    if not hasattr(callback, "__self__"):
+        return callback
+    method = weakref.WeakMethod(callback)
+
+    def call(*args: Any) -> Any:
+        target = method()
+        return None if target is None else target(*args)
+
+    return call
+
+
+def style_plot(plot: pg.PlotItem) -> None:
+    """Dark-theme axes (text colour, grid colour ticks), a faint grid and no context menu."""
+    for name in ("left", "bottom", "right", "top"):
+        axis = plot.getAxis(name)
+        axis.setPen(pg.mkPen(theme.GRID, width=1))
+        axis.setTextPen(pg.mkPen(theme.TEXT_DIM))
+    plot.showGrid(x=True, y=True, alpha=0.18)
+    plot.setMenuEnabled(False)
+    plot.hideButtons()
+
+
+def cosmetic_pen(colour: str, width: float = 1.0, style: Qt.PenStyle | None = None) -> object:
+    """A cosmetic pen (width in pixels whatever the zoom): 1 px for long curves (design.md §6)."""
+    pen = pg.mkPen(colour, width=width)
+    pen.setCosmetic(True)
+    if style is not None:
+        pen.setStyle(style)
+    return pen
+
+
+class DragPoints(pg.ScatterPlotItem):
+    """Scatter points that report drags and clicks on a point by its index.
+
+    A press on empty space is ignored, so the view box pans or zooms as usual.
+    """
+
+    def __init__(self, on_drag: DragCallback, on_click: ClickCallback, **options: object) -> None:
+        super().__init__(**options)
+        self._on_drag = _weak(on_drag)
+        self._on_click = _weak(on_click)
+        self._dragging: int | None = None
+
+    def index_at(self, pos: QPointF) -> int | None:
+        """The index of the topmost point under pos (data coordinates), or None."""
+        spots = self.pointsAt(pos)
+        if len(spots) == 0:
+            return None
+        return int(spots[0].index())
+
+    def mouseDragEvent(self, ev: object) -> None:
+        """Start a drag on a point; forward moves and the release to the callback."""
+        if ev.button() != Qt.MouseButton.LeftButton:
+            ev.ignore()
+            return
+        if ev.isStart():
+            self._dragging = self.index_at(ev.buttonDownPos())
+            if self._dragging is None:
+                ev.ignore()
+                return
+            phase = "start"
+        elif self._dragging is None:
+            ev.ignore()
+            return
+        else:
+            phase = "finish" if ev.isFinish() else "move"
+        ev.accept()
+        index = self._dragging
+        if phase == "finish":
+            self._dragging = None
+        self._on_drag(phase, index, ev.buttonDownPos(), ev.pos(), ev.modifiers())
+
+    def mouseClickEvent(self, ev: object) -> None:
+        """A left click on a point selects it (the callback decides)."""
+        index = self.index_at(ev.pos()) if ev.button() == Qt.MouseButton.LeftButton else None
+        if index is None:
+            ev.ignore()
+            return
+        ev.accept()
+        self._on_click(index, ev.modifiers())
+
+
+class DragLine(pg.InfiniteLine):
+    """A vertical line the user drags along x; reports (phase, name, press value, value)."""
+
+    def __init__(self, name: str, on_drag: LineCallback, colour: str, label: str = "") -> None:
+        pen = cosmetic_pen(colour, 1.0)
+        hover = cosmetic_pen(theme.SELECTION, 2.0)
+        super().__init__(angle=90, movable=True, pen=pen, hoverPen=hover)
+        self.name = name
+        self._on_drag = _weak(on_drag)
+        self._press_value = 0.0
+        self._press_x = 0.0
+        self._dragging = False
+        self.label = pg.InfLineLabel(
+            self, text=label, position=0.92, anchors=[(0, 0), (0, 0)], color=colour
+        )
+        self.label.setPosition(0.92)
+        self.setCursor(Qt.CursorShape.SizeHorCursor)
+
+    def mouseDragEvent(self, ev: object) -> None:
+        """Drag along x: the callback gets the pointer's x offset added to the press value."""
+        if not self.movable or ev.button() != Qt.MouseButton.LeftButton:
+            ev.ignore()
+            return
+        ev.accept()
+        if ev.isStart():
+            self._dragging = True
+            self._press_value = float(self.value())
+            self._press_x = float(self.mapToParent(ev.buttonDownPos()).x())
+            phase = "start"
+        elif not self._dragging:
+            return
+        else:
+            phase = "finish" if ev.isFinish() else "move"
+        if phase == "finish":
+            self._dragging = False
+        x = float(self.mapToParent(ev.pos()).x())
+        self._on_drag(
+            phase,
+            self.name,
+            self._press_value,
+            self._press_value + x - self._press_x,
+            ev.modifiers(),
+        )
+
+    def mouseClickEvent(self, ev: object) -> None:
+        """Clicks do nothing special (no right-click reset: Esc cancels a drag)."""
+        ev.ignore()

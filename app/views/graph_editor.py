@@ -1,0 +1,938 @@
+"""The graph editor: the selected object's tracks as curves of value over frame, edited by mouse.
+
+Frames run along x and values along y. A channel list beside the plot shows the selected object's
+tracks with visibility and lock toggles. Every edit goes through the Document: drags are live
+edits (``Document.begin_edit``) that apply the total offset since the press on each move, commit
+on release as one undo step and restore the pre-drag state on Esc; the other gestures call the
+Document's one-shot edits. The editor keeps view state only: which channels are hidden or locked,
+the zoom, the key clipboard.
+
+Mouse (Blender's graph editor): left-click a key selects it (Shift adds, Ctrl toggles), a drag on a
+key moves the selected keys (snapped to whole frames, Ctrl frees, Shift locks to the axis the drag
+starts along), a drag on a selected key's handle moves it, a drag on empty space box-selects, a
+double-click on a curve inserts a key there; wheel zooms, middle or right drag pans; the
+current-frame line can be dragged to scrub. Keys: I insert at the current frame, Delete, T
+interpolation, V tangent mode, Home frame all, F frame selection, Ctrl+C/Ctrl+V copy and paste at
+the current frame, Esc cancels a drag.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QObject, QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QAction, QBrush, QColor, QCursor, QIcon, QKeySequence, QPixmap
+from PySide6.QtWidgets import (
+    QGraphicsRectItem,
+    QHBoxLayout,
+    QHeaderView,
+    QLayout,
+    QMenu,
+    QSplitter,
+    QTreeWidget,
+    QTreeWidgetItem,
+    QWidget,
+)
+
+from app.document import interpolation_label, key_count_text, tangent_label
+from app.theme import ACCENT, BACKGROUND, GRID, PANEL, SELECTION, TEXT, TEXT_DIM
+from app.views.graph_items import (
+    HIT_RADIUS,
+    TrackItem,
+    channel_colours,
+    curve_bounds,
+    interpolation_icon,
+    map_points,
+)
+from core.track import INTERPOLATIONS, TANGENT_MODES
+
+__all__ = ["GraphEditor"]
+
+Selection = dict[tuple[str, str], frozenset[int]]
+_DRAG_LOCK_PIXELS = 4.0  # Shift-drag: the axis is chosen once the mouse has moved this far
+_CURVE_PICK_PIXELS = 8.0  # a double-click this close (vertically) to a curve inserts on it
+_PRESET_FAMILIES = (
+    "sine",
+    "quad",
+    "cubic",
+    "quart",
+    "quint",
+    "expo",
+    "circ",
+    "back",
+    "bounce",
+    "elastic",
+)
+
+
+@dataclass
+class _Drag:
+    """One left-button drag in progress: what it moves and how it started."""
+
+    kind: str  # "keys", "handle" or "box"
+    press_view: QPointF
+    press_scene: QPointF
+    edit: object | None = None
+    before: Selection = field(default_factory=dict)
+    anchor: tuple[str, int] | None = None  # the grabbed key (channel, index)
+    handle: tuple[str, int, str] | None = None  # (channel, key index, side)
+    handle_start: tuple[float, float] = (0.0, 0.0)
+    axis: str | None = None  # Shift lock: "x" or "y" once chosen
+    anchor_frame: float = 0.0  # the grabbed key's frame at the press (snapping keeps it whole)
+    selection: Selection = field(default_factory=dict)  # the keys a key drag moves
+    modifiers: object = None  # at the press (box select: replace, Shift adds, Ctrl toggles)
+    changed: bool = False
+
+
+class _GraphViewBox(pg.ViewBox):
+    """A ViewBox whose left-button gestures belong to the editor; middle and right drag pan."""
+
+    def __init__(self, editor: GraphEditor) -> None:
+        super().__init__(enableMenu=False)
+        self._editor = editor
+
+    def mouseClickEvent(self, ev) -> None:
+        if ev.button() == Qt.MouseButton.LeftButton:
+            ev.accept()
+            self._editor._click(ev)
+        else:
+            ev.accept()
+
+    def mouseDragEvent(self, ev, axis=None) -> None:
+        if ev.button() == Qt.MouseButton.LeftButton:
+            ev.accept()
+            self._editor._drag_event(ev)
+            return
+        ev.accept()
+        delta = ev.pos() - ev.lastPos()
+        inverse = self.childGroup.transform().inverted()[0]
+        shift = inverse.map(-delta) - inverse.map(QPointF(0.0, 0.0))
+        self._resetTarget()
+        self.translateBy(x=shift.x(), y=shift.y())
+        self.sigRangeChangedManually.emit(self.state["mouseEnabled"])
+
+
+class _FrameLine(pg.InfiniteLine):
+    """The current-frame line: dragging it scrubs, unless a key or handle is under the mouse."""
+
+    def __init__(self, editor: GraphEditor) -> None:
+        pen = pg.mkPen(ACCENT, width=1)
+        super().__init__(pos=0.0, angle=90, movable=True, pen=pen, hoverPen=pg.mkPen("#8fb8ff"))
+        self._editor = editor
+        self.setZValue(5)
+        self.setToolTip("Current frame: drag to scrub")
+        self.label = pg.InfLineLabel(
+            self, text="{value:.0f}", position=0.97, color=ACCENT, anchors=[(0, 0.5), (0, 0.5)]
+        )
+
+    def hoverEvent(self, ev) -> None:
+        if not ev.isExit() and self._editor._hit(ev.scenePos()) is not None:
+            self.setMouseHover(False)
+            return
+        super().hoverEvent(ev)
+
+    def mouseDragEvent(self, ev) -> None:
+        if ev.isStart() and self._editor._hit(ev.buttonDownScenePos()) is not None:
+            ev.ignore()
+            return
+        super().mouseDragEvent(ev)
+
+
+class GraphEditor(QWidget):
+    """Curves of the selected object's tracks over frames, with key and handle editing."""
+
+    channelsChanged = Signal()
+    """The channel list was rebuilt (another object selected, tracks added or removed)."""
+
+    def __init__(self, document, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self._object: str | None = None
+        self._items: dict[str, TrackItem] = {}
+        self._hidden: set[tuple[str, str]] = set()
+        self._locked: set[tuple[str, str]] = set()
+        self._drag: _Drag | None = None
+        self._clipboard: dict[str, tuple[object, float]] = {}
+        self._filling = False
+
+        self.channel_list = QTreeWidget(self)
+        self.channel_list.setColumnCount(3)
+        self.channel_list.setHeaderLabels(["Channel", "Show", "Lock"])
+        self.channel_list.setRootIsDecorated(False)
+        self.channel_list.setSelectionMode(QTreeWidget.SelectionMode.ExtendedSelection)
+        header = self.channel_list.header()
+        header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
+        header.setSectionResizeMode(1, QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(2, QHeaderView.ResizeMode.ResizeToContents)
+        header.setStretchLastSection(False)
+        self.channel_list.setToolTip(
+            "Tracks of the selected object: Show hides a curve, Lock protects it from edits.\n"
+            "Double-click a channel to select all its keys."
+        )
+        self.channel_list.itemChanged.connect(self._channel_toggled)
+        self.channel_list.itemDoubleClicked.connect(self._channel_double_clicked)
+
+        self.view_box = _GraphViewBox(self)
+        self.plot = pg.PlotWidget(viewBox=self.view_box, background=BACKGROUND)
+        self.plot_item = self.plot.getPlotItem()
+        self.plot_item.setMenuEnabled(False)
+        self.plot_item.hideButtons()
+        self.plot_item.showGrid(x=True, y=True, alpha=0.18)
+        for name in ("bottom", "left"):
+            axis = self.plot_item.getAxis(name)
+            axis.setPen(pg.mkPen(GRID))
+            axis.setTextPen(pg.mkPen(TEXT_DIM))
+        self.plot_item.setLabel("bottom", "frame", color=TEXT_DIM)
+        self.view_box.disableAutoRange()
+        self.view_box.sigResized.connect(self._view_resized)
+        self.view_box.setRange(xRange=(0.0, 100.0), yRange=(-1.0, 1.0), padding=0.0)
+        self.plot.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.plot.installEventFilter(self)
+        self.plot.viewport().installEventFilter(self)
+
+        self.frame_line = _FrameLine(self)
+        self.frame_line.sigDragged.connect(self._frame_line_dragged)
+        self.view_box.addItem(self.frame_line, ignoreBounds=True)
+        self._box = QGraphicsRectItem()
+        self._box.setPen(pg.mkPen(SELECTION, width=1, style=Qt.PenStyle.DashLine))
+        box_fill = QColor(SELECTION)
+        box_fill.setAlpha(30)
+        self._box.setBrush(QBrush(box_fill))
+        self._box.setZValue(1e9)
+        self._box.hide()
+        self.view_box.addItem(self._box, ignoreBounds=True)
+        self._box.setParentItem(self.view_box)
+
+        splitter = QSplitter(Qt.Orientation.Horizontal, self)
+        splitter.addWidget(self.channel_list)
+        splitter.addWidget(self.plot)
+        splitter.setStretchFactor(0, 0)
+        splitter.setStretchFactor(1, 1)
+        splitter.setSizes([170, 600])
+        layout = QHBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        # No minimum size pushed to a top-level window (offscreen Qt warns it cannot propagate it).
+        layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+        layout.addWidget(splitter)
+        self.channel_list.setStyleSheet(
+            f"QTreeWidget {{ background: {PANEL}; color: {TEXT}; }}"
+            f"QHeaderView::section {{ background: {PANEL}; color: {TEXT_DIM}; border: none;"
+            f" padding: 2px 4px; }}"
+        )
+
+        self._build_actions()
+        self.interpolation_menu = self._build_interpolation_menu()
+        self.tangent_menu = self._build_tangent_menu()
+        self.plot.setToolTip(self._shortcut_help())
+
+        document.sceneReplaced.connect(self._scene_replaced)
+        document.objectChanged.connect(self._object_changed)
+        document.trackChanged.connect(self._track_changed)
+        document.selectionChanged.connect(self._selection_changed)
+        document.currentFrameChanged.connect(self._current_frame_changed)
+        self._rebuild()
+        self._current_frame_changed(document.current_frame)
+        self.frame_all()
+
+    # --- public view API -----------------------------------------------------------------------
+
+    @property
+    def object_name(self) -> str | None:
+        """The object whose tracks are shown (the document's selected object)."""
+        return self._object
+
+    def track_item(self, channel: str) -> TrackItem | None:
+        """The item drawing a channel of the shown object, or None if it is hidden or absent."""
+        return self._items.get(channel)
+
+    def visible_channels(self) -> list[str]:
+        """Shown channels, in list order."""
+        return list(self._items)
+
+    def set_channel_visible(self, channel: str, visible: bool) -> None:
+        """Show or hide a channel's curve (hidden keys cannot be picked or edited)."""
+        self._set_flag(channel, 1, visible)
+
+    def set_channel_locked(self, channel: str, locked: bool) -> None:
+        """Lock or unlock a channel (a locked channel's keys cannot be selected or edited)."""
+        self._set_flag(channel, 2, locked)
+
+    def is_locked(self, channel: str) -> bool:
+        """Whether a channel of the shown object is locked."""
+        return self._object is not None and (self._object, channel) in self._locked
+
+    def view_to_scene(self, frame: float, value: float) -> QPointF:
+        """Scene position (= plot viewport pixels) of a (frame, value) point."""
+        return self.view_box.mapViewToScene(QPointF(frame, value))
+
+    def view_to_widget(self, frame: float, value: float):
+        """Viewport pixel (QPoint) of a (frame, value) point, for mouse events."""
+        return self.plot.mapFromScene(self.view_to_scene(frame, value))
+
+    def frame_all(self) -> None:
+        """Fit the view to every shown key and its handles (Home)."""
+        self._frame_bounds(self._bounds(selected_only=False))
+
+    def frame_selection(self) -> None:
+        """Fit the view to the selected keys and their handles (F); all keys if none selected."""
+        bounds = self._bounds(selected_only=True)
+        self._frame_bounds(bounds if bounds is not None else self._bounds(selected_only=False))
+
+    # --- actions and shortcuts -----------------------------------------------------------------
+
+    def _build_actions(self) -> None:
+        specs: list[tuple[str, str, str, Callable[[], None]]] = [
+            ("insert", "Insert key", "I", self.insert_at_current_frame),
+            ("delete", "Delete keys", "Delete", self.delete_selected),
+            ("interpolation", "Interpolation…", "T", self.show_interpolation_menu),
+            ("tangent", "Tangent mode…", "V", self.show_tangent_menu),
+            ("frame_all", "Frame all", "Home", self.frame_all),
+            ("frame_selection", "Frame selection", "F", self.frame_selection),
+            ("copy", "Copy keys", "Ctrl+C", self.copy_selected),
+            ("paste", "Paste keys", "Ctrl+V", self.paste_at_current_frame),
+            ("cancel", "Cancel drag", "Esc", self.cancel_drag),
+        ]
+        self.actions_by_name: dict[str, QAction] = {}
+        self._keymap: dict[int, QAction] = {}
+        for name, text, keys, slot in specs:
+            action = QAction(text, self)
+            sequence = QKeySequence(keys)
+            action.setToolTip(
+                f"{text} ({sequence.toString(QKeySequence.SequenceFormat.NativeText)})"
+            )
+            action.setShortcut(sequence)
+            action.setShortcutContext(Qt.ShortcutContext.WidgetShortcut)
+            action.triggered.connect(slot)
+            self.actions_by_name[name] = action
+            self._keymap[sequence[0].toCombined()] = action
+        # Backspace deletes too (macOS keyboards have no Delete key).
+        self._keymap[QKeySequence("Backspace")[0].toCombined()] = self.actions_by_name["delete"]
+
+    def _shortcut_help(self) -> str:
+        lines = [
+            "Click: select key (Shift adds, Ctrl toggles) · drag empty space: box select",
+            "Drag keys: snapped to frames (Ctrl frees, Shift locks axis) · Esc cancels",
+            "Double-click curve: insert key · wheel: zoom · middle/right drag: pan",
+        ]
+        lines += [action.toolTip() for action in self.actions_by_name.values()]
+        return "\n".join(lines)
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        kind = event.type()
+        if kind in (QEvent.Type.ShortcutOverride, QEvent.Type.KeyPress):
+            combined = event.keyCombination().toCombined()
+            action = self._keymap.get(combined)
+            if action is not None:
+                event.accept()
+                if kind == QEvent.Type.KeyPress:
+                    action.trigger()
+                return True
+        return super().eventFilter(watched, event)
+
+    def _build_interpolation_menu(self) -> QMenu:
+        menu = QMenu("Interpolation", self)
+        menu.setToolTipsVisible(True)
+        for name in ("constant", "linear", "bezier"):
+            label = interpolation_label(name)
+            self._menu_action(menu, name, label, interpolation_icon(name), self._set_interpolation)
+        menu.addSection("Easing")
+        for family in _PRESET_FAMILIES:
+            sub = menu.addMenu(interpolation_icon(f"{family}-in-out"), family.capitalize())
+            for direction in ("in", "out", "in-out"):
+                name = f"{family}-{direction}"
+                self._menu_action(
+                    sub,
+                    name,
+                    interpolation_label(name),
+                    interpolation_icon(name),
+                    self._set_interpolation,
+                )
+        return menu
+
+    def _build_tangent_menu(self) -> QMenu:
+        menu = QMenu("Tangent mode", self)
+        for mode in TANGENT_MODES:
+            self._menu_action(menu, mode, tangent_label(mode), QIcon(), self._set_tangent)
+        return menu
+
+    def _menu_action(self, menu: QMenu, name: str, text: str, icon: QIcon, slot) -> QAction:
+        action = menu.addAction(icon, text)
+        action.setData(name)
+        action.setObjectName(name)
+        action.triggered.connect(lambda _checked=False, value=name: slot(value))
+        return action
+
+    def menu_action(self, menu: QMenu, name: str) -> QAction:
+        """The action of a menu (or one of its submenus) that applies ``name``."""
+        for action in menu.actions():
+            if action.data() == name:
+                return action
+            sub = action.menu()
+            if sub is not None:
+                for inner in sub.actions():
+                    if inner.data() == name:
+                        return inner
+        raise KeyError(name)
+
+    def show_interpolation_menu(self) -> None:
+        """Pop up the interpolation menu at the mouse (T)."""
+        if self._editable_selection():
+            self.interpolation_menu.popup(QCursor.pos())
+
+    def show_tangent_menu(self) -> None:
+        """Pop up the tangent-mode menu at the mouse (V)."""
+        if self._editable_selection():
+            self.tangent_menu.popup(QCursor.pos())
+
+    # --- one-shot edits ------------------------------------------------------------------------
+
+    def _set_interpolation(self, name: str) -> None:
+        if name not in INTERPOLATIONS:
+            raise ValueError(f"name: expected one of {', '.join(INTERPOLATIONS)}, got {name!r}")
+        selection = self._editable_selection()
+        if selection:
+            self.document.set_interpolation(selection, name)
+
+    def _set_tangent(self, mode: str) -> None:
+        selection = self._editable_selection()
+        if selection:
+            self.document.set_tangent(selection, mode)
+
+    def delete_selected(self) -> None:
+        """Delete the selected keys of shown, unlocked channels (a track keeps its last key)."""
+        selection = {}
+        for (obj, channel), keys in self._editable_selection().items():
+            if len(keys) < len(self.document.track(obj, channel)):
+                selection[(obj, channel)] = keys
+        if selection:
+            self.document.delete_keys(selection)
+
+    def insert_at_current_frame(self) -> None:
+        """Insert a key at the current frame on the channels chosen in the list (else all shown)."""
+        if self._object is None:
+            return
+        chosen = [
+            item.data(0, Qt.ItemDataRole.UserRole) for item in self.channel_list.selectedItems()
+        ]
+        channels = [c for c in (chosen or list(self._items)) if c in self._items]
+        channels = [c for c in channels if not self.is_locked(c)]
+        frame = float(self.document.current_frame)
+        self._insert(channels, frame)
+
+    def _insert(self, channels: list[str], frame: float) -> None:
+        if not channels or self._object is None:
+            return
+        obj = self._object
+        stack = self.document.undo_stack
+        macro = len(channels) > 1
+        if macro:
+            stack.beginMacro(f"Insert {len(channels)} keys")
+        selection: Selection = {}
+        try:
+            for channel in channels:
+                index = self.document.insert_key(obj, channel, frame)
+                selection[(obj, channel)] = frozenset({int(index)})
+        finally:
+            if macro:
+                stack.endMacro()
+        self.document.set_selected_keys(selection)
+
+    def copy_selected(self) -> None:
+        """Copy the selected keys of shown channels (frames relative to the earliest)."""
+        if self._object is None:
+            return
+        copied: dict[str, tuple[object, float]] = {}
+        for (obj, channel), keys in self._shown_selection().items():
+            track = self.document.track(obj, channel)
+            rows = sorted(keys)
+            copied[channel] = (track.copy_keys(rows), float(track.frames[rows[0]]))
+        if copied:
+            self._clipboard = copied
+
+    def paste_at_current_frame(self) -> None:
+        """Paste copied keys with the earliest at the current frame, into same-named channels."""
+        if self._object is None or not self._clipboard:
+            return
+        obj = self._object
+        tracks = self.document.scene_object(obj).tracks
+        targets = {
+            c: v for c, v in self._clipboard.items() if c in tracks and not self.is_locked(c)
+        }
+        if not targets:
+            return
+        first = min(start for _, start in targets.values())
+        frame = float(self.document.current_frame)
+        stack = self.document.undo_stack
+        macro = len(targets) > 1
+        if macro:
+            stack.beginMacro(f"Paste keys into {len(targets)} channels")
+        try:
+            for channel, (clipboard, start) in targets.items():
+                self.document.paste_keys(obj, channel, clipboard, frame + (start - first))
+        finally:
+            if macro:
+                stack.endMacro()
+
+    # --- document signals ----------------------------------------------------------------------
+
+    def _scene_replaced(self) -> None:
+        self._cancel_quietly()
+        self._hidden.clear()
+        self._locked.clear()
+        self._rebuild()
+        self.frame_all()
+
+    def _object_changed(self, name: str) -> None:
+        if name != self._object:
+            return
+        tracks = self.document.scene_object(name).tracks
+        if set(tracks) != set(self._channel_names()):
+            self._rebuild()
+            return
+        for channel, item in self._items.items():
+            item.set_track(tracks[channel])
+        self._selection_changed()
+
+    def _track_changed(self, name: str, channel: str) -> None:
+        if name != self._object:
+            return
+        tracks = self.document.scene_object(name).tracks
+        if channel not in tracks:
+            self._rebuild()
+            return
+        item = self._items.get(channel)
+        if item is not None:
+            item.set_track(tracks[channel])
+            item.set_selected(self.document.selected_keys.get((name, channel), frozenset()))
+
+    def _selection_changed(self) -> None:
+        if self.document.selected_object != self._object:
+            self._cancel_quietly()
+            self._rebuild()
+            self.frame_all()
+            return
+        selected = self.document.selected_keys
+        for channel, item in self._items.items():
+            item.set_selected(selected.get((self._object, channel), frozenset()))
+
+    def _current_frame_changed(self, frame: float) -> None:
+        if not self.frame_line.moving:
+            self.frame_line.setValue(float(frame))
+
+    def _view_resized(self) -> None:
+        for item in self._items.values():
+            item.resample()
+
+    def _frame_line_dragged(self) -> None:
+        frame = float(round(self.frame_line.value()))
+        self.frame_line.setValue(frame)
+        if frame != self.document.current_frame:
+            self.document.set_current_frame(frame)
+
+    # --- channel list --------------------------------------------------------------------------
+
+    def _channel_names(self) -> list[str]:
+        if self._object is None:
+            return []
+        return list(self.document.scene_object(self._object).tracks)
+
+    def _rebuild(self) -> None:
+        """Rebuild the channel list and the curve items for the document's selected object."""
+        for item in self._items.values():
+            self.view_box.removeItem(item)
+        self._items.clear()
+        name = self.document.selected_object
+        self._object = name if name is not None and self._exists(name) else None
+        channels = self._channel_names()
+        colours = channel_colours(channels)
+        self._filling = True
+        self.channel_list.clear()
+        tracks = self.document.scene_object(self._object).tracks if self._object else {}
+        selected = self.document.selected_keys
+        for channel in channels:
+            key = (self._object, channel)
+            row = QTreeWidgetItem([channel, "", ""])
+            row.setData(0, Qt.ItemDataRole.UserRole, channel)
+            row.setIcon(0, _swatch(colours[channel]))
+            row.setFlags(row.flags() | Qt.ItemFlag.ItemIsUserCheckable)
+            shown = key not in self._hidden
+            row.setCheckState(1, Qt.CheckState.Checked if shown else Qt.CheckState.Unchecked)
+            locked = key in self._locked
+            row.setCheckState(2, Qt.CheckState.Checked if locked else Qt.CheckState.Unchecked)
+            row.setToolTip(0, f"{channel}: {len(tracks[channel])} keys")
+            row.setToolTip(1, "Show or hide this curve")
+            row.setToolTip(2, "Lock: keys cannot be selected or edited")
+            self.channel_list.addTopLevelItem(row)
+            if shown:
+                item = TrackItem(tracks[channel], colours[channel])
+                item.set_locked(locked)
+                item.setZValue(10)
+                self.view_box.addItem(item, ignoreBounds=True)
+                item.resample()
+                item.set_selected(selected.get(key, frozenset()))
+                self._items[channel] = item
+        self._filling = False
+        self.channelsChanged.emit()
+
+    def _exists(self, name: str) -> bool:
+        try:
+            self.document.scene_object(name)
+        except ValueError:
+            return False
+        return True
+
+    def _set_flag(self, channel: str, column: int, on: bool) -> None:
+        for i in range(self.channel_list.topLevelItemCount()):
+            row = self.channel_list.topLevelItem(i)
+            if row.data(0, Qt.ItemDataRole.UserRole) == channel:
+                row.setCheckState(column, Qt.CheckState.Checked if on else Qt.CheckState.Unchecked)
+                return
+        raise ValueError(f"channel: {channel!r} is not a track of the shown object")
+
+    def _channel_toggled(self, row: QTreeWidgetItem, column: int) -> None:
+        if self._filling or self._object is None or column not in (1, 2):
+            return
+        key = (self._object, row.data(0, Qt.ItemDataRole.UserRole))
+        checked = row.checkState(column) == Qt.CheckState.Checked
+        flags = self._hidden if column == 1 else self._locked
+        present = key in flags
+        if column == 1:
+            checked = not checked  # the set holds hidden channels
+        if checked == present:
+            return
+        if checked:
+            flags.add(key)
+        else:
+            flags.discard(key)
+        self._cancel_quietly()
+        self._rebuild()
+
+    def _channel_double_clicked(self, row: QTreeWidgetItem, column: int) -> None:
+        channel = row.data(0, Qt.ItemDataRole.UserRole)
+        if self._object is None or column != 0 or channel not in self._items:
+            return
+        if self.is_locked(channel):
+            return
+        count = len(self._items[channel].track)
+        self.document.set_selected_keys({(self._object, channel): frozenset(range(count))})
+
+    # --- geometry helpers ----------------------------------------------------------------------
+
+    def _editable(self) -> list[str]:
+        return [c for c in self._items if not self.is_locked(c)]
+
+    def _shown_selection(self) -> Selection:
+        if self._object is None:
+            return {}
+        out: Selection = {}
+        for (obj, channel), keys in self.document.selected_keys.items():
+            if obj == self._object and channel in self._items and keys:
+                out[(obj, channel)] = frozenset(keys)
+        return out
+
+    def _editable_selection(self) -> Selection:
+        return {k: v for k, v in self._shown_selection().items() if not self.is_locked(k[1])}
+
+    def _scene_transform(self):
+        return self.view_box.childGroup.sceneTransform()
+
+    def _hit(self, scene_pos: QPointF) -> tuple[str, str, int, str | None] | None:
+        """What is under a scene position: ("handle", channel, key, side) for a handle of a
+        selected key, ("key", channel, key, None), or None for empty space; the nearest wins
+        (a key over a handle at the same distance)."""
+        if self._object is None:
+            return None
+        transform = self._scene_transform()
+        target = np.array([scene_pos.x(), scene_pos.y()])
+        best: tuple[float, int, tuple[str, str, int, str | None]] | None = None
+        selected = self.document.selected_keys
+
+        def consider(points: np.ndarray, rows: list[int], rank: int, hit) -> None:
+            nonlocal best
+            if not rows:
+                return
+            distance = np.hypot(*(map_points(transform, points) - target).T)
+            j = int(np.argmin(distance))
+            candidate = (float(distance[j]), rank, hit(rows[j]))
+            if candidate[0] <= HIT_RADIUS and (best is None or candidate[:2] < best[:2]):
+                best = candidate
+
+        for channel in self._editable():
+            item = self._items[channel]
+            track = item.track
+            all_rows = list(range(len(track)))
+            keys = np.column_stack([track.frames, track.values])
+            consider(keys, all_rows, 0, lambda j, c=channel: ("key", c, j, None))
+            rows = sorted(r for r in selected.get((self._object, channel), ()) if r < len(track))
+            for side, handles, shaping in (
+                ("left", track.left_handles, item.shaping[0]),
+                ("right", track.right_handles, item.shaping[1]),
+            ):
+                chosen = [r for r in rows if shaping[r]]
+                consider(
+                    handles[chosen], chosen, 1, lambda j, c=channel, s=side: ("handle", c, j, s)
+                )
+        return None if best is None else best[2]
+
+    def _keys_in_rect(self, rect: QRectF) -> Selection:
+        transform = self._scene_transform()
+        found: Selection = {}
+        for channel in self._editable():
+            track = self._items[channel].track
+            pixels = map_points(transform, np.column_stack([track.frames, track.values]))
+            inside = (
+                (pixels[:, 0] >= rect.left())
+                & (pixels[:, 0] <= rect.right())
+                & (pixels[:, 1] >= rect.top())
+                & (pixels[:, 1] <= rect.bottom())
+            )
+            if np.any(inside):
+                found[(self._object, channel)] = frozenset(int(i) for i in np.flatnonzero(inside))
+        return found
+
+    def _bounds(self, selected_only: bool) -> np.ndarray | None:
+        """(2, 2) lower/upper (frame, value) corners of what Home (or F) frames, or None."""
+        corners = []
+        selected = self.document.selected_keys
+        for channel, item in self._items.items():
+            track = item.track
+            if not selected_only:
+                corners.append(curve_bounds(track))
+                continue
+            rows = sorted(selected.get((self._object, channel), frozenset()))
+            rows = [r for r in rows if 0 <= r < len(track)]
+            if not rows:
+                continue
+            left, right = item.shaping
+            corners.append(np.column_stack([track.frames[rows], track.values[rows]]))
+            corners.append(track.left_handles[[r for r in rows if left[r]]])
+            corners.append(track.right_handles[[r for r in rows if right[r]]])
+        if not corners:
+            return None
+        stacked = np.concatenate([np.asarray(c).reshape(-1, 2) for c in corners])
+        if stacked.size == 0:
+            return None
+        return np.array([stacked.min(axis=0), stacked.max(axis=0)])
+
+    def _frame_bounds(self, bounds: np.ndarray | None) -> None:
+        if bounds is None:
+            start, end = self.document.scene.frame_range
+            self.view_box.setRange(xRange=(start, end), yRange=(-1.0, 1.0), padding=0.05)
+            return
+        lo, hi = bounds
+        span = hi - lo
+        x_pad = max(span[0] * 0.05, 1.0)
+        y_pad = span[1] * 0.08 if span[1] > 0 else max(0.5, 0.1 * abs(float(lo[1])))
+        self.view_box.setRange(
+            xRange=(lo[0] - x_pad, hi[0] + x_pad), yRange=(lo[1] - y_pad, hi[1] + y_pad), padding=0
+        )
+
+    # --- mouse ---------------------------------------------------------------------------------
+
+    def _click(self, ev) -> None:
+        self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+        if self._object is None:
+            return
+        modifiers = ev.modifiers()
+        if ev.double():
+            hit = self._hit(ev.scenePos())
+            if hit is None:
+                self._insert_at_curve(ev.scenePos(), modifiers)
+            return
+        hit = self._hit(ev.scenePos())
+        if hit is not None and hit[0] == "handle":
+            return
+        picked: Selection = {}
+        if hit is not None:
+            picked = {(self._object, hit[1]): frozenset({hit[2]})}
+        self.document.set_selected_keys(self._combine(picked, modifiers))
+
+    def _combine(self, picked: Selection, modifiers) -> Selection:
+        """New selection from picked keys: replace, Shift adds, Ctrl toggles."""
+        current = {k: frozenset(v) for k, v in self.document.selected_keys.items() if v}
+        if modifiers & Qt.KeyboardModifier.ControlModifier:
+            for key, keys in picked.items():
+                toggled = current.get(key, frozenset()) ^ keys
+                if toggled:
+                    current[key] = toggled
+                else:
+                    current.pop(key, None)
+            return current
+        if modifiers & Qt.KeyboardModifier.ShiftModifier:
+            for key, keys in picked.items():
+                current[key] = current.get(key, frozenset()) | keys
+            return current
+        return dict(picked)
+
+    def _insert_at_curve(self, scene_pos: QPointF, modifiers) -> None:
+        point = self.view_box.mapSceneToView(scene_pos)
+        frame = point.x()
+        if not modifiers & Qt.KeyboardModifier.ControlModifier:
+            frame = float(round(frame))
+        transform = self._scene_transform()
+        best: tuple[float, str] | None = None
+        for channel in self._editable():
+            track = self._items[channel].track
+            raw = np.array([[point.x(), float(track.evaluate(point.x()))]])
+            pixel = map_points(transform, raw)[0]
+            distance = abs(pixel[1] - scene_pos.y())
+            if distance <= _CURVE_PICK_PIXELS and (best is None or distance < best[0]):
+                best = (distance, channel)
+        if best is not None:
+            self._insert([best[1]], frame)
+
+    def _drag_event(self, ev) -> None:
+        if ev.isStart():
+            self._start_drag(ev)
+            if self._drag is not None:
+                self._move_drag(ev)
+            return
+        if self._drag is None:
+            return
+        if ev.isFinish():
+            self._move_drag(ev)
+            self._finish_drag()
+        else:
+            self._move_drag(ev)
+
+    def _start_drag(self, ev) -> None:
+        self._cancel_quietly()
+        self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+        if self._object is None:
+            return
+        press_scene = ev.buttonDownScenePos()
+        press_view = self.view_box.mapSceneToView(press_scene)
+        before = {k: frozenset(v) for k, v in self.document.selected_keys.items()}
+        hit = self._hit(press_scene)
+        if hit is None:
+            self._drag = _Drag(
+                "box", press_view, press_scene, before=before, modifiers=ev.modifiers()
+            )
+            return
+        kind, channel, index, side = hit
+        if kind == "handle":
+            track = self._items[channel].track
+            handles = track.left_handles if side == "left" else track.right_handles
+            start = (float(handles[index, 0]), float(handles[index, 1]))
+            edit = self.document.begin_edit("Move handle", self._object, channel)
+            self._drag = _Drag(
+                "handle",
+                press_view,
+                press_scene,
+                edit=edit,
+                before=before,
+                handle=(channel, index, side),
+                handle_start=start,
+            )
+            return
+        key = (self._object, channel)
+        if index not in self.document.selected_keys.get(key, frozenset()):
+            modifiers = ev.modifiers() & Qt.KeyboardModifier.ShiftModifier
+            self.document.set_selected_keys(self._combine({key: frozenset({index})}, modifiers))
+        selection = self._editable_selection()
+        count = sum(len(v) for v in selection.values())
+        edit = self.document.begin_keys_edit(key_count_text("Move", count), list(selection))
+        frame = float(self._items[channel].track.frames[index])
+        self._drag = _Drag(
+            "keys",
+            press_view,
+            press_scene,
+            edit=edit,
+            before=before,
+            anchor=(channel, index),
+            anchor_frame=frame,
+            selection=selection,
+        )
+
+    def _move_drag(self, ev) -> None:
+        drag = self._drag
+        assert drag is not None
+        scene_pos = ev.scenePos()
+        view = self.view_box.mapSceneToView(scene_pos)
+        if drag.kind == "box":
+            rect = QRectF(drag.press_scene, scene_pos).normalized()
+            local = self.view_box.mapRectFromScene(rect)
+            self._box.setRect(local)
+            self._box.show()
+            return
+        dframe = view.x() - drag.press_view.x()
+        dvalue = view.y() - drag.press_view.y()
+        modifiers = ev.modifiers()
+        if drag.kind == "handle":
+            _, index, side = drag.handle
+            point = (drag.handle_start[0] + dframe, drag.handle_start[1] + dvalue)
+            drag.edit.apply(lambda track: track.set_handle(index, side, point))
+            drag.changed = True
+            return
+        if modifiers & Qt.KeyboardModifier.ShiftModifier:
+            if drag.axis is None:
+                moved = scene_pos - drag.press_scene
+                if max(abs(moved.x()), abs(moved.y())) >= _DRAG_LOCK_PIXELS:
+                    drag.axis = "x" if abs(moved.x()) >= abs(moved.y()) else "y"
+            if drag.axis == "x":
+                dvalue = 0.0
+            elif drag.axis == "y":
+                dframe = 0.0
+        else:
+            drag.axis = None
+        if not modifiers & Qt.KeyboardModifier.ControlModifier:
+            dframe = float(round(drag.anchor_frame + dframe) - drag.anchor_frame)
+        self._apply_key_move(drag, dframe, dvalue)
+
+    def _apply_key_move(self, drag: _Drag, dframe: float, dvalue: float) -> None:
+        selection = drag.selection
+        moved: Selection = {}
+
+        def move(tracks) -> None:
+            for key, rows in selection.items():
+                moved[key] = frozenset(tracks[key].move_keys(sorted(rows), dframe, dvalue))
+
+        if not drag.edit.apply(move):
+            self._drag = None  # the document ended the edit (undo, new scene, ...)
+            return
+        drag.changed = True
+        new = {k: v for k, v in drag.before.items() if k not in selection}
+        new.update(moved)
+        if new != self.document.selected_keys:
+            self.document.set_selected_keys(new)
+
+    def _finish_drag(self) -> None:
+        drag = self._drag
+        self._drag = None
+        if drag is None:
+            return
+        if drag.kind == "box":
+            self._box.hide()
+            rect = self._box.mapRectToScene(self._box.rect())
+            picked = self._keys_in_rect(rect)
+            self.document.set_selected_keys(self._combine(picked, drag.modifiers))
+            return
+        if drag.changed:
+            drag.edit.commit()
+        else:
+            drag.edit.cancel()
+
+    def cancel_drag(self) -> None:
+        """Esc: abandon the drag in progress and restore the state from before it."""
+        drag = self._drag
+        if drag is None:
+            return
+        self._drag = None
+        if drag.kind == "box":
+            self._box.hide()
+            return
+        drag.edit.cancel()
+        self.document.set_selected_keys(drag.before)
+
+    def _cancel_quietly(self) -> None:
+        if self._drag is not None:
+            self.cancel_drag()
+
+
+def _swatch(colour: str) -> QIcon:
+    pixmap = QPixmap(10, 10)
+    pixmap.fill(QColor(colour))
+    return QIcon(pixmap)

@@ -1,0 +1,433 @@
+"""The inspector: the selected object's basics, and the selected key's frame, value,
+interpolation, tangent mode and handles as numbers to edit (each change one undo step, through
+the Document).
+
+The key shown is the first selected key, the selected object's tracks first (Blender's active
+key); interpolation and tangent mode apply to every selected key, frame, value and handles to
+the shown one.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtWidgets import (
+    QAbstractSpinBox,
+    QComboBox,
+    QDoubleSpinBox,
+    QFormLayout,
+    QGroupBox,
+    QHBoxLayout,
+    QLabel,
+    QLayout,
+    QScrollArea,
+    QVBoxLayout,
+    QWidget,
+)
+
+from app import theme
+from app.cli import describe_orientation, describe_path, describe_timing
+from core.track import INTERPOLATIONS, TANGENT_MODES
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from app.document import Document
+    from core.track import Track
+
+__all__ = ["Inspector"]
+
+_LIMIT = 1e9
+_SAME_FRAME = 1e-9
+
+
+def _spin(tooltip: str, decimals: int = 3) -> QDoubleSpinBox:
+    spin = QDoubleSpinBox()
+    spin.setRange(-_LIMIT, _LIMIT)
+    spin.setDecimals(decimals)
+    spin.setKeyboardTracking(False)
+    spin.setStepType(QAbstractSpinBox.StepType.AdaptiveDecimalStepType)
+    spin.setAccelerated(True)
+    spin.setToolTip(tooltip)
+    spin.setMinimumWidth(56)
+    return spin
+
+
+def _pair(first: QWidget, second: QWidget) -> QWidget:
+    box = QWidget()
+    layout = QHBoxLayout(box)
+    layout.setContentsMargins(0, 0, 0, 0)
+    layout.setSpacing(4)
+    layout.addWidget(first, 1)
+    layout.addWidget(second, 1)
+    return box
+
+
+def _vector_text(values: Any) -> str:
+    return "(" + ", ".join(f"{float(v):.3f}" for v in values) + ")"
+
+
+class Inspector(QWidget):
+    """Numbers for the selection: the selected object (name, parent, position source,
+    orientation, path length, world position at the current frame) and the selected key."""
+
+    def __init__(self, document: Document, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._document = document
+        self._shown: tuple[str, str, int] | None = None  # (object, channel, key index)
+        self._object_dirty = True
+
+        # -- object --------------------------------------------------------------------------
+        self.object_box = QGroupBox("Object")
+        form = QFormLayout(self.object_box)
+        form.setRowWrapPolicy(QFormLayout.RowWrapPolicy.WrapLongRows)
+        form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
+        self.name_label = QLabel()
+        self.parent_label = QLabel()
+        self.position_label = QLabel()
+        self.timing_label = QLabel()
+        self.orientation_label = QLabel()
+        self.length_label = QLabel()
+        self.world_label = QLabel()
+        self._object_labels = (
+            self.name_label,
+            self.parent_label,
+            self.position_label,
+            self.timing_label,
+            self.orientation_label,
+            self.length_label,
+            self.world_label,
+        )
+        for label in self._object_labels:
+            label.setWordWrap(True)
+            label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        form.addRow("Name", self.name_label)
+        form.addRow("Parent", self.parent_label)
+        form.addRow("Position", self.position_label)
+        form.addRow("Timing", self.timing_label)
+        form.addRow("Orientation", self.orientation_label)
+        form.addRow("Path length", self.length_label)
+        form.addRow("World", self.world_label)
+
+        # -- key -----------------------------------------------------------------------------
+        self.key_box = QGroupBox("Key")
+        key_column = QVBoxLayout(self.key_box)
+        key_form = QFormLayout()
+        key_form.setRowWrapPolicy(QFormLayout.RowWrapPolicy.WrapLongRows)
+        key_form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
+        self.key_label = QLabel()
+        self.key_label.setWordWrap(True)
+        self.frame_spin = _spin("The key's frame (Enter applies; one undo step)")
+        self.value_spin = _spin("The key's value (Enter applies; one undo step)", decimals=4)
+        self.interpolation_combo = QComboBox()
+        self.interpolation_combo.addItems(INTERPOLATIONS)
+        self.interpolation_combo.setToolTip(
+            "Interpolation of the segments starting at the selected keys (T in the graph editor)"
+        )
+        self.tangent_combo = QComboBox()
+        self.tangent_combo.addItems(TANGENT_MODES)
+        self.tangent_combo.setToolTip("Tangent mode of the selected keys (V in the graph editor)")
+        self.left_frame_spin = _spin("Left handle: frame (Enter applies; the key becomes aligned)")
+        self.left_value_spin = _spin("Left handle: value (Enter applies)")
+        self.right_frame_spin = _spin(
+            "Right handle: frame (Enter applies; the key becomes aligned)"
+        )
+        self.right_value_spin = _spin("Right handle: value (Enter applies)")
+        for spin in self._handle_spins():
+            spin.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
+        self.message_label = QLabel()
+        self.message_label.setWordWrap(True)
+        self.message_label.setStyleSheet(f"color: {theme.X_COLOR};")
+        key_column.addWidget(self.key_label)
+        key_column.addLayout(key_form)
+        handles = QLabel("Handles: frame, value")
+        handles.setStyleSheet(f"color: {theme.TEXT_DIM};")
+        key_form.addRow("Frame", self.frame_spin)
+        key_form.addRow("Value", self.value_spin)
+        key_form.addRow("Interpolation", self.interpolation_combo)
+        key_form.addRow("Tangent", self.tangent_combo)
+        key_form.addRow(handles)
+        key_form.addRow("Left", _pair(self.left_frame_spin, self.left_value_spin))
+        key_form.addRow("Right", _pair(self.right_frame_spin, self.right_value_spin))
+        self.message_label.hide()
+        key_column.addWidget(self.message_label)
+        self._key_inputs: tuple[QWidget, ...] = (
+            self.frame_spin,
+            self.value_spin,
+            self.interpolation_combo,
+            self.tangent_combo,
+            self.left_frame_spin,
+            self.left_value_spin,
+            self.right_frame_spin,
+            self.right_value_spin,
+        )
+
+        content = QWidget()
+        column = QVBoxLayout(content)
+        column.setContentsMargins(6, 6, 6, 6)
+        column.addWidget(self.key_box)
+        column.addWidget(self.object_box)
+        column.addStretch(1)
+        scroll = QScrollArea(self)
+        scroll.setWidgetResizable(True)
+        scroll.setFrameShape(QScrollArea.Shape.NoFrame)
+        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        scroll.setWidget(content)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(scroll)
+        # No minimum-size hint pushed to a top-level window (the offscreen platform warns on it).
+        layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+
+        self.frame_spin.valueChanged.connect(self._on_frame)
+        self.value_spin.valueChanged.connect(self._on_value)
+        self.left_frame_spin.valueChanged.connect(lambda _: self._on_handle("left"))
+        self.left_value_spin.valueChanged.connect(lambda _: self._on_handle("left"))
+        self.right_frame_spin.valueChanged.connect(lambda _: self._on_handle("right"))
+        self.right_value_spin.valueChanged.connect(lambda _: self._on_handle("right"))
+        self.interpolation_combo.activated.connect(self._on_interpolation)
+        self.tangent_combo.activated.connect(self._on_tangent)
+
+        document.sceneReplaced.connect(self._refresh_all)
+        document.selectionChanged.connect(self._refresh_all)
+        document.objectChanged.connect(self._on_object_changed)
+        document.trackChanged.connect(self._on_track_changed)
+        document.currentFrameChanged.connect(self._on_frame_changed)
+        self._refresh_all()
+
+    def _handle_spins(self) -> tuple[QDoubleSpinBox, ...]:
+        return (
+            self.left_frame_spin,
+            self.left_value_spin,
+            self.right_frame_spin,
+            self.right_value_spin,
+        )
+
+    # -- what is shown ---------------------------------------------------------------------------
+
+    def shown_key(self) -> tuple[str, str, int] | None:
+        """(object, channel, key index) of the key the inspector edits, or None."""
+        return self._shown
+
+    def _track(self, name: str, channel: str) -> Track | None:
+        scene = self._document.scene
+        obj = scene.objects.get(name)
+        if obj is None and scene.camera is not None and scene.camera.name == name:
+            obj = scene.camera
+        return None if obj is None else obj.tracks.get(channel)
+
+    def _object(self, name: str | None) -> Any:
+        if name is None:
+            return None
+        scene = self._document.scene
+        if name in scene.objects:
+            return scene.objects[name]
+        camera = scene.camera
+        return camera if camera is not None and camera.name == name else None
+
+    def _selection(self) -> dict[tuple[str, str], frozenset[int]]:
+        """The selected keys that exist (a stale index is left out)."""
+        out: dict[tuple[str, str], frozenset[int]] = {}
+        for (name, channel), indices in self._document.selected_keys.items():
+            track = self._track(name, channel)
+            if track is None:
+                continue
+            valid = frozenset(i for i in indices if 0 <= i < len(track))
+            if valid:
+                out[(name, channel)] = valid
+        return out
+
+    def _pick(self) -> tuple[tuple[str, str, int] | None, int]:
+        selection = self._selection()
+        if not selection:
+            return None, 0
+        active = self._document.selected_object
+        name, channel = min(selection, key=lambda k: (k[0] != active, k[0], k[1]))
+        count = sum(len(v) for v in selection.values())
+        return (name, channel, min(selection[(name, channel)])), count
+
+    # -- refresh ---------------------------------------------------------------------------------
+
+    def _refresh_all(self) -> None:
+        self._refresh_object()
+        self._refresh_key()
+
+    def _refresh_object(self) -> None:
+        if not self.isVisible():
+            self._object_dirty = True
+            return
+        self._object_dirty = False
+        obj = self._object(self._document.selected_object)
+        self.object_box.setEnabled(obj is not None)
+        if obj is None:
+            self.object_box.setTitle("Object")
+            for label in self._object_labels:
+                label.setText("—")
+            self.name_label.setText("no object selected (pick one in the outliner)")
+            return
+        camera = obj is self._document.scene.camera
+        self.object_box.setTitle("Camera" if camera else "Object")
+        name = obj.name + (f"  (fov {obj.fov:g}°)" if camera else "")
+        if obj.scale != 1.0:
+            name += f"  scale {obj.scale:g}"
+        self.name_label.setText(name)
+        self.parent_label.setText(obj.parent or "—")
+        motion = obj.position
+        if motion is None:
+            channels = [c for c in ("x", "y", "z") if c in obj.tracks]
+            self.position_label.setText(f"tracks {', '.join(channels)}" if channels else "origin")
+            self.timing_label.setText("—")
+            self.length_label.setText("—")
+        else:
+            extra = [c for c in ("x", "y", "z") if c in obj.tracks]
+            offset = f" + tracks {', '.join(extra)}" if extra else ""
+            self.position_label.setText(f"path: {describe_path(motion.path)}{offset}")
+            self.timing_label.setText(describe_timing(motion.timing))
+            self.length_label.setText(f"{float(motion.length):.4f}")
+        self.orientation_label.setText(describe_orientation(obj.orientation))
+        self._refresh_world()
+
+    def _refresh_world(self) -> None:
+        name = self._document.selected_object
+        if self._object(name) is None:
+            return
+        frame = float(self._document.current_frame)
+        try:
+            position, _ = self._document.scene.evaluate(frame)[name]
+        except ValueError as error:  # e.g. a look-at cycle while an edit is half-way
+            self.world_label.setText(str(error))
+            return
+        self.world_label.setText(f"{_vector_text(position)}\nat frame {frame:g}")
+
+    def _refresh_key(self) -> None:
+        shown, count = self._pick()
+        self._shown = shown
+        self.message_label.clear()
+        self.message_label.hide()
+        for widget in self._key_inputs:
+            widget.setEnabled(shown is not None)
+        if shown is None:
+            self.key_label.setText("No key selected (select keys in the graph editor).")
+            return
+        name, channel, index = shown
+        track = self._track(name, channel)
+        assert track is not None
+        key = track.keys[index]
+        more = f" · {count} selected (interpolation, tangent: all)" if count > 1 else ""
+        self.key_label.setText(f"{name}.{channel} · key {index + 1} of {len(track)}{more}")
+        values = (
+            (self.frame_spin, key.frame),
+            (self.value_spin, key.value),
+            (self.left_frame_spin, key.left[0]),
+            (self.left_value_spin, key.left[1]),
+            (self.right_frame_spin, key.right[0]),
+            (self.right_value_spin, key.right[1]),
+        )
+        for spin, value in values:
+            with QSignalBlocker(spin):
+                spin.setValue(float(value))
+        with QSignalBlocker(self.interpolation_combo):
+            self.interpolation_combo.setCurrentText(key.interpolation)
+        with QSignalBlocker(self.tangent_combo):
+            self.tangent_combo.setCurrentText(key.tangent)
+
+    def showEvent(self, event: Any) -> None:
+        """Catch up with changes made while hidden (the object box is not updated then)."""
+        super().showEvent(event)
+        if self._object_dirty:
+            self._refresh_object()
+
+    def _on_object_changed(self, name: str) -> None:
+        if name == self._document.selected_object:
+            self._refresh_object()
+        if self._shown is not None and self._shown[0] == name:
+            self._refresh_key()
+
+    def _on_track_changed(self, name: str, channel: str) -> None:
+        shown = self._shown[:2] if self._shown is not None else None
+        if shown == (name, channel) or (
+            shown is None and (name, channel) in self._document.selected_keys
+        ):
+            self._refresh_key()
+        if name == self._document.selected_object and self.isVisible():
+            self._refresh_world()
+
+    def _on_frame_changed(self, _frame: float) -> None:
+        if self.isVisible():
+            self._refresh_world()
+        else:
+            self._object_dirty = True
+
+    # -- edits -----------------------------------------------------------------------------------
+
+    def _live(self, text: str, fn: Callable[[Track], None]) -> bool:
+        """Apply fn to the shown key's track as one undo step; a refused edit is reported."""
+        assert self._shown is not None
+        name, channel, _ = self._shown
+        edit = self._document.begin_edit(text, name, channel)
+        try:
+            edit.apply(fn)
+        except ValueError as error:
+            edit.cancel()
+            self._refresh_key()
+            self.message_label.setText(str(error))
+            self.message_label.show()
+            return False
+        edit.commit()
+        return True
+
+    def _on_frame(self, frame: float) -> None:
+        if self._shown is None:
+            return
+        name, channel, index = self._shown
+        track = self._track(name, channel)
+        assert track is not None
+        shift = frame - float(track.frames[index])
+        if abs(shift) <= _SAME_FRAME:
+            return
+        others = sorted(self._selection().get((name, channel), frozenset()) - {index})
+        other_frames = track.frames[others].copy()
+        if not self._live("Set key frame", lambda t: t.move_keys([index], shift, 0.0)):
+            return
+        # The keys re-sort by frame: select the moved key (and the others) at their new indices.
+        track = self._track(name, channel)
+        assert track is not None
+        wanted = np.append(other_frames, frame)
+        found = np.flatnonzero(np.isin(np.round(track.frames, 9), np.round(wanted, 9)))
+        selection = dict(self._document.selected_keys)
+        selection[(name, channel)] = frozenset(int(i) for i in found)
+        self._document.set_selected_keys(selection)
+
+    def _on_value(self, value: float) -> None:
+        if self._shown is None:
+            return
+        name, channel, index = self._shown
+        track = self._track(name, channel)
+        assert track is not None
+        shift = value - float(track.values[index])
+        if shift != 0.0:
+            self._live("Set key value", lambda t: t.move_keys([index], 0.0, shift))
+
+    def _on_handle(self, side: str) -> None:
+        if self._shown is None:
+            return
+        _, _, index = self._shown
+        spins = (
+            (self.left_frame_spin, self.left_value_spin)
+            if side == "left"
+            else (self.right_frame_spin, self.right_value_spin)
+        )
+        point = (spins[0].value(), spins[1].value())
+        self._live(f"Set {side} handle", lambda t: t.set_handle(index, side, point))
+
+    def _on_interpolation(self, row: int) -> None:
+        selection = self._selection()
+        if selection:
+            self._document.set_interpolation(selection, INTERPOLATIONS[row])
+
+    def _on_tangent(self, row: int) -> None:
+        selection = self._selection()
+        if selection:
+            self._document.set_tangent(selection, TANGENT_MODES[row])

@@ -1,0 +1,211 @@
+"""The outliner: the scene's objects in their hierarchy, each with its path, timing, orientation
+and tracks; selecting a row selects its object (``Document.set_selected_object``)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtGui import QBrush, QColor, QFont
+from PySide6.QtWidgets import (
+    QHeaderView,
+    QLayout,
+    QTreeWidget,
+    QTreeWidgetItem,
+    QVBoxLayout,
+    QWidget,
+)
+
+from app import theme
+from app.cli import describe_orientation, describe_path, describe_timing
+
+if TYPE_CHECKING:
+    from app.document import Document
+    from core.scene import SceneObject
+
+__all__ = ["Outliner"]
+
+ROLE = Qt.ItemDataRole.UserRole
+"""Item data: (kind, object name, channel or None); kind is object, path, timing, orientation or
+track."""
+
+
+def _frames_text(first: float, last: float) -> str:
+    return f"{first:g}" if first == last else f"{first:g}–{last:g}"
+
+
+def _track_details(track: Any) -> str:
+    count = len(track)
+    first, last = (float(f) for f in track.frame_range)
+    return f"{count} key{'s' if count != 1 else ''} · {_frames_text(first, last)}"
+
+
+class Outliner(QWidget):
+    """A tree of the scene: objects (children under their parent, the camera last), and per
+    object its path, timing, orientation and tracks with their key counts."""
+
+    def __init__(self, document: Document, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._document = document
+        self._objects: dict[str, QTreeWidgetItem] = {}
+        self._tracks: dict[tuple[str, str], QTreeWidgetItem] = {}
+
+        self.tree = QTreeWidget(self)
+        self.tree.setObjectName("outlinerTree")
+        self.tree.setColumnCount(2)
+        self.tree.setHeaderLabels(["Name", "Details"])
+        self.tree.setUniformRowHeights(True)
+        self.tree.setIndentation(14)
+        self.tree.setAlternatingRowColors(False)
+        self.tree.setToolTip("Objects, their paths, timings and tracks: click one to select it")
+        self.tree.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.tree.setTextElideMode(Qt.TextElideMode.ElideRight)
+        header = self.tree.header()
+        header.setSectionResizeMode(0, QHeaderView.ResizeMode.ResizeToContents)
+        header.setStretchLastSection(True)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.tree)
+        # No minimum-size hint pushed to a top-level window (the offscreen platform warns on it).
+        layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+
+        self.tree.itemSelectionChanged.connect(self._on_tree_selection)
+        document.sceneReplaced.connect(self._rebuild)
+        document.objectChanged.connect(self._on_object_changed)
+        document.trackChanged.connect(self._on_track_changed)
+        document.selectionChanged.connect(self._sync_selection)
+        self._rebuild()
+
+    # -- queries (tests and the window use them) -------------------------------------------------
+
+    def object_item(self, name: str) -> QTreeWidgetItem | None:
+        """The row of object ``name`` (None if the scene has no such object)."""
+        return self._objects.get(name)
+
+    def track_item(self, name: str, channel: str) -> QTreeWidgetItem | None:
+        """The row of the track ``channel`` of object ``name``."""
+        return self._tracks.get((name, channel))
+
+    # -- building --------------------------------------------------------------------------------
+
+    def _nodes(self) -> list[SceneObject]:
+        scene = self._document.scene
+        nodes = list(scene.objects.values())
+        if scene.camera is not None:
+            nodes.append(scene.camera)
+        return nodes
+
+    def _rebuild(self) -> None:
+        with QSignalBlocker(self.tree):
+            self.tree.clear()
+            self._objects.clear()
+            self._tracks.clear()
+            nodes = self._nodes()
+            for obj in nodes:
+                item = QTreeWidgetItem()
+                item.setData(0, ROLE, ("object", obj.name, None))
+                self._objects[obj.name] = item
+                self._fill_object(item, obj)
+            for obj in nodes:
+                item = self._objects[obj.name]
+                parent = self._objects.get(obj.parent) if obj.parent else None
+                if parent is not None:
+                    parent.addChild(item)
+                else:
+                    self.tree.addTopLevelItem(item)
+            self.tree.expandToDepth(0)
+            for item in self._objects.values():
+                item.setExpanded(True)
+        self._sync_selection()
+
+    def _fill_object(self, item: QTreeWidgetItem, obj: SceneObject) -> None:
+        """(Re)make an object's own rows (path, timing, orientation, tracks); child objects stay."""
+        for key in [k for k in self._tracks if k[0] == obj.name]:
+            del self._tracks[key]
+        for i in reversed(range(item.childCount())):
+            if item.child(i).data(0, ROLE)[0] != "object":
+                item.takeChild(i)
+        camera = obj is self._document.scene.camera
+        item.setText(0, obj.name)
+        font = QFont(item.font(0))
+        font.setBold(True)
+        item.setFont(0, font)
+        kind = f"camera · fov {obj.fov:g}°" if camera else "object"  # type: ignore[attr-defined]
+        if obj.scale != 1.0:
+            kind += f" · scale {obj.scale:g}"
+        item.setText(1, kind)
+        item.setToolTip(0, f"{obj.name}: click to select")
+        rows: list[QTreeWidgetItem] = []
+        if obj.position is not None:
+            motion = obj.position
+            length = float(motion.length)
+            rows.append(
+                self._row("path", obj.name, "path", f"{describe_path(motion.path)} · {length:.4g}")
+            )
+            rows.append(self._row("timing", obj.name, "timing", describe_timing(motion.timing)))
+        rows.append(
+            self._row("orientation", obj.name, "orientation", describe_orientation(obj.orientation))
+        )
+        for index, (channel, track) in enumerate(obj.tracks.items()):
+            row = self._row("track", obj.name, channel, _track_details(track), channel)
+            row.setForeground(0, QBrush(QColor(theme.channel_color(channel, index))))
+            self._tracks[(obj.name, channel)] = row
+            rows.append(row)
+        item.insertChildren(0, rows)
+
+    @staticmethod
+    def _row(
+        kind: str, name: str, label: str, details: str, channel: str | None = None
+    ) -> QTreeWidgetItem:
+        row = QTreeWidgetItem([label, details])
+        row.setData(0, ROLE, (kind, name, channel))
+        row.setForeground(1, QBrush(QColor(theme.TEXT_DIM)))
+        row.setToolTip(1, details)
+        return row
+
+    # -- document signals ------------------------------------------------------------------------
+
+    def _on_object_changed(self, name: str) -> None:
+        item = self._objects.get(name)
+        nodes = {obj.name: obj for obj in self._nodes()}
+        obj = nodes.get(name)
+        if item is None or obj is None or set(nodes) != set(self._objects):
+            self._rebuild()
+            return
+        current = item.parent()
+        current_parent = None if current is None else current.data(0, ROLE)[1]
+        if current_parent != (obj.parent if obj.parent in self._objects else None):
+            self._rebuild()
+            return
+        with QSignalBlocker(self.tree):
+            self._fill_object(item, obj)
+        self._sync_selection()
+
+    def _on_track_changed(self, name: str, channel: str) -> None:
+        row = self._tracks.get((name, channel))
+        obj = {o.name: o for o in self._nodes()}.get(name)
+        if row is None or obj is None or channel not in obj.tracks:
+            self._on_object_changed(name)
+            return
+        details = _track_details(obj.tracks[channel])
+        row.setText(1, details)
+        row.setToolTip(1, details)
+
+    def _sync_selection(self) -> None:
+        selected = self._document.selected_object
+        current = self.tree.selectedItems()
+        if current and current[0].data(0, ROLE)[1] == selected:
+            return
+        with QSignalBlocker(self.tree):
+            self.tree.clearSelection()
+            item = self._objects.get(selected) if selected is not None else None
+            if item is not None:
+                item.setSelected(True)
+                self.tree.setCurrentItem(item)
+                self.tree.scrollToItem(item)
+
+    def _on_tree_selection(self) -> None:
+        items = self.tree.selectedItems()
+        name = items[0].data(0, ROLE)[1] if items else None
+        if name != self._document.selected_object:
+            self._document.set_selected_object(name)

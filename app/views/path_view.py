@@ -1,0 +1,637 @@
+"""The path view: the selected object's motion path in a top, front or side projection.
+
+It draws the path (dense samples, 1-px cosmetic pen, optionally coloured by speed), its control
+points, Hermite tangent handles or the Bézier control polygon, a tick across the path at every
+frame of the scene (their spacing is the speed) and, optionally, ticks at equal arc length for
+comparison, the object's position at the current frame and the path's total length.
+
+Edits go through the Document: dragging a point or a handle is one live edit (one undo step,
+Esc cancels), Alt+click adds a point, Delete removes the selected one. Everything drawn is
+recomputed from core after each ``objectChanged`` of the shown object, so the ticks follow a
+drag of a point, a tangent or the ease live. The view keeps only its projection, the selected
+control point and the gesture in progress.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, Qt
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QHBoxLayout,
+    QLabel,
+    QLayout,
+    QVBoxLayout,
+    QWidget,
+)
+
+from app import theme
+from app.document import Document, LiveEdit, set_path_point
+from app.views._path_geometry import (
+    AXIS_NAMES,
+    HANDLE,
+    PROJECTIONS,
+    ControlGeometry,
+    control_geometry,
+    curve_samples,
+    hermite_handles,
+    insertion_index,
+    nearest_sample,
+    padded,
+    project,
+    set_path_tangent,
+    speed_along_path,
+    tick_segments,
+    unit_directions,
+)
+from app.views._plot_items import DragPoints, cosmetic_pen, style_plot
+from core.timing import PathMotion
+
+__all__ = ["PathView"]
+
+SPEED_BINS = 16
+"""Colour steps of the speed-coloured path (drawn 2 px wide over the ticks: it is optional)."""
+TICK_SIZE = 0.012
+"""Half-length of a frame tick as a fraction of the path's extent (every 10th frame: twice)."""
+_PROJECTION_LABELS = {"top": "Top  x/z", "front": "Front  x/y", "side": "Side  z/y"}
+_TICK_COLOUR = "#b8bcc4"
+_EQUAL_COLOUR = theme.CHANNEL_COLORS[0]
+_SPEED_COLOURS = ("#4c9aff", "#2ec8b8", "#f5d90a", "#f76b15", "#e5484d")
+_HINT = (
+    "Drag a point or a tangent handle to move it (Esc cancels) · Alt+click adds a point · "
+    "Delete removes the selected point · wheel zooms, drag on empty space pans"
+)
+
+
+class PathView(QWidget):
+    """The selected object's motion path with live per-frame ticks (module doc)."""
+
+    def __init__(self, document: Document, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._document = document
+        self._object: str | None = None
+        self._projection = "top"
+        self._selected: int | None = None
+        self._geometry: ControlGeometry | None = None
+        self._samples_u = np.zeros(0)
+        self._samples_xy = np.zeros((0, 2))
+        self._edit: LiveEdit | None = None
+        self._drag_origin: Any = None
+        self._message = ""
+
+        self.title_label = QLabel()
+        self.projection_box = QComboBox()
+        for key, label in _PROJECTION_LABELS.items():
+            self.projection_box.addItem(label, key)
+        self.projection_box.setCurrentIndex(list(_PROJECTION_LABELS).index(self._projection))
+        self.projection_box.setToolTip("Projection: top looks down y, front along z, side along x")
+        self.equal_ticks_box = QCheckBox("Equal spacing")
+        self.equal_ticks_box.setToolTip(
+            "Ticks at equal arc length (purple, one side) next to the frame ticks (the other side):"
+            " where the motion would be at constant speed"
+        )
+        self.speed_colour_box = QCheckBox("Speed colours")
+        self.speed_colour_box.setToolTip("Colour the path by the speed the object passes there")
+        self.length_label = QLabel()
+        self.length_label.setToolTip("Total arc length of the path, in scene units")
+        self.plot = pg.PlotWidget(background=theme.BACKGROUND)
+        self.legend_label = QLabel(self.plot)  # drawn over the plot's top-right corner
+        self.legend_label.setStyleSheet(
+            f"background: {theme.PANEL}; border: 1px solid {theme.GRID}; padding: 1px 4px;"
+        )
+        self.legend_label.hide()
+        for label in (self.title_label, self.length_label, self.legend_label):
+            label.setTextFormat(Qt.TextFormat.RichText)
+
+        self.plot.setToolTip(_HINT)
+        item = self.plot.getPlotItem()
+        style_plot(item)
+        self.view_box = item.getViewBox()
+        self.view_box.setAspectLocked(True)
+        self.view_box.disableAutoRange()
+
+        self._curve = pg.PlotCurveItem(pen=cosmetic_pen(theme.ACCENT), skipFiniteCheck=True)
+        colours = pg.ColorMap(np.linspace(0.0, 1.0, len(_SPEED_COLOURS)), list(_SPEED_COLOURS))
+        self._speed_colours = colours.map(np.linspace(0.0, 1.0, SPEED_BINS), mode="qcolor")
+        self._speed_curves = [
+            pg.PlotCurveItem(pen=cosmetic_pen(colour.name(), 2.0), skipFiniteCheck=True)
+            for colour in self._speed_colours
+        ]
+        self._polygon = pg.PlotCurveItem(
+            pen=cosmetic_pen(theme.TEXT_DIM, style=Qt.PenStyle.DashLine), skipFiniteCheck=True
+        )
+        self._handle_lines = pg.PlotCurveItem(pen=cosmetic_pen(theme.TEXT_DIM), connect="pairs")
+        self.ticks_item = pg.PlotCurveItem(pen=cosmetic_pen(_TICK_COLOUR), connect="pairs")
+        self.equal_ticks_item = pg.PlotCurveItem(pen=cosmetic_pen(_EQUAL_COLOUR), connect="pairs")
+        self._current = _Marker(
+            size=15, symbol="o", pen=pg.mkPen(theme.SELECTION, width=2.5), brush=None
+        )
+        self.handles_item = DragPoints(self._on_handle_drag, self._on_handle_click, pxMode=True)
+        self.points_item = DragPoints(self._on_point_drag, self._on_point_click, pxMode=True)
+        layers = [
+            self._curve,
+            self._polygon,
+            self._handle_lines,
+            self.ticks_item,
+            self.equal_ticks_item,
+            *self._speed_curves,
+            self.handles_item,
+            self.points_item,
+            self._current,
+        ]
+        for z, layer in enumerate(layers):
+            layer.setZValue(z)
+            item.addItem(layer)
+
+        top = QHBoxLayout()
+        top.setContentsMargins(6, 4, 6, 2)
+        top.setSpacing(10)
+        top.addWidget(self.title_label)
+        top.addWidget(self.projection_box)
+        top.addWidget(self.equal_ticks_box)
+        top.addWidget(self.speed_colour_box)
+        top.addStretch(1)
+        top.addWidget(self.length_label)
+        layout = QVBoxLayout(self)
+        # No constraint: label texts change while dragging, and a top-level view must not
+        # resize itself (offscreen Qt warns about every size-hint change of a window).
+        layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addLayout(top)
+        layout.addWidget(self.plot, 1)
+
+        self.projection_box.currentIndexChanged.connect(self._on_projection)
+        self.equal_ticks_box.toggled.connect(self._on_option)
+        self.speed_colour_box.toggled.connect(self._on_option)
+        self.plot.scene().sigMouseClicked.connect(self._on_scene_click)
+        self.plot.installEventFilter(self)
+        self.plot.viewport().installEventFilter(self)
+
+        document.sceneReplaced.connect(self._on_scene_replaced)
+        document.selectionChanged.connect(self._on_selection)
+        document.objectChanged.connect(self._on_object_changed)
+        document.sceneSettingsChanged.connect(self._refresh)
+        document.currentFrameChanged.connect(self._update_current)
+        self._object = document.selected_object
+        self._refresh(fit=True)
+
+    # -- public helpers (tests, other views) ----------------------------------------------------
+
+    @property
+    def projection(self) -> str:
+        """The projection shown: "top" (x/z), "front" (x/y) or "side" (z/y)."""
+        return self._projection
+
+    def set_projection(self, name: str) -> None:
+        """Show another projection ("top", "front" or "side") and frame the path."""
+        if name not in PROJECTIONS:
+            raise ValueError(f"name: expected one of {', '.join(PROJECTIONS)}, got {name!r}")
+        self.projection_box.setCurrentIndex(list(_PROJECTION_LABELS).index(name))
+
+    @property
+    def selected_point(self) -> int | None:
+        """The index of the selected control point, or None."""
+        return self._selected
+
+    def view_coordinates(self, point: Any) -> tuple[float, float]:
+        """A model point (2 or 3 numbers) in this projection's plot coordinates."""
+        xy = project(np.asarray(point, dtype=np.float64).reshape(1, -1), self._axes())[0]
+        return float(xy[0]), float(xy[1])
+
+    def pixel_of(self, point: Any) -> QPoint:
+        """A model point as a pixel of ``plot.viewport()`` (through the view's own transform)."""
+        x, y = self.view_coordinates(point)
+        scene = self.view_box.mapViewToScene(QPointF(x, y))
+        return self.plot.mapFromScene(scene)
+
+    def tick_positions(self) -> np.ndarray:
+        """The centres of the frame ticks drawn (F, 2), in plot coordinates."""
+        x, y = self.ticks_item.getData()
+        if x is None or len(x) == 0:
+            return np.zeros((0, 2))
+        if self.equal_ticks_box.isChecked():  # one-sided ticks start on the path
+            return np.column_stack([x[0::2], y[0::2]])
+        return np.column_stack([(x[0::2] + x[1::2]) / 2.0, (y[0::2] + y[1::2]) / 2.0])
+
+    def fit(self) -> None:
+        """Frame the whole path (Home)."""
+        if len(self._samples_xy):
+            items = [self._curve, self.points_item, self.handles_item]
+            self.view_box.autoRange(padding=0.08, items=[i for i in items if len(i.getData()[0])])
+
+    # -- document signals ------------------------------------------------------------------------
+
+    def _on_scene_replaced(self) -> None:
+        self._end_gesture()
+        self._object = self._document.selected_object
+        self._selected = None
+        self._refresh(fit=True)
+
+    def _on_selection(self) -> None:
+        name = self._document.selected_object
+        if name != self._object:
+            self._end_gesture()
+            self._object = name
+            self._selected = None
+            self._message = ""
+            self._refresh(fit=True)
+
+    def _on_object_changed(self, name: str) -> None:
+        if name == self._object:
+            self._refresh()
+
+    def _on_option(self, _checked: bool) -> None:
+        self._refresh()
+
+    def _on_projection(self, index: int) -> None:
+        self._projection = str(self.projection_box.itemData(index))
+        self._refresh(fit=True)
+
+    # -- model access ------------------------------------------------------------------------
+
+    def _axes(self) -> tuple[int, int]:
+        return PROJECTIONS[self._projection]
+
+    def _motion(self) -> PathMotion | None:
+        if self._object is None:
+            return None
+        try:
+            obj = self._document.scene_object(self._object)
+        except ValueError:
+            return None
+        motion = obj.position
+        return motion if isinstance(motion, PathMotion) else None
+
+    # -- drawing -------------------------------------------------------------------------------
+
+    def _refresh(self, fit: bool = False) -> None:
+        motion = self._motion()
+        horizontal, vertical = (AXIS_NAMES[a] for a in self._axes())
+        item = self.plot.getPlotItem()
+        item.setLabel("bottom", horizontal, color=theme.AXIS_COLORS[horizontal])
+        item.setLabel("left", vertical, color=theme.AXIS_COLORS[vertical])
+        self.view_box.invertY(self._projection == "top")
+        if motion is None:
+            self._clear()
+            return
+        self.title_label.setText(f"<b>{self._object}</b>")
+        axes = self._axes()
+        path = motion.path
+        u, samples = curve_samples(path)
+        xy = samples[:, list(axes)]
+        self._samples_u, self._samples_xy = u, xy
+        self._draw_curve(motion, u, xy)
+        geometry = control_geometry(path)
+        self._geometry = geometry
+        if self._selected is not None and self._selected >= geometry.points.shape[0]:
+            self._selected = None
+        self._draw_controls(geometry)
+        self._draw_ticks(motion, xy)
+        length = motion.length
+        text = f"Length <b>{length:.2f}</b>"
+        if self._message:
+            text = f"<span style='color:{theme.X_COLOR}'>{self._message}</span> · " + text
+        self.length_label.setText(text)
+        self._update_current()
+        if fit:
+            self.fit()
+
+    def _clear(self) -> None:
+        self._geometry = None
+        self._samples_u, self._samples_xy = np.zeros(0), np.zeros((0, 2))
+        for curve in (self._curve, *self._speed_curves, self._polygon, self._handle_lines):
+            curve.setData([], [])
+        self.ticks_item.setData([], [])
+        self.equal_ticks_item.setData([], [])
+        for scatter in (self._current, self.handles_item, self.points_item):
+            scatter.setData([], [])
+        if self._object is None:
+            dim = theme.TEXT_DIM
+            self.title_label.setText(f"<span style='color:{dim}'>No object selected</span>")
+        else:
+            self.title_label.setText(
+                f"<b>{self._object}</b> <span style='color:{theme.TEXT_DIM}'>has no motion path "
+                "(its position comes from tracks)</span>"
+            )
+        self.length_label.setText("")
+        self.legend_label.hide()
+
+    def _draw_curve(self, motion: PathMotion, u: np.ndarray, xy: np.ndarray) -> None:
+        coloured = self.speed_colour_box.isChecked()
+        if not coloured:
+            self._curve.setData(xy[:, 0], xy[:, 1])
+            self._curve.setVisible(True)
+            for curve in self._speed_curves:
+                curve.setVisible(False)
+            self.legend_label.hide()
+            return
+        speed = speed_along_path(motion, u)
+        segment = 0.5 * (speed[:-1] + speed[1:])
+        top = float(segment.max(initial=0.0))
+        scaled = segment / top if top > 0.0 else np.zeros_like(segment)
+        bins = np.clip((scaled * SPEED_BINS).astype(np.intp), 0, SPEED_BINS - 1)
+        for index, curve in enumerate(self._speed_curves):
+            connect = np.zeros(len(xy), dtype=bool)
+            connect[:-1] = bins == index
+            curve.setData(xy[:, 0], xy[:, 1], connect=connect)
+            curve.setVisible(bool(connect.any()))
+        # The plain curve stays (hidden) so fitting the view has one item with all samples.
+        self._curve.setData(xy[:, 0], xy[:, 1])
+        self._curve.setVisible(False)
+        slow, fast = _SPEED_COLOURS[0], _SPEED_COLOURS[-1]
+        self.legend_label.setText(
+            f"<span style='color:{slow}'>slow 0</span> <span style='color:{theme.TEXT_DIM}'>→"
+            f"</span> <span style='color:{fast}'>fast {top:.3g}</span>"
+            f"<span style='color:{theme.TEXT_DIM}'> /frame</span>"
+        )
+        self.legend_label.adjustSize()
+        self._place_legend()
+        self.legend_label.show()
+
+    def _draw_controls(self, geometry: ControlGeometry) -> None:
+        axes = self._axes()
+        points = project(geometry.points, axes)
+        count = points.shape[0]
+        handles = np.array([role == HANDLE for role in geometry.roles], dtype=bool)
+        selected = np.zeros(count, dtype=bool)
+        if self._selected is not None:
+            selected[self._selected] = True
+        point_brush = pg.mkBrush(theme.TEXT if geometry.editable else theme.TEXT_DIM)
+        handle_brush = pg.mkBrush(theme.PANEL_LIGHT)
+        selected_brush = pg.mkBrush(theme.SELECTION)
+        brushes = [
+            selected_brush if s else (handle_brush if h else point_brush)
+            for s, h in zip(selected, handles, strict=True)
+        ]
+        outline = pg.mkPen(theme.BACKGROUND, width=1)
+        handle_pen = pg.mkPen(theme.TEXT, width=1)
+        self.points_item.setData(
+            pos=points,
+            symbol=["d" if h else "o" for h in handles],
+            size=[9 if h else 10 for h in handles],
+            brush=brushes,
+            pen=[handle_pen if h else outline for h in handles],
+        )
+        if geometry.polygon:
+            self._polygon.setData(points[:, 0], points[:, 1])
+        else:
+            self._polygon.setData([], [])
+        if geometry.tangents is not None:
+            into, out = hermite_handles(padded(geometry.points), padded(geometry.tangents))
+            ends = np.concatenate([project(into, axes), project(out, axes)])
+            self.handles_item.setData(
+                pos=ends, symbol="d", size=8, brush=handle_brush, pen=handle_pen
+            )
+            lines = np.empty((4 * count, 2))
+            lines[0::4], lines[1::4] = points, ends[:count]
+            lines[2::4], lines[3::4] = points, ends[count:]
+            self._handle_lines.setData(lines[:, 0], lines[:, 1], connect="pairs")
+        else:
+            self.handles_item.setData([], [])
+            self._handle_lines.setData([], [])
+
+    def _draw_ticks(self, motion: PathMotion, xy: np.ndarray) -> None:
+        axes = self._axes()
+        frames = self._document.scene.default_frames()
+        u = np.asarray(motion.u_at(frames), dtype=np.float64)
+        centres = project(motion.path.evaluate(u), axes)
+        directions = unit_directions(project(motion.path.evaluate(u, 1), axes))
+        extent = float(max(np.ptp(xy[:, 0]), np.ptp(xy[:, 1]), 1e-9))
+        half = np.where(np.round(frames) % 10 == 0, 2.0, 1.0) * TICK_SIZE * extent
+        compare = self.equal_ticks_box.isChecked()
+        # With equal-length ticks shown, frame ticks take one side and those the other.
+        ticks = tick_segments(centres, directions, half, one_sided=compare)
+        self.ticks_item.setData(ticks[:, 0], ticks[:, 1], connect="pairs")
+        if compare:
+            start, end = motion.frame_range
+            count = max(int(np.floor(end - start)) + 1, 2)
+            even = motion.table.u_at_equal_lengths(count)
+            at = project(motion.path.evaluate(even), axes)
+            normals = unit_directions(project(motion.path.evaluate(even, 1), axes))
+            size = np.full(count, -TICK_SIZE * extent)
+            size[::10] *= 2.0
+            marks = tick_segments(at, normals, size, one_sided=True)
+            self.equal_ticks_item.setData(marks[:, 0], marks[:, 1], connect="pairs")
+        else:
+            self.equal_ticks_item.setData([], [])
+
+    def _update_current(self, _frame: float | None = None) -> None:
+        motion = self._motion()
+        if motion is None:
+            self._current.setData([], [])
+            return
+        here = project(motion.position(self._document.current_frame), self._axes())
+        self._current.setData(pos=here)
+
+    # -- gestures ------------------------------------------------------------------------------
+
+    def _select(self, index: int | None) -> None:
+        if index != self._selected:
+            self._selected = index
+            if self._geometry is not None:
+                self._draw_controls(self._geometry)
+
+    def _end_gesture(self) -> None:
+        if self._edit is not None:
+            self._edit.commit()
+            self._edit = None
+
+    def _say(self, message: str) -> None:
+        self._message = message
+        self._refresh()
+
+    def _moved(self, origin: Any, press: QPointF, pos: QPointF) -> np.ndarray:
+        """origin (model point) moved by the pointer offset within the projection's plane."""
+        moved = np.array(padded(np.asarray(origin, dtype=np.float64).reshape(1, -1))[0])
+        horizontal, vertical = self._axes()
+        moved[horizontal] += pos.x() - press.x()
+        moved[vertical] += pos.y() - press.y()
+        return moved[: np.asarray(origin).shape[0]]
+
+    def _begin(self, text: str) -> bool:
+        geometry = self._geometry
+        if self._object is None or geometry is None:
+            return False
+        if not geometry.editable:
+            self._say(f"a {geometry.kind} path has no editable points")
+            return False
+        self._end_gesture()
+        self._message = ""
+        self._edit = self._document.begin_edit(text, self._object)
+        return True
+
+    def _drag(self, phase: str, fn: Any) -> None:
+        edit = self._edit
+        if edit is None or not edit.active:
+            self._edit = None
+            return
+        try:
+            edit.apply(fn)
+        except ValueError as error:
+            self._message = str(error)
+        if phase == "finish":
+            edit.commit()
+            self._edit = None
+
+    def _on_point_drag(
+        self, phase: str, index: int, press: QPointF, pos: QPointF, _mods: Qt.KeyboardModifier
+    ) -> None:
+        if phase == "start":
+            self._drag_origin = None
+            self._select(index)
+            self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+            if self._geometry is None or not self._begin("Move path point"):
+                return
+            self._drag_origin = np.array(self._geometry.points[index])
+        if self._drag_origin is None:
+            return
+        point = self._moved(self._drag_origin, press, pos)
+        self._drag(phase, lambda target: set_path_point(target, index, point))
+
+    def _on_point_click(self, index: int, _mods: Qt.KeyboardModifier) -> None:
+        self._select(index)
+        self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+
+    def _on_handle_drag(
+        self, phase: str, index: int, press: QPointF, pos: QPointF, _mods: Qt.KeyboardModifier
+    ) -> None:
+        geometry = self._geometry
+        if geometry is None or geometry.tangents is None:
+            return
+        count = geometry.points.shape[0]
+        point, side = index % count, (-1.0 if index < count else 1.0)
+        if phase == "start":
+            self._drag_origin = None
+            self._select(point)
+            self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+            if not self._begin("Move tangent"):
+                return
+            base = padded(geometry.points[point : point + 1])[0]
+            tangent = padded(geometry.tangents[point : point + 1])[0]
+            self._drag_origin = (base, base + side * tangent / 3.0, geometry.points.shape[1])
+        if self._drag_origin is None:
+            return
+        base, handle, dim = self._drag_origin
+        moved = self._moved(handle, press, pos)
+        tangent = (side * 3.0 * (moved - base))[:dim]
+        self._drag(phase, lambda target: set_path_tangent(target, point, tangent))
+
+    def _on_handle_click(self, index: int, _mods: Qt.KeyboardModifier) -> None:
+        if self._geometry is not None:
+            self._select(index % self._geometry.points.shape[0])
+
+    def _on_scene_click(self, ev: Any) -> None:
+        if ev.button() != Qt.MouseButton.LeftButton or ev.isAccepted():
+            return
+        if ev.modifiers() & Qt.KeyboardModifier.AltModifier:
+            where = self.view_box.mapSceneToView(ev.scenePos())
+            self._add_point(np.array([where.x(), where.y()]))
+        elif self.view_box.sceneBoundingRect().contains(ev.scenePos()):
+            self._select(None)
+
+    def _add_point(self, at: np.ndarray) -> None:
+        geometry = self._geometry
+        motion = self._motion()
+        if geometry is None or motion is None or self._object is None:
+            return
+        if not geometry.editable:
+            self._say(f"a {geometry.kind} path has no editable points")
+            return
+        xy = self._samples_xy
+        nearest, _ = nearest_sample(xy, at)
+        at_end = 0
+        if nearest == 0 and np.dot(at - xy[0], xy[0] - xy[1]) > 0.0:
+            at_end = -1
+        elif nearest == len(xy) - 1 and np.dot(at - xy[-1], xy[-1] - xy[-2]) > 0.0:
+            at_end = 1
+        u = float(self._samples_u[nearest])
+        axes = self._axes()
+        if geometry.kind == "bezier" and at_end == 0:
+            index = _nearest_edge(project(geometry.points, axes), at) + 1
+        else:
+            segments = int(getattr(motion.path, "segment_count", 1))
+            index = insertion_index(geometry, segments, u, at_end)
+        point = padded(motion.path.evaluate(u).reshape(1, -1))[0]
+        if at_end:
+            point = padded(geometry.points[[0 if at_end < 0 else -1]])[0]
+        point[axes[0]], point[axes[1]] = at
+        point = point[: geometry.points.shape[1]]
+        try:
+            self._document.add_path_point(self._object, index, point)
+        except ValueError as error:
+            self._say(str(error))
+            return
+        self._message = ""
+        self._select(index)
+        self._refresh()
+
+    def _delete_selected(self) -> bool:
+        if self._selected is None or self._object is None:
+            return False
+        index = self._selected
+        self._selected = None
+        try:
+            self._document.delete_path_point(self._object, index)
+        except ValueError as error:
+            self._say(str(error))
+            return True
+        self._message = ""
+        self._refresh()
+        return True
+
+    def _place_legend(self) -> None:
+        label = self.legend_label
+        label.move(max(self.plot.width() - label.width() - 8, 0), 6)
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        """Delete removes the selected point, Esc cancels a drag, Home frames the path."""
+        kind = event.type()
+        if kind == QEvent.Type.Resize and watched is self.plot:
+            self._place_legend()
+        if kind not in (QEvent.Type.KeyPress, QEvent.Type.ShortcutOverride):
+            return super().eventFilter(watched, event)
+        key = event.key()
+        wanted = (
+            (key in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace) and self._selected is not None)
+            or (key == Qt.Key.Key_Escape and self._edit is not None)
+            or key == Qt.Key.Key_Home
+        )
+        if not wanted:
+            return super().eventFilter(watched, event)
+        if kind == QEvent.Type.ShortcutOverride:
+            event.accept()  # the view handles this key itself: no window shortcut fires
+            return True
+        if key == Qt.Key.Key_Escape:
+            edit, self._edit = self._edit, None
+            self._drag_origin = None
+            if edit is not None:
+                edit.cancel()
+        elif key == Qt.Key.Key_Home:
+            self.fit()
+        else:
+            self._delete_selected()
+        return True
+
+
+class _Marker(pg.ScatterPlotItem):
+    """A marker drawn over the control points that lets clicks through to them."""
+
+    def mouseClickEvent(self, ev: Any) -> None:
+        """Never take a click: the point underneath gets it."""
+        ev.ignore()
+
+
+def _nearest_edge(polygon: np.ndarray, at: np.ndarray) -> int:
+    """Index of the control-polygon edge (j, j + 1) nearest a point (for Bézier insertion)."""
+    a, b = polygon[:-1], polygon[1:]
+    ab = b - a
+    length2 = np.einsum("ij,ij->i", ab, ab)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(length2 > 0.0, np.einsum("ij,ij->i", at - a, ab) / length2, 0.0)
+    closest = a + np.clip(t, 0.0, 1.0)[:, np.newaxis] * ab
+    return int(np.argmin(np.hypot(*(closest - at).T)))

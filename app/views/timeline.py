@@ -1,0 +1,736 @@
+"""The timeline along the bottom of the window, and the wall-clock ``Playback`` that drives it.
+
+``Playback`` sets ``document.current_frame`` from a clock, never from a count of timer ticks: at
+elapsed seconds e after play it shows the whole frame ``first + wrap(k0 + ⌊e · fps⌋)`` of the
+scene's frame grid (first, first + 1, … ≤ last), where k0 is the frame play started from. So a
+slow redraw makes it skip frames, and it never drifts. Looping wraps to the first frame; without
+loop it stops on the last. A QTimer wakes it just after each frame boundary. It reports the
+achieved rate (frames actually shown per second over the last second).
+
+``Timeline``: transport buttons (stop, previous key, previous frame, play/pause, next frame, next
+key, loop), the editable start and end frames (one undo step per edit), a scrubbable ruler with
+the selected object's keys as ticks, the current frame and the achieved frame rate. Shortcuts
+(window-wide): Space play/pause, ← → one frame, Alt+← Alt+→ previous/next key, Shift+← stop.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from PySide6.QtCore import QElapsedTimer, QObject, QPointF, QRectF, QSize, Qt, QTimer, Signal
+from PySide6.QtGui import (
+    QAction,
+    QColor,
+    QIcon,
+    QKeySequence,
+    QMouseEvent,
+    QPainter,
+    QPaintEvent,
+    QPalette,
+    QPen,
+    QPixmap,
+    QPolygonF,
+    QValidator,
+)
+from PySide6.QtWidgets import (
+    QAbstractSpinBox,
+    QDoubleSpinBox,
+    QHBoxLayout,
+    QLabel,
+    QLayout,
+    QSizePolicy,
+    QToolButton,
+    QWidget,
+)
+
+from app import theme
+from app.views.projection import nice_step
+from core.orientation import KeyedOrientation
+from core.timing import PairTiming, TrackTiming
+
+__all__ = ["FrameRuler", "Playback", "Timeline", "object_key_frames"]
+
+FPS_WINDOW = 1.0
+"""Seconds of shown frames the achieved frame rate is measured over."""
+FPS_REPORT_INTERVAL = 0.25
+"""Seconds between two achievedFpsChanged reports while playing."""
+_EPS = 1e-9
+
+
+def object_key_frames(obj: Any) -> np.ndarray:
+    """Sorted distinct frames of every key of an object: its tracks, a keyed orientation and its
+    bank, and the keys or pairs of its path timing (the ticks of the timeline)."""
+    chunks: list[np.ndarray] = [np.empty(0)]
+    if obj is None:
+        return chunks[0]
+    chunks += [np.asarray(track.frames, dtype=np.float64) for track in obj.tracks.values()]
+    orientation = obj.orientation
+    if isinstance(orientation, KeyedOrientation):
+        chunks.append(np.asarray(orientation.frames, dtype=np.float64))
+    bank = getattr(orientation, "bank", None)
+    if bank is not None and hasattr(bank, "frames"):
+        chunks.append(np.asarray(bank.frames, dtype=np.float64))
+    timing = getattr(obj.position, "timing", None)
+    if isinstance(timing, TrackTiming):
+        chunks.append(np.asarray(timing.track.frames, dtype=np.float64))
+    elif isinstance(timing, PairTiming):
+        chunks.append(np.asarray(timing.pair_frames, dtype=np.float64))
+    return np.unique(np.concatenate(chunks))
+
+
+def _selected_object(document: Any) -> Any:
+    name = document.selected_object
+    if name is None:
+        return None
+    scene = document.scene
+    obj = scene.objects.get(name)
+    if obj is None and scene.camera is not None and scene.camera.name == name:
+        obj = scene.camera
+    return obj
+
+
+# -- playback -----------------------------------------------------------------------------------
+
+
+class Playback(QObject):
+    """Plays the document's scene at its fps by the wall clock (module docstring).
+
+    ``clock`` (seconds, monotonic) may be replaced, e.g. by a test; ``advance()`` is what the
+    timer calls and may be called directly.
+    """
+
+    playingChanged = Signal(bool)
+    loopChanged = Signal(bool)
+    achievedFpsChanged = Signal(float)
+
+    def __init__(self, document: Any, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self._document = document
+        self._elapsed = QElapsedTimer()
+        self._elapsed.start()
+        self.clock: Callable[[], float] = self._wall_clock
+        """Seconds from a monotonic clock; replace it to drive playback by hand."""
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.setTimerType(Qt.TimerType.PreciseTimer)
+        self._timer.timeout.connect(self.advance)
+        self._playing = False
+        self._loop = True
+        self._origin_index = 0
+        self._origin_time = 0.0
+        self._setting_frame = False
+        self._shown: deque[float] = deque()
+        self._achieved = 0.0
+        self._last_report = -math.inf
+        document.currentFrameChanged.connect(self._frame_changed)
+        document.sceneSettingsChanged.connect(self._settings_changed)
+        document.sceneReplaced.connect(self.pause)
+
+    def _wall_clock(self) -> float:
+        return self._elapsed.nsecsElapsed() * 1e-9
+
+    # -- state ------------------------------------------------------------------------------
+
+    @property
+    def playing(self) -> bool:
+        """Whether playback is running."""
+        return self._playing
+
+    @property
+    def loop(self) -> bool:
+        """Whether playback wraps from the last frame to the first (else it stops there)."""
+        return self._loop
+
+    def set_loop(self, on: bool) -> None:
+        """Loop (True) or stop at the last frame (False)."""
+        on = bool(on)
+        if on != self._loop:
+            self._loop = on
+            self.loopChanged.emit(on)
+
+    @property
+    def achieved_fps(self) -> float:
+        """Frames shown per second over the last second of playback (0 when stopped)."""
+        return self._achieved
+
+    def frame_count(self) -> int:
+        """Whole frames of the scene's frame grid: first, first + 1, … ≤ last."""
+        first, last = self._document.scene.frame_range
+        return math.floor(last - first + _EPS) + 1
+
+    def frame_at(self, elapsed: float) -> float:
+        """The frame shown ``elapsed`` seconds after play (or the last rebase): whole frames of
+        the grid, wrapped when looping, held on the last frame otherwise."""
+        scene = self._document.scene
+        first = scene.frame_range[0]
+        count = self.frame_count()
+        index = self._origin_index + math.floor(max(elapsed, 0.0) * scene.fps + _EPS)
+        index = index % count if self._loop else min(index, count - 1)
+        return float(first + index)
+
+    # -- control ----------------------------------------------------------------------------
+
+    def play(self) -> None:
+        """Start from the current frame (from the first one if it lies outside the range, or at
+        the end without loop)."""
+        if self._playing:
+            return
+        self._rebase()
+        if not self._loop and self._origin_index >= self.frame_count() - 1:
+            self._origin_index = 0
+        self._playing = True
+        self._shown.clear()
+        self._last_report = -math.inf
+        self.playingChanged.emit(True)
+        self.advance()
+
+    def pause(self) -> None:
+        """Stop where playback is (the current frame stays)."""
+        self._timer.stop()
+        if not self._playing:
+            return
+        self._playing = False
+        self._shown.clear()
+        self._set_achieved(0.0)
+        self.playingChanged.emit(False)
+
+    def toggle(self) -> None:
+        """Play if paused, pause if playing."""
+        if self._playing:
+            self.pause()
+        else:
+            self.play()
+
+    def stop(self) -> None:
+        """Pause and go back to the first frame of the range."""
+        self.pause()
+        self._document.set_current_frame(float(self._document.scene.frame_range[0]))
+
+    def advance(self) -> None:
+        """Show the frame the clock says, then wake up just after the next frame boundary."""
+        if not self._playing:
+            return
+        now = self.clock()
+        elapsed = now - self._origin_time
+        frame = self.frame_at(elapsed)
+        if frame != self._document.current_frame:
+            self._setting_frame = True
+            try:
+                self._document.set_current_frame(frame)
+            finally:
+                self._setting_frame = False
+            self._record_shown(now)
+        fps = self._document.scene.fps
+        steps = math.floor(max(elapsed, 0.0) * fps + _EPS)
+        if not self._loop and self._origin_index + steps >= self.frame_count() - 1:
+            self.pause()
+            return
+        wait = (steps + 1) / fps - elapsed
+        self._timer.start(max(1, math.ceil(wait * 1000.0)))
+
+    # -- internals --------------------------------------------------------------------------
+
+    def _rebase(self) -> None:
+        """Restart the clock at the current frame (snapped into the frame grid)."""
+        first = self._document.scene.frame_range[0]
+        index = round(float(self._document.current_frame) - first)
+        if not 0 <= index < self.frame_count():
+            index = 0
+        self._origin_index = index
+        self._origin_time = self.clock()
+
+    def _frame_changed(self, _frame: float) -> None:
+        if self._playing and not self._setting_frame:
+            self._rebase()  # scrubbed or stepped while playing: continue from there
+
+    def _settings_changed(self) -> None:
+        if self._playing:
+            self._rebase()
+
+    def _record_shown(self, now: float) -> None:
+        shown = self._shown
+        shown.append(now)
+        while shown and shown[0] < now - FPS_WINDOW:
+            shown.popleft()
+        if len(shown) >= 2 and now - self._last_report >= FPS_REPORT_INTERVAL:
+            span = shown[-1] - shown[0]
+            if span > 0.0:
+                self._last_report = now
+                self._set_achieved((len(shown) - 1) / span)
+
+    def _set_achieved(self, fps: float) -> None:
+        if fps != self._achieved:
+            self._achieved = fps
+            self.achievedFpsChanged.emit(fps)
+
+
+# -- widgets ------------------------------------------------------------------------------------
+
+
+class _FrameSpinBox(QDoubleSpinBox):
+    """A frame number: shown without trailing zeros, changes only on Enter, focus-out or a step."""
+
+    def __init__(self, tooltip: str, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setDecimals(3)
+        self.setRange(-1e6, 1e6)
+        self.setKeyboardTracking(False)
+        self.setAccelerated(True)
+        self.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.UpDownArrows)
+        self.setAlignment(Qt.AlignmentFlag.AlignRight)
+        self.setToolTip(tooltip)
+        self.setFocusPolicy(Qt.FocusPolicy.ClickFocus)  # arrows and Space stay with playback
+        self.editingFinished.connect(self.clearFocus)
+        self.setMinimumWidth(self.fontMetrics().horizontalAdvance("-00000.5") + 34)
+
+    def textFromValue(self, value: float) -> str:
+        return f"{value:.3f}".rstrip("0").rstrip(".")
+
+    def valueFromText(self, text: str) -> float:
+        try:
+            return float(text.strip().replace(",", "."))
+        except ValueError:
+            return self.value()
+
+    def validate(self, text: str, pos: int) -> Any:
+        stripped = text.strip().replace(",", ".")
+        if stripped in ("", "-", ".", "-."):
+            return QValidator.State.Intermediate, text, pos
+        try:
+            float(stripped)
+        except ValueError:
+            return QValidator.State.Invalid, text, pos
+        return QValidator.State.Acceptable, text, pos
+
+    def set_quietly(self, value: float) -> None:
+        """Show value without emitting valueChanged (the document already knows it)."""
+        self.blockSignals(True)
+        try:
+            self.setValue(value)
+        finally:
+            self.blockSignals(False)
+
+
+def _icon(kind: str, palette: QPalette) -> QIcon:
+    """A 16 px transport icon in the palette's button-text colour (no font glyphs needed)."""
+    icon = QIcon()
+    role = QPalette.ColorRole.ButtonText
+    for colour, mode in (
+        (palette.color(QPalette.ColorGroup.Active, role), QIcon.Mode.Normal),
+        (palette.color(QPalette.ColorGroup.Disabled, role), QIcon.Mode.Disabled),
+    ):
+        for ratio in (1.0, 2.0):
+            pixmap = QPixmap(int(16 * ratio), int(16 * ratio))
+            pixmap.setDevicePixelRatio(ratio)
+            pixmap.fill(Qt.GlobalColor.transparent)
+            painter = QPainter(pixmap)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            painter.setPen(Qt.PenStyle.NoPen)
+            painter.setBrush(QColor(colour))
+            _draw_icon(painter, kind, QColor(colour))
+            painter.end()
+            icon.addPixmap(pixmap, mode)
+    return icon
+
+
+def _triangle(
+    painter: QPainter, x0: float, x1: float, top: float = 3.0, bottom: float = 13.0
+) -> None:
+    mid = 0.5 * (top + bottom)
+    painter.drawPolygon(QPolygonF([QPointF(x0, top), QPointF(x1, mid), QPointF(x0, bottom)]))
+
+
+def _diamond(painter: QPainter, cx: float, cy: float = 8.0, r: float = 3.5) -> None:
+    points = [QPointF(cx, cy - r), QPointF(cx + r, cy), QPointF(cx, cy + r), QPointF(cx - r, cy)]
+    painter.drawPolygon(QPolygonF(points))
+
+
+def _draw_icon(painter: QPainter, kind: str, colour: QColor) -> None:
+    if kind == "play":
+        _triangle(painter, 4.0, 13.0)
+    elif kind == "pause":
+        painter.drawRect(QRectF(4.0, 3.0, 3.0, 10.0))
+        painter.drawRect(QRectF(9.0, 3.0, 3.0, 10.0))
+    elif kind == "stop":
+        painter.drawRect(QRectF(4.0, 4.0, 8.0, 8.0))
+    elif kind == "next-frame":
+        _triangle(painter, 4.0, 10.0)
+        painter.drawRect(QRectF(10.5, 3.0, 2.0, 10.0))
+    elif kind == "previous-frame":
+        _triangle(painter, 12.0, 6.0)
+        painter.drawRect(QRectF(3.5, 3.0, 2.0, 10.0))
+    elif kind == "next-key":
+        _triangle(painter, 2.0, 8.0, 4.0, 12.0)
+        _diamond(painter, 11.5)
+    elif kind == "previous-key":
+        _triangle(painter, 14.0, 8.0, 4.0, 12.0)
+        _diamond(painter, 4.5)
+    elif kind == "loop":
+        pen = QPen(colour, 1.6)
+        painter.setPen(pen)
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.drawArc(QRectF(3.0, 3.5, 10.0, 9.0), 30 * 16, 300 * 16)
+        painter.setPen(Qt.PenStyle.NoPen)
+        painter.setBrush(colour)
+        painter.drawPolygon(QPolygonF([QPointF(11.0, 1.5), QPointF(15.0, 5.0), QPointF(10.0, 6.5)]))
+
+
+class FrameRuler(QWidget):
+    """A frame ruler over the scene's range: labelled ticks, the selected object's keys, the
+    current frame; press or drag to scrub (whole frames; Ctrl for in-between frames)."""
+
+    def __init__(self, document: Any, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._document = document
+        self._keys = np.empty(0)
+        self._scrubbing = False
+        self.setMinimumWidth(160)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self.setMaximumHeight(72)  # a taller timeline dock gets a taller ruler, up to this
+        self.setToolTip("Drag to scrub (whole frames; hold Ctrl for in-between frames)")
+        self.setCursor(Qt.CursorShape.SizeHorCursor)
+
+    def sizeHint(self) -> QSize:
+        return QSize(400, max(30, self.fontMetrics().height() + 16))
+
+    def minimumSizeHint(self) -> QSize:
+        return QSize(160, self.sizeHint().height())
+
+    @property
+    def key_frames(self) -> np.ndarray:
+        """The frames drawn as key ticks."""
+        return self._keys
+
+    def set_key_frames(self, frames: np.ndarray) -> None:
+        """Replace the key ticks."""
+        self._keys = np.asarray(frames, dtype=np.float64)
+        self.update()
+
+    def _span(self) -> tuple[float, float]:
+        first, last = self._document.scene.frame_range
+        if last - first < 1.0:
+            return first - 0.5, first + 0.5 + (last - first)
+        return first, last
+
+    def _margin(self) -> float:
+        return 0.5 * self.fontMetrics().horizontalAdvance("00000") + 4.0
+
+    def frame_to_x(self, frame: float) -> float:
+        """The widget x of a frame."""
+        lo, hi = self._span()
+        m = self._margin()
+        return m + (float(frame) - lo) / (hi - lo) * max(1.0, self.width() - 2.0 * m)
+
+    def x_to_frame(self, x: float) -> float:
+        """The frame at widget x (not snapped, not clamped)."""
+        lo, hi = self._span()
+        m = self._margin()
+        return lo + (float(x) - m) / max(1.0, self.width() - 2.0 * m) * (hi - lo)
+
+    def paintEvent(self, event: QPaintEvent) -> None:
+        painter = QPainter(self)
+        try:
+            self._paint(painter)
+        finally:
+            painter.end()
+
+    def _paint(self, painter: QPainter) -> None:
+        w, h = self.width(), self.height()
+        painter.fillRect(self.rect(), QColor(theme.BACKGROUND))
+        first, last = self._document.scene.frame_range
+        x0, x1 = self.frame_to_x(first), self.frame_to_x(last)
+        painter.fillRect(QRectF(x0, 0.0, x1 - x0, h), QColor("#232428"))
+        metrics = self.fontMetrics()
+        label_w = metrics.horizontalAdvance("00000") + 8
+        lo, hi = self._span()
+        pixels_per_frame = max(1e-9, (x1 - x0) / max(hi - lo, 1e-9)) if hi > lo else 1.0
+        step = max(1.0, nice_step(1.0, pixels_per_frame / label_w))
+        minor = step / 5.0 if step >= 5 else (1.0 if step > 1 else 0.0)
+        baseline = h - 1.0
+        pen = QPen(QColor(theme.GRID), 1.0)
+        pen.setCosmetic(True)
+        if minor > 0 and minor * pixels_per_frame >= 4.0:
+            painter.setPen(pen)
+            k0, k1 = math.ceil(lo / minor), math.floor(hi / minor)
+            for k in range(k0, k1 + 1):
+                x = self.frame_to_x(k * minor)
+                painter.drawLine(QPointF(x, baseline - 4), QPointF(x, baseline))
+        painter.setFont(self.font())
+        k0, k1 = math.ceil(lo / step), math.floor(hi / step)
+        for k in range(k0, k1 + 1):
+            f = k * step
+            x = self.frame_to_x(f)
+            painter.setPen(pen)
+            painter.drawLine(QPointF(x, baseline - 9), QPointF(x, baseline))
+            painter.setPen(QColor(theme.TEXT_DIM))
+            rect = QRectF(x - label_w / 2, 2.0, label_w, metrics.height())
+            painter.drawText(rect, Qt.AlignmentFlag.AlignCenter, f"{f:g}")
+        # Keys of the selected object.
+        painter.setPen(Qt.PenStyle.NoPen)
+        painter.setBrush(QColor(theme.SELECTION))
+        ky = baseline - 4.0
+        for f in self._keys:
+            x = self.frame_to_x(float(f))
+            if -4 <= x <= w + 4:
+                points = [QPointF(x, ky - 4), QPointF(x + 3.5, ky), QPointF(x, ky + 4)]
+                points.append(QPointF(x - 3.5, ky))
+                painter.drawPolygon(QPolygonF(points))
+        # The current frame.
+        frame = float(self._document.current_frame)
+        x = self.frame_to_x(frame)
+        accent = QColor(theme.ACCENT)
+        line = QPen(accent, 1.0)
+        line.setCosmetic(True)
+        painter.setPen(line)
+        painter.drawLine(QPointF(x, 0.0), QPointF(x, h))
+        text = f"{frame:.3f}".rstrip("0").rstrip(".")
+        box_w = metrics.horizontalAdvance(text) + 8
+        box = QRectF(min(max(x - box_w / 2, 0.0), w - box_w), 1.0, box_w, metrics.height() + 1)
+        painter.setPen(Qt.PenStyle.NoPen)
+        painter.setBrush(accent)
+        painter.drawRoundedRect(box, 2.0, 2.0)
+        painter.setPen(QColor("#ffffff"))
+        painter.drawText(box, Qt.AlignmentFlag.AlignCenter, text)
+
+    def _scrub_to(self, event: QMouseEvent) -> None:
+        frame = self.x_to_frame(event.position().x())
+        first, last = self._document.scene.frame_range
+        if not event.modifiers() & Qt.KeyboardModifier.ControlModifier:
+            frame = first + round(frame - first)
+            last = first + math.floor(last - first + _EPS)
+        self._document.set_current_frame(float(min(max(frame, first), last)))
+
+    def mousePressEvent(self, event: QMouseEvent) -> None:
+        if event.button() != Qt.MouseButton.LeftButton:
+            super().mousePressEvent(event)
+            return
+        self._scrubbing = True
+        self._scrub_to(event)
+        event.accept()
+
+    def mouseMoveEvent(self, event: QMouseEvent) -> None:
+        if self._scrubbing:
+            self._scrub_to(event)
+            event.accept()
+        else:
+            super().mouseMoveEvent(event)
+
+    def mouseReleaseEvent(self, event: QMouseEvent) -> None:
+        if self._scrubbing and event.button() == Qt.MouseButton.LeftButton:
+            self._scrubbing = False
+            event.accept()
+        else:
+            super().mouseReleaseEvent(event)
+
+
+class Timeline(QWidget):
+    """Transport, frame range, scrub ruler with key ticks, current frame and achieved fps."""
+
+    def __init__(self, document: Any, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._document = document
+        self.playback = Playback(document, self)
+        """The wall-clock playback this timeline controls."""
+
+        self.play_action = self._action("Play", "play", "Space", "Play / pause (Space)")
+        self.play_action.setCheckable(True)
+        self.play_action.toggled.connect(self._play_toggled)
+        self.stop_action = self._action(
+            "Stop", "stop", "Shift+Left", "Stop and go to the first frame (Shift+←)"
+        )
+        self.stop_action.triggered.connect(self.playback.stop)
+        self.previous_frame_action = self._action(
+            "Previous frame", "previous-frame", "Left", "Previous frame (←)"
+        )
+        self.previous_frame_action.triggered.connect(lambda: self.step(-1))
+        self.next_frame_action = self._action("Next frame", "next-frame", "Right", "Next frame (→)")
+        self.next_frame_action.triggered.connect(lambda: self.step(1))
+        self.previous_key_action = self._action(
+            "Previous key", "previous-key", "Alt+Left", "Jump to the previous key (Alt+←)"
+        )
+        self.previous_key_action.triggered.connect(lambda: self.jump_to_key(-1))
+        self.next_key_action = self._action(
+            "Next key", "next-key", "Alt+Right", "Jump to the next key (Alt+→)"
+        )
+        self.next_key_action.triggered.connect(lambda: self.jump_to_key(1))
+        self.loop_action = self._action("Loop", "loop", None, "Loop playback")
+        self.loop_action.setCheckable(True)
+        self.loop_action.setChecked(self.playback.loop)
+        self.loop_action.toggled.connect(self.playback.set_loop)
+
+        self.start_spin = _FrameSpinBox("First frame of the scene (one undo step per change)")
+        self.end_spin = _FrameSpinBox("Last frame of the scene (one undo step per change)")
+        self.frame_spin = _FrameSpinBox("Current frame")
+        self.ruler = FrameRuler(document)
+        self.fps_label = QLabel()
+        self.fps_label.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+        self.fps_label.setMinimumWidth(self.fontMetrics().horizontalAdvance("000.0 / 000 fps") + 8)
+
+        self._buttons: dict[QAction, QToolButton] = {}
+        layout = QHBoxLayout(self)
+        # No minimum size pushed onto a top-level timeline (offscreen Qt cannot propagate it).
+        layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+        layout.setContentsMargins(6, 3, 6, 3)
+        layout.setSpacing(2)
+        for action in (
+            self.stop_action,
+            self.previous_key_action,
+            self.previous_frame_action,
+            self.play_action,
+            self.next_frame_action,
+            self.next_key_action,
+            self.loop_action,
+        ):
+            button = QToolButton(self)
+            button.setDefaultAction(action)
+            button.setAutoRaise(True)
+            button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+            button.setIconSize(QSize(16, 16))
+            layout.addWidget(button)
+            self._buttons[action] = button
+        layout.addSpacing(8)
+        layout.addWidget(self._caption("Start"))
+        layout.addWidget(self.start_spin)
+        layout.addSpacing(4)
+        layout.addWidget(self.ruler, 1)
+        layout.addSpacing(4)
+        layout.addWidget(self._caption("End"))
+        layout.addWidget(self.end_spin)
+        layout.addSpacing(10)
+        layout.addWidget(self._caption("Frame"))
+        layout.addWidget(self.frame_spin)
+        layout.addSpacing(6)
+        layout.addWidget(self.fps_label)
+
+        self.start_spin.valueChanged.connect(self._start_edited)
+        self.end_spin.valueChanged.connect(self._end_edited)
+        self.frame_spin.valueChanged.connect(self._frame_edited)
+        self.playback.playingChanged.connect(self._playing_changed)
+        self.playback.achievedFpsChanged.connect(self._show_fps)
+        self.playback.loopChanged.connect(self.loop_action.setChecked)
+        document.currentFrameChanged.connect(self._frame_changed)
+        document.sceneSettingsChanged.connect(self._settings_changed)
+        document.sceneReplaced.connect(self._scene_replaced)
+        document.selectionChanged.connect(self._refresh_keys)
+        document.trackChanged.connect(self._track_changed)
+        document.objectChanged.connect(self._object_changed)
+        self._scene_replaced()
+
+    def _action(self, text: str, icon: str, shortcut: str | None, tip: str) -> QAction:
+        action = QAction(_icon(icon, self.palette()), text, self)
+        if shortcut is not None:
+            action.setShortcut(QKeySequence(shortcut))
+            action.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
+        action.setToolTip(tip)
+        self.addAction(action)
+        return action
+
+    def button_for(self, action: QAction) -> QToolButton:
+        """The transport button showing one of the actions (play_action, stop_action, …)."""
+        return self._buttons[action]
+
+    def _caption(self, text: str) -> QLabel:
+        label = QLabel(text)
+        label.setStyleSheet(f"color: {theme.TEXT_DIM};")
+        return label
+
+    # -- commands ---------------------------------------------------------------------------
+
+    def step(self, direction: int) -> None:
+        """Go one whole frame forward (+1) or back (−1); pauses playback."""
+        self.playback.pause()
+        frame = float(self._document.current_frame)
+        forward = math.floor(frame + _EPS) + 1.0
+        back = math.ceil(frame - _EPS) - 1.0
+        self._document.set_current_frame(forward if direction > 0 else back)
+
+    def jump_to_key(self, direction: int) -> None:
+        """Go to the selected object's next (+1) or previous (−1) key, if there is one."""
+        keys = object_key_frames(_selected_object(self._document))
+        frame = float(self._document.current_frame)
+        if direction > 0:
+            later = keys[keys > frame + _EPS]
+            target = later[0] if later.size else None
+        else:
+            earlier = keys[keys < frame - _EPS]
+            target = earlier[-1] if earlier.size else None
+        if target is not None:
+            self.playback.pause()
+            self._document.set_current_frame(float(target))
+
+    # -- edits from the widgets ---------------------------------------------------------------
+
+    def _start_edited(self, value: float) -> None:
+        _, end = self._document.scene.frame_range
+        self._set_range(value, max(value, end))
+
+    def _end_edited(self, value: float) -> None:
+        start, _ = self._document.scene.frame_range
+        self._set_range(min(start, value), value)
+
+    def _set_range(self, start: float, end: float) -> None:
+        if (start, end) != tuple(self._document.scene.frame_range):
+            self._document.set_frame_range(start, end)
+        self._settings_changed()  # the document may have said no change: show what is
+
+    def _frame_edited(self, value: float) -> None:
+        self._document.set_current_frame(value)
+
+    def _play_toggled(self, on: bool) -> None:
+        if on:
+            self.playback.play()
+        else:
+            self.playback.pause()
+
+    # -- document and playback signals --------------------------------------------------------
+
+    def _playing_changed(self, playing: bool) -> None:
+        self.play_action.blockSignals(True)
+        self.play_action.setChecked(playing)
+        self.play_action.blockSignals(False)
+        self.play_action.setIcon(_icon("pause" if playing else "play", self.palette()))
+        self.play_action.setText("Pause" if playing else "Play")
+        self._show_fps(self.playback.achieved_fps)
+
+    def _show_fps(self, fps: float) -> None:
+        target = self._document.scene.fps
+        if self.playback.playing and fps > 0.0:
+            self.fps_label.setText(f"{fps:.1f} / {target:g} fps")
+            self.fps_label.setStyleSheet(f"color: {theme.TEXT};")
+        else:
+            self.fps_label.setText(f"{target:g} fps")
+            self.fps_label.setStyleSheet(f"color: {theme.TEXT_DIM};")
+        self.fps_label.setToolTip(
+            f"Achieved playback rate while playing; the scene plays at {target:g} fps"
+        )
+
+    def _frame_changed(self, frame: float) -> None:
+        self.frame_spin.set_quietly(frame)
+        self.ruler.update()
+
+    def _settings_changed(self) -> None:
+        first, last = self._document.scene.frame_range
+        self.start_spin.set_quietly(first)
+        self.end_spin.set_quietly(last)
+        self._show_fps(self.playback.achieved_fps)
+        self.ruler.update()
+
+    def _scene_replaced(self) -> None:
+        self._settings_changed()
+        self.frame_spin.set_quietly(float(self._document.current_frame))
+        self._refresh_keys()
+
+    def _refresh_keys(self) -> None:
+        self.ruler.set_key_frames(object_key_frames(_selected_object(self._document)))
+
+    def _track_changed(self, name: str, _channel: str) -> None:
+        if name == self._document.selected_object:
+            self._refresh_keys()
+
+    def _object_changed(self, name: str) -> None:
+        if name == self._document.selected_object:
+            self._refresh_keys()

@@ -1,0 +1,674 @@
+"""The 3D viewport: the scene at the current frame, drawn with QPainter through our own projection.
+
+Ground grid (y = 0, the scene's up is +y), every path as a thin polyline, each object as a small
+dart-shaped model (nose along its local forward −z, a fin along its local up +y) with its local
+axes x/y/z in red/green/blue, and the scene camera as a frustum. Poses come from
+``scene.evaluate(document.current_frame)`` and are kept in ``drawn_poses`` after each paint.
+
+Mouse: left drag orbits, middle drag (or Shift + left drag) pans, the wheel zooms, a click on an
+object selects it. ``C`` (or the Camera button) looks through the scene camera; orbiting, panning
+or zooming from there leaves the camera view where the camera stands. Home frames the scene.
+QOpenGLWidget cannot render offscreen, hence QPainter (design.md §6); every pen is 1-px cosmetic.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import (
+    QAction,
+    QColor,
+    QFont,
+    QKeySequence,
+    QMouseEvent,
+    QPainter,
+    QPaintEvent,
+    QPen,
+    QPolygonF,
+    QResizeEvent,
+    QWheelEvent,
+)
+from PySide6.QtWidgets import QToolButton, QWidget
+
+from app import theme
+from app.views.projection import OrbitCamera, View, nice_step
+from core.curve import FloatArray
+from core.orientation import LOCAL_RIGHT, LOCAL_UP, world_axes
+from core.quaternion import Quaternion, rotate_vectors
+from core.scene import POSITION_CHANNELS
+
+__all__ = ["MODEL_TRIANGLES", "Viewport"]
+
+MODEL_TRIANGLES = np.array(
+    [
+        [[0.0, 0.0, -1.0], [-0.8, 0.0, 0.7], [0.0, 0.0, 0.35]],  # left wing
+        [[0.0, 0.0, -1.0], [0.0, 0.0, 0.35], [0.8, 0.0, 0.7]],  # right wing
+        [[0.0, 0.0, -0.1], [0.0, 0.0, 0.7], [0.0, 0.5, 0.7]],  # fin, on the local up side
+    ]
+)
+"""The object model in local coordinates (unit size × the object's world scale): a dart whose
+nose points along LOCAL_FORWARD (−z), wings along ±x, a fin along +y."""
+MODEL_LENGTH = 1.7
+"""Nose-to-tail length of the model in local units."""
+MIN_MODEL_PIXELS = 30.0
+"""A model (or camera frustum) that would look smaller than this many pixels is drawn enlarged
+to this size, so every object stays readable from afar; close up it is true to scale."""
+AXIS_LENGTH = 1.4
+"""Length of the drawn local axes, in local units (× world scale)."""
+FRUSTUM_DEPTH = 3.0
+"""Depth of the drawn camera frustum in scene units (× the camera's scale)."""
+MIN_GRID_EXTENT = 10.0
+"""The ground grid spans at least this many scene units (a small scene still gets a floor)."""
+CLICK_RADIUS = 12.0
+"""A click this close (pixels) to an object's projected origin selects it."""
+DRAG_THRESHOLD = 3
+"""A press that moves less than this many pixels is a click."""
+
+_MODEL_FILL = "#8b9bb4"
+_CAMERA_COLOR = "#b8bcc6"
+_PATH_COLOR = "#5d6270"
+
+
+def _pen(color: str | QColor, alpha: float = 1.0) -> QPen:
+    c = QColor(color)
+    c.setAlphaF(alpha)
+    pen = QPen(c, 1.0)
+    pen.setCosmetic(True)
+    return pen
+
+
+def _shaded(color: str, factor: float) -> QColor:
+    c = QColor(color)
+    return QColor.fromRgbF(c.redF() * factor, c.greenF() * factor, c.blueF() * factor)
+
+
+def _padded3(points: Any) -> FloatArray:
+    a = np.asarray(points, dtype=np.float64)
+    a = a.reshape(a.shape[0], -1)
+    if a.shape[1] == 2:
+        a = np.concatenate([a, np.zeros((a.shape[0], 1))], axis=1)
+    return a
+
+
+def _segments_path(a: FloatArray, b: FloatArray) -> Any:
+    """One QPainterPath of the 2-D segments a[i]–b[i] (pyqtgraph builds it from the arrays)."""
+    xy = np.empty((2 * a.shape[0], 2))
+    xy[0::2] = a
+    xy[1::2] = b
+    return pg.arrayToQPath(xy[:, 0], xy[:, 1], connect="pairs", finiteCheck=False)
+
+
+class Viewport(QWidget):
+    """A perspective view of the document's scene at its current frame; orbit, pan and zoom."""
+
+    cameraViewChanged = Signal(bool)
+    """Emitted when looking through the scene camera starts (True) or ends (False)."""
+
+    def __init__(self, document: Any, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._document = document
+        self.orbit = OrbitCamera()
+        """The free (orbiting) camera: view state only, never part of the scene."""
+        self.drawn_poses: dict[str, tuple[FloatArray, Quaternion]] = {}
+        """Object name → (world position, orientation) as drawn by the last paint."""
+        self.drawn_frame: float | None = None
+        """The frame the last paint showed."""
+        self._through_camera = False
+        self._local_paths: dict[str, FloatArray | None] = {}
+        self._screen_origins: dict[str, tuple[float, float]] = {}
+        self._last_view: View | None = None
+        self._label_rects: list[QRectF] = []
+        self._pose_cache: tuple[float, dict[str, tuple[FloatArray, Quaternion]]] | None = None
+        self._bounds_cache: FloatArray | None = None
+        self._view_touched = False
+        self._press: QPointF | None = None
+        self._last_pos = QPointF()
+        self._drag: str | None = None
+        self._moved = False
+
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setMinimumSize(240, 160)
+        self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent)
+
+        self.camera_action = QAction("Camera view", self)
+        self.camera_action.setCheckable(True)
+        self.camera_action.setShortcut(QKeySequence(Qt.Key.Key_C))
+        self.camera_action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+        self.camera_action.setToolTip("Look through the scene camera (C)")
+        self.camera_action.toggled.connect(self.set_camera_view)
+        self.addAction(self.camera_action)
+        self.frame_action = QAction("Frame all", self)
+        self.frame_action.setShortcut(QKeySequence(Qt.Key.Key_Home))
+        self.frame_action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+        self.frame_action.setToolTip("Frame the whole scene (Home)")
+        self.frame_action.triggered.connect(self.frame_all)
+        self.addAction(self.frame_action)
+
+        self._camera_button = QToolButton(self)
+        self._camera_button.setDefaultAction(self.camera_action)
+        self._camera_button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+
+        document.currentFrameChanged.connect(self._frame_changed)
+        document.trackChanged.connect(self._track_changed)
+        document.objectChanged.connect(self._object_changed)
+        document.sceneReplaced.connect(self._scene_replaced)
+        document.sceneSettingsChanged.connect(self._settings_changed)
+        document.selectionChanged.connect(self.update)
+        self._scene_replaced()
+
+    # -- public view state ------------------------------------------------------------------
+
+    @property
+    def camera_view(self) -> bool:
+        """True while looking through the scene camera."""
+        return self._through_camera
+
+    def set_camera_view(self, on: bool) -> None:
+        """Look through the scene camera (its position, orientation and fov) or leave it."""
+        on = bool(on) and self._document.scene.camera is not None
+        if on != self.camera_action.isChecked():
+            self.camera_action.setChecked(on)  # re-enters here through toggled
+            return
+        if on == self._through_camera:
+            return
+        self._through_camera = on
+        self.update()
+        self.cameraViewChanged.emit(on)
+
+    def current_view(self) -> View:
+        """The projection the next paint uses (the scene camera's or the orbit camera's)."""
+        w, h = max(1, self.width()), max(1, self.height())
+        camera = self._document.scene.camera
+        if self._through_camera and camera is not None:
+            position, q = self._poses()[camera.name]
+            right, up, forward = world_axes(q)
+            return View(position, right, up, forward, camera.fov, w, h)
+        return self.orbit.view(w, h)
+
+    def project(self, points: Any) -> FloatArray:
+        """Widget pixel coordinates (N, 2) of world points through ``current_view`` (NaN behind)."""
+        xy, _ = self.current_view().project(np.asarray(points, dtype=np.float64).reshape(-1, 3))
+        return xy
+
+    def frame_all(self) -> None:
+        """Aim the orbit camera so every path and object fits the view (leaves the camera view)."""
+        self.set_camera_view(False)
+        self._frame_bounds()
+        self.update()
+
+    def _frame_bounds(self) -> None:
+        self._view_touched = False
+        self.orbit.frame(self._extent_points(), max(1, self.width()) / max(1, self.height()))
+
+    # -- document signals -------------------------------------------------------------------
+
+    def _frame_changed(self, _frame: float) -> None:
+        self.update()
+
+    def _track_changed(self, name: str, _channel: str) -> None:
+        self._invalidate(name)
+
+    def _object_changed(self, name: str) -> None:
+        self._invalidate(name)
+
+    def _settings_changed(self) -> None:
+        self._invalidate(None)  # track-driven trajectories span the frame range
+
+    def _scene_replaced(self) -> None:
+        self._invalidate(None)
+        has_camera = self._document.scene.camera is not None
+        self.camera_action.setEnabled(has_camera)
+        if not has_camera:
+            self.set_camera_view(False)
+        self._frame_bounds()
+
+    def _invalidate(self, name: str | None) -> None:
+        """Forget cached geometry: one object's path (name) or everything (None)."""
+        if name is None:
+            self._local_paths.clear()
+        else:
+            self._local_paths.pop(name, None)
+        self._pose_cache = None
+        self._bounds_cache = None
+        self.update()
+
+    # -- scene data -------------------------------------------------------------------------
+
+    def _poses(self) -> dict[str, tuple[FloatArray, Quaternion]]:
+        """scene.evaluate at the current frame, cached until the frame or the scene changes."""
+        frame = float(self._document.current_frame)
+        cache = self._pose_cache
+        if cache is None or cache[0] != frame:
+            cache = (frame, self._document.scene.evaluate(frame))
+            self._pose_cache = cache
+        return cache[1]
+
+    def _nodes(self) -> dict[str, Any]:
+        scene = self._document.scene
+        nodes = dict(scene.objects)
+        if scene.camera is not None:
+            nodes[scene.camera.name] = scene.camera
+        return nodes
+
+    def _local_path(self, obj: Any) -> FloatArray | None:
+        """Samples (N, 3) of the object's path in its parent's space, cached until it changes:
+        the spatial path of a path motion, else the x/y/z tracks over the frame range."""
+        if obj.name in self._local_paths:
+            return self._local_paths[obj.name]
+        points: FloatArray | None = None
+        motion = obj.position
+        if motion is not None:
+            path = motion.path
+            u0, u1 = path.domain
+            segments = len(getattr(path, "coefficients", ())) or 16
+            count = int(min(4096, max(256, 24 * segments)))
+            points = _padded3(path.evaluate(np.linspace(u0, u1, count)))
+        elif any(c in obj.tracks for c in POSITION_CHANNELS):
+            first, last = self._document.scene.frame_range
+            count = int(min(4000, max(2, 2 * (last - first) + 1)))
+            points = _padded3(obj.local_position(np.linspace(first, last, count)))
+            if np.ptp(points, axis=0).max() == 0.0:
+                points = None  # a still object has no path to draw
+        self._local_paths[obj.name] = points
+        return points
+
+    def _world_scales(self, frame: float, nodes: dict[str, Any]) -> dict[str, float]:
+        scales: dict[str, float] = {}
+
+        def scale_of(name: str) -> float:
+            if name not in scales:
+                obj = nodes[name]
+                own = float(obj.local_scale(frame))
+                scales[name] = own if obj.parent is None else own * scale_of(obj.parent)
+            return scales[name]
+
+        for name in nodes:
+            scale_of(name)
+        return scales
+
+    def _world_paths(
+        self, poses: dict[str, tuple[FloatArray, Quaternion]], scales: dict[str, float]
+    ) -> dict[str, FloatArray]:
+        """Each object's path in world space; a child's is carried by its parent's current pose."""
+        out: dict[str, FloatArray] = {}
+        for name, obj in self._nodes().items():
+            local = self._local_path(obj)
+            if local is None:
+                continue
+            if obj.parent is None:
+                out[name] = local
+            else:
+                p, q = poses[obj.parent]
+                out[name] = p + rotate_vectors(q.as_array(), scales[obj.parent] * local)
+        return out
+
+    def _extent_points(self) -> FloatArray:
+        """The origin, every root path's samples and the space around every object's current
+        position (M, 3); kept until the scene changes (so the grid stays put during playback)."""
+        if self._bounds_cache is not None:
+            return self._bounds_cache
+        chunks = [np.zeros((1, 3))]
+        poses = self._poses()
+        scales = self._world_scales(float(self._document.current_frame), self._nodes())
+        box = np.concatenate([np.eye(3), -np.eye(3)]) * AXIS_LENGTH
+        chunks += [p + scales[name] * box for name, (p, _) in poses.items()]  # room for models
+        for obj in self._nodes().values():
+            local = self._local_path(obj)
+            if local is not None and obj.parent is None:
+                chunks.append(local)
+        self._bounds_cache = np.concatenate(chunks)
+        return self._bounds_cache
+
+    def _bounds(self) -> tuple[FloatArray, FloatArray]:
+        """The box around ``_extent_points``."""
+        points = self._extent_points()
+        return points.min(axis=0), points.max(axis=0)
+
+    # -- painting ---------------------------------------------------------------------------
+
+    def paintEvent(self, event: QPaintEvent) -> None:
+        painter = QPainter(self)
+        try:
+            painter.fillRect(self.rect(), QColor(theme.BACKGROUND))
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            scene = self._document.scene
+            frame = float(self._document.current_frame)
+            poses = self._poses()
+            nodes = self._nodes()
+            scales = self._world_scales(frame, nodes)
+            view = self.current_view()
+            self._last_view = view
+            self._screen_origins = {}
+            self._label_rects = []
+            self._draw_grid(painter, view)
+            self._draw_paths(painter, view, self._world_paths(poses, scales))
+            camera = scene.camera
+            if camera is not None and not self._through_camera:
+                self._draw_camera(painter, view, *poses[camera.name], scales[camera.name], camera)
+            models = {n: poses[n] for n in scene.objects}
+            self._draw_models(painter, view, models, scales)
+            self._draw_hud(painter, frame, camera)
+            self.drawn_poses = {n: (np.array(p), q) for n, (p, q) in poses.items()}
+            self.drawn_frame = frame
+        finally:
+            painter.end()
+
+    def _grid_segments(self) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+        """World segments (a, b) of the ground grid, their kind (0 minor, 1 major, 2 the z axis,
+        3 the x axis) and the grid's extent; lines are cut into pieces so they can fade."""
+        low, high = self._bounds()
+        extent = float(max(high[0] - low[0], high[2] - low[2], MIN_GRID_EXTENT))
+        centre = 0.5 * (low + high)
+        low = np.minimum(low, centre - 0.5 * extent)
+        high = np.maximum(high, centre + 0.5 * extent)
+        step = nice_step(extent, 12.0)
+        i0, i1 = math.floor(low[0] / step) - 1, math.ceil(high[0] / step) + 1
+        k0, k1 = math.floor(low[2] / step) - 1, math.ceil(high[2] / step) + 1
+        pieces = 12
+        t = np.linspace(0.0, 1.0, pieces + 1)
+        a_list, b_list, kind = [], [], []
+        for index, lo, hi, axis in (
+            (np.arange(i0, i1 + 1), k0 * step, k1 * step, 0),
+            (np.arange(k0, k1 + 1), i0 * step, i1 * step, 2),
+        ):
+            pts = np.zeros((index.shape[0], pieces + 1, 3))
+            pts[:, :, axis] = (index * step)[:, None]
+            pts[:, :, 2 - axis] = (lo + (hi - lo) * t)[None, :]
+            a_list.append(pts[:, :-1].reshape(-1, 3))
+            b_list.append(pts[:, 1:].reshape(-1, 3))
+            # Constant x = 0 is the z axis (blue), constant z = 0 the x axis (red).
+            code = np.where(index == 0, 2 if axis == 0 else 3, np.where(index % 5 == 0, 1, 0))
+            kind.append(np.repeat(code, pieces))
+        return np.concatenate(a_list), np.concatenate(b_list), np.concatenate(kind), extent
+
+    def _draw_grid(self, painter: QPainter, view: View) -> None:
+        a, b, kinds, extent = self._grid_segments()
+        low, high = self._bounds()
+        # Fade with distance from the eye: the far grid would crowd towards the horizon.
+        distance = np.linalg.norm(0.5 * (a + b) - view.eye, axis=1)
+        reach = max(float(np.linalg.norm(view.eye - 0.5 * (low + high))), extent) * 1.6
+        levels = np.minimum((np.clip(1.0 - distance / reach, 0.0, 1.0) * 4).astype(int), 3)
+        pa, pb, kept = view.clip_segments_kept(a, b)
+        kinds, levels = kinds[kept], levels[kept]
+        colours = {0: theme.GRID, 1: "#4a4e57", 2: theme.Z_COLOR, 3: theme.X_COLOR}
+        strength = {0: 0.55, 1: 0.8, 2: 0.45, 3: 0.45}
+        for code, colour in colours.items():
+            for level in range(1, 4):
+                mask = (kinds == code) & (levels == level)
+                if mask.any():
+                    painter.setPen(_pen(colour, strength[code] * (0.25 + 0.25 * level)))
+                    painter.drawPath(_segments_path(pa[mask], pb[mask]))
+
+    def _draw_paths(self, painter: QPainter, view: View, paths: dict[str, FloatArray]) -> None:
+        selected = self._document.selected_object
+        for name, points in paths.items():
+            pa, pb = view.clip_polyline(points)
+            if pa.shape[0] == 0:
+                continue
+            if name == selected:
+                painter.setPen(_pen(theme.ACCENT, 0.9))
+            else:
+                painter.setPen(_pen(_PATH_COLOR, 1.0))
+            painter.drawPath(_segments_path(pa, pb))
+
+    def _draw_camera(
+        self,
+        painter: QPainter,
+        view: View,
+        position: FloatArray,
+        q: Quaternion,
+        scale: float,
+        camera: Any,
+    ) -> None:
+        aspect = max(self.width(), 1) / max(self.height(), 1)
+        depth = FRUSTUM_DEPTH * scale * self._boost(view, position, FRUSTUM_DEPTH * scale)
+        hh = depth * math.tan(math.radians(camera.fov) / 2.0)
+        hw = hh * aspect
+        local = np.array(
+            [
+                [0.0, 0.0, 0.0],
+                [-hw, -hh, -depth],
+                [hw, -hh, -depth],
+                [hw, hh, -depth],
+                [-hw, hh, -depth],
+                [-0.5 * hw, 1.15 * hh, -depth],
+                [0.5 * hw, 1.15 * hh, -depth],
+                [0.0, 1.6 * hh, -depth],
+            ]
+        )
+        world = position + rotate_vectors(q.as_array(), local)
+        edges = [(0, 1), (0, 2), (0, 3), (0, 4), (1, 2), (2, 3), (3, 4), (4, 1)]
+        edges += [(5, 6), (6, 7), (7, 5)]  # the "up" triangle above the frame
+        idx = np.array(edges)
+        pa, pb = view.clip_segments(world[idx[:, 0]], world[idx[:, 1]])
+        selected = self._document.selected_object == camera.name
+        painter.setPen(_pen(theme.SELECTION if selected else _CAMERA_COLOR, 0.9))
+        if pa.shape[0]:
+            painter.drawPath(_segments_path(pa, pb))
+        self._label(painter, view, camera.name, position, selected)
+
+    def _boost(self, view: View, position: FloatArray, size: float) -> float:
+        """How much to enlarge a mark of world size ``size`` at ``position`` so that it spans at
+        least MIN_MODEL_PIXELS (1 when it is already that big: then it is drawn true to scale)."""
+        depth = float(view.to_camera(position[None])[0, 2])
+        if depth < view.near or size <= 0.0:
+            return 1.0
+        pixels = view.focal * size / depth
+        return max(1.0, MIN_MODEL_PIXELS / pixels)
+
+    def _draw_models(
+        self,
+        painter: QPainter,
+        view: View,
+        poses: dict[str, tuple[FloatArray, Quaternion]],
+        scales: dict[str, float],
+    ) -> None:
+        selected = self._document.selected_object
+        triangles: list[tuple[float, QPolygonF, QColor, QColor]] = []
+        sizes: dict[str, float] = {}
+        for name, (position, q) in poses.items():
+            qa = q.as_array()
+            size = scales[name] * self._boost(view, position, MODEL_LENGTH * scales[name])
+            sizes[name] = size
+            world = position + rotate_vectors(qa, size * MODEL_TRIANGLES.reshape(-1, 3))
+            world = world.reshape(-1, 3, 3)
+            xy, depth = view.project(world.reshape(-1, 3))
+            xy = xy.reshape(-1, 3, 2)
+            depth = depth.reshape(-1, 3)
+            base = theme.SELECTION if name == selected else _MODEL_FILL
+            up = rotate_vectors(qa, LOCAL_UP)
+            for i in range(world.shape[0]):
+                if np.any(depth[i] < view.near):
+                    continue
+                if i < 2:  # wings: the top (local up) side is lighter than the underside
+                    light = 1.0 if float(np.dot(up, view.eye - world[i, 0])) > 0.0 else 0.55
+                else:
+                    light = 0.8
+                poly = QPolygonF([QPointF(float(x), float(y)) for x, y in xy[i]])
+                triangles.append(
+                    (float(depth[i].mean()), poly, _shaded(base, light), _shaded(base, 0.45))
+                )
+        triangles.sort(key=lambda item: -item[0])
+        for _, poly, fill, outline in triangles:
+            painter.setBrush(fill)
+            painter.setPen(_pen(outline))
+            painter.drawPolygon(poly)
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        # Local axes: +x red, +y green, +z (the back, since forward is −z) blue.
+        for axis, colour in (
+            (LOCAL_RIGHT, theme.X_COLOR),
+            (LOCAL_UP, theme.Y_COLOR),
+            ((0.0, 0.0, 1.0), theme.Z_COLOR),
+        ):
+            if not poses:
+                break
+            names = list(poses)
+            origins = np.array([poses[n][0] for n in names])
+            rows = np.array([poses[n][1].as_array() for n in names])
+            length = AXIS_LENGTH * np.array([sizes[n] for n in names])
+            directions = rotate_vectors(rows, np.broadcast_to(axis, (len(names), 3)))
+            tips = origins + length[:, None] * directions
+            pa, pb = view.clip_segments(origins, tips)
+            if pa.shape[0]:
+                painter.setPen(_pen(colour))
+                painter.drawPath(_segments_path(pa, pb))
+        for name, (position, _) in poses.items():
+            self._label(painter, view, name, position, name == selected)
+
+    def _label(
+        self, painter: QPainter, view: View, name: str, position: Any, selected: bool
+    ) -> None:
+        """The object's name beside it, nudged down past labels already drawn."""
+        xy, depth = view.project(np.asarray(position)[None])
+        if depth[0] < view.near or not np.all(np.isfinite(xy)):
+            return
+        x, y = float(xy[0, 0]), float(xy[0, 1])
+        if not (-50 < x < self.width() + 50 and -50 < y < self.height() + 50):
+            return
+        self._screen_origins[name] = (x, y)
+        painter.setFont(self._small_font())
+        metrics = painter.fontMetrics()
+        rect = QRectF(
+            x + 9, y - 7 - metrics.ascent(), metrics.horizontalAdvance(name), metrics.height()
+        )
+        if rect.right() > self.width() - 2:  # keep it inside: put it left of the object
+            rect.moveRight(x - 9)
+        if rect.top() < 2:
+            rect.moveTop(2)
+        for _ in range(4):
+            if not any(rect.intersects(r) for r in self._label_rects):
+                break
+            rect.translate(0, metrics.height())
+        self._label_rects.append(rect)
+        align = Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop
+        painter.setPen(QColor(theme.BACKGROUND))  # a shadow keeps it legible over a model
+        painter.drawText(rect.translated(1, 1), align, name)
+        painter.setPen(QColor(theme.SELECTION if selected else theme.TEXT_DIM))
+        painter.drawText(rect, align, name)
+
+    def _small_font(self) -> QFont:
+        font = QFont(self.font())
+        font.setPointSizeF(max(7.0, font.pointSizeF() - 1.0))
+        return font
+
+    def _draw_hud(self, painter: QPainter, frame: float, camera: Any) -> None:
+        painter.setFont(self.font())
+        metrics = painter.fontMetrics()
+        if self._through_camera and camera is not None:
+            title = f"Camera “{camera.name}” · {camera.fov:g}° fov"
+        else:
+            title = "Perspective"
+        painter.setPen(QColor(theme.TEXT))
+        painter.drawText(QPointF(10, 8 + metrics.ascent()), title)
+        painter.setPen(QColor(theme.TEXT_DIM))
+        painter.drawText(QPointF(10, self.height() - 8 - metrics.descent()), f"Frame {frame:g}")
+        self._draw_axes_gizmo(painter)
+
+    def _draw_axes_gizmo(self, painter: QPainter) -> None:
+        """World x/y/z as seen from the current view, in the bottom-right corner."""
+        view = self._last_view
+        if view is None:
+            return
+        cx, cy, r = self.width() - 34.0, self.height() - 34.0, 20.0
+        painter.setFont(self._small_font())
+        for axis, colour, label in (
+            ((1.0, 0.0, 0.0), theme.X_COLOR, "x"),
+            ((0.0, 1.0, 0.0), theme.Y_COLOR, "y"),
+            ((0.0, 0.0, 1.0), theme.Z_COLOR, "z"),
+        ):
+            d = np.asarray(axis)
+            ex, ey = float(d @ view.right), -float(d @ view.up)
+            painter.setPen(_pen(colour))
+            painter.drawLine(QPointF(cx, cy), QPointF(cx + r * ex, cy + r * ey))
+            box = QRectF(cx + 1.35 * r * ex - 6, cy + 1.35 * r * ey - 8, 12, 16)
+            painter.drawText(box, Qt.AlignmentFlag.AlignCenter, label)
+
+    # -- layout -----------------------------------------------------------------------------
+
+    def resizeEvent(self, event: QResizeEvent) -> None:
+        super().resizeEvent(event)
+        hint = self._camera_button.sizeHint()
+        x = self.width() - hint.width() - 6
+        self._camera_button.setGeometry(x, 6, hint.width(), hint.height())
+        if not self._view_touched:
+            self._frame_bounds()  # keep the scene framed until the user moves the view
+
+    # -- mouse ------------------------------------------------------------------------------
+
+    def mousePressEvent(self, event: QMouseEvent) -> None:
+        button = event.button()
+        shift = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        if button == Qt.MouseButton.LeftButton:
+            self._drag = "pan" if shift else "orbit"
+        elif button == Qt.MouseButton.MiddleButton:
+            self._drag = "pan"
+        else:
+            super().mousePressEvent(event)
+            return
+        self._press = event.position()
+        self._last_pos = event.position()
+        self._moved = False
+        event.accept()
+
+    def mouseMoveEvent(self, event: QMouseEvent) -> None:
+        if self._drag is None or self._press is None:
+            super().mouseMoveEvent(event)
+            return
+        pos = event.position()
+        if not self._moved:
+            offset = pos - self._press
+            if abs(offset.x()) + abs(offset.y()) < DRAG_THRESHOLD:
+                return
+            self._moved = True
+        delta = pos - self._last_pos
+        self._last_pos = pos
+        self._leave_camera_view()
+        self._view_touched = True
+        if self._drag == "orbit":
+            self.orbit.orbit(delta.x(), delta.y())
+        else:
+            self.orbit.pan(delta.x(), delta.y(), max(1, self.height()))
+        self.update()
+        event.accept()
+
+    def mouseReleaseEvent(self, event: QMouseEvent) -> None:
+        if self._drag is None:
+            super().mouseReleaseEvent(event)
+            return
+        if not self._moved and event.button() == Qt.MouseButton.LeftButton:
+            self._select_at(event.position())
+        self._drag = None
+        self._press = None
+        event.accept()
+
+    def wheelEvent(self, event: QWheelEvent) -> None:
+        steps = event.angleDelta().y() / 120.0
+        if steps == 0.0:
+            event.ignore()
+            return
+        self._leave_camera_view()
+        self._view_touched = True
+        self.orbit.zoom(steps)
+        self.update()
+        event.accept()
+
+    def _leave_camera_view(self) -> None:
+        """Continue from where the scene camera stands with the orbit camera."""
+        if not self._through_camera:
+            return
+        view = self.current_view()
+        self.orbit.look_from(view.eye, view.forward)
+        self.set_camera_view(False)
+
+    def _select_at(self, pos: QPointF) -> None:
+        best, best_distance = None, CLICK_RADIUS
+        for name, (x, y) in self._screen_origins.items():
+            d = math.hypot(x - pos.x(), y - pos.y())
+            if d <= best_distance:
+                best, best_distance = name, d
+        if best is not None:
+            self._document.set_selected_object(best)

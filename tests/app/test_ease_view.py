@@ -1,0 +1,301 @@
+"""The ease view driven as a user would: real mouse and key events at on-screen positions."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+
+from app.document import Document
+from app.views._ease_model import PRESETS, convert, handles, moved_key, with_handle
+from app.views.ease_view import EaseView
+from core.scene import Scene
+from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
+
+
+def _drag(qtbot, widget, start: QPoint, end: QPoint, steps: int = 6, modifier=None) -> None:
+    """Press at start, move in steps (pyqtgraph drops moves closer than 10 ms), release."""
+    modifier = Qt.KeyboardModifier.NoModifier if modifier is None else modifier
+    qtbot.mousePress(widget, Qt.MouseButton.LeftButton, modifier, start)
+    for i in range(1, steps + 1):
+        qtbot.wait(15)
+        qtbot.mouseMove(widget, start + (end - start) * (i / steps))
+    qtbot.wait(15)
+    qtbot.mouseRelease(widget, Qt.MouseButton.LeftButton, modifier, end)
+
+
+def _settle(qtbot, view: EaseView) -> None:
+    """Let the plots' layout settle (posted layout requests) before reading pixel positions."""
+    previous = None
+    for _ in range(20):
+        qtbot.wait(10)
+        now = (view.pixel_of(0.0, 0.0), view.pixel_of(50.0, 0.0, plot=0))
+        if now == previous:
+            return
+        previous = now
+
+
+def _view(qtbot, scene: Scene, name: str) -> EaseView:
+    document = Document(scene)
+    view = EaseView(document)
+    qtbot.addWidget(view)
+    view.resize(720, 420)
+    view.show()
+    qtbot.waitExposed(view)
+    document.set_selected_object(name)
+    _settle(qtbot, view)
+    return view
+
+
+def _puck_scene(timing=None) -> Scene:
+    scene = Scene.load(EXAMPLES / "accelerate_then_stop.json")
+    puck = scene.objects["puck"]
+    if timing is not None:
+        puck.position = PathMotion(puck.position.path, timing)
+    return scene
+
+
+def _timing(view: EaseView, name: str = "puck"):
+    return view._document.scene.objects[name].position.timing
+
+
+def _drag_line(qtbot, view: EaseView, name: str, to_frame: float, plot: int = 1) -> None:
+    line = view.line(name, plot)
+    assert line is not None, f"no line {name}"
+    box = (view.distance_plot, view.speed_plot)[plot].getViewBox()
+    (_, _), (low, high) = box.viewRange()
+    value = 0.5 * (low + high)
+    start = view.pixel_of(line.value(), value, plot)
+    end = view.pixel_of(to_frame, value, plot)
+    _drag(qtbot, view.plots.viewport(), start, end)
+
+
+def test_the_lecture_problem_is_set_with_the_mouse(qtbot):
+    scene = _puck_scene(EaseTiming("constant_acceleration", 1.0, 90.0, t1=0.25, t2=0.75))
+    view = _view(qtbot, scene, "puck")
+    document = view._document
+    assert view.line_names() == ["start", "a", "b", "end"]
+    _drag_line(qtbot, view, "start", 22.0)
+    _drag_line(qtbot, view, "end", 67.0)
+    _drag_line(qtbot, view, "a", 34.0)
+    _drag_line(qtbot, view, "b", 34.0, plot=0)
+    timing = _timing(view)
+    assert (timing.kind, timing.start, timing.end) == ("constant_acceleration", 22.0, 67.0)
+    assert timing.params["t1"] == pytest.approx(12.0 / 45.0, abs=1e-12)
+    assert timing.params["t2"] == pytest.approx(12.0 / 45.0, abs=1e-12)
+    path = scene.objects["puck"].position.path
+    lecture = PathMotion(path, EaseTiming.from_speed_constraints(22, 34, 67))
+    frames = np.linspace(1.0, 90.0, 357)
+    np.testing.assert_allclose(
+        scene.objects["puck"].position.position(frames), lecture.position(frames), atol=1e-9
+    )
+    assert "frame 34" in view.speed_label.text()
+    assert document.undo_stack.count() == 4
+    assert document.undo_stack.text(0) == "Change ease"
+
+
+def test_dragging_an_ease_line_changes_the_position_at_the_current_frame(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    document = view._document
+    document.set_current_frame(40.0)
+    puck = document.scene.objects["puck"]
+    before = puck.position.position(40.0)
+    timing_before = _timing(view)
+    assert timing_before.speed_constraints == (22.0, (34.0, 34.0), 67.0)
+    _drag_line(qtbot, view, "a", 28.0)
+    after = puck.position.position(40.0)
+    assert not np.allclose(after, before)
+    assert after[0] > before[0], "fastest earlier: further along at frame 40"
+    timing = _timing(view)
+    assert timing.speed_constraints == (22.0, (28.0, 34.0), 67.0), "left drag moves t1"
+    assert document.undo_stack.count() == 1
+    document.undo()
+    assert _timing(view) == timing_before
+    np.testing.assert_array_equal(puck.position.position(40.0), before)
+
+
+def test_coincident_lines_split_by_the_drag_direction(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    _drag_line(qtbot, view, "a", 45.0)
+    assert _timing(view).speed_constraints == (22.0, (34.0, 45.0), 67.0), "right drag moves t2"
+
+
+def test_lines_snap_to_whole_frames_and_never_cross(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    _drag_line(qtbot, view, "end", 10.0)
+    rest, (b1, b2), stop = _timing(view).speed_constraints
+    assert (rest, stop) == (22.0, 23.0), "the stop stays a frame after the rest"
+    assert rest <= b1 <= b2 <= stop
+    assert float(stop).is_integer()
+
+
+def test_escape_cancels_a_line_drag(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    document = view._document
+    before = _timing(view)
+    line = view.line("end")
+    widget = view.plots.viewport()
+    start = view.pixel_of(line.value(), 0.2)
+    qtbot.mousePress(widget, Qt.MouseButton.LeftButton, pos=start)
+    for step in range(1, 4):
+        qtbot.wait(15)
+        qtbot.mouseMove(widget, start + QPoint(15 * step, 0))
+    assert _timing(view) != before, "the drag is live"
+    qtbot.keyClick(view.plots, Qt.Key.Key_Escape)
+    assert _timing(view) == before
+    qtbot.wait(15)
+    qtbot.mouseRelease(widget, Qt.MouseButton.LeftButton, pos=start + QPoint(60, 0))
+    assert _timing(view) == before
+    assert document.undo_stack.count() == 0
+
+
+def test_dragging_a_pair_frame_retimes_the_joint(qtbot):
+    scene = Scene.load(EXAMPLES / "showcase.json")
+    view = _view(qtbot, scene, "cart")
+    assert view.line_names() == ["joint0", "joint1", "joint2", "joint3"]
+    _drag_line(qtbot, view, "joint1", 100.0)
+    timing = _timing(view, "cart")
+    assert isinstance(timing, PairTiming)
+    assert timing.frames == [1.0, 100.0, 160.0, 240.0]
+    motion = scene.objects["cart"].position
+    joint = motion.path.evaluate(1.0)
+    np.testing.assert_allclose(motion.position(100.0), joint, atol=1e-9)
+    assert view._document.undo_stack.text(0) == "Change timing"
+
+
+def test_the_preset_selector_converts_the_timing(qtbot):
+    scene = Scene.load(EXAMPLES / "showcase.json")
+    view = _view(qtbot, scene, "comet")
+    document = view._document
+    box = view.preset_box
+    assert box.currentData() == "linear"
+    box.setFocus()
+    seen = []
+    for _ in range(len(PRESETS) - 1):
+        qtbot.keyClick(box, Qt.Key.Key_Down)
+        seen.append(type(_timing(view, "comet")).__name__)
+        assert box.currentData() == list(PRESETS)[len(seen)]
+    assert seen == [
+        "EaseTiming",
+        "EaseTiming",
+        "EaseTiming",
+        "TrackTiming",
+        "PairTiming",
+        "PairTiming",
+    ]
+    assert _timing(view, "comet").smooth
+    assert document.undo_stack.count() == len(PRESETS) - 1
+    assert document.undo_stack.text(0) == "Change ease"
+    assert document.undo_stack.text(3) == "Change timing"
+
+
+def test_converting_to_pairs_keeps_the_joint_frames_of_the_ease():
+    scene = _puck_scene()
+    motion = scene.objects["puck"].position
+    pairs = convert(motion, "pairs_smooth", scene.frame_range)
+    assert pairs.frames == [22.0, 67.0]
+    glider = Scene.load(EXAMPLES / "showcase.json").objects["glider"].position
+    pairs = convert(glider, "pairs", (1.0, 240.0))
+    given = [f for f in pairs.frames if f is not None]
+    assert len(given) == len(pairs.frames) and np.all(np.diff(given) > 0)
+    retimed = PathMotion(glider.path, pairs)
+    for j, frame in enumerate(given):
+        joint = glider.path.evaluate(float(j))
+        np.testing.assert_allclose(retimed.position(frame), joint, atol=1e-6)
+        # the original ease reaches joint j at about the same frame (rounded to whole frames)
+        reached = glider.distance(frame) / glider.length
+        assert reached == pytest.approx(glider.table.length_at(float(j)) / glider.length, abs=0.01)
+
+
+def test_conversions_carry_parameters_over():
+    motion = _puck_scene().objects["puck"].position
+    cruise = convert(motion, "sine_cruise", (1.0, 90.0))
+    assert (cruise.start, cruise.end, cruise.params) == (
+        22.0,
+        67.0,
+        {"k1": 12.0 / 45.0, "k2": 12.0 / 45.0},
+    )
+    back = convert(PathMotion(motion.path, cruise), "constant_acceleration", (1.0, 90.0))
+    assert back.params == {"t1": 12.0 / 45.0, "t2": 12.0 / 45.0}
+    track = convert(motion, "track", (1.0, 90.0))
+    assert isinstance(track, TrackTiming)
+    np.testing.assert_allclose(track.track.frames, [22.0, 34.0, 67.0])
+    assert track.evaluate(22.0) == 0.0 and track.evaluate(67.0) == 1.0
+    assert track.evaluate(34.0) == pytest.approx(motion.timing.evaluate(34.0))
+
+
+def test_with_handle_pushes_parameters_along_and_keeps_frames():
+    timing = EaseTiming("sine_cruise", 10.0, 50.0, k1=0.25, k2=0.75)  # k1 at 20, k2 at 40
+    moved = with_handle(timing, "start", 30.0)
+    assert [h.frame for h in handles(moved)] == [30.0, 30.0, 40.0, 50.0]
+    moved = with_handle(timing, "end", 35.0)
+    assert [h.frame for h in handles(moved)] == pytest.approx([10.0, 20.0, 35.0, 35.0])
+    moved = with_handle(timing, "a", 45.0)
+    assert [h.frame for h in handles(moved)] == pytest.approx([10.0, 40.0, 40.0, 50.0])
+
+
+def test_current_frame_line_and_max_speed(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    view._document.set_current_frame(50.0)
+    assert [line.value() for line in view._current_lines] == [50.0, 50.0]
+    motion = view._document.scene.objects["puck"].position
+    assert f"{motion.speed(34.0):.3g}" in view.speed_label.text()
+    x, y = view.speed_curve.getData()
+    np.testing.assert_allclose(y, motion.speed(x))
+    x, y = view.distance_curve.getData()
+    np.testing.assert_allclose(y, motion.timing.evaluate(x))
+
+
+def test_an_object_without_a_path_says_so(qtbot):
+    view = _view(qtbot, Scene.load(EXAMPLES / "showcase.json"), "beacon")
+    assert "no motion path" in view.title_label.text()
+    assert view.line_names() == []
+    assert not view.preset_box.isEnabled()
+
+
+def test_screenshot_of_the_lecture_problem(qtbot, tmp_path):
+    view = _view(qtbot, _puck_scene(), "puck")
+    image = view.grab().toImage()
+    colours = {image.pixelColor(x, y).rgb() for x in range(0, 720, 5) for y in range(40, 420, 5)}
+    assert len(colours) > 10
+    view.grab().save(str(tmp_path / "ease_view.png"))
+
+
+def test_dragging_a_custom_track_key_retimes_the_object(qtbot):
+    scene = Scene.load(EXAMPLES / "showcase.json")
+    view = _view(qtbot, scene, "balloon")
+    document = view._document
+    track = _timing(view, "balloon").track
+    frames, values = np.array(track.frames), np.array(track.values)
+    document.set_current_frame(100.0)
+    before = scene.objects["balloon"].position.position(100.0)
+    start = view.pixel_of(frames[1], values[1], plot=0)
+    end = view.pixel_of(frames[1] + 20.0, values[1] + 0.2, plot=0)
+    _drag(qtbot, view.plots.viewport(), start, end)
+    moved = _timing(view, "balloon").track
+    assert moved.frames[1] == 120.0, "snapped to a whole frame"
+    assert moved.values[1] == pytest.approx(values[1] + 0.2, abs=0.02)
+    np.testing.assert_array_equal(np.delete(moved.frames, 1), np.delete(frames, 1))
+    assert not np.allclose(scene.objects["balloon"].position.position(100.0), before)
+    assert document.undo_stack.count() == 1
+    assert document.undo_stack.text(0) == "Move timing key"
+    x, y = view.keys_item.getData()
+    np.testing.assert_array_equal(x, moved.frames)
+    np.testing.assert_array_equal(y, moved.values)
+    document.undo()
+    np.testing.assert_array_equal(_timing(view, "balloon").track.frames, frames)
+    np.testing.assert_array_equal(scene.objects["balloon"].position.position(100.0), before)
+
+
+def test_a_track_key_stays_between_its_neighbours():
+    track = convert(_puck_scene().objects["puck"].position, "track", (1.0, 90.0)).track
+
+    moved = moved_key(track, 1, 100.0, 5.0, free=False)
+    np.testing.assert_array_equal(moved.frames, [22.0, 66.0, 67.0])
+    assert moved.values[1] == 1.0
+    free = moved_key(track, 1, -100.0, -5.0, free=True)
+    assert free.frames[1] == pytest.approx(22.01) and free.values[1] == 0.0

@@ -1,0 +1,384 @@
+"""The graph editor as an animator uses it: real mouse and key events at on-screen positions."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QColor, QMouseEvent
+from PySide6.QtWidgets import QApplication
+
+from app.document import Document
+from app.views.graph_editor import GraphEditor
+from app.views.graph_items import key_continuity
+from core.scene import Scene, SceneObject
+from core.track import Track
+
+NO_MOD = Qt.KeyboardModifier.NoModifier
+LEFT = Qt.MouseButton.LeftButton
+
+
+def _scene() -> Scene:
+    x = Track.from_keys([1.0, 11.0, 21.0], [0.0, 5.0, 2.0])
+    y = Track.from_keys([1.0, 21.0], [-1.0, -1.0], interpolation="linear")
+    ball = SceneObject("ball", tracks={"x": x, "y": y})
+    return Scene(frame_range=(1.0, 30.0), objects=[ball])
+
+
+@pytest.fixture
+def editor(qtbot):
+    document = Document(_scene())
+    document.set_selected_object("ball")
+    widget = GraphEditor(document)
+    qtbot.addWidget(widget)
+    widget.resize(900, 480)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.frame_all()
+    QApplication.processEvents()
+    return widget
+
+
+def _pixel(editor: GraphEditor, frame: float, value: float) -> QPoint:
+    return editor.view_to_widget(frame, value)
+
+
+def _view(editor: GraphEditor, pixel: QPoint) -> QPointF:
+    return editor.view_box.mapSceneToView(editor.plot.mapToScene(pixel))
+
+
+def _send(editor, kind, pixel: QPoint, button=LEFT, buttons=LEFT, modifiers=NO_MOD) -> None:
+    viewport = editor.plot.viewport()
+    local = QPointF(pixel)
+    event = QMouseEvent(
+        kind, local, QPointF(viewport.mapToGlobal(pixel)), button, buttons, modifiers
+    )
+    QApplication.sendEvent(viewport, event)
+
+
+def _drag(qtbot, editor, start: QPoint, end: QPoint, modifiers=NO_MOD, steps=6, release=True):
+    """Press at start, move in steps (pyqtgraph drops moves closer than 10 ms), release at end."""
+    _send(editor, QEvent.Type.MouseButtonPress, start, modifiers=modifiers)
+    for i in range(1, steps + 1):
+        qtbot.wait(15)
+        p = start + (end - start) * (i / steps)
+        _send(editor, QEvent.Type.MouseMove, p, button=Qt.MouseButton.NoButton, modifiers=modifiers)
+    if release:
+        qtbot.wait(15)
+        _send(editor, QEvent.Type.MouseButtonRelease, end, buttons=Qt.MouseButton.NoButton,
+              modifiers=modifiers)  # fmt: skip
+
+
+def _click(qtbot, editor, pixel: QPoint, modifiers=NO_MOD) -> None:
+    _send(editor, QEvent.Type.MouseButtonPress, pixel, modifiers=modifiers)
+    _send(editor, QEvent.Type.MouseButtonRelease, pixel, buttons=Qt.MouseButton.NoButton,
+          modifiers=modifiers)  # fmt: skip
+    qtbot.wait(1)
+
+
+def _double_click(qtbot, editor, pixel: QPoint) -> None:
+    _click(qtbot, editor, pixel)
+    _send(editor, QEvent.Type.MouseButtonDblClick, pixel)
+    _send(editor, QEvent.Type.MouseButtonRelease, pixel, buttons=Qt.MouseButton.NoButton)
+    qtbot.wait(1)
+
+
+def _track(editor, channel="x") -> Track:
+    return editor.document.track("ball", channel)
+
+
+# --- drawing ---------------------------------------------------------------------------------
+
+
+def test_channel_list_shows_the_selected_objects_tracks_in_axis_colours(editor):
+    names = [
+        editor.channel_list.topLevelItem(i).text(0)
+        for i in range(editor.channel_list.topLevelItemCount())
+    ]
+    assert names == ["x", "y"]
+    assert editor.track_item("x")._colour == QColor("#e5484d")
+    assert editor.track_item("y")._colour == QColor("#46a758")
+
+
+def test_curve_is_sampled_over_the_visible_range_at_two_samples_per_pixel(editor):
+    frames, values = editor.track_item("x").samples
+    (x0, x1), _ = editor.view_box.viewRange()
+    assert frames[0] == pytest.approx(x0) and frames[-1] == pytest.approx(x1)
+    assert frames.size >= 2 * editor.view_box.width() - 1
+    np.testing.assert_allclose(values, _track(editor).evaluate(frames))
+
+
+def test_keys_are_drawn_where_the_model_puts_them_and_selected_keys_in_selection_colour(editor):
+    editor.document.set_selected_keys({("ball", "x"): {1}})
+    QApplication.processEvents()
+    image = editor.plot.viewport().grab().toImage()
+    # the grid is drawn faintly over the plot, so compare colours loosely
+    key = image.pixelColor(_pixel(editor, 11.0, 5.0))
+    assert key.red() > 200 and 130 < key.green() < 200 and key.blue() < 80  # selection orange
+    free = image.pixelColor(_pixel(editor, 21.0, 2.0))
+    assert free.red() > 170 and abs(free.red() - free.blue()) < 30  # unselected: light grey
+
+
+# --- dragging keys ---------------------------------------------------------------------------
+
+
+def test_dragging_a_key_moves_it_snapped_as_one_undo_step_and_undo_restores_exactly(qtbot, editor):
+    before = _track(editor).copy()
+    start = _pixel(editor, 11.0, 5.0)
+    end = _pixel(editor, 15.3, 6.0)
+    _drag(qtbot, editor, start, end)
+    track = _track(editor)
+    expected_dv = _view(editor, end).y() - _view(editor, start).y()
+    assert track.frames[1] == 15.0
+    assert track.values[1] == pytest.approx(5.0 + expected_dv, abs=1e-12)
+    stack = editor.document.undo_stack
+    assert stack.count() == 1 and stack.text(0) == "Move 1 key"
+    stack.undo()
+    assert _track(editor) == before
+    stack.redo()
+    assert _track(editor).frames[1] == 15.0
+
+
+def test_two_drags_are_two_undo_steps(qtbot, editor):
+    _drag(qtbot, editor, _pixel(editor, 11.0, 5.0), _pixel(editor, 13.0, 5.0))
+    _drag(qtbot, editor, _pixel(editor, 13.0, 5.0), _pixel(editor, 16.0, 5.0))
+    assert editor.document.undo_stack.count() == 2
+    assert _track(editor).frames[1] == 16.0
+
+
+def test_ctrl_drag_is_not_snapped_to_whole_frames(qtbot, editor):
+    start = _pixel(editor, 11.0, 5.0)
+    end = _pixel(editor, 15.3, 5.0)
+    _drag(qtbot, editor, start, end, modifiers=Qt.KeyboardModifier.ControlModifier)
+    expected = 11.0 + _view(editor, end).x() - _view(editor, start).x()
+    assert _track(editor).frames[1] == pytest.approx(expected, abs=1e-9)
+    assert _track(editor).frames[1] != round(_track(editor).frames[1])
+
+
+def test_shift_drag_locks_to_the_axis_it_starts_along(qtbot, editor):
+    start = _pixel(editor, 11.0, 5.0)
+    _drag(
+        qtbot, editor, start, start + QPoint(90, -20), modifiers=Qt.KeyboardModifier.ShiftModifier
+    )
+    track = _track(editor)
+    assert track.values[1] == 5.0
+    assert track.frames[1] > 11.0
+
+
+def test_dragging_a_selected_key_moves_every_selected_key(qtbot, editor):
+    editor.document.set_selected_keys({("ball", "x"): {0, 1}, ("ball", "y"): {1}})
+    _drag(qtbot, editor, _pixel(editor, 11.0, 5.0), _pixel(editor, 14.0, 5.0))
+    assert list(_track(editor, "x").frames) == [4.0, 14.0, 21.0]
+    assert list(_track(editor, "y").frames) == [1.0, 24.0]
+    stack = editor.document.undo_stack
+    assert stack.count() == 1 and stack.text(0) == "Move 3 keys"
+
+
+def test_esc_cancels_a_drag_and_leaves_no_undo_step(qtbot, editor):
+    before = _track(editor).copy()
+    start = _pixel(editor, 11.0, 5.0)
+    end = _pixel(editor, 17.0, 3.0)
+    _drag(qtbot, editor, start, end, release=False)
+    assert _track(editor).frames[1] == 17.0
+    qtbot.keyClick(editor.plot, Qt.Key.Key_Escape)
+    assert _track(editor) == before
+    _send(editor, QEvent.Type.MouseMove, end + QPoint(30, 0), button=Qt.MouseButton.NoButton)
+    _send(editor, QEvent.Type.MouseButtonRelease, end, buttons=Qt.MouseButton.NoButton)
+    assert _track(editor) == before
+    assert editor.document.undo_stack.count() == 0
+
+
+def test_dragging_the_current_frame_line_scrubs(qtbot, editor):
+    editor.document.set_current_frame(5.0)
+    QApplication.processEvents()
+    start = _pixel(editor, 5.0, 1.0)
+    end = _pixel(editor, 9.2, 1.0)
+    _drag(qtbot, editor, start, end)
+    assert editor.document.current_frame == 9.0
+    assert editor.frame_line.value() == 9.0
+    editor.document.set_current_frame(12.0)
+    assert editor.frame_line.value() == 12.0
+    assert editor.frame_line.label.textItem.toPlainText() == "12"
+    assert editor.document.undo_stack.count() == 0
+
+
+# --- handles ---------------------------------------------------------------------------------
+
+
+def test_dragging_a_tangent_handle_sets_it_through_the_model(qtbot, editor):
+    _click(qtbot, editor, _pixel(editor, 11.0, 5.0))
+    assert editor.document.selected_keys == {("ball", "x"): frozenset({1})}
+    handle = _track(editor).right_handles[1]
+    start = _pixel(editor, *handle)
+    end = start + QPoint(10, -40)
+    _drag(qtbot, editor, start, end)
+    offset = _view(editor, end) - _view(editor, start)
+    expected = _scene().objects["ball"].tracks["x"]
+    expected.set_handle(1, "right", (handle[0] + offset.x(), handle[1] + offset.y()))
+    assert _track(editor) == expected
+    assert _track(editor).tangents[1] == "aligned"
+    assert editor.document.undo_stack.text(0) == "Move handle"
+    editor.document.undo_stack.undo()
+    assert _track(editor) == _scene().objects["ball"].tracks["x"]
+
+
+# --- selection, delete, insert -----------------------------------------------------------------
+
+
+def test_click_selects_shift_adds_ctrl_toggles_and_empty_click_clears(qtbot, editor):
+    document = editor.document
+    _click(qtbot, editor, _pixel(editor, 1.0, 0.0))
+    assert document.selected_keys == {("ball", "x"): frozenset({0})}
+    _click(qtbot, editor, _pixel(editor, 21.0, 2.0), Qt.KeyboardModifier.ShiftModifier)
+    assert document.selected_keys == {("ball", "x"): frozenset({0, 2})}
+    _click(qtbot, editor, _pixel(editor, 1.0, 0.0), Qt.KeyboardModifier.ControlModifier)
+    assert document.selected_keys == {("ball", "x"): frozenset({2})}
+    _click(qtbot, editor, _pixel(editor, 16.0, 0.5))
+    assert document.selected_keys == {}
+
+
+def test_box_select_then_delete_removes_the_boxed_keys(qtbot, editor):
+    _drag(qtbot, editor, _pixel(editor, 8.0, 5.25), _pixel(editor, 23.0, 1.0))
+    assert editor.document.selected_keys == {("ball", "x"): frozenset({1, 2})}
+    qtbot.keyClick(editor.plot, Qt.Key.Key_Delete)
+    assert list(_track(editor).frames) == [1.0]
+    assert editor.document.undo_stack.text(0) == "Delete 2 keys"
+
+
+def test_locked_and_hidden_channels_cannot_be_picked(qtbot, editor):
+    editor.set_channel_locked("x", True)
+    _click(qtbot, editor, _pixel(editor, 11.0, 5.0))
+    assert editor.document.selected_keys == {}
+    editor.set_channel_locked("x", False)
+    editor.set_channel_visible("x", False)
+    assert editor.track_item("x") is None
+    _click(qtbot, editor, _pixel(editor, 11.0, 5.0))
+    assert editor.document.selected_keys == {}
+
+
+def test_double_click_on_a_curve_inserts_a_key_on_it(qtbot, editor):
+    on_curve = float(_track(editor).evaluate(6.0))
+    _double_click(qtbot, editor, _pixel(editor, 6.0, on_curve))
+    track = _track(editor)
+    assert list(track.frames) == [1.0, 6.0, 11.0, 21.0]
+    assert track.values[1] == pytest.approx(on_curve, abs=1e-9)
+    assert editor.document.selected_keys == {("ball", "x"): frozenset({1})}
+
+
+def test_i_inserts_keys_at_the_current_frame(qtbot, editor):
+    editor.document.set_current_frame(16.0)
+    qtbot.keyClick(editor.plot, Qt.Key.Key_I)
+    assert 16.0 in _track(editor, "x").frames and 16.0 in _track(editor, "y").frames
+    assert editor.document.undo_stack.count() == 1
+
+
+def test_copy_and_paste_put_keys_at_the_current_frame(qtbot, editor):
+    editor.document.set_selected_keys({("ball", "x"): {1, 2}})
+    qtbot.keyClick(editor.plot, Qt.Key.Key_C, Qt.KeyboardModifier.ControlModifier)
+    editor.document.set_current_frame(25.0)
+    qtbot.keyClick(editor.plot, Qt.Key.Key_V, Qt.KeyboardModifier.ControlModifier)
+    track = _track(editor)
+    assert list(track.frames) == [1.0, 11.0, 21.0, 25.0, 35.0]
+    assert list(track.values[3:]) == [5.0, 2.0]
+
+
+# --- menus -----------------------------------------------------------------------------------
+
+
+# Offscreen Qt cannot raise a popup or grab the keyboard for it; the menu still opens.
+POPUP = pytest.mark.qt_log_ignore("This plugin does not support")
+
+
+@POPUP
+def test_t_opens_the_interpolation_menu_and_its_action_sets_the_interpolation(qtbot, editor):
+    _click(qtbot, editor, _pixel(editor, 1.0, 0.0))
+    qtbot.keyClick(editor.plot, Qt.Key.Key_T)
+    menu = editor.interpolation_menu
+    assert menu.isVisible()
+    action = editor.menu_action(menu, "sine-in-out")
+    assert not action.icon().isNull()
+    action.trigger()
+    menu.hide()
+    assert _track(editor).interpolations[0] == "sine-in-out"
+    assert editor.document.undo_stack.count() == 1
+
+
+@POPUP
+def test_v_opens_the_tangent_menu_and_its_action_sets_the_mode(qtbot, editor):
+    _click(qtbot, editor, _pixel(editor, 11.0, 5.0))
+    qtbot.keyClick(editor.plot, Qt.Key.Key_V)
+    menu = editor.tangent_menu
+    assert menu.isVisible()
+    editor.menu_action(menu, "flat").trigger()
+    menu.hide()
+    track = _track(editor)
+    assert track.tangents[1] == "flat"
+    assert track.left_handles[1][1] == track.right_handles[1][1] == 5.0
+
+
+# --- view ------------------------------------------------------------------------------------
+
+
+def test_home_frames_all_and_f_frames_the_selection(qtbot, editor):
+    editor.view_box.setRange(xRange=(500.0, 600.0), yRange=(50.0, 60.0), padding=0)
+    qtbot.keyClick(editor.plot, Qt.Key.Key_Home)
+    (x0, x1), (y0, y1) = editor.view_box.viewRange()
+    assert x0 < 1.0 and x1 > 21.0 and y0 < 0.0 and y1 > 5.0
+    editor.document.set_selected_keys({("ball", "x"): {2}})
+    qtbot.keyClick(editor.plot, Qt.Key.Key_F)
+    (x0, x1), _ = editor.view_box.viewRange()
+    assert x0 > 11.0 and x1 < 40.0
+
+
+# --- continuity badges -------------------------------------------------------------------------
+
+
+def test_continuity_of_straight_lines_and_a_kink_and_a_step():
+    straight = Track.from_keys([0.0, 1.0, 3.0], [0.0, 1.0, 3.0], interpolation="linear")
+    assert key_continuity(straight) == ["", "C2", ""]
+    kink = Track.from_keys([0.0, 1.0, 2.0], [0.0, 1.0, 0.0], interpolation="linear")
+    assert key_continuity(kink) == ["", "C0", ""]
+    step = Track.from_keys([0.0, 1.0, 2.0], [0.0, 1.0, 0.0], interpolation="constant")
+    assert key_continuity(step) == ["", "none", ""]
+
+
+def test_aligned_handles_of_unequal_frame_speed_are_g1_and_equal_ones_c1():
+    left, right = [[-1.0, 0.0], [0.0, 0.0], [1.0, 1.0]], [[0.0, 0.0], [2.0, 2.0], [1.0, 1.0]]
+    frames, values = [-3.0, 1.0, 4.0], [0.0, 1.0, 1.0]
+    # handles at thirds of the gaps with one slope: C1; twice the frame reach on the right: G1
+    left = [[-4.0, 0.0], [1.0 - 4.0 / 3.0, 1.0 - 4.0 / 3.0], [4.0, 1.0]]
+    right = [[-2.0, 0.0], [2.0, 2.0], [5.0, 1.0]]
+    c1 = Track.from_keys(frames, values, tangent="free", left=left, right=right)
+    assert key_continuity(c1)[1] in ("C1", "C2")
+    right[1] = [1.0 + 2.0, 1.0 + 2.0]
+    g1 = Track.from_keys(frames, values, tangent="free", left=left, right=right)
+    assert key_continuity(g1)[1] == "G1"
+
+
+def test_badges_are_drawn_next_to_interior_keys(editor):
+    assert editor.track_item("x").labels[0] == "" and editor.track_item("x").labels[2] == ""
+    assert editor.track_item("x").labels[1] in ("C1", "C2", "G1")
+
+
+# --- the showcase scene --------------------------------------------------------------------------
+
+
+def test_screenshot_of_the_showcase_tracks(qtbot):
+    document = Document(Scene.load("resources/examples/showcase.json"))
+    document.set_selected_object("beacon")
+    widget = GraphEditor(document)
+    qtbot.addWidget(widget)
+    widget.resize(1000, 500)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.frame_all()
+    hue = document.track("beacon", "hue")
+    document.set_selected_keys({("beacon", "hue"): set(range(len(hue)))})
+    QApplication.processEvents()
+    image = widget.grab()
+    image.save("/tmp/graph_editor_showcase.png")
+    assert widget.visible_channels() == list(document.scene_object("beacon").tracks)
+    plot = widget.plot.grab().toImage()
+    colours = {plot.pixelColor(x, y).name() for x in range(0, plot.width(), 3)
+               for y in range(0, plot.height(), 3)}  # fmt: skip
+    assert "#ffb224" in colours

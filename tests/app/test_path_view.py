@@ -1,0 +1,315 @@
+"""The path view driven as a user would: real mouse and key events at on-screen positions."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+
+from app.document import Document
+from app.views._path_geometry import speed_along_path, tick_segments, unit_directions
+from app.views.path_view import PathView
+from core.scene import Scene
+from core.timing import EaseTiming
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
+
+
+def _drag(qtbot, widget, start: QPoint, end: QPoint, steps: int = 6) -> None:
+    """Press at start, move in steps (pyqtgraph drops moves closer than 10 ms), release."""
+    qtbot.mousePress(widget, Qt.MouseButton.LeftButton, pos=start)
+    for i in range(1, steps + 1):
+        qtbot.wait(15)
+        qtbot.mouseMove(widget, start + (end - start) * (i / steps))
+    qtbot.wait(15)
+    qtbot.mouseRelease(widget, Qt.MouseButton.LeftButton, pos=end)
+
+
+def _view(qtbot, name: str, projection: str = "top", scene: str = "showcase.json") -> PathView:
+    document = Document(Scene.load(EXAMPLES / scene))
+    view = PathView(document)
+    qtbot.addWidget(view)
+    view.resize(640, 480)
+    view.show()
+    qtbot.waitExposed(view)
+    document.set_selected_object(name)
+    view.set_projection(projection)
+    _settle(qtbot, view)
+    return view
+
+
+def _settle(qtbot, view: PathView) -> None:
+    """Let the plot's layout and aspect-locked range settle (posted layout requests)."""
+    previous = None
+    for _ in range(20):
+        qtbot.wait(10)
+        now = (view.view_box.viewRange(), view.pixel_of([0.0, 0.0, 0.0]))
+        if now == previous:
+            return
+        previous = now
+
+
+def _document(view: PathView) -> Document:
+    return view._document
+
+
+def _points(view: PathView, name: str) -> np.ndarray:
+    return np.array(_document(view).scene.objects[name].position.path.points)
+
+
+def _pixel_to_data(view: PathView, pixel: QPoint) -> np.ndarray:
+    scene = view.plot.mapToScene(pixel)
+    data = view.view_box.mapSceneToView(scene)
+    return np.array([data.x(), data.y()])
+
+
+def test_dragging_a_control_point_moves_it_and_the_ticks_follow_live(qtbot):
+    view = _view(qtbot, "glider", "top")
+    document = _document(view)
+    before = _points(view, "glider")
+    ticks_before = view.tick_positions()
+    length_before = view.length_label.text()
+    start = view.pixel_of(before[3])
+    end = start + QPoint(40, -30)
+    _drag(qtbot, view.plot.viewport(), start, end)
+
+    after = _points(view, "glider")
+    expected = _pixel_to_data(view, end) - _pixel_to_data(view, start)
+    assert after[3, 0] - before[3, 0] == pytest.approx(expected[0], abs=1e-9)
+    assert after[3, 2] - before[3, 2] == pytest.approx(expected[1], abs=1e-9)
+    assert after[3, 1] == before[3, 1], "a top-view drag keeps the height"
+    np.testing.assert_array_equal(np.delete(after, 3, axis=0), np.delete(before, 3, axis=0))
+    assert view.selected_point == 3
+
+    ticks_after = view.tick_positions()
+    assert ticks_after.shape == ticks_before.shape
+    assert np.abs(ticks_after - ticks_before).max() > 0.1
+    motion = document.scene.objects["glider"].position
+    np.testing.assert_allclose(
+        ticks_after, motion.position(document.scene.default_frames())[:, [0, 2]], atol=1e-9
+    )
+    assert view.length_label.text() != length_before
+    assert f"{motion.length:.2f}" in view.length_label.text()
+
+    assert document.undo_stack.count() == 1
+    assert document.undo_stack.text(0) == "Move path point"
+    document.undo()
+    np.testing.assert_array_equal(_points(view, "glider"), before)
+    np.testing.assert_allclose(view.tick_positions(), ticks_before, atol=0.0)
+    assert view.length_label.text() == length_before
+
+
+def test_two_drags_are_two_undo_steps(qtbot):
+    view = _view(qtbot, "comet", "front")
+    document = _document(view)
+    points = _points(view, "comet")
+    for index in (1, 2):
+        start = view.pixel_of(points[index])
+        _drag(qtbot, view.plot.viewport(), start, start + QPoint(0, 25))
+    assert document.undo_stack.count() == 2
+    moved = _points(view, "comet")
+    assert moved[1, 1] < points[1, 1] and moved[2, 1] < points[2, 1], "down on screen is −y"
+    document.undo()
+    document.undo()
+    np.testing.assert_array_equal(_points(view, "comet"), points)
+
+
+def test_escape_cancels_a_drag_without_an_undo_step(qtbot):
+    view = _view(qtbot, "glider", "top")
+    document = _document(view)
+    before = _points(view, "glider")
+    widget = view.plot.viewport()
+    start = view.pixel_of(before[2])
+    qtbot.mousePress(widget, Qt.MouseButton.LeftButton, pos=start)
+    for step in range(1, 4):
+        qtbot.wait(15)
+        qtbot.mouseMove(widget, start + QPoint(12 * step, 0))
+    assert not np.array_equal(_points(view, "glider"), before), "the drag is live"
+    qtbot.keyClick(view.plot, Qt.Key.Key_Escape)
+    np.testing.assert_array_equal(_points(view, "glider"), before)
+    qtbot.wait(15)
+    qtbot.mouseMove(widget, start + QPoint(60, 0))
+    qtbot.wait(15)
+    qtbot.mouseRelease(widget, Qt.MouseButton.LeftButton, pos=start + QPoint(60, 0))
+    np.testing.assert_array_equal(_points(view, "glider"), before)
+    assert document.undo_stack.count() == 0
+
+
+def test_dragging_a_hermite_handle_sets_the_tangent(qtbot):
+    view = _view(qtbot, "drone", "top")
+    document = _document(view)
+    path = document.scene.objects["drone"].position.path
+    points, tangents = np.array(path.points), np.array(path.tangents)
+    out_handle = points[1] + tangents[1] / 3.0
+    start = view.pixel_of(out_handle)
+    end = start + QPoint(20, 20)
+    _drag(qtbot, view.plot.viewport(), start, end)
+    moved = np.array(document.scene.objects["drone"].position.path.tangents)
+    delta = _pixel_to_data(view, end) - _pixel_to_data(view, start)
+    np.testing.assert_allclose(moved[1, [0, 2]] - tangents[1, [0, 2]], 3.0 * delta, atol=1e-9)
+    assert moved[1, 1] == tangents[1, 1]
+    np.testing.assert_array_equal(
+        np.array(document.scene.objects["drone"].position.path.points), points
+    )
+    assert document.undo_stack.text(0) == "Move tangent"
+
+
+def test_alt_click_adds_a_point_and_delete_removes_it(qtbot):
+    view = _view(qtbot, "comet", "front")
+    document = _document(view)
+    before = _points(view, "comet")
+    motion = document.scene.objects["comet"].position
+    on_curve = motion.path.evaluate(1.5)  # the middle of segment 1
+    click = view.pixel_of(on_curve)
+    qtbot.mouseClick(
+        view.plot.viewport(), Qt.MouseButton.LeftButton, Qt.KeyboardModifier.AltModifier, click
+    )
+    after = _points(view, "comet")
+    assert after.shape[0] == before.shape[0] + 1
+    np.testing.assert_allclose(after[2, :2], _pixel_to_data(view, click), atol=1e-9)
+    # The depth is the curve's at the sample nearest the click (a pixel away from u = 1.5).
+    assert after[2, 2] == pytest.approx(on_curve[2], abs=0.25), "depth taken from the curve"
+    assert view.selected_point == 2
+    assert document.undo_stack.text(0) == "Add path point"
+
+    view.plot.setFocus()
+    qtbot.keyClick(view.plot, Qt.Key.Key_Delete)
+    np.testing.assert_array_equal(_points(view, "comet"), before)
+    assert document.undo_stack.count() == 2
+    assert view.selected_point is None
+
+
+def test_clicking_a_point_selects_it_and_delete_removes_that_one(qtbot):
+    view = _view(qtbot, "glider", "front")
+    document = _document(view)
+    before = _points(view, "glider")
+    qtbot.mouseClick(view.plot.viewport(), Qt.MouseButton.LeftButton, pos=view.pixel_of(before[4]))
+    assert view.selected_point == 4
+    qtbot.keyClick(view.plot, Qt.Key.Key_Delete)
+    np.testing.assert_array_equal(_points(view, "glider"), np.delete(before, 4, axis=0))
+    document.undo()
+    np.testing.assert_array_equal(_points(view, "glider"), before)
+
+
+def test_the_ticks_follow_an_ease_change(qtbot):
+    view = _view(qtbot, "glider", "top")
+    document = _document(view)
+    before = view.tick_positions()
+    document.set_timing("glider", EaseTiming("linear", 1.0, 240.0))
+    after = view.tick_positions()
+    motion = document.scene.objects["glider"].position
+    np.testing.assert_allclose(
+        after, motion.position(document.scene.default_frames())[:, [0, 2]], atol=1e-9
+    )
+    assert np.abs(after - before).max() > 0.1
+    spacing = np.hypot(*np.diff(after, axis=0).T)
+    assert spacing.std() < 0.05 * spacing.mean(), "linear timing: even spacing"
+
+
+def test_projections_show_the_named_axes(qtbot):
+    view = _view(qtbot, "glider", "front")
+    motion = _document(view).scene.objects["glider"].position
+    frames = _document(view).scene.default_frames()
+    for name, axes in (("top", [0, 2]), ("front", [0, 1]), ("side", [2, 1])):
+        view.set_projection(name)
+        assert view.projection == name
+        np.testing.assert_allclose(view.tick_positions(), motion.position(frames)[:, axes])
+        label = view.plot.getPlotItem().getAxis("bottom").labelText
+        assert label == "xxz"[["top", "front", "side"].index(name)]
+
+
+def test_equal_length_ticks_and_speed_colours_are_drawn_on_request(qtbot):
+    view = _view(qtbot, "glider", "top")
+    assert (
+        view.equal_ticks_item.getData()[0] is None or len(view.equal_ticks_item.getData()[0]) == 0
+    )
+    centres = view.tick_positions()
+    view.equal_ticks_box.setChecked(True)
+    np.testing.assert_allclose(view.tick_positions(), centres, atol=1e-12)
+    x, y = view.equal_ticks_item.getData()
+    assert len(x) == 2 * 240
+    anchors = np.column_stack([x[0::2], y[0::2]])
+    gaps = np.hypot(*np.diff(anchors, axis=0).T)
+    assert gaps.std() < 0.02 * gaps.mean(), "equal arc length: nearly equal chords"
+    view.speed_colour_box.setChecked(True)
+    assert "fast" in view.legend_label.text()
+    visible = [c for c in view._speed_curves if c.isVisible()]
+    assert len(visible) >= 4, "a sine-with-cruise ease passes through many speeds"
+
+
+def test_current_position_marker_follows_the_frame(qtbot):
+    view = _view(qtbot, "glider", "front")
+    document = _document(view)
+    document.set_current_frame(120.0)
+    x, y = view._current.getData()
+    expected = document.scene.objects["glider"].position.position(120.0)
+    assert (x[0], y[0]) == pytest.approx((expected[0], expected[1]))
+
+
+def test_an_object_without_a_path_says_so(qtbot):
+    view = _view(qtbot, "beacon")
+    assert "no motion path" in view.title_label.text()
+    assert len(view.tick_positions()) == 0
+    _document(view).set_selected_object(None)
+    assert "No object selected" in view.title_label.text()
+
+
+def test_screenshot_of_the_showcase(qtbot, tmp_path):
+    view = _view(qtbot, "glider", "top")
+    view.equal_ticks_box.setChecked(True)
+    image = view.grab().toImage()
+    assert image.width() == 640
+    colours = {image.pixelColor(x, y).rgb() for x in range(0, 640, 5) for y in range(40, 480, 5)}
+    assert len(colours) > 10
+    view.grab().save(str(tmp_path / "path_view.png"))
+
+
+def test_tick_geometry_is_perpendicular_to_the_path():
+    centres = np.array([[0.0, 0.0], [1.0, 0.0]])
+    directions = unit_directions(np.array([[2.0, 0.0], [0.0, 0.0]]))
+    np.testing.assert_array_equal(directions, [[1.0, 0.0], [1.0, 0.0]])
+    ticks = tick_segments(centres, directions, 0.5)
+    np.testing.assert_array_equal(ticks, [[0, -0.5], [0, 0.5], [1, -0.5], [1, 0.5]])
+    one = tick_segments(centres, directions, -0.5, one_sided=True)
+    np.testing.assert_array_equal(one, [[0, 0], [0, -0.5], [1, 0], [1, -0.5]])
+
+
+def test_speed_along_the_path_matches_the_timing():
+    scene = Scene.load(EXAMPLES / "accelerate_then_stop.json")
+    motion = scene.objects["puck"].position
+    frames = np.linspace(22.0, 67.0, 46)
+    u = np.asarray(motion.u_at(frames))
+    np.testing.assert_allclose(speed_along_path(motion, u), motion.speed(frames), atol=2e-3)
+
+
+def test_dragging_a_bezier_chain_anchor_carries_its_handles(qtbot):
+    view = _view(qtbot, "shuttle", "top")
+    document = _document(view)
+    before = _points(view, "shuttle")
+    start = view.pixel_of(before[3])
+    end = start + QPoint(-30, 20)
+    _drag(qtbot, view.plot.viewport(), start, end)
+    after = _points(view, "shuttle")
+    delta = _pixel_to_data(view, end) - _pixel_to_data(view, start)
+    for i in (2, 3, 4):
+        np.testing.assert_allclose(after[i, [0, 2]] - before[i, [0, 2]], delta, atol=1e-9)
+    np.testing.assert_array_equal(after[[0, 1, 5, 6]], before[[0, 1, 5, 6]])
+    assert document.undo_stack.count() == 1
+
+
+def test_alt_click_on_a_bezier_chain_adds_an_anchor_with_handles(qtbot):
+    view = _view(qtbot, "shuttle", "top")
+    before = _points(view, "shuttle")
+    on_curve = _document(view).scene.objects["shuttle"].position.path.evaluate(0.5)
+    qtbot.mouseClick(
+        view.plot.viewport(),
+        Qt.MouseButton.LeftButton,
+        Qt.KeyboardModifier.AltModifier,
+        view.pixel_of(on_curve),
+    )
+    after = _points(view, "shuttle")
+    assert after.shape[0] == before.shape[0] + 3
+    assert view.selected_point == 3
+    np.testing.assert_allclose(after[3, [0, 2]], on_curve[[0, 2]], atol=0.3)

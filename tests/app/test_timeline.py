@@ -1,0 +1,309 @@
+"""The timeline and playback, driven like a user: buttons, keys, the ruler and the spin boxes.
+
+Oracles: playback's frame is a function of its clock (frame = first + ⌊elapsed · fps⌋, wrapped or
+held), checked with a hand-driven clock and with a real clock under slow drawing; key frames of
+the showcase glider are listed by hand from resources/examples/showcase.json; the viewport's
+drawn pose is compared with core's Scene.evaluate.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import QLayout, QVBoxLayout, QWidget
+
+from app import theme
+from app.document import Document
+from app.views.timeline import Timeline, object_key_frames
+from app.views.viewport import Viewport
+from core.scene import Scene
+from core.scene_io import scene_to_dict
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
+GLIDER_KEYS = [1.0, 7.0, 13.0, 60.0, 110.0, 160.0, 200.0, 240.0]  # bank ∪ wing_flap keys
+
+
+@pytest.fixture
+def document():
+    return Document(Scene.load(EXAMPLES / "showcase.json"))
+
+
+@pytest.fixture
+def timeline(qtbot, document):
+    widget = Timeline(document)
+    qtbot.addWidget(widget)
+    widget.resize(1100, 40)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.activateWindow()
+    return widget
+
+
+class FakeClock:
+    """A clock the test moves by hand."""
+
+    def __init__(self) -> None:
+        self.now = 100.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+def test_play_advances_with_the_wall_clock_and_the_viewport_shows_core_pose(qtbot, document):
+    window = QWidget()
+    qtbot.addWidget(window)
+    layout = QVBoxLayout(window)
+    layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+    viewport = Viewport(document)
+    timeline = Timeline(document)
+    layout.addWidget(viewport, 1)
+    layout.addWidget(timeline)
+    window.resize(900, 600)
+    window.show()
+    qtbot.waitExposed(window)
+    start = document.current_frame
+    fps = document.scene.fps
+    t0 = time.perf_counter()
+    qtbot.mouseClick(timeline.button_for(timeline.play_action), Qt.MouseButton.LeftButton)
+    assert timeline.playback.playing
+    qtbot.wait(300)
+    qtbot.mouseClick(timeline.button_for(timeline.play_action), Qt.MouseButton.LeftButton)
+    elapsed = time.perf_counter() - t0
+    assert not timeline.playback.playing
+    advanced = document.current_frame - start
+    assert advanced == int(advanced)  # whole frames of the scene's grid
+    assert 1 <= advanced <= elapsed * fps + 1
+    qtbot.waitUntil(lambda: viewport.drawn_frame == document.current_frame)
+    expected = document.scene.evaluate(document.current_frame)
+    assert set(viewport.drawn_poses) == set(expected)
+    for name, (position, q) in expected.items():
+        drawn_position, drawn_q = viewport.drawn_poses[name]
+        np.testing.assert_allclose(drawn_position, position, atol=1e-9, rtol=0)
+        np.testing.assert_allclose(drawn_q.as_array(), q.as_array(), atol=1e-9, rtol=0)
+
+
+def test_playback_frame_is_first_plus_elapsed_times_fps_wrapped_when_looping(timeline, document):
+    playback = timeline.playback
+    clock = FakeClock()
+    playback.clock = clock
+    document.set_current_frame(10.0)
+    playback.play()
+    assert document.current_frame == 10.0
+    clock.now += 0.5  # 12 frames at 24 fps
+    playback.advance()
+    assert document.current_frame == 22.0
+    clock.now += 0.01  # not yet the next frame
+    playback.advance()
+    assert document.current_frame == 22.0
+    clock.now = 100.0 + 10.0  # 240 frames later: once round the 240-frame grid 1..240
+    playback.advance()
+    assert document.current_frame == 10.0
+    clock.now = 100.0 + (240 - 9) / 24.0  # index 9 + 231 = 240 ≡ 0: frame 1
+    playback.advance()
+    assert document.current_frame == 1.0
+    playback.pause()
+    assert not playback.playing
+
+
+def test_playback_without_loop_stops_on_the_last_frame(qtbot, timeline, document):
+    playback = timeline.playback
+    clock = FakeClock()
+    playback.clock = clock
+    qtbot.mouseClick(timeline.button_for(timeline.loop_action), Qt.MouseButton.LeftButton)
+    assert not playback.loop
+    document.set_current_frame(230.0)
+    playback.play()
+    clock.now += 5.0
+    playback.advance()
+    assert document.current_frame == 240.0
+    assert not playback.playing
+    assert not timeline.play_action.isChecked()
+    playback.play()  # from the end: starts over at the first frame
+    assert document.current_frame == 1.0
+    playback.pause()
+
+
+def test_slow_drawing_skips_frames_and_never_drifts(qtbot, timeline, document):
+    playback = timeline.playback
+    readings: list[float] = []
+    real = playback.clock
+
+    def clock() -> float:
+        readings.append(real())
+        return readings[-1]
+
+    playback.clock = clock
+    shown: list[tuple[float, float]] = []
+    document.currentFrameChanged.connect(lambda f: shown.append((readings[-1], f)))
+    document.currentFrameChanged.connect(lambda _f: time.sleep(0.1))  # a 100 ms redraw
+    document.set_current_frame(1.0)
+    shown.clear()
+    playback.play()
+    origin = readings[0]
+    qtbot.wait(600)
+    playback.pause()
+    assert len(shown) >= 2
+    fps = document.scene.fps
+    for reading, frame in shown:
+        assert frame == 1.0 + math.floor((reading - origin) * fps + 1e-9) % 240
+    steps = np.diff([frame for _, frame in shown])
+    assert np.all(steps >= 2)  # ≥ 0.1 s between frames at 24 fps: at least 2 frames each time
+    assert "fps" in timeline.fps_label.text()
+
+
+def test_achieved_frame_rate_is_shown_while_playing(qtbot, timeline, document):
+    playback = timeline.playback
+    clock = FakeClock()
+    playback.clock = clock
+    playback.play()
+    for _ in range(30):  # a steady 12 shown frames per second (every other frame drawn)
+        clock.now += 1.0 / 12.0
+        playback.advance()
+    assert playback.achieved_fps == pytest.approx(12.0, rel=1e-6)
+    assert timeline.fps_label.text() == "12.0 / 24 fps"
+    playback.pause()
+    assert timeline.fps_label.text() == "24 fps"
+
+
+def test_space_plays_and_pauses(qtbot, timeline):
+    qtbot.keyClick(timeline, Qt.Key.Key_Space)
+    assert timeline.playback.playing
+    assert timeline.play_action.isChecked()
+    qtbot.keyClick(timeline, Qt.Key.Key_Space)
+    assert not timeline.playback.playing
+
+
+def test_arrow_keys_step_one_frame(qtbot, timeline, document):
+    document.set_current_frame(50.0)
+    qtbot.keyClick(timeline, Qt.Key.Key_Right)
+    assert document.current_frame == 51.0
+    qtbot.keyClick(timeline, Qt.Key.Key_Left)
+    qtbot.keyClick(timeline, Qt.Key.Key_Left)
+    assert document.current_frame == 49.0
+    document.set_current_frame(49.5)
+    qtbot.keyClick(timeline, Qt.Key.Key_Right)
+    assert document.current_frame == 50.0  # to the next whole frame
+    assert timeline.frame_spin.value() == 50.0
+
+
+def test_alt_arrows_jump_between_the_selected_objects_keys(qtbot, timeline, document):
+    document.set_selected_object("glider")
+    assert object_key_frames(document.scene.objects["glider"]).tolist() == GLIDER_KEYS
+    document.set_current_frame(120.0)
+    alt = Qt.KeyboardModifier.AltModifier
+    qtbot.keyClick(timeline, Qt.Key.Key_Right, alt)
+    assert document.current_frame == 160.0
+    qtbot.keyClick(timeline, Qt.Key.Key_Left, alt)
+    assert document.current_frame == 110.0
+    qtbot.keyClick(timeline, Qt.Key.Key_Left, alt)
+    assert document.current_frame == 60.0
+    document.set_current_frame(240.0)
+    qtbot.keyClick(timeline, Qt.Key.Key_Right, alt)
+    assert document.current_frame == 240.0  # no key after the last: stay
+    assert "Alt+→" in timeline.next_key_action.toolTip()
+
+
+def test_keys_of_timing_and_keyed_orientation_count_as_keys(document):
+    balloon = document.scene.objects["balloon"]  # scale track 1, 40; custom ease 1, 100, 240
+    assert object_key_frames(balloon).tolist() == [1.0, 40.0, 100.0, 240.0]
+    assert object_key_frames(None).size == 0
+
+
+def test_ruler_draws_the_selected_objects_keys(qtbot, timeline, document):
+    document.set_selected_object("glider")
+    ruler = timeline.ruler
+    assert ruler.key_frames.tolist() == GLIDER_KEYS
+    image = ruler.grab().toImage()
+    selection = QColor(theme.SELECTION)
+    ratio = image.devicePixelRatio()
+    y = round((ruler.height() - 5) * ratio)
+    x = round(ruler.frame_to_x(160.0) * ratio)
+    assert image.pixelColor(x, y) == selection
+    x_between = round(ruler.frame_to_x(180.0) * ratio)
+    assert image.pixelColor(x_between, y) != selection
+
+
+def test_dragging_on_the_ruler_scrubs_whole_frames(qtbot, timeline, document):
+    ruler = timeline.ruler
+    y = ruler.height() // 2
+    qtbot.mousePress(ruler, Qt.MouseButton.LeftButton, pos=QPoint(round(ruler.frame_to_x(50.3)), y))
+    assert document.current_frame == 50.0
+    qtbot.mouseMove(ruler, QPoint(round(ruler.frame_to_x(80.0)), y))
+    assert document.current_frame == 80.0
+    qtbot.mouseMove(ruler, QPoint(ruler.width() + 50, y))
+    assert document.current_frame == 240.0  # clamped to the range
+    qtbot.mouseRelease(ruler, Qt.MouseButton.LeftButton, pos=QPoint(ruler.width() + 50, y))
+    assert timeline.frame_spin.value() == 240.0
+    assert document.undo_stack.count() == 0  # scrubbing is not an edit
+
+
+def _type_into(qtbot, spin, text: str) -> None:
+    qtbot.mouseClick(spin, Qt.MouseButton.LeftButton)
+    spin.selectAll()
+    qtbot.keyClicks(spin, text)
+    qtbot.keyClick(spin, Qt.Key.Key_Return)
+
+
+def test_editing_the_start_frame_is_one_undo_step(qtbot, timeline, document):
+    before = scene_to_dict(document.scene)
+    _type_into(qtbot, timeline.start_spin, "10")
+    assert document.scene.frame_range == (10.0, 240.0)
+    assert document.undo_stack.count() == 1
+    assert document.undo_stack.undoText() == "Set frame range"
+    document.undo_stack.undo()
+    assert document.scene.frame_range == (1.0, 240.0)
+    assert timeline.start_spin.value() == 1.0
+    assert scene_to_dict(document.scene) == before
+
+
+def test_end_before_start_moves_start_in_the_same_step(qtbot, timeline, document):
+    _type_into(qtbot, timeline.end_spin, "-5")
+    assert document.scene.frame_range == (-5.0, -5.0)
+    assert timeline.start_spin.value() == -5.0
+    assert document.undo_stack.count() == 1
+    document.undo_stack.undo()
+    assert document.scene.frame_range == (1.0, 240.0)
+    assert timeline.end_spin.value() == 240.0
+
+
+def test_the_frame_box_sets_the_current_frame(qtbot, timeline, document):
+    _type_into(qtbot, timeline.frame_spin, "42.5")
+    assert document.current_frame == 42.5
+    assert document.undo_stack.count() == 0
+
+
+def test_stop_pauses_and_returns_to_the_first_frame(qtbot, timeline, document):
+    document.set_current_frame(100.0)
+    timeline.playback.play()
+    qtbot.mouseClick(timeline.button_for(timeline.stop_action), Qt.MouseButton.LeftButton)
+    assert not timeline.playback.playing
+    assert document.current_frame == 1.0
+
+
+def test_scrubbing_while_playing_continues_from_there(timeline, document):
+    playback = timeline.playback
+    clock = FakeClock()
+    playback.clock = clock
+    playback.play()
+    clock.now += 1.0
+    document.set_current_frame(200.0)  # the user scrubs
+    clock.now += 0.5
+    playback.advance()
+    assert document.current_frame == 212.0
+    playback.pause()
+
+
+def test_timeline_screenshot(qtbot, timeline, document, tmp_path):
+    document.set_selected_object("glider")
+    document.set_current_frame(120.0)
+    timeline.resize(1280, timeline.sizeHint().height())
+    qtbot.wait(10)
+    image = timeline.grab()
+    assert image.save(str(tmp_path / "timeline.png"))
+    assert image.width() == 1280 * image.devicePixelRatio()

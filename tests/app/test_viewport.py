@@ -1,0 +1,360 @@
+"""The 3D viewport, driven with real mouse and key events; asserts on the view and on pixels.
+
+Oracles: core's Scene.evaluate for the drawn poses; a hand-built one-object scene whose model
+must cover known pixels; the showcase camera looks at the glider, so through the camera the
+glider projects to the image centre; orbit/pan/zoom leave the scene file and the undo stack as
+they were.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtGui import QColor, QWheelEvent
+from PySide6.QtWidgets import QApplication
+
+from app import theme
+from app.document import Document
+from app.views.projection import OrbitCamera, View, nice_step
+from app.views.viewport import Viewport
+from core.orientation import LOCAL_FORWARD, FixedOrientation
+from core.quaternion import Quaternion
+from core.scene import Scene, SceneObject
+from core.scene_io import scene_to_dict
+from core.track import Track
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
+SIZE = (800, 500)
+
+
+@pytest.fixture
+def document():
+    return Document(Scene.load(EXAMPLES / "showcase.json"))
+
+
+def _show(qtbot, document) -> Viewport:
+    viewport = Viewport(document)
+    qtbot.addWidget(viewport)
+    viewport.resize(*SIZE)
+    viewport.show()
+    qtbot.waitExposed(viewport)
+    qtbot.waitUntil(lambda: viewport.drawn_frame is not None)
+    return viewport
+
+
+@pytest.fixture
+def viewport(qtbot, document):
+    return _show(qtbot, document)
+
+
+def _drag(qtbot, widget, button, start, end, modifier=Qt.KeyboardModifier.NoModifier, steps=8):
+    qtbot.mousePress(widget, button, modifier, QPoint(*start))
+    for i in range(1, steps + 1):
+        t = i / steps
+        point = QPoint(
+            round(start[0] + t * (end[0] - start[0])), round(start[1] + t * (end[1] - start[1]))
+        )
+        qtbot.mouseMove(widget, point)
+    qtbot.mouseRelease(widget, button, modifier, QPoint(*end))
+
+
+def _wheel(widget, steps: int) -> None:
+    centre = QPointF(widget.width() / 2, widget.height() / 2)
+    event = QWheelEvent(
+        centre,
+        widget.mapToGlobal(centre),
+        QPoint(0, 0),
+        QPoint(0, 120 * steps),
+        Qt.MouseButton.NoButton,
+        Qt.KeyboardModifier.NoModifier,
+        Qt.ScrollPhase.NoScrollPhase,
+        False,
+    )
+    QApplication.sendEvent(widget, event)
+
+
+def _near(image, x: float, y: float, radius: int = 1) -> set[int]:
+    ratio = image.devicePixelRatio()
+    cx, cy = round(x * ratio), round(y * ratio)
+    return {
+        image.pixelColor(cx + dx, cy + dy).rgb()
+        for dx in range(-radius, radius + 1)
+        for dy in range(-radius, radius + 1)
+    }
+
+
+# -- drawn poses ---------------------------------------------------------------------------
+
+
+def test_drawn_poses_are_cores_evaluation_at_the_current_frame(qtbot, viewport, document):
+    document.set_current_frame(137.25)
+    qtbot.waitUntil(lambda: viewport.drawn_frame == 137.25)
+    expected = document.scene.evaluate(137.25)
+    assert set(viewport.drawn_poses) == set(expected) == {*document.scene.objects, "camera"}
+    for name, (position, q) in expected.items():
+        drawn_position, drawn_q = viewport.drawn_poses[name]
+        np.testing.assert_allclose(drawn_position, position, atol=1e-9, rtol=0)
+        np.testing.assert_allclose(drawn_q.as_array(), q.as_array(), atol=1e-9, rtol=0)
+
+
+def test_redraws_when_a_track_changes(qtbot, viewport, document):
+    before = viewport.drawn_poses["beacon"][0].copy()
+    frame = document.current_frame
+    document.insert_key("beacon", "x", frame, 123.0)
+    qtbot.waitUntil(lambda: viewport.drawn_poses["beacon"][0][0] == 123.0)
+    assert viewport.drawn_poses["beacon"][0][1:].tolist() == before[1:].tolist()
+    document.undo_stack.undo()
+    qtbot.waitUntil(lambda: viewport.drawn_poses["beacon"][0][0] == before[0])
+
+
+def _one_object_scene(q: Quaternion) -> Scene:
+    obj = SceneObject(
+        "dart",
+        orientation=FixedOrientation(q),
+        tracks={
+            "y": Track.from_keys([1.0], [5.0]),
+        },
+    )
+    return Scene(objects=[obj], frame_range=(1.0, 10.0))
+
+
+def test_the_model_is_drawn_at_its_pose_pointing_along_its_forward_axis(qtbot):
+    q = Quaternion.from_axis_angle((0.0, 1.0, 0.0), math.pi / 2)  # forward −z turns to −x
+    np.testing.assert_allclose(q.rotate(LOCAL_FORWARD), (-1.0, 0.0, 0.0), atol=1e-12)
+    document = Document(_one_object_scene(q))
+    viewport = _show(qtbot, document)
+    viewport.orbit.target = np.array([0.0, 5.0, 0.0])
+    viewport.orbit.yaw, viewport.orbit.pitch, viewport.orbit.distance = 0.0, math.radians(80), 6.0
+    viewport.repaint()
+    image = viewport.grab().toImage()
+    position = np.array([0.0, 5.0, 0.0])
+    inside = position + q.rotate((0.2, 0.0, -0.4))  # on the right wing, ahead of the centre
+    behind = position + q.rotate((0.4, 0.0, 1.3))  # past the tail (off the drawn axes)
+    ahead = position + q.rotate((-0.3, 0.0, -1.4))  # past the nose
+    (ix, iy), (bx, by), (ax, ay) = viewport.project(np.array([inside, behind, ahead]))
+    ratio = image.devicePixelRatio()
+
+    def lightness(x: float, y: float) -> int:
+        return image.pixelColor(round(x * ratio), round(y * ratio)).lightness()
+
+    model = QColor("#8b9bb4").lightness()  # the model's lit fill; grid lines are far darker
+    assert lightness(ix, iy) >= model - 10
+    assert lightness(bx, by) < model / 2
+    assert lightness(ax, ay) < model / 2
+    # The nose points to −x in the world: on screen, left of the object's origin (yaw 0).
+    nose, origin = viewport.project(np.array([position + q.rotate(LOCAL_FORWARD), position]))
+    assert nose[0] < origin[0] - 20
+
+
+def test_paths_are_drawn(qtbot, viewport, document):
+    image = viewport.grab().toImage()
+    background = QColor(theme.BACKGROUND).rgb()
+    path = document.scene.objects["comet"].position.path
+    u0, u1 = path.domain
+    x, y = viewport.project(path.evaluate(0.5 * (u0 + u1))[None])[0]
+    assert 0 < x < SIZE[0] and 0 < y < SIZE[1]
+    assert _near(image, x, y, 1) != {background}
+
+
+def test_selected_object_is_drawn_in_the_selection_colour(qtbot, viewport, document):
+    document.set_selected_object("glider")
+    viewport.orbit.target = viewport.drawn_poses["glider"][0].copy()
+    viewport.orbit.distance = 6.0
+    viewport.orbit.pitch = math.radians(80)
+    viewport.repaint()
+    position, q = viewport.drawn_poses["glider"]
+    wing = position + q.rotate((0.25, 0.0, -0.3))
+    x, y = viewport.project(wing[None])[0]
+    colour = viewport.grab().toImage().pixelColor(round(x), round(y))
+    selection = QColor(theme.SELECTION)
+    assert colour.hue() == pytest.approx(selection.hue(), abs=3)
+
+
+# -- view navigation -----------------------------------------------------------------------
+
+
+def test_left_drag_orbits_the_view_not_the_model(qtbot, viewport, document):
+    before_scene = scene_to_dict(document.scene)
+    yaw, pitch = viewport.orbit.yaw, viewport.orbit.pitch
+    probe = viewport.drawn_poses["glider"][0]
+    before = viewport.project(probe[None])[0]
+    _drag(qtbot, viewport, Qt.MouseButton.LeftButton, (400, 250), (480, 280))
+    assert viewport.orbit.yaw != yaw and viewport.orbit.pitch > pitch
+    assert not np.allclose(viewport.project(probe[None])[0], before)
+    assert scene_to_dict(document.scene) == before_scene
+    assert document.undo_stack.count() == 0
+    assert document.selected_object is None  # a drag is not a click
+
+
+def test_middle_drag_pans_so_the_target_follows_the_mouse(qtbot, viewport, document):
+    target = viewport.orbit.target.copy()
+    start = viewport.project(target[None])[0]
+    _drag(qtbot, viewport, Qt.MouseButton.MiddleButton, (300, 200), (360, 170))
+    moved = viewport.project(target[None])[0]
+    moved_by = moved - start
+    np.testing.assert_allclose(moved_by, (60.0, -30.0), atol=0.5)
+    assert document.undo_stack.count() == 0
+
+
+def test_shift_left_drag_pans_too(qtbot, viewport):
+    target = viewport.orbit.target.copy()
+    yaw = viewport.orbit.yaw
+    _drag(
+        qtbot,
+        viewport,
+        Qt.MouseButton.LeftButton,
+        (300, 200),
+        (340, 200),
+        Qt.KeyboardModifier.ShiftModifier,
+    )
+    assert viewport.orbit.yaw == yaw
+    assert not np.allclose(viewport.orbit.target, target)
+
+
+def test_wheel_zooms_towards_the_target(qtbot, viewport, document):
+    before_scene = scene_to_dict(document.scene)
+    distance = viewport.orbit.distance
+    a, b = viewport.drawn_poses["glider"][0], viewport.drawn_poses["cart"][0]
+    spread = np.linalg.norm(np.subtract(*viewport.project(np.array([a, b]))))
+    _wheel(viewport, 2)
+    assert viewport.orbit.distance == pytest.approx(distance * 0.85**2)
+    assert np.linalg.norm(np.subtract(*viewport.project(np.array([a, b])))) > spread
+    _wheel(viewport, -2)
+    assert viewport.orbit.distance == pytest.approx(distance)
+    assert scene_to_dict(document.scene) == before_scene
+
+
+def test_click_on_an_object_selects_it(qtbot, viewport, document):
+    x, y = viewport.project(viewport.drawn_poses["balloon"][0][None])[0]
+    qtbot.mouseClick(viewport, Qt.MouseButton.LeftButton, pos=QPoint(round(x), round(y)))
+    assert document.selected_object == "balloon"
+
+
+# -- the scene camera ----------------------------------------------------------------------
+
+
+def test_c_looks_through_the_scene_camera(qtbot, viewport, document):
+    viewport.setFocus()
+    qtbot.keyClick(viewport, Qt.Key.Key_C)
+    assert viewport.camera_view and viewport.camera_action.isChecked()
+    view = viewport.current_view()
+    camera = document.scene.camera
+    position, q = document.scene.evaluate(document.current_frame)["camera"]
+    np.testing.assert_allclose(view.eye, position, atol=1e-12)
+    np.testing.assert_allclose(view.forward, q.rotate(LOCAL_FORWARD), atol=1e-12)
+    assert view.fov == camera.fov
+    # The showcase camera looks at the glider: it sits at the centre of the camera's image.
+    glider = viewport.drawn_poses["glider"][0]
+    qtbot.waitUntil(lambda: viewport.drawn_frame is not None)
+    np.testing.assert_allclose(
+        viewport.project(glider[None])[0], (SIZE[0] / 2, SIZE[1] / 2), atol=1e-6
+    )
+    document.set_current_frame(200.0)
+    glider = document.scene.evaluate(200.0)["glider"][0]
+    np.testing.assert_allclose(
+        viewport.project(glider[None])[0], (SIZE[0] / 2, SIZE[1] / 2), atol=1e-6
+    )
+    qtbot.keyClick(viewport, Qt.Key.Key_C)
+    assert not viewport.camera_view
+
+
+def test_the_camera_button_toggles_the_camera_view_and_names_its_key(qtbot, viewport):
+    button = viewport._camera_button
+    assert "(C)" in button.toolTip()
+    qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
+    assert viewport.camera_view
+    qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
+    assert not viewport.camera_view
+
+
+def test_orbiting_from_the_camera_view_continues_from_the_camera(qtbot, viewport, document):
+    viewport.set_camera_view(True)
+    eye = viewport.current_view().eye
+    _drag(qtbot, viewport, Qt.MouseButton.LeftButton, (400, 250), (401 + 3, 250), steps=1)
+    assert not viewport.camera_view
+    assert not viewport.camera_action.isChecked()
+    # One small step of orbit from where the camera stood: the eye barely moved.
+    assert np.linalg.norm(viewport.orbit.eye - eye) < 0.05 * viewport.orbit.distance
+
+
+def test_a_scene_without_camera_has_no_camera_view(qtbot):
+    document = Document(_one_object_scene(Quaternion.identity()))
+    viewport = _show(qtbot, document)
+    assert not viewport.camera_action.isEnabled()
+    viewport.set_camera_view(True)
+    assert not viewport.camera_view
+    assert viewport.drawn_frame == document.current_frame  # and it draws
+
+
+def test_a_new_scene_is_framed(qtbot, viewport, document):
+    document.new_scene(_one_object_scene(Quaternion.identity()))
+    viewport.repaint()
+    assert set(viewport.drawn_poses) == {"dart"}
+    x, y = viewport.project(np.array([[0.0, 5.0, 0.0]]))[0]
+    assert 0 < x < SIZE[0] and 0 < y < SIZE[1]
+
+
+# -- projection maths ----------------------------------------------------------------------
+
+
+def test_view_projects_by_hand():
+    view = View(np.zeros(3), (1, 0, 0), (0, 1, 0), (0, 0, -1), 90.0, 200, 100)
+    # f = 50 / tan(45°) = 50: the point (10, 5, −10) lands at (100 + 50, 50 − 25).
+    xy, depth = view.project(np.array([[10.0, 5.0, -10.0], [0.0, 0.0, 1.0]]))
+    np.testing.assert_allclose(xy[0], (150.0, 25.0))
+    assert depth[0] == 10.0
+    assert np.all(np.isnan(xy[1]))  # behind the eye
+
+
+def test_clipping_keeps_the_visible_part_of_a_segment_crossing_the_eye_plane():
+    view = View(np.zeros(3), (1, 0, 0), (0, 1, 0), (0, 0, -1), 90.0, 200, 100)
+    a, b = view.clip_segments(np.array([[0.0, 0.0, 5.0]]), np.array([[0.0, 0.0, -5.0]]))
+    assert a.shape == (1, 2)
+    np.testing.assert_allclose([a[0], b[0]], [[100.0, 50.0], [100.0, 50.0]])
+    a, b = view.clip_segments(np.array([[-1e6, 0.0, -1.0]]), np.array([[1e6, 0.0, -1.0]]))
+    assert np.all(np.abs(a) < 1e3) and np.all(np.abs(b) < 1e3)  # cut at the guard band
+    a, _ = view.clip_segments(np.array([[0.0, 0.0, 1.0]]), np.array([[0.0, 1.0, 2.0]]))
+    assert a.shape == (0, 2)  # wholly behind
+
+
+def test_orbit_camera_axes_are_right_handed_and_look_at_the_target():
+    cam = OrbitCamera(target=np.array([1.0, 2.0, 3.0]), yaw=0.7, pitch=0.3, distance=10.0)
+    right, up, forward = cam.axes()
+    np.testing.assert_allclose(np.cross(right, up), -forward, atol=1e-12)  # forward is −z
+    np.testing.assert_allclose(cam.eye + 10.0 * forward, cam.target, atol=1e-12)
+    assert abs(right[1]) < 1e-12  # no roll
+    eye, look = np.array([5.0, 6.0, 7.0]), np.array([-1.0, -0.5, 0.2])
+    cam.look_from(eye, look)
+    np.testing.assert_allclose(cam.eye, eye, atol=1e-9)
+    np.testing.assert_allclose(cam.axes()[2], look / np.linalg.norm(look), atol=1e-12)
+
+
+def test_framing_fits_every_point():
+    cam = OrbitCamera()
+    points = np.random.default_rng(3).uniform(-20, 20, size=(200, 3))
+    cam.frame(points, aspect=1.6)
+    xy, depth = cam.view(320, 200).project(points)
+    assert np.all(depth > 0)
+    assert np.all((xy[:, 0] >= 0) & (xy[:, 0] <= 320) & (xy[:, 1] >= 0) & (xy[:, 1] <= 200))
+
+
+def test_nice_step_is_one_two_or_five_times_a_power_of_ten():
+    assert nice_step(100.0, 10.0) == 10.0
+    assert nice_step(100.0, 6.0) == 20.0
+    assert nice_step(3.0, 10.0) == pytest.approx(0.5)
+    assert nice_step(240.0, 5.0) == 50.0
+
+
+def test_viewport_screenshot(qtbot, viewport, document, tmp_path):
+    document.set_current_frame(120.0)
+    document.set_selected_object("glider")
+    viewport.resize(1000, 620)
+    viewport.frame_all()
+    qtbot.waitUntil(lambda: viewport.drawn_frame == 120.0)
+    assert viewport.grab().save(str(tmp_path / "viewport.png"))
+    viewport.set_camera_view(True)
+    assert viewport.grab().save(str(tmp_path / "viewport_camera.png"))
