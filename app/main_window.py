@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtCore import QEvent, QObject, QPointF, QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import (
     QDockWidget,
@@ -68,6 +68,7 @@ EXAMPLE_SCENE = Path(__file__).resolve().parent.parent / "resources" / "examples
 """The built-in example (every feature): what the editor opens when given no scene."""
 _SCENE_FILTER = "Scene files (*.json);;All files (*)"
 _MAX_PROBLEM_LINES = 30
+_GEOMETRY_EVENTS = (QEvent.Type.Move, QEvent.Type.Resize, QEvent.Type.Show, QEvent.Type.Hide)
 
 
 @dataclass(frozen=True)
@@ -199,6 +200,7 @@ class MainWindow(QMainWindow):
             self.layout().setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
 
         self._make_docks()
+        self._link_frame_axes()
         self._make_actions()
         self._make_menus()
         self.statusBar().setSizeGripEnabled(False)
@@ -261,6 +263,90 @@ class MainWindow(QMainWindow):
         dock.setWidget(widget)
         dock.toggleViewAction().setToolTip(f"Show or hide the {title.lower()}: {tooltip.lower()}")
         self.docks[key] = dock
+
+    # -- the shared frame axis of the ease profile and the timeline --------------------------------
+
+    def _frame_axis_views(self) -> tuple[Any, Any] | None:
+        """(ease view, timeline ruler), or None when either view is missing."""
+        ease, timeline = self.views.get("ease_view"), self.views.get("timeline")
+        ruler = getattr(timeline, "ruler", None)
+        if ease is None or ruler is None or not hasattr(ease, "frame_axis_span"):
+            return None
+        return ease, ruler
+
+    def _link_frame_axes(self) -> None:
+        """The ease profile's x range and the timeline ruler's visible range follow each other
+        (zoom or pan either, the other scrolls); the ruler's frames sit under the plot's when
+        the two docks line up (``_align_frame_axes``)."""
+        self._syncing_frames = False
+        views = self._frame_axis_views()
+        if views is None:
+            return
+        ease, ruler = views
+        box = ease.distance_plot.getViewBox()
+        box.sigXRangeChanged.connect(self._ease_frames_changed)
+        box.sigResized.connect(self._align_frame_axes)
+        ruler.visibleRangeChanged.connect(self._ruler_frames_changed)
+        for widget in (ruler, ease, self.docks["ease_view"], self.docks["timeline"]):
+            widget.installEventFilter(self)
+        self._ease_frames_changed()
+
+    def _ease_frames_changed(self, *_: Any) -> None:
+        views = self._frame_axis_views()
+        if views is None or self._syncing_frames:
+            return
+        ease, ruler = views
+        low, high = ease.distance_plot.getViewBox().viewRange()[0]
+        self._syncing_frames = True
+        try:
+            ruler.set_visible_range(low, high)
+        finally:
+            self._syncing_frames = False
+
+    def _ruler_frames_changed(self, first: float, last: float) -> None:
+        views = self._frame_axis_views()
+        if views is None or self._syncing_frames:
+            return
+        ease, ruler = views
+        box = ease.distance_plot.getViewBox()
+        self._syncing_frames = True
+        try:
+            box.setXRange(first, last, padding=0.0)
+            low, high = box.viewRange()[0]
+            if (low, high) != (first, last):  # the plot may refuse (limits): show what it shows
+                ruler.set_visible_range(low, high)
+        finally:
+            self._syncing_frames = False
+
+    def _align_frame_axes(self, *_: Any) -> None:
+        """Give the ruler the plot's data area as its axis span when the ease profile sits
+        right over the ruler, edge to edge, in the same window (the default layout stacks their
+        docks at one width); else the ruler keeps its own margins and only the range is shared."""
+        views = self._frame_axis_views()
+        if views is None:
+            return
+        ease, ruler = views
+        span = None
+        window = ruler.window()
+        if ease.isVisible() and ruler.isVisible() and ease.window() is window:
+
+            def in_ruler(x: float) -> float:
+                return ruler.mapFrom(window, ease.mapTo(window, QPointF(x, 0.0))).x()
+
+            stacked = (
+                abs(in_ruler(0.0)) <= 2.0 and abs(in_ruler(ease.width()) - ruler.width()) <= 2.0
+            )
+            if stacked:
+                left, right = ease.frame_axis_span()
+                span = (in_ruler(left), in_ruler(right))
+        ruler.set_axis_span(span)
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        """Re-align the shared frame axis when the ease profile, the ruler or their docks move,
+        resize, show or hide."""
+        if event.type() in _GEOMETRY_EVENTS:
+            self._align_frame_axes()
+        return super().eventFilter(watched, event)
 
     def reset_layout(self) -> None:
         """Put every dock back where it starts: the outliner over the inspector (the undo history

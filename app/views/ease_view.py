@@ -1,16 +1,17 @@
 """The ease profile: the selected object's distance-time s(frame) above its speed(frame).
 
-Both plots share the frame axis (``setXLink``). A preset selector converts the timing (linear,
-sine, sine with cruise, constant acceleration, custom track, position-time pairs at constant or
-smooth speed) through ``Document.set_timing``. The preset's parameters are vertical lines the
-user drags, in frames: an ease's start and end, t1/t2 (constant acceleration: "rest", "t1",
-"t2", "stop") or k1/k2 (sine with cruise), the given frames of position-time pairs. A drag is
-one live edit (one undo step; Esc cancels), snapped to whole frames unless Ctrl is held; so is
-a drag of a custom track's key (frame and value, kept between its neighbours and in [0, 1]). Lines
-on top of each other (t1 = t2, or t2 pushed onto the stop) split by the drag's direction: left
-moves the first of them, right the last. So the lecture's problem (at rest at 22, fastest at 34,
-stopped at 67) is set by dragging rest to 22, stop to 67 and t1, t2 to 34. The view also shows
-the maximum speed and its frame(s), and the current frame as a line in both plots.
+Both plots share the frame axis (``setXLink``); ``frame_axis_span`` gives its data area's pixels so
+the main window can line the timeline's ruler up with it. A preset selector converts the timing
+(linear, sine, sine with cruise, constant acceleration, custom track, position-time pairs at
+constant or smooth speed) through ``Document.set_timing``. The preset's parameters are vertical
+lines the user drags, in frames: an ease's start and end, t1/t2 (constant acceleration: "rest",
+"t1", "t2", "stop") or k1/k2 (sine with cruise), the given frames of position-time pairs. A drag is
+one live edit (one undo step; Esc cancels), snapped to whole frames unless Ctrl is held; so is a
+drag of a custom track's key (frame and value, kept between its neighbours and in [0, 1]). Lines on
+top of each other (t1 = t2, or t2 pushed onto the stop) split by the drag's direction: left moves
+the first of them, right the last. So the lecture's problem (at rest at 22, fastest at 34, stopped
+at 67) is set by dragging rest to 22, stop to 67 and t1, t2 to 34. The view also shows the maximum
+speed and its frame(s), and the current frame as a line in both plots.
 """
 
 from __future__ import annotations
@@ -162,6 +163,17 @@ class EaseView(QWidget):
         box = (self.distance_plot, self.speed_plot)[plot].getViewBox()
         return self.plots.mapFromScene(box.mapViewToScene(QPointF(frame, value)))
 
+    def frame_axis_span(self) -> tuple[float, float]:
+        """(left, right): x pixels, in this widget's coordinates, of the plots' data area — where
+        the first and last frame of the x range are drawn (both plots; they are x-linked)."""
+        box = self.speed_plot.getViewBox()
+        rect = box.sceneBoundingRect()
+        to_view = self.plots.viewportTransform()
+        viewport = self.plots.viewport()
+        left = viewport.mapTo(self, to_view.map(rect.topLeft()))
+        right = viewport.mapTo(self, to_view.map(rect.topRight()))
+        return left.x(), right.x()
+
     def line_names(self) -> list[str]:
         """The parameters shown as lines, in frame order."""
         return list(self._lines)
@@ -208,6 +220,9 @@ class EaseView(QWidget):
         motion = self._motion()
         if motion is None:
             self._clear()
+            if fit:  # nothing to time: the frame axis still shows the scene's range
+                first, last = self._document.scene.frame_range
+                self._fit_frames(first, max(last, first + 1.0))
             return
         timing = motion.timing
         self.title_label.setText(f"<b>{self._object}</b>")
@@ -241,9 +256,12 @@ class EaseView(QWidget):
         self._update_current()
         self.speed_plot.setYRange(-0.04 * top, max(top, 1e-9) * 1.08, padding=0.0)
         if fit:
-            pad = 0.03 * (last - first)
-            self.distance_plot.setXRange(first - pad, last + pad, padding=0.0)
+            self._fit_frames(first, last)
             self.distance_plot.setYRange(min(0.0, float(s.min())), max(1.0, float(s.max())))
+
+    def _fit_frames(self, first: float, last: float) -> None:
+        pad = 0.03 * (last - first)
+        self.distance_plot.setXRange(first - pad, last + pad, padding=0.0)
 
     def _clear(self) -> None:
         for item in (self.distance_curve, self.speed_curve, self.keys_item, self._peak):

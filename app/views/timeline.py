@@ -7,10 +7,13 @@ slow redraw makes it skip frames, and it never drifts. Looping wraps to the firs
 loop it stops on the last. A QTimer wakes it just after each frame boundary. It reports the
 achieved rate (frames actually shown per second over the last second).
 
-``Timeline``: transport buttons (stop, previous key, previous frame, play/pause, next frame, next
-key, loop), the editable start and end frames (one undo step per edit), a scrubbable ruler with
-the selected object's keys as ticks, the current frame and the achieved frame rate. Shortcuts
-(window-wide): Space play/pause, ← → one frame, Alt+← Alt+→ previous/next key, Shift+← stop.
+``Timeline``: a scrubbable ruler the timeline's full width, with the selected object's keys as
+ticks; under it the transport buttons (stop, previous key, previous frame, play/pause, next frame,
+next key, loop), the editable start and end frames (one undo step per edit), the current frame and
+the achieved frame rate. Shortcuts (window-wide): Space play/pause, ← → one frame, Alt+← Alt+→
+previous/next key, Shift+← stop. The ruler's visible range (the scene's range unless told
+another; wheel zooms, middle/right drag pans) is reported, so the main window can share it with
+the ease profile's frame axis.
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ from PySide6.QtGui import (
     QPixmap,
     QPolygonF,
     QValidator,
+    QWheelEvent,
 )
 from PySide6.QtWidgets import (
     QAbstractSpinBox,
@@ -44,6 +48,7 @@ from PySide6.QtWidgets import (
     QLayout,
     QSizePolicy,
     QToolButton,
+    QVBoxLayout,
     QWidget,
 )
 
@@ -380,19 +385,43 @@ def _draw_icon(painter: QPainter, kind: str, colour: QColor) -> None:
 
 
 class FrameRuler(QWidget):
-    """A frame ruler over the scene's range: labelled ticks, the selected object's keys, the
-    current frame; press or drag to scrub (whole frames; Ctrl for in-between frames)."""
+    """A frame ruler: labelled ticks, the scene's range shaded, the selected object's keys, the
+    current frame; press or drag to scrub (whole frames; Ctrl for in-between frames).
+
+    It shows a *visible range* of frames, the scene's frame range until it is told another
+    (``set_visible_range``; the wheel zooms about the pointer, a middle or right drag pans), and
+    reports every change (``visibleRangeChanged``), so another view can share its frame axis.
+    The range's first and last frames sit at the two ends of its *axis span*: its own margins, or
+    the pixels ``set_axis_span`` gives to line its frames up with another view's.
+    """
+
+    visibleRangeChanged = Signal(float, float)
+    """(first, last): the frames now at the ends of the axis span."""
+
+    MIN_VISIBLE_FRAMES = 1.0
+    """The narrowest visible range the wheel zooms to, in frames."""
+    MAX_VISIBLE_FRAMES = 1e6
+    """The widest visible range the wheel zooms to, in frames."""
 
     def __init__(self, document: Any, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self._document = document
         self._keys = np.empty(0)
         self._scrubbing = False
+        self._range: tuple[float, float] | None = None  # None: the scene's frame range
+        self._axis: tuple[float, float] | None = None  # None: the ruler's own margins
+        self._pan: tuple[float, tuple[float, float]] | None = None  # press x, range at press
+        self._reported = self.visible_range()
         self.setMinimumWidth(160)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.setMaximumHeight(72)  # a taller timeline dock gets a taller ruler, up to this
-        self.setToolTip("Drag to scrub (whole frames; hold Ctrl for in-between frames)")
+        self.setToolTip(
+            "Drag to scrub (whole frames; hold Ctrl for in-between frames) · "
+            "wheel zooms, middle or right drag pans"
+        )
         self.setCursor(Qt.CursorShape.SizeHorCursor)
+        document.sceneSettingsChanged.connect(self._report_range)
+        document.sceneReplaced.connect(self._report_range)
 
     def sizeHint(self) -> QSize:
         return QSize(400, max(30, self.fontMetrics().height() + 16))
@@ -410,26 +439,84 @@ class FrameRuler(QWidget):
         self._keys = np.asarray(frames, dtype=np.float64)
         self.update()
 
-    def _span(self) -> tuple[float, float]:
+    # -- the frame axis -----------------------------------------------------------------------
+
+    def _scene_span(self) -> tuple[float, float]:
         first, last = self._document.scene.frame_range
         if last - first < 1.0:
             return first - 0.5, first + 0.5 + (last - first)
         return first, last
 
+    def visible_range(self) -> tuple[float, float]:
+        """(first, last): the frames at the ends of the axis span — the range last set, or the
+        scene's frame range (widened to one frame around a shorter one) when none was."""
+        return self._range if self._range is not None else self._scene_span()
+
+    def set_visible_range(self, first: float, last: float) -> None:
+        """Show frames first … last across the axis span (emits visibleRangeChanged if that
+        changes the range); ValueError unless both are finite and first < last."""
+        first, last = float(first), float(last)
+        if not (math.isfinite(first) and math.isfinite(last)):
+            raise ValueError(f"visible range: frames must be finite, got {first!r}, {last!r}")
+        if not first < last:
+            raise ValueError(f"visible range: first ({first:g}) must be before last ({last:g})")
+        self._range = (first, last)
+        self._report_range()
+
+    def reset_visible_range(self) -> None:
+        """Show the scene's frame range again (and follow it when it changes)."""
+        self._range = None
+        self._report_range()
+
+    def _report_range(self) -> None:
+        shown = self.visible_range()
+        self.update()
+        if shown != self._reported:
+            self._reported = shown
+            self.visibleRangeChanged.emit(*shown)
+
     def _margin(self) -> float:
         return 0.5 * self.fontMetrics().horizontalAdvance("00000") + 4.0
 
+    def axis_span(self) -> tuple[float, float]:
+        """(left, right): widget x of the visible range's first and last frame — the pixels set
+        by ``set_axis_span``, else the ruler's own margins (room for the end labels)."""
+        if self._axis is not None:
+            return self._axis
+        m = self._margin()
+        return m, m + max(1.0, self.width() - 2.0 * m)
+
+    def set_axis_span(self, span: tuple[float, float] | None) -> None:
+        """Put the visible range's ends at these widget x (may lie outside the widget), e.g. to
+        line up with a plot's data area; None goes back to the ruler's own margins."""
+        if span is not None:
+            left, right = float(span[0]), float(span[1])
+            if not (math.isfinite(left) and math.isfinite(right) and left < right):
+                raise ValueError(f"axis span: need finite left < right, got {span!r}")
+            span = (left, right)
+        if span != self._axis:
+            self._axis = span
+            self.update()
+
     def frame_to_x(self, frame: float) -> float:
         """The widget x of a frame."""
-        lo, hi = self._span()
-        m = self._margin()
-        return m + (float(frame) - lo) / (hi - lo) * max(1.0, self.width() - 2.0 * m)
+        lo, hi = self.visible_range()
+        left, right = self.axis_span()
+        return left + (float(frame) - lo) / (hi - lo) * (right - left)
 
     def x_to_frame(self, x: float) -> float:
         """The frame at widget x (not snapped, not clamped)."""
-        lo, hi = self._span()
-        m = self._margin()
-        return lo + (float(x) - m) / max(1.0, self.width() - 2.0 * m) * (hi - lo)
+        lo, hi = self.visible_range()
+        left, right = self.axis_span()
+        return lo + (float(x) - left) / (right - left) * (hi - lo)
+
+    def zoom(self, factor: float, about: float) -> None:
+        """Scale the visible range by ``factor`` (< 1 zooms in) keeping frame ``about`` in place;
+        the width stays between MIN_VISIBLE_FRAMES and MAX_VISIBLE_FRAMES."""
+        lo, hi = self.visible_range()
+        width = min(max((hi - lo) * factor, self.MIN_VISIBLE_FRAMES), self.MAX_VISIBLE_FRAMES)
+        scale = width / (hi - lo)
+        self.set_visible_range(about + (lo - about) * scale, about + (hi - about) * scale)
 
     def paintEvent(self, event: QPaintEvent) -> None:
         painter = QPainter(self)
@@ -442,12 +529,15 @@ class FrameRuler(QWidget):
         w, h = self.width(), self.height()
         painter.fillRect(self.rect(), QColor(theme.BACKGROUND))
         first, last = self._document.scene.frame_range
-        x0, x1 = self.frame_to_x(first), self.frame_to_x(last)
-        painter.fillRect(QRectF(x0, 0.0, x1 - x0, h), QColor("#232428"))
+        x0 = min(max(self.frame_to_x(first), -1.0), w + 1.0)
+        x1 = min(max(self.frame_to_x(last), -1.0), w + 1.0)
+        if x1 > x0:
+            painter.fillRect(QRectF(x0, 0.0, x1 - x0, h), QColor("#232428"))
         metrics = self.fontMetrics()
         label_w = metrics.horizontalAdvance("00000") + 8
-        lo, hi = self._span()
-        pixels_per_frame = max(1e-9, (x1 - x0) / max(hi - lo, 1e-9)) if hi > lo else 1.0
+        (lo, hi), (left, right) = self.visible_range(), self.axis_span()
+        pixels_per_frame = (right - left) / (hi - lo)
+        lo, hi = self.x_to_frame(0.0), self.x_to_frame(w)  # every frame under the widget
         step = max(1.0, nice_step(1.0, pixels_per_frame / label_w))
         minor = step / 5.0 if step >= 5 else (1.0 if step > 1 else 0.0)
         baseline = h - 1.0
@@ -466,9 +556,12 @@ class FrameRuler(QWidget):
             x = self.frame_to_x(f)
             painter.setPen(pen)
             painter.drawLine(QPointF(x, baseline - 9), QPointF(x, baseline))
-            painter.setPen(QColor(theme.TEXT_DIM))
-            rect = QRectF(x - label_w / 2, 2.0, label_w, metrics.height())
-            painter.drawText(rect, Qt.AlignmentFlag.AlignCenter, f"{f:g}")
+            text = f"{f:g}"
+            half = 0.5 * metrics.horizontalAdvance(text)
+            if x - half >= 0.0 and x + half <= w:  # never a clipped label at an edge
+                painter.setPen(QColor(theme.TEXT_DIM))
+                rect = QRectF(x - label_w / 2, 2.0, label_w, metrics.height())
+                painter.drawText(rect, Qt.AlignmentFlag.AlignCenter, text)
         # Keys of the selected object.
         painter.setPen(Qt.PenStyle.NoPen)
         painter.setBrush(QColor(theme.SELECTION))
@@ -505,26 +598,53 @@ class FrameRuler(QWidget):
         self._document.set_current_frame(float(min(max(frame, first), last)))
 
     def mousePressEvent(self, event: QMouseEvent) -> None:
-        if event.button() != Qt.MouseButton.LeftButton:
+        button = event.button()
+        if button == Qt.MouseButton.LeftButton and self._pan is None:
+            self._scrubbing = True
+            self._scrub_to(event)
+            event.accept()
+        elif button in (Qt.MouseButton.MiddleButton, Qt.MouseButton.RightButton):
+            if not self._scrubbing:
+                self._pan = (event.position().x(), self.visible_range())
+            event.accept()
+        else:
             super().mousePressEvent(event)
-            return
-        self._scrubbing = True
-        self._scrub_to(event)
-        event.accept()
 
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
         if self._scrubbing:
             self._scrub_to(event)
             event.accept()
+        elif self._pan is not None:
+            press, (lo, hi) = self._pan
+            left, right = self.axis_span()
+            shift = (event.position().x() - press) / (right - left) * (hi - lo)
+            self.set_visible_range(lo - shift, hi - shift)
+            event.accept()
         else:
             super().mouseMoveEvent(event)
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
-        if self._scrubbing and event.button() == Qt.MouseButton.LeftButton:
+        button = event.button()
+        if self._scrubbing and button == Qt.MouseButton.LeftButton:
             self._scrubbing = False
+            event.accept()
+        elif self._pan is not None and button in (
+            Qt.MouseButton.MiddleButton,
+            Qt.MouseButton.RightButton,
+        ):
+            self._pan = None
             event.accept()
         else:
             super().mouseReleaseEvent(event)
+
+    def wheelEvent(self, event: QWheelEvent) -> None:
+        """Zoom the visible range about the frame under the pointer (like the ease profile)."""
+        delta = event.angleDelta().y()
+        if delta == 0:
+            event.ignore()
+            return
+        self.zoom(1.02 ** (-delta / 8.0), self.x_to_frame(event.position().x()))
+        event.accept()
 
 
 class Timeline(QWidget):
@@ -571,11 +691,18 @@ class Timeline(QWidget):
         self.fps_label.setMinimumWidth(self.fontMetrics().horizontalAdvance("000.0 / 000 fps") + 8)
 
         self._buttons: dict[QAction, QToolButton] = {}
-        layout = QHBoxLayout(self)
+        # The ruler on a row of its own, the timeline's full width (so it can line up with the
+        # ease profile above it); the transport and the frame boxes under it.
+        layout = QVBoxLayout(self)
         # No minimum size pushed onto a top-level timeline (offscreen Qt cannot propagate it).
         layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
-        layout.setContentsMargins(6, 3, 6, 3)
+        layout.setContentsMargins(0, 2, 0, 3)
         layout.setSpacing(2)
+        layout.addWidget(self.ruler, 1)
+        row = QHBoxLayout()
+        row.setContentsMargins(6, 0, 6, 0)
+        row.setSpacing(2)
+        layout.addLayout(row)
         for action in (
             self.stop_action,
             self.previous_key_action,
@@ -590,21 +717,19 @@ class Timeline(QWidget):
             button.setAutoRaise(True)
             button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
             button.setIconSize(QSize(16, 16))
-            layout.addWidget(button)
+            row.addWidget(button)
             self._buttons[action] = button
-        layout.addSpacing(8)
-        layout.addWidget(self._caption("Start"))
-        layout.addWidget(self.start_spin)
-        layout.addSpacing(4)
-        layout.addWidget(self.ruler, 1)
-        layout.addSpacing(4)
-        layout.addWidget(self._caption("End"))
-        layout.addWidget(self.end_spin)
-        layout.addSpacing(10)
-        layout.addWidget(self._caption("Frame"))
-        layout.addWidget(self.frame_spin)
-        layout.addSpacing(6)
-        layout.addWidget(self.fps_label)
+        row.addSpacing(12)
+        row.addWidget(self._caption("Start"))
+        row.addWidget(self.start_spin)
+        row.addSpacing(8)
+        row.addWidget(self._caption("End"))
+        row.addWidget(self.end_spin)
+        row.addStretch(1)
+        row.addWidget(self._caption("Frame"))
+        row.addWidget(self.frame_spin)
+        row.addSpacing(10)
+        row.addWidget(self.fps_label)
 
         self.start_spin.valueChanged.connect(self._start_edited)
         self.end_spin.valueChanged.connect(self._end_edited)

@@ -299,3 +299,49 @@ def test_a_track_key_stays_between_its_neighbours():
     assert moved.values[1] == 1.0
     free = moved_key(track, 1, -100.0, -5.0, free=True)
     assert free.frames[1] == pytest.approx(22.01) and free.values[1] == 0.0
+
+
+def _accent_columns(image, y: float, x0: float = 0.0, x1: float | None = None) -> list[float]:
+    """The x (logical pixels) along row y where the current-frame line (accent blue, perhaps
+    blended with the background where antialiased) is drawn."""
+    ratio = image.devicePixelRatio()
+    row = round(y * ratio)
+    end = image.width() if x1 is None else round(x1 * ratio)
+    found = []
+    for px in range(round(x0 * ratio), end):
+        c = image.pixelColor(px, row)
+        if c.blue() > 150 and c.blue() - c.red() > 90 and c.green() > 100:
+            found.append(px / ratio)
+    return found
+
+
+def test_the_frame_axis_span_is_where_the_plots_draw_their_x_range(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    left, right = view.frame_axis_span()
+    assert 40.0 < left < right <= view.width()  # right of the value axis, inside the view
+    box = view.speed_plot.getViewBox()
+    low, high = box.viewRange()[0]
+    viewport = view.plots.viewport()
+    for frame, x in ((low, left), (high, right)):
+        assert viewport.mapTo(view, view.pixel_of(frame, 0.0)).x() == pytest.approx(x, abs=1.0)
+    # What is drawn: the current-frame line sits where the span puts its frame, in both plots.
+    frame = low + 0.3 * (high - low)
+    view._document.set_current_frame(frame)
+    qtbot.wait(10)
+    image = view.grab().toImage()
+    expected = left + (frame - low) / (high - low) * (right - left)
+    for number, plot in enumerate((view.distance_plot, view.speed_plot)):
+        y_low, y_high = plot.getViewBox().viewRange()[1]
+        at = viewport.mapTo(view, view.pixel_of(frame, 0.5 * (y_low + y_high), plot=number))
+        columns = _accent_columns(image, at.y(), left, right)
+        assert columns, "the current-frame line is drawn"
+        assert np.mean(columns) == pytest.approx(expected, abs=1.5)
+
+
+def test_without_a_path_the_frame_axis_still_shows_the_scenes_range(qtbot):
+    view = _view(qtbot, Scene.load(EXAMPLES / "showcase.json"), "glider")
+    view._document.set_frame_range(500.0, 600.0)
+    view._document.set_selected_object("beacon")  # no path to time
+    low, high = view.distance_plot.getViewBox().viewRange()[0]
+    assert low < 500.0 < 600.0 < high
+    assert high - low < 1.1 * 100.0

@@ -9,10 +9,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import shiboken6
-from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
-from PySide6.QtGui import QDragEnterEvent, QDropEvent, QImage, QKeySequence
+from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
+from PySide6.QtGui import QDragEnterEvent, QDropEvent, QImage, QKeySequence, QWheelEvent
 from PySide6.QtWidgets import QApplication, QDockWidget, QFileDialog, QMessageBox, QWidget
 
 from app import theme
@@ -563,3 +564,144 @@ def test_screenshot_of_a_bad_scene_prints_its_problems_and_exits_2(tmp_path):
     assert len(lines) == 7
     assert all(line.startswith(f"{bad}: ") for line in lines)
     assert not png.exists()
+
+
+# -- the ease profile and the timeline share the frame axis -------------------------------------
+
+
+def _frame_axes(window: MainWindow):
+    ease, ruler = window.views["ease_view"], window.views["timeline"].ruler
+    return ease, ruler, ease.distance_plot.getViewBox()
+
+
+def _window_x_in_ease(window: MainWindow, frame: float) -> float:
+    ease = window.views["ease_view"]
+    at = ease.pixel_of(frame, 0.0, plot=1)  # through the plot's own transform
+    return ease.plots.viewport().mapTo(window, QPointF(at)).x()
+
+
+def _window_x_in_ruler(window: MainWindow, frame: float) -> float:
+    ruler = window.views["timeline"].ruler
+    return ruler.mapTo(window, QPointF(ruler.frame_to_x(frame), 0.0)).x()
+
+
+def _aligned(window: MainWindow, frames=(1.0, 120.0, 240.0)) -> bool:
+    return all(
+        abs(_window_x_in_ease(window, f) - _window_x_in_ruler(window, f)) <= 2.0 for f in frames
+    )
+
+
+def _blue_columns(image: QImage, y: float, x0: float, x1: float) -> list[float]:
+    """Window x along row y where the current-frame line (accent blue, maybe antialiased) is."""
+    ratio = image.devicePixelRatio()
+    found = []
+    for px in range(round(x0 * ratio), round(x1 * ratio)):
+        c = image.pixelColor(px, round(y * ratio))
+        if c.blue() > 150 and c.blue() - c.red() > 90 and c.green() > 100:
+            found.append(px / ratio)
+    return found
+
+
+def _wheel_at(widget: QWidget, position: QPointF, steps: int) -> None:
+    event = QWheelEvent(
+        position,
+        widget.mapToGlobal(position),
+        QPoint(0, 0),
+        QPoint(0, 120 * steps),
+        Qt.MouseButton.NoButton,
+        Qt.KeyboardModifier.NoModifier,
+        Qt.ScrollPhase.NoScrollPhase,
+        False,
+    )
+    QApplication.sendEvent(widget, event)
+
+
+def test_a_frame_sits_at_the_same_x_in_the_ease_profile_and_the_ruler(main_window, qtbot):
+    window = main_window()
+    ease, ruler, box = _frame_axes(window)
+    qtbot.waitUntil(lambda: _aligned(window), timeout=2000)  # after the first layout pass
+    assert ruler.visible_range() == pytest.approx(tuple(box.viewRange()[0]))
+    for frame in (1.0, 60.0, 120.0, 200.0, 240.0):
+        assert _window_x_in_ruler(window, frame) == pytest.approx(
+            _window_x_in_ease(window, frame), abs=2.0
+        )
+    # What is drawn: the current-frame line in the speed plot and in the ruler, same column.
+    window.document.set_current_frame(150.0)
+    qtbot.wait(20)
+    image = window.grab().toImage()
+    speed_y = ease.plots.viewport().mapTo(window, ease.pixel_of(150.0, 0.0, plot=1)).y() - 10
+    ruler_y = ruler.mapTo(window, QPoint(0, ruler.height() - 2)).y()
+    left = ruler.mapTo(window, QPoint(0, 0)).x()
+    columns = [_blue_columns(image, y, left, left + ruler.width()) for y in (speed_y, ruler_y)]
+    assert all(columns), "the current-frame line is drawn in both"
+    in_ease, in_ruler = (float(np.mean(c)) for c in columns)
+    assert in_ruler == pytest.approx(in_ease, abs=2.0)
+    assert in_ease == pytest.approx(_window_x_in_ease(window, 150.0), abs=1.5)
+
+
+def test_wheel_zooming_the_ease_profile_scrolls_the_ruler_and_they_stay_aligned(main_window, qtbot):
+    window = main_window()
+    ease, ruler, box = _frame_axes(window)
+    qtbot.waitUntil(lambda: _aligned(window), timeout=2000)
+    before = ruler.visible_range()
+    reported = []
+    ruler.visibleRangeChanged.connect(lambda a, b: reported.append((a, b)))
+    viewport = ease.plots.viewport()
+    _wheel_at(viewport, QPointF(ease.pixel_of(180.0, 0.0, plot=1)), 3)
+    low, high = box.viewRange()[0]
+    assert high - low < 0.7 * (before[1] - before[0])  # zoomed in
+    assert ruler.visible_range() == pytest.approx((low, high))
+    assert len(reported) == 1  # one zoom, one report: no echo back and forth
+    assert _aligned(window, (low + 1.0, 180.0, high - 1.0))
+    # Panning the ease profile with the mouse scrolls the ruler too.
+    start = ease.pixel_of(170.0, 0.0, plot=1)
+    end = start + QPoint(150, 0)
+    qtbot.mousePress(viewport, Qt.MouseButton.LeftButton, pos=start)
+    for i in range(1, 6):
+        qtbot.wait(15)
+        qtbot.mouseMove(viewport, start + (end - start) * (i / 5))
+    qtbot.wait(15)
+    qtbot.mouseRelease(viewport, Qt.MouseButton.LeftButton, pos=end)
+    panned = box.viewRange()[0]
+    assert panned[0] < low - 5.0
+    assert ruler.visible_range() == pytest.approx(tuple(panned))
+    assert _aligned(window, (panned[0] + 1.0, 170.0, panned[1] - 1.0))
+
+
+def test_zooming_or_panning_the_ruler_scrolls_the_ease_profile(main_window, qtbot):
+    window = main_window()
+    _ease, ruler, box = _frame_axes(window)
+    qtbot.waitUntil(lambda: _aligned(window), timeout=2000)
+    width = box.viewRange()[0][1] - box.viewRange()[0][0]
+    _wheel_at(ruler, QPointF(ruler.frame_to_x(60.0), ruler.height() / 2), 2)
+    low, high = box.viewRange()[0]
+    assert high - low < 0.8 * width
+    assert (low, high) == pytest.approx(ruler.visible_range())
+    assert _aligned(window, (low + 1.0, 60.0, high - 1.0))
+    y = ruler.height() // 2
+    x = round(ruler.frame_to_x(60.0))
+    qtbot.mousePress(ruler, Qt.MouseButton.MiddleButton, pos=QPoint(x, y))
+    qtbot.mouseMove(ruler, QPoint(x - 200, y))
+    qtbot.mouseRelease(ruler, Qt.MouseButton.MiddleButton, pos=QPoint(x - 200, y))
+    assert box.viewRange()[0][0] > low + 5.0
+    assert tuple(box.viewRange()[0]) == pytest.approx(ruler.visible_range())
+    assert _aligned(window, (70.0, 100.0))
+    # A new scene fits both to its range again.
+    window.load_example()
+    first, last = window.document.scene.frame_range
+    low, high = ruler.visible_range()
+    assert low < first < last < high and high - low < 1.1 * (last - first)
+
+
+def test_an_ease_profile_moved_elsewhere_shares_the_range_not_the_pixels(main_window, qtbot):
+    window = main_window()
+    ease, ruler, box = _frame_axes(window)
+    qtbot.waitUntil(lambda: _aligned(window), timeout=2000)
+    window.tabifyDockWidget(window.docks["viewport"], window.docks["ease_view"])
+    window.docks["ease_view"].raise_()
+    qtbot.waitUntil(lambda: ruler.axis_span()[0] < 40.0)  # the ruler's own margins again
+    assert ease.isVisible() and not _aligned(window)
+    _wheel_at(ease.plots.viewport(), QPointF(ease.pixel_of(100.0, 0.0, plot=1)), 2)
+    assert ruler.visible_range() == pytest.approx(tuple(box.viewRange()[0]))
+    window.reset_layout_action.trigger()
+    qtbot.waitUntil(lambda: _aligned(window), timeout=2000)

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, Qt
-from PySide6.QtGui import QColor
-from PySide6.QtWidgets import QLayout, QVBoxLayout, QWidget
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtGui import QColor, QWheelEvent
+from PySide6.QtWidgets import QApplication, QLayout, QVBoxLayout, QWidget
 
 from app import theme
 from app.document import Document
@@ -38,7 +38,7 @@ def document():
 def timeline(qtbot, document):
     widget = Timeline(document)
     qtbot.addWidget(widget)
-    widget.resize(1100, 40)
+    widget.resize(1100, 70)
     widget.show()
     qtbot.waitExposed(widget)
     widget.activateWindow()
@@ -307,3 +307,107 @@ def test_timeline_screenshot(qtbot, timeline, document, tmp_path):
     image = timeline.grab()
     assert image.save(str(tmp_path / "timeline.png"))
     assert image.width() == 1280 * image.devicePixelRatio()
+
+
+# -- the visible range (the frame axis it shares with the ease profile) ----------------------------
+
+
+def _wheel(widget, x: float, steps: int) -> None:
+    """One real wheel event over ``widget`` at x, mid-height (120 per notch, away from the user
+    zooms in)."""
+    position = QPointF(x, widget.height() / 2)
+    event = QWheelEvent(
+        position,
+        widget.mapToGlobal(position),
+        QPoint(0, 0),
+        QPoint(0, 120 * steps),
+        Qt.MouseButton.NoButton,
+        Qt.KeyboardModifier.NoModifier,
+        Qt.ScrollPhase.NoScrollPhase,
+        False,
+    )
+    QApplication.sendEvent(widget, event)
+
+
+def test_the_ruler_shows_the_scenes_range_until_told_another(qtbot, timeline, document):
+    ruler = timeline.ruler
+    assert ruler.visible_range() == (1.0, 240.0)
+    left, right = ruler.axis_span()
+    assert ruler.frame_to_x(1.0) == pytest.approx(left)
+    assert ruler.frame_to_x(240.0) == pytest.approx(right)
+    assert 0.0 < left < right < ruler.width()  # its own margins: room for the end labels
+    with qtbot.waitSignal(ruler.visibleRangeChanged) as blocker:
+        document.set_frame_range(10.0, 100.0)  # followed while nothing else was set
+    assert blocker.args == [10.0, 100.0]
+    reported = []
+    ruler.visibleRangeChanged.connect(lambda a, b: reported.append((a, b)))
+    ruler.set_visible_range(40.0, 60.0)
+    ruler.set_visible_range(40.0, 60.0)  # no change, no signal
+    assert reported == [(40.0, 60.0)]
+    document.set_frame_range(1.0, 240.0)
+    assert ruler.visible_range() == (40.0, 60.0)  # a range it was told stays
+    assert ruler.frame_to_x(50.0) == pytest.approx(0.5 * (left + right))
+    ruler.reset_visible_range()
+    assert reported[-1] == (1.0, 240.0)
+    for bad in ((5.0, 5.0), (9.0, 2.0), (0.0, math.inf), (math.nan, 3.0)):
+        with pytest.raises(ValueError, match="visible range"):
+            ruler.set_visible_range(*bad)
+
+
+def test_the_ruler_draws_what_its_visible_range_shows(qtbot, timeline, document):
+    document.set_selected_object("glider")
+    ruler = timeline.ruler
+    ruler.set_visible_range(150.0, 170.0)
+    image = ruler.grab().toImage()
+    ratio = image.devicePixelRatio()
+    y = round((ruler.height() - 5) * ratio)
+    selection = QColor(theme.SELECTION)
+    x160 = ruler.frame_to_x(160.0)
+    assert ruler.frame_to_x(150.0) < x160 < ruler.frame_to_x(170.0)
+    assert image.pixelColor(round(x160 * ratio), y) == selection  # the key at 160, zoomed in
+    assert image.pixelColor(round(ruler.frame_to_x(165.0) * ratio), y) != selection
+    # An axis span set from outside (another view's data area) moves the frames there.
+    ruler.set_axis_span((100.0, 900.0))
+    assert ruler.frame_to_x(150.0) == pytest.approx(100.0)
+    assert ruler.x_to_frame(500.0) == pytest.approx(160.0)
+    image = ruler.grab().toImage()
+    assert image.pixelColor(round(500.0 * ratio), y) == selection
+    ruler.set_axis_span(None)
+    assert ruler.axis_span()[0] < 100.0
+    with pytest.raises(ValueError, match="axis span"):
+        ruler.set_axis_span((300.0, 300.0))
+
+
+def test_the_wheel_over_the_ruler_zooms_about_the_frame_under_the_pointer(qtbot, timeline):
+    ruler = timeline.ruler
+    x = ruler.frame_to_x(60.0)
+    reported = []
+    ruler.visibleRangeChanged.connect(lambda a, b: reported.append((a, b)))
+    _wheel(ruler, x, 1)
+    assert len(reported) == 1
+    first, last = ruler.visible_range()
+    assert last - first < 239.0 * 0.8  # zoomed in
+    assert ruler.x_to_frame(x) == pytest.approx(60.0)
+    _wheel(ruler, x, -2)
+    first, last = ruler.visible_range()
+    assert last - first > 239.0  # and out again, past where it started
+    assert ruler.x_to_frame(x) == pytest.approx(60.0)
+
+
+def test_a_middle_drag_on_the_ruler_pans_and_is_no_scrub(qtbot, timeline, document):
+    ruler = timeline.ruler
+    y = ruler.height() // 2
+    start_x = round(ruler.frame_to_x(100.0))
+    grabbed = ruler.x_to_frame(start_x)
+    qtbot.mousePress(ruler, Qt.MouseButton.MiddleButton, pos=QPoint(start_x, y))
+    qtbot.mouseMove(ruler, QPoint(start_x + 120, y))
+    qtbot.mouseRelease(ruler, Qt.MouseButton.MiddleButton, pos=QPoint(start_x + 120, y))
+    assert ruler.x_to_frame(start_x + 120) == pytest.approx(grabbed)  # the frame went along
+    first, last = ruler.visible_range()
+    assert last - first == pytest.approx(239.0)
+    assert first < 1.0
+    assert document.current_frame == 1.0
+    # Scrubbing then lands on the frame under the pointer in the panned ruler.
+    x = round(ruler.frame_to_x(150.0))
+    qtbot.mouseClick(ruler, Qt.MouseButton.LeftButton, pos=QPoint(x, y))
+    assert document.current_frame == round(ruler.x_to_frame(x))
