@@ -5,7 +5,15 @@ import math
 
 import pytest
 
-BENCHMARKS = ["cubic_evaluation", "arc_length", "slerp", "track_evaluation", "bake", "scene_files"]
+BENCHMARKS = [
+    "cubic_evaluation",
+    "arc_length",
+    "slerp",
+    "track_evaluation",
+    "bake",
+    "scene_files",
+    "editor",
+]
 
 
 def _leaves(figures, prefix=""):

@@ -1,0 +1,463 @@
+"""The editor's speed (issue 4 §10): a drag step, playback and start-up, against their targets.
+
+Run as ``python -m tests.benchmarks.editor`` (Qt renders offscreen unless QT_QPA_PLATFORM says
+otherwise). The main window is 1280×800 with every dock visible, on the showcase scene plus an
+object "dense" whose "bank" track has 1,000 keys (frames 1…1,000) and whose Catmull-Rom path is
+timed over the same frames; the scene's frame range is widened to 1…1,000, so the path view draws
+1,000 live ticks. "dense" and its middle key are selected through the document.
+
+- Drag step: a real mouse move on a view's plot viewport during a drag (pressed on the on-screen
+  pixel of a key in the graph editor, or of a path control point in the path view), then
+  ``processEvents()`` (the model update and the views' own redraws) and ``window.repaint()`` (every
+  visible dock painted, synchronously: an upper bound on what the app repaints). pyqtgraph drops
+  moves closer than 10 ms, so each step starts ≥ 11 ms after the last (that wait is not timed),
+  and every step is checked to have changed the model. Targets: median ≤ 16 ms, p95 ≤ 33 ms.
+- Playback: the timeline's ``Playback`` on a hand-driven clock that advances one frame per step
+  (so it shows every frame), each frame followed by the same processing and full repaint; the
+  rate achieved, target ≥ 30 fps (ratio = 30 / fps).
+- Start to first paint: a fresh interpreter (timed from just before it is spawned) builds the
+  window the way ``run_editor`` does and notes the first Paint event of the window; target ≤ 1.5 s.
+  The whole ``python -m app --screenshot`` run (settle time and PNG included) is an upper bound.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+import statistics
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+from PySide6.QtCore import QEvent, QEventLoop, QObject, QPoint, Qt, QTimer
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QApplication
+
+from app import theme
+from app.document import Document
+from app.main_window import EXAMPLE_SCENE, MainWindow
+from core.scene import Scene, SceneObject
+from core.scene_io import load_scene, make_path
+from core.timing import EaseTiming, PathMotion
+from core.track import Track
+
+ROOT = Path(__file__).resolve().parents[2]
+SIZE = (1280, 800)
+KEYS = 1_000
+OBJECT, CHANNEL = "dense", "bank"
+DRAG_STEPS = 100
+PLAYBACK_FRAMES = 120
+STEP_TARGET_MS = 16.0
+P95_TARGET_MS = 33.0
+FPS_TARGET = 30.0
+STARTUP_TARGET_S = 1.5
+MOVE_GAP_S = 0.011  # pyqtgraph's mouseRateLimit (100 per second) drops closer moves
+LEFT = Qt.MouseButton.LeftButton
+NO_MODIFIER = Qt.KeyboardModifier.NoModifier
+
+
+def build_scene():
+    """The showcase scene plus "dense": 1,000 "bank" keys and a path, over frames 1…1,000."""
+    scene = load_scene(EXAMPLE_SCENE)
+    rng = np.random.default_rng(4)
+    frames = np.arange(1.0, KEYS + 1.0)
+    values = 30.0 * np.sin(frames / 40.0) + rng.normal(scale=4.0, size=KEYS)
+    angles = np.linspace(0.0, 2.0 * np.pi, 12, endpoint=False)
+    points = np.column_stack(
+        [25.0 * np.cos(angles), 8.0 + 3.0 * np.sin(3 * angles), 18.0 * np.sin(angles)]
+    )
+    motion = PathMotion(
+        make_path("catmull-rom", points, alpha=0.5), EaseTiming("sine", 1.0, float(KEYS))
+    )
+    dense = SceneObject(OBJECT, position=motion, tracks={CHANNEL: Track.from_keys(frames, values)})
+    objects = [*scene.objects.values(), dense]
+    return Scene(fps=scene.fps, frame_range=(1.0, float(KEYS)), objects=objects)
+
+
+def _run_for(milliseconds: int) -> None:
+    loop = QEventLoop()
+    QTimer.singleShot(milliseconds, loop.quit)
+    loop.exec()
+
+
+def _refresh(window: MainWindow, full: bool) -> None:
+    """Let the model update and the changed views repaint (the posted updates); with ``full``,
+    then paint the whole window again, every visible dock, synchronously."""
+    QApplication.processEvents()
+    if full:
+        window.repaint()
+
+
+class _PaintCounter(QObject):
+    """Counts the Paint events of the widget it filters."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.count = 0
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        """Count a paint; never consume the event."""
+        if event.type() == QEvent.Type.Paint:
+            self.count += 1
+        return False
+
+
+def _figures(times_s: list[float]) -> dict:
+    ms = np.array(times_s) * 1e3
+    median = float(np.median(ms))
+    p95 = float(np.percentile(ms, 95))
+    return {
+        "steps": len(ms),
+        "median_ms": median,
+        "p95_ms": p95,
+        "max_ms": float(ms.max()),
+        "median_ratio": median / STEP_TARGET_MS,
+        "p95_ratio": p95 / P95_TARGET_MS,
+    }
+
+
+def _drag(window: MainWindow, widget, start: QPoint, steps: int, probe, full: bool) -> list[float]:
+    """Press at ``start``, move once to start the drag, time ``steps`` moves (each checked to
+    change ``probe()`` and to repaint ``widget``), release; the times in seconds."""
+    QTest.mousePress(widget, LEFT, NO_MODIFIER, start)
+    _refresh(window, full)
+    time.sleep(MOVE_GAP_S)
+    QTest.mouseMove(widget, start + QPoint(0, -8))
+    _refresh(window, full)
+    paints = _PaintCounter()
+    widget.installEventFilter(paints)
+    last_move = time.perf_counter()
+    previous = probe()
+    times = []
+    unchanged = 0
+    for i in range(steps):
+        phase = i % 40
+        offset = 2 * (phase if phase < 20 else 40 - phase)  # a triangle wave, never repeating
+        pos = start + QPoint(0, -10 - offset)  # vertical: a value drag, frames kept
+        wait = last_move + MOVE_GAP_S - time.perf_counter()
+        if wait > 0:
+            time.sleep(wait)
+        begin = time.perf_counter()
+        last_move = begin
+        QTest.mouseMove(widget, pos)
+        _refresh(window, full)
+        times.append(time.perf_counter() - begin)
+        now = probe()
+        unchanged += bool(np.array_equal(now, previous))
+        previous = now
+    widget.removeEventFilter(paints)
+    time.sleep(MOVE_GAP_S)
+    QTest.mouseRelease(widget, LEFT, NO_MODIFIER, pos)
+    _refresh(window, full)
+    if unchanged:
+        stack = window.document.undo_stack
+        raise RuntimeError(
+            f"{unchanged} of {steps} drag steps left the model unchanged (last undo step: "
+            f"{stack.text(stack.count() - 1)!r})"
+        )
+    if paints.count < steps:
+        raise RuntimeError(f"the dragged view painted {paints.count} times in {steps} steps")
+    return times
+
+
+def bench_key_drag(window: MainWindow, steps: int, full: bool) -> dict:
+    """Drag the selected key of the 1,000-key track in the graph editor."""
+    document = window.document
+    editor = window.views["graph_editor"]
+    # Another key selected: at 1,000 keys a selected key's handles lie within a pixel of it and
+    # the press could grab a handle instead; pressing the unselected key selects and drags it.
+    document.set_selected_keys({(OBJECT, CHANNEL): frozenset({KEYS // 10})})
+    QApplication.processEvents()
+    track = document.track(OBJECT, CHANNEL)
+    index = KEYS // 2
+    start = editor.view_to_widget(float(track.frames[index]), float(track.values[index]))
+    viewport = editor.plot.viewport()
+    if not viewport.rect().contains(start):
+        raise RuntimeError(f"key {index} is off the graph editor's plot ({start})")
+
+    def probe():
+        return document.track(OBJECT, CHANNEL).values.copy()
+
+    before = document.undo_stack.count()
+    times = _drag(window, viewport, start, steps, probe, full)
+    if document.undo_stack.count() != before + 1:
+        raise RuntimeError("the key drag did not push one undo step")
+    if document.undo_stack.text(before) != "Move 1 key":
+        raise RuntimeError(f"the drag was {document.undo_stack.text(before)!r}, not a key move")
+    return _figures(times)
+
+
+def bench_path_drag(window: MainWindow, steps: int, full: bool) -> dict:
+    """Drag a control point of the selected object's path in the path view (1,000 live ticks)."""
+    document = window.document
+    view = window.views["path_view"]
+    points = np.array(document.scene.objects[OBJECT].position.path.points)
+    start = view.pixel_of(points[3])
+    viewport = view.plot.viewport()
+    if not viewport.rect().contains(start):
+        raise RuntimeError(f"path point 3 is off the path view's plot ({start})")
+
+    def probe():
+        return view.tick_positions().copy()
+
+    ticks = len(view.tick_positions())
+    before = document.undo_stack.count()
+    times = _drag(window, viewport, start, steps, probe, full)
+    if document.undo_stack.count() != before + 1:
+        raise RuntimeError("the path point drag did not push one undo step")
+    return {"ticks": ticks, **_figures(times)}
+
+
+def bench_playback(window: MainWindow, frames: int, full: bool) -> dict:
+    """The timeline's Playback on a clock advanced one frame per step; every view repainted."""
+    document = window.document
+    playback = window.views["timeline"].playback
+    fps = document.scene.fps
+    first = document.scene.frame_range[0]
+    clock = [0.0]
+    original = playback.clock
+    playback.clock = lambda: clock[0]
+    try:
+        document.set_current_frame(first)
+        playback.play()
+        _refresh(window, full)
+        times = []
+        for i in range(1, frames + 1):
+            begin = time.perf_counter()
+            clock[0] = (i + 0.5) / fps
+            playback.advance()
+            _refresh(window, full)
+            times.append(time.perf_counter() - begin)
+        shown = document.current_frame - first
+    finally:
+        playback.pause()
+        playback.clock = original
+    if shown != frames:
+        raise RuntimeError(f"playback showed frame {first + shown}, expected {first + frames}")
+    total = sum(times)
+    achieved = frames / total
+    return {
+        "frames": frames,
+        "fps": achieved,
+        "median_frame_ms": 1e3 * statistics.median(times),
+        "max_frame_ms": 1e3 * max(times),
+        "fps_ratio": FPS_TARGET / achieved,
+    }
+
+
+_PROBE = textwrap.dedent(
+    """
+    import os, sys, time
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    from PySide6.QtCore import QEvent, QEventLoop, QObject
+    from app.document import Document
+    from app.editor import _application
+    from app.main_window import MainWindow
+
+    class Watcher(QObject):
+        painted = None
+        def eventFilter(self, watched, event):
+            if event.type() == QEvent.Type.Paint and self.painted is None:
+                self.painted = time.time()
+            return False
+
+    app = _application()
+    window = MainWindow(Document(), persist_layout=False)
+    window.resize({width}, {height})
+    window.reset_layout()
+    window.load_example()
+    watcher = Watcher()
+    window.installEventFilter(watcher)
+    window.show()
+    deadline = time.monotonic() + 10.0
+    while watcher.painted is None and time.monotonic() < deadline:
+        app.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 50)
+    window.removeEventFilter(watcher)
+    print(repr(watcher.painted))
+    window.close()
+    window.deleteLater()
+    app.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+    app.processEvents()
+    """
+)
+
+
+def _child_env() -> dict:
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
+    return env
+
+
+def _check_quiet(what: str, run: subprocess.CompletedProcess) -> None:
+    if run.returncode != 0 or run.stderr.strip():
+        raise RuntimeError(f"{what} exited {run.returncode}: {run.stderr.strip()}")
+
+
+def bench_startup(repeats: int) -> dict:
+    """Process start → first paint of the main window, best of ``repeats`` fresh interpreters;
+    and the whole screenshot command as an upper bound."""
+    code = _PROBE.format(width=SIZE[0], height=SIZE[1])
+    paints = []
+    for _ in range(repeats):
+        spawned = time.time()
+        run = subprocess.run(
+            [sys.executable, "-c", code],
+            cwd=ROOT,
+            env=_child_env(),
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+        _check_quiet("the start-up probe", run)
+        painted = float(run.stdout.strip().splitlines()[-1])
+        paints.append(painted - spawned)
+    totals = []
+    with tempfile.TemporaryDirectory() as folder:
+        shot = Path(folder) / "editor.png"
+        for _ in range(repeats):
+            begin = time.perf_counter()
+            run = subprocess.run(
+                [sys.executable, "-m", "app", "--screenshot", str(shot), "--size", "1280x800"],
+                cwd=ROOT,
+                env=_child_env(),
+                capture_output=True,
+                text=True,
+                timeout=60,
+            )
+            totals.append(time.perf_counter() - begin)
+            _check_quiet("the screenshot command", run)
+    first_paint = min(paints)
+    return {
+        "repeats": repeats,
+        "first_paint_s": first_paint,
+        "screenshot_command_s": min(totals),
+        "first_paint_ratio": first_paint / STARTUP_TARGET_S,
+    }
+
+
+def _application() -> tuple[QApplication, tuple]:
+    """The QApplication (made if needed) with the editor's theme, and its look before it."""
+    import pyqtgraph as pg
+
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    assert isinstance(app, QApplication)
+    look = (
+        app.style().name(),
+        app.palette(),
+        app.styleSheet(),
+        {name: pg.getConfigOption(name) for name in ("background", "foreground")},
+    )
+    theme.apply_theme(app)
+    return app, look
+
+
+def _restore_look(app: QApplication, look: tuple) -> None:
+    """Put the application's look back (later code in the same process sees it unchanged)."""
+    import pyqtgraph as pg
+
+    style, palette, sheet, plot_colours = look
+    app.setStyleSheet(sheet)
+    app.setStyle(style)
+    app.setPalette(palette)
+    pg.setConfigOptions(**plot_colours)
+
+
+def _prepare(window: MainWindow) -> None:
+    """The benchmark scene at 1280×800, "dense" selected, shown and settled; every dock visible."""
+    window.resize(*SIZE)
+    window.document.new_scene(build_scene())
+    window.document.set_selected_object(OBJECT)
+    window.document.set_selected_keys({(OBJECT, CHANNEL): frozenset({KEYS // 10})})
+    window.show()
+    for _ in range(50):
+        QApplication.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 20)
+        handle = window.windowHandle()
+        if handle is not None and handle.isExposed():
+            break
+    _run_for(150)  # deferred dock sizing and pyqtgraph's posted layout requests
+    hidden = {key for key, dock in window.docks.items() if not dock.isVisible()}
+    if hidden - {"history"}:  # the undo history is tabbed behind the inspector by design
+        raise RuntimeError(f"docks not visible: {sorted(hidden)}")
+    if window.views["graph_editor"].object_name != OBJECT:
+        raise RuntimeError("the graph editor does not show the 1,000-key object")
+    if (window.width(), window.height()) != SIZE:
+        raise RuntimeError(f"the window is {window.width()}×{window.height()}, not 1280×800")
+
+
+def _close(window: MainWindow) -> None:
+    window.document.undo_stack.setClean()  # discard the benchmark's edits without asking
+    window.close()
+    window.deleteLater()
+    QApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+    QApplication.processEvents()
+
+
+def main(scale: float = 1.0) -> dict:
+    """Drag steps ~int(100 · scale) (≥ 5), playback ~int(120 · scale) frames (≥ 10), each with
+    the app's own repaints and again with a full window repaint per step; start-up best of 3
+    (1 below scale 0.5); print and return the figures."""
+    steps = max(5, int(DRAG_STEPS * scale))
+    frames = max(10, int(PLAYBACK_FRAMES * scale))
+    app, look = _application()
+    window = MainWindow(Document(), persist_layout=False)
+    runs: dict[str, dict] = {}
+    try:
+        _prepare(window)
+        size = (window.width(), window.height())
+        for full, suffix in ((False, ""), (True, "_full_repaint")):
+            runs["key_drag" + suffix] = bench_key_drag(window, steps, full)
+            runs["path_drag" + suffix] = bench_path_drag(window, steps, full)
+            runs["playback" + suffix] = bench_playback(window, frames, full)
+    finally:
+        _close(window)
+        del window
+        _restore_look(app, look)
+    startup = bench_startup(3 if scale >= 0.5 else 1)
+    result: dict = {"window": f"{size[0]}x{size[1]}", **runs, "startup": startup}
+    for suffix in ("", "_full_repaint"):
+        key, path, play = (runs[name + suffix] for name in ("key_drag", "path_drag", "playback"))
+        result["drag_median_ratio" + suffix] = key["median_ratio"]
+        result["drag_p95_ratio" + suffix] = key["p95_ratio"]
+        result["path_drag_median_ratio" + suffix] = path["median_ratio"]
+        result["path_drag_p95_ratio" + suffix] = path["p95_ratio"]
+        result["playback_ratio" + suffix] = play["fps_ratio"]
+    result["startup_ratio"] = startup["first_paint_ratio"]
+
+    print(
+        f"editor at {result['window']} ({QApplication.platformName()}), every dock visible: "
+        f"showcase + a {KEYS:,}-key track, a path with {runs['path_drag']['ticks']} live ticks"
+    )
+    for suffix, how in (
+        ("", "the app's own repaints (processEvents)"),
+        ("_full_repaint", "then window.repaint() (every dock again: upper bound)"),
+    ):
+        print(f"  {how}:")
+        for name, label in (("key_drag", "key drag step"), ("path_drag", "path point drag step")):
+            f = runs[name + suffix]
+            print(
+                f"    {label:21s} median {f['median_ms']:7.2f} ms (ratio {f['median_ratio']:5.2f})"
+                f"  p95 {f['p95_ms']:7.2f} ms (ratio {f['p95_ratio']:5.2f})"
+                f"  max {f['max_ms']:7.2f} ms, {f['steps']} steps"
+            )
+        f = runs["playback" + suffix]
+        print(
+            f"    {'playback':21s} {f['fps']:7.1f} fps (ratio 30 / fps {f['fps_ratio']:5.2f})"
+            f"  median frame {f['median_frame_ms']:.2f} ms, {f['frames']} frames"
+        )
+    print(
+        f"  start to first paint    {startup['first_paint_s']:7.3f} s "
+        f"(ratio {startup['first_paint_ratio']:.2f}); whole screenshot command "
+        f"{startup['screenshot_command_s']:.3f} s (best of {startup['repeats']})"
+    )
+    print("  targets: drag median ≤ 16 ms, p95 ≤ 33 ms; playback ≥ 30 fps; first paint ≤ 1.5 s")
+    return result
+
+
+if __name__ == "__main__":
+    main()
