@@ -11,6 +11,10 @@ orientations and added/removed tracks, ``sceneSettingsChanged`` for fps and fram
 ``modified`` follows the undo stack's clean state: saving marks it clean, new/open clear it.
 Objects and tracks are named, never held: views look them up by name after every signal.
 
+The selection is view state kept here so every view agrees: the selected objects (the graph
+editor shows all their tracks) with one active object among them (the views that show one object
+show it), and the selected keys. Names that leave the scene leave the selection.
+
 Live edits end early when the document needs a consistent state: an undo or redo, new/open
 cancel every open edit (the before-state comes back), a new edit of an overlapping target or a
 save commits it. An ended edit ignores further ``apply``/``commit``/``cancel`` calls (they
@@ -463,6 +467,7 @@ class Document(QObject):
         self._file_path: Path | None = None
         self._current_frame = float(self._scene.frame_range[0])
         self._selected_object: str | None = None
+        self._selected_objects: tuple[str, ...] = ()
         self._selected_keys: Selection = {}
         self._live: list[LiveEdit] = []
 
@@ -502,15 +507,47 @@ class Document(QObject):
 
     @property
     def selected_object(self) -> str | None:
-        """The name of the selected object (or camera), or None."""
+        """The active object (or camera): the last one chosen of ``selected_objects``, or None.
+
+        Views that show one object (path view, ease profile, inspector, timeline) show this one.
+        """
         return self._selected_object
 
+    @property
+    def selected_objects(self) -> tuple[str, ...]:
+        """The names of every selected object, in selection order; the active one among them."""
+        return self._selected_objects
+
     def set_selected_object(self, name: str | None) -> None:
-        """Select an object by name (None: no object); emits selectionChanged if it changed."""
-        if name is not None:
-            self.scene_object(name)
-        if name != self._selected_object:
-            self._selected_object = name
+        """Select just that object by name (None: no object); emits selectionChanged if the
+        selection changed."""
+        if name is not None and not self._exists(name):
+            raise ValueError(f"name: no object named {name!r}")
+        self.set_selected_objects(() if name is None else (name,))
+
+    def set_selected_objects(self, names: Iterable[str], active: str | None = None) -> None:
+        """Select several objects (repeats dropped, order kept); active: the one the single-object
+        views show (None: the last name). Emits selectionChanged once if anything changed."""
+        if isinstance(names, str):
+            raise ValueError(f"names: expected object names, got the string {names!r}")
+        chosen: list[str] = []
+        for name in names:
+            if not isinstance(name, str):
+                raise ValueError(f"names: expected object names, got {name!r}")
+            try:
+                self.scene_object(name)
+            except ValueError:
+                raise ValueError(f"names: no object named {name!r}") from None
+            if name not in chosen:
+                chosen.append(name)
+        if active is None:
+            active = chosen[-1] if chosen else None
+        elif active not in chosen:
+            raise ValueError(f"active: {active!r} is not one of the selected objects {chosen}")
+        objects = tuple(chosen)
+        if (objects, active) != (self._selected_objects, self._selected_object):
+            self._selected_objects = objects
+            self._selected_object = active
             self.selectionChanged.emit()
 
     @property
@@ -589,11 +626,12 @@ class Document(QObject):
 
     def _replace(self, scene: Scene, path: Path | None) -> None:
         self._end_live_edits()
-        had_selection = self._selected_object is not None or bool(self._selected_keys)
+        had_selection = bool(self._selected_objects) or bool(self._selected_keys)
         old_path, old_frame = self._file_path, self._current_frame
         self._scene = scene
         self._file_path = path
         self._selected_object = None
+        self._selected_objects = ()
         self._selected_keys = {}
         self._current_frame = float(scene.frame_range[0])
         self._undo_stack.clear()
@@ -691,7 +729,7 @@ class Document(QObject):
     ) -> None:
         """Set the selection (if given), drop selected keys that no longer exist, then emit the
         change signals and selectionChanged if the selection changed."""
-        before = (self._selected_object, self._selected_keys)
+        before = (self._selected_object, self._selected_objects, self._selected_keys)
         if selection is not None:
             self._selected_keys = dict(selection)
         self._prune_selection()
@@ -701,15 +739,24 @@ class Document(QObject):
             self.objectChanged.emit(name)
         if settings:
             self.sceneSettingsChanged.emit()
-        if (self._selected_object, self._selected_keys) != before:
+        if (self._selected_object, self._selected_objects, self._selected_keys) != before:
             self.selectionChanged.emit()
 
+    def _exists(self, name: str) -> bool:
+        try:
+            self.scene_object(name)
+        except ValueError:
+            return False
+        return True
+
     def _prune_selection(self) -> None:
-        if self._selected_object is not None:
-            try:
-                self.scene_object(self._selected_object)
-            except ValueError:
-                self._selected_object = None
+        """Drop selected objects and keys that no longer exist (an active object that went
+        passes the role to the last remaining one)."""
+        objects = tuple(name for name in self._selected_objects if self._exists(name))
+        if objects != self._selected_objects:
+            self._selected_objects = objects
+            if self._selected_object not in objects:
+                self._selected_object = objects[-1] if objects else None
         kept: Selection = {}
         for (name, channel), indices in self._selected_keys.items():
             try:

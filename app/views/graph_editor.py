@@ -1,11 +1,15 @@
-"""The graph editor: the selected object's tracks as curves of value over frame, edited by mouse.
+"""The graph editor: the selected objects' tracks as curves of value over frame, edited by mouse.
 
-Frames run along x and values along y. A channel list beside the plot shows the selected object's
-tracks with visibility and lock toggles. Every edit goes through the Document: drags are live
+Frames run along x and values along y. A channel list beside the plot shows the tracks of every
+selected object (``Document.selected_objects``), labelled "object.channel" when more than one
+object is selected (just "channel" otherwise), each with visibility and lock toggles; x/y/z
+curves are red/green/blue whichever object they belong to, every other track its own colour.
+Keys of all shown tracks are picked, box-selected, dragged (one undo step across objects),
+deleted, copied and pasted alike. Every edit goes through the Document: drags are live
 edits (``Document.begin_edit``) that apply the total offset since the press on each move, commit
 on release as one undo step and restore the pre-drag state on Esc; the other gestures call the
-Document's one-shot edits. The editor keeps view state only: which channels are hidden or locked,
-the zoom, the key clipboard.
+Document's one-shot edits. The editor keeps view state only: which tracks (object, channel) are
+hidden or locked, the zoom, the key clipboard.
 
 Mouse (Blender's graph editor): left-click a key selects it (Shift adds, Ctrl toggles), a drag on a
 key moves the selected keys (snapped to whole frames, Ctrl frees, Shift locks to the axis the drag
@@ -42,18 +46,21 @@ from app.theme import ACCENT, BACKGROUND, GRID, PANEL, SELECTION, TEXT, TEXT_DIM
 from app.views.graph_items import (
     HIT_RADIUS,
     TrackItem,
-    channel_colours,
     curve_bounds,
     interpolation_icon,
     map_points,
+    track_colours,
 )
 from core.track import INTERPOLATIONS, TANGENT_MODES
 
 __all__ = ["GraphEditor"]
 
-Selection = dict[tuple[str, str], frozenset[int]]
+TrackKey = tuple[str, str]  # (object name, channel)
+Selection = dict[TrackKey, frozenset[int]]
 _DRAG_LOCK_PIXELS = 4.0  # Shift-drag: the axis is chosen once the mouse has moved this far
 _CURVE_PICK_PIXELS = 8.0  # a double-click this close (vertically) to a curve inserts on it
+_LIST_WIDTH = 170  # the channel list's starting width, pixels
+_LIST_MAX_SHARE = 0.4  # the list widens for long "object.channel" labels up to this share
 _PRESET_FAMILIES = (
     "sine",
     "quad",
@@ -77,8 +84,8 @@ class _Drag:
     press_scene: QPointF
     edit: object | None = None
     before: Selection = field(default_factory=dict)
-    anchor: tuple[str, int] | None = None  # the grabbed key (channel, index)
-    handle: tuple[str, int, str] | None = None  # (channel, key index, side)
+    anchor: tuple[TrackKey, int] | None = None  # the grabbed key ((object, channel), index)
+    handle: tuple[TrackKey, int, str] | None = None  # ((object, channel), key index, side)
     handle_start: tuple[float, float] = (0.0, 0.0)
     axis: str | None = None  # Shift lock: "x" or "y" once chosen
     anchor_frame: float = 0.0  # the grabbed key's frame at the press (snapping keeps it whole)
@@ -142,35 +149,37 @@ class _FrameLine(pg.InfiniteLine):
 
 
 class GraphEditor(QWidget):
-    """Curves of the selected object's tracks over frames, with key and handle editing."""
+    """Curves of the selected objects' tracks over frames, with key and handle editing."""
 
     channelsChanged = Signal()
-    """The channel list was rebuilt (another object selected, tracks added or removed)."""
+    """The channel list was rebuilt (other objects selected, tracks added or removed)."""
 
     def __init__(self, document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.document = document
-        self._object: str | None = None
-        self._items: dict[str, TrackItem] = {}
-        self._hidden: set[tuple[str, str]] = set()
-        self._locked: set[tuple[str, str]] = set()
+        self._objects: tuple[str, ...] = ()
+        self._items: dict[TrackKey, TrackItem] = {}
+        self._hidden: set[TrackKey] = set()
+        self._locked: set[TrackKey] = set()
         self._drag: _Drag | None = None
-        self._clipboard: dict[str, tuple[object, float]] = {}
+        self._clipboard: dict[TrackKey, tuple[object, float]] = {}
         self._filling = False
+        self._list_sized_by_user = False
 
         self.channel_list = QTreeWidget(self)
         self.channel_list.setColumnCount(3)
         self.channel_list.setHeaderLabels(["Channel", "Show", "Lock"])
         self.channel_list.setRootIsDecorated(False)
         self.channel_list.setSelectionMode(QTreeWidget.SelectionMode.ExtendedSelection)
+        self.channel_list.setTextElideMode(Qt.TextElideMode.ElideMiddle)  # keep ".channel"
         header = self.channel_list.header()
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
         header.setSectionResizeMode(1, QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(2, QHeaderView.ResizeMode.ResizeToContents)
         header.setStretchLastSection(False)
         self.channel_list.setToolTip(
-            "Tracks of the selected object: Show hides a curve, Lock protects it from edits.\n"
-            "Double-click a channel to select all its keys."
+            "Tracks of the selected objects: Show hides a curve, Lock protects it from edits.\n"
+            "Double-click a channel to select all its keys; select channels for I (insert)."
         )
         self.channel_list.itemChanged.connect(self._channel_toggled)
         self.channel_list.itemDoubleClicked.connect(self._channel_double_clicked)
@@ -211,7 +220,9 @@ class GraphEditor(QWidget):
         splitter.addWidget(self.plot)
         splitter.setStretchFactor(0, 0)
         splitter.setStretchFactor(1, 1)
-        splitter.setSizes([170, 600])
+        splitter.setSizes([_LIST_WIDTH, 600])
+        self.splitter = splitter
+        splitter.splitterMoved.connect(self._splitter_moved)
         layout = QHBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         # No minimum size pushed to a top-level window (offscreen Qt warns it cannot propagate it).
@@ -237,32 +248,67 @@ class GraphEditor(QWidget):
         self._current_frame_changed(document.current_frame)
         self.frame_all()
 
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        self._fit_channel_list()
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        self._fit_channel_list()
+
     # --- public view API -----------------------------------------------------------------------
 
     @property
+    def object_names(self) -> tuple[str, ...]:
+        """The objects whose tracks are listed (the document's selected objects), in order."""
+        return self._objects
+
+    @property
     def object_name(self) -> str | None:
-        """The object whose tracks are shown (the document's selected object)."""
-        return self._object
+        """The active object (the document's selected object) if its tracks are listed."""
+        active = self.document.selected_object
+        return active if active in self._objects else None
 
-    def track_item(self, channel: str) -> TrackItem | None:
-        """The item drawing a channel of the shown object, or None if it is hidden or absent."""
-        return self._items.get(channel)
+    def _key(self, channel: str, obj: str | None) -> TrackKey | None:
+        """(object, channel) of a listed object: obj, or the active object if obj is None."""
+        name = self.object_name if obj is None else obj
+        return None if name is None else (name, channel)
 
-    def visible_channels(self) -> list[str]:
-        """Shown channels, in list order."""
+    def track_item(self, channel: str, obj: str | None = None) -> TrackItem | None:
+        """The item drawing obj's channel (obj None: the active object's), or None if that track
+        is hidden or not listed."""
+        key = self._key(channel, obj)
+        return None if key is None else self._items.get(key)
+
+    def listed_tracks(self) -> list[TrackKey]:
+        """Every (object, channel) in the channel list, in list order (hidden ones too)."""
+        return [
+            self.channel_list.topLevelItem(i).data(0, Qt.ItemDataRole.UserRole)
+            for i in range(self.channel_list.topLevelItemCount())
+        ]
+
+    def visible_tracks(self) -> list[TrackKey]:
+        """Shown (object, channel) tracks, in list order."""
         return list(self._items)
 
-    def set_channel_visible(self, channel: str, visible: bool) -> None:
-        """Show or hide a channel's curve (hidden keys cannot be picked or edited)."""
-        self._set_flag(channel, 1, visible)
+    def visible_channels(self) -> list[str]:
+        """The channel names of the shown tracks, in list order (``visible_tracks`` says whose)."""
+        return [channel for _, channel in self._items]
 
-    def set_channel_locked(self, channel: str, locked: bool) -> None:
-        """Lock or unlock a channel (a locked channel's keys cannot be selected or edited)."""
-        self._set_flag(channel, 2, locked)
+    def set_channel_visible(self, channel: str, visible: bool, obj: str | None = None) -> None:
+        """Show or hide obj's channel curve (obj None: the active object's); hidden keys cannot
+        be picked or edited."""
+        self._set_flag(channel, obj, 1, visible)
 
-    def is_locked(self, channel: str) -> bool:
-        """Whether a channel of the shown object is locked."""
-        return self._object is not None and (self._object, channel) in self._locked
+    def set_channel_locked(self, channel: str, locked: bool, obj: str | None = None) -> None:
+        """Lock or unlock obj's channel (obj None: the active object's); a locked track's keys
+        cannot be selected or edited."""
+        self._set_flag(channel, obj, 2, locked)
+
+    def is_locked(self, channel: str, obj: str | None = None) -> bool:
+        """Whether obj's channel (obj None: the active object's) is locked."""
+        key = self._key(channel, obj)
+        return key is not None and key in self._locked
 
     def view_to_scene(self, frame: float, value: float) -> QPointF:
         """Scene position (= plot viewport pixels) of a (frame, value) point."""
@@ -411,28 +457,25 @@ class GraphEditor(QWidget):
             self.document.delete_keys(selection)
 
     def insert_at_current_frame(self) -> None:
-        """Insert a key at the current frame on the channels chosen in the list (else all shown)."""
-        if self._object is None:
-            return
+        """Insert a key at the current frame on the tracks chosen in the list (else all shown)."""
         chosen = [
             item.data(0, Qt.ItemDataRole.UserRole) for item in self.channel_list.selectedItems()
         ]
-        channels = [c for c in (chosen or list(self._items)) if c in self._items]
-        channels = [c for c in channels if not self.is_locked(c)]
+        keys = [k for k in (chosen or list(self._items)) if k in self._items]
+        keys = [k for k in keys if k not in self._locked]
         frame = float(self.document.current_frame)
-        self._insert(channels, frame)
+        self._insert(keys, frame)
 
-    def _insert(self, channels: list[str], frame: float) -> None:
-        if not channels or self._object is None:
+    def _insert(self, keys: list[TrackKey], frame: float) -> None:
+        if not keys:
             return
-        obj = self._object
         stack = self.document.undo_stack
-        macro = len(channels) > 1
+        macro = len(keys) > 1
         if macro:
-            stack.beginMacro(f"Insert {len(channels)} keys")
+            stack.beginMacro(f"Insert {len(keys)} keys")
         selection: Selection = {}
         try:
-            for channel in channels:
+            for obj, channel in keys:
                 index = self.document.insert_key(obj, channel, frame)
                 selection[(obj, channel)] = frozenset({int(index)})
         finally:
@@ -441,26 +484,36 @@ class GraphEditor(QWidget):
         self.document.set_selected_keys(selection)
 
     def copy_selected(self) -> None:
-        """Copy the selected keys of shown channels (frames relative to the earliest)."""
-        if self._object is None:
-            return
-        copied: dict[str, tuple[object, float]] = {}
+        """Copy the selected keys of shown tracks (frames relative to the earliest)."""
+        copied: dict[TrackKey, tuple[object, float]] = {}
         for (obj, channel), keys in self._shown_selection().items():
             track = self.document.track(obj, channel)
             rows = sorted(keys)
-            copied[channel] = (track.copy_keys(rows), float(track.frames[rows[0]]))
+            copied[(obj, channel)] = (track.copy_keys(rows), float(track.frames[rows[0]]))
         if copied:
             self._clipboard = copied
 
+    def _paste_targets(self) -> dict[TrackKey, tuple[object, float]]:
+        """Where copied keys go: back into their own tracks if those are shown; keys copied from
+        one object that is not shown go into the same-named channels of every shown object."""
+        listed = set(self.listed_tracks())
+        sources = {obj for obj, _ in self._clipboard}
+        targets: dict[TrackKey, tuple[object, float]] = {}
+        for (obj, channel), copied in self._clipboard.items():
+            if obj in self._objects:
+                keys = [(obj, channel)]
+            elif len(sources) == 1:
+                keys = [(o, channel) for o in self._objects]
+            else:
+                keys = []
+            for key in keys:
+                if key in listed and key not in self._locked:
+                    targets[key] = copied
+        return targets
+
     def paste_at_current_frame(self) -> None:
-        """Paste copied keys with the earliest at the current frame, into same-named channels."""
-        if self._object is None or not self._clipboard:
-            return
-        obj = self._object
-        tracks = self.document.scene_object(obj).tracks
-        targets = {
-            c: v for c, v in self._clipboard.items() if c in tracks and not self.is_locked(c)
-        }
+        """Paste copied keys with the earliest at the current frame (see ``_paste_targets``)."""
+        targets = self._paste_targets()
         if not targets:
             return
         first = min(start for _, start in targets.values())
@@ -470,7 +523,7 @@ class GraphEditor(QWidget):
         if macro:
             stack.beginMacro(f"Paste keys into {len(targets)} channels")
         try:
-            for channel, (clipboard, start) in targets.items():
+            for (obj, channel), (clipboard, start) in targets.items():
                 self.document.paste_keys(obj, channel, clipboard, frame + (start - first))
         finally:
             if macro:
@@ -486,37 +539,38 @@ class GraphEditor(QWidget):
         self.frame_all()
 
     def _object_changed(self, name: str) -> None:
-        if name != self._object:
+        if name not in self._objects:
             return
         tracks = self.document.scene_object(name).tracks
-        if set(tracks) != set(self._channel_names()):
+        if list(tracks) != [c for o, c in self.listed_tracks() if o == name]:
             self._rebuild()
             return
-        for channel, item in self._items.items():
-            item.set_track(tracks[channel])
+        for (obj, channel), item in self._items.items():
+            if obj == name:
+                item.set_track(tracks[channel])
         self._selection_changed()
 
     def _track_changed(self, name: str, channel: str) -> None:
-        if name != self._object:
+        if name not in self._objects:
             return
         tracks = self.document.scene_object(name).tracks
         if channel not in tracks:
             self._rebuild()
             return
-        item = self._items.get(channel)
+        item = self._items.get((name, channel))
         if item is not None:
             item.set_track(tracks[channel])
             item.set_selected(self.document.selected_keys.get((name, channel), frozenset()))
 
     def _selection_changed(self) -> None:
-        if self.document.selected_object != self._object:
+        if self._selected_objects() != self._objects:
             self._cancel_quietly()
             self._rebuild()
             self.frame_all()
             return
         selected = self.document.selected_keys
-        for channel, item in self._items.items():
-            item.set_selected(selected.get((self._object, channel), frozenset()))
+        for key, item in self._items.items():
+            item.set_selected(selected.get(key, frozenset()))
 
     def _current_frame_changed(self, frame: float) -> None:
         if not self.frame_line.moving:
@@ -534,48 +588,101 @@ class GraphEditor(QWidget):
 
     # --- channel list --------------------------------------------------------------------------
 
-    def _channel_names(self) -> list[str]:
-        if self._object is None:
-            return []
-        return list(self.document.scene_object(self._object).tracks)
+    def _selected_objects(self) -> tuple[str, ...]:
+        return tuple(n for n in self.document.selected_objects if self._exists(n))
 
     def _rebuild(self) -> None:
-        """Rebuild the channel list and the curve items for the document's selected object."""
+        """Rebuild the channel list and the curve items for the document's selected objects."""
         for item in self._items.values():
             self.view_box.removeItem(item)
         self._items.clear()
-        name = self.document.selected_object
-        self._object = name if name is not None and self._exists(name) else None
-        channels = self._channel_names()
-        colours = channel_colours(channels)
+        self._objects = self._selected_objects()
+        tracks = {name: self.document.scene_object(name).tracks for name in self._objects}
+        keys = [(name, channel) for name in self._objects for channel in tracks[name]]
+        colours = track_colours(keys)
+        several = len(self._objects) > 1
         self._filling = True
         self.channel_list.clear()
-        tracks = self.document.scene_object(self._object).tracks if self._object else {}
         selected = self.document.selected_keys
-        for channel in channels:
-            key = (self._object, channel)
-            row = QTreeWidgetItem([channel, "", ""])
-            row.setData(0, Qt.ItemDataRole.UserRole, channel)
-            row.setIcon(0, _swatch(colours[channel]))
+        for key in keys:
+            obj, channel = key
+            track = tracks[obj][channel]
+            label = f"{obj}.{channel}" if several else channel
+            row = QTreeWidgetItem([label, "", ""])
+            row.setData(0, Qt.ItemDataRole.UserRole, key)
+            row.setIcon(0, _swatch(colours[key]))
             row.setFlags(row.flags() | Qt.ItemFlag.ItemIsUserCheckable)
             shown = key not in self._hidden
             row.setCheckState(1, Qt.CheckState.Checked if shown else Qt.CheckState.Unchecked)
             locked = key in self._locked
             row.setCheckState(2, Qt.CheckState.Checked if locked else Qt.CheckState.Unchecked)
-            row.setToolTip(0, f"{channel}: {len(tracks[channel])} keys")
+            count = len(track)
+            row.setToolTip(0, f"{obj}.{channel}: {count} key{'' if count == 1 else 's'}")
             row.setToolTip(1, "Show or hide this curve")
             row.setToolTip(2, "Lock: keys cannot be selected or edited")
             self.channel_list.addTopLevelItem(row)
             if shown:
-                item = TrackItem(tracks[channel], colours[channel])
-                item.set_locked(locked)
-                item.setZValue(10)
-                self.view_box.addItem(item, ignoreBounds=True)
-                item.resample()
-                item.set_selected(selected.get(key, frozenset()))
-                self._items[channel] = item
+                self._items[key] = self._make_item(key, track, colours[key], selected)
         self._filling = False
+        self._fit_channel_list()
         self.channelsChanged.emit()
+
+    def _fit_channel_list(self) -> None:
+        """Size the channel list to its labels: at least _LIST_WIDTH, wider for long labels up
+        to _LIST_MAX_SHARE of the editor (the plot keeps the rest). Once the user drags the
+        splitter, the width is theirs."""
+        if self._list_sized_by_user or not self.isVisible():
+            return
+        sizes = self.splitter.sizes()
+        total = sum(sizes)
+        tree = self.channel_list
+        if total <= 0 or tree.topLevelItemCount() == 0:
+            return
+        header = tree.header()
+        needed = (
+            tree.sizeHintForColumn(0)
+            + header.sectionSize(1)
+            + header.sectionSize(2)
+            + 2 * tree.frameWidth()
+            + tree.verticalScrollBar().sizeHint().width()
+        )
+        width = max(_LIST_WIDTH, min(needed, int(_LIST_MAX_SHARE * total)))
+        if width != sizes[0] and width < total:
+            self.splitter.setSizes([width, total - width])
+
+    def _splitter_moved(self) -> None:
+        self._list_sized_by_user = True
+
+    def _make_item(self, key: TrackKey, track, colour: str, selected: Selection) -> TrackItem:
+        item = TrackItem(track, colour)
+        item.set_locked(key in self._locked)
+        item.setZValue(10)
+        self.view_box.addItem(item, ignoreBounds=True)
+        item.resample()
+        item.set_selected(selected.get(key, frozenset()))
+        return item
+
+    def _sync_items(self) -> None:
+        """Make the curves follow the rows' Show and Lock flags, leaving the list as it is (a
+        toggle arrives inside the list's own mouse handling, which must not lose its rows)."""
+        listed = self.listed_tracks()
+        colours = track_colours(listed)
+        selected = self.document.selected_keys
+        items: dict[TrackKey, TrackItem] = {}
+        for key in listed:
+            item = self._items.pop(key, None)
+            if key in self._hidden:
+                if item is not None:
+                    self.view_box.removeItem(item)
+                continue
+            if item is None:
+                track = self.document.track(*key)
+                item = self._make_item(key, track, colours[key], selected)
+            item.set_locked(key in self._locked)
+            items[key] = item
+        for item in self._items.values():
+            self.view_box.removeItem(item)
+        self._items = items
 
     def _exists(self, name: str) -> bool:
         try:
@@ -584,23 +691,25 @@ class GraphEditor(QWidget):
             return False
         return True
 
-    def _set_flag(self, channel: str, column: int, on: bool) -> None:
+    def _set_flag(self, channel: str, obj: str | None, column: int, on: bool) -> None:
+        key = self._key(channel, obj)
         for i in range(self.channel_list.topLevelItemCount()):
             row = self.channel_list.topLevelItem(i)
-            if row.data(0, Qt.ItemDataRole.UserRole) == channel:
+            if key is not None and row.data(0, Qt.ItemDataRole.UserRole) == key:
                 row.setCheckState(column, Qt.CheckState.Checked if on else Qt.CheckState.Unchecked)
                 return
-        raise ValueError(f"channel: {channel!r} is not a track of the shown object")
+        whose = "the active object" if obj is None else repr(obj)
+        raise ValueError(f"channel: {channel!r} is not a listed track of {whose}")
 
     def _channel_toggled(self, row: QTreeWidgetItem, column: int) -> None:
-        if self._filling or self._object is None or column not in (1, 2):
+        if self._filling or column not in (1, 2):
             return
-        key = (self._object, row.data(0, Qt.ItemDataRole.UserRole))
+        key = row.data(0, Qt.ItemDataRole.UserRole)
         checked = row.checkState(column) == Qt.CheckState.Checked
         flags = self._hidden if column == 1 else self._locked
         present = key in flags
         if column == 1:
-            checked = not checked  # the set holds hidden channels
+            checked = not checked  # the set holds hidden tracks
         if checked == present:
             return
         if checked:
@@ -608,46 +717,40 @@ class GraphEditor(QWidget):
         else:
             flags.discard(key)
         self._cancel_quietly()
-        self._rebuild()
+        self._sync_items()
 
     def _channel_double_clicked(self, row: QTreeWidgetItem, column: int) -> None:
-        channel = row.data(0, Qt.ItemDataRole.UserRole)
-        if self._object is None or column != 0 or channel not in self._items:
+        key = row.data(0, Qt.ItemDataRole.UserRole)
+        if column != 0 or key not in self._items or key in self._locked:
             return
-        if self.is_locked(channel):
-            return
-        count = len(self._items[channel].track)
-        self.document.set_selected_keys({(self._object, channel): frozenset(range(count))})
+        count = len(self._items[key].track)
+        self.document.set_selected_keys({key: frozenset(range(count))})
 
     # --- geometry helpers ----------------------------------------------------------------------
 
-    def _editable(self) -> list[str]:
-        return [c for c in self._items if not self.is_locked(c)]
+    def _editable(self) -> list[TrackKey]:
+        return [key for key in self._items if key not in self._locked]
 
     def _shown_selection(self) -> Selection:
-        if self._object is None:
-            return {}
-        out: Selection = {}
-        for (obj, channel), keys in self.document.selected_keys.items():
-            if obj == self._object and channel in self._items and keys:
-                out[(obj, channel)] = frozenset(keys)
-        return out
+        return {
+            key: frozenset(keys)
+            for key, keys in self.document.selected_keys.items()
+            if key in self._items and keys
+        }
 
     def _editable_selection(self) -> Selection:
-        return {k: v for k, v in self._shown_selection().items() if not self.is_locked(k[1])}
+        return {k: v for k, v in self._shown_selection().items() if k not in self._locked}
 
     def _scene_transform(self):
         return self.view_box.childGroup.sceneTransform()
 
-    def _hit(self, scene_pos: QPointF) -> tuple[str, str, int, str | None] | None:
-        """What is under a scene position: ("handle", channel, key, side) for a handle of a
-        selected key, ("key", channel, key, None), or None for empty space; the nearest wins
-        (a key over a handle at the same distance)."""
-        if self._object is None:
-            return None
+    def _hit(self, scene_pos: QPointF) -> tuple[str, TrackKey, int, str | None] | None:
+        """What is under a scene position: ("handle", (object, channel), key, side) for a handle
+        of a selected key, ("key", (object, channel), key, None), or None for empty space; the
+        nearest wins (a key over a handle at the same distance, then the earlier track)."""
         transform = self._scene_transform()
         target = np.array([scene_pos.x(), scene_pos.y()])
-        best: tuple[float, int, tuple[str, str, int, str | None]] | None = None
+        best: tuple[float, int, tuple[str, TrackKey, int, str | None]] | None = None
         selected = self.document.selected_keys
 
         def consider(points: np.ndarray, rows: list[int], rank: int, hit) -> None:
@@ -660,28 +763,26 @@ class GraphEditor(QWidget):
             if candidate[0] <= HIT_RADIUS and (best is None or candidate[:2] < best[:2]):
                 best = candidate
 
-        for channel in self._editable():
-            item = self._items[channel]
+        for key in self._editable():
+            item = self._items[key]
             track = item.track
             all_rows = list(range(len(track)))
-            keys = np.column_stack([track.frames, track.values])
-            consider(keys, all_rows, 0, lambda j, c=channel: ("key", c, j, None))
-            rows = sorted(r for r in selected.get((self._object, channel), ()) if r < len(track))
+            points = np.column_stack([track.frames, track.values])
+            consider(points, all_rows, 0, lambda j, k=key: ("key", k, j, None))
+            rows = sorted(r for r in selected.get(key, ()) if r < len(track))
             for side, handles, shaping in (
                 ("left", track.left_handles, item.shaping[0]),
                 ("right", track.right_handles, item.shaping[1]),
             ):
                 chosen = [r for r in rows if shaping[r]]
-                consider(
-                    handles[chosen], chosen, 1, lambda j, c=channel, s=side: ("handle", c, j, s)
-                )
+                consider(handles[chosen], chosen, 1, lambda j, k=key, s=side: ("handle", k, j, s))
         return None if best is None else best[2]
 
     def _keys_in_rect(self, rect: QRectF) -> Selection:
         transform = self._scene_transform()
         found: Selection = {}
-        for channel in self._editable():
-            track = self._items[channel].track
+        for key in self._editable():
+            track = self._items[key].track
             pixels = map_points(transform, np.column_stack([track.frames, track.values]))
             inside = (
                 (pixels[:, 0] >= rect.left())
@@ -690,19 +791,19 @@ class GraphEditor(QWidget):
                 & (pixels[:, 1] <= rect.bottom())
             )
             if np.any(inside):
-                found[(self._object, channel)] = frozenset(int(i) for i in np.flatnonzero(inside))
+                found[key] = frozenset(int(i) for i in np.flatnonzero(inside))
         return found
 
     def _bounds(self, selected_only: bool) -> np.ndarray | None:
         """(2, 2) lower/upper (frame, value) corners of what Home (or F) frames, or None."""
         corners = []
         selected = self.document.selected_keys
-        for channel, item in self._items.items():
+        for key, item in self._items.items():
             track = item.track
             if not selected_only:
                 corners.append(curve_bounds(track))
                 continue
-            rows = sorted(selected.get((self._object, channel), frozenset()))
+            rows = sorted(selected.get(key, frozenset()))
             rows = [r for r in rows if 0 <= r < len(track)]
             if not rows:
                 continue
@@ -734,7 +835,7 @@ class GraphEditor(QWidget):
 
     def _click(self, ev) -> None:
         self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
-        if self._object is None:
+        if not self._objects:
             return
         modifiers = ev.modifiers()
         if ev.double():
@@ -747,7 +848,7 @@ class GraphEditor(QWidget):
             return
         picked: Selection = {}
         if hit is not None:
-            picked = {(self._object, hit[1]): frozenset({hit[2]})}
+            picked = {hit[1]: frozenset({hit[2]})}
         self.document.set_selected_keys(self._combine(picked, modifiers))
 
     def _combine(self, picked: Selection, modifiers) -> Selection:
@@ -773,14 +874,14 @@ class GraphEditor(QWidget):
         if not modifiers & Qt.KeyboardModifier.ControlModifier:
             frame = float(round(frame))
         transform = self._scene_transform()
-        best: tuple[float, str] | None = None
-        for channel in self._editable():
-            track = self._items[channel].track
+        best: tuple[float, TrackKey] | None = None
+        for key in self._editable():
+            track = self._items[key].track
             raw = np.array([[point.x(), float(track.evaluate(point.x()))]])
             pixel = map_points(transform, raw)[0]
             distance = abs(pixel[1] - scene_pos.y())
             if distance <= _CURVE_PICK_PIXELS and (best is None or distance < best[0]):
-                best = (distance, channel)
+                best = (distance, key)
         if best is not None:
             self._insert([best[1]], frame)
 
@@ -801,7 +902,7 @@ class GraphEditor(QWidget):
     def _start_drag(self, ev) -> None:
         self._cancel_quietly()
         self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
-        if self._object is None:
+        if not self._objects:
             return
         press_scene = ev.buttonDownScenePos()
         press_view = self.view_box.mapSceneToView(press_scene)
@@ -812,37 +913,36 @@ class GraphEditor(QWidget):
                 "box", press_view, press_scene, before=before, modifiers=ev.modifiers()
             )
             return
-        kind, channel, index, side = hit
+        kind, key, index, side = hit
         if kind == "handle":
-            track = self._items[channel].track
+            track = self._items[key].track
             handles = track.left_handles if side == "left" else track.right_handles
             start = (float(handles[index, 0]), float(handles[index, 1]))
-            edit = self.document.begin_edit("Move handle", self._object, channel)
+            edit = self.document.begin_edit("Move handle", *key)
             self._drag = _Drag(
                 "handle",
                 press_view,
                 press_scene,
                 edit=edit,
                 before=before,
-                handle=(channel, index, side),
+                handle=(key, index, side),
                 handle_start=start,
             )
             return
-        key = (self._object, channel)
         if index not in self.document.selected_keys.get(key, frozenset()):
             modifiers = ev.modifiers() & Qt.KeyboardModifier.ShiftModifier
             self.document.set_selected_keys(self._combine({key: frozenset({index})}, modifiers))
         selection = self._editable_selection()
         count = sum(len(v) for v in selection.values())
         edit = self.document.begin_keys_edit(key_count_text("Move", count), list(selection))
-        frame = float(self._items[channel].track.frames[index])
+        frame = float(self._items[key].track.frames[index])
         self._drag = _Drag(
             "keys",
             press_view,
             press_scene,
             edit=edit,
             before=before,
-            anchor=(channel, index),
+            anchor=(key, index),
             anchor_frame=frame,
             selection=selection,
         )

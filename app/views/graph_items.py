@@ -1,4 +1,4 @@
-"""Drawing pieces of the graph editor: channel colours, key continuity, the per-track item, icons.
+"""Drawing pieces of the graph editor: track colours, key continuity, the per-track item, icons.
 
 Private to ``app.views.graph_editor``. The track item draws one track (curve, keys, selected keys'
 handles, continuity badges) in device pixels, so keys and handles keep a fixed screen size at any
@@ -26,13 +26,16 @@ BADGE_SPACING = 30.0  # badges are drawn only when neighbouring keys are this ma
 BADGE_TEXT = {"C2": "C2", "C1": "C1", "G1": "G1", "C0": "C0", "none": "step"}
 
 
-def channel_colours(channels: Sequence[str]) -> dict[str, str]:
-    """Colour per channel: x/y/z red/green/blue, the others distinct colours in channel order."""
-    colours: dict[str, str] = {}
+def track_colours(tracks: Sequence[tuple[str, str]]) -> dict[tuple[str, str], str]:
+    """Colour per (object, channel) in list order: every x/y/z red/green/blue (whichever object),
+    each other track the next distinct colour, so two objects' "bank" curves differ."""
+    colours: dict[tuple[str, str], str] = {}
     others = 0
-    for name in channels:
-        colours[name] = channel_color(name, others)
-        others += name not in ("x", "y", "z")
+    for key in tracks:
+        if key in colours:
+            continue
+        colours[key] = channel_color(key[1], others)
+        others += key[1] not in ("x", "y", "z")
     return colours
 
 

@@ -1,11 +1,13 @@
 """The outliner: the scene's objects in their hierarchy, each with its path, timing, orientation
-and tracks; selecting a row selects its object (``Document.set_selected_object``)."""
+and tracks; selecting rows selects their objects (``Document.set_selected_objects``): a click
+selects one, Ctrl+click adds or removes one, Shift+click a range; the row clicked last names the
+active object (the one the single-object views show)."""
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtCore import QItemSelectionModel, QSignalBlocker, Qt
 from PySide6.QtGui import QBrush, QColor, QFont
 from PySide6.QtWidgets import (
     QHeaderView,
@@ -57,7 +59,11 @@ class Outliner(QWidget):
         self.tree.setUniformRowHeights(True)
         self.tree.setIndentation(14)
         self.tree.setAlternatingRowColors(False)
-        self.tree.setToolTip("Objects, their paths, timings and tracks: click one to select it")
+        self.tree.setSelectionMode(QTreeWidget.SelectionMode.ExtendedSelection)
+        self.tree.setToolTip(
+            "Objects, their paths, timings and tracks: click one to select it,\n"
+            "Ctrl+click to add or remove an object, Shift+click to select a range"
+        )
         self.tree.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.tree.setTextElideMode(Qt.TextElideMode.ElideRight)
         header = self.tree.header()
@@ -134,7 +140,7 @@ class Outliner(QWidget):
         if obj.scale != 1.0:
             kind += f" · scale {obj.scale:g}"
         item.setText(1, kind)
-        item.setToolTip(0, f"{obj.name}: click to select")
+        item.setToolTip(0, f"{obj.name}: click to select, Ctrl+click to add to the selection")
         rows: list[QTreeWidgetItem] = []
         if obj.position is not None:
             motion = obj.position
@@ -191,21 +197,64 @@ class Outliner(QWidget):
         row.setText(1, details)
         row.setToolTip(1, details)
 
+    def _tree_objects(self) -> list[str]:
+        """The objects of the selected rows (a track or path row stands for its object), in
+        tree order."""
+        names: list[str] = []
+        for item in self.tree.selectedItems():
+            name = item.data(0, ROLE)[1]
+            if name not in names:
+                names.append(name)
+        order = {name: i for i, name in enumerate(self._tree_order())}
+        return sorted(names, key=lambda name: order.get(name, len(order)))
+
+    def _tree_order(self) -> list[str]:
+        names: list[str] = []
+
+        def walk(item: QTreeWidgetItem) -> None:
+            kind, name, _ = item.data(0, ROLE)
+            if kind == "object":
+                names.append(name)
+            for i in range(item.childCount()):
+                walk(item.child(i))
+
+        for i in range(self.tree.topLevelItemCount()):
+            walk(self.tree.topLevelItem(i))
+        return names
+
+    def _current_object(self) -> str | None:
+        item = self.tree.currentItem()
+        return None if item is None else item.data(0, ROLE)[1]
+
     def _sync_selection(self) -> None:
-        selected = self._document.selected_object
-        current = self.tree.selectedItems()
-        if current and current[0].data(0, ROLE)[1] == selected:
+        document = self._document
+        wanted = set(document.selected_objects)
+        active = document.selected_object
+        if set(self._tree_objects()) == wanted and (
+            active is None or self._current_object() == active
+        ):
             return
         with QSignalBlocker(self.tree):
             self.tree.clearSelection()
-            item = self._objects.get(selected) if selected is not None else None
+            for name in document.selected_objects:
+                item = self._objects.get(name)
+                if item is not None:
+                    item.setSelected(True)
+            item = self._objects.get(active) if active is not None else None
             if item is not None:
-                item.setSelected(True)
-                self.tree.setCurrentItem(item)
+                # the current row marks the active object; NoUpdate keeps the selection as is
+                self.tree.setCurrentItem(item, 0, QItemSelectionModel.SelectionFlag.NoUpdate)
                 self.tree.scrollToItem(item)
 
     def _on_tree_selection(self) -> None:
-        items = self.tree.selectedItems()
-        name = items[0].data(0, ROLE)[1] if items else None
-        if name != self._document.selected_object:
-            self._document.set_selected_object(name)
+        names = self._tree_objects()
+        document = self._document
+        current = self._current_object()
+        if current in names:
+            active = current
+        elif document.selected_object in names:
+            active = document.selected_object
+        else:
+            active = names[-1] if names else None
+        if (tuple(names), active) != (document.selected_objects, document.selected_object):
+            document.set_selected_objects(names, active)

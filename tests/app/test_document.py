@@ -837,6 +837,82 @@ def test_selection_setters_validate_and_emit_only_on_change(doc, rec):
     assert doc.selected_keys  # a copy: the document's selection is untouched
 
 
+def test_several_objects_are_selected_in_order_without_repeats_the_last_active(doc, rec):
+    doc.set_selected_objects(["drone", "ball", "drone", "camera"])
+    assert doc.selected_objects == ("drone", "ball", "camera")
+    assert doc.selected_object == "camera"
+    assert rec.named("selectionChanged") == [("selectionChanged",)]
+    doc.set_selected_objects(("drone", "ball", "camera"))  # the same selection: no signal
+    assert len(rec.named("selectionChanged")) == 1
+
+
+def test_the_active_object_can_be_named_and_must_be_selected(doc, rec):
+    doc.set_selected_objects(["ball", "drone", "cart"], active="drone")
+    assert doc.selected_objects == ("ball", "drone", "cart")
+    assert doc.selected_object == "drone"
+    doc.set_selected_objects(["ball", "drone", "cart"], active="cart")  # only the active changes
+    assert doc.selected_object == "cart"
+    assert rec.named("selectionChanged") == [("selectionChanged",)] * 2
+    with pytest.raises(ValueError, match="active"):
+        doc.set_selected_objects(["ball"], active="drone")
+    assert doc.selected_objects == ("ball", "drone", "cart")
+
+
+def test_selecting_objects_refuses_unknown_names_and_changes_nothing(doc, rec):
+    doc.set_selected_objects(["ball", "drone"])
+    rec.clear()
+    with pytest.raises(ValueError, match="names: no object named 'ghost'"):
+        doc.set_selected_objects(["ball", "ghost"])
+    with pytest.raises(ValueError, match="names"):
+        doc.set_selected_objects("ball")  # a string is not a list of names
+    with pytest.raises(ValueError, match="names"):
+        doc.set_selected_objects([None])
+    assert doc.selected_objects == ("ball", "drone") and doc.selected_object == "drone"
+    assert rec.events == []
+
+
+def test_selecting_one_object_selects_just_that_one_and_none_clears(doc, rec):
+    doc.set_selected_objects(["ball", "drone"])
+    doc.set_selected_object("ball")
+    assert doc.selected_objects == ("ball",) and doc.selected_object == "ball"
+    doc.set_selected_object(None)
+    assert doc.selected_objects == () and doc.selected_object is None
+    doc.set_selected_objects([])
+    assert rec.named("selectionChanged") == [("selectionChanged",)] * 3
+
+
+def test_object_selection_leaves_the_key_selection_alone(doc):
+    doc.set_selected_keys({("ball", "x"): [1]})
+    doc.set_selected_objects(["drone", "ball"])
+    assert doc.selected_keys == {("ball", "x"): frozenset({1})}
+
+
+def test_new_and_open_clear_the_object_selection(doc, rec, tmp_path):
+    doc.set_selected_objects(["ball", "drone"])
+    doc.new_scene(build_scene())
+    assert doc.selected_objects == () and doc.selected_object is None
+    assert rec.named("selectionChanged")[-1] == ("selectionChanged",)
+    target = tmp_path / "scene.json"
+    save_scene(build_scene(), target)
+    doc.set_selected_objects(["cart", "comet"])
+    doc.open_file(target)
+    assert doc.selected_objects == () and doc.selected_object is None
+
+
+def test_an_object_that_leaves_the_scene_leaves_the_selection_at_the_next_change(doc, rec):
+    doc.set_selected_objects(["ball", "cart", "drone"], active="cart")
+    doc.insert_key("ball", "x", 14.0)
+    doc.scene.remove_object("cart")  # as an object-deleting edit would
+    rec.clear()
+    doc.undo()
+    assert doc.selected_objects == ("ball", "drone")
+    assert doc.selected_object == "drone"  # the active one went: the last remaining takes over
+    assert rec.named("selectionChanged") == [("selectionChanged",)]
+    doc.scene.remove_object("drone")
+    doc.redo()
+    assert doc.selected_objects == ("ball",) and doc.selected_object == "ball"
+
+
 def test_keys_that_no_longer_exist_leave_the_selection(doc, rec):
     doc.set_selected_keys({("ball", "x"): [3]})
     edit = doc.begin_edit("Delete 1 key", "ball", "x")

@@ -6,12 +6,13 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QColor, QMouseEvent
-from PySide6.QtWidgets import QApplication
+from PySide6.QtWidgets import QApplication, QStyle, QStyleOptionViewItem
 
 from app.document import Document
 from app.views.graph_editor import GraphEditor
 from app.views.graph_items import key_continuity
 from core.scene import Scene, SceneObject
+from core.scene_io import scene_to_dict
 from core.track import Track
 
 NO_MOD = Qt.KeyboardModifier.NoModifier
@@ -382,3 +383,285 @@ def test_screenshot_of_the_showcase_tracks(qtbot):
     colours = {plot.pixelColor(x, y).name() for x in range(0, plot.width(), 3)
                for y in range(0, plot.height(), 3)}  # fmt: skip
     assert "#ffb224" in colours
+
+
+# --- several objects -----------------------------------------------------------------------------
+
+
+def _two_scene() -> Scene:
+    scene = _scene()
+    cube = SceneObject(
+        "cube",
+        tracks={
+            "x": Track.from_keys([5.0, 25.0], [8.0, 9.0]),
+            "bank": Track.from_keys([3.0, 15.0], [-3.0, -2.0], interpolation="linear"),
+        },
+    )
+    scene.add_object(cube)
+    return scene
+
+
+@pytest.fixture
+def two(qtbot):
+    """The editor with ball (x, y) and cube (x, bank) selected, cube active."""
+    document = Document(_two_scene())
+    document.set_selected_objects(["ball", "cube"])
+    widget = GraphEditor(document)
+    qtbot.addWidget(widget)
+    widget.resize(900, 480)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.frame_all()
+    QApplication.processEvents()
+    return widget
+
+
+def _labels(editor) -> list[str]:
+    rows = editor.channel_list
+    return [rows.topLevelItem(i).text(0) for i in range(rows.topLevelItemCount())]
+
+
+def _row(editor, obj: str, channel: str):
+    rows = editor.channel_list
+    for i in range(rows.topLevelItemCount()):
+        if rows.topLevelItem(i).data(0, Qt.ItemDataRole.UserRole) == (obj, channel):
+            return rows.topLevelItem(i)
+    raise KeyError((obj, channel))
+
+
+def _click_check(qtbot, editor, obj: str, channel: str, column: int) -> None:
+    """Click the check box of a channel row's Show (1) or Lock (2) column, as a user does."""
+    tree = editor.channel_list
+    index = tree.indexFromItem(_row(editor, obj, channel), column)
+    option = QStyleOptionViewItem()
+    option.initFrom(tree.viewport())
+    option.rect = tree.visualRect(index)
+    option.features |= QStyleOptionViewItem.ViewItemFeature.HasCheckIndicator
+    box = tree.style().subElementRect(QStyle.SubElement.SE_ItemViewItemCheckIndicator, option, tree)
+    assert box.isValid() and option.rect.contains(box.center())
+    qtbot.mouseClick(tree.viewport(), LEFT, NO_MOD, box.center())
+
+
+def test_the_channel_list_shows_every_selected_objects_tracks_labelled_by_object(two):
+    assert _labels(two) == ["ball.x", "ball.y", "cube.x", "cube.bank"]
+    assert two.object_names == ("ball", "cube")
+    assert two.visible_tracks() == [("ball", "x"), ("ball", "y"), ("cube", "x"), ("cube", "bank")]
+    red, green = QColor("#e5484d"), QColor("#46a758")
+    assert two.track_item("x", "ball")._colour == red
+    assert two.track_item("x", "cube")._colour == red  # x is red whichever object it belongs to
+    assert two.track_item("y", "ball")._colour == green
+    assert two.track_item("bank", "cube")._colour not in (red, green, QColor("#3e8ef7"))
+    assert two.track_item("x") is two.track_item("x", "cube")  # no object: the active one
+    assert _row(two, "cube", "bank").toolTip(0) == "cube.bank: 2 keys"
+
+
+def test_a_single_selected_object_keeps_plain_channel_labels(two):
+    two.document.set_selected_object("ball")
+    assert _labels(two) == ["x", "y"]
+    assert two.object_names == ("ball",)
+    two.document.set_selected_objects(["cube", "ball"])
+    assert _labels(two) == ["cube.x", "cube.bank", "ball.x", "ball.y"]  # in selection order
+    two.document.set_selected_objects([])
+    assert _labels(two) == [] and two.object_name is None
+
+
+def test_keys_of_every_shown_object_are_drawn(two):
+    two.document.set_selected_keys({("cube", "x"): {0}})
+    QApplication.processEvents()
+    image = two.plot.viewport().grab().toImage()
+    selected = image.pixelColor(_pixel(two, 5.0, 8.0))
+    assert selected.red() > 200 and 130 < selected.green() < 200 and selected.blue() < 80
+    plain = image.pixelColor(_pixel(two, 3.0, -3.0))  # cube.bank's first key
+    assert plain.red() > 170 and abs(plain.red() - plain.blue()) < 30
+    ball = image.pixelColor(_pixel(two, 11.0, 5.0))
+    assert ball.red() > 170 and abs(ball.red() - ball.blue()) < 30
+
+
+def test_clicking_keys_of_two_objects_selects_them_together(qtbot, two):
+    document = two.document
+    _click(qtbot, two, _pixel(two, 25.0, 9.0))
+    assert document.selected_keys == {("cube", "x"): frozenset({1})}
+    _click(qtbot, two, _pixel(two, 11.0, 5.0), Qt.KeyboardModifier.ShiftModifier)
+    assert document.selected_keys == {
+        ("cube", "x"): frozenset({1}),
+        ("ball", "x"): frozenset({1}),
+    }
+    _click(qtbot, two, _pixel(two, 25.0, 9.0), Qt.KeyboardModifier.ControlModifier)
+    assert document.selected_keys == {("ball", "x"): frozenset({1})}
+
+
+def test_dragging_keys_of_two_objects_is_one_undo_step_that_undo_restores(qtbot, two):
+    document = two.document
+    ball, cube = document.track("ball", "x").copy(), document.track("cube", "bank").copy()
+    document.set_selected_keys({("ball", "x"): {1}, ("cube", "bank"): {1}})
+    start, end = _pixel(two, 11.0, 5.0), _pixel(two, 14.2, 5.0)
+    _drag(qtbot, two, start, end)
+    dvalue = _view(two, end).y() - _view(two, start).y()
+    assert document.track("ball", "x").frames.tolist() == [1.0, 14.0, 21.0]
+    assert document.track("cube", "bank").frames.tolist() == [3.0, 18.0]
+    assert document.track("cube", "bank").values[1] == pytest.approx(-2.0 + dvalue, abs=1e-12)
+    stack = document.undo_stack
+    assert stack.count() == 1 and stack.text(0) == "Move 2 keys"
+    stack.undo()
+    assert document.track("ball", "x") == ball and document.track("cube", "bank") == cube
+    # the curves redraw from the restored tracks
+    assert two.track_item("bank", "cube").track.frames.tolist() == [3.0, 15.0]
+    stack.redo()
+    assert document.track("cube", "bank").frames.tolist() == [3.0, 18.0]
+
+
+def test_dragging_a_handle_of_the_second_object(qtbot, two):
+    document = two.document
+    _click(qtbot, two, _pixel(two, 25.0, 9.0))
+    handle = document.track("cube", "x").left_handles[1]
+    start = _pixel(two, *handle)
+    _drag(qtbot, two, start, start + QPoint(0, -30))
+    assert document.track("cube", "x").left_handles[1][1] > handle[1]
+    assert document.track("ball", "x") == _scene().objects["ball"].tracks["x"]
+    assert document.undo_stack.text(0) == "Move handle"
+
+
+def test_box_select_across_objects_then_delete_is_one_step(qtbot, two):
+    document = two.document
+    # frames 9..27, values 1.5..9.5: ball.x keys 1 and 2 (11, 5) (21, 2), cube.x key 1 (25, 9)
+    _drag(qtbot, two, _pixel(two, 9.0, 9.5), _pixel(two, 27.0, 1.5))
+    assert document.selected_keys == {
+        ("ball", "x"): frozenset({1, 2}),
+        ("cube", "x"): frozenset({1}),
+    }
+    before = scene_to_dict(document.scene)
+    qtbot.keyClick(two.plot, Qt.Key.Key_Delete)
+    assert document.track("ball", "x").frames.tolist() == [1.0]
+    assert document.track("cube", "x").frames.tolist() == [5.0]
+    assert document.undo_stack.count() == 1 and document.undo_stack.text(0) == "Delete 3 keys"
+    document.undo()
+    assert scene_to_dict(document.scene) == before
+
+
+def test_show_and_lock_toggles_work_per_object_from_the_channel_list(qtbot, two):
+    document = two.document
+    _click_check(qtbot, two, "cube", "x", 2)  # lock cube.x, not ball.x
+    assert two.is_locked("x", "cube") and not two.is_locked("x", "ball")
+    assert _row(two, "cube", "x").checkState(2) == Qt.CheckState.Checked
+    _drag(qtbot, two, _pixel(two, 9.0, 9.5), _pixel(two, 27.0, 1.5))
+    assert document.selected_keys == {("ball", "x"): frozenset({1, 2})}
+    _click(qtbot, two, _pixel(two, 25.0, 9.0))
+    assert document.selected_keys == {}
+    _click_check(qtbot, two, "ball", "x", 1)  # hide ball.x
+    assert two.track_item("x", "ball") is None
+    assert two.visible_tracks() == [("ball", "y"), ("cube", "x"), ("cube", "bank")]
+    _click(qtbot, two, _pixel(two, 11.0, 5.0))
+    assert document.selected_keys == {}
+    _click_check(qtbot, two, "ball", "x", 1)  # show it again: back in its place and colour
+    assert two.visible_tracks() == [("ball", "x"), ("ball", "y"), ("cube", "x"), ("cube", "bank")]
+    assert two.track_item("x", "ball")._colour == QColor("#e5484d")
+    assert _labels(two) == ["ball.x", "ball.y", "cube.x", "cube.bank"]
+    two.set_channel_locked("x", False, "cube")
+    _click(qtbot, two, _pixel(two, 25.0, 9.0))
+    assert document.selected_keys == {("cube", "x"): frozenset({1})}
+    with pytest.raises(ValueError, match="channel"):
+        two.set_channel_visible("bank", False, "ball")
+
+
+def test_flags_survive_while_the_object_stays_selected(two):
+    two.set_channel_visible("bank", False, "cube")
+    two.document.set_selected_object("cube")
+    assert _labels(two) == ["x", "bank"]
+    assert two.track_item("bank") is None  # still hidden, now shown alone
+    assert _row(two, "cube", "bank").checkState(1) == Qt.CheckState.Unchecked
+
+
+def test_double_click_on_the_second_objects_curve_inserts_on_it(qtbot, two):
+    on_curve = float(two.document.track("cube", "bank").evaluate(9.0))
+    _double_click(qtbot, two, _pixel(two, 9.0, on_curve))
+    track = two.document.track("cube", "bank")
+    assert track.frames.tolist() == [3.0, 9.0, 15.0]
+    assert track.values[1] == pytest.approx(on_curve, abs=1e-9)
+    assert two.document.selected_keys == {("cube", "bank"): frozenset({1})}
+    assert len(two.document.track("ball", "x")) == 3
+
+
+def test_i_inserts_on_every_shown_track_or_on_the_rows_chosen(qtbot, two):
+    document = two.document
+    document.set_current_frame(17.0)
+    _row(two, "cube", "bank").setSelected(True)
+    _row(two, "ball", "y").setSelected(True)
+    qtbot.keyClick(two.plot, Qt.Key.Key_I)
+    assert 17.0 in document.track("cube", "bank").frames
+    assert 17.0 in document.track("ball", "y").frames
+    assert 17.0 not in document.track("ball", "x").frames
+    assert document.undo_stack.text(0) == "Insert 2 keys"
+    two.channel_list.clearSelection()
+    document.set_current_frame(19.0)
+    qtbot.keyClick(two.plot, Qt.Key.Key_I)
+    for obj, channel in two.visible_tracks():
+        assert 19.0 in document.track(obj, channel).frames
+    assert document.undo_stack.text(1) == "Insert 4 keys"
+
+
+def test_paste_goes_back_to_the_copied_tracks_or_by_channel_name_to_other_objects(qtbot, two):
+    document = two.document
+    document.set_selected_keys({("ball", "x"): {1}, ("cube", "bank"): {0}})
+    qtbot.keyClick(two.plot, Qt.Key.Key_C, Qt.KeyboardModifier.ControlModifier)
+    document.set_current_frame(40.0)
+    qtbot.keyClick(two.plot, Qt.Key.Key_V, Qt.KeyboardModifier.ControlModifier)
+    # the earliest copied key (cube.bank at 3) lands at 40, ball.x's (at 11) 8 frames later
+    assert document.track("cube", "bank").frames.tolist() == [3.0, 15.0, 40.0]
+    assert document.track("ball", "x").frames.tolist() == [1.0, 11.0, 21.0, 48.0]
+    assert document.track("cube", "x").frames.tolist() == [5.0, 25.0]
+    assert document.undo_stack.text(0) == "Paste keys into 2 channels"
+    document.set_selected_keys({("ball", "x"): {0}})
+    qtbot.keyClick(two.plot, Qt.Key.Key_C, Qt.KeyboardModifier.ControlModifier)
+    document.set_selected_object("cube")
+    document.set_current_frame(30.0)
+    qtbot.keyClick(two.plot, Qt.Key.Key_V, Qt.KeyboardModifier.ControlModifier)
+    assert document.track("cube", "x").frames.tolist() == [5.0, 25.0, 30.0]
+    assert document.track("cube", "x").values[2] == 0.0
+
+
+def test_home_frames_the_keys_of_every_shown_object(qtbot, two):
+    two.view_box.setRange(xRange=(500.0, 600.0), yRange=(50.0, 60.0), padding=0)
+    qtbot.keyClick(two.plot, Qt.Key.Key_Home)
+    (x0, x1), (y0, y1) = two.view_box.viewRange()
+    assert x0 < 1.0 and x1 > 25.0 and y0 < -3.0 and y1 > 9.0
+
+
+def test_screenshot_of_two_showcase_objects(qtbot):
+    document = Document(Scene.load("resources/examples/showcase.json"))
+    document.set_selected_objects(["glider", "propeller"])
+    widget = GraphEditor(document)
+    qtbot.addWidget(widget)
+    widget.resize(1000, 500)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.frame_all()
+    document.set_selected_keys({("glider", "wing_flap"): {1}, ("propeller", "z"): {0}})
+    QApplication.processEvents()
+    widget.grab().save("/tmp/graph_editor_two_objects.png")
+    expected = [f"glider.{c}" for c in document.scene_object("glider").tracks]
+    expected += [f"propeller.{c}" for c in document.scene_object("propeller").tracks]
+    assert _labels(widget) == expected
+    assert len(widget.visible_tracks()) == len(expected)
+    tree = widget.channel_list
+    assert tree.columnWidth(0) >= tree.sizeHintForColumn(0)  # the list widened: nothing elided
+    assert tree.width() < widget.width() * 0.45
+    plot = widget.plot.grab().toImage()
+    pixel = plot.pixelColor(widget.view_to_widget(7.0, 1.0))  # glider.wing_flap's selected key
+    assert pixel.red() > 200 and 130 < pixel.green() < 200 and pixel.blue() < 80
+
+
+def test_the_channel_list_widens_for_object_labels_but_keeps_a_width_the_user_drags(qtbot, two):
+    tree = two.channel_list
+    assert tree.columnWidth(0) >= tree.sizeHintForColumn(0)  # "cube.bank" is not elided
+    assert two.splitter.sizes()[0] > 170  # wider than it starts
+    handle = two.splitter.handle(1)
+    centre = handle.rect().center()
+    qtbot.mousePress(handle, LEFT, NO_MOD, centre)
+    qtbot.mouseMove(handle, centre + QPoint(-60, 0))
+    qtbot.mouseRelease(handle, LEFT, NO_MOD, centre + QPoint(-60, 0))
+    width = two.splitter.sizes()[0]
+    assert width < 170
+    two.document.set_selected_objects(["cube", "ball"])
+    two.resize(950, 480)
+    QApplication.processEvents()
+    assert two.splitter.sizes()[0] == width

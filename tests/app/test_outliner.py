@@ -119,3 +119,68 @@ def test_opening_another_scene_rebuilds_the_tree(outliner):
     assert view.tree.topLevelItemCount() == 1
     assert _rows(view.object_item("ball")) == [("orientation", "fixed"), ("y", "2 keys · 1–12")]
     assert view.object_item("glider") is None
+
+
+CTRL = Qt.KeyboardModifier.ControlModifier
+SHIFT = Qt.KeyboardModifier.ShiftModifier
+
+
+def _click_with(qtbot, view, item, modifier):
+    tree = view.tree
+    tree.scrollToItem(item)
+    rect = tree.visualItemRect(item)
+    assert rect.isValid()
+    qtbot.mouseClick(tree.viewport(), Qt.MouseButton.LeftButton, modifier, rect.center())
+
+
+def test_ctrl_click_adds_an_object_and_makes_it_active(outliner, qtbot):
+    view, document = outliner
+    _click(qtbot, view, view.object_item("balloon"))
+    changes = []
+    document.selectionChanged.connect(lambda: changes.append(document.selected_objects))
+    _click_with(qtbot, view, view.object_item("glider"), CTRL)
+    assert document.selected_objects == ("glider", "balloon")  # in the tree's order
+    assert document.selected_object == "glider"  # the one clicked last
+    assert changes == [("glider", "balloon")]  # one signal for the click
+
+
+def test_ctrl_click_on_a_selected_object_removes_it(outliner, qtbot):
+    view, document = outliner
+    _click(qtbot, view, view.object_item("glider"))
+    _click_with(qtbot, view, view.object_item("cart"), CTRL)
+    _click_with(qtbot, view, view.object_item("drone"), CTRL)
+    assert document.selected_objects == ("glider", "drone", "cart")
+    assert document.selected_object == "drone"
+    _click_with(qtbot, view, view.object_item("drone"), CTRL)
+    assert document.selected_objects == ("glider", "cart")
+    assert document.selected_object == "cart"  # the active one went: the last one takes over
+    _click_with(qtbot, view, view.object_item("glider"), CTRL)
+    assert document.selected_objects == ("cart",) and document.selected_object == "cart"
+
+
+def test_ctrl_click_on_a_track_row_adds_its_object(outliner, qtbot):
+    view, document = outliner
+    _click(qtbot, view, view.object_item("balloon"))
+    _click_with(qtbot, view, view.track_item("propeller", "z"), CTRL)
+    assert set(document.selected_objects) == {"balloon", "propeller"}
+    assert document.selected_object == "propeller"
+
+
+def test_shift_click_selects_every_object_in_the_range(outliner, qtbot):
+    view, document = outliner
+    _click(qtbot, view, view.object_item("glider"))
+    _click_with(qtbot, view, view.object_item("balloon"), SHIFT)
+    # the range runs through the glider's rows and its child, the propeller
+    assert document.selected_objects == ("glider", "propeller", "balloon")
+    assert document.selected_object == "balloon"
+
+
+def test_a_multi_selection_made_elsewhere_highlights_every_object(outliner):
+    view, document = outliner
+    document.set_selected_objects(["cart", "glider"], active="cart")
+    selected = {item.data(0, ROLE)[1] for item in view.tree.selectedItems()}
+    assert selected == {"cart", "glider"}
+    assert view.tree.currentItem() is view.object_item("cart")
+    document.set_selected_object("glider")
+    assert view.tree.selectedItems() == [view.object_item("glider")]
+    assert document.selected_objects == ("glider",)  # syncing the tree wrote nothing back
