@@ -23,6 +23,7 @@ u is clamped to the table's domain and s to [0, total_length].
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from numbers import Integral
 
@@ -57,6 +58,7 @@ _EPS = float(np.finfo(np.float64).eps)
 _NOISE = 64.0 * _EPS  # round-off floor, relative to the curve's top speed
 _NEWTON_SHARE = 0.01  # Newton stops at |G(u) − s| ≤ this × tolerance
 _MAX_NEWTON = 100
+_SCALAR_QUERIES = 4  # up to this many queries are inverted one by one in Python floats
 _BLOCK = 8192  # queries per block: fresh-page temporaries make one huge batch slower
 
 
@@ -203,6 +205,8 @@ class ArcLengthTable:
         values = np.clip(values, 0.0, self._s[-1])
         if self._series is None:
             result = self._invert_linear(values)
+        elif values.size <= _SCALAR_QUERIES:
+            result = np.array([self._invert_one(v) for v in values.tolist()], dtype=np.float64)
         else:
             result = _in_blocks(self._invert_newton, values)
         return float(result[0]) if scalar else result
@@ -294,6 +298,51 @@ class ArcLengthTable:
             moving = (b - a) > 4.0 * _EPS * np.maximum(1.0, np.abs(here))
             active = active[moving]
             if active.size == 0:
+                break
+        return u
+
+    def _invert_one(self, s: float) -> float:
+        """``_invert_newton`` for one query in Python floats: the same operations in the same
+        order (so bit-identical), without the per-call overhead of many tiny numpy arrays."""
+        assert self._tolerance is not None and self._series is not None
+        goal = _NEWTON_SHARE * self._tolerance
+        last = self._u.size - 2
+        index = min(max(int(np.searchsorted(self._s, s, side="left")) - 1, 0), last)
+        start, end = float(self._u[index]), float(self._u[index + 1])
+        s0, s1 = float(self._s[index]), float(self._s[index + 1])
+        coefficients = self._series[:, index].tolist()
+        width = end - start
+        lo, hi = start, end
+        rise = s1 - s0
+        fraction = (s - s0) / rise if rise > 0.0 else 0.0
+        u = lo + min(max(fraction, 0.0), 1.0) * (hi - lo)
+        for _ in range(_MAX_NEWTON):
+            x = min(max(2.0 * (u - start) / width - 1.0, -1.0), 1.0)
+            b1 = b2 = d1 = d2 = 0.0
+            twice = 2.0 * x
+            for k in range(len(coefficients) - 1, 0, -1):
+                d1, d2 = 2.0 * b1 + twice * d1 - d2, d1
+                b1, b2 = coefficients[k] + twice * b1 - b2, b1
+            value = coefficients[0] + x * b1 - b2
+            speed = (b1 + x * d1 - d2) * (2.0 / width)
+            length = s1 if x >= 1.0 else (s0 if x <= -1.0 else s0 + value)
+            error = length - s
+            if not abs(error) > goal:
+                break
+            here = u
+            if error < 0.0:
+                lo = here
+            else:
+                hi = here
+            a, b = lo, hi
+            try:
+                step = here - error / speed
+            except (ZeroDivisionError, OverflowError):
+                step = math.nan
+            if not (a < step < b):
+                step = 0.5 * (a + b)
+            u = step
+            if not (b - a) > 4.0 * _EPS * max(1.0, abs(here)):
                 break
         return u
 

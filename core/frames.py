@@ -16,7 +16,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from core.curve import Curve, FloatArray, as_parameter
 
-__all__ = ["frenet_frames", "look_at", "rotation_minimizing_frames"]
+__all__ = [
+    "frenet_frames",
+    "look_at",
+    "rotation_minimizing_frames",
+    "rotation_minimizing_frames_from",
+    "rotation_minimizing_state",
+]
 
 TOLERANCE = 1e-9
 """Default relative threshold below which speed or curvature count as zero (see frenet_frames)."""
@@ -343,6 +349,24 @@ def rotation_minimizing_frames(
     if not (math.isfinite(turn) and 0.0 < turn <= math.pi):
         raise ValueError(f"max_turn: expected an angle in (0, π] radians, got {max_turn!r}")
     values, scalar = as_parameter(u)
+    state = _rmf_state(curve, values, initial_normal, density, turn, tolerance)
+    frames = _rmf_query(curve, state, values, tolerance)
+    return frames[0] if scalar else frames
+
+
+RmfState = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+"""Integrated rotation-minimising grid: (grid u, unit tangents, points, normals)."""
+
+
+def _rmf_state(
+    curve: Curve,
+    values: FloatArray,
+    initial_normal: ArrayLike | None,
+    density: float,
+    turn: float,
+    tolerance: float,
+) -> RmfState:
+    """The double-reflection integration over the grid that the queries ``values`` need."""
     start = float(curve.domain[0])
     step = 1.0 / density
 
@@ -392,13 +416,55 @@ def rotation_minimizing_frames(
         products = _prefix_products(_reflection_pairs(points[a], tangent[a], points[b], tangent[b]))
         normals[b] = _rotate(products, normal_start)
 
+    return grid, tangent, points, normals
+
+
+def _rmf_query(curve: Curve, state: RmfState, values: FloatArray, tolerance: float) -> FloatArray:
+    """Frames (N, 3, 3) at values by one more double-reflection step from the grid below each."""
+    grid, tangent, points, normals = state
     below = np.clip(np.searchsorted(grid, values, side="right") - 1, 0, grid.shape[0] - 1)
     q_tangent, q_defined, _, _ = _tangent_data(curve, values, tolerance)
     q_tangent[~q_defined] = tangent[below[~q_defined]]
     q_points = _evaluate3(curve, values, 0)
     last = _reflection_pairs(points[below], tangent[below], q_points, q_tangent)
     q_normals = _rotate(last, normals[below])
-    frames = _frames_from(q_tangent, q_normals)
+    return _frames_from(q_tangent, q_normals)
+
+
+def rotation_minimizing_state(
+    curve: Curve,
+    initial_normal: ArrayLike | None = None,
+    *,
+    steps_per_unit: float = 64,
+    max_turn: float = 0.05,
+    tolerance: float = TOLERANCE,
+) -> RmfState:
+    """The integration ``rotation_minimizing_frames`` does for a query at the domain end, to be
+    reused (``rotation_minimizing_frames_from``) for queries inside the domain."""
+    tolerance = _check_tolerance(tolerance)
+    density = float(steps_per_unit)
+    if not (math.isfinite(density) and density > 0.0):
+        raise ValueError(f"steps_per_unit: expected a positive number, got {steps_per_unit!r}")
+    turn = float(max_turn)
+    if not (math.isfinite(turn) and 0.0 < turn <= math.pi):
+        raise ValueError(f"max_turn: expected an angle in (0, π] radians, got {max_turn!r}")
+    start = float(curve.domain[0])
+    end = max(float(curve.domain[1]), start)
+    return _rmf_state(curve, np.array([start, end]), initial_normal, density, turn, tolerance)
+
+
+def rotation_minimizing_frames_from(
+    curve: Curve, state: RmfState, u: ArrayLike, *, tolerance: float = TOLERANCE
+) -> FloatArray:
+    """``rotation_minimizing_frames`` at u in the domain from a ``rotation_minimizing_state``
+    of the same curve and settings (u outside the domain raises ValueError)."""
+    tolerance = _check_tolerance(tolerance)
+    values, scalar = as_parameter(u)
+    start = float(curve.domain[0])
+    end = max(float(curve.domain[1]), start)
+    if not bool(np.all((values >= start) & (values <= end))):
+        raise ValueError(f"u: expected values in the domain [{start}, {end}]")
+    frames = _rmf_query(curve, state, values, tolerance)
     return frames[0] if scalar else frames
 
 

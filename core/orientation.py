@@ -44,7 +44,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from core.curve import FloatArray, as_parameter
-from core.frames import frenet_frames, look_at, rotation_minimizing_frames
+from core.frames import (
+    frenet_frames,
+    look_at,
+    rotation_minimizing_frames,
+    rotation_minimizing_frames_from,
+    rotation_minimizing_state,
+)
 from core.quaternion import (
     Quaternion,
     multiply_rows,
@@ -568,12 +574,27 @@ class PathOrientation(OrientationMode):
                 return frame_orientations(rows)
             return _look_orientations(rows[:, 0], self._up)
         try:
-            rows = rotation_minimizing_frames(path, u, initial_normal=self._up)
+            rows = self._rotation_minimizing(path, u)
         except ValueError as error:
             if str(error).startswith("initial_normal"):
                 raise ValueError(f"up: {error}".replace("initial_normal: ", "")) from error
             raise
         return frame_orientations(rows)
+
+    def _rotation_minimizing(self, path: Any, u: FloatArray) -> FloatArray:
+        # The integration is reused per path object (paths are immutable); a strong reference
+        # kept with the state makes the id key safe. Queries outside the domain integrate afresh.
+        start, end = float(path.domain[0]), float(path.domain[1])
+        if not (u.size and bool(np.all((u >= start) & (u <= end)))):
+            return rotation_minimizing_frames(path, u, initial_normal=self._up)
+        cache = self.__dict__.setdefault("_rmf_cache", {})
+        entry = cache.get(id(path))
+        if entry is None or entry[0] is not path:
+            entry = (path, rotation_minimizing_state(path, initial_normal=self._up))
+            if len(cache) >= 8:
+                cache.pop(next(iter(cache)))
+            cache[id(path)] = entry
+        return rotation_minimizing_frames_from(path, entry[1], u)
 
     def _fields(self) -> dict[str, Any]:
         return {"up": None if self._up is None else self._up.tolist()}

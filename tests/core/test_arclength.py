@@ -500,3 +500,17 @@ def test_non_curves_are_rejected():
         ArcLengthTable.from_curve(_NoEvaluate())  # type: ignore[arg-type]
     with pytest.raises(ValueError, match=r"curve.domain: expected finite u0 < u1"):
         ArcLengthTable.from_curve(_BackwardDomain())
+
+
+def test_few_queries_invert_exactly_like_a_batch() -> None:
+    # The one-by-one path for a few queries must give the batch (vectorised Newton) bits.
+    curve = catmull_rom([[0.0, 0.0], [1.0, 2.0], [3.0, -1.0], [4.0, 0.5], [6.0, 0.0]])
+    table = ArcLengthTable.from_curve(curve, tolerance=1e-9)
+    total = table.total_length
+    s = np.concatenate([[-1.0, 0.0, total, total + 1.0], np.linspace(0.0, total, 997)])
+    batch = np.asarray(table.u_at_length(s))
+    singles = np.array([table.u_at_length(float(v)) for v in s])
+    pairs = np.concatenate([np.asarray(table.u_at_length(s[i : i + 2])) for i in range(0, 1000, 2)])
+    assert batch.size > 4
+    np.testing.assert_array_equal(singles, batch)
+    np.testing.assert_array_equal(pairs, batch[:1000])

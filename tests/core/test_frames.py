@@ -455,3 +455,19 @@ def test_look_at_rejects_coincident_points_and_bad_shapes() -> None:
         look_at([0, 0, 0], [np.inf, 0, 0])
     with pytest.raises(ValueError, match="do not broadcast"):
         look_at(np.zeros((2, 3)), np.ones((3, 3)))
+
+
+def test_reused_rotation_minimizing_state_gives_the_same_frames() -> None:
+    from core.frames import rotation_minimizing_frames_from, rotation_minimizing_state
+    from core.splines import catmull_rom
+
+    rng = np.random.default_rng(3)
+    curve = catmull_rom(np.cumsum(rng.normal(size=(7, 3)), axis=0))
+    lo, hi = curve.domain
+    u = np.concatenate([[lo, hi], rng.uniform(lo, hi, 40)])
+    state = rotation_minimizing_state(curve)
+    singles = np.array([rotation_minimizing_frames_from(curve, state, x) for x in u])
+    expected = np.array([rotation_minimizing_frames(curve, x) for x in u])
+    np.testing.assert_array_equal(singles, expected)
+    with pytest.raises(ValueError, match="u"):
+        rotation_minimizing_frames_from(curve, state, hi + 1.0)
