@@ -16,7 +16,10 @@ pass per interpolation kind present. Its rules, Blender's unless said otherwise:
   BKE_fcurve_correct_bezpart), then x(u) = frame is solved for u. A segment whose handles sit at
   thirds of its interval (x linear in u up to rounding that moves a value by less than
   2e-10 · (1 + |value|)) needs no solve; the others start from a small per-segment inverse table
-  (u at ``_CELLS`` + 1 evenly spaced frames, linear between them) and take ``_NEWTON_STEPS``
+  (u at ``_CELLS`` + 1 evenly spaced frames, linear between them; built lazily and used only by a
+  call with at least ``_LAZY_RATIO`` samples per segment — smaller calls start from
+  ``_GUESS_HALVINGS`` halvings of [0, 1], so an edit and one redraw stay cheap; the choice depends
+  on the call alone, and the two starts may differ in the last bits) and take ``_NEWTON_STEPS``
   Newton steps; a sample whose last step exceeds ``_STEP_TOLERANCE`` (convergence is quadratic,
   so the error left is about its square) or that leaves [0, 1] is solved again by bisection, so
   the result is always the root in [0, 1] (measured against bisection: ≤ 2e-11 in value on
@@ -112,6 +115,8 @@ _BISECTIONS = 64
 _LINEAR_X = 1e-10  # x(u) counts as linear when it bends less than this times 1/|dy/du|
 _BUCKET_STEPS = 8  # unsorted lookups: most forward steps before a binary search is cheaper
 _BLOCK = 1 << 15  # samples per evaluation block: keeps the temporaries in cache
+_LAZY_RATIO = 64  # samples per segment a call needs before it uses (and builds) the table
+_GUESS_HALVINGS = 7  # without the table: halvings of [0, 1] that give Newton its first guess
 
 IndexArray = NDArray[np.intp]
 
@@ -231,14 +236,29 @@ class _Segments:
         bezier = self.code == _BEZIER
         self.solve = bezier & ~self.linear_x
         self.needs_solve = bool(np.any(self.solve))
-        m = self.x0.size
-        self.alpha = np.zeros(m * _CELLS)
-        self.beta = np.ones(m * _CELLS)
-        if self.needs_solve:
+        self.alpha = self.beta = np.empty(0)
+        self.tabled = not self.needs_solve
+
+    def use_table(self, count: int) -> bool:
+        """Whether a solve of count samples starts from the inverse table (building it once).
+
+        Building it costs roughly what ``_LAZY_RATIO`` samples per segment lose by starting from
+        halvings instead, so only a call with at least that many samples uses it: an edit then a
+        redraw of a few thousand samples stays cheap on a long track. The choice depends on the
+        call alone, never on earlier calls, so the same frames always give the same bits.
+        """
+        if count < _LAZY_RATIO * self.x0.size:
+            return False
+        if not self.tabled:
             self._inverse_table(np.flatnonzero(self.solve))
+            self.tabled = True
+        return True
 
     def _inverse_table(self, rows: IndexArray) -> None:
         """u at s = j / _CELLS for the segments that need a solve, linear within each cell."""
+        m = self.x0.size
+        self.alpha = np.zeros(m * _CELLS)
+        self.beta = np.ones(m * _CELLS)
         dense = np.linspace(0.0, 1.0, _CELLS * _DENSE + 1)
         ax, bx, cx = (c[rows, np.newaxis] for c in (self.ax, self.bx, self.cx))
         x = ((ax * dense + bx) * dense + cx) * dense
@@ -436,6 +456,10 @@ class Track:
             self._amplitudes,
             self._periods,
         )
+        # The handles are already computed and the tables depend only on the columns, which are
+        # equal: share them (edits replace, never mutate, a track's tables).
+        other._dirty = False
+        other._segments = self._segments
         return other
 
     # --- reading -----------------------------------------------------------------------------
@@ -1207,6 +1231,7 @@ def _bezier(segments: _Segments, t: FloatArray, seg: IndexArray, n: int, out: Fl
     count = t.size
     u = np.empty(count)
     retry: list[tuple[IndexArray, FloatArray]] = []
+    table = segments.needs_solve and segments.use_table(count)
     for start in range(0, count, _BLOCK):
         stop = min(start + _BLOCK, count)
         rows = seg[start:stop]
@@ -1215,7 +1240,7 @@ def _bezier(segments: _Segments, t: FloatArray, seg: IndexArray, n: int, out: Fl
         s *= np.take(segments.inv_dx, rows)
         np.clip(s, 0.0, 1.0, out=s)
         if segments.needs_solve and np.any(np.take(segments.solve, rows)):
-            bad, targets = _newton(segments, s, rows)
+            bad, targets = _newton(segments, s, rows, table)
             if bad.size:
                 retry.append((bad + start, targets))
     if retry:
@@ -1257,20 +1282,26 @@ def _bezier_y(segments: _Segments, u: FloatArray, seg: IndexArray, n: int) -> Fl
         return (d2y * dx_du - dy_du * d2x) / dx_du**3
 
 
-def _newton(segments: _Segments, s: FloatArray, seg: IndexArray) -> tuple[IndexArray, FloatArray]:
-    """Turn s (normalised frames) into u with x(u) = s in place: table guess and Newton steps.
+def _newton(
+    segments: _Segments, s: FloatArray, seg: IndexArray, table: bool
+) -> tuple[IndexArray, FloatArray]:
+    """Turn s (normalised frames) into u with x(u) = s in place: a first guess from the inverse
+    table (or, without it, from a few halvings of [0, 1]), then Newton steps.
 
     Returns the rows that did not converge (last step above _STEP_TOLERANCE, or u outside [0, 1])
     and their s, for the bisection fallback.
     """
-    cell = s * _CELLS
-    np.floor(cell, out=cell)
-    np.clip(cell, 0, _CELLS - 1, out=cell)
-    flat = seg * _CELLS + cell.astype(np.intp)
-    u = np.take(segments.beta, flat)
-    u *= s
-    u += np.take(segments.alpha, flat)
     a, b, c = (np.take(col, seg) for col in (segments.ax, segments.bx, segments.cx))
+    if table:
+        cell = s * _CELLS
+        np.floor(cell, out=cell)
+        np.clip(cell, 0, _CELLS - 1, out=cell)
+        flat = seg * _CELLS + cell.astype(np.intp)
+        u = np.take(segments.beta, flat)
+        u *= s
+        u += np.take(segments.alpha, flat)
+    else:
+        u = _halve(a, b, c, s)
     a3, b2 = 3.0 * a, 2.0 * b
     step = np.empty_like(u)
     slope = np.empty_like(u)
@@ -1292,6 +1323,22 @@ def _newton(segments: _Segments, s: FloatArray, seg: IndexArray) -> tuple[IndexA
     targets = s[bad]
     s[:] = u
     return bad, targets
+
+
+def _halve(a: FloatArray, b: FloatArray, c: FloatArray, s: FloatArray) -> FloatArray:
+    """A guess within 2^-(_GUESS_HALVINGS + 1) of the root in [0, 1] of ((a u + b) u + c) u = s."""
+    u = np.full_like(s, 0.5)
+    x = np.empty_like(s)
+    step = 0.25
+    for _ in range(_GUESS_HALVINGS):
+        np.multiply(a, u, out=x)
+        x += b
+        x *= u
+        x += c
+        x *= u
+        u += np.where(x < s, step, -step)
+        step *= 0.5
+    return u
 
 
 def _bisect(a: FloatArray, b: FloatArray, c: FloatArray, s: FloatArray) -> FloatArray:

@@ -254,6 +254,38 @@ def test_bezier_solve_matches_bisection_to_1e_9(track, fractions):
 
 
 @settings(deadline=None, max_examples=40)
+@given(free_tracks(), st.lists(st.floats(0.0, 1.0), min_size=1, max_size=20))
+def test_few_samples_after_an_edit_solve_as_a_big_batch_does(track, fractions):
+    # A few samples right after an edit start the solve without the inverse table; after a big
+    # batch they use it. Both must be the bisection root.
+    first, last = track.frame_range
+    t = _off_keys(track, first + np.array(fractions) * (last - first))
+    assume(t.size)
+    fresh = Track.from_columns(track.to_columns())
+    warm = Track.from_columns(track.to_columns())
+    warm.evaluate(np.linspace(first, last, 50_000))
+    reference = _reference(track, t)
+    np.testing.assert_allclose(fresh.evaluate(t), reference, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(warm.evaluate(t), reference, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(fresh.evaluate(t, n=1), warm.evaluate(t, n=1), rtol=1e-6, atol=1e-6)
+
+
+def test_a_copy_evaluates_as_its_original_and_edits_stay_apart():
+    track = Track.from_keys([0.0, 1.0, 3.0, 4.0], [0.0, 2.0, -1.0, 1.0])
+    track.set_handles(1, (0.2, 4.0), (2.9, -3.0))
+    t = np.linspace(0.0, 4.0, 101)
+    before = track.evaluate(t)
+    other = track.copy()
+    # Equal up to rounding: whether the inverse table is built yet changes the Newton start.
+    np.testing.assert_allclose(other.evaluate(t), before, rtol=0, atol=1e-12)
+    other.move_keys([2], 0.5, 1.0)
+    np.testing.assert_allclose(track.evaluate(t), before, rtol=0, atol=1e-12)
+    assert np.abs(other.evaluate(t) - before).max() > 0.1
+    track.restore(other)
+    np.testing.assert_allclose(track.evaluate(t), other.evaluate(t), rtol=0, atol=1e-12)
+
+
+@settings(deadline=None, max_examples=40)
 @given(key_columns(), st.data())
 def test_over_long_handles_are_shortened_as_blender_does(columns, data):
     frames, values = columns
@@ -282,7 +314,12 @@ def test_a_large_sorted_batch_matches_bisection():
     out = track.evaluate(t)
     check = _off_keys(track, t[::397])
     np.testing.assert_allclose(track.evaluate(check), _reference(track, check), atol=1e-9)
-    np.testing.assert_array_equal(out[::397][np.isin(t[::397], check)], track.evaluate(check))
+    # A small call starts Newton from halvings, a big one from the inverse table: the same root,
+    # equal to the solve accuracy; the same call always gives the same bits, whatever ran before.
+    small = track.evaluate(check)
+    np.testing.assert_allclose(out[::397][np.isin(t[::397], check)], small, rtol=0, atol=1e-10)
+    np.testing.assert_array_equal(track.evaluate(t), out)
+    np.testing.assert_array_equal(track.evaluate(check), small)
 
 
 # --- derivatives -------------------------------------------------------------------------------
