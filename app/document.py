@@ -470,6 +470,8 @@ class Document(QObject):
         self._selected_objects: tuple[str, ...] = ()
         self._selected_keys: Selection = {}
         self._live: list[LiveEdit] = []
+        self._revision = 0
+        self._poses_cache: tuple[float, int, dict[str, tuple[Any, Any]]] | None = None
 
     # -- state --------------------------------------------------------------------------------
 
@@ -497,6 +499,26 @@ class Document(QObject):
     def current_frame(self) -> float:
         """The frame the views show."""
         return self._current_frame
+
+    @property
+    def revision(self) -> int:
+        """A counter bumped before every trackChanged/objectChanged/sceneReplaced/
+        sceneSettingsChanged: caches keyed on it know when the scene may have changed."""
+        return self._revision
+
+    def world_poses(self, frame: float | None = None) -> dict[str, tuple[Any, Any]]:
+        """``scene.evaluate(frame)`` (default: the current frame), cached by frame and revision so
+        every view painting the same frame shares one evaluation; treat the poses as read-only."""
+        f = float(self._current_frame if frame is None else frame)
+        cache = self._poses_cache
+        if cache is None or cache[0] != f or cache[1] != self._revision:
+            cache = (f, self._revision, self._scene.evaluate(f))
+            self._poses_cache = cache
+        return dict(cache[2])
+
+    def _changed(self) -> None:
+        self._revision += 1
+        self._poses_cache = None
 
     def set_current_frame(self, frame: float) -> None:
         """Set the current frame (not clamped to the frame range); emits if it changed."""
@@ -629,6 +651,7 @@ class Document(QObject):
         had_selection = bool(self._selected_objects) or bool(self._selected_keys)
         old_path, old_frame = self._file_path, self._current_frame
         self._scene = scene
+        self._changed()
         self._file_path = path
         self._selected_object = None
         self._selected_objects = ()
@@ -733,6 +756,9 @@ class Document(QObject):
         if selection is not None:
             self._selected_keys = dict(selection)
         self._prune_selection()
+        tracks, objects = list(tracks), list(objects)
+        if tracks or objects or settings:
+            self._changed()
         for name, channel in tracks:
             self.trackChanged.emit(name, channel)
         for name in objects:

@@ -295,7 +295,7 @@ class Inspector(QWidget):
             return
         frame = float(self._document.current_frame)
         try:
-            position, _ = self._document.scene.evaluate(frame)[name]
+            position, _ = self._document.world_poses(frame)[name]
         except ValueError as error:  # e.g. a look-at cycle while an edit is half-way
             self.world_label.setText(str(error))
             return

@@ -24,7 +24,18 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QElapsedTimer, QObject, QPointF, QRectF, QSize, Qt, QTimer, Signal
+from pyqtgraph.functions import arrayToQPath
+from PySide6.QtCore import (
+    QElapsedTimer,
+    QEvent,
+    QObject,
+    QPointF,
+    QRectF,
+    QSize,
+    Qt,
+    QTimer,
+    Signal,
+)
 from PySide6.QtGui import (
     QAction,
     QColor,
@@ -32,6 +43,7 @@ from PySide6.QtGui import (
     QKeySequence,
     QMouseEvent,
     QPainter,
+    QPainterPath,
     QPaintEvent,
     QPalette,
     QPen,
@@ -412,6 +424,8 @@ class FrameRuler(QWidget):
         self._axis: tuple[float, float] | None = None  # None: the ruler's own margins
         self._pan: tuple[float, tuple[float, float]] | None = None  # press x, range at press
         self._reported = self.visible_range()
+        self._key_path: tuple[tuple[float, ...], QPainterPath] | None = None  # (geometry, path)
+        self._text_widths: dict[str, float] = {}
         self.setMinimumWidth(160)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.setMaximumHeight(72)  # a taller timeline dock gets a taller ruler, up to this
@@ -436,7 +450,11 @@ class FrameRuler(QWidget):
 
     def set_key_frames(self, frames: np.ndarray) -> None:
         """Replace the key ticks."""
-        self._keys = np.asarray(frames, dtype=np.float64)
+        keys = np.asarray(frames, dtype=np.float64)
+        if keys.shape == self._keys.shape and np.array_equal(keys, self._keys):
+            return  # e.g. a value drag: the ticks stay as drawn
+        self._keys = keys
+        self._key_path = None
         self.update()
 
     # -- the frame axis -----------------------------------------------------------------------
@@ -518,6 +536,42 @@ class FrameRuler(QWidget):
         scale = width / (hi - lo)
         self.set_visible_range(about + (lo - about) * scale, about + (hi - about) * scale)
 
+    def changeEvent(self, event: QEvent) -> None:
+        if event.type() == QEvent.Type.FontChange:
+            self._text_widths.clear()
+        super().changeEvent(event)
+
+    def _text_width(self, text: str) -> float:
+        """horizontalAdvance of text in the ruler's font, remembered (labels repeat every paint)."""
+        width = self._text_widths.get(text)
+        if width is None:
+            if len(self._text_widths) > 4096:
+                self._text_widths.clear()
+            width = self._text_widths[text] = float(self.fontMetrics().horizontalAdvance(text))
+        return width
+
+    def _frames_to_x(self, frames: np.ndarray) -> np.ndarray:
+        """frame_to_x over an array of frames."""
+        lo, hi = self.visible_range()
+        left, right = self.axis_span()
+        return left + (frames - lo) * ((right - left) / (hi - lo))
+
+    def _key_diamonds(self, w: float, ky: float) -> QPainterPath:
+        """One path of every on-screen key's diamond, built with numpy and kept until the keys,
+        the visible range, the axis span or the size change."""
+        geometry = (*self.visible_range(), *self.axis_span(), w, ky)
+        if self._key_path is not None and self._key_path[0] == geometry:
+            return self._key_path[1]
+        x = self._frames_to_x(self._keys)
+        x = np.unique(np.round(x[(x >= -4.0) & (x <= w + 4.0)] * 4.0)) / 4.0  # ¼ px apart at least
+        # Diamonds joined along y = ky: the joins are horizontal, so they fill nothing (winding).
+        xs = (x[:, None] + np.array([-3.5, 0.0, 3.5, 0.0, -3.5])).ravel()
+        ys = np.tile(ky + np.array([0.0, -4.0, 0.0, 4.0, 0.0]), len(x))
+        path = arrayToQPath(xs, ys, connect="all", finiteCheck=False) if len(x) else QPainterPath()
+        path.setFillRule(Qt.FillRule.WindingFill)
+        self._key_path = (geometry, path)
+        return path
+
     def paintEvent(self, event: QPaintEvent) -> None:
         painter = QPainter(self)
         try:
@@ -534,7 +588,7 @@ class FrameRuler(QWidget):
         if x1 > x0:
             painter.fillRect(QRectF(x0, 0.0, x1 - x0, h), QColor("#232428"))
         metrics = self.fontMetrics()
-        label_w = metrics.horizontalAdvance("00000") + 8
+        label_w = self._text_width("00000") + 8
         (lo, hi), (left, right) = self.visible_range(), self.axis_span()
         pixels_per_frame = (right - left) / (hi - lo)
         lo, hi = self.x_to_frame(0.0), self.x_to_frame(w)  # every frame under the widget
@@ -546,9 +600,9 @@ class FrameRuler(QWidget):
         if minor > 0 and minor * pixels_per_frame >= 4.0:
             painter.setPen(pen)
             k0, k1 = math.ceil(lo / minor), math.floor(hi / minor)
-            for k in range(k0, k1 + 1):
-                x = self.frame_to_x(k * minor)
-                painter.drawLine(QPointF(x, baseline - 4), QPointF(x, baseline))
+            xs = np.repeat(self._frames_to_x(np.arange(k0, k1 + 1) * minor), 2)
+            ys = np.tile([baseline - 4.0, baseline], k1 - k0 + 1)
+            painter.drawPath(arrayToQPath(xs, ys, connect="pairs", finiteCheck=False))
         painter.setFont(self.font())
         k0, k1 = math.ceil(lo / step), math.floor(hi / step)
         for k in range(k0, k1 + 1):
@@ -557,7 +611,7 @@ class FrameRuler(QWidget):
             painter.setPen(pen)
             painter.drawLine(QPointF(x, baseline - 9), QPointF(x, baseline))
             text = f"{f:g}"
-            half = 0.5 * metrics.horizontalAdvance(text)
+            half = 0.5 * self._text_width(text)
             if x - half >= 0.0 and x + half <= w:  # never a clipped label at an edge
                 painter.setPen(QColor(theme.TEXT_DIM))
                 rect = QRectF(x - label_w / 2, 2.0, label_w, metrics.height())
@@ -565,13 +619,8 @@ class FrameRuler(QWidget):
         # Keys of the selected object.
         painter.setPen(Qt.PenStyle.NoPen)
         painter.setBrush(QColor(theme.SELECTION))
-        ky = baseline - 4.0
-        for f in self._keys:
-            x = self.frame_to_x(float(f))
-            if -4 <= x <= w + 4:
-                points = [QPointF(x, ky - 4), QPointF(x + 3.5, ky), QPointF(x, ky + 4)]
-                points.append(QPointF(x - 3.5, ky))
-                painter.drawPolygon(QPolygonF(points))
+        if self._keys.size:
+            painter.drawPath(self._key_diamonds(float(w), baseline - 4.0))
         # The current frame.
         frame = float(self._document.current_frame)
         x = self.frame_to_x(frame)
@@ -581,7 +630,7 @@ class FrameRuler(QWidget):
         painter.setPen(line)
         painter.drawLine(QPointF(x, 0.0), QPointF(x, h))
         text = f"{frame:.3f}".rstrip("0").rstrip(".")
-        box_w = metrics.horizontalAdvance(text) + 8
+        box_w = self._text_width(text) + 8
         box = QRectF(min(max(x - box_w / 2, 0.0), w - box_w), 1.0, box_w, metrics.height() + 1)
         painter.setPen(Qt.PenStyle.NoPen)
         painter.setBrush(accent)

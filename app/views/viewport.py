@@ -3,7 +3,7 @@
 Ground grid (y = 0, the scene's up is +y), every path as a thin polyline, each object as a small
 dart-shaped model (nose along its local forward −z, a fin along its local up +y) with its local
 axes x/y/z in red/green/blue, and the scene camera as a frustum. Poses come from
-``scene.evaluate(document.current_frame)`` and are kept in ``drawn_poses`` after each paint.
+``document.world_poses()`` (the current frame's, shared) and are kept in ``drawn_poses``.
 
 Mouse: left drag orbits, middle drag (or Shift + left drag) pans, the wheel zooms, a click on an
 object selects it. ``C`` (or the Camera button) looks through the scene camera; orbiting, panning
@@ -122,7 +122,6 @@ class Viewport(QWidget):
         self._screen_origins: dict[str, tuple[float, float]] = {}
         self._last_view: View | None = None
         self._label_rects: list[QRectF] = []
-        self._pose_cache: tuple[float, dict[str, tuple[FloatArray, Quaternion]]] | None = None
         self._bounds_cache: FloatArray | None = None
         self._view_touched = False
         self._press: QPointF | None = None
@@ -232,20 +231,14 @@ class Viewport(QWidget):
             self._local_paths.clear()
         else:
             self._local_paths.pop(name, None)
-        self._pose_cache = None
         self._bounds_cache = None
         self.update()
 
     # -- scene data -------------------------------------------------------------------------
 
     def _poses(self) -> dict[str, tuple[FloatArray, Quaternion]]:
-        """scene.evaluate at the current frame, cached until the frame or the scene changes."""
-        frame = float(self._document.current_frame)
-        cache = self._pose_cache
-        if cache is None or cache[0] != frame:
-            cache = (frame, self._document.scene.evaluate(frame))
-            self._pose_cache = cache
-        return cache[1]
+        """scene.evaluate at the current frame, shared through the document's pose cache."""
+        return self._document.world_poses()
 
     def _nodes(self) -> dict[str, Any]:
         scene = self._document.scene

@@ -1005,3 +1005,64 @@ def test_moving_a_point_of_every_showcase_path_undoes_exactly(qtbot):
         doc.redo()
     assert state(doc) == end
     doc.deleteLater()
+
+
+# --- the shared pose cache -------------------------------------------------------------------
+
+
+def ball_x(document: Document, frame: float | None = None) -> float:
+    return float(document.world_poses(frame)["ball"][0][0])
+
+
+def test_world_poses_is_the_scenes_evaluation_at_the_current_or_given_frame(doc):
+    doc.set_current_frame(12.5)
+    for frame, poses in ((12.5, doc.world_poses()), (30.0, doc.world_poses(30.0))):
+        expected = doc.scene.evaluate(frame)
+        assert poses.keys() == expected.keys()
+        for name, (position, q) in expected.items():
+            np.testing.assert_array_equal(poses[name][0], position)
+            assert poses[name][1] == q
+    assert doc.world_poses(0.0).keys() == doc.scene.evaluate(0.0).keys()  # 0 is not "current"
+    np.testing.assert_array_equal(
+        doc.world_poses(0.0)["ball"][0], doc.scene.evaluate(0.0)["ball"][0]
+    )
+
+
+def test_world_poses_is_evaluated_once_per_frame_and_change(doc, monkeypatch):
+    calls = []
+    evaluate = doc.scene.evaluate
+    monkeypatch.setattr(doc.scene, "evaluate", lambda f: calls.append(f) or evaluate(f))
+    doc.world_poses()
+    doc.world_poses()
+    doc.world_poses(doc.current_frame)
+    assert calls == [1.0]
+    doc.world_poses(2.0)
+    assert calls == [1.0, 2.0]
+    doc.set_selected_object("ball")  # selection is not a scene change
+    doc.world_poses(2.0)
+    assert calls == [1.0, 2.0]
+
+
+def test_world_poses_follows_edits_undo_redo_live_edits_and_new_scenes(doc):
+    doc.set_current_frame(10.0)
+    revision = doc.revision
+    assert ball_x(doc) == 2.0
+    doc.insert_key("ball", "x", 10.0, 7.0)  # a one-shot edit replaces the key's value
+    assert doc.revision > revision
+    assert ball_x(doc) == 7.0
+    doc.undo()
+    assert ball_x(doc) == 2.0
+    doc.redo()
+    assert ball_x(doc) == 7.0
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    for value in (1.0, 3.0):
+        edit.apply(lambda t, v=value: t.move_keys([1], 0.0, v - 7.0))
+        assert ball_x(doc) == value
+    edit.cancel()
+    assert ball_x(doc) == 7.0
+    doc.set_fps(30.0)
+    assert ball_x(doc) == 7.0
+    scene = Scene(objects=[SceneObject("ball", tracks={"x": Track.from_keys([1, 20], [5.0, 5.0])})])
+    doc.new_scene(scene)
+    assert ball_x(doc, 10.0) == 5.0
+    assert doc.world_poses().keys() == {"ball"}

@@ -411,3 +411,27 @@ def test_a_middle_drag_on_the_ruler_pans_and_is_no_scrub(qtbot, timeline, docume
     x = round(ruler.frame_to_x(150.0))
     qtbot.mouseClick(ruler, Qt.MouseButton.LeftButton, pos=QPoint(x, y))
     assert document.current_frame == round(ruler.x_to_frame(x))
+
+
+def test_the_ruler_fills_every_key_diamond_dense_or_sparse_and_follows_new_keys(qtbot, timeline):
+    ruler = timeline.ruler
+    ruler.set_visible_range(0.0, 100.0)
+    dense = np.arange(10.0, 40.0, 0.25)  # diamonds overlapping many deep: none may cancel out
+    ruler.set_key_frames(np.concatenate([dense, [60.0, 80.0]]))
+    selection = QColor(theme.SELECTION)
+
+    def drawn(frames, dy=0):
+        image = ruler.grab().toImage()
+        ratio = image.devicePixelRatio()
+        y = round((ruler.height() - 5 + dy) * ratio)
+        return [
+            image.pixelColor(round(ruler.frame_to_x(f) * ratio), y) == selection for f in frames
+        ]
+
+    assert all(drawn(np.linspace(10.0, 40.0 - 0.25, 200)))
+    assert drawn([60.0, 80.0, 70.0, 50.0]) == [True, True, False, False]
+    assert drawn([60.0, 80.0], dy=-3) == [True, True]  # the diamond's upper tip
+    ruler.set_key_frames(np.array([70.0]))
+    assert drawn([60.0, 70.0, 80.0, 20.0]) == [False, True, False, False]
+    ruler.set_visible_range(60.0, 80.0)  # a new range moves the cached ticks
+    assert drawn([70.0, 65.0]) == [True, False]

@@ -358,3 +358,22 @@ def test_viewport_screenshot(qtbot, viewport, document, tmp_path):
     assert viewport.grab().save(str(tmp_path / "viewport.png"))
     viewport.set_camera_view(True)
     assert viewport.grab().save(str(tmp_path / "viewport_camera.png"))
+
+
+def test_the_viewport_and_inspector_share_one_evaluation_per_frame(qtbot, monkeypatch, document):
+    from app.views.inspector import Inspector
+
+    viewport = _show(qtbot, document)
+    inspector = Inspector(document)
+    qtbot.addWidget(inspector)
+    inspector.show()
+    qtbot.waitExposed(inspector)
+    document.set_selected_object("beacon")
+    calls = []
+    evaluate = document.scene.evaluate
+    monkeypatch.setattr(document.scene, "evaluate", lambda f: calls.append(f) or evaluate(f))
+    document.set_current_frame(42.0)
+    qtbot.waitUntil(lambda: viewport.drawn_frame == 42.0)
+    viewport.repaint()
+    assert calls == [42.0]
+    assert inspector.world_label.text().endswith("at frame 42")
