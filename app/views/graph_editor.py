@@ -51,6 +51,7 @@ from app.views.graph_items import (
     map_points,
     track_colours,
 )
+from core.easing import EASING_FAMILIES
 from core.track import INTERPOLATIONS, TANGENT_MODES
 
 __all__ = ["GraphEditor"]
@@ -61,18 +62,6 @@ _DRAG_LOCK_PIXELS = 4.0  # Shift-drag: the axis is chosen once the mouse has mov
 _CURVE_PICK_PIXELS = 8.0  # a double-click this close (vertically) to a curve inserts on it
 _LIST_WIDTH = 170  # the channel list's starting width, pixels
 _LIST_MAX_SHARE = 0.4  # the list widens for long "object.channel" labels up to this share
-_PRESET_FAMILIES = (
-    "sine",
-    "quad",
-    "cubic",
-    "quart",
-    "quint",
-    "expo",
-    "circ",
-    "back",
-    "bounce",
-    "elastic",
-)
 
 
 @dataclass
@@ -385,7 +374,7 @@ class GraphEditor(QWidget):
             label = interpolation_label(name)
             self._menu_action(menu, name, label, interpolation_icon(name), self._set_interpolation)
         menu.addSection("Easing")
-        for family in _PRESET_FAMILIES:
+        for family in EASING_FAMILIES:
             sub = menu.addMenu(interpolation_icon(f"{family}-in-out"), family.capitalize())
             for direction in ("in", "out", "in-out"):
                 name = f"{family}-{direction}"

@@ -10,7 +10,6 @@ every frame. The JSON formatting of ``inbetweener bake`` on the same result is r
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
 
 import numpy as np
 
@@ -19,21 +18,13 @@ from core.orientation import PathOrientation
 from core.scene import Scene, SceneObject
 from core.splines import catmull_rom
 from core.timing import EaseTiming, PathMotion
+from tests.benchmarks._timing import best_time
 
 OBJECTS = 100
 FRAMES = 1_000
 POINTS = 12
 TARGET_S = 1.0
 REPEATS = 5
-
-
-def _best(run: Callable[[], object], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def build_scene(objects: int, frames: int, seed: int = 3) -> Scene:
@@ -65,9 +56,9 @@ def main(scale: float = 1.0) -> dict:
     build_s = time.perf_counter() - start
     grid = scene.default_frames()
 
-    bake_s = _best(lambda: scene.bake(grid), REPEATS)
+    bake_s = best_time(lambda: scene.bake(grid), REPEATS)
     data = bake_data(scene, grid)
-    json_s = _best(lambda: format_bake_json(data), max(1, REPEATS // 2))
+    json_s = best_time(lambda: format_bake_json(data), max(1, REPEATS // 2))
 
     baked = scene.bake(grid)
     first = next(iter(baked.values()))

@@ -20,7 +20,6 @@ import sys
 import tempfile
 import time
 import tracemalloc
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -28,21 +27,13 @@ import numpy as np
 from core.scene import Scene, SceneObject
 from core.scene_io import load_scene, save_scene
 from core.track import Track
+from tests.benchmarks._timing import best_time
 
 TRACKS = 100
 KEYS = 10_000
 OBJECTS = 10
 REPEATS = 3
 TARGET_S = 2.0
-
-
-def _best(run: Callable[[], object], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def _scene(keys: int, tangent: str, seed: int = 0) -> Scene:
@@ -85,10 +76,10 @@ def _max_rss_bytes() -> int:
 def _layout(keys: int, tangent: str, folder: Path, target_s: float) -> dict:
     scene = _scene(keys, tangent)
     path = folder / f"{tangent}.json"
-    save_s = _best(lambda: save_scene(scene, path), REPEATS)
+    save_s = best_time(lambda: save_scene(scene, path), REPEATS)
     text = path.read_text("utf-8")
-    parse_s = _best(lambda: json.loads(text), REPEATS)
-    load_s = _best(lambda: load_scene(path), REPEATS)
+    parse_s = best_time(lambda: json.loads(text), REPEATS)
+    load_s = best_time(lambda: load_scene(path), REPEATS)
     first = next(iter(load_scene(path).objects.values()))
     start = time.perf_counter()
     for track in first.tracks.values():

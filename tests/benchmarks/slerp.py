@@ -7,25 +7,14 @@ between the two results taken as rotations.
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
-
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
 from core.quaternion import Quaternion, angular_distance, slerp
+from tests.benchmarks._timing import best_time
 
 SAMPLES = 1_000_000
 REPEATS = 7
-
-
-def _best(run: Callable[[], object], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main(scale: float = 1.0) -> dict:
@@ -37,8 +26,8 @@ def main(scale: float = 1.0) -> dict:
     keys = Rotation.from_quat(np.array([q1.to_active(), q2.to_active()]), scalar_first=True)
     reference = Slerp([0.0, 1.0], keys)
 
-    ours_s = _best(lambda: slerp(q1, q2, u), REPEATS)
-    scipy_s = _best(lambda: reference(u), REPEATS)
+    ours_s = best_time(lambda: slerp(q1, q2, u), REPEATS)
+    scipy_s = best_time(lambda: reference(u), REPEATS)
 
     ours = slerp(q1, q2, u)
     theirs = reference(u).as_quat(scalar_first=True) * np.array([1.0, -1.0, -1.0, -1.0])
