@@ -135,6 +135,8 @@ class _DocumentCommand(QUndoCommand):
         self._put(after=False)
 
     def _put(self, after: bool) -> None:
+        """Put the after- (or before-) state into the model; each command kind implements it
+        (QUndoCommand's metaclass rules out abc.ABC here)."""
         raise NotImplementedError
 
 

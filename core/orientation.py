@@ -36,6 +36,7 @@ JSON types; tracks are serialised duck-typed through their ``to_columns``/``from
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Protocol
@@ -317,12 +318,8 @@ def _track_to_columns(track: Any, name: str) -> Any:
 def _track_from_columns(columns: Any, name: str) -> Any:
     if columns is None:
         return None
-    try:
-        from core.track import Track
-    except ImportError:
-        raise NotImplementedError(
-            f"{name}: reading a track needs core.track.Track.from_columns, not available yet"
-        ) from None
+    from core.track import Track  # here, not at the top: core.track is heavy and rarely needed
+
     return Track.from_columns(columns)
 
 
@@ -351,7 +348,7 @@ def _mapping(data: Any) -> Mapping[str, Any]:
 # -- modes --------------------------------------------------------------------------------------
 
 
-class OrientationMode:
+class OrientationMode(ABC):
     """Base of the orientation modes: vectorised ``orientations``, an optional bank, to/from dict.
 
     ``bank`` is a Track of degrees about the local forward axis (or None); it may be replaced.
@@ -374,15 +371,17 @@ class OrientationMode:
             q = apply_bank(q, _track_values(self.bank, f, "bank"))
         return Quaternion(*q[0].tolist()) if scalar else q
 
+    @abstractmethod
     def _orientations(self, frames: FloatArray, context: OrientationContext) -> FloatArray:
-        raise NotImplementedError
+        """Each mode's orientations (N, 4) at frames, before the bank."""
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON types: ``{"mode": ..., <the mode's fields>, "bank": columns or None}``."""
         return {"mode": self.mode, **self._fields(), "bank": _track_to_columns(self.bank, "bank")}
 
+    @abstractmethod
     def _fields(self) -> dict[str, Any]:
-        raise NotImplementedError
+        """Each mode's own fields for ``to_dict``."""
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> OrientationMode:
@@ -697,8 +696,7 @@ def _carry_views(view: FloatArray, good: Any, frames: FloatArray) -> FloatArray:
 def orientation_from_dict(data: Mapping[str, Any]) -> OrientationMode:
     """The orientation mode ``to_dict`` wrote; a bank track is rebuilt by core.track (lazily).
 
-    Raises ValueError naming the field for a bad mapping, NotImplementedError if a bank track is
-    present and core.track is not available.
+    Raises ValueError naming the field for a bad mapping.
     """
     d = _mapping(data)
     mode = d.get("mode")

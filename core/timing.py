@@ -23,6 +23,7 @@ acceleration in path units per frame. Every timing has ``to_dict`` (plain JSON t
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from numbers import Integral, Real
 from typing import Any, Protocol, runtime_checkable
@@ -88,7 +89,7 @@ def _as_number(value: Any, name: str) -> float:
     return number
 
 
-class _TimingBase:
+class _TimingBase(ABC):
     """Shared ``evaluate``: argument checks and scalar/array shapes around ``_evaluate``."""
 
     __slots__ = ()
@@ -100,8 +101,9 @@ class _TimingBase:
         out = self._evaluate(values, order)
         return float(out[0]) if scalar else out
 
+    @abstractmethod
     def _evaluate(self, frames: FloatArray, order: int) -> FloatArray:
-        raise NotImplementedError
+        """Each timing's s and its derivatives at 1-D frames (order 0, 1, 2)."""
 
 
 # --- eases --------------------------------------------------------------------------------------
