@@ -609,6 +609,17 @@ class Document(QObject):
             raise ValueError(f"obj: no object named {name!r}")
         return obj
 
+    def path_motion(self, name: str | None) -> PathMotion | None:
+        """The path motion moving the object called name, or None (no such object, or it is
+        placed by x/y/z tracks)."""
+        if name is None:
+            return None
+        try:
+            motion = self.scene_object(name).position
+        except ValueError:
+            return None
+        return motion if isinstance(motion, PathMotion) else None
+
     def track(self, obj: str, channel: str) -> Track:
         """The track of obj's channel; ValueError if there is none."""
         track = self.scene_object(obj).tracks.get(channel)

@@ -205,14 +205,7 @@ class EaseView(QWidget):
     # -- model access --------------------------------------------------------------------------
 
     def _motion(self) -> PathMotion | None:
-        if self._object is None:
-            return None
-        try:
-            obj = self._document.scene_object(self._object)
-        except ValueError:
-            return None
-        motion = obj.position
-        return motion if isinstance(motion, PathMotion) else None
+        return self._document.path_motion(self._object)
 
     # -- drawing -------------------------------------------------------------------------------
 

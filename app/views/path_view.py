@@ -258,14 +258,7 @@ class PathView(QWidget):
         return PROJECTIONS[self._projection]
 
     def _motion(self) -> PathMotion | None:
-        if self._object is None:
-            return None
-        try:
-            obj = self._document.scene_object(self._object)
-        except ValueError:
-            return None
-        motion = obj.position
-        return motion if isinstance(motion, PathMotion) else None
+        return self._document.path_motion(self._object)
 
     # -- drawing -------------------------------------------------------------------------------
 

@@ -1066,3 +1066,16 @@ def test_world_poses_follows_edits_undo_redo_live_edits_and_new_scenes(doc):
     doc.new_scene(scene)
     assert ball_x(doc, 10.0) == 5.0
     assert doc.world_poses().keys() == {"ball"}
+
+
+def test_path_motion_names_the_object_moved_along_a_path_or_none():
+    from pathlib import Path
+
+    from core.scene import Scene
+    from core.timing import PathMotion
+
+    scene = Scene.load(Path(__file__).parents[2] / "resources" / "examples" / "showcase.json")
+    document = Document(scene)
+    assert isinstance(document.path_motion("glider"), PathMotion)
+    assert document.path_motion("no such object") is None
+    assert document.path_motion(None) is None
