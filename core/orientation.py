@@ -52,8 +52,10 @@ from core.frames import (
     rotation_minimizing_frames_from,
     rotation_minimizing_state,
 )
+from core.plain import plain_json
 from core.quaternion import (
     Quaternion,
+    as_quaternion_array,
     multiply_rows,
     normalized_rows,
     rotate_vectors,
@@ -219,7 +221,7 @@ def orientation_from_axes(forward: ArrayLike, up: ArrayLike = WORLD_UP) -> Any:
 
 def world_axes(q: Quaternion | ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
     """(right, up, forward) of orientation(s) q: each (3,) for one quaternion, (N, 3) for (N, 4)."""
-    a = _as_quaternions(q, "q")
+    a = as_quaternion_array(q, "q")
     return (
         rotate_vectors(a, LOCAL_RIGHT),
         rotate_vectors(a, LOCAL_UP),
@@ -227,21 +229,12 @@ def world_axes(q: Quaternion | ArrayLike) -> tuple[FloatArray, FloatArray, Float
     )
 
 
-def _as_quaternions(q: Quaternion | ArrayLike, name: str) -> FloatArray:
-    a = q.as_array() if isinstance(q, Quaternion) else np.asarray(q, dtype=np.float64)
-    if a.ndim not in (1, 2) or a.shape[-1] != 4:
-        raise ValueError(f"{name}: expected shape (4,) or (N, 4) (w, x, y, z), got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: expected finite numbers")
-    return a
-
-
 def apply_bank(orientations: ArrayLike, degrees: ArrayLike) -> FloatArray:
     """Orientations (N, 4) turned in local space by ``degrees`` (N,) about the local forward axis.
 
     Positive is right-handed about forward (up tilts towards right): ``bank(θ) * q``.
     """
-    q = _as_quaternions(orientations, "orientations").reshape(-1, 4)
+    q = as_quaternion_array(orientations, "orientations").reshape(-1, 4)
     angle = np.asarray(degrees, dtype=np.float64).reshape(-1)
     if angle.shape[0] != q.shape[0]:
         raise ValueError(f"degrees: expected {q.shape[0]} bank angles, got {angle.shape[0]}")
@@ -293,26 +286,13 @@ def _to_parent_space(world: FloatArray, context: OrientationContext) -> FloatArr
 # -- serialisation helpers ----------------------------------------------------------------------
 
 
-def _plain(value: Any) -> Any:
-    """Numpy arrays and scalars, tuples and mappings turned into plain JSON types."""
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
-    return value
-
-
 def _track_to_columns(track: Any, name: str) -> Any:
     if track is None:
         return None
     to_columns = getattr(track, "to_columns", None)
     if not callable(to_columns):
         raise ValueError(f"{name}: cannot serialise {track!r}: it has no to_columns()")
-    return _plain(to_columns())
+    return plain_json(to_columns())
 
 
 def _track_from_columns(columns: Any, name: str) -> Any:
@@ -392,7 +372,7 @@ class OrientationMode(ABC):
         return mode
 
     def _key(self) -> tuple[Any, ...]:
-        return tuple(_plain(self._fields()).items())
+        return tuple(plain_json(self._fields()).items())
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, OrientationMode):
@@ -402,7 +382,7 @@ class OrientationMode(ABC):
     __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
-        fields = ", ".join(f"{k}={v!r}" for k, v in _plain(self._fields()).items())
+        fields = ", ".join(f"{k}={v!r}" for k, v in plain_json(self._fields()).items())
         bank = "" if self.bank is None else f", bank={self.bank!r}"
         return f"{type(self).__name__}({fields}{bank})"
 
@@ -414,7 +394,7 @@ class FixedOrientation(OrientationMode):
 
     def __init__(self, q: Quaternion | ArrayLike | None = None, bank: TrackLike | None = None):
         """q: a Quaternion or (w, x, y, z), normalised (zero raises); None is the identity."""
-        a = np.array([1.0, 0.0, 0.0, 0.0]) if q is None else _as_quaternions(q, "q")
+        a = np.array([1.0, 0.0, 0.0, 0.0]) if q is None else as_quaternion_array(q, "q")
         if a.shape != (4,):
             raise ValueError(f"q: expected one quaternion (w, x, y, z), got shape {a.shape}")
         if not float(a @ a) > 0.0:

@@ -281,8 +281,9 @@ class Quaternion:
 # -- array level --------------------------------------------------------------------------------
 
 
-def _quaternion_array(q: Quaternion | ArrayLike, name: str) -> FloatArray:
-    """q as a finite float64 array of shape (4,) or (N, 4)."""
+def as_quaternion_array(q: Quaternion | ArrayLike, name: str) -> FloatArray:
+    """q (a Quaternion or an array-like) as a finite float64 array (4,) or (N, 4), or a
+    ValueError naming ``name``."""
     a = q.as_array() if isinstance(q, Quaternion) else np.asarray(q, dtype=np.float64)
     if a.ndim not in (1, 2) or a.shape[-1] != 4:
         raise ValueError(f"{name}: expected shape (4,) or (N, 4) (w, x, y, z), got {a.shape}")
@@ -325,7 +326,7 @@ def rotate_vectors(q: Quaternion | ArrayLike, v: ArrayLike) -> FloatArray:
 
     The quaternions need not be unit (they are normalised; zero raises).
     """
-    qa = _quaternion_array(q, "q")
+    qa = as_quaternion_array(q, "q")
     va = np.asarray(v, dtype=np.float64)
     if va.ndim not in (1, 2) or va.shape[-1] != 3:
         raise ValueError(f"v: expected shape (3,) or (N, 3), got {va.shape}")
@@ -358,7 +359,7 @@ def quaternion_log(q: Quaternion | ArrayLike) -> Any:
     Rows of an (N, 4) array are done at once; a Quaternion gives a Quaternion. For a unit q the
     result is the pure quaternion (0, θ·n) (θ is half the rotation angle). log(−1) is taken about x.
     """
-    a = _quaternion_array(q, "q")
+    a = as_quaternion_array(q, "q")
     w = a[..., 0]
     v = a[..., 1:]
     r = np.sqrt(np.einsum("...i,...i->...", v, v))
@@ -380,7 +381,7 @@ def quaternion_exp(q: Quaternion | ArrayLike) -> Any:
 
     Rows of an (N, 4) array are done at once; a Quaternion gives a Quaternion.
     """
-    a = _quaternion_array(q, "q")
+    a = as_quaternion_array(q, "q")
     v = a[..., 1:]
     r = np.sqrt(np.einsum("...i,...i->...", v, v))
     scale = np.exp(a[..., 0])
@@ -395,8 +396,8 @@ def angular_distance(q1: Quaternion | ArrayLike, q2: Quaternion | ArrayLike) -> 
 
     A float for two single quaternions, else an (N,) array. Stable for tiny angles.
     """
-    a = normalized_rows(_quaternion_array(q1, "q1"), "q1")
-    b = normalized_rows(_quaternion_array(q2, "q2"), "q2")
+    a = normalized_rows(as_quaternion_array(q1, "q1"), "q1")
+    b = normalized_rows(as_quaternion_array(q2, "q2"), "q2")
     b = b * np.where(np.einsum("...i,...i->...", a, b) < 0.0, -1.0, 1.0)[..., None]
     result = 4.0 * np.arctan2(np.linalg.norm(b - a, axis=-1), np.linalg.norm(b + a, axis=-1))
     return float(result) if result.ndim == 0 else result
@@ -444,8 +445,8 @@ def slerp(q1: Quaternion | ArrayLike, q2: Quaternion | ArrayLike, u: ArrayLike) 
     exactly −q2 (the same rotation). u = 0 gives exactly q1. u outside [0, 1] extrapolates.
     A float u gives a Quaternion; an (N,) array gives an (N, 4) array.
     """
-    a = normalized_rows(_quaternion_array(q1, "q1"), "q1")
-    b = normalized_rows(_quaternion_array(q2, "q2"), "q2")
+    a = normalized_rows(as_quaternion_array(q1, "q1"), "q1")
+    b = normalized_rows(as_quaternion_array(q2, "q2"), "q2")
     if a.ndim != 1 or b.ndim != 1:
         raise ValueError("q1, q2: expected single quaternions of shape (4,)")
     uu, scalar = as_parameter(u)
@@ -506,7 +507,7 @@ def squad(keys: Sequence[Quaternion | ArrayLike] | FloatArray, u: ArrayLike) -> 
     """
     if isinstance(keys, Quaternion):
         raise ValueError("keys: expected a sequence of at least 2 quaternions, got one")
-    rows = [_quaternion_array(k, f"keys[{i}]") for i, k in enumerate(keys)]
+    rows = [as_quaternion_array(k, f"keys[{i}]") for i, k in enumerate(keys)]
     if len(rows) < 2 or any(r.shape != (4,) for r in rows):
         raise ValueError("keys: expected a sequence of at least 2 quaternions (w, x, y, z)")
     q = np.array([normalized_rows(r, f"keys[{i}]") for i, r in enumerate(rows)])

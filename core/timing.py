@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike
 from core import ease
 from core.arclength import ArcLengthTable
 from core.curve import Curve, FloatArray, as_derivative_order, as_parameter
+from core.plain import plain_json
 
 __all__ = [
     "EASE_KINDS",
@@ -371,7 +372,7 @@ class TrackTiming(_TimingBase):
         to_columns = getattr(self._track, "to_columns", None)
         if not callable(to_columns):
             raise ValueError(f"track: {type(self._track).__name__} has no to_columns()")
-        return {"kind": "track", "track": _plain(to_columns())}
+        return {"kind": "track", "track": plain_json(to_columns())}
 
     @classmethod
     def from_dict(
@@ -391,19 +392,6 @@ class TrackTiming(_TimingBase):
 
     def __repr__(self) -> str:
         return f"TrackTiming({self._track!r})"
-
-
-def _plain(value: Any) -> Any:
-    """numpy arrays and scalars, tuples and mappings turned into JSON's lists, floats and dicts."""
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, Mapping):
-        return {str(key): _plain(item) for key, item in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(item) for item in value]
-    return value
 
 
 # --- position-time pairs ------------------------------------------------------------------------
