@@ -373,11 +373,14 @@ class Track:
         given_left = None if left is None else _as_handle_column(left, "left", k)
         given_right = None if right is None else _as_handle_column(right, "right", k)
         if given_left is None or given_right is None:
-            seed = tuple("auto-clamped" if m in ("aligned", "free") else m for m in modes)
+            # Only aligned/free keys keep stored handles; the others are computed on first use.
             zeros = np.zeros((k, 2))
-            seed_left, seed_right = compute_handles(
-                f, v, seed, interps, zeros, zeros, (before, after)
-            )
+            seed_left, seed_right = zeros, zeros.copy()
+            if any(m in ("aligned", "free") for m in modes):
+                seed = tuple("auto-clamped" if m in ("aligned", "free") else m for m in modes)
+                seed_left, seed_right = compute_handles(
+                    f, v, seed, interps, zeros, zeros, (before, after)
+                )
             given_left = seed_left if given_left is None else given_left
             given_right = seed_right if given_right is None else given_right
         track = cls()
