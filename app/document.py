@@ -46,7 +46,7 @@ from app.commands import (
     snapshot_track,
 )
 from core.bezier import Bezier
-from core.scene import SCALE_CHANNEL, Scene, SceneObject
+from core.scene import SCALE_CHANNEL, Scene, SceneObject, WorldState
 from core.scene_io import SplinePath, load_scene, make_path, save_scene
 from core.timing import EaseTiming, PairTiming, PathMotion
 from core.track import INTERPOLATIONS, TANGENT_MODES, KeyClipboard, Track
@@ -471,7 +471,9 @@ class Document(QObject):
         self._selected_keys: Selection = {}
         self._live: list[LiveEdit] = []
         self._revision = 0
-        self._poses_cache: tuple[float, int, dict[str, tuple[Any, Any]]] | None = None
+        self._world: WorldState | None = None
+        self._world_poses: dict[str, tuple[Any, Any]] = {}
+        self._stale: set[str] | None = None  # changed since _world; None: everything
 
     # -- state --------------------------------------------------------------------------------
 
@@ -507,18 +509,27 @@ class Document(QObject):
         return self._revision
 
     def world_poses(self, frame: float | None = None) -> dict[str, tuple[Any, Any]]:
-        """``scene.evaluate(frame)`` (default: the current frame), cached by frame and revision so
-        every view painting the same frame shares one evaluation; treat the poses as read-only."""
+        """``scene.evaluate(frame)`` (default: the current frame), shared by every view painting
+        the same frame; after an edit at that frame only the edited objects and their dependents
+        are evaluated again (``Scene.world_state``). Treat the poses as read-only."""
         f = float(self._current_frame if frame is None else frame)
-        cache = self._poses_cache
-        if cache is None or cache[0] != f or cache[1] != self._revision:
-            cache = (f, self._revision, self._scene.evaluate(f))
-            self._poses_cache = cache
-        return dict(cache[2])
+        state, stale = self._world, self._stale
+        if state is None or state.frame != f or stale is None:
+            state = self._scene.world_state(f)
+        elif stale:
+            state = self._scene.world_state(f, state, stale)
+        if state is not self._world:
+            self._world, self._stale = state, set()
+            self._world_poses = state.poses()
+        return dict(self._world_poses)
 
-    def _changed(self) -> None:
+    def _changed(self, objects: Iterable[str] | None = None) -> None:
+        """Note a scene change: of the named objects, or (None) of anything."""
         self._revision += 1
-        self._poses_cache = None
+        if objects is None or self._stale is None:
+            self._stale = None
+        else:
+            self._stale.update(objects)
 
     def set_current_frame(self, frame: float) -> None:
         """Set the current frame (not clamped to the frame range); emits if it changed."""
@@ -768,8 +779,10 @@ class Document(QObject):
             self._selected_keys = dict(selection)
         self._prune_selection()
         tracks, objects = list(tracks), list(objects)
-        if tracks or objects or settings:
+        if settings:
             self._changed()
+        elif tracks or objects:
+            self._changed([name for name, _ in tracks] + objects)
         for name, channel in tracks:
             self.trackChanged.emit(name, channel)
         for name in objects:

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Collection, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from itertools import pairwise
 from os import PathLike
@@ -60,6 +60,7 @@ __all__ = [
     "Camera",
     "Scene",
     "SceneObject",
+    "WorldState",
 ]
 
 POSITION_CHANNELS = ("x", "y", "z")
@@ -285,6 +286,37 @@ class _World:
 Node = tuple[str, str]  # ("pos" | "ori", object name)
 
 
+class WorldState:
+    """Every object's (and the camera's) world transform at one frame, from
+    ``Scene.world_state``; read-only, and the base of a cheaper re-evaluation after an edit."""
+
+    def __init__(self, frame: float, world: _World) -> None:
+        self._frame = frame
+        self._world = world
+
+    @property
+    def frame(self) -> float:
+        """The frame this state is of."""
+        return self._frame
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The objects (and camera) it holds."""
+        return tuple(self._world.position)
+
+    def poses(self) -> dict[str, tuple[FloatArray, Quaternion]]:
+        """Name → (world position (3,), orientation Quaternion), as ``Scene.evaluate`` gives."""
+        w = self._world
+        return {
+            name: (w.position[name][0].copy(), Quaternion(*w.orientation[name][0].tolist()))
+            for name in w.position
+        }
+
+    def scale(self, name: str) -> float:
+        """The object's world scale."""
+        return float(self._world.scale[name][0])
+
+
 class Scene:
     """Objects by name (insertion ordered), an optional camera, fps and a frame range."""
 
@@ -436,12 +468,41 @@ class Scene:
         first, last = self._frame_range
         return first + np.arange(math.floor(last - first) + 1, dtype=np.float64)
 
-    def _world(self, frames: FloatArray, order: list[Node]) -> _World:
+    def _world(
+        self,
+        frames: FloatArray,
+        order: list[Node],
+        known: _World | None = None,
+        changed: Collection[str] = (),
+    ) -> _World:
+        """World transforms at frames; with ``known`` (the same frames' transforms), only the
+        objects in ``changed``, those missing from ``known`` and what depends on them are
+        evaluated again, the rest is taken from ``known``."""
         nodes = self._lookup()
         world = _World({}, {}, {}, {}, {})
+        redo: set[Node] = set()
         for kind, name in order:
             obj = nodes[name]
             parent = obj.parent
+            if known is not None:
+                target = None if kind == "pos" else obj.look_at_target
+                fresh = (
+                    name in changed
+                    or name not in known.orientation
+                    or (kind == "ori" and ("pos", name) in redo)
+                    or (parent is not None and bool({("pos", parent), ("ori", parent)} & redo))
+                    or (target is not None and ("pos", target) in redo)
+                )
+                if not fresh:
+                    if kind == "pos":
+                        world.local_position[name] = known.local_position[name]
+                        world.local_scale[name] = known.local_scale[name]
+                        world.position[name] = known.position[name]
+                        world.scale[name] = known.scale[name]
+                    else:
+                        world.orientation[name] = known.orientation[name]
+                    continue
+                redo.add((kind, name))
             if kind == "pos":
                 p = obj.local_position(frames)
                 s = obj.local_scale(frames)
@@ -517,14 +578,29 @@ class Scene:
 
     def evaluate(self, frame: float) -> dict[str, tuple[FloatArray, Quaternion]]:
         """World position (3,) and orientation (Quaternion) of every object and the camera."""
+        return self.world_state(frame).poses()
+
+    def world_state(
+        self,
+        frame: float,
+        previous: WorldState | None = None,
+        changed: Iterable[str] = (),
+    ) -> WorldState:
+        """Every object's world transform at one frame; given the ``previous`` state of the same
+        frame, re-evaluates only the ``changed`` objects (and new ones) and their dependents
+        (children, objects looking at them): an editor's drag step recomputes what it moved."""
         f, scalar = as_parameter(frame, "frame")
         if not scalar:
             raise ValueError("frame: expected a single frame (bake takes many)")
-        world = self._world(f, self._order())
-        return {
-            name: (world.position[name][0], Quaternion(*world.orientation[name][0].tolist()))
-            for name in self._lookup()
-        }
+        known = None
+        if previous is not None:
+            if previous.frame != float(f[0]):
+                raise ValueError(
+                    f"previous: a state of frame {previous.frame:g}, not of frame {float(f[0]):g}"
+                )
+            known = previous._world
+        world = self._world(f, self._order(), known, frozenset(changed))
+        return WorldState(float(f[0]), world)
 
     def bake(self, frames: ArrayLike | None = None) -> dict[str, dict[str, FloatArray]]:
         """World "position" (N, 3), "orientation" (N, 4), "speed" (N,) in units per frame and

@@ -1030,8 +1030,12 @@ def test_world_poses_is_the_scenes_evaluation_at_the_current_or_given_frame(doc)
 
 def test_world_poses_is_evaluated_once_per_frame_and_change(doc, monkeypatch):
     calls = []
-    evaluate = doc.scene.evaluate
-    monkeypatch.setattr(doc.scene, "evaluate", lambda f: calls.append(f) or evaluate(f))
+    world_state = doc.scene.world_state
+    monkeypatch.setattr(
+        doc.scene,
+        "world_state",
+        lambda f, previous=None, changed=(): calls.append(f) or world_state(f, previous, changed),
+    )
     doc.world_poses()
     doc.world_poses()
     doc.world_poses(doc.current_frame)
@@ -1041,6 +1045,35 @@ def test_world_poses_is_evaluated_once_per_frame_and_change(doc, monkeypatch):
     doc.set_selected_object("ball")  # selection is not a scene change
     doc.world_poses(2.0)
     assert calls == [1.0, 2.0]
+
+
+def test_world_poses_after_an_edit_re_evaluates_only_what_changed(doc, monkeypatch):
+    doc.set_current_frame(10.0)
+    doc.world_poses()
+    calls = []
+    world_state = doc.scene.world_state
+    monkeypatch.setattr(
+        doc.scene,
+        "world_state",
+        lambda f, previous=None, changed=(): (
+            calls.append((f, previous is not None, set(changed)))
+            or world_state(f, previous, changed)
+        ),
+    )
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    edit.apply(lambda t: t.move_keys([1], 0.0, 5.0))
+    poses = doc.world_poses()
+    edit.commit()
+    assert calls == [(10.0, True, {"ball"})]
+    for name, (position, q) in doc.scene.evaluate(10.0).items():
+        np.testing.assert_array_equal(poses[name][0], position)
+        assert poses[name][1] == q
+    calls.clear()
+    doc.set_fps(30.0)  # a settings change: everything again
+    doc.world_poses()
+    doc.set_current_frame(11.0)  # another frame: everything again
+    doc.world_poses()
+    assert calls == [(10.0, False, set()), (11.0, False, set())]
 
 
 def test_world_poses_follows_edits_undo_redo_live_edits_and_new_scenes(doc):

@@ -270,6 +270,62 @@ def test_bake_equals_evaluate_frame_by_frame():
             assert np.allclose(orientation.as_array(), baked[name]["orientation"][i], atol=1e-12)
 
 
+def _assert_same_poses(got, expected):
+    assert got.keys() == expected.keys()
+    for name, (position, orientation) in expected.items():
+        np.testing.assert_array_equal(got[name][0], position, err_msg=name)
+        assert got[name][1] == orientation, name
+
+
+@pytest.mark.parametrize(
+    ("edited", "positions", "orientations"),
+    [
+        # wing is plane's child; rider looks at plane, the camera at wing
+        ("plane", {"plane", "wing"}, {"plane", "wing", "rider", "camera"}),
+        ("wing", {"wing"}, {"wing", "camera"}),
+        ("spinner", {"spinner", "rider"}, {"spinner", "rider"}),
+        ("helix", {"helix"}, {"helix"}),
+        ("camera", {"camera"}, {"camera"}),
+    ],
+)
+def test_world_state_after_an_edit_re_evaluates_only_the_edited_and_their_dependents(
+    edited, positions, orientations, monkeypatch
+):
+    scene = rich_scene()
+    before = scene.world_state(12.5)
+    nodes = {**scene.objects, "camera": scene.camera}
+    nodes[edited].tracks = {**nodes[edited].tracks, "y": line(3.0, -0.25)}
+    placed, turned = set(), set()
+    for name, obj in nodes.items():
+        position, mode = obj.local_position, obj.orientation
+        assert sum(o.orientation is mode for o in nodes.values()) == 1  # one mode per object
+        monkeypatch.setattr(
+            obj, "local_position", lambda f, n=0, o=position, k=name: placed.add(k) or o(f, n)
+        )
+        monkeypatch.setattr(
+            mode, "orientations", lambda f, c, o=mode.orientations, k=name: turned.add(k) or o(f, c)
+        )
+    after = scene.world_state(12.5, before, [edited])
+    assert (placed, turned) == (positions, orientations)
+    monkeypatch.undo()
+    _assert_same_poses(after.poses(), scene.evaluate(12.5))
+    assert after.frame == 12.5 and set(after.names) == set(nodes)
+
+
+def test_world_state_evaluates_objects_new_since_the_previous_state_and_drops_removed_ones():
+    scene = rich_scene()
+    before = scene.world_state(3.0)
+    scene.remove_object("helix")
+    scene.add_object(SceneObject("ghost", parent="wing", tracks={"x": constant(1.0)}))
+    _assert_same_poses(scene.world_state(3.0, before).poses(), scene.evaluate(3.0))
+
+
+def test_world_state_refuses_a_previous_state_of_another_frame():
+    scene = rich_scene()
+    with pytest.raises(ValueError, match="previous: a state of frame 2, not of frame 3"):
+        scene.world_state(3.0, scene.world_state(2.0), ["plane"])
+
+
 def test_bake_of_a_scalar_frame_and_the_default_frames():
     scene = rich_scene()
     scene.frame_range = (1.0, 5.0)
