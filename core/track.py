@@ -465,6 +465,12 @@ class Track:
         other._segments = self._segments
         return other
 
+    def __deepcopy__(self, memo: dict[int, Any]) -> Track:
+        """``copy()``: a scene object's snapshot copies its tracks without walking their caches."""
+        other = self.copy()
+        memo[id(self)] = other
+        return other
+
     # --- reading -----------------------------------------------------------------------------
 
     def __len__(self) -> int:

@@ -5,6 +5,7 @@ independent bisection + de Casteljau solve of every Bézier segment, numeric dif
 ``core.easing.ease_value`` for the presets, and hand-worked cases.
 """
 
+import copy
 import itertools
 import json
 import math
@@ -745,10 +746,12 @@ def test_columns_round_trip_exactly_through_json(track):
     assert again.to_columns() == columns
 
 
-def test_copy_is_deep_and_equality_is_exact():
+@pytest.mark.parametrize("duplicate", [Track.copy, copy.deepcopy])
+def test_copy_is_deep_and_equality_is_exact(duplicate):
     track = Track.from_keys([0, 10, 20], [0, 5, 0])
-    other = track.copy()
+    other = duplicate(track)
     assert other == track and other is not track
+    assert not other.frames.flags.writeable
     other.move_keys([1], 0.0, 1e-12)
     assert other != track and track.values[1] == 5.0
     assert track != "not a track"
