@@ -113,13 +113,15 @@ class OrientationContext:
 
     motion: the object's path motion (``path``, ``u_at``), in its parent's space; positions: the
     object's world positions (N, 3); targets: world positions (N, 3) of other objects by name;
-    parent_orientations: the parent's world orientations (N, 4), None for an object at the root.
+    parent_orientations: the parent's world orientations (N, 4), None for an object at the root;
+    u: the motion's path parameters at the frames (N,) if already known (else ``motion.u_at``).
     """
 
     motion: Any = None
     positions: ArrayLike | None = None
     targets: Mapping[str, ArrayLike] = field(default_factory=dict)
     parent_orientations: ArrayLike | None = None
+    u: ArrayLike | None = None
 
 
 # -- axes and matrices ------------------------------------------------------------------------
@@ -546,7 +548,10 @@ class PathOrientation(OrientationMode):
         if motion is None:
             raise ValueError(f"context: a {self.mode!r} orientation needs the object's path motion")
         path = motion.path
-        u = np.asarray(motion.u_at(frames), dtype=np.float64).reshape(-1)
+        known = motion.u_at(frames) if context.u is None else context.u
+        u = np.asarray(known, dtype=np.float64).reshape(-1)
+        if u.shape != frames.shape:
+            raise ValueError(f"context.u: expected {frames.shape[0]} values, got {u.shape}")
         if self.mode == "frenet":
             rows = frenet_frames(path, u)
             if self._up is None:

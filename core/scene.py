@@ -218,17 +218,36 @@ class SceneObject:
         f, scalar = as_parameter(frames, "frames")
         if n not in (0, 1):
             raise ValueError(f"n: expected 0 (position) or 1 (velocity), got {n!r}")
-        if self._position is None:
-            out = np.zeros((f.shape[0], 3))
-        elif n == 0:
-            out = _padded(self._position.position(f), f.shape[0], "position")
+        if n == 0:
+            out, _ = self._placed(f)
         else:
-            out = _padded(self._position.velocity(f), f.shape[0], "position")
+            out = np.zeros((f.shape[0], 3))
+            if self._position is not None:
+                out = _padded(self._position.velocity(f), f.shape[0], "position")
+            self._offset(out, f, 1)
+        return out[0] if scalar else out
+
+    def _placed(self, frames: FloatArray) -> tuple[FloatArray, FloatArray | None]:
+        """Positions (N, 3) at frames (N,) and the path parameters u behind them (None without a
+        path motion): the scene hands u on to the orientation instead of computing it again."""
+        motion = self._position
+        u = None
+        if motion is None:
+            out = np.zeros((frames.shape[0], 3))
+        elif hasattr(motion, "u_at") and hasattr(motion, "path"):
+            u = np.asarray(motion.u_at(frames), dtype=np.float64).reshape(-1)
+            out = _padded(motion.path.evaluate(u), frames.shape[0], "position")
+        else:
+            out = _padded(motion.position(frames), frames.shape[0], "position")
+        self._offset(out, frames, 0)
+        return out, u
+
+    def _offset(self, out: FloatArray, frames: FloatArray, n: int) -> None:
+        """Add the x/y/z tracks (or their derivatives) to out (N, 3) in place."""
         for axis, channel in enumerate(POSITION_CHANNELS):
-            values = _channel(self, channel, f, n)
+            values = _channel(self, channel, frames, n)
             if values is not None:
                 out[:, axis] += values
-        return out[0] if scalar else out
 
     def local_scale(self, frames: ArrayLike, n: int = 0) -> FloatArray:
         """The uniform scale (n = 0) or its rate per frame (n = 1): scale × the "scale" track."""
@@ -481,6 +500,7 @@ class Scene:
         nodes = self._lookup()
         world = _World({}, {}, {}, {}, {})
         redo: set[Node] = set()
+        along: dict[str, FloatArray | None] = {}
         for kind, name in order:
             obj = nodes[name]
             parent = obj.parent
@@ -504,7 +524,7 @@ class Scene:
                     continue
                 redo.add((kind, name))
             if kind == "pos":
-                p = obj.local_position(frames)
+                p, along[name] = obj._placed(frames)
                 s = obj.local_scale(frames)
                 world.local_position[name], world.local_scale[name] = p, s
                 if parent is not None:
@@ -520,6 +540,7 @@ class Scene:
                 positions=world.position[name],
                 targets=MappingProxyType(world.position),
                 parent_orientations=None if parent is None else world.orientation[parent],
+                u=along.get(name),
             )
             q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
             bank = _channel(obj, BANK_CHANNEL, frames, 0)

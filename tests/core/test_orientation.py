@@ -359,6 +359,20 @@ def test_rotation_minimizing_starts_with_up_projected_on_the_start_plane():
     assert np.allclose(got.rotate(LOCAL_UP), projected / np.linalg.norm(projected), atol=1e-12)
 
 
+@pytest.mark.parametrize("mode", ["frenet", "rotation-minimizing"])
+def test_path_modes_use_the_path_parameters_the_context_already_has(mode):
+    orientation = PathOrientation(mode)
+    u = FLIGHT.u_at(FRAMES)
+    known = orientation.orientations(FRAMES, OrientationContext(motion=FLIGHT, u=u))
+    np.testing.assert_array_equal(
+        known, orientation.orientations(FRAMES, OrientationContext(motion=FLIGHT))
+    )
+    moved = orientation.orientations(FRAMES, OrientationContext(motion=FLIGHT, u=u[::-1]))
+    assert not np.allclose(moved, known)  # the given u is the one used
+    with pytest.raises(ValueError, match=r"context\.u: expected 40 values"):
+        orientation.orientations(FRAMES, OrientationContext(motion=FLIGHT, u=u[:3]))
+
+
 def test_path_modes_need_a_path_motion():
     with pytest.raises(ValueError, match="path motion"):
         PathOrientation("frenet").orientations([1.0, 2.0])

@@ -297,11 +297,9 @@ def test_world_state_after_an_edit_re_evaluates_only_the_edited_and_their_depend
     nodes[edited].tracks = {**nodes[edited].tracks, "y": line(3.0, -0.25)}
     placed, turned = set(), set()
     for name, obj in nodes.items():
-        position, mode = obj.local_position, obj.orientation
+        position, mode = obj._placed, obj.orientation
         assert sum(o.orientation is mode for o in nodes.values()) == 1  # one mode per object
-        monkeypatch.setattr(
-            obj, "local_position", lambda f, n=0, o=position, k=name: placed.add(k) or o(f, n)
-        )
+        monkeypatch.setattr(obj, "_placed", lambda f, o=position, k=name: placed.add(k) or o(f))
         monkeypatch.setattr(
             mode, "orientations", lambda f, c, o=mode.orientations, k=name: turned.add(k) or o(f, c)
         )
