@@ -1328,7 +1328,12 @@ def _newton(
             slope += c
             step /= slope
             u -= step
-    bad = np.flatnonzero(~(np.abs(step) <= _STEP_TOLERANCE) | (u < 0.0) | (u > 1.0))
+    # The ends are exact (x(0) = 0, x(1) = 1): Newton may step a rounding past them there.
+    low, high = s <= 0.0, s >= 1.0
+    u[low] = 0.0
+    u[high] = 1.0
+    missed = ~(np.abs(step) <= _STEP_TOLERANCE) | (u < 0.0) | (u > 1.0)
+    bad = np.flatnonzero(missed & ~(low | high))
     targets = s[bad]
     s[:] = u
     return bad, targets

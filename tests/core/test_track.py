@@ -855,3 +855,21 @@ def test_shaping_handles_are_those_of_bezier_segments_and_linear_ends() -> None:
     left, right = track.shaping_handles()
     assert left.tolist() == [False, True, False, True]
     assert right.tolist() == [True, False, True, True]
+
+
+def test_frames_at_keys_are_solved_without_the_bisection_fallback(monkeypatch):
+    import core.track as track_module
+
+    rng = np.random.default_rng(4)
+    frames = np.arange(1.0, 201.0)
+    track = Track.from_keys(frames, 30 * np.sin(frames / 40) + rng.normal(scale=4, size=200))
+    expected = track.evaluate(frames)
+    bisected = []
+    original = track_module._bisect
+    monkeypatch.setattr(
+        track_module, "_bisect", lambda a, b, c, s: bisected.append(s.size) or original(a, b, c, s)
+    )
+    got = track.copy().evaluate(frames)
+    assert bisected == []
+    np.testing.assert_allclose(got, track.values, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
