@@ -15,7 +15,7 @@ from core.bezier import Bezier
 from core.cubic import PiecewiseCubic
 from core.curve import FloatArray
 from core.scene_io import SplinePath, make_path
-from core.timing import PairTiming, PathMotion
+from core.timing import PairTiming, PathMotion, TrackTiming
 
 PROJECTIONS: dict[str, tuple[int, int]] = {"top": (0, 2), "front": (0, 1), "side": (2, 1)}
 """View name → (horizontal axis, vertical axis): top x/z, front x/y, side z/y."""
@@ -103,6 +103,39 @@ def motion_on_path(motion: PathMotion, path: Any) -> PathMotion:
         timing = PairTiming(path, timing.frames, timing.smooth, tolerance=tolerance)
         return PathMotion(path, timing, tolerance)
     return PathMotion(path, timing, motion.table.tolerance or 1e-9)
+
+
+def _array_key(array: Any) -> tuple[Any, ...] | None:
+    if array is None:
+        return None
+    values = np.asarray(array)
+    return (values.shape, values.dtype.str, values.tobytes())
+
+
+def path_key(path: Any) -> tuple[Any, ...]:
+    """A value equal for two paths that draw the same (kind, points, tangents, coefficients)."""
+    parts: list[Any] = [type(path).__name__]
+    if isinstance(path, SplinePath):
+        parts += [path.kind, path.alpha, _array_key(path.points), _array_key(path.tangents)]
+    if isinstance(path, PiecewiseCubic):
+        parts.append(_array_key(path.coefficients))
+    elif isinstance(path, Bezier):
+        parts.append(_array_key(path.control_points))
+    else:
+        parts.append(object())  # an unknown kind: equal to no other key
+    return tuple(parts)
+
+
+def timing_key(timing: Any) -> tuple[Any, ...]:
+    """A value equal for two timings that give the same s(frame) (pairs: on the same path)."""
+    try:
+        # A track's own columns: its to_dict converts every key again (~20× slower).
+        track = isinstance(timing, TrackTiming)
+        data = timing.track.to_columns() if track else timing.to_dict()
+    except (AttributeError, TypeError, ValueError):
+        return (object(),)
+    on = path_key(timing.path) if isinstance(timing, PairTiming) else None
+    return (type(timing).__name__, data, on)
 
 
 def sample_count(path: Any) -> int:

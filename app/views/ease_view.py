@@ -11,7 +11,9 @@ drag of a custom track's key (frame and value, kept between its neighbours and i
 top of each other (t1 = t2, or t2 pushed onto the stop) split by the drag's direction: left moves
 the first of them, right the last. So the lecture's problem (at rest at 22, fastest at 34, stopped
 at 67) is set by dragging rest to 22, stop to 67 and t1, t2 to 34. The view also shows the maximum
-speed and its frame(s), and the current frame as a line in both plots.
+speed and its frame(s), and the current frame as a line in both plots. A path edit keeps s(frame):
+only the speed is rescaled by the new length. The speed axis fits the peak; within a burst of
+changes (a drag) it holds while the curve fits, and fits again once the burst is over.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, Qt
+from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, Qt, QTimer
 from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QLayout, QVBoxLayout, QWidget
 
 from app import theme
@@ -38,6 +40,7 @@ from app.views._ease_model import (
     preset_of,
     with_handle,
 )
+from app.views._path_geometry import timing_key
 from app.views._plot_items import DragLine, DragPoints, cosmetic_pen, style_plot
 from core.timing import PathMotion, TrackTiming
 
@@ -53,6 +56,12 @@ _LINE_COLOURS = {
     "a": theme.CHANNEL_COLORS[0],
     "b": theme.CHANNEL_COLORS[1],
 }
+SETTLE_MS = 300
+"""Changes closer than this are one burst (a drag): the speed axis holds, then fits after it."""
+HOLD_FILL = 0.5
+"""Within a burst the speed axis holds while the peak fills at least this much of it."""
+HOLD_ROOM = 1.25
+"""Within a burst a speed axis that has to grow takes this much room more."""
 _LABEL_HEIGHTS = {"start": 0.9, "a": 0.9, "b": 0.6, "end": 0.1}
 """Where each line's label sits (0 bottom, 1 top of the distance plot): clear of the s-curve."""
 
@@ -67,6 +76,17 @@ class EaseView(QWidget):
         self._edit: LiveEdit | None = None
         self._drag_name: str | None = None
         self._lines: dict[str, tuple[DragLine, DragLine]] = {}
+        # What the curves show (timing key, frame span) and the path length the speed is for.
+        self._shown: tuple[Any, ...] | None = None
+        self._length: float | None = None
+        self._frames = np.zeros(0)
+        self._s = np.zeros(0)
+        self._unit_speed = np.zeros(0)
+        self._top = (0.0, 0.0, 0.0)
+        self._settle = QTimer(self)
+        self._settle.setSingleShot(True)
+        self._settle.setInterval(SETTLE_MS)
+        self._settle.timeout.connect(self._fit_speed)
 
         self.title_label = QLabel()
         self.preset_box = QComboBox()
@@ -98,8 +118,8 @@ class EaseView(QWidget):
         self.distance_plot.getAxis("bottom").setStyle(showValues=False)
         self.speed_plot.getAxis("left").enableAutoSIPrefix(False)
 
-        self.distance_curve = pg.PlotDataItem(pen=cosmetic_pen(theme.TEXT))
-        self.speed_curve = pg.PlotDataItem(pen=cosmetic_pen(theme.Y_COLOR))
+        self.distance_curve = pg.PlotCurveItem(pen=cosmetic_pen(theme.TEXT))
+        self.speed_curve = pg.PlotCurveItem(pen=cosmetic_pen(theme.Y_COLOR))
         self.distance_plot.addItem(self.distance_curve)
         self.speed_plot.addItem(self.speed_curve)
         self.keys_item = DragPoints(
@@ -230,33 +250,65 @@ class EaseView(QWidget):
         first, last = min(first, start), max(last, end)
         if not last > first:
             last = first + 1.0
-        frames = curve_samples(timing, first, last)
-        s = np.asarray(timing.evaluate(frames), dtype=np.float64)
-        speed = np.asarray(motion.speed(frames), dtype=np.float64)
-        self.distance_curve.setData(frames, s)
-        self.speed_curve.setData(frames, speed)
-        if isinstance(timing, TrackTiming):
-            keys = timing.track
-            self.keys_item.setData(np.asarray(keys.frames), np.asarray(keys.values))
-        else:
-            self.keys_item.setData([], [])
-
-        top, at, until = fastest(frames, speed)
-        self._peak.setData([at], [top])
+        shown = (timing_key(timing), first, last)
+        if shown != self._shown:  # a path edit keeps s(frame): only the speed's scale L changes
+            frames = curve_samples(timing, first, last)
+            s = np.asarray(timing.evaluate(frames), dtype=np.float64)
+            self._frames, self._s = frames, s
+            self._unit_speed = np.asarray(timing.evaluate(frames, 1), dtype=np.float64).reshape(
+                frames.shape
+            )
+            self.distance_curve.setData(frames, s)
+            if isinstance(timing, TrackTiming):
+                keys = timing.track
+                self.keys_item.setData(np.asarray(keys.frames), np.asarray(keys.values))
+            else:
+                self.keys_item.setData([], [])
+            self._shown = shown if self._draw_lines(timing) else None
+            self._length = None
+        frames = self._frames
+        if motion.length != self._length:
+            self._length = motion.length
+            speed = self._unit_speed * motion.length  # PathMotion.speed: L · ds/dframe
+            self.speed_curve.setData(frames, speed)
+            self._top = fastest(frames, speed)
+            self._peak.setData([self._top[1]], [self._top[0]])
+        top, at, until = self._top
         when = f"frame {at:.0f}" if until - at < 0.5 else f"frames {at:.0f}–{until:.0f}"
         self.speed_label.setText(f"max speed <b>{top:.3g}</b> /frame at <b>{when}</b>")
-        self._draw_lines(timing)
         self._update_current()
-        self.speed_plot.setYRange(-0.04 * top, max(top, 1e-9) * 1.08, padding=0.0)
+        self._fit_speed(hold=not fit)
         if fit:
             self._fit_frames(first, last)
+            s = self._s
             self.distance_plot.setYRange(min(0.0, float(s.min())), max(1.0, float(s.max())))
+
+    def _fit_speed(self, hold: bool = False) -> None:
+        """Fit the speed axis to the peak; with ``hold``, within a burst of changes (a drag) keep
+        it while the curve fits and fills over half of it, fitting once the burst is over."""
+        top = self._top[0]
+        low, high = -0.04 * top, max(top, 1e-9) * 1.08
+        shown_low, shown_high = self.speed_plot.getViewBox().viewRange()[1]
+        if hold and self._settle.isActive():
+            if shown_low <= low and HOLD_FILL * shown_high <= high <= shown_high:
+                self._settle.start()
+                return
+            low, high = HOLD_ROOM * low, HOLD_ROOM * high  # room to grow further without a jump
+        if (low, high) != (shown_low, shown_high):
+            self.speed_plot.setYRange(low, high, padding=0.0)
+        if hold:
+            self._settle.start()
+        else:
+            self._settle.stop()
 
     def _fit_frames(self, first: float, last: float) -> None:
         pad = 0.03 * (last - first)
         self.distance_plot.setXRange(first - pad, last + pad, padding=0.0)
 
     def _clear(self) -> None:
+        self._shown = None
+        self._length = None
+        self._settle.stop()
         for item in (self.distance_curve, self.speed_curve, self.keys_item, self._peak):
             item.setData([], [])
         self._draw_lines(None)
@@ -274,12 +326,13 @@ class EaseView(QWidget):
             )
         self._update_current()
 
-    def _draw_lines(self, timing: Any) -> None:
+    def _draw_lines(self, timing: Any) -> bool:
+        """Show the timing's parameter lines; False if kept as they were (a drag is on)."""
         wanted = [] if timing is None else handles(timing)
         names = [h.name for h in wanted]
         if names != list(self._lines):
             if self._edit is not None:
-                return  # never pull a line from under the pointer mid-drag (it comes back)
+                return False  # never pull a line from under the pointer mid-drag (it comes back)
             for pair in self._lines.values():
                 for plot, line in zip((self.distance_plot, self.speed_plot), pair, strict=True):
                     plot.removeItem(line)
@@ -303,6 +356,7 @@ class EaseView(QWidget):
             label.setFormat(handle.label)
             label.setPosition(_LABEL_HEIGHTS.get(handle.name, 0.9 - 0.12 * (rank % 2)))
         self._place_labels()
+        return True
 
     def _place_labels(self) -> None:
         """Labels right of their line, or left of it near the plot's right edge (never clipped)."""

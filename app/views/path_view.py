@@ -6,10 +6,12 @@ frame of the scene (their spacing is the speed) and, optionally, ticks at equal 
 comparison, the object's position at the current frame and the path's total length.
 
 Edits go through the Document: dragging a point or a handle is one live edit (one undo step,
-Esc cancels), Alt+click adds a point, Delete removes the selected one. Everything drawn is
-recomputed from core after each ``objectChanged`` of the shown object, so the ticks follow a
-drag of a point, a tangent or the ease live. The view keeps only its projection, the selected
-control point and the gesture in progress.
+Esc cancels), Alt+click adds a point, Delete removes the selected one. After each
+``objectChanged`` of the shown object the layers whose inputs changed are redrawn from core (the
+path and control points when the path did, the ticks when the path or the timing did), so the
+ticks follow a drag of a point, a tangent or the ease live. The view range stays put during a
+drag (Home frames the path). The view keeps only its projection, the selected control point and
+the gesture in progress.
 """
 
 from __future__ import annotations
@@ -42,10 +44,12 @@ from app.views._path_geometry import (
     insertion_index,
     nearest_sample,
     padded,
+    path_key,
     project,
     set_path_tangent,
     speed_along_path,
     tick_segments,
+    timing_key,
     unit_directions,
 )
 from app.views._plot_items import DragPoints, cosmetic_pen, style_plot
@@ -82,6 +86,18 @@ class PathView(QWidget):
         self._edit: LiveEdit | None = None
         self._drag_origin: Any = None
         self._message = ""
+        self._labelled: tuple[int, int] | None = None
+        # What each layer was last drawn from (None: draw it): redraw only what changed.
+        self._drawn: dict[str, Any] = dict.fromkeys(("shape", "controls", "curve", "ticks"))
+        self._current_at: np.ndarray | None = None
+        self._styles = (
+            pg.mkBrush(theme.TEXT),
+            pg.mkBrush(theme.PANEL_LIGHT),
+            pg.mkBrush(theme.SELECTION),
+            pg.mkPen(theme.BACKGROUND, width=1),
+            pg.mkPen(theme.TEXT, width=1),
+        )
+        self._fixed_brush = pg.mkBrush(theme.TEXT_DIM)
 
         self.title_label = QLabel()
         self.projection_box = QComboBox()
@@ -264,29 +280,44 @@ class PathView(QWidget):
 
     def _refresh(self, fit: bool = False) -> None:
         motion = self._motion()
-        horizontal, vertical = (AXIS_NAMES[a] for a in self._axes())
-        item = self.plot.getPlotItem()
-        item.setLabel("bottom", horizontal, color=theme.AXIS_COLORS[horizontal])
-        item.setLabel("left", vertical, color=theme.AXIS_COLORS[vertical])
-        self.view_box.invertY(self._projection == "top")
+        axes = self._axes()
+        if axes != self._labelled:  # a new label makes the axis lay its ticks out again
+            self._labelled = axes
+            horizontal, vertical = (AXIS_NAMES[a] for a in axes)
+            item = self.plot.getPlotItem()
+            item.setLabel("bottom", horizontal, color=theme.AXIS_COLORS[horizontal])
+            item.setLabel("left", vertical, color=theme.AXIS_COLORS[vertical])
+            self.view_box.invertY(self._projection == "top")
         if motion is None:
             self._clear()
             return
         self.title_label.setText(f"<b>{self._object}</b>")
-        axes = self._axes()
-        path = motion.path
-        u, samples = curve_samples(path)
-        xy = samples[:, list(axes)]
-        self._samples_u, self._samples_xy = u, xy
-        self._draw_curve(motion, u, xy)
-        geometry = control_geometry(path)
-        self._geometry = geometry
+        shape = (path_key(motion.path), axes)
+        if shape != self._drawn["shape"]:
+            u, samples = curve_samples(motion.path)
+            self._samples_u, self._samples_xy = u, samples[:, list(axes)]
+            self._geometry = control_geometry(motion.path)
+            self._drawn = dict.fromkeys(self._drawn)
+            self._drawn["shape"] = shape
+        geometry = self._geometry
+        assert geometry is not None
         if self._selected is not None and self._selected >= geometry.points.shape[0]:
             self._selected = None
-        self._draw_controls(geometry)
-        self._draw_ticks(motion, xy)
-        length = motion.length
-        text = f"Length <b>{length:.2f}</b>"
+        if (shape, self._selected) != self._drawn["controls"]:
+            self._draw_controls(geometry)
+        timing = (timing_key(motion.timing), motion.table.tolerance)
+        coloured = self.speed_colour_box.isChecked()
+        curve = (shape, coloured, timing if coloured else None)
+        if curve != self._drawn["curve"]:
+            self._draw_curve(motion, self._samples_u, self._samples_xy)
+            self._drawn["curve"] = curve
+        frames = self._document.scene.default_frames()
+        compare = self.equal_ticks_box.isChecked()
+        ticks = (shape, timing, compare, frames.tobytes())
+        if ticks != self._drawn["ticks"]:
+            self._draw_ticks(motion, self._samples_xy, frames)
+            self._drawn["ticks"] = ticks
+        text = f"Length <b>{motion.length:.2f}</b>"
         if self._message:
             text = f"<span style='color:{theme.X_COLOR}'>{self._message}</span> · " + text
         self.length_label.setText(text)
@@ -296,6 +327,8 @@ class PathView(QWidget):
 
     def _clear(self) -> None:
         self._geometry = None
+        self._drawn = dict.fromkeys(self._drawn)
+        self._current_at = None
         self._samples_u, self._samples_xy = np.zeros(0), np.zeros((0, 2))
         for curve in (self._curve, *self._speed_curves, self._polygon, self._handle_lines):
             curve.setData([], [])
@@ -347,6 +380,7 @@ class PathView(QWidget):
         self.legend_label.show()
 
     def _draw_controls(self, geometry: ControlGeometry) -> None:
+        self._drawn["controls"] = (self._drawn["shape"], self._selected)
         axes = self._axes()
         points = project(geometry.points, axes)
         count = points.shape[0]
@@ -354,15 +388,14 @@ class PathView(QWidget):
         selected = np.zeros(count, dtype=bool)
         if self._selected is not None:
             selected[self._selected] = True
-        point_brush = pg.mkBrush(theme.TEXT if geometry.editable else theme.TEXT_DIM)
-        handle_brush = pg.mkBrush(theme.PANEL_LIGHT)
-        selected_brush = pg.mkBrush(theme.SELECTION)
+        # The same pen and brush objects every time: pyqtgraph's symbol atlas keys on their ids.
+        point_brush, handle_brush, selected_brush, outline, handle_pen = self._styles
+        if not geometry.editable:
+            point_brush = self._fixed_brush
         brushes = [
             selected_brush if s else (handle_brush if h else point_brush)
             for s, h in zip(selected, handles, strict=True)
         ]
-        outline = pg.mkPen(theme.BACKGROUND, width=1)
-        handle_pen = pg.mkPen(theme.TEXT, width=1)
         self.points_item.setData(
             pos=points,
             symbol=["d" if h else "o" for h in handles],
@@ -387,10 +420,10 @@ class PathView(QWidget):
         else:
             self.handles_item.setData([], [])
             self._handle_lines.setData([], [])
+        self.handles_item.setVisible(geometry.tangents is not None)  # an empty scatter paints too
 
-    def _draw_ticks(self, motion: PathMotion, xy: np.ndarray) -> None:
+    def _draw_ticks(self, motion: PathMotion, xy: np.ndarray, frames: np.ndarray) -> None:
         axes = self._axes()
-        frames = self._document.scene.default_frames()
         u = np.asarray(motion.u_at(frames), dtype=np.float64)
         centres = project(motion.path.evaluate(u), axes)
         directions = unit_directions(project(motion.path.evaluate(u, 1), axes))
@@ -416,10 +449,13 @@ class PathView(QWidget):
     def _update_current(self, _frame: float | None = None) -> None:
         motion = self._motion()
         if motion is None:
+            self._current_at = None
             self._current.setData([], [])
             return
         here = project(motion.position(self._document.current_frame), self._axes())
-        self._current.setData(pos=here)
+        if self._current_at is None or not np.array_equal(here, self._current_at):
+            self._current_at = here
+            self._current.setData(pos=here)
 
     # -- gestures ------------------------------------------------------------------------------
 

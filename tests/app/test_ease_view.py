@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
 
-from app.document import Document
+from app.document import Document, set_path_point
+from app.views import ease_view as ease_module
 from app.views._ease_model import PRESETS, convert, handles, moved_key, with_handle
 from app.views.ease_view import EaseView
 from core.scene import Scene
@@ -345,3 +346,90 @@ def test_without_a_path_the_frame_axis_still_shows_the_scenes_range(qtbot):
     low, high = view.distance_plot.getViewBox().viewRange()[0]
     assert low < 500.0 < 600.0 < high
     assert high - low < 1.1 * 100.0
+
+
+def _count_samples(monkeypatch) -> list[int]:
+    """Count the ease view's timing samplings (curve_samples) from now on."""
+    calls = []
+    sample = ease_module.curve_samples
+
+    def counted(*args):
+        calls.append(1)
+        return sample(*args)
+
+    monkeypatch.setattr(ease_module, "curve_samples", counted)
+    return calls
+
+
+def _exact_speed_range(view: EaseView) -> list[float]:
+    top = float(np.max(view.speed_curve.getData()[1]))
+    return [-0.04 * top, 1.08 * top]
+
+
+def test_a_path_edit_rescales_the_speed_without_sampling_the_timing_again(qtbot, monkeypatch):
+    view = _view(qtbot, _puck_scene(), "puck")
+    document = view._document
+    distance = view.distance_curve.getData()[1]
+    samples = _count_samples(monkeypatch)
+    points = np.array(document.scene.objects["puck"].position.path.points)
+    last = len(points) - 1
+    document.apply_edit(
+        "Move path point", "puck", lambda obj: set_path_point(obj, last, 1.5 * points[last])
+    )
+    assert samples == []
+    assert view.distance_curve.getData()[1] is distance, "s(frame) is the same"
+    motion = document.scene.objects["puck"].position
+    x, y = view.speed_curve.getData()
+    np.testing.assert_allclose(y, motion.speed(x))
+    assert f"{motion.speed(34.0):.3g}" in view.speed_label.text()
+    document.set_timing("puck", EaseTiming("sine", 1.0, 90.0))
+    assert samples == [1], "a new timing is sampled"
+
+
+def test_an_edit_of_another_track_leaves_the_view_alone(qtbot, monkeypatch):
+    view = _view(qtbot, Scene.load(EXAMPLES / "showcase.json"), "glider")
+    document = view._document
+    speed = view.speed_curve.getData()[1]
+    samples = _count_samples(monkeypatch)
+    refreshes = []
+    monkeypatch.setattr(view, "_refresh", lambda *args, **kwargs: refreshes.append(1))
+    edit = document.begin_keys_edit("Move 1 key", [("glider", "bank")])  # trackChanged only
+    edit.apply(lambda tracks: tracks["glider", "bank"].move_keys([1], 0.0, 5.0))
+    edit.commit()
+    assert refreshes == []
+    monkeypatch.undo()
+    samples = _count_samples(monkeypatch)
+    document.apply_edit("Bank", "glider", lambda obj: obj.tracks["bank"].move_keys([0], 0.0, 9.0))
+    assert samples == []
+    assert view.speed_curve.getData()[1] is speed
+
+
+def test_the_speed_axis_holds_during_a_drag_and_fits_after_it(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    document = view._document
+    box = view.speed_plot.getViewBox()
+    assert box.viewRange()[1] == pytest.approx(_exact_speed_range(view))
+    points = np.array(document.scene.objects["puck"].position.path.points)
+    last = len(points) - 1
+    edit = document.begin_edit("Move path point", "puck")
+
+    def stretch(factor: float) -> None:
+        edit.apply(lambda obj: set_path_point(obj, last, factor * points[last]))
+
+    stretch(1.2)  # the first change after a pause fits at once
+    fitted = box.viewRange()[1]
+    assert fitted == pytest.approx(_exact_speed_range(view))
+    for factor in (1.1, 1.0, 0.9, 1.15):  # the peak still fills the axis: it holds
+        stretch(factor)
+        assert box.viewRange()[1] == fitted
+        top = float(np.max(view.speed_curve.getData()[1]))
+        assert f"{top:.3g}" in view.speed_label.text()
+    stretch(1.6)  # the curve would leave the axis: it grows, with room to spare
+    grown = box.viewRange()[1]
+    assert grown[1] > _exact_speed_range(view)[1]
+    stretch(1.7)
+    assert box.viewRange()[1] == grown
+    edit.commit()
+    qtbot.waitUntil(
+        lambda: box.viewRange()[1] == pytest.approx(_exact_speed_range(view)), timeout=3000
+    )

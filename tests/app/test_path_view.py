@@ -313,3 +313,67 @@ def test_alt_click_on_a_bezier_chain_adds_an_anchor_with_handles(qtbot):
     assert after.shape[0] == before.shape[0] + 3
     assert view.selected_point == 3
     np.testing.assert_allclose(after[3, [0, 2]], on_curve[[0, 2]], atol=0.3)
+
+
+def _count_calls(monkeypatch, view: PathView, names: tuple[str, ...]) -> dict[str, int]:
+    """Count the calls of the view's drawing methods from now on."""
+    calls = dict.fromkeys(names, 0)
+    for name in names:
+        method = getattr(view, name)
+
+        def counted(*args, _name=name, _method=method):
+            calls[_name] += 1
+            return _method(*args)
+
+        monkeypatch.setattr(view, name, counted)
+    return calls
+
+
+_LAYERS = ("_draw_controls", "_draw_curve", "_draw_ticks")
+
+
+def test_an_edit_that_changes_neither_path_nor_timing_redraws_nothing(qtbot, monkeypatch):
+    view = _view(qtbot, "glider", "top")
+    document = _document(view)
+    ticks = view.ticks_item.getData()[0]
+    calls = _count_calls(monkeypatch, view, _LAYERS)
+    edit = document.begin_keys_edit("Move 1 key", [("glider", "bank")])  # trackChanged only
+    for step in range(1, 4):
+        edit.apply(lambda tracks, s=step: tracks["glider", "bank"].move_keys([1], 0.0, 5.0 * s))
+    edit.commit()
+    # objectChanged of the shown object, with its path and timing as they were
+    document.apply_edit("Bank", "glider", lambda obj: obj.tracks["bank"].move_keys([0], 0.0, 9.0))
+    assert calls == dict.fromkeys(_LAYERS, 0)
+    assert view.ticks_item.getData()[0] is ticks
+
+
+def test_an_ease_change_redraws_the_ticks_but_not_the_path(qtbot, monkeypatch):
+    view = _view(qtbot, "glider", "top")
+    curve = view._curve.getData()[0]
+    calls = _count_calls(monkeypatch, view, _LAYERS)
+    _document(view).set_timing("glider", EaseTiming("linear", 1.0, 240.0))
+    assert calls == {"_draw_controls": 0, "_draw_curve": 0, "_draw_ticks": 1}
+    assert view._curve.getData()[0] is curve
+
+
+def test_the_view_range_and_axes_stay_put_during_a_drag(qtbot, monkeypatch):
+    view = _view(qtbot, "glider", "top")
+    item = view.plot.getPlotItem()
+    labels = []
+    monkeypatch.setattr(item, "setLabel", lambda *args, **kwargs: labels.append(args))
+    shown = view.view_box.viewRange()
+    points = _points(view, "glider")
+    widget = view.plot.viewport()
+    start = view.pixel_of(points[3])
+    qtbot.mousePress(widget, Qt.MouseButton.LeftButton, pos=start)
+    for step in range(1, 6):
+        qtbot.wait(15)
+        qtbot.mouseMove(widget, start + QPoint(25 * step, 15 * step))  # towards the edge
+        assert view.view_box.viewRange() == shown
+    qtbot.wait(15)
+    qtbot.mouseRelease(widget, Qt.MouseButton.LeftButton, pos=start + QPoint(125, 75))
+    assert not np.array_equal(_points(view, "glider"), points), "the drag moved the point"
+    assert view.view_box.viewRange() == shown
+    assert labels == [], "the axes keep their labels (a new one lays the axis out again)"
+    view.set_projection("front")
+    assert [args[:2] for args in labels] == [("bottom", "x"), ("left", "y")]
