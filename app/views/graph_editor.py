@@ -30,6 +30,7 @@ import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QObject, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QAction, QBrush, QColor, QCursor, QIcon, QKeySequence, QPixmap
 from PySide6.QtWidgets import (
+    QGraphicsItem,
     QGraphicsRectItem,
     QHBoxLayout,
     QHeaderView,
@@ -183,6 +184,8 @@ class GraphEditor(QWidget):
             axis = self.plot_item.getAxis(name)
             axis.setPen(pg.mkPen(GRID))
             axis.setTextPen(pg.mkPen(TEXT_DIM))
+            # The axis and its grid lines, kept as a picture until the range changes.
+            axis.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         self.plot_item.setLabel("bottom", "frame", color=TEXT_DIM)
         self.view_box.disableAutoRange()
         self.view_box.sigResized.connect(self._view_resized)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, Qt
 from PySide6.QtGui import QColor, QMouseEvent
 from PySide6.QtWidgets import QApplication, QStyle, QStyleOptionViewItem
 
@@ -13,10 +13,12 @@ from app.views.graph_editor import GraphEditor
 from app.views.graph_items import key_continuity
 from core.scene import Scene, SceneObject
 from core.scene_io import scene_to_dict
+from core.timing import EaseTiming
 from core.track import Track
 
 NO_MOD = Qt.KeyboardModifier.NoModifier
 LEFT = Qt.MouseButton.LeftButton
+NO_BUTTON = Qt.MouseButton.NoButton
 
 
 def _scene() -> Scene:
@@ -665,3 +667,164 @@ def test_the_channel_list_widens_for_object_labels_but_keeps_a_width_the_user_dr
     two.resize(950, 480)
     QApplication.processEvents()
     assert two.splitter.sizes()[0] == width
+
+
+# --- redrawing only what changed -----------------------------------------------------------------
+
+
+class _Paints(QObject):
+    """Counts a widget's Paint events and keeps their rectangles."""
+
+    def __init__(self, widget) -> None:
+        super().__init__()
+        self.rects: list = []
+        widget.installEventFilter(self)
+
+    def eventFilter(self, watched, event) -> bool:
+        if event.type() == QEvent.Type.Paint:
+            self.rects.append(event.rect())
+        return False
+
+
+def _glider(qtbot) -> GraphEditor:
+    """The editor on the showcase glider: a path, a timing and two tracks (bank, wing_flap)."""
+    document = Document(Scene.load("resources/examples/showcase.json"))
+    document.set_selected_object("glider")
+    widget = GraphEditor(document)
+    qtbot.addWidget(widget)
+    widget.resize(900, 480)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.frame_all()
+    _settle(widget)
+    return widget
+
+
+def _settle(widget) -> None:
+    """Paint once and let the layout follow (the axes size themselves to their labels)."""
+    for _ in range(2):
+        widget.grab()
+        QApplication.processEvents()
+
+
+def test_a_path_or_timing_edit_neither_resamples_nor_repaints_the_curves(qtbot):
+    editor = _glider(qtbot)
+    document = editor.document
+    items = {key: editor.track_item(key[1]) for key in editor.visible_tracks()}
+    samples = {key: item.samples for key, item in items.items()}
+    paints = _Paints(editor.plot.viewport())
+    point = np.array(document.scene.objects["glider"].position.path.points[2])
+    document.move_path_point("glider", 2, point + np.array([0.0, 1.5, 0.0]))
+    timing = document.scene.objects["glider"].position.timing
+    document.set_timing("glider", EaseTiming("sine", timing.start, timing.end))
+    QApplication.processEvents()
+    assert document.undo_stack.count() == 2
+    assert paints.rects == []
+    for key, item in items.items():
+        assert editor.track_item(key[1]) is item
+        assert item.samples[0] is samples[key][0] and item.samples[1] is samples[key][1]
+        assert item.track is document.track(*key)  # the live track (the edit replaced it)
+    document.undo()
+    QApplication.processEvents()
+    assert paints.rects == []
+
+
+def test_a_key_edit_resamples_and_repaints_only_the_frames_around_the_key(qtbot):
+    frames = np.arange(1.0, 201.0)
+    ball = SceneObject("ball", tracks={"x": Track.from_keys(frames, np.sin(frames / 9.0))})
+    document = Document(Scene(frame_range=(1.0, 200.0), objects=[ball]))
+    document.set_selected_object("ball")
+    document.set_selected_keys({("ball", "x"): {99}})
+    editor = GraphEditor(document)
+    qtbot.addWidget(editor)
+    editor.resize(900, 480)
+    editor.show()
+    qtbot.waitExposed(editor)
+    editor.frame_all()
+    _settle(editor)
+    item = editor.track_item("x")
+    before_frames, before_values = (a.copy() for a in item.samples)
+    paints = _Paints(editor.plot.viewport())
+    start = _pixel(editor, 100.0, float(np.sin(100.0 / 9.0)))
+    _drag(qtbot, editor, start, start + QPoint(0, -30))
+    live = document.track("ball", "x")
+    assert live.values[99] > np.sin(100.0 / 9.0) + 0.1
+    frames_now, values_now = item.samples
+    np.testing.assert_array_equal(frames_now, before_frames)
+    np.testing.assert_allclose(values_now, live.evaluate(frames_now), atol=1e-12)
+    changed = frames_now[values_now != before_values]
+    assert changed.min() >= 97.0 and changed.max() <= 103.0  # auto handles reach one key further
+    assert item.labels == key_continuity(live)
+    assert len(paints.rects) >= 6
+    assert max(rect.width() for rect in paints.rects) < editor.plot.viewport().width() / 4
+
+
+def test_a_partial_repaint_draws_what_a_full_repaint_draws(qtbot, editor):
+    editor.document.set_selected_keys({("ball", "x"): {1}})
+    QApplication.processEvents()
+    for offset in (QPoint(0, -40), QPoint(35, 20)):
+        track = editor.track_item("x").track
+        start = _pixel(editor, float(track.frames[1]), float(track.values[1]))
+        _drag(qtbot, editor, start, start + offset, release=False)
+        QApplication.processEvents()
+        partial = editor.plot.viewport().grab().toImage()
+        for item in editor._items.values():
+            item.update()
+        QApplication.processEvents()
+        full = editor.plot.viewport().grab().toImage()
+        _send(
+            editor, QEvent.Type.MouseButtonRelease, start + offset, buttons=Qt.MouseButton.NoButton
+        )
+        a = np.array(partial.constBits(), dtype=np.int16)
+        b = np.array(full.constBits(), dtype=np.int16)
+        assert np.abs(a - b).max() <= 4  # the edge column of a repaint may blend a shade apart
+
+
+def test_an_edit_that_adds_or_removes_a_channel_rebuilds_the_list(editor):
+    document = editor.document
+    document.insert_key("ball", "z", 5.0)
+    assert editor.visible_channels() == ["x", "y", "z"]
+    document.undo()
+    assert editor.visible_channels() == ["x", "y"]
+
+
+def test_the_curves_and_grid_are_redrawn_after_the_view_moves(qtbot, editor):
+    editor.view_box.setRange(xRange=(5.0, 30.0), yRange=(-3.0, 8.0), padding=0)
+    QApplication.processEvents()
+    image = editor.plot.viewport().grab().toImage()
+    key = image.pixelColor(_pixel(editor, 11.0, 5.0))
+    assert key.red() > 170 and abs(key.red() - key.blue()) < 30  # the key where it now is
+    frames, _ = editor.track_item("x").samples
+    assert frames[0] == pytest.approx(5.0) and frames[-1] == pytest.approx(30.0)
+    axis = editor.plot_item.getAxis("bottom")
+    assert min(value for _, values in axis.tickValues(5.0, 30.0, 600) for value in values) >= 5.0
+
+
+# --- extrapolation -------------------------------------------------------------------------------
+
+
+def _strength(image, pixel: QPoint) -> int:
+    """How red the pixels at and just above/below a point are: red minus blue, at most."""
+    colours = [image.pixelColor(pixel.x(), pixel.y() + dy) for dy in (-2, -1, 0, 1, 2)]
+    return max(c.red() - c.blue() for c in colours)
+
+
+def test_extrapolated_parts_of_a_curve_are_drawn_dimmed(editor):
+    editor.view_box.setRange(xRange=(-15.0, 35.0), yRange=(-2.0, 6.0), padding=0)
+    QApplication.processEvents()
+    item = editor.track_item("x")
+    parts = {part: (frames, pen) for part, frames, _, pen in item.curve_parts()}
+    assert list(parts) == ["before", "keyed", "after"]
+    assert parts["before"][0][-1] == parts["keyed"][0][0] == 1.0
+    assert parts["keyed"][0][-1] == parts["after"][0][0] == 21.0
+    keyed = parts["keyed"][1]
+    for side in ("before", "after"):
+        pen = parts[side][1]
+        assert pen.isCosmetic() and pen.widthF() <= 1.0
+        assert pen.color().alpha() < 0.5 * keyed.color().alpha()
+        assert pen.color().rgb() == keyed.color().rgb()  # the track's colour, dimmed
+    image = editor.plot.viewport().grab().toImage()
+    before = _strength(image, _pixel(editor, -8.0, 0.0))  # constant extrapolation at 0
+    after = _strength(image, _pixel(editor, 28.0, 2.0))  # and at the last key's 2
+    inside = _strength(image, _pixel(editor, 16.0, float(_track(editor).evaluate(16.0))))
+    assert 20 < before < 0.6 * inside and 20 < after < 0.6 * inside
