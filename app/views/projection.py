@@ -131,24 +131,21 @@ class View:
         """``clip_segments`` plus the boolean mask (N,) of the segments that were kept."""
         ca = self.to_camera(np.asarray(a, dtype=np.float64).reshape(-1, 3))
         cb = self.to_camera(np.asarray(b, dtype=np.float64).reshape(-1, 3))
-        t0 = np.zeros(ca.shape[0])
-        t1 = np.ones(ca.shape[0])
-        keep = np.ones(ca.shape[0], dtype=bool)
-        for plane in self._planes():  # Liang-Barsky, one pass per plane
-            da = ca @ plane[:3] + plane[3]
-            db = cb @ plane[:3] + plane[3]
-            keep &= (da >= 0.0) | (db >= 0.0)
-            denom = da - db
-            with np.errstate(divide="ignore", invalid="ignore"):
-                t = np.where(denom != 0.0, da / denom, 0.0)
-            entering = (da < 0.0) & (db >= 0.0)
-            leaving = (da >= 0.0) & (db < 0.0)
-            t0 = np.where(entering, np.maximum(t0, t), t0)
-            t1 = np.where(leaving, np.minimum(t1, t), t1)
+        # Liang-Barsky against every plane at once: (5, N) signed distances of both ends.
+        planes = self._planes()
+        da = planes[:, :3] @ ca.T + planes[:, 3:]
+        db = planes[:, :3] @ cb.T + planes[:, 3:]
+        inside_a, inside_b = da >= 0.0, db >= 0.0
+        keep = np.all(inside_a | inside_b, axis=0)
+        denom = da - db
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(denom != 0.0, da / denom, 0.0)
+        t0 = np.where(~inside_a & inside_b, t, 0.0).max(axis=0, initial=0.0)
+        t1 = np.where(inside_a & ~inside_b, t, 1.0).min(axis=0, initial=1.0)
         keep &= t0 <= t1
-        d = cb - ca
-        pa = ca[keep] + t0[keep, None] * d[keep]
-        pb = ca[keep] + t1[keep, None] * d[keep]
+        c0, d = ca[keep], cb[keep] - ca[keep]
+        pa = c0 + t0[keep, None] * d
+        pb = c0 + t1[keep, None] * d
         return self._pixels(pa), self._pixels(pb), keep
 
     def clip_polyline(self, points: ArrayLike) -> tuple[FloatArray, FloatArray]:

@@ -9,27 +9,34 @@ Mouse: left drag orbits, middle drag (or Shift + left drag) pans, the wheel zoom
 object selects it. ``C`` (or the Camera button) looks through the scene camera; orbiting, panning
 or zooming from there leaves the camera view where the camera stands. Home frames the scene.
 QOpenGLWidget cannot render offscreen, hence QPainter (design.md §6); every pen is 1-px cosmetic.
+The background, ground grid and root paths are drawn into a cached pixmap that is redrawn only
+when they change (view, size, bounds, selection, a path); a path that just changed, and every
+child's path (carried by its moving parent), is drawn over it at each paint, with the models.
 """
 
 from __future__ import annotations
 
 import math
+from functools import cache
 from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QPointF, QRectF, QSize, Qt, Signal
 from PySide6.QtGui import (
     QAction,
+    QBrush,
     QColor,
     QFont,
+    QFontMetrics,
     QKeySequence,
     QMouseEvent,
     QPainter,
     QPaintEvent,
     QPen,
-    QPolygonF,
+    QPixmap,
     QResizeEvent,
+    QStaticText,
     QWheelEvent,
 )
 from PySide6.QtWidgets import QToolButton, QWidget
@@ -39,7 +46,7 @@ from app.views.projection import OrbitCamera, View, nice_step
 from core.curve import FloatArray
 from core.orientation import LOCAL_RIGHT, LOCAL_UP, world_axes
 from core.quaternion import Quaternion, rotate_vectors
-from core.scene import POSITION_CHANNELS
+from core.scene import POSITION_CHANNELS, SCALE_CHANNEL
 
 __all__ = ["MODEL_TRIANGLES", "Viewport"]
 
@@ -73,7 +80,7 @@ _CAMERA_COLOR = "#b8bcc6"
 _PATH_COLOR = "#5d6270"
 
 
-def _pen(color: str | QColor, alpha: float = 1.0) -> QPen:
+def _make_pen(color: str | QColor, alpha: float = 1.0) -> QPen:
     c = QColor(color)
     c.setAlphaF(alpha)
     pen = QPen(c, 1.0)
@@ -81,9 +88,38 @@ def _pen(color: str | QColor, alpha: float = 1.0) -> QPen:
     return pen
 
 
+@cache
+def _pen(color: str, alpha: float = 1.0) -> QPen:
+    return _make_pen(color, alpha)
+
+
 def _shaded(color: str, factor: float) -> QColor:
     c = QColor(color)
     return QColor.fromRgbF(c.redF() * factor, c.greenF() * factor, c.blueF() * factor)
+
+
+@cache
+def _model_brush(color: str, light: float) -> QBrush:
+    return QBrush(_shaded(color, light))
+
+
+@cache
+def _model_outline(color: str) -> QPen:
+    return _make_pen(_shaded(color, 0.45))
+
+
+_LABEL_SHADOW = QColor(theme.BACKGROUND)
+_LABEL_COLOR = QColor(theme.TEXT_DIM)
+_LABEL_SELECTED = QColor(theme.SELECTION)
+_AXES_LOCAL = np.array([LOCAL_RIGHT, LOCAL_UP, (0.0, 0.0, 1.0)], dtype=np.float64)
+"""The drawn local axes: +x red, +y green, +z (the back, since forward is −z) blue."""
+_AXES_COLORS = (theme.X_COLOR, theme.Y_COLOR, theme.Z_COLOR)
+
+
+def _view_key(view: View) -> tuple:
+    """Everything that fixes a view's projection, comparable with ==."""
+    axes = np.concatenate([view.eye, view.right, view.up, view.forward]).tobytes()
+    return (axes, view.fov, view.width, view.height, view.near)
 
 
 def _padded3(points: Any) -> FloatArray:
@@ -117,12 +153,31 @@ class Viewport(QWidget):
         """Object name → (world position, orientation) as drawn by the last paint."""
         self.drawn_frame: float | None = None
         """The frame the last paint showed."""
+        self.layer_renders = 0
+        """How many times the cached layer (background, ground grid, still root paths) was drawn."""
+        self.layer_paths: tuple[str, ...] = ()
+        """The paths in the cached layer; every other path is drawn on top of it at each paint."""
         self._through_camera = False
         self._local_paths: dict[str, FloatArray | None] = {}
+        self._path_serials: dict[str, int] = {}
+        self._serial = 0
+        self._live_paths: set[str] = set()
+        self._layer: QPixmap | None = None
+        self._layer_key: tuple | None = None
+        self._layer_contents: tuple = ()
+        self._scales_key: tuple | None = None
+        self._scales: dict[str, float] | None = None
+        self._local_scales: dict[str, float] = {}
+        self._text_widths: dict[tuple[str, str], int] = {}
+        self._label_style: tuple[str, QFontMetrics] = ("", QFontMetrics(self.font()))
+        self._box: tuple[FloatArray, FloatArray] | None = None
+        self._pose_points: FloatArray | None = None
+        self._path_boxes: dict[str, tuple[int, FloatArray, FloatArray]] = {}
+        self._orbit_view: tuple[tuple, View] | None = None
+        self._static_texts: dict[str, QStaticText] = {}
         self._screen_origins: dict[str, tuple[float, float]] = {}
         self._last_view: View | None = None
         self._label_rects: list[QRectF] = []
-        self._bounds_cache: FloatArray | None = None
         self._view_touched = False
         self._press: QPointF | None = None
         self._last_pos = QPointF()
@@ -186,7 +241,11 @@ class Viewport(QWidget):
             position, q = self._poses()[camera.name]
             right, up, forward = world_axes(q)
             return View(position, right, up, forward, camera.fov, w, h)
-        return self.orbit.view(w, h)
+        orbit = self.orbit
+        key = (orbit.target.tobytes(), orbit.yaw, orbit.pitch, orbit.distance, orbit.fov, w, h)
+        if self._orbit_view is None or self._orbit_view[0] != key:
+            self._orbit_view = (key, orbit.view(w, h))
+        return self._orbit_view[1]
 
     def project(self, points: Any) -> FloatArray:
         """Widget pixel coordinates (N, 2) of world points through ``current_view`` (NaN behind)."""
@@ -208,8 +267,14 @@ class Viewport(QWidget):
     def _frame_changed(self, _frame: float) -> None:
         self.update()
 
-    def _track_changed(self, name: str, _channel: str) -> None:
-        self._invalidate(name)
+    def _track_changed(self, name: str, channel: str) -> None:
+        if channel in POSITION_CHANNELS:
+            self._invalidate(name)
+        else:  # the path stays; a scale or a parent's rotation may move the bounds
+            self._pose_points = self._box = None
+            if channel == SCALE_CHANNEL:
+                self._forget_scale(name)
+            self.update()
 
     def _object_changed(self, name: str) -> None:
         self._invalidate(name)
@@ -226,13 +291,25 @@ class Viewport(QWidget):
         self._frame_bounds()
 
     def _invalidate(self, name: str | None) -> None:
-        """Forget cached geometry: one object's path (name) or everything (None)."""
+        """Forget cached geometry: one object's path (name) or everything (None). A path that
+        changed is drawn over the cached layer (not into it) until the layer is next redrawn."""
         if name is None:
             self._local_paths.clear()
+            self._live_paths.clear()
         else:
             self._local_paths.pop(name, None)
-        self._bounds_cache = None
+            self._live_paths.add(name)
+        self._forget_scale(name)
+        self._pose_points = self._box = None
         self.update()
+
+    def _forget_scale(self, name: str | None) -> None:
+        """Evaluate the object's local scale (None: every one's) again; world scales follow."""
+        if name is None:
+            self._local_scales.clear()
+        else:
+            self._local_scales.pop(name, None)
+        self._scales = None
 
     # -- scene data -------------------------------------------------------------------------
 
@@ -267,28 +344,49 @@ class Viewport(QWidget):
             if np.ptp(points, axis=0).max() == 0.0:
                 points = None  # a still object has no path to draw
         self._local_paths[obj.name] = points
+        self._serial += 1
+        self._path_serials[obj.name] = self._serial
         return points
 
     def _world_scales(self, frame: float, nodes: dict[str, Any]) -> dict[str, float]:
-        scales: dict[str, float] = {}
+        """Every object's world scale at ``frame``; each local scale is kept until the frame
+        changes or the object does (evaluating a "scale" track is the costly part)."""
+        key = (frame, id(self._document.scene))
+        if key != self._scales_key:
+            self._local_scales.clear()
+            self._scales_key, self._scales = key, None
+        if self._scales is not None:
+            return self._scales
+        local, scales = self._local_scales, {}
 
         def scale_of(name: str) -> float:
             if name not in scales:
                 obj = nodes[name]
-                own = float(obj.local_scale(frame))
+                own = local.get(name)
+                if own is None:  # without a "scale" track it is the constant (core.scene)
+                    tracked = SCALE_CHANNEL in obj.tracks
+                    own = local[name] = float(obj.local_scale(frame)) if tracked else obj.scale
                 scales[name] = own if obj.parent is None else own * scale_of(obj.parent)
             return scales[name]
 
         for name in nodes:
             scale_of(name)
+        self._scales = scales
         return scales
 
-    def _world_paths(
-        self, poses: dict[str, tuple[FloatArray, Quaternion]], scales: dict[str, float]
+    def _moving_paths(
+        self,
+        nodes: dict[str, Any],
+        poses: dict[str, tuple[FloatArray, Quaternion]],
+        scales: dict[str, float],
+        cached: frozenset[str],
     ) -> dict[str, FloatArray]:
-        """Each object's path in world space; a child's is carried by its parent's current pose."""
+        """World paths not in the cached layer: a child's is carried by its parent's current pose,
+        a root path that just changed is its own."""
         out: dict[str, FloatArray] = {}
-        for name, obj in self._nodes().items():
+        for name, obj in nodes.items():
+            if name in cached:
+                continue
             local = self._local_path(obj)
             if local is None:
                 continue
@@ -299,46 +397,68 @@ class Viewport(QWidget):
                 out[name] = p + rotate_vectors(q.as_array(), scales[obj.parent] * local)
         return out
 
+    def _pose_extent(self) -> FloatArray:
+        """The origin and the space around every object's current position (M, 3); kept until
+        the scene changes (so the grid stays put during playback)."""
+        if self._pose_points is None:
+            poses = self._poses()
+            scales = self._world_scales(float(self._document.current_frame), self._nodes())
+            positions = np.array([p for p, _ in poses.values()]).reshape(-1, 1, 3)
+            sizes = np.array([scales[name] for name in poses]).reshape(-1, 1, 1)
+            box = np.concatenate([np.eye(3), -np.eye(3)]) * AXIS_LENGTH  # room for models
+            around = (positions + sizes * box).reshape(-1, 3)
+            self._pose_points = np.concatenate([np.zeros((1, 3)), around])
+        return self._pose_points
+
+    def _root_paths(self) -> dict[str, FloatArray]:
+        """The samples of every root object's path (its parent's space is the world)."""
+        out: dict[str, FloatArray] = {}
+        for name, obj in self._nodes().items():
+            if obj.parent is None and (local := self._local_path(obj)) is not None:
+                out[name] = local
+        return out
+
     def _extent_points(self) -> FloatArray:
-        """The origin, every root path's samples and the space around every object's current
-        position (M, 3); kept until the scene changes (so the grid stays put during playback)."""
-        if self._bounds_cache is not None:
-            return self._bounds_cache
-        chunks = [np.zeros((1, 3))]
-        poses = self._poses()
-        scales = self._world_scales(float(self._document.current_frame), self._nodes())
-        box = np.concatenate([np.eye(3), -np.eye(3)]) * AXIS_LENGTH
-        chunks += [p + scales[name] * box for name, (p, _) in poses.items()]  # room for models
-        for obj in self._nodes().values():
-            local = self._local_path(obj)
-            if local is not None and obj.parent is None:
-                chunks.append(local)
-        self._bounds_cache = np.concatenate(chunks)
-        return self._bounds_cache
+        """``_pose_extent`` and every root path's samples (M, 3): what framing must show."""
+        return np.concatenate([self._pose_extent(), *self._root_paths().values()])
 
     def _bounds(self) -> tuple[FloatArray, FloatArray]:
-        """The box around ``_extent_points``."""
-        points = self._extent_points()
-        return points.min(axis=0), points.max(axis=0)
+        """The box around ``_extent_points`` (each path's own box is kept with its samples)."""
+        if self._box is None:
+            points = self._pose_extent()
+            lows, highs = [points.min(axis=0)], [points.max(axis=0)]
+            for name, local in self._root_paths().items():
+                serial = self._path_serials[name]
+                cached = self._path_boxes.get(name)
+                if cached is None or cached[0] != serial:
+                    cached = self._path_boxes[name] = (serial, local.min(axis=0), local.max(axis=0))
+                lows.append(cached[1])
+                highs.append(cached[2])
+            self._box = (np.min(lows, axis=0), np.max(highs, axis=0))
+        return self._box
 
     # -- painting ---------------------------------------------------------------------------
 
     def paintEvent(self, event: QPaintEvent) -> None:
+        scene = self._document.scene
+        frame = float(self._document.current_frame)
+        poses = self._poses()
+        nodes = self._nodes()
+        scales = self._world_scales(frame, nodes)
+        view = self.current_view()
+        layer = self._layer_for(view, nodes)
         painter = QPainter(self)
         try:
-            painter.fillRect(self.rect(), QColor(theme.BACKGROUND))
+            painter.drawPixmap(0, 0, layer)
             painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-            scene = self._document.scene
-            frame = float(self._document.current_frame)
-            poses = self._poses()
-            nodes = self._nodes()
-            scales = self._world_scales(frame, nodes)
-            view = self.current_view()
             self._last_view = view
             self._screen_origins = {}
             self._label_rects = []
-            self._draw_grid(painter, view)
-            self._draw_paths(painter, view, self._world_paths(poses, scales))
+            cached = frozenset(self.layer_paths)
+            self._draw_paths(painter, view, self._moving_paths(nodes, poses, scales, cached))
+            painter.setFont(self._small_font())
+            metrics = painter.fontMetrics()
+            self._label_style = (painter.font().key(), metrics)
             camera = scene.camera
             if camera is not None and not self._through_camera:
                 self._draw_camera(painter, view, *poses[camera.name], scales[camera.name], camera)
@@ -349,6 +469,46 @@ class Viewport(QWidget):
             self.drawn_frame = frame
         finally:
             painter.end()
+
+    def _layer_for(self, view: View, nodes: dict[str, Any]) -> QPixmap:
+        """The background, ground grid and still root paths as seen through ``view``, redrawn
+        only when the view, the size, the bounds, the selection or one of those paths changed."""
+        low, high = self._bounds()
+        dpr = self.devicePixelRatioF()
+        key = (_view_key(view), dpr, low.tobytes(), high.tobytes(), self._document.selected_object)
+        if key != self._layer_key:
+            self._live_paths.clear()  # redrawn anyway: every root path goes into the layer
+        paths: dict[str, FloatArray] = {}
+        for name, obj in nodes.items():
+            if obj.parent is None and name not in self._live_paths:
+                points = self._local_path(obj)
+                if points is not None:
+                    paths[name] = points
+        contents = tuple((name, self._path_serials[name]) for name in paths)
+        layer = self._layer
+        if layer is None or key != self._layer_key or contents != self._layer_contents:
+            layer = self._render_layer(view, dpr, paths)
+            self._layer_key, self._layer_contents = key, contents
+        return layer
+
+    def _render_layer(self, view: View, dpr: float, paths: dict[str, FloatArray]) -> QPixmap:
+        size = QSize(math.ceil(view.width * dpr), math.ceil(view.height * dpr))
+        layer = self._layer
+        if layer is None or layer.size() != size or layer.devicePixelRatio() != dpr:
+            layer = QPixmap(size)
+            layer.setDevicePixelRatio(dpr)
+            self._layer = layer
+        layer.fill(QColor(theme.BACKGROUND))
+        painter = QPainter(layer)
+        try:
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            self._draw_grid(painter, view)
+            self._draw_paths(painter, view, paths)
+        finally:
+            painter.end()
+        self.layer_renders += 1
+        self.layer_paths = tuple(paths)
+        return layer
 
     def _grid_segments(self) -> tuple[FloatArray, FloatArray, FloatArray, float]:
         """World segments (a, b) of the ground grid, their kind (0 minor, 1 major, 2 the z axis,
@@ -442,16 +602,23 @@ class Viewport(QWidget):
         painter.setPen(_pen(theme.SELECTION if selected else _CAMERA_COLOR, 0.9))
         if pa.shape[0]:
             painter.drawPath(_segments_path(pa, pb))
-        self._label(painter, view, camera.name, position, selected)
+        ((x, y),) = view.project(np.asarray(position)[None])[0].tolist()
+        self._label(painter, camera.name, x, y, selected)
 
     def _boost(self, view: View, position: FloatArray, size: float) -> float:
         """How much to enlarge a mark of world size ``size`` at ``position`` so that it spans at
         least MIN_MODEL_PIXELS (1 when it is already that big: then it is drawn true to scale)."""
-        depth = float(view.to_camera(position[None])[0, 2])
-        if depth < view.near or size <= 0.0:
-            return 1.0
-        pixels = view.focal * size / depth
-        return max(1.0, MIN_MODEL_PIXELS / pixels)
+        point = np.asarray(position, dtype=np.float64).reshape(1, 3)
+        return float(self._boosts(view, point, np.array([size]))[0])
+
+    @staticmethod
+    def _boosts(view: View, positions: FloatArray, sizes: FloatArray) -> FloatArray:
+        """``_boost`` of marks at positions (N, 3) of world sizes (N,)."""
+        depth = view.to_camera(positions)[:, 2]
+        near = (depth >= view.near) & (sizes > 0.0)
+        pixels = view.focal * sizes / np.where(near, depth, 1.0)
+        with np.errstate(divide="ignore"):
+            return np.where(near, np.maximum(1.0, MIN_MODEL_PIXELS / pixels), 1.0)
 
     def _draw_models(
         self,
@@ -460,88 +627,103 @@ class Viewport(QWidget):
         poses: dict[str, tuple[FloatArray, Quaternion]],
         scales: dict[str, float],
     ) -> None:
-        selected = self._document.selected_object
-        triangles: list[tuple[float, QPolygonF, QColor, QColor]] = []
-        sizes: dict[str, float] = {}
-        for name, (position, q) in poses.items():
-            qa = q.as_array()
-            size = scales[name] * self._boost(view, position, MODEL_LENGTH * scales[name])
-            sizes[name] = size
-            world = position + rotate_vectors(qa, size * MODEL_TRIANGLES.reshape(-1, 3))
-            world = world.reshape(-1, 3, 3)
-            xy, depth = view.project(world.reshape(-1, 3))
-            xy = xy.reshape(-1, 3, 2)
-            depth = depth.reshape(-1, 3)
-            base = theme.SELECTION if name == selected else _MODEL_FILL
-            up = rotate_vectors(qa, LOCAL_UP)
-            for i in range(world.shape[0]):
-                if np.any(depth[i] < view.near):
-                    continue
-                if i < 2:  # wings: the top (local up) side is lighter than the underside
-                    light = 1.0 if float(np.dot(up, view.eye - world[i, 0])) > 0.0 else 0.55
-                else:
-                    light = 0.8
-                poly = QPolygonF([QPointF(float(x), float(y)) for x, y in xy[i]])
-                triangles.append(
-                    (float(depth[i].mean()), poly, _shaded(base, light), _shaded(base, 0.45))
-                )
-        triangles.sort(key=lambda item: -item[0])
-        for _, poly, fill, outline in triangles:
-            painter.setBrush(fill)
-            painter.setPen(_pen(outline))
-            painter.drawPolygon(poly)
-        painter.setBrush(Qt.BrushStyle.NoBrush)
-        # Local axes: +x red, +y green, +z (the back, since forward is −z) blue.
-        for axis, colour in (
-            (LOCAL_RIGHT, theme.X_COLOR),
-            (LOCAL_UP, theme.Y_COLOR),
-            ((0.0, 0.0, 1.0), theme.Z_COLOR),
-        ):
-            if not poses:
-                break
-            names = list(poses)
-            origins = np.array([poses[n][0] for n in names])
-            rows = np.array([poses[n][1].as_array() for n in names])
-            length = AXIS_LENGTH * np.array([sizes[n] for n in names])
-            directions = rotate_vectors(rows, np.broadcast_to(axis, (len(names), 3)))
-            tips = origins + length[:, None] * directions
-            pa, pb = view.clip_segments(origins, tips)
-            if pa.shape[0]:
-                painter.setPen(_pen(colour))
-                painter.drawPath(_segments_path(pa, pb))
-        for name, (position, _) in poses.items():
-            self._label(painter, view, name, position, name == selected)
-
-    def _label(
-        self, painter: QPainter, view: View, name: str, position: Any, selected: bool
-    ) -> None:
-        """The object's name beside it, nudged down past labels already drawn."""
-        xy, depth = view.project(np.asarray(position)[None])
-        if depth[0] < view.near or not np.all(np.isfinite(xy)):
+        """Every object's model (depth-sorted triangles), local axes and label, in one batch."""
+        if not poses:
             return
-        x, y = float(xy[0, 0]), float(xy[0, 1])
-        if not (-50 < x < self.width() + 50 and -50 < y < self.height() + 50):
+        selected = self._document.selected_object
+        names = list(poses)
+        n = len(names)
+        origins = np.array([poses[k][0] for k in names], dtype=np.float64).reshape(n, 3)
+        rows = np.array([poses[k][1].as_array() for k in names])
+        world_scales = np.array([scales[k] for k in names])
+        sizes = world_scales * self._boosts(view, origins, MODEL_LENGTH * world_scales)
+        # One rotation for the 9 model vertices and the 3 axis directions of every object.
+        local = np.concatenate(
+            [
+                sizes[:, None, None] * MODEL_TRIANGLES.reshape(1, 9, 3),
+                np.broadcast_to(_AXES_LOCAL, (n, 3, 3)),
+            ],
+            axis=1,
+        )
+        turned = rotate_vectors(np.repeat(rows, 12, axis=0), local.reshape(-1, 3)).reshape(n, 12, 3)
+        world = origins[:, None, :] + turned[:, :9]
+        directions = turned[:, 9:]
+        xy, depth = view.project(world.reshape(-1, 3))
+        xy = xy.reshape(n * 3, 3, 2)
+        depth = depth.reshape(n * 3, 3)
+        # Wings: the top (local up) side is lighter than the underside; the fin is in between.
+        first = world.reshape(n, 3, 3, 3)[:, :, 0, :]
+        facing = np.einsum("nj,ntj->nt", directions[:, 1], view.eye - first) > 0.0
+        light = np.where(facing, 1.0, 0.55)
+        light[:, 2] = 0.8
+        light = light.reshape(-1)
+        visible = np.flatnonzero(np.all(depth >= view.near, axis=1))
+        order = visible[np.argsort(-depth[visible].mean(axis=1), kind="stable")]
+        bases = [theme.SELECTION if k == selected else _MODEL_FILL for k in names]
+        corners, lights = xy.tolist(), light.tolist()
+        brush = pen = None
+        for t in order.tolist():
+            base = bases[t // 3]
+            if (b := _model_brush(base, lights[t])) is not brush:
+                painter.setBrush(brush := b)
+            if (p := _model_outline(base)) is not pen:
+                painter.setPen(pen := p)
+            (x0, y0), (x1, y1), (x2, y2) = corners[t]
+            painter.drawPolygon([QPointF(x0, y0), QPointF(x1, y1), QPointF(x2, y2)])
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        tips = origins[:, None, :] + (AXIS_LENGTH * sizes)[:, None, None] * directions
+        starts = np.repeat(origins[:, None, :], 3, axis=1)
+        pa, pb, kept = view.clip_segments_kept(starts.reshape(-1, 3), tips.reshape(-1, 3))
+        axis_of = np.tile(np.arange(3), n)[kept]
+        for axis, colour in enumerate(_AXES_COLORS):
+            mask = axis_of == axis
+            if mask.any():
+                painter.setPen(_pen(colour))
+                painter.drawPath(_segments_path(pa[mask], pb[mask]))
+        for name, (x, y) in zip(names, view.project(origins)[0].tolist(), strict=True):
+            self._label(painter, name, x, y, name == selected)
+
+    def _label(self, painter: QPainter, name: str, x: float, y: float, selected: bool) -> None:
+        """The object's name beside its projected origin (x, y) (NaN: not drawn), nudged down past
+        labels already drawn; the painter's font is ``_small_font`` (see ``_label_style``)."""
+        if not (math.isfinite(x) and math.isfinite(y)):
+            return
+        width, height = self.width(), self.height()
+        if not (-50 < x < width + 50 and -50 < y < height + 50):
             return
         self._screen_origins[name] = (x, y)
-        painter.setFont(self._small_font())
-        metrics = painter.fontMetrics()
-        rect = QRectF(
-            x + 9, y - 7 - metrics.ascent(), metrics.horizontalAdvance(name), metrics.height()
-        )
-        if rect.right() > self.width() - 2:  # keep it inside: put it left of the object
+        font_key, metrics = self._label_style
+        advance = self._text_widths.get((font_key, name))
+        if advance is None:
+            if len(self._text_widths) > 256:
+                self._text_widths.clear()
+            advance = self._text_widths[font_key, name] = metrics.horizontalAdvance(name)
+        line = metrics.height()
+        rect = QRectF(x + 9, y - 7 - metrics.ascent(), advance, line)
+        if rect.right() > width - 2:  # keep it inside: put it left of the object
             rect.moveRight(x - 9)
         if rect.top() < 2:
             rect.moveTop(2)
         for _ in range(4):
             if not any(rect.intersects(r) for r in self._label_rects):
                 break
-            rect.translate(0, metrics.height())
+            rect.translate(0, line)
         self._label_rects.append(rect)
-        align = Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop
-        painter.setPen(QColor(theme.BACKGROUND))  # a shadow keeps it legible over a model
-        painter.drawText(rect.translated(1, 1), align, name)
-        painter.setPen(QColor(theme.SELECTION if selected else theme.TEXT_DIM))
-        painter.drawText(rect, align, name)
+        text = self._static_text(name)
+        corner = rect.topLeft()
+        painter.setPen(_LABEL_SHADOW)  # a shadow keeps it legible over a model
+        painter.drawStaticText(corner + QPointF(1, 1), text)
+        painter.setPen(_LABEL_SELECTED if selected else _LABEL_COLOR)
+        painter.drawStaticText(corner, text)
+
+    def _static_text(self, text: str) -> QStaticText:
+        """A laid-out text kept for the next paints (labels and titles repeat every paint)."""
+        static = self._static_texts.get(text)
+        if static is None:
+            if len(self._static_texts) > 256:  # a title per camera fov: keep the cache small
+                self._static_texts.clear()
+            static = self._static_texts[text] = QStaticText(text)
+        return static
 
     def _small_font(self) -> QFont:
         font = QFont(self.font())
@@ -556,7 +738,7 @@ class Viewport(QWidget):
         else:
             title = "Perspective"
         painter.setPen(QColor(theme.TEXT))
-        painter.drawText(QPointF(10, 8 + metrics.ascent()), title)
+        painter.drawStaticText(QPointF(10, 8), self._static_text(title))  # baseline: 8 + ascent
         painter.setPen(QColor(theme.TEXT_DIM))
         painter.drawText(QPointF(10, self.height() - 8 - metrics.descent()), f"Frame {frame:g}")
         self._draw_axes_gizmo(painter)
@@ -568,13 +750,9 @@ class Viewport(QWidget):
             return
         cx, cy, r = self.width() - 34.0, self.height() - 34.0, 20.0
         painter.setFont(self._small_font())
-        for axis, colour, label in (
-            ((1.0, 0.0, 0.0), theme.X_COLOR, "x"),
-            ((0.0, 1.0, 0.0), theme.Y_COLOR, "y"),
-            ((0.0, 0.0, 1.0), theme.Z_COLOR, "z"),
-        ):
-            d = np.asarray(axis)
-            ex, ey = float(d @ view.right), -float(d @ view.up)
+        rights, ups = view.right.tolist(), view.up.tolist()
+        for axis, (colour, label) in enumerate(zip(_AXES_COLORS, "xyz", strict=True)):
+            ex, ey = rights[axis], -ups[axis]  # the world axis' components on screen
             painter.setPen(_pen(colour))
             painter.drawLine(QPointF(cx, cy), QPointF(cx + r * ex, cy + r * ey))
             box = QRectF(cx + 1.35 * r * ex - 6, cy + 1.35 * r * ey - 8, 12, 16)

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QPointF, Qt
-from PySide6.QtGui import QColor, QWheelEvent
+from PySide6.QtGui import QColor, QImage, QWheelEvent
 from PySide6.QtWidgets import QApplication
 
 from app import theme
@@ -23,8 +23,9 @@ from app.views.projection import OrbitCamera, View, nice_step
 from app.views.viewport import Viewport
 from core.orientation import LOCAL_FORWARD, FixedOrientation
 from core.quaternion import Quaternion
-from core.scene import Scene, SceneObject
-from core.scene_io import scene_to_dict
+from core.scene import Camera, Scene, SceneObject
+from core.scene_io import make_path, scene_to_dict
+from core.timing import EaseTiming, PathMotion
 from core.track import Track
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
@@ -370,10 +371,211 @@ def test_the_viewport_and_inspector_share_one_evaluation_per_frame(qtbot, monkey
     qtbot.waitExposed(inspector)
     document.set_selected_object("beacon")
     calls = []
-    evaluate = document.scene.evaluate
-    monkeypatch.setattr(document.scene, "evaluate", lambda f: calls.append(f) or evaluate(f))
+    for method in ("evaluate", "world_state"):  # the document evaluates through world_state
+        original = getattr(document.scene, method)
+
+        def counted(f, *rest, original=original):
+            calls.append(f)
+            return original(f, *rest)
+
+        monkeypatch.setattr(document.scene, method, counted)
     document.set_current_frame(42.0)
     qtbot.waitUntil(lambda: viewport.drawn_frame == 42.0)
     viewport.repaint()
     assert calls == [42.0]
     assert inspector.world_label.text().endswith("at frame 42")
+
+
+# -- the cached layer (grid and still paths) -------------------------------------------------
+# Oracle: a viewport made afresh on the same document, view and size draws everything anew, so a
+# cached layer that missed a change shows as a difference from it.
+
+
+def _pixels(widget) -> bytes:
+    image = widget.grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
+    return bytes(image.constBits())
+
+
+def _fresh(qtbot, viewport: Viewport, document) -> bytes:
+    """What a new viewport with the same view and size draws now."""
+    twin = _show(qtbot, document)
+    twin.resize(viewport.size())
+    orbit = viewport.orbit
+    twin.orbit = OrbitCamera(orbit.target.copy(), orbit.yaw, orbit.pitch, orbit.distance, orbit.fov)
+    twin.set_camera_view(viewport.camera_view)
+    return _pixels(twin)
+
+
+def _at(x: float, y: float, z: float) -> dict[str, Track]:
+    return {c: Track.from_keys([1.0], [v]) for c, v in zip("xyz", (x, y, z), strict=True)}
+
+
+def _still(name: str, x: float, y: float, z: float, **tracks: Track) -> SceneObject:
+    return SceneObject(name, tracks={**_at(x, y, z), **tracks})
+
+
+def _paths_scene() -> Scene:
+    """ "arc" on a path, "kid" moving along its parent "arc", "rail" on x/y/z tracks far behind,
+    "spinner" standing still with a "bank" track, a camera bobbing up and down; two posts hold the
+    scene's bounds, so they stay the same at every frame."""
+    points = [[-6.0, 3.0, 0.0], [-2.0, 5.0, -4.0], [3.0, 4.0, -3.0], [6.0, 3.0, 2.0]]
+    arc = SceneObject(
+        "arc",
+        position=PathMotion(make_path("catmull-rom", points), EaseTiming("linear", 1.0, 48.0)),
+    )
+    kid = SceneObject("kid", parent="arc", tracks={"x": Track.from_keys([1.0, 48.0], [0.0, 3.0])})
+    rail = _still("rail", 0.0, 8.0, -25.0)
+    rail.tracks["x"] = Track.from_keys([1.0, 48.0], [-10.0, 10.0])
+    spinner = _still("spinner", 4.0, 0.0, 0.0, bank=Track.from_keys([1.0], [0.0]))
+    posts = [_still("low post", -20.0, 0.0, -35.0), _still("high post", 20.0, 14.0, 35.0)]
+    camera = Camera("cam", tracks={**_at(0.0, 0.0, 30.0), "y": Track.from_keys([1, 48], [6, 9])})
+    objects = [arc, kid, rail, spinner, *posts]
+    return Scene(objects=objects, camera=camera, frame_range=(1.0, 48.0))
+
+
+@pytest.fixture
+def paths_document():
+    return Document(_paths_scene())
+
+
+def _wheel_zoom(qtbot, viewport):
+    _wheel(viewport, 2)
+
+
+def _orbit(qtbot, viewport):
+    _drag(qtbot, viewport, Qt.MouseButton.LeftButton, (400, 250), (470, 290))
+
+
+def _pan(qtbot, viewport):
+    _drag(qtbot, viewport, Qt.MouseButton.MiddleButton, (300, 200), (350, 170))
+
+
+def _resize(qtbot, viewport):
+    viewport.resize(640, 420)
+    qtbot.waitUntil(lambda: viewport.width() == 640)
+
+
+def _camera_key(qtbot, viewport):
+    viewport.setFocus()
+    qtbot.keyClick(viewport, Qt.Key.Key_C)
+    assert viewport.camera_view
+
+
+def _select_by_click(qtbot, viewport):
+    x, y = viewport.project(viewport.drawn_poses["balloon"][0][None])[0]
+    qtbot.mouseClick(viewport, Qt.MouseButton.LeftButton, pos=QPoint(round(x), round(y)))
+    assert viewport._document.selected_object == "balloon"
+
+
+def _frame_range(qtbot, viewport):
+    viewport._document.set_frame_range(1.0, 60.0)  # the beacon's x/y/z path is sampled over it
+
+
+def _new_scene(qtbot, viewport):
+    viewport._document.new_scene(_paths_scene())
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        _orbit,
+        _pan,
+        _wheel_zoom,
+        _resize,
+        _camera_key,
+        _select_by_click,
+        _frame_range,
+        _new_scene,
+    ],
+)
+def test_the_cached_layer_is_redrawn_after_a_change_it_shows(qtbot, viewport, document, change):
+    before, renders = _pixels(viewport), viewport.layer_renders
+    change(qtbot, viewport)
+    after = _pixels(viewport)
+    assert viewport.layer_renders > renders
+    assert after != before
+    assert after == _fresh(qtbot, viewport, document)
+
+
+def test_the_layer_follows_the_scene_camera_in_the_camera_view(qtbot, paths_document):
+    document = paths_document
+    viewport = _show(qtbot, document)
+    viewport.set_camera_view(True)
+    before, renders = _pixels(viewport), viewport.layer_renders
+    document.set_current_frame(30.0)  # the camera rose: the grid and paths it sees moved
+    after = _pixels(viewport)
+    assert viewport.layer_renders > renders
+    assert after != before
+    assert after == _fresh(qtbot, viewport, document)
+
+
+def test_a_new_frame_or_a_bank_key_keeps_the_layer(qtbot, paths_document):
+    document = paths_document
+    viewport = _show(qtbot, document)
+    renders = viewport.layer_renders
+    document.set_current_frame(20.0)
+    qtbot.waitUntil(lambda: viewport.drawn_frame == 20.0)
+    document.insert_key("spinner", "bank", 20.0, 60.0)  # not a position channel: no path moves
+    qtbot.waitUntil(
+        lambda: not np.allclose(viewport.drawn_poses["spinner"][1].as_array(), (1, 0, 0, 0))
+    )
+    assert viewport.layer_renders == renders
+    assert set(viewport.layer_paths) == {"arc", "rail", "cam"}  # "kid" rides on "arc"
+
+
+def test_a_childs_path_is_carried_by_its_parent_every_frame(qtbot, paths_document):
+    document = paths_document
+    viewport = _show(qtbot, document)
+    viewport.repaint()
+    before, renders = _pixels(viewport), viewport.layer_renders
+    document.set_current_frame(30.0)  # "arc" moved along its path, and "kid"'s path with it
+    after = _pixels(viewport)
+    assert viewport.layer_renders == renders
+    assert after != before
+    assert after == _fresh(qtbot, viewport, document)
+
+
+def test_a_path_edit_redraws_that_path_over_the_layer_and_undo_restores_it(qtbot, paths_document):
+    document = paths_document
+    viewport = _show(qtbot, document)
+    original = _pixels(viewport)
+    document.move_path_point("arc", 1, (-2.0, 7.0, -6.0))  # inside the bounds
+    first = _pixels(viewport)
+    assert first != original
+    assert "arc" not in viewport.layer_paths  # redrawn once without it, then drawn each paint
+    assert first == _fresh(qtbot, viewport, document)
+    renders = viewport.layer_renders
+    document.move_path_point("arc", 1, (-1.0, 6.5, -8.0))
+    second = _pixels(viewport)
+    assert viewport.layer_renders == renders
+    assert second not in (first, original)
+    assert second == _fresh(qtbot, viewport, document)
+    document.undo()
+    document.undo()
+    assert _pixels(viewport) == original
+
+
+def test_a_position_key_and_its_undo_redraw_the_track_path(qtbot, paths_document):
+    document = paths_document
+    viewport = _show(qtbot, document)
+    original = _pixels(viewport)
+    document.insert_key("rail", "y", 24.0, 14.0)
+    edited = _pixels(viewport)
+    assert edited != original
+    assert edited == _fresh(qtbot, viewport, document)
+    document.undo()
+    assert _pixels(viewport) == original
+
+
+def test_a_path_reaching_past_the_bounds_redraws_the_grid(qtbot, paths_document):
+    document = paths_document
+    viewport = _show(qtbot, document)
+    document.move_path_point("arc", 1, (-2.0, 6.0, -5.0))  # "arc" is now drawn over the layer
+    _pixels(viewport)
+    low, high = (b.copy() for b in viewport._bounds())
+    renders = viewport.layer_renders
+    document.move_path_point("arc", 0, (-45.0, 3.0, 0.0))
+    after = _pixels(viewport)
+    assert viewport._bounds()[0][0] < low[0] and np.array_equal(viewport._bounds()[1], high)
+    assert viewport.layer_renders > renders  # the grid spans the new bounds
+    assert after == _fresh(qtbot, viewport, document)
