@@ -1,4 +1,5 @@
-"""pyqtgraph pieces shared by the path view and the ease view: themed plots, draggable items.
+"""pyqtgraph pieces shared by the path view and the ease view: themed plots, draggable items,
+and a header label for values that change during a drag.
 
 Drags report a phase ("start", "move", "finish") with the pointer position in data coordinates
 and the keyboard modifiers; the views turn that into one live edit of the Document per drag.
@@ -6,12 +7,15 @@ and the keyboard modifiers; the views turn that into one live edit of the Docume
 
 from __future__ import annotations
 
+import math
 import weakref
 from collections.abc import Callable
 from typing import Any
 
 import pyqtgraph as pg
-from PySide6.QtCore import QPointF, Qt
+from PySide6.QtCore import QPointF, QSize, Qt
+from PySide6.QtGui import QTextDocument
+from PySide6.QtWidgets import QLabel
 
 from app import theme
 
@@ -154,3 +158,44 @@ class DragLine(pg.InfiniteLine):
     def mouseClickEvent(self, ev: object) -> None:
         """Clicks do nothing special (no right-click reset: Esc cancels a drag)."""
         ev.ignore()
+
+
+SHRINK_BELOW = 0.7
+"""A SteadyLabel gives room back once its text needs less than this share of its width."""
+
+
+class SteadyLabel(QLabel):
+    """A one-line label for a value that changes while the user drags (a length, a speed).
+
+    Its size is fixed and only grows with a longer text (or shrinks for a much shorter one), so
+    a new value repaints the label alone: a QLabel free to resize asks the whole window for a
+    new layout on every text, which costs milliseconds a drag step does not have.
+    """
+
+    def setText(self, text: str) -> None:
+        """Show ``text``; resize only if it no longer fits or fills well under SHRINK_BELOW."""
+        if text == self.text():
+            return
+        super().setText(text)
+        needed = self.natural_size()
+        width, height = self.minimumWidth(), self.minimumHeight()
+        fixed = width == self.maximumWidth() and height == self.maximumHeight()
+        grow = needed.width() > width or needed.height() > height
+        if not fixed or grow or needed.width() < SHRINK_BELOW * width:
+            self.setFixedSize(needed)
+
+    def natural_size(self) -> QSize:
+        """The room the text needs on one line (a fixed size makes QLabel's own hint that)."""
+        document = QTextDocument()
+        document.setDefaultFont(self.font())
+        document.setDocumentMargin(0.0)
+        if self.textFormat() == Qt.TextFormat.PlainText:
+            document.setPlainText(self.text())
+        else:
+            document.setHtml(self.text())
+        margins = self.contentsMargins()
+        extra = 2 * max(self.margin(), 0)
+        width = math.ceil(document.idealWidth()) + margins.left() + margins.right() + extra
+        text_height = max(math.ceil(document.size().height()), self.fontMetrics().height())
+        height = text_height + margins.top() + margins.bottom() + extra
+        return QSize(width, height)

@@ -41,7 +41,7 @@ from app.views._ease_model import (
     with_handle,
 )
 from app.views._path_geometry import timing_key
-from app.views._plot_items import DragLine, DragPoints, cosmetic_pen, style_plot
+from app.views._plot_items import DragLine, DragPoints, SteadyLabel, cosmetic_pen, style_plot
 from core.timing import PathMotion, TrackTiming
 
 __all__ = ["EaseView"]
@@ -96,7 +96,8 @@ class EaseView(QWidget):
                 self.preset_box.count() - 1, PRESET_TIPS[key], Qt.ItemDataRole.ToolTipRole
             )
         self.preset_box.setToolTip("The kind of timing: converting keeps the frames it can")
-        self.speed_label = QLabel()
+        self.speed_label = SteadyLabel()
+        self.speed_label.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
         self.speed_label.setToolTip("The fastest speed along the path and the frame it happens")
         for label in (self.title_label, self.speed_label):
             label.setTextFormat(Qt.TextFormat.RichText)

@@ -52,7 +52,7 @@ from app.views._path_geometry import (
     timing_key,
     unit_directions,
 )
-from app.views._plot_items import DragPoints, cosmetic_pen, style_plot
+from app.views._plot_items import DragPoints, SteadyLabel, cosmetic_pen, style_plot
 from core.timing import PathMotion
 
 __all__ = ["PathView"]
@@ -112,7 +112,8 @@ class PathView(QWidget):
         )
         self.speed_colour_box = QCheckBox("Speed colours")
         self.speed_colour_box.setToolTip("Colour the path by the speed the object passes there")
-        self.length_label = QLabel()
+        self.length_label = SteadyLabel()
+        self.length_label.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
         self.length_label.setToolTip("Total arc length of the path, in scene units")
         self.plot = pg.PlotWidget(background=theme.BACKGROUND)
         self.legend_label = QLabel(self.plot)  # drawn over the plot's top-right corner
