@@ -326,8 +326,9 @@ class Inspector(QWidget):
             (self.right_value_spin, key.right[1]),
         )
         for spin, value in values:
-            with QSignalBlocker(spin):
-                spin.setValue(float(value))
+            if spin.value() != round(float(value), spin.decimals()):  # an equal value repaints
+                with QSignalBlocker(spin):
+                    spin.setValue(float(value))
         with QSignalBlocker(self.interpolation_combo):
             self.interpolation_combo.setCurrentText(key.interpolation)
         with QSignalBlocker(self.tangent_combo):

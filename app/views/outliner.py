@@ -125,37 +125,55 @@ class Outliner(QWidget):
         self._sync_selection()
 
     def _fill_object(self, item: QTreeWidgetItem, obj: SceneObject) -> None:
-        """(Re)make an object's own rows (path, timing, orientation, tracks); child objects stay."""
+        """(Re)make an object's own rows (path, timing, orientation, tracks); child objects stay.
+
+        When the rows are the same kinds as shown (a path or timing edit), only texts that
+        differ are set: a drag step then repaints one cell, not the tree."""
+        camera = obj is self._document.scene.camera
+        kind = f"camera · fov {obj.fov:g}°" if camera else "object"  # type: ignore[attr-defined]
+        if obj.scale != 1.0:
+            kind += f" · scale {obj.scale:g}"
+        specs: list[tuple[str, str, str, str | None]] = []
+        if obj.position is not None:
+            motion = obj.position
+            length = float(motion.length)
+            specs.append(("path", "path", f"{describe_path(motion.path)} · {length:.4g}", None))
+            specs.append(("timing", "timing", describe_timing(motion.timing), None))
+        specs.append(("orientation", "orientation", describe_orientation(obj.orientation), None))
+        specs += [("track", ch, _track_details(track), ch) for ch, track in obj.tracks.items()]
+        own = [
+            item.child(i)
+            for i in range(item.childCount())
+            if item.child(i).data(0, ROLE)[0] != "object"
+        ]
+        shown = [(row.data(0, ROLE)[0], row.text(0), row.data(0, ROLE)[2]) for row in own]
+        if item.text(0) == obj.name and shown == [(k, label, ch) for k, label, _, ch in specs]:
+            _set_text(item, 1, kind)
+            for row, (_, _, details, _) in zip(own, specs, strict=True):
+                _set_text(row, 1, details)
+                if row.toolTip(1) != details:
+                    row.setToolTip(1, details)
+            return
         for key in [k for k in self._tracks if k[0] == obj.name]:
             del self._tracks[key]
         for i in reversed(range(item.childCount())):
             if item.child(i).data(0, ROLE)[0] != "object":
                 item.takeChild(i)
-        camera = obj is self._document.scene.camera
         item.setText(0, obj.name)
         font = QFont(item.font(0))
         font.setBold(True)
         item.setFont(0, font)
-        kind = f"camera · fov {obj.fov:g}°" if camera else "object"  # type: ignore[attr-defined]
-        if obj.scale != 1.0:
-            kind += f" · scale {obj.scale:g}"
         item.setText(1, kind)
         item.setToolTip(0, f"{obj.name}: click to select, Ctrl+click to add to the selection")
         rows: list[QTreeWidgetItem] = []
-        if obj.position is not None:
-            motion = obj.position
-            length = float(motion.length)
-            rows.append(
-                self._row("path", obj.name, "path", f"{describe_path(motion.path)} · {length:.4g}")
-            )
-            rows.append(self._row("timing", obj.name, "timing", describe_timing(motion.timing)))
-        rows.append(
-            self._row("orientation", obj.name, "orientation", describe_orientation(obj.orientation))
-        )
-        for index, (channel, track) in enumerate(obj.tracks.items()):
-            row = self._row("track", obj.name, channel, _track_details(track), channel)
-            row.setForeground(0, QBrush(QColor(theme.channel_color(channel, index))))
-            self._tracks[(obj.name, channel)] = row
+        index = 0
+        for row_kind, label, details, channel in specs:
+            row = self._row(row_kind, obj.name, label, details, channel)
+            if row_kind == "track":
+                assert channel is not None
+                row.setForeground(0, QBrush(QColor(theme.channel_color(channel, index))))
+                self._tracks[(obj.name, channel)] = row
+                index += 1
             rows.append(row)
         item.insertChildren(0, rows)
 
@@ -194,8 +212,9 @@ class Outliner(QWidget):
             self._on_object_changed(name)
             return
         details = _track_details(obj.tracks[channel])
-        row.setText(1, details)
-        row.setToolTip(1, details)
+        _set_text(row, 1, details)
+        if row.toolTip(1) != details:
+            row.setToolTip(1, details)
 
     def _tree_objects(self) -> list[str]:
         """The objects of the selected rows (a track or path row stands for its object), in
@@ -258,3 +277,9 @@ class Outliner(QWidget):
             active = names[-1] if names else None
         if (tuple(names), active) != (document.selected_objects, document.selected_object):
             document.set_selected_objects(names, active)
+
+
+def _set_text(item: QTreeWidgetItem, column: int, text: str) -> None:
+    """Set a cell's text only if it differs (an equal text would still repaint the row)."""
+    if item.text(column) != text:
+        item.setText(column, text)
