@@ -473,9 +473,8 @@ class Viewport(QWidget):
     def _layer_for(self, view: View, nodes: dict[str, Any]) -> QPixmap:
         """The background, ground grid and still root paths as seen through ``view``, redrawn
         only when the view, the size, the bounds, the selection or one of those paths changed."""
-        low, high = self._bounds()
         dpr = self.devicePixelRatioF()
-        key = (_view_key(view), dpr, low.tobytes(), high.tobytes(), self._document.selected_object)
+        key = (_view_key(view), dpr, self._grid_spec(), self._document.selected_object)
         if key != self._layer_key:
             self._live_paths.clear()  # redrawn anyway: every root path goes into the layer
         paths: dict[str, FloatArray] = {}
@@ -510,9 +509,10 @@ class Viewport(QWidget):
         self.layer_paths = tuple(paths)
         return layer
 
-    def _grid_segments(self) -> tuple[FloatArray, FloatArray, FloatArray, float]:
-        """World segments (a, b) of the ground grid, their kind (0 minor, 1 major, 2 the z axis,
-        3 the x axis) and the grid's extent; lines are cut into pieces so they can fade."""
+    def _grid_spec(self) -> tuple[float, int, int, int, int]:
+        """The ground grid as (step, i0, i1, k0, k1): lines x = i·step (i0 ≤ i ≤ i1) and
+        z = k·step. Whole steps around the bounds, so a drag that moves the bounds a little
+        keeps the same grid (and the cached layer)."""
         low, high = self._bounds()
         extent = float(max(high[0] - low[0], high[2] - low[2], MIN_GRID_EXTENT))
         centre = 0.5 * (low + high)
@@ -521,6 +521,13 @@ class Viewport(QWidget):
         step = nice_step(extent, 12.0)
         i0, i1 = math.floor(low[0] / step) - 1, math.ceil(high[0] / step) + 1
         k0, k1 = math.floor(low[2] / step) - 1, math.ceil(high[2] / step) + 1
+        return step, i0, i1, k0, k1
+
+    def _grid_segments(self) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+        """World segments (a, b) of the ground grid, their kind (0 minor, 1 major, 2 the z axis,
+        3 the x axis) and the grid's extent; lines are cut into pieces so they can fade."""
+        step, i0, i1, k0, k1 = self._grid_spec()
+        extent = float(max(i1 - i0, k1 - k0) - 2) * step  # the bounds, rounded out to steps
         pieces = 12
         t = np.linspace(0.0, 1.0, pieces + 1)
         a_list, b_list, kind = [], [], []
@@ -540,10 +547,11 @@ class Viewport(QWidget):
 
     def _draw_grid(self, painter: QPainter, view: View) -> None:
         a, b, kinds, extent = self._grid_segments()
-        low, high = self._bounds()
+        step, i0, i1, k0, k1 = self._grid_spec()
+        centre = np.array([0.5 * (i0 + i1) * step, 0.0, 0.5 * (k0 + k1) * step])
         # Fade with distance from the eye: the far grid would crowd towards the horizon.
         distance = np.linalg.norm(0.5 * (a + b) - view.eye, axis=1)
-        reach = max(float(np.linalg.norm(view.eye - 0.5 * (low + high))), extent) * 1.6
+        reach = max(float(np.linalg.norm(view.eye - centre)), extent) * 1.6
         levels = np.minimum((np.clip(1.0 - distance / reach, 0.0, 1.0) * 4).astype(int), 3)
         pa, pb, kept = view.clip_segments_kept(a, b)
         kinds, levels = kinds[kept], levels[kept]

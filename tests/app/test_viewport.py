@@ -567,6 +567,23 @@ def test_a_position_key_and_its_undo_redraw_the_track_path(qtbot, paths_document
     assert _pixels(viewport) == original
 
 
+def test_a_path_edit_moving_the_bounds_within_a_grid_step_keeps_the_grid(qtbot, paths_document):
+    document = paths_document
+    viewport = _show(qtbot, document)
+    document.move_path_point("arc", 1, (-2.0, 6.0, -5.0))  # "arc" is now drawn over the layer
+    _pixels(viewport)
+    grid, renders = viewport._grid_spec(), viewport.layer_renders
+    low = viewport._bounds()[0].copy()
+    point = np.array(document.scene.objects["arc"].position.path.points[0], dtype=float)
+    nudged = point.copy()
+    nudged[0] = low[0] - 0.05 * grid[0]  # past the bounds by a twentieth of a grid step
+    document.move_path_point("arc", 0, tuple(nudged))
+    after = _pixels(viewport)
+    assert viewport._bounds()[0][0] < low[0]  # the bounds moved…
+    assert viewport._grid_spec() == grid and viewport.layer_renders == renders  # …the grid not
+    assert after == _fresh(qtbot, viewport, document)
+
+
 def test_a_path_reaching_past_the_bounds_redraws_the_grid(qtbot, paths_document):
     document = paths_document
     viewport = _show(qtbot, document)
