@@ -104,12 +104,29 @@ def test_a_new_key_updates_the_track_row_and_undo_puts_it_back(outliner):
 
 def test_moving_a_path_point_updates_the_path_length(outliner):
     view, document = outliner
-    before = dict(_rows(view.object_item("glider")))["path"]
+    glider = view.object_item("glider")
+    before = dict(_rows(glider))["path"]
+    rows = [glider.child(i) for i in range(glider.childCount())]
     document.move_path_point("glider", 0, [-40.0, 6.0, 30.0])
-    after = dict(_rows(view.object_item("glider")))["path"]
+    after = dict(_rows(glider))["path"]
     assert after != before
     length = float(document.scene.objects["glider"].position.length)
     assert after.endswith(f"{length:.4g}")
+    # The same rows with a new text (a drag step repaints one cell, not a rebuilt tree).
+    assert [glider.child(i) for i in range(glider.childCount())] == rows
+    assert view.track_item("glider", "bank") is rows[3]
+
+
+def test_an_edit_that_changes_the_rows_rebuilds_them_in_order(outliner):
+    view, document = outliner
+    glider = view.object_item("glider")
+    document.insert_key("glider", "x", 10.0, 1.0)  # a new channel: a new row at the end
+    labels = [glider.child(i).text(0) for i in range(glider.childCount())]
+    assert labels == ["path", "timing", "orientation", "bank", "wing_flap", "x", "propeller"]
+    assert view.track_item("glider", "x").text(1) == "1 key · 10"
+    document.undo()
+    labels = [glider.child(i).text(0) for i in range(glider.childCount())]
+    assert labels == ["path", "timing", "orientation", "bank", "wing_flap", "propeller"]
 
 
 def test_opening_another_scene_rebuilds_the_tree(outliner):
