@@ -3,7 +3,8 @@
 It draws the path (dense samples, 1-px cosmetic pen, optionally coloured by speed), its control
 points, Hermite tangent handles or the Bézier control polygon, a tick across the path at every
 frame of the scene (their spacing is the speed) and, optionally, ticks at equal arc length for
-comparison, the object's position at the current frame and the path's total length.
+comparison, the object's position at the current frame (the path's point plus its x/y/z offset
+tracks, in the parent's space like the path) and the path's total length.
 
 Edits go through the Document: dragging a point or a handle is one live edit (one undo step,
 Esc cancels), Alt+click adds a point, Delete removes the selected one. After each
@@ -53,6 +54,7 @@ from app.views._path_geometry import (
     unit_directions,
 )
 from app.views._plot_items import DragPoints, SteadyLabel, cosmetic_pen, style_plot
+from core.scene import POSITION_CHANNELS
 from core.timing import PathMotion
 
 __all__ = ["PathView"]
@@ -194,6 +196,7 @@ class PathView(QWidget):
         document.objectChanged.connect(self._on_object_changed)
         document.sceneSettingsChanged.connect(self._refresh)
         document.currentFrameChanged.connect(self._update_current)
+        document.trackChanged.connect(self._on_track_changed)
         self._object = document.selected_object
         self._refresh(fit=True)
 
@@ -447,13 +450,20 @@ class PathView(QWidget):
         else:
             self.equal_ticks_item.setData([], [])
 
+    def _on_track_changed(self, name: str, channel: str) -> None:
+        """An offset track (x, y, z) of the shown object moves its marker, nothing else."""
+        if name == self._object and channel in POSITION_CHANNELS:
+            self._update_current()
+
     def _update_current(self, _frame: float | None = None) -> None:
         motion = self._motion()
         if motion is None:
             self._current_at = None
             self._current.setData([], [])
             return
-        here = project(motion.position(self._document.current_frame), self._axes())
+        # Where the object is: the path's point plus any x/y/z offset tracks (a bob along it).
+        obj = self._document.scene_object(self._object)
+        here = project(obj.local_position(self._document.current_frame)[None], self._axes())
         if self._current_at is None or not np.array_equal(here, self._current_at):
             self._current_at = here
             self._current.setData(pos=here)

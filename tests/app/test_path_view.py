@@ -248,6 +248,21 @@ def test_current_position_marker_follows_the_frame(qtbot):
     assert (x[0], y[0]) == pytest.approx((expected[0], expected[1]))
 
 
+def test_the_marker_includes_the_offset_tracks_and_follows_their_edits(qtbot):
+    view = _view(qtbot, "bird", "front")  # "bird" bobs along its path with a "y" track
+    document = _document(view)
+    document.set_current_frame(60.0)
+    bird = document.scene.objects["bird"]
+    on_path = bird.position.position(60.0)
+    bob = float(bird.tracks["y"].evaluate(60.0))
+    assert abs(bob) > 0.1
+    x, y = view._current.getData()
+    assert (x[0], y[0]) == pytest.approx((on_path[0], on_path[1] + bob))
+    document.insert_key("bird", "y", 60.0, bob + 2.0)  # an offset edit moves the marker only
+    x, y = view._current.getData()
+    assert (x[0], y[0]) == pytest.approx((on_path[0], on_path[1] + bob + 2.0))
+
+
 def test_an_object_without_a_path_says_so(qtbot):
     view = _view(qtbot, "beacon")
     assert "no motion path" in view.title_label.text()
