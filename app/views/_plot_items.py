@@ -15,7 +15,7 @@ from typing import Any
 import pyqtgraph as pg
 from PySide6.QtCore import QPointF, QSize, Qt
 from PySide6.QtGui import QTextDocument
-from PySide6.QtWidgets import QLabel
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QLayout, QVBoxLayout, QWidget
 
 from app import theme
 
@@ -199,3 +199,22 @@ class SteadyLabel(QLabel):
         text_height = max(math.ceil(document.size().height()), self.fontMetrics().height())
         height = text_height + margins.top() + margins.bottom() + extra
         return QSize(width, height)
+
+
+def header_and_body(view: QWidget, left: list[QWidget], right: QWidget, body: QWidget) -> None:
+    """Lay a plot view out: a header row (``left`` widgets, a stretch, ``right``) over ``body``."""
+    top = QHBoxLayout()
+    top.setContentsMargins(6, 4, 6, 2)
+    top.setSpacing(10)
+    for widget in left:
+        top.addWidget(widget)
+    top.addStretch(1)
+    top.addWidget(right)
+    layout = QVBoxLayout(view)
+    # No constraint: label texts change while dragging, and a top-level view must not resize
+    # itself (offscreen Qt warns about every size-hint change of a window).
+    layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+    layout.setContentsMargins(0, 0, 0, 0)
+    layout.setSpacing(0)
+    layout.addLayout(top)
+    layout.addWidget(body, 1)

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, Qt, QTimer
-from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QLayout, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QComboBox, QLabel, QWidget
 
 from app import theme
 from app.document import Document, LiveEdit, set_object_timing
@@ -41,7 +41,14 @@ from app.views._ease_model import (
     with_handle,
 )
 from app.views._path_geometry import timing_key
-from app.views._plot_items import DragLine, DragPoints, SteadyLabel, cosmetic_pen, style_plot
+from app.views._plot_items import (
+    DragLine,
+    DragPoints,
+    SteadyLabel,
+    cosmetic_pen,
+    header_and_body,
+    style_plot,
+)
 from core.timing import PathMotion, TrackTiming
 
 __all__ = ["EaseView"]
@@ -144,20 +151,7 @@ class EaseView(QWidget):
         )
         self.speed_plot.addItem(self._peak)
 
-        top = QHBoxLayout()
-        top.setContentsMargins(6, 4, 6, 2)
-        top.setSpacing(10)
-        top.addWidget(self.title_label)
-        top.addWidget(self.preset_box)
-        top.addStretch(1)
-        top.addWidget(self.speed_label)
-        layout = QVBoxLayout(self)
-        # No constraint: label texts change while dragging; a top-level view must not resize.
-        layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.setSpacing(0)
-        layout.addLayout(top)
-        layout.addWidget(self.plots, 1)
+        header_and_body(self, [self.title_label, self.preset_box], self.speed_label, self.plots)
 
         self.preset_box.activated.connect(self._on_preset)
         self.plots.installEventFilter(self)

@@ -25,10 +25,7 @@ from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, Qt
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
-    QHBoxLayout,
     QLabel,
-    QLayout,
-    QVBoxLayout,
     QWidget,
 )
 
@@ -53,7 +50,13 @@ from app.views._path_geometry import (
     timing_key,
     unit_directions,
 )
-from app.views._plot_items import DragPoints, SteadyLabel, cosmetic_pen, style_plot
+from app.views._plot_items import (
+    DragPoints,
+    SteadyLabel,
+    cosmetic_pen,
+    header_and_body,
+    style_plot,
+)
 from core.scene import POSITION_CHANNELS
 from core.timing import PathMotion
 
@@ -166,23 +169,8 @@ class PathView(QWidget):
             layer.setZValue(z)
             item.addItem(layer)
 
-        top = QHBoxLayout()
-        top.setContentsMargins(6, 4, 6, 2)
-        top.setSpacing(10)
-        top.addWidget(self.title_label)
-        top.addWidget(self.projection_box)
-        top.addWidget(self.equal_ticks_box)
-        top.addWidget(self.speed_colour_box)
-        top.addStretch(1)
-        top.addWidget(self.length_label)
-        layout = QVBoxLayout(self)
-        # No constraint: label texts change while dragging, and a top-level view must not
-        # resize itself (offscreen Qt warns about every size-hint change of a window).
-        layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.setSpacing(0)
-        layout.addLayout(top)
-        layout.addWidget(self.plot, 1)
+        options = [self.projection_box, self.equal_ticks_box, self.speed_colour_box]
+        header_and_body(self, [self.title_label, *options], self.length_label, self.plot)
 
         self.projection_box.currentIndexChanged.connect(self._on_projection)
         self.equal_ticks_box.toggled.connect(self._on_option)
