@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
@@ -549,6 +550,12 @@ class GraphEditor(QWidget):
         if channel not in tracks:
             self._rebuild()
             return
+        for i in range(self.channel_list.topLevelItemCount()):
+            row = self.channel_list.topLevelItem(i)
+            if row.data(0, Qt.ItemDataRole.UserRole) == (name, channel):
+                tip = _channel_tip((name, channel), tracks[channel])
+                if row.toolTip(0) != tip:
+                    row.setToolTip(0, tip)
         item = self._items.get((name, channel))
         if item is not None:
             item.set_track(tracks[channel])
@@ -608,8 +615,7 @@ class GraphEditor(QWidget):
             row.setCheckState(1, Qt.CheckState.Checked if shown else Qt.CheckState.Unchecked)
             locked = key in self._locked
             row.setCheckState(2, Qt.CheckState.Checked if locked else Qt.CheckState.Unchecked)
-            count = len(track)
-            row.setToolTip(0, f"{obj}.{channel}: {count} key{'' if count == 1 else 's'}")
+            row.setToolTip(0, _channel_tip(key, track))
             row.setToolTip(1, "Show or hide this curve")
             row.setToolTip(2, "Lock: keys cannot be selected or edited")
             self.channel_list.addTopLevelItem(row)
@@ -1028,3 +1034,9 @@ def _swatch(colour: str) -> QIcon:
     pixmap = QPixmap(10, 10)
     pixmap.fill(QColor(colour))
     return QIcon(pixmap)
+
+
+def _channel_tip(key: TrackKey, track: Any) -> str:
+    """The channel row's tooltip: the track's name and key count."""
+    count = len(track)
+    return f"{key[0]}.{key[1]}: {count} key{'' if count == 1 else 's'}"

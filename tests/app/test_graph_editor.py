@@ -266,6 +266,10 @@ def test_double_click_on_a_curve_inserts_a_key_on_it(qtbot, editor):
     assert list(track.frames) == [1.0, 6.0, 11.0, 21.0]
     assert track.values[1] == pytest.approx(on_curve, abs=1e-9)
     assert editor.document.selected_keys == {("ball", "x"): frozenset({1})}
+    row = editor.channel_list.topLevelItem(0)
+    assert row.text(0) == "x" and row.toolTip(0) == "ball.x: 4 keys"  # the count follows
+    editor.document.undo()
+    assert row.toolTip(0) == "ball.x: 3 keys"
 
 
 def test_i_inserts_keys_at_the_current_frame(qtbot, editor):
