@@ -32,13 +32,24 @@ def _scene() -> Scene:
 def editor(qtbot):
     document = Document(_scene())
     document.set_selected_object("ball")
+    return _shown(qtbot, document)
+
+
+def _shown(
+    qtbot, document: Document, size: tuple[int, int] = (900, 480), settle: bool = False
+) -> GraphEditor:
+    """A graph editor on the document, shown at ``size``, everything framed; with ``settle``,
+    painted and laid out until nothing is left to paint (tests that count paints)."""
     widget = GraphEditor(document)
     qtbot.addWidget(widget)
-    widget.resize(900, 480)
+    widget.resize(*size)
     widget.show()
     qtbot.waitExposed(widget)
     widget.frame_all()
-    QApplication.processEvents()
+    if settle:
+        _settle(widget)
+    else:
+        QApplication.processEvents()
     return widget
 
 
@@ -373,12 +384,7 @@ def test_badges_are_drawn_next_to_interior_keys(editor):
 def test_screenshot_of_the_showcase_tracks(qtbot):
     document = Document(Scene.load("resources/examples/showcase.json"))
     document.set_selected_object("beacon")
-    widget = GraphEditor(document)
-    qtbot.addWidget(widget)
-    widget.resize(1000, 500)
-    widget.show()
-    qtbot.waitExposed(widget)
-    widget.frame_all()
+    widget = _shown(qtbot, document, (1000, 500))
     hue = document.track("beacon", "hue")
     document.set_selected_keys({("beacon", "hue"): set(range(len(hue)))})
     QApplication.processEvents()
@@ -412,14 +418,7 @@ def two(qtbot):
     """The editor with ball (x, y) and cube (x, bank) selected, cube active."""
     document = Document(_two_scene())
     document.set_selected_objects(["ball", "cube"])
-    widget = GraphEditor(document)
-    qtbot.addWidget(widget)
-    widget.resize(900, 480)
-    widget.show()
-    qtbot.waitExposed(widget)
-    widget.frame_all()
-    QApplication.processEvents()
-    return widget
+    return _shown(qtbot, document)
 
 
 def _labels(editor) -> list[str]:
@@ -635,12 +634,7 @@ def test_home_frames_the_keys_of_every_shown_object(qtbot, two):
 def test_screenshot_of_two_showcase_objects(qtbot):
     document = Document(Scene.load("resources/examples/showcase.json"))
     document.set_selected_objects(["glider", "propeller"])
-    widget = GraphEditor(document)
-    qtbot.addWidget(widget)
-    widget.resize(1000, 500)
-    widget.show()
-    qtbot.waitExposed(widget)
-    widget.frame_all()
+    widget = _shown(qtbot, document, (1000, 500))
     document.set_selected_keys({("glider", "wing_flap"): {1}, ("propeller", "z"): {0}})
     QApplication.processEvents()
     widget.grab().save("/tmp/graph_editor_two_objects.png")
@@ -694,14 +688,7 @@ def _glider(qtbot) -> GraphEditor:
     """The editor on the showcase glider: a path, a timing and two tracks (bank, wing_flap)."""
     document = Document(Scene.load("resources/examples/showcase.json"))
     document.set_selected_object("glider")
-    widget = GraphEditor(document)
-    qtbot.addWidget(widget)
-    widget.resize(900, 480)
-    widget.show()
-    qtbot.waitExposed(widget)
-    widget.frame_all()
-    _settle(widget)
-    return widget
+    return _shown(qtbot, document, settle=True)
 
 
 def _settle(widget) -> None:
@@ -739,13 +726,7 @@ def test_a_key_edit_resamples_and_repaints_only_the_frames_around_the_key(qtbot)
     document = Document(Scene(frame_range=(1.0, 200.0), objects=[ball]))
     document.set_selected_object("ball")
     document.set_selected_keys({("ball", "x"): {99}})
-    editor = GraphEditor(document)
-    qtbot.addWidget(editor)
-    editor.resize(900, 480)
-    editor.show()
-    qtbot.waitExposed(editor)
-    editor.frame_all()
-    _settle(editor)
+    editor = _shown(qtbot, document, settle=True)
     item = editor.track_item("x")
     before_frames, before_values = (a.copy() for a in item.samples)
     paints = _Paints(editor.plot.viewport())

@@ -489,8 +489,13 @@ def _new_scene(qtbot, viewport):
     ],
 )
 def test_the_cached_layer_is_redrawn_after_a_change_it_shows(qtbot, viewport, document, change):
+    _assert_layer_redrawn(qtbot, viewport, document, lambda: change(qtbot, viewport))
+
+
+def _assert_layer_redrawn(qtbot, viewport, document, change) -> None:
+    """After change() the layer was drawn again, the picture changed and equals a fresh one's."""
     before, renders = _pixels(viewport), viewport.layer_renders
-    change(qtbot, viewport)
+    change()
     after = _pixels(viewport)
     assert viewport.layer_renders > renders
     assert after != before
@@ -501,12 +506,8 @@ def test_the_layer_follows_the_scene_camera_in_the_camera_view(qtbot, paths_docu
     document = paths_document
     viewport = _show(qtbot, document)
     viewport.set_camera_view(True)
-    before, renders = _pixels(viewport), viewport.layer_renders
-    document.set_current_frame(30.0)  # the camera rose: the grid and paths it sees moved
-    after = _pixels(viewport)
-    assert viewport.layer_renders > renders
-    assert after != before
-    assert after == _fresh(qtbot, viewport, document)
+    # The camera rises by frame 30: the grid and paths it sees move.
+    _assert_layer_redrawn(qtbot, viewport, document, lambda: document.set_current_frame(30.0))
 
 
 def test_a_new_frame_or_a_bank_key_keeps_the_layer(qtbot, paths_document):
