@@ -14,7 +14,7 @@ from typing import Any
 
 import pyqtgraph as pg
 from PySide6.QtCore import QPointF, QSize, Qt
-from PySide6.QtGui import QTextDocument
+from PySide6.QtGui import QFontMetrics, QTextDocument
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QLayout, QVBoxLayout, QWidget
 
 from app import theme
@@ -202,7 +202,13 @@ class SteadyLabel(QLabel):
 
 
 def header_and_body(view: QWidget, left: list[QWidget], right: QWidget, body: QWidget) -> None:
-    """Lay a plot view out: a header row (``left`` widgets, a stretch, ``right``) over ``body``."""
+    """Lay a plot view out: a header row (``left`` widgets, a stretch, ``right``) over ``body``.
+
+    The first of ``left`` (the title) may be cut short down to the object's name
+    (``keep_name``): a long title ("beacon has no motion path …") must not widen the dock for
+    good and squeeze its neighbours.
+    """
+    left[0].setMinimumWidth(1)
     top = QHBoxLayout()
     top.setContentsMargins(6, 4, 6, 2)
     top.setSpacing(10)
@@ -218,3 +224,12 @@ def header_and_body(view: QWidget, left: list[QWidget], right: QWidget, body: QW
     layout.setSpacing(0)
     layout.addLayout(top)
     layout.addWidget(body, 1)
+
+
+def keep_name(title: QLabel, name: str | None) -> None:
+    """Let a view's title shrink no further than the object's name in bold (so it stays read)."""
+    font = title.font()
+    font.setBold(True)
+    width = QFontMetrics(font).horizontalAdvance(name) + 4 if name else 1
+    if title.minimumWidth() != width:
+        title.setMinimumWidth(width)

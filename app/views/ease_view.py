@@ -47,6 +47,7 @@ from app.views._plot_items import (
     SteadyLabel,
     cosmetic_pen,
     header_and_body,
+    keep_name,
     style_plot,
 )
 from core.timing import PathMotion, TrackTiming
@@ -234,6 +235,7 @@ class EaseView(QWidget):
             return
         timing = motion.timing
         self.title_label.setText(f"<b>{self._object}</b>")
+        keep_name(self.title_label, self._object)
         key = preset_of(timing)
         self.preset_box.setEnabled(True)
         blocker = self.preset_box.blockSignals(True)
@@ -301,6 +303,7 @@ class EaseView(QWidget):
         self.distance_plot.setXRange(first - pad, last + pad, padding=0.0)
 
     def _clear(self) -> None:
+        keep_name(self.title_label, self._object)
         self._shown = None
         self._length = None
         self._settle.stop()

@@ -55,6 +55,7 @@ from app.views._plot_items import (
     SteadyLabel,
     cosmetic_pen,
     header_and_body,
+    keep_name,
     style_plot,
 )
 from core.scene import POSITION_CHANNELS
@@ -284,6 +285,9 @@ class PathView(QWidget):
             self._clear()
             return
         self.title_label.setText(f"<b>{self._object}</b>")
+        keep_name(self.title_label, self._object)
+        self.title_label.setToolTip("")
+        self._show_options(True)
         shape = (path_key(motion.path), axes)
         if shape != self._drawn["shape"]:
             u, samples = curve_samples(motion.path)
@@ -318,6 +322,7 @@ class PathView(QWidget):
             self.fit()
 
     def _clear(self) -> None:
+        keep_name(self.title_label, self._object)
         self._geometry = None
         self._drawn = dict.fromkeys(self._drawn)
         self._current_at = None
@@ -328,16 +333,26 @@ class PathView(QWidget):
         self.equal_ticks_item.setData([], [])
         for scatter in (self._current, self.handles_item, self.points_item):
             scatter.setData([], [])
+        self._show_options(False)  # nothing to space or colour: room for the title
+        dim = theme.TEXT_DIM
         if self._object is None:
-            dim = theme.TEXT_DIM
             self.title_label.setText(f"<span style='color:{dim}'>No object selected</span>")
+            self.title_label.setToolTip("")
         else:
             self.title_label.setText(
-                f"<b>{self._object}</b> <span style='color:{theme.TEXT_DIM}'>has no motion path "
-                "(its position comes from tracks)</span>"
+                f"<b>{self._object}</b> <span style='color:{dim}'>has no motion path</span>"
+            )
+            self.title_label.setToolTip(
+                f"{self._object} has no motion path: its position comes from its x/y/z tracks"
             )
         self.length_label.setText("")
         self.legend_label.hide()
+
+    def _show_options(self, shown: bool) -> None:
+        """Show the tick and colour options (only a path has ticks to space or colour)."""
+        for box in (self.equal_ticks_box, self.speed_colour_box):
+            if box.isVisibleTo(self) != shown:
+                box.setVisible(shown)
 
     def _draw_curve(self, motion: PathMotion, u: np.ndarray, xy: np.ndarray) -> None:
         coloured = self.speed_colour_box.isChecked()

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
+from PySide6.QtWidgets import QApplication
 
 from app.document import Document
 from app.views._path_geometry import speed_along_path, tick_segments, unit_directions
@@ -266,9 +267,25 @@ def test_the_marker_includes_the_offset_tracks_and_follows_their_edits(qtbot):
 def test_an_object_without_a_path_says_so(qtbot):
     view = _view(qtbot, "beacon")
     assert "no motion path" in view.title_label.text()
+    assert "x/y/z tracks" in view.title_label.toolTip()
     assert len(view.tick_positions()) == 0
+    assert not view.equal_ticks_box.isVisible()  # no ticks to space or colour
     _document(view).set_selected_object(None)
     assert "No object selected" in view.title_label.text()
+
+
+def test_a_long_title_does_not_widen_the_view_but_the_name_stays_readable(qtbot):
+    view = _view(qtbot, "glider")
+    with_path = view.minimumSizeHint().width()
+    _document(view).set_selected_object("beacon")
+    QApplication.processEvents()
+    assert view.minimumSizeHint().width() <= with_path  # the dock keeps its room for others
+    _document(view).set_selected_object("glider")
+    QApplication.processEvents()
+    assert view.equal_ticks_box.isVisible()
+    assert view.title_label.minimumWidth() >= view.title_label.fontMetrics().horizontalAdvance(
+        "glider"
+    )
 
 
 def test_screenshot_of_the_showcase(qtbot, tmp_path):
