@@ -3,10 +3,11 @@ from __future__ import annotations
 import copy
 import math
 import pickle
+from itertools import pairwise
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation, Slerp
 
@@ -376,13 +377,24 @@ def test_slerp_matches_scipy_as_rotations(p, q):
 
 @settings(deadline=None)
 @given(unit_quaternions(), unit_quaternions())
+@example(Quaternion(0.0, 0.0, 0.0, 1.0), Quaternion(0.0, 0.0, 1.0, 0.0))  # p·q = 0 exactly
 def test_slerp_takes_the_short_way(p, q):
     u = np.linspace(0, 1, 9)
-    np.testing.assert_array_equal(slerp(p, q, u), slerp(p, -q, u))
+    if p.dot(q) != 0.0:  # at exactly 180° of rotation both ways are equally short
+        np.testing.assert_array_equal(slerp(p, q, u), slerp(p, -q, u))
     middle = slerp(p, q, 0.5)
     half = angular_distance(p, q) / 2  # never more than π/2
     assert angular_distance(p, middle) == pytest.approx(half, abs=1e-10)
     assert angular_distance(middle, q) == pytest.approx(half, abs=1e-10)
+
+
+def test_slerp_half_a_turn_apart_goes_either_way_at_equal_length():
+    p, q = Quaternion(0.0, 0.0, 0.0, 1.0), Quaternion(0.0, 0.0, 1.0, 0.0)  # p·q = 0: 180°
+    for target in (q, -q):
+        path = slerp(p, target, np.linspace(0, 1, 9))
+        steps = [angular_distance(Quaternion(*a), Quaternion(*b)) for a, b in pairwise(path)]
+        np.testing.assert_allclose(steps, np.pi / 8, atol=1e-12)  # π in 8 equal steps
+        assert Quaternion(*path[-1]) == target
 
 
 @settings(deadline=None)
