@@ -172,6 +172,12 @@ class SteadyLabel(QLabel):
     new layout on every text, which costs milliseconds a drag step does not have.
     """
 
+    def __init__(self, *args: Any) -> None:
+        super().__init__(*args)
+        # Opaque: a new value repaints the label alone, not the dock behind it (whose title
+        # bar the style redraws at a cost).
+        self.setAutoFillBackground(True)
+
     def setText(self, text: str) -> None:
         """Show ``text``; resize only if it no longer fits or fills well under SHRINK_BELOW."""
         if text == self.text():

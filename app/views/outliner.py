@@ -57,6 +57,9 @@ class Outliner(QWidget):
         self.tree.setColumnCount(2)
         self.tree.setHeaderLabels(["Name", "Details"])
         self.tree.setUniformRowHeights(True)
+        # Opaque: a row whose text changes during a drag repaints without the dock behind it.
+        self.tree.setAutoFillBackground(True)
+        self.tree.viewport().setAutoFillBackground(True)
         self.tree.setIndentation(14)
         self.tree.setAlternatingRowColors(False)
         self.tree.setSelectionMode(QTreeWidget.SelectionMode.ExtendedSelection)

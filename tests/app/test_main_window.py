@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shiboken6
-from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
+from PySide6.QtCore import QEvent, QMimeData, QObject, QPoint, QPointF, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDropEvent, QImage, QKeySequence, QWheelEvent
 from PySide6.QtWidgets import QApplication, QDockWidget, QFileDialog, QMessageBox, QWidget
 
@@ -129,6 +129,41 @@ def test_default_layout_has_its_columns_with_nothing_squeezed(main_window, qtbot
     assert at["graph_editor"].width() >= 400
     assert at["graph_editor"].height() >= 300
     assert at["ease_view"].height() >= 150
+
+
+class _PaintCount(QObject):
+    """Counts the Paint events of the widgets it filters, by widget."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.painted: dict[QObject, int] = {}
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.Paint:
+            self.painted[watched] = self.painted.get(watched, 0) + 1
+        return False
+
+
+def test_a_path_edit_repaints_the_views_not_the_docks_around_them(main_window, qtbot):
+    window = main_window()
+    qtbot.waitUntil(lambda: _unclipped(window), timeout=2000)
+    document = window.document
+    document.set_selected_object("glider")
+    for _ in range(3):
+        QApplication.processEvents()
+    counter = _PaintCount()
+    watched = [window, *window.docks.values(), window.views["path_view"].length_label]
+    for widget in watched:
+        widget.installEventFilter(counter)
+    point = np.array(document.scene.objects["glider"].position.path.points[2], dtype=float)
+    for step in range(1, 4):  # like a drag: the length and max speed change every step
+        document.move_path_point("glider", 2, tuple(point + np.array([0.5 * step, 0.0, 0.0])))
+        QApplication.processEvents()
+    for widget in watched:
+        widget.removeEventFilter(counter)
+    assert counter.painted.get(window.views["path_view"].length_label, 0) >= 3
+    docks = [name for name, dock in window.docks.items() if counter.painted.get(dock)]
+    assert docks == [] and counter.painted.get(window, 0) == 0  # (their title bars cost)
 
 
 def test_each_dock_can_be_hidden_and_brought_back_from_the_view_menu(main_window, qtbot):
