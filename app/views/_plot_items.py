@@ -249,3 +249,22 @@ def keep_name(title: QLabel, name: str | None) -> None:
     width = QFontMetrics(font).horizontalAdvance(name) + 4 if name else 1
     if title.minimumWidth() != width:
         title.setMinimumWidth(width)
+
+
+def skip_hover_while_dragging(scene: Any) -> None:
+    """Make a pyqtgraph scene skip its hover search while a drag is on.
+
+    pyqtgraph looks for the items under the pointer on every move, also mid-drag, where by its
+    own rule none may take the hover; that search is ~0.6 ms of every drag step. Hover resumes
+    with the first move after the release. (The scene is held weakly: no cycle through it.)
+    """
+    owner = weakref.ref(scene)
+    search = type(scene).sendHoverEvents
+
+    def send(ev: Any, exitOnly: bool = False) -> None:
+        live = owner()
+        if live is None or (not exitOnly and live.dragButtons and ev.buttons()):
+            return
+        search(live, ev, exitOnly)
+
+    scene.sendHoverEvents = send

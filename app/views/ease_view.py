@@ -48,6 +48,7 @@ from app.views._plot_items import (
     cosmetic_pen,
     header_and_body,
     keep_name,
+    skip_hover_while_dragging,
     style_plot,
 )
 from core.timing import PathMotion, TrackTiming
@@ -111,6 +112,7 @@ class EaseView(QWidget):
             label.setTextFormat(Qt.TextFormat.RichText)
 
         self.plots = pg.GraphicsLayoutWidget()
+        skip_hover_while_dragging(self.plots.scene())
         self.plots.setBackground(theme.BACKGROUND)
         self.plots.setToolTip(_HINT)
         self.distance_plot: pg.PlotItem = self.plots.addPlot(row=0, col=0)

@@ -45,6 +45,7 @@ from PySide6.QtWidgets import (
 
 from app.document import interpolation_label, key_count_text, tangent_label
 from app.theme import ACCENT, BACKGROUND, GRID, PANEL, SELECTION, TEXT, TEXT_DIM
+from app.views._plot_items import skip_hover_while_dragging
 from app.views.graph_items import (
     HIT_RADIUS,
     TrackItem,
@@ -177,6 +178,7 @@ class GraphEditor(QWidget):
 
         self.view_box = _GraphViewBox(self)
         self.plot = pg.PlotWidget(viewBox=self.view_box, background=BACKGROUND)
+        skip_hover_while_dragging(self.plot.scene())
         self.plot_item = self.plot.getPlotItem()
         self.plot_item.setMenuEnabled(False)
         self.plot_item.hideButtons()

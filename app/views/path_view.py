@@ -56,6 +56,7 @@ from app.views._plot_items import (
     cosmetic_pen,
     header_and_body,
     keep_name,
+    skip_hover_while_dragging,
     style_plot,
 )
 from core.scene import POSITION_CHANNELS
@@ -122,6 +123,7 @@ class PathView(QWidget):
         self.length_label.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
         self.length_label.setToolTip("Total arc length of the path, in scene units")
         self.plot = pg.PlotWidget(background=theme.BACKGROUND)
+        skip_hover_while_dragging(self.plot.scene())
         self.legend_label = QLabel(self.plot)  # drawn over the plot's top-right corner
         self.legend_label.setStyleSheet(
             f"background: {theme.PANEL}; border: 1px solid {theme.GRID}; padding: 1px 4px;"

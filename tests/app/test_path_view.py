@@ -117,6 +117,32 @@ def test_two_drags_are_two_undo_steps(qtbot):
     np.testing.assert_array_equal(_points(view, "comet"), points)
 
 
+def test_the_hover_search_rests_during_a_drag_and_resumes_after_it(qtbot, monkeypatch):
+    view = _view(qtbot, "glider", "top")
+    scene = view.plot.scene()
+    searches = []
+    near = type(scene).itemsNearEvent  # patched on the class: an instance patch makes a cycle
+
+    def counted(self, *args, **kwargs):
+        searches.append(1)
+        return near(self, *args, **kwargs)
+
+    monkeypatch.setattr(type(scene), "itemsNearEvent", counted)
+    widget = view.plot.viewport()
+    start = view.pixel_of(_points(view, "glider")[2])
+    qtbot.mousePress(widget, Qt.MouseButton.LeftButton, pos=start)
+    for step in range(1, 8):
+        qtbot.wait(15)
+        qtbot.mouseMove(widget, start + QPoint(6 * step, 0))
+    during = len(searches)
+    assert scene.dragButtons and during <= 2  # only the moves before the drag began
+    qtbot.wait(15)
+    qtbot.mouseRelease(widget, Qt.MouseButton.LeftButton, pos=start + QPoint(42, 0))
+    qtbot.wait(15)
+    qtbot.mouseMove(widget, start + QPoint(50, 10))
+    assert len(searches) > during  # hovering works again
+
+
 def test_escape_cancels_a_drag_without_an_undo_step(qtbot):
     view = _view(qtbot, "glider", "top")
     document = _document(view)
