@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, Qt
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QColor, QMouseEvent
 from PySide6.QtWidgets import QApplication, QStyle, QStyleOptionViewItem
 
@@ -15,6 +15,7 @@ from core.scene import Scene, SceneObject
 from core.scene_io import scene_to_dict
 from core.timing import EaseTiming
 from core.track import Track
+from tests.app._gui import PaintLog
 
 NO_MOD = Qt.KeyboardModifier.NoModifier
 LEFT = Qt.MouseButton.LeftButton
@@ -670,20 +671,6 @@ def test_the_channel_list_widens_for_object_labels_but_keeps_a_width_the_user_dr
 # --- redrawing only what changed -----------------------------------------------------------------
 
 
-class _Paints(QObject):
-    """Counts a widget's Paint events and keeps their rectangles."""
-
-    def __init__(self, widget) -> None:
-        super().__init__()
-        self.rects: list = []
-        widget.installEventFilter(self)
-
-    def eventFilter(self, watched, event) -> bool:
-        if event.type() == QEvent.Type.Paint:
-            self.rects.append(event.rect())
-        return False
-
-
 def _glider(qtbot) -> GraphEditor:
     """The editor on the showcase glider: a path, a timing and two tracks (bank, wing_flap)."""
     document = Document(Scene.load("resources/examples/showcase.json"))
@@ -703,21 +690,22 @@ def test_a_path_or_timing_edit_neither_resamples_nor_repaints_the_curves(qtbot):
     document = editor.document
     items = {key: editor.track_item(key[1]) for key in editor.visible_tracks()}
     samples = {key: item.samples for key, item in items.items()}
-    paints = _Paints(editor.plot.viewport())
+    viewport = editor.plot.viewport()
+    paints = PaintLog(viewport)
     point = np.array(document.scene.objects["glider"].position.path.points[2])
     document.move_path_point("glider", 2, point + np.array([0.0, 1.5, 0.0]))
     timing = document.scene.objects["glider"].position.timing
     document.set_timing("glider", EaseTiming("sine", timing.start, timing.end))
     QApplication.processEvents()
     assert document.undo_stack.count() == 2
-    assert paints.rects == []
+    assert paints.rects(viewport) == []
     for key, item in items.items():
         assert editor.track_item(key[1]) is item
         assert item.samples[0] is samples[key][0] and item.samples[1] is samples[key][1]
         assert item.track is document.track(*key)  # the live track (the edit replaced it)
     document.undo()
     QApplication.processEvents()
-    assert paints.rects == []
+    assert paints.rects(viewport) == []
 
 
 def test_a_key_edit_resamples_and_repaints_only_the_frames_around_the_key(qtbot):
@@ -729,7 +717,8 @@ def test_a_key_edit_resamples_and_repaints_only_the_frames_around_the_key(qtbot)
     editor = _shown(qtbot, document, settle=True)
     item = editor.track_item("x")
     before_frames, before_values = (a.copy() for a in item.samples)
-    paints = _Paints(editor.plot.viewport())
+    viewport = editor.plot.viewport()
+    paints = PaintLog(viewport)
     start = _pixel(editor, 100.0, float(np.sin(100.0 / 9.0)))
     _drag(qtbot, editor, start, start + QPoint(0, -30))
     live = document.track("ball", "x")
@@ -740,8 +729,9 @@ def test_a_key_edit_resamples_and_repaints_only_the_frames_around_the_key(qtbot)
     changed = frames_now[values_now != before_values]
     assert changed.min() >= 97.0 and changed.max() <= 103.0  # auto handles reach one key further
     assert item.labels == key_continuity(live)
-    assert len(paints.rects) >= 6
-    assert max(rect.width() for rect in paints.rects) < editor.plot.viewport().width() / 4
+    rects = paints.rects(viewport)
+    assert len(rects) >= 6
+    assert max(rect.width() for rect in rects) < viewport.width() / 4
 
 
 def test_a_partial_repaint_draws_what_a_full_repaint_draws(qtbot, editor):

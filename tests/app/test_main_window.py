@@ -12,13 +12,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shiboken6
-from PySide6.QtCore import QEvent, QMimeData, QObject, QPoint, QPointF, Qt, QUrl
-from PySide6.QtGui import QDragEnterEvent, QDropEvent, QImage, QKeySequence, QWheelEvent
+from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
+from PySide6.QtGui import QDragEnterEvent, QDropEvent, QImage, QKeySequence
 from PySide6.QtWidgets import QApplication, QDockWidget, QFileDialog, QMessageBox, QWidget
 
 from app import theme
 from app.main_window import EXAMPLE_SCENE, VIEWS, MainWindow
 from core.scene_io import load_scene, scene_to_dict
+from tests.app._gui import PaintLog, send_wheel
 from tests.app.conftest import assert_no_leaked_widgets, top_level_widgets
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -131,19 +132,6 @@ def test_default_layout_has_its_columns_with_nothing_squeezed(main_window, qtbot
     assert at["ease_view"].height() >= 150
 
 
-class _PaintCount(QObject):
-    """Counts the Paint events of the widgets it filters, by widget."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.painted: dict[QObject, int] = {}
-
-    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
-        if event.type() == QEvent.Type.Paint:
-            self.painted[watched] = self.painted.get(watched, 0) + 1
-        return False
-
-
 def test_a_path_edit_repaints_the_views_not_the_docks_around_them(main_window, qtbot):
     window = main_window()
     qtbot.waitUntil(lambda: _unclipped(window), timeout=2000)
@@ -151,19 +139,16 @@ def test_a_path_edit_repaints_the_views_not_the_docks_around_them(main_window, q
     document.set_selected_object("glider")
     for _ in range(3):
         QApplication.processEvents()
-    counter = _PaintCount()
-    watched = [window, *window.docks.values(), window.views["path_view"].length_label]
-    for widget in watched:
-        widget.installEventFilter(counter)
+    label = window.views["path_view"].length_label
+    paints = PaintLog(window, *window.docks.values(), label)
     point = np.array(document.scene.objects["glider"].position.path.points[2], dtype=float)
     for step in range(1, 4):  # like a drag: the length and max speed change every step
         document.move_path_point("glider", 2, tuple(point + np.array([0.5 * step, 0.0, 0.0])))
         QApplication.processEvents()
-    for widget in watched:
-        widget.removeEventFilter(counter)
-    assert counter.painted.get(window.views["path_view"].length_label, 0) >= 3
-    docks = [name for name, dock in window.docks.items() if counter.painted.get(dock)]
-    assert docks == [] and counter.painted.get(window, 0) == 0  # (their title bars cost)
+    paints.stop()
+    assert paints.count(label) >= 3
+    docks = [name for name, dock in window.docks.items() if paints.count(dock)]
+    assert docks == [] and paints.count(window) == 0  # (their title bars cost)
 
 
 def test_each_dock_can_be_hidden_and_brought_back_from_the_view_menu(main_window, qtbot):
@@ -637,20 +622,6 @@ def _blue_columns(image: QImage, y: float, x0: float, x1: float) -> list[float]:
     return found
 
 
-def _wheel_at(widget: QWidget, position: QPointF, steps: int) -> None:
-    event = QWheelEvent(
-        position,
-        widget.mapToGlobal(position),
-        QPoint(0, 0),
-        QPoint(0, 120 * steps),
-        Qt.MouseButton.NoButton,
-        Qt.KeyboardModifier.NoModifier,
-        Qt.ScrollPhase.NoScrollPhase,
-        False,
-    )
-    QApplication.sendEvent(widget, event)
-
-
 def test_a_frame_sits_at_the_same_x_in_the_ease_profile_and_the_ruler(main_window, qtbot):
     window = main_window()
     ease, ruler, box = _frame_axes(window)
@@ -682,7 +653,7 @@ def test_wheel_zooming_the_ease_profile_scrolls_the_ruler_and_they_stay_aligned(
     reported = []
     ruler.visibleRangeChanged.connect(lambda a, b: reported.append((a, b)))
     viewport = ease.plots.viewport()
-    _wheel_at(viewport, QPointF(ease.pixel_of(180.0, 0.0, plot=1)), 3)
+    send_wheel(viewport, QPointF(ease.pixel_of(180.0, 0.0, plot=1)), 3)
     low, high = box.viewRange()[0]
     assert high - low < 0.7 * (before[1] - before[0])  # zoomed in
     assert ruler.visible_range() == pytest.approx((low, high))
@@ -708,7 +679,7 @@ def test_zooming_or_panning_the_ruler_scrolls_the_ease_profile(main_window, qtbo
     _ease, ruler, box = _frame_axes(window)
     qtbot.waitUntil(lambda: _aligned(window), timeout=2000)
     width = box.viewRange()[0][1] - box.viewRange()[0][0]
-    _wheel_at(ruler, QPointF(ruler.frame_to_x(60.0), ruler.height() / 2), 2)
+    send_wheel(ruler, QPointF(ruler.frame_to_x(60.0), ruler.height() / 2), 2)
     low, high = box.viewRange()[0]
     assert high - low < 0.8 * width
     assert (low, high) == pytest.approx(ruler.visible_range())
@@ -736,7 +707,7 @@ def test_an_ease_profile_moved_elsewhere_shares_the_range_not_the_pixels(main_wi
     window.docks["ease_view"].raise_()
     qtbot.waitUntil(lambda: ruler.axis_span()[0] < 40.0)  # the ruler's own margins again
     assert ease.isVisible() and not _aligned(window)
-    _wheel_at(ease.plots.viewport(), QPointF(ease.pixel_of(100.0, 0.0, plot=1)), 2)
+    send_wheel(ease.plots.viewport(), QPointF(ease.pixel_of(100.0, 0.0, plot=1)), 2)
     assert ruler.visible_range() == pytest.approx(tuple(box.viewRange()[0]))
     window.reset_layout_action.trigger()
     qtbot.waitUntil(lambda: _aligned(window), timeout=2000)

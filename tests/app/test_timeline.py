@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QPointF, Qt
-from PySide6.QtGui import QColor, QWheelEvent
-from PySide6.QtWidgets import QApplication, QLayout, QVBoxLayout, QWidget
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import QLayout, QVBoxLayout, QWidget
 
 from app import theme
 from app.document import Document
@@ -24,6 +24,7 @@ from app.views.timeline import Timeline, object_key_frames
 from app.views.viewport import Viewport
 from core.scene import Scene
 from core.scene_io import scene_to_dict
+from tests.app._gui import send_wheel
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
 GLIDER_KEYS = [1.0, 7.0, 13.0, 60.0, 110.0, 160.0, 200.0, 240.0]  # bank ∪ wing_flap keys
@@ -313,20 +314,8 @@ def test_timeline_screenshot(qtbot, timeline, document, tmp_path):
 
 
 def _wheel(widget, x: float, steps: int) -> None:
-    """One real wheel event over ``widget`` at x, mid-height (120 per notch, away from the user
-    zooms in)."""
-    position = QPointF(x, widget.height() / 2)
-    event = QWheelEvent(
-        position,
-        widget.mapToGlobal(position),
-        QPoint(0, 0),
-        QPoint(0, 120 * steps),
-        Qt.MouseButton.NoButton,
-        Qt.KeyboardModifier.NoModifier,
-        Qt.ScrollPhase.NoScrollPhase,
-        False,
-    )
-    QApplication.sendEvent(widget, event)
+    """One real wheel event over ``widget`` at x, mid-height."""
+    send_wheel(widget, QPointF(x, widget.height() / 2), steps)
 
 
 def test_the_ruler_shows_the_scenes_range_until_told_another(qtbot, timeline, document):

@@ -14,8 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QPointF, Qt
-from PySide6.QtGui import QColor, QImage, QWheelEvent
-from PySide6.QtWidgets import QApplication
+from PySide6.QtGui import QColor, QImage
 
 from app import theme
 from app.document import Document
@@ -27,6 +26,7 @@ from core.scene import Camera, Scene, SceneObject
 from core.scene_io import make_path, scene_to_dict
 from core.timing import EaseTiming, PathMotion
 from core.track import Track
+from tests.app._gui import send_wheel
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
 SIZE = (800, 500)
@@ -64,18 +64,7 @@ def _drag(qtbot, widget, button, start, end, modifier=Qt.KeyboardModifier.NoModi
 
 
 def _wheel(widget, steps: int) -> None:
-    centre = QPointF(widget.width() / 2, widget.height() / 2)
-    event = QWheelEvent(
-        centre,
-        widget.mapToGlobal(centre),
-        QPoint(0, 0),
-        QPoint(0, 120 * steps),
-        Qt.MouseButton.NoButton,
-        Qt.KeyboardModifier.NoModifier,
-        Qt.ScrollPhase.NoScrollPhase,
-        False,
-    )
-    QApplication.sendEvent(widget, event)
+    send_wheel(widget, QPointF(widget.width() / 2, widget.height() / 2), steps)
 
 
 def _near(image, x: float, y: float, radius: int = 1) -> set[int]:

@@ -35,7 +35,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QEvent, QEventLoop, QObject, QPoint, Qt, QTimer
+from PySide6.QtCore import QEvent, QEventLoop, QPoint, Qt, QTimer
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
@@ -46,6 +46,7 @@ from core.scene import Scene, SceneObject
 from core.scene_io import load_scene, make_path
 from core.timing import EaseTiming, PathMotion
 from core.track import Track
+from tests.app._gui import PaintLog
 
 ROOT = Path(__file__).resolve().parents[2]
 SIZE = (1280, 800)
@@ -94,20 +95,6 @@ def _refresh(window: MainWindow, full: bool) -> None:
         window.repaint()
 
 
-class _PaintCounter(QObject):
-    """Counts the Paint events of the widget it filters."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.count = 0
-
-    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
-        """Count a paint; never consume the event."""
-        if event.type() == QEvent.Type.Paint:
-            self.count += 1
-        return False
-
-
 def _figures(times_s: list[float]) -> dict:
     ms = np.array(times_s) * 1e3
     median = float(np.median(ms))
@@ -130,8 +117,7 @@ def _drag(window: MainWindow, widget, start: QPoint, steps: int, probe, full: bo
     time.sleep(MOVE_GAP_S)
     QTest.mouseMove(widget, start + QPoint(0, -8))
     _refresh(window, full)
-    paints = _PaintCounter()
-    widget.installEventFilter(paints)
+    paints = PaintLog(widget)
     last_move = time.perf_counter()
     previous = probe()
     times = []
@@ -151,7 +137,7 @@ def _drag(window: MainWindow, widget, start: QPoint, steps: int, probe, full: bo
         now = probe()
         unchanged += bool(np.array_equal(now, previous))
         previous = now
-    widget.removeEventFilter(paints)
+    paints.stop()
     time.sleep(MOVE_GAP_S)
     QTest.mouseRelease(widget, LEFT, NO_MODIFIER, pos)
     _refresh(window, full)
@@ -161,8 +147,9 @@ def _drag(window: MainWindow, widget, start: QPoint, steps: int, probe, full: bo
             f"{unchanged} of {steps} drag steps left the model unchanged (last undo step: "
             f"{stack.text(stack.count() - 1)!r})"
         )
-    if paints.count < steps:
-        raise RuntimeError(f"the dragged view painted {paints.count} times in {steps} steps")
+    if paints.count(widget) < steps:
+        painted = paints.count(widget)
+        raise RuntimeError(f"the dragged view painted {painted} times in {steps} steps")
     return times
 
 

@@ -1,0 +1,53 @@
+"""Helpers the GUI tests (and the editor benchmark) share: real wheel events, a paint log."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, QRect, Qt
+from PySide6.QtGui import QWheelEvent
+from PySide6.QtWidgets import QApplication, QWidget
+
+
+def send_wheel(widget: QWidget, position: QPointF, steps: int) -> None:
+    """One real wheel event over ``widget`` at ``position`` (120 per notch; positive steps turn
+    the wheel away from the user)."""
+    event = QWheelEvent(
+        position,
+        widget.mapToGlobal(position),
+        QPoint(0, 0),
+        QPoint(0, 120 * steps),
+        Qt.MouseButton.NoButton,
+        Qt.KeyboardModifier.NoModifier,
+        Qt.ScrollPhase.NoScrollPhase,
+        False,
+    )
+    QApplication.sendEvent(widget, event)
+
+
+class PaintLog(QObject):
+    """Records the Paint events of the widgets it watches (their rectangles), until ``stop``."""
+
+    def __init__(self, *widgets: QObject) -> None:
+        super().__init__()
+        self._widgets = list(widgets)
+        self._rects: dict[QObject, list[QRect]] = {}
+        for widget in self._widgets:
+            widget.installEventFilter(self)
+
+    def rects(self, widget: QObject) -> list[QRect]:
+        """The rectangles of the widget's paints so far."""
+        return self._rects.get(widget, [])
+
+    def count(self, widget: QObject) -> int:
+        """How many times the widget painted."""
+        return len(self.rects(widget))
+
+    def stop(self) -> None:
+        """Stop watching (the counts stay)."""
+        for widget in self._widgets:
+            widget.removeEventFilter(self)
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        """Note a paint; never consume the event."""
+        if event.type() == QEvent.Type.Paint:
+            self._rects.setdefault(watched, []).append(event.rect())
+        return False
