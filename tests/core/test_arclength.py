@@ -43,7 +43,7 @@ class SpiralCircle:
         elif n == 1:
             out = self.radius * rate[:, None] * np.stack([-np.sin(angle), np.cos(angle)], axis=-1)
         else:
-            raise NotImplementedError
+            raise ValueError(f"n: this test curve has derivatives 0 and 1 only, got {n}")
         return out[0] if scalar else out
 
 
@@ -61,7 +61,7 @@ class Parabola:
         elif n == 1:
             out = np.stack([np.ones_like(t), 2.0 * t], axis=-1)
         else:
-            raise NotImplementedError
+            raise ValueError(f"n: this test curve has derivatives 0 and 1 only, got {n}")
         return out[0] if scalar else out
 
     @staticmethod
