@@ -187,6 +187,8 @@ class SteadyLabel(QLabel):
         # Opaque: a new value repaints the label alone, not the dock behind it (whose title
         # bar the style redraws at a cost).
         self.setAutoFillBackground(True)
+        self._measure = QTextDocument(self)  # lays each text out to measure it, reused
+        self._measure.setDocumentMargin(0.0)
 
     def setText(self, text: str) -> None:
         """Show ``text``; resize only if it no longer fits or fills well under SHRINK_BELOW."""
@@ -202,9 +204,8 @@ class SteadyLabel(QLabel):
 
     def natural_size(self) -> QSize:
         """The room the text needs on one line (a fixed size makes QLabel's own hint that)."""
-        document = QTextDocument()
+        document = self._measure
         document.setDefaultFont(self.font())
-        document.setDocumentMargin(0.0)
         if self.textFormat() == Qt.TextFormat.PlainText:
             document.setPlainText(self.text())
         else:
