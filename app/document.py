@@ -470,7 +470,6 @@ class Document(QObject):
         self._selected_objects: tuple[str, ...] = ()
         self._selected_keys: Selection = {}
         self._live: list[LiveEdit] = []
-        self._revision = 0
         self._world: WorldState | None = None
         self._world_poses: dict[str, tuple[Any, Any]] = {}
         self._stale: set[str] | None = None  # changed since _world; None: everything
@@ -502,12 +501,6 @@ class Document(QObject):
         """The frame the views show."""
         return self._current_frame
 
-    @property
-    def revision(self) -> int:
-        """A counter bumped before every trackChanged/objectChanged/sceneReplaced/
-        sceneSettingsChanged: caches keyed on it know when the scene may have changed."""
-        return self._revision
-
     def world_poses(self, frame: float | None = None) -> dict[str, tuple[Any, Any]]:
         """``scene.evaluate(frame)`` (default: the current frame), shared by every view painting
         the same frame; after an edit at that frame only the edited objects and their dependents
@@ -525,7 +518,6 @@ class Document(QObject):
 
     def _changed(self, objects: Iterable[str] | None = None) -> None:
         """Note a scene change: of the named objects, or (None) of anything."""
-        self._revision += 1
         if objects is None or self._stale is None:
             self._stale = None
         else:

@@ -1078,10 +1078,8 @@ def test_world_poses_after_an_edit_re_evaluates_only_what_changed(doc, monkeypat
 
 def test_world_poses_follows_edits_undo_redo_live_edits_and_new_scenes(doc):
     doc.set_current_frame(10.0)
-    revision = doc.revision
     assert ball_x(doc) == 2.0
     doc.insert_key("ball", "x", 10.0, 7.0)  # a one-shot edit replaces the key's value
-    assert doc.revision > revision
     assert ball_x(doc) == 7.0
     doc.undo()
     assert ball_x(doc) == 2.0
