@@ -16,7 +16,7 @@ from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from core.curve import FloatArray, as_parameter
 
@@ -406,7 +406,7 @@ def angular_distance(q1: Quaternion | ArrayLike, q2: Quaternion | ArrayLike) -> 
 # -- interpolation ------------------------------------------------------------------------------
 
 
-def _arc(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+def _arc(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
     """For unit rows a, b (M, 4): the angle θ between them, the unit B ⊥ a in their plane, and
     the rows where θ < SLERP_LERP_BELOW (B is then arbitrary). b = −a gets some B ⊥ a."""
     d = b - a
