@@ -876,7 +876,7 @@ class Document(QObject):
         count = len(self.track(obj, channel))
 
         def insert(track: Track) -> None:
-            result[:] = [track.insert_key(f, v)]
+            result[:] = [track.insert_key(f, v).target]
 
         edit = self.begin_edit("Insert key", obj, channel)
         try:
@@ -944,7 +944,7 @@ class Document(QObject):
         result: list[int] = []
 
         def paste(track: Track) -> None:
-            result[:] = track.paste_keys(clipboard, f)
+            result[:] = track.paste_keys(clipboard, f).targets.tolist()
 
         edit = self.begin_edit(key_count_text("Paste", len(clipboard)), obj, channel)
         try:

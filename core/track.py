@@ -37,7 +37,9 @@ pass per interpolation kind present. Its rules, Blender's unless said otherwise:
   every other repeat mirrored in time. A single key: every mode is constant except ``linear``,
   which follows the key's handle (a linear-interpolated single key stays constant, as in Blender).
 
-Editing (all in place; each says what happens when keys meet):
+Editing (all in place; each returns a ``core.edits.TrackEdit`` saying what it did: where every
+old key went, which keys are new or changed, the keys it acted on and the frames whose values may
+differ; each says what happens when keys meet):
 
 - ``insert_key(frame)`` with no value puts the key on the curve and keeps the curve. Bézier segment:
   de Casteljau split at the u with x(u) = frame, in (frame, value); the new key gets the split
@@ -51,7 +53,7 @@ Editing (all in place; each says what happens when keys meet):
   turns that line. A new key takes the segment's interpolation and parameters. A frame within
   ``KEY_MERGE`` of a key updates that key instead. With a value, or outside the keyed range, the key
   is simply added (tangent mode from its neighbour if that one is computed, else auto-clamped,
-  Blender's default).
+  Blender's default). The record's ``targets`` is the inserted (or updated) key.
 - ``move_keys`` keeps the keys sorted; a moved key landing within ``KEY_MERGE`` of an unmoved key
   replaces it (Blender and Maya merge such keys, the moved one wins). Handles move with keys.
 - ``set_handle`` is the editor's drag: the handle is limited by ``core.handles.clamp_handle_frame``
@@ -63,6 +65,10 @@ Editing (all in place; each says what happens when keys meet):
   ``set_handles`` makes the key free and applies the same limit.
 - ``copy_keys``/``paste_keys``: frames relative to the first copied key, values as copied,
   handles relative to their key; pasting replaces keys within ``KEY_MERGE`` of a pasted frame.
+
+The per-key columns are declared once, in ``KEY_COLUMNS``: construction, copies, comparisons, the
+clipboard, edit records and the scene file all go through that table, so a new per-key attribute
+is one entry there.
 """
 
 from __future__ import annotations
@@ -76,8 +82,10 @@ from typing import Any, overload
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from core import validate
 from core.curve import FloatArray, as_derivative_order, as_parameter
 from core.easing import EASING_NAMES, ease_value, resolve_easing
+from core.edits import EVERYWHERE, Span, TrackEdit
 from core.handles import (
     EXTRAPOLATIONS,
     TANGENT_MODES,
@@ -90,12 +98,15 @@ from core.handles import (
 __all__ = [
     "EXTRAPOLATIONS",
     "INTERPOLATIONS",
+    "KEY_COLUMNS",
     "KEY_MERGE",
     "KEY_SNAP",
     "TANGENT_MODES",
     "Key",
     "KeyClipboard",
+    "KeyColumn",
     "Track",
+    "TrackEdit",
 ]
 
 INTERPOLATIONS: tuple[str, ...] = ("constant", "linear", "bezier", *EASING_NAMES)
@@ -119,6 +130,50 @@ _LAZY_RATIO = 64  # samples per segment a call needs before it uses (and builds)
 _GUESS_HALVINGS = 7  # without the table: halvings of [0, 1] that give Newton its first guess
 
 IndexArray = NDArray[np.intp]
+Columns = dict[str, NDArray[Any]]
+
+
+@dataclass(frozen=True)
+class KeyColumn:
+    """One per-key attribute of a track, declared once for every path that copies or checks keys.
+
+    ``name`` is the ``Track.from_keys`` keyword and the key in ``to_columns`` and in the scene
+    file; ``field`` the attribute of ``Key``; ``attribute`` the Track property holding the column.
+    ``kind``: "number" (one float per key), "handle" (a (frame, value) pair per key) or "name"
+    (one of ``names`` per key, stored as its index). ``default`` is what a key takes when the
+    column is not given (None: required, or computed for handles); ``at_least`` a lower bound.
+    """
+
+    name: str
+    field: str
+    attribute: str
+    kind: str
+    names: tuple[str, ...] = ()
+    default: Any = None
+    at_least: float | None = None
+
+    def code(self, value: str) -> int:
+        """The stored index of a name of a "name" column."""
+        return self.names.index(value)
+
+
+KEY_COLUMNS: tuple[KeyColumn, ...] = (
+    KeyColumn("frames", "frame", "frames", "number"),
+    KeyColumn("values", "value", "values", "number"),
+    KeyColumn("left", "left", "left_handles", "handle"),
+    KeyColumn("right", "right", "right_handles", "handle"),
+    KeyColumn("tangent", "tangent", "tangents", "name", TANGENT_MODES, "auto-clamped"),
+    KeyColumn("interpolation", "interpolation", "interpolations", "name", INTERPOLATIONS, "bezier"),
+    KeyColumn("back", "back", "backs", "number", default=1.70158),
+    KeyColumn("amplitude", "amplitude", "amplitudes", "number", default=0.8, at_least=0.0),
+    KeyColumn("period", "period", "periods", "number", default=4.1),
+)
+"""Every per-key column of a track, in key order (``Key``'s fields follow it)."""
+
+_COLUMN = {column.name: column for column in KEY_COLUMNS}
+_PARAMETERS = tuple(c for c in KEY_COLUMNS if c.kind == "number" and c.default is not None)
+_TANGENT = _COLUMN["tangent"]
+_INTERPOLATION = _COLUMN["interpolation"]
 
 
 @dataclass(frozen=True)
@@ -136,22 +191,30 @@ class Key:
     period: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class KeyClipboard:
-    """Copied keys: frames relative to the first copied key, handles relative to their key."""
+    """Copied keys: every ``KEY_COLUMNS`` column, frames relative to the first copied key and
+    handles relative to their key (so a paste can put them anywhere)."""
 
-    offsets: tuple[float, ...]
-    values: tuple[float, ...]
-    left: tuple[tuple[float, float], ...]
-    right: tuple[tuple[float, float], ...]
-    tangents: tuple[str, ...]
-    interpolations: tuple[str, ...]
-    backs: tuple[float, ...]
-    amplitudes: tuple[float, ...]
-    periods: tuple[float, ...]
+    columns: Mapping[str, NDArray[Any]]
 
     def __len__(self) -> int:
-        return len(self.offsets)
+        return int(self.columns["frames"].size)
+
+    @property
+    def offsets(self) -> tuple[float, ...]:
+        """Each copied key's frame minus the first one's."""
+        return tuple(self.columns["frames"].tolist())
+
+    def column(self, name: str) -> tuple[Any, ...]:
+        """One copied column as plain values (names for a "name" column)."""
+        data = self.columns[name]
+        column = _COLUMN[name]
+        if column.kind == "name":
+            return tuple(column.names[c] for c in data.tolist())
+        if column.kind == "handle":
+            return tuple(map(tuple, data.tolist()))
+        return tuple(data.tolist())
 
 
 class _KeysView(Sequence[Key]):
@@ -203,12 +266,11 @@ class _Segments:
         self.v1 = v[1:].copy()
         self.dv = self.v1 - self.v0
         self.slope = self.dv * self.inv_dx
-        names = track._interpolations[:-1]
-        self.code = np.array([INTERPOLATIONS.index(name) for name in names], dtype=np.intp)
+        self.code = track._columns["interpolation"][:-1].astype(np.intp)
         self.kinds = sorted(set(self.code.tolist()))
-        self.back = track._backs[:-1].copy()
-        self.amplitude = track._amplitudes[:-1].copy()
-        self.period = track._periods[:-1].copy()
+        self.back = track.backs[:-1].copy()
+        self.amplitude = track.amplitudes[:-1].copy()
+        self.period = track.periods[:-1].copy()
         self._bezier(np.column_stack([self.x0, self.v0]), right[:-1], left[1:])
         self.grid = _bucket_grid(f)
 
@@ -304,38 +366,21 @@ def _bucket_grid(f: FloatArray) -> tuple[float, IndexArray, int, FloatArray] | N
 class Track:
     """Keys sorted by frame with handles, per-segment interpolation and extrapolation (module doc).
 
-    Mutable: the editing methods change the track in place and recompute its handles.
+    Mutable: the editing methods change the track in place, recompute its handles and return a
+    ``TrackEdit``.
     """
 
-    __slots__ = (
-        "_amplitudes",
-        "_backs",
-        "_dirty",
-        "_extrapolation",
-        "_frames",
-        "_interpolations",
-        "_left",
-        "_periods",
-        "_right",
-        "_segments",
-        "_tangents",
-        "_values",
-    )
+    __slots__ = ("_columns", "_dirty", "_extrapolation", "_names", "_segments")
 
     def __init__(self) -> None:
         """An empty shell: build tracks with ``from_keys`` or ``from_columns``."""
-        self._frames = np.zeros(1)
-        self._values = np.zeros(1)
-        self._left = np.zeros((1, 2))
-        self._right = np.zeros((1, 2))
-        self._tangents: tuple[str, ...] = ("auto-clamped",)
-        self._interpolations: tuple[str, ...] = ("bezier",)
-        self._backs = np.zeros(1)
-        self._amplitudes = np.zeros(1)
-        self._periods = np.zeros(1)
+        self._columns: Columns = {
+            column.name: _frozen(_blank(column, 1), column) for column in KEY_COLUMNS
+        }
         self._extrapolation: tuple[str, str] = ("constant", "constant")
         self._dirty = True
         self._segments: _Segments | None = None
+        self._names: dict[str, tuple[str, ...]] = {}
 
     # --- construction ------------------------------------------------------------------------
 
@@ -358,34 +403,40 @@ class Track:
         ``left``/``right`` are (k, 2) handles used by aligned and free keys (their rows of the other
         keys are ignored); without them those keys start from auto-clamped handles.
         """
+        given = {
+            "values": values,
+            "interpolation": interpolation,
+            "tangent": tangent,
+            "back": back,
+            "amplitude": amplitude,
+            "period": period,
+            "left": left,
+            "right": right,
+        }
         f = _as_frames(frames)
         k = f.size
-        v = _as_numbers(values, "values", k, scalar_ok=False)
-        interps = _as_names(interpolation, "interpolation", k, INTERPOLATIONS)
-        modes = _as_names(tangent, "tangent", k, TANGENT_MODES)
+        columns: Columns = {"frames": f}
+        for column in KEY_COLUMNS[1:]:
+            data = given[column.name]
+            if data is not None:
+                columns[column.name] = _checked(column, data, k)
         before, after = _as_extrapolation(extrapolation)
-        backs = _as_numbers(back, "back", k)
-        amplitudes = _as_numbers(amplitude, "amplitude", k)
-        if np.any(amplitudes < 0.0):
-            bad = int(np.argmax(amplitudes < 0.0))
-            raise ValueError(f"amplitude[{bad}]: expected a number ≥ 0, got {amplitudes[bad]!r}")
-        periods = _as_numbers(period, "period", k)
-        given_left = None if left is None else _as_handle_column(left, "left", k)
-        given_right = None if right is None else _as_handle_column(right, "right", k)
-        if given_left is None or given_right is None:
+        if "left" not in columns or "right" not in columns:
             # Only aligned/free keys keep stored handles; the others are computed on first use.
             zeros = np.zeros((k, 2))
             seed_left, seed_right = zeros, zeros.copy()
+            modes = tuple(TANGENT_MODES[c] for c in columns["tangent"].tolist())
             if any(m in ("aligned", "free") for m in modes):
                 seed = tuple("auto-clamped" if m in ("aligned", "free") else m for m in modes)
+                names = tuple(INTERPOLATIONS[c] for c in columns["interpolation"].tolist())
                 seed_left, seed_right = compute_handles(
-                    f, v, seed, interps, zeros, zeros, (before, after)
+                    f, columns["values"], seed, names, zeros, zeros, (before, after)
                 )
-            given_left = seed_left if given_left is None else given_left
-            given_right = seed_right if given_right is None else given_right
+            columns.setdefault("left", seed_left)
+            columns.setdefault("right", seed_right)
         track = cls()
         track._extrapolation = (before, after)
-        track._assign(f, v, given_left, given_right, modes, interps, backs, amplitudes, periods)
+        track._assign(columns)
         return track
 
     @classmethod
@@ -393,50 +444,37 @@ class Track:
         """Build a track from ``to_columns()`` output (plain lists, as the JSON layer has them)."""
         if not isinstance(columns, Mapping):
             raise ValueError(f"columns: expected a mapping, got {type(columns).__name__}")
-        unknown = sorted(set(columns) - set(_COLUMNS))
+        allowed = (*_COLUMN, "extrapolation")
+        unknown = sorted(set(columns) - set(allowed))
         if unknown:
-            raise ValueError(f"columns: unknown column {unknown[0]!r} (expected {_COLUMNS})")
+            raise ValueError(f"columns: unknown column {unknown[0]!r} (expected {allowed})")
         for name in ("frames", "values"):
             if name not in columns:
                 raise ValueError(f"columns: missing {name!r}")
-        optional = {
-            key: columns[name]
-            for name, key in (
-                ("interpolation", "interpolation"),
-                ("tangent", "tangent"),
-                ("extrapolation", "extrapolation"),
-                ("back", "back"),
-                ("amplitude", "amplitude"),
-                ("period", "period"),
-                ("left", "left"),
-                ("right", "right"),
-            )
-            if name in columns
-        }
+        optional = {name: columns[name] for name in allowed[2:] if name in columns}
         return cls.from_keys(columns["frames"], columns["values"], **optional)
 
     def to_columns(self) -> dict[str, Any]:
         """Return the track as plain lists (floats exact): the inverse of ``from_columns``."""
         self._ensure()
-        return {
-            "frames": self._frames.tolist(),
-            "values": self._values.tolist(),
-            "left": self._left.tolist(),
-            "right": self._right.tolist(),
-            "tangent": list(self._tangents),
-            "interpolation": list(self._interpolations),
-            "back": self._backs.tolist(),
-            "amplitude": self._amplitudes.tolist(),
-            "period": self._periods.tolist(),
-            "extrapolation": list(self._extrapolation),
-        }
+        out: dict[str, Any] = {}
+        for column in KEY_COLUMNS:
+            data = self._columns[column.name]
+            if column.kind == "name":
+                out[column.name] = list(self._names_of(column))
+            else:
+                out[column.name] = data.tolist()
+        out["extrapolation"] = list(self._extrapolation)
+        return out
 
-    def restore(self, other: Track) -> None:
+    def restore(self, other: Track) -> TrackEdit:
         """Make this track, in place, an independent copy of ``other`` (undo restores snapshots
         this way, so whoever holds this track object sees the restored keys)."""
+        count = len(self)
         fresh = other.copy()
         for name in Track.__slots__:
             setattr(self, name, getattr(fresh, name))
+        return TrackEdit.replaced(count, len(self))
 
     def shaping_handles(self) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
         """Masks (left, right) of the handles that shape the curve: Bézier segments' handles and
@@ -448,19 +486,10 @@ class Track:
         self._ensure()
         other = Track()
         other._extrapolation = self._extrapolation
-        other._assign(
-            self._frames,
-            self._values,
-            self._left,
-            self._right,
-            self._tangents,
-            self._interpolations,
-            self._backs,
-            self._amplitudes,
-            self._periods,
-        )
-        # The handles are already computed and the tables depend only on the columns, which are
-        # equal: share them (edits replace, never mutate, a track's tables).
+        # Columns are read-only and replaced, never mutated, by edits: share them, and the tables
+        # and name tuples that depend only on them.
+        other._columns = dict(self._columns)
+        other._names = dict(self._names)
         other._dirty = False
         other._segments = self._segments
         return other
@@ -474,29 +503,15 @@ class Track:
     # --- reading -----------------------------------------------------------------------------
 
     def __len__(self) -> int:
-        return int(self._frames.size)
+        return int(self._columns["frames"].size)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Track):
             return NotImplemented
         self._ensure()
         other._ensure()
-        return (
-            self._extrapolation == other._extrapolation
-            and self._tangents == other._tangents
-            and self._interpolations == other._interpolations
-            and all(
-                np.array_equal(a, b)
-                for a, b in (
-                    (self._frames, other._frames),
-                    (self._values, other._values),
-                    (self._left, other._left),
-                    (self._right, other._right),
-                    (self._backs, other._backs),
-                    (self._amplitudes, other._amplitudes),
-                    (self._periods, other._periods),
-                )
-            )
+        return self._extrapolation == other._extrapolation and all(
+            np.array_equal(self._columns[name], other._columns[name]) for name in _COLUMN
         )
 
     __hash__ = None  # type: ignore[assignment]  # mutable
@@ -516,49 +531,57 @@ class Track:
     @property
     def frames(self) -> FloatArray:
         """Key frames, strictly increasing: read-only (k,)."""
-        return self._frames
+        return self._columns["frames"]
 
     @property
     def values(self) -> FloatArray:
         """Key values: read-only (k,)."""
-        return self._values
+        return self._columns["values"]
 
     @property
     def left_handles(self) -> FloatArray:
         """Left (incoming) handles as (frame, value), after computation: read-only (k, 2)."""
         self._ensure()
-        return self._left
+        return self._columns["left"]
 
     @property
     def right_handles(self) -> FloatArray:
         """Right (outgoing) handles as (frame, value), after computation: read-only (k, 2)."""
         self._ensure()
-        return self._right
+        return self._columns["right"]
 
     @property
     def tangents(self) -> tuple[str, ...]:
         """Tangent mode of each key (``TANGENT_MODES``)."""
-        return self._tangents
+        return self._names_of(_TANGENT)
 
     @property
     def interpolations(self) -> tuple[str, ...]:
         """Interpolation of the segment starting at each key (``INTERPOLATIONS``)."""
-        return self._interpolations
+        return self._names_of(_INTERPOLATION)
 
     @property
     def backs(self) -> FloatArray:
         """Back-easing overshoot of each key: read-only (k,)."""
-        return self._backs
+        return self._columns["back"]
 
     @property
     def amplitudes(self) -> FloatArray:
         """Elastic amplitude of each key: read-only (k,)."""
-        return self._amplitudes
+        return self._columns["amplitude"]
 
     @property
     def periods(self) -> FloatArray:
         """Elastic period of each key, in frames: read-only (k,)."""
-        return self._periods
+        return self._columns["period"]
+
+    def column(self, name: str) -> NDArray[Any]:
+        """The stored column of ``KEY_COLUMNS`` called name (a "name" column as its indices into
+        the column's names), handles computed: read-only."""
+        if name not in _COLUMN:
+            raise ValueError(f"name: expected one of {', '.join(_COLUMN)}, got {name!r}")
+        self._ensure()
+        return self._columns[name]
 
     @property
     def extrapolation(self) -> tuple[str, str]:
@@ -567,17 +590,76 @@ class Track:
 
     @extrapolation.setter
     def extrapolation(self, value: str | Sequence[str]) -> None:
-        self._extrapolation = _as_extrapolation(value)
-        self._invalidate()
+        self.set_extrapolation(*_as_extrapolation(value))
 
-    def set_extrapolation(self, before: str, after: str | None = None) -> None:
+    def set_extrapolation(self, before: str, after: str | None = None) -> TrackEdit:
         """Set the extrapolation before the first and after the last key (one name: both sides)."""
-        self.extrapolation = before if after is None else (before, after)
+        pair = _as_extrapolation(before if after is None else (before, after))
+        start = self._start()
+        self._extrapolation = pair
+        self._invalidate()
+        return self._record(start, np.arange(len(self)), ())
 
     @property
     def frame_range(self) -> tuple[float, float]:
         """(first key frame, last key frame)."""
-        return float(self._frames[0]), float(self._frames[-1])
+        frames = self._columns["frames"]
+        return float(frames[0]), float(frames[-1])
+
+    def bounds(
+        self, keys: int | Iterable[int] | None = None, handles: bool = True, samples: int = 512
+    ) -> FloatArray:
+        """(2, 2) lower and upper (frame, value) corners of what an editor frames.
+
+        keys None: every key and the curve between the first and last key (easing overshoots
+        included, from ``samples`` evaluations); else just those keys. With ``handles``, the
+        chosen keys' shaping handles too (``shaping_handles``).
+        """
+        self._ensure()
+        frames, values = self._columns["frames"], self._columns["values"]
+        rows = np.arange(len(self)) if keys is None else self._indices(keys)
+        points = [np.column_stack([frames[rows], values[rows]])]
+        if handles:
+            left, right = self.shaping_handles()
+            points.append(self._columns["left"][rows[left[rows]]])
+            points.append(self._columns["right"][rows[right[rows]]])
+        if keys is None and frames.size > 1:
+            t = np.linspace(frames[0], frames[-1], max(int(samples), 2))
+            points.append(np.column_stack([t, self._evaluate(t, 0)]))
+        stacked = np.concatenate(points)
+        return np.array([stacked.min(axis=0), stacked.max(axis=0)])
+
+    # The columns under the names the evaluation code reads them by.
+    @property
+    def _frames(self) -> FloatArray:
+        return self._columns["frames"]
+
+    @property
+    def _values(self) -> FloatArray:
+        return self._columns["values"]
+
+    @property
+    def _left(self) -> FloatArray:
+        return self._columns["left"]
+
+    @property
+    def _right(self) -> FloatArray:
+        return self._columns["right"]
+
+    @property
+    def _tangents(self) -> tuple[str, ...]:
+        return self._names_of(_TANGENT)
+
+    @property
+    def _interpolations(self) -> tuple[str, ...]:
+        return self._names_of(_INTERPOLATION)
+
+    def _names_of(self, column: KeyColumn) -> tuple[str, ...]:
+        names = self._names.get(column.name)
+        if names is None:
+            names = tuple(map(column.names.__getitem__, self._columns[column.name].tolist()))
+            self._names[column.name] = names
+        return names
 
     # --- evaluation --------------------------------------------------------------------------
 
@@ -778,25 +860,25 @@ class Track:
 
     def set_handles(
         self, i: int, left: ArrayLike | None = None, right: ArrayLike | None = None
-    ) -> None:
+    ) -> TrackEdit:
         """Set key i's handles (either or both) and make them free; each is limited like a drag."""
         index = self._index(i, "i")
-        self._ensure()
+        start = self._start()
         new_left, new_right = self._left.copy(), self._right.copy()
         if left is not None:
             new_left[index] = self._limited(index, "left", left, "left")
         if right is not None:
             new_right[index] = self._limited(index, "right", right, "right")
-        modes = list(self._tangents)
-        modes[index] = "free"
-        self._replace(left=new_left, right=new_right, tangents=tuple(modes))
+        modes = self._columns["tangent"].copy()
+        modes[index] = _TANGENT.code("free")
+        self._replace(left=new_left, right=new_right, tangent=modes)
+        return self._record(start, np.arange(len(self)), [index])
 
-    def set_handle(self, i: int, side: str, point: ArrayLike) -> None:
+    def set_handle(self, i: int, side: str, point: ArrayLike) -> TrackEdit:
         """Drag one handle of key i to point (module doc: limits and mode changes, as Blender)."""
         index = self._index(i, "i")
-        if side not in ("left", "right"):
-            raise ValueError(f"side: expected 'left' or 'right', got {side!r}")
-        self._ensure()
+        validate.choice(side, ("left", "right"), "side")
+        start = self._start()
         moved = np.array(self._limited(index, side, point, "point"))
         mode = self._tangents[index]
         if mode == "linear":
@@ -809,18 +891,20 @@ class Track:
         if mode == "aligned":
             key = (self._frames[index], self._values[index])
             other[index] = align_opposite(key, moved, other[index])
-        modes = list(self._tangents)
-        modes[index] = mode
-        self._replace(left=new_left, right=new_right, tangents=tuple(modes))
+        modes = self._columns["tangent"].copy()
+        modes[index] = _TANGENT.code(mode)
+        self._replace(left=new_left, right=new_right, tangent=modes)
+        return self._record(start, np.arange(len(self)), [index])
 
-    def insert_key(self, frame: float, value: float | None = None) -> int:
-        """Add a key at frame (on the curve, keeping its shape, if value is None); return its index.
+    def insert_key(self, frame: float, value: float | None = None) -> TrackEdit:
+        """Add a key at frame (on the curve, keeping its shape, if value is None).
 
-        A key already within ``KEY_MERGE`` of frame is updated (its value set) instead.
+        A key already within ``KEY_MERGE`` of frame is updated (its value set) instead. The
+        record's ``targets`` holds the inserted or updated key's index.
         """
-        f = _as_scalar(frame, "frame")
-        v = None if value is None else _as_scalar(value, "value")
-        self._ensure()
+        f = validate.finite(frame, "frame")
+        v = None if value is None else validate.finite(value, "value")
+        start = self._start()
         frames = self._frames
         k = len(self)
         nearest = int(np.argmin(np.abs(frames - f)))
@@ -833,7 +917,7 @@ class Track:
                 left[nearest] += shift
                 right[nearest] += shift
                 self._replace(values=values, left=left, right=right)
-            return nearest
+            return self._record(start, np.arange(k), [nearest])
         at = int(np.searchsorted(frames, f))
         inside = 0 < at < k
         source = at - 1 if at > 0 else 0
@@ -843,34 +927,38 @@ class Track:
             if v is None:
                 v = float(self._evaluate(np.array([f]), 0)[0])
             self._insert_plain(at, f, v, mode, source)
-            return at
-        i = at - 1
-        if self._interpolations[i] == "bezier":
-            self._insert_split(i, f)
+        elif self._interpolations[at - 1] == "bezier":
+            self._insert_split(at - 1, f)
         else:
             v = float(self._inside(np.array([f]), 0, snap=False)[0])
             self._insert_kept(at, f, v, mode, (self._left, self._right), None)
-        return at
+        shifted = np.arange(k)
+        shifted[at:] += 1
+        return self._record(start, shifted, [at])
 
-    def delete_keys(self, indices: int | Iterable[int]) -> None:
+    def delete_keys(self, indices: int | Iterable[int]) -> TrackEdit:
         """Remove keys (a track keeps at least one)."""
         chosen = self._indices(indices)
         if chosen.size == len(self):
             raise ValueError("indices: cannot delete every key (a track keeps at least one)")
+        start = self._start()
         keep = np.ones(len(self), dtype=bool)
         keep[chosen] = False
-        self._ensure()
-        self._select(np.flatnonzero(keep))
+        rows = np.flatnonzero(keep)
+        self._select(rows)
+        index_map = np.full(keep.size, -1, dtype=np.intp)
+        index_map[rows] = np.arange(rows.size)
+        return self._record(start, index_map, ())
 
-    def move_keys(self, indices: int | Iterable[int], dframe: float, dvalue: float) -> list[int]:
-        """Shift keys by (dframe, dvalue), handles with them; return the moved keys' new indices.
+    def move_keys(self, indices: int | Iterable[int], dframe: float, dvalue: float) -> TrackEdit:
+        """Shift keys by (dframe, dvalue), handles with them; ``targets`` are the moved keys.
 
         Keys stay sorted; a moved key landing within ``KEY_MERGE`` of an unmoved key replaces it.
         """
         chosen = self._indices(indices)
-        df = _as_scalar(dframe, "dframe")
-        dv = _as_scalar(dvalue, "dvalue")
-        self._ensure()
+        df = validate.finite(dframe, "dframe")
+        dv = validate.finite(dvalue, "dvalue")
+        start = self._start()
         moved = np.zeros(len(self), dtype=bool)
         moved[chosen] = True
         frames = self._frames.copy()
@@ -901,176 +989,153 @@ class Track:
         order = rows[np.argsort(frames[rows], kind="stable")]
         if np.any(np.diff(frames[order]) <= 0.0):
             raise ValueError(f"dframe: moving by {df!r} makes keys share a frame")
-        self._assign(
-            frames[order],
-            values[order],
-            left[order],
-            right[order],
-            tuple(self._tangents[j] for j in order),
-            tuple(self._interpolations[j] for j in order),
-            self._backs[order],
-            self._amplitudes[order],
-            self._periods[order],
+        columns = {name: data[order] for name, data in self._columns.items()}
+        columns.update(
+            frames=frames[order], values=values[order], left=left[order], right=right[order]
         )
-        return [int(j) for j in np.flatnonzero(moved[order])]
+        self._assign(columns)
+        index_map = np.full(len(moved), -1, dtype=np.intp)
+        index_map[order] = np.arange(order.size)
+        return self._record(start, index_map, index_map[chosen])
 
-    def set_interpolation(self, indices: int | Iterable[int], name: str) -> None:
+    def set_interpolation(self, indices: int | Iterable[int], name: str) -> TrackEdit:
         """Set the interpolation of the segments starting at the given keys."""
         chosen = self._indices(indices)
-        if not isinstance(name, str) or name not in INTERPOLATIONS:
-            raise ValueError(f"name: expected one of {', '.join(INTERPOLATIONS)}, got {name!r}")
-        self._ensure()
-        names = list(self._interpolations)
-        for j in chosen:
-            names[j] = name
-        self._replace(interpolations=tuple(names))
+        validate.choice(name, INTERPOLATIONS, "name")
+        start = self._start()
+        codes = self._columns["interpolation"].copy()
+        codes[chosen] = _INTERPOLATION.code(name)
+        self._replace(interpolation=codes)
+        return self._record(start, np.arange(len(self)), chosen)
 
-    def set_tangent(self, indices: int | Iterable[int], mode: str) -> None:
+    def set_tangent(self, indices: int | Iterable[int], mode: str) -> TrackEdit:
         """Set the tangent mode of keys; aligned and free start from the current handles.
 
         Switching to ``aligned`` turns a right handle that is not collinear with the left one onto
         the left one's line, its length kept.
         """
         chosen = self._indices(indices)
-        if not isinstance(mode, str) or mode not in TANGENT_MODES:
-            raise ValueError(f"mode: expected one of {', '.join(TANGENT_MODES)}, got {mode!r}")
-        self._ensure()
-        modes = list(self._tangents)
+        validate.choice(mode, TANGENT_MODES, "mode")
+        start = self._start()
+        codes = self._columns["tangent"].copy()
         right = self._right.copy()
-        for j in chosen:
-            modes[j] = mode
-            key = np.array([self._frames[j], self._values[j]])
-            if mode == "aligned" and not _collinear(self._left[j], key, right[j]):
-                right[j] = align_opposite(key, self._left[j], right[j])
-        self._replace(right=right, tangents=tuple(modes))
+        codes[chosen] = _TANGENT.code(mode)
+        if mode == "aligned":
+            for j in chosen:
+                key = np.array([self._frames[j], self._values[j]])
+                if not _collinear(self._left[j], key, right[j]):
+                    right[j] = align_opposite(key, self._left[j], right[j])
+        self._replace(right=right, tangent=codes)
+        return self._record(start, np.arange(len(self)), chosen)
+
+    def set_parameters(self, indices: int | Iterable[int], **parameters: float) -> TrackEdit:
+        """Set easing parameters (``back``, ``amplitude``, ``period``) of the given keys."""
+        chosen = self._indices(indices)
+        allowed = {column.name: column for column in _PARAMETERS}
+        changed: Columns = {}
+        for name, value in parameters.items():
+            if name not in allowed:
+                raise ValueError(f"{name}: not an easing parameter (expected {', '.join(allowed)})")
+            number = validate.finite(value, name)
+            bound = allowed[name].at_least
+            if bound is not None and number < bound:
+                raise ValueError(f"{name}: expected a number ≥ {bound:g}, got {value!r}")
+            column = self._columns[name].copy()
+            column[chosen] = number
+            changed[name] = column
+        start = self._start()
+        self._replace(**changed)
+        return self._record(start, np.arange(len(self)), chosen)
 
     def copy_keys(self, indices: int | Iterable[int]) -> KeyClipboard:
-        """Copy keys (relative frames, values, relative handles, modes, parameters)."""
+        """Copy keys: every column, frames relative to the first, handles relative to their key."""
         chosen = self._indices(indices)
         self._ensure()
-        base = self._frames[chosen[0]]
-        keys = np.column_stack([self._frames[chosen], self._values[chosen]])
-        return KeyClipboard(
-            offsets=tuple((self._frames[chosen] - base).tolist()),
-            values=tuple(self._values[chosen].tolist()),
-            left=tuple(map(tuple, (self._left[chosen] - keys).tolist())),
-            right=tuple(map(tuple, (self._right[chosen] - keys).tolist())),
-            tangents=tuple(self._tangents[j] for j in chosen),
-            interpolations=tuple(self._interpolations[j] for j in chosen),
-            backs=tuple(self._backs[chosen].tolist()),
-            amplitudes=tuple(self._amplitudes[chosen].tolist()),
-            periods=tuple(self._periods[chosen].tolist()),
-        )
+        columns = {name: data[chosen] for name, data in self._columns.items()}
+        points = np.column_stack([columns["frames"], columns["values"]])
+        columns["left"] = columns["left"] - points
+        columns["right"] = columns["right"] - points
+        columns["frames"] = columns["frames"] - columns["frames"][0]
+        for data in columns.values():
+            data.flags.writeable = False
+        return KeyClipboard(columns)
 
-    def paste_keys(self, clipboard: KeyClipboard, frame: float) -> list[int]:
-        """Paste copied keys with the first at frame; return their indices.
+    def paste_keys(self, clipboard: KeyClipboard, frame: float) -> TrackEdit:
+        """Paste copied keys with the first at frame; ``targets`` are the pasted keys.
 
         Existing keys within ``KEY_MERGE`` of a pasted frame are replaced.
         """
         if not isinstance(clipboard, KeyClipboard):
             raise ValueError(f"clipboard: expected a KeyClipboard, got {type(clipboard).__name__}")
+        f = validate.finite(frame, "frame")
+        start = self._start()
+        k = len(self)
         if len(clipboard) == 0:
-            return []
-        f = _as_scalar(frame, "frame")
-        self._ensure()
-        pasted = f + np.asarray(clipboard.offsets, dtype=np.float64)
-        if not np.all(np.isfinite(pasted)) or np.any(np.diff(pasted) <= 0.0):
+            return self._record(start, np.arange(k), ())
+        pasted = dict(clipboard.columns)
+        pasted["frames"] = f + pasted["frames"]
+        if not np.all(np.isfinite(pasted["frames"])) or np.any(np.diff(pasted["frames"]) <= 0.0):
             raise ValueError(f"frame: pasting at {f!r} does not give distinct finite frames")
-        values = np.asarray(clipboard.values, dtype=np.float64)
-        keys = np.column_stack([pasted, values])
-        near = np.searchsorted(pasted, self._frames)
-        below = pasted[np.clip(near - 1, 0, pasted.size - 1)]
-        above = pasted[np.clip(near, 0, pasted.size - 1)]
+        points = np.column_stack([pasted["frames"], pasted["values"]])
+        pasted["left"] = points + pasted["left"]
+        pasted["right"] = points + pasted["right"]
+        frames = pasted["frames"]
+        near = np.searchsorted(frames, self._frames)
+        below = frames[np.clip(near - 1, 0, frames.size - 1)]
+        above = frames[np.clip(near, 0, frames.size - 1)]
         gap = np.minimum(np.abs(self._frames - below), np.abs(self._frames - above))
         keep = np.flatnonzero(gap > KEY_MERGE)
-        count = keep.size
-        frames = np.concatenate([self._frames[keep], pasted])
-        order = np.argsort(frames, kind="stable")
-        if np.any(np.diff(frames[order]) <= 0.0):
+        joined = np.concatenate([self._frames[keep], frames])
+        order = np.argsort(joined, kind="stable")
+        if np.any(np.diff(joined[order]) <= 0.0):
             raise ValueError(f"frame: pasting at {f!r} makes keys share a frame")
-        tangents = tuple(self._tangents[j] for j in keep) + clipboard.tangents
-        interps = tuple(self._interpolations[j] for j in keep) + clipboard.interpolations
-        self._assign(
-            frames[order],
-            np.concatenate([self._values[keep], values])[order],
-            np.concatenate([self._left[keep], keys + np.asarray(clipboard.left)])[order],
-            np.concatenate([self._right[keep], keys + np.asarray(clipboard.right)])[order],
-            tuple(tangents[j] for j in order),
-            tuple(interps[j] for j in order),
-            np.concatenate([self._backs[keep], clipboard.backs])[order],
-            np.concatenate([self._amplitudes[keep], clipboard.amplitudes])[order],
-            np.concatenate([self._periods[keep], clipboard.periods])[order],
-        )
-        return [int(j) for j in np.flatnonzero(order >= count)]
+        columns = {
+            name: np.concatenate([data[keep], pasted[name]])[order]
+            for name, data in self._columns.items()
+        }
+        self._assign(columns)
+        position = np.empty(order.size, dtype=np.intp)
+        position[order] = np.arange(order.size)
+        index_map = np.full(k, -1, dtype=np.intp)
+        index_map[keep] = position[: keep.size]
+        return self._record(start, index_map, position[keep.size :])
 
     # --- internals ---------------------------------------------------------------------------
 
     def _key(self, i: int) -> Key:
         self._ensure()
-        return Key(
-            frame=float(self._frames[i]),
-            value=float(self._values[i]),
-            left=(float(self._left[i, 0]), float(self._left[i, 1])),
-            right=(float(self._right[i, 0]), float(self._right[i, 1])),
-            tangent=self._tangents[i],
-            interpolation=self._interpolations[i],
-            back=float(self._backs[i]),
-            amplitude=float(self._amplitudes[i]),
-            period=float(self._periods[i]),
-        )
+        fields: dict[str, Any] = {}
+        for column in KEY_COLUMNS:
+            item = self._columns[column.name][i]
+            if column.kind == "name":
+                fields[column.field] = column.names[int(item)]
+            elif column.kind == "handle":
+                fields[column.field] = (float(item[0]), float(item[1]))
+            else:
+                fields[column.field] = float(item)
+        return Key(**fields)
 
-    def _assign(
-        self,
-        frames: ArrayLike,
-        values: ArrayLike,
-        left: ArrayLike,
-        right: ArrayLike,
-        tangents: Sequence[str],
-        interpolations: Sequence[str],
-        backs: ArrayLike,
-        amplitudes: ArrayLike,
-        periods: ArrayLike,
-    ) -> None:
+    def _assign(self, columns: Mapping[str, ArrayLike]) -> None:
         """Replace every column (fresh read-only copies) and mark the handles for recomputation."""
-        self._frames = _frozen(frames)
-        self._values = _frozen(values)
-        self._left = _frozen(left)
-        self._right = _frozen(right)
-        self._tangents = tuple(tangents)
-        self._interpolations = tuple(interpolations)
-        self._backs = _frozen(backs)
-        self._amplitudes = _frozen(amplitudes)
-        self._periods = _frozen(periods)
+        current = self._columns
+        # A column passed back unchanged stays shared (its record then skips comparing it).
+        self._columns = {
+            column.name: current[column.name]
+            if columns[column.name] is current.get(column.name)
+            else _frozen(columns[column.name], column)
+            for column in KEY_COLUMNS
+        }
+        self._names = {}
         self._invalidate()
 
     def _replace(self, **columns: Any) -> None:
         """_assign with some columns changed and the others kept."""
-        current: dict[str, Any] = {
-            "frames": self._frames,
-            "values": self._values,
-            "left": self._left,
-            "right": self._right,
-            "tangents": self._tangents,
-            "interpolations": self._interpolations,
-            "backs": self._backs,
-            "amplitudes": self._amplitudes,
-            "periods": self._periods,
-        }
+        current: dict[str, Any] = dict(self._columns)
         current.update(columns)
-        self._assign(**current)
+        self._assign(current)
 
     def _select(self, rows: IndexArray) -> None:
-        self._assign(
-            self._frames[rows],
-            self._values[rows],
-            self._left[rows],
-            self._right[rows],
-            tuple(self._tangents[j] for j in rows),
-            tuple(self._interpolations[j] for j in rows),
-            self._backs[rows],
-            self._amplitudes[rows],
-            self._periods[rows],
-        )
+        self._assign({name: data[rows] for name, data in self._columns.items()})
 
     def _invalidate(self) -> None:
         self._dirty = True
@@ -1089,8 +1154,8 @@ class Track:
             self._right,
             self._extrapolation,
         )
-        self._left = _frozen(left)
-        self._right = _frozen(right)
+        self._columns["left"] = _frozen(left)
+        self._columns["right"] = _frozen(right)
         self._dirty = False
 
     def _tables(self) -> _Segments:
@@ -1098,30 +1163,63 @@ class Track:
             self._segments = _Segments(self)
         return self._segments
 
+    def _start(self) -> tuple[Columns, tuple[str, str]]:
+        """The state an edit starts from (handles computed), for its record."""
+        self._ensure()
+        return dict(self._columns), self._extrapolation
+
+    def _record(
+        self, start: tuple[Columns, tuple[str, str]], index_map: ArrayLike, targets: ArrayLike
+    ) -> TrackEdit:
+        """The TrackEdit from the state ``start`` to now: the keys whose columns differ along
+        ``index_map`` (old → new index, −1 removed) and the frames their curve spans."""
+        self._ensure()
+        old, old_extrapolation = start
+        new = self._columns
+        mapping = np.asarray(index_map, dtype=np.intp)
+        k = len(self)
+        kept = np.flatnonzero(mapping >= 0)
+        rows = mapping[kept]
+        identity = kept.size == k == mapping.size and bool(np.all(rows == kept))
+        curve = np.zeros(kept.size, dtype=bool)
+        mode = np.zeros(kept.size, dtype=bool)
+        for name, data in new.items():
+            before = old[name]
+            if identity and before is data:
+                continue
+            differ = before[kept] != data[rows]
+            if differ.ndim > 1:
+                differ = differ.any(axis=1)
+            if name == "tangent":
+                mode |= differ
+            else:
+                curve |= differ
+        added = np.setdiff1d(np.arange(k), rows)
+        removed = np.flatnonzero(mapping < 0)
+        span = _changed_span(
+            (old, old_extrapolation, np.union1d(kept[curve], removed)),
+            (new, self._extrapolation, np.union1d(rows[curve], added)),
+        )
+        cyclic = any(m in _CYCLES for m in self._extrapolation)
+        if old_extrapolation != self._extrapolation or (span is not None and cyclic):
+            span = EVERYWHERE
+        return TrackEdit.make(mapping, k, added, rows[curve | mode], targets, span)
+
     def _index(self, i: Any, name: str) -> int:
-        if isinstance(i, bool):
-            raise ValueError(f"{name}: expected a key index, got {i!r}")
-        try:
-            index = operator.index(i)
-        except TypeError:
-            raise ValueError(f"{name}: expected a key index, got {i!r}") from None
-        if not 0 <= index < len(self):
-            raise ValueError(f"{name}: expected 0 ≤ index < {len(self)}, got {index}")
-        return index
+        return validate.index(i, len(self), name)
 
     def _indices(self, indices: Any) -> IndexArray:
         """Sorted unique key indices from an int or an iterable of ints, or raise."""
-        items = [indices] if not isinstance(indices, Iterable) else list(indices)
-        if not items:
-            raise ValueError("indices: expected at least one key index")
-        out = [self._index(item, f"indices[{n}]") for n, item in enumerate(items)]
-        return np.unique(np.array(out, dtype=np.intp))
+        return validate.indices(indices, len(self), "indices")
 
     def _limited(self, i: int, side: str, point: ArrayLike, name: str) -> tuple[float, float]:
         """A handle of key i limited by clamp_handle_frame (its side, not past the neighbour)."""
-        pair = np.asarray(point, dtype=np.float64)
-        if pair.shape != (2,) or not np.all(np.isfinite(pair)):
-            raise ValueError(f"{name}: expected a finite (frame, value) pair, got {point!r}")
+        try:
+            pair = validate.vector(point, 2, name)
+        except ValueError:
+            raise ValueError(
+                f"{name}: expected a finite (frame, value) pair, got {point!r}"
+            ) from None
         k = len(self)
         if side == "left":
             neighbour = float(self._frames[i - 1]) if i > 0 else None
@@ -1130,20 +1228,25 @@ class Track:
         x, y = clamp_handle_frame(float(self._frames[i]), side, pair, neighbour)
         return float(x), float(y)
 
+    def _inserted(self, at: int, source: int, row: Mapping[str, Any]) -> Columns:
+        """Every column with a new key at position at: row's entries, the rest copied from key
+        source (its interpolation and easing parameters)."""
+        out: Columns = {}
+        for name, data in self._columns.items():
+            item = row[name] if name in row else data[source]
+            out[name] = np.insert(data, at, item, axis=0)
+        return out
+
     def _insert_plain(self, at: int, f: float, v: float, mode: str, source: int) -> None:
         """Insert a key at position at with the segment parameters of key source."""
-        point = np.array([[f, v]])
-        self._assign(
-            np.insert(self._frames, at, f),
-            np.insert(self._values, at, v),
-            np.insert(self._left, at, point - np.array([1.0, 0.0]), axis=0),
-            np.insert(self._right, at, point + np.array([1.0, 0.0]), axis=0),
-            (*self._tangents[:at], mode, *self._tangents[at:]),
-            (*self._interpolations[:at], self._interpolations[source], *self._interpolations[at:]),
-            np.insert(self._backs, at, self._backs[source]),
-            np.insert(self._amplitudes, at, self._amplitudes[source]),
-            np.insert(self._periods, at, self._periods[source]),
-        )
+        row = {
+            "frames": f,
+            "values": v,
+            "left": (f - 1.0, v),
+            "right": (f + 1.0, v),
+            "tangent": _TANGENT.code(mode),
+        }
+        self._assign(self._inserted(at, source, row))
 
     def _insert_split(self, i: int, f: float) -> None:
         """Insert a key in Bézier segment i at frame f by a de Casteljau split (keeps the curve)."""
@@ -1182,20 +1285,16 @@ class Track:
         key whose recomputed handles differ where they shape the curve becomes aligned (free if
         its handles are not collinear).
         """
-        source = at - 1
         point = np.array([f, v])
         new_left = handles[0] if handles is not None else point - np.array([1.0, 0.0])
         new_right = handles[1] if handles is not None else point + np.array([1.0, 0.0])
+        row = {"frames": f, "values": v, "tangent": _TANGENT.code(mode)}
+        columns = self._inserted(at, at - 1, row)
         target_left = np.insert(base[0], at, new_left, axis=0)
         target_right = np.insert(base[1], at, new_right, axis=0)
-        frames = np.insert(self._frames, at, f)
-        values = np.insert(self._values, at, v)
-        interps = (
-            *self._interpolations[:at],
-            self._interpolations[source],
-            *self._interpolations[at:],
-        )
-        modes = [*self._tangents[:at], mode, *self._tangents[at:]]
+        frames, values = columns["frames"], columns["values"]
+        interps = tuple(INTERPOLATIONS[c] for c in columns["interpolation"].tolist())
+        modes = [TANGENT_MODES[c] for c in columns["tangent"].tolist()]
         relevant_left, relevant_right = _shaping_handles(interps, self._extrapolation)
         if handles is None:
             relevant_left[at] = relevant_right[at] = False
@@ -1219,17 +1318,12 @@ class Track:
                 key = np.array([frames[j], values[j]])
                 collinear = _collinear(target_left[j], key, target_right[j])
                 modes[j] = "aligned" if collinear else "free"
-        self._assign(
-            frames,
-            values,
-            target_left,
-            target_right,
-            tuple(modes),
-            interps,
-            np.insert(self._backs, at, self._backs[source]),
-            np.insert(self._amplitudes, at, self._amplitudes[source]),
-            np.insert(self._periods, at, self._periods[source]),
+        columns.update(
+            left=target_left,
+            right=target_right,
+            tangent=np.array([_TANGENT.code(m) for m in modes], dtype=np.int8),
         )
+        self._assign(columns)
 
 
 # --- Bézier segments -------------------------------------------------------------------------
@@ -1374,29 +1468,68 @@ def _bisect(a: FloatArray, b: FloatArray, c: FloatArray, s: FloatArray) -> Float
 
 # --- validation and small helpers --------------------------------------------------------------
 
-_COLUMNS = (
-    "frames",
-    "values",
-    "left",
-    "right",
-    "tangent",
-    "interpolation",
-    "back",
-    "amplitude",
-    "period",
-    "extrapolation",
-)
 
-
-def _frozen(data: ArrayLike) -> FloatArray:
-    array = np.array(data, dtype=np.float64)
+def _frozen(data: ArrayLike, column: KeyColumn | None = None) -> NDArray[Any]:
+    """A read-only copy: float64, or int8 indices for a "name" column."""
+    dtype = np.int8 if column is not None and column.kind == "name" else np.float64
+    array = np.array(data, dtype=dtype)
     array.flags.writeable = False
     return array
 
 
+def _blank(column: KeyColumn, count: int) -> NDArray[Any]:
+    """A column of count placeholder keys (defaults, zeros where there is none)."""
+    if column.kind == "name":
+        return np.full(count, column.code(column.default), dtype=np.int8)
+    if column.kind == "handle":
+        return np.zeros((count, 2))
+    return np.full(count, 0.0 if column.default is None else float(column.default))
+
+
+def _checked(column: KeyColumn, data: Any, count: int) -> NDArray[Any]:
+    """One entry per key of a column (a single name or parameter repeats), or raise."""
+    if column.kind == "name":
+        if isinstance(data, str):
+            validate.choice(data, column.names, column.name)
+            return np.full(count, column.code(data), dtype=np.int8)
+        names = validate.names_per_key(data, column.name, count, column.names)
+        lookup = {name: code for code, name in enumerate(column.names)}
+        return np.fromiter(map(lookup.__getitem__, names), dtype=np.int8, count=count)
+    if column.kind == "handle":
+        return _as_handle_column(data, column.name, count)
+    array = validate.numbers_per_key(data, column.name, count, scalar_ok=column.default is not None)
+    if column.at_least is not None and np.any(array < column.at_least):
+        bad = int(np.argmax(array < column.at_least))
+        raise ValueError(
+            f"{column.name}[{bad}]: expected a number ≥ {column.at_least:g}, got {array[bad]!r}"
+        )
+    return array
+
+
+def _changed_span(*sides: tuple[Columns, tuple[str, str], IndexArray]) -> Span | None:
+    """Frames outside which a curve is the same, from the keys that changed on each side (the
+    columns, extrapolation and changed or removed keys before the edit; the same after it with
+    the added keys): a key's change reaches its neighbours, an end key's reaches the extrapolated
+    side, and so does its neighbour's where a linear end key extrapolates towards it."""
+    lo, hi = math.inf, -math.inf
+    linear = _INTERPOLATION.code("linear")
+    for columns, extrapolation, rows in sides:
+        if rows.size == 0:
+            continue
+        frames, codes = columns["frames"], columns["interpolation"]
+        n = frames.size
+        towards = [mode == "linear" and n > 1 for mode in extrapolation]
+        first_reach = 1 if towards[0] and codes[0] == linear else 0
+        last_reach = 1 if towards[1] and codes[-1] == linear else 0
+        first, last = int(rows.min()), int(rows.max())
+        lo = -math.inf if first <= first_reach else min(lo, float(frames[first - 1]))
+        hi = math.inf if last >= n - 1 - last_reach else max(hi, float(frames[last + 1]))
+    return None if lo == math.inf else (lo, hi)
+
+
 def _as_frames(frames: ArrayLike) -> FloatArray:
     """Key frames as a finite, strictly increasing 1-D array with at least one entry, or raise."""
-    f = _as_numbers(frames, "frames", None, scalar_ok=False)
+    f = validate.numbers_per_key(frames, "frames", None, scalar_ok=False)
     if f.size == 0:
         raise ValueError("frames: expected at least one key")
     steps = np.diff(f)
@@ -1407,42 +1540,6 @@ def _as_frames(frames: ArrayLike) -> FloatArray:
             f"{f[bad - 1]!r} (frames must be sorted and distinct)"
         )
     return f
-
-
-def _as_numbers(data: Any, name: str, length: int | None, scalar_ok: bool = True) -> FloatArray:
-    """One finite float per key (a scalar repeats when scalar_ok), or raise naming the index."""
-    try:
-        array = np.asarray(data, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected numbers, got {data!r}") from None
-    if array.ndim == 0 and scalar_ok and length is not None:
-        array = np.full(length, float(array))
-    if array.ndim != 1:
-        raise ValueError(f"{name}: expected a 1-D sequence of numbers, got shape {array.shape}")
-    if length is not None and array.size != length:
-        raise ValueError(f"{name}: expected {length} numbers (one per key), got {array.size}")
-    if not np.all(np.isfinite(array)):
-        bad = int(np.argmax(~np.isfinite(array)))
-        raise ValueError(f"{name}[{bad}]: expected a finite number, got {array[bad]!r}")
-    return array
-
-
-def _as_names(data: Any, name: str, length: int, allowed: tuple[str, ...]) -> tuple[str, ...]:
-    """One allowed name per key (a single name repeats), or raise naming the index."""
-    if isinstance(data, str):
-        if data not in allowed:
-            raise ValueError(f"{name}: expected one of {', '.join(allowed)}, got {data!r}")
-        return (data,) * length
-    try:
-        items = list(data)
-    except TypeError:
-        raise ValueError(f"{name}: expected a name or one name per key, got {data!r}") from None
-    if len(items) != length:
-        raise ValueError(f"{name}: expected {length} names (one per key), got {len(items)}")
-    for index, item in enumerate(items):
-        if not isinstance(item, str) or item not in allowed:
-            raise ValueError(f"{name}[{index}]: expected one of {', '.join(allowed)}, got {item!r}")
-    return tuple(items)
 
 
 def _as_extrapolation(data: Any) -> tuple[str, str]:
@@ -1459,36 +1556,22 @@ def _as_extrapolation(data: Any) -> tuple[str, str]:
                 f"extrapolation: expected a name or a (before, after) pair, got {data!r}"
             )
     for index, item in enumerate(pair):
-        if not isinstance(item, str) or item not in EXTRAPOLATIONS:
-            raise ValueError(
-                f"extrapolation[{index}]: expected one of {', '.join(EXTRAPOLATIONS)}, got {item!r}"
-            )
+        validate.choice(item, EXTRAPOLATIONS, f"extrapolation[{index}]")
     return str(pair[0]), str(pair[1])
 
 
 def _as_handle_column(data: ArrayLike, name: str, length: int) -> FloatArray:
     try:
-        array = np.asarray(data, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected (frame, value) pairs, got {data!r}") from None
-    if array.shape != (length, 2):
-        raise ValueError(f"{name}: expected shape ({length}, 2), got {array.shape}")
-    if not np.all(np.isfinite(array)):
-        bad = int(np.argmax(~np.isfinite(array).all(axis=1)))
-        raise ValueError(f"{name}[{bad}]: expected finite numbers, got {array[bad].tolist()}")
+        array = validate.finite_array(data, name, (length, 2), "(frame, value) pairs")
+    except ValueError as error:
+        if "finite" in str(error) and np.shape(data) == (length, 2):
+            array = np.asarray(data, dtype=np.float64)
+            bad = int(np.argmax(~np.isfinite(array).all(axis=1)))
+            raise ValueError(
+                f"{name}[{bad}]: expected finite numbers, got {array[bad].tolist()}"
+            ) from None
+        raise
     return array
-
-
-def _as_scalar(value: Any, name: str) -> float:
-    if isinstance(value, bool):
-        raise ValueError(f"{name}: expected a finite number, got {value!r}")
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a finite number, got {value!r}") from None
-    if not math.isfinite(number):
-        raise ValueError(f"{name}: expected a finite number, got {value!r}")
-    return number
 
 
 def _collinear(left: FloatArray, key: FloatArray, right: FloatArray) -> bool:

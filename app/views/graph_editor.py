@@ -988,7 +988,8 @@ class GraphEditor(QWidget):
 
         def move(tracks) -> None:
             for key, rows in selection.items():
-                moved[key] = frozenset(tracks[key].move_keys(sorted(rows), dframe, dvalue))
+                edit = tracks[key].move_keys(sorted(rows), dframe, dvalue)
+                moved[key] = frozenset(edit.targets.tolist())
 
         if not drag.edit.apply(move):
             self._drag = None  # the document ended the edit (undo, new scene, ...)

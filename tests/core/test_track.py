@@ -641,7 +641,7 @@ def test_inserting_a_key_keeps_the_curve(track, fraction):
     t = t[np.abs(t[:, None] - images).min(axis=1) >= 2 * KEY_SNAP]
     before = track.evaluate(t)
     count = len(track)
-    index = track.insert_key(frame)
+    index = track.insert_key(frame).target
     assert len(track) == count + 1 and track.frames[index] == frame
     np.testing.assert_allclose(track.evaluate(t), before, atol=1e-9)
 
@@ -651,7 +651,7 @@ def test_inserting_into_an_easing_segment_keeps_the_curve_outside_it_and_at_the_
     track.set_interpolation(1, "sine-in-out")
     t = np.concatenate([np.linspace(-2, 4.99, 50), np.linspace(12.01, 22, 50)])
     before, at = track.evaluate(t), track.evaluate(8.0)
-    index = track.insert_key(8.0)
+    index = track.insert_key(8.0).target
     assert track.interpolations[index] == "sine-in-out"
     assert track.values[index] == at
     np.testing.assert_allclose(track.evaluate(t), before, atol=1e-12)
@@ -659,23 +659,23 @@ def test_inserting_into_an_easing_segment_keeps_the_curve_outside_it_and_at_the_
 
 def test_inserting_on_an_existing_key_updates_it_and_a_value_adds_a_plain_key():
     track = Track.from_keys([0, 10, 20], [0, 5, 0])
-    assert track.insert_key(10.0 + 1e-7) == 1 and len(track) == 3
-    assert track.insert_key(10.0, value=7.0) == 1 and track.values[1] == 7.0
-    index = track.insert_key(15.0, value=-3.0)
+    assert track.insert_key(10.0 + 1e-7).target == 1 and len(track) == 3
+    assert track.insert_key(10.0, value=7.0).target == 1 and track.values[1] == 7.0
+    index = track.insert_key(15.0, value=-3.0).target
     assert index == 2 and track.values[2] == -3.0 and track.tangents[2] == "auto-clamped"
-    assert track.insert_key(-5.0) == 0 and track.values[0] == 0.0
-    assert track.insert_key(30.0, value=2.0) == len(track) - 1
+    assert track.insert_key(-5.0).target == 0 and track.values[0] == 0.0
+    assert track.insert_key(30.0, value=2.0).target == len(track) - 1
 
 
 def test_moving_keys_keeps_them_sorted_and_a_landing_key_replaces_the_other():
     track = Track.from_keys(
         [0, 10, 20, 30], [0, 1, 2, 3], interpolation=["linear", "constant", "bezier", "linear"]
     )
-    moved = track.move_keys([0], 25.0, 10.0)
+    moved = track.move_keys([0], 25.0, 10.0).targets.tolist()
     np.testing.assert_array_equal(track.frames, [10, 20, 25, 30])
     np.testing.assert_array_equal(track.values, [1, 2, 10, 3])
     assert moved == [2] and track.interpolations[2] == "linear"
-    moved = track.move_keys([2], 5.0 + 5e-7, 0.0)
+    moved = track.move_keys([2], 5.0 + 5e-7, 0.0).targets.tolist()
     np.testing.assert_array_equal(track.values, [1, 2, 10])
     assert moved == [2] and track.frames[2] == pytest.approx(30.0)
 
@@ -720,7 +720,7 @@ def test_copy_and_paste_keys_at_a_frame():
     clip = track.copy_keys([1, 2])
     assert isinstance(clip, KeyClipboard) and len(clip) == 2 and clip.offsets == (0.0, 10.0)
     source = track.keys[1], track.keys[2]
-    pasted = track.paste_keys(clip, 35.0)
+    pasted = track.paste_keys(clip, 35.0).targets.tolist()
     assert pasted == [4, 5]
     np.testing.assert_array_equal(track.frames, [0, 10, 20, 30, 35, 45])
     for index, original in zip(pasted, source, strict=True):
@@ -728,7 +728,7 @@ def test_copy_and_paste_keys_at_a_frame():
         shift = key.frame - original.frame
         assert key.value == original.value and key.tangent == original.tangent
         assert key.left == pytest.approx((original.left[0] + shift, original.left[1]))
-    replaced = track.paste_keys(clip, 20.0)
+    replaced = track.paste_keys(clip, 20.0).targets.tolist()
     assert replaced == [2, 3]
     np.testing.assert_array_equal(track.frames, [0, 10, 20, 30, 35, 45])
     np.testing.assert_array_equal(track.values, [0, 5, 5, 2, 5, 2])
@@ -813,9 +813,19 @@ def test_bad_edits_and_queries_raise_value_errors():
         track.evaluate([1.0, float("nan")])
     with pytest.raises(ValueError, match=r"indices\[1\]: expected 0 ≤ index < 3, got 5"):
         track.delete_keys([0, 5])
-    with pytest.raises(ValueError, match="i: expected a key index"):
+    with pytest.raises(ValueError, match="i: expected an integer index, got True"):
         track.set_handle(True, "left", (1, 1))
-    with pytest.raises(ValueError, match="side: expected 'left' or 'right'"):
+    with pytest.raises(ValueError, match=r"i: expected an integer index, got 1\.0"):
+        track.set_handle(1.0, "left", (1, 1))  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="frame: expected a finite number, got '5'"):
+        track.insert_key("5")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="dvalue: expected a finite number, got '1'"):
+        track.move_keys([0], 0.0, "1")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="values: expected numbers, got"):
+        Track.from_keys([0, 1], ["0", "1"])
+    with pytest.raises(ValueError, match="point: expected a finite"):
+        track.set_handle(1, "left", ("1", "1"))
+    with pytest.raises(ValueError, match="side: expected one of left, right, got 'up'"):
         track.set_handle(1, "up", (1, 1))
     with pytest.raises(ValueError, match="point: expected a finite"):
         track.set_handle(1, "left", (1, float("nan")))

@@ -1,0 +1,260 @@
+"""Edit records: what an edit of a track or a path did, so nobody has to diff to find out.
+
+Every editing method of ``core.track.Track`` returns a ``TrackEdit``; the path edits of
+``core.paths`` return the new path with a ``PathEdit``. A record is small and frozen. It says
+where each old key (or point) went, which keys are new, which changed, and for a track the frames
+whose values may differ. Editors remap a selection by key index with ``remap`` and repaint only
+``span``; records compose (``then``) and invert (``inverse``), so a drag that restores its
+before-state and re-applies the total change on every step still reports the step's change.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["PathEdit", "TrackEdit", "union_span"]
+
+IndexArray = NDArray[np.intp]
+Span = tuple[float, float]
+EVERYWHERE: Span = (-math.inf, math.inf)
+
+
+def _frozen_indices(values: Any) -> IndexArray:
+    array = np.array(values, dtype=np.intp).reshape(-1)
+    array.flags.writeable = False
+    return array
+
+
+def _sorted_unique(values: Any) -> IndexArray:
+    return _frozen_indices(np.unique(np.asarray(values, dtype=np.intp)))
+
+
+def union_span(a: Span | None, b: Span | None) -> Span | None:
+    """The smallest frame interval holding both (None: nothing changed)."""
+    if a is None:
+        return b
+    if b is None:
+        return a
+    return (min(a[0], b[0]), max(a[1], b[1]))
+
+
+def _mapped(index_map: IndexArray, rows: IndexArray) -> IndexArray:
+    """The new indices of old rows that survive."""
+    if rows.size == 0:
+        return rows
+    new = index_map[rows]
+    return new[new >= 0]
+
+
+def _inverse_map(index_map: IndexArray, count: int) -> IndexArray:
+    out = np.full(count, -1, dtype=np.intp)
+    kept = np.flatnonzero(index_map >= 0)
+    out[index_map[kept]] = kept
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class TrackEdit:
+    """What one edit did to a track's keys (indices are key indices).
+
+    ``index_map[old]`` is the key's index after the edit, −1 if it was removed; ``added`` are the
+    new indices of keys that did not exist before, ``changed`` those of surviving keys whose data
+    (frame, value, handles, modes, parameters) differ; ``targets`` the keys the edit was asked to
+    act on, after it (the moved, inserted, pasted or re-moded keys: what a selection follows).
+    ``span`` is the frame interval outside which the curve is unchanged (±inf for the
+    extrapolated ends, everywhere for cycles), or None when no value changed.
+    """
+
+    index_map: IndexArray
+    count: int
+    added: IndexArray
+    changed: IndexArray
+    targets: IndexArray
+    span: Span | None
+
+    @classmethod
+    def make(
+        cls,
+        index_map: Any,
+        count: int,
+        added: Any = (),
+        changed: Any = (),
+        targets: Any = (),
+        span: Span | None = None,
+    ) -> TrackEdit:
+        """A record from plain sequences (sorted and frozen here)."""
+        return cls(
+            _frozen_indices(index_map),
+            int(count),
+            _sorted_unique(added),
+            _sorted_unique(changed),
+            _sorted_unique(targets),
+            None if span is None else (float(span[0]), float(span[1])),
+        )
+
+    @classmethod
+    def unchanged(cls, count: int) -> TrackEdit:
+        """The record of an edit that changed nothing."""
+        return cls.make(np.arange(count), count)
+
+    @classmethod
+    def replaced(cls, old_count: int, count: int) -> TrackEdit:
+        """Every key replaced (a restore or a rebuild): nothing is known to be kept."""
+        return cls.make(np.full(old_count, -1), count, added=np.arange(count), span=EVERYWHERE)
+
+    @property
+    def target(self) -> int:
+        """The one key the edit acted on (the key ``insert_key`` made or updated)."""
+        if self.targets.size != 1:
+            raise ValueError(f"targets: expected one key, the edit acted on {self.targets.size}")
+        return int(self.targets[0])
+
+    @property
+    def old_count(self) -> int:
+        """Keys before the edit."""
+        return int(self.index_map.size)
+
+    @property
+    def removed(self) -> IndexArray:
+        """Old indices of the keys the edit removed."""
+        return np.flatnonzero(self.index_map < 0)
+
+    @property
+    def touched(self) -> IndexArray:
+        """New indices of every key that is new or changed."""
+        return np.union1d(self.added, self.changed)
+
+    @property
+    def is_identity(self) -> bool:
+        """Whether the edit changed nothing at all."""
+        return (
+            self.count == self.old_count
+            and self.added.size == 0
+            and self.changed.size == 0
+            and self.span is None
+            and bool(np.all(self.index_map == np.arange(self.count)))
+        )
+
+    def remap(self, keys: Iterable[int]) -> frozenset[int]:
+        """Old key indices → their indices after the edit (removed keys are dropped)."""
+        rows = np.fromiter((int(i) for i in keys), dtype=np.intp)
+        rows = rows[(rows >= 0) & (rows < self.old_count)]
+        return frozenset(_mapped(self.index_map, rows).tolist())
+
+    def then(self, later: TrackEdit) -> TrackEdit:
+        """This edit followed by ``later`` (which starts from this edit's result), as one."""
+        if later.old_count != self.count:
+            raise ValueError(
+                f"later: starts from {later.old_count} keys, this edit leaves {self.count}"
+            )
+        index_map = np.where(
+            self.index_map >= 0, later.index_map[np.maximum(self.index_map, 0)], -1
+        )
+        added = np.union1d(later.added, _mapped(later.index_map, self.added))
+        changed = np.setdiff1d(
+            np.union1d(later.changed, _mapped(later.index_map, self.changed)), added
+        )
+        targets = np.union1d(later.targets, _mapped(later.index_map, self.targets))
+        return TrackEdit.make(
+            index_map, later.count, added, changed, targets, union_span(self.span, later.span)
+        )
+
+    def inverse(self) -> TrackEdit:
+        """The edit that undoes this one (keys removed here come back as added)."""
+        back = _inverse_map(self.index_map, self.count)
+        return TrackEdit.make(
+            back,
+            self.old_count,
+            added=self.removed,
+            changed=_mapped(back, self.changed),
+            targets=_mapped(back, self.targets),
+            span=self.span,
+        )
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, TrackEdit):
+            return NotImplemented
+        return (
+            self.count == other.count
+            and self.span == other.span
+            and all(
+                np.array_equal(a, b)
+                for a, b in (
+                    (self.index_map, other.index_map),
+                    (self.added, other.added),
+                    (self.changed, other.changed),
+                    (self.targets, other.targets),
+                )
+            )
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return (
+            f"TrackEdit(keys {self.old_count}→{self.count}, added={self.added.tolist()}, "
+            f"removed={self.removed.tolist()}, changed={self.changed.tolist()}, "
+            f"targets={self.targets.tolist()}, span={self.span})"
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class PathEdit:
+    """What one edit did to a path's points and joints.
+
+    ``point_map[old]`` is an old control point's index in the new path (−1: removed);
+    ``joint_map[old]`` likewise for joints (the points between segments, u = 0, 1, …), which
+    position-time pairs are attached to; ``changed`` are the new indices of points that moved or
+    are new.
+    """
+
+    point_map: IndexArray
+    joint_map: IndexArray
+    changed: IndexArray
+
+    @classmethod
+    def make(cls, point_map: Any, joint_map: Any, changed: Any = ()) -> PathEdit:
+        """A record from plain sequences (frozen here)."""
+        return cls(_frozen_indices(point_map), _frozen_indices(joint_map), _sorted_unique(changed))
+
+    @classmethod
+    def unchanged(cls, points: int, joints: int) -> PathEdit:
+        """The record of an edit that moved nothing."""
+        return cls.make(np.arange(points), np.arange(joints))
+
+    @property
+    def joints_kept(self) -> bool:
+        """Whether every joint stayed where it was (no joint added, removed or renumbered)."""
+        return bool(np.all(self.joint_map == np.arange(self.joint_map.size)))
+
+    def remap(self, points: Iterable[int]) -> frozenset[int]:
+        """Old point indices → their indices after the edit (removed points are dropped)."""
+        rows = np.fromiter((int(i) for i in points), dtype=np.intp)
+        rows = rows[(rows >= 0) & (rows < self.point_map.size)]
+        return frozenset(_mapped(self.point_map, rows).tolist())
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, PathEdit):
+            return NotImplemented
+        return all(
+            np.array_equal(a, b)
+            for a, b in (
+                (self.point_map, other.point_map),
+                (self.joint_map, other.joint_map),
+                (self.changed, other.changed),
+            )
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return (
+            f"PathEdit(points={self.point_map.tolist()}, joints={self.joint_map.tolist()}, "
+            f"changed={self.changed.tolist()})"
+        )
