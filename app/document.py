@@ -45,10 +45,11 @@ from app.commands import (
     snapshot_object,
     snapshot_track,
 )
-from core.bezier import Bezier
+from core import validate
+from core.paths import insert_point, move_point, remove_point
 from core.scene import SCALE_CHANNEL, Scene, SceneObject, WorldState
-from core.scene_io import SplinePath, load_scene, make_path, save_scene
-from core.timing import EaseTiming, PairTiming, PathMotion
+from core.scene_io import load_scene, save_scene
+from core.timing import EaseTiming, PathMotion
 from core.track import INTERPOLATIONS, TANGENT_MODES, KeyClipboard, Track
 
 __all__ = [
@@ -104,173 +105,30 @@ def _motion_of(target: SceneObject) -> PathMotion:
     return motion
 
 
-def _path_parts(path: Any) -> tuple[str, np.ndarray, np.ndarray | None, float]:
-    """(kind, points copy, tangents copy or None, alpha) of an editable path."""
-    if isinstance(path, SplinePath):
-        tangents = None if path.tangents is None else np.array(path.tangents)
-        return path.kind, np.array(path.points), tangents, path.alpha
-    if isinstance(path, Bezier):
-        return "bezier", np.array(path.control_points), None, 0.0
-    raise ValueError(
-        f"obj: a {type(path).__name__} path has no editable points (only paths made by make_path)"
-    )
-
-
-def _as_point(point: Any, dim: int) -> np.ndarray:
-    p = np.asarray(point, dtype=np.float64)
-    if p.shape != (dim,) or not np.all(np.isfinite(p)):
-        raise ValueError(f"point: expected {dim} finite numbers, got {point!r}")
-    return p
-
-
-def _as_index(index: Any, count: int, name: str = "index") -> int:
-    if isinstance(index, bool) or not isinstance(index, numbers.Integral):
-        raise ValueError(f"{name}: expected an integer, got {index!r}")
-    i = int(index)
-    if not 0 <= i < count:
-        raise ValueError(f"{name}: expected 0 ≤ {name} < {count}, got {i}")
-    return i
-
-
-def _rebuild(
-    target: SceneObject,
-    kind: str,
-    points: np.ndarray,
-    tangents: np.ndarray | None,
-    alpha: float,
-    joint_frames: Callable[[list[float | None]], list[float | None]] | None = None,
-) -> None:
-    """Give target a new path of the same kind and the same timing (pairs mapped to its joints)."""
-    motion = _motion_of(target)
-    path = make_path(kind, points, tangents, alpha)
-    timing = motion.timing
-    if isinstance(timing, PairTiming):
-        frames = list(timing.frames)
-        if joint_frames is not None:
-            frames = joint_frames(frames)
-        timing = PairTiming(path, frames, smooth=timing.smooth)
-    target.position = PathMotion(path, timing)
-
-
-def _insert_joint(frames: list[float | None], j: int) -> list[float | None]:
-    """Joint frames after a joint is inserted at j: interior untimed, an end takes the end frame."""
-    if j == 0:
-        return [frames[0], None, *frames[1:]]
-    if j >= len(frames):
-        return [*frames[:-1], None, frames[-1]]
-    return [*frames[:j], None, *frames[j:]]
-
-
-def _remove_joint(frames: list[float | None], j: int) -> list[float | None]:
-    """Joint frames after joint j is removed: a removed end's frame passes to the new end."""
-    if j == 0:
-        return [frames[0], *frames[2:]]
-    if j == len(frames) - 1:
-        return [*frames[:-2], frames[-1]]
-    return [*frames[:j], *frames[j + 1 :]]
-
-
 def set_path_point(target: SceneObject, index: int, point: Any) -> None:
-    """Move path point index of target to point, keeping the path's kind and the timing.
-
-    On a bezier-chain an anchor (index a multiple of 3) carries its two handles along.
-    """
-    kind, points, tangents, alpha = _path_parts(_motion_of(target).path)
-    i = _as_index(index, points.shape[0])
-    p = _as_point(point, points.shape[1])
-    if kind == "bezier-chain" and i % 3 == 0:
-        offset = p - points[i]
-        points[max(i - 1, 0) : i + 2] += offset
-    points[i] = p
-    _rebuild(target, kind, points, tangents, alpha)
+    """Move path point index of target to point (``core.paths.move_point``), timing kept."""
+    motion = _motion_of(target)
+    path, edit = move_point(motion.path, index, point)
+    target.position = motion.on_path(path, edit.joint_map)
 
 
 def insert_path_point(target: SceneObject, index: int, point: Any) -> None:
-    """Insert a path point so that it becomes point number index (0 ≤ index ≤ count).
-
-    A hermite point gets the Catmull-Rom tangent (next − previous) / 2 (an end: the end's
-    tangent). A bezier-chain takes a new anchor with its two handles: index is the anchor's new
-    point number, a multiple of 3 up to count + 2 (appending); its handles lie along the chord of
-    its neighbouring anchors (at an end: a straight segment to the old end). A pair timing gives
-    the new joint no frame; a new end joint takes the old end's frame and the old end becomes
-    untimed.
-    """
-    kind, points, tangents, alpha = _path_parts(_motion_of(target).path)
-    count, dim = points.shape
-    if isinstance(index, bool) or not isinstance(index, numbers.Integral):
-        raise ValueError(f"index: expected an integer, got {index!r}")
-    i = int(index)
-    last = count + 2 if kind == "bezier-chain" else count
-    if not 0 <= i <= last:
-        raise ValueError(f"index: expected 0 ≤ index ≤ {last}, got {i}")
-    p = _as_point(point, dim)
-    if kind == "bezier-chain":
-        if i % 3:
-            raise ValueError(f"index: a bezier-chain anchor goes at a multiple of 3, got {i}")
-        if i == 0:
-            step = (points[0] - p) / 3.0
-            points = np.concatenate([[p, p + step, p + 2.0 * step], points])
-        elif i == last:
-            step = (p - points[-1]) / 3.0
-            points = np.concatenate([points, [points[-1] + step, points[-1] + 2.0 * step, p]])
-        else:
-            d = (points[i] - points[i - 3]) / 6.0
-            points = np.concatenate([points[: i - 1], [p - d, p, p + d], points[i - 1 :]])
-        j = i // 3
-    else:
-        points = np.insert(points, i, p, axis=0)
-        if tangents is not None:
-            if i == 0:
-                t = tangents[0]
-            elif i >= count:
-                t = tangents[-1]
-            else:
-                t = (points[i + 1] - points[i - 1]) / 2.0
-            tangents = np.insert(tangents, i, t, axis=0)
-        j = i
-    joints = None if kind == "bezier" else (lambda f: _insert_joint(f, j))
-    _rebuild(target, kind, points, tangents, alpha, joints)
+    """Insert a path point so that it becomes point number index (``core.paths.insert_point``)."""
+    motion = _motion_of(target)
+    path, edit = insert_point(motion.path, index, point)
+    target.position = motion.on_path(path, edit.joint_map)
 
 
 def remove_path_point(target: SceneObject, index: int) -> None:
-    """Delete path point index (a bezier-chain: an anchor with its handles); 2 points remain."""
-    kind, points, tangents, alpha = _path_parts(_motion_of(target).path)
-    count = points.shape[0]
-    i = _as_index(index, count)
-    if kind == "bezier-chain":
-        if i % 3:
-            raise ValueError(f"index: only a bezier-chain anchor (a multiple of 3) goes, got {i}")
-        if count <= 4:
-            raise ValueError("index: a bezier-chain keeps at least 2 anchors")
-        if i == 0:
-            points = points[3:]
-        elif i == count - 1:
-            points = points[:-3]
-        else:
-            points = np.delete(points, [i - 1, i, i + 1], axis=0)
-        j, joints_count = i // 3, (count - 1) // 3 + 1
-    else:
-        if count <= 2:
-            raise ValueError("index: a path keeps at least 2 points")
-        points = np.delete(points, i, axis=0)
-        if tangents is not None:
-            tangents = np.delete(tangents, i, axis=0)
-        j, joints_count = i, count
-    joints = None
-    if kind != "bezier":
-
-        def joints(f: list[float | None]) -> list[float | None]:
-            return _remove_joint(f, j) if len(f) == joints_count else f
-
-    _rebuild(target, kind, points, tangents, alpha, joints)
+    """Delete path point index (``core.paths.remove_point``)."""
+    motion = _motion_of(target)
+    path, edit = remove_point(motion.path, index)
+    target.position = motion.on_path(path, edit.joint_map)
 
 
 def set_object_timing(target: SceneObject, timing: Any) -> None:
     """Give target's path motion a new timing (a PairTiming is re-made for target's path)."""
-    motion = _motion_of(target)
-    if isinstance(timing, PairTiming) and timing.path is not motion.path:
-        timing = PairTiming(motion.path, timing.frames, smooth=timing.smooth)
-    target.position = PathMotion(motion.path, timing)
+    target.position = _motion_of(target).with_timing(timing)
 
 
 # --- live edits ------------------------------------------------------------------------------
@@ -595,7 +453,7 @@ class Document(QObject):
             if not (isinstance(key, tuple) and len(key) == 2):
                 raise ValueError(f"selection: expected (object, channel) keys, got {key!r}")
             track = self.track(*key)
-            chosen = frozenset(_as_index(i, len(track), "selection index") for i in indices)
+            chosen = frozenset(validate.index(i, len(track), "selection index") for i in indices)
             if chosen:
                 out[key] = chosen
         return out
@@ -830,7 +688,7 @@ class Document(QObject):
             if not (isinstance(key, tuple) and len(key) == 2):
                 raise ValueError(f"selection: expected (object, channel) keys, got {key!r}")
             track = self.track(*key)
-            rows = sorted({_as_index(i, len(track), "selection index") for i in indices})
+            rows = sorted({validate.index(i, len(track), "selection index") for i in indices})
             if rows:
                 chosen[key] = rows
         if not chosen:

@@ -41,11 +41,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from core.bezier import Bezier
 from core.cubic import PiecewiseCubic
-from core.curve import Curve, FloatArray, as_points
+from core.curve import Curve, FloatArray
 from core.easing import EASING_DIRECTIONS, EASING_FAMILIES
 from core.handles import TANGENT_MODES
 from core.orientation import (
@@ -56,8 +55,8 @@ from core.orientation import (
     OrientationMode,
     PathOrientation,
 )
+from core.paths import PATH_KINDS, SplinePath, make_path
 from core.scene import Camera, Scene, SceneObject
-from core.splines import bezier_chain, catmull_rom, hermite, linear, natural_cubic
 from core.timing import EASE_KINDS, TIMING_KINDS, EaseTiming, PairTiming, PathMotion, TrackTiming
 from core.track import EXTRAPOLATIONS, INTERPOLATIONS, Track
 
@@ -65,13 +64,10 @@ __all__ = [
     "FORMAT_NAME",
     "FORMAT_VERSION",
     "MAX_PROBLEMS",
-    "PATH_KINDS",
     "Problem",
     "SceneFileError",
-    "SplinePath",
     "format_problems",
     "load_scene",
-    "make_path",
     "path_from_dict",
     "path_to_dict",
     "save_scene",
@@ -88,15 +84,12 @@ FORMAT_NAME = "inbetweener-scene"
 """The value of the "format" field of every scene file."""
 FORMAT_VERSION = 1
 """The newest file version this program reads, and the one it writes."""
-PATH_KINDS = ("natural", "catmull-rom", "hermite", "bezier-chain", "linear", "bezier", "cubic")
-"""The "kind" of a path in a file; "cubic" stores raw coefficients (a script's PiecewiseCubic)."""
 MAX_PROBLEMS = 100
 """At most this many problems are listed; the rest are counted in one last line."""
 
 Problem = tuple[str, str]
 """(JSON path such as ``objects[2].path.points[5]``, reason); path "" is the whole document."""
 
-_SPLINE_KINDS = ("natural", "catmull-rom", "hermite", "bezier-chain", "linear")
 _DEFAULT_BACK, _DEFAULT_AMPLITUDE, _DEFAULT_PERIOD = 1.70158, 0.8, 4.1
 _STORED_HANDLES = ("aligned", "free")
 _CHUNK = 1 << 20  # characters written per chunk when saving
@@ -244,90 +237,6 @@ def _interpolation_choices() -> str:
 
 
 # --- paths -----------------------------------------------------------------------------------
-
-
-class SplinePath(PiecewiseCubic):
-    """A ``PiecewiseCubic`` that remembers how it was made: its kind, points, tangents, alpha.
-
-    Why: a scene file stores what the animator edits (the points) rather than coefficients.
-    Kinds: natural, catmull-rom (alpha), hermite (tangents), bezier-chain, linear.
-    """
-
-    __slots__ = ("_alpha", "_kind", "_points", "_tangents")
-
-    def __init__(
-        self,
-        kind: str,
-        points: ArrayLike,
-        tangents: ArrayLike | None = None,
-        alpha: float = 0.0,
-    ) -> None:
-        if kind not in _SPLINE_KINDS:
-            raise ValueError(f"kind: expected one of {_choices(_SPLINE_KINDS)}, got {kind!r}")
-        p = np.array(as_points(points), dtype=np.float64)
-        t: FloatArray | None = None
-        if kind == "hermite":
-            if tangents is None:
-                raise ValueError("tangents: a hermite path needs one tangent per point")
-            t = np.array(as_points(tangents, "tangents"), dtype=np.float64)
-            curve = hermite(p, t)
-        elif tangents is not None:
-            raise ValueError(f"tangents: only a hermite path has tangents, not a {kind} path")
-        elif kind == "natural":
-            curve = natural_cubic(p)
-        elif kind == "catmull-rom":
-            curve = catmull_rom(p, alpha)
-        elif kind == "bezier-chain":
-            curve = bezier_chain(p)
-        else:
-            curve = linear(p)
-        if kind != "catmull-rom" and alpha != 0.0:
-            raise ValueError(f"alpha: only a catmull-rom path has alpha, not a {kind} path")
-        super().__init__(curve.coefficients)
-        p.flags.writeable = False
-        if t is not None:
-            t.flags.writeable = False
-        self._kind = kind
-        self._points = p
-        self._tangents = t
-        self._alpha = float(alpha)
-
-    @property
-    def kind(self) -> str:
-        """How the path was made (one of natural, catmull-rom, hermite, bezier-chain, linear)."""
-        return self._kind
-
-    @property
-    def points(self) -> FloatArray:
-        """The points (control points for a bezier-chain), read-only (k, dim)."""
-        return self._points
-
-    @property
-    def tangents(self) -> FloatArray | None:
-        """A hermite path's tangents (read-only (k, dim)), else None."""
-        return self._tangents
-
-    @property
-    def alpha(self) -> float:
-        """A catmull-rom path's knot exponent (0 uniform, 0.5 centripetal, 1 chordal)."""
-        return self._alpha
-
-    def __repr__(self) -> str:
-        return f"SplinePath({self._kind!r}, points={self._points.shape[0]}, dim={self.dim})"
-
-
-def make_path(
-    kind: str, points: ArrayLike, tangents: ArrayLike | None = None, alpha: float = 0.0
-) -> Curve:
-    """A spatial path of a file kind: a ``SplinePath``, or a ``Bezier`` for kind "bezier".
-
-    Paths made here are saved with their kind and points (``path_to_dict``).
-    """
-    if kind == "bezier":
-        if tangents is not None or alpha != 0.0:
-            raise ValueError("kind: a bezier path has control points only")
-        return Bezier(points)
-    return SplinePath(kind, points, tangents, alpha)
 
 
 def path_to_dict(curve: Any) -> dict[str, Any]:

@@ -25,13 +25,14 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from numbers import Integral, Real
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from core import ease
+from core import ease, validate
 from core.arclength import ArcLengthTable
 from core.curve import Curve, FloatArray, as_derivative_order, as_parameter
 from core.plain import plain_json
@@ -39,12 +40,21 @@ from core.plain import plain_json
 __all__ = [
     "EASE_KINDS",
     "TIMING_KINDS",
+    "TIMING_PRESETS",
     "EaseTiming",
     "PairTiming",
     "PathMotion",
     "Timing",
+    "TimingParameter",
     "TrackTiming",
+    "convert_timing",
+    "moved_timing_key",
+    "parameters_at",
+    "preset_of",
     "timing_from_dict",
+    "timing_parameters",
+    "timing_span",
+    "with_parameter",
 ]
 
 EASE_KINDS = ("linear", "sine", "sine_cruise", "constant_acceleration")
@@ -80,16 +90,6 @@ def _as_order(n: Any) -> int:
     return order
 
 
-def _as_number(value: Any, name: str) -> float:
-    """A finite real number as a float (bools and strings rejected), or raise naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise ValueError(f"{name}: expected a finite number, got {value!r}")
-    number = float(value)
-    if not math.isfinite(number):
-        raise ValueError(f"{name}: expected a finite number, got {value!r}")
-    return number
-
-
 class _TimingBase(ABC):
     """Shared ``evaluate``: argument checks and scalar/array shapes around ``_evaluate``."""
 
@@ -123,8 +123,8 @@ class EaseTiming(_TimingBase):
     def __init__(self, kind: str, start: float, end: float, **params: float) -> None:
         if not isinstance(kind, str) or kind not in EASE_KINDS:
             raise ValueError(f"kind: expected one of {', '.join(EASE_KINDS)}, got {kind!r}")
-        first = _as_number(start, "start")
-        last = _as_number(end, "end")
+        first = validate.finite(start, "start")
+        last = validate.finite(end, "end")
         if not first < last:
             raise ValueError(f"start, end: expected start < end, got start={start!r}, end={end!r}")
         names = _EASE_PARAMETERS[kind]
@@ -137,7 +137,7 @@ class EaseTiming(_TimingBase):
         missing = [name for name in names if name not in params]
         if missing:
             raise ValueError(f"{missing[0]}: the {kind!r} ease needs {' and '.join(names)}")
-        values = {name: _as_number(params[name], name) for name in names}
+        values = {name: validate.finite(params[name], name) for name in names}
         if names:
             a, b = (values[name] for name in names)
             if not 0.0 <= a <= b <= 1.0:
@@ -160,15 +160,15 @@ class EaseTiming(_TimingBase):
         stopped at frame ``stop``: a constant-acceleration ease, t1 = (B1 − A)/(C − A), t2 =
         (B2 − A)/(C − A). The lecture's problem: ``from_speed_constraints(22, 34, 67)``.
         """
-        a = _as_number(rest, "rest")
-        c = _as_number(stop, "stop")
+        a = validate.finite(rest, "rest")
+        c = validate.finite(stop, "stop")
         if isinstance(fastest, np.ndarray):
             fastest = fastest.tolist()
         if isinstance(fastest, Real) and not isinstance(fastest, bool):
-            b1 = b2 = _as_number(fastest, "fastest")
+            b1 = b2 = validate.finite(fastest, "fastest")
         elif isinstance(fastest, Sequence) and not isinstance(fastest, str) and len(fastest) == 2:
-            b1 = _as_number(fastest[0], "fastest[0]")
-            b2 = _as_number(fastest[1], "fastest[1]")
+            b1 = validate.finite(fastest[0], "fastest[0]")
+            b2 = validate.finite(fastest[1], "fastest[1]")
         else:
             raise ValueError(f"fastest: expected a frame or a (first, last) pair, got {fastest!r}")
         if not a < c:
@@ -353,8 +353,8 @@ class TrackTiming(_TimingBase):
             raise ValueError(
                 f"track.frame_range: expected (first, last), got {self._track.frame_range!r}"
             ) from None
-        a = _as_number(first, "track.frame_range[0]")
-        b = _as_number(last, "track.frame_range[1]")
+        a = validate.finite(first, "track.frame_range[0]")
+        b = validate.finite(last, "track.frame_range[1]")
         if not a <= b:
             raise ValueError(f"track.frame_range: expected first ≤ last, got {(a, b)}")
         return (a, b)
@@ -534,6 +534,26 @@ class PairTiming(_TimingBase):
             out[~inside] = 0.0
         return out
 
+    def on_path(self, path: Curve, joint_map: ArrayLike | None = None) -> PairTiming:
+        """The same pairs on a new path: old joint j's frame goes to joint ``joint_map[j]``
+        (−1: the joint is gone; None: the same joints). The first and last joints keep the first
+        and last frames; a new joint, or an old end that is now inside, has no frame."""
+        old = self.frames
+        count = _joint_parameters(path).size
+        mapping = np.arange(len(old)) if joint_map is None else np.asarray(joint_map, dtype=int)
+        if mapping.shape != (len(old),):
+            raise ValueError(
+                f"joint_map: expected one entry per old joint ({len(old)}), got {mapping.shape}"
+            )
+        frames: list[float | None] = [None] * count
+        for j, i in enumerate(mapping.tolist()):
+            if 0 < j < len(old) - 1 and 0 <= i < count:
+                frames[i] = old[j]
+        frames[0], frames[-1] = old[0], old[-1]
+        tolerance = self._table.tolerance or 1e-9
+        table = self._table if path is self._path else None
+        return PairTiming(path, frames, self._smooth, tolerance=tolerance, table=table)
+
     def to_dict(self) -> dict[str, Any]:
         """{"kind": "pairs", "frames": [frame or None per joint], "smooth": bool}; the path is
         stored by its owner.
@@ -709,6 +729,22 @@ class PathMotion:
         self._timing = timing
         self._length = self._table.total_length
 
+    def on_path(self, path: Curve, joint_map: ArrayLike | None = None) -> PathMotion:
+        """The same timing on a new path (an edited one), with this motion's arc-length
+        tolerance: the one way a timing follows its path. Position-time pairs move with their
+        joints (``PairTiming.on_path``; ``joint_map`` from the edit's ``PathEdit``)."""
+        tolerance = self._table.tolerance or 1e-9
+        timing = self._timing
+        if isinstance(timing, PairTiming):
+            timing = timing.on_path(path, joint_map)
+        return PathMotion(path, timing, tolerance)
+
+    def with_timing(self, timing: Timing) -> PathMotion:
+        """This path with another timing (position-time pairs are put on this path)."""
+        if isinstance(timing, PairTiming) and timing.path is not self._path:
+            timing = timing.on_path(self._path)
+        return PathMotion(self._path, timing, self._table.tolerance or 1e-9)
+
     @property
     def path(self) -> Curve:
         """The path travelled."""
@@ -821,3 +857,232 @@ class PathMotion:
 
     def __repr__(self) -> str:
         return f"PathMotion({self._path!r}, {self._timing!r}, length={self._length:.6g})"
+
+
+# --- the parameters an editor drags, and conversions between kinds -------------------------------
+
+TIMING_PRESETS = (*EASE_KINDS, "track", "pairs", "pairs_smooth")
+"""What a timing can be turned into (``convert_timing``): the eases, a distance-time track, and
+position-time pairs at constant speed ("pairs") or smooth ("pairs_smooth")."""
+
+_DEFAULT_FRACTIONS = (0.25, 0.75)
+
+
+@dataclass(frozen=True)
+class TimingParameter:
+    """One parameter of a timing that lives at a frame: its name, frame and label ("t1 34")."""
+
+    name: str
+    frame: float
+    label: str
+
+
+def preset_of(timing: Any) -> str | None:
+    """The ``TIMING_PRESETS`` entry a timing is (a speed-constraint ease: constant_acceleration)."""
+    if isinstance(timing, EaseTiming):
+        return timing.kind
+    if isinstance(timing, TrackTiming):
+        return "track"
+    if isinstance(timing, PairTiming):
+        return "pairs_smooth" if timing.smooth else "pairs"
+    return None
+
+
+def _frame_text(frame: float) -> str:
+    return f"{frame:.0f}" if abs(frame - round(frame)) < 1e-9 else f"{frame:.2f}"
+
+
+def _ease_frames(timing: EaseTiming) -> tuple[float, float, float, float] | None:
+    """(start, A, B, end) with A, B the frames of the two parameters, or None for none."""
+    params = list(timing.params.values())
+    if not params:
+        return None
+    span = timing.end - timing.start
+    return (
+        timing.start,
+        timing.start + params[0] * span,
+        timing.start + params[1] * span,
+        timing.end,
+    )
+
+
+def timing_parameters(timing: Any) -> list[TimingParameter]:
+    """The parameters of a timing that sit at frames, in frame order: an ease's start and end and
+    its t1/t2 or k1/k2 (at start + fraction · duration), the given frames of position-time pairs
+    (a distance-time track has its keys instead)."""
+    if isinstance(timing, EaseTiming):
+        names = list(timing.params)
+        acceleration = timing.kind == "constant_acceleration"
+        first, last = ("rest", "stop") if acceleration else ("start", "end")
+        out = [TimingParameter("start", timing.start, f"{first} {_frame_text(timing.start)}")]
+        frames = _ease_frames(timing)
+        if frames is not None:
+            out.append(TimingParameter("a", frames[1], f"{names[0]} {_frame_text(frames[1])}"))
+            out.append(TimingParameter("b", frames[2], f"{names[1]} {_frame_text(frames[2])}"))
+        out.append(TimingParameter("end", timing.end, f"{last} {_frame_text(timing.end)}"))
+        return out
+    if isinstance(timing, PairTiming):
+        return [
+            TimingParameter(f"joint{j}", float(f), f"P{j} {_frame_text(float(f))}")
+            for j, f in enumerate(timing.frames)
+            if f is not None
+        ]
+    return []
+
+
+def parameters_at(timing: Any, name: str) -> list[str]:
+    """The parameters on the same frame as ``name`` (itself included), in frame order."""
+    shown = timing_parameters(timing)
+    here = next((p.frame for p in shown if p.name == name), None)
+    if here is None:
+        return [name]
+    return [p.name for p in shown if abs(p.frame - here) < 1e-9]
+
+
+def with_parameter(timing: Any, name: str, frame: float, gap: float = 1.0) -> Any:
+    """A new timing with parameter ``name`` (``timing_parameters``) moved to ``frame``.
+
+    The other parameters keep their frames but are pushed along, never crossed; gap is the least
+    frames between an ease's start and end, or between two given pair frames.
+    """
+    at = validate.finite(frame, "frame")
+    if isinstance(timing, EaseTiming):
+        return _ease_with(timing, name, at, gap)
+    if isinstance(timing, PairTiming):
+        return _pairs_with(timing, name, at, gap)
+    raise ValueError(f"timing: a {type(timing).__name__} has no parameter {name!r} to drag")
+
+
+def _ease_with(timing: EaseTiming, name: str, frame: float, gap: float) -> EaseTiming:
+    start, end = timing.start, timing.end
+    frames = _ease_frames(timing)
+    a, b = (start, end) if frames is None else frames[1:3]
+    if name == "start":
+        start = min(frame, end - gap)
+        a = max(a, start)
+        b = max(b, a)
+    elif name == "end":
+        end = max(frame, start + gap)
+        b = min(b, end)
+        a = min(a, b)
+    elif name == "a" and frames is not None:
+        a = float(np.clip(frame, start, b))
+    elif name == "b" and frames is not None:
+        b = float(np.clip(frame, a, end))
+    else:
+        raise ValueError(f"name: the {timing.kind} ease has no parameter {name!r}")
+    if timing.speed_constraints is not None:
+        return EaseTiming.from_speed_constraints(start, a if a == b else (a, b), end)
+    if frames is None:
+        return EaseTiming(timing.kind, start, end)
+    span = end - start
+    first = float(np.clip((a - start) / span, 0.0, 1.0))
+    second = float(np.clip((b - start) / span, first, 1.0))
+    names = list(timing.params)
+    return EaseTiming(timing.kind, start, end, **{names[0]: first, names[1]: second})
+
+
+def _pairs_with(timing: PairTiming, name: str, frame: float, gap: float) -> PairTiming:
+    if not name.startswith("joint"):
+        raise ValueError(f"name: position-time pairs have no parameter {name!r}")
+    j = int(name[5:])
+    frames = list(timing.frames)
+    if not 0 <= j < len(frames) or frames[j] is None:
+        raise ValueError(f"name: joint {j} has no frame to move")
+    before = [f for f in frames[:j] if f is not None]
+    after = [f for f in frames[j + 1 :] if f is not None]
+    low = before[-1] + gap if before else -np.inf
+    high = after[0] - gap if after else np.inf
+    frames[j] = float(np.clip(frame, low, high)) if low <= high else frames[j]
+    return PairTiming(timing.path, frames, timing.smooth, table=timing.table)
+
+
+def timing_span(timing: Any, scene_range: tuple[float, float]) -> tuple[float, float]:
+    """The frames a timing converted from ``timing`` should span: its own, else the scene's."""
+    try:
+        start, end = (float(v) for v in timing.frame_range)
+    except (AttributeError, TypeError, ValueError):
+        start, end = scene_range
+    if not end > start:
+        start, end = scene_range
+    if not end > start:
+        end = start + 1.0
+    return start, end
+
+
+def convert_timing(motion: PathMotion, preset: str, scene_range: tuple[float, float]) -> Any:
+    """A timing of another ``TIMING_PRESETS`` kind for ``motion``'s path, sensibly set up.
+
+    Eases keep the current frame range; t1/t2 and k1/k2 carry over to each other (else 0.25 and
+    0.75). A distance-time track gets keys at the ease's start, parameter frames and end, valued
+    as the current timing there (auto-clamped, so the ends ease in and out). Position-time pairs
+    give each joint of the path the frame at which the current timing reaches it (rounded to
+    whole frames when that keeps them increasing), or frames in proportion to arc length.
+    """
+    validate.choice(preset, TIMING_PRESETS, "preset")
+    timing = motion.timing
+    start, end = timing_span(timing, scene_range)
+    if preset in ("linear", "sine"):
+        return EaseTiming(preset, start, end)
+    if preset in ("sine_cruise", "constant_acceleration"):
+        fractions = _DEFAULT_FRACTIONS
+        if isinstance(timing, EaseTiming) and timing.params:
+            first, second = tuple(timing.params.values())[:2]
+            fractions = (first, second)
+        names = _EASE_PARAMETERS[preset]
+        return EaseTiming(preset, start, end, **dict(zip(names, fractions, strict=True)))
+    if preset == "track":
+        return TrackTiming(_track_from(timing, start, end))
+    return PairTiming(motion.path, _joint_frames(motion, start, end), preset == "pairs_smooth")
+
+
+def _track_from(timing: Any, start: float, end: float) -> Any:
+    from core.track import Track  # the track layer sits beside this one; only this needs it
+
+    frames = [start, end]
+    if isinstance(timing, EaseTiming | PairTiming):
+        frames = sorted({p.frame for p in timing_parameters(timing)} | {start, end})
+    frames = [f for f in frames if start <= f <= end]
+    values = np.asarray(timing.evaluate(np.asarray(frames)), dtype=np.float64)
+    values[0], values[-1] = 0.0, 1.0
+    keep = np.concatenate([[True], np.diff(frames) > 1e-6])
+    return Track.from_keys(np.asarray(frames)[keep], values[keep], tangent="auto-clamped")
+
+
+def _joint_frames(motion: PathMotion, start: float, end: float) -> list[float | None]:
+    path = motion.path
+    joints = _joint_parameters(path)
+    count = joints.size - 1
+    length = motion.length
+    fractions = np.asarray(motion.table.length_at(joints), dtype=np.float64) / max(length, 1e-300)
+    samples = np.linspace(start, end, int(np.clip(8 * (end - start), 64, 8000)) + 1)
+    reached = np.maximum.accumulate(np.asarray(motion.timing.evaluate(samples), dtype=np.float64))
+    frames = np.interp(fractions, reached, samples)
+    frames[0], frames[-1] = start, end
+    for candidate in (np.round(frames), frames, start + fractions * (end - start)):
+        candidate[0], candidate[-1] = start, end
+        if np.all(np.diff(candidate) > 0.0):
+            return [float(f) for f in candidate]
+    return [start, *([None] * (count - 1)), end]
+
+
+def moved_timing_key(track: Any, index: int, dframe: float, dvalue: float, free: bool) -> Any:
+    """A copy of a distance-time track with key ``index`` moved by (dframe, dvalue).
+
+    The key stays strictly between its neighbours' frames (1 frame apart, 0.01 with ``free``),
+    on a whole frame unless ``free``, and its value in [0, 1] (the fraction of the path).
+    """
+    frames = np.asarray(track.frames, dtype=np.float64)
+    values = np.asarray(track.values, dtype=np.float64)
+    i = validate.index(index, frames.size, "index")
+    gap = 0.01 if free else 1.0
+    frame = frames[i] + validate.finite(dframe, "dframe")
+    if not free:
+        frame = float(np.round(frame))
+    low = frames[i - 1] + gap if i > 0 else -np.inf
+    high = frames[i + 1] - gap if i + 1 < frames.size else np.inf
+    frame = float(np.clip(frame, low, high)) if low <= high else float(frames[i])
+    value = float(np.clip(values[i] + validate.finite(dvalue, "dvalue"), 0.0, 1.0))
+    copy = track.copy()
+    copy.move_keys([i], frame - frames[i], value - values[i])
+    return copy

@@ -28,9 +28,9 @@ from app.cli import (
     parse_frame_range,
 )
 from core.orientation import KeyedOrientation, LookAtOrientation, PathOrientation
+from core.paths import make_path
 from core.quaternion import Quaternion
 from core.scene import Camera, Scene, SceneObject
-from core.scene_io import make_path
 from core.splines import linear
 from core.timing import EaseTiming, PathMotion
 from core.track import Track

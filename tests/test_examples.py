@@ -28,15 +28,10 @@ from core.orientation import (
     LookAtOrientation,
     PathOrientation,
 )
+from core.paths import PATH_KINDS, make_path
 from core.quaternion import Quaternion, rotate_vectors
 from core.scene import Camera, Scene, SceneObject
-from core.scene_io import (
-    PATH_KINDS,
-    load_scene,
-    make_path,
-    save_scene,
-    scene_to_dict,
-)
+from core.scene_io import load_scene, save_scene, scene_to_dict
 from core.timing import TIMING_KINDS, EaseTiming, PairTiming, PathMotion, TrackTiming
 from core.track import EXTRAPOLATIONS, TANGENT_MODES, Track
 

@@ -6,7 +6,6 @@ pair of axis indices (horizontal, vertical) into (x, y, z); 2-D paths are padded
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -14,15 +13,12 @@ import numpy as np
 from core.bezier import Bezier
 from core.cubic import PiecewiseCubic
 from core.curve import FloatArray
-from core.scene_io import SplinePath, make_path
+from core.paths import SplinePath
 from core.timing import PairTiming, PathMotion, TrackTiming
 
 PROJECTIONS: dict[str, tuple[int, int]] = {"top": (0, 2), "front": (0, 1), "side": (2, 1)}
 """View name → (horizontal axis, vertical axis): top x/z, front x/y, side z/y."""
 AXIS_NAMES = ("x", "y", "z")
-
-POINT, HANDLE = 0, 1
-"""Roles of a path's control points: on the curve, or a Bézier handle off it."""
 
 
 def padded(points: Any) -> FloatArray:
@@ -37,72 +33,6 @@ def padded(points: Any) -> FloatArray:
 def project(points: Any, projection: tuple[int, int]) -> FloatArray:
     """(N, dim) model points → (N, 2) view coordinates of the projection."""
     return padded(points)[:, list(projection)]
-
-
-@dataclass(frozen=True)
-class ControlGeometry:
-    """What the user can grab on a path: its points and, for a Hermite path, tangent handles."""
-
-    kind: str
-    points: FloatArray  # (k, dim): through points, or Bézier control points
-    roles: tuple[int, ...]  # POINT or HANDLE per point
-    tangents: FloatArray | None  # (k, dim) for a Hermite path
-    polygon: bool  # draw the control polygon (Bézier kinds)
-    editable: bool  # the points can be moved (kinds made from points)
-
-
-def control_geometry(path: Any) -> ControlGeometry:
-    """The grabbable geometry of a path of any kind; a raw cubic shows its joints, read-only."""
-    if isinstance(path, SplinePath):
-        points = np.asarray(path.points)
-        k = points.shape[0]
-        if path.kind == "bezier-chain":
-            roles = tuple(POINT if i % 3 == 0 else HANDLE for i in range(k))
-            return ControlGeometry(path.kind, points, roles, None, True, True)
-        tangents = None if path.tangents is None else np.asarray(path.tangents)
-        return ControlGeometry(path.kind, points, (POINT,) * k, tangents, False, True)
-    if isinstance(path, Bezier):
-        points = np.asarray(path.control_points)
-        k = points.shape[0]
-        roles = tuple(POINT if i in (0, k - 1) else HANDLE for i in range(k))
-        return ControlGeometry("bezier", points, roles, None, True, True)
-    if isinstance(path, PiecewiseCubic):
-        points = path.points_at_joints()
-        return ControlGeometry("cubic", points, (POINT,) * points.shape[0], None, False, False)
-    return ControlGeometry("other", np.zeros((0, 3)), (), None, False, False)
-
-
-def hermite_handles(points: FloatArray, tangents: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """(incoming, outgoing) handles p ∓ t/3 of a Hermite path: its Bézier-equivalent handles."""
-    return points - tangents / 3.0, points + tangents / 3.0
-
-
-def path_with_tangent(path: Any, index: int, tangent: Any) -> Any:
-    """A new Hermite path with the tangent at point ``index`` replaced."""
-    geometry = control_geometry(path)
-    if geometry.tangents is None:
-        raise ValueError(f"path: a {geometry.kind} path has no tangents to set")
-    tangents = np.array(geometry.tangents, dtype=np.float64)
-    tangents[index] = np.asarray(tangent, dtype=np.float64)[: tangents.shape[1]]
-    return make_path("hermite", np.asarray(geometry.points), tangents)
-
-
-def set_path_tangent(target: Any, index: int, tangent: Any) -> None:
-    """Set the tangent at point ``index`` of a SceneObject's Hermite path (for LiveEdit.apply)."""
-    motion = target.position
-    if not isinstance(motion, PathMotion):
-        raise ValueError(f"obj: object {target.name!r} has no path")
-    target.position = motion_on_path(motion, path_with_tangent(motion.path, index, tangent))
-
-
-def motion_on_path(motion: PathMotion, path: Any) -> PathMotion:
-    """The same timing on a new path; position-time pairs are re-bound to the new path's joints."""
-    timing = motion.timing
-    if isinstance(timing, PairTiming):
-        tolerance = timing.table.tolerance or 1e-9
-        timing = PairTiming(path, timing.frames, timing.smooth, tolerance=tolerance)
-        return PathMotion(path, timing, tolerance)
-    return PathMotion(path, timing, motion.table.tolerance or 1e-9)
 
 
 def _array_key(array: Any) -> tuple[Any, ...] | None:
@@ -209,21 +139,3 @@ def nearest_sample(samples: FloatArray, point: FloatArray) -> tuple[int, float]:
     distance = np.hypot(delta[:, 0], delta[:, 1])
     index = int(np.argmin(distance))
     return index, float(distance[index])
-
-
-def insertion_index(geometry: ControlGeometry, segment_count: int, u: float, at_end: int) -> int:
-    """Where a point added near path parameter u goes in the control points.
-
-    ``at_end`` is −1 to extend before the first point, +1 after the last, 0 to split the segment
-    holding u; a bezier-chain takes a new anchor between the segment's two (a multiple of 3). A
-    single Bézier curve inserts by its control polygon instead (the path view does that).
-    """
-    k = geometry.points.shape[0]
-    if at_end < 0:
-        return 0
-    if at_end > 0:
-        return k
-    segment = int(np.clip(np.floor(u), 0, max(segment_count - 1, 0)))
-    if geometry.kind == "bezier-chain":
-        return 3 * (segment + 1)
-    return min(segment + 1, k)

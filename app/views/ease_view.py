@@ -28,18 +28,7 @@ from PySide6.QtWidgets import QComboBox, QLabel, QWidget
 
 from app import theme
 from app.document import Document, LiveEdit, set_object_timing
-from app.views._ease_model import (
-    PRESET_TIPS,
-    PRESETS,
-    coincident,
-    convert,
-    curve_samples,
-    fastest,
-    handles,
-    moved_key,
-    preset_of,
-    with_handle,
-)
+from app.views._ease_model import PRESET_TIPS, PRESETS, curve_samples, fastest
 from app.views._path_geometry import timing_key
 from app.views._plot_items import (
     DragLine,
@@ -51,7 +40,16 @@ from app.views._plot_items import (
     skip_hover_while_dragging,
     style_plot,
 )
-from core.timing import PathMotion, TrackTiming
+from core.timing import (
+    PathMotion,
+    TrackTiming,
+    convert_timing,
+    moved_timing_key,
+    parameters_at,
+    preset_of,
+    timing_parameters,
+    with_parameter,
+)
 
 __all__ = ["EaseView"]
 
@@ -328,7 +326,7 @@ class EaseView(QWidget):
 
     def _draw_lines(self, timing: Any) -> bool:
         """Show the timing's parameter lines; False if kept as they were (a drag is on)."""
-        wanted = [] if timing is None else handles(timing)
+        wanted = [] if timing is None else timing_parameters(timing)
         names = [h.name for h in wanted]
         if names != list(self._lines):
             if self._edit is not None:
@@ -382,7 +380,7 @@ class EaseView(QWidget):
             return
         self._end_gesture()
         try:
-            timing = convert(motion, str(key), self._document.scene.frame_range)
+            timing = convert_timing(motion, str(key), self._document.scene.frame_range)
             self._document.set_timing(self._object, timing)
         except ValueError as error:
             self.speed_label.setText(f"<span style='color:{theme.X_COLOR}'>{error}</span>")
@@ -417,13 +415,13 @@ class EaseView(QWidget):
         def retime(target: Any) -> None:
             timing = target.position.timing
             chosen = name
-            together = coincident(timing, name)
+            together = parameters_at(timing, name)
             if len(together) > 1 and value != press:
                 # Lines on one frame: a drag to the left moves the first of them, to the right
                 # the last, so it never pushes the others along.
                 chosen = together[0] if value < press else together[-1]
             self._drag_name = chosen
-            set_object_timing(target, with_handle(timing, chosen, frame, gap))
+            set_object_timing(target, with_parameter(timing, chosen, frame, gap))
 
         with contextlib.suppress(ValueError):  # an impossible position: keep the last one
             edit.apply(retime)
@@ -452,7 +450,9 @@ class EaseView(QWidget):
         def move(target: Any) -> None:
             set_object_timing(
                 target,
-                TrackTiming(moved_key(target.position.timing.track, index, dframe, dvalue, free)),
+                TrackTiming(
+                    moved_timing_key(target.position.timing.track, index, dframe, dvalue, free)
+                ),
             )
 
         with contextlib.suppress(ValueError):

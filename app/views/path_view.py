@@ -33,18 +33,12 @@ from app import theme
 from app.document import Document, LiveEdit, set_path_point
 from app.views._path_geometry import (
     AXIS_NAMES,
-    HANDLE,
     PROJECTIONS,
-    ControlGeometry,
-    control_geometry,
     curve_samples,
-    hermite_handles,
-    insertion_index,
     nearest_sample,
     padded,
     path_key,
     project,
-    set_path_tangent,
     speed_along_path,
     tick_segments,
     timing_key,
@@ -58,6 +52,14 @@ from app.views._plot_items import (
     keep_name,
     skip_hover_while_dragging,
     style_plot,
+)
+from core.paths import (
+    HANDLE,
+    ControlPoints,
+    control_points,
+    hermite_handles,
+    insertion_index,
+    set_tangent,
 )
 from core.scene import POSITION_CHANNELS
 from core.timing import PathMotion
@@ -87,7 +89,7 @@ class PathView(QWidget):
         self._object: str | None = None
         self._projection = "top"
         self._selected: int | None = None
-        self._geometry: ControlGeometry | None = None
+        self._geometry: ControlPoints | None = None
         self._samples_u = np.zeros(0)
         self._samples_xy = np.zeros((0, 2))
         self._edit: LiveEdit | None = None
@@ -294,7 +296,7 @@ class PathView(QWidget):
         if shape != self._drawn["shape"]:
             u, samples = curve_samples(motion.path)
             self._samples_u, self._samples_xy = u, samples[:, list(axes)]
-            self._geometry = control_geometry(motion.path)
+            self._geometry = control_points(motion.path)
             self._drawn = dict.fromkeys(self._drawn)
             self._drawn["shape"] = shape
         geometry = self._geometry
@@ -388,7 +390,7 @@ class PathView(QWidget):
         self._place_legend()
         self.legend_label.show()
 
-    def _draw_controls(self, geometry: ControlGeometry) -> None:
+    def _draw_controls(self, geometry: ControlPoints) -> None:
         self._drawn["controls"] = (self._drawn["shape"], self._selected)
         axes = self._axes()
         points = project(geometry.points, axes)
@@ -564,7 +566,7 @@ class PathView(QWidget):
         base, handle, dim = self._drag_origin
         moved = self._moved(handle, press, pos)
         tangent = (side * 3.0 * (moved - base))[:dim]
-        self._drag(phase, lambda target: set_path_tangent(target, point, tangent))
+        self._drag(phase, lambda target: _set_tangent(target, point, tangent))
 
     def _on_handle_click(self, index: int, _mods: Qt.KeyboardModifier) -> None:
         if self._geometry is not None:
@@ -599,8 +601,7 @@ class PathView(QWidget):
         if geometry.kind == "bezier" and at_end == 0:
             index = _nearest_edge(project(geometry.points, axes), at) + 1
         else:
-            segments = int(getattr(motion.path, "segment_count", 1))
-            index = insertion_index(geometry, segments, u, at_end)
+            index = insertion_index(motion.path, u, at_end)
         point = padded(motion.path.evaluate(u).reshape(1, -1))[0]
         if at_end:
             point = padded(geometry.points[[0 if at_end < 0 else -1]])[0]
@@ -680,3 +681,10 @@ def _nearest_edge(polygon: np.ndarray, at: np.ndarray) -> int:
         t = np.where(length2 > 0.0, np.einsum("ij,ij->i", at - a, ab) / length2, 0.0)
     closest = a + np.clip(t, 0.0, 1.0)[:, np.newaxis] * ab
     return int(np.argmin(np.hypot(*(closest - at).T)))
+
+
+def _set_tangent(target: Any, index: int, tangent: Any) -> None:
+    """Set the tangent at point index of a SceneObject's Hermite path (inside LiveEdit.apply)."""
+    motion = target.position
+    path, edit = set_tangent(motion.path, index, tangent)
+    target.position = motion.on_path(path, edit.joint_map)

@@ -23,8 +23,9 @@ from app.document import (
 )
 from core.cubic import PiecewiseCubic
 from core.orientation import LookAtOrientation, PathOrientation
+from core.paths import make_path
 from core.scene import Camera, Scene, SceneObject
-from core.scene_io import SceneFileError, load_scene, make_path, save_scene, scene_to_dict
+from core.scene_io import SceneFileError, load_scene, save_scene, scene_to_dict
 from core.splines import natural_cubic
 from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
 from core.track import Track

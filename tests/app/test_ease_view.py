@@ -10,10 +10,10 @@ from PySide6.QtCore import QPoint, Qt
 
 from app.document import Document, set_path_point
 from app.views import ease_view as ease_module
-from app.views._ease_model import PRESETS, convert, handles, moved_key, with_handle
+from app.views._ease_model import PRESETS
 from app.views.ease_view import EaseView
 from core.scene import Scene
-from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
+from core.timing import EaseTiming, PairTiming, PathMotion
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
 
@@ -194,51 +194,6 @@ def test_the_preset_selector_converts_the_timing(qtbot):
     assert document.undo_stack.text(3) == "Change timing"
 
 
-def test_converting_to_pairs_keeps_the_joint_frames_of_the_ease():
-    scene = _puck_scene()
-    motion = scene.objects["puck"].position
-    pairs = convert(motion, "pairs_smooth", scene.frame_range)
-    assert pairs.frames == [22.0, 67.0]
-    glider = Scene.load(EXAMPLES / "showcase.json").objects["glider"].position
-    pairs = convert(glider, "pairs", (1.0, 240.0))
-    given = [f for f in pairs.frames if f is not None]
-    assert len(given) == len(pairs.frames) and np.all(np.diff(given) > 0)
-    retimed = PathMotion(glider.path, pairs)
-    for j, frame in enumerate(given):
-        joint = glider.path.evaluate(float(j))
-        np.testing.assert_allclose(retimed.position(frame), joint, atol=1e-6)
-        # the original ease reaches joint j at about the same frame (rounded to whole frames)
-        reached = glider.distance(frame) / glider.length
-        assert reached == pytest.approx(glider.table.length_at(float(j)) / glider.length, abs=0.01)
-
-
-def test_conversions_carry_parameters_over():
-    motion = _puck_scene().objects["puck"].position
-    cruise = convert(motion, "sine_cruise", (1.0, 90.0))
-    assert (cruise.start, cruise.end, cruise.params) == (
-        22.0,
-        67.0,
-        {"k1": 12.0 / 45.0, "k2": 12.0 / 45.0},
-    )
-    back = convert(PathMotion(motion.path, cruise), "constant_acceleration", (1.0, 90.0))
-    assert back.params == {"t1": 12.0 / 45.0, "t2": 12.0 / 45.0}
-    track = convert(motion, "track", (1.0, 90.0))
-    assert isinstance(track, TrackTiming)
-    np.testing.assert_allclose(track.track.frames, [22.0, 34.0, 67.0])
-    assert track.evaluate(22.0) == 0.0 and track.evaluate(67.0) == 1.0
-    assert track.evaluate(34.0) == pytest.approx(motion.timing.evaluate(34.0))
-
-
-def test_with_handle_pushes_parameters_along_and_keeps_frames():
-    timing = EaseTiming("sine_cruise", 10.0, 50.0, k1=0.25, k2=0.75)  # k1 at 20, k2 at 40
-    moved = with_handle(timing, "start", 30.0)
-    assert [h.frame for h in handles(moved)] == [30.0, 30.0, 40.0, 50.0]
-    moved = with_handle(timing, "end", 35.0)
-    assert [h.frame for h in handles(moved)] == pytest.approx([10.0, 20.0, 35.0, 35.0])
-    moved = with_handle(timing, "a", 45.0)
-    assert [h.frame for h in handles(moved)] == pytest.approx([10.0, 40.0, 40.0, 50.0])
-
-
 def test_current_frame_line_and_max_speed(qtbot):
     view = _view(qtbot, _puck_scene(), "puck")
     view._document.set_current_frame(50.0)
@@ -290,16 +245,6 @@ def test_dragging_a_custom_track_key_retimes_the_object(qtbot):
     document.undo()
     np.testing.assert_array_equal(_timing(view, "balloon").track.frames, frames)
     np.testing.assert_array_equal(scene.objects["balloon"].position.position(100.0), before)
-
-
-def test_a_track_key_stays_between_its_neighbours():
-    track = convert(_puck_scene().objects["puck"].position, "track", (1.0, 90.0)).track
-
-    moved = moved_key(track, 1, 100.0, 5.0, free=False)
-    np.testing.assert_array_equal(moved.frames, [22.0, 66.0, 67.0])
-    assert moved.values[1] == 1.0
-    free = moved_key(track, 1, -100.0, -5.0, free=True)
-    assert free.frames[1] == pytest.approx(22.01) and free.values[1] == 0.0
 
 
 def _accent_columns(image, y: float, x0: float = 0.0, x1: float | None = None) -> list[float]:

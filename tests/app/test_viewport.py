@@ -21,9 +21,10 @@ from app.document import Document
 from app.views.projection import OrbitCamera, View, nice_step
 from app.views.viewport import Viewport
 from core.orientation import LOCAL_FORWARD, FixedOrientation
+from core.paths import make_path
 from core.quaternion import Quaternion
 from core.scene import Camera, Scene, SceneObject
-from core.scene_io import make_path, scene_to_dict
+from core.scene_io import scene_to_dict
 from core.timing import EaseTiming, PathMotion
 from core.track import Track
 from tests.app._gui import send_wheel

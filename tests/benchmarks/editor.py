@@ -42,8 +42,9 @@ from PySide6.QtWidgets import QApplication
 from app import theme
 from app.document import Document
 from app.main_window import EXAMPLE_SCENE, MainWindow
+from core.paths import make_path
 from core.scene import Scene, SceneObject
-from core.scene_io import load_scene, make_path
+from core.scene_io import load_scene
 from core.timing import EaseTiming, PathMotion
 from core.track import Track
 from tests.app._gui import PaintLog

@@ -294,8 +294,14 @@ def test_rmf_has_no_twist_about_the_tangent(seed: int, kind: str) -> None:
     u = np.linspace(0.05, curve.domain[1] - 0.05, 60)
     u = u[np.abs(u - np.round(u)) > 2 * h]  # joints are only C1 for Catmull-Rom
     frames = rotation_minimizing_frames(curve, u)
-    dn = (rotation_minimizing_frames(curve, u + h)[:, 1]
-          - rotation_minimizing_frames(curve, u - h)[:, 1]) / (2 * h)  # fmt: skip
+
+    def central(step: float) -> np.ndarray:
+        ahead = rotation_minimizing_frames(curve, u + step)[:, 1]
+        return (ahead - rotation_minimizing_frames(curve, u - step)[:, 1]) / (2 * step)
+
+    # Richardson: a central difference errs by about h²·N‴/6, large where the frame turns fast
+    # (near a slow point |dN/du| reaches hundreds); combining h and h/2 cancels that term.
+    dn = (4.0 * central(h / 2) - central(h)) / 3.0
     speed = np.linalg.norm(curve.evaluate(u, 1), axis=1)
     twist = np.einsum("ij,ij->i", dn, frames[:, 2]) / speed  # dN/ds · B
     # Against the scale of the turning: dN/ds · T = −(curvature component), not small.

@@ -22,14 +22,13 @@ from core.orientation import (
     LookAtOrientation,
     PathOrientation,
 )
+from core.paths import PATH_KINDS, SplinePath, make_path
 from core.scene import Camera, Scene, SceneObject
 from core.scene_io import (
     FORMAT_VERSION,
     MAX_PROBLEMS,
     SceneFileError,
-    SplinePath,
     load_scene,
-    make_path,
     path_from_dict,
     path_to_dict,
     save_scene,
@@ -774,7 +773,7 @@ def test_schema_is_well_formed_draft_2020_12_and_names_every_top_level_field():
     assert set(SCHEMA["$defs"]["camera"]["properties"]) == object_fields | {"fov"}
     assert set(SCHEMA["$defs"]["track"]["properties"]) == set(scene_io._TRACK_FIELDS)
     kinds = {option["properties"]["kind"]["const"] for option in SCHEMA["$defs"]["path"]["oneOf"]}
-    assert kinds == set(scene_io.PATH_KINDS)
+    assert kinds == set(PATH_KINDS)
     for node in _walk(SCHEMA):
         assert set(node) <= _KEYWORDS, set(node) - _KEYWORDS
         if "$ref" in node:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,6 +18,8 @@ from scipy.interpolate import PchipInterpolator
 
 from core import ease
 from core.bezier import Bezier
+from core.paths import insert_point, make_path, move_point, remove_point
+from core.scene import Scene
 from core.splines import bezier_chain, catmull_rom, linear, natural_cubic
 from core.timing import (
     EASE_KINDS,
@@ -25,7 +28,11 @@ from core.timing import (
     PathMotion,
     Timing,
     TrackTiming,
+    convert_timing,
+    moved_timing_key,
     timing_from_dict,
+    timing_parameters,
+    with_parameter,
 )
 
 LECTURE_PATH = linear([[-5.0, 0.0, 0.0], [5.0, 0.0, 0.0]])
@@ -647,3 +654,90 @@ def test_motion_on_random_paths_matches_finite_differences(points, kind, start, 
 
 def test_every_ease_kind_is_listed() -> None:
     assert EASE_KINDS == ("linear", "sine", "sine_cruise", "constant_acceleration")
+
+
+# --- parameters an editor drags, conversions between kinds ---------------------------------------
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
+
+
+def _puck_scene() -> Scene:
+    return Scene.load(EXAMPLES / "accelerate_then_stop.json")
+
+
+def test_converting_to_pairs_keeps_the_joint_frames_of_the_ease():
+    scene = _puck_scene()
+    motion = scene.objects["puck"].position
+    pairs = convert_timing(motion, "pairs_smooth", scene.frame_range)
+    assert pairs.frames == [22.0, 67.0]
+    glider = Scene.load(EXAMPLES / "showcase.json").objects["glider"].position
+    pairs = convert_timing(glider, "pairs", (1.0, 240.0))
+    given = [f for f in pairs.frames if f is not None]
+    assert len(given) == len(pairs.frames) and np.all(np.diff(given) > 0)
+    retimed = PathMotion(glider.path, pairs)
+    for j, frame in enumerate(given):
+        joint = glider.path.evaluate(float(j))
+        np.testing.assert_allclose(retimed.position(frame), joint, atol=1e-6)
+        # the original ease reaches joint j at about the same frame (rounded to whole frames)
+        reached = glider.distance(frame) / glider.length
+        assert reached == pytest.approx(glider.table.length_at(float(j)) / glider.length, abs=0.01)
+
+
+def test_conversions_carry_parameters_over():
+    motion = _puck_scene().objects["puck"].position
+    cruise = convert_timing(motion, "sine_cruise", (1.0, 90.0))
+    assert (cruise.start, cruise.end, cruise.params) == (
+        22.0,
+        67.0,
+        {"k1": 12.0 / 45.0, "k2": 12.0 / 45.0},
+    )
+    back = convert_timing(PathMotion(motion.path, cruise), "constant_acceleration", (1.0, 90.0))
+    assert back.params == {"t1": 12.0 / 45.0, "t2": 12.0 / 45.0}
+    track = convert_timing(motion, "track", (1.0, 90.0))
+    assert isinstance(track, TrackTiming)
+    np.testing.assert_allclose(track.track.frames, [22.0, 34.0, 67.0])
+    assert track.evaluate(22.0) == 0.0 and track.evaluate(67.0) == 1.0
+    assert track.evaluate(34.0) == pytest.approx(motion.timing.evaluate(34.0))
+
+
+def test_with_parameter_pushes_parameters_along_and_keeps_frames():
+    timing = EaseTiming("sine_cruise", 10.0, 50.0, k1=0.25, k2=0.75)  # k1 at 20, k2 at 40
+    moved = with_parameter(timing, "start", 30.0)
+    assert [h.frame for h in timing_parameters(moved)] == [30.0, 30.0, 40.0, 50.0]
+    moved = with_parameter(timing, "end", 35.0)
+    assert [h.frame for h in timing_parameters(moved)] == pytest.approx([10.0, 20.0, 35.0, 35.0])
+    moved = with_parameter(timing, "a", 45.0)
+    assert [h.frame for h in timing_parameters(moved)] == pytest.approx([10.0, 40.0, 40.0, 50.0])
+
+
+def test_a_track_key_stays_between_its_neighbours():
+    track = convert_timing(_puck_scene().objects["puck"].position, "track", (1.0, 90.0)).track
+
+    moved = moved_timing_key(track, 1, 100.0, 5.0, free=False)
+    np.testing.assert_array_equal(moved.frames, [22.0, 66.0, 67.0])
+    assert moved.values[1] == 1.0
+    free = moved_timing_key(track, 1, -100.0, -5.0, free=True)
+    assert free.frames[1] == pytest.approx(22.01) and free.values[1] == 0.0
+
+
+# --- a timing follows its edited path ---------------------------------------------------------
+
+
+def test_on_path_keeps_the_arc_length_tolerance_and_moves_pairs_with_their_joints():
+    path = make_path("linear", [[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0]])
+    timing = PairTiming(path, [0.0, 10.0, None, 30.0], tolerance=1e-6)
+    motion = PathMotion(path, timing, tolerance=1e-6)
+    moved, edit = move_point(path, 1, [1.0, 1.0, 0.0])
+    again = motion.on_path(moved, edit.joint_map)
+    assert again.table.tolerance == 1e-6 and again.timing.frames == [0.0, 10.0, None, 30.0]
+    inserted, edit = insert_point(path, 1, [0.5, 0.0, 0.0])
+    assert motion.on_path(inserted, edit.joint_map).timing.frames == [0.0, None, 10.0, None, 30.0]
+    first, edit = insert_point(path, 0, [-1.0, 0.0, 0.0])
+    # the new end takes the end's frame; the old end, now inside, has none
+    assert motion.on_path(first, edit.joint_map).timing.frames == [0.0, None, 10.0, None, 30.0]
+    removed, edit = remove_point(path, 3)
+    assert motion.on_path(removed, edit.joint_map).timing.frames == [0.0, 10.0, 30.0]
+    removed, edit = remove_point(path, 0)
+    assert motion.on_path(removed, edit.joint_map).timing.frames == [0.0, None, 30.0]
+    ease = PathMotion(path, EaseTiming("sine", 0, 10), tolerance=1e-7)
+    assert ease.on_path(moved).table.tolerance == 1e-7
