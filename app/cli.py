@@ -27,6 +27,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any, TextIO
 
 import core
+from app.describe import describe_scene, frames_text
 
 if TYPE_CHECKING:
     import numpy as np
@@ -45,11 +46,6 @@ __all__ = [
     "bake_frames",
     "build_editor_parser",
     "build_parser",
-    "describe_orientation",
-    "describe_path",
-    "describe_position",
-    "describe_scene",
-    "describe_timing",
     "format_bake_csv",
     "format_bake_json",
     "main",
@@ -303,149 +299,6 @@ def _run_validate(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 # -- info -------------------------------------------------------------------------------------
 
 
-def _number(value: float) -> str:
-    """A number for people: whole numbers without a decimal point, others to 6 digits."""
-    return f"{value:.6g}"
-
-
-def _frames(first: float, last: float) -> str:
-    return f"{_number(first)}:{_number(last)}"
-
-
-def _table(rows: Sequence[Sequence[str]], indent: str = "  ") -> list[str]:
-    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
-    return [
-        (indent + "  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True))).rstrip()
-        for row in rows
-    ]
-
-
-def describe_path(path: Any) -> str:
-    """A path in a few words: its kind and point count ("catmull-rom, 9 points")."""
-    from core.bezier import Bezier
-    from core.cubic import PiecewiseCubic
-
-    kind = getattr(path, "kind", None)
-    points = getattr(path, "points", None)
-    if isinstance(kind, str) and points is not None:
-        return f"{kind}, {len(points)} points"
-    if isinstance(path, Bezier):
-        return f"bezier, degree {path.degree}"
-    if isinstance(path, PiecewiseCubic):
-        count = path.segment_count
-        return f"cubic, {count} segment{'s' if count != 1 else ''}"
-    return type(path).__name__
-
-
-def describe_timing(timing: Any) -> str:
-    """A path timing in a few words: its kind and frames ("sine cruise 1:240")."""
-    from core.timing import EaseTiming, PairTiming, TrackTiming
-
-    first, last = (float(f) for f in timing.frame_range)
-    frames = _frames(first, last)
-    if isinstance(timing, EaseTiming):
-        if timing.speed_constraints is not None:
-            _, (b1, b2), _ = timing.speed_constraints
-            fastest = _number(b1) if b1 == b2 else _frames(b1, b2)
-            return f"speed constraints {frames} (fastest {fastest})"
-        return f"{timing.kind.replace('_', ' ')} {frames}"
-    if isinstance(timing, PairTiming):
-        return f"{'smooth ' if timing.smooth else ''}pairs {frames}"
-    if isinstance(timing, TrackTiming):
-        return f"track {frames}"
-    return f"{type(timing).__name__} {frames}"
-
-
-def describe_position(obj: Any) -> str:
-    """Where an object's position comes from: its path and timing, its x/y/z tracks, or origin."""
-    from core.scene import POSITION_CHANNELS
-
-    channels = [c for c in POSITION_CHANNELS if c in obj.tracks]
-    tracks = f"tracks {','.join(channels)}" if channels else ""
-    if obj.position is None:
-        return tracks or "origin"
-    motion = obj.position
-    text = f"path ({describe_path(motion.path)}), {describe_timing(motion.timing)}"
-    return f"{text} + {tracks}" if tracks else text
-
-
-def describe_orientation(mode: Any) -> str:
-    """An orientation mode in a few words ("look-at glider", "keys (6, slerp)")."""
-    name = mode.mode
-    details = ""
-    target = getattr(mode, "target", None)
-    if name == "look-at" and target is not None:
-        details = (
-            f" {target}"
-            if isinstance(target, str)
-            else " (" + ", ".join(_number(v) for v in target) + ")"
-        )
-    elif name == "keys":
-        details = f" ({len(mode.frames)}, {mode.method})"
-    elif name == "fixed":
-        q = mode.quaternion.as_array()
-        if not (q[0] == 1.0 and not q[1:].any()):
-            details = " (" + ", ".join(_number(v) for v in q) + ")"
-    if getattr(mode, "bank", None) is not None:
-        details += " + bank"
-    return name + details
-
-
-def _nodes(scene: Scene) -> list[Any]:
-    nodes = list(scene.objects.values())
-    if scene.camera is not None:
-        nodes.append(scene.camera)
-    return nodes
-
-
-def describe_scene(scene: Scene, title: str | None = None) -> str:
-    """A person's summary of a scene (``inbetweener info``): fps and frame range; per object its
-    parent, position kind, orientation mode and path length; per track its keys and frames."""
-    first, last = scene.frame_range
-    lines = [] if title is None else [f"scene: {title}"]
-    lines.append(f"fps: {_number(scene.fps)}")
-    count = math.floor(last - first) + 1
-    lines.append(f"frame range: {_frames(first, last)} ({count} frame{'s' if count != 1 else ''})")
-    nodes = _nodes(scene)
-    lines.append(f"objects: {len(nodes)}")
-    if nodes:
-        rows = [["name", "parent", "position", "orientation", "path length"]]
-        for obj in nodes:
-            name = obj.name
-            if obj is scene.camera:
-                name += f" (camera, fov {_number(obj.fov)})"
-            length = "-" if obj.position is None else _number(float(obj.position.length))
-            rows.append(
-                [
-                    name,
-                    obj.parent or "-",
-                    describe_position(obj),
-                    describe_orientation(obj.orientation),
-                    length,
-                ]
-            )
-        lines += _table(rows)
-    tracks = [(obj.name, channel, track) for obj in nodes for channel, track in obj.tracks.items()]
-    lines.append(f"tracks: {len(tracks)}")
-    if tracks:
-        rows = [["name", "keys", "frames", "interpolation", "extrapolation"]]
-        for owner, channel, track in tracks:
-            start, end = track.frame_range
-            kinds = list(dict.fromkeys(track.interpolations[:-1] or track.interpolations))
-            before, after = track.extrapolation
-            rows.append(
-                [
-                    f"{owner}.{channel}",
-                    str(len(track)),
-                    _frames(float(start), float(end)),
-                    ",".join(kinds),
-                    before if before == after else f"{before},{after}",
-                ]
-            )
-        lines += _table(rows)
-    return "\n".join(lines) + "\n"
-
-
 def _run_info(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     scene = _load(args.scene)
     out.write(describe_scene(scene, args.scene))
@@ -468,7 +321,7 @@ def bake_frames(first: float, last: float, step: float = 1.0) -> np.ndarray:
     count = math.floor(intervals + _GRID_TOLERANCE) + 1
     if count > MAX_BAKE_FRAMES:
         raise InputError(
-            f"--step: {_number(first)}:{_number(last)} in steps of {step:g} is {count} frames "
+            f"--step: {frames_text(first, last)} in steps of {step:g} is {count} frames "
             f"(at most {MAX_BAKE_FRAMES} per bake)"
         )
     frames = first + step * np.arange(count, dtype=np.float64)
@@ -489,7 +342,7 @@ def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
         for name, values in baked.items()
     }
     tracks: dict[str, np.ndarray] = {}
-    for obj in _nodes(scene):
+    for obj in scene.nodes():
         for channel, track in obj.tracks.items():
             values = np.asarray(track.evaluate(frames), dtype=np.float64).reshape(frames.shape)
             key, number = f"{obj.name}.{channel}", 2

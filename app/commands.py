@@ -1,102 +1,34 @@
-"""Undo commands of the editor: snapshot-based, one QUndoCommand class per kind of edit.
+"""The editor's undo command: snapshots of what an edit changed, and the records of the change.
 
-Every edit is applied first (live, by ``app.document.LiveEdit``) and then pushed; a command's
-first ``redo`` (the one ``QUndoStack.push`` makes) therefore does nothing. Later undos and redos
-put the recorded before/after snapshot back IN PLACE (the live Track or SceneObject keeps its
-identity; views keep names anyway), restore the key selection of that moment and make the
-document emit the precise change signals.
+Every edit is applied first (live, by ``app.live_edit.LiveEdit``) and then pushed as one
+``EditCommand``; its first ``redo`` (the one ``QUndoStack.push`` makes) therefore does nothing.
+Later undos and redos put the recorded before/after snapshots back IN PLACE (the live Track or
+SceneObject keeps its identity), restore the key selection of that moment, and announce the
+change with its records (the inverse ones on undo) so views repaint exactly what changed.
 
-Kinds: ``TrackCommand`` (keys, handles, modes of one or more tracks), ``ObjectCommand`` (an
-object's path, timing, orientation, scale, tracks added or removed), ``SceneSettingsCommand``
-(fps and frame range).
+A command knows nothing of the Document: it talks to a ``CommandHost`` (restore these states,
+announce this change), so the two modules import each other in one direction only.
 """
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import Protocol
 
-import numpy as np
 from PySide6.QtGui import QUndoCommand
 
+from app.changes import REDO, UNDO, DocumentChange
+from app.selection import Selection
+from core.edits import ObjectEdit
 from core.scene import SceneObject
 from core.track import Track
 
-if TYPE_CHECKING:
-    from app.document import Document
-
-__all__ = [
-    "ObjectCommand",
-    "SceneSettingsCommand",
-    "Selection",
-    "TrackChange",
-    "TrackCommand",
-    "deep_snapshot",
-    "restore_object",
-    "restore_track",
-    "snapshot_object",
-    "snapshot_track",
-]
-
-Selection = dict[tuple[str, str], frozenset[int]]
-"""Selected keys: (object name, channel) → key indices."""
-
-_T = TypeVar("_T")
-
-
-# --- snapshots -------------------------------------------------------------------------------
-
-
-def deep_snapshot(value: _T) -> _T:
-    """A deep copy that also keeps numpy arrays read-only where the original's were.
-
-    Why: core freezes its columns (Track frames, path points); a plain ``copy.deepcopy`` would
-    hand back writable arrays, so a restored object would not be exactly the original.
-    """
-    memo: dict[int, Any] = {}
-    out = copy.deepcopy(value, memo)
-    for original in memo.get(id(memo), ()):
-        if isinstance(original, np.ndarray) and not original.flags.writeable:
-            twin = memo.get(id(original))
-            if isinstance(twin, np.ndarray):
-                twin.flags.writeable = False
-    return out
-
-
-def snapshot_track(track: Track) -> Track:
-    """An independent copy of a track's full state (``Track.copy``)."""
-    return track.copy()
-
-
-def restore_track(live: Track, snapshot: Track) -> None:
-    """Put a snapshot's state into the live track in place (the snapshot stays untouched)."""
-    live.restore(snapshot)
-
-
-def snapshot_object(obj: SceneObject) -> SceneObject:
-    """An independent deep copy of an object (path, timing, orientation, tracks, scale, fov)."""
-    return deep_snapshot(obj)
-
-
-def restore_object(live: SceneObject, snapshot: SceneObject) -> None:
-    """Put a snapshot's state into the live object in place (the snapshot stays untouched)."""
-    if type(live) is not type(snapshot) or live.name != snapshot.name:
-        raise ValueError(
-            f"snapshot: a {type(snapshot).__name__} {snapshot.name!r} cannot restore "
-            f"{type(live).__name__} {live.name!r}"
-        )
-    fresh = deep_snapshot(snapshot)
-    live.__dict__.clear()
-    live.__dict__.update(fresh.__dict__)
-
-
-# --- commands --------------------------------------------------------------------------------
+__all__ = ["CommandHost", "EditCommand", "ObjectState", "SettingsState", "TrackState"]
 
 
 @dataclass(frozen=True)
-class TrackChange:
+class TrackState:
     """One track's states before and after an edit, by object name and channel."""
 
     obj: str
@@ -105,20 +37,64 @@ class TrackChange:
     after: Track
 
 
-class _DocumentCommand(QUndoCommand):
-    """Shared behaviour: skip the push's redo, restore selection, let the document emit."""
+@dataclass(frozen=True)
+class ObjectState:
+    """One object's states before and after an edit."""
+
+    obj: str
+    before: SceneObject
+    after: SceneObject
+
+
+@dataclass(frozen=True)
+class SettingsState:
+    """The scene settings (fps, (first, last) frame) before and after an edit."""
+
+    before: tuple[float, tuple[float, float]]
+    after: tuple[float, tuple[float, float]]
+
+
+class CommandHost(Protocol):
+    """What a command needs of the document it belongs to."""
+
+    def end_live_edits(self) -> None:
+        """Cancel every gesture in progress (an undo or redo needs a settled model)."""
+
+    def put_states(
+        self,
+        tracks: Sequence[tuple[str, str, Track]],
+        objects: Sequence[tuple[str, SceneObject]],
+        settings: tuple[float, tuple[float, float]] | None,
+    ) -> None:
+        """Restore these snapshots into the live model, in place."""
+
+    def announce(self, change: DocumentChange, selection: Selection) -> None:
+        """Set the key selection and tell the views what changed."""
+
+
+class EditCommand(QUndoCommand):
+    """One undo step (e.g. "Move 3 keys"): snapshots of every changed track, object and the
+    settings, the edit's records, and the key selection before and after it."""
 
     def __init__(
         self,
-        document: Document,
+        host: CommandHost,
         text: str,
-        selection_before: Mapping[tuple[str, str], frozenset[int]],
-        selection_after: Mapping[tuple[str, str], frozenset[int]],
+        edits: Mapping[str, ObjectEdit],
+        tracks: Sequence[TrackState] = (),
+        objects: Sequence[ObjectState] = (),
+        settings: SettingsState | None = None,
+        selection_before: Selection | None = None,
+        selection_after: Selection | None = None,
     ) -> None:
         super().__init__(text)
-        self._document = document
-        self._selection_before: Selection = dict(selection_before)
-        self._selection_after: Selection = dict(selection_after)
+        self._host = host
+        self.edits = dict(edits)
+        self.tracks = tuple(tracks)
+        self.objects = tuple(objects)
+        self.settings = settings
+        self.selection_before: Selection = dict(selection_before or {})
+        self.selection_after: Selection = dict(selection_after or {})
         self._pushed = False
 
     def redo(self) -> None:
@@ -126,90 +102,22 @@ class _DocumentCommand(QUndoCommand):
         if not self._pushed:
             self._pushed = True
             return
-        self._document._end_live_edits()
         self._put(after=True)
 
     def undo(self) -> None:
         """Put the before-state back exactly."""
-        self._document._end_live_edits()
         self._put(after=False)
 
     def _put(self, after: bool) -> None:
-        """Put the after- (or before-) state into the model; each command kind implements it
-        (QUndoCommand's metaclass rules out abc.ABC here)."""
-        raise NotImplementedError
-
-
-class TrackCommand(_DocumentCommand):
-    """Keys, handles, modes or interpolations of one or more tracks changed (e.g. "Move 3 keys")."""
-
-    def __init__(
-        self,
-        document: Document,
-        text: str,
-        changes: Sequence[TrackChange],
-        selection_before: Mapping[tuple[str, str], frozenset[int]],
-        selection_after: Mapping[tuple[str, str], frozenset[int]],
-    ) -> None:
-        super().__init__(document, text, selection_before, selection_after)
-        self.changes: tuple[TrackChange, ...] = tuple(changes)
-
-    def _put(self, after: bool) -> None:
-        document = self._document
-        for change in self.changes:
-            live = document.track(change.obj, change.channel)
-            restore_track(live, change.after if after else change.before)
-        document._emit_changes(
-            tracks=[(c.obj, c.channel) for c in self.changes],
-            selection=self._selection_after if after else self._selection_before,
+        host = self._host
+        host.end_live_edits()
+        host.put_states(
+            [(t.obj, t.channel, t.after if after else t.before) for t in self.tracks],
+            [(o.obj, o.after if after else o.before) for o in self.objects],
+            None
+            if self.settings is None
+            else (self.settings.after if after else self.settings.before),
         )
-
-
-class ObjectCommand(_DocumentCommand):
-    """An object's path, timing, orientation, scale or set of tracks changed."""
-
-    def __init__(
-        self,
-        document: Document,
-        text: str,
-        obj: str,
-        before: SceneObject,
-        after: SceneObject,
-        selection_before: Mapping[tuple[str, str], frozenset[int]],
-        selection_after: Mapping[tuple[str, str], frozenset[int]],
-    ) -> None:
-        super().__init__(document, text, selection_before, selection_after)
-        self.obj = obj
-        self.before = before
-        self.after = after
-
-    def _put(self, after: bool) -> None:
-        document = self._document
-        restore_object(document.scene_object(self.obj), self.after if after else self.before)
-        document._emit_changes(
-            objects=[self.obj],
-            selection=self._selection_after if after else self._selection_before,
-        )
-
-
-class SceneSettingsCommand(_DocumentCommand):
-    """The scene's fps or frame range changed: states are (fps, (first, last))."""
-
-    def __init__(
-        self,
-        document: Document,
-        text: str,
-        before: tuple[float, tuple[float, float]],
-        after: tuple[float, tuple[float, float]],
-        selection: Mapping[tuple[str, str], frozenset[int]],
-    ) -> None:
-        super().__init__(document, text, selection, selection)
-        self.before = before
-        self.after = after
-
-    def _put(self, after: bool) -> None:
-        fps, frame_range = self.after if after else self.before
-        scene = self._document.scene
-        scene.fps = fps
-        scene.frame_range = frame_range
-        self._document._emit_changes(settings=True)
+        edits = self.edits if after else {n: e.inverse() for n, e in self.edits.items()}
+        change = DocumentChange(REDO if after else UNDO, edits, settings=self.settings is not None)
+        host.announce(change, self.selection_after if after else self.selection_before)

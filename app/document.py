@@ -1,318 +1,69 @@
-"""The Document: the scene, its undo stack, the selection and the change signals.
+"""The Document: the open scene, its undo stack, the selection, the locks and the change signal.
 
 It is the only door from the views into core. Views read ``document.scene`` freely but change it
-only through the Document: one-shot edits (``insert_key``, ``delete_keys``, ...) or live edits
-for drags (``begin_edit`` → ``LiveEdit.apply`` as the mouse moves → ``commit`` on release,
-``cancel`` on Esc). Every edit ends as one QUndoCommand of ``app.commands`` with a user-facing
-text; undo and redo restore snapshots in place and emit the same precise signals as the edit:
-``trackChanged(object, channel)`` for keys, ``objectChanged(object)`` for paths, timings,
-orientations and added/removed tracks, ``sceneSettingsChanged`` for fps and frame range.
+only through the Document: one-shot edits (``insert_keys``, ``delete_keys``, ``move_path_point``,
+...) or live edits for drags (``begin_edit`` → ``LiveEdit.apply`` as the mouse moves →
+``commit`` on release, ``cancel`` on Esc; ``app.live_edit``). Every edit ends as one undo command
+(``app.commands.EditCommand``) with a user-facing text, and every change — a drag step, a commit,
+a cancel, an undo, a redo — is announced once by ``changed(DocumentChange)``, which carries the
+edit records (``app.changes``): views repaint from those, never by diffing copies.
+``sceneSettingsChanged`` is gone: a settings change is a ``DocumentChange`` with ``settings``.
 
 ``modified`` follows the undo stack's clean state: saving marks it clean, new/open clear it.
 Objects and tracks are named, never held: views look them up by name after every signal.
 
 The selection is view state kept here so every view agrees: the selected objects (the graph
 editor shows all their tracks) with one active object among them (the views that show one object
-show it), and the selected keys. Names that leave the scene leave the selection.
+show it), and the selected keys, which follow every edit by its records (``app.selection``).
+Names that leave the scene leave the selection. A locked track (``set_locked``) refuses every
+edit, from whichever view it comes.
 
 Live edits end early when the document needs a consistent state: an undo or redo, new/open
 cancel every open edit (the before-state comes back), a new edit of an overlapping target or a
-save commits it. An ended edit ignores further ``apply``/``commit``/``cancel`` calls (they
-return False), so a view whose drag was interrupted simply stops editing.
+save commits it.
 """
 
 from __future__ import annotations
 
-import math
-import numbers
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from os import PathLike
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
-from app.commands import (
-    ObjectCommand,
-    SceneSettingsCommand,
-    Selection,
-    TrackChange,
-    TrackCommand,
-    restore_object,
-    restore_track,
-    snapshot_object,
-    snapshot_track,
-)
+from app.changes import COMMIT, DocumentChange
+from app.commands import EditCommand, SettingsState
+from app.describe import interpolation_label, key_count_text, tangent_label
+from app.live_edit import LiveEdit
+from app.pose_cache import PoseCache
+from app.selection import Selection, pruned
 from core import validate
+from core.edits import ObjectEdit, TrackEdit
 from core.paths import insert_point, move_point, remove_point
-from core.scene import SCALE_CHANNEL, Scene, SceneObject, WorldState
+from core.scene import SCALE_CHANNEL, Scene, SceneObject
 from core.scene_io import load_scene, save_scene
 from core.timing import EaseTiming, PathMotion
-from core.track import INTERPOLATIONS, TANGENT_MODES, KeyClipboard, Track
+from core.track import KeyClipboard, Track
 
-__all__ = [
-    "Document",
-    "LiveEdit",
-    "insert_path_point",
-    "interpolation_label",
-    "key_count_text",
-    "remove_path_point",
-    "set_object_timing",
-    "set_path_point",
-    "tangent_label",
-]
+__all__ = ["Document", "LiveEdit", "Selection", "SelectionInput"]
 
 SelectionInput = Mapping[tuple[str, str], Iterable[int]]
-
-
-# --- user-facing texts -----------------------------------------------------------------------
-
-
-def key_count_text(verb: str, count: int) -> str:
-    """An undo text such as "Move 3 keys" or "Delete 1 key"."""
-    return f"{verb} {count} key{'' if count == 1 else 's'}"
-
-
-def interpolation_label(name: str) -> str:
-    """The menu name of an interpolation: "Bézier", "Constant", "Sine In-Out", "Back In"."""
-    if name not in INTERPOLATIONS:
-        raise ValueError(f"name: expected one of {', '.join(INTERPOLATIONS)}, got {name!r}")
-    if name == "bezier":
-        return "Bézier"
-    family, _, direction = name.partition("-")
-    label = family.capitalize()
-    if direction:
-        label += " " + "-".join(part.capitalize() for part in direction.split("-"))
-    return label
-
-
-def tangent_label(mode: str) -> str:
-    """The menu name of a tangent mode: "Auto Clamped", "Natural", "Free"."""
-    if mode not in TANGENT_MODES:
-        raise ValueError(f"mode: expected one of {', '.join(TANGENT_MODES)}, got {mode!r}")
-    return " ".join(part.capitalize() for part in mode.split("-"))
-
-
-# --- path edits on a SceneObject (usable inside LiveEdit.apply) ------------------------------
-
-
-def _motion_of(target: SceneObject) -> PathMotion:
-    motion = target.position
-    if not isinstance(motion, PathMotion):
-        raise ValueError(f"obj: object {target.name!r} has no path")
-    return motion
-
-
-def set_path_point(target: SceneObject, index: int, point: Any) -> None:
-    """Move path point index of target to point (``core.paths.move_point``), timing kept."""
-    motion = _motion_of(target)
-    path, edit = move_point(motion.path, index, point)
-    target.position = motion.on_path(path, edit.joint_map)
-
-
-def insert_path_point(target: SceneObject, index: int, point: Any) -> None:
-    """Insert a path point so that it becomes point number index (``core.paths.insert_point``)."""
-    motion = _motion_of(target)
-    path, edit = insert_point(motion.path, index, point)
-    target.position = motion.on_path(path, edit.joint_map)
-
-
-def remove_path_point(target: SceneObject, index: int) -> None:
-    """Delete path point index (``core.paths.remove_point``)."""
-    motion = _motion_of(target)
-    path, edit = remove_point(motion.path, index)
-    target.position = motion.on_path(path, edit.joint_map)
-
-
-def set_object_timing(target: SceneObject, timing: Any) -> None:
-    """Give target's path motion a new timing (a PairTiming is re-made for target's path)."""
-    target.position = _motion_of(target).with_timing(timing)
-
-
-# --- live edits ------------------------------------------------------------------------------
-
-
-class LiveEdit:
-    """A gesture in progress: apply() as the mouse moves, commit() on release, cancel() on Esc.
-
-    ``apply(fn)`` restores the before-state and calls ``fn(target)`` on it, so pass the TOTAL
-    change since the press each time. target: the live Track (a channel was given), the live
-    SceneObject (no channel), or a dict (object, channel) → Track (``Document.begin_keys_edit``).
-    """
-
-    def __init__(
-        self,
-        document: Document,
-        text: str,
-        obj: str | None,
-        channel: str | None,
-        channels: Iterable[tuple[str, str]] | None = None,
-    ) -> None:
-        self._document = document
-        self._text = text
-        self._active = True
-        self._touched = False
-        self._selection: Selection = document.selected_keys
-        self._object: SceneObject | None = None
-        self._object_before: SceneObject | None = None
-        self._tracks: dict[tuple[str, str], Track] = {}
-        self._tracks_before: dict[tuple[str, str], Track] = {}
-        self._single = channels is None and channel is not None
-        if channels is None and channel is None:
-            assert obj is not None
-            self._object = document.scene_object(obj)
-            self._object_before = snapshot_object(self._object)
-        else:
-            pairs = [(obj, channel)] if channels is None else list(channels)
-            for name, ch in pairs:
-                if name is None or ch is None:
-                    raise ValueError("channels: expected (object name, channel) pairs")
-                if (name, ch) in self._tracks:
-                    continue
-                track = document.track(name, ch)
-                self._tracks[name, ch] = track
-                self._tracks_before[name, ch] = snapshot_track(track)
-            if not self._tracks:
-                raise ValueError("channels: expected at least one (object name, channel)")
-
-    @property
-    def text(self) -> str:
-        """The undo text of the command this edit will push."""
-        return self._text
-
-    @property
-    def active(self) -> bool:
-        """Whether the edit is still open (not committed, cancelled or ended by the document)."""
-        return self._active
-
-    @property
-    def target(self) -> Any:
-        """What fn receives: the live Track, SceneObject, or dict (object, channel) → Track."""
-        if self._object is not None:
-            return self._object
-        if self._single:
-            return next(iter(self._tracks.values()))
-        return dict(self._tracks)
-
-    def overlaps(self, obj: str, channel: str | None) -> bool:
-        """Whether this edit touches that track (or, with channel None, anything of that object)."""
-        if self._object is not None:
-            return self._object.name == obj
-        if channel is None:
-            return any(name == obj for name, _ in self._tracks)
-        return (obj, channel) in self._tracks
-
-    def _names(self) -> tuple[list[tuple[str, str]], list[str]]:
-        if self._object is not None:
-            return [], [self._object.name]
-        return list(self._tracks), []
-
-    def _restore(self) -> None:
-        if self._object is not None and self._object_before is not None:
-            restore_object(self._object, self._object_before)
-        for key, live in self._tracks.items():
-            restore_track(live, self._tracks_before[key])
-
-    def _emit(self, selection: Selection | None = None) -> None:
-        tracks, objects = self._names()
-        self._document._emit_changes(tracks=tracks, objects=objects, selection=selection)
-
-    def apply(self, fn: Callable[[Any], object]) -> bool:
-        """Restore the before-state, call fn(target), emit the change; False if the edit ended.
-
-        If fn raises, the before-state is restored (and announced) and the error propagates;
-        the edit stays open.
-        """
-        if not self._active:
-            return False
-        if self._touched:
-            self._restore()
-        try:
-            fn(self.target)
-        except BaseException:
-            self._restore()
-            self._touched = False
-            self._emit()
-            raise
-        self._touched = True
-        self._emit()
-        return True
-
-    def commit(self) -> bool:
-        """End the edit: push one undo command (none if nothing changed); False if none pushed."""
-        if not self._active:
-            return False
-        self._close()
-        if not self._touched:
-            return False
-        document = self._document
-        after_selection = document.selected_keys
-        command: ObjectCommand | TrackCommand
-        if self._object is not None and self._object_before is not None:
-            command = ObjectCommand(
-                document,
-                self._text,
-                self._object.name,
-                self._object_before,
-                snapshot_object(self._object),
-                self._selection,
-                after_selection,
-            )
-        else:
-            changes = [
-                TrackChange(name, ch, self._tracks_before[name, ch], snapshot_track(live))
-                for (name, ch), live in self._tracks.items()
-            ]
-            changes = [c for c in changes if c.before != c.after]
-            if not changes:
-                return False
-            command = TrackCommand(document, self._text, changes, self._selection, after_selection)
-        document._push(command)
-        return True
-
-    def cancel(self) -> bool:
-        """End the edit and put the before-state (and selection) back; no command."""
-        if not self._active:
-            return False
-        self._close()
-        if self._touched:
-            self._restore()
-            self._touched = False
-            self._emit(selection=self._selection)
-        elif self._selection != self._document.selected_keys:
-            self._document._emit_changes(selection=self._selection)
-        return True
-
-    def _close(self) -> None:
-        self._active = False
-        self._document._forget(self)
-
-
-# --- the document ----------------------------------------------------------------------------
-
-
-def _finite(value: Any, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name}: expected a number, got {value!r}")
-    number = float(value)
-    if not math.isfinite(number):
-        raise ValueError(f"{name}: expected a finite number, got {value!r}")
-    return number
+TrackKey = tuple[str, str]
 
 
 class Document(QObject):
-    """The open scene with its undo stack, file path, selection and current frame (module doc)."""
+    """The open scene with its undo stack, file path, selection, locks and current frame."""
 
     sceneReplaced = Signal()
-    trackChanged = Signal(str, str)
-    objectChanged = Signal(str)
-    sceneSettingsChanged = Signal()
+    changed = Signal(object)
+    """A ``DocumentChange``: what changed and in which phase (module doc)."""
     selectionChanged = Signal()
     currentFrameChanged = Signal(float)
     modifiedChanged = Signal(bool)
     pathChanged = Signal(object)
+    locksChanged = Signal()
 
     def __init__(self, scene: Scene | None = None, parent: QObject | None = None) -> None:
         """scene: the scene to edit (None: an empty one); unmodified, with no file."""
@@ -327,10 +78,9 @@ class Document(QObject):
         self._selected_object: str | None = None
         self._selected_objects: tuple[str, ...] = ()
         self._selected_keys: Selection = {}
+        self._locked: set[TrackKey] = set()
         self._live: list[LiveEdit] = []
-        self._world: WorldState | None = None
-        self._world_poses: dict[str, tuple[Any, Any]] = {}
-        self._stale: set[str] | None = None  # changed since _world; None: everything
+        self._poses = PoseCache()
 
     # -- state --------------------------------------------------------------------------------
 
@@ -361,32 +111,19 @@ class Document(QObject):
 
     def world_poses(self, frame: float | None = None) -> dict[str, tuple[Any, Any]]:
         """``scene.evaluate(frame)`` (default: the current frame), shared by every view painting
-        the same frame; after an edit at that frame only the edited objects and their dependents
-        are evaluated again (``Scene.world_state``). Treat the poses as read-only."""
+        the same frame; after an edit only the edited objects and their dependents are evaluated
+        again (``app.pose_cache``). Treat the poses as read-only."""
         f = float(self._current_frame if frame is None else frame)
-        state, stale = self._world, self._stale
-        if state is None or state.frame != f or stale is None:
-            state = self._scene.world_state(f)
-        elif stale:
-            state = self._scene.world_state(f, state, stale)
-        if state is not self._world:
-            self._world, self._stale = state, set()
-            self._world_poses = state.poses()
-        return dict(self._world_poses)
-
-    def _changed(self, objects: Iterable[str] | None = None) -> None:
-        """Note a scene change: of the named objects, or (None) of anything."""
-        if objects is None or self._stale is None:
-            self._stale = None
-        else:
-            self._stale.update(objects)
+        return self._poses.poses(self._scene, f)
 
     def set_current_frame(self, frame: float) -> None:
         """Set the current frame (not clamped to the frame range); emits if it changed."""
-        value = _finite(frame, "frame")
+        value = validate.finite(frame, "frame")
         if value != self._current_frame:
             self._current_frame = value
             self.currentFrameChanged.emit(value)
+
+    # -- selection ----------------------------------------------------------------------------
 
     @property
     def selected_object(self) -> str | None:
@@ -415,12 +152,8 @@ class Document(QObject):
             raise ValueError(f"names: expected object names, got the string {names!r}")
         chosen: list[str] = []
         for name in names:
-            if not isinstance(name, str):
-                raise ValueError(f"names: expected object names, got {name!r}")
-            try:
-                self.scene_object(name)
-            except ValueError:
-                raise ValueError(f"names: no object named {name!r}") from None
+            if not isinstance(name, str) or not self._exists(name):
+                raise ValueError(f"names: no object named {name!r}")
             if name not in chosen:
                 chosen.append(name)
         if active is None:
@@ -446,39 +179,58 @@ class Document(QObject):
             self.selectionChanged.emit()
 
     def _checked_selection(self, mapping: SelectionInput) -> Selection:
+        """A selection with every key checked against its track: (object, channel) → indices."""
         if not isinstance(mapping, Mapping):
             raise ValueError(f"selection: expected a mapping, got {type(mapping).__name__}")
         out: Selection = {}
         for key, indices in mapping.items():
             if not (isinstance(key, tuple) and len(key) == 2):
                 raise ValueError(f"selection: expected (object, channel) keys, got {key!r}")
-            track = self.track(*key)
-            chosen = frozenset(validate.index(i, len(track), "selection index") for i in indices)
+            count = len(self.track(*key))
+            chosen = frozenset(validate.index(i, count, "selection index") for i in indices)
             if chosen:
                 out[key] = chosen
         return out
+
+    # -- locks --------------------------------------------------------------------------------
+
+    def is_locked(self, obj: str, channel: str) -> bool:
+        """Whether obj's channel is locked: no edit changes it, from any view."""
+        return (obj, channel) in self._locked
+
+    @property
+    def locked_tracks(self) -> frozenset[TrackKey]:
+        """Every locked (object, channel)."""
+        return frozenset(self._locked)
+
+    def set_locked(self, obj: str, channel: str, locked: bool) -> None:
+        """Lock or unlock obj's channel (not an undo step: it protects, it changes nothing)."""
+        self.track(obj, channel)
+        key = (obj, channel)
+        if locked == (key in self._locked):
+            return
+        if locked:
+            self._commit_overlapping([key])
+            self._locked.add(key)
+        else:
+            self._locked.discard(key)
+        self.locksChanged.emit()
 
     # -- lookups ------------------------------------------------------------------------------
 
     def scene_object(self, name: str) -> SceneObject:
         """The object (or the camera) called name; ValueError if there is none."""
-        obj = self._scene.objects.get(name)
-        camera = self._scene.camera
-        if obj is None and camera is not None and camera.name == name:
-            obj = camera
-        if obj is None:
-            raise ValueError(f"obj: no object named {name!r}")
-        return obj
+        try:
+            return self._scene.node(name)
+        except ValueError:
+            raise ValueError(f"obj: no object named {name!r}") from None
 
     def path_motion(self, name: str | None) -> PathMotion | None:
         """The path motion moving the object called name, or None (no such object, or it is
         placed by x/y/z tracks)."""
-        if name is None:
+        if name is None or not self._exists(name):
             return None
-        try:
-            motion = self.scene_object(name).position
-        except ValueError:
-            return None
+        motion = self.scene_object(name).position
         return motion if isinstance(motion, PathMotion) else None
 
     def track(self, obj: str, channel: str) -> Track:
@@ -489,6 +241,19 @@ class Document(QObject):
         if not isinstance(track, Track):
             raise ValueError(f"channel: {obj!r}.{channel} is a {type(track).__name__}, not a Track")
         return track
+
+    def _exists(self, name: str) -> bool:
+        try:
+            self._scene.node(name)
+        except ValueError:
+            return False
+        return True
+
+    def _key_count(self, obj: str, channel: str) -> int | None:
+        if not self._exists(obj):
+            return None
+        track = self._scene.node(obj).tracks.get(channel)
+        return None if track is None else len(track)
 
     # -- files --------------------------------------------------------------------------------
 
@@ -519,18 +284,22 @@ class Document(QObject):
             self.pathChanged.emit(target)
 
     def _replace(self, scene: Scene, path: Path | None) -> None:
-        self._end_live_edits()
+        self.end_live_edits()
         had_selection = bool(self._selected_objects) or bool(self._selected_keys)
         old_path, old_frame = self._file_path, self._current_frame
         self._scene = scene
-        self._changed()
+        self._poses.changed()
         self._file_path = path
         self._selected_object = None
         self._selected_objects = ()
         self._selected_keys = {}
+        had_locks = bool(self._locked)
+        self._locked.clear()
         self._current_frame = float(scene.frame_range[0])
         self._undo_stack.clear()
         self.sceneReplaced.emit()
+        if had_locks:
+            self.locksChanged.emit()
         if path != old_path:
             self.pathChanged.emit(path)
         if had_selection:
@@ -545,31 +314,84 @@ class Document(QObject):
 
     def undo(self) -> None:
         """Undo the last command (open live edits are cancelled first)."""
-        self._end_live_edits()
+        self.end_live_edits()
         self._undo_stack.undo()
 
     def redo(self) -> None:
         """Redo the next command (open live edits are cancelled first)."""
-        self._end_live_edits()
+        self.end_live_edits()
         self._undo_stack.redo()
+
+    # -- the hosts' side: what LiveEdit and EditCommand call -----------------------------------
+
+    def end_live_edits(self) -> None:
+        """Cancel every open live edit (before an undo, redo, new or open)."""
+        for edit in list(self._live):
+            edit.cancel()
+
+    def put_states(
+        self,
+        tracks: Sequence[tuple[str, str, Track]],
+        objects: Sequence[tuple[str, SceneObject]],
+        settings: tuple[float, tuple[float, float]] | None,
+    ) -> None:
+        """Restore snapshots into the live model, in place (undo and redo)."""
+        for name, channel, snapshot in tracks:
+            self.track(name, channel).restore(snapshot)
+        for name, snapshot in objects:
+            self.scene_object(name).restore(snapshot)
+        if settings is not None:
+            fps, frame_range = settings
+            self._scene.fps = fps
+            self._scene.frame_range = frame_range
+
+    def announce(self, change: DocumentChange, selection: Selection) -> None:
+        """Set the key selection (keys that no longer exist dropped) and emit the change, then
+        selectionChanged if the selection changed."""
+        before = (self._selected_object, self._selected_objects, self._selected_keys)
+        self._selected_keys = pruned(selection, self._key_count)
+        objects = tuple(name for name in self._selected_objects if self._exists(name))
+        if objects != self._selected_objects:
+            self._selected_objects = objects
+            if self._selected_object not in objects:
+                self._selected_object = objects[-1] if objects else None
+        self._locked = {key for key in self._locked if self._key_count(*key) is not None}
+        if change.settings:
+            self._poses.changed()
+        elif change.objects:
+            self._poses.changed(change.objects)
+        self.changed.emit(change)
+        if (self._selected_object, self._selected_objects, self._selected_keys) != before:
+            self.selectionChanged.emit()
+
+    def edit_changed(self, change: DocumentChange, selection: Selection) -> None:
+        """A live edit's step, commit or cancel (``app.live_edit.EditHost``)."""
+        self.announce(change, selection)
+
+    def edit_ended(self, edit: LiveEdit) -> None:
+        """A live edit is over: forget it."""
+        if edit in self._live:
+            self._live.remove(edit)
+
+    def push(self, command: EditCommand) -> None:
+        """Put a finished edit on the undo stack."""
+        self._undo_stack.push(command)
 
     # -- live edits ---------------------------------------------------------------------------
 
     def begin_edit(self, text: str, obj: str, channel: str | None = None) -> LiveEdit:
         """Open a live edit of obj's channel track (or of the object itself if channel is None).
 
-        An open edit of an overlapping target is committed first.
+        An open edit of an overlapping target is committed first; a locked track is refused.
         """
-        self._check_text(text)
         self._commit_overlapping([(obj, channel)])
         edit = LiveEdit(self, text, obj, channel)
         self._live.append(edit)
         return edit
 
-    def begin_keys_edit(self, text: str, channels: Iterable[tuple[str, str]]) -> LiveEdit:
+    def begin_keys_edit(self, text: str, channels: Iterable[TrackKey]) -> LiveEdit:
         """Open one live edit of several tracks (a drag of keys in several channels): fn gets a
         dict (object, channel) → live Track, and commit pushes one command for all of them."""
-        self._check_text(text)
         pairs = list(channels)
         self._commit_overlapping(pairs)
         edit = LiveEdit(self, text, None, None, pairs)
@@ -577,23 +399,35 @@ class Document(QObject):
         return edit
 
     def apply_edit(
-        self, text: str, obj: str, fn: Callable[[Any], object], channel: str | None = None
+        self, text: str, obj: str, fn: Callable[[Any], Any], channel: str | None = None
     ) -> bool:
-        """A one-shot edit by function: begin_edit, apply(fn), commit; fn raising cancels it.
+        """A one-shot edit by function (``LiveEdit``'s contract: fn returns its record), one undo
+        step, announced once; fn raising changes nothing. Returns whether a command was pushed."""
+        before = self._undo_stack.index()
+        self._one_shot(text, fn, obj=obj, channel=channel)
+        return self._undo_stack.index() != before
 
-        Returns whether a command was pushed (False when nothing changed).
-        """
-        edit = self.begin_edit(text, obj, channel)
+    def _one_shot(
+        self,
+        text: str,
+        fn: Callable[[Any], Any],
+        obj: str | None = None,
+        channel: str | None = None,
+        channels: Iterable[TrackKey] | None = None,
+        select_targets: bool = False,
+    ) -> LiveEdit:
+        """A quiet live edit applied once and committed (the edit, for its records)."""
+        pairs = None if channels is None else list(channels)
+        self._commit_overlapping(pairs if pairs is not None else [(obj, channel)])
+        edit = LiveEdit(self, text, obj, channel, pairs, select_targets=select_targets, quiet=True)
+        self._live.append(edit)
         try:
             edit.apply(fn)
         except BaseException:
             edit.cancel()
             raise
-        return edit.commit()
-
-    def _check_text(self, text: str) -> None:
-        if not isinstance(text, str) or not text:
-            raise ValueError(f"text: expected a non-empty undo text, got {text!r}")
+        edit.commit()
+        return edit
 
     def _commit_overlapping(self, targets: Iterable[tuple[str | None, str | None]]) -> None:
         for name, channel in targets:
@@ -603,216 +437,138 @@ class Document(QObject):
                 if edit.overlaps(name, channel):
                     edit.commit()
 
-    def _end_live_edits(self) -> None:
-        """Cancel every open live edit (before an undo, redo, new or open)."""
-        for edit in list(self._live):
-            edit.cancel()
-
-    def _forget(self, edit: LiveEdit) -> None:
-        if edit in self._live:
-            self._live.remove(edit)
-
-    def _push(self, command: Any) -> None:
-        self._undo_stack.push(command)
-
-    def _emit_changes(
-        self,
-        tracks: Iterable[tuple[str, str]] = (),
-        objects: Iterable[str] = (),
-        settings: bool = False,
-        selection: Selection | None = None,
-    ) -> None:
-        """Set the selection (if given), drop selected keys that no longer exist, then emit the
-        change signals and selectionChanged if the selection changed."""
-        before = (self._selected_object, self._selected_objects, self._selected_keys)
-        if selection is not None:
-            self._selected_keys = dict(selection)
-        self._prune_selection()
-        tracks, objects = list(tracks), list(objects)
-        if settings:
-            self._changed()
-        elif tracks or objects:
-            self._changed([name for name, _ in tracks] + objects)
-        for name, channel in tracks:
-            self.trackChanged.emit(name, channel)
-        for name in objects:
-            self.objectChanged.emit(name)
-        if settings:
-            self.sceneSettingsChanged.emit()
-        if (self._selected_object, self._selected_objects, self._selected_keys) != before:
-            self.selectionChanged.emit()
-
-    def _exists(self, name: str) -> bool:
-        try:
-            self.scene_object(name)
-        except ValueError:
-            return False
-        return True
-
-    def _prune_selection(self) -> None:
-        """Drop selected objects and keys that no longer exist (an active object that went
-        passes the role to the last remaining one)."""
-        objects = tuple(name for name in self._selected_objects if self._exists(name))
-        if objects != self._selected_objects:
-            self._selected_objects = objects
-            if self._selected_object not in objects:
-                self._selected_object = objects[-1] if objects else None
-        kept: Selection = {}
-        for (name, channel), indices in self._selected_keys.items():
-            try:
-                count = len(self.track(name, channel))
-            except ValueError:
-                continue
-            valid = frozenset(i for i in indices if 0 <= i < count)
-            if valid:
-                kept[name, channel] = valid
-        self._selected_keys = kept
-
     # -- one-shot key edits -------------------------------------------------------------------
 
-    def _edit_tracks(
+    def _chosen(self, selection: SelectionInput) -> dict[TrackKey, list[int]]:
+        """The selected keys per track, checked and sorted (empty tracks dropped)."""
+        return {key: sorted(keys) for key, keys in self._checked_selection(selection).items()}
+
+    def _edit_keys(
         self,
         text: str,
-        selection: SelectionInput,
-        fn: Callable[[Track, list[int]], object],
-        selection_after: Callable[[dict[tuple[str, str], list[int]]], Selection] | None = None,
-    ) -> None:
-        """Apply fn(track, sorted indices) to every selected track as one command.
-
-        selection_after(chosen) gives the key selection the command records as its result.
-        """
-        if not isinstance(selection, Mapping):
-            raise ValueError(f"selection: expected a mapping, got {type(selection).__name__}")
-        chosen: dict[tuple[str, str], list[int]] = {}
-        for key, indices in selection.items():
-            if not (isinstance(key, tuple) and len(key) == 2):
-                raise ValueError(f"selection: expected (object, channel) keys, got {key!r}")
-            track = self.track(*key)
-            rows = sorted({validate.index(i, len(track), "selection index") for i in indices})
-            if rows:
-                chosen[key] = rows
+        chosen: Mapping[TrackKey, Any],
+        fn: Callable[[Track, Any], TrackEdit],
+        select_targets: bool = False,
+    ) -> Selection:
+        """fn(track, argument) on every chosen track, as one undo step; returns the keys the
+        edit acted on, by track (``TrackEdit.targets``)."""
         if not chosen:
-            return
-        edit = self.begin_keys_edit(text, list(chosen))
-        try:
-            edit.apply(lambda tracks: [fn(tracks[key], rows) for key, rows in chosen.items()])
-        except BaseException:
-            edit.cancel()
-            raise
-        if selection_after is not None:
-            self._set_selection_quietly(selection_after(chosen))
-        edit.commit()
+            return {}
 
-    def _set_selection_quietly(self, selection: Selection) -> None:
-        """Set the key selection without validation (an edit's own result) and announce it."""
-        if selection != self._selected_keys:
-            self._selected_keys = selection
-            self._prune_selection()
-            self.selectionChanged.emit()
+        def edit(tracks: dict[TrackKey, Track]) -> dict[TrackKey, TrackEdit]:
+            return {key: fn(tracks[key], argument) for key, argument in chosen.items()}
+
+        done = self._one_shot(text, edit, channels=list(chosen), select_targets=select_targets)
+        return {
+            (name, channel): frozenset(record.targets.tolist())
+            for name, object_edit in done.edits.items()
+            for channel, record in object_edit.tracks.items()
+        }
+
+    def insert_keys(
+        self, channels: Iterable[TrackKey], frame: float, value: float | None = None
+    ) -> Selection:
+        """Insert a key at frame on each (object, channel) (on the curve if value is None) as one
+        undo step, "Insert 3 keys"; the new keys become the selection of their tracks (a frame
+        within KEY_MERGE of a key updates that key). Returns the new keys by track."""
+        f = validate.finite(frame, "frame")
+        v = None if value is None else validate.finite(value, "value")
+        chosen = dict.fromkeys(channels)
+        for key in chosen:
+            self.track(*key)
+        return self._edit_keys(
+            key_count_text("Insert", len(chosen)),
+            chosen,
+            lambda track, _: track.insert_key(f, v),
+            select_targets=True,
+        )
 
     def insert_key(self, obj: str, channel: str, frame: float, value: float | None = None) -> int:
-        """Insert a key (on the curve if value is None) and return its index: "Insert key".
+        """Insert a key (on the curve if value is None) and return its index: "Insert 1 key".
 
         A frame within KEY_MERGE of a key updates that key. A channel without a track gets a new
-        one-key track (value None: 1 for "scale", else 0). Selected keys after it renumber.
+        one-key track (value None: 1 for "scale", else 0). The new key becomes the selection of
+        its track.
         """
-        f = _finite(frame, "frame")
-        v = None if value is None else _finite(value, "value")
+        f = validate.finite(frame, "frame")
+        v = None if value is None else validate.finite(value, "value")
         target = self.scene_object(obj)
-        if channel not in target.tracks:
-            if not isinstance(channel, str) or not channel:
-                raise ValueError(f"channel: expected a non-empty name, got {channel!r}")
-            start = v if v is not None else (1.0 if channel == SCALE_CHANNEL else 0.0)
-            track = Track.from_keys([f], [start])
+        if channel in target.tracks:
+            return sorted(self.insert_keys([(obj, channel)], f, v)[(obj, channel)])[0]
+        validate.name(channel, "channel")
+        start = v if v is not None else (1.0 if channel == SCALE_CHANNEL else 0.0)
+        track = Track.from_keys([f], [start])
 
-            def add(o: SceneObject) -> None:
-                o.tracks[channel] = track
+        def add(o: SceneObject) -> ObjectEdit:
+            return o.set_track(channel, track)
 
-            self.apply_edit("Insert key", obj, add)
-            return 0
-        result: list[int] = []
-        count = len(self.track(obj, channel))
-
-        def insert(track: Track) -> None:
-            result[:] = [track.insert_key(f, v).target]
-
-        edit = self.begin_edit("Insert key", obj, channel)
-        try:
-            edit.apply(insert)
-        except BaseException:
-            edit.cancel()
-            raise
-        index = result[0]
-        key = (obj, channel)
-        if len(self.track(obj, channel)) > count and key in self._selected_keys:
-            selection = self.selected_keys
-            selection[key] = frozenset(i + (i >= index) for i in selection[key])
-            self._set_selection_quietly(selection)
-        edit.commit()
-        return index
+        self.apply_edit(key_count_text("Insert", 1), obj, add)
+        selection = self.selected_keys
+        selection[(obj, channel)] = frozenset({0})
+        self.set_selected_keys(selection)
+        return 0
 
     def delete_keys(self, selection: SelectionInput) -> None:
         """Delete keys of one or more tracks: "Delete 2 keys" (a track keeps at least one).
 
-        Deleted keys leave the selection; the other selected keys are renumbered.
+        Deleted keys leave the selection; the other selected keys follow their new indices.
         """
-        if not isinstance(selection, Mapping):
-            raise ValueError(f"selection: expected a mapping, got {type(selection).__name__}")
-        count = sum(len(set(indices)) for indices in selection.values())
-        selected = self.selected_keys  # before the edit prunes it
+        chosen = self._chosen(selection)
+        count = sum(len(rows) for rows in chosen.values())
+        self._edit_keys(key_count_text("Delete", count), chosen, Track.delete_keys)
 
-        def after(chosen: dict[tuple[str, str], list[int]]) -> Selection:
-            out: Selection = {}
-            for key, indices in selected.items():
-                gone = chosen.get(key, [])
-                kept = frozenset(
-                    i - int(np.searchsorted(gone, i)) for i in indices if i not in gone
-                )
-                if kept:
-                    out[key] = kept
-            return out
-
-        self._edit_tracks(
-            key_count_text("Delete", count),
-            selection,
-            lambda track, rows: track.delete_keys(rows),
-            after,
+    def move_keys(self, selection: SelectionInput, dframe: float, dvalue: float) -> None:
+        """Move keys of one or more tracks by (dframe, dvalue): "Move 2 keys"; the moved keys
+        stay selected at their new indices."""
+        df = validate.finite(dframe, "dframe")
+        dv = validate.finite(dvalue, "dvalue")
+        chosen = self._chosen(selection)
+        count = sum(len(rows) for rows in chosen.values())
+        self._edit_keys(
+            key_count_text("Move", count), chosen, lambda track, rows: track.move_keys(rows, df, dv)
         )
 
     def set_interpolation(self, selection: SelectionInput, name: str) -> None:
         """Set the interpolation of the segments starting at the selected keys."""
         text = f"Set interpolation to {interpolation_label(name)}"
-        self._edit_tracks(text, selection, lambda track, rows: track.set_interpolation(rows, name))
+        self._edit_keys(
+            text, self._chosen(selection), lambda track, rows: track.set_interpolation(rows, name)
+        )
 
     def set_tangent(self, selection: SelectionInput, mode: str) -> None:
         """Set the tangent mode of the selected keys."""
         text = f"Set tangent to {tangent_label(mode)}"
-        self._edit_tracks(text, selection, lambda track, rows: track.set_tangent(rows, mode))
+        self._edit_keys(
+            text, self._chosen(selection), lambda track, rows: track.set_tangent(rows, mode)
+        )
+
+    def paste(self, targets: Mapping[TrackKey, tuple[KeyClipboard, float]]) -> Selection:
+        """Paste copied keys into several tracks as one undo step, each clipboard's first key at
+        its frame: "Paste 5 keys"; the pasted keys become the selection of their tracks."""
+        chosen: dict[TrackKey, tuple[KeyClipboard, float]] = {}
+        for key, (clipboard, frame) in targets.items():
+            if not isinstance(clipboard, KeyClipboard):
+                raise ValueError(
+                    f"clipboard: expected a KeyClipboard, got {type(clipboard).__name__}"
+                )
+            self.track(*key)
+            if len(clipboard):
+                chosen[key] = (clipboard, validate.finite(frame, "frame"))
+        count = sum(len(clipboard) for clipboard, _ in chosen.values())
+        return self._edit_keys(
+            key_count_text("Paste", count),
+            chosen,
+            lambda track, pasted: track.paste_keys(*pasted),
+            select_targets=True,
+        )
 
     def paste_keys(
         self, obj: str, channel: str, clipboard: KeyClipboard, frame: float
     ) -> list[int]:
-        """Paste copied keys with the first at frame: "Paste 3 keys"; they become the selection
-        of that channel. Returns their indices."""
-        if not isinstance(clipboard, KeyClipboard):
-            raise ValueError(f"clipboard: expected a KeyClipboard, got {type(clipboard).__name__}")
-        f = _finite(frame, "frame")
-        if len(clipboard) == 0:
-            return []
-        result: list[int] = []
-
-        def paste(track: Track) -> None:
-            result[:] = track.paste_keys(clipboard, f).targets.tolist()
-
-        edit = self.begin_edit(key_count_text("Paste", len(clipboard)), obj, channel)
-        try:
-            edit.apply(paste)
-        except BaseException:
-            edit.cancel()
-            raise
-        self._set_selection_quietly({(obj, channel): frozenset(result)})
-        edit.commit()
-        return list(result)
+        """Paste copied keys into one track with the first at frame: "Paste 3 keys"; they become
+        the selection of that channel. Returns their indices."""
+        pasted = self.paste({(obj, channel): (clipboard, frame)})
+        return sorted(pasted.get((obj, channel), frozenset()))
 
     # -- one-shot scene and object edits ------------------------------------------------------
 
@@ -830,34 +586,45 @@ class Document(QObject):
         after = (scene.fps, scene.frame_range)
         if after == before:
             return
-        self._emit_changes(settings=True)
-        self._push(SceneSettingsCommand(self, text, before, after, self.selected_keys))
+        selection = self.selected_keys
+        state = SettingsState(before, after)
+        command = EditCommand(
+            self, text, {}, settings=state, selection_before=selection, selection_after=selection
+        )
+        self.push(command)
+        self.announce(DocumentChange(COMMIT, settings=True), selection)
 
     def set_frame_range(self, start: float, end: float) -> None:
         """Set the scene's first and last frame (start ≤ end): "Set frame range"."""
-        self._set_settings(
-            "Set frame range",
-            self._scene.fps,
-            (_finite(start, "start"), _finite(end, "end")),
-        )
+        span = (validate.finite(start, "start"), validate.finite(end, "end"))
+        self._set_settings("Set frame range", self._scene.fps, span)
 
     def set_fps(self, fps: float) -> None:
         """Set the frames per second (> 0): "Set frame rate"."""
-        self._set_settings("Set frame rate", _finite(fps, "fps"), self._scene.frame_range)
+        self._set_settings("Set frame rate", validate.finite(fps, "fps"), self._scene.frame_range)
+
+    def _path_edit(self, text: str, obj: str, edit: Callable[[Any], tuple[Any, Any]]) -> None:
+        def apply(o: SceneObject) -> ObjectEdit:
+            motion = o.position
+            if not isinstance(motion, PathMotion):
+                raise ValueError(f"obj: object {o.name!r} has no path")
+            return o.set_path(*edit(motion.path))
+
+        self.apply_edit(text, obj, apply)
 
     def move_path_point(self, obj: str, index: int, point: Any) -> None:
-        """Move a path point (``set_path_point``): "Move path point"."""
-        self.apply_edit("Move path point", obj, lambda o: set_path_point(o, index, point))
+        """Move a path point (``core.paths.move_point``): "Move path point"."""
+        self._path_edit("Move path point", obj, lambda path: move_point(path, index, point))
 
     def add_path_point(self, obj: str, index: int, point: Any) -> None:
-        """Insert a path point at index (``insert_path_point``): "Add path point"."""
-        self.apply_edit("Add path point", obj, lambda o: insert_path_point(o, index, point))
+        """Insert a path point at index (``core.paths.insert_point``): "Add path point"."""
+        self._path_edit("Add path point", obj, lambda path: insert_point(path, index, point))
 
     def delete_path_point(self, obj: str, index: int) -> None:
-        """Delete a path point (``remove_path_point``): "Delete path point"."""
-        self.apply_edit("Delete path point", obj, lambda o: remove_path_point(o, index))
+        """Delete a path point (``core.paths.remove_point``): "Delete path point"."""
+        self._path_edit("Delete path point", obj, lambda path: remove_point(path, index))
 
     def set_timing(self, obj: str, timing: Any) -> None:
         """Give obj's path motion a new timing: "Change ease" (an EaseTiming) or "Change timing"."""
         text = "Change ease" if isinstance(timing, EaseTiming) else "Change timing"
-        self.apply_edit(text, obj, lambda o: set_object_timing(o, timing))
+        self.apply_edit(text, obj, lambda o: o.set_timing(timing))

@@ -11,14 +11,15 @@ before-state and re-applies the total change on every step still reports the ste
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["PathEdit", "TrackEdit", "union_span"]
+__all__ = ["OBJECT_PARTS", "ObjectEdit", "PathEdit", "TrackEdit", "union_span"]
 
 IndexArray = NDArray[np.intp]
 Span = tuple[float, float]
@@ -211,27 +212,39 @@ class PathEdit:
     ``point_map[old]`` is an old control point's index in the new path (−1: removed);
     ``joint_map[old]`` likewise for joints (the points between segments, u = 0, 1, …), which
     position-time pairs are attached to; ``changed`` are the new indices of points that moved or
-    are new.
+    are new; ``points`` and ``joints`` the new path's counts.
     """
 
     point_map: IndexArray
     joint_map: IndexArray
     changed: IndexArray
+    points: int
+    joints: int
 
     @classmethod
-    def make(cls, point_map: Any, joint_map: Any, changed: Any = ()) -> PathEdit:
+    def make(
+        cls, point_map: Any, joint_map: Any, changed: Any, points: int, joints: int
+    ) -> PathEdit:
         """A record from plain sequences (frozen here)."""
-        return cls(_frozen_indices(point_map), _frozen_indices(joint_map), _sorted_unique(changed))
+        return cls(
+            _frozen_indices(point_map),
+            _frozen_indices(joint_map),
+            _sorted_unique(changed),
+            int(points),
+            int(joints),
+        )
 
     @classmethod
     def unchanged(cls, points: int, joints: int) -> PathEdit:
         """The record of an edit that moved nothing."""
-        return cls.make(np.arange(points), np.arange(joints))
+        return cls.make(np.arange(points), np.arange(joints), (), points, joints)
 
     @property
     def joints_kept(self) -> bool:
         """Whether every joint stayed where it was (no joint added, removed or renumbered)."""
-        return bool(np.all(self.joint_map == np.arange(self.joint_map.size)))
+        return self.joints == self.joint_map.size and bool(
+            np.all(self.joint_map == np.arange(self.joint_map.size))
+        )
 
     def remap(self, points: Iterable[int]) -> frozenset[int]:
         """Old point indices → their indices after the edit (removed points are dropped)."""
@@ -239,10 +252,33 @@ class PathEdit:
         rows = rows[(rows >= 0) & (rows < self.point_map.size)]
         return frozenset(_mapped(self.point_map, rows).tolist())
 
+    def then(self, later: PathEdit) -> PathEdit:
+        """This edit followed by ``later`` (which starts from this edit's result), as one."""
+        if later.point_map.size != self.points or later.joint_map.size != self.joints:
+            raise ValueError(
+                f"later: starts from {later.point_map.size} points, this edit leaves {self.points}"
+            )
+        points = np.where(self.point_map >= 0, later.point_map[np.maximum(self.point_map, 0)], -1)
+        joints = np.where(self.joint_map >= 0, later.joint_map[np.maximum(self.joint_map, 0)], -1)
+        changed = np.union1d(later.changed, _mapped(later.point_map, self.changed))
+        return PathEdit.make(points, joints, changed, later.points, later.joints)
+
+    def inverse(self) -> PathEdit:
+        """The edit that undoes this one (points removed here come back as changed)."""
+        back = _inverse_map(self.point_map, self.points)
+        changed = np.union1d(_mapped(back, self.changed), np.flatnonzero(self.point_map < 0))
+        return PathEdit.make(
+            back,
+            _inverse_map(self.joint_map, self.joints),
+            changed,
+            self.point_map.size,
+            self.joint_map.size,
+        )
+
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, PathEdit):
             return NotImplemented
-        return all(
+        return (self.points, self.joints) == (other.points, other.joints) and all(
             np.array_equal(a, b)
             for a, b in (
                 (self.point_map, other.point_map),
@@ -258,3 +294,71 @@ class PathEdit:
             f"PathEdit(points={self.point_map.tolist()}, joints={self.joint_map.tolist()}, "
             f"changed={self.changed.tolist()})"
         )
+
+
+OBJECT_PARTS = ("keys", "channels", "path", "timing", "orientation", "scale", "fov", "parent")
+"""What an object edit can change: the keys of existing tracks, the set of channels, the path, its
+timing, the orientation, the scale, a camera's field of view, the parent."""
+
+
+@dataclass(frozen=True, eq=False)
+class ObjectEdit:
+    """What one edit changed on a scene object: which ``OBJECT_PARTS``, and records of the pieces.
+
+    ``tracks`` maps each touched channel to its ``TrackEdit`` (a track added or removed: a
+    ``TrackEdit.replaced`` from or to 0 keys, with "channels" in parts); ``path`` is the
+    ``PathEdit`` of a point edit (None when the path was replaced whole, or not changed).
+    """
+
+    parts: frozenset[str]
+    tracks: Mapping[str, TrackEdit]
+    path: PathEdit | None = None
+
+    @classmethod
+    def make(
+        cls,
+        parts: Iterable[str],
+        tracks: Mapping[str, TrackEdit] | None = None,
+        path: PathEdit | None = None,
+    ) -> ObjectEdit:
+        """A record of the given parts (checked against ``OBJECT_PARTS``)."""
+        chosen = frozenset(parts)
+        unknown = sorted(chosen - set(OBJECT_PARTS))
+        if unknown:
+            raise ValueError(f"parts: unknown part {unknown[0]!r} (expected {OBJECT_PARTS})")
+        return cls(chosen, MappingProxyType(dict(tracks or {})), path)
+
+    @classmethod
+    def keys(cls, channel: str, record: TrackEdit) -> ObjectEdit:
+        """The keys of one track changed as ``record`` says."""
+        return cls.make(("keys",), {channel: record})
+
+    def then(self, later: ObjectEdit) -> ObjectEdit:
+        """This edit followed by ``later``, as one (records of a piece compose where they meet;
+        a piece replaced whole stays replaced)."""
+        tracks = dict(self.tracks)
+        for channel, record in later.tracks.items():
+            earlier = tracks.get(channel)
+            if earlier is not None and earlier.count == record.old_count:
+                record = earlier.then(record)
+            tracks[channel] = record
+        path: PathEdit | None
+        if "path" not in later.parts:
+            path = self.path
+        elif "path" not in self.parts:
+            path = later.path
+        elif self.path is not None and later.path is not None:
+            path = self.path.then(later.path)
+        else:
+            path = None
+        return ObjectEdit.make(self.parts | later.parts, tracks, path)
+
+    def inverse(self) -> ObjectEdit:
+        """The edit that undoes this one."""
+        tracks = {channel: record.inverse() for channel, record in self.tracks.items()}
+        path = None if self.path is None else self.path.inverse()
+        return ObjectEdit.make(self.parts, tracks, path)
+
+    def __repr__(self) -> str:
+        parts = ", ".join(p for p in OBJECT_PARTS if p in self.parts)
+        return f"ObjectEdit({parts}; tracks={dict(self.tracks)}, path={self.path})"

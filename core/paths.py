@@ -255,7 +255,7 @@ def move_point(path: Any, index: int, point: Any) -> tuple[Curve, PathEdit]:
         changed = list(range(low, high))
     points[i] = p
     joints = _joints_of(kind, count)
-    edit = PathEdit.make(np.arange(count), np.arange(joints), changed)
+    edit = PathEdit.make(np.arange(count), np.arange(joints), changed, count, joints)
     return make_path(kind, points, tangents, alpha), edit
 
 
@@ -310,7 +310,8 @@ def insert_point(path: Any, index: int, point: Any) -> tuple[Curve, PathEdit]:
         joint_map = np.arange(2)
     else:
         joint_map = np.arange(old_joints) + (np.arange(old_joints) >= j)
-    edit = PathEdit.make(point_map, joint_map, added)
+    count = points.shape[0]
+    edit = PathEdit.make(point_map, joint_map, added, count, _joints_of(kind, count))
     return make_path(kind, points, tangents, alpha), edit
 
 
@@ -350,7 +351,8 @@ def remove_point(path: Any, index: int) -> tuple[Curve, PathEdit]:
     else:
         joint_map = np.arange(old_joints) - (np.arange(old_joints) > j)
         joint_map[j] = -1
-    edit = PathEdit.make(point_map, joint_map)
+    left = points.shape[0]
+    edit = PathEdit.make(point_map, joint_map, (), left, _joints_of(kind, left))
     return make_path(kind, points, tangents, alpha), edit
 
 
@@ -365,5 +367,5 @@ def set_tangent(path: Any, index: int, tangent: Any) -> tuple[Curve, PathEdit]:
     if given.size < dim:
         raise ValueError(f"tangent: expected {dim} finite numbers, got {given.size}")
     tangents[i] = given[:dim]
-    edit = PathEdit.make(np.arange(count), np.arange(count), [i])
+    edit = PathEdit.make(np.arange(count), np.arange(count), [i], count, count)
     return make_path(kind, points, tangents, alpha), edit

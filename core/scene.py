@@ -29,8 +29,8 @@ it gives the mean of the two sides).
 
 from __future__ import annotations
 
+import copy
 import math
-import numbers
 from collections.abc import Collection, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from itertools import pairwise
@@ -41,15 +41,19 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from core import validate
 from core.curve import FloatArray, as_parameter
+from core.edits import OBJECT_PARTS, ObjectEdit, PathEdit, TrackEdit
 from core.orientation import (
     FixedOrientation,
+    KeyedOrientation,
     LookAtOrientation,
     OrientationContext,
     OrientationMode,
     apply_bank,
 )
 from core.quaternion import Quaternion, multiply_rows, rotate_vectors
+from core.timing import PairTiming, TrackTiming
 
 __all__ = [
     "ANGULAR_STEP",
@@ -73,22 +77,6 @@ DEFAULT_FOV = 40.0
 """A camera's default vertical field of view in degrees (about a 33 mm lens on a 24 mm gate)."""
 ANGULAR_STEP = 1e-3
 """Frames either side of the central difference that gives a parent's rotation rate (speed)."""
-
-
-def _check_name(name: Any, what: str = "name") -> str:
-    if not isinstance(name, str) or not name:
-        raise ValueError(f"{what}: expected a non-empty string, got {name!r}")
-    return name
-
-
-def _positive(value: Any, name: str, upper: float = math.inf) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name}: expected a number, got {value!r}")
-    number = float(value)
-    if not (math.isfinite(number) and 0.0 < number < upper):
-        bound = "" if upper == math.inf else f" and below {upper:g}"
-        raise ValueError(f"{name}: expected a finite number above 0{bound}, got {value!r}")
-    return number
 
 
 def _channel(obj: SceneObject, channel: str, frames: FloatArray, n: int) -> FloatArray | None:
@@ -129,7 +117,7 @@ class SceneObject:
     ) -> None:
         """position: a PathMotion (path + timing) or None (the x/y/z tracks give it); orientation:
         a mode of core.orientation (None: fixed identity); tracks: channel → Track."""
-        self._name = _check_name(name)
+        self._name = validate.name(name)
         self.parent = parent
         self.position = position
         self.orientation = orientation if orientation is not None else FixedOrientation()
@@ -148,7 +136,7 @@ class SceneObject:
 
     @parent.setter
     def parent(self, value: str | None) -> None:
-        self._parent = None if value is None else _check_name(value, "parent")
+        self._parent = None if value is None else validate.name(value, "parent")
         if self._parent == self._name:
             raise ValueError(f"parent: object {self._name!r} cannot be its own parent")
 
@@ -191,7 +179,7 @@ class SceneObject:
     def tracks(self, value: Mapping[str, Any]) -> None:
         tracks = dict(value)
         for channel, track in tracks.items():
-            _check_name(channel, "tracks")
+            validate.name(channel, "tracks")
             if not callable(getattr(track, "evaluate", None)):
                 raise ValueError(f"tracks[{channel!r}]: expected a Track, got {track!r}")
         self._tracks = tracks
@@ -203,7 +191,7 @@ class SceneObject:
 
     @scale.setter
     def scale(self, value: float) -> None:
-        self._scale = _positive(value, "scale")
+        self._scale = validate.positive(value, "scale")
 
     @property
     def look_at_target(self) -> str | None:
@@ -212,6 +200,102 @@ class SceneObject:
         if isinstance(mode, LookAtOrientation) and isinstance(mode.target, str):
             return mode.target
         return None
+
+    def copy(self) -> SceneObject:
+        """An independent deep copy (path, timing, orientation, tracks, scale, fov), numpy
+        columns as read-only as the original's: an undo snapshot."""
+        memo: dict[int, Any] = {}
+        out = copy.deepcopy(self, memo)
+        for original in memo.get(id(memo), ()):
+            if isinstance(original, np.ndarray) and not original.flags.writeable:
+                twin = memo.get(id(original))
+                if isinstance(twin, np.ndarray):
+                    twin.flags.writeable = False
+        return out
+
+    def restore(self, snapshot: SceneObject) -> ObjectEdit:
+        """Put a snapshot's state into this object in place (the snapshot stays untouched), so
+        whoever holds the object sees the restored state."""
+        if type(self) is not type(snapshot) or self._name != snapshot.name:
+            raise ValueError(
+                f"snapshot: a {type(snapshot).__name__} {snapshot.name!r} cannot restore "
+                f"{type(self).__name__} {self._name!r}"
+            )
+        before = {channel: len(track) for channel, track in self._tracks.items()}
+        fresh = snapshot.copy()
+        self.__dict__.clear()
+        self.__dict__.update(fresh.__dict__)
+        after = {channel: len(track) for channel, track in self._tracks.items()}
+        tracks = {
+            channel: TrackEdit.replaced(before.get(channel, 0), after.get(channel, 0))
+            for channel in before.keys() | after.keys()
+        }
+        return ObjectEdit.make(OBJECT_PARTS, tracks)
+
+    # -- edits that say what they changed (core.edits.ObjectEdit) ------------------------------
+
+    def _motion(self) -> Any:
+        motion = self._position
+        if motion is None or not callable(getattr(motion, "on_path", None)):
+            raise ValueError(f"obj: object {self._name!r} has no path")
+        return motion
+
+    def set_path(self, path: Any, edit: PathEdit | None = None) -> ObjectEdit:
+        """Move along a new path, the timing following it (``PathMotion.on_path``; an edit's
+        joint map carries position-time pairs along)."""
+        motion = self._motion()
+        self.position = motion.on_path(path, None if edit is None else edit.joint_map)
+        return ObjectEdit.make(("path",), path=edit)
+
+    def set_timing(self, timing: Any) -> ObjectEdit:
+        """Keep the path, change its timing (position-time pairs are put on this path)."""
+        self.position = self._motion().with_timing(timing)
+        return ObjectEdit.make(("timing",))
+
+    def set_orientation(self, mode: OrientationMode) -> ObjectEdit:
+        """Change the orientation mode."""
+        self.orientation = mode
+        return ObjectEdit.make(("orientation",))
+
+    def set_track(self, channel: str, track: Any) -> ObjectEdit:
+        """Add the channel's track, or replace it."""
+        old = self._tracks.get(channel)
+        tracks = dict(self._tracks)
+        tracks[channel] = track
+        self.tracks = tracks
+        record = TrackEdit.replaced(0 if old is None else len(old), len(track))
+        parts = ("keys",) if old is not None else ("channels",)
+        return ObjectEdit.make(parts, {channel: record})
+
+    def remove_track(self, channel: str) -> ObjectEdit:
+        """Remove a channel and its track."""
+        if channel not in self._tracks:
+            raise ValueError(f"channel: object {self._name!r} has no track {channel!r}")
+        old = self._tracks.pop(channel)
+        return ObjectEdit.make(("channels",), {channel: TrackEdit.replaced(len(old), 0)})
+
+    def set_scale(self, scale: float) -> ObjectEdit:
+        """Change the constant uniform scale."""
+        self.scale = scale
+        return ObjectEdit.make(("scale",))
+
+    def key_frames(self) -> FloatArray:
+        """Sorted distinct frames of every key the object has: its tracks, a keyed orientation
+        and its bank, and the keys or given pair frames of its path timing (a timeline's ticks)."""
+        chunks: list[FloatArray] = [np.empty(0)]
+        chunks += [np.asarray(track.frames, dtype=np.float64) for track in self._tracks.values()]
+        orientation = self._orientation
+        if isinstance(orientation, KeyedOrientation):
+            chunks.append(np.asarray(orientation.frames, dtype=np.float64))
+        bank = getattr(orientation, "bank", None)
+        if bank is not None and hasattr(bank, "frames"):
+            chunks.append(np.asarray(bank.frames, dtype=np.float64))
+        timing = getattr(self._position, "timing", None)
+        if isinstance(timing, TrackTiming):
+            chunks.append(np.asarray(timing.track.frames, dtype=np.float64))
+        elif isinstance(timing, PairTiming):
+            chunks.append(np.asarray(timing.pair_frames, dtype=np.float64))
+        return np.unique(np.concatenate(chunks))
 
     def local_position(self, frames: ArrayLike, n: int = 0) -> FloatArray:
         """Position (n = 0) or velocity per frame (n = 1) in the parent's space, (N, 3) or (3,)."""
@@ -288,7 +372,12 @@ class Camera(SceneObject):
 
     @fov.setter
     def fov(self, value: float) -> None:
-        self._fov = _positive(value, "fov", 180.0)
+        self._fov = validate.positive(value, "fov", 180.0)
+
+    def set_fov(self, fov: float) -> ObjectEdit:
+        """Change the vertical field of view (degrees)."""
+        self.fov = fov
+        return ObjectEdit.make(("fov",))
 
 
 @dataclass
@@ -367,7 +456,7 @@ class Scene:
 
     @fps.setter
     def fps(self, value: float) -> None:
-        self._fps = _positive(value, "fps")
+        self._fps = validate.positive(value, "fps")
 
     @property
     def frame_range(self) -> tuple[float, float]:
@@ -436,6 +525,19 @@ class Scene:
         if users:
             raise ValueError(f"name: cannot remove {name!r}: {', '.join(users)} depend on it")
         return self._objects.pop(name)
+
+    def nodes(self) -> list[SceneObject]:
+        """Every object in order, then the camera: everything that has a name in the scene."""
+        return list(self._nodes())
+
+    def node(self, name: str) -> SceneObject:
+        """The object or the camera called name; ValueError naming it if there is none."""
+        obj = self._objects.get(name)
+        if obj is None and self._camera is not None and self._camera.name == name:
+            obj = self._camera
+        if obj is None:
+            raise ValueError(f"name: no object named {name!r}")
+        return obj
 
     def _nodes(self) -> Iterator[SceneObject]:
         """Every object, then the camera."""

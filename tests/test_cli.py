@@ -21,12 +21,12 @@ from app.cli import (
     bake_columns,
     bake_data,
     bake_frames,
-    describe_scene,
     format_bake_csv,
     format_bake_json,
     main,
     parse_frame_range,
 )
+from app.describe import describe_scene
 from core.orientation import KeyedOrientation, LookAtOrientation, PathOrientation
 from core.paths import make_path
 from core.quaternion import Quaternion

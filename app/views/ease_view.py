@@ -27,7 +27,8 @@ from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, Qt, QTimer
 from PySide6.QtWidgets import QComboBox, QLabel, QWidget
 
 from app import theme
-from app.document import Document, LiveEdit, set_object_timing
+from app.changes import DocumentChange
+from app.document import Document, LiveEdit
 from app.views._ease_model import PRESET_TIPS, PRESETS, curve_samples, fastest
 from app.views._path_geometry import timing_key
 from app.views._plot_items import (
@@ -40,6 +41,7 @@ from app.views._plot_items import (
     skip_hover_while_dragging,
     style_plot,
 )
+from core.edits import ObjectEdit
 from core.timing import (
     PathMotion,
     TrackTiming,
@@ -159,8 +161,7 @@ class EaseView(QWidget):
         self.plots.viewport().installEventFilter(self)
         document.sceneReplaced.connect(self._on_scene_replaced)
         document.selectionChanged.connect(self._on_selection)
-        document.objectChanged.connect(self._on_object_changed)
-        document.sceneSettingsChanged.connect(self._on_settings)
+        document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._update_current)
         self._object = document.selected_object
         self._refresh(fit=True)
@@ -207,6 +208,15 @@ class EaseView(QWidget):
             self._end_gesture()
             self._object = name
             self._refresh(fit=True)
+
+    def _on_change(self, change: DocumentChange) -> None:
+        """Follow an edit by its records (``app.changes``)."""
+        if not change.redraws:
+            return
+        for name in change.reshaped():
+            self._on_object_changed(name)
+        if change.settings:
+            self._on_settings()
 
     def _on_settings(self) -> None:
         self._refresh(fit=True)
@@ -412,7 +422,7 @@ class EaseView(QWidget):
         frame = value if free else float(np.round(value))
         gap = 0.01 if free else 1.0
 
-        def retime(target: Any) -> None:
+        def retime(target: Any) -> ObjectEdit:
             timing = target.position.timing
             chosen = name
             together = parameters_at(timing, name)
@@ -421,7 +431,7 @@ class EaseView(QWidget):
                 # the last, so it never pushes the others along.
                 chosen = together[0] if value < press else together[-1]
             self._drag_name = chosen
-            set_object_timing(target, with_parameter(timing, chosen, frame, gap))
+            return target.set_timing(with_parameter(timing, chosen, frame, gap))
 
         with contextlib.suppress(ValueError):  # an impossible position: keep the last one
             edit.apply(retime)
@@ -447,13 +457,9 @@ class EaseView(QWidget):
         free = bool(mods & Qt.KeyboardModifier.ControlModifier)
         dframe, dvalue = pos.x() - press.x(), pos.y() - press.y()
 
-        def move(target: Any) -> None:
-            set_object_timing(
-                target,
-                TrackTiming(
-                    moved_timing_key(target.position.timing.track, index, dframe, dvalue, free)
-                ),
-            )
+        def move(target: Any) -> ObjectEdit:
+            track = moved_timing_key(target.position.timing.track, index, dframe, dvalue, free)
+            return target.set_timing(TrackTiming(track))
 
         with contextlib.suppress(ValueError):
             edit.apply(move)

@@ -43,7 +43,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.document import interpolation_label, key_count_text, tangent_label
+from app.changes import DocumentChange
+from app.describe import interpolation_label, key_count_text, tangent_label
 from app.theme import ACCENT, BACKGROUND, GRID, PANEL, SELECTION, TEXT, TEXT_DIM
 from app.views._plot_items import skip_hover_while_dragging
 from app.views.graph_items import (
@@ -235,8 +236,7 @@ class GraphEditor(QWidget):
         self.plot.setToolTip(self._shortcut_help())
 
         document.sceneReplaced.connect(self._scene_replaced)
-        document.objectChanged.connect(self._object_changed)
-        document.trackChanged.connect(self._track_changed)
+        document.changed.connect(self._on_change)
         document.selectionChanged.connect(self._selection_changed)
         document.currentFrameChanged.connect(self._current_frame_changed)
         self._rebuild()
@@ -462,21 +462,8 @@ class GraphEditor(QWidget):
         self._insert(keys, frame)
 
     def _insert(self, keys: list[TrackKey], frame: float) -> None:
-        if not keys:
-            return
-        stack = self.document.undo_stack
-        macro = len(keys) > 1
-        if macro:
-            stack.beginMacro(f"Insert {len(keys)} keys")
-        selection: Selection = {}
-        try:
-            for obj, channel in keys:
-                index = self.document.insert_key(obj, channel, frame)
-                selection[(obj, channel)] = frozenset({int(index)})
-        finally:
-            if macro:
-                stack.endMacro()
-        self.document.set_selected_keys(selection)
+        if keys:
+            self.document.insert_keys(keys, frame)
 
     def copy_selected(self) -> None:
         """Copy the selected keys of shown tracks (frames relative to the earliest)."""
@@ -513,16 +500,12 @@ class GraphEditor(QWidget):
             return
         first = min(start for _, start in targets.values())
         frame = float(self.document.current_frame)
-        stack = self.document.undo_stack
-        macro = len(targets) > 1
-        if macro:
-            stack.beginMacro(f"Paste keys into {len(targets)} channels")
-        try:
-            for (obj, channel), (clipboard, start) in targets.items():
-                self.document.paste_keys(obj, channel, clipboard, frame + (start - first))
-        finally:
-            if macro:
-                stack.endMacro()
+        self.document.paste(
+            {
+                key: (clipboard, frame + (start - first))
+                for key, (clipboard, start) in targets.items()
+            }
+        )
 
     # --- document signals ----------------------------------------------------------------------
 
@@ -532,6 +515,15 @@ class GraphEditor(QWidget):
         self._locked.clear()
         self._rebuild()
         self.frame_all()
+
+    def _on_change(self, change: DocumentChange) -> None:
+        """Follow an edit by its records (``app.changes``)."""
+        if not change.redraws:
+            return
+        for name, channel, _ in change.key_edits():
+            self._track_changed(name, channel)
+        for name in change.reshaped():
+            self._object_changed(name)
 
     def _object_changed(self, name: str) -> None:
         if name not in self._objects:
@@ -983,22 +975,17 @@ class GraphEditor(QWidget):
         self._apply_key_move(drag, dframe, dvalue)
 
     def _apply_key_move(self, drag: _Drag, dframe: float, dvalue: float) -> None:
-        selection = drag.selection
-        moved: Selection = {}
+        rows = {key: sorted(keys) for key, keys in drag.selection.items()}
 
-        def move(tracks) -> None:
-            for key, rows in selection.items():
-                edit = tracks[key].move_keys(sorted(rows), dframe, dvalue)
-                moved[key] = frozenset(edit.targets.tolist())
+        def move(tracks):
+            return {
+                key: tracks[key].move_keys(chosen, dframe, dvalue) for key, chosen in rows.items()
+            }
 
         if not drag.edit.apply(move):
             self._drag = None  # the document ended the edit (undo, new scene, ...)
             return
         drag.changed = True
-        new = {k: v for k, v in drag.before.items() if k not in selection}
-        new.update(moved)
-        if new != self.document.selected_keys:
-            self.document.set_selected_keys(new)
 
     def _finish_drag(self) -> None:
         drag = self._drag

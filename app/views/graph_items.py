@@ -302,6 +302,11 @@ class TrackItem(pg.GraphicsObject):
         """Per key, whether its left / right handle shapes the curve (drawn and pickable)."""
         return self._shaping
 
+    @property
+    def selected(self) -> frozenset[int]:
+        """The keys drawn selected (with their handles)."""
+        return self._selected
+
     def set_selected(self, indices: frozenset[int]) -> None:
         """Which keys are drawn selected (with their handles)."""
         if indices != self._selected:

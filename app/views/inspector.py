@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
 from PySide6.QtCore import QSignalBlocker, Qt
 from PySide6.QtWidgets import (
     QAbstractSpinBox,
@@ -28,8 +27,9 @@ from PySide6.QtWidgets import (
 )
 
 from app import theme
-from app.cli import describe_orientation, describe_path, describe_timing
-from core.track import INTERPOLATIONS, TANGENT_MODES
+from app.changes import DocumentChange
+from app.describe import describe_orientation, describe_path, describe_timing
+from core.track import INTERPOLATIONS, TANGENT_MODES, TrackEdit
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -192,8 +192,7 @@ class Inspector(QWidget):
 
         document.sceneReplaced.connect(self._refresh_all)
         document.selectionChanged.connect(self._refresh_all)
-        document.objectChanged.connect(self._on_object_changed)
-        document.trackChanged.connect(self._on_track_changed)
+        document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._on_frame_changed)
         self._refresh_all()
 
@@ -340,6 +339,15 @@ class Inspector(QWidget):
         if self._object_dirty:
             self._refresh_object()
 
+    def _on_change(self, change: DocumentChange) -> None:
+        """Follow an edit by its records (``app.changes``)."""
+        if not change.redraws:
+            return
+        for name, channel, _ in change.key_edits():
+            self._on_track_changed(name, channel)
+        for name in change.reshaped():
+            self._on_object_changed(name)
+
     def _on_object_changed(self, name: str) -> None:
         if name == self._document.selected_object:
             self._refresh_object()
@@ -363,7 +371,7 @@ class Inspector(QWidget):
 
     # -- edits -----------------------------------------------------------------------------------
 
-    def _live(self, text: str, fn: Callable[[Track], None]) -> bool:
+    def _live(self, text: str, fn: Callable[[Track], TrackEdit]) -> bool:
         """Apply fn to the shown key's track as one undo step; a refused edit is reported."""
         assert self._shown is not None
         name, channel, _ = self._shown
@@ -386,20 +394,9 @@ class Inspector(QWidget):
         track = self._track(name, channel)
         assert track is not None
         shift = frame - float(track.frames[index])
-        if abs(shift) <= _SAME_FRAME:
-            return
-        others = sorted(self._selection().get((name, channel), frozenset()) - {index})
-        other_frames = track.frames[others].copy()
-        if not self._live("Set key frame", lambda t: t.move_keys([index], shift, 0.0)):
-            return
-        # The keys re-sort by frame: select the moved key (and the others) at their new indices.
-        track = self._track(name, channel)
-        assert track is not None
-        wanted = np.append(other_frames, frame)
-        found = np.flatnonzero(np.isin(np.round(track.frames, 9), np.round(wanted, 9)))
-        selection = dict(self._document.selected_keys)
-        selection[(name, channel)] = frozenset(int(i) for i in found)
-        self._document.set_selected_keys(selection)
+        if abs(shift) > _SAME_FRAME:
+            # The keys re-sort by frame; the selection follows the moved key (edit records).
+            self._live("Set key frame", lambda t: t.move_keys([index], shift, 0.0))
 
     def _on_value(self, value: float) -> None:
         if self._shown is None:

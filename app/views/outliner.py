@@ -19,7 +19,8 @@ from PySide6.QtWidgets import (
 )
 
 from app import theme
-from app.cli import describe_orientation, describe_path, describe_timing
+from app.changes import DocumentChange
+from app.describe import describe_orientation, describe_path, describe_timing
 
 if TYPE_CHECKING:
     from app.document import Document
@@ -80,8 +81,7 @@ class Outliner(QWidget):
 
         self.tree.itemSelectionChanged.connect(self._on_tree_selection)
         document.sceneReplaced.connect(self._rebuild)
-        document.objectChanged.connect(self._on_object_changed)
-        document.trackChanged.connect(self._on_track_changed)
+        document.changed.connect(self._on_change)
         document.selectionChanged.connect(self._sync_selection)
         self._rebuild()
 
@@ -191,6 +191,15 @@ class Outliner(QWidget):
         return row
 
     # -- document signals ------------------------------------------------------------------------
+
+    def _on_change(self, change: DocumentChange) -> None:
+        """Follow an edit by its records (``app.changes``)."""
+        if not change.redraws:
+            return
+        for name, channel, _ in change.key_edits():
+            self._on_track_changed(name, channel)
+        for name in change.reshaped():
+            self._on_object_changed(name)
 
     def _on_object_changed(self, name: str) -> None:
         item = self._objects.get(name)

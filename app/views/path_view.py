@@ -30,7 +30,8 @@ from PySide6.QtWidgets import (
 )
 
 from app import theme
-from app.document import Document, LiveEdit, set_path_point
+from app.changes import DocumentChange
+from app.document import Document, LiveEdit
 from app.views._path_geometry import (
     AXIS_NAMES,
     PROJECTIONS,
@@ -59,6 +60,7 @@ from core.paths import (
     control_points,
     hermite_handles,
     insertion_index,
+    move_point,
     set_tangent,
 )
 from core.scene import POSITION_CHANNELS
@@ -186,10 +188,8 @@ class PathView(QWidget):
 
         document.sceneReplaced.connect(self._on_scene_replaced)
         document.selectionChanged.connect(self._on_selection)
-        document.objectChanged.connect(self._on_object_changed)
-        document.sceneSettingsChanged.connect(self._refresh)
+        document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._update_current)
-        document.trackChanged.connect(self._on_track_changed)
         self._object = document.selected_object
         self._refresh(fit=True)
 
@@ -253,6 +253,17 @@ class PathView(QWidget):
             self._selected = None
             self._message = ""
             self._refresh(fit=True)
+
+    def _on_change(self, change: DocumentChange) -> None:
+        """Follow an edit by its records (``app.changes``)."""
+        if not change.redraws:
+            return
+        for name, channel, _ in change.key_edits():
+            self._on_track_changed(name, channel)
+        for name in change.reshaped():
+            self._on_object_changed(name)
+        if change.settings:
+            self._refresh()
 
     def _on_object_changed(self, name: str) -> None:
         if name == self._object:
@@ -538,7 +549,9 @@ class PathView(QWidget):
         if self._drag_origin is None:
             return
         point = self._moved(self._drag_origin, press, pos)
-        self._drag(phase, lambda target: set_path_point(target, index, point))
+        self._drag(
+            phase, lambda target: target.set_path(*move_point(target.position.path, index, point))
+        )
 
     def _on_point_click(self, index: int, _mods: Qt.KeyboardModifier) -> None:
         self._select(index)
@@ -566,7 +579,10 @@ class PathView(QWidget):
         base, handle, dim = self._drag_origin
         moved = self._moved(handle, press, pos)
         tangent = (side * 3.0 * (moved - base))[:dim]
-        self._drag(phase, lambda target: _set_tangent(target, point, tangent))
+        self._drag(
+            phase,
+            lambda target: target.set_path(*set_tangent(target.position.path, point, tangent)),
+        )
 
     def _on_handle_click(self, index: int, _mods: Qt.KeyboardModifier) -> None:
         if self._geometry is not None:
@@ -681,10 +697,3 @@ def _nearest_edge(polygon: np.ndarray, at: np.ndarray) -> int:
         t = np.where(length2 > 0.0, np.einsum("ij,ij->i", at - a, ab) / length2, 0.0)
     closest = a + np.clip(t, 0.0, 1.0)[:, np.newaxis] * ab
     return int(np.argmin(np.hypot(*(closest - at).T)))
-
-
-def _set_tangent(target: Any, index: int, tangent: Any) -> None:
-    """Set the tangent at point index of a SceneObject's Hermite path (inside LiveEdit.apply)."""
-    motion = target.position
-    path, edit = set_tangent(motion.path, index, tangent)
-    target.position = motion.on_path(path, edit.joint_map)

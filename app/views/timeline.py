@@ -65,9 +65,8 @@ from PySide6.QtWidgets import (
 )
 
 from app import theme
+from app.changes import DocumentChange
 from app.views.projection import nice_step
-from core.orientation import KeyedOrientation
-from core.timing import PairTiming, TrackTiming
 
 __all__ = ["FrameRuler", "Playback", "Timeline", "object_key_frames"]
 
@@ -79,24 +78,8 @@ _EPS = 1e-9
 
 
 def object_key_frames(obj: Any) -> np.ndarray:
-    """Sorted distinct frames of every key of an object: its tracks, a keyed orientation and its
-    bank, and the keys or pairs of its path timing (the ticks of the timeline)."""
-    chunks: list[np.ndarray] = [np.empty(0)]
-    if obj is None:
-        return chunks[0]
-    chunks += [np.asarray(track.frames, dtype=np.float64) for track in obj.tracks.values()]
-    orientation = obj.orientation
-    if isinstance(orientation, KeyedOrientation):
-        chunks.append(np.asarray(orientation.frames, dtype=np.float64))
-    bank = getattr(orientation, "bank", None)
-    if bank is not None and hasattr(bank, "frames"):
-        chunks.append(np.asarray(bank.frames, dtype=np.float64))
-    timing = getattr(obj.position, "timing", None)
-    if isinstance(timing, TrackTiming):
-        chunks.append(np.asarray(timing.track.frames, dtype=np.float64))
-    elif isinstance(timing, PairTiming):
-        chunks.append(np.asarray(timing.pair_frames, dtype=np.float64))
-    return np.unique(np.concatenate(chunks))
+    """The timeline's ticks: every key frame of an object (``SceneObject.key_frames``)."""
+    return np.empty(0) if obj is None else obj.key_frames()
 
 
 def _selected_object(document: Any) -> Any:
@@ -144,8 +127,12 @@ class Playback(QObject):
         self._achieved = 0.0
         self._last_report = -math.inf
         document.currentFrameChanged.connect(self._frame_changed)
-        document.sceneSettingsChanged.connect(self._settings_changed)
+        document.changed.connect(self._on_change)
         document.sceneReplaced.connect(self.pause)
+
+    def _on_change(self, change: DocumentChange) -> None:
+        if change.settings:
+            self._settings_changed()
 
     def _wall_clock(self) -> float:
         return self._elapsed.nsecsElapsed() * 1e-9
@@ -434,8 +421,12 @@ class FrameRuler(QWidget):
             "wheel zooms, middle or right drag pans"
         )
         self.setCursor(Qt.CursorShape.SizeHorCursor)
-        document.sceneSettingsChanged.connect(self._report_range)
+        document.changed.connect(self._on_change)
         document.sceneReplaced.connect(self._report_range)
+
+    def _on_change(self, change: DocumentChange) -> None:
+        if change.settings:
+            self._report_range()
 
     def sizeHint(self) -> QSize:
         return QSize(400, max(30, self.fontMetrics().height() + 16))
@@ -787,11 +778,9 @@ class Timeline(QWidget):
         self.playback.achievedFpsChanged.connect(self._show_fps)
         self.playback.loopChanged.connect(self.loop_action.setChecked)
         document.currentFrameChanged.connect(self._frame_changed)
-        document.sceneSettingsChanged.connect(self._settings_changed)
+        document.changed.connect(self._on_change)
         document.sceneReplaced.connect(self._scene_replaced)
         document.selectionChanged.connect(self._refresh_keys)
-        document.trackChanged.connect(self._track_changed)
-        document.objectChanged.connect(self._object_changed)
         self._scene_replaced()
 
     def _action(self, text: str, icon: str, shortcut: str | None, tip: str) -> QAction:
@@ -901,10 +890,8 @@ class Timeline(QWidget):
     def _refresh_keys(self) -> None:
         self.ruler.set_key_frames(object_key_frames(_selected_object(self._document)))
 
-    def _track_changed(self, name: str, _channel: str) -> None:
-        if name == self._document.selected_object:
-            self._refresh_keys()
-
-    def _object_changed(self, name: str) -> None:
-        if name == self._document.selected_object:
+    def _on_change(self, change: DocumentChange) -> None:
+        if change.settings:
+            self._settings_changed()
+        if change.redraws and change.touches(self._document.selected_object or ""):
             self._refresh_keys()

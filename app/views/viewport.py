@@ -42,6 +42,7 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import QToolButton, QWidget
 
 from app import theme
+from app.changes import DocumentChange
 from app.views.projection import OrbitCamera, View, nice_step
 from core.curve import FloatArray
 from core.orientation import LOCAL_RIGHT, LOCAL_UP, world_axes
@@ -207,10 +208,8 @@ class Viewport(QWidget):
         self._camera_button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
 
         document.currentFrameChanged.connect(self._frame_changed)
-        document.trackChanged.connect(self._track_changed)
-        document.objectChanged.connect(self._object_changed)
+        document.changed.connect(self._on_change)
         document.sceneReplaced.connect(self._scene_replaced)
-        document.sceneSettingsChanged.connect(self._settings_changed)
         document.selectionChanged.connect(self.update)
         self._scene_replaced()
 
@@ -266,6 +265,17 @@ class Viewport(QWidget):
 
     def _frame_changed(self, _frame: float) -> None:
         self.update()
+
+    def _on_change(self, change: DocumentChange) -> None:
+        """Follow an edit by its records (``app.changes``)."""
+        if not change.redraws:
+            return
+        for name, channel, _ in change.key_edits():
+            self._track_changed(name, channel)
+        for name in change.reshaped():
+            self._object_changed(name)
+        if change.settings:
+            self._settings_changed()
 
     def _track_changed(self, name: str, channel: str) -> None:
         if channel in POSITION_CHANNELS:

@@ -11,24 +11,18 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from app import document as document_module
-from app.commands import deep_snapshot, restore_object, snapshot_object
-from app.document import (
-    Document,
-    insert_path_point,
-    interpolation_label,
-    key_count_text,
-    remove_path_point,
-    set_path_point,
-    tangent_label,
-)
+from app.changes import COMMIT, LIVE, REDO, UNDO, DocumentChange
+from app.describe import interpolation_label, key_count_text, tangent_label
+from app.document import Document
 from core.cubic import PiecewiseCubic
+from core.edits import ObjectEdit
 from core.orientation import LookAtOrientation, PathOrientation
-from core.paths import make_path
+from core.paths import insert_point, make_path, move_point, remove_point
 from core.scene import Camera, Scene, SceneObject
 from core.scene_io import SceneFileError, load_scene, save_scene, scene_to_dict
 from core.splines import natural_cubic
 from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
-from core.track import Track
+from core.track import Track, TrackEdit
 
 ROOT = Path(__file__).resolve().parents[2]
 SHOWCASE = ROOT / "resources" / "examples" / "showcase.json"
@@ -36,9 +30,6 @@ BAD = ROOT / "tests" / "data" / "bad"
 
 SIGNALS = (
     "sceneReplaced",
-    "trackChanged",
-    "objectChanged",
-    "sceneSettingsChanged",
     "selectionChanged",
     "currentFrameChanged",
     "modifiedChanged",
@@ -98,20 +89,49 @@ def build_scene() -> Scene:
 
 
 class Recorder:
-    """Every signal of a document as (name, *arguments), in order."""
+    """Every signal of a document as (name, *arguments), in order; a ``changed`` signal as one
+    event per thing it redraws: ("keys", object, channel) for a track's keys, ("object", name)
+    for an object's other parts, ("settings",) for fps and frame range. ``changes`` keeps the
+    DocumentChange objects themselves."""
 
     def __init__(self, document: Document) -> None:
         self.events: list[tuple[object, ...]] = []
+        self.changes: list[DocumentChange] = []
         for name in SIGNALS:
             getattr(document, name).connect(
                 lambda *args, _name=name: self.events.append((_name, *args))
             )
+        document.changed.connect(self._changed)
+
+    def _changed(self, change: DocumentChange) -> None:
+        self.changes.append(change)
+        if not change.redraws:
+            return
+        for name, channel, _ in change.key_edits():
+            self.events.append(("keys", name, channel))
+        for name in change.reshaped():
+            self.events.append(("object", name))
+        if change.settings:
+            self.events.append(("settings",))
 
     def clear(self) -> None:
         self.events.clear()
+        self.changes.clear()
 
     def named(self, *names: str) -> list[tuple[object, ...]]:
         return [e for e in self.events if e[0] in names]
+
+
+def set_path_point(obj: SceneObject, index: int, point) -> ObjectEdit:
+    return obj.set_path(*move_point(obj.position.path, index, point))
+
+
+def insert_path_point(obj: SceneObject, index: int, point) -> ObjectEdit:
+    return obj.set_path(*insert_point(obj.position.path, index, point))
+
+
+def remove_path_point(obj: SceneObject, index: int) -> ObjectEdit:
+    return obj.set_path(*remove_point(obj.position.path, index))
 
 
 @pytest.fixture
@@ -169,8 +189,8 @@ def test_insert_key_is_one_undo_step_that_undo_restores_exactly(doc, rec):
     assert index == 2
     assert len(track) == 5
     assert track.values[2] == pytest.approx(on_curve, abs=1e-12)
-    assert undo_texts(doc) == ["Insert key"]
-    assert rec.named("trackChanged") == [("trackChanged", "ball", "x")]
+    assert undo_texts(doc) == ["Insert 1 key"]
+    assert rec.named("keys") == [("keys", "ball", "x")]
     after_track, after = track.copy(), state(doc)
     doc.undo()
     assert doc.track("ball", "x") == before_track
@@ -184,8 +204,8 @@ def test_insert_key_with_a_value_on_a_missing_channel_adds_a_track(doc, rec):
     before = state(doc)
     assert doc.insert_key("ball", "z", 5.0, 2.5) == 0
     assert doc.track("ball", "z").values.tolist() == [2.5]
-    assert undo_texts(doc) == ["Insert key"]
-    assert rec.named("objectChanged", "trackChanged") == [("objectChanged", "ball")]
+    assert undo_texts(doc) == ["Insert 1 key"]
+    assert rec.named("object", "keys") == [("object", "ball")]
     after = state(doc)
     doc.undo()
     assert "z" not in doc.scene_object("ball").tracks
@@ -199,12 +219,84 @@ def test_a_new_scale_track_starts_at_one(doc):
     assert doc.track("drone", "scale").values.tolist() == [1.0]
 
 
-def test_insert_key_renumbers_the_selected_keys_after_it(doc):
-    doc.set_selected_keys({("ball", "x"): [1, 3]})
+def test_an_inserted_key_becomes_the_selection_of_its_track_also_after_undo_and_redo(doc):
+    doc.set_selected_keys({("ball", "x"): [1, 3], ("ball", "y"): [0]})
     doc.insert_key("ball", "x", 14.0)
-    assert doc.selected_keys == {("ball", "x"): frozenset({1, 4})}
+    after = {("ball", "x"): frozenset({2}), ("ball", "y"): frozenset({0})}
+    assert doc.selected_keys == after
     doc.undo()
-    assert doc.selected_keys == {("ball", "x"): frozenset({1, 3})}
+    assert doc.selected_keys == {("ball", "x"): frozenset({1, 3}), ("ball", "y"): frozenset({0})}
+    doc.redo()
+    assert doc.selected_keys == after
+
+
+def test_insert_keys_in_several_channels_is_one_step_selecting_every_new_key(doc):
+    doc.set_selected_keys({("ball", "x"): [0]})
+    made = doc.insert_keys([("ball", "x"), ("ball", "y"), ("drone", "bank")], 12.0)
+    assert made == {
+        ("ball", "x"): frozenset({2}),
+        ("ball", "y"): frozenset({1}),
+        ("drone", "bank"): frozenset({1}),
+    }
+    assert doc.selected_keys == made
+    assert undo_texts(doc) == ["Insert 3 keys"]
+    doc.undo()
+    assert doc.selected_keys == {("ball", "x"): frozenset({0})}
+    doc.redo()
+    assert doc.selected_keys == made
+
+
+def test_moved_keys_stay_selected_at_their_new_indices_through_undo_and_redo(doc):
+    doc.set_selected_keys({("ball", "x"): [1]})  # key 1 at frame 10
+    doc.move_keys({("ball", "x"): [1]}, 15.0, 0.0)  # to 25, past the key at 20
+    assert doc.track("ball", "x").frames.tolist() == [1, 20, 25, 30]
+    assert doc.selected_keys == {("ball", "x"): frozenset({2})}
+    doc.undo()
+    assert doc.selected_keys == {("ball", "x"): frozenset({1})}
+    doc.redo()
+    assert doc.selected_keys == {("ball", "x"): frozenset({2})}
+
+
+def test_every_change_carries_its_records_and_phase(doc, rec):
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    edit.apply(lambda t: t.move_keys([1], 2.0, 0.0))
+    edit.apply(lambda t: t.move_keys([1], 3.0, 0.0))
+    edit.commit()
+    doc.undo()
+    doc.redo()
+    phases = [change.phase for change in rec.changes]
+    assert phases == [LIVE, LIVE, COMMIT, UNDO, REDO]
+    first, second, commit, undo, redo = rec.changes
+    # key 1 moves the auto-clamped handles of keys 0 (an end) and 2: the curve changes from the
+    # extrapolation before key 0 to key 3 at frame 30, not after it
+    assert first.track("ball", "x").span == second.track("ball", "x").span == (-np.inf, 30.0)
+    assert first.track("ball", "x").changed.tolist() == [0, 1, 2]
+    assert not commit.redraws and commit.track("ball", "x").targets.tolist() == [1]
+    assert undo.track("ball", "x").span == redo.track("ball", "x").span == (-np.inf, 30.0)
+    assert rec.named("keys") == [("keys", "ball", "x")] * 4
+
+
+def test_a_locked_track_refuses_every_edit(doc):
+    doc.set_locked("ball", "x", True)
+    assert doc.is_locked("ball", "x") and doc.locked_tracks == {("ball", "x")}
+    before = doc.track("ball", "x").copy()
+    for attempt in (
+        lambda: doc.insert_key("ball", "x", 14.0),
+        lambda: doc.delete_keys({("ball", "x"): [1]}),
+        lambda: doc.move_keys({("ball", "x"): [1]}, 1.0, 0.0),
+        lambda: doc.set_interpolation({("ball", "x"): [1]}, "linear"),
+        lambda: doc.begin_edit("Move 1 key", "ball", "x"),
+        lambda: doc.begin_keys_edit("Move 2 keys", [("ball", "y"), ("ball", "x")]),
+        lambda: doc.apply_edit(
+            "Bank", "ball", lambda o: ObjectEdit.keys("x", o.tracks["x"].move_keys([0], 0, 1))
+        ),
+    ):
+        with pytest.raises(ValueError, match=r"channel: ball\.x is locked"):
+            attempt()
+    assert doc.track("ball", "x") == before and undo_texts(doc) == []
+    doc.set_locked("ball", "x", False)
+    doc.insert_key("ball", "x", 14.0)
+    assert len(doc.track("ball", "x")) == 5
 
 
 def test_insert_key_on_an_existing_frame_without_a_value_pushes_nothing(doc):
@@ -223,9 +315,9 @@ def test_delete_keys_in_two_channels_is_one_undo_step(doc, rec):
     assert undo_texts(doc) == ["Delete 2 keys"]
     # The deleted keys leave the selection; the others are renumbered.
     assert doc.selected_keys == {("ball", "x"): frozenset({1, 2})}
-    assert set(rec.named("trackChanged")) == {
-        ("trackChanged", "ball", "x"),
-        ("trackChanged", "ball", "y"),
+    assert set(rec.named("keys")) == {
+        ("keys", "ball", "x"),
+        ("keys", "ball", "y"),
     }
     after = state(doc)
     doc.undo()
@@ -265,7 +357,7 @@ def test_set_interpolation_names_the_preset_and_undoes_exactly(doc, rec):
         "bezier",
     )
     assert undo_texts(doc) == ["Set interpolation to Sine In-Out"]
-    assert rec.named("trackChanged") == [("trackChanged", "ball", "x")]
+    assert rec.named("keys") == [("keys", "ball", "x")]
     check_undo_redo(doc, before, state(doc))
 
 
@@ -304,13 +396,13 @@ def test_set_frame_range_and_fps_are_undoable_settings(doc, rec):
     assert doc.scene.frame_range == (5.0, 60.0)
     assert doc.scene.fps == 30.0
     assert undo_texts(doc) == ["Set frame range", "Set frame rate"]
-    assert rec.named("sceneSettingsChanged") == [("sceneSettingsChanged",)] * 2
+    assert rec.named("settings") == [("settings",)] * 2
     rec.clear()
     doc.undo()
     assert doc.scene.fps == 24.0
     doc.undo()
     assert doc.scene.frame_range == (1.0, 48.0)
-    assert rec.named("sceneSettingsChanged") == [("sceneSettingsChanged",)] * 2
+    assert rec.named("settings") == [("settings",)] * 2
     doc.redo()
     assert doc.scene.frame_range == (5.0, 60.0)
 
@@ -337,7 +429,7 @@ def test_a_drag_with_many_moves_is_one_undo_step_of_the_total_offset(doc, rec):
     edit = doc.begin_edit("Move 2 keys", "ball", "x")
     for step in range(1, 6):
         assert edit.apply(lambda t, s=step: t.move_keys([1, 2], 0.5 * s, 0.1 * s))
-    assert rec.named("trackChanged") == [("trackChanged", "ball", "x")] * 5
+    assert rec.named("keys") == [("keys", "ball", "x")] * 5
     assert edit.commit()
     expected = before_track.copy()
     expected.move_keys([1, 2], 2.5, 0.5)
@@ -374,7 +466,7 @@ def test_cancel_restores_the_before_state_and_pushes_nothing(doc, rec):
     assert edit.cancel()
     assert state(doc) == before
     assert doc.selected_keys == {("ball", "x"): frozenset({1})}
-    assert rec.named("trackChanged") == [("trackChanged", "ball", "x")]
+    assert rec.named("keys") == [("keys", "ball", "x")]
     assert rec.named("selectionChanged") == [("selectionChanged",)]
     assert undo_texts(doc) == []
     assert not doc.modified
@@ -400,7 +492,7 @@ def test_a_failing_apply_restores_the_before_state_and_keeps_the_edit_open(doc):
     edit = doc.begin_edit("Move 1 key", "ball", "x")
     edit.apply(lambda t: t.move_keys([1], 1.0, 0.0))
 
-    def bad(t: Track) -> None:
+    def bad(t: Track) -> TrackEdit:
         t.move_keys([1], 1.0, 0.0)
         raise ValueError("boom")
 
@@ -425,7 +517,7 @@ def test_undo_during_a_drag_cancels_the_drag_first(doc):
     assert not edit.commit()
     doc.redo()
     assert doc.track("ball", "x") == after_insert
-    assert undo_texts(doc) == ["Insert key"]
+    assert undo_texts(doc) == ["Insert 1 key"]
 
 
 def test_a_keys_edit_over_several_channels_is_one_step(doc, rec):
@@ -433,10 +525,10 @@ def test_a_keys_edit_over_several_channels_is_one_step(doc, rec):
     edit = doc.begin_keys_edit("Move 3 keys", [("ball", "x"), ("ball", "y")])
     for step in (1.0, 2.0):
         edit.apply(
-            lambda tracks, s=step: (
-                tracks["ball", "x"].move_keys([1, 2], 0.0, s),
-                tracks["ball", "y"].move_keys([1], 0.0, s),
-            )
+            lambda tracks, s=step: {
+                ("ball", "x"): tracks["ball", "x"].move_keys([1, 2], 0.0, s),
+                ("ball", "y"): tracks["ball", "y"].move_keys([1], 0.0, s),
+            }
         )
     edit.commit()
     assert undo_texts(doc) == ["Move 3 keys"]
@@ -445,9 +537,9 @@ def test_a_keys_edit_over_several_channels_is_one_step(doc, rec):
     rec.clear()
     doc.undo()
     assert state(doc) == before
-    assert set(rec.named("trackChanged")) == {
-        ("trackChanged", "ball", "x"),
-        ("trackChanged", "ball", "y"),
+    assert set(rec.named("keys")) == {
+        ("keys", "ball", "x"),
+        ("keys", "ball", "y"),
     }
     doc.redo()
     assert state(doc) == after
@@ -473,14 +565,14 @@ def test_undo_and_redo_emit_the_precise_signals(doc, rec):
     doc.undo()
     doc.redo()
     doc.redo()
-    changes = rec.named("trackChanged", "objectChanged")
+    changes = rec.named("keys", "object")
     assert changes == [
-        ("objectChanged", "cart"),
-        ("trackChanged", "ball", "y"),
-        ("trackChanged", "ball", "y"),
-        ("objectChanged", "cart"),
+        ("object", "cart"),
+        ("keys", "ball", "y"),
+        ("keys", "ball", "y"),
+        ("object", "cart"),
     ]
-    assert not rec.named("sceneReplaced", "sceneSettingsChanged")
+    assert not rec.named("sceneReplaced", "settings")
 
 
 # --- object edits --------------------------------------------------------------------------
@@ -490,7 +582,7 @@ def test_an_object_snapshot_restores_every_object_exactly_in_place():
     scene = load_scene(SHOWCASE)
     before = scene_to_dict(scene)
     nodes = [*scene.objects.values(), scene.camera]
-    snapshots = [snapshot_object(obj) for obj in nodes]
+    snapshots = [obj.copy() for obj in nodes]
     for obj in nodes:
         obj.tracks = {}
         obj.scale = 3.0
@@ -498,7 +590,7 @@ def test_an_object_snapshot_restores_every_object_exactly_in_place():
             set_object_timing_linear(obj)
     assert scene_to_dict(scene) != before
     for obj, snap in zip(nodes, snapshots, strict=True):
-        restore_object(obj, snap)
+        obj.restore(snap)
     assert scene_to_dict(scene) == before
     assert all(a is b for a, b in zip(nodes, [*scene.objects.values(), scene.camera], strict=True))
 
@@ -508,9 +600,9 @@ def set_object_timing_linear(obj: SceneObject) -> None:
 
 
 def test_snapshots_keep_core_arrays_read_only(doc):
-    snap = deep_snapshot(doc.scene_object("ball"))
+    snap = doc.scene_object("ball").copy()
     assert not snap.tracks["x"].frames.flags.writeable
-    assert not deep_snapshot(doc.scene_object("cart")).position.path.points.flags.writeable
+    assert not doc.scene_object("cart").copy().position.path.points.flags.writeable
     doc.move_path_point("cart", 0, [1.0, 0.0, 0.0])
     doc.undo()
     assert not doc.scene_object("cart").position.path.points.flags.writeable
@@ -524,7 +616,7 @@ def test_an_object_drag_is_one_step_and_undo_restores_the_object_in_place(doc, r
     for y in (1.0, 2.0, 3.0):
         edit.apply(lambda o, y=y: set_path_point(o, 2, [3.0, 4.0 + y, 0.0]))
     assert edit.commit()
-    assert rec.named("objectChanged") == [("objectChanged", "cart")] * 3
+    assert rec.named("object") == [("object", "cart")] * 3
     assert cart.position.path.points[2].tolist() == [3.0, 7.0, 0.0]
     assert undo_texts(doc) == ["Move path point"]
     after = state(doc)
@@ -647,7 +739,7 @@ def test_set_timing_changes_the_ease_in_one_undoable_step(doc, rec):
     doc.set_timing("shuttle", EaseTiming("constant_acceleration", 5, 40, t1=0.3, t2=0.6))
     assert doc.scene_object("shuttle").position.timing.frame_range == (5.0, 40.0)
     assert undo_texts(doc) == ["Change ease"]
-    assert rec.named("objectChanged") == [("objectChanged", "shuttle")]
+    assert rec.named("object") == [("object", "shuttle")]
     check_undo_redo(doc, before, state(doc))
 
 
@@ -661,12 +753,12 @@ def test_a_pair_timing_is_remade_for_the_objects_own_path(doc):
 
 
 def test_apply_edit_edits_an_object_by_function(doc):
-    assert doc.apply_edit("Set fov", "camera", lambda cam: setattr(cam, "fov", 50.0))
+    assert doc.apply_edit("Set fov", "camera", lambda cam: cam.set_fov(50.0))
     assert doc.scene.camera.fov == 50.0
     doc.undo()
     assert doc.scene.camera.fov == 35.0
     with pytest.raises(ValueError, match="fov"):
-        doc.apply_edit("Set fov", "camera", lambda cam: setattr(cam, "fov", 500.0))
+        doc.apply_edit("Set fov", "camera", lambda cam: cam.set_fov(500.0))
     assert doc.scene.camera.fov == 35.0
     assert undo_texts(doc) == ["Set fov"]
 
@@ -795,7 +887,7 @@ def test_opening_a_bad_file_raises_and_leaves_the_document_untouched(doc, rec, t
         doc.open_file(tmp_path / "missing.json")
     assert doc.scene is scene
     assert state(doc) == before
-    assert undo_texts(doc) == ["Insert key"]
+    assert undo_texts(doc) == ["Insert 1 key"]
     assert doc.modified
     assert doc.file_path is None
     assert doc.selected_keys == {("ball", "x"): frozenset({2})}

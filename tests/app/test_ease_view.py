@@ -8,10 +8,12 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
 
-from app.document import Document, set_path_point
+from app.document import Document
 from app.views import ease_view as ease_module
 from app.views._ease_model import PRESETS
 from app.views.ease_view import EaseView
+from core.edits import ObjectEdit
+from core.paths import move_point
 from core.scene import Scene
 from core.timing import EaseTiming, PairTiming, PathMotion
 
@@ -319,7 +321,9 @@ def test_a_path_edit_rescales_the_speed_without_sampling_the_timing_again(qtbot,
     points = np.array(document.scene.objects["puck"].position.path.points)
     last = len(points) - 1
     document.apply_edit(
-        "Move path point", "puck", lambda obj: set_path_point(obj, last, 1.5 * points[last])
+        "Move path point",
+        "puck",
+        lambda obj: obj.set_path(*move_point(obj.position.path, last, 1.5 * points[last])),
     )
     assert samples == []
     assert view.distance_curve.getData()[1] is distance, "s(frame) is the same"
@@ -338,13 +342,15 @@ def test_an_edit_of_another_track_leaves_the_view_alone(qtbot, monkeypatch):
     samples = _count_samples(monkeypatch)
     refreshes = []
     monkeypatch.setattr(view, "_refresh", lambda *args, **kwargs: refreshes.append(1))
-    edit = document.begin_keys_edit("Move 1 key", [("glider", "bank")])  # trackChanged only
-    edit.apply(lambda tracks: tracks["glider", "bank"].move_keys([1], 0.0, 5.0))
+    edit = document.begin_keys_edit("Move 1 key", [("glider", "bank")])  # a key edit only
+    key = ("glider", "bank")
+    edit.apply(lambda tracks: {key: tracks[key].move_keys([1], 0.0, 5.0)})
     edit.commit()
     assert refreshes == []
     monkeypatch.undo()
     samples = _count_samples(monkeypatch)
-    document.apply_edit("Bank", "glider", lambda obj: obj.tracks["bank"].move_keys([0], 0.0, 9.0))
+    bank = ("bank", lambda obj: obj.tracks["bank"].move_keys([0], 0.0, 9.0))
+    document.apply_edit("Bank", "glider", lambda obj: ObjectEdit.keys(bank[0], bank[1](obj)))
     assert samples == []
     assert view.speed_curve.getData()[1] is speed
 
@@ -359,7 +365,7 @@ def test_the_speed_axis_holds_during_a_drag_and_fits_after_it(qtbot):
     edit = document.begin_edit("Move path point", "puck")
 
     def stretch(factor: float) -> None:
-        edit.apply(lambda obj: set_path_point(obj, last, factor * points[last]))
+        edit.apply(lambda o: o.set_path(*move_point(o.position.path, last, factor * points[last])))
 
     stretch(1.2)  # the first change after a pause fits at once
     fitted = box.viewRange()[1]

@@ -289,6 +289,18 @@ def test_i_inserts_keys_at_the_current_frame(qtbot, editor):
     qtbot.keyClick(editor.plot, Qt.Key.Key_I)
     assert 16.0 in _track(editor, "x").frames and 16.0 in _track(editor, "y").frames
     assert editor.document.undo_stack.count() == 1
+    # the new keys are selected, and are again after an undo and a redo
+    document = editor.document
+    new = {
+        ("ball", channel): frozenset({int(np.flatnonzero(_track(editor, channel).frames == 16)[0])})
+        for channel in ("x", "y")
+    }
+    assert document.selected_keys == new
+    document.undo()
+    assert document.selected_keys == {}
+    document.redo()
+    assert document.selected_keys == new
+    assert editor.track_item("x").selected == new["ball", "x"]
 
 
 def test_copy_and_paste_put_keys_at_the_current_frame(qtbot, editor):
@@ -615,7 +627,13 @@ def test_paste_goes_back_to_the_copied_tracks_or_by_channel_name_to_other_object
     assert document.track("cube", "bank").frames.tolist() == [3.0, 15.0, 40.0]
     assert document.track("ball", "x").frames.tolist() == [1.0, 11.0, 21.0, 48.0]
     assert document.track("cube", "x").frames.tolist() == [5.0, 25.0]
-    assert document.undo_stack.text(0) == "Paste keys into 2 channels"
+    assert document.undo_stack.text(0) == "Paste 2 keys" and document.undo_stack.count() == 1
+    # the pasted keys of both channels are the selection, after an undo and a redo too
+    pasted = {("cube", "bank"): frozenset({2}), ("ball", "x"): frozenset({3})}
+    assert document.selected_keys == pasted
+    document.undo()
+    document.redo()
+    assert document.selected_keys == pasted
     document.set_selected_keys({("ball", "x"): {0}})
     qtbot.keyClick(two.plot, Qt.Key.Key_C, Qt.KeyboardModifier.ControlModifier)
     document.set_selected_object("cube")

@@ -116,6 +116,14 @@ def test_a_key_typed_past_its_neighbour_stays_selected_and_shown(inspector, qtbo
     assert document.selected_keys == {BANK: frozenset({2})}
     assert view.shown_key() == ("glider", "bank", 2)
     assert view.frame_spin.value() == 150.0 and view.value_spin.value() == -30.0
+    # undo puts the key and its selection back; redo selects the moved key, not the one that now
+    # sits at its old index
+    document.undo()
+    assert document.selected_keys == {BANK: frozenset({1})}
+    assert view.shown_key() == ("glider", "bank", 1) and view.frame_spin.value() == 60.0
+    document.redo()
+    assert document.selected_keys == {BANK: frozenset({2})}
+    assert view.shown_key() == ("glider", "bank", 2) and view.frame_spin.value() == 150.0
 
 
 def test_typing_a_value_moves_the_key_and_its_handles(inspector, qtbot):

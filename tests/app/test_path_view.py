@@ -12,6 +12,7 @@ from PySide6.QtWidgets import QApplication
 from app.document import Document
 from app.views._path_geometry import speed_along_path, tick_segments, unit_directions
 from app.views.path_view import PathView
+from core.edits import ObjectEdit
 from core.scene import Scene
 from core.timing import EaseTiming
 
@@ -395,12 +396,14 @@ def test_an_edit_that_changes_neither_path_nor_timing_redraws_nothing(qtbot, mon
     document = _document(view)
     ticks = view.ticks_item.getData()[0]
     calls = _count_calls(monkeypatch, view, _LAYERS)
-    edit = document.begin_keys_edit("Move 1 key", [("glider", "bank")])  # trackChanged only
+    key = ("glider", "bank")
+    edit = document.begin_keys_edit("Move 1 key", [key])  # a key edit only
     for step in range(1, 4):
-        edit.apply(lambda tracks, s=step: tracks["glider", "bank"].move_keys([1], 0.0, 5.0 * s))
+        edit.apply(lambda tracks, s=step: {key: tracks[key].move_keys([1], 0.0, 5.0 * s)})
     edit.commit()
-    # objectChanged of the shown object, with its path and timing as they were
-    document.apply_edit("Bank", "glider", lambda obj: obj.tracks["bank"].move_keys([0], 0.0, 9.0))
+    # a change of the shown object, with its path and timing as they were
+    bank = ("bank", lambda obj: obj.tracks["bank"].move_keys([0], 0.0, 9.0))
+    document.apply_edit("Bank", "glider", lambda obj: ObjectEdit.keys(bank[0], bank[1](obj)))
     assert calls == dict.fromkeys(_LAYERS, 0)
     assert view.ticks_item.getData()[0] is ticks
 

@@ -235,9 +235,12 @@ def test_union_span_and_path_edit_basics():
     assert union_span(None, None) is None
     assert union_span((1.0, 2.0), None) == (1.0, 2.0)
     assert union_span((1.0, 2.0), (0.0, 1.5)) == (0.0, 2.0)
-    edit = PathEdit.make([0, 2, 3], [0, 2, 3], [1])
+    edit = PathEdit.make([0, 2, 3], [0, 2, 3], [1], 4, 4)
     assert edit.remap({0, 1, 2}) == {0, 2, 3} and not edit.joints_kept
     assert PathEdit.unchanged(4, 4).joints_kept
+    back = edit.inverse()
+    assert back.point_map.tolist() == [0, -1, 1, 2] and back.changed.tolist() == []
+    assert edit.then(back).point_map.tolist() == [0, 1, 2]
 
 
 def test_then_refuses_records_that_do_not_meet():

@@ -1,0 +1,74 @@
+"""The key selection: (object, channel) → key indices, remapped by edit records in one place.
+
+Qt-free. A selection is a plain dict; every function returns a new one. ``remapped`` is the one
+rule by which selected keys follow an edit: through each changed track's ``TrackEdit`` (moved keys
+stay selected at their new index, removed keys leave), and for edits that make keys (insert,
+paste) the keys they made become the selection of their tracks.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping
+
+from app.changes import DocumentChange
+
+__all__ = ["Selection", "combined", "pruned", "remapped"]
+
+Selection = dict[tuple[str, str], frozenset[int]]
+"""Selected keys: (object name, channel) → key indices."""
+
+
+def remapped(
+    selection: Mapping[tuple[str, str], Iterable[int]],
+    change: DocumentChange,
+    select_targets: bool = False,
+) -> Selection:
+    """The selection after a change: each changed track's keys follow its record; with
+    ``select_targets`` the keys the edit acted on are the whole selection of their tracks."""
+    out: Selection = {key: frozenset(keys) for key, keys in selection.items() if keys}
+    for name, channel, record in change.tracks():
+        key = (name, channel)
+        if select_targets and record.targets.size:
+            out[key] = frozenset(record.targets.tolist())
+        elif key in out:
+            out[key] = record.remap(out[key])
+        if not out.get(key):
+            out.pop(key, None)
+    return out
+
+
+def pruned(
+    selection: Mapping[tuple[str, str], Iterable[int]], count: Callable[[str, str], int | None]
+) -> Selection:
+    """The selection without keys that no longer exist: ``count(object, channel)`` gives the
+    track's key count, or None if there is no such track."""
+    out: Selection = {}
+    for key, indices in selection.items():
+        size = count(*key)
+        if size is None:
+            continue
+        valid = frozenset(i for i in indices if 0 <= i < size)
+        if valid:
+            out[key] = valid
+    return out
+
+
+def combined(
+    current: Mapping[tuple[str, str], Iterable[int]],
+    picked: Mapping[tuple[str, str], Iterable[int]],
+    mode: str,
+) -> Selection:
+    """A new selection from picked keys: "replace" it, "add" to it, or "toggle" them."""
+    if mode not in ("replace", "add", "toggle"):
+        raise ValueError(f"mode: expected replace, add or toggle, got {mode!r}")
+    if mode == "replace":
+        return {key: frozenset(keys) for key, keys in picked.items() if keys}
+    out = {key: frozenset(keys) for key, keys in current.items() if keys}
+    for key, keys in picked.items():
+        here = out.get(key, frozenset())
+        joined = here | frozenset(keys) if mode == "add" else here ^ frozenset(keys)
+        if joined:
+            out[key] = joined
+        else:
+            out.pop(key, None)
+    return out
