@@ -1,0 +1,168 @@
+"""The one drag helper of every view: a press, moves, then a release (commit) or Esc (cancel).
+
+Qt-free, so a gesture's rules are tested with plain numbers. A ``Drag`` works in the view's model
+plane (frame and value, or a path view's projection): each ``move`` gets the pointer's model
+position, its offset in pixels since the press and the ``Modifiers``; it works out the TOTAL
+offset since the press — locked to one axis while Shift is held (the axis the pointer has moved
+along most once it went ``lock_pixels`` away), snapped by the view's rule unless Ctrl is held —
+and hands it to the view's ``apply``, which applies it to the ``LiveEdit`` (``edit.apply`` puts
+the before-state back each time, so totals never accumulate rounding). ``finish`` commits the
+edit as one undo step, ``cancel`` restores the before-state. An edit the document ended early
+(an undo mid-drag) ends the drag: later moves do nothing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+__all__ = ["Drag", "Edit", "Modifiers", "snap_to_whole"]
+
+
+@dataclass(frozen=True)
+class Modifiers:
+    """The keyboard modifiers held during a move (Shift: axis lock, Ctrl: no snapping)."""
+
+    shift: bool = False
+    ctrl: bool = False
+    alt: bool = False
+
+
+class Edit(Protocol):
+    """What a drag drives (``app.live_edit.LiveEdit``)."""
+
+    @property
+    def active(self) -> bool: ...
+
+    def commit(self) -> bool: ...
+
+    def cancel(self) -> bool: ...
+
+
+Snap = Callable[[float, float], tuple[float, float]]
+Apply = Callable[[Any, float, float, Modifiers], bool]
+
+
+def snap_to_whole(anchor: float) -> Snap:
+    """A snap rule that keeps ``anchor + dx`` on a whole number (a key's frame) and dy free."""
+
+    def snap(dx: float, dy: float) -> tuple[float, float]:
+        return float(round(anchor + dx) - anchor), dy
+
+    return snap
+
+
+class Drag:
+    """One drag in progress over an edit (module doc)."""
+
+    def __init__(
+        self,
+        edit: Any,
+        press: tuple[float, float],
+        apply: Apply,
+        snap: Snap | None = None,
+        lock_pixels: float = 4.0,
+    ) -> None:
+        """edit: the LiveEdit (or None for a gesture that edits nothing, such as a box select);
+        press: the model position of the press; apply(edit, dx, dy, modifiers): apply the total
+        offset, False when the edit has ended; snap(dx, dy): the offset snapped."""
+        self._edit = edit
+        self._press = (float(press[0]), float(press[1]))
+        self._apply = apply
+        self._snap = snap
+        self._lock_pixels = float(lock_pixels)
+        self._axis: str | None = None
+        self._moved = False
+        self._active = True
+        self._offset = (0.0, 0.0)
+
+    @property
+    def active(self) -> bool:
+        """Whether the drag is still going on."""
+        return self._active
+
+    @property
+    def edit(self) -> Any:
+        """The edit the drag drives."""
+        return self._edit
+
+    @property
+    def press(self) -> tuple[float, float]:
+        """The model position of the press."""
+        return self._press
+
+    @property
+    def axis(self) -> str | None:
+        """The locked axis ("x" or "y") while Shift holds one, else None."""
+        return self._axis
+
+    @property
+    def moved(self) -> bool:
+        """Whether any move was applied."""
+        return self._moved
+
+    @property
+    def offset(self) -> tuple[float, float]:
+        """The last total offset applied (after lock and snap)."""
+        return self._offset
+
+    def offset_for(
+        self, point: tuple[float, float], pixels: tuple[float, float], modifiers: Modifiers
+    ) -> tuple[float, float]:
+        """The total offset a move to point gives (and the axis lock it chooses)."""
+        dx, dy = point[0] - self._press[0], point[1] - self._press[1]
+        if modifiers.shift:
+            if self._axis is None and max(abs(pixels[0]), abs(pixels[1])) >= self._lock_pixels:
+                self._axis = "x" if abs(pixels[0]) >= abs(pixels[1]) else "y"
+            if self._axis == "x":
+                dy = 0.0
+            elif self._axis == "y":
+                dx = 0.0
+        else:
+            self._axis = None
+        if self._snap is not None and not modifiers.ctrl:
+            dx, dy = self._snap(dx, dy)
+        return dx, dy
+
+    def move(
+        self,
+        point: tuple[float, float],
+        pixels: tuple[float, float] = (0.0, 0.0),
+        modifiers: Modifiers = Modifiers(),
+    ) -> bool:
+        """Apply the total offset of a move to point; False if the drag (or its edit) ended."""
+        if not self._active:
+            return False
+        offset = self.offset_for(point, pixels, modifiers)
+        if self._edit is not None and not self._edit.active:
+            self._active = False
+            return False
+        if not self._apply(self._edit, offset[0], offset[1], modifiers):
+            self._active = False
+            return False
+        self._offset = offset
+        self._moved = True
+        return True
+
+    def finish(self) -> bool:
+        """Release: commit the edit (one undo step) if a move was applied, else cancel it.
+        Returns whether an undo step was made."""
+        if not self._active:
+            return False
+        self._active = False
+        if self._edit is None:
+            return False
+        if self._moved:
+            return bool(self._edit.commit())
+        self._edit.cancel()
+        return False
+
+    def cancel(self) -> bool:
+        """Esc: abandon the drag, the before-state comes back. False if it had ended."""
+        if not self._active:
+            return False
+        self._active = False
+        if self._edit is not None:
+            self._edit.cancel()
+        return True

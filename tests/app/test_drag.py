@@ -1,0 +1,103 @@
+"""The drag helper and the shared frame axis: rules checked with plain numbers."""
+
+from __future__ import annotations
+
+import pytest
+
+from app.views.drag import Drag, Modifiers, snap_to_whole
+from app.views.frame_axis import FrameAxis
+
+
+class FakeEdit:
+    """A LiveEdit stand-in that records what the drag asks of it."""
+
+    def __init__(self) -> None:
+        self.active = True
+        self.applied: list[tuple[float, float]] = []
+        self.committed = self.cancelled = False
+
+    def commit(self) -> bool:
+        self.active, self.committed = False, True
+        return True
+
+    def cancel(self) -> bool:
+        self.active, self.cancelled = False, True
+        return True
+
+
+def _drag(edit, snap=None):
+    def apply(target, dx, dy, _mods):
+        target.applied.append((dx, dy))
+        return True
+
+    return Drag(edit, (10.0, 2.0), apply, snap=snap)
+
+
+def test_a_drag_applies_the_total_offset_and_commits_once():
+    edit = FakeEdit()
+    drag = _drag(edit)
+    assert drag.move((11.0, 2.5)) and drag.move((13.0, 1.0))
+    assert edit.applied == [(1.0, 0.5), (3.0, -1.0)]
+    assert drag.finish() and edit.committed and not drag.active
+    assert not drag.move((20.0, 0.0)) and edit.applied[-1] == (3.0, -1.0)
+
+
+def test_shift_locks_the_axis_moved_along_most_once_past_the_threshold():
+    edit = FakeEdit()
+    drag = _drag(edit)
+    shift = Modifiers(shift=True)
+    drag.move((10.5, 2.5), pixels=(2.0, 3.0), modifiers=shift)  # not far enough: free
+    assert drag.axis is None and edit.applied[-1] == (0.5, 0.5)
+    drag.move((15.0, 2.4), pixels=(20.0, 3.0), modifiers=shift)
+    assert drag.axis == "x" and edit.applied[-1] == (5.0, 0.0)
+    drag.move((15.0, 9.0), pixels=(20.0, 40.0), modifiers=shift)  # the lock holds
+    assert edit.applied[-1] == (5.0, 0.0)
+    drag.move((15.0, 9.0), pixels=(20.0, 40.0))  # Shift released: free again
+    assert drag.axis is None and edit.applied[-1] == (5.0, 7.0)
+
+
+def test_snapping_keeps_the_anchor_whole_unless_ctrl_is_held():
+    edit = FakeEdit()
+    drag = _drag(edit, snap=snap_to_whole(10.0))
+    drag.move((12.4, 3.3))
+    assert edit.applied[-1] == pytest.approx((2.0, 1.3))
+    drag.move((12.4, 3.3), modifiers=Modifiers(ctrl=True))
+    assert edit.applied[-1] == pytest.approx((2.4, 1.3))
+
+
+def test_cancel_and_a_release_without_a_move_leave_nothing():
+    edit = FakeEdit()
+    drag = _drag(edit)
+    assert not drag.finish() and edit.cancelled and not edit.committed
+    other = FakeEdit()
+    drag = _drag(other)
+    drag.move((11.0, 2.0))
+    assert drag.cancel() and other.cancelled and not drag.cancel()
+
+
+def test_an_edit_ended_by_the_document_ends_the_drag():
+    edit = FakeEdit()
+    drag = _drag(edit)
+    drag.move((11.0, 2.0))
+    edit.active = False  # an undo cancelled it
+    assert not drag.move((12.0, 2.0)) and not drag.active
+    assert edit.applied == [(1.0, 0.0)]
+
+
+def test_the_frame_axis_is_shared_without_loops(qtbot):
+    axis = FrameAxis(0.0, 100.0)
+    heard = []
+    axis.rangeChanged.connect(lambda a, b: heard.append((a, b)))
+
+    def refuse_below_five(first, last):  # a view whose limits refuse frames before 5
+        if first < 5.0:
+            axis.set_range(5.0, last)
+
+    axis.rangeChanged.connect(refuse_below_five)
+    axis.set_range(10.0, 50.0)
+    axis.set_range(10.0, 50.0)  # the same range: nothing to say
+    axis.set_range(-20.0, 60.0)
+    assert heard == [(10.0, 50.0), (-20.0, 60.0), (5.0, 60.0)]
+    assert axis.range == (5.0, 60.0)
+    with pytest.raises(ValueError, match="expected finite first < last"):
+        axis.set_range(3.0, 3.0)
