@@ -336,10 +336,10 @@ class Document(QObject):
         settings: tuple[float, tuple[float, float]] | None,
     ) -> None:
         """Restore snapshots into the live model, in place (undo and redo)."""
-        for name, channel, snapshot in tracks:
-            self.track(name, channel).restore(snapshot)
-        for name, snapshot in objects:
-            self.scene_object(name).restore(snapshot)
+        for name, channel, track in tracks:
+            self.track(name, channel).restore(track)
+        for name, obj in objects:
+            self.scene_object(name).restore(obj)
         if settings is not None:
             fps, frame_range = settings
             self._scene.fps = fps
@@ -502,10 +502,7 @@ class Document(QObject):
         def add(o: SceneObject) -> ObjectEdit:
             return o.set_track(channel, track)
 
-        self.apply_edit(key_count_text("Insert", 1), obj, add)
-        selection = self.selected_keys
-        selection[(obj, channel)] = frozenset({0})
-        self.set_selected_keys(selection)
+        self._one_shot(key_count_text("Insert", 1), add, obj=obj, select_targets=True)
         return 0
 
     def delete_keys(self, selection: SelectionInput) -> None:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass
+from os import PathLike
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -197,7 +198,9 @@ class MainWindow(QMainWindow):
         if QGuiApplication.platformName() == "offscreen":
             # The offscreen platform warns on every minimum-size hint of a top-level window;
             # there is no user to resize it there, so no size constraint is needed.
-            self.layout().setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+            layout = self.layout()
+            if layout is not None:
+                layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
 
         self._make_docks()
         self._link_frame_axes()
@@ -537,7 +540,7 @@ class MainWindow(QMainWindow):
     def _read_recent(self) -> list[str]:
         if self._settings is None:
             return []
-        value = self._settings.value("recentFiles", [])
+        value: Any = self._settings.value("recentFiles", [])
         if isinstance(value, str):
             value = [value]
         return [str(v) for v in (value or [])][:MAX_RECENT_FILES]
@@ -623,17 +626,17 @@ class MainWindow(QMainWindow):
             problem_lines(error),
         )
 
-    def load(self, path: str | Path) -> None:
+    def load(self, path: str | PathLike[str]) -> None:
         """Open the scene file at ``path`` without asking; a failure raises (OSError,
         ValueError — SceneFileError lists every problem) and leaves the document as it was."""
         self._document.open_file(Path(path))
         self._untitled_name = "Untitled"
-        self._remember(path)
+        self._remember(Path(path))
         self._select_first_object()
         self._update_title()
         self.statusBar().showMessage(f"Opened {path}", 5000)
 
-    def open_path(self, path: str | Path, *, ask: bool = True) -> bool:
+    def open_path(self, path: str | PathLike[str], *, ask: bool = True) -> bool:
         """Open the scene file at ``path`` (asking first about unsaved changes when ``ask``);
         on failure show why and leave the document as it was. True when opened."""
         if ask and not self.confirm_discard("opening another file"):
@@ -641,7 +644,7 @@ class MainWindow(QMainWindow):
         try:
             self.load(path)
         except (OSError, ValueError) as error:
-            self.show_open_error(path, error)
+            self.show_open_error(Path(path), error)
             return False
         return True
 

@@ -105,9 +105,11 @@ class TrackEdit:
         return cls.make(np.arange(count), count)
 
     @classmethod
-    def replaced(cls, old_count: int, count: int) -> TrackEdit:
-        """Every key replaced (a restore or a rebuild): nothing is known to be kept."""
-        return cls.make(np.full(old_count, -1), count, added=np.arange(count), span=EVERYWHERE)
+    def replaced(cls, old_count: int, count: int, targets: Any = ()) -> TrackEdit:
+        """Every key replaced (a restore, a rebuild, a new track): nothing is known to be kept."""
+        return cls.make(
+            np.full(old_count, -1), count, added=np.arange(count), targets=targets, span=EVERYWHERE
+        )
 
     @property
     def target(self) -> int:

@@ -258,12 +258,13 @@ class SceneObject:
         return ObjectEdit.make(("orientation",))
 
     def set_track(self, channel: str, track: Any) -> ObjectEdit:
-        """Add the channel's track, or replace it."""
+        """Add the channel's track, or replace it (its keys are the edit's targets)."""
         old = self._tracks.get(channel)
         tracks = dict(self._tracks)
         tracks[channel] = track
         self.tracks = tracks
-        record = TrackEdit.replaced(0 if old is None else len(old), len(track))
+        count = len(track)
+        record = TrackEdit.replaced(0 if old is None else len(old), count, np.arange(count))
         parts = ("keys",) if old is not None else ("channels",)
         return ObjectEdit.make(parts, {channel: record})
 

@@ -290,7 +290,7 @@ class Inspector(QWidget):
 
     def _refresh_world(self) -> None:
         name = self._document.selected_object
-        if self._object(name) is None:
+        if name is None or self._object(name) is None:
             return
         frame = float(self._document.current_frame)
         try:

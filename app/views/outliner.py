@@ -144,11 +144,8 @@ class Outliner(QWidget):
             specs.append(("timing", "timing", describe_timing(motion.timing), None))
         specs.append(("orientation", "orientation", describe_orientation(obj.orientation), None))
         specs += [("track", ch, _track_details(track), ch) for ch, track in obj.tracks.items()]
-        own = [
-            item.child(i)
-            for i in range(item.childCount())
-            if item.child(i).data(0, ROLE)[0] != "object"
-        ]
+        children = [item.child(i) for i in range(item.childCount())]
+        own = [row for row in children if row is not None and row.data(0, ROLE)[0] != "object"]
         shown = [(row.data(0, ROLE)[0], row.text(0), row.data(0, ROLE)[2]) for row in own]
         if item.text(0) == obj.name and shown == [(k, label, ch) for k, label, _, ch in specs]:
             _set_text(item, 1, kind)
@@ -160,7 +157,8 @@ class Outliner(QWidget):
         for key in [k for k in self._tracks if k[0] == obj.name]:
             del self._tracks[key]
         for i in reversed(range(item.childCount())):
-            if item.child(i).data(0, ROLE)[0] != "object":
+            child = item.child(i)
+            if child is not None and child.data(0, ROLE)[0] != "object":
                 item.takeChild(i)
         item.setText(0, obj.name)
         font = QFont(item.font(0))
@@ -242,7 +240,9 @@ class Outliner(QWidget):
     def _tree_order(self) -> list[str]:
         names: list[str] = []
 
-        def walk(item: QTreeWidgetItem) -> None:
+        def walk(item: QTreeWidgetItem | None) -> None:
+            if item is None:
+                return
             kind, name, _ = item.data(0, ROLE)
             if kind == "object":
                 names.append(name)
@@ -281,6 +281,7 @@ class Outliner(QWidget):
         names = self._tree_objects()
         document = self._document
         current = self._current_object()
+        active: str | None
         if current in names:
             active = current
         elif document.selected_object in names:

@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from core.curve import FloatArray
 
@@ -127,7 +127,7 @@ class View:
 
     def clip_segments_kept(
         self, a: ArrayLike, b: ArrayLike
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
         """``clip_segments`` plus the boolean mask (N,) of the segments that were kept."""
         ca = self.to_camera(np.asarray(a, dtype=np.float64).reshape(-1, 3))
         cb = self.to_camera(np.asarray(b, dtype=np.float64).reshape(-1, 3))

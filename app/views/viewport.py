@@ -562,7 +562,7 @@ class Viewport(QWidget):
         # Fade with distance from the eye: the far grid would crowd towards the horizon.
         distance = np.linalg.norm(0.5 * (a + b) - view.eye, axis=1)
         reach = max(float(np.linalg.norm(view.eye - centre)), extent) * 1.6
-        levels = np.minimum((np.clip(1.0 - distance / reach, 0.0, 1.0) * 4).astype(int), 3)
+        levels = np.minimum((np.clip(1.0 - distance / reach, 0.0, 1.0) * 4).astype(np.intp), 3)
         pa, pb, kept = view.clip_segments_kept(a, b)
         kinds, levels = kinds[kept], levels[kept]
         colours = {0: theme.GRID, 1: "#4a4e57", 2: theme.Z_COLOR, 3: theme.X_COLOR}

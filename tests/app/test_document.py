@@ -1203,3 +1203,118 @@ def test_path_motion_names_the_object_moved_along_a_path_or_none():
     assert isinstance(document.path_motion("glider"), PathMotion)
     assert document.path_motion("no such object") is None
     assert document.path_motion(None) is None
+
+
+# --- every edit: one undo step, exact undo and redo of the model and the selection -------------
+
+SELECTED = {("ball", "x"): {1, 3}, ("ball", "y"): {1}, ("drone", "bank"): {0}}
+
+
+def _clipboard(document: Document):
+    return document.track("ball", "x").copy_keys([1, 2])
+
+
+def _live_keys(document: Document) -> None:
+    edit = document.begin_keys_edit("Move 2 keys", [("ball", "x"), ("ball", "y")])
+    for step in (1.0, 2.0):
+        edit.apply(
+            lambda tracks, s=step: {
+                ("ball", "x"): tracks["ball", "x"].move_keys([1], 12.0 * s, 0.5),
+                ("ball", "y"): tracks["ball", "y"].move_keys([1], -2.0 * s, 1.0),
+            }
+        )
+    edit.commit()
+
+
+def _live_object(document: Document) -> None:
+    edit = document.begin_edit("Move path point", "cart")
+    for y in (1.0, 2.0):
+        edit.apply(lambda o, y=y: set_path_point(o, 2, [3.0, 4.0 + y, 0.0]))
+    edit.commit()
+
+
+EDITS = {
+    "insert_keys": lambda d: d.insert_keys([("ball", "x"), ("drone", "bank")], 12.0),
+    "insert_key": lambda d: d.insert_key("ball", "y", 7.0),
+    "insert_key_new_channel": lambda d: d.insert_key("cart", "bank", 3.0, 10.0),
+    "delete_keys": lambda d: d.delete_keys({("ball", "x"): [0, 1], ("ball", "y"): [1]}),
+    "move_keys": lambda d: d.move_keys({("ball", "x"): [1]}, 15.0, 1.0),
+    "set_interpolation": lambda d: d.set_interpolation({("ball", "x"): [1, 2]}, "back-out"),
+    "set_tangent": lambda d: d.set_tangent({("ball", "x"): [1], ("ball", "y"): [0]}, "flat"),
+    "paste": lambda d: d.paste(
+        {("ball", "y"): (_clipboard(d), 40.0), ("drone", "bank"): (_clipboard(d), 5.0)}
+    ),
+    "paste_keys": lambda d: d.paste_keys("ball", "x", _clipboard(d), 21.0),
+    "set_frame_range": lambda d: d.set_frame_range(0.0, 60.0),
+    "set_fps": lambda d: d.set_fps(30.0),
+    "move_path_point": lambda d: d.move_path_point("drone", 1, [4.0, 3.0, 0.0]),
+    "add_path_point": lambda d: d.add_path_point("cart", 2, [3.0, 2.0, 0.0]),
+    "delete_path_point": lambda d: d.delete_path_point("cart", 1),
+    "set_timing": lambda d: d.set_timing("shuttle", EaseTiming("linear", 1, 40)),
+    "apply_edit": lambda d: d.apply_edit("Set fov", "camera", lambda cam: cam.set_fov(20.0)),
+    "begin_keys_edit": _live_keys,
+    "begin_edit": _live_object,
+}
+
+NOT_EDITS = {
+    "scene",
+    "undo_stack",
+    "file_path",
+    "modified",
+    "current_frame",
+    "world_poses",
+    "set_current_frame",
+    "selected_object",
+    "selected_objects",
+    "set_selected_object",
+    "set_selected_objects",
+    "selected_keys",
+    "set_selected_keys",
+    "is_locked",
+    "locked_tracks",
+    "set_locked",
+    "scene_object",
+    "path_motion",
+    "track",
+    "new_scene",
+    "open_file",
+    "save_file",
+    "undo",
+    "redo",
+    "end_live_edits",
+    "put_states",
+    "announce",
+    "edit_changed",
+    "edit_ended",
+    "push",
+}
+"""Public Document members that are not edits (queries, selection, files, the hosts' side)."""
+
+
+def test_every_public_document_method_is_an_edit_tested_below_or_named_as_not_one():
+    public = {
+        name
+        for name, value in vars(Document).items()
+        if not name.startswith("_") and (callable(value) or isinstance(value, property))
+    }
+    public -= {"sceneReplaced", "changed", "selectionChanged", "currentFrameChanged"}
+    public -= {"modifiedChanged", "pathChanged", "locksChanged", "staticMetaObject"}
+    covered = {name.removesuffix("_new_channel") for name in EDITS} | NOT_EDITS
+    assert public - covered == set(), "a new Document method: add it to EDITS or NOT_EDITS"
+
+
+@pytest.mark.parametrize("name", sorted(EDITS))
+def test_every_edit_is_one_step_that_undo_and_redo_restore_with_its_selection(doc, name):
+    doc.set_selected_keys(SELECTED)
+    before, selection_before = state(doc), doc.selected_keys
+    EDITS[name](doc)
+    after, selection_after = state(doc), doc.selected_keys
+    assert after != before, f"{name} changed nothing"
+    assert doc.undo_stack.count() == 1 and doc.modified
+    for _ in range(2):
+        doc.undo()
+        assert state(doc) == before
+        assert doc.selected_keys == selection_before
+        doc.redo()
+        assert state(doc) == after
+        assert doc.selected_keys == selection_after
