@@ -14,6 +14,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
+MAX_MAGNITUDE = 1e12
+"""The largest |coordinate| a curve takes (``core.validate.MAX_MAGNITUDE``): squares of such
+numbers, in arc lengths and frames, stay far from float64's overflow."""
 
 
 @runtime_checkable
@@ -51,6 +54,12 @@ def as_points(points: ArrayLike, name: str = "points", min_count: int = 2) -> Fl
     if not np.all(np.isfinite(array)):
         bad = int(np.argwhere(~np.isfinite(array))[0, 0])
         raise ValueError(f"{name}[{bad}]: expected finite numbers, got {array[bad].tolist()}")
+    if np.any(np.abs(array) > MAX_MAGNITUDE):
+        bad = int(np.argwhere(np.abs(array) > MAX_MAGNITUDE)[0, 0])
+        raise ValueError(
+            f"{name}[{bad}]: {array[bad].tolist()} reaches outside ±{MAX_MAGNITUDE:g} (the "
+            "coordinates Inbetweener works with)"
+        )
     return array
 
 

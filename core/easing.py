@@ -15,7 +15,8 @@ the segment uses the parameters of its left key. Units, as Blender uses them:
   ``amplitude`` ≥ 0.
 - ``period`` is in frames: ``in`` and ``out`` oscillate once per ``period`` frames; ``in-out``
   measures the phase in doubled time, so it oscillates once per ``period / 2`` frames. A period of
-  exactly 0 means 0.3 × duration (0.45 × duration for in-out). The defaults 0.8 and 4.1 were tuned
+  exactly 0 means 0.3 × duration (0.45 × duration for in-out); a period shorter than 1e-6 frames
+  acts as 1e-6 (with its sign), so the frequency stays finite. The defaults 0.8 and 4.1 were tuned
   by Blender for segments of about ten frames.
 - Elastic decays as 2^(−10·(distance from the end it settles on)/duration), so at its far end the
   formula is 2^−10 · max(amplitude, |change|) short of the key value; Blender returns the key
@@ -128,6 +129,8 @@ def _bounce_out(w: FloatArray, order: int, _: FloatArray) -> FloatArray:
 
 
 # family → (base shape, whether the base is the family's "out" shape rather than its "in").
+_MIN_PERIOD = 1e-6  # frames: elastic periods between 0 and this act as this
+
 _BASES: dict[str, tuple[_Base, bool]] = {
     "sine": (_sine, False),
     "quad": (_power(2), False),
@@ -234,6 +237,8 @@ def _elastic(
 ) -> FloatArray:
     """Blender's elastic: begin + K + σ·A·F·2^(10τ)·sin((τ·d − s)·2π/p), τ ≤ 0, or a derivative."""
     p = np.where(period == 0.0, (0.45 if direction == "in-out" else 0.3) * d, period)
+    # A period shorter than _MIN_PERIOD frames (not 0) acts as that: finite frequencies.
+    p = np.where(np.abs(p) < _MIN_PERIOD, np.copysign(_MIN_PERIOD, p), p)
     blends = (amplitude == 0.0) | (amplitude < np.abs(change))
     ratio = np.divide(change, amplitude, out=np.zeros_like(x), where=~blends)
     s = np.where(blends, 0.25 * p, p / (2.0 * math.pi) * np.arcsin(np.clip(ratio, -1.0, 1.0)))
@@ -265,7 +270,7 @@ def _elastic(
     wave = np.sin(phase)
     if order == 0:
         return begin + settle + sigma * height * scale * decay * wave
-    d_scale = np.where(near, (f0 - 1.0) * (-d * rate / ramp), 0.0)
+    d_scale = np.divide((f0 - 1.0) * (-d * rate), ramp, out=np.zeros_like(x), where=near)
     k_decay = _TEN_LN2 * rate
     k_wave = d * rate * omega
     d_decay = k_decay * decay

@@ -335,7 +335,9 @@ def rotation_minimizing_frames(
     refinement). Each query then takes one more double-reflection step from the grid point at or
     below it, so the frame at u depends on u alone, not on the other queries or their spacing.
     The curve is evaluated outside its domain only where u asks for it. ``initial_normal``
-    (3-vector, or 2-vector with z = 0) is projected onto the plane ⟂ the start tangent; by
+    (3-vector, or 2-vector with z = 0) is projected onto the plane ⟂ the start tangent (parallel
+    to it, it has no such projection: the world axis least aligned with the tangent is taken
+    instead, as ``look_at`` does with an up along the view); by
     default it is the Frenet normal at the start or, where the curve starts straight, the first
     one along the domain (sampled 1/steps_per_unit apart; a straight curve gets the deterministic
     perpendicular of ``frenet_frames``). Tangents as in ``frenet_frames``.
@@ -398,12 +400,11 @@ def _rmf_state(
             seed = np.append(seed, 0.0)
         if seed.shape != (3,) or not np.all(np.isfinite(seed)):
             raise ValueError(f"initial_normal: expected 3 finite numbers, got {initial_normal!r}")
+        if not float(np.linalg.norm(seed)) > 0.0:
+            raise ValueError(f"initial_normal: {seed.tolist()} is the zero vector (no direction)")
         projected = seed - float(seed @ t_start) * t_start
         if not float(np.linalg.norm(projected)) > _DEGENERATE * float(np.linalg.norm(seed)):
-            raise ValueError(
-                f"initial_normal: {seed.tolist()} is zero or parallel to the start tangent "
-                f"{t_start.tolist()}"
-            )
+            seed = _perpendicular(t_start[None])[0]
     normal_start = _frames_from(t_start[None], seed[None])[0, 1]
 
     normals = np.empty_like(points)

@@ -517,7 +517,8 @@ class PathOrientation(OrientationMode):
     * "frenet", up=a vector: that vector made ⟂ the tangent (stays upright: yaw and pitch only,
       like Maya's motion path with a world up vector; look_at's fallback where they are parallel);
     * "rotation-minimizing": the rotation-minimising normal (no twist about the tangent), starting
-      from the Frenet normal at the path start, or from ``up`` projected ⟂ the start tangent.
+      from the Frenet normal at the path start, or from ``up`` projected ⟂ the start tangent (an
+      ``up`` along the start tangent: the world axis least aligned with it, as look-at does).
     ``up`` is in the path's space (the parent's). The context must carry the path motion.
     """
 

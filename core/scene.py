@@ -19,12 +19,14 @@ world position: an object's position is evaluated before its orientation, so two
 at each other; only genuine dependency cycles (a parent loop, or an object that looks at its own
 descendant) are refused, with a ValueError naming the objects.
 
-Speed (``bake``) is world speed in scene units per frame. It is analytic for objects without a
+Speed (``bake``) is world speed in scene units per frame, analytic for objects without a
 parent (a path motion's own ``speed``, or |velocity| from the tracks' derivatives); for a child
 the world velocity v_P + (dR_P/dt)(s_P p) + R_P(ṡ_P p + s_P ṗ) is analytic except for the
 parent's rotation rate dR_P/dt, a central difference of the parent's world orientation with a
 step of ``ANGULAR_STEP`` frames (where the parent's angular velocity jumps, e.g. at a slerp key,
-it gives the mean of the two sides).
+it gives the mean of the two sides). Where a track's curve is vertical at a key (the steep end
+of a circ easing, a vertical handle: the value moves in no time) its rate is the chord over the
+``VERTICAL_STEP`` frame after the key (before the last key), so a bake is finite at every frame.
 """
 
 from __future__ import annotations
@@ -61,6 +63,7 @@ __all__ = [
     "DEFAULT_FOV",
     "POSITION_CHANNELS",
     "SCALE_CHANNEL",
+    "VERTICAL_STEP",
     "Camera",
     "Scene",
     "SceneObject",
@@ -75,6 +78,8 @@ BANK_CHANNEL = "bank"
 """Track channel of the bank angle in degrees (adds to the orientation mode's bank)."""
 DEFAULT_FOV = 40.0
 """A camera's default vertical field of view in degrees (about a 33 mm lens on a 24 mm gate)."""
+VERTICAL_STEP = 1.0
+"""Frames over which a vertical track's rate is averaged (module doc)."""
 ANGULAR_STEP = 1e-3
 """Frames either side of the central difference that gives a parent's rotation rate (speed)."""
 
@@ -85,6 +90,14 @@ def _channel(obj: SceneObject, channel: str, frames: FloatArray, n: int) -> Floa
     if track is None:
         return None
     values = np.asarray(track.evaluate(frames, n), dtype=np.float64).reshape(-1)
+    if n == 1 and values.shape == frames.shape and np.any(np.isinf(values)):
+        # A vertical curve at a key: the chord over the next frame (the last key: the one before),
+        # as a key's rate is its outgoing segment's.
+        steep = np.flatnonzero(np.isinf(values))
+        at = frames[steep]
+        step = np.where(at >= track.frame_range[1], -VERTICAL_STEP, VERTICAL_STEP)
+        change = np.asarray(track.evaluate(at + step, 0) - track.evaluate(at, 0), dtype=np.float64)
+        values[steep] = change / step
     if values.shape != frames.shape or not np.all(np.isfinite(values)):
         raise ValueError(
             f"object {obj.name!r}: tracks[{channel!r}] gave {values.shape[0]} values "
@@ -466,12 +479,11 @@ class Scene:
 
     @frame_range.setter
     def frame_range(self, value: tuple[float, float]) -> None:
-        try:
-            first, last = (float(v) for v in value)
-        except (TypeError, ValueError):
-            raise ValueError(f"frame_range: expected two numbers, got {value!r}") from None
-        if not (math.isfinite(first) and math.isfinite(last) and first <= last):
-            raise ValueError(f"frame_range: expected finite first ≤ last, got {value!r}")
+        pair = validate.vector(value, 2, "frame_range")
+        first, last = float(pair[0]), float(pair[1])
+        validate.bounded(pair, "frame_range", validate.MAX_FRAME, "the frames")
+        if not first <= last:
+            raise ValueError(f"frame_range: expected first ≤ last, got {value!r}")
         self._frame_range = (first, last)
 
     @property

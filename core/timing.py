@@ -178,6 +178,14 @@ class EaseTiming(_TimingBase):
                 f"fastest: expected rest ≤ fastest (first ≤ last) ≤ stop, got rest={rest!r}, "
                 f"fastest={fastest!r}, stop={stop!r}"
             )
+        if b1 == a or b2 == c:
+            # At rest at A and fastest at A would jump from rest to full speed in no time.
+            what = f"at rest at frame {a:g}" if b1 == a else f"stopped at frame {c:g}"
+            raise ValueError(
+                f"fastest: an object {what} cannot be fastest there (its speed would jump); "
+                f"expected rest < fastest < stop, got rest={rest!r}, fastest={fastest!r}, "
+                f"stop={stop!r}"
+            )
         t1, t2 = ease.constant_acceleration_from_frames(a, b1, b2, c)
         timing = cls("constant_acceleration", a, c, t1=t1, t2=t2)
         timing._speed_constraints = (a, (b1, b2), c)
@@ -957,18 +965,21 @@ def _ease_with(timing: EaseTiming, name: str, frame: float, gap: float) -> EaseT
     start, end = timing.start, timing.end
     frames = _ease_frames(timing)
     a, b = (start, end) if frames is None else frames[1:3]
+    # Speed constraints keep the fastest frames strictly inside: at rest, then fastest.
+    inner = gap if timing.speed_constraints is not None else 0.0
+    span = max(gap, 2.0 * inner)
     if name == "start":
-        start = min(frame, end - gap)
-        a = max(a, start)
+        start = min(frame, end - span)
+        a = max(a, start + inner)
         b = max(b, a)
     elif name == "end":
-        end = max(frame, start + gap)
-        b = min(b, end)
+        end = max(frame, start + span)
+        b = min(b, end - inner)
         a = min(a, b)
     elif name == "a" and frames is not None:
-        a = float(np.clip(frame, start, b))
+        a = float(np.clip(frame, start + inner, b))
     elif name == "b" and frames is not None:
-        b = float(np.clip(frame, a, end))
+        b = float(np.clip(frame, a, end - inner))
     else:
         raise ValueError(f"name: the {timing.kind} ease has no parameter {name!r}")
     if timing.speed_constraints is not None:

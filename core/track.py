@@ -1117,6 +1117,9 @@ class Track:
 
     def _assign(self, columns: Mapping[str, ArrayLike]) -> None:
         """Replace every column (fresh read-only copies) and mark the handles for recomputation."""
+        validate.bounded(columns["frames"], "frames", validate.MAX_FRAME, "the frames")
+        for name in ("values", "left", "right"):
+            validate.bounded(columns[name], name, validate.MAX_MAGNITUDE, "the values")
         current = self._columns
         # A column passed back unchanged stays shared (its record then skips comparing it).
         self._columns = {
@@ -1496,12 +1499,15 @@ def _checked(column: KeyColumn, data: Any, count: int) -> NDArray[Any]:
         lookup = {name: code for code, name in enumerate(column.names)}
         return np.fromiter(map(lookup.__getitem__, names), dtype=np.int8, count=count)
     if column.kind == "handle":
-        return _as_handle_column(data, column.name, count)
+        handles = _as_handle_column(data, column.name, count)
+        return validate.bounded(handles, column.name, validate.MAX_MAGNITUDE, "the values")
     array = validate.numbers_per_key(data, column.name, count, scalar_ok=column.default is not None)
+    validate.bounded(array, column.name, validate.MAX_MAGNITUDE, "the values")
     if column.at_least is not None and np.any(array < column.at_least):
         bad = int(np.argmax(array < column.at_least))
         raise ValueError(
-            f"{column.name}[{bad}]: expected a number ≥ {column.at_least:g}, got {array[bad]!r}"
+            f"{column.name}[{bad}]: expected a number ≥ {column.at_least:g}, got "
+            f"{float(array[bad])!r}"
         )
     return array
 
@@ -1532,13 +1538,21 @@ def _as_frames(frames: ArrayLike) -> FloatArray:
     f = validate.numbers_per_key(frames, "frames", None, scalar_ok=False)
     if f.size == 0:
         raise ValueError("frames: expected at least one key")
+    validate.bounded(f, "frames", validate.MAX_FRAME, "the frames")
     steps = np.diff(f)
-    if np.any(steps <= 0.0):
-        bad = int(np.argmax(steps <= 0.0)) + 1
-        raise ValueError(
-            f"frames[{bad}]: expected strictly increasing frames, got {f[bad]!r} after "
-            f"{f[bad - 1]!r} (frames must be sorted and distinct)"
-        )
+    if np.any(steps <= KEY_MERGE):
+        bad = int(np.argmax(steps <= KEY_MERGE)) + 1
+        here, before = float(f[bad]), float(f[bad - 1])
+        if here == before:
+            reason = f"two keys at frame {here:g} (frames[{bad - 1}] and frames[{bad}])"
+        elif here < before:
+            reason = f"frame {here:g} comes after frame {before:g}: keys go in frame order"
+        else:
+            reason = (
+                f"frame {here:g} is {here - before:g} frames after frame {before:g}: keys closer "
+                f"than {KEY_MERGE:g} frames are one key"
+            )
+        raise ValueError(f"frames[{bad}]: {reason}")
     return f
 
 

@@ -18,7 +18,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from core.curve import MAX_MAGNITUDE as MAX_COORDINATE
+
 __all__ = [
+    "MAX_FRAME",
+    "MAX_MAGNITUDE",
+    "bounded",
     "choice",
     "finite",
     "finite_array",
@@ -30,6 +35,13 @@ __all__ = [
     "positive",
     "vector",
 ]
+
+MAX_FRAME = 1e9
+"""The largest |frame| the model takes: a billion frames (over a year at 24 fps), where the float
+resolution is still far finer than the 1e-6 frames that tell two keys apart."""
+MAX_MAGNITUDE = MAX_COORDINATE
+"""The largest |value| or |coordinate| the model takes: squares and products of such numbers (arc
+lengths, handles, rotations) stay far from float64's overflow."""
 
 FloatArray = NDArray[np.float64]
 IndexArray = NDArray[np.intp]
@@ -140,6 +152,20 @@ def finite_array(
     return array
 
 
+def bounded(array: Any, label: str, bound: float, what: str) -> Any:
+    """array (or a number) unchanged if every |entry| ≤ bound, else raise naming the first one."""
+    data = np.asarray(array, dtype=np.float64)
+    outside = np.abs(data) > bound
+    if np.any(outside):
+        where = np.argwhere(outside)[0] if data.ndim else ()
+        index = "".join(f"[{int(i)}]" for i in where[:1])
+        shown = float(data[tuple(where)]) if data.ndim else float(data)
+        raise ValueError(
+            f"{label}{index}: {shown:g} is outside ±{bound:g} ({what} Inbetweener works with)"
+        )
+    return array
+
+
 def vector(value: Any, size: int, label: str) -> FloatArray:
     """size finite numbers as a (size,) array (a point, a direction, a quaternion)."""
     try:
@@ -159,7 +185,7 @@ def numbers_per_key(data: Any, label: str, count: int | None, scalar_ok: bool = 
         raise ValueError(f"{label}: expected {count} numbers (one per key), got {array.size}")
     if not np.all(np.isfinite(array)):
         bad = int(np.argmax(~np.isfinite(array)))
-        raise ValueError(f"{label}[{bad}]: expected a finite number, got {array[bad]!r}")
+        raise ValueError(f"{label}[{bad}]: expected a finite number, got {float(array[bad])!r}")
     return array
 
 

@@ -131,8 +131,8 @@ def test_lines_snap_to_whole_frames_and_never_cross(qtbot):
     view = _view(qtbot, _puck_scene(), "puck")
     _drag_line(qtbot, view, "end", 10.0)
     rest, (b1, b2), stop = _timing(view).speed_constraints
-    assert (rest, stop) == (22.0, 23.0), "the stop stays a frame after the rest"
-    assert rest <= b1 <= b2 <= stop
+    # the stop stays two frames after the rest: the fastest frame a whole frame inside
+    assert (rest, b1, b2, stop) == (22.0, 23.0, 23.0, 24.0)
     assert float(stop).is_integer()
 
 

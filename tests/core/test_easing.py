@@ -737,3 +737,18 @@ def test_auto_direction_is_out_for_back_bounce_elastic_and_in_otherwise():
     }
     with pytest.raises(ValueError, match=r"^family:"):
         auto_direction("linear")
+
+
+@pytest.mark.parametrize("direction", ["in", "out", "in-out"])
+@pytest.mark.parametrize("period", [5e-324, 1e-300, 1e-9, -1e-12])
+@pytest.mark.parametrize("n", [0, 1, 2])
+def test_elastic_with_a_vanishing_period_stays_finite(direction, period, n):
+    x = np.linspace(-1.0, 11.0, 97)
+    for amplitude, change in ((0.0, 1.0), (5e-324, 1e12), (1e6, -5.0), (1.0, 1e-300)):
+        out = ease_value("elastic", direction, x, 0.0, change, amplitude=amplitude, period=period,
+                         duration=10.0, n=n)  # fmt: skip
+        assert np.all(np.isfinite(out))
+    tiny = ease_value("elastic", direction, x, 0.0, 1.0, period=period, duration=10.0, n=n)
+    floor = ease_value("elastic", direction, x, 0.0, 1.0, period=np.copysign(1e-6, period),
+                       duration=10.0, n=n)  # fmt: skip
+    np.testing.assert_array_equal(tiny, floor)

@@ -348,8 +348,13 @@ def test_rmf_initial_normal_is_projected_and_validated() -> None:
     # The frame started from B is the one started from N turned a quarter about the tangent.
     from_n = rotation_minimizing_frames(helix, 3.0)
     np.testing.assert_allclose(frames[1, 1], from_n[2], atol=1e-10)
-    with pytest.raises(ValueError, match=r"initial_normal: .* parallel"):
-        rotation_minimizing_frames(helix, 1.0, initial_normal=3 * tangent)
+    # Along the start tangent there is no normal to project: the least aligned world axis, ⟂.
+    along = rotation_minimizing_frames(helix, 0.0, initial_normal=3 * tangent)
+    axis = np.eye(3)[np.argmin(np.abs(tangent))]
+    expected = axis - (axis @ tangent) * tangent
+    np.testing.assert_allclose(along[1], expected / np.linalg.norm(expected), atol=1e-12)
+    with pytest.raises(ValueError, match=r"initial_normal: .* the zero vector"):
+        rotation_minimizing_frames(helix, 1.0, initial_normal=[0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="initial_normal: expected 3"):
         rotation_minimizing_frames(helix, 1.0, initial_normal=[1, 2, 3, 4])
 

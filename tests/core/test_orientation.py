@@ -382,11 +382,19 @@ def test_path_modes_need_a_path_motion():
         PathOrientation("frenet", up=(0, 0, 0))
 
 
-def test_rotation_minimizing_up_along_the_start_tangent_is_refused_by_name():
+def test_rotation_minimizing_up_along_the_start_tangent_falls_back_to_a_world_axis():
+    start = float(FLIGHT.path.domain[0])
     t = _tangents(FLIGHT, np.array([1.0]))[0]
+    first = FLIGHT.u_at(1.0)
+    assert first == pytest.approx(start)
     mode = PathOrientation("rotation-minimizing", up=t)
-    with pytest.raises(ValueError, match=r"^up: "):
-        mode.orientations([1.0, 2.0], OrientationContext(motion=FLIGHT))
+    q = mode.orientations(np.arange(1.0, 49.0), OrientationContext(motion=FLIGHT))
+    assert np.all(np.isfinite(q)) and np.allclose(np.linalg.norm(q, axis=1), 1.0)
+    axis = np.eye(3)[np.argmin(np.abs(t))]
+    expected = PathOrientation("rotation-minimizing", up=axis).orientations(
+        np.arange(1.0, 49.0), OrientationContext(motion=FLIGHT)
+    )
+    np.testing.assert_allclose(np.abs(np.sum(q * expected, axis=1)), 1.0, atol=1e-9)
 
 
 # -- look-at ------------------------------------------------------------------------------------

@@ -504,3 +504,19 @@ def test_load_and_save_delegate_to_scene_io(monkeypatch, tmp_path):
     assert list(scene.objects) == ["shoulder", "elbow", "hand"]
     scene.save(path)
     assert calls == [("load", path), ("save", scene, path)]
+
+
+def test_a_vertical_track_at_a_key_bakes_a_finite_rate_the_chord_over_the_next_frame():
+    # circ-in ends vertical at frame 10 and circ-out starts vertical there: an instant jump.
+    x = Track.from_keys([0, 10, 20], [0, 5, 0], interpolation=["circ-in", "circ-out", "circ-in"])
+    assert np.isinf(x.evaluate(10.0, 1))
+    scene = Scene(fps=24.0, frame_range=(0, 20), objects=[SceneObject("ball", tracks={"x": x})])
+    frames = np.arange(0.0, 21.0)
+    speed = scene.bake(frames)["ball"]["speed"]
+    assert np.all(np.isfinite(speed))
+    assert speed[10] == pytest.approx(abs(x.evaluate(11.0) - x.evaluate(10.0)))
+    last = Track.from_keys([0, 10], [0, 5], interpolation="circ-in")  # vertical at its last key
+    steep = Scene(fps=24.0, frame_range=(0, 10), objects=[SceneObject("b", tracks={"y": last})])
+    end = steep.bake(np.array([10.0]))["b"]["speed"][0]
+    assert end == pytest.approx(abs(last.evaluate(10.0) - last.evaluate(9.0)))
+    assert speed[5] == pytest.approx(abs(x.evaluate(5.0, 1)))  # elsewhere: the derivative

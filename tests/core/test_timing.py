@@ -157,6 +157,9 @@ def test_speed_constraints_with_a_fastest_interval_cruise_between_them() -> None
         (("22", 34, 67), "rest: expected a finite number"),
         ((22, 34, math.inf), "stop: expected a finite number"),
         ((22, (30, math.nan), 67), r"fastest\[1\]: expected a finite number"),
+        ((22, 22, 67), "fastest: an object at rest at frame 22 cannot be fastest there"),
+        ((22, (22, 40), 67), "fastest: an object at rest at frame 22 cannot be fastest there"),
+        ((22, 67, 67), "fastest: an object stopped at frame 67 cannot be fastest there"),
     ],
 )
 def test_speed_constraints_reject_bad_frames_naming_them(args, message) -> None:
