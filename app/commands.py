@@ -1,10 +1,11 @@
-"""The editor's undo command: snapshots of what an edit changed, and the records of the change.
+"""The editor's undo command: what an edit changed (track deltas, object snapshots) and its records.
 
 Every edit is applied first (live, by ``app.live_edit.LiveEdit``) and then pushed as one
 ``EditCommand``; its first ``redo`` (the one ``QUndoStack.push`` makes) therefore does nothing.
-Later undos and redos put the recorded before/after snapshots back IN PLACE (the live Track or
-SceneObject keeps its identity), restore the key selection of that moment, and announce the
-change with its records (the inverse ones on undo) so views repaint exactly what changed.
+Later undos and redos put the recorded state back IN PLACE (a track's ``TrackDelta`` undone or
+redone, an object's before/after snapshot restored: the live Track or SceneObject keeps its
+identity), restore the key selection of that moment, and announce the change with its records
+(the inverse ones on undo) so views repaint exactly what changed.
 
 A command knows nothing of the Document: it talks to a ``CommandHost`` (restore these states,
 announce this change), so the two modules import each other in one direction only.
@@ -22,19 +23,19 @@ from app.changes import REDO, UNDO, DocumentChange
 from app.selection import Selection
 from core.edits import ObjectEdit
 from core.scene import SceneObject
-from core.track import Track
+from core.track import TrackDelta
 
 __all__ = ["CommandHost", "EditCommand", "ObjectState", "SettingsState", "TrackState"]
 
 
 @dataclass(frozen=True)
 class TrackState:
-    """One track's states before and after an edit, by object name and channel."""
+    """What an edit did to one track, by object name and channel: a ``TrackDelta`` (the keys it
+    touched, before and after), so an undo step of a long track stays small."""
 
     obj: str
     channel: str
-    before: Track
-    after: Track
+    delta: TrackDelta
 
 
 @dataclass(frozen=True)
@@ -62,11 +63,12 @@ class CommandHost(Protocol):
 
     def put_states(
         self,
-        tracks: Sequence[tuple[str, str, Track]],
+        tracks: Sequence[tuple[str, str, TrackDelta, bool]],
         objects: Sequence[tuple[str, SceneObject]],
         settings: tuple[float, tuple[float, float]] | None,
     ) -> None:
-        """Restore these snapshots into the live model, in place."""
+        """Redo (True) or undo (False) these track deltas and restore these snapshots into the
+        live model, in place."""
 
     def announce(self, change: DocumentChange, selection: Selection) -> None:
         """Set the key selection and tell the views what changed."""
@@ -112,7 +114,7 @@ class EditCommand(QUndoCommand):
         host = self._host
         host.end_live_edits()
         host.put_states(
-            [(t.obj, t.channel, t.after if after else t.before) for t in self.tracks],
+            [(t.obj, t.channel, t.delta, after) for t in self.tracks],
             [(o.obj, o.after if after else o.before) for o in self.objects],
             None
             if self.settings is None

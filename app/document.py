@@ -45,7 +45,7 @@ from core.paths import insert_point, move_point, remove_point
 from core.scene import SCALE_CHANNEL, Scene, SceneObject
 from core.scene_io import load_scene, save_scene
 from core.timing import EaseTiming, PathMotion
-from core.track import KeyClipboard, Track
+from core.track import KeyClipboard, Track, TrackDelta
 
 __all__ = ["Document", "LiveEdit", "Selection", "SelectionInput"]
 
@@ -331,13 +331,13 @@ class Document(QObject):
 
     def put_states(
         self,
-        tracks: Sequence[tuple[str, str, Track]],
+        tracks: Sequence[tuple[str, str, TrackDelta, bool]],
         objects: Sequence[tuple[str, SceneObject]],
         settings: tuple[float, tuple[float, float]] | None,
     ) -> None:
-        """Restore snapshots into the live model, in place (undo and redo)."""
-        for name, channel, track in tracks:
-            self.track(name, channel).restore(track)
+        """Redo or undo track deltas and restore object snapshots, in place (undo and redo)."""
+        for name, channel, delta, forward in tracks:
+            self.track(name, channel).apply_delta(delta, forward)
         for name, obj in objects:
             self.scene_object(name).restore(obj)
         if settings is not None:

@@ -31,7 +31,7 @@ from app.commands import CommandHost, EditCommand, ObjectState, TrackState
 from app.selection import Selection, remapped
 from core.edits import ObjectEdit, TrackEdit
 from core.scene import SceneObject
-from core.track import Track
+from core.track import Track, TrackDelta
 
 __all__ = ["EditHost", "LiveEdit"]
 
@@ -196,11 +196,12 @@ class LiveEdit:
         if not self._touched:
             return False
         host = self._host
-        tracks = [
-            TrackState(name, ch, self._tracks_before[name, ch], live.copy())
-            for (name, ch), live in self._tracks.items()
-        ]
-        tracks = [state for state in tracks if state.before != state.after]
+        tracks = []
+        for (name, ch), live in self._tracks.items():
+            before = self._tracks_before[name, ch]
+            record = self._total[name].tracks.get(ch) if name in self._total else None
+            if record is not None and before != live:
+                tracks.append(TrackState(name, ch, TrackDelta.between(before, live, record)))
         objects = []
         if self._object is not None and self._object_before is not None:
             objects.append(ObjectState(self._object.name, self._object_before, self._object.copy()))

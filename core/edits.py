@@ -69,10 +69,12 @@ class TrackEdit:
     (frame, value, handles, modes, parameters) differ; ``targets`` the keys the edit was asked to
     act on, after it (the moved, inserted, pasted or re-moded keys: what a selection follows).
     ``span`` is the frame interval outside which the curve is unchanged (±inf for the
-    extrapolated ends, everywhere for cycles), or None when no value changed.
+    extrapolated ends, everywhere for cycles), or None when no value changed. An edit that keeps
+    every key in place stores no map (``mapping`` None), so a record of a long track stays small.
     """
 
-    index_map: IndexArray
+    mapping: IndexArray | None
+    old_count: int
     count: int
     added: IndexArray
     changed: IndexArray
@@ -89,9 +91,19 @@ class TrackEdit:
         targets: Any = (),
         span: Span | None = None,
     ) -> TrackEdit:
-        """A record from plain sequences (sorted and frozen here)."""
+        """A record from plain sequences (sorted and frozen here); index_map None: every key kept
+        in place."""
+        mapping: IndexArray | None
+        if index_map is None:
+            mapping, old_count = None, int(count)
+        else:
+            mapping = _frozen_indices(index_map)
+            old_count = int(mapping.size)
+            if old_count == int(count) and bool(np.all(mapping == np.arange(old_count))):
+                mapping = None
         return cls(
-            _frozen_indices(index_map),
+            mapping,
+            old_count,
             int(count),
             _sorted_unique(added),
             _sorted_unique(changed),
@@ -102,7 +114,7 @@ class TrackEdit:
     @classmethod
     def unchanged(cls, count: int) -> TrackEdit:
         """The record of an edit that changed nothing."""
-        return cls.make(np.arange(count), count)
+        return cls.make(None, count)
 
     @classmethod
     def replaced(cls, old_count: int, count: int, targets: Any = ()) -> TrackEdit:
@@ -119,14 +131,20 @@ class TrackEdit:
         return int(self.targets[0])
 
     @property
-    def old_count(self) -> int:
-        """Keys before the edit."""
-        return int(self.index_map.size)
+    def index_map(self) -> IndexArray:
+        """Old key index → new key index (−1: removed), read-only."""
+        if self.mapping is not None:
+            return self.mapping
+        identity = np.arange(self.count, dtype=np.intp)
+        identity.flags.writeable = False
+        return identity
 
     @property
     def removed(self) -> IndexArray:
         """Old indices of the keys the edit removed."""
-        return np.flatnonzero(self.index_map < 0)
+        if self.mapping is None:
+            return np.empty(0, dtype=np.intp)
+        return np.flatnonzero(self.mapping < 0)
 
     @property
     def touched(self) -> IndexArray:
@@ -137,18 +155,19 @@ class TrackEdit:
     def is_identity(self) -> bool:
         """Whether the edit changed nothing at all."""
         return (
-            self.count == self.old_count
+            self.mapping is None
             and self.added.size == 0
             and self.changed.size == 0
             and self.span is None
-            and bool(np.all(self.index_map == np.arange(self.count)))
         )
 
     def remap(self, keys: Iterable[int]) -> frozenset[int]:
         """Old key indices → their indices after the edit (removed keys are dropped)."""
         rows = np.fromiter((int(i) for i in keys), dtype=np.intp)
         rows = rows[(rows >= 0) & (rows < self.old_count)]
-        return frozenset(_mapped(self.index_map, rows).tolist())
+        if self.mapping is None:
+            return frozenset(rows.tolist())
+        return frozenset(_mapped(self.mapping, rows).tolist())
 
     def then(self, later: TrackEdit) -> TrackEdit:
         """This edit followed by ``later`` (which starts from this edit's result), as one."""
@@ -156,21 +175,33 @@ class TrackEdit:
             raise ValueError(
                 f"later: starts from {later.old_count} keys, this edit leaves {self.count}"
             )
-        index_map = np.where(
-            self.index_map >= 0, later.index_map[np.maximum(self.index_map, 0)], -1
-        )
+        if self.mapping is None:
+            index_map = later.mapping
+        elif later.mapping is None:
+            index_map = self.mapping
+        else:
+            index_map = np.where(self.mapping >= 0, later.mapping[np.maximum(self.mapping, 0)], -1)
         added = np.union1d(later.added, _mapped(later.index_map, self.added))
         changed = np.setdiff1d(
             np.union1d(later.changed, _mapped(later.index_map, self.changed)), added
         )
         targets = np.union1d(later.targets, _mapped(later.index_map, self.targets))
         return TrackEdit.make(
-            index_map, later.count, added, changed, targets, union_span(self.span, later.span)
+            index_map,
+            later.count,
+            added,
+            changed,
+            targets,
+            union_span(self.span, later.span),
         )
 
     def inverse(self) -> TrackEdit:
         """The edit that undoes this one (keys removed here come back as added)."""
-        back = _inverse_map(self.index_map, self.count)
+        if self.mapping is None:
+            return TrackEdit(
+                None, self.count, self.count, self.added, self.changed, self.targets, self.span
+            )
+        back = _inverse_map(self.mapping, self.count)
         return TrackEdit.make(
             back,
             self.old_count,
@@ -184,7 +215,7 @@ class TrackEdit:
         if not isinstance(other, TrackEdit):
             return NotImplemented
         return (
-            self.count == other.count
+            (self.old_count, self.count) == (other.old_count, other.count)
             and self.span == other.span
             and all(
                 np.array_equal(a, b)

@@ -106,6 +106,7 @@ __all__ = [
     "KeyClipboard",
     "KeyColumn",
     "Track",
+    "TrackDelta",
     "TrackEdit",
 ]
 
@@ -215,6 +216,55 @@ class KeyClipboard:
         if column.kind == "handle":
             return tuple(map(tuple, data.tolist()))
         return tuple(data.tolist())
+
+
+@dataclass(frozen=True, eq=False)
+class TrackDelta:
+    """An edit of a track as data, enough to redo or undo it exactly: its ``TrackEdit`` and the
+    columns of only the keys it touched (before: the removed and changed keys; after: the added
+    and changed ones). Far smaller than two copies of a long track, so an undo step of a drag on
+    a million keys costs kilobytes (``Track.apply_delta``)."""
+
+    record: TrackEdit
+    extrapolation: tuple[tuple[str, str], tuple[str, str]]
+    before_rows: IndexArray
+    before: Mapping[str, NDArray[Any]]
+    after_rows: IndexArray
+    after: Mapping[str, NDArray[Any]]
+
+    @classmethod
+    def between(cls, before: Track, after: Track, record: TrackEdit) -> TrackDelta:
+        """The delta that takes ``before`` to ``after``, which ``record`` relates (its changed
+        keys must cover every key whose columns differ: what a Track edit's record does)."""
+        if record.old_count != len(before) or record.count != len(after):
+            raise ValueError(
+                f"record: relates {record.old_count} → {record.count} keys, the tracks have "
+                f"{len(before)} → {len(after)}"
+            )
+        before._ensure()
+        after._ensure()
+        kept = record.index_map >= 0
+        changed_old = np.flatnonzero(kept)[np.isin(record.index_map[kept], record.changed)]
+        before_rows = np.union1d(np.flatnonzero(~kept), changed_old).astype(np.intp)
+        after_rows = record.touched.astype(np.intp)
+        return cls(
+            record,
+            (before.extrapolation, after.extrapolation),
+            before_rows,
+            {name: data[before_rows] for name, data in before._columns.items()},
+            after_rows,
+            {name: data[after_rows] for name, data in after._columns.items()},
+        )
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes the delta holds (its index map and touched rows)."""
+        record = self.record
+        arrays = [record.added, record.changed, record.targets, self.before_rows, self.after_rows]
+        if record.mapping is not None:
+            arrays.append(record.mapping)
+        arrays += [*self.before.values(), *self.after.values()]
+        return int(sum(array.nbytes for array in arrays))
 
 
 class _KeysView(Sequence[Key]):
@@ -475,6 +525,32 @@ class Track:
         for name in Track.__slots__:
             setattr(self, name, getattr(fresh, name))
         return TrackEdit.replaced(count, len(self))
+
+    def apply_delta(self, delta: TrackDelta, forward: bool = True) -> TrackEdit:
+        """Redo (forward) or undo a ``TrackDelta`` in place: this track must be in the delta's
+        before-state (after-state to undo); the result is that state exactly."""
+        record = delta.record if forward else delta.record.inverse()
+        rows, values = (
+            (delta.after_rows, delta.after) if forward else (delta.before_rows, delta.before)
+        )
+        expected = record.old_count
+        if len(self) != expected:
+            raise ValueError(f"delta: expects a track of {expected} keys, this one has {len(self)}")
+        self._ensure()
+        kept = np.flatnonzero(record.index_map >= 0)
+        columns: Columns = {}
+        for name, data in self._columns.items():
+            out = np.empty((record.count, *data.shape[1:]), dtype=data.dtype)
+            out[record.index_map[kept]] = data[kept]
+            out[rows] = values[name]
+            out.flags.writeable = False
+            columns[name] = out
+        self._columns = columns
+        self._names = {}
+        self._extrapolation = delta.extrapolation[1 if forward else 0]
+        self._segments = None
+        self._dirty = False  # the stored handles are the computed ones of that state
+        return record
 
     def shaping_handles(self) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
         """Masks (left, right) of the handles that shape the curve: Bézier segments' handles and

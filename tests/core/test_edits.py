@@ -19,6 +19,7 @@ from core.track import (
     KEY_SNAP,
     TANGENT_MODES,
     Track,
+    TrackDelta,
 )
 from tests.core.test_track import editable_tracks
 
@@ -247,3 +248,37 @@ def test_then_refuses_records_that_do_not_meet():
     a = TrackEdit.unchanged(3)
     with pytest.raises(ValueError, match="later: starts from 2 keys, this edit leaves 3"):
         a.then(TrackEdit.unchanged(2))
+
+
+# --- deltas: an edit as data, redone and undone exactly ------------------------------------------
+
+
+@settings(deadline=None, max_examples=300)
+@given(edited())
+def test_a_delta_redoes_and_undoes_an_edit_exactly(case):
+    before, after, record, what = case
+    delta = TrackDelta.between(before, after, record)
+    forward = before.copy()
+    assert forward.apply_delta(delta) == record
+    assert forward == after, what
+    backward = after.copy()
+    backward.apply_delta(delta, forward=False)
+    assert backward == before, what
+    # the handles a delta puts back are the computed ones: evaluation agrees with the original
+    t = np.linspace(before.frame_range[0] - 3.0, before.frame_range[1] + 3.0, 101)
+    np.testing.assert_array_equal(backward.evaluate(t), before.evaluate(t))
+
+
+def test_a_delta_of_one_key_on_a_long_track_holds_only_that_key_and_its_neighbours():
+    frames = np.arange(200_000, dtype=float)
+    track = Track.from_keys(frames, np.sin(frames / 50.0))
+    before = track.copy()
+    record = track.move_keys([100_000], 0.0, 0.5)
+    delta = TrackDelta.between(before, track, record)
+    assert record.mapping is None  # no key changed place: no map stored
+    assert delta.before_rows.tolist() == delta.after_rows.tolist() == [99_999, 100_000, 100_001]
+    assert delta.nbytes < 2_000  # two copies of the track would be ~15 MB
+    before.apply_delta(delta)
+    assert before == track
+    with pytest.raises(ValueError, match="delta: expects a track of 200000 keys"):
+        Track.from_keys([0.0, 1.0], [0.0, 1.0]).apply_delta(delta)
