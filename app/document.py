@@ -65,13 +65,18 @@ class Document(QObject):
     pathChanged = Signal(object)
     locksChanged = Signal()
 
-    def __init__(self, scene: Scene | None = None, parent: QObject | None = None) -> None:
-        """scene: the scene to edit (None: an empty one); unmodified, with no file."""
+    def __init__(
+        self, scene: Scene | None = None, parent: QObject | None = None, undo_limit: int = 0
+    ) -> None:
+        """scene: the scene to edit (None: an empty one); unmodified, with no file; undo_limit:
+        the most undo steps kept (0: no limit), which bounds the memory a long session takes."""
         super().__init__(parent)
         if scene is not None and not isinstance(scene, Scene):
             raise ValueError(f"scene: expected a Scene or None, got {type(scene).__name__}")
         self._scene = scene if scene is not None else Scene()
         self._undo_stack = QUndoStack(self)
+        self._undo_limit = 0
+        self.set_undo_limit(undo_limit)
         self._undo_stack.cleanChanged.connect(self._on_clean_changed)
         self._file_path: Path | None = None
         self._current_frame = float(self._scene.frame_range[0])
@@ -93,6 +98,20 @@ class Document(QObject):
     def undo_stack(self) -> QUndoStack:
         """The undo stack (for undo/redo actions and an undo view)."""
         return self._undo_stack
+
+    @property
+    def undo_limit(self) -> int:
+        """The most undo steps kept (0: no limit)."""
+        return self._undo_limit
+
+    def set_undo_limit(self, limit: int) -> None:
+        """Keep at most limit undo steps (0: all). Qt changes a stack's limit only while it is
+        empty: a limit set with steps on the stack applies from the next new scene or open."""
+        if isinstance(limit, bool) or not isinstance(limit, int) or limit < 0:
+            raise ValueError(f"limit: expected an integer ≥ 0, got {limit!r}")
+        self._undo_limit = limit
+        if self._undo_stack.count() == 0:
+            self._undo_stack.setUndoLimit(limit)
 
     @property
     def file_path(self) -> Path | None:
@@ -297,6 +316,7 @@ class Document(QObject):
         self._locked.clear()
         self._current_frame = float(scene.frame_range[0])
         self._undo_stack.clear()
+        self._undo_stack.setUndoLimit(self._undo_limit)
         self.sceneReplaced.emit()
         if had_locks:
             self.locksChanged.emit()

@@ -1258,6 +1258,8 @@ EDITS = {
 
 NOT_EDITS = {
     "scene",
+    "undo_limit",
+    "set_undo_limit",
     "undo_stack",
     "file_path",
     "modified",
@@ -1318,3 +1320,16 @@ def test_every_edit_is_one_step_that_undo_and_redo_restore_with_its_selection(do
         doc.redo()
         assert state(doc) == after
         assert doc.selected_keys == selection_after
+
+
+def test_the_undo_limit_applies_now_on_an_empty_stack_or_from_the_next_open(doc, tmp_path):
+    doc.set_undo_limit(2)
+    for frame in (3.0, 4.0, 5.0):
+        doc.insert_key("ball", "x", frame)
+    assert doc.undo_stack.count() == 2 and doc.undo_limit == 2
+    doc.set_undo_limit(1)  # steps on the stack: kept as they are until the next new/open
+    assert doc.undo_stack.undoLimit() == 2
+    doc.new_scene(build_scene())
+    assert doc.undo_stack.undoLimit() == 1
+    with pytest.raises(ValueError, match="limit: expected an integer ≥ 0"):
+        doc.set_undo_limit(-1)
