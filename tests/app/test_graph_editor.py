@@ -10,7 +10,7 @@ from PySide6.QtWidgets import QApplication, QStyle, QStyleOptionViewItem
 
 from app.document import Document
 from app.views.graph_editor import GraphEditor
-from app.views.graph_items import key_continuity
+from app.views.graph_editor.items import key_continuity
 from core.scene import Scene, SceneObject
 from core.scene_io import scene_to_dict
 from core.timing import EaseTiming

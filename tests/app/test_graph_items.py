@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.views.graph_items import changed_rows, changed_span, continuity, key_continuity
+from app.views.graph_editor.items import changed_rows, changed_span, continuity, key_continuity
 from core.track import Track
 
 INTERPOLATIONS = ["bezier", "bezier", "linear", "constant", "sine-in-out", "back-out"]

@@ -47,7 +47,7 @@ from app.changes import DocumentChange
 from app.describe import interpolation_label, key_count_text, tangent_label
 from app.theme import ACCENT, BACKGROUND, GRID, PANEL, SELECTION, TEXT, TEXT_DIM
 from app.views._plot_items import skip_hover_while_dragging
-from app.views.graph_items import (
+from app.views.graph_editor.items import (
     HIT_RADIUS,
     TrackItem,
     curve_bounds,

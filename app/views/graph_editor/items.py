@@ -1,6 +1,6 @@
 """Drawing pieces of the graph editor: track colours, key continuity, the per-track item, icons.
 
-Private to ``app.views.graph_editor``. The track item draws one track (curve, keys, selected keys'
+Private to the graph editor. The track item draws one track (curve, keys, selected keys'
 handles, continuity badges) in device pixels, so keys and handles keep a fixed screen size at any
 zoom; the curve before the first key and after the last (extrapolated) is drawn dimmed. It holds
 no model state beyond caches it rebuilds from the Track it is given: a copy of the track it shows,

@@ -1,0 +1,24 @@
+"""The graph editor: the selected objects' tracks as curves of value over frame, edited by mouse.
+
+``editor.GraphEditor`` is the widget; ``items`` holds its drawing pieces (the per-track item,
+colours, continuity labels, icons). Importing this package does not import Qt: ``GraphEditor``
+is loaded on first use, so Qt-free parts can live here and be tested without it.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from app.views.graph_editor.editor import GraphEditor
+
+__all__ = ["GraphEditor"]
+
+
+def __getattr__(name: str) -> Any:
+    """``GraphEditor`` on first use (the editor module imports Qt)."""
+    if name == "GraphEditor":
+        from app.views.graph_editor.editor import GraphEditor
+
+        return GraphEditor
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
