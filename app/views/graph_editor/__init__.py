@@ -1,8 +1,10 @@
 """The graph editor: the selected objects' tracks as curves of value over frame, edited by mouse.
 
 ``editor.GraphEditor`` is the widget; ``items`` holds its drawing pieces (the per-track item,
-colours, continuity labels, icons). Importing this package does not import Qt: ``GraphEditor``
-is loaded on first use, so Qt-free parts can live here and be tested without it.
+colours, continuity labels, icons); ``gestures`` decides, Qt-free, what a click, a key or handle
+drag, a box select and a double-click mean, as Document calls over (frame, value). Importing
+this package does not import Qt: ``GraphEditor`` is loaded on first use, so ``gestures`` is
+tested without it.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ __all__ = ["GraphEditor"]
 
 
 def __getattr__(name: str) -> Any:
-    """``GraphEditor`` on first use (the editor module imports Qt)."""
+    """``GraphEditor`` on first use (the editor module imports Qt; ``gestures`` does not)."""
     if name == "GraphEditor":
         from app.views.graph_editor.editor import GraphEditor
 

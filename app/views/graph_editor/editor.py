@@ -5,11 +5,10 @@ selected object (``Document.selected_objects``), labelled "object.channel" when 
 object is selected (just "channel" otherwise), each with visibility and lock toggles; x/y/z
 curves are red/green/blue whichever object they belong to, every other track its own colour.
 Keys of all shown tracks are picked, box-selected, dragged (one undo step across objects),
-deleted, copied and pasted alike. Every edit goes through the Document: drags are live
-edits (``Document.begin_edit``) that apply the total offset since the press on each move, commit
-on release as one undo step and restore the pre-drag state on Esc; the other gestures call the
-Document's one-shot edits. The editor keeps view state only: which tracks (object, channel) are
-hidden or locked, the zoom, the key clipboard.
+deleted, copied and pasted alike. Every edit goes through the Document: what a click or drag
+means is decided, Qt-free, in ``gestures`` (live edits for drags, on the one drag helper); this
+widget turns Qt's events into its plain input. The editor keeps view state only: which tracks
+(object, channel) are hidden or locked, the zoom, the key clipboard.
 
 Mouse (Blender's graph editor): left-click a key selects it (Shift adds, Ctrl toggles), a drag on a
 key moves the selected keys (snapped to whole frames, Ctrl frees, Shift locks to the axis the drag
@@ -23,7 +22,6 @@ the current frame, Esc cancels a drag.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -44,9 +42,11 @@ from PySide6.QtWidgets import (
 )
 
 from app.changes import DocumentChange
-from app.describe import interpolation_label, key_count_text, tangent_label
+from app.describe import interpolation_label, tangent_label
 from app.theme import ACCENT, BACKGROUND, GRID, PANEL, SELECTION, TEXT, TEXT_DIM
 from app.views._plot_items import skip_hover_while_dragging
+from app.views.drag import Modifiers
+from app.views.graph_editor.gestures import Gestures, Hit
 from app.views.graph_editor.items import (
     HIT_RADIUS,
     TrackItem,
@@ -62,29 +62,9 @@ __all__ = ["GraphEditor"]
 
 TrackKey = tuple[str, str]  # (object name, channel)
 Selection = dict[TrackKey, frozenset[int]]
-_DRAG_LOCK_PIXELS = 4.0  # Shift-drag: the axis is chosen once the mouse has moved this far
 _CURVE_PICK_PIXELS = 8.0  # a double-click this close (vertically) to a curve inserts on it
 _LIST_WIDTH = 170  # the channel list's starting width, pixels
 _LIST_MAX_SHARE = 0.4  # the list widens for long "object.channel" labels up to this share
-
-
-@dataclass
-class _Drag:
-    """One left-button drag in progress: what it moves and how it started."""
-
-    kind: str  # "keys", "handle" or "box"
-    press_view: QPointF
-    press_scene: QPointF
-    edit: object | None = None
-    before: Selection = field(default_factory=dict)
-    anchor: tuple[TrackKey, int] | None = None  # the grabbed key ((object, channel), index)
-    handle: tuple[TrackKey, int, str] | None = None  # ((object, channel), key index, side)
-    handle_start: tuple[float, float] = (0.0, 0.0)
-    axis: str | None = None  # Shift lock: "x" or "y" once chosen
-    anchor_frame: float = 0.0  # the grabbed key's frame at the press (snapping keeps it whole)
-    selection: Selection = field(default_factory=dict)  # the keys a key drag moves
-    modifiers: object = None  # at the press (box select: replace, Shift adds, Ctrl toggles)
-    changed: bool = False
 
 
 class _GraphViewBox(pg.ViewBox):
@@ -154,7 +134,7 @@ class GraphEditor(QWidget):
         self._items: dict[TrackKey, TrackItem] = {}
         self._hidden: set[TrackKey] = set()
         self._locked: set[TrackKey] = set()
-        self._drag: _Drag | None = None
+        self._gestures = Gestures(document, self)
         self._clipboard: dict[TrackKey, tuple[object, float]] = {}
         self._filling = False
         self._list_sized_by_user = False
@@ -510,7 +490,7 @@ class GraphEditor(QWidget):
     # --- document signals ----------------------------------------------------------------------
 
     def _scene_replaced(self) -> None:
-        self._cancel_quietly()
+        self.cancel_drag()
         self._hidden.clear()
         self._locked.clear()
         self._rebuild()
@@ -557,7 +537,7 @@ class GraphEditor(QWidget):
 
     def _selection_changed(self) -> None:
         if self._selected_objects() != self._objects:
-            self._cancel_quietly()
+            self.cancel_drag()
             self._rebuild()
             self.frame_all()
             return
@@ -708,7 +688,7 @@ class GraphEditor(QWidget):
             flags.add(key)
         else:
             flags.discard(key)
-        self._cancel_quietly()
+        self.cancel_drag()
         self._sync_items()
 
     def _channel_double_clicked(self, row: QTreeWidgetItem, column: int) -> None:
@@ -736,13 +716,13 @@ class GraphEditor(QWidget):
     def _scene_transform(self):
         return self.view_box.childGroup.sceneTransform()
 
-    def _hit(self, scene_pos: QPointF) -> tuple[str, TrackKey, int, str | None] | None:
-        """What is under a scene position: ("handle", (object, channel), key, side) for a handle
-        of a selected key, ("key", (object, channel), key, None), or None for empty space; the
-        nearest wins (a key over a handle at the same distance, then the earlier track)."""
+    def _hit(self, scene_pos: QPointF) -> Hit | None:
+        """What is under a scene position: a key, or a handle of a selected key, of a shown,
+        unlocked track, or None for empty space; the nearest wins (a key over a handle at the
+        same distance, then the earlier track)."""
         transform = self._scene_transform()
         target = np.array([scene_pos.x(), scene_pos.y()])
-        best: tuple[float, int, tuple[str, TrackKey, int, str | None]] | None = None
+        best: tuple[float, int, Hit] | None = None
         selected = self.document.selected_keys
 
         def consider(points: np.ndarray, rows: list[int], rank: int, hit) -> None:
@@ -760,14 +740,16 @@ class GraphEditor(QWidget):
             track = item.track
             all_rows = list(range(len(track)))
             points = np.column_stack([track.frames, track.values])
-            consider(points, all_rows, 0, lambda j, k=key: ("key", k, j, None))
+            consider(points, all_rows, 0, lambda j, k=key: Hit("key", k, j))
             rows = sorted(r for r in selected.get(key, ()) if r < len(track))
             for side, handles, shaping in (
                 ("left", track.left_handles, item.shaping[0]),
                 ("right", track.right_handles, item.shaping[1]),
             ):
                 chosen = [r for r in rows if shaping[r]]
-                consider(handles[chosen], chosen, 1, lambda j, k=key, s=side: ("handle", k, j, s))
+                consider(
+                    handles[chosen], chosen, 1, lambda j, k=key, s=side: Hit("handle", k, j, s)
+                )
         return None if best is None else best[2]
 
     def _keys_in_rect(self, rect: QRectF) -> Selection:
@@ -825,46 +807,23 @@ class GraphEditor(QWidget):
 
     # --- mouse ---------------------------------------------------------------------------------
 
-    def _click(self, ev) -> None:
-        self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
-        if not self._objects:
-            return
-        modifiers = ev.modifiers()
-        if ev.double():
-            hit = self._hit(ev.scenePos())
-            if hit is None:
-                self._insert_at_curve(ev.scenePos(), modifiers)
-            return
-        hit = self._hit(ev.scenePos())
-        if hit is not None and hit[0] == "handle":
-            return
-        picked: Selection = {}
-        if hit is not None:
-            picked = {hit[1]: frozenset({hit[2]})}
-        self.document.set_selected_keys(self._combine(picked, modifiers))
+    def editable(self, key: TrackKey) -> bool:
+        """Whether a track is shown and unlocked: its keys can be picked and edited."""
+        return key in self._items and key not in self._locked
 
-    def _combine(self, picked: Selection, modifiers) -> Selection:
-        """New selection from picked keys: replace, Shift adds, Ctrl toggles."""
-        current = {k: frozenset(v) for k, v in self.document.selected_keys.items() if v}
-        if modifiers & Qt.KeyboardModifier.ControlModifier:
-            for key, keys in picked.items():
-                toggled = current.get(key, frozenset()) ^ keys
-                if toggled:
-                    current[key] = toggled
-                else:
-                    current.pop(key, None)
-            return current
-        if modifiers & Qt.KeyboardModifier.ShiftModifier:
-            for key, keys in picked.items():
-                current[key] = current.get(key, frozenset()) | keys
-            return current
-        return dict(picked)
+    def keys_in(self, first: tuple[float, float], second: tuple[float, float]) -> Selection:
+        """The editable tracks' keys inside the box with these (frame, value) corners."""
+        corners = QRectF(self.view_to_scene(*first), self.view_to_scene(*second))
+        return self._keys_in_rect(corners.normalized())
 
-    def _insert_at_curve(self, scene_pos: QPointF, modifiers) -> None:
+    def _view_point(self, scene_pos: QPointF) -> tuple[float, float]:
         point = self.view_box.mapSceneToView(scene_pos)
-        frame = point.x()
-        if not modifiers & Qt.KeyboardModifier.ControlModifier:
-            frame = float(round(frame))
+        return float(point.x()), float(point.y())
+
+    def _curve_near(self, scene_pos: QPointF) -> TrackKey | None:
+        """The editable track whose curve passes nearest above or below a scene position, if
+        within _CURVE_PICK_PIXELS."""
+        point = self.view_box.mapSceneToView(scene_pos)
         transform = self._scene_transform()
         best: tuple[float, TrackKey] | None = None
         for key in self._editable():
@@ -874,150 +833,64 @@ class GraphEditor(QWidget):
             distance = abs(pixel[1] - scene_pos.y())
             if distance <= _CURVE_PICK_PIXELS and (best is None or distance < best[0]):
                 best = (distance, key)
-        if best is not None:
-            self._insert([best[1]], frame)
+        return None if best is None else best[1]
 
-    def _drag_event(self, ev) -> None:
-        if ev.isStart():
-            self._start_drag(ev)
-            if self._drag is not None:
-                self._move_drag(ev)
-            return
-        if self._drag is None:
-            return
-        if ev.isFinish():
-            self._move_drag(ev)
-            self._finish_drag()
-        else:
-            self._move_drag(ev)
-
-    def _start_drag(self, ev) -> None:
-        self._cancel_quietly()
+    def _click(self, ev) -> None:
         self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
         if not self._objects:
             return
-        press_scene = ev.buttonDownScenePos()
-        press_view = self.view_box.mapSceneToView(press_scene)
-        before = {k: frozenset(v) for k, v in self.document.selected_keys.items()}
-        hit = self._hit(press_scene)
-        if hit is None:
-            self._drag = _Drag(
-                "box", press_view, press_scene, before=before, modifiers=ev.modifiers()
-            )
-            return
-        kind, key, index, side = hit
-        if kind == "handle":
-            track = self._items[key].track
-            handles = track.left_handles if side == "left" else track.right_handles
-            start = (float(handles[index, 0]), float(handles[index, 1]))
-            edit = self.document.begin_edit("Move handle", *key)
-            self._drag = _Drag(
-                "handle",
-                press_view,
-                press_scene,
-                edit=edit,
-                before=before,
-                handle=(key, index, side),
-                handle_start=start,
-            )
-            return
-        if index not in self.document.selected_keys.get(key, frozenset()):
-            modifiers = ev.modifiers() & Qt.KeyboardModifier.ShiftModifier
-            self.document.set_selected_keys(self._combine({key: frozenset({index})}, modifiers))
-        selection = self._editable_selection()
-        count = sum(len(v) for v in selection.values())
-        edit = self.document.begin_keys_edit(key_count_text("Move", count), list(selection))
-        frame = float(self._items[key].track.frames[index])
-        self._drag = _Drag(
-            "keys",
-            press_view,
-            press_scene,
-            edit=edit,
-            before=before,
-            anchor=(key, index),
-            anchor_frame=frame,
-            selection=selection,
-        )
-
-    def _move_drag(self, ev) -> None:
-        drag = self._drag
-        assert drag is not None
         scene_pos = ev.scenePos()
-        view = self.view_box.mapSceneToView(scene_pos)
-        if drag.kind == "box":
-            rect = QRectF(drag.press_scene, scene_pos).normalized()
-            local = self.view_box.mapRectFromScene(rect)
-            self._box.setRect(local)
-            self._box.show()
+        modifiers = _modifiers(ev.modifiers())
+        hit = self._hit(scene_pos)
+        if ev.double():
+            if hit is None:
+                curve = self._curve_near(scene_pos)
+                self._gestures.double_click(self._view_point(scene_pos), curve, modifiers)
             return
-        dframe = view.x() - drag.press_view.x()
-        dvalue = view.y() - drag.press_view.y()
-        modifiers = ev.modifiers()
-        if drag.kind == "handle":
-            _, index, side = drag.handle
-            point = (drag.handle_start[0] + dframe, drag.handle_start[1] + dvalue)
-            drag.edit.apply(lambda track: track.set_handle(index, side, point))
-            drag.changed = True
-            return
-        if modifiers & Qt.KeyboardModifier.ShiftModifier:
-            if drag.axis is None:
-                moved = scene_pos - drag.press_scene
-                if max(abs(moved.x()), abs(moved.y())) >= _DRAG_LOCK_PIXELS:
-                    drag.axis = "x" if abs(moved.x()) >= abs(moved.y()) else "y"
-            if drag.axis == "x":
-                dvalue = 0.0
-            elif drag.axis == "y":
-                dframe = 0.0
+        self._gestures.click(hit, modifiers)
+
+    def _drag_event(self, ev) -> None:
+        gestures = self._gestures
+        scene_pos, press = ev.scenePos(), ev.buttonDownScenePos()
+        point = self._view_point(scene_pos)
+        pixels = (scene_pos.x() - press.x(), scene_pos.y() - press.y())
+        modifiers = _modifiers(ev.modifiers())
+        if ev.isStart():
+            self.cancel_drag()
+            self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+            if not self._objects:
+                return
+            gestures.press(self._view_point(press), self._hit(press), modifiers)
+            gestures.move(point, pixels, modifiers)
+        elif ev.isFinish():
+            gestures.release(point, pixels, modifiers)
         else:
-            drag.axis = None
-        if not modifiers & Qt.KeyboardModifier.ControlModifier:
-            dframe = float(round(drag.anchor_frame + dframe) - drag.anchor_frame)
-        self._apply_key_move(drag, dframe, dvalue)
+            gestures.move(point, pixels, modifiers)
+        self._show_box()
 
-    def _apply_key_move(self, drag: _Drag, dframe: float, dvalue: float) -> None:
-        rows = {key: sorted(keys) for key, keys in drag.selection.items()}
-
-        def move(tracks):
-            return {
-                key: tracks[key].move_keys(chosen, dframe, dvalue) for key, chosen in rows.items()
-            }
-
-        if not drag.edit.apply(move):
-            self._drag = None  # the document ended the edit (undo, new scene, ...)
-            return
-        drag.changed = True
-
-    def _finish_drag(self) -> None:
-        drag = self._drag
-        self._drag = None
-        if drag is None:
-            return
-        if drag.kind == "box":
+    def _show_box(self) -> None:
+        """Draw the box select's rectangle, if one is being drawn."""
+        box = self._gestures.box
+        if box is None:
             self._box.hide()
-            rect = self._box.mapRectToScene(self._box.rect())
-            picked = self._keys_in_rect(rect)
-            self.document.set_selected_keys(self._combine(picked, drag.modifiers))
             return
-        if drag.changed:
-            drag.edit.commit()
-        else:
-            drag.edit.cancel()
+        corners = QRectF(self.view_to_scene(*box[0]), self.view_to_scene(*box[1])).normalized()
+        self._box.setRect(self.view_box.mapRectFromScene(corners))
+        self._box.show()
 
     def cancel_drag(self) -> None:
         """Esc: abandon the drag in progress and restore the state from before it."""
-        drag = self._drag
-        if drag is None:
-            return
-        self._drag = None
-        if drag.kind == "box":
-            self._box.hide()
-            return
-        drag.edit.cancel()
-        self.document.set_selected_keys(drag.before)
+        self._gestures.cancel()
+        self._show_box()
 
-    def _cancel_quietly(self) -> None:
-        if self._drag is not None:
-            self.cancel_drag()
+
+def _modifiers(held) -> Modifiers:
+    """Qt's keyboard modifiers as the gestures' ``Modifiers``."""
+    return Modifiers(
+        shift=bool(held & Qt.KeyboardModifier.ShiftModifier),
+        ctrl=bool(held & Qt.KeyboardModifier.ControlModifier),
+        alt=bool(held & Qt.KeyboardModifier.AltModifier),
+    )
 
 
 def _swatch(colour: str) -> QIcon:

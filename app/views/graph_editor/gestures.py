@@ -1,0 +1,252 @@
+"""The graph editor's mouse gestures over (frame, value), Qt-free: click, key drag, handle drag,
+box select and double-click insert, each turned into Document calls.
+
+The Qt side (``editor``) says where the pointer is in (frame, value), how far it moved in pixels,
+which ``Modifiers`` are held and what a press landed on (a ``Hit``, found by the items); this
+module decides what that means (Blender's graph editor):
+
+- a click on a key selects it: Shift adds, Ctrl toggles, a click on empty space clears;
+- a drag on a key moves every selected key of the editable tracks, one live edit across
+  channels and objects, snapped so the grabbed key lands on a whole frame unless Ctrl is held,
+  locked to the axis it starts along while Shift is held (pressing an unselected key first
+  selects it, Shift adding it);
+- a drag on a selected key's handle moves that handle;
+- a drag on empty space draws a box whose keys replace the selection on release (Shift adds,
+  Ctrl toggles);
+- Esc cancels: the model and the selection from before the press come back;
+- a double-click on a curve inserts a key there, on a whole frame unless Ctrl is held.
+
+Every drag runs on ``app.views.drag.Drag``: it hands the TOTAL offset since the press to the
+live edit, and an edit the document ended early (an undo mid-drag) ends the gesture.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+from app.describe import key_count_text
+from app.selection import Selection, combined
+from app.views.drag import Drag, Modifiers, snap_to_whole
+
+__all__ = [
+    "GestureDocument",
+    "GestureView",
+    "Gestures",
+    "Hit",
+    "Modifiers",
+    "selection_mode",
+]
+
+TrackKey = tuple[str, str]
+Point = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class Hit:
+    """What a press landed on: a key of a track, or the "left"/"right" handle of a selected key."""
+
+    kind: str  # "key" or "handle"
+    track: TrackKey
+    index: int
+    side: str | None = None
+
+
+def selection_mode(modifiers: Modifiers) -> str:
+    """How picked keys join the selection (``app.selection.combined``): Ctrl toggles, Shift
+    adds, else they replace it."""
+    if modifiers.ctrl:
+        return "toggle"
+    if modifiers.shift:
+        return "add"
+    return "replace"
+
+
+class GestureDocument(Protocol):
+    """What the gestures need of the Document."""
+
+    @property
+    def selected_keys(self) -> Selection: ...
+
+    def set_selected_keys(self, mapping: Mapping[TrackKey, Iterable[int]]) -> None: ...
+
+    def track(self, obj: str, channel: str) -> Any: ...
+
+    def begin_edit(self, text: str, obj: str, channel: str | None = None) -> Any: ...
+
+    def begin_keys_edit(self, text: str, channels: Iterable[TrackKey]) -> Any: ...
+
+    def insert_keys(
+        self, channels: Iterable[TrackKey], frame: float, value: float | None = None
+    ) -> Selection: ...
+
+
+class GestureView(Protocol):
+    """What the gestures need of the view: which tracks may be edited, and box picking."""
+
+    def editable(self, key: TrackKey) -> bool:
+        """Whether the track is shown and unlocked (its keys can be picked and edited)."""
+        ...
+
+    def keys_in(self, first: Point, second: Point) -> Selection:
+        """The editable tracks' keys inside the box with these opposite (frame, value) corners."""
+        ...
+
+
+class Gestures:
+    """The gesture in progress, if any, and the rules of each (module doc)."""
+
+    def __init__(self, document: GestureDocument, view: GestureView) -> None:
+        self._document = document
+        self._view = view
+        self._drag: Drag | None = None
+        self._kind: str | None = None
+        self._before: Selection = {}
+        self._mode = "replace"
+        self._box: tuple[Point, Point] | None = None
+
+    @property
+    def kind(self) -> str | None:
+        """The drag in progress: "keys", "handle", "box", or None."""
+        return self._kind if self._drag is not None else None
+
+    @property
+    def box(self) -> tuple[Point, Point] | None:
+        """The box being drawn, as (press, pointer) corners in (frame, value), or None."""
+        return self._box
+
+    # --- clicks ------------------------------------------------------------------------------
+
+    def click(self, hit: Hit | None, modifiers: Modifiers) -> None:
+        """A click: select the key hit (or clear), by the modifiers; a handle click does nothing."""
+        if hit is not None and hit.kind == "handle":
+            return
+        picked = {} if hit is None else {hit.track: frozenset({hit.index})}
+        document = self._document
+        document.set_selected_keys(
+            combined(document.selected_keys, picked, selection_mode(modifiers))
+        )
+
+    def double_click(self, point: Point, curve: TrackKey | None, modifiers: Modifiers) -> None:
+        """A double-click near a curve (None: none near): insert a key on it at the pointer's
+        frame, rounded to a whole frame unless Ctrl is held."""
+        if curve is None:
+            return
+        frame = float(point[0]) if modifiers.ctrl else float(round(point[0]))
+        self._document.insert_keys([curve], frame)
+
+    # --- drags -------------------------------------------------------------------------------
+
+    def press(self, point: Point, hit: Hit | None, modifiers: Modifiers) -> None:
+        """A drag starts at point on what was hit (None: empty space, a box select)."""
+        self.cancel()
+        document = self._document
+        self._before = document.selected_keys
+        if hit is None:
+            self._mode = selection_mode(modifiers)
+            self._box = (point, point)
+            self._start("box", Drag(None, point, self._stretch_box))
+        elif hit.kind == "handle":
+            self._start("handle", self._handle_drag(point, hit))
+        else:
+            self._start("keys", self._key_drag(point, hit, modifiers))
+
+    def move(self, point: Point, pixels: Point, modifiers: Modifiers) -> bool:
+        """The pointer moved to point, pixels from the press; False if no drag is going on (or
+        its edit was ended by the document)."""
+        drag = self._drag
+        if drag is None:
+            return False
+        if self._kind != "keys":
+            modifiers = Modifiers()  # a box or a handle follows the pointer freely
+        if not drag.move(point, pixels, modifiers):
+            self._end()
+            return False
+        return True
+
+    def release(self, point: Point, pixels: Point, modifiers: Modifiers) -> None:
+        """The button went up at point: a move or box drag ends as one undo step (or a new
+        selection)."""
+        if not self.move(point, pixels, modifiers):
+            return
+        drag, kind, box = self._drag, self._kind, self._box
+        self._end()
+        assert drag is not None
+        if kind == "box" and box is not None:
+            drag.finish()
+            document = self._document
+            picked = self._view.keys_in(*box)
+            document.set_selected_keys(combined(document.selected_keys, picked, self._mode))
+            return
+        drag.finish()
+
+    def cancel(self) -> bool:
+        """Esc: abandon the drag; the model and the selection from before the press come back.
+        False if no drag was going on."""
+        drag = self._drag
+        if drag is None:
+            return False
+        kind = self._kind
+        self._end()
+        edit = drag.edit
+        live = edit is not None and edit.active
+        drag.cancel()
+        if kind != "box" and live:
+            self._document.set_selected_keys(self._before)
+        return True
+
+    # --- internals ---------------------------------------------------------------------------
+
+    def _start(self, kind: str, drag: Drag) -> None:
+        self._kind = kind
+        self._drag = drag
+
+    def _end(self) -> None:
+        self._drag = None
+        self._kind = None
+        self._box = None
+
+    def _stretch_box(self, _edit: Any, dx: float, dy: float, _modifiers: Modifiers) -> bool:
+        if self._box is not None:
+            press = self._box[0]
+            self._box = (press, (press[0] + dx, press[1] + dy))
+        return True
+
+    def _handle_drag(self, point: Point, hit: Hit) -> Drag:
+        """A drag of a selected key's handle: the handle follows the pointer's offset."""
+        index, side = hit.index, hit.side
+        track = self._document.track(*hit.track)
+        handles = track.left_handles if side == "left" else track.right_handles
+        start = (float(handles[index, 0]), float(handles[index, 1]))
+        edit = self._document.begin_edit("Move handle", *hit.track)
+
+        def apply(live: Any, dx: float, dy: float, _modifiers: Modifiers) -> bool:
+            point = (start[0] + dx, start[1] + dy)
+            return bool(live.apply(lambda track: track.set_handle(index, side, point)))
+
+        return Drag(edit, point, apply)
+
+    def _key_drag(self, point: Point, hit: Hit, modifiers: Modifiers) -> Drag:
+        """A drag of the selected keys of every editable track, the grabbed key kept whole."""
+        document = self._document
+        key = hit.track
+        if hit.index not in self._before.get(key, frozenset()):
+            mode = "add" if modifiers.shift else "replace"
+            document.set_selected_keys(combined(self._before, {key: {hit.index}}, mode))
+        rows = {
+            track: sorted(keys)
+            for track, keys in document.selected_keys.items()
+            if self._view.editable(track)
+        }
+        count = sum(len(chosen) for chosen in rows.values())
+        edit = document.begin_keys_edit(key_count_text("Move", count), list(rows))
+        anchor = float(document.track(*key).frames[hit.index])
+
+        def apply(live: Any, dx: float, dy: float, _modifiers: Modifiers) -> bool:
+            def move(tracks: dict[TrackKey, Any]) -> dict[TrackKey, Any]:
+                return {k: tracks[k].move_keys(chosen, dx, dy) for k, chosen in rows.items()}
+
+            return bool(live.apply(move))
+
+        return Drag(edit, point, apply, snap=snap_to_whole(anchor))
