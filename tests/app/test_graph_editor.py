@@ -111,8 +111,8 @@ def test_channel_list_shows_the_selected_objects_tracks_in_axis_colours(editor):
         for i in range(editor.channel_list.topLevelItemCount())
     ]
     assert names == ["x", "y"]
-    assert editor.track_item("x")._colour == QColor("#e5484d")
-    assert editor.track_item("y")._colour == QColor("#46a758")
+    assert editor.track_item("x").colour == QColor("#e5484d")
+    assert editor.track_item("y").colour == QColor("#46a758")
 
 
 def test_curve_is_sampled_over_the_visible_range_at_two_samples_per_pixel(editor):
@@ -361,6 +361,28 @@ def test_home_frames_all_and_f_frames_the_selection(qtbot, editor):
     assert x0 > 11.0 and x1 < 40.0
 
 
+def _framed(frames: float) -> float:
+    """The frames shown for bounds this wide: 5 % each side, at least one frame."""
+    return frames + 2.0 * max(0.05 * frames, 1.0)
+
+
+def test_home_and_f_frame_the_tracks_bounds_with_a_margin(editor):
+    track = _track(editor)
+    editor.document.set_selected_keys({("ball", "x"): {1, 2}})
+    editor.frame_selection()
+    (x0, x1), (y0, y1) = editor.view_box.viewRange()
+    (lo_f, lo_v), (hi_f, hi_v) = track.bounds([1, 2])
+    assert x0 < lo_f and hi_f < x1 and y0 < lo_v and hi_v < y1
+    assert x1 - x0 == pytest.approx(_framed(hi_f - lo_f), rel=1e-6)
+    assert y1 - y0 == pytest.approx(1.16 * (hi_v - lo_v), rel=1e-6)  # 8 % each side
+    editor.frame_all()
+    (x0, x1), (y0, y1) = editor.view_box.viewRange()
+    corners = np.concatenate([_track(editor, c).bounds() for c in ("x", "y")])
+    (lo_f, lo_v), (hi_f, hi_v) = corners.min(axis=0), corners.max(axis=0)
+    assert x1 - x0 == pytest.approx(_framed(hi_f - lo_f), rel=1e-6)
+    assert y1 - y0 == pytest.approx(1.16 * (hi_v - lo_v), rel=1e-6)
+
+
 # --- continuity badges -------------------------------------------------------------------------
 
 
@@ -465,10 +487,10 @@ def test_the_channel_list_shows_every_selected_objects_tracks_labelled_by_object
     assert two.object_names == ("ball", "cube")
     assert two.visible_tracks() == [("ball", "x"), ("ball", "y"), ("cube", "x"), ("cube", "bank")]
     red, green = QColor("#e5484d"), QColor("#46a758")
-    assert two.track_item("x", "ball")._colour == red
-    assert two.track_item("x", "cube")._colour == red  # x is red whichever object it belongs to
-    assert two.track_item("y", "ball")._colour == green
-    assert two.track_item("bank", "cube")._colour not in (red, green, QColor("#3e8ef7"))
+    assert two.track_item("x", "ball").colour == red
+    assert two.track_item("x", "cube").colour == red  # x is red whichever object it belongs to
+    assert two.track_item("y", "ball").colour == green
+    assert two.track_item("bank", "cube").colour not in (red, green, QColor("#3e8ef7"))
     assert two.track_item("x") is two.track_item("x", "cube")  # no object: the active one
     assert _row(two, "cube", "bank").toolTip(0) == "cube.bank: 2 keys"
 
@@ -572,7 +594,7 @@ def test_show_and_lock_toggles_work_per_object_from_the_channel_list(qtbot, two)
     assert document.selected_keys == {}
     _click_check(qtbot, two, "ball", "x", 1)  # show it again: back in its place and colour
     assert two.visible_tracks() == [("ball", "x"), ("ball", "y"), ("cube", "x"), ("cube", "bank")]
-    assert two.track_item("x", "ball")._colour == QColor("#e5484d")
+    assert two.track_item("x", "ball").colour == QColor("#e5484d")
     assert _labels(two) == ["ball.x", "ball.y", "cube.x", "cube.bank"]
     two.set_channel_locked("x", False, "cube")
     _click(qtbot, two, _pixel(two, 25.0, 9.0))
@@ -750,6 +772,30 @@ def test_a_key_edit_resamples_and_repaints_only_the_frames_around_the_key(qtbot)
     rects = paints.rects(viewport)
     assert len(rects) >= 6
     assert max(rect.width() for rect in rects) < viewport.width() / 4
+    # an undo is a change like any other: the restored curve, repainted around the key only
+    paints.stop()
+    paints = PaintLog(viewport)
+    document.undo()
+    QApplication.processEvents()
+    np.testing.assert_allclose(item.samples[1], before_values, atol=1e-12)
+    assert item.labels == key_continuity(live)
+    rects = paints.rects(viewport)
+    assert rects and max(rect.width() for rect in rects) < viewport.width() / 4
+
+
+def test_an_edit_that_replaces_a_track_draws_the_new_one(editor):
+    document = editor.document
+    new = Track.from_keys([2.0, 8.0, 14.0, 20.0], [1.0, -2.0, 4.0, 0.0])
+    document.apply_edit("Replace track", "ball", lambda obj: obj.set_track("x", new))
+    item = editor.track_item("x")
+    assert item.track is document.track("ball", "x")
+    frames, values = item.samples
+    np.testing.assert_allclose(values, new.evaluate(frames), atol=1e-12)
+    assert _row(editor, "ball", "x").toolTip(0) == "ball.x: 4 keys"
+    document.undo()
+    frames, values = editor.track_item("x").samples
+    np.testing.assert_allclose(values, _track(editor).evaluate(frames), atol=1e-12)
+    assert len(_track(editor)) == 3
 
 
 def test_a_partial_repaint_draws_what_a_full_repaint_draws(qtbot, editor):
@@ -761,8 +807,8 @@ def test_a_partial_repaint_draws_what_a_full_repaint_draws(qtbot, editor):
         _drag(qtbot, editor, start, start + offset, release=False)
         QApplication.processEvents()
         partial = editor.plot.viewport().grab().toImage()
-        for item in editor._items.values():
-            item.update()
+        for key in editor.visible_tracks():
+            editor.track_item(key[1], key[0]).update()
         QApplication.processEvents()
         full = editor.plot.viewport().grab().toImage()
         _send(

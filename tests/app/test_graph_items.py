@@ -1,84 +1,324 @@
-"""The graph editor's change bookkeeping: which keys changed, where the curve changed, and the
-continuity labels recomputed only next to the changed keys."""
+"""The graph editor's track item: it follows edit records (resampling and repainting only where
+they say the curve changed, re-judging continuity only next to the touched keys) and draws what
+a fresh item draws; it hit-tests its keys and handles."""
 
 from __future__ import annotations
 
 import numpy as np
+import pyqtgraph as pg
 import pytest
+from PySide6.QtCore import QPointF, QRectF
+from PySide6.QtWidgets import QApplication
 
-from app.views.graph_editor.items import changed_rows, changed_span, continuity, key_continuity
+from app.views.graph_editor import items as items_module
+from app.views.graph_editor.items import TrackItem, judge_continuity, key_continuity
+from core.edits import TrackEdit
+from core.handles import EXTRAPOLATIONS
 from core.track import Track
 
 INTERPOLATIONS = ["bezier", "bezier", "linear", "constant", "sine-in-out", "back-out"]
-TANGENTS = ["auto-clamped", "auto", "natural", "flat", "linear"]
+TANGENTS = ["auto-clamped", "auto", "natural", "flat", "linear", "free", "aligned"]
+RED = "#e5484d"
 
 
-def _random_track(rng: np.random.Generator, extrapolation: list[str] | None = None) -> Track:
-    k = int(rng.integers(3, 25))
+def _random_track(rng: np.random.Generator, k: int | None = None) -> Track:
+    k = int(rng.integers(3, 25)) if k is None else k
     return Track.from_keys(
         np.cumsum(rng.uniform(0.5, 3.0, k)),
         rng.normal(size=k) * 5.0,
         interpolation=rng.choice(INTERPOLATIONS, k).tolist(),
-        tangent=rng.choice(TANGENTS, k).tolist(),
-        extrapolation=extrapolation or rng.choice(["constant", "linear"], 2).tolist(),
+        tangent=rng.choice(TANGENTS[:5], k).tolist(),
+        extrapolation=rng.choice(["constant", "linear"], 2).tolist(),
     )
 
 
-def _edit(rng: np.random.Generator, track: Track) -> None:
-    """Move one key (sometimes past its neighbours) and sometimes change an interpolation."""
+def _random_edit(rng: np.random.Generator, track: Track) -> TrackEdit | None:
+    """One edit of any kind (keys moved past their neighbours too); None if it was refused."""
     k = len(track)
-    track.move_keys([int(rng.integers(0, k))], float(rng.normal()) * 2.0, float(rng.normal()))
-    if rng.random() < 0.3:
-        track.set_interpolation([int(rng.integers(0, k))], str(rng.choice(INTERPOLATIONS)))
+    some = sorted({int(i) for i in rng.integers(0, k, int(rng.integers(1, 4)))})
+    kind = rng.integers(0, 8)
+    try:
+        if kind <= 2:
+            dframe = float(rng.normal() * (6.0 if kind == 0 else 0.7))
+            return track.move_keys(some, dframe, float(rng.normal()))
+        if kind == 3:
+            return track.insert_key(float(rng.uniform(track.frames[0] - 3, track.frames[-1] + 3)))
+        if kind == 4 and k > 3:
+            return track.delete_keys(some)
+        if kind == 5:
+            return track.set_interpolation(some, str(rng.choice(INTERPOLATIONS)))
+        if kind == 6:
+            i, side = some[0], str(rng.choice(["left", "right"]))
+            point = track.frames[i] + rng.normal() * 2.0, track.values[i] + rng.normal() * 3.0
+            return track.set_handle(i, side, point)
+        if rng.random() < 0.15:
+            return track.set_extrapolation(*rng.choice(EXTRAPOLATIONS, 2).tolist())
+        return track.set_tangent(some, str(rng.choice(TANGENTS)))
+    except ValueError:
+        return None
 
 
-def test_continuity_after_a_key_edit_equals_a_full_recomputation():
+@pytest.fixture
+def plot(qtbot):
+    widget = pg.PlotWidget()
+    qtbot.addWidget(widget)
+    widget.resize(800, 400)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.getPlotItem().getViewBox().disableAutoRange()
+    return widget
+
+
+def _shown(plot, track: Track, x_range=(-10.0, 60.0), y_range=(-20.0, 20.0)) -> TrackItem:
+    box = plot.getPlotItem().getViewBox()
+    box.setRange(xRange=x_range, yRange=y_range, padding=0.0)
+    item = TrackItem(track, RED)
+    box.addItem(item, ignoreBounds=True)
+    item.resample()
+    return item
+
+
+def _fresh(plot, track: Track) -> TrackItem:
+    """A new item of the same track in the same view, to compare with."""
+    item = TrackItem(track, RED)
+    box = plot.getPlotItem().getViewBox()
+    box.addItem(item, ignoreBounds=True)
+    item.resample()
+    box.removeItem(item)
+    return item
+
+
+class Updates:
+    """Records the rectangles an item asks to repaint (None: all of it)."""
+
+    def __init__(self, item: TrackItem) -> None:
+        self.rects: list[QRectF | None] = []
+        original = item.update
+
+        def update(*rect):
+            self.rects.append(QRectF(*rect) if rect else None)
+            original(*rect)
+
+        item.update = update
+
+
+# --- following records -----------------------------------------------------------------------
+
+
+def test_after_any_edit_the_item_draws_what_a_fresh_item_draws(plot):
     rng = np.random.default_rng(7)
-    for _ in range(200):
+    for _ in range(12):
         track = _random_track(rng)
-        before = track.copy()
-        labels, scale = continuity(track)
-        assert labels == key_continuity(track)
-        _edit(rng, track)
-        rows = changed_rows(before, track)
-        assert continuity(track, rows, labels, scale)[0] == key_continuity(track)
+        item = _shown(plot, track)
+        item.set_selected(frozenset(range(0, len(track), 2)))
+        assert item.labels == key_continuity(track)
+        for _ in range(15):
+            record = _random_edit(rng, track)
+            if record is None:
+                continue
+            item.follow(record)
+            fresh = _fresh(plot, track)
+            np.testing.assert_array_equal(item.samples[0], fresh.samples[0])
+            np.testing.assert_allclose(item.samples[1], fresh.samples[1], rtol=0, atol=1e-9)
+            for mine, theirs in zip(item.shaping, track.shaping_handles(), strict=True):
+                np.testing.assert_array_equal(mine, theirs)
+            if rng.random() < 0.5:  # labels are judged when asked: sometimes after several edits
+                assert item.labels == key_continuity(track)
+        assert item.labels == key_continuity(track)
 
 
-def test_changed_rows_name_the_keys_whose_data_differ():
-    track = Track.from_keys([0.0, 10.0, 20.0, 30.0, 40.0], [0.0, 1.0, 0.0, 1.0, 0.0])
-    before = track.copy()
-    assert changed_rows(before, track).tolist() == []
-    track.move_keys([2], 0.0, 3.0)
-    assert changed_rows(before, track).tolist() == [1, 2, 3]  # auto handles of the neighbours
-    track.restore(before)
-    track.set_interpolation([4], "linear")
-    assert changed_rows(before, track).tolist() == [4]
-    track.restore(before)
-    track.set_extrapolation("linear")
-    assert changed_rows(before, track) is None
-    track.restore(before)
-    track.insert_key(25.0)
-    assert changed_rows(before, track) is None
-
-
-@pytest.mark.parametrize("extrapolation", [["constant", "constant"], ["linear", "linear"]])
-def test_the_curve_outside_the_changed_span_is_unchanged(extrapolation):
-    rng = np.random.default_rng(11)
-    for _ in range(150):
-        track = _random_track(rng, extrapolation)
-        before = track.copy()
-        _edit(rng, track)
-        rows = changed_rows(before, track)
-        if rows is None or rows.size == 0:
+def test_a_partial_repaint_paints_what_a_full_repaint_paints(qtbot, plot):
+    rng = np.random.default_rng(3)
+    track = _random_track(rng, 40)
+    item = _shown(plot, track, x_range=(-5.0, track.frames[-1] + 5.0))
+    item.set_selected(frozenset({3, 10, 20, 31}))
+    viewport = plot.viewport()
+    for _ in range(2):  # paint once and let the axes size themselves to their labels
+        viewport.grab()
+        QApplication.processEvents()
+    for _ in range(25):
+        record = _random_edit(rng, track)
+        if record is None:
             continue
-        lo, hi = changed_span(before, track, rows)
-        frames = np.linspace(track.frames[0] - 10.0, track.frames[-1] + 10.0, 3000)
-        outside = frames[(frames < lo) | (frames > hi)]
-        np.testing.assert_allclose(before.evaluate(outside), track.evaluate(outside), atol=1e-12)
+        item.follow(record)
+        item.set_selected(record.remap(item.selected))  # as the Document's selection follows
+        QApplication.processEvents()
+        partial = viewport.grab().toImage()
+        item.update()
+        QApplication.processEvents()
+        full = viewport.grab().toImage()
+        a = np.array(partial.constBits(), dtype=np.int16)
+        b = np.array(full.constBits(), dtype=np.int16)
+        assert np.abs(a - b).max() <= 4  # the edge column of a repaint may blend a shade apart
 
 
-def test_a_cycled_curve_changes_everywhere():
-    track = Track.from_keys([0.0, 10.0, 20.0, 30.0], [0.0, 1.0, 0.0, 1.0], extrapolation="cycle")
-    before = track.copy()
-    track.move_keys([1], 0.0, 2.0)
-    assert changed_span(before, track, changed_rows(before, track)) is None
+def test_a_key_edit_resamples_and_repaints_only_a_strip_around_its_span(plot):
+    frames = np.arange(1.0, 201.0)
+    track = Track.from_keys(frames, np.sin(frames / 9.0))
+    item = _shown(plot, track, x_range=(0.0, 201.0), y_range=(-2.0, 2.0))
+    item.set_selected(frozenset({99}))
+    before = item.samples[1].copy()
+    updates = Updates(item)
+    record = track.move_keys([99], 0.0, 0.4)
+    lo, hi = record.span
+    assert lo >= 98.0 and hi <= 102.0  # the key's segments and its neighbours' (auto handles)
+    item.follow(record)
+    frames_now, values_now = item.samples
+    changed = frames_now[values_now != before]
+    assert changed.min() >= lo and changed.max() <= hi
+    np.testing.assert_allclose(values_now, track.evaluate(frames_now), atol=1e-12)
+    [rect] = updates.rects
+    per_pixel = 201.0 / plot.getPlotItem().getViewBox().width()
+    # the span, widened by the keys' and handles' reach (within it here) and a few pixels
+    assert lo - 10 * per_pixel <= rect.left() <= lo and hi <= rect.right() <= hi + 10 * per_pixel
+
+
+def test_a_handle_is_repainted_where_it_was_and_where_it_is(plot):
+    frames = [0.0, 20.0, 40.0, 60.0, 80.0, 100.0]
+    track = Track.from_keys(frames, np.zeros(6), tangent="free")
+    item = _shown(plot, track, x_range=(0.0, 1000.0), y_range=(-5.0, 5.0))  # no badges
+    item.set_selected(frozenset({2}))
+    item.follow(track.set_handle(2, "right", (59.0, 1.0)))
+    item.follow(track.move_keys([3], -17.0, 0.0))  # the neighbour comes closer than the handle
+    assert track.right_handles[2].tolist() == [59.0, 1.0] and track.frames[3] == 43.0
+    updates = Updates(item)
+    record = track.set_handle(2, "right", (42.0, 1.0))
+    assert record.span == (20.0, 43.0)  # the curve changed up to the neighbour only
+    item.follow(record)
+    [rect] = updates.rects
+    per_pixel = 1000.0 / plot.getPlotItem().getViewBox().width()
+    assert 59.0 + 10 * per_pixel < 80.0  # the old dot lies well outside the span's strip
+    assert rect.right() >= 59.0  # and is repainted too
+    assert rect.left() >= 20.0 - 10 * per_pixel and rect.right() <= 59.0 + 10 * per_pixel
+
+
+def test_an_edit_that_changes_no_value_repaints_nothing(plot):
+    track = Track.from_keys([0.0, 10.0, 20.0], [0.0, 4.0, 0.0], interpolation="linear")
+    item = _shown(plot, track)
+    samples = item.samples
+    updates = Updates(item)
+    record = track.set_tangent([1], "flat")  # a linear segment's handles shape nothing
+    if record.span is not None:
+        pytest.fail(f"expected a record changing no value, got {record}")
+    item.follow(record)
+    assert updates.rects == []
+    assert item.samples[0] is samples[0] and item.samples[1] is samples[1]
+
+
+def test_badges_showing_repaint_the_whole_item(plot):
+    track = Track.from_keys([0.0, 10.0, 20.0, 30.0], [0.0, 4.0, 0.0, 4.0])
+    item = _shown(plot, track, x_range=(-5.0, 35.0))
+    updates = Updates(item)
+    item.follow(track.move_keys([1], 0.0, 1.0))
+    assert updates.rects == [None]
+
+
+def test_a_record_of_another_key_count_is_refused(plot):
+    track = Track.from_keys([0.0, 10.0, 20.0], [0.0, 4.0, 0.0])
+    item = _shown(plot, track)
+    with pytest.raises(ValueError, match="record: describes 4 keys, the track has 3"):
+        item.follow(TrackEdit.replaced(3, 4))
+
+
+def test_a_new_track_object_is_drawn_from_the_record(plot):
+    track = Track.from_keys([0.0, 10.0, 20.0], [0.0, 4.0, 0.0])
+    item = _shown(plot, track)
+    other = Track.from_keys([0.0, 5.0, 10.0, 20.0], [1.0, 2.0, 3.0, -1.0])
+    item.follow(TrackEdit.replaced(3, 4), other)
+    assert item.track is other
+    fresh = _fresh(plot, other)
+    np.testing.assert_allclose(item.samples[1], fresh.samples[1], rtol=0, atol=1e-12)
+    assert item.labels == key_continuity(other)
+
+
+# --- continuity ------------------------------------------------------------------------------
+
+
+def test_continuity_is_judged_again_only_next_to_the_touched_keys(plot, monkeypatch):
+    frames = np.arange(1.0, 201.0)
+    track = Track.from_keys(frames, np.sin(frames / 9.0))
+    item = _shown(plot, track, x_range=(0.0, 201.0), y_range=(-2.0, 2.0))
+    assert item.labels == key_continuity(track)
+    judged: list[int] = []
+    classify = items_module.classify_joints
+
+    def counting(left, right, **options):
+        judged.append(len(left))
+        return classify(left, right, **options)
+
+    monkeypatch.setattr(items_module, "classify_joints", counting)
+    record = track.move_keys([84], 0.0, 0.1)  # sin(85 / 9) ≈ 0: the curve's size is kept
+    item.follow(record)
+    assert item.labels == key_continuity(track)
+    assert record.touched.tolist() == [83, 84, 85]
+    assert judged[0] <= 5  # joints 82…86 of 198, then key_continuity's own full pass
+
+
+def test_continuity_follows_inserted_deleted_and_reordered_keys(plot):
+    track = Track.from_keys(
+        [0.0, 5.0, 10.0, 15.0, 20.0, 25.0],
+        [0.0, 3.0, -1.0, 2.0, 0.0, 1.0],
+        tangent="free",
+        interpolation=["bezier", "linear", "bezier", "constant", "bezier", "bezier"],
+    )
+    item = _shown(plot, track)
+    assert item.labels == key_continuity(track)
+    for edit in (
+        lambda: track.move_keys([1], 11.0, 0.0),  # past two neighbours, free handles kept
+        lambda: track.delete_keys([2]),
+        lambda: track.insert_key(24.0),
+        lambda: track.delete_keys([len(track) - 1]),
+    ):
+        item.follow(edit())
+        assert item.labels == key_continuity(track)
+
+
+def test_continuity_of_straight_lines_and_a_kink_and_a_step():
+    straight = Track.from_keys([0.0, 1.0, 3.0], [0.0, 1.0, 3.0], interpolation="linear")
+    assert key_continuity(straight) == ["", "C2", ""]
+    kink = Track.from_keys([0.0, 1.0, 2.0], [0.0, 1.0, 0.0], interpolation="linear")
+    assert key_continuity(kink) == ["", "C0", ""]
+    step = Track.from_keys([0.0, 1.0, 2.0], [0.0, 1.0, 0.0], interpolation="constant")
+    assert key_continuity(step) == ["", "none", ""]
+
+
+def test_judging_some_joints_again_equals_judging_all():
+    rng = np.random.default_rng(11)
+    for _ in range(100):
+        track = _random_track(rng)
+        labels, scale = judge_continuity(track)
+        k = len(track)
+        i = int(rng.integers(0, k))
+        track.move_keys([i], 0.0, float(rng.normal()) * 0.1)
+        near = np.arange(i - 2, i + 3)
+        assert judge_continuity(track, labels, near, scale)[0] == key_continuity(track)
+
+
+# --- hit-testing -----------------------------------------------------------------------------
+
+
+def test_hits_pick_the_nearest_key_or_selected_handle_within_the_radius(plot):
+    track = Track.from_keys([0.0, 10.0, 20.0], [0.0, 4.0, 0.0])
+    item = _shown(plot, track)
+    box = plot.getPlotItem().getViewBox()
+
+    def at(frame: float, value: float, dx: float = 0.0) -> QPointF:
+        return box.mapViewToScene(QPointF(frame, value)) + QPointF(dx, 0.0)
+
+    hit = item.hit(at(10.0, 4.0, 3.0))
+    assert (hit.kind, hit.index, hit.side) == ("key", 1, None) and hit.distance == pytest.approx(3)
+    assert item.hit(at(10.0, 4.0, 9.0)) is None
+    handle = track.right_handles[1]
+    assert item.hit(at(*handle)) is None  # an unselected key shows no handles
+    item.set_selected(frozenset({1}))
+    hit = item.hit(at(*handle))
+    assert (hit.kind, hit.index, hit.side) == ("handle", 1, "right")
+    assert item.curve_distance(at(5.0, float(track.evaluate(5.0)))) == pytest.approx(0, abs=1e-6)
+
+
+def test_keys_in_a_box_of_frames_and_values(plot):
+    track = Track.from_keys([0.0, 10.0, 20.0], [0.0, 4.0, 0.0])
+    item = _shown(plot, track)
+    assert item.keys_in(QRectF(QPointF(9.0, 5.0), QPointF(21.0, -1.0))) == {1, 2}
+    assert item.keys_in(QRectF(QPointF(10.0, 4.0), QPointF(0.0, 0.0))) == {0, 1}  # edges in
+    assert item.keys_in(QRectF(QPointF(1.0, 1.0), QPointF(9.0, 3.0))) == frozenset()

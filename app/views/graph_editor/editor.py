@@ -21,13 +21,24 @@ the current frame, Esc cancels a drag.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QObject, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QAction, QBrush, QColor, QCursor, QIcon, QKeySequence, QPixmap
+from PySide6.QtGui import (
+    QAction,
+    QBrush,
+    QColor,
+    QCursor,
+    QIcon,
+    QKeySequence,
+    QPainter,
+    QPainterPath,
+    QPen,
+    QPixmap,
+)
 from PySide6.QtWidgets import (
     QGraphicsItem,
     QGraphicsRectItem,
@@ -43,19 +54,13 @@ from PySide6.QtWidgets import (
 
 from app.changes import DocumentChange
 from app.describe import interpolation_label, tangent_label
-from app.theme import ACCENT, BACKGROUND, GRID, PANEL, SELECTION, TEXT, TEXT_DIM
+from app.theme import ACCENT, BACKGROUND, GRID, PANEL, SELECTION, TEXT, TEXT_DIM, channel_color
 from app.views._plot_items import skip_hover_while_dragging
 from app.views.drag import Modifiers
 from app.views.graph_editor.gestures import Gestures, Hit
-from app.views.graph_editor.items import (
-    HIT_RADIUS,
-    TrackItem,
-    curve_bounds,
-    interpolation_icon,
-    map_points,
-    track_colours,
-)
-from core.easing import EASING_FAMILIES
+from app.views.graph_editor.items import TrackItem
+from core.easing import EASING_FAMILIES, ease_value, resolve_easing
+from core.edits import TrackEdit
 from core.track import INTERPOLATIONS, TANGENT_MODES
 
 __all__ = ["GraphEditor"]
@@ -294,13 +299,13 @@ class GraphEditor(QWidget):
         return self.plot.mapFromScene(self.view_to_scene(frame, value))
 
     def frame_all(self) -> None:
-        """Fit the view to every shown key and its handles (Home)."""
-        self._frame_bounds(self._bounds(selected_only=False))
+        """Fit the view to every shown key, its handles and the curve between (Home)."""
+        self._frame_bounds(self._bounds(None))
 
     def frame_selection(self) -> None:
         """Fit the view to the selected keys and their handles (F); all keys if none selected."""
-        bounds = self._bounds(selected_only=True)
-        self._frame_bounds(bounds if bounds is not None else self._bounds(selected_only=False))
+        bounds = self._bounds(self._shown_selection())
+        self._frame_bounds(bounds if bounds is not None else self._bounds(None))
 
     # --- actions and shortcuts -----------------------------------------------------------------
 
@@ -497,43 +502,34 @@ class GraphEditor(QWidget):
         self.frame_all()
 
     def _on_change(self, change: DocumentChange) -> None:
-        """Follow an edit by its records (``app.changes``)."""
+        """Follow a change by its records (``app.changes``)."""
         if not change.redraws:
             return
-        for name, channel, _ in change.key_edits():
-            self._track_changed(name, channel)
-        for name in change.reshaped():
-            self._object_changed(name)
-
-    def _object_changed(self, name: str) -> None:
-        if name not in self._objects:
-            return
-        tracks = self.document.scene_object(name).tracks
-        if list(tracks) != [c for o, c in self.listed_tracks() if o == name]:
+        reshaped = [name for name in change.reshaped() if name in self._objects]
+        if any("channels" in change.parts(name) for name in reshaped):
             self._rebuild()
             return
-        for (obj, channel), item in self._items.items():
-            if obj == name:
-                item.set_track(tracks[channel])
-        self._selection_changed()
+        document = self.document
+        for name, channel, record in change.key_edits():
+            key = (name, channel)
+            item = self._items.get(key)
+            if item is not None:
+                item.follow(record, document.track(name, channel))
+            if record.count != record.old_count and name in self._objects:
+                self._follow_key_count(key)
+        for name in reshaped:
+            # A path, timing or object restore leaves the keys as they were (the records say
+            # so) but may put new Track objects in place: draw the live ones.
+            for (obj, channel), item in self._items.items():
+                if obj == name and change.track(obj, channel) is None:
+                    item.follow(TrackEdit.unchanged(len(item.track)), document.track(obj, channel))
 
-    def _track_changed(self, name: str, channel: str) -> None:
-        if name not in self._objects:
-            return
-        tracks = self.document.scene_object(name).tracks
-        if channel not in tracks:
-            self._rebuild()
-            return
+    def _follow_key_count(self, key: TrackKey) -> None:
+        """Bring a row's tooltip up to date with its track's key count."""
         for i in range(self.channel_list.topLevelItemCount()):
             row = self.channel_list.topLevelItem(i)
-            if row.data(0, Qt.ItemDataRole.UserRole) == (name, channel):
-                tip = _channel_tip((name, channel), tracks[channel])
-                if row.toolTip(0) != tip:
-                    row.setToolTip(0, tip)
-        item = self._items.get((name, channel))
-        if item is not None:
-            item.set_track(tracks[channel])
-            item.set_selected(self.document.selected_keys.get((name, channel), frozenset()))
+            if row.data(0, Qt.ItemDataRole.UserRole) == key:
+                row.setToolTip(0, _channel_tip(key, self.document.track(*key)))
 
     def _selection_changed(self) -> None:
         if self._selected_objects() != self._objects:
@@ -713,83 +709,32 @@ class GraphEditor(QWidget):
     def _editable_selection(self) -> Selection:
         return {k: v for k, v in self._shown_selection().items() if k not in self._locked}
 
-    def _scene_transform(self):
-        return self.view_box.childGroup.sceneTransform()
-
     def _hit(self, scene_pos: QPointF) -> Hit | None:
         """What is under a scene position: a key, or a handle of a selected key, of a shown,
-        unlocked track, or None for empty space; the nearest wins (a key over a handle at the
-        same distance, then the earlier track)."""
-        transform = self._scene_transform()
-        target = np.array([scene_pos.x(), scene_pos.y()])
-        best: tuple[float, int, Hit] | None = None
-        selected = self.document.selected_keys
+        unlocked track; the nearest wins (a key over a handle at the same distance, then the
+        earlier track)."""
+        best: tuple[float, int, int, Hit] | None = None
+        for order, key in enumerate(self._editable()):
+            found = self._items[key].hit(scene_pos)
+            if found is None:
+                continue
+            rank = (found.distance, 0 if found.kind == "key" else 1, order)
+            if best is None or rank < best[:3]:
+                best = (*rank, Hit(found.kind, key, found.index, found.side))
+        return None if best is None else best[3]
 
-        def consider(points: np.ndarray, rows: list[int], rank: int, hit) -> None:
-            nonlocal best
-            if not rows:
-                return
-            distance = np.hypot(*(map_points(transform, points) - target).T)
-            j = int(np.argmin(distance))
-            candidate = (float(distance[j]), rank, hit(rows[j]))
-            if candidate[0] <= HIT_RADIUS and (best is None or candidate[:2] < best[:2]):
-                best = candidate
-
-        for key in self._editable():
-            item = self._items[key]
-            track = item.track
-            all_rows = list(range(len(track)))
-            points = np.column_stack([track.frames, track.values])
-            consider(points, all_rows, 0, lambda j, k=key: Hit("key", k, j))
-            rows = sorted(r for r in selected.get(key, ()) if r < len(track))
-            for side, handles, shaping in (
-                ("left", track.left_handles, item.shaping[0]),
-                ("right", track.right_handles, item.shaping[1]),
-            ):
-                chosen = [r for r in rows if shaping[r]]
-                consider(
-                    handles[chosen], chosen, 1, lambda j, k=key, s=side: Hit("handle", k, j, s)
-                )
-        return None if best is None else best[2]
-
-    def _keys_in_rect(self, rect: QRectF) -> Selection:
-        transform = self._scene_transform()
-        found: Selection = {}
-        for key in self._editable():
-            track = self._items[key].track
-            pixels = map_points(transform, np.column_stack([track.frames, track.values]))
-            inside = (
-                (pixels[:, 0] >= rect.left())
-                & (pixels[:, 0] <= rect.right())
-                & (pixels[:, 1] >= rect.top())
-                & (pixels[:, 1] <= rect.bottom())
-            )
-            if np.any(inside):
-                found[key] = frozenset(int(i) for i in np.flatnonzero(inside))
-        return found
-
-    def _bounds(self, selected_only: bool) -> np.ndarray | None:
-        """(2, 2) lower/upper (frame, value) corners of what Home (or F) frames, or None."""
+    def _bounds(self, selection: Selection | None) -> np.ndarray | None:
+        """(2, 2) lower/upper (frame, value) corners of what Home (selection None: every shown
+        track whole) or F (the selected keys and their handles) frames, or None."""
         corners = []
-        selected = self.document.selected_keys
         for key, item in self._items.items():
-            track = item.track
-            if not selected_only:
-                corners.append(curve_bounds(track))
-                continue
-            rows = sorted(selected.get(key, frozenset()))
-            rows = [r for r in rows if 0 <= r < len(track)]
-            if not rows:
-                continue
-            left, right = item.shaping
-            corners.append(np.column_stack([track.frames[rows], track.values[rows]]))
-            corners.append(track.left_handles[[r for r in rows if left[r]]])
-            corners.append(track.right_handles[[r for r in rows if right[r]]])
+            if selection is None:
+                corners.append(item.track.bounds())
+            elif key in selection:
+                corners.append(item.track.bounds(sorted(selection[key])))
         if not corners:
             return None
-        stacked = np.concatenate([np.asarray(c).reshape(-1, 2) for c in corners])
-        if stacked.size == 0:
-            return None
+        stacked = np.concatenate(corners)
         return np.array([stacked.min(axis=0), stacked.max(axis=0)])
 
     def _frame_bounds(self, bounds: np.ndarray | None) -> None:
@@ -813,8 +758,13 @@ class GraphEditor(QWidget):
 
     def keys_in(self, first: tuple[float, float], second: tuple[float, float]) -> Selection:
         """The editable tracks' keys inside the box with these (frame, value) corners."""
-        corners = QRectF(self.view_to_scene(*first), self.view_to_scene(*second))
-        return self._keys_in_rect(corners.normalized())
+        rect = QRectF(QPointF(*first), QPointF(*second))
+        found: Selection = {}
+        for key in self._editable():
+            keys = self._items[key].keys_in(rect)
+            if keys:
+                found[key] = keys
+        return found
 
     def _view_point(self, scene_pos: QPointF) -> tuple[float, float]:
         point = self.view_box.mapSceneToView(scene_pos)
@@ -823,14 +773,9 @@ class GraphEditor(QWidget):
     def _curve_near(self, scene_pos: QPointF) -> TrackKey | None:
         """The editable track whose curve passes nearest above or below a scene position, if
         within _CURVE_PICK_PIXELS."""
-        point = self.view_box.mapSceneToView(scene_pos)
-        transform = self._scene_transform()
         best: tuple[float, TrackKey] | None = None
         for key in self._editable():
-            track = self._items[key].track
-            raw = np.array([[point.x(), float(track.evaluate(point.x()))]])
-            pixel = map_points(transform, raw)[0]
-            distance = abs(pixel[1] - scene_pos.y())
+            distance = self._items[key].curve_distance(scene_pos)
             if distance <= _CURVE_PICK_PIXELS and (best is None or distance < best[0]):
                 best = (distance, key)
         return None if best is None else best[1]
@@ -891,6 +836,51 @@ def _modifiers(held) -> Modifiers:
         ctrl=bool(held & Qt.KeyboardModifier.ControlModifier),
         alt=bool(held & Qt.KeyboardModifier.AltModifier),
     )
+
+
+def track_colours(tracks: Sequence[TrackKey]) -> dict[TrackKey, str]:
+    """Colour per (object, channel) in list order: every x/y/z red/green/blue (whichever object),
+    each other track the next distinct colour, so two objects' "bank" curves differ."""
+    colours: dict[TrackKey, str] = {}
+    others = 0
+    for key in tracks:
+        if key in colours:
+            continue
+        colours[key] = channel_color(key[1], others)
+        others += key[1] not in ("x", "y", "z")
+    return colours
+
+
+def interpolation_icon(name: str, size: tuple[int, int] = (28, 18)) -> QIcon:
+    """A small picture of a segment interpolation: its curve from (0, 0) to (1, 1)."""
+    width, height = size
+    pixmap = QPixmap(width, height)
+    pixmap.fill(QColor(0, 0, 0, 0))
+    t = np.linspace(0.0, 1.0, 48)
+    if name == "constant":
+        x = np.array([0.0, 1.0, 1.0])
+        y = np.array([0.0, 0.0, 1.0])
+    elif name == "linear":
+        x, y = np.array([0.0, 1.0]), np.array([0.0, 1.0])
+    elif name == "bezier":
+        x, y = t, t * t * (3.0 - 2.0 * t)
+    else:
+        family, direction = resolve_easing(name)
+        x, y = t, np.asarray(ease_value(family, direction, t, 0.0, 1.0), dtype=np.float64)
+    pad = 3.0
+    px = pad + x * (width - 2.0 * pad)
+    py = (height - pad) - y * (height - 2.0 * pad) * 0.8 - 0.1 * (height - 2.0 * pad)
+    painter = QPainter(pixmap)
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+    painter.setPen(QPen(QColor(GRID), 1.0))
+    painter.drawRect(QRectF(0.5, 0.5, width - 1.0, height - 1.0))
+    painter.setPen(QPen(QColor(ACCENT), 1.5))
+    path = QPainterPath(QPointF(px[0], py[0]))
+    for a, b in zip(px[1:], py[1:], strict=True):
+        path.lineTo(QPointF(a, b))
+    painter.drawPath(path)
+    painter.end()
+    return QIcon(pixmap)
 
 
 def _swatch(colour: str) -> QIcon:

@@ -1,28 +1,47 @@
-"""Drawing pieces of the graph editor: track colours, key continuity, the per-track item, icons.
+"""The per-track item of the graph editor: it draws one track, hit-tests it, and repaints from
+edit records.
 
-Private to the graph editor. The track item draws one track (curve, keys, selected keys'
-handles, continuity badges) in device pixels, so keys and handles keep a fixed screen size at any
-zoom; the curve before the first key and after the last (extrapolated) is drawn dimmed. It holds
-no model state beyond caches it rebuilds from the Track it is given: a copy of the track it shows,
-so an edit that leaves the track's data equal redraws nothing and a key edit resamples and
-repaints only the frames where the curve changed.
+A ``TrackItem`` draws the live ``Track`` it is given (curve with the extrapolated ends dimmed,
+every key, the selected keys' shaping handles, continuity badges) in device pixels, so keys and
+handles keep a fixed screen size at any zoom. It keeps no copy of the track: after an edit,
+``follow(record)`` resamples the curve and repaints only the strip of frames the record's
+``span`` and touched keys cover, and re-judges the continuity labels only next to the keys the
+record touched. What it caches (samples, labels, each key's drawn reach) is of its own drawing.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
+from numpy.typing import NDArray
 from pyqtgraph.Qt.internals import PrimitiveArray
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QIcon, QPainter, QPainterPath, QPen, QPixmap, QTransform
-from PySide6.QtWidgets import QGraphicsItem
+from PySide6.QtGui import QColor, QFont, QPainter, QPen, QTransform
+from PySide6.QtWidgets import QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
-from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT, channel_color
+from app.theme import BACKGROUND, SELECTION, TEXT
 from core.continuity import classify_joints
 from core.easing import ease_value, resolve_easing
+from core.edits import TrackEdit
 from core.handles import correct_segment
+from core.track import Track
+
+__all__ = [
+    "BADGE_TEXT",
+    "HIT_RADIUS",
+    "ItemHit",
+    "TrackItem",
+    "judge_continuity",
+    "key_continuity",
+    "map_points",
+]
+
+FloatArray = NDArray[np.float64]
+IndexArray = NDArray[np.intp]
 
 KEY_SIZE = 7.0  # key squares, pixels
 HANDLE_RADIUS = 3.5  # handle dots, pixels
@@ -31,24 +50,24 @@ BADGE_SPACING = 30.0  # badges are drawn only when neighbouring keys are this ma
 EXTRAPOLATED_ALPHA = 0.4  # the curve before the first and after the last key: this much opacity
 _KEY_REACH = 6.0  # pixels a key square or handle dot (with outline) reaches from its centre
 _BADGE_REACH = 32.0  # pixels a continuity badge reaches to the right of its key
-_LOCAL_EXTRAPOLATIONS = ("constant", "linear")  # follow the end keys only (cycles repeat all)
 BADGE_TEXT = {"C2": "C2", "C1": "C1", "G1": "G1", "C0": "C0", "none": "step"}
 
 
-def track_colours(tracks: Sequence[tuple[str, str]]) -> dict[tuple[str, str], str]:
-    """Colour per (object, channel) in list order: every x/y/z red/green/blue (whichever object),
-    each other track the next distinct colour, so two objects' "bank" curves differ."""
-    colours: dict[tuple[str, str], str] = {}
-    others = 0
-    for key in tracks:
-        if key in colours:
-            continue
-        colours[key] = channel_color(key[1], others)
-        others += key[1] not in ("x", "y", "z")
-    return colours
+@dataclass(frozen=True)
+class ItemHit:
+    """What of one track lies under a point: a "key" or a selected key's "handle" ("left" or
+    "right" side), and how far from the point it is, in pixels."""
+
+    distance: float
+    kind: str
+    index: int
+    side: str | None
 
 
-def key_continuity(track) -> list[str]:
+# --- continuity ------------------------------------------------------------------------------
+
+
+def key_continuity(track: Track) -> list[str]:
     """Continuity label per key ("" at the two ends) from the key segments' one-sided derivatives.
 
     Each segment is read as a planar curve in (frame, value) with its parameter scaled to frames:
@@ -56,19 +75,19 @@ def key_continuity(track) -> list[str]:
     ones as a flat line ending at the left key's value, easing presets by their frame derivatives.
     So "G1" means the tangent direction is continuous but the handles' frame speeds differ.
     """
-    return continuity(track)[0]
+    return judge_continuity(track)[0]
 
 
-def continuity(
-    track,
-    rows: np.ndarray | None = None,
+def judge_continuity(
+    track: Track,
     labels: Sequence[str] | None = None,
+    joints: IndexArray | None = None,
     scale: float = float("nan"),
 ) -> tuple[list[str], float]:
     """``key_continuity`` labels and the curve size they were judged at (NaN: not judged).
 
-    Given the labels and size from before keys ``rows`` changed (same key count), only the joints
-    next to those keys are classified again, unless the curve's size changed.
+    Given labels judged at size ``scale`` that are still right except at the interior keys
+    ``joints``, only those are judged again, unless the curve's size changed (all are then).
     """
     k = len(track)
     if k < 3:
@@ -83,12 +102,11 @@ def continuity(
     low.append(min(float(values.min()), float(h0[:, 1].min()), float(h1[:, 1].min())))
     high.append(max(float(values.max()), float(h0[:, 1].max()), float(h1[:, 1].max())))
     size = float(np.linalg.norm(np.array(high) - np.array(low)))
-    if rows is None or labels is None or len(labels) != k or size != scale:
+    if joints is None or labels is None or len(labels) != k or size != scale:
         joints = np.arange(1, k - 1)
         result = [""] * k
     else:
-        near = (np.asarray(rows)[:, np.newaxis] + np.array([-1, 0, 1])).ravel()
-        joints = np.unique(near[(near >= 1) & (near <= k - 2)])
+        joints = np.unique(joints[(joints >= 1) & (joints <= k - 2)])
         result = list(labels)
     if joints.size == 0:
         return result, size
@@ -104,8 +122,13 @@ def continuity(
 
 
 def _segment_derivatives(
-    track, segments: np.ndarray, p0: np.ndarray, p3: np.ndarray, h0: np.ndarray, h1: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+    track: Track,
+    segments: IndexArray,
+    p0: FloatArray,
+    p3: FloatArray,
+    h0: FloatArray,
+    h1: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
     """Rows (P, P', P'') at the start and at the end of the chosen segments, (n, 3, 2) each."""
     p0, p3, h0, h1 = p0[segments], p3[segments], h0[segments], h1[segments]
     m = segments.size
@@ -147,67 +170,31 @@ def _segment_derivatives(
     return start, end
 
 
-def changed_rows(before, after) -> np.ndarray | None:
-    """Indices of the keys whose frame, value, handles, interpolation or easing parameters differ
-    between two versions of a track; None if the key count or the extrapolation differ."""
-    if len(before) != len(after) or before.extrapolation != after.extrapolation:
-        return None
-    changed = (before.frames != after.frames) | (before.values != after.values)
-    for old, new in (
-        (before.left_handles, after.left_handles),
-        (before.right_handles, after.right_handles),
-    ):
-        changed |= np.any(old != new, axis=1)
-    for old, new in (
-        (before.backs, after.backs),
-        (before.amplitudes, after.amplitudes),
-        (before.periods, after.periods),
-    ):
-        changed |= old != new
-    if before.interpolations != after.interpolations:
-        pairs = zip(before.interpolations, after.interpolations, strict=True)
-        changed |= np.fromiter((a != b for a, b in pairs), dtype=bool, count=len(after))
-    return np.flatnonzero(changed)
+def _still_judged(record: TrackEdit, judged: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """Per key after the edit, whether its label from before still holds: an interior key whose
+    neighbours are the same keys as before, none of the three touched, and judged before."""
+    k = record.count
+    valid = np.zeros(k, dtype=bool)
+    if k < 3 or judged.size != record.old_count:
+        return valid
+    old = np.full(k, -1, dtype=np.intp)
+    kept = np.flatnonzero(record.index_map >= 0)
+    old[record.index_map[kept]] = kept
+    j = np.arange(1, k - 1)
+    o = old[j]
+    ok = (o >= 1) & (o <= record.old_count - 2) & (old[j - 1] == o - 1) & (old[j + 1] == o + 1)
+    ok[ok] = judged[o[ok]]
+    valid[j] = ok
+    touched = record.touched
+    near = (touched[:, np.newaxis] + np.array([-1, 0, 1])).ravel()
+    valid[near[(near >= 0) & (near < k)]] = False
+    return valid
 
 
-def changed_span(before, after, rows: np.ndarray) -> tuple[float, float] | None:
-    """Frames (lo, hi) outside which the curve is the same before and after keys ``rows`` changed
-    (±inf where an extrapolated end changed); None if the whole curve may differ (cycles)."""
-    k = len(after)
-    if k < 2 or any(mode not in _LOCAL_EXTRAPOLATIONS for mode in after.extrapolation):
-        return None
-    segments = np.union1d(rows - 1, rows)
-    segments = segments[(segments >= 0) & (segments <= k - 2)]
-    lo = min(float(before.frames[segments].min()), float(after.frames[segments].min()))
-    hi = max(float(before.frames[segments + 1].max()), float(after.frames[segments + 1].max()))
-    if int(rows[0]) <= 1:
-        lo = -np.inf
-    if int(rows[-1]) >= k - 2:
-        hi = np.inf
-    return lo, hi
+# --- geometry --------------------------------------------------------------------------------
 
 
-def shaping_handles(track) -> tuple[np.ndarray, np.ndarray]:
-    """Per key, whether its left and right handle shape the curve (Bézier segments, and an end
-    key's outer handle under linear extrapolation): only those are drawn, picked and framed."""
-    return track.shaping_handles()
-
-
-def curve_bounds(track, samples: int = 512) -> np.ndarray:
-    """(2, 2) lower and upper (frame, value) corners of the keys, their shaping handles and the
-    curve over the keyed range (easing overshoots included)."""
-    frames = np.asarray(track.frames)
-    points = [np.column_stack([frames, track.values])]
-    left, right = shaping_handles(track)
-    points += [track.left_handles[left], track.right_handles[right]]
-    if frames.size > 1:
-        t = np.linspace(frames[0], frames[-1], samples)
-        points.append(np.column_stack([t, track.evaluate(t)]))
-    stacked = np.concatenate(points)
-    return np.array([stacked.min(axis=0), stacked.max(axis=0)])
-
-
-def _map(transform: QTransform, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _map(transform: QTransform, x: Any, y: Any) -> tuple[Any, Any]:
     """Apply an affine QTransform to coordinate arrays."""
     return (
         transform.m11() * x + transform.m21() * y + transform.dx(),
@@ -215,90 +202,73 @@ def _map(transform: QTransform, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarra
     )
 
 
-def map_points(transform: QTransform, points: np.ndarray) -> np.ndarray:
+def map_points(transform: QTransform, points: FloatArray) -> FloatArray:
     """Map (N, 2) points through an affine QTransform to (N, 2)."""
     x, y = _map(transform, points[:, 0], points[:, 1])
     return np.column_stack([x, y])
 
 
+# --- the item --------------------------------------------------------------------------------
+
+
 class TrackItem(pg.GraphicsObject):
-    """One track in the plot: its curve (extrapolated ends dimmed), all its keys, selected keys'
-    handles, continuity badges.
+    """One track in the plot: its curve (extrapolated ends dimmed), all its keys, the selected
+    keys' handles, continuity badges (module doc).
 
     Coordinates are (frame, value) in the view box; drawing happens in device pixels, into a
-    device-coordinate cache that Qt repaints only where ``update`` marks it. A track whose data
-    equal what is drawn is neither resampled nor repainted; a key edit resamples and repaints only
-    the frames where the curve changed.
+    device-coordinate cache that Qt repaints only where ``update`` marks it.
     """
 
-    def __init__(self, track, colour: str) -> None:
+    def __init__(self, track: Track, colour: str) -> None:
         super().__init__()
         self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
         self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemUsesExtendedStyleOption, True)
         self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
-        self._track = track
-        self._drawn = None  # a copy of the track the samples, labels and picture show
         self._colour = QColor(colour)
         self._selected: frozenset[int] = frozenset()
         self._locked = False
-        self._grid = np.zeros(0)
-        self._samples = (np.zeros(0), np.zeros(0))
-        self._labels: list[str] = []
-        self._scale = float("nan")
-        self._labelled = None  # the copy of the track the labels describe (they are made lazily)
-        self._shaping = (np.zeros(0, dtype=bool), np.zeros(0, dtype=bool))
+        self._grid: FloatArray = np.zeros(0)
         self._bounds = QRectF()
         self._rects = PrimitiveArray(QRectF, 4)
-        self.set_track(track)
+        self._track = track
+        self._shaping = track.shaping_handles()
+        self._labels: list[str] = []
+        self._judged: NDArray[np.bool_] = np.zeros(0, dtype=bool)
+        self._scale = float("nan")
+        self._samples: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
+        self._reach: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
+        self._gap = 0.0
+        self.reset(track)
 
     # --- state ---------------------------------------------------------------------------------
 
     @property
-    def track(self):
-        """The Track this item draws."""
+    def track(self) -> Track:
+        """The live Track this item draws."""
         return self._track
 
     @property
-    def samples(self) -> tuple[np.ndarray, np.ndarray]:
+    def colour(self) -> QColor:
+        """The track's colour (its curve's, undimmed)."""
+        return QColor(self._colour)
+
+    @property
+    def samples(self) -> tuple[FloatArray, FloatArray]:
         """The (frames, values) the curve is drawn through (the visible range, 2 per pixel)."""
         return self._samples
 
     @property
     def labels(self) -> list[str]:
-        """Continuity label per key, "" at the ends (brought up to date when asked for)."""
-        drawn = self._drawn
-        if self._labelled is not drawn:
-            rows = None if self._labelled is None else changed_rows(self._labelled, drawn)
-            self._labels, self._scale = continuity(drawn, rows, self._labels, self._scale)
-            self._labelled = drawn
-        return self._labels
-
-    def set_track(self, track) -> bool:
-        """Draw this track (it changed or was replaced); False, with nothing resampled or
-        repainted, if its keys, handles, interpolations and extrapolation equal those drawn."""
-        drawn = self._drawn
-        self._track = track
-        if drawn is not None and track == drawn:
-            return False
-        self._drawn = track.copy()
-        rows = None if drawn is None else changed_rows(drawn, track)
-        if rows is None or drawn.interpolations != track.interpolations:
-            self._shaping = shaping_handles(track)
-        if rows is None:
-            self.resample()
-            return True
-        if rows.size == 0:
-            return True  # only tangent modes changed: the drawing is the same
-        span = changed_span(drawn, track, rows)
-        if span is None or self._grid.size == 0:
-            self.resample()
-            return True
-        self._patch_samples(*span)
-        self._update_span(drawn, track, rows, span)
-        return True
+        """Continuity label per key, "" at the ends (judged again where stale when asked for)."""
+        if not self._judged.all():
+            stale = np.flatnonzero(~self._judged)
+            labels, self._scale = judge_continuity(self._track, self._labels, stale, self._scale)
+            self._labels = labels
+            self._judged = np.ones(len(labels), dtype=bool)
+        return list(self._labels)
 
     @property
-    def shaping(self) -> tuple[np.ndarray, np.ndarray]:
+    def shaping(self) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
         """Per key, whether its left / right handle shapes the curve (drawn and pickable)."""
         return self._shaping
 
@@ -307,10 +277,16 @@ class TrackItem(pg.GraphicsObject):
         """The keys drawn selected (with their handles)."""
         return self._selected
 
+    @property
+    def locked(self) -> bool:
+        """Whether the track is drawn locked (dimmed)."""
+        return self._locked
+
     def set_selected(self, indices: frozenset[int]) -> None:
         """Which keys are drawn selected (with their handles)."""
-        if indices != self._selected:
-            self._selected = frozenset(i for i in indices if 0 <= i < len(self._track))
+        chosen = frozenset(i for i in indices if 0 <= i < len(self._track))
+        if chosen != self._selected:
+            self._selected = chosen
             self.update()
 
     def set_locked(self, locked: bool) -> None:
@@ -318,6 +294,129 @@ class TrackItem(pg.GraphicsObject):
         if locked != self._locked:
             self._locked = locked
             self.update()
+
+    # --- following the model -----------------------------------------------------------------
+
+    def reset(self, track: Track) -> None:
+        """Draw this track from scratch (a new track, or one replaced as a whole)."""
+        self._track = track
+        self._shaping = track.shaping_handles()
+        self._labels = [""] * len(track)
+        self._judged = np.zeros(len(track), dtype=bool)
+        self._scale = float("nan")
+        self._selected = frozenset(i for i in self._selected if i < len(track))
+        self.resample()
+        self._measure()
+
+    def follow(self, record: TrackEdit, track: Track | None = None) -> None:
+        """Redraw after an edit of the track, from its record: resample and repaint only where
+        the curve changed (``record.span``) and the touched keys and their handles were or are,
+        re-judge continuity only next to the touched keys. ``track``: the live track, if the
+        edit put a new Track object in place of the one drawn."""
+        if track is not None:
+            self._track = track
+        if record.count != len(self._track):
+            raise ValueError(
+                f"record: describes {record.count} keys, the track has {len(self._track)}"
+            )
+        self._judged = _still_judged(record, self._judged)
+        if record.count != record.old_count or np.any(record.index_map != np.arange(record.count)):
+            labels = np.array([*self._labels, ""], dtype=object)  # the "" for added keys
+            old = np.full(record.count, len(self._labels), dtype=np.intp)
+            kept = np.flatnonzero(record.index_map >= 0)
+            old[record.index_map[kept]] = kept
+            self._labels = labels[old].tolist()
+        if record.span is None:
+            return  # only tangent modes changed: nothing drawn differs
+        self._shaping = self._track.shaping_handles()
+        before = self._reach_of(self._old_rows(record))
+        gap_before = self._gap
+        self._measure()
+        after = self._reach_of(record.touched)
+        lo, hi = record.span
+        lo = min(lo, before[0], after[0])
+        hi = max(hi, before[1], after[1])
+        if self._grid.size == 0:
+            self.resample()
+            return
+        self._patch_samples(*record.span)
+        self._update_strip(lo, hi, min(gap_before, self._gap))
+
+    def _old_rows(self, record: TrackEdit) -> IndexArray:
+        """Old indices of the keys an edit removed or changed (where they were drawn)."""
+        changed = np.zeros(record.count, dtype=bool)
+        changed[record.changed] = True
+        mapped = np.flatnonzero(record.index_map >= 0)
+        return np.union1d(record.removed, mapped[changed[record.index_map[mapped]]])
+
+    def _measure(self) -> None:
+        """Note how far each key's square and handles reach in frames, and the smallest gap
+        between keys: what the next edit must repaint, and whether badges could show."""
+        track = self._track
+        frames = track.frames
+        left, right = track.left_handles[:, 0], track.right_handles[:, 0]
+        self._reach = (
+            np.minimum(np.minimum(frames, left), right),
+            np.maximum(np.maximum(frames, left), right),
+        )
+        self._gap = float(np.diff(frames).min()) if frames.size > 1 else 0.0
+
+    def _reach_of(self, rows: IndexArray) -> tuple[float, float]:
+        """The frames the squares and handles of keys ``rows`` reach (by ``_measure``)."""
+        if rows.size == 0:
+            return np.inf, -np.inf
+        return float(self._reach[0][rows].min()), float(self._reach[1][rows].max())
+
+    # --- hit-testing ---------------------------------------------------------------------------
+
+    def hit(self, scene_pos: QPointF, radius: float = HIT_RADIUS) -> ItemHit | None:
+        """The key, or handle of a selected key, nearest a scene position within ``radius``
+        pixels (a key over a handle at the same distance), or None."""
+        transform = self.sceneTransform()
+        target = np.array([scene_pos.x(), scene_pos.y()])
+        track = self._track
+        best: ItemHit | None = None
+
+        def consider(points: FloatArray, rows: IndexArray, kind: str, side: str | None) -> None:
+            nonlocal best
+            if rows.size == 0:
+                return
+            distance = np.hypot(*(map_points(transform, points) - target).T)
+            j = int(np.argmin(distance))
+            if distance[j] <= radius and (best is None or distance[j] < best.distance):
+                best = ItemHit(float(distance[j]), kind, int(rows[j]), side)
+
+        keys = np.column_stack([track.frames, track.values])
+        consider(keys, np.arange(len(track)), "key", None)
+        rows = np.array(sorted(self._selected), dtype=np.intp)
+        for side, handles, shaping in (
+            ("left", track.left_handles, self._shaping[0]),
+            ("right", track.right_handles, self._shaping[1]),
+        ):
+            chosen = rows[shaping[rows]]
+            consider(handles[chosen], chosen, "handle", side)
+        return best
+
+    def keys_in(self, rect: QRectF) -> frozenset[int]:
+        """The keys inside a rectangle of (frame, value) coordinates, edges included."""
+        box = rect.normalized()
+        frames, values = self._track.frames, self._track.values
+        inside = (
+            (frames >= box.left())
+            & (frames <= box.right())
+            & (values >= box.top())
+            & (values <= box.bottom())
+        )
+        return frozenset(np.flatnonzero(inside).tolist())
+
+    def curve_distance(self, scene_pos: QPointF) -> float:
+        """How many pixels above or below a scene position the curve passes, at its frame."""
+        frame = self.mapFromScene(scene_pos).x()
+        value = float(self._track.evaluate(frame))
+        pixel = self.sceneTransform().map(QPointF(frame, value))
+        return abs(pixel.y() - scene_pos.y())
+
+    # --- the curve's pens and parts --------------------------------------------------------------
 
     def curve_pens(self) -> dict[str, QPen]:
         """The pens of the curve's parts: "keyed" between the first and last key, "before" and
@@ -334,12 +433,14 @@ class TrackItem(pg.GraphicsObject):
             pens[part] = pen
         return pens
 
-    def curve_parts(self) -> list[tuple[str, np.ndarray, np.ndarray, QPen]]:
+    def curve_parts(self) -> list[tuple[str, FloatArray, FloatArray, QPen]]:
         """The curve as drawn: (part, frames, values, pen) for the samples before the first key,
         between the first and last key, and after the last (parts share their end sample)."""
         return self._parts(*self._samples)
 
-    def _parts(self, frames: np.ndarray, values: np.ndarray):
+    def _parts(
+        self, frames: FloatArray, values: FloatArray
+    ) -> list[tuple[str, FloatArray, FloatArray, QPen]]:
         keys = self._track.frames
         first, last = float(keys[0]), float(keys[-1])
         cuts = {
@@ -382,7 +483,7 @@ class TrackItem(pg.GraphicsObject):
         self._samples = (frames, self._curve_values(frames))
         self.update()
 
-    def _curve_values(self, frames: np.ndarray) -> np.ndarray:
+    def _curve_values(self, frames: FloatArray) -> FloatArray:
         """The curve at sorted frames: a key's own value at its frame (what evaluating there
         gives), the others evaluated."""
         keys = self._track.frames
@@ -397,7 +498,7 @@ class TrackItem(pg.GraphicsObject):
             values[between] = self._track.evaluate(frames[between])
         return values
 
-    def _sample_frames(self) -> np.ndarray:
+    def _sample_frames(self) -> FloatArray:
         """The grid of the visible range with the keys inside it."""
         grid = self._grid
         keys = np.asarray(self._track.frames)
@@ -422,25 +523,18 @@ class TrackItem(pg.GraphicsObject):
             values[redo] = self._curve_values(frames[redo])
         self._samples = (frames, values)
 
-    def _update_span(self, before, after, rows: np.ndarray, span: tuple[float, float]) -> None:
-        """Mark for repainting the frames the curve changed in, the changed keys and handles."""
+    def _update_strip(self, lo: float, hi: float, gap: float) -> None:
+        """Mark for repainting the frames lo…hi (keys and handles reach a few pixels further);
+        everything if badges may show (their rule looks at every key: ``gap`` is the smallest
+        key gap before or after the edit)."""
         view = self.getViewBox()
-        frames = after.frames
-        if view is None or frames.size < 2:
+        if view is None or len(self._track) < 2:
             self.update()
             return
         per_pixel = float(view.viewPixelSize()[0])
-        spacing = BADGE_SPACING * per_pixel
-        if min(np.diff(before.frames).min(), np.diff(frames).min()) >= spacing:
-            self.update()  # badges may show: their rule looks at every key
+        if gap >= BADGE_SPACING * per_pixel:
+            self.update()
             return
-        reach = [
-            track_handles[rows, 0]
-            for track in (before, after)
-            for track_handles in (track.left_handles, track.right_handles)
-        ]
-        lo = min(span[0], *(float(r.min()) for r in reach))
-        hi = max(span[1], *(float(r.max()) for r in reach))
         margin = _KEY_REACH * per_pixel
         rect = QRectF(self._bounds)
         left, right = max(rect.left(), lo - margin), min(rect.right(), hi + margin)
@@ -456,9 +550,16 @@ class TrackItem(pg.GraphicsObject):
     # --- drawing -------------------------------------------------------------------------------
 
     def boundingRect(self) -> QRectF:
+        """The visible range (the curve is sampled across it)."""
         return QRectF(self._bounds)
 
-    def paint(self, painter: QPainter, option, widget=None) -> None:
+    def paint(
+        self,
+        painter: QPainter,
+        option: QStyleOptionGraphicsItem,
+        widget: QWidget | None = None,
+    ) -> None:
+        """Draw what lies in the exposed rectangle: the curve, then keys, handles and badges."""
         transform = painter.transform()
         track = self._track
         x, y = _map(transform, np.asarray(track.frames), np.asarray(track.values))
@@ -481,7 +582,15 @@ class TrackItem(pg.GraphicsObject):
         self._paint_keys(painter, transform, x, y, (lo, hi), badges)
         painter.restore()
 
-    def _paint_keys(self, painter: QPainter, transform: QTransform, x, y, span, badges) -> None:
+    def _paint_keys(
+        self,
+        painter: QPainter,
+        transform: QTransform,
+        x: FloatArray,
+        y: FloatArray,
+        span: tuple[float, float],
+        badges: bool,
+    ) -> None:
         track = self._track
         lo, hi = span
         keys = track.frames
@@ -502,6 +611,7 @@ class TrackItem(pg.GraphicsObject):
         painter.setBrush(key_colour)
         rows = visible
         selected = self._selected
+        chosen = np.zeros(0, dtype=np.intp)
         if selected:
             chosen = np.fromiter(selected, dtype=np.intp, count=len(selected))
             chosen = np.sort(chosen[chosen < len(keys)])
@@ -509,7 +619,7 @@ class TrackItem(pg.GraphicsObject):
             mask[chosen] = False
             rows = rows[mask[rows]]
         self._draw_squares(painter, x[rows], y[rows])
-        if selected:
+        if chosen.size:
             self._paint_handles(painter, transform, chosen, span)
             chosen = chosen[(keys[chosen] >= lo) & (keys[chosen] <= hi)]
             painter.setPen(outline)
@@ -518,7 +628,7 @@ class TrackItem(pg.GraphicsObject):
         if badges:
             self._paint_badges(painter, x, y, visible)
 
-    def _draw_squares(self, painter: QPainter, x: np.ndarray, y: np.ndarray) -> None:
+    def _draw_squares(self, painter: QPainter, x: FloatArray, y: FloatArray) -> None:
         """Key squares centred on device points, in one drawRects call."""
         if x.size == 0:
             return
@@ -530,7 +640,9 @@ class TrackItem(pg.GraphicsObject):
         rects[:, 2:] = KEY_SIZE
         painter.drawRects(*self._rects.drawargs())
 
-    def _paint_handles(self, painter: QPainter, transform: QTransform, rows, span) -> None:
+    def _paint_handles(
+        self, painter: QPainter, transform: QTransform, rows: IndexArray, span: tuple[float, float]
+    ) -> None:
         """The shaping handles of the keys rows whose line from the key crosses frames span:
         the lines first, then the dots."""
         track = self._track
@@ -562,7 +674,9 @@ class TrackItem(pg.GraphicsObject):
         for hx, hy in handle_px:
             painter.drawEllipse(QPointF(hx, hy), HANDLE_RADIUS, HANDLE_RADIUS)
 
-    def _paint_badges(self, painter: QPainter, x: np.ndarray, y: np.ndarray, visible) -> None:
+    def _paint_badges(
+        self, painter: QPainter, x: FloatArray, y: FloatArray, visible: IndexArray
+    ) -> None:
         labels = self.labels
         rows = [i for i in visible.tolist() if labels[i]]
         if not rows:
@@ -575,37 +689,3 @@ class TrackItem(pg.GraphicsObject):
         painter.setPen(colour)
         for i in rows:
             painter.drawText(QPointF(x[i] + 5.0, y[i] + 14.0), BADGE_TEXT[labels[i]])
-
-
-def interpolation_icon(name: str, size: tuple[int, int] = (28, 18)) -> QIcon:
-    """A small picture of a segment interpolation: its curve from (0, 0) to (1, 1)."""
-    width, height = size
-    pixmap = QPixmap(width, height)
-    pixmap.fill(QColor(0, 0, 0, 0))
-    t = np.linspace(0.0, 1.0, 48)
-    if name == "constant":
-        x = np.array([0.0, 1.0, 1.0])
-        y = np.array([0.0, 0.0, 1.0])
-    elif name == "linear":
-        x, y = np.array([0.0, 1.0]), np.array([0.0, 1.0])
-    elif name == "bezier":
-        x, y = t, t * t * (3.0 - 2.0 * t)
-    else:
-        family, direction = resolve_easing(name)
-        x, y = t, np.asarray(ease_value(family, direction, t, 0.0, 1.0), dtype=np.float64)
-    pad = 3.0
-    px = pad + x * (width - 2.0 * pad)
-    py = (height - pad) - y * (height - 2.0 * pad) * 0.8 - 0.1 * (height - 2.0 * pad)
-    painter = QPainter(pixmap)
-    painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-    frame = QPen(QColor(GRID), 1.0)
-    painter.setPen(frame)
-    painter.drawRect(QRectF(0.5, 0.5, width - 1.0, height - 1.0))
-    pen = QPen(QColor(ACCENT), 1.5)
-    painter.setPen(pen)
-    path = QPainterPath(QPointF(px[0], py[0]))
-    for a, b in zip(px[1:], py[1:], strict=True):
-        path.lineTo(QPointF(a, b))
-    painter.drawPath(path)
-    painter.end()
-    return QIcon(pixmap)
