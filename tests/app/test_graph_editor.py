@@ -262,6 +262,7 @@ def test_box_select_then_delete_removes_the_boxed_keys(qtbot, editor):
 
 def test_locked_and_hidden_channels_cannot_be_picked(qtbot, editor):
     editor.set_channel_locked("x", True)
+    assert editor.document.is_locked("ball", "x")  # the lock is the document's
     _click(qtbot, editor, _pixel(editor, 11.0, 5.0))
     assert editor.document.selected_keys == {}
     editor.set_channel_locked("x", False)
@@ -601,6 +602,30 @@ def test_show_and_lock_toggles_work_per_object_from_the_channel_list(qtbot, two)
     assert document.selected_keys == {("cube", "x"): frozenset({1})}
     with pytest.raises(ValueError, match="channel"):
         two.set_channel_visible("bank", False, "ball")
+
+
+def test_a_lock_set_in_the_document_shows_in_the_list_and_dims_the_curve(qtbot, two):
+    document = two.document
+    document.set_locked("cube", "x", True)  # as another view would
+    assert _row(two, "cube", "x").checkState(2) == Qt.CheckState.Checked
+    assert two.is_locked("x", "cube") and two.track_item("x", "cube").locked
+    keyed = two.track_item("x", "cube").curve_pens()["keyed"].color().alpha()
+    assert keyed < 255
+    _click(qtbot, two, _pixel(two, 25.0, 9.0))
+    assert document.selected_keys == {}
+    document.set_selected_keys({("cube", "x"): {1}})
+    qtbot.keyClick(two.plot, Qt.Key.Key_Delete)
+    assert len(document.track("cube", "x")) == 2 and document.undo_stack.count() == 0
+    document.set_locked("cube", "x", False)
+    assert _row(two, "cube", "x").checkState(2) == Qt.CheckState.Unchecked
+    assert not two.track_item("x", "cube").locked
+
+
+def test_a_lock_toggled_in_the_list_locks_the_track_in_the_document(qtbot, two):
+    _click_check(qtbot, two, "ball", "y", 2)
+    assert two.document.locked_tracks == {("ball", "y")}
+    _click_check(qtbot, two, "ball", "y", 2)
+    assert two.document.locked_tracks == frozenset()
 
 
 def test_flags_survive_while_the_object_stays_selected(two):

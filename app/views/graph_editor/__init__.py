@@ -1,11 +1,22 @@
 """The graph editor: the selected objects' tracks as curves of value over frame, edited by mouse.
 
-``editor.GraphEditor`` is the widget (with its channel list, keymap and menus, for now); each
-shown track is an ``items.TrackItem``, which draws it, hit-tests its keys and handles and
-repaints from edit records (``follow``), never by diffing a copy; ``gestures`` decides, Qt-free,
-what a click, a key or handle drag, a box select and a double-click mean, as Document calls
-over (frame, value). Importing this package does not import Qt: ``GraphEditor`` is loaded on
-first use, so ``gestures`` is tested without it.
+How the pieces fit (each module says its own job):
+
+- ``editor.GraphEditor`` — the widget; a thin layer that wires the others to the Document and
+  turns Qt's mouse events into plain gesture input;
+- ``channel_list.ChannelList`` — the rows of the listed tracks, their colours, Show toggles (view
+  state) and Lock toggles (the Document's locks);
+- ``items.TrackItem`` — one per shown track: draws it, hit-tests its keys and handles, and
+  repaints from edit records (``follow``), never by diffing a copy;
+- ``gestures.Gestures`` — Qt-free: what a click, a key or handle drag, a box select and a
+  double-click mean, as Document calls over (frame, value), on the one drag helper
+  (``app.views.drag``);
+- ``actions`` — the keymap and the interpolation and tangent-mode menus.
+
+Data flows one way: a gesture or a key calls the Document; the Document announces a
+``DocumentChange``; the editor hands each key edit's ``TrackEdit`` to its item, which repaints
+the strip the record names. Importing this package does not import Qt: ``GraphEditor`` is loaded
+on first use, so ``gestures`` stays testable without it.
 """
 
 from __future__ import annotations
