@@ -9,13 +9,14 @@ from PySide6.QtGui import QColor, QMouseEvent
 from PySide6.QtWidgets import QApplication, QStyle, QStyleOptionViewItem
 
 from app.document import Document
+from app.views.frame_axis import FrameAxis
 from app.views.graph_editor import GraphEditor
 from app.views.graph_editor.items import key_continuity
 from core.scene import Scene, SceneObject
 from core.scene_io import scene_to_dict
 from core.timing import EaseTiming
 from core.track import Track
-from tests.app._gui import PaintLog
+from tests.app._gui import PaintLog, send_wheel
 
 NO_MOD = Qt.KeyboardModifier.NoModifier
 LEFT = Qt.MouseButton.LeftButton
@@ -382,6 +383,33 @@ def test_home_and_f_frame_the_tracks_bounds_with_a_margin(editor):
     (lo_f, lo_v), (hi_f, hi_v) = corners.min(axis=0), corners.max(axis=0)
     assert x1 - x0 == pytest.approx(_framed(hi_f - lo_f), rel=1e-6)
     assert y1 - y0 == pytest.approx(1.16 * (hi_v - lo_v), rel=1e-6)
+
+
+# --- the shared frame axis -------------------------------------------------------------------
+
+
+def test_with_a_frame_axis_the_plot_follows_it_and_drives_it(qtbot):
+    document = Document(_scene())
+    document.set_selected_object("ball")
+    axis = FrameAxis(-4.0, 40.0)
+    widget = GraphEditor(document, frame_axis=axis)
+    qtbot.addWidget(widget)
+    widget.resize(900, 480)
+    widget.show()
+    qtbot.waitExposed(widget)
+    (x0, x1), (y0, y1) = widget.view_box.viewRange()
+    assert (x0, x1) == pytest.approx((-4.0, 40.0))  # it joins the shared frames
+    assert y0 < -1.0 and y1 > 5.0  # and frames the values
+    axis.set_range(5.0, 25.0)
+    assert widget.view_box.viewRange()[0] == pytest.approx([5.0, 25.0])
+    frames, _ = widget.track_item("x").samples
+    assert frames[0] == pytest.approx(5.0) and frames[-1] == pytest.approx(25.0)
+    send_wheel(widget.plot.viewport(), QPointF(widget.view_to_widget(15.0, 0.0)), 1)
+    assert axis.range == pytest.approx(tuple(widget.view_box.viewRange()[0]))
+    assert axis.range[1] - axis.range[0] < 20.0  # zoomed in
+    qtbot.keyClick(widget.plot, Qt.Key.Key_Home)
+    assert axis.range == pytest.approx(tuple(widget.view_box.viewRange()[0]))
+    assert axis.range[0] < 1.0 and axis.range[1] > 21.0
 
 
 # --- continuity badges -------------------------------------------------------------------------

@@ -30,6 +30,7 @@ from app.document import Document
 from app.selection import Selection
 from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT_DIM
 from app.views._plot_items import skip_hover_while_dragging
+from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.graph_editor import actions
 from app.views.graph_editor.channel_list import ChannelList
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
@@ -114,15 +115,21 @@ class GraphEditor(QWidget):
     curve inserts; wheel zooms, middle or right drag pans; the current-frame line scrubs. Keys
     (``actions``): I insert at the current frame, Delete, T interpolation, V tangent mode, Home
     frame all, F frame selection, Ctrl+C/Ctrl+V copy and paste at the current frame, Esc cancels
-    a drag.
+    a drag. With a ``FrameAxis`` the plot's frames follow it and drive it.
     """
 
     channelsChanged = Signal()
     """The channel list was rebuilt (other objects selected, tracks added or removed)."""
 
-    def __init__(self, document: Document, parent: QWidget | None = None) -> None:
+    def __init__(
+        self,
+        document: Document,
+        parent: QWidget | None = None,
+        frame_axis: FrameAxis | None = None,
+    ) -> None:
         super().__init__(parent)
         self.document = document
+        self.frame_axis = frame_axis
         self._objects: tuple[str, ...] = ()
         self._items: dict[TrackKey, TrackItem] = {}
         self._clipboard: dict[TrackKey, tuple[KeyClipboard, float]] = {}
@@ -204,7 +211,13 @@ class GraphEditor(QWidget):
         document.locksChanged.connect(self._locks_changed)
         self._rebuild()
         self._current_frame_changed(document.current_frame)
-        self.frame_all()
+        if frame_axis is None:
+            self.frame_all()
+        else:
+            # Joining a shared axis shows its frames (others show them too); values are framed.
+            link_view_box(frame_axis, self.view_box)
+            self.view_box.setXRange(*frame_axis.range, padding=0.0)
+            self._frame_bounds(self._bounds(None), values_only=True)
 
     def resizeEvent(self, event: QResizeEvent) -> None:
         super().resizeEvent(event)
@@ -533,8 +546,9 @@ class GraphEditor(QWidget):
         stacked = np.concatenate(corners)
         return np.array([stacked.min(axis=0), stacked.max(axis=0)])
 
-    def _frame_bounds(self, bounds: np.ndarray | None) -> None:
-        """Show those bounds with a margin (None: the scene's frame range)."""
+    def _frame_bounds(self, bounds: np.ndarray | None, values_only: bool = False) -> None:
+        """Show those bounds with a margin (None: the scene's frame range); ``values_only``
+        keeps the frames shown."""
         if bounds is None:
             start, end = self.document.scene.frame_range
             x_range, y_range, padding = (start, end), (-1.0, 1.0), 0.05
@@ -545,7 +559,10 @@ class GraphEditor(QWidget):
             y_pad = span[1] * 0.08 if span[1] > 0 else max(0.5, 0.1 * abs(float(lo[1])))
             x_range = (lo[0] - x_pad, hi[0] + x_pad)
             y_range, padding = (lo[1] - y_pad, hi[1] + y_pad), 0.0
-        self.view_box.setRange(xRange=x_range, yRange=y_range, padding=padding)
+        if values_only:
+            self.view_box.setYRange(*y_range, padding=padding)
+        else:
+            self.view_box.setRange(xRange=x_range, yRange=y_range, padding=padding)
 
     # --- mouse ---------------------------------------------------------------------------------
 
