@@ -56,6 +56,7 @@ from core.orientation import (
 )
 from core.quaternion import Quaternion, multiply_rows, rotate_vectors
 from core.timing import PairTiming, TrackTiming
+from core.track import Track
 
 __all__ = [
     "ANGULAR_STEP",
@@ -228,16 +229,22 @@ class SceneObject:
 
     def restore(self, snapshot: SceneObject) -> ObjectEdit:
         """Put a snapshot's state into this object in place (the snapshot stays untouched), so
-        whoever holds the object sees the restored state."""
+        whoever holds the object, or one of its tracks, sees the restored state."""
         if type(self) is not type(snapshot) or self._name != snapshot.name:
             raise ValueError(
                 f"snapshot: a {type(snapshot).__name__} {snapshot.name!r} cannot restore "
                 f"{type(self).__name__} {self._name!r}"
             )
         before = {channel: len(track) for channel, track in self._tracks.items()}
+        live = dict(self._tracks)
         fresh = snapshot.copy()
         self.__dict__.clear()
         self.__dict__.update(fresh.__dict__)
+        for channel, track in list(self._tracks.items()):
+            kept = live.get(channel)
+            if isinstance(kept, Track) and isinstance(track, Track):
+                kept.restore(track)  # whoever holds the channel's track sees the restored keys
+                self._tracks[channel] = kept
         after = {channel: len(track) for channel, track in self._tracks.items()}
         tracks = {
             channel: TrackEdit.replaced(before.get(channel, 0), after.get(channel, 0))

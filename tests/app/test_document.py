@@ -1333,3 +1333,14 @@ def test_the_undo_limit_applies_now_on_an_empty_stack_or_from_the_next_open(doc,
     assert doc.undo_stack.undoLimit() == 1
     with pytest.raises(ValueError, match="limit: expected an integer ≥ 0"):
         doc.set_undo_limit(-1)
+
+
+def test_an_object_drag_keeps_its_tracks_as_the_same_objects(doc):
+    track = doc.track("drone", "bank")
+    edit = doc.begin_edit("Move path point", "drone")
+    for y in (1.0, 2.0):
+        edit.apply(lambda o, y=y: set_path_point(o, 1, [4.0, 2.0 + y, 0.0]))
+    edit.commit()
+    doc.undo()
+    doc.redo()
+    assert doc.track("drone", "bank") is track
