@@ -288,6 +288,12 @@ class Document(QObject):
         scene = load_scene(target)
         self._replace(scene, target)
 
+    def open_scene(self, scene: Scene, path: str | PathLike[str]) -> None:
+        """Show a scene read from path elsewhere (``app.scene_loader``) as ``open_file`` would."""
+        if not isinstance(scene, Scene):
+            raise ValueError(f"scene: expected a Scene, got {type(scene).__name__}")
+        self._replace(scene, Path(path))
+
     def save_file(self, path: str | PathLike[str] | None = None) -> None:
         """Save atomically to path (None: the current file) and mark clean; a failure raises and
         leaves the document modified, its path unchanged. Open live edits are committed first."""

@@ -29,11 +29,13 @@ from PySide6.QtWidgets import (
     QLayout,
     QMainWindow,
     QMessageBox,
+    QProgressDialog,
     QUndoView,
     QWidget,
 )
 
 from app import theme
+from app.scene_loader import BACKGROUND_BYTES, SceneLoad
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable
@@ -174,6 +176,7 @@ class MainWindow(QMainWindow):
             document.setParent(self)
         self._settings = editor_settings() if persist_layout else None
         self._untitled_name = "Untitled"
+        self._loading: SceneLoad | None = None
         self._recent: list[str] = self._read_recent()
         self.docks: dict[str, QDockWidget] = {}
         """Dock of each view (and "history", the undo history), by key."""
@@ -638,14 +641,70 @@ class MainWindow(QMainWindow):
 
     def open_path(self, path: str | PathLike[str], *, ask: bool = True) -> bool:
         """Open the scene file at ``path`` (asking first about unsaved changes when ``ask``);
-        on failure show why and leave the document as it was. True when opened."""
+        on failure show why and leave the document as it was. True when opened — or, for a file
+        of ``BACKGROUND_BYTES`` or more, when its background load started (``loading``)."""
         if ask and not self.confirm_discard("opening another file"):
             return False
+        target = Path(path)
+        try:
+            big = target.is_file() and target.stat().st_size >= BACKGROUND_BYTES
+        except OSError:
+            big = False
+        if big:
+            return self._open_in_background(target)
         try:
             self.load(path)
         except (OSError, ValueError) as error:
-            self.show_open_error(Path(path), error)
+            self.show_open_error(target, error)
             return False
+        return True
+
+    @property
+    def loading(self) -> SceneLoad | None:
+        """The background load in progress, or None."""
+        return self._loading
+
+    def _open_in_background(self, path: Path) -> bool:
+        """Load a big file in another process with a progress dialog and Cancel; the document
+        changes only when it has arrived."""
+        if self._loading is not None:
+            return False
+        load = SceneLoad(path, self)
+        dialog = QProgressDialog(f"Opening “{path.name}”…", "Cancel", 0, 0, self)
+        dialog.setWindowTitle("Opening scene")
+        dialog.setWindowModality(Qt.WindowModality.WindowModal)
+        dialog.setMinimumDuration(300)
+        load.progress.connect(lambda stage, _: dialog.setLabelText(f"{stage}: “{path.name}”"))
+        dialog.canceled.connect(load.cancel)
+
+        def done() -> None:
+            self._loading = None
+            dialog.reset()
+            dialog.deleteLater()
+            load.deleteLater()
+
+        def arrived(scene: Scene) -> None:
+            done()
+            self._document.open_scene(scene, path)
+            self._untitled_name = "Untitled"
+            self._remember(path)
+            self._select_first_object()
+            self._update_title()
+            self.statusBar().showMessage(f"Opened {path}", 5000)
+
+        def refused(error: BaseException) -> None:
+            done()
+            self.show_open_error(path, error)
+
+        def stopped() -> None:
+            done()
+            self.statusBar().showMessage(f"Opening {path.name} cancelled", 5000)
+
+        load.finished.connect(arrived)
+        load.failed.connect(refused)
+        load.cancelled.connect(stopped)
+        self._loading = load
+        load.start()
         return True
 
     def open_dialog(self) -> bool:

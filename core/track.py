@@ -555,7 +555,7 @@ class Track:
     def shaping_handles(self) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
         """Masks (left, right) of the handles that shape the curve: Bézier segments' handles and
         an end key's outer handle where it extrapolates linearly along it (editors draw these)."""
-        return _shaping_handles(self._interpolations, self._extrapolation)
+        return _shaping_handles(self._columns["interpolation"], self._extrapolation)
 
     def copy(self) -> Track:
         """Return an independent (deep) copy."""
@@ -702,8 +702,9 @@ class Track:
         if keys is None and frames.size > 1:
             t = np.linspace(frames[0], frames[-1], max(int(samples), 2))
             points.append(np.column_stack([t, self._evaluate(t, 0)]))
-        stacked = np.concatenate(points)
-        return np.array([stacked.min(axis=0), stacked.max(axis=0)])
+        low = np.min([p.min(axis=0) for p in points if p.size], axis=0)
+        high = np.max([p.max(axis=0) for p in points if p.size], axis=0)
+        return np.array([low, high])
 
     # The columns under the names the evaluation code reads them by.
     @property
@@ -1374,7 +1375,8 @@ class Track:
         frames, values = columns["frames"], columns["values"]
         interps = tuple(INTERPOLATIONS[c] for c in columns["interpolation"].tolist())
         modes = [TANGENT_MODES[c] for c in columns["tangent"].tolist()]
-        relevant_left, relevant_right = _shaping_handles(interps, self._extrapolation)
+        codes = columns["interpolation"]
+        relevant_left, relevant_right = _shaping_handles(codes, self._extrapolation)
         if handles is None:
             relevant_left[at] = relevant_right[at] = False
         scale = 1.0 + max(
@@ -1674,19 +1676,20 @@ def _collinear(left: FloatArray, key: FloatArray, right: FloatArray) -> bool:
 
 
 def _shaping_handles(
-    interpolations: Sequence[str], extrapolation: tuple[str, str]
+    codes: NDArray[Any], extrapolation: tuple[str, str]
 ) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
-    """Which left and right handles shape the curve: those of Bézier segments, and an end key's
-    outer handle when its side extrapolates linearly along it."""
-    k = len(interpolations)
-    bezier = np.array([name == "bezier" for name in interpolations])
+    """Which left and right handles shape the curve (from the interpolation column's indices):
+    those of Bézier segments, and an end key's outer handle when its side extrapolates linearly
+    along it."""
+    k = codes.size
+    bezier = codes == _BEZIER
     left = np.zeros(k, dtype=bool)
     right = np.zeros(k, dtype=bool)
     left[1:] = bezier[:-1]
     right[:-1] = bezier[:-1]
-    along = ("constant", "linear")
-    if extrapolation[0] == "linear" and interpolations[0] not in along:
+    along = (_CONSTANT, _LINEAR)
+    if extrapolation[0] == "linear" and int(codes[0]) not in along:
         left[0] = True
-    if extrapolation[1] == "linear" and interpolations[-1] not in along:
+    if extrapolation[1] == "linear" and int(codes[-1]) not in along:
         right[-1] = True
     return left, right

@@ -13,6 +13,7 @@ BENCHMARKS = [
     "bake",
     "scene_files",
     "editor",
+    "big_scene",
 ]
 
 

@@ -81,6 +81,9 @@ _CAMERA_COLOR = "#b8bcc6"
 _PATH_COLOR = "#5d6270"
 
 
+_TRACK_PATH_SAMPLES = 1000  # samples of a path drawn from x/y/z tracks (two per frame, at most)
+
+
 def _make_pen(color: str | QColor, alpha: float = 1.0) -> QPen:
     c = QColor(color)
     c.setAlphaF(alpha)
@@ -349,7 +352,7 @@ class Viewport(QWidget):
             points = _padded3(path.evaluate(np.linspace(u0, u1, count)))
         elif any(c in obj.tracks for c in POSITION_CHANNELS):
             first, last = self._document.scene.frame_range
-            count = int(min(4000, max(2, 2 * (last - first) + 1)))
+            count = int(min(_TRACK_PATH_SAMPLES, max(2, 2 * (last - first) + 1)))
             points = _padded3(obj.local_position(np.linspace(first, last, count)))
             if np.ptp(points, axis=0).max() == 0.0:
                 points = None  # a still object has no path to draw

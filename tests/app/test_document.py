@@ -1280,6 +1280,7 @@ NOT_EDITS = {
     "track",
     "new_scene",
     "open_file",
+    "open_scene",
     "save_file",
     "undo",
     "redo",

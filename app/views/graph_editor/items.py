@@ -629,10 +629,27 @@ class TrackItem(pg.GraphicsObject):
             self._paint_badges(painter, x, y, visible)
 
     def _draw_squares(self, painter: QPainter, x: FloatArray, y: FloatArray) -> None:
-        """Key squares centred on device points, in one drawRects call."""
+        """Key squares centred on device points, in one drawRects call. Keys denser than one
+        per pixel column (a long track seen whole) are drawn as one bar per column, from its
+        lowest square to its highest: the same pixels, thousands of rectangles fewer."""
         if x.size == 0:
             return
         half = KEY_SIZE / 2.0
+        columns = np.floor(x)
+        if x.size > 2 * (float(np.ptp(columns)) + 1.0):
+            order = np.argsort(columns, kind="stable")
+            columns, heights = columns[order], y[order]
+            starts = np.flatnonzero(np.diff(columns, prepend=-np.inf))
+            low = np.minimum.reduceat(heights, starts)
+            high = np.maximum.reduceat(heights, starts)
+            self._rects.resize(starts.size)
+            rects = self._rects.ndarray()
+            rects[:, 0] = columns[starts] - half
+            rects[:, 1] = low - half
+            rects[:, 2] = KEY_SIZE + 1.0
+            rects[:, 3] = high - low + KEY_SIZE
+            painter.drawRects(*self._rects.drawargs())
+            return
         self._rects.resize(x.size)
         rects = self._rects.ndarray()
         rects[:, 0] = x - half
