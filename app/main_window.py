@@ -35,6 +35,7 @@ from PySide6.QtWidgets import (
 )
 
 from app import theme
+from app.preferences import Preferences, PreferencesDialog
 from app.scene_loader import BACKGROUND_BYTES, SceneLoad
 
 if TYPE_CHECKING:
@@ -178,6 +179,9 @@ class MainWindow(QMainWindow):
         self._untitled_name = "Untitled"
         self._loading: SceneLoad | None = None
         self._recent: list[str] = self._read_recent()
+        self.preferences = Preferences.read(self._settings)
+        """The user's preferences (Edit → Preferences…)."""
+        document.set_undo_limit(self.preferences.undo_limit)
         self.docks: dict[str, QDockWidget] = {}
         """Dock of each view (and "history", the undo history), by key."""
         self.views: dict[str, QWidget | None] = {}
@@ -497,6 +501,11 @@ class MainWindow(QMainWindow):
         self.reset_layout_action = self._action(
             "&Reset Layout", self.reset_layout, "Put every panel back where it starts"
         )
+        self.preferences_action = self._action(
+            "&Preferences…", self.edit_preferences, "Autosave and undo settings"
+        )
+        self.preferences_action.setObjectName("preferences")
+        self.preferences_action.setMenuRole(QAction.MenuRole.PreferencesRole)
         # The stack's actions keep their text ("Undo Move 3 keys") and enabled state, but go
         # through the Document, which cancels a drag in progress before undoing.
         for action, run in (
@@ -529,6 +538,8 @@ class MainWindow(QMainWindow):
         edit_menu.setToolTipsVisible(True)
         edit_menu.addAction(self.undo_action)
         edit_menu.addAction(self.redo_action)
+        edit_menu.addSeparator()
+        edit_menu.addAction(self.preferences_action)
 
         view_menu = bar.addMenu("&View")
         view_menu.setToolTipsVisible(True)
@@ -539,6 +550,23 @@ class MainWindow(QMainWindow):
         self.view_menu = view_menu
 
     # -- recent files ----------------------------------------------------------------------------
+
+    def edit_preferences(self) -> bool:
+        """Edit → Preferences…: True when the user changed and kept them."""
+        dialog = PreferencesDialog(self.preferences, self)
+        try:
+            if dialog.exec() != PreferencesDialog.DialogCode.Accepted:
+                return False
+            self.apply_preferences(dialog.preferences())
+            return True
+        finally:
+            dialog.deleteLater()
+
+    def apply_preferences(self, preferences: Preferences) -> None:
+        """Use and store these preferences (the undo limit from the next new or opened scene)."""
+        self.preferences = preferences
+        preferences.write(self._settings)
+        self._document.set_undo_limit(preferences.undo_limit)
 
     def _read_recent(self) -> list[str]:
         if self._settings is None:
