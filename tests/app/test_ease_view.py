@@ -6,12 +6,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QEvent, QPoint, Qt
+from PySide6.QtGui import QKeyEvent
+from PySide6.QtWidgets import QApplication
 
 from app.document import Document
-from app.views import ease_view as ease_module
-from app.views._ease_model import PRESETS
 from app.views.ease_view import EaseView
+from app.views.ease_view import view as ease_module
+from app.views.ease_view.model import PRESETS
+from app.views.ease_view.view import layers_for
 from core.edits import ObjectEdit
 from core.paths import move_point
 from core.scene import Scene
@@ -199,7 +202,7 @@ def test_the_preset_selector_converts_the_timing(qtbot):
 def test_current_frame_line_and_max_speed(qtbot):
     view = _view(qtbot, _puck_scene(), "puck")
     view._document.set_current_frame(50.0)
-    assert [line.value() for line in view._current_lines] == [50.0, 50.0]
+    assert [line.value() for line in view.current_lines] == [50.0, 50.0]
     motion = view._document.scene.objects["puck"].position
     assert f"{motion.speed(34.0):.3g}" in view.speed_label.text()
     x, y = view.speed_curve.getData()
@@ -341,7 +344,7 @@ def test_an_edit_of_another_track_leaves_the_view_alone(qtbot, monkeypatch):
     speed = view.speed_curve.getData()[1]
     samples = _count_samples(monkeypatch)
     refreshes = []
-    monkeypatch.setattr(view, "_refresh", lambda *args, **kwargs: refreshes.append(1))
+    monkeypatch.setattr(view, "_redraw", lambda *args, **kwargs: refreshes.append(1))
     edit = document.begin_keys_edit("Move 1 key", [("glider", "bank")])  # a key edit only
     key = ("glider", "bank")
     edit.apply(lambda tracks: {key: tracks[key].move_keys([1], 0.0, 5.0)})
@@ -384,3 +387,24 @@ def test_the_speed_axis_holds_during_a_drag_and_fits_after_it(qtbot):
     qtbot.waitUntil(
         lambda: box.viewRange()[1] == pytest.approx(_exact_speed_range(view)), timeout=3000
     )
+
+
+def test_what_an_edit_redraws_follows_the_parts_it_changed():
+    ease, pairs = EaseTiming("sine", 1.0, 90.0), _timing_of("cart")
+    assert layers_for({"timing"}, ease) == {"timing", "speed"}
+    assert layers_for({"path"}, ease) == {"speed"}, "s(frame) kept: only the speed's scale"
+    assert layers_for({"path"}, pairs) == {"timing", "speed"}, "pairs sit on the path"
+    assert layers_for({"keys", "orientation"}, ease) == frozenset()
+
+
+def _timing_of(name: str):
+    return Scene.load(EXAMPLES / "showcase.json").objects[name].position.timing
+
+
+def test_escape_is_left_to_the_window_without_a_drag(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    event = QKeyEvent(
+        QEvent.Type.ShortcutOverride, Qt.Key.Key_Escape, Qt.KeyboardModifier.NoModifier
+    )
+    QApplication.sendEvent(view.plots.viewport(), event)
+    assert not event.isAccepted()

@@ -6,12 +6,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QEvent, QPoint, Qt
+from PySide6.QtGui import QKeyEvent
 from PySide6.QtWidgets import QApplication
 
 from app.document import Document
-from app.views._path_geometry import speed_along_path, tick_segments, unit_directions
 from app.views.path_view import PathView
+from app.views.path_view.geometry import speed_along_path, tick_segments, unit_directions
+from app.views.path_view.view import layers_for
 from core.edits import ObjectEdit
 from core.scene import Scene
 from core.timing import EaseTiming
@@ -263,7 +265,7 @@ def test_equal_length_ticks_and_speed_colours_are_drawn_on_request(qtbot):
     assert gaps.std() < 0.02 * gaps.mean(), "equal arc length: nearly equal chords"
     view.speed_colour_box.setChecked(True)
     assert "fast" in view.legend_label.text()
-    visible = [c for c in view._speed_curves if c.isVisible()]
+    visible = [c for c in view.layers.speed_curves if c.isVisible()]
     assert len(visible) >= 4, "a sine-with-cruise ease passes through many speeds"
 
 
@@ -271,7 +273,7 @@ def test_current_position_marker_follows_the_frame(qtbot):
     view = _view(qtbot, "glider", "front")
     document = _document(view)
     document.set_current_frame(120.0)
-    x, y = view._current.getData()
+    x, y = view.layers.marker.getData()
     expected = document.scene.objects["glider"].position.position(120.0)
     assert (x[0], y[0]) == pytest.approx((expected[0], expected[1]))
 
@@ -284,10 +286,10 @@ def test_the_marker_includes_the_offset_tracks_and_follows_their_edits(qtbot):
     on_path = bird.position.position(60.0)
     bob = float(bird.tracks["y"].evaluate(60.0))
     assert abs(bob) > 0.1
-    x, y = view._current.getData()
+    x, y = view.layers.marker.getData()
     assert (x[0], y[0]) == pytest.approx((on_path[0], on_path[1] + bob))
     document.insert_key("bird", "y", 60.0, bob + 2.0)  # an offset edit moves the marker only
-    x, y = view._current.getData()
+    x, y = view.layers.marker.getData()
     assert (x[0], y[0]) == pytest.approx((on_path[0], on_path[1] + bob + 2.0))
 
 
@@ -410,11 +412,11 @@ def test_an_edit_that_changes_neither_path_nor_timing_redraws_nothing(qtbot, mon
 
 def test_an_ease_change_redraws_the_ticks_but_not_the_path(qtbot, monkeypatch):
     view = _view(qtbot, "glider", "top")
-    curve = view._curve.getData()[0]
+    curve = view.layers.curve.getData()[0]
     calls = _count_calls(monkeypatch, view, _LAYERS)
     _document(view).set_timing("glider", EaseTiming("linear", 1.0, 240.0))
     assert calls == {"_draw_controls": 0, "_draw_curve": 0, "_draw_ticks": 1}
-    assert view._curve.getData()[0] is curve
+    assert view.layers.curve.getData()[0] is curve
 
 
 def test_the_view_range_and_axes_stay_put_during_a_drag(qtbot, monkeypatch):
@@ -438,3 +440,42 @@ def test_the_view_range_and_axes_stay_put_during_a_drag(qtbot, monkeypatch):
     assert labels == [], "the axes keep their labels (a new one lays the axis out again)"
     view.set_projection("front")
     assert [args[:2] for args in labels] == [("bottom", "x"), ("left", "y")]
+
+
+def test_what_an_edit_redraws_follows_the_parts_it_changed():
+    path = layers_for({"path"})
+    assert {"shape", "controls", "curve", "ticks", "marker"} <= path
+    assert layers_for({"timing"}) == {"speed", "ticks", "marker"}, "the path stays as drawn"
+    assert layers_for({"keys"}, ["bank"]) == frozenset()
+    assert layers_for({"keys"}, ["y"]) == {"marker"}, "an offset track moves the marker"
+    assert layers_for({"channels"}, ["x"]) == {"marker"}
+    assert layers_for({"orientation", "scale", "parent"}) == frozenset()
+
+
+def test_the_selected_point_follows_insertions_before_it_and_goes_with_its_point(qtbot):
+    view = _view(qtbot, "glider", "front")
+    document = _document(view)
+    points = _points(view, "glider")
+    qtbot.mouseClick(view.plot.viewport(), Qt.MouseButton.LeftButton, pos=view.pixel_of(points[4]))
+    assert view.selected_point == 4
+    document.add_path_point("glider", 1, 0.5 * (points[0] + points[1]))
+    assert view.selected_point == 5, "the same point, one further along"
+    document.undo()
+    assert view.selected_point == 4
+    document.delete_path_point("glider", 4)
+    assert view.selected_point is None
+
+
+def test_delete_and_escape_are_left_to_the_window_when_they_do_nothing_here(qtbot):
+    view = _view(qtbot, "glider", "front")
+    for key in (Qt.Key.Key_Delete, Qt.Key.Key_Escape, Qt.Key.Key_Home):
+        event = QKeyEvent(QEvent.Type.ShortcutOverride, key, Qt.KeyboardModifier.NoModifier)
+        QApplication.sendEvent(view.plot.viewport(), event)
+        assert event.isAccepted() == (key == Qt.Key.Key_Home), key
+    points = _points(view, "glider")
+    qtbot.mouseClick(view.plot.viewport(), Qt.MouseButton.LeftButton, pos=view.pixel_of(points[4]))
+    event = QKeyEvent(
+        QEvent.Type.ShortcutOverride, Qt.Key.Key_Delete, Qt.KeyboardModifier.NoModifier
+    )
+    QApplication.sendEvent(view.plot.viewport(), event)
+    assert event.isAccepted(), "a point is selected: Delete is the view's"

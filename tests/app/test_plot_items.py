@@ -6,7 +6,7 @@ import pytest
 from PySide6.QtCore import QEvent, QObject
 from PySide6.QtWidgets import QApplication, QHBoxLayout, QLabel, QWidget
 
-from app.views._plot_items import SteadyLabel
+from app.views.plot_items import SteadyLabel
 
 
 class _LayoutRequests(QObject):

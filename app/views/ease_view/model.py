@@ -1,4 +1,5 @@
-"""Pure helpers of the ease view: the presets' names and tips, sampling, the fastest frame.
+"""Pure helpers of the ease profile: the presets' names and tips, sampling, the fastest frame and
+the speed axis's range.
 
 A timing's parameters, their drags and conversions between kinds are model operations:
 ``core.timing`` (``timing_parameters``, ``with_parameter``, ``convert_timing``).
@@ -12,6 +13,24 @@ import numpy as np
 
 from core.curve import FloatArray
 from core.timing import TrackTiming, timing_parameters
+
+__all__ = [
+    "HOLD_FILL",
+    "HOLD_ROOM",
+    "PRESETS",
+    "PRESET_TIPS",
+    "SETTLE_MS",
+    "curve_samples",
+    "fastest",
+    "speed_range",
+]
+
+SETTLE_MS = 300
+"""Changes closer than this are one burst (a drag): the speed axis holds, then fits after it."""
+HOLD_FILL = 0.5
+"""Within a burst the speed axis holds while the peak fills at least this much of it."""
+HOLD_ROOM = 1.25
+"""Within a burst a speed axis that has to grow takes this much room more."""
 
 PRESETS: dict[str, str] = {
     "linear": "Linear",
@@ -53,3 +72,22 @@ def fastest(frames: FloatArray, speed: FloatArray) -> tuple[float, float, float]
     top = float(speed.max(initial=0.0))
     at = np.flatnonzero(speed >= top * (1.0 - 1e-9)) if top > 0.0 else np.array([0])
     return top, float(frames[at[0]]), float(frames[at[-1]])
+
+
+def speed_range(
+    top: float, shown: tuple[float, float], holding: bool
+) -> tuple[float, float] | None:
+    """The speed axis's (low, high) for a peak speed ``top``, or None to keep the ``shown`` one.
+
+    Fitted, the axis runs from 4 % below zero to 8 % above the peak. ``holding`` (within a burst
+    of changes: a drag) keeps the shown axis while the fitted one lies inside it and the peak
+    fills at least ``HOLD_FILL`` of it; one that must change then takes ``HOLD_ROOM`` more, so it
+    need not change again at the next step.
+    """
+    low, high = -0.04 * top, max(top, 1e-9) * 1.08
+    if holding:
+        shown_low, shown_high = shown
+        if shown_low <= low and HOLD_FILL * shown_high <= high <= shown_high:
+            return None
+        low, high = HOLD_ROOM * low, HOLD_ROOM * high
+    return low, high

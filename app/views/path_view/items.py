@@ -1,0 +1,215 @@
+"""What the path view draws: its pyqtgraph layers and the speed legend, fed with plot coordinates.
+
+The layers know nothing of the model: the view hands them arrays from ``geometry``. The control
+points and Hermite handles are ``DragPoints`` (event sources for the view's gestures); the
+position marker lets clicks through to the point under it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import pyqtgraph as pg
+from numpy.typing import NDArray
+from PySide6.QtCore import QEvent, QObject, Qt
+from PySide6.QtWidgets import QLabel, QWidget
+
+from app import theme
+from app.views.path_view.geometry import SPEED_BINS, ControlLayout
+from app.views.plot_items import ClickCallback, DragPoints, PointsCallback, cosmetic_pen
+from core.curve import FloatArray
+
+__all__ = ["SPEED_COLOURS", "Marker", "PathLayers", "SpeedLegend"]
+
+SPEED_COLOURS = ("#4c9aff", "#2ec8b8", "#f5d90a", "#f76b15", "#e5484d")
+"""Slow to fast (the speed-coloured path is drawn 2 px wide over the ticks: it is optional)."""
+TICK_COLOUR = "#b8bcc4"
+EQUAL_COLOUR = theme.CHANNEL_COLORS[0]
+
+
+class Marker(pg.ScatterPlotItem):
+    """A marker drawn over the control points that lets clicks through to them."""
+
+    def mouseClickEvent(self, ev: Any) -> None:
+        """Never take a click: the point underneath gets it."""
+        ev.ignore()
+
+
+class PathLayers:
+    """The path view's layers in one plot, bottom to top: the curve, the control polygon, the
+    tangent lines, the frame ticks, the equal-length ticks, the speed colours, the handles, the
+    control points and the position marker."""
+
+    def __init__(
+        self,
+        plot: Any,
+        on_point_drag: PointsCallback,
+        on_point_click: ClickCallback,
+        on_handle_drag: PointsCallback,
+        on_handle_click: ClickCallback,
+    ) -> None:
+        self.curve = pg.PlotCurveItem(pen=cosmetic_pen(theme.ACCENT), skipFiniteCheck=True)
+        colours = pg.ColorMap(np.linspace(0.0, 1.0, len(SPEED_COLOURS)), list(SPEED_COLOURS))
+        self.speed_colours = colours.map(np.linspace(0.0, 1.0, SPEED_BINS), mode="qcolor")
+        self.speed_curves = [
+            pg.PlotCurveItem(pen=cosmetic_pen(colour.name(), 2.0), skipFiniteCheck=True)
+            for colour in self.speed_colours
+        ]
+        self.polygon = pg.PlotCurveItem(
+            pen=cosmetic_pen(theme.TEXT_DIM, style=Qt.PenStyle.DashLine), skipFiniteCheck=True
+        )
+        self.tangent_lines = pg.PlotCurveItem(pen=cosmetic_pen(theme.TEXT_DIM), connect="pairs")
+        self.ticks = pg.PlotCurveItem(pen=cosmetic_pen(TICK_COLOUR), connect="pairs")
+        self.equal_ticks = pg.PlotCurveItem(pen=cosmetic_pen(EQUAL_COLOUR), connect="pairs")
+        self.marker = Marker(
+            size=15, symbol="o", pen=pg.mkPen(theme.SELECTION, width=2.5), brush=None
+        )
+        self.handles = DragPoints(on_handle_drag, on_handle_click, pxMode=True)
+        self.points = DragPoints(on_point_drag, on_point_click, pxMode=True)
+        # The same pen and brush objects every time: pyqtgraph's symbol atlas keys on their ids.
+        self._point_brush = pg.mkBrush(theme.TEXT)
+        self._fixed_brush = pg.mkBrush(theme.TEXT_DIM)
+        self._handle_brush = pg.mkBrush(theme.PANEL_LIGHT)
+        self._selected_brush = pg.mkBrush(theme.SELECTION)
+        self._outline = pg.mkPen(theme.BACKGROUND, width=1)
+        self._handle_pen = pg.mkPen(theme.TEXT, width=1)
+        layers = [
+            self.curve,
+            self.polygon,
+            self.tangent_lines,
+            self.ticks,
+            self.equal_ticks,
+            *self.speed_curves,
+            self.handles,
+            self.points,
+            self.marker,
+        ]
+        for z, layer in enumerate(layers):
+            layer.setZValue(z)
+            plot.addItem(layer)
+
+    def fit_items(self) -> list[Any]:
+        """The layers a view range that frames the path must hold (those with data)."""
+        items = [self.curve, self.points, self.handles]
+        return [item for item in items if len(item.getData()[0])]
+
+    def show_curve(self, xy: FloatArray) -> None:
+        """The path in one colour."""
+        self.curve.setData(xy[:, 0], xy[:, 1])
+        self.curve.setVisible(True)
+        for curve in self.speed_curves:
+            curve.setVisible(False)
+
+    def show_speed(self, xy: FloatArray, bins: NDArray[np.intp]) -> None:
+        """The path coloured by speed: segment i (samples i, i + 1) in colour bins[i]."""
+        for index, curve in enumerate(self.speed_curves):
+            connect = np.zeros(len(xy), dtype=bool)
+            connect[:-1] = bins == index
+            curve.setData(xy[:, 0], xy[:, 1], connect=connect)
+            curve.setVisible(bool(connect.any()))
+        # The plain curve stays (hidden) so fitting the view has one item with all samples.
+        self.curve.setData(xy[:, 0], xy[:, 1])
+        self.curve.setVisible(False)
+
+    def show_controls(self, layout: ControlLayout, selected: int | None, editable: bool) -> None:
+        """The control points (the selected one highlighted, read-only ones dimmed), the control
+        polygon and the Hermite handles with their lines."""
+        count = layout.points.shape[0]
+        handles = layout.handles
+        point_brush = self._point_brush if editable else self._fixed_brush
+        brushes = [self._handle_brush if h else point_brush for h in handles]
+        if selected is not None and 0 <= selected < count:
+            brushes[selected] = self._selected_brush
+        self.points.setData(
+            pos=layout.points,
+            symbol=["d" if h else "o" for h in handles],
+            size=[9 if h else 10 for h in handles],
+            brush=brushes,
+            pen=[self._handle_pen if h else self._outline for h in handles],
+        )
+        polygon = layout.polygon
+        self.polygon.setData(polygon[:, 0], polygon[:, 1])
+        tangents = len(layout.tangent_ends) > 0
+        if tangents:
+            self.handles.setData(
+                pos=layout.tangent_ends,
+                symbol="d",
+                size=8,
+                brush=self._handle_brush,
+                pen=self._handle_pen,
+            )
+            lines = layout.tangent_lines
+            self.tangent_lines.setData(lines[:, 0], lines[:, 1], connect="pairs")
+        else:
+            self.handles.setData([], [])
+            self.tangent_lines.setData([], [])
+        self.handles.setVisible(tangents)  # an empty scatter paints too
+
+    def show_ticks(self, segments: FloatArray, equal: FloatArray | None) -> None:
+        """The frame ticks and, if given, the equal-length ticks ((2N, 2) segment ends)."""
+        self.ticks.setData(segments[:, 0], segments[:, 1], connect="pairs")
+        if equal is None:
+            self.equal_ticks.setData([], [])
+        else:
+            self.equal_ticks.setData(equal[:, 0], equal[:, 1], connect="pairs")
+
+    def show_marker(self, xy: FloatArray | None) -> None:
+        """The object's position ((1, 2)), or none."""
+        if xy is None:
+            self.marker.setData([], [])
+        else:
+            self.marker.setData(pos=xy)
+
+    def clear(self) -> None:
+        """Draw nothing (no object, or no path)."""
+        curves: Sequence[Any] = (
+            self.curve,
+            *self.speed_curves,
+            self.polygon,
+            self.tangent_lines,
+            self.ticks,
+            self.equal_ticks,
+        )
+        for curve in curves:
+            curve.setData([], [])
+        for scatter in (self.marker, self.handles, self.points):
+            scatter.setData([], [])
+
+
+class SpeedLegend(QLabel):
+    """The speed colours' range, drawn over the plot's top-right corner (it follows resizes)."""
+
+    def __init__(self, plot: QWidget) -> None:
+        super().__init__(plot)
+        self.setTextFormat(Qt.TextFormat.RichText)
+        self.setStyleSheet(
+            f"background: {theme.PANEL}; border: 1px solid {theme.GRID}; padding: 1px 4px;"
+        )
+        self.hide()
+        plot.installEventFilter(self)
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        """Keep to the corner when the plot is resized."""
+        if event.type() == QEvent.Type.Resize and watched is self.parentWidget():
+            self.place()
+        return super().eventFilter(watched, event)
+
+    def show_top(self, top: float) -> None:
+        """Show slow 0 → fast ``top`` (units per frame), in the corner."""
+        slow, fast, dim = SPEED_COLOURS[0], SPEED_COLOURS[-1], theme.TEXT_DIM
+        self.setText(
+            f"<span style='color:{slow}'>slow 0</span> <span style='color:{dim}'>→</span> "
+            f"<span style='color:{fast}'>fast {top:.3g}</span>"
+            f"<span style='color:{dim}'> /frame</span>"
+        )
+        self.adjustSize()
+        self.place()
+        self.show()
+
+    def place(self) -> None:
+        """Keep to the top-right corner of the plot (after a resize)."""
+        parent = self.parentWidget()
+        if parent is not None:
+            self.move(max(parent.width() - self.width() - 8, 0), 6)

@@ -1,0 +1,518 @@
+"""The path view: the selected object's motion path in a top, front or side projection.
+
+It draws the path (dense samples, 1-px cosmetic pen, optionally coloured by speed), its control
+points, Hermite tangent handles or the Bézier control polygon, a tick across the path at every
+frame of the scene (their spacing is the speed) and, optionally, ticks at equal arc length for
+comparison, the object's position at the current frame (the path's point plus its x/y/z offset
+tracks, in the parent's space like the path) and the path's total length.
+
+This module wires the pieces: ``geometry`` computes what is drawn, ``items`` draws it,
+``gestures`` holds the rules of the drags, the insertion and the deletion, ``actions`` the keys and
+the menu. Edits go through the Document: dragging a point or a handle is one live edit (one undo
+step, Esc cancels), Alt+click adds a point, Delete removes the selected one. The view repaints
+from each change's records (``layers_for``): the path and control points when the path changed,
+the ticks and speed colours when the path or the timing did, the marker for those and for key
+edits of the x/y/z offset tracks, the ticks for new scene settings; everything for a new scene or
+another object. So the ticks follow a drag of a point, a tangent or the ease live. The view range
+stays put during a drag (Home frames the path). The view keeps only its projection, the selected
+control point (remapped by each path edit's record) and the gesture in progress.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from typing import Any
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtWidgets import QCheckBox, QComboBox, QLabel, QWidget
+
+from app import theme
+from app.changes import DocumentChange
+from app.document import Document
+from app.views.drag import Drag, Modifiers
+from app.views.path_view import gestures
+from app.views.path_view.actions import path_actions
+from app.views.path_view.geometry import (
+    AXIS_NAMES,
+    PROJECTION_LABELS,
+    PROJECTIONS,
+    control_layout,
+    curve_samples,
+    equal_ticks,
+    frame_ticks,
+    project,
+    speed_along_path,
+    speed_bins,
+)
+from app.views.path_view.items import PathLayers, SpeedLegend
+from app.views.plot_items import (
+    FINISH,
+    START,
+    PointerDrag,
+    SteadyLabel,
+    header_and_body,
+    keep_name,
+    skip_hover_while_dragging,
+    style_plot,
+)
+from core.edits import PathEdit
+from core.paths import ControlPoints, control_points
+from core.scene import POSITION_CHANNELS
+from core.timing import PathMotion
+
+__all__ = ["ALL_LAYERS", "PathView", "layers_for"]
+
+SHAPE, CONTROLS, CURVE, SPEED, TICKS, MARKER, TITLE = (
+    "shape",
+    "controls",
+    "curve",
+    "speed",
+    "ticks",
+    "marker",
+    "title",
+)
+"""The view's layers: the path's samples, control points and length; the control points drawn;
+the curve; its speed colours; the frame (and equal-length) ticks; the position marker; the title
+and options."""
+ALL_LAYERS = frozenset({SHAPE, CONTROLS, CURVE, SPEED, TICKS, MARKER, TITLE})
+_HINT = (
+    "Drag a point or a tangent handle to move it (Shift locks the axis, Esc cancels) · "
+    "Alt+click adds a point · Delete removes the selected point · wheel zooms, drag on empty "
+    "space pans"
+)
+
+
+def layers_for(parts: Iterable[str], channels: Iterable[str] = ()) -> frozenset[str]:
+    """The layers an edit of the shown object redraws, from the parts it changed
+    (``core.edits.OBJECT_PARTS``) and the channels whose tracks it touched."""
+    changed = frozenset(parts)
+    layers: set[str] = set()
+    if "path" in changed:
+        layers |= {SHAPE, CONTROLS, CURVE, SPEED, TICKS, MARKER}
+    if "timing" in changed:
+        layers |= {SPEED, TICKS, MARKER}
+    if changed & {"keys", "channels"} and set(channels) & set(POSITION_CHANNELS):
+        layers.add(MARKER)  # an x/y/z offset track moves the object off its path point
+    return frozenset(layers)
+
+
+class PathView(QWidget):
+    """The selected object's motion path with live per-frame ticks (module doc)."""
+
+    def __init__(self, document: Document, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._document = document
+        self._object: str | None = None
+        self._projection = "top"
+        self._selected: int | None = None
+        self._geometry: ControlPoints | None = None
+        self._samples_u = np.zeros(0)
+        self._samples_xy = np.zeros((0, 2))
+        self._drag: Drag | None = None
+        self._message = ""
+        self._labelled: tuple[int, int] | None = None
+        self._current_at: np.ndarray | None = None
+
+        self.title_label = QLabel()
+        self.projection_box = QComboBox()
+        for key, label in PROJECTION_LABELS.items():
+            self.projection_box.addItem(label, key)
+        self.projection_box.setCurrentIndex(list(PROJECTION_LABELS).index(self._projection))
+        self.projection_box.setToolTip("Projection: top looks down y, front along z, side along x")
+        self.equal_ticks_box = QCheckBox("Equal spacing")
+        self.equal_ticks_box.setToolTip(
+            "Ticks at equal arc length (purple, one side) next to the frame ticks (the other side):"
+            " where the motion would be at constant speed"
+        )
+        self.speed_colour_box = QCheckBox("Speed colours")
+        self.speed_colour_box.setToolTip("Colour the path by the speed the object passes there")
+        self.length_label = SteadyLabel()
+        self.length_label.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+        self.length_label.setToolTip("Total arc length of the path, in scene units")
+        for rich in (self.title_label, self.length_label):
+            rich.setTextFormat(Qt.TextFormat.RichText)
+        self.plot = pg.PlotWidget(background=theme.BACKGROUND)
+        skip_hover_while_dragging(self.plot.scene())
+        self.legend_label = SpeedLegend(self.plot)
+
+        self.plot.setToolTip(_HINT)
+        item = self.plot.getPlotItem()
+        style_plot(item)
+        self.view_box = item.getViewBox()
+        self.view_box.setAspectLocked(True)
+        self.view_box.disableAutoRange()
+        self.layers = PathLayers(
+            item, self._on_point_drag, self._on_point_click, self._on_handle_drag, self._select
+        )
+        self.ticks_item = self.layers.ticks
+        self.equal_ticks_item = self.layers.equal_ticks
+        self.points_item = self.layers.points
+        self.handles_item = self.layers.handles
+
+        options = [self.projection_box, self.equal_ticks_box, self.speed_colour_box]
+        header_and_body(self, [self.title_label, *options], self.length_label, self.plot)
+        self.key_actions = path_actions(self, self, [self.plot, self.plot.viewport()])
+
+        self.projection_box.currentIndexChanged.connect(self._on_projection)
+        self.equal_ticks_box.toggled.connect(self._on_equal_ticks)
+        self.speed_colour_box.toggled.connect(self._on_speed_colours)
+        self.plot.scene().sigMouseClicked.connect(self._on_scene_click)
+
+        document.sceneReplaced.connect(self._on_scene_replaced)
+        document.selectionChanged.connect(self._on_selection)
+        document.changed.connect(self._on_change)
+        document.currentFrameChanged.connect(self._update_current)
+        self._object = document.selected_object
+        self._redraw(ALL_LAYERS, fit=True)
+
+    # -- public helpers (tests, other views, the actions) ----------------------------------------
+
+    @property
+    def projection(self) -> str:
+        """The projection shown: "top" (x/z), "front" (x/y) or "side" (z/y)."""
+        return self._projection
+
+    def set_projection(self, name: str) -> None:
+        """Show another projection ("top", "front" or "side") and frame the path."""
+        if name not in PROJECTIONS:
+            raise ValueError(f"name: expected one of {', '.join(PROJECTIONS)}, got {name!r}")
+        self.projection_box.setCurrentIndex(list(PROJECTION_LABELS).index(name))
+
+    @property
+    def selected_point(self) -> int | None:
+        """The index of the selected control point, or None."""
+        return self._selected
+
+    def has_selected_point(self) -> bool:
+        """Whether a control point is selected (Delete applies)."""
+        return self._selected is not None
+
+    def is_dragging(self) -> bool:
+        """Whether a drag of a point or a handle is on (Esc applies)."""
+        return self._drag is not None and self._drag.active
+
+    def view_coordinates(self, point: Any) -> tuple[float, float]:
+        """A model point (2 or 3 numbers) in this projection's plot coordinates."""
+        xy = project(np.asarray(point, dtype=np.float64).reshape(1, -1), self._axes())[0]
+        return float(xy[0]), float(xy[1])
+
+    def pixel_of(self, point: Any) -> QPoint:
+        """A model point as a pixel of ``plot.viewport()`` (through the view's own transform)."""
+        x, y = self.view_coordinates(point)
+        scene = self.view_box.mapViewToScene(QPointF(x, y))
+        return self.plot.mapFromScene(scene)
+
+    def tick_positions(self) -> np.ndarray:
+        """The centres of the frame ticks drawn (F, 2), in plot coordinates."""
+        x, y = self.ticks_item.getData()
+        if x is None or len(x) == 0:
+            return np.zeros((0, 2))
+        if self.equal_ticks_box.isChecked():  # one-sided ticks start on the path
+            return np.column_stack([x[0::2], y[0::2]])
+        return np.column_stack([(x[0::2] + x[1::2]) / 2.0, (y[0::2] + y[1::2]) / 2.0])
+
+    def fit(self) -> None:
+        """Frame the whole path (Home)."""
+        items = self.layers.fit_items()
+        if len(self._samples_xy) and items:
+            self.view_box.autoRange(padding=0.08, items=items)
+
+    def delete_selected_point(self) -> None:
+        """Remove the selected control point (``gestures.deleted_point``): one undo step."""
+        geometry = self._geometry
+        if self._selected is None or self._object is None or geometry is None:
+            return
+        try:
+            index = gestures.deleted_point(geometry, self._selected)
+            self._document.delete_path_point(self._object, index)
+        except ValueError as error:
+            self._say(str(error))
+            return
+        self._say("")
+
+    def cancel_drag(self) -> bool:
+        """Abandon the drag in progress, its before-state back (Esc); False if none was on."""
+        drag, self._drag = self._drag, None
+        return drag is not None and drag.cancel()
+
+    # -- document signals ------------------------------------------------------------------------
+
+    def _on_scene_replaced(self) -> None:
+        self._end_gesture()
+        self._object = self._document.selected_object
+        self._selected = None
+        self._message = ""
+        self._redraw(ALL_LAYERS, fit=True)
+
+    def _on_selection(self) -> None:
+        name = self._document.selected_object
+        if name != self._object:
+            self._end_gesture()
+            self._object = name
+            self._selected = None
+            self._message = ""
+            self._redraw(ALL_LAYERS, fit=True)
+
+    def _on_change(self, change: DocumentChange) -> None:
+        """Redraw the layers the change's records say changed (``layers_for``)."""
+        if not change.redraws:
+            return
+        layers: frozenset[str] = frozenset()
+        edit = None if self._object is None else change.objects.get(self._object)
+        if edit is not None:
+            if "path" in edit.parts:
+                self._remap_selection(edit.path)
+            layers = layers_for(edit.parts, edit.tracks)
+        if change.settings:
+            layers |= {TICKS}
+        if layers:
+            self._redraw(layers)
+
+    def _remap_selection(self, record: PathEdit | None) -> None:
+        """The selected point follows a path edit (None: the path was replaced whole)."""
+        if self._selected is None or record is None:
+            return
+        kept = record.remap([self._selected])
+        self._selected = min(kept) if kept else None
+
+    def _on_equal_ticks(self, _checked: bool) -> None:
+        self._redraw(frozenset({TICKS}))
+
+    def _on_speed_colours(self, _checked: bool) -> None:
+        self._redraw(frozenset({CURVE}))
+
+    def _on_projection(self, index: int) -> None:
+        self._projection = str(self.projection_box.itemData(index))
+        self._redraw(ALL_LAYERS, fit=True)
+
+    # -- model access ----------------------------------------------------------------------------
+
+    def _axes(self) -> tuple[int, int]:
+        return PROJECTIONS[self._projection]
+
+    def _motion(self) -> PathMotion | None:
+        return self._document.path_motion(self._object)
+
+    # -- drawing ---------------------------------------------------------------------------------
+
+    def _redraw(self, layers: frozenset[str], fit: bool = False) -> None:
+        """Draw the given layers again from the model (all of them after a cleared view)."""
+        motion = self._motion()
+        axes = self._axes()
+        if axes != self._labelled:  # a new label makes the axis lay its ticks out again
+            self._labelled = axes
+            horizontal, vertical = (AXIS_NAMES[a] for a in axes)
+            item = self.plot.getPlotItem()
+            item.setLabel("bottom", horizontal, color=theme.AXIS_COLORS[horizontal])
+            item.setLabel("left", vertical, color=theme.AXIS_COLORS[vertical])
+            self.view_box.invertY(self._projection == "top")
+        if motion is None:
+            self._clear()
+            return
+        if self._geometry is None:  # nothing drawn yet, or the object just got its path
+            layers = ALL_LAYERS
+        if TITLE in layers:
+            self.title_label.setText(f"<b>{self._object}</b>")
+            keep_name(self.title_label, self._object)
+            self.title_label.setToolTip("")
+            self._show_options(True)
+        if SHAPE in layers:
+            u, samples = curve_samples(motion.path)
+            self._samples_u, self._samples_xy = u, samples[:, list(axes)]
+            self._geometry = control_points(motion.path)
+            if self._selected is not None and self._selected >= self._geometry.points.shape[0]:
+                self._selected = None
+        geometry = self._geometry
+        assert geometry is not None
+        if CONTROLS in layers:
+            self._draw_controls(geometry)
+        coloured = self.speed_colour_box.isChecked()
+        if CURVE in layers or (SPEED in layers and coloured):
+            self._draw_curve(motion, self._samples_u, self._samples_xy)
+        if TICKS in layers:
+            self._draw_ticks(motion, self._samples_xy, self._document.scene.default_frames())
+        if SHAPE in layers:
+            self._show_length()
+        if MARKER in layers:
+            self._update_current()
+        if fit:
+            self.fit()
+
+    def _clear(self) -> None:
+        keep_name(self.title_label, self._object)
+        self._geometry = None
+        self._current_at = None
+        self._samples_u, self._samples_xy = np.zeros(0), np.zeros((0, 2))
+        self.layers.clear()
+        self._show_options(False)  # nothing to space or colour: room for the title
+        dim = theme.TEXT_DIM
+        if self._object is None:
+            self.title_label.setText(f"<span style='color:{dim}'>No object selected</span>")
+            self.title_label.setToolTip("")
+        else:
+            self.title_label.setText(
+                f"<b>{self._object}</b> <span style='color:{dim}'>has no motion path</span>"
+            )
+            self.title_label.setToolTip(
+                f"{self._object} has no motion path: its position comes from its x/y/z tracks"
+            )
+        self.length_label.setText("")
+        self.legend_label.hide()
+
+    def _show_options(self, shown: bool) -> None:
+        """Show the tick and colour options (only a path has ticks to space or colour)."""
+        for box in (self.equal_ticks_box, self.speed_colour_box):
+            if box.isVisibleTo(self) != shown:
+                box.setVisible(shown)
+
+    def _show_length(self) -> None:
+        motion = self._motion()
+        if motion is None:
+            return
+        text = f"Length <b>{motion.length:.2f}</b>"
+        if self._message:
+            text = f"<span style='color:{theme.X_COLOR}'>{self._message}</span> · " + text
+        self.length_label.setText(text)
+
+    def _draw_curve(self, motion: PathMotion, u: np.ndarray, xy: np.ndarray) -> None:
+        if not self.speed_colour_box.isChecked():
+            self.layers.show_curve(xy)
+            self.legend_label.hide()
+            return
+        bins, top = speed_bins(speed_along_path(motion, u))
+        self.layers.show_speed(xy, bins)
+        self.legend_label.show_top(top)
+
+    def _draw_controls(self, geometry: ControlPoints) -> None:
+        layout = control_layout(geometry, self._axes())
+        self.layers.show_controls(layout, self._selected, geometry.editable)
+
+    def _draw_ticks(self, motion: PathMotion, xy: np.ndarray, frames: np.ndarray) -> None:
+        axes = self._axes()
+        compare = self.equal_ticks_box.isChecked()
+        # With equal-length ticks shown, frame ticks take one side and those the other.
+        ticks = frame_ticks(motion, frames, axes, xy, one_sided=compare)
+        self.layers.show_ticks(ticks, equal_ticks(motion, axes, xy) if compare else None)
+
+    def _update_current(self, _frame: float | None = None) -> None:
+        motion = self._motion()
+        if motion is None or self._object is None:
+            self._current_at = None
+            self.layers.show_marker(None)
+            return
+        # Where the object is: the path's point plus any x/y/z offset tracks (a bob along it).
+        obj = self._document.scene_object(self._object)
+        here = project(obj.local_position(self._document.current_frame)[None], self._axes())
+        if self._current_at is None or not np.array_equal(here, self._current_at):
+            self._current_at = here
+            self.layers.show_marker(here)
+
+    # -- gestures ----------------------------------------------------------------------------------
+
+    def _select(self, index: int | None, _modifiers: Modifiers | None = None) -> None:
+        """Select a control point (a Hermite handle's index selects its point), or none."""
+        geometry = self._geometry
+        if index is not None and geometry is not None:
+            index %= max(geometry.points.shape[0], 1)
+        if index != self._selected:
+            self._selected = index
+            if geometry is not None:
+                self._draw_controls(geometry)
+
+    def _say(self, message: str) -> None:
+        if message != self._message:
+            self._message = message
+            self._show_length()
+
+    def _end_gesture(self) -> None:
+        drag, self._drag = self._drag, None
+        if drag is not None:
+            drag.finish()
+
+    def _start_drag(self, text: str, make: Callable[[Any, ControlPoints], Drag]) -> None:
+        """Open a live edit of the shown object and the drag ``make(edit, geometry)`` over it."""
+        self._end_gesture()
+        geometry = self._geometry
+        if self._object is None or geometry is None:
+            return
+        try:
+            gestures.require_editable(geometry)
+        except ValueError as error:
+            self._say(str(error))
+            return
+        self._say("")
+        edit = self._document.begin_edit(text, self._object)
+        try:
+            self._drag = make(edit, geometry)
+        except ValueError as error:
+            edit.cancel()
+            self._say(str(error))
+
+    def _follow(self, step: PointerDrag) -> None:
+        """Move the drag in progress with the pointer; commit it on the release."""
+        drag = self._drag
+        if drag is None:
+            return
+        drag.move(step.point, step.pixels, step.modifiers)
+        if step.phase == FINISH or not drag.active:
+            self._drag = None
+            drag.finish()
+
+    def _on_point_drag(self, index: int, step: PointerDrag) -> None:
+        if step.phase == START:
+            self._select(index)
+            self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+            axes = self._axes()
+            self._start_drag(
+                gestures.POINT_TEXT,
+                lambda edit, geometry: gestures.point_drag(
+                    edit, geometry, index, axes, step.press, self._say
+                ),
+            )
+        self._follow(step)
+
+    def _on_point_click(self, index: int, _modifiers: Modifiers) -> None:
+        self._select(index)
+        self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+
+    def _on_handle_drag(self, index: int, step: PointerDrag) -> None:
+        if step.phase == START:
+            self._select(index)
+            self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+            axes = self._axes()
+            self._start_drag(
+                gestures.TANGENT_TEXT,
+                lambda edit, geometry: gestures.handle_drag(
+                    edit, geometry, index, axes, step.press, self._say
+                ),
+            )
+        self._follow(step)
+
+    def _on_scene_click(self, ev: Any) -> None:
+        if ev.isAccepted():
+            return
+        if ev.button() != Qt.MouseButton.LeftButton:
+            return
+        if ev.modifiers() & Qt.KeyboardModifier.AltModifier:
+            where = self.view_box.mapSceneToView(ev.scenePos())
+            self._add_point((where.x(), where.y()))
+        elif self.view_box.sceneBoundingRect().contains(ev.scenePos()):
+            self._select(None)
+
+    def _add_point(self, at: tuple[float, float]) -> None:
+        geometry = self._geometry
+        motion = self._motion()
+        if geometry is None or motion is None or self._object is None:
+            return
+        try:
+            index, point = gestures.insertion(
+                motion.path, geometry, self._samples_u, self._samples_xy, self._axes(), at
+            )
+            self._document.add_path_point(self._object, index, point)
+        except ValueError as error:
+            self._say(str(error))
+            return
+        self._say("")
+        self._select(index)

@@ -1,0 +1,394 @@
+"""pyqtgraph pieces shared by the path view and the ease profile: themed plots, thin draggable
+items, and header widgets for values that change during a drag.
+
+The draggable items are event sources only: each drag step reports a ``PointerDrag`` (the phase,
+the press and the pointer in data coordinates, the pointer's pixel offset since the press and the
+``Modifiers``); the views hand it to the ``app.views.drag.Drag`` their Qt-free gestures made, where
+the rules are.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QKeyCombination, QObject, QPointF, QSize, Qt
+from PySide6.QtGui import QAction, QFontMetrics, QKeyEvent, QKeySequence, QPen, QTextDocument
+from PySide6.QtWidgets import (
+    QGraphicsItem,
+    QHBoxLayout,
+    QLabel,
+    QLayout,
+    QVBoxLayout,
+    QWidget,
+)
+
+from app import theme
+from app.views.drag import Modifiers
+
+__all__ = [
+    "FINISH",
+    "MOVE",
+    "START",
+    "ActionSpec",
+    "DragLine",
+    "DragPoints",
+    "KeyActions",
+    "PointerDrag",
+    "SteadyLabel",
+    "cosmetic_pen",
+    "header_and_body",
+    "keep_name",
+    "modifiers_of",
+    "skip_hover_while_dragging",
+    "style_plot",
+    "weak_callable",
+]
+
+START, MOVE, FINISH = "start", "move", "finish"
+"""The phases of a drag: the first move past pyqtgraph's drag distance, later moves, the release."""
+
+
+@dataclass(frozen=True)
+class PointerDrag:
+    """One step of a mouse drag on an item, in Qt-free values (what a ``Drag`` moves by)."""
+
+    phase: str  # START, MOVE or FINISH
+    press: tuple[float, float]  # data coordinates of the press
+    point: tuple[float, float]  # data coordinates of the pointer now
+    pixels: tuple[float, float]  # the pointer's offset since the press, in screen pixels
+    modifiers: Modifiers
+
+
+PointsCallback = Callable[[int, PointerDrag], None]
+"""(index of the point pressed, the drag step)."""
+ClickCallback = Callable[[int, Modifiers], None]
+LineCallback = Callable[[str, PointerDrag], None]
+"""(name of the line dragged, the drag step; y is 0)."""
+
+
+def modifiers_of(flags: Qt.KeyboardModifier) -> Modifiers:
+    """Qt's keyboard modifiers as the drag helper's ``Modifiers``."""
+    return Modifiers(
+        shift=bool(flags & Qt.KeyboardModifier.ShiftModifier),
+        ctrl=bool(flags & Qt.KeyboardModifier.ControlModifier),
+        alt=bool(flags & Qt.KeyboardModifier.AltModifier),
+    )
+
+
+def _phase(ev: Any) -> str:
+    return START if ev.isStart() else FINISH if ev.isFinish() else MOVE
+
+
+def _pixels(ev: Any) -> tuple[float, float]:
+    offset = ev.screenPos() - ev.buttonDownScreenPos()
+    return float(offset.x()), float(offset.y())
+
+
+def weak_callable(callback: Callable[..., Any]) -> Callable[..., Any]:
+    """A callable that holds a bound method weakly (no item → view reference cycle: such cycles
+    between shiboken wrappers, collected in arbitrary order, crashed the collector here)."""
+    if not hasattr(callback, "__self__"):
+        return callback
+    method = weakref.WeakMethod(callback)
+
+    def call(*args: Any) -> Any:
+        target = method()
+        return None if target is None else target(*args)
+
+    return call
+
+
+def style_plot(plot: Any) -> None:
+    """Dark-theme axes (text colour, grid colour ticks), a faint grid and no context menu."""
+    for name in ("left", "bottom", "right", "top"):
+        axis = plot.getAxis(name)
+        axis.setPen(pg.mkPen(theme.GRID, width=1))
+        axis.setTextPen(pg.mkPen(theme.TEXT_DIM))
+        # The axis and its grid lines kept as a picture until the range changes: a drag step
+        # then repaints the curves over it instead of replaying every tick and grid line.
+        axis.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+    plot.showGrid(x=True, y=True, alpha=0.18)
+    plot.setMenuEnabled(False)
+    plot.hideButtons()
+
+
+def cosmetic_pen(colour: str, width: float = 1.0, style: Qt.PenStyle | None = None) -> QPen:
+    """A cosmetic pen (width in pixels whatever the zoom): 1 px for long curves (design.md §6)."""
+    pen: QPen = pg.mkPen(colour, width=width)
+    pen.setCosmetic(True)
+    if style is not None:
+        pen.setStyle(style)
+    return pen
+
+
+class DragPoints(pg.ScatterPlotItem):
+    """Scatter points that report drags and clicks on a point by its index.
+
+    A press on empty space is ignored, so the view box pans or zooms as usual.
+    """
+
+    def __init__(
+        self, on_drag: PointsCallback, on_click: ClickCallback | None = None, **options: Any
+    ) -> None:
+        super().__init__(**options)
+        self._on_drag = weak_callable(on_drag)
+        self._on_click = None if on_click is None else weak_callable(on_click)
+        self._dragging: int | None = None
+
+    def index_at(self, pos: QPointF) -> int | None:
+        """The index of the topmost point under pos (data coordinates), or None."""
+        spots = self.pointsAt(pos)
+        if len(spots) == 0:
+            return None
+        return int(spots[0].index())
+
+    def mouseDragEvent(self, ev: Any) -> None:
+        """Start a drag on a point; report every step of it to the callback."""
+        if ev.button() != Qt.MouseButton.LeftButton:
+            ev.ignore()
+            return
+        if ev.isStart():
+            self._dragging = self.index_at(ev.buttonDownPos())
+        if self._dragging is None:
+            ev.ignore()
+            return
+        ev.accept()
+        index = self._dragging
+        if ev.isFinish():
+            self._dragging = None
+        press, pos = ev.buttonDownPos(), ev.pos()
+        step = PointerDrag(
+            _phase(ev),
+            (float(press.x()), float(press.y())),
+            (float(pos.x()), float(pos.y())),
+            _pixels(ev),
+            modifiers_of(ev.modifiers()),
+        )
+        self._on_drag(index, step)
+
+    def mouseClickEvent(self, ev: Any) -> None:
+        """A left click on a point selects it (the callback decides)."""
+        left = ev.button() == Qt.MouseButton.LeftButton
+        index = self.index_at(ev.pos()) if left and self._on_click is not None else None
+        if index is None or self._on_click is None:
+            ev.ignore()
+            return
+        ev.accept()
+        self._on_click(index, modifiers_of(ev.modifiers()))
+
+
+class DragLine(pg.InfiniteLine):
+    """A vertical line the user drags along x; reports each step with its name (x in frames)."""
+
+    def __init__(self, name: str, on_drag: LineCallback, colour: str, label: str = "") -> None:
+        pen = cosmetic_pen(colour, 1.0)
+        hover = cosmetic_pen(theme.SELECTION, 2.0)
+        super().__init__(angle=90, movable=True, pen=pen, hoverPen=hover)
+        self.name = name
+        self._on_drag = weak_callable(on_drag)
+        self._dragging = False
+        self.label = pg.InfLineLabel(
+            self, text=label, position=0.92, anchors=[(0, 0), (0, 0)], color=colour
+        )
+        self.label.setPosition(0.92)
+        self.setCursor(Qt.CursorShape.SizeHorCursor)
+
+    def mouseDragEvent(self, ev: Any) -> None:
+        """Drag along x: report the press and the pointer as frames of the plot."""
+        if not self.movable or ev.button() != Qt.MouseButton.LeftButton:
+            ev.ignore()
+            return
+        ev.accept()
+        if ev.isStart():
+            self._dragging = True
+        elif not self._dragging:
+            return
+        if ev.isFinish():
+            self._dragging = False
+        press = float(self.mapToParent(ev.buttonDownPos()).x())
+        x = float(self.mapToParent(ev.pos()).x())
+        step = PointerDrag(
+            _phase(ev), (press, 0.0), (x, 0.0), _pixels(ev), modifiers_of(ev.modifiers())
+        )
+        self._on_drag(self.name, step)
+
+    def mouseClickEvent(self, ev: Any) -> None:
+        """Clicks do nothing special (no right-click reset: Esc cancels a drag)."""
+        ev.ignore()
+
+
+SHRINK_BELOW = 0.7
+"""A SteadyLabel gives room back once its text needs less than this share of its width."""
+
+
+class SteadyLabel(QLabel):
+    """A one-line label for a value that changes while the user drags (a length, a speed).
+
+    Its size is fixed and only grows with a longer text (or shrinks for a much shorter one), so
+    a new value repaints the label alone: a QLabel free to resize asks the whole window for a
+    new layout on every text, which costs milliseconds a drag step does not have.
+    """
+
+    def __init__(self, *args: Any) -> None:
+        super().__init__(*args)
+        # Opaque: a new value repaints the label alone, not the dock behind it (whose title
+        # bar the style redraws at a cost).
+        self.setAutoFillBackground(True)
+        self._measure = QTextDocument(self)  # lays each text out to measure it, reused
+        self._measure.setDocumentMargin(0.0)
+
+    def setText(self, text: str) -> None:
+        """Show ``text``; resize only if it no longer fits or fills well under SHRINK_BELOW."""
+        if text == self.text():
+            return
+        super().setText(text)
+        needed = self.natural_size()
+        width, height = self.minimumWidth(), self.minimumHeight()
+        fixed = width == self.maximumWidth() and height == self.maximumHeight()
+        grow = needed.width() > width or needed.height() > height
+        if not fixed or grow or needed.width() < SHRINK_BELOW * width:
+            self.setFixedSize(needed)
+
+    def natural_size(self) -> QSize:
+        """The room the text needs on one line (a fixed size makes QLabel's own hint that)."""
+        document = self._measure
+        document.setDefaultFont(self.font())
+        if self.textFormat() == Qt.TextFormat.PlainText:
+            document.setPlainText(self.text())
+        else:
+            document.setHtml(self.text())
+        margins = self.contentsMargins()
+        extra = 2 * max(self.margin(), 0)
+        width = math.ceil(document.idealWidth()) + margins.left() + margins.right() + extra
+        text_height = max(math.ceil(document.size().height()), self.fontMetrics().height())
+        height = text_height + margins.top() + margins.bottom() + extra
+        return QSize(width, height)
+
+
+def header_and_body(view: QWidget, left: list[QWidget], right: QWidget, body: QWidget) -> None:
+    """Lay a plot view out: a header row (``left`` widgets, a stretch, ``right``) over ``body``.
+
+    The first of ``left`` (the title) may be cut short down to the object's name
+    (``keep_name``): a long title ("beacon has no motion path …") must not widen the dock for
+    good and squeeze its neighbours.
+    """
+    left[0].setMinimumWidth(1)
+    top = QHBoxLayout()
+    top.setContentsMargins(6, 4, 6, 2)
+    top.setSpacing(10)
+    for widget in left:
+        top.addWidget(widget)
+    top.addStretch(1)
+    top.addWidget(right)
+    layout = QVBoxLayout(view)
+    # No constraint: label texts change while dragging, and a top-level view must not resize
+    # itself (offscreen Qt warns about every size-hint change of a window).
+    layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+    layout.setContentsMargins(0, 0, 0, 0)
+    layout.setSpacing(0)
+    layout.addLayout(top)
+    layout.addWidget(body, 1)
+
+
+def keep_name(title: QLabel, name: str | None) -> None:
+    """Let a view's title shrink no further than the object's name in bold (so it stays read)."""
+    font = title.font()
+    font.setBold(True)
+    width = QFontMetrics(font).horizontalAdvance(name) + 4 if name else 1
+    if title.minimumWidth() != width:
+        title.setMinimumWidth(width)
+
+
+def skip_hover_while_dragging(scene: Any) -> None:
+    """Make a pyqtgraph scene skip its hover search while a drag is on.
+
+    pyqtgraph looks for the items under the pointer on every move, also mid-drag, where by its
+    own rule none may take the hover; that search is ~0.6 ms of every drag step. Hover resumes
+    with the first move after the release. (The scene is held weakly: no cycle through it.)
+    """
+    owner = weakref.ref(scene)
+    search = type(scene).sendHoverEvents
+
+    def send(ev: Any, exitOnly: bool = False) -> None:
+        live = owner()
+        if live is None or (not exitOnly and live.dragButtons and ev.buttons()):
+            return
+        search(live, ev, exitOnly)
+
+    scene.sendHoverEvents = send
+
+
+def _always() -> bool:
+    return True
+
+
+@dataclass(frozen=True)
+class ActionSpec:
+    """A view's command: its name, menu text, keys (the first is shown), what it does and when
+    it applies (its keys are left to the window otherwise)."""
+
+    name: str
+    text: str
+    keys: tuple[str, ...]
+    slot: Callable[[], object]
+    enabled: Callable[[], bool] = _always  # a bound method is held weakly (weak_callable)
+
+
+class KeyActions(QObject):
+    """A view's commands as QActions (for its menus) whose keys the watched widgets take.
+
+    A key is taken (its window shortcut overridden) only while its command applies: Delete with
+    nothing selected, or Esc with no drag on, still reaches the window.
+    """
+
+    def __init__(self, parent: QWidget, specs: Sequence[ActionSpec], watched: Sequence[QObject]):
+        super().__init__(parent)
+        self.by_name: dict[str, QAction] = {}
+        self._enabled: dict[str, Callable[[], bool]] = {}
+        self._keymap: dict[str, str] = {}  # a key's portable text → the command's name
+        for spec in specs:
+            action = QAction(spec.text, parent)
+            if spec.keys:
+                shown = QKeySequence(spec.keys[0])
+                action.setShortcut(shown)  # shown in menus; the keys come through eventFilter
+                action.setShortcutContext(Qt.ShortcutContext.WidgetShortcut)
+                text = shown.toString(QKeySequence.SequenceFormat.NativeText)
+                action.setToolTip(f"{spec.text} ({text})")
+            action.triggered.connect(spec.slot)
+            self.by_name[spec.name] = action
+            self._enabled[spec.name] = weak_callable(spec.enabled)
+            for keys in spec.keys:
+                self._keymap[QKeySequence(keys).toString()] = spec.name
+        for widget in watched:
+            widget.installEventFilter(self)
+
+    def applies(self, name: str) -> bool:
+        """Whether the command called name applies now."""
+        return bool(self._enabled[name]())
+
+    def refresh(self) -> None:
+        """Enable each action by whether it applies (before a menu shows them)."""
+        for name, action in self.by_name.items():
+            action.setEnabled(self.applies(name))
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        """Take a command's key while it applies: accept the override, trigger on the press."""
+        kind = event.type()
+        keys = (QEvent.Type.ShortcutOverride, QEvent.Type.KeyPress)
+        if kind in keys and isinstance(event, QKeyEvent):
+            mods = event.modifiers() & ~Qt.KeyboardModifier.KeypadModifier  # keypad Del is Del
+            pressed = QKeySequence(QKeyCombination(mods, Qt.Key(event.key())))
+            name = self._keymap.get(pressed.toString())
+            if name is not None and self.applies(name):
+                event.accept()
+                if kind == QEvent.Type.KeyPress:
+                    action = self.by_name[name]
+                    action.setEnabled(True)  # it applies (a menu may have disabled it)
+                    action.trigger()
+                return True
+        return super().eventFilter(watched, event)
