@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QEvent, QPoint, Qt
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QKeyEvent
 from PySide6.QtWidgets import QApplication
 
@@ -15,10 +15,12 @@ from app.views.ease_view import EaseView
 from app.views.ease_view import view as ease_module
 from app.views.ease_view.model import PRESETS
 from app.views.ease_view.view import layers_for
+from app.views.frame_axis import FrameAxis
 from core.edits import ObjectEdit
 from core.paths import move_point
 from core.scene import Scene
 from core.timing import EaseTiming, PairTiming, PathMotion
+from tests.app._gui import send_wheel
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
 
@@ -399,6 +401,27 @@ def test_what_an_edit_redraws_follows_the_parts_it_changed():
 
 def _timing_of(name: str):
     return Scene.load(EXAMPLES / "showcase.json").objects[name].position.timing
+
+
+def test_with_a_frame_axis_the_plots_follow_it_and_drive_it(qtbot):
+    axis = FrameAxis(0.0, 100.0)
+    document = Document(_puck_scene())
+    view = EaseView(document, frame_axis=axis)
+    qtbot.addWidget(view)
+    view.resize(720, 420)
+    view.show()
+    qtbot.waitExposed(view)
+    document.set_selected_object("puck")  # fits the timing's frames: the axis hears it
+    low, high = view.distance_plot.getViewBox().viewRange()[0]
+    assert axis.range == pytest.approx((low, high))
+    assert low < 1.0 < 90.0 < high
+    axis.set_range(30.0, 50.0)  # another view zoomed: both plots follow
+    for plot in (view.distance_plot, view.speed_plot):
+        assert plot.getViewBox().viewRange()[0] == pytest.approx([30.0, 50.0])
+    send_wheel(view.plots.viewport(), QPointF(view.pixel_of(40.0, 0.0)), 2)
+    low, high = view.distance_plot.getViewBox().viewRange()[0]
+    assert high - low < 20.0
+    assert axis.range == pytest.approx((low, high)), "a zoom here reaches the axis"
 
 
 def test_escape_is_left_to_the_window_without_a_drag(qtbot):

@@ -1,14 +1,15 @@
 """The ease profile: the selected object's distance-time s(frame) above its speed(frame).
 
-Both plots share the frame axis (x-linked); ``frame_axis_span`` gives the data area's pixels so
-the main window can line the timeline's ruler up with it. A preset selector converts the timing
-(linear, sine, sine with cruise, constant acceleration, custom track, position-time pairs at
-constant or smooth speed) through ``Document.set_timing``. The preset's parameters are vertical
-lines the user drags, in frames: an ease's start and end, t1/t2 (constant acceleration: "rest",
-"t1", "t2", "stop") or k1/k2 (sine with cruise), the given frames of position-time pairs; a custom
-track's keys are dragged in frame and value. The rules of those drags are in ``gestures`` (whole
-frames unless Ctrl, lines never crossing, lines on one frame split by the drag's direction), so
-the lecture's problem (at rest at 22, fastest at 34, stopped at 67) is set by dragging rest to 22,
+Both plots share the frame axis (x-linked); given a ``FrameAxis`` their x range follows it and
+drives it (``link_view_box``), and ``frame_axis_span`` gives the data area's pixels so the main
+window can line the timeline's ruler up with it. A preset selector converts the timing (linear,
+sine, sine with cruise, constant acceleration, custom track, position-time pairs at constant or
+smooth speed) through ``Document.set_timing``. The preset's parameters are vertical lines the user
+drags, in frames: an ease's start and end, t1/t2 (constant acceleration: "rest", "t1", "t2",
+"stop") or k1/k2 (sine with cruise), the given frames of position-time pairs; a custom track's
+keys are dragged in frame and value. The rules of those drags are in ``gestures`` (whole frames
+unless Ctrl, lines never crossing, lines on one frame split by the drag's direction), so the
+lecture's problem (at rest at 22, fastest at 34, stopped at 67) is set by dragging rest to 22,
 stop to 67 and t1, t2 to 34. The view also shows the maximum speed and its frame(s), and the
 current frame as a line in both plots.
 
@@ -43,6 +44,7 @@ from app.views.ease_view.model import (
     fastest,
     speed_range,
 )
+from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.plot_items import (
     FINISH,
     START,
@@ -88,7 +90,12 @@ def layers_for(parts: Iterable[str], timing: Any) -> frozenset[str]:
 class EaseView(QWidget):
     """Distance-time and speed of the selected object's timing, with draggable parameters."""
 
-    def __init__(self, document: Document, parent: QWidget | None = None) -> None:
+    def __init__(
+        self,
+        document: Document,
+        parent: QWidget | None = None,
+        frame_axis: FrameAxis | None = None,
+    ) -> None:
         super().__init__(parent)
         self._document = document
         self._object: str | None = None
@@ -105,6 +112,7 @@ class EaseView(QWidget):
         self._settle.setSingleShot(True)
         self._settle.setInterval(SETTLE_MS)
         self._settle.timeout.connect(self._fit_speed)
+        self.frame_axis = frame_axis
 
         self.title_label = QLabel()
         self.preset_box = QComboBox()
@@ -138,6 +146,8 @@ class EaseView(QWidget):
         document.selectionChanged.connect(self._on_selection)
         document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._update_current)
+        if frame_axis is not None:
+            link_view_box(frame_axis, self.distance_plot.getViewBox())
         self._object = document.selected_object
         self._redraw(ALL_LAYERS, fit=True)
 
