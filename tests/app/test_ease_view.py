@@ -424,6 +424,16 @@ def test_with_a_frame_axis_the_plots_follow_it_and_drive_it(qtbot):
     assert axis.range == pytest.approx((low, high)), "a zoom here reaches the axis"
 
 
+def test_home_frames_the_timing_again(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    box = view.distance_plot.getViewBox()
+    fitted = box.viewRange()[0]
+    box.setXRange(40.0, 45.0, padding=0.0)
+    view.plots.setFocus()
+    qtbot.keyClick(view.plots, Qt.Key.Key_Home)
+    assert box.viewRange()[0] == pytest.approx(fitted)
+
+
 def test_escape_is_left_to_the_window_without_a_drag(qtbot):
     view = _view(qtbot, _puck_scene(), "puck")
     event = QKeyEvent(
@@ -431,3 +441,23 @@ def test_escape_is_left_to_the_window_without_a_drag(qtbot):
     )
     QApplication.sendEvent(view.plots.viewport(), event)
     assert not event.isAccepted()
+
+
+# Offscreen Qt cannot raise a popup or grab the keyboard for it; the menu still opens.
+@pytest.mark.qt_log_ignore("This plugin does not support")
+def test_the_context_menu_converts_the_timing(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    document = view._document
+    qtbot.mouseClick(
+        view.plots.viewport(), Qt.MouseButton.RightButton, pos=view.pixel_of(50.0, 0.1)
+    )
+    qtbot.waitUntil(view.menu.isVisible, timeout=2000)
+    presets = view.menu.preset_actions
+    assert [a.text() for a in presets.values()] == list(PRESETS.values())
+    assert presets["constant_acceleration"].isChecked()
+    presets["sine"].trigger()
+    view.menu.close()
+    timing = _timing(view)
+    assert (timing.kind, timing.start, timing.end) == ("sine", 22.0, 67.0)
+    assert view.preset_box.currentData() == "sine"
+    assert document.undo_stack.text(0) == "Change ease"

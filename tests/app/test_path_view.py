@@ -479,3 +479,24 @@ def test_delete_and_escape_are_left_to_the_window_when_they_do_nothing_here(qtbo
     )
     QApplication.sendEvent(view.plot.viewport(), event)
     assert event.isAccepted(), "a point is selected: Delete is the view's"
+
+
+# Offscreen Qt cannot raise a popup or grab the keyboard for it; the menu still opens.
+@pytest.mark.qt_log_ignore("This plugin does not support")
+def test_the_context_menu_deletes_the_point_right_clicked_and_switches_projection(qtbot):
+    view = _view(qtbot, "glider", "front")
+    document = _document(view)
+    before = _points(view, "glider")
+    qtbot.mouseClick(view.plot.viewport(), Qt.MouseButton.RightButton, pos=view.pixel_of(before[6]))
+    qtbot.waitUntil(view.menu.isVisible, timeout=2000)
+    assert view.selected_point == 6, "a right-click selects the point under it"
+    texts = [action.text() for action in view.menu.actions() if action.text()]
+    assert texts == ["Delete point", "Frame path", "Projection"]
+    assert view.key_actions.by_name["delete"].isEnabled()
+    assert view.menu.projection_actions["front"].isChecked()
+    view.key_actions.by_name["delete"].trigger()
+    view.menu.close()
+    np.testing.assert_array_equal(_points(view, "glider"), np.delete(before, 6, axis=0))
+    assert document.undo_stack.text(0) == "Delete path point"
+    view.menu.projection_actions["side"].trigger()
+    assert view.projection == "side"

@@ -34,7 +34,7 @@ from app.changes import DocumentChange
 from app.document import Document
 from app.views.drag import Drag
 from app.views.ease_view import gestures
-from app.views.ease_view.actions import ease_actions
+from app.views.ease_view.actions import EaseMenu, ease_actions
 from app.views.ease_view.items import EaseLayers, ease_plots
 from app.views.ease_view.model import (
     PRESET_TIPS,
@@ -72,7 +72,8 @@ TIMING, SPEED = "timing", "speed"
 ALL_LAYERS = frozenset({TIMING, SPEED})
 _HINT = (
     "Drag a line to move the parameter (whole frames; Ctrl frees, Esc cancels) · "
-    "lines on top of each other: drag left for the first, right for the last"
+    "lines on top of each other: drag left for the first, right for the last · "
+    "Home frames the timing · right-click for the menu"
 )
 
 
@@ -140,8 +141,10 @@ class EaseView(QWidget):
 
         header_and_body(self, [self.title_label, self.preset_box], self.speed_label, self.plots)
         self.key_actions = ease_actions(self, self, [self.plots, self.plots.viewport()])
+        self.menu = EaseMenu(self, self.key_actions, self)
 
         self.preset_box.activated.connect(self._on_preset)
+        self.plots.scene().sigMouseClicked.connect(self._on_scene_click)
         document.sceneReplaced.connect(self._on_scene_replaced)
         document.selectionChanged.connect(self._on_selection)
         document.changed.connect(self._on_change)
@@ -179,12 +182,22 @@ class EaseView(QWidget):
         right = viewport.mapTo(self, to_view.map(rect.topRight()))
         return left.x(), right.x()
 
+    @property
+    def preset(self) -> str | None:
+        """The ``core.timing.TIMING_PRESETS`` entry of the shown timing, or None."""
+        motion = self._motion()
+        return None if motion is None else preset_of(motion.timing)
+
+    def has_timing(self) -> bool:
+        """Whether a timing is shown (the selected object moves along a path)."""
+        return self._motion() is not None
+
     def is_dragging(self) -> bool:
         """Whether a drag of a line or a key is on (Esc applies)."""
         return self._drag is not None and self._drag.active
 
     def fit(self) -> None:
-        """Frame the timing: its frames (and the scene's), the whole s range, the speed."""
+        """Frame the timing: its frames (and the scene's), the whole s range, the speed (Home)."""
         if self._motion() is None:
             first, last = self._document.scene.frame_range
             self._fit_frames(first, max(last, first + 1.0))
@@ -440,3 +453,9 @@ class EaseView(QWidget):
             if edit is not None:
                 self._drag = gestures.key_drag(edit, motion.timing, index, step.press, self._say)
         self._follow(step)
+
+    def _on_scene_click(self, ev: Any) -> None:
+        if ev.isAccepted() or ev.button() != Qt.MouseButton.RightButton:
+            return
+        self.plots.setFocus(Qt.FocusReason.MouseFocusReason)
+        self.menu.popup(ev.screenPos().toPoint())

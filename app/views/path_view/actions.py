@@ -1,24 +1,31 @@
-"""The path view's keys.
+"""The path view's keys and context menu.
 
 Delete (or Backspace) removes the selected point, Home frames the path, Esc cancels a drag; each
-key is the view's only while it applies (Delete with no point selected reaches the window).
+key is the view's only while it applies (Delete with no point selected reaches the window). A
+right-click opens a menu with the same commands and the projections.
 """
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Sequence
 from typing import Protocol
 
 from PySide6.QtCore import QObject
-from PySide6.QtWidgets import QWidget
+from PySide6.QtGui import QAction, QActionGroup
+from PySide6.QtWidgets import QMenu, QWidget
 
+from app.views.path_view.geometry import PROJECTION_LABELS
 from app.views.plot_items import ActionSpec, KeyActions
 
-__all__ = ["PathCommands", "path_actions"]
+__all__ = ["PathCommands", "PathMenu", "path_actions"]
 
 
 class PathCommands(Protocol):
     """What the path view's actions call (bound methods: the actions hold them weakly)."""
+
+    @property
+    def projection(self) -> str: ...
 
     def has_selected_point(self) -> bool: ...
 
@@ -29,6 +36,8 @@ class PathCommands(Protocol):
     def fit(self) -> None: ...
 
     def cancel_drag(self) -> bool: ...
+
+    def set_projection(self, name: str) -> None: ...
 
 
 def path_actions(view: PathCommands, owner: QWidget, watched: Sequence[QObject]) -> KeyActions:
@@ -46,3 +55,38 @@ def path_actions(view: PathCommands, owner: QWidget, watched: Sequence[QObject])
         ActionSpec("cancel", "Cancel drag", ("Esc",), view.cancel_drag, view.is_dragging),
     ]
     return KeyActions(owner, specs, watched)
+
+
+class PathMenu(QMenu):
+    """The right-click menu: delete the point, frame the path, choose the projection."""
+
+    def __init__(self, view: PathCommands, actions: KeyActions, parent: QWidget) -> None:
+        super().__init__(parent)
+        self._view = weakref.ref(view)  # no menu ↔ view cycle of wrappers
+        self._actions = actions
+        self.addAction(actions.by_name["delete"])
+        self.addAction(actions.by_name["frame"])
+        self.addSeparator()
+        projections = self.addMenu("Projection")
+        group = QActionGroup(self)
+        self.projection_actions: dict[str, QAction] = {}
+        for name, label in PROJECTION_LABELS.items():
+            action = projections.addAction(label)
+            action.setCheckable(True)
+            action.setData(name)
+            group.addAction(action)
+            self.projection_actions[name] = action
+        group.triggered.connect(self._projection_chosen)
+        self.aboutToShow.connect(self.refresh)
+
+    def refresh(self) -> None:
+        """Enable what applies and check the projection shown (each time the menu opens)."""
+        self._actions.refresh()
+        view = self._view()
+        for name, action in self.projection_actions.items():
+            action.setChecked(view is not None and name == view.projection)
+
+    def _projection_chosen(self, action: QAction) -> None:
+        view = self._view()
+        if view is not None:
+            view.set_projection(str(action.data()))

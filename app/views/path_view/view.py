@@ -33,7 +33,7 @@ from app.changes import DocumentChange
 from app.document import Document
 from app.views.drag import Drag, Modifiers
 from app.views.path_view import gestures
-from app.views.path_view.actions import path_actions
+from app.views.path_view.actions import PathMenu, path_actions
 from app.views.path_view.geometry import (
     AXIS_NAMES,
     PROJECTION_LABELS,
@@ -80,7 +80,7 @@ ALL_LAYERS = frozenset({SHAPE, CONTROLS, CURVE, SPEED, TICKS, MARKER, TITLE})
 _HINT = (
     "Drag a point or a tangent handle to move it (Shift locks the axis, Esc cancels) · "
     "Alt+click adds a point · Delete removes the selected point · wheel zooms, drag on empty "
-    "space pans"
+    "space pans · right-click for the menu"
 )
 
 
@@ -154,6 +154,7 @@ class PathView(QWidget):
         options = [self.projection_box, self.equal_ticks_box, self.speed_colour_box]
         header_and_body(self, [self.title_label, *options], self.length_label, self.plot)
         self.key_actions = path_actions(self, self, [self.plot, self.plot.viewport()])
+        self.menu = PathMenu(self, self.key_actions, self)
 
         self.projection_box.currentIndexChanged.connect(self._on_projection)
         self.equal_ticks_box.toggled.connect(self._on_equal_ticks)
@@ -493,12 +494,19 @@ class PathView(QWidget):
     def _on_scene_click(self, ev: Any) -> None:
         if ev.isAccepted():
             return
-        if ev.button() != Qt.MouseButton.LeftButton:
+        where = self.view_box.mapSceneToView(ev.scenePos())
+        inside = self.view_box.sceneBoundingRect().contains(ev.scenePos())
+        if ev.button() == Qt.MouseButton.RightButton and inside:
+            under = self.points_item.index_at(where)
+            if under is not None:
+                self._select(under)
+            self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+            self.menu.popup(ev.screenPos().toPoint())
+        elif ev.button() != Qt.MouseButton.LeftButton:
             return
-        if ev.modifiers() & Qt.KeyboardModifier.AltModifier:
-            where = self.view_box.mapSceneToView(ev.scenePos())
+        elif ev.modifiers() & Qt.KeyboardModifier.AltModifier:
             self._add_point((where.x(), where.y()))
-        elif self.view_box.sceneBoundingRect().contains(ev.scenePos()):
+        elif inside:
             self._select(None)
 
     def _add_point(self, at: tuple[float, float]) -> None:
