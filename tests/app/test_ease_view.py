@@ -6,16 +6,21 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QKeyEvent
+from PySide6.QtWidgets import QApplication
 
 from app.document import Document
-from app.views import ease_view as ease_module
-from app.views._ease_model import PRESETS
 from app.views.ease_view import EaseView
+from app.views.ease_view import view as ease_module
+from app.views.ease_view.model import PRESETS
+from app.views.ease_view.view import layers_for
+from app.views.frame_axis import FrameAxis
 from core.edits import ObjectEdit
 from core.paths import move_point
 from core.scene import Scene
 from core.timing import EaseTiming, PairTiming, PathMotion
+from tests.app._gui import send_wheel
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
 
@@ -199,7 +204,7 @@ def test_the_preset_selector_converts_the_timing(qtbot):
 def test_current_frame_line_and_max_speed(qtbot):
     view = _view(qtbot, _puck_scene(), "puck")
     view._document.set_current_frame(50.0)
-    assert [line.value() for line in view._current_lines] == [50.0, 50.0]
+    assert [line.value() for line in view.current_lines] == [50.0, 50.0]
     motion = view._document.scene.objects["puck"].position
     assert f"{motion.speed(34.0):.3g}" in view.speed_label.text()
     x, y = view.speed_curve.getData()
@@ -341,7 +346,7 @@ def test_an_edit_of_another_track_leaves_the_view_alone(qtbot, monkeypatch):
     speed = view.speed_curve.getData()[1]
     samples = _count_samples(monkeypatch)
     refreshes = []
-    monkeypatch.setattr(view, "_refresh", lambda *args, **kwargs: refreshes.append(1))
+    monkeypatch.setattr(view, "_redraw", lambda *args, **kwargs: refreshes.append(1))
     edit = document.begin_keys_edit("Move 1 key", [("glider", "bank")])  # a key edit only
     key = ("glider", "bank")
     edit.apply(lambda tracks: {key: tracks[key].move_keys([1], 0.0, 5.0)})
@@ -384,3 +389,75 @@ def test_the_speed_axis_holds_during_a_drag_and_fits_after_it(qtbot):
     qtbot.waitUntil(
         lambda: box.viewRange()[1] == pytest.approx(_exact_speed_range(view)), timeout=3000
     )
+
+
+def test_what_an_edit_redraws_follows_the_parts_it_changed():
+    ease, pairs = EaseTiming("sine", 1.0, 90.0), _timing_of("cart")
+    assert layers_for({"timing"}, ease) == {"timing", "speed"}
+    assert layers_for({"path"}, ease) == {"speed"}, "s(frame) kept: only the speed's scale"
+    assert layers_for({"path"}, pairs) == {"timing", "speed"}, "pairs sit on the path"
+    assert layers_for({"keys", "orientation"}, ease) == frozenset()
+
+
+def _timing_of(name: str):
+    return Scene.load(EXAMPLES / "showcase.json").objects[name].position.timing
+
+
+def test_with_a_frame_axis_the_plots_follow_it_and_drive_it(qtbot):
+    axis = FrameAxis(0.0, 100.0)
+    document = Document(_puck_scene())
+    view = EaseView(document, frame_axis=axis)
+    qtbot.addWidget(view)
+    view.resize(720, 420)
+    view.show()
+    qtbot.waitExposed(view)
+    document.set_selected_object("puck")  # fits the timing's frames: the axis hears it
+    low, high = view.distance_plot.getViewBox().viewRange()[0]
+    assert axis.range == pytest.approx((low, high))
+    assert low < 1.0 < 90.0 < high
+    axis.set_range(30.0, 50.0)  # another view zoomed: both plots follow
+    for plot in (view.distance_plot, view.speed_plot):
+        assert plot.getViewBox().viewRange()[0] == pytest.approx([30.0, 50.0])
+    send_wheel(view.plots.viewport(), QPointF(view.pixel_of(40.0, 0.0)), 2)
+    low, high = view.distance_plot.getViewBox().viewRange()[0]
+    assert high - low < 20.0
+    assert axis.range == pytest.approx((low, high)), "a zoom here reaches the axis"
+
+
+def test_home_frames_the_timing_again(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    box = view.distance_plot.getViewBox()
+    fitted = box.viewRange()[0]
+    box.setXRange(40.0, 45.0, padding=0.0)
+    view.plots.setFocus()
+    qtbot.keyClick(view.plots, Qt.Key.Key_Home)
+    assert box.viewRange()[0] == pytest.approx(fitted)
+
+
+def test_escape_is_left_to_the_window_without_a_drag(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    event = QKeyEvent(
+        QEvent.Type.ShortcutOverride, Qt.Key.Key_Escape, Qt.KeyboardModifier.NoModifier
+    )
+    QApplication.sendEvent(view.plots.viewport(), event)
+    assert not event.isAccepted()
+
+
+# Offscreen Qt cannot raise a popup or grab the keyboard for it; the menu still opens.
+@pytest.mark.qt_log_ignore("This plugin does not support")
+def test_the_context_menu_converts_the_timing(qtbot):
+    view = _view(qtbot, _puck_scene(), "puck")
+    document = view._document
+    qtbot.mouseClick(
+        view.plots.viewport(), Qt.MouseButton.RightButton, pos=view.pixel_of(50.0, 0.1)
+    )
+    qtbot.waitUntil(view.menu.isVisible, timeout=2000)
+    presets = view.menu.preset_actions
+    assert [a.text() for a in presets.values()] == list(PRESETS.values())
+    assert presets["constant_acceleration"].isChecked()
+    presets["sine"].trigger()
+    view.menu.close()
+    timing = _timing(view)
+    assert (timing.kind, timing.start, timing.end) == ("sine", 22.0, 67.0)
+    assert view.preset_box.currentData() == "sine"
+    assert document.undo_stack.text(0) == "Change ease"
