@@ -72,15 +72,15 @@ def test_an_ease_keeps_its_gap_and_its_lines_never_cross():
     puck = _puck()
     _drag_line(puck, "end", -60.0)
     rest, (b1, b2), stop = puck.position.timing.speed_constraints
-    assert (rest, stop) == (22.0, 22.0 + MIN_GAP)
-    assert rest <= b1 <= b2 <= stop
+    # speed constraints keep the fastest frame strictly inside: a gap each side of it
+    assert (rest, b1, b2, stop) == (22.0, 22.0 + MIN_GAP, 22.0 + MIN_GAP, 22.0 + 2 * MIN_GAP)
     puck = _puck()
     _drag_line(puck, "end", -60.0, CTRL)
-    assert puck.position.timing.end == pytest.approx(22.0 + FREE_GAP)
+    assert puck.position.timing.end == pytest.approx(22.0 + 2 * FREE_GAP)
     puck = _puck()
     _drag_line(puck, "start", 18.0)  # past t1 and t2 at 34: they are pushed along
     rest, (b1, b2), stop = puck.position.timing.speed_constraints
-    assert rest == 40.0 and b1 == b2 == 40.0 and stop == 67.0
+    assert rest == 40.0 and b1 == b2 == 40.0 + MIN_GAP and stop == 67.0
 
 
 def test_a_pair_frame_stays_between_its_neighbours():

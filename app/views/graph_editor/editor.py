@@ -29,12 +29,12 @@ from app.changes import DocumentChange
 from app.document import Document
 from app.selection import Selection
 from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT_DIM
-from app.views._plot_items import skip_hover_while_dragging
 from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.graph_editor import actions
 from app.views.graph_editor.channel_list import ChannelList
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
+from app.views.plot_items import skip_hover_while_dragging
 from core.edits import TrackEdit
 from core.track import INTERPOLATIONS, KeyClipboard
 
