@@ -37,6 +37,7 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.preferences import Preferences, PreferencesDialog
 from app.scene_loader import BACKGROUND_BYTES, SceneLoad
+from app.views.frame_axis import FrameAxis
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable
@@ -45,6 +46,8 @@ if TYPE_CHECKING:
     from PySide6.QtGui import QCloseEvent, QDragEnterEvent, QDragMoveEvent, QDropEvent
 
     from app.document import Document
+    from app.views.ease_view import EaseView
+    from app.views.timeline import FrameRuler
     from core.scene import Scene
 
 __all__ = [
@@ -77,13 +80,15 @@ _GEOMETRY_EVENTS = (QEvent.Type.Move, QEvent.Type.Resize, QEvent.Type.Show, QEve
 
 @dataclass(frozen=True)
 class ViewSpec:
-    """A dockable view: its key (dock object name ``KEY_dock``), title, class and tooltip."""
+    """A dockable view: its key (dock object name ``KEY_dock``), title, class and tooltip;
+    ``shares_frames``: it is drawn over frames and takes the window's ``FrameAxis``."""
 
     key: str
     title: str
     module: str
     class_name: str
     tooltip: str
+    shares_frames: bool = False
 
 
 VIEWS: tuple[ViewSpec, ...] = (
@@ -94,6 +99,7 @@ VIEWS: tuple[ViewSpec, ...] = (
         "app.views.graph_editor",
         "GraphEditor",
         "Keys and tangents of the selected object's tracks",
+        shares_frames=True,
     ),
     ViewSpec(
         "path_view",
@@ -108,6 +114,7 @@ VIEWS: tuple[ViewSpec, ...] = (
         "app.views.ease_view",
         "EaseView",
         "Distance and speed over time along the path",
+        shares_frames=True,
     ),
     ViewSpec("viewport", "Viewport", "app.views.viewport", "Viewport", "The scene in 3D, posed"),
     ViewSpec(
@@ -123,6 +130,7 @@ VIEWS: tuple[ViewSpec, ...] = (
         "app.views.timeline",
         "Timeline",
         "Frame range, current frame and playback",
+        shares_frames=True,
     ),
 )
 """The views, in the order of the View menu."""
@@ -209,8 +217,11 @@ class MainWindow(QMainWindow):
             if layout is not None:
                 layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
 
+        first, last = document.scene.frame_range
+        self.frame_axis = FrameAxis(first, last if last > first else first + 1.0, self)
+        """The frames the timeline, the graph editor and the ease profile share."""
         self._make_docks()
-        self._link_frame_axes()
+        self._watch_frame_axes()
         self._make_actions()
         self._make_menus()
         self.statusBar().setSizeGripEnabled(False)
@@ -249,7 +260,10 @@ class MainWindow(QMainWindow):
         except (ImportError, AttributeError) as error:
             self.missing_views[spec.key] = f"{type(error).__name__}: {error}"
             return None
-        widget: QWidget = cls(self._document, None)
+        if spec.shares_frames:
+            widget: QWidget = cls(self._document, None, frame_axis=self.frame_axis)
+        else:
+            widget = cls(self._document, None)
         return widget
 
     def _make_docks(self) -> None:
@@ -274,59 +288,28 @@ class MainWindow(QMainWindow):
         dock.toggleViewAction().setToolTip(f"Show or hide the {title.lower()}: {tooltip.lower()}")
         self.docks[key] = dock
 
-    # -- the shared frame axis of the ease profile and the timeline --------------------------------
+    # -- the shared frame axis: where the ruler's frames sit ---------------------------------------
 
-    def _frame_axis_views(self) -> tuple[Any, Any] | None:
+    def _frame_axis_views(self) -> tuple[EaseView, FrameRuler] | None:
         """(ease view, timeline ruler), or None when either view is missing."""
-        ease, timeline = self.views.get("ease_view"), self.views.get("timeline")
-        ruler = getattr(timeline, "ruler", None)
-        if ease is None or ruler is None or not hasattr(ease, "frame_axis_span"):
-            return None
-        return ease, ruler
+        from app.views.ease_view import EaseView  # the views load with their docks
+        from app.views.timeline import Timeline
 
-    def _link_frame_axes(self) -> None:
-        """The ease profile's x range and the timeline ruler's visible range follow each other
-        (zoom or pan either, the other scrolls); the ruler's frames sit under the plot's when
-        the two docks line up (``_align_frame_axes``)."""
-        self._syncing_frames = False
+        ease, timeline = self.views.get("ease_view"), self.views.get("timeline")
+        if isinstance(ease, EaseView) and isinstance(timeline, Timeline):
+            return ease, timeline.ruler
+        return None
+
+    def _watch_frame_axes(self) -> None:
+        """Re-align the ruler's pixels with the ease profile's whenever either moves (the range
+        itself is shared through ``frame_axis``)."""
         views = self._frame_axis_views()
         if views is None:
             return
         ease, ruler = views
-        box = ease.distance_plot.getViewBox()
-        box.sigXRangeChanged.connect(self._ease_frames_changed)
-        box.sigResized.connect(self._align_frame_axes)
-        ruler.visibleRangeChanged.connect(self._ruler_frames_changed)
+        ease.plot_area_resized.connect(self._align_frame_axes)
         for widget in (ruler, ease, self.docks["ease_view"], self.docks["timeline"]):
             widget.installEventFilter(self)
-        self._ease_frames_changed()
-
-    def _ease_frames_changed(self, *_: Any) -> None:
-        views = self._frame_axis_views()
-        if views is None or self._syncing_frames:
-            return
-        ease, ruler = views
-        low, high = ease.distance_plot.getViewBox().viewRange()[0]
-        self._syncing_frames = True
-        try:
-            ruler.set_visible_range(low, high)
-        finally:
-            self._syncing_frames = False
-
-    def _ruler_frames_changed(self, first: float, last: float) -> None:
-        views = self._frame_axis_views()
-        if views is None or self._syncing_frames:
-            return
-        ease, ruler = views
-        box = ease.distance_plot.getViewBox()
-        self._syncing_frames = True
-        try:
-            box.setXRange(first, last, padding=0.0)
-            low, high = box.viewRange()[0]
-            if (low, high) != (first, last):  # the plot may refuse (limits): show what it shows
-                ruler.set_visible_range(low, high)
-        finally:
-            self._syncing_frames = False
 
     def _align_frame_axes(self, *_: Any) -> None:
         """Give the ruler the plot's data area as its axis span when the ease profile sits

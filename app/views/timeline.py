@@ -66,9 +66,10 @@ from PySide6.QtWidgets import (
 
 from app import theme
 from app.changes import DocumentChange
+from app.views.frame_axis import FrameAxis
 from app.views.projection import nice_step
 
-__all__ = ["FrameRuler", "Playback", "Timeline", "object_key_frames"]
+__all__ = ["FrameRuler", "Playback", "Timeline", "link_ruler", "object_key_frames"]
 
 FPS_WINDOW = 1.0
 """Seconds of shown frames the achieved frame rate is measured over."""
@@ -91,6 +92,14 @@ def _selected_object(document: Any) -> Any:
     if obj is None and scene.camera is not None and scene.camera.name == name:
         obj = scene.camera
     return obj
+
+
+def link_ruler(axis: FrameAxis, ruler: FrameRuler) -> None:
+    """Keep a ruler's visible range and the shared frame axis together, either way round (the
+    ruler takes the axis's range as it is; it starts out showing the scene's range)."""
+    ruler.visibleRangeChanged.connect(axis.set_range)
+    axis.rangeChanged.connect(ruler.set_visible_range)
+    ruler.set_visible_range(*axis.range)
 
 
 # -- playback -----------------------------------------------------------------------------------
@@ -690,9 +699,14 @@ class FrameRuler(QWidget):
 class Timeline(QWidget):
     """Transport, frame range, scrub ruler with key ticks, current frame and achieved fps."""
 
-    def __init__(self, document: Any, parent: QWidget | None = None) -> None:
+    def __init__(
+        self, document: Any, parent: QWidget | None = None, frame_axis: FrameAxis | None = None
+    ) -> None:
+        """frame_axis: the frames shared with the other views over frames; the ruler's visible
+        range follows it and drives it."""
         super().__init__(parent)
         self._document = document
+        self.frame_axis = frame_axis
         self.playback = Playback(document, self)
         """The wall-clock playback this timeline controls."""
 
@@ -726,6 +740,8 @@ class Timeline(QWidget):
         self.end_spin = _FrameSpinBox("Last frame of the scene (one undo step per change)")
         self.frame_spin = _FrameSpinBox("Current frame")
         self.ruler = FrameRuler(document)
+        if frame_axis is not None:
+            link_ruler(frame_axis, self.ruler)
         self.fps_label = QLabel()
         self.fps_label.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
         self.fps_label.setMinimumWidth(self.fontMetrics().horizontalAdvance("000.0 / 000 fps") + 8)

@@ -711,3 +711,22 @@ def test_an_ease_profile_moved_elsewhere_shares_the_range_not_the_pixels(main_wi
     assert ruler.visible_range() == pytest.approx(tuple(box.viewRange()[0]))
     window.reset_layout_action.trigger()
     qtbot.waitUntil(lambda: _aligned(window), timeout=2000)
+
+
+def test_the_graph_editor_shares_the_frame_axis_with_the_ruler_and_the_ease_profile(
+    main_window, qtbot
+):
+    window = main_window()
+    _ease, ruler, box = _frame_axes(window)
+    graph = window.views["graph_editor"]
+    graph_box = graph.view_box
+    send_wheel(ruler, QPointF(ruler.frame_to_x(60.0), ruler.height() / 2), 2)
+    shown = ruler.visible_range()
+    assert tuple(graph_box.viewRange()[0]) == pytest.approx(shown)
+    assert tuple(box.viewRange()[0]) == pytest.approx(shown)
+    assert window.frame_axis.range == pytest.approx(shown)
+    # Home in the graph editor frames its keys: the ruler and the ease profile follow.
+    graph.frame_all()
+    framed = tuple(graph_box.viewRange()[0])
+    assert ruler.visible_range() == pytest.approx(framed)
+    assert tuple(box.viewRange()[0]) == pytest.approx(framed)

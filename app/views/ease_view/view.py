@@ -26,7 +26,7 @@ from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QPoint, QPointF, Qt, QTimer
+from PySide6.QtCore import QPoint, QPointF, Qt, QTimer, Signal
 from PySide6.QtWidgets import QComboBox, QLabel, QWidget
 
 from app import theme
@@ -91,6 +91,9 @@ def layers_for(parts: Iterable[str], timing: Any) -> frozenset[str]:
 class EaseView(QWidget):
     """Distance-time and speed of the selected object's timing, with draggable parameters."""
 
+    plot_area_resized = Signal()
+    """The plots' data area moved or changed size (``frame_axis_span`` changed)."""
+
     def __init__(
         self,
         document: Document,
@@ -138,6 +141,7 @@ class EaseView(QWidget):
         self.keys_item = self.layers.keys
         self.current_lines = self.layers.current_lines
         self.distance_plot.sigXRangeChanged.connect(self._on_x_range)
+        self.distance_plot.getViewBox().sigResized.connect(self.plot_area_resized)
 
         header_and_body(self, [self.title_label, self.preset_box], self.speed_label, self.plots)
         self.key_actions = ease_actions(self, self, [self.plots, self.plots.viewport()])
