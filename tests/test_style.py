@@ -1,4 +1,4 @@
-"""The tree is ruff-clean (lint and format) and core type-checks, so style never drifts."""
+"""The tree is ruff-clean (lint and format) and core and app type-check, so style never drifts."""
 
 import shutil
 import subprocess
@@ -25,9 +25,10 @@ def test_tree_is_ruff_clean(command):
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-def test_core_type_checks():
+@pytest.mark.parametrize("package", ["core", "app"])
+def test_the_package_type_checks(package):
     result = subprocess.run(
-        [_tool("mypy"), "--no-incremental", "core"],
+        [_tool("mypy"), "--no-incremental", package],
         cwd=ROOT,
         capture_output=True,
         text=True,
