@@ -8,7 +8,7 @@ a redo. Views repaint from it, never by diffing copies of the model. Qt-free.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
@@ -77,6 +77,27 @@ class DocumentChange:
         """The objects with a change other than their tracks' keys: path, timing, orientation,
         scale, the set of channels… (what a view that shows whole objects redraws)."""
         return [name for name, edit in self.objects.items() if edit.parts - {"keys"}]
+
+    def dispatch(
+        self,
+        on_keys: Callable[[str, str], object] | None = None,
+        on_object: Callable[[str], object] | None = None,
+        on_settings: Callable[[], object] | None = None,
+    ) -> None:
+        """For a view that redraws whole tracks or objects: on_keys(object, channel) for each
+        track whose keys changed, on_object(name) for each object changed otherwise
+        (``reshaped``), on_settings() for fps and frame range; nothing for the commit that ends a
+        gesture (``redraws`` False)."""
+        if not self.redraws:
+            return
+        if on_keys is not None:
+            for name, channel, _ in self.key_edits():
+                on_keys(name, channel)
+        if on_object is not None:
+            for name in self.reshaped():
+                on_object(name)
+        if on_settings is not None and self.settings:
+            on_settings()
 
     @property
     def live(self) -> bool:

@@ -44,6 +44,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from core import validate
 from core.curve import FloatArray
 
 __all__ = [
@@ -96,7 +97,9 @@ def compute_handles(
     v = _as_column(values, "values", k)
     codes = _as_codes(tangents, "tangents", k, TANGENT_MODES)
     bezier = np.fromiter(
-        map("bezier".__eq__, _as_name_list(interpolations, "interpolations", k)), bool, k
+        map("bezier".__eq__, validate.names_per_key(interpolations, "interpolations", k, None)),
+        bool,
+        k,
     )
     stored_left = _as_handles(left, "left", k)
     stored_right = _as_handles(right, "right", k)
@@ -446,37 +449,18 @@ def _solve_tridiagonal(
 
 
 def _as_column(data: ArrayLike, name: str, length: int | None = None) -> FloatArray:
-    """Return data as a finite 1-D float64 array (of the given length), or raise."""
-    array = np.asarray(data, dtype=np.float64)
-    if array.ndim != 1 or array.size == 0:
-        raise ValueError(f"{name}: expected a non-empty 1-D array, got shape {array.shape}")
-    if length is not None and array.size != length:
-        raise ValueError(f"{name}: expected {length} entries (one per key), got {array.size}")
-    if not np.all(np.isfinite(array)):
-        bad = int(np.argmax(~np.isfinite(array)))
-        raise ValueError(f"{name}[{bad}]: expected a finite number, got {array[bad]!r}")
+    """Return data as a finite non-empty 1-D float64 array (of the given length), or raise."""
+    array = validate.numbers_per_key(data, name, length, scalar_ok=False)
+    if array.size == 0:
+        raise ValueError(f"{name}: expected at least one key")
     return array
 
 
 def _as_codes(data: Sequence[str], name: str, length: int, allowed: tuple[str, ...]) -> IntArray:
     """Return one name per key as its index in ``allowed`` (int8 array), or raise."""
-    items = _as_name_list(data, name, length)
+    items = validate.names_per_key(data, name, length, allowed)
     lookup = {item: code for code, item in enumerate(allowed)}
-    if not set(items) <= lookup.keys():
-        bad = next(i for i, item in enumerate(items) if item not in lookup)
-        raise ValueError(f"{name}[{bad}]: expected one of {allowed}, got {items[bad]!r}")
     return np.fromiter(map(lookup.__getitem__, items), dtype=np.int8, count=length)
-
-
-def _as_name_list(data: Sequence[str], name: str, length: int) -> list[str]:
-    """Return one string per key as a list, or raise."""
-    items = [data] if isinstance(data, str) else list(data)
-    if len(items) != length:
-        raise ValueError(f"{name}: expected {length} names (one per key), got {len(items)}")
-    if not all(issubclass(kind, str) for kind in set(map(type, items))):
-        bad = next(i for i, item in enumerate(items) if not isinstance(item, str))
-        raise ValueError(f"{name}[{bad}]: expected a string, got {items[bad]!r}")
-    return items
 
 
 def _as_handles(data: ArrayLike, name: str, length: int) -> FloatArray:

@@ -203,16 +203,24 @@ def choice(value: Any, allowed: Sequence[str], label: str) -> str:
     return value
 
 
-def names_per_key(data: Any, label: str, count: int, allowed: Sequence[str]) -> tuple[str, ...]:
-    """One allowed name per key (a single name repeats), or raise naming the index."""
+def names_per_key(
+    data: Any, label: str, count: int, allowed: Sequence[str] | None
+) -> tuple[str, ...]:
+    """One allowed name per key (a single name repeats; allowed None: any string), or raise
+    naming the index."""
     if isinstance(data, str):
-        return (choice(data, allowed, label),) * count
+        return ((data if allowed is None else choice(data, allowed, label)),) * count
     try:
         items = list(data)
     except TypeError:
         raise ValueError(f"{label}: expected a name or one name per key, got {data!r}") from None
     if len(items) != count:
         raise ValueError(f"{label}: expected {count} names (one per key), got {len(items)}")
+    if set(map(type, items)) <= {str} and (allowed is None or set(items) <= set(allowed)):
+        return tuple(items)  # the usual case, checked at C speed
     for i, item in enumerate(items):
-        choice(item, allowed, f"{label}[{i}]")
+        if allowed is not None:
+            choice(item, allowed, f"{label}[{i}]")
+        elif not isinstance(item, str):
+            raise ValueError(f"{label}[{i}]: expected a name, got {item!r}")
     return tuple(items)

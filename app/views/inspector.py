@@ -341,12 +341,7 @@ class Inspector(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``)."""
-        if not change.redraws:
-            return
-        for name, channel, _ in change.key_edits():
-            self._on_track_changed(name, channel)
-        for name in change.reshaped():
-            self._on_object_changed(name)
+        change.dispatch(self._on_track_changed, self._on_object_changed)
 
     def _on_object_changed(self, name: str) -> None:
         if name == self._document.selected_object:
@@ -387,26 +382,24 @@ class Inspector(QWidget):
         edit.commit()
         return True
 
-    def _on_frame(self, frame: float) -> None:
+    def _move_shown_key(self, text: str, frame: float | None, value: float | None) -> None:
+        """Move the shown key to a typed frame or value (the keys re-sort by frame; the
+        selection follows the moved key by the edit's record)."""
         if self._shown is None:
             return
         name, channel, index = self._shown
         track = self._track(name, channel)
         assert track is not None
-        shift = frame - float(track.frames[index])
-        if abs(shift) > _SAME_FRAME:
-            # The keys re-sort by frame; the selection follows the moved key (edit records).
-            self._live("Set key frame", lambda t: t.move_keys([index], shift, 0.0))
+        dframe = 0.0 if frame is None else frame - float(track.frames[index])
+        dvalue = 0.0 if value is None else value - float(track.values[index])
+        if abs(dframe) > _SAME_FRAME or dvalue != 0.0:
+            self._live(text, lambda t: t.move_keys([index], dframe, dvalue))
+
+    def _on_frame(self, frame: float) -> None:
+        self._move_shown_key("Set key frame", frame, None)
 
     def _on_value(self, value: float) -> None:
-        if self._shown is None:
-            return
-        name, channel, index = self._shown
-        track = self._track(name, channel)
-        assert track is not None
-        shift = value - float(track.values[index])
-        if shift != 0.0:
-            self._live("Set key value", lambda t: t.move_keys([index], 0.0, shift))
+        self._move_shown_key("Set key value", None, value)
 
     def _on_handle(self, side: str) -> None:
         if self._shown is None:

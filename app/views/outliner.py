@@ -192,12 +192,7 @@ class Outliner(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``)."""
-        if not change.redraws:
-            return
-        for name, channel, _ in change.key_edits():
-            self._on_track_changed(name, channel)
-        for name in change.reshaped():
-            self._on_object_changed(name)
+        change.dispatch(self._on_track_changed, self._on_object_changed)
 
     def _on_object_changed(self, name: str) -> None:
         item = self._objects.get(name)

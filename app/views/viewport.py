@@ -271,14 +271,7 @@ class Viewport(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``)."""
-        if not change.redraws:
-            return
-        for name, channel, _ in change.key_edits():
-            self._track_changed(name, channel)
-        for name in change.reshaped():
-            self._object_changed(name)
-        if change.settings:
-            self._settings_changed()
+        change.dispatch(self._track_changed, self._object_changed, self._settings_changed)
 
     def _track_changed(self, name: str, channel: str) -> None:
         if channel in POSITION_CHANNELS:
