@@ -7,8 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.views.drag import Drag, Modifiers
-from app.views.drag_steps import EditSteps
+from app.views.drag import Drag, EditSteps, Modifiers
 from app.views.path_view.geometry import PROJECTIONS, curve_samples, project
 from app.views.path_view.gestures import (
     deleted_point,
@@ -214,7 +213,7 @@ def test_a_refused_step_keeps_the_last_position_and_says_why():
 
 @pytest.mark.parametrize(
     "module",
-    ["app.views.path_view.gestures", "app.views.path_view.geometry", "app.views.drag_steps"],
+    ["app.views.path_view.gestures", "app.views.path_view.geometry", "app.views.drag"],
 )
 def test_the_rules_and_the_geometry_import_no_qt(module):
     assert qt_modules_after_import(module) == []

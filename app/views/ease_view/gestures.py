@@ -16,8 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from app.views.drag import Drag, Modifiers, snap_to_whole
-from app.views.drag_steps import EditFn, EditSteps
+from app.views.drag import Drag, EditFn, EditSteps, Modifiers, snap_to_whole
 from core.timing import (
     TrackTiming,
     moved_timing_key,

@@ -18,8 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from app.views.drag import Drag, Modifiers
-from app.views.drag_steps import EditFn, EditSteps
+from app.views.drag import Drag, EditFn, EditSteps, Modifiers
 from app.views.path_view.geometry import nearest_edge, nearest_sample, padded, project
 from core.curve import FloatArray
 from core.paths import ControlPoints, insertion_index, move_point, set_tangent
