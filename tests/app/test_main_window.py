@@ -309,6 +309,19 @@ def test_a_bad_file_shows_every_problem_and_leaves_the_document_as_it_was(
     assert bad.as_posix() not in window.recent_files
 
 
+def test_every_bad_corpus_file_opens_to_an_error_dialog_and_changes_nothing(main_window, dialogs):
+    window = main_window()
+    document = window.document
+    scene, before = document.scene, scene_to_dict(document.scene)
+    names = sorted(p.name for p in BAD.glob("*.json") if p.name != "expected.json")
+    for count, name in enumerate(names, start=1):
+        assert not window.open_path(BAD / name, ask=False), name
+        assert len(dialogs.critical) == count and dialogs.critical[-1][0] == "Cannot open scene"
+        assert name in dialogs.critical[-1][1]
+        assert document.scene is scene and scene_to_dict(document.scene) == before, name
+        assert not document.modified and document.undo_stack.count() == 0
+
+
 def test_a_file_that_is_not_json_says_where(main_window, dialogs):
     window = main_window()
     assert not window.open_path(BAD / "not_json.json")
