@@ -22,7 +22,7 @@ from PySide6.QtGui import QUndoCommand
 from app.changes import REDO, UNDO, DocumentChange
 from app.selection import Selection
 from core.edits import ObjectEdit
-from core.scene import SceneObject
+from core.scene import Scene, SceneObject
 from core.track import TrackDelta
 
 __all__ = ["CommandHost", "EditCommand", "ObjectState", "SettingsState", "TrackState"]
@@ -98,6 +98,23 @@ class EditCommand(QUndoCommand):
         self.selection_before: Selection = dict(selection_before or {})
         self.selection_after: Selection = dict(selection_after or {})
         self._pushed = False
+        EditCommand._serials += 1
+        self.serial = EditCommand._serials
+        """A number no other command of this process has (recovery files name commands by it)."""
+
+    _serials = 0
+
+    def apply_to(self, scene: Scene, after: bool = True) -> None:
+        """Redo (after) or undo this step on another scene in the matching state (a copy: the
+        history's base, a recovered scene), without the document."""
+        for state in self.tracks:
+            scene.node(state.obj).tracks[state.channel].apply_delta(state.delta, after)
+        for obj in self.objects:
+            scene.node(obj.obj).restore(obj.after if after else obj.before)
+        if self.settings is not None:
+            fps, frame_range = self.settings.after if after else self.settings.before
+            scene.fps = fps
+            scene.frame_range = frame_range
 
     def redo(self) -> None:
         """Re-apply the after-state (nothing on the push itself: the edit is already live)."""

@@ -25,6 +25,7 @@ save commits it.
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from os import PathLike
 from pathlib import Path
@@ -86,6 +87,8 @@ class Document(QObject):
         self._locked: set[TrackKey] = set()
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
+        self._base = copy.deepcopy(self._scene)
+        self._history: list[EditCommand] = []  # the stack's commands, bottom first
 
     # -- state --------------------------------------------------------------------------------
 
@@ -323,6 +326,8 @@ class Document(QObject):
         self._current_frame = float(scene.frame_range[0])
         self._undo_stack.clear()
         self._undo_stack.setUndoLimit(self._undo_limit)
+        self._base = copy.deepcopy(scene)
+        self._history = []
         self.sceneReplaced.emit()
         if had_locks:
             self.locksChanged.emit()
@@ -400,8 +405,28 @@ class Document(QObject):
             self._live.remove(edit)
 
     def push(self, command: EditCommand) -> None:
-        """Put a finished edit on the undo stack."""
+        """Put a finished edit on the undo stack (and keep the history's base: the steps the
+        undo limit drops from the bottom are applied to it)."""
+        index = self._undo_stack.index()
         self._undo_stack.push(command)
+        kept = self._history[:index]  # a push discards the steps that were undone
+        stack = self._undo_stack
+        bottom = stack.command(0) if stack.count() else None
+        serial = getattr(bottom, "serial", command.serial)
+        while kept and kept[0].serial != serial:
+            kept.pop(0).apply_to(self._base, after=True)
+        self._history = [*kept, command]
+
+    def history(self) -> tuple[Scene, list[EditCommand], int, int]:
+        """(the scene before the first undo step, a copy; the steps, bottom first; the undo
+        index; the clean index, −1 when no state of the history is saved): what recovery
+        files keep so that recovered work can still be undone step by step."""
+        return (
+            copy.deepcopy(self._base),
+            list(self._history),
+            self._undo_stack.index(),
+            self._undo_stack.cleanIndex(),
+        )
 
     # -- live edits ---------------------------------------------------------------------------
 

@@ -1259,6 +1259,7 @@ EDITS = {
 NOT_EDITS = {
     "scene",
     "undo_limit",
+    "history",
     "set_undo_limit",
     "undo_stack",
     "file_path",
@@ -1345,3 +1346,32 @@ def test_an_object_drag_keeps_its_tracks_as_the_same_objects(doc):
     doc.undo()
     doc.redo()
     assert doc.track("drone", "bank") is track
+
+
+def _replayed(doc: Document) -> dict:
+    base, commands, index, _ = doc.history()
+    for command in commands[:index]:
+        command.apply_to(base, after=True)
+    return scene_to_dict(base)
+
+
+def test_the_history_replays_from_its_base_to_the_scene_also_past_the_undo_limit():
+    doc = Document(build_scene(), undo_limit=3)
+    original = state(doc)
+    edits = [
+        lambda: doc.insert_key("ball", "x", 14.0),
+        lambda: doc.move_path_point("cart", 1, [3.0, 1.0, 0.0]),
+        lambda: doc.set_fps(30.0),
+        lambda: doc.delete_keys({("ball", "y"): [1]}),
+        lambda: doc.set_timing("shuttle", EaseTiming("linear", 1, 40)),
+    ]
+    for edit in edits:
+        edit()
+        assert _replayed(doc) == state(doc)
+    base, commands, index, clean = doc.history()
+    assert len(commands) == 3 and index == 3 and clean == -1  # the oldest two were dropped
+    assert scene_to_dict(base) != original  # the base moved past them
+    doc.undo()
+    assert _replayed(doc) == state(doc)
+    doc.insert_key("ball", "x", 3.0)  # a push after an undo drops the undone step
+    assert len(doc.history()[1]) == 3 and _replayed(doc) == state(doc)
