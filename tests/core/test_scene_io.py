@@ -274,15 +274,20 @@ def test_bad_corpus_has_at_least_22_files_each_with_its_expected_message():
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_bad_file_is_refused_with_its_json_path_and_reason(name):
+    """expected.json holds the exact first line of each refusal (or, as a list, exact lines that
+    must all be among the problems)."""
     expected = EXPECTED[name]
-    wanted = [expected] if isinstance(expected, str) else expected
     path = BAD / name
     before = path.read_bytes()
     with pytest.raises(SceneFileError) as caught:
         load_scene(path)
     message = str(caught.value)
-    for text in wanted:
-        assert text in message, f"{name}: {text!r} not in\n{message}"
+    lines = message.splitlines()
+    if isinstance(expected, str):
+        assert lines[0] == expected, f"{name}: first line\n{lines[0]}\nis not\n{expected}"
+    else:
+        for text in expected:
+            assert text in lines, f"{name}: {text!r} is not a line of\n{message}"
     assert caught.value.source == str(path)
     assert message.splitlines() == [
         f"{where}: {reason}" if where else reason for where, reason in caught.value.problems
