@@ -7,7 +7,11 @@ from pathlib import Path
 import pytest
 
 CORE = Path(__file__).resolve().parent.parent / "core"
-CORE_MODULES = sorted(f"core.{p.stem}" for p in CORE.glob("*.py") if p.stem != "__init__")
+CORE_MODULES = sorted(
+    ".".join(("core", *p.relative_to(CORE).with_suffix("").parts)).removesuffix(".__init__")
+    for p in CORE.rglob("*.py")
+    if p.relative_to(CORE) != Path("__init__.py")
+)
 FORBIDDEN = ("PySide6", "shiboken6", "pyqtgraph", "app", "scipy")
 
 
@@ -32,7 +36,7 @@ def test_importing_core_imports_no_qt_no_app_no_scipy(module):
 
 
 def test_core_sources_do_not_mention_qt():
-    for path in CORE.glob("*.py"):
+    for path in CORE.rglob("*.py"):
         text = path.read_text(encoding="utf-8")
         for name in ("PySide6", "pyqtgraph", "from app", "import app"):
             assert name not in text, f"{path.name} mentions {name}"

@@ -13,7 +13,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from core import scene_io
 from core.bezier import Bezier
 from core.cubic import PiecewiseCubic
 from core.orientation import (
@@ -28,6 +27,7 @@ from core.scene_io import (
     FORMAT_VERSION,
     MAX_PROBLEMS,
     SceneFileError,
+    files,
     load_scene,
     path_from_dict,
     path_to_dict,
@@ -38,8 +38,10 @@ from core.scene_io import (
     scene_to_json,
     track_from_dict,
     track_to_dict,
+    tracks,
     validate_file,
 )
+from core.scene_io.scene import OBJECT_FIELDS, SCENE_FIELDS
 from core.splines import bezier_chain, catmull_rom, hermite, linear, natural_cubic
 from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
 from core.track import Track
@@ -490,12 +492,12 @@ def test_track_problems_are_all_reported_with_their_paths():
             }
         )
     assert caught.value.problems == [
-        ("extra", "unknown field (expected " + ", ".join(scene_io._TRACK_FIELDS) + ")"),
+        ("extra", "unknown field (expected " + ", ".join(tracks.TRACK_FIELDS) + ")"),
         ("frames[1]", "key frames out of order: 2 after 3 (sort keys by frame)"),
         ("frames[2]", "duplicate key frame 2 (frames[1] is the same frame)"),
         (
             "interpolation[1]",
-            'unknown interpolation "wobble" (expected ' + scene_io._interpolation_choices() + ")",
+            'unknown interpolation "wobble" (expected ' + tracks.interpolation_choices() + ")",
         ),
         ("tangent", "expected a tangent mode name or a list of them, got 5"),
         ("amplitude[1]", "expected a finite number ≥ 0, got -1"),
@@ -601,7 +603,7 @@ def test_save_is_atomic_when_the_serialiser_fails_midway(tmp_path, monkeypatch):
         yield written[-1]
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setattr(scene_io, "_encoded_chunks", failing_chunks)
+    monkeypatch.setattr(files, "_encoded_chunks", failing_chunks)
     with pytest.raises(RuntimeError, match="disk on fire"):
         save_scene(_rich_scene(), target)
     assert written, "the failure did not happen mid-way"
@@ -619,7 +621,7 @@ def test_save_keeps_the_old_file_and_no_temporary_when_the_system_fails(
         raise OSError(28, "No space left on device")
 
     if failing == "write":
-        monkeypatch.setattr(scene_io, "_encoded_chunks", lambda text: map(boom, [text]))
+        monkeypatch.setattr(files, "_encoded_chunks", lambda text: map(boom, [text]))
     else:
         monkeypatch.setattr(os, failing, boom)
     with pytest.raises(OSError, match="No space left"):
@@ -770,13 +772,13 @@ def _walk(node: Any):
 
 def test_schema_is_well_formed_draft_2020_12_and_names_every_top_level_field():
     assert SCHEMA["$schema"] == "https://json-schema.org/draft/2020-12/schema"
-    assert set(SCHEMA["properties"]) == set(scene_io._SCENE_FIELDS)
+    assert set(SCHEMA["properties"]) == set(SCENE_FIELDS)
     assert set(SCHEMA["required"]) == {"format", "version", "fps", "frame_range", "objects"}
     assert SCHEMA["properties"]["version"] == {"const": FORMAT_VERSION}
     object_fields = set(SCHEMA["$defs"]["object"]["properties"])
-    assert object_fields == set(scene_io._OBJECT_FIELDS)
+    assert object_fields == set(OBJECT_FIELDS)
     assert set(SCHEMA["$defs"]["camera"]["properties"]) == object_fields | {"fov"}
-    assert set(SCHEMA["$defs"]["track"]["properties"]) == set(scene_io._TRACK_FIELDS)
+    assert set(SCHEMA["$defs"]["track"]["properties"]) == set(tracks.TRACK_FIELDS)
     kinds = {option["properties"]["kind"]["const"] for option in SCHEMA["$defs"]["path"]["oneOf"]}
     assert kinds == set(PATH_KINDS)
     for node in _walk(SCHEMA):

@@ -1,0 +1,314 @@
+"""The scene codec: the header (format, version, migrations), objects, the camera, names and
+parent cycles; the kinds inside an object are the other codecs'.
+
+Objects are a list in order, each with a unique "name"; parents and look-at targets refer to
+names. A file newer than ``FORMAT_VERSION`` or of another format is refused before anything else
+is read; an older one is migrated version by version (``_MIGRATIONS``) and then read as the
+current one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from core.scene import Camera, Scene, SceneObject
+from core.scene_io.checks import Problems, Reader, Where, positive, render, show
+from core.scene_io.orientations import Scope, read_orientation, write_orientation
+from core.scene_io.paths import PATHS
+from core.scene_io.timings import TIMINGS
+from core.scene_io.tracks import read_tracks, write_track
+from core.timing import PathMotion
+
+__all__ = [
+    "FORMAT_NAME",
+    "FORMAT_VERSION",
+    "OBJECT_FIELDS",
+    "SCENE_FIELDS",
+    "scene_from_dict",
+    "scene_to_dict",
+]
+
+FORMAT_NAME = "inbetweener-scene"
+"""The value of the "format" field of every scene file."""
+FORMAT_VERSION = 1
+"""The newest file version this program reads, and the one it writes."""
+
+OBJECT_FIELDS = ("name", "parent", "scale", "path", "timing", "orientation", "tracks")
+"""The fields of an object (a camera has "fov" too), in file order."""
+SCENE_FIELDS = ("format", "version", "fps", "frame_range", "objects", "camera")
+"""The top-level fields, in file order ("camera" the only optional one)."""
+
+# One migration per version: _MIGRATIONS[n] turns a version-n document into version n + 1.
+_MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {}
+
+
+def _field_of_view(x: float) -> bool:
+    return 0.0 < x < 180.0
+
+
+# --- reading ---------------------------------------------------------------------------------
+
+
+def _read_object(
+    reader: Reader, data: Mapping[str, Any], where: Where, names: Mapping[str, Any], camera: bool
+) -> SceneObject | None:
+    before = reader.count
+    optional = OBJECT_FIELDS[1:] + (("fov",) if camera else ())
+    required = () if camera else ("name",)
+    reader.fields(data, where, required, ("name", *optional) if camera else optional)
+    name = data.get("name", "camera")
+    named = isinstance(name, str) and bool(name)  # _names reported a bad one
+    parent = data.get("parent")
+    if parent is not None:
+        parent = reader.string(parent, (*where, "parent"), "an object name or null")
+        if parent is not None and parent == name:
+            reader.problem((*where, "parent"), f"{show(name)} cannot be its own parent")
+        elif parent is not None and parent not in names:
+            reader.problem((*where, "parent"), f"no object named {show(parent)}")
+    scale = 1.0
+    if "scale" in data:
+        value = reader.number(data["scale"], (*where, "scale"), "a finite number > 0", positive)
+        scale = 1.0 if value is None else value
+    curve = None
+    motion = None
+    if "path" in data:
+        curve = PATHS.read(reader, data["path"], (*where, "path"))
+        if "timing" not in data:
+            reader.problem((*where, "timing"), "required field missing (an object with a path)")
+    elif "timing" in data:
+        reader.problem((*where, "timing"), "a timing needs a path (the object has none)")
+    if "timing" in data and "path" in data:
+        timing = TIMINGS.read(reader, data["timing"], (*where, "timing"), curve)
+        if timing is not None and curve is not None:
+            motion = reader.build((*where, "path"), PathMotion, curve, timing)
+    orientation = None
+    if "orientation" in data:
+        found = data["orientation"]
+        scope = Scope(has_path="path" in data, names=names)
+        orientation = read_orientation(reader, found, (*where, "orientation"), scope)
+        if (
+            isinstance(found, Mapping)
+            and found.get("mode") == "look-at"
+            and isinstance(found.get("target"), str)
+            and found["target"] == name
+        ):
+            reader.problem((*where, "orientation", "target"), "an object cannot look at itself")
+    tracks = None
+    if "tracks" in data:
+        tracks = read_tracks(reader, data["tracks"], (*where, "tracks"))
+    fov = None
+    if camera and "fov" in data:
+        fov = reader.number(
+            data["fov"], (*where, "fov"), "a number of degrees in (0, 180)", _field_of_view
+        )
+    if reader.count != before or not named:
+        return None
+    if camera:
+        extra = {} if fov is None else {"fov": fov}
+        return reader.build(
+            where, Camera, name, parent, motion, orientation, tracks, scale, **extra
+        )
+    built: SceneObject | None = reader.build(
+        where, SceneObject, name, parent, motion, orientation, tracks, scale
+    )
+    return built
+
+
+def _header(reader: Reader, data: Any) -> bool:
+    """Check format and version first: whether the rest can be read at all."""
+    if not isinstance(data, Mapping):
+        reader.problem((), f"expected a JSON object at the top level, got {show(data)}")
+        return False
+    if "format" not in data:
+        reader.problem(("format",), f"required field missing (expected {show(FORMAT_NAME)})")
+        return False
+    if data["format"] != FORMAT_NAME:
+        reader.problem(
+            ("format",),
+            f"expected {show(FORMAT_NAME)}, got {show(data['format'])}: not a scene file",
+        )
+        return False
+    version = data.get("version")
+    if "version" not in data:
+        reader.problem(("version",), "required field missing")
+        return False
+    if type(version) is not int:
+        shown = repr(version) if isinstance(version, float) else show(version)
+        reader.problem(("version",), f"expected an integer, got {shown}")
+        return False
+    if version > FORMAT_VERSION:
+        reader.problem(
+            ("version",),
+            f"version {version} is newer than this Inbetweener understands "
+            f"({FORMAT_VERSION}); upgrade Inbetweener to open this file",
+        )
+        return False
+    if version < 1:
+        reader.problem(("version",), f"expected a version from 1 to {FORMAT_VERSION}")
+        return False
+    return True
+
+
+def _names(reader: Reader, objects: list[Any], camera: Any) -> dict[str, Any]:
+    """Object name → its path; reports missing, bad and duplicate names."""
+    names: dict[str, Any] = {}
+    entries: list[tuple[Where, Any]] = [(("objects", i), item) for i, item in enumerate(objects)]
+    if isinstance(camera, Mapping):
+        entries.append((("camera",), camera))
+    for where, item in entries:
+        if not isinstance(item, Mapping) or ("name" not in item and where != ("camera",)):
+            continue
+        name = item.get("name", "camera")
+        if reader.string(name, (*where, "name")) is None:
+            continue
+        if name in names:
+            reader.problem(
+                (*where, "name"), f"duplicate name {show(name)} (also {render(names[name])})"
+            )
+        else:
+            names[name] = where
+    return names
+
+
+def _order_key(where: Where) -> tuple[int, int]:
+    return (1, 0) if where[0] == "camera" else (0, int(where[1]))
+
+
+def _parent_cycles(reader: Reader, objects: list[Any], camera: Any) -> None:
+    parents: dict[str, tuple[str, Where]] = {}
+    entries: list[tuple[Where, Any]] = [(("objects", i), item) for i, item in enumerate(objects)]
+    entries.append((("camera",), camera))
+    for where, item in entries:
+        if isinstance(item, Mapping):
+            name, parent = item.get("name", "camera"), item.get("parent")
+            if isinstance(name, str) and isinstance(parent, str) and name != parent:
+                parents.setdefault(name, (parent, where))
+    reported: set[str] = set()
+    for start in parents:
+        chain_names = [start]
+        current = start
+        while current in parents and parents[current][0] not in chain_names:
+            current = parents[current][0]
+            chain_names.append(current)
+        if current in parents and parents[current][0] in chain_names:
+            loop = chain_names[chain_names.index(parents[current][0]) :]
+            if not reported.intersection(loop):
+                reported.update(loop)
+                first = min(loop, key=lambda n: _order_key(parents[n][1]))
+                at = loop.index(first)
+                ordered = loop[at:] + loop[:at]
+                shown = " → ".join(show(n) for n in [*ordered, ordered[0]])
+                reader.problem((*parents[first][1], "parent"), f"parent cycle: {shown}")
+
+
+def _read_scene(reader: Reader, data: Any) -> Scene | None:
+    if not _header(reader, data):
+        return None
+    version = data["version"]
+    while version < FORMAT_VERSION:
+        data = _MIGRATIONS[version](dict(data))
+        version += 1
+    reader.fields(data, (), SCENE_FIELDS[:5], SCENE_FIELDS[5:])
+    fps = None
+    if "fps" in data:
+        fps = reader.number(data["fps"], ("fps",), "a finite number > 0", positive)
+    frame_range = None
+    if "frame_range" in data:
+        frame_range = reader.vector(
+            data["frame_range"], ("frame_range",), 2, "[first, last] frames"
+        )
+        if frame_range is not None and not frame_range[0] <= frame_range[1]:
+            reader.problem(
+                ("frame_range",), f"expected first ≤ last, got {show(data['frame_range'])}"
+            )
+    objects_data = data.get("objects", [])
+    if not isinstance(objects_data, list):
+        reader.problem(("objects",), f"expected a list of objects, got {show(objects_data)}")
+        objects_data = []
+    camera_data = data.get("camera")
+    names = _names(reader, objects_data, camera_data)
+    objects: list[SceneObject | None] = []
+    for i, item in enumerate(objects_data):
+        if isinstance(item, Mapping):
+            objects.append(_read_object(reader, item, ("objects", i), names, camera=False))
+        else:
+            reader.problem(("objects", i), f"expected an object, got {show(item)}")
+    camera = None
+    if camera_data is not None:
+        if isinstance(camera_data, Mapping):
+            camera = _read_object(reader, camera_data, ("camera",), names, camera=True)
+        else:
+            reader.problem(("camera",), f"expected an object or null, got {show(camera_data)}")
+    _parent_cycles(reader, objects_data, camera_data)
+    if reader.count:
+        return None
+    assert frame_range is not None
+    built: Scene | None = reader.build(
+        ("objects",), Scene, fps, (frame_range[0], frame_range[1]), objects, camera
+    )
+    return built
+
+
+def scene_from_dict(data: Any) -> Scene:
+    """A new Scene from a parsed scene file, or a ``SceneFileError`` listing every problem.
+
+    Pure: nothing outside the returned scene is created or changed.
+    """
+    reader = Reader()
+    scene = _read_scene(reader, data)
+    result: Scene = reader.result(scene)
+    return result
+
+
+# --- writing ---------------------------------------------------------------------------------
+
+
+def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[str, Any]:
+    out: dict[str, Any] = {"name": obj.name}
+    if obj.parent is not None:
+        out["parent"] = obj.parent
+    if obj.scale != 1.0:
+        out["scale"] = obj.scale
+    motion = obj.position
+    if motion is not None:
+        if hasattr(motion, "timing"):
+            out["path"] = PATHS.write(motion.path, problems, (*where, "path"))
+            out["timing"] = TIMINGS.write(motion.timing, problems, (*where, "timing"), motion.path)
+        else:
+            problems.problem((*where, "path"), f"cannot store a {type(motion).__name__} position")
+    out["orientation"] = write_orientation(obj.orientation, problems, (*where, "orientation"))
+    if isinstance(obj, Camera):
+        out["fov"] = obj.fov
+    if obj.tracks:
+        tracks: dict[str, Any] = {}
+        for channel, track in obj.tracks.items():
+            at = (*where, "tracks", channel)
+            tracks[channel] = write_track(track, problems, at)
+        out["tracks"] = tracks
+    return out
+
+
+def scene_to_dict(scene: Scene) -> dict[str, Any]:
+    """The scene as plain JSON types in the file layout (inverse of ``scene_from_dict``).
+
+    What cannot be stored raises a ``SceneFileError`` naming each place, as loading does.
+    """
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene: expected a Scene, got {type(scene).__name__}")
+    problems = Problems()
+    objects = [
+        _write_object(obj, problems, ("objects", index))
+        for index, obj in enumerate(scene.objects.values())
+    ]
+    out: dict[str, Any] = {
+        "format": FORMAT_NAME,
+        "version": FORMAT_VERSION,
+        "fps": scene.fps,
+        "frame_range": list(scene.frame_range),
+        "objects": objects,
+    }
+    if scene.camera is not None:
+        out["camera"] = _write_object(scene.camera, problems, ("camera",))
+    result: dict[str, Any] = problems.result(out)
+    return result
