@@ -30,8 +30,8 @@ aircraft's positive roll). It is applied in local space: ``banked = bank(θ) * q
 Each mode offers ``orientations(frames, context)``, vectorised over frames, returning orientations
 relative to the object's parent; ``context`` (an ``OrientationContext``) carries what a mode needs
 from the scene: the object's path motion, its world positions, the world positions of other
-objects (look-at by name) and the parent's world orientations. ``to_dict``/``from_dict`` give plain
-JSON types; tracks are serialised duck-typed through their ``to_columns``/``from_columns``.
+objects (look-at by name) and the parent's world orientations. The modes know nothing of files:
+``core.scene_io.orientations`` reads and writes them.
 """
 
 from __future__ import annotations
@@ -52,7 +52,6 @@ from core.frames import (
     rotation_minimizing_frames_from,
     rotation_minimizing_state,
 )
-from core.plain import plain_json
 from core.quaternion import (
     Quaternion,
     as_quaternion_array,
@@ -77,7 +76,6 @@ __all__ = [
     "apply_bank",
     "frame_orientations",
     "orientation_from_axes",
-    "orientation_from_dict",
     "world_axes",
 ]
 
@@ -89,7 +87,7 @@ LOCAL_FORWARD: tuple[float, float, float] = (0.0, 0.0, -1.0)
 """The object's forward axis in its own coordinates (−z, where a camera looks)."""
 
 ORIENTATION_MODES = ("fixed", "keys", "frenet", "rotation-minimizing", "look-at")
-"""The ``mode`` names of ``to_dict``, one per orientation mode."""
+"""The names of the orientation modes (their ``mode``), one per mode class."""
 
 KEY_METHODS = ("slerp", "squad")
 """Interpolations between orientation keys: slerp per segment, or Shoemake's squad (C1)."""
@@ -285,26 +283,6 @@ def _to_parent_space(world: FloatArray, context: OrientationContext) -> FloatArr
     return multiply_rows(world, parent * np.array([1.0, -1.0, -1.0, -1.0]))
 
 
-# -- serialisation helpers ----------------------------------------------------------------------
-
-
-def _track_to_columns(track: Any, name: str) -> Any:
-    if track is None:
-        return None
-    to_columns = getattr(track, "to_columns", None)
-    if not callable(to_columns):
-        raise ValueError(f"{name}: cannot serialise {track!r}: it has no to_columns()")
-    return plain_json(to_columns())
-
-
-def _track_from_columns(columns: Any, name: str) -> Any:
-    if columns is None:
-        return None
-    from core.track import Track  # here, not at the top: core.track is heavy and rarely needed
-
-    return Track.from_columns(columns)
-
-
 def _vector(value: Any, name: str, size: int = 3) -> FloatArray:
     try:
         array = np.asarray(value, dtype=np.float64)
@@ -321,17 +299,11 @@ def _nonzero(vector: FloatArray, name: str) -> FloatArray:
     return vector
 
 
-def _mapping(data: Any) -> Mapping[str, Any]:
-    if not isinstance(data, Mapping):
-        raise ValueError(f"orientation: expected a mapping with a 'mode', got {data!r}")
-    return data
-
-
 # -- modes --------------------------------------------------------------------------------------
 
 
 class OrientationMode(ABC):
-    """Base of the orientation modes: vectorised ``orientations``, an optional bank, to/from dict.
+    """Base of the orientation modes: vectorised ``orientations`` and an optional bank.
 
     ``bank`` is a Track of degrees about the local forward axis (or None); it may be replaced.
     """
@@ -357,24 +329,12 @@ class OrientationMode(ABC):
     def _orientations(self, frames: FloatArray, context: OrientationContext) -> FloatArray:
         """Each mode's orientations (N, 4) at frames, before the bank."""
 
-    def to_dict(self) -> dict[str, Any]:
-        """Plain JSON types: ``{"mode": ..., <the mode's fields>, "bank": columns or None}``."""
-        return {"mode": self.mode, **self._fields(), "bank": _track_to_columns(self.bank, "bank")}
-
     @abstractmethod
     def _fields(self) -> dict[str, Any]:
-        """Each mode's own fields for ``to_dict``."""
-
-    @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> OrientationMode:
-        """The mode ``to_dict`` wrote (dispatching on "mode"); a track bank needs core.track."""
-        mode = orientation_from_dict(data)
-        if not isinstance(mode, cls):
-            raise ValueError(f"mode: expected a {cls.__name__} mode, got {mode.mode!r}")
-        return mode
+        """Each mode's own fields as plain values (what equality and repr compare and show)."""
 
     def _key(self) -> tuple[Any, ...]:
-        return tuple(plain_json(self._fields()).items())
+        return tuple(self._fields().items())
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, OrientationMode):
@@ -384,7 +344,7 @@ class OrientationMode(ABC):
     __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
-        fields = ", ".join(f"{k}={v!r}" for k, v in plain_json(self._fields()).items())
+        fields = ", ".join(f"{k}={v!r}" for k, v in self._fields().items())
         bank = "" if self.bank is None else f", bank={self.bank!r}"
         return f"{type(self).__name__}({fields}{bank})"
 
@@ -676,26 +636,3 @@ def _carry_views(view: FloatArray, good: Any, frames: FloatArray) -> FloatArray:
     out = np.empty_like(view)
     out[order] = view[source]
     return out
-
-
-def orientation_from_dict(data: Mapping[str, Any]) -> OrientationMode:
-    """The orientation mode ``to_dict`` wrote; a bank track is rebuilt by core.track (lazily).
-
-    Raises ValueError naming the field for a bad mapping.
-    """
-    d = _mapping(data)
-    mode = d.get("mode")
-    if mode not in ORIENTATION_MODES:
-        raise ValueError(f"mode: expected one of {ORIENTATION_MODES}, got {mode!r}")
-    bank = _track_from_columns(d.get("bank"), "bank")
-    if mode == "fixed":
-        return FixedOrientation(_vector(d.get("quaternion"), "quaternion", 4), bank=bank)
-    if mode == "keys":
-        method = d.get("method", "slerp")
-        return KeyedOrientation(d.get("frames", []), d.get("quaternions", []), method, bank=bank)
-    if mode in PathOrientation.PATH_MODES:
-        return PathOrientation(mode, up=d.get("up"), bank=bank)
-    target = d.get("target")
-    if not isinstance(target, str):
-        target = _vector(target, "target")
-    return LookAtOrientation(target, up=d.get("up", WORLD_UP), bank=bank)

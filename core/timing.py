@@ -16,8 +16,8 @@ Three kinds, one interface:
 
 ``PathMotion`` combines a path (any ``Curve``) with a timing: position(frame) =
 path(G⁻¹(s(frame) · L)) through the path's ``ArcLengthTable``, and velocity, speed and
-acceleration in path units per frame. Every timing has ``to_dict`` (plain JSON types, tagged by
-``"kind"``); ``timing_from_dict`` reads any of them back.
+acceleration in path units per frame. The timings know nothing of files: ``core.scene_io.timings``
+reads and writes them.
 """
 
 from __future__ import annotations
@@ -35,11 +35,9 @@ from numpy.typing import ArrayLike
 from core import ease, validate
 from core.arclength import ArcLengthTable
 from core.curve import Curve, FloatArray, as_derivative_order, as_parameter
-from core.plain import plain_json
 
 __all__ = [
     "EASE_KINDS",
-    "TIMING_KINDS",
     "TIMING_PRESETS",
     "EaseTiming",
     "PairTiming",
@@ -51,7 +49,6 @@ __all__ = [
     "moved_timing_key",
     "parameters_at",
     "preset_of",
-    "timing_from_dict",
     "timing_parameters",
     "timing_span",
     "with_parameter",
@@ -59,9 +56,6 @@ __all__ = [
 
 EASE_KINDS = ("linear", "sine", "sine_cruise", "constant_acceleration")
 """The ease presets of ``EaseTiming`` (the distance-time functions of ``core.ease``)."""
-
-TIMING_KINDS = (*EASE_KINDS, "speed_constraints", "track", "pairs")
-"""Values of the ``"kind"`` field of a timing's ``to_dict``."""
 
 _EASE_PARAMETERS: dict[str, tuple[str, ...]] = {
     "linear": (),
@@ -222,36 +216,6 @@ class EaseTiming(_TimingBase):
             return np.asarray(self._ease(t, True)) / duration
         return _ease_second_derivative(self._kind, self._params, t) / (duration * duration)
 
-    def to_dict(self) -> dict[str, Any]:
-        """Plain JSON types: {"kind", "start", "end", params…}, or {"kind": "speed_constraints",
-        "rest", "fastest", "stop"} when built from speed constraints (kept as the user said it).
-        """
-        if self._speed_constraints is not None:
-            rest, (b1, b2), stop = self._speed_constraints
-            return {
-                "kind": "speed_constraints",
-                "rest": rest,
-                "fastest": b1 if b1 == b2 else [b1, b2],
-                "stop": stop,
-            }
-        return {"kind": self._kind, "start": self._start, "end": self._end, **self._params}
-
-    @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> EaseTiming:
-        """Inverse of ``to_dict``; unknown or missing fields raise a ValueError naming them."""
-        kind = _kind_of(data)
-        if kind == "speed_constraints":
-            _check_fields(data, ("rest", "fastest", "stop"), ())
-            fastest = data["fastest"]
-            if isinstance(fastest, list):
-                fastest = tuple(fastest)
-            return cls.from_speed_constraints(data["rest"], fastest, data["stop"])
-        if kind not in EASE_KINDS:
-            raise ValueError(f"kind: expected one of {', '.join(EASE_KINDS)}, got {kind!r}")
-        names = _EASE_PARAMETERS[kind]
-        _check_fields(data, ("start", "end", *names), ())
-        return cls(kind, data["start"], data["end"], **{name: data[name] for name in names})
-
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, EaseTiming):
             return NotImplemented
@@ -366,29 +330,6 @@ class TrackTiming(_TimingBase):
         if order > 0:
             out[(frames < first) | (frames > last)] = 0.0
         return out
-
-    def to_dict(self) -> dict[str, Any]:
-        """{"kind": "track", "track": the track's ``to_columns()`` as plain JSON types}."""
-        to_columns = getattr(self._track, "to_columns", None)
-        if not callable(to_columns):
-            raise ValueError(f"track: {type(self._track).__name__} has no to_columns()")
-        return {"kind": "track", "track": plain_json(to_columns())}
-
-    @classmethod
-    def from_dict(
-        cls, data: Mapping[str, Any], track_factory: Callable[[Any], Any] | None = None
-    ) -> TrackTiming:
-        """Inverse of ``to_dict``: ``track_factory`` (default ``core.track.Track.from_columns``)
-        builds the track from the stored columns.
-        """
-        if _kind_of(data) != "track":
-            raise ValueError(f"kind: expected 'track', got {data['kind']!r}")
-        _check_fields(data, ("track",), ())
-        if track_factory is None:
-            from core.track import Track  # the track module builds on this layer's neighbours
-
-            track_factory = Track.from_columns
-        return cls(track_factory(data["track"]))
 
     def __repr__(self) -> str:
         return f"TrackTiming({self._track!r})"
@@ -554,20 +495,6 @@ class PairTiming(_TimingBase):
         table = self._table if path is self._path else None
         return PairTiming(path, frames, self._smooth, tolerance=tolerance, table=table)
 
-    def to_dict(self) -> dict[str, Any]:
-        """{"kind": "pairs", "frames": [frame or None per joint], "smooth": bool}; the path is
-        stored by its owner.
-        """
-        return {"kind": "pairs", "frames": self.frames, "smooth": self._smooth}
-
-    @classmethod
-    def from_dict(cls, data: Mapping[str, Any], path: Curve) -> PairTiming:
-        """Inverse of ``to_dict`` for the given path."""
-        if _kind_of(data) != "pairs":
-            raise ValueError(f"kind: expected 'pairs', got {data['kind']!r}")
-        _check_fields(data, ("frames",), ("smooth",))
-        return cls(path, data["frames"], smooth=data.get("smooth", False))
-
     def __repr__(self) -> str:
         return f"PairTiming({self._path!r}, {self.frames!r}, smooth={self._smooth})"
 
@@ -653,48 +580,6 @@ def _pchip_end(h0: float, h1: float, m0: float, m1: float) -> float:
     if np.sign(m0) != np.sign(m1) and abs(slope) > 3.0 * abs(m0):
         return 3.0 * m0
     return float(slope)
-
-
-# --- reading timings back ---------------------------------------------------------------------
-
-
-def _kind_of(data: Any) -> str:
-    if not isinstance(data, Mapping):
-        raise ValueError(f"timing: expected an object with a 'kind', got {type(data).__name__}")
-    if "kind" not in data:
-        raise ValueError("kind: missing (expected one of " + ", ".join(TIMING_KINDS) + ")")
-    kind = data["kind"]
-    if not isinstance(kind, str) or kind not in TIMING_KINDS:
-        raise ValueError(f"kind: expected one of {', '.join(TIMING_KINDS)}, got {kind!r}")
-    return kind
-
-
-def _check_fields(
-    data: Mapping[str, Any], required: Sequence[str], optional: Sequence[str]
-) -> None:
-    for name in required:
-        if name not in data:
-            raise ValueError(f"{name}: missing (a {data['kind']!r} timing needs it)")
-    allowed = {"kind", *required, *optional}
-    unknown = sorted(str(key) for key in data if key not in allowed)
-    if unknown:
-        raise ValueError(f"{unknown[0]}: not a field of a {data['kind']!r} timing")
-
-
-def timing_from_dict(
-    data: Mapping[str, Any],
-    path: Curve | None = None,
-    track_factory: Callable[[Any], Any] | None = None,
-) -> EaseTiming | TrackTiming | PairTiming:
-    """Any timing from its ``to_dict`` form, by ``"kind"``; "pairs" needs the ``path``."""
-    kind = _kind_of(data)
-    if kind == "track":
-        return TrackTiming.from_dict(data, track_factory)
-    if kind == "pairs":
-        if path is None:
-            raise ValueError("path: a 'pairs' timing needs the path its frames belong to")
-        return PairTiming.from_dict(data, path)
-    return EaseTiming.from_dict(data)
 
 
 # --- motion along a path ----------------------------------------------------------------------

@@ -31,8 +31,8 @@ from core.orientation import (
 from core.paths import PATH_KINDS, make_path
 from core.quaternion import Quaternion, rotate_vectors
 from core.scene import Camera, Scene, SceneObject
-from core.scene_io import load_scene, save_scene, scene_to_dict
-from core.timing import TIMING_KINDS, EaseTiming, PairTiming, PathMotion, TrackTiming
+from core.scene_io import TIMING_KINDS, load_scene, save_scene, scene_to_dict
+from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
 from core.track import EXTRAPOLATIONS, TANGENT_MODES, Track
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "resources" / "examples"

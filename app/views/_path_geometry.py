@@ -14,6 +14,7 @@ from core.bezier import Bezier
 from core.cubic import PiecewiseCubic
 from core.curve import FloatArray
 from core.paths import SplinePath
+from core.scene_io import timing_to_dict
 from core.timing import PairTiming, PathMotion, TrackTiming
 
 PROJECTIONS: dict[str, tuple[int, int]] = {"top": (0, 2), "front": (0, 1), "side": (2, 1)}
@@ -59,9 +60,9 @@ def path_key(path: Any) -> tuple[Any, ...]:
 def timing_key(timing: Any) -> tuple[Any, ...]:
     """A value equal for two timings that give the same s(frame) (pairs: on the same path)."""
     try:
-        # A track's own columns: its to_dict converts every key again (~20× slower).
+        # A track's own columns: the file form would convert every key again (~20× slower).
         track = isinstance(timing, TrackTiming)
-        data = timing.track.to_columns() if track else timing.to_dict()
+        data = timing.track.to_columns() if track else timing_to_dict(timing)
     except (AttributeError, TypeError, ValueError):
         return (object(),)
     on = path_key(timing.path) if isinstance(timing, PairTiming) else None

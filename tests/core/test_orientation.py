@@ -1,7 +1,5 @@
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -14,18 +12,15 @@ from core.orientation import (
     LOCAL_FORWARD,
     LOCAL_RIGHT,
     LOCAL_UP,
-    ORIENTATION_MODES,
     FixedOrientation,
     KeyedOrientation,
     LookAtOrientation,
     OrientationContext,
-    OrientationMode,
     PathOrientation,
     _matrices_to_quaternions,
     apply_bank,
     frame_orientations,
     orientation_from_axes,
-    orientation_from_dict,
     world_axes,
 )
 from core.quaternion import Quaternion, angular_distance, rotate_vectors, slerp, squad
@@ -438,61 +433,3 @@ def test_look_at_keeps_the_previous_view_where_the_object_reaches_its_target():
     assert np.allclose(forward[0], [1.0, 0.0, 0.0])  # frame 4, at the origin: looks at +x
     assert np.allclose(forward[1], [-1.0, 0.0, 0.0])
     assert np.allclose(forward[2], [-1.0, 0.0, 0.0])
-
-
-# -- serialisation ------------------------------------------------------------------------------
-
-
-ROUND_TRIP = [
-    FixedOrientation(q(0.3, 0.1, -0.7, 0.2)),
-    KeyedOrientation(KEY_FRAMES, KEYS, "squad"),
-    PathOrientation("frenet"),
-    PathOrientation("frenet", up=(0.0, 0.0, 1.0)),
-    PathOrientation("rotation-minimizing", up=(0.1, 1.0, 0.0)),
-    LookAtOrientation((1.0, 2.0, 3.0), up=(0.0, 0.0, 1.0)),
-    LookAtOrientation("ball"),
-]
-
-
-@pytest.mark.parametrize("mode", ROUND_TRIP, ids=lambda m: m.mode)
-def test_modes_round_trip_through_plain_json(mode):
-    data = json.loads(json.dumps(mode.to_dict()))
-    assert data["mode"] in ORIENTATION_MODES
-    again = orientation_from_dict(data)
-    assert again == mode
-    assert again.to_dict() == mode.to_dict()
-    assert type(mode).from_dict(data) == mode
-    assert OrientationMode.from_dict(data) == mode
-
-
-def test_round_trip_keeps_quaternions_exact():
-    mode = KeyedOrientation([0.0, 1.0], [q(0.1, 0.2, 0.3, 0.4), q(0.9, -0.2, 0.3, 1e-17)])
-    again = orientation_from_dict(json.loads(json.dumps(mode.to_dict())))
-    assert np.array_equal(again.quaternions, mode.quaternions)
-
-
-def test_from_dict_rejects_unknown_modes_and_the_wrong_class():
-    with pytest.raises(ValueError, match="mode"):
-        orientation_from_dict({"mode": "spin"})
-    with pytest.raises(ValueError, match="mode"):
-        orientation_from_dict([1, 2])
-    with pytest.raises(ValueError, match="FixedOrientation"):
-        FixedOrientation.from_dict(PathOrientation().to_dict())
-    with pytest.raises(ValueError, match="quaternion"):
-        orientation_from_dict({"mode": "fixed", "quaternion": [1, 0, 0]})
-
-
-def test_a_bank_without_to_columns_cannot_be_written():
-    with pytest.raises(ValueError, match="bank"):
-        FixedOrientation(bank=PolynomialTrack(1.0)).to_dict()
-
-
-def test_a_bank_track_round_trips_with_core_track():
-    track_module = pytest.importorskip("core.track")
-    bank = track_module.Track.from_keys([1.0, 10.0, 20.0], [0.0, 30.0, -10.0])
-    mode = PathOrientation("rotation-minimizing", bank=bank)
-    again = orientation_from_dict(json.loads(json.dumps(mode.to_dict())))
-    assert again == mode
-    frames = np.linspace(0.0, 25.0, 11)
-    context = OrientationContext(motion=FLIGHT)
-    assert np.array_equal(again.orientations(frames, context), mode.orientations(frames, context))

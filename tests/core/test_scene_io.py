@@ -16,9 +16,11 @@ from hypothesis import strategies as st
 from core.bezier import Bezier
 from core.cubic import PiecewiseCubic
 from core.orientation import (
+    ORIENTATION_MODES,
     FixedOrientation,
     KeyedOrientation,
     LookAtOrientation,
+    OrientationContext,
     PathOrientation,
 )
 from core.paths import PATH_KINDS, SplinePath, make_path
@@ -26,9 +28,12 @@ from core.scene import Camera, Scene, SceneObject
 from core.scene_io import (
     FORMAT_VERSION,
     MAX_PROBLEMS,
+    TIMING_KINDS,
     SceneFileError,
     files,
     load_scene,
+    orientation_from_dict,
+    orientation_to_dict,
     path_from_dict,
     path_to_dict,
     save_scene,
@@ -36,15 +41,20 @@ from core.scene_io import (
     scene_from_json,
     scene_to_dict,
     scene_to_json,
+    timing_from_dict,
+    timing_to_dict,
     track_from_dict,
     track_to_dict,
     tracks,
     validate_file,
 )
+from core.scene_io.orientations import ORIENTATIONS
+from core.scene_io.paths import PATHS
 from core.scene_io.scene import OBJECT_FIELDS, SCENE_FIELDS
+from core.scene_io.timings import TIMINGS
 from core.splines import bezier_chain, catmull_rom, hermite, linear, natural_cubic
 from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
-from core.track import Track
+from core.track import KEY_COLUMNS, Track
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 GOOD = sorted((DATA / "good").glob("*.json"))
@@ -505,6 +515,205 @@ def test_track_problems_are_all_reported_with_their_paths():
     ]
 
 
+# --- timings and orientations through their codecs ------------------------------------------
+
+LECTURE_PATH = linear([[-5.0, 0.0, 0.0], [5.0, 0.0, 0.0]])
+CURVY_PATH = catmull_rom([[0, 0, 0], [2, 1, 0], [3, 3, 1], [1, 4, 2], [-1, 3, 2], [-2, 0, 1]])
+EASES = [
+    EaseTiming("linear", 10, 50),
+    EaseTiming("sine", 10, 50),
+    EaseTiming("sine_cruise", 10, 50, k1=0.25, k2=0.625),
+    EaseTiming("constant_acceleration", 10, 50, t1=0.25, t2=0.625),
+    EaseTiming.from_speed_constraints(22, 34, 67),
+]
+
+
+class _Columns:
+    """A track-like stand-in with columns but no Track class: stored from its columns."""
+
+    frame_range = (0.0, 30.0)
+
+    def evaluate(self, frames, n=0):
+        return np.interp(frames, [0.0, 10.0, 30.0], [0.0, 0.5, 1.0])
+
+    def to_columns(self):
+        return {"frames": np.array([0.0, 10.0, 30.0]), "values": [0.0, 0.5, 1.0]}
+
+
+class _NoColumns:
+    frame_range = (0.0, 1.0)
+
+    def evaluate(self, frames, n=0):
+        return frames
+
+
+def _json_round_trip(data: Any) -> Any:
+    return json.loads(json.dumps(data))
+
+
+def test_track_timing_round_trips_through_the_timing_codec():
+    timing = TrackTiming(Track.from_keys([0, 10, 30], [0.0, 0.5, 1.0], "linear"))
+    data = _json_round_trip(timing_to_dict(timing))
+    assert data["kind"] == "track" and data["track"]["frames"] == [0.0, 10.0, 30.0]
+    back = timing_from_dict(data)
+    assert isinstance(back, TrackTiming)
+    grid = np.linspace(-5, 35, 41)
+    np.testing.assert_array_equal(back.evaluate(grid), timing.evaluate(grid))
+
+
+def test_a_track_like_timing_is_stored_from_its_columns_and_one_without_them_is_refused():
+    data = timing_to_dict(TrackTiming(_Columns()))
+    assert data["track"]["frames"] == [0.0, 10.0, 30.0]
+    assert data["track"]["values"] == [0.0, 0.5, 1.0]
+    with pytest.raises(SceneFileError) as caught:
+        timing_to_dict(TrackTiming(_NoColumns()))
+    assert caught.value.problems == [("track", "cannot store a _NoColumns (no to_columns())")]
+
+
+def test_pairs_round_trip_through_the_timing_codec_on_their_path():
+    timing = PairTiming(CURVY_PATH, [0, None, 20.5, 26, None, 48], smooth=True)
+    data = _json_round_trip(timing_to_dict(timing))
+    assert data == {"kind": "pairs", "frames": [0.0, None, 20.5, 26.0, None, 48.0], "smooth": True}
+    back = timing_from_dict(data, path=CURVY_PATH)
+    grid = np.linspace(-1, 49, 101)
+    np.testing.assert_array_equal(back.evaluate(grid), timing.evaluate(grid))
+    with pytest.raises(SceneFileError, match="a pairs timing needs the path"):
+        timing_from_dict(data)
+
+
+def test_a_pairs_timing_of_another_path_is_not_stored_with_an_object():
+    timing = PairTiming(CURVY_PATH, [0, None, 20.5, 26, None, 48])
+    assert timing_to_dict(timing, CURVY_PATH)["kind"] == "pairs"
+    with pytest.raises(SceneFileError) as caught:
+        timing_to_dict(timing, LECTURE_PATH)
+    assert caught.value.problems == [("", "a pairs timing must belong to the object's own path")]
+
+
+@pytest.mark.parametrize("timing", EASES, ids=lambda t: repr(t)[:40])
+def test_ease_timings_round_trip_through_the_timing_codec(timing):
+    data = _json_round_trip(timing_to_dict(timing))
+    back = timing_from_dict(data)
+    assert back == timing and timing_to_dict(back) == timing_to_dict(timing)
+    assert set(data) <= {"kind", "start", "end", "k1", "k2", "t1", "t2", "rest", "fastest", "stop"}
+
+
+def test_the_lecture_problem_is_one_line_in_the_file_form():
+    data = {"kind": "speed_constraints", "rest": 22, "fastest": 34, "stop": 67}
+    timing = timing_from_dict(data)
+    assert timing == EaseTiming.from_speed_constraints(22, 34, 67)
+    assert timing_to_dict(timing) == {
+        "kind": "speed_constraints",
+        "rest": 22.0,
+        "fastest": 34.0,
+        "stop": 67.0,
+    }
+    interval = timing_from_dict(
+        {"kind": "speed_constraints", "rest": 0, "fastest": [5, 6], "stop": 9}
+    )
+    assert timing_to_dict(interval)["fastest"] == [5.0, 6.0]
+
+
+@pytest.mark.parametrize(
+    ("data", "problem"),
+    [
+        ([1, 2], ("", "expected a timing object, got [1, 2]")),
+        (
+            {"start": 0, "end": 1},
+            ("kind", f"required field missing (one of {', '.join(TIMING_KINDS)})"),
+        ),
+        (
+            {"kind": "bounce", "start": 0, "end": 1},
+            ("kind", f'unknown timing kind "bounce" (expected {", ".join(TIMING_KINDS)})'),
+        ),
+        ({"kind": "sine", "start": 0}, ("end", "required field missing")),
+        (
+            {"kind": "sine", "start": 0, "end": 1, "speed": 2},
+            ("speed", "unknown field (expected kind, start, end)"),
+        ),
+        (
+            {"kind": "sine_cruise", "start": 0, "end": 1, "k1": 0.1},
+            ("k2", "required field missing"),
+        ),
+        (
+            {"kind": "speed_constraints", "rest": 0, "stop": 9},
+            ("fastest", "required field missing"),
+        ),
+        ({"kind": "track"}, ("track", "required field missing")),
+        (
+            {"kind": "pairs", "frames": [0, 1], "speed": 1},
+            ("speed", "unknown field (expected kind, frames, smooth)"),
+        ),
+    ],
+)
+def test_reading_a_timing_names_the_bad_field(data, problem):
+    with pytest.raises(SceneFileError) as caught:
+        timing_from_dict(data, path=LECTURE_PATH)
+    assert caught.value.problems[0] == problem
+
+
+MODES = [
+    FixedOrientation((0.3, 0.1, -0.7, 0.2)),
+    KeyedOrientation([1.0, 10.0, 14.0], [[1, 0, 0, 0], [0.8, 0.1, 0.5, 0], [0, 1, 0, 0]], "squad"),
+    PathOrientation("frenet"),
+    PathOrientation("frenet", up=(0.0, 0.0, 1.0)),
+    PathOrientation("rotation-minimizing", up=(0.1, 1.0, 0.0)),
+    LookAtOrientation((1.0, 2.0, 3.0), up=(0.0, 0.0, 1.0)),
+    LookAtOrientation("ball"),
+    FixedOrientation(bank=Track.from_keys([1.0, 10.0], [0.0, 30.0])),
+]
+
+
+@pytest.mark.parametrize("mode", MODES, ids=lambda m: m.mode)
+def test_orientation_modes_round_trip_through_the_orientation_codec(mode):
+    data = _json_round_trip(orientation_to_dict(mode))
+    assert data["mode"] in ORIENTATION_MODES
+    again = orientation_from_dict(data)
+    assert again == mode
+    assert orientation_to_dict(again) == orientation_to_dict(mode)
+
+
+def test_an_orientation_round_trip_keeps_quaternions_exact():
+    mode = KeyedOrientation([0.0, 1.0], [[0.1, 0.2, 0.3, 0.4], [0.9, -0.2, 0.3, 1e-17]])
+    again = orientation_from_dict(_json_round_trip(orientation_to_dict(mode)))
+    assert np.array_equal(again.quaternions, mode.quaternions)
+
+
+@pytest.mark.parametrize(
+    ("data", "problem"),
+    [
+        (
+            {"mode": "spin"},
+            ("mode", f'unknown orientation mode "spin" (expected {", ".join(ORIENTATION_MODES)})'),
+        ),
+        ([1, 2], ("", "expected an orientation object, got [1, 2]")),
+        (
+            {"mode": "fixed", "quaternion": [1, 0, 0]},
+            ("quaternion", "expected 4 finite numbers (w, x, y, z), got [1, 0, 0]"),
+        ),
+    ],
+)
+def test_reading_an_orientation_names_the_bad_field(data, problem):
+    with pytest.raises(SceneFileError) as caught:
+        orientation_from_dict(data)
+    assert caught.value.problems == [problem]
+
+
+def test_a_bank_without_columns_cannot_be_written():
+    with pytest.raises(SceneFileError) as caught:
+        orientation_to_dict(FixedOrientation(bank=_NoColumns()))
+    assert caught.value.problems == [("bank", "cannot store a _NoColumns (no to_columns())")]
+
+
+def test_a_bank_track_round_trips_and_turns_the_same():
+    bank = Track.from_keys([1.0, 10.0, 20.0], [0.0, 30.0, -10.0])
+    mode = PathOrientation("rotation-minimizing", bank=bank)
+    again = orientation_from_dict(_json_round_trip(orientation_to_dict(mode)))
+    assert again == mode
+    frames = np.linspace(0.0, 25.0, 11)
+    context = OrientationContext(motion=PathMotion(CURVY_PATH, EaseTiming("linear", 1.0, 60.0)))
+    assert np.array_equal(again.orientations(frames, context), mode.orientations(frames, context))
+
+
 # --- paths ----------------------------------------------------------------------------------
 
 
@@ -785,6 +994,20 @@ def test_schema_is_well_formed_draft_2020_12_and_names_every_top_level_field():
         assert set(node) <= _KEYWORDS, set(node) - _KEYWORDS
         if "$ref" in node:
             assert node["$ref"].removeprefix("#/$defs/") in SCHEMA["$defs"], node["$ref"]
+
+
+def _tags(definition: str, tag: str) -> list[str]:
+    return [option["properties"][tag]["const"] for option in SCHEMA["$defs"][definition]["oneOf"]]
+
+
+def test_the_schema_and_the_codec_tables_name_the_same_kinds():
+    assert PATHS.names == PATH_KINDS and set(_tags("path", "kind")) == set(PATH_KINDS)
+    assert TIMINGS.names == TIMING_KINDS and set(_tags("timing", "kind")) == set(TIMING_KINDS)
+    assert ORIENTATIONS.names == ORIENTATION_MODES
+    assert set(_tags("orientation", "mode")) == set(ORIENTATION_MODES)
+    columns = {column.name for column in KEY_COLUMNS}
+    assert set(tracks.TRACK_FIELDS) == columns | {"extrapolation"}
+    assert tracks.TRACK_FIELDS[:2] == ("frames", "values")
 
 
 @pytest.mark.parametrize("path", GOOD, ids=[p.name for p in GOOD])

@@ -4,7 +4,6 @@ quad for segment lengths and PchipInterpolator for the smooth pairs."""
 from __future__ import annotations
 
 import itertools
-import json
 import math
 from pathlib import Path
 
@@ -30,7 +29,6 @@ from core.timing import (
     TrackTiming,
     convert_timing,
     moved_timing_key,
-    timing_from_dict,
     timing_parameters,
     with_parameter,
 )
@@ -288,16 +286,6 @@ def test_track_timing_drives_a_path_motion() -> None:
     np.testing.assert_allclose(motion.speed([5.0, 20.0]), [0.5, 0.25])
 
 
-def test_track_timing_round_trips_through_plain_json() -> None:
-    timing = TrackTiming(PiecewiseLinearTrack([0, 10, 30], [0.0, 0.5, 1.0]))
-    data = json.loads(json.dumps(timing.to_dict()))
-    assert data["kind"] == "track" and data["track"]["frames"] == [0.0, 10.0, 30.0]
-    back = timing_from_dict(data, track_factory=PiecewiseLinearTrack.from_columns)
-    assert isinstance(back, TrackTiming)
-    grid = np.linspace(-5, 35, 41)
-    np.testing.assert_array_equal(back.evaluate(grid), timing.evaluate(grid))
-
-
 def test_track_timing_rejects_what_is_not_a_track() -> None:
     with pytest.raises(ValueError, match="track: expected an object with evaluate"):
         TrackTiming([0, 1])
@@ -307,15 +295,6 @@ def test_track_timing_rejects_what_is_not_a_track() -> None:
 
     with pytest.raises(ValueError, match=r"track\.frame_range: expected first ≤ last"):
         TrackTiming(BadRange([0, 1], [0, 1]))
-
-    class NoColumns:
-        frame_range = (0.0, 1.0)
-
-        def evaluate(self, frames, n=0):
-            return frames
-
-    with pytest.raises(ValueError, match="track: NoColumns has no to_columns"):
-        TrackTiming(NoColumns()).to_dict()
 
 
 # --- position-time pairs --------------------------------------------------------------------------
@@ -480,69 +459,6 @@ def test_pairs_reject_a_zero_length_path_and_non_curves() -> None:
         PairTiming([[0, 0], [1, 1]], [0, 10])
     with pytest.raises(ValueError, match="smooth: expected True or False"):
         PairTiming(LECTURE_PATH, [0, 10], smooth="yes")
-
-
-def test_pairs_round_trip_through_plain_json() -> None:
-    path = catmull_rom(CURVY_POINTS)
-    timing = PairTiming(path, [0, None, 20.5, 26, None, 48], smooth=True)
-    data = json.loads(json.dumps(timing.to_dict()))
-    assert data == {"kind": "pairs", "frames": [0.0, None, 20.5, 26.0, None, 48.0], "smooth": True}
-    back = timing_from_dict(data, path=path)
-    grid = np.linspace(-1, 49, 101)
-    np.testing.assert_array_equal(back.evaluate(grid), timing.evaluate(grid))
-    with pytest.raises(ValueError, match="path: a 'pairs' timing needs the path"):
-        timing_from_dict(data)
-
-
-# --- serialisation of eases -----------------------------------------------------------------------
-
-
-@pytest.mark.parametrize(
-    "timing", [*EASES, EaseTiming.from_speed_constraints(22, 34, 67)], ids=lambda t: repr(t)[:40]
-)
-def test_ease_timings_round_trip_through_plain_json(timing: EaseTiming) -> None:
-    data = json.loads(json.dumps(timing.to_dict()))
-    back = timing_from_dict(data)
-    assert back == timing and back.to_dict() == timing.to_dict()
-    assert set(data) <= {"kind", "start", "end", "k1", "k2", "t1", "t2", "rest", "fastest", "stop"}
-
-
-def test_the_lecture_problem_is_one_line_in_the_file_form() -> None:
-    data = {"kind": "speed_constraints", "rest": 22, "fastest": 34, "stop": 67}
-    timing = timing_from_dict(data)
-    assert timing == EaseTiming.from_speed_constraints(22, 34, 67)
-    assert timing.to_dict() == {
-        "kind": "speed_constraints",
-        "rest": 22.0,
-        "fastest": 34.0,
-        "stop": 67.0,
-    }
-    interval = timing_from_dict(
-        {"kind": "speed_constraints", "rest": 0, "fastest": [5, 6], "stop": 9}
-    )
-    assert interval.to_dict()["fastest"] == [5.0, 6.0]
-
-
-@pytest.mark.parametrize(
-    ("data", "message"),
-    [
-        ([1, 2], "timing: expected an object with a 'kind'"),
-        ({"start": 0, "end": 1}, "kind: missing"),
-        ({"kind": "bounce", "start": 0, "end": 1}, "kind: expected one of"),
-        ({"kind": "sine", "start": 0}, "end: missing"),
-        (
-            {"kind": "sine", "start": 0, "end": 1, "speed": 2},
-            "speed: not a field of a 'sine' timing",
-        ),
-        ({"kind": "sine_cruise", "start": 0, "end": 1, "k1": 0.1}, "k2: missing"),
-        ({"kind": "speed_constraints", "rest": 0, "stop": 9}, "fastest: missing"),
-        ({"kind": "track"}, "track: missing"),
-        ({"kind": "pairs", "frames": [0, 1], "speed": 1}, "speed: not a field"),
-    ],
-)
-def test_reading_a_timing_names_the_bad_field(data, message) -> None:
-    with pytest.raises(ValueError, match=message):
-        timing_from_dict(data, path=LECTURE_PATH, track_factory=PiecewiseLinearTrack.from_columns)
 
 
 # --- motion along a path --------------------------------------------------------------------------
