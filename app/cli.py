@@ -574,27 +574,6 @@ def format_bake_csv(data: Mapping[str, Any]) -> str:
     return text.getvalue()
 
 
-def _write_atomically(path: str, text: str) -> None:
-    """Write ``text`` to ``path`` so that it is the old file or the whole new one, never a part:
-    a temporary file in the same folder, flushed and fsynced, renamed over ``path``."""
-    import secrets
-
-    target = os.path.realpath(path)
-    folder, name = os.path.split(target)
-    temporary = os.path.join(folder, f".{name}.{secrets.token_hex(6)}.tmp")
-    handle = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # umask applies
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8", newline="") as stream:
-            stream.write(text)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.replace(temporary, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(temporary)
-        raise
-
-
 def _run_bake(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     scene = _load(args.scene)
     first, last = args.frames
@@ -608,8 +587,12 @@ def _run_bake(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         out.write(text)
         out.flush()
         return EXIT_OK
+    from core.scene_io import write_atomic
+
+    step = 1 << 20  # characters encoded at a time: one copy of a large bake in memory
+    chunks = (text[i : i + step].encode("utf-8") for i in range(0, len(text), step))
     try:
-        _write_atomically(args.output, text)
+        write_atomic(args.output, chunks)
     except OSError as error:
         raise InputError(
             _problem_line(args.output, "", f"cannot write: {_os_reason(error)}")

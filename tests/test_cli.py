@@ -587,6 +587,7 @@ def test_bake_output_replaces_an_existing_file_whole(tmp_path, capsys):
     code, _, _ = _run(["bake", str(path), "-o", str(target)], capsys)
     assert code == 0
     assert json.loads(target.read_text())["fps"] == 24.0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bake.json", "scene.json"]  # no .bak
 
 
 def test_bake_to_an_unwritable_place_exits_2(tmp_path, capsys):
@@ -594,7 +595,10 @@ def test_bake_to_an_unwritable_place_exits_2(tmp_path, capsys):
     target = tmp_path / "no" / "such" / "folder" / "bake.json"
     code, _, err = _run(["bake", str(path), "-o", str(target)], capsys)
     assert code == 2
-    assert err.startswith(f"{target}: cannot write")
+    assert err == (
+        f"{target}: cannot write: No such file or directory "
+        f"(creating a temporary file in {target.parent})\n"
+    )
 
 
 # -- internal errors -------------------------------------------------------------------------

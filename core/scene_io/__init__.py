@@ -10,7 +10,7 @@ Loading (``load_scene``, ``scene_from_dict``, ``scene_from_json``) is a pure fun
 it reads, validates everything it can and either returns a new ``Scene`` or raises
 ``SceneFileError`` with every problem found as (JSON path, reason), e.g. ``objects[2].path.
 points[5]: expected 3 finite numbers, got "abc"``. ``validate_file`` returns the problems instead
-(for the CLI). Saving (``save_scene``) is atomic (temp file, fsync, rename, fsync of the folder);
+(for the CLI). Saving (``save_scene``) is atomic and keeps the previous version as ``NAME.bak``;
 floats are written with ``repr``, so a save/load round trip gives bit-identical numbers. The
 models know nothing of the file: this package is the one reader and writer of every kind.
 
@@ -19,7 +19,7 @@ The package, one module per concern:
 - ``checks``: problems with JSON paths (``SceneFileError``) and the generic ``Reader`` (fields,
   numbers, vectors, columns, names), which knows no kind of the format;
 - ``json_text``: parsing with line/column errors; the readable emitter;
-- ``atomic``: the atomic writer;
+- ``atomic``: the one atomic writer (also every output of the command line);
 - ``kinds``: ``Kind`` and ``KindTable``, how a codec declares its kinds;
 - one codec per part of a scene: ``tracks`` (columns derived from ``core.track.KEY_COLUMNS``),
   ``paths``, ``timings`` and ``orientations`` (a ``KindTable`` each), and ``scene`` (the header,
@@ -50,7 +50,7 @@ problem at the timing's path), and picking the kind that writes a ``BounceTiming
 
 from __future__ import annotations
 
-from core.scene_io.atomic import write_atomic
+from core.scene_io.atomic import remove_stale_temporaries, write_atomic
 from core.scene_io.checks import MAX_PROBLEMS, Problem, SceneFileError, format_problems
 from core.scene_io.files import (
     load_scene,
@@ -78,6 +78,7 @@ __all__ = [
     "orientation_to_dict",
     "path_from_dict",
     "path_to_dict",
+    "remove_stale_temporaries",
     "save_scene",
     "scene_from_dict",
     "scene_from_json",

@@ -1,5 +1,10 @@
 """The scene as text and as a file: ``scene_to_json``/``scene_from_json``, ``load_scene``,
-``save_scene`` (through ``atomic.write_atomic``) and ``validate_file``."""
+``save_scene`` and ``validate_file``.
+
+``load_scene`` removes the stale temporaries of interrupted saves beside the file it opens;
+``save_scene`` writes through ``atomic.write_atomic``, keeping the previous version as
+``NAME.bak``.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +13,7 @@ from os import PathLike
 from pathlib import Path
 
 from core.scene import Scene
-from core.scene_io.atomic import write_atomic
+from core.scene_io.atomic import remove_stale_temporaries, write_atomic
 from core.scene_io.checks import Problem, SceneFileError
 from core.scene_io.json_text import emit, encoded_chunks, parse
 from core.scene_io.scene import scene_from_dict, scene_to_dict
@@ -37,9 +42,13 @@ def scene_from_json(text: str | bytes) -> Scene:
 
 
 def load_scene(path: str | PathLike[str]) -> Scene:
-    """Read and validate a scene file; ``SceneFileError`` for its content, OSError for I/O."""
+    """Read and validate a scene file; ``SceneFileError`` for its content, OSError for I/O.
+
+    Opening the file also removes the temporaries that interrupted saves left beside it.
+    """
     name = os.fspath(path)
     raw = Path(name).read_bytes()
+    remove_stale_temporaries(name)
     try:
         return scene_from_json(raw)
     except SceneFileError as error:
@@ -48,13 +57,14 @@ def load_scene(path: str | PathLike[str]) -> Scene:
 
 
 def save_scene(scene: Scene, path: str | PathLike[str]) -> None:
-    """Write the scene to ``path`` atomically (``atomic.write_atomic``).
+    """Write the scene to ``path`` atomically (``atomic.write_atomic``), keeping the previous
+    version as ``NAME.bak``.
 
     A symbolic link is followed (the file it points to is replaced). On any error the old file is
-    intact and no temporary file is left behind.
+    intact, no temporary file is left behind, and an OSError names ``path``.
     """
     text = scene_to_json(scene)
-    write_atomic(path, _encoded_chunks(text))
+    write_atomic(path, _encoded_chunks(text), backup=True)
 
 
 def validate_file(path: str | PathLike[str]) -> list[Problem]:
