@@ -359,9 +359,7 @@ class FixedOrientation(OrientationMode):
         a = np.array([1.0, 0.0, 0.0, 0.0]) if q is None else as_quaternion_array(q, "q")
         if a.shape != (4,):
             raise ValueError(f"q: expected one quaternion (w, x, y, z), got shape {a.shape}")
-        if not float(a @ a) > 0.0:
-            raise ValueError("q: the zero quaternion is not a rotation")
-        self._q = normalized_rows(a, "q")
+        self._q = normalized_rows(a, "q")  # zero raises
         self.bank = bank
 
     @property
@@ -414,7 +412,7 @@ class KeyedOrientation(OrientationMode):
             )
         if not np.all(np.isfinite(q)):
             raise ValueError("quaternions: expected finite numbers")
-        zero = np.einsum("ij,ij->i", q, q) == 0.0
+        zero = ~np.any(q, axis=1)  # exactly zero: a tiny quaternion is still a rotation
         if zero.any():
             raise ValueError(
                 f"quaternions[{int(np.argmax(zero))}]: the zero quaternion is not a rotation"

@@ -27,6 +27,8 @@ SLERP_LERP_BELOW = 1e-6
 MATRIX_TOLERANCE = 1e-6
 # A quaternion whose squared norm is within this of 1 is used as given (so ends stay exact).
 _UNIT_SLACK = 1e-15
+_TINY = float(np.finfo(np.float64).tiny)  # the smallest normal float
+_HUGE = float(np.finfo(np.float64).max)
 _BLOCK = 8192
 
 
@@ -294,10 +296,20 @@ def as_quaternion_array(q: Quaternion | ArrayLike, name: str) -> FloatArray:
 
 def normalized_rows(a: FloatArray, name: str) -> FloatArray:
     """Quaternion rows (..., 4) scaled to unit norm (already-unit rows unchanged); zero rows raise
-    a ValueError naming ``name``."""
+    a ValueError naming ``name``.
+
+    A row whose squared norm overflows or underflows (a component beyond ~1e154 or all below
+    ~1e-154) is first divided by its largest component, so it keeps its direction instead of
+    becoming zero or NaN."""
     n2 = np.einsum("...i,...i->...", a, a)
-    if np.any(n2 == 0.0):
-        raise ValueError(f"{name}: the zero quaternion is not a rotation")
+    if not (n2.ndim == 0 and _TINY <= float(n2) <= _HUGE):  # (one ordinary row: done, fast)
+        extreme = ~((n2 >= _TINY) & (n2 <= _HUGE))
+        if np.any(extreme):
+            largest = np.where(extreme, np.max(np.abs(a), axis=-1), 1.0)
+            if np.any(largest == 0.0):
+                raise ValueError(f"{name}: the zero quaternion is not a rotation")
+            a = a / largest[..., None]
+            n2 = np.einsum("...i,...i->...", a, a)
     scale = np.where(np.abs(n2 - 1.0) <= _UNIT_SLACK, 1.0, 1.0 / np.sqrt(n2))
     return a * scale[..., None]
 

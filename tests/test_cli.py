@@ -5,6 +5,7 @@ import csv
 import io
 import json
 import math
+import os
 import shutil
 import subprocess
 import sys
@@ -699,3 +700,42 @@ def test_a_closed_stdout_pipe_ends_the_bake_quietly():
         [sys.executable, "-c", probe], capture_output=True, text=True, cwd=ROOT, check=False
     )
     assert result.stderr == "code 1\n"
+
+
+# -- what the loader refuses (issue 8 §3) ----------------------------------------------------
+
+BAD = ROOT / "tests" / "data" / "bad"
+
+
+@pytest.mark.parametrize("command", ["validate", "info", "bake"])
+def test_an_integer_of_5000_digits_is_bad_input_not_an_internal_error(command, capsys):
+    scene = BAD / "huge_integer_frame.json"
+    code, out, err = _run([command, str(scene)], capsys)
+    assert (code, out) == (2, "")
+    assert err == (
+        f"{scene}: objects[0].tracks.x.frames[1]: expected a finite number, "
+        "got 1000000000…(5001 digits)\n"
+    )
+
+
+@pytest.mark.parametrize("command", ["validate", "info"])
+def test_a_device_is_refused_without_reading_it(command, capsys):
+    code, out, err = _run([command, "/dev/zero"], capsys)
+    assert (code, out) == (2, "")
+    assert err == "/dev/zero: a character device, not a scene file (only a regular file is read)\n"
+
+
+def test_validate_of_a_fifo_without_a_writer_does_not_wait(tmp_path):
+    fifo = tmp_path / "scene.json"
+    os.mkfifo(fifo)
+    result = subprocess.run(
+        [sys.executable, "-m", "app.cli", "validate", str(fifo)],
+        capture_output=True,
+        text=True,
+        timeout=30,
+        cwd=ROOT,
+    )
+    assert result.returncode == 2
+    assert result.stderr == (
+        f"{fifo}: a named pipe (FIFO), not a scene file (only a regular file is read)\n"
+    )

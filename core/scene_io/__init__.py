@@ -18,7 +18,7 @@ The package, one module per concern:
 
 - ``checks``: problems with JSON paths (``SceneFileError``) and the generic ``Reader`` (fields,
   numbers, vectors, columns, names), which knows no kind of the format;
-- ``json_text``: parsing with line/column errors; the readable emitter;
+- ``json_text``: parsing with line/column errors and limits; the readable emitter;
 - ``atomic``: the one atomic writer (also every output of the command line);
 - ``kinds``: ``Kind`` and ``KindTable``, how a codec declares its kinds;
 - one codec per part of a scene: ``tracks`` (columns derived from ``core.track.KEY_COLUMNS``),
@@ -59,6 +59,7 @@ from core.scene_io.files import (
     scene_to_json,
     validate_file,
 )
+from core.scene_io.json_text import MAX_CONTAINERS, MAX_DEPTH, MAX_SCENE_BYTES
 from core.scene_io.orientations import orientation_from_dict, orientation_to_dict
 from core.scene_io.paths import path_from_dict, path_to_dict
 from core.scene_io.scene import FORMAT_NAME, FORMAT_VERSION, scene_from_dict, scene_to_dict
@@ -68,7 +69,10 @@ from core.scene_io.tracks import track_from_dict, track_to_dict
 __all__ = [
     "FORMAT_NAME",
     "FORMAT_VERSION",
+    "MAX_CONTAINERS",
+    "MAX_DEPTH",
     "MAX_PROBLEMS",
+    "MAX_SCENE_BYTES",
     "TIMING_KINDS",
     "Problem",
     "SceneFileError",

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from itertools import chain
 from typing import Any
@@ -21,6 +22,7 @@ from core.curve import FloatArray
 
 __all__ = [
     "MAX_PROBLEMS",
+    "BigInteger",
     "NonFinite",
     "Problem",
     "Problems",
@@ -32,6 +34,7 @@ __all__ = [
     "is_number",
     "render",
     "show",
+    "text_problem",
 ]
 
 MAX_PROBLEMS = 100
@@ -44,6 +47,8 @@ Where = tuple[str | int, ...]
 """A JSON path as its parts: ``("objects", 2, "path", "points", 5)``."""
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_SURROGATE = re.compile("[\ud800-\udfff]")
+_SHOWN = 42  # the longest rendering of a value in a message
 
 
 def format_problems(problems: Iterable[Problem]) -> str:
@@ -75,6 +80,32 @@ class NonFinite:
         return self.text
 
 
+class BigInteger:
+    """What an integer literal too long for any float parses to (its text, never converted): a
+    frame of 5,000 digits is reported in place instead of stalling or failing the parser."""
+
+    __slots__ = ("text",)
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+
+    def __repr__(self) -> str:
+        return _long_digits(self.text)
+
+
+def _long_digits(text: str) -> str:
+    return text if len(text) <= 24 else f"{text[:10]}…({len(text)} digits)"
+
+
+def _escape_surrogates(text: str) -> str:
+    """Lone surrogates (which no file encoding can carry) as JSON escapes, so messages print."""
+    return _SURROGATE.sub(lambda m: f"\\u{ord(m.group()):04x}", text)
+
+
+def _dumped(text: str) -> str:
+    return _escape_surrogates(json.dumps(text, ensure_ascii=False))
+
+
 def render(path: Sequence[str | int]) -> str:
     """``objects[2].path.points[5]``; keys that are not identifiers as ``tracks["wing flap"]``."""
     out: list[str] = []
@@ -84,12 +115,89 @@ def render(path: Sequence[str | int]) -> str:
         elif _IDENTIFIER.match(part):
             out.append(f".{part}" if out else part)
         else:
-            out.append(f"[{json.dumps(part, ensure_ascii=False)}]")
+            out.append(f"[{_dumped(part)}]")
     return "".join(out)
 
 
+class _TooLong(Exception):
+    """Raised inside ``_short_json`` once the text passes its limit."""
+
+
+class _NotJson(Exception):
+    """Raised inside ``_short_json`` for a value ``json.dumps`` refuses."""
+
+
+def _short_json(value: Any, limit: int) -> str | None:
+    """``json.dumps(value, ensure_ascii=False)`` if it is at most ``limit`` characters, else None
+    (None too where json.dumps would raise); stops as soon as the text is too long, so showing a
+    list of a million items costs no more than showing a short one."""
+    parts: list[str] = []
+    size = 0
+
+    def add(text: str) -> None:
+        nonlocal size
+        size += len(text)
+        if size > limit:
+            raise _TooLong
+        parts.append(text)
+
+    def key(item: Any) -> str:
+        if isinstance(item, str):
+            return item
+        if item is True or item is False or item is None:
+            return json.dumps(item)
+        if isinstance(item, int | float):
+            return emitted(item)
+        raise _NotJson
+
+    def emitted(item: Any) -> str:
+        if isinstance(item, float):
+            return json.dumps(item)
+        try:
+            return int.__repr__(item)
+        except ValueError:  # more digits than Python converts
+            raise _NotJson from None
+
+    def emit(item: Any) -> None:
+        if item is None or item is True or item is False:
+            add(json.dumps(item))
+        elif isinstance(item, str):
+            if len(item) > limit:
+                raise _TooLong
+            add(_dumped(item))
+        elif isinstance(item, int | float):
+            add(emitted(item))
+        elif isinstance(item, list | tuple):
+            add("[")
+            for i, inner in enumerate(item):
+                if i:
+                    add(", ")
+                emit(inner)
+            add("]")
+        elif isinstance(item, dict):
+            add("{")
+            for i, (name, inner) in enumerate(item.items()):
+                if i:
+                    add(", ")
+                text = key(name)
+                if len(text) > limit:
+                    raise _TooLong
+                add(_dumped(text))
+                add(": ")
+                emit(inner)
+            add("}")
+        else:
+            raise _NotJson
+
+    try:
+        emit(value)
+    except (_TooLong, _NotJson):
+        return None
+    return "".join(parts)
+
+
 def show(value: Any) -> str:
-    """A short JSON-like rendering of a value for a message."""
+    """A short JSON-like rendering of a value for a message (at most about 42 characters)."""
     if value is None:
         return "null"
     if value is True:
@@ -98,6 +206,8 @@ def show(value: Any) -> str:
         return "false"
     if isinstance(value, NonFinite):
         return value.text
+    if isinstance(value, BigInteger):
+        return _long_digits(value.text)
     if isinstance(value, float):
         if math.isnan(value):
             return "NaN"
@@ -107,21 +217,21 @@ def show(value: Any) -> str:
             return str(int(value))  # as the file most likely wrote it
         return repr(value)
     if isinstance(value, int):
-        text = str(value)
-        return text if len(text) <= 24 else f"{text[:10]}…({len(text)} digits)"
+        try:
+            return _long_digits(str(value))
+        except ValueError:  # more digits than Python converts (a script's integer)
+            return f"an integer of more than {sys.get_int_max_str_digits()} digits"
     if isinstance(value, str):
-        text = json.dumps(value, ensure_ascii=False)
-        return text if len(text) <= 42 else text[:40] + '…"'
+        text = _dumped(value[: _SHOWN - 1])
+        return text if len(value) < _SHOWN and len(text) <= _SHOWN else text[:40] + '…"'
     if isinstance(value, list):
+        listed: str | None
         if len(value) <= 8 and not any(isinstance(x, list | Mapping) for x in value):
-            text = "[" + ", ".join(map(show, value)) + "]"
+            listed = "[" + ", ".join(map(show, value)) + "]"
         else:
-            try:
-                text = json.dumps(value, ensure_ascii=False)
-            except (TypeError, ValueError):
-                text = ""
-        if text and len(text) <= 42:
-            return text
+            listed = _short_json(value, _SHOWN)
+        if listed and len(listed) <= _SHOWN:
+            return listed
         return f"a list of {len(value)} items"
     if isinstance(value, Mapping):
         return "an object"
@@ -144,6 +254,16 @@ def as_float(value: Any) -> float:
 def choices(names: Iterable[str]) -> str:
     """The names as a message lists them: ``a, b, c``."""
     return ", ".join(names)
+
+
+def text_problem(text: str) -> str | None:
+    """Why a string cannot be stored in a UTF-8 file (a lone surrogate), or None if it can."""
+    if text.isascii():
+        return None
+    found = _SURROGATE.search(text)
+    if found is None:
+        return None
+    return f"it holds a lone surrogate \\u{ord(found.group()):04x}, which UTF-8 cannot store"
 
 
 class Problems:
@@ -182,9 +302,18 @@ class Problems:
     def build(
         self, path: Sequence[str | int], factory: Callable[..., Any], *args: Any, **kwargs: Any
     ) -> Any:
-        """factory(*args, **kwargs), a ValueError from core turned into a problem at path."""
+        """factory(*args, **kwargs), a ValueError from core turned into a problem at path.
+
+        Floating-point overflow, invalid operations and division by zero raise here (numbers so
+        large that a path's coefficients or a quaternion's norm overflow): such a model would
+        hold infinities or NaN, so it is refused instead of loaded with a warning.
+        """
         try:
-            return factory(*args, **kwargs)
+            with np.errstate(over="raise", invalid="raise", divide="raise"):
+                return factory(*args, **kwargs)
+        except FloatingPointError as error:
+            self.problem(path, f"numbers out of range to compute with ({error})")
+            return None
         except (ValueError, TypeError, ArithmeticError) as error:
             self.problem(path, str(error))
             return None
@@ -235,9 +364,13 @@ class Reader(Problems):
         return None
 
     def string(self, value: Any, path: Where, what: str = "a non-empty string") -> str | None:
-        """A non-empty string."""
+        """A non-empty string that a UTF-8 file can hold."""
         if isinstance(value, str) and value:
-            return value
+            reason = text_problem(value)
+            if reason is None:
+                return value
+            self.problem(path, f"expected {what}, got {show(value)} ({reason})")
+            return None
         self.problem(path, f"expected {what}, got {show(value)}")
         return None
 

@@ -1,26 +1,36 @@
 """The scene as text and as a file: ``scene_to_json``/``scene_from_json``, ``load_scene``,
 ``save_scene`` and ``validate_file``.
 
-``load_scene`` removes the stale temporaries of interrupted saves beside the file it opens;
-``save_scene`` writes through ``atomic.write_atomic``, keeping the previous version as
-``NAME.bak``.
+``load_scene`` reads only a regular file (a FIFO, a device or a socket is refused without
+blocking on it; a folder raises ``IsADirectoryError``) of at most ``MAX_SCENE_BYTES``, and removes
+the stale temporaries of interrupted saves beside it. ``save_scene`` writes through
+``atomic.write_atomic``, keeping the previous version as ``NAME.bak``.
 """
 
 from __future__ import annotations
 
+import errno
+import io
 import os
+import stat
 from os import PathLike
-from pathlib import Path
 
 from core.scene import Scene
 from core.scene_io.atomic import remove_stale_temporaries, write_atomic
 from core.scene_io.checks import Problem, SceneFileError
-from core.scene_io.json_text import emit, encoded_chunks, parse
+from core.scene_io.json_text import check_size, emit, encoded_chunks, parse
 from core.scene_io.scene import scene_from_dict, scene_to_dict
 
 __all__ = ["load_scene", "save_scene", "scene_from_json", "scene_to_json", "validate_file"]
 
 _encoded_chunks = encoded_chunks  # the save's encoder (a test makes it fail midway)
+
+_KINDS = (
+    (stat.S_ISFIFO, "a named pipe (FIFO)"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+)
 
 
 def scene_to_json(scene: Scene) -> str:
@@ -41,13 +51,48 @@ def scene_from_json(text: str | bytes) -> Scene:
     return scene_from_dict(parse(text))
 
 
+def _refuse_special(mode: int, name: str) -> None:
+    """Raise unless mode is a regular file's (a folder: the OS's own IsADirectoryError)."""
+    if stat.S_ISREG(mode):
+        return
+    if stat.S_ISDIR(mode):
+        raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), name)
+    kind = next((text for test, text in _KINDS if test(mode)), "not a regular file")
+    raise SceneFileError([("", f"{kind}, not a scene file (only a regular file is read)")], name)
+
+
+def _read_scene_file(name: str) -> bytes:
+    """The bytes of a regular file of at most ``MAX_SCENE_BYTES``."""
+    _refuse_special(os.stat(name).st_mode, name)  # a device is not even opened
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0)
+    fd = os.open(name, flags)  # non-blocking: a FIFO swapped in meanwhile cannot hang the open
+    with open(fd, "rb") as handle:
+        info = os.fstat(fd)
+        _refuse_special(info.st_mode, name)
+        check_size(info.st_size)
+        data = handle.read(info.st_size + 1)
+        if len(data) > info.st_size:  # it grew since: read on, to the limit
+            rest = io.BytesIO()
+            rest.write(data)
+            while chunk := handle.read(1 << 20):
+                rest.write(chunk)
+                check_size(rest.tell())
+            data = rest.getvalue()
+    return data
+
+
 def load_scene(path: str | PathLike[str]) -> Scene:
-    """Read and validate a scene file; ``SceneFileError`` for its content, OSError for I/O.
+    """Read and validate a scene file; ``SceneFileError`` for its content (and for what is not a
+    regular file, or is too large), OSError for I/O.
 
     Opening the file also removes the temporaries that interrupted saves left beside it.
     """
     name = os.fspath(path)
-    raw = Path(name).read_bytes()
+    try:
+        raw = _read_scene_file(name)
+    except SceneFileError as error:
+        error.source = name
+        raise
     remove_stale_temporaries(name)
     try:
         return scene_from_json(raw)

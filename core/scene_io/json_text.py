@@ -1,9 +1,15 @@
-"""JSON text: parsing with line/column errors, and the readable emitter.
+"""JSON text: parsing with line/column errors and limits, and the readable emitter.
 
 ``parse`` turns the bytes (UTF-8, an optional byte order mark) or text of a scene file into plain
 JSON values, or raises a ``SceneFileError`` for the whole document that says where it went wrong.
-It keeps what the checks need to report in place: NaN/Infinity literals (``NonFinite``) and
-fields given twice (``Object.duplicates``).
+It keeps what the checks need to report in place: NaN/Infinity literals (``NonFinite``), integer
+literals longer than any float (``BigInteger``, never converted: Python refuses more than 4,300
+digits and converts long ones in quadratic time) and fields given twice (``Object.duplicates``).
+
+Limits, so that no input costs more than a large valid scene (documented in
+``docs/scene-format.md``): ``MAX_SCENE_BYTES`` of text, ``MAX_DEPTH`` levels of nesting (the
+format needs 6) and ``MAX_CONTAINERS`` lists and objects. They are checked before the parser
+builds anything.
 
 ``emit`` writes objects one field per line, rows of numbers one per line and flat lists of
 numbers on one line (by the C encoder, so large columns stay fast); floats by ``repr``, exact.
@@ -12,16 +18,45 @@ numbers on one line (by the C encoder, so large columns stay fast); floats by ``
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Iterator, Mapping
 from typing import Any
 
-from core.scene_io.checks import NonFinite, SceneFileError
+import numpy as np
 
-__all__ = ["Object", "emit", "encoded_chunks", "parse"]
+from core.scene_io.checks import BigInteger, NonFinite, SceneFileError
 
+__all__ = [
+    "MAX_CONTAINERS",
+    "MAX_DEPTH",
+    "MAX_SCENE_BYTES",
+    "Object",
+    "emit",
+    "encoded_chunks",
+    "parse",
+]
+
+MAX_SCENE_BYTES = 512 * 2**20
+"""The largest scene file read (512 MiB; 100 tracks × 10,000 keys with stored handles take
+108 MB): a bound on the time and memory one load may take."""
+MAX_DEPTH = 64
+"""The deepest nesting of lists and objects accepted (the format needs 6)."""
+MAX_CONTAINERS = 2**24
+"""The most lists and objects a scene file may hold (16,777,216; a million keys with handles
+written as pairs need 2 million): 512 MiB of ``[],`` would otherwise take 11 GB of memory."""
+
+_INTEGER_DIGITS = 310
+"""Integer literals longer than this (a float64 has at most 309 digits) are kept as text."""
 _CHUNK = 1 << 20  # characters encoded per chunk when writing
+_DEPTH_CHUNK = 1 << 24  # structural characters summed per numpy step
 
 _ENCODER = json.JSONEncoder(ensure_ascii=False, allow_nan=False, separators=(", ", ": "))
+_NOT_STRUCTURE = bytes(range(256)).translate(None, b'[]{}"\n')  # the bytes to delete
+_STRINGS = re.compile(rb'"[^"]*(?:"|\Z)')
+_STEP = np.zeros(256, dtype=np.int8)
+_STEP[list(b"[{")] = 1
+_STEP[list(b"]}")] = -1
+_TOKENS = re.compile(rb'"(?:[^"\\]|\\.)*(?:"|\\?\Z)|[\[\]{}]', re.DOTALL)
 
 
 class Object(dict[str, Any]):
@@ -42,7 +77,11 @@ class Object(dict[str, Any]):
             self.duplicates = tuple(twice)
 
 
-_DECODER = json.JSONDecoder(parse_constant=NonFinite, object_pairs_hook=Object)
+def _integer(text: str) -> int | BigInteger:
+    return int(text) if len(text) <= _INTEGER_DIGITS else BigInteger(text)
+
+
+_DECODER = json.JSONDecoder(parse_constant=NonFinite, parse_int=_integer, object_pairs_hook=Object)
 
 
 def _whole(reason: str) -> SceneFileError:
@@ -50,24 +89,94 @@ def _whole(reason: str) -> SceneFileError:
 
 
 def _location(text: str | bytes, position: int) -> str:
-    """``line L, column C`` of a character (or byte) position, counted from 1."""
+    """``line L, column C`` of a character (or byte) position, columns counted from 1."""
     newline = "\n" if isinstance(text, str) else b"\n"
     line = text.count(newline, 0, position) + 1  # type: ignore[arg-type]
-    column = position - (text.rfind(newline, 0, position) + 1) + 1  # type: ignore[arg-type]
-    return f"line {line}, column {column}"
+    start = text.rfind(newline, 0, position) + 1  # type: ignore[arg-type]
+    if isinstance(text, bytes):
+        return f"line {line}, column {len(text[start:position].decode('utf-8', 'replace')) + 1}"
+    return f"line {line}, column {position - start + 1}"
+
+
+def _megabytes(size: int) -> str:
+    return f"{size / 2**20:,.0f} MiB" if size >= 2**20 else f"{size:,} bytes"
+
+
+def check_size(size: int, what: str = "the file") -> None:
+    """A ``SceneFileError`` if ``size`` bytes (or characters) is more than ``MAX_SCENE_BYTES``."""
+    if size > MAX_SCENE_BYTES:
+        raise _whole(
+            f"{what} is {_megabytes(size)}, more than a scene file may have "
+            f"({_megabytes(MAX_SCENE_BYTES)})"
+        )
+
+
+def _nesting(raw: bytes) -> tuple[int, int]:
+    """(deepest nesting, number of lists and objects) of JSON bytes, strings left out.
+
+    Escaped backslashes and quotes go first, then every byte but brackets, quotes and newlines,
+    then the strings: what is left is short, and numpy sums it. Costs ~1 ms per MB."""
+    if b"\\" in raw:
+        raw = raw.replace(b"\\\\", b"").replace(b'\\"', b"")
+    kept = raw.translate(None, _NOT_STRUCTURE)
+    if b'"' in kept:
+        kept = _STRINGS.sub(b"", kept)
+    steps = _STEP[np.frombuffer(kept, dtype=np.uint8)]
+    deepest = depth = 0
+    for start in range(0, steps.size, _DEPTH_CHUNK):
+        levels = np.cumsum(steps[start : start + _DEPTH_CHUNK], dtype=np.int64) + depth
+        deepest = max(deepest, int(levels.max()))
+        depth = int(levels[-1])
+    return deepest, int(np.count_nonzero(steps > 0))
+
+
+def _too_deep_at(raw: bytes) -> int | None:
+    """The byte offset of the first bracket nested deeper than ``MAX_DEPTH`` (for the message;
+    only run once the document is known to be too deep)."""
+    depth = 0
+    for token in _TOKENS.finditer(raw):
+        char = raw[token.start()]
+        if char in b"[{":
+            depth += 1
+            if depth > MAX_DEPTH:
+                return token.start()
+        elif char in b"]}":
+            depth -= 1
+    return None
+
+
+def _check_structure(raw: bytes) -> None:
+    deepest, containers = _nesting(raw)
+    if deepest > MAX_DEPTH:
+        offset = _too_deep_at(raw)
+        where = "" if offset is None else f"{_location(raw, offset)}: "
+        raise _whole(
+            f"{where}nested more than {MAX_DEPTH} levels deep (lists and objects in one another; "
+            "a scene file needs 6)"
+        )
+    if containers > MAX_CONTAINERS:
+        raise _whole(
+            f"{containers:,} lists and objects, more than a scene file may have "
+            f"({MAX_CONTAINERS:,})"
+        )
 
 
 def parse(raw: bytes | str) -> Any:
     """The JSON document, or a ``SceneFileError`` saying where (line and column) it is not valid
-    JSON or not UTF-8."""
+    JSON, not UTF-8, or over a limit."""
     if isinstance(raw, bytes):
+        check_size(len(raw))
         try:
             text = raw.decode("utf-8-sig")
         except UnicodeDecodeError as error:
             where = _location(raw, error.start)
             raise _whole(f"{where}: not UTF-8 text ({error.reason})") from None
+        data = raw
     else:
         text = raw[1:] if raw.startswith("\ufeff") else raw
+        check_size(len(text), "the text")
+        data = text.encode("utf-8", "surrogatepass")
+    _check_structure(data)
     try:
         return _DECODER.decode(text)
     except json.JSONDecodeError as error:
@@ -75,8 +184,6 @@ def parse(raw: bytes | str) -> Any:
         if error.pos >= len(text.rstrip()):
             reason += "; the file ends too early (truncated?)"
         raise _whole(reason) from None
-    except RecursionError:
-        raise _whole("not valid JSON: nested too deeply") from None
 
 
 def _numeric_rows(value: list[Any]) -> bool:

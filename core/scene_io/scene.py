@@ -9,11 +9,21 @@ current one.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
 from core.scene import Camera, Scene, SceneObject
-from core.scene_io.checks import Problems, Reader, Where, positive, render, show
+from core.scene_io.checks import (
+    BigInteger,
+    Problems,
+    Reader,
+    Where,
+    positive,
+    render,
+    show,
+    text_problem,
+)
 from core.scene_io.orientations import Scope, read_orientation, write_orientation
 from core.scene_io.paths import PATHS
 from core.scene_io.timings import TIMINGS
@@ -133,14 +143,19 @@ def _header(reader: Reader, data: Any) -> bool:
     if "version" not in data:
         reader.problem(("version",), "required field missing")
         return False
-    if type(version) is not int:
+    if isinstance(version, BigInteger) and not version.text.startswith("-"):
+        version = math.inf  # an integer, just far too long to convert: newer than any
+    elif isinstance(version, BigInteger):
+        version = -math.inf
+    elif type(version) is not int:
         shown = repr(version) if isinstance(version, float) else show(version)
         reader.problem(("version",), f"expected an integer, got {shown}")
         return False
     if version > FORMAT_VERSION:
+        newer = show(data["version"]) if version == math.inf else str(version)
         reader.problem(
             ("version",),
-            f"version {version} is newer than this Inbetweener understands "
+            f"version {newer} is newer than this Inbetweener understands "
             f"({FORMAT_VERSION}); upgrade Inbetweener to open this file",
         )
         return False
@@ -176,6 +191,10 @@ def _order_key(where: Where) -> tuple[int, int]:
 
 
 def _parent_cycles(reader: Reader, objects: list[Any], camera: Any) -> None:
+    """Report each parent cycle once, at its member that comes first in the file.
+
+    One walk up the parents per object, stopping at an object an earlier walk passed: linear in
+    the number of objects, however long the chains."""
     parents: dict[str, tuple[str, Where]] = {}
     entries: list[tuple[Where, Any]] = [(("objects", i), item) for i, item in enumerate(objects)]
     entries.append((("camera",), camera))
@@ -184,22 +203,22 @@ def _parent_cycles(reader: Reader, objects: list[Any], camera: Any) -> None:
             name, parent = item.get("name", "camera"), item.get("parent")
             if isinstance(name, str) and isinstance(parent, str) and name != parent:
                 parents.setdefault(name, (parent, where))
-    reported: set[str] = set()
-    for start in parents:
-        chain_names = [start]
+    walked: dict[str, int] = {}  # name → the walk that passed it
+    for walk, start in enumerate(parents):
+        chain_names: list[str] = []
         current = start
-        while current in parents and parents[current][0] not in chain_names:
-            current = parents[current][0]
+        while current in parents and current not in walked:
+            walked[current] = walk
             chain_names.append(current)
-        if current in parents and parents[current][0] in chain_names:
-            loop = chain_names[chain_names.index(parents[current][0]) :]
-            if not reported.intersection(loop):
-                reported.update(loop)
-                first = min(loop, key=lambda n: _order_key(parents[n][1]))
-                at = loop.index(first)
-                ordered = loop[at:] + loop[:at]
-                shown = " → ".join(show(n) for n in [*ordered, ordered[0]])
-                reader.problem((*parents[first][1], "parent"), f"parent cycle: {shown}")
+            current = parents[current][0]
+        if walked.get(current) != walk:
+            continue  # the top of a chain, or where an earlier walk went on (its cycle is known)
+        loop = chain_names[chain_names.index(current) :]
+        first = min(loop, key=lambda n: _order_key(parents[n][1]))
+        at = loop.index(first)
+        ordered = loop[at:] + loop[:at]
+        shown = " → ".join(show(n) for n in [*ordered, ordered[0]])
+        reader.problem((*parents[first][1], "parent"), f"parent cycle: {shown}")
 
 
 def _read_scene(reader: Reader, data: Any) -> Scene | None:
@@ -264,8 +283,16 @@ def scene_from_dict(data: Any) -> Scene:
 # --- writing ---------------------------------------------------------------------------------
 
 
+def _name_problem(problems: Problems, where: Where, text: Any) -> None:
+    if isinstance(text, str):
+        reason = text_problem(text)
+        if reason is not None:
+            problems.problem(where, f"cannot store {show(text)}: {reason}")
+
+
 def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[str, Any]:
     out: dict[str, Any] = {"name": obj.name}
+    _name_problem(problems, (*where, "name"), obj.name)
     if obj.parent is not None:
         out["parent"] = obj.parent
     if obj.scale != 1.0:
@@ -284,6 +311,7 @@ def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[st
         tracks: dict[str, Any] = {}
         for channel, track in obj.tracks.items():
             at = (*where, "tracks", channel)
+            _name_problem(problems, at, channel)
             tracks[channel] = write_track(track, problems, at)
         out["tracks"] = tracks
     return out

@@ -20,7 +20,7 @@ import numpy as np
 
 from core.curve import FloatArray
 from core.easing import EASING_DIRECTIONS, EASING_FAMILIES
-from core.scene_io.checks import Problems, Reader, Where, choices, show
+from core.scene_io.checks import Problems, Reader, Where, choices, show, text_problem
 from core.track import EXTRAPOLATIONS, KEY_COLUMNS, KeyColumn, Track
 
 __all__ = [
@@ -173,6 +173,11 @@ def read_tracks(reader: Reader, data: Any, where: Where) -> dict[str, Track] | N
     for channel, item in data.items():
         if not channel:
             reader.problem(where, "a channel name must be a non-empty string")
+            failed = True
+            continue
+        reason = text_problem(channel)
+        if reason is not None:
+            reader.problem((*where, channel), f"a channel name must be Unicode text ({reason})")
             failed = True
             continue
         track = read_track(reader, item, (*where, channel))

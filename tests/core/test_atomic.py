@@ -251,7 +251,6 @@ def test_a_symbolic_link_named_like_a_temporary_is_left_alone(tmp_path):
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="the kill test forks its savers (POSIX)")
 def test_a_killed_save_leaves_the_old_or_the_new_file_whole_and_no_temporary_after(tmp_path):
     report = kill_saves.run(KILLS, seed=KILLS, folder=tmp_path)
-    assert report.problems == []
-    assert report.kills == KILLS
-    assert report.old + report.new == KILLS
-    assert report.in_write > 0, "no kill fell while a temporary file existed"
+    assert report.problems == [], report.summary()
+    assert report.kills == report.old + report.new == KILLS, report.summary()
+    assert report.in_write > 0, f"no kill fell while a temporary file existed: {report.summary()}"

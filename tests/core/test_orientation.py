@@ -433,3 +433,13 @@ def test_look_at_keeps_the_previous_view_where_the_object_reaches_its_target():
     assert np.allclose(forward[0], [1.0, 0.0, 0.0])  # frame 4, at the origin: looks at +x
     assert np.allclose(forward[1], [-1.0, 0.0, 0.0])
     assert np.allclose(forward[2], [-1.0, 0.0, 0.0])
+
+
+def test_huge_and_tiny_key_quaternions_are_rotations_not_zero():
+    """|q|² of these overflows or underflows; normalising keeps their direction."""
+    fixed = FixedOrientation(q(1e200, 0, 0, 1e200))
+    assert np.allclose(fixed.quaternion.as_array(), [0.5**0.5, 0, 0, 0.5**0.5], atol=0)
+    keyed = KeyedOrientation([1.0, 2.0], [[1e-300, 0, 0, 0], [0, 0, 3e-320, 0]])
+    assert keyed.quaternions.tolist() == [[1.0, 0, 0, 0], [0, 0, 1.0, 0]]
+    with pytest.raises(ValueError, match=r"quaternions\[1\]: the zero quaternion"):
+        KeyedOrientation([1.0, 2.0], [[1, 0, 0, 0], [0, 0, 0, 0]])

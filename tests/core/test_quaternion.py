@@ -16,6 +16,7 @@ from core.quaternion import (
     _squad_controls,
     angular_distance,
     multiply_rows,
+    normalized_rows,
     quaternion_exp,
     quaternion_log,
     rotate_vectors,
@@ -594,3 +595,26 @@ def test_squad_controls_are_the_same_in_either_product_order():
 def test_squad_rejects_bad_arguments(keys, u, name):
     with pytest.raises(ValueError, match=f"^{name}: "):
         squad(keys, u)
+
+
+@pytest.mark.parametrize(
+    ("row", "expected"),
+    [
+        ([9.4e299, -0.34, 0.0, 0.0], [1.0, -0.34 / 9.4e299, 0.0, 0.0]),
+        ([1e200, 0.0, 0.0, 1e200], [math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5)]),
+        ([1e-200, 0.0, 1e-200, 0.0], [math.sqrt(0.5), 0.0, math.sqrt(0.5), 0.0]),
+        ([0.0, 5e-324, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]),
+    ],
+)
+def test_normalising_keeps_the_direction_of_a_huge_or_tiny_quaternion(row, expected):
+    """|q|² overflows or underflows for these; each is still a rotation, not zero or NaN."""
+    with np.errstate(all="raise"):
+        got = normalized_rows(np.array([row, [0.5, 0.5, 0.5, 0.5]]), "q")
+    np.testing.assert_allclose(got[0], expected, rtol=1e-15, atol=0.0)
+    assert got[1].tolist() == [0.5, 0.5, 0.5, 0.5]  # an ordinary row keeps its bits
+    np.testing.assert_allclose(normalized_rows(np.array(row), "q"), expected, rtol=1e-15)
+
+
+def test_normalising_the_zero_quaternion_still_raises():
+    with pytest.raises(ValueError, match="q: the zero quaternion is not a rotation"):
+        normalized_rows(np.array([[1.0, 0, 0, 0], [0.0, 0, 0, 0]]), "q")

@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import os
 import stat
+import threading
+import time
 from pathlib import Path
 from typing import Any
 
@@ -27,10 +29,14 @@ from core.paths import PATH_KINDS, SplinePath, make_path
 from core.scene import Camera, Scene, SceneObject
 from core.scene_io import (
     FORMAT_VERSION,
+    MAX_CONTAINERS,
+    MAX_DEPTH,
     MAX_PROBLEMS,
+    MAX_SCENE_BYTES,
     TIMING_KINDS,
     SceneFileError,
     files,
+    json_text,
     load_scene,
     orientation_from_dict,
     orientation_to_dict,
@@ -48,6 +54,7 @@ from core.scene_io import (
     tracks,
     validate_file,
 )
+from core.scene_io.checks import show
 from core.scene_io.orientations import ORIENTATIONS
 from core.scene_io.paths import PATHS
 from core.scene_io.scene import OBJECT_FIELDS, SCENE_FIELDS
@@ -278,9 +285,9 @@ def test_any_finite_float_is_written_and_read_back_exactly(x):
 # --- the bad corpus -----------------------------------------------------------------------------
 
 
-def test_bad_corpus_has_at_least_22_files_each_with_its_expected_message():
+def test_bad_corpus_has_at_least_60_files_each_with_its_expected_message():
     files = sorted(p.name for p in BAD.glob("*.json") if p.name != "expected.json")
-    assert len(files) >= 22
+    assert len(files) >= 60
     assert sorted(EXPECTED) == files
 
 
@@ -430,6 +437,190 @@ def test_an_object_cannot_look_at_or_parent_itself():
         ("objects[0].orientation.target", "an object cannot look at itself"),
         ("objects[1].parent", '"b" cannot be its own parent'),
     ]
+
+
+# --- what the loader refuses before reading (issue 8 §3) --------------------------------------
+
+
+def _load_within(path: Path, seconds: float = 5.0) -> BaseException | None:
+    """load_scene(path) in a thread: the exception it raised (None if it loaded); fails the test
+    if it is still running after ``seconds`` (a load must never block)."""
+    outcome: list[BaseException | None] = []
+
+    def load() -> None:
+        try:
+            load_scene(path)
+            outcome.append(None)
+        except BaseException as error:  # the test looks at what it was
+            outcome.append(error)
+
+    worker = threading.Thread(target=load, daemon=True)
+    worker.start()
+    worker.join(seconds)
+    assert not worker.is_alive(), f"loading {path} blocked"
+    return outcome[0]
+
+
+def test_a_fifo_without_a_writer_is_refused_at_once(tmp_path):
+    fifo = tmp_path / "scene.json"
+    os.mkfifo(fifo)
+    error = _load_within(fifo)
+    assert isinstance(error, SceneFileError)
+    assert error.problems == [
+        ("", "a named pipe (FIFO), not a scene file (only a regular file is read)")
+    ]
+    assert error.source == str(fifo)
+
+
+def test_a_device_is_refused_without_reading_it():
+    error = _load_within(Path("/dev/zero"))
+    assert isinstance(error, SceneFileError)
+    assert str(error) == "a character device, not a scene file (only a regular file is read)"
+    assert validate_file("/dev/zero") == error.problems
+
+
+def test_a_folder_is_an_os_error_that_validate_file_reports(tmp_path):
+    with pytest.raises(IsADirectoryError):
+        load_scene(tmp_path)
+    assert validate_file(tmp_path) == [("", f"cannot read {tmp_path}: Is a directory")]
+
+
+def test_a_file_over_the_size_limit_is_refused_before_it_is_read(tmp_path, monkeypatch):
+    monkeypatch.setattr(json_text, "MAX_SCENE_BYTES", 1000)
+    target = tmp_path / "big.json"
+    target.write_bytes(b" " * 2000)
+    with pytest.raises(SceneFileError) as caught:
+        load_scene(target)
+    assert caught.value.problems == [
+        ("", "the file is 2,000 bytes, more than a scene file may have (1,000 bytes)")
+    ]
+    with pytest.raises(SceneFileError, match=r"^the text is 2,000 bytes, more than"):
+        scene_from_json(" " * 2000)
+
+
+def test_the_size_limit_is_512_mib_and_the_nesting_limit_64():
+    assert MAX_SCENE_BYTES == 512 * 2**20
+    assert MAX_DEPTH == 64
+    assert MAX_CONTAINERS == 2**24
+
+
+def _nested(levels: int) -> str:
+    """A scene whose fps is nested ``levels`` deep in all (the top-level object is level 1)."""
+    return json.dumps(_header(fps=0)).replace(
+        '"fps": 0', '"fps": ' + "[" * (levels - 1) + "]" * (levels - 1)
+    )
+
+
+def test_nesting_up_to_the_limit_is_parsed_and_one_level_more_is_refused_with_its_place():
+    with pytest.raises(SceneFileError) as caught:
+        scene_from_json(_nested(MAX_DEPTH))
+    assert caught.value.problems == [("fps", "expected a finite number > 0, got a list of 1 items")]
+    with pytest.raises(SceneFileError) as caught:
+        scene_from_json(_nested(MAX_DEPTH + 1))
+    column = _nested(MAX_DEPTH + 1).index("[" * MAX_DEPTH) + MAX_DEPTH
+    assert caught.value.problems == [
+        (
+            "",
+            f"line 1, column {column}: nested more than {MAX_DEPTH} levels deep (lists and "
+            "objects in one another; a scene file needs 6)",
+        )
+    ]
+
+
+def test_brackets_and_escaped_quotes_inside_strings_do_not_count_as_nesting():
+    name = '[{\\"' * 100
+    scene = scene_from_json(json.dumps(_header(objects=[{"name": name}])))
+    assert list(scene.objects) == [name]
+
+
+def test_too_many_lists_and_objects_are_refused(tmp_path, monkeypatch):
+    monkeypatch.setattr(json_text, "MAX_CONTAINERS", 10)
+    with pytest.raises(SceneFileError) as caught:
+        scene_from_json(json.dumps(_header(fps=[[]] * 10)))  # and {}, frame_range, objects
+    assert caught.value.problems == [
+        ("", "14 lists and objects, more than a scene file may have (10)")
+    ]
+
+
+def test_a_script_s_integer_too_long_to_print_is_still_reported():
+    with pytest.raises(SceneFileError) as caught:
+        scene_from_dict(_header(fps=10**5000))
+    assert caught.value.problems == [
+        ("fps", "expected a finite number > 0, got an integer of more than 4300 digits")
+    ]
+
+
+def test_a_long_parent_chain_is_checked_in_one_walk_per_object():
+    """The old check walked the whole chain from every object through a list, cubic in its
+    length: 1,000 objects took 2.6 s, 2,000 took 23 s (so 5,000 about six minutes)."""
+    chain = [{"name": f"o{i}", "parent": f"o{i + 1}"} for i in range(5000)]
+    chain.append({"name": "o5000", "parent": "o0"})
+    start = time.perf_counter()
+    with pytest.raises(SceneFileError) as caught:
+        scene_from_dict(_header(objects=chain))
+    assert time.perf_counter() - start < 5.0
+    [(where, reason)] = caught.value.problems
+    assert where == "objects[0].parent"
+    assert reason.startswith('parent cycle: "o0" → "o1" → ') and reason.endswith('"o5000" → "o0"')
+
+
+def test_a_name_that_no_file_can_hold_cannot_be_saved():
+    scene = Scene(objects=[SceneObject("a\ud800", tracks={"x\udfff": Track.from_keys([1], [0])})])
+    with pytest.raises(SceneFileError) as caught:
+        scene_to_dict(scene)
+    assert caught.value.problems == [
+        (
+            "objects[0].name",
+            'cannot store "a\\ud800": it holds a lone surrogate \\ud800, which UTF-8 cannot store',
+        ),
+        (
+            'objects[0].tracks["x\\udfff"]',
+            'cannot store "x\\udfff": it holds a lone surrogate \\udfff, which UTF-8 cannot store',
+        ),
+    ]
+
+
+def _old_show(value: Any) -> str:
+    """The rendering of values in messages before it was bounded (a reference for show)."""
+    if value is None or value is True or value is False or isinstance(value, float | int):
+        return show(value)
+    if isinstance(value, str):
+        text = json.dumps(value, ensure_ascii=False)
+        return text if len(text) <= 42 else text[:40] + '…"'
+    if isinstance(value, list):
+        if len(value) <= 8 and not any(isinstance(x, list | dict) for x in value):
+            text = "[" + ", ".join(map(_old_show, value)) + "]"
+        else:
+            try:
+                text = json.dumps(value, ensure_ascii=False)
+            except (TypeError, ValueError):
+                text = ""
+        return text if text and len(text) <= 42 else f"a list of {len(value)} items"
+    return "an object"
+
+
+_JSON = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(-(10**30), 10**30)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=50),
+    lambda inner: st.lists(inner, max_size=12) | st.dictionaries(st.text(max_size=5), inner),
+    max_leaves=30,
+)
+
+
+@settings(deadline=None, max_examples=300)
+@given(_JSON)
+def test_showing_a_value_is_the_same_as_before_it_was_bounded(value):
+    assert show(value) == _old_show(value)
+
+
+def test_showing_a_huge_list_does_not_write_it_out():
+    rows = [[0.5, 1.5, 2.5]] * 1_000_000
+    start = time.perf_counter()
+    assert show(rows) == "a list of 1000000 items"
+    assert time.perf_counter() - start < 0.05
 
 
 # --- tracks ---------------------------------------------------------------------------------
