@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import os
 import stat
+import threading
+import time
 from pathlib import Path
 from typing import Any
 
@@ -13,22 +15,31 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from core import scene_io
 from core.bezier import Bezier
 from core.cubic import PiecewiseCubic
 from core.orientation import (
+    ORIENTATION_MODES,
     FixedOrientation,
     KeyedOrientation,
     LookAtOrientation,
+    OrientationContext,
     PathOrientation,
 )
 from core.paths import PATH_KINDS, SplinePath, make_path
 from core.scene import Camera, Scene, SceneObject
 from core.scene_io import (
     FORMAT_VERSION,
+    MAX_CONTAINERS,
+    MAX_DEPTH,
     MAX_PROBLEMS,
+    MAX_SCENE_BYTES,
+    TIMING_KINDS,
     SceneFileError,
+    files,
+    json_text,
     load_scene,
+    orientation_from_dict,
+    orientation_to_dict,
     path_from_dict,
     path_to_dict,
     save_scene,
@@ -36,13 +47,21 @@ from core.scene_io import (
     scene_from_json,
     scene_to_dict,
     scene_to_json,
+    timing_from_dict,
+    timing_to_dict,
     track_from_dict,
     track_to_dict,
+    tracks,
     validate_file,
 )
+from core.scene_io.checks import show
+from core.scene_io.orientations import ORIENTATIONS
+from core.scene_io.paths import PATHS
+from core.scene_io.scene import OBJECT_FIELDS, SCENE_FIELDS
+from core.scene_io.timings import TIMINGS
 from core.splines import bezier_chain, catmull_rom, hermite, linear, natural_cubic
 from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
-from core.track import Track
+from core.track import KEY_COLUMNS, Track
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 GOOD = sorted((DATA / "good").glob("*.json"))
@@ -266,23 +285,28 @@ def test_any_finite_float_is_written_and_read_back_exactly(x):
 # --- the bad corpus -----------------------------------------------------------------------------
 
 
-def test_bad_corpus_has_at_least_22_files_each_with_its_expected_message():
+def test_bad_corpus_has_at_least_60_files_each_with_its_expected_message():
     files = sorted(p.name for p in BAD.glob("*.json") if p.name != "expected.json")
-    assert len(files) >= 22
+    assert len(files) >= 60
     assert sorted(EXPECTED) == files
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_bad_file_is_refused_with_its_json_path_and_reason(name):
+    """expected.json holds the exact first line of each refusal (or, as a list, exact lines that
+    must all be among the problems)."""
     expected = EXPECTED[name]
-    wanted = [expected] if isinstance(expected, str) else expected
     path = BAD / name
     before = path.read_bytes()
     with pytest.raises(SceneFileError) as caught:
         load_scene(path)
     message = str(caught.value)
-    for text in wanted:
-        assert text in message, f"{name}: {text!r} not in\n{message}"
+    lines = message.splitlines()
+    if isinstance(expected, str):
+        assert lines[0] == expected, f"{name}: first line\n{lines[0]}\nis not\n{expected}"
+    else:
+        for text in expected:
+            assert text in lines, f"{name}: {text!r} is not a line of\n{message}"
     assert caught.value.source == str(path)
     assert message.splitlines() == [
         f"{where}: {reason}" if where else reason for where, reason in caught.value.problems
@@ -415,6 +439,190 @@ def test_an_object_cannot_look_at_or_parent_itself():
     ]
 
 
+# --- what the loader refuses before reading (issue 8 §3) --------------------------------------
+
+
+def _load_within(path: Path, seconds: float = 5.0) -> BaseException | None:
+    """load_scene(path) in a thread: the exception it raised (None if it loaded); fails the test
+    if it is still running after ``seconds`` (a load must never block)."""
+    outcome: list[BaseException | None] = []
+
+    def load() -> None:
+        try:
+            load_scene(path)
+            outcome.append(None)
+        except BaseException as error:  # the test looks at what it was
+            outcome.append(error)
+
+    worker = threading.Thread(target=load, daemon=True)
+    worker.start()
+    worker.join(seconds)
+    assert not worker.is_alive(), f"loading {path} blocked"
+    return outcome[0]
+
+
+def test_a_fifo_without_a_writer_is_refused_at_once(tmp_path):
+    fifo = tmp_path / "scene.json"
+    os.mkfifo(fifo)
+    error = _load_within(fifo)
+    assert isinstance(error, SceneFileError)
+    assert error.problems == [
+        ("", "a named pipe (FIFO), not a scene file (only a regular file is read)")
+    ]
+    assert error.source == str(fifo)
+
+
+def test_a_device_is_refused_without_reading_it():
+    error = _load_within(Path("/dev/zero"))
+    assert isinstance(error, SceneFileError)
+    assert str(error) == "a character device, not a scene file (only a regular file is read)"
+    assert validate_file("/dev/zero") == error.problems
+
+
+def test_a_folder_is_an_os_error_that_validate_file_reports(tmp_path):
+    with pytest.raises(IsADirectoryError):
+        load_scene(tmp_path)
+    assert validate_file(tmp_path) == [("", f"cannot read {tmp_path}: Is a directory")]
+
+
+def test_a_file_over_the_size_limit_is_refused_before_it_is_read(tmp_path, monkeypatch):
+    monkeypatch.setattr(json_text, "MAX_SCENE_BYTES", 1000)
+    target = tmp_path / "big.json"
+    target.write_bytes(b" " * 2000)
+    with pytest.raises(SceneFileError) as caught:
+        load_scene(target)
+    assert caught.value.problems == [
+        ("", "the file is 2,000 bytes, more than a scene file may have (1,000 bytes)")
+    ]
+    with pytest.raises(SceneFileError, match=r"^the text is 2,000 bytes, more than"):
+        scene_from_json(" " * 2000)
+
+
+def test_the_size_limit_is_512_mib_and_the_nesting_limit_64():
+    assert MAX_SCENE_BYTES == 512 * 2**20
+    assert MAX_DEPTH == 64
+    assert MAX_CONTAINERS == 2**24
+
+
+def _nested(levels: int) -> str:
+    """A scene whose fps is nested ``levels`` deep in all (the top-level object is level 1)."""
+    return json.dumps(_header(fps=0)).replace(
+        '"fps": 0', '"fps": ' + "[" * (levels - 1) + "]" * (levels - 1)
+    )
+
+
+def test_nesting_up_to_the_limit_is_parsed_and_one_level_more_is_refused_with_its_place():
+    with pytest.raises(SceneFileError) as caught:
+        scene_from_json(_nested(MAX_DEPTH))
+    assert caught.value.problems == [("fps", "expected a finite number > 0, got a list of 1 items")]
+    with pytest.raises(SceneFileError) as caught:
+        scene_from_json(_nested(MAX_DEPTH + 1))
+    column = _nested(MAX_DEPTH + 1).index("[" * MAX_DEPTH) + MAX_DEPTH
+    assert caught.value.problems == [
+        (
+            "",
+            f"line 1, column {column}: nested more than {MAX_DEPTH} levels deep (lists and "
+            "objects in one another; a scene file needs 6)",
+        )
+    ]
+
+
+def test_brackets_and_escaped_quotes_inside_strings_do_not_count_as_nesting():
+    name = '[{\\"' * 100
+    scene = scene_from_json(json.dumps(_header(objects=[{"name": name}])))
+    assert list(scene.objects) == [name]
+
+
+def test_too_many_lists_and_objects_are_refused(tmp_path, monkeypatch):
+    monkeypatch.setattr(json_text, "MAX_CONTAINERS", 10)
+    with pytest.raises(SceneFileError) as caught:
+        scene_from_json(json.dumps(_header(fps=[[]] * 10)))  # and {}, frame_range, objects
+    assert caught.value.problems == [
+        ("", "14 lists and objects, more than a scene file may have (10)")
+    ]
+
+
+def test_a_script_s_integer_too_long_to_print_is_still_reported():
+    with pytest.raises(SceneFileError) as caught:
+        scene_from_dict(_header(fps=10**5000))
+    assert caught.value.problems == [
+        ("fps", "expected a finite number > 0, got an integer of more than 4300 digits")
+    ]
+
+
+def test_a_long_parent_chain_is_checked_in_one_walk_per_object():
+    """The old check walked the whole chain from every object through a list, cubic in its
+    length: 1,000 objects took 2.6 s, 2,000 took 23 s (so 5,000 about six minutes)."""
+    chain = [{"name": f"o{i}", "parent": f"o{i + 1}"} for i in range(5000)]
+    chain.append({"name": "o5000", "parent": "o0"})
+    start = time.perf_counter()
+    with pytest.raises(SceneFileError) as caught:
+        scene_from_dict(_header(objects=chain))
+    assert time.perf_counter() - start < 5.0
+    [(where, reason)] = caught.value.problems
+    assert where == "objects[0].parent"
+    assert reason.startswith('parent cycle: "o0" → "o1" → ') and reason.endswith('"o5000" → "o0"')
+
+
+def test_a_name_that_no_file_can_hold_cannot_be_saved():
+    scene = Scene(objects=[SceneObject("a\ud800", tracks={"x\udfff": Track.from_keys([1], [0])})])
+    with pytest.raises(SceneFileError) as caught:
+        scene_to_dict(scene)
+    assert caught.value.problems == [
+        (
+            "objects[0].name",
+            'cannot store "a\\ud800": it holds a lone surrogate \\ud800, which UTF-8 cannot store',
+        ),
+        (
+            'objects[0].tracks["x\\udfff"]',
+            'cannot store "x\\udfff": it holds a lone surrogate \\udfff, which UTF-8 cannot store',
+        ),
+    ]
+
+
+def _old_show(value: Any) -> str:
+    """The rendering of values in messages before it was bounded (a reference for show)."""
+    if value is None or value is True or value is False or isinstance(value, float | int):
+        return show(value)
+    if isinstance(value, str):
+        text = json.dumps(value, ensure_ascii=False)
+        return text if len(text) <= 42 else text[:40] + '…"'
+    if isinstance(value, list):
+        if len(value) <= 8 and not any(isinstance(x, list | dict) for x in value):
+            text = "[" + ", ".join(map(_old_show, value)) + "]"
+        else:
+            try:
+                text = json.dumps(value, ensure_ascii=False)
+            except (TypeError, ValueError):
+                text = ""
+        return text if text and len(text) <= 42 else f"a list of {len(value)} items"
+    return "an object"
+
+
+_JSON = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(-(10**30), 10**30)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=50),
+    lambda inner: st.lists(inner, max_size=12) | st.dictionaries(st.text(max_size=5), inner),
+    max_leaves=30,
+)
+
+
+@settings(deadline=None, max_examples=300)
+@given(_JSON)
+def test_showing_a_value_is_the_same_as_before_it_was_bounded(value):
+    assert show(value) == _old_show(value)
+
+
+def test_showing_a_huge_list_does_not_write_it_out():
+    rows = [[0.5, 1.5, 2.5]] * 1_000_000
+    start = time.perf_counter()
+    assert show(rows) == "a list of 1000000 items"
+    assert time.perf_counter() - start < 0.05
+
+
 # --- tracks ---------------------------------------------------------------------------------
 
 
@@ -485,17 +693,216 @@ def test_track_problems_are_all_reported_with_their_paths():
             }
         )
     assert caught.value.problems == [
-        ("extra", "unknown field (expected " + ", ".join(scene_io._TRACK_FIELDS) + ")"),
+        ("extra", "unknown field (expected " + ", ".join(tracks.TRACK_FIELDS) + ")"),
         ("frames[1]", "key frames out of order: 2 after 3 (sort keys by frame)"),
         ("frames[2]", "duplicate key frame 2 (frames[1] is the same frame)"),
         (
             "interpolation[1]",
-            'unknown interpolation "wobble" (expected ' + scene_io._interpolation_choices() + ")",
+            'unknown interpolation "wobble" (expected ' + tracks.interpolation_choices() + ")",
         ),
         ("tangent", "expected a tangent mode name or a list of them, got 5"),
         ("amplitude[1]", "expected a finite number ≥ 0, got -1"),
         ("left", "expected 3 [frame, value] handles (one per key), got 1"),
     ]
+
+
+# --- timings and orientations through their codecs ------------------------------------------
+
+LECTURE_PATH = linear([[-5.0, 0.0, 0.0], [5.0, 0.0, 0.0]])
+CURVY_PATH = catmull_rom([[0, 0, 0], [2, 1, 0], [3, 3, 1], [1, 4, 2], [-1, 3, 2], [-2, 0, 1]])
+EASES = [
+    EaseTiming("linear", 10, 50),
+    EaseTiming("sine", 10, 50),
+    EaseTiming("sine_cruise", 10, 50, k1=0.25, k2=0.625),
+    EaseTiming("constant_acceleration", 10, 50, t1=0.25, t2=0.625),
+    EaseTiming.from_speed_constraints(22, 34, 67),
+]
+
+
+class _Columns:
+    """A track-like stand-in with columns but no Track class: stored from its columns."""
+
+    frame_range = (0.0, 30.0)
+
+    def evaluate(self, frames, n=0):
+        return np.interp(frames, [0.0, 10.0, 30.0], [0.0, 0.5, 1.0])
+
+    def to_columns(self):
+        return {"frames": np.array([0.0, 10.0, 30.0]), "values": [0.0, 0.5, 1.0]}
+
+
+class _NoColumns:
+    frame_range = (0.0, 1.0)
+
+    def evaluate(self, frames, n=0):
+        return frames
+
+
+def _json_round_trip(data: Any) -> Any:
+    return json.loads(json.dumps(data))
+
+
+def test_track_timing_round_trips_through_the_timing_codec():
+    timing = TrackTiming(Track.from_keys([0, 10, 30], [0.0, 0.5, 1.0], "linear"))
+    data = _json_round_trip(timing_to_dict(timing))
+    assert data["kind"] == "track" and data["track"]["frames"] == [0.0, 10.0, 30.0]
+    back = timing_from_dict(data)
+    assert isinstance(back, TrackTiming)
+    grid = np.linspace(-5, 35, 41)
+    np.testing.assert_array_equal(back.evaluate(grid), timing.evaluate(grid))
+
+
+def test_a_track_like_timing_is_stored_from_its_columns_and_one_without_them_is_refused():
+    data = timing_to_dict(TrackTiming(_Columns()))
+    assert data["track"]["frames"] == [0.0, 10.0, 30.0]
+    assert data["track"]["values"] == [0.0, 0.5, 1.0]
+    with pytest.raises(SceneFileError) as caught:
+        timing_to_dict(TrackTiming(_NoColumns()))
+    assert caught.value.problems == [("track", "cannot store a _NoColumns (no to_columns())")]
+
+
+def test_pairs_round_trip_through_the_timing_codec_on_their_path():
+    timing = PairTiming(CURVY_PATH, [0, None, 20.5, 26, None, 48], smooth=True)
+    data = _json_round_trip(timing_to_dict(timing))
+    assert data == {"kind": "pairs", "frames": [0.0, None, 20.5, 26.0, None, 48.0], "smooth": True}
+    back = timing_from_dict(data, path=CURVY_PATH)
+    grid = np.linspace(-1, 49, 101)
+    np.testing.assert_array_equal(back.evaluate(grid), timing.evaluate(grid))
+    with pytest.raises(SceneFileError, match="a pairs timing needs the path"):
+        timing_from_dict(data)
+
+
+def test_a_pairs_timing_of_another_path_is_not_stored_with_an_object():
+    timing = PairTiming(CURVY_PATH, [0, None, 20.5, 26, None, 48])
+    assert timing_to_dict(timing, CURVY_PATH)["kind"] == "pairs"
+    with pytest.raises(SceneFileError) as caught:
+        timing_to_dict(timing, LECTURE_PATH)
+    assert caught.value.problems == [("", "a pairs timing must belong to the object's own path")]
+
+
+@pytest.mark.parametrize("timing", EASES, ids=lambda t: repr(t)[:40])
+def test_ease_timings_round_trip_through_the_timing_codec(timing):
+    data = _json_round_trip(timing_to_dict(timing))
+    back = timing_from_dict(data)
+    assert back == timing and timing_to_dict(back) == timing_to_dict(timing)
+    assert set(data) <= {"kind", "start", "end", "k1", "k2", "t1", "t2", "rest", "fastest", "stop"}
+
+
+def test_the_lecture_problem_is_one_line_in_the_file_form():
+    data = {"kind": "speed_constraints", "rest": 22, "fastest": 34, "stop": 67}
+    timing = timing_from_dict(data)
+    assert timing == EaseTiming.from_speed_constraints(22, 34, 67)
+    assert timing_to_dict(timing) == {
+        "kind": "speed_constraints",
+        "rest": 22.0,
+        "fastest": 34.0,
+        "stop": 67.0,
+    }
+    interval = timing_from_dict(
+        {"kind": "speed_constraints", "rest": 0, "fastest": [5, 6], "stop": 9}
+    )
+    assert timing_to_dict(interval)["fastest"] == [5.0, 6.0]
+
+
+@pytest.mark.parametrize(
+    ("data", "problem"),
+    [
+        ([1, 2], ("", "expected a timing object, got [1, 2]")),
+        (
+            {"start": 0, "end": 1},
+            ("kind", f"required field missing (one of {', '.join(TIMING_KINDS)})"),
+        ),
+        (
+            {"kind": "bounce", "start": 0, "end": 1},
+            ("kind", f'unknown timing kind "bounce" (expected {", ".join(TIMING_KINDS)})'),
+        ),
+        ({"kind": "sine", "start": 0}, ("end", "required field missing")),
+        (
+            {"kind": "sine", "start": 0, "end": 1, "speed": 2},
+            ("speed", "unknown field (expected kind, start, end)"),
+        ),
+        (
+            {"kind": "sine_cruise", "start": 0, "end": 1, "k1": 0.1},
+            ("k2", "required field missing"),
+        ),
+        (
+            {"kind": "speed_constraints", "rest": 0, "stop": 9},
+            ("fastest", "required field missing"),
+        ),
+        ({"kind": "track"}, ("track", "required field missing")),
+        (
+            {"kind": "pairs", "frames": [0, 1], "speed": 1},
+            ("speed", "unknown field (expected kind, frames, smooth)"),
+        ),
+    ],
+)
+def test_reading_a_timing_names_the_bad_field(data, problem):
+    with pytest.raises(SceneFileError) as caught:
+        timing_from_dict(data, path=LECTURE_PATH)
+    assert caught.value.problems[0] == problem
+
+
+MODES = [
+    FixedOrientation((0.3, 0.1, -0.7, 0.2)),
+    KeyedOrientation([1.0, 10.0, 14.0], [[1, 0, 0, 0], [0.8, 0.1, 0.5, 0], [0, 1, 0, 0]], "squad"),
+    PathOrientation("frenet"),
+    PathOrientation("frenet", up=(0.0, 0.0, 1.0)),
+    PathOrientation("rotation-minimizing", up=(0.1, 1.0, 0.0)),
+    LookAtOrientation((1.0, 2.0, 3.0), up=(0.0, 0.0, 1.0)),
+    LookAtOrientation("ball"),
+    FixedOrientation(bank=Track.from_keys([1.0, 10.0], [0.0, 30.0])),
+]
+
+
+@pytest.mark.parametrize("mode", MODES, ids=lambda m: m.mode)
+def test_orientation_modes_round_trip_through_the_orientation_codec(mode):
+    data = _json_round_trip(orientation_to_dict(mode))
+    assert data["mode"] in ORIENTATION_MODES
+    again = orientation_from_dict(data)
+    assert again == mode
+    assert orientation_to_dict(again) == orientation_to_dict(mode)
+
+
+def test_an_orientation_round_trip_keeps_quaternions_exact():
+    mode = KeyedOrientation([0.0, 1.0], [[0.1, 0.2, 0.3, 0.4], [0.9, -0.2, 0.3, 1e-17]])
+    again = orientation_from_dict(_json_round_trip(orientation_to_dict(mode)))
+    assert np.array_equal(again.quaternions, mode.quaternions)
+
+
+@pytest.mark.parametrize(
+    ("data", "problem"),
+    [
+        (
+            {"mode": "spin"},
+            ("mode", f'unknown orientation mode "spin" (expected {", ".join(ORIENTATION_MODES)})'),
+        ),
+        ([1, 2], ("", "expected an orientation object, got [1, 2]")),
+        (
+            {"mode": "fixed", "quaternion": [1, 0, 0]},
+            ("quaternion", "expected 4 finite numbers (w, x, y, z), got [1, 0, 0]"),
+        ),
+    ],
+)
+def test_reading_an_orientation_names_the_bad_field(data, problem):
+    with pytest.raises(SceneFileError) as caught:
+        orientation_from_dict(data)
+    assert caught.value.problems == [problem]
+
+
+def test_a_bank_without_columns_cannot_be_written():
+    with pytest.raises(SceneFileError) as caught:
+        orientation_to_dict(FixedOrientation(bank=_NoColumns()))
+    assert caught.value.problems == [("bank", "cannot store a _NoColumns (no to_columns())")]
+
+
+def test_a_bank_track_round_trips_and_turns_the_same():
+    bank = Track.from_keys([1.0, 10.0, 20.0], [0.0, 30.0, -10.0])
+    mode = PathOrientation("rotation-minimizing", bank=bank)
+    again = orientation_from_dict(_json_round_trip(orientation_to_dict(mode)))
+    assert again == mode
+    frames = np.linspace(0.0, 25.0, 11)
+    context = OrientationContext(motion=PathMotion(CURVY_PATH, EaseTiming("linear", 1.0, 60.0)))
+    assert np.array_equal(again.orientations(frames, context), mode.orientations(frames, context))
 
 
 # --- paths ----------------------------------------------------------------------------------
@@ -596,7 +1003,7 @@ def test_save_is_atomic_when_the_serialiser_fails_midway(tmp_path, monkeypatch):
         yield written[-1]
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setattr(scene_io, "_encoded_chunks", failing_chunks)
+    monkeypatch.setattr(files, "_encoded_chunks", failing_chunks)
     with pytest.raises(RuntimeError, match="disk on fire"):
         save_scene(_rich_scene(), target)
     assert written, "the failure did not happen mid-way"
@@ -614,7 +1021,7 @@ def test_save_keeps_the_old_file_and_no_temporary_when_the_system_fails(
         raise OSError(28, "No space left on device")
 
     if failing == "write":
-        monkeypatch.setattr(scene_io, "_encoded_chunks", lambda text: map(boom, [text]))
+        monkeypatch.setattr(files, "_encoded_chunks", lambda text: map(boom, [text]))
     else:
         monkeypatch.setattr(os, failing, boom)
     with pytest.raises(OSError, match="No space left"):
@@ -765,19 +1172,33 @@ def _walk(node: Any):
 
 def test_schema_is_well_formed_draft_2020_12_and_names_every_top_level_field():
     assert SCHEMA["$schema"] == "https://json-schema.org/draft/2020-12/schema"
-    assert set(SCHEMA["properties"]) == set(scene_io._SCENE_FIELDS)
+    assert set(SCHEMA["properties"]) == set(SCENE_FIELDS)
     assert set(SCHEMA["required"]) == {"format", "version", "fps", "frame_range", "objects"}
     assert SCHEMA["properties"]["version"] == {"const": FORMAT_VERSION}
     object_fields = set(SCHEMA["$defs"]["object"]["properties"])
-    assert object_fields == set(scene_io._OBJECT_FIELDS)
+    assert object_fields == set(OBJECT_FIELDS)
     assert set(SCHEMA["$defs"]["camera"]["properties"]) == object_fields | {"fov"}
-    assert set(SCHEMA["$defs"]["track"]["properties"]) == set(scene_io._TRACK_FIELDS)
+    assert set(SCHEMA["$defs"]["track"]["properties"]) == set(tracks.TRACK_FIELDS)
     kinds = {option["properties"]["kind"]["const"] for option in SCHEMA["$defs"]["path"]["oneOf"]}
     assert kinds == set(PATH_KINDS)
     for node in _walk(SCHEMA):
         assert set(node) <= _KEYWORDS, set(node) - _KEYWORDS
         if "$ref" in node:
             assert node["$ref"].removeprefix("#/$defs/") in SCHEMA["$defs"], node["$ref"]
+
+
+def _tags(definition: str, tag: str) -> list[str]:
+    return [option["properties"][tag]["const"] for option in SCHEMA["$defs"][definition]["oneOf"]]
+
+
+def test_the_schema_and_the_codec_tables_name_the_same_kinds():
+    assert PATHS.names == PATH_KINDS and set(_tags("path", "kind")) == set(PATH_KINDS)
+    assert TIMINGS.names == TIMING_KINDS and set(_tags("timing", "kind")) == set(TIMING_KINDS)
+    assert ORIENTATIONS.names == ORIENTATION_MODES
+    assert set(_tags("orientation", "mode")) == set(ORIENTATION_MODES)
+    columns = {column.name for column in KEY_COLUMNS}
+    assert set(tracks.TRACK_FIELDS) == columns | {"extrapolation"}
+    assert tracks.TRACK_FIELDS[:2] == ("frames", "values")
 
 
 @pytest.mark.parametrize("path", GOOD, ids=[p.name for p in GOOD])
