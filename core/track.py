@@ -63,6 +63,9 @@ differ; each says what happens when keys meet):
   opposite handle collinear with its length (``core.handles.align_opposite``; that handle is not
   limited, evaluation shortens it if it reaches too far), ``free`` moves one handle only.
   ``set_handles`` makes the key free and applies the same limit.
+- ``set_keys`` sets any columns of several keys at once (the key tools of ``core.keytools`` edit
+  through it): a new frame or value carries the key's handles unless they are given; keys are
+  re-sorted and merge as in ``move_keys``.
 - ``copy_keys``/``paste_keys``: frames relative to the first copied key, values as copied,
   handles relative to their key; pasting replaces keys within ``KEY_MERGE`` of a pasted frame.
 
@@ -1072,6 +1075,66 @@ class Track:
         )
         self._assign(columns)
         index_map = np.full(len(moved), -1, dtype=np.intp)
+        index_map[order] = np.arange(order.size)
+        return self._record(start, index_map, index_map[chosen])
+
+    def set_keys(self, indices: int | Iterable[int], **columns: Any) -> TrackEdit:
+        """Set ``KEY_COLUMNS`` columns of several keys at once (one entry per key, or one for all);
+        ``targets`` are the given keys.
+
+        A new frame or value carries the key's handles with it (as ``move_keys``) unless that
+        handle is given too. Keys are re-sorted by frame; a changed key landing within
+        ``KEY_MERGE`` of an unchanged key replaces it, two changed keys may not meet.
+        """
+        chosen = self._indices(indices)
+        unknown = sorted(set(columns) - set(_COLUMN))
+        if unknown:
+            raise ValueError(f"{unknown[0]}: not a key column (expected {', '.join(_COLUMN)})")
+        count = chosen.size
+        given: Columns = {}
+        for name, data in columns.items():
+            column = _COLUMN[name]
+            if column.kind == "number" and np.ndim(data) == 0:
+                data = np.full(count, data)
+            elif column.kind == "handle" and np.shape(data) == (2,):
+                data = np.tile(np.asarray(data, dtype=np.float64), (count, 1))
+            given[name] = _checked(column, data, count)
+        start = self._start()
+        out: Columns = {}
+        for name, data in self._columns.items():
+            if name in given or name in ("left", "right"):
+                out[name] = data.copy()
+                if name in given:
+                    out[name][chosen] = given[name]
+        shift = np.zeros((count, 2))
+        for axis, name in enumerate(("frames", "values")):
+            if name in given:
+                shift[:, axis] = given[name] - self._columns[name][chosen]
+        for side in ("left", "right"):
+            if side not in given:
+                out[side][chosen] += shift
+        merged = {**self._columns, **out}
+        k = len(self)
+        if "frames" not in given:
+            self._assign(merged)
+            return self._record(start, np.arange(k), chosen)
+        frames = merged["frames"]
+        moved = np.zeros(k, dtype=bool)
+        moved[chosen] = True
+        moved_frames = np.sort(frames[moved])
+        if np.any(np.diff(moved_frames) <= KEY_MERGE):
+            raise ValueError("frames: two of the given keys would share a frame")
+        keep = moved.copy()
+        unmoved = np.flatnonzero(~moved)
+        near = np.searchsorted(moved_frames, frames[unmoved])
+        below = moved_frames[np.clip(near - 1, 0, count - 1)]
+        above = moved_frames[np.clip(near, 0, count - 1)]
+        gap = np.minimum(np.abs(frames[unmoved] - below), np.abs(frames[unmoved] - above))
+        keep[unmoved[gap > KEY_MERGE]] = True
+        rows = np.flatnonzero(keep)
+        order = rows[np.argsort(frames[rows], kind="stable")]
+        self._assign({name: data[order] for name, data in merged.items()})
+        index_map = np.full(k, -1, dtype=np.intp)
         index_map[order] = np.arange(order.size)
         return self._record(start, index_map, index_map[chosen])
 

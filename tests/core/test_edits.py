@@ -35,6 +35,7 @@ EDITS = (
     "paste",
     "extrapolation",
     "parameters",
+    "set_keys",
 )
 
 
@@ -104,6 +105,25 @@ def edited(draw):
         pair = (draw(st.sampled_from(EXTRAPOLATIONS)), draw(st.sampled_from(EXTRAPOLATIONS)))
         record = track.set_extrapolation(*pair)
         args = pair
+    elif kind == "set_keys":
+        n = len(subset)
+        columns = {}
+        if draw(st.booleans()):
+            columns["values"] = draw(st.lists(st.floats(-10.0, 10.0), min_size=n, max_size=n))
+        if draw(st.booleans()):
+            columns["frames"] = draw(
+                st.lists(st.floats(first - 5, last + 5), min_size=n, max_size=n)
+            )
+        if draw(st.booleans()):
+            columns["tangent"] = draw(st.sampled_from(TANGENT_MODES))
+        if draw(st.booleans()):
+            columns["right"] = (frame, draw(st.floats(-10.0, 10.0)))
+        try:
+            record = track.set_keys(subset, **columns)
+        except ValueError:  # two of the given keys would share a frame
+            columns.pop("frames")
+            record = track.set_keys(subset, **columns)
+        args = (subset, columns)
     else:
         record = track.set_parameters(subset, back=2.5, period=3.0)
         args = (subset,)
@@ -161,6 +181,19 @@ def test_targets_are_the_keys_the_edit_acted_on(case):
         np.testing.assert_allclose(after.frames[record.targets], frame + offsets)
     elif kind in ("interpolation", "tangent", "parameters"):
         assert record.targets.tolist() == args[0]
+    elif kind == "set_keys":
+        subset, columns = args
+        if "frames" in columns:
+            np.testing.assert_allclose(
+                np.sort(after.frames[record.targets]), np.sort(columns["frames"])
+            )
+        else:
+            assert record.targets.tolist() == subset
+        if "values" in columns:
+            order = np.argsort(columns.get("frames", subset), kind="stable")
+            np.testing.assert_array_equal(
+                after.values[record.targets], np.asarray(columns["values"])[order]
+            )
     elif kind in ("handle", "handles"):
         assert record.targets.tolist() == [args[0]]
     else:
