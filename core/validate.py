@@ -88,6 +88,12 @@ def index(value: Any, count: int, label: str = "index") -> int:
 
 def indices(values: Any, count: int, label: str = "indices") -> IndexArray:
     """Sorted distinct indices in [0, count) from one index or an iterable of them (≥ 1)."""
+    if isinstance(values, np.ndarray) and values.ndim == 1 and values.dtype.kind in "iu":
+        if values.size and (int(values.min()) < 0 or int(values.max()) >= count):
+            bad = int(np.argmax((values < 0) | (values >= count)))
+            raise ValueError(f"{label}[{bad}]: expected 0 ≤ index < {count}, got {values[bad]}")
+        if values.size:  # an integer array: checked at once
+            return np.unique(values.astype(np.intp))
     if isinstance(values, Iterable) and not isinstance(values, str | bytes):
         items = list(values)
     else:
