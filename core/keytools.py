@@ -39,6 +39,8 @@ from core.handles import align_opposite, compute_handles, correct_segment
 from core.track import INTERPOLATIONS, KEY_COLUMNS, KEY_MERGE, KEY_SNAP, KeyClipboard, Track
 
 __all__ = [
+    "BAKE_HANDLES",
+    "EULER_ORDERS",
     "PASTE_OFFSETS",
     "bake_keys",
     "blend_offset",
@@ -485,24 +487,31 @@ def _wrapped(angle: FloatArray) -> FloatArray:
     return np.abs((angle + 180.0) % 360.0 - 180.0)
 
 
-def euler_filter(tracks_xyz: Sequence[Track]) -> tuple[TrackEdit, TrackEdit, TrackEdit]:
+EULER_ORDERS = ("xyz", "xzy", "yxz", "yzx", "zxy", "zyx")
+"""Tait-Bryan orders of Euler angles, the first axis turning first (Blender's XYZ is "xyz")."""
+
+
+def euler_filter(
+    tracks_xyz: Sequence[Track], order: str = "xyz"
+) -> tuple[TrackEdit, TrackEdit, TrackEdit]:
     """Make three Euler-angle tracks (degrees, keys at the same frames) continuous: each key takes
     the equivalent triple closest to the previous key's, then each angle is unwrapped so it never
     turns more than 180° between keys; the first key is the reference and stays.
 
-    Equivalent triples are (x, y, z) and (x + 180, 180 − y, z + 180) up to whole turns: the same
-    rotation for every Tait-Bryan order (XYZ, ZYX, …; each order's middle axis is flipped), so
-    the order need not be known. At gimbal lock (y = ±90°) infinitely many triples are
-    equivalent; only these two are tried. The choice at each key depends on the one before it,
-    a two-state chain composed for all keys at once by doubling (no loop over keys).
+    Equivalent triples: the angles up to whole turns, and the flipped triple, where the order's
+    middle axis m goes to 180° − m and the other two gain 180° (the same rotation for that
+    Tait-Bryan order). At gimbal lock (m = ±90°) infinitely many triples are equivalent; only
+    these are tried. The choice at each key depends on the one before it: a two-state chain,
+    composed for all keys at once by doubling (no loop over keys).
     """
-    if len(tracks_xyz) != 3 or not all(isinstance(t, Track) for t in tracks_xyz):
-        raise ValueError("tracks_xyz: expected three Tracks (x, y and z angles)")
+    validate.choice(order, EULER_ORDERS, "order")
+    middle = "xyz".index(order[1])
     x, y, z = tracks_xyz
     if not (np.array_equal(x.frames, y.frames) and np.array_equal(x.frames, z.frames)):
         raise ValueError("tracks_xyz: the three tracks need keys at the same frames")
     raw = np.stack([np.asarray(t.values) for t in tracks_xyz], axis=1)
-    flipped = np.column_stack([raw[:, 0] + 180.0, 180.0 - raw[:, 1], raw[:, 2] + 180.0])
+    flipped = raw + 180.0
+    flipped[:, middle] = 180.0 - raw[:, middle]
     candidates = np.stack([raw, flipped])  # (2, k, 3): family, key, axis
     k = raw.shape[0]
     if k > 1:
