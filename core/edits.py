@@ -33,7 +33,10 @@ def _frozen_indices(values: Any) -> IndexArray:
 
 
 def _sorted_unique(values: Any) -> IndexArray:
-    return _frozen_indices(np.unique(np.asarray(values, dtype=np.intp)))
+    array = np.asarray(values, dtype=np.intp).reshape(-1)
+    if array.size > 1 and not bool(np.all(array[1:] > array[:-1])):
+        array = np.unique(array)
+    return _frozen_indices(array)  # already increasing (the usual case): no sort
 
 
 def union_span(a: Span | None, b: Span | None) -> Span | None:

@@ -655,6 +655,7 @@ def _pin_step(track: Track, a: int, b: int, frame: float, miss: float) -> TrackE
 # --- filters -----------------------------------------------------------------------------------
 
 _MAX_SAMPLES = 50_000_000
+_FILTER_BLOCK = 32  # samples per block of _linear_filter: its matrix product and its loop balance
 
 
 def _run_samples(
@@ -788,11 +789,11 @@ def _linear_filter(
     system: tuple[FloatArray, FloatArray, FloatArray, float], u: FloatArray, state: FloatArray
 ) -> FloatArray:
     """y of x' = A x + B u, y = C x + D u from the initial state, vectorised in blocks: each block's
-    zero-state response is a matrix product with its impulse response, the block start states one
-    small recurrence per block (no loop over samples)."""
+    zero-state response is a matrix product with its impulse response, the block start states a
+    prefix scan (no loop over samples)."""
     a, b, c, d = system
     n = u.size
-    length = max(1, min(256, n))
+    length = max(1, min(_FILTER_BLOCK, n))
     m = a.shape[0]
     powers = np.empty((length + 1, m, m))
     powers[0] = np.eye(m)
@@ -811,12 +812,15 @@ def _linear_filter(
     rows = padded.reshape(blocks, length)
     out = rows @ toeplitz.T
     ends = rows @ carry
-    starts = np.empty((blocks, m))
+    # Block start states S_b = Σ_{j ≤ b} (A^L)^(b − j) F_j with F = (state, ends[:-1]): a prefix
+    # scan by doubling (log2(blocks) matrix products instead of a loop over blocks).
+    starts = np.vstack([np.asarray(state, dtype=np.float64)[np.newaxis], ends[:-1]])
     step = powers[length]
-    x = np.array(state, dtype=np.float64)
-    for block in range(blocks):
-        starts[block] = x
-        x = step @ x + ends[block]
+    shift = 1
+    while shift < blocks:
+        starts[shift:] = starts[shift:] + starts[:-shift] @ step.T
+        step = step @ step
+        shift *= 2
     out += starts @ free.T
     return out.ravel()[:n]
 

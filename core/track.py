@@ -1337,11 +1337,14 @@ class Track:
                 mode |= differ
             else:
                 curve |= differ
-        added = np.setdiff1d(np.arange(k), rows)
+        fresh = np.ones(k, dtype=bool)
+        fresh[rows] = False
+        added = np.flatnonzero(fresh)
         removed = np.flatnonzero(mapping < 0)
+        # _changed_span reads only the extent of the rows: no need to merge them (long tracks).
         span = _changed_span(
-            (old, old_extrapolation, np.union1d(kept[curve], removed)),
-            (new, self._extrapolation, np.union1d(rows[curve], added)),
+            (old, old_extrapolation, np.concatenate([kept[curve], removed])),
+            (new, self._extrapolation, np.concatenate([rows[curve], added])),
         )
         cyclic = any(m in _CYCLES for m in self._extrapolation)
         if old_extrapolation != self._extrapolation or (span is not None and cyclic):

@@ -92,8 +92,9 @@ def indices(values: Any, count: int, label: str = "indices") -> IndexArray:
         if values.size and (int(values.min()) < 0 or int(values.max()) >= count):
             bad = int(np.argmax((values < 0) | (values >= count)))
             raise ValueError(f"{label}[{bad}]: expected 0 ≤ index < {count}, got {values[bad]}")
-        if values.size:  # an integer array: checked at once
-            return np.unique(values.astype(np.intp))
+        if values.size:  # an integer array: checked at once, sorted only if it is not
+            rows = values.astype(np.intp)
+            return rows if bool(np.all(rows[1:] > rows[:-1])) else np.unique(rows)
     if isinstance(values, Iterable) and not isinstance(values, str | bytes):
         items = list(values)
     else:

@@ -14,6 +14,7 @@ BENCHMARKS = [
     "scene_files",
     "editor",
     "big_scene",
+    "keytools",
 ]
 
 
