@@ -22,6 +22,14 @@ overshoots), ``blend_to_neighbour``, ``blend_to_default``, ``ease_keys`` (Blende
 keys placed on a sigmoid S-curve between the neighbours, shifted by the factor), ``push_pull``,
 ``blend_offset``, ``scale_average`` and ``time_offset``. A value change carries aligned and free
 handles with the key (Blender's move-value-with-handles); computed handles are recomputed.
+
+The others: ``smooth`` (Gaussian) and ``butterworth`` (zero-phase, scipy's ``sosfiltfilt`` of
+``butter`` re-implemented in numpy, since core may not depend on scipy) filter the curve sampled
+over each run, ends kept; ``decimate``, ``bake_keys`` and ``clean`` change how many keys carry the
+curve; ``euler_filter`` makes Euler-angle tracks continuous; ``mirror_values``, ``reverse_time``,
+``retime``, ``insert_time`` and ``remove_time`` move values or frames; ``paste_with_offset``,
+``match_channels`` and ``paste_channels`` paste with Blender's value offsets, across channels by
+name; ``pin_curve`` makes the curve pass through a point by its handles alone.
 """
 
 from __future__ import annotations
@@ -48,10 +56,12 @@ __all__ = [
     "blend_to_neighbour",
     "breakdown",
     "butterworth",
+    "butterworth_sections",
     "clean",
     "decimate",
     "ease_keys",
     "euler_filter",
+    "gaussian_kernel",
     "insert_breakdown",
     "insert_time",
     "match_channels",
@@ -66,6 +76,7 @@ __all__ = [
     "scale_average",
     "smooth",
     "time_offset",
+    "zero_phase_filter",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -1061,7 +1072,7 @@ def decimate(track: Track, tolerance: float | None = None, ratio: float | None =
         minimum = ((c < left) | ((c == left) & (tie < tie_left))) & (
             (c < right) | ((c == right) & (tie < tie_right))
         )
-        minimum &= c <= limit
+        minimum &= np.isfinite(c) & (c <= limit)
         chosen = np.flatnonzero(minimum)
         if chosen.size == 0:
             break
@@ -1096,6 +1107,16 @@ def _apply_decimation(
     rank = np.flatnonzero(merged)
     right[rank] = np.column_stack([frames[p] + third, values[p] + slopes[1][p] * third])
     left[rank + 1] = np.column_stack([frames[n] - third, values[n] - slopes[0][n] * third])
+    linear = INTERPOLATIONS.index("linear")
+    # A linear end key extrapolates towards its neighbour; as a Bézier key, along its outer
+    # handle: point that handle along the same line so the extrapolation stays.
+    if merged.size and merged[0] and codes[0] == linear:
+        slope = float(track.evaluate(frames[0] - 1.0, 1))
+        left[0] = (frames[0] - third[0], values[0] - slope * third[0])  # key 0 is always kept
+    if merged.size and merged[-1] and codes[-1] == linear:
+        slope = float(track.evaluate(frames[-1] + 1.0, 1))
+        right[-1] = (frames[-1] + third[-1], values[-1] + slope * third[-1])
+        codes[-1] = INTERPOLATIONS.index("bezier")
     codes[rank] = INTERPOLATIONS.index("bezier")
     touched = np.zeros(kept.size, dtype=bool)
     touched[rank] = touched[rank + 1] = True

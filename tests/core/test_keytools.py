@@ -591,3 +591,16 @@ def test_decimate_and_clean_records_are_exact_and_stay_within_tolerance(track, t
             "oscillate",
         ):
             assert np.abs(copy.evaluate(t) - track.evaluate(t)).max() <= tolerance
+
+
+def test_decimate_of_linear_keys_keeps_a_linear_extrapolation():
+    baked = _gentle("linear")
+    kt.bake_keys(baked, *baked.frame_range, 1.0, handles="linear")
+    original = baked.copy()
+    kt.decimate(baked, tolerance=1e-3)
+    assert len(baked) < len(original) / 3
+    first, last = original.frame_range
+    outside = np.array([first - 30.0, first - 1.0, last + 1.0, last + 30.0])
+    np.testing.assert_allclose(baked.evaluate(outside), original.evaluate(outside), atol=1e-9)
+    t = _dense(original)
+    assert np.abs(baked.evaluate(t) - original.evaluate(t)).max() <= 1e-3
