@@ -604,3 +604,25 @@ def test_decimate_of_linear_keys_keeps_a_linear_extrapolation():
     np.testing.assert_allclose(baked.evaluate(outside), original.evaluate(outside), atol=1e-9)
     t = _dense(original)
     assert np.abs(baked.evaluate(t) - original.evaluate(t)).max() <= 1e-3
+
+
+def test_reverse_time_of_a_run_mirrors_the_curve_inside_it():
+    names = [
+        "bezier",
+        "quad-in",
+        "bezier",
+        "linear",
+        "bezier",
+        "cubic-out",
+        "bezier",
+        "bezier",
+        "bezier",
+    ]
+    track = _wavy(tangent="free", interpolation=names)
+    before = track.copy()
+    kt.reverse_time(track, [2, 3, 4, 5, 6])
+    t = np.linspace(20.0, 60.0, 401)[1:-1]
+    np.testing.assert_allclose(track.evaluate(t), before.evaluate(80.0 - t), atol=1e-9)
+    assert track.interpolations[2:7] == ("cubic-in", "bezier", "linear", "bezier", "bezier")
+    outside = np.concatenate([np.linspace(-5.0, 10.0, 31), np.linspace(70.0, 85.0, 31)])
+    np.testing.assert_array_equal(track.evaluate(outside), before.evaluate(outside))
