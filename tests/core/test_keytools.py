@@ -575,7 +575,7 @@ def test_a_neutral_factor_changes_nothing(track, data):
     assert record.changed.size == 0 and record.span is None
 
 
-@settings(deadline=None, max_examples=60)
+@settings(deadline=None, max_examples=150)
 @given(editable_tracks(), st.floats(1e-4, 1e-1))
 def test_decimate_and_clean_records_are_exact_and_stay_within_tolerance(track, tolerance):
     first, last = track.frame_range
@@ -586,11 +586,7 @@ def test_decimate_and_clean_records_are_exact_and_stay_within_tolerance(track, t
         copy = track.copy()
         record = tool(copy, tolerance=tolerance)
         _assert_record_exact(track, copy, record)
-        if "cycle" not in copy.extrapolation[0] + copy.extrapolation[1] and copy.extrapolation != (
-            "oscillate",
-            "oscillate",
-        ):
-            assert np.abs(copy.evaluate(t) - track.evaluate(t)).max() <= tolerance
+        assert np.abs(copy.evaluate(t) - track.evaluate(t)).max() <= tolerance
 
 
 def test_decimate_of_linear_keys_keeps_a_linear_extrapolation():
