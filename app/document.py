@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
 from os import PathLike
 from pathlib import Path
 from typing import Any
@@ -48,10 +49,24 @@ from core.scene_io import load_scene, save_scene
 from core.timing import EaseTiming, PathMotion
 from core.track import KeyClipboard, Track, TrackDelta
 
-__all__ = ["Document", "LiveEdit", "Selection", "SelectionInput"]
+__all__ = ["Document", "History", "LiveEdit", "Selection", "SelectionInput"]
 
 SelectionInput = Mapping[tuple[str, str], Iterable[int]]
 TrackKey = tuple[str, str]
+
+
+@dataclass(frozen=True)
+class History:
+    """The undo history as data: ``base`` (a copy of the scene before the first step; its
+    ``base_serial`` changes whenever the base does: another scene, or steps the undo limit
+    dropped), the ``steps`` bottom first, the undo ``index`` and the ``clean`` index (−1 when no
+    state of the history is the saved one)."""
+
+    base: Scene
+    base_serial: int
+    steps: list[EditCommand]
+    index: int
+    clean: int
 
 
 class Document(QObject):
@@ -88,6 +103,7 @@ class Document(QObject):
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
         self._base = copy.deepcopy(self._scene)
+        self._base_serial = 0
         self._history: list[EditCommand] = []  # the stack's commands, bottom first
 
     # -- state --------------------------------------------------------------------------------
@@ -297,6 +313,37 @@ class Document(QObject):
             raise ValueError(f"scene: expected a Scene, got {type(scene).__name__}")
         self._replace(scene, Path(path))
 
+    def recover(
+        self,
+        base: Scene,
+        steps: Sequence[EditCommand],
+        index: int,
+        clean: int,
+        path: str | PathLike[str] | None,
+    ) -> None:
+        """Open recovered work: ``base`` with ``steps`` replayed up to ``index``, the steps on the
+        undo stack (redo-able past the index), clean at ``clean`` (−1: no saved state), the file
+        ``path`` (``app.recovery``)."""
+        if not 0 <= index <= len(steps) or not -1 <= clean <= len(steps):
+            raise ValueError(f"index, clean: {index}, {clean} for {len(steps)} steps")
+        start = copy.deepcopy(base)
+        for step in steps:
+            step.apply_to(base, after=True)
+        self._replace(base, None if path is None else Path(path))
+        self._base, self._base_serial = start, self._base_serial + 1
+        stack = self._undo_stack
+        if self._undo_limit and len(steps) > self._undo_limit:
+            stack.setUndoLimit(0)  # every recovered step stays; the limit returns at new/open
+        for step in steps:
+            stack.push(step)  # its first redo does nothing: the scene already holds it
+        self._history = list(steps)
+        if clean < 0:
+            stack.resetClean()
+        else:
+            stack.setIndex(clean)
+            stack.setClean()
+        stack.setIndex(index)
+
     def save_file(self, path: str | PathLike[str] | None = None) -> None:
         """Save atomically to path (None: the current file) and mark clean; a failure raises and
         leaves the document modified, its path unchanged. Open live edits are committed first."""
@@ -327,6 +374,7 @@ class Document(QObject):
         self._undo_stack.clear()
         self._undo_stack.setUndoLimit(self._undo_limit)
         self._base = copy.deepcopy(scene)
+        self._base_serial += 1
         self._history = []
         self.sceneReplaced.emit()
         if had_locks:
@@ -415,14 +463,15 @@ class Document(QObject):
         serial = getattr(bottom, "serial", command.serial)
         while kept and kept[0].serial != serial:
             kept.pop(0).apply_to(self._base, after=True)
+            self._base_serial += 1
         self._history = [*kept, command]
 
-    def history(self) -> tuple[Scene, list[EditCommand], int, int]:
-        """(the scene before the first undo step, a copy; the steps, bottom first; the undo
-        index; the clean index, −1 when no state of the history is saved): what recovery
-        files keep so that recovered work can still be undone step by step."""
-        return (
+    def history(self) -> History:
+        """The undo history as data (``History``): what recovery files keep, so that recovered
+        work can still be undone step by step."""
+        return History(
             copy.deepcopy(self._base),
+            self._base_serial,
             list(self._history),
             self._undo_stack.index(),
             self._undo_stack.cleanIndex(),

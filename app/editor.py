@@ -111,6 +111,7 @@ def run_editor(
             window.open_example(ask=False)
         else:
             window.open_path(scene_path, ask=False)
+        QTimer.singleShot(0, window.offer_recovery)  # once the window shows
         code = app.exec()
         _close(app, window)
         return code

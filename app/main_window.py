@@ -35,7 +35,9 @@ from PySide6.QtWidgets import (
 )
 
 from app import theme
+from app.autosave import Autosaver, offer_recovery
 from app.preferences import Preferences, PreferencesDialog
+from app.recovery import RecoveryInfo
 from app.scene_loader import BACKGROUND_BYTES, SceneLoad
 from app.views.frame_axis import FrameAxis
 
@@ -190,6 +192,12 @@ class MainWindow(QMainWindow):
         self.preferences = Preferences.read(self._settings)
         """The user's preferences (Edit → Preferences…)."""
         document.set_undo_limit(self.preferences.undo_limit)
+        self.autosaver: Autosaver | None = None
+        """Keeps the recovery folder of unsaved work (none in screenshot mode)."""
+        if persist_layout:
+            self.autosaver = Autosaver(
+                document, lambda: self.display_name, self.preferences, parent=self
+            )
         self.docks: dict[str, QDockWidget] = {}
         """Dock of each view (and "history", the undo history), by key."""
         self.views: dict[str, QWidget | None] = {}
@@ -550,6 +558,8 @@ class MainWindow(QMainWindow):
         self.preferences = preferences
         preferences.write(self._settings)
         self._document.set_undo_limit(preferences.undo_limit)
+        if self.autosaver is not None:
+            self.autosaver.set_preferences(preferences)
 
     def _read_recent(self) -> list[str]:
         if self._settings is None:
@@ -810,8 +820,29 @@ class MainWindow(QMainWindow):
         if not self.confirm_discard("closing"):
             event.ignore()
             return
+        if self.autosaver is not None:
+            self.autosaver.discard()  # saved or discarded on purpose: nothing to recover
         self._save_layout()
         event.accept()
+
+    # -- recovery --------------------------------------------------------------------------------
+
+    def offer_recovery(self) -> bool:
+        """At start-up: offer the work a crash left (``app.autosave``); True when recovered."""
+        if self.autosaver is None:
+            return False
+        return offer_recovery(self, exclude=[self.autosaver.writer.path])
+
+    def recovered(self, info: RecoveryInfo) -> None:
+        """The document now holds recovered work: name the window after it."""
+        self._untitled_name = info.title
+        self._select_first_object()
+        self._update_title()
+        self.statusBar().showMessage(f"Recovered “{info.title}” with its undo history", 8000)
+
+    def show_recovery_error(self, info: RecoveryInfo, error: BaseException) -> None:
+        """Recovered work that cannot be read: say why (its folder stays, for a later try)."""
+        self._error("Cannot recover", f"“{info.title}” could not be recovered:", [str(error)])
 
     def dragEnterEvent(self, event: QDragEnterEvent) -> None:
         """Accept a dragged scene file (.json)."""

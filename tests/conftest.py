@@ -7,9 +7,17 @@ reason in the code. ``HYPOTHESIS_PROFILE=explore python -m pytest`` draws fresh 
 reproduces it.
 """
 
+import atexit
 import os
+import shutil
+import tempfile
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+# Recovery folders of the editors the tests open go to a folder of this run, never the user's.
+if "INBETWEENER_RECOVERY" not in os.environ:
+    _recovery = tempfile.mkdtemp(prefix="inbetweener-recovery-")
+    os.environ["INBETWEENER_RECOVERY"] = _recovery
+    atexit.register(shutil.rmtree, _recovery, True)
 
 from hypothesis import settings
 

@@ -1282,6 +1282,7 @@ NOT_EDITS = {
     "new_scene",
     "open_file",
     "open_scene",
+    "recover",
     "save_file",
     "undo",
     "redo",
@@ -1349,10 +1350,10 @@ def test_an_object_drag_keeps_its_tracks_as_the_same_objects(doc):
 
 
 def _replayed(doc: Document) -> dict:
-    base, commands, index, _ = doc.history()
-    for command in commands[:index]:
-        command.apply_to(base, after=True)
-    return scene_to_dict(base)
+    history = doc.history()
+    for command in history.steps[: history.index]:
+        command.apply_to(history.base, after=True)
+    return scene_to_dict(history.base)
 
 
 def test_the_history_replays_from_its_base_to_the_scene_also_past_the_undo_limit():
@@ -1368,10 +1369,11 @@ def test_the_history_replays_from_its_base_to_the_scene_also_past_the_undo_limit
     for edit in edits:
         edit()
         assert _replayed(doc) == state(doc)
-    base, commands, index, clean = doc.history()
-    assert len(commands) == 3 and index == 3 and clean == -1  # the oldest two were dropped
-    assert scene_to_dict(base) != original  # the base moved past them
+    history = doc.history()
+    assert len(history.steps) == 3 and history.index == 3 and history.clean == -1
+    assert scene_to_dict(history.base) != original  # the base moved past the two dropped
+    assert history.base_serial == Document(build_scene()).history().base_serial + 2
     doc.undo()
     assert _replayed(doc) == state(doc)
     doc.insert_key("ball", "x", 3.0)  # a push after an undo drops the undone step
-    assert len(doc.history()[1]) == 3 and _replayed(doc) == state(doc)
+    assert len(doc.history().steps) == 3 and _replayed(doc) == state(doc)

@@ -1,0 +1,272 @@
+"""Autosave and recovery: unsaved work comes back after a crash, with its undo history.
+
+The oracle is the document itself: the recovered scene equals the one at the last autosave, bit
+for bit (the scene file's form of it), and undoing every recovered step gives back the scene the
+session started from, redoing them the recovered one again. The kill test runs an editor in a
+child process, SIGKILLs it, and recovers what it left.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import QTimer
+from PySide6.QtWidgets import QApplication
+
+from app.autosave import Autosaver, RecoveryDialog, recover_into, recovery_text
+from app.document import Document
+from app.preferences import Preferences
+from app.recovery import RecoveryWriter, find_recoveries, read_recovery
+from core.scene_io import load_scene, scene_to_dict
+from core.timing import EaseTiming
+from tests.app.test_document import build_scene, set_path_point
+
+ROOT = Path(__file__).resolve().parents[2]
+SHOWCASE = ROOT / "resources" / "examples" / "showcase.json"
+
+
+def _edit_a_lot(doc: Document) -> None:
+    doc.insert_key("ball", "x", 14.0)
+    doc.move_keys({("ball", "y"): [1]}, 3.0, 1.0)
+    doc.move_path_point("cart", 1, [3.0, 1.0, 0.0])
+    doc.set_timing("shuttle", EaseTiming("linear", 1, 40))
+    doc.insert_key("drone", "z", 5.0, 2.0)  # a new channel
+    doc.set_fps(30.0)
+    edit = doc.begin_edit("Move path point", "drone")
+    for y in (1.0, 2.0):
+        edit.apply(lambda o, y=y: set_path_point(o, 1, [4.0, 2.0 + y, 0.0]))
+    edit.commit()
+    doc.undo()
+    doc.undo()
+    doc.set_selected_keys({("ball", "x"): [0, 2]})
+    doc.delete_keys({("ball", "x"): [0]})  # a push after undos drops the two undone steps
+
+
+def _recovered(tmp_path: Path, doc: Document, title: str = "scene") -> Document:
+    writer = RecoveryWriter(tmp_path)
+    writer.write(doc, title)
+    writer.wait()
+    assert writer.last_error is None
+    (info,) = find_recoveries(tmp_path)
+    again = Document()
+    recover_into(again, info)
+    assert not info.folder.exists()  # recovered: this session keeps its own from now on
+    return again
+
+
+def test_recovered_work_is_the_same_scene_and_its_history_undoes_step_by_step(qtbot, tmp_path):
+    doc = Document(build_scene())
+    start = scene_to_dict(doc.scene)
+    _edit_a_lot(doc)
+    again = _recovered(tmp_path, doc)
+    assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)
+    assert again.selected_keys == doc.selected_keys and again.modified
+    texts = [doc.undo_stack.text(i) for i in range(doc.undo_stack.count())]
+    assert [again.undo_stack.text(i) for i in range(again.undo_stack.count())] == texts
+    states = []
+    while doc.undo_stack.canUndo():
+        doc.undo()
+        again.undo()
+        assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)
+        assert again.selected_keys == doc.selected_keys
+        states.append(scene_to_dict(again.scene))
+    assert scene_to_dict(again.scene) == start
+    while again.undo_stack.canRedo():
+        again.redo()
+        doc.redo()
+        assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)
+
+
+def test_the_undo_index_the_clean_state_and_the_file_come_back(qtbot, tmp_path):
+    doc = Document(build_scene())
+    path = tmp_path / "saved.json"
+    doc.insert_key("ball", "x", 14.0)
+    doc.save_file(path)
+    doc.insert_key("ball", "x", 15.0)
+    doc.insert_key("ball", "x", 16.0)
+    doc.undo()  # one step redo-able at the crash
+    again = _recovered(tmp_path / "recovery", doc, "saved.json")
+    assert again.file_path == path
+    assert again.undo_stack.index() == doc.undo_stack.index() == 2
+    assert again.undo_stack.count() == 3 and again.undo_stack.cleanIndex() == 1
+    assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)
+    again.undo()
+    assert not again.modified  # back at the saved state
+    again.redo()
+    again.redo()
+    doc.redo()
+    assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)
+
+
+def test_the_writer_writes_a_step_once_and_shares_track_files(qtbot, tmp_path):
+    doc = Document(load_scene(SHOWCASE))
+    writer = RecoveryWriter(tmp_path)
+    doc.move_path_point("glider", 1, [0.0, 1.0, 0.0])  # an object step: its tracks go along
+    writer.write(doc, "showcase")
+    writer.wait()
+    files = {p.name: p.stat().st_mtime_ns for p in writer.path.iterdir()}
+    base_tracks = sum(len(o.tracks) for o in doc.scene.nodes())
+    glider_tracks = len(doc.scene.objects["glider"].tracks)
+    # the glider's tracks are the base's columns, before and after: no file of their own
+    assert sum(name.startswith("t-") for name in files) == base_tracks
+    assert glider_tracks > 0
+    doc.insert_key("glider", "bank", 30.0)
+    writer.write(doc, "showcase")
+    writer.wait()
+    after = {p.name: p.stat().st_mtime_ns for p in writer.path.iterdir()}
+    assert all(after[name] == stamp for name, stamp in files.items() if name != "manifest.json")
+    assert len(after) == len(files) + 1  # the new step's delta
+    doc.undo()
+    doc.insert_key("glider", "bank", 50.0)  # the undone step's file goes with it
+    writer.write(doc, "showcase")
+    writer.wait()
+    names = {p.name for p in writer.path.iterdir()}
+    assert len(names) == len(files) + 1 and names != set(after)
+
+
+def test_the_autosaver_writes_only_what_is_new_and_clears_after_a_save(qtbot, tmp_path):
+    doc = Document(build_scene())
+    saver = Autosaver(doc, lambda: "scene", Preferences(autosave_seconds=5), folder=tmp_path)
+    assert saver.active and not saver.tick()  # nothing unsaved
+    doc.insert_key("ball", "x", 14.0)
+    assert saver.tick() and not saver.tick()  # the same work: nothing new to write
+    saver.writer.wait()
+    assert (saver.writer.path / "manifest.json").exists()
+    doc.save_file(tmp_path / "saved.json")
+    assert not saver.writer.path.exists()  # clean: the recovery folder goes
+    saver.set_preferences(Preferences(autosave=False))
+    assert not saver.active
+
+
+def test_the_recovery_dialog_lists_and_recovers(qtbot, tmp_path):
+    doc = Document(build_scene())
+    doc.insert_key("ball", "x", 14.0)
+    writer = RecoveryWriter(tmp_path)
+    writer.write(doc, "ball scene")
+    writer.wait()
+    found = find_recoveries(tmp_path)
+    text = recovery_text(found[0], now=found[0].written + 120.0)
+    assert text.startswith("ball scene — ") and "(2 min ago)" in text
+    assert "never saved" in text and "1 undo step" in text
+    dialog = RecoveryDialog(found)
+    qtbot.addWidget(dialog)
+    QTimer.singleShot(0, dialog.recover_button.click)
+    dialog.exec()
+    assert dialog.chosen == found[0]
+    dialog = RecoveryDialog(found)
+    qtbot.addWidget(dialog)
+    QTimer.singleShot(0, dialog.discard_button.click)
+    dialog.exec()
+    assert dialog.discarded == found and not found[0].folder.exists()
+
+
+_CHILD = textwrap.dedent(
+    """
+    import json, os, sys, time
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    from PySide6.QtWidgets import QApplication
+    from app.document import Document
+    from app.main_window import MainWindow
+    from core.scene_io import scene_to_dict
+    app = QApplication(sys.argv[:1])
+    window = MainWindow(Document())
+    window.load({scene!r})
+    doc = window.document
+    saver = window.autosaver
+    step = 0
+    while True:
+        step += 1
+        doc.move_keys({{("glider", "bank"): [1]}}, 0.0, 0.5)
+        if step % 3 == 0:
+            doc.undo()
+        if step % 4 == 0:
+            doc.move_path_point("glider", 2, [float(step % 7), 1.0, 2.0])
+        scene = scene_to_dict(doc.scene)
+        if saver.tick():
+            print(json.dumps({{"writing": step, "scene": scene}}), flush=True)
+            saver.writer.wait()
+            print(json.dumps({{"written": step}}), flush=True)
+        if step >= {steps}:
+            time.sleep(60)
+    """
+)
+
+
+def test_an_editor_killed_mid_session_is_recovered_with_its_history(qtbot, tmp_path):
+    """SIGKILL at random moments (between and during autosaves): every time, the recovery folder
+    reads back to the scene of an autosave the child announced, and undoes to the file it
+    opened."""
+    rng = __import__("random").Random(7)
+    original = scene_to_dict(load_scene(SHOWCASE))
+    for kill in range(4):
+        folder = tmp_path / f"recovery-{kill}"
+        env = dict(os.environ, INBETWEENER_RECOVERY=str(folder), QT_QPA_PLATFORM="offscreen")
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
+        code = _CHILD.format(scene=str(SHOWCASE), steps=10_000)
+        child = subprocess.Popen(
+            [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+            env=env, cwd=ROOT, text=True,
+        )  # fmt: skip
+        announced = []
+        assert child.stdout is not None
+        deadline = time.monotonic() + 60.0
+        wanted = 2 * rng.randint(2, 6)
+        while len(announced) < wanted and time.monotonic() < deadline:
+            line = child.stdout.readline()
+            if not line:
+                break
+            announced.append(json.loads(line))
+        time.sleep(rng.uniform(0.0, 0.05))  # maybe in the middle of the next write
+        child.send_signal(signal.SIGKILL)
+        child.wait(timeout=10)
+        announced += [json.loads(line) for line in child.stdout.read().splitlines()]
+        child.stdout.close()
+        written = [entry for entry in announced if "written" in entry]
+        assert written, "the child never autosaved"
+        found = find_recoveries(folder)
+        assert len(found) == 1
+        recovered = read_recovery(found[0])
+        doc = Document()
+        from app.recovery import step_command
+
+        steps = [step_command(doc, step) for step in recovered.steps]
+        doc.recover(recovered.base, steps, recovered.index, recovered.clean, recovered.file)
+        # the last finished write, or the one in flight when the kill came
+        writes = [entry for entry in announced if "writing" in entry]
+        last_done = next(e for e in reversed(writes) if e["writing"] == written[-1]["written"])
+        candidates = [last_done["scene"], writes[-1]["scene"]]
+        assert scene_to_dict(doc.scene) in candidates
+        while doc.undo_stack.canUndo():
+            doc.undo()
+        assert scene_to_dict(doc.scene) == original
+        assert not doc.modified and doc.file_path == SHOWCASE
+        leftovers = [p for p in found[0].folder.iterdir() if p.suffix == ".tmp"]
+        assert leftovers == [] or all(p.name.startswith(".manifest") for p in leftovers)
+
+
+@pytest.mark.parametrize("seconds", [5])
+def test_the_window_autosaves_and_offers_recovery_at_the_next_start(
+    qtbot, main_window, tmp_path, monkeypatch, seconds
+):
+    monkeypatch.setenv("INBETWEENER_RECOVERY", str(tmp_path))
+    window = main_window()
+    assert window.autosaver is not None
+    window.apply_preferences(Preferences(autosave_seconds=seconds))
+    window.document.insert_key("glider", "bank", 30.0)
+    assert window.autosaver.tick()
+    window.autosaver.writer.wait()
+    state = scene_to_dict(window.document.scene)
+    other = main_window(scene=None)  # the next start, after a crash of the first
+    QTimer.singleShot(0, lambda: QApplication.activeModalWidget().recover_button.click())
+    assert other.offer_recovery()
+    assert scene_to_dict(other.document.scene) == state
+    assert other.document.undo_stack.count() == 1 and other.document.modified
+    assert "Recovered" in other.statusBar().currentMessage()
