@@ -57,7 +57,8 @@ TrackKey = tuple[str, str]
 
 @dataclass(frozen=True)
 class History:
-    """The undo history as data: ``base`` (a copy of the scene before the first step; its
+    """The undo history as data: ``base`` (the scene before the first step, the Document's own:
+    read it, never change it — copy it to replay steps on it; its
     ``base_serial`` changes whenever the base does: another scene, or steps the undo limit
     dropped), the ``steps`` bottom first, the undo ``index`` and the ``clean`` index (−1 when no
     state of the history is the saved one)."""
@@ -470,7 +471,7 @@ class Document(QObject):
         """The undo history as data (``History``): what recovery files keep, so that recovered
         work can still be undone step by step."""
         return History(
-            copy.deepcopy(self._base),
+            self._base,
             self._base_serial,
             list(self._history),
             self._undo_stack.index(),

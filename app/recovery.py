@@ -269,13 +269,21 @@ class RecoveryWriter:
         self._thread.start()
 
     def _base_form(self, job: _Job, base: Scene, serial: int) -> dict[str, Any]:
+        """The base scene without its tracks (they go to ``.npz`` files); base stays as it is."""
         tracks: list[list[str]] = []
         for node in base.nodes():
             for channel, track in node.tracks.items():
                 name = self._track_file(job, f"b{serial}-{len(tracks)}", track)
                 tracks.append([node.name, channel, name])
-            node.tracks = {}
-        return {"scene": scene_to_dict(base), "tracks": tracks}
+        kept = {node.name: node.tracks for node in base.nodes()}
+        try:
+            for node in base.nodes():
+                node.tracks = {}
+            scene = scene_to_dict(base)
+        finally:
+            for node in base.nodes():
+                node.tracks = kept[node.name]
+        return {"scene": scene, "tracks": tracks}
 
     def _step_form(self, job: _Job, step: EditCommand) -> dict[str, Any]:
         serial = step.serial

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 from pathlib import Path
 
@@ -1351,9 +1352,10 @@ def test_an_object_drag_keeps_its_tracks_as_the_same_objects(doc):
 
 def _replayed(doc: Document) -> dict:
     history = doc.history()
+    base = copy.deepcopy(history.base)
     for command in history.steps[: history.index]:
-        command.apply_to(history.base, after=True)
-    return scene_to_dict(history.base)
+        command.apply_to(base, after=True)
+    return scene_to_dict(base)
 
 
 def test_the_history_replays_from_its_base_to_the_scene_also_past_the_undo_limit():

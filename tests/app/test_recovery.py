@@ -8,13 +8,6 @@ child process, SIGKILLs it, and recovers what it left.
 
 from __future__ import annotations
 
-import json
-import os
-import signal
-import subprocess
-import sys
-import textwrap
-import time
 from pathlib import Path
 
 import pytest
@@ -24,9 +17,10 @@ from PySide6.QtWidgets import QApplication
 from app.autosave import Autosaver, RecoveryDialog, recover_into, recovery_text
 from app.document import Document
 from app.preferences import Preferences
-from app.recovery import RecoveryWriter, find_recoveries, read_recovery
+from app.recovery import RecoveryWriter, find_recoveries
 from core.scene_io import load_scene, scene_to_dict
 from core.timing import EaseTiming
+from tests import kill_editor
 from tests.app.test_document import build_scene, set_path_point
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -168,88 +162,13 @@ def test_the_recovery_dialog_lists_and_recovers(qtbot, tmp_path):
     assert dialog.discarded == found and not found[0].folder.exists()
 
 
-_CHILD = textwrap.dedent(
-    """
-    import json, os, sys, time
-    os.environ["QT_QPA_PLATFORM"] = "offscreen"
-    from PySide6.QtWidgets import QApplication
-    from app.document import Document
-    from app.main_window import MainWindow
-    from core.scene_io import scene_to_dict
-    app = QApplication(sys.argv[:1])
-    window = MainWindow(Document())
-    window.load({scene!r})
-    doc = window.document
-    saver = window.autosaver
-    step = 0
-    while True:
-        step += 1
-        doc.move_keys({{("glider", "bank"): [1]}}, 0.0, 0.5)
-        if step % 3 == 0:
-            doc.undo()
-        if step % 4 == 0:
-            doc.move_path_point("glider", 2, [float(step % 7), 1.0, 2.0])
-        scene = scene_to_dict(doc.scene)
-        if saver.tick():
-            print(json.dumps({{"writing": step, "scene": scene}}), flush=True)
-            saver.writer.wait()
-            print(json.dumps({{"written": step}}), flush=True)
-        if step >= {steps}:
-            time.sleep(60)
-    """
-)
-
-
 def test_an_editor_killed_mid_session_is_recovered_with_its_history(qtbot, tmp_path):
     """SIGKILL at random moments (between and during autosaves): every time, the recovery folder
-    reads back to the scene of an autosave the child announced, and undoes to the file it
-    opened."""
-    rng = __import__("random").Random(7)
-    original = scene_to_dict(load_scene(SHOWCASE))
-    for kill in range(4):
-        folder = tmp_path / f"recovery-{kill}"
-        env = dict(os.environ, INBETWEENER_RECOVERY=str(folder), QT_QPA_PLATFORM="offscreen")
-        env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
-        code = _CHILD.format(scene=str(SHOWCASE), steps=10_000)
-        child = subprocess.Popen(
-            [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-            env=env, cwd=ROOT, text=True,
-        )  # fmt: skip
-        announced = []
-        assert child.stdout is not None
-        deadline = time.monotonic() + 60.0
-        wanted = 2 * rng.randint(2, 6)
-        while len(announced) < wanted and time.monotonic() < deadline:
-            line = child.stdout.readline()
-            if not line:
-                break
-            announced.append(json.loads(line))
-        time.sleep(rng.uniform(0.0, 0.05))  # maybe in the middle of the next write
-        child.send_signal(signal.SIGKILL)
-        child.wait(timeout=10)
-        announced += [json.loads(line) for line in child.stdout.read().splitlines()]
-        child.stdout.close()
-        written = [entry for entry in announced if "written" in entry]
-        assert written, "the child never autosaved"
-        found = find_recoveries(folder)
-        assert len(found) == 1
-        recovered = read_recovery(found[0])
-        doc = Document()
-        from app.recovery import step_command
-
-        steps = [step_command(doc, step) for step in recovered.steps]
-        doc.recover(recovered.base, steps, recovered.index, recovered.clean, recovered.file)
-        # the last finished write, or the one in flight when the kill came
-        writes = [entry for entry in announced if "writing" in entry]
-        last_done = next(e for e in reversed(writes) if e["writing"] == written[-1]["written"])
-        candidates = [last_done["scene"], writes[-1]["scene"]]
-        assert scene_to_dict(doc.scene) in candidates
-        while doc.undo_stack.canUndo():
-            doc.undo()
-        assert scene_to_dict(doc.scene) == original
-        assert not doc.modified and doc.file_path == SHOWCASE
-        leftovers = [p for p in found[0].folder.iterdir() if p.suffix == ".tmp"]
-        assert leftovers == [] or all(p.name.startswith(".manifest") for p in leftovers)
+    reads back to the scene of an autosave the child announced, and undoes to the file it opened
+    (``tests.kill_editor``; its long mode kills 50)."""
+    report = kill_editor.run(4, seed=7, folder=tmp_path)
+    assert report.failures == [] and report.recovered == report.kills == 4, report.summary()
+    assert min(report.steps) >= 1
 
 
 @pytest.mark.parametrize("seconds", [5])

@@ -11,6 +11,9 @@ keys on 10 objects (``tests.benchmarks.scene_files``'s, handles computed). Figur
   load.
 - save: ``Document.save_file`` of the scene with every handle stored (every key free), target
   ≤ 1 s (ratio = time / 1 s).
+- autosave: after an edit of one track, the time ``Autosaver.tick`` holds the event loop
+  (the rest runs on its thread), for the first write (the whole base scene) and for the next (one
+  more step); target ≤ 50 ms (ratio = the worse / 50 ms); and how long the first write took.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ from tests.benchmarks.scene_files import KEYS, _scene
 
 STALL_TARGET_MS = 100.0
 SAVE_TARGET_S = 1.0
+AUTOSAVE_TARGET_MS = 50.0
 
 
 class _Ticks:
@@ -118,6 +122,37 @@ def bench_save(path: Path, keys: int) -> dict:
     return {"save_free_s": seconds, "save_ratio": seconds * (KEYS / keys) / SAVE_TARGET_S}
 
 
+def bench_autosave(folder: Path, keys: int) -> dict:
+    """The event-loop time of an autosave, first and next, of the scene after one-track edits."""
+    from app.autosave import Autosaver
+    from app.preferences import Preferences
+
+    document = Document(_scene(keys, "auto"))
+    obj = next(iter(document.scene.objects.values()))
+    channel = next(iter(obj.tracks))
+    saver = Autosaver(document, lambda: "big", Preferences(autosave=False), folder)
+    writer = saver.writer
+    held = []
+    whole = 0.0
+    for step in range(2):
+        document.move_keys({(obj.name, channel): [step]}, 0.0, 0.25)
+        started = time.perf_counter()
+        assert saver.tick()
+        held.append(time.perf_counter() - started)
+        writer.wait()
+        if step == 0:
+            whole = time.perf_counter() - started
+    assert writer.last_error is None, writer.last_error
+    writer.remove()
+    worst = max(held) * 1e3
+    return {
+        "autosave_first_ms": held[0] * 1e3,
+        "autosave_next_ms": held[1] * 1e3,
+        "autosave_first_written_s": whole,
+        "autosave_ratio": worst * (KEYS / keys) / AUTOSAVE_TARGET_MS,
+    }
+
+
 def main(scale: float = 1.0) -> dict:
     """Run both figures at scale × 10,000 keys per track and print them."""
     keys = max(int(KEYS * scale), 10)
@@ -137,6 +172,7 @@ def main(scale: float = 1.0) -> dict:
         finally:
             main_window_module.BACKGROUND_BYTES = threshold
         figures.update(bench_save(Path(folder) / "free.json", keys))
+        figures.update(bench_autosave(Path(folder) / "recovery", keys))
     for name, value in figures.items():
         print(f"{name:>28}: {value:.4g}" if isinstance(value, float) else f"{name:>28}: {value}")
     return figures
