@@ -12,7 +12,11 @@ format needs 6) and ``MAX_CONTAINERS`` lists and objects. They are checked befor
 builds anything.
 
 ``emit`` writes objects one field per line, rows of numbers one per line and flat lists of
-numbers on one line (by the C encoder, so large columns stay fast); floats by ``repr``, exact.
+numbers on one line. Lists of numbers, the bulk of a big scene, are encoded by orjson (20× the
+standard library's float formatting): each float as the shortest text that reads back as the
+same double — the digits of ``repr``, spelled ``1e-7`` and ``0.00001`` where ``repr`` writes
+``1e-07`` and ``1e-05``. Anything else, and any list orjson would write differently from the
+standard library (a non-finite number, an integer beyond 64 bits), goes to the standard encoder.
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ from collections.abc import Iterator, Mapping
 from typing import Any
 
 import numpy as np
+import orjson
 
 from core.scene_io.checks import BigInteger, NonFinite, SceneFileError
 
@@ -190,9 +195,22 @@ def _numeric_rows(value: list[Any]) -> bool:
     return bool(value) and isinstance(value[0], list)
 
 
+def _numbers(value: list[Any]) -> str | None:
+    """A list of numbers (or of lists of them) as JSON text with ", " between items, by orjson;
+    None when it holds anything else or orjson would not write what the standard library
+    does (NaN as null, an integer past 64 bits)."""
+    try:
+        data = orjson.dumps(value)
+    except orjson.JSONEncodeError:
+        return None
+    if b'"' in data or b"null" in data or b"{" in data:
+        return None
+    return data.replace(b",", b", ").decode("ascii")
+
+
 def emit(value: Any, pad: str, out: list[str]) -> None:
     """Readable JSON: objects one field per line, rows of numbers one per line, flat lists of
-    numbers on one line (written by the C encoder, so large columns stay fast)."""
+    numbers on one line (lists of numbers encoded by orjson, so large columns stay fast)."""
     if isinstance(value, Mapping) and value:
         inner = pad + "  "
         out.append("{")
@@ -212,13 +230,16 @@ def emit(value: Any, pad: str, out: list[str]) -> None:
             emit(item, inner, out)
         out.append("\n" + pad + "]")
     elif isinstance(value, list) and _numeric_rows(value):
-        text = _ENCODER.encode(value)
+        text = _numbers(value)
         inner = pad + "  "
-        if '"' in text:
-            out.append(text)
+        if text is None:
+            out.append(_ENCODER.encode(value))
         else:
             rows = text[1:-1].replace("], [", "],\n" + inner + "[")
             out.append("[\n" + inner + rows + "\n" + pad + "]")
+    elif isinstance(value, list) and value:
+        text = _numbers(value)
+        out.append(_ENCODER.encode(value) if text is None else text)
     else:
         out.append(_ENCODER.encode(value))
 

@@ -55,6 +55,7 @@ from core.scene_io import (
     validate_file,
 )
 from core.scene_io.checks import show
+from core.scene_io.json_text import emit
 from core.scene_io.orientations import ORIENTATIONS
 from core.scene_io.paths import PATHS
 from core.scene_io.scene import OBJECT_FIELDS, SCENE_FIELDS
@@ -280,6 +281,41 @@ def test_any_finite_float_is_written_and_read_back_exactly(x):
     track = Track.from_keys([0.0], [x])
     again = track_from_dict(json.loads(json.dumps(track_to_dict(track))))
     assert again.values[0].hex() == float(x).hex()
+
+
+@settings(deadline=None)
+@given(st.lists(st.floats(allow_nan=False, allow_infinity=False), min_size=1, max_size=40))
+def test_lists_of_any_finite_floats_are_emitted_exactly(values):
+    flat: list[str] = []
+    emit(values, "", flat)
+    rows: list[str] = []
+    emit([values, values[::-1]], "", rows)
+    assert [x.hex() for x in json.loads("".join(flat))] == [x.hex() for x in values]
+    assert json.loads("".join(rows)) == [values, values[::-1]]
+
+
+def test_numbers_are_spelled_the_same_by_every_save():
+    """The file's text is part of the format (diffs, caches): a new orjson that spelled numbers
+    otherwise would show here, in the commit that upgrades its pin."""
+    out: list[str] = []
+    emit([0.1, -0.0, 1.0, 1e-7, 1e-05, 0.0001, 1e16, 123456.789, 5e-324, 2.5e300, 3, -7], "", out)
+    assert "".join(out) == (
+        "[0.1, -0.0, 1.0, 1e-7, 0.00001, 0.0001, 1e+16, 123456.789, 5e-324, 2.5e+300, 3, -7]"
+    )
+    out = []
+    emit([[1.0, 2.0], [3.5, -4.25]], "  ", out)
+    assert "".join(out) == "[\n    [1.0, 2.0],\n    [3.5, -4.25]\n  ]"
+
+
+def test_what_orjson_would_write_otherwise_goes_to_the_standard_encoder():
+    out: list[str] = []
+    emit([2**70, 1.5], "", out)
+    assert "".join(out) == f"[{2**70}, 1.5]"
+    with pytest.raises(ValueError):
+        emit([1.0, float("nan")], "", [])
+    out = []
+    emit([["a", 1.0], ["b", 2.0]], "", out)
+    assert json.loads("".join(out)) == [["a", 1.0], ["b", 2.0]]
 
 
 # --- the bad corpus -----------------------------------------------------------------------------
