@@ -134,11 +134,11 @@ def run(kills: int, seed: int = 0, folder: Path | None = None) -> Report:
                 helper.stdin.write(f"{target}\n")
                 helper.stdin.flush()
                 pid = int(helper.stdout.readline())
-                if round_ % 2 and _wait_for_temporary(target.parent, 5 * save_s + 1.0):
+                if round_ % 2 and _wait_for_temporary(target.parent, 10.0):
                     time.sleep(rng.uniform(0.0, 0.01))
                     report.in_write += 1
                 else:
-                    time.sleep(rng.uniform(0.0, 4.0 * save_s))
+                    time.sleep(rng.uniform(0.0, 6.0 * save_s))
                 os.kill(pid, signal.SIGKILL)
                 if helper.stdout.readline().strip() != "dead":
                     report.problems.append(f"round {round_}: the saver did not end")
@@ -173,8 +173,9 @@ def _check(
         sizes = [(target.parent / name).stat().st_size for name in left]
         report.largest_temporary = max(report.largest_temporary, *sizes)
     save_scene(scene, target)
-    if _temporaries(target.parent):
-        report.problems.append(f"round {round_}: temporaries after the next save: {left}")
+    after = _temporaries(target.parent)
+    if after:
+        report.problems.append(f"round {round_}: the kill left {left}, the next save {after}")
 
 
 def main(argv: list[str] | None = None) -> int:

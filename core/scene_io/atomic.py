@@ -142,9 +142,20 @@ def _write_all(fd: int, chunks: Iterable[bytes]) -> None:
             view = view[written:]
 
 
+def _same_file(first: str, second: str) -> bool:
+    try:
+        return os.path.samefile(first, second)
+    except OSError:
+        return False
+
+
 def _keep_backup(target: str) -> None:
     """Give the current target a second name and move it over ``target.bak`` atomically."""
     backup = target + ".bak"
+    if _same_file(target, backup):
+        # A save killed between these two steps left NAME.bak as a second name of NAME: it
+        # already holds this version (and rename() would do nothing between two such names).
+        return
     link = temporary_name(target)
     try:
         os.link(target, link, follow_symlinks=False)
@@ -154,10 +165,9 @@ def _keep_backup(target: str) -> None:
         _copy(target, link)  # no hard links here (FAT, some network shares)
     try:
         os.replace(link, backup)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(link)
-        raise
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(link)  # still there if the replace failed, or did nothing (same file)
 
 
 def _copy(source: str, copy: str) -> None:

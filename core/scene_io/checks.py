@@ -29,12 +29,15 @@ __all__ = [
     "Reader",
     "SceneFileError",
     "Where",
+    "as_float",
     "choices",
     "format_problems",
     "is_number",
+    "positive",
     "render",
     "show",
     "text_problem",
+    "unit_interval",
 ]
 
 MAX_PROBLEMS = 100
@@ -571,11 +574,6 @@ class Reader(Problems):
 def positive(x: float) -> bool:
     """x > 0."""
     return x > 0.0
-
-
-def non_negative(x: float) -> bool:
-    """x ≥ 0."""
-    return x >= 0.0
 
 
 def unit_interval(x: float) -> bool:

@@ -175,6 +175,20 @@ def test_a_failure_after_the_backup_leaves_the_file_whole_and_no_temporary(tmp_p
     assert _listing(tmp_path) == ["scene.json", "scene.json.bak"]
 
 
+def test_a_save_after_one_killed_between_backup_and_rename_keeps_both_and_leaves_nothing(tmp_path):
+    """Killed there, NAME.bak is a second name of NAME (rename() between two names of one file
+    does nothing, so a naive next save would leave its link behind): found by the kill test."""
+    target = tmp_path / "scene.json"
+    save_scene(_scene(1.0), target)
+    old = target.read_bytes()
+    os.link(target, tmp_path / "scene.json.bak")  # what the killed save left
+    save_scene(_scene(2.0), target)
+    assert (tmp_path / "scene.json.bak").read_bytes() == old
+    assert target.read_bytes() == scene_to_json(_scene(2.0)).encode()
+    assert _listing(tmp_path) == ["scene.json", "scene.json.bak"]
+    assert os.stat(target).st_nlink == os.stat(tmp_path / "scene.json.bak").st_nlink == 1
+
+
 def test_the_backup_of_a_linked_scene_is_beside_the_file_it_points_to(tmp_path):
     real = tmp_path / "real" / "scene.json"
     real.parent.mkdir()
