@@ -437,7 +437,7 @@ def _grow_track(rng: Rng, tree: Any) -> Any:
             pair[1] = [float(f) for f in range(size)]
         elif isinstance(pair[1], list) and pair[1] and type(pair[1][0]) in (int, float, str):
             pair[1] = [pair[1][k % len(pair[1])] for k in range(size)]
-        elif pair[0] in ("left", "right", "quaternions"):
+        elif pair[0] in ("left", "right", "quaternions") and isinstance(pair[1], list):
             pair[1] = [pair[1][k % len(pair[1])] for k in range(size)] if pair[1] else []
     return tree
 

@@ -6,13 +6,14 @@ The format is described for people in ``docs/scene-format.md`` and for tools by 
 Tracks are stored as COLUMNS, which the standard library parses at several million numbers per
 second.
 
-Loading (``load_scene``, ``scene_from_dict``, ``scene_from_json``) is a pure function of the file:
-it reads, validates everything it can and either returns a new ``Scene`` or raises
-``SceneFileError`` with every problem found as (JSON path, reason), e.g. ``objects[2].path.
-points[5]: expected 3 finite numbers, got "abc"``. ``validate_file`` returns the problems instead
-(for the CLI). Saving (``save_scene``) is atomic and keeps the previous version as ``NAME.bak``;
-floats are written with ``repr``, so a save/load round trip gives bit-identical numbers. The
-models know nothing of the file: this package is the one reader and writer of every kind.
+Loading (``load_scene``, ``scene_from_dict``, ``scene_from_json``) reads, validates everything
+it can and either returns a new ``Scene`` or raises ``SceneFileError`` with every problem found
+as (JSON path, reason), e.g. ``objects[2].path.points[5]: expected 3 finite numbers, got "abc"``;
+it changes nothing but removing what killed saves left beside the file. ``validate_file``
+returns the problems instead (for the CLI). Saving (``save_scene``) is atomic and keeps the
+previous version as ``NAME.bak``; floats are written with ``repr``, so a save/load round trip
+gives bit-identical numbers. The models know nothing of the file: this package is the one reader
+and writer of every kind.
 
 The package, one module per concern:
 
@@ -42,10 +43,12 @@ kind "bounce" of a model class ``BounceTiming(start, end, height)`` in ``core/ti
     def _write_bounce(timing, problems, where, path):
         return {"start": timing.start, "end": timing.end, "height": timing.height}
 
-and, in the schema, one more entry in ``$defs.timing.oneOf`` (the tests check that the schema,
-the table and the examples name the same kinds; ``docs/scene-format.md`` gets a table row).
-The table does the rest: the object and field checks, building the model (its ValueError is a
-problem at the timing's path), and picking the kind that writes a ``BounceTiming``.
+and, in the schema, one more entry in ``$defs.timing.oneOf``. The table does the rest: the
+object and field checks, building the model (its ValueError is a problem at the timing's path),
+picking the kind that writes a ``BounceTiming``, and ``TIMING_KINDS``. Tests hold the rest
+together: the schema and the table must name the same kinds, and the showcase example must use
+every kind (so its builder in ``tests/test_examples.py`` gets a bouncing object, and
+``docs/scene-format.md`` a table row).
 """
 
 from __future__ import annotations
