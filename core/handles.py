@@ -33,8 +33,9 @@ A single key gets flat handles one frame each side. A key whose two neighbours (
 share its frame gets zero-length handles (Blender would keep the previous ones); other equal frames
 count as a gap of 1 in auto handles, as in Blender, and end natural runs.
 
-Handles that reach past the neighbouring key are not changed here: ``correct_segment`` shortens
-them at evaluation (BKE_fcurve_correct_bezpart), and ``clamp_handle_frame`` limits a dragged one.
+Handles that reach past the neighbouring key are not changed here, nor when stored: Blender keeps
+each handle only on its own side of its key (``clamp_handle_frame``), and ``correct_segment``
+shortens a copy at evaluation (BKE_fcurve_correct_bezpart).
 """
 
 from __future__ import annotations
@@ -183,12 +184,13 @@ def compute_handles(
 def clamp_handle_frame(
     key_frame: float, side: str, handle: ArrayLike, neighbour_frame: float | None = None
 ) -> tuple[float, float]:
-    """Return a dragged handle with its frame limited so its segment cannot run backwards in time.
+    """Return a dragged handle with its frame kept on its own side of its key (and optionally
+    short of the neighbouring key).
 
-    The frame is clamped into [key, neighbour] on the handle's side (a handle on the wrong side
-    lands on the key's frame, as in Blender); the value is kept, so the handle follows the pointer
-    vertically. Each handle of a segment within its span keeps x(u) monotone. ``neighbour_frame``
-    None: an end key's outer handle, limited on its side only.
+    A handle on the wrong side lands on the key's frame, its value kept, as Blender stores it
+    (BKE_fcurve_handles_recalc_ex); ``Track`` stops there (``neighbour_frame`` None) and leaves a
+    handle reaching past the neighbour to ``correct_segment``. With ``neighbour_frame`` the frame is
+    also clamped to it, the value kept: a stricter limit that changes the handle's direction.
     """
     if side not in ("left", "right"):
         raise ValueError(f"side: expected 'left' or 'right', got {side!r}")

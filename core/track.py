@@ -56,13 +56,16 @@ differ; each says what happens when keys meet):
   Blender's default). The record's ``targets`` is the inserted (or updated) key.
 - ``move_keys`` keeps the keys sorted; a moved key landing within ``KEY_MERGE`` of an unmoved key
   replaces it (Blender and Maya merge such keys, the moved one wins). Handles move with keys.
-- ``set_handle`` is the editor's drag: the handle is limited by ``core.handles.clamp_handle_frame``
-  (never on the wrong side of its key or past the neighbouring key), so the segment never runs
-  backwards; auto, auto-clamped, natural and flat keys become ``aligned`` (Blender), linear
-  (vector) keys become ``free`` (Blender turns a dragged vector handle free), ``aligned`` keeps the
-  opposite handle collinear with its length (``core.handles.align_opposite``; that handle is not
-  limited, evaluation shortens it if it reaches too far), ``free`` moves one handle only.
-  ``set_handles`` makes the key free and applies the same limit.
+- ``set_handle`` is the editor's drag. The handle is stored as given, as Blender stores it: only a
+  handle on the wrong side of its key is moved onto the key's frame (value kept,
+  ``core.handles.clamp_handle_frame`` without a neighbour). A handle reaching past the neighbouring
+  key is kept; evaluation shortens a copy towards its key along its own direction
+  (``correct_segment`` above), so the segment never runs backwards and the stored data, the
+  handle's direction and the curve are Blender's. Auto, auto-clamped, natural and flat keys become
+  ``aligned`` (Blender), linear (vector) keys become ``free`` (Blender turns a dragged vector
+  handle free), ``aligned`` keeps the opposite handle collinear with its length
+  (``core.handles.align_opposite``), ``free`` moves one handle only. ``set_handles`` makes the key
+  free and applies the same own-side rule.
 - ``copy_keys``/``paste_keys``: frames relative to the first copied key, values as copied,
   handles relative to their key; pasting replaces keys within ``KEY_MERGE`` of a pasted frame.
 
@@ -938,7 +941,8 @@ class Track:
     def set_handles(
         self, i: int, left: ArrayLike | None = None, right: ArrayLike | None = None
     ) -> TrackEdit:
-        """Set key i's handles (either or both) and make them free; each is limited like a drag."""
+        """Set key i's handles (either or both) and make them free; each is kept on its own side of
+        the key like a drag."""
         index = self._index(i, "i")
         start = self._start()
         new_left, new_right = self._left.copy(), self._right.copy()
@@ -1293,19 +1297,15 @@ class Track:
         return validate.indices(indices, len(self), "indices")
 
     def _limited(self, i: int, side: str, point: ArrayLike, name: str) -> tuple[float, float]:
-        """A handle of key i limited by clamp_handle_frame (its side, not past the neighbour)."""
+        """A handle of key i kept on its own side of the key (Blender stores it so; evaluation
+        shortens one reaching past the neighbour)."""
         try:
             pair = validate.vector(point, 2, name)
         except ValueError:
             raise ValueError(
                 f"{name}: expected a finite (frame, value) pair, got {point!r}"
             ) from None
-        k = len(self)
-        if side == "left":
-            neighbour = float(self._frames[i - 1]) if i > 0 else None
-        else:
-            neighbour = float(self._frames[i + 1]) if i < k - 1 else None
-        x, y = clamp_handle_frame(float(self._frames[i]), side, pair, neighbour)
+        x, y = clamp_handle_frame(float(self._frames[i]), side, pair)
         return float(x), float(y)
 
     def _inserted(self, at: int, source: int, row: Mapping[str, Any]) -> Columns:

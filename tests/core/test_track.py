@@ -531,10 +531,13 @@ def test_no_bezier_segment_runs_backwards_after_any_drag(columns, mode, moves):
         f = track.frames
         key = track.keys[i]
         handle = key.left if side == "left" else key.right
+        # Stored as given on its own side of the key (Blender); evaluation corrects a copy.
         if side == "left":
-            assert (f[i - 1] if i > 0 else -np.inf) <= handle[0] <= f[i]
+            assert handle[0] <= f[i]
         else:
-            assert f[i] <= handle[0] <= (f[i + 1] if i + 1 < f.size else np.inf)
+            assert handle[0] >= f[i]
+        if key.tangent == "free":
+            assert handle == (max(x, f[i]) if side == "right" else min(x, f[i]), y)
     keys = track.keys
     for a, b in itertools.pairwise(keys):
         p0, p1 = np.array([a.frame, a.value]), np.array([b.frame, b.value])
@@ -582,14 +585,66 @@ def test_dragging_a_vector_handle_makes_the_key_free_as_blender_does():
     assert track.keys[1].tangent == "free" and track.keys[1].left == before
 
 
-def test_a_dragged_handle_stops_at_its_key_and_at_the_neighbour():
-    track = Track.from_keys([0, 10, 20], [0, 5, 0], tangent="free")
-    track.set_handle(1, "right", (5, 9))  # wrong side: onto the key's frame
-    assert track.keys[1].right[0] == 10.0
-    track.set_handle(1, "right", (35, 9))  # past the next key: limited to its frame
-    assert track.keys[1].right[0] == 20.0
+def _blender_segment(p0, h0, h1, p1, t):
+    """One Bézier key segment at frames t as Blender evaluates it: BKE_fcurve_correct_bezpart on
+    copies of the handles (each one longer in frame than the segment scaled towards its key along
+    its own direction, by span / its frame extent), then x(u) = t by 200 halvings and y(u)."""
+    p0, h0, h1, p1 = (np.asarray(p, dtype=float) for p in (p0, h0, h1, p1))
+    span, reach0, reach1 = p1[0] - p0[0], abs(p0[0] - h0[0]), abs(p1[0] - h1[0])
+    if reach0 > span:
+        h0 = p0 - (span / reach0) * (p0 - h0)
+    if reach1 > span:
+        h1 = p1 - (span / reach1) * (p1 - h1)
+    out = []
+    for frame in np.atleast_1d(t):
+        low, high = 0.0, 1.0
+        for _ in range(200):
+            u = 0.5 * (low + high)
+            x = (1 - u) ** 3 * p0[0] + 3 * (1 - u) ** 2 * u * h0[0]
+            x += 3 * (1 - u) * u**2 * h1[0] + u**3 * p1[0]
+            low, high = (u, high) if x < frame else (low, u)
+        u = 0.5 * (low + high)
+        y = (1 - u) ** 3 * p0[1] + 3 * (1 - u) ** 2 * u * h0[1]
+        out.append(y + 3 * (1 - u) * u**2 * h1[1] + u**3 * p1[1])
+    return np.array(out)
+
+
+def test_a_dragged_handle_is_stored_as_given_on_its_own_side_like_blender():
+    left = [[-3.0, 0.0], [7.0, 5.0], [17.0, 0.0]]
+    right = [[3.0, 2.0], [13.0, 5.0], [23.0, 0.0]]
+    track = Track.from_keys([0, 10, 20], [0, 5, 0], tangent="free", left=left, right=right)
+    track.set_handle(1, "right", (5, 9))  # wrong side: onto the key's frame, value kept
+    assert track.keys[1].right == (10.0, 9.0)
+    track.set_handle(1, "right", (35, 9))  # past the next key: stored as given
+    assert track.keys[1].right == (35.0, 9.0) and track.keys[1].left == (7.0, 5.0)
+    np.testing.assert_array_equal(track.right_handles[1], [35.0, 9.0])
+    # Evaluation shortens a copy along the handle's own direction to the segment's length:
+    # (10, 5) + 0.4 · (25, 4) = (20, 6.6); the old neighbour clamp (20, 9) gave another curve.
+    t = np.array([10.5, 12.0, 15.0, 18.0, 19.5])
+    want = _blender_segment((10, 5), (35, 9), (17, 0), (20, 0), t)
+    np.testing.assert_allclose(track.evaluate(t), want, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(want, _blender_segment((10, 5), (20, 6.6), (17, 0), (20, 0), t))
+    assert np.abs(want - _blender_segment((10, 5), (20, 9), (17, 0), (20, 0), t)).max() > 0.5
     track.set_handles(1, left=(-30, 1))
-    assert track.keys[1].left[0] == 0.0 and track.keys[1].tangent == "free"
+    assert track.keys[1].left == (-30.0, 1.0) and track.keys[1].tangent == "free"
+    t = np.array([0.5, 3.0, 6.0, 9.5])
+    want = _blender_segment((0, 0), (3, 2), (-30, 1), (10, 5), t)
+    np.testing.assert_allclose(track.evaluate(t), want, rtol=0, atol=1e-12)
+
+
+def test_an_aligned_drag_past_the_neighbour_keeps_the_opposite_handle_collinear():
+    track = Track.from_keys([0, 10, 20], [0, 5, 0], tangent="auto-clamped")
+    before = np.array(track.keys[1].left) - (10, 5)
+    track.set_handle(1, "right", (40, 11))
+    key = track.keys[1]
+    assert key.tangent == "aligned" and key.right == (40.0, 11.0)
+    opposite = np.array(key.left) - (10, 5)
+    np.testing.assert_allclose(opposite / np.hypot(*opposite), -np.array([30, 6]) / np.hypot(30, 6))
+    assert np.hypot(*opposite) == pytest.approx(np.hypot(*before))
+    t = np.array([11.0, 14.0, 17.0])
+    left_of_2 = track.keys[2].left
+    want = _blender_segment((10, 5), (40, 11), left_of_2, (20, 0), t)
+    np.testing.assert_allclose(track.evaluate(t), want, rtol=0, atol=1e-12)
 
 
 # --- editing -------------------------------------------------------------------------------------
