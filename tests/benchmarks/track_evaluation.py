@@ -1,8 +1,9 @@
 """Track.evaluate on a 1,000-key Bézier track against scipy's PPoly on a cubic of the same size.
 
-Targets (issue 3, §7), 1e6 sorted frames: at most 3× PPoly's time when every handle sits at a
-third of its interval (x(u) is linear: no solve), at most 10× with arbitrary free handles (x(u) = t
-solved per sample); error at most 1e-9 in value against a bisection reference on a subsample.
+Targets, 1e6 sorted frames: at most 3× PPoly's time when every handle sits at a third of its
+interval (x(u) is linear: no solve; issue 3, §7); at most 2× with Blender's auto-clamped handles on
+unevenly spaced keys (x(u) = t solved per sample) and at most 4× with arbitrary free handles
+(issue 12, §5); error at most 1e-9 in value against a bisection reference on a subsample.
 Run as ``python -m tests.benchmarks.track_evaluation``.
 """
 
@@ -61,6 +62,11 @@ def _free(rng: np.random.Generator, frames: np.ndarray, values: np.ndarray) -> T
     return Track.from_keys(frames, values, tangent="free", left=left, right=right)
 
 
+def _auto_clamped(frames: np.ndarray, values: np.ndarray) -> Track:
+    """Blender's default handles on the unevenly spaced keys: x(u) is not linear, so solved."""
+    return Track.from_keys(frames, values, tangent="auto-clamped")
+
+
 def _hermite_ppoly(frames: np.ndarray, values: np.ndarray, slopes: np.ndarray) -> PPoly:
     """The cubic Hermite interpolant as PPoly: the same curve as the thirds track."""
     h = np.diff(frames)
@@ -109,7 +115,11 @@ def main(scale: float = 1.0) -> dict:
     samples = max(1, round(SAMPLES * scale))
     rng = np.random.default_rng(0)
     frames, values, slopes = _keys(rng)
-    tracks = {"thirds": _thirds(frames, values, slopes), "free": _free(rng, frames, values)}
+    tracks = {
+        "thirds": _thirds(frames, values, slopes),
+        "auto-clamped": _auto_clamped(frames, values),
+        "free": _free(rng, frames, values),
+    }
     reference = _hermite_ppoly(frames, values, slopes)
     t = np.sort(rng.uniform(frames[0], frames[-1], samples))
     repeats = 7 if samples >= 100_000 else 25
@@ -133,7 +143,7 @@ def main(scale: float = 1.0) -> dict:
             entry["max_difference_vs_ppoly"] = float(difference.max(initial=0.0))
         results[name] = entry
         print(
-            f"  {name:6s}  track {ours * 1e3:8.2f} ms   PPoly {theirs * 1e3:8.2f} ms   "
+            f"  {name:14s}  track {ours * 1e3:8.2f} ms   PPoly {theirs * 1e3:8.2f} ms   "
             f"ratio {ours / theirs:5.2f}   max error vs bisection {error:.1e}"
         )
     return results
