@@ -34,8 +34,12 @@ pass per interpolation kind present. Its rules, Blender's unless said otherwise:
   → constant, linear → the slope to the neighbouring key, anything else → the slope of the end
   key's outer handle (a handle of zero frame length gives a constant); ``cycle`` repeats the keyed
   range, ``cycle-offset`` also shifts each repeat by (last − first) value, ``oscillate`` plays
-  every other repeat mirrored in time. A single key: every mode is constant except ``linear``,
-  which follows the key's handle (a linear-interpolated single key stays constant, as in Blender).
+  every other repeat mirrored in time. Periods are counted from the end key on the frame's side
+  (Blender's fcm_cycles_time), so a frame a whole number of periods after the last key evaluates
+  to the last key (shifted, for ``cycle-offset``) and one before the first key to the first key:
+  at a cycle's jump, the limit from the keyed range's side, for derivatives too. A single key:
+  every mode is constant except ``linear``, which follows the key's handle (a linear-interpolated
+  single key stays constant, as in Blender).
 
 Editing (all in place; each returns a ``core.edits.TrackEdit`` saying what it did: where every
 old key went, which keys are new or changed, the keys it acted on and the frames whose values may
@@ -784,7 +788,7 @@ class Track:
         end = 0 if side == 0 else k - 1
         value = float(self._values[end])
         if mode in _CYCLES and k > 1:
-            return self._cycle(t, n, mode)
+            return self._cycle(t, n, mode, side)
         if mode != "linear":
             return np.full_like(t, value if n == 0 else 0.0)
         slope = self._extrapolation_slope(side)
@@ -806,22 +810,36 @@ class Track:
         reach = f - handle[0]
         return 0.0 if reach == 0.0 else float((v - handle[1]) / reach)
 
-    def _cycle(self, t: FloatArray, n: int, mode: str) -> FloatArray:
+    def _cycle(self, t: FloatArray, n: int, mode: str, side: int) -> FloatArray:
+        """Repeats of the keyed range (Blender's fcm_cycles_time): periods are counted from the
+        end key on the side of t, so a frame a whole number of periods past the last key is the
+        last key (before the first: the first key), the limit from the keyed range's side."""
         first, last = self.frame_range
         span = last - first
-        cycles, offset = np.divmod(t - first, span)
-        np.clip(offset, 0.0, span, out=offset)
-        if mode == "oscillate":
-            odd = np.mod(cycles, 2.0) != 0.0
-            local = np.where(odd, last - offset, first + offset)
+        if side == 0:
+            count, offset = np.divmod(t - first, span)
+            if mode == "oscillate":
+                flip = np.mod(count, 2.0) != 0.0
+                local = np.where(flip, last - offset, first + offset)
+            else:
+                local = first + offset
+            repeats = count
         else:
-            local = first + offset
+            count, offset = np.divmod(t - last, span)
+            at_end = offset == 0.0
+            if mode == "oscillate":
+                backwards = np.mod(count, 2.0) == 0.0
+                local = np.where(backwards, last - offset, first + offset)
+                flip = backwards != at_end  # at a boundary: the repeat that ends there
+            else:
+                local = np.where(at_end, last, first + offset)
+            repeats = count + ~at_end
         np.clip(local, first, last, out=local)
         out = self._inside(local, n)
         if mode == "cycle-offset" and n == 0:
-            out += cycles * (self._values[-1] - self._values[0])
+            out += repeats * (self._values[-1] - self._values[0])
         elif mode == "oscillate" and n == 1:
-            out[odd] *= -1.0
+            out[flip] *= -1.0
         return out
 
     def _inside(self, t: FloatArray, n: int, snap: bool = True) -> FloatArray:

@@ -485,6 +485,57 @@ def test_oscillate_mirrors_time_at_each_end(columns, fractions):
     )
 
 
+def _blender_cycles_time(t, first, last, change, mode):
+    """fcm_cycles_time + fcm_cycles_evaluate for a frame outside [first, last], infinite cycles of
+    one mode on both sides: (the frame the keys are evaluated at, the value offset added)."""
+    side, ofs = (-1, first) if t < first else (1, last)
+    period = last - first
+    cycle = side * (t - ofs) / period
+    cyct = math.fmod(t - ofs, period)
+    offset = 0.0
+    if mode == "cycle-offset":
+        offset = (math.floor if side < 0 else math.ceil)((t - ofs) / period) * change
+    if cyct == 0.0:
+        evaltime = last if side == 1 else first
+        if mode == "oscillate" and int(cycle) % 2:
+            evaltime = first if side == 1 else last
+    elif mode == "oscillate" and int(cycle + 1) % 2:
+        evaltime = (first if side < 0 else last) - cyct
+    else:
+        evaltime = first + cyct
+    if evaltime < first:
+        evaltime += period
+    return evaltime, offset
+
+
+def test_a_whole_number_of_periods_past_the_last_key_is_the_last_key_like_blender():
+    track = Track.from_keys([0, 10, 20], [1, 4, -2], interpolation="linear", extrapolation="cycle")
+    t = np.array([-40.0, -20.0, 40.0, 60.0])
+    np.testing.assert_array_equal(track.evaluate(t), [1.0, 1.0, -2.0, -2.0])
+    # the left limit after the keys (incoming slope), the right limit before them
+    np.testing.assert_allclose(track.evaluate(t, n=1), [0.3, 0.3, -0.6, -0.6], rtol=1e-15)
+    track.set_extrapolation("cycle-offset")  # each repeat shifted by −3
+    np.testing.assert_array_equal(track.evaluate(t), [7.0, 4.0, -5.0, -8.0])
+    track.set_extrapolation("cycle", "linear")  # one side only: counted from the first key there
+    assert track.evaluate(-20.0) == 1.0 and track.evaluate(40.0) == pytest.approx(-14.0)
+
+
+@pytest.mark.parametrize("mode", ["cycle", "cycle-offset", "oscillate"])
+def test_cycles_map_frames_as_blenders_cycles_modifier_does(mode):
+    frames = [1.5, 2.75, 5.0, 8.25]
+    track = Track.from_keys(frames, [0.5, 3.0, -1.25, 2.0], extrapolation=mode)
+    first, last, period = 1.5, 8.25, 6.75
+    boundaries = [end + n * period for end in (first, last) for n in (-3, -2, -1, 1, 2, 3)]
+    between = [first - 7.3, first - 0.6, last + 0.8, last + 9.1, last + 2 * period + 3.5]
+    t = np.array([x for x in boundaries + between if not first <= x <= last])
+    mapped = [_blender_cycles_time(x, first, last, 2.0 - 0.5, mode) for x in t]
+    local = np.array([m[0] for m in mapped])
+    offset = np.array([m[1] for m in mapped])
+    np.testing.assert_allclose(track.evaluate(t), track.evaluate(local) + offset, atol=1e-12)
+    at_boundaries = np.isin(t, boundaries)
+    assert np.all(np.isin(local[at_boundaries], [first, last]))
+
+
 def test_each_side_extrapolates_on_its_own():
     track = Track.from_keys(
         [0, 10], [0, 10], interpolation="linear", extrapolation=("cycle", "linear")
