@@ -20,14 +20,17 @@ two handles (left, right) are found. ``compute_handles`` does that for a whole t
 
 End keys see a phantom neighbour mirrored through them, so their auto handles point at the real
 neighbour with a frame length 0.3904·gap (and vector handles continue the line). Extrapolation:
-an ``auto``/``auto-clamped`` end key is flattened unless its side extrapolates ``linear`` (Blender
-flattens under constant extrapolation; cycles without a wrap, see below, and ``oscillate`` are
-treated like constant, which Blender's default extrapolation under a Cycles modifier is). When both
-sides cycle (``cycle`` or ``cycle-offset``) and both end keys are auto/auto-clamped, the ends are
-computed through the wrap: the first key's previous neighbour is key k−2 shifted by (first − last)
-in frame *and value*, the last key's next is key 1 shifted by (last − first), for both cycle kinds,
-exactly as Blender's BKE_fcurve_handles_recalc_ex does; then if either end key is clamped flat as an
-extremum (or the keys next to the wrap share a frame) both end keys are flattened.
+``auto``/``auto-clamped`` end keys are flattened under constant extrapolation, as Blender does.
+Blender has one extrapolation per curve and a cycle (``cycle``, ``cycle-offset``, ``oscillate``)
+is a Cycles modifier over it: with a cycle on one side only, the other side's mode decides for both
+end keys; with cycles on both sides and no wrap (below) both are flattened (Blender's default
+extrapolation, constant, under the modifier); without cycles each side decides for its end key,
+flattening it unless it extrapolates ``linear``. When both sides cycle (``cycle`` or
+``cycle-offset``) and both end keys are auto/auto-clamped, the ends are computed through the wrap:
+the first key's previous neighbour is key k−2 shifted by (first − last) in frame *and value*, the
+last key's next is key 1 shifted by (last − first), for both cycle kinds, exactly as Blender's
+BKE_fcurve_handles_recalc_ex does; then if either end key is clamped flat as an extremum (or the
+keys next to the wrap share a frame) both end keys are flattened.
 
 A single key gets flat handles one frame each side. A key whose two neighbours (real or phantom)
 share its frame gets zero-length handles (Blender would keep the previous ones); other equal frames
@@ -70,6 +73,7 @@ TANGENT_MODES: tuple[str, ...] = (
 EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "oscillate")
 """Extrapolation modes before the first and after the last key (one per side)."""
 _CYCLIC = ("cycle", "cycle-offset")
+_MODIFIER_CYCLES = ("cycle", "cycle-offset", "oscillate")  # Blender's Cycles modifier modes
 _AUTO_FACTOR = 2.5614  # Blender's handle-length divisor: 1/2.5614 ≈ 0.3904 of a gap
 _GAP_CAP = 5.0  # a gap counts at most 5× the other one
 _SINGLE_KEY_REACH = 1.0  # frames, the handles of a lone key (Blender's insert_vert_fcurve)
@@ -151,8 +155,9 @@ def compute_handles(
         if extremum[0] or extremum[-1] or f[1] <= f[0] or f[-1] <= f[-2]:
             ends_flat[[0, -1]] = True
     else:
-        ends_flat[0] = is_auto[0] and before != "linear"
-        ends_flat[-1] = is_auto[-1] and after != "linear"
+        flatten_first, flatten_last = _flattened_ends(before, after)
+        ends_flat[0] = is_auto[0] and flatten_first
+        ends_flat[-1] = is_auto[-1] and flatten_last
     auto_left[ends_flat, 1] = v[ends_flat]
     auto_right[ends_flat, 1] = v[ends_flat]
 
@@ -352,6 +357,22 @@ def _auto_handles(
     left[:, 1] = np.where(extremum, v, left_y)
     right[:, 1] = np.where(extremum, v, right_y)
     return left, right, extremum
+
+
+def _flattened_ends(before: str, after: str) -> tuple[bool, bool]:
+    """Whether the first and the last key's auto handles are flattened (no wrap).
+
+    Blender flattens both end keys under constant extrapolation (BKE_fcurve_handles_recalc_ex). It
+    has one extrapolation per curve; a cycle (``cycle``, ``cycle-offset``, ``oscillate``) is a
+    Cycles modifier over it. So with a cycle on one side only, the other side's mode is that one
+    extrapolation and decides for both ends; with cycles on both sides it is the default, constant.
+    Without cycles each side decides for its own end (a mix Blender cannot hold).
+    """
+    cycles_before, cycles_after = before in _MODIFIER_CYCLES, after in _MODIFIER_CYCLES
+    if cycles_before != cycles_after:
+        underlying = after if cycles_before else before
+        return (underlying != "linear",) * 2
+    return before != "linear", after != "linear"
 
 
 def _natural_slopes(

@@ -17,6 +17,7 @@ from core.handles import (
     compute_handles,
     correct_segment,
 )
+from core.track import Track
 
 F = 2.5614  # Blender's auto-handle divisor
 
@@ -159,6 +160,14 @@ def blender_recalc(frames, values, tangents, left, right, extrapolation):
             p[1] += d[1]
         return out
 
+    # Blender's one fcu->extend (constant or linear), a Cycles modifier on the cycling sides
+    cycling = ("cycle", "cycle-offset", "oscillate")
+    if (before in cycling) != (after in cycling):
+        extend = (after if before in cycling else before,) * 2
+    elif before in cycling:
+        extend = ("constant", "constant")  # the default under a modifier cycling both sides
+    else:
+        extend = (before, after)  # Inbetweener's per-side reading of a mix Blender cannot hold
     cycle = before in ("cycle", "cycle-offset") and after in ("cycle", "cycle-offset")
     cycle = cycle and autoh(first) and autoh(last)
     locked = [False] * n
@@ -169,11 +178,10 @@ def blender_recalc(frames, values, tangents, left, right, extrapolation):
         v[0][0] = min(v[0][0], v[1][0])
         v[2][0] = max(v[2][0], v[1][0])
         locked[i] = blender_calchandle(bezt, prev, nxt)
-        if autoh(bezt) and not cycle and i in (0, n - 1):
-            outward = before if i == 0 else after
-            if outward != "linear":  # Inbetweener's per-side reading of FCURVE_EXTRAPOLATE_CONSTANT
-                v[0][1] = v[2][1] = v[1][1]
-                locked[i] = True
+        constant = extend[0 if i == 0 else 1] == "constant"  # FCURVE_EXTRAPOLATE_CONSTANT
+        if autoh(bezt) and not cycle and i in (0, n - 1) and constant:
+            v[0][1] = v[2][1] = v[1][1]
+            locked[i] = True
         if prev is not None and prev["vec"][1][0] >= v[1][0]:
             locked[i] = True
             if i > 0:
@@ -239,6 +247,24 @@ def test_constant_extrapolation_flattens_auto_end_keys_per_side():
         left, right = handles(f, v, mode, ("linear", "constant"))
         assert right[0, 1] == pytest.approx(2 / F)
         assert left[2, 1] == right[2, 1] == 10.0
+
+
+def test_a_cycle_on_one_side_leaves_the_flattening_to_the_other_sides_mode_for_both_ends():
+    # Blender: one extrapolation, the cycle a modifier over it; flattened iff that is constant
+    f, v = [0.0, 2.0, 6.0], [0.0, 2.0, 10.0]
+    pointing_first = ([-2 / F, -2 / F], [2 / F, 2 / F])  # at the neighbour, reach gap / 2.5614
+    pointing_last = ([6 - 4 / F, 10 - 8 / F], [6 + 4 / F, 10 + 8 / F])
+    for mode in ("auto", "auto-clamped"):
+        for cycle in ("cycle", "cycle-offset", "oscillate"):
+            for pair in (("linear", cycle), (cycle, "linear")):
+                left, right = handles(f, v, mode, pair)
+                np.testing.assert_allclose([left[0], right[0]], pointing_first, rtol=1e-14)
+                np.testing.assert_allclose([left[2], right[2]], pointing_last, rtol=1e-14)
+            for pair in (("constant", cycle), (cycle, "constant")):
+                left, right = handles(f, v, mode, pair)
+                assert left[0, 1] == right[0, 1] == 0.0 and left[2, 1] == right[2, 1] == 10.0
+    track = Track.from_keys(f, v, extrapolation=("linear", "cycle"))
+    np.testing.assert_allclose(track.right_handles[2], pointing_last[1], rtol=1e-14)
 
 
 def test_auto_clamped_is_flat_at_an_extremum_and_at_an_equal_neighbour():
