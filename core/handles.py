@@ -32,6 +32,21 @@ last key's next is key 1 shifted by (last − first), for both cycle kinds, exac
 BKE_fcurve_handles_recalc_ex does; then if either end key is clamped flat as an extremum (or the
 keys next to the wrap share a frame) both end keys are flattened.
 
+``smoothing="continuous-acceleration"`` (Blender's FCURVE_SMOOTH_CONT_ACCEL, the default for new
+F-curves in 3.x; BKE_nurb_handle_smooth_fcurve): auto and auto-clamped handles first sit at a
+third of their gap along the same direction (no 5× cap), flat, flattened and clamped-flat keys as
+above. Then each run of free auto keys (auto/auto-clamped, not flattened, not sharing a frame) is
+solved together with the keys bounding it: one tridiagonal system in the handles' values, x kept
+at thirds, so the acceleration is continuous at every inner key. A run's end key is solved with
+zero acceleration when it is a vector (``linear``) key or a free end key of the track (its outer
+handle then mirrors the inner one); any other end key keeps its handle, which the system uses as
+it is (a frame reach other than a third of the gap corrects the next equation). Auto-clamped keys
+keep each handle between their value and the neighbour's (the solve locks a handle that would
+pass it, Blender's tridiagonal_solve_with_limits). With a wrap and free end keys the runs go
+through the wrap, and a track of free auto keys only is one cyclic system. Runs of auto keys give
+the natural cubic spline (linear extrapolation), the clamped one (constant: flat ends) and the
+periodic one (cycles), each through the keys. ``flat`` keys take the thirds reach too.
+
 A single key gets flat handles one frame each side. A key whose two neighbours (real or phantom)
 share its frame gets zero-length handles (Blender would keep the previous ones); other equal frames
 count as a gap of 1 in auto handles, as in Blender, and end natural runs.
@@ -53,6 +68,7 @@ from core.curve import FloatArray
 
 __all__ = [
     "EXTRAPOLATIONS",
+    "SMOOTHINGS",
     "TANGENT_MODES",
     "align_opposite",
     "clamp_handle_frame",
@@ -72,6 +88,9 @@ TANGENT_MODES: tuple[str, ...] = (
 
 EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "oscillate")
 """Extrapolation modes before the first and after the last key (one per side)."""
+SMOOTHINGS = ("none", "continuous-acceleration")
+"""Auto-handle smoothing of a whole track (Blender's F-curve auto_smoothing): none or continuous
+acceleration."""
 _CYCLIC = ("cycle", "cycle-offset")
 _MODIFIER_CYCLES = ("cycle", "cycle-offset", "oscillate")  # Blender's Cycles modifier modes
 _AUTO_FACTOR = 2.5614  # Blender's handle-length divisor: 1/2.5614 ≈ 0.3904 of a gap
@@ -80,6 +99,7 @@ _SINGLE_KEY_REACH = 1.0  # frames, the handles of a lone key (Blender's insert_v
 
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int8]
+IndexArray = NDArray[np.intp]
 
 
 def compute_handles(
@@ -90,12 +110,14 @@ def compute_handles(
     left: ArrayLike,
     right: ArrayLike,
     extrapolation: tuple[str, str] | str = ("constant", "constant"),
+    smoothing: str = "none",
 ) -> tuple[FloatArray, FloatArray]:
     """Return the (left, right) handles, each (k, 2) as (frame, value), of every key of a track.
 
     Keys are computed per their tangent mode (module docstring); aligned/free keys keep ``left`` and
     ``right`` (only their rows are read). Frames must be non-decreasing (equal frames count as a gap
-    of 1 in auto handles, as in Blender).
+    of 1 in auto handles, as in Blender). ``smoothing`` is one of ``SMOOTHINGS``: "none" (the
+    classic auto handles) or "continuous-acceleration" (module docstring).
     """
     f = _as_column(frames, "frames")
     k = f.size
@@ -109,6 +131,8 @@ def compute_handles(
     stored_left = _as_handles(left, "left", k)
     stored_right = _as_handles(right, "right", k)
     before, after = _as_extrapolation(extrapolation)
+    validate.choice(smoothing, SMOOTHINGS, "smoothing")
+    smooth = smoothing == "continuous-acceleration"
     if k > 1 and np.any(np.diff(f) < 0.0):
         bad = int(np.argmax(np.diff(f) < 0.0))
         raise ValueError(
@@ -147,7 +171,7 @@ def compute_handles(
         has_both[[0, -1]] = False
 
     auto_left, auto_right, extremum = _auto_handles(
-        f, v, px, py, nx, ny, modes["auto-clamped"] & has_both
+        f, v, px, py, nx, ny, modes["auto-clamped"] & has_both, smooth
     )
 
     ends_flat = np.zeros(k, dtype=bool)
@@ -183,6 +207,16 @@ def compute_handles(
         out_left[natural, 1] = (v - slope * reach_left)[natural]
         out_right[natural, 0] = (f + reach_right)[natural]
         out_right[natural, 1] = (v + slope * reach_right)[natural]
+    if smooth:
+        # Blender's "locked" auto keys: clamped flat as extrema, flattened ends, shared frames.
+        shared = np.zeros(k, dtype=bool)
+        step = f[1:] <= f[:-1]
+        shared[1:] |= step
+        shared[:-1] |= step
+        if wrap:
+            shared[0] |= f[-1] <= f[-2]
+        free = is_auto & ~(extremum | ends_flat | shared)
+        _smooth(f, v, out_left, out_right, free, vector, modes["auto-clamped"], wrap)
     return out_left, out_right
 
 
@@ -312,10 +346,14 @@ def _auto_handles(
     nx: FloatArray,
     ny: FloatArray,
     clamp: BoolArray,
+    smooth: bool = False,
 ) -> tuple[FloatArray, FloatArray, BoolArray]:
     """Blender's auto handles for every key, clamped where ``clamp`` (auto-clamped, two neighbours).
 
-    Returns (left, right, extremum): extremum marks the auto-clamped keys flattened as extrema.
+    With ``smooth`` (continuous acceleration) the direction is the same but each handle's frame
+    length is a third of its own gap, uncapped (calchandleNurb_intern's len = 6): the solve of
+    ``_smooth`` then sets the values. Returns (left, right, extremum): extremum marks the
+    auto-clamped keys flattened as extrema.
     """
     ax, ay = f - px, v - py
     bx, by = nx - f, ny - v
@@ -323,9 +361,12 @@ def _auto_handles(
     gap_b = np.where(bx == 0.0, 1.0, bx)
     tx = bx / gap_b + ax / gap_a
     ty = by / gap_b + ay / gap_a
-    norm = tx * _AUTO_FACTOR
-    gap_a = np.minimum(gap_a, _GAP_CAP * gap_b)
-    gap_b = np.minimum(gap_b, _GAP_CAP * gap_a)
+    if smooth:
+        norm = np.full_like(f, 6.0)
+    else:
+        norm = tx * _AUTO_FACTOR
+        gap_a = np.minimum(gap_a, _GAP_CAP * gap_b)
+        gap_b = np.minimum(gap_b, _GAP_CAP * gap_a)
     reach_a = np.zeros_like(f)
     reach_b = np.zeros_like(f)
     usable = norm != 0.0  # both gaps zero: zero-length handles (Blender keeps the old ones)
@@ -357,6 +398,287 @@ def _auto_handles(
     left[:, 1] = np.where(extremum, v, left_y)
     right[:, 1] = np.where(extremum, v, right_y)
     return left, right, extremum
+
+
+def _smooth(
+    f: FloatArray,
+    v: FloatArray,
+    left: FloatArray,
+    right: FloatArray,
+    free: BoolArray,
+    vector: BoolArray,
+    clamped: BoolArray,
+    wrap: bool,
+) -> None:
+    """Blender's continuous-acceleration pass (BKE_nurb_handle_smooth_fcurve), in place.
+
+    Each run of free auto keys, with the keys that bound it, is one tridiagonal system in the
+    handles' value offsets h (right handle: key + h, left: key − h/l, l the ratio of the gaps, x
+    at thirds), C2 at the inner keys (bezier_eq_continuous). A run's end key is solved with zero
+    acceleration if it is a vector key or a free end of the curve (its outer handle mirrored),
+    else its handle is fixed and a handle reaching other than a third of the gap corrects the next
+    equation (bezier_calc_handle_adj). Auto-clamped keys bound their h so no handle passes a
+    neighbour's value or turns back (bezier_clamp, tridiagonal_solve_with_limits). With a wrap and
+    both end keys free the runs go through it; if every key is free the track is one cyclic system.
+    All runs are solved at once, block by block of a single system.
+    """
+    k = f.size
+    cyclic = wrap and bool(free[0] and free[-1])
+    full = cyclic and bool(free[1:-1].all())
+    if cyclic:
+        # The cycle's points: keys 0 … k−1 (k−1 is key 0 one period on), then 1 … k−1 again.
+        ex = np.concatenate([f, f[1:] + (f[-1] - f[0])])
+        ey = np.concatenate([v, v[1:] + (v[-1] - v[0])])
+        ekey = np.concatenate([np.arange(k), np.arange(1, k)])
+    else:
+        ex, ey, ekey = f, v, np.arange(k)
+    if full:
+        starts, ends = np.array([0]), np.array([k - 1])
+    elif cyclic:
+        fixed = np.flatnonzero(~free[1:-1]) + 1
+        starts, ends = fixed, np.append(fixed[1:], fixed[0] + k - 1)
+    else:
+        bounds = np.unique(np.concatenate([[0], np.flatnonzero(~free), [k - 1]]))
+        starts, ends = bounds[:-1], bounds[1:]
+    solve_first = vector[ekey[starts]] | ((starts == 0) & free[0])
+    solve_last = vector[ekey[ends]] | ((ends == k - 1) & free[-1])
+    count = ends - starts + 1
+    keep = full | (count > 2) | (solve_first != solve_last)
+    starts, ends, count = starts[keep], ends[keep], count[keep]
+    solve_first, solve_last = solve_first[keep] | full, solve_last[keep] | full
+    if starts.size == 0:
+        return
+
+    # One row per point of every run: its run, its place in the run, its point of the cycle.
+    runs = starts.size
+    run = np.repeat(np.arange(runs), count)
+    first_row = np.cumsum(count) - count
+    i = np.arange(run.size) - first_row[run]
+    pos = starts[run] + i
+    key = ekey[pos]
+    head, tail = i == 0, i == count[run] - 1
+    dx = np.ones(run.size)
+    dy = np.zeros(run.size)
+    dx[~head] = np.diff(ex)[pos[~head] - 1]
+    dy[~head] = np.diff(ey)[pos[~head] - 1]
+    if full:
+        dx[0], dy[0] = dx[-1], dy[-1]
+    if np.any(dx <= 0.0):
+        # Keys sharing a frame are locked in Blender; a run with a zero gap has no solution.
+        bad = np.zeros(runs, dtype=bool)
+        bad[run[dx <= 0.0]] = True
+        rows = ~bad[run]
+        keep_runs = np.flatnonzero(~bad)
+        if keep_runs.size == 0:
+            return
+        starts, ends, count = starts[keep_runs], ends[keep_runs], count[keep_runs]
+        solve_first, solve_last = solve_first[keep_runs], solve_last[keep_runs]
+        runs = keep_runs.size
+        run = np.repeat(np.arange(runs), count)
+        first_row = np.cumsum(count) - count
+        i, pos, key, head, tail = i[rows], pos[rows], key[rows], head[rows], tail[rows]
+        dx, dy = dx[rows], dy[rows]
+    following = np.append(dx[1:], 1.0)
+    following_dy = np.append(dy[1:], 0.0)
+    ratio = np.ones(run.size)
+    inner = ~head & ~tail
+    ratio[inner] = following[inner] / dx[inner]
+    if full:
+        ratio[0] = ratio[-1] = dx[1] / dx[0]
+    ratio_next = np.append(ratio[1:], 1.0)
+
+    # bezier_eq_continuous everywhere, then the runs' end rows.
+    a = ratio * ratio
+    b = 2.0 * (ratio + 1.0)
+    c = 1.0 / ratio_next
+    d = dy * ratio * ratio + following_dy
+    lock = np.zeros(run.size, dtype=bool)
+    if not full:
+        head_rows, tail_rows = first_row, first_row + count - 1
+        a[head_rows] = c[tail_rows] = 0.0
+        right_end = head_rows[solve_first]  # bezier_eq_noaccel_right
+        b[right_end], d[right_end] = 2.0, dy[right_end + 1]
+        left_end = tail_rows[solve_last]  # bezier_eq_noaccel_left, l = 1 there
+        a[left_end], b[left_end], d[left_end] = 1.0, 2.0, dy[left_end]
+        # A fixed end handle is its own value (bezier_lock_unknown); one reaching other than a
+        # third of the gap corrects the next point's equation (bezier_calc_handle_adj).
+        j = key[head_rows]
+        head_adjust = _lock_fixed(
+            right[j, 0] - f[j], right[j, 1] - v[j], dx[head_rows + 1], ~solve_first
+        )
+        j = key[tail_rows]
+        tail_adjust = _lock_fixed(f[j] - left[j, 0], v[j] - left[j, 1], dx[tail_rows], ~solve_last)
+        for rows, fixed, (rise, _) in (
+            (head_rows, ~solve_first, head_adjust),
+            (tail_rows, ~solve_last, tail_adjust),
+        ):
+            fixed_rows = rows[fixed]
+            lock[fixed_rows] = True
+            a[fixed_rows] = c[fixed_rows] = 0.0
+            b[fixed_rows], d[fixed_rows] = 1.0, rise[fixed]
+        corrected = ~solve_first & ((count > 2) | solve_last)
+        rows = head_rows[corrected] + 1
+        b[rows] += ratio[rows] * head_adjust[1][corrected]
+        corrected = ~solve_last & ((count > 2) | solve_first)
+        b[tail_rows[corrected] - 1] += tail_adjust[1][corrected]
+
+    # bezier_clamp: an auto-clamped point's h stays between 0 and each side's rise.
+    flag = clamped[key]
+    if cyclic:
+        flag = flag | ((pos == k - 1) & bool(clamped[0]))
+    high = np.full(run.size, np.inf)
+    low = np.full(run.size, -np.inf)
+    for rise, has in ((following_dy, ~tail), (dy * ratio, ~head)):
+        limited = flag & has
+        high[limited] = np.minimum(high[limited], np.maximum(rise[limited], 0.0))
+        low[limited] = np.maximum(low[limited], np.minimum(rise[limited], 0.0))
+    if full:
+        low[0], high[0] = max(low[0], low[-1]), min(high[0], high[-1])
+        solved_rows = run.size - 1
+        h, ok = _solve_limited(
+            a[:solved_rows], b[:solved_rows], c[:solved_rows], d[:solved_rows],
+            low[:solved_rows], high[:solved_rows], lock[:solved_rows],
+            run[:solved_rows], 1, cyclic=True,
+        )  # fmt: skip
+        h = np.append(h, h[0])
+    else:
+        h, ok = _solve_limited(a, b, c, d, low, high, lock, run, runs, cyclic=False)
+
+    # bezier_output_handle: values only (frames stay at thirds), mirrored at the curve's ends.
+    good = ok[run]
+    rows = np.flatnonzero(good & inner)
+    wrapped = pos[rows] == k - 1  # key k − 1 here, its right handle on key 0
+    lefts = key[rows]
+    left[lefts, 1] = v[lefts] - h[rows] / ratio[rows]
+    rights = np.where(wrapped, 0, key[rows])
+    right[rights, 1] = v[rights] + h[rows]
+    mirror_right = lefts[wrapped]
+    mirror_left = rights[wrapped]
+    ok_first, ok_last = ok & solve_first, ok & solve_last
+    rows = first_row[ok_first]
+    j = key[rows]
+    right[j, 1] = v[j] + h[rows]
+    mirror_left = np.concatenate([mirror_left, j[starts[ok_first] == 0]])
+    rows = (first_row + count - 1)[ok_last]
+    j = key[rows]
+    left[j, 1] = v[j] - h[rows] / ratio[rows]
+    mirror_right = np.concatenate([mirror_right, j[ends[ok_last] == k - 1]])
+    point = np.column_stack([f, v])
+    left[mirror_left] = 2.0 * point[mirror_left] - right[mirror_left]
+    right[mirror_right] = 2.0 * point[mirror_right] - left[mirror_right]
+
+
+def _lock_fixed(
+    reach: FloatArray, rise: FloatArray, gap: FloatArray, fixed: BoolArray
+) -> tuple[FloatArray, FloatArray]:
+    """bezier_calc_handle_adj for the fixed end handles of runs: (the handle's value offset, the
+    correction 1 − 3·reach/gap of the next equation), a handle that overlaps a third-of-the-gap
+    handle in frame scaled to fit first; zeros where not ``fixed``."""
+    fac = np.ones_like(gap)
+    np.divide(gap, reach + gap / 3.0, out=fac, where=fixed)
+    shrink = np.minimum(fac, 1.0)
+    adjust = np.zeros_like(gap)
+    np.subtract(1.0, 3.0 * reach * shrink / gap, out=adjust, where=fixed)
+    return np.where(fixed, rise * shrink, 0.0), adjust
+
+
+def _solve_limited(
+    a: FloatArray,
+    b: FloatArray,
+    c: FloatArray,
+    d: FloatArray,
+    low: FloatArray,
+    high: FloatArray,
+    lock: BoolArray,
+    run: IndexArray,
+    runs: int,
+    cyclic: bool,
+) -> tuple[FloatArray, BoolArray]:
+    """Blender's tridiagonal_solve_with_limits for many runs at once (rows grouped by ``run``).
+
+    Solve; in each run lock the rows outside [low, high] at the limit they pass (those whose
+    limit is not 0 first, if any); when a run locks nothing, release locked rows whose equation
+    pulls them back inside (twice at most each); a run is done when nothing overshoots or moves.
+    Returns h and whether each run's solve was finite (Blender keeps the old handles if not).
+    """
+    a0, b0, c0, d0 = a, b, c, d
+    a, b, c, d = a.copy(), b.copy(), c.copy(), d.copy()
+    pinned = np.zeros(a.size, dtype=bool)  # rows locked by a limit (not the fixed ends)
+    releases = np.zeros(a.size, dtype=np.int8)
+    active = np.ones(runs, dtype=bool)
+    ok = np.ones(runs, dtype=bool)
+    h = np.zeros(a.size)
+
+    def per_run(mask: BoolArray) -> BoolArray:
+        return np.bincount(run[mask], minlength=runs) > 0
+
+    while np.any(active):
+        rows = active[run]  # whole runs: still one block-diagonal system
+        solve = _solve_cyclic_tridiagonal if cyclic else _solve_tridiagonal
+        x = np.full(a.size, np.nan)
+        x[rows] = solve(a[rows], b[rows], c[rows], d[rows])
+        failed = per_run(rows & ~np.isfinite(x))
+        ok &= ~failed
+        active &= ~failed
+        rows = active[run]
+        h[rows] = x[rows]
+        held = lock | pinned
+        h[held & rows] = d[held & rows]  # a locked row is its value exactly
+        over = rows & ~((h >= low) & (h <= high))
+        target = np.where(h > high, high, low)
+        preferred = over & (target != 0.0)
+        locking = np.where(per_run(preferred)[run], preferred, over)
+        a[locking] = c[locking] = 0.0
+        b[locking], d[locking] = 1.0, target[locking]
+        pinned |= locking
+        quiet = rows & ~per_run(locking)[run]
+        previous = np.roll(h, 1)
+        following = np.roll(h, -1)
+        if not cyclic:
+            first = np.r_[True, run[1:] != run[:-1]]
+            last = np.r_[run[1:] != run[:-1], True]
+            previous[first] = 0.0
+            following[last] = 0.0
+        state = a0 * previous + b0 * h + c0 * following - d0
+        relax = -state * b0  # bezier_relax_direction: only its sign matters
+        release = (
+            quiet
+            & pinned
+            & (releases < 2)
+            & (((relax > 0.0) & (h < high)) | ((relax < 0.0) & (h > low)))
+        )
+        a[release], b[release], c[release], d[release] = (
+            a0[release], b0[release], c0[release], d0[release],
+        )  # fmt: skip
+        pinned &= ~release
+        releases[release] += 1
+        active &= per_run(over) | per_run(release)
+    return h, ok
+
+
+def _solve_cyclic_tridiagonal(
+    lower: FloatArray, diag: FloatArray, upper: FloatArray, rhs: FloatArray
+) -> FloatArray:
+    """Solve a cyclic tridiagonal system (lower[0] couples to x[−1], upper[−1] to x[0]) as
+    BLI_tridiagonal_solve_cyclic does: Sherman–Morrison on two plain solves."""
+    n = diag.size
+    if n == 1:
+        return rhs / (lower + diag + upper)
+    if n == 2:
+        return _solve_tridiagonal(
+            np.array([0.0, lower[1] + upper[1]]), diag, np.array([lower[0] + upper[0], 0.0]), rhs
+        )
+    first, last = lower[0], upper[-1]
+    if first == 0.0 and last == 0.0:
+        return _solve_tridiagonal(lower, diag, upper, rhs)
+    reduced = diag.copy()
+    reduced[0] -= first
+    reduced[-1] -= last
+    corner = np.zeros(n)
+    corner[0], corner[-1] = first, last
+    z = _solve_tridiagonal(lower, reduced, upper, corner)
+    x = _solve_tridiagonal(lower, reduced, upper, rhs)
+    return x - (x[0] + x[-1]) / (1.0 + z[0] + z[-1]) * z
 
 
 def _flattened_ends(before: str, after: str) -> tuple[bool, bool]:

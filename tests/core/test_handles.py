@@ -2,6 +2,7 @@ from __future__ import annotations
 
 import copy
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -10,7 +11,9 @@ from hypothesis import strategies as st
 from scipy.interpolate import CubicSpline
 
 from core.handles import (
+    SMOOTHINGS,
     TANGENT_MODES,
+    _solve_cyclic_tridiagonal,
     _solve_tridiagonal,
     align_opposite,
     clamp_handle_frame,
@@ -31,7 +34,10 @@ def handles(frames, values, tangent="auto-clamped", extrapolation=("constant", "
     interpolations = kw.pop("interpolations", ["bezier"] * k)
     left = kw.pop("left", np.zeros((k, 2)))
     right = kw.pop("right", np.zeros((k, 2)))
-    return compute_handles(frames, values, tangents, interpolations, left, right, extrapolation)
+    smoothing = kw.pop("smoothing", "none")
+    return compute_handles(
+        frames, values, tangents, interpolations, left, right, extrapolation, smoothing
+    )
 
 
 def bezier_value_at(p0, h0, h1, p1, t: float) -> float:
@@ -69,8 +75,9 @@ def _is_auto(t: int) -> bool:
     return t in (HD_AUTO, HD_AUTO_ANIM)
 
 
-def blender_calchandle(bezt: dict, prev: dict | None, nxt: dict | None) -> bool:
-    """calchandleNurb_intern for an F-curve without smoothing; returns 'locked' (flat extremum)."""
+def blender_calchandle(bezt: dict, prev: dict | None, nxt: dict | None, smooth=False) -> bool:
+    """calchandleNurb_intern for an F-curve; returns 'locked' (flat extremum). With ``smooth``
+    (FCURVE_SMOOTH_CONT_ACCEL) the length factor is 6 (frame reach a third of the gap), uncapped."""
     if bezt["h1"] == HD_FREE and bezt["h2"] == HD_FREE:
         return False
     p2 = bezt["vec"][1]
@@ -87,12 +94,12 @@ def blender_calchandle(bezt: dict, prev: dict | None, nxt: dict | None) -> bool:
     locked = False
     if _is_auto(bezt["h1"]) or _is_auto(bezt["h2"]):
         t = [db[0] / len_b + da[0] / len_a, db[1] / len_b + da[1] / len_a]
-        length = t[0] * F
+        length = 6.0 if smooth else t[0] * F
         if length != 0:
             left_bad = right_bad = False
-            if len_a > 5 * len_b:
+            if not smooth and len_a > 5 * len_b:
                 len_a = 5 * len_b
-            if len_b > 5 * len_a:
+            if not smooth and len_b > 5 * len_a:
                 len_b = 5 * len_a
             h1, h2 = bezt["vec"][0], bezt["vec"][2]
             for side in (0, 2):
@@ -134,8 +141,9 @@ def blender_calchandle(bezt: dict, prev: dict | None, nxt: dict | None) -> bool:
     return locked
 
 
-def blender_recalc(frames, values, tangents, left, right, extrapolation):
-    """BKE_fcurve_handles_recalc_ex key by key; aligned keys are treated as free (kept)."""
+def blender_recalc(frames, values, tangents, left, right, extrapolation, smooth=False):
+    """BKE_fcurve_handles_recalc_ex key by key; aligned keys are treated as free (kept); with
+    ``smooth`` the curve's auto_smoothing is FCURVE_SMOOTH_CONT_ACCEL."""
     n = len(frames)
     keys = [
         {
@@ -177,7 +185,7 @@ def blender_recalc(frames, values, tangents, left, right, extrapolation):
         v = bezt["vec"]
         v[0][0] = min(v[0][0], v[1][0])
         v[2][0] = max(v[2][0], v[1][0])
-        locked[i] = blender_calchandle(bezt, prev, nxt)
+        locked[i] = blender_calchandle(bezt, prev, nxt, smooth)
         constant = extend[0 if i == 0 else 1] == "constant"  # FCURVE_EXTRAPOLATE_CONSTANT
         if autoh(bezt) and not cycle and i in (0, n - 1) and constant:
             v[0][1] = v[2][1] = v[1][1]
@@ -190,7 +198,239 @@ def blender_recalc(frames, values, tangents, left, right, extrapolation):
     if cycle and (locked[0] or locked[-1]):
         for b in (first, last):
             b["vec"][0][1] = b["vec"][2][1] = b["vec"][1][1]
+        locked[0] = locked[-1] = True
+    if smooth:
+        blender_smooth_fcurve(keys, locked, cycle)
     return np.array([b["vec"][0] for b in keys]), np.array([b["vec"][2] for b in keys])
+
+
+def _free_auto(bezt: dict, locked: bool) -> bool:
+    """is_free_auto_point: both handles auto or auto-clamped and not locked."""
+    return _is_auto(bezt["h1"]) and _is_auto(bezt["h2"]) and not locked
+
+
+def blender_smooth_fcurve(keys: list, locked: list, cyclic: bool) -> None:
+    """BKE_nurb_handle_smooth_fcurve: runs of free auto keys, bounded by the others."""
+    total = len(keys)
+    cyclic = cyclic and _free_auto(keys[0], locked[0]) and _free_auto(keys[-1], locked[-1])
+    search_base = 0
+    if cyclic:
+        for i in range(1, total - 1):
+            if not _free_auto(keys[i], locked[i]):
+                search_base = i
+                break
+        if search_base == 0:
+            blender_smooth_run(keys, locked, total, 0, total, cyclic)
+            return
+    start, count, j = search_base, 1, search_base + 1
+    for _ in range(1, total):
+        if j == total - 1 and cyclic:
+            j = 0
+        if not _free_auto(keys[j], locked[j]):
+            blender_smooth_run(keys, locked, total, start, count + 1, cyclic)
+            start, count = j, 1
+        else:
+            count += 1
+        j += 1
+    if count > 1:
+        blender_smooth_run(keys, locked, total, start, count, cyclic)
+
+
+def _solve_end(bezt: dict, kind: int, locked: bool, end: bool) -> bool:
+    """bezier_check_solve_end_handle."""
+    return kind == HD_VECT or (end and _is_auto(kind) and not locked)
+
+
+def _handle_adj(size: list, dx: float) -> float:
+    """bezier_calc_handle_adj (scales size in place when it overlaps a third of the gap)."""
+    fac = dx / (size[0] + dx / 3.0)
+    if fac < 1.0:
+        size[0] *= fac
+        size[1] *= fac
+    return 1.0 - 3.0 * size[0] / dx
+
+
+def _bezier_clamp(hmax, hmin, i, dy, no_reverse, no_overshoot):
+    if dy > 0:
+        if no_overshoot:
+            hmax[i] = min(hmax[i], dy)
+        if no_reverse:
+            hmin[i] = 0.0
+    elif dy < 0:
+        if no_reverse:
+            hmax[i] = 0.0
+        if no_overshoot:
+            hmin[i] = max(hmin[i], dy)
+    elif no_reverse or no_overshoot:
+        hmax[i] = hmin[i] = 0.0
+
+
+def _dense_cyclic_solve(a, b, c, d):
+    """BLI_tridiagonal_solve_cyclic by a dense solve (a[0] couples to x[−1], c[−1] to x[0])."""
+    n = len(b)
+    m = np.zeros((n, n))
+    for i in range(n):
+        m[i, i] += b[i]
+        m[i, (i - 1) % n] += a[i]
+        m[i, (i + 1) % n] += c[i]
+    with np.errstate(all="ignore"):
+        try:
+            x = np.linalg.solve(m, np.array(d, dtype=float))
+        except np.linalg.LinAlgError:
+            return None
+    return x if np.all(np.isfinite(x)) else None
+
+
+def _solve_with_limits(a, b, c, d, hmin, hmax, n):
+    """tridiagonal_solve_with_limits, step by step."""
+    a0, b0, c0, d0 = list(a), list(b), list(c), list(d)
+    is_locked, unlocks = [False] * n, [0] * n
+    while True:
+        h = _dense_cyclic_solve(a[:n], b[:n], c[:n], d[:n])
+        if h is None:
+            return None
+        for i in range(n):  # a locked unknown: the Thomas solve returns its value exactly
+            if a[i] == c[i] == 0.0 and b[i] == 1.0:
+                h[i] = d[i]
+        overshoot = unlocked = locked = False
+        every = False
+        while True:
+            for i in range(n):
+                if hmin[i] <= h[i] <= hmax[i]:
+                    continue
+                overshoot = True
+                target = hmax[i] if h[i] > hmax[i] else hmin[i]
+                if target != 0.0 or every:
+                    is_locked[i] = True
+                    a[i] = c[i] = 0.0
+                    b[i], d[i] = 1.0, target
+                    locked = True
+            every = True
+            if not (overshoot and not locked):
+                break
+        if not locked:
+            for i in range(n):
+                if not is_locked[i] or unlocks[i] >= 2:
+                    continue
+                state = a0[i] * h[(i + n - 1) % n] + b0[i] * h[i] + c0[i] * h[(i + 1) % n] - d0[i]
+                relax = -state * b0[i]
+                if (relax > 0 and h[i] < hmax[i]) or (relax < 0 and h[i] > hmin[i]):
+                    a[i], b[i], c[i], d[i] = a0[i], b0[i], c0[i], d0[i]
+                    is_locked[i] = False
+                    unlocks[i] += 1
+                    unlocked = True
+        if not (overshoot or unlocked):
+            return h
+
+
+def _output_handle(bezt: dict, right: bool, dy: float, endpoint: bool) -> None:
+    """bezier_output_handle: the handle's value set (its frame kept), mirrored at an end."""
+    idx = 2 if right else 0
+    own, other = (bezt["h2"], bezt["h1"]) if right else (bezt["h1"], bezt["h2"])
+    if own not in (HD_AUTO, HD_AUTO_ANIM, HD_VECT):
+        return
+    key = bezt["vec"][1]
+    bezt["vec"][idx] = [bezt["vec"][idx][0], key[1] + dy]
+    if endpoint and other in (HD_AUTO, HD_AUTO_ANIM, HD_VECT):
+        bezt["vec"][2 - idx] = [2 * key[0] - bezt["vec"][idx][0], 2 * key[1] - bezt["vec"][idx][1]]
+
+
+def blender_smooth_run(keys, locked, total, start, count, cycle):
+    """bezier_handle_calc_smooth_fcurve for the count points from start (wrapping if cycle), in
+    C's float arithmetic: a zero gap divides to inf or NaN and the solve then fails."""
+    with np.errstate(all="ignore"):
+        _smooth_run(keys, locked, total, start, count, cycle)
+
+
+def _smooth_run(keys, locked, total, start, count, cycle):
+    if count < 2:
+        return
+    full = start == 0 and count == total and cycle
+    first = keys[start]
+    last_index = start + count - total if start + count > total else start + count - 1
+    last = keys[last_index]
+    solve_first = _solve_end(first, first["h2"], locked[start], start == 0)
+    solve_last = _solve_end(last, last["h1"], locked[last_index], start + count == total)
+    if count == 2 and not full and solve_first == solve_last:
+        return
+    dx, dy = [np.float64(math.nan)] * count, [np.float64(math.nan)] * count
+    j = start + 1
+    for i in range(1, count):
+        dx[i] = np.float64(keys[j]["vec"][1][0] - keys[j - 1]["vec"][1][0])
+        dy[i] = np.float64(keys[j]["vec"][1][1] - keys[j - 1]["vec"][1][1])
+        if cycle and j == total - 1:
+            j = 0
+        j += 1
+    ell = [1.0] * count
+    if full:
+        dx[0], dy[0] = dx[count - 1], dy[count - 1]
+        ell[0] = ell[count - 1] = dx[1] / dx[0]
+    for i in range(1, count - 1):
+        ell[i] = dx[i + 1] / dx[i]
+    hmax, hmin = [math.inf] * count, [-math.inf] * count
+    clamped_cur = HD_AUTO_ANIM in (first["h1"], first["h2"])
+    j = start + 1
+    for i in range(1, count):
+        clamped_prev = clamped_cur
+        clamped_cur = HD_AUTO_ANIM in (keys[j]["h1"], keys[j]["h2"])
+        if cycle and j == total - 1:
+            j = 0
+            clamped_cur = clamped_cur or HD_AUTO_ANIM in (keys[0]["h1"], keys[0]["h2"])
+        _bezier_clamp(hmax, hmin, i - 1, dy[i], clamped_prev, clamped_prev)
+        _bezier_clamp(hmax, hmin, i, dy[i] * ell[i], clamped_cur, clamped_cur)
+        j += 1
+    a, b, c, d = ([0.0] * count for _ in range(4))
+
+    def continuous(i):  # bezier_eq_continuous
+        a[i], b[i], c[i] = ell[i] ** 2, 2.0 * (ell[i] + 1), 1.0 / ell[i + 1]
+        d[i] = dy[i] * ell[i] ** 2 + dy[i + 1]
+
+    first_adj = last_adj = 0.0
+    solve_count = count
+    if full:
+        solve_count = count - 1
+        hmin[0], hmax[0] = max(hmin[0], hmin[count - 1]), min(hmax[0], hmax[count - 1])
+        solve_first = solve_last = True
+        continuous(0)
+    else:
+        if not solve_first:
+            key, handle = first["vec"][1], first["vec"][2]
+            size = [handle[0] - key[0], handle[1] - key[1]]
+            first_adj = _handle_adj(size, dx[1])
+            a[0], b[0], c[0], d[0] = 0.0, 1.0, 0.0, size[1]
+        else:  # bezier_eq_noaccel_right
+            a[0], b[0], c[0], d[0] = 0.0, 2.0, 1.0 / ell[1], dy[1]
+        n = count - 1
+        if not solve_last:
+            key, handle = last["vec"][1], last["vec"][0]
+            size = [key[0] - handle[0], key[1] - handle[1]]
+            last_adj = _handle_adj(size, dx[n])
+            a[n], b[n], c[n], d[n] = 0.0, 1.0, 0.0, size[1]
+        else:  # bezier_eq_noaccel_left
+            a[n], b[n], c[n], d[n] = ell[n] ** 2, 2.0 * ell[n], 0.0, dy[n] * ell[n] ** 2
+    for i in range(1, count - 1):
+        continuous(i)
+    if not full:
+        if count > 2 or solve_last:
+            b[1] += ell[1] * first_adj
+        if count > 2 or solve_first:
+            b[count - 2] += last_adj
+    h = _solve_with_limits(a, b, c, d, hmin, hmax, solve_count)
+    if h is None:
+        return
+    h = list(h) + ([h[0]] if full else [])
+    j = start + 1
+    for i in range(1, count - 1):
+        end = j == total - 1
+        _output_handle(keys[j], False, -h[i] / ell[i], end)
+        if end:
+            j = 0
+        _output_handle(keys[j], True, h[i], end)
+        j += 1
+    if solve_first:
+        _output_handle(first, True, h[0], start == 0)
+    if solve_last:
+        _output_handle(last, False, -h[count - 1] / ell[count - 1], start + count == total)
 
 
 # --- Blender's own numbers (source/blender/blenkernel/intern/fcurve_test.cc) ---------------------
@@ -477,14 +717,17 @@ def blender_tracks(draw):
     return frames, np.array(values), modes, left, right, ex
 
 
-@settings(deadline=None, max_examples=150)
-@given(blender_tracks())
-def test_vectorised_handles_match_a_scalar_port_of_blender(track):
+@settings(deadline=None, max_examples=300)
+@given(blender_tracks(), st.sampled_from(SMOOTHINGS))
+def test_vectorised_handles_match_a_scalar_port_of_blender(track, smoothing):
     frames, values, modes, left, right, ex = track
-    got = compute_handles(frames, values, modes, ["bezier"] * len(frames), left, right, ex)
-    want = blender_recalc(frames, values, modes, left, right, ex)
-    np.testing.assert_allclose(got[0], want[0], rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(got[1], want[1], rtol=1e-12, atol=1e-12)
+    interpolations = ["bezier"] * len(frames)
+    got = compute_handles(frames, values, modes, interpolations, left, right, ex, smoothing)
+    want = blender_recalc(frames, values, modes, left, right, ex, smoothing != "none")
+    # The port solves each run densely; the vectorised pass by cyclic reduction of all at once.
+    tol = 1e-12 if smoothing == "none" else 1e-9
+    np.testing.assert_allclose(got[0], want[0], rtol=tol, atol=tol)
+    np.testing.assert_allclose(got[1], want[1], rtol=tol, atol=tol)
 
 
 def test_cycle_cases_match_the_scalar_port():
@@ -497,6 +740,174 @@ def test_cycle_cases_match_the_scalar_port():
                 want = blender_recalc(f, v, [mode] * 5, z, z, ex)
                 np.testing.assert_allclose(got[0], want[0], rtol=1e-13, atol=1e-13)
                 np.testing.assert_allclose(got[1], want[1], rtol=1e-13, atol=1e-13)
+
+
+# --- Continuous acceleration ---------------------------------------------------------------------
+
+ACCEL = "continuous-acceleration"
+
+
+def _key_slopes(frames, values, left, right):
+    """(outgoing, incoming) slope of each key's handles."""
+    return (right[:, 1] - values) / (right[:, 0] - frames), (values - left[:, 1]) / (
+        frames - left[:, 0]
+    )
+
+
+def _random_keys(seed, k=9):
+    rng = np.random.default_rng(seed)
+    frames = np.cumsum(rng.uniform(0.3, 4.0, k))
+    return frames, rng.normal(scale=3.0, size=k)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_continuous_acceleration_of_auto_keys_is_the_natural_spline_under_linear_extrapolation(
+    seed,
+):
+    frames, values = _random_keys(seed)
+    left, right = handles(frames, values, "auto", "linear", smoothing=ACCEL)
+    spline = CubicSpline(frames, values, bc_type="natural")
+    out, incoming = _key_slopes(frames, values, left, right)
+    np.testing.assert_allclose(out, spline(frames, 1), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(incoming, spline(frames, 1), rtol=1e-12, atol=1e-12)
+    gaps = np.diff(frames)  # frames at thirds of each gap: x(u) is linear, no solve
+    np.testing.assert_allclose(right[:-1, 0] - frames[:-1], gaps / 3, rtol=1e-14)
+    np.testing.assert_allclose(frames[1:] - left[1:, 0], gaps / 3, rtol=1e-14)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_constant_extrapolation_flattens_the_ends_into_the_clamped_spline(seed):
+    frames, values = _random_keys(seed)
+    left, right = handles(frames, values, "auto", "constant", smoothing=ACCEL)
+    spline = CubicSpline(frames, values, bc_type="clamped")
+    out, incoming = _key_slopes(frames, values, left, right)
+    np.testing.assert_allclose(out, spline(frames, 1), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(incoming, spline(frames, 1), rtol=1e-12, atol=1e-12)
+    assert left[0, 1] == right[0, 1] == values[0] and left[-1, 1] == right[-1, 1] == values[-1]
+
+
+@pytest.mark.parametrize("mode", ["cycle", "cycle-offset"])
+def test_a_cycle_of_auto_keys_is_solved_cyclically_into_the_periodic_spline(mode):
+    frames, values = _random_keys(7)
+    left, right = handles(frames, values, "auto", (mode, mode), smoothing=ACCEL)
+    # the wrap shifts by the whole change (like Blender, for both kinds): periodic after detrending
+    trend = (values[-1] - values[0]) / (frames[-1] - frames[0])
+    spline = CubicSpline(frames, values - trend * (frames - frames[0]), bc_type="periodic")
+    out, incoming = _key_slopes(frames, values, left, right)
+    np.testing.assert_allclose(out, spline(frames, 1) + trend, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(incoming, spline(frames, 1) + trend, rtol=1e-12, atol=1e-12)
+
+
+def test_vector_keys_bounding_a_run_are_solved_with_zero_acceleration():
+    frames, values = _random_keys(3, k=6)
+    tangents = ["linear", "auto", "auto", "auto", "auto", "linear"]
+    left, right = handles(frames, values, tangents, "constant", smoothing=ACCEL)
+    spline = CubicSpline(frames, values, bc_type="natural")  # vector ends are never flattened
+    out, incoming = _key_slopes(frames, values, left, right)
+    np.testing.assert_allclose(out[:-1], spline(frames[:-1], 1), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(incoming[1:], spline(frames[1:], 1), rtol=1e-12, atol=1e-12)
+    # at the track's ends the solved handle is mirrored onto the outer one (bezier_output_handle)
+    ends = np.array([[frames[0], values[0]], [frames[-1], values[-1]]])
+    np.testing.assert_allclose(left[0], 2 * ends[0] - right[0], rtol=1e-14)
+    np.testing.assert_allclose(right[-1], 2 * ends[1] - left[-1], rtol=1e-14)
+
+
+def test_auto_clamped_extrema_stay_flat_and_split_the_runs():
+    frames = np.array([0.0, 1.0, 2.5, 4.0, 5.0, 7.0, 8.0])
+    values = np.array([0.0, 1.0, 3.0, 2.0, 1.5, 0.5, 4.0])
+    left, right = handles(frames, values, "auto-clamped", "linear", smoothing=ACCEL)
+    assert left[2, 1] == right[2, 1] == 3.0  # a maximum: flat
+    assert left[5, 1] == right[5, 1] == 0.5  # a minimum: flat
+    # between them: the spline with zero slope at both ends, as long as no limit is reached
+    spline = CubicSpline(frames[2:6], values[2:6], bc_type="clamped")
+    out, incoming = _key_slopes(frames, values, left, right)
+    np.testing.assert_allclose(out[2:6], spline(frames[2:6], 1), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(incoming[2:6], spline(frames[2:6], 1), rtol=1e-12, atol=1e-12)
+
+
+def test_auto_clamped_limits_lock_a_handle_that_would_pass_its_neighbour():
+    frames = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
+    values = np.array([0.0, 0.1, 10.0, 10.1, 20.0])
+    left, right = handles(frames, values, "auto-clamped", "linear", smoothing=ACCEL)
+    free_left, _ = handles(frames, values, "auto", "linear", smoothing=ACCEL)
+    assert free_left[1, 1] < values[0]  # the free solve passes the neighbour's value …
+    assert left[1, 1] == values[0]  # … the clamped one stops on it and re-solves the rest
+    lo, hi = np.minimum(values[:-1], values[1:]), np.maximum(values[:-1], values[1:])
+    for control in (right[:-1, 1], left[1:, 1]):
+        assert np.all(control >= lo - 1e-12) and np.all(control <= hi + 1e-12)
+    z = np.zeros((5, 2))
+    want = blender_recalc(frames, values, ["auto-clamped"] * 5, z, z, ("linear",) * 2, True)
+    np.testing.assert_allclose(left, want[0], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(right, want[1], rtol=1e-12, atol=1e-12)
+
+
+def test_a_fixed_handle_bounds_the_run_with_its_value_and_corrects_for_its_reach():
+    frames = np.array([0.0, 2.0, 3.5, 6.0, 7.0])
+    values = np.array([0.0, 3.0, 1.0, 2.0, 5.0])
+    stored = np.array([[-1.0, 0.0], [0, 0], [0, 0], [0, 0], [0, 0]])
+    given = np.array([[1.5, 2.0], [0, 0], [0, 0], [0, 0], [0, 0]])  # reach 0.75 of the gap
+    tangents = ["free", "auto", "auto", "auto", "auto"]
+    left, right = handles(frames, values, tangents, "linear", left=stored, right=given,
+                          smoothing=ACCEL)  # fmt: skip
+    np.testing.assert_array_equal(right[0], [1.5, 2.0])
+    want = blender_recalc(frames, values, tangents, stored, given, ("linear",) * 2, True)
+    np.testing.assert_allclose(left, want[0], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(right, want[1], rtol=1e-12, atol=1e-12)
+    # the reach changes the solve (bezier_calc_handle_adj): not the thirds-handle answer
+    thirds = given.copy()
+    thirds[0] = [2.0 / 3.0, 2.0 * (2.0 / 3.0) / 1.5]  # the same slope at a third of the gap
+    other = handles(frames, values, tangents, "linear", left=stored, right=thirds,
+                    smoothing=ACCEL)  # fmt: skip
+    assert abs(other[1][1, 1] - right[1, 1]) > 1e-3
+
+
+def test_two_free_end_keys_keep_the_first_pass_handles_as_blender_skips_the_solve():
+    left, right = handles([0.0, 4.0], [1.0, 9.0], "auto-clamped", "linear", smoothing=ACCEL)
+    np.testing.assert_allclose(right[0], [4 / 3, 1 + 8 / 3])  # along the line, a third out
+    np.testing.assert_allclose(left[1], [4 - 4 / 3, 9 - 8 / 3])
+
+
+@settings(deadline=None, max_examples=60)
+@given(
+    st.lists(st.floats(0.2, 6.0), min_size=2, max_size=10),
+    st.data(),
+    st.sampled_from(["linear", "constant", "cycle"]),
+)
+def test_runs_of_auto_keys_are_c2_at_every_inner_key(gaps, data, ex):
+    frames = np.concatenate([[0.0], np.cumsum(gaps)])
+    k = frames.size
+    values = np.array(data.draw(st.lists(st.floats(-10, 10), min_size=k, max_size=k)))
+    tangents = data.draw(st.lists(st.sampled_from(["auto", "linear"]), min_size=k, max_size=k))
+    left, right = handles(frames, values, tangents, ex, smoothing=ACCEL)
+    p = np.stack([frames, values], axis=1)
+    # second derivative per frame² of each segment at its ends (x is linear: handles at thirds)
+    h0, h1, p0, p1 = right[:-1], left[1:], p[:-1], p[1:]
+    dx = np.diff(frames)
+    start = 6 * (p0[:, 1] - 2 * h0[:, 1] + h1[:, 1]) / dx**2
+    end = 6 * (h0[:, 1] - 2 * h1[:, 1] + p1[:, 1]) / dx**2
+    auto = np.array([t == "auto" for t in tangents])
+    inner = np.flatnonzero(auto[1:-1]) + 1
+    scale = 1 + np.abs(values).max() / dx.min() ** 2
+    np.testing.assert_allclose(end[inner - 1], start[inner], rtol=0, atol=1e-9 * scale)
+
+
+@settings(deadline=None)
+@given(st.integers(1, 40), st.integers(0, 2**32 - 1))
+def test_cyclic_tridiagonal_solver_matches_a_dense_solve(n, seed):
+    rng = np.random.default_rng(seed)
+    a, c, d = rng.normal(size=(3, n))
+    b = np.abs(a) + np.abs(c) + 0.5 + rng.random(n)
+    matrix = np.diag(b)
+    for i in range(n):
+        matrix[i, (i - 1) % n] += a[i]
+        matrix[i, (i + 1) % n] += c[i]
+    np.testing.assert_allclose(_solve_cyclic_tridiagonal(a, b, c, d), np.linalg.solve(matrix, d),
+                               rtol=1e-10, atol=1e-12)  # fmt: skip
+
+
+def test_smoothing_names_are_checked():
+    with pytest.raises(ValueError, match="smoothing"):
+        handles([0.0, 1.0], [0.0, 1.0], smoothing="bezier")
 
 
 # --- Natural (C2) runs ----------------------------------------------------------------------------
@@ -602,6 +1013,23 @@ def test_computed_handles_never_make_a_segment_run_backwards(track):
     u = np.linspace(0.0, 1.0, 101)
     assert np.all(x_derivative(p[:-1], right[:-1], left[1:], p[1:], u) >= -1e-9)
     assert np.all(left[:, 0] <= frames) and np.all(right[:, 0] >= frames)
+
+
+@settings(deadline=None, max_examples=60)
+@given(tracks(modes=st.sampled_from(["auto-clamped", "auto-clamped", "auto", "linear"])))
+def test_continuous_acceleration_keeps_auto_clamped_handles_between_the_keys(track):
+    frames, values, tangents, ex = track
+    left, right = handles(frames, values, tangents, ex, smoothing=ACCEL)
+    lo = np.minimum(values[:-1], values[1:])
+    hi = np.maximum(values[:-1], values[1:])
+    tol = 1e-9 * (1 + np.abs(values).max())
+    clamped = np.array([t == "auto-clamped" for t in tangents])
+    for control, owner in ((right[:-1, 1], clamped[:-1]), (left[1:, 1], clamped[1:])):
+        assert np.all(control[owner] >= lo[owner] - tol)
+        assert np.all(control[owner] <= hi[owner] + tol)
+    p = np.stack([frames, values], axis=1)
+    u = np.linspace(0.0, 1.0, 101)
+    assert np.all(x_derivative(p[:-1], right[:-1], left[1:], p[1:], u) >= -1e-9)
 
 
 # --- Segment correction, dragging, alignment ------------------------------------------------------
