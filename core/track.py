@@ -5,7 +5,11 @@ right handles in (frame, value), back/amplitude/period) plus one tangent mode an
 interpolation name per key. The interpolation of a key is that of the segment that starts at it;
 the segment uses its left key's parameters, as Blender's F-curves do. Handles of the computed
 tangent modes come from ``core.handles.compute_handles`` and are recomputed lazily after every
-edit; ``aligned`` and ``free`` keys keep the handles they are given.
+edit; ``aligned`` and ``free`` keys keep the handles they are given. A track's ``smoothing`` (one
+per track, Blender's F-curve auto smoothing) picks how its auto and auto-clamped handles are found:
+"none", the classic per-key rule, or "continuous-acceleration", Blender 3.x's default for new
+F-curves, which solves each run of auto keys together so the acceleration is continuous
+(``set_smoothing`` changes it like ``set_extrapolation`` changes the extrapolation).
 
 Evaluation (``Track.evaluate``) is vectorised over the query frames: one segment lookup, then one
 pass per interpolation kind present. Its rules, Blender's unless said otherwise:
@@ -95,6 +99,7 @@ from core.easing import EASING_NAMES, ease_value, resolve_easing
 from core.edits import EVERYWHERE, Span, TrackEdit
 from core.handles import (
     EXTRAPOLATIONS,
+    SMOOTHINGS,
     TANGENT_MODES,
     align_opposite,
     clamp_handle_frame,
@@ -108,6 +113,7 @@ __all__ = [
     "KEY_COLUMNS",
     "KEY_MERGE",
     "KEY_SNAP",
+    "SMOOTHINGS",
     "TANGENT_MODES",
     "Key",
     "KeyClipboard",
@@ -227,13 +233,15 @@ class KeyClipboard:
 
 @dataclass(frozen=True, eq=False)
 class TrackDelta:
-    """An edit of a track as data, enough to redo or undo it exactly: its ``TrackEdit`` and the
-    columns of only the keys it touched (before: the removed and changed keys; after: the added
-    and changed ones). Far smaller than two copies of a long track, so an undo step of a drag on
-    a million keys costs kilobytes (``Track.apply_delta``)."""
+    """An edit of a track as data, enough to redo or undo it exactly: its ``TrackEdit``, the
+    extrapolation and smoothing before and after, and the columns of only the keys it touched
+    (before: the removed and changed keys; after: the added and changed ones). Far smaller than
+    two copies of a long track, so an undo step of a drag on a million keys costs kilobytes
+    (``Track.apply_delta``)."""
 
     record: TrackEdit
     extrapolation: tuple[tuple[str, str], tuple[str, str]]
+    smoothing: tuple[str, str]
     before_rows: IndexArray
     before: Mapping[str, NDArray[Any]]
     after_rows: IndexArray
@@ -257,6 +265,7 @@ class TrackDelta:
         return cls(
             record,
             (before.extrapolation, after.extrapolation),
+            (before.smoothing, after.smoothing),
             before_rows,
             {name: data[before_rows] for name, data in before._columns.items()},
             after_rows,
@@ -427,7 +436,7 @@ class Track:
     ``TrackEdit``.
     """
 
-    __slots__ = ("_columns", "_dirty", "_extrapolation", "_names", "_segments")
+    __slots__ = ("_columns", "_dirty", "_extrapolation", "_names", "_segments", "_smoothing")
 
     def __init__(self) -> None:
         """An empty shell: build tracks with ``from_keys`` or ``from_columns``."""
@@ -435,6 +444,7 @@ class Track:
             column.name: _frozen(_blank(column, 1), column) for column in KEY_COLUMNS
         }
         self._extrapolation: tuple[str, str] = ("constant", "constant")
+        self._smoothing = "none"
         self._dirty = True
         self._segments: _Segments | None = None
         self._names: dict[str, tuple[str, ...]] = {}
@@ -454,11 +464,15 @@ class Track:
         period: ArrayLike = 4.1,
         left: ArrayLike | None = None,
         right: ArrayLike | None = None,
+        smoothing: str = "none",
     ) -> Track:
-        """Build a track from key columns; each keyword but extrapolation: one value or one per key.
+        """Build a track from key columns; each keyword but extrapolation and smoothing: one value
+        or one per key.
 
         ``left``/``right`` are (k, 2) handles used by aligned and free keys (their rows of the other
-        keys are ignored); without them those keys start from auto-clamped handles.
+        keys are ignored); without them those keys start from auto-clamped handles. ``smoothing``
+        (``SMOOTHINGS``) is how the auto handles of the whole track are found: "none", Blender's
+        classic auto handles, or "continuous-acceleration" (``core.handles``).
         """
         given = {
             "values": values,
@@ -478,6 +492,7 @@ class Track:
             if data is not None:
                 columns[column.name] = _checked(column, data, k)
         before, after = _as_extrapolation(extrapolation)
+        validate.choice(smoothing, SMOOTHINGS, "smoothing")
         if "left" not in columns or "right" not in columns:
             # Only aligned/free keys keep stored handles; the others are computed on first use.
             zeros = np.zeros((k, 2))
@@ -487,12 +502,13 @@ class Track:
                 seed = tuple("auto-clamped" if m in ("aligned", "free") else m for m in modes)
                 names = tuple(INTERPOLATIONS[c] for c in columns["interpolation"].tolist())
                 seed_left, seed_right = compute_handles(
-                    f, columns["values"], seed, names, zeros, zeros, (before, after)
+                    f, columns["values"], seed, names, zeros, zeros, (before, after), smoothing
                 )
             columns.setdefault("left", seed_left)
             columns.setdefault("right", seed_right)
         track = cls()
         track._extrapolation = (before, after)
+        track._smoothing = str(smoothing)
         track._assign(columns)
         return track
 
@@ -501,7 +517,7 @@ class Track:
         """Build a track from ``to_columns()`` output (plain lists, as the JSON layer has them)."""
         if not isinstance(columns, Mapping):
             raise ValueError(f"columns: expected a mapping, got {type(columns).__name__}")
-        allowed = (*_COLUMN, "extrapolation")
+        allowed = (*_COLUMN, "extrapolation", "smoothing")
         unknown = sorted(set(columns) - set(allowed))
         if unknown:
             raise ValueError(f"columns: unknown column {unknown[0]!r} (expected {allowed})")
@@ -522,6 +538,7 @@ class Track:
             else:
                 out[column.name] = data.tolist()
         out["extrapolation"] = list(self._extrapolation)
+        out["smoothing"] = self._smoothing
         return out
 
     def restore(self, other: Track) -> TrackEdit:
@@ -555,6 +572,7 @@ class Track:
         self._columns = columns
         self._names = {}
         self._extrapolation = delta.extrapolation[1 if forward else 0]
+        self._smoothing = delta.smoothing[1 if forward else 0]
         self._segments = None
         self._dirty = False  # the stored handles are the computed ones of that state
         return record
@@ -569,6 +587,7 @@ class Track:
         self._ensure()
         other = Track()
         other._extrapolation = self._extrapolation
+        other._smoothing = self._smoothing
         # Columns are read-only and replaced, never mutated, by edits: share them, and the tables
         # and name tuples that depend only on them.
         other._columns = dict(self._columns)
@@ -593,7 +612,8 @@ class Track:
             return NotImplemented
         self._ensure()
         other._ensure()
-        return self._extrapolation == other._extrapolation and all(
+        same = self._extrapolation == other._extrapolation and self._smoothing == other._smoothing
+        return same and all(
             np.array_equal(self._columns[name], other._columns[name]) for name in _COLUMN
         )
 
@@ -603,7 +623,9 @@ class Track:
         first, last = self.frame_range
         return (
             f"Track(keys={len(self)}, frame_range=({first:g}, {last:g}), "
-            f"extrapolation={self._extrapolation})"
+            f"extrapolation={self._extrapolation}"
+            + ("" if self._smoothing == "none" else f", smoothing={self._smoothing!r}")
+            + ")"
         )
 
     @property
@@ -680,6 +702,23 @@ class Track:
         pair = _as_extrapolation(before if after is None else (before, after))
         start = self._start()
         self._extrapolation = pair
+        self._invalidate()
+        return self._record(start, np.arange(len(self)), ())
+
+    @property
+    def smoothing(self) -> str:
+        """How the auto handles are found (``SMOOTHINGS``): "none" or "continuous-acceleration"."""
+        return self._smoothing
+
+    @smoothing.setter
+    def smoothing(self, value: str) -> None:
+        self.set_smoothing(value)
+
+    def set_smoothing(self, name: str) -> TrackEdit:
+        """Set the auto-handle smoothing of the whole track (``SMOOTHINGS``)."""
+        validate.choice(name, SMOOTHINGS, "name")
+        start = self._start()
+        self._smoothing = str(name)
         self._invalidate()
         return self._record(start, np.arange(len(self)), ())
 
@@ -1255,6 +1294,7 @@ class Track:
             self._left,
             self._right,
             self._extrapolation,
+            self._smoothing,
         )
         self._columns["left"] = _frozen(left)
         self._columns["right"] = _frozen(right)
@@ -1405,7 +1445,14 @@ class Track:
         tolerance = 1e-12 * scale
         for _ in range(len(modes) + 1):
             left, right = compute_handles(
-                frames, values, modes, interps, target_left, target_right, self._extrapolation
+                frames,
+                values,
+                modes,
+                interps,
+                target_left,
+                target_right,
+                self._extrapolation,
+                self._smoothing,
             )
             moved = (relevant_left & np.any(np.abs(left - target_left) > tolerance, axis=1)) | (
                 relevant_right & np.any(np.abs(right - target_right) > tolerance, axis=1)

@@ -17,6 +17,7 @@ from core.track import (
     INTERPOLATIONS,
     KEY_COLUMNS,
     KEY_SNAP,
+    SMOOTHINGS,
     TANGENT_MODES,
     Track,
     TrackDelta,
@@ -34,6 +35,7 @@ EDITS = (
     "handles",
     "paste",
     "extrapolation",
+    "smoothing",
     "parameters",
 )
 
@@ -104,6 +106,10 @@ def edited(draw):
         pair = (draw(st.sampled_from(EXTRAPOLATIONS)), draw(st.sampled_from(EXTRAPOLATIONS)))
         record = track.set_extrapolation(*pair)
         args = pair
+    elif kind == "smoothing":
+        name = draw(st.sampled_from(SMOOTHINGS))
+        record = track.set_smoothing(name)
+        args = (name,)
     else:
         record = track.set_parameters(subset, back=2.5, period=3.0)
         args = (subset,)

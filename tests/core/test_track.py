@@ -14,14 +14,16 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from scipy.interpolate import CubicHermiteSpline
+from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from core.easing import ease_value
 from core.handles import compute_handles, correct_segment
 from core.track import (
     EXTRAPOLATIONS,
     INTERPOLATIONS,
+    KEY_COLUMNS,
     KEY_SNAP,
+    SMOOTHINGS,
     TANGENT_MODES,
     Key,
     KeyClipboard,
@@ -713,6 +715,7 @@ def editable_tracks(draw):
         )
     )
     extrapolation = draw(st.sampled_from(EXTRAPOLATIONS))
+    smoothing = draw(st.sampled_from(SMOOTHINGS))
     gaps = np.diff(frames)
     reach = draw(st.lists(st.floats(0.05, 0.8), min_size=2 * k, max_size=2 * k))
     rise = draw(st.lists(st.floats(-5.0, 5.0), min_size=2 * k, max_size=2 * k))
@@ -728,6 +731,7 @@ def editable_tracks(draw):
         extrapolation=extrapolation,
         left=left,
         right=right,
+        smoothing=smoothing,
     )
 
 
@@ -843,6 +847,27 @@ def test_copy_and_paste_keys_at_a_frame():
 # --- columns, equality, views --------------------------------------------------------------------
 
 
+@settings(deadline=None, max_examples=60)
+@given(
+    st.one_of(editable_tracks(), free_tracks(max_reach=3.0)),
+    st.lists(st.floats(-1.5, 2.5), min_size=1, max_size=30),
+)
+def test_evaluation_never_changes_a_stored_column(track, fractions):
+    # Over-long handles are shortened on copies (BKE_fcurve_correct_bezpart): never in the track.
+    stored = {column.name: track.column(column.name).tobytes() for column in KEY_COLUMNS}
+    plain = track.to_columns()
+    first, last = track.frame_range
+    t = first + np.array(fractions) * (last - first)
+    for n in (0, 1, 2):
+        track.evaluate(t, n=n)
+        track.evaluate(np.sort(t), n=n)
+    track.evaluate(np.linspace(first - 3.0, last + 3.0, 80 * len(track) + 500))  # with the table
+    track.bounds()
+    for column in KEY_COLUMNS:
+        assert track.column(column.name).tobytes() == stored[column.name], column.name
+    assert track.to_columns() == plain
+
+
 @settings(deadline=None, max_examples=40)
 @given(editable_tracks())
 def test_columns_round_trip_exactly_through_json(track):
@@ -850,6 +875,47 @@ def test_columns_round_trip_exactly_through_json(track):
     again = Track.from_columns(json.loads(json.dumps(columns)))
     assert again == track
     assert again.to_columns() == columns
+
+
+def test_continuous_acceleration_tracks_evaluate_as_the_natural_spline_through_their_keys():
+    rng = np.random.default_rng(11)
+    frames = np.cumsum(rng.uniform(0.5, 3.0, 12))
+    values = rng.normal(scale=4.0, size=12)
+    track = Track.from_keys(
+        frames, values, tangent="auto", extrapolation="linear", smoothing="continuous-acceleration"
+    )
+    assert track.smoothing == "continuous-acceleration"
+    t = _off_keys(track, np.linspace(frames[0], frames[-1], 3001))
+    spline = CubicSpline(frames, values, bc_type="natural")
+    np.testing.assert_allclose(track.evaluate(t), spline(t), rtol=0, atol=1e-11)
+    np.testing.assert_allclose(track.evaluate(t, n=1), spline(t, 1), rtol=0, atol=1e-9)
+    classic = Track.from_keys(frames, values, tangent="auto", extrapolation="linear")
+    assert classic.smoothing == "none"
+    assert np.abs(classic.evaluate(t) - spline(t)).max() > 1e-3
+
+
+def test_smoothing_is_kept_by_copies_columns_and_equality_and_set_like_extrapolation():
+    track = Track.from_keys([0, 2, 5, 6, 9], [0, 3, 1, 2, 0], smoothing="continuous-acceleration")
+    for other in (track.copy(), copy.deepcopy(track), Track.from_columns(track.to_columns())):
+        assert other.smoothing == "continuous-acceleration" and other == track
+    assert track.to_columns()["smoothing"] == "continuous-acceleration"
+    assert "smoothing='continuous-acceleration'" in repr(track)
+    classic = Track.from_keys([0, 2, 5, 6, 9], [0, 3, 1, 2, 0])
+    assert classic != track and classic.to_columns()["smoothing"] == "none"
+    before = classic.copy()
+    record = classic.set_smoothing("continuous-acceleration")
+    assert classic == track
+    # every auto handle moves (the end keys' reach becomes a third of the gap): all changed
+    assert record.changed.tolist() == [0, 1, 2, 3, 4] and record.span == (-np.inf, np.inf)
+    assert record.targets.size == 0 and record.mapping is None
+    again = classic.set_smoothing("continuous-acceleration")
+    assert again.span is None and again.changed.size == 0
+    classic.smoothing = "none"
+    assert classic == before
+    free = Track.from_keys([0, 2, 5], [0, 3, 1], tangent="free")
+    assert free.set_smoothing("continuous-acceleration").span is None  # no auto handle to solve
+    with pytest.raises(ValueError, match="name: expected one of"):
+        classic.set_smoothing("cubic")
 
 
 @pytest.mark.parametrize("duplicate", [Track.copy, copy.deepcopy])
@@ -906,6 +972,8 @@ def test_keys_view_and_columns_are_read_only():
          r"extrapolation\[0\]: expected one of"),
         ({"frames": [0, 1], "values": [0, 1], "extrapolation": ["cycle"]},
          "extrapolation: expected a name or a"),
+        ({"frames": [0, 1], "values": [0, 1], "smoothing": "smooth"},
+         "smoothing: expected one of"),
         ({"frames": [0, 1], "values": [0, 1], "amplitude": [0.5, -1]}, r"amplitude\[1\]"),
         ({"frames": [0, 1], "values": [0, 1], "back": [1, 2, 3]}, "back: expected 2 numbers"),
         ({"frames": [0, 1], "values": [0, 1], "left": [[0, 0]]}, r"left: expected shape \(2, 2\)"),
