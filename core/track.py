@@ -12,22 +12,27 @@ F-curves, which solves each run of auto keys together so the acceleration is con
 (``set_smoothing`` changes it like ``set_extrapolation`` changes the extrapolation).
 
 Evaluation (``Track.evaluate``) is vectorised over the query frames: one segment lookup, then one
-pass per interpolation kind present. Its rules, Blender's unless said otherwise:
+pass per interpolation kind present, in blocks of ``_BLOCK`` frames. Sorted frames need no index
+per frame: each segment's frames lie together, so its coefficients are copied out by
+``np.repeat`` (a streaming copy) rather than gathered; both give the same numbers. Its rules,
+Blender's unless said otherwise:
 
 - ``constant`` holds the left key's value, ``linear`` interpolates, the easing presets call
   ``core.easing.ease_value`` with begin, change and duration taken from the segment's keys.
-- ``bezier``: over-long handles are shortened first (``core.handles.correct_segment``, Blender's
-  BKE_fcurve_correct_bezpart), then x(u) = frame is solved for u. A segment whose handles sit at
-  thirds of its interval (x linear in u up to rounding that moves a value by less than
-  2e-10 · (1 + |value|)) needs no solve; the others start from a small per-segment inverse table
-  (u at ``_CELLS`` + 1 evenly spaced frames, linear between them; built lazily and used only by a
+- ``bezier``: over-long handles are shortened first, on copies (``core.handles.correct_segment``,
+  Blender's BKE_fcurve_correct_bezpart: the stored handles never change), then x(u) = frame is
+  solved for u. A segment whose handles sit at thirds of its interval (x linear in u up to
+  rounding that moves a value by less than 2e-10 · (1 + |value|); continuous-acceleration auto
+  handles do) needs no solve; the others start from a small per-segment inverse table (u at
+  ``_CELLS`` + 1 evenly spaced frames, linear between them; built lazily and used only by a
   call with at least ``_LAZY_RATIO`` samples per segment — smaller calls start from
   ``_GUESS_HALVINGS`` halvings of [0, 1], so an edit and one redraw stay cheap; the choice depends
   on the call alone, and the two starts may differ in the last bits) and take ``_NEWTON_STEPS``
-  Newton steps; a sample whose last step exceeds ``_STEP_TOLERANCE`` (convergence is quadratic,
-  so the error left is about its square) or that leaves [0, 1] is solved again by bisection, so
-  the result is always the root in [0, 1] (measured against bisection: ≤ 2e-11 in value on
-  random free handles).
+  Newton steps; a sample whose last step then exceeds ``_STEP_TOLERANCE`` (convergence is
+  quadratic, so the error left is about its square) or that leaves [0, 1] takes up to
+  ``_MORE_STEPS`` more on its own, and one still there is solved again by bisection, so the result
+  is always the root in [0, 1] (measured against bisection: ≤ 2e-11 in value on random free
+  handles).
 - A frame within ``KEY_SNAP`` (1e-4) of a key returns that key's value exactly.
 - Derivatives (n = 1: per frame, n = 2: per frame²) are analytic: dv/dframe = (dy/du)/(dx/du) for
   Bézier (L'Hôpital where dx/du = 0 and dy/du = 0; ±inf at a vertical tangent, where n = 2 is
@@ -94,7 +99,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from core import validate
-from core.curve import FloatArray, as_derivative_order, as_parameter
+from core.curve import FloatArray, as_derivative_order
 from core.easing import EASING_NAMES, ease_value, resolve_easing
 from core.edits import EVERYWHERE, Span, TrackEdit
 from core.handles import (
@@ -134,17 +139,20 @@ _CYCLES = ("cycle", "cycle-offset", "oscillate")
 _CONSTANT, _LINEAR, _BEZIER = 0, 1, 2
 _CELLS = 64  # inverse-table cells per Bézier segment
 _DENSE = 8  # samples of x(u) per cell when the table is built
-_NEWTON_STEPS = 3
+_NEWTON_STEPS = 2  # from the table's guess the second step is ~1e-10 on auto handles
+_MORE_STEPS = 4  # for the samples not converged after _NEWTON_STEPS, on their own
+_REPEAT_RATIO = 4  # sorted blocks with this many samples per segment copy by np.repeat
 _STEP_TOLERANCE = 1e-7  # a larger last Newton step sends the sample to bisection
 _BISECTIONS = 64
 _LINEAR_X = 1e-10  # x(u) counts as linear when it bends less than this times 1/|dy/du|
 _BUCKET_STEPS = 8  # unsorted lookups: most forward steps before a binary search is cheaper
-_BLOCK = 1 << 15  # samples per evaluation block: keeps the temporaries in cache
+_BLOCK = 1 << 16  # samples per evaluation block: keeps the temporaries in cache
 _LAZY_RATIO = 64  # samples per segment a call needs before it uses (and builds) the table
 _GUESS_HALVINGS = 7  # without the table: halvings of [0, 1] that give Newton its first guess
 
 IndexArray = NDArray[np.intp]
 Columns = dict[str, NDArray[Any]]
+_NO_ROWS: IndexArray = np.empty(0, dtype=np.intp)
 
 
 @dataclass(frozen=True)
@@ -363,8 +371,9 @@ class _Segments:
         self.ay, self.by, self.cy, self.dy = ay, by, cy, dy
         bezier = self.code == _BEZIER
         self.solve = bezier & ~self.linear_x
+        self.cell_base = np.arange(self.x0.size, dtype=np.intp) * (_CELLS + 1)
         self.needs_solve = bool(np.any(self.solve))
-        self.alpha = self.beta = np.empty(0)
+        self.cells = np.empty(0, dtype=np.complex128)
         self.tabled = not self.needs_solve
 
     def use_table(self, count: int) -> bool:
@@ -383,10 +392,12 @@ class _Segments:
         return True
 
     def _inverse_table(self, rows: IndexArray) -> None:
-        """u at s = j / _CELLS for the segments that need a solve, linear within each cell."""
+        """u at s = j / _CELLS for the segments that need a solve, linear within each cell, and
+        one more cell per segment for s = 1 (u = 1), so a lookup needs no clipping."""
         m = self.x0.size
-        self.alpha = np.zeros(m * _CELLS)
-        self.beta = np.ones(m * _CELLS)
+        # Each cell's map u = alpha + beta·s as one complex alpha + i·beta: one gather, not two.
+        self.cells = np.full(m * (_CELLS + 1), 1j)
+        self.cells[_CELLS :: _CELLS + 1] = 1.0
         dense = np.linspace(0.0, 1.0, _CELLS * _DENSE + 1)
         ax, bx, cx = (c[rows, np.newaxis] for c in (self.ax, self.bx, self.cx))
         x = ((ax * dense + bx) * dense + cx) * dense
@@ -399,9 +410,9 @@ class _Segments:
         u[:, 0], u[:, -1] = 0.0, 1.0
         beta = np.diff(u, axis=1) * _CELLS
         alpha = u[:, :-1] - beta * nodes[:-1]
-        flat = (rows[:, np.newaxis] * _CELLS + np.arange(_CELLS)).ravel()
-        self.alpha[flat] = alpha.ravel()
-        self.beta[flat] = beta.ravel()
+        flat = (rows[:, np.newaxis] * (_CELLS + 1) + np.arange(_CELLS)).ravel()
+        self.cells.real[flat] = alpha.ravel()
+        self.cells.imag[flat] = beta.ravel()
 
 
 def _x_coefficients(a: Any, c: Any) -> tuple[Any, Any, Any]:
@@ -800,17 +811,29 @@ class Track:
         order = as_derivative_order(n)
         if order > 2:
             raise ValueError(f"n: expected 0 (value), 1 or 2 (derivatives per frame), got {order}")
-        t, scalar = as_parameter(frames, "frames")
+        t, scalar, sorted_, low, high = _as_query(frames)
         self._ensure()
-        out = self._evaluate(t, order)
+        out = self._evaluate(t, order, sorted_, low, high)
         return float(out[0]) if scalar else out
 
-    def _evaluate(self, t: FloatArray, n: int) -> FloatArray:
+    def _evaluate(
+        self,
+        t: FloatArray,
+        n: int,
+        sorted_: bool | None = None,
+        low: float | None = None,
+        high: float | None = None,
+    ) -> FloatArray:
+        """Evaluate finite frames (their order and range, if known, skip those passes)."""
         if t.size == 0:
             return np.empty(0)
         first, last = self.frame_range
-        if t.min() >= first and t.max() <= last:
-            return self._inside(t, n)
+        if sorted_ is None:
+            sorted_ = _is_sorted(t)
+        if low is None or high is None:
+            low, high = (t[0], t[-1]) if sorted_ else (t.min(), t.max())
+        if low >= first and high <= last:
+            return self._inside(t, n, sorted_=sorted_)
         out = np.empty_like(t)
         before, after = t < first, t > last
         inside = ~(before | after)
@@ -881,8 +904,10 @@ class Track:
             out[flip] *= -1.0
         return out
 
-    def _inside(self, t: FloatArray, n: int, snap: bool = True) -> FloatArray:
-        """Evaluate frames within [first, last] key (any order)."""
+    def _inside(
+        self, t: FloatArray, n: int, snap: bool = True, sorted_: bool | None = None
+    ) -> FloatArray:
+        """Evaluate frames within [first, last] key (any order; ``sorted_`` if known)."""
         k = len(self)
         if k == 1:
             if n == 0:
@@ -891,29 +916,38 @@ class Track:
             return np.full_like(t, slope if n == 1 else 0.0)
         segments = self._tables()
         out = np.empty_like(t)
-        sorted_ = t.size > 1 and bool(np.all(t[1:] >= t[:-1]))
-        seg = self._segment_index(t, sorted_)
+        if sorted_ is None:
+            sorted_ = _is_sorted(t)
+        rows = self._segment_rows(t, sorted_)
         if len(segments.kinds) == 1:
-            self._kind(segments, segments.kinds[0], t, seg, n, out)
+            self._kind(segments, segments.kinds[0], t, rows, n, out)
         else:
+            seg = rows.index()
             codes = segments.code[seg]
             for kind in segments.kinds:
                 chosen = np.flatnonzero(codes == kind)
                 if chosen.size:
                     part = np.empty(chosen.size)
-                    self._kind(segments, kind, t[chosen], seg[chosen], n, part)
+                    self._kind(segments, kind, t[chosen], _Rows(seg[chosen], sorted_), n, part)
                     out[chosen] = part
         if snap and n == 0:
-            self._snap(t, seg, sorted_, out)
+            self._snap(t, rows, sorted_, out)
         return out
 
-    def _segment_index(self, t: FloatArray, sorted_: bool) -> IndexArray:
+    def _segment_rows(self, t: FloatArray, sorted_: bool) -> _Rows:
+        """The segment of each frame: for sorted frames, where each segment's frames start."""
+        if sorted_:
+            starts = np.empty(len(self), dtype=np.intp)
+            starts[0] = 0
+            starts[1:-1] = np.searchsorted(t, self._frames[1:-1], side="left")
+            starts[-1] = t.size
+            return _Rows(None, True, starts)
+        return _Rows(self._segment_index(t), False)
+
+    def _segment_index(self, t: FloatArray) -> IndexArray:
+        """The segment of each frame (unsorted frames)."""
         f = self._frames
         m = f.size - 1
-        if sorted_:
-            bounds = np.searchsorted(t, f[1:-1], side="left")
-            counts = np.diff(bounds, prepend=0, append=t.size)
-            return np.repeat(np.arange(m, dtype=np.intp), counts)
         grid = self._tables().grid
         if grid is None:
             seg = np.searchsorted(f, t, side="right") - 1
@@ -929,7 +963,7 @@ class Track:
             seg += np.take(ends, seg) <= t
         return np.clip(seg, 0, m - 1, out=seg)
 
-    def _snap(self, t: FloatArray, seg: IndexArray, sorted_: bool, out: FloatArray) -> None:
+    def _snap(self, t: FloatArray, rows: _Rows, sorted_: bool, out: FloatArray) -> None:
         """Frames within KEY_SNAP of a key take its value exactly (the nearest key's)."""
         f, v = self._frames, self._values
         if sorted_:
@@ -944,6 +978,7 @@ class Track:
                 first = np.repeat(start - np.cumsum(counts) + counts, counts)
                 out[first + np.arange(total)] = np.repeat(v, counts)
             return
+        seg = rows.index()
         before = t - np.take(f, seg)
         after = np.take(f[1:], seg)
         after -= t
@@ -957,28 +992,30 @@ class Track:
         segments: _Segments,
         kind: int,
         t: FloatArray,
-        seg: IndexArray,
+        rows: _Rows,
         n: int,
         out: FloatArray,
     ) -> None:
         """Evaluate samples of one interpolation kind into out."""
         if kind == _CONSTANT:
             if n == 0:
-                np.take(segments.v0, seg, out=out)
+                out[:] = rows.gather()(segments.v0)
             else:
                 out.fill(0.0)
         elif kind == _LINEAR:
+            gather = rows.gather()
             if n == 0:
-                np.subtract(t, np.take(segments.x0, seg), out=out)
-                out *= np.take(segments.slope, seg)
-                out += np.take(segments.v0, seg)
+                np.subtract(t, gather(segments.x0), out=out)
+                out *= gather(segments.slope)
+                out += gather(segments.v0)
             elif n == 1:
-                np.take(segments.slope, seg, out=out)
+                out[:] = gather(segments.slope)
             else:
                 out.fill(0.0)
         elif kind == _BEZIER:
-            _bezier(segments, t, seg, n, out)
+            _bezier(segments, t, rows, n, out)
         else:
+            seg = rows.index()
             family, direction = resolve_easing(INTERPOLATIONS[kind])
             out[:] = ease_value(
                 family,
@@ -1475,108 +1512,216 @@ class Track:
 # --- Bézier segments -------------------------------------------------------------------------
 
 
-def _bezier(segments: _Segments, t: FloatArray, seg: IndexArray, n: int, out: FloatArray) -> None:
-    """Value or derivative of Bézier segments seg at frames t, into out (blocks of _BLOCK)."""
+class _Gather:
+    """Per-sample copies of per-segment columns for a block of samples.
+
+    Sorted samples hold each segment's samples together: ``np.repeat`` of the block's run of
+    segments (``counts`` samples each from segment ``low`` on) is a streaming copy, about 4×
+    faster than a gather (``np.take`` by ``rows``), which unsorted samples and blocks spread over
+    many segments use. Both give the same numbers.
+    """
+
+    __slots__ = ("counts", "low", "rows")
+
+    def __init__(self, rows: IndexArray, low: int = 0, counts: IndexArray | None = None) -> None:
+        self.rows, self.low, self.counts = rows, low, counts
+
+    @classmethod
+    def runs(cls, low: int, counts: IndexArray) -> _Gather:
+        """Sorted samples: counts[i] of them in segment low + i."""
+        total = int(counts.sum())
+        if counts.size * _REPEAT_RATIO > total:
+            return cls(np.repeat(np.arange(low, low + counts.size, dtype=np.intp), counts))
+        return cls(_NO_ROWS, low, counts)
+
+    def __call__(self, column: NDArray[Any]) -> NDArray[Any]:
+        if self.counts is None:
+            return np.take(column, self.rows, mode="clip")
+        return np.repeat(column[self.low : self.low + self.counts.size], self.counts)
+
+    def any(self, column: NDArray[np.bool_]) -> bool:
+        """Whether the column is true for any segment of the block."""
+        if self.counts is None:
+            return bool(np.any(np.take(column, self.rows)))
+        return bool(np.any(column[self.low : self.low + self.counts.size]))
+
+
+class _Rows:
+    """The segment of each sample: an index per sample, or, for sorted samples, the first sample
+    of each segment (``starts``, one more entry than segments), so no per-sample array is made."""
+
+    __slots__ = ("seg", "sorted", "starts")
+
+    def __init__(
+        self, seg: IndexArray | None, sorted_: bool, starts: IndexArray | None = None
+    ) -> None:
+        self.seg, self.sorted, self.starts = seg, sorted_, starts
+
+    def index(self) -> IndexArray:
+        """The segment of every sample."""
+        if self.seg is None:
+            assert self.starts is not None
+            counts = np.diff(self.starts)
+            self.seg = np.repeat(np.arange(counts.size, dtype=np.intp), counts)
+        return self.seg
+
+    def of(self, samples: IndexArray) -> IndexArray:
+        """The segments of some samples."""
+        if self.seg is None:
+            assert self.starts is not None
+            return np.searchsorted(self.starts, samples, side="right") - 1
+        return self.seg[samples]
+
+    def gather(self, start: int = 0, stop: int | None = None) -> _Gather:
+        """A _Gather for samples start … stop − 1."""
+        if self.starts is not None:
+            size = int(self.starts[-1])
+            stop = size if stop is None else stop
+            if stop <= start:
+                return _Gather(_NO_ROWS)
+            low = int(np.searchsorted(self.starts, start, side="right")) - 1
+            high = int(np.searchsorted(self.starts, stop - 1, side="right"))
+            edges = self.starts[low : high + 1].copy()  # only the ends reach out of the block
+            edges[0], edges[-1] = start, stop
+            return _Gather.runs(low, np.diff(edges))
+        assert self.seg is not None
+        rows = self.seg[start:stop]
+        if self.sorted and rows.size:
+            low, high = int(rows[0]), int(rows[-1]) + 1
+            if (high - low) * _REPEAT_RATIO <= rows.size:
+                edges = np.searchsorted(rows, np.arange(low, high))
+                return _Gather(_NO_ROWS, low, np.diff(edges, append=rows.size))
+        return _Gather(rows)
+
+
+def _bezier(segments: _Segments, t: FloatArray, rows: _Rows, n: int, out: FloatArray) -> None:
+    """Value or derivative of Bézier segments at frames t, into out (blocks of _BLOCK)."""
     count = t.size
-    u = np.empty(count)
+    buffer = np.empty(min(count, _BLOCK))
     retry: list[tuple[IndexArray, FloatArray]] = []
     table = segments.needs_solve and segments.use_table(count)
     for start in range(0, count, _BLOCK):
         stop = min(start + _BLOCK, count)
-        rows = seg[start:stop]
-        s = u[start:stop]
-        np.subtract(t[start:stop], np.take(segments.x0, rows), out=s)
-        s *= np.take(segments.inv_dx, rows)
-        np.clip(s, 0.0, 1.0, out=s)
-        if segments.needs_solve and np.any(np.take(segments.solve, rows)):
-            bad, targets = _newton(segments, s, rows, table)
+        gather = rows.gather(start, stop)
+        s = buffer[: stop - start]
+        np.subtract(t[start:stop], gather(segments.x0), out=s)
+        s *= gather(segments.inv_dx)
+        np.minimum(s, 1.0, out=s)  # t ≥ the segment's first frame, so s ≥ 0 already
+        if segments.needs_solve and gather.any(segments.solve):
+            bad, targets = _newton(segments, s, gather, table)
             if bad.size:
                 retry.append((bad + start, targets))
+        _bezier_y(segments, s, gather, n, out[start:stop])
     if retry:
         bad = np.concatenate([rows for rows, _ in retry])
         targets = np.concatenate([targets for _, targets in retry])
-        chosen = seg[bad]
-        u[bad] = _bisect(segments.ax[chosen], segments.bx[chosen], segments.cx[chosen], targets)
-    for start in range(0, count, _BLOCK):
-        stop = min(start + _BLOCK, count)
-        out[start:stop] = _bezier_y(segments, u[start:stop], seg[start:stop], n)
+        chosen = rows.of(bad)
+        u = _bisect(segments.ax[chosen], segments.bx[chosen], segments.cx[chosen], targets)
+        part = np.empty(bad.size)
+        _bezier_y(segments, u, _Gather(chosen), n, part)
+        out[bad] = part
 
 
-def _bezier_y(segments: _Segments, u: FloatArray, seg: IndexArray, n: int) -> FloatArray:
-    """y(u) (n = 0) or its n-th derivative per frame, given the solved u."""
-    ay, by, cy = (np.take(c, seg) for c in (segments.ay, segments.by, segments.cy))
+def _bezier_y(segments: _Segments, u: FloatArray, gather: _Gather, n: int, out: FloatArray) -> None:
+    """y(u) (n = 0) or its n-th derivative per frame, given the solved u, into out."""
+    ay, by, cy = gather(segments.ay), gather(segments.by), gather(segments.cy)
     if n == 0:
-        out = ay * u
+        np.multiply(ay, u, out=out)
         out += by
         out *= u
         out += cy
         out *= u
-        out += np.take(segments.dy, seg)
-        return out
-    ax, bx, cx = (np.take(c, seg) for c in (segments.ax, segments.bx, segments.cx))
-    dx = np.take(segments.dx, seg)
+        out += gather(segments.dy)
+        return
+    ax, bx, cx = gather(segments.ax), gather(segments.bx), gather(segments.cx)
+    dx = gather(segments.dx)
     dy_du = (3.0 * ay * u + 2.0 * by) * u + cy
     dx_du = ((3.0 * ax * u + 2.0 * bx) * u + cx) * dx
     d2y = 6.0 * ay * u + 2.0 * by
     d2x = (6.0 * ax * u + 2.0 * bx) * dx
     with np.errstate(divide="ignore", invalid="ignore"):
         if n == 1:
-            out = dy_du / dx_du
+            value = dy_du / dx_du
             vertical = dx_du == 0.0
             if np.any(vertical):
                 # L'Hôpital where both vanish (a handle of zero length); ±inf where only x does.
                 second = np.where(d2x != 0.0, d2y / d2x, (6.0 * ay) / (6.0 * ax * dx))
-                out = np.where(vertical & (dy_du == 0.0), second, out)
-            return out
-        return (d2y * dx_du - dy_du * d2x) / dx_du**3
+                value = np.where(vertical & (dy_du == 0.0), second, value)
+            out[:] = value
+            return
+        out[:] = (d2y * dx_du - dy_du * d2x) / dx_du**3
 
 
 def _newton(
-    segments: _Segments, s: FloatArray, seg: IndexArray, table: bool
+    segments: _Segments, s: FloatArray, gather: _Gather, table: bool
 ) -> tuple[IndexArray, FloatArray]:
     """Turn s (normalised frames) into u with x(u) = s in place: a first guess from the inverse
-    table (or, without it, from a few halvings of [0, 1]), then Newton steps.
+    table (or, without it, from a few halvings of [0, 1]), then ``_NEWTON_STEPS`` Newton steps;
+    the samples not converged then (last step above _STEP_TOLERANCE, or u outside [0, 1]) take
+    up to ``_MORE_STEPS`` more, on their own.
 
-    Returns the rows that did not converge (last step above _STEP_TOLERANCE, or u outside [0, 1])
-    and their s, for the bisection fallback.
+    Returns the rows that still did not converge and their s, for the bisection fallback.
     """
-    a, b, c = (np.take(col, seg) for col in (segments.ax, segments.bx, segments.cx))
+    a, b, c = gather(segments.ax), gather(segments.bx), gather(segments.cx)
     if table:
         cell = s * _CELLS
-        np.floor(cell, out=cell)
-        np.clip(cell, 0, _CELLS - 1, out=cell)
-        flat = seg * _CELLS + cell.astype(np.intp)
-        u = np.take(segments.beta, flat)
-        u *= s
-        u += np.take(segments.alpha, flat)
+        flat = cell.astype(np.intp)  # s in [0, 1]: truncation is the floor, s = 1 the extra cell
+        flat += gather(segments.cell_base)
+        cells = np.take(segments.cells, flat, mode="clip")
+        u = np.multiply(cells.imag, s)
+        u += cells.real
     else:
         u = _halve(a, b, c, s)
-    a3, b2 = 3.0 * a, 2.0 * b
-    step = np.empty_like(u)
-    slope = np.empty_like(u)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for _ in range(_NEWTON_STEPS):
-            np.multiply(a, u, out=step)
-            step += b
-            step *= u
-            step += c
-            step *= u
-            step -= s
-            np.multiply(a3, u, out=slope)
-            slope += b2
-            slope *= u
-            slope += c
-            step /= slope
-            u -= step
+    step = _newton_steps(a, b, c, s, u, _NEWTON_STEPS)
     # The ends are exact (x(0) = 0, x(1) = 1): Newton may step a rounding past them there.
-    low, high = s <= 0.0, s >= 1.0
-    u[low] = 0.0
-    u[high] = 1.0
-    missed = ~(np.abs(step) <= _STEP_TOLERANCE) | (u < 0.0) | (u > 1.0)
-    bad = np.flatnonzero(missed & ~(low | high))
-    targets = s[bad]
+    # (Reductions first: frames rarely sit on keys, and a max is cheaper than a mask.)
+    if s.min() <= 0.0 or s.max() >= 1.0:
+        ends = s <= 0.0
+        ends |= s >= 1.0
+        u[ends] = np.where(s[ends] <= 0.0, 0.0, 1.0)
+        step[ends] = 0.0
+    small = step.max() <= _STEP_TOLERANCE and step.min() >= -_STEP_TOLERANCE  # NaN fails
+    if small and u.min() >= 0.0 and u.max() <= 1.0:
+        s[:] = u
+        return _NO_ROWS, np.empty(0)
+    converged = np.abs(step) <= _STEP_TOLERANCE
+    converged &= u >= 0.0
+    converged &= u <= 1.0
+    again = np.flatnonzero(~converged)
+    a, b, c, target, guess = a[again], b[again], c[again], s[again], u[again]
+    step = _newton_steps(a, b, c, target, guess, _MORE_STEPS)
+    u[again] = guess
+    missed = ~(np.abs(step) <= _STEP_TOLERANCE) | (guess < 0.0) | (guess > 1.0)
+    bad = again[missed]
+    targets = target[missed]
     s[:] = u
     return bad, targets
+
+
+def _newton_steps(
+    a: FloatArray, b: FloatArray, c: FloatArray, s: FloatArray, u: FloatArray, steps: int
+) -> FloatArray:
+    """Newton steps on x(u) = ((a u + b) u + c) u = s, u in place; returns the last step.
+
+    With w = a u, q = w + b and p = q u + c: x = p u and x′ = 3a u² + 2b u + c = p + (w + q) u.
+    """
+    w = np.empty_like(u)
+    p = np.empty_like(u)
+    step = np.empty_like(u)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(steps):
+            np.multiply(a, u, out=w)
+            np.add(w, b, out=p)  # q
+            w += p  # w + q
+            np.multiply(p, u, out=p)
+            p += c
+            np.multiply(p, u, out=step)
+            step -= s
+            w *= u
+            w += p  # x′
+            step /= w
+            u -= step
+    return step
 
 
 def _halve(a: FloatArray, b: FloatArray, c: FloatArray, s: FloatArray) -> FloatArray:
@@ -1613,6 +1758,30 @@ def _bisect(a: FloatArray, b: FloatArray, c: FloatArray, s: FloatArray) -> Float
 
 
 # --- validation and small helpers --------------------------------------------------------------
+
+
+def _as_query(frames: ArrayLike) -> tuple[FloatArray, bool, bool, float, float]:
+    """(frames as a 1-D float64 array, whether a scalar was given, whether sorted, lowest,
+    highest), or raise if a frame is not finite: ``core.curve.as_parameter`` with the checks
+    evaluation needs anyway (order, range) doing the finiteness check too."""
+    array = np.asarray(frames, dtype=np.float64)
+    scalar = array.ndim == 0
+    if array.ndim > 1:
+        raise ValueError(f"frames: expected a scalar or a 1-D array, got shape {array.shape}")
+    array = np.atleast_1d(array)
+    if array.size == 0:
+        return array, scalar, False, 0.0, 0.0
+    sorted_ = _is_sorted(array)  # a NaN anywhere fails a comparison
+    low, high = (array[0], array[-1]) if sorted_ else (array.min(), array.max())  # NaN spreads
+    if not (math.isfinite(low) and math.isfinite(high)):
+        bad = array[~np.isfinite(array)][:3]
+        raise ValueError(f"frames: expected finite numbers, got {bad}")
+    return array, scalar, sorted_, float(low), float(high)
+
+
+def _is_sorted(t: FloatArray) -> bool:
+    """Whether there are at least two frames, in non-decreasing order."""
+    return t.size > 1 and bool(np.all(t[1:] >= t[:-1]))
 
 
 def _frozen(data: ArrayLike, column: KeyColumn | None = None) -> NDArray[Any]:

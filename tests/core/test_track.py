@@ -325,6 +325,34 @@ def test_a_large_sorted_batch_matches_bisection():
     np.testing.assert_array_equal(track.evaluate(check), small)
 
 
+@pytest.mark.parametrize("keys", [40, 3000])
+def test_a_big_sorted_batch_gives_the_bits_of_the_same_frames_unsorted(keys):
+    # Sorted frames copy each segment's coefficients by np.repeat, unsorted ones gather them: the
+    # numbers are the same, so are the results, with the inverse table (40 keys) or without it and
+    # with blocks spread over many segments (3000 keys, 20 frames each), n = 0, 1, 2.
+    rng = np.random.default_rng(keys)
+    frames = np.cumsum(rng.uniform(0.5, 2.0, keys))
+    track = _free_track(
+        frames,
+        rng.normal(size=keys),
+        rng.choice([0.0, 1e-6, 0.3, 0.9, 1.0], keys),
+        rng.normal(scale=3, size=keys),
+        rng.choice([0.0, 1e-6, 0.3, 0.9, 1.0], keys),
+        rng.normal(scale=3, size=keys),
+    )
+    track.set_interpolation(np.arange(0, keys, 7), "linear")  # several kinds: chosen subsets
+    t = np.sort(np.concatenate([rng.uniform(frames[0] - 3, frames[-1] + 3, 60_000), frames]))
+    shuffled = rng.permutation(t.size)
+    for n in (0, 1, 2):
+        expected = track.evaluate(t, n=n)
+        np.testing.assert_array_equal(track.evaluate(t[shuffled], n=n), expected[shuffled])
+    check = _off_keys(track, t[(t > frames[0]) & (t < frames[-1])][::50])
+    bezier = np.isin(np.searchsorted(frames, check) - 1, np.flatnonzero(np.arange(keys) % 7))
+    np.testing.assert_allclose(
+        track.evaluate(check[bezier]), _reference(track, check[bezier]), rtol=0, atol=1e-9
+    )
+
+
 # --- derivatives -------------------------------------------------------------------------------
 
 
