@@ -2,8 +2,9 @@
 
 Targets, 1e6 sorted frames: at most 3× PPoly's time when every handle sits at a third of its
 interval (x(u) is linear: no solve; issue 3, §7); at most 2× with Blender's auto-clamped handles on
-unevenly spaced keys (x(u) = t solved per sample) and at most 4× with arbitrary free handles
-(issue 12, §5); error at most 1e-9 in value against a bisection reference on a subsample.
+unevenly spaced keys (x(u) = t solved per sample), the same with continuous-acceleration
+auto-clamped handles, and at most 4× with arbitrary free handles (issue 12, §5); error at most 1e-9
+in value against a bisection reference on a subsample.
 Run as ``python -m tests.benchmarks.track_evaluation``.
 """
 
@@ -62,9 +63,10 @@ def _free(rng: np.random.Generator, frames: np.ndarray, values: np.ndarray) -> T
     return Track.from_keys(frames, values, tangent="free", left=left, right=right)
 
 
-def _auto_clamped(frames: np.ndarray, values: np.ndarray) -> Track:
-    """Blender's default handles on the unevenly spaced keys: x(u) is not linear, so solved."""
-    return Track.from_keys(frames, values, tangent="auto-clamped")
+def _auto_clamped(frames: np.ndarray, values: np.ndarray, smoothing: str = "none") -> Track:
+    """Blender's default handles on the unevenly spaced keys: classic ones make x(u) non-linear
+    (solved per sample); continuous-acceleration ones sit at thirds of each gap."""
+    return Track.from_keys(frames, values, tangent="auto-clamped", smoothing=smoothing)
 
 
 def _hermite_ppoly(frames: np.ndarray, values: np.ndarray, slopes: np.ndarray) -> PPoly:
@@ -118,11 +120,12 @@ def main(scale: float = 1.0) -> dict:
     tracks = {
         "thirds": _thirds(frames, values, slopes),
         "auto-clamped": _auto_clamped(frames, values),
+        "cont-accel": _auto_clamped(frames, values, "continuous-acceleration"),
         "free": _free(rng, frames, values),
     }
     reference = _hermite_ppoly(frames, values, slopes)
     t = np.sort(rng.uniform(frames[0], frames[-1], samples))
-    repeats = 7 if samples >= 100_000 else 25
+    repeats = 15 if samples >= 100_000 else 25
     results: dict = {"samples": samples, "keys": KEYS}
     print(f"Track.evaluate vs scipy PPoly: {samples:,} sorted frames, {KEYS:,} keys")
     for name, track in tracks.items():
