@@ -438,7 +438,9 @@ def _smooth(
         fixed = np.flatnonzero(~free[1:-1]) + 1
         starts, ends = fixed, np.append(fixed[1:], fixed[0] + k - 1)
     else:
-        bounds = np.unique(np.concatenate([[0], np.flatnonzero(~free), [k - 1]]))
+        bound = ~free
+        bound[[0, -1]] = True
+        bounds = np.flatnonzero(bound)
         starts, ends = bounds[:-1], bounds[1:]
     solve_first = vector[ekey[starts]] | ((starts == 0) & free[0])
     solve_last = vector[ekey[ends]] | ((ends == k - 1) & free[-1])
@@ -605,55 +607,60 @@ def _solve_limited(
     a, b, c, d = a.copy(), b.copy(), c.copy(), d.copy()
     pinned = np.zeros(a.size, dtype=bool)  # rows locked by a limit (not the fixed ends)
     releases = np.zeros(a.size, dtype=np.int8)
-    active = np.ones(runs, dtype=bool)
     ok = np.ones(runs, dtype=bool)
     h = np.zeros(a.size)
-
-    def per_run(mask: BoolArray) -> BoolArray:
-        return np.bincount(run[mask], minlength=runs) > 0
-
-    while np.any(active):
-        rows = active[run]  # whole runs: still one block-diagonal system
-        solve = _solve_cyclic_tridiagonal if cyclic else _solve_tridiagonal
-        x = np.full(a.size, np.nan)
-        x[rows] = solve(a[rows], b[rows], c[rows], d[rows])
-        failed = per_run(rows & ~np.isfinite(x))
-        ok &= ~failed
-        active &= ~failed
-        rows = active[run]
-        h[rows] = x[rows]
-        held = lock | pinned
-        h[held & rows] = d[held & rows]  # a locked row is its value exactly
-        over = rows & ~((h >= low) & (h <= high))
-        target = np.where(h > high, high, low)
+    solve = _solve_cyclic_tridiagonal if cyclic else _solve_tridiagonal
+    rows = np.arange(a.size)  # the rows of the runs still going: whole runs, so one system
+    while rows.size:
+        head, length = _run_heads(run[rows])
+        x = solve(a[rows], b[rows], c[rows], d[rows])
+        finite = np.logical_and.reduceat(np.isfinite(x), head)
+        if not finite.all():
+            ok[run[rows[head[~finite]]]] = False
+            keep = np.repeat(finite, length)
+            rows, x = rows[keep], x[keep]
+            if rows.size == 0:
+                break
+            head, length = _run_heads(run[rows])
+        held = lock[rows] | pinned[rows]
+        x[held] = d[rows][held]  # a locked row is its value exactly
+        h[rows] = x
+        lo, hi = low[rows], high[rows]
+        over = ~((x >= lo) & (x <= hi))
+        target = np.where(x > hi, hi, lo)
         preferred = over & (target != 0.0)
-        locking = np.where(per_run(preferred)[run], preferred, over)
-        a[locking] = c[locking] = 0.0
-        b[locking], d[locking] = 1.0, target[locking]
-        pinned |= locking
-        quiet = rows & ~per_run(locking)[run]
-        previous = np.roll(h, 1)
-        following = np.roll(h, -1)
+        locking = np.where(np.repeat(_any_per_run(preferred, head), length), preferred, over)
+        fresh = rows[locking]
+        a[fresh] = c[fresh] = 0.0
+        b[fresh], d[fresh] = 1.0, target[locking]
+        pinned[fresh] = True
+        quiet = ~np.repeat(_any_per_run(locking, head), length)
+        previous, following = np.roll(x, 1), np.roll(x, -1)  # one cyclic run: the wrap
         if not cyclic:
-            first = np.r_[True, run[1:] != run[:-1]]
-            last = np.r_[run[1:] != run[:-1], True]
-            previous[first] = 0.0
-            following[last] = 0.0
-        state = a0 * previous + b0 * h + c0 * following - d0
-        relax = -state * b0  # bezier_relax_direction: only its sign matters
-        release = (
-            quiet
-            & pinned
-            & (releases < 2)
-            & (((relax > 0.0) & (h < high)) | ((relax < 0.0) & (h > low)))
-        )
-        a[release], b[release], c[release], d[release] = (
-            a0[release], b0[release], c0[release], d0[release],
-        )  # fmt: skip
-        pinned &= ~release
-        releases[release] += 1
-        active &= per_run(over) | per_run(release)
+            previous[head] = 0.0
+            following[head + length - 1] = 0.0
+        state = a0[rows] * previous + b0[rows] * x + c0[rows] * following - d0[rows]
+        relax = -state * b0[rows]  # bezier_relax_direction: only its sign matters
+        release = quiet & pinned[rows] & (releases[rows] < 2)
+        release &= ((relax > 0.0) & (x < hi)) | ((relax < 0.0) & (x > lo))
+        freed = rows[release]
+        a[freed], b[freed], c[freed], d[freed] = a0[freed], b0[freed], c0[freed], d0[freed]
+        pinned[freed] = False
+        releases[freed] += 1
+        going = _any_per_run(over, head) | _any_per_run(release, head)
+        rows = rows[np.repeat(going, length)]
     return h, ok
+
+
+def _run_heads(owner: IndexArray) -> tuple[IndexArray, IndexArray]:
+    """Where each run starts in rows grouped by run (owner: each row's run), and its length."""
+    head = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+    return head, np.diff(head, append=owner.size)
+
+
+def _any_per_run(mask: BoolArray, head: IndexArray) -> BoolArray:
+    """Whether mask holds anywhere in each run (``head``: where each run's rows start)."""
+    return np.logical_or.reduceat(mask, head)
 
 
 def _solve_cyclic_tridiagonal(
