@@ -14,14 +14,16 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from scipy.interpolate import CubicHermiteSpline
+from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from core.easing import ease_value
 from core.handles import compute_handles, correct_segment
 from core.track import (
     EXTRAPOLATIONS,
     INTERPOLATIONS,
+    KEY_COLUMNS,
     KEY_SNAP,
+    SMOOTHINGS,
     TANGENT_MODES,
     Key,
     KeyClipboard,
@@ -323,6 +325,34 @@ def test_a_large_sorted_batch_matches_bisection():
     np.testing.assert_array_equal(track.evaluate(check), small)
 
 
+@pytest.mark.parametrize("keys", [40, 3000])
+def test_a_big_sorted_batch_gives_the_bits_of_the_same_frames_unsorted(keys):
+    # Sorted frames copy each segment's coefficients by np.repeat, unsorted ones gather them: the
+    # numbers are the same, so are the results, with the inverse table (40 keys) or without it and
+    # with blocks spread over many segments (3000 keys, 20 frames each), n = 0, 1, 2.
+    rng = np.random.default_rng(keys)
+    frames = np.cumsum(rng.uniform(0.5, 2.0, keys))
+    track = _free_track(
+        frames,
+        rng.normal(size=keys),
+        rng.choice([0.0, 1e-6, 0.3, 0.9, 1.0], keys),
+        rng.normal(scale=3, size=keys),
+        rng.choice([0.0, 1e-6, 0.3, 0.9, 1.0], keys),
+        rng.normal(scale=3, size=keys),
+    )
+    track.set_interpolation(np.arange(0, keys, 7), "linear")  # several kinds: chosen subsets
+    t = np.sort(np.concatenate([rng.uniform(frames[0] - 3, frames[-1] + 3, 60_000), frames]))
+    shuffled = rng.permutation(t.size)
+    for n in (0, 1, 2):
+        expected = track.evaluate(t, n=n)
+        np.testing.assert_array_equal(track.evaluate(t[shuffled], n=n), expected[shuffled])
+    check = _off_keys(track, t[(t > frames[0]) & (t < frames[-1])][::50])
+    bezier = np.isin(np.searchsorted(frames, check) - 1, np.flatnonzero(np.arange(keys) % 7))
+    np.testing.assert_allclose(
+        track.evaluate(check[bezier]), _reference(track, check[bezier]), rtol=0, atol=1e-9
+    )
+
+
 # --- derivatives -------------------------------------------------------------------------------
 
 
@@ -485,6 +515,57 @@ def test_oscillate_mirrors_time_at_each_end(columns, fractions):
     )
 
 
+def _blender_cycles_time(t, first, last, change, mode):
+    """fcm_cycles_time + fcm_cycles_evaluate for a frame outside [first, last], infinite cycles of
+    one mode on both sides: (the frame the keys are evaluated at, the value offset added)."""
+    side, ofs = (-1, first) if t < first else (1, last)
+    period = last - first
+    cycle = side * (t - ofs) / period
+    cyct = math.fmod(t - ofs, period)
+    offset = 0.0
+    if mode == "cycle-offset":
+        offset = (math.floor if side < 0 else math.ceil)((t - ofs) / period) * change
+    if cyct == 0.0:
+        evaltime = last if side == 1 else first
+        if mode == "oscillate" and int(cycle) % 2:
+            evaltime = first if side == 1 else last
+    elif mode == "oscillate" and int(cycle + 1) % 2:
+        evaltime = (first if side < 0 else last) - cyct
+    else:
+        evaltime = first + cyct
+    if evaltime < first:
+        evaltime += period
+    return evaltime, offset
+
+
+def test_a_whole_number_of_periods_past_the_last_key_is_the_last_key_like_blender():
+    track = Track.from_keys([0, 10, 20], [1, 4, -2], interpolation="linear", extrapolation="cycle")
+    t = np.array([-40.0, -20.0, 40.0, 60.0])
+    np.testing.assert_array_equal(track.evaluate(t), [1.0, 1.0, -2.0, -2.0])
+    # the left limit after the keys (incoming slope), the right limit before them
+    np.testing.assert_allclose(track.evaluate(t, n=1), [0.3, 0.3, -0.6, -0.6], rtol=1e-15)
+    track.set_extrapolation("cycle-offset")  # each repeat shifted by −3
+    np.testing.assert_array_equal(track.evaluate(t), [7.0, 4.0, -5.0, -8.0])
+    track.set_extrapolation("cycle", "linear")  # one side only: counted from the first key there
+    assert track.evaluate(-20.0) == 1.0 and track.evaluate(40.0) == pytest.approx(-14.0)
+
+
+@pytest.mark.parametrize("mode", ["cycle", "cycle-offset", "oscillate"])
+def test_cycles_map_frames_as_blenders_cycles_modifier_does(mode):
+    frames = [1.5, 2.75, 5.0, 8.25]
+    track = Track.from_keys(frames, [0.5, 3.0, -1.25, 2.0], extrapolation=mode)
+    first, last, period = 1.5, 8.25, 6.75
+    boundaries = [end + n * period for end in (first, last) for n in (-3, -2, -1, 1, 2, 3)]
+    between = [first - 7.3, first - 0.6, last + 0.8, last + 9.1, last + 2 * period + 3.5]
+    t = np.array([x for x in boundaries + between if not first <= x <= last])
+    mapped = [_blender_cycles_time(x, first, last, 2.0 - 0.5, mode) for x in t]
+    local = np.array([m[0] for m in mapped])
+    offset = np.array([m[1] for m in mapped])
+    np.testing.assert_allclose(track.evaluate(t), track.evaluate(local) + offset, atol=1e-12)
+    at_boundaries = np.isin(t, boundaries)
+    assert np.all(np.isin(local[at_boundaries], [first, last]))
+
+
 def test_each_side_extrapolates_on_its_own():
     track = Track.from_keys(
         [0, 10], [0, 10], interpolation="linear", extrapolation=("cycle", "linear")
@@ -531,10 +612,13 @@ def test_no_bezier_segment_runs_backwards_after_any_drag(columns, mode, moves):
         f = track.frames
         key = track.keys[i]
         handle = key.left if side == "left" else key.right
+        # Stored as given on its own side of the key (Blender); evaluation corrects a copy.
         if side == "left":
-            assert (f[i - 1] if i > 0 else -np.inf) <= handle[0] <= f[i]
+            assert handle[0] <= f[i]
         else:
-            assert f[i] <= handle[0] <= (f[i + 1] if i + 1 < f.size else np.inf)
+            assert handle[0] >= f[i]
+        if key.tangent == "free":
+            assert handle == (max(x, f[i]) if side == "right" else min(x, f[i]), y)
     keys = track.keys
     for a, b in itertools.pairwise(keys):
         p0, p1 = np.array([a.frame, a.value]), np.array([b.frame, b.value])
@@ -582,14 +666,66 @@ def test_dragging_a_vector_handle_makes_the_key_free_as_blender_does():
     assert track.keys[1].tangent == "free" and track.keys[1].left == before
 
 
-def test_a_dragged_handle_stops_at_its_key_and_at_the_neighbour():
-    track = Track.from_keys([0, 10, 20], [0, 5, 0], tangent="free")
-    track.set_handle(1, "right", (5, 9))  # wrong side: onto the key's frame
-    assert track.keys[1].right[0] == 10.0
-    track.set_handle(1, "right", (35, 9))  # past the next key: limited to its frame
-    assert track.keys[1].right[0] == 20.0
+def _blender_segment(p0, h0, h1, p1, t):
+    """One Bézier key segment at frames t as Blender evaluates it: BKE_fcurve_correct_bezpart on
+    copies of the handles (each one longer in frame than the segment scaled towards its key along
+    its own direction, by span / its frame extent), then x(u) = t by 200 halvings and y(u)."""
+    p0, h0, h1, p1 = (np.asarray(p, dtype=float) for p in (p0, h0, h1, p1))
+    span, reach0, reach1 = p1[0] - p0[0], abs(p0[0] - h0[0]), abs(p1[0] - h1[0])
+    if reach0 > span:
+        h0 = p0 - (span / reach0) * (p0 - h0)
+    if reach1 > span:
+        h1 = p1 - (span / reach1) * (p1 - h1)
+    out = []
+    for frame in np.atleast_1d(t):
+        low, high = 0.0, 1.0
+        for _ in range(200):
+            u = 0.5 * (low + high)
+            x = (1 - u) ** 3 * p0[0] + 3 * (1 - u) ** 2 * u * h0[0]
+            x += 3 * (1 - u) * u**2 * h1[0] + u**3 * p1[0]
+            low, high = (u, high) if x < frame else (low, u)
+        u = 0.5 * (low + high)
+        y = (1 - u) ** 3 * p0[1] + 3 * (1 - u) ** 2 * u * h0[1]
+        out.append(y + 3 * (1 - u) * u**2 * h1[1] + u**3 * p1[1])
+    return np.array(out)
+
+
+def test_a_dragged_handle_is_stored_as_given_on_its_own_side_like_blender():
+    left = [[-3.0, 0.0], [7.0, 5.0], [17.0, 0.0]]
+    right = [[3.0, 2.0], [13.0, 5.0], [23.0, 0.0]]
+    track = Track.from_keys([0, 10, 20], [0, 5, 0], tangent="free", left=left, right=right)
+    track.set_handle(1, "right", (5, 9))  # wrong side: onto the key's frame, value kept
+    assert track.keys[1].right == (10.0, 9.0)
+    track.set_handle(1, "right", (35, 9))  # past the next key: stored as given
+    assert track.keys[1].right == (35.0, 9.0) and track.keys[1].left == (7.0, 5.0)
+    np.testing.assert_array_equal(track.right_handles[1], [35.0, 9.0])
+    # Evaluation shortens a copy along the handle's own direction to the segment's length:
+    # (10, 5) + 0.4 · (25, 4) = (20, 6.6); the old neighbour clamp (20, 9) gave another curve.
+    t = np.array([10.5, 12.0, 15.0, 18.0, 19.5])
+    want = _blender_segment((10, 5), (35, 9), (17, 0), (20, 0), t)
+    np.testing.assert_allclose(track.evaluate(t), want, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(want, _blender_segment((10, 5), (20, 6.6), (17, 0), (20, 0), t))
+    assert np.abs(want - _blender_segment((10, 5), (20, 9), (17, 0), (20, 0), t)).max() > 0.5
     track.set_handles(1, left=(-30, 1))
-    assert track.keys[1].left[0] == 0.0 and track.keys[1].tangent == "free"
+    assert track.keys[1].left == (-30.0, 1.0) and track.keys[1].tangent == "free"
+    t = np.array([0.5, 3.0, 6.0, 9.5])
+    want = _blender_segment((0, 0), (3, 2), (-30, 1), (10, 5), t)
+    np.testing.assert_allclose(track.evaluate(t), want, rtol=0, atol=1e-12)
+
+
+def test_an_aligned_drag_past_the_neighbour_keeps_the_opposite_handle_collinear():
+    track = Track.from_keys([0, 10, 20], [0, 5, 0], tangent="auto-clamped")
+    before = np.array(track.keys[1].left) - (10, 5)
+    track.set_handle(1, "right", (40, 11))
+    key = track.keys[1]
+    assert key.tangent == "aligned" and key.right == (40.0, 11.0)
+    opposite = np.array(key.left) - (10, 5)
+    np.testing.assert_allclose(opposite / np.hypot(*opposite), -np.array([30, 6]) / np.hypot(30, 6))
+    assert np.hypot(*opposite) == pytest.approx(np.hypot(*before))
+    t = np.array([11.0, 14.0, 17.0])
+    left_of_2 = track.keys[2].left
+    want = _blender_segment((10, 5), (40, 11), left_of_2, (20, 0), t)
+    np.testing.assert_allclose(track.evaluate(t), want, rtol=0, atol=1e-12)
 
 
 # --- editing -------------------------------------------------------------------------------------
@@ -607,6 +743,7 @@ def editable_tracks(draw):
         )
     )
     extrapolation = draw(st.sampled_from(EXTRAPOLATIONS))
+    smoothing = draw(st.sampled_from(SMOOTHINGS))
     gaps = np.diff(frames)
     reach = draw(st.lists(st.floats(0.05, 0.8), min_size=2 * k, max_size=2 * k))
     rise = draw(st.lists(st.floats(-5.0, 5.0), min_size=2 * k, max_size=2 * k))
@@ -622,6 +759,7 @@ def editable_tracks(draw):
         extrapolation=extrapolation,
         left=left,
         right=right,
+        smoothing=smoothing,
     )
 
 
@@ -737,6 +875,27 @@ def test_copy_and_paste_keys_at_a_frame():
 # --- columns, equality, views --------------------------------------------------------------------
 
 
+@settings(deadline=None, max_examples=60)
+@given(
+    st.one_of(editable_tracks(), free_tracks(max_reach=3.0)),
+    st.lists(st.floats(-1.5, 2.5), min_size=1, max_size=30),
+)
+def test_evaluation_never_changes_a_stored_column(track, fractions):
+    # Over-long handles are shortened on copies (BKE_fcurve_correct_bezpart): never in the track.
+    stored = {column.name: track.column(column.name).tobytes() for column in KEY_COLUMNS}
+    plain = track.to_columns()
+    first, last = track.frame_range
+    t = first + np.array(fractions) * (last - first)
+    for n in (0, 1, 2):
+        track.evaluate(t, n=n)
+        track.evaluate(np.sort(t), n=n)
+    track.evaluate(np.linspace(first - 3.0, last + 3.0, 80 * len(track) + 500))  # with the table
+    track.bounds()
+    for column in KEY_COLUMNS:
+        assert track.column(column.name).tobytes() == stored[column.name], column.name
+    assert track.to_columns() == plain
+
+
 @settings(deadline=None, max_examples=40)
 @given(editable_tracks())
 def test_columns_round_trip_exactly_through_json(track):
@@ -744,6 +903,47 @@ def test_columns_round_trip_exactly_through_json(track):
     again = Track.from_columns(json.loads(json.dumps(columns)))
     assert again == track
     assert again.to_columns() == columns
+
+
+def test_continuous_acceleration_tracks_evaluate_as_the_natural_spline_through_their_keys():
+    rng = np.random.default_rng(11)
+    frames = np.cumsum(rng.uniform(0.5, 3.0, 12))
+    values = rng.normal(scale=4.0, size=12)
+    track = Track.from_keys(
+        frames, values, tangent="auto", extrapolation="linear", smoothing="continuous-acceleration"
+    )
+    assert track.smoothing == "continuous-acceleration"
+    t = _off_keys(track, np.linspace(frames[0], frames[-1], 3001))
+    spline = CubicSpline(frames, values, bc_type="natural")
+    np.testing.assert_allclose(track.evaluate(t), spline(t), rtol=0, atol=1e-11)
+    np.testing.assert_allclose(track.evaluate(t, n=1), spline(t, 1), rtol=0, atol=1e-9)
+    classic = Track.from_keys(frames, values, tangent="auto", extrapolation="linear")
+    assert classic.smoothing == "none"
+    assert np.abs(classic.evaluate(t) - spline(t)).max() > 1e-3
+
+
+def test_smoothing_is_kept_by_copies_columns_and_equality_and_set_like_extrapolation():
+    track = Track.from_keys([0, 2, 5, 6, 9], [0, 3, 1, 2, 0], smoothing="continuous-acceleration")
+    for other in (track.copy(), copy.deepcopy(track), Track.from_columns(track.to_columns())):
+        assert other.smoothing == "continuous-acceleration" and other == track
+    assert track.to_columns()["smoothing"] == "continuous-acceleration"
+    assert "smoothing='continuous-acceleration'" in repr(track)
+    classic = Track.from_keys([0, 2, 5, 6, 9], [0, 3, 1, 2, 0])
+    assert classic != track and classic.to_columns()["smoothing"] == "none"
+    before = classic.copy()
+    record = classic.set_smoothing("continuous-acceleration")
+    assert classic == track
+    # every auto handle moves (the end keys' reach becomes a third of the gap): all changed
+    assert record.changed.tolist() == [0, 1, 2, 3, 4] and record.span == (-np.inf, np.inf)
+    assert record.targets.size == 0 and record.mapping is None
+    again = classic.set_smoothing("continuous-acceleration")
+    assert again.span is None and again.changed.size == 0
+    classic.smoothing = "none"
+    assert classic == before
+    free = Track.from_keys([0, 2, 5], [0, 3, 1], tangent="free")
+    assert free.set_smoothing("continuous-acceleration").span is None  # no auto handle to solve
+    with pytest.raises(ValueError, match="name: expected one of"):
+        classic.set_smoothing("cubic")
 
 
 @pytest.mark.parametrize("duplicate", [Track.copy, copy.deepcopy])
@@ -800,6 +1000,8 @@ def test_keys_view_and_columns_are_read_only():
          r"extrapolation\[0\]: expected one of"),
         ({"frames": [0, 1], "values": [0, 1], "extrapolation": ["cycle"]},
          "extrapolation: expected a name or a"),
+        ({"frames": [0, 1], "values": [0, 1], "smoothing": "smooth"},
+         "smoothing: expected one of"),
         ({"frames": [0, 1], "values": [0, 1], "amplitude": [0.5, -1]}, r"amplitude\[1\]"),
         ({"frames": [0, 1], "values": [0, 1], "back": [1, 2, 3]}, "back: expected 2 numbers"),
         ({"frames": [0, 1], "values": [0, 1], "left": [[0, 0]]}, r"left: expected shape \(2, 2\)"),
