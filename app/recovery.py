@@ -90,6 +90,7 @@ def recovery_folder() -> Path:
 def _track_arrays(track: Track) -> dict[str, np.ndarray]:
     arrays = {column.name: track.column(column.name) for column in KEY_COLUMNS}
     arrays["extrapolation"] = np.array(track.extrapolation)
+    arrays["smoothing"] = np.array(track.smoothing)
     return arrays
 
 
@@ -101,6 +102,7 @@ def _track_from_arrays(arrays: Mapping[str, np.ndarray]) -> Track:
             [column.names[int(c)] for c in data] if column.kind == "name" else data
         )
     columns["extrapolation"] = [str(v) for v in arrays["extrapolation"]]
+    columns["smoothing"] = str(arrays["smoothing"]) if "smoothing" in arrays else "none"
     return Track.from_columns(columns)
 
 
@@ -113,6 +115,7 @@ def _delta_arrays(delta: TrackDelta) -> dict[str, np.ndarray]:
         "targets": record.targets,
         "span": np.array([] if record.span is None else list(record.span), dtype=np.float64),
         "extrapolation": np.array([*delta.extrapolation[0], *delta.extrapolation[1]]),
+        "smoothing": np.array(delta.smoothing),
         "before_rows": delta.before_rows,
         "after_rows": delta.after_rows,
     }
@@ -139,10 +142,12 @@ def _delta_from_arrays(arrays: Mapping[str, np.ndarray]) -> TrackDelta:
     if record.old_count != old_count:
         raise ValueError(f"delta: {record.old_count} keys before, the file says {old_count}")
     extrapolation = [str(v) for v in arrays["extrapolation"]]
+    smoothing = [str(v) for v in arrays["smoothing"]] if "smoothing" in arrays else ["none"] * 2
     names = [column.name for column in KEY_COLUMNS]
     return TrackDelta(
         record,
         ((extrapolation[0], extrapolation[1]), (extrapolation[2], extrapolation[3])),
+        (smoothing[0], smoothing[1]),
         np.asarray(arrays["before_rows"], dtype=np.intp),
         {name: arrays[f"before.{name}"] for name in names},
         np.asarray(arrays["after_rows"], dtype=np.intp),

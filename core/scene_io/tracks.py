@@ -1,11 +1,12 @@
 """The track codec: a ``Track`` as columns, derived from ``core.track.KEY_COLUMNS``.
 
 Every per-key field of the file is a column of ``KEY_COLUMNS`` (its name, kind, names, default
-and lower bound come from there), plus the track's ``extrapolation``; the file lists them in the
-order ``Track.from_keys`` takes them. A column whose entries are all the same is written once;
-back, amplitude and period are left out when every key has the default; handles are written only
-when some key is aligned or free (the only modes that read stored handles), flat as [frame0,
-value0, frame1, value1, ...]: a third faster to parse than [[frame, value], ...] (read too).
+and lower bound come from there), plus the track's ``extrapolation`` and ``smoothing`` (written
+only when not "none"); the file lists them in the order ``Track.from_keys`` takes them. A column
+whose entries are all the same is written once; back, amplitude and period are left out when
+every key has the default; handles are written only when some key is aligned or free (the only
+modes that read stored handles), flat as [frame0, value0, frame1, value1, ...]: a third faster to
+parse than [[frame, value], ...] (read too).
 A new per-key column of ``KEY_COLUMNS`` needs nothing here; only a message's wording may be
 tuned below (``_WHAT``, ``_LISTED``).
 """
@@ -21,7 +22,7 @@ import numpy as np
 from core.curve import FloatArray
 from core.easing import EASING_DIRECTIONS, EASING_FAMILIES
 from core.scene_io.checks import Problems, Reader, Where, choices, show, text_problem
-from core.track import EXTRAPOLATIONS, KEY_COLUMNS, KeyColumn, Track
+from core.track import EXTRAPOLATIONS, KEY_COLUMNS, SMOOTHINGS, KeyColumn, Track
 
 __all__ = [
     "TRACK_FIELDS",
@@ -35,14 +36,15 @@ __all__ = [
 
 _COLUMNS: dict[str, KeyColumn] = {column.name: column for column in KEY_COLUMNS}
 _STORED_HANDLES = ("aligned", "free")
+_TRACK_WIDE = ("extrapolation", "smoothing")
 
 TRACK_FIELDS: tuple[str, ...] = tuple(
     name
     for name in inspect.signature(Track.from_keys).parameters
-    if name in _COLUMNS or name == "extrapolation"
+    if name in _COLUMNS or name in _TRACK_WIDE
 )
 """The fields of a track in the file, in ``Track.from_keys``'s order: frames, values, the other
-columns of ``KEY_COLUMNS`` and extrapolation."""
+columns of ``KEY_COLUMNS``, extrapolation and smoothing."""
 
 
 def _required(column: KeyColumn) -> bool:
@@ -143,6 +145,8 @@ def read_track(reader: Reader, data: Any, where: Where) -> Track | None:
         at = (*where, name)
         if name == "extrapolation":
             options[name] = _read_extrapolation(reader, d[name], at)
+        elif name == "smoothing":
+            options[name] = reader.choice(d[name], at, SMOOTHINGS, "smoothing")
         else:
             options[name] = _read_column(reader, d[name], at, _COLUMNS[name], count)
     values = options.pop("values", None)
@@ -236,6 +240,10 @@ def write_track(track: Any, problems: Problems, where: Where) -> dict[str, Any] 
         if name == "extrapolation":
             before, after = stored.extrapolation
             out[name] = before if before == after else [before, after]
+            continue
+        if name == "smoothing":
+            if stored.smoothing != "none":
+                out[name] = stored.smoothing
             continue
         column = _COLUMNS[name]
         data = getattr(stored, column.attribute)

@@ -189,3 +189,18 @@ def test_the_window_autosaves_and_offers_recovery_at_the_next_start(
     assert scene_to_dict(other.document.scene) == state
     assert other.document.undo_stack.count() == 1 and other.document.modified
     assert "Recovered" in other.statusBar().currentMessage()
+
+
+def test_a_tracks_smoothing_and_its_change_survive_recovery(qtbot, tmp_path):
+    from app.recovery import _delta_arrays, _delta_from_arrays, _track_arrays, _track_from_arrays
+    from core.track import Track, TrackDelta
+
+    track = Track.from_keys([0, 4, 5, 12], [0, 3, -1, 2], tangent="auto")
+    before = track.copy()
+    record = track.set_smoothing("continuous-acceleration")
+    assert _track_from_arrays(_track_arrays(track)) == track
+    delta = _delta_from_arrays(_delta_arrays(TrackDelta.between(before, track, record)))
+    assert delta.smoothing == ("none", "continuous-acceleration")
+    undone = track.copy()
+    undone.apply_delta(delta, forward=False)
+    assert undone == before

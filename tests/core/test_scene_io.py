@@ -62,7 +62,7 @@ from core.scene_io.scene import OBJECT_FIELDS, SCENE_FIELDS
 from core.scene_io.timings import TIMINGS
 from core.splines import bezier_chain, catmull_rom, hermite, linear, natural_cubic
 from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
-from core.track import KEY_COLUMNS, Track
+from core.track import KEY_COLUMNS, SMOOTHINGS, Track
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 GOOD = sorted((DATA / "good").glob("*.json"))
@@ -715,6 +715,28 @@ def test_a_track_with_every_column_per_key_round_trips():
     assert track_from_dict(d) == track
 
 
+def test_smoothing_is_written_only_when_not_none_and_round_trips():
+    frames, values = [0, 4, 5, 12, 20], [0, 3, -1, 2, 0]
+    classic = Track.from_keys(frames, values, tangent="auto")
+    assert "smoothing" not in track_to_dict(classic)
+    smooth = Track.from_keys(frames, values, tangent="auto", smoothing="continuous-acceleration")
+    d = json.loads(json.dumps(track_to_dict(smooth)))
+    assert d["smoothing"] == "continuous-acceleration"
+    again = track_from_dict(d)
+    assert again == smooth and again.smoothing == "continuous-acceleration"
+    samples = np.linspace(-2, 22, 97)
+    assert np.array_equal(again.evaluate(samples), smooth.evaluate(samples))
+    assert not np.array_equal(again.evaluate(samples), classic.evaluate(samples))
+
+
+def test_an_unknown_smoothing_is_refused_naming_the_track():
+    data = {"frames": [0, 1], "values": [0, 1], "smoothing": "cubic"}
+    with pytest.raises(SceneFileError) as caught:
+        track_from_dict(data)
+    message = str(caught.value)
+    assert "smoothing" in message and "continuous-acceleration" in message
+
+
 def test_track_problems_are_all_reported_with_their_paths():
     with pytest.raises(SceneFileError) as caught:
         track_from_dict(
@@ -1233,7 +1255,9 @@ def test_the_schema_and_the_codec_tables_name_the_same_kinds():
     assert ORIENTATIONS.names == ORIENTATION_MODES
     assert set(_tags("orientation", "mode")) == set(ORIENTATION_MODES)
     columns = {column.name for column in KEY_COLUMNS}
-    assert set(tracks.TRACK_FIELDS) == columns | {"extrapolation"}
+    assert set(tracks.TRACK_FIELDS) == columns | {"extrapolation", "smoothing"}
+    assert set(SCHEMA["$defs"]["track"]["properties"]) == set(tracks.TRACK_FIELDS)
+    assert SCHEMA["$defs"]["track"]["properties"]["smoothing"]["enum"] == list(SMOOTHINGS)
     assert tracks.TRACK_FIELDS[:2] == ("frames", "values")
 
 
