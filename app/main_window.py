@@ -705,12 +705,18 @@ class MainWindow(QMainWindow):
             load.deleteLater()
 
         def arrived(scene: Scene) -> None:
-            done()
+            # The views take a big scene in two event-loop turns (the scene, then the first
+            # object's curves), so the loop never stalls for both; the load ends after the second.
+            dialog.reset()
             self._document.open_scene(scene, path)
             self._untitled_name = "Untitled"
             self._remember(path)
-            self._select_first_object()
             self._update_title()
+            QTimer.singleShot(0, self, shown)
+
+        def shown() -> None:
+            done()
+            self._select_first_object()
             self.statusBar().showMessage(f"Opened {path}", 5000)
 
         def refused(error: BaseException) -> None:

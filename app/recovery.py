@@ -88,9 +88,13 @@ def recovery_folder() -> Path:
 
 
 def _track_arrays(track: Track) -> dict[str, np.ndarray]:
-    arrays = {column.name: track.column(column.name) for column in KEY_COLUMNS}
+    """A track's columns as stored (handles not solved here: ``handles_computed`` says whether
+    they are), so an autosave never solves a fresh scene's handles on the event loop."""
+    columns, computed = track.stored_columns()
+    arrays = {column.name: columns[column.name] for column in KEY_COLUMNS}
     arrays["extrapolation"] = np.array(track.extrapolation)
     arrays["smoothing"] = np.array(track.smoothing)
+    arrays["handles_computed"] = np.array(computed)
     return arrays
 
 
@@ -101,8 +105,15 @@ def _track_from_arrays(arrays: Mapping[str, np.ndarray]) -> Track:
         columns[column.name] = (
             [column.names[int(c)] for c in data] if column.kind == "name" else data
         )
-    columns["extrapolation"] = [str(v) for v in arrays["extrapolation"]]
-    columns["smoothing"] = str(arrays["smoothing"]) if "smoothing" in arrays else "none"
+    extrapolation = [str(v) for v in arrays["extrapolation"]]
+    smoothing = str(arrays["smoothing"]) if "smoothing" in arrays else "none"
+    if "handles_computed" in arrays and not bool(arrays["handles_computed"]):
+        frames, values = columns.pop("frames"), columns.pop("values")
+        return Track.from_keys(
+            frames, values, extrapolation=extrapolation, smoothing=smoothing, **columns
+        )
+    columns["extrapolation"] = extrapolation
+    columns["smoothing"] = smoothing
     return Track.from_columns(columns)
 
 
@@ -239,7 +250,7 @@ class RecoveryWriter:
         """The file of a track's columns: one already written if the same columns were (tracks
         copied for snapshots share their column arrays), else a new one."""
         arrays = _track_arrays(track)
-        key = tuple(id(a) for a in arrays.values() if a.dtype.kind != "U")
+        key = tuple(id(arrays[column.name]) for column in KEY_COLUMNS)
         known = self._tracks.get(key)
         if known is not None:
             return known[1]

@@ -597,8 +597,8 @@ class Track:
         return _shaping_handles(self._columns["interpolation"], self._extrapolation)
 
     def copy(self) -> Track:
-        """Return an independent (deep) copy."""
-        self._ensure()
+        """Return an independent (deep) copy; handles not yet computed are left for each copy
+        to compute when first needed (a fresh scene's snapshot costs no handle solve)."""
         other = Track()
         other._extrapolation = self._extrapolation
         other._smoothing = self._smoothing
@@ -606,7 +606,7 @@ class Track:
         # and name tuples that depend only on them.
         other._columns = dict(self._columns)
         other._names = dict(self._names)
-        other._dirty = False
+        other._dirty = self._dirty
         other._segments = self._segments
         return other
 
@@ -701,6 +701,13 @@ class Track:
             raise ValueError(f"name: expected one of {', '.join(_COLUMN)}, got {name!r}")
         self._ensure()
         return self._columns[name]
+
+    def stored_columns(self) -> tuple[dict[str, NDArray[Any]], bool]:
+        """Every column as held now, read-only, without computing handles, and whether the handle
+        columns are the computed ones. When not, only the aligned and free keys' handle rows mean
+        anything, and ``from_keys`` of these columns rebuilds the track (a writer on another
+        thread can take them without solving handles first)."""
+        return dict(self._columns), not self._dirty
 
     @property
     def extrapolation(self) -> tuple[str, str]:

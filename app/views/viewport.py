@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QPointF, QRectF, QSize, Qt, Signal
+from PySide6.QtCore import QPointF, QRectF, QSize, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
     QBrush,
@@ -183,6 +183,7 @@ class Viewport(QWidget):
         self._last_view: View | None = None
         self._label_rects: list[QRectF] = []
         self._view_touched = False
+        self._framing_pending = False
         self._press: QPointF | None = None
         self._last_pos = QPointF()
         self._drag: str | None = None
@@ -262,6 +263,7 @@ class Viewport(QWidget):
 
     def _frame_bounds(self) -> None:
         self._view_touched = False
+        self._framing_pending = False
         self.orbit.frame(self._extent_points(), max(1, self.width()) / max(1, self.height()))
 
     # -- document signals -------------------------------------------------------------------
@@ -294,7 +296,16 @@ class Viewport(QWidget):
         self.camera_action.setEnabled(has_camera)
         if not has_camera:
             self.set_camera_view(False)
-        self._frame_bounds()
+        # Framing samples every path: done in the next event-loop turn (or before the first
+        # paint or mouse use), not in the turn that replaced the scene with the other views.
+        self._view_touched = False
+        self._framing_pending = True
+        QTimer.singleShot(0, self, self._frame_if_pending)
+
+    def _frame_if_pending(self) -> None:
+        if self._framing_pending and not self._view_touched:
+            self._frame_bounds()
+        self._framing_pending = False
 
     def _invalidate(self, name: str | None) -> None:
         """Forget cached geometry: one object's path (name) or everything (None). A path that
@@ -446,6 +457,7 @@ class Viewport(QWidget):
     # -- painting ---------------------------------------------------------------------------
 
     def paintEvent(self, event: QPaintEvent) -> None:
+        self._frame_if_pending()
         scene = self._document.scene
         frame = float(self._document.current_frame)
         poses = self._poses()
@@ -785,6 +797,7 @@ class Viewport(QWidget):
     # -- mouse ------------------------------------------------------------------------------
 
     def mousePressEvent(self, event: QMouseEvent) -> None:
+        self._frame_if_pending()
         button = event.button()
         shift = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
         if button == Qt.MouseButton.LeftButton:
@@ -831,6 +844,7 @@ class Viewport(QWidget):
         event.accept()
 
     def wheelEvent(self, event: QWheelEvent) -> None:
+        self._frame_if_pending()
         steps = event.angleDelta().y() / 120.0
         if steps == 0.0:
             event.ignore()

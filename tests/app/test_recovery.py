@@ -204,3 +204,19 @@ def test_a_tracks_smoothing_and_its_change_survive_recovery(qtbot, tmp_path):
     undone = track.copy()
     undone.apply_delta(delta, forward=False)
     assert undone == before
+
+
+def test_a_track_whose_handles_were_never_solved_is_written_as_is_and_comes_back_equal():
+    from app.recovery import _track_arrays, _track_from_arrays
+    from core.track import Track
+
+    frames = [0.0, 3.0, 4.0, 10.0, 11.0]
+    track = Track.from_keys(frames, [0, 2, -1, 5, 4], tangent=["auto", "free", "auto", "natural",
+                            "auto-clamped"], left=[[f - 1, 0] for f in frames],
+                            right=[[f + 1, 3] for f in frames])  # fmt: skip
+    arrays = _track_arrays(track)
+    assert not arrays["handles_computed"]  # the writer solved nothing
+    again = _track_from_arrays(arrays)
+    assert again == track  # both solve their handles now
+    solved = _track_arrays(track)
+    assert solved["handles_computed"] and _track_from_arrays(solved) == track

@@ -236,6 +236,7 @@ class TrackItem(pg.GraphicsObject):
         self._judged: NDArray[np.bool_] = np.zeros(0, dtype=bool)
         self._scale = float("nan")
         self._samples: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
+        self._stale = False
         self._reach: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
         self._gap = 0.0
         self.reset(track)
@@ -255,7 +256,7 @@ class TrackItem(pg.GraphicsObject):
     @property
     def samples(self) -> tuple[FloatArray, FloatArray]:
         """The (frames, values) the curve is drawn through (the visible range, 2 per pixel)."""
-        return self._samples
+        return self._fresh_samples()
 
     @property
     def labels(self) -> list[str]:
@@ -339,7 +340,10 @@ class TrackItem(pg.GraphicsObject):
         if self._grid.size == 0:
             self.resample()
             return
-        self._patch_samples(*record.span)
+        if self._stale:
+            self._fresh_samples()  # a whole new sampling is pending anyway
+        else:
+            self._patch_samples(*record.span)
         self._update_strip(lo, hi, min(gap_before, self._gap))
 
     def _old_rows(self, record: TrackEdit) -> IndexArray:
@@ -436,7 +440,7 @@ class TrackItem(pg.GraphicsObject):
     def curve_parts(self) -> list[tuple[str, FloatArray, FloatArray, QPen]]:
         """The curve as drawn: (part, frames, values, pen) for the samples before the first key,
         between the first and last key, and after the last (parts share their end sample)."""
-        return self._parts(*self._samples)
+        return self._parts(*self._fresh_samples())
 
     def _parts(
         self, frames: FloatArray, values: FloatArray
@@ -465,7 +469,9 @@ class TrackItem(pg.GraphicsObject):
         self.resample()
 
     def resample(self) -> None:
-        """Evaluate the curve over the visible frames at about two samples per pixel."""
+        """Sample the curve over the visible frames at about two samples per pixel: the range
+        now, the evaluation when next drawn or asked for (a rebuild, a framing and a resize in
+        one event-loop turn evaluate once)."""
         view = self.getViewBox()
         self.prepareGeometryChange()
         if view is None:
@@ -479,9 +485,15 @@ class TrackItem(pg.GraphicsObject):
             self._bounds = QRectF(rect)
         count = int(min(max(2.0 * width, 64.0), 16384.0))
         self._grid = np.linspace(lo, hi, count)
-        frames = self._sample_frames()
-        self._samples = (frames, self._curve_values(frames))
+        self._stale = True
         self.update()
+
+    def _fresh_samples(self) -> tuple[FloatArray, FloatArray]:
+        if self._stale:
+            frames = self._sample_frames()
+            self._samples = (frames, self._curve_values(frames))
+            self._stale = False
+        return self._samples
 
     def _curve_values(self, frames: FloatArray) -> FloatArray:
         """The curve at sorted frames: a key's own value at its frame (what evaluating there
@@ -571,7 +583,7 @@ class TrackItem(pg.GraphicsObject):
         painter.save()
         painter.resetTransform()
         painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        frames, values = self._samples
+        frames, values = self._fresh_samples()
         a = max(int(np.searchsorted(frames, lo)) - 1, 0)
         b = int(np.searchsorted(frames, hi, side="right")) + 1
         painter.setBrush(Qt.BrushStyle.NoBrush)
