@@ -769,6 +769,28 @@ class Scene:
             out[name] = {k: v[0] for k, v in baked.items()} if scalar else baked
         return out
 
+    def transforms(self, frames: ArrayLike) -> dict[str, dict[str, FloatArray]]:
+        """World "position" (N, 3), "orientation" (N, 4) and "scale" (N,) of every object and the
+        camera at frames (N,), as ``bake`` gives them but without the speed, and the same in the
+        parent's space ("local_position", "local_orientation", "local_scale"): what a node of an
+        exported file holds."""
+        f, _ = as_parameter(frames, "frames")
+        world = self._world(f, self._order())
+        out: dict[str, dict[str, FloatArray]] = {}
+        for name, obj in self._lookup().items():
+            q = world.orientation[name]
+            if obj.parent is not None:  # world_q = local_q * parent_q
+                q = multiply_rows(q, world.orientation[obj.parent] * [1.0, -1.0, -1.0, -1.0])
+            out[name] = {
+                "position": world.position[name],
+                "orientation": world.orientation[name],
+                "scale": world.scale[name],
+                "local_position": world.local_position[name],
+                "local_orientation": q,
+                "local_scale": world.local_scale[name],
+            }
+        return out
+
     # -- files --------------------------------------------------------------------------------
 
     @classmethod
