@@ -1,5 +1,5 @@
-"""The ``inbetweener`` command line: the editor, and the headless commands ``validate``, ``info``
-and ``bake``.
+"""The ``inbetweener`` command line: the editor, and the headless commands ``validate``, ``info``,
+``bake``, ``export`` (glTF 2.0) and ``import`` (glTF 2.0).
 
 ``inbetweener [SCENE]`` opens the editor on SCENE, or with no argument on the built-in example;
 ``inbetweener --screenshot PATH [SCENE] [--size WxH]`` renders the window offscreen to a PNG and
@@ -64,7 +64,7 @@ MAX_BAKE_FRAMES = 10_000_000
 """The most frames one bake may sample (a typo in --step should not exhaust memory)."""
 MAX_WINDOW_SIZE = 16384
 """The widest and tallest window --size accepts (pixels)."""
-COMMANDS = ("validate", "info", "bake")
+COMMANDS = ("validate", "info", "bake", "export", "import")
 """The headless commands; any other first argument is a scene file for the editor."""
 _EDITOR_OPTIONS_WITH_VALUE = ("--screenshot", "--size")
 
@@ -251,6 +251,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="write to FILE (atomically) instead of stdout",
     )
     bake.set_defaults(run=_run_bake)
+    _add_gltf_commands(commands, debug)
     return parser
 
 
@@ -450,6 +451,149 @@ def _run_bake(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         raise InputError(
             _problem_line(args.output, "", f"cannot write: {_os_reason(error)}")
         ) from error
+    return EXIT_OK
+
+
+# -- glTF export and import -------------------------------------------------------------------
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"expected a finite number above 0, got {text!r}")
+    return value
+
+
+def _add_gltf_commands(commands: Any, debug: argparse.ArgumentParser) -> None:
+    """The ``export`` and ``import`` commands (glTF 2.0)."""
+    export = commands.add_parser(
+        "export",
+        parents=[debug],
+        help="write a scene as glTF 2.0 (.glb or .gltf)",
+        description="Write the scene as glTF 2.0: a node per object (hierarchy as children, "
+        "local TRS), the camera, a dart per object and one animation. Prints, per animated "
+        "channel, the sampler kind, the key count and the largest deviation of the file from "
+        "the scene at every frame and 8 sub-frames. For Blender use --sampling linear (its "
+        "importer replaces CUBICSPLINE tangents by auto handles).",
+    )
+    export.add_argument("scene", metavar="SCENE", help="a scene file (.json)")
+    export.add_argument(
+        "-o",
+        "--output",
+        metavar="OUT",
+        required=True,
+        help="the file to write: OUT.glb (binary) or OUT.gltf (JSON, buffer embedded)",
+    )
+    export.add_argument(
+        "--frames",
+        type=parse_frame_range,
+        default=(None, None),
+        metavar="FIRST:LAST",
+        help="inclusive frame range (default: the scene's); a side may be left out",
+    )
+    export.add_argument(
+        "--sampling",
+        choices=("auto", "linear", "cubic"),
+        default="auto",
+        help="auto: CUBICSPLINE where exact, else LINEAR keys within tolerance (default); "
+        "linear: LINEAR (slerp) keys only; cubic: CUBICSPLINE only",
+    )
+    export.add_argument(
+        "--tolerance",
+        type=_positive,
+        default=1e-4,
+        metavar="T",
+        help="largest deviation of translations and scales, scene units (default: 1e-4)",
+    )
+    export.add_argument(
+        "--rotation-tolerance",
+        type=_positive,
+        default=0.01,
+        metavar="DEG",
+        help="largest deviation of rotations, degrees (default: 0.01)",
+    )
+    export.set_defaults(run=_run_export)
+
+    imported = commands.add_parser(
+        "import",
+        parents=[debug],
+        help="read a glTF 2.0 file (.glb or .gltf) into a scene file",
+        description="Read glTF 2.0 nodes (objects, hierarchy, rest TRS), the first camera and "
+        "the animation channels (tracks and keyed orientations) into a scene file; frame = "
+        "time × fps. What the scene cannot hold is reported by name and skipped.",
+    )
+    imported.add_argument("gltf", metavar="IN", help="a .glb or .gltf file")
+    imported.add_argument(
+        "-o", "--output", metavar="OUT", required=True, help="the scene file to write (.json)"
+    )
+    imported.add_argument(
+        "--fps", type=_positive, default=24.0, metavar="F", help="frames per second (default: 24)"
+    )
+    imported.set_defaults(run=_run_import)
+
+
+def _gltf_output(path: str) -> bool:
+    """Whether the output is binary (.glb); InputError unless it ends in .glb or .gltf."""
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix not in (".glb", ".gltf"):
+        raise InputError(f"{path}: expected a .glb or .gltf file name")
+    return suffix == ".glb"
+
+
+def _run_export(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from app.describe import describe_export
+    from core.gltf import export_scene
+    from core.scene_io import write_atomic
+
+    binary = _gltf_output(args.output)
+    scene = _load(args.scene)
+    first, last = args.frames
+    scene_first, scene_last = scene.frame_range
+    first = scene_first if first is None else first
+    last = scene_last if last is None else last
+    if first > last:
+        raise InputError(f"--frames: expected FIRST ≤ LAST, got {first:g}:{last:g}")
+    export = export_scene(
+        scene, (first, last), args.sampling, args.tolerance, args.rotation_tolerance
+    )
+    try:
+        write_atomic(args.output, [export.to_bytes(binary)])
+    except OSError as error:
+        raise InputError(
+            _problem_line(args.output, "", f"cannot write: {_os_reason(error)}")
+        ) from error
+    out.write(describe_export(export, args.output))
+    over = [c for c in export.channels if c.deviation > c.tolerance]
+    for c in over:
+        print(
+            f"warning: {c.node} {c.path}: deviation {c.deviation:.3g} above the tolerance "
+            f"{c.tolerance:g} (a jump in the curve, or float32 rounding)",
+            file=err,
+        )
+    return EXIT_OK
+
+
+def _run_import(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from app.describe import describe_import
+    from core.gltf import GltfError, import_gltf
+    from core.scene_io import save_scene
+
+    try:
+        scene, report = import_gltf(args.gltf, fps=args.fps)
+    except GltfError as error:
+        raise InputError(_problem_line(args.gltf, error.path, error.reason)) from error
+    except OSError as error:
+        raise InputError(_problem_line(args.gltf, "", _os_reason(error))) from error
+    try:
+        save_scene(scene, args.output)
+    except OSError as error:
+        raise InputError(
+            _problem_line(args.output, "", f"cannot write: {_os_reason(error)}")
+        ) from error
+    out.write(describe_import(report, args.gltf))
     return EXIT_OK
 
 

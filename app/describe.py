@@ -15,11 +15,14 @@ if TYPE_CHECKING:
     from core.scene import Scene
 
 __all__ = [
+    "describe_export",
+    "describe_import",
     "describe_orientation",
     "describe_path",
     "describe_position",
     "describe_scene",
     "describe_timing",
+    "export_rows",
     "frames_text",
     "interpolation_label",
     "key_count_text",
@@ -193,4 +196,63 @@ def describe_scene(scene: Scene, title: str | None = None) -> str:
                 ]
             )
         lines += _table(rows)
+    return "\n".join(lines) + "\n"
+
+
+def _deviation_text(value: float, unit: str) -> str:
+    return f"{value:.3g}{unit}" if unit in ("°", "") else f"{value:.3g} {unit}"
+
+
+def export_rows(export: Any) -> list[list[str]]:
+    """The fidelity table of a glTF export (``core.gltf.GltfExport``): a header, then per animated
+    channel the node, the channel, the sampler kind, the key count, the largest deviation measured
+    on the file against the scene, and the tolerance."""
+    rows = [["node", "channel", "sampler", "keys", "max deviation", "tolerance"]]
+    for c in export.channels:
+        kind = f"{c.interpolation} (exact)" if c.exact else c.interpolation
+        rows.append(
+            [
+                c.node,
+                c.path,
+                kind,
+                str(c.keys),
+                _deviation_text(c.deviation, c.unit),
+                _deviation_text(c.tolerance, c.unit),
+            ]
+        )
+    return rows
+
+
+def describe_export(export: Any, title: str) -> str:
+    """What ``inbetweener export`` prints: the file, the frames, the fidelity table, and the world
+    transforms of the file read back against the scene's bake."""
+    lines = [f"exported: {title} (frames {frames_text(*export.frames)})"]
+    if export.channels:
+        lines += _table(export_rows(export))
+    else:
+        lines.append("  no animated channel (every node keeps its rest pose)")
+    if export.world:
+        position = max(p for p, _ in export.world.values())
+        angle = max(a for _, a in export.world.values())
+        lines.append(
+            f"world transforms read back against the bake: position ≤ {position:.3g} units, "
+            f"orientation ≤ {angle:.3g}°"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def describe_import(report: Any, title: str) -> str:
+    """What ``inbetweener import`` prints: objects and camera made, a table of the channels (node,
+    channel, glTF sampler, keys, largest deviation from the file), and every skipped item."""
+    camera = f", camera {report.camera!r}" if report.camera else ", no camera"
+    lines = [f"imported: {title}: {report.objects} object(s){camera}"]
+    if report.channels:
+        rows = [["node", "channel", "sampler", "keys", "max deviation"]]
+        for c in report.channels:
+            unit = {"rotation": "°", "scale": ""}.get(c.path, "units")
+            rows.append(
+                [c.node, c.path, c.interpolation, str(c.keys), _deviation_text(c.deviation, unit)]
+            )
+        lines += _table(rows)
+    lines += [f"skipped: {line}" for line in report.skipped]
     return "\n".join(lines) + "\n"
