@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from core.curve import FloatArray
 from core.gltf.interpolate import angle_degrees
 
-__all__ = ["EXACT", "SUBFRAMES", "Fit", "Fitter", "check_frames", "cubic_from_samples"]
+__all__ = ["EXACT", "MAX_TURN", "SUBFRAMES", "Fit", "Fitter", "check_frames", "cubic_from_samples"]
 
 SUBFRAMES = 8
 """Check frames between two whole frames (the issue's "8 sub-frames")."""
@@ -32,6 +32,8 @@ EXACT = 1e-9
 """A cubic fit is exact when it differs from the source by at most EXACT × (1 + largest |value|)."""
 FIT_POINTS = np.array([1.0, 3.0, 5.0, 7.0]) / 8.0
 """Where in a knot segment the source is evaluated to find its cubic."""
+MAX_TURN = 120.0
+"""The largest turn (degrees) between two LINEAR rotation keys: slerp's short way stays clear."""
 _FIT_INVERSE = np.linalg.inv(np.vander(FIT_POINTS, 4, increasing=True))
 
 IndexArray = NDArray[np.intp]
@@ -109,7 +111,8 @@ class Fitter:
         va, vb = self.values[a][seg], self.values[b][seg]
         if self.rotation and not self.cubic:
             vb = np.where((np.einsum("ij,ij->i", va, vb) < 0.0)[:, None], -vb, vb)
-            angle = angle_degrees(va, vb) * (np.pi / 360.0)  # half the rotation angle
+            turn = angle_degrees(va, vb)
+            angle = turn * (np.pi / 360.0)  # half the rotation angle
             big = np.sin(angle) > 1e-9
             safe = np.where(big, np.sin(angle), 1.0)[:, None]
             w0 = np.where(big[:, None], np.sin((1.0 - s) * angle[:, None]) / safe, 1.0 - s)
@@ -133,7 +136,11 @@ class Fitter:
             out = va + s * (vb - va)
         truth = self.source[idx]
         err = angle_degrees(out, truth) if self.rotation else np.linalg.norm(out - truth, axis=1)
-        return np.maximum.reduceat(err, offsets)
+        worst = np.maximum.reduceat(err, offsets)
+        if self.rotation and not self.cubic:
+            # Near half a turn the short way is a coin toss for a reader: no such segment.
+            worst[angle_degrees(self.values[a], self.values[b]) > MAX_TURN] = np.inf
+        return worst
 
     def fit(self, index: IndexArray, interpolation: str, exact: bool = False) -> Fit:
         """The keys at check frames ``index`` with their measured error."""
