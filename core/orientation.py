@@ -423,11 +423,10 @@ class KeyedOrientation(OrientationMode):
         self._frames.flags.writeable = False
         self._keys = normalized_rows(q, "quaternions")
         self._keys.flags.writeable = False
-        aligned = self._keys.copy()
-        for i in range(1, aligned.shape[0]):
-            if aligned[i] @ aligned[i - 1] < 0.0:
-                aligned[i] = -aligned[i]
-        self._aligned = aligned
+        keys = self._keys
+        flips = np.einsum("ij,ij->i", keys[1:], keys[:-1]) < 0.0  # a sign change each
+        sign = np.where(np.cumsum(np.concatenate([[False], flips])) % 2 == 1, -1.0, 1.0)
+        self._aligned = keys * sign[:, None]
         self._method = method
         self.bank = bank
 

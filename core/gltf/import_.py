@@ -131,8 +131,16 @@ def _track(
 
 
 def _dense(frames: FloatArray) -> FloatArray:
+    """Every frame and 8 sub-frames over the keys, and the keys: where a fit is checked."""
     first, last = float(frames[0]), float(frames[-1])
     return check_frames(first, last, frames)
+
+
+def _probes(frames: FloatArray) -> FloatArray:
+    """The keys and a quarter, half and three quarters of each segment: enough to measure a
+    conversion that is exact by construction (a mistake shows inside every segment)."""
+    inner = frames[:-1, None] + np.diff(frames)[:, None] * np.array([0.25, 0.5, 0.75])
+    return np.sort(np.concatenate([frames, inner.ravel()]))
 
 
 def scene_from_asset(
@@ -295,10 +303,7 @@ def _measured(
     """The channel's report row: the scene's values against the sampler at the check frames."""
     if frames.size < 2:
         return ImportedChannel(name, path, sampler.interpolation, int(frames.size), 0.0)
-    dense = _dense(frames)
-    if sampler.interpolation == "STEP":  # the scene jumps at the key, as the file does
-        dense = dense[~np.isin(dense, frames)]
-        dense = np.concatenate([dense, frames])
+    dense = _probes(frames)
     expected = sampler.evaluate(dense / fps)
     got = ours(dense)
     deviation = float(np.max(np.linalg.norm(got - expected, axis=1)))
@@ -331,7 +336,7 @@ def _rotation(
         primary = np.unique(np.clip(primary, 0, dense.size - 1))
         fit = Fitter(dense, source, True, fps, quantize=False).decimate(primary, tolerance)
         keyed = KeyedOrientation(dense[fit.index], source[fit.index])
-    dense = _dense(frames)
+    dense = _dense(frames) if sampler.interpolation == "CUBICSPLINE" else _probes(frames)
     if sampler.interpolation == "STEP":
         dense = dense[~np.isin(dense, frames)]
     expected = quaternions_from_gltf(sampler.evaluate(dense / fps))
