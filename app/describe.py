@@ -20,10 +20,14 @@ __all__ = [
     "describe_position",
     "describe_scene",
     "describe_timing",
+    "extrapolation_label",
+    "extrapolation_text",
     "frames_text",
     "interpolation_label",
     "key_count_text",
+    "key_tool_text",
     "number_text",
+    "smoothing_label",
     "tangent_label",
 ]
 
@@ -55,6 +59,38 @@ def tangent_label(mode: str) -> str:
     if mode not in TANGENT_MODES:
         raise ValueError(f"mode: expected one of {', '.join(TANGENT_MODES)}, got {mode!r}")
     return " ".join(part.capitalize() for part in mode.split("-"))
+
+
+def key_tool_text(tool: str, count: int) -> str:
+    """The undo text of a key tool: "Breakdown of 3 keys", "Flatten handles of 1 key"."""
+    return f"{tool} of {count} key{'' if count == 1 else 's'}"
+
+
+def extrapolation_label(mode: str) -> str:
+    """The menu name of an extrapolation mode: "Constant", "Cycle with Offset", "Oscillate"."""
+    from core.handles import EXTRAPOLATIONS
+
+    if mode not in EXTRAPOLATIONS:
+        raise ValueError(f"mode: expected one of {', '.join(EXTRAPOLATIONS)}, got {mode!r}")
+    return "Cycle with Offset" if mode == "cycle-offset" else mode.capitalize()
+
+
+def extrapolation_text(before: str, after: str) -> str:
+    """The undo text of an extrapolation change: "Set extrapolation to Cycle", or with two
+    sides "Set extrapolation to Constant / Linear" (before / after)."""
+    label = extrapolation_label(before)
+    if after != before:
+        label += " / " + extrapolation_label(after)
+    return f"Set extrapolation to {label}"
+
+
+def smoothing_label(name: str) -> str:
+    """The menu name of an auto-handle smoothing: "None", "Continuous Acceleration"."""
+    from core.handles import SMOOTHINGS
+
+    if name not in SMOOTHINGS:
+        raise ValueError(f"name: expected one of {', '.join(SMOOTHINGS)}, got {name!r}")
+    return " ".join(part.capitalize() for part in name.split("-"))
 
 
 def number_text(value: float) -> str:

@@ -37,7 +37,14 @@ from PySide6.QtGui import QUndoStack
 
 from app.changes import COMMIT, DocumentChange
 from app.commands import EditCommand, SettingsState
-from app.describe import interpolation_label, key_count_text, tangent_label
+from app.describe import (
+    extrapolation_text,
+    interpolation_label,
+    key_count_text,
+    key_tool_text,
+    smoothing_label,
+    tangent_label,
+)
 from app.live_edit import LiveEdit
 from app.pose_cache import PoseCache
 from app.selection import Selection, pruned
@@ -47,7 +54,7 @@ from core.paths import insert_point, move_point, remove_point
 from core.scene import SCALE_CHANNEL, Scene, SceneObject
 from core.scene_io import load_scene, save_scene
 from core.timing import EaseTiming, PathMotion
-from core.track import KeyClipboard, Track, TrackDelta
+from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDelta
 
 __all__ = ["Document", "History", "LiveEdit", "Selection", "SelectionInput"]
 
@@ -639,6 +646,64 @@ class Document(QObject):
         self._edit_keys(
             text, self._chosen(selection), lambda track, rows: track.set_tangent(rows, mode)
         )
+
+    # -- graph editor tools (issue 13 §2): channel settings and handle tools -------------------
+    # Kept together here; each is one undo step through ``_edit_keys``, as set_tangent is.
+
+    def _channels(self, channels: Iterable[TrackKey]) -> dict[TrackKey, None]:
+        """The (object, channel) tracks, each checked, repeats dropped, in order."""
+        if isinstance(channels, str) or not isinstance(channels, Iterable):
+            raise ValueError(f"channels: expected (object, channel) pairs, got {channels!r}")
+        chosen: dict[TrackKey, None] = {}
+        for key in channels:
+            if not (isinstance(key, tuple) and len(key) == 2):
+                raise ValueError(f"channels: expected (object, channel) pairs, got {key!r}")
+            self.track(*key)
+            chosen[key] = None
+        return chosen
+
+    def set_extrapolation(
+        self, channels: Iterable[TrackKey], before: str, after: str | None = None
+    ) -> None:
+        """Set the extrapolation of whole tracks (after None: the same both sides), one undo
+        step: "Set extrapolation to Cycle"."""
+        validate.choice(before, EXTRAPOLATIONS, "before")
+        end = before if after is None else validate.choice(after, EXTRAPOLATIONS, "after")
+        self._edit_keys(
+            extrapolation_text(before, end),
+            self._channels(channels),
+            lambda track, _: track.set_extrapolation(before, end),
+        )
+
+    def set_smoothing(self, channels: Iterable[TrackKey], name: str) -> None:
+        """Set the auto-handle smoothing of whole tracks (``SMOOTHINGS``), one undo step:
+        "Set auto-handle smoothing to Continuous Acceleration"."""
+        validate.choice(name, SMOOTHINGS, "name")
+        self._edit_keys(
+            f"Set auto-handle smoothing to {smoothing_label(name)}",
+            self._channels(channels),
+            lambda track, _: track.set_smoothing(name),
+        )
+
+    def flatten_handles(self, selection: SelectionInput) -> None:
+        """Make the selected keys' handles horizontal, one undo step: "Flatten handles of 2
+        keys" (``app.views.graph_editor.handle_tools``)."""
+        from app.views.graph_editor.handle_tools import flatten_handles
+
+        chosen = self._chosen(selection)
+        count = sum(len(rows) for rows in chosen.values())
+        self._edit_keys(key_tool_text("Flatten handles", count), chosen, flatten_handles)
+
+    def equalize_handles(self, selection: SelectionInput) -> None:
+        """Give each selected key's two handles the same reach in frames, one undo step:
+        "Equalize handles of 2 keys" (``app.views.graph_editor.handle_tools``)."""
+        from app.views.graph_editor.handle_tools import equalize_handles
+
+        chosen = self._chosen(selection)
+        count = sum(len(rows) for rows in chosen.values())
+        self._edit_keys(key_tool_text("Equalize handles", count), chosen, equalize_handles)
+
+    # -- end of the graph editor tools ---------------------------------------------------------
 
     def paste(self, targets: Mapping[TrackKey, tuple[KeyClipboard, float]]) -> Selection:
         """Paste copied keys into several tracks as one undo step, each clipboard's first key at

@@ -1242,6 +1242,10 @@ EDITS = {
     "move_keys": lambda d: d.move_keys({("ball", "x"): [1]}, 15.0, 1.0),
     "set_interpolation": lambda d: d.set_interpolation({("ball", "x"): [1, 2]}, "back-out"),
     "set_tangent": lambda d: d.set_tangent({("ball", "x"): [1], ("ball", "y"): [0]}, "flat"),
+    "set_extrapolation": lambda d: d.set_extrapolation([("ball", "x"), ("ball", "y")], "cycle"),
+    "set_smoothing": lambda d: d.set_smoothing([("ball", "x")], "continuous-acceleration"),
+    "flatten_handles": lambda d: d.flatten_handles({("ball", "x"): [1], ("ball", "y"): [0]}),
+    "equalize_handles": lambda d: d.equalize_handles({("ball", "x"): [0, 1]}),
     "paste": lambda d: d.paste(
         {("ball", "y"): (_clipboard(d), 40.0), ("drone", "bank"): (_clipboard(d), 5.0)}
     ),

@@ -1,5 +1,6 @@
-"""The graph editor's keymap (I, Delete/Backspace, T, V, Home, F, Ctrl+C/V, Esc) and its
-interpolation and tangent-mode menus.
+"""The graph editor's keymap (I, Delete/Backspace, T, V, Home, F, Ctrl+C/V, Esc, the slider
+tools' Shift+letters, Alt+D, Shift+E) and its menus: interpolation, tangent mode, the Blend
+menu of slider tools, extrapolation and auto-handle smoothing.
 
 A ``Keymap`` makes one QAction per command (text, shortcut, tooltip) and triggers it for the key
 presses of the widgets it watches, so the keys work whenever the plot has the focus, whatever
@@ -27,18 +28,28 @@ from PySide6.QtGui import (
 )
 from PySide6.QtWidgets import QMenu, QWidget
 
-from app.describe import interpolation_label, tangent_label
+from app.describe import (
+    extrapolation_label,
+    interpolation_label,
+    smoothing_label,
+    tangent_label,
+)
 from app.theme import ACCENT, GRID
+from app.views.graph_editor.sliders import SLIDER_TOOLS
 from core.easing import EASING_FAMILIES, ease_value, resolve_easing
-from core.track import TANGENT_MODES
+from core.track import EXTRAPOLATIONS, SMOOTHINGS, TANGENT_MODES
 
 __all__ = [
     "COMMANDS",
     "Keymap",
+    "blend_menu",
+    "check_menu",
+    "extrapolation_menu",
     "interpolation_icon",
     "interpolation_menu",
     "menu_action",
     "paste_targets",
+    "smoothing_menu",
     "tangent_menu",
 ]
 
@@ -55,8 +66,12 @@ COMMANDS: tuple[tuple[str, str, str], ...] = (
     ("copy", "Copy keys", "Ctrl+C"),
     ("paste", "Paste keys", "Ctrl+V"),
     ("cancel", "Cancel drag", "Esc"),
+    ("blend", "Blend…", "Alt+D"),
+    *((tool.name, tool.label, tool.shortcut) for tool in SLIDER_TOOLS),
+    ("extrapolation", "Extrapolation…", "Shift+E"),
 )
-"""(name, text, shortcut) of every command, in the order of the tooltip."""
+"""(name, text, shortcut) of every command, in the order of the tooltip (the slider tools are
+named as in ``sliders.SLIDER_TOOLS``)."""
 ALSO = {"Backspace": "delete"}
 """Further keys for a command (macOS keyboards have no Delete key)."""
 GESTURE_HELP = (
@@ -121,7 +136,7 @@ def _combined(sequence: QKeySequence) -> int:
 
 
 def _add_choice(
-    menu: QMenu, name: str, text: str, icon: QIcon, apply: Callable[[str], None]
+    menu: QMenu, name: str, text: str, icon: QIcon, apply: Callable[[str], object]
 ) -> QAction:
     action = menu.addAction(icon, text)
     action.setData(name)
@@ -152,6 +167,45 @@ def tangent_menu(parent: QWidget, apply: Callable[[str], None]) -> QMenu:
     for mode in TANGENT_MODES:
         _add_choice(menu, mode, tangent_label(mode), QIcon(), apply)
     return menu
+
+
+def blend_menu(parent: QWidget, start: Callable[[str], object]) -> QMenu:
+    """The Alt+D menu of slider tools (Blender's Key ▸ Blend); choosing one calls
+    ``start(tool name)``."""
+    menu = QMenu("Blend", parent)
+    menu.setToolTipsVisible(True)
+    for tool in SLIDER_TOOLS:
+        action = _add_choice(menu, tool.name, tool.label, QIcon(), start)
+        action.setShortcut(QKeySequence(tool.shortcut))
+        action.setShortcutContext(Qt.ShortcutContext.WidgetShortcut)  # the keymap has the key
+        action.setToolTip(tool.tip)
+    return menu
+
+
+def extrapolation_menu(parent: QWidget, apply: Callable[[str], None]) -> QMenu:
+    """The Shift+E menu: every extrapolation mode, for both ends of the chosen channels;
+    choosing one calls ``apply(mode)``. Its actions are checkable (``check_menu``)."""
+    menu = QMenu("Extrapolation", parent)
+    for mode in EXTRAPOLATIONS:
+        _add_choice(menu, mode, extrapolation_label(mode), QIcon(), apply).setCheckable(True)
+    return menu
+
+
+def smoothing_menu(parent: QWidget, apply: Callable[[str], None]) -> QMenu:
+    """Every auto-handle smoothing of the chosen channels; choosing one calls ``apply(name)``.
+    Its actions are checkable (``check_menu``)."""
+    menu = QMenu("Auto-handle smoothing", parent)
+    for name in SMOOTHINGS:
+        _add_choice(menu, name, smoothing_label(name), QIcon(), apply).setCheckable(True)
+    return menu
+
+
+def check_menu(menu: QMenu, current: Collection[str]) -> None:
+    """Check the one choice the targets share (none if they differ or there are none)."""
+    only = next(iter(current)) if len(current) == 1 else None
+    for action in menu.actions():
+        if action.isCheckable():
+            action.setChecked(action.data() == only)
 
 
 def menu_action(menu: QMenu, name: str) -> QAction:

@@ -18,10 +18,11 @@ from PySide6.QtGui import QAction, QBrush, QColor, QCursor, QResizeEvent, QShowE
 from PySide6.QtWidgets import (
     QGraphicsItem,
     QGraphicsRectItem,
-    QHBoxLayout,
     QLayout,
     QMenu,
+    QMenuBar,
     QSplitter,
+    QVBoxLayout,
     QWidget,
 )
 
@@ -34,6 +35,8 @@ from app.views.graph_editor import actions
 from app.views.graph_editor.channel_list import ChannelList
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
+from app.views.graph_editor.slider_overlay import SliderController
+from app.views.graph_editor.sliders import SLIDER_TOOLS, slider_tool
 from app.views.plot_items import skip_hover_while_dragging
 from core.edits import TrackEdit
 from core.track import INTERPOLATIONS, KeyClipboard
@@ -178,11 +181,15 @@ class GraphEditor(QWidget):
         self.splitter.setStretchFactor(1, 1)
         self.splitter.setSizes([_LIST_WIDTH, 600])
         self.splitter.splitterMoved.connect(self._splitter_moved)
-        layout = QHBoxLayout(self)
+        self.menu_bar = QMenuBar(self)
+        self.menu_bar.setNativeMenuBar(False)  # the editor's own menus, in the dock
+        layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
         # No minimum size pushed to a top-level window (offscreen Qt warns it cannot propagate it).
         layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
-        layout.addWidget(self.splitter)
+        layout.addWidget(self.menu_bar)
+        layout.addWidget(self.splitter, 1)
 
         self._keymap = actions.Keymap(
             self,
@@ -196,12 +203,24 @@ class GraphEditor(QWidget):
                 "copy": self.copy_selected,
                 "paste": self.paste_at_current_frame,
                 "cancel": self.cancel_drag,
+                "blend": self.show_blend_menu,
+                **{tool.name: self._slider_slot(tool.name) for tool in SLIDER_TOOLS},
+                "extrapolation": self.show_extrapolation_menu,
             },
         )
         self._keymap.watch(self.plot, self.plot.viewport())
         self.actions_by_name: dict[str, QAction] = self._keymap.actions
+        self.slider = SliderController(self.plot, document)  # after the keymap: keys first
         self.interpolation_menu = actions.interpolation_menu(self, self._set_interpolation)
         self.tangent_menu = actions.tangent_menu(self, self._set_tangent)
+        self.blend_menu = actions.blend_menu(self, self.start_slider)
+        self.extrapolation_menu = actions.extrapolation_menu(self, self._set_extrapolation)
+        self.smoothing_menu = actions.smoothing_menu(self, self._set_smoothing)
+        self.extrapolation_menu.aboutToShow.connect(self._check_channel_menus)
+        self.smoothing_menu.aboutToShow.connect(self._check_channel_menus)
+        self._make_menus()
+        self.channel_list.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
+        self.channel_list.customContextMenuRequested.connect(self._channel_context_menu)
         self.plot.setToolTip(self._keymap.help_text())
 
         document.sceneReplaced.connect(self._scene_replaced)
@@ -218,6 +237,34 @@ class GraphEditor(QWidget):
             link_view_box(frame_axis, self.view_box)
             self.view_box.setXRange(*frame_axis.range, padding=0.0)
             self._frame_bounds(self._bounds(None), values_only=True)
+
+    def _make_menus(self) -> None:
+        """The editor's Key and Channel menus (Blender's graph editor header)."""
+        keys = self.menu_bar.addMenu("Key")
+        keys.setToolTipsVisible(True)
+        by_name = self._keymap.actions
+        for name in ("insert", "delete", "copy", "paste"):
+            keys.addAction(by_name[name])
+        keys.addSeparator()
+        keys.addMenu(self.interpolation_menu)
+        keys.addMenu(self.tangent_menu)
+        keys.addSeparator()
+        keys.addMenu(self.blend_menu)
+        keys.addSeparator()
+        self.flatten_action = keys.addAction("Flatten handles")
+        self.flatten_action.setToolTip("Make the selected keys' handles horizontal")
+        self.flatten_action.triggered.connect(self.flatten_handles)
+        self.equalize_action = keys.addAction("Equalize handle lengths")
+        self.equalize_action.setToolTip(
+            "Give each selected key's two handles the same reach in frames, slopes kept"
+        )
+        self.equalize_action.triggered.connect(self.equalize_handles)
+        self.key_menu = keys
+        channels = self.menu_bar.addMenu("Channel")
+        channels.setToolTipsVisible(True)
+        channels.addMenu(self.extrapolation_menu)
+        channels.addMenu(self.smoothing_menu)
+        self.channel_menu = channels
 
     def resizeEvent(self, event: QResizeEvent) -> None:
         super().resizeEvent(event)
@@ -334,6 +381,77 @@ class GraphEditor(QWidget):
         if selection:
             self.document.set_tangent(selection, mode)
 
+    def _slider_slot(self, name: str) -> Any:
+        return lambda: self.start_slider(name)
+
+    def start_slider(self, name: str) -> bool:
+        """Start a slider tool (``sliders.SLIDER_TOOLS``) on the selected keys of the shown,
+        unlocked tracks, from the pointer's place; False if no key is selected."""
+        tool = slider_tool(name)
+        self.cancel_drag()
+        return self.slider.start(tool, self._editable_selection())
+
+    def show_blend_menu(self) -> None:
+        """Pop up the menu of slider tools at the mouse (Alt+D)."""
+        if self._editable_selection():
+            self.blend_menu.popup(QCursor.pos())
+
+    def show_extrapolation_menu(self) -> None:
+        """Pop up the extrapolation menu at the mouse (Shift+E)."""
+        if self.channel_targets():
+            self.extrapolation_menu.popup(QCursor.pos())
+
+    def channel_targets(self) -> list[TrackKey]:
+        """The tracks the Channel menu changes: the unlocked rows chosen in the channel list;
+        if none, the shown unlocked tracks with selected keys; if none, every shown unlocked
+        track."""
+        locked = self.document.is_locked
+        chosen = [key for key in self.channel_list.chosen() if not locked(*key)]
+        return chosen or list(self._editable_selection()) or self._editable()
+
+    def _check_channel_menus(self) -> None:
+        tracks = [self.document.track(*key) for key in self.channel_targets()]
+        modes = {mode for track in tracks for mode in track.extrapolation}
+        actions.check_menu(self.extrapolation_menu, modes)
+        actions.check_menu(self.smoothing_menu, {track.smoothing for track in tracks})
+
+    def _set_extrapolation(self, mode: str) -> None:
+        targets = self.channel_targets()
+        if targets:
+            self.document.set_extrapolation(targets, mode)
+
+    def _set_smoothing(self, name: str) -> None:
+        targets = self.channel_targets()
+        if targets:
+            self.document.set_smoothing(targets, name)
+
+    def _channel_context_menu(self, position: QPoint) -> None:
+        """Right-click on a channel row: its Extrapolation and smoothing menus (the row joins
+        the chosen rows if it was not among them)."""
+        row = self.channel_list.itemAt(position)
+        if row is None:
+            return
+        if not row.isSelected():
+            self.channel_list.setCurrentItem(row)
+        menu = QMenu(self)
+        menu.addMenu(self.extrapolation_menu)
+        menu.addMenu(self.smoothing_menu)
+        menu.aboutToHide.connect(menu.deleteLater)
+        self.channel_context_menu = menu
+        menu.popup(self.channel_list.viewport().mapToGlobal(position))
+
+    def flatten_handles(self) -> None:
+        """Make the selected keys' handles horizontal (shown, unlocked tracks), one undo step."""
+        selection = self._editable_selection()
+        if selection:
+            self.document.flatten_handles(selection)
+
+    def equalize_handles(self) -> None:
+        """Give each selected key's handles the same reach in frames, one undo step."""
+        selection = self._editable_selection()
+        if selection:
+            self.document.equalize_handles(selection)
+
     def delete_selected(self) -> None:
         """Delete the selected keys of shown, unlocked channels (a track keeps its last key)."""
         selection = {
@@ -374,7 +492,8 @@ class GraphEditor(QWidget):
         )
 
     def cancel_drag(self) -> None:
-        """Esc: abandon the drag in progress and restore the state from before it."""
+        """Esc: abandon the drag (or slider) in progress and restore the state from before it."""
+        self.slider.cancel()
         self._gestures.cancel()
         self._show_box()
 
@@ -388,6 +507,7 @@ class GraphEditor(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow a change by its records (``app.changes``)."""
+        self.slider.check()
         if not change.redraws:
             return
         reshaped = [name for name in change.reshaped() if name in self._objects]
