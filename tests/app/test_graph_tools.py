@@ -284,6 +284,16 @@ def test_locked_and_hidden_tracks_are_left_alone(qtbot, editor):
     assert editor.document.undo_stack.text(0) == "Breakdown of 3 keys"
 
 
+def test_focus_leaving_the_plot_commits_the_slider(qtbot, editor):
+    start = _start(qtbot, editor)
+    _move(editor, start + QPoint(100, 0))
+    editor.channel_list.setFocus()
+    QApplication.processEvents()
+    assert not editor.slider.active and not editor.slider.overlay.isVisible()
+    _assert_tracks(editor, _expected("breakdown", 0.75))
+    assert editor.document.undo_stack.count() == 1
+
+
 def test_no_selected_key_starts_no_slider(qtbot, editor):
     editor.plot.setFocus()
     qtbot.keyClick(editor.plot, Qt.Key.Key_B, SHIFT)

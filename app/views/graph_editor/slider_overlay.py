@@ -5,9 +5,11 @@ While a slider runs the controller filters the plot's events (it is installed af
 so it sees them first): moving the mouse left/right sets the factor (Shift held: past the
 tool's range), a left click or Enter commits, Esc or a right click cancels, digits 1–9 set
 10 %–90 %; every other key and button is swallowed, and so are the window's shortcuts (the
-interaction is modal, as Blender's). The overlay is drawn over the plot, transparent to the
-mouse: the tool's name, a bar over its range with the factor's marker, the factor as text and
-the keys' reminder.
+interaction is modal, as Blender's). Focus leaving the plot (a click in another view) commits,
+as a click in the plot does; an undo from elsewhere ends it with the edit cancelled.
+
+The overlay is drawn over the plot, transparent to the mouse: the tool's name, a bar over its
+range with the factor's marker, the factor as text and the keys' reminder.
 """
 
 from __future__ import annotations
@@ -19,7 +21,9 @@ from PySide6.QtCore import QEvent, QObject, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QColor,
     QCursor,
+    QFocusEvent,
     QFont,
+    QFontMetrics,
     QKeyEvent,
     QMouseEvent,
     QPainter,
@@ -36,6 +40,7 @@ __all__ = ["SliderController", "SliderOverlay"]
 
 TrackKey = tuple[str, str]
 HINT = "drag ←→ · click/Enter apply · Esc/right-click cancel · Shift overshoot · 1–9: 10–90 %"
+SHORT_HINT = "←→ · click/Enter ✓ · Esc ✗ · Shift overshoot · 1–9"
 _DIGITS = {getattr(Qt.Key, f"Key_{n}"): n for n in range(1, 10)}
 _SIZE = (440, 62)  # the overlay's size, pixels
 _MARGIN = 14  # from the bottom of the plot
@@ -117,7 +122,12 @@ class SliderOverlay(QWidget):
         painter.setFont(small)
         painter.setPen(QColor(TEXT_DIM))
         bottom = QRectF(10.0, 40.0, self.width() - 20.0, 18.0)
-        painter.drawText(bottom, Qt.AlignmentFlag.AlignCenter, HINT)
+        metrics = QFontMetrics(small)
+        room = int(bottom.width())
+        hint = next((h for h in (HINT, SHORT_HINT) if metrics.horizontalAdvance(h) <= room), None)
+        if hint is None:
+            hint = metrics.elidedText(SHORT_HINT, Qt.TextElideMode.ElideRight, room)
+        painter.drawText(bottom, Qt.AlignmentFlag.AlignCenter, hint)
         painter.end()
 
 
@@ -200,6 +210,10 @@ class SliderController(QObject):
         if kind == QEvent.Type.ShortcutOverride:
             event.accept()
             return True
+        if kind == QEvent.Type.FocusOut and watched is self._plot:
+            if cast(QFocusEvent, event).reason() != Qt.FocusReason.PopupFocusReason:
+                self.commit()  # a click elsewhere ends it as a click in the plot does
+            return False
         if kind == QEvent.Type.KeyPress:
             self._key(cast(QKeyEvent, event))
             return True
