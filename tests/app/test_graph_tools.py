@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QCursor, QMouseEvent
 from PySide6.QtWidgets import QApplication
@@ -14,7 +16,7 @@ from PySide6.QtWidgets import QApplication
 from app.document import Document
 from app.views.graph_editor import GraphEditor
 from app.views.graph_editor.handle_tools import equalize_handles, flatten_handles
-from app.views.graph_editor.sliders import SLIDER_PIXELS, SLIDER_TOOLS, slider_tool
+from app.views.graph_editor.sliders import SLIDER_PIXELS, SLIDER_TOOLS, SliderSession, slider_tool
 from core import keytools
 from core.scene import Scene, SceneObject
 from core.track import Track
@@ -515,3 +517,33 @@ def test_handle_tools_keep_aligned_keys_aligned_and_leave_flat_keys():
     np.testing.assert_array_equal(track.right_handles[2], flat_before[1])
     record = flatten_handles(track, [2])
     assert record.changed.size == 0
+
+
+# --- the session, Qt-free: any sequence of steps ends where one step from the start would -------
+
+
+@settings(
+    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    tool=st.sampled_from(SLIDER_TOOLS),
+    steps=st.lists(st.floats(-600.0, 600.0), min_size=1, max_size=8),
+    digit=st.none() | st.integers(1, 9),
+    overshoot=st.booleans(),
+)
+def test_a_session_ends_where_one_step_from_the_start_would(qtbot, tool, steps, digit, overshoot):
+    document = Document(_scene())
+    session = SliderSession(document, tool, SELECTED, pointer=0.0)
+    for x in steps:
+        assert session.point(x, overshoot)
+    if digit is not None:
+        assert session.preset(digit)
+    factor = session.factor
+    assert (tool.low <= factor <= tool.high) or overshoot
+    expected = _expected(tool.name, factor)
+    for key, track in expected.items():
+        assert document.track(*key) == track, key
+    session.cancel()
+    for key, track in {("ball", "x"): _x(), ("ball", "y"): _y(), ("cube", "x"): _x()}.items():
+        assert document.track(*key) == track
+    assert document.undo_stack.count() == 0 and not session.active

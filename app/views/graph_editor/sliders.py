@@ -18,9 +18,12 @@ there.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
 
 from app.describe import key_tool_text
 from core import keytools
@@ -52,7 +55,7 @@ class SliderTool:
     low: float
     high: float
     start: float
-    run: Callable[[Track, Sequence[int], float], TrackEdit]
+    run: Callable[[Track, NDArray[np.intp], float], TrackEdit]
     tip: str
     unit: str = "%"  # "%" (the factor shown × 100) or "frames"
 
@@ -73,7 +76,7 @@ class SliderTool:
         return f"{factor * 100.0:.0f} %"
 
 
-def _time_offset(track: Track, rows: Sequence[int], frames: float) -> TrackEdit:
+def _time_offset(track: Track, rows: NDArray[np.intp], frames: float) -> TrackEdit:
     return keytools.time_offset(track, rows, frames)
 
 
@@ -143,12 +146,13 @@ class SliderSession:
     ) -> None:
         """rows: the keys to change, by (object, channel), none empty; pointer: the pointer's x
         (pixels) at the start, from which its travel counts."""
-        chosen = {key: sorted(keys) for key, keys in rows.items()}
-        if not chosen or not all(chosen.values()):
+        # Sorted integer arrays: the tools check them at once (a list is checked key by key).
+        chosen = {key: np.array(sorted(keys), dtype=np.intp) for key, keys in rows.items()}
+        if not chosen or not all(keys.size for keys in chosen.values()):
             raise ValueError("rows: expected the selected keys of at least one track")
         self.tool = tool
         self._rows = chosen
-        count = sum(len(keys) for keys in chosen.values())
+        count = sum(keys.size for keys in chosen.values())
         self._edit = document.begin_keys_edit(key_tool_text(tool.label, count), list(chosen))
         self._anchor = (float(pointer), tool.start)
         self._pointer = float(pointer)
