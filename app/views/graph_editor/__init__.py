@@ -11,7 +11,12 @@ How the pieces fit (each module says its own job):
 - ``gestures.Gestures`` — Qt-free: what a click, a key or handle drag, a box select and a
   double-click mean, as Document calls over (frame, value), on the one drag helper
   (``app.views.drag``);
-- ``actions`` — the keymap and the interpolation and tangent-mode menus.
+- ``actions`` — the keymap and the menus (interpolation, tangent mode, Blend, extrapolation,
+  auto-handle smoothing);
+- ``sliders`` — Qt-free: the slider tools and one slider interaction over the Document (one
+  live edit, re-run from the start state at every step); ``slider_overlay`` — its Qt side:
+  the overlay showing the factor and the mouse and keys that drive it;
+- ``handle_tools`` — Qt-free: flatten and equalize the selected keys' handles.
 
 Data flows one way: a gesture or a key calls the Document; the Document announces a
 ``DocumentChange``; the editor hands each key edit's ``TrackEdit`` to its item, which repaints

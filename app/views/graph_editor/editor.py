@@ -118,7 +118,13 @@ class GraphEditor(QWidget):
     curve inserts; wheel zooms, middle or right drag pans; the current-frame line scrubs. Keys
     (``actions``): I insert at the current frame, Delete, T interpolation, V tangent mode, Home
     frame all, F frame selection, Ctrl+C/Ctrl+V copy and paste at the current frame, Esc cancels
-    a drag. With a ``FrameAxis`` the plot's frames follow it and drive it.
+    a drag; the slider tools (``sliders``: Shift+B breakdown, Shift+N blend to neighbour,
+    Shift+D blend to default, Shift+A ease, Shift+P push/pull, Shift+O blend offset, Shift+M
+    scale average, Shift+T time offset; Alt+D their menu) run on every selected key of the
+    shown, unlocked tracks (``slider_overlay``); Shift+E sets the extrapolation of the
+    ``channel_targets``. The editor's own menu bar has a Key menu (those, the handle tools) and
+    a Channel menu (extrapolation, auto-handle smoothing), also on a channel row's right click.
+    With a ``FrameAxis`` the plot's frames follow it and drive it.
     """
 
     channelsChanged = Signal()
@@ -265,6 +271,9 @@ class GraphEditor(QWidget):
         channels.addMenu(self.extrapolation_menu)
         channels.addMenu(self.smoothing_menu)
         self.channel_menu = channels
+        self.channel_context_menu = QMenu(self)  # a channel row's right click
+        self.channel_context_menu.addMenu(self.extrapolation_menu)
+        self.channel_context_menu.addMenu(self.smoothing_menu)
 
     def resizeEvent(self, event: QResizeEvent) -> None:
         super().resizeEvent(event)
@@ -433,12 +442,7 @@ class GraphEditor(QWidget):
             return
         if not row.isSelected():
             self.channel_list.setCurrentItem(row)
-        menu = QMenu(self)
-        menu.addMenu(self.extrapolation_menu)
-        menu.addMenu(self.smoothing_menu)
-        menu.aboutToHide.connect(menu.deleteLater)
-        self.channel_context_menu = menu
-        menu.popup(self.channel_list.viewport().mapToGlobal(position))
+        self.channel_context_menu.popup(self.channel_list.viewport().mapToGlobal(position))
 
     def flatten_handles(self) -> None:
         """Make the selected keys' handles horizontal (shown, unlocked tracks), one undo step."""
