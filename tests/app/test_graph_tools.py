@@ -547,3 +547,21 @@ def test_a_session_ends_where_one_step_from_the_start_would(qtbot, tool, steps, 
     for key, track in {("ball", "x"): _x(), ("ball", "y"): _y(), ("cube", "x"): _x()}.items():
         assert document.track(*key) == track
     assert document.undo_stack.count() == 0 and not session.active
+
+
+def test_labels_of_the_channel_settings_and_their_refusals():
+    from app.describe import extrapolation_label, extrapolation_text, smoothing_label
+
+    assert [extrapolation_label(m) for m in ("constant", "cycle-offset", "oscillate")] == [
+        "Constant", "Cycle with Offset", "Oscillate"
+    ]  # fmt: skip
+    assert extrapolation_text("cycle", "cycle") == "Set extrapolation to Cycle"
+    assert smoothing_label("continuous-acceleration") == "Continuous Acceleration"
+    with pytest.raises(ValueError, match="mode: expected one of constant"):
+        extrapolation_label("loop")
+    with pytest.raises(ValueError, match="name: expected one of none"):
+        smoothing_label("smooth")
+    with pytest.raises(ValueError, match="digit: expected 1 … 9"):
+        slider_tool("breakdown").preset(0)
+    with pytest.raises(ValueError, match="name: expected one of breakdown"):
+        slider_tool("tween")
