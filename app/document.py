@@ -48,7 +48,7 @@ from app.describe import (
 from app.live_edit import LiveEdit
 from app.pose_cache import PoseCache
 from app.selection import Selection, pruned
-from core import validate
+from core import keytools, validate
 from core.edits import ObjectEdit, TrackEdit
 from core.paths import insert_point, move_point, remove_point
 from core.scene import SCALE_CHANNEL, Scene, SceneObject
@@ -687,21 +687,17 @@ class Document(QObject):
 
     def flatten_handles(self, selection: SelectionInput) -> None:
         """Make the selected keys' handles horizontal, one undo step: "Flatten handles of 2
-        keys" (``app.views.graph_editor.handle_tools``)."""
-        from app.views.graph_editor.handle_tools import flatten_handles
-
+        keys" (``core.keytools``)."""
         chosen = self._chosen(selection)
         count = sum(len(rows) for rows in chosen.values())
-        self._edit_keys(key_tool_text("Flatten handles", count), chosen, flatten_handles)
+        self._edit_keys(key_tool_text("Flatten handles", count), chosen, keytools.flatten_handles)
 
     def equalize_handles(self, selection: SelectionInput) -> None:
         """Give each selected key's two handles the same reach in frames, one undo step:
-        "Equalize handles of 2 keys" (``app.views.graph_editor.handle_tools``)."""
-        from app.views.graph_editor.handle_tools import equalize_handles
-
+        "Equalize handles of 2 keys" (``core.keytools``)."""
         chosen = self._chosen(selection)
         count = sum(len(rows) for rows in chosen.values())
-        self._edit_keys(key_tool_text("Equalize handles", count), chosen, equalize_handles)
+        self._edit_keys(key_tool_text("Equalize handles", count), chosen, keytools.equalize_handles)
 
     # -- end of the graph editor tools ---------------------------------------------------------
 

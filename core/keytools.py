@@ -30,6 +30,13 @@ curve; ``euler_filter`` makes Euler-angle tracks continuous; ``mirror_values``, 
 ``retime``, ``insert_time`` and ``remove_time`` move values or frames; ``paste_with_offset``,
 ``match_channels`` and ``paste_channels`` paste with Blender's value offsets, across channels by
 name; ``pin_curve`` makes the curve pass through a point by its handles alone.
+
+The handle tools ``flatten_handles`` and ``equalize_handles`` (the graph editor's Key menu) set
+handles through ``Track.set_keys`` and keep the curve smooth where it was: a computed key (auto,
+auto-clamped, natural) becomes "aligned" with the handles it gets, a "linear" (vector) key
+becomes "free", aligned and free keys keep their mode; "flat" keys are left as they are. A
+handle's "length" is its reach in frames (frames and values have different units, so a length in
+the plane would change with the zoom).
 """
 
 from __future__ import annotations
@@ -60,7 +67,9 @@ __all__ = [
     "clean",
     "decimate",
     "ease_keys",
+    "equalize_handles",
     "euler_filter",
+    "flatten_handles",
     "gaussian_kernel",
     "insert_breakdown",
     "insert_time",
@@ -1244,3 +1253,64 @@ def _window_max(values: FloatArray, start: IndexArray, stop: IndexArray) -> Floa
     filled = lengths > 0
     out[filled] = np.maximum.reduceat(gathered, first[filled])
     return out
+
+
+# --- handle tools ---------------------------------------------------------------------------
+
+_SOLVED_MODES = ("auto", "auto-clamped", "natural")
+
+
+def _hand_set_modes(track: Track, rows: np.ndarray) -> list[str]:
+    """The tangent mode each key takes once its handles are set by hand."""
+    out = []
+    for row in rows.tolist():
+        mode = track.tangents[row]
+        out.append("aligned" if mode in _SOLVED_MODES else "free" if mode == "linear" else mode)
+    return out
+
+
+def _unflat_rows(track: Track, keys: Iterable[int] | int) -> np.ndarray:
+    rows = validate.indices(keys, len(track), "keys")
+    flat = np.array([track.tangents[r] == "flat" for r in rows.tolist()], dtype=bool)
+    return rows[~flat] if rows.size else rows
+
+
+def flatten_handles(track: Track, keys: Iterable[int] | int) -> TrackEdit:
+    """Make the selected keys' handles horizontal (each keeps its reach in frames): the curve is
+    level at those keys (module doc: the modes)."""
+    rows = _unflat_rows(track, keys)
+    if rows.size == 0:
+        return TrackEdit.unchanged(len(track))
+    values = np.asarray(track.values)[rows]
+    left = np.array(track.left_handles[rows])
+    right = np.array(track.right_handles[rows])
+    left[:, 1] = values
+    right[:, 1] = values
+    return track.set_keys(rows, left=left, right=right, tangent=_hand_set_modes(track, rows))
+
+
+def equalize_handles(track: Track, keys: Iterable[int] | int) -> TrackEdit:
+    """Give each selected key's two handles the same reach in frames, the mean of the two, each
+    along its own slope (a handle of no reach takes the other's slope), so the key's tangent is
+    kept and its ease balanced (module doc: the modes)."""
+    rows = _unflat_rows(track, keys)
+    if rows.size == 0:
+        return TrackEdit.unchanged(len(track))
+    frames = np.asarray(track.frames)[rows]
+    values = np.asarray(track.values)[rows]
+    left = np.array(track.left_handles[rows])
+    right = np.array(track.right_handles[rows])
+    back = np.column_stack([frames, values]) - left  # key − left handle: points forward
+    ahead = right - np.column_stack([frames, values])
+    reach_left, reach_right = back[:, 0], ahead[:, 0]
+    mean = 0.5 * (reach_left + reach_right)
+    slope_left = np.divide(back[:, 1], reach_left, out=np.zeros_like(mean), where=reach_left > 0)
+    slope_right = np.divide(
+        ahead[:, 1], reach_right, out=np.zeros_like(mean), where=reach_right > 0
+    )
+    slope_left = np.where(reach_left > 0, slope_left, slope_right)
+    slope_right = np.where(reach_right > 0, slope_right, slope_left)
+    new_left = np.column_stack([frames - mean, values - mean * slope_left])
+    new_right = np.column_stack([frames + mean, values + mean * slope_right])
+    modes = _hand_set_modes(track, rows)
+    return track.set_keys(rows, left=new_left, right=new_right, tangent=modes)

@@ -15,7 +15,6 @@ from PySide6.QtWidgets import QApplication
 
 from app.document import Document
 from app.views.graph_editor import GraphEditor
-from app.views.graph_editor.handle_tools import equalize_handles, flatten_handles
 from app.views.graph_editor.sliders import SLIDER_PIXELS, SLIDER_TOOLS, SliderSession, slider_tool
 from core import keytools
 from core.scene import Scene, SceneObject
@@ -502,21 +501,6 @@ def test_equalize_handles_gives_both_handles_the_mean_reach_along_their_slopes(e
     assert document.undo_stack.text(1) == "Equalize handles of 5 keys"
     document.undo()
     _assert_tracks(editor, before)
-
-
-def test_handle_tools_keep_aligned_keys_aligned_and_leave_flat_keys():
-    track = Track.from_keys([0.0, 10.0, 30.0, 40.0], [0.0, 5.0, 1.0, 3.0])
-    track.set_tangent([2], "flat")
-    flat_before = (track.left_handles[2].copy(), track.right_handles[2].copy())
-    equalize_handles(track, [1, 2])
-    assert track.tangents[1] == "aligned"
-    left, right = track.left_handles[1], track.right_handles[1]
-    (ax, ay), (bx, by) = np.array([10.0, 5.0]) - left, right - np.array([10.0, 5.0])
-    assert abs(ax * by - ay * bx) < 1e-9  # still one straight line through the key
-    np.testing.assert_array_equal(track.left_handles[2], flat_before[0])
-    np.testing.assert_array_equal(track.right_handles[2], flat_before[1])
-    record = flatten_handles(track, [2])
-    assert record.changed.size == 0
 
 
 # --- the session, Qt-free: any sequence of steps ends where one step from the start would -------

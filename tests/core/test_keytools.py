@@ -622,3 +622,18 @@ def test_reverse_time_of_a_run_mirrors_the_curve_inside_it():
     assert track.interpolations[2:7] == ("cubic-in", "bezier", "linear", "bezier", "bezier")
     outside = np.concatenate([np.linspace(-5.0, 10.0, 31), np.linspace(70.0, 85.0, 31)])
     np.testing.assert_array_equal(track.evaluate(outside), before.evaluate(outside))
+
+
+def test_handle_tools_keep_aligned_keys_aligned_and_leave_flat_keys():
+    track = Track.from_keys([0.0, 10.0, 30.0, 40.0], [0.0, 5.0, 1.0, 3.0])
+    track.set_tangent([2], "flat")
+    flat_before = (track.left_handles[2].copy(), track.right_handles[2].copy())
+    kt.equalize_handles(track, [1, 2])
+    assert track.tangents[1] == "aligned"
+    left, right = track.left_handles[1], track.right_handles[1]
+    (ax, ay), (bx, by) = np.array([10.0, 5.0]) - left, right - np.array([10.0, 5.0])
+    assert abs(ax * by - ay * bx) < 1e-9  # still one straight line through the key
+    np.testing.assert_array_equal(track.left_handles[2], flat_before[0])
+    np.testing.assert_array_equal(track.right_handles[2], flat_before[1])
+    record = kt.flatten_handles(track, [2])
+    assert record.changed.size == 0

@@ -16,7 +16,6 @@ How the pieces fit (each module says its own job):
 - ``sliders`` — Qt-free: the slider tools and one slider interaction over the Document (one
   live edit, re-run from the start state at every step); ``slider_overlay`` — its Qt side:
   the overlay showing the factor and the mouse and keys that drive it;
-- ``handle_tools`` — Qt-free: flatten and equalize the selected keys' handles.
 
 Data flows one way: a gesture or a key calls the Document; the Document announces a
 ``DocumentChange``; the editor hands each key edit's ``TrackEdit`` to its item, which repaints
