@@ -276,8 +276,15 @@ _PROBE = textwrap.dedent(
 )
 
 
+_BYTECODE = tempfile.mkdtemp(prefix="inbetweener-bench-pycache-")
+
+
 def _child_env() -> dict:
-    env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+    """The children's environment: offscreen, and bytecode cached (in a folder of the run, not
+    the tree) even where PYTHONDONTWRITEBYTECODE is set, as an installed program's is: the first
+    run compiles, the best of the others is the start-up a user sees."""
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen", PYTHONPYCACHEPREFIX=_BYTECODE)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
     return env
 
