@@ -55,6 +55,7 @@ from core.scene_io import (
     write_atomic,
 )
 from core.track import KEY_COLUMNS, Track, TrackDelta
+from core.transform import Transform
 
 __all__ = [
     "FORMAT",
@@ -167,6 +168,9 @@ def _object_form(obj: SceneObject, track_file: Callable[[str, Track], str]) -> d
     }
     if isinstance(obj, Camera):
         out["fov"] = obj.fov
+    offset = obj.parent_offset
+    if not offset.is_identity:
+        out["parent_offset"] = [offset.position.tolist(), offset.quaternion.tolist(), offset.scale]
     motion = obj.position
     if motion is not None:
         out["path"] = path_to_dict(motion.path)
@@ -185,10 +189,14 @@ def _object_from_form(data: Mapping[str, Any], track: Callable[[str], Track]) ->
         position = PathMotion(path, timing, data.get("tolerance") or 1e-9)
     tracks = {channel: track(name) for channel, name in data["tracks"].items()}
     orientation = orientation_from_dict(data["orientation"])
+    offset = None
+    if "parent_offset" in data:
+        offset = Transform(*data["parent_offset"])
     if data["camera"]:
         return Camera(data["name"], data["parent"], position, orientation, tracks, data["scale"],
-                      data["fov"])  # fmt: skip
-    return SceneObject(data["name"], data["parent"], position, orientation, tracks, data["scale"])
+                      data["fov"], offset)  # fmt: skip
+    return SceneObject(data["name"], data["parent"], position, orientation, tracks, data["scale"],
+                       offset)  # fmt: skip
 
 
 def _selection_form(selection: Selection) -> list[list[Any]]:

@@ -3,23 +3,25 @@
 Every editing method of ``core.track.Track`` returns a ``TrackEdit``; the path edits of
 ``core.paths`` return the new path with a ``PathEdit``. A record is small and frozen. It says
 where each old key (or point) went, which keys are new, which changed, and for a track the frames
-whose values may differ. Editors remap a selection by key index with ``remap`` and repaint only
-``span``; records compose (``then``) and invert (``inverse``), so a drag that restores its
-before-state and re-applies the total change on every step still reports the step's change.
+whose values may differ. An edit of the scene's set of objects (add, delete, rename, re-parent,
+reorder: ``core.organise``) returns a ``SceneEdit``. Editors remap a selection by key index with
+``remap`` and repaint only ``span``; records compose (``then``) and invert (``inverse``), so a
+drag that restores its before-state and re-applies the total change on every step still reports
+the step's change.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["OBJECT_PARTS", "ObjectEdit", "PathEdit", "TrackEdit", "union_span"]
+__all__ = ["OBJECT_PARTS", "ObjectEdit", "PathEdit", "SceneEdit", "TrackEdit", "union_span"]
 
 IndexArray = NDArray[np.intp]
 Span = tuple[float, float]
@@ -398,3 +400,66 @@ class ObjectEdit:
     def __repr__(self) -> str:
         parts = ", ".join(p for p in OBJECT_PARTS if p in self.parts)
         return f"ObjectEdit({parts}; tracks={dict(self.tracks)}, path={self.path})"
+
+
+@dataclass(frozen=True, eq=False)
+class SceneEdit:
+    """What an edit of the scene's objects did: the names ``added`` and ``removed``, the objects
+    ``renamed`` (old → new name), whether the order of the objects changed, and ``objects``: the
+    ``ObjectEdit`` of every name the edit touched (an added, removed or renamed object — under its
+    old and its new name — with every part; a child re-parented with "parent"; an object whose
+    look-at target was renamed with "orientation")."""
+
+    added: tuple[str, ...] = ()
+    removed: tuple[str, ...] = ()
+    renamed: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
+    reordered: bool = False
+    objects: Mapping[str, ObjectEdit] = field(default_factory=lambda: MappingProxyType({}))
+
+    @classmethod
+    def make(
+        cls,
+        added: Iterable[str] = (),
+        removed: Iterable[str] = (),
+        renamed: Mapping[str, str] | None = None,
+        reordered: bool = False,
+        objects: Mapping[str, ObjectEdit] | None = None,
+    ) -> SceneEdit:
+        """A record; added, removed and the renamed ones get an every-part ``ObjectEdit``."""
+        names = dict(renamed or {})
+        edits = dict(objects or {})
+        everything = ObjectEdit.make(OBJECT_PARTS)
+        for name in (*added, *removed, *names, *names.values()):
+            edits[name] = everything
+        return cls(
+            tuple(added), tuple(removed), MappingProxyType(names), bool(reordered),
+            MappingProxyType(edits),
+        )  # fmt: skip
+
+    @property
+    def is_identity(self) -> bool:
+        """Whether the edit changed nothing."""
+        return not (self.added or self.removed or self.renamed or self.reordered or self.objects)
+
+    def rename(self, name: str) -> str | None:
+        """What the object called name (before the edit) is called after it (None: removed)."""
+        if name in self.removed:
+            return None
+        return self.renamed.get(name, name)
+
+    def inverse(self) -> SceneEdit:
+        """The edit that undoes this one."""
+        return SceneEdit(
+            self.removed,
+            self.added,
+            MappingProxyType({new: old for old, new in self.renamed.items()}),
+            self.reordered,
+            MappingProxyType({name: edit.inverse() for name, edit in self.objects.items()}),
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"SceneEdit(added={list(self.added)}, removed={list(self.removed)}, "
+            f"renamed={dict(self.renamed)}, reordered={self.reordered}, "
+            f"objects={sorted(self.objects)})"
+        )

@@ -582,6 +582,10 @@ class LookAtOrientation(OrientationMode):
         """The world up vector (a copy)."""
         return self._up.copy()
 
+    def retargeted(self, target: ArrayLike | str) -> LookAtOrientation:
+        """The same mode (up, bank) looking at another target (an object renamed)."""
+        return LookAtOrientation(target, self._up, self.bank)
+
     def _orientations(self, frames: FloatArray, context: OrientationContext) -> FloatArray:
         n = frames.shape[0]
         position = _rows(context.positions, n, 3, "context.positions")

@@ -14,6 +14,11 @@ space, so for the parent P (world position p_P, orientation q_P, uniform scale s
     world_q        = local_q * q_P    # so world_q.rotate(v) == q_P.rotate(local_q.rotate(v))
     world_scale    = s_P · local_scale
 
+An object's ``parent_offset`` (a static ``core.transform.Transform``, identity unless a re-parent
+kept the world pose, as Blender's parent inverse) sits between the two: the local position,
+orientation and scale above are first mapped by it into the parent's space (for a root object,
+into the world).
+
 Look-at orientations are defined in world space (``LookAtOrientation``) and take their target's
 world position: an object's position is evaluated before its orientation, so two objects may look
 at each other; only genuine dependency cycles (a parent loop, or an object that looks at its own
@@ -57,6 +62,7 @@ from core.orientation import (
 from core.quaternion import Quaternion, multiply_rows, rotate_vectors
 from core.timing import PairTiming, TrackTiming
 from core.track import Track
+from core.transform import Transform
 
 __all__ = [
     "ANGULAR_STEP",
@@ -128,15 +134,19 @@ class SceneObject:
         orientation: OrientationMode | None = None,
         tracks: Mapping[str, Any] | None = None,
         scale: float = 1.0,
+        parent_offset: Transform | None = None,
     ) -> None:
         """position: a PathMotion (path + timing) or None (the x/y/z tracks give it); orientation:
-        a mode of core.orientation (None: fixed identity); tracks: channel → Track."""
+        a mode of core.orientation (None: fixed identity); tracks: channel → Track;
+        parent_offset: the static transform between the parent's space and the object's own
+        (None: identity; module doc)."""
         self._name = validate.name(name)
         self.parent = parent
         self.position = position
         self.orientation = orientation if orientation is not None else FixedOrientation()
         self.tracks = dict(tracks) if tracks is not None else {}
         self.scale = scale
+        self.parent_offset = parent_offset if parent_offset is not None else Transform()
 
     @property
     def name(self) -> str:
@@ -208,6 +218,19 @@ class SceneObject:
         self._scale = validate.positive(value, "scale")
 
     @property
+    def parent_offset(self) -> Transform:
+        """The static transform from the object's own space (where its path, x/y/z tracks and
+        orientation live) into its parent's (the world for a root object): identity unless a
+        re-parent kept the world pose (Blender's parent inverse)."""
+        return self._parent_offset
+
+    @parent_offset.setter
+    def parent_offset(self, value: Transform) -> None:
+        if not isinstance(value, Transform):
+            raise ValueError(f"parent_offset: expected a Transform, got {value!r}")
+        self._parent_offset = value
+
+    @property
     def look_at_target(self) -> str | None:
         """The name of the object this one looks at, if its orientation looks at an object."""
         mode = self._orientation
@@ -225,6 +248,14 @@ class SceneObject:
                 twin = memo.get(id(original))
                 if isinstance(twin, np.ndarray):
                     twin.flags.writeable = False
+        return out
+
+    def renamed(self, name: str) -> SceneObject:
+        """An independent copy (``copy``) called name."""
+        out = self.copy()
+        out._name = validate.name(name)
+        if out._parent == out._name:
+            raise ValueError(f"name: object {name!r} cannot be its own parent")
         return out
 
     def restore(self, snapshot: SceneObject) -> ObjectEdit:
@@ -319,7 +350,8 @@ class SceneObject:
         return np.unique(np.concatenate(chunks))
 
     def local_position(self, frames: ArrayLike, n: int = 0) -> FloatArray:
-        """Position (n = 0) or velocity per frame (n = 1) in the parent's space, (N, 3) or (3,)."""
+        """Position (n = 0) or velocity per frame (n = 1) in the object's own space (the parent's
+        space before ``parent_offset``), (N, 3) or (3,)."""
         f, scalar = as_parameter(frames, "frames")
         if n not in (0, 1):
             raise ValueError(f"n: expected 0 (position) or 1 (velocity), got {n!r}")
@@ -381,9 +413,10 @@ class Camera(SceneObject):
         tracks: Mapping[str, Any] | None = None,
         scale: float = 1.0,
         fov: float = DEFAULT_FOV,
+        parent_offset: Transform | None = None,
     ) -> None:
         """fov: the vertical field of view in degrees, in (0, 180)."""
-        super().__init__(name, parent, position, orientation, tracks, scale)
+        super().__init__(name, parent, position, orientation, tracks, scale, parent_offset)
         self.fov = fov
 
     @property
@@ -533,6 +566,21 @@ class Scene:
             raise
         return obj
 
+    def arrange(self, objects: Iterable[SceneObject], camera: Camera | None) -> None:
+        """Make these the scene's objects, in this order, and its camera, checked as a whole
+        (``validate``); on a ValueError the scene is left as it was (``core.organise``)."""
+        if camera is not None and not isinstance(camera, Camera):
+            raise ValueError(f"camera: expected a Camera or None, got {camera!r}")
+        before, camera_before = self._objects, self._camera
+        self._objects, self._camera = {}, camera
+        try:
+            for obj in objects:
+                self._insert(obj)
+            self.validate()
+        except ValueError:
+            self._objects, self._camera = before, camera_before
+            raise
+
     def remove_object(self, name: str) -> SceneObject:
         """Remove and return the object named name; refused while others depend on it."""
         if name not in self._objects:
@@ -645,9 +693,12 @@ class Scene:
                         world.orientation[name] = known.orientation[name]
                     continue
                 redo.add((kind, name))
+            offset = obj.parent_offset
             if kind == "pos":
                 p, along[name] = obj._placed(frames)
                 s = obj.local_scale(frames)
+                if not offset.is_identity:
+                    p, s = offset.apply(p), offset.scale * s
                 world.local_position[name], world.local_scale[name] = p, s
                 if parent is not None:
                     ps = world.scale[parent]
@@ -657,19 +708,24 @@ class Scene:
                     s = ps * s
                 world.position[name], world.scale[name] = p, s
                 continue
+            # The space the orientation mode works in: the parent's, turned by the offset.
+            frame_q = None if parent is None else world.orientation[parent]
+            if not offset.is_identity:
+                turn = np.broadcast_to(offset.quaternion, (frames.shape[0], 4))
+                frame_q = turn if frame_q is None else multiply_rows(turn, frame_q)
             context = OrientationContext(
                 motion=obj.position,
                 positions=world.position[name],
                 targets=MappingProxyType(world.position),
-                parent_orientations=None if parent is None else world.orientation[parent],
+                parent_orientations=frame_q,
                 u=along.get(name),
             )
             q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
             bank = _channel(obj, BANK_CHANNEL, frames, 0)
             if bank is not None:
                 q = apply_bank(q, bank)
-            if parent is not None:
-                q = multiply_rows(q, world.orientation[parent])
+            if frame_q is not None:
+                q = multiply_rows(q, frame_q)
             world.orientation[name] = q
         return world
 
@@ -691,6 +747,9 @@ class Scene:
             obj = nodes[name]
             v = obj.local_position(frames, 1)
             ds = obj.local_scale(frames, 1)
+            offset = obj.parent_offset
+            if not offset.is_identity:
+                v, ds = offset.apply_vectors(v), offset.scale * ds
             parent = obj.parent
             if parent is None or shifted is None:
                 velocity[name], rate[name] = v, ds
@@ -699,7 +758,8 @@ class Scene:
                 )
                 if path_only:
                     along = np.asarray(obj.position.speed(frames), np.float64).reshape(-1)
-                    speed[name] = np.abs(along)  # a distance-time track may run backwards
+                    # a distance-time track may run backwards
+                    speed[name] = offset.scale * np.abs(along)
                 else:
                     speed[name] = np.linalg.norm(v, axis=1)
                 continue

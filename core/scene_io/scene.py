@@ -29,11 +29,13 @@ from core.scene_io.paths import PATHS
 from core.scene_io.timings import TIMINGS
 from core.scene_io.tracks import read_tracks, write_track
 from core.timing import PathMotion
+from core.transform import Transform
 
 __all__ = [
     "FORMAT_NAME",
     "FORMAT_VERSION",
     "OBJECT_FIELDS",
+    "OFFSET_FIELDS",
     "SCENE_FIELDS",
     "scene_from_dict",
     "scene_to_dict",
@@ -44,7 +46,11 @@ FORMAT_NAME = "inbetweener-scene"
 FORMAT_VERSION = 1
 """The newest file version this program reads, and the one it writes."""
 
-OBJECT_FIELDS = ("name", "parent", "scale", "path", "timing", "orientation", "tracks")
+OBJECT_FIELDS = (
+    "name", "parent", "parent_offset", "scale", "path", "timing", "orientation", "tracks",
+)  # fmt: skip
+OFFSET_FIELDS = ("position", "orientation", "scale")
+"""The fields of an object's "parent_offset", each optional (the identity's by default)."""
 """The fields of an object (a camera has "fov" too), in file order."""
 SCENE_FIELDS = ("format", "version", "fps", "frame_range", "objects", "camera")
 """The top-level fields, in file order ("camera" the only optional one)."""
@@ -76,6 +82,9 @@ def _read_object(
             reader.problem((*where, "parent"), f"{show(name)} cannot be its own parent")
         elif parent is not None and parent not in names:
             reader.problem((*where, "parent"), f"no object named {show(parent)}")
+    offset = None
+    if "parent_offset" in data:
+        offset = _read_offset(reader, data["parent_offset"], (*where, "parent_offset"))
     scale = 1.0
     if "scale" in data:
         value = reader.number(data["scale"], (*where, "scale"), "a finite number > 0", positive)
@@ -117,10 +126,36 @@ def _read_object(
     if camera:
         extra = {} if fov is None else {"fov": fov}
         return reader.build(
-            where, Camera, name, parent, motion, orientation, tracks, scale, **extra
-        )
+            where, Camera, name, parent, motion, orientation, tracks, scale,
+            parent_offset=offset, **extra,
+        )  # fmt: skip
     built: SceneObject | None = reader.build(
-        where, SceneObject, name, parent, motion, orientation, tracks, scale
+        where, SceneObject, name, parent, motion, orientation, tracks, scale, offset
+    )
+    return built
+
+
+def _read_offset(reader: Reader, data: Any, where: Where) -> Transform | None:
+    """An object's "parent_offset": {position, orientation, scale}, each optional."""
+    before = reader.count
+    if reader.fields(data, where, (), OFFSET_FIELDS) is None:
+        return None
+    position = orientation = None
+    scale = 1.0
+    if "position" in data:
+        position = reader.vector(data["position"], (*where, "position"), 3, "[x, y, z]")
+    if "orientation" in data:
+        orientation = reader.vector(
+            data["orientation"], (*where, "orientation"), 4, "[w, x, y, z]",
+            nonzero="the zero quaternion is not a rotation",
+        )  # fmt: skip
+    if "scale" in data:
+        value = reader.number(data["scale"], (*where, "scale"), "a finite number > 0", positive)
+        scale = 1.0 if value is None else value
+    if reader.count != before:
+        return None
+    built: Transform | None = reader.build(
+        where, Transform, (0.0, 0.0, 0.0) if position is None else position, orientation, scale
     )
     return built
 
@@ -295,6 +330,13 @@ def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[st
     _name_problem(problems, (*where, "name"), obj.name)
     if obj.parent is not None:
         out["parent"] = obj.parent
+    offset = obj.parent_offset
+    if not offset.is_identity:
+        out["parent_offset"] = {
+            "position": offset.position.tolist(),
+            "orientation": offset.quaternion.tolist(),
+            "scale": offset.scale,
+        }
     if obj.scale != 1.0:
         out["scale"] = obj.scale
     motion = obj.position
