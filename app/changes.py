@@ -2,8 +2,9 @@
 
 A ``DocumentChange`` carries, per object, the ``core.edits.ObjectEdit`` of the change (which parts
 changed, each touched track's ``TrackEdit``, a path's ``PathEdit``), whether the scene settings
-(fps, frame range) changed, and the phase: a live drag step, a commit, a cancelled drag, an undo or
-a redo. Views repaint from it, never by diffing copies of the model. Qt-free.
+(fps, frame range) changed, the ``SceneEdit`` of an edit of the set of objects (added, removed,
+renamed, re-parented, reordered), and the phase: a live drag step, a commit, a cancelled drag, an
+undo or a redo. Views repaint from it, never by diffing copies of the model. Qt-free.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from core.edits import ObjectEdit, TrackEdit
+from core.edits import ObjectEdit, SceneEdit, TrackEdit
 
 __all__ = ["CANCEL", "COMMIT", "LIVE", "PHASES", "REDO", "UNDO", "DocumentChange"]
 
@@ -40,6 +41,9 @@ class DocumentChange:
     objects: Mapping[str, ObjectEdit] = field(default_factory=lambda: MappingProxyType({}))
     settings: bool = False
     redraws: bool = True
+    structure: SceneEdit | None = None
+    """The record of an organising edit (objects added, removed, renamed, re-parented,
+    reordered: ``core.organise``), None for any other change."""
 
     def __post_init__(self) -> None:
         if self.phase not in PHASES:

@@ -1,5 +1,8 @@
 """The editor's undo command: what an edit changed (track deltas, object snapshots) and its records.
 
+Organising edits (``core.organise``) keep the
+scene's arrangement of objects before and after (``StructureState``) instead.
+
 Every edit is applied first (live, by ``app.live_edit.LiveEdit``) and then pushed as one
 ``EditCommand``; its first ``redo`` (the one ``QUndoStack.push`` makes) therefore does nothing.
 Later undos and redos put the recorded state back IN PLACE (a track's ``TrackDelta`` undone or
@@ -21,11 +24,19 @@ from PySide6.QtGui import QUndoCommand
 
 from app.changes import REDO, UNDO, DocumentChange
 from app.selection import Selection
-from core.edits import ObjectEdit
+from core.edits import ObjectEdit, SceneEdit
+from core.organise import Arrangement, arrange
 from core.scene import Scene, SceneObject
 from core.track import TrackDelta
 
-__all__ = ["CommandHost", "EditCommand", "ObjectState", "SettingsState", "TrackState"]
+__all__ = [
+    "CommandHost",
+    "EditCommand",
+    "ObjectState",
+    "SettingsState",
+    "StructureState",
+    "TrackState",
+]
 
 
 @dataclass(frozen=True)
@@ -55,6 +66,16 @@ class SettingsState:
     after: tuple[float, tuple[float, float]]
 
 
+@dataclass(frozen=True)
+class StructureState:
+    """The scene's objects before and after an organising edit (``core.organise``: add,
+    duplicate, delete, rename, re-parent, reorder) and the edit's record."""
+
+    before: Arrangement
+    after: Arrangement
+    edit: SceneEdit
+
+
 class CommandHost(Protocol):
     """What a command needs of the document it belongs to."""
 
@@ -66,9 +87,10 @@ class CommandHost(Protocol):
         tracks: Sequence[tuple[str, str, TrackDelta, bool]],
         objects: Sequence[tuple[str, SceneObject]],
         settings: tuple[float, tuple[float, float]] | None,
+        structure: Arrangement | None = None,
     ) -> None:
         """Redo (True) or undo (False) these track deltas and restore these snapshots into the
-        live model, in place."""
+        live model, in place; put an arrangement of the objects back."""
 
     def announce(self, change: DocumentChange, selection: Selection) -> None:
         """Set the key selection and tell the views what changed."""
@@ -88,6 +110,7 @@ class EditCommand(QUndoCommand):
         settings: SettingsState | None = None,
         selection_before: Selection | None = None,
         selection_after: Selection | None = None,
+        structure: StructureState | None = None,
     ) -> None:
         super().__init__(text)
         self._host = host
@@ -95,6 +118,7 @@ class EditCommand(QUndoCommand):
         self.tracks = tuple(tracks)
         self.objects = tuple(objects)
         self.settings = settings
+        self.structure = structure
         self.selection_before: Selection = dict(selection_before or {})
         self.selection_after: Selection = dict(selection_after or {})
         self._pushed = False
@@ -107,6 +131,8 @@ class EditCommand(QUndoCommand):
     def apply_to(self, scene: Scene, after: bool = True) -> None:
         """Redo (after) or undo this step on another scene in the matching state (a copy: the
         history's base, a recovered scene), without the document."""
+        if self.structure is not None:
+            arrange(scene, self.structure.after if after else self.structure.before)
         for state in self.tracks:
             scene.node(state.obj).tracks[state.channel].apply_delta(state.delta, after)
         for obj in self.objects:
@@ -136,7 +162,15 @@ class EditCommand(QUndoCommand):
             None
             if self.settings is None
             else (self.settings.after if after else self.settings.before),
+            None
+            if self.structure is None
+            else (self.structure.after if after else self.structure.before),
         )
         edits = self.edits if after else {n: e.inverse() for n, e in self.edits.items()}
-        change = DocumentChange(REDO if after else UNDO, edits, settings=self.settings is not None)
+        structure = None
+        if self.structure is not None:
+            structure = self.structure.edit if after else self.structure.edit.inverse()
+        change = DocumentChange(
+            REDO if after else UNDO, edits, settings=self.settings is not None, structure=structure
+        )
         host.announce(change, self.selection_after if after else self.selection_before)

@@ -24,6 +24,7 @@ __all__ = [
     "interpolation_label",
     "key_count_text",
     "number_text",
+    "object_count_text",
     "tangent_label",
 ]
 
@@ -31,6 +32,11 @@ __all__ = [
 def key_count_text(verb: str, count: int) -> str:
     """An undo text such as "Move 3 keys" or "Delete 1 key"."""
     return f"{verb} {count} key{'' if count == 1 else 's'}"
+
+
+def object_count_text(verb: str, count: int) -> str:
+    """An undo text such as "Duplicate 2 objects" or "Delete 1 object"."""
+    return f"{verb} {count} object{'' if count == 1 else 's'}"
 
 
 def interpolation_label(name: str) -> str:

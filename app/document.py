@@ -36,13 +36,14 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
 from app.changes import COMMIT, DocumentChange
-from app.commands import EditCommand, SettingsState
-from app.describe import interpolation_label, key_count_text, tangent_label
+from app.commands import EditCommand, SettingsState, StructureState
+from app.describe import interpolation_label, key_count_text, object_count_text, tangent_label
 from app.live_edit import LiveEdit
 from app.pose_cache import PoseCache
 from app.selection import Selection, pruned
-from core import validate
-from core.edits import ObjectEdit, TrackEdit
+from core import organise, validate
+from core.edits import ObjectEdit, SceneEdit, TrackEdit
+from core.organise import Arrangement, arrange
 from core.paths import insert_point, move_point, remove_point
 from core.scene import SCALE_CHANNEL, Scene, SceneObject
 from core.scene_io import load_scene, save_scene
@@ -414,8 +415,12 @@ class Document(QObject):
         tracks: Sequence[tuple[str, str, TrackDelta, bool]],
         objects: Sequence[tuple[str, SceneObject]],
         settings: tuple[float, tuple[float, float]] | None,
+        structure: Arrangement | None = None,
     ) -> None:
-        """Redo or undo track deltas and restore object snapshots, in place (undo and redo)."""
+        """Redo or undo track deltas and restore object snapshots, in place, and put an
+        arrangement of the objects back (undo and redo)."""
+        if structure is not None:
+            arrange(self._scene, structure)
         for name, channel, delta, forward in tracks:
             self.track(name, channel).apply_delta(delta, forward)
         for name, obj in objects:
@@ -429,6 +434,8 @@ class Document(QObject):
         """Set the key selection (keys that no longer exist dropped) and emit the change, then
         selectionChanged if the selection changed."""
         before = (self._selected_object, self._selected_objects, self._selected_keys)
+        if change.structure is not None and change.structure.renamed:
+            self._follow_renames(change.structure)
         self._selected_keys = pruned(selection, self._key_count)
         objects = tuple(name for name in self._selected_objects if self._exists(name))
         if objects != self._selected_objects:
@@ -436,13 +443,22 @@ class Document(QObject):
             if self._selected_object not in objects:
                 self._selected_object = objects[-1] if objects else None
         self._locked = {key for key in self._locked if self._key_count(*key) is not None}
-        if change.settings:
+        if change.settings or change.structure is not None:
             self._poses.changed()
         elif change.objects:
             self._poses.changed(change.objects)
         self.changed.emit(change)
         if (self._selected_object, self._selected_objects, self._selected_keys) != before:
             self.selectionChanged.emit()
+
+    def _follow_renames(self, edit: SceneEdit) -> None:
+        """The selected objects and the locks under the names a rename gave them."""
+        names = edit.renamed
+        objects = tuple(names.get(name, name) for name in self._selected_objects)
+        self._selected_objects = objects
+        if self._selected_object is not None:
+            self._selected_object = names.get(self._selected_object, self._selected_object)
+        self._locked = {(names.get(obj, obj), channel) for obj, channel in self._locked}
 
     def edit_changed(self, change: DocumentChange, selection: Selection) -> None:
         """A live edit's step, commit or cancel (``app.live_edit.EditHost``)."""
@@ -726,3 +742,101 @@ class Document(QObject):
         """Give obj's path motion a new timing: "Change ease" (an EaseTiming) or "Change timing"."""
         text = "Change ease" if isinstance(timing, EaseTiming) else "Change timing"
         self.apply_edit(text, obj, lambda o: o.set_timing(timing))
+
+    # -- object operations (core.organise): add, duplicate, delete, rename, re-parent ----------
+
+    def _organise(
+        self, text: str, fn: Callable[[Scene], SceneEdit], select: bool = False
+    ) -> SceneEdit:
+        """fn(scene) (a ``core.organise`` operation) as one undo step, announced with its
+        ``SceneEdit``; fn raising changes nothing. select: the objects it added become the
+        object selection."""
+        for edit in list(self._live):
+            edit.commit()
+        scene = self._scene
+        objects, camera = list(scene.objects.values()), scene.camera
+        done = fn(scene)
+        if done.is_identity:
+            return done
+        before, after = organise.arrangements(objects, camera, scene)
+        selection_before = self.selected_keys
+        selection_after: Selection = {}
+        for (obj, channel), keys in selection_before.items():
+            name = done.rename(obj)
+            if name is not None:
+                selection_after[name, channel] = keys
+        command = EditCommand(
+            self,
+            text,
+            {},
+            selection_before=selection_before,
+            selection_after=selection_after,
+            structure=StructureState(before, after, done),
+        )
+        self.push(command)
+        self.announce(DocumentChange(COMMIT, done.objects, structure=done), selection_after)
+        if select and done.added:
+            self.set_selected_objects(done.added)
+        return done
+
+    def add_object(self, name: str = "object", parent: str | None = None) -> str:
+        """Add an empty object (the first free name from name: "object", "object.001", …) under
+        parent (None: the world) and select it: "Add object". Returns its name."""
+        done = self._organise(
+            "Add object", lambda scene: organise.add_object(scene, name, parent), select=True
+        )
+        return done.added[0]
+
+    def add_camera(self, name: str = "camera", parent: str | None = None) -> str:
+        """Give the scene its camera and select it: "Add camera" (refused if it has one)."""
+        done = self._organise(
+            "Add camera", lambda scene: organise.add_camera(scene, name, parent), select=True
+        )
+        return done.added[0]
+
+    def duplicate_objects(self, names: Iterable[str], animation: bool = True) -> list[str]:
+        """Duplicate objects ("ball" → "ball.001"), with their animation or standing still
+        where they are at the current frame, and select the copies: "Duplicate 2 objects"."""
+        chosen = list(dict.fromkeys(names))
+        frame = self._current_frame
+        done = self._organise(
+            object_count_text("Duplicate", len(chosen)),
+            lambda scene: organise.duplicate(scene, chosen, frame, animation),
+            select=True,
+        )
+        return list(done.added)
+
+    def duplicate_object(self, name: str, animation: bool = True) -> str:
+        """Duplicate one object (``duplicate_objects``) and return the copy's name."""
+        return self.duplicate_objects([name], animation)[0]
+
+    def delete_objects(self, names: Iterable[str], children: str = "delete") -> list[str]:
+        """Delete objects (or the camera): "Delete 2 objects"; children "delete" deletes their
+        descendants too, "keep" re-parents them keeping their world pose at the current frame.
+        Refused while an object that stays looks at one that goes. Returns the deleted names."""
+        chosen = list(dict.fromkeys(names))
+        frame = self._current_frame
+        done = self._organise(
+            object_count_text("Delete", len(chosen)),
+            lambda scene: organise.delete(scene, chosen, frame, children),
+        )
+        return list(done.removed)
+
+    def rename_object(self, old: str, new: str) -> None:
+        """Rename an object or the camera: "Rename 'a' to 'b'"; its children, every look-at
+        target, the selection and the locks follow. Refused (ValueError naming the reason) if
+        another object has the name."""
+        self._organise(f"Rename {old!r} to {new!r}", lambda scene: organise.rename(scene, old, new))
+
+    def reparent_object(self, name: str, parent: str | None, keep_transform: bool = True) -> None:
+        """Give an object a new parent (None: the world), keeping its world pose at the current
+        frame (or its own pose, keep_transform False): "Parent 'a' to 'b'" / "Clear parent"."""
+        frame = self._current_frame
+        text = f"Clear parent of {name!r}" if parent is None else f"Parent {name!r} to {parent!r}"
+        self._organise(
+            text, lambda scene: organise.reparent(scene, name, parent, frame, keep_transform)
+        )
+
+    def reorder_object(self, name: str, index: int) -> None:
+        """Move an object to position index in the scene's order: "Reorder 'a'"."""
+        self._organise(f"Reorder {name!r}", lambda scene: organise.reorder(scene, name, index))

@@ -15,7 +15,8 @@ A folder, ``<recovery>/<session>/``:
 - ``base-<n>.json``: the base scene in the scene file's layout without its channel tracks, and the
   name of each track's ``.npz``;
 - ``t-*.npz``: track columns (``KEY_COLUMNS``, read-only numpy), ``d-*.npz``: track deltas,
-  ``o-*.json``: object states (path, timing and orientation in the scene file's form).
+  ``o-*.json``: object states (path, timing and orientation in the scene file's form), those of
+  an organising step's arrangements too (``StructureState``).
 
 Files are written once (a step never changes); files no manifest names are removed. Big arrays go
 to ``.npz`` (a million keys: milliseconds to write, where their JSON takes seconds), and the
@@ -35,13 +36,15 @@ import time
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
-from app.commands import EditCommand, ObjectState, SettingsState, TrackState
+from app.commands import EditCommand, ObjectState, SettingsState, StructureState, TrackState
 from app.selection import Selection
-from core.edits import OBJECT_PARTS, ObjectEdit, TrackEdit
+from core.edits import OBJECT_PARTS, ObjectEdit, SceneEdit, TrackEdit
+from core.organise import Arrangement
 from core.scene import Camera, Scene, SceneObject
 from core.scene_io import (
     orientation_from_dict,
@@ -320,6 +323,9 @@ class RecoveryWriter:
                     job.json_files[name] = _object_form(obj, track_file)
                 files.append(name)
             objects.append([state.obj, *files])
+        structure = None
+        if step.structure is not None:
+            structure = self._structure_form(job, step.serial, step.structure)
         settings = None
         if step.settings is not None:
             settings = [
@@ -332,8 +338,40 @@ class RecoveryWriter:
             "tracks": tracks,
             "objects": objects,
             "settings": settings,
+            "structure": structure,
             "selection_before": _selection_form(step.selection_before),
             "selection_after": _selection_form(step.selection_after),
+        }
+
+    def _structure_form(self, job: _Job, serial: int, state: StructureState) -> dict[str, Any]:
+        """An organising step: both arrangements (their snapshots in ``o-*.json`` files) and
+        the record's names and parts."""
+        sides: dict[str, Any] = {}
+        for side, arrangement in (("before", state.before), ("after", state.after)):
+            files = []
+            for i, obj in enumerate(arrangement.states.values()):
+                name = f"o-{serial}-s{side}-{i}.json"
+                if name not in self._written:
+                    prefix = f"{serial}-s{side}-{i}"
+
+                    def track_file(channel: str, track: Track, prefix: str = prefix) -> str:
+                        return self._track_file(job, f"{prefix}-{channel}", track)
+
+                    job.json_files[name] = _object_form(obj, track_file)
+                files.append(name)
+            sides[side] = {
+                "objects": list(arrangement.objects),
+                "camera": arrangement.camera,
+                "states": files,
+            }
+        edit = state.edit
+        return {
+            **sides,
+            "added": list(edit.added),
+            "removed": list(edit.removed),
+            "renamed": [[old, new] for old, new in edit.renamed.items()],
+            "reordered": edit.reordered,
+            "parts": {name: sorted(e.parts) for name, e in edit.objects.items()},
         }
 
     def _run(self, job: _Job) -> None:
@@ -361,11 +399,14 @@ class RecoveryWriter:
         named.update(file for _, _, file in base["tracks"])
         for step in manifest["steps"]:
             named.update(file for _, _, file in step["tracks"])
-            for _, before, after in step["objects"]:
-                named.update((before, after))
-                for side in (before, after):
-                    state = json.loads((self.path / side).read_text(encoding="utf-8"))
-                    named.update(state["tracks"].values())
+            sides = [side for _, *pair in step["objects"] for side in pair]
+            structure = step.get("structure")
+            if structure is not None:
+                sides += structure["before"]["states"] + structure["after"]["states"]
+            named.update(sides)
+            for side in sides:
+                state = json.loads((self.path / side).read_text(encoding="utf-8"))
+                named.update(state["tracks"].values())
         for entry in self.path.iterdir():
             if entry.name not in named:
                 with contextlib.suppress(OSError):
@@ -481,9 +522,13 @@ def read_recovery(info: RecoveryInfo | Path) -> Recovered:
                 form = json.loads((folder / side).read_text(encoding="utf-8"))
                 states.append(_object_from_form(form, track))
             objects.append((obj, *states))
+        structure = step.get("structure")
+        if structure is not None:
+            structure = _structure_from_form(structure, folder, track)
         steps.append(
             {
                 "text": step["text"],
+                "structure": structure,
                 "tracks": [(o, c, _delta_from_arrays(arrays(n))) for o, c, n in step["tracks"]],
                 "objects": objects,
                 "settings": _settings_from_form(step["settings"]),
@@ -494,6 +539,27 @@ def read_recovery(info: RecoveryInfo | Path) -> Recovered:
     file = manifest.get("file")
     return Recovered(base, steps, int(manifest["index"]), int(manifest["clean"]),
                      None if file is None else Path(file))  # fmt: skip
+
+
+def _structure_from_form(
+    data: Mapping[str, Any], folder: Path, track: Callable[[str], Track]
+) -> StructureState:
+    sides = []
+    for side in ("before", "after"):
+        form = data[side]
+        states = {}
+        for file in form["states"]:
+            obj = _object_from_form(json.loads((folder / file).read_text(encoding="utf-8")), track)
+            states[obj.name] = obj
+        sides.append(Arrangement(tuple(form["objects"]), form["camera"], MappingProxyType(states)))
+    edit = SceneEdit.make(
+        data["added"],
+        data["removed"],
+        {str(old): str(new) for old, new in data["renamed"]},
+        bool(data["reordered"]),
+        {name: ObjectEdit.make(parts) for name, parts in data["parts"].items()},
+    )
+    return StructureState(sides[0], sides[1], edit)
 
 
 def step_command(host: Any, step: Mapping[str, Any]) -> EditCommand:
@@ -514,4 +580,5 @@ def step_command(host: Any, step: Mapping[str, Any]) -> EditCommand:
         settings,
         step["selection_before"],
         step["selection_after"],
+        step.get("structure"),
     )

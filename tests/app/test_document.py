@@ -1255,7 +1255,16 @@ EDITS = {
     "apply_edit": lambda d: d.apply_edit("Set fov", "camera", lambda cam: cam.set_fov(20.0)),
     "begin_keys_edit": _live_keys,
     "begin_edit": _live_object,
+    "add_object": lambda d: d.add_object("ball", parent="drone"),
+    "duplicate_objects": lambda d: d.duplicate_objects(["ball", "comet"], animation=False),
+    "duplicate_object": lambda d: d.duplicate_object("drone"),
+    "delete_objects": lambda d: d.delete_objects(["camera", "cart"]),
+    "rename_object": lambda d: d.rename_object("ball", "sphere"),
+    "reparent_object": lambda d: d.reparent_object("cart", "drone"),
+    "reorder_object": lambda d: d.reorder_object("comet", 0),
 }
+EDITS_TESTED_ALONE = {"add_camera"}
+"""Edits that need a scene of their own (tested below, one undo step each too)."""
 
 NOT_EDITS = {
     "scene",
@@ -1306,6 +1315,7 @@ def test_every_public_document_method_is_an_edit_tested_below_or_named_as_not_on
     public -= {"sceneReplaced", "changed", "selectionChanged", "currentFrameChanged"}
     public -= {"modifiedChanged", "pathChanged", "locksChanged", "staticMetaObject"}
     covered = {name.removesuffix("_new_channel") for name in EDITS} | NOT_EDITS
+    covered |= EDITS_TESTED_ALONE
     assert public - covered == set(), "a new Document method: add it to EDITS or NOT_EDITS"
 
 
@@ -1379,3 +1389,91 @@ def test_the_history_replays_from_its_base_to_the_scene_also_past_the_undo_limit
     assert _replayed(doc) == state(doc)
     doc.insert_key("ball", "x", 3.0)  # a push after an undo drops the undone step
     assert len(doc.history().steps) == 3 and _replayed(doc) == state(doc)
+
+
+# --- object operations ---------------------------------------------------------------------
+
+
+def test_rename_object_is_one_step_that_children_targets_selection_and_locks_follow(doc, rec):
+    doc.set_selected_objects(["drone", "ball"])
+    doc.set_selected_keys({("ball", "x"): [1]})
+    doc.set_locked("ball", "y", True)
+    doc.add_object("kid", parent="ball")
+    doc.set_selected_objects(["drone", "ball"])
+    rec.clear()
+    doc.rename_object("ball", "sphere")
+    assert undo_texts(doc)[-1] == "Rename 'ball' to 'sphere'"
+    assert next(iter(doc.scene.objects)) == "sphere"
+    assert doc.scene.objects["kid"].parent == "sphere"
+    assert doc.scene.objects["comet"].look_at_target == "sphere"
+    assert doc.scene.camera is not None and doc.scene.camera.look_at_target == "sphere"
+    assert doc.selected_objects == ("drone", "sphere") and doc.selected_object == "sphere"
+    assert doc.selected_keys == {("sphere", "x"): frozenset({1})}
+    assert doc.locked_tracks == {("sphere", "y")}
+    (change,) = rec.changes
+    assert change.structure is not None and dict(change.structure.renamed) == {"ball": "sphere"}
+    assert {"ball", "sphere", "kid", "comet", "camera"} <= set(change.objects)
+    doc.undo()
+    assert "ball" in doc.scene.objects and doc.scene.objects["kid"].parent == "ball"
+    assert doc.selected_objects == ("drone", "ball") and doc.locked_tracks == {("ball", "y")}
+    assert doc.selected_keys == {("ball", "x"): frozenset({1})}
+
+
+def test_rename_object_refuses_a_taken_name_and_pushes_nothing(doc):
+    with pytest.raises(ValueError, match="new: the name 'drone' is already taken"):
+        doc.rename_object("ball", "drone")
+    doc.rename_object("ball", "ball")  # the same name: nothing to undo
+    assert doc.undo_stack.count() == 0 and "ball" in doc.scene.objects
+
+
+def test_added_and_duplicated_objects_are_selected_and_named_after_their_originals(doc):
+    assert doc.add_object() == "object" and doc.selected_objects == ("object",)
+    assert doc.add_object() == "object.001"
+    assert doc.duplicate_objects(["ball", "drone"]) == ["ball.001", "drone.001"]
+    assert doc.selected_objects == ("ball.001", "drone.001")
+    assert undo_texts(doc) == ["Add object", "Add object", "Duplicate 2 objects"]
+    doc.undo()
+    assert doc.selected_objects == () and "ball.001" not in doc.scene.objects
+
+
+def test_add_camera_is_one_step_and_refused_while_the_scene_has_one(doc):
+    with pytest.raises(ValueError, match="the scene has a camera already"):
+        doc.add_camera()
+    doc.delete_objects(["camera"])
+    before = state(doc)
+    assert doc.add_camera("eye") == "eye" and doc.selected_object == "eye"
+    after = state(doc)
+    assert undo_texts(doc) == ["Delete 1 object", "Add camera"]
+    check_undo_redo(doc, before, after)
+
+
+def test_reparent_and_delete_keep_the_world_pose_at_the_current_frame(doc):
+    doc.set_current_frame(17.0)
+    before = doc.world_poses()
+    doc.reparent_object("cart", "drone")
+    doc.reparent_object("ball", "cart")
+    assert undo_texts(doc) == ["Parent 'cart' to 'drone'", "Parent 'ball' to 'cart'"]
+    doc.delete_objects(["cart"], children="keep")
+    assert doc.scene.objects["ball"].parent == "drone"
+    after = doc.world_poses()
+    for name in ("ball", "drone"):
+        assert np.allclose(after[name][0], before[name][0], atol=1e-9)
+        assert abs(abs(after[name][1].dot(before[name][1])) - 1.0) < 1e-12
+    doc.reparent_object("ball", None)
+    assert undo_texts(doc)[-1] == "Clear parent of 'ball'"
+    assert np.allclose(doc.world_poses()["ball"][0], before["ball"][0], atol=1e-9)
+
+
+def test_deleting_a_looked_at_object_is_refused_with_the_reason(doc):
+    with pytest.raises(ValueError, match="'comet' looks at 'ball'"):
+        doc.delete_objects(["ball"])
+    assert doc.undo_stack.count() == 0
+
+
+def test_an_organising_edit_commits_an_open_drag_first(doc):
+    edit = doc.begin_edit("Move path point", "drone")
+    edit.apply(lambda o: set_path_point(o, 1, [4.0, 3.0, 0.0]))
+    doc.rename_object("drone", "quad")
+    assert not edit.active
+    assert undo_texts(doc) == ["Move path point", "Rename 'drone' to 'quad'"]
+    assert doc.scene.objects["quad"].position.path.points[1].tolist() == [4.0, 3.0, 0.0]

@@ -204,3 +204,29 @@ def test_a_tracks_smoothing_and_its_change_survive_recovery(qtbot, tmp_path):
     undone = track.copy()
     undone.apply_delta(delta, forward=False)
     assert undone == before
+
+
+def test_organising_steps_and_parent_offsets_survive_recovery(qtbot, tmp_path):
+    doc = Document(build_scene())
+    start = scene_to_dict(doc.scene)
+    doc.set_current_frame(12.0)
+    doc.add_object("ball", parent="drone")
+    doc.duplicate_objects(["ball", "cart"], animation=False)
+    doc.rename_object("ball", "sphere")
+    doc.reparent_object("cart", "drone")  # a parent offset keeps its world pose
+    doc.delete_objects(["ball.001"], children="keep")
+    doc.reorder_object("comet", 0)
+    doc.undo()
+    again = _recovered(tmp_path, doc)
+    assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)
+    assert not again.scene.objects["cart"].parent_offset.is_identity
+    assert again.undo_stack.index() == doc.undo_stack.index() == 5
+    while doc.undo_stack.canUndo():
+        doc.undo()
+        again.undo()
+        assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)
+    assert scene_to_dict(again.scene) == start
+    while again.undo_stack.canRedo():
+        again.redo()
+        doc.redo()
+        assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)

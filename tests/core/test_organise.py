@@ -31,9 +31,7 @@ transforms = st.builds(Transform, vectors, quaternions, scales)
 
 def poses(scene: Scene, frame: float) -> dict[str, tuple[np.ndarray, np.ndarray, float]]:
     state = scene.world_state(frame)
-    return {
-        name: (p, q.as_array(), state.scale(name)) for name, (p, q) in state.poses().items()
-    }
+    return {name: (p, q.as_array(), state.scale(name)) for name, (p, q) in state.poses().items()}
 
 
 def assert_same_pose(a, b, tol: float = 1e-9) -> None:
@@ -44,7 +42,7 @@ def assert_same_pose(a, b, tol: float = 1e-9) -> None:
     assert sa == pytest.approx(sb, rel=tol)
 
 
-# -- transforms ---------------------------------------------------------------------------------
+# -- transforms -----------------------------------------------------------------------------------
 
 
 def test_a_transform_moves_rotates_and_scales_as_worked_by_hand():
@@ -132,7 +130,7 @@ def test_a_look_at_object_with_an_offset_still_looks_at_its_target():
     assert not np.allclose(forward, forward_before)  # it moved, and still aims
 
 
-# -- the scene file ---------------------------------------------------------------------------------
+# -- the scene file -------------------------------------------------------------------------------
 
 
 def test_the_parent_offset_round_trips_through_the_scene_file_and_its_schema():
@@ -171,7 +169,7 @@ def test_bad_parent_offsets_are_refused_with_their_json_path():
     assert "objects[2].parent_offset.turn: unknown field" in text
 
 
-# -- names ------------------------------------------------------------------------------------------
+# -- names ----------------------------------------------------------------------------------------
 
 
 def test_unique_names_count_on_as_blender_does():
@@ -202,7 +200,7 @@ def test_adding_objects_and_the_camera():
     assert list(scene.objects) == ["object", "object.001"]
 
 
-# -- duplicating ------------------------------------------------------------------------------
+# -- duplicating ----------------------------------------------------------------------------------
 
 
 def test_a_duplicate_with_animation_moves_as_its_original():
@@ -245,7 +243,7 @@ def test_the_camera_cannot_be_duplicated():
         organise.duplicate(rich_scene(), ["camera"], 1.0)
 
 
-# -- deleting ---------------------------------------------------------------------------------
+# -- deleting -------------------------------------------------------------------------------------
 
 
 def test_deleting_an_object_with_its_children():
@@ -279,7 +277,7 @@ def test_deleting_what_another_object_looks_at_is_refused_and_changes_nothing():
         organise.delete(scene, ["helix"], 1.0, children="orphan")
 
 
-# -- renaming ---------------------------------------------------------------------------------
+# -- renaming -------------------------------------------------------------------------------------
 
 
 def test_renaming_carries_children_and_look_at_targets_along():
@@ -320,7 +318,7 @@ def test_renaming_is_refused_clearly_and_the_same_name_changes_nothing():
     assert isinstance(scene.camera.orientation, LookAtOrientation)
 
 
-# -- re-parenting -----------------------------------------------------------------------------
+# -- re-parenting ---------------------------------------------------------------------------------
 
 NAMES = ["plane", "wing", "spinner", "helix", "rider", "camera"]
 
@@ -377,7 +375,7 @@ def test_reordering_moves_an_object_among_the_objects():
         organise.reorder(scene, "helix", 9)
 
 
-# -- undo: arrangements -------------------------------------------------------------------------
+# -- undo: arrangements ---------------------------------------------------------------------------
 
 
 OPERATIONS = {
