@@ -115,6 +115,8 @@ class EditCommand(QUndoCommand):
         super().__init__(text)
         self._host = host
         self.edits = dict(edits)
+        if structure is not None:
+            self.edits.update(structure.edit.objects)
         self.tracks = tuple(tracks)
         self.objects = tuple(objects)
         self.settings = settings

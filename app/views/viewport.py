@@ -271,6 +271,13 @@ class Viewport(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``)."""
+        if change.structure is not None:  # objects came, went or changed names or parents
+            self._invalidate(None)
+            has_camera = self._document.scene.camera is not None
+            self.camera_action.setEnabled(has_camera)
+            if not has_camera:
+                self.set_camera_view(False)
+            return
         change.dispatch(self._track_changed, self._object_changed, self._settings_changed)
 
     def _track_changed(self, name: str, channel: str) -> None:
@@ -349,6 +356,9 @@ class Viewport(QWidget):
             points = _padded3(obj.local_position(np.linspace(first, last, count)))
             if np.ptp(points, axis=0).max() == 0.0:
                 points = None  # a still object has no path to draw
+        offset = obj.parent_offset
+        if points is not None and not offset.is_identity:
+            points = offset.apply(points)  # from the object's own space into its parent's
         self._local_paths[obj.name] = points
         self._serial += 1
         self._path_serials[obj.name] = self._serial
@@ -371,7 +381,8 @@ class Viewport(QWidget):
                 own = local.get(name)
                 if own is None:  # without a "scale" track it is the constant (core.scene)
                     tracked = SCALE_CHANNEL in obj.tracks
-                    own = local[name] = float(obj.local_scale(frame)) if tracked else obj.scale
+                    own = float(obj.local_scale(frame)) if tracked else obj.scale
+                    own = local[name] = own * obj.parent_offset.scale
                 scales[name] = own if obj.parent is None else own * scale_of(obj.parent)
             return scales[name]
 
