@@ -755,7 +755,11 @@ class Document(QObject):
             edit.commit()
         scene = self._scene
         objects, camera = list(scene.objects.values()), scene.camera
-        done = fn(scene)
+        try:
+            done = fn(scene)
+        except BaseException:
+            scene.arrange(objects, camera)  # the instances before are untouched (core.organise)
+            raise
         if done.is_identity:
             return done
         before, after = organise.arrangements(objects, camera, scene)
@@ -835,6 +839,19 @@ class Document(QObject):
         text = f"Clear parent of {name!r}" if parent is None else f"Parent {name!r} to {parent!r}"
         self._organise(
             text, lambda scene: organise.reparent(scene, name, parent, frame, keep_transform)
+        )
+
+    def move_objects(
+        self, names: Iterable[str], parent: str | None, index: int | None = None
+    ) -> None:
+        """Re-parent several objects (a drop in the outliner), each keeping its world pose at
+        the current frame, and with index put them there in the scene's order: "Move 2
+        objects"."""
+        chosen = list(dict.fromkeys(names))
+        frame = self._current_frame
+        self._organise(
+            object_count_text("Move", len(chosen)),
+            lambda scene: organise.move(scene, chosen, parent, frame, index),
         )
 
     def reorder_object(self, name: str, index: int) -> None:

@@ -38,6 +38,7 @@ __all__ = [
     "delete",
     "descendants",
     "duplicate",
+    "move",
     "rename",
     "reorder",
     "reparent",
@@ -336,6 +337,57 @@ def reparent(
         moved.parent = parent
     _rebuilt(scene, {name: moved})
     return SceneEdit.make(objects={name: ObjectEdit.make(("parent",))})
+
+
+def move(
+    scene: Scene,
+    names: Sequence[str],
+    parent: str | None,
+    frame: float,
+    index: int | None = None,
+    keep_transform: bool = True,
+) -> SceneEdit:
+    """Re-parent several objects at once (what dropping them in an outliner does), each keeping
+    its world pose at frame (``reparent``), and with index given put them, in the order of
+    names, at that position among the other objects. Refused if parent is one of them or below
+    one of them."""
+    f = validate.finite(frame, "frame")
+    if isinstance(names, str):
+        raise ValueError(f"names: expected object names, got the string {names!r}")
+    chosen = list(dict.fromkeys(names))
+    nodes = [_node(scene, name, "names") for name in chosen]
+    if parent is not None:
+        _node(scene, parent, "parent")
+        for name in chosen:
+            if parent == name or parent in descendants(scene, name):
+                raise ValueError(f"parent: {parent!r} is {name!r} or below it in the hierarchy")
+    if index is not None and any(node is scene.camera for node in nodes):
+        raise ValueError("names: the camera has no place among the objects")
+    replace: dict[str, SceneObject] = {}
+    edits: dict[str, ObjectEdit] = {}
+    for node in nodes:
+        if node.parent == parent:
+            continue
+        if keep_transform:
+            replace[node.name] = _moved(scene, node, parent, f)
+        else:
+            replace[node.name] = node.copy()
+            replace[node.name].parent = parent
+        edits[node.name] = ObjectEdit.make(("parent",))
+    order = list(scene.objects)
+    if index is not None:
+        rest = [name for name in order if name not in chosen]
+        at = validate.index(index, len(rest) + 1, "index")
+        order = [*rest[:at], *chosen, *rest[at:]]
+    reordered = order != list(scene.objects)
+    if not edits and not reordered:
+        return SceneEdit()
+    objects = [replace.get(name, scene.objects[name]) for name in order]
+    camera = scene.camera
+    if camera is not None and camera.name in replace:
+        camera = replace[camera.name]  # type: ignore[assignment]
+    scene.arrange(objects, camera)
+    return SceneEdit.make(reordered=reordered, objects=edits)
 
 
 def reorder(scene: Scene, name: str, index: int) -> SceneEdit:

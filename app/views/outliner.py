@@ -1,17 +1,28 @@
 """The outliner: the scene's objects in their hierarchy, each with its path, timing, orientation
 and tracks; selecting rows selects their objects (``Document.set_selected_objects``): a click
 selects one, Ctrl+click adds or removes one, Shift+click a range; the row clicked last names the
-active object (the one the single-object views show)."""
+active object (the one the single-object views show).
+
+It organises the scene too: F2 or a double-click renames an object (``Document.rename_object``;
+a taken name is refused in the message line under the tree), dragging objects onto another
+makes them its children, between rows places them there, onto empty space moves them to the top
+(each keeping its world pose at the current frame: ``Document.move_objects``), and the
+right-click menu adds, duplicates, deletes and renames."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from PySide6.QtCore import QItemSelectionModel, QSignalBlocker, Qt
-from PySide6.QtGui import QBrush, QColor, QFont
+from PySide6.QtCore import QItemSelectionModel, QPoint, QSignalBlocker, Qt
+from PySide6.QtGui import QAction, QBrush, QColor, QDropEvent, QFont, QKeySequence
 from PySide6.QtWidgets import (
+    QAbstractItemView,
     QHeaderView,
+    QLabel,
     QLayout,
+    QMenu,
+    QMessageBox,
     QTreeWidget,
     QTreeWidgetItem,
     QVBoxLayout,
@@ -26,7 +37,7 @@ if TYPE_CHECKING:
     from app.document import Document
     from core.scene import SceneObject
 
-__all__ = ["Outliner"]
+__all__ = ["Outliner", "ask_children"]
 
 ROLE = Qt.ItemDataRole.UserRole
 """Item data: (kind, object name, channel or None); kind is object, path, timing, orientation or
@@ -43,6 +54,59 @@ def _track_details(track: Any) -> str:
     return f"{count} key{'s' if count != 1 else ''} · {_frames_text(first, last)}"
 
 
+def ask_children(parent: QWidget, names: list[str]) -> str | None:
+    """Ask what to do with the children of objects about to be deleted: "delete" them too,
+    "keep" them (re-parented, keeping their world pose), or None (cancel)."""
+    box = QMessageBox(parent)
+    box.setWindowTitle("Delete objects")
+    shown = ", ".join(repr(n) for n in names)
+    box.setText(f"{shown} {'has' if len(names) == 1 else 'have'} children. Delete them too?")
+    delete = box.addButton("Delete children", QMessageBox.ButtonRole.DestructiveRole)
+    keep = box.addButton("Keep children", QMessageBox.ButtonRole.AcceptRole)
+    box.addButton(QMessageBox.StandardButton.Cancel)
+    box.exec()
+    clicked = box.clickedButton()
+    return "delete" if clicked is delete else "keep" if clicked is keep else None
+
+
+class _Tree(QTreeWidget):
+    """The outliner's tree: a drop of object rows is handed to ``on_drop`` (the document moves
+    the objects; the tree is rebuilt from the scene), never moved by Qt itself."""
+
+    on_drop: Callable[[QTreeWidgetItem | None, str, list[str]], None] | None = None
+
+    def edit(self, index: Any, trigger: Any = None, event: Any = None) -> bool:  # type: ignore[override]
+        """Editing a row edits its name (column 0), whichever column was clicked."""
+        if trigger is None:
+            return super().edit(index)  # type: ignore[call-arg]
+        if index.isValid() and index.column() != 0:
+            index = index.siblingAtColumn(0)
+        return bool(super().edit(index, trigger, event))
+
+    def dropEvent(self, event: QDropEvent) -> None:
+        names = [
+            item.data(0, ROLE)[1]
+            for item in self.selectedItems()
+            if item.data(0, ROLE)[0] == "object"
+        ]
+        target = self.itemAt(event.position().toPoint())
+        where = "on"
+        if target is not None:
+            while target is not None and target.data(0, ROLE)[0] != "object":
+                target = target.parent()  # a path or track row stands for its object
+        if target is not None:
+            rect = self.visualItemRect(target)
+            y = event.position().y()
+            if y < rect.top() + rect.height() / 4:
+                where = "above"
+            elif y > rect.bottom() - rect.height() / 4:
+                where = "below"
+        event.setDropAction(Qt.DropAction.IgnoreAction)
+        event.accept()
+        if names and self.on_drop is not None:
+            self.on_drop(target, where, names)
+
+
 class Outliner(QWidget):
     """A tree of the scene: objects (children under their parent, the camera last), and per
     object its path, timing, orientation and tracks with their key counts."""
@@ -53,7 +117,7 @@ class Outliner(QWidget):
         self._objects: dict[str, QTreeWidgetItem] = {}
         self._tracks: dict[tuple[str, str], QTreeWidgetItem] = {}
 
-        self.tree = QTreeWidget(self)
+        self.tree = _Tree(self)
         self.tree.setObjectName("outlinerTree")
         self.tree.setColumnCount(2)
         self.tree.setHeaderLabels(["Name", "Details"])
@@ -66,8 +130,25 @@ class Outliner(QWidget):
         self.tree.setSelectionMode(QTreeWidget.SelectionMode.ExtendedSelection)
         self.tree.setToolTip(
             "Objects, their paths, timings and tracks: click one to select it,\n"
-            "Ctrl+click to add or remove an object, Shift+click to select a range"
+            "Ctrl+click to add or remove an object, Shift+click to select a range;\n"
+            "F2 or double-click renames, drag onto an object to parent, right-click for more"
         )
+        self.tree.setEditTriggers(
+            QAbstractItemView.EditTrigger.EditKeyPressed
+            | QAbstractItemView.EditTrigger.DoubleClicked
+        )
+        self.tree.setDragEnabled(True)
+        self.tree.setAcceptDrops(True)
+        self.tree.setDropIndicatorShown(True)
+        self.tree.setDragDropMode(QAbstractItemView.DragDropMode.InternalMove)
+        self.tree.on_drop = self._dropped
+        self.tree.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
+        self.tree.customContextMenuRequested.connect(self._show_menu)
+        self.message = QLabel(self)
+        self.message.setObjectName("outlinerMessage")
+        self.message.setWordWrap(True)
+        self.message.setStyleSheet(f"color: {theme.X_COLOR}; padding: 2px 4px;")
+        self.message.hide()
         self.tree.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.tree.setTextElideMode(Qt.TextElideMode.ElideRight)
         header = self.tree.header()
@@ -76,10 +157,13 @@ class Outliner(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.tree)
+        layout.addWidget(self.message)
+        self.actions_by_name = self._make_actions()
         # No minimum-size hint pushed to a top-level window (the offscreen platform warns on it).
         layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
 
         self.tree.itemSelectionChanged.connect(self._on_tree_selection)
+        self.tree.itemChanged.connect(self._on_item_changed)
         document.sceneReplaced.connect(self._rebuild)
         document.changed.connect(self._on_change)
         document.selectionChanged.connect(self._sync_selection)
@@ -94,6 +178,135 @@ class Outliner(QWidget):
     def track_item(self, name: str, channel: str) -> QTreeWidgetItem | None:
         """The row of the track ``channel`` of object ``name``."""
         return self._tracks.get((name, channel))
+
+    # -- organising ------------------------------------------------------------------------------
+
+    def _make_actions(self) -> dict[str, QAction]:
+        """The right-click menu's actions (the window's menus have their own, named ones)."""
+        specs: list[tuple[str, str, Callable[[], object], str | None]] = [
+            ("add_object", "Add object", self.add_object, None),
+            ("add_camera", "Add camera", self.add_camera, None),
+            ("duplicate", "Duplicate", self.duplicate_selected, "Shift+D"),
+            ("delete", "Delete", self.delete_selected, "Delete"),
+            ("rename", "Rename…", self.rename_active, "F2"),
+        ]
+        out: dict[str, QAction] = {}
+        for key, text, slot, shortcut in specs:
+            action = QAction(text, self)
+            if shortcut is not None:
+                action.setShortcut(QKeySequence(shortcut))
+                action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+            action.triggered.connect(lambda _=False, slot=slot: slot())
+            if key != "rename":  # F2 is the tree's own edit key
+                self.tree.addAction(action)
+            out[key] = action
+        return out
+
+    def context_menu(self) -> QMenu:
+        """The right-click menu, with what applies to the selection enabled."""
+        menu = QMenu(self)
+        has_objects = bool(self._document.selected_objects)
+        for key in ("add_object", "add_camera", None, "duplicate", "delete", "rename"):
+            if key is None:
+                menu.addSeparator()
+                continue
+            action = self.actions_by_name[key]
+            if key in ("duplicate", "delete", "rename"):
+                action.setEnabled(has_objects)
+            if key == "add_camera":
+                action.setEnabled(self._document.scene.camera is None)
+            menu.addAction(action)
+        return menu
+
+    def _show_menu(self, at: QPoint) -> None:
+        menu = self.context_menu()
+        menu.exec(self.tree.viewport().mapToGlobal(at))
+        menu.deleteLater()
+
+    def show_message(self, text: str) -> None:
+        """Say why something was refused, under the tree (empty: hide the line)."""
+        self.message.setText(text)
+        self.message.setToolTip(text)
+        self.message.setVisible(bool(text))
+
+    def _attempt(self, fn: Callable[[], object]) -> bool:
+        """Run an organising edit; a refusal is shown in the message line."""
+        try:
+            fn()
+        except ValueError as error:
+            self.show_message(str(error).split(": ", 1)[-1])
+            return False
+        self.show_message("")
+        return True
+
+    def add_object(self) -> bool:
+        """Add an object under the active object's parent (or at the top)."""
+        document = self._document
+        active = document.selected_object
+        parent = None if active is None else document.scene_object(active).parent
+        return self._attempt(lambda: document.add_object("object", parent))
+
+    def add_camera(self) -> bool:
+        """Add the scene's camera (refused, visibly, if it has one)."""
+        return self._attempt(self._document.add_camera)
+
+    def duplicate_selected(self) -> bool:
+        """Duplicate the selected objects with their animation."""
+        names = list(self._document.selected_objects)
+        return bool(names) and self._attempt(lambda: self._document.duplicate_objects(names))
+
+    def delete_selected(self, children: str | None = None) -> bool:
+        """Delete the selected objects; children None: ask what to do with their children if
+        they have any (``ask_children``; cancel deletes nothing)."""
+        document = self._document
+        names = list(document.selected_objects)
+        if not names:
+            return False
+        if children is None:
+            parents = [n for n in names if any(o.parent == n for o in self._nodes())]
+            children = ask_children(self, parents) if parents else "delete"
+            if children is None:
+                return False
+        chosen = children
+        return self._attempt(lambda: document.delete_objects(names, chosen))
+
+    def rename_active(self) -> bool:
+        """Open the name of the active object for editing (Enter renames, Esc keeps it)."""
+        active = self._document.selected_object
+        item = None if active is None else self._objects.get(active)
+        if item is None:
+            return False
+        self.tree.setCurrentItem(item, 0, QItemSelectionModel.SelectionFlag.NoUpdate)
+        self.tree.scrollToItem(item)
+        self.tree.editItem(item, 0)
+        return True
+
+    def _on_item_changed(self, item: QTreeWidgetItem, column: int) -> None:
+        kind, name, _ = item.data(0, ROLE)
+        new = item.text(0)
+        if kind != "object" or column != 0 or new == name:
+            return
+        if not self._attempt(lambda: self._document.rename_object(name, new.strip())):
+            with QSignalBlocker(self.tree):
+                item.setText(0, name)
+
+    def _dropped(self, target: QTreeWidgetItem | None, where: str, names: list[str]) -> None:
+        """Objects dropped on an object (its children now), beside one (its siblings, placed
+        there in the scene's order) or on empty space (at the top, last)."""
+        document = self._document
+        order = [n for n in document.scene.objects if n not in names]
+        if target is None:
+            parent, index = None, len(order)
+        else:
+            name = target.data(0, ROLE)[1]
+            if where == "on":
+                parent, index = name, None
+            else:
+                parent = document.scene_object(name).parent
+                index = order.index(name) if name in order else None
+                if index is not None and where == "below":
+                    index += 1
+        self._attempt(lambda: document.move_objects(names, parent, index))
 
     # -- building --------------------------------------------------------------------------------
 
@@ -113,6 +326,13 @@ class Outliner(QWidget):
             for obj in nodes:
                 item = QTreeWidgetItem()
                 item.setData(0, ROLE, ("object", obj.name, None))
+                item.setFlags(
+                    Qt.ItemFlag.ItemIsSelectable
+                    | Qt.ItemFlag.ItemIsEnabled
+                    | Qt.ItemFlag.ItemIsEditable
+                    | Qt.ItemFlag.ItemIsDragEnabled
+                    | Qt.ItemFlag.ItemIsDropEnabled
+                )
                 self._objects[obj.name] = item
                 self._fill_object(item, obj)
             for obj in nodes:
@@ -184,6 +404,7 @@ class Outliner(QWidget):
     ) -> QTreeWidgetItem:
         row = QTreeWidgetItem([label, details])
         row.setData(0, ROLE, (kind, name, channel))
+        row.setFlags(Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEnabled)
         row.setForeground(1, QBrush(QColor(theme.TEXT_DIM)))
         row.setToolTip(1, details)
         return row
@@ -192,6 +413,9 @@ class Outliner(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``)."""
+        if change.structure is not None:
+            self._rebuild()  # objects came, went, or changed names, parents or order
+            return
         change.dispatch(self._on_track_changed, self._on_object_changed)
 
     def _on_object_changed(self, name: str) -> None:

@@ -1262,6 +1262,7 @@ EDITS = {
     "rename_object": lambda d: d.rename_object("ball", "sphere"),
     "reparent_object": lambda d: d.reparent_object("cart", "drone"),
     "reorder_object": lambda d: d.reorder_object("comet", 0),
+    "move_objects": lambda d: d.move_objects(["cart", "shuttle"], "drone", 0),
 }
 EDITS_TESTED_ALONE = {"add_camera"}
 """Edits that need a scene of their own (tested below, one undo step each too)."""

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import pytest
+import shiboken6
 from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QApplication
 
 from app import theme
 from app.document import Document
@@ -201,3 +203,142 @@ def test_a_multi_selection_made_elsewhere_highlights_every_object(outliner):
     document.set_selected_object("glider")
     assert view.tree.selectedItems() == [view.object_item("glider")]
     assert document.selected_objects == ("glider",)  # syncing the tree wrote nothing back
+
+
+# --- organising: rename, drag to re-parent, the right-click menu ------------------------------
+
+
+def _rename_by_keys(qtbot, view, text: str, start=None) -> None:
+    """Type a name into the open editor of the current row and press Enter."""
+    if start is not None:
+        start()
+    from PySide6.QtWidgets import QLineEdit
+
+    editors = view.tree.viewport().findChildren(QLineEdit)
+    assert len(editors) == 1, "no name editor opened"
+    editor = editors[0]
+    editor.selectAll()
+    qtbot.keyClicks(editor, text)
+    qtbot.keyClick(editor, Qt.Key.Key_Return)
+    # Qt commits the name from its event loop (and may delete the editor then)
+    qtbot.waitUntil(lambda: not shiboken6.isValid(editor) or not editor.isVisible())
+
+
+def test_f2_renames_the_active_object_and_every_view_name_follows(outliner, qtbot):
+    view, document = outliner
+    _click(qtbot, view, view.object_item("glider"))
+    view.tree.setFocus()
+    qtbot.keyClick(view.tree, Qt.Key.Key_F2)
+    _rename_by_keys(qtbot, view, "sailplane")
+    assert "sailplane" in document.scene.objects and "glider" not in document.scene.objects
+    assert document.selected_objects == ("sailplane",)
+    assert view.object_item("propeller").parent() is view.object_item("sailplane")
+    assert document.scene.camera.look_at_target == "sailplane"
+    assert document.undo_stack.count() == 1
+    assert not view.message.isVisible()
+    view.grab().save("/tmp/organise/outliner_renamed.png")
+
+
+def test_a_taken_name_is_refused_visibly_and_the_row_keeps_its_name(outliner, qtbot):
+    view, document = outliner
+    item = view.object_item("balloon")
+    _click(qtbot, view, item)  # a double-click's first press (QTest's double-click has none)
+    qtbot.wait(QApplication.doubleClickInterval() + 50)
+    qtbot.mouseDClick(
+        view.tree.viewport(), Qt.MouseButton.LeftButton, pos=view.tree.visualItemRect(item).center()
+    )
+    _rename_by_keys(qtbot, view, "drone")
+    assert view.message.isVisible() and "'drone' is already taken" in view.message.text()
+    assert view.object_item("balloon").text(0) == "balloon"
+    assert document.undo_stack.count() == 0
+    view.grab().save("/tmp/organise/outliner_refused.png")
+
+
+def _drop(view, names, target, where="on"):
+    """Drop the object rows ``names`` (selected first, as a drag starts) onto target (None:
+    empty space below the rows): the QDropEvent a drag ends with."""
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QDropEvent
+
+    tree = view.tree
+    view._document.set_selected_objects(names)
+    items = [view.object_item(n) for n in names]
+    mime = tree.mimeData(items)
+    if target is None:
+        for name in view._tree_order():  # rows of objects only: room below them
+            view.object_item(name).setExpanded(False)
+        last = tree.visualItemRect(view.object_item(view._tree_order()[-1]))
+        point = QPointF(10, min(tree.viewport().height() - 2, last.bottom() + 40))
+    else:
+        tree.scrollToItem(view.object_item(target))
+        rect = tree.visualItemRect(view.object_item(target))
+        assert rect.isValid()
+        y = {"on": rect.center().y(), "above": rect.top() + 1, "below": rect.bottom() - 1}[where]
+        point = QPointF(rect.center().x(), y)
+    event = QDropEvent(
+        point, Qt.DropAction.MoveAction, mime, Qt.MouseButton.LeftButton,
+        Qt.KeyboardModifier.NoModifier,
+    )  # fmt: skip
+    # What the viewport hands its view (QApplication drops a drop no drag manager started).
+    assert tree.viewportEvent(event)
+
+
+def test_dragging_an_object_onto_another_parents_it_keeping_its_world_pose(outliner, qtbot):
+    view, document = outliner
+    document.set_current_frame(60.0)
+    before = document.world_poses()["balloon"]
+    _drop(view, ["balloon"], "drone")
+    assert document.scene.objects["balloon"].parent == "drone"
+    assert view.object_item("balloon").parent() is view.object_item("drone")
+    after = document.world_poses()["balloon"]
+    assert abs(after[0] - before[0]).max() < 1e-9
+    assert document.undo_stack.text(0) == "Move 1 object"
+    _drop(view, ["balloon"], None)  # onto empty space: back to the top, last
+    assert document.scene.objects["balloon"].parent is None
+    assert list(document.scene.objects)[-1] == "balloon"
+    _drop(view, ["balloon"], "glider", "above")  # between rows: placed there
+    assert next(iter(document.scene.objects)) == "balloon"
+    view.grab().save("/tmp/organise/outliner_dragged.png")
+
+
+def test_dropping_a_parent_onto_its_child_is_refused_visibly(outliner, qtbot):
+    view, document = outliner
+    _drop(view, ["glider"], "propeller")
+    assert document.scene.objects["glider"].parent is None
+    assert view.message.isVisible() and "below it" in view.message.text()
+
+
+def test_the_right_click_menu_adds_duplicates_renames_and_deletes(outliner, qtbot, monkeypatch):
+    view, document = outliner
+    _click(qtbot, view, view.object_item("drone"))
+    menu = view.context_menu()
+    texts = [a.text() for a in menu.actions() if a.text()]
+    assert texts == ["Add object", "Add camera", "Duplicate", "Delete", "Rename…"]
+    actions = {a.text(): a for a in menu.actions()}
+    assert not actions["Add camera"].isEnabled()  # the showcase has its camera
+    actions["Duplicate"].trigger()
+    assert document.selected_objects == ("drone.001",)
+    actions["Add object"].trigger()
+    assert document.selected_objects == ("object",) and "object" in document.scene.objects
+    actions["Rename…"].trigger()
+    _rename_by_keys(qtbot, view, "prop")
+    assert "prop" in document.scene.objects
+    document.add_object("kid", parent="drone")
+    document.set_selected_objects(["drone"])
+    asked = []
+    monkeypatch.setattr(
+        "app.views.outliner.ask_children", lambda _w, names: asked.append(names) or "keep"
+    )
+    menu = view.context_menu()
+    {a.text(): a for a in menu.actions()}["Delete"].trigger()
+    assert asked == [["drone"]]
+    assert "drone" not in document.scene.objects and document.scene.objects["kid"].parent is None
+    menu.deleteLater()
+
+
+def test_deleting_what_the_camera_looks_at_is_refused_in_the_message_line(outliner, qtbot):
+    view, document = outliner
+    document.set_selected_objects(["balloon"])
+    assert not view.delete_selected()
+    assert "'bird' looks at 'balloon'" in view.message.text() and view.message.isVisible()
+    assert "balloon" in document.scene.objects

@@ -364,6 +364,23 @@ def test_a_reparented_child_follows_its_new_parent_afterwards():
     assert np.allclose(Transform(p1, q1, s1).apply(own), hand[1], atol=1e-12)
 
 
+@settings(deadline=None, max_examples=15)
+@given(st.floats(1.0, 45.0), st.sampled_from([None, 0, 2, 3]))
+def test_moving_several_objects_keeps_their_world_poses_and_places_them(frame, index):
+    scene = rich_scene()
+    before = poses(scene, frame)
+    edit = organise.move(scene, ["wing", "helix"], "spinner", frame, index)
+    assert scene.objects["wing"].parent == scene.objects["helix"].parent == "spinner"
+    assert set(edit.objects) == {"wing", "helix"}
+    if index is not None:
+        assert list(scene.objects)[index : index + 2] == ["wing", "helix"]
+    after = poses(scene, frame)
+    for name in before:
+        assert_same_pose(after[name], before[name])
+    with pytest.raises(ValueError, match="parent: 'rider' is 'spinner' or below it"):
+        organise.move(scene, ["spinner"], "rider", frame)
+
+
 def test_reordering_moves_an_object_among_the_objects():
     scene = rich_scene()
     edit = organise.reorder(scene, "helix", 0)
