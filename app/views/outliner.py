@@ -78,7 +78,8 @@ class _Tree(QTreeWidget):
     def edit(self, index: Any, trigger: Any = None, event: Any = None) -> bool:  # type: ignore[override]
         """Editing a row edits its name (column 0), whichever column was clicked."""
         if trigger is None:
-            return super().edit(index)  # type: ignore[call-arg]
+            super().edit(index)  # the slot (it has no result)
+            return False
         if index.isValid() and index.column() != 0:
             index = index.siblingAtColumn(0)
         return bool(super().edit(index, trigger, event))
