@@ -1,4 +1,10 @@
-"""The main window: every view in a dock, the menus (File, Edit, View), files and their errors.
+"""The main window: every view in a dock, the menus, files and their errors.
+
+Menus File, Edit, Object, Key, Channel, View, Playback and Help; every command has an action
+with a stable objectName (``new_scene``, ``add_object``, ``insert_key``, ``play_pause``, …) that
+scripts and tests find with ``findChild(QAction, name)``; Help → Keyboard Shortcuts lists every
+shortcut, searchable. Key, View and Playback commands are the views' own actions (the graph
+editor's and the timeline's), so a menu item does what the view's key does.
 
 Docks can be moved, tabbed, floated, hidden and restored; the layout (and the window's geometry
 and the recent files) is kept with QSettings (organisation and application "Inbetweener", INI
@@ -25,9 +31,11 @@ from PySide6.QtGui import QAction, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import (
     QDockWidget,
     QFileDialog,
+    QInputDialog,
     QLabel,
     QLayout,
     QMainWindow,
+    QMenu,
     QMessageBox,
     QProgressDialog,
     QUndoView,
@@ -39,6 +47,7 @@ from app.autosave import Autosaver, offer_recovery
 from app.preferences import Preferences, PreferencesDialog
 from app.recovery import RecoveryInfo
 from app.scene_loader import BACKGROUND_BYTES, SceneLoad
+from app.shortcuts_help import ShortcutsWindow, shortcut_rows
 from app.views.frame_axis import FrameAxis
 
 if TYPE_CHECKING:
@@ -487,7 +496,10 @@ class MainWindow(QMainWindow):
         self.undo_action.setShortcut(QKeySequence(keys.Undo))
         self._set_tip(self.undo_action, "Undo the last edit")
         self.redo_action = stack.createRedoAction(self, "&Redo")
-        self.redo_action.setShortcut(QKeySequence(keys.Redo))
+        redo_keys = [QKeySequence(keys.Redo), QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")]
+        self.redo_action.setShortcuts(
+            [k for i, k in enumerate(redo_keys) if not k.isEmpty() and k not in redo_keys[:i]]
+        )
         self._set_tip(self.redo_action, "Redo the edit just undone")
         self.reset_layout_action = self._action(
             "&Reset Layout", self.reset_layout, "Put every panel back where it starts"
@@ -507,6 +519,61 @@ class MainWindow(QMainWindow):
             action.triggered.connect(lambda _checked=False, run=run: run())
             action.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
             self.addAction(action)
+        self._make_scene_actions()
+        for action, name in (
+            (self.new_action, "new_scene"),
+            (self.open_action, "open_scene"),
+            (self.save_action, "save_scene"),
+            (self.save_as_action, "save_scene_as"),
+            (self.undo_action, "undo"),
+            (self.redo_action, "redo"),
+        ):
+            action.setObjectName(name)
+
+    def _make_scene_actions(self) -> None:
+        """The Edit selection, Object, Key, Channel, View, Playback and Help actions; their
+        objectNames are the stable names scripts and tests find them by. Key, View and Playback
+        commands are the views' own actions (the graph editor's, the timeline's), named here, so
+        a menu item and the view's key do the same thing."""
+        window_keys = [
+            ("select_all", "Select &All", self.select_all, "Select every object", "Ctrl+A"),
+            ("select_none", "Select &None", self.select_none, "Select no object or key", "Alt+A"),
+            ("add_object", "Add &Object", self.add_object, "Add an empty object", "Shift+A"),
+            ("add_camera", "Add &Camera", self.add_camera, "Add the scene's camera", None),
+            ("duplicate", "&Duplicate", self.duplicate, "Duplicate the selected objects",
+             "Shift+D"),
+            ("delete_selected", "De&lete", self.delete_selected, "Delete the selected objects",
+             "X"),
+            ("rename", "&Rename…", self.rename, "Rename the active object", "F2"),
+            ("add_channel", "&Add Channel…", self.add_channel, "Add a channel (a track) to the "
+             "active object, keyed at the current frame", None),
+            ("shortcuts_help", "&Keyboard Shortcuts", self.show_shortcuts,
+             "Every shortcut, searchable", "F1"),
+        ]  # fmt: skip
+        self.scene_actions: dict[str, QAction] = {}
+        """The named actions by objectName (the views' named ones too)."""
+        for name, text, slot, tip, shortcut in window_keys:
+            action = self._action(text, slot, tip, shortcut)
+            action.setObjectName(name)
+            action.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
+            self.addAction(action)
+            self.scene_actions[name] = action
+        editor = self.views.get("graph_editor")
+        view_actions: dict[str, QAction] = getattr(editor, "actions_by_name", {})
+        for name, key in (
+            ("insert_key", "insert"),
+            ("delete_keys", "delete"),
+            ("frame_all", "frame_all"),
+            ("frame_selected", "frame_selection"),
+        ):
+            found = view_actions.get(key)
+            if found is not None:
+                found.setObjectName(name)
+                self.scene_actions[name] = found
+        play = getattr(self.views.get("timeline"), "play_action", None)
+        if play is not None:
+            play.setObjectName("play_pause")
+            self.scene_actions["play_pause"] = play
 
     def _make_menus(self) -> None:
         bar = self.menuBar()
@@ -530,15 +597,175 @@ class MainWindow(QMainWindow):
         edit_menu.addAction(self.undo_action)
         edit_menu.addAction(self.redo_action)
         edit_menu.addSeparator()
+        named = self.scene_actions
+        for name in ("select_all", "select_none"):
+            edit_menu.addAction(named[name])
+        edit_menu.addSeparator()
         edit_menu.addAction(self.preferences_action)
+
+        def menu(title: str, names: list[str | None]) -> QMenu:
+            made = bar.addMenu(title)
+            made.setToolTipsVisible(True)
+            for name in names:
+                if name is None:
+                    made.addSeparator()
+                elif name in named:
+                    made.addAction(named[name])
+            return made
+
+        self.object_menu = menu(
+            "&Object", ["add_object", "add_camera", None, "duplicate", "rename", "delete_selected"]
+        )
+        self.key_menu = menu("&Key", ["insert_key", "delete_keys"])
+        self.channel_menu = menu("&Channel", ["add_channel"])
 
         view_menu = bar.addMenu("&View")
         view_menu.setToolTipsVisible(True)
+        for name in ("frame_all", "frame_selected"):
+            if name in named:
+                view_menu.addAction(named[name])
+        view_menu.addSeparator()
         for key in [spec.key for spec in VIEWS] + ["history"]:
             view_menu.addAction(self.docks[key].toggleViewAction())
         view_menu.addSeparator()
         view_menu.addAction(self.reset_layout_action)
         self.view_menu = view_menu
+        timeline = self.views.get("timeline")
+        self.playback_menu = menu("&Playback", ["play_pause"])
+        for attribute in (
+            "stop_action",
+            "previous_frame_action",
+            "next_frame_action",
+            "previous_key_action",
+            "next_key_action",
+            "loop_action",
+        ):
+            action = getattr(timeline, attribute, None)
+            if action is not None:
+                self.playback_menu.addAction(action)
+        self.help_menu = menu("&Help", ["shortcuts_help"])
+
+    # -- selection and organising the scene (Edit and Object menus) ------------------------------
+
+    def select_all(self) -> None:
+        """Edit → Select All: every object and the camera."""
+        self._document.set_selected_objects([node.name for node in self._document.scene.nodes()])
+
+    def select_none(self) -> None:
+        """Edit → Select None: no object and no key."""
+        self._document.set_selected_keys({})
+        self._document.set_selected_objects([])
+
+    def _organise(self, doing: str, fn: Callable[[], Any]) -> bool:
+        """Run an organising edit; a refusal is said in the status bar (and the outliner's
+        message line)."""
+        try:
+            fn()
+        except ValueError as error:
+            reason = str(error).split(": ", 1)[-1]
+            self.statusBar().showMessage(f"Cannot {doing}: {reason}", 8000)
+            show = getattr(self.views.get("outliner"), "show_message", None)
+            if show is not None:
+                show(reason)
+            return False
+        return True
+
+    def add_object(self) -> bool:
+        """Object → Add Object: an empty object beside the active one (same parent), selected."""
+        document = self._document
+        active = document.selected_object
+        parent = None if active is None else document.scene_object(active).parent
+        return self._organise("add an object", lambda: document.add_object("object", parent))
+
+    def add_camera(self) -> bool:
+        """Object → Add Camera (a scene has one camera: refused if it has it)."""
+        return self._organise("add a camera", self._document.add_camera)
+
+    def duplicate(self) -> bool:
+        """Object → Duplicate: the selected objects with their animation; the copies selected."""
+        names = list(self._document.selected_objects)
+        return bool(names) and self._organise(
+            "duplicate", lambda: self._document.duplicate_objects(names)
+        )
+
+    def delete_selected(self, children: str | None = None) -> bool:
+        """Object → Delete: the selected objects; asks what to do with their children (delete
+        them too or keep them where they are) unless children says ("delete" or "keep")."""
+        from app.views.outliner import ask_children
+
+        document = self._document
+        names = list(document.selected_objects)
+        if not names:
+            return False
+        if children is None:
+            nodes = document.scene.nodes()
+            parents = [n for n in names if any(o.parent == n for o in nodes)]
+            children = ask_children(self, parents) if parents else "delete"
+            if children is None:
+                return False
+        chosen = children
+        return self._organise("delete", lambda: document.delete_objects(names, chosen))
+
+    def rename(self, new: str | None = None) -> bool:
+        """Object → Rename: the active object's name opens for editing in the outliner (or,
+        given new, is changed to it)."""
+        active = self._document.selected_object
+        if active is None:
+            return False
+        start = getattr(self.views.get("outliner"), "rename_active", None)
+        if new is None and start is not None:
+            self.docks["outliner"].show()
+            self.docks["outliner"].raise_()
+            return bool(start())
+        if new is None:
+            text, ok = QInputDialog.getText(self, "Rename", f"New name of {active!r}:", text=active)
+            if not ok:
+                return False
+            new = text
+        name = new
+        return self._organise("rename", lambda: self._document.rename_object(active, name))
+
+    def add_channel(self, channel: str | None = None) -> bool:
+        """Channel → Add Channel: a track for the active object (x, y, z, scale, bank or a
+        custom name), with one key at the current frame that leaves the pose as it is (0, or 1
+        for scale)."""
+        document = self._document
+        active = document.selected_object
+        if active is None:
+            self.statusBar().showMessage("Cannot add a channel: select an object first", 8000)
+            return False
+        have = document.scene_object(active).tracks
+        if channel is None:
+            offered = [c for c in ("x", "y", "z", "scale", "bank") if c not in have]
+            text, ok = QInputDialog.getItem(
+                self, "Add channel", f"Channel of {active!r} (or type a name):", offered, 0, True
+            )
+            if not ok:
+                return False
+            channel = text.strip()
+        if not channel or channel in have:
+            reason = "a channel needs a name" if not channel else f"{active!r} has {channel!r}"
+            self.statusBar().showMessage(f"Cannot add a channel: {reason}", 8000)
+            return False
+        chosen = channel
+        return self._organise(
+            "add a channel",
+            lambda: document.insert_key(active, chosen, document.current_frame),
+        )
+
+    def show_shortcuts(self) -> ShortcutsWindow:
+        """Help → Keyboard Shortcuts: the searchable list of every shortcut."""
+        titles = {spec.key: spec.title for spec in VIEWS}
+        views: dict[QObject, str] = {
+            view: titles[key] for key, view in self.views.items() if view is not None
+        }
+        window = getattr(self, "_shortcuts_window", None)
+        if window is None:
+            window = ShortcutsWindow(shortcut_rows(self, views), self)
+            self._shortcuts_window = window
+        window.show()
+        window.activateWindow()
+        return window
 
     # -- recent files ----------------------------------------------------------------------------
 

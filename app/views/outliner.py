@@ -183,11 +183,12 @@ class Outliner(QWidget):
     # -- organising ------------------------------------------------------------------------------
 
     def _make_actions(self) -> dict[str, QAction]:
-        """The right-click menu's actions (the window's menus have their own, named ones)."""
+        """The right-click menu's actions (the window's menus have their own, named ones, and
+        the window-wide keys; Delete here deletes objects, while the tree has the focus)."""
         specs: list[tuple[str, str, Callable[[], object], str | None]] = [
             ("add_object", "Add object", self.add_object, None),
             ("add_camera", "Add camera", self.add_camera, None),
-            ("duplicate", "Duplicate", self.duplicate_selected, "Shift+D"),
+            ("duplicate", "Duplicate", self.duplicate_selected, None),
             ("delete", "Delete", self.delete_selected, "Delete"),
             ("rename", "Rename…", self.rename_active, "F2"),
         ]
@@ -198,7 +199,7 @@ class Outliner(QWidget):
                 action.setShortcut(QKeySequence(shortcut))
                 action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
             action.triggered.connect(lambda _=False, slot=slot: slot())
-            if key != "rename":  # F2 is the tree's own edit key
+            if key == "delete":  # Delete in the tree; F2 is the tree's own edit key
                 self.tree.addAction(action)
             out[key] = action
         return out

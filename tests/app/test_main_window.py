@@ -231,7 +231,7 @@ def test_save_as_has_a_shortcut_too(main_window):
 def test_menus_hold_the_file_edit_and_view_actions(main_window):
     window = main_window(show=False)
     menus = {a.text().replace("&", ""): a.menu() for a in window.menuBar().actions()}
-    assert list(menus) == ["File", "Edit", "View"]
+    assert list(menus) == ["File", "Edit", "Object", "Key", "Channel", "View", "Playback", "Help"]
     file_texts = [a.text() for a in menus["File"].actions()]
     for text in ("&New", "&Open…", "Open &Recent", "&Save", "Save &As…"):
         assert text in file_texts
