@@ -866,5 +866,5 @@ class Viewport(QWidget):
             d = math.hypot(x - pos.x(), y - pos.y())
             if d <= best_distance:
                 best, best_distance = name, d
-        if best is not None:
-            self._document.set_selected_object(best)
+        # A click on empty space deselects (Blender's click-select).
+        self._document.set_selected_object(best)

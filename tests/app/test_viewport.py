@@ -225,6 +225,15 @@ def test_click_on_an_object_selects_it(qtbot, viewport, document):
     assert document.selected_object == "balloon"
 
 
+def test_click_on_empty_space_deselects(qtbot, viewport, document):
+    document.set_selected_objects(["balloon", "glider"])
+    points = [viewport.project(p[None])[0] for p, _ in viewport.drawn_poses.values()]
+    corner = QPoint(3, viewport.height() - 3)
+    assert all(math.hypot(x - corner.x(), y - corner.y()) > 40 for x, y in points)
+    qtbot.mouseClick(viewport, Qt.MouseButton.LeftButton, pos=corner)
+    assert document.selected_objects == () and document.selected_object is None
+
+
 # -- the scene camera ----------------------------------------------------------------------
 
 
