@@ -623,13 +623,22 @@ class Document(QObject):
         return 0
 
     def delete_keys(self, selection: SelectionInput) -> None:
-        """Delete keys of one or more tracks: "Delete 2 keys" (a track keeps at least one).
+        """Delete keys of one or more tracks: "Delete 2 keys". A track that loses every key
+        loses its channel too, in the same undo step (as Blender removes an emptied F-curve).
 
         Deleted keys leave the selection; the other selected keys follow their new indices.
         """
         chosen = self._chosen(selection)
         count = sum(len(rows) for rows in chosen.values())
-        self._edit_keys(key_count_text("Delete", count), chosen, Track.delete_keys)
+        text = key_count_text("Delete", count)
+        emptied = [key for key, rows in chosen.items() if len(rows) == len(self.track(*key))]
+        if not emptied:
+            self._edit_keys(text, chosen, Track.delete_keys)
+            return
+        for key in chosen:
+            if self.is_locked(*key):
+                raise ValueError(f"channel: {key[0]}.{key[1]} is locked")
+        self._organise(text, lambda scene: organise.delete_keys(scene, chosen))
 
     def move_keys(self, selection: SelectionInput, dframe: float, dvalue: float) -> None:
         """Move keys of one or more tracks by (dframe, dvalue): "Move 2 keys"; the moved keys
@@ -767,8 +776,12 @@ class Document(QObject):
         selection_after: Selection = {}
         for (obj, channel), keys in selection_before.items():
             name = done.rename(obj)
-            if name is not None:
-                selection_after[name, channel] = keys
+            changed = done.objects.get(obj)
+            record = None if changed is None or name != obj else changed.tracks.get(channel)
+            if record is not None:
+                keys = record.remap(keys)
+            if name is not None and keys:
+                selection_after[name, channel] = frozenset(keys)
         command = EditCommand(
             self,
             text,

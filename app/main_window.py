@@ -545,6 +545,8 @@ class MainWindow(QMainWindow):
             ("delete_selected", "De&lete", self.delete_selected, "Delete the selected objects",
              "X"),
             ("rename", "&Rename…", self.rename, "Rename the active object", "F2"),
+            ("delete_keys", "&Delete Keys", self.delete_keys, "Delete the selected keys; a "
+             "track that loses every key loses its channel", None),
             ("add_channel", "&Add Channel…", self.add_channel, "Add a channel (a track) to the "
              "active object, keyed at the current frame", None),
             ("shortcuts_help", "&Keyboard Shortcuts", self.show_shortcuts,
@@ -562,7 +564,6 @@ class MainWindow(QMainWindow):
         view_actions: dict[str, QAction] = getattr(editor, "actions_by_name", {})
         for name, key in (
             ("insert_key", "insert"),
-            ("delete_keys", "delete"),
             ("frame_all", "frame_all"),
             ("frame_selected", "frame_selection"),
         ):
@@ -724,6 +725,17 @@ class MainWindow(QMainWindow):
             new = text
         name = new
         return self._organise("rename", lambda: self._document.rename_object(active, name))
+
+    def delete_keys(self) -> bool:
+        """Key → Delete Keys: the selected keys of unlocked tracks, as one undo step; a track
+        that loses every key loses its channel (``Document.delete_keys``)."""
+        document = self._document
+        chosen = {
+            key: keys
+            for key, keys in document.selected_keys.items()
+            if not document.is_locked(*key)
+        }
+        return bool(chosen) and self._organise("delete keys", lambda: document.delete_keys(chosen))
 
     def add_channel(self, channel: str | None = None) -> bool:
         """Channel → Add Channel: a track for the active object (x, y, z, scale, bank or a

@@ -1,4 +1,5 @@
-"""Organising a scene: add an object or the camera, duplicate, delete, rename, re-parent, reorder.
+"""Organising a scene: add an object or the camera, duplicate, delete, rename, re-parent, reorder
+(and delete keys where a track loses every key, which removes its channel).
 
 Each operation changes the scene through one ``Scene.arrange`` (all or nothing: a refusal leaves
 the scene as it was, with a ValueError naming the object and the reason) and returns the
@@ -23,7 +24,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from core import validate
-from core.edits import ObjectEdit, SceneEdit
+from core.edits import ObjectEdit, SceneEdit, TrackEdit
 from core.orientation import FixedOrientation, LookAtOrientation
 from core.scene import Camera, Scene, SceneObject
 from core.transform import Transform
@@ -36,6 +37,7 @@ __all__ = [
     "arrange",
     "arrangements",
     "delete",
+    "delete_keys",
     "descendants",
     "duplicate",
     "move",
@@ -253,6 +255,43 @@ def delete(scene: Scene, names: Iterable[str], frame: float, children: str = "de
         camera = None if camera.name in gone else replace.get(camera.name, camera)  # type: ignore[assignment]
     scene.arrange(objects, camera)
     return SceneEdit.make(removed=tuple(going), objects=edits)
+
+
+def delete_keys(scene: Scene, chosen: Mapping[tuple[str, str], Iterable[int]]) -> SceneEdit:
+    """Delete keys of several tracks, (object, channel) → key indices; a track that loses every
+    key loses its channel too (as Blender removes an emptied F-curve)."""
+    per_object: dict[str, dict[str, list[int]]] = {}
+    for (name, channel), rows in chosen.items():
+        node = _node(scene, name, "channels")
+        track = node.tracks.get(channel)
+        if track is None:
+            raise ValueError(f"channels: object {name!r} has no track {channel!r}")
+        picked = sorted({validate.index(i, len(track), "indices") for i in rows})
+        if picked:
+            per_object.setdefault(name, {})[channel] = picked
+    replace: dict[str, SceneObject] = {}
+    edits: dict[str, ObjectEdit] = {}
+    for name, channels in per_object.items():
+        twin = scene.node(name).copy()
+        tracks = dict(twin.tracks)
+        records = {}
+        parts = set()
+        for channel, picked in channels.items():
+            track = tracks[channel]
+            if len(picked) == len(track):
+                records[channel] = TrackEdit.replaced(len(track), 0)
+                del tracks[channel]
+                parts.add("channels")
+            else:
+                records[channel] = track.delete_keys(picked)
+                parts.add("keys")
+        twin.tracks = tracks
+        replace[name] = twin
+        edits[name] = ObjectEdit.make(parts, records)
+    if not replace:
+        return SceneEdit()
+    _rebuilt(scene, replace)
+    return SceneEdit.make(objects=edits)
 
 
 # -- renaming ---------------------------------------------------------------------------------

@@ -329,10 +329,10 @@ def test_delete_keys_in_two_channels_is_one_undo_step(doc, rec):
     assert doc.selected_keys == {("ball", "x"): frozenset({1, 2})}
 
 
-def test_deleting_every_key_raises_and_changes_nothing(doc, rec):
+def test_a_bad_index_beside_an_emptied_track_changes_nothing(doc, rec):
     before = state(doc)
-    with pytest.raises(ValueError, match="every key"):
-        doc.delete_keys({("ball", "x"): [0], ("ball", "y"): [0, 1, 2]})
+    with pytest.raises(ValueError, match="index"):
+        doc.delete_keys({("ball", "y"): [0, 1, 2], ("ball", "x"): [0, 9]})
     assert state(doc) == before
     assert undo_texts(doc) == []
     assert not doc.modified
@@ -1263,6 +1263,9 @@ EDITS = {
     "reparent_object": lambda d: d.reparent_object("cart", "drone"),
     "reorder_object": lambda d: d.reorder_object("comet", 0),
     "move_objects": lambda d: d.move_objects(["cart", "shuttle"], "drone", 0),
+    "delete_keys_emptying_a_track": lambda d: d.delete_keys(
+        {("ball", "scale"): [0, 1], ("ball", "x"): [1], ("drone", "bank"): [0]}
+    ),
 }
 EDITS_TESTED_ALONE = {"add_camera"}
 """Edits that need a scene of their own (tested below, one undo step each too)."""
@@ -1478,3 +1481,22 @@ def test_an_organising_edit_commits_an_open_drag_first(doc):
     assert not edit.active
     assert undo_texts(doc) == ["Move path point", "Rename 'drone' to 'quad'"]
     assert doc.scene.objects["quad"].position.path.points[1].tolist() == [4.0, 3.0, 0.0]
+
+
+def test_deleting_every_key_of_a_track_removes_its_channel_in_one_step(doc, rec):
+    doc.set_selected_keys({("ball", "scale"): [0, 1], ("ball", "x"): [1, 3], ("ball", "y"): [0]})
+    rec.clear()
+    doc.delete_keys({("ball", "scale"): [0, 1], ("ball", "x"): [1]})
+    ball = doc.scene.objects["ball"]
+    assert "scale" not in ball.tracks and list(ball.tracks["x"].frames) == [1.0, 20.0, 30.0]
+    assert undo_texts(doc) == ["Delete 3 keys"]
+    assert doc.selected_keys == {("ball", "x"): frozenset({2}), ("ball", "y"): frozenset({0})}
+    (change,) = rec.changes
+    assert "channels" in change.parts("ball") and change.track("ball", "scale").count == 0
+    doc.undo()
+    assert len(doc.scene.objects["ball"].tracks["scale"]) == 2
+    assert doc.selected_keys[("ball", "scale")] == frozenset({0, 1})
+    doc.set_locked("ball", "y", True)
+    with pytest.raises(ValueError, match=r"ball\.y is locked"):
+        doc.delete_keys({("ball", "y"): [0, 1, 2]})
+    assert "y" in doc.scene.objects["ball"].tracks

@@ -151,6 +151,12 @@ def test_channel_and_key_actions(main_window, monkeypatch):
     doc.set_selected_keys({("drone", "y"): [0]})
     action(window, "delete_keys").trigger()
     assert len(doc.scene.objects["drone"].tracks["y"]) == count
+    wobble = len(doc.scene.objects["drone"].tracks["wobble"])
+    doc.set_selected_keys({("drone", "wobble"): range(wobble)})
+    action(window, "delete_keys").trigger()  # all its keys: the channel goes, one undo step
+    assert "wobble" not in doc.scene.objects["drone"].tracks
+    assert doc.undo_stack.text(doc.undo_stack.index() - 1) == f"Delete {wobble} keys"
+    assert ("drone", "wobble") not in editor._items  # the graph editor dropped its curve
     editor.view_box.setXRange(500.0, 600.0, padding=0.0)
     action(window, "frame_all").trigger()
     assert editor.view_box.viewRange()[0][0] < 60.0

@@ -12,11 +12,12 @@ from hypothesis import strategies as st
 
 from core import organise
 from core.edits import OBJECT_PARTS
-from core.orientation import FixedOrientation, LookAtOrientation
+from core.orientation import FixedOrientation, LookAtOrientation, PathOrientation
 from core.quaternion import Quaternion
 from core.scene import Camera, Scene, SceneObject
 from core.scene_io import SceneFileError, load_scene, scene_from_dict, scene_to_dict
 from core.transform import Transform
+from tests.core.test_orientation import Helix, linear_motion
 from tests.core.test_scene import arm_scene, constant, line, rich_scene
 
 FRAMES = np.linspace(1.0, 40.0, 79)
@@ -102,14 +103,22 @@ def test_a_child_with_an_offset_is_placed_by_parent_then_offset_then_its_own_pos
 
 
 @settings(deadline=None, max_examples=15)
-@given(st.floats(2.0, 38.0), transforms)
+@given(st.floats(1.5, 9.5), transforms)
 def test_world_speed_with_offsets_matches_finite_differences(frame, offset):
-    scene = rich_scene()
-    for name in ("plane", "wing", "helix"):
+    # Parents that turn smoothly (slerp between two keys, a Frenet frame on a helix): the
+    # difference quotient is a fair oracle there.
+    scene = arm_scene()
+    helix = SceneObject(
+        "helix", position=linear_motion(Helix(), 1.0, 45.0), orientation=PathOrientation("frenet")
+    )
+    rider = SceneObject("rider", parent="helix", tracks={"x": line(1.0, 0.05)})
+    scene.arrange([*scene.objects.values(), helix, rider], None)
+    names = ("shoulder", "elbow", "hand", "helix", "rider")
+    for name in names:
         scene.node(name).parent_offset = offset
     h = 1e-4
     baked = scene.bake(np.array([frame - h, frame, frame + h]))
-    for name in ("plane", "wing", "helix"):
+    for name in names:
         p = baked[name]["position"]
         numeric = np.linalg.norm(p[2] - p[0]) / (2 * h)
         assert baked[name]["speed"][1] == pytest.approx(numeric, rel=1e-5, abs=1e-6), name
