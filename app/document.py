@@ -18,6 +18,12 @@ show it), and the selected keys, which follow every edit by its records (``app.s
 Names that leave the scene leave the selection. A locked track (``set_locked``) refuses every
 edit, from whichever view it comes.
 
+Object operations (``add_object``, ``add_camera``, ``duplicate_objects``, ``delete_objects``,
+``rename_object``, ``reparent_object``, ``move_objects``, ``reorder_object``) change the set of
+objects through ``core.organise``; each is one undo step that keeps the scene's arrangement
+before and after, and its ``DocumentChange`` carries the ``SceneEdit`` (renames carry the
+selection and the locks along).
+
 Live edits end early when the document needs a consistent state: an undo or redo, new/open
 cancel every open edit (the before-state comes back), a new edit of an overlapping target or a
 save commits it.

@@ -26,7 +26,7 @@ from types import MappingProxyType
 from core import validate
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
 from core.orientation import FixedOrientation, LookAtOrientation
-from core.scene import Camera, Scene, SceneObject
+from core.scene import Camera, Scene, SceneObject, WorldState
 from core.transform import Transform
 
 __all__ = [
@@ -106,14 +106,28 @@ def world_transform(scene: Scene, name: str, frame: float) -> Transform:
     """The world transform of the object (or camera) called name at frame: its own space (after
     its parent offset and local pose) into the world."""
     _node(scene, name)
-    state = scene.world_state(validate.finite(frame, "frame"))
+    return _world(scene.world_state(validate.finite(frame, "frame")), name)
+
+
+def _world(state: WorldState, name: str) -> Transform:
     position, orientation = state.poses()[name]
     return Transform(position, orientation, state.scale(name))
 
 
-def _space(scene: Scene, parent: str | None, frame: float) -> Transform:
-    """The world transform of a parent's space at frame (the identity for the world)."""
-    return Transform() if parent is None else world_transform(scene, parent, frame)
+class _Spaces:
+    """World transforms of parents' spaces at one frame, the scene evaluated once (lazily)."""
+
+    def __init__(self, scene: Scene, frame: float) -> None:
+        self._scene, self._frame = scene, frame
+        self._state: WorldState | None = None
+
+    def __call__(self, parent: str | None) -> Transform:
+        """The world transform of parent's space (the identity for the world)."""
+        if parent is None:
+            return Transform()
+        if self._state is None:
+            self._state = self._scene.world_state(self._frame)
+        return _world(self._state, parent)
 
 
 def _rebuilt(scene: Scene, replace: Mapping[str, SceneObject]) -> None:
@@ -179,6 +193,7 @@ def duplicate(
         copies[name] = _free_name(taken, name)
         taken.add(copies[name])
     made: dict[str, SceneObject] = {}
+    spaces = _Spaces(scene, f)
     for name in chosen:
         original = scene.objects[name]
         twin = original.renamed(copies[name])
@@ -186,8 +201,8 @@ def duplicate(
             twin.parent = copies[twin.parent]
         if not animation:
             # A parent's copy stands where the parent does at f: the same space either way.
-            pose = world_transform(scene, name, f)
-            space = _space(scene, original.parent, f)
+            pose = spaces(name)
+            space = spaces(original.parent)
             twin.position = None
             twin.tracks = {}
             twin.orientation = FixedOrientation()
@@ -241,13 +256,14 @@ def delete(scene: Scene, names: Iterable[str], frame: float, children: str = "de
         )
     replace: dict[str, SceneObject] = {}
     edits: dict[str, ObjectEdit] = {}
+    spaces = _Spaces(scene, f)
     for node in nodes.values():
         if node.name in gone or node.parent not in gone:
             continue
         above: str | None = node.parent
         while above is not None and above in gone:
             above = nodes[above].parent
-        replace[node.name] = _moved(scene, node, above, f)
+        replace[node.name] = _moved(spaces, node, above)
         edits[node.name] = ObjectEdit.make(("parent",))
     objects = [replace.get(n, o) for n, o in scene.objects.items() if n not in gone]
     camera = scene.camera
@@ -343,10 +359,11 @@ def rename(scene: Scene, old: str, new: str) -> SceneEdit:
 # -- re-parenting and order -------------------------------------------------------------------
 
 
-def _moved(scene: Scene, node: SceneObject, parent: str | None, frame: float) -> SceneObject:
-    """A copy of node under parent, its offset changed so its world pose at frame stays."""
-    before = _space(scene, node.parent, frame)
-    after = _space(scene, parent, frame)
+def _moved(spaces: _Spaces, node: SceneObject, parent: str | None) -> SceneObject:
+    """A copy of node under parent, its offset changed so its world pose at the frame of
+    ``spaces`` stays."""
+    before = spaces(node.parent)
+    after = spaces(parent)
     out = node.copy()
     out.parent = parent
     out.parent_offset = node.parent_offset.then(before).then(after.inverse())
@@ -370,7 +387,7 @@ def reparent(
     if parent == node.parent:
         return SceneEdit()
     if keep_transform:
-        moved = _moved(scene, node, parent, f)
+        moved = _moved(_Spaces(scene, f), node, parent)
     else:
         moved = node.copy()
         moved.parent = parent
@@ -404,11 +421,12 @@ def move(
         raise ValueError("names: the camera has no place among the objects")
     replace: dict[str, SceneObject] = {}
     edits: dict[str, ObjectEdit] = {}
+    spaces = _Spaces(scene, f)
     for node in nodes:
         if node.parent == parent:
             continue
         if keep_transform:
-            replace[node.name] = _moved(scene, node, parent, f)
+            replace[node.name] = _moved(spaces, node, parent)
         else:
             replace[node.name] = node.copy()
             replace[node.name].parent = parent
