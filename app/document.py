@@ -593,7 +593,9 @@ class Document(QObject):
     ) -> Selection:
         """Insert a key at frame on each (object, channel) (on the curve if value is None) as one
         undo step, "Insert 3 keys"; the new keys become the selection of their tracks (a frame
-        within KEY_MERGE of a key updates that key). Returns the new keys by track."""
+        within KEY_MERGE of a key updates that key). A frame in a cyclic repeat of a track keys
+        the frame inside its cycle that shows there (``Track.cycle_key``), so the cycle stays.
+        Returns the new keys by track."""
         f = validate.finite(frame, "frame")
         v = None if value is None else validate.finite(value, "value")
         chosen = dict.fromkeys(channels)
@@ -602,7 +604,7 @@ class Document(QObject):
         return self._edit_keys(
             key_count_text("Insert", len(chosen)),
             chosen,
-            lambda track, _: track.insert_key(f, v),
+            lambda track, _: track.insert_key(*track.cycle_key(f, v)),
             select_targets=True,
         )
 

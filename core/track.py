@@ -875,12 +875,14 @@ class Track:
         reach = f - handle[0]
         return 0.0 if reach == 0.0 else float((v - handle[1]) / reach)
 
-    def _cycle(self, t: FloatArray, n: int, mode: str, side: int) -> FloatArray:
-        """Repeats of the keyed range (Blender's fcm_cycles_time): periods are counted from the
-        end key on the side of t, so a frame a whole number of periods past the last key is the
-        last key (before the first: the first key), the limit from the keyed range's side."""
+    def _cycle_map(
+        self, t: FloatArray, mode: str, side: int
+    ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_] | None]:
+        """Frames outside the keyed range (on one side) → the frames inside it they repeat, how
+        many periods away they are, and (oscillate) which repeats run backwards (``_cycle``)."""
         first, last = self.frame_range
         span = last - first
+        flip = None
         if side == 0:
             count, offset = np.divmod(t - first, span)
             if mode == "oscillate":
@@ -900,10 +902,33 @@ class Track:
                 local = np.where(at_end, last, first + offset)
             repeats = count + ~at_end
         np.clip(local, first, last, out=local)
+        return local, repeats, flip
+
+    def cycle_key(self, frame: float, value: float | None = None) -> tuple[float, float | None]:
+        """Where a key for frame goes so it shows at frame: in a cyclic repeat (extrapolation
+        cycle, cycle-offset or oscillate on that side) the frame inside the keyed range that
+        repeat shows, with value less the repeat's offset (cycle-offset); else frame and value
+        as given. Keying a cycled channel so keeps its cycle (Blender's cycle-aware keying)."""
+        f = validate.finite(frame, "frame")
+        first, last = self.frame_range
+        side = 0 if f < first else 1 if f > last else None
+        if side is None or last <= first or self._extrapolation[side] not in _CYCLES:
+            return f, value
+        mode = self._extrapolation[side]
+        local, repeats, _ = self._cycle_map(np.array([f]), mode, side)
+        if value is not None and mode == "cycle-offset":
+            value = float(value - repeats[0] * (self._values[-1] - self._values[0]))
+        return float(local[0]), value
+
+    def _cycle(self, t: FloatArray, n: int, mode: str, side: int) -> FloatArray:
+        """Repeats of the keyed range (Blender's fcm_cycles_time): periods are counted from the
+        end key on the side of t, so a frame a whole number of periods past the last key is the
+        last key (before the first: the first key), the limit from the keyed range's side."""
+        local, repeats, flip = self._cycle_map(t, mode, side)
         out = self._inside(local, n)
         if mode == "cycle-offset" and n == 0:
             out += repeats * (self._values[-1] - self._values[0])
-        elif mode == "oscillate" and n == 1:
+        elif mode == "oscillate" and n == 1 and flip is not None:
             out[flip] *= -1.0
         return out
 

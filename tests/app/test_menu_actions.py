@@ -205,3 +205,18 @@ def test_object_actions_without_a_selection_do_nothing(main_window, name):
     window.document.set_selected_objects([])
     action(window, name).trigger()
     assert window.document.undo_stack.count() == 0
+
+
+def test_insert_key_keys_a_cycled_channel_inside_its_cycle(main_window):
+    window = main_window()
+    doc = window.document
+    flap = doc.scene.objects["glider"].tracks["wing_flap"]
+    assert flap.frame_range == (1.0, 13.0) and flap.extrapolation == ("cycle", "cycle")
+    doc.set_selected_objects(["glider"])
+    doc.set_current_frame(90.0)
+    before = float(flap.evaluate(90.0))
+    action(window, "insert_key").trigger()
+    flap = doc.scene.objects["glider"].tracks["wing_flap"]
+    assert flap.frame_range == (1.0, 13.0)  # not turned into 1–90
+    assert 6.0 in set(flap.frames.tolist())  # frame 90 repeats frame 6 of the cycle
+    assert float(flap.evaluate(90.0)) == before
