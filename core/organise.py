@@ -178,6 +178,8 @@ def duplicate(
     that pose). The camera cannot be duplicated (a scene has one). ``added`` lists the copies
     in the order of names."""
     f = validate.finite(frame, "frame")
+    if isinstance(names, str):
+        raise ValueError(f"names: expected object names, got the string {names!r}")
     chosen: list[str] = []
     for name in names:
         node = _node(scene, name, "names")

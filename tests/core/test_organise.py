@@ -247,6 +247,14 @@ def test_a_duplicate_without_animation_stands_still_where_its_original_is(frame)
     assert scene.objects["rider.001"].parent == "spinner"
 
 
+def test_names_given_as_one_string_are_refused():
+    for operation in (organise.duplicate, organise.delete):
+        with pytest.raises(ValueError, match="names: expected object names, got the string"):
+            operation(rich_scene(), "plane", 1.0)
+    with pytest.raises(ValueError, match="names: expected object names"):
+        organise.move(rich_scene(), "plane", None, 1.0)
+
+
 def test_the_camera_cannot_be_duplicated():
     with pytest.raises(ValueError, match="'camera' is the camera; a scene has one camera"):
         organise.duplicate(rich_scene(), ["camera"], 1.0)
