@@ -589,13 +589,18 @@ class Document(QObject):
         }
 
     def insert_keys(
-        self, channels: Iterable[TrackKey], frame: float, value: float | None = None
+        self,
+        channels: Iterable[TrackKey],
+        frame: float,
+        value: float | None = None,
+        cycle_aware: bool = True,
     ) -> Selection:
         """Insert a key at frame on each (object, channel) (on the curve if value is None) as one
         undo step, "Insert 3 keys"; the new keys become the selection of their tracks (a frame
-        within KEY_MERGE of a key updates that key). A frame in a cyclic repeat of a track keys
-        the frame inside its cycle that shows there (``Track.cycle_key``), so the cycle stays.
-        Returns the new keys by track."""
+        within KEY_MERGE of a key updates that key). cycle_aware: a frame in a cyclic repeat of
+        a track keys the frame inside its cycle that shows there (``Track.cycle_key``), so the
+        cycle stays (False: the key goes at frame, widening the cycle). Returns the new keys by
+        track."""
         f = validate.finite(frame, "frame")
         v = None if value is None else validate.finite(value, "value")
         chosen = dict.fromkeys(channels)
@@ -604,12 +609,20 @@ class Document(QObject):
         return self._edit_keys(
             key_count_text("Insert", len(chosen)),
             chosen,
-            lambda track, _: track.insert_key(*track.cycle_key(f, v)),
+            lambda track, _: track.insert_key(*(track.cycle_key(f, v) if cycle_aware else (f, v))),
             select_targets=True,
         )
 
-    def insert_key(self, obj: str, channel: str, frame: float, value: float | None = None) -> int:
-        """Insert a key (on the curve if value is None) and return its index: "Insert 1 key".
+    def insert_key(
+        self,
+        obj: str,
+        channel: str,
+        frame: float,
+        value: float | None = None,
+        cycle_aware: bool = True,
+    ) -> int:
+        """Insert a key (on the curve if value is None) and return its index: "Insert 1 key"
+        (cycle_aware as ``insert_keys``).
 
         A frame within KEY_MERGE of a key updates that key. A channel without a track gets a new
         one-key track (value None: 1 for "scale", else 0). The new key becomes the selection of
@@ -619,7 +632,8 @@ class Document(QObject):
         v = None if value is None else validate.finite(value, "value")
         target = self.scene_object(obj)
         if channel in target.tracks:
-            return sorted(self.insert_keys([(obj, channel)], f, v)[(obj, channel)])[0]
+            keys = self.insert_keys([(obj, channel)], f, v, cycle_aware)
+            return sorted(keys[(obj, channel)])[0]
         validate.name(channel, "channel")
         start = v if v is not None else (1.0 if channel == SCALE_CHANNEL else 0.0)
         track = Track.from_keys([f], [start])

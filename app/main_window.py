@@ -542,6 +542,8 @@ class MainWindow(QMainWindow):
             ("add_camera", "Add &Camera", self.add_camera, "Add the scene's camera", None),
             ("duplicate", "&Duplicate", self.duplicate, "Duplicate the selected objects",
              "Shift+D"),
+            ("duplicate_still", "Duplicate &Without Animation", self.duplicate_still,
+             "Copies of the selected objects standing where they are now", None),
             ("delete_selected", "De&lete", self.delete_selected, "Delete the selected objects",
              "X"),
             ("rename", "&Rename…", self.rename, "Rename the active object", "F2"),
@@ -615,7 +617,16 @@ class MainWindow(QMainWindow):
             return made
 
         self.object_menu = menu(
-            "&Object", ["add_object", "add_camera", None, "duplicate", "rename", "delete_selected"]
+            "&Object",
+            [
+                "add_object",
+                "add_camera",
+                None,
+                "duplicate",
+                "duplicate_still",
+                "rename",
+                "delete_selected",
+            ],
         )
         self.key_menu = menu("&Key", ["insert_key", "delete_keys"])
         self.channel_menu = menu("&Channel", ["add_channel"])
@@ -687,6 +698,14 @@ class MainWindow(QMainWindow):
         names = list(self._document.selected_objects)
         return bool(names) and self._organise(
             "duplicate", lambda: self._document.duplicate_objects(names)
+        )
+
+    def duplicate_still(self) -> bool:
+        """Object → Duplicate Without Animation: copies with no path, tracks or orientation
+        mode, standing where their originals are at the current frame; the copies selected."""
+        names = list(self._document.selected_objects)
+        return bool(names) and self._organise(
+            "duplicate", lambda: self._document.duplicate_objects(names, animation=False)
         )
 
     def delete_selected(self, children: str | None = None) -> bool:

@@ -1500,3 +1500,16 @@ def test_deleting_every_key_of_a_track_removes_its_channel_in_one_step(doc, rec)
     with pytest.raises(ValueError, match=r"ball\.y is locked"):
         doc.delete_keys({("ball", "y"): [0, 1, 2]})
     assert "y" in doc.scene.objects["ball"].tracks
+
+
+def test_a_key_in_a_cyclic_repeat_goes_inside_the_cycle_unless_asked_otherwise(qtbot):
+    doc = Document(
+        load_scene(Path(__file__).resolve().parents[2] / "resources/examples/showcase.json")
+    )
+    flap = doc.scene.objects["glider"].tracks["wing_flap"]  # keys 1, 7, 13; cycles
+    index = doc.insert_key("glider", "wing_flap", 20.0, 0.5)
+    assert flap.frame_range == (1.0, 13.0) and float(flap.frames[index]) == 8.0
+    assert float(flap.evaluate(20.0)) == 0.5
+    doc.insert_key("glider", "wing_flap", 20.0, 0.5, cycle_aware=False)
+    assert flap.frame_range == (1.0, 20.0)
+    doc.deleteLater()

@@ -220,3 +220,40 @@ def test_insert_key_keys_a_cycled_channel_inside_its_cycle(main_window):
     assert flap.frame_range == (1.0, 13.0)  # not turned into 1–90
     assert 6.0 in set(flap.frames.tolist())  # frame 90 repeats frame 6 of the cycle
     assert float(flap.evaluate(90.0)) == before
+
+
+def test_duplicate_without_animation_stands_where_the_original_is(main_window):
+    window = main_window(show=False)
+    doc = window.document
+    doc.set_selected_objects(["propeller"])
+    doc.set_current_frame(77.0)
+    action(window, "duplicate_still").trigger()
+    copy = doc.scene.objects["propeller.001"]
+    assert copy.tracks == {} and copy.position is None and copy.parent == "glider"
+    poses = doc.world_poses()
+    assert abs(poses["propeller.001"][0] - poses["propeller"][0]).max() < 1e-9
+
+
+@pytest.mark.qt_log_ignore("This plugin does not support")  # a real message box, offscreen
+def test_the_delete_question_keeps_deletes_or_cancels(main_window, qtbot):
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QApplication, QMessageBox
+
+    from app.views.outliner import ask_children
+
+    window = main_window(show=False)
+    answers = []
+    for button in ("Keep children", "Delete children", None):
+
+        def answer(button=button):
+            box = QApplication.activeModalWidget()
+            assert isinstance(box, QMessageBox) and "'glider' has children" in box.text()
+            chosen = next(
+                (b for b in box.buttons() if b.text() == button),
+                box.button(QMessageBox.StandardButton.Cancel),
+            )
+            chosen.click()
+
+        QTimer.singleShot(0, answer)
+        answers.append(ask_children(window, ["glider"]))
+    assert answers == ["keep", "delete", None]

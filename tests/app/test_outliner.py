@@ -98,7 +98,7 @@ def test_a_selection_made_elsewhere_highlights_the_object(outliner):
 def test_a_new_key_updates_the_track_row_and_undo_puts_it_back(outliner):
     view, document = outliner
     row = view.track_item("glider", "wing_flap")
-    document.insert_key("glider", "wing_flap", 20.0, 0.5)
+    document.insert_key("glider", "wing_flap", 20.0, 0.5, cycle_aware=False)
     assert row.text(1) == "4 keys · 1–20"
     document.undo()
     assert row.text(1) == "3 keys · 1–13"
