@@ -449,7 +449,7 @@ class Document(QObject):
             if self._selected_object not in objects:
                 self._selected_object = objects[-1] if objects else None
         self._locked = {key for key in self._locked if self._key_count(*key) is not None}
-        if change.settings or change.structure is not None:
+        if change.settings:
             self._poses.changed()
         elif change.objects:
             self._poses.changed(change.objects)

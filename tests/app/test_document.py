@@ -1513,3 +1513,35 @@ def test_a_key_in_a_cyclic_repeat_goes_inside_the_cycle_unless_asked_otherwise(q
     doc.insert_key("glider", "wing_flap", 20.0, 0.5, cycle_aware=False)
     assert flap.frame_range == (1.0, 20.0)
     doc.deleteLater()
+
+
+def test_the_shared_poses_follow_every_object_operation_undo_and_redo(doc):
+    doc.set_current_frame(21.0)
+    doc.world_poses()  # cached: later edits re-evaluate only what they touched
+
+    def same():
+        fresh = doc.scene.evaluate(21.0)
+        cached = doc.world_poses()
+        assert set(cached) == set(fresh)
+        for name, (p, q) in fresh.items():
+            assert np.array_equal(cached[name][0], p) and cached[name][1] == q, name
+
+    steps = [
+        lambda: doc.add_object("kid", parent="ball"),
+        lambda: doc.rename_object("ball", "sphere"),
+        lambda: doc.reparent_object("cart", "sphere"),
+        lambda: doc.add_object("rotor", parent="drone"),
+        lambda: doc.duplicate_objects(["cart"], animation=False),
+        lambda: doc.delete_objects(["drone"], children="keep"),
+        lambda: doc.reparent_object("cart", None),
+        lambda: doc.delete_keys({("sphere", "scale"): [0, 1]}),
+    ]
+    for step in steps:
+        step()
+        same()
+    for _ in steps:
+        doc.undo()
+        same()
+    for _ in steps:
+        doc.redo()
+        same()

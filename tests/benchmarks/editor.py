@@ -15,6 +15,8 @@ timed over the same frames; the scene's frame range is widened to 1…1,000, so 
 - Playback: the timeline's ``Playback`` on a hand-driven clock that advances one frame per step
   (so it shows every frame), each frame followed by the same processing and full repaint; the
   rate achieved, target ≥ 30 fps (ratio = 30 / fps).
+- Organising: adding an object, duplicating "dense" (its 1,000 keys copied) and deleting one,
+  each through the Document with the views following (timed as a drag step); target ≤ 50 ms.
 - Start to first paint: a fresh interpreter (timed from just before it is spawned) builds the
   window the way ``run_editor`` does and notes the first Paint event of the window; target ≤ 1.5 s.
   The whole ``python -m app --screenshot`` run (settle time and PNG included) is an upper bound.
@@ -59,6 +61,7 @@ STEP_TARGET_MS = 16.0
 P95_TARGET_MS = 33.0
 FPS_TARGET = 30.0
 STARTUP_TARGET_S = 1.5
+ORGANISE_TARGET_MS = 50.0
 MOVE_GAP_S = 0.011  # pyqtgraph's mouseRateLimit (100 per second) drops closer moves
 LEFT = Qt.MouseButton.LeftButton
 NO_MODIFIER = Qt.KeyboardModifier.NoModifier
@@ -239,6 +242,41 @@ def bench_playback(window: MainWindow, frames: int, full: bool) -> dict:
     }
 
 
+def bench_organise(window: MainWindow, repeats: int, full: bool) -> dict:
+    """Add, duplicate (the 1,000-key "dense") and delete an object through the Document, each
+    with the views following (as a drag step is timed); undone between runs, untimed."""
+    document = window.document
+    operations = {
+        "add": lambda: document.add_object(),
+        "duplicate": lambda: document.duplicate_objects([OBJECT]),
+        "delete": lambda: document.delete_objects(["beacon"]),
+    }
+    out: dict = {}
+    objects, active, keys = (
+        document.selected_objects,
+        document.selected_object,
+        document.selected_keys,
+    )
+    for name, run in operations.items():
+        times = []
+        for _ in range(repeats):
+            before = document.undo_stack.index()
+            begin = time.perf_counter()
+            run()
+            _refresh(window, full)
+            times.append(time.perf_counter() - begin)
+            if document.undo_stack.index() != before + 1:
+                raise RuntimeError(f"{name} did not push one undo step")
+            document.undo()
+            document.set_selected_objects(objects, active)  # as the other benchmarks expect
+            document.set_selected_keys(keys)
+            _refresh(window, full)
+        median = 1e3 * statistics.median(times)
+        out[name] = {"median_ms": median, "max_ms": 1e3 * max(times)}
+    worst = max(f["median_ms"] for f in out.values())
+    return {**out, "repeats": repeats, "median_ratio": worst / ORGANISE_TARGET_MS}
+
+
 _PROBE = textwrap.dedent(
     """
     import os, sys, time
@@ -402,6 +440,8 @@ def main(scale: float = 1.0) -> dict:
             runs["key_drag" + suffix] = bench_key_drag(window, steps, full)
             runs["path_drag" + suffix] = bench_path_drag(window, steps, full)
             runs["playback" + suffix] = bench_playback(window, frames, full)
+        for full, suffix in ((False, ""), (True, "_full_repaint")):  # last: it undoes steps
+            runs["organise" + suffix] = bench_organise(window, max(3, steps // 10), full)
     finally:
         _close(window)
         del window
@@ -415,6 +455,7 @@ def main(scale: float = 1.0) -> dict:
         result["path_drag_median_ratio" + suffix] = path["median_ratio"]
         result["path_drag_p95_ratio" + suffix] = path["p95_ratio"]
         result["playback_ratio" + suffix] = play["fps_ratio"]
+        result["organise_ratio" + suffix] = runs["organise" + suffix]["median_ratio"]
     result["startup_ratio"] = startup["first_paint_ratio"]
 
     print(
@@ -438,12 +479,18 @@ def main(scale: float = 1.0) -> dict:
             f"    {'playback':21s} {f['fps']:7.1f} fps (ratio 30 / fps {f['fps_ratio']:5.2f})"
             f"  median frame {f['median_frame_ms']:.2f} ms, {f['frames']} frames"
         )
+        f = runs["organise" + suffix]
+        timed = "  ".join(f"{k} {f[k]['median_ms']:.2f} ms" for k in ("add", "duplicate", "delete"))
+        print(f"    {'organise (median)':21s} {timed} (ratio {f['median_ratio']:5.2f})")
     print(
         f"  start to first paint    {startup['first_paint_s']:7.3f} s "
         f"(ratio {startup['first_paint_ratio']:.2f}); whole screenshot command "
         f"{startup['screenshot_command_s']:.3f} s (best of {startup['repeats']})"
     )
-    print("  targets: drag median ≤ 16 ms, p95 ≤ 33 ms; playback ≥ 30 fps; first paint ≤ 1.5 s")
+    print(
+        "  targets: drag median ≤ 16 ms, p95 ≤ 33 ms; playback ≥ 30 fps; first paint ≤ 1.5 s;"
+        " add/duplicate/delete an object ≤ 50 ms"
+    )
     return result
 
 
