@@ -334,7 +334,6 @@ def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
     """The bake of ``scene`` at ``frames``: {"fps", "frames", "objects": {name: {"position" (N, 3),
     "orientation" (N, 4), "speed" (N,)}}, "tracks": {"NAME.CHANNEL": (N,)}} as numpy arrays;
     objects in scene order, then the camera; a track name already taken gets "#2", "#3", …"""
-    import numpy as np
 
     baked = scene.bake(frames)
     objects = {
@@ -342,9 +341,9 @@ def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
         for name, values in baked.items()
     }
     tracks: dict[str, np.ndarray] = {}
+    channels = scene.channels(frames)  # keyed tracks and expression channels
     for obj in scene.nodes():
-        for channel, track in obj.tracks.items():
-            values = np.asarray(track.evaluate(frames), dtype=np.float64).reshape(frames.shape)
+        for channel, values in channels[obj.name].items():
             key, number = f"{obj.name}.{channel}", 2
             while key in tracks:  # object "a.b" channel "c" and object "a" channel "b.c"
                 key, number = f"{obj.name}.{channel}#{number}", number + 1

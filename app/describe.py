@@ -117,6 +117,10 @@ def describe_position(obj: Any) -> str:
 
     channels = [c for c in POSITION_CHANNELS if c in obj.tracks]
     tracks = f"tracks {','.join(channels)}" if channels else ""
+    computed = [c for c in POSITION_CHANNELS if c in getattr(obj, "expressions", {})]
+    if computed:
+        more = f"expressions {','.join(computed)}"
+        tracks = f"{tracks} + {more}" if tracks else more
     if obj.position is None:
         return tracks or "origin"
     motion = obj.position
@@ -192,5 +196,11 @@ def describe_scene(scene: Scene, title: str | None = None) -> str:
                     before if before == after else f"{before},{after}",
                 ]
             )
+        lines += _table(rows)
+    computed = [(obj.name, c, e) for obj in nodes for c, e in obj.expressions.items()]
+    if computed:
+        lines.append(f"expression channels: {len(computed)}")
+        rows = [["name", "expression"]]
+        rows += [[f"{owner}.{channel}", e.text] for owner, channel, e in computed]
         lines += _table(rows)
     return "\n".join(lines) + "\n"

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import copy
 import math
+import weakref
 from collections.abc import Collection, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from itertools import pairwise
@@ -46,6 +47,14 @@ from numpy.typing import ArrayLike
 from core import validate
 from core.curve import FloatArray, as_parameter
 from core.edits import OBJECT_PARTS, ObjectEdit, PathEdit, TrackEdit
+from core.expressions import (
+    WORLD_AXES,
+    Expression,
+    ExpressionError,
+    Reference,
+    connection_text,
+    parse,
+)
 from core.orientation import (
     FixedOrientation,
     KeyedOrientation,
@@ -61,14 +70,18 @@ from core.track import Track
 __all__ = [
     "ANGULAR_STEP",
     "BANK_CHANNEL",
+    "BUILTIN_CHANNELS",
     "DEFAULT_FOV",
+    "EXPRESSION_STEP",
     "POSITION_CHANNELS",
     "SCALE_CHANNEL",
     "VERTICAL_STEP",
     "Camera",
+    "ExpressionProblem",
     "Scene",
     "SceneObject",
     "WorldState",
+    "expression_problems",
 ]
 
 POSITION_CHANNELS = ("x", "y", "z")
@@ -83,10 +96,29 @@ VERTICAL_STEP = 1.0
 """Frames over which a vertical track's rate is averaged (module doc)."""
 ANGULAR_STEP = 1e-3
 """Frames either side of the central difference that gives a parent's rotation rate (speed)."""
+EXPRESSION_STEP = 1e-3
+"""Frames either side of the central difference that gives an expression channel's rate."""
+BUILTIN_CHANNELS = (*POSITION_CHANNELS, SCALE_CHANNEL, BANK_CHANNEL)
+"""Channels every object has, keyed or not, which expressions may read (a camera also "fov")."""
+FOV_CHANNEL = "fov"
 
 
-def _channel(obj: SceneObject, channel: str, frames: FloatArray, n: int) -> FloatArray | None:
-    """Values (or n-th derivatives) of obj.tracks[channel] at frames, None if there is no track."""
+def _channel(
+    obj: SceneObject,
+    channel: str,
+    frames: FloatArray,
+    n: int,
+    computed: Mapping[str, FloatArray] | None = None,
+) -> FloatArray | None:
+    """Values (or n-th derivatives) of obj.tracks[channel] at frames, None if there is no track;
+    an expression channel's come from ``computed`` (the scene evaluated them)."""
+    if channel in obj.expressions:
+        if computed is None or channel not in computed:
+            raise ValueError(
+                f"object {obj.name!r}: channel {channel!r} is an expression, evaluated by the "
+                "scene the object is in"
+            )
+        return computed[channel]
     track = obj.tracks.get(channel)
     if track is None:
         return None
@@ -128,14 +160,19 @@ class SceneObject:
         orientation: OrientationMode | None = None,
         tracks: Mapping[str, Any] | None = None,
         scale: float = 1.0,
+        expressions: Mapping[str, Expression | str] | None = None,
     ) -> None:
         """position: a PathMotion (path + timing) or None (the x/y/z tracks give it); orientation:
-        a mode of core.orientation (None: fixed identity); tracks: channel → Track."""
+        a mode of core.orientation (None: fixed identity); tracks: channel → Track; expressions:
+        channel → expression (text or ``Expression``), channels computed instead of keyed."""
         self._name = validate.name(name)
+        self._scene: weakref.ref[Scene] | None = None
+        self._expressions: dict[str, Expression] = {}
         self.parent = parent
         self.position = position
         self.orientation = orientation if orientation is not None else FixedOrientation()
         self.tracks = dict(tracks) if tracks is not None else {}
+        self.expressions = dict(expressions) if expressions is not None else {}
         self.scale = scale
 
     @property
@@ -196,7 +233,36 @@ class SceneObject:
             validate.name(channel, "tracks")
             if not callable(getattr(track, "evaluate", None)):
                 raise ValueError(f"tracks[{channel!r}]: expected a Track, got {track!r}")
+            if channel in self._expressions:
+                raise ValueError(
+                    f"tracks[{channel!r}]: the channel is an expression (a channel is keyed or "
+                    "an expression, not both)"
+                )
         self._tracks = tracks
+
+    @property
+    def expressions(self) -> dict[str, Expression]:
+        """Channel name → ``Expression``: channels computed from an expression instead of keys
+        (``core.expressions``; the scene evaluates them). A channel is in ``tracks`` or here."""
+        return self._expressions
+
+    @expressions.setter
+    def expressions(self, value: Mapping[str, Expression | str]) -> None:
+        out: dict[str, Expression] = {}
+        for channel, given in dict(value).items():
+            validate.name(channel, "expressions")
+            out[channel] = _as_expression(given, f"expressions[{channel!r}]")
+            if channel in self._tracks:
+                raise ValueError(
+                    f"expressions[{channel!r}]: the channel has a track (a channel is keyed or "
+                    "an expression, not both)"
+                )
+        self._expressions = out
+
+    @property
+    def channels(self) -> tuple[str, ...]:
+        """Every channel it has: the tracks', then the expressions'."""
+        return (*self._tracks, *self._expressions)
 
     @property
     def scale(self) -> float:
@@ -278,18 +344,38 @@ class SceneObject:
         return ObjectEdit.make(("orientation",))
 
     def set_track(self, channel: str, track: Any) -> ObjectEdit:
-        """Add the channel's track, or replace it (its keys are the edit's targets)."""
+        """Add the channel's track, or replace it (its keys are the edit's targets); an
+        expression on the channel is replaced by the track."""
         old = self._tracks.get(channel)
+        expression = self._expressions.pop(channel, None)
         tracks = dict(self._tracks)
         tracks[channel] = track
-        self.tracks = tracks
+        try:
+            self.tracks = tracks
+        except ValueError:
+            if expression is not None:
+                self._expressions[channel] = expression
+            raise
         count = len(track)
         record = TrackEdit.replaced(0 if old is None else len(old), count, np.arange(count))
         parts = ("keys",) if old is not None else ("channels",)
         return ObjectEdit.make(parts, {channel: record})
 
+    def set_expression(self, channel: str, expression: Expression | str) -> ObjectEdit:
+        """Make the channel an expression channel (text or ``Expression``), replacing a track
+        on it; an ``ExpressionError`` (a ValueError) with the column if the text is bad."""
+        validate.name(channel, "channel")
+        parsed = _as_expression(expression, f"expressions[{channel!r}]")
+        old = self._tracks.pop(channel, None)
+        self._expressions[channel] = parsed
+        record = TrackEdit.replaced(0 if old is None else len(old), 0)
+        return ObjectEdit.make(("channels",), {channel: record})
+
     def remove_track(self, channel: str) -> ObjectEdit:
-        """Remove a channel and its track."""
+        """Remove a channel and its track (or its expression)."""
+        if channel in self._expressions:
+            del self._expressions[channel]
+            return ObjectEdit.make(("channels",), {channel: TrackEdit.replaced(0, 0)})
         if channel not in self._tracks:
             raise ValueError(f"channel: object {self._name!r} has no track {channel!r}")
         old = self._tracks.pop(channel)
@@ -323,18 +409,51 @@ class SceneObject:
         f, scalar = as_parameter(frames, "frames")
         if n not in (0, 1):
             raise ValueError(f"n: expected 0 (position) or 1 (velocity), got {n!r}")
+        computed = self._computed(f, n, POSITION_CHANNELS)
         if n == 0:
-            out, _ = self._placed(f)
+            out, _ = self._placed(f, computed)
         else:
-            out = np.zeros((f.shape[0], 3))
-            if self._position is not None:
-                out = _padded(self._position.velocity(f), f.shape[0], "position")
-            self._offset(out, f, 1)
+            out = self._velocity(f, computed)
         return out[0] if scalar else out
 
-    def _placed(self, frames: FloatArray) -> tuple[FloatArray, FloatArray | None]:
+    def _computed(
+        self, frames: FloatArray, n: int, channels: Iterable[str]
+    ) -> dict[str, FloatArray] | None:
+        """The values (n = 0) or rates (n = 1) of those of channels that are expressions, from
+        the scene this object is in (None when there are none)."""
+        wanted = [channel for channel in channels if channel in self._expressions]
+        if not wanted:
+            return None
+        scene = None if self._scene is None else self._scene()
+        if scene is None or scene._lookup().get(self._name) is not self:
+            raise ValueError(
+                f"object {self._name!r}: channel {wanted[0]!r} is an expression, evaluated by "
+                "the scene the object is in (it is in none)"
+            )
+        return scene._expression_values(self._name, frames, n)
+
+    def _velocity(
+        self, frames: FloatArray, computed: Mapping[str, FloatArray] | None
+    ) -> FloatArray:
+        """Local velocity (N, 3): the path's plus the x/y/z channels' rates."""
+        out = np.zeros((frames.shape[0], 3))
+        if self._position is not None:
+            out = _padded(self._position.velocity(frames), frames.shape[0], "position")
+        self._offset(out, frames, 1, computed)
+        return out
+
+    def _placed(
+        self, frames: FloatArray, computed: Mapping[str, FloatArray] | None = None
+    ) -> tuple[FloatArray, FloatArray | None]:
         """Positions (N, 3) at frames (N,) and the path parameters u behind them (None without a
         path motion): the scene hands u on to the orientation instead of computing it again."""
+        out, u = self._path_position(frames)
+        out = out.copy()
+        self._offset(out, frames, 0, computed)
+        return out, u
+
+    def _path_position(self, frames: FloatArray) -> tuple[FloatArray, FloatArray | None]:
+        """The path motion's positions (N, 3) (zeros without one) and its parameters u."""
         motion = self._position
         u = None
         if motion is None:
@@ -344,25 +463,34 @@ class SceneObject:
             out = _padded(motion.path.evaluate(u), frames.shape[0], "position")
         else:
             out = _padded(motion.position(frames), frames.shape[0], "position")
-        self._offset(out, frames, 0)
         return out, u
 
-    def _offset(self, out: FloatArray, frames: FloatArray, n: int) -> None:
+    def _offset(
+        self,
+        out: FloatArray,
+        frames: FloatArray,
+        n: int,
+        computed: Mapping[str, FloatArray] | None = None,
+    ) -> None:
         """Add the x/y/z tracks (or their derivatives) to out (N, 3) in place."""
         for axis, channel in enumerate(POSITION_CHANNELS):
-            values = _channel(self, channel, frames, n)
+            values = _channel(self, channel, frames, n, computed)
             if values is not None:
                 out[:, axis] += values
 
     def local_scale(self, frames: ArrayLike, n: int = 0) -> FloatArray:
         """The uniform scale (n = 0) or its rate per frame (n = 1): scale × the "scale" track."""
         f, scalar = as_parameter(frames, "frames")
-        values = _channel(self, SCALE_CHANNEL, f, n)
-        if values is None:
-            out = np.full(f.shape, self._scale if n == 0 else 0.0)
-        else:
-            out = self._scale * values
+        out = self._scaled(f, n, self._computed(f, n, (SCALE_CHANNEL,)))
         return out[0] if scalar else out
+
+    def _scaled(
+        self, frames: FloatArray, n: int, computed: Mapping[str, FloatArray] | None = None
+    ) -> FloatArray:
+        values = _channel(self, SCALE_CHANNEL, frames, n, computed)
+        if values is None:
+            return np.full(frames.shape, self._scale if n == 0 else 0.0)
+        return self._scale * values
 
     def __repr__(self) -> str:
         parent = "" if self._parent is None else f", parent={self._parent!r}"
@@ -381,9 +509,10 @@ class Camera(SceneObject):
         tracks: Mapping[str, Any] | None = None,
         scale: float = 1.0,
         fov: float = DEFAULT_FOV,
+        expressions: Mapping[str, Expression | str] | None = None,
     ) -> None:
         """fov: the vertical field of view in degrees, in (0, 180)."""
-        super().__init__(name, parent, position, orientation, tracks, scale)
+        super().__init__(name, parent, position, orientation, tracks, scale, expressions)
         self.fov = fov
 
     @property
@@ -410,9 +539,179 @@ class _World:
     scale: dict[str, FloatArray]
     local_position: dict[str, FloatArray]
     local_scale: dict[str, FloatArray]
+    channels: dict[tuple[str, str], FloatArray]
+    path: dict[str, tuple[FloatArray, FloatArray | None]]
+
+    def has(self, node: Node) -> bool:
+        """Whether the node's result is here."""
+        kind, name = node[0], node[1]
+        if kind == "expr":
+            return (name, node[2]) in self.channels
+        table: dict[str, Mapping[str, Any]] = {
+            "path": self.path,
+            "local": self.local_position,
+            "pos": self.position,
+            "ori": self.orientation,
+        }
+        return name in table[kind]
+
+    def take(self, node: Node, other: _World) -> None:
+        """Copy the node's result from other."""
+        kind, name = node[0], node[1]
+        if kind == "expr":
+            self.channels[name, node[2]] = other.channels[name, node[2]]
+        elif kind == "path":
+            self.path[name] = other.path[name]
+        elif kind == "local":
+            self.local_position[name] = other.local_position[name]
+            self.local_scale[name] = other.local_scale[name]
+        elif kind == "pos":
+            self.position[name] = other.position[name]
+            self.scale[name] = other.scale[name]
+        else:
+            self.orientation[name] = other.orientation[name]
 
 
-Node = tuple[str, str]  # ("pos" | "ori", object name)
+Node = tuple[str, ...]
+"""("path" | "local" | "pos" | "ori", object name), or ("expr", object name, channel): a path
+motion's positions, the local position and scale, the world position and scale, the world
+orientation, an expression channel's values."""
+
+
+@dataclass(frozen=True)
+class ExpressionProblem:
+    """A problem with an object's expression channel: where (object, channel, the column in the
+    expression or None) and why; ``Scene.expression_problems`` lists them."""
+
+    object: str
+    channel: str
+    column: int | None
+    reason: str
+
+    def __str__(self) -> str:
+        column = "" if self.column is None else f"column {self.column}: "
+        return f"object {self.object!r}: expressions[{self.channel!r}]: {column}{self.reason}"
+
+
+def _computed_of(world: _World, name: str) -> dict[str, FloatArray]:
+    """The expression channels of object name that world holds so far."""
+    return {channel: v for (owner, channel), v in world.channels.items() if owner == name}
+
+
+def _as_expression(given: Any, label: str) -> Expression:
+    if isinstance(given, Expression):
+        return given
+    if isinstance(given, str):
+        try:
+            return parse(given)
+        except ExpressionError as error:
+            raise ExpressionError(f"{label}: {error}", error.column) from None
+    raise ValueError(f"{label}: expected an expression (text or Expression), got {given!r}")
+
+
+def _channels_of(obj: SceneObject) -> tuple[str, ...]:
+    """What an expression may read of obj: the built-in channels, fov, tracks, expressions."""
+    extra = (FOV_CHANNEL,) if isinstance(obj, Camera) else ()
+    return tuple(dict.fromkeys((*BUILTIN_CHANNELS, *extra, *obj.tracks, *obj.expressions)))
+
+
+def _reference_problem(reference: Reference, nodes: Mapping[str, SceneObject]) -> str | None:
+    target = nodes.get(reference.object)
+    if target is None:
+        return f"{reference.path}: no object named {reference.object!r}"
+    if reference.world:
+        return None
+    known = _channels_of(target)
+    if reference.channel not in known:
+        return (
+            f"{reference.path}: {reference.object!r} has no channel {reference.channel!r} "
+            f"(it has {', '.join(known)})"
+        )
+    return None
+
+
+def _reference_nodes(reference: Reference, nodes: Mapping[str, SceneObject]) -> list[Node]:
+    """The evaluation nodes a reference reads (none for a keyed track or a constant)."""
+    name, channel = reference.object, reference.channel
+    if reference.world:
+        return [("pos", name)]
+    out: list[Node] = [("path", name)] if channel in POSITION_CHANNELS else []
+    if channel in nodes[name].expressions:
+        out.append(("expr", name, channel))
+    return out
+
+
+def _problems(nodes: Mapping[str, SceneObject]) -> list[ExpressionProblem]:
+    """Bad expression values, channels both keyed and an expression, unknown references."""
+    out: list[ExpressionProblem] = []
+    for name, obj in nodes.items():
+        for channel, expression in obj.expressions.items():
+            if not isinstance(expression, Expression):
+                reason = f"expected an Expression, got {expression!r} (use set_expression)"
+                out.append(ExpressionProblem(name, channel, None, reason))
+                continue
+            if channel in obj.tracks:
+                reason = "the channel has a track too (a channel is keyed or an expression)"
+                out.append(ExpressionProblem(name, channel, None, reason))
+            for reference in expression.references:
+                why = _reference_problem(reference, nodes)
+                if why is not None:
+                    out.append(ExpressionProblem(name, channel, reference.column, why))
+    return out
+
+
+def expression_problems(nodes: Mapping[str, SceneObject]) -> list[ExpressionProblem]:
+    """Every problem of the expression channels of nodes (name → object or camera): unknown
+    objects or channels they read (with the column), channels both keyed and computed, and a
+    dependency cycle through an expression (at its first expression channel)."""
+    found = _problems(nodes)
+    if found:
+        return found
+    try:
+        _topological(_dependencies(nodes), nodes)
+    except _CycleError as error:
+        first = next((node for node in error.cycle if node[0] == "expr"), None)
+        if first is not None:
+            found.append(ExpressionProblem(first[1], first[2], None, str(error)))
+    except ValueError:
+        pass  # a parent or look-at loop: not the expressions' problem (validate names it)
+    return found
+
+
+def _dependencies(nodes: Mapping[str, SceneObject]) -> dict[Node, list[Node]]:
+    """Each evaluation node → the nodes it needs (references already checked)."""
+    depends: dict[Node, list[Node]] = {}
+    for name, obj in nodes.items():
+        computed = obj.expressions
+        depends["path", name] = []
+        local: list[Node] = [("path", name)]
+        local += [("expr", name, c) for c in (*POSITION_CHANNELS, SCALE_CHANNEL) if c in computed]
+        depends["local", name] = local
+        up: list[Node] = []
+        if obj.parent is not None:
+            up += [("pos", obj.parent), ("ori", obj.parent)]
+        depends["pos", name] = [("local", name), *up]
+        own: list[Node] = [("pos", name)]
+        if obj.parent is not None:
+            own.append(("ori", obj.parent))
+        target = obj.look_at_target
+        if target is not None:
+            own.append(("pos", target))
+        if BANK_CHANNEL in computed:
+            own.append(("expr", name, BANK_CHANNEL))
+        depends["ori", name] = own
+        for channel, expression in computed.items():
+            found = (n for r in expression.references for n in _reference_nodes(r, nodes))
+            depends["expr", name, channel] = list(dict.fromkeys(found))
+    return depends
+
+
+class _CycleError(ValueError):
+    """A dependency cycle: the message names it; ``cycle`` is its nodes, first one repeated."""
+
+    def __init__(self, message: str, cycle: list[Node]) -> None:
+        super().__init__(message)
+        self.cycle = cycle
 
 
 class WorldState:
@@ -466,6 +765,8 @@ class Scene:
         if camera is not None and not isinstance(camera, Camera):
             raise ValueError(f"camera: expected a Camera or None, got {camera!r}")
         self._camera = camera
+        if camera is not None:
+            camera._scene = weakref.ref(self)
         self.validate()
 
     # -- properties ---------------------------------------------------------------------------
@@ -513,6 +814,10 @@ class Scene:
         except ValueError:
             self._camera = previous
             raise
+        if previous is not None and previous is not value:
+            previous._scene = None
+        if value is not None:
+            value._scene = weakref.ref(self)
 
     # -- editing ------------------------------------------------------------------------------
 
@@ -522,6 +827,7 @@ class Scene:
         if obj.name in self._objects:
             raise ValueError(f"objects: the name {obj.name!r} is already taken")
         self._objects[obj.name] = obj
+        obj._scene = weakref.ref(self)
 
     def add_object(self, obj: SceneObject) -> SceneObject:
         """Add obj; its parent and look-at target must already be in the scene, its name new."""
@@ -542,9 +848,18 @@ class Scene:
             for other in self._nodes()
             if other.name != name and name in (other.parent, other.look_at_target)
         ]
+        users += [
+            f"{other.name!r} (its {channel} reads it)"
+            for other in self._nodes()
+            if other.name != name
+            for channel, expression in other.expressions.items()
+            if any(r.object == name for r in expression.references)
+        ]
         if users:
             raise ValueError(f"name: cannot remove {name!r}: {', '.join(users)} depend on it")
-        return self._objects.pop(name)
+        removed = self._objects.pop(name)
+        removed._scene = None
+        return removed
 
     def nodes(self) -> list[SceneObject]:
         """Every object in order, then the camera: everything that has a name in the scene."""
@@ -574,12 +889,21 @@ class Scene:
     # -- validation and order -----------------------------------------------------------------
 
     def validate(self) -> None:
-        """Raise ValueError unless names are unique, parents and look-at targets exist and the
-        parent/look-at dependencies have no cycle (the message names the objects in it)."""
+        """Raise ValueError unless names are unique, parents, look-at targets and what
+        expressions read exist, and the dependencies (parents, look-at targets, expressions) have
+        no cycle (the message names the cycle)."""
         self._order()
 
+    def expression_problems(self) -> list[ExpressionProblem]:
+        """Every problem of the expression channels (``expression_problems``)."""
+        return expression_problems(self._lookup())
+
     def _order(self) -> list[Node]:
-        """Evaluation order of ("pos", name) and ("ori", name): dependencies first."""
+        """Evaluation order of every node (``_dependencies``): dependencies first."""
+        return self._graph()[0]
+
+    def _graph(self) -> tuple[list[Node], dict[Node, list[Node]]]:
+        """The evaluation order and each node's dependencies."""
         if self._camera is not None and self._camera.name in self._objects:
             raise ValueError(f"camera: the name {self._camera.name!r} is already an object's")
         nodes = self._lookup()
@@ -593,14 +917,11 @@ class Scene:
                 )
             if target == obj.name:
                 raise ValueError(f"object {obj.name!r}: looks at itself")
-        depends: dict[Node, list[Node]] = {}
-        for name, obj in nodes.items():
-            up = [] if obj.parent is None else [("pos", obj.parent), ("ori", obj.parent)]
-            depends["pos", name] = up
-            own = [("pos", name)] + ([] if obj.parent is None else [("ori", obj.parent)])
-            target = obj.look_at_target
-            depends["ori", name] = own + ([] if target is None else [("pos", target)])
-        return _topological(depends, nodes)
+        problems = _problems(nodes)
+        if problems:
+            raise ValueError(str(problems[0]))
+        depends = _dependencies(nodes)
+        return _topological(depends, nodes), depends
 
     # -- evaluation ---------------------------------------------------------------------------
 
@@ -612,43 +933,47 @@ class Scene:
     def _world(
         self,
         frames: FloatArray,
-        order: list[Node],
+        graph: tuple[list[Node], dict[Node, list[Node]]],
         known: _World | None = None,
         changed: Collection[str] = (),
     ) -> _World:
-        """World transforms at frames; with ``known`` (the same frames' transforms), only the
-        objects in ``changed``, those missing from ``known`` and what depends on them are
-        evaluated again, the rest is taken from ``known``."""
+        """World transforms (and expression channels) at frames; with ``known`` (the same
+        frames' results), only the nodes of the objects in ``changed``, those missing from
+        ``known`` and what depends on them are evaluated again, the rest is taken from ``known``."""
+        order, depends = graph
         nodes = self._lookup()
-        world = _World({}, {}, {}, {}, {})
+        world = _World({}, {}, {}, {}, {}, {}, {})
         redo: set[Node] = set()
         along: dict[str, FloatArray | None] = {}
-        for kind, name in order:
+        for node in order:
+            kind, name = node[0], node[1]
             obj = nodes[name]
             parent = obj.parent
             if known is not None:
-                target = None if kind == "pos" else obj.look_at_target
-                fresh = (
-                    name in changed
-                    or name not in known.orientation
-                    or (kind == "ori" and ("pos", name) in redo)
-                    or (parent is not None and bool({("pos", parent), ("ori", parent)} & redo))
-                    or (target is not None and ("pos", target) in redo)
+                touched = name in changed or (
+                    kind == "expr"
+                    and any(r.object in changed for r in obj.expressions[node[2]].references)
                 )
+                fresh = touched or not known.has(node) or any(d in redo for d in depends[node])
                 if not fresh:
-                    if kind == "pos":
-                        world.local_position[name] = known.local_position[name]
-                        world.local_scale[name] = known.local_scale[name]
-                        world.position[name] = known.position[name]
-                        world.scale[name] = known.scale[name]
-                    else:
-                        world.orientation[name] = known.orientation[name]
+                    world.take(node, known)
                     continue
-                redo.add((kind, name))
+                redo.add(node)
+            if kind == "expr":
+                world.channels[name, node[2]] = self._run_expression(obj, node[2], frames, world)
+                continue
+            if kind == "path":
+                world.path[name] = obj._path_position(frames)
+                continue
+            computed = _computed_of(world, name)
+            if kind == "local":
+                p, along[name] = world.path[name][0].copy(), world.path[name][1]
+                obj._offset(p, frames, 0, computed)
+                world.local_position[name] = p
+                world.local_scale[name] = obj._scaled(frames, 0, computed)
+                continue
             if kind == "pos":
-                p, along[name] = obj._placed(frames)
-                s = obj.local_scale(frames)
-                world.local_position[name], world.local_scale[name] = p, s
+                p, s = world.local_position[name], world.local_scale[name]
                 if parent is not None:
                     ps = world.scale[parent]
                     p = world.position[parent] + rotate_vectors(
@@ -665,7 +990,7 @@ class Scene:
                 u=along.get(name),
             )
             q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
-            bank = _channel(obj, BANK_CHANNEL, frames, 0)
+            bank = _channel(obj, BANK_CHANNEL, frames, 0, computed)
             if bank is not None:
                 q = apply_bank(q, bank)
             if parent is not None:
@@ -673,29 +998,94 @@ class Scene:
             world.orientation[name] = q
         return world
 
+    def _run_expression(
+        self, obj: SceneObject, channel: str, frames: FloatArray, world: _World
+    ) -> FloatArray:
+        """An expression channel's values at frames, reading what ``world`` holds so far."""
+        nodes = self._lookup()
+        expression = obj.expressions[channel]
+
+        def lookup(reference: Reference) -> ArrayLike:
+            source, name = nodes[reference.object], reference.channel
+            if reference.world:
+                return world.position[reference.object][:, WORLD_AXES.index(name)]
+            computed = _computed_of(world, reference.object)
+            if name in POSITION_CHANNELS:
+                along = world.path[reference.object][0][:, POSITION_CHANNELS.index(name)]
+                offset = _channel(source, name, frames, 0, computed)
+                return along if offset is None else along + offset
+            if name == SCALE_CHANNEL:
+                return source._scaled(frames, 0, computed)
+            if name in source.expressions:
+                return world.channels[reference.object, name]
+            values = _channel(source, name, frames, 0)
+            if values is not None:
+                return values
+            if name == FOV_CHANNEL and isinstance(source, Camera):
+                return np.full(frames.shape, source.fov)
+            if name == BANK_CHANNEL:
+                return np.zeros(frames.shape)
+            raise ValueError(
+                f"object {obj.name!r}: expressions[{channel!r}]: column {reference.column}: "
+                f"{reference.path}: {reference.object!r} has no channel {name!r}"
+            )
+
+        values = expression.evaluate(frames, self._fps, lookup)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            raise ValueError(
+                f"object {obj.name!r}: expressions[{channel!r}] ({expression.text}) gave "
+                f"{values[bad[0]]!r} at frame {frames[bad[0]]:g} (expected finite values)"
+            )
+        return values
+
+    def _expression_values(self, name: str, frames: FloatArray, n: int) -> dict[str, FloatArray]:
+        """The object's expression channels at frames (n = 0) or their rates (n = 1, central
+        differences over ``EXPRESSION_STEP``)."""
+        graph = self._graph()
+        if n == 0:
+            world = self._world(frames, graph)
+        else:
+            both = np.concatenate([frames - EXPRESSION_STEP, frames + EXPRESSION_STEP])
+            world = self._world(both, graph)
+        count = frames.shape[0]
+        out: dict[str, FloatArray] = {}
+        for (owner, channel), values in world.channels.items():
+            if owner == name and n == 0:
+                out[channel] = values
+            elif owner == name:
+                out[channel] = (values[count:] - values[:count]) / (2.0 * EXPRESSION_STEP)
+        return out
+
     def _speeds(
-        self, frames: FloatArray, world: _World, order: list[Node]
+        self, frames: FloatArray, world: _World, graph: tuple[list[Node], dict[Node, list[Node]]]
     ) -> dict[str, FloatArray]:
         nodes = self._lookup()
         count = frames.shape[0]
         shifted = None
-        if any(obj.parent is not None for obj in nodes.values()):
+        if any(obj.parent is not None or obj.expressions for obj in nodes.values()):
             both = np.concatenate([frames - ANGULAR_STEP, frames + ANGULAR_STEP])
-            shifted = self._world(both, order)
+            shifted = self._world(both, graph)
+        rates: dict[str, dict[str, FloatArray]] = {}
+        if shifted is not None:
+            for (owner, channel), values in shifted.channels.items():
+                change = (values[count:] - values[:count]) / (2.0 * ANGULAR_STEP)
+                rates.setdefault(owner, {})[channel] = change
         velocity: dict[str, FloatArray] = {}
         rate: dict[str, FloatArray] = {}
         speed: dict[str, FloatArray] = {}
-        for kind, name in order:
+        for node in graph[0]:
+            kind, name = node[0], node[1]
             if kind != "pos":
                 continue
             obj = nodes[name]
-            v = obj.local_position(frames, 1)
-            ds = obj.local_scale(frames, 1)
+            v = obj._velocity(frames, rates.get(name))
+            ds = obj._scaled(frames, 1, rates.get(name))
             parent = obj.parent
             if parent is None or shifted is None:
                 velocity[name], rate[name] = v, ds
                 path_only = obj.position is not None and not any(
-                    c in obj.tracks for c in POSITION_CHANNELS
+                    c in obj.tracks or c in obj.expressions for c in POSITION_CHANNELS
                 )
                 if path_only:
                     along = np.asarray(obj.position.speed(frames), np.float64).reshape(-1)
@@ -742,7 +1132,7 @@ class Scene:
                     f"previous: a state of frame {previous.frame:g}, not of frame {float(f[0]):g}"
                 )
             known = previous._world
-        world = self._world(f, self._order(), known, frozenset(changed))
+        world = self._world(f, self._graph(), known, frozenset(changed))
         return WorldState(float(f[0]), world)
 
     def bake(self, frames: ArrayLike | None = None) -> dict[str, dict[str, FloatArray]]:
@@ -755,9 +1145,9 @@ class Scene:
             f, scalar = self.default_frames(), False
         else:
             f, scalar = as_parameter(frames, "frames")
-        order = self._order()
-        world = self._world(f, order)
-        speed = self._speeds(f, world, order)
+        graph = self._graph()
+        world = self._world(f, graph)
+        speed = self._speeds(f, world, graph)
         out: dict[str, dict[str, FloatArray]] = {}
         for name in self._lookup():
             baked = {
@@ -768,6 +1158,43 @@ class Scene:
             }
             out[name] = {k: v[0] for k, v in baked.items()} if scalar else baked
         return out
+
+    def channels(self, frames: ArrayLike | None = None) -> dict[str, dict[str, FloatArray]]:
+        """Every channel's values at frames (default: ``default_frames()``): object (in scene
+        order, then the camera) → channel → (N,), keyed tracks and expression channels alike."""
+        f = self.default_frames() if frames is None else as_parameter(frames, "frames")[0]
+        world = self._world(f, self._graph())
+        out: dict[str, dict[str, FloatArray]] = {}
+        for obj in self._nodes():
+            values: dict[str, FloatArray] = {}
+            for channel in obj.channels:
+                if channel in obj.expressions:
+                    values[channel] = world.channels[obj.name, channel]
+                else:
+                    track = obj.tracks[channel]
+                    values[channel] = np.asarray(track.evaluate(f), np.float64).reshape(f.shape)
+            out[obj.name] = values
+        return out
+
+    def connect(self, source: str, target: str, k: float = 1.0, c: float = 0.0) -> ObjectEdit:
+        """The lecture's connectAttr: channel ``target`` ("OBJECT.CHANNEL") becomes the
+        expression ``source * k + c`` (source a channel path, e.g. "emit.x" or "emit.world.x");
+        refused (and nothing changed) if it reads an unknown channel or makes a cycle."""
+        name, dot, channel = target.rpartition(".")
+        if not dot or not name or not channel:
+            raise ValueError(f"target: expected OBJECT.CHANNEL, got {target!r}")
+        obj = self.node(name)
+        before = obj.copy()
+        edit = obj.set_expression(channel, connection_text(source, k, c))
+        if parse(source).connection() is None:
+            obj.restore(before)
+            raise ValueError(f"source: expected one channel path, got {source!r}")
+        try:
+            self.validate()
+        except ValueError:
+            obj.restore(before)
+            raise
+        return edit
 
     # -- files --------------------------------------------------------------------------------
 
@@ -803,7 +1230,8 @@ def _topological(depends: dict[Node, list[Node]], nodes: Mapping[str, SceneObjec
         while stack:
             for dep in stack[-1]:
                 if state.get(dep) == 1:
-                    raise ValueError(_cycle_message([*path[path.index(dep) :], dep], nodes))
+                    cycle = [*path[path.index(dep) :], dep]
+                    raise _CycleError(_cycle_message(cycle, nodes), cycle)
                 if dep not in state:
                     state[dep] = 1
                     path.append(dep)
@@ -817,7 +1245,18 @@ def _topological(depends: dict[Node, list[Node]], nodes: Mapping[str, SceneObjec
     return order
 
 
+def _node_text(node: Node) -> str:
+    """How a cycle message names a node: ``ball.y``, ``ball.world``, ``ball.orientation``."""
+    suffix = {"pos": "world", "ori": "orientation", "path": "path"}
+    return f"{node[1]}.{node[2] if node[0] == 'expr' else suffix.get(node[0], node[0])}"
+
+
 def _cycle_message(cycle: list[Node], nodes: Mapping[str, SceneObject]) -> str:
+    if any(node[0] == "expr" for node in cycle):
+        start = next(i for i, node in enumerate(cycle) if node[0] == "expr")
+        ring = [node for node in cycle[start:-1] + cycle[:start] if node[0] != "local"]
+        chain = " → ".join(_node_text(node) for node in [*ring, ring[0]])
+        return f"dependency cycle: {chain}"
     names: list[str] = []
     reasons: list[str] = []
     for (_, a), (_, b) in pairwise(cycle):

@@ -13,7 +13,8 @@ import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from core.scene import Camera, Scene, SceneObject
+from core.expressions import Expression
+from core.scene import Camera, Scene, SceneObject, expression_problems
 from core.scene_io.checks import (
     BigInteger,
     Problems,
@@ -27,7 +28,7 @@ from core.scene_io.checks import (
 from core.scene_io.orientations import Scope, read_orientation, write_orientation
 from core.scene_io.paths import PATHS
 from core.scene_io.timings import TIMINGS
-from core.scene_io.tracks import read_tracks, write_track
+from core.scene_io.tracks import EXPRESSION_FIELD, read_tracks, write_track
 from core.timing import PathMotion
 
 __all__ = [
@@ -105,8 +106,12 @@ def _read_object(
         ):
             reader.problem((*where, "orientation", "target"), "an object cannot look at itself")
     tracks = None
+    expressions = None
     if "tracks" in data:
-        tracks = read_tracks(reader, data["tracks"], (*where, "tracks"))
+        channels = read_tracks(reader, data["tracks"], (*where, "tracks"))
+        if channels is not None:
+            tracks = {c: t for c, t in channels.items() if not isinstance(t, Expression)}
+            expressions = {c: t for c, t in channels.items() if isinstance(t, Expression)}
     fov = None
     if camera and "fov" in data:
         fov = reader.number(
@@ -115,14 +120,40 @@ def _read_object(
     if reader.count != before or not named:
         return None
     if camera:
-        extra = {} if fov is None else {"fov": fov}
+        extra: dict[str, Any] = {} if fov is None else {"fov": fov}
         return reader.build(
-            where, Camera, name, parent, motion, orientation, tracks, scale, **extra
+            where,
+            Camera,
+            name,
+            parent,
+            motion,
+            orientation,
+            tracks,
+            scale,
+            expressions=expressions,
+            **extra,
         )
     built: SceneObject | None = reader.build(
-        where, SceneObject, name, parent, motion, orientation, tracks, scale
+        where, SceneObject, name, parent, motion, orientation, tracks, scale, expressions
     )
     return built
+
+
+def _expression_problems(
+    reader: Reader,
+    objects: list[SceneObject | None],
+    camera: SceneObject | None,
+    names: Mapping[str, Any],
+) -> None:
+    """Report what expression channels read that is not there, and dependency cycles through
+    them, at ``objects[i].tracks.CHANNEL.expression`` (with the column in the expression)."""
+    nodes: dict[str, SceneObject] = {obj.name: obj for obj in objects if obj is not None}
+    if camera is not None:
+        nodes[camera.name] = camera
+    for problem in expression_problems(nodes):
+        at = (*names[problem.object], "tracks", problem.channel, EXPRESSION_FIELD)
+        column = "" if problem.column is None else f"column {problem.column}: "
+        reader.problem(at, f"{column}{problem.reason}")
 
 
 def _header(reader: Reader, data: Any) -> bool:
@@ -262,6 +293,9 @@ def _read_scene(reader: Reader, data: Any) -> Scene | None:
     _parent_cycles(reader, objects_data, camera_data)
     if reader.count:
         return None
+    _expression_problems(reader, objects, camera, names)
+    if reader.count:
+        return None
     assert frame_range is not None
     built: Scene | None = reader.build(
         ("objects",), Scene, fps, (frame_range[0], frame_range[1]), objects, camera
@@ -307,11 +341,13 @@ def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[st
     out["orientation"] = write_orientation(obj.orientation, problems, (*where, "orientation"))
     if isinstance(obj, Camera):
         out["fov"] = obj.fov
-    if obj.tracks:
+    if obj.tracks or obj.expressions:
         tracks: dict[str, Any] = {}
-        for channel, track in obj.tracks.items():
+        for channel, track in [*obj.tracks.items(), *obj.expressions.items()]:
             at = (*where, "tracks", channel)
             _name_problem(problems, at, channel)
+            if channel in tracks:
+                problems.problem(at, "the channel is both keyed and an expression")
             tracks[channel] = write_track(track, problems, at)
         out["tracks"] = tracks
     return out

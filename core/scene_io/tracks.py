@@ -21,12 +21,15 @@ import numpy as np
 
 from core.curve import FloatArray
 from core.easing import EASING_DIRECTIONS, EASING_FAMILIES
+from core.expressions import Expression, ExpressionError, parse
 from core.scene_io.checks import Problems, Reader, Where, choices, show, text_problem
 from core.track import EXTRAPOLATIONS, KEY_COLUMNS, SMOOTHINGS, KeyColumn, Track
 
 __all__ = [
+    "EXPRESSION_FIELD",
     "TRACK_FIELDS",
     "interpolation_choices",
+    "read_channel",
     "read_track",
     "read_tracks",
     "track_from_dict",
@@ -35,6 +38,8 @@ __all__ = [
 ]
 
 _COLUMNS: dict[str, KeyColumn] = {column.name: column for column in KEY_COLUMNS}
+EXPRESSION_FIELD = "expression"
+"""The one field of an expression channel in a track's place: ``{"expression": "..."}``."""
 _STORED_HANDLES = ("aligned", "free")
 _TRACK_WIDE = ("extrapolation", "smoothing")
 
@@ -165,14 +170,39 @@ def read_track(reader: Reader, data: Any, where: Where) -> Track | None:
     return built
 
 
-def read_tracks(reader: Reader, data: Any, where: Where) -> dict[str, Track] | None:
-    """Channel name → Track, or None with every problem recorded."""
+def read_expression(reader: Reader, data: Mapping[str, Any], where: Where) -> Expression | None:
+    """An expression channel ``{"expression": TEXT}``, or None with the problem recorded (a bad
+    text at ``where.expression`` with the column: ``column 12: unknown name 'x'``)."""
+    before = reader.count
+    reader.fields(data, where, (EXPRESSION_FIELD,), (), "an expression channel")
+    if reader.count != before:
+        return None
+    at = (*where, EXPRESSION_FIELD)
+    text = reader.string(data[EXPRESSION_FIELD], at, "the expression as text")
+    if text is None:
+        return None
+    try:
+        return parse(text)
+    except ExpressionError as error:
+        reader.problem(at, str(error))
+        return None
+
+
+def read_channel(reader: Reader, data: Any, where: Where) -> Track | Expression | None:
+    """A channel in a track's place: a track, or an expression channel."""
+    if isinstance(data, Mapping) and EXPRESSION_FIELD in data:
+        return read_expression(reader, data, where)
+    return read_track(reader, data, where)
+
+
+def read_tracks(reader: Reader, data: Any, where: Where) -> dict[str, Track | Expression] | None:
+    """Channel name → Track (or Expression), or None with every problem recorded."""
     if not isinstance(data, Mapping):
         reader.problem(where, f"expected an object (channel name → track), got {show(data)}")
         return None
     for key in getattr(data, "duplicates", ()):
         reader.problem((*where, key), "given twice (each channel may appear once)")
-    out: dict[str, Track] = {}
+    out: dict[str, Track | Expression] = {}
     failed = False
     for channel, item in data.items():
         if not channel:
@@ -184,7 +214,7 @@ def read_tracks(reader: Reader, data: Any, where: Where) -> dict[str, Track] | N
             reader.problem((*where, channel), f"a channel name must be Unicode text ({reason})")
             failed = True
             continue
-        track = read_track(reader, item, (*where, channel))
+        track = read_channel(reader, item, (*where, channel))
         if track is None:
             failed = True
         else:
@@ -230,7 +260,10 @@ def _as_track(track: Any, problems: Problems, where: Where) -> Track | None:
 
 
 def write_track(track: Any, problems: Problems, where: Where) -> dict[str, Any] | None:
-    """The file form of a track (see the module doc), or None with the problem recorded."""
+    """The file form of a track (see the module doc) or of an expression channel, or None with
+    the problem recorded."""
+    if isinstance(track, Expression):
+        return {EXPRESSION_FIELD: track.text}
     stored = _as_track(track, problems, where)
     if stored is None:
         return None

@@ -280,10 +280,11 @@ def _assert_same_poses(got, expected):
 @pytest.mark.parametrize(
     ("edited", "positions", "orientations"),
     [
-        # wing is plane's child; rider looks at plane, the camera at wing
-        ("plane", {"plane", "wing"}, {"plane", "wing", "rider", "camera"}),
+        # wing is plane's child; rider looks at plane, the camera at wing; a child's local
+        # position does not depend on its parent, so only the edited object's path is evaluated
+        ("plane", {"plane"}, {"plane", "wing", "rider", "camera"}),
         ("wing", {"wing"}, {"wing", "camera"}),
-        ("spinner", {"spinner", "rider"}, {"spinner", "rider"}),
+        ("spinner", {"spinner"}, {"spinner", "rider"}),
         ("helix", {"helix"}, {"helix"}),
         ("camera", {"camera"}, {"camera"}),
     ],
@@ -297,9 +298,11 @@ def test_world_state_after_an_edit_re_evaluates_only_the_edited_and_their_depend
     nodes[edited].tracks = {**nodes[edited].tracks, "y": line(3.0, -0.25)}
     placed, turned = set(), set()
     for name, obj in nodes.items():
-        position, mode = obj._placed, obj.orientation
+        position, mode = obj._path_position, obj.orientation
         assert sum(o.orientation is mode for o in nodes.values()) == 1  # one mode per object
-        monkeypatch.setattr(obj, "_placed", lambda f, o=position, k=name: placed.add(k) or o(f))
+        monkeypatch.setattr(
+            obj, "_path_position", lambda f, o=position, k=name: placed.add(k) or o(f)
+        )
         monkeypatch.setattr(
             mode, "orientations", lambda f, c, o=mode.orientations, k=name: turned.add(k) or o(f, c)
         )
