@@ -1035,7 +1035,7 @@ class Scene:
         if bad.size:
             raise ValueError(
                 f"object {obj.name!r}: expressions[{channel!r}] ({expression.text}) gave "
-                f"{values[bad[0]]!r} at frame {frames[bad[0]]:g} (expected finite values)"
+                f"{float(values[bad[0]])!r} at frame {frames[bad[0]]:g} (expected finite values)"
             )
         return values
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import stat
 import threading
@@ -1148,7 +1149,7 @@ _KEYWORDS = {
     "$schema", "$id", "$defs", "$ref", "title", "description", "type", "required", "properties",
     "additionalProperties", "propertyNames", "dependentRequired", "items", "minItems",
     "maxItems", "enum", "const", "oneOf", "minimum", "maximum", "exclusiveMinimum",
-    "exclusiveMaximum", "minLength",
+    "exclusiveMaximum", "minLength", "maxLength",
 }  # fmt: skip
 
 
@@ -1190,6 +1191,8 @@ def _schema_errors(schema: dict[str, Any], value: Any, where: str = "") -> list[
                 errors.append(f"{where}: fails {key}")
     if isinstance(value, str) and len(value) < schema.get("minLength", 0):
         errors.append(f"{where}: too short")
+    if isinstance(value, str) and len(value) > schema.get("maxLength", math.inf):
+        errors.append(f"{where}: too long")
     if isinstance(value, list):
         if len(value) < schema.get("minItems", 0) or len(value) > schema.get("maxItems", 1e18):
             errors.append(f"{where}: wrong length")
