@@ -1,5 +1,5 @@
-"""The ``inbetweener`` command line: the editor, and the headless commands ``validate``, ``info``
-and ``bake``.
+"""The ``inbetweener`` command line: the editor, and the headless commands ``validate``, ``info``,
+``bake`` and ``run`` (a script, the program's animation language: docs/scripting.md).
 
 ``inbetweener [SCENE]`` opens the editor on SCENE, or with no argument on the built-in example;
 ``inbetweener --screenshot PATH [SCENE] [--size WxH]`` renders the window offscreen to a PNG and
@@ -51,6 +51,7 @@ __all__ = [
     "main",
     "parse_frame_range",
     "parse_window_size",
+    "run_script",
 ]
 
 EXIT_OK = 0
@@ -64,7 +65,7 @@ MAX_BAKE_FRAMES = 10_000_000
 """The most frames one bake may sample (a typo in --step should not exhaust memory)."""
 MAX_WINDOW_SIZE = 16384
 """The widest and tallest window --size accepts (pixels)."""
-COMMANDS = ("validate", "info", "bake")
+COMMANDS = ("validate", "info", "bake", "run")
 """The headless commands; any other first argument is a scene file for the editor."""
 _EDITOR_OPTIONS_WITH_VALUE = ("--screenshot", "--size")
 
@@ -251,7 +252,34 @@ def build_parser() -> argparse.ArgumentParser:
         help="write to FILE (atomically) instead of stdout",
     )
     bake.set_defaults(run=_run_bake)
+    _add_run_command(commands, debug)
     return parser
+
+
+def _add_run_command(commands: Any, debug: argparse.ArgumentParser) -> None:
+    run = commands.add_parser(
+        "run",
+        parents=[debug],
+        help="run a Python script on a scene (the animation language)",
+        description="Run the Python script SCRIPT with the global 'scene': SCENE loaded, or a new "
+        "empty core.scene.Scene. What the script leaves in 'scene' is validated and saved to "
+        "OUT (exit 2 listing the problems if it is not a valid scene), or described as 'info' "
+        "does without -o. A script error prints the script's traceback and exits 1. Running a "
+        "script is the only command that runs code: see docs/scripting.md.",
+    )
+    run.add_argument("script", metavar="SCRIPT", help="a Python script (.py)")
+    run.add_argument("scene", nargs="?", metavar="SCENE", help="a scene file (.json) to start from")
+    run.add_argument(
+        "-o", "--output", metavar="OUT", help="save the resulting scene to OUT (.json, atomically)"
+    )
+    run.add_argument(
+        "--frames",
+        type=parse_frame_range,
+        default=(None, None),
+        metavar="FIRST:LAST",
+        help="set the scene's frame range before the script runs (a side may be left out)",
+    )
+    run.set_defaults(run=_run_run)
 
 
 # -- scene files ------------------------------------------------------------------------------
@@ -445,6 +473,127 @@ def _run_bake(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     chunks = (text[i : i + step].encode("utf-8") for i in range(0, len(text), step))
     try:
         write_atomic(args.output, chunks)
+    except OSError as error:
+        raise InputError(
+            _problem_line(args.output, "", f"cannot write: {_os_reason(error)}")
+        ) from error
+    return EXIT_OK
+
+
+# -- run --------------------------------------------------------------------------------------
+
+
+class ScriptError(Exception):
+    """The script raised: ``lines`` is its traceback, from its own first frame on."""
+
+    def __init__(self, lines: list[str]) -> None:
+        self.lines = lines
+        super().__init__("".join(lines))
+
+
+def _script_traceback(error: BaseException, script: str) -> list[str]:
+    """The traceback of error without the frames of this module and runpy before the script's."""
+    import traceback
+
+    summary = traceback.TracebackException.from_exception(error)
+    target = os.path.realpath(script)
+    stack = list(summary.stack)
+    start = next(
+        (i for i, frame in enumerate(stack) if os.path.realpath(frame.filename) == target),
+        len(stack),
+    )
+    summary.stack = traceback.StackSummary.from_list(stack[start:])
+    return list(summary.format())
+
+
+def run_script(script: str, scene: Scene) -> Any:
+    """Run the Python file script as ``python SCRIPT`` would (``__name__`` "__main__", its folder
+    first on sys.path, sys.argv = [SCRIPT]) with the global ``scene``; returns what it left in
+    ``scene``. ``sys.exit()`` or ``sys.exit(0)`` ends it normally; another exit code passes on
+    as SystemExit; any other exception raises ScriptError with the script's traceback."""
+    import builtins
+
+    with open(script, "rb") as file:
+        source = file.read()
+    namespace: dict[str, Any] = {
+        "__name__": "__main__",
+        "__file__": script,
+        "__builtins__": builtins,
+        "scene": scene,
+    }
+    saved_path, saved_argv = list(sys.path), list(sys.argv)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(script)))
+    sys.argv = [script]
+    try:
+        code = compile(source, script, "exec", dont_inherit=True)
+        exec(code, namespace)  # the user's explicit act: ``inbetweener run``
+    except SystemExit as error:
+        if error.code not in (None, 0):
+            raise
+    except KeyboardInterrupt:
+        raise
+    except BaseException as error:
+        raise ScriptError(_script_traceback(error, script)) from error
+    finally:
+        sys.path[:], sys.argv[:] = saved_path, saved_argv
+    return namespace.get("scene")
+
+
+def _checked_result(result: Any, script: str) -> list[str]:
+    """What is wrong with the scene a script left, as ``SCRIPT: json.path: reason`` lines."""
+    from core.scene import Scene
+    from core.scene_io import SceneFileError, scene_from_dict, scene_to_dict
+
+    if not isinstance(result, Scene):
+        return [_problem_line(script, "", f"'scene' is a {type(result).__name__}, not a Scene")]
+    try:
+        scene_from_dict(scene_to_dict(result))  # every check of a file load, with JSON paths
+        result.validate()
+    except SceneFileError as error:
+        return [_problem_line(script, p, r) for p, r in error.problems]
+    except ValueError as error:
+        return [_problem_line(script, "", line) for line in str(error).splitlines()]
+    return []
+
+
+def _run_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from core.scene import Scene
+
+    if not os.path.isfile(args.script):
+        reason = "is a folder, not a script" if os.path.isdir(args.script) else "no such file"
+        raise InputError(_problem_line(args.script, "", reason))
+    scene = Scene() if args.scene is None else _load(args.scene)
+    first, last = args.frames
+    if first is not None or last is not None:
+        old_first, old_last = scene.frame_range
+        first = old_first if first is None else first
+        last = old_last if last is None else last
+        try:
+            scene.frame_range = (first, last)
+        except ValueError as error:
+            raise InputError(f"--frames: {error}".replace("frame_range: ", "")) from error
+    try:
+        result = run_script(args.script, scene)
+    except ScriptError as error:
+        out.flush()
+        err.write("".join(error.lines))
+        return EXIT_INTERNAL
+    except SystemExit as error:  # a non-zero exit code: nothing is saved
+        out.flush()
+        if isinstance(error.code, int):
+            return error.code
+        print(error.code, file=err)
+        return EXIT_INTERNAL
+    problems = _checked_result(result, args.script)
+    if problems:
+        raise InputError(problems)
+    if args.output is None:
+        out.write(describe_scene(result, args.script))
+        return EXIT_OK
+    from core.scene_io import save_scene
+
+    try:
+        save_scene(result, args.output)
     except OSError as error:
         raise InputError(
             _problem_line(args.output, "", f"cannot write: {_os_reason(error)}")
