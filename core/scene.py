@@ -1196,6 +1196,31 @@ class Scene:
             raise
         return edit
 
+    def to_keys(
+        self,
+        target: str,
+        step: float = 1.0,
+        first: float | None = None,
+        last: float | None = None,
+        **options: Any,
+    ) -> ObjectEdit:
+        """Bake an expression channel ("OBJECT.CHANNEL") to a keyed track: its values at first,
+        first + step, … ≤ last (default: the frame range), keyed as ``Track.from_function``."""
+        name, dot, channel = target.rpartition(".")
+        obj = self.node(name) if dot and name else None
+        if obj is None or channel not in obj.expressions:
+            raise ValueError(
+                f"target: expected an expression channel OBJECT.CHANNEL, got {target!r}"
+            )
+        start = self._frame_range[0] if first is None else first
+        end = self._frame_range[1] if last is None else last
+
+        def sampled(frames: FloatArray) -> FloatArray:
+            return self.channels(frames)[name][channel]
+
+        track = Track.from_function(sampled, start, end, step, **options)
+        return obj.set_track(channel, track)
+
     # -- files --------------------------------------------------------------------------------
 
     @classmethod

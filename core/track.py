@@ -94,7 +94,7 @@ from __future__ import annotations
 
 import math
 import operator
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, overload
 
@@ -150,6 +150,7 @@ _BISECTIONS = 64
 _LINEAR_X = 1e-10  # x(u) counts as linear when it bends less than this times 1/|dy/du|
 _BUCKET_STEPS = 8  # unsorted lookups: most forward steps before a binary search is cheaper
 _BLOCK = 1 << 16  # samples per evaluation block: keeps the temporaries in cache
+_MAX_SAMPLED_KEYS = 10_000_000  # Track.from_function: a typo in step should not exhaust memory
 _LAZY_RATIO = 64  # samples per segment a call needs before it uses (and builds) the table
 _GUESS_HALVINGS = 7  # without the table: halvings of [0, 1] that give Newton its first guess
 
@@ -525,6 +526,40 @@ class Track:
         track._smoothing = str(smoothing)
         track._assign(columns)
         return track
+
+    @classmethod
+    def from_function(
+        cls,
+        function: Callable[[FloatArray], ArrayLike],
+        first: float,
+        last: float,
+        step: float = 1.0,
+        **options: Any,
+    ) -> Track:
+        """A track keyed from a function of the frame: keys at first, first + step, … ≤ last
+        (last too when it is on the grid), values ``function(frames)`` (called once with the
+        array of frames); linear between the keys unless ``options`` (``from_keys``'s) say else."""
+        a = validate.finite(first, "first")
+        b = validate.finite(last, "last")
+        h = validate.positive(step, "step")
+        if not a <= b:
+            raise ValueError(f"last: expected last ≥ first, got {first!r}, {last!r}")
+        count = math.floor((b - a) / h + 1e-9) + 1
+        if count > _MAX_SAMPLED_KEYS:
+            raise ValueError(
+                f"step: {count} keys from {a:g} to {b:g} (at most {_MAX_SAMPLED_KEYS})"
+            )
+        frames = a + h * np.arange(count, dtype=np.float64)
+        values = np.asarray(function(frames.copy()), dtype=np.float64)
+        if values.shape != frames.shape:
+            values = np.broadcast_to(values, frames.shape) if values.ndim == 0 else values
+        if values.shape != frames.shape:
+            raise ValueError(
+                f"function: gave shape {values.shape} for {count} frames (expected one value each)"
+            )
+        options.setdefault("interpolation", "linear")
+        options.setdefault("tangent", "linear")
+        return cls.from_keys(frames, values, **options)
 
     @classmethod
     def from_columns(cls, columns: Mapping[str, Any]) -> Track:

@@ -234,3 +234,35 @@ def test_any_expression_between_two_objects_loads_or_is_refused_with_a_path(term
         for t in terms
     )
     np.testing.assert_allclose(scene.channels(FRAMES[:5])["a"]["x"], expected, atol=1e-12)
+
+
+# -- keys from functions ----------------------------------------------------------------------
+
+
+def test_track_from_function_keys_the_samples_on_the_grid() -> None:
+    track = Track.from_function(lambda f: f**2, 1.0, 2.0, 0.25)
+    np.testing.assert_array_equal(track.frames, [1.0, 1.25, 1.5, 1.75, 2.0])
+    np.testing.assert_array_equal(track.values, track.frames**2)
+    assert set(track.interpolations) == {"linear"}
+    assert track.evaluate(1.125) == pytest.approx((1.0 + 1.5625) / 2)
+    assert len(Track.from_function(lambda f: 3.0, 0.0, 1.0, 0.4)) == 3  # 0, 0.4, 0.8
+    smooth = Track.from_function(np.sin, 0.0, 6.0, 1.0, interpolation="bezier", tangent="auto")
+    assert set(smooth.interpolations) == {"bezier"}
+    with pytest.raises(ValueError, match=r"function: gave shape \(2,\) for 3 frames"):
+        Track.from_function(lambda f: f[:2], 0.0, 2.0)
+    with pytest.raises(ValueError, match="last: expected last ≥ first"):
+        Track.from_function(np.sin, 2.0, 1.0)
+    with pytest.raises(ValueError, match="step: 100000001 keys"):
+        Track.from_function(np.sin, 0.0, 1.0, 1e-8)
+
+
+def test_to_keys_bakes_an_expression_channel_to_a_track() -> None:
+    scene = emitter_scene()
+    expected = scene.channels(np.arange(1.0, 49.0, 3.0))["shape"]["y"]
+    edit = scene.to_keys("shape.y", step=3)
+    track = scene.objects["shape"].tracks["y"]
+    assert "y" not in scene.objects["shape"].expressions and "channels" in edit.parts
+    np.testing.assert_array_equal(track.frames, np.arange(1.0, 49.0, 3.0))
+    np.testing.assert_array_equal(track.values, expected)
+    with pytest.raises(ValueError, match="target: expected an expression channel"):
+        scene.to_keys("shape.y")
