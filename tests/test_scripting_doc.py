@@ -1,0 +1,39 @@
+"""docs/scripting.md: its Python examples, run in order as one script, do what the text says."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from app.cli import main
+from core.scene_io import load_scene
+
+DOC = Path(__file__).resolve().parent.parent / "docs" / "scripting.md"
+
+
+def test_the_examples_run_as_one_script_and_build_what_they_say(tmp_path, capsys) -> None:
+    blocks = re.findall(r"```python\n(.*?)```", DOC.read_text("utf-8"), flags=re.DOTALL)
+    assert len(blocks) >= 10
+    script = tmp_path / "doc.py"
+    script.write_text("\n".join(blocks), "utf-8")
+    out = tmp_path / "out.json"
+    code = main(["run", str(script), "-o", str(out)])
+    printed = capsys.readouterr()
+    assert code == 0, printed.err
+    assert printed.out.startswith("glider fastest at frame ")
+    scene = load_scene(out)
+    assert list(scene.objects) == ["body", "arm", "follower", "glider"]
+    assert scene.objects["arm"].parent == "body" and scene.camera is not None
+    frames = scene.default_frames()
+    channels = scene.channels(frames)
+    np.testing.assert_allclose(channels["follower"]["y"], channels["body"]["y"] * 0.5 + 1.0)
+    arm_z = scene.objects["arm"].tracks["z"]
+    np.testing.assert_allclose(arm_z.values, np.sin(np.arange(1.0, 46.0, 4.0) / 8))
+    assert "scale" in scene.objects["arm"].tracks  # baked to keys by to_keys
+    assert scene.objects["glider"].expressions["bank"].text == "-20 * sin(glider.x / 3)"
+    baked = scene.bake(frames)
+    np.testing.assert_allclose(
+        baked["camera"]["position"][:, 1], 3 + baked["glider"]["position"][:, 1], atol=1e-12
+    )
