@@ -281,6 +281,12 @@ class SceneObject:
             return mode.target
         return None
 
+    def __getstate__(self) -> dict[str, Any]:
+        """The state without the link to the scene (a copy or a pickle belongs to none)."""
+        state = self.__dict__.copy()
+        state["_scene"] = None
+        return state
+
     def copy(self) -> SceneObject:
         """An independent deep copy (path, timing, orientation, tracks, scale, fov), numpy
         columns as read-only as the original's: an undo snapshot."""
@@ -304,8 +310,10 @@ class SceneObject:
         before = {channel: len(track) for channel, track in self._tracks.items()}
         live = dict(self._tracks)
         fresh = snapshot.copy()
+        bound = self._scene
         self.__dict__.clear()
         self.__dict__.update(fresh.__dict__)
+        self._scene = bound
         for channel, track in list(self._tracks.items()):
             kept = live.get(channel)
             if isinstance(kept, Track) and isinstance(track, Track):
@@ -1236,6 +1244,12 @@ class Scene:
         from core.scene_io import save_scene
 
         save_scene(self, path)
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        """Unpickled or deep-copied: the objects belong to this scene."""
+        self.__dict__.update(state)
+        for obj in self._nodes():
+            obj._scene = weakref.ref(self)
 
     def __repr__(self) -> str:
         camera = "" if self._camera is None else f", camera={self._camera.name!r}"

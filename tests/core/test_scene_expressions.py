@@ -266,3 +266,19 @@ def test_to_keys_bakes_an_expression_channel_to_a_track() -> None:
     np.testing.assert_array_equal(track.values, expected)
     with pytest.raises(ValueError, match="target: expected an expression channel"):
         scene.to_keys("shape.y")
+
+
+def test_pickled_and_deep_copied_scenes_evaluate_their_own_objects() -> None:
+    import copy
+    import pickle
+
+    scene = emitter_scene()
+    for twin in (pickle.loads(pickle.dumps(scene)), copy.deepcopy(scene)):
+        shape = twin.objects["shape"]
+        assert shape._scene is not None and shape._scene() is twin
+        np.testing.assert_array_equal(
+            shape.local_position(FRAMES), scene.objects["shape"].local_position(FRAMES)
+        )
+    loose = pickle.loads(pickle.dumps(scene.objects["shape"]))
+    with pytest.raises(ValueError, match="it is in none"):
+        loose.local_position(1.0)
