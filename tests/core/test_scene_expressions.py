@@ -282,3 +282,23 @@ def test_pickled_and_deep_copied_scenes_evaluate_their_own_objects() -> None:
     loose = pickle.loads(pickle.dumps(scene.objects["shape"]))
     with pytest.raises(ValueError, match="it is in none"):
         loose.local_position(1.0)
+
+
+def test_the_expression_fragment_of_the_format_document_loads_in_a_scene() -> None:
+    from pathlib import Path
+
+    doc = Path(__file__).resolve().parents[2] / "docs" / "scene-format.md"
+    fragment = next(
+        json.loads(b.split("```")[0])
+        for b in doc.read_text("utf-8").split("```json\n")[1:]
+        if '"expression"' in b.split("```")[0]
+    )
+    data = {
+        "format": "inbetweener-scene",
+        "version": 1,
+        "fps": 24,
+        "frame_range": [1, 10],
+        "objects": [{"name": "emit"}, {"name": "ball"}, fragment],
+    }
+    scene = scene_from_json(json.dumps(data))
+    assert set(scene.objects["emitShape"].expressions) == {"x", "y"}
