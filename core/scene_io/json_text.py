@@ -57,7 +57,6 @@ _DEPTH_CHUNK = 1 << 24  # structural characters summed per numpy step
 
 _ENCODER = json.JSONEncoder(ensure_ascii=False, allow_nan=False, separators=(", ", ": "))
 _NOT_STRUCTURE = bytes(range(256)).translate(None, b'[]{}"\n')  # the bytes to delete
-_STRINGS = re.compile(rb'"[^"]*(?:"|\Z)')
 _STEP = np.zeros(256, dtype=np.int8)
 _STEP[list(b"[{")] = 1
 _STEP[list(b"]}")] = -1
@@ -124,9 +123,14 @@ def _nesting(raw: bytes) -> tuple[int, int]:
     if b"\\" in raw:
         raw = raw.replace(b"\\\\", b"").replace(b'\\"', b"")
     kept = raw.translate(None, _NOT_STRUCTURE)
+    codes = np.frombuffer(kept, dtype=np.uint8)
     if b'"' in kept:
-        kept = _STRINGS.sub(b"", kept)
-    steps = _STEP[np.frombuffer(kept, dtype=np.uint8)]
+        # Drop the strings, quotes included (an unclosed one runs to the end): a byte is inside
+        # one when an odd number of quotes precede it (vectorised: no match per string).
+        quote = codes == ord('"')
+        inside = (np.cumsum(quote, dtype=np.uint8) & 1).astype(bool)  # parity survives wrap
+        codes = codes[~(inside | quote)]
+    steps = _STEP[codes]
     deepest = depth = 0
     for start in range(0, steps.size, _DEPTH_CHUNK):
         levels = np.cumsum(steps[start : start + _DEPTH_CHUNK], dtype=np.int64) + depth

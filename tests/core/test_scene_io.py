@@ -1357,3 +1357,24 @@ def test_what_cannot_be_saved_is_reported_at_its_json_path():
         ('objects[0].tracks["wing flap"]', "cannot store a Odd (no to_columns())"),
         ("objects[0].tracks.x", "cannot store a Odd (no to_columns())"),
     ]
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.text(alphabet='"[]{}a\\\n', max_size=80))
+def test_nesting_ignores_brackets_in_strings_as_a_regular_expression_would(text):
+    import re
+
+    from core.scene_io import json_text
+
+    raw = text.encode()
+    plain = raw.replace(b"\\\\", b"").replace(b'\\"', b"")
+    structure = re.sub(rb'"[^"]*(?:"|\Z)', b"", plain)  # the oracle: strings removed by a regex
+    depth = deepest = count = 0
+    for byte in structure:
+        if byte in b"[{":
+            depth += 1
+            count += 1
+        elif byte in b"]}":
+            depth -= 1
+        deepest = max(deepest, depth)
+    assert json_text._nesting(raw) == (deepest, count)
