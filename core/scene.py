@@ -14,6 +14,15 @@ space, so for the parent P (world position p_P, orientation q_P, uniform scale s
     world_q        = local_q * q_P    # so world_q.rotate(v) == q_P.rotate(local_q.rotate(v))
     world_scale    = s_P · local_scale
 
+Expression channels (``SceneObject.expressions``, ``core.expressions``) compute a channel from an
+expression of the frame, the time and other channels instead of keys; a channel is keyed or an
+expression, never both. The scene evaluates in dependency order over nodes: each object's path
+position, local position and scale (its x/y/z/scale channels), world position and scale (its
+parent's), orientation, and each expression channel (what it reads: ``b.y`` needs b's path and
+b's y channel, ``b.world.x`` b's world position). A dependency cycle through an expression
+(``a.x`` reads ``b.world.x``, ``b.x`` reads ``a.x``) is refused naming it. An expression
+channel's rate (for speed) is a central difference over ``EXPRESSION_STEP`` frames either side.
+
 Look-at orientations are defined in world space (``LookAtOrientation``) and take their target's
 world position: an object's position is evaluated before its orientation, so two objects may look
 at each other; only genuine dependency cycles (a parent loop, or an object that looks at its own
@@ -371,11 +380,25 @@ class SceneObject:
 
     def set_expression(self, channel: str, expression: Expression | str) -> ObjectEdit:
         """Make the channel an expression channel (text or ``Expression``), replacing a track
-        on it; an ``ExpressionError`` (a ValueError) with the column if the text is bad."""
+        on it; an ``ExpressionError`` (a ValueError) with the column if the text is bad, and in
+        a scene a ValueError (nothing changed) if it reads what is not there or makes a cycle."""
         validate.name(channel, "channel")
         parsed = _as_expression(expression, f"expressions[{channel!r}]")
         old = self._tracks.pop(channel, None)
+        previous = self._expressions.get(channel)
         self._expressions[channel] = parsed
+        scene = None if self._scene is None else self._scene()
+        if scene is not None and scene._lookup().get(self._name) is self:
+            try:
+                scene.validate()  # in a scene: what it reads must be there, and no cycle
+            except ValueError:
+                if previous is None:
+                    del self._expressions[channel]
+                else:
+                    self._expressions[channel] = previous
+                if old is not None:
+                    self._tracks[channel] = old
+                raise
         record = TrackEdit.replaced(0 if old is None else len(old), 0)
         return ObjectEdit.make(("channels",), {channel: record})
 
@@ -952,7 +975,6 @@ class Scene:
         nodes = self._lookup()
         world = _World({}, {}, {}, {}, {}, {}, {})
         redo: set[Node] = set()
-        along: dict[str, FloatArray | None] = {}
         for node in order:
             kind, name = node[0], node[1]
             obj = nodes[name]
@@ -975,7 +997,7 @@ class Scene:
                 continue
             computed = _computed_of(world, name)
             if kind == "local":
-                p, along[name] = world.path[name][0].copy(), world.path[name][1]
+                p = world.path[name][0].copy()
                 obj._offset(p, frames, 0, computed)
                 world.local_position[name] = p
                 world.local_scale[name] = obj._scaled(frames, 0, computed)
@@ -995,7 +1017,7 @@ class Scene:
                 positions=world.position[name],
                 targets=MappingProxyType(world.position),
                 parent_orientations=None if parent is None else world.orientation[parent],
-                u=along.get(name),
+                u=world.path[name][1],  # the path parameters behind the position
             )
             q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
             bank = _channel(obj, BANK_CHANNEL, frames, 0, computed)
@@ -1192,17 +1214,10 @@ class Scene:
         if not dot or not name or not channel:
             raise ValueError(f"target: expected OBJECT.CHANNEL, got {target!r}")
         obj = self.node(name)
-        before = obj.copy()
-        edit = obj.set_expression(channel, connection_text(source, k, c))
-        if parse(source).connection() is None:
-            obj.restore(before)
+        found = parse(source).connection()
+        if found is None or (found[1], found[2]) != (1.0, 0.0):
             raise ValueError(f"source: expected one channel path, got {source!r}")
-        try:
-            self.validate()
-        except ValueError:
-            obj.restore(before)
-            raise
-        return edit
+        return obj.set_expression(channel, connection_text(source, k, c))
 
     def to_keys(
         self,

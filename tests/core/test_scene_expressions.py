@@ -302,3 +302,15 @@ def test_the_expression_fragment_of_the_format_document_loads_in_a_scene() -> No
     }
     scene = scene_from_json(json.dumps(data))
     assert set(scene.objects["emitShape"].expressions) == {"x", "y"}
+
+
+def test_set_expression_in_a_scene_refuses_a_cycle_and_changes_nothing() -> None:
+    scene = emitter_scene()
+    emit = scene.objects["emit"]
+    keyed = emit.tracks["x"]
+    with pytest.raises(ValueError, match=r"dependency cycle: emit\.x → shape\.x → emit\.x"):
+        emit.set_expression("x", "shape.x")
+    assert emit.tracks["x"] is keyed and "x" not in emit.expressions
+    with pytest.raises(ValueError, match=r"ghost\.x: no object named 'ghost'"):
+        scene.objects["watcher"].set_expression("z", "ghost.x")
+    assert scene.objects["watcher"].expressions["z"].text == "shape.world.y - time"
