@@ -152,7 +152,8 @@ def describe_orientation(mode: Any) -> str:
 
 def describe_scene(scene: Scene, title: str | None = None) -> str:
     """A person's summary of a scene (``inbetweener info``): fps and frame range; per object its
-    parent, position kind, orientation mode and path length; per track its keys and frames."""
+    parent, position kind, orientation mode and path length; per track its keys and frames; per
+    expression channel its expression."""
     first, last = scene.frame_range
     lines = [] if title is None else [f"scene: {title}"]
     lines.append(f"fps: {number_text(scene.fps)}")

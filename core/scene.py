@@ -624,9 +624,10 @@ class ExpressionProblem:
         return f"object {self.object!r}: expressions[{self.channel!r}]: {column}{self.reason}"
 
 
-def _computed_of(world: _World, name: str) -> dict[str, FloatArray]:
-    """The expression channels of object name that world holds so far."""
-    return {channel: v for (owner, channel), v in world.channels.items() if owner == name}
+def _computed_of(world: _World, obj: SceneObject) -> dict[str, FloatArray]:
+    """The expression channels of obj that world holds so far."""
+    name, channels = obj.name, world.channels
+    return {c: channels[name, c] for c in obj.expressions if (name, c) in channels}
 
 
 def _as_expression(given: Any, label: str) -> Expression:
@@ -995,7 +996,7 @@ class Scene:
             if kind == "path":
                 world.path[name] = obj._path_position(frames)
                 continue
-            computed = _computed_of(world, name)
+            computed = _computed_of(world, obj)
             if kind == "local":
                 p = world.path[name][0].copy()
                 obj._offset(p, frames, 0, computed)
@@ -1039,7 +1040,7 @@ class Scene:
             source, name = nodes[reference.object], reference.channel
             if reference.world:
                 return world.position[reference.object][:, WORLD_AXES.index(name)]
-            computed = _computed_of(world, reference.object)
+            computed = _computed_of(world, source)
             if name in POSITION_CHANNELS:
                 along = world.path[reference.object][0][:, POSITION_CHANNELS.index(name)]
                 offset = _channel(source, name, frames, 0, computed)
