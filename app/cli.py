@@ -163,7 +163,7 @@ def build_editor_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="inbetweener",
         description="Open the Inbetweener editor on SCENE (default: the built-in example).",
-        epilog="The headless commands: inbetweener {validate,info,bake} --help.",
+        epilog="The headless commands: inbetweener {validate,info,bake,run} --help.",
     )
     parser.add_argument("--version", action="version", version=f"inbetweener {core.__version__}")
     parser.add_argument("--debug", action="store_true", help="print the traceback of a crash")
