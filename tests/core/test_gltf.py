@@ -33,6 +33,7 @@ from core.gltf.import_ import scene_from_asset
 from core.gltf.interpolate import evaluate_sampler
 from core.gltf.reader import parse_bytes, parse_document
 from core.gltf.sampling import check_frames
+from core.organise import reparent
 from core.orientation import KeyedOrientation
 from core.quaternion import Quaternion
 from core.scene import Scene, SceneObject
@@ -226,10 +227,28 @@ def _deg(a: Rotation, ours: np.ndarray) -> np.ndarray:
     return np.degrees((a * theirs.inv()).magnitude())
 
 
+def _reparented_showcase() -> Scene:
+    """The showcase with objects re-parented keeping their world pose: parent offsets that are
+    not the identity (a turned, moved and scaled space between parent and child)."""
+    scene = load_scene(EXAMPLES[-1])
+    reparent(scene, "cart", "drone", 50.0)
+    reparent(scene, "comet", "balloon", 120.0)
+    assert not scene.node("cart").parent_offset.is_identity
+    return scene
+
+
+@pytest.mark.parametrize("suffix", [".glb", ".gltf"])
+def test_an_export_with_parent_offsets_read_back_independently_matches_the_bake(suffix, tmp_path):
+    _check_export_against_bake(_reparented_showcase(), suffix, tmp_path)
+
+
 @pytest.mark.parametrize("example", EXAMPLES, ids=lambda p: p.stem)
 @pytest.mark.parametrize("suffix", [".glb", ".gltf"])
 def test_every_export_read_back_independently_matches_the_bake(example, suffix, tmp_path):
-    scene = load_scene(example)
+    _check_export_against_bake(load_scene(example), suffix, tmp_path)
+
+
+def _check_export_against_bake(scene: Scene, suffix: str, tmp_path: Path) -> None:
     export = export_scene(scene)
     path = tmp_path / f"out{suffix}"
     path.write_bytes(export.to_bytes(suffix == ".glb"))

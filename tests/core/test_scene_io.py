@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import stat
 import threading
@@ -1148,7 +1149,7 @@ _KEYWORDS = {
     "$schema", "$id", "$defs", "$ref", "title", "description", "type", "required", "properties",
     "additionalProperties", "propertyNames", "dependentRequired", "items", "minItems",
     "maxItems", "enum", "const", "oneOf", "minimum", "maximum", "exclusiveMinimum",
-    "exclusiveMaximum", "minLength",
+    "exclusiveMaximum", "minLength", "maxLength",
 }  # fmt: skip
 
 
@@ -1190,6 +1191,8 @@ def _schema_errors(schema: dict[str, Any], value: Any, where: str = "") -> list[
                 errors.append(f"{where}: fails {key}")
     if isinstance(value, str) and len(value) < schema.get("minLength", 0):
         errors.append(f"{where}: too short")
+    if isinstance(value, str) and len(value) > schema.get("maxLength", math.inf):
+        errors.append(f"{where}: too long")
     if isinstance(value, list):
         if len(value) < schema.get("minItems", 0) or len(value) > schema.get("maxItems", 1e18):
             errors.append(f"{where}: wrong length")
@@ -1354,3 +1357,24 @@ def test_what_cannot_be_saved_is_reported_at_its_json_path():
         ('objects[0].tracks["wing flap"]', "cannot store a Odd (no to_columns())"),
         ("objects[0].tracks.x", "cannot store a Odd (no to_columns())"),
     ]
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.text(alphabet='"[]{}a\\\n', max_size=80))
+def test_nesting_ignores_brackets_in_strings_as_a_regular_expression_would(text):
+    import re
+
+    from core.scene_io import json_text
+
+    raw = text.encode()
+    plain = raw.replace(b"\\\\", b"").replace(b'\\"', b"")
+    structure = re.sub(rb'"[^"]*(?:"|\Z)', b"", plain)  # the oracle: strings removed by a regex
+    depth = deepest = count = 0
+    for byte in structure:
+        if byte in b"[{":
+            depth += 1
+            count += 1
+        elif byte in b"]}":
+            depth -= 1
+        deepest = max(deepest, depth)
+    assert json_text._nesting(raw) == (deepest, count)
