@@ -11,6 +11,7 @@ import pytest
 from app.document import Document
 from app.selection import Selection
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers, selection_mode
+from core import keytools
 from core.scene import Scene, SceneObject
 from core.track import Track
 
@@ -319,3 +320,29 @@ def test_the_gestures_module_imports_no_qt():
         [sys.executable, "-c", probe], capture_output=True, text=True, check=True
     )
     assert result.stdout.strip() == "[]"
+
+
+# --- pinning the curve -------------------------------------------------------------------------
+
+
+def test_a_press_on_a_curve_pins_it_at_the_pressed_frame_to_the_pointers_value(gestures, document):
+    before = document.track(*X).copy()
+    press = (6.0, float(before.evaluate(6.0)))
+    gestures.press(press, None, NONE, curve=X)
+    assert gestures.kind == "pin"
+    gestures.move((9.0, press[1] + 1.0), (30.0, -10.0), NONE)
+    gestures.move((7.0, press[1] + 2.5), (10.0, -25.0), NONE)
+    gestures.release((7.0, press[1] + 2.5), (10.0, -25.0), NONE)
+    expected = before.copy()
+    keytools.pin_curve(expected, 6.0, press[1] + 2.5)
+    assert document.track(*X) == expected
+    assert document.undo_stack.count() == 1
+
+
+def test_a_curve_press_that_cannot_pin_is_a_box(gestures, document):
+    for press in ((1.0, 0.0), (11.0, 5.0), (25.0, 2.0)):  # on a key, on a key, past the last
+        gestures.press(press, None, NONE, curve=X)
+        assert gestures.kind == "box"
+        gestures.cancel()
+    gestures.press((5.0, -1.0), None, NONE, curve=Y)  # a linear segment
+    assert gestures.kind == "box"

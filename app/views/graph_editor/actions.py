@@ -77,6 +77,7 @@ ALSO = {"Backspace": "delete"}
 GESTURE_HELP = (
     "Click: select key (Shift adds, Ctrl toggles) · drag empty space: box select",
     "Drag keys: snapped to frames (Ctrl frees, Shift locks axis) · Esc cancels",
+    "Drag a curve between keys: pin it there (its keys' handles follow)",
     "Double-click curve: insert key · wheel: zoom · middle/right drag: pan",
 )
 

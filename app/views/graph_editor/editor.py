@@ -114,8 +114,9 @@ class GraphEditor(QWidget):
     """Curves of the selected objects' tracks over frames, with key and handle editing.
 
     Frames run along x, values along y. Mouse (Blender's graph editor, ``gestures``): click
-    selects, drag moves keys or a handle, drag on empty space box-selects, double-click on a
-    curve inserts; wheel zooms, middle or right drag pans; the current-frame line scrubs. Keys
+    selects, drag moves keys or a handle, drag on a curve between keys pins it there, drag on
+    empty space box-selects, double-click on a curve inserts; wheel zooms, middle or right
+    drag pans; the current-frame line scrubs. Keys
     (``actions``): I insert at the current frame, Delete, T interpolation, V tangent mode, Home
     frame all, F frame selection, Ctrl+C/Ctrl+V copy and paste at the current frame, Esc cancels
     a drag; the slider tools (``sliders``: Shift+B breakdown, Shift+N blend to neighbour,
@@ -743,7 +744,9 @@ class GraphEditor(QWidget):
             self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
             if not self._objects:
                 return
-            gestures.press(self._view_point(press), self._hit(press), modifiers)
+            hit = self._hit(press)
+            curve = self._curve_near(press) if hit is None else None
+            gestures.press(self._view_point(press), hit, modifiers, curve)
             gestures.move(point, pixels, modifiers)
         elif ev.isFinish():
             gestures.release(point, pixels, modifiers)

@@ -11,6 +11,9 @@ module decides what that means (Blender's graph editor):
   locked to the axis it starts along while Shift is held (pressing an unselected key first
   selects it, Shift adding it);
 - a drag on a selected key's handle moves that handle;
+- a drag on a Bézier curve between two keys pins it (``core.keytools.pin_curve``): the curve's
+  point at the pressed frame follows the pointer up and down, only the two keys' handles
+  change, re-solved from the state at the press at every move;
 - a drag on empty space draws a box whose keys replace the selection on release (Shift adds,
   Ctrl toggles);
 - Esc cancels: the model and the selection from before the press come back;
@@ -26,9 +29,13 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
 
+import numpy as np
+
 from app.describe import key_count_text
 from app.selection import Selection, combined
 from app.views.drag import Drag, Modifiers, snap_to_whole
+from core import keytools
+from core.track import KEY_SNAP
 
 __all__ = [
     "GestureDocument",
@@ -108,7 +115,7 @@ class Gestures:
 
     @property
     def kind(self) -> str | None:
-        """The drag in progress: "keys", "handle", "box", or None."""
+        """The drag in progress: "keys", "handle", "pin", "box", or None."""
         return self._kind if self._drag is not None else None
 
     @property
@@ -138,12 +145,18 @@ class Gestures:
 
     # --- drags -------------------------------------------------------------------------------
 
-    def press(self, point: Point, hit: Hit | None, modifiers: Modifiers) -> None:
-        """A drag starts at point on what was hit (None: empty space, a box select)."""
+    def press(
+        self, point: Point, hit: Hit | None, modifiers: Modifiers, curve: TrackKey | None = None
+    ) -> None:
+        """A drag starts at point on what was hit (None: empty space, a box select, unless
+        ``curve`` names the track whose curve passes under the press: a pin where it can be)."""
         self.cancel()
         document = self._document
         self._before = document.selected_keys
-        if hit is None:
+        pin = self._pin_drag(point, curve) if hit is None and curve is not None else None
+        if pin is not None:
+            self._start("pin", pin)
+        elif hit is None:
             self._mode = selection_mode(modifiers)
             self._box = (point, point)
             self._start("box", Drag(None, point, self._stretch_box))
@@ -224,6 +237,35 @@ class Gestures:
         def apply(live: Any, dx: float, dy: float, _modifiers: Modifiers) -> bool:
             point = (start[0] + dx, start[1] + dy)
             return bool(live.apply(lambda track: track.set_handle(index, side, point)))
+
+        return Drag(edit, point, apply)
+
+    def _pin_drag(self, point: Point, key: TrackKey) -> Drag | None:
+        """A drag of the curve at the pressed frame (None where ``pin_curve`` cannot pin: not
+        between two keys, on a key, or not a Bézier segment): the point under the press
+        follows the pointer's vertical offset; a step the model refuses keeps the last one."""
+        if not self._view.editable(key):
+            return None
+        track = self._document.track(*key)
+        frame = float(point[0])
+        frames = track.frames
+        at = int(np.searchsorted(frames, frame))
+        if not 0 < at < len(track) or track.interpolations[at - 1] != "bezier":
+            return None
+        if min(frame - frames[at - 1], frames[at] - frame) <= KEY_SNAP:
+            return None
+        start = float(track.evaluate(frame))
+        edit = self._document.begin_edit("Pin curve", *key)
+        last = [0.0]
+
+        def apply(live: Any, _dx: float, dy: float, _modifiers: Modifiers) -> bool:
+            try:
+                done = live.apply(lambda t: keytools.pin_curve(t, frame, start + dy))
+            except ValueError:
+                done = live.apply(lambda t: keytools.pin_curve(t, frame, start + last[0]))
+            else:
+                last[0] = dy
+            return bool(done)
 
         return Drag(edit, point, apply)
 

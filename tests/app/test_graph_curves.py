@@ -1,0 +1,198 @@
+"""The graph editor's curve tools as an animator uses them (issue 13 §2): pinning a curve by
+dragging it, ghost and buffer curves, the velocity overlay, handle selection and snapping.
+Real mouse and key events on the widgets; assertions on the model, against the core tools run
+on copies."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QMouseEvent
+from PySide6.QtWidgets import QApplication
+
+from app.document import Document
+from app.views.graph_editor import GraphEditor
+from core import keytools
+from core.scene import Scene, SceneObject
+from core.track import Track
+
+NO_MOD = Qt.KeyboardModifier.NoModifier
+LEFT = Qt.MouseButton.LeftButton
+NO_BUTTON = Qt.MouseButton.NoButton
+
+
+def _x() -> Track:
+    return Track.from_keys([1.0, 11.0, 21.0, 31.0], [0.0, 5.0, 2.0, 3.0])
+
+
+def _y() -> Track:
+    return Track.from_keys([1.0, 16.0, 31.0], [-2.0, 1.0, -1.0])
+
+
+def _scene() -> Scene:
+    ball = SceneObject("ball", tracks={"x": _x(), "y": _y()})
+    return Scene(frame_range=(1.0, 31.0), objects=[ball])
+
+
+@pytest.fixture
+def editor(qtbot):
+    document = Document(_scene())
+    document.set_selected_object("ball")
+    widget = GraphEditor(document)
+    qtbot.addWidget(widget)
+    widget.resize(900, 480)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.frame_all()
+    QApplication.processEvents()
+    return widget
+
+
+def _pixel(editor: GraphEditor, frame: float, value: float) -> QPoint:
+    return editor.view_to_widget(frame, value)
+
+
+def _view(editor: GraphEditor, pixel: QPoint) -> tuple[float, float]:
+    point = editor.view_box.mapSceneToView(editor.plot.mapToScene(pixel))
+    return float(point.x()), float(point.y())
+
+
+def _send(editor, kind, pixel: QPoint, button=LEFT, buttons=LEFT, modifiers=NO_MOD) -> None:
+    viewport = editor.plot.viewport()
+    event = QMouseEvent(
+        kind, QPointF(pixel), QPointF(viewport.mapToGlobal(pixel)), button, buttons, modifiers
+    )
+    QApplication.sendEvent(viewport, event)
+
+
+def _press(editor, pixel: QPoint, modifiers=NO_MOD) -> None:
+    _send(editor, QEvent.Type.MouseButtonPress, pixel, modifiers=modifiers)
+
+
+def _move_to(qtbot, editor, pixel: QPoint, modifiers=NO_MOD) -> None:
+    qtbot.wait(15)  # pyqtgraph drops moves closer than 10 ms
+    _send(editor, QEvent.Type.MouseMove, pixel, button=NO_BUTTON, modifiers=modifiers)
+
+
+def _release(qtbot, editor, pixel: QPoint, modifiers=NO_MOD) -> None:
+    qtbot.wait(15)
+    _send(editor, QEvent.Type.MouseButtonRelease, pixel, buttons=NO_BUTTON, modifiers=modifiers)
+
+
+def _click(qtbot, editor, pixel: QPoint, modifiers=NO_MOD) -> None:
+    _press(editor, pixel, modifiers)
+    _send(editor, QEvent.Type.MouseButtonRelease, pixel, buttons=NO_BUTTON, modifiers=modifiers)
+    qtbot.wait(1)
+
+
+def _columns(track: Track) -> dict[str, np.ndarray]:
+    return {name: np.array(column) for name, column in track.to_columns().items()}
+
+
+def _assert_bit_identical(track: Track, before: Track) -> None:
+    assert track == before
+    now, then = _columns(track), _columns(before)
+    assert now.keys() == then.keys()
+    for name in now:
+        assert now[name].tobytes() == then[name].tobytes(), name
+
+
+# --- pinning the curve -----------------------------------------------------------------------
+
+
+def _on_curve(editor: GraphEditor, frame: float, channel: str = "x") -> QPoint:
+    return _pixel(editor, frame, float(editor.document.track("ball", channel).evaluate(frame)))
+
+
+def test_dragging_a_curve_between_keys_pins_it_live_and_commits_one_undo_step(qtbot, editor):
+    document = editor.document
+    start = _on_curve(editor, 6.0)
+    pressed = _view(editor, start)
+    steps = document.undo_stack.count()
+    _press(editor, start)
+    for dy in (-10, -25, -40, -60):
+        end = start + QPoint(3, dy)
+        _move_to(qtbot, editor, end)
+        # live: the curve's point at the pressed frame is where the pointer is (in value),
+        # the keys stay where they were, and no undo step is made yet
+        want = _x().evaluate(pressed[0]) + (_view(editor, end)[1] - pressed[1])
+        track = document.track("ball", "x")
+        assert track.evaluate(pressed[0]) == pytest.approx(want, abs=1e-9)
+        np.testing.assert_array_equal(track.frames, _x().frames)
+        np.testing.assert_array_equal(track.values, _x().values)
+        assert document.undo_stack.count() == steps
+    _release(qtbot, editor, end)
+    assert document.undo_stack.count() == steps + 1
+    assert document.undo_stack.undoText() == "Pin curve"
+    # one pin from the start state, not a pile of steps: the core tool on a fresh copy
+    expected = _x()
+    keytools.pin_curve(expected, pressed[0], want)
+    assert document.track("ball", "x") == expected
+    assert document.track("ball", "y") == _y()
+    document.undo_stack.undo()
+    _assert_bit_identical(document.track("ball", "x"), _x())
+
+
+def test_esc_during_a_pin_drag_brings_the_curve_back_bit_identical(qtbot, editor):
+    document = editor.document
+    document.set_selected_keys({("ball", "x"): {2}})
+    start = _on_curve(editor, 15.0)
+    _press(editor, start)
+    _move_to(qtbot, editor, start + QPoint(0, 30))
+    _move_to(qtbot, editor, start + QPoint(0, 70))
+    assert document.track("ball", "x") != _x()
+    qtbot.keyClick(editor.plot, Qt.Key.Key_Escape)
+    _assert_bit_identical(document.track("ball", "x"), _x())
+    assert document.selected_keys == {("ball", "x"): frozenset({2})}
+    _release(qtbot, editor, start + QPoint(0, 70))
+    assert document.undo_stack.count() == 0
+    _assert_bit_identical(document.track("ball", "x"), _x())
+
+
+def test_a_pin_keeps_the_keys_and_leaves_far_segments_alone(qtbot, editor):
+    document = editor.document
+    start = _on_curve(editor, 25.0)  # between keys 2 and 3
+    _press(editor, start)
+    _move_to(qtbot, editor, start + QPoint(0, -50))
+    _release(qtbot, editor, start + QPoint(0, -50))
+    track = document.track("ball", "x")
+    assert len(track) == 4
+    np.testing.assert_array_equal(track.values, _x().values)
+    frames = np.linspace(1.0, 11.0, 41)  # the segment touching neither key 2 nor 3
+    np.testing.assert_array_equal(track.evaluate(frames), _x().evaluate(frames))
+
+
+def test_a_press_away_from_every_curve_still_draws_a_box(qtbot, editor):
+    document = editor.document
+    start = _pixel(editor, 3.0, 5.5)  # far above the curves near frame 3
+    end = _pixel(editor, 12.0, 4.0)
+    _press(editor, start)
+    _move_to(qtbot, editor, start + QPoint(5, 5))
+    _move_to(qtbot, editor, end)
+    _release(qtbot, editor, end)
+    assert document.undo_stack.count() == 0
+    assert document.selected_keys == {("ball", "x"): frozenset({1})}
+
+
+def test_a_linear_segment_is_not_pinned_the_press_draws_a_box(qtbot, editor):
+    document = editor.document
+    document.set_interpolation({("ball", "x"): {0}}, "linear")
+    steps = document.undo_stack.count()
+    before = document.track("ball", "x").copy()
+    start = _on_curve(editor, 6.0)
+    _press(editor, start)
+    _move_to(qtbot, editor, start + QPoint(0, -40))
+    _release(qtbot, editor, start + QPoint(0, -40))
+    assert document.undo_stack.count() == steps
+    assert document.track("ball", "x") == before
+
+
+def test_a_locked_track_is_not_pinned(qtbot, editor):
+    editor.set_channel_locked("x", True)
+    start = _on_curve(editor, 6.0)
+    _press(editor, start)
+    _move_to(qtbot, editor, start + QPoint(0, -40))
+    _release(qtbot, editor, start + QPoint(0, -40))
+    assert editor.document.track("ball", "x") == _x()
+    assert editor.document.undo_stack.count() == 0
