@@ -699,6 +699,17 @@ class Document(QObject):
         count = sum(len(rows) for rows in chosen.values())
         self._edit_keys(key_tool_text("Equalize handles", count), chosen, keytools.equalize_handles)
 
+    def replace_tracks(self, text: str, tracks: Mapping[TrackKey, Track]) -> None:
+        """Make each (object, channel) track a copy of the given one (the graph editor's buffer
+        curves swap this way), one undo step called ``text``."""
+        chosen: dict[TrackKey, Track] = {}
+        for key, track in tracks.items():
+            if not isinstance(track, Track):
+                raise ValueError(f"tracks: {key!r} maps to a {type(track).__name__}, not a Track")
+            chosen[key] = track
+        self._channels(chosen)
+        self._edit_keys(text, chosen, lambda live, other: live.restore(other))
+
     # -- end of the graph editor tools ---------------------------------------------------------
 
     def paste(self, targets: Mapping[TrackKey, tuple[KeyClipboard, float]]) -> Selection:

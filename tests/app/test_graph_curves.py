@@ -196,3 +196,102 @@ def test_a_locked_track_is_not_pinned(qtbot, editor):
     _release(qtbot, editor, start + QPoint(0, -40))
     assert editor.document.track("ball", "x") == _x()
     assert editor.document.undo_stack.count() == 0
+
+
+# --- ghost and buffer curves -------------------------------------------------------------------
+
+
+def _drag_key(qtbot, editor, frame: float, value: float, dy: int, channel: str = "x") -> None:
+    start = _pixel(editor, frame, value)
+    _press(editor, start)
+    for i in range(1, 5):
+        _move_to(qtbot, editor, start + QPoint(0, dy * i // 4))
+    _release(qtbot, editor, start + QPoint(0, dy))
+
+
+def test_ghosts_keep_the_selected_curves_as_they_were_drawn_faint_until_cleared(qtbot, editor):
+    document = editor.document
+    document.set_selected_keys({("ball", "x"): {1}})
+    editor.ghost_action.trigger()
+    assert set(editor.copies.ghosts) == {("ball", "x")}  # the curve with selected keys only
+    _drag_key(qtbot, editor, 11.0, 5.0, 60)
+    assert document.track("ball", "x") != _x()
+    ghost = editor.copies.ghosts[("ball", "x")]
+    assert ghost == _x()  # the still copy, not the live track
+    items, _ = editor.copies.drawn()
+    frames, values = items[("ball", "x")].getData()
+    np.testing.assert_allclose(values, _x().evaluate(frames))
+    assert items[("ball", "x")].opts["pen"].color().alpha() < 255
+    editor.grab().save("/tmp/shots/ghost.png")
+    assert document.undo_stack.count() == 1  # ghosts are no undo step
+    editor.clear_ghosts_action.trigger()
+    assert editor.copies.ghosts == {} and editor.copies.drawn()[0] == {}
+
+
+def test_with_no_key_selected_ghosts_take_every_shown_curve(editor):
+    editor.set_channel_visible("y", False)
+    editor.ghost_action.trigger()
+    assert set(editor.copies.ghosts) == {("ball", "x")}
+    editor.set_channel_visible("y", True)
+    assert set(editor.copies.drawn()[0]) == {("ball", "x")}
+
+
+def test_swap_buffer_exchanges_the_curve_and_its_snapshot_as_one_undo_step(qtbot, editor):
+    document = editor.document
+    document.set_selected_keys({("ball", "x"): {1}})
+    editor.snapshot_buffer_action.trigger()
+    _drag_key(qtbot, editor, 11.0, 5.0, 60)
+    edited = document.track("ball", "x").copy()
+    assert edited != _x()
+    document.set_selected_keys({("ball", "x"): {1}})
+    steps = document.undo_stack.count()
+    editor.swap_buffer_action.trigger()
+    assert document.undo_stack.count() == steps + 1
+    assert document.undo_stack.undoText() == "Swap buffer curves"
+    _assert_bit_identical(document.track("ball", "x"), _x())
+    assert editor.copies.buffers[("ball", "x")] == edited
+    _, buffers = editor.copies.drawn()
+    frames, values = buffers[("ball", "x")].getData()
+    np.testing.assert_allclose(values, edited.evaluate(frames))
+    editor.grab().save("/tmp/shots/buffer.png")
+    # undo: the edited curve is back and the buffer holds the snapshot again
+    document.undo()
+    assert document.track("ball", "x") == edited
+    assert editor.copies.buffers[("ball", "x")] == _x()
+    document.redo()
+    assert document.track("ball", "x") == _x()
+    assert editor.copies.buffers[("ball", "x")] == edited
+    # swapping again swaps back
+    editor.swap_buffer_action.trigger()
+    assert document.track("ball", "x") == edited
+    assert editor.copies.buffers[("ball", "x")] == _x()
+    assert document.track("ball", "y") == _y()
+
+
+def test_swap_without_a_buffer_or_on_a_locked_curve_does_nothing(editor):
+    document = editor.document
+    assert not editor.swap_buffers()
+    editor.snapshot_buffers()
+    editor.set_channel_locked("x", True)
+    document.move_keys({("ball", "y"): {1}}, 0.0, 1.0)
+    steps = document.undo_stack.count()
+    assert editor.swap_buffers()  # y only: x is locked
+    assert document.undo_stack.count() == steps + 1
+    assert document.track("ball", "y") == _y()
+    assert document.track("ball", "x") == _x()
+
+
+def test_show_buffer_curves_hides_and_shows_them(editor):
+    editor.snapshot_buffers()
+    assert set(editor.copies.drawn()[1]) == {("ball", "x"), ("ball", "y")}
+    editor.show_buffers_action.trigger()
+    assert editor.copies.drawn()[1] == {}
+    editor.show_buffers_action.trigger()
+    assert len(editor.copies.drawn()[1]) == 2
+
+
+def test_replace_tracks_refuses_what_is_not_a_track(editor):
+    with pytest.raises(ValueError, match="not a Track"):
+        editor.document.replace_tracks("Swap", {("ball", "x"): "curve"})
+    with pytest.raises(ValueError, match="no track"):
+        editor.document.replace_tracks("Swap", {("ball", "q"): _x()})

@@ -33,6 +33,7 @@ from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT_DIM
 from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.graph_editor import actions
 from app.views.graph_editor.channel_list import ChannelList
+from app.views.graph_editor.curve_copies import CurveCopies
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
 from app.views.graph_editor.slider_overlay import SliderController
@@ -181,6 +182,8 @@ class GraphEditor(QWidget):
         self.view_box.addItem(self._box, ignoreBounds=True)
         self._box.setParentItem(self.view_box)  # drawn in the box's pixels, over everything
 
+        self.copies = CurveCopies(document, self.view_box, self.channel_list.colour)
+
         self.splitter = QSplitter(Qt.Orientation.Horizontal, self)
         self.splitter.addWidget(self.channel_list)
         self.splitter.addWidget(self.plot)
@@ -271,7 +274,31 @@ class GraphEditor(QWidget):
         channels.setToolTipsVisible(True)
         channels.addMenu(self.extrapolation_menu)
         channels.addMenu(self.smoothing_menu)
+        channels.addSeparator()
+        self.snapshot_buffer_action = channels.addAction("Buffer curve snapshot")
+        self.snapshot_buffer_action.setToolTip(
+            "Keep a copy of the selected curves (Maya's buffer curves) to swap back to"
+        )
+        self.snapshot_buffer_action.triggered.connect(self.snapshot_buffers)
+        self.swap_buffer_action = channels.addAction("Swap buffer curves")
+        self.swap_buffer_action.setToolTip(
+            "Exchange the selected curves with their buffer copies (one undo step)"
+        )
+        self.swap_buffer_action.triggered.connect(self.swap_buffers)
         self.channel_menu = channels
+        view = self.menu_bar.addMenu("View")
+        view.setToolTipsVisible(True)
+        self.ghost_action = view.addAction("Ghost selected curves")
+        self.ghost_action.setToolTip("Keep a faint still copy of the selected curves to compare")
+        self.ghost_action.triggered.connect(self.ghost_curves)
+        self.clear_ghosts_action = view.addAction("Clear ghost curves")
+        self.clear_ghosts_action.triggered.connect(self.clear_ghosts)
+        view.addSeparator()
+        self.show_buffers_action = view.addAction("Show buffer curves")
+        self.show_buffers_action.setCheckable(True)
+        self.show_buffers_action.setChecked(self.copies.buffers_shown)
+        self.show_buffers_action.toggled.connect(self.copies.set_buffers_shown)
+        self.view_menu = view
         self.channel_context_menu = QMenu(self)  # a channel row's right click
         self.channel_context_menu.addMenu(self.extrapolation_menu)
         self.channel_context_menu.addMenu(self.smoothing_menu)
@@ -445,6 +472,33 @@ class GraphEditor(QWidget):
             self.channel_list.setCurrentItem(row)
         self.channel_context_menu.popup(self.channel_list.viewport().mapToGlobal(position))
 
+    def curve_targets(self) -> list[TrackKey]:
+        """The "selected curves" of the curve tools (ghosts, buffers, velocity): the shown tracks
+        with selected keys; if none, the shown rows chosen in the list; if none, every shown
+        track."""
+        selected = list(self._shown_selection())
+        chosen = [key for key in self.channel_list.chosen() if key in self._items]
+        return selected or chosen or list(self._items)
+
+    def ghost_curves(self) -> None:
+        """Snapshot the selected curves as faint ghosts (replacing earlier ghosts)."""
+        self.copies.ghost(self.curve_targets())
+
+    def clear_ghosts(self) -> None:
+        """Remove the ghost curves."""
+        self.copies.clear_ghosts()
+
+    def snapshot_buffers(self) -> None:
+        """Copy the selected curves into their buffers (Maya's buffer curve snapshot)."""
+        self.copies.snapshot(self.curve_targets())
+
+    def swap_buffers(self) -> bool:
+        """Exchange the selected, unlocked curves with their buffers, one undo step; False if
+        none of them has a buffer."""
+        self.cancel_drag()
+        locked = self.document.is_locked
+        return self.copies.swap(key for key in self.curve_targets() if not locked(*key))
+
     def flatten_handles(self) -> None:
         """Make the selected keys' handles horizontal (shown, unlocked tracks), one undo step."""
         selection = self._editable_selection()
@@ -507,6 +561,7 @@ class GraphEditor(QWidget):
     def _scene_replaced(self) -> None:
         self.cancel_drag()
         self.channel_list.forget()
+        self.copies.forget()
         self._rebuild()
         self.frame_all()
 
@@ -607,6 +662,7 @@ class GraphEditor(QWidget):
         for item in self._items.values():
             self.view_box.removeItem(item)
         self._items = items
+        self.copies.show_for(items)
 
     def _fit_channel_list(self) -> None:
         """Size the channel list to its labels: at least _LIST_WIDTH, wider for long labels up
