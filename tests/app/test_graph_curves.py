@@ -295,3 +295,71 @@ def test_replace_tracks_refuses_what_is_not_a_track(editor):
         editor.document.replace_tracks("Swap", {("ball", "x"): "curve"})
     with pytest.raises(ValueError, match="no track"):
         editor.document.replace_tracks("Swap", {("ball", "q"): _x()})
+
+
+# --- velocity overlay and spacing ticks --------------------------------------------------------
+
+
+def test_the_velocity_overlay_draws_the_selected_curves_derivative_on_a_right_axis(qtbot, editor):
+    document = editor.document
+    document.set_selected_keys({("ball", "x"): {1}})
+    editor.velocity_action.trigger()
+    QApplication.processEvents()
+    assert editor.plot_item.getAxis("right").isVisible()
+    curves = editor.velocity.curves()
+    assert set(curves) == {("ball", "x")}
+    frames, speed = curves[("ball", "x")].getData()
+    (lo, hi), _ = editor.view_box.viewRange()
+    assert frames[0] == pytest.approx(lo) and frames[-1] == pytest.approx(hi)
+    np.testing.assert_allclose(speed, _x().evaluate(frames, n=1))
+    # the derivative by finite differences of the drawn curve's own values
+    inside = (frames > 1.5) & (frames < 30.5)
+    h = 1e-4
+    track = document.track("ball", "x")
+    numeric = (track.evaluate(frames + h) - track.evaluate(frames - h)) / (2 * h)
+    np.testing.assert_allclose(speed[inside], numeric[inside], atol=1e-5)
+    # the second axis frames the velocity (zero in view), the first keeps the values
+    (_, _), (v0, v1) = editor.velocity.box.viewRange()
+    assert v0 <= min(0.0, speed.min()) and v1 >= max(0.0, speed.max())
+    assert v1 - v0 < 3.0 * (max(0.0, speed.max()) - min(0.0, speed.min()))
+    editor.grab().save("/tmp/shots/velocity.png")
+
+
+def test_the_velocity_follows_a_live_key_drag_and_the_drag_still_works_under_it(qtbot, editor):
+    document = editor.document
+    document.set_selected_keys({("ball", "x"): {1}})
+    editor.velocity_action.trigger()
+    QApplication.processEvents()
+    start = _pixel(editor, 11.0, 5.0)
+    _press(editor, start)
+    _move_to(qtbot, editor, start + QPoint(0, 20))
+    _move_to(qtbot, editor, start + QPoint(0, 60))
+    live = document.track("ball", "x")
+    assert live.values[1] < 5.0  # the key drag reached the main plot through the overlay
+    frames, speed = editor.velocity.curves()[("ball", "x")].getData()
+    np.testing.assert_allclose(speed, live.evaluate(frames, n=1))
+    _release(qtbot, editor, start + QPoint(0, 60))
+    assert document.undo_stack.count() == 1
+    # other curves selected: the overlay follows the selection
+    document.set_selected_keys({("ball", "y"): {1}})
+    assert set(editor.velocity.curves()) == {("ball", "y")}
+    editor.velocity_action.trigger()
+    assert editor.velocity.curves() == {}
+    assert not editor.plot_item.getAxis("right").isVisible()
+
+
+def test_spacing_ticks_mark_every_whole_frame_on_the_selected_curves(qtbot, editor):
+    editor.document.set_selected_keys({("ball", "x"): {1}, ("ball", "y"): {1}})
+    editor.ticks_action.trigger()
+    ticks = editor.velocity.ticks()
+    assert set(ticks) == {("ball", "x"), ("ball", "y")}
+    (lo, hi), _ = editor.view_box.viewRange()
+    frames, values = ticks[("ball", "y")].getData()
+    np.testing.assert_array_equal(frames, np.arange(np.ceil(lo), np.floor(hi) + 1.0))
+    np.testing.assert_allclose(values, _y().evaluate(frames))
+    editor.velocity_action.trigger()
+    QApplication.processEvents()
+    editor.grab().save("/tmp/shots/velocity_ticks.png")
+    # zoomed far out, whole frames would be closer than a few pixels: no ticks
+    editor.view_box.setXRange(-5000.0, 5000.0, padding=0.0)
+    assert editor.velocity.ticks()[("ball", "y")].getData()[0].size == 0

@@ -38,6 +38,7 @@ from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
 from app.views.graph_editor.slider_overlay import SliderController
 from app.views.graph_editor.sliders import SLIDER_TOOLS, slider_tool
+from app.views.graph_editor.velocity import VelocityOverlay
 from app.views.plot_items import skip_hover_while_dragging
 from core.edits import TrackEdit
 from core.track import INTERPOLATIONS, KeyClipboard
@@ -183,6 +184,9 @@ class GraphEditor(QWidget):
         self._box.setParentItem(self.view_box)  # drawn in the box's pixels, over everything
 
         self.copies = CurveCopies(document, self.view_box, self.channel_list.colour)
+        self.velocity = VelocityOverlay(
+            document, self.plot_item, self.view_box, self.channel_list.colour
+        )
 
         self.splitter = QSplitter(Qt.Orientation.Horizontal, self)
         self.splitter.addWidget(self.channel_list)
@@ -298,6 +302,17 @@ class GraphEditor(QWidget):
         self.show_buffers_action.setCheckable(True)
         self.show_buffers_action.setChecked(self.copies.buffers_shown)
         self.show_buffers_action.toggled.connect(self.copies.set_buffers_shown)
+        view.addSeparator()
+        self.velocity_action = view.addAction("Velocity overlay")
+        self.velocity_action.setToolTip(
+            "Draw the selected curves' velocity (value per frame) on a second axis at the right"
+        )
+        self.velocity_action.setCheckable(True)
+        self.velocity_action.toggled.connect(self.velocity.set_shown)
+        self.ticks_action = view.addAction("Spacing ticks")
+        self.ticks_action.setToolTip("Mark every whole frame on the selected curves")
+        self.ticks_action.setCheckable(True)
+        self.ticks_action.toggled.connect(self.velocity.set_ticks_shown)
         self.view_menu = view
         self.channel_context_menu = QMenu(self)  # a channel row's right click
         self.channel_context_menu.addMenu(self.extrapolation_menu)
@@ -588,6 +603,7 @@ class GraphEditor(QWidget):
             for (obj, channel), item in self._items.items():
                 if obj == name and change.track(obj, channel) is None:
                     item.follow(TrackEdit.unchanged(len(item.track)), document.track(obj, channel))
+        self.velocity.refresh()
 
     def _selection_changed(self) -> None:
         if self._selected_objects() != self._objects:
@@ -598,6 +614,7 @@ class GraphEditor(QWidget):
         selected = self.document.selected_keys
         for key, item in self._items.items():
             item.set_selected(selected.get(key, frozenset()))
+        self.velocity.set_keys(self.curve_targets())
 
     def _locks_changed(self) -> None:
         for (obj, channel), item in self._items.items():
@@ -663,6 +680,7 @@ class GraphEditor(QWidget):
             self.view_box.removeItem(item)
         self._items = items
         self.copies.show_for(items)
+        self.velocity.set_keys(self.curve_targets())
 
     def _fit_channel_list(self) -> None:
         """Size the channel list to its labels: at least _LIST_WIDTH, wider for long labels up
