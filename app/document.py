@@ -47,7 +47,14 @@ from app.describe import (
 )
 from app.live_edit import LiveEdit
 from app.pose_cache import PoseCache
-from app.selection import Selection, pruned
+from app.selection import (
+    HANDLE_SIDES,
+    HandleSelection,
+    Selection,
+    pruned,
+    pruned_handles,
+    remapped_handles,
+)
 from core import keytools, validate
 from core.edits import ObjectEdit, TrackEdit
 from core.paths import insert_point, move_point, remove_point
@@ -59,6 +66,7 @@ from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDel
 __all__ = ["Document", "History", "LiveEdit", "Selection", "SelectionInput"]
 
 SelectionInput = Mapping[tuple[str, str], Iterable[int]]
+HandleInput = Mapping[tuple[str, str], Iterable[tuple[int, str]]]
 TrackKey = tuple[str, str]
 
 
@@ -107,6 +115,7 @@ class Document(QObject):
         self._selected_object: str | None = None
         self._selected_objects: tuple[str, ...] = ()
         self._selected_keys: Selection = {}
+        self._selected_handles: HandleSelection = {}
         self._locked: set[TrackKey] = set()
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
@@ -223,6 +232,43 @@ class Document(QObject):
         if selection != self._selected_keys:
             self._selected_keys = selection
             self.selectionChanged.emit()
+
+    @property
+    def selected_handles(self) -> HandleSelection:
+        """Handles selected on their own: (object, channel) → (key index, "left"/"right") (a
+        copy; a selected key stands for its handles too, ``app.selection``)."""
+        return dict(self._selected_handles)
+
+    def set_selection(self, keys: SelectionInput, handles: HandleInput) -> None:
+        """Replace the key and the handle selection at once; emits once if either changed."""
+        chosen = self._checked_selection(keys)
+        picked = self._checked_handles(handles)
+        if (chosen, picked) != (self._selected_keys, self._selected_handles):
+            self._selected_keys, self._selected_handles = chosen, picked
+            self.selectionChanged.emit()
+
+    def set_selected_handles(self, mapping: HandleInput) -> None:
+        """Replace the handle selection (the keys' stays); emits if it changed."""
+        self.set_selection(self._selected_keys, mapping)
+
+    def _checked_handles(self, mapping: HandleInput) -> HandleSelection:
+        if not isinstance(mapping, Mapping):
+            raise ValueError(f"handles: expected a mapping, got {type(mapping).__name__}")
+        out: HandleSelection = {}
+        for key, handles in mapping.items():
+            if not (isinstance(key, tuple) and len(key) == 2):
+                raise ValueError(f"handles: expected (object, channel) keys, got {key!r}")
+            count = len(self.track(*key))
+            chosen: set[tuple[int, str]] = set()
+            for handle in handles:
+                if not (isinstance(handle, tuple) and len(handle) == 2):
+                    raise ValueError(f"handles: expected (key index, side) pairs, got {handle!r}")
+                index, side = handle
+                validate.choice(side, HANDLE_SIDES, "handle side")
+                chosen.add((validate.index(index, count, "handle index"), side))
+            if chosen:
+                out[key] = frozenset(chosen)
+        return out
 
     def _checked_selection(self, mapping: SelectionInput) -> Selection:
         """A selection with every key checked against its track: (object, channel) → indices."""
@@ -368,7 +414,11 @@ class Document(QObject):
 
     def _replace(self, scene: Scene, path: Path | None) -> None:
         self.end_live_edits()
-        had_selection = bool(self._selected_objects) or bool(self._selected_keys)
+        had_selection = (
+            bool(self._selected_objects)
+            or bool(self._selected_keys)
+            or bool(self._selected_handles)
+        )
         old_path, old_frame = self._file_path, self._current_frame
         self._scene = scene
         self._poses.changed()
@@ -376,6 +426,7 @@ class Document(QObject):
         self._selected_object = None
         self._selected_objects = ()
         self._selected_keys = {}
+        self._selected_handles = {}
         had_locks = bool(self._locked)
         self._locked.clear()
         self._current_frame = float(scene.frame_range[0])
@@ -435,8 +486,15 @@ class Document(QObject):
     def announce(self, change: DocumentChange, selection: Selection) -> None:
         """Set the key selection (keys that no longer exist dropped) and emit the change, then
         selectionChanged if the selection changed."""
-        before = (self._selected_object, self._selected_objects, self._selected_keys)
+        before = (
+            self._selected_object,
+            self._selected_objects,
+            self._selected_keys,
+            self._selected_handles,
+        )
         self._selected_keys = pruned(selection, self._key_count)
+        handles = remapped_handles(self._selected_handles, change)
+        self._selected_handles = pruned_handles(handles, self._key_count)
         objects = tuple(name for name in self._selected_objects if self._exists(name))
         if objects != self._selected_objects:
             self._selected_objects = objects
@@ -448,7 +506,13 @@ class Document(QObject):
         elif change.objects:
             self._poses.changed(change.objects)
         self.changed.emit(change)
-        if (self._selected_object, self._selected_objects, self._selected_keys) != before:
+        after = (
+            self._selected_object,
+            self._selected_objects,
+            self._selected_keys,
+            self._selected_handles,
+        )
+        if after != before:
             self.selectionChanged.emit()
 
     def edit_changed(self, change: DocumentChange, selection: Selection) -> None:

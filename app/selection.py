@@ -1,21 +1,40 @@
-"""The key selection: (object, channel) → key indices, remapped by edit records in one place.
+"""The key and handle selection: (object, channel) → key indices, and (object, channel) →
+(key index, "left"/"right") handles, remapped by edit records in one place.
 
 Qt-free. A selection is a plain dict; every function returns a new one. ``remapped`` is the one
 rule by which selected keys follow an edit: through each changed track's ``TrackEdit`` (moved keys
 stay selected at their new index, removed keys leave), and for edits that make keys (insert,
-paste) the keys they made become the selection of their tracks.
+paste) the keys they made become the selection of their tracks. ``remapped_handles`` moves
+selected handles with their keys the same way (a removed key's handles leave). A selected key
+stands for its handles too (Blender's rule); the handle selection holds the handles picked on
+their own. ``combined`` joins picks into either kind.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
+from typing import TypeVar
 
 from app.changes import DocumentChange
 
-__all__ = ["Selection", "combined", "pruned", "remapped"]
+__all__ = [
+    "HANDLE_SIDES",
+    "HandleSelection",
+    "Selection",
+    "combined",
+    "pruned",
+    "pruned_handles",
+    "remapped",
+    "remapped_handles",
+]
 
 Selection = dict[tuple[str, str], frozenset[int]]
 """Selected keys: (object name, channel) → key indices."""
+Handle = tuple[int, str]
+HandleSelection = dict[tuple[str, str], frozenset[Handle]]
+"""Selected handles: (object name, channel) → (key index, "left" or "right")."""
+HANDLE_SIDES = ("left", "right")
+T = TypeVar("T")
 
 
 def remapped(
@@ -37,6 +56,44 @@ def remapped(
     return out
 
 
+def remapped_handles(
+    selection: Mapping[tuple[str, str], Iterable[Handle]], change: DocumentChange
+) -> HandleSelection:
+    """The handle selection after a change: each changed track's handles follow their keys by
+    its record (a removed key's handles leave)."""
+    out: HandleSelection = {
+        key: frozenset(handles) for key, handles in selection.items() if handles
+    }
+    for name, channel, record in change.tracks():
+        key = (name, channel)
+        if key not in out:
+            continue
+        moved: set[Handle] = set()
+        for side in HANDLE_SIDES:
+            rows = [i for i, s in out[key] if s == side]
+            moved.update((i, side) for i in record.remap(rows))
+        if moved:
+            out[key] = frozenset(moved)
+        else:
+            del out[key]
+    return out
+
+
+def pruned_handles(
+    selection: Mapping[tuple[str, str], Iterable[Handle]], count: Callable[[str, str], int | None]
+) -> HandleSelection:
+    """The handle selection without handles of keys that no longer exist (``pruned``'s rule)."""
+    out: HandleSelection = {}
+    for key, handles in selection.items():
+        size = count(*key)
+        if size is None:
+            continue
+        valid = frozenset((i, side) for i, side in handles if 0 <= i < size)
+        if valid:
+            out[key] = valid
+    return out
+
+
 def pruned(
     selection: Mapping[tuple[str, str], Iterable[int]], count: Callable[[str, str], int | None]
 ) -> Selection:
@@ -54,11 +111,12 @@ def pruned(
 
 
 def combined(
-    current: Mapping[tuple[str, str], Iterable[int]],
-    picked: Mapping[tuple[str, str], Iterable[int]],
+    current: Mapping[tuple[str, str], Iterable[T]],
+    picked: Mapping[tuple[str, str], Iterable[T]],
     mode: str,
-) -> Selection:
-    """A new selection from picked keys: "replace" it, "add" to it, or "toggle" them."""
+) -> dict[tuple[str, str], frozenset[T]]:
+    """A new selection from picked keys (or handles): "replace" it, "add" to it, or "toggle"
+    them."""
     if mode not in ("replace", "add", "toggle"):
         raise ValueError(f"mode: expected replace, add or toggle, got {mode!r}")
     if mode == "replace":

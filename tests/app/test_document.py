@@ -1246,6 +1246,9 @@ EDITS = {
     "set_smoothing": lambda d: d.set_smoothing([("ball", "x")], "continuous-acceleration"),
     "flatten_handles": lambda d: d.flatten_handles({("ball", "x"): [1], ("ball", "y"): [0]}),
     "equalize_handles": lambda d: d.equalize_handles({("ball", "x"): [0, 1]}),
+    "replace_tracks": lambda d: d.replace_tracks(
+        "Swap buffer curves", {("ball", "x"): d.track("ball", "y").copy()}
+    ),
     "paste": lambda d: d.paste(
         {("ball", "y"): (_clipboard(d), 40.0), ("drone", "bank"): (_clipboard(d), 5.0)}
     ),
@@ -1278,6 +1281,9 @@ NOT_EDITS = {
     "set_selected_objects",
     "selected_keys",
     "set_selected_keys",
+    "selected_handles",
+    "set_selected_handles",
+    "set_selection",
     "is_locked",
     "locked_tracks",
     "set_locked",
@@ -1383,3 +1389,25 @@ def test_the_history_replays_from_its_base_to_the_scene_also_past_the_undo_limit
     assert _replayed(doc) == state(doc)
     doc.insert_key("ball", "x", 3.0)  # a push after an undo drops the undone step
     assert len(doc.history().steps) == 3 and _replayed(doc) == state(doc)
+
+
+def test_handle_selection_is_checked_and_follows_its_keys_through_edits(doc):
+    x = doc.track("ball", "x")
+    count = len(x)
+    with pytest.raises(ValueError, match="handle side"):
+        doc.set_selected_handles({("ball", "x"): [(0, "up")]})
+    with pytest.raises(ValueError, match="handle index"):
+        doc.set_selected_handles({("ball", "x"): [(count, "left")]})
+    with pytest.raises(ValueError, match="key index, side"):
+        doc.set_selected_handles({("ball", "x"): [0]})
+    doc.set_selection({("ball", "x"): [0]}, {("ball", "x"): [(1, "left"), (2, "right")]})
+    assert doc.selected_keys == {("ball", "x"): frozenset({0})}
+    assert doc.selected_handles == {("ball", "x"): frozenset({(1, "left"), (2, "right")})}
+    # key 1 moves past key 2: its handle follows it to index 2, key 2's to index 1
+    gap = float(x.frames[2] - x.frames[1])
+    doc.move_keys({("ball", "x"): [1]}, gap + 1.0, 0.0)
+    assert doc.selected_handles == {("ball", "x"): frozenset({(2, "left"), (1, "right")})}
+    doc.delete_keys({("ball", "x"): [2]})
+    assert doc.selected_handles == {("ball", "x"): frozenset({(1, "right")})}
+    doc.new_scene(build_scene())
+    assert doc.selected_handles == {}

@@ -19,6 +19,8 @@ from core.track import Track
 
 NO_MOD = Qt.KeyboardModifier.NoModifier
 LEFT = Qt.MouseButton.LeftButton
+SHIFT = Qt.KeyboardModifier.ShiftModifier
+CTRL = Qt.KeyboardModifier.ControlModifier
 NO_BUTTON = Qt.MouseButton.NoButton
 
 
@@ -363,3 +365,96 @@ def test_spacing_ticks_mark_every_whole_frame_on_the_selected_curves(qtbot, edit
     # zoomed far out, whole frames would be closer than a few pixels: no ticks
     editor.view_box.setXRange(-5000.0, 5000.0, padding=0.0)
     assert editor.velocity.ticks()[("ball", "y")].getData()[0].size == 0
+
+
+# --- handle selection --------------------------------------------------------------------------
+
+
+def _handle(editor: GraphEditor, index: int, side: str) -> tuple[float, float]:
+    track = editor.document.track("ball", "x")
+    point = (track.left_handles if side == "left" else track.right_handles)[index]
+    return float(point[0]), float(point[1])
+
+
+def test_clicking_handles_selects_them_in_the_model_shift_adds(qtbot, editor):
+    document = editor.document
+    document.set_selected_keys({("ball", "x"): {1, 2}})
+    _click(qtbot, editor, _pixel(editor, *_handle(editor, 1, "right")), SHIFT)
+    assert document.selected_handles == {("ball", "x"): frozenset({(1, "right")})}
+    assert document.selected_keys == {("ball", "x"): frozenset({1, 2})}
+    _click(qtbot, editor, _pixel(editor, *_handle(editor, 2, "left")), SHIFT)
+    assert document.selected_handles == {("ball", "x"): frozenset({(1, "right"), (2, "left")})}
+    # a plain click on a handle: that handle alone, its key still shows both handles
+    _click(qtbot, editor, _pixel(editor, *_handle(editor, 2, "left")))
+    assert document.selected_keys == {}
+    assert document.selected_handles == {("ball", "x"): frozenset({(2, "left")})}
+    item = editor.track_item("x")
+    assert item.selected_handles == frozenset({(2, "left")})
+    assert item.handle_rows().tolist() == [2]
+    editor.grab().save("/tmp/shots/handle_selected.png")
+    _click(qtbot, editor, _pixel(editor, *_handle(editor, 2, "right")), CTRL)
+    assert document.selected_handles == {("ball", "x"): frozenset({(2, "left"), (2, "right")})}
+    _click(qtbot, editor, _pixel(editor, 5.0, -1.5))  # empty space clears both
+    assert document.selected_keys == {} and document.selected_handles == {}
+
+
+def test_dragging_a_selected_handle_moves_every_selected_handle_one_undo_step(qtbot, editor):
+    document = editor.document
+    document.set_selection({("ball", "x"): {1, 2}}, {("ball", "x"): {(1, "right"), (2, "left")}})
+    starts = {h: np.array(_handle(editor, *h)) for h in ((1, "right"), (2, "left"))}
+    start = _pixel(editor, *_handle(editor, 1, "right"))
+    end = start + QPoint(0, 40)
+    _press(editor, start)
+    for i in range(1, 5):
+        _move_to(qtbot, editor, start + QPoint(0, 10 * i))
+    _release(qtbot, editor, end)
+    offset = np.subtract(_view(editor, end), _view(editor, start))
+    expected = _x()
+    for (index, side), point in sorted(starts.items()):
+        expected.set_handle(index, side, point + offset)
+    assert document.track("ball", "x") == expected
+    assert document.undo_stack.count() == 1
+    assert document.undo_stack.undoText() == "Move 2 handles"
+    assert document.selected_handles == {("ball", "x"): frozenset({(1, "right"), (2, "left")})}
+    document.undo()
+    _assert_bit_identical(document.track("ball", "x"), _x())
+
+
+def test_pressing_an_unselected_handle_drags_it_alone_and_esc_restores(qtbot, editor):
+    document = editor.document
+    document.set_selection({("ball", "x"): {1, 2}}, {("ball", "x"): {(1, "right")}})
+    start = _pixel(editor, *_handle(editor, 2, "right"))
+    _press(editor, start)
+    _move_to(qtbot, editor, start + QPoint(0, 20))
+    _move_to(qtbot, editor, start + QPoint(0, 40))
+    assert document.selected_handles == {("ball", "x"): frozenset({(2, "right")})}
+    track = document.track("ball", "x")
+    np.testing.assert_array_equal(track.right_handles[1], _x().right_handles[1])
+    assert track.right_handles[2, 1] != _x().right_handles[2, 1]
+    qtbot.keyClick(editor.plot, Qt.Key.Key_Escape)
+    _assert_bit_identical(document.track("ball", "x"), _x())
+    assert document.selected_handles == {("ball", "x"): frozenset({(1, "right")})}
+    assert document.selected_keys == {("ball", "x"): frozenset({1, 2})}
+
+
+def test_a_box_selects_the_shown_handles_inside_it_only_with_include_handles(qtbot, editor):
+    document = editor.document
+    document.set_selected_keys({("ball", "x"): {1}})
+    left = _handle(editor, 1, "left")
+
+    def box() -> None:
+        # a box around the left handle of key 1 only (its key and right handle outside)
+        start = _pixel(editor, left[0] - 0.8, left[1] + 0.3)
+        end = _pixel(editor, left[0] + 0.8, left[1] - 0.3)
+        _press(editor, start, SHIFT)
+        _move_to(qtbot, editor, start + QPoint(4, 4), SHIFT)
+        _move_to(qtbot, editor, end, SHIFT)
+        _release(qtbot, editor, end, SHIFT)
+
+    box()
+    assert document.selected_handles == {}
+    editor.include_handles_action.trigger()
+    assert editor.box_includes_handles
+    box()
+    assert document.selected_handles == {("ball", "x"): frozenset({(1, "left")})}
+    assert document.selected_keys == {("ball", "x"): frozenset({1})}

@@ -44,6 +44,27 @@ class View:
     def editable(self, key: tuple[str, str]) -> bool:
         return key not in self.hidden and not self.document.is_locked(*key)
 
+    def handles_in(self, first, second):
+        (x0, x1), (y0, y1) = sorted((first[0], second[0])), sorted((first[1], second[1]))
+        found = {}
+        for name, obj in self.document.scene.objects.items():
+            for channel, track in obj.tracks.items():
+                key = (name, channel)
+                if not self.editable(key):
+                    continue
+                picked = {
+                    (i, side)
+                    for side, points in (
+                        ("left", track.left_handles),
+                        ("right", track.right_handles),
+                    )
+                    for i, (f, v) in enumerate(points.tolist())
+                    if x0 <= f <= x1 and y0 <= v <= y1
+                }
+                if picked:
+                    found[key] = frozenset(picked)
+        return found
+
     def keys_in(self, first, second) -> Selection:
         (x0, x1), (y0, y1) = sorted((first[0], second[0])), sorted((first[1], second[1]))
         found: Selection = {}
@@ -114,10 +135,16 @@ def test_clicks_select_add_toggle_and_clear(document, gestures):
     assert document.selected_keys == {BANK: frozenset({1})}
     gestures.click(None, SHIFT)  # Shift-click on empty space keeps the selection
     assert document.selected_keys == {BANK: frozenset({1})}
-    gestures.click(Hit("handle", BANK, 1, "left"), NONE)  # a handle click selects nothing
+    gestures.click(Hit("handle", BANK, 1, "left"), SHIFT)  # a handle joins the selection
     assert document.selected_keys == {BANK: frozenset({1})}
-    gestures.click(None, NONE)
+    assert document.selected_handles == {BANK: frozenset({(1, "left")})}
+    gestures.click(Hit("handle", X, 0, "right"), NONE)  # alone: the handle, no keys
     assert document.selected_keys == {}
+    assert document.selected_handles == {X: frozenset({(0, "right")})}
+    gestures.click(_key(X, 1), SHIFT)
+    assert document.selected_handles == {X: frozenset({(0, "right")})}
+    gestures.click(None, NONE)
+    assert document.selected_keys == {} and document.selected_handles == {}
 
 
 def test_a_double_click_inserts_on_the_curve_at_a_whole_frame_unless_ctrl(document, gestures):

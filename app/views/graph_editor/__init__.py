@@ -8,14 +8,16 @@ How the pieces fit (each module says its own job):
   state) and Lock toggles (the Document's locks);
 - ``items.TrackItem`` — one per shown track: draws it, hit-tests its keys and handles, and
   repaints from edit records (``follow``), never by diffing a copy;
-- ``gestures.Gestures`` — Qt-free: what a click, a key or handle drag, a box select and a
-  double-click mean, as Document calls over (frame, value), on the one drag helper
-  (``app.views.drag``);
+- ``gestures.Gestures`` — Qt-free: what a click (keys and handles), a key, handle or curve
+  (pin) drag, a box select and a double-click mean, as Document calls over (frame, value), on
+  the one drag helper (``app.views.drag``);
 - ``actions`` — the keymap and the menus (interpolation, tangent mode, Blend, extrapolation,
   auto-handle smoothing);
 - ``sliders`` — Qt-free: the slider tools and one slider interaction over the Document (one
   live edit, re-run from the start state at every step); ``slider_overlay`` — its Qt side:
   the overlay showing the factor and the mouse and keys that drive it;
+- ``curve_copies`` — ghost curves (view state) and buffer curves (swapped as an undo step);
+  ``velocity`` — the velocity overlay on a second axis and the spacing ticks;
 
 Data flows one way: a gesture or a key calls the Document; the Document announces a
 ``DocumentChange``; the editor hands each key edit's ``TrackEdit`` to its item, which repaints

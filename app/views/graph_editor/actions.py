@@ -75,7 +75,8 @@ named as in ``sliders.SLIDER_TOOLS``)."""
 ALSO = {"Backspace": "delete"}
 """Further keys for a command (macOS keyboards have no Delete key)."""
 GESTURE_HELP = (
-    "Click: select key (Shift adds, Ctrl toggles) · drag empty space: box select",
+    "Click: select key or handle (Shift adds, Ctrl toggles) · drag empty space: box select",
+    "Drag a handle: move the selected handles",
     "Drag keys: snapped to frames (Ctrl frees, Shift locks axis) · Esc cancels",
     "Drag a curve between keys: pin it there (its keys' handles follow)",
     "Double-click curve: insert key · wheel: zoom · middle/right drag: pan",

@@ -28,7 +28,7 @@ from PySide6.QtWidgets import (
 
 from app.changes import DocumentChange
 from app.document import Document
-from app.selection import Selection
+from app.selection import HandleSelection, Selection
 from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT_DIM
 from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.graph_editor import actions
@@ -273,6 +273,13 @@ class GraphEditor(QWidget):
             "Give each selected key's two handles the same reach in frames, slopes kept"
         )
         self.equalize_action.triggered.connect(self.equalize_handles)
+        keys.addSeparator()
+        self.include_handles_action = keys.addAction("Box select includes handles")
+        self.include_handles_action.setToolTip(
+            "A box drawn on empty space also selects the shown handles inside it"
+        )
+        self.include_handles_action.setCheckable(True)
+        self.include_handles_action.toggled.connect(self.set_box_includes_handles)
         self.key_menu = keys
         channels = self.menu_bar.addMenu("Channel")
         channels.setToolTipsVisible(True)
@@ -408,6 +415,27 @@ class GraphEditor(QWidget):
             if keys:
                 found[key] = keys
         return found
+
+    def handles_in(self, first: Point, second: Point) -> HandleSelection:
+        """The editable tracks' drawn handles inside the box with these (frame, value) corners."""
+        rect = QRectF(QPointF(*first), QPointF(*second))
+        found: HandleSelection = {}
+        for key in self._editable():
+            handles = self._items[key].handles_in(rect)
+            if handles:
+                found[key] = handles
+        return found
+
+    @property
+    def box_includes_handles(self) -> bool:
+        """Whether a box select picks the drawn handles inside it too (Key menu toggle)."""
+        return self._gestures.include_handles
+
+    def set_box_includes_handles(self, include: bool) -> None:
+        """Let a box select pick the drawn handles inside it too, or not."""
+        self._gestures.include_handles = bool(include)
+        if self.include_handles_action.isChecked() != bool(include):
+            self.include_handles_action.setChecked(bool(include))
 
     # --- commands (the keymap's and the menus') ------------------------------------------------
 
@@ -611,9 +639,9 @@ class GraphEditor(QWidget):
             self._rebuild()
             self.frame_all()
             return
-        selected = self.document.selected_keys
+        selected, handles = self.document.selected_keys, self.document.selected_handles
         for key, item in self._items.items():
-            item.set_selected(selected.get(key, frozenset()))
+            item.set_selected(selected.get(key, frozenset()), handles.get(key, frozenset()))
         self.velocity.set_keys(self.curve_targets())
 
     def _locks_changed(self) -> None:
@@ -664,7 +692,7 @@ class GraphEditor(QWidget):
     def _sync_items(self) -> None:
         """Make the curves follow the rows' Show toggles (the list itself stays as it is: a
         toggle arrives inside the list's own mouse handling, which must not lose its rows)."""
-        selected = self.document.selected_keys
+        selected, handles = self.document.selected_keys, self.document.selected_handles
         items: dict[TrackKey, TrackItem] = {}
         for key in self.channel_list.shown():
             item = self._items.pop(key, None)
@@ -674,7 +702,7 @@ class GraphEditor(QWidget):
                 item.set_locked(self.document.is_locked(*key))
                 self.view_box.addItem(item, ignoreBounds=True)
                 item.resample()
-                item.set_selected(selected.get(key, frozenset()))
+                item.set_selected(selected.get(key, frozenset()), handles.get(key, frozenset()))
             items[key] = item
         for item in self._items.values():
             self.view_box.removeItem(item)

@@ -5,17 +5,20 @@ The Qt side (``editor``) says where the pointer is in (frame, value), how far it
 which ``Modifiers`` are held and what a press landed on (a ``Hit``, found by the items); this
 module decides what that means (Blender's graph editor):
 
-- a click on a key selects it: Shift adds, Ctrl toggles, a click on empty space clears;
+- a click on a key selects it: Shift adds, Ctrl toggles, a click on empty space clears; a
+  click on a drawn handle selects that handle on its own (``app.selection``: without Shift or
+  Ctrl the keys are deselected, the handle's key still shows its handles);
 - a drag on a key moves every selected key of the editable tracks, one live edit across
   channels and objects, snapped so the grabbed key lands on a whole frame unless Ctrl is held,
   locked to the axis it starts along while Shift is held (pressing an unselected key first
   selects it, Shift adding it);
-- a drag on a selected key's handle moves that handle;
+- a drag on a drawn handle moves every selected handle (pressing one not selected first
+  selects it, Shift adding it, the keys kept), one live edit across tracks;
 - a drag on a Bézier curve between two keys pins it (``core.keytools.pin_curve``): the curve's
   point at the pressed frame follows the pointer up and down, only the two keys' handles
   change, re-solved from the state at the press at every move;
 - a drag on empty space draws a box whose keys replace the selection on release (Shift adds,
-  Ctrl toggles);
+  Ctrl toggles), and the drawn handles inside it too while ``include_handles`` is on;
 - Esc cancels: the model and the selection from before the press come back;
 - a double-click on a curve inserts a key there, on a whole frame unless Ctrl is held.
 
@@ -32,7 +35,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from app.describe import key_count_text
-from app.selection import Selection, combined
+from app.selection import HandleSelection, Selection, combined
 from app.views.drag import Drag, Modifiers, snap_to_whole
 from core import keytools
 from core.track import KEY_SNAP
@@ -78,6 +81,15 @@ class GestureDocument(Protocol):
 
     def set_selected_keys(self, mapping: Mapping[TrackKey, Iterable[int]]) -> None: ...
 
+    @property
+    def selected_handles(self) -> HandleSelection: ...
+
+    def set_selection(
+        self,
+        keys: Mapping[TrackKey, Iterable[int]],
+        handles: Mapping[TrackKey, Iterable[tuple[int, str]]],
+    ) -> None: ...
+
     def track(self, obj: str, channel: str) -> Any: ...
 
     def begin_edit(self, text: str, obj: str, channel: str | None = None) -> Any: ...
@@ -100,6 +112,10 @@ class GestureView(Protocol):
         """The editable tracks' keys inside the box with these opposite (frame, value) corners."""
         ...
 
+    def handles_in(self, first: Point, second: Point) -> HandleSelection:
+        """The editable tracks' drawn handles inside the box with these corners."""
+        ...
+
 
 class Gestures:
     """The gesture in progress, if any, and the rules of each (module doc)."""
@@ -110,7 +126,10 @@ class Gestures:
         self._drag: Drag | None = None
         self._kind: str | None = None
         self._before: Selection = {}
+        self._before_handles: HandleSelection = {}
         self._mode = "replace"
+        self.include_handles = False
+        """Whether a box select picks the drawn handles inside it too."""
         self._box: tuple[Point, Point] | None = None
 
     @property
@@ -126,14 +145,19 @@ class Gestures:
     # --- clicks ------------------------------------------------------------------------------
 
     def click(self, hit: Hit | None, modifiers: Modifiers) -> None:
-        """A click: select the key hit (or clear), by the modifiers; a handle click does nothing."""
-        if hit is not None and hit.kind == "handle":
-            return
-        picked = {} if hit is None else {hit.track: frozenset({hit.index})}
+        """A click: select the key or the handle hit (or clear), by the modifiers."""
         document = self._document
-        document.set_selected_keys(
-            combined(document.selected_keys, picked, selection_mode(modifiers))
-        )
+        mode = selection_mode(modifiers)
+        keys, handles = document.selected_keys, document.selected_handles
+        if hit is not None and hit.kind == "handle":
+            picked = {hit.track: frozenset({(hit.index, str(hit.side))})}
+            handles = combined(handles, picked, mode)
+            keys = {} if mode == "replace" else keys
+        else:
+            chosen = {} if hit is None else {hit.track: frozenset({hit.index})}
+            keys = combined(keys, chosen, mode)
+            handles = {} if mode == "replace" else handles
+        document.set_selection(keys, handles)
 
     def double_click(self, point: Point, curve: TrackKey | None, modifiers: Modifiers) -> None:
         """A double-click near a curve (None: none near): insert a key on it at the pointer's
@@ -153,6 +177,7 @@ class Gestures:
         self.cancel()
         document = self._document
         self._before = document.selected_keys
+        self._before_handles = document.selected_handles
         pin = self._pin_drag(point, curve) if hit is None and curve is not None else None
         if pin is not None:
             self._start("pin", pin)
@@ -161,7 +186,7 @@ class Gestures:
             self._box = (point, point)
             self._start("box", Drag(None, point, self._stretch_box))
         elif hit.kind == "handle":
-            self._start("handle", self._handle_drag(point, hit))
+            self._start("handle", self._handle_drag(point, hit, modifiers))
         else:
             self._start("keys", self._key_drag(point, hit, modifiers))
 
@@ -190,7 +215,13 @@ class Gestures:
             drag.finish()
             document = self._document
             picked = self._view.keys_in(*box)
-            document.set_selected_keys(combined(document.selected_keys, picked, self._mode))
+            keys = combined(document.selected_keys, picked, self._mode)
+            handles = document.selected_handles
+            if self.include_handles:
+                handles = combined(handles, self._view.handles_in(*box), self._mode)
+            elif self._mode == "replace":
+                handles = {}
+            document.set_selection(keys, handles)
             return
         drag.finish()
 
@@ -206,7 +237,7 @@ class Gestures:
         live = edit is not None and edit.active
         drag.cancel()
         if kind != "box" and live:
-            self._document.set_selected_keys(self._before)
+            self._document.set_selection(self._before, self._before_handles)
         return True
 
     # --- internals ---------------------------------------------------------------------------
@@ -226,17 +257,45 @@ class Gestures:
             self._box = (press, (press[0] + dx, press[1] + dy))
         return True
 
-    def _handle_drag(self, point: Point, hit: Hit) -> Drag:
-        """A drag of a selected key's handle: the handle follows the pointer's offset."""
-        index, side = hit.index, hit.side
-        track = self._document.track(*hit.track)
-        handles = track.left_handles if side == "left" else track.right_handles
-        start = (float(handles[index, 0]), float(handles[index, 1]))
-        edit = self._document.begin_edit("Move handle", *hit.track)
+    def _handle_drag(self, point: Point, hit: Hit, modifiers: Modifiers) -> Drag:
+        """A drag of the selected handles of every editable track (the pressed one selected
+        first if it was not): each follows the pointer's offset from where it was."""
+        document = self._document
+        handle = (hit.index, str(hit.side))
+        if handle not in self._before_handles.get(hit.track, frozenset()):
+            mode = "add" if modifiers.shift else "replace"
+            picked = combined(self._before_handles, {hit.track: {handle}}, mode)
+            document.set_selection(self._before, picked)
+        rows = {
+            key: sorted(handles)
+            for key, handles in document.selected_handles.items()
+            if self._view.editable(key)
+        }
+        starts = {}
+        for key, handles in rows.items():
+            track = document.track(*key)
+            starts[key] = [
+                (track.left_handles if side == "left" else track.right_handles)[index].copy()
+                for index, side in handles
+            ]
+        count = sum(len(handles) for handles in rows.values())
+        text = "Move handle" if count == 1 else f"Move {count} handles"
+        edit = document.begin_keys_edit(text, list(rows))
 
         def apply(live: Any, dx: float, dy: float, _modifiers: Modifiers) -> bool:
-            point = (start[0] + dx, start[1] + dy)
-            return bool(live.apply(lambda track: track.set_handle(index, side, point)))
+            offset = np.array([dx, dy])
+
+            def move(tracks: dict[TrackKey, Any]) -> dict[TrackKey, Any]:
+                out = {}
+                for key, handles in rows.items():
+                    track, record = tracks[key], None
+                    for (index, side), start in zip(handles, starts[key], strict=True):
+                        step = track.set_handle(index, side, start + offset)
+                        record = step if record is None else record.then(step)
+                    out[key] = record
+                return out
+
+            return bool(live.apply(move))
 
         return Drag(edit, point, apply)
 

@@ -226,6 +226,7 @@ class TrackItem(pg.GraphicsObject):
         self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         self._colour = QColor(colour)
         self._selected: frozenset[int] = frozenset()
+        self._handles: frozenset[tuple[int, str]] = frozenset()
         self._locked = False
         self._grid: FloatArray = np.zeros(0)
         self._bounds = QRectF()
@@ -283,12 +284,52 @@ class TrackItem(pg.GraphicsObject):
         """Whether the track is drawn locked (dimmed)."""
         return self._locked
 
-    def set_selected(self, indices: frozenset[int]) -> None:
-        """Which keys are drawn selected (with their handles)."""
-        chosen = frozenset(i for i in indices if 0 <= i < len(self._track))
-        if chosen != self._selected:
-            self._selected = chosen
+    @property
+    def selected_handles(self) -> frozenset[tuple[int, str]]:
+        """The handles drawn selected on their own, as (key index, side)."""
+        return self._handles
+
+    def set_selected(
+        self, indices: frozenset[int], handles: frozenset[tuple[int, str]] = frozenset()
+    ) -> None:
+        """Which keys are drawn selected (with their handles, highlighted), and which handles
+        are selected on their own (drawn highlighted, with their key's other handle)."""
+        k = len(self._track)
+        chosen = frozenset(i for i in indices if 0 <= i < k)
+        picked = frozenset((i, side) for i, side in handles if 0 <= i < k)
+        if (chosen, picked) != (self._selected, self._handles):
+            self._selected, self._handles = chosen, picked
             self.update()
+
+    def handle_rows(self) -> IndexArray:
+        """The keys whose handles are drawn and pickable: the selected ones and those with a
+        selected handle, sorted."""
+        rows = self._selected | {i for i, _ in self._handles}
+        return np.array(sorted(rows), dtype=np.intp)
+
+    def handles_in(self, rect: QRectF) -> frozenset[tuple[int, str]]:
+        """The drawn handles inside a rectangle of (frame, value) coordinates, edges included."""
+        box = rect.normalized()
+        rows = self.handle_rows()
+        found: set[tuple[int, str]] = set()
+        for side, handles, shaping in self._sides():
+            chosen = rows[shaping[rows]]
+            points = handles[chosen]
+            inside = (
+                (points[:, 0] >= box.left())
+                & (points[:, 0] <= box.right())
+                & (points[:, 1] >= box.top())
+                & (points[:, 1] <= box.bottom())
+            )
+            found.update((int(i), side) for i in chosen[inside])
+        return frozenset(found)
+
+    def _sides(self) -> tuple[tuple[str, FloatArray, NDArray[np.bool_]], ...]:
+        track = self._track
+        return (
+            ("left", track.left_handles, self._shaping[0]),
+            ("right", track.right_handles, self._shaping[1]),
+        )
 
     def set_locked(self, locked: bool) -> None:
         """A locked track is drawn dimmed."""
@@ -306,6 +347,7 @@ class TrackItem(pg.GraphicsObject):
         self._judged = np.zeros(len(track), dtype=bool)
         self._scale = float("nan")
         self._selected = frozenset(i for i in self._selected if i < len(track))
+        self._handles = frozenset(h for h in self._handles if h[0] < len(track))
         self.resample()
         self._measure()
 
@@ -374,8 +416,8 @@ class TrackItem(pg.GraphicsObject):
     # --- hit-testing ---------------------------------------------------------------------------
 
     def hit(self, scene_pos: QPointF, radius: float = HIT_RADIUS) -> ItemHit | None:
-        """The key, or handle of a selected key, nearest a scene position within ``radius``
-        pixels (a key over a handle at the same distance), or None."""
+        """The key, or drawn handle (``handle_rows``), nearest a scene position within
+        ``radius`` pixels (a key over a handle at the same distance), or None."""
         transform = self.sceneTransform()
         target = np.array([scene_pos.x(), scene_pos.y()])
         track = self._track
@@ -392,11 +434,8 @@ class TrackItem(pg.GraphicsObject):
 
         keys = np.column_stack([track.frames, track.values])
         consider(keys, np.arange(len(track)), "key", None)
-        rows = np.array(sorted(self._selected), dtype=np.intp)
-        for side, handles, shaping in (
-            ("left", track.left_handles, self._shaping[0]),
-            ("right", track.right_handles, self._shaping[1]),
-        ):
+        rows = self.handle_rows()
+        for side, handles, shaping in self._sides():
             chosen = rows[shaping[rows]]
             consider(handles[chosen], chosen, "handle", side)
         return best
@@ -631,8 +670,10 @@ class TrackItem(pg.GraphicsObject):
             mask[chosen] = False
             rows = rows[mask[rows]]
         self._draw_squares(painter, x[rows], y[rows])
+        handle_rows = self.handle_rows() if self._handles else chosen
+        if handle_rows.size:
+            self._paint_handles(painter, transform, handle_rows, span)
         if chosen.size:
-            self._paint_handles(painter, transform, chosen, span)
             chosen = chosen[(keys[chosen] >= lo) & (keys[chosen] <= hi)]
             painter.setPen(outline)
             painter.setBrush(QColor(SELECTION))
@@ -673,14 +714,12 @@ class TrackItem(pg.GraphicsObject):
         self, painter: QPainter, transform: QTransform, rows: IndexArray, span: tuple[float, float]
     ) -> None:
         """The shaping handles of the keys rows whose line from the key crosses frames span:
-        the lines first, then the dots."""
+        the lines first, then the dots (highlighted: a selected key's, or selected on its own;
+        the others plain)."""
         track = self._track
         lo, hi = span
-        starts, ends = [], []
-        for handles, shaping in (
-            (track.left_handles, self._shaping[0]),
-            (track.right_handles, self._shaping[1]),
-        ):
+        starts, ends, lit = [], [], []
+        for side, handles, shaping in self._sides():
             chosen = rows[shaping[rows]]
             keys = np.column_stack([track.frames[chosen], track.values[chosen]])
             reach = handles[chosen]
@@ -689,19 +728,25 @@ class TrackItem(pg.GraphicsObject):
             )
             starts.append(keys[near])
             ends.append(reach[near])
+            picked = [i for i, s in self._handles if s == side]
+            marked = np.fromiter((*self._selected, *picked), dtype=np.intp)
+            lit.append(np.isin(chosen[near], marked))
         key_px = map_points(transform, np.concatenate(starts)).tolist()
         handle_px = map_points(transform, np.concatenate(ends)).tolist()
         if not handle_px:
             return
+        highlighted = np.concatenate(lit).astype(bool).tolist()
         line = QPen(QColor(TEXT), 1.0)
         line.setCosmetic(True)
         painter.setPen(line)
         for (kx, ky), (hx, hy) in zip(key_px, handle_px, strict=True):
             painter.drawLine(QPointF(kx, ky), QPointF(hx, hy))
         painter.setPen(Qt.PenStyle.NoPen)
-        painter.setBrush(QColor(SELECTION))
-        for hx, hy in handle_px:
-            painter.drawEllipse(QPointF(hx, hy), HANDLE_RADIUS, HANDLE_RADIUS)
+        for brush, wanted in ((QColor(TEXT), False), (QColor(SELECTION), True)):
+            painter.setBrush(brush)
+            for (hx, hy), on in zip(handle_px, highlighted, strict=True):
+                if on == wanted:
+                    painter.drawEllipse(QPointF(hx, hy), HANDLE_RADIUS, HANDLE_RADIUS)
 
     def _paint_badges(
         self, painter: QPainter, x: FloatArray, y: FloatArray, visible: IndexArray
