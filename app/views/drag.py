@@ -10,6 +10,10 @@ the before-state back each time, so totals never accumulate rounding). ``finish`
 edit as one undo step, ``cancel`` restores the before-state. An edit the document ended early
 (an undo mid-drag) ends the drag: later moves do nothing.
 
+``key_snap`` is the snap rule of a key drag by a snapping mode (``SNAP_MODES``, a graph editor
+setting): whole frames, nearest second, the current frame, the nearest other key, whole frames
+with the value on the grid, or none.
+
 ``EditSteps`` is the ``apply`` of a drag over one object edit: an offset the model refuses (a
 ``ValueError``: two path points on one spot, …) keeps the last offset it took, so the object stays
 where it last could be instead of jumping back to the press, and the reason is reported once.
@@ -17,13 +21,29 @@ where it last could be instead of jumping back to the press, and the reason is r
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Protocol
 
+import numpy as np
+from numpy.typing import ArrayLike
+
 from core.edits import ObjectEdit
 
-__all__ = ["Drag", "Edit", "EditFn", "EditSteps", "Modifiers", "snap_to_whole"]
+__all__ = [
+    "SNAP_MODES",
+    "Drag",
+    "Edit",
+    "EditFn",
+    "EditSteps",
+    "Modifiers",
+    "key_snap",
+    "snap_to_whole",
+]
+
+SNAP_MODES = ("frame", "second", "current-frame", "nearest-key", "value-grid", "none")
+"""How a key drag snaps the grabbed key (``key_snap``)."""
 
 
 @dataclass(frozen=True)
@@ -57,6 +77,59 @@ def snap_to_whole(anchor: float) -> Snap:
         return float(round(anchor + dx) - anchor), dy
 
     return snap
+
+
+def key_snap(
+    mode: str,
+    anchor: tuple[float, float],
+    *,
+    fps: float = 24.0,
+    current_frame: float = 0.0,
+    key_frames: ArrayLike = (),
+    value_step: float = 0.0,
+) -> Snap | None:
+    """The snap rule of a drag that grabbed a key at ``anchor`` (frame, value), by mode:
+    "frame": its frame whole; "second": its frame on a whole second (a multiple of ``fps``);
+    "current-frame": its frame the current frame; "nearest-key": its frame the nearest of
+    ``key_frames`` (the keys not dragged; free if none); "value-grid": its frame whole and its
+    value on a multiple of ``value_step`` (> 0); "none": no snap (None)."""
+    if mode not in SNAP_MODES:
+        raise ValueError(f"mode: expected one of {', '.join(SNAP_MODES)}, got {mode!r}")
+    frame, value = float(anchor[0]), float(anchor[1])
+    if mode == "none":
+        return None
+    if mode == "frame":
+        return snap_to_whole(frame)
+    if mode == "second":
+        if not (math.isfinite(fps) and fps > 0.0):
+            raise ValueError(f"fps: expected a finite number > 0, got {fps!r}")
+
+        def second(dx: float, dy: float) -> tuple[float, float]:
+            return float(round((frame + dx) / fps) * fps - frame), dy
+
+        return second
+    if mode == "current-frame":
+        return lambda _dx, dy: (float(current_frame) - frame, dy)
+    if mode == "nearest-key":
+        frames = np.sort(np.asarray(key_frames, dtype=np.float64).ravel())
+        if frames.size == 0:
+            return None
+
+        def nearest(dx: float, dy: float) -> tuple[float, float]:
+            at = np.clip(np.searchsorted(frames, frame + dx), 1, frames.size) - 1
+            pick = frames[at : at + 2]
+            best = float(pick[np.argmin(np.abs(pick - (frame + dx)))])
+            return best - frame, dy
+
+        return nearest
+    if not (math.isfinite(value_step) and value_step > 0.0):
+        raise ValueError(f"value_step: expected a finite number > 0, got {value_step!r}")
+
+    def grid(dx: float, dy: float) -> tuple[float, float]:
+        snapped = round((value + dy) / value_step) * value_step
+        return float(round(frame + dx) - frame), float(snapped - value)
+
+    return grid
 
 
 class Drag:

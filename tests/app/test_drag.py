@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from app.views.drag import Drag, Modifiers, snap_to_whole
+from app.views.drag import SNAP_MODES, Drag, Modifiers, key_snap, snap_to_whole
 from app.views.frame_axis import FrameAxis
 
 
@@ -101,3 +101,35 @@ def test_the_frame_axis_is_shared_without_loops(qtbot):
     assert axis.range == (5.0, 60.0)
     with pytest.raises(ValueError, match="expected finite first < last"):
         axis.set_range(3.0, 3.0)
+
+
+# --- key snapping modes --------------------------------------------------------------------------
+
+
+def test_key_snap_modes_by_hand():
+    anchor = (10.0, 2.0)
+    assert key_snap("none", anchor) is None
+    assert key_snap("frame", anchor)(2.4, 0.37) == (2.0, 0.37)
+    second = key_snap("second", anchor, fps=24.0)
+    assert second(5.0, 0.5) == (14.0, 0.5)  # 15 → 24, the nearest second
+    assert second(-4.0, 0.0) == (-10.0, 0.0)  # 6 → 0
+    current = key_snap("current-frame", anchor, current_frame=33.0)
+    assert current(-50.0, 1.0) == (23.0, 1.0)
+    nearest = key_snap("nearest-key", anchor, key_frames=[40.0, 1.0, 17.0])
+    assert nearest(4.0, 0.2) == (7.0, 0.2)  # 14 → 17
+    assert nearest(-20.0, 0.0) == (-9.0, 0.0)  # −10 → 1
+    assert nearest(90.0, 0.0) == (30.0, 0.0)  # 100 → 40
+    assert key_snap("nearest-key", anchor, key_frames=[]) is None
+    grid = key_snap("value-grid", anchor, value_step=0.25)
+    dx, dy = grid(0.6, 0.4)  # value 2.4 → 2.5, frame 10.6 → 11
+    assert dx == 1.0 and dy == pytest.approx(0.5)
+
+
+def test_key_snap_refuses_bad_settings():
+    with pytest.raises(ValueError, match="mode: expected one of frame"):
+        key_snap("grid", (0.0, 0.0))
+    with pytest.raises(ValueError, match="fps"):
+        key_snap("second", (0.0, 0.0), fps=0.0)
+    with pytest.raises(ValueError, match="value_step"):
+        key_snap("value-grid", (0.0, 0.0), value_step=float("nan"))
+    assert SNAP_MODES == ("frame", "second", "current-frame", "nearest-key", "value-grid", "none")

@@ -367,7 +367,7 @@ def test_spacing_ticks_mark_every_whole_frame_on_the_selected_curves(qtbot, edit
     assert editor.velocity.ticks()[("ball", "y")].getData()[0].size == 0
 
 
-# --- handle selection --------------------------------------------------------------------------
+# --- handle selection ------------------------------------------------------------------------
 
 
 def _handle(editor: GraphEditor, index: int, side: str) -> tuple[float, float]:
@@ -458,3 +458,68 @@ def test_a_box_selects_the_shown_handles_inside_it_only_with_include_handles(qtb
     box()
     assert document.selected_handles == {("ball", "x"): frozenset({(1, "left")})}
     assert document.selected_keys == {("ball", "x"): frozenset({1})}
+
+
+# --- snapping ----------------------------------------------------------------------------------
+
+
+def _drag_key_to(qtbot, editor, frame, value, to_frame, to_value, modifiers=NO_MOD):
+    start, end = _pixel(editor, frame, value), _pixel(editor, to_frame, to_value)
+    _press(editor, start, modifiers)
+    for i in range(1, 5):
+        _move_to(qtbot, editor, start + (end - start) * (i / 4), modifiers)
+    _release(qtbot, editor, end, modifiers)
+    return np.subtract(_view(editor, end), _view(editor, start))
+
+
+def test_the_snapping_menu_sets_how_a_key_drag_snaps(qtbot, editor):
+    document = editor.document
+    menu = editor.snapping_menu
+    assert editor.snapping == "frame"
+    assert editor.menu_action(menu, "frame").isChecked()
+    assert menu in [a.menu() for a in editor.key_menu.actions() if a.menu()]
+
+    editor.menu_action(menu, "second").trigger()  # 24 fps: a whole second is frame 0, 24, 48
+    assert editor.snapping == "second" and editor.menu_action(menu, "second").isChecked()
+    assert not editor.menu_action(menu, "frame").isChecked()
+    _drag_key_to(qtbot, editor, 11.0, 5.0, 21.5, 4.6)
+    x = document.track("ball", "x")
+    assert x.frames[1] == 24.0 or x.frames[2] == 24.0
+    document.undo()
+
+    editor.menu_action(menu, "current-frame").trigger()
+    document.set_current_frame(7.0)
+    _drag_key_to(qtbot, editor, 11.0, 5.0, 14.3, 4.6)
+    assert document.track("ball", "x").frames[1] == 7.0
+    document.undo()
+
+    editor.menu_action(menu, "nearest-key").trigger()  # y has a key at frame 16
+    _drag_key_to(qtbot, editor, 11.0, 5.0, 15.2, 4.6)
+    assert document.track("ball", "x").frames[1] == 16.0
+    document.undo()
+
+    editor.menu_action(menu, "value-grid").trigger()
+    step = editor.value_step()
+    offset = _drag_key_to(qtbot, editor, 11.0, 5.0, 12.4, 4.3)
+    x = document.track("ball", "x")
+    assert x.frames[1] == 12.0
+    assert x.values[1] / step == pytest.approx(round(x.values[1] / step), abs=1e-9)
+    assert abs(x.values[1] - (5.0 + offset[1])) <= step / 2 + 1e-9
+    document.undo()
+
+    editor.menu_action(menu, "none").trigger()
+    offset = _drag_key_to(qtbot, editor, 11.0, 5.0, 12.4, 4.3)
+    x = document.track("ball", "x")
+    assert x.frames[1] == pytest.approx(11.0 + offset[0])
+    assert x.values[1] == pytest.approx(5.0 + offset[1])
+    document.undo()
+
+    editor.menu_action(menu, "second").trigger()  # Ctrl frees any snapping
+    offset = _drag_key_to(qtbot, editor, 11.0, 5.0, 12.4, 4.3, CTRL)
+    assert document.track("ball", "x").frames[1] == pytest.approx(11.0 + offset[0])
+
+
+def test_set_snapping_refuses_an_unknown_mode(editor):
+    with pytest.raises(ValueError, match="snapping: expected one of"):
+        editor.set_snapping("grid")
+    assert editor.snapping == "frame"

@@ -65,6 +65,20 @@ class View:
                     found[key] = frozenset(picked)
         return found
 
+    def key_frames(self, moving):
+        frames = [
+            f
+            for name, obj in self.document.scene.objects.items()
+            for channel, track in obj.tracks.items()
+            if (name, channel) not in self.hidden
+            for i, f in enumerate(track.frames.tolist())
+            if i not in moving.get((name, channel), ())
+        ]
+        return sorted(frames)
+
+    def value_step(self):
+        return 0.5
+
     def keys_in(self, first, second) -> Selection:
         (x0, x1), (y0, y1) = sorted((first[0], second[0])), sorted((first[1], second[1]))
         found: Selection = {}
@@ -373,3 +387,15 @@ def test_a_curve_press_that_cannot_pin_is_a_box(gestures, document):
         gestures.cancel()
     gestures.press((5.0, -1.0), None, NONE, curve=Y)  # a linear segment
     assert gestures.kind == "box"
+
+
+def test_key_drags_snap_by_the_gestures_snapping_mode(gestures, document):
+    gestures.snapping = "nearest-key"  # the other keys: frames 1, 3, 15, 21 (and x's 1, 21)
+    _drag(gestures, (11.0, 5.0), _key(X, 1), [(13.2, 5.3)])
+    assert document.track(*X).frames[1] == 15.0
+    document.undo()
+    gestures.snapping = "value-grid"
+    _drag(gestures, (11.0, 5.0), _key(X, 1), [(12.3, 5.3)])
+    assert (document.track(*X).frames[1], document.track(*X).values[1]) == (12.0, 5.5)
+    with pytest.raises(ValueError, match="snapping"):
+        gestures.snapping = "magnet"

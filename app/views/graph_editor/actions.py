@@ -1,6 +1,6 @@
 """The graph editor's keymap (I, Delete/Backspace, T, V, Home, F, Ctrl+C/V, Esc, the slider
 tools' Shift+letters, Alt+D, Shift+E) and its menus: interpolation, tangent mode, the Blend
-menu of slider tools, extrapolation and auto-handle smoothing.
+menu of slider tools, extrapolation, auto-handle smoothing and the key drags' snapping.
 
 A ``Keymap`` makes one QAction per command (text, shortcut, tooltip) and triggers it for the key
 presses of the widgets it watches, so the keys work whenever the plot has the focus, whatever
@@ -35,12 +35,14 @@ from app.describe import (
     tangent_label,
 )
 from app.theme import ACCENT, GRID
+from app.views.drag import SNAP_MODES
 from app.views.graph_editor.sliders import SLIDER_TOOLS
 from core.easing import EASING_FAMILIES, ease_value, resolve_easing
 from core.track import EXTRAPOLATIONS, SMOOTHINGS, TANGENT_MODES
 
 __all__ = [
     "COMMANDS",
+    "SNAP_LABELS",
     "Keymap",
     "blend_menu",
     "check_menu",
@@ -50,6 +52,7 @@ __all__ = [
     "menu_action",
     "paste_targets",
     "smoothing_menu",
+    "snapping_menu",
     "tangent_menu",
 ]
 
@@ -77,7 +80,7 @@ ALSO = {"Backspace": "delete"}
 GESTURE_HELP = (
     "Click: select key or handle (Shift adds, Ctrl toggles) · drag empty space: box select",
     "Drag a handle: move the selected handles",
-    "Drag keys: snapped to frames (Ctrl frees, Shift locks axis) · Esc cancels",
+    "Drag keys: snapped (Key ▸ Snapping; Ctrl frees, Shift locks axis) · Esc cancels",
     "Drag a curve between keys: pin it there (its keys' handles follow)",
     "Double-click curve: insert key · wheel: zoom · middle/right drag: pan",
 )
@@ -199,6 +202,26 @@ def smoothing_menu(parent: QWidget, apply: Callable[[str], None]) -> QMenu:
     menu = QMenu("Auto-handle smoothing", parent)
     for name in SMOOTHINGS:
         _add_choice(menu, name, smoothing_label(name), QIcon(), apply).setCheckable(True)
+    return menu
+
+
+SNAP_LABELS = {
+    "frame": "Whole frames",
+    "second": "Nearest second",
+    "current-frame": "Current frame",
+    "nearest-key": "Nearest key",
+    "value-grid": "Whole frames and value grid",
+    "none": "No snapping",
+}
+"""The Snapping menu's text of each ``app.views.drag.SNAP_MODES`` mode."""
+
+
+def snapping_menu(parent: QWidget, apply: Callable[[str], None]) -> QMenu:
+    """How key drags snap (``app.views.drag.key_snap``); choosing one calls ``apply(mode)``.
+    Its actions are checkable (``check_menu``)."""
+    menu = QMenu("Snapping", parent)
+    for mode in SNAP_MODES:
+        _add_choice(menu, mode, SNAP_LABELS[mode], QIcon(), apply).setCheckable(True)
     return menu
 
 

@@ -230,6 +230,8 @@ class GraphEditor(QWidget):
         self.blend_menu = actions.blend_menu(self, self.start_slider)
         self.extrapolation_menu = actions.extrapolation_menu(self, self._set_extrapolation)
         self.smoothing_menu = actions.smoothing_menu(self, self._set_smoothing)
+        self.snapping_menu = actions.snapping_menu(self, self.set_snapping)
+        actions.check_menu(self.snapping_menu, {self._gestures.snapping})
         self.extrapolation_menu.aboutToShow.connect(self._check_channel_menus)
         self.smoothing_menu.aboutToShow.connect(self._check_channel_menus)
         self._make_menus()
@@ -274,6 +276,7 @@ class GraphEditor(QWidget):
         )
         self.equalize_action.triggered.connect(self.equalize_handles)
         keys.addSeparator()
+        keys.addMenu(self.snapping_menu)
         self.include_handles_action = keys.addAction("Box select includes handles")
         self.include_handles_action.setToolTip(
             "A box drawn on empty space also selects the shown handles inside it"
@@ -425,6 +428,37 @@ class GraphEditor(QWidget):
             if handles:
                 found[key] = handles
         return found
+
+    def key_frames(self, moving: Selection) -> np.ndarray:
+        """The frames of the shown tracks' keys not in ``moving`` (nearest-key snap targets)."""
+        found = [np.zeros(0)]
+        for key, item in self._items.items():
+            frames = np.asarray(item.track.frames)
+            rows = moving.get(key)
+            if rows:
+                keep = np.ones(frames.size, dtype=bool)
+                keep[np.fromiter(rows, dtype=np.intp)] = False
+                frames = frames[keep]
+            found.append(frames)
+        return np.unique(np.concatenate(found))
+
+    def value_step(self) -> float:
+        """The finest value grid spacing the left axis draws now (the value-grid snap)."""
+        axis = self.plot_item.getAxis("left")
+        (_, _), (low, high) = self.view_box.viewRange()
+        levels = axis.tickSpacing(low, high, max(float(self.view_box.height()), 1.0))
+        steps = [float(spacing) for spacing, _ in levels if spacing > 0]
+        return min(steps) if steps else max(high - low, 1e-9) / 10.0
+
+    @property
+    def snapping(self) -> str:
+        """How key drags snap (``app.views.drag.SNAP_MODES``; Key ▸ Snapping)."""
+        return self._gestures.snapping
+
+    def set_snapping(self, mode: str) -> None:
+        """Snap key drags by mode (``app.views.drag.SNAP_MODES``)."""
+        self._gestures.snapping = mode
+        actions.check_menu(self.snapping_menu, {mode})
 
     @property
     def box_includes_handles(self) -> bool:

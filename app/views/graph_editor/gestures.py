@@ -9,7 +9,9 @@ module decides what that means (Blender's graph editor):
   click on a drawn handle selects that handle on its own (``app.selection``: without Shift or
   Ctrl the keys are deselected, the handle's key still shows its handles);
 - a drag on a key moves every selected key of the editable tracks, one live edit across
-  channels and objects, snapped so the grabbed key lands on a whole frame unless Ctrl is held,
+  channels and objects, the grabbed key snapped by ``snapping`` (``app.views.drag.key_snap``:
+  whole frames by default, nearest second, current frame, nearest other key, value grid or
+  none) unless Ctrl is held,
   locked to the axis it starts along while Shift is held (pressing an unselected key first
   selects it, Shift adding it);
 - a drag on a drawn handle moves every selected handle (pressing one not selected first
@@ -36,7 +38,7 @@ import numpy as np
 
 from app.describe import key_count_text
 from app.selection import HandleSelection, Selection, combined
-from app.views.drag import Drag, Modifiers, snap_to_whole
+from app.views.drag import SNAP_MODES, Drag, Modifiers, key_snap
 from core import keytools
 from core.track import KEY_SNAP
 
@@ -100,6 +102,12 @@ class GestureDocument(Protocol):
         self, channels: Iterable[TrackKey], frame: float, value: float | None = None
     ) -> Selection: ...
 
+    @property
+    def scene(self) -> Any: ...
+
+    @property
+    def current_frame(self) -> float: ...
+
 
 class GestureView(Protocol):
     """What the gestures need of the view: which tracks may be edited, and box picking."""
@@ -116,6 +124,14 @@ class GestureView(Protocol):
         """The editable tracks' drawn handles inside the box with these corners."""
         ...
 
+    def key_frames(self, moving: Selection) -> Any:
+        """The frames of the shown tracks' keys that are not in ``moving`` (snap targets)."""
+        ...
+
+    def value_step(self) -> float:
+        """The value grid's spacing as drawn now (> 0)."""
+        ...
+
 
 class Gestures:
     """The gesture in progress, if any, and the rules of each (module doc)."""
@@ -130,7 +146,19 @@ class Gestures:
         self._mode = "replace"
         self.include_handles = False
         """Whether a box select picks the drawn handles inside it too."""
+        self._snapping = "frame"
         self._box: tuple[Point, Point] | None = None
+
+    @property
+    def snapping(self) -> str:
+        """How a key drag snaps the grabbed key (``app.views.drag.SNAP_MODES``)."""
+        return self._snapping
+
+    @snapping.setter
+    def snapping(self, mode: str) -> None:
+        if mode not in SNAP_MODES:
+            raise ValueError(f"snapping: expected one of {', '.join(SNAP_MODES)}, got {mode!r}")
+        self._snapping = mode
 
     @property
     def kind(self) -> str | None:
@@ -342,7 +370,19 @@ class Gestures:
         }
         count = sum(len(chosen) for chosen in rows.values())
         edit = document.begin_keys_edit(key_count_text("Move", count), list(rows))
-        anchor = float(document.track(*key).frames[hit.index])
+        grabbed = document.track(*key)
+        anchor = (float(grabbed.frames[hit.index]), float(grabbed.values[hit.index]))
+        mode = self._snapping
+        snap = key_snap(
+            mode,
+            anchor,
+            fps=float(document.scene.fps),
+            current_frame=float(document.current_frame),
+            key_frames=self._view.key_frames(document.selected_keys)
+            if mode == "nearest-key"
+            else (),
+            value_step=self._view.value_step() if mode == "value-grid" else 0.0,
+        )
 
         def apply(live: Any, dx: float, dy: float, _modifiers: Modifiers) -> bool:
             def move(tracks: dict[TrackKey, Any]) -> dict[TrackKey, Any]:
@@ -350,4 +390,4 @@ class Gestures:
 
             return bool(live.apply(move))
 
-        return Drag(edit, point, apply, snap=snap_to_whole(anchor))
+        return Drag(edit, point, apply, snap=snap)
