@@ -500,3 +500,107 @@ def test_the_context_menu_deletes_the_point_right_clicked_and_switches_projectio
     assert document.undo_stack.text(0) == "Delete path point"
     view.menu.projection_actions["side"].trigger()
     assert view.projection == "side"
+
+
+# --- retiming by dragging a frame tick ---------------------------------------------------------
+
+
+def _tick_pixel(view: PathView, frame: float) -> QPoint:
+    motion = _document(view).path_motion(view._object)
+    return view.pixel_of(motion.position(frame))
+
+
+def _path_pixel(view: PathView, name: str, fraction: float) -> QPoint:
+    motion = _document(view).scene.objects[name].position
+    u = motion.table.u_at_length(fraction * motion.length)
+    return view.pixel_of(motion.path.evaluate(u))
+
+
+def _clear_frame(view: PathView, name: str, candidates) -> float:
+    """The first candidate frame whose tick is more than 15 px from every control point (a press
+    on a point drags the point)."""
+    from core.paths import control_points
+
+    path = _document(view).scene.objects[name].position.path
+    points = [view.pixel_of(p) for p in control_points(path).points]
+    for frame in candidates:
+        tick = _tick_pixel(view, frame)
+        if all((tick - p).manhattanLength() > 15 for p in points):
+            return float(frame)
+    raise AssertionError("no frame clear of the control points")
+
+
+def _press_move(qtbot, widget, start: QPoint, end: QPoint, steps: int = 6) -> None:
+    qtbot.mousePress(widget, Qt.MouseButton.LeftButton, pos=start)
+    for i in range(1, steps + 1):
+        qtbot.wait(15)
+        qtbot.mouseMove(widget, start + (end - start) * (i / steps))
+
+
+def test_dragging_a_frame_tick_along_the_path_retimes_that_frame_keeping_the_ease(qtbot):
+    view = _view(qtbot, "glider", "top")
+    document = _document(view)
+    motion = document.scene.objects["glider"].position
+    frame = _clear_frame(view, "glider", range(100, 200, 7))
+    here = float(motion.distance(frame)) / motion.length
+    start = _tick_pixel(view, frame)
+    end = _path_pixel(view, "glider", here + 0.04)
+    ticks_before = view.tick_positions()
+    _drag(qtbot, view.plot.viewport(), start, end)
+    after = document.scene.objects["glider"].position
+    assert document.undo_stack.count() == 1
+    assert document.undo_stack.undoText() == f"Retime frame {frame:g}"
+    assert isinstance(after.timing, EaseTiming) and after.timing.kind == "sine_cruise"
+    assert after.timing.frame_range == (1.0, 240.0)
+    # the object is where the tick was dropped at that frame (the pointer was on the path)
+    dropped = view.pixel_of(after.position(frame)) - end
+    assert abs(dropped.x()) <= 2 and abs(dropped.y()) <= 2
+    assert float(after.distance(frame)) / after.length > here + 0.03
+    # the other ticks followed: the drawn ticks are the new timing's
+    assert not np.allclose(view.tick_positions(), ticks_before)
+    view.grab().save("/tmp/shots/path_retime.png")
+    document.undo()
+    assert document.scene.objects["glider"].position.timing == motion.timing
+
+
+def test_esc_during_a_tick_drag_restores_the_timing(qtbot):
+    view = _view(qtbot, "shuttle", "top")
+    document = _document(view)
+    before = document.scene.objects["shuttle"].position.timing
+    start = _tick_pixel(view, _clear_frame(view, "shuttle", range(120, 200, 7)))
+    _press_move(qtbot, view.plot.viewport(), start, _path_pixel(view, "shuttle", 0.35))
+    assert document.scene.objects["shuttle"].position.timing != before
+    qtbot.keyClick(view.plot, Qt.Key.Key_Escape)
+    assert document.scene.objects["shuttle"].position.timing == before
+    qtbot.mouseRelease(view.plot.viewport(), Qt.MouseButton.LeftButton)
+    assert document.undo_stack.count() == 0
+
+
+def test_a_tick_drag_on_a_distance_time_track_adds_its_key_at_that_frame(qtbot):
+    view = _view(qtbot, "balloon", "top")
+    document = _document(view)
+    track = document.scene.objects["balloon"].position.timing.track
+    frames_before = np.array(track.frames)
+    frame = _clear_frame(view, "balloon", range(60, 200, 7))
+    assert frame not in frames_before
+    motion = document.scene.objects["balloon"].position
+    here = float(motion.distance(frame)) / motion.length
+    end = _path_pixel(view, "balloon", here - 0.05)
+    _drag(qtbot, view.plot.viewport(), _tick_pixel(view, frame), end)
+    after = document.scene.objects["balloon"].position
+    keys = after.timing.track.frames
+    assert len(keys) == len(frames_before) + 1 and frame in keys
+    dropped = view.pixel_of(after.position(frame)) - end
+    assert abs(dropped.x()) <= 2 and abs(dropped.y()) <= 2
+    np.testing.assert_array_equal(track.frames, frames_before)  # the old timing's track kept
+
+
+def test_a_tick_drag_on_position_time_pairs_is_refused_with_the_reason(qtbot):
+    view = _view(qtbot, "cart", "top")
+    document = _document(view)
+    before = document.scene.objects["cart"].position.timing
+    frame = _clear_frame(view, "cart", range(100, 200, 7))
+    _drag(qtbot, view.plot.viewport(), _tick_pixel(view, frame), _path_pixel(view, "cart", 0.2))
+    assert document.scene.objects["cart"].position.timing == before
+    assert document.undo_stack.count() == 0
+    assert "position-time pairs" in view.length_label.text()

@@ -8,6 +8,11 @@ Alt+click adds a point where it was clicked, at the depth of the path there: ins
 the segment it is nearest (a single Bézier: after the nearest control-polygon edge), beyond an end
 as a new end. Delete removes the selected point; on a bezier-chain a selected handle's anchor,
 since a handle only comes and goes with its anchor.
+
+A drag of the tick of frame f along the path retimes the motion so the object is where the
+pointer is (its nearest path point) at f (``core.retiming.timing_through``: an ease re-solved
+keeping its kind when it can, a distance-time track's key at f moved or added), re-solved from
+the timing at the press at every move: one live edit, the other ticks following.
 """
 
 from __future__ import annotations
@@ -19,9 +24,17 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from app.views.drag import Drag, EditFn, EditSteps, Modifiers
-from app.views.path_view.geometry import nearest_edge, nearest_sample, padded, project
+from app.views.path_view.geometry import (
+    fraction_at,
+    nearest_edge,
+    nearest_sample,
+    padded,
+    project,
+)
 from core.curve import FloatArray
 from core.paths import ControlPoints, insertion_index, move_point, set_tangent
+from core.retiming import timing_through
+from core.timing import PathMotion
 
 __all__ = [
     "POINT_TEXT",
@@ -33,6 +46,8 @@ __all__ = [
     "moved_in_plane",
     "point_drag",
     "require_editable",
+    "retime_text",
+    "tick_drag",
 ]
 
 POINT_TEXT = "Move path point"
@@ -106,6 +121,34 @@ def handle_drag(
     def make(dx: float, dy: float, _modifiers: Modifiers) -> EditFn:
         tangent = side * 3.0 * (moved_in_plane(handle, projection, dx, dy) - base)
         return lambda target: target.set_path(*set_tangent(target.position.path, point, tangent))
+
+    return Drag(edit, press, EditSteps(make, report))
+
+
+def retime_text(frame: float) -> str:
+    """The undo text of a tick drag: "Retime frame 12"."""
+    return f"Retime frame {frame:g}"
+
+
+def tick_drag(
+    edit: Any,
+    motion: PathMotion,
+    frame: float,
+    samples: tuple[FloatArray, FloatArray],
+    centre: tuple[float, float],
+    press: tuple[float, float],
+    report: Report | None = None,
+) -> Drag:
+    """The drag of frame ``frame``'s tick (its centre at ``centre``, plot coordinates) pressed
+    at ``press``: the object is at the path point nearest the tick's new place at that frame
+    (module doc). ``samples``: the drawn path's (u, projected points)."""
+    timing = motion.timing
+    samples_u, samples_xy = samples
+
+    def make(dx: float, dy: float, _modifiers: Modifiers) -> EditFn:
+        fraction = fraction_at(motion, samples_u, samples_xy, (centre[0] + dx, centre[1] + dy))
+        retimed = timing_through(timing, frame, fraction)
+        return lambda target: target.set_timing(retimed)
 
     return Drag(edit, press, EditSteps(make, report))
 

@@ -18,7 +18,13 @@ from PySide6.QtWidgets import QLabel, QWidget
 
 from app import theme
 from app.views.path_view.geometry import SPEED_BINS, ControlLayout
-from app.views.plot_items import ClickCallback, DragPoints, PointsCallback, cosmetic_pen
+from app.views.plot_items import (
+    ClickCallback,
+    DragPoints,
+    PointerDrag,
+    PointsCallback,
+    cosmetic_pen,
+)
 from core.curve import FloatArray
 
 __all__ = ["SPEED_COLOURS", "Marker", "PathLayers", "SpeedLegend"]
@@ -37,6 +43,10 @@ class Marker(pg.ScatterPlotItem):
         ev.ignore()
 
 
+def _no_drag(_index: int, _step: PointerDrag) -> None:
+    """A tick drag nobody listens to."""
+
+
 class PathLayers:
     """The path view's layers in one plot, bottom to top: the curve, the control polygon, the
     tangent lines, the frame ticks, the equal-length ticks, the speed colours, the handles, the
@@ -49,6 +59,7 @@ class PathLayers:
         on_point_click: ClickCallback,
         on_handle_drag: PointsCallback,
         on_handle_click: ClickCallback,
+        on_tick_drag: PointsCallback | None = None,
     ) -> None:
         self.curve = pg.PlotCurveItem(pen=cosmetic_pen(theme.ACCENT), skipFiniteCheck=True)
         colours = pg.ColorMap(np.linspace(0.0, 1.0, len(SPEED_COLOURS)), list(SPEED_COLOURS))
@@ -66,6 +77,15 @@ class PathLayers:
         self.marker = Marker(
             size=15, symbol="o", pen=pg.mkPen(theme.SELECTION, width=2.5), brush=None
         )
+        # Each frame tick's centre, unseen: a press there drags the tick (retimes the frame).
+        self.tick_grips = DragPoints(
+            on_tick_drag if on_tick_drag is not None else _no_drag,
+            None,
+            pxMode=True,
+            size=10,
+            pen=None,
+            brush=pg.mkBrush(0, 0, 0, 0),
+        )
         self.handles = DragPoints(on_handle_drag, on_handle_click, pxMode=True)
         self.points = DragPoints(on_point_drag, on_point_click, pxMode=True)
         # The same pen and brush objects every time: pyqtgraph's symbol atlas keys on their ids.
@@ -82,6 +102,7 @@ class PathLayers:
             self.ticks,
             self.equal_ticks,
             *self.speed_curves,
+            self.tick_grips,
             self.handles,
             self.points,
             self.marker,
@@ -155,6 +176,10 @@ class PathLayers:
         else:
             self.equal_ticks.setData(equal[:, 0], equal[:, 1], connect="pairs")
 
+    def show_tick_grips(self, centres: FloatArray) -> None:
+        """Where the frame ticks can be grabbed: their centres ((F, 2) plot coordinates)."""
+        self.tick_grips.setData(pos=centres)
+
     def show_marker(self, xy: FloatArray | None) -> None:
         """The object's position ((1, 2)), or none."""
         if xy is None:
@@ -174,7 +199,7 @@ class PathLayers:
         )
         for curve in curves:
             curve.setData([], [])
-        for scatter in (self.marker, self.handles, self.points):
+        for scatter in (self.marker, self.handles, self.points, self.tick_grips):
             scatter.setData([], [])
 
 

@@ -13,7 +13,9 @@ step, Esc cancels), Alt+click adds a point, Delete removes the selected one. The
 from each change's records (``layers_for``): the path and control points when the path changed,
 the ticks and speed colours when the path or the timing did, the marker for those and for key
 edits of the x/y/z offset tracks, the ticks for new scene settings; everything for a new scene or
-another object. So the ticks follow a drag of a point, a tangent or the ease live. The view range
+another object. So the ticks follow a drag of a point, a tangent or the ease live. Dragging a
+frame's tick along the path retimes the motion so the object is there at that frame (one live
+edit; ``gestures.tick_drag``), the other ticks following. The view range
 stays put during a drag (Home frames the path). The view keeps only its projection, the selected
 control point (remapped by each path edit's record) and the gesture in progress.
 """
@@ -45,6 +47,7 @@ from app.views.path_view.geometry import (
     project,
     speed_along_path,
     speed_bins,
+    tick_centres,
 )
 from app.views.path_view.items import PathLayers, SpeedLegend
 from app.views.plot_items import (
@@ -79,6 +82,7 @@ and options."""
 ALL_LAYERS = frozenset({SHAPE, CONTROLS, CURVE, SPEED, TICKS, MARKER, TITLE})
 _HINT = (
     "Drag a point or a tangent handle to move it (Shift locks the axis, Esc cancels) · "
+    "drag a frame tick along the path to retime that frame · "
     "Alt+click adds a point · Delete removes the selected point · wheel zooms, drag on empty "
     "space pans · right-click for the menu"
 )
@@ -114,6 +118,8 @@ class PathView(QWidget):
         self._message = ""
         self._labelled: tuple[int, int] | None = None
         self._current_at: np.ndarray | None = None
+        self._tick_frames = np.zeros(0)
+        self._tick_centres = np.zeros((0, 2))
 
         self.title_label = QLabel()
         self.projection_box = QComboBox()
@@ -144,7 +150,12 @@ class PathView(QWidget):
         self.view_box.setAspectLocked(True)
         self.view_box.disableAutoRange()
         self.layers = PathLayers(
-            item, self._on_point_drag, self._on_point_click, self._on_handle_drag, self._select
+            item,
+            self._on_point_drag,
+            self._on_point_click,
+            self._on_handle_drag,
+            self._select,
+            self._on_tick_drag,
         )
         self.ticks_item = self.layers.ticks
         self.equal_ticks_item = self.layers.equal_ticks
@@ -396,6 +407,10 @@ class PathView(QWidget):
         # With equal-length ticks shown, frame ticks take one side and those the other.
         ticks = frame_ticks(motion, frames, axes, xy, one_sided=compare)
         self.layers.show_ticks(ticks, equal_ticks(motion, axes, xy) if compare else None)
+        if not self.is_dragging():  # a tick drag keeps its grips; the others follow it
+            self._tick_frames = np.asarray(frames, dtype=np.float64)
+            self._tick_centres = tick_centres(motion, self._tick_frames, axes)
+            self.layers.show_tick_grips(self._tick_centres)
 
     def _update_current(self, _frame: float | None = None) -> None:
         motion = self._motion()
@@ -473,6 +488,28 @@ class PathView(QWidget):
                 ),
             )
         self._follow(step)
+
+    def _on_tick_drag(self, index: int, step: PointerDrag) -> None:
+        """Drag frame index's tick along the path: that frame retimed (``gestures.tick_drag``)."""
+        if step.phase == START:
+            self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
+            self._start_tick_drag(index, step.press)
+        self._follow(step)
+
+    def _start_tick_drag(self, index: int, press: tuple[float, float]) -> None:
+        self._end_gesture()
+        motion = self._motion()
+        if motion is None or self._object is None or not 0 <= index < self._tick_frames.size:
+            return
+        # Ticks a frame apart may share the grip's pixels: the one nearest the press is meant.
+        offsets = self._tick_centres - np.asarray(press, dtype=np.float64)
+        index = int(np.argmin(np.hypot(offsets[:, 0], offsets[:, 1])))
+        frame = float(self._tick_frames[index])
+        centre = (float(self._tick_centres[index, 0]), float(self._tick_centres[index, 1]))
+        self._say("")
+        edit = self._document.begin_edit(gestures.retime_text(frame), self._object)
+        samples = (self._samples_u, self._samples_xy)
+        self._drag = gestures.tick_drag(edit, motion, frame, samples, centre, press, self._say)
 
     def _on_point_click(self, index: int, _modifiers: Modifiers) -> None:
         self._select(index)
