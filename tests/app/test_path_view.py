@@ -570,8 +570,13 @@ def test_esc_during_a_tick_drag_restores_the_timing(qtbot):
     start = _tick_pixel(view, _clear_frame(view, "shuttle", range(120, 200, 7)))
     _press_move(qtbot, view.plot.viewport(), start, _path_pixel(view, "shuttle", 0.35))
     assert document.scene.objects["shuttle"].position.timing != before
+    # the retimed frame is marked where the object now is at that frame
+    marked = view.layers.retimed.getData()
+    assert len(marked[0]) == 1
+    view.grab().save("/tmp/shots/path_retime_live.png")
     qtbot.keyClick(view.plot, Qt.Key.Key_Escape)
     assert document.scene.objects["shuttle"].position.timing == before
+    assert len(view.layers.retimed.getData()[0]) == 0
     qtbot.mouseRelease(view.plot.viewport(), Qt.MouseButton.LeftButton)
     assert document.undo_stack.count() == 0
 

@@ -86,6 +86,11 @@ class PathLayers:
             pen=None,
             brush=pg.mkBrush(0, 0, 0, 0),
         )
+        # The frame being retimed by a tick drag: where the object is at that frame.
+        self.retimed = Marker(
+            size=11, symbol="d", pen=pg.mkPen(theme.SELECTION, width=1.5), brush=None
+        )
+        self.retimed.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
         self.handles = DragPoints(on_handle_drag, on_handle_click, pxMode=True)
         self.points = DragPoints(on_point_drag, on_point_click, pxMode=True)
         # The same pen and brush objects every time: pyqtgraph's symbol atlas keys on their ids.
@@ -103,6 +108,7 @@ class PathLayers:
             self.equal_ticks,
             *self.speed_curves,
             self.tick_grips,
+            self.retimed,
             self.handles,
             self.points,
             self.marker,
@@ -180,6 +186,13 @@ class PathLayers:
         """Where the frame ticks can be grabbed: their centres ((F, 2) plot coordinates)."""
         self.tick_grips.setData(pos=centres)
 
+    def show_retimed(self, xy: FloatArray | None) -> None:
+        """Where the object is at the frame a tick drag retimes ((1, 2)), or none."""
+        if xy is None:
+            self.retimed.setData([], [])
+        else:
+            self.retimed.setData(pos=xy)
+
     def show_marker(self, xy: FloatArray | None) -> None:
         """The object's position ((1, 2)), or none."""
         if xy is None:
@@ -199,7 +212,7 @@ class PathLayers:
         )
         for curve in curves:
             curve.setData([], [])
-        for scatter in (self.marker, self.handles, self.points, self.tick_grips):
+        for scatter in (self.marker, self.handles, self.points, self.tick_grips, self.retimed):
             scatter.setData([], [])
 
 

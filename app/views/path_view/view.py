@@ -119,6 +119,7 @@ class PathView(QWidget):
         self._labelled: tuple[int, int] | None = None
         self._current_at: np.ndarray | None = None
         self._tick_frames = np.zeros(0)
+        self._retimed: float | None = None  # the frame a tick drag retimes
         self._tick_centres = np.zeros((0, 2))
 
         self.title_label = QLabel()
@@ -247,7 +248,9 @@ class PathView(QWidget):
     def cancel_drag(self) -> bool:
         """Abandon the drag in progress, its before-state back (Esc); False if none was on."""
         drag, self._drag = self._drag, None
-        return drag is not None and drag.cancel()
+        cancelled = drag is not None and drag.cancel()
+        self._end_retime()
+        return cancelled
 
     # -- document signals ------------------------------------------------------------------------
 
@@ -408,9 +411,13 @@ class PathView(QWidget):
         ticks = frame_ticks(motion, frames, axes, xy, one_sided=compare)
         self.layers.show_ticks(ticks, equal_ticks(motion, axes, xy) if compare else None)
         if not self.is_dragging():  # a tick drag keeps its grips; the others follow it
+            self._retimed = None
             self._tick_frames = np.asarray(frames, dtype=np.float64)
             self._tick_centres = tick_centres(motion, self._tick_frames, axes)
             self.layers.show_tick_grips(self._tick_centres)
+        retimed = self._retimed
+        at = None if retimed is None else tick_centres(motion, np.array([retimed]), axes)
+        self.layers.show_retimed(at)
 
     def _update_current(self, _frame: float | None = None) -> None:
         motion = self._motion()
@@ -446,6 +453,7 @@ class PathView(QWidget):
         drag, self._drag = self._drag, None
         if drag is not None:
             drag.finish()
+        self._end_retime()
 
     def _start_drag(self, text: str, make: Callable[[Any, ControlPoints], Drag]) -> None:
         """Open a live edit of the shown object and the drag ``make(edit, geometry)`` over it."""
@@ -475,6 +483,12 @@ class PathView(QWidget):
         if step.phase == FINISH or not drag.active:
             self._drag = None
             drag.finish()
+            self._end_retime()
+
+    def _end_retime(self) -> None:
+        if self._retimed is not None:
+            self._retimed = None
+            self.layers.show_retimed(None)
 
     def _on_point_drag(self, index: int, step: PointerDrag) -> None:
         if step.phase == START:
@@ -507,6 +521,7 @@ class PathView(QWidget):
         frame = float(self._tick_frames[index])
         centre = (float(self._tick_centres[index, 0]), float(self._tick_centres[index, 1]))
         self._say("")
+        self._retimed = frame
         edit = self._document.begin_edit(gestures.retime_text(frame), self._object)
         samples = (self._samples_u, self._samples_xy)
         self._drag = gestures.tick_drag(edit, motion, frame, samples, centre, press, self._say)
