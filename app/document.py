@@ -54,7 +54,14 @@ from app.describe import (
 )
 from app.live_edit import LiveEdit
 from app.pose_cache import PoseCache
-from app.selection import Selection, pruned
+from app.selection import (
+    HANDLE_SIDES,
+    HandleSelection,
+    Selection,
+    pruned,
+    pruned_handles,
+    remapped_handles,
+)
 from core import keytools, organise, validate
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
 from core.organise import Arrangement, arrange
@@ -67,6 +74,7 @@ from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDel
 __all__ = ["Document", "History", "LiveEdit", "Selection", "SelectionInput"]
 
 SelectionInput = Mapping[tuple[str, str], Iterable[int]]
+HandleInput = Mapping[tuple[str, str], Iterable[tuple[int, str]]]
 TrackKey = tuple[str, str]
 
 
@@ -115,6 +123,7 @@ class Document(QObject):
         self._selected_object: str | None = None
         self._selected_objects: tuple[str, ...] = ()
         self._selected_keys: Selection = {}
+        self._selected_handles: HandleSelection = {}
         self._locked: set[TrackKey] = set()
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
@@ -231,6 +240,43 @@ class Document(QObject):
         if selection != self._selected_keys:
             self._selected_keys = selection
             self.selectionChanged.emit()
+
+    @property
+    def selected_handles(self) -> HandleSelection:
+        """Handles selected on their own: (object, channel) → (key index, "left"/"right") (a
+        copy; a selected key stands for its handles too, ``app.selection``)."""
+        return dict(self._selected_handles)
+
+    def set_selection(self, keys: SelectionInput, handles: HandleInput) -> None:
+        """Replace the key and the handle selection at once; emits once if either changed."""
+        chosen = self._checked_selection(keys)
+        picked = self._checked_handles(handles)
+        if (chosen, picked) != (self._selected_keys, self._selected_handles):
+            self._selected_keys, self._selected_handles = chosen, picked
+            self.selectionChanged.emit()
+
+    def set_selected_handles(self, mapping: HandleInput) -> None:
+        """Replace the handle selection (the keys' stays); emits if it changed."""
+        self.set_selection(self._selected_keys, mapping)
+
+    def _checked_handles(self, mapping: HandleInput) -> HandleSelection:
+        if not isinstance(mapping, Mapping):
+            raise ValueError(f"handles: expected a mapping, got {type(mapping).__name__}")
+        out: HandleSelection = {}
+        for key, handles in mapping.items():
+            if not (isinstance(key, tuple) and len(key) == 2):
+                raise ValueError(f"handles: expected (object, channel) keys, got {key!r}")
+            count = len(self.track(*key))
+            chosen: set[tuple[int, str]] = set()
+            for handle in handles:
+                if not (isinstance(handle, tuple) and len(handle) == 2):
+                    raise ValueError(f"handles: expected (key index, side) pairs, got {handle!r}")
+                index, side = handle
+                validate.choice(side, HANDLE_SIDES, "handle side")
+                chosen.add((validate.index(index, count, "handle index"), side))
+            if chosen:
+                out[key] = frozenset(chosen)
+        return out
 
     def _checked_selection(self, mapping: SelectionInput) -> Selection:
         """A selection with every key checked against its track: (object, channel) → indices."""
@@ -376,7 +422,11 @@ class Document(QObject):
 
     def _replace(self, scene: Scene, path: Path | None) -> None:
         self.end_live_edits()
-        had_selection = bool(self._selected_objects) or bool(self._selected_keys)
+        had_selection = (
+            bool(self._selected_objects)
+            or bool(self._selected_keys)
+            or bool(self._selected_handles)
+        )
         old_path, old_frame = self._file_path, self._current_frame
         self._scene = scene
         self._poses.changed()
@@ -384,6 +434,7 @@ class Document(QObject):
         self._selected_object = None
         self._selected_objects = ()
         self._selected_keys = {}
+        self._selected_handles = {}
         had_locks = bool(self._locked)
         self._locked.clear()
         self._current_frame = float(scene.frame_range[0])
@@ -447,10 +498,17 @@ class Document(QObject):
     def announce(self, change: DocumentChange, selection: Selection) -> None:
         """Set the key selection (keys that no longer exist dropped) and emit the change, then
         selectionChanged if the selection changed."""
-        before = (self._selected_object, self._selected_objects, self._selected_keys)
+        before = (
+            self._selected_object,
+            self._selected_objects,
+            self._selected_keys,
+            self._selected_handles,
+        )
         if change.structure is not None and change.structure.renamed:
             self._follow_renames(change.structure)
         self._selected_keys = pruned(selection, self._key_count)
+        handles = remapped_handles(self._selected_handles, change)
+        self._selected_handles = pruned_handles(handles, self._key_count)
         objects = tuple(name for name in self._selected_objects if self._exists(name))
         if objects != self._selected_objects:
             self._selected_objects = objects
@@ -462,17 +520,27 @@ class Document(QObject):
         elif change.objects:
             self._poses.changed(change.objects)
         self.changed.emit(change)
-        if (self._selected_object, self._selected_objects, self._selected_keys) != before:
+        after = (
+            self._selected_object,
+            self._selected_objects,
+            self._selected_keys,
+            self._selected_handles,
+        )
+        if after != before:
             self.selectionChanged.emit()
 
     def _follow_renames(self, edit: SceneEdit) -> None:
-        """The selected objects and the locks under the names a rename gave them."""
+        """The selected objects, handles and the locks under the names a rename gave them."""
         names = edit.renamed
         objects = tuple(names.get(name, name) for name in self._selected_objects)
         self._selected_objects = objects
         if self._selected_object is not None:
             self._selected_object = names.get(self._selected_object, self._selected_object)
         self._locked = {(names.get(obj, obj), channel) for obj, channel in self._locked}
+        self._selected_handles = {
+            (names.get(obj, obj), channel): handles
+            for (obj, channel), handles in self._selected_handles.items()
+        }
 
     def edit_changed(self, change: DocumentChange, selection: Selection) -> None:
         """A live edit's step, commit or cancel (``app.live_edit.EditHost``)."""
@@ -746,6 +814,17 @@ class Document(QObject):
         chosen = self._chosen(selection)
         count = sum(len(rows) for rows in chosen.values())
         self._edit_keys(key_tool_text("Equalize handles", count), chosen, keytools.equalize_handles)
+
+    def replace_tracks(self, text: str, tracks: Mapping[TrackKey, Track]) -> None:
+        """Make each (object, channel) track a copy of the given one (the graph editor's buffer
+        curves swap this way), one undo step called ``text``."""
+        chosen: dict[TrackKey, Track] = {}
+        for key, track in tracks.items():
+            if not isinstance(track, Track):
+                raise ValueError(f"tracks: {key!r} maps to a {type(track).__name__}, not a Track")
+            chosen[key] = track
+        self._channels(chosen)
+        self._edit_keys(text, chosen, lambda live, other: live.restore(other))
 
     # -- end of the graph editor tools ---------------------------------------------------------
 

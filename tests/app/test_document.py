@@ -1246,6 +1246,9 @@ EDITS = {
     "set_smoothing": lambda d: d.set_smoothing([("ball", "x")], "continuous-acceleration"),
     "flatten_handles": lambda d: d.flatten_handles({("ball", "x"): [1], ("ball", "y"): [0]}),
     "equalize_handles": lambda d: d.equalize_handles({("ball", "x"): [0, 1]}),
+    "replace_tracks": lambda d: d.replace_tracks(
+        "Swap buffer curves", {("ball", "x"): d.track("ball", "y").copy()}
+    ),
     "paste": lambda d: d.paste(
         {("ball", "y"): (_clipboard(d), 40.0), ("drone", "bank"): (_clipboard(d), 5.0)}
     ),
@@ -1291,6 +1294,9 @@ NOT_EDITS = {
     "set_selected_objects",
     "selected_keys",
     "set_selected_keys",
+    "selected_handles",
+    "set_selected_handles",
+    "set_selection",
     "is_locked",
     "locked_tracks",
     "set_locked",
@@ -1549,3 +1555,25 @@ def test_the_shared_poses_follow_every_object_operation_undo_and_redo(doc):
     for _ in steps:
         doc.redo()
         same()
+
+
+def test_handle_selection_is_checked_and_follows_its_keys_through_edits(doc):
+    x = doc.track("ball", "x")
+    count = len(x)
+    with pytest.raises(ValueError, match="handle side"):
+        doc.set_selected_handles({("ball", "x"): [(0, "up")]})
+    with pytest.raises(ValueError, match="handle index"):
+        doc.set_selected_handles({("ball", "x"): [(count, "left")]})
+    with pytest.raises(ValueError, match="key index, side"):
+        doc.set_selected_handles({("ball", "x"): [0]})
+    doc.set_selection({("ball", "x"): [0]}, {("ball", "x"): [(1, "left"), (2, "right")]})
+    assert doc.selected_keys == {("ball", "x"): frozenset({0})}
+    assert doc.selected_handles == {("ball", "x"): frozenset({(1, "left"), (2, "right")})}
+    # key 1 moves past key 2: its handle follows it to index 2, key 2's to index 1
+    gap = float(x.frames[2] - x.frames[1])
+    doc.move_keys({("ball", "x"): [1]}, gap + 1.0, 0.0)
+    assert doc.selected_handles == {("ball", "x"): frozenset({(2, "left"), (1, "right")})}
+    doc.delete_keys({("ball", "x"): [2]})
+    assert doc.selected_handles == {("ball", "x"): frozenset({(1, "right")})}
+    doc.new_scene(build_scene())
+    assert doc.selected_handles == {}
