@@ -67,9 +67,11 @@ GENERATED = 40
 SLOW_S = 1.0
 """The most one input may take to load or be refused."""
 MEMORY_BASE = 64 * 2**20
-MEMORY_PER_BYTE = 40
-"""The memory bound: tracemalloc's peak stays under MEMORY_BASE + MEMORY_PER_BYTE × input size
-(the parser's objects take up to ~30 bytes per byte of text, "[]," the worst)."""
+MEMORY_PER_BYTE = 100
+"""The memory bound: tracemalloc's peak stays under MEMORY_BASE + MEMORY_PER_BYTE × input size,
+linear in the input. The parser's objects take up to ~30 bytes per byte of text ("[]," the
+worst); a path that loads takes more: its arc-length table holds ~1.5 KB per segment, so the
+long run's 100,000 points of "[0.0, 1.0, 2.0]," (17 bytes each) peaked at 89 bytes per byte."""
 
 _NAMES = sorted(
     {
