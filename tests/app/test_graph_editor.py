@@ -674,7 +674,7 @@ def test_double_click_on_the_second_objects_curve_inserts_on_it(qtbot, two):
     assert len(two.document.track("ball", "x")) == 3
 
 
-def test_i_inserts_on_every_shown_track_or_on_the_rows_chosen(qtbot, two):
+def test_i_inserts_on_the_rows_chosen_else_on_the_active_objects_channels(qtbot, two):
     document = two.document
     document.set_current_frame(17.0)
     _row(two, "cube", "bank").setSelected(True)
@@ -686,10 +686,14 @@ def test_i_inserts_on_every_shown_track_or_on_the_rows_chosen(qtbot, two):
     assert document.undo_stack.text(0) == "Insert 2 keys"
     two.channel_list.clearSelection()
     document.set_current_frame(19.0)
+    active = document.selected_object
+    assert active in ("ball", "cube")
     qtbot.keyClick(two.plot, Qt.Key.Key_I)
-    for obj, channel in two.visible_tracks():
-        assert 19.0 in document.track(obj, channel).frames
-    assert document.undo_stack.text(1) == "Insert 4 keys"
+    shown = two.visible_tracks()
+    for obj, channel in shown:
+        assert (19.0 in document.track(obj, channel).frames) == (obj == active)
+    count = sum(obj == active for obj, _ in shown)
+    assert document.undo_stack.text(1) == f"Insert {count} key" + ("s" if count > 1 else "")
 
 
 def test_paste_goes_back_to_the_copied_tracks_or_by_channel_name_to_other_objects(qtbot, two):
@@ -920,3 +924,16 @@ def test_extrapolated_parts_of_a_curve_are_drawn_dimmed(editor):
     after = _strength(image, _pixel(editor, 28.0, 2.0))  # and at the last key's 2
     inside = _strength(image, _pixel(editor, 16.0, float(_track(editor).evaluate(16.0))))
     assert 20 < before < 0.6 * inside and 20 < after < 0.6 * inside
+
+
+def test_deleting_every_key_of_a_track_removes_its_channel_in_one_step(qtbot, two):
+    document = two.document
+    count = len(document.track("cube", "bank"))
+    document.set_selected_keys({("cube", "bank"): range(count), ("ball", "x"): {0}})
+    qtbot.keyClick(two.plot, Qt.Key.Key_Delete)
+    assert "bank" not in document.scene_object("cube").tracks
+    assert len(document.track("ball", "x")) == 2
+    assert document.undo_stack.count() == 1
+    assert ("cube", "bank") not in two.visible_tracks()
+    document.undo()
+    assert len(document.track("cube", "bank")) == count

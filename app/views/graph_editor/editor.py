@@ -589,18 +589,20 @@ class GraphEditor(QWidget):
             self.document.equalize_handles(selection)
 
     def delete_selected(self) -> None:
-        """Delete the selected keys of shown, unlocked channels (a track keeps its last key)."""
-        selection = {
-            key: keys
-            for key, keys in self._editable_selection().items()
-            if len(keys) < len(self.document.track(*key))
-        }
+        """Delete the selected keys of shown, unlocked channels; a track whose every key goes
+        is removed with them (``Document.delete_keys``, Blender's emptied F-curve)."""
+        selection = self._editable_selection()
         if selection:
             self.document.delete_keys(selection)
 
     def insert_at_current_frame(self) -> None:
-        """Insert a key at the current frame on the tracks chosen in the list (else all shown)."""
-        keys = [key for key in (self.channel_list.chosen() or self._items) if self.editable(key)]
+        """Insert a key at the current frame on the channels chosen in the list, else on the
+        active object's shown channels (Blender's "only selected channels"), else on all shown."""
+        chosen = self.channel_list.chosen()
+        active = self.document.selected_object
+        if not chosen:
+            chosen = [key for key in self._items if key[0] == active] or list(self._items)
+        keys = [key for key in chosen if self.editable(key)]
         if keys:
             self.document.insert_keys(keys, float(self.document.current_frame))
 
