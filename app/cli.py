@@ -837,6 +837,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the process exit code (argparse exits 2 on bad usage)."""
     arguments = list(sys.argv[1:] if argv is None else argv)
     out, err = sys.stdout, sys.stderr
+    for stream in (out, err):
+        # A file name that is not UTF-8 reaches us with surrogates: print them escaped
+        # ("\udcff"), never as bytes that are not UTF-8 nor as an encoding error.
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            reconfigure(errors="backslashreplace")
     if _wants_editor(arguments):
         return _run_editor(arguments, err)
     parser = build_parser()

@@ -739,3 +739,20 @@ def test_validate_of_a_fifo_without_a_writer_does_not_wait(tmp_path):
     assert result.stderr == (
         f"{fifo}: a named pipe (FIFO), not a scene file (only a regular file is read)\n"
     )
+
+
+@pytest.mark.parametrize("command", ["validate", "info"])
+@pytest.mark.parametrize("locale", ["C.UTF-8", "C"])
+def test_a_file_name_that_is_not_utf8_is_printed_escaped_as_utf8(command, locale, tmp_path):
+    name = os.fsencode(tmp_path) + b"/sc\xffene.json"
+    shutil.copy(ROOT / "resources" / "examples" / "bouncing_ball.json", name)
+    result = subprocess.run(
+        [os.fsencode(sys.executable), b"-m", b"app.cli", command.encode(), name],
+        capture_output=True,
+        timeout=60,
+        cwd=ROOT,
+        env={**os.environ, "LC_ALL": locale},
+    )
+    assert result.returncode == 0, result.stderr
+    text = result.stdout.decode("utf-8")  # raises if any byte is not UTF-8
+    assert "sc\\udcffene.json" in text
