@@ -78,7 +78,7 @@ class PathLayers:
             size=15, symbol="o", pen=pg.mkPen(theme.SELECTION, width=2.5), brush=None
         )
         # Each frame tick's centre, unseen: a press there drags the tick (retimes the frame).
-        self.tick_grips = DragPoints(
+        self.tick_grips = _UnseenPoints(
             on_tick_drag if on_tick_drag is not None else _no_drag,
             None,
             pxMode=True,
@@ -214,6 +214,14 @@ class PathLayers:
             curve.setData([], [])
         for scatter in (self.marker, self.handles, self.points, self.tick_grips, self.retimed):
             scatter.setData([], [])
+
+
+class _UnseenPoints(DragPoints):
+    """Drag points that are hit-tested but never drawn (the frame ticks' grips: a thousand
+    transparent symbols would be painted on every repaint for nothing)."""
+
+    def paint(self, *args: Any) -> None:
+        return None
 
 
 class SpeedLegend(QLabel):
