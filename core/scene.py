@@ -55,6 +55,7 @@ from core.orientation import (
     apply_bank,
 )
 from core.quaternion import Quaternion, multiply_rows, rotate_vectors
+from core.render import RenderSettings
 from core.timing import PairTiming, TrackTiming
 from core.track import Track
 
@@ -447,7 +448,8 @@ class WorldState:
 
 
 class Scene:
-    """Objects by name (insertion ordered), an optional camera, fps and a frame range."""
+    """Objects by name (insertion ordered), an optional camera, fps, a frame range and the
+    render settings."""
 
     def __init__(
         self,
@@ -455,9 +457,12 @@ class Scene:
         frame_range: tuple[float, float] = (1.0, 100.0),
         objects: Iterable[SceneObject] | Mapping[str, SceneObject] = (),
         camera: Camera | None = None,
+        render: RenderSettings | None = None,
     ) -> None:
-        """objects: SceneObjects (or a name → object mapping) in any order; validated as a whole."""
+        """objects: SceneObjects (or a name → object mapping) in any order; validated as a whole.
+        render: how its frames are drawn to pictures (default: ``RenderSettings()``)."""
         self.fps = fps
+        self.render = RenderSettings() if render is None else render
         self.frame_range = frame_range
         self._objects: dict[str, SceneObject] = {}
         items = objects.values() if isinstance(objects, Mapping) else objects
@@ -492,6 +497,17 @@ class Scene:
         if not first <= last:
             raise ValueError(f"frame_range: expected first ≤ last, got {value!r}")
         self._frame_range = (first, last)
+
+    @property
+    def render(self) -> RenderSettings:
+        """How the scene's frames are drawn to pictures (size, background, drawn parts)."""
+        return self._render
+
+    @render.setter
+    def render(self, value: RenderSettings) -> None:
+        if not isinstance(value, RenderSettings):
+            raise ValueError(f"render: expected RenderSettings, got {value!r}")
+        self._render = value
 
     @property
     def objects(self) -> Mapping[str, SceneObject]:

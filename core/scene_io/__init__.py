@@ -2,7 +2,8 @@
 
 The format is described for people in ``docs/scene-format.md`` and for tools by the JSON Schema
 ``resources/schema/inbetweener-scene-1.schema.json``: one JSON object ``{"format":
-"inbetweener-scene", "version": 1, "fps", "frame_range", "objects": [...], "camera": {...}}``.
+"inbetweener-scene", "version": 1, "fps", "frame_range", "objects": [...], "camera": {...},
+"render": {...}}``.
 Tracks are stored as COLUMNS, which the standard library parses at several million numbers per
 second.
 
@@ -23,8 +24,9 @@ The package, one module per concern:
 - ``atomic``: the one atomic writer (also every output of the command line);
 - ``kinds``: ``Kind`` and ``KindTable``, how a codec declares its kinds;
 - one codec per part of a scene: ``tracks`` (columns derived from ``core.track.KEY_COLUMNS``),
-  ``paths``, ``timings`` and ``orientations`` (a ``KindTable`` each), and ``scene`` (the header,
-  versions and migrations, objects, the camera, names, parent cycles);
+  ``paths``, ``timings`` and ``orientations`` (a ``KindTable`` each), ``render`` (the render
+  settings), and ``scene`` (the header, versions and migrations, objects, the camera, names,
+  parent cycles);
 - ``files``: text and files (load, save, validate).
 
 A new kind is one model class, one ``Kind`` in its codec's table and one schema entry. A timing
@@ -65,6 +67,7 @@ from core.scene_io.files import (
 from core.scene_io.json_text import MAX_CONTAINERS, MAX_DEPTH, MAX_SCENE_BYTES
 from core.scene_io.orientations import orientation_from_dict, orientation_to_dict
 from core.scene_io.paths import path_from_dict, path_to_dict
+from core.scene_io.render import render_from_dict, render_to_dict
 from core.scene_io.scene import FORMAT_NAME, FORMAT_VERSION, scene_from_dict, scene_to_dict
 from core.scene_io.timings import TIMING_KINDS, timing_from_dict, timing_to_dict
 from core.scene_io.tracks import track_from_dict, track_to_dict
@@ -86,6 +89,8 @@ __all__ = [
     "path_from_dict",
     "path_to_dict",
     "remove_stale_temporaries",
+    "render_from_dict",
+    "render_to_dict",
     "save_scene",
     "scene_from_dict",
     "scene_from_json",

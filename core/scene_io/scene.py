@@ -13,6 +13,7 @@ import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from core.render import RenderSettings
 from core.scene import Camera, Scene, SceneObject
 from core.scene_io.checks import (
     BigInteger,
@@ -26,6 +27,7 @@ from core.scene_io.checks import (
 )
 from core.scene_io.orientations import Scope, read_orientation, write_orientation
 from core.scene_io.paths import PATHS
+from core.scene_io.render import read_render, render_to_dict
 from core.scene_io.timings import TIMINGS
 from core.scene_io.tracks import read_tracks, write_track
 from core.timing import PathMotion
@@ -46,8 +48,8 @@ FORMAT_VERSION = 1
 
 OBJECT_FIELDS = ("name", "parent", "scale", "path", "timing", "orientation", "tracks")
 """The fields of an object (a camera has "fov" too), in file order."""
-SCENE_FIELDS = ("format", "version", "fps", "frame_range", "objects", "camera")
-"""The top-level fields, in file order ("camera" the only optional one)."""
+SCENE_FIELDS = ("format", "version", "fps", "frame_range", "objects", "camera", "render")
+"""The top-level fields, in file order ("camera" and "render" optional)."""
 
 # One migration per version: _MIGRATIONS[n] turns a version-n document into version n + 1.
 _MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {}
@@ -260,12 +262,17 @@ def _read_scene(reader: Reader, data: Any) -> Scene | None:
         else:
             reader.problem(("camera",), f"expected an object or null, got {show(camera_data)}")
     _parent_cycles(reader, objects_data, camera_data)
+    render_settings = None
+    if "render" in data:
+        render_settings = read_render(reader, data["render"], ("render",))
     if reader.count:
         return None
     assert frame_range is not None
     built: Scene | None = reader.build(
         ("objects",), Scene, fps, (frame_range[0], frame_range[1]), objects, camera
     )
+    if built is not None and render_settings is not None:
+        built.render = render_settings
     return built
 
 
@@ -338,5 +345,7 @@ def scene_to_dict(scene: Scene) -> dict[str, Any]:
     }
     if scene.camera is not None:
         out["camera"] = _write_object(scene.camera, problems, ("camera",))
+    if scene.render != RenderSettings():
+        out["render"] = render_to_dict(scene.render)
     result: dict[str, Any] = problems.result(out)
     return result

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import stat
 import threading
 import time
@@ -1148,7 +1149,7 @@ _KEYWORDS = {
     "$schema", "$id", "$defs", "$ref", "title", "description", "type", "required", "properties",
     "additionalProperties", "propertyNames", "dependentRequired", "items", "minItems",
     "maxItems", "enum", "const", "oneOf", "minimum", "maximum", "exclusiveMinimum",
-    "exclusiveMaximum", "minLength",
+    "exclusiveMaximum", "minLength", "pattern",
 }  # fmt: skip
 
 
@@ -1164,6 +1165,7 @@ def _schema_errors(schema: dict[str, Any], value: Any, where: str = "") -> list[
         "array": lambda v: isinstance(v, list),
         "string": lambda v: isinstance(v, str),
         "number": lambda v: type(v) in (int, float),
+        "integer": lambda v: type(v) is int,
         "boolean": lambda v: isinstance(v, bool),
         "null": lambda v: v is None,
     }
@@ -1190,6 +1192,8 @@ def _schema_errors(schema: dict[str, Any], value: Any, where: str = "") -> list[
                 errors.append(f"{where}: fails {key}")
     if isinstance(value, str) and len(value) < schema.get("minLength", 0):
         errors.append(f"{where}: too short")
+    if isinstance(value, str) and "pattern" in schema and not re.search(schema["pattern"], value):
+        errors.append(f"{where}: does not match {schema['pattern']}")
     if isinstance(value, list):
         if len(value) < schema.get("minItems", 0) or len(value) > schema.get("maxItems", 1e18):
             errors.append(f"{where}: wrong length")

@@ -1,0 +1,774 @@
+"""The one drawing of a scene at a frame: what the 3D viewport shows and every render is.
+
+``ScenePainter`` paints, with QPainter through a ``View`` (``app.views.projection``), the
+background, the ground grid (y = 0, the scene's up is +y), every path as a thin polyline with a
+tick at each whole frame, each object as a small dart-shaped model (nose along its local forward
+−z, a fin along its local up +y) with its local axes x/y/z in red/green/blue, the scene camera as
+a frustum (unless looking through it), names, a caption and the world axes — each part switched
+by ``core.render.RenderSettings``. It draws onto any paint device: the ``Viewport`` widget, and a
+``QImage`` with no window at all (``app.render``), so the editor's view and a render are one
+drawing. Every pen is 1-px cosmetic (design.md §6).
+
+What it draws comes from a ``SceneSource``: the scene, the poses at a frame, the selection and
+the frame that fixes the grid's extent. Local paths, ticks and scales are cached until
+``invalidate`` says an object changed. For the widget, the background, ground grid and still root
+paths can be drawn into a cached pixmap (``layered``), redrawn only when they change (view, size,
+bounds, selection, a path); a path that just changed, and every child's path (carried by its
+moving parent), is drawn over it at each paint, with the models. Every frame depends only on the
+scene and the frame (never on what was drawn before): a render of frames in two halves draws the
+same pictures as one run.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+from typing import Any, Protocol
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QPointF, QRectF, QSize, Qt
+from PySide6.QtGui import (
+    QBrush,
+    QColor,
+    QFont,
+    QFontMetrics,
+    QPainter,
+    QPen,
+    QPixmap,
+    QStaticText,
+)
+
+from app import theme
+from app.views.projection import View, nice_step
+from core.curve import FloatArray
+from core.orientation import LOCAL_RIGHT, LOCAL_UP
+from core.quaternion import Quaternion, rotate_vectors
+from core.render import RenderSettings
+from core.scene import POSITION_CHANNELS, SCALE_CHANNEL, Scene
+
+__all__ = [
+    "AXIS_LENGTH",
+    "FRUSTUM_DEPTH",
+    "MAX_TICKS",
+    "MIN_GRID_EXTENT",
+    "MIN_MODEL_PIXELS",
+    "MODEL_LENGTH",
+    "MODEL_TRIANGLES",
+    "ScenePainter",
+    "SceneSource",
+]
+
+MODEL_TRIANGLES = np.array(
+    [
+        [[0.0, 0.0, -1.0], [-0.8, 0.0, 0.7], [0.0, 0.0, 0.35]],  # left wing
+        [[0.0, 0.0, -1.0], [0.0, 0.0, 0.35], [0.8, 0.0, 0.7]],  # right wing
+        [[0.0, 0.0, -0.1], [0.0, 0.0, 0.7], [0.0, 0.5, 0.7]],  # fin, on the local up side
+    ]
+)
+"""The object model in local coordinates (unit size × the object's world scale): a dart whose
+nose points along LOCAL_FORWARD (−z), wings along ±x, a fin along +y."""
+MODEL_LENGTH = 1.7
+"""Nose-to-tail length of the model in local units."""
+MIN_MODEL_PIXELS = 30.0
+"""A model (or camera frustum) that would look smaller than this many pixels is drawn enlarged
+to this size, so every object stays readable from afar; close up it is true to scale."""
+AXIS_LENGTH = 1.4
+"""Length of the drawn local axes, in local units (× world scale)."""
+FRUSTUM_DEPTH = 3.0
+"""Depth of the drawn camera frustum in scene units (× the camera's scale)."""
+MIN_GRID_EXTENT = 10.0
+"""The ground grid spans at least this many scene units (a small scene still gets a floor)."""
+MAX_TICKS = 1000
+"""At most this many frame ticks per path (a longer range ticks every k-th frame)."""
+TICK_PIXELS = 3.5
+"""Half the length of a frame tick across its path, in pixels."""
+
+_MODEL_FILL = "#8b9bb4"
+_CAMERA_COLOR = "#b8bcc6"
+_PATH_COLOR = "#5d6270"
+_TICK_COLOR = "#8a909c"
+
+_TRACK_PATH_SAMPLES = 1000  # samples of a path drawn from x/y/z tracks (two per frame, at most)
+_TICK_DELTA = 0.25  # frames either side of a tick that give its direction along the path
+
+
+class SceneSource(Protocol):
+    """Where a ``ScenePainter`` takes the scene from (the document, or a scene being rendered)."""
+
+    @property
+    def scene(self) -> Scene:
+        """The scene to draw."""
+
+    @property
+    def extent_frame(self) -> float:
+        """The frame whose poses, with the paths, fix the ground grid's extent and the framing."""
+
+    @property
+    def selected_object(self) -> str | None:
+        """The object drawn highlighted, or None."""
+
+    def poses(self, frame: float) -> dict[str, tuple[FloatArray, Quaternion]]:
+        """World (position, orientation) of every object and the camera at frame."""
+
+
+def _make_pen(color: str | QColor, alpha: float = 1.0) -> QPen:
+    c = QColor(color)
+    c.setAlphaF(alpha)
+    pen = QPen(c, 1.0)
+    pen.setCosmetic(True)
+    return pen
+
+
+@cache
+def _pen(color: str, alpha: float = 1.0) -> QPen:
+    return _make_pen(color, alpha)
+
+
+def _shaded(color: str, factor: float) -> QColor:
+    c = QColor(color)
+    return QColor.fromRgbF(c.redF() * factor, c.greenF() * factor, c.blueF() * factor)
+
+
+@cache
+def _model_brush(color: str, light: float) -> QBrush:
+    return QBrush(_shaded(color, light))
+
+
+@cache
+def _model_outline(color: str) -> QPen:
+    return _make_pen(_shaded(color, 0.45))
+
+
+_LABEL_COLOR = QColor(theme.TEXT_DIM)
+_LABEL_SELECTED = QColor(theme.SELECTION)
+_AXES_LOCAL = np.array([LOCAL_RIGHT, LOCAL_UP, (0.0, 0.0, 1.0)], dtype=np.float64)
+"""The drawn local axes: +x red, +y green, +z (the back, since forward is −z) blue."""
+_AXES_COLORS = (theme.X_COLOR, theme.Y_COLOR, theme.Z_COLOR)
+
+
+def _view_key(view: View) -> tuple:
+    """Everything that fixes a view's projection, comparable with ==."""
+    axes = np.concatenate([view.eye, view.right, view.up, view.forward]).tobytes()
+    return (axes, view.fov, view.width, view.height, view.near)
+
+
+def _padded3(points: Any) -> FloatArray:
+    a = np.asarray(points, dtype=np.float64)
+    a = a.reshape(a.shape[0], -1)
+    if a.shape[1] == 2:
+        a = np.concatenate([a, np.zeros((a.shape[0], 1))], axis=1)
+    return a
+
+
+def _segments_path(a: FloatArray, b: FloatArray) -> Any:
+    """One QPainterPath of the 2-D segments a[i]–b[i] (pyqtgraph builds it from the arrays)."""
+    xy = np.empty((2 * a.shape[0], 2))
+    xy[0::2] = a
+    xy[1::2] = b
+    return pg.arrayToQPath(xy[:, 0], xy[:, 1], connect="pairs", finiteCheck=False)
+
+
+class ScenePainter:
+    """Draws a ``SceneSource``'s scene at a frame through a ``View`` (module doc)."""
+
+    def __init__(self, source: SceneSource, settings: RenderSettings | None = None) -> None:
+        self.source = source
+        self.settings = RenderSettings() if settings is None else settings
+        """What is drawn (the size in it is the caller's business: the view has its own)."""
+        self.font = QFont()
+        """The font of the caption; names and axis letters are a point smaller."""
+        self.layer_renders = 0
+        """How many times the cached layer (background, ground grid, still root paths) was drawn."""
+        self.layer_paths: tuple[str, ...] = ()
+        """The paths in the cached layer; every other path is drawn on top of it at each paint."""
+        self.drawn_poses: dict[str, tuple[FloatArray, Quaternion]] = {}
+        """Object name → (world position, orientation) as drawn by the last paint."""
+        self.drawn_frame: float | None = None
+        """The frame the last paint showed."""
+        self.screen_origins: dict[str, tuple[float, float]] = {}
+        """Object name → its origin's pixel position in the last paint (where it is clicked)."""
+        self.last_view: View | None = None
+        """The view of the last paint."""
+        self._local_paths: dict[str, FloatArray | None] = {}
+        self._local_ticks: dict[str, FloatArray | None] = {}
+        self._path_serials: dict[str, int] = {}
+        self._serial = 0
+        self._live_paths: set[str] = set()
+        self._layer: QPixmap | None = None
+        self._layer_key: tuple | None = None
+        self._layer_contents: tuple = ()
+        self._scales_key: tuple | None = None
+        self._scales: dict[str, float] | None = None
+        self._local_scales: dict[str, float] = {}
+        self._text_widths: dict[tuple[str, str], int] = {}
+        self._label_style: tuple[str, QFontMetrics] = ("", QFontMetrics(self.font))
+        self._box: tuple[FloatArray, FloatArray] | None = None
+        self._pose_points: FloatArray | None = None
+        self._path_boxes: dict[str, tuple[int, FloatArray, FloatArray]] = {}
+        self._static_texts: dict[str, QStaticText] = {}
+        self._label_rects: list[QRectF] = []
+        self._size = (1.0, 1.0)
+
+    # -- cached geometry ----------------------------------------------------------------------
+
+    def invalidate(self, name: str | None) -> None:
+        """Forget cached geometry: one object's path (name) or everything (None). A path that
+        changed is drawn over the cached layer (not into it) until the layer is next redrawn."""
+        if name is None:
+            self._local_paths.clear()
+            self._local_ticks.clear()
+            self._live_paths.clear()
+        else:
+            self._local_paths.pop(name, None)
+            self._local_ticks.pop(name, None)
+            self._live_paths.add(name)
+        self.forget_scale(name)
+        self.forget_bounds()
+
+    def forget_bounds(self) -> None:
+        """Measure the bounds again (a scale or a rotation moved what the grid must span)."""
+        self._pose_points = self._box = None
+
+    def forget_ticks(self, name: str) -> None:
+        """Place the object's frame ticks again (its timing changed, not its path)."""
+        self._local_ticks.pop(name, None)
+
+    def forget_scale(self, name: str | None) -> None:
+        """Evaluate the object's local scale (None: every one's) again; world scales follow."""
+        if name is None:
+            self._local_scales.clear()
+        else:
+            self._local_scales.pop(name, None)
+        self._scales = None
+
+    def nodes(self) -> dict[str, Any]:
+        """Every object and the camera by name."""
+        scene = self.source.scene
+        nodes = dict(scene.objects)
+        if scene.camera is not None:
+            nodes[scene.camera.name] = scene.camera
+        return nodes
+
+    def _local_path(self, obj: Any) -> FloatArray | None:
+        """Samples (N, 3) of the object's path in its parent's space, cached until it changes:
+        the spatial path of a path motion, else the x/y/z tracks over the frame range."""
+        if obj.name in self._local_paths:
+            return self._local_paths[obj.name]
+        points: FloatArray | None = None
+        motion = obj.position
+        if motion is not None:
+            path = motion.path
+            u0, u1 = path.domain
+            segments = len(getattr(path, "coefficients", ())) or 16
+            count = int(min(4096, max(256, 24 * segments)))
+            points = _padded3(path.evaluate(np.linspace(u0, u1, count)))
+        elif any(c in obj.tracks for c in POSITION_CHANNELS):
+            first, last = self.source.scene.frame_range
+            count = int(min(_TRACK_PATH_SAMPLES, max(2, 2 * (last - first) + 1)))
+            points = _padded3(obj.local_position(np.linspace(first, last, count)))
+            if np.ptp(points, axis=0).max() == 0.0:
+                points = None  # a still object has no path to draw
+        self._local_paths[obj.name] = points
+        self._serial += 1
+        self._path_serials[obj.name] = self._serial
+        return points
+
+    def _local_tick_points(self, obj: Any) -> FloatArray | None:
+        """(N, 3, 3): the object's position at each whole frame of the frame range (every k-th
+        past ``MAX_TICKS``) and a quarter frame before and after it, in its parent's space; None
+        for an object without a path."""
+        if obj.name in self._local_ticks:
+            return self._local_ticks[obj.name]
+        ticks: FloatArray | None = None
+        if self._local_path(obj) is not None:
+            first, last = self.source.scene.frame_range
+            start, stop = math.ceil(first), math.floor(last)
+            if stop >= start:
+                every = max(1, math.ceil((stop - start + 1) / MAX_TICKS))
+                frames = np.arange(start, stop + 1, every, dtype=np.float64)
+                around = frames[:, None] + np.array([0.0, -_TICK_DELTA, _TICK_DELTA])[None, :]
+                ticks = _padded3(obj.local_position(around.reshape(-1))).reshape(-1, 3, 3)
+        self._local_ticks[obj.name] = ticks
+        return ticks
+
+    def world_scales(self, frame: float, nodes: dict[str, Any]) -> dict[str, float]:
+        """Every object's world scale at ``frame``; each local scale is kept until the frame
+        changes or the object does (evaluating a "scale" track is the costly part)."""
+        key = (frame, id(self.source.scene))
+        if key != self._scales_key:
+            self._local_scales.clear()
+            self._scales_key, self._scales = key, None
+        if self._scales is not None:
+            return self._scales
+        local, scales = self._local_scales, {}
+
+        def scale_of(name: str) -> float:
+            if name not in scales:
+                obj = nodes[name]
+                own = local.get(name)
+                if own is None:  # without a "scale" track it is the constant (core.scene)
+                    tracked = SCALE_CHANNEL in obj.tracks
+                    own = local[name] = float(obj.local_scale(frame)) if tracked else obj.scale
+                scales[name] = own if obj.parent is None else own * scale_of(obj.parent)
+            return scales[name]
+
+        for name in nodes:
+            scale_of(name)
+        self._scales = scales
+        return scales
+
+    def _carried(
+        self,
+        obj: Any,
+        local: FloatArray,
+        poses: dict[str, tuple[FloatArray, Quaternion]],
+        scales: dict[str, float],
+    ) -> FloatArray:
+        """Points in the object's parent's space (…, 3) in the world, by the parent's pose."""
+        if obj.parent is None:
+            return local
+        p, q = poses[obj.parent]
+        flat = local.reshape(-1, 3)
+        return (p + rotate_vectors(q.as_array(), scales[obj.parent] * flat)).reshape(local.shape)
+
+    def _moving_paths(
+        self,
+        nodes: dict[str, Any],
+        poses: dict[str, tuple[FloatArray, Quaternion]],
+        scales: dict[str, float],
+        cached: frozenset[str],
+    ) -> dict[str, FloatArray]:
+        """World paths not in the cached layer: a child's is carried by its parent's current pose,
+        a root path that just changed is its own."""
+        out: dict[str, FloatArray] = {}
+        for name, obj in nodes.items():
+            if name in cached:
+                continue
+            local = self._local_path(obj)
+            if local is not None:
+                out[name] = self._carried(obj, local, poses, scales)
+        return out
+
+    def _pose_extent(self) -> FloatArray:
+        """The origin and the space around every object's position at the source's extent frame
+        (M, 3); kept until the scene changes (so the grid stays put during playback)."""
+        if self._pose_points is None:
+            frame = float(self.source.extent_frame)
+            poses = self.source.poses(frame)
+            scales = self.world_scales(frame, self.nodes())
+            positions = np.array([p for p, _ in poses.values()]).reshape(-1, 1, 3)
+            sizes = np.array([scales[name] for name in poses]).reshape(-1, 1, 1)
+            box = np.concatenate([np.eye(3), -np.eye(3)]) * AXIS_LENGTH  # room for models
+            around = (positions + sizes * box).reshape(-1, 3)
+            self._pose_points = np.concatenate([np.zeros((1, 3)), around])
+        return self._pose_points
+
+    def _root_paths(self) -> dict[str, FloatArray]:
+        """The samples of every root object's path (its parent's space is the world)."""
+        out: dict[str, FloatArray] = {}
+        for name, obj in self.nodes().items():
+            if obj.parent is None and (local := self._local_path(obj)) is not None:
+                out[name] = local
+        return out
+
+    def extent_points(self) -> FloatArray:
+        """``_pose_extent`` and every root path's samples (M, 3): what framing must show."""
+        return np.concatenate([self._pose_extent(), *self._root_paths().values()])
+
+    def bounds(self) -> tuple[FloatArray, FloatArray]:
+        """The box around ``extent_points`` (each path's own box is kept with its samples)."""
+        if self._box is None:
+            points = self._pose_extent()
+            lows, highs = [points.min(axis=0)], [points.max(axis=0)]
+            for name, local in self._root_paths().items():
+                serial = self._path_serials[name]
+                cached = self._path_boxes.get(name)
+                if cached is None or cached[0] != serial:
+                    cached = self._path_boxes[name] = (serial, local.min(axis=0), local.max(axis=0))
+                lows.append(cached[1])
+                highs.append(cached[2])
+            self._box = (np.min(lows, axis=0), np.max(highs, axis=0))
+        return self._box
+
+    # -- painting -----------------------------------------------------------------------------
+
+    def paint(
+        self,
+        painter: QPainter,
+        view: View,
+        frame: float,
+        through_camera: bool = False,
+        layered: bool = False,
+        dpr: float = 1.0,
+    ) -> None:
+        """Draw the scene at frame through view onto the painter's device (view.width ×
+        view.height pixels): through_camera leaves out the camera's frustum and names it in the
+        caption; layered keeps the background, grid and still paths in a cached pixmap."""
+        settings = self.settings
+        scene = self.source.scene
+        frame = float(frame)
+        poses = self.source.poses(frame)
+        nodes = self.nodes()
+        scales = self.world_scales(frame, nodes)
+        self._size = (float(view.width), float(view.height))
+        if layered:
+            painter.drawPixmap(0, 0, self._layer_for(view, nodes, dpr))
+            cached = frozenset(self.layer_paths)
+        else:
+            self.layer_paths = ()
+            self._layer = self._layer_key = None
+            painter.fillRect(QRectF(0.0, 0.0, view.width, view.height), QColor(settings.background))
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            if settings.grid:
+                self._draw_grid(painter, view)
+            cached = frozenset()
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        self.last_view = view
+        self.screen_origins = {}
+        self._label_rects = []
+        if settings.paths:
+            self._draw_paths(painter, view, self._moving_paths(nodes, poses, scales, cached))
+        if settings.ticks:
+            self._draw_ticks(painter, view, nodes, poses, scales)
+        painter.setFont(self._small_font())
+        metrics = painter.fontMetrics()
+        self._label_style = (painter.font().key(), metrics)
+        camera = scene.camera
+        if camera is not None and not through_camera:
+            self._draw_camera(painter, view, *poses[camera.name], scales[camera.name], camera)
+        models = {n: poses[n] for n in scene.objects}
+        self._draw_models(painter, view, models, scales)
+        if settings.labels:
+            self._draw_hud(painter, frame, camera if through_camera else None)
+        if settings.axes:
+            self._draw_axes_gizmo(painter, view)
+        self.drawn_poses = {n: (np.array(p), q) for n, (p, q) in poses.items()}
+        self.drawn_frame = frame
+
+    def _layer_for(self, view: View, nodes: dict[str, Any], dpr: float) -> QPixmap:
+        """The background, ground grid and still root paths as seen through ``view``, redrawn
+        only when the view, the size, the bounds, the selection or one of those paths changed."""
+        key = (_view_key(view), dpr, self.grid_spec(), self.source.selected_object, self.settings)
+        if key != self._layer_key:
+            self._live_paths.clear()  # redrawn anyway: every root path goes into the layer
+        paths: dict[str, FloatArray] = {}
+        if self.settings.paths:
+            for name, obj in nodes.items():
+                if obj.parent is None and name not in self._live_paths:
+                    points = self._local_path(obj)
+                    if points is not None:
+                        paths[name] = points
+        contents = tuple((name, self._path_serials[name]) for name in paths)
+        layer = self._layer
+        if layer is None or key != self._layer_key or contents != self._layer_contents:
+            layer = self._render_layer(view, dpr, paths)
+            self._layer_key, self._layer_contents = key, contents
+        return layer
+
+    def _render_layer(self, view: View, dpr: float, paths: dict[str, FloatArray]) -> QPixmap:
+        size = QSize(math.ceil(view.width * dpr), math.ceil(view.height * dpr))
+        layer = self._layer
+        if layer is None or layer.size() != size or layer.devicePixelRatio() != dpr:
+            layer = QPixmap(size)
+            layer.setDevicePixelRatio(dpr)
+            self._layer = layer
+        layer.fill(QColor(self.settings.background))
+        painter = QPainter(layer)
+        try:
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+            if self.settings.grid:
+                self._draw_grid(painter, view)
+            self._draw_paths(painter, view, paths)
+        finally:
+            painter.end()
+        self.layer_renders += 1
+        self.layer_paths = tuple(paths)
+        return layer
+
+    def grid_spec(self) -> tuple[float, int, int, int, int]:
+        """The ground grid as (step, i0, i1, k0, k1): lines x = i·step (i0 ≤ i ≤ i1) and
+        z = k·step. Whole steps around the bounds, so a drag that moves the bounds a little
+        keeps the same grid (and the cached layer)."""
+        low, high = self.bounds()
+        extent = float(max(high[0] - low[0], high[2] - low[2], MIN_GRID_EXTENT))
+        centre = 0.5 * (low + high)
+        low = np.minimum(low, centre - 0.5 * extent)
+        high = np.maximum(high, centre + 0.5 * extent)
+        step = nice_step(extent, 12.0)
+        i0, i1 = math.floor(low[0] / step) - 1, math.ceil(high[0] / step) + 1
+        k0, k1 = math.floor(low[2] / step) - 1, math.ceil(high[2] / step) + 1
+        return step, i0, i1, k0, k1
+
+    def _grid_segments(self) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+        """World segments (a, b) of the ground grid, their kind (0 minor, 1 major, 2 the z axis,
+        3 the x axis) and the grid's extent; lines are cut into pieces so they can fade."""
+        step, i0, i1, k0, k1 = self.grid_spec()
+        extent = float(max(i1 - i0, k1 - k0) - 2) * step  # the bounds, rounded out to steps
+        pieces = 12
+        t = np.linspace(0.0, 1.0, pieces + 1)
+        a_list, b_list, kind = [], [], []
+        for index, lo, hi, axis in (
+            (np.arange(i0, i1 + 1), k0 * step, k1 * step, 0),
+            (np.arange(k0, k1 + 1), i0 * step, i1 * step, 2),
+        ):
+            pts = np.zeros((index.shape[0], pieces + 1, 3))
+            pts[:, :, axis] = (index * step)[:, None]
+            pts[:, :, 2 - axis] = (lo + (hi - lo) * t)[None, :]
+            a_list.append(pts[:, :-1].reshape(-1, 3))
+            b_list.append(pts[:, 1:].reshape(-1, 3))
+            # Constant x = 0 is the z axis (blue), constant z = 0 the x axis (red).
+            code = np.where(index == 0, 2 if axis == 0 else 3, np.where(index % 5 == 0, 1, 0))
+            kind.append(np.repeat(code, pieces))
+        return np.concatenate(a_list), np.concatenate(b_list), np.concatenate(kind), extent
+
+    def _draw_grid(self, painter: QPainter, view: View) -> None:
+        a, b, kinds, extent = self._grid_segments()
+        step, i0, i1, k0, k1 = self.grid_spec()
+        centre = np.array([0.5 * (i0 + i1) * step, 0.0, 0.5 * (k0 + k1) * step])
+        # Fade with distance from the eye: the far grid would crowd towards the horizon.
+        distance = np.linalg.norm(0.5 * (a + b) - view.eye, axis=1)
+        reach = max(float(np.linalg.norm(view.eye - centre)), extent) * 1.6
+        levels = np.minimum((np.clip(1.0 - distance / reach, 0.0, 1.0) * 4).astype(np.intp), 3)
+        pa, pb, kept = view.clip_segments_kept(a, b)
+        kinds, levels = kinds[kept], levels[kept]
+        colours = {0: theme.GRID, 1: "#4a4e57", 2: theme.Z_COLOR, 3: theme.X_COLOR}
+        strength = {0: 0.55, 1: 0.8, 2: 0.45, 3: 0.45}
+        for code, colour in colours.items():
+            for level in range(1, 4):
+                mask = (kinds == code) & (levels == level)
+                if mask.any():
+                    painter.setPen(_pen(colour, strength[code] * (0.25 + 0.25 * level)))
+                    painter.drawPath(_segments_path(pa[mask], pb[mask]))
+
+    def _draw_paths(self, painter: QPainter, view: View, paths: dict[str, FloatArray]) -> None:
+        selected = self.source.selected_object
+        for name, points in paths.items():
+            pa, pb = view.clip_polyline(points)
+            if pa.shape[0] == 0:
+                continue
+            if name == selected:
+                painter.setPen(_pen(theme.ACCENT, 0.9))
+            else:
+                painter.setPen(_pen(_PATH_COLOR, 1.0))
+            painter.drawPath(_segments_path(pa, pb))
+
+    def _draw_ticks(
+        self,
+        painter: QPainter,
+        view: View,
+        nodes: dict[str, Any],
+        poses: dict[str, tuple[FloatArray, Quaternion]],
+        scales: dict[str, float],
+    ) -> None:
+        """A short mark across each path at every whole frame: the spacing of the motion."""
+        selected = self.source.selected_object
+        for name, obj in nodes.items():
+            local = self._local_tick_points(obj)
+            if local is None:
+                continue
+            world = self._carried(obj, local, poses, scales)
+            xy, _ = view.project(world.reshape(-1, 3))
+            xy = xy.reshape(-1, 3, 2)
+            along = xy[:, 2] - xy[:, 1]
+            length = np.hypot(along[:, 0], along[:, 1])
+            keep = np.isfinite(xy).all(axis=(1, 2)) & (length > 1e-9)
+            if not keep.any():
+                continue
+            centre, along, length = xy[keep, 0], along[keep], length[keep]
+            across = np.stack([-along[:, 1], along[:, 0]], axis=1) * (TICK_PIXELS / length)[:, None]
+            painter.setPen(_pen(theme.ACCENT if name == selected else _TICK_COLOR, 0.85))
+            painter.drawPath(_segments_path(centre - across, centre + across))
+
+    def _draw_camera(
+        self,
+        painter: QPainter,
+        view: View,
+        position: FloatArray,
+        q: Quaternion,
+        scale: float,
+        camera: Any,
+    ) -> None:
+        aspect = max(view.width, 1) / max(view.height, 1)
+        depth = FRUSTUM_DEPTH * scale * self._boost(view, position, FRUSTUM_DEPTH * scale)
+        hh = depth * math.tan(math.radians(camera.fov) / 2.0)
+        hw = hh * aspect
+        local = np.array(
+            [
+                [0.0, 0.0, 0.0],
+                [-hw, -hh, -depth],
+                [hw, -hh, -depth],
+                [hw, hh, -depth],
+                [-hw, hh, -depth],
+                [-0.5 * hw, 1.15 * hh, -depth],
+                [0.5 * hw, 1.15 * hh, -depth],
+                [0.0, 1.6 * hh, -depth],
+            ]
+        )
+        world = position + rotate_vectors(q.as_array(), local)
+        edges = [(0, 1), (0, 2), (0, 3), (0, 4), (1, 2), (2, 3), (3, 4), (4, 1)]
+        edges += [(5, 6), (6, 7), (7, 5)]  # the "up" triangle above the frame
+        idx = np.array(edges)
+        pa, pb = view.clip_segments(world[idx[:, 0]], world[idx[:, 1]])
+        selected = self.source.selected_object == camera.name
+        painter.setPen(_pen(theme.SELECTION if selected else _CAMERA_COLOR, 0.9))
+        if pa.shape[0]:
+            painter.drawPath(_segments_path(pa, pb))
+        ((x, y),) = view.project(np.asarray(position)[None])[0].tolist()
+        self._label(painter, camera.name, x, y, selected)
+
+    def _boost(self, view: View, position: FloatArray, size: float) -> float:
+        """How much to enlarge a mark of world size ``size`` at ``position`` so that it spans at
+        least MIN_MODEL_PIXELS (1 when it is already that big: then it is drawn true to scale)."""
+        point = np.asarray(position, dtype=np.float64).reshape(1, 3)
+        return float(self._boosts(view, point, np.array([size]))[0])
+
+    @staticmethod
+    def _boosts(view: View, positions: FloatArray, sizes: FloatArray) -> FloatArray:
+        """``_boost`` of marks at positions (N, 3) of world sizes (N,)."""
+        depth = view.to_camera(positions)[:, 2]
+        near = (depth >= view.near) & (sizes > 0.0)
+        pixels = view.focal * sizes / np.where(near, depth, 1.0)
+        with np.errstate(divide="ignore"):
+            return np.where(near, np.maximum(1.0, MIN_MODEL_PIXELS / pixels), 1.0)
+
+    def _draw_models(
+        self,
+        painter: QPainter,
+        view: View,
+        poses: dict[str, tuple[FloatArray, Quaternion]],
+        scales: dict[str, float],
+    ) -> None:
+        """Every object's model (depth-sorted triangles), local axes and label, in one batch."""
+        if not poses:
+            return
+        selected = self.source.selected_object
+        names = list(poses)
+        n = len(names)
+        origins = np.array([poses[k][0] for k in names], dtype=np.float64).reshape(n, 3)
+        rows = np.array([poses[k][1].as_array() for k in names])
+        world_scales = np.array([scales[k] for k in names])
+        sizes = world_scales * self._boosts(view, origins, MODEL_LENGTH * world_scales)
+        # One rotation for the 9 model vertices and the 3 axis directions of every object.
+        local = np.concatenate(
+            [
+                sizes[:, None, None] * MODEL_TRIANGLES.reshape(1, 9, 3),
+                np.broadcast_to(_AXES_LOCAL, (n, 3, 3)),
+            ],
+            axis=1,
+        )
+        turned = rotate_vectors(np.repeat(rows, 12, axis=0), local.reshape(-1, 3)).reshape(n, 12, 3)
+        world = origins[:, None, :] + turned[:, :9]
+        directions = turned[:, 9:]
+        xy, depth = view.project(world.reshape(-1, 3))
+        xy = xy.reshape(n * 3, 3, 2)
+        depth = depth.reshape(n * 3, 3)
+        # Wings: the top (local up) side is lighter than the underside; the fin is in between.
+        first = world.reshape(n, 3, 3, 3)[:, :, 0, :]
+        facing = np.einsum("nj,ntj->nt", directions[:, 1], view.eye - first) > 0.0
+        light = np.where(facing, 1.0, 0.55)
+        light[:, 2] = 0.8
+        light = light.reshape(-1)
+        visible = np.flatnonzero(np.all(depth >= view.near, axis=1))
+        order = visible[np.argsort(-depth[visible].mean(axis=1), kind="stable")]
+        bases = [theme.SELECTION if k == selected else _MODEL_FILL for k in names]
+        corners, lights = xy.tolist(), light.tolist()
+        brush = pen = None
+        for t in order.tolist():
+            base = bases[t // 3]
+            if (b := _model_brush(base, lights[t])) is not brush:
+                painter.setBrush(brush := b)
+            if (p := _model_outline(base)) is not pen:
+                painter.setPen(pen := p)
+            (x0, y0), (x1, y1), (x2, y2) = corners[t]
+            painter.drawPolygon([QPointF(x0, y0), QPointF(x1, y1), QPointF(x2, y2)])
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        if self.settings.axes:
+            tips = origins[:, None, :] + (AXIS_LENGTH * sizes)[:, None, None] * directions
+            starts = np.repeat(origins[:, None, :], 3, axis=1)
+            pa, pb, kept = view.clip_segments_kept(starts.reshape(-1, 3), tips.reshape(-1, 3))
+            axis_of = np.tile(np.arange(3), n)[kept]
+            for axis, colour in enumerate(_AXES_COLORS):
+                mask = axis_of == axis
+                if mask.any():
+                    painter.setPen(_pen(colour))
+                    painter.drawPath(_segments_path(pa[mask], pb[mask]))
+        for name, (x, y) in zip(names, view.project(origins)[0].tolist(), strict=True):
+            self._label(painter, name, x, y, name == selected)
+
+    def _label(self, painter: QPainter, name: str, x: float, y: float, selected: bool) -> None:
+        """The object's name beside its projected origin (x, y) (NaN: not drawn), nudged down past
+        labels already drawn; the painter's font is ``_small_font`` (see ``_label_style``). The
+        origin is kept in ``screen_origins`` (for clicks) even when labels are off."""
+        if not (math.isfinite(x) and math.isfinite(y)):
+            return
+        width, height = self._size
+        if not (-50 < x < width + 50 and -50 < y < height + 50):
+            return
+        self.screen_origins[name] = (x, y)
+        if not self.settings.labels:
+            return
+        font_key, metrics = self._label_style
+        advance = self._text_widths.get((font_key, name))
+        if advance is None:
+            if len(self._text_widths) > 256:
+                self._text_widths.clear()
+            advance = self._text_widths[font_key, name] = metrics.horizontalAdvance(name)
+        line = metrics.height()
+        rect = QRectF(x + 9, y - 7 - metrics.ascent(), advance, line)
+        if rect.right() > width - 2:  # keep it inside: put it left of the object
+            rect.moveRight(x - 9)
+        if rect.top() < 2:
+            rect.moveTop(2)
+        for _ in range(4):
+            if not any(rect.intersects(r) for r in self._label_rects):
+                break
+            rect.translate(0, line)
+        self._label_rects.append(rect)
+        text = self._static_text(name)
+        corner = rect.topLeft()
+        painter.setPen(QColor(self.settings.background))  # a shadow keeps it legible
+        painter.drawStaticText(corner + QPointF(1, 1), text)
+        painter.setPen(_LABEL_SELECTED if selected else _LABEL_COLOR)
+        painter.drawStaticText(corner, text)
+
+    def _static_text(self, text: str) -> QStaticText:
+        """A laid-out text kept for the next paints (labels and titles repeat every paint)."""
+        static = self._static_texts.get(text)
+        if static is None:
+            if len(self._static_texts) > 256:  # a title per camera fov: keep the cache small
+                self._static_texts.clear()
+            static = self._static_texts[text] = QStaticText(text)
+        return static
+
+    def _small_font(self) -> QFont:
+        font = QFont(self.font)
+        font.setPointSizeF(max(7.0, font.pointSizeF() - 1.0))
+        return font
+
+    def _draw_hud(self, painter: QPainter, frame: float, camera: Any) -> None:
+        """The caption (the camera looked through, or "Perspective") and the frame number."""
+        painter.setFont(self.font)
+        metrics = painter.fontMetrics()
+        if camera is not None:
+            title = f"Camera “{camera.name}” · {camera.fov:g}° fov"
+        else:
+            title = "Perspective"
+        painter.setPen(QColor(theme.TEXT))
+        painter.drawStaticText(QPointF(10, 8), self._static_text(title))  # baseline: 8 + ascent
+        painter.setPen(QColor(theme.TEXT_DIM))
+        height = self._size[1]
+        painter.drawText(QPointF(10, height - 8 - metrics.descent()), f"Frame {frame:g}")
+
+    def _draw_axes_gizmo(self, painter: QPainter, view: View) -> None:
+        """World x/y/z as seen from the view, in the bottom-right corner."""
+        width, height = self._size
+        cx, cy, r = width - 34.0, height - 34.0, 20.0
+        painter.setFont(self._small_font())
+        rights, ups = view.right.tolist(), view.up.tolist()
+        for axis, (colour, label) in enumerate(zip(_AXES_COLORS, "xyz", strict=True)):
+            ex, ey = rights[axis], -ups[axis]  # the world axis' components on screen
+            painter.setPen(_pen(colour))
+            painter.drawLine(QPointF(cx, cy), QPointF(cx + r * ex, cy + r * ey))
+            box = QRectF(cx + 1.35 * r * ex - 6, cy + 1.35 * r * ey - 8, 12, 16)
+            painter.drawText(box, Qt.AlignmentFlag.AlignCenter, label)
