@@ -93,7 +93,7 @@ def test_every_field_is_optional_and_takes_its_default():
         ({"size": [640]}, "render.size", "expected [width, height]"),
         ({"size": [640, 0]}, "render.size", "whole numbers of pixels from 1 to 8192"),
         ({"size": [640.5, 360]}, "render.size", "got [640.5, 360]"),
-        ({"background": "#12345"}, "render.background", 'expected a colour #rrggbb'),
+        ({"background": "#12345"}, "render.background", "expected a colour #rrggbb"),
         ({"labels": "yes"}, "render.labels", 'expected true or false, got "yes"'),
         ({"hud": True}, "render.hud", "unknown field"),
         ([], "render", "expected a render settings object"),
