@@ -1,5 +1,5 @@
 """The ``inbetweener`` command line: the editor, and the headless commands ``validate``, ``info``,
-``bake``, ``export`` (glTF 2.0) and ``import`` (glTF 2.0).
+``bake``, ``export`` (glTF 2.0), ``import`` (glTF 2.0) and ``render`` (frames to PNG, GIF, MP4).
 
 ``inbetweener [SCENE]`` opens the editor on SCENE, or with no argument on the built-in example;
 ``inbetweener --screenshot PATH [SCENE] [--size WxH]`` renders the window offscreen to a PNG and
@@ -8,7 +8,8 @@ exits. A first argument that is not a command's name is a scene file.
 Headless means no Qt: this module imports only the standard library and ``core`` (numpy and the
 ``core`` modules lazily, inside the commands; ``app.editor``, and with it Qt, only when the editor
 starts), so ``inbetweener --version`` starts in a few tens of milliseconds and every command runs
-on a machine without a display.
+on a machine without a display. ``render`` draws with the editor's viewport drawing, so it imports
+Qt inside the command, after setting Qt's ``offscreen`` platform (no window, no display).
 
 Exit codes: 0 ok; 2 bad input (a bad scene file, a missing or unwritable file, bad arguments —
 argparse's own usage errors are 2 too); 1 an internal error (an unexpected exception: a short
@@ -64,7 +65,7 @@ MAX_BAKE_FRAMES = 10_000_000
 """The most frames one bake may sample (a typo in --step should not exhaust memory)."""
 MAX_WINDOW_SIZE = 16384
 """The widest and tallest window --size accepts (pixels)."""
-COMMANDS = ("validate", "info", "bake", "export", "import")
+COMMANDS = ("validate", "info", "bake", "export", "import", "render")
 """The headless commands; any other first argument is a scene file for the editor."""
 _EDITOR_OPTIONS_WITH_VALUE = ("--screenshot", "--size")
 
@@ -252,6 +253,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     bake.set_defaults(run=_run_bake)
     _add_gltf_commands(commands, debug)
+    _add_render_command(commands, debug)
     return parser
 
 
@@ -594,6 +596,280 @@ def _run_import(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             _problem_line(args.output, "", f"cannot write: {_os_reason(error)}")
         ) from error
     out.write(describe_import(report, args.gltf))
+    return EXIT_OK
+
+
+# -- render -----------------------------------------------------------------------------------
+
+_PARTS_HELP = {
+    "grid": "the ground grid",
+    "paths": "the motion paths",
+    "ticks": "a tick on each path at every whole frame",
+    "labels": "names, caption and frame number",
+    "axes": "local axes and the world axes",
+}
+
+
+def _colour(text: str) -> str:
+    if not re.fullmatch(r"#[0-9a-fA-F]{6}", text):
+        raise argparse.ArgumentTypeError(f"expected a colour #rrggbb (e.g. #1e1f22), got {text!r}")
+    return text
+
+
+def _add_render_command(commands: Any, debug: argparse.ArgumentParser) -> None:
+    """The ``render`` command: frames drawn as the viewport draws them, to PNG files or a movie."""
+    render = commands.add_parser(
+        "render",
+        parents=[debug],
+        help="draw frames to PNG files, a GIF or an MP4, with no window",
+        description="Draw the frames FIRST, FIRST + STEP, … LAST as the editor's viewport draws "
+        "them, offscreen (no window, no display), through the scene camera unless --view "
+        "perspective is given. --out DIR writes DIR/frame_NNNN.png (frame_0012.500.png when the "
+        "step or the first frame is fractional); the same command gives the same bytes, and a "
+        "range rendered in pieces gives the same files as one run. --gif and --mp4 write a "
+        "movie at the scene's fps (or --fps). The scene's render settings apply; the flags "
+        "override them. Ctrl+C stops, keeping the frames finished.",
+    )
+    render.add_argument("scene", metavar="SCENE", help="a scene file (.json)")
+    render.add_argument(
+        "--frames",
+        type=parse_frame_range,
+        required=True,
+        metavar="FIRST:LAST",
+        help="inclusive frame range; a side may be left out for the scene's (10:, :50, :)",
+    )
+    render.add_argument(
+        "--step", type=_step, default=1.0, metavar="S", help="frames between pictures (default: 1)"
+    )
+    render.add_argument(
+        "--size",
+        dest="render_size",
+        type=_render_size,
+        metavar="WxH",
+        help="picture size in pixels (default: the scene's render size, 1280x720)",
+    )
+    looking = render.add_mutually_exclusive_group()
+    looking.add_argument(
+        "--camera", metavar="NAME", help="look through the camera NAME (default: the scene's)"
+    )
+    looking.add_argument(
+        "--view",
+        choices=("perspective",),
+        help="perspective: the viewport's free view, framed on the whole scene",
+    )
+    output = render.add_mutually_exclusive_group(required=True)
+    output.add_argument("--out", metavar="DIR", help="write one PNG per frame into DIR")
+    output.add_argument("--gif", metavar="FILE", help="write an animated GIF")
+    output.add_argument("--mp4", metavar="FILE", help="write an H.264 MP4 (yuv420p: even size)")
+    render.add_argument(
+        "--fps",
+        type=_positive,
+        metavar="F",
+        help="frames per second of a GIF or MP4 (default: the scene's)",
+    )
+    render.add_argument("--background", type=_colour, metavar="#RRGGBB", help="background colour")
+    for part, what in _PARTS_HELP.items():
+        render.add_argument(
+            f"--{part}",
+            action=argparse.BooleanOptionalAction,
+            default=None,
+            help=f"draw {what} or not (default: the scene's setting)",
+        )
+    render.set_defaults(run=_run_render)
+
+
+def _render_size(text: str) -> tuple[int, int]:
+    from core.render import MAX_RENDER_SIZE
+
+    width, height = parse_window_size(text)
+    if width > MAX_RENDER_SIZE or height > MAX_RENDER_SIZE:
+        raise argparse.ArgumentTypeError(
+            f"expected a width and height from 1 to {MAX_RENDER_SIZE} pixels, got {text!r}"
+        )
+    return width, height
+
+
+def _duration(seconds: float) -> str:
+    seconds = max(0, round(seconds))
+    return (
+        f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
+        if seconds >= 3600
+        else (f"{seconds // 60}:{seconds % 60:02d}")
+    )
+
+
+class _Progress:
+    """A one-line progress bar on a terminal: frames done, frames per second, time left (at
+    most ten updates a second; nothing when the stream is not a terminal)."""
+
+    def __init__(self, total: int, stream: TextIO) -> None:
+        import time
+
+        self.total = total
+        self.stream = stream
+        self.shown = bool(getattr(stream, "isatty", lambda: False)())
+        self.start = time.perf_counter()
+        self._last = -1.0
+
+    def line(self, done: int) -> str:
+        """The progress text after done frames."""
+        import time
+
+        elapsed = time.perf_counter() - self.start
+        rate = done / elapsed if elapsed > 0 and done else 0.0
+        left = (self.total - done) / rate if rate > 0 else 0.0
+        width = 24
+        filled = width * done // max(1, self.total)
+        bar = "#" * filled + "." * (width - filled)
+        return f"[{bar}] {done}/{self.total} frames  {rate:.1f} frames/s  {_duration(left)} left"
+
+    def update(self, done: int) -> None:
+        """Show done frames (throttled)."""
+        import time
+
+        if not self.shown:
+            return
+        now = time.perf_counter()
+        if done < self.total and now - self._last < 0.1:
+            return
+        self._last = now
+        self.stream.write("\r" + self.line(done))
+        self.stream.flush()
+
+    def end(self) -> None:
+        """Leave the line."""
+        if self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _render_settings(args: argparse.Namespace, scene: Scene) -> Any:
+    changes: dict[str, Any] = {}
+    if args.render_size is not None:
+        changes["width"], changes["height"] = args.render_size
+    if args.background is not None:
+        changes["background"] = args.background
+    for part in _PARTS_HELP:
+        if getattr(args, part) is not None:
+            changes[part] = getattr(args, part)
+    return scene.render.with_changes(**changes)
+
+
+def _writable_folder(path: str) -> None:
+    if os.path.isdir(path):
+        return
+    if os.path.exists(path):
+        raise InputError(_problem_line(path, "", "is a file, not a folder (--out takes a folder)"))
+    try:
+        os.makedirs(path)
+    except OSError as error:
+        reason = f"cannot make the folder: {_os_reason(error)}"
+        raise InputError(_problem_line(path, "", reason)) from error
+
+
+def _movie_target(path: str) -> None:
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise InputError(_problem_line(path, "", "is a folder, not a file"))
+    if not os.path.isdir(folder):
+        raise InputError(_problem_line(path, "", f"no such folder: {folder}"))
+
+
+def _run_render(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    import time
+
+    if args.fps is not None and args.out is not None:
+        raise InputError("--fps: only a movie (--gif, --mp4) has a frame rate; --out writes PNGs")
+    scene = _load(args.scene)
+    first, last = args.frames
+    scene_first, scene_last = scene.frame_range
+    first = scene_first if first is None else first
+    last = scene_last if last is None else last
+    if first > last:
+        raise InputError(f"--frames: expected FIRST ≤ LAST, got {first:g}:{last:g}")
+    bake_frames(first, last, args.step)  # the same limits as a bake
+    settings = _render_settings(args, scene)
+    camera: str | None = None
+    if args.camera is not None:
+        if scene.camera is None or scene.camera.name != args.camera:
+            have = (
+                "the scene has no camera; use --view perspective"
+                if scene.camera is None
+                else f"the scene's camera is {scene.camera.name!r}"
+            )
+            raise InputError(f"--camera: no camera named {args.camera!r} ({have})")
+        camera = args.camera
+    elif args.view is None:
+        if scene.camera is not None:
+            camera = scene.camera.name
+        else:
+            print("note: the scene has no camera: rendering the perspective view", file=err)
+    kind = "png" if args.out is not None else ("gif" if args.gif is not None else "mp4")
+    target = args.out if args.out is not None else (args.gif or args.mp4)
+    if kind == "mp4":
+        width, height = settings.width - settings.width % 2, settings.height - settings.height % 2
+        if width < 2 or height < 2:
+            raise InputError(
+                f"--size: an mp4 needs at least 2×2 pixels, got {settings.width}×{settings.height}"
+            )
+        if (width, height) != settings.size:
+            print(
+                f"note: {settings.width}×{settings.height} rounded down to {width}×{height} "
+                "(an mp4 in yuv420p needs an even width and height)",
+                file=err,
+            )
+            settings = settings.with_changes(width=width, height=height)
+    if kind == "png":
+        _writable_folder(target)
+    else:
+        _movie_target(target)
+
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"  # before Qt starts: no window, no display
+    from app import render
+
+    frames = render.render_frames(first, last, args.step)
+    renderer = render.FrameRenderer(scene, settings, camera, render.frame_lattice(first, args.step))
+    output: Any
+    try:
+        if kind == "png":
+            output = render.FramesOutput(target, render.fraction_digits(first, args.step))
+        else:
+            fps = scene.fps if args.fps is None else args.fps
+            output = render.MovieOutput(target, kind, settings.size, fps)
+    except OSError as error:
+        raise InputError(_problem_line(target, "", _os_reason(error))) from error
+    job = render.RenderJob(renderer, frames, output)
+    progress = _Progress(len(frames), err)
+    start = time.perf_counter()
+    interrupted = False
+    try:
+        try:
+            while not job.finished:
+                job.step()
+                progress.update(job.done)
+        except KeyboardInterrupt:
+            interrupted = True
+        job.close()
+    except OSError as error:
+        job.abort()
+        progress.end()
+        raise InputError(_problem_line(target, "", _os_reason(error))) from error
+    except BaseException:
+        job.abort()
+        progress.end()
+        raise
+    progress.end()
+    seconds = time.perf_counter() - start
+    rate = job.done / seconds if seconds > 0 else 0.0
+    where = f"{target}{os.sep}" if kind == "png" else target
+    if interrupted:
+        print(f"interrupted: {job.done} of {len(frames)} frames kept in {where}", file=err)
+        return 130
+    print(
+        f"rendered {job.done} frames ({settings.width}×{settings.height}) to {where} in "
+        f"{seconds:.1f} s ({rate:.1f} frames/s)",
+        file=out,
+    )
     return EXIT_OK
 
 

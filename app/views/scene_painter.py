@@ -81,7 +81,7 @@ MIN_GRID_EXTENT = 10.0
 """The ground grid spans at least this many scene units (a small scene still gets a floor)."""
 MAX_TICKS = 1000
 """At most this many frame ticks per path (a longer range ticks every k-th frame)."""
-TICK_PIXELS = 3.5
+TICK_PIXELS = 2.5
 """Half the length of a frame tick across its path, in pixels."""
 
 _MODEL_FILL = "#8b9bb4"
@@ -542,16 +542,22 @@ class ScenePainter:
                     painter.drawPath(_segments_path(pa[mask], pb[mask]))
 
     def _draw_paths(self, painter: QPainter, view: View, paths: dict[str, FloatArray]) -> None:
+        """Every path as one batch of clipped segments (the selected one in the accent colour)."""
         selected = self.source.selected_object
+        plain: list[tuple[FloatArray, FloatArray]] = []
         for name, points in paths.items():
             pa, pb = view.clip_polyline(points)
             if pa.shape[0] == 0:
                 continue
             if name == selected:
                 painter.setPen(_pen(theme.ACCENT, 0.9))
+                painter.drawPath(_segments_path(pa, pb))
             else:
-                painter.setPen(_pen(_PATH_COLOR, 1.0))
-            painter.drawPath(_segments_path(pa, pb))
+                plain.append((pa, pb))
+        if plain:
+            painter.setPen(_pen(_PATH_COLOR, 1.0))
+            starts, ends = zip(*plain, strict=True)
+            painter.drawPath(_segments_path(np.concatenate(starts), np.concatenate(ends)))
 
     def _draw_ticks(
         self,
@@ -563,22 +569,32 @@ class ScenePainter:
     ) -> None:
         """A short mark across each path at every whole frame: the spacing of the motion."""
         selected = self.source.selected_object
+        worlds: list[FloatArray] = []
+        owners: list[bool] = []
         for name, obj in nodes.items():
             local = self._local_tick_points(obj)
-            if local is None:
-                continue
-            world = self._carried(obj, local, poses, scales)
-            xy, _ = view.project(world.reshape(-1, 3))
-            xy = xy.reshape(-1, 3, 2)
-            along = xy[:, 2] - xy[:, 1]
-            length = np.hypot(along[:, 0], along[:, 1])
-            keep = np.isfinite(xy).all(axis=(1, 2)) & (length > 1e-9)
-            if not keep.any():
-                continue
-            centre, along, length = xy[keep, 0], along[keep], length[keep]
+            if local is not None:
+                worlds.append(self._carried(obj, local, poses, scales).reshape(-1, 3))
+                owners.append(name == selected)
+        if not worlds:
+            return
+        counts = [w.shape[0] // 3 for w in worlds]
+        xy, _ = view.project(np.concatenate(worlds))
+        xy = xy.reshape(-1, 3, 2)
+        along = xy[:, 2] - xy[:, 1]
+        length = np.hypot(along[:, 0], along[:, 1])
+        keep = np.isfinite(xy).all(axis=(1, 2)) & (length > 1e-9)
+        chosen = np.repeat(np.array(owners), counts)
+        with np.errstate(divide="ignore", invalid="ignore"):
             across = np.stack([-along[:, 1], along[:, 0]], axis=1) * (TICK_PIXELS / length)[:, None]
-            painter.setPen(_pen(theme.ACCENT if name == selected else _TICK_COLOR, 0.85))
-            painter.drawPath(_segments_path(centre - across, centre + across))
+        centre = xy[:, 0]
+        for highlighted, colour in ((False, _TICK_COLOR), (True, theme.ACCENT)):
+            mask = keep & (chosen == highlighted)
+            if mask.any():
+                painter.setPen(_pen(colour, 0.6))
+                painter.drawPath(
+                    _segments_path(centre[mask] - across[mask], centre[mask] + across[mask])
+                )
 
     def _draw_camera(
         self,
