@@ -71,10 +71,13 @@ reached from two starts (a range cut in halves) is the same number."""
 
 
 def ensure_application() -> QGuiApplication:
-    """The running Qt application, or a new QGuiApplication (no window is ever shown)."""
+    """The running Qt application, or a new one (a QApplication, so that widgets can follow in
+    the same process, as in the tests; no window is ever shown)."""
+    from PySide6.QtWidgets import QApplication
+
     app = QGuiApplication.instance()
     if app is None:
-        app = QGuiApplication([sys.argv[0] if sys.argv else "inbetweener"])
+        app = QApplication([sys.argv[0] if sys.argv else "inbetweener"])
     assert isinstance(app, QGuiApplication)
     return app
 

@@ -16,6 +16,7 @@ BENCHMARKS = [
     "big_scene",
     "keytools",
     "bench_gltf",
+    "bench_render",
 ]
 
 
