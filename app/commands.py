@@ -22,10 +22,11 @@ from PySide6.QtGui import QUndoCommand
 from app.changes import REDO, UNDO, DocumentChange
 from app.selection import Selection
 from core.edits import ObjectEdit
+from core.render import RenderSettings
 from core.scene import Scene, SceneObject
 from core.track import TrackDelta
 
-__all__ = ["CommandHost", "EditCommand", "ObjectState", "SettingsState", "TrackState"]
+__all__ = ["CommandHost", "EditCommand", "ObjectState", "Settings", "SettingsState", "TrackState"]
 
 
 @dataclass(frozen=True)
@@ -47,12 +48,16 @@ class ObjectState:
     after: SceneObject
 
 
+Settings = tuple[float, tuple[float, float], RenderSettings]
+"""The scene settings: fps, (first, last) frame and the render settings."""
+
+
 @dataclass(frozen=True)
 class SettingsState:
-    """The scene settings (fps, (first, last) frame) before and after an edit."""
+    """The scene settings (fps, (first, last) frame, render settings) before and after an edit."""
 
-    before: tuple[float, tuple[float, float]]
-    after: tuple[float, tuple[float, float]]
+    before: Settings
+    after: Settings
 
 
 class CommandHost(Protocol):
@@ -65,7 +70,7 @@ class CommandHost(Protocol):
         self,
         tracks: Sequence[tuple[str, str, TrackDelta, bool]],
         objects: Sequence[tuple[str, SceneObject]],
-        settings: tuple[float, tuple[float, float]] | None,
+        settings: Settings | None,
     ) -> None:
         """Redo (True) or undo (False) these track deltas and restore these snapshots into the
         live model, in place."""
@@ -112,9 +117,10 @@ class EditCommand(QUndoCommand):
         for obj in self.objects:
             scene.node(obj.obj).restore(obj.after if after else obj.before)
         if self.settings is not None:
-            fps, frame_range = self.settings.after if after else self.settings.before
+            fps, frame_range, render = self.settings.after if after else self.settings.before
             scene.fps = fps
             scene.frame_range = frame_range
+            scene.render = render
 
     def redo(self) -> None:
         """Re-apply the after-state (nothing on the push itself: the edit is already live)."""

@@ -36,7 +36,7 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
 from app.changes import COMMIT, DocumentChange
-from app.commands import EditCommand, SettingsState
+from app.commands import EditCommand, Settings, SettingsState
 from app.describe import (
     extrapolation_text,
     interpolation_label,
@@ -51,6 +51,7 @@ from app.selection import Selection, pruned
 from core import keytools, validate
 from core.edits import ObjectEdit, TrackEdit
 from core.paths import insert_point, move_point, remove_point
+from core.render import RenderSettings
 from core.scene import SCALE_CHANNEL, Scene, SceneObject
 from core.scene_io import load_scene, save_scene
 from core.timing import EaseTiming, PathMotion
@@ -420,7 +421,7 @@ class Document(QObject):
         self,
         tracks: Sequence[tuple[str, str, TrackDelta, bool]],
         objects: Sequence[tuple[str, SceneObject]],
-        settings: tuple[float, tuple[float, float]] | None,
+        settings: Settings | None,
     ) -> None:
         """Redo or undo track deltas and restore object snapshots, in place (undo and redo)."""
         for name, channel, delta, forward in tracks:
@@ -428,9 +429,10 @@ class Document(QObject):
         for name, obj in objects:
             self.scene_object(name).restore(obj)
         if settings is not None:
-            fps, frame_range = settings
+            fps, frame_range, render = settings
             self._scene.fps = fps
             self._scene.frame_range = frame_range
+            self._scene.render = render
 
     def announce(self, change: DocumentChange, selection: Selection) -> None:
         """Set the key selection (keys that no longer exist dropped) and emit the change, then
@@ -731,18 +733,25 @@ class Document(QObject):
 
     # -- one-shot scene and object edits ------------------------------------------------------
 
-    def _set_settings(self, text: str, fps: float, frame_range: tuple[float, float]) -> None:
+    def _set_settings(
+        self,
+        text: str,
+        fps: float,
+        frame_range: tuple[float, float],
+        render: RenderSettings | None = None,
+    ) -> None:
         for edit in list(self._live):
             edit.commit()
         scene = self._scene
-        before = (scene.fps, scene.frame_range)
+        before: Settings = (scene.fps, scene.frame_range, scene.render)
         scene.fps = fps  # validates; nothing else changed yet
         try:
             scene.frame_range = frame_range
+            scene.render = scene.render if render is None else render
         except ValueError:
-            scene.fps = before[0]
+            scene.fps, scene.frame_range = before[0], before[1]
             raise
-        after = (scene.fps, scene.frame_range)
+        after: Settings = (scene.fps, scene.frame_range, scene.render)
         if after == before:
             return
         selection = self.selected_keys
@@ -757,6 +766,14 @@ class Document(QObject):
         """Set the scene's first and last frame (start ≤ end): "Set frame range"."""
         span = (validate.finite(start, "start"), validate.finite(end, "end"))
         self._set_settings("Set frame range", self._scene.fps, span)
+
+    def set_render_settings(self, settings: RenderSettings) -> None:
+        """Set how the scene's frames are rendered (size, background, drawn parts): "Set
+        render settings"; nothing happens when they are the same."""
+        if not isinstance(settings, RenderSettings):
+            raise ValueError(f"settings: expected RenderSettings, got {settings!r}")
+        scene = self._scene
+        self._set_settings("Set render settings", scene.fps, scene.frame_range, settings)
 
     def set_fps(self, fps: float) -> None:
         """Set the frames per second (> 0): "Set frame rate"."""

@@ -32,22 +32,25 @@ import secrets
 import shutil
 import threading
 import time
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from app.commands import EditCommand, ObjectState, SettingsState, TrackState
+from app.commands import EditCommand, ObjectState, Settings, SettingsState, TrackState
 from app.selection import Selection
 from core.edits import OBJECT_PARTS, ObjectEdit, TrackEdit
+from core.render import RenderSettings
 from core.scene import Camera, Scene, SceneObject
 from core.scene_io import (
     orientation_from_dict,
     orientation_to_dict,
     path_from_dict,
     path_to_dict,
+    render_from_dict,
+    render_to_dict,
     scene_from_dict,
     scene_to_dict,
     timing_from_dict,
@@ -210,12 +213,22 @@ def _selection_from_form(data: Iterable[Any]) -> Selection:
     return {(str(o), str(c)): frozenset(int(i) for i in keys) for o, c, keys in data}
 
 
-def _settings_from_form(data: Any) -> tuple[Any, Any] | None:
+def _settings_form(settings: Settings) -> list[Any]:
+    fps, frame_range, render = settings
+    return [fps, list(frame_range), render_to_dict(render)]
+
+
+def _settings_from_form(data: Any) -> tuple[Settings, Settings] | None:
+    """Settings before and after a step; the render settings of a file from before they were
+    kept (two entries per side) are the defaults."""
     if data is None:
         return None
-    (fps0, range0), (fps1, range1) = data
-    before = (float(fps0), (float(range0[0]), float(range0[1])))
-    return before, (float(fps1), (float(range1[0]), float(range1[1])))
+
+    def side(form: Sequence[Any]) -> Settings:
+        render = render_from_dict(form[2]) if len(form) > 2 else RenderSettings()
+        return (float(form[0]), (float(form[1][0]), float(form[1][1])), render)
+
+    return side(data[0]), side(data[1])
 
 
 @dataclass
@@ -325,10 +338,7 @@ class RecoveryWriter:
             objects.append([state.obj, *files])
         settings = None
         if step.settings is not None:
-            settings = [
-                [step.settings.before[0], list(step.settings.before[1])],
-                [step.settings.after[0], list(step.settings.after[1])],
-            ]
+            settings = [_settings_form(step.settings.before), _settings_form(step.settings.after)]
         return {
             "serial": serial,
             "text": step.text(),

@@ -19,6 +19,7 @@ from core.cubic import PiecewiseCubic
 from core.edits import ObjectEdit
 from core.orientation import LookAtOrientation, PathOrientation
 from core.paths import insert_point, make_path, move_point, remove_point
+from core.render import RenderSettings
 from core.scene import Camera, Scene, SceneObject
 from core.scene_io import SceneFileError, load_scene, save_scene, scene_to_dict
 from core.splines import natural_cubic
@@ -1252,6 +1253,9 @@ EDITS = {
     "paste_keys": lambda d: d.paste_keys("ball", "x", _clipboard(d), 21.0),
     "set_frame_range": lambda d: d.set_frame_range(0.0, 60.0),
     "set_fps": lambda d: d.set_fps(30.0),
+    "set_render_settings": lambda d: d.set_render_settings(
+        RenderSettings(width=640, height=480, background="#000000", grid=False)
+    ),
     "move_path_point": lambda d: d.move_path_point("drone", 1, [4.0, 3.0, 0.0]),
     "add_path_point": lambda d: d.add_path_point("cart", 2, [3.0, 2.0, 0.0]),
     "delete_path_point": lambda d: d.delete_path_point("cart", 1),
