@@ -38,6 +38,7 @@ from app import theme
 from app.autosave import Autosaver, offer_recovery
 from app.preferences import Preferences, PreferencesDialog
 from app.recovery import RecoveryInfo
+from app.render_dialog import add_render_actions
 from app.scene_loader import BACKGROUND_BYTES, SceneLoad
 from app.views.frame_axis import FrameAxis
 
@@ -522,6 +523,8 @@ class MainWindow(QMainWindow):
         file_menu.addSeparator()
         file_menu.addAction(self.save_action)
         file_menu.addAction(self.save_as_action)
+        file_menu.addSeparator()
+        self.render_action, self.playblast_action = add_render_actions(self, file_menu)
         file_menu.addSeparator()
         file_menu.addAction(self.quit_action)
 

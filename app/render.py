@@ -231,7 +231,9 @@ class FrameRenderer:
 
     camera: the name of the scene's camera to look through, or None for the perspective view
     framed on the whole scene (the viewport's default view); lattice: the (phase, step) of the
-    frames that will be asked for (``frame_lattice``), whose poses are evaluated in blocks.
+    frames that will be asked for (``frame_lattice``), whose poses are evaluated in blocks;
+    view: one fixed view for every frame instead of the framed perspective (a playblast of the
+    viewport's free view).
     """
 
     def __init__(
@@ -240,6 +242,7 @@ class FrameRenderer:
         settings: RenderSettings | None = None,
         camera: str | None = None,
         lattice: tuple[float, float] = (0.0, 1.0),
+        view: View | None = None,
     ) -> None:
         ensure_application()
         self.scene = scene
@@ -249,7 +252,7 @@ class FrameRenderer:
             raise ValueError(f"camera: the scene has no camera named {camera!r} ({have})")
         self.camera = camera
         self.painter = ScenePainter(_SceneSource(scene, lattice), self.settings)
-        self._orbit: View | None = None
+        self._orbit: View | None = view
 
     def view(self, frame: float) -> View:
         """The projection of frame: the camera's at that frame, or the framed perspective."""
