@@ -82,7 +82,8 @@ MIN_GRID_EXTENT = 10.0
 MAX_TICKS = 1000
 """At most this many frame ticks per path (a longer range ticks every k-th frame)."""
 TICK_PIXELS = 2.5
-"""Half the length of a frame tick across its path, in pixels."""
+"""Half the length of a frame tick across its path, in pixels (less where the ticks are closer
+than about three pixels apart)."""
 
 _MODEL_FILL = "#8b9bb4"
 _CAMERA_COLOR = "#b8bcc6"
@@ -586,7 +587,9 @@ class ScenePainter:
         keep = np.isfinite(xy).all(axis=(1, 2)) & (length > 1e-9)
         chosen = np.repeat(np.array(owners), counts)
         with np.errstate(divide="ignore", invalid="ignore"):
-            across = np.stack([-along[:, 1], along[:, 0]], axis=1) * (TICK_PIXELS / length)[:, None]
+            # Shorter where the ticks crowd (a slow stretch reads as a darker line, not a rope).
+            half = np.clip(0.8 * length, 0.75, TICK_PIXELS)
+            across = np.stack([-along[:, 1], along[:, 0]], axis=1) * (half / length)[:, None]
         centre = xy[:, 0]
         for highlighted, colour in ((False, _TICK_COLOR), (True, theme.ACCENT)):
             mask = keep & (chosen == highlighted)
