@@ -18,6 +18,7 @@ from app.autosave import Autosaver, RecoveryDialog, recover_into, recovery_text
 from app.document import Document
 from app.preferences import Preferences
 from app.recovery import RecoveryWriter, find_recoveries
+from core.render import RenderSettings
 from core.scene_io import load_scene, scene_to_dict
 from core.timing import EaseTiming
 from tests import kill_editor
@@ -33,6 +34,7 @@ def _edit_a_lot(doc: Document) -> None:
     doc.move_path_point("cart", 1, [3.0, 1.0, 0.0])
     doc.set_timing("shuttle", EaseTiming("linear", 1, 40))
     doc.insert_key("drone", "z", 5.0, 2.0)  # a new channel
+    doc.set_render_settings(RenderSettings(width=640, height=360, ticks=False))
     doc.set_fps(30.0)
     edit = doc.begin_edit("Move path point", "drone")
     for y in (1.0, 2.0):
@@ -62,6 +64,7 @@ def test_recovered_work_is_the_same_scene_and_its_history_undoes_step_by_step(qt
     _edit_a_lot(doc)
     again = _recovered(tmp_path, doc)
     assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)
+    assert again.scene.render == RenderSettings(width=640, height=360, ticks=False)
     assert again.selected_keys == doc.selected_keys and again.modified
     texts = [doc.undo_stack.text(i) for i in range(doc.undo_stack.count())]
     assert [again.undo_stack.text(i) for i in range(again.undo_stack.count())] == texts
