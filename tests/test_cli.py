@@ -231,7 +231,7 @@ def test_unknown_option_fails_with_usage(capsys):
 
 
 def test_unknown_command_fails_with_usage(capsys):
-    code, _, err = _run(["render", "x.json"], capsys)
+    code, _, err = _run(["paint", "x.json"], capsys)
     assert code == 2
     assert "invalid choice" in err
 
