@@ -3,7 +3,8 @@
 The widget is the interactive part; a ``ScenePainter`` over the document (its poses at the current
 frame, shared through ``document.world_poses()``, and its selection) does the drawing — the same
 one every render makes, so what the animator sees is what a render shows. Poses drawn by the last
-paint are kept in ``drawn_poses``.
+paint are kept in ``drawn_poses``. The widget draws every part of a render but the frame ticks
+(a render's default; they would halve the editor's playback rate).
 
 Mouse: left drag orbits, middle drag (or Shift + left drag) pans, the wheel zooms, a click on an
 object selects it. ``C`` (or the Camera button) looks through the scene camera; orbiting, panning
@@ -85,8 +86,9 @@ class Viewport(QWidget):
         self._document = document
         self.orbit = OrbitCamera()
         """The free (orbiting) camera: view state only, never part of the scene."""
-        self.painter = ScenePainter(_DocumentSource(document), RenderSettings())
-        """The drawing (a render's, with every part shown)."""
+        self.painter = ScenePainter(_DocumentSource(document), RenderSettings(ticks=False))
+        """The drawing (a render's), with every part but the frame ticks: on the showcase they
+        cost about 10 ms a paint, half a drag step's or a playback frame's budget."""
         self._through_camera = False
         self._orbit_view: tuple[tuple, View] | None = None
         self._view_touched = False
