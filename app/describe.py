@@ -30,6 +30,7 @@ __all__ = [
     "key_count_text",
     "key_tool_text",
     "number_text",
+    "object_count_text",
     "smoothing_label",
     "tangent_label",
 ]
@@ -38,6 +39,11 @@ __all__ = [
 def key_count_text(verb: str, count: int) -> str:
     """An undo text such as "Move 3 keys" or "Delete 1 key"."""
     return f"{verb} {count} key{'' if count == 1 else 's'}"
+
+
+def object_count_text(verb: str, count: int) -> str:
+    """An undo text such as "Duplicate 2 objects" or "Delete 1 object"."""
+    return f"{verb} {count} object{'' if count == 1 else 's'}"
 
 
 def interpolation_label(name: str) -> str:
@@ -156,6 +162,10 @@ def describe_position(obj: Any) -> str:
 
     channels = [c for c in POSITION_CHANNELS if c in obj.tracks]
     tracks = f"tracks {','.join(channels)}" if channels else ""
+    computed = [c for c in POSITION_CHANNELS if c in getattr(obj, "expressions", {})]
+    if computed:
+        more = f"expressions {','.join(computed)}"
+        tracks = f"{tracks} + {more}" if tracks else more
     if obj.position is None:
         return tracks or "origin"
     motion = obj.position
@@ -187,7 +197,8 @@ def describe_orientation(mode: Any) -> str:
 
 def describe_scene(scene: Scene, title: str | None = None) -> str:
     """A person's summary of a scene (``inbetweener info``): fps and frame range; per object its
-    parent, position kind, orientation mode and path length; per track its keys and frames."""
+    parent, position kind, orientation mode and path length; per track its keys and frames; per
+    expression channel its expression."""
     first, last = scene.frame_range
     lines = [] if title is None else [f"scene: {title}"]
     lines.append(f"fps: {number_text(scene.fps)}")
@@ -231,6 +242,12 @@ def describe_scene(scene: Scene, title: str | None = None) -> str:
                     before if before == after else f"{before},{after}",
                 ]
             )
+        lines += _table(rows)
+    computed = [(obj.name, c, e) for obj in nodes for c, e in obj.expressions.items()]
+    if computed:
+        lines.append(f"expression channels: {len(computed)}")
+        rows = [["name", "expression"]]
+        rows += [[f"{owner}.{channel}", e.text] for owner, channel, e in computed]
         lines += _table(rows)
     return "\n".join(lines) + "\n"
 

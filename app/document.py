@@ -18,6 +18,12 @@ show it), and the selected keys, which follow every edit by its records (``app.s
 Names that leave the scene leave the selection. A locked track (``set_locked``) refuses every
 edit, from whichever view it comes.
 
+Object operations (``add_object``, ``add_camera``, ``duplicate_objects``, ``delete_objects``,
+``rename_object``, ``reparent_object``, ``move_objects``, ``reorder_object``) change the set of
+objects through ``core.organise``; each is one undo step that keeps the scene's arrangement
+before and after, and its ``DocumentChange`` carries the ``SceneEdit`` (renames carry the
+selection and the locks along).
+
 Live edits end early when the document needs a consistent state: an undo or redo, new/open
 cancel every open edit (the before-state comes back), a new edit of an overlapping target or a
 save commits it.
@@ -36,20 +42,29 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
 from app.changes import COMMIT, DocumentChange
-from app.commands import EditCommand, Settings, SettingsState
+from app.commands import EditCommand, Settings, SettingsState, StructureState
 from app.describe import (
     extrapolation_text,
     interpolation_label,
     key_count_text,
     key_tool_text,
+    object_count_text,
     smoothing_label,
     tangent_label,
 )
 from app.live_edit import LiveEdit
 from app.pose_cache import PoseCache
-from app.selection import Selection, pruned
-from core import keytools, validate
-from core.edits import ObjectEdit, TrackEdit
+from app.selection import (
+    HANDLE_SIDES,
+    HandleSelection,
+    Selection,
+    pruned,
+    pruned_handles,
+    remapped_handles,
+)
+from core import keytools, organise, validate
+from core.edits import ObjectEdit, SceneEdit, TrackEdit
+from core.organise import Arrangement, arrange
 from core.paths import insert_point, move_point, remove_point
 from core.render import RenderSettings
 from core.scene import SCALE_CHANNEL, Scene, SceneObject
@@ -60,6 +75,7 @@ from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDel
 __all__ = ["Document", "History", "LiveEdit", "Selection", "SelectionInput"]
 
 SelectionInput = Mapping[tuple[str, str], Iterable[int]]
+HandleInput = Mapping[tuple[str, str], Iterable[tuple[int, str]]]
 TrackKey = tuple[str, str]
 
 
@@ -108,6 +124,7 @@ class Document(QObject):
         self._selected_object: str | None = None
         self._selected_objects: tuple[str, ...] = ()
         self._selected_keys: Selection = {}
+        self._selected_handles: HandleSelection = {}
         self._locked: set[TrackKey] = set()
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
@@ -224,6 +241,43 @@ class Document(QObject):
         if selection != self._selected_keys:
             self._selected_keys = selection
             self.selectionChanged.emit()
+
+    @property
+    def selected_handles(self) -> HandleSelection:
+        """Handles selected on their own: (object, channel) → (key index, "left"/"right") (a
+        copy; a selected key stands for its handles too, ``app.selection``)."""
+        return dict(self._selected_handles)
+
+    def set_selection(self, keys: SelectionInput, handles: HandleInput) -> None:
+        """Replace the key and the handle selection at once; emits once if either changed."""
+        chosen = self._checked_selection(keys)
+        picked = self._checked_handles(handles)
+        if (chosen, picked) != (self._selected_keys, self._selected_handles):
+            self._selected_keys, self._selected_handles = chosen, picked
+            self.selectionChanged.emit()
+
+    def set_selected_handles(self, mapping: HandleInput) -> None:
+        """Replace the handle selection (the keys' stays); emits if it changed."""
+        self.set_selection(self._selected_keys, mapping)
+
+    def _checked_handles(self, mapping: HandleInput) -> HandleSelection:
+        if not isinstance(mapping, Mapping):
+            raise ValueError(f"handles: expected a mapping, got {type(mapping).__name__}")
+        out: HandleSelection = {}
+        for key, handles in mapping.items():
+            if not (isinstance(key, tuple) and len(key) == 2):
+                raise ValueError(f"handles: expected (object, channel) keys, got {key!r}")
+            count = len(self.track(*key))
+            chosen: set[tuple[int, str]] = set()
+            for handle in handles:
+                if not (isinstance(handle, tuple) and len(handle) == 2):
+                    raise ValueError(f"handles: expected (key index, side) pairs, got {handle!r}")
+                index, side = handle
+                validate.choice(side, HANDLE_SIDES, "handle side")
+                chosen.add((validate.index(index, count, "handle index"), side))
+            if chosen:
+                out[key] = frozenset(chosen)
+        return out
 
     def _checked_selection(self, mapping: SelectionInput) -> Selection:
         """A selection with every key checked against its track: (object, channel) → indices."""
@@ -369,7 +423,11 @@ class Document(QObject):
 
     def _replace(self, scene: Scene, path: Path | None) -> None:
         self.end_live_edits()
-        had_selection = bool(self._selected_objects) or bool(self._selected_keys)
+        had_selection = (
+            bool(self._selected_objects)
+            or bool(self._selected_keys)
+            or bool(self._selected_handles)
+        )
         old_path, old_frame = self._file_path, self._current_frame
         self._scene = scene
         self._poses.changed()
@@ -377,6 +435,7 @@ class Document(QObject):
         self._selected_object = None
         self._selected_objects = ()
         self._selected_keys = {}
+        self._selected_handles = {}
         had_locks = bool(self._locked)
         self._locked.clear()
         self._current_frame = float(scene.frame_range[0])
@@ -422,8 +481,12 @@ class Document(QObject):
         tracks: Sequence[tuple[str, str, TrackDelta, bool]],
         objects: Sequence[tuple[str, SceneObject]],
         settings: Settings | None,
+        structure: Arrangement | None = None,
     ) -> None:
-        """Redo or undo track deltas and restore object snapshots, in place (undo and redo)."""
+        """Redo or undo track deltas and restore object snapshots, in place, and put an
+        arrangement of the objects back (undo and redo)."""
+        if structure is not None:
+            arrange(self._scene, structure)
         for name, channel, delta, forward in tracks:
             self.track(name, channel).apply_delta(delta, forward)
         for name, obj in objects:
@@ -437,8 +500,17 @@ class Document(QObject):
     def announce(self, change: DocumentChange, selection: Selection) -> None:
         """Set the key selection (keys that no longer exist dropped) and emit the change, then
         selectionChanged if the selection changed."""
-        before = (self._selected_object, self._selected_objects, self._selected_keys)
+        before = (
+            self._selected_object,
+            self._selected_objects,
+            self._selected_keys,
+            self._selected_handles,
+        )
+        if change.structure is not None and change.structure.renamed:
+            self._follow_renames(change.structure)
         self._selected_keys = pruned(selection, self._key_count)
+        handles = remapped_handles(self._selected_handles, change)
+        self._selected_handles = pruned_handles(handles, self._key_count)
         objects = tuple(name for name in self._selected_objects if self._exists(name))
         if objects != self._selected_objects:
             self._selected_objects = objects
@@ -450,8 +522,27 @@ class Document(QObject):
         elif change.objects:
             self._poses.changed(change.objects)
         self.changed.emit(change)
-        if (self._selected_object, self._selected_objects, self._selected_keys) != before:
+        after = (
+            self._selected_object,
+            self._selected_objects,
+            self._selected_keys,
+            self._selected_handles,
+        )
+        if after != before:
             self.selectionChanged.emit()
+
+    def _follow_renames(self, edit: SceneEdit) -> None:
+        """The selected objects, handles and the locks under the names a rename gave them."""
+        names = edit.renamed
+        objects = tuple(names.get(name, name) for name in self._selected_objects)
+        self._selected_objects = objects
+        if self._selected_object is not None:
+            self._selected_object = names.get(self._selected_object, self._selected_object)
+        self._locked = {(names.get(obj, obj), channel) for obj, channel in self._locked}
+        self._selected_handles = {
+            (names.get(obj, obj), channel): handles
+            for (obj, channel), handles in self._selected_handles.items()
+        }
 
     def edit_changed(self, change: DocumentChange, selection: Selection) -> None:
         """A live edit's step, commit or cancel (``app.live_edit.EditHost``)."""
@@ -576,11 +667,18 @@ class Document(QObject):
         }
 
     def insert_keys(
-        self, channels: Iterable[TrackKey], frame: float, value: float | None = None
+        self,
+        channels: Iterable[TrackKey],
+        frame: float,
+        value: float | None = None,
+        cycle_aware: bool = True,
     ) -> Selection:
         """Insert a key at frame on each (object, channel) (on the curve if value is None) as one
         undo step, "Insert 3 keys"; the new keys become the selection of their tracks (a frame
-        within KEY_MERGE of a key updates that key). Returns the new keys by track."""
+        within KEY_MERGE of a key updates that key). cycle_aware: a frame in a cyclic repeat of
+        a track keys the frame inside its cycle that shows there (``Track.cycle_key``), so the
+        cycle stays (False: the key goes at frame, widening the cycle). Returns the new keys by
+        track."""
         f = validate.finite(frame, "frame")
         v = None if value is None else validate.finite(value, "value")
         chosen = dict.fromkeys(channels)
@@ -589,12 +687,20 @@ class Document(QObject):
         return self._edit_keys(
             key_count_text("Insert", len(chosen)),
             chosen,
-            lambda track, _: track.insert_key(f, v),
+            lambda track, _: track.insert_key(*(track.cycle_key(f, v) if cycle_aware else (f, v))),
             select_targets=True,
         )
 
-    def insert_key(self, obj: str, channel: str, frame: float, value: float | None = None) -> int:
-        """Insert a key (on the curve if value is None) and return its index: "Insert 1 key".
+    def insert_key(
+        self,
+        obj: str,
+        channel: str,
+        frame: float,
+        value: float | None = None,
+        cycle_aware: bool = True,
+    ) -> int:
+        """Insert a key (on the curve if value is None) and return its index: "Insert 1 key"
+        (cycle_aware as ``insert_keys``).
 
         A frame within KEY_MERGE of a key updates that key. A channel without a track gets a new
         one-key track (value None: 1 for "scale", else 0). The new key becomes the selection of
@@ -604,7 +710,8 @@ class Document(QObject):
         v = None if value is None else validate.finite(value, "value")
         target = self.scene_object(obj)
         if channel in target.tracks:
-            return sorted(self.insert_keys([(obj, channel)], f, v)[(obj, channel)])[0]
+            keys = self.insert_keys([(obj, channel)], f, v, cycle_aware)
+            return sorted(keys[(obj, channel)])[0]
         validate.name(channel, "channel")
         start = v if v is not None else (1.0 if channel == SCALE_CHANNEL else 0.0)
         track = Track.from_keys([f], [start])
@@ -616,13 +723,22 @@ class Document(QObject):
         return 0
 
     def delete_keys(self, selection: SelectionInput) -> None:
-        """Delete keys of one or more tracks: "Delete 2 keys" (a track keeps at least one).
+        """Delete keys of one or more tracks: "Delete 2 keys". A track that loses every key
+        loses its channel too, in the same undo step (as Blender removes an emptied F-curve).
 
         Deleted keys leave the selection; the other selected keys follow their new indices.
         """
         chosen = self._chosen(selection)
         count = sum(len(rows) for rows in chosen.values())
-        self._edit_keys(key_count_text("Delete", count), chosen, Track.delete_keys)
+        text = key_count_text("Delete", count)
+        emptied = [key for key, rows in chosen.items() if len(rows) == len(self.track(*key))]
+        if not emptied:
+            self._edit_keys(text, chosen, Track.delete_keys)
+            return
+        for key in chosen:
+            if self.is_locked(*key):
+                raise ValueError(f"channel: {key[0]}.{key[1]} is locked")
+        self._organise(text, lambda scene: organise.delete_keys(scene, chosen))
 
     def move_keys(self, selection: SelectionInput, dframe: float, dvalue: float) -> None:
         """Move keys of one or more tracks by (dframe, dvalue): "Move 2 keys"; the moved keys
@@ -700,6 +816,17 @@ class Document(QObject):
         chosen = self._chosen(selection)
         count = sum(len(rows) for rows in chosen.values())
         self._edit_keys(key_tool_text("Equalize handles", count), chosen, keytools.equalize_handles)
+
+    def replace_tracks(self, text: str, tracks: Mapping[TrackKey, Track]) -> None:
+        """Make each (object, channel) track a copy of the given one (the graph editor's buffer
+        curves swap this way), one undo step called ``text``."""
+        chosen: dict[TrackKey, Track] = {}
+        for key, track in tracks.items():
+            if not isinstance(track, Track):
+                raise ValueError(f"tracks: {key!r} maps to a {type(track).__name__}, not a Track")
+            chosen[key] = track
+        self._channels(chosen)
+        self._edit_keys(text, chosen, lambda live, other: live.restore(other))
 
     # -- end of the graph editor tools ---------------------------------------------------------
 
@@ -804,3 +931,122 @@ class Document(QObject):
         """Give obj's path motion a new timing: "Change ease" (an EaseTiming) or "Change timing"."""
         text = "Change ease" if isinstance(timing, EaseTiming) else "Change timing"
         self.apply_edit(text, obj, lambda o: o.set_timing(timing))
+
+    # -- object operations (core.organise): add, duplicate, delete, rename, re-parent ----------
+
+    def _organise(
+        self, text: str, fn: Callable[[Scene], SceneEdit], select: bool = False
+    ) -> SceneEdit:
+        """fn(scene) (a ``core.organise`` operation) as one undo step, announced with its
+        ``SceneEdit``; fn raising changes nothing. select: the objects it added become the
+        object selection."""
+        for edit in list(self._live):
+            edit.commit()
+        scene = self._scene
+        objects, camera = list(scene.objects.values()), scene.camera
+        try:
+            done = fn(scene)
+        except BaseException:
+            scene.arrange(objects, camera)  # the instances before are untouched (core.organise)
+            raise
+        if done.is_identity:
+            return done
+        before, after = organise.arrangements(objects, camera, scene)
+        selection_before = self.selected_keys
+        selection_after: Selection = {}
+        for (obj, channel), keys in selection_before.items():
+            name = done.rename(obj)
+            changed = done.objects.get(obj)
+            record = None if changed is None or name != obj else changed.tracks.get(channel)
+            if record is not None:
+                keys = record.remap(keys)
+            if name is not None and keys:
+                selection_after[name, channel] = frozenset(keys)
+        command = EditCommand(
+            self,
+            text,
+            {},
+            selection_before=selection_before,
+            selection_after=selection_after,
+            structure=StructureState(before, after, done),
+        )
+        self.push(command)
+        self.announce(DocumentChange(COMMIT, done.objects, structure=done), selection_after)
+        if select and done.added:
+            self.set_selected_objects(done.added)
+        return done
+
+    def add_object(self, name: str = "object", parent: str | None = None) -> str:
+        """Add an empty object (the first free name from name: "object", "object.001", …) under
+        parent (None: the world) and select it: "Add object". Returns its name."""
+        done = self._organise(
+            "Add object", lambda scene: organise.add_object(scene, name, parent), select=True
+        )
+        return done.added[0]
+
+    def add_camera(self, name: str = "camera", parent: str | None = None) -> str:
+        """Give the scene its camera and select it: "Add camera" (refused if it has one)."""
+        done = self._organise(
+            "Add camera", lambda scene: organise.add_camera(scene, name, parent), select=True
+        )
+        return done.added[0]
+
+    def duplicate_objects(self, names: Iterable[str], animation: bool = True) -> list[str]:
+        """Duplicate objects ("ball" → "ball.001"), with their animation or standing still
+        where they are at the current frame, and select the copies: "Duplicate 2 objects"."""
+        chosen = list(dict.fromkeys(names))
+        frame = self._current_frame
+        done = self._organise(
+            object_count_text("Duplicate", len(chosen)),
+            lambda scene: organise.duplicate(scene, chosen, frame, animation),
+            select=True,
+        )
+        return list(done.added)
+
+    def duplicate_object(self, name: str, animation: bool = True) -> str:
+        """Duplicate one object (``duplicate_objects``) and return the copy's name."""
+        return self.duplicate_objects([name], animation)[0]
+
+    def delete_objects(self, names: Iterable[str], children: str = "delete") -> list[str]:
+        """Delete objects (or the camera): "Delete 2 objects"; children "delete" deletes their
+        descendants too, "keep" re-parents them keeping their world pose at the current frame.
+        Refused while an object that stays looks at one that goes. Returns the deleted names."""
+        chosen = list(dict.fromkeys(names))
+        frame = self._current_frame
+        done = self._organise(
+            object_count_text("Delete", len(chosen)),
+            lambda scene: organise.delete(scene, chosen, frame, children),
+        )
+        return list(done.removed)
+
+    def rename_object(self, old: str, new: str) -> None:
+        """Rename an object or the camera: "Rename 'a' to 'b'"; its children, every look-at
+        target, the selection and the locks follow. Refused (ValueError naming the reason) if
+        another object has the name."""
+        self._organise(f"Rename {old!r} to {new!r}", lambda scene: organise.rename(scene, old, new))
+
+    def reparent_object(self, name: str, parent: str | None, keep_transform: bool = True) -> None:
+        """Give an object a new parent (None: the world), keeping its world pose at the current
+        frame (or its own pose, keep_transform False): "Parent 'a' to 'b'" / "Clear parent"."""
+        frame = self._current_frame
+        text = f"Clear parent of {name!r}" if parent is None else f"Parent {name!r} to {parent!r}"
+        self._organise(
+            text, lambda scene: organise.reparent(scene, name, parent, frame, keep_transform)
+        )
+
+    def move_objects(
+        self, names: Iterable[str], parent: str | None, index: int | None = None
+    ) -> None:
+        """Re-parent several objects (a drop in the outliner), each keeping its world pose at
+        the current frame, and with index put them there in the scene's order: "Move 2
+        objects"."""
+        chosen = list(dict.fromkeys(names))
+        frame = self._current_frame
+        self._organise(
+            object_count_text("Move", len(chosen)),
+            lambda scene: organise.move(scene, chosen, parent, frame, index),
+        )
+
+    def reorder_object(self, name: str, index: int) -> None:
+        """Move an object to position index in the scene's order: "Reorder 'a'"."""
+        self._organise(f"Reorder {name!r}", lambda scene: organise.reorder(scene, name, index))

@@ -355,11 +355,14 @@ def playblast(window: Any, folder: str | None = None) -> RenderRunner | None:
 
 
 def add_render_actions(window: Any, menu: QMenu) -> tuple[QAction, QAction]:
-    """File → Render… (Ctrl+Shift+R) and File → Playblast (Ctrl+Shift+P), added to menu."""
+    """File → Render… (Ctrl+Shift+R, objectName "render") and File → Playblast (Ctrl+Shift+P,
+    "playblast"), added to menu."""
     render_action = QAction("&Render…", window)
+    render_action.setObjectName("render")
     render_action.setShortcut(QKeySequence("Ctrl+Shift+R"))
     render_action.setToolTip("Render frames to PNG files, a GIF or an MP4")
     playblast_action = QAction("&Playblast", window)
+    playblast_action.setObjectName("playblast")
     playblast_action.setShortcut(QKeySequence("Ctrl+Shift+P"))
     playblast_action.setToolTip("Render the current view at its size and open the movie")
 

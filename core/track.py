@@ -94,7 +94,7 @@ from __future__ import annotations
 
 import math
 import operator
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, overload
 
@@ -150,6 +150,7 @@ _BISECTIONS = 64
 _LINEAR_X = 1e-10  # x(u) counts as linear when it bends less than this times 1/|dy/du|
 _BUCKET_STEPS = 8  # unsorted lookups: most forward steps before a binary search is cheaper
 _BLOCK = 1 << 16  # samples per evaluation block: keeps the temporaries in cache
+_MAX_SAMPLED_KEYS = 10_000_000  # Track.from_function: a typo in step should not exhaust memory
 _LAZY_RATIO = 64  # samples per segment a call needs before it uses (and builds) the table
 _GUESS_HALVINGS = 7  # without the table: halvings of [0, 1] that give Newton its first guess
 
@@ -527,6 +528,40 @@ class Track:
         return track
 
     @classmethod
+    def from_function(
+        cls,
+        function: Callable[[FloatArray], ArrayLike],
+        first: float,
+        last: float,
+        step: float = 1.0,
+        **options: Any,
+    ) -> Track:
+        """A track keyed from a function of the frame: keys at first, first + step, … ≤ last
+        (last too when it is on the grid), values ``function(frames)`` (called once with the
+        array of frames); linear between the keys unless ``options`` (``from_keys``'s) say else."""
+        a = validate.finite(first, "first")
+        b = validate.finite(last, "last")
+        h = validate.positive(step, "step")
+        if not a <= b:
+            raise ValueError(f"last: expected last ≥ first, got {first!r}, {last!r}")
+        count = math.floor((b - a) / h + 1e-9) + 1
+        if count > _MAX_SAMPLED_KEYS:
+            raise ValueError(
+                f"step: {count} keys from {a:g} to {b:g} (at most {_MAX_SAMPLED_KEYS})"
+            )
+        frames = a + h * np.arange(count, dtype=np.float64)
+        values = np.asarray(function(frames.copy()), dtype=np.float64)
+        if values.shape != frames.shape:
+            values = np.broadcast_to(values, frames.shape) if values.ndim == 0 else values
+        if values.shape != frames.shape:
+            raise ValueError(
+                f"function: gave shape {values.shape} for {count} frames (expected one value each)"
+            )
+        options.setdefault("interpolation", "linear")
+        options.setdefault("tangent", "linear")
+        return cls.from_keys(frames, values, **options)
+
+    @classmethod
     def from_columns(cls, columns: Mapping[str, Any]) -> Track:
         """Build a track from ``to_columns()`` output (plain lists, as the JSON layer has them)."""
         if not isinstance(columns, Mapping):
@@ -882,12 +917,14 @@ class Track:
         reach = f - handle[0]
         return 0.0 if reach == 0.0 else float((v - handle[1]) / reach)
 
-    def _cycle(self, t: FloatArray, n: int, mode: str, side: int) -> FloatArray:
-        """Repeats of the keyed range (Blender's fcm_cycles_time): periods are counted from the
-        end key on the side of t, so a frame a whole number of periods past the last key is the
-        last key (before the first: the first key), the limit from the keyed range's side."""
+    def _cycle_map(
+        self, t: FloatArray, mode: str, side: int
+    ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_] | None]:
+        """Frames outside the keyed range (on one side) → the frames inside it they repeat, how
+        many periods away they are, and (oscillate) which repeats run backwards (``_cycle``)."""
         first, last = self.frame_range
         span = last - first
+        flip = None
         if side == 0:
             count, offset = np.divmod(t - first, span)
             if mode == "oscillate":
@@ -907,10 +944,33 @@ class Track:
                 local = np.where(at_end, last, first + offset)
             repeats = count + ~at_end
         np.clip(local, first, last, out=local)
+        return local, repeats, flip
+
+    def cycle_key(self, frame: float, value: float | None = None) -> tuple[float, float | None]:
+        """Where a key for frame goes so it shows at frame: in a cyclic repeat (extrapolation
+        cycle, cycle-offset or oscillate on that side) the frame inside the keyed range that
+        repeat shows, with value less the repeat's offset (cycle-offset); else frame and value
+        as given. Keying a cycled channel so keeps its cycle (Blender's cycle-aware keying)."""
+        f = validate.finite(frame, "frame")
+        first, last = self.frame_range
+        side = 0 if f < first else 1 if f > last else None
+        if side is None or last <= first or self._extrapolation[side] not in _CYCLES:
+            return f, value
+        mode = self._extrapolation[side]
+        local, repeats, _ = self._cycle_map(np.array([f]), mode, side)
+        if value is not None and mode == "cycle-offset":
+            value = float(value - repeats[0] * (self._values[-1] - self._values[0]))
+        return float(local[0]), value
+
+    def _cycle(self, t: FloatArray, n: int, mode: str, side: int) -> FloatArray:
+        """Repeats of the keyed range (Blender's fcm_cycles_time): periods are counted from the
+        end key on the side of t, so a frame a whole number of periods past the last key is the
+        last key (before the first: the first key), the limit from the keyed range's side."""
+        local, repeats, flip = self._cycle_map(t, mode, side)
         out = self._inside(local, n)
         if mode == "cycle-offset" and n == 0:
             out += repeats * (self._values[-1] - self._values[0])
-        elif mode == "oscillate" and n == 1:
+        elif mode == "oscillate" and n == 1 and flip is not None:
             out[flip] *= -1.0
         return out
 

@@ -17,6 +17,7 @@ BENCHMARKS = [
     "keytools",
     "bench_gltf",
     "bench_render",
+    "expressions",
 ]
 
 

@@ -270,6 +270,9 @@ class ScenePainter:
             points = _padded3(obj.local_position(np.linspace(first, last, count)))
             if np.ptp(points, axis=0).max() == 0.0:
                 points = None  # a still object has no path to draw
+        offset = obj.parent_offset
+        if points is not None and not offset.is_identity:
+            points = offset.apply(points)  # from the object's own space into its parent's
         self._local_paths[obj.name] = points
         self._serial += 1
         self._path_serials[obj.name] = self._serial
@@ -289,7 +292,11 @@ class ScenePainter:
                 every = max(1, math.ceil((stop - start + 1) / MAX_TICKS))
                 frames = np.arange(start, stop + 1, every, dtype=np.float64)
                 around = frames[:, None] + np.array([0.0, -_TICK_DELTA, _TICK_DELTA])[None, :]
-                ticks = _padded3(obj.local_position(around.reshape(-1))).reshape(-1, 3, 3)
+                points = _padded3(obj.local_position(around.reshape(-1)))
+                offset = obj.parent_offset
+                if not offset.is_identity:
+                    points = offset.apply(points)  # into the parent's space, as the path
+                ticks = points.reshape(-1, 3, 3)
         self._local_ticks[obj.name] = ticks
         return ticks
 
@@ -310,7 +317,8 @@ class ScenePainter:
                 own = local.get(name)
                 if own is None:  # without a "scale" track it is the constant (core.scene)
                     tracked = SCALE_CHANNEL in obj.tracks
-                    own = local[name] = float(obj.local_scale(frame)) if tracked else obj.scale
+                    own = float(obj.local_scale(frame)) if tracked else obj.scale
+                    own = local[name] = own * obj.parent_offset.scale
                 scales[name] = own if obj.parent is None else own * scale_of(obj.parent)
             return scales[name]
 

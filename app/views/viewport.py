@@ -182,6 +182,13 @@ class Viewport(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``)."""
+        if change.structure is not None:  # objects came, went or changed names or parents
+            self._invalidate(None)
+            has_camera = self._document.scene.camera is not None
+            self.camera_action.setEnabled(has_camera)
+            if not has_camera:
+                self.set_camera_view(False)
+            return
         change.dispatch(self._track_changed, self._object_changed, self._settings_changed)
 
     def _track_changed(self, name: str, channel: str) -> None:
@@ -362,5 +369,5 @@ class Viewport(QWidget):
             d = math.hypot(x - pos.x(), y - pos.y())
             if d <= best_distance:
                 best, best_distance = name, d
-        if best is not None:
-            self._document.set_selected_object(best)
+        # A click on empty space deselects (Blender's click-select).
+        self._document.set_selected_object(best)

@@ -13,8 +13,9 @@ import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from core.expressions import Expression
 from core.render import RenderSettings
-from core.scene import Camera, Scene, SceneObject
+from core.scene import Camera, Scene, SceneObject, expression_problems
 from core.scene_io.checks import (
     BigInteger,
     Problems,
@@ -29,13 +30,15 @@ from core.scene_io.orientations import Scope, read_orientation, write_orientatio
 from core.scene_io.paths import PATHS
 from core.scene_io.render import read_render, render_to_dict
 from core.scene_io.timings import TIMINGS
-from core.scene_io.tracks import read_tracks, write_track
+from core.scene_io.tracks import EXPRESSION_FIELD, read_tracks, write_track
 from core.timing import PathMotion
+from core.transform import Transform
 
 __all__ = [
     "FORMAT_NAME",
     "FORMAT_VERSION",
     "OBJECT_FIELDS",
+    "OFFSET_FIELDS",
     "SCENE_FIELDS",
     "scene_from_dict",
     "scene_to_dict",
@@ -46,7 +49,11 @@ FORMAT_NAME = "inbetweener-scene"
 FORMAT_VERSION = 1
 """The newest file version this program reads, and the one it writes."""
 
-OBJECT_FIELDS = ("name", "parent", "scale", "path", "timing", "orientation", "tracks")
+OBJECT_FIELDS = (
+    "name", "parent", "parent_offset", "scale", "path", "timing", "orientation", "tracks",
+)  # fmt: skip
+OFFSET_FIELDS = ("position", "orientation", "scale")
+"""The fields of an object's "parent_offset", each optional (the identity's by default)."""
 """The fields of an object (a camera has "fov" too), in file order."""
 SCENE_FIELDS = ("format", "version", "fps", "frame_range", "objects", "camera", "render")
 """The top-level fields, in file order ("camera" and "render" optional)."""
@@ -78,6 +85,9 @@ def _read_object(
             reader.problem((*where, "parent"), f"{show(name)} cannot be its own parent")
         elif parent is not None and parent not in names:
             reader.problem((*where, "parent"), f"no object named {show(parent)}")
+    offset = None
+    if "parent_offset" in data:
+        offset = _read_offset(reader, data["parent_offset"], (*where, "parent_offset"))
     scale = 1.0
     if "scale" in data:
         value = reader.number(data["scale"], (*where, "scale"), "a finite number > 0", positive)
@@ -107,8 +117,12 @@ def _read_object(
         ):
             reader.problem((*where, "orientation", "target"), "an object cannot look at itself")
     tracks = None
+    expressions = None
     if "tracks" in data:
-        tracks = read_tracks(reader, data["tracks"], (*where, "tracks"))
+        channels = read_tracks(reader, data["tracks"], (*where, "tracks"))
+        if channels is not None:
+            tracks = {c: t for c, t in channels.items() if not isinstance(t, Expression)}
+            expressions = {c: t for c, t in channels.items() if isinstance(t, Expression)}
     fov = None
     if camera and "fov" in data:
         fov = reader.number(
@@ -117,14 +131,57 @@ def _read_object(
     if reader.count != before or not named:
         return None
     if camera:
-        extra = {} if fov is None else {"fov": fov}
+        extra: dict[str, Any] = {} if fov is None else {"fov": fov}
         return reader.build(
-            where, Camera, name, parent, motion, orientation, tracks, scale, **extra
-        )
+            where, Camera, name, parent, motion, orientation, tracks, scale,
+            parent_offset=offset, expressions=expressions, **extra,
+        )  # fmt: skip
     built: SceneObject | None = reader.build(
-        where, SceneObject, name, parent, motion, orientation, tracks, scale
+        where, SceneObject, name, parent, motion, orientation, tracks, scale, offset, expressions
     )
     return built
+
+
+def _read_offset(reader: Reader, data: Any, where: Where) -> Transform | None:
+    """An object's "parent_offset": {position, orientation, scale}, each optional."""
+    before = reader.count
+    if reader.fields(data, where, (), OFFSET_FIELDS) is None:
+        return None
+    position = orientation = None
+    scale = 1.0
+    if "position" in data:
+        position = reader.vector(data["position"], (*where, "position"), 3, "[x, y, z]")
+    if "orientation" in data:
+        orientation = reader.vector(
+            data["orientation"], (*where, "orientation"), 4, "[w, x, y, z]",
+            nonzero="the zero quaternion is not a rotation",
+        )  # fmt: skip
+    if "scale" in data:
+        value = reader.number(data["scale"], (*where, "scale"), "a finite number > 0", positive)
+        scale = 1.0 if value is None else value
+    if reader.count != before:
+        return None
+    built: Transform | None = reader.build(
+        where, Transform, (0.0, 0.0, 0.0) if position is None else position, orientation, scale
+    )
+    return built
+
+
+def _expression_problems(
+    reader: Reader,
+    objects: list[SceneObject | None],
+    camera: SceneObject | None,
+    names: Mapping[str, Any],
+) -> None:
+    """Report what expression channels read that is not there, and dependency cycles through
+    them, at ``objects[i].tracks.CHANNEL.expression`` (with the column in the expression)."""
+    nodes: dict[str, SceneObject] = {obj.name: obj for obj in objects if obj is not None}
+    if camera is not None:
+        nodes[camera.name] = camera
+    for problem in expression_problems(nodes):
+        at = (*names[problem.object], "tracks", problem.channel, EXPRESSION_FIELD)
+        column = "" if problem.column is None else f"column {problem.column}: "
+        reader.problem(at, f"{column}{problem.reason}")
 
 
 def _header(reader: Reader, data: Any) -> bool:
@@ -267,6 +324,9 @@ def _read_scene(reader: Reader, data: Any) -> Scene | None:
         render_settings = read_render(reader, data["render"], ("render",))
     if reader.count:
         return None
+    _expression_problems(reader, objects, camera, names)
+    if reader.count:
+        return None
     assert frame_range is not None
     built: Scene | None = reader.build(
         ("objects",), Scene, fps, (frame_range[0], frame_range[1]), objects, camera
@@ -302,6 +362,13 @@ def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[st
     _name_problem(problems, (*where, "name"), obj.name)
     if obj.parent is not None:
         out["parent"] = obj.parent
+    offset = obj.parent_offset
+    if not offset.is_identity:
+        out["parent_offset"] = {
+            "position": offset.position.tolist(),
+            "orientation": offset.quaternion.tolist(),
+            "scale": offset.scale,
+        }
     if obj.scale != 1.0:
         out["scale"] = obj.scale
     motion = obj.position
@@ -314,11 +381,13 @@ def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[st
     out["orientation"] = write_orientation(obj.orientation, problems, (*where, "orientation"))
     if isinstance(obj, Camera):
         out["fov"] = obj.fov
-    if obj.tracks:
+    if obj.tracks or obj.expressions:
         tracks: dict[str, Any] = {}
-        for channel, track in obj.tracks.items():
+        for channel, track in [*obj.tracks.items(), *obj.expressions.items()]:
             at = (*where, "tracks", channel)
             _name_problem(problems, at, channel)
+            if channel in tracks:
+                problems.problem(at, "the channel is both keyed and an expression")
             tracks[channel] = write_track(track, problems, at)
         out["tracks"] = tracks
     return out

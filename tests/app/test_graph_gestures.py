@@ -11,6 +11,7 @@ import pytest
 from app.document import Document
 from app.selection import Selection
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers, selection_mode
+from core import keytools
 from core.scene import Scene, SceneObject
 from core.track import Track
 
@@ -42,6 +43,41 @@ class View:
 
     def editable(self, key: tuple[str, str]) -> bool:
         return key not in self.hidden and not self.document.is_locked(*key)
+
+    def handles_in(self, first, second):
+        (x0, x1), (y0, y1) = sorted((first[0], second[0])), sorted((first[1], second[1]))
+        found = {}
+        for name, obj in self.document.scene.objects.items():
+            for channel, track in obj.tracks.items():
+                key = (name, channel)
+                if not self.editable(key):
+                    continue
+                picked = {
+                    (i, side)
+                    for side, points in (
+                        ("left", track.left_handles),
+                        ("right", track.right_handles),
+                    )
+                    for i, (f, v) in enumerate(points.tolist())
+                    if x0 <= f <= x1 and y0 <= v <= y1
+                }
+                if picked:
+                    found[key] = frozenset(picked)
+        return found
+
+    def key_frames(self, moving):
+        frames = [
+            f
+            for name, obj in self.document.scene.objects.items()
+            for channel, track in obj.tracks.items()
+            if (name, channel) not in self.hidden
+            for i, f in enumerate(track.frames.tolist())
+            if i not in moving.get((name, channel), ())
+        ]
+        return sorted(frames)
+
+    def value_step(self):
+        return 0.5
 
     def keys_in(self, first, second) -> Selection:
         (x0, x1), (y0, y1) = sorted((first[0], second[0])), sorted((first[1], second[1]))
@@ -113,10 +149,16 @@ def test_clicks_select_add_toggle_and_clear(document, gestures):
     assert document.selected_keys == {BANK: frozenset({1})}
     gestures.click(None, SHIFT)  # Shift-click on empty space keeps the selection
     assert document.selected_keys == {BANK: frozenset({1})}
-    gestures.click(Hit("handle", BANK, 1, "left"), NONE)  # a handle click selects nothing
+    gestures.click(Hit("handle", BANK, 1, "left"), SHIFT)  # a handle joins the selection
     assert document.selected_keys == {BANK: frozenset({1})}
-    gestures.click(None, NONE)
+    assert document.selected_handles == {BANK: frozenset({(1, "left")})}
+    gestures.click(Hit("handle", X, 0, "right"), NONE)  # alone: the handle, no keys
     assert document.selected_keys == {}
+    assert document.selected_handles == {X: frozenset({(0, "right")})}
+    gestures.click(_key(X, 1), SHIFT)
+    assert document.selected_handles == {X: frozenset({(0, "right")})}
+    gestures.click(None, NONE)
+    assert document.selected_keys == {} and document.selected_handles == {}
 
 
 def test_a_double_click_inserts_on_the_curve_at_a_whole_frame_unless_ctrl(document, gestures):
@@ -319,3 +361,41 @@ def test_the_gestures_module_imports_no_qt():
         [sys.executable, "-c", probe], capture_output=True, text=True, check=True
     )
     assert result.stdout.strip() == "[]"
+
+
+# --- pinning the curve -------------------------------------------------------------------------
+
+
+def test_a_press_on_a_curve_pins_it_at_the_pressed_frame_to_the_pointers_value(gestures, document):
+    before = document.track(*X).copy()
+    press = (6.0, float(before.evaluate(6.0)))
+    gestures.press(press, None, NONE, curve=X)
+    assert gestures.kind == "pin"
+    gestures.move((9.0, press[1] + 1.0), (30.0, -10.0), NONE)
+    gestures.move((7.0, press[1] + 2.5), (10.0, -25.0), NONE)
+    gestures.release((7.0, press[1] + 2.5), (10.0, -25.0), NONE)
+    expected = before.copy()
+    keytools.pin_curve(expected, 6.0, press[1] + 2.5)
+    assert document.track(*X) == expected
+    assert document.undo_stack.count() == 1
+
+
+def test_a_curve_press_that_cannot_pin_is_a_box(gestures, document):
+    for press in ((1.0, 0.0), (11.0, 5.0), (25.0, 2.0)):  # on a key, on a key, past the last
+        gestures.press(press, None, NONE, curve=X)
+        assert gestures.kind == "box"
+        gestures.cancel()
+    gestures.press((5.0, -1.0), None, NONE, curve=Y)  # a linear segment
+    assert gestures.kind == "box"
+
+
+def test_key_drags_snap_by_the_gestures_snapping_mode(gestures, document):
+    gestures.snapping = "nearest-key"  # the other keys: frames 1, 3, 15, 21 (and x's 1, 21)
+    _drag(gestures, (11.0, 5.0), _key(X, 1), [(13.2, 5.3)])
+    assert document.track(*X).frames[1] == 15.0
+    document.undo()
+    gestures.snapping = "value-grid"
+    _drag(gestures, (11.0, 5.0), _key(X, 1), [(12.3, 5.3)])
+    assert (document.track(*X).frames[1], document.track(*X).values[1]) == (12.0, 5.5)
+    with pytest.raises(ValueError, match="snapping"):
+        gestures.snapping = "magnet"

@@ -28,15 +28,17 @@ from PySide6.QtWidgets import (
 
 from app.changes import DocumentChange
 from app.document import Document
-from app.selection import Selection
+from app.selection import HandleSelection, Selection
 from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT_DIM
 from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.graph_editor import actions
 from app.views.graph_editor.channel_list import ChannelList
+from app.views.graph_editor.curve_copies import CurveCopies
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
 from app.views.graph_editor.slider_overlay import SliderController
 from app.views.graph_editor.sliders import SLIDER_TOOLS, slider_tool
+from app.views.graph_editor.velocity import VelocityOverlay
 from app.views.plot_items import skip_hover_while_dragging
 from core.edits import TrackEdit
 from core.track import INTERPOLATIONS, KeyClipboard
@@ -114,8 +116,9 @@ class GraphEditor(QWidget):
     """Curves of the selected objects' tracks over frames, with key and handle editing.
 
     Frames run along x, values along y. Mouse (Blender's graph editor, ``gestures``): click
-    selects, drag moves keys or a handle, drag on empty space box-selects, double-click on a
-    curve inserts; wheel zooms, middle or right drag pans; the current-frame line scrubs. Keys
+    selects, drag moves keys or a handle, drag on a curve between keys pins it there, drag on
+    empty space box-selects, double-click on a curve inserts; wheel zooms, middle or right
+    drag pans; the current-frame line scrubs. Keys
     (``actions``): I insert at the current frame, Delete, T interpolation, V tangent mode, Home
     frame all, F frame selection, Ctrl+C/Ctrl+V copy and paste at the current frame, Esc cancels
     a drag; the slider tools (``sliders``: Shift+B breakdown, Shift+N blend to neighbour,
@@ -180,6 +183,11 @@ class GraphEditor(QWidget):
         self.view_box.addItem(self._box, ignoreBounds=True)
         self._box.setParentItem(self.view_box)  # drawn in the box's pixels, over everything
 
+        self.copies = CurveCopies(document, self.view_box, self.channel_list.colour)
+        self.velocity = VelocityOverlay(
+            document, self.plot_item, self.view_box, self.channel_list.colour
+        )
+
         self.splitter = QSplitter(Qt.Orientation.Horizontal, self)
         self.splitter.addWidget(self.channel_list)
         self.splitter.addWidget(self.plot)
@@ -222,6 +230,8 @@ class GraphEditor(QWidget):
         self.blend_menu = actions.blend_menu(self, self.start_slider)
         self.extrapolation_menu = actions.extrapolation_menu(self, self._set_extrapolation)
         self.smoothing_menu = actions.smoothing_menu(self, self._set_smoothing)
+        self.snapping_menu = actions.snapping_menu(self, self.set_snapping)
+        actions.check_menu(self.snapping_menu, {self._gestures.snapping})
         self.extrapolation_menu.aboutToShow.connect(self._check_channel_menus)
         self.smoothing_menu.aboutToShow.connect(self._check_channel_menus)
         self._make_menus()
@@ -265,12 +275,55 @@ class GraphEditor(QWidget):
             "Give each selected key's two handles the same reach in frames, slopes kept"
         )
         self.equalize_action.triggered.connect(self.equalize_handles)
+        keys.addSeparator()
+        keys.addMenu(self.snapping_menu)
+        self.include_handles_action = keys.addAction("Box select includes handles")
+        self.include_handles_action.setToolTip(
+            "A box drawn on empty space also selects the shown handles inside it"
+        )
+        self.include_handles_action.setCheckable(True)
+        self.include_handles_action.toggled.connect(self.set_box_includes_handles)
         self.key_menu = keys
         channels = self.menu_bar.addMenu("Channel")
         channels.setToolTipsVisible(True)
         channels.addMenu(self.extrapolation_menu)
         channels.addMenu(self.smoothing_menu)
+        channels.addSeparator()
+        self.snapshot_buffer_action = channels.addAction("Buffer curve snapshot")
+        self.snapshot_buffer_action.setToolTip(
+            "Keep a copy of the selected curves (Maya's buffer curves) to swap back to"
+        )
+        self.snapshot_buffer_action.triggered.connect(self.snapshot_buffers)
+        self.swap_buffer_action = channels.addAction("Swap buffer curves")
+        self.swap_buffer_action.setToolTip(
+            "Exchange the selected curves with their buffer copies (one undo step)"
+        )
+        self.swap_buffer_action.triggered.connect(self.swap_buffers)
         self.channel_menu = channels
+        view = self.menu_bar.addMenu("View")
+        view.setToolTipsVisible(True)
+        self.ghost_action = view.addAction("Ghost selected curves")
+        self.ghost_action.setToolTip("Keep a faint still copy of the selected curves to compare")
+        self.ghost_action.triggered.connect(self.ghost_curves)
+        self.clear_ghosts_action = view.addAction("Clear ghost curves")
+        self.clear_ghosts_action.triggered.connect(self.clear_ghosts)
+        view.addSeparator()
+        self.show_buffers_action = view.addAction("Show buffer curves")
+        self.show_buffers_action.setCheckable(True)
+        self.show_buffers_action.setChecked(self.copies.buffers_shown)
+        self.show_buffers_action.toggled.connect(self.copies.set_buffers_shown)
+        view.addSeparator()
+        self.velocity_action = view.addAction("Velocity overlay")
+        self.velocity_action.setToolTip(
+            "Draw the selected curves' velocity (value per frame) on a second axis at the right"
+        )
+        self.velocity_action.setCheckable(True)
+        self.velocity_action.toggled.connect(self.velocity.set_shown)
+        self.ticks_action = view.addAction("Spacing ticks")
+        self.ticks_action.setToolTip("Mark every whole frame on the selected curves")
+        self.ticks_action.setCheckable(True)
+        self.ticks_action.toggled.connect(self.velocity.set_ticks_shown)
+        self.view_menu = view
         self.channel_context_menu = QMenu(self)  # a channel row's right click
         self.channel_context_menu.addMenu(self.extrapolation_menu)
         self.channel_context_menu.addMenu(self.smoothing_menu)
@@ -366,6 +419,58 @@ class GraphEditor(QWidget):
                 found[key] = keys
         return found
 
+    def handles_in(self, first: Point, second: Point) -> HandleSelection:
+        """The editable tracks' drawn handles inside the box with these (frame, value) corners."""
+        rect = QRectF(QPointF(*first), QPointF(*second))
+        found: HandleSelection = {}
+        for key in self._editable():
+            handles = self._items[key].handles_in(rect)
+            if handles:
+                found[key] = handles
+        return found
+
+    def key_frames(self, moving: Selection) -> np.ndarray:
+        """The frames of the shown tracks' keys not in ``moving`` (nearest-key snap targets)."""
+        found = [np.zeros(0)]
+        for key, item in self._items.items():
+            frames = np.asarray(item.track.frames)
+            rows = moving.get(key)
+            if rows:
+                keep = np.ones(frames.size, dtype=bool)
+                keep[np.fromiter(rows, dtype=np.intp)] = False
+                frames = frames[keep]
+            found.append(frames)
+        return np.unique(np.concatenate(found))
+
+    def value_step(self) -> float:
+        """The finest value grid spacing the left axis draws now (the value-grid snap)."""
+        axis = self.plot_item.getAxis("left")
+        (_, _), (low, high) = self.view_box.viewRange()
+        levels = axis.tickSpacing(low, high, max(float(self.view_box.height()), 1.0))
+        steps = [float(spacing) for spacing, _ in levels if spacing > 0]
+        return min(steps) if steps else max(high - low, 1e-9) / 10.0
+
+    @property
+    def snapping(self) -> str:
+        """How key drags snap (``app.views.drag.SNAP_MODES``; Key ▸ Snapping)."""
+        return self._gestures.snapping
+
+    def set_snapping(self, mode: str) -> None:
+        """Snap key drags by mode (``app.views.drag.SNAP_MODES``)."""
+        self._gestures.snapping = mode
+        actions.check_menu(self.snapping_menu, {mode})
+
+    @property
+    def box_includes_handles(self) -> bool:
+        """Whether a box select picks the drawn handles inside it too (Key menu toggle)."""
+        return self._gestures.include_handles
+
+    def set_box_includes_handles(self, include: bool) -> None:
+        """Let a box select pick the drawn handles inside it too, or not."""
+        self._gestures.include_handles = bool(include)
+        if self.include_handles_action.isChecked() != bool(include):
+            self.include_handles_action.setChecked(bool(include))
+
     # --- commands (the keymap's and the menus') ------------------------------------------------
 
     def show_interpolation_menu(self) -> None:
@@ -444,6 +549,33 @@ class GraphEditor(QWidget):
             self.channel_list.setCurrentItem(row)
         self.channel_context_menu.popup(self.channel_list.viewport().mapToGlobal(position))
 
+    def curve_targets(self) -> list[TrackKey]:
+        """The "selected curves" of the curve tools (ghosts, buffers, velocity): the shown tracks
+        with selected keys; if none, the shown rows chosen in the list; if none, every shown
+        track."""
+        selected = list(self._shown_selection())
+        chosen = [key for key in self.channel_list.chosen() if key in self._items]
+        return selected or chosen or list(self._items)
+
+    def ghost_curves(self) -> None:
+        """Snapshot the selected curves as faint ghosts (replacing earlier ghosts)."""
+        self.copies.ghost(self.curve_targets())
+
+    def clear_ghosts(self) -> None:
+        """Remove the ghost curves."""
+        self.copies.clear_ghosts()
+
+    def snapshot_buffers(self) -> None:
+        """Copy the selected curves into their buffers (Maya's buffer curve snapshot)."""
+        self.copies.snapshot(self.curve_targets())
+
+    def swap_buffers(self) -> bool:
+        """Exchange the selected, unlocked curves with their buffers, one undo step; False if
+        none of them has a buffer."""
+        self.cancel_drag()
+        locked = self.document.is_locked
+        return self.copies.swap(key for key in self.curve_targets() if not locked(*key))
+
     def flatten_handles(self) -> None:
         """Make the selected keys' handles horizontal (shown, unlocked tracks), one undo step."""
         selection = self._editable_selection()
@@ -457,18 +589,20 @@ class GraphEditor(QWidget):
             self.document.equalize_handles(selection)
 
     def delete_selected(self) -> None:
-        """Delete the selected keys of shown, unlocked channels (a track keeps its last key)."""
-        selection = {
-            key: keys
-            for key, keys in self._editable_selection().items()
-            if len(keys) < len(self.document.track(*key))
-        }
+        """Delete the selected keys of shown, unlocked channels; a track whose every key goes
+        is removed with them (``Document.delete_keys``, Blender's emptied F-curve)."""
+        selection = self._editable_selection()
         if selection:
             self.document.delete_keys(selection)
 
     def insert_at_current_frame(self) -> None:
-        """Insert a key at the current frame on the tracks chosen in the list (else all shown)."""
-        keys = [key for key in (self.channel_list.chosen() or self._items) if self.editable(key)]
+        """Insert a key at the current frame on the channels chosen in the list, else on the
+        active object's shown channels (Blender's "only selected channels"), else on all shown."""
+        chosen = self.channel_list.chosen()
+        active = self.document.selected_object
+        if not chosen:
+            chosen = [key for key in self._items if key[0] == active] or list(self._items)
+        keys = [key for key in chosen if self.editable(key)]
         if keys:
             self.document.insert_keys(keys, float(self.document.current_frame))
 
@@ -506,6 +640,7 @@ class GraphEditor(QWidget):
     def _scene_replaced(self) -> None:
         self.cancel_drag()
         self.channel_list.forget()
+        self.copies.forget()
         self._rebuild()
         self.frame_all()
 
@@ -532,6 +667,7 @@ class GraphEditor(QWidget):
             for (obj, channel), item in self._items.items():
                 if obj == name and change.track(obj, channel) is None:
                     item.follow(TrackEdit.unchanged(len(item.track)), document.track(obj, channel))
+        self.velocity.refresh()
 
     def _selection_changed(self) -> None:
         if self._selected_objects() != self._objects:
@@ -539,9 +675,10 @@ class GraphEditor(QWidget):
             self._rebuild()
             self.frame_all()
             return
-        selected = self.document.selected_keys
+        selected, handles = self.document.selected_keys, self.document.selected_handles
         for key, item in self._items.items():
-            item.set_selected(selected.get(key, frozenset()))
+            item.set_selected(selected.get(key, frozenset()), handles.get(key, frozenset()))
+        self.velocity.set_keys(self.curve_targets())
 
     def _locks_changed(self) -> None:
         for (obj, channel), item in self._items.items():
@@ -591,7 +728,7 @@ class GraphEditor(QWidget):
     def _sync_items(self) -> None:
         """Make the curves follow the rows' Show toggles (the list itself stays as it is: a
         toggle arrives inside the list's own mouse handling, which must not lose its rows)."""
-        selected = self.document.selected_keys
+        selected, handles = self.document.selected_keys, self.document.selected_handles
         items: dict[TrackKey, TrackItem] = {}
         for key in self.channel_list.shown():
             item = self._items.pop(key, None)
@@ -601,11 +738,13 @@ class GraphEditor(QWidget):
                 item.set_locked(self.document.is_locked(*key))
                 self.view_box.addItem(item, ignoreBounds=True)
                 item.resample()
-                item.set_selected(selected.get(key, frozenset()))
+                item.set_selected(selected.get(key, frozenset()), handles.get(key, frozenset()))
             items[key] = item
         for item in self._items.values():
             self.view_box.removeItem(item)
         self._items = items
+        self.copies.show_for(items)
+        self.velocity.set_keys(self.curve_targets())
 
     def _fit_channel_list(self) -> None:
         """Size the channel list to its labels: at least _LIST_WIDTH, wider for long labels up
@@ -743,7 +882,9 @@ class GraphEditor(QWidget):
             self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
             if not self._objects:
                 return
-            gestures.press(self._view_point(press), self._hit(press), modifiers)
+            hit = self._hit(press)
+            curve = self._curve_near(press) if hit is None else None
+            gestures.press(self._view_point(press), hit, modifiers, curve)
             gestures.move(point, pixels, modifiers)
         elif ev.isFinish():
             gestures.release(point, pixels, modifiers)

@@ -5,14 +5,22 @@ The Qt side (``editor``) says where the pointer is in (frame, value), how far it
 which ``Modifiers`` are held and what a press landed on (a ``Hit``, found by the items); this
 module decides what that means (Blender's graph editor):
 
-- a click on a key selects it: Shift adds, Ctrl toggles, a click on empty space clears;
+- a click on a key selects it: Shift adds, Ctrl toggles, a click on empty space clears; a
+  click on a drawn handle selects that handle on its own (``app.selection``: without Shift or
+  Ctrl the keys are deselected, the handle's key still shows its handles);
 - a drag on a key moves every selected key of the editable tracks, one live edit across
-  channels and objects, snapped so the grabbed key lands on a whole frame unless Ctrl is held,
+  channels and objects, the grabbed key snapped by ``snapping`` (``app.views.drag.key_snap``:
+  whole frames by default, nearest second, current frame, nearest other key, value grid or
+  none) unless Ctrl is held,
   locked to the axis it starts along while Shift is held (pressing an unselected key first
   selects it, Shift adding it);
-- a drag on a selected key's handle moves that handle;
+- a drag on a drawn handle moves every selected handle (pressing one not selected first
+  selects it, Shift adding it, the keys kept), one live edit across tracks;
+- a drag on a Bézier curve between two keys pins it (``core.keytools.pin_curve``): the curve's
+  point at the pressed frame follows the pointer up and down, only the two keys' handles
+  change, re-solved from the state at the press at every move;
 - a drag on empty space draws a box whose keys replace the selection on release (Shift adds,
-  Ctrl toggles);
+  Ctrl toggles), and the drawn handles inside it too while ``include_handles`` is on;
 - Esc cancels: the model and the selection from before the press come back;
 - a double-click on a curve inserts a key there, on a whole frame unless Ctrl is held.
 
@@ -26,9 +34,13 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
 
+import numpy as np
+
 from app.describe import key_count_text
-from app.selection import Selection, combined
-from app.views.drag import Drag, Modifiers, snap_to_whole
+from app.selection import HandleSelection, Selection, combined
+from app.views.drag import SNAP_MODES, Drag, Modifiers, key_snap
+from core import keytools
+from core.track import KEY_SNAP
 
 __all__ = [
     "GestureDocument",
@@ -71,6 +83,15 @@ class GestureDocument(Protocol):
 
     def set_selected_keys(self, mapping: Mapping[TrackKey, Iterable[int]]) -> None: ...
 
+    @property
+    def selected_handles(self) -> HandleSelection: ...
+
+    def set_selection(
+        self,
+        keys: Mapping[TrackKey, Iterable[int]],
+        handles: Mapping[TrackKey, Iterable[tuple[int, str]]],
+    ) -> None: ...
+
     def track(self, obj: str, channel: str) -> Any: ...
 
     def begin_edit(self, text: str, obj: str, channel: str | None = None) -> Any: ...
@@ -80,6 +101,12 @@ class GestureDocument(Protocol):
     def insert_keys(
         self, channels: Iterable[TrackKey], frame: float, value: float | None = None
     ) -> Selection: ...
+
+    @property
+    def scene(self) -> Any: ...
+
+    @property
+    def current_frame(self) -> float: ...
 
 
 class GestureView(Protocol):
@@ -93,6 +120,18 @@ class GestureView(Protocol):
         """The editable tracks' keys inside the box with these opposite (frame, value) corners."""
         ...
 
+    def handles_in(self, first: Point, second: Point) -> HandleSelection:
+        """The editable tracks' drawn handles inside the box with these corners."""
+        ...
+
+    def key_frames(self, moving: Selection) -> Any:
+        """The frames of the shown tracks' keys that are not in ``moving`` (snap targets)."""
+        ...
+
+    def value_step(self) -> float:
+        """The value grid's spacing as drawn now (> 0)."""
+        ...
+
 
 class Gestures:
     """The gesture in progress, if any, and the rules of each (module doc)."""
@@ -103,12 +142,27 @@ class Gestures:
         self._drag: Drag | None = None
         self._kind: str | None = None
         self._before: Selection = {}
+        self._before_handles: HandleSelection = {}
         self._mode = "replace"
+        self.include_handles = False
+        """Whether a box select picks the drawn handles inside it too."""
+        self._snapping = "frame"
         self._box: tuple[Point, Point] | None = None
 
     @property
+    def snapping(self) -> str:
+        """How a key drag snaps the grabbed key (``app.views.drag.SNAP_MODES``)."""
+        return self._snapping
+
+    @snapping.setter
+    def snapping(self, mode: str) -> None:
+        if mode not in SNAP_MODES:
+            raise ValueError(f"snapping: expected one of {', '.join(SNAP_MODES)}, got {mode!r}")
+        self._snapping = mode
+
+    @property
     def kind(self) -> str | None:
-        """The drag in progress: "keys", "handle", "box", or None."""
+        """The drag in progress: "keys", "handle", "pin", "box", or None."""
         return self._kind if self._drag is not None else None
 
     @property
@@ -119,14 +173,19 @@ class Gestures:
     # --- clicks ------------------------------------------------------------------------------
 
     def click(self, hit: Hit | None, modifiers: Modifiers) -> None:
-        """A click: select the key hit (or clear), by the modifiers; a handle click does nothing."""
-        if hit is not None and hit.kind == "handle":
-            return
-        picked = {} if hit is None else {hit.track: frozenset({hit.index})}
+        """A click: select the key or the handle hit (or clear), by the modifiers."""
         document = self._document
-        document.set_selected_keys(
-            combined(document.selected_keys, picked, selection_mode(modifiers))
-        )
+        mode = selection_mode(modifiers)
+        keys, handles = document.selected_keys, document.selected_handles
+        if hit is not None and hit.kind == "handle":
+            picked = {hit.track: frozenset({(hit.index, str(hit.side))})}
+            handles = combined(handles, picked, mode)
+            keys = {} if mode == "replace" else keys
+        else:
+            chosen = {} if hit is None else {hit.track: frozenset({hit.index})}
+            keys = combined(keys, chosen, mode)
+            handles = {} if mode == "replace" else handles
+        document.set_selection(keys, handles)
 
     def double_click(self, point: Point, curve: TrackKey | None, modifiers: Modifiers) -> None:
         """A double-click near a curve (None: none near): insert a key on it at the pointer's
@@ -138,17 +197,24 @@ class Gestures:
 
     # --- drags -------------------------------------------------------------------------------
 
-    def press(self, point: Point, hit: Hit | None, modifiers: Modifiers) -> None:
-        """A drag starts at point on what was hit (None: empty space, a box select)."""
+    def press(
+        self, point: Point, hit: Hit | None, modifiers: Modifiers, curve: TrackKey | None = None
+    ) -> None:
+        """A drag starts at point on what was hit (None: empty space, a box select, unless
+        ``curve`` names the track whose curve passes under the press: a pin where it can be)."""
         self.cancel()
         document = self._document
         self._before = document.selected_keys
-        if hit is None:
+        self._before_handles = document.selected_handles
+        pin = self._pin_drag(point, curve) if hit is None and curve is not None else None
+        if pin is not None:
+            self._start("pin", pin)
+        elif hit is None:
             self._mode = selection_mode(modifiers)
             self._box = (point, point)
             self._start("box", Drag(None, point, self._stretch_box))
         elif hit.kind == "handle":
-            self._start("handle", self._handle_drag(point, hit))
+            self._start("handle", self._handle_drag(point, hit, modifiers))
         else:
             self._start("keys", self._key_drag(point, hit, modifiers))
 
@@ -177,7 +243,13 @@ class Gestures:
             drag.finish()
             document = self._document
             picked = self._view.keys_in(*box)
-            document.set_selected_keys(combined(document.selected_keys, picked, self._mode))
+            keys = combined(document.selected_keys, picked, self._mode)
+            handles = document.selected_handles
+            if self.include_handles:
+                handles = combined(handles, self._view.handles_in(*box), self._mode)
+            elif self._mode == "replace":
+                handles = {}
+            document.set_selection(keys, handles)
             return
         drag.finish()
 
@@ -193,7 +265,7 @@ class Gestures:
         live = edit is not None and edit.active
         drag.cancel()
         if kind != "box" and live:
-            self._document.set_selected_keys(self._before)
+            self._document.set_selection(self._before, self._before_handles)
         return True
 
     # --- internals ---------------------------------------------------------------------------
@@ -213,17 +285,74 @@ class Gestures:
             self._box = (press, (press[0] + dx, press[1] + dy))
         return True
 
-    def _handle_drag(self, point: Point, hit: Hit) -> Drag:
-        """A drag of a selected key's handle: the handle follows the pointer's offset."""
-        index, side = hit.index, hit.side
-        track = self._document.track(*hit.track)
-        handles = track.left_handles if side == "left" else track.right_handles
-        start = (float(handles[index, 0]), float(handles[index, 1]))
-        edit = self._document.begin_edit("Move handle", *hit.track)
+    def _handle_drag(self, point: Point, hit: Hit, modifiers: Modifiers) -> Drag:
+        """A drag of the selected handles of every editable track (the pressed one selected
+        first if it was not): each follows the pointer's offset from where it was."""
+        document = self._document
+        handle = (hit.index, str(hit.side))
+        if handle not in self._before_handles.get(hit.track, frozenset()):
+            mode = "add" if modifiers.shift else "replace"
+            picked = combined(self._before_handles, {hit.track: {handle}}, mode)
+            document.set_selection(self._before, picked)
+        rows = {
+            key: sorted(handles)
+            for key, handles in document.selected_handles.items()
+            if self._view.editable(key)
+        }
+        starts = {}
+        for key, handles in rows.items():
+            track = document.track(*key)
+            starts[key] = [
+                (track.left_handles if side == "left" else track.right_handles)[index].copy()
+                for index, side in handles
+            ]
+        count = sum(len(handles) for handles in rows.values())
+        text = "Move handle" if count == 1 else f"Move {count} handles"
+        edit = document.begin_keys_edit(text, list(rows))
 
         def apply(live: Any, dx: float, dy: float, _modifiers: Modifiers) -> bool:
-            point = (start[0] + dx, start[1] + dy)
-            return bool(live.apply(lambda track: track.set_handle(index, side, point)))
+            offset = np.array([dx, dy])
+
+            def move(tracks: dict[TrackKey, Any]) -> dict[TrackKey, Any]:
+                out = {}
+                for key, handles in rows.items():
+                    track, record = tracks[key], None
+                    for (index, side), start in zip(handles, starts[key], strict=True):
+                        step = track.set_handle(index, side, start + offset)
+                        record = step if record is None else record.then(step)
+                    out[key] = record
+                return out
+
+            return bool(live.apply(move))
+
+        return Drag(edit, point, apply)
+
+    def _pin_drag(self, point: Point, key: TrackKey) -> Drag | None:
+        """A drag of the curve at the pressed frame (None where ``pin_curve`` cannot pin: not
+        between two keys, on a key, or not a Bézier segment): the point under the press
+        follows the pointer's vertical offset; a step the model refuses keeps the last one."""
+        if not self._view.editable(key):
+            return None
+        track = self._document.track(*key)
+        frame = float(point[0])
+        frames = track.frames
+        at = int(np.searchsorted(frames, frame))
+        if not 0 < at < len(track) or track.interpolations[at - 1] != "bezier":
+            return None
+        if min(frame - frames[at - 1], frames[at] - frame) <= KEY_SNAP:
+            return None
+        start = float(track.evaluate(frame))
+        edit = self._document.begin_edit("Pin curve", *key)
+        last = [0.0]
+
+        def apply(live: Any, _dx: float, dy: float, _modifiers: Modifiers) -> bool:
+            try:
+                done = live.apply(lambda t: keytools.pin_curve(t, frame, start + dy))
+            except ValueError:
+                done = live.apply(lambda t: keytools.pin_curve(t, frame, start + last[0]))
+            else:
+                last[0] = dy
+            return bool(done)
 
         return Drag(edit, point, apply)
 
@@ -241,7 +370,19 @@ class Gestures:
         }
         count = sum(len(chosen) for chosen in rows.values())
         edit = document.begin_keys_edit(key_count_text("Move", count), list(rows))
-        anchor = float(document.track(*key).frames[hit.index])
+        grabbed = document.track(*key)
+        anchor = (float(grabbed.frames[hit.index]), float(grabbed.values[hit.index]))
+        mode = self._snapping
+        snap = key_snap(
+            mode,
+            anchor,
+            fps=float(document.scene.fps),
+            current_frame=float(document.current_frame),
+            key_frames=self._view.key_frames(document.selected_keys)
+            if mode == "nearest-key"
+            else (),
+            value_step=self._view.value_step() if mode == "value-grid" else 0.0,
+        )
 
         def apply(live: Any, dx: float, dy: float, _modifiers: Modifiers) -> bool:
             def move(tracks: dict[TrackKey, Any]) -> dict[TrackKey, Any]:
@@ -249,4 +390,4 @@ class Gestures:
 
             return bool(live.apply(move))
 
-        return Drag(edit, point, apply, snap=snap_to_whole(anchor))
+        return Drag(edit, point, apply, snap=snap)
