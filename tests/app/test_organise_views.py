@@ -54,21 +54,22 @@ def test_the_viewport_draws_a_reparented_path_where_its_object_moves(main_window
     window = main_window()
     doc = window.document
     viewport = window.views["viewport"]
+    painter = viewport.painter  # the drawing the viewport and every render share
     doc.set_current_frame(30.0)
     doc.reparent_object("cart", "drone")  # a parent offset keeps the cart where it was
     for frame in (30.0, 41.0):
         doc.set_current_frame(frame)
         viewport.grab()
-        nodes = viewport._nodes()
+        nodes = painter.nodes()
         poses = doc.world_poses()
-        scales = viewport._world_scales(frame, nodes)
-        path = viewport._moving_paths(nodes, poses, scales, frozenset())["cart"]
+        scales = painter.world_scales(frame, nodes)
+        path = painter._moving_paths(nodes, poses, scales, frozenset())["cart"]
         gaps = np.linalg.norm(path - poses["cart"][0], axis=1)
         step = np.linalg.norm(np.diff(path, axis=0), axis=1).max()
         assert gaps.min() <= step, frame  # on the drawn path, to its sampling
     doc.delete_objects(["drone"], children="keep")  # now a root object with an offset
     doc.set_current_frame(35.0)
     viewport.grab()
-    root = viewport._root_paths()["cart"]
+    root = painter._root_paths()["cart"]
     gaps = np.linalg.norm(root - doc.world_poses()["cart"][0], axis=1)
     assert gaps.min() <= np.linalg.norm(np.diff(root, axis=0), axis=1).max()
