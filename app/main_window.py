@@ -46,6 +46,7 @@ from app import theme
 from app.autosave import Autosaver, offer_recovery
 from app.preferences import Preferences, PreferencesDialog
 from app.recovery import RecoveryInfo
+from app.render_dialog import add_render_actions
 from app.scene_loader import BACKGROUND_BYTES, SceneLoad
 from app.shortcuts_help import ShortcutsWindow, shortcut_rows
 from app.views.frame_axis import FrameAxis
@@ -592,6 +593,8 @@ class MainWindow(QMainWindow):
         file_menu.addSeparator()
         file_menu.addAction(self.save_action)
         file_menu.addAction(self.save_as_action)
+        file_menu.addSeparator()
+        self.render_action, self.playblast_action = add_render_actions(self, file_menu)
         file_menu.addSeparator()
         file_menu.addAction(self.quit_action)
 

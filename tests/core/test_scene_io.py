@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import stat
 import threading
 import time
@@ -1149,7 +1150,7 @@ _KEYWORDS = {
     "$schema", "$id", "$defs", "$ref", "title", "description", "type", "required", "properties",
     "additionalProperties", "propertyNames", "dependentRequired", "items", "minItems",
     "maxItems", "enum", "const", "oneOf", "minimum", "maximum", "exclusiveMinimum",
-    "exclusiveMaximum", "minLength", "maxLength",
+    "exclusiveMaximum", "minLength", "maxLength", "pattern",
 }  # fmt: skip
 
 
@@ -1165,6 +1166,7 @@ def _schema_errors(schema: dict[str, Any], value: Any, where: str = "") -> list[
         "array": lambda v: isinstance(v, list),
         "string": lambda v: isinstance(v, str),
         "number": lambda v: type(v) in (int, float),
+        "integer": lambda v: type(v) is int,
         "boolean": lambda v: isinstance(v, bool),
         "null": lambda v: v is None,
     }
@@ -1191,6 +1193,8 @@ def _schema_errors(schema: dict[str, Any], value: Any, where: str = "") -> list[
                 errors.append(f"{where}: fails {key}")
     if isinstance(value, str) and len(value) < schema.get("minLength", 0):
         errors.append(f"{where}: too short")
+    if isinstance(value, str) and "pattern" in schema and not re.search(schema["pattern"], value):
+        errors.append(f"{where}: does not match {schema['pattern']}")
     if isinstance(value, str) and len(value) > schema.get("maxLength", math.inf):
         errors.append(f"{where}: too long")
     if isinstance(value, list):
