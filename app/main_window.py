@@ -44,6 +44,7 @@ from PySide6.QtWidgets import (
 
 from app import theme
 from app.autosave import Autosaver, offer_recovery
+from app.gltf_dialog import add_gltf_actions
 from app.preferences import Preferences, PreferencesDialog
 from app.recovery import RecoveryInfo
 from app.render_dialog import add_render_actions
@@ -595,6 +596,7 @@ class MainWindow(QMainWindow):
         file_menu.addAction(self.save_as_action)
         file_menu.addSeparator()
         self.render_action, self.playblast_action = add_render_actions(self, file_menu)
+        self.export_gltf_action, self.import_gltf_action = add_gltf_actions(self, file_menu)
         file_menu.addSeparator()
         file_menu.addAction(self.quit_action)
 
@@ -1020,6 +1022,14 @@ class MainWindow(QMainWindow):
 
         scene: Scene = load_scene(EXAMPLE_SCENE)
         self._untitled_name = f"{EXAMPLE_SCENE.stem} (example)"
+        self._document.new_scene(scene)
+        self._select_first_object()
+        self._update_title()
+
+    def show_imported(self, scene: Scene, name: str) -> None:
+        """An imported scene as a new, untitled document named after its file (saving asks
+        where)."""
+        self._untitled_name = f"{name} (imported)"
         self._document.new_scene(scene)
         self._select_first_object()
         self._update_title()
