@@ -937,3 +937,23 @@ def test_deleting_every_key_of_a_track_removes_its_channel_in_one_step(qtbot, tw
     assert ("cube", "bank") not in two.visible_tracks()
     document.undo()
     assert len(document.track("cube", "bank")) == count
+
+
+def test_the_value_gutter_starts_wide_and_never_narrows(qtbot, editor):
+    axis = editor.plot_item.getAxis("left")
+    start = axis.width()
+    editor.view_box.setRange(yRange=(-0.5, 0.5), padding=0)  # short labels: "0.2"
+    editor.grab()
+    qtbot.wait(20)
+    assert axis.width() == start  # no relayout for labels that fit
+    editor.view_box.setRange(yRange=(-123456.5, 123456.5), padding=0)
+    editor.grab()
+    qtbot.wait(20)
+    editor.grab()
+    wide = axis.width()
+    assert wide > start  # longer labels widen it
+    editor.view_box.setRange(yRange=(-0.5, 0.5), padding=0)
+    editor.grab()
+    qtbot.wait(20)
+    editor.grab()
+    assert axis.width() == wide  # and it does not narrow again

@@ -61,6 +61,9 @@ def _modifiers(held: Any) -> Modifiers:
     )
 
 
+_VALUE_GUTTER = 44
+"""Pixels first kept for the value axis' labels (it widens for longer ones, never narrows)."""
+
 class _GraphViewBox(pg.ViewBox):
     """A ViewBox whose left-button gestures belong to the editor; middle and right drag pan."""
 
@@ -165,6 +168,11 @@ class GraphEditor(QWidget):
             # The axis and its grid lines, kept as a picture until the range changes.
             axis.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         self.plot_item.setLabel("bottom", "frame", color=TEXT_DIM)
+        # The value labels' gutter only grows, from a width that holds "-1000.5": a gutter that
+        # follows every label change lays the plot out again and draws every curve twice.
+        left = self.plot_item.getAxis("left")
+        left.textWidth = _VALUE_GUTTER
+        left.setStyle(autoReduceTextSpace=False)
         self.view_box.disableAutoRange()
         self.view_box.sigResized.connect(self._view_resized)
         self.view_box.setRange(xRange=(0.0, 100.0), yRange=(-1.0, 1.0), padding=0.0)
