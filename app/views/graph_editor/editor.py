@@ -64,6 +64,7 @@ def _modifiers(held: Any) -> Modifiers:
 _VALUE_GUTTER = 44
 """Pixels first kept for the value axis' labels (it widens for longer ones, never narrows)."""
 
+
 class _GraphViewBox(pg.ViewBox):
     """A ViewBox whose left-button gestures belong to the editor; middle and right drag pan."""
 
