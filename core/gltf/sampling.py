@@ -52,6 +52,25 @@ def _f32(a: FloatArray) -> FloatArray:
     return np.asarray(a, dtype=np.float32).astype(np.float64)
 
 
+def _key_times(frames: FloatArray, source: FloatArray, fps: float) -> FloatArray:
+    """Each check frame's time as a float32, rounded towards its flatter side: up (a key a hair
+    late) where the channel changes faster after the frame than before, else down. At a jump
+    (a cycle's boundary, a step) the reader's exact frame then falls on the flat segment, not a
+    hair into the ramp that stands for the jump."""
+    times = frames / fps
+    nearest = np.asarray(times, dtype=np.float32)
+    rates = np.linalg.norm(np.diff(source.reshape(frames.size, -1), axis=0), axis=1)
+    rates = rates / np.diff(frames) if frames.size > 1 else rates
+    before = np.concatenate([[0.0], rates])
+    after = np.concatenate([rates, [0.0]])
+    written = nearest.astype(np.float64)
+    late = (after > before) & (written < times)
+    early = (after < before) & (written > times)
+    nearest[late] = np.nextafter(nearest[late], np.float32(np.inf))
+    nearest[early] = np.nextafter(nearest[early], np.float32(-np.inf))
+    return nearest.astype(np.float64)
+
+
 @dataclass(frozen=True)
 class Fit:
     """The keys chosen for one channel: indices into the check frames, the key frames as written
@@ -87,7 +106,7 @@ class Fitter:
         self.rotation = rotation
         self.fps = fps
         q = _f32 if quantize else np.asarray
-        self.key_frames = q(frames / fps) * fps
+        self.key_frames = (_key_times(frames, source, fps) if quantize else frames / fps) * fps
         self.values = q(source)
         # Tangents are written per second: quantise them as such.
         self.in_tangents = None if in_tangents is None else q(in_tangents * fps) / fps

@@ -263,8 +263,8 @@ def _check_export_against_bake(scene: Scene, suffix: str, tmp_path: Path) -> Non
         turn = _deg(rotation, baked[name]["orientation"]).max()
         assert far <= bounds[name][0] + 1e-6, (name, far)
         assert turn <= bounds[name][1] + 1e-6, (name, turn)
-    for channel in export.channels:  # measured on the file; a jump's ramp may round over a bit
-        assert channel.deviation <= channel.tolerance * 1.05, channel
+    for channel in export.channels:  # measured on the file, a cycle's jump included
+        assert channel.deviation <= channel.tolerance, channel
 
 
 @pytest.mark.parametrize("example", EXAMPLES, ids=lambda p: p.stem)
@@ -525,3 +525,19 @@ def test_the_glb_container_is_little_endian_and_aligned():
     assert (magic, version, length) == (b"glTF", 2, len(blob)) and length % 4 == 0
     json_length = struct.unpack_from("<I", blob, 12)[0]
     assert json_length % 4 == 0
+
+
+def test_a_key_time_rounds_to_its_flat_side_so_a_jump_is_not_entered_early():
+    from core.gltf.sampling import _key_times
+
+    frames = np.array([97.0 - 1 / 9, 97.0, 97.0 + 1 / 9])
+    fps = 24.0
+    assert float(np.float32(97.0 / fps)) < 97.0 / fps  # the nearest float32 is early: on the ramp
+    ramp_after = np.array([[0.0], [0.0], [3.0]])  # a cycle's jump: flat, then the ramp
+    step_before = np.array([[0.0], [3.0], [3.0]])  # a step: the ramp, then flat
+    late = _key_times(frames, ramp_after, fps)[1]
+    early = _key_times(frames, step_before, fps)[1]
+    assert late >= 97.0 / fps and early <= 97.0 / fps
+    for written in (late, early):
+        assert float(np.float32(written)) == written  # a float32, one step from the nearest at most
+        assert abs(written - 97.0 / fps) < 2 * np.spacing(np.float32(97.0 / fps))
