@@ -73,6 +73,24 @@ def _report_box(dialog: QDialog) -> QPlainTextEdit:
     return box
 
 
+def _lay_out(
+    dialog: QDialog, rows: list[tuple[str, QWidget]], action: str
+) -> tuple[QPlainTextEdit, QPushButton]:
+    """The dialogs' shape: the fields, the report under them, Close and the action's button."""
+    form = QFormLayout()
+    for label, widget in rows:
+        form.addRow(label, widget)
+    report = _report_box(dialog)
+    buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close, dialog)
+    button = buttons.addButton(action, QDialogButtonBox.ButtonRole.ApplyRole)
+    buttons.rejected.connect(dialog.reject)
+    layout = QVBoxLayout(dialog)
+    layout.addLayout(form)
+    layout.addWidget(report, 1)
+    layout.addWidget(buttons)
+    return report, button
+
+
 class ExportDialog(QDialog):
     """Export the document's scene as glTF 2.0 and show what ``inbetweener export`` prints."""
 
@@ -97,20 +115,14 @@ class ExportDialog(QDialog):
         self.rotation_tolerance.setRange(1e-6, 90.0)
         self.rotation_tolerance.setValue(0.01)
         self.rotation_tolerance.setSuffix("°")
-        form = QFormLayout()
-        form.addRow("File", path_row)
-        form.addRow("Sampling", self.sampling)
-        form.addRow("Tolerance", self.tolerance)
-        form.addRow("Rotation tolerance", self.rotation_tolerance)
-        self.report = _report_box(self)
-        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close, self)
-        self.export_button = buttons.addButton("Export", QDialogButtonBox.ButtonRole.ApplyRole)
+        rows = [
+            ("File", path_row),
+            ("Sampling", self.sampling),
+            ("Tolerance", self.tolerance),
+            ("Rotation tolerance", self.rotation_tolerance),
+        ]
+        self.report, self.export_button = _lay_out(self, rows, "Export")
         self.export_button.clicked.connect(self.export)
-        buttons.rejected.connect(self.reject)
-        layout = QVBoxLayout(self)
-        layout.addLayout(form)
-        layout.addWidget(self.report, 1)
-        layout.addWidget(buttons)
 
     def export(self) -> bool:
         """Export to the file named in the dialog; True when written (the report shows the
@@ -157,18 +169,9 @@ class ImportDialog(QDialog):
         self.fps.setRange(0.01, 1000.0)
         self.fps.setValue(24.0)
         self.fps.setToolTip("frame = glTF time × fps")
-        form = QFormLayout()
-        form.addRow("File", path_row)
-        form.addRow("Frames per second", self.fps)
-        self.report = _report_box(self)
-        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close, self)
-        self.import_button = buttons.addButton("Import", QDialogButtonBox.ButtonRole.ApplyRole)
-        self.import_button.clicked.connect(self.import_file)
-        buttons.rejected.connect(self.reject)
-        layout = QVBoxLayout(self)
-        layout.addLayout(form)
-        layout.addWidget(self.report, 1)
-        layout.addWidget(buttons)
+        rows = [("File", path_row), ("Frames per second", self.fps)]
+        self.report, self.import_button = _lay_out(self, rows, "Import")
+        self.import_button.clicked.connect(lambda: self.import_file())
 
     def import_file(self, *, ask: bool = True) -> bool:
         """Import the file named in the dialog; True when the document holds it. A bad file is
