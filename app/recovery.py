@@ -290,6 +290,18 @@ class RecoveryWriter:
         job.npz_files[name] = arrays
         return name
 
+    def _object_file(self, job: _Job, prefix: str, obj: SceneObject) -> str:
+        """The JSON file ``o-PREFIX.json`` of an object's state (its tracks in .npz files),
+        written once."""
+        name = f"o-{prefix}.json"
+        if name not in self._written:
+
+            def track_file(channel: str, track: Track) -> str:
+                return self._track_file(job, f"{prefix}-{channel}", track)
+
+            job.json_files[name] = _object_form(obj, track_file)
+        return name
+
     def write(self, document: Any, title: str) -> None:
         """Write what changed since the last write, in the background (a write still running is
         waited for first: one at a time)."""
@@ -342,17 +354,10 @@ class RecoveryWriter:
             tracks.append([change.obj, change.channel, name])
         objects: list[list[str]] = []
         for i, state in enumerate(step.objects):
-            files = []
-            for side, obj in (("before", state.before), ("after", state.after)):
-                name = f"o-{serial}-{i}-{side}.json"
-                if name not in self._written:
-                    prefix = f"{serial}-{i}-{side}"
-
-                    def track_file(channel: str, track: Track, prefix: str = prefix) -> str:
-                        return self._track_file(job, f"{prefix}-{channel}", track)
-
-                    job.json_files[name] = _object_form(obj, track_file)
-                files.append(name)
+            files = [
+                self._object_file(job, f"{serial}-{i}-{side}", obj)
+                for side, obj in (("before", state.before), ("after", state.after))
+            ]
             objects.append([state.obj, *files])
         structure = None
         if step.structure is not None:
@@ -376,17 +381,10 @@ class RecoveryWriter:
         the record's names and parts."""
         sides: dict[str, Any] = {}
         for side, arrangement in (("before", state.before), ("after", state.after)):
-            files = []
-            for i, obj in enumerate(arrangement.states.values()):
-                name = f"o-{serial}-s{side}-{i}.json"
-                if name not in self._written:
-                    prefix = f"{serial}-s{side}-{i}"
-
-                    def track_file(channel: str, track: Track, prefix: str = prefix) -> str:
-                        return self._track_file(job, f"{prefix}-{channel}", track)
-
-                    job.json_files[name] = _object_form(obj, track_file)
-                files.append(name)
+            files = [
+                self._object_file(job, f"{serial}-s{side}-{i}", obj)
+                for i, obj in enumerate(arrangement.states.values())
+            ]
             sides[side] = {
                 "objects": list(arrangement.objects),
                 "camera": arrangement.camera,
