@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, QRect, Qt
-from PySide6.QtGui import QWheelEvent
+from PySide6.QtGui import QMouseEvent, QWheelEvent
 from PySide6.QtWidgets import QApplication, QWidget
 
 
@@ -19,6 +19,21 @@ def send_wheel(widget: QWidget, position: QPointF, steps: int) -> None:
         Qt.KeyboardModifier.NoModifier,
         Qt.ScrollPhase.NoScrollPhase,
         False,
+    )
+    QApplication.sendEvent(widget, event)
+
+
+def send_mouse(
+    widget: QWidget,
+    kind: QEvent.Type,
+    pixel: QPoint,
+    button: Qt.MouseButton,
+    buttons: Qt.MouseButton,
+    modifiers: Qt.KeyboardModifier,
+) -> None:
+    """One real mouse event of ``kind`` at ``pixel`` of ``widget`` (a plot's viewport)."""
+    event = QMouseEvent(
+        kind, QPointF(pixel), QPointF(widget.mapToGlobal(pixel)), button, buttons, modifiers
     )
     QApplication.sendEvent(widget, event)
 

@@ -7,8 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
-from PySide6.QtGui import QMouseEvent
+from PySide6.QtCore import QEvent, QPoint, Qt
 from PySide6.QtWidgets import QApplication
 
 from app.document import Document
@@ -16,6 +15,7 @@ from app.views.graph_editor import GraphEditor
 from core import keytools
 from core.scene import Scene, SceneObject
 from core.track import Track
+from tests.app._gui import send_mouse
 
 NO_MOD = Qt.KeyboardModifier.NoModifier
 LEFT = Qt.MouseButton.LeftButton
@@ -61,11 +61,7 @@ def _view(editor: GraphEditor, pixel: QPoint) -> tuple[float, float]:
 
 
 def _send(editor, kind, pixel: QPoint, button=LEFT, buttons=LEFT, modifiers=NO_MOD) -> None:
-    viewport = editor.plot.viewport()
-    event = QMouseEvent(
-        kind, QPointF(pixel), QPointF(viewport.mapToGlobal(pixel)), button, buttons, modifiers
-    )
-    QApplication.sendEvent(viewport, event)
+    send_mouse(editor.plot.viewport(), kind, pixel, button, buttons, modifiers)
 
 
 def _press(editor, pixel: QPoint, modifiers=NO_MOD) -> None:

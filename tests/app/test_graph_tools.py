@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
-from PySide6.QtGui import QCursor, QMouseEvent
+from PySide6.QtCore import QEvent, QPoint, Qt
+from PySide6.QtGui import QCursor
 from PySide6.QtWidgets import QApplication
 
 from app.document import Document
@@ -19,6 +19,7 @@ from app.views.graph_editor.sliders import SLIDER_PIXELS, SLIDER_TOOLS, SliderSe
 from core import keytools
 from core.scene import Scene, SceneObject
 from core.track import Track
+from tests.app._gui import send_mouse
 
 NO_MOD = Qt.KeyboardModifier.NoModifier
 SHIFT = Qt.KeyboardModifier.ShiftModifier
@@ -82,12 +83,10 @@ def _centre(editor: GraphEditor) -> QPoint:
     return QPoint(viewport.width() // 2, viewport.height() // 2)
 
 
-def _send(editor, kind, pixel: QPoint, button=NO_BUTTON, buttons=NO_BUTTON, modifiers=NO_MOD):
-    viewport = editor.plot.viewport()
-    event = QMouseEvent(
-        kind, QPointF(pixel), QPointF(viewport.mapToGlobal(pixel)), button, buttons, modifiers
-    )
-    QApplication.sendEvent(viewport, event)
+def _send(
+    editor, kind, pixel: QPoint, button=NO_BUTTON, buttons=NO_BUTTON, modifiers=NO_MOD
+) -> None:
+    send_mouse(editor.plot.viewport(), kind, pixel, button, buttons, modifiers)
 
 
 def _move(editor, pixel: QPoint, modifiers=NO_MOD) -> None:
