@@ -238,18 +238,19 @@ class EaseView(QWidget):
     # -- document signals ------------------------------------------------------------------------
 
     def _on_scene_replaced(self) -> None:
-        self._end_gesture()
-        self._object = self._document.selected_object
-        self._message = ""
-        self._redraw(ALL_LAYERS, fit=True)
+        self._show_object(self._document.selected_object)
 
     def _on_selection(self) -> None:
         name = self._document.selected_object
         if name != self._object:
-            self._end_gesture()
-            self._object = name
-            self._message = ""
-            self._redraw(ALL_LAYERS, fit=True)
+            self._show_object(name)
+
+    def _show_object(self, name: str | None) -> None:
+        """Show another object (or the same one in a new scene): the gesture and message end."""
+        self._end_gesture()
+        self._object = name
+        self._message = ""
+        self._redraw(ALL_LAYERS, fit=True)
 
     def _on_change(self, change: DocumentChange) -> None:
         """Redraw the layers the change's records say changed (``layers_for``)."""
