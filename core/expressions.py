@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import ast
 import math
+from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -274,13 +275,14 @@ class _Context:
         self.lookup = lookup
 
 
-class _Node:
+class _Node(ABC):
     """A node of the evaluator; ``constant`` is its value when it reads no variable."""
 
     constant: float | None = None
 
+    @abstractmethod
     def run(self, context: _Context) -> Value:
-        raise NotImplementedError
+        """The node's values at the context's frames."""
 
 
 class _Constant(_Node):
