@@ -36,6 +36,7 @@ parameters at which that kind is the same curve."""
 _NAMES = {"sine_cruise": ("k1", "k2"), "constant_acceleration": ("t1", "t2")}
 _TOLERANCE = 1e-10
 _STEPS = 60
+_BACKTRACK = (1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125)  # step fractions tried in turn
 _EDGE = 1e-6  # the fraction is kept this far inside (0, 1): the ends are the ease's own
 
 
@@ -122,8 +123,11 @@ def _meet(at: Any, p: np.ndarray, target: float) -> np.ndarray | None:
             norm = float(direction @ direction)
             if norm < 1e-24:
                 continue
-            moved = _inside(p + direction * (miss / norm))
-            left = target - at(moved)
+            for scale in _BACKTRACK:  # a curved s(p) or a clipped step: shorter steps
+                moved = _inside(p + direction * (scale * miss / norm))
+                left = target - at(moved)
+                if abs(left) < abs(miss):
+                    break
             if abs(left) < abs(miss) and (best is None or abs(left) < abs(best[0])):
                 best = (left, moved)
         if best is None:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize
 
@@ -52,6 +52,7 @@ def _oracle(kind: str, start: float, end: float, p0, frame: float, target: float
     st.floats(0.15, 0.85),
     st.floats(-0.08, 0.08),
 )
+@example("constant_acceleration", 0.375, 0.75, 0.15625, 0.03125)  # a full step overshoots
 def test_two_parameter_eases_keep_their_kind_and_change_least(kind, a, b, t, push):
     start, end = 10.0, 50.0
     names = FAMILIES[kind]
