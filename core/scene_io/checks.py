@@ -272,9 +272,12 @@ def text_problem(text: str) -> str | None:
 class Problems:
     """Problems as (JSON path, reason), at most ``MAX_PROBLEMS`` kept and the rest counted."""
 
-    def __init__(self) -> None:
+    def __init__(self, arrays: bool = False) -> None:
+        """arrays: the writers this collects for may leave number columns as numpy arrays (the
+        file writer encodes them directly; ``scene_to_dict`` gives plain lists)."""
         self.problems: list[Problem] = []
         self.omitted = 0
+        self.arrays = arrays
 
     def problem(self, path: Sequence[str | int], reason: str) -> None:
         """Record one problem at path (only counted once ``MAX_PROBLEMS`` are kept)."""

@@ -18,12 +18,12 @@ from os import PathLike
 from core.scene import Scene
 from core.scene_io.atomic import remove_stale_temporaries, write_atomic
 from core.scene_io.checks import Problem, SceneFileError
-from core.scene_io.json_text import check_size, emit, encoded_chunks, parse
+from core.scene_io.json_text import check_size, emit, joined_chunks, parse
 from core.scene_io.scene import scene_from_dict, scene_to_dict
 
 __all__ = ["load_scene", "save_scene", "scene_from_json", "scene_to_json", "validate_file"]
 
-_encoded_chunks = encoded_chunks  # the save's encoder (a test makes it fail midway)
+_joined_chunks = joined_chunks  # the save's chunker (a test makes it fail midway)
 
 _KINDS = (
     (stat.S_ISFIFO, "a named pipe (FIFO)"),
@@ -33,17 +33,23 @@ _KINDS = (
 )
 
 
-def scene_to_json(scene: Scene) -> str:
-    """The scene file's text (UTF-8 JSON, readable layout, floats exact), ending in a newline."""
-    out: list[str] = []
+def _scene_pieces(scene: Scene) -> list[bytes]:
+    """The scene file's UTF-8 bytes in pieces (readable layout, floats exact), ending in a
+    newline; number columns go from their arrays to text without Python lists."""
+    out: list[bytes] = []
     try:
-        emit(scene_to_dict(scene), "", out)
+        emit(scene_to_dict(scene, arrays=True), "", out)
     except ValueError as error:
         if isinstance(error, SceneFileError):
             raise
         raise SceneFileError([("", f"cannot write the scene: {error}")]) from error
-    out.append("\n")
-    return "".join(out)
+    out.append(b"\n")
+    return out
+
+
+def scene_to_json(scene: Scene) -> str:
+    """The scene file's text (UTF-8 JSON, readable layout, floats exact), ending in a newline."""
+    return b"".join(_scene_pieces(scene)).decode("utf-8")
 
 
 def scene_from_json(text: str | bytes) -> Scene:
@@ -108,8 +114,7 @@ def save_scene(scene: Scene, path: str | PathLike[str]) -> None:
     A symbolic link is followed (the file it points to is replaced). On any error the old file is
     intact, no temporary file is left behind, and an OSError names ``path``.
     """
-    text = scene_to_json(scene)
-    write_atomic(path, _encoded_chunks(text), backup=True)
+    write_atomic(path, _joined_chunks(_scene_pieces(scene)), backup=True)
 
 
 def validate_file(path: str | PathLike[str]) -> list[Problem]:

@@ -37,7 +37,7 @@ __all__ = [
     "MAX_SCENE_BYTES",
     "Object",
     "emit",
-    "encoded_chunks",
+    "joined_chunks",
     "parse",
 ]
 
@@ -52,7 +52,7 @@ written as pairs need 2 million): 512 MiB of ``[],`` would otherwise take 11 GB 
 
 _INTEGER_DIGITS = 310
 """Integer literals longer than this (a float64 has at most 309 digits) are kept as text."""
-_CHUNK = 1 << 20  # characters encoded per chunk when writing
+_CHUNK = 1 << 20  # bytes per chunk written
 _DEPTH_CHUNK = 1 << 24  # structural characters summed per numpy step
 
 _ENCODER = json.JSONEncoder(ensure_ascii=False, allow_nan=False, separators=(", ", ": "))
@@ -195,60 +195,85 @@ def parse(raw: bytes | str) -> Any:
         raise _whole(reason) from None
 
 
-def _numeric_rows(value: list[Any]) -> bool:
+def _numeric_rows(value: Any) -> bool:
+    if isinstance(value, np.ndarray):
+        return value.ndim == 2
     return bool(value) and isinstance(value[0], list)
 
 
-def _numbers(value: list[Any]) -> str | None:
-    """A list of numbers (or of lists of them) as JSON text with ", " between items, by orjson;
-    None when it holds anything else or orjson would not write what the standard library
-    does (NaN as null, an integer past 64 bits)."""
-    try:
-        data = orjson.dumps(value)
-    except orjson.JSONEncodeError:
-        return None
-    if b'"' in data or b"null" in data or b"{" in data:
-        return None
-    return data.replace(b",", b", ").decode("ascii")
+def _numbers(value: list[Any] | np.ndarray) -> bytes | None:
+    """A list or array of numbers (or rows of them) as JSON bytes with ", " between items, by
+    orjson; None when it holds anything else or orjson would not write what the standard
+    library does (NaN as null, an integer past 64 bits)."""
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind not in "fiu" or not np.isfinite(value).all():
+            return None
+        # orjson writes a float64 array's items exactly as it writes the same Python floats
+        data = orjson.dumps(np.ascontiguousarray(value), option=orjson.OPT_SERIALIZE_NUMPY)
+    else:
+        try:
+            data = orjson.dumps(value)
+        except orjson.JSONEncodeError:
+            return None
+        if b'"' in data or b"null" in data or b"{" in data:
+            return None
+    return data.replace(b",", b", ")
 
 
-def emit(value: Any, pad: str, out: list[str]) -> None:
-    """Readable JSON: objects one field per line, rows of numbers one per line, flat lists of
-    numbers on one line (lists of numbers encoded by orjson, so large columns stay fast)."""
+def _plain(value: Any) -> bytes:
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    return _ENCODER.encode(value).encode("utf-8")
+
+
+def emit(value: Any, pad: str, out: list[bytes]) -> None:
+    """Readable JSON as UTF-8 pieces: objects one field per line, rows of numbers one per line,
+    flat lists of numbers on one line (lists and numpy arrays of numbers encoded by orjson, so
+    large columns stay fast)."""
     if isinstance(value, Mapping) and value:
         inner = pad + "  "
-        out.append("{")
+        out.append(b"{")
+        between = (",\n" + inner).encode()
         for i, (key, item) in enumerate(value.items()):
-            out.append(",\n" if i else "\n")
-            out.append(inner)
-            out.append(_ENCODER.encode(key))
-            out.append(": ")
+            out.append(between if i else b"\n" + inner.encode())
+            out.append(_ENCODER.encode(key).encode("utf-8"))
+            out.append(b": ")
             emit(item, inner, out)
-        out.append("\n" + pad + "}")
+        out.append(("\n" + pad + "}").encode())
     elif isinstance(value, list) and value and isinstance(value[0], Mapping):
         inner = pad + "  "
-        out.append("[")
+        out.append(b"[")
+        between = (",\n" + inner).encode()
         for i, item in enumerate(value):
-            out.append(",\n" if i else "\n")
-            out.append(inner)
+            out.append(between if i else b"\n" + inner.encode())
             emit(item, inner, out)
-        out.append("\n" + pad + "]")
-    elif isinstance(value, list) and _numeric_rows(value):
-        text = _numbers(value)
+        out.append(("\n" + pad + "]").encode())
+    elif isinstance(value, (list, np.ndarray)) and len(value) and _numeric_rows(value):
+        data = _numbers(value)
         inner = pad + "  "
-        if text is None:
-            out.append(_ENCODER.encode(value))
+        if data is None:
+            out.append(_plain(value))
         else:
-            rows = text[1:-1].replace("], [", "],\n" + inner + "[")
-            out.append("[\n" + inner + rows + "\n" + pad + "]")
-    elif isinstance(value, list) and value:
-        text = _numbers(value)
-        out.append(_ENCODER.encode(value) if text is None else text)
+            rows = data[1:-1].replace(b"], [", ("],\n" + inner + "[").encode())
+            out.append(("[\n" + inner).encode() + rows + ("\n" + pad + "]").encode())
+    elif isinstance(value, (list, np.ndarray)) and len(value):
+        data = _numbers(value)
+        out.append(_plain(value) if data is None else data)
     else:
-        out.append(_ENCODER.encode(value))
+        out.append(_plain(value))
 
 
-def encoded_chunks(text: str) -> Iterator[bytes]:
-    """The text as UTF-8, a megabyte of characters at a time (so a save holds one copy)."""
-    for start in range(0, len(text), _CHUNK):
-        yield text[start : start + _CHUNK].encode("utf-8")
+def joined_chunks(pieces: list[bytes]) -> Iterator[bytes]:
+    """The pieces joined into chunks of about a megabyte (few writes), consuming the list."""
+    pieces.reverse()
+    chunk: list[bytes] = []
+    size = 0
+    while pieces:
+        piece = pieces.pop()
+        chunk.append(piece)
+        size += len(piece)
+        if size >= _CHUNK:
+            yield b"".join(chunk)
+            chunk, size = [], 0
+    if chunk:
+        yield b"".join(chunk)

@@ -393,14 +393,15 @@ def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[st
     return out
 
 
-def scene_to_dict(scene: Scene) -> dict[str, Any]:
-    """The scene as plain JSON types in the file layout (inverse of ``scene_from_dict``).
+def scene_to_dict(scene: Scene, *, arrays: bool = False) -> dict[str, Any]:
+    """The scene as plain JSON types in the file layout (inverse of ``scene_from_dict``);
+    arrays: track columns stay numpy arrays (for the file writer, which encodes them directly).
 
     What cannot be stored raises a ``SceneFileError`` naming each place, as loading does.
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene: expected a Scene, got {type(scene).__name__}")
-    problems = Problems()
+    problems = Problems(arrays)
     objects = [
         _write_object(obj, problems, ("objects", index))
         for index, obj in enumerate(scene.objects.values())

@@ -284,9 +284,9 @@ def write_track(track: Any, problems: Problems, where: Where) -> dict[str, Any] 
             out[name] = _compact_names(data)
         elif column.kind == "handle":
             if handles:
-                out[name] = data.ravel().tolist()
+                out[name] = data.ravel() if problems.arrays else data.ravel().tolist()
         elif _required(column) or not _same_bits(data):
-            out[name] = data.tolist()
+            out[name] = data if problems.arrays else data.tolist()
         elif float(data[0]).hex() != float(column.default).hex():
             out[name] = float(data[0])
     return out

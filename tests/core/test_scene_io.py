@@ -288,36 +288,44 @@ def test_any_finite_float_is_written_and_read_back_exactly(x):
 @settings(deadline=None)
 @given(st.lists(st.floats(allow_nan=False, allow_infinity=False), min_size=1, max_size=40))
 def test_lists_of_any_finite_floats_are_emitted_exactly(values):
-    flat: list[str] = []
+    flat: list[bytes] = []
     emit(values, "", flat)
-    rows: list[str] = []
+    rows: list[bytes] = []
     emit([values, values[::-1]], "", rows)
-    assert [x.hex() for x in json.loads("".join(flat))] == [x.hex() for x in values]
-    assert json.loads("".join(rows)) == [values, values[::-1]]
+    assert [x.hex() for x in json.loads(b"".join(flat))] == [x.hex() for x in values]
+    assert json.loads(b"".join(rows)) == [values, values[::-1]]
+    as_array: list[bytes] = []
+    emit(np.array(values), "", as_array)
+    assert as_array == flat  # an array column is written exactly as the same list
+    as_rows: list[bytes] = []
+    emit(np.array([values, values[::-1]]), "", as_rows)
+    assert as_rows == rows
 
 
 def test_numbers_are_spelled_the_same_by_every_save():
     """The file's text is part of the format (diffs, caches): a new orjson that spelled numbers
     otherwise would show here, in the commit that upgrades its pin."""
-    out: list[str] = []
+    out: list[bytes] = []
     emit([0.1, -0.0, 1.0, 1e-7, 1e-05, 0.0001, 1e16, 123456.789, 5e-324, 2.5e300, 3, -7], "", out)
-    assert "".join(out) == (
-        "[0.1, -0.0, 1.0, 1e-7, 0.00001, 0.0001, 1e+16, 123456.789, 5e-324, 2.5e+300, 3, -7]"
+    assert b"".join(out) == (
+        b"[0.1, -0.0, 1.0, 1e-7, 0.00001, 0.0001, 1e+16, 123456.789, 5e-324, 2.5e+300, 3, -7]"
     )
     out = []
     emit([[1.0, 2.0], [3.5, -4.25]], "  ", out)
-    assert "".join(out) == "[\n    [1.0, 2.0],\n    [3.5, -4.25]\n  ]"
+    assert b"".join(out) == b"[\n    [1.0, 2.0],\n    [3.5, -4.25]\n  ]"
 
 
 def test_what_orjson_would_write_otherwise_goes_to_the_standard_encoder():
-    out: list[str] = []
+    out: list[bytes] = []
     emit([2**70, 1.5], "", out)
-    assert "".join(out) == f"[{2**70}, 1.5]"
+    assert b"".join(out) == f"[{2**70}, 1.5]".encode()
     with pytest.raises(ValueError):
         emit([1.0, float("nan")], "", [])
+    with pytest.raises(ValueError):
+        emit(np.array([1.0, np.inf]), "", [])
     out = []
     emit([["a", 1.0], ["b", 2.0]], "", out)
-    assert json.loads("".join(out)) == [["a", 1.0], ["b", 2.0]]
+    assert json.loads(b"".join(out)) == [["a", 1.0], ["b", 2.0]]
 
 
 # --- the bad corpus -----------------------------------------------------------------------------
@@ -1058,12 +1066,12 @@ def test_save_is_atomic_when_the_serialiser_fails_midway(tmp_path, monkeypatch):
     target, before = _old_file(tmp_path)
     written: list[bytes] = []
 
-    def failing_chunks(text: str):
-        written.append(text[:100].encode())
+    def failing_chunks(pieces: list[bytes]):
+        written.append(b"".join(pieces)[:100])
         yield written[-1]
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setattr(files, "_encoded_chunks", failing_chunks)
+    monkeypatch.setattr(files, "_joined_chunks", failing_chunks)
     with pytest.raises(RuntimeError, match="disk on fire"):
         save_scene(_rich_scene(), target)
     assert written, "the failure did not happen mid-way"
@@ -1081,7 +1089,7 @@ def test_save_keeps_the_old_file_and_no_temporary_when_the_system_fails(
         raise OSError(28, "No space left on device")
 
     if failing == "write":
-        monkeypatch.setattr(files, "_encoded_chunks", lambda text: map(boom, [text]))
+        monkeypatch.setattr(files, "_joined_chunks", lambda pieces: map(boom, [pieces]))
     else:
         monkeypatch.setattr(os, failing, boom)
     with pytest.raises(OSError, match="No space left"):
@@ -1382,3 +1390,17 @@ def test_nesting_ignores_brackets_in_strings_as_a_regular_expression_would(text)
             depth -= 1
         deepest = max(deepest, depth)
     assert json_text._nesting(raw) == (deepest, count)
+
+
+@pytest.mark.parametrize(
+    "path",
+    [*GOOD, *sorted((DATA.parents[1] / "resources/examples").glob("*.json"))],
+    ids=lambda p: p.name,
+)
+def test_a_saved_file_is_the_text_of_its_plain_dictionary(path):
+    """The file writer encodes track columns from their arrays: the text is the same as the
+    plain lists' (``scene_to_dict``) would give."""
+    scene = load_scene(path)
+    pieces: list[bytes] = []
+    emit(scene_to_dict(scene), "", pieces)
+    assert scene_to_json(scene) == b"".join(pieces).decode() + "\n"
