@@ -26,6 +26,7 @@ from os import PathLike
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy.ma  # noqa: F401  (np.unique imports it, 30-100 ms, at its first call: pay at start)
 from PySide6.QtCore import QEvent, QObject, QPointF, QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import (
@@ -51,6 +52,7 @@ from app.render_dialog import add_render_actions
 from app.scene_loader import BACKGROUND_BYTES, SceneLoad
 from app.shortcuts_help import ShortcutsWindow, shortcut_rows
 from app.views.frame_axis import FrameAxis
+from app.views.staged import next_turn
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable
@@ -975,7 +977,7 @@ class MainWindow(QMainWindow):
             self._untitled_name = "Untitled"
             self._remember(path)
             self._update_title()
-            QTimer.singleShot(0, self, shown)
+            next_turn(self, shown)
 
         def shown() -> None:
             done()

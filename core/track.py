@@ -796,16 +796,20 @@ class Track:
         self._ensure()
         frames, values = self._columns["frames"], self._columns["values"]
         rows = np.arange(len(self)) if keys is None else self._indices(keys)
-        points = [np.column_stack([frames[rows], values[rows]])]
+        xs, ys = [frames[rows]], [values[rows]]
         if handles:
             left, right = self.shaping_handles()
-            points.append(self._columns["left"][rows[left[rows]]])
-            points.append(self._columns["right"][rows[right[rows]]])
+            for side, shaping in (("left", left), ("right", right)):
+                points = self._columns[side][rows[shaping[rows]]]
+                xs.append(points[:, 0])
+                ys.append(points[:, 1])
         if keys is None and frames.size > 1:
             t = np.linspace(frames[0], frames[-1], max(int(samples), 2))
-            points.append(np.column_stack([t, self._evaluate(t, 0)]))
-        low = np.min([p.min(axis=0) for p in points if p.size], axis=0)
-        high = np.max([p.max(axis=0) for p in points if p.size], axis=0)
+            xs.append(t)
+            ys.append(self._evaluate(t, 0))
+        # one-dimensional reductions: a min over axis 0 of (N, 2) rows is several times slower
+        low = [min(float(a.min()) for a in axis if a.size) for axis in (xs, ys)]
+        high = [max(float(a.max()) for a in axis if a.size) for axis in (xs, ys)]
         return np.array([low, high])
 
     # The columns under the names the evaluation code reads them by.

@@ -381,6 +381,18 @@ class ScenePainter:
                 out[name] = local
         return out
 
+    def prepare_framing_step(self) -> bool:
+        """Compute one more piece of what framing needs (the pose extent, then one root path a
+        call); False once all is there. A big scene's framing spreads over event-loop turns."""
+        if self._pose_points is None:
+            self._pose_extent()
+            return True
+        for name, obj in self.nodes().items():
+            if obj.parent is None and name not in self._local_paths:
+                self._local_path(obj)
+                return True
+        return False
+
     def extent_points(self) -> FloatArray:
         """``_pose_extent`` and every root path's samples (M, 3): what framing must show."""
         return np.concatenate([self._pose_extent(), *self._root_paths().values()])

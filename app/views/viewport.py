@@ -21,9 +21,10 @@ import math
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QPointF, Qt, QTimer, Signal
+from PySide6.QtCore import QPointF, Qt, Signal
 from PySide6.QtGui import (
     QAction,
+    QColor,
     QKeySequence,
     QMouseEvent,
     QPainter,
@@ -36,6 +37,7 @@ from PySide6.QtWidgets import QToolButton, QWidget
 from app.changes import DocumentChange
 from app.views.projection import OrbitCamera, View
 from app.views.scene_painter import MODEL_TRIANGLES, ScenePainter
+from app.views.staged import big, key_count, next_turn
 from core.curve import FloatArray
 from core.orientation import world_axes
 from core.quaternion import Quaternion
@@ -47,6 +49,7 @@ __all__ = ["MODEL_TRIANGLES", "Viewport"]
 CLICK_RADIUS = 12.0
 """A click this close (pixels) to an object's projected origin selects it."""
 DRAG_THRESHOLD = 3
+
 """A press that moves less than this many pixels is a click."""
 
 
@@ -217,12 +220,25 @@ class Viewport(QWidget):
         # paint or mouse use), not in the turn that replaced the scene with the other views.
         self._view_touched = False
         self._framing_pending = True
-        QTimer.singleShot(0, self, self._frame_if_pending)
+        next_turn(self, lambda: self._frame_if_pending(staged=True))
 
-    def _frame_if_pending(self) -> None:
+    def _frame_if_pending(self, *, staged: bool = False) -> None:
+        """Frame the new scene if nothing moved the view since; staged (its timer): a big
+        scene's paths are sampled one per turn first."""
+        if staged and self._framing_waits() and self.painter.prepare_framing_step():
+            next_turn(self, lambda: self._frame_if_pending(staged=True))
+            return
         if self._framing_pending and not self._view_touched:
             self._frame_bounds()
+            self.update()
         self._framing_pending = False
+
+    def _framing_waits(self) -> bool:
+        """True while a big scene (``staged.BIG_SCENE_KEYS``) waits for its framing: its paints
+        show the background until then (framing samples every path, a turn each)."""
+        if not self._framing_pending or self._view_touched:
+            return False
+        return big(key_count(self.painter.nodes().values()))
 
     def _invalidate(self, name: str | None) -> None:
         """Forget cached geometry: one object's path (name) or everything (None)."""
@@ -268,6 +284,9 @@ class Viewport(QWidget):
     # -- painting -----------------------------------------------------------------------------
 
     def paintEvent(self, event: QPaintEvent) -> None:
+        if self._framing_waits():
+            QPainter(self).fillRect(self.rect(), QColor(self.painter.settings.background))
+            return
         self._frame_if_pending()
         view = self.current_view()
         self.painter.font = self.font()

@@ -7,6 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from PySide6.QtCore import QPointF, QRectF
 from PySide6.QtWidgets import QApplication
 
@@ -322,3 +324,35 @@ def test_keys_in_a_box_of_frames_and_values(plot):
     assert item.keys_in(QRectF(QPointF(9.0, 5.0), QPointF(21.0, -1.0))) == {1, 2}
     assert item.keys_in(QRectF(QPointF(10.0, 4.0), QPointF(0.0, 0.0))) == {0, 1}  # edges in
     assert item.keys_in(QRectF(QPointF(1.0, 1.0), QPointF(9.0, 3.0))) == frozenset()
+
+
+@settings(deadline=None, max_examples=60)
+@given(
+    st.integers(8, 3000),
+    st.floats(0.01, 3.0),
+    st.booleans(),
+    st.integers(0, 2**32 - 1),
+)
+def test_the_column_envelope_keeps_each_pixel_columns_first_lowest_highest_and_last(
+    count, spacing, backwards, seed
+):
+    """M4: at most four points per device pixel column, in the polyline's order, with the
+    column's first, last, lowest and highest points (so the same pixels are lit)."""
+    rng = np.random.default_rng(seed)
+    x = 3.7 + np.cumsum(rng.uniform(0.0, 2.0 * spacing, count))
+    if backwards:
+        x = x[::-1].copy()
+    y = rng.normal(size=count) * 100.0
+    ex, ey = items_module.column_envelope(x, y)
+    columns = np.floor(x)
+    if count <= 4 * (np.ptp(columns) + 1):
+        assert ex is x and ey is y  # sparse enough: drawn as it is
+        return
+    kept = np.flatnonzero(np.isin(x, ex) & np.isin(y, ey))
+    assert kept.size == ex.size and np.all(np.diff(kept) > 0)  # a subsequence, in order
+    for column in np.unique(columns):
+        mine = np.flatnonzero(columns == column)
+        theirs = np.floor(ex) == column
+        assert theirs.sum() <= 4
+        assert {mine[0], mine[-1]} <= set(kept)
+        assert ey[theirs].min() == y[mine].min() and ey[theirs].max() == y[mine].max()

@@ -86,3 +86,58 @@ def test_the_main_window_opens_a_big_file_in_the_background(
     assert window.document.file_path == path
     assert window.document.selected_object == "dancer"
     assert len(window.document.track("dancer", "x")) == 20_000
+
+
+def test_a_big_scene_is_shown_a_piece_per_turn_and_ends_as_one_shown_at_once(
+    qtbot, tmp_path, main_window, monkeypatch
+):
+    """Past ``staged.BIG_SCENE_KEYS`` the graph editor shows its curves one per event-loop turn
+    and the viewport paints its background until the paths are sampled (a turn each); in the end
+    both show what a window that took the scene at once shows."""
+    from app.views import staged
+    from app.views.graph_editor.items import TrackItem
+
+    path = tmp_path / "big.json"
+    save_scene(_big_scene(), path)
+    at_once = main_window(None)
+    at_once.load(path)
+    qtbot.wait(50)
+    monkeypatch.setattr(staged, "BIG_SCENE_KEYS", 10_000)
+    monkeypatch.setattr(main_window_module, "BACKGROUND_BYTES", 1024)
+    shown_before: list[int] = []
+    sample_now = TrackItem.sample_now
+
+    def spy(item: TrackItem) -> None:
+        curves = [i for i in item.scene().items() if isinstance(i, TrackItem)]
+        shown_before.append(sum(i.isVisible() for i in curves))
+        sample_now(item)
+
+    monkeypatch.setattr(TrackItem, "sample_now", spy)
+    staged_window = main_window(None)
+    waiting: list[bool] = []
+    viewport = staged_window.views["viewport"]
+    paint = type(viewport).paintEvent
+    monkeypatch.setattr(
+        type(viewport), "paintEvent", lambda v, e: (waiting.append(v._framing_waits()), paint(v, e))
+    )
+    assert staged_window.open_path(path, ask=False)
+    qtbot.waitUntil(lambda: staged_window.loading is None, timeout=60_000)
+    editor = staged_window.views["graph_editor"]
+    qtbot.waitUntil(lambda: all(i.isVisible() for i in editor._items.values()), timeout=10_000)
+    qtbot.waitUntil(lambda: not viewport._framing_pending, timeout=10_000)
+    qtbot.wait(50)
+
+    assert shown_before == [0, 1, 2]  # x, y and bank: one curve more per turn
+    assert True in waiting and waiting[-1] is False  # background first, the scene at the end
+    reference = at_once.views["graph_editor"]
+    assert sorted(editor._items) == sorted(reference._items)
+    for key, item in editor._items.items():
+        frames, values = item._fresh_samples()
+        theirs = reference._items[key]._fresh_samples()
+        np.testing.assert_array_equal(frames, theirs[0])
+        np.testing.assert_array_equal(values, theirs[1])
+    assert editor.view_box.viewRange() == reference.view_box.viewRange()
+    theirs_view = at_once.views["viewport"]
+    assert viewport.orbit.distance == pytest.approx(theirs_view.orbit.distance)
+    np.testing.assert_allclose(viewport.orbit.target, theirs_view.orbit.target)
+    monkeypatch.undo()  # the spies let the windows go

@@ -40,6 +40,7 @@ from app.views.graph_editor.slider_overlay import SliderController
 from app.views.graph_editor.sliders import SLIDER_TOOLS, slider_tool
 from app.views.graph_editor.velocity import VelocityOverlay
 from app.views.plot_items import skip_hover_while_dragging
+from app.views.staged import big, next_turn
 from core.edits import TrackEdit
 from core.track import INTERPOLATIONS, KeyClipboard
 
@@ -148,6 +149,8 @@ class GraphEditor(QWidget):
         self.frame_axis = frame_axis
         self._objects: tuple[str, ...] = ()
         self._items: dict[TrackKey, TrackItem] = {}
+        self._deferred: list[TrackItem] = []  # hidden curves a big rebuild shows a turn each
+        self._frame_deferred = False
         self._clipboard: dict[TrackKey, tuple[KeyClipboard, float]] = {}
         self._list_sized_by_user = False
         self._gestures = Gestures(document, self)
@@ -682,7 +685,14 @@ class GraphEditor(QWidget):
         if self._selected_objects() != self._objects:
             self.cancel_drag()
             self._rebuild()
-            self.frame_all()
+            if self._deferred:  # frames now from the key spans, values in the next turn
+                first = min(float(item.track.frames[0]) for item in self._items.values())
+                last = max(float(item.track.frames[-1]) for item in self._items.values())
+                pad = max((last - first) * 0.05, 1.0)
+                self.view_box.setXRange(first - pad, last + pad, padding=0.0)
+                self._frame_deferred = True
+            else:
+                self.frame_all()
             return
         selected, handles = self.document.selected_keys, self.document.selected_handles
         for key, item in self._items.items():
@@ -739,10 +749,12 @@ class GraphEditor(QWidget):
         toggle arrives inside the list's own mouse handling, which must not lose its rows)."""
         selected, handles = self.document.selected_keys, self.document.selected_handles
         items: dict[TrackKey, TrackItem] = {}
+        made: list[TrackItem] = []
         for key in self.channel_list.shown():
             item = self._items.pop(key, None)
             if item is None:
                 item = TrackItem(self.document.track(*key), self.channel_list.colour(key))
+                made.append(item)
                 item.setZValue(10)
                 item.set_locked(self.document.is_locked(*key))
                 self.view_box.addItem(item, ignoreBounds=True)
@@ -752,8 +764,27 @@ class GraphEditor(QWidget):
         for item in self._items.values():
             self.view_box.removeItem(item)
         self._items = items
+        if big(sum(len(item.track) for item in made)):
+            for item in made:
+                item.defer_sampling()
+            if not self._deferred:
+                next_turn(self, self._sample_deferred)
+            self._deferred += made
         self.copies.show_for(items)
         self.velocity.set_keys(self.curve_targets())
+
+    def _sample_deferred(self) -> None:
+        """A big rebuild's next turn: the framing it waits for, or its next curve shown."""
+        if self._frame_deferred:
+            self._frame_deferred = False
+            self._frame_bounds(self._bounds(None), values_only=True)
+        else:
+            items = [item for item in self._deferred if item.scene() is not None]
+            if items:
+                items.pop(0).sample_now()
+            self._deferred = items
+        if self._deferred or self._frame_deferred:
+            next_turn(self, self._sample_deferred)
 
     def _fit_channel_list(self) -> None:
         """Size the channel list to its labels: at least _LIST_WIDTH, wider for long labels up

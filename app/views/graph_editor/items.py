@@ -202,6 +202,25 @@ def _map(transform: QTransform, x: Any, y: Any) -> tuple[Any, Any]:
     )
 
 
+def column_envelope(x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """A polyline whose x runs one way, reduced to at most four points per device pixel column
+    (the first, lowest, highest and last: M4, Jugel et al. 2014), which light the same pixels:
+    a long track seen whole draws a few thousand points, not every sample."""
+    if x.size < 8:
+        return x, y
+    columns = np.floor(x)
+    if x.size <= 4 * (abs(float(columns[-1] - columns[0])) + 1.0):
+        return x, y
+    starts = np.flatnonzero(np.diff(columns, prepend=-np.inf))
+    counts = np.diff(np.append(starts, x.size))
+    group = np.repeat(np.arange(starts.size), counts)
+    order = np.lexsort((y, group))  # within each column, lowest first and highest last
+    ends = starts + counts - 1
+    keep = np.sort(np.column_stack([starts, order[starts], order[ends], ends]), axis=1).ravel()
+    keep = keep[np.diff(keep, prepend=-1) > 0]
+    return x[keep], y[keep]
+
+
 def map_points(transform: QTransform, points: FloatArray) -> FloatArray:
     """Map (N, 2) points through an affine QTransform to (N, 2)."""
     x, y = _map(transform, points[:, 0], points[:, 1])
@@ -238,6 +257,7 @@ class TrackItem(pg.GraphicsObject):
         self._scale = float("nan")
         self._samples: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
         self._stale = False
+        self._deferred = False
         self._reach: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
         self._gap = 0.0
         self.reset(track)
@@ -527,6 +547,18 @@ class TrackItem(pg.GraphicsObject):
         self._stale = True
         self.update()
 
+    def defer_sampling(self) -> None:
+        """Hide the curve, unsampled, until ``sample_now``: a big rebuild shows its curves one
+        per event-loop turn (``app.views.staged``)."""
+        self._deferred = True
+        self.setVisible(False)
+
+    def sample_now(self) -> None:
+        """Sample the curve now and show it (ends ``defer_sampling``)."""
+        self._deferred = False
+        self._fresh_samples()
+        self.setVisible(True)
+
     def _fresh_samples(self) -> tuple[FloatArray, FloatArray]:
         if self._stale:
             frames = self._sample_frames()
@@ -627,7 +659,7 @@ class TrackItem(pg.GraphicsObject):
         b = int(np.searchsorted(frames, hi, side="right")) + 1
         painter.setBrush(Qt.BrushStyle.NoBrush)
         for _, part_frames, part_values, pen in self._parts(frames[a:b], values[a:b]):
-            px, py = _map(transform, part_frames, part_values)
+            px, py = column_envelope(*_map(transform, part_frames, part_values))
             painter.setPen(pen)
             painter.drawPath(pg.arrayToQPath(px, np.clip(py, -1e6, 1e6)))
         self._paint_keys(painter, transform, x, y, (lo, hi), badges)
@@ -701,7 +733,10 @@ class TrackItem(pg.GraphicsObject):
             rects[:, 1] = low - half
             rects[:, 2] = KEY_SIZE + 1.0
             rects[:, 3] = high - low + KEY_SIZE
+            smooth = painter.testRenderHint(QPainter.RenderHint.Antialiasing)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)  # upright bars
             painter.drawRects(*self._rects.drawargs())
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, smooth)
             return
         self._rects.resize(x.size)
         rects = self._rects.ndarray()
