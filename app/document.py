@@ -64,10 +64,18 @@ from app.selection import (
 )
 from core import keytools, organise, validate
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
+from core.expressions import parse
 from core.organise import Arrangement, arrange
 from core.paths import insert_point, move_point, remove_point
 from core.render import RenderSettings
-from core.scene import SCALE_CHANNEL, Scene, SceneObject
+from core.scene import (
+    BUILTIN_CHANNELS,
+    FOV_CHANNEL,
+    SCALE_CHANNEL,
+    Camera,
+    Scene,
+    SceneObject,
+)
 from core.scene_io import load_scene, save_scene
 from core.timing import EaseTiming, PathMotion
 from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDelta
@@ -105,6 +113,9 @@ class Document(QObject):
     modifiedChanged = Signal(bool)
     pathChanged = Signal(object)
     locksChanged = Signal()
+    activeChannelChanged = Signal()
+    """The active channel (``active_channel``: the one the inspector's expression field edits)
+    changed."""
 
     def __init__(
         self, scene: Scene | None = None, parent: QObject | None = None, undo_limit: int = 0
@@ -126,6 +137,7 @@ class Document(QObject):
         self._selected_keys: Selection = {}
         self._selected_handles: HandleSelection = {}
         self._locked: set[TrackKey] = set()
+        self._active_channel: TrackKey | None = None
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
         self._base = copy.deepcopy(self._scene)
@@ -438,6 +450,7 @@ class Document(QObject):
         self._selected_handles = {}
         had_locks = bool(self._locked)
         self._locked.clear()
+        self._active_channel = None
         self._current_frame = float(scene.frame_range[0])
         self._undo_stack.clear()
         self._undo_stack.setUndoLimit(self._undo_limit)
@@ -1050,3 +1063,162 @@ class Document(QObject):
     def reorder_object(self, name: str, index: int) -> None:
         """Move an object to position index in the scene's order: "Reorder 'a'"."""
         self._organise(f"Reorder {name!r}", lambda scene: organise.reorder(scene, name, index))
+
+    # -- channels (issue 10 §1, issue 11 §2): expression channels, bake to keys, delete, rename --
+    # Each edit is one undo step on one object (an object snapshot), refused with a ValueError
+    # naming the reason and changing nothing.
+
+    @property
+    def active_channel(self) -> TrackKey | None:
+        """The (object, channel) last chosen in the graph editor's channel list (view state):
+        the channel whose expression the inspector shows, or None."""
+        key = self._active_channel
+        if key is None or not self._exists(key[0]):
+            return None
+        return key if key[1] in self._scene.node(key[0]).channels else None
+
+    def set_active_channel(self, key: TrackKey | None) -> None:
+        """Make (object, channel) the active channel (None: none); emits activeChannelChanged
+        when it changes."""
+        if key is not None:
+            obj, channel = key
+            if channel not in self.scene_object(obj).channels:
+                raise ValueError(f"key: object {obj!r} has no channel {channel!r}")
+            key = (obj, channel)
+        if key != self._active_channel:
+            self._active_channel = key
+            self.activeChannelChanged.emit()
+
+    def is_builtin_channel(self, obj: str, channel: str) -> bool:
+        """Whether obj's channel is one every object has (x, y, z, scale, bank; a camera's fov):
+        it can be keyed or deleted, never renamed."""
+        builtin = (*BUILTIN_CHANNELS, FOV_CHANNEL) if self._is_camera(obj) else BUILTIN_CHANNELS
+        return channel in builtin
+
+    def _is_camera(self, obj: str) -> bool:
+        return isinstance(self.scene_object(obj), Camera)
+
+    def _readers(self, obj: str, channel: str) -> list[str]:
+        """The expression channels ("cam.x") that read obj's channel."""
+        return [
+            f"{node.name}.{name}"
+            for node in self._scene.nodes()
+            for name, expression in node.expressions.items()
+            if any(
+                r.object == obj and r.channel == channel and not r.world
+                for r in expression.references
+            )
+        ]
+
+    def _custom_name(self, obj: str, channel: Any, label: str) -> str:
+        """A name a new or renamed custom channel may take: an identifier (expressions read it
+        as ``obj.name``) that no channel of obj has and that is not a built-in channel."""
+        if not isinstance(channel, str) or not channel.isidentifier() or channel == "world":
+            raise ValueError(
+                f"{label}: expected a channel name of letters, digits and _ (not starting with "
+                f"a digit, not 'world'), got {channel!r}"
+            )
+        if self.is_builtin_channel(obj, channel):
+            raise ValueError(f"{label}: {channel!r} is a built-in channel")
+        if channel in self.scene_object(obj).channels:
+            raise ValueError(f"{label}: object {obj!r} already has a channel {channel!r}")
+        return channel
+
+    def set_expression(self, obj: str, channel: str, text: str) -> bool:
+        """Make obj's channel the expression ``text`` (a track on it is replaced): one undo step
+        "Set expression of ball.y". A text that does not parse raises ``ExpressionError`` (its
+        column and reason); one that reads an unknown channel or makes a cycle a ValueError;
+        either way nothing changes. Returns whether anything changed (the same text: no)."""
+        expression = parse(text)
+        target = self.scene_object(obj)
+        if target.expressions.get(channel) == expression:
+            return False
+        return self.apply_edit(
+            f"Set expression of {obj}.{channel}",
+            obj,
+            lambda o: o.set_expression(channel, expression),
+        )
+
+    def add_expression_channel(self, obj: str, channel: str, text: str) -> None:
+        """Give obj a new expression channel (a built-in one without a track, or a custom
+        name): one undo step "Add expression channel ball.wobble"; refused if obj has the
+        channel, or as ``set_expression``."""
+        target = self.scene_object(obj)
+        if not self.is_builtin_channel(obj, channel):
+            self._custom_name(obj, channel, "channel")
+        elif channel in target.channels:
+            raise ValueError(f"channel: object {obj!r} already has a channel {channel!r}")
+        expression = parse(text)
+        self.apply_edit(
+            f"Add expression channel {obj}.{channel}",
+            obj,
+            lambda o: o.set_expression(channel, expression),
+        )
+
+    def convert_to_keys(self, obj: str, channel: str, step: float = 1.0) -> int:
+        """Bake obj's expression channel to a keyed track, a key every ``step`` frames over the
+        scene's frame range (``Scene.to_keys``): one undo step "Convert ball.y to keys".
+        Returns the number of keys."""
+        size = validate.finite(step, "step")
+        if size <= 0.0:
+            raise ValueError(f"step: expected a number of frames above 0, got {step!r}")
+        if channel not in self.scene_object(obj).expressions:
+            raise ValueError(f"channel: {obj}.{channel} is not an expression channel")
+        first, last = self._scene.frame_range
+        if (last - first) / size > 1e6:
+            raise ValueError(f"step: {size:g} frames gives more than a million keys")
+        scene = self._scene
+        self.apply_edit(
+            f"Convert {obj}.{channel} to keys",
+            obj,
+            lambda o: scene.to_keys(f"{o.name}.{channel}", size),
+        )
+        return len(self.track(obj, channel))
+
+    def delete_channel(self, obj: str, channel: str) -> None:
+        """Remove obj's channel, its track or its expression: one undo step "Delete channel
+        ball.wobble". Refused for a locked track, and for a custom channel an expression reads
+        (built-in ones are still there to read: their rest value)."""
+        target = self.scene_object(obj)
+        if channel not in target.channels:
+            raise ValueError(f"channel: object {obj!r} has no channel {channel!r}")
+        if self.is_locked(obj, channel):
+            raise ValueError(f"channel: {obj}.{channel} is locked")
+        readers = [] if self.is_builtin_channel(obj, channel) else self._readers(obj, channel)
+        if readers:
+            raise ValueError(
+                f"channel: {obj}.{channel} is read by the expression of {', '.join(readers)}"
+            )
+        self.apply_edit(f"Delete channel {obj}.{channel}", obj, lambda o: o.remove_track(channel))
+
+    def rename_channel(self, obj: str, old: str, new: str) -> None:
+        """Rename one of obj's custom channels (its keys or expression kept): one undo step
+        "Rename channel ball.wobble to flap". Refused for built-in channels, a name obj has
+        or a built-in one, a locked track, and a channel an expression reads."""
+        target = self.scene_object(obj)
+        if old not in target.channels:
+            raise ValueError(f"old: object {obj!r} has no channel {old!r}")
+        if self.is_builtin_channel(obj, old):
+            raise ValueError(f"old: {old!r} is a built-in channel (it cannot be renamed)")
+        name = self._custom_name(obj, new, "new")
+        if self.is_locked(obj, old):
+            raise ValueError(f"old: {obj}.{old} is locked")
+        readers = self._readers(obj, old)
+        if readers:
+            raise ValueError(
+                f"old: {obj}.{old} is read by the expression of {', '.join(readers)} "
+                "(change it first)"
+            )
+
+        def rename(o: SceneObject) -> ObjectEdit:
+            expression = o.expressions.get(old)
+            if expression is not None:
+                removed = o.remove_track(old)
+                return removed.then(o.set_expression(name, expression))
+            track = o.tracks[old]
+            removed = o.remove_track(old)
+            return removed.then(o.set_track(name, track))
+
+        self.apply_edit(f"Rename channel {obj}.{old} to {name}", obj, rename)
+        if self._active_channel == (obj, old):
+            self.set_active_channel((obj, name))
