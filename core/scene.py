@@ -1307,6 +1307,29 @@ class Scene:
             out[obj.name] = values
         return out
 
+    def expression_values(
+        self, targets: Iterable[tuple[str, str]], frames: ArrayLike
+    ) -> dict[tuple[str, str], FloatArray]:
+        """The values (N,) at frames of the expression channels targets ((object, channel)
+        pairs), evaluating only the nodes they read (what an editor drawing them needs), not
+        the whole scene as ``channels`` does; a ValueError names a target that is not one."""
+        f = as_parameter(frames, "frames")[0]
+        order, depends = self._graph()
+        wanted: list[Node] = []
+        for name, channel in targets:
+            if channel not in self.node(name).expressions:
+                raise ValueError(f"targets: {name}.{channel} is not an expression channel")
+            wanted.append(("expr", name, channel))
+        needed: set[Node] = set()
+        stack = list(wanted)
+        while stack:
+            node = stack.pop()
+            if node not in needed:
+                needed.add(node)
+                stack.extend(depends[node])
+        world = self._world(f, ([n for n in order if n in needed], depends))
+        return {(node[1], node[2]): world.channels[node[1], node[2]] for node in wanted}
+
     def connect(self, source: str, target: str, k: float = 1.0, c: float = 0.0) -> ObjectEdit:
         """The lecture's connectAttr: channel ``target`` ("OBJECT.CHANNEL") becomes the
         expression ``source * k + c`` (source a channel path, e.g. "emit.x" or "emit.world.x");

@@ -314,3 +314,30 @@ def test_set_expression_in_a_scene_refuses_a_cycle_and_changes_nothing() -> None
     with pytest.raises(ValueError, match=r"ghost\.x: no object named 'ghost'"):
         scene.objects["watcher"].set_expression("z", "ghost.x")
     assert scene.objects["watcher"].expressions["z"].text == "shape.world.y - time"
+
+
+def test_expression_values_evaluates_only_what_the_targets_read() -> None:
+    """``expression_values`` equals ``channels`` for each target (world reads included) and
+    leaves out the nodes nobody asked for: a channel that cannot be evaluated is never run."""
+    scene = emitter_scene()
+    frames = np.linspace(1.0, 48.0, 301)
+    targets = [("watcher", "z"), ("shape", "y")]
+    got = scene.expression_values(targets, frames)
+    every = scene.channels(frames)
+    assert list(got) == targets
+    for name, channel in targets:
+        np.testing.assert_array_equal(got[name, channel], every[name][channel])
+    wing = 1.0 - 0.1 * (frames - 1.0)
+    np.testing.assert_allclose(got["shape", "y"], 0.5 * np.sin(frames / 8.0) + wing)
+
+    lone = SceneObject(
+        "lone", tracks={"x": line(0.0, 1.0)}, expressions={"y": "1 / (frame - frame)"}
+    )
+    scene.add_object(lone)
+    with pytest.raises(ValueError, match="expected finite values"):
+        scene.channels(frames)  # the whole scene: lone.y is run and fails
+    np.testing.assert_array_equal(
+        scene.expression_values([("shape", "x")], frames)["shape", "x"], every["shape"]["x"]
+    )
+    with pytest.raises(ValueError, match=r"lone\.x is not an expression channel"):
+        scene.expression_values([("lone", "x")], frames)
