@@ -51,6 +51,7 @@ from app.render_dialog import add_render_actions
 from app.scene_loader import BACKGROUND_BYTES, SceneLoad
 from app.shortcuts_help import ShortcutsWindow, shortcut_rows
 from app.views.frame_axis import FrameAxis
+from core.scene import Camera
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable
@@ -635,6 +636,7 @@ class MainWindow(QMainWindow):
         )
         self.key_menu = menu("&Key", ["insert_key", "delete_keys"])
         self.channel_menu = menu("&Channel", ["add_channel"])
+        self._add_channel_commands()
 
         view_menu = bar.addMenu("&View")
         view_menu.setToolTipsVisible(True)
@@ -761,18 +763,38 @@ class MainWindow(QMainWindow):
         }
         return bool(chosen) and self._organise("delete keys", lambda: document.delete_keys(chosen))
 
+    def _add_channel_commands(self) -> None:
+        """The graph editor's channel commands (Add Expression Channel, Convert to Keys,
+        Rename, Delete) in the Channel menu, Add Channel in front of them in the channel
+        list's right-click menu, and the editor's refusals in the status bar."""
+        from app.views.graph_editor import GraphEditor
+
+        editor = self.views.get("graph_editor")
+        if not isinstance(editor, GraphEditor):
+            return
+        commands = editor.channel_actions
+        self.channel_menu.addActions(commands)
+        for action in commands:
+            self.scene_actions[action.objectName()] = action
+        context: QMenu = editor.channel_context_menu
+        context.insertAction(context.actions()[0], self.scene_actions["add_channel"])
+        editor.statusMessage.connect(lambda text: self.statusBar().showMessage(text, 8000))
+
     def add_channel(self, channel: str | None = None) -> bool:
-        """Channel → Add Channel: a track for the active object (x, y, z, scale, bank or a
-        custom name), with one key at the current frame that leaves the pose as it is (0, or 1
-        for scale)."""
+        """Channel → Add Channel: a track for the active object (x, y, z, scale, bank, a
+        camera's fov or a custom name), with one key at the current frame that leaves the pose
+        as it is (0, 1 for scale, the camera's fov for fov: a keyed zoom)."""
         document = self._document
         active = document.selected_object
         if active is None:
             self.statusBar().showMessage("Cannot add a channel: select an object first", 8000)
             return False
-        have = document.scene_object(active).tracks
+        target = document.scene_object(active)
+        have = target.channels
+        camera = isinstance(target, Camera)
         if channel is None:
-            offered = [c for c in ("x", "y", "z", "scale", "bank") if c not in have]
+            built_in = ("x", "y", "z", "scale", "bank", *(("fov",) if camera else ()))
+            offered = [c for c in built_in if c not in have]
             text, ok = QInputDialog.getItem(
                 self, "Add channel", f"Channel of {active!r} (or type a name):", offered, 0, True
             )
@@ -784,9 +806,10 @@ class MainWindow(QMainWindow):
             self.statusBar().showMessage(f"Cannot add a channel: {reason}", 8000)
             return False
         chosen = channel
+        value = target.fov if isinstance(target, Camera) and chosen == "fov" else None
         return self._organise(
             "add a channel",
-            lambda: document.insert_key(active, chosen, document.current_frame),
+            lambda: document.insert_key(active, chosen, document.current_frame, value),
         )
 
     def show_shortcuts(self) -> ShortcutsWindow:

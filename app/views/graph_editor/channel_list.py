@@ -6,6 +6,10 @@ otherwise. x/y/z rows are red/green/blue whichever object they belong to, every 
 own colour. A Lock toggle calls ``Document.set_locked`` and every row follows
 ``locksChanged``, whichever view locked the track; a Show toggle emits ``visibilityChanged``.
 A double-click on a shown, unlocked row selects all its keys.
+
+Expression channels (``SceneObject.expressions``) are listed after an object's tracks, marked
+"ƒ" in italics with the expression as tooltip; they have no Lock toggle and no keys to select
+(``message`` says so). The current row becomes the Document's ``active_channel``.
 """
 
 from __future__ import annotations
@@ -13,7 +17,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtGui import QColor, QIcon, QPixmap
+from PySide6.QtGui import QColor, QFont, QIcon, QPixmap
 from PySide6.QtWidgets import QHeaderView, QTreeWidget, QTreeWidgetItem, QWidget
 
 from app.document import Document
@@ -24,6 +28,8 @@ __all__ = ["ChannelList", "track_colours"]
 TrackKey = tuple[str, str]
 SHOW, LOCK = 1, 2  # the check-box columns
 _KEY_ROLE = Qt.ItemDataRole.UserRole
+EXPRESSION_MARK = "ƒ "
+"""What an expression channel's label starts with."""
 
 
 def track_colours(tracks: Sequence[TrackKey]) -> dict[TrackKey, str]:
@@ -44,6 +50,11 @@ def channel_tip(key: TrackKey, count: int) -> str:
     return f"{key[0]}.{key[1]}: {count} key{'' if count == 1 else 's'}"
 
 
+def expression_tip(key: TrackKey, text: str) -> str:
+    """An expression row's tooltip: the channel and its expression."""
+    return f"{key[0]}.{key[1]} = {text}\n(an expression channel: edit it in the inspector)"
+
+
 def _swatch(colour: str) -> QIcon:
     pixmap = QPixmap(10, 10)
     pixmap.fill(QColor(colour))
@@ -59,12 +70,15 @@ class ChannelList(QTreeWidget):
 
     visibilityChanged = Signal()
     """A Show toggle changed which tracks are hidden."""
+    message = Signal(str)
+    """Why something asked of a row was not done (a double-click on an expression row)."""
 
     def __init__(self, document: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self._document = document
         self._hidden: set[TrackKey] = set()
         self._colours: dict[TrackKey, str] = {}
+        self._expressions: set[TrackKey] = set()
         self._filling = False
         self.setColumnCount(3)
         self.setHeaderLabels(["Channel", "Show", "Lock"])
@@ -87,6 +101,7 @@ class ChannelList(QTreeWidget):
         )
         self.itemChanged.connect(self._toggled)
         self.itemDoubleClicked.connect(self._double_clicked)
+        self.currentItemChanged.connect(self._current_changed)
         document.locksChanged.connect(self._follow_locks)
 
     # --- contents ------------------------------------------------------------------------------
@@ -94,24 +109,37 @@ class ChannelList(QTreeWidget):
     def fill(self, objects: Sequence[str]) -> None:
         """List every track of these objects, in order (hidden tracks stay hidden)."""
         document = self._document
-        keys = [(name, ch) for name in objects for ch in document.scene_object(name).tracks]
+        keys = [(name, ch) for name in objects for ch in document.scene_object(name).channels]
         self._colours = track_colours(keys)
+        self._expressions = {
+            key for key in keys if key[1] in document.scene_object(key[0]).expressions
+        }
         several = len(objects) > 1
         self._filling = True
         try:
             self.clear()
             for key in keys:
                 obj, channel = key
-                row = QTreeWidgetItem([f"{obj}.{channel}" if several else channel, "", ""])
+                label = f"{obj}.{channel}" if several else channel
+                expression = key in self._expressions
+                row = QTreeWidgetItem([EXPRESSION_MARK + label if expression else label, "", ""])
                 row.setData(0, _KEY_ROLE, key)
                 row.setIcon(0, _swatch(self._colours[key]))
                 row.setFlags(row.flags() | Qt.ItemFlag.ItemIsUserCheckable)
                 row.setCheckState(SHOW, _check(key not in self._hidden))
-                row.setCheckState(LOCK, _check(document.is_locked(obj, channel)))
-                row.setToolTip(0, channel_tip(key, len(document.track(obj, channel))))
                 row.setToolTip(SHOW, "Show or hide this curve")
-                row.setToolTip(LOCK, "Lock: keys cannot be selected or edited")
+                if expression:
+                    font = QFont(row.font(0))
+                    font.setItalic(True)
+                    row.setFont(0, font)
+                    row.setToolTip(0, expression_tip(key, self._expression_text(key)))
+                else:
+                    row.setCheckState(LOCK, _check(document.is_locked(obj, channel)))
+                    row.setToolTip(0, channel_tip(key, len(document.track(obj, channel))))
+                    row.setToolTip(LOCK, "Lock: keys cannot be selected or edited")
                 self.addTopLevelItem(row)
+                if key == document.active_channel:
+                    self.setCurrentItem(row)
         finally:
             self._filling = False
 
@@ -131,6 +159,22 @@ class ChannelList(QTreeWidget):
         """The tracks of the rows the user selected (what I inserts on), in list order."""
         picked = {id(row) for row in self.selectedItems()}
         return [key for row, key in self._rows() if id(row) in picked]
+
+    def is_expression(self, key: TrackKey) -> bool:
+        """Whether a listed row is an expression channel (drawn, not keyed)."""
+        return key in self._expressions
+
+    def keyed(self) -> list[TrackKey]:
+        """The listed tracks that have keys (expression rows left out), in list order."""
+        return [key for key in self.listed() if key not in self._expressions]
+
+    def current(self) -> TrackKey | None:
+        """The (object, channel) of the current row (the last clicked), or None."""
+        row = self.currentItem()
+        return None if row is None else row.data(0, _KEY_ROLE)
+
+    def _expression_text(self, key: TrackKey) -> str:
+        return self._document.scene_object(key[0]).expressions[key[1]].text
 
     def colour(self, key: TrackKey) -> str:
         """The colour of a listed track."""
@@ -157,7 +201,7 @@ class ChannelList(QTreeWidget):
     def follow_key_count(self, key: TrackKey) -> None:
         """Bring a row's tooltip up to date with its track's key count."""
         row = self.row(key)
-        if row is not None:
+        if row is not None and key not in self._expressions:
             row.setToolTip(0, channel_tip(key, len(self._document.track(*key))))
 
     def needed_width(self) -> int:
@@ -203,6 +247,8 @@ class ChannelList(QTreeWidget):
         self._filling = True
         try:
             for row, (obj, channel) in self._rows():
+                if (obj, channel) in self._expressions:
+                    continue
                 state = _check(document.is_locked(obj, channel))
                 if row.checkState(LOCK) != state:
                     row.setCheckState(LOCK, state)
@@ -211,7 +257,19 @@ class ChannelList(QTreeWidget):
 
     def _double_clicked(self, row: QTreeWidgetItem, column: int) -> None:
         key: TrackKey = row.data(0, _KEY_ROLE)
+        if column == 0 and key in self._expressions:
+            self.message.emit(
+                f"{key[0]}.{key[1]} is an expression channel: it has no keys "
+                "(Channel ▸ Convert to Keys bakes it)"
+            )
+            return
         if column != 0 or key in self._hidden or self._document.is_locked(*key):
             return
         count = len(self._document.track(*key))
         self._document.set_selected_keys({key: frozenset(range(count))})
+
+    def _current_changed(self, row: QTreeWidgetItem | None, _previous: object) -> None:
+        if self._filling or row is None:
+            return
+        key: TrackKey = row.data(0, _KEY_ROLE)
+        self._document.set_active_channel(key)

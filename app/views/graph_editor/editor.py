@@ -18,6 +18,7 @@ from PySide6.QtGui import QAction, QBrush, QColor, QCursor, QResizeEvent, QShowE
 from PySide6.QtWidgets import (
     QGraphicsItem,
     QGraphicsRectItem,
+    QInputDialog,
     QLayout,
     QMenu,
     QMenuBar,
@@ -34,6 +35,7 @@ from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.graph_editor import actions
 from app.views.graph_editor.channel_list import ChannelList
 from app.views.graph_editor.curve_copies import CurveCopies
+from app.views.graph_editor.expression_item import ExpressionItem
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
 from app.views.graph_editor.slider_overlay import SliderController
@@ -136,6 +138,8 @@ class GraphEditor(QWidget):
 
     channelsChanged = Signal()
     """The channel list was rebuilt (other objects selected, tracks added or removed)."""
+    statusMessage = Signal(str)
+    """Why a command did not act (an expression channel has no keys, a refused rename…)."""
 
     def __init__(
         self,
@@ -148,12 +152,16 @@ class GraphEditor(QWidget):
         self.frame_axis = frame_axis
         self._objects: tuple[str, ...] = ()
         self._items: dict[TrackKey, TrackItem] = {}
+        self._expression_items: dict[TrackKey, ExpressionItem] = {}
+        self.last_message = ""
+        """The last ``statusMessage`` said (empty: none yet)."""
         self._clipboard: dict[TrackKey, tuple[KeyClipboard, float]] = {}
         self._list_sized_by_user = False
         self._gestures = Gestures(document, self)
 
         self.channel_list = ChannelList(document, self)
         self.channel_list.visibilityChanged.connect(self._visibility_changed)
+        self.channel_list.message.connect(self.say)
 
         self.view_box = _GraphViewBox(self)
         self.plot = pg.PlotWidget(viewBox=self.view_box, background=BACKGROUND)
@@ -232,7 +240,7 @@ class GraphEditor(QWidget):
             },
         )
         self._keymap.watch(self.plot, self.plot.viewport())
-        self.actions_by_name: dict[str, QAction] = self._keymap.actions
+        self.actions_by_name: dict[str, QAction] = dict(self._keymap.actions)
         self.slider = SliderController(self.plot, document)  # after the keymap: keys first
         self.interpolation_menu = actions.interpolation_menu(self, self._set_interpolation)
         self.tangent_menu = actions.tangent_menu(self, self._set_tangent)
@@ -333,9 +341,39 @@ class GraphEditor(QWidget):
         self.ticks_action.setCheckable(True)
         self.ticks_action.toggled.connect(self.velocity.set_ticks_shown)
         self.view_menu = view
+        self._make_channel_actions()
+        channels.insertActions(channels.actions()[0], self.channel_actions)
+        channels.insertSeparator(channels.actions()[len(self.channel_actions)])
         self.channel_context_menu = QMenu(self)  # a channel row's right click
+        self.channel_context_menu.setToolTipsVisible(True)
+        self.channel_context_menu.addActions(self.channel_actions)
+        self.channel_context_menu.addSeparator()
         self.channel_context_menu.addMenu(self.extrapolation_menu)
         self.channel_context_menu.addMenu(self.smoothing_menu)
+
+    def _make_channel_actions(self) -> None:
+        """The channel commands (issue 10 §1, issue 11 §2), named in ``actions_by_name`` so the
+        window's Channel menu shows the same actions; a window adds its Add Channel in front."""
+        made = []
+        for name, text, slot, tip in (
+            ("add_expression_channel", "Add &Expression Channel…", self.add_expression_channel,
+             "Add a channel computed from an expression of frame, time and other channels"),
+            ("convert_to_keys", "&Convert to Keys…", self.convert_to_keys,
+             "Bake the selected expression channel to keys at a step (one undo step)"),
+            ("rename_channel", "Re&name Channel…", self.rename_channel,
+             "Rename the selected custom channel"),
+            ("delete_channel", "De&lete Channel", self.delete_channel,
+             "Delete the selected channel: its keys or its expression"),
+        ):  # fmt: skip
+            action = QAction(text, self)
+            action.setObjectName(name)
+            action.setToolTip(tip)
+            action.setStatusTip(tip)
+            action.triggered.connect(lambda _checked=False, slot=slot: slot())
+            self.actions_by_name[name] = action
+            made.append(action)
+        self.channel_actions: list[QAction] = made
+        """Add Expression Channel, Convert to Keys, Rename Channel, Delete Channel."""
 
     def resizeEvent(self, event: QResizeEvent) -> None:
         super().resizeEvent(event)
@@ -529,7 +567,10 @@ class GraphEditor(QWidget):
         if none, the shown unlocked tracks with selected keys; if none, every shown unlocked
         track."""
         locked = self.document.is_locked
-        chosen = [key for key in self.channel_list.chosen() if not locked(*key)]
+        rows = self.channel_list.chosen()
+        chosen = [key for key in self.channel_list.keyed() if key in rows and not locked(*key)]
+        if rows and not chosen and any(self.channel_list.is_expression(key) for key in rows):
+            return []  # only expression rows chosen: nothing to set (``_say_skipped`` says why)
         return chosen or list(self._editable_selection()) or self._editable()
 
     def _check_channel_menus(self) -> None:
@@ -540,23 +581,159 @@ class GraphEditor(QWidget):
 
     def _set_extrapolation(self, mode: str) -> None:
         targets = self.channel_targets()
+        self._say_skipped(self._chosen_expressions())
         if targets:
             self.document.set_extrapolation(targets, mode)
 
     def _set_smoothing(self, name: str) -> None:
         targets = self.channel_targets()
+        self._say_skipped(self._chosen_expressions())
         if targets:
             self.document.set_smoothing(targets, name)
 
     def _channel_context_menu(self, position: QPoint) -> None:
-        """Right-click on a channel row: its Extrapolation and smoothing menus (the row joins
-        the chosen rows if it was not among them)."""
+        """Right-click in the channel list: the channel commands, then Extrapolation and
+        smoothing (a row clicked joins the chosen rows if it was not among them)."""
         row = self.channel_list.itemAt(position)
-        if row is None:
-            return
-        if not row.isSelected():
+        if row is not None and not row.isSelected():
             self.channel_list.setCurrentItem(row)
         self.channel_context_menu.popup(self.channel_list.viewport().mapToGlobal(position))
+
+    # --- channels: expression channels, add, convert, rename, delete ---------------------------
+
+    def say(self, text: str) -> None:
+        """Tell the user why a command did not act (``statusMessage``; the window's status
+        bar shows it)."""
+        self.last_message = text
+        self.statusMessage.emit(text)
+
+    def _chosen_expressions(self) -> list[TrackKey]:
+        return [key for key in self.channel_list.chosen() if self.channel_list.is_expression(key)]
+
+    def _say_skipped(self, keys: list[TrackKey]) -> None:
+        if keys:
+            names = ", ".join(f"{obj}.{channel}" for obj, channel in keys)
+            self.say(f"Skipped {names}: an expression channel has no keys (Convert to Keys first)")
+
+    def _sampler(self, key: TrackKey) -> Any:
+        scene_of = lambda: self.document.scene  # noqa: E731  (the live scene at each call)
+        return lambda frames: scene_of().expression_values([key], frames)[key]
+
+    def expression_item(self, channel: str, obj: str | None = None) -> ExpressionItem | None:
+        """The item drawing obj's expression channel (obj None: the active object's), or None
+        if it is hidden or not listed."""
+        key = self._key(channel, obj)
+        return None if key is None else self._expression_items.get(key)
+
+    def expression_tracks(self) -> list[TrackKey]:
+        """The shown expression channels, in list order."""
+        return list(self._expression_items)
+
+    def selected_channel(self) -> TrackKey | None:
+        """The channel the channel commands act on: the list's current row if it is selected,
+        else the first selected row, else the document's active channel if listed."""
+        chosen = self.channel_list.chosen()
+        current = self.channel_list.current()
+        if current is not None and current in chosen:
+            return current
+        if chosen:
+            return chosen[0]
+        active = self.document.active_channel
+        return active if active in self.listed_tracks() else None
+
+    def _attempt(self, doing: str, fn: Any) -> bool:
+        try:
+            fn()
+        except ValueError as error:
+            self.say(f"Cannot {doing}: {str(error).split(': ', 1)[-1]}")
+            return False
+        return True
+
+    def add_expression_channel(self, channel: str | None = None, text: str | None = None) -> bool:
+        """Give the active object a new expression channel, asking its name and expression
+        when not given; a refusal (a taken name, a bad expression) is said."""
+        obj = self.document.selected_object
+        if obj is None:
+            self.say("Cannot add an expression channel: select an object first")
+            return False
+        if channel is None:
+            taken = self.document.scene_object(obj).channels
+            names = ("expr", *(f"expr{i}" for i in range(1, len(taken) + 2)))
+            start = next(n for n in names if n not in taken)
+            name, ok = QInputDialog.getText(
+                self, "Add expression channel", f"Channel of {obj!r}:", text=start
+            )
+            if not ok:
+                return False
+            channel = name.strip()
+        if text is None:
+            typed, ok = QInputDialog.getText(
+                self, "Add expression channel", f"{obj}.{channel} =", text="sin(frame / 8)"
+            )
+            if not ok:
+                return False
+            text = typed
+        name, expression = channel, text
+        done = self._attempt(
+            "add an expression channel",
+            lambda: self.document.add_expression_channel(obj, name, expression),
+        )
+        if done:
+            self.document.set_active_channel((obj, name))
+        return done
+
+    def convert_to_keys(self, step: float | None = None) -> bool:
+        """Bake the selected expression channel to keys every ``step`` frames over the scene's
+        range (asked, default 1, when not given): one undo step."""
+        key = self.selected_channel()
+        if key is None or key[1] not in self.document.scene_object(key[0]).expressions:
+            what = "select an expression channel" if key is None else (
+                f"{key[0]}.{key[1]} is not an expression channel")  # fmt: skip
+            self.say(f"Cannot convert to keys: {what}")
+            return False
+        if step is None:
+            chosen, ok = QInputDialog.getDouble(
+                self, "Convert to keys", f"Key {key[0]}.{key[1]} every (frames):",
+                1.0, 0.001, 1e6, 3,
+            )  # fmt: skip
+            if not ok:
+                return False
+            step = chosen
+        size = step
+        return self._attempt(
+            "convert to keys", lambda: self.document.convert_to_keys(key[0], key[1], size)
+        )
+
+    def rename_channel(self, new: str | None = None) -> bool:
+        """Rename the selected custom channel (asked when not given); a refusal is said."""
+        key = self.selected_channel()
+        if key is None:
+            self.say("Cannot rename a channel: select one in the channel list")
+            return False
+        obj, old = key
+        if self.document.is_builtin_channel(obj, old):
+            self.say(f"Cannot rename {obj}.{old}: built-in channels keep their names")
+            return False
+        if new is None:
+            typed, ok = QInputDialog.getText(
+                self, "Rename channel", f"New name of {obj}.{old}:", text=old
+            )
+            if not ok:
+                return False
+            new = typed.strip()
+        name = new
+        return self._attempt(
+            "rename the channel", lambda: self.document.rename_channel(obj, old, name)
+        )
+
+    def delete_channel(self) -> bool:
+        """Delete the selected channel (its keys or its expression), one undo step; a refusal
+        (a locked track, a channel an expression reads) is said."""
+        key = self.selected_channel()
+        if key is None:
+            self.say("Cannot delete a channel: select one in the channel list")
+            return False
+        return self._attempt("delete the channel", lambda: self.document.delete_channel(*key))
 
     def curve_targets(self) -> list[TrackKey]:
         """The "selected curves" of the curve tools (ghosts, buffers, velocity): the shown tracks
@@ -609,9 +786,12 @@ class GraphEditor(QWidget):
         active object's shown channels (Blender's "only selected channels"), else on all shown."""
         chosen = self.channel_list.chosen()
         active = self.document.selected_object
+        skipped = [key for key in chosen if self.channel_list.is_expression(key)]
         if not chosen:
             chosen = [key for key in self._items if key[0] == active] or list(self._items)
         keys = [key for key in chosen if self.editable(key)]
+        if skipped:
+            self._say_skipped(skipped)
         if keys:
             self.document.insert_keys(keys, float(self.document.current_frame))
 
@@ -628,7 +808,7 @@ class GraphEditor(QWidget):
     def paste_at_current_frame(self) -> None:
         """Paste copied keys with the earliest at the current frame (``actions.paste_targets``)."""
         targets = actions.paste_targets(
-            self._clipboard, self._objects, self.listed_tracks(), self.document.locked_tracks
+            self._clipboard, self._objects, self.channel_list.keyed(), self.document.locked_tracks
         )
         if not targets:
             return
@@ -654,10 +834,13 @@ class GraphEditor(QWidget):
         self.frame_all()
 
     def _on_change(self, change: DocumentChange) -> None:
-        """Follow a change by its records (``app.changes``)."""
+        """Follow a change by its records (``app.changes``); expression curves are evaluated
+        again after any change (they may read what changed)."""
         self.slider.check()
         if not change.redraws:
             return
+        for expression in self._expression_items.values():
+            expression.refresh()
         reshaped = [name for name in change.reshaped() if name in self._objects]
         if any("channels" in change.parts(name) for name in reshaped):
             self._rebuild()
@@ -704,6 +887,8 @@ class GraphEditor(QWidget):
     def _view_resized(self) -> None:
         for item in self._items.values():
             item.resample()
+        for expression in self._expression_items.values():
+            expression.resample()
 
     def _frame_line_dragged(self) -> None:
         frame = float(round(self.frame_line.value()))
@@ -730,6 +915,9 @@ class GraphEditor(QWidget):
         for item in self._items.values():
             self.view_box.removeItem(item)
         self._items = {}
+        for expression in self._expression_items.values():
+            self.view_box.removeItem(expression)
+        self._expression_items = {}
         self._sync_items()
         self._fit_channel_list()
         self.channelsChanged.emit()
@@ -739,7 +927,17 @@ class GraphEditor(QWidget):
         toggle arrives inside the list's own mouse handling, which must not lose its rows)."""
         selected, handles = self.document.selected_keys, self.document.selected_handles
         items: dict[TrackKey, TrackItem] = {}
+        expressions: dict[TrackKey, ExpressionItem] = {}
         for key in self.channel_list.shown():
+            if self.channel_list.is_expression(key):
+                drawn = self._expression_items.pop(key, None)
+                if drawn is None:
+                    drawn = ExpressionItem(key, self.channel_list.colour(key), self._sampler(key))
+                    drawn.setZValue(9)
+                    self.view_box.addItem(drawn, ignoreBounds=True)
+                    drawn.resample()
+                expressions[key] = drawn
+                continue
             item = self._items.pop(key, None)
             if item is None:
                 item = TrackItem(self.document.track(*key), self.channel_list.colour(key))
@@ -751,7 +949,10 @@ class GraphEditor(QWidget):
             items[key] = item
         for item in self._items.values():
             self.view_box.removeItem(item)
+        for expression in self._expression_items.values():
+            self.view_box.removeItem(expression)
         self._items = items
+        self._expression_items = expressions
         self.copies.show_for(items)
         self.velocity.set_keys(self.curve_targets())
 
@@ -813,6 +1014,12 @@ class GraphEditor(QWidget):
                 corners.append(item.track.bounds())
             elif key in selection:
                 corners.append(item.track.bounds(sorted(selection[key])))
+        if selection is None and self._expression_items:
+            first, last = self.document.scene.frame_range
+            for expression in self._expression_items.values():
+                values = expression.values_between(first, last)
+                if values.size and np.all(np.isfinite(values)):
+                    corners.append(np.array([[first, values.min()], [last, values.max()]]))
         if not corners:
             return None
         stacked = np.concatenate(corners)
