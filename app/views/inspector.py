@@ -5,10 +5,17 @@ the Document).
 The key shown is the first selected key, the selected object's tracks first (Blender's active
 key); interpolation and tangent mode apply to every selected key, frame, value and handles to
 the shown one.
+
+The Expression section shows the text of an expression channel (the Document's active channel
+if it is one, else the selected object's first) with live errors: as the text is typed it is
+parsed, and the column and reason are shown in red under the field; Enter applies a valid text
+as one undo step, never an invalid one (what the scene refuses — an unknown channel, a cycle —
+is shown the same way).
 """
 
 from __future__ import annotations
 
+import re
 from typing import TYPE_CHECKING, Any
 
 from PySide6.QtCore import QSignalBlocker, Qt
@@ -21,6 +28,7 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QLayout,
+    QLineEdit,
     QScrollArea,
     QVBoxLayout,
     QWidget,
@@ -29,6 +37,7 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.changes import DocumentChange
 from app.describe import describe_orientation, describe_path, describe_timing
+from core.expressions import ExpressionError, parse
 from core.track import INTERPOLATIONS, TANGENT_MODES, TrackEdit
 
 if TYPE_CHECKING:
@@ -168,6 +177,8 @@ class Inspector(QWidget):
         column = QVBoxLayout(content)
         column.setContentsMargins(6, 6, 6, 6)
         column.addWidget(self.key_box)
+        self._make_expression_box()
+        column.addWidget(self.expression_box)
         column.addWidget(self.object_box)
         column.addStretch(1)
         scroll = QScrollArea(self)
@@ -194,6 +205,7 @@ class Inspector(QWidget):
         document.selectionChanged.connect(self._refresh_all)
         document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._on_frame_changed)
+        document.activeChannelChanged.connect(self._refresh_expression)
         self._refresh_all()
 
     def _handle_spins(self) -> tuple[QDoubleSpinBox, ...]:
@@ -252,6 +264,7 @@ class Inspector(QWidget):
     def _refresh_all(self) -> None:
         self._refresh_object()
         self._refresh_key()
+        self._refresh_expression()
 
     def _refresh_object(self) -> None:
         if not self.isVisible():
@@ -346,6 +359,10 @@ class Inspector(QWidget):
     def _on_object_changed(self, name: str) -> None:
         if name == self._document.selected_object:
             self._refresh_object()
+        if name == self._document.selected_object or (
+            self._expression is not None and self._expression[0] == name
+        ):
+            self._refresh_expression()
         if self._shown is not None and self._shown[0] == name:
             self._refresh_key()
 
@@ -422,3 +439,109 @@ class Inspector(QWidget):
         selection = self._selection()
         if selection:
             self._document.set_tangent(selection, TANGENT_MODES[row])
+
+    # -- expression channels (issue 11 §2): the text with live errors ---------------------------
+
+    def _make_expression_box(self) -> None:
+        self._expression: tuple[str, str] | None = None
+        self.expression_box = QGroupBox("Expression")
+        column = QVBoxLayout(self.expression_box)
+        self.expression_combo = QComboBox()
+        self.expression_combo.setToolTip("The expression channel shown (of the selected object)")
+        self.expression_edit = QLineEdit()
+        self.expression_edit.setToolTip(
+            "The channel's expression: frame, time, fps, other channels (ball.y, ball.world.x),\n"
+            "+ - * / % **, comparisons, a if c else b, sin cos … noise. Enter applies "
+            "(one undo step)."
+        )
+        self.expression_error = QLabel()
+        self.expression_error.setWordWrap(True)
+        self.expression_error.setStyleSheet(f"color: {theme.X_COLOR};")
+        self.expression_error.hide()
+        self.expression_hint = QLabel()
+        self.expression_hint.setWordWrap(True)
+        self.expression_hint.setStyleSheet(f"color: {theme.TEXT_DIM};")
+        column.addWidget(self.expression_combo)
+        column.addWidget(self.expression_edit)
+        column.addWidget(self.expression_error)
+        column.addWidget(self.expression_hint)
+        self.expression_combo.activated.connect(self._on_expression_chosen)
+        self.expression_edit.textEdited.connect(self._check_expression)
+        self.expression_edit.returnPressed.connect(self.apply_expression)
+
+    def shown_expression(self) -> tuple[str, str] | None:
+        """(object, channel) of the expression channel the field edits, or None."""
+        return self._expression
+
+    def _expression_channels(self) -> list[tuple[str, str]]:
+        obj = self._object(self._document.selected_object)
+        return [] if obj is None else [(obj.name, c) for c in obj.expressions]
+
+    def _refresh_expression(self) -> None:
+        """Show the active channel's expression (or the selected object's first one)."""
+        offered = self._expression_channels()
+        active = self._document.active_channel
+        if active is not None and active[1] in self._object(active[0]).expressions:
+            shown: tuple[str, str] | None = active
+            if active not in offered:
+                offered.insert(0, active)
+        else:
+            shown = offered[0] if offered else None
+        self._expression = shown
+        with QSignalBlocker(self.expression_combo):
+            self.expression_combo.clear()
+            self.expression_combo.addItems([f"{obj}.{channel}" for obj, channel in offered])
+            if shown is not None:
+                self.expression_combo.setCurrentIndex(offered.index(shown))
+        self.expression_box.setEnabled(shown is not None)
+        self._show_expression_error(None)
+        if shown is None:
+            self.expression_edit.clear()
+            self.expression_hint.setText(
+                "No expression channel (Channel ▸ Add Expression Channel… makes one)."
+            )
+            return
+        self.expression_hint.setText("Enter applies; Convert to Keys bakes it (Channel menu).")
+        text = self._object(shown[0]).expressions[shown[1]].text
+        if self.expression_edit.text() != text:
+            self.expression_edit.setText(text)
+
+    def _on_expression_chosen(self, row: int) -> None:
+        name, _, channel = self.expression_combo.itemText(row).rpartition(".")
+        self._document.set_active_channel((name, channel))
+
+    def _show_expression_error(self, text: str | None) -> None:
+        self.expression_error.setText(text or "")
+        self.expression_error.setVisible(bool(text))
+        self.expression_edit.setStyleSheet(
+            f"QLineEdit {{ border: 1px solid {theme.X_COLOR}; }}" if text else ""
+        )
+
+    def expression_problem(self, text: str) -> str | None:
+        """What is wrong with text as an expression (``column C: reason``), None if it parses."""
+        try:
+            parse(text)
+        except ExpressionError as error:
+            return str(error)
+        return None
+
+    def _check_expression(self, text: str) -> None:
+        self._show_expression_error(self.expression_problem(text))
+
+    def apply_expression(self) -> bool:
+        """Enter: set the shown channel's expression to the field's text (one undo step) if it
+        is valid; an invalid one is never applied, its error stays shown."""
+        if self._expression is None:
+            return False
+        text = self.expression_edit.text()
+        problem = self.expression_problem(text)
+        if problem is None:
+            try:
+                self._document.set_expression(*self._expression, text)
+            except ValueError as error:  # what the scene refuses: unknown channel, cycle
+                problem = re.sub(r"^object '[^']*': expressions\[[^\]]*\]: ", "", str(error))
+        if problem is not None:
+            self._show_expression_error(problem)
+            return False
+        self._show_expression_error(None)
+        return True
