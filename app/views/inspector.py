@@ -6,11 +6,11 @@ The key shown is the first selected key, the selected object's tracks first (Ble
 key); interpolation and tangent mode apply to every selected key, frame, value and handles to
 the shown one.
 
-The Expression section shows the text of an expression channel (the Document's active channel
-if it is one, else the selected object's first) with live errors: as the text is typed it is
-parsed, and the column and reason are shown in red under the field; Enter applies a valid text
-as one undo step, never an invalid one (what the scene refuses — an unknown channel, a cycle —
-is shown the same way).
+The Expression section (shown only when there is one to show) has the text of an expression
+channel (the Document's active channel if it is one, else the selected object's first) with
+live errors: as the text is typed it is parsed, and the column and reason are shown in red
+under the field; Enter applies a valid text as one undo step, never an invalid one (what the
+scene refuses — an unknown channel, a cycle — is shown the same way).
 """
 
 from __future__ import annotations
@@ -458,7 +458,7 @@ class Inspector(QWidget):
         self.expression_error.setWordWrap(True)
         self.expression_error.setStyleSheet(f"color: {theme.X_COLOR};")
         self.expression_error.hide()
-        self.expression_hint = QLabel()
+        self.expression_hint = QLabel("Enter applies; Channel ▸ Convert to Keys bakes it.")
         self.expression_hint.setWordWrap(True)
         self.expression_hint.setStyleSheet(f"color: {theme.TEXT_DIM};")
         column.addWidget(self.expression_combo)
@@ -493,15 +493,11 @@ class Inspector(QWidget):
             self.expression_combo.addItems([f"{obj}.{channel}" for obj, channel in offered])
             if shown is not None:
                 self.expression_combo.setCurrentIndex(offered.index(shown))
-        self.expression_box.setEnabled(shown is not None)
+        self.expression_box.setVisible(shown is not None)  # no room taken when there is none
         self._show_expression_error(None)
         if shown is None:
             self.expression_edit.clear()
-            self.expression_hint.setText(
-                "No expression channel (Channel ▸ Add Expression Channel… makes one)."
-            )
             return
-        self.expression_hint.setText("Enter applies; Convert to Keys bakes it (Channel menu).")
         text = self._object(shown[0]).expressions[shown[1]].text
         if self.expression_edit.text() != text:
             self.expression_edit.setText(text)

@@ -45,12 +45,11 @@ def _retype(qtbot, view: Inspector, text: str, enter: bool = True) -> None:
         qtbot.keyClick(field, Qt.Key.Key_Return)
 
 
-def test_no_expression_channel_disables_the_section_with_a_hint(inspector):
+def test_the_section_shows_only_with_an_expression_channel_to_show(inspector):
     view, document = inspector
-    assert not view.expression_box.isEnabled() and view.shown_expression() is None
-    assert "Add Expression Channel" in view.expression_hint.text()
+    assert view.expression_box.isHidden() and view.shown_expression() is None
     document.set_selected_object("ball")
-    assert view.expression_box.isEnabled()
+    assert view.expression_box.isVisible()
     assert view.shown_expression() == ("ball", "wobble")
     assert view.expression_edit.text() == "0.5*sin(frame/3) + ball.y"
 
