@@ -725,6 +725,10 @@ class Document(QObject):
         if channel in target.tracks:
             keys = self.insert_keys([(obj, channel)], f, v, cycle_aware)
             return sorted(keys[(obj, channel)])[0]
+        if channel in target.expressions:
+            raise ValueError(
+                f"channel: {obj}.{channel} is an expression channel (Convert to Keys first)"
+            )
         validate.name(channel, "channel")
         start = v if v is not None else (1.0 if channel == SCALE_CHANNEL else 0.0)
         track = Track.from_keys([f], [start])

@@ -252,3 +252,12 @@ def test_converted_keys_match_the_expression_at_every_key(doc, k, c, step):
     doc.undo()
     doc.undo()
     assert state(doc) == before
+
+
+def test_a_key_is_never_inserted_over_an_expression(doc):
+    before = state(doc)
+    with pytest.raises(ValueError, match=r"drone\.x is an expression channel"):
+        doc.insert_key("drone", "x", 10.0)
+    with pytest.raises(ValueError, match="no track 'x'"):
+        doc.insert_keys([("drone", "x")], 10.0)
+    assert state(doc) == before and doc.undo_stack.count() == 0

@@ -8,6 +8,9 @@ How the pieces fit (each module says its own job):
   state) and Lock toggles (the Document's locks);
 - ``items.TrackItem`` — one per shown track: draws it, hit-tests its keys and handles, and
   repaints from edit records (``follow``), never by diffing a copy;
+- ``expression_item.ExpressionItem`` — one per shown expression channel: its dashed curve over
+  the visible frames, evaluated lazily, never picked (the key tools skip expression rows and
+  say so; Channel ▸ Convert to Keys bakes one to a track);
 - ``gestures.Gestures`` — Qt-free: what a click (keys and handles), a key, handle or curve
   (pin) drag, a box select and a double-click mean, as Document calls over (frame, value), on
   the one drag helper (``app.views.drag``);

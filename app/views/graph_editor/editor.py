@@ -132,7 +132,9 @@ class GraphEditor(QWidget):
     scale average, Shift+T time offset; Alt+D their menu) run on every selected key of the
     shown, unlocked tracks (``slider_overlay``); Shift+E sets the extrapolation of the
     ``channel_targets``. The editor's own menu bar has a Key menu (those, the handle tools) and
-    a Channel menu (extrapolation, auto-handle smoothing), also on a channel row's right click.
+    a Channel menu (Add Expression Channel, Convert to Keys, Rename and Delete Channel,
+    extrapolation, auto-handle smoothing), also on a channel row's right click. Expression
+    channels are drawn dashed (``expression_item``) and never picked as keys.
     With a ``FrameAxis`` the plot's frames follow it and drive it.
     """
 
