@@ -150,6 +150,7 @@ def test_an_expression_that_fails_in_view_draws_nothing_and_keeps_the_reason(edi
     item = editor.expression_item("x")
     assert item.samples[0].size == 0
     assert "expected finite values" in item.error
+    assert editor.last_message.startswith("Cannot draw ball.x: ")
     editor.grab()  # paints without raising
     editor.view_box.setXRange(30.0, 40.0, padding=0.0)
     np.testing.assert_allclose(item.samples[1], np.sqrt(item.samples[0] - 20.0))

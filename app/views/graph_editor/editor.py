@@ -9,6 +9,7 @@ which tracks are hidden (in the list), the zoom, the key clipboard.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -621,6 +622,10 @@ class GraphEditor(QWidget):
         scene_of = lambda: self.document.scene  # noqa: E731  (the live scene at each call)
         return lambda frames: scene_of().expression_values([key], frames)[key]
 
+    def _failed(self, key: TrackKey) -> Callable[[str], None]:
+        """What an expression item calls when its evaluation starts failing: say why."""
+        return lambda why: self.say(f"Cannot draw {key[0]}.{key[1]}: {why}")
+
     def expression_item(self, channel: str, obj: str | None = None) -> ExpressionItem | None:
         """The item drawing obj's expression channel (obj None: the active object's), or None
         if it is hidden or not listed."""
@@ -934,7 +939,12 @@ class GraphEditor(QWidget):
             if self.channel_list.is_expression(key):
                 drawn = self._expression_items.pop(key, None)
                 if drawn is None:
-                    drawn = ExpressionItem(key, self.channel_list.colour(key), self._sampler(key))
+                    drawn = ExpressionItem(
+                        key,
+                        self.channel_list.colour(key),
+                        self._sampler(key),
+                        self._failed(key),
+                    )
                     drawn.setZValue(9)
                     self.view_box.addItem(drawn, ignoreBounds=True)
                     drawn.resample()

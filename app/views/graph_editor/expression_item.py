@@ -29,12 +29,21 @@ EXPRESSION_DASHES = (6.0, 4.0)
 class ExpressionItem(pg.GraphicsObject):
     """One expression channel's curve in the plot, dashed and never picked (module doc)."""
 
-    def __init__(self, key: tuple[str, str], colour: str, sample: Sampler) -> None:
+    def __init__(
+        self,
+        key: tuple[str, str],
+        colour: str,
+        sample: Sampler,
+        on_error: Callable[[str], None] | None = None,
+    ) -> None:
+        """key: the (object, channel) drawn; sample: its values at frames; on_error: told the
+        reason when an evaluation starts failing (not again while it keeps failing so)."""
         super().__init__()
         self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
         self._key = key
         self._colour = QColor(colour)
         self._sample = sample
+        self._on_error = on_error
         self._grid: FloatArray = np.linspace(0.0, 100.0, 64)
         self._bounds = QRectF(0.0, 0.0, 100.0, 1.0)
         self._samples: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
@@ -105,7 +114,10 @@ class ExpressionItem(pg.GraphicsObject):
             try:
                 values = np.asarray(self._sample(frames), dtype=np.float64)
             except ValueError as error:
-                self._error = str(error)
+                reason = str(error)
+                if reason != self._error and self._on_error is not None:
+                    self._on_error(reason)
+                self._error = reason
                 self._samples = (np.zeros(0), np.zeros(0))
             else:
                 self._error = None
