@@ -120,3 +120,22 @@ def test_rename_delete_and_convert_from_the_window_channel_menu(main_window, qtb
     _action(window, "delete_channel").trigger()
     assert "lift" not in glider.channels
     window.grab().save("/tmp/channel_window.png")
+
+
+def test_clicking_an_expression_row_shows_its_text_in_the_inspector(main_window, qtbot):
+    window = main_window()
+    doc = window.document
+    editor, inspector = window.views["graph_editor"], window.views["inspector"]
+    doc.set_selected_object("glider")
+    doc.add_expression_channel("glider", "lift", "glider.wing_flap * 2")
+    doc.add_expression_channel("glider", "drag", "sin(frame / 8)")
+    QApplication.processEvents()
+    _click_row(qtbot, editor, ("glider", "lift"))
+    assert doc.active_channel == ("glider", "lift")
+    assert inspector.expression_edit.text() == "glider.wing_flap * 2"
+    _click_row(qtbot, editor, ("glider", "drag"))
+    assert inspector.shown_expression() == ("glider", "drag")
+    assert inspector.expression_edit.text() == "sin(frame / 8)"
+    window.docks["inspector"].raise_()
+    QApplication.processEvents()
+    window.grab().save("/tmp/channel_inspector_window.png")
