@@ -1274,12 +1274,16 @@ EDITS = {
     "reparent_object": lambda d: d.reparent_object("cart", "drone"),
     "reorder_object": lambda d: d.reorder_object("comet", 0),
     "move_objects": lambda d: d.move_objects(["cart", "shuttle"], "drone", 0),
+    "set_expression": lambda d: d.set_expression("ball", "x", "ball.y * 2 + sin(frame / 4)"),
+    "add_expression_channel": lambda d: d.add_expression_channel("drone", "lift", "ball.y + 1"),
+    "delete_channel": lambda d: d.delete_channel("ball", "scale"),
     "delete_keys_emptying_a_track": lambda d: d.delete_keys(
         {("ball", "scale"): [0, 1], ("ball", "x"): [1], ("drone", "bank"): [0]}
     ),
 }
-EDITS_TESTED_ALONE = {"add_camera"}
-"""Edits that need a scene of their own (tested below, one undo step each too)."""
+EDITS_TESTED_ALONE = {"add_camera", "convert_to_keys", "rename_channel"}
+"""Edits that need a scene of their own (tested below or in test_channel_operations, one undo
+step each too)."""
 
 NOT_EDITS = {
     "scene",
@@ -1320,6 +1324,10 @@ NOT_EDITS = {
     "edit_changed",
     "edit_ended",
     "push",
+    "active_channel",
+    "set_active_channel",
+    "activeChannelChanged",
+    "is_builtin_channel",
 }
 """Public Document members that are not edits (queries, selection, files, the hosts' side)."""
 
