@@ -10,6 +10,10 @@ Edits never change a path in place: ``move_point``, ``insert_point``, ``remove_p
 ``set_tangent`` return the new path and a ``core.edits.PathEdit`` (where each old point and
 joint went), which ``core.timing.PathMotion.on_path`` uses to carry a timing over to the new path.
 
+``path_from_points`` makes a path of any kind from points an animator clicked, and
+``convert_path`` turns a path into another kind keeping its points (the points on the curve:
+through points, a bezier-chain's anchors, a single Bézier's control points).
+
 Joints are where segments meet, u = 0, 1, …, segment_count: point j of a through-points kind,
 anchor 3j of a bezier-chain, and the two ends of a single Bézier.
 """
@@ -37,12 +41,14 @@ __all__ = [
     "ControlPoints",
     "SplinePath",
     "control_points",
+    "convert_path",
     "hermite_handles",
     "insert_point",
     "insertion_index",
     "joint_count",
     "make_path",
     "move_point",
+    "path_from_points",
     "remove_point",
     "set_tangent",
 ]
@@ -369,3 +375,89 @@ def set_tangent(path: Any, index: int, tangent: Any) -> tuple[Curve, PathEdit]:
     tangents[i] = given[:dim]
     edit = PathEdit.make(np.arange(count), np.arange(count), [i], count, count)
     return make_path(kind, points, tangents, alpha), edit
+
+
+# --- drawing and converting ---------------------------------------------------------------------
+
+
+def _kept_points(path: Any) -> tuple[FloatArray, bool]:
+    """(the points a conversion keeps, whether they are the path's joints u = 0, 1, …)."""
+    if isinstance(path, SplinePath):
+        points = np.array(path.points)
+        return (points[::3] if path.kind == "bezier-chain" else points), True
+    if isinstance(path, Bezier):
+        return np.array(path.control_points), False
+    if isinstance(path, PiecewiseCubic):
+        return path.points_at_joints(), True
+    raise ValueError(f"path: a {type(path).__name__} path has no points to keep")
+
+
+def _end_tangents(path: PiecewiseCubic) -> tuple[FloatArray, FloatArray]:
+    """(dP/du at the start, at the end) of each segment (segments, dim): one-sided at joints."""
+    a, b, c = (path.coefficients[:, i] for i in range(3))
+    return c, 3.0 * a + 2.0 * b + c
+
+
+def convert_path(path: Any, kind: str) -> tuple[Curve, PathEdit]:
+    """The path as another kind, keeping its points (module doc), and the record of the change.
+
+    Where the kept points are the path's joints, a bezier-chain gets the handles of each cubic
+    segment (the same curve, exactly) and a hermite path the derivatives at the joints (their
+    mean where a corner has two: the same curve when the path is C1). Otherwise (a single
+    Bézier's control points) both take the Catmull-Rom tangents through the points. A kind the
+    path already has returns the path itself.
+    """
+    validate.choice(kind, (*SPLINE_KINDS, "bezier"), "kind")
+    old_kind = kind_of(path)
+    points, at_joints = _kept_points(path)
+    old_count = control_points(path).points.shape[0]
+    old_joints = joint_count(path)
+    if old_kind == kind:
+        return path, PathEdit.unchanged(old_count, old_joints)
+    k = points.shape[0]
+    if k < 2:
+        raise ValueError(f"path: a {kind} path needs at least 2 points, this one keeps {k}")
+    source = path if at_joints and isinstance(path, PiecewiseCubic) else catmull_rom(points)
+    new: Curve
+    if kind == "bezier":
+        new = Bezier(points)
+    elif kind == "hermite":
+        start, end = _end_tangents(source)
+        tangents = np.vstack([start[:1], 0.5 * (end[:-1] + start[1:]), end[-1:]])
+        new = SplinePath("hermite", points, tangents)
+    elif kind == "bezier-chain":
+        start, end = _end_tangents(source)
+        chain = np.empty((3 * (k - 1) + 1, points.shape[1]))
+        chain[0::3] = points
+        chain[1::3] = points[:-1] + start / 3.0
+        chain[2::3] = points[1:] - end / 3.0
+        new = SplinePath("bezier-chain", chain)
+    else:
+        new = SplinePath(kind, points)
+    # Old control point → new: kept points keep their order; handles (and a Bézier's inner
+    # control points, when joints change) have no counterpart among the new joints.
+    kept_old = np.arange(old_count)[::3] if old_kind == "bezier-chain" else np.arange(old_count)
+    kept_new = np.arange(k) * 3 if kind == "bezier-chain" else np.arange(k)
+    point_map = np.full(old_count, -1)
+    point_map[kept_old] = kept_new
+    new_joints = joint_count(new)
+    if old_joints == new_joints:
+        joint_map = np.arange(old_joints)
+    else:  # to or from a single Bézier: only the two ends are joints of both
+        joint_map = np.full(old_joints, -1)
+        joint_map[0], joint_map[-1] = 0, new_joints - 1
+    changed = np.setdiff1d(np.arange(control_points(new).points.shape[0]), kept_new)
+    return new, PathEdit.make(
+        point_map, joint_map, changed, len(control_points(new).roles), new_joints
+    )
+
+
+def path_from_points(kind: str, points: ArrayLike) -> Curve:
+    """A path of ``kind`` through points an animator placed (at least 2): the through-points
+    kinds pass through them, a bezier-chain has them as anchors with Catmull-Rom handles (a
+    hermite path: Catmull-Rom tangents), a single Bézier has them as control points."""
+    validate.choice(kind, (*SPLINE_KINDS, "bezier"), "kind")
+    p = np.array(as_points(points), dtype=np.float64)
+    if kind in ("hermite", "bezier-chain"):
+        return convert_path(SplinePath("catmull-rom", p), kind)[0]
+    return make_path(kind, p)
