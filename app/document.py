@@ -38,6 +38,7 @@ from os import PathLike
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
@@ -65,11 +66,19 @@ from app.selection import (
 from core import keytools, organise, validate
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
 from core.organise import Arrangement, arrange
-from core.paths import insert_point, move_point, remove_point
+from core.orientation import OrientationMode
+from core.paths import (
+    convert_path,
+    insert_point,
+    kind_of,
+    move_point,
+    path_from_points,
+    remove_point,
+)
 from core.render import RenderSettings
-from core.scene import SCALE_CHANNEL, Scene, SceneObject
+from core.scene import BANK_CHANNEL, POSITION_CHANNELS, SCALE_CHANNEL, Scene, SceneObject
 from core.scene_io import load_scene, save_scene
-from core.timing import EaseTiming, PathMotion
+from core.timing import EaseTiming, PathMotion, timing_span
 from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDelta
 
 __all__ = ["Document", "History", "LiveEdit", "Selection", "SelectionInput"]
@@ -931,6 +940,85 @@ class Document(QObject):
         """Give obj's path motion a new timing: "Change ease" (an EaseTiming) or "Change timing"."""
         text = "Change ease" if isinstance(timing, EaseTiming) else "Change timing"
         self.apply_edit(text, obj, lambda o: o.set_timing(timing))
+
+    # -- giving an object its motion (issue 10 §1): draw, convert and remove a path ---------
+
+    def draw_path(self, obj: str, kind: str, points: Any) -> None:
+        """Give obj a path of ``kind`` through the points drawn (``core.paths.path_from_points``):
+        "Draw path". A path it had is replaced (its timing kept); an object without one moves
+        along the new path with a sine ease over the scene's frames."""
+        path = path_from_points(kind, points)
+        start, end = timing_span(None, self._scene.frame_range)
+
+        def apply(o: SceneObject) -> ObjectEdit:
+            if isinstance(o.position, PathMotion):
+                return o.set_path(path)
+            o.position = PathMotion(path, EaseTiming("sine", start, end))
+            return ObjectEdit.make(("path", "timing"))
+
+        self.apply_edit("Draw path", obj, apply)
+
+    def set_path_kind(self, obj: str, kind: str) -> None:
+        """Turn obj's path into another kind keeping its points (``core.paths.convert_path``):
+        "Convert path to natural"; the same kind changes nothing."""
+        motion = self.path_motion(obj)
+        if motion is not None and kind_of(motion.path) == kind:
+            return
+        self._path_edit(f"Convert path to {kind}", obj, lambda path: convert_path(path, kind))
+
+    def remove_path(self, obj: str) -> None:
+        """Take obj's path away, the object staying where it is at the current frame: "Remove
+        path". Its x/y/z tracks, which were offsets from the path, are shifted by the path's
+        point there; a channel without a track gets one key there (so the graph editor shows
+        where the object now stands, and auto-key can go on from it)."""
+        frame = self._current_frame
+
+        def apply(o: SceneObject) -> ObjectEdit:
+            motion = o.position
+            if not isinstance(motion, PathMotion):
+                raise ValueError(f"obj: object {o.name!r} has no path")
+            point = np.zeros(3)
+            here = np.asarray(motion.position(frame), dtype=np.float64).reshape(-1)
+            point[: here.size] = here
+            for channel in POSITION_CHANNELS:
+                if channel in o.expressions:
+                    raise ValueError(
+                        f"obj: {o.name}.{channel} is an expression, which cannot take the path's "
+                        "place; make it a keyed channel first"
+                    )
+            done = ObjectEdit.make(("path", "timing"))
+            o.position = None
+            for axis, channel in enumerate(POSITION_CHANNELS):
+                old = o.tracks.get(channel)
+                if old is None:
+                    track = Track.from_keys([frame], [float(point[axis])])
+                    done = done.then(o.set_track(channel, track))
+                elif point[axis] != 0.0:
+                    everything = list(range(len(old)))
+                    done = done.then(
+                        ObjectEdit.keys(channel, old.move_keys(everything, 0.0, point[axis]))
+                    )
+            return done
+
+        self.apply_edit("Remove path", obj, apply)
+
+    def set_orientation(self, obj: str, mode: OrientationMode) -> None:
+        """Give obj another orientation mode (``core.orientation``): "Change orientation"."""
+        if not isinstance(mode, OrientationMode):
+            raise ValueError(f"mode: expected an orientation mode, got {mode!r}")
+        self.apply_edit("Change orientation", obj, lambda o: o.set_orientation(mode))
+
+    def add_bank_track(self, obj: str) -> None:
+        """Give obj a bank track (degrees about its forward axis) with one key of 0 at the
+        current frame: "Add bank track"; refused if it has one."""
+        frame = self._current_frame
+
+        def apply(o: SceneObject) -> ObjectEdit:
+            if BANK_CHANNEL in o.channels:
+                raise ValueError(f"obj: object {o.name!r} has a bank channel already")
+            return o.set_track(BANK_CHANNEL, Track.from_keys([frame], [0.0]))
+
+        self.apply_edit("Add bank track", obj, apply)
 
     # -- object operations (core.organise): add, duplicate, delete, rename, re-parent ----------
 
