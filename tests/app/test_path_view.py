@@ -491,8 +491,17 @@ def test_the_context_menu_deletes_the_point_right_clicked_and_switches_projectio
     qtbot.waitUntil(view.menu.isVisible, timeout=2000)
     assert view.selected_point == 6, "a right-click selects the point under it"
     texts = [action.text() for action in view.menu.actions() if action.text()]
-    assert texts == ["Delete point", "Frame path", "Projection"]
+    assert texts == [
+        "Delete point",
+        "Frame path",
+        "Draw path",
+        "Finish path",
+        "Remove path",
+        "Projection",
+    ]
     assert view.key_actions.by_name["delete"].isEnabled()
+    assert view.key_actions.by_name["remove_path"].isEnabled()
+    assert not view.key_actions.by_name["finish"].isEnabled(), "no drawing to finish"
     assert view.menu.projection_actions["front"].isChecked()
     view.key_actions.by_name["delete"].trigger()
     view.menu.close()
@@ -518,14 +527,19 @@ def _path_pixel(view: PathView, name: str, fraction: float) -> QPoint:
 
 def _clear_frame(view: PathView, name: str, candidates) -> float:
     """The first candidate frame whose tick is more than 15 px from every control point (a press
-    on a point drags the point)."""
+    on a point drags the point) and 4 px from the ticks of frames more than 3 away (where the
+    path crosses itself in the projection, a press is nearer another frame's tick)."""
     from core.paths import control_points
 
     path = _document(view).scene.objects[name].position.path
     points = [view.pixel_of(p) for p in control_points(path).points]
+    frames = _document(view).scene.default_frames()
     for frame in candidates:
         tick = _tick_pixel(view, frame)
-        if all((tick - p).manhattanLength() > 15 for p in points):
+        others = [_tick_pixel(view, f) for f in frames if abs(f - frame) > 3]
+        if all((tick - p).manhattanLength() > 15 for p in points) and all(
+            (tick - p).manhattanLength() > 4 for p in others
+        ):
             return float(frame)
     raise AssertionError("no frame clear of the control points")
 

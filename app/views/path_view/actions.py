@@ -1,8 +1,9 @@
 """The path view's keys and context menu.
 
-Delete (or Backspace) removes the selected point, Home frames the path, Esc cancels a drag; each
-key is the view's only while it applies (Delete with no point selected reaches the window). A
-right-click opens a menu with the same commands and the projections.
+Delete (or Backspace) removes the selected point, Home frames the path, Esc cancels a drag or a
+drawing, Enter ends a drawing; each key is the view's only while it applies (Delete with no point
+selected reaches the window). A right-click opens a menu with the same commands, drawing and
+removing the path, its kind and the projections.
 """
 
 from __future__ import annotations
@@ -37,12 +38,26 @@ class PathCommands(Protocol):
 
     def cancel_drag(self) -> bool: ...
 
+    def can_cancel(self) -> bool: ...
+
     def set_projection(self, name: str) -> None: ...
+
+    def is_drawing(self) -> bool: ...
+
+    def can_draw(self) -> bool: ...
+
+    def start_drawing(self) -> None: ...
+
+    def finish_drawing(self) -> bool: ...
+
+    def has_path(self) -> bool: ...
+
+    def remove_path(self) -> None: ...
 
 
 def path_actions(view: PathCommands, owner: QWidget, watched: Sequence[QObject]) -> KeyActions:
-    """The path view's commands ("delete", "frame", "cancel") with their keys taken over
-    ``watched`` (the plot and its viewport)."""
+    """The path view's commands ("delete", "frame", "cancel", "finish", "draw", "remove_path")
+    with their keys taken over ``watched`` (the plot and its viewport)."""
     specs = [
         ActionSpec(
             "delete",
@@ -52,13 +67,19 @@ def path_actions(view: PathCommands, owner: QWidget, watched: Sequence[QObject])
             view.has_selected_point,
         ),
         ActionSpec("frame", "Frame path", ("Home",), view.fit),
-        ActionSpec("cancel", "Cancel drag", ("Esc",), view.cancel_drag, view.is_dragging),
+        ActionSpec("cancel", "Cancel", ("Esc",), view.cancel_drag, view.can_cancel),
+        ActionSpec(
+            "finish", "Finish path", ("Return", "Enter"), view.finish_drawing, view.is_drawing
+        ),
+        ActionSpec("draw", "Draw path", (), view.start_drawing, view.can_draw),
+        ActionSpec("remove_path", "Remove path", (), view.remove_path, view.has_path),
     ]
     return KeyActions(owner, specs, watched)
 
 
 class PathMenu(QMenu):
-    """The right-click menu: delete the point, frame the path, choose the projection."""
+    """The right-click menu: delete the point, frame the path, draw or remove the path, choose
+    the projection."""
 
     def __init__(self, view: PathCommands, actions: KeyActions, parent: QWidget) -> None:
         super().__init__(parent)
@@ -66,6 +87,10 @@ class PathMenu(QMenu):
         self._actions = actions
         self.addAction(actions.by_name["delete"])
         self.addAction(actions.by_name["frame"])
+        self.addSeparator()
+        self.addAction(actions.by_name["draw"])
+        self.addAction(actions.by_name["finish"])
+        self.addAction(actions.by_name["remove_path"])
         self.addSeparator()
         projections = self.addMenu("Projection")
         group = QActionGroup(self)

@@ -13,6 +13,10 @@ A drag of the tick of frame f along the path retimes the motion so the object is
 pointer is (its nearest path point) at f (``core.retiming.timing_through``: an ease re-solved
 keeping its kind when it can, a distance-time track's key at f moved or added), re-solved from
 the timing at the press at every move: one live edit, the other ticks following.
+
+Drawing a path: each click puts a point where it was clicked in the projection's plane, at the
+depth of the plane through the object (``drawn_point``); the points become a path of the chosen
+kind (``PATH_KIND_LABELS``) in one undo step when the drawing ends.
 """
 
 from __future__ import annotations
@@ -37,9 +41,12 @@ from core.retiming import timing_through
 from core.timing import PathMotion
 
 __all__ = [
+    "PATH_KIND_LABELS",
     "POINT_TEXT",
     "TANGENT_TEXT",
     "deleted_point",
+    "depth_axis",
+    "drawn_point",
     "handle_drag",
     "handle_of",
     "insertion",
@@ -50,6 +57,15 @@ __all__ = [
     "tick_drag",
 ]
 
+PATH_KIND_LABELS = {
+    "linear": "Linear",
+    "natural": "Natural cubic",
+    "hermite": "Hermite",
+    "catmull-rom": "Catmull-Rom",
+    "bezier-chain": "Bézier chain",
+    "bezier": "Bézier curve",
+}
+"""The kinds a path is drawn as or converted to (``core.paths``) → how the view names them."""
 POINT_TEXT = "Move path point"
 TANGENT_TEXT = "Move tangent"
 Report = Callable[[str], None]
@@ -199,3 +215,18 @@ def deleted_point(geometry: ControlPoints, selected: int) -> int:
     if geometry.kind == "bezier-chain":
         return 3 * round(selected / 3)
     return selected
+
+
+def depth_axis(projection: tuple[int, int]) -> int:
+    """The model axis a projection does not show (top: y, front: z, side: x)."""
+    return 3 - projection[0] - projection[1]
+
+
+def drawn_point(at: ArrayLike, projection: tuple[int, int], depth: float) -> FloatArray:
+    """The 3-D point a click at ``at`` (plot coordinates) draws: in the projection's plane at
+    ``depth`` along the axis it does not show."""
+    click = np.asarray(at, dtype=np.float64).reshape(2)
+    point = np.zeros(3)
+    point[depth_axis(projection)] = depth
+    point[projection[0]], point[projection[1]] = click
+    return point

@@ -91,6 +91,15 @@ class PathLayers:
             size=11, symbol="d", pen=pg.mkPen(theme.SELECTION, width=1.5), brush=None
         )
         self.retimed.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
+        # The points of a path being drawn, joined in the order they were clicked.
+        self.sketch = pg.PlotDataItem(
+            pen=cosmetic_pen(theme.SELECTION, style=Qt.PenStyle.DashLine),
+            symbol="o",
+            symbolSize=8,
+            symbolBrush=pg.mkBrush(theme.SELECTION),
+            symbolPen=None,
+        )
+        self.sketch.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
         self.handles = DragPoints(on_handle_drag, on_handle_click, pxMode=True)
         self.points = DragPoints(on_point_drag, on_point_click, pxMode=True)
         # The same pen and brush objects every time: pyqtgraph's symbol atlas keys on their ids.
@@ -112,6 +121,7 @@ class PathLayers:
             self.handles,
             self.points,
             self.marker,
+            self.sketch,
         ]
         for z, layer in enumerate(layers):
             layer.setZValue(z)
@@ -192,6 +202,20 @@ class PathLayers:
             self.retimed.setData([], [])
         else:
             self.retimed.setData(pos=xy)
+
+    def show_sketch(self, xy: FloatArray | None) -> None:
+        """The points of a path being drawn ((k, 2) plot coordinates), or none."""
+        if xy is None or len(xy) == 0:
+            self.sketch.setData([], [])
+        else:
+            self.sketch.setData(xy[:, 0], xy[:, 1])
+
+    def set_grabbable(self, on: bool) -> None:
+        """Let the control points, handles and ticks take the mouse (off while drawing: every
+        click then places a point)."""
+        buttons = Qt.MouseButton.AllButtons if on else Qt.MouseButton.NoButton
+        for item in (self.points, self.handles, self.tick_grips):
+            item.setAcceptedMouseButtons(buttons)
 
     def show_marker(self, xy: FloatArray | None) -> None:
         """The object's position ((1, 2)), or none."""

@@ -16,8 +16,16 @@ edits of the x/y/z offset tracks, the ticks for new scene settings; everything f
 another object. So the ticks follow a drag of a point, a tangent or the ease live. Dragging a
 frame's tick along the path retimes the motion so the object is there at that frame (one live
 edit; ``gestures.tick_drag``), the other ticks following. The view range
-stays put during a drag (Home frames the path). The view keeps only its projection, the selected
-control point (remapped by each path edit's record) and the gesture in progress.
+stays put during a drag (Home frames the path).
+
+A second row gives the path's kind (choosing another converts the path keeping its points, one
+undo step), Draw, and the selected point's x, y, z as numbers (Enter applies, one undo step).
+Draw (the button, the menu, or ``start_drawing``) makes every click put a point in the
+projection's plane at the depth of the object's plane (``gestures.drawn_point``); Enter, a
+double-click or Draw again ends it, giving the object a path of the chosen kind in one undo
+step (``Document.draw_path``); Esc drops it. The view keeps only its projection, the selected
+control point (remapped by each path edit's record), the gesture in progress and the points of
+a drawing.
 """
 
 from __future__ import annotations
@@ -27,8 +35,18 @@ from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QPoint, QPointF, Qt
-from PySide6.QtWidgets import QCheckBox, QComboBox, QLabel, QWidget
+from PySide6.QtCore import QPoint, QPointF, QSignalBlocker, Qt
+from PySide6.QtWidgets import (
+    QAbstractSpinBox,
+    QCheckBox,
+    QComboBox,
+    QDoubleSpinBox,
+    QHBoxLayout,
+    QLabel,
+    QLayout,
+    QToolButton,
+    QWidget,
+)
 
 from app import theme
 from app.changes import DocumentChange
@@ -61,7 +79,7 @@ from app.views.plot_items import (
     style_plot,
 )
 from core.edits import PathEdit
-from core.paths import ControlPoints, control_points
+from core.paths import ControlPoints, control_points, kind_of
 from core.scene import POSITION_CHANNELS
 from core.timing import PathMotion
 
@@ -83,9 +101,14 @@ ALL_LAYERS = frozenset({SHAPE, CONTROLS, CURVE, SPEED, TICKS, MARKER, TITLE})
 _HINT = (
     "Drag a point or a tangent handle to move it (Shift locks the axis, Esc cancels) · "
     "drag a frame tick along the path to retime that frame · "
-    "Alt+click adds a point · Delete removes the selected point · wheel zooms, drag on empty "
-    "space pans · right-click for the menu"
+    "Alt+click adds a point · Delete removes the selected point · Draw: click points, Enter or "
+    "double-click ends, Esc cancels · wheel zooms, drag on empty space pans · right-click for "
+    "the menu"
 )
+_DRAW_HINT = "Click points · Enter ends · Esc cancels"
+_DRAW_KIND = "catmull-rom"
+"""The kind a new path is drawn as until another is chosen: smooth through every click."""
+_POINT_LIMIT = 1e6
 
 
 def layers_for(parts: Iterable[str], channels: Iterable[str] = ()) -> frozenset[str]:
@@ -100,6 +123,20 @@ def layers_for(parts: Iterable[str], channels: Iterable[str] = ()) -> frozenset[
     if changed & {"keys", "channels"} and set(channels) & set(POSITION_CHANNELS):
         layers.add(MARKER)  # an x/y/z offset track moves the object off its path point
     return frozenset(layers)
+
+
+def _point_spin(axis: str) -> QDoubleSpinBox:
+    spin = QDoubleSpinBox()
+    spin.setRange(-_POINT_LIMIT, _POINT_LIMIT)
+    spin.setDecimals(3)
+    spin.setKeyboardTracking(False)
+    spin.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
+    spin.setPrefix(f"{axis} ")
+    spin.setMinimumWidth(56)
+    spin.setMaximumWidth(104)
+    spin.setToolTip(f"The selected path point's {axis} (Enter applies; one undo step)")
+    spin.setEnabled(False)
+    return spin
 
 
 class PathView(QWidget):
@@ -121,6 +158,8 @@ class PathView(QWidget):
         self._tick_frames = np.zeros(0)
         self._retimed: float | None = None  # the frame a tick drag retimes
         self._tick_centres = np.zeros((0, 2))
+        self._drawing: list[np.ndarray] | None = None  # the points of a path being drawn
+        self._draw_kind = _DRAW_KIND
 
         self.title_label = QLabel()
         self.projection_box = QComboBox()
@@ -163,8 +202,29 @@ class PathView(QWidget):
         self.points_item = self.layers.points
         self.handles_item = self.layers.handles
 
+        self.kind_box = QComboBox()
+        for key, label in gestures.PATH_KIND_LABELS.items():
+            self.kind_box.addItem(label, key)
+        self.kind_box.setCurrentIndex(list(gestures.PATH_KIND_LABELS).index(_DRAW_KIND))
+        self.kind_box.setToolTip(
+            "The path's kind: choosing another converts the path, keeping its points (one undo "
+            "step); while drawing, the kind the new path is made as"
+        )
+        self.draw_button = QToolButton()
+        self.draw_button.setText("Draw")
+        self.draw_button.setCheckable(True)
+        self.draw_button.setToolTip(
+            "Draw a new path: click points in this projection (at the depth of the object's "
+            "plane); Enter, a double-click or Draw again ends, Esc cancels"
+        )
+        self.point_label = QLabel("Point")
+        self.point_spins: tuple[QDoubleSpinBox, ...] = tuple(
+            _point_spin(axis) for axis in AXIS_NAMES
+        )
+
         options = [self.projection_box, self.equal_ticks_box, self.speed_colour_box]
         header_and_body(self, [self.title_label, *options], self.length_label, self.plot)
+        self._add_path_row()
         self.key_actions = path_actions(self, self, [self.plot, self.plot.viewport()])
         self.menu = PathMenu(self, self.key_actions, self)
 
@@ -172,6 +232,10 @@ class PathView(QWidget):
         self.equal_ticks_box.toggled.connect(self._on_equal_ticks)
         self.speed_colour_box.toggled.connect(self._on_speed_colours)
         self.plot.scene().sigMouseClicked.connect(self._on_scene_click)
+        self.kind_box.activated.connect(self._on_kind)
+        self.draw_button.toggled.connect(self._on_draw_toggled)
+        for axis, spin in enumerate(self.point_spins):
+            spin.valueChanged.connect(lambda value, axis=axis: self._on_point_value(axis, value))
 
         document.sceneReplaced.connect(self._on_scene_replaced)
         document.selectionChanged.connect(self._on_selection)
@@ -246,11 +310,220 @@ class PathView(QWidget):
         self._say("")
 
     def cancel_drag(self) -> bool:
-        """Abandon the drag in progress, its before-state back (Esc); False if none was on."""
+        """Abandon the drag in progress, its before-state back, or the drawing (Esc); False if
+        neither was on."""
+        if self._drawing is not None:
+            self._stop_drawing("")
+            return True
         drag, self._drag = self._drag, None
         cancelled = drag is not None and drag.cancel()
         self._end_retime()
         return cancelled
+
+    def can_cancel(self) -> bool:
+        """Whether Esc has something to cancel: a drag or a drawing."""
+        return self.is_dragging() or self.is_drawing()
+
+    # -- drawing a path, its kind, removing it ---------------------------------------------------
+
+    @property
+    def draw_kind(self) -> str:
+        """The kind the path being drawn (or the next one) is made as."""
+        return self._draw_kind
+
+    def is_drawing(self) -> bool:
+        """Whether clicks are placing the points of a new path."""
+        return self._drawing is not None
+
+    def can_draw(self) -> bool:
+        """Whether a path can be drawn: an object is shown and no drawing is on."""
+        return self._object is not None and self._drawing is None
+
+    def has_path(self) -> bool:
+        """Whether the shown object has a path (Remove path applies)."""
+        return self._motion() is not None
+
+    def drawn_points(self) -> np.ndarray:
+        """The points of the drawing in progress (k, 3), in the path's space."""
+        if not self._drawing:
+            return np.zeros((0, 3))
+        return np.array(self._drawing)
+
+    def start_drawing(self) -> None:
+        """Begin drawing a new path for the shown object (module doc)."""
+        if not self.can_draw():
+            return
+        self._end_gesture()
+        self._drawing = []
+        self.layers.set_grabbable(False)
+        with QSignalBlocker(self.draw_button):
+            self.draw_button.setChecked(True)
+        if self._motion() is None:  # nothing to frame yet: ±10 units around the object
+            centre = self.view_coordinates(self._depth_point())
+            self.view_box.setRange(
+                xRange=(centre[0] - 10.0, centre[0] + 10.0),
+                yRange=(centre[1] - 10.0, centre[1] + 10.0),
+                padding=0.0,
+            )
+        self._say(_DRAW_HINT)
+        self._show_sketch()
+        self.plot.setFocus(Qt.FocusReason.OtherFocusReason)  # Enter and Esc reach the view
+
+    def add_drawn_point(self, at: tuple[float, float]) -> None:
+        """Put the next point of the drawing at plot coordinates ``at`` (a click does this)."""
+        if self._drawing is None:
+            return
+        depth = float(self._depth_point()[gestures.depth_axis(self._axes())])
+        self._drawing.append(gestures.drawn_point(at, self._axes(), depth))
+        self._show_sketch()
+
+    def finish_drawing(self) -> bool:
+        """End the drawing: the object gets a path of the chosen kind through the points, one
+        undo step (fewer than 2 points, or a refusal: said, and nothing changes)."""
+        points, name = self._drawing, self._object
+        if points is None or name is None:
+            return False
+        if len(points) < 2:
+            self._stop_drawing("A path needs at least 2 points: drawing cancelled")
+            return False
+        try:
+            self._document.draw_path(name, self._draw_kind, np.array(points))
+        except ValueError as error:
+            self._stop_drawing(str(error))
+            return False
+        self._stop_drawing("")
+        self.fit()
+        return True
+
+    def remove_path(self) -> None:
+        """Take the shown object's path away, the object staying where it is now (one undo
+        step; ``Document.remove_path``)."""
+        if self._object is None or self._motion() is None:
+            return
+        try:
+            self._document.remove_path(self._object)
+        except ValueError as error:
+            self._say(str(error))
+
+    def set_path_kind(self, kind: str) -> None:
+        """Choose a kind as the selector does: convert the path (keeping its points), or set the
+        kind to draw while drawing or while the object has no path."""
+        if kind not in gestures.PATH_KIND_LABELS:
+            raise ValueError(
+                f"kind: expected one of {', '.join(gestures.PATH_KIND_LABELS)}, got {kind!r}"
+            )
+        self._draw_kind = kind
+        if self._drawing is None and self._object is not None and self._motion() is not None:
+            try:
+                self._document.set_path_kind(self._object, kind)
+            except ValueError as error:
+                self._say(str(error))
+        self._show_kind()
+
+    def _depth_point(self) -> np.ndarray:
+        """A point of the plane a drawing is in: the object's path point now (the path's space;
+        its x/y/z tracks stay offsets from the path), else the origin of that space."""
+        motion = self._motion()
+        if motion is None:
+            return np.zeros(3)
+        here = np.asarray(motion.position(self._document.current_frame), dtype=np.float64)
+        point = np.zeros(3)
+        point[: here.size] = here.reshape(-1)
+        return point
+
+    def _show_sketch(self) -> None:
+        points = self.drawn_points()
+        self.layers.show_sketch(project(points, self._axes()) if len(points) else None)
+
+    def _stop_drawing(self, message: str) -> None:
+        self._drawing = None
+        self.layers.set_grabbable(True)
+        self.layers.show_sketch(None)
+        with QSignalBlocker(self.draw_button):
+            self.draw_button.setChecked(False)
+        self._say(message)
+        self._show_kind()
+
+    def _on_draw_toggled(self, checked: bool) -> None:
+        if checked:
+            self.start_drawing()
+            if self._drawing is None:  # nothing to draw for
+                with QSignalBlocker(self.draw_button):
+                    self.draw_button.setChecked(False)
+        else:
+            self.finish_drawing()
+
+    def _on_kind(self, index: int) -> None:
+        self.set_path_kind(str(self.kind_box.itemData(index)))
+
+    def _show_kind(self) -> None:
+        """The selector shows the path's kind (the kind to draw while drawing or pathless)."""
+        motion = self._motion()
+        kind = self._draw_kind
+        if self._drawing is None and motion is not None:
+            kind = kind_of(motion.path)
+        index = self.kind_box.findData(kind)
+        with QSignalBlocker(self.kind_box):
+            if index >= 0:
+                self.kind_box.setCurrentIndex(index)
+            else:  # a raw cubic or a script's curve: a kind it cannot be converted from
+                self.kind_box.setCurrentIndex(-1)
+        self.kind_box.setEnabled(motion is not None or self._object is not None)
+
+    # -- the selected point's numbers ------------------------------------------------------------
+
+    def _show_point(self) -> None:
+        """The selected point's x, y, z in the number fields (disabled with none)."""
+        geometry = self._geometry
+        selected = self._selected
+        shown = (
+            geometry is not None
+            and geometry.editable
+            and selected is not None
+            and 0 <= selected < geometry.points.shape[0]
+        )
+        values = np.zeros(3)
+        if shown:
+            assert geometry is not None and selected is not None
+            point = np.asarray(geometry.points[selected], dtype=np.float64)
+            values[: point.size] = point
+        for axis, spin in enumerate(self.point_spins):
+            usable = shown and (geometry is None or axis < geometry.points.shape[1])
+            spin.setEnabled(bool(usable))
+            if spin.value() != round(float(values[axis]), spin.decimals()):
+                with QSignalBlocker(spin):
+                    spin.setValue(float(values[axis]))
+
+    def _on_point_value(self, axis: int, value: float) -> None:
+        geometry, selected, name = self._geometry, self._selected, self._object
+        if geometry is None or selected is None or name is None:
+            return
+        point = np.array(geometry.points[selected], dtype=np.float64)
+        if axis >= point.size or point[axis] == value:
+            return
+        point[axis] = value
+        try:
+            self._document.move_path_point(name, selected, point)
+        except ValueError as error:
+            self._say(str(error))
+            self._show_point()
+            return
+        self._say("")
+
+    def _add_path_row(self) -> None:
+        """The row under the header: the kind, Draw, the selected point's numbers."""
+        row = QHBoxLayout()
+        row.setContentsMargins(6, 0, 6, 2)
+        row.setSpacing(6)
+        row.addWidget(self.kind_box)
+        row.addWidget(self.draw_button)
+        row.addStretch(1)
+        row.addWidget(self.point_label)
+        for spin in self.point_spins:
+            row.addWidget(spin)
+        layout = self.layout()
+        assert isinstance(layout, QLayout) and hasattr(layout, "insertLayout")
+        layout.insertLayout(1, row)
 
     # -- document signals ------------------------------------------------------------------------
 
@@ -263,8 +536,11 @@ class PathView(QWidget):
             self._show_object(name)
 
     def _show_object(self, name: str | None) -> None:
-        """Show another object (or the same one in a new scene): the gesture and message end."""
+        """Show another object (or the same one in a new scene): the gesture, a drawing and the
+        message end."""
         self._end_gesture()
+        if self._drawing is not None:
+            self._stop_drawing("")
         self._object = name
         self._selected = None
         self._message = ""
@@ -343,6 +619,9 @@ class PathView(QWidget):
         assert geometry is not None
         if CONTROLS in layers:
             self._draw_controls(geometry)
+            self._show_point()
+        if SHAPE in layers or TITLE in layers:
+            self._show_kind()
         coloured = self.speed_colour_box.isChecked()
         if CURVE in layers or (SPEED in layers and coloured):
             self._draw_curve(motion, self._samples_u, self._samples_xy)
@@ -371,10 +650,13 @@ class PathView(QWidget):
                 f"<b>{self._object}</b> <span style='color:{dim}'>has no motion path</span>"
             )
             self.title_label.setToolTip(
-                f"{self._object} has no motion path: its position comes from its x/y/z tracks"
+                f"{self._object} has no motion path: its position comes from its x/y/z tracks "
+                "(Draw gives it one)"
             )
-        self.length_label.setText("")
+        self._show_length()
         self.legend_label.hide()
+        self._show_point()
+        self._show_kind()
 
     def _show_options(self, shown: bool) -> None:
         """Show the tick and colour options (only a path has ticks to space or colour)."""
@@ -384,12 +666,10 @@ class PathView(QWidget):
 
     def _show_length(self) -> None:
         motion = self._motion()
-        if motion is None:
-            return
-        text = f"Length <b>{motion.length:.2f}</b>"
+        parts = [] if motion is None else [f"Length <b>{motion.length:.2f}</b>"]
         if self._message:
-            text = f"<span style='color:{theme.X_COLOR}'>{self._message}</span> · " + text
-        self.length_label.setText(text)
+            parts.insert(0, f"<span style='color:{theme.X_COLOR}'>{self._message}</span>")
+        self.length_label.setText(" · ".join(parts))
 
     def _draw_curve(self, motion: PathMotion, u: np.ndarray, xy: np.ndarray) -> None:
         if not self.speed_colour_box.isChecked():
@@ -443,6 +723,7 @@ class PathView(QWidget):
             self._selected = index
             if geometry is not None:
                 self._draw_controls(geometry)
+            self._show_point()
 
     def _say(self, message: str) -> None:
         if message != self._message:
@@ -544,10 +825,18 @@ class PathView(QWidget):
         self._follow(step)
 
     def _on_scene_click(self, ev: Any) -> None:
-        if ev.isAccepted():
-            return
         where = self.view_box.mapSceneToView(ev.scenePos())
         inside = self.view_box.sceneBoundingRect().contains(ev.scenePos())
+        # While drawing every left click is the drawing's (pyqtgraph's plot takes double-clicks).
+        if self._drawing is not None and ev.button() == Qt.MouseButton.LeftButton:
+            if inside and ev.double():
+                self.finish_drawing()  # its first click placed the last point
+            elif inside:
+                self.add_drawn_point((where.x(), where.y()))
+            ev.accept()
+            return
+        if ev.isAccepted():
+            return
         if ev.button() == Qt.MouseButton.RightButton and inside:
             under = self.points_item.index_at(where)
             if under is not None:
