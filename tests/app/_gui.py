@@ -66,3 +66,28 @@ class PaintLog(QObject):
         if event.type() == QEvent.Type.Paint:
             self._rects.setdefault(watched, []).append(event.rect())
         return False
+
+
+def choose_in_combo(qtbot, box, data: object) -> None:
+    """Pick the item whose data is ``data`` in a combo box with the mouse, as a user would: open
+    its list, click the item (``activated`` fires once, for that item)."""
+    from PySide6.QtCore import Qt as _Qt
+
+    box.showPopup()
+    qtbot.waitUntil(box.view().isVisible, timeout=2000)
+    index = box.findData(data)
+    assert index >= 0, f"{data!r} is not in the list"
+    rect = box.view().visualRect(box.model().index(index, 0))
+    qtbot.mouseClick(box.view().viewport(), _Qt.MouseButton.LeftButton, pos=rect.center())
+    qtbot.waitUntil(lambda: not box.view().isVisible(), timeout=2000)
+
+
+def type_number(qtbot, spin, text: str) -> None:
+    """Type ``text`` over a number field's contents (Ctrl+A, the keys, Enter)."""
+    from PySide6.QtCore import Qt as _Qt
+
+    field = spin.lineEdit()
+    spin.setFocus()
+    qtbot.keyClick(field, _Qt.Key.Key_A, _Qt.KeyboardModifier.ControlModifier)
+    qtbot.keyClicks(field, text)
+    qtbot.keyClick(field, _Qt.Key.Key_Return)

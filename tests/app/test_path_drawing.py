@@ -11,7 +11,7 @@ from app.document import Document
 from app.views.path_view import PathView
 from core.scene import Scene, SceneObject
 from core.track import Track
-from tests.app._gui import send_mouse
+from tests.app._gui import choose_in_combo, send_mouse, type_number
 
 LEFT, NONE = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
 
@@ -64,13 +64,7 @@ def _double_click(view: PathView, pixel: QPoint) -> None:
 
 
 def _choose_kind(qtbot, view: PathView, kind: str) -> None:
-    """Pick a kind in the selector's list with the mouse, as a user would."""
-    box = view.kind_box
-    box.showPopup()
-    qtbot.waitUntil(box.view().isVisible, timeout=2000)
-    rect = box.view().visualRect(box.model().index(box.findData(kind), 0))
-    qtbot.mouseClick(box.view().viewport(), LEFT, pos=rect.center())
-    qtbot.waitUntil(lambda: not box.view().isVisible(), timeout=2000)
+    choose_in_combo(qtbot, view.kind_box, kind)
 
 
 # Offscreen Qt cannot raise the selector's popup list; it still opens and takes the click.
@@ -155,10 +149,7 @@ def test_the_selected_points_numbers_move_it(qtbot, view):
     assert view.selected_point == 0
     assert view.point_spins[0].value() == pytest.approx(-4.8)
     for axis, text in ((0, "-5"), (2, "0")):
-        spin = view.point_spins[axis]
-        spin.lineEdit().selectAll()
-        qtbot.keyClicks(spin.lineEdit(), text)
-        qtbot.keyClick(spin.lineEdit(), Qt.Key.Key_Return)
+        type_number(qtbot, view.point_spins[axis], text)
     np.testing.assert_array_equal(document.path_motion("ball").path.points[0], (-5, 0, 0))
     assert document.undo_stack.count() == 3  # drawn, x, z
     assert document.undo_stack.text(2) == "Move path point"
