@@ -14,7 +14,8 @@ from PySide6.QtWidgets import QFileDialog
 from core.scene_io import load_scene
 from tests.app._gui import choose_in_combo, type_number
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "resources" / "examples" / "accelerate_then_stop.json"
+EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
+EXAMPLE = EXAMPLES / "accelerate_then_stop.json"
 
 
 def _trigger(window, name: str) -> None:
