@@ -66,7 +66,7 @@ from app.selection import (
 from core import keytools, organise, validate
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
 from core.organise import Arrangement, arrange
-from core.orientation import OrientationMode
+from core.orientation import FixedOrientation, OrientationContext, OrientationMode, PathOrientation
 from core.paths import (
     convert_path,
     insert_point,
@@ -987,6 +987,11 @@ class Document(QObject):
                         "place; make it a keyed channel first"
                     )
             done = ObjectEdit.make(("path", "timing"))
+            mode = o.orientation
+            if isinstance(mode, PathOrientation):  # it turned with the path: it keeps facing so
+                plain = PathOrientation(mode.mode, up=mode.up)  # its bank stays a bank
+                facing = plain.orientations(frame, OrientationContext(motion=motion))
+                done = done.then(o.set_orientation(FixedOrientation(facing, bank=mode.bank)))
             o.position = None
             for axis, channel in enumerate(POSITION_CHANNELS):
                 old = o.tracks.get(channel)
@@ -1003,10 +1008,21 @@ class Document(QObject):
         self.apply_edit("Remove path", obj, apply)
 
     def set_orientation(self, obj: str, mode: OrientationMode) -> None:
-        """Give obj another orientation mode (``core.orientation``): "Change orientation"."""
+        """Give obj another orientation mode (``core.orientation``): "Change orientation";
+        refused (ValueError with the reason, nothing changed) if the scene cannot turn it so: a
+        path mode without a path, a look-at target that is missing or looks back."""
         if not isinstance(mode, OrientationMode):
             raise ValueError(f"mode: expected an orientation mode, got {mode!r}")
-        self.apply_edit("Change orientation", obj, lambda o: o.set_orientation(mode))
+        if isinstance(mode, PathOrientation) and self.path_motion(obj) is None:
+            raise ValueError(f"mode: a {mode.mode} orientation needs a path; {obj!r} has none")
+        frame = self._current_frame
+
+        def apply(o: SceneObject) -> ObjectEdit:
+            done = o.set_orientation(mode)
+            self._scene.evaluate(frame)  # raises (and the edit is undone) if it cannot turn so
+            return done
+
+        self.apply_edit("Change orientation", obj, apply)
 
     def add_bank_track(self, obj: str) -> None:
         """Give obj a bank track (degrees about its forward axis) with one key of 0 at the

@@ -83,16 +83,27 @@ _TIPS = {
 }
 FIELD_LABELS: dict[str, str] = {
     "start": "Start",
+    "k1": "In until",
+    "k2": "Out from",
+    "t1": "Speed up to",
+    "t2": "Slow from",
     "end": "End",
-    "k1": "Ease in until",
-    "k2": "Ease out from",
-    "t1": "Accelerate until",
-    "t2": "Decelerate from",
-    "rest": "At rest at",
+    "rest": "Rest at",
     "fastest": "Fastest at",
     "stop": "Stops at",
 }
 """A timing field → its label; every field is a frame."""
+_FIELD_TIPS: dict[str, str] = {
+    "start": "the ease starts at",
+    "k1": "the sine ease in lasts until",
+    "k2": "the sine ease out starts at",
+    "t1": "the object speeds up until",
+    "t2": "the object slows down from",
+    "end": "the ease ends at",
+    "rest": "the object is at rest at",
+    "fastest": "the object is fastest at",
+    "stop": "the object stops at",
+}
 _KIND_FIELDS: dict[str, tuple[str, ...]] = {
     "linear": ("start", "end"),
     "sine": ("start", "end"),
@@ -158,7 +169,7 @@ def timing_from_fields(kind: str, fields: dict[str, float]) -> EaseTiming:
     for name in inner:
         if not start <= fields[name] <= end:
             raise ValueError(
-                f"{name}: {FIELD_LABELS[name].lower()} {fields[name]:g} is outside the ease "
+                f"{name}: {_FIELD_TIPS[name]} {fields[name]:g} is outside the ease "
                 f"({start:g} … {end:g})"
             )
     return EaseTiming(kind, start, end, **params)
@@ -243,7 +254,8 @@ class MotionPanel(QWidget):
         self.field_spins: dict[str, QDoubleSpinBox] = {}
         for row, (name, label) in enumerate(FIELD_LABELS.items(), start=1):
             self.field_labels[name] = QLabel(label)
-            spin = _frame_spin(f"{label} (a frame; Enter or Apply sets the timing)")
+            tip = _FIELD_TIPS[name].capitalize()
+            spin = _frame_spin(f"{tip} this frame (Enter or Apply sets the timing)")
             spin.lineEdit().returnPressed.connect(self.apply_timing)
             self.field_spins[name] = spin
             grid.addWidget(self.field_labels[name], row, 0)
@@ -255,6 +267,7 @@ class MotionPanel(QWidget):
         self.timing_note = QLabel()
         self.timing_note.setWordWrap(True)
         grid.addWidget(self.timing_note, len(FIELD_LABELS) + 2, 0, 1, 2)
+        grid.setColumnStretch(1, 1)
         column.addWidget(self.timing_box)
 
         # -- orientation -------------------------------------------------------------------
@@ -264,7 +277,7 @@ class MotionPanel(QWidget):
         for key, label in ORIENTATION_LABELS.items():
             self.orientation_combo.addItem(label, key)
         self.orientation_combo.setToolTip("How the object is turned (one undo step)")
-        self.upright_box = QCheckBox("Keep upright (+y up)")
+        self.upright_box = QCheckBox("Upright")
         self.upright_box.setToolTip(
             "On: the object's up stays as near world +y as the path allows (yaw and pitch only);"
             " off: Frenet leans into turns, rotation-minimising starts from the curvature"
@@ -278,6 +291,7 @@ class MotionPanel(QWidget):
             "key it in the graph editor"
         )
         self.bank_label = QLabel()
+        self.bank_label.setWordWrap(True)
         form.addWidget(QLabel("Mode"), 0, 0)
         form.addWidget(self.orientation_combo, 0, 1)
         form.addWidget(self.upright_box, 1, 1)
@@ -285,6 +299,7 @@ class MotionPanel(QWidget):
         form.addWidget(self.target_combo, 2, 1)
         form.addWidget(self.bank_button, 3, 1)
         form.addWidget(self.bank_label, 4, 0, 1, 2)
+        form.setColumnStretch(1, 1)
         column.addWidget(self.orientation_box)
 
         self.message_label = QLabel()
@@ -292,6 +307,13 @@ class MotionPanel(QWidget):
         self.message_label.setStyleSheet(f"color: {theme.X_COLOR};")
         self.message_label.hide()
         column.addWidget(self.message_label)
+        column.addStretch(1)
+        for box in (self.timing_combo, self.orientation_combo, self.target_combo):
+            # A long name must not widen the inspector's dock: the open list shows it whole.
+            box.setSizeAdjustPolicy(
+                QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
+            )
+            box.setMinimumContentsLength(5)
 
         self.timing_combo.activated.connect(self._on_timing_kind)
         self.orientation_combo.activated.connect(self._on_orientation)

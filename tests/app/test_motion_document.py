@@ -119,3 +119,28 @@ def test_drawing_refuses_bad_points_without_a_step(doc):
         doc.draw_path("nobody", "linear", [(0, 0, 0), (1, 0, 0)])
     assert doc.undo_stack.count() == count
     assert not isinstance(doc.scene_object("ball").position, PathMotion)
+
+
+def test_removing_the_path_of_an_object_turned_by_it_keeps_its_facing(doc):
+    doc.draw_path("ball", "natural", [(0, 0, 0), (4, 1, 2), (8, 0, 0)])
+    bank = Track.from_keys([1.0, 49.0], [0.0, 40.0])
+    doc.set_orientation("ball", PathOrientation("rotation-minimizing", bank=bank))
+    doc.set_current_frame(20.0)
+    before = doc.scene.evaluate(20.0)["ball"]
+    doc.remove_path("ball")
+    after = doc.scene.evaluate(20.0)["ball"]
+    np.testing.assert_allclose(after[0], before[0], atol=1e-9)
+    assert abs(after[1].dot(before[1])) == pytest.approx(1.0, abs=1e-12)
+    mode = doc.scene_object("ball").orientation
+    assert mode.mode == "fixed" and mode.bank is not None
+    doc.scene.evaluate(30.0)  # the scene still plays
+
+
+def test_an_orientation_the_scene_cannot_turn_is_refused(doc):
+    count = doc.undo_stack.count()
+    with pytest.raises(ValueError, match="mode: a frenet orientation needs a path"):
+        doc.set_orientation("ball", PathOrientation("frenet"))
+    with pytest.raises(ValueError, match="nobody"):
+        doc.set_orientation("ball", LookAtOrientation("nobody"))
+    assert doc.undo_stack.count() == count
+    assert doc.scene_object("ball").orientation.mode == "fixed"
