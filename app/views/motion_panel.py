@@ -6,8 +6,9 @@ stops at C", a distance-time track, position-time pairs) and its frames as numbe
 kind converts the timing (``core.timing.convert_timing``; speed constraints from the ease's
 span), Apply (or Enter in a field) sets the typed frames, refused with the reason in red when
 they cannot play. Orientation: a mode (fixed, keyed, Frenet, rotation-minimising, look-at), its
-up vector (upright or leaning into turns), the look-at target picked from the scene's objects,
-and a bank track added with one button. ``add_motion_menu`` puts the same choices, drawing and
+up vector (upright or leaning into turns), the look-at target picked from the scene's objects
+(the list, or Pick and a click on the object in the viewport or the outliner), and a bank track
+added with one button. ``add_motion_menu`` puts the same choices, drawing and
 removing the path in the Object menu.
 
 The rules (which fields a kind has, the timing or mode a choice makes) are the Qt-free functions
@@ -285,6 +286,13 @@ class MotionPanel(QWidget):
         self.target_label = QLabel("Target")
         self.target_combo = QComboBox()
         self.target_combo.setToolTip("The object looked at (its world position at every frame)")
+        self.pick_button = QPushButton("Pick")
+        self.pick_button.setCheckable(True)
+        self.pick_button.setToolTip(
+            "Click the object to look at in the viewport (or the outliner); Pick again cancels"
+        )
+        self._picking_for: str | None = None  # the object whose target a click picks
+        self._restoring = False
         self.bank_button = QPushButton("Add bank track")
         self.bank_button.setToolTip(
             "A bank channel (degrees about the forward axis), keyed 0 at the current frame: "
@@ -297,8 +305,9 @@ class MotionPanel(QWidget):
         form.addWidget(self.upright_box, 1, 1)
         form.addWidget(self.target_label, 2, 0)
         form.addWidget(self.target_combo, 2, 1)
-        form.addWidget(self.bank_button, 3, 1)
-        form.addWidget(self.bank_label, 4, 0, 1, 2)
+        form.addWidget(self.pick_button, 3, 1)
+        form.addWidget(self.bank_button, 4, 1)
+        form.addWidget(self.bank_label, 5, 0, 1, 2)
         form.setColumnStretch(1, 1)
         column.addWidget(self.orientation_box)
 
@@ -320,8 +329,9 @@ class MotionPanel(QWidget):
         self.upright_box.clicked.connect(lambda _checked: self._on_orientation())
         self.target_combo.activated.connect(lambda _index: self._on_orientation())
         self.bank_button.clicked.connect(self.add_bank_track)
-        document.sceneReplaced.connect(self.refresh)
-        document.selectionChanged.connect(self.refresh)
+        self.pick_button.toggled.connect(self._on_pick_toggled)
+        document.sceneReplaced.connect(self._on_scene_replaced)
+        document.selectionChanged.connect(self._on_selection)
         document.changed.connect(self._on_change)
         self.refresh()
 
@@ -398,7 +408,7 @@ class MotionPanel(QWidget):
             self.target_combo.setCurrentIndex(
                 found if found >= 0 else self.target_combo.count() - 1
             )
-        for widget in (self.target_label, self.target_combo):
+        for widget in (self.target_label, self.target_combo, self.pick_button):
             widget.setVisible(name == "look-at")
         has_bank = obj is not None and (
             BANK_CHANNEL in obj.channels or getattr(mode, "bank", None) is not None
@@ -489,6 +499,61 @@ class MotionPanel(QWidget):
         except ValueError:
             return Quaternion.identity()
         return q if isinstance(q, Quaternion) else Quaternion.from_array(q)
+
+    # -- picking the look-at target with a click --------------------------------------------
+
+    @property
+    def picking(self) -> bool:
+        """Whether the next object selected (a click in the viewport) becomes the target."""
+        return self._picking_for is not None
+
+    def start_picking(self) -> None:
+        """Let the next click on an object make it the selected object's look-at target."""
+        name = self._document.selected_object
+        if name is None:
+            return
+        self._picking_for = name
+        with QSignalBlocker(self.pick_button):
+            self.pick_button.setChecked(True)
+        self.pick_button.setText("Click an object…")
+        self._say("")
+
+    def stop_picking(self) -> None:
+        """Pick nothing (Pick again, another scene)."""
+        self._picking_for = None
+        with QSignalBlocker(self.pick_button):
+            self.pick_button.setChecked(False)
+        self.pick_button.setText("Pick")
+
+    def _on_pick_toggled(self, checked: bool) -> None:
+        if checked:
+            self.start_picking()
+            if not self.picking:
+                self.stop_picking()
+        else:
+            self.stop_picking()
+
+    def _on_scene_replaced(self) -> None:
+        self.stop_picking()
+        self.refresh()
+
+    def _on_selection(self) -> None:
+        if self._restoring:
+            return
+        looker = self._picking_for
+        picked = self._document.selected_object
+        if looker is None or picked == looker:
+            self.refresh()
+            return
+        self.stop_picking()
+        self._restoring = True
+        try:
+            self._document.set_selected_object(looker)  # the looker stays the one shown
+        finally:
+            self._restoring = False
+        if picked is not None:  # a click on empty space only cancels
+            self.choose_orientation(OrientationChoice("look-at", target=picked))
+        self.refresh()
 
     def add_bank_track(self) -> None:
         """Give the selected object a bank track (``Document.add_bank_track``): one undo step."""

@@ -217,3 +217,27 @@ def test_object_motion_menu_draws_removes_and_banks(qtbot, main_window):
     window.findChild(QAction, "add_bank_track").trigger()
     assert "bank" in document.scene_object(name).channels
     assert had_bank or document.undo_stack.text(document.undo_stack.index() - 1) == "Add bank track"
+
+
+def test_the_look_at_target_is_picked_by_clicking_an_object_in_the_viewport(qtbot, main_window):
+    window = main_window()
+    document = window._document
+    panel = window.views["inspector"].motion_panel
+    viewport = window.views["viewport"]
+    document.set_selected_object("cart")
+    choose_in_combo(qtbot, panel.orientation_combo, "look-at")
+    assert document.scene_object("cart").look_at_target is not None
+    panel.pick_button.click()
+    assert panel.picking
+    qtbot.wait(20)
+    viewport.repaint()  # where each object is drawn now
+    x, y = viewport.painter.screen_origins["comet"]
+    qtbot.mouseClick(viewport, Qt.MouseButton.LeftButton, pos=QPoint(round(x), round(y)))
+    assert document.scene_object("cart").look_at_target == "comet"
+    assert document.selected_object == "cart", "the looker stays selected"
+    assert not panel.picking and panel.target_combo.currentData() == "comet"
+    window.grab().save("/tmp/shots/motion_pick.png")
+    panel.pick_button.click()
+    qtbot.mouseClick(viewport, Qt.MouseButton.LeftButton, pos=QPoint(3, 3))  # empty space
+    assert document.scene_object("cart").look_at_target == "comet" and not panel.picking
+    assert document.selected_object == "cart"
