@@ -167,3 +167,29 @@ def test_remove_path_from_the_menu_keeps_the_object_where_it_is(qtbot, view):
     assert ball.position is None
     np.testing.assert_allclose(ball.local_position(25.0), where, atol=1e-9)
     assert not view.has_path() and "has no motion path" in view.title_label.text()
+
+
+def test_a_click_draws_in_the_projections_plane_at_the_given_depth():
+    from app.views.path_view.geometry import PROJECTIONS
+    from app.views.path_view.gestures import depth_axis, drawn_point
+
+    assert [depth_axis(PROJECTIONS[name]) for name in ("top", "front", "side")] == [1, 2, 0]
+    np.testing.assert_array_equal(drawn_point((2.0, 3.0), PROJECTIONS["top"], 7.0), (2, 7, 3))
+    np.testing.assert_array_equal(drawn_point((2.0, 3.0), PROJECTIONS["front"], 7.0), (2, 3, 7))
+    np.testing.assert_array_equal(drawn_point((2.0, 3.0), PROJECTIONS["side"], 7.0), (7, 3, 2))
+
+
+def test_a_new_path_is_drawn_in_the_plane_through_the_object_on_its_old_path(qtbot, view):
+    document = view._document
+    document.draw_path("ball", "linear", [(0, 0, 4), (10, 0, 8)])
+    document.set_current_frame(25.0)  # halfway along a sine ease: the path's middle, z = 6
+    view.set_projection("front")
+    _settle(qtbot, view)
+    view.start_drawing()
+    _click(qtbot, view, (3.0, 0.5, 0.0))
+    _click(qtbot, view, (7.0, -0.5, 0.0))
+    qtbot.keyClick(view.plot, Qt.Key.Key_Return)
+    assert document.undo_stack.text(1) == "Draw path"
+    points = np.asarray(document.path_motion("ball").path.points)
+    np.testing.assert_allclose(points[:, 2], 6.0, atol=1e-9)
+    assert document.path_motion("ball").path.kind == "linear", "the drawn kind stays"

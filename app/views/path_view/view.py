@@ -354,6 +354,9 @@ class PathView(QWidget):
         if not self.can_draw():
             return
         self._end_gesture()
+        shown = self.kind_box.currentData()
+        if shown is not None:  # the kind the selector shows is the one drawn
+            self._draw_kind = str(shown)
         self._drawing = []
         self.layers.set_grabbable(False)
         with QSignalBlocker(self.draw_button):
