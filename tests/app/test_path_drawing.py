@@ -193,3 +193,19 @@ def test_a_new_path_is_drawn_in_the_plane_through_the_object_on_its_old_path(qtb
     points = np.asarray(document.path_motion("ball").path.points)
     np.testing.assert_allclose(points[:, 2], 6.0, atol=1e-9)
     assert document.path_motion("ball").path.kind == "linear", "the drawn kind stays"
+
+
+@pytest.mark.qt_log_ignore("This plugin does not support")
+def test_the_right_click_menus_kind_converts_the_path(qtbot, view):
+    document = view._document
+    document.draw_path("ball", "natural", [(-5, 0, 0), (0, 0, 4), (5, 0, 0)])
+    view.fit()
+    _settle(qtbot, view)
+    qtbot.mouseClick(view.plot.viewport(), Qt.MouseButton.RightButton, pos=view.pixel_of((0, 0, 2)))
+    qtbot.waitUntil(view.menu.isVisible, timeout=2000)
+    assert view.menu.kind_actions["natural"].isChecked()
+    view.menu.kind_actions["hermite"].trigger()
+    view.menu.close()
+    path = document.path_motion("ball").path
+    assert path.kind == "hermite" and view.kind_box.currentData() == "hermite"
+    np.testing.assert_allclose(path.points, [(-5, 0, 0), (0, 0, 4), (5, 0, 0)])

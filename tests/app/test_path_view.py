@@ -497,8 +497,10 @@ def test_the_context_menu_deletes_the_point_right_clicked_and_switches_projectio
         "Draw path",
         "Finish path",
         "Remove path",
+        "Kind",
         "Projection",
     ]
+    assert view.menu.kind_actions["catmull-rom"].isChecked()
     assert view.key_actions.by_name["delete"].isEnabled()
     assert view.key_actions.by_name["remove_path"].isEnabled()
     assert not view.key_actions.by_name["finish"].isEnabled(), "no drawing to finish"

@@ -17,6 +17,7 @@ from PySide6.QtGui import QAction, QActionGroup
 from PySide6.QtWidgets import QMenu, QWidget
 
 from app.views.path_view.geometry import PROJECTION_LABELS
+from app.views.path_view.gestures import PATH_KIND_LABELS
 from app.views.plot_items import ActionSpec, KeyActions
 
 __all__ = ["PathCommands", "PathMenu", "path_actions"]
@@ -53,6 +54,11 @@ class PathCommands(Protocol):
     def has_path(self) -> bool: ...
 
     def remove_path(self) -> None: ...
+
+    def set_path_kind(self, kind: str) -> None: ...
+
+    @property
+    def path_kind(self) -> str | None: ...
 
 
 def path_actions(view: PathCommands, owner: QWidget, watched: Sequence[QObject]) -> KeyActions:
@@ -91,6 +97,16 @@ class PathMenu(QMenu):
         self.addAction(actions.by_name["draw"])
         self.addAction(actions.by_name["finish"])
         self.addAction(actions.by_name["remove_path"])
+        self.kinds = self.addMenu("Kind")
+        kind_group = QActionGroup(self)
+        self.kind_actions: dict[str, QAction] = {}
+        for name, label in PATH_KIND_LABELS.items():
+            action = self.kinds.addAction(label)
+            action.setCheckable(True)
+            action.setData(name)
+            kind_group.addAction(action)
+            self.kind_actions[name] = action
+        kind_group.triggered.connect(self._kind_chosen)
         self.addSeparator()
         projections = self.addMenu("Projection")
         group = QActionGroup(self)
@@ -110,6 +126,14 @@ class PathMenu(QMenu):
         view = self._view()
         for name, action in self.projection_actions.items():
             action.setChecked(view is not None and name == view.projection)
+        kind = None if view is None else view.path_kind
+        for name, action in self.kind_actions.items():
+            action.setChecked(name == kind)
+
+    def _kind_chosen(self, action: QAction) -> None:
+        view = self._view()
+        if view is not None:
+            view.set_path_kind(str(action.data()))
 
     def _projection_chosen(self, action: QAction) -> None:
         view = self._view()

@@ -331,6 +331,12 @@ class PathView(QWidget):
         """The kind the path being drawn (or the next one) is made as."""
         return self._draw_kind
 
+    @property
+    def path_kind(self) -> str | None:
+        """The kind the selector shows: the path's, or the kind to draw."""
+        data = self.kind_box.currentData()
+        return None if data is None else str(data)
+
     def is_drawing(self) -> bool:
         """Whether clicks are placing the points of a new path."""
         return self._drawing is not None
