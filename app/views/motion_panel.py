@@ -60,7 +60,9 @@ __all__ = [
     "ORIENTATION_LABELS",
     "TIMING_KINDS",
     "MotionPanel",
+    "OrientationChoice",
     "add_motion_menu",
+    "converted_timing",
     "orientation_for",
     "timing_fields",
     "timing_from_fields",
@@ -121,6 +123,9 @@ ORIENTATION_LABELS: dict[str, str] = {
 }
 """Orientation mode (``core.orientation.ORIENTATION_MODES``) → the name the selector shows."""
 _FIELD_LIMIT = 1e6
+_SHOWN_PARTS = frozenset({"timing", "orientation", "channels"})
+"""The parts of an object edit the panel shows (a path given or taken away changes the timing
+too; a path point dragged changes nothing shown)."""
 
 
 # --- the rules, Qt-free -----------------------------------------------------------------------
@@ -292,6 +297,7 @@ class MotionPanel(QWidget):
             "Click the object to look at in the viewport (or the outliner); Pick again cancels"
         )
         self._picking_for: str | None = None  # the object whose target a click picks
+        self._dirty = True
         self._restoring = False
         self.bank_button = QPushButton("Add bank track")
         self.bank_button.setToolTip(
@@ -347,12 +353,26 @@ class MotionPanel(QWidget):
             return None
 
     def _on_change(self, change: DocumentChange) -> None:
+        """Follow the edits of the selected object that change what is shown (a drag step of a
+        key or a path point repaints nothing here unless its timing or orientation moved)."""
         name = self._document.selected_object
-        if change.structure is not None or (name is not None and change.touches(name)):
+        parts = frozenset() if name is None else change.parts(name)
+        if change.structure is not None or parts & _SHOWN_PARTS:
+            self.refresh()
+
+    def showEvent(self, event: Any) -> None:
+        """Catch up with changes made while hidden."""
+        super().showEvent(event)
+        if self._dirty:
             self.refresh()
 
     def refresh(self) -> None:
-        """Show the selected object's timing and orientation (nothing to set without one)."""
+        """Show the selected object's timing and orientation (nothing to set without one); while
+        hidden, only note that it must (``showEvent`` catches up)."""
+        if not self.isVisible():
+            self._dirty = True
+            return
+        self._dirty = False
         obj = self._object()
         self.setEnabled(obj is not None)
         motion = None if obj is None else obj.position
