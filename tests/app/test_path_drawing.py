@@ -209,3 +209,17 @@ def test_the_right_click_menus_kind_converts_the_path(qtbot, view):
     path = document.path_motion("ball").path
     assert path.kind == "hermite" and view.kind_box.currentData() == "hermite"
     np.testing.assert_allclose(path.points, [(-5, 0, 0), (0, 0, 4), (5, 0, 0)])
+
+
+def test_ctrl_clicks_draw_on_the_whole_unit_grid(qtbot, view):
+    document = view._document
+    view.start_drawing()
+    for point in ((-5.2, 0.0, 0.3), (4.8, 0.0, -0.4)):
+        qtbot.mouseClick(
+            view.plot.viewport(),
+            Qt.MouseButton.LeftButton,
+            Qt.KeyboardModifier.ControlModifier,
+            view.pixel_of(point),
+        )
+    qtbot.keyClick(view.plot, Qt.Key.Key_Return)
+    np.testing.assert_array_equal(document.path_motion("ball").path.points, [(-5, 0, 0), (5, 0, 0)])

@@ -21,7 +21,8 @@ stays put during a drag (Home frames the path).
 A second row gives the path's kind (choosing another converts the path keeping its points, one
 undo step), Draw, and the selected point's x, y, z as numbers (Enter applies, one undo step).
 Draw (the button, the menu, or ``start_drawing``) makes every click put a point in the
-projection's plane at the depth of the object's plane (``gestures.drawn_point``); Enter, a
+projection's plane at the depth of the object's plane (``gestures.drawn_point``; Ctrl puts it
+on the whole-unit grid); Enter, a
 double-click or Draw again ends it, giving the object a path of the chosen kind in one undo
 step (``Document.draw_path``); Esc drops it. The view keeps only its projection, the selected
 control point (remapped by each path edit's record), the gesture in progress and the points of
@@ -105,7 +106,7 @@ _HINT = (
     "double-click ends, Esc cancels · wheel zooms, drag on empty space pans · right-click for "
     "the menu"
 )
-_DRAW_HINT = "Click points · Enter ends · Esc cancels"
+_DRAW_HINT = "Click points (Ctrl: on the grid) · Enter ends · Esc cancels"
 _DRAW_KIND = "catmull-rom"
 """The kind a new path is drawn as until another is chosen: smooth through every click."""
 _POINT_LIMIT = 1e6
@@ -378,10 +379,13 @@ class PathView(QWidget):
         self._show_sketch()
         self.plot.setFocus(Qt.FocusReason.OtherFocusReason)  # Enter and Esc reach the view
 
-    def add_drawn_point(self, at: tuple[float, float]) -> None:
-        """Put the next point of the drawing at plot coordinates ``at`` (a click does this)."""
+    def add_drawn_point(self, at: tuple[float, float], snap: bool = False) -> None:
+        """Put the next point of the drawing at plot coordinates ``at`` (a click does this;
+        ``snap``, a Ctrl+click: on the whole-unit grid)."""
         if self._drawing is None:
             return
+        if snap:
+            at = (float(np.round(at[0])) + 0.0, float(np.round(at[1])) + 0.0)  # no -0
         depth = float(self._depth_point()[gestures.depth_axis(self._axes())])
         self._drawing.append(gestures.drawn_point(at, self._axes(), depth))
         self._show_sketch()
@@ -841,7 +845,8 @@ class PathView(QWidget):
             if inside and ev.double():
                 self.finish_drawing()  # its first click placed the last point
             elif inside:
-                self.add_drawn_point((where.x(), where.y()))
+                snap = bool(ev.modifiers() & Qt.KeyboardModifier.ControlModifier)
+                self.add_drawn_point((where.x(), where.y()), snap)
             ev.accept()
             return
         if ev.isAccepted():
