@@ -93,6 +93,7 @@ FIELD_LABELS: dict[str, str] = {
     "end": "End",
     "rest": "Rest at",
     "fastest": "Fastest at",
+    "until": "Fastest until",
     "stop": "Stops at",
 }
 """A timing field → its label; every field is a frame."""
@@ -105,6 +106,7 @@ _FIELD_TIPS: dict[str, str] = {
     "end": "the ease ends at",
     "rest": "the object is at rest at",
     "fastest": "the object is fastest at",
+    "until": "the object stays fastest until",
     "stop": "the object stops at",
 }
 _KIND_FIELDS: dict[str, tuple[str, ...]] = {
@@ -146,7 +148,9 @@ def timing_fields(timing: Any) -> dict[str, float]:
         return {}
     if kind == SPEED_CONSTRAINTS:
         assert timing.speed_constraints is not None
-        rest, (fastest, _), stop = timing.speed_constraints
+        rest, (fastest, until), stop = timing.speed_constraints
+        if until > fastest:  # fastest over a stretch (dragged apart in the ease profile)
+            return {"rest": rest, "fastest": fastest, "until": until, "stop": stop}
         return {"rest": rest, "fastest": fastest, "stop": stop}
     out = {"start": timing.start}
     span = timing.end - timing.start
@@ -166,7 +170,10 @@ def timing_from_fields(kind: str, fields: dict[str, float]) -> EaseTiming:
     if missing:
         raise ValueError(f"{missing[0]}: the {kind} timing needs {', '.join(names)}")
     if kind == SPEED_CONSTRAINTS:
-        return EaseTiming.from_speed_constraints(fields["rest"], fields["fastest"], fields["stop"])
+        fastest: float | tuple[float, float] = fields["fastest"]
+        if "until" in fields and fields["until"] != fields["fastest"]:
+            fastest = (fields["fastest"], fields["until"])
+        return EaseTiming.from_speed_constraints(fields["rest"], fastest, fields["stop"])
     start, end = fields["start"], fields["end"]
     if not end > start:
         raise ValueError(f"end: the ease must end after it starts (start {start:g}, end {end:g})")
@@ -387,7 +394,7 @@ class MotionPanel(QWidget):
                 -1 if kind is None else self.timing_combo.findData(kind)
             )
         fields = {} if motion is None else timing_fields(motion.timing)
-        shown = _KIND_FIELDS.get(kind or "", ())
+        shown = tuple(fields) if kind == SPEED_CONSTRAINTS else _KIND_FIELDS.get(kind or "", ())
         for name, spin in self.field_spins.items():
             visible = name in shown
             spin.setVisible(visible)
@@ -468,7 +475,7 @@ class MotionPanel(QWidget):
         kind = self.timing_combo.currentData()
         if obj is None or not isinstance(obj.position, PathMotion) or kind is None:
             return
-        names = _KIND_FIELDS.get(str(kind), ())
+        names = [name for name, spin in self.field_spins.items() if spin.isVisibleTo(self)]
         fields = {name: self.field_spins[name].value() for name in names}
         try:
             timing = timing_from_fields(str(kind), fields)

@@ -241,3 +241,18 @@ def test_the_look_at_target_is_picked_by_clicking_an_object_in_the_viewport(qtbo
     qtbot.mouseClick(viewport, Qt.MouseButton.LeftButton, pos=QPoint(3, 3))  # empty space
     assert document.scene_object("cart").look_at_target == "comet" and not panel.picking
     assert document.selected_object == "cart"
+
+
+def test_a_fastest_stretch_is_shown_and_kept(qtbot, panel):
+    document = panel._document
+    stretch = EaseTiming.from_speed_constraints(5.0, (20.0, 30.0), 45.0)
+    document.set_timing("glider", stretch)
+    assert _visible_fields(panel) == ["rest", "fastest", "until", "stop"]
+    assert panel.field_spins["until"].value() == 30.0
+    type_number(qtbot, panel.field_spins["until"], "35")
+    assert document.path_motion("glider").timing.speed_constraints == (5.0, (20.0, 35.0), 45.0)
+    assert timing_fields(EaseTiming.from_speed_constraints(5, 20, 45)) == {
+        "rest": 5.0,
+        "fastest": 20.0,
+        "stop": 45.0,
+    }
