@@ -51,7 +51,6 @@ from app.render_dialog import add_render_actions
 from app.scene_loader import BACKGROUND_BYTES, SceneLoad
 from app.shortcuts_help import ShortcutsWindow, shortcut_rows
 from app.views.frame_axis import FrameAxis
-from app.views.motion_panel import add_motion_menu
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable
@@ -634,6 +633,8 @@ class MainWindow(QMainWindow):
                 "delete_selected",
             ],
         )
+        from app.views.motion_panel import add_motion_menu  # (here: beside the menu it fills)
+
         self.motion_menu = add_motion_menu(self, self.object_menu)  # path, timing, orientation
         self.key_menu = menu("&Key", ["insert_key", "delete_keys"])
         self.channel_menu = menu("&Channel", ["add_channel"])
