@@ -636,6 +636,9 @@ class MainWindow(QMainWindow):
                 "delete_selected",
             ],
         )
+        from app.views.motion_panel import add_motion_menu  # (here: beside the menu it fills)
+
+        self.motion_menu = add_motion_menu(self, self.object_menu)  # path, timing, orientation
         self.key_menu = menu("&Key", ["insert_key", "delete_keys"])
         self.channel_menu = menu("&Channel", ["add_channel"])
         self._add_channel_commands()
