@@ -893,8 +893,9 @@ def _run_render(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if interrupted:
         print(f"interrupted: {job.done} of {len(frames)} frames kept in {where}", file=err)
         return 130
+    plural = "" if job.done == 1 else "s"
     print(
-        f"rendered {job.done} frames ({settings.width}×{settings.height}) to {where} in "
+        f"rendered {job.done} frame{plural} ({settings.width}×{settings.height}) to {where} in "
         f"{seconds:.1f} s ({rate:.1f} frames/s)",
         file=out,
     )
