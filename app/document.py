@@ -38,6 +38,7 @@ from os import PathLike
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
@@ -54,6 +55,7 @@ from app.describe import (
 )
 from app.live_edit import LiveEdit
 from app.pose_cache import PoseCache
+from app.pose_edit import keyed_with, moved_rest
 from app.selection import (
     HANDLE_SIDES,
     HandleSelection,
@@ -65,9 +67,11 @@ from app.selection import (
 from core import keytools, organise, validate
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
 from core.organise import Arrangement, arrange
+from core.orientation import FixedOrientation, KeyedOrientation, OrientationMode
 from core.paths import insert_point, move_point, remove_point
+from core.quaternion import Quaternion
 from core.render import RenderSettings
-from core.scene import SCALE_CHANNEL, Scene, SceneObject
+from core.scene import POSITION_CHANNELS, SCALE_CHANNEL, Scene, SceneObject
 from core.scene_io import load_scene, save_scene
 from core.timing import EaseTiming, PathMotion
 from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDelta
@@ -105,6 +109,10 @@ class Document(QObject):
     modifiedChanged = Signal(bool)
     pathChanged = Signal(object)
     locksChanged = Signal()
+    autoKeyChanged = Signal(bool)
+    pendingChanged = Signal()
+    """The unkeyed values (``pending``) changed: set by an edit with auto-key off, dropped by
+    keying, reverting, a frame change or an edit of their track."""
 
     def __init__(
         self, scene: Scene | None = None, parent: QObject | None = None, undo_limit: int = 0
@@ -131,6 +139,10 @@ class Document(QObject):
         self._base = copy.deepcopy(self._scene)
         self._base_serial = 0
         self._history: list[EditCommand] = []  # the stack's commands, bottom first
+        self._auto_key = False
+        self._pending: dict[TrackKey, float] = {}
+        self._pending_orientation: dict[str, Quaternion] = {}
+        self._pending_poses: dict[str, tuple[Any, Any]] | None = None
 
     # -- state --------------------------------------------------------------------------------
 
@@ -178,12 +190,15 @@ class Document(QObject):
         the same frame; after an edit only the edited objects and their dependents are evaluated
         again (``app.pose_cache``). Treat the poses as read-only."""
         f = float(self._current_frame if frame is None else frame)
+        if f == self._current_frame and (self._pending or self._pending_orientation):
+            return dict(self._poses_with_pending())
         return self._poses.poses(self._scene, f)
 
     def set_current_frame(self, frame: float) -> None:
         """Set the current frame (not clamped to the frame range); emits if it changed."""
         value = validate.finite(frame, "frame")
         if value != self._current_frame:
+            self.revert_pending()  # as Blender: a frame change shows the keyed values again
             self._current_frame = value
             self.currentFrameChanged.emit(value)
 
@@ -431,6 +446,7 @@ class Document(QObject):
         old_path, old_frame = self._file_path, self._current_frame
         self._scene = scene
         self._poses.changed()
+        self._drop_pending(lambda _key: True, emit=False)
         self._file_path = path
         self._selected_object = None
         self._selected_objects = ()
@@ -521,6 +537,8 @@ class Document(QObject):
             self._poses.changed()
         elif change.objects:
             self._poses.changed(change.objects)
+        self._pending_poses = None
+        self._follow_pending(change)
         self.changed.emit(change)
         after = (
             self._selected_object,
@@ -681,13 +699,16 @@ class Document(QObject):
         track."""
         f = validate.finite(frame, "frame")
         v = None if value is None else validate.finite(value, "value")
-        chosen = dict.fromkeys(channels)
+        here = v is None and f == self._current_frame  # an unkeyed value is keyed as it shows
+        chosen = {key: self._pending.get(key) if here else v for key in channels}
         for key in chosen:
             self.track(*key)
         return self._edit_keys(
             key_count_text("Insert", len(chosen)),
             chosen,
-            lambda track, _: track.insert_key(*(track.cycle_key(f, v) if cycle_aware else (f, v))),
+            lambda track, value: track.insert_key(
+                *(track.cycle_key(f, value) if cycle_aware else (f, value))
+            ),
             select_targets=True,
         )
 
@@ -713,6 +734,8 @@ class Document(QObject):
             keys = self.insert_keys([(obj, channel)], f, v, cycle_aware)
             return sorted(keys[(obj, channel)])[0]
         validate.name(channel, "channel")
+        if v is None and f == self._current_frame:
+            v = self._pending.get((obj, channel))
         start = v if v is not None else (1.0 if channel == SCALE_CHANNEL else 0.0)
         track = Track.from_keys([f], [start])
 
@@ -1050,3 +1073,169 @@ class Document(QObject):
     def reorder_object(self, name: str, index: int) -> None:
         """Move an object to position index in the scene's order: "Reorder 'a'"."""
         self._organise(f"Reorder {name!r}", lambda scene: organise.reorder(scene, name, index))
+
+    # -- auto-key and unkeyed values ------------------------------------------------------------
+    #
+    # An unkeyed value (a change of an animated channel made with auto-key off) is view state of
+    # the session, kept here and not in the scene: it is not part of the animation (a frame change
+    # drops it, as Blender's), it must never reach the saved file or the undo history, and every
+    # view (the inspector's orange field, the viewport's marker and pose, the I key) reads it from
+    # the one place. While some are pending, ``world_poses`` at the current frame shows them.
+
+    @property
+    def auto_key(self) -> bool:
+        """Whether a changed value (inspector, viewport gizmo) is keyed at the current frame."""
+        return self._auto_key
+
+    def set_auto_key(self, on: bool) -> None:
+        """Turn auto-key (the timeline's record toggle) on or off; emits if it changed."""
+        if bool(on) != self._auto_key:
+            self._auto_key = bool(on)
+            self.autoKeyChanged.emit(self._auto_key)
+
+    @property
+    def pending(self) -> dict[TrackKey, float]:
+        """(object, channel) → an unkeyed value shown at the current frame (a copy)."""
+        return dict(self._pending)
+
+    @property
+    def pending_orientations(self) -> dict[str, Quaternion]:
+        """Object → an unkeyed orientation (relative to its parent) of a keyed orientation."""
+        return dict(self._pending_orientation)
+
+    def has_pending(self, obj: str | None = None) -> bool:
+        """Whether obj (None: any object) has an unkeyed value or orientation."""
+        if obj is None:
+            return bool(self._pending or self._pending_orientation)
+        return obj in self._pending_orientation or any(name == obj for name, _ in self._pending)
+
+    def set_pending(
+        self,
+        values: Mapping[TrackKey, float],
+        orientations: Mapping[str, Quaternion] | None = None,
+    ) -> None:
+        """Show unkeyed values of keyed channels (and unkeyed orientations of keyed orientations)
+        at the current frame, replacing those given; refused for a channel without keys."""
+        checked: dict[TrackKey, float] = {}
+        for (obj, channel), value in values.items():
+            if channel not in self.scene_object(obj).tracks:
+                raise ValueError(f"channel: {obj}.{channel} has no keys to differ from")
+            checked[obj, channel] = validate.finite(value, f"{obj}.{channel}")
+        turned: dict[str, Quaternion] = {}
+        for obj, q in (orientations or {}).items():
+            if not isinstance(self.scene_object(obj).orientation, KeyedOrientation):
+                raise ValueError(f"orientation: {obj!r} has no orientation keys to differ from")
+            turned[obj] = q if isinstance(q, Quaternion) else Quaternion.from_array(q)
+        if not checked and not turned:
+            return
+        self._pending.update(checked)
+        self._pending_orientation.update(turned)
+        self._pending_changed()
+
+    def revert_pending(self, obj: str | None = None) -> None:
+        """Drop the unkeyed values of obj (None: of every object): the keyed ones show again."""
+        self._drop_pending(lambda name: obj is None or name == obj)
+
+    def key_pending(self, obj: str | None = None) -> None:
+        """Key the unkeyed values of obj (None: every object) at the current frame: one undo step
+        for the channels ("Insert 2 keys"), one for each keyed orientation ("Key orientation")."""
+        frame = self._current_frame
+        channels = [key for key in self._pending if obj is None or key[0] == obj]
+        turned = {
+            name: q for name, q in self._pending_orientation.items() if obj is None or name == obj
+        }
+        if channels:
+            self.insert_keys(channels, frame)
+        for name, q in turned.items():
+
+            def key(o: SceneObject, q: Quaternion = q) -> ObjectEdit:
+                return o.set_orientation(keyed_with(o.orientation, frame, q))
+
+            self.apply_edit("Key orientation", name, key)
+
+    def _pending_changed(self) -> None:
+        self._pending_poses = None
+        self.pendingChanged.emit()
+
+    def _drop_pending(self, which: Callable[[str], bool], emit: bool = True) -> None:
+        dropped = [key for key in self._pending if which(key[0])]
+        turned = [name for name in self._pending_orientation if which(name)]
+        for key in dropped:
+            del self._pending[key]
+        for name in turned:
+            del self._pending_orientation[name]
+        if (dropped or turned) and emit:
+            self._pending_changed()
+
+    def _follow_pending(self, change: DocumentChange) -> None:
+        """An edit of a channel's keys (or of an orientation) ends its unkeyed value; so does
+        the channel or the object going away."""
+        if not self._pending and not self._pending_orientation:
+            return
+        gone = [
+            key
+            for key in self._pending
+            if change.track(*key) is not None or self._key_count(*key) is None
+        ]
+        turned = [
+            name
+            for name in self._pending_orientation
+            if "orientation" in change.parts(name)
+            or not self._exists(name)
+            or not isinstance(self.scene_object(name).orientation, KeyedOrientation)
+        ]
+        for key in gone:
+            del self._pending[key]
+        for name in turned:
+            del self._pending_orientation[name]
+        if gone or turned:
+            self.pendingChanged.emit()
+
+    def _poses_with_pending(self) -> dict[str, tuple[Any, Any]]:
+        """World poses at the current frame with the unkeyed values in place of the keyed: the
+        tracks and orientations are swapped for constants while the scene is evaluated, and put
+        back (the scene is the same before and after)."""
+        if self._pending_poses is not None:
+            return self._pending_poses
+        frame = self._current_frame
+        swapped: list[tuple[SceneObject, str, Any]] = []
+        turned: list[tuple[SceneObject, OrientationMode]] = []
+        try:
+            for (obj, channel), value in self._pending.items():
+                target = self.scene_object(obj)
+                swapped.append((target, channel, target.tracks[channel]))
+                target.tracks[channel] = Track.from_keys([frame], [value])
+            for obj, q in self._pending_orientation.items():
+                target = self.scene_object(obj)
+                turned.append((target, target.orientation))
+                target.orientation = FixedOrientation(q, bank=target.orientation.bank)
+            poses = self._scene.world_state(frame).poses()
+        finally:
+            for target, channel, track in swapped:
+                target.tracks[channel] = track
+            for target, mode in turned:
+                target.orientation = mode
+        self._pending_poses = poses
+        return poses
+
+    def set_channel_value(self, obj: str, channel: str, value: float) -> None:
+        """A typed value of obj's channel at the current frame (the inspector's): keyed there
+        with auto-key on ("Insert 1 key"), else an unkeyed value of a keyed channel; a channel
+        without keys takes it as its constant (x/y/z move the object's rest place, its parent
+        offset: "Move 'ball'"; other channels get a one-key track)."""
+        v = validate.finite(value, "value")
+        target = self.scene_object(obj)
+        if channel in target.expressions:
+            raise ValueError(f"channel: {obj}.{channel} is an expression, not a value")
+        frame = self._current_frame
+        if self._auto_key:
+            self.insert_key(obj, channel, frame, v)
+        elif channel in target.tracks:
+            self.set_pending({(obj, channel): v})
+        elif channel in POSITION_CHANNELS:
+            now = float(target.local_position(frame)[POSITION_CHANNELS.index(channel)])
+            step = np.zeros(3)
+            step[POSITION_CHANNELS.index(channel)] = v - now
+            self.apply_edit(f"Move {obj!r}", obj, lambda o: moved_rest(o, step))
+        else:
+            self.insert_key(obj, channel, frame, v)

@@ -579,6 +579,10 @@ class MainWindow(QMainWindow):
         if play is not None:
             play.setObjectName("play_pause")
             self.scene_actions["play_pause"] = play
+        record = getattr(self.views.get("timeline"), "auto_key_action", None)
+        if record is not None:
+            record.setObjectName("auto_key")
+            self.scene_actions["auto_key"] = record
 
     def _make_menus(self) -> None:
         bar = self.menuBar()
@@ -633,7 +637,11 @@ class MainWindow(QMainWindow):
                 "delete_selected",
             ],
         )
-        self.key_menu = menu("&Key", ["insert_key", "delete_keys"])
+        self.key_menu = menu("&Key", ["insert_key", "delete_keys", None, "auto_key"])
+        for attribute in ("interpolation_menu", "tangent_menu"):
+            submenu = getattr(self.views.get("graph_editor"), attribute, None)
+            if isinstance(submenu, QMenu):
+                self.key_menu.addMenu(submenu)
         self.channel_menu = menu("&Channel", ["add_channel"])
 
         view_menu = bar.addMenu("&View")

@@ -350,6 +350,29 @@ def _icon(kind: str, palette: QPalette) -> QIcon:
     return icon
 
 
+def record_icon(palette: QPalette) -> QIcon:
+    """Blender's record button: a red dot while on, a ring in the button-text colour while off."""
+    icon = QIcon()
+    off = palette.color(QPalette.ColorGroup.Active, QPalette.ColorRole.ButtonText)
+    for state, colour in ((QIcon.State.Off, off), (QIcon.State.On, QColor(theme.X_COLOR))):
+        for ratio in (1.0, 2.0):
+            pixmap = QPixmap(int(16 * ratio), int(16 * ratio))
+            pixmap.setDevicePixelRatio(ratio)
+            pixmap.fill(Qt.GlobalColor.transparent)
+            painter = QPainter(pixmap)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            if state == QIcon.State.On:
+                painter.setPen(Qt.PenStyle.NoPen)
+                painter.setBrush(colour)
+            else:
+                painter.setPen(QPen(colour, 1.5))
+                painter.setBrush(Qt.BrushStyle.NoBrush)
+            painter.drawEllipse(QRectF(3.5, 3.5, 9.0, 9.0))
+            painter.end()
+            icon.addPixmap(pixmap, QIcon.Mode.Normal, state)
+    return icon
+
+
 def _triangle(
     painter: QPainter, x0: float, x1: float, top: float = 3.0, bottom: float = 13.0
 ) -> None:
@@ -382,6 +405,8 @@ def _draw_icon(painter: QPainter, kind: str, colour: QColor) -> None:
     elif kind == "previous-key":
         _triangle(painter, 14.0, 8.0, 4.0, 12.0)
         _diamond(painter, 4.5)
+    elif kind == "record":
+        painter.drawEllipse(QRectF(3.5, 3.5, 9.0, 9.0))
     elif kind == "loop":
         pen = QPen(colour, 1.6)
         painter.setPen(pen)
@@ -735,6 +760,17 @@ class Timeline(QWidget):
         self.loop_action.setCheckable(True)
         self.loop_action.setChecked(self.playback.loop)
         self.loop_action.toggled.connect(self.playback.set_loop)
+        self.auto_key_action = self._action(
+            "Auto-Key", "record", None,
+            "Auto-key (record): a value changed in the inspector or the viewport is keyed at the "
+            "current frame; off, a change of an animated value stays unkeyed (orange) until "
+            "keyed (I) or the frame changes",
+        )  # fmt: skip
+        self.auto_key_action.setCheckable(True)
+        self.auto_key_action.setIcon(record_icon(self.palette()))
+        self.auto_key_action.setChecked(document.auto_key)
+        self.auto_key_action.toggled.connect(document.set_auto_key)
+        document.autoKeyChanged.connect(self.auto_key_action.setChecked)
 
         self.start_spin = _FrameSpinBox("First frame of the scene (one undo step per change)")
         self.end_spin = _FrameSpinBox("Last frame of the scene (one undo step per change)")
@@ -767,6 +803,7 @@ class Timeline(QWidget):
             self.next_frame_action,
             self.next_key_action,
             self.loop_action,
+            self.auto_key_action,
         ):
             button = QToolButton(self)
             button.setDefaultAction(action)

@@ -7,7 +7,12 @@ paint are kept in ``drawn_poses``. The widget draws every part of a render but t
 (a render's default; they would halve the editor's playback rate).
 
 Mouse: left drag orbits, middle drag (or Shift + left drag) pans, the wheel zooms, a click on an
-object selects it. ``C`` (or the Camera button) looks through the scene camera; orbiting, panning
+object selects it. The selected object carries the move/rotate gizmo (``app.views.gizmo``): a drag
+of an arrow, a plane handle or a ring moves or turns it through ``app.pose_edit.PoseEdit`` (one
+undo step; keyed at the current frame with auto-key on; Ctrl snaps; Esc or a right click cancels;
+the status bar says so while it runs). Unkeyed values (auto-key off) show at the object as an
+orange ring. A right click elsewhere opens the menu of what applies there (``context_menu``).
+``C`` (or the Camera button) looks through the scene camera; orbiting, panning
 or zooming from there leaves the camera view where the camera stands. Home frames the scene.
 QOpenGLWidget cannot render offscreen, hence QPainter (design.md §6). The background, ground grid
 and root paths are drawn into a cached pixmap that is redrawn only when they change (view, size,
@@ -24,16 +29,24 @@ import numpy as np
 from PySide6.QtCore import QPointF, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
+    QColor,
+    QContextMenuEvent,
+    QKeyEvent,
     QKeySequence,
     QMouseEvent,
     QPainter,
     QPaintEvent,
+    QPen,
+    QPolygonF,
     QResizeEvent,
     QWheelEvent,
 )
-from PySide6.QtWidgets import QToolButton, QWidget
+from PySide6.QtWidgets import QMainWindow, QMenu, QToolButton, QWidget
 
+from app import theme
 from app.changes import DocumentChange
+from app.pose_edit import PoseEdit, key_position, moved_rest
+from app.views import gizmo
 from app.views.projection import OrbitCamera, View
 from app.views.scene_painter import MODEL_TRIANGLES, ScenePainter
 from core.curve import FloatArray
@@ -97,6 +110,14 @@ class Viewport(QWidget):
         self._last_pos = QPointF()
         self._drag: str | None = None
         self._moved = False
+        self._gizmo_drag: tuple[str, PoseEdit, np.ndarray, QPointF] | None = None
+        self._no_menu = False
+        self.drawn_gizmo: gizmo.GizmoShape | None = None
+        """The gizmo the last paint drew (over the selected object), or None."""
+        self.drawn_unkeyed: tuple[str, ...] = ()
+        """The objects the last paint marked as having unkeyed values."""
+        self.gizmo_handle: str | None = None
+        """The gizmo handle being dragged, or None."""
 
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.setMinimumSize(240, 160)
@@ -124,6 +145,7 @@ class Viewport(QWidget):
         document.changed.connect(self._on_change)
         document.sceneReplaced.connect(self._scene_replaced)
         document.selectionChanged.connect(self.update)
+        document.pendingChanged.connect(self.update)
         self._scene_replaced()
 
     # -- public view state ------------------------------------------------------------------
@@ -281,8 +303,63 @@ class Viewport(QWidget):
                 layered=True,
                 dpr=self.devicePixelRatioF(),
             )
+            self._paint_overlay(painter, view)
         finally:
             painter.end()
+
+    def _paint_overlay(self, painter: QPainter, view: View) -> None:
+        """The unkeyed markers and the selected object's gizmo, over the scene."""
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        poses = self._poses()
+        document = self._document
+        unkeyed = tuple(name for name in poses if document.has_pending(name))
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.setPen(QPen(QColor(gizmo.UNKEYED_COLOR), 2.0))
+        for name in unkeyed:
+            xy = self.project(poses[name][0])[0]
+            if np.all(np.isfinite(xy)):
+                painter.drawEllipse(QPointF(*xy), 11.0, 11.0)
+                painter.drawText(QPointF(xy[0] + 14.0, xy[1] + 16.0), "unkeyed")
+        self.drawn_unkeyed = unkeyed
+        self.drawn_gizmo = shape = self._gizmo_shape(view)
+        if shape is None:
+            return
+        grabbed = self.gizmo_handle
+        colours = {axis: QColor(theme.AXIS_COLORS[axis]) for axis in "xyz"}
+        for name, line in shape.rings.items():
+            colour = QColor(theme.SELECTION) if name == grabbed else colours[name[1]]
+            painter.setPen(QPen(colour, 2.0 if name == grabbed else 1.0))
+            finite = np.all(np.isfinite(line), axis=1)
+            painter.drawPolyline(QPolygonF([QPointF(x, y) for x, y in line[finite]]))
+        for name, corners in shape.planes.items():
+            colour = QColor(colours[next(a for a in "xyz" if a not in name)])
+            if name == grabbed:
+                colour = QColor(theme.SELECTION)
+            painter.setPen(QPen(colour, 1.0))
+            fill = QColor(colour)
+            fill.setAlpha(110)
+            painter.setBrush(fill)
+            painter.drawPolygon(QPolygonF([QPointF(x, y) for x, y in corners]))
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        for name, ends in shape.arrows.items():
+            colour = QColor(theme.SELECTION) if name == grabbed else colours[name]
+            painter.setPen(QPen(colour, 2.0))
+            a, b = QPointF(*ends[0]), QPointF(*ends[1])
+            painter.drawLine(a, b)
+            painter.setBrush(colour)
+            painter.drawEllipse(b, 4.0, 4.0)
+            painter.setBrush(Qt.BrushStyle.NoBrush)
+
+    def _gizmo_shape(self, view: View) -> gizmo.GizmoShape | None:
+        """The gizmo of the selected object (none in the camera view or without a selection)."""
+        name = self._document.selected_object
+        poses = self._poses()
+        if name is None or name not in poses or self._through_camera:
+            return None
+        pivot = self._gizmo_drag[2] if self._gizmo_drag is not None else poses[name][0]
+        mode = self._document.scene_object(name).orientation
+        turns = type(mode).__name__ in ("FixedOrientation", "KeyedOrientation")
+        return gizmo.shape(view, pivot, rings=turns)
 
     # -- layout -----------------------------------------------------------------------------
 
@@ -299,6 +376,15 @@ class Viewport(QWidget):
     def mousePressEvent(self, event: QMouseEvent) -> None:
         self._frame_if_pending()
         button = event.button()
+        if self._gizmo_drag is not None:
+            if button == Qt.MouseButton.RightButton:
+                self.cancel_gizmo_drag()
+                self._no_menu = True
+            event.accept()
+            return
+        if button == Qt.MouseButton.LeftButton and self._start_gizmo_drag(event.position()):
+            event.accept()
+            return
         shift = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
         if button == Qt.MouseButton.LeftButton:
             self._drag = "pan" if shift else "orbit"
@@ -313,6 +399,11 @@ class Viewport(QWidget):
         event.accept()
 
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
+        if self._gizmo_drag is not None:
+            ctrl = bool(event.modifiers() & Qt.KeyboardModifier.ControlModifier)
+            self._gizmo_move(event.position(), ctrl)
+            event.accept()
+            return
         if self._drag is None or self._press is None:
             super().mouseMoveEvent(event)
             return
@@ -334,6 +425,11 @@ class Viewport(QWidget):
         event.accept()
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
+        if self._gizmo_drag is not None:
+            if event.button() == Qt.MouseButton.LeftButton:
+                self._end_gizmo_drag(commit=True)
+            event.accept()
+            return
         if self._drag is None:
             super().mouseReleaseEvent(event)
             return
@@ -364,10 +460,177 @@ class Viewport(QWidget):
         self.set_camera_view(False)
 
     def _select_at(self, pos: QPointF) -> None:
+        # A click on empty space deselects (Blender's click-select).
+        self._document.set_selected_object(self.object_at(pos))
+
+    # -- the gizmo ----------------------------------------------------------------------------
+
+    def _status(self, text: str) -> None:
+        window = self.window()
+        if isinstance(window, QMainWindow):
+            if text:
+                window.statusBar().showMessage(text)
+            else:
+                window.statusBar().clearMessage()
+
+    def _start_gizmo_drag(self, pos: QPointF) -> bool:
+        """Grab the gizmo handle under the pointer, if any (a press elsewhere returns False)."""
+        shape = self._gizmo_shape(self.current_view())
+        if shape is None:
+            return False
+        handle = gizmo.hit_handle(shape, (pos.x(), pos.y()))
+        name = self._document.selected_object
+        if handle is None or name is None:
+            return False
+        doing = "Rotate" if handle in gizmo.RINGS else "Move"
+        try:
+            edit = PoseEdit(self._document, name, f"{doing} {name!r}")
+        except ValueError as error:
+            self._status(f"Cannot {doing.lower()}: {error}")
+            return False
+        pivot = np.asarray(self._poses()[name][0], dtype=np.float64)
+        self._gizmo_drag = (handle, edit, pivot, QPointF(pos))
+        self.gizmo_handle = handle
+        self._show_drag_status(handle, None, ctrl=False)
+        self.update()
+        return True
+
+    def _gizmo_move(self, pos: QPointF, ctrl: bool) -> None:
+        assert self._gizmo_drag is not None
+        handle, edit, pivot, press = self._gizmo_drag
+        view = self.current_view()
+        a, b = (press.x(), press.y()), (pos.x(), pos.y())
+        try:
+            if handle in gizmo.RINGS:
+                angle = gizmo.ring_angle(view, pivot, handle, a, b)
+                if ctrl:
+                    angle = gizmo.snap_angle(angle)
+                alive = edit.turn(gizmo.axis_of(handle), angle)
+                amount = f"{math.degrees(angle):.1f}°"
+            else:
+                move = gizmo.translation(view, pivot, handle, a, b)
+                if ctrl:
+                    move = gizmo.snap_step(move, self._grid_spec()[0])
+                alive = edit.move(move)
+                amount = ", ".join(f"{v:+.3f}" for v in move if v != 0.0) or "0"
+        except ValueError as error:
+            self._status(f"Cannot drag: {error}")
+            return
+        if not alive:  # the document ended the edit (an undo mid-drag)
+            self._gizmo_drag = None
+            self.gizmo_handle = None
+            self._status("")
+            return
+        self._show_drag_status(handle, amount, ctrl)
+        self.update()
+
+    def _show_drag_status(self, handle: str, amount: str | None, ctrl: bool) -> None:
+        doing = f"Rotate about {handle[1]}" if handle in gizmo.RINGS else f"Move along {handle}"
+        snap = "15°" if handle in gizmo.RINGS else f"grid step {self._grid_spec()[0]:g}"
+        held = f"Ctrl held: snapping to {snap}" if ctrl else f"Ctrl: snap to {snap}"
+        key = "auto-key on" if self._document.auto_key else "auto-key off"
+        shown = f" {amount}" if amount is not None else ""
+        self._status(f"{doing}{shown} · {held} · Esc or right-click: cancel · {key}")
+
+    def _end_gizmo_drag(self, commit: bool) -> None:
+        if self._gizmo_drag is None:
+            return
+        _, edit, _, _ = self._gizmo_drag
+        self._gizmo_drag = None
+        self.gizmo_handle = None
+        if commit:
+            edit.commit()
+        else:
+            edit.cancel()
+        self._status("")
+        self.update()
+
+    def cancel_gizmo_drag(self) -> None:
+        """Abandon a gizmo drag (Esc, a right click): the object goes back where it was."""
+        self._end_gizmo_drag(commit=False)
+
+    def keyPressEvent(self, event: QKeyEvent) -> None:
+        if self._gizmo_drag is not None and event.key() == Qt.Key.Key_Escape:
+            self.cancel_gizmo_drag()
+            event.accept()
+            return
+        super().keyPressEvent(event)
+
+    # -- the right-click menu -------------------------------------------------------------------
+
+    def object_at(self, pos: QPointF) -> str | None:
+        """The object whose image is nearest to pos within ``CLICK_RADIUS`` pixels, or None."""
         best, best_distance = None, CLICK_RADIUS
         for name, (x, y) in self.painter.screen_origins.items():
             d = math.hypot(x - pos.x(), y - pos.y())
             if d <= best_distance:
                 best, best_distance = name, d
-        # A click on empty space deselects (Blender's click-select).
-        self._document.set_selected_object(best)
+        return best
+
+    def ground_point(self, pos: QPointF) -> np.ndarray | None:
+        """Where the pointer's ray meets the ground (y = 0), or None if it does not."""
+        o, d = gizmo.pointer_ray(self.current_view(), (pos.x(), pos.y()))
+        if abs(d[1]) < 1e-9 or -o[1] / d[1] <= 0.0:
+            return None
+        return np.asarray(o - (o[1] / d[1]) * d, dtype=np.float64)
+
+    def context_menu(self, pos: QPointF) -> QMenu:
+        """The menu of what applies at pos: select the object there, add an object there, delete
+        or key the selection, key or revert unkeyed values, frame, the camera view."""
+        menu = QMenu(self)
+        menu.setToolTipsVisible(True)
+        document = self._document
+        under = self.object_at(pos)
+        selected = document.selected_object
+        if under is not None:
+            pick = menu.addAction(f"Select {under}")
+            pick.setObjectName("viewport_select")
+            pick.triggered.connect(lambda: document.set_selected_object(under))
+        ground = self.ground_point(pos)
+        add = menu.addAction("Add Object Here")
+        add.setObjectName("viewport_add_object")
+        add.setEnabled(ground is not None)
+        add.triggered.connect(lambda: self.add_object_at(ground))
+        menu.addSeparator()
+        has = document.has_pending()
+        for name, text, slot, enabled in (
+            ("viewport_insert_key", "Insert Position Key", self.insert_position_key,
+             selected is not None),
+            ("viewport_key_unkeyed", "Key Unkeyed Values", document.key_pending, has),
+            ("viewport_revert_unkeyed", "Revert Unkeyed Values", document.revert_pending, has),
+        ):  # fmt: skip
+            action = menu.addAction(text)
+            action.setObjectName(name)
+            action.setEnabled(enabled)
+            action.triggered.connect(lambda _checked=False, slot=slot: slot())
+        delete = self.window().findChild(QAction, "delete_selected")
+        if delete is not None:
+            menu.addAction(delete)
+        menu.addSeparator()
+        menu.addAction(self.frame_action)
+        menu.addAction(self.camera_action)
+        return menu
+
+    def contextMenuEvent(self, event: QContextMenuEvent) -> None:
+        if self._no_menu or self._gizmo_drag is not None:
+            self._no_menu = False
+            event.accept()
+            return
+        self.context_menu(QPointF(event.pos())).exec(event.globalPos())
+        event.accept()
+
+    def add_object_at(self, point: np.ndarray | None) -> str | None:
+        """Add an object standing at a ground point (its rest place; two undo steps: the add
+        and the move, so the name it took is kept if the move is undone)."""
+        if point is None:
+            return None
+        document = self._document
+        name: str = document.add_object("object")
+        document.apply_edit(f"Move {name!r}", name, lambda o: moved_rest(o, point))
+        return name
+
+    def insert_position_key(self) -> None:
+        """Key the selected object's x, y and z at the current frame (as they show)."""
+        name = self._document.selected_object
+        if name is not None:
+            key_position(self._document, name)

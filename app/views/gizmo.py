@@ -1,0 +1,232 @@
+"""The viewport's move and rotate gizmo: its handles on screen, hit-testing and drag math. Qt-free.
+
+Drawn over the selected object at a fixed screen size (``SIZE`` pixels), along the world axes
+(Blender's "Global" orientation): three axis arrows (drag along one axis), three plane handles
+(small squares between two arrows: drag in that plane) and three rotation rings (turn about one
+axis). Every handle works in the current projection: an axis drag takes the point of the axis
+nearest to the pointer's ray, a plane drag the ray's hit on the plane through the object, a ring
+drag the angle the pointer turned about the object's image (its sign from whether the axis faces
+the viewer, so the object turns the way the pointer does). Ctrl snaps a move to the grid step per
+axis and a turn to ``ANGLE_SNAP``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from app.views.projection import View
+from core.curve import FloatArray
+
+__all__ = [
+    "ANGLE_SNAP",
+    "ARROWS",
+    "HANDLES",
+    "PLANES",
+    "RINGS",
+    "SIZE",
+    "UNKEYED_COLOR",
+    "GizmoShape",
+    "axis_of",
+    "hit_handle",
+    "pointer_ray",
+    "ring_angle",
+    "shape",
+    "snap_angle",
+    "snap_step",
+    "translation",
+]
+
+UNKEYED_COLOR = "#ff8c1a"
+"""Blender's colour of a changed, unkeyed animated value (inspector fields, viewport marker)."""
+SIZE = 80.0
+"""The arrows' length on screen, in pixels (rings have this radius)."""
+PLANE_AT = (0.3, 0.5)
+"""A plane handle spans this part of its two arrows (fractions of ``SIZE``)."""
+PICK = 7.0
+"""A press this close (pixels) to an arrow or a ring grabs it."""
+ANGLE_SNAP = math.radians(15.0)
+"""Ctrl snaps a turn to multiples of this angle."""
+RING_SAMPLES = 64
+
+ARROWS = ("x", "y", "z")
+PLANES = ("xy", "yz", "xz")
+RINGS = ("rx", "ry", "rz")
+HANDLES = (*ARROWS, *PLANES, *RINGS)
+_AXES = np.eye(3)
+
+
+def axis_of(handle: str) -> FloatArray:
+    """The world axis of an arrow or a ring ("x", "rz", …), or the normal of a plane handle."""
+    if handle in ARROWS:
+        return _AXES["xyz".index(handle)].copy()
+    if handle in RINGS:
+        return _AXES["xyz".index(handle[1])].copy()
+    if handle in PLANES:
+        missing = next(a for a in "xyz" if a not in handle)
+        return _AXES["xyz".index(missing)].copy()
+    raise ValueError(f"handle: expected one of {HANDLES}, got {handle!r}")
+
+
+@dataclass(frozen=True)
+class GizmoShape:
+    """The gizmo on screen: pixel end points of the arrows, corners of the plane handles and
+    ring polylines (NaN where behind the eye), by handle; ``length`` is ``SIZE`` in world units."""
+
+    centre: FloatArray
+    length: float
+    arrows: dict[str, FloatArray]
+    planes: dict[str, FloatArray]
+    rings: dict[str, FloatArray]
+
+
+def shape(view: View, pivot: ArrayLike, rings: bool = True) -> GizmoShape | None:
+    """The gizmo of an object at pivot (world) as seen in view; None if pivot is behind the eye."""
+    p = np.asarray(pivot, dtype=np.float64).reshape(3)
+    xy, depth = view.project(p[None, :])
+    if not np.all(np.isfinite(xy)):
+        return None
+    length = SIZE * view.units_per_pixel(float(depth[0]))
+    ends, _ = view.project(p + length * _AXES)
+    arrows = {axis: np.stack([xy[0], ends[i]]) for i, axis in enumerate(ARROWS)}
+    low, high = PLANE_AT
+    planes = {}
+    for name in PLANES:
+        a, b = (_AXES["xyz".index(c)] for c in name)
+        corners = p + length * np.array([low * a + low * b, high * a + low * b,
+                                         high * a + high * b, low * a + high * b])  # fmt: skip
+        planes[name] = view.project(corners)[0]
+    circles = {}
+    if rings:
+        t = np.linspace(0.0, 2.0 * math.pi, RING_SAMPLES + 1)
+        for name in RINGS:
+            i = "xyz".index(name[1])
+            u, v = _AXES[(i + 1) % 3], _AXES[(i + 2) % 3]
+            points = p + length * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * v)
+            circles[name] = view.project(points)[0]
+    return GizmoShape(xy[0], length, arrows, planes, circles)
+
+
+def _segment_distance(pos: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
+    """Distances (N,) from pos (2,) to segments a[i]–b[i] (N, 2) (a NaN segment: infinite)."""
+    d = b - a
+    length2 = np.einsum("ij,ij->i", d, d)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.clip(np.einsum("ij,ij->i", pos - a, d) / length2, 0.0, 1.0)
+    t = np.where(length2 > 0.0, t, 0.0)
+    out = np.hypot(*(a + t[:, None] * d - pos).T)
+    return np.where(np.isfinite(out), out, np.inf)
+
+
+def _inside(pos: FloatArray, polygon: FloatArray) -> bool:
+    """Whether pos lies in a convex quad (its corners in order, either winding)."""
+    if not np.all(np.isfinite(polygon)):
+        return False
+    edges = np.roll(polygon, -1, axis=0) - polygon
+    rel = pos - polygon
+    cross = edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0]
+    return bool(np.all(cross >= 0.0) or np.all(cross <= 0.0))
+
+
+def hit_handle(gizmo: GizmoShape, pos: ArrayLike) -> str | None:
+    """The handle under the pointer (pixels): a plane handle, else the nearest arrow or ring
+    within ``PICK`` pixels, else None."""
+    p = np.asarray(pos, dtype=np.float64).reshape(2)
+    for name, corners in gizmo.planes.items():
+        if _inside(p, corners):
+            return name
+    best, best_distance = None, PICK
+    for name, ends in gizmo.arrows.items():
+        d = float(_segment_distance(p, ends[:1], ends[1:])[0])
+        if d <= best_distance:
+            best, best_distance = name, d
+    for name, line in gizmo.rings.items():
+        d = float(_segment_distance(p, line[:-1], line[1:]).min())
+        if d < best_distance:
+            best, best_distance = name, d
+    return best
+
+
+def pointer_ray(view: View, pos: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """The eye and the unit direction of the ray through a pixel."""
+    x, y = np.asarray(pos, dtype=np.float64).reshape(2)
+    f = view.focal
+    d = (
+        view.right * (x - 0.5 * view.width) / f
+        - view.up * (y - 0.5 * view.height) / f
+        + view.forward
+    )
+    return view.eye.copy(), d / np.linalg.norm(d)
+
+
+def _axis_parameter(view: View, pivot: FloatArray, axis: FloatArray, pos: ArrayLike) -> float:
+    """t of the point pivot + t·axis nearest to the pointer's ray (NaN when they are parallel)."""
+    o, d = pointer_ray(view, pos)
+    w = pivot - o
+    b = float(axis @ d)
+    denom = 1.0 - b * b
+    if denom < 1e-9:
+        return math.nan
+    return float((b * (d @ w) - axis @ w) / denom)
+
+
+def _plane_hit(view: View, pivot: FloatArray, normal: FloatArray, pos: ArrayLike) -> FloatArray:
+    """Where the pointer's ray meets the plane through pivot (NaN when edge-on or behind)."""
+    o, d = pointer_ray(view, pos)
+    dn = float(d @ normal)
+    if abs(dn) < 1e-9:
+        return np.full(3, math.nan)
+    s = float((pivot - o) @ normal) / dn
+    return o + s * d if s > 0.0 else np.full(3, math.nan)
+
+
+def translation(
+    view: View, pivot: ArrayLike, handle: str, press: ArrayLike, pos: ArrayLike
+) -> FloatArray:
+    """The world move (3,) of an arrow or plane drag from the press to pos (pixels); zero where
+    the projection cannot tell (an axis pointing at the eye, a plane seen edge-on)."""
+    p = np.asarray(pivot, dtype=np.float64).reshape(3)
+    if handle in ARROWS:
+        axis = axis_of(handle)
+        t = _axis_parameter(view, p, axis, pos) - _axis_parameter(view, p, axis, press)
+        return axis * t if math.isfinite(t) else np.zeros(3)
+    if handle in PLANES:
+        normal = axis_of(handle)
+        move = _plane_hit(view, p, normal, pos) - _plane_hit(view, p, normal, press)
+        move -= normal * float(move @ normal) if np.all(np.isfinite(move)) else 0.0
+        return move if np.all(np.isfinite(move)) else np.zeros(3)
+    raise ValueError(f"handle: expected an arrow or a plane handle, got {handle!r}")
+
+
+def ring_angle(
+    view: View, pivot: ArrayLike, handle: str, press: ArrayLike, pos: ArrayLike
+) -> float:
+    """The turn (radians, right-handed about the ring's axis) of a ring drag from the press to
+    pos: the angle the pointer went round the object's image, counter-clockwise on screen being
+    positive when the axis faces the viewer."""
+    axis = axis_of(handle) if handle in RINGS else None
+    if axis is None:
+        raise ValueError(f"handle: expected a ring, got {handle!r}")
+    p = np.asarray(pivot, dtype=np.float64).reshape(3)
+    centre = view.project(p[None, :])[0][0]
+    a = np.asarray(press, dtype=np.float64) - centre
+    b = np.asarray(pos, dtype=np.float64) - centre
+    # Screen y points down: counter-clockwise on screen is clockwise in (x, y) pixels.
+    turned = -math.atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1])
+    facing = float(axis @ (view.eye - p)) >= 0.0
+    return turned if facing else -turned
+
+
+def snap_step(move: ArrayLike, step: float) -> FloatArray:
+    """A move with each component rounded to a multiple of step (the grid's)."""
+    if not step > 0.0:
+        raise ValueError(f"step: expected a positive grid step, got {step!r}")
+    return np.round(np.asarray(move, dtype=np.float64) / step) * step
+
+
+def snap_angle(angle: float, step: float = ANGLE_SNAP) -> float:
+    """An angle rounded to a multiple of step."""
+    return round(angle / step) * step
