@@ -184,6 +184,8 @@ class TrackEdit:
             index_map = later.mapping
         elif later.mapping is None:
             index_map = self.mapping
+        elif later.mapping.size == 0:  # this edit left no keys: nothing of before survives
+            index_map = np.full_like(self.mapping, -1)
         else:
             index_map = np.where(self.mapping >= 0, later.mapping[np.maximum(self.mapping, 0)], -1)
         added = np.union1d(later.added, _mapped(later.index_map, self.added))

@@ -283,6 +283,17 @@ def test_union_span_and_path_edit_basics():
     assert edit.then(back).point_map.tolist() == [0, 1, 2]
 
 
+def test_then_through_no_keys_keeps_no_key_of_before():
+    """A track removed, then made again (a live step undone and redone): the keys of before are
+    gone, the new ones added."""
+    removed = TrackEdit.replaced(1, 0)
+    made = TrackEdit.replaced(0, 1, np.arange(1))
+    both = removed.then(made)
+    assert both.old_count == 1 and both.count == 1
+    assert both.removed.tolist() == [0] and both.added.tolist() == [0]
+    assert both.remap({0}) == set()
+
+
 def test_then_refuses_records_that_do_not_meet():
     a = TrackEdit.unchanged(3)
     with pytest.raises(ValueError, match="later: starts from 2 keys, this edit leaves 3"):
