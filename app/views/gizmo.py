@@ -132,22 +132,22 @@ def _inside(pos: FloatArray, polygon: FloatArray) -> bool:
 
 
 def hit_handle(gizmo: GizmoShape, pos: ArrayLike) -> str | None:
-    """The handle under the pointer (pixels): a plane handle, else the nearest arrow or ring
-    within ``PICK`` pixels, else None."""
+    """The handle under the pointer (pixels): a plane handle, else the nearest arrow within
+    ``PICK`` pixels, else the nearest ring within it (a ring's image crosses the arrows: they
+    win), else None."""
     p = np.asarray(pos, dtype=np.float64).reshape(2)
     for name, corners in gizmo.planes.items():
         if _inside(p, corners):
             return name
-    best, best_distance = None, PICK
-    for name, ends in gizmo.arrows.items():
-        d = float(_segment_distance(p, ends[:1], ends[1:])[0])
-        if d <= best_distance:
-            best, best_distance = name, d
-    for name, line in gizmo.rings.items():
-        d = float(_segment_distance(p, line[:-1], line[1:]).min())
-        if d < best_distance:
-            best, best_distance = name, d
-    return best
+    for kind in (gizmo.arrows, gizmo.rings):
+        distances = {
+            name: float(_segment_distance(p, line[:-1], line[1:]).min())
+            for name, line in kind.items()
+        }
+        near = {name: d for name, d in distances.items() if d <= PICK}
+        if near:
+            return min(near, key=lambda name: near[name])
+    return None
 
 
 def pointer_ray(view: View, pos: ArrayLike) -> tuple[FloatArray, FloatArray]:

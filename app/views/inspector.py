@@ -29,6 +29,8 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.changes import DocumentChange
 from app.describe import describe_orientation, describe_path, describe_timing
+from app.views import gizmo
+from core.scene import POSITION_CHANNELS
 from core.track import INTERPOLATIONS, TANGENT_MODES, TrackEdit
 
 if TYPE_CHECKING:
@@ -110,6 +112,24 @@ class Inspector(QWidget):
         form.addRow("Orientation", self.orientation_label)
         form.addRow("Path length", self.length_label)
         form.addRow("World", self.world_label)
+        self.channel_spins = {
+            channel: _spin(
+                f"{channel} at the current frame (Enter applies): keyed there with auto-key on; "
+                "off, a keyed channel shows the value unkeyed (orange) until I keys it or the "
+                "frame changes",
+                decimals=4,
+            )
+            for channel in POSITION_CHANNELS
+        }
+        position_row = QWidget()
+        position_layout = QHBoxLayout(position_row)
+        position_layout.setContentsMargins(0, 0, 0, 0)
+        position_layout.setSpacing(4)
+        for channel, spin in self.channel_spins.items():
+            spin.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
+            spin.valueChanged.connect(lambda value, c=channel: self._on_channel_value(c, value))
+            position_layout.addWidget(spin, 1)
+        form.addRow("x, y, z", position_row)
 
         # -- key -----------------------------------------------------------------------------
         self.key_box = QGroupBox("Key")
@@ -194,6 +214,7 @@ class Inspector(QWidget):
         document.selectionChanged.connect(self._refresh_all)
         document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._on_frame_changed)
+        document.pendingChanged.connect(self._refresh_channel_values)
         self._refresh_all()
 
     def _handle_spins(self) -> tuple[QDoubleSpinBox, ...]:
@@ -265,6 +286,7 @@ class Inspector(QWidget):
             for label in self._object_labels:
                 label.setText("—")
             self.name_label.setText("no object selected (pick one in the outliner)")
+            self._refresh_channel_values()
             return
         camera = obj is self._document.scene.camera
         self.object_box.setTitle("Camera" if camera else "Object")
@@ -299,6 +321,54 @@ class Inspector(QWidget):
             self.world_label.setText(str(error))
             return
         self.world_label.setText(f"{_vector_text(position)}\nat frame {frame:g}")
+        self._refresh_channel_values()
+
+    # -- the channel values at the current frame (auto-key) --------------------------------------
+
+    def _refresh_channel_values(self) -> None:
+        """x, y, z of the selected object as they show now; an unkeyed one in orange."""
+        obj = self._object(self._document.selected_object)
+        pending = self._document.pending
+        local = None
+        if obj is not None:
+            try:
+                local = obj.local_position(float(self._document.current_frame))
+            except ValueError:  # an expression that cannot run: shown as not editable
+                local = None
+        for i, (channel, spin) in enumerate(self.channel_spins.items()):
+            spin.setEnabled(local is not None and channel not in obj.expressions)
+            if local is None:
+                continue
+            value = pending.get((obj.name, channel), float(local[i]))
+            unkeyed = (obj.name, channel) in pending
+            spin.setStyleSheet(
+                f"background: {gizmo.UNKEYED_COLOR}; color: black;" if unkeyed else ""
+            )
+            spin.setProperty("unkeyed", unkeyed)
+            if spin.value() != round(float(value), spin.decimals()):
+                with QSignalBlocker(spin):
+                    spin.setValue(float(value))
+
+    def _on_channel_value(self, channel: str, value: float) -> None:
+        name = self._document.selected_object
+        obj = self._object(name)
+        if obj is None or name is None:
+            return
+        shown = self._document.pending.get((name, channel))
+        if shown is None:
+            shown = float(
+                obj.local_position(float(self._document.current_frame))[
+                    POSITION_CHANNELS.index(channel)
+                ]
+            )
+        if round(shown, 4) == round(value, 4):
+            return
+        try:
+            self._document.set_channel_value(name, channel, value)
+        except ValueError as error:
+            self.message_label.setText(str(error))
+            self.message_label.show()
+            self._refresh_channel_values()
 
     def _refresh_key(self) -> None:
         shown, count = self._pick()

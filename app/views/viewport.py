@@ -318,8 +318,8 @@ class Viewport(QWidget):
         for name in unkeyed:
             xy = self.project(poses[name][0])[0]
             if np.all(np.isfinite(xy)):
-                painter.drawEllipse(QPointF(*xy), 11.0, 11.0)
-                painter.drawText(QPointF(xy[0] + 14.0, xy[1] + 16.0), "unkeyed")
+                painter.drawEllipse(QPointF(*xy), 14.0, 14.0)
+                painter.drawText(QPointF(xy[0] - 60.0, xy[1] + 30.0), "unkeyed")
         self.drawn_unkeyed = unkeyed
         self.drawn_gizmo = shape = self._gizmo_shape(view)
         if shape is None:
