@@ -120,6 +120,7 @@ class PoseEdit:
         turned = self._turn_before.get(obj)
         self._orientation = turned if turned is not None else _unbanked(mode, self._frame)
         self._live = document.begin_edit(text, obj)
+        self._keyed: set[str] = set()
         self._model_changed = False
         self._active = True
 
@@ -146,6 +147,7 @@ class PoseEdit:
         frame, name = self._frame, self._name
         target: SceneObject = self._document.scene_object(name)
         pending: dict[tuple[str, str], float] = {}
+        keyed: set[str] = set()
         on_path = target.position is not None and hasattr(target.position, "path")
         changes: list[Any] = []
         if on_path:
@@ -161,6 +163,7 @@ class PoseEdit:
                 value = self._base[channel] + float(step[i])
                 if auto:
                     changes.append(_key(channel, frame, value))
+                    keyed.add(channel)
                 elif channel in target.tracks:
                     pending[name, channel] = value
                 else:
@@ -168,6 +171,7 @@ class PoseEdit:
             if np.any(rest):
                 changes.append(lambda o: moved_rest(o, rest))
         self._step(changes, pending, {})
+        self._keyed = keyed
         return True
 
     def turn(self, axis: ArrayLike, angle: float) -> bool:
@@ -235,10 +239,18 @@ class PoseEdit:
         if not self._active:
             return False
         self._active = False
-        if self._model_changed:
-            return bool(self._live.commit())
-        self._live.cancel()
-        return False
+        if not self._model_changed:
+            self._live.cancel()
+            return False
+        pushed = bool(self._live.commit())
+        if pushed and self._keyed:  # the keys it made become the selection, as an insert's
+            target: SceneObject = self._document.scene_object(self._name)
+            chosen = {}
+            for channel in sorted(self._keyed):
+                frames = np.asarray(target.tracks[channel].frames)
+                chosen[self._name, channel] = [int(np.argmin(np.abs(frames - self._frame)))]
+            self._document.set_selected_keys(chosen)
+        return pushed
 
     def cancel(self) -> bool:
         """End the gesture and put back the model and the unkeyed values of before."""

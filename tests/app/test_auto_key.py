@@ -97,7 +97,7 @@ def test_a_drag_on_an_unanimated_object_moves_its_rest_place_and_a_child_follows
         document.set_auto_key(name == "hand")
         assert _move(document, name, (0.25, -1.0, 3.0))
         np.testing.assert_allclose(
-            document.world_poses()[name][0], before + [0.25, -1.0, 3.0], atol=1e-12
+            document.world_poses()[name][0], before + np.array([0.25, -1.0, 3.0]), atol=1e-12
         )
     box = document.scene.objects["box"]
     assert box.tracks == {} and box.parent_offset.position.tolist() == [0.25, -1.0, 3.0]
@@ -111,7 +111,9 @@ def test_a_drag_on_an_object_on_a_path_translates_the_path():
     assert _move(document, "glider", (1.0, 2.0, -0.5))
     moved = document.scene.objects["glider"]
     u = np.linspace(0.0, float(path.domain[1]), 17)
-    np.testing.assert_allclose(moved.position.path.evaluate(u), path.evaluate(u) + [1, 2, -0.5])
+    np.testing.assert_allclose(
+        moved.position.path.evaluate(u), path.evaluate(u) + np.array([1, 2, -0.5])
+    )
     assert moved.tracks == {}
     shifted, _ = translated_path(make_path("bezier", [[0, 0], [1, 1], [2, 0]]), [1.0, 1.0])
     np.testing.assert_allclose(shifted.control_points, [[1, 1], [2, 2], [3, 1]])

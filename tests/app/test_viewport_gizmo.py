@@ -16,7 +16,6 @@ from PySide6.QtWidgets import QApplication
 
 from app import theme
 from app.document import Document
-from app.views import gizmo
 from app.views.viewport import Viewport
 from core.orientation import FixedOrientation
 from core.scene import Scene, SceneObject
@@ -131,12 +130,12 @@ def test_esc_and_a_right_click_cancel_a_drag(qtbot, document):
     viewport = _show(qtbot, document)
     document.set_auto_key(True)
     grip = _arrow_grip(viewport, "y")
-    _drag(viewport, grip, grip + [0, -60], release=False)
+    _drag(viewport, grip, grip + np.array([0, -60]), release=False)
     assert "y" in document.scene.objects["ball"].tracks  # the live step shows
     qtbot.keyClick(viewport, Qt.Key.Key_Escape)
     assert document.scene.objects["ball"].tracks == {} and document.undo_stack.count() == 0
     send_mouse(viewport, QEvent.Type.MouseButtonRelease, _point(grip), LEFT, NONE, NO_KEYS)
-    _drag(viewport, grip, grip + [0, -60], release=False)
+    _drag(viewport, grip, grip + np.array([0, -60]), release=False)
     right = Qt.MouseButton.RightButton
     send_mouse(viewport, QEvent.Type.MouseButtonPress, _point(grip), right, right | LEFT, NO_KEYS)
     assert document.scene.objects["ball"].tracks == {} and document.undo_stack.count() == 0
@@ -194,7 +193,7 @@ def test_the_right_click_menu_offers_what_applies_there(qtbot, document):
     assert document.selected_object == "box"
     empty = QPointF(*_image_of(viewport, [3.0, 0.0, 4.0]))
     menu = viewport.context_menu(empty)
-    assert [a.objectName() for a in menu.actions()][0] == "viewport_add_object"
+    assert menu.actions()[0].objectName() == "viewport_add_object"
     next(a for a in menu.actions() if a.objectName() == "viewport_add_object").trigger()
     added = document.selected_object
     assert added not in ("ball", "box")
