@@ -38,7 +38,6 @@ from os import PathLike
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
@@ -55,7 +54,7 @@ from app.describe import (
 )
 from app.live_edit import LiveEdit
 from app.pose_cache import PoseCache
-from app.pose_edit import keyed_with, moved_rest
+from app.pose_edit import keyed_with
 from app.selection import (
     HANDLE_SIDES,
     HandleSelection,
@@ -71,7 +70,7 @@ from core.orientation import FixedOrientation, KeyedOrientation, OrientationMode
 from core.paths import insert_point, move_point, remove_point
 from core.quaternion import Quaternion
 from core.render import RenderSettings
-from core.scene import POSITION_CHANNELS, SCALE_CHANNEL, Scene, SceneObject
+from core.scene import SCALE_CHANNEL, Scene, SceneObject
 from core.scene_io import load_scene, save_scene
 from core.timing import EaseTiming, PathMotion
 from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDelta
@@ -1219,10 +1218,10 @@ class Document(QObject):
         return poses
 
     def set_channel_value(self, obj: str, channel: str, value: float) -> None:
-        """A typed value of obj's channel at the current frame (the inspector's): keyed there
-        with auto-key on ("Insert 1 key"), else an unkeyed value of a keyed channel; a channel
-        without keys takes it as its constant (x/y/z move the object's rest place, its parent
-        offset: "Move 'ball'"; other channels get a one-key track)."""
+        """A value of obj's channel (its track's value) at the current frame: keyed there with
+        auto-key on ("Insert 1 key"), else an unkeyed value of a keyed channel; a channel without
+        keys gets a one-key track. (The inspector's x, y, z are the object's place, not channel
+        values: they move it as the gizmo does, ``app.pose_edit.PoseEdit.move_own``.)"""
         v = validate.finite(value, "value")
         target = self.scene_object(obj)
         if channel in target.expressions:
@@ -1232,10 +1231,5 @@ class Document(QObject):
             self.insert_key(obj, channel, frame, v)
         elif channel in target.tracks:
             self.set_pending({(obj, channel): v})
-        elif channel in POSITION_CHANNELS:
-            now = float(target.local_position(frame)[POSITION_CHANNELS.index(channel)])
-            step = np.zeros(3)
-            step[POSITION_CHANNELS.index(channel)] = v - now
-            self.apply_edit(f"Move {obj!r}", obj, lambda o: moved_rest(o, step))
         else:
             self.insert_key(obj, channel, frame, v)

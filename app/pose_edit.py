@@ -34,7 +34,15 @@ from core.scene import POSITION_CHANNELS, SceneObject
 from core.track import Track
 from core.transform import Transform
 
-__all__ = ["SAME_KEY", "PoseEdit", "key_position", "keyed_with", "moved_rest", "translated_path"]
+__all__ = [
+    "SAME_KEY",
+    "PoseEdit",
+    "channel_values",
+    "key_position",
+    "keyed_with",
+    "moved_rest",
+    "translated_path",
+]
 
 SAME_KEY = 1e-6
 """An orientation key within this many frames of the current frame is replaced, not added."""
@@ -111,11 +119,7 @@ class PoseEdit:
         """The object's own space into the world at the frame (where x/y/z and the path live)."""
         self._pending_before = document.pending
         self._turn_before = document.pending_orientations
-        local = target.local_position(self._frame)
-        self._base = {
-            channel: float(self._pending_before.get((obj, channel), local[i]))
-            for i, channel in enumerate(POSITION_CHANNELS)
-        }
+        self._base = channel_values(document, obj)
         mode = target.orientation
         turned = self._turn_before.get(obj)
         self._orientation = turned if turned is not None else _unbanked(mode, self._frame)
@@ -140,9 +144,14 @@ class PoseEdit:
 
     def move(self, delta: ArrayLike) -> bool:
         """Apply a translation (world units, from the press); False once the edit ended."""
+        return self.move_own(self.own_step(np.asarray(delta, dtype=np.float64).reshape(3)))
+
+    def move_own(self, step: ArrayLike) -> bool:
+        """Apply a translation in the object's own space (where its x, y, z and path live), from
+        the press; False once the edit ended."""
         if not self.active:
             return False
-        step = self.own_step(np.asarray(delta, dtype=np.float64).reshape(3))
+        step = np.asarray(step, dtype=np.float64).reshape(3)
         auto = bool(self._document.auto_key)
         frame, name = self._frame, self._name
         target: SceneObject = self._document.scene_object(name)
@@ -274,26 +283,34 @@ def _key(channel: str, frame: float, value: float) -> Any:
     return edit
 
 
-def key_position(document: Any, obj: str) -> bool:
-    """Key obj's x, y and z at the current frame as they show (an unkeyed value as it is), the
-    tracks made where missing: one undo step "Insert 3 keys". An object on a path keys its x/y/z
-    offsets only where it has them (its path gives its place). False if nothing was keyed."""
+def channel_values(document: Any, obj: str) -> dict[str, float]:
+    """obj's x, y, z channel values as they show at the current frame: an unkeyed value, else
+    the track's value, else 0 (no track)."""
     frame = float(document.current_frame)
     target: SceneObject = document.scene_object(obj)
-    local = target.local_position(frame)
     pending = document.pending
+    out = {}
+    for channel in POSITION_CHANNELS:
+        track = target.tracks.get(channel)
+        now = 0.0 if track is None else float(track.evaluate(frame))
+        out[channel] = float(pending.get((obj, channel), now))
+    return out
+
+
+def key_position(document: Any, obj: str) -> bool:
+    """Key obj's x, y and z at the current frame as they show (an unkeyed value as it is), the
+    tracks made where missing: one undo step "Insert 3 keys". An object on a path keys only the
+    x/y/z offsets it has (its path gives its place). False if nothing was keyed."""
+    frame = float(document.current_frame)
+    target: SceneObject = document.scene_object(obj)
     on_path = target.position is not None
-    channels = [
-        channel
-        for channel in POSITION_CHANNELS
-        if channel not in target.expressions and (channel in target.tracks or not on_path)
-    ]
-    if not channels:
-        return False
     values = {
-        channel: float(pending.get((obj, channel), local[POSITION_CHANNELS.index(channel)]))
-        for channel in channels
+        channel: value
+        for channel, value in channel_values(document, obj).items()
+        if channel not in target.expressions and (channel in target.tracks or not on_path)
     }
+    if not values:
+        return False
 
     def edit(o: SceneObject) -> ObjectEdit:
         record = ObjectEdit.make(())

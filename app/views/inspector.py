@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
 from PySide6.QtCore import QSignalBlocker, Qt
 from PySide6.QtWidgets import (
     QAbstractSpinBox,
@@ -29,6 +30,7 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.changes import DocumentChange
 from app.describe import describe_orientation, describe_path, describe_timing
+from app.pose_edit import PoseEdit, channel_values
 from app.views import gizmo
 from core.scene import POSITION_CHANNELS
 from core.track import INTERPOLATIONS, TANGENT_MODES, TrackEdit
@@ -114,9 +116,9 @@ class Inspector(QWidget):
         form.addRow("World", self.world_label)
         self.channel_spins = {
             channel: _spin(
-                f"{channel} at the current frame (Enter applies): keyed there with auto-key on; "
-                "off, a keyed channel shows the value unkeyed (orange) until I keys it or the "
-                "frame changes",
+                f"{channel} of the place in the parent's space at the current frame (Enter moves "
+                "it, as the viewport gizmo): keyed there with auto-key on; off, a keyed channel "
+                "shows the value unkeyed (orange) until I keys it or the frame changes",
                 decimals=4,
             )
             for channel in POSITION_CHANNELS
@@ -129,7 +131,7 @@ class Inspector(QWidget):
             spin.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
             spin.valueChanged.connect(lambda value, c=channel: self._on_channel_value(c, value))
             position_layout.addWidget(spin, 1)
-        form.addRow("x, y, z", position_row)
+        form.addRow("Place", position_row)
 
         # -- key -----------------------------------------------------------------------------
         self.key_box = QGroupBox("Key")
@@ -214,7 +216,7 @@ class Inspector(QWidget):
         document.selectionChanged.connect(self._refresh_all)
         document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._on_frame_changed)
-        document.pendingChanged.connect(self._refresh_channel_values)
+        document.pendingChanged.connect(self._on_pending_changed)
         self._refresh_all()
 
     def _handle_spins(self) -> tuple[QDoubleSpinBox, ...]:
@@ -325,50 +327,70 @@ class Inspector(QWidget):
 
     # -- the channel values at the current frame (auto-key) --------------------------------------
 
+    def _on_pending_changed(self) -> None:
+        if self._object(self._document.selected_object) is None:
+            self._refresh_channel_values()
+        else:
+            self._refresh_world()  # the world position shows the unkeyed values too
+
+    def _place(self, obj: Any) -> Any:
+        """obj's place in its parent's space at the current frame as it shows (unkeyed values
+        in, its rest place applied)."""
+        frame = float(self._document.current_frame)
+        local = np.array(obj.local_position(frame), dtype=np.float64)
+        for i, (channel, value) in enumerate(channel_values(self._document, obj.name).items()):
+            track = obj.tracks.get(channel)
+            local[i] += value - (0.0 if track is None else float(track.evaluate(frame)))
+        return obj.parent_offset.apply(local)
+
     def _refresh_channel_values(self) -> None:
-        """x, y, z of the selected object as they show now; an unkeyed one in orange."""
+        """The selected object's place as it shows now; an unkeyed axis in orange."""
         obj = self._object(self._document.selected_object)
         pending = self._document.pending
-        local = None
+        place = None
         if obj is not None:
             try:
-                local = obj.local_position(float(self._document.current_frame))
+                place = self._place(obj)
             except ValueError:  # an expression that cannot run: shown as not editable
-                local = None
+                place = None
         for i, (channel, spin) in enumerate(self.channel_spins.items()):
-            spin.setEnabled(local is not None and channel not in obj.expressions)
-            if local is None:
+            spin.setEnabled(place is not None)
+            if place is None or obj is None:
                 continue
-            value = pending.get((obj.name, channel), float(local[i]))
             unkeyed = (obj.name, channel) in pending
             spin.setStyleSheet(
                 f"background: {gizmo.UNKEYED_COLOR}; color: black;" if unkeyed else ""
             )
             spin.setProperty("unkeyed", unkeyed)
-            if spin.value() != round(float(value), spin.decimals()):
+            if spin.value() != round(float(place[i]), spin.decimals()):
                 with QSignalBlocker(spin):
-                    spin.setValue(float(value))
+                    spin.setValue(float(place[i]))
 
     def _on_channel_value(self, channel: str, value: float) -> None:
+        """A typed place: the object moves there as a gizmo drag would (keyed with auto-key on,
+        unkeyed on a keyed axis with it off, else its rest place or its path)."""
         name = self._document.selected_object
         obj = self._object(name)
         if obj is None or name is None:
             return
-        shown = self._document.pending.get((name, channel))
-        if shown is None:
-            shown = float(
-                obj.local_position(float(self._document.current_frame))[
-                    POSITION_CHANNELS.index(channel)
-                ]
-            )
-        if round(shown, 4) == round(value, 4):
+        i = POSITION_CHANNELS.index(channel)
+        delta = np.zeros(3)
+        delta[i] = value - float(self._place(obj)[i])
+        if abs(delta[i]) < 0.5 * 10.0 ** -self.channel_spins[channel].decimals():
             return
+        step = obj.parent_offset.inverse().apply_vectors(delta)
         try:
-            self._document.set_channel_value(name, channel, value)
+            edit = PoseEdit(self._document, name, f"Set {channel} of {name!r}")
+            try:
+                edit.move_own(step)
+            except ValueError:
+                edit.cancel()
+                raise
+            edit.commit()
         except ValueError as error:
             self.message_label.setText(str(error))
             self.message_label.show()
-            self._refresh_channel_values()
+        self._refresh_channel_values()
 
     def _refresh_key(self) -> None:
         shown, count = self._pick()

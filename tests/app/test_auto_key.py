@@ -208,11 +208,27 @@ def test_a_typed_channel_value_keys_or_stays_unkeyed_by_auto_key():
     document = _document(SceneObject("ball", tracks={"y": y}))
     document.set_channel_value("ball", "y", 7.0)
     assert document.pending == {("ball", "y"): 7.0}
-    document.set_channel_value("ball", "x", 2.0)  # no keys: the rest place
-    np.testing.assert_allclose(document.world_poses()["ball"][0], [2.0, 7.0, 0.0])
+    document.set_channel_value("ball", "wing", 2.0)  # no keys: a one-key track
+    assert document.scene.objects["ball"].tracks["wing"].values.tolist() == [2.0]
+    np.testing.assert_allclose(document.world_poses()["ball"][0], [0.0, 7.0, 0.0])
     document.set_auto_key(True)
     document.set_channel_value("ball", "y", 5.0)
     assert document.pending == {}
     assert float(document.scene.objects["ball"].tracks["y"].evaluate(1.0)) == 5.0
     with pytest.raises(ValueError, match="value: expected a finite number"):
         document.set_channel_value("ball", "y", float("nan"))
+
+
+def test_insert_position_key_on_a_path_keys_the_offsets_it_has_as_offsets():
+    path = make_path("linear", [[0, 0, 0], [10, 0, 0]])
+    bob = Track.from_keys([1.0, 24.0], [0.0, 1.0])
+    obj = SceneObject(
+        "glider", position=PathMotion(path, EaseTiming("linear", 1.0, 24.0)), tracks={"y": bob}
+    )
+    document = _document(obj)
+    document.set_current_frame(12.0)
+    before = np.array(document.world_poses()["glider"][0])
+    assert key_position(document, "glider")
+    glider = document.scene.objects["glider"]
+    assert set(glider.tracks) == {"y"} and 12.0 in glider.tracks["y"].frames
+    np.testing.assert_allclose(document.world_poses()["glider"][0], before, atol=1e-12)
