@@ -376,6 +376,7 @@ class Viewport(QWidget):
     def mousePressEvent(self, event: QMouseEvent) -> None:
         self._frame_if_pending()
         button = event.button()
+        self._no_menu = False  # only the right click that cancels a drag opens no menu
         if self._gizmo_drag is not None:
             if button == Qt.MouseButton.RightButton:
                 self.cancel_gizmo_drag()

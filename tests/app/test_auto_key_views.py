@@ -99,3 +99,21 @@ def test_a_typed_place_is_keyed_with_auto_key_and_moves_the_rest_place_without_i
     assert texts == ["Set z of 'ball'", "Set y of 'ball'"]
     assert inspector.channel_spins["y"].value() == 1.5
     assert inspector.channel_spins["z"].value() == 4.0
+
+
+def test_i_keys_an_unkeyed_value_as_it_shows(main_window, tmp_path, qtbot):
+    from PySide6.QtGui import QAction
+
+    path = tmp_path / "ball.json"
+    y = Track.from_keys([1.0, 24.0], [0.0, 0.0])
+    Scene(frame_range=(1.0, 24.0), objects=[SceneObject("ball", tracks={"y": y})]).save(path)
+    window = main_window(scene=path)
+    document = window.document
+    document.set_selected_object("ball")
+    document.set_current_frame(12.0)
+    _type(qtbot, window.views["inspector"].channel_spins["y"], "3")
+    assert document.pending == {("ball", "y"): 3.0}
+    window.findChild(QAction, "insert_key").trigger()
+    track = document.scene.objects["ball"].tracks["y"]
+    assert track.frames.tolist() == [1.0, 12.0, 24.0] and float(track.values[1]) == 3.0
+    assert document.pending == {}

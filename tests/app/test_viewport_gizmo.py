@@ -203,3 +203,87 @@ def test_the_right_click_menu_offers_what_applies_there(qtbot, document):
     assert set(document.scene.objects[added].tracks) == {"x", "y", "z"}
     np.testing.assert_allclose(document.world_poses()[added][0], [3.0, 0.0, 4.0], atol=1e-9)
     QApplication.processEvents()
+
+
+def test_a_plane_handle_moves_in_its_plane_and_a_path_moves_whole(qtbot, document):
+    from core.paths import make_path
+    from core.timing import EaseTiming, PathMotion
+
+    path = make_path("linear", [[-2.0, 0, 0], [2.0, 0, 0]])
+    document.apply_edit(
+        "Path",
+        "ball",
+        lambda o: _give_path(o, PathMotion(path, EaseTiming("linear", 1.0, 24.0))),
+    )
+    viewport = _show(qtbot, document)
+    before = np.array(document.world_poses()["ball"][0])
+    corners = viewport.drawn_gizmo.planes["xz"]
+    grip = corners.mean(axis=0)
+    # The point of the ground plane under the grip, and where it shows moved by (1, 0, -2).
+    from app.views.gizmo import pointer_ray
+
+    o, d = pointer_ray(viewport.current_view(), grip)
+    hit = o + ((before[1] - o[1]) / d[1]) * d
+    target = _image_of(viewport, hit + np.array([1.0, 0.0, -2.0]))
+    _drag(viewport, grip, target)
+    moved = np.array(document.scene.objects["ball"].position.path.points)
+    np.testing.assert_allclose(moved - path.points, [[1.0, 0, -2.0]] * 2, atol=0.03)
+    assert abs(moved[0, 1]) < 1e-12  # in the plane: y never moves
+    assert document.undo_stack.count() == 2 and document.undo_stack.text(1) == "Move 'ball'"
+
+
+def _give_path(o, motion):
+    from core.edits import ObjectEdit
+
+    o.position = motion
+    return ObjectEdit.make(("path",))
+
+
+def test_a_ring_drag_on_keyed_orientation_without_auto_key_shows_unkeyed(qtbot, document):
+    from core.orientation import KeyedOrientation
+
+    keys = KeyedOrientation([1.0, 24.0], [[1, 0, 0, 0], [1, 0, 0, 0]])
+    document.apply_edit("Keys", "ball", lambda o: o.set_orientation(keys))
+    viewport = _show(qtbot, document)
+    shape = viewport.drawn_gizmo
+    assert set(shape.rings) == {"rx", "ry", "rz"}
+    line = shape.rings["ry"][:-1]
+    arrows = [p for ends in shape.arrows.values() for p in ends]
+    grip = max(line, key=lambda p: min(np.hypot(*(p - q)) for q in arrows))
+    a = grip - shape.centre
+    c, s = math.cos(0.5), math.sin(0.5)
+    _drag(viewport, grip, shape.centre + np.array([a[0] * c + a[1] * s, -a[0] * s + a[1] * c]))
+    assert set(document.pending_orientations) == {"ball"}
+    assert document.scene.objects["ball"].orientation == keys  # the keys are as they were
+    assert document.undo_stack.count() == 1  # only the setup
+    viewport.repaint()
+    assert viewport.drawn_unkeyed == ("ball",)
+    menu = viewport.context_menu(QPointF(5, 5))
+    next(a for a in menu.actions() if a.objectName() == "viewport_key_unkeyed").trigger()
+    mode = document.scene.objects["ball"].orientation
+    assert mode.frames.tolist() == [1.0, 24.0]  # frame 1 keyed in place (the key there)
+    assert document.pending_orientations == {}
+    assert abs(mode.quaternions[0][0]) < 1.0  # turned
+
+
+def test_a_look_at_object_shows_no_rings(qtbot, document):
+    from core.orientation import LookAtOrientation
+
+    document.apply_edit("Look", "ball", lambda o: o.set_orientation(LookAtOrientation("box")))
+    viewport = _show(qtbot, document)
+    assert viewport.drawn_gizmo.rings == {}
+    assert set(viewport.drawn_gizmo.arrows) == {"x", "y", "z"}
+
+
+def test_an_undo_in_the_middle_of_a_drag_ends_it(qtbot, document):
+    viewport = _show(qtbot, document)
+    document.set_auto_key(True)
+    start, end = _arrow_drag(viewport, "y", 1.0)
+    _drag(viewport, start, end, release=False)
+    assert "y" in document.scene.objects["ball"].tracks
+    document.undo()  # cancels the open edit (nothing on the stack to undo)
+    assert document.scene.objects["ball"].tracks == {}
+    send_mouse(viewport, QEvent.Type.MouseMove, _point(end + 5), NONE, LEFT, NO_KEYS)
+    assert viewport.gizmo_handle is None and document.scene.objects["ball"].tracks == {}
+    send_mouse(viewport, QEvent.Type.MouseButtonRelease, _point(end), LEFT, NONE, NO_KEYS)
+    assert document.undo_stack.count() == 0
