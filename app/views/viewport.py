@@ -609,8 +609,29 @@ class Viewport(QWidget):
             menu.addAction(delete)
         menu.addSeparator()
         menu.addAction(self.frame_action)
+        framing = menu.addAction("Frame Selected")
+        framing.setObjectName("viewport_frame_selected")
+        framing.setEnabled(selected is not None)
+        framing.triggered.connect(self.frame_selected)
         menu.addAction(self.camera_action)
         return menu
+
+    def frame_selected(self) -> None:
+        """Aim the orbit camera at the selected object (a unit around it, or the scene's grid
+        step if larger), leaving the camera view."""
+        name = self._document.selected_object
+        poses = self._poses()
+        if name is None or name not in poses:
+            return
+        self.set_camera_view(False)
+        reach = max(1.0, self._grid_spec()[0])
+        centre = np.asarray(poses[name][0], dtype=np.float64)
+        self._view_touched = True
+        self.orbit.frame(
+            centre + reach * np.array([[-1, -1, -1], [1, 1, 1]], dtype=np.float64),
+            max(1, self.width()) / max(1, self.height()),
+        )
+        self.update()
 
     def contextMenuEvent(self, event: QContextMenuEvent) -> None:
         if self._no_menu or self._gizmo_drag is not None:

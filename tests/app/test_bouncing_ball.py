@@ -39,9 +39,11 @@ def _pixel(viewport, point) -> np.ndarray:
     return viewport.project(np.asarray(point, dtype=float))[0]
 
 
-def _gizmo_drag(qtbot, window, axis: str, amount: float, check_status: bool = False) -> None:
+def _gizmo_drag(
+    qtbot, window, axis: str, amount: float, check_status: bool = False, escape: bool = False
+) -> None:
     """Press near the tip of the selected object's arrow and drag (Ctrl: snapped to the grid)
-    to where that point of the arrow shows once moved by amount; release."""
+    to where that point of the arrow shows once moved by amount; release (or press Esc)."""
     viewport = window.views["viewport"]
     viewport.repaint()
     shape = viewport.drawn_gizmo
@@ -64,6 +66,9 @@ def _gizmo_drag(qtbot, window, axis: str, amount: float, check_status: bool = Fa
     if check_status:  # the modifiers are said while the drag runs
         message = window.statusBar().currentMessage()
         assert "Ctrl held: snapping to grid step" in message and "Esc or right-click" in message
+    if escape:
+        qtbot.keyClick(viewport, Qt.Key.Key_Escape)
+        assert viewport.gizmo_handle is None
     send_mouse(viewport, QEvent.Type.MouseButtonRelease, point(end), LEFT, NONE, CTRL)
     assert window.statusBar().currentMessage() == ""
 
@@ -161,6 +166,10 @@ def test_a_bouncing_ball_made_with_auto_key_and_the_gizmo_saves_and_reopens(
     qtbot.mouseClick(timeline.button_for(record), LEFT)  # auto-key off: the camera stays put
     assert not document.auto_key
     send_wheel(viewport, QPointF(viewport.rect().center()), -8)  # zoom out to make room
+    steps = document.undo_stack.count()
+    _gizmo_drag(qtbot, window, "x", 4 * step, escape=True)  # changed my mind: Esc
+    assert document.scene.camera.parent_offset.is_identity
+    assert document.undo_stack.count() == steps
     _gizmo_drag(qtbot, window, "x", 4 * step)
     _gizmo_drag(qtbot, window, "z", 4 * step)
     assert document.scene.camera.tracks == {}  # moved its rest place, not keyed

@@ -287,3 +287,12 @@ def test_an_undo_in_the_middle_of_a_drag_ends_it(qtbot, document):
     assert viewport.gizmo_handle is None and document.scene.objects["ball"].tracks == {}
     send_mouse(viewport, QEvent.Type.MouseButtonRelease, _point(end), LEFT, NONE, NO_KEYS)
     assert document.undo_stack.count() == 0
+
+
+def test_frame_selected_from_the_menu_centres_the_selected_object(qtbot, document):
+    viewport = _show(qtbot, document)
+    document.set_selected_object("box")
+    menu = viewport.context_menu(QPointF(5, 5))
+    next(a for a in menu.actions() if a.objectName() == "viewport_frame_selected").trigger()
+    np.testing.assert_allclose(viewport.orbit.target, [6.0, 0.0, 0.0], atol=1e-9)
+    np.testing.assert_allclose(_image_of(viewport, [6.0, 0, 0]), [400.0, 250.0], atol=1e-6)
