@@ -1278,6 +1278,8 @@ EDITS = {
         {("ball", "scale"): [0, 1], ("ball", "x"): [1], ("drone", "bank"): [0]}
     ),
 }
+EDITS["set_channel_value"] = lambda d: d.set_channel_value("cart", "glow", 0.5)
+EDITS["key_pending"] = lambda d: (d.set_pending({("ball", "x"): 3.0}), d.key_pending())
 EDITS_TESTED_ALONE = {"add_camera"}
 """Edits that need a scene of their own (tested below, one undo step each too)."""
 
@@ -1320,6 +1322,13 @@ NOT_EDITS = {
     "edit_changed",
     "edit_ended",
     "push",
+    "auto_key",
+    "set_auto_key",
+    "pending",
+    "pending_orientations",
+    "has_pending",
+    "set_pending",
+    "revert_pending",
 }
 """Public Document members that are not edits (queries, selection, files, the hosts' side)."""
 
@@ -1332,6 +1341,7 @@ def test_every_public_document_method_is_an_edit_tested_below_or_named_as_not_on
     }
     public -= {"sceneReplaced", "changed", "selectionChanged", "currentFrameChanged"}
     public -= {"modifiedChanged", "pathChanged", "locksChanged", "staticMetaObject"}
+    public -= {"autoKeyChanged", "pendingChanged"}
     covered = {name.removesuffix("_new_channel") for name in EDITS} | NOT_EDITS
     covered |= EDITS_TESTED_ALONE
     assert public - covered == set(), "a new Document method: add it to EDITS or NOT_EDITS"
