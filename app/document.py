@@ -1135,16 +1135,17 @@ class Document(QObject):
         """Drop the unkeyed values of obj (None: of every object): the keyed ones show again."""
         self._drop_pending(lambda name: obj is None or name == obj)
 
-    def key_pending(self, obj: str | None = None) -> None:
+    def key_pending(self, obj: str | None = None, channels: bool = True) -> None:
         """Key the unkeyed values of obj (None: every object) at the current frame: one undo step
-        for the channels ("Insert 2 keys"), one for each keyed orientation ("Key orientation")."""
+        for the channels ("Insert 2 keys"; channels False leaves them), one for each keyed
+        orientation ("Key orientation")."""
         frame = self._current_frame
-        channels = [key for key in self._pending if obj is None or key[0] == obj]
+        chosen = [key for key in self._pending if channels and (obj is None or key[0] == obj)]
         turned = {
             name: q for name, q in self._pending_orientation.items() if obj is None or name == obj
         }
-        if channels:
-            self.insert_keys(channels, frame)
+        if chosen:
+            self.insert_keys(chosen, frame)
         for name, q in turned.items():
 
             def key(o: SceneObject, q: Quaternion = q) -> ObjectEdit:

@@ -579,6 +579,9 @@ class MainWindow(QMainWindow):
         if play is not None:
             play.setObjectName("play_pause")
             self.scene_actions["play_pause"] = play
+        insert = self.scene_actions.get("insert_key")
+        if insert is not None:  # after the graph editor's keys: an unkeyed rotation too
+            insert.triggered.connect(self._key_unkeyed_orientation)
         record = getattr(self.views.get("timeline"), "auto_key_action", None)
         if record is not None:
             record.setObjectName("auto_key")
@@ -669,6 +672,13 @@ class MainWindow(QMainWindow):
             if action is not None:
                 self.playback_menu.addAction(action)
         self.help_menu = menu("&Help", ["shortcuts_help"])
+
+    def _key_unkeyed_orientation(self) -> None:
+        """I (Key → Insert Key) also keys the active object's unkeyed orientation (the channels
+        are the graph editor's to choose)."""
+        active = self._document.selected_object
+        if active is not None and active in self._document.pending_orientations:
+            self._document.key_pending(active, channels=False)
 
     # -- selection and organising the scene (Edit and Object menus) ------------------------------
 

@@ -117,3 +117,26 @@ def test_i_keys_an_unkeyed_value_as_it_shows(main_window, tmp_path, qtbot):
     track = document.scene.objects["ball"].tracks["y"]
     assert track.frames.tolist() == [1.0, 12.0, 24.0] and float(track.values[1]) == 3.0
     assert document.pending == {}
+
+
+def test_i_keys_an_unkeyed_rotation_of_the_active_object(main_window, tmp_path):
+    from PySide6.QtGui import QAction
+
+    from app.pose_edit import PoseEdit
+    from core.orientation import KeyedOrientation
+
+    path = tmp_path / "top.json"
+    keys = KeyedOrientation([1.0, 24.0], [[1, 0, 0, 0], [1, 0, 0, 0]])
+    Scene(frame_range=(1.0, 24.0), objects=[SceneObject("top", orientation=keys)]).save(path)
+    window = main_window(scene=path)
+    document = window.document
+    document.set_selected_object("top")
+    document.set_current_frame(8.0)
+    edit = PoseEdit(document, "top", "Rotate 'top'")  # as a ring drag with auto-key off
+    edit.turn([0, 0, 1], 0.4)
+    edit.commit()
+    assert set(document.pending_orientations) == {"top"}
+    window.findChild(QAction, "insert_key").trigger()
+    mode = document.scene.objects["top"].orientation
+    assert mode.frames.tolist() == [1.0, 8.0, 24.0] and document.pending_orientations == {}
+    assert document.undo_stack.text(document.undo_stack.count() - 1) == "Key orientation"
