@@ -582,6 +582,13 @@ class MainWindow(QMainWindow):
         if play is not None:
             play.setObjectName("play_pause")
             self.scene_actions["play_pause"] = play
+        insert = self.scene_actions.get("insert_key")
+        if insert is not None:  # after the graph editor's keys: an unkeyed rotation too
+            insert.triggered.connect(self._key_unkeyed_orientation)
+        record = getattr(self.views.get("timeline"), "auto_key_action", None)
+        if record is not None:
+            record.setObjectName("auto_key")
+            self.scene_actions["auto_key"] = record
 
     def _make_menus(self) -> None:
         bar = self.menuBar()
@@ -639,7 +646,11 @@ class MainWindow(QMainWindow):
         from app.views.motion_panel import add_motion_menu  # (here: beside the menu it fills)
 
         self.motion_menu = add_motion_menu(self, self.object_menu)  # path, timing, orientation
-        self.key_menu = menu("&Key", ["insert_key", "delete_keys"])
+        self.key_menu = menu("&Key", ["insert_key", "delete_keys", None, "auto_key"])
+        for attribute in ("interpolation_menu", "tangent_menu"):
+            submenu = getattr(self.views.get("graph_editor"), attribute, None)
+            if isinstance(submenu, QMenu):
+                self.key_menu.addMenu(submenu)
         self.channel_menu = menu("&Channel", ["add_channel"])
         self._add_channel_commands()
 
@@ -668,6 +679,13 @@ class MainWindow(QMainWindow):
             if action is not None:
                 self.playback_menu.addAction(action)
         self.help_menu = menu("&Help", ["shortcuts_help"])
+
+    def _key_unkeyed_orientation(self) -> None:
+        """I (Key → Insert Key) also keys the active object's unkeyed orientation (the channels
+        are the graph editor's to choose)."""
+        active = self._document.selected_object
+        if active is not None and active in self._document.pending_orientations:
+            self._document.key_pending(active, channels=False)
 
     # -- selection and organising the scene (Edit and Object menus) ------------------------------
 
