@@ -8,6 +8,9 @@ stylesheet and pyqtgraph's background/foreground; call it once, before the first
 
 from __future__ import annotations
 
+import zlib
+from collections.abc import Iterable
+
 from PySide6.QtGui import QColor, QPalette
 from PySide6.QtWidgets import QApplication
 
@@ -93,6 +96,21 @@ def qcolor(value: str) -> QColor:
 def channel_color(channel: str, index: int = 0) -> str:
     """The colour of a track channel: x/y/z red/green/blue, others CHANNEL_COLORS[index] in turn."""
     return AXIS_COLORS.get(channel, CHANNEL_COLORS[index % len(CHANNEL_COLORS)])
+
+
+def track_colours(obj: str, channels: Iterable[str]) -> dict[str, str]:
+    """The colour of each of an object's tracks, the one rule of every view (outliner, graph
+    editor): x/y/z red/green/blue, the others ``CHANNEL_COLORS`` in turn from a start fixed by
+    the object's name, so two objects' "bank" curves usually differ wherever they are listed."""
+    start = zlib.crc32(obj.encode("utf-8")) % len(CHANNEL_COLORS)
+    colours: dict[str, str] = {}
+    others = 0
+    for channel in channels:
+        if channel in colours:
+            continue
+        colours[channel] = channel_color(channel, start + others)
+        others += channel not in AXIS_COLORS
+    return colours
 
 
 def make_palette() -> QPalette:

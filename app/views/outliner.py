@@ -389,14 +389,13 @@ class Outliner(QWidget):
         item.setText(1, kind)
         item.setToolTip(0, f"{obj.name}: click to select, Ctrl+click to add to the selection")
         rows: list[QTreeWidgetItem] = []
-        index = 0
+        colours = theme.track_colours(obj.name, obj.tracks)
         for row_kind, label, details, channel in specs:
             row = self._row(row_kind, obj.name, label, details, channel)
             if row_kind == "track":
                 assert channel is not None
-                row.setForeground(0, QBrush(QColor(theme.channel_color(channel, index))))
+                row.setForeground(0, QBrush(QColor(colours[channel])))
                 self._tracks[(obj.name, channel)] = row
-                index += 1
             rows.append(row)
         item.insertChildren(0, rows)
 

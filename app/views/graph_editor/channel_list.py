@@ -2,8 +2,8 @@
 Show toggle (view state, kept here) and a Lock toggle (the Document's locks, followed here).
 
 Rows are labelled "object.channel" when more than one object is listed, just "channel"
-otherwise. x/y/z rows are red/green/blue whichever object they belong to, every other track its
-own colour. A Lock toggle calls ``Document.set_locked`` and every row follows
+otherwise. Rows are coloured as the outliner colours them (``app.theme.track_colours``). A Lock
+toggle calls ``Document.set_locked`` and every row follows
 ``locksChanged``, whichever view locked the track; a Show toggle emits ``visibilityChanged``.
 A double-click on a shown, unlocked row selects all its keys.
 """
@@ -16,8 +16,9 @@ from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor, QIcon, QPixmap
 from PySide6.QtWidgets import QHeaderView, QTreeWidget, QTreeWidgetItem, QWidget
 
+from app import theme
 from app.document import Document
-from app.theme import PANEL, TEXT, TEXT_DIM, channel_color
+from app.theme import PANEL, TEXT, TEXT_DIM
 
 __all__ = ["ChannelList", "track_colours"]
 
@@ -27,16 +28,16 @@ _KEY_ROLE = Qt.ItemDataRole.UserRole
 
 
 def track_colours(tracks: Sequence[TrackKey]) -> dict[TrackKey, str]:
-    """Colour per (object, channel) in list order: every x/y/z red/green/blue (whichever object),
-    each other track the next distinct colour, so two objects' "bank" curves differ."""
-    colours: dict[TrackKey, str] = {}
-    others = 0
-    for key in tracks:
-        if key in colours:
-            continue
-        colours[key] = channel_color(key[1], others)
-        others += key[1] not in ("x", "y", "z")
-    return colours
+    """Colour per (object, channel): each object's by ``app.theme.track_colours`` over its
+    tracks in list order (the outliner's colours too)."""
+    by_object: dict[str, list[str]] = {}
+    for obj, channel in tracks:
+        by_object.setdefault(obj, []).append(channel)
+    return {
+        (obj, channel): colour
+        for obj, channels in by_object.items()
+        for channel, colour in theme.track_colours(obj, channels).items()
+    }
 
 
 def channel_tip(key: TrackKey, count: int) -> str:

@@ -27,6 +27,7 @@ from PySide6.QtWidgets import (
 )
 
 from app.changes import DocumentChange
+from app.describe import number_text
 from app.document import Document
 from app.selection import HandleSelection, Selection
 from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT_DIM
@@ -62,6 +63,10 @@ def _modifiers(held: Any) -> Modifiers:
 
 
 _VALUE_GUTTER = 44
+FRAME_SPANS = (0.01, 1e6)
+"""The fewest and most frames a wheel zoom may show across the plot."""
+VALUE_SPANS = (1e-6, 1e12)
+"""The smallest and largest value span a wheel zoom may show up the plot."""
 """Pixels first kept for the value axis' labels (it widens for longer ones, never narrows)."""
 
 
@@ -77,6 +82,25 @@ class _GraphViewBox(pg.ViewBox):
         if ev.button() == Qt.MouseButton.LeftButton:
             self._editor._click(ev)
 
+    def wheelEvent(self, ev: Any, axis: Any = None) -> None:
+        """Zoom about the pointer, both axes (axis None: over the plot) or the one axis the
+        pointer is over (0 frames, 1 values), each held inside FRAME_SPANS / VALUE_SPANS."""
+        factor = 1.02 ** (ev.delta() * self.state["wheelScaleFactor"])
+        scales: list[float | None] = []
+        for index, ((low, high), (fewest, most)) in enumerate(
+            zip(self.viewRange(), (FRAME_SPANS, VALUE_SPANS), strict=True)
+        ):
+            span = high - low
+            if axis not in (None, index) or not span > 0.0:
+                scales.append(None)
+                continue
+            scales.append(min(max(span * factor, fewest), most) / span)
+        center = pg.Point(pg.functions.invertQTransform(self.childGroup.transform()).map(ev.pos()))
+        self._resetTarget()
+        self.scaleBy(scales, center)
+        ev.accept()
+        self.sigRangeChangedManually.emit([scale is not None for scale in scales])
+
     def mouseDragEvent(self, ev: Any, axis: Any = None) -> None:
         ev.accept()
         if ev.button() == Qt.MouseButton.LeftButton:
@@ -90,6 +114,16 @@ class _GraphViewBox(pg.ViewBox):
         self.sigRangeChangedManually.emit(self.state["mouseEnabled"])
 
 
+class _FrameLabel(pg.InfLineLabel):
+    """The current frame's number as people write it: 34 at frame 34, 33.5 at frame 33.5."""
+
+    def valueChanged(self) -> None:
+        if not self.isVisible():
+            return
+        self.setText(number_text(float(self.line.value())))
+        self.updatePosition()
+
+
 class _FrameLine(pg.InfiniteLine):
     """The current-frame line: dragging it scrubs, unless a key or handle is under the mouse."""
 
@@ -99,8 +133,8 @@ class _FrameLine(pg.InfiniteLine):
         self._editor = editor
         self.setZValue(5)
         self.setToolTip("Current frame: drag to scrub")
-        self.label = pg.InfLineLabel(
-            self, text="{value:.0f}", position=0.97, color=ACCENT, anchors=[(0, 0.5), (0, 0.5)]
+        self.label = _FrameLabel(
+            self, text="{value}", position=0.97, color=ACCENT, anchors=[(0, 0.5), (0, 0.5)]
         )
 
     def hoverEvent(self, ev: Any) -> None:
@@ -231,7 +265,8 @@ class GraphEditor(QWidget):
                 "extrapolation": self.show_extrapolation_menu,
             },
         )
-        self._keymap.watch(self.plot, self.plot.viewport())
+        # The keys work from the channel list too (I inserts on the rows chosen there).
+        self._keymap.watch(self.plot, self.plot.viewport(), self.channel_list)
         self.actions_by_name: dict[str, QAction] = self._keymap.actions
         self.slider = SliderController(self.plot, document)  # after the keymap: keys first
         self.interpolation_menu = actions.interpolation_menu(self, self._set_interpolation)
@@ -816,7 +851,12 @@ class GraphEditor(QWidget):
         if not corners:
             return None
         stacked = np.concatenate(corners)
-        return np.array([stacked.min(axis=0), stacked.max(axis=0)])
+        low, high = stacked.min(axis=0), stacked.max(axis=0)
+        if selection is None and all(len(item.track) < 2 for item in self._items.values()):
+            # Single keys span no time: Home shows the scene's frames with them (Blender's).
+            start, end = self.document.scene.frame_range
+            low[0], high[0] = min(low[0], start), max(high[0], end)
+        return np.array([low, high])
 
     def _frame_bounds(self, bounds: np.ndarray | None, values_only: bool = False) -> None:
         """Show those bounds with a margin (None: the scene's frame range); ``values_only``
