@@ -23,7 +23,7 @@ from typing import Protocol
 from PySide6.QtGui import QUndoCommand
 
 from app.changes import REDO, UNDO, DocumentChange
-from app.selection import Selection
+from app.selection import HandleSelection, Selection
 from core.edits import ObjectEdit, SceneEdit
 from core.organise import Arrangement, arrange
 from core.render import RenderSettings
@@ -98,8 +98,11 @@ class CommandHost(Protocol):
         """Redo (True) or undo (False) these track deltas and restore these snapshots into the
         live model, in place; put an arrangement of the objects back."""
 
-    def announce(self, change: DocumentChange, selection: Selection) -> None:
-        """Set the key selection and tell the views what changed."""
+    def announce(
+        self, change: DocumentChange, selection: Selection, handles: HandleSelection | None = None
+    ) -> None:
+        """Set the key selection (and the handle selection; None: the current one follows the
+        change's records) and tell the views what changed."""
 
 
 class EditCommand(QUndoCommand):
@@ -117,7 +120,11 @@ class EditCommand(QUndoCommand):
         selection_before: Selection | None = None,
         selection_after: Selection | None = None,
         structure: StructureState | None = None,
+        handles_before: HandleSelection | None = None,
+        handles_after: HandleSelection | None = None,
     ) -> None:
+        """handles_before / handles_after: the handle selection at either end (None: on undo or
+        redo the handle selection then follows the records)."""
         super().__init__(text)
         self._host = host
         self.edits = dict(edits)
@@ -129,6 +136,8 @@ class EditCommand(QUndoCommand):
         self.structure = structure
         self.selection_before: Selection = dict(selection_before or {})
         self.selection_after: Selection = dict(selection_after or {})
+        self.handles_before = None if handles_before is None else dict(handles_before)
+        self.handles_after = None if handles_after is None else dict(handles_after)
         self._pushed = False
         EditCommand._serials += 1
         self.serial = EditCommand._serials
@@ -182,4 +191,8 @@ class EditCommand(QUndoCommand):
         change = DocumentChange(
             REDO if after else UNDO, edits, settings=self.settings is not None, structure=structure
         )
-        host.announce(change, self.selection_after if after else self.selection_before)
+        host.announce(
+            change,
+            self.selection_after if after else self.selection_before,
+            self.handles_after if after else self.handles_before,
+        )

@@ -497,9 +497,12 @@ class Document(QObject):
             self._scene.frame_range = frame_range
             self._scene.render = render
 
-    def announce(self, change: DocumentChange, selection: Selection) -> None:
-        """Set the key selection (keys that no longer exist dropped) and emit the change, then
-        selectionChanged if the selection changed."""
+    def announce(
+        self, change: DocumentChange, selection: Selection, handles: HandleSelection | None = None
+    ) -> None:
+        """Set the key selection and the handle selection (None: the current one follows the
+        change's records), keys and handles that no longer exist dropped, and emit the change,
+        then selectionChanged if the selection changed."""
         before = (
             self._selected_object,
             self._selected_objects,
@@ -509,7 +512,8 @@ class Document(QObject):
         if change.structure is not None and change.structure.renamed:
             self._follow_renames(change.structure)
         self._selected_keys = pruned(selection, self._key_count)
-        handles = remapped_handles(self._selected_handles, change)
+        if handles is None:
+            handles = remapped_handles(self._selected_handles, change)
         self._selected_handles = pruned_handles(handles, self._key_count)
         objects = tuple(name for name in self._selected_objects if self._exists(name))
         if objects != self._selected_objects:
@@ -544,9 +548,11 @@ class Document(QObject):
             for (obj, channel), handles in self._selected_handles.items()
         }
 
-    def edit_changed(self, change: DocumentChange, selection: Selection) -> None:
+    def edit_changed(
+        self, change: DocumentChange, selection: Selection, handles: HandleSelection | None = None
+    ) -> None:
         """A live edit's step, commit or cancel (``app.live_edit.EditHost``)."""
-        self.announce(change, selection)
+        self.announce(change, selection, handles)
 
     def edit_ended(self, edit: LiveEdit) -> None:
         """A live edit is over: forget it."""

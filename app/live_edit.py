@@ -28,7 +28,7 @@ from typing import Any, Protocol
 
 from app.changes import CANCEL, COMMIT, LIVE, DocumentChange
 from app.commands import CommandHost, EditCommand, ObjectState, TrackState
-from app.selection import Selection, remapped
+from app.selection import HandleSelection, Selection, remapped, remapped_handles
 from core.edits import ObjectEdit, TrackEdit
 from core.scene import SceneObject
 from core.track import Track, TrackDelta
@@ -46,6 +46,10 @@ class EditHost(CommandHost, Protocol):
     def selected_keys(self) -> Selection:
         """The current key selection (a copy)."""
 
+    @property
+    def selected_handles(self) -> HandleSelection:
+        """The current handle selection (a copy)."""
+
     def track(self, obj: str, channel: str) -> Track:
         """The live track of obj's channel."""
 
@@ -55,8 +59,11 @@ class EditHost(CommandHost, Protocol):
     def is_locked(self, obj: str, channel: str) -> bool:
         """Whether obj's channel refuses edits."""
 
-    def edit_changed(self, change: DocumentChange, selection: Selection) -> None:
-        """A step, commit or cancel changed the model: set the selection, tell the views."""
+    def edit_changed(
+        self, change: DocumentChange, selection: Selection, handles: HandleSelection | None = None
+    ) -> None:
+        """A step, commit or cancel changed the model: set the selection (keys, and handles
+        unless None), tell the views."""
 
     def edit_ended(self, edit: LiveEdit) -> None:
         """The edit is over (committed or cancelled)."""
@@ -104,6 +111,7 @@ class LiveEdit:
         self._total: Edits = {}
         self._touched = False
         self._selection: Selection = host.selected_keys
+        self._handles: HandleSelection = host.selected_handles
         self._object: SceneObject | None = None
         self._object_before: SceneObject | None = None
         self._tracks: dict[TrackKey, Track] = {}
@@ -179,13 +187,17 @@ class LiveEdit:
                 self._touched = False
                 undone, self._total = _inverse(self._total), {}
                 if not self._quiet:
-                    self._host.edit_changed(DocumentChange(LIVE, undone), self._selection)
+                    self._host.edit_changed(
+                        DocumentChange(LIVE, undone), self._selection, self._handles
+                    )
             raise
         step = _then(_inverse(self._total), total) if self._touched else total
         self._total = total
         self._touched = True
         if not self._quiet:
-            self._host.edit_changed(DocumentChange(LIVE, step), self._selection_now())
+            self._host.edit_changed(
+                DocumentChange(LIVE, step), self._selection_now(), self._handles_now()
+            )
         return True
 
     def commit(self) -> bool:
@@ -208,16 +220,29 @@ class LiveEdit:
         if not tracks and not objects:
             # Nothing to undo (dragged back to the start, a key inserted where one is): the
             # views already show the model; only the selection may follow the edit.
-            selection = self._selection_now()
-            if not self._quiet or selection != host.selected_keys:
-                host.edit_changed(DocumentChange(CANCEL), selection)
+            selection, handles = self._selection_now(), self._handles_now()
+            if not self._quiet or (selection, handles) != (
+                host.selected_keys,
+                host.selected_handles,
+            ):
+                host.edit_changed(DocumentChange(CANCEL), selection, handles)
             return False
-        selection = self._selection_now()
+        selection, handles = self._selection_now(), self._handles_now()
         command = EditCommand(
-            host, self._text, self._total, tracks, objects, None, self._selection, selection
+            host,
+            self._text,
+            self._total,
+            tracks,
+            objects,
+            None,
+            self._selection,
+            selection,
+            handles_before=self._handles,
+            handles_after=handles,
         )
         host.push(command)
-        host.edit_changed(DocumentChange(COMMIT, self._total, redraws=self._quiet), selection)
+        change = DocumentChange(COMMIT, self._total, redraws=self._quiet)
+        host.edit_changed(change, selection, handles)
         return True
 
     def cancel(self) -> bool:
@@ -230,9 +255,12 @@ class LiveEdit:
             self._touched = False
             if not self._quiet:
                 change = DocumentChange(CANCEL, _inverse(self._total))
-                self._host.edit_changed(change, self._selection)
-        elif self._selection != self._host.selected_keys:
-            self._host.edit_changed(DocumentChange(CANCEL), self._selection)
+                self._host.edit_changed(change, self._selection, self._handles)
+        elif (self._selection, self._handles) != (
+            self._host.selected_keys,
+            self._host.selected_handles,
+        ):
+            self._host.edit_changed(DocumentChange(CANCEL), self._selection, self._handles)
         self._total = {}
         return True
 
@@ -240,6 +268,10 @@ class LiveEdit:
 
     def _selection_now(self) -> Selection:
         return remapped(self._selection, DocumentChange(LIVE, self._total), self._select_targets)
+
+    def _handles_now(self) -> HandleSelection:
+        """The handle selection from the start, through the edit so far (the same rule)."""
+        return remapped_handles(self._handles, DocumentChange(LIVE, self._total))
 
     def _records(self, result: Any) -> Edits:
         """fn's result as object name → ObjectEdit, checked against the target and the locks."""
