@@ -11,6 +11,7 @@ import pytest
 from app.document import Document
 from app.selection import Selection
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers, selection_mode
+from app.views.graph_editor.normalize import IDENTITY, ValueMap
 from core import keytools
 from core.scene import Scene, SceneObject
 from core.track import Track
@@ -40,6 +41,7 @@ class View:
     def __init__(self, document: Document) -> None:
         self.document = document
         self.hidden: set[tuple[str, str]] = set()
+        self.maps: dict[tuple[str, str], ValueMap] = {}
 
     def editable(self, key: tuple[str, str]) -> bool:
         return key not in self.hidden and not self.document.is_locked(*key)
@@ -78,6 +80,9 @@ class View:
 
     def value_step(self):
         return 0.5
+
+    def value_map(self, key):
+        return self.maps.get(key, IDENTITY)
 
     def keys_in(self, first, second) -> Selection:
         (x0, x1), (y0, y1) = sorted((first[0], second[0])), sorted((first[1], second[1]))
@@ -399,3 +404,24 @@ def test_key_drags_snap_by_the_gestures_snapping_mode(gestures, document):
     assert (document.track(*X).frames[1], document.track(*X).values[1]) == (12.0, 5.5)
     with pytest.raises(ValueError, match="snapping"):
         gestures.snapping = "magnet"
+
+
+def test_drags_of_normalized_tracks_change_values_by_the_drawn_offset_over_the_scale(
+    document, view, gestures
+):
+    view.maps = {X: ValueMap(0.4, -1.0), BANK: ValueMap(2.0, 5.0)}
+    document.set_selected_keys({X: {1}, BANK: {0}})
+    x_before, bank_before = document.track(*X).values.copy(), document.track(*BANK).values.copy()
+    drawn = view.maps[X].drawn(5.0)
+    gestures.press((11.0, drawn), Hit("key", X, 1), CTRL)
+    gestures.release((11.0, drawn + 1.0), (0.0, -30.0), CTRL)
+    assert document.track(*X).values[1] == pytest.approx(x_before[1] + 1.0 / 0.4, abs=1e-12)
+    assert document.track(*BANK).values[0] == pytest.approx(bank_before[0] + 0.5, abs=1e-12)
+    # A handle: its value moves by the drawn offset over its track's scale.
+    document.set_selected_keys({X: {1}})
+    start = document.track(*X).right_handles[1].copy()
+    gestures.press((0.0, 0.0), Hit("handle", X, 1, "right"), NONE)
+    gestures.release((2.0, 0.8), (20.0, -20.0), NONE)
+    moved = document.track(*X).right_handles[1]
+    assert moved[0] == pytest.approx(start[0] + 2.0)
+    assert moved[1] == pytest.approx(start[1] + 0.8 / 0.4)

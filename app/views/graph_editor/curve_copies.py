@@ -19,7 +19,7 @@ import numpy as np
 import pyqtgraph as pg
 import shiboken6
 from PySide6.QtCore import QObject, Qt
-from PySide6.QtGui import QColor
+from PySide6.QtGui import QColor, QTransform
 
 from app.document import Document
 from app.theme import TEXT_DIM
@@ -94,6 +94,8 @@ class CurveCopies(QObject):
         self._shown: list[TrackKey] = []
         self._buffers_shown = True
         self._drawn = _Drawn()
+        self.transform_of: Callable[[TrackKey], QTransform] | None = None
+        """How a track's copies are drawn (the editor's normalization), or None: as they are."""
         document.undo_stack.indexChanged.connect(self._follow_undo)
 
     # --- state ---------------------------------------------------------------------------------
@@ -185,16 +187,18 @@ class CurveCopies(QObject):
             if ghost is not None:
                 colour = QColor(self._colour(key))
                 colour.setAlpha(GHOST_ALPHA)
-                self._drawn.ghosts[key] = self._item(ghost, pg.mkPen(colour, width=1.5))
+                self._drawn.ghosts[key] = self._item(key, ghost, pg.mkPen(colour, width=1.5))
             buffer = self._buffers.get(key)
             if buffer is not None and self._buffers_shown:
                 pen = pg.mkPen(BUFFER_COLOUR, width=1, style=Qt.PenStyle.DashLine)
-                self._drawn.buffers[key] = self._item(buffer, pen)
+                self._drawn.buffers[key] = self._item(key, buffer, pen)
         for item in (*old.ghosts.values(), *old.buffers.values()):
             self._view_box.removeItem(item)
 
-    def _item(self, track: Track, pen: object) -> StillCurve:
+    def _item(self, key: TrackKey, track: Track, pen: object) -> StillCurve:
         item = StillCurve(track, pen)
+        if self.transform_of is not None:
+            item.setTransform(self.transform_of(key))
         item.setZValue(2)  # under the live curves (10), over the grid
         self._view_box.addItem(item, ignoreBounds=True)
         item.resample()

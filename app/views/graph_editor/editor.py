@@ -14,7 +14,15 @@ from typing import Any
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QPoint, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QAction, QBrush, QColor, QCursor, QResizeEvent, QShowEvent
+from PySide6.QtGui import (
+    QAction,
+    QBrush,
+    QColor,
+    QCursor,
+    QResizeEvent,
+    QShowEvent,
+    QTransform,
+)
 from PySide6.QtWidgets import (
     QGraphicsItem,
     QGraphicsRectItem,
@@ -26,7 +34,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.changes import DocumentChange
+from app.changes import LIVE, DocumentChange
 from app.describe import number_text
 from app.document import Document
 from app.selection import HandleSelection, Selection
@@ -37,6 +45,7 @@ from app.views.graph_editor.channel_list import ChannelList
 from app.views.graph_editor.curve_copies import CurveCopies
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
+from app.views.graph_editor.normalize import IDENTITY, ValueMap, maps, normalization
 from app.views.graph_editor.slider_overlay import SliderController
 from app.views.graph_editor.sliders import SLIDER_TOOLS, slider_tool
 from app.views.graph_editor.velocity import VelocityOverlay
@@ -185,6 +194,11 @@ class GraphEditor(QWidget):
         self._clipboard: dict[TrackKey, tuple[KeyClipboard, float]] = {}
         self._list_sized_by_user = False
         self._gestures = Gestures(document, self)
+        self._normalized = False
+        self._stacked = False
+        self._auto_normalize = True
+        self._normals: dict[TrackKey, ValueMap] = {}  # measured normalizations (no band shift)
+        self._maps: dict[TrackKey, ValueMap] = {}  # how each shown track is drawn now
 
         self.channel_list = ChannelList(document, self)
         self.channel_list.visibilityChanged.connect(self._visibility_changed)
@@ -227,6 +241,7 @@ class GraphEditor(QWidget):
         self._box.setParentItem(self.view_box)  # drawn in the box's pixels, over everything
 
         self.copies = CurveCopies(document, self.view_box, self.channel_list.colour)
+        self.copies.transform_of = self._value_transform
         self.velocity = VelocityOverlay(
             document, self.plot_item, self.view_box, self.channel_list.colour
         )
@@ -367,6 +382,25 @@ class GraphEditor(QWidget):
         self.ticks_action.setToolTip("Mark every whole frame on the selected curves")
         self.ticks_action.setCheckable(True)
         self.ticks_action.toggled.connect(self.velocity.set_ticks_shown)
+        view.addSeparator()
+        self.normalize_action = view.addAction("Normalize")
+        self.normalize_action.setObjectName("normalize")
+        self.normalize_action.setToolTip(
+            "Draw each curve scaled to −1…1 (Blender's Normalize); drags still change real values"
+        )
+        self.normalize_action.setCheckable(True)
+        self.normalize_action.toggled.connect(self.set_normalized)
+        self.auto_normalize_action = view.addAction("Auto-normalize")
+        self.auto_normalize_action.setToolTip(
+            "Measure the normalization again after every edit (off: keep it as it was)"
+        )
+        self.auto_normalize_action.setCheckable(True)
+        self.auto_normalize_action.setChecked(self._auto_normalize)
+        self.auto_normalize_action.toggled.connect(self.set_auto_normalize)
+        self.stacked_action = view.addAction("Stacked")
+        self.stacked_action.setToolTip("Draw each curve normalized in a horizontal band of its own")
+        self.stacked_action.setCheckable(True)
+        self.stacked_action.toggled.connect(self.set_stacked)
         self.view_menu = view
         self.channel_context_menu = QMenu(self)  # a channel row's right click
         self.channel_context_menu.addMenu(self.extrapolation_menu)
@@ -447,6 +481,87 @@ class GraphEditor(QWidget):
         """The action of a menu (or one of its submenus) that applies ``name``."""
         return actions.menu_action(menu, name)
 
+    # --- normalized and stacked drawing (``normalize``) ----------------------------------------
+
+    @property
+    def value_mode(self) -> str:
+        """How values are drawn: "off" (as they are), "normalize" or "stacked"."""
+        if self._stacked:
+            return "stacked"
+        return "normalize" if self._normalized else "off"
+
+    @property
+    def auto_normalize(self) -> bool:
+        """Whether the normalization is measured again after every edit."""
+        return self._auto_normalize
+
+    def set_normalized(self, on: bool) -> None:
+        """Draw each curve scaled to −1…1 (View ▸ Normalize), or as it is."""
+        self._set_modes(normalized=bool(on))
+
+    def set_stacked(self, on: bool) -> None:
+        """Draw each curve normalized in a band of its own, the first listed at the top."""
+        self._set_modes(stacked=bool(on))
+
+    def set_auto_normalize(self, on: bool) -> None:
+        """Measure the normalization again after every edit (on), or keep it as measured when
+        normalizing began (off); turning it on measures again now."""
+        self._auto_normalize = bool(on)
+        if self.auto_normalize_action.isChecked() != self._auto_normalize:
+            self.auto_normalize_action.setChecked(self._auto_normalize)
+        if self._auto_normalize:
+            self._refresh_maps()
+
+    def value_map(self, key: TrackKey) -> ValueMap:
+        """How a shown track's values are drawn (drawn = scale · value + offset)."""
+        return self._maps.get(key, IDENTITY)
+
+    def _set_modes(self, normalized: bool | None = None, stacked: bool | None = None) -> None:
+        before = self.value_mode
+        if normalized is not None:
+            self._normalized = normalized
+        if stacked is not None:
+            self._stacked = stacked
+        for action, on in (
+            (self.normalize_action, self._normalized),
+            (self.stacked_action, self._stacked),
+        ):
+            if action.isChecked() != on:
+                action.setChecked(on)
+        if self.value_mode == before:
+            return
+        self.cancel_drag()
+        self._normals = {}
+        self._refresh_maps(measure=True)
+        labels = {"off": "", "normalize": "normalized", "stacked": "stacked, each band −1…1"}
+        self.plot_item.setLabel("left", labels[self.value_mode], color=TEXT_DIM)
+        self._frame_bounds(self._bounds(None), values_only=True)
+
+    def _refresh_maps(self, measure: bool = False) -> None:
+        """Give every shown item (and its ghost and buffer copies) its value map; ``measure``
+        (or auto-normalize on): measure every normalization again, else only new tracks'."""
+        mode = self.value_mode
+        tracks = {key: item.track for key, item in self._items.items()}
+        if mode == "off":
+            self._normals = {}
+        else:
+            kept = {} if measure or self._auto_normalize else self._normals
+            self._normals = {
+                key: kept.get(key) or normalization(track) for key, track in tracks.items()
+            }
+        new = maps(tracks, mode, order=list(self._items), fixed=self._normals)
+        if new == self._maps:
+            return
+        self._maps = new
+        for key, item in self._items.items():
+            value_map = new[key]
+            item.set_value_map(value_map.scale, value_map.offset)
+        self.copies.redraw()
+
+    def _value_transform(self, key: TrackKey) -> QTransform:
+        value_map = self.value_map(key)
+        return QTransform(1.0, 0.0, 0.0, value_map.scale, 0.0, value_map.offset)
+
     # --- the gestures' view (``gestures.GestureView``) -------------------------------------------
 
     def editable(self, key: TrackKey) -> bool:
@@ -458,7 +573,8 @@ class GraphEditor(QWidget):
         rect = QRectF(QPointF(*first), QPointF(*second))
         found: Selection = {}
         for key in self._editable():
-            keys = self._items[key].keys_in(rect)
+            item = self._items[key]
+            keys = item.keys_in(item.mapRectFromParent(rect))
             if keys:
                 found[key] = keys
         return found
@@ -468,7 +584,8 @@ class GraphEditor(QWidget):
         rect = QRectF(QPointF(*first), QPointF(*second))
         found: HandleSelection = {}
         for key in self._editable():
-            handles = self._items[key].handles_in(rect)
+            item = self._items[key]
+            handles = item.handles_in(item.mapRectFromParent(rect))
             if handles:
                 found[key] = handles
         return found
@@ -689,8 +806,15 @@ class GraphEditor(QWidget):
         self.frame_all()
 
     def _on_change(self, change: DocumentChange) -> None:
-        """Follow a change by its records (``app.changes``)."""
+        """Follow a change by its records (``app.changes``); measure the normalization again
+        after it if auto-normalize is on (not mid-drag: the pointer's mapping stays as it
+        began)."""
         self.slider.check()
+        self._follow_change(change)
+        if self._auto_normalize and self.value_mode != "off" and change.phase != LIVE:
+            self._refresh_maps()
+
+    def _follow_change(self, change: DocumentChange) -> None:
         if not change.redraws:
             return
         reshaped = [name for name in change.reshaped() if name in self._objects]
@@ -787,6 +911,8 @@ class GraphEditor(QWidget):
         for item in self._items.values():
             self.view_box.removeItem(item)
         self._items = items
+        self._maps = {key: value for key, value in self._maps.items() if key in items}
+        self._refresh_maps()
         self.copies.show_for(items)
         self.velocity.set_keys(self.curve_targets())
 
@@ -845,9 +971,14 @@ class GraphEditor(QWidget):
         corners = []
         for key, item in self._items.items():
             if selection is None:
-                corners.append(item.track.bounds())
+                bounds = item.track.bounds()
             elif key in selection:
-                corners.append(item.track.bounds(sorted(selection[key])))
+                bounds = item.track.bounds(sorted(selection[key]))
+            else:
+                continue
+            value_map = self.value_map(key)
+            bounds[:, 1] = value_map.drawn(bounds[:, 1])  # where they are drawn
+            corners.append(bounds)
         if not corners:
             return None
         stacked = np.concatenate(corners)

@@ -25,7 +25,10 @@ module decides what that means (Blender's graph editor):
 - a double-click on a curve inserts a key there, on a whole frame unless Ctrl is held.
 
 Every drag runs on ``app.views.drag.Drag``: it hands the TOTAL offset since the press to the
-live edit, and an edit the document ended early (an undo mid-drag) ends the gesture.
+live edit, and an edit the document ended early (an undo mid-drag) ends the gesture. Points and
+offsets are in drawn units: a normalized or stacked track (``GestureView.value_map``) takes a
+vertical offset back to its own values (``ValueMap.value_offset``), and a grabbed key snaps
+where it is drawn.
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ import numpy as np
 from app.describe import key_count_text
 from app.selection import HandleSelection, Selection, combined
 from app.views.drag import SNAP_MODES, Drag, Modifiers, key_snap
+from app.views.graph_editor.normalize import ValueMap
 from core import keytools
 from core.track import KEY_SNAP
 
@@ -130,6 +134,10 @@ class GestureView(Protocol):
 
     def value_step(self) -> float:
         """The value grid's spacing as drawn now (> 0)."""
+        ...
+
+    def value_map(self, key: TrackKey) -> ValueMap:
+        """How the track's values are drawn (``normalize``: identity unless normalized)."""
         ...
 
 
@@ -309,14 +317,14 @@ class Gestures:
         count = sum(len(handles) for handles in rows.values())
         text = "Move handle" if count == 1 else f"Move {count} handles"
         edit = document.begin_keys_edit(text, list(rows))
+        value_maps = {key: self._view.value_map(key) for key in rows}
 
         def apply(live: Any, dx: float, dy: float, _modifiers: Modifiers) -> bool:
-            offset = np.array([dx, dy])
-
             def move(tracks: dict[TrackKey, Any]) -> dict[TrackKey, Any]:
                 out = {}
                 for key, handles in rows.items():
                     track, record = tracks[key], None
+                    offset = np.array([dx, value_maps[key].value_offset(dy)])
                     for (index, side), start in zip(handles, starts[key], strict=True):
                         step = track.set_handle(index, side, start + offset)
                         record = step if record is None else record.then(step)
@@ -344,8 +352,10 @@ class Gestures:
         start = float(track.evaluate(frame))
         edit = self._document.begin_edit("Pin curve", *key)
         last = [0.0]
+        value_map = self._view.value_map(key)
 
-        def apply(live: Any, _dx: float, dy: float, _modifiers: Modifiers) -> bool:
+        def apply(live: Any, _dx: float, drawn_dy: float, _modifiers: Modifiers) -> bool:
+            dy = value_map.value_offset(drawn_dy)
             try:
                 done = live.apply(lambda t: keytools.pin_curve(t, frame, start + dy))
             except ValueError:
@@ -371,7 +381,9 @@ class Gestures:
         count = sum(len(chosen) for chosen in rows.values())
         edit = document.begin_keys_edit(key_count_text("Move", count), list(rows))
         grabbed = document.track(*key)
-        anchor = (float(grabbed.frames[hit.index]), float(grabbed.values[hit.index]))
+        value_maps = {track: self._view.value_map(track) for track in rows}
+        drawn = self._view.value_map(key).drawn(float(grabbed.values[hit.index]))
+        anchor = (float(grabbed.frames[hit.index]), float(drawn))
         mode = self._snapping
         snap = key_snap(
             mode,
@@ -386,7 +398,10 @@ class Gestures:
 
         def apply(live: Any, dx: float, dy: float, _modifiers: Modifiers) -> bool:
             def move(tracks: dict[TrackKey, Any]) -> dict[TrackKey, Any]:
-                return {k: tracks[k].move_keys(chosen, dx, dy) for k, chosen in rows.items()}
+                return {
+                    k: tracks[k].move_keys(chosen, dx, value_maps[k].value_offset(dy))
+                    for k, chosen in rows.items()
+                }
 
             return bool(live.apply(move))
 

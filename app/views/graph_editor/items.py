@@ -331,6 +331,14 @@ class TrackItem(pg.GraphicsObject):
             ("right", track.right_handles, self._shaping[1]),
         )
 
+    def set_value_map(self, scale: float, offset: float) -> None:
+        """Draw the values as scale · value + offset (normalized or stacked; 1, 0: as they
+        are), by the item's own transform: hit-tests, the box and the badges follow it."""
+        transform = QTransform(1.0, 0.0, 0.0, float(scale), 0.0, float(offset))
+        if transform != self.transform():
+            self.setTransform(transform)
+            self.resample()
+
     def set_locked(self, locked: bool) -> None:
         """A locked track is drawn dimmed."""
         if locked != self._locked:
@@ -518,7 +526,7 @@ class TrackItem(pg.GraphicsObject):
             lo, hi, width = float(frames[0]) - 1.0, float(frames[-1]) + 1.0, 400.0
             self._bounds = QRectF(lo, float(np.min(self._track.values)), hi - lo, 1.0)
         else:
-            rect = view.viewRect()
+            rect = self.mapRectFromParent(view.viewRect())  # the view in this item's values
             lo, hi = rect.left(), rect.right()
             width = max(float(view.width()), 16.0)
             self._bounds = QRectF(rect)
