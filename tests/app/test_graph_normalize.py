@@ -78,7 +78,7 @@ def test_stacked_bands_go_down_from_the_first_track_and_fixed_maps_are_kept():
         maps(tracks, "sideways")
 
 
-# --- in the editor ---------------------------------------------------------------------------------
+# --- in the editor -------------------------------------------------------------------------------
 
 
 def _scene() -> Scene:
@@ -150,6 +150,7 @@ def test_the_normalize_action_draws_every_curve_in_minus_one_to_one(qtbot, edito
 
 def test_a_drag_in_normalized_view_changes_the_real_value_by_the_drawn_offset(qtbot, editor):
     editor.set_normalized(True)
+    QApplication.processEvents()  # the axis' new label lays the plot out again
     editor.set_snapping("none")
     document = editor.document
     scale = editor.value_map(X).scale
@@ -163,7 +164,7 @@ def test_a_drag_in_normalized_view_changes_the_real_value_by_the_drawn_offset(qt
     assert document.track(*X).frames[1] == pytest.approx(11.0)
     assert document.undo_stack.count() == 1
     # Auto-normalize measured again after the drag: the curve spans −1…1 again.
-    (_, low), (_, high) = document.track(*X).bounds()
+    (_, _), (_, high) = document.track(*X).bounds()
     assert editor.value_map(X).drawn(high) == pytest.approx(1.0)
     document.undo_stack.undo()
     assert document.track(*X).values[1] == 50.0
@@ -183,6 +184,7 @@ def test_auto_normalize_off_keeps_the_normalization_of_the_start(qtbot, editor):
 
 def test_a_box_in_normalized_view_picks_the_keys_drawn_inside_it(qtbot, editor):
     editor.set_normalized(True)
+    QApplication.processEvents()
     # Around the top of the drawing (drawn 0.8 … 1.1): x's key 1 (50) and bank's key 1 (0.3).
     corner = editor.view_to_widget(0.0, 1.15)
     other = editor.view_to_widget(25.0, 0.8)
@@ -192,6 +194,7 @@ def test_a_box_in_normalized_view_picks_the_keys_drawn_inside_it(qtbot, editor):
 
 def test_stacked_view_puts_each_curve_in_a_band_of_its_own(qtbot, editor):
     editor.stacked_action.trigger()
+    QApplication.processEvents()
     assert editor.value_mode == "stacked"
     first, second = editor.visible_tracks()
     assert editor.value_map(first).drawn(50.0 if first == X else 0.3) == pytest.approx(1.0)
