@@ -38,6 +38,7 @@ from os import PathLike
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
@@ -63,6 +64,7 @@ from app.selection import (
     remapped_handles,
 )
 from core import keytools, organise, validate
+from core.easing import EASING_DIRECTIONS, EASING_FAMILIES
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
 from core.organise import Arrangement, arrange
 from core.paths import insert_point, move_point, remove_point
@@ -770,6 +772,25 @@ class Document(QObject):
         self._edit_keys(
             text, self._chosen(selection), lambda track, rows: track.set_tangent(rows, mode)
         )
+
+    def set_easing(self, selection: SelectionInput, direction: str) -> None:
+        """Set the direction ("in", "out", "in-out") of the easing segments that start at the
+        selected keys, each keeping its family (Blender's Key ▸ Easing Mode); constant,
+        linear and Bézier segments stay as they are. One undo step."""
+        validate.choice(direction, EASING_DIRECTIONS, "direction")
+
+        def ease(track: Track, rows: Any) -> TrackEdit:
+            names = np.array(track.interpolations, dtype=object)[np.asarray(sorted(rows))]
+            chosen = np.asarray(sorted(rows), dtype=np.intp)
+            families = np.array([name.partition("-")[0] for name in names], dtype=object)
+            record = TrackEdit.unchanged(len(track))
+            for family in np.unique(families[np.isin(families, EASING_FAMILIES)]):
+                step = track.set_interpolation(chosen[families == family], f"{family}-{direction}")
+                record = record.then(step)
+            return record
+
+        label = {"in": "Ease In", "out": "Ease Out", "in-out": "Ease In and Out"}[direction]
+        self._edit_keys(f"Set easing to {label}", self._chosen(selection), ease)
 
     # -- graph editor tools (issue 13 §2): channel settings and handle tools -------------------
     # Kept together here; each is one undo step through ``_edit_keys``, as set_tangent is.

@@ -570,6 +570,7 @@ class MainWindow(QMainWindow):
             ("insert_key", "insert"),
             ("frame_all", "frame_all"),
             ("frame_selected", "frame_selection"),
+            ("normalize", "normalize"),
         ):
             found = view_actions.get(key)
             if found is not None:
@@ -635,12 +636,18 @@ class MainWindow(QMainWindow):
         )
         self.key_menu = menu("&Key", ["insert_key", "delete_keys"])
         self.channel_menu = menu("&Channel", ["add_channel"])
+        self._add_graph_menus()
 
         view_menu = bar.addMenu("&View")
         view_menu.setToolTipsVisible(True)
-        for name in ("frame_all", "frame_selected"):
+        for name in ("frame_all", "frame_selected", "normalize"):
             if name in named:
                 view_menu.addAction(named[name])
+        editor = self.views.get("graph_editor")
+        for attribute in ("auto_normalize_action", "stacked_action"):
+            toggle = getattr(editor, attribute, None)
+            if toggle is not None:
+                view_menu.addAction(toggle)
         view_menu.addSeparator()
         for key in [spec.key for spec in VIEWS] + ["history"]:
             view_menu.addAction(self.docks[key].toggleViewAction())
@@ -661,6 +668,35 @@ class MainWindow(QMainWindow):
             if action is not None:
                 self.playback_menu.addAction(action)
         self.help_menu = menu("&Help", ["shortcuts_help"])
+
+    def _add_graph_menus(self) -> None:
+        """The graph editor's key and channel commands in the window's Key and Channel menus
+        (the same actions and submenus as its own menus, so every operation is findable):
+        interpolation, easing, tangent, the slider tools, handle tools, snapping; extrapolation,
+        auto-handle smoothing and the buffer curves."""
+        editor: Any = self.views.get("graph_editor")  # loaded by name (VIEWS)
+        if editor is None:
+            return
+        keys, channels = self.key_menu, self.channel_menu
+        by_name: dict[str, QAction] = editor.actions_by_name
+        keys.addAction(by_name["copy"])
+        keys.addAction(by_name["paste"])
+        keys.addSeparator()
+        for sub in (editor.interpolation_menu, editor.easing_menu, editor.tangent_menu):
+            keys.addMenu(sub)
+        keys.addSeparator()
+        keys.addMenu(editor.blend_menu)
+        keys.addAction(by_name["flatten_handles"])
+        keys.addAction(by_name["equalize_handles"])
+        keys.addSeparator()
+        keys.addMenu(editor.snapping_menu)
+        keys.addAction(editor.include_handles_action)
+        channels.addSeparator()
+        channels.addMenu(editor.extrapolation_menu)
+        channels.addMenu(editor.smoothing_menu)
+        channels.addSeparator()
+        channels.addAction(editor.snapshot_buffer_action)
+        channels.addAction(editor.swap_buffer_action)
 
     # -- selection and organising the scene (Edit and Object menus) ------------------------------
 

@@ -16,9 +16,9 @@ NAMES = (
     "new_scene", "open_scene", "save_scene", "save_scene_as", "undo", "redo", "select_all",
     "select_none", "add_object", "add_camera", "duplicate", "delete_selected", "rename",
     "add_channel", "insert_key", "delete_keys", "frame_all", "frame_selected", "play_pause",
-    "shortcuts_help",
+    "shortcuts_help", "normalize",
 )  # fmt: skip
-LEFT_OUT = ("auto_key", "normalize")
+LEFT_OUT = ("auto_key",)
 """Named by the issue, not made yet (no dead actions): see the closing note."""
 
 

@@ -1,6 +1,7 @@
-"""The graph editor's keymap (I, Delete/Backspace, T, V, Home, F, Ctrl+C/V, Esc, the slider
-tools' Shift+letters, Alt+D, Shift+E) and its menus: interpolation, tangent mode, the Blend
-menu of slider tools, extrapolation, auto-handle smoothing and the key drags' snapping.
+"""The graph editor's keymap (I, Delete/Backspace, T, V, Ctrl+E, Home, F, Ctrl+C/V, Esc, the
+slider tools' Shift+letters, Alt+D, Shift+E) and its menus: interpolation, tangent mode, easing
+mode, the Blend menu of slider tools, extrapolation, auto-handle smoothing and the key drags'
+snapping.
 
 A ``Keymap`` makes one QAction per command (text, shortcut, tooltip) and triggers it for the key
 presses of the widgets it watches, so the keys work whenever the plot has the focus, whatever
@@ -42,10 +43,12 @@ from core.track import EXTRAPOLATIONS, SMOOTHINGS, TANGENT_MODES
 
 __all__ = [
     "COMMANDS",
+    "EASING_LABELS",
     "SNAP_LABELS",
     "Keymap",
     "blend_menu",
     "check_menu",
+    "easing_menu",
     "extrapolation_menu",
     "interpolation_icon",
     "interpolation_menu",
@@ -64,6 +67,7 @@ COMMANDS: tuple[tuple[str, str, str], ...] = (
     ("delete", "Delete keys", "Delete"),
     ("interpolation", "Interpolation…", "T"),
     ("tangent", "Tangent mode…", "V"),
+    ("easing", "Easing mode…", "Ctrl+E"),
     ("frame_all", "Frame all", "Home"),
     ("frame_selection", "Frame selection", "F"),
     ("copy", "Copy keys", "Ctrl+C"),
@@ -171,6 +175,22 @@ def tangent_menu(parent: QWidget, apply: Callable[[str], None]) -> QMenu:
     menu = QMenu("Tangent mode", parent)
     for mode in TANGENT_MODES:
         _add_choice(menu, mode, tangent_label(mode), QIcon(), apply)
+    return menu
+
+
+EASING_LABELS = {"in": "Ease In", "out": "Ease Out", "in-out": "Ease In and Out"}
+"""The Easing menu's text of each easing direction."""
+
+
+def easing_menu(parent: QWidget, apply: Callable[[str], None]) -> QMenu:
+    """The Ctrl+E menu (Blender's Easing Mode): the direction of the chosen keys' easing
+    segments, their family kept; choosing one calls ``apply(direction)``."""
+    menu = QMenu("Easing", parent)
+    menu.setToolTipsVisible(True)
+    for direction, text in EASING_LABELS.items():
+        icon = interpolation_icon(f"sine-{direction}")
+        action = _add_choice(menu, direction, text, icon, apply)
+        action.setToolTip(f"Easing segments of the selected keys eased {direction}, same family")
     return menu
 
 

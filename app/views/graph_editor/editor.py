@@ -90,6 +90,8 @@ class _GraphViewBox(pg.ViewBox):
         ev.accept()
         if ev.button() == Qt.MouseButton.LeftButton:
             self._editor._click(ev)
+        elif ev.button() == Qt.MouseButton.RightButton:
+            self._editor._plot_context_menu(ev)
 
     def wheelEvent(self, ev: Any, axis: Any = None) -> None:
         """Zoom about the pointer, both axes (axis None: over the plot) or the one axis the
@@ -270,6 +272,7 @@ class GraphEditor(QWidget):
                 "delete": self.delete_selected,
                 "interpolation": self.show_interpolation_menu,
                 "tangent": self.show_tangent_menu,
+                "easing": self.show_easing_menu,
                 "frame_all": self.frame_all,
                 "frame_selection": self.frame_selection,
                 "copy": self.copy_selected,
@@ -282,10 +285,13 @@ class GraphEditor(QWidget):
         )
         # The keys work from the channel list too (I inserts on the rows chosen there).
         self._keymap.watch(self.plot, self.plot.viewport(), self.channel_list)
-        self.actions_by_name: dict[str, QAction] = self._keymap.actions
+        self.actions_by_name: dict[str, QAction] = dict(self._keymap.actions)
+        """Every named command of the editor (the keymap's, the handle tools, the View
+        toggles), for the main window's menus."""
         self.slider = SliderController(self.plot, document)  # after the keymap: keys first
         self.interpolation_menu = actions.interpolation_menu(self, self._set_interpolation)
         self.tangent_menu = actions.tangent_menu(self, self._set_tangent)
+        self.easing_menu = actions.easing_menu(self, self._set_easing)
         self.blend_menu = actions.blend_menu(self, self.start_slider)
         self.extrapolation_menu = actions.extrapolation_menu(self, self._set_extrapolation)
         self.smoothing_menu = actions.smoothing_menu(self, self._set_smoothing)
@@ -317,11 +323,12 @@ class GraphEditor(QWidget):
         """The editor's Key and Channel menus (Blender's graph editor header)."""
         keys = self.menu_bar.addMenu("Key")
         keys.setToolTipsVisible(True)
-        by_name = self._keymap.actions
+        by_name = self.actions_by_name
         for name in ("insert", "delete", "copy", "paste"):
             keys.addAction(by_name[name])
         keys.addSeparator()
         keys.addMenu(self.interpolation_menu)
+        keys.addMenu(self.easing_menu)
         keys.addMenu(self.tangent_menu)
         keys.addSeparator()
         keys.addMenu(self.blend_menu)
@@ -402,9 +409,52 @@ class GraphEditor(QWidget):
         self.stacked_action.setCheckable(True)
         self.stacked_action.toggled.connect(self.set_stacked)
         self.view_menu = view
+        by_name.update(
+            {
+                "flatten_handles": self.flatten_action,
+                "equalize_handles": self.equalize_action,
+                "normalize": self.normalize_action,
+                "auto_normalize": self.auto_normalize_action,
+                "stacked": self.stacked_action,
+            }
+        )
+        self.plot_context_menu = self._plot_menu()
         self.channel_context_menu = QMenu(self)  # a channel row's right click
         self.channel_context_menu.addMenu(self.extrapolation_menu)
         self.channel_context_menu.addMenu(self.smoothing_menu)
+
+    def _plot_menu(self) -> QMenu:
+        """The plot's right-click menu: what applies to the keys under and around it."""
+        menu = QMenu(self)
+        menu.setToolTipsVisible(True)
+        by_name = self.actions_by_name
+        for name in ("insert", "delete", "copy", "paste"):
+            menu.addAction(by_name[name])
+        menu.addSeparator()
+        for sub in (self.interpolation_menu, self.easing_menu, self.tangent_menu):
+            menu.addMenu(sub)
+        menu.addMenu(self.blend_menu)
+        menu.addAction(self.flatten_action)
+        menu.addAction(self.equalize_action)
+        menu.addSeparator()
+        menu.addMenu(self.extrapolation_menu)
+        menu.addSeparator()
+        for name in ("frame_all", "frame_selection"):
+            menu.addAction(by_name[name])
+        menu.addAction(self.normalize_action)
+        menu.addAction(self.stacked_action)
+        return menu
+
+    def _plot_context_menu(self, ev: Any) -> None:
+        """Right-click on the plot: a key not selected under the pointer is selected first
+        (the menu acts on the selection), then the plot's menu opens there."""
+        self.cancel_drag()
+        hit = self._hit(ev.scenePos())
+        selected = self.document.selected_keys
+        if hit is not None and hit.kind == "key" and hit.index not in selected.get(hit.track, ()):
+            self._gestures.click(hit, _modifiers(Qt.KeyboardModifier.NoModifier))
+        self._check_channel_menus()
+        self.plot_context_menu.popup(ev.screenPos().toPoint())
 
     def resizeEvent(self, event: QResizeEvent) -> None:
         super().resizeEvent(event)
@@ -650,6 +700,16 @@ class GraphEditor(QWidget):
         selection = self._editable_selection()
         if selection:
             self.document.set_interpolation(selection, name)
+
+    def show_easing_menu(self) -> None:
+        """Pop up the easing-mode menu at the mouse (Ctrl+E)."""
+        if self._editable_selection():
+            self.easing_menu.popup(QCursor.pos())
+
+    def _set_easing(self, direction: str) -> None:
+        selection = self._editable_selection()
+        if selection:
+            self.document.set_easing(selection, direction)
 
     def _set_tangent(self, mode: str) -> None:
         selection = self._editable_selection()
