@@ -3,10 +3,14 @@ controller that turns the mouse and keys into a ``sliders.SliderSession``.
 
 While a slider runs the controller filters the plot's events (it is installed after the keymap,
 so it sees them first): moving the mouse left/right sets the factor (Shift held: past the
-tool's range), a left click or Enter commits, Esc or a right click cancels, digits 1–9 set
-10 %–90 %; every other key and button is swallowed, and so are the window's shortcuts (the
-interaction is modal, as Blender's). Focus leaving the plot (a click in another view) commits,
-as a click in the plot does; an undo from elsewhere ends it with the edit cancelled.
+tool's range; Ctrl held: ten times finer), a left click or Enter commits, Esc or a right click
+cancels, digits 1–9 set 10 %–90 %; typing a factor that starts with 0, ".", "-" or "+" ("0.35",
+"-20", "0.5%"; ``sliders.parse_factor``) sets it exactly, shown as typed, Backspace editing it
+(emptied, the factor from before it is back and the mouse takes over from there), Enter
+applying it (not while it is no number); every other key and button is swallowed, and so are
+the window's shortcuts (the interaction is modal, as Blender's). Focus leaving the plot (a click
+in another view) commits, as a click in the plot does; an undo from elsewhere ends it with the
+edit cancelled.
 
 The overlay is drawn over the plot, transparent to the mouse: the tool's name, a bar over its
 range with the factor's marker, the factor as text and the keys' reminder.
@@ -33,16 +37,21 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import QAbstractScrollArea, QWidget
 
 from app.document import Document
-from app.theme import ACCENT, GRID, PANEL, SELECTION, TEXT, TEXT_DIM
-from app.views.graph_editor.sliders import SliderSession, SliderTool
+from app.theme import ACCENT, GRID, PANEL, SELECTION, TEXT, TEXT_DIM, X_COLOR
+from app.views.graph_editor.sliders import SliderSession, SliderTool, parse_factor
 
 __all__ = ["SliderController", "SliderOverlay"]
 
 TrackKey = tuple[str, str]
-HINT = "drag ←→ · click/Enter apply · Esc/right-click cancel · Shift overshoot · 1–9: 10–90 %"
-SHORT_HINT = "←→ · click/Enter ✓ · Esc ✗ · Shift overshoot · 1–9"
+HINT = (
+    "drag ←→ · click/Enter apply · Esc/right-click cancel · Shift overshoot · Ctrl fine"
+    " · 1–9: 10–90 % · type 0.35"
+)
+SHORT_HINT = "←→ · click/Enter ✓ · Esc ✗ · Shift over · Ctrl fine · 1–9 · type 0.35"
+_TYPING_STARTS = frozenset("0.-+")  # a typed factor begins so (1–9 alone are the presets)
+_TYPED_CHARACTERS = frozenset("0123456789.-+%eE")
 _DIGITS = {getattr(Qt.Key, f"Key_{n}"): n for n in range(1, 10)}
-_SIZE = (440, 62)  # the overlay's size, pixels
+_SIZE = (560, 62)  # the overlay's size, pixels
 _MARGIN = 14  # from the bottom of the plot
 
 
@@ -57,6 +66,8 @@ class SliderOverlay(QWidget):
         self.hide()
         self._tool: SliderTool | None = None
         self._factor = 0.0
+        self._typed: str | None = None
+        self._problem: str | None = None
 
     @property
     def text(self) -> str:
@@ -65,9 +76,27 @@ class SliderOverlay(QWidget):
             return ""
         return self._tool.text(self._factor)
 
-    def show_factor(self, tool: SliderTool, factor: float) -> None:
-        """Show this tool at this factor, centred at the bottom of the parent."""
+    @property
+    def typed_text(self) -> str:
+        """What the top right says while a factor is typed ("0.35 → 35 %", or the text and
+        why it is no factor), else ""."""
+        if self._typed is None or self._tool is None:
+            return ""
+        if self._problem is not None:
+            return f"{self._typed}▏ {self._problem}"
+        return f"{self._typed}▏ → {self._tool.text(self._factor)}"
+
+    def show_factor(
+        self,
+        tool: SliderTool,
+        factor: float,
+        typed: str | None = None,
+        problem: str | None = None,
+    ) -> None:
+        """Show this tool at this factor, centred at the bottom of the parent; ``typed``: the
+        factor's text as typed (and ``problem``: why it is no factor, if it is not)."""
         self._tool, self._factor = tool, float(factor)
+        self._typed, self._problem = typed, problem
         parent = self.parentWidget()
         if parent is not None:
             width = min(_SIZE[0], max(parent.width() - 20, 120))
@@ -97,8 +126,9 @@ class SliderOverlay(QWidget):
         middle = Qt.AlignmentFlag.AlignVCenter
         painter.drawText(top, Qt.AlignmentFlag.AlignLeft | middle, tool.label)
         outside = not tool.low <= self._factor <= tool.high
-        painter.setPen(QColor(SELECTION if outside else ACCENT))
-        painter.drawText(top, Qt.AlignmentFlag.AlignRight | middle, tool.text(self._factor))
+        painter.setPen(QColor(X_COLOR if self._problem else SELECTION if outside else ACCENT))
+        shown = self.typed_text or tool.text(self._factor)
+        painter.drawText(top, Qt.AlignmentFlag.AlignRight | middle, shown)
         # The bar over the tool's range, the start marked, the factor as a filled part.
         left, right, y = 12.0, self.width() - 12.0, 30.0
         painter.setPen(Qt.PenStyle.NoPen)
@@ -143,6 +173,11 @@ class SliderController(QObject):
         self._document = document
         self._session: SliderSession | None = None
         self._swallow: set[Qt.MouseButton] = set()  # buttons whose release still comes
+        self._typed: str | None = None  # the factor being typed, if one is
+        self._untyped = 0.0  # the factor from before the typing (back when it is emptied)
+        self._problem: str | None = None  # why the typed text is no factor
+        self._shift = False
+        self._ctrl = False
         self.overlay = SliderOverlay(plot)
         # Installed for good, after the keymap's filters, so it sees the keys first.
         for widget in (plot, plot.viewport()):
@@ -167,14 +202,22 @@ class SliderController(QObject):
         viewport = self._plot.viewport()
         pointer = viewport.mapFromGlobal(QCursor.pos()).x()
         self._session = SliderSession(self._document, tool, chosen, pointer)
+        self._typed = self._problem = None
+        self._shift = self._ctrl = False
         self._plot.setFocus(Qt.FocusReason.OtherFocusReason)
         self._show()
         return True
 
+    @property
+    def typed(self) -> str | None:
+        """The factor's text being typed, or None (the mouse sets the factor)."""
+        return self._typed
+
     def commit(self) -> bool:
-        """Apply the slider as one undo step; False if none was running or nothing changed."""
+        """Apply the slider as one undo step; False if none was running, nothing changed, or
+        the typed text is no factor (the slider then keeps running)."""
         session = self._session
-        if session is None:
+        if session is None or self._problem is not None:
             return False
         self._end()
         return session.commit()
@@ -212,19 +255,23 @@ class SliderController(QObject):
             return True
         if kind == QEvent.Type.FocusOut and watched is self._plot:
             if cast(QFocusEvent, event).reason() != Qt.FocusReason.PopupFocusReason:
+                self._problem = None  # the last factor that applied stays
                 self.commit()  # a click elsewhere ends it as a click in the plot does
             return False
         if kind == QEvent.Type.KeyPress:
             self._key(cast(QKeyEvent, event))
             return True
         if kind == QEvent.Type.KeyRelease:
-            if cast(QKeyEvent, event).key() == Qt.Key.Key_Shift:
-                self._point(session, session.pointer, shift=False)
+            key = cast(QKeyEvent, event).key()
+            if key in (Qt.Key.Key_Shift, Qt.Key.Key_Control):
+                self._hold(key, False)
             return True
         if kind == QEvent.Type.MouseMove:
             mouse = cast(QMouseEvent, event)
-            shift = bool(mouse.modifiers() & Qt.KeyboardModifier.ShiftModifier)
-            self._point(session, self._x(watched, mouse), shift)
+            held = mouse.modifiers()
+            self._shift = bool(held & Qt.KeyboardModifier.ShiftModifier)
+            self._ctrl = bool(held & Qt.KeyboardModifier.ControlModifier)
+            self._point(session, self._x(watched, mouse))
             return True
         if kind == QEvent.Type.MouseButtonPress:
             button = cast(QMouseEvent, event).button()
@@ -246,17 +293,61 @@ class SliderController(QObject):
         session = self._session
         assert session is not None
         key = event.key()
+        text = event.text()
         if key in (Qt.Key.Key_Return, Qt.Key.Key_Enter):
             self.commit()
         elif key == Qt.Key.Key_Escape:
             self.cancel()
+        elif key in (Qt.Key.Key_Shift, Qt.Key.Key_Control):
+            self._hold(key, True)
+        elif key == Qt.Key.Key_Backspace and self._typed is not None:
+            self._type(self._typed[:-1])
+        elif self._typed is not None and text and text in _TYPED_CHARACTERS:
+            self._type(self._typed + text)
+        elif text and text in _TYPING_STARTS:
+            self._type(text)
         elif key in _DIGITS:
             if session.preset(_DIGITS[key]):
                 self._show()
             else:
                 self._end()
-        elif key == Qt.Key.Key_Shift:
-            self._point(session, session.pointer, shift=True)
+
+    def _type(self, text: str) -> None:
+        """The typed text is now ``text``: apply it if it is a factor; "" gives the factor back
+        to the mouse, from where it is."""
+        session = self._session
+        assert session is not None
+        if not text:
+            self._typed = self._problem = None
+            if session.typed(self._untyped):
+                self._show()
+            else:
+                self._end()
+            return
+        if self._typed is None:
+            self._untyped = session.factor
+        self._typed = text
+        try:
+            factor = parse_factor(text, session.tool)
+        except ValueError as error:
+            self._problem = str(error).split(": ", 1)[-1]
+            self._show()
+            return
+        self._problem = None
+        if session.typed(factor):
+            self._show()
+        else:
+            self._end()
+
+    def _hold(self, key: int, down: bool) -> None:
+        """Shift or Ctrl went down or up: the factor follows from where the pointer is."""
+        if key == Qt.Key.Key_Shift:
+            self._shift = down
+        else:
+            self._ctrl = down
+        session = self._session
+        if session is not None:
+            self._point(session, session.pointer)
 
     def _x(self, watched: QObject, event: QMouseEvent) -> float:
         """The pointer's x in the viewport's pixels."""
@@ -266,19 +357,23 @@ class SliderController(QObject):
             position = viewport.mapFrom(watched, position)
         return float(position.x())
 
-    def _point(self, session: SliderSession, x: float, shift: bool) -> None:
-        if session.point(x, overshoot=shift):
+    def _point(self, session: SliderSession, x: float) -> None:
+        if self._typed is not None:
+            return  # a typed factor holds until Backspace empties it
+        if session.point(x, overshoot=self._shift, fine=self._ctrl):
             self._show()
         else:
             self._end()
 
     def _show(self) -> None:
-        if self._session is not None:
-            self.overlay.show_factor(self._session.tool, self._session.factor)
+        session = self._session
+        if session is not None:
+            self.overlay.show_factor(session.tool, session.factor, self._typed, self._problem)
 
     def _end(self) -> None:
         if self._session is None:
             return
         self._session = None
+        self._typed = self._problem = None
         self.overlay.hide()
         self.finished.emit()

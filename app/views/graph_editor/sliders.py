@@ -13,7 +13,11 @@ it first), never on the previous step's result; ``commit`` pushes the undo step,
 brings the tracks back bit for bit. The pointer's travel sets the factor: ``SLIDER_PIXELS``
 sweep a tool's whole range, clamped to it unless overshoot is on (Shift); a digit key n sets
 n × 10 % (Time Offset, whose factor is in frames: n frames), and later travel continues from
-there.
+there. Held Ctrl makes the travel ten times finer (``FINE``), from where the factor is.
+
+A factor can be typed too (Blender's numeric input while a slider runs): ``parse_factor``
+reads "0.35" (the factor itself: 35 %), "35%" (a percentage) or "-20" (Time Offset: frames),
+and refuses anything else with the reason.
 """
 
 from __future__ import annotations
@@ -31,11 +35,13 @@ from core.edits import TrackEdit
 from core.track import Track
 
 __all__ = [
+    "FINE",
     "SLIDER_PIXELS",
     "SLIDER_TOOLS",
     "SliderDocument",
     "SliderSession",
     "SliderTool",
+    "parse_factor",
     "slider_tool",
 ]
 
@@ -43,6 +49,8 @@ TrackKey = tuple[str, str]
 
 SLIDER_PIXELS = 400.0
 """The pointer's travel (pixels, left to right) that sweeps a tool's whole factor range."""
+FINE = 0.1
+"""How much of the factor a pixel of travel moves while Ctrl is held (fine steps)."""
 
 
 @dataclass(frozen=True)
@@ -128,6 +136,25 @@ def slider_tool(name: str) -> SliderTool:
     raise ValueError(f"name: expected one of {names}, got {name!r}")
 
 
+def parse_factor(text: str, tool: SliderTool) -> float:
+    """The factor typed as ``text`` for ``tool``: a number is the factor itself (frames for a
+    frames tool), a number with "%" a percentage (not for a frames tool); ValueError with the
+    reason otherwise. Typed factors are not held to the tool's range (typing is deliberate)."""
+    body = text.strip()
+    percent = body.endswith("%")
+    if percent:
+        body = body[:-1].strip()
+        if tool.unit == "frames":
+            raise ValueError(f"typed factor: {tool.label} takes frames, not a percentage")
+    try:
+        number = float(body)
+    except ValueError:
+        raise ValueError(f"typed factor: {text!r} is not a number") from None
+    if not np.isfinite(number):
+        raise ValueError(f"typed factor: {text!r} is not a finite number")
+    return number / 100.0 if percent else number
+
+
 class SliderDocument(Protocol):
     """What a slider needs of the Document."""
 
@@ -156,6 +183,7 @@ class SliderSession:
         self._edit = document.begin_keys_edit(key_tool_text(tool.label, count), list(chosen))
         self._anchor = (float(pointer), tool.start)
         self._pointer = float(pointer)
+        self._fine = False
         self._factor = tool.start
         self.set_factor(tool.start)
 
@@ -192,20 +220,29 @@ class SliderSession:
         self._factor = float(factor)
         return True
 
-    def point(self, pointer: float, overshoot: bool = False) -> bool:
+    def point(self, pointer: float, overshoot: bool = False, fine: bool = False) -> bool:
         """The pointer is at x = pointer (pixels): its travel since the anchor sets the factor,
-        clamped to the tool's range unless ``overshoot``; False if the edit ended."""
+        ``FINE`` times as much while ``fine`` (Ctrl; a change of it re-anchors where the
+        pointer and factor are), clamped to the tool's range unless ``overshoot``; False if
+        the edit ended."""
+        if fine != self._fine:
+            self._fine = fine
+            self._anchor = (self._pointer, self._factor)
         self._pointer = float(pointer)
         x, start = self._anchor
         tool = self.tool
-        factor = start + (self._pointer - x) / SLIDER_PIXELS * (tool.high - tool.low)
+        travel = (self._pointer - x) / SLIDER_PIXELS * (tool.high - tool.low)
+        factor = start + travel * (FINE if fine else 1.0)
         return self.set_factor(factor if overshoot else tool.clamped(factor))
 
     def preset(self, digit: int) -> bool:
         """Digit key 1–9 (``SliderTool.preset``); later travel continues from it."""
-        factor = self.tool.preset(digit)
-        self._anchor = (self._pointer, factor)
-        return self.set_factor(factor)
+        return self.typed(self.tool.preset(digit))
+
+    def typed(self, factor: float) -> bool:
+        """Apply a typed (or preset) factor as it is; later travel continues from it."""
+        self._anchor = (self._pointer, float(factor))
+        return self.set_factor(float(factor))
 
     def commit(self) -> bool:
         """End the interaction as one undo step (none if nothing changed)."""
