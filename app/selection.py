@@ -104,6 +104,9 @@ def pruned(
         size = count(*key)
         if size is None:
             continue
+        if isinstance(indices, frozenset) and indices and min(indices) >= 0 and max(indices) < size:
+            out[key] = indices  # all still there (a long selection is not rebuilt)
+            continue
         valid = frozenset(i for i in indices if 0 <= i < size)
         if valid:
             out[key] = valid

@@ -50,6 +50,33 @@ def union_span(a: Span | None, b: Span | None) -> Span | None:
     return (min(a[0], b[0]), max(a[1], b[1]))
 
 
+def _increasing(rows: IndexArray) -> bool:
+    return rows.size < 2 or bool(np.all(rows[1:] > rows[:-1]))
+
+
+def _union(a: IndexArray, b: IndexArray) -> IndexArray:
+    """``np.union1d``, without its hash or full sort in the usual case of increasing index
+    arrays (equal ones, one empty, or a linear merge of two sorted runs)."""
+    if not (_increasing(a) and _increasing(b)):
+        return np.union1d(a, b)
+    if b.size == 0 or (a.size == b.size and np.array_equal(a, b)):
+        return a
+    if a.size == 0:
+        return b
+    merged = np.concatenate([a, b])
+    merged.sort(kind="stable")  # two sorted runs: a merge
+    keep = np.ones(merged.size, dtype=bool)
+    keep[1:] = merged[1:] != merged[:-1]
+    return merged[keep]
+
+
+def _difference(a: IndexArray, b: IndexArray) -> IndexArray:
+    """``np.setdiff1d``, at once when nothing is taken away from an increasing array."""
+    if b.size == 0 and _increasing(a):
+        return a
+    return np.setdiff1d(a, b)
+
+
 def _mapped(index_map: IndexArray, rows: IndexArray) -> IndexArray:
     """The new indices of old rows that survive."""
     if rows.size == 0:
@@ -154,7 +181,7 @@ class TrackEdit:
     @property
     def touched(self) -> IndexArray:
         """New indices of every key that is new or changed."""
-        return np.union1d(self.added, self.changed)
+        return _union(self.added, self.changed)
 
     @property
     def is_identity(self) -> bool:
@@ -168,7 +195,10 @@ class TrackEdit:
 
     def remap(self, keys: Iterable[int]) -> frozenset[int]:
         """Old key indices → their indices after the edit (removed keys are dropped)."""
-        rows = np.fromiter((int(i) for i in keys), dtype=np.intp)
+        if isinstance(keys, set | frozenset | list | tuple):
+            rows = np.fromiter(keys, dtype=np.intp, count=len(keys))
+        else:
+            rows = np.fromiter((int(i) for i in keys), dtype=np.intp)
         rows = rows[(rows >= 0) & (rows < self.old_count)]
         if self.mapping is None:
             return frozenset(rows.tolist())
@@ -186,11 +216,9 @@ class TrackEdit:
             index_map = self.mapping
         else:
             index_map = np.where(self.mapping >= 0, later.mapping[np.maximum(self.mapping, 0)], -1)
-        added = np.union1d(later.added, _mapped(later.index_map, self.added))
-        changed = np.setdiff1d(
-            np.union1d(later.changed, _mapped(later.index_map, self.changed)), added
-        )
-        targets = np.union1d(later.targets, _mapped(later.index_map, self.targets))
+        added = _union(later.added, _mapped(later.index_map, self.added))
+        changed = _difference(_union(later.changed, _mapped(later.index_map, self.changed)), added)
+        targets = _union(later.targets, _mapped(later.index_map, self.targets))
         return TrackEdit.make(
             index_map,
             later.count,

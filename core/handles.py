@@ -105,14 +105,18 @@ IndexArray = NDArray[np.intp]
 def compute_handles(
     frames: ArrayLike,
     values: ArrayLike,
-    tangents: Sequence[str],
-    interpolations: Sequence[str],
+    tangents: Sequence[str] | NDArray[np.integer],
+    interpolations: Sequence[str] | NDArray[np.bool_],
     left: ArrayLike,
     right: ArrayLike,
     extrapolation: tuple[str, str] | str = ("constant", "constant"),
     smoothing: str = "none",
 ) -> tuple[FloatArray, FloatArray]:
     """Return the (left, right) handles, each (k, 2) as (frame, value), of every key of a track.
+
+    ``tangents``: a mode name per key, or an integer array of indices into ``TANGENT_MODES``;
+    ``interpolations``: a name per key, or a boolean array, True where the segment is Bézier
+    (the arrays are what a track stores: no names made and read back on every edit).
 
     Keys are computed per their tangent mode (module docstring); aligned/free keys keep ``left`` and
     ``right`` (only their rows are read). Frames must be non-decreasing (equal frames count as a gap
@@ -123,11 +127,13 @@ def compute_handles(
     k = f.size
     v = _as_column(values, "values", k)
     codes = _as_codes(tangents, "tangents", k, TANGENT_MODES)
-    bezier = np.fromiter(
-        map("bezier".__eq__, validate.names_per_key(interpolations, "interpolations", k, None)),
-        bool,
-        k,
-    )
+    if isinstance(interpolations, np.ndarray) and interpolations.dtype == np.bool_:
+        if interpolations.shape != (k,):
+            raise ValueError(f"interpolations: expected {k} flags, got {interpolations.shape}")
+        bezier = interpolations
+    else:
+        names = validate.names_per_key(interpolations, "interpolations", k, None)
+        bezier = np.fromiter(map("bezier".__eq__, names), bool, k)
     stored_left = _as_handles(left, "left", k)
     stored_right = _as_handles(right, "right", k)
     before, after = _as_extrapolation(extrapolation)
@@ -808,8 +814,20 @@ def _as_column(data: ArrayLike, name: str, length: int | None = None) -> FloatAr
     return array
 
 
-def _as_codes(data: Sequence[str], name: str, length: int, allowed: tuple[str, ...]) -> IntArray:
-    """Return one name per key as its index in ``allowed`` (int8 array), or raise."""
+def _as_codes(
+    data: Sequence[str] | NDArray[np.integer], name: str, length: int, allowed: tuple[str, ...]
+) -> IntArray:
+    """Return one name per key (or an integer array of indices) as its index in ``allowed``
+    (int8 array), or raise."""
+    if isinstance(data, np.ndarray) and data.dtype.kind in "iu":
+        if data.shape != (length,):
+            raise ValueError(f"{name}: expected {length} codes, got shape {data.shape}")
+        if length and (int(data.min()) < 0 or int(data.max()) >= len(allowed)):
+            bad = int(np.argmax((data < 0) | (data >= len(allowed))))
+            raise ValueError(
+                f"{name}[{bad}]: expected a code below {len(allowed)}, got {data[bad]}"
+            )
+        return data.astype(np.int8, copy=False)
     items = validate.names_per_key(data, name, length, allowed)
     lookup = {item: code for code, item in enumerate(allowed)}
     return np.fromiter(map(lookup.__getitem__, items), dtype=np.int8, count=length)

@@ -1453,11 +1453,12 @@ class Track:
         """Recompute the handles of the computed tangent modes if the keys changed."""
         if not self._dirty:
             return
+        # The stored codes (``_TANGENT`` indexes TANGENT_MODES): no names made and read back.
         left, right = compute_handles(
             self._frames,
             self._values,
-            self._tangents,
-            self._interpolations,
+            self._columns["tangent"],
+            self._columns["interpolation"] == _INTERPOLATION.code("bezier"),
             self._left,
             self._right,
             self._extrapolation,

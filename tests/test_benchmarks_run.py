@@ -15,6 +15,7 @@ BENCHMARKS = [
     "editor",
     "big_scene",
     "keytools",
+    "slider",
     "bench_gltf",
     "bench_render",
     "expressions",

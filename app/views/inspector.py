@@ -233,7 +233,11 @@ class Inspector(QWidget):
             track = self._track(name, channel)
             if track is None:
                 continue
-            valid = frozenset(i for i in indices if 0 <= i < len(track))
+            count = len(track)
+            if indices and min(indices) >= 0 and max(indices) < count:
+                valid = frozenset(indices)  # all exist (the usual case: no rebuild, long ones)
+            else:
+                valid = frozenset(i for i in indices if 0 <= i < count)
             if valid:
                 out[(name, channel)] = valid
         return out

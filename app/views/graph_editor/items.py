@@ -19,8 +19,8 @@ import numpy as np
 import pyqtgraph as pg
 from numpy.typing import NDArray
 from pyqtgraph.Qt.internals import PrimitiveArray
-from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QPainter, QPen, QTransform
+from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
+from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QTransform
 from PySide6.QtWidgets import QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 from app.theme import BACKGROUND, SELECTION, TEXT
@@ -208,6 +208,66 @@ def map_points(transform: QTransform, points: FloatArray) -> FloatArray:
     return np.column_stack([x, y])
 
 
+def _merged(a: NDArray[Any], b: NDArray[Any]) -> NDArray[Any]:
+    """The sorted distinct values of two sorted arrays (``np.union1d`` by a merge of the two
+    runs, not a hash: the sampling grid and a long track's keys, each step of a drag)."""
+    if b.size == 0:
+        return a
+    merged = np.concatenate([a, b])
+    merged.sort(kind="stable")
+    keep = np.ones(merged.size, dtype=bool)
+    keep[1:] = merged[1:] != merged[:-1]
+    return merged[keep]
+
+
+def _one_per_pixel(points: FloatArray, width: float, height: float) -> FloatArray:
+    """Device points inside a width × height device (a margin around it kept), those denser
+    than one per pixel (a long track seen whole) merged to one per whole pixel: the same
+    picture, thousands of stamps fewer (a raster of the pixels hit, not a sort)."""
+    margin = 2.0 * HANDLE_RADIUS + 2.0
+    inside = (
+        (points[:, 0] > -margin)
+        & (points[:, 0] < width + margin)
+        & (points[:, 1] > -margin)
+        & (points[:, 1] < height + margin)
+    )
+    points = points[inside]
+    if points.shape[0] < 256:
+        return points
+    cells = np.round(points + margin).astype(np.intp)
+    hit = np.zeros((int(height + 2 * margin) + 2, int(width + 2 * margin) + 2), dtype=bool)
+    hit[cells[:, 1], cells[:, 0]] = True
+    rows, columns = np.nonzero(hit)
+    if rows.size * 2 > points.shape[0]:
+        return points  # sparse enough: drawn where they are
+    return np.column_stack([columns, rows]).astype(np.float64) - margin
+
+
+_DOTS: dict[tuple[str, float], QPixmap] = {}
+
+
+def _dot(colour: str, painter: QPainter) -> QPixmap:
+    """A handle's dot (radius HANDLE_RADIUS, antialiased) in this colour, at the device's
+    pixel ratio; made once per colour and ratio."""
+    device = painter.device()
+    ratio = float(device.devicePixelRatioF()) if device is not None else 1.0
+    key = (colour, ratio)
+    found = _DOTS.get(key)
+    if found is None:
+        side = int(np.ceil(2.0 * HANDLE_RADIUS + 2.0))
+        found = QPixmap(round(side * ratio), round(side * ratio))
+        found.setDevicePixelRatio(ratio)
+        found.fill(QColor(0, 0, 0, 0))
+        dot = QPainter(found)
+        dot.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        dot.setPen(Qt.PenStyle.NoPen)
+        dot.setBrush(QColor(colour))
+        dot.drawEllipse(QPointF(side / 2.0, side / 2.0), HANDLE_RADIUS, HANDLE_RADIUS)
+        dot.end()
+        _DOTS[key] = found
+    return found
+
+
 # --- the item --------------------------------------------------------------------------------
 
 
@@ -231,6 +291,8 @@ class TrackItem(pg.GraphicsObject):
         self._grid: FloatArray = np.zeros(0)
         self._bounds = QRectF()
         self._rects = PrimitiveArray(QRectF, 4)
+        self._lines = PrimitiveArray(QLineF, 4)
+        self._fragments = PrimitiveArray(QPainter.PixmapFragment, 10)
         self._track = track
         self._shaping = track.shaping_handles()
         self._labels: list[str] = []
@@ -401,7 +463,7 @@ class TrackItem(pg.GraphicsObject):
         changed = np.zeros(record.count, dtype=bool)
         changed[record.changed] = True
         mapped = np.flatnonzero(record.index_map >= 0)
-        return np.union1d(record.removed, mapped[changed[record.index_map[mapped]]])
+        return _merged(record.removed, mapped[changed[record.index_map[mapped]]])
 
     def _measure(self) -> None:
         """Note how far each key's square and handles reach in frames, and the smallest gap
@@ -562,7 +624,7 @@ class TrackItem(pg.GraphicsObject):
         grid = self._grid
         keys = np.asarray(self._track.frames)
         inside = keys[(keys > grid[0]) & (keys < grid[-1])]
-        return np.union1d(grid, inside) if inside.size else grid
+        return _merged(grid, inside) if inside.size else grid
 
     def _patch_samples(self, lo: float, hi: float) -> None:
         """Sample again where the curve changed (frames lo…hi), keeping the other samples."""
@@ -722,11 +784,17 @@ class TrackItem(pg.GraphicsObject):
         self, painter: QPainter, transform: QTransform, rows: IndexArray, span: tuple[float, float]
     ) -> None:
         """The shaping handles of the keys rows whose line from the key crosses frames span:
-        the lines first, then the dots (highlighted: a selected key's, or selected on its own;
-        the others plain)."""
+        the lines first (one call; those shorter than half a pixel are left out), then the dots
+        (highlighted: a selected key's, or selected on its own; the others plain), each kind
+        stamped from one picture in one call, denser than one per pixel drawn once per pixel."""
         track = self._track
         lo, hi = span
-        starts, ends, lit = [], [], []
+        k = len(track)
+        selected = np.zeros(k, dtype=bool)
+        if self._selected:  # (the selection may still name keys an edit just removed)
+            rows_selected = np.fromiter(self._selected, dtype=np.intp, count=len(self._selected))
+            selected[rows_selected[rows_selected < k]] = True
+        starts, ends, lit, covered = [], [], [], []
         for side, handles, shaping in self._sides():
             chosen = rows[shaping[rows]]
             keys = np.column_stack([track.frames[chosen], track.values[chosen]])
@@ -734,27 +802,50 @@ class TrackItem(pg.GraphicsObject):
             near = (np.maximum(keys[:, 0], reach[:, 0]) >= lo) & (
                 np.minimum(keys[:, 0], reach[:, 0]) <= hi
             )
+            marked = selected.copy()
+            picked = [i for i, s in self._handles if s == side and i < k]
+            if picked:
+                marked[np.array(picked, dtype=np.intp)] = True
             starts.append(keys[near])
             ends.append(reach[near])
-            picked = [i for i, s in self._handles if s == side]
-            marked = np.fromiter((*self._selected, *picked), dtype=np.intp)
-            lit.append(np.isin(chosen[near], marked))
-        key_px = map_points(transform, np.concatenate(starts)).tolist()
-        handle_px = map_points(transform, np.concatenate(ends)).tolist()
-        if not handle_px:
+            lit.append(marked[chosen[near]])
+            covered.append(selected[chosen[near]])
+        handle_px = map_points(transform, np.concatenate(ends))
+        if handle_px.shape[0] == 0:
             return
-        highlighted = np.concatenate(lit).astype(bool).tolist()
-        line = QPen(QColor(TEXT), 1.0)
-        line.setCosmetic(True)
-        painter.setPen(line)
-        for (kx, ky), (hx, hy) in zip(key_px, handle_px, strict=True):
-            painter.drawLine(QPointF(kx, ky), QPointF(hx, hy))
-        painter.setPen(Qt.PenStyle.NoPen)
-        for brush, wanted in ((QColor(TEXT), False), (QColor(SELECTION), True)):
-            painter.setBrush(brush)
-            for (hx, hy), on in zip(handle_px, highlighted, strict=True):
-                if on == wanted:
-                    painter.drawEllipse(QPointF(hx, hy), HANDLE_RADIUS, HANDLE_RADIUS)
+        key_px = map_points(transform, np.concatenate(starts))
+        highlighted = np.concatenate(lit)
+        short = np.hypot(*(handle_px - key_px).T) < 0.5
+        # A selected key's square is drawn over its handles: a dot within half a pixel of
+        # it is hidden under it (a long track seen whole), and is not drawn.
+        shown = ~(short & np.concatenate(covered))
+        lines = np.hstack([key_px, handle_px])[~short]
+        if lines.shape[0]:
+            line = QPen(QColor(TEXT), 1.0)
+            line.setCosmetic(True)
+            painter.setPen(line)
+            self._lines.resize(lines.shape[0])
+            self._lines.ndarray()[:] = lines
+            painter.drawLines(*self._lines.drawargs())
+        device = painter.device()
+        width = float(device.width()) if device is not None else 1e4
+        height = float(device.height()) if device is not None else 1e4
+        for colour, wanted in ((TEXT, False), (SELECTION, True)):
+            centres = _one_per_pixel(handle_px[shown & (highlighted == wanted)], width, height)
+            if centres.shape[0]:
+                self._stamp(painter, _dot(colour, painter), centres)
+
+    def _stamp(self, painter: QPainter, picture: QPixmap, centres: FloatArray) -> None:
+        """Draw the picture centred on each device point, in one drawPixmapFragments call."""
+        ratio = picture.devicePixelRatio()
+        self._fragments.resize(centres.shape[0])
+        fragments = self._fragments.ndarray()
+        fragments[:, 0:2] = centres
+        fragments[:, 2:4] = 0.0
+        fragments[:, 4] = picture.width()
+        fragments[:, 5] = picture.height()
+        fragments[:, 6:10] = [1.0 / ratio, 1.0 / ratio, 0.0, 1.0]
+        painter.drawPixmapFragments(*self._fragments.drawargs(), picture)  # type: ignore[call-arg]
 
     def _paint_badges(
         self, painter: QPainter, x: FloatArray, y: FloatArray, visible: IndexArray
