@@ -150,3 +150,21 @@ def test_a_right_click_on_empty_space_keeps_the_selection(qtbot):
 def test_the_editor_names_its_commands_for_the_window(qtbot, name):
     editor = _editor(qtbot)
     assert isinstance(editor.actions_by_name[name], QAction)
+
+
+def test_set_easing_changes_the_direction_of_easing_segments_only_keeping_their_family(qapp):
+    track = Track.from_keys([1.0, 5.0, 9.0, 13.0, 17.0], [0.0, 2.0, 1.0, 3.0, 0.0])
+    document = Document(Scene(objects=[SceneObject("b", tracks={"x": track})]))
+    key = ("b", "x")
+    for row, name in ((0, "sine-in"), (1, "back-out"), (2, "linear"), (3, "elastic-in-out")):
+        document.set_interpolation({key: [row]}, name)
+    before = document.track(*key).interpolations
+    document.set_easing({key: [0, 1, 2, 3, 4]}, "out")
+    assert document.track(*key).interpolations == (
+        "sine-out", "back-out", "linear", "elastic-out", "bezier",
+    )  # fmt: skip
+    assert document.undo_stack.text(document.undo_stack.index() - 1) == "Set easing to Ease Out"
+    document.undo_stack.undo()
+    assert document.track(*key).interpolations == before
+    with pytest.raises(ValueError, match="direction"):
+        document.set_easing({key: [0]}, "sideways")
