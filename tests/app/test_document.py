@@ -1278,7 +1278,7 @@ EDITS = {
         {("ball", "scale"): [0, 1], ("ball", "x"): [1], ("drone", "bank"): [0]}
     ),
 }
-EDITS_TESTED_ALONE = {"add_camera"}
+EDITS_TESTED_ALONE = {"add_camera", "set_easing"}
 """Edits that need a scene of their own (tested below, one undo step each too)."""
 
 NOT_EDITS = {
@@ -1352,6 +1352,22 @@ def test_every_edit_is_one_step_that_undo_and_redo_restore_with_its_selection(do
         doc.redo()
         assert state(doc) == after
         assert doc.selected_keys == selection_after
+
+
+def test_set_easing_is_one_step_that_undo_and_redo_restore_with_its_selection(qapp):
+    eased = Track.from_keys([1.0, 5.0, 9.0], [0.0, 2.0, 1.0], interpolation="quad-in")
+    doc = Document(Scene(objects=[SceneObject("ball", tracks={"x": eased})]))
+    doc.set_selected_keys({("ball", "x"): {0, 1}})
+    before, selection = doc.track("ball", "x").copy(), doc.selected_keys
+    doc.set_easing(selection, "in-out")
+    after = doc.track("ball", "x").copy()
+    assert after.interpolations == ("quad-in-out", "quad-in-out", "quad-in")
+    assert doc.undo_stack.count() == 1 and doc.modified
+    for _ in range(2):
+        doc.undo()
+        assert doc.track("ball", "x") == before and doc.selected_keys == selection
+        doc.redo()
+        assert doc.track("ball", "x") == after and doc.selected_keys == selection
 
 
 def test_the_undo_limit_applies_now_on_an_empty_stack_or_from_the_next_open(doc, tmp_path):
