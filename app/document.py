@@ -65,6 +65,7 @@ from app.selection import (
     remapped_handles,
 )
 from core import keytools, organise, validate
+from core.easing import EASING_DIRECTIONS, EASING_FAMILIES
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
 from core.expressions import parse
 from core.organise import Arrangement, arrange
@@ -541,9 +542,12 @@ class Document(QObject):
             self._scene.frame_range = frame_range
             self._scene.render = render
 
-    def announce(self, change: DocumentChange, selection: Selection) -> None:
-        """Set the key selection (keys that no longer exist dropped) and emit the change, then
-        selectionChanged if the selection changed."""
+    def announce(
+        self, change: DocumentChange, selection: Selection, handles: HandleSelection | None = None
+    ) -> None:
+        """Set the key selection and the handle selection (None: the current one follows the
+        change's records), keys and handles that no longer exist dropped, and emit the change,
+        then selectionChanged if the selection changed."""
         before = (
             self._selected_object,
             self._selected_objects,
@@ -553,7 +557,8 @@ class Document(QObject):
         if change.structure is not None and change.structure.renamed:
             self._follow_renames(change.structure)
         self._selected_keys = pruned(selection, self._key_count)
-        handles = remapped_handles(self._selected_handles, change)
+        if handles is None:
+            handles = remapped_handles(self._selected_handles, change)
         self._selected_handles = pruned_handles(handles, self._key_count)
         objects = tuple(name for name in self._selected_objects if self._exists(name))
         if objects != self._selected_objects:
@@ -590,9 +595,11 @@ class Document(QObject):
             for (obj, channel), handles in self._selected_handles.items()
         }
 
-    def edit_changed(self, change: DocumentChange, selection: Selection) -> None:
+    def edit_changed(
+        self, change: DocumentChange, selection: Selection, handles: HandleSelection | None = None
+    ) -> None:
         """A live edit's step, commit or cancel (``app.live_edit.EditHost``)."""
-        self.announce(change, selection)
+        self.announce(change, selection, handles)
 
     def edit_ended(self, edit: LiveEdit) -> None:
         """A live edit is over: forget it."""
@@ -819,6 +826,25 @@ class Document(QObject):
         self._edit_keys(
             text, self._chosen(selection), lambda track, rows: track.set_tangent(rows, mode)
         )
+
+    def set_easing(self, selection: SelectionInput, direction: str) -> None:
+        """Set the direction ("in", "out", "in-out") of the easing segments that start at the
+        selected keys, each keeping its family (Blender's Key ▸ Easing Mode); constant,
+        linear and Bézier segments stay as they are. One undo step."""
+        validate.choice(direction, EASING_DIRECTIONS, "direction")
+
+        def ease(track: Track, rows: Any) -> TrackEdit:
+            names = np.array(track.interpolations, dtype=object)[np.asarray(sorted(rows))]
+            chosen = np.asarray(sorted(rows), dtype=np.intp)
+            families = np.array([name.partition("-")[0] for name in names], dtype=object)
+            record = TrackEdit.unchanged(len(track))
+            for family in np.unique(families[np.isin(families, EASING_FAMILIES)]):
+                step = track.set_interpolation(chosen[families == family], f"{family}-{direction}")
+                record = record.then(step)
+            return record
+
+        label = {"in": "Ease In", "out": "Ease Out", "in-out": "Ease In and Out"}[direction]
+        self._edit_keys(f"Set easing to {label}", self._chosen(selection), ease)
 
     # -- graph editor tools (issue 13 §2): channel settings and handle tools -------------------
     # Kept together here; each is one undo step through ``_edit_keys``, as set_tangent is.

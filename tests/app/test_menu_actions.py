@@ -16,10 +16,8 @@ NAMES = (
     "new_scene", "open_scene", "save_scene", "save_scene_as", "undo", "redo", "select_all",
     "select_none", "add_object", "add_camera", "duplicate", "delete_selected", "rename",
     "add_channel", "insert_key", "delete_keys", "auto_key", "frame_all", "frame_selected",
-    "play_pause", "shortcuts_help",
+    "play_pause", "shortcuts_help", "normalize",
 )  # fmt: skip
-LEFT_OUT = ("normalize",)
-"""Named by the issue, not made yet (no dead actions): see the closing note."""
 
 
 def action(window: MainWindow, name: str) -> QAction:
@@ -42,8 +40,6 @@ def test_every_named_action_is_one_action_in_a_menu(main_window):
     in_menus = menu_actions(window)
     for name in NAMES:
         assert action(window, name) in in_menus, name
-    for name in LEFT_OUT:
-        assert window.findChild(QAction, name) is None
     assert set(window.views) >= {"graph_editor", "path_view", "outliner", "viewport", "timeline"}
 
 

@@ -15,7 +15,15 @@ from typing import Any
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QPoint, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QAction, QBrush, QColor, QCursor, QResizeEvent, QShowEvent
+from PySide6.QtGui import (
+    QAction,
+    QBrush,
+    QColor,
+    QCursor,
+    QResizeEvent,
+    QShowEvent,
+    QTransform,
+)
 from PySide6.QtWidgets import (
     QGraphicsItem,
     QGraphicsRectItem,
@@ -28,7 +36,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.changes import DocumentChange
+from app.changes import LIVE, DocumentChange
+from app.describe import number_text
 from app.document import Document
 from app.selection import HandleSelection, Selection
 from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT_DIM
@@ -39,6 +48,7 @@ from app.views.graph_editor.curve_copies import CurveCopies
 from app.views.graph_editor.expression_item import ExpressionItem
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
+from app.views.graph_editor.normalize import IDENTITY, ValueMap, maps, normalization
 from app.views.graph_editor.slider_overlay import SliderController
 from app.views.graph_editor.sliders import SLIDER_TOOLS, slider_tool
 from app.views.graph_editor.velocity import VelocityOverlay
@@ -66,6 +76,10 @@ def _modifiers(held: Any) -> Modifiers:
 
 
 _VALUE_GUTTER = 44
+FRAME_SPANS = (0.01, 1e6)
+"""The fewest and most frames a wheel zoom may show across the plot."""
+VALUE_SPANS = (1e-6, 1e12)
+"""The smallest and largest value span a wheel zoom may show up the plot."""
 """Pixels first kept for the value axis' labels (it widens for longer ones, never narrows)."""
 
 
@@ -80,6 +94,27 @@ class _GraphViewBox(pg.ViewBox):
         ev.accept()
         if ev.button() == Qt.MouseButton.LeftButton:
             self._editor._click(ev)
+        elif ev.button() == Qt.MouseButton.RightButton:
+            self._editor._plot_context_menu(ev)
+
+    def wheelEvent(self, ev: Any, axis: Any = None) -> None:
+        """Zoom about the pointer, both axes (axis None: over the plot) or the one axis the
+        pointer is over (0 frames, 1 values), each held inside FRAME_SPANS / VALUE_SPANS."""
+        factor = 1.02 ** (ev.delta() * self.state["wheelScaleFactor"])
+        scales: list[float | None] = []
+        for index, ((low, high), (fewest, most)) in enumerate(
+            zip(self.viewRange(), (FRAME_SPANS, VALUE_SPANS), strict=True)
+        ):
+            span = high - low
+            if axis not in (None, index) or not span > 0.0:
+                scales.append(None)
+                continue
+            scales.append(min(max(span * factor, fewest), most) / span)
+        center = pg.Point(pg.functions.invertQTransform(self.childGroup.transform()).map(ev.pos()))
+        self._resetTarget()
+        self.scaleBy(scales, center)
+        ev.accept()
+        self.sigRangeChangedManually.emit([scale is not None for scale in scales])
 
     def mouseDragEvent(self, ev: Any, axis: Any = None) -> None:
         ev.accept()
@@ -94,6 +129,16 @@ class _GraphViewBox(pg.ViewBox):
         self.sigRangeChangedManually.emit(self.state["mouseEnabled"])
 
 
+class _FrameLabel(pg.InfLineLabel):
+    """The current frame's number as people write it: 34 at frame 34, 33.5 at frame 33.5."""
+
+    def valueChanged(self) -> None:
+        if not self.isVisible():
+            return
+        self.setText(number_text(float(self.line.value())))
+        self.updatePosition()
+
+
 class _FrameLine(pg.InfiniteLine):
     """The current-frame line: dragging it scrubs, unless a key or handle is under the mouse."""
 
@@ -103,8 +148,8 @@ class _FrameLine(pg.InfiniteLine):
         self._editor = editor
         self.setZValue(5)
         self.setToolTip("Current frame: drag to scrub")
-        self.label = pg.InfLineLabel(
-            self, text="{value:.0f}", position=0.97, color=ACCENT, anchors=[(0, 0.5), (0, 0.5)]
+        self.label = _FrameLabel(
+            self, text="{value}", position=0.97, color=ACCENT, anchors=[(0, 0.5), (0, 0.5)]
         )
 
     def hoverEvent(self, ev: Any) -> None:
@@ -164,6 +209,11 @@ class GraphEditor(QWidget):
         self._clipboard: dict[TrackKey, tuple[KeyClipboard, float]] = {}
         self._list_sized_by_user = False
         self._gestures = Gestures(document, self)
+        self._normalized = False
+        self._stacked = False
+        self._auto_normalize = True
+        self._normals: dict[TrackKey, ValueMap] = {}  # measured normalizations (no band shift)
+        self._maps: dict[TrackKey, ValueMap] = {}  # how each shown track is drawn now
 
         self.channel_list = ChannelList(document, self)
         self.channel_list.visibilityChanged.connect(self._visibility_changed)
@@ -207,6 +257,7 @@ class GraphEditor(QWidget):
         self._box.setParentItem(self.view_box)  # drawn in the box's pixels, over everything
 
         self.copies = CurveCopies(document, self.view_box, self.channel_list.colour)
+        self.copies.transform_of = self._value_transform
         self.velocity = VelocityOverlay(
             document, self.plot_item, self.view_box, self.channel_list.colour
         )
@@ -235,6 +286,7 @@ class GraphEditor(QWidget):
                 "delete": self.delete_selected,
                 "interpolation": self.show_interpolation_menu,
                 "tangent": self.show_tangent_menu,
+                "easing": self.show_easing_menu,
                 "frame_all": self.frame_all,
                 "frame_selection": self.frame_selection,
                 "copy": self.copy_selected,
@@ -245,11 +297,15 @@ class GraphEditor(QWidget):
                 "extrapolation": self.show_extrapolation_menu,
             },
         )
-        self._keymap.watch(self.plot, self.plot.viewport())
+        # The keys work from the channel list too (I inserts on the rows chosen there).
+        self._keymap.watch(self.plot, self.plot.viewport(), self.channel_list)
         self.actions_by_name: dict[str, QAction] = dict(self._keymap.actions)
+        """Every named command of the editor (the keymap's, the handle tools, the View
+        toggles), for the main window's menus."""
         self.slider = SliderController(self.plot, document)  # after the keymap: keys first
         self.interpolation_menu = actions.interpolation_menu(self, self._set_interpolation)
         self.tangent_menu = actions.tangent_menu(self, self._set_tangent)
+        self.easing_menu = actions.easing_menu(self, self._set_easing)
         self.blend_menu = actions.blend_menu(self, self.start_slider)
         self.extrapolation_menu = actions.extrapolation_menu(self, self._set_extrapolation)
         self.smoothing_menu = actions.smoothing_menu(self, self._set_smoothing)
@@ -281,11 +337,12 @@ class GraphEditor(QWidget):
         """The editor's Key and Channel menus (Blender's graph editor header)."""
         keys = self.menu_bar.addMenu("Key")
         keys.setToolTipsVisible(True)
-        by_name = self._keymap.actions
+        by_name = self.actions_by_name
         for name in ("insert", "delete", "copy", "paste"):
             keys.addAction(by_name[name])
         keys.addSeparator()
         keys.addMenu(self.interpolation_menu)
+        keys.addMenu(self.easing_menu)
         keys.addMenu(self.tangent_menu)
         keys.addSeparator()
         keys.addMenu(self.blend_menu)
@@ -346,10 +403,39 @@ class GraphEditor(QWidget):
         self.ticks_action.setToolTip("Mark every whole frame on the selected curves")
         self.ticks_action.setCheckable(True)
         self.ticks_action.toggled.connect(self.velocity.set_ticks_shown)
+        view.addSeparator()
+        self.normalize_action = view.addAction("Normalize")
+        self.normalize_action.setObjectName("normalize")
+        self.normalize_action.setToolTip(
+            "Draw each curve scaled to −1…1 (Blender's Normalize); drags still change real values"
+        )
+        self.normalize_action.setCheckable(True)
+        self.normalize_action.toggled.connect(self.set_normalized)
+        self.auto_normalize_action = view.addAction("Auto-normalize")
+        self.auto_normalize_action.setToolTip(
+            "Measure the normalization again after every edit (off: keep it as it was)"
+        )
+        self.auto_normalize_action.setCheckable(True)
+        self.auto_normalize_action.setChecked(self._auto_normalize)
+        self.auto_normalize_action.toggled.connect(self.set_auto_normalize)
+        self.stacked_action = view.addAction("Stacked")
+        self.stacked_action.setToolTip("Draw each curve normalized in a horizontal band of its own")
+        self.stacked_action.setCheckable(True)
+        self.stacked_action.toggled.connect(self.set_stacked)
         self.view_menu = view
         self._make_channel_actions()
         channels.insertActions(channels.actions()[0], self.channel_actions)
         channels.insertSeparator(channels.actions()[len(self.channel_actions)])
+        by_name.update(
+            {
+                "flatten_handles": self.flatten_action,
+                "equalize_handles": self.equalize_action,
+                "normalize": self.normalize_action,
+                "auto_normalize": self.auto_normalize_action,
+                "stacked": self.stacked_action,
+            }
+        )
+        self.plot_context_menu = self._plot_menu()
         self.channel_context_menu = QMenu(self)  # a channel row's right click
         self.channel_context_menu.setToolTipsVisible(True)
         self.channel_context_menu.addActions(self.channel_actions)
@@ -380,6 +466,39 @@ class GraphEditor(QWidget):
             made.append(action)
         self.channel_actions: list[QAction] = made
         """Add Expression Channel, Convert to Keys, Rename Channel, Delete Channel."""
+
+    def _plot_menu(self) -> QMenu:
+        """The plot's right-click menu: what applies to the keys under and around it."""
+        menu = QMenu(self)
+        menu.setToolTipsVisible(True)
+        by_name = self.actions_by_name
+        for name in ("insert", "delete", "copy", "paste"):
+            menu.addAction(by_name[name])
+        menu.addSeparator()
+        for sub in (self.interpolation_menu, self.easing_menu, self.tangent_menu):
+            menu.addMenu(sub)
+        menu.addMenu(self.blend_menu)
+        menu.addAction(self.flatten_action)
+        menu.addAction(self.equalize_action)
+        menu.addSeparator()
+        menu.addMenu(self.extrapolation_menu)
+        menu.addSeparator()
+        for name in ("frame_all", "frame_selection"):
+            menu.addAction(by_name[name])
+        menu.addAction(self.normalize_action)
+        menu.addAction(self.stacked_action)
+        return menu
+
+    def _plot_context_menu(self, ev: Any) -> None:
+        """Right-click on the plot: a key not selected under the pointer is selected first
+        (the menu acts on the selection), then the plot's menu opens there."""
+        self.cancel_drag()
+        hit = self._hit(ev.scenePos())
+        selected = self.document.selected_keys
+        if hit is not None and hit.kind == "key" and hit.index not in selected.get(hit.track, ()):
+            self._gestures.click(hit, _modifiers(Qt.KeyboardModifier.NoModifier))
+        self._check_channel_menus()
+        self.plot_context_menu.popup(ev.screenPos().toPoint())
 
     def resizeEvent(self, event: QResizeEvent) -> None:
         super().resizeEvent(event)
@@ -456,6 +575,87 @@ class GraphEditor(QWidget):
         """The action of a menu (or one of its submenus) that applies ``name``."""
         return actions.menu_action(menu, name)
 
+    # --- normalized and stacked drawing (``normalize``) ----------------------------------------
+
+    @property
+    def value_mode(self) -> str:
+        """How values are drawn: "off" (as they are), "normalize" or "stacked"."""
+        if self._stacked:
+            return "stacked"
+        return "normalize" if self._normalized else "off"
+
+    @property
+    def auto_normalize(self) -> bool:
+        """Whether the normalization is measured again after every edit."""
+        return self._auto_normalize
+
+    def set_normalized(self, on: bool) -> None:
+        """Draw each curve scaled to −1…1 (View ▸ Normalize), or as it is."""
+        self._set_modes(normalized=bool(on))
+
+    def set_stacked(self, on: bool) -> None:
+        """Draw each curve normalized in a band of its own, the first listed at the top."""
+        self._set_modes(stacked=bool(on))
+
+    def set_auto_normalize(self, on: bool) -> None:
+        """Measure the normalization again after every edit (on), or keep it as measured when
+        normalizing began (off); turning it on measures again now."""
+        self._auto_normalize = bool(on)
+        if self.auto_normalize_action.isChecked() != self._auto_normalize:
+            self.auto_normalize_action.setChecked(self._auto_normalize)
+        if self._auto_normalize:
+            self._refresh_maps()
+
+    def value_map(self, key: TrackKey) -> ValueMap:
+        """How a shown track's values are drawn (drawn = scale · value + offset)."""
+        return self._maps.get(key, IDENTITY)
+
+    def _set_modes(self, normalized: bool | None = None, stacked: bool | None = None) -> None:
+        before = self.value_mode
+        if normalized is not None:
+            self._normalized = normalized
+        if stacked is not None:
+            self._stacked = stacked
+        for action, on in (
+            (self.normalize_action, self._normalized),
+            (self.stacked_action, self._stacked),
+        ):
+            if action.isChecked() != on:
+                action.setChecked(on)
+        if self.value_mode == before:
+            return
+        self.cancel_drag()
+        self._normals = {}
+        self._refresh_maps(measure=True)
+        labels = {"off": "", "normalize": "normalized", "stacked": "stacked, each band −1…1"}
+        self.plot_item.setLabel("left", labels[self.value_mode], color=TEXT_DIM)
+        self._frame_bounds(self._bounds(None), values_only=True)
+
+    def _refresh_maps(self, measure: bool = False) -> None:
+        """Give every shown item (and its ghost and buffer copies) its value map; ``measure``
+        (or auto-normalize on): measure every normalization again, else only new tracks'."""
+        mode = self.value_mode
+        tracks = {key: item.track for key, item in self._items.items()}
+        if mode == "off":
+            self._normals = {}
+        else:
+            kept = {} if measure or self._auto_normalize else self._normals
+            self._normals = {
+                key: kept.get(key) or normalization(track) for key, track in tracks.items()
+            }
+        new = maps(tracks, mode, order=list(self._items), fixed=self._normals)
+        if new == self._maps:
+            return
+        self._maps = new
+        for key, item in self._items.items():
+            value_map = new[key]
+            item.set_value_map(value_map.scale, value_map.offset)
+        self.copies.redraw()
+
+    def _value_transform(self, key: TrackKey) -> QTransform:
+        value_map = self.value_map(key)
+        return QTransform(1.0, 0.0, 0.0, value_map.scale, 0.0, value_map.offset)
+
     # --- the gestures' view (``gestures.GestureView``) -------------------------------------------
 
     def editable(self, key: TrackKey) -> bool:
@@ -467,7 +667,8 @@ class GraphEditor(QWidget):
         rect = QRectF(QPointF(*first), QPointF(*second))
         found: Selection = {}
         for key in self._editable():
-            keys = self._items[key].keys_in(rect)
+            item = self._items[key]
+            keys = item.keys_in(item.mapRectFromParent(rect))
             if keys:
                 found[key] = keys
         return found
@@ -477,7 +678,8 @@ class GraphEditor(QWidget):
         rect = QRectF(QPointF(*first), QPointF(*second))
         found: HandleSelection = {}
         for key in self._editable():
-            handles = self._items[key].handles_in(rect)
+            item = self._items[key]
+            handles = item.handles_in(item.mapRectFromParent(rect))
             if handles:
                 found[key] = handles
         return found
@@ -542,6 +744,16 @@ class GraphEditor(QWidget):
         selection = self._editable_selection()
         if selection:
             self.document.set_interpolation(selection, name)
+
+    def show_easing_menu(self) -> None:
+        """Pop up the easing-mode menu at the mouse (Ctrl+E)."""
+        if self._editable_selection():
+            self.easing_menu.popup(QCursor.pos())
+
+    def _set_easing(self, direction: str) -> None:
+        selection = self._editable_selection()
+        if selection:
+            self.document.set_easing(selection, direction)
 
     def _set_tangent(self, mode: str) -> None:
         selection = self._editable_selection()
@@ -845,8 +1057,15 @@ class GraphEditor(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow a change by its records (``app.changes``); expression curves are evaluated
-        again after any change (they may read what changed)."""
+        again after any change (they may read what changed); measure the normalization again
+        after it if auto-normalize is on (not mid-drag: the pointer's mapping stays as it
+        began)."""
         self.slider.check()
+        self._follow_change(change)
+        if self._auto_normalize and self.value_mode != "off" and change.phase != LIVE:
+            self._refresh_maps()
+
+    def _follow_change(self, change: DocumentChange) -> None:
         if not change.redraws:
             return
         for expression in self._expression_items.values():
@@ -983,6 +1202,8 @@ class GraphEditor(QWidget):
             if not self._deferred:
                 next_turn(self, self._sample_deferred)
             self._deferred += made
+        self._maps = {key: value for key, value in self._maps.items() if key in items}
+        self._refresh_maps()
         self.copies.show_for(items)
         self.velocity.set_keys(self.curve_targets())
 
@@ -1054,9 +1275,14 @@ class GraphEditor(QWidget):
         corners = []
         for key, item in self._items.items():
             if selection is None:
-                corners.append(item.track.bounds())
+                bounds = item.track.bounds()
             elif key in selection:
-                corners.append(item.track.bounds(sorted(selection[key])))
+                bounds = item.track.bounds(sorted(selection[key]))
+            else:
+                continue
+            value_map = self.value_map(key)
+            bounds[:, 1] = value_map.drawn(bounds[:, 1])  # where they are drawn
+            corners.append(bounds)
         if selection is None and self._expression_items:
             first, last = self.document.scene.frame_range
             for expression in self._expression_items.values():
@@ -1066,7 +1292,12 @@ class GraphEditor(QWidget):
         if not corners:
             return None
         stacked = np.concatenate(corners)
-        return np.array([stacked.min(axis=0), stacked.max(axis=0)])
+        low, high = stacked.min(axis=0), stacked.max(axis=0)
+        if selection is None and all(len(item.track) < 2 for item in self._items.values()):
+            # Single keys span no time: Home shows the scene's frames with them (Blender's).
+            start, end = self.document.scene.frame_range
+            low[0], high[0] = min(low[0], start), max(high[0], end)
+        return np.array([low, high])
 
     def _frame_bounds(self, bounds: np.ndarray | None, values_only: bool = False) -> None:
         """Show those bounds with a margin (None: the scene's frame range); ``values_only``
