@@ -73,7 +73,8 @@ class Shape:
         if not isinstance(closed, bool | np.bool_):
             raise ValueError(f"closed: expected true or false, got {closed!r}")
         closed = bool(closed)
-        array = as_points(points, "points", min_count=3 if closed else 2)
+        rows = validate.finite_array(points, "points", None, "rows of 2 or 3 finite numbers")
+        array = as_points(rows, "points", min_count=3 if closed else 2)
         if array.shape[0] > MAX_SHAPE_POINTS:
             raise ValueError(
                 f"points: expected at most {MAX_SHAPE_POINTS} points, got {array.shape[0]}"
@@ -284,6 +285,14 @@ def _anchor_pairs(given: Any, label: str, first: Shape, second: Shape) -> IndexA
     return anchors
 
 
+def _breakpoints(anchors: IndexArray, first: Shape) -> int:
+    """The points a pair needs: one per anchor of a closed pair, the ends and inner anchors of an
+    open one."""
+    if first.closed:
+        return len(anchors)
+    return 2 + int(np.sum((anchors[:, 0] > 0) & (anchors[:, 0] < first.count - 1)))
+
+
 def _breaks(first: Shape, second: Shape, anchors: IndexArray) -> tuple[FloatArray, FloatArray]:
     """The map's breakpoints (arc lengths on both keys) from the anchors (and the ends)."""
     la, lb = first.vertex_lengths, second.vertex_lengths
@@ -385,7 +394,7 @@ class ShapeKeys:
             for k in range(pairs)
         ]
         largest = max(shape.count for shape in shapes)
-        needed = max([len(a) + (0 if shapes[0].closed else 2) for a in anchors] + [2], default=2)
+        needed = max([_breakpoints(a, shapes[k]) for k, a in enumerate(anchors)], default=2)
         if count is None:
             common = max(largest, needed)
         else:
