@@ -334,9 +334,19 @@ class PathEdit:
         )
 
 
-OBJECT_PARTS = ("keys", "channels", "path", "timing", "orientation", "scale", "fov", "parent")
+OBJECT_PARTS = (
+    "keys",
+    "channels",
+    "path",
+    "timing",
+    "orientation",
+    "scale",
+    "fov",
+    "parent",
+    "shape",
+)
 """What an object edit can change: the keys of existing tracks, the set of channels, the path, its
-timing, the orientation, the scale, a camera's field of view, the parent."""
+timing, the orientation, the scale, a camera's field of view, the parent, the key shapes."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -79,6 +79,7 @@ from core.orientation import (
 )
 from core.quaternion import Quaternion, multiply_rows, rotate_vectors
 from core.render import RenderSettings
+from core.shape import ShapeKeys
 from core.timing import PairTiming, TrackTiming
 from core.track import Track
 from core.transform import Transform
@@ -89,6 +90,7 @@ __all__ = [
     "BUILTIN_CHANNELS",
     "DEFAULT_FOV",
     "EXPRESSION_STEP",
+    "MORPH_CHANNEL",
     "POSITION_CHANNELS",
     "SCALE_CHANNEL",
     "VERTICAL_STEP",
@@ -117,6 +119,9 @@ EXPRESSION_STEP = 1e-3
 BUILTIN_CHANNELS = (*POSITION_CHANNELS, SCALE_CHANNEL, BANK_CHANNEL)
 """Channels every object has, keyed or not, which expressions may read (a camera also "fov")."""
 FOV_CHANNEL = "fov"
+MORPH_CHANNEL = "morph"
+"""Channel (a track or an expression) of a shaped object's key parameter: value k + t is t of the
+way from shape key k to key k+1 (``core.shape``); without it the key frames time the morph."""
 
 
 def _channel(
@@ -178,12 +183,14 @@ class SceneObject:
         scale: float = 1.0,
         parent_offset: Transform | None = None,
         expressions: Mapping[str, Expression | str] | None = None,
+        shape: ShapeKeys | None = None,
     ) -> None:
         """position: a PathMotion (path + timing) or None (the x/y/z tracks give it); orientation:
         a mode of core.orientation (None: fixed identity); tracks: channel → Track;
         parent_offset: the static transform between the parent's space and the object's own
         (None: identity; module doc); expressions: channel → expression (text or
-        ``Expression``), channels computed instead of keyed."""
+        ``Expression``), channels computed instead of keyed; shape: key shapes in the object's
+        own space (``core.shape.ShapeKeys``), timed by the "morph" channel, or None."""
         self._name = validate.name(name)
         self._scene: weakref.ref[Scene] | None = None
         self._expressions: dict[str, Expression] = {}
@@ -194,6 +201,7 @@ class SceneObject:
         self.expressions = dict(expressions) if expressions is not None else {}
         self.scale = scale
         self.parent_offset = parent_offset if parent_offset is not None else Transform()
+        self.shape = shape
 
     @property
     def name(self) -> str:
@@ -305,6 +313,34 @@ class SceneObject:
         if not isinstance(value, Transform):
             raise ValueError(f"parent_offset: expected a Transform, got {value!r}")
         self._parent_offset = value
+
+    _shape: ShapeKeys | None = None  # objects made before shapes existed have none
+
+    @property
+    def shape(self) -> ShapeKeys | None:
+        """The key shapes (``core.shape.ShapeKeys``, in the object's own space), or None."""
+        return self._shape
+
+    @shape.setter
+    def shape(self, value: ShapeKeys | None) -> None:
+        if value is not None and not isinstance(value, ShapeKeys):
+            raise ValueError(f"shape: expected ShapeKeys or None, got {value!r}")
+        self._shape = value
+
+    def set_shape(self, shape: ShapeKeys | None) -> ObjectEdit:
+        """Give the object key shapes (None: remove them)."""
+        self.shape = shape
+        return ObjectEdit.make(("shape",))
+
+    def morph_parameter(
+        self, frames: ArrayLike, computed: Mapping[str, FloatArray] | None = None
+    ) -> FloatArray:
+        """The shape's key parameter at frames (``MORPH_CHANNEL``; else the key frames' own)."""
+        if self._shape is None:
+            raise ValueError(f"obj: object {self._name!r} has no shape")
+        f, _ = as_parameter(frames, "frames")
+        values = _channel(self, MORPH_CHANNEL, f, 0, computed)
+        return self._shape.parameter(f) if values is None else values
 
     @property
     def look_at_target(self) -> str | None:
@@ -465,6 +501,8 @@ class SceneObject:
             chunks.append(np.asarray(timing.track.frames, dtype=np.float64))
         elif isinstance(timing, PairTiming):
             chunks.append(np.asarray(timing.pair_frames, dtype=np.float64))
+        if self._shape is not None and MORPH_CHANNEL not in self.channels:
+            chunks.append(np.asarray(self._shape.frames, dtype=np.float64))
         return np.unique(np.concatenate(chunks))
 
     def local_position(self, frames: ArrayLike, n: int = 0) -> FloatArray:
@@ -1305,6 +1343,27 @@ class Scene:
                     track = obj.tracks[channel]
                     values[channel] = np.asarray(track.evaluate(f), np.float64).reshape(f.shape)
             out[obj.name] = values
+        return out
+
+    def shapes(self, frames: ArrayLike | None = None) -> dict[str, FloatArray]:
+        """The outline of every object with a shape at frames (default: ``default_frames()``),
+        in its own space: name → (N, point_count, dim), timed by its "morph" channel (a track or
+        an expression; without one, by the shape's key frames). A scalar frame gives (points,
+        dim)."""
+        if frames is None:
+            f, scalar = self.default_frames(), False
+        else:
+            f, scalar = as_parameter(frames, "frames")
+        shaped = [obj for obj in self._nodes() if obj.shape is not None]
+        world = None
+        if any(MORPH_CHANNEL in obj.expressions for obj in shaped):
+            world = self._world(f, self._graph())
+        out: dict[str, FloatArray] = {}
+        for obj in shaped:
+            computed = None if world is None else _computed_of(world, obj)
+            assert obj.shape is not None
+            values = obj.shape.at_parameter(obj.morph_parameter(f, computed))
+            out[obj.name] = values[0] if scalar else values
         return out
 
     def connect(self, source: str, target: str, k: float = 1.0, c: float = 0.0) -> ObjectEdit:

@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, Self
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -143,6 +143,12 @@ class Shape:
         return self._closed == other._closed and np.array_equal(self._points, other._points)
 
     __hash__ = None  # type: ignore[assignment]
+
+    def __copy__(self) -> Self:
+        return self  # immutable: a copy (an undo snapshot) may share it
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Self:
+        return self
 
     def __repr__(self) -> str:
         kind = "closed" if self._closed else "open"
@@ -329,6 +335,7 @@ class ShapeKeys:
         "_interpolation",
         "_neighbours",
         "_pairs",
+        "_requested",
         "_shapes",
     )
 
@@ -409,6 +416,7 @@ class ShapeKeys:
         self._shapes = tuple(shapes)
         self._correspondences = tuple(tuple((int(i), int(j)) for i, j in a) for a in anchors)
         self._count = common
+        self._requested = None if count is None else common
         self._pairs = [
             self._pair(shapes[k], shapes[k + 1], anchors[k], common) for k in range(pairs)
         ]
@@ -469,6 +477,11 @@ class ShapeKeys:
     def point_count(self) -> int:
         """The common point count of every in-between."""
         return self._count if self._pairs else self._shapes[0].count
+
+    @property
+    def requested_count(self) -> int | None:
+        """The ``count`` given to the constructor (None: the default, the largest key's)."""
+        return self._requested
 
     @property
     def dim(self) -> int:
@@ -535,6 +548,12 @@ class ShapeKeys:
         )
 
     __hash__ = None  # type: ignore[assignment]
+
+    def __copy__(self) -> Self:
+        return self  # immutable: a copy (an undo snapshot) may share it
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Self:
+        return self
 
     def __repr__(self) -> str:
         return (

@@ -29,6 +29,7 @@ from core.scene_io.checks import (
 from core.scene_io.orientations import Scope, read_orientation, write_orientation
 from core.scene_io.paths import PATHS
 from core.scene_io.render import read_render, render_to_dict
+from core.scene_io.shapes import read_shape, write_shape
 from core.scene_io.timings import TIMINGS
 from core.scene_io.tracks import EXPRESSION_FIELD, read_tracks, write_track
 from core.timing import PathMotion
@@ -51,6 +52,7 @@ FORMAT_VERSION = 1
 
 OBJECT_FIELDS = (
     "name", "parent", "parent_offset", "scale", "path", "timing", "orientation", "tracks",
+    "shape",
 )  # fmt: skip
 OFFSET_FIELDS = ("position", "orientation", "scale")
 """The fields of an object's "parent_offset", each optional (the identity's by default)."""
@@ -123,6 +125,9 @@ def _read_object(
         if channels is not None:
             tracks = {c: t for c, t in channels.items() if not isinstance(t, Expression)}
             expressions = {c: t for c, t in channels.items() if isinstance(t, Expression)}
+    shape = None
+    if "shape" in data:
+        shape = read_shape(reader, data["shape"], (*where, "shape"))
     fov = None
     if camera and "fov" in data:
         fov = reader.number(
@@ -132,13 +137,17 @@ def _read_object(
         return None
     if camera:
         extra: dict[str, Any] = {} if fov is None else {"fov": fov}
-        return reader.build(
+        cam: Camera | None = reader.build(
             where, Camera, name, parent, motion, orientation, tracks, scale,
             parent_offset=offset, expressions=expressions, **extra,
         )  # fmt: skip
+        if cam is not None:
+            cam.shape = shape
+        return cam
     built: SceneObject | None = reader.build(
-        where, SceneObject, name, parent, motion, orientation, tracks, scale, offset, expressions
-    )
+        where, SceneObject, name, parent, motion, orientation, tracks, scale, offset, expressions,
+        shape,
+    )  # fmt: skip
     return built
 
 
@@ -390,6 +399,8 @@ def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[st
                 problems.problem(at, "the channel is both keyed and an expression")
             tracks[channel] = write_track(track, problems, at)
         out["tracks"] = tracks
+    if obj.shape is not None:
+        out["shape"] = write_shape(obj.shape, problems, (*where, "shape"))
     return out
 
 
