@@ -126,7 +126,10 @@ def read_shape(reader: Reader, data: Any, where: Where) -> ShapeKeys | None:
     if "interpolation" in data:
         interpolation = (
             reader.choice(
-                data["interpolation"], (*where, "interpolation"), INTERPOLATIONS, "interpolation"
+                data["interpolation"],
+                (*where, "interpolation"),
+                INTERPOLATIONS,
+                "shape interpolation",
             )
             or "linear"
         )
