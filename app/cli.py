@@ -364,7 +364,8 @@ def bake_frames(first: float, last: float, step: float = 1.0) -> np.ndarray:
 
 def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
     """The bake of ``scene`` at ``frames``: {"fps", "frames", "objects": {name: {"position" (N, 3),
-    "orientation" (N, 4), "speed" (N,)}}, "tracks": {"NAME.CHANNEL": (N,)}} as numpy arrays;
+    "orientation" (N, 4), "speed" (N,), and "shape" (N, points, dim) for an object with key
+    shapes}}, "tracks": {"NAME.CHANNEL": (N,)}} as numpy arrays;
     objects in scene order, then the camera; a track name already taken gets "#2", "#3", …"""
 
     baked = scene.bake(frames)
@@ -372,6 +373,8 @@ def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
         name: {key: values[key] for key in ("position", "orientation", "speed")}
         for name, values in baked.items()
     }
+    for name, outline in scene.shapes(frames).items():
+        objects[name]["shape"] = outline  # (N, points, dim), in the object's own space
     tracks: dict[str, np.ndarray] = {}
     channels = scene.channels(frames)  # keyed tracks and expression channels
     for obj in scene.nodes():
@@ -417,8 +420,9 @@ _TRANSFORM_COLUMNS = ("x", "y", "z", "qw", "qx", "qy", "qz", "speed")
 
 def bake_columns(data: Mapping[str, Any]) -> tuple[list[str], np.ndarray]:
     """CSV column names and a (frames, columns) table: frame; per object NAME.x, .y, .z, .qw,
-    .qx, .qy, .qz, .speed; then a column per track, NAME.CHANNEL — or NAME.tracks.CHANNEL when
-    that name is already taken (a track "x" besides the world x)."""
+    .qx, .qy, .qz, .speed (and for a shaped object NAME.shape[i].x, .y, .z per point); then a
+    column per track, NAME.CHANNEL — or NAME.tracks.CHANNEL when that name is already taken (a
+    track "x" besides the world x)."""
     import numpy as np
 
     names = ["frame"]
@@ -426,6 +430,11 @@ def bake_columns(data: Mapping[str, Any]) -> tuple[list[str], np.ndarray]:
     for name, baked in data["objects"].items():
         names += [f"{name}.{suffix}" for suffix in _TRANSFORM_COLUMNS]
         columns += [baked["position"], baked["orientation"], baked["speed"][:, None]]
+        if "shape" in baked:
+            outline = np.asarray(baked["shape"], dtype=np.float64)
+            axes = "xyz"[: outline.shape[2]]
+            names += [f"{name}.shape[{i}].{a}" for i in range(outline.shape[1]) for a in axes]
+            columns.append(outline.reshape(outline.shape[0], -1))
     taken = set(names)
     for track_name, values in data["tracks"].items():
         column = track_name
