@@ -30,8 +30,9 @@ from core.orientation import (
 )
 from core.paths import PATH_KINDS, make_path
 from core.quaternion import Quaternion, rotate_vectors
-from core.scene import Camera, Scene, SceneObject
+from core.scene import MORPH_CHANNEL, Camera, Scene, SceneObject
 from core.scene_io import TIMING_KINDS, load_scene, save_scene, scene_to_dict
+from core.shape import Shape, ShapeKeys
 from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
 from core.track import EXTRAPOLATIONS, TANGENT_MODES, Track
 
@@ -365,6 +366,31 @@ def showcase() -> Scene:
     return Scene(fps=24, frame_range=(1, 240), objects=objects, camera=camera)
 
 
+LETTER_L = [[0.0, 0.0], [3.0, 0.0], [3.0, 1.0], [1.0, 1.0], [1.0, 5.0], [0.0, 5.0]]
+LETTER_T = [[1.0, 0.0], [2.0, 0.0], [2.0, 4.0], [3.5, 4.0]]
+LETTER_T += [[3.5, 5.0], [-0.5, 5.0], [-0.5, 4.0], [1.0, 4.0]]
+LETTER_HINTS = [[0, 0], [1, 1], [3, 2], [4, 4], [5, 5]]
+"""Shape hints L → T: the stem's foot, the inner corner to the T's right armpit, the top."""
+LETTER_MORPH = (12.0, 60.0)
+LETTER_POINTS = 160
+
+
+def shape_morph() -> Scene:
+    """A letter L morphing into a T (intrinsic, with five shape hints), eased by a "morph"
+    track from frame 12 to frame 60."""
+    start, end = LETTER_MORPH
+    keys = ShapeKeys(
+        [start, end],
+        [Shape(LETTER_L, closed=True), Shape(LETTER_T, closed=True)],
+        [LETTER_HINTS],
+        "intrinsic",
+        count=LETTER_POINTS,
+    )
+    morph = Track.from_keys([start, end], [0.0, 1.0], interpolation="sine-in-out")
+    letter = SceneObject("letter", tracks={MORPH_CHANNEL: morph}, shape=keys)
+    return Scene(fps=24, frame_range=(1, 72), objects=[letter])
+
+
 BUILDERS: dict[str, Callable[[], Scene]] = {
     "accelerate_then_stop.json": accelerate_then_stop,
     "flight_path.json": flight_path,
@@ -372,6 +398,7 @@ BUILDERS: dict[str, Callable[[], Scene]] = {
     "bouncing_ball.json": bouncing_ball,
     "robot_arm.json": robot_arm,
     "showcase.json": showcase,
+    "shape_morph.json": shape_morph,
 }
 
 
@@ -794,3 +821,46 @@ def test_showcase_beacon_bounces_in_a_cycle_and_blinks():
 if __name__ == "__main__":
     for written in write_examples():
         print(f"wrote {written}")
+
+
+# -- shape_morph ------------------------------------------------------------------------------
+
+
+def _area(points: np.ndarray) -> np.ndarray:
+    x, y = points[..., 0], points[..., 1]
+    return 0.5 * np.sum(x * np.roll(y, -1, axis=-1) - np.roll(x, -1, axis=-1) * y, axis=-1)
+
+
+def test_shape_morph_is_the_l_until_the_morph_starts_and_the_t_after_it_ends(capsys):
+    baked = _cli_bake("shape_morph.json", capsys)
+    outline = np.array(baked["objects"]["letter"]["shape"])
+    frames = np.array(baked["frames"])
+    assert outline.shape == (frames.size, LETTER_POINTS, 2)
+    before, after = frames <= LETTER_MORPH[0], frames >= LETTER_MORPH[1]
+    assert np.all(outline[before] == outline[0]) and np.all(outline[after] == outline[-1])
+    # every point of the first and last outlines lies on the letters, and the hints meet
+    for points, letter in ((outline[0], LETTER_L), (outline[-1], LETTER_T)):
+        ring = np.vstack([letter, letter[:1]])
+        gaps = [min(_segment_distance(p, a, b) for a, b in pairwise(ring)) for p in points]
+        assert max(gaps) < 1e-9
+    for i, j in LETTER_HINTS:
+        k = int(np.argmin(np.linalg.norm(outline[0] - LETTER_L[i], axis=1)))
+        assert np.allclose(outline[0, k], LETTER_L[i]) and np.allclose(outline[-1, k], LETTER_T[j])
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    t = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+    return float(np.linalg.norm(p - (a + t * (b - a))))
+
+
+def test_shape_morph_intrinsic_grows_less_out_of_shape_than_linear():
+    scene = _load("shape_morph.json")
+    keys = scene.node("letter").shape
+    u = np.linspace(0.0, 1.0, 41)
+    intrinsic = _area(keys.at_parameter(u))
+    linear = ShapeKeys(keys.frames, keys.shapes, keys.correspondences, "linear", LETTER_POINTS)
+    straight = _area(linear.at_parameter(u))
+    ends = (intrinsic[0], intrinsic[-1])
+    assert intrinsic.max() - max(ends) < straight.max() - max(ends)
+    assert np.all(intrinsic > 0.95 * min(ends))
