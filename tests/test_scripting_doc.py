@@ -24,7 +24,7 @@ def test_the_examples_run_as_one_script_and_build_what_they_say(tmp_path, capsys
     assert code == 0, printed.err
     assert printed.out.startswith("glider fastest at frame ")
     scene = load_scene(out)
-    assert list(scene.objects) == ["body", "arm", "follower", "glider"]
+    assert list(scene.objects) == ["body", "arm", "follower", "glider", "flag"]
     assert scene.objects["arm"].parent == "body" and scene.camera is not None
     frames = scene.default_frames()
     channels = scene.channels(frames)
@@ -37,3 +37,10 @@ def test_the_examples_run_as_one_script_and_build_what_they_say(tmp_path, capsys
     np.testing.assert_allclose(
         baked["camera"]["position"][:, 1], 3 + baked["glider"]["position"][:, 1], atol=1e-12
     )
+    flag = scene.shapes(np.array([1.0, 12.5, 24.0, 48.0]))["flag"]
+    area = 0.5 * np.sum(
+        flag[..., 0] * np.roll(flag[..., 1], -1, 1) - np.roll(flag[..., 0], -1, 1) * flag[..., 1], 1
+    )
+    np.testing.assert_allclose(area, 4.0, atol=1e-9)  # intrinsic: the square keeps its size
+    turn = np.degrees(np.arctan2(flag[:, 0, 1], flag[:, 0, 0])) - 45.0
+    np.testing.assert_allclose(turn, [0.0, 45.0, 90.0, 0.0], atol=1e-9)
