@@ -76,10 +76,46 @@ def path_and_timing(scene: Scene) -> None:
     _looks_at(scene, "camera", "glider", scene.default_frames())
 
 
+def _on_outline(points: np.ndarray, outline: np.ndarray, closed: bool) -> None:
+    """Every point lies on the outline's polyline (to 1e-9)."""
+    ring = np.vstack([outline, outline[:1]]) if closed else outline
+    a, b = ring[:-1], ring[1:]
+    for p in points:
+        t = np.clip(np.einsum("ed,ed->e", p - a, b - a) / np.einsum("ed,ed->e", b - a, b - a), 0, 1)
+        assert np.min(np.linalg.norm(p - (a + t[:, None] * (b - a)), axis=1)) < 1e-9, p
+
+
+def shapes(scene: Scene) -> None:
+    bloom, ribbon = scene.objects["bloom"].shape, scene.objects["ribbon"].shape
+    assert bloom is not None and ribbon is not None
+    star, flower, turned = (shape.points for shape in bloom.shapes)
+    assert (bloom.point_count, bloom.interpolation, ribbon.point_count) == (40, "intrinsic", 12)
+    frames = np.arange(1.0, 97.0)
+    outline = scene.shapes(frames)["bloom"]
+    assert outline.shape == (96, 40, 2)
+    assert np.all(outline[:12] == outline[0]) and np.all(outline[35:60] == outline[35])
+    _on_outline(outline[0], star, True)
+    _on_outline(outline[47], flower, True)
+    _on_outline(outline[-1], turned, True)
+    tips = [int(np.argmin(np.linalg.norm(outline[47] - flower[8 * k], axis=1))) for k in range(5)]
+    np.testing.assert_allclose(outline[47, tips], flower[::8], atol=1e-12)
+    np.testing.assert_allclose(outline[-1, tips], turned[::2], atol=1e-9)  # the hints hold
+    # In between, the intrinsic star keeps its tips near radius 2 while it turns.
+    closing = outline[60:]
+    radius = np.linalg.norm(closing[:, tips], axis=2)
+    assert np.all(radius > 1.85) and np.all(radius < 2.05)
+    stroke = scene.shapes(np.array([1.0, 40.0, 96.0]))["ribbon"]
+    np.testing.assert_allclose(stroke[0], ribbon.shapes[0].points, atol=1e-12)
+    for got, key in zip(stroke, ribbon.shapes, strict=True):
+        _on_outline(got, key.points, False)
+    np.testing.assert_allclose(scene.bake(40.0)["ribbon"]["position"], [5, 0, 0])
+
+
 FACTS: dict[str, Callable[[Scene], None]] = {
     "hierarchy.py": hierarchy,
     "function_of_time.py": function_of_time,
     "path_and_timing.py": path_and_timing,
+    "shapes.py": shapes,
 }
 
 
