@@ -46,6 +46,7 @@ from collections.abc import Sequence
 from typing import Any, Self
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import ArrayLike, NDArray
 
 from core import validate
@@ -61,6 +62,7 @@ MAX_SHAPE_POINTS = 100_000
 
 IndexArray = NDArray[np.intp]
 _LENGTH_TOLERANCE = 1e-4  # Sederberg's closure weights: a floor of this × the largest length
+_BLOCK = 1 << 14  # samples per block of the intrinsic evaluation
 _TRAVEL_BLOCK = 1 << 20  # point-shift pairs per block of the minimal-travel search
 
 
@@ -230,18 +232,25 @@ def _cyclic_descents(values: IndexArray) -> int:
 
 
 def _minimal_shift(a: FloatArray, b: FloatArray) -> int:
-    """The cyclic shift s minimising Σ_i |a_i − b_((i+s) mod n)| (every shift tried, in blocks)."""
+    """The cyclic shift s minimising Σ_i |a_i − b_((i+s) mod n)| (every shift tried, in blocks
+    of a sliding window over b twice round, so no shifted copy is made)."""
     n = len(a)
     block = max(1, _TRAVEL_BLOCK // n)
     best, best_travel = 0, math.inf
-    index = np.arange(n)
+    windows = [
+        sliding_window_view(np.concatenate([b[:, axis], b[:, axis]]), n)[:n]
+        for axis in range(b.shape[1])
+    ]
     for start in range(0, n, block):
-        shifts = np.arange(start, min(n, start + block))
-        rolled = b[(index[np.newaxis, :] + shifts[:, np.newaxis]) % n]
-        travel = np.linalg.norm(rolled - a[np.newaxis], axis=2).sum(axis=1)
+        stop = min(n, start + block)
+        squared = np.zeros((stop - start, n))
+        for axis, window in enumerate(windows):
+            gap = window[start:stop] - a[:, axis]
+            squared += gap * gap
+        travel = np.sqrt(squared, out=squared).sum(axis=1)
         i = int(np.argmin(travel))
         if travel[i] < best_travel:
-            best, best_travel = int(shifts[i]), float(travel[i])
+            best, best_travel = start + i, float(travel[i])
     return best
 
 
@@ -333,6 +342,7 @@ class ShapeKeys:
         "_count",
         "_frames",
         "_interpolation",
+        "_intrinsic",
         "_neighbours",
         "_pairs",
         "_requested",
@@ -421,6 +431,8 @@ class ShapeKeys:
             self._pair(shapes[k], shapes[k + 1], anchors[k], common) for k in range(pairs)
         ]
         self._neighbours = self._spline_neighbours() if self._interpolation == "spline" else []
+        intrinsic = self._interpolation == "intrinsic"
+        self._intrinsic = [_Intrinsic(pair) for pair in self._pairs] if intrinsic else []
 
     @staticmethod
     def _pair(first: Shape, second: Shape, anchors: IndexArray, count: int) -> _Pair:
@@ -521,20 +533,27 @@ class ShapeKeys:
         out = np.empty((len(values), self._count, self.dim))
         for pair_index in np.unique(k):
             rows = np.flatnonzero(k == pair_index)
-            out[rows] = self._between(int(pair_index), t[rows])
+            if rows[-1] - rows[0] + 1 == len(rows):  # sorted frames: one block, written in place
+                self._between(int(pair_index), t[rows], out[rows[0] : rows[-1] + 1])
+            else:
+                block = np.empty((len(rows), self._count, self.dim))
+                self._between(int(pair_index), t[rows], block)
+                out[rows] = block
         return out[0] if scalar else out
 
-    def _between(self, k: int, t: FloatArray) -> FloatArray:
+    def _between(self, k: int, t: FloatArray, out: FloatArray) -> None:
+        """Pair k's in-betweens at fractions t, written into out (frames, count, dim)."""
         pair = self._pairs[k]
         if self._interpolation == "linear":
-            return pair.a + t[:, np.newaxis, np.newaxis] * (pair.b - pair.a)
-        if self._interpolation == "spline":
+            np.multiply(t[:, np.newaxis, np.newaxis], pair.b - pair.a, out=out)
+            out += pair.a
+        elif self._interpolation == "spline":
             previous, following = self._neighbours[k]
             weights = _catmull_rom_weights(t)
-            return np.einsum(
-                "fk,kpd->fpd", weights, np.stack([previous, pair.a, pair.b, following])
-            )
-        return _intrinsic(pair, t)
+            geometry = np.stack([previous, pair.a, pair.b, following])
+            np.einsum("fk,kpd->fpd", weights, geometry, out=out)
+        else:
+            self._intrinsic[k].at(t, out)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, ShapeKeys):
@@ -575,45 +594,106 @@ def _turning(edges: FloatArray, closed: bool) -> FloatArray:
     return np.arctan2(cross, dot)
 
 
-def _intrinsic(pair: _Pair, t: FloatArray) -> FloatArray:
-    """Sederberg's intrinsic in-betweens of one pair at fractions t: (frames, count, 2)."""
-    closed = pair.first.closed
-    edges_a, edges_b = _edges(pair.a, closed), _edges(pair.b, closed)
-    length_a = np.linalg.norm(edges_a, axis=1)
-    length_b = np.linalg.norm(edges_b, axis=1)
-    turn_a, turn_b = _turning(edges_a, closed), _turning(edges_b, closed)
-    cum_a = np.concatenate([[0.0], np.cumsum(turn_a)])[: len(edges_a)]
-    cum_b = np.concatenate([[0.0], np.cumsum(turn_b)])[: len(edges_b)]
-    mean_a = math.atan2(edges_a[0, 1], edges_a[0, 0]) + float(cum_a.mean())
-    mean_b = math.atan2(edges_b[0, 1], edges_b[0, 0]) + float(cum_b.mean())
-    turn_by = math.remainder(mean_b - mean_a, 2.0 * math.pi)
-    tt = t[:, np.newaxis]
-    offsets = (cum_a - cum_a.mean()) + tt * ((cum_b - cum_b.mean()) - (cum_a - cum_a.mean()))
-    angles = offsets + (mean_a + t * turn_by)[:, np.newaxis]
-    lengths = length_a + tt * (length_b - length_a)
-    cos, sin = np.cos(angles), np.sin(angles)
-    if closed:
-        change = np.abs(length_b - length_a)
-        floor = _LENGTH_TOLERANCE * max(
-            float(change.max()), float(np.maximum(length_a, length_b).max())
-        )
-        w = np.maximum(change, floor) ** 2
-        gap_x = np.einsum("fe,fe->f", lengths, cos)
-        gap_y = np.einsum("fe,fe->f", lengths, sin)
-        cc = cos * cos @ w
-        ss = sin * sin @ w
-        cs = cos * sin @ w
-        det = cc * ss - cs * cs
-        safe = np.abs(det) > 1e-300
-        det = np.where(safe, det, 1.0)
-        lam_x = np.where(safe, (-gap_x * ss + gap_y * cs) / det, 0.0)
-        lam_y = np.where(safe, (-gap_y * cc + gap_x * cs) / det, 0.0)
-        lengths = lengths + w * (lam_x[:, np.newaxis] * cos + lam_y[:, np.newaxis] * sin)
-    steps = np.stack([lengths * cos, lengths * sin], axis=2)
-    points = np.zeros((len(t), pair.a.shape[0], 2))
-    np.cumsum(steps[:, : pair.a.shape[0] - 1], axis=1, out=points[:, 1:])
-    reference = pair.anchors if len(pair.anchors) else slice(None)
-    centre_a = pair.a[reference].mean(axis=0)
-    centre_b = pair.b[reference].mean(axis=0)
-    centre = centre_a + tt * (centre_b - centre_a)
-    return points + (centre - points[:, reference].mean(axis=1))[:, np.newaxis, :]
+_SIN_TERMS = tuple((-1) ** k / math.factorial(2 * k + 1) for k in range(12))
+_COS_TERMS = tuple((-1) ** k / math.factorial(2 * k) for k in range(12))
+
+
+def _cos_sin(angles: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """cos and sin of angles (radians, any size), to about 1e-15 · (1 + |angle|): numpy's
+    float64 sin and cos run at ~60 ns per value here, this at a few. The angle is reduced to
+    [−π, π], halved, its Taylor series summed to degree 23 (the first term left out is below
+    1e-19 on [−π/2, π/2]) and doubled: cos 2y = 1 − 2 sin² y, sin 2y = 2 sin y cos y."""
+    half = angles * (0.5 / math.pi)
+    np.rint(half, out=half)
+    half *= -2.0 * math.pi
+    half += angles
+    half *= 0.5
+    square = half * half
+    sin = np.full_like(half, _SIN_TERMS[-1])
+    cos = np.full_like(half, _COS_TERMS[-1])
+    for sin_term, cos_term in zip(_SIN_TERMS[-2::-1], _COS_TERMS[-2::-1], strict=True):
+        sin *= square
+        sin += sin_term
+        cos *= square
+        cos += cos_term
+    sin *= half
+    double_sin = sin * cos
+    double_sin *= 2.0
+    np.multiply(sin, sin, out=cos)
+    cos *= -2.0
+    cos += 1.0
+    return cos, double_sin
+
+
+class _Intrinsic:
+    """What the intrinsic in-betweens of one pair share: both keys' edge lengths, relative edge
+    directions (cumulative turning about their mean), mean directions, closure weights and the
+    placement by the anchors' centroid."""
+
+    def __init__(self, pair: _Pair) -> None:
+        self.closed = closed = pair.first.closed
+        edges_a, edges_b = _edges(pair.a, closed), _edges(pair.b, closed)
+        self.length_a = np.hypot(edges_a[:, 0], edges_a[:, 1])
+        self.length_change = np.hypot(edges_b[:, 0], edges_b[:, 1]) - self.length_a
+        relative = []
+        means = []
+        for edges in (edges_a, edges_b):
+            cumulative = np.concatenate([[0.0], np.cumsum(_turning(edges, closed))])[: len(edges)]
+            mean = float(cumulative.mean())
+            relative.append(cumulative - mean)
+            means.append(math.atan2(edges[0, 1], edges[0, 0]) + mean)
+        self.relative_a, self.relative_change = relative[0], relative[1] - relative[0]
+        self.mean_a = means[0]
+        self.turn_by = math.remainder(means[1] - means[0], 2.0 * math.pi)  # the short way
+        change = np.abs(self.length_change)
+        scale = max(float(change.max()), float((self.length_a + self.length_change).max()))
+        self.weights = np.maximum(change, _LENGTH_TOLERANCE * max(scale, self.length_a.max())) ** 2
+        count = pair.a.shape[0]
+        reference = pair.anchors if len(pair.anchors) else np.arange(count)
+        # The centroid of the rebuilt points P_i = Σ_{j<i} e_j over the reference points is
+        # Σ_j e_j · (how many reference points come after step j) / (their count).
+        after = np.searchsorted(np.sort(reference), np.arange(count - 1), side="right")
+        self.centroid_weights = (len(reference) - after) / len(reference)
+        self.centre_a = pair.a[reference].mean(axis=0)
+        self.centre_change = pair.b[reference].mean(axis=0) - self.centre_a
+
+    def at(self, t: FloatArray, out: FloatArray) -> None:
+        """The in-betweens at fractions t, written into out (frames, count, 2), a block of
+        frames at a time (small temporaries stay in cache and off fresh pages)."""
+        block = max(1, _BLOCK // max(1, len(self.length_a)))
+        for start in range(0, len(t), block):
+            self._block(t[start : start + block], out[start : start + block])
+
+    def _block(self, t: FloatArray, out: FloatArray) -> None:
+        angles = np.multiply.outer(t, self.relative_change)
+        angles += self.relative_a
+        angles += (self.mean_a + t * self.turn_by)[:, np.newaxis]
+        cos, sin = _cos_sin(angles)
+        lengths = np.multiply.outer(t, self.length_change)
+        lengths += self.length_a
+        if self.closed:
+            # Sederberg's closure: the least weighted change of lengths, Σ (ΔL_i)² / w_i, that
+            # makes Σ L_i (cos α_i, sin α_i) = 0 (two Lagrange multipliers, 2 × 2 per frame).
+            w = self.weights
+            gap_x = np.einsum("fe,fe->f", lengths, cos)
+            gap_y = np.einsum("fe,fe->f", lengths, sin)
+            cc = np.einsum("fe,fe,e->f", cos, cos, w)
+            ss = w.sum() - cc
+            cs = np.einsum("fe,fe,e->f", cos, sin, w)
+            det = cc * ss - cs * cs
+            safe = np.abs(det) > 1e-300
+            det = np.where(safe, det, 1.0)
+            lam_x = np.where(safe, (-gap_x * ss + gap_y * cs) / det, 0.0)
+            lam_y = np.where(safe, (-gap_y * cc + gap_x * cs) / det, 0.0)
+            change = cos * lam_x[:, np.newaxis]
+            change += sin * lam_y[:, np.newaxis]
+            change *= w
+            lengths += change
+        steps = out.shape[1] - 1
+        out[:, 0] = 0.0
+        for axis, trig in enumerate((cos, sin)):
+            trig *= lengths
+            np.cumsum(trig[:, :steps], axis=1, out=out[:, 1:, axis])
+            centre = self.centre_a[axis] + t * self.centre_change[axis]
+            centre -= np.einsum("fe,e->f", trig[:, :steps], self.centroid_weights)
+            out[:, :, axis] += centre[:, np.newaxis]

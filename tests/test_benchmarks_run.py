@@ -18,6 +18,7 @@ BENCHMARKS = [
     "bench_gltf",
     "bench_render",
     "expressions",
+    "shape",
 ]
 
 

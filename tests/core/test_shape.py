@@ -347,3 +347,30 @@ def test_bad_input_is_refused_naming_the_place(call, message):
     with pytest.raises(ValueError) as error:
         call()
     assert message in str(error.value)
+
+
+def test_the_fast_cosine_and_sine_agree_with_numpy():
+    from core.shape import _cos_sin
+
+    angles = np.concatenate(
+        [np.linspace(-60, 60, 200_001), [0.0, math.pi, -math.pi, math.pi / 2, 1e-300, 1e3]]
+    )
+    cos, sin = _cos_sin(angles)
+    scale = 1.0 + np.abs(angles)
+    assert np.max(np.abs(cos - np.cos(angles)) / scale) < 2e-15
+    assert np.max(np.abs(sin - np.sin(angles)) / scale) < 2e-15
+
+
+def test_a_long_intrinsic_evaluation_is_done_in_blocks_like_a_short_one():
+    angles = np.linspace(0, 2 * np.pi, 300, endpoint=False)
+    wavy = [
+        Shape(np.c_[(1 + 0.2 * np.sin(k * angles)) * np.cos(angles), np.sin(angles)], True)
+        for k in (3, 5)
+    ]
+    keys = ShapeKeys([0, 1], wavy, None, "intrinsic")
+    u = np.linspace(0, 1, 301)
+    every = keys.at_parameter(u)
+    one_by_one = np.array([keys.at_parameter(x) for x in u[::25]])
+    assert np.allclose(every[::25], one_by_one, atol=1e-12)
+    shuffled = np.random.default_rng(1).permutation(len(u))
+    assert np.allclose(keys.at_parameter(u[shuffled]), every[shuffled], atol=1e-12)
