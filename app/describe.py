@@ -198,7 +198,7 @@ def describe_orientation(mode: Any) -> str:
 def describe_scene(scene: Scene, title: str | None = None) -> str:
     """A person's summary of a scene (``inbetweener info``): fps and frame range; per object its
     parent, position kind, orientation mode and path length; per track its keys and frames; per
-    expression channel its expression."""
+    expression channel its expression; per shaped object its keys, points and interpolation."""
     first, last = scene.frame_range
     lines = [] if title is None else [f"scene: {title}"]
     lines.append(f"fps: {number_text(scene.fps)}")
@@ -248,6 +248,24 @@ def describe_scene(scene: Scene, title: str | None = None) -> str:
         lines.append(f"expression channels: {len(computed)}")
         rows = [["name", "expression"]]
         rows += [[f"{owner}.{channel}", e.text] for owner, channel, e in computed]
+        lines += _table(rows)
+    shaped = [obj for obj in nodes if obj.shape is not None]
+    if shaped:
+        lines.append(f"shapes: {len(shaped)}")
+        rows = [["name", "keys", "frames", "points", "interpolation"]]
+        for obj in shaped:
+            keys = obj.shape
+            assert keys is not None
+            frames = keys.frames
+            rows.append(
+                [
+                    obj.name,
+                    str(len(keys.shapes)),
+                    frames_text(float(frames[0]), float(frames[-1])),
+                    f"{keys.point_count} {'closed' if keys.closed else 'open'} {keys.dim}-D",
+                    keys.interpolation,
+                ]
+            )
         lines += _table(rows)
     return "\n".join(lines) + "\n"
 

@@ -60,3 +60,12 @@ def test_objects_without_shapes_bake_as_before():
     assert "shape" not in data["objects"]["blob"]
     names, _ = bake_columns(data)
     assert not any(name.startswith("blob.shape") for name in names)
+
+
+def test_info_lists_the_shaped_objects(capsys):
+    code, out, err = _run(["info", str(SHAPES)], capsys)
+    assert (code, err) == (0, "")
+    table = out[out.index("shapes: 2") :].splitlines()
+    assert table[1].split() == ["name", "keys", "frames", "points", "interpolation"]
+    assert table[2].split() == ["blob", "3", "1:48", "5", "closed", "2-D", "intrinsic"]
+    assert table[3].split() == ["stroke", "2", "1:12", "9", "open", "3-D", "spline"]
