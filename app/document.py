@@ -69,6 +69,7 @@ from core.paths import insert_point, move_point, remove_point
 from core.render import RenderSettings
 from core.scene import SCALE_CHANNEL, Scene, SceneObject
 from core.scene_io import load_scene, save_scene
+from core.shape import ShapeKeys
 from core.timing import EaseTiming, PathMotion
 from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDelta
 
@@ -926,6 +927,10 @@ class Document(QObject):
     def delete_path_point(self, obj: str, index: int) -> None:
         """Delete a path point (``core.paths.remove_point``): "Delete path point"."""
         self._path_edit("Delete path point", obj, lambda path: remove_point(path, index))
+
+    def set_shape(self, obj: str, keys: ShapeKeys | None, text: str = "Edit shape") -> None:
+        """Give obj key shapes (``core.shape.ShapeKeys``; None removes them): one undo step."""
+        self.apply_edit(text, obj, lambda o: o.set_shape(keys))
 
     def set_timing(self, obj: str, timing: Any) -> None:
         """Give obj's path motion a new timing: "Change ease" (an EaseTiming) or "Change timing"."""

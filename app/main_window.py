@@ -131,6 +131,13 @@ VIEWS: tuple[ViewSpec, ...] = (
     ),
     ViewSpec("viewport", "Viewport", "app.views.viewport", "Viewport", "The scene in 3D, posed"),
     ViewSpec(
+        "shape_view",
+        "Shape View",
+        "app.views.shape_view",
+        "ShapeView",
+        "Key shapes, their hints and the in-between at the current frame",
+    ),
+    ViewSpec(
         "inspector",
         "Inspector",
         "app.views.inspector",
@@ -378,9 +385,11 @@ class MainWindow(QMainWindow):
         self.splitDockWidget(docks["graph_editor"], docks["viewport"], across)
         self.splitDockWidget(docks["viewport"], docks["path_view"], down)
         self.tabifyDockWidget(docks["inspector"], docks["history"])
+        self.tabifyDockWidget(docks["path_view"], docks["shape_view"])
         for dock in docks.values():
             dock.show()
         docks["inspector"].raise_()
+        docks["path_view"].raise_()
         self._size_docks()
 
     def _size_docks(self) -> None:
