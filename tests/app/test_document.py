@@ -22,6 +22,7 @@ from core.paths import insert_point, make_path, move_point, remove_point
 from core.render import RenderSettings
 from core.scene import Camera, Scene, SceneObject
 from core.scene_io import SceneFileError, load_scene, save_scene, scene_to_dict
+from core.shape import Shape, ShapeKeys
 from core.splines import natural_cubic
 from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
 from core.track import Track, TrackEdit
@@ -1263,6 +1264,9 @@ EDITS = {
     "add_path_point": lambda d: d.add_path_point("cart", 2, [3.0, 2.0, 0.0]),
     "delete_path_point": lambda d: d.delete_path_point("cart", 1),
     "set_timing": lambda d: d.set_timing("shuttle", EaseTiming("linear", 1, 40)),
+    "set_shape": lambda d: d.set_shape(
+        "ball", ShapeKeys([1, 9], [Shape([[0, 0], [1, 0]]), Shape([[0, 1], [2, 2], [3, 1]])])
+    ),
     "apply_edit": lambda d: d.apply_edit("Set fov", "camera", lambda cam: cam.set_fov(20.0)),
     "begin_keys_edit": _live_keys,
     "begin_edit": _live_object,
