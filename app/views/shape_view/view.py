@@ -162,10 +162,10 @@ class ShapeView(QWidget):
         self.key_box.currentIndexChanged.connect(self._on_key_chosen)
         self.interpolation_box.activated.connect(self._on_interpolation)
         self.new_button.clicked.connect(self.start_drawing)
-        self.close_button.clicked.connect(lambda: self.finish_drawing(closed=True))
-        self.open_button.clicked.connect(lambda: self.finish_drawing(closed=False))
+        self.close_button.clicked.connect(self._on_close)
+        self.open_button.clicked.connect(self._on_open_end)
         self.delete_key_button.clicked.connect(self.delete_current_key)
-        self.hints_box.toggled.connect(lambda _on: self._redraw())
+        self.hints_box.toggled.connect(self._on_hints)
         self.frame_slider.valueChanged.connect(self._on_slider)
         self.plot.scene().sigMouseClicked.connect(self._on_scene_click)
 
@@ -359,6 +359,16 @@ class ShapeView(QWidget):
         self._draw_inbetween()
 
     # -- widgets ---------------------------------------------------------------------------------
+
+    def _on_close(self) -> None:
+        self.finish_drawing(closed=True)
+
+    def _on_open_end(self) -> None:
+        self.finish_drawing(closed=False)
+
+    def _on_hints(self, _checked: bool) -> None:
+        self._pending = None
+        self._redraw()
 
     def _on_key_chosen(self, index: int) -> None:
         if index >= 0 and index != self._key:
