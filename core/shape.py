@@ -31,8 +31,10 @@ Interpolation:
   ``max(|ΔL_i|, 1e-4 · scale)``, the paper's); the shape is rebuilt, turned so its mean edge
   direction is interpolated (the short way round) and moved so the centroid of its anchor points
   (all points when the pair has no anchors) moves on a straight line. A square turning by 90°
-  keeps its size. Intrinsic interpolation is planar: 3-D shapes are refused (use linear or
-  spline).
+  keeps its size. An edge of (nearly) no length has no direction: it takes its neighbour's. A
+  U-turn (an outline doubling back on itself, turning by ±π) is ambiguous: which way it turns
+  follows the rounding of its points. Intrinsic interpolation is planar: 3-D shapes are refused
+  (use linear or spline).
 
 At a key frame the in-between is the key's outline resampled for the pair that starts there (the
 last pair at the last key): the outline is continuous through a key, while which resampled point
@@ -62,6 +64,7 @@ MAX_SHAPE_POINTS = 100_000
 
 IndexArray = NDArray[np.intp]
 _LENGTH_TOLERANCE = 1e-4  # Sederberg's closure weights: a floor of this × the largest length
+_DEGENERATE = 1e-12  # an edge this much of the outline's length or less has no direction
 _BLOCK = 1 << 14  # samples per block of the intrinsic evaluation
 _TRAVEL_BLOCK = 1 << 20  # point-shift pairs per block of the minimal-travel search
 
@@ -165,8 +168,7 @@ class _Pair:
     ) -> None:
         self.first, self.second = first, second
         self.breaks = breaks  # arc lengths of the map's breakpoints on each key (increasing)
-        self.lengths = _sample_lengths(first, second, breaks, count)
-        self.mapped = self.map_forward(self.lengths)
+        self.lengths, self.mapped, self.starts = _sample_lengths(first, second, breaks, count)
         self.a = first.at_length(self.lengths)
         self.b = second.at_length(self.mapped)
         self.anchors: IndexArray = np.zeros(0, dtype=np.intp)
@@ -206,8 +208,10 @@ def _allocate(weights: FloatArray, total: int) -> IndexArray:
 
 def _sample_lengths(
     first: Shape, second: Shape, breaks: tuple[FloatArray, FloatArray], count: int
-) -> FloatArray:
-    """count arc lengths on the first key: every breakpoint, equally spaced between them."""
+) -> tuple[FloatArray, FloatArray, IndexArray]:
+    """count arc lengths on each key, every breakpoint and equally spaced between them, and the
+    sample that starts each segment between breakpoints. Each key's places come from its own
+    segment (not through the map: two anchors on one spot make a segment of no length)."""
     source, target = breaks
     if first.closed:
         span_a = np.diff(np.append(source, source[0] + first.length))
@@ -222,9 +226,11 @@ def _sample_lengths(
     step = np.arange(count - (0 if first.closed else 1)) - np.repeat(np.cumsum(per) - per, per)
     fraction = step / np.repeat(per, per)
     lengths = source[segment] + fraction * span_a[segment]
+    mapped = target[segment] + fraction * span_b[segment]
     if not first.closed:
         lengths = np.append(lengths, source[-1])
-    return lengths
+        mapped = np.append(mapped, target[-1])
+    return lengths, mapped, np.cumsum(per) - per
 
 
 def _cyclic_descents(values: IndexArray) -> int:
@@ -442,10 +448,13 @@ class ShapeKeys:
             pair = _Pair(first, second, (np.zeros(1), start.mapped[[shift]]), count)
         else:
             pair = _Pair(first, second, _breaks(first, second, anchors), count)
-        if len(anchors):
-            wanted = first.vertex_lengths[anchors[:, 0]]
-            pair.anchors = np.searchsorted(pair.lengths, wanted - 1e-12 * first.length)
-            pair.anchors = np.minimum(pair.anchors, count - 1)
+        if len(anchors) and first.closed:
+            pair.anchors = pair.starts  # one segment starts at each anchor, in order
+        elif len(anchors):
+            inner = (anchors[:, 0] > 0) & (anchors[:, 0] < first.count - 1)
+            at = np.where(anchors[:, 0] == 0, 0, count - 1)
+            at[inner] = pair.starts[1 : 1 + int(inner.sum())]
+            pair.anchors = at
         return pair
 
     def _spline_neighbours(self) -> list[tuple[FloatArray, FloatArray]]:
@@ -585,6 +594,20 @@ def _edges(points: FloatArray, closed: bool) -> FloatArray:
     return np.diff(ring, axis=0)
 
 
+def _filled(edges: FloatArray, closed: bool) -> FloatArray:
+    """The edges with each (nearly) zero-length one, whose direction is noise, replaced by the
+    edge before it (the one after, before the first edge of an open outline; round the loop for
+    a closed one): it turns by nothing, and the next edge turns from the edge before it."""
+    lengths = np.hypot(edges[:, 0], edges[:, 1])
+    tiny = lengths <= _DEGENERATE * lengths.sum()
+    if not tiny.any() or tiny.all():
+        return edges
+    valid = np.flatnonzero(~tiny)
+    source = np.maximum.accumulate(np.where(tiny, -1, np.arange(len(edges))))
+    source[source < 0] = valid[-1] if closed else valid[0]
+    return edges[source]
+
+
 def _turning(edges: FloatArray, closed: bool) -> FloatArray:
     """The turning angle from each edge to the next, in (−π, π] ((edges,) closed, else −1)."""
     following = np.roll(edges, -1, axis=0) if closed else edges[1:]
@@ -637,7 +660,7 @@ class _Intrinsic:
         self.length_change = np.hypot(edges_b[:, 0], edges_b[:, 1]) - self.length_a
         relative = []
         means = []
-        for edges in (edges_a, edges_b):
+        for edges in (_filled(edges_a, closed), _filled(edges_b, closed)):
             cumulative = np.concatenate([[0.0], np.cumsum(_turning(edges, closed))])[: len(edges)]
             mean = float(cumulative.mean())
             relative.append(cumulative - mean)

@@ -194,6 +194,18 @@ def test_without_anchors_the_cyclic_shift_of_least_travel_is_chosen(first, secon
     assert travel == pytest.approx(min(travels), abs=1e-9)
 
 
+def _no_u_turn(outline: np.ndarray) -> bool:
+    """Whether every corner of the resampled closed outline turns less than π − 1e-3."""
+    points = _resampled(outline, max(len(outline), 3))
+    edges = np.diff(np.vstack([points, points[:1]]), axis=0)
+    following = np.roll(edges, -1, axis=0)
+    cross = edges[:, 0] * following[:, 1] - edges[:, 1] * following[:, 0]
+    dot = np.einsum("ed,ed->e", edges, following)
+    lengths = np.linalg.norm(edges, axis=1)
+    turns = np.abs(np.arctan2(cross, dot))
+    return bool(np.all(turns[(lengths > 1e-9) & (np.roll(lengths, -1) > 1e-9)] < np.pi - 1e-3))
+
+
 def _perimeter(outline: np.ndarray) -> float:
     ring = np.vstack([outline, outline[:1]])
     return float(np.sum(np.linalg.norm(np.diff(ring, axis=0), axis=1)))
@@ -244,6 +256,8 @@ translation = st.tuples(st.floats(-50, 50), st.floats(-50, 50)).map(np.array)
 @given(closed_outline, closed_outline, translation, st.sampled_from(INTERPOLATIONS))
 def test_moving_every_key_moves_every_in_between(first, second, offset, interpolation):
     assume(_perimeter(first) > 0.5 and _perimeter(second) > 0.5)
+    if interpolation == "intrinsic":  # a U-turn's sign (±π) is rounding noise: none near one
+        assume(_no_u_turn(first) and _no_u_turn(second))
     frames = np.linspace(-1, 4, 11)
     plain = ShapeKeys([0, 3], [Shape(first, True), Shape(second, True)], None, interpolation)
     moved = ShapeKeys(
@@ -374,3 +388,31 @@ def test_a_long_intrinsic_evaluation_is_done_in_blocks_like_a_short_one():
     assert np.allclose(every[::25], one_by_one, atol=1e-12)
     shuffled = np.random.default_rng(1).permutation(len(u))
     assert np.allclose(keys.at_parameter(u[shuffled]), every[shuffled], atol=1e-12)
+
+
+def test_intrinsic_ignores_the_direction_of_an_edge_of_no_length():
+    # A repeated point (an edge of length 0 or 1e-21) has no direction: it must not turn the
+    # rebuilt outline, so moving the keys (which rounds 1e-21 to 0) moves the in-betweens.
+    first = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 1.0]])
+    second = np.array([[0.0, 0.0], [0.0, 1e-21], [1.0, 0.0]])
+    offset = np.array([0.0, 1.0])
+    frames = np.linspace(0, 3, 7)
+    plain = ShapeKeys([0, 3], [Shape(first, True), Shape(second, True)], None, "intrinsic")
+    moved = ShapeKeys(
+        [0, 3], [Shape(first + offset, True), Shape(second + offset, True)], None, "intrinsic"
+    )
+    assert np.allclose(moved.at(frames), plain.at(frames) + offset, atol=1e-9)
+    doubled = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]])
+    square = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [2.0, 2.0], [0.0, 2.0]])
+    keys = ShapeKeys(
+        [0, 1],
+        [Shape(doubled, True), Shape(square, True)],
+        [[[i, i] for i in range(5)]],
+        "intrinsic",
+    )
+    # two anchors on one spot (points 1 and 2 of the first key) still meet their partners
+    assert np.allclose(keys.at(0.0), doubled, atol=1e-12)
+    assert np.allclose(keys.at(1.0), square, atol=1e-12)
+    for kind in ("linear", "spline"):
+        other = ShapeKeys(keys.frames, keys.shapes, keys.correspondences, kind)
+        assert np.allclose(other.at([0.0, 1.0]), [doubled, square], atol=1e-12)
