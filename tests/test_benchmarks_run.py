@@ -19,6 +19,7 @@ BENCHMARKS = [
     "bench_gltf",
     "bench_render",
     "expressions",
+    "shape",
 ]
 
 
