@@ -334,9 +334,12 @@ class PathEdit:
         )
 
 
-OBJECT_PARTS = ("keys", "channels", "path", "timing", "orientation", "scale", "fov", "parent")
+OBJECT_PARTS = (
+    "keys", "channels", "path", "timing", "orientation", "scale", "fov", "parent", "look",
+)  # fmt: skip
 """What an object edit can change: the keys of existing tracks, the set of channels, the path, its
-timing, the orientation, the scale, a camera's field of view, the parent."""
+timing, the orientation, the scale, a camera's field of view, the parent, and how it is drawn
+(colour, model, size; a camera's near and far clip)."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -78,7 +78,7 @@ from core.orientation import (
     apply_bank,
 )
 from core.quaternion import Quaternion, multiply_rows, rotate_vectors
-from core.render import RenderSettings
+from core.render import RenderSettings, is_colour
 from core.timing import PairTiming, TrackTiming
 from core.track import Track
 from core.transform import Transform
@@ -87,11 +87,18 @@ __all__ = [
     "ANGULAR_STEP",
     "BANK_CHANNEL",
     "BUILTIN_CHANNELS",
+    "CAMERA_COLOUR",
+    "DEFAULT_COLOUR",
     "DEFAULT_FOV",
+    "DEFAULT_MODEL",
+    "DEFAULT_NEAR",
     "EXPRESSION_STEP",
+    "FOV_CHANNEL",
+    "MODELS",
     "POSITION_CHANNELS",
     "SCALE_CHANNEL",
     "VERTICAL_STEP",
+    "VISIBLE_CHANNEL",
     "Camera",
     "ExpressionProblem",
     "Scene",
@@ -117,6 +124,24 @@ EXPRESSION_STEP = 1e-3
 BUILTIN_CHANNELS = (*POSITION_CHANNELS, SCALE_CHANNEL, BANK_CHANNEL)
 """Channels every object has, keyed or not, which expressions may read (a camera also "fov")."""
 FOV_CHANNEL = "fov"
+"""A camera's track channel of the vertical field of view in degrees (a zoom; it overrides
+``Camera.fov``)."""
+VISIBLE_CHANNEL = "visible"
+"""Track channel of visibility: 0 hidden, 1 shown, keys forced to constant interpolation (no
+channel: shown)."""
+MODELS = ("dart", "box", "sphere", "axes", "none")
+"""What an object can be drawn as (the viewport's and every render's drawing); "none" draws only
+its name."""
+DEFAULT_MODEL = "dart"
+"""The model of an object that names none."""
+DEFAULT_COLOUR = "#8b9bb4"
+"""The colour of an object's model unless it names one ("#rrggbb")."""
+CAMERA_COLOUR = "#b8bcc6"
+"""The colour of a camera's frustum unless it names one."""
+DEFAULT_NEAR = 0.05
+"""A camera's default near clipping distance in scene units (``app.views.projection.NEAR``)."""
+MIN_FOV, MAX_FOV = 1e-3, 180.0 - 1e-3
+"""The range a keyed field of view is held in where its curve overshoots (degrees)."""
 
 
 def _channel(
@@ -178,12 +203,16 @@ class SceneObject:
         scale: float = 1.0,
         parent_offset: Transform | None = None,
         expressions: Mapping[str, Expression | str] | None = None,
+        colour: str | None = None,
+        model: str = DEFAULT_MODEL,
+        size: float = 1.0,
     ) -> None:
         """position: a PathMotion (path + timing) or None (the x/y/z tracks give it); orientation:
         a mode of core.orientation (None: fixed identity); tracks: channel → Track;
         parent_offset: the static transform between the parent's space and the object's own
         (None: identity; module doc); expressions: channel → expression (text or
-        ``Expression``), channels computed instead of keyed."""
+        ``Expression``), channels computed instead of keyed; colour ("#rrggbb", None: the
+        default), model (one of ``MODELS``) and size (> 0) say how it is drawn."""
         self._name = validate.name(name)
         self._scene: weakref.ref[Scene] | None = None
         self._expressions: dict[str, Expression] = {}
@@ -194,6 +223,12 @@ class SceneObject:
         self.expressions = dict(expressions) if expressions is not None else {}
         self.scale = scale
         self.parent_offset = parent_offset if parent_offset is not None else Transform()
+        self.colour = self.default_colour if colour is None else colour
+        self.model = model
+        self.size = size
+
+    default_colour = DEFAULT_COLOUR
+    """The colour of an object that names none (a camera's is ``CAMERA_COLOUR``)."""
 
     @property
     def name(self) -> str:
@@ -258,6 +293,9 @@ class SceneObject:
                     f"tracks[{channel!r}]: the channel is an expression (a channel is keyed or "
                     "an expression, not both)"
                 )
+        visible = tracks.get(VISIBLE_CHANNEL)
+        if visible is not None:
+            _force_visible(visible)
         self._tracks = tracks
 
     @property
@@ -292,6 +330,57 @@ class SceneObject:
     @scale.setter
     def scale(self, value: float) -> None:
         self._scale = validate.positive(value, "scale")
+
+    @property
+    def colour(self) -> str:
+        """The colour it is drawn in, "#rrggbb" (lower case)."""
+        return self._colour
+
+    @colour.setter
+    def colour(self, value: str) -> None:
+        if not is_colour(value):
+            raise ValueError(f"colour: expected a colour #rrggbb (e.g. #8b9bb4), got {value!r}")
+        self._colour = value.lower()
+
+    @property
+    def model(self) -> str:
+        """What it is drawn as: one of ``MODELS``."""
+        return self._model
+
+    @model.setter
+    def model(self, value: str) -> None:
+        self._model = validate.choice(value, MODELS, "model")
+
+    @property
+    def size(self) -> float:
+        """The drawn model's size (> 0), a factor on top of the world scale that moves nothing
+        (children and paths keep their places)."""
+        return self._size
+
+    @size.setter
+    def size(self, value: float) -> None:
+        self._size = validate.positive(value, "size")
+
+    def set_look(
+        self, colour: str | None = None, model: str | None = None, size: float | None = None
+    ) -> ObjectEdit:
+        """Change how it is drawn (the arguments given); nothing changes if one is bad."""
+        checked = copy.copy(self)
+        for attribute, value in (("colour", colour), ("model", model), ("size", size)):
+            if value is not None:
+                setattr(checked, attribute, value)
+        self._colour, self._model, self._size = checked.colour, checked.model, checked.size
+        return ObjectEdit.make(("look",))
+
+    def visible(self, frames: ArrayLike) -> Any:
+        """Whether it is shown at frames (a bool array, or a bool for one frame): its "visible"
+        channel is ≥ 0.5 there (keys are constant, so a keyed 0 or 1 holds until the next key);
+        shown at every frame without the channel."""
+        f, scalar = as_parameter(frames, "frames")
+        computed = self._computed(f, 0, (VISIBLE_CHANNEL,))
+        values = _channel(self, VISIBLE_CHANNEL, f, 0, computed)
+        shown = np.ones(f.shape, dtype=bool) if values is None else values >= 0.5
+        return bool(shown[0]) if scalar else shown
 
     @property
     def parent_offset(self) -> Transform:
@@ -575,12 +664,21 @@ class Camera(SceneObject):
         fov: float = DEFAULT_FOV,
         parent_offset: Transform | None = None,
         expressions: Mapping[str, Expression | str] | None = None,
+        near: float = DEFAULT_NEAR,
+        far: float | None = None,
+        **look: Any,
     ) -> None:
-        """fov: the vertical field of view in degrees, in (0, 180)."""
+        """fov: the vertical field of view in degrees, in (0, 180) (a "fov" channel overrides
+        it); near and far: the clipping distances, 0 < near < far (far None: nothing is too
+        far); look: colour, model, size as for a ``SceneObject`` (a camera is drawn as its
+        frustum, in its colour and size)."""
         super().__init__(
-            name, parent, position, orientation, tracks, scale, parent_offset, expressions
+            name, parent, position, orientation, tracks, scale, parent_offset, expressions, **look
         )
         self.fov = fov
+        self._near, self._far = _clip(near, far)
+
+    default_colour = CAMERA_COLOUR
 
     @property
     def fov(self) -> float:
@@ -595,6 +693,62 @@ class Camera(SceneObject):
         """Change the vertical field of view (degrees)."""
         self.fov = fov
         return ObjectEdit.make(("fov",))
+
+    @property
+    def near(self) -> float:
+        """The near clipping distance in scene units (> 0, < far)."""
+        return self._near
+
+    @near.setter
+    def near(self, value: float) -> None:
+        self._near, self._far = _clip(value, self._far)
+
+    @property
+    def far(self) -> float | None:
+        """The far clipping distance in scene units (> near), or None: no far clip."""
+        return self._far
+
+    @far.setter
+    def far(self, value: float | None) -> None:
+        self._near, self._far = _clip(self._near, value)
+
+    def set_clip(self, near: float, far: float | None) -> ObjectEdit:
+        """Change the near and far clipping distances together (far None: no far clip)."""
+        self._near, self._far = _clip(near, far)
+        return ObjectEdit.make(("look",))
+
+    def fov_at(self, frames: ArrayLike) -> Any:
+        """The vertical field of view in degrees at frames: its "fov" channel (a zoom) where it
+        has one, held in (0, 180) where the curve overshoots, else the constant ``fov``."""
+        f, scalar = as_parameter(frames, "frames")
+        values = _channel(self, FOV_CHANNEL, f, 0, self._computed(f, 0, (FOV_CHANNEL,)))
+        out = np.full(f.shape, self._fov) if values is None else np.clip(values, MIN_FOV, MAX_FOV)
+        return float(out[0]) if scalar else out
+
+
+def _clip(near: float, far: float | None) -> tuple[float, float | None]:
+    """Checked (near, far) clipping distances: 0 < near < far, far None for none."""
+    n = validate.positive(near, "near")
+    if far is None:
+        return n, None
+    f = validate.positive(far, "far")
+    if not n < f:
+        raise ValueError(f"near, far: expected near < far, got {n:g} and {f:g}")
+    return n, f
+
+
+def _force_visible(track: Any) -> None:
+    """Make a "visible" track's keys constant, in place; refused unless every value is 0 or 1."""
+    values = np.asarray(getattr(track, "values", ()), dtype=np.float64)
+    bad = np.flatnonzero((values != 0.0) & (values != 1.0))
+    if bad.size:
+        raise ValueError(
+            f"tracks[{VISIBLE_CHANNEL!r}]: expected values 0 (hidden) or 1 (shown), got "
+            f"{float(values[bad[0]])!r} at key {int(bad[0])}"
+        )
+    interpolations = getattr(track, "interpolations", ())
+    if isinstance(track, Track) and any(name != "constant" for name in interpolations):
+        track.set_interpolation(range(len(track)), "constant")
 
 
 @dataclass
@@ -679,7 +833,7 @@ def _as_expression(given: Any, label: str) -> Expression:
 
 def _channels_of(obj: SceneObject) -> tuple[str, ...]:
     """What an expression may read of obj: the built-in channels, fov, tracks, expressions."""
-    extra = (FOV_CHANNEL,) if isinstance(obj, Camera) else ()
+    extra = (VISIBLE_CHANNEL, FOV_CHANNEL) if isinstance(obj, Camera) else (VISIBLE_CHANNEL,)
     return tuple(dict.fromkeys((*BUILTIN_CHANNELS, *extra, *obj.tracks, *obj.expressions)))
 
 
@@ -1130,6 +1284,8 @@ class Scene:
                 return np.full(frames.shape, source.fov)
             if name == BANK_CHANNEL:
                 return np.zeros(frames.shape)
+            if name == VISIBLE_CHANNEL:
+                return np.ones(frames.shape)
             raise ValueError(
                 f"object {obj.name!r}: expressions[{channel!r}]: column {reference.column}: "
                 f"{reference.path}: {reference.object!r} has no channel {name!r}"

@@ -68,7 +68,7 @@ DEFAULT_TOLERANCE = 1e-4
 DEFAULT_ROTATION_TOLERANCE = 0.01
 """Largest deviation of a rotation channel, degrees."""
 ZNEAR = 0.05
-"""The exported camera's near plane (the viewport's, ``app.views.projection.NEAR``)."""
+"""A default camera's near plane (``core.scene.DEFAULT_NEAR``; a camera exports its own)."""
 MODEL_MARK = "model"
 """``extras.inbetweener`` of the nodes that only hold an object's dart."""
 DART_TRIANGLES = np.array(
@@ -255,6 +255,15 @@ def export_scene(
     return export
 
 
+def _perspective(camera: Camera, first: float) -> dict[str, float]:
+    """The camera's glTF perspective: its field of view at the first frame (glTF cannot key a
+    yfov), its near and, when it has one, its far clipping distance."""
+    out = {"yfov": yfov_from_fov(camera.fov_at(first)), "znear": camera.near}
+    if camera.far is not None:
+        out["zfar"] = camera.far
+    return out
+
+
 def _document(
     scene: Scene,
     state: dict[str, dict[str, FloatArray]],
@@ -290,7 +299,7 @@ def _document(
                 {
                     "name": obj.name,
                     "type": "perspective",
-                    "perspective": {"yfov": yfov_from_fov(obj.fov), "znear": ZNEAR},
+                    "perspective": _perspective(obj, first),
                 }
             ]
         node["children"] = children

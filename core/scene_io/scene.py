@@ -14,8 +14,18 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from core.expressions import Expression
-from core.render import RenderSettings
-from core.scene import Camera, Scene, SceneObject, expression_problems
+from core.render import RenderSettings, is_colour
+from core.scene import (
+    DEFAULT_MODEL,
+    DEFAULT_NEAR,
+    FOV_CHANNEL,
+    MODELS,
+    VISIBLE_CHANNEL,
+    Camera,
+    Scene,
+    SceneObject,
+    expression_problems,
+)
 from core.scene_io.checks import (
     BigInteger,
     Problems,
@@ -35,6 +45,7 @@ from core.timing import PathMotion
 from core.transform import Transform
 
 __all__ = [
+    "CAMERA_FIELDS",
     "FORMAT_NAME",
     "FORMAT_VERSION",
     "OBJECT_FIELDS",
@@ -50,11 +61,14 @@ FORMAT_VERSION = 1
 """The newest file version this program reads, and the one it writes."""
 
 OBJECT_FIELDS = (
-    "name", "parent", "parent_offset", "scale", "path", "timing", "orientation", "tracks",
+    "name", "parent", "parent_offset", "scale", "colour", "model", "size", "path", "timing",
+    "orientation", "tracks",
 )  # fmt: skip
+"""The fields of an object (a camera has ``CAMERA_FIELDS`` too), in file order."""
+CAMERA_FIELDS = ("fov", "near", "far")
+"""A camera's own fields: the vertical field of view and the clipping distances."""
 OFFSET_FIELDS = ("position", "orientation", "scale")
 """The fields of an object's "parent_offset", each optional (the identity's by default)."""
-"""The fields of an object (a camera has "fov" too), in file order."""
 SCENE_FIELDS = ("format", "version", "fps", "frame_range", "objects", "camera", "render")
 """The top-level fields, in file order ("camera" and "render" optional)."""
 
@@ -73,7 +87,7 @@ def _read_object(
     reader: Reader, data: Mapping[str, Any], where: Where, names: Mapping[str, Any], camera: bool
 ) -> SceneObject | None:
     before = reader.count
-    optional = OBJECT_FIELDS[1:] + (("fov",) if camera else ())
+    optional = OBJECT_FIELDS[1:] + (CAMERA_FIELDS if camera else ())
     required = () if camera else ("name",)
     reader.fields(data, where, required, ("name", *optional) if camera else optional)
     name = data.get("name", "camera")
@@ -123,23 +137,90 @@ def _read_object(
         if channels is not None:
             tracks = {c: t for c, t in channels.items() if not isinstance(t, Expression)}
             expressions = {c: t for c, t in channels.items() if isinstance(t, Expression)}
-    fov = None
-    if camera and "fov" in data:
-        fov = reader.number(
-            data["fov"], (*where, "fov"), "a number of degrees in (0, 180)", _field_of_view
-        )
+    look = _read_look(reader, data, where)
+    if tracks is not None:
+        _check_channel_values(reader, tracks, (*where, "tracks"), camera)
+    extra: dict[str, Any] = {}
+    if camera:
+        extra = _read_lens(reader, data, where)
     if reader.count != before or not named:
         return None
     if camera:
-        extra: dict[str, Any] = {} if fov is None else {"fov": fov}
         return reader.build(
             where, Camera, name, parent, motion, orientation, tracks, scale,
-            parent_offset=offset, expressions=expressions, **extra,
+            parent_offset=offset, expressions=expressions, **extra, **look,
         )  # fmt: skip
     built: SceneObject | None = reader.build(
-        where, SceneObject, name, parent, motion, orientation, tracks, scale, offset, expressions
-    )
+        where, SceneObject, name, parent, motion, orientation, tracks, scale, offset, expressions,
+        **look,
+    )  # fmt: skip
     return built
+
+
+def _read_look(reader: Reader, data: Mapping[str, Any], where: Where) -> dict[str, Any]:
+    """How an object is drawn: "colour" ("#rrggbb"), "model" (``MODELS``), "size" (> 0)."""
+    look: dict[str, Any] = {}
+    if "colour" in data:
+        if is_colour(data["colour"]):
+            look["colour"] = data["colour"]
+        else:
+            reason = f"expected a colour #rrggbb (e.g. #8b9bb4), got {show(data['colour'])}"
+            reader.problem((*where, "colour"), reason)
+    if "model" in data:
+        if isinstance(data["model"], str) and data["model"] in MODELS:
+            look["model"] = data["model"]
+        else:
+            reason = f"expected one of {', '.join(MODELS)}, got {show(data['model'])}"
+            reader.problem((*where, "model"), reason)
+    if "size" in data:
+        size = reader.number(data["size"], (*where, "size"), "a finite number > 0", positive)
+        if size is not None:
+            look["size"] = size
+    return look
+
+
+def _read_lens(reader: Reader, data: Mapping[str, Any], where: Where) -> dict[str, Any]:
+    """A camera's "fov" (degrees in (0, 180)), "near" and "far" (0 < near < far)."""
+    lens: dict[str, Any] = {}
+    if "fov" in data:
+        fov = reader.number(
+            data["fov"], (*where, "fov"), "a number of degrees in (0, 180)", _field_of_view
+        )
+        if fov is not None:
+            lens["fov"] = fov
+    for field in ("near", "far"):
+        if field in data:
+            value = reader.number(
+                data[field], (*where, field), "a distance > 0 (scene units)", positive
+            )
+            if value is not None:
+                lens[field] = value
+    near, far = lens.get("near"), lens.get("far")
+    if far is not None and not (near if near is not None else DEFAULT_NEAR) < far:
+        shown = "the default near" if near is None else f"near ({show(data['near'])})"
+        reader.problem((*where, "far"), f"expected a distance above {shown}, got {show(far)}")
+    return lens
+
+
+def _check_channel_values(
+    reader: Reader, tracks: Mapping[str, Any], where: Where, camera: bool
+) -> None:
+    """A "visible" track's keys are 0 or 1; a camera's "fov" keys are degrees in (0, 180)."""
+    checks: list[tuple[str, str, Callable[[float], bool]]] = [
+        (VISIBLE_CHANNEL, "0 (hidden) or 1 (shown)", lambda v: v in (0.0, 1.0)),
+    ]
+    if camera:
+        checks.append((FOV_CHANNEL, "degrees in (0, 180)", _field_of_view))
+    for channel, what, check in checks:
+        track = tracks.get(channel)
+        if track is None:
+            continue
+        for index, value in enumerate(track.values.tolist()):
+            if not check(value):
+                reader.problem(
+                    (*where, channel, "values", index), f"expected {what}, got {value!r}"
+                )
+                break
 
 
 def _read_offset(reader: Reader, data: Any, where: Where) -> Transform | None:
@@ -371,6 +452,12 @@ def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[st
         }
     if obj.scale != 1.0:
         out["scale"] = obj.scale
+    if obj.colour != obj.default_colour:
+        out["colour"] = obj.colour
+    if obj.model != DEFAULT_MODEL:
+        out["model"] = obj.model
+    if obj.size != 1.0:
+        out["size"] = obj.size
     motion = obj.position
     if motion is not None:
         if hasattr(motion, "timing"):
@@ -381,6 +468,10 @@ def _write_object(obj: SceneObject, problems: Problems, where: Where) -> dict[st
     out["orientation"] = write_orientation(obj.orientation, problems, (*where, "orientation"))
     if isinstance(obj, Camera):
         out["fov"] = obj.fov
+        if obj.near != DEFAULT_NEAR:
+            out["near"] = obj.near
+        if obj.far is not None:
+            out["far"] = obj.far
     if obj.tracks or obj.expressions:
         tracks: dict[str, Any] = {}
         for channel, track in [*obj.tracks.items(), *obj.expressions.items()]:

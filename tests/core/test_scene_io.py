@@ -60,7 +60,7 @@ from core.scene_io.checks import show
 from core.scene_io.json_text import emit
 from core.scene_io.orientations import ORIENTATIONS
 from core.scene_io.paths import PATHS
-from core.scene_io.scene import OBJECT_FIELDS, SCENE_FIELDS
+from core.scene_io.scene import CAMERA_FIELDS, OBJECT_FIELDS, SCENE_FIELDS
 from core.scene_io.timings import TIMINGS
 from core.splines import bezier_chain, catmull_rom, hermite, linear, natural_cubic
 from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
@@ -1242,7 +1242,7 @@ def test_schema_is_well_formed_draft_2020_12_and_names_every_top_level_field():
     assert SCHEMA["properties"]["version"] == {"const": FORMAT_VERSION}
     object_fields = set(SCHEMA["$defs"]["object"]["properties"])
     assert object_fields == set(OBJECT_FIELDS)
-    assert set(SCHEMA["$defs"]["camera"]["properties"]) == object_fields | {"fov"}
+    assert set(SCHEMA["$defs"]["camera"]["properties"]) == object_fields | set(CAMERA_FIELDS)
     assert set(SCHEMA["$defs"]["track"]["properties"]) == set(tracks.TRACK_FIELDS)
     kinds = {option["properties"]["kind"]["const"] for option in SCHEMA["$defs"]["path"]["oneOf"]}
     assert kinds == set(PATH_KINDS)
