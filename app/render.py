@@ -39,9 +39,8 @@ import numpy as np
 from PySide6.QtGui import QGuiApplication, QImage, QPainter
 
 from app.views.projection import OrbitCamera, View
-from app.views.scene_painter import ScenePainter
+from app.views.scene_painter import ScenePainter, camera_view
 from core.curve import FloatArray
-from core.orientation import world_axes
 from core.quaternion import Quaternion
 from core.render import RenderSettings
 from core.scene import Scene
@@ -259,9 +258,8 @@ class FrameRenderer:
         width, height = self.settings.size
         camera = self.scene.camera
         if self.camera is not None and camera is not None:
-            position, q = self.painter.source.poses(frame)[camera.name]
-            right, up, forward = world_axes(q)
-            return View(position, right, up, forward, camera.fov, width, height)
+            pose = self.painter.source.poses(frame)[camera.name]
+            return camera_view(camera, pose, frame, width, height)
         if self._orbit is None:
             orbit = OrbitCamera()
             orbit.frame(self.painter.extent_points(), width / height)

@@ -53,8 +53,8 @@ def nice_step(span: float, count: float) -> float:
 
 @dataclass(frozen=True)
 class View:
-    """A perspective projection: eye, unit axes (right, up, forward), vertical fov in degrees and
-    the image size in pixels."""
+    """A perspective projection: eye, unit axes (right, up, forward), vertical fov in degrees,
+    the image size in pixels and the near and far clipping distances (far: none by default)."""
 
     eye: FloatArray
     right: FloatArray
@@ -64,11 +64,16 @@ class View:
     width: float
     height: float
     near: float = NEAR
+    far: float = math.inf
     _rotation: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not (0.0 < self.fov < 180.0):
             raise ValueError(f"fov: expected degrees in (0, 180), got {self.fov!r}")
+        if not (0.0 < self.near < self.far):
+            raise ValueError(
+                f"near, far: expected 0 < near < far, got {self.near!r} and {self.far!r}"
+            )
         if not (self.width > 0 and self.height > 0):
             raise ValueError(
                 f"width, height: expected positive sizes, got {self.width}×{self.height}"
@@ -97,27 +102,32 @@ class View:
         return np.stack([x, y], axis=-1)
 
     def project(self, points: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """(pixels (N, 2), depths (N,)) of world points; pixels are NaN behind the near plane."""
+        """(pixels (N, 2), depths (N,)) of world points; pixels are NaN before the near plane or
+        beyond the far one."""
         cam = self.to_camera(points)
         xy = self._pixels(cam)
-        behind = cam[..., 2] < self.near
-        xy[behind] = np.nan
+        outside = cam[..., 2] < self.near
+        if self.far < math.inf:
+            outside |= cam[..., 2] > self.far
+        xy[outside] = np.nan
         return xy, cam[..., 2]
 
     def _planes(self) -> FloatArray:
-        """Clip planes (5, 4) (a, b, c, d) in camera space: inside where a·x + b·y + c·z + d ≥ 0."""
+        """Clip planes (5, 4), or (6, 4) with a far plane, in camera space: (a, b, c, d), inside
+        where a·x + b·y + c·z + d ≥ 0."""
         f = self.focal
         hw = 0.5 * self.width * (1.0 + 2.0 * GUARD)
         hh = 0.5 * self.height * (1.0 + 2.0 * GUARD)
-        return np.array(
-            [
-                [0.0, 0.0, 1.0, -self.near],
-                [-f, 0.0, hw, 0.0],  # f·x ≤ hw·z
-                [f, 0.0, hw, 0.0],
-                [0.0, -f, hh, 0.0],
-                [0.0, f, hh, 0.0],
-            ]
-        )
+        planes = [
+            [0.0, 0.0, 1.0, -self.near],
+            [-f, 0.0, hw, 0.0],  # f·x ≤ hw·z
+            [f, 0.0, hw, 0.0],
+            [0.0, -f, hh, 0.0],
+            [0.0, f, hh, 0.0],
+        ]
+        if self.far < math.inf:
+            planes.append([0.0, 0.0, -1.0, self.far])
+        return np.array(planes)
 
     def clip_segments(self, a: ArrayLike, b: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Pixel end points (M, 2), (M, 2) of the visible parts of world segments a[i]–b[i] (N, 3);

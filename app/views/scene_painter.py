@@ -2,10 +2,13 @@
 
 ``ScenePainter`` paints, with QPainter through a ``View`` (``app.views.projection``), the
 background, the ground grid (y = 0, the scene's up is +y), every path as a thin polyline with a
-tick at each whole frame, each object as a small dart-shaped model (nose along its local forward
-−z, a fin along its local up +y) with its local axes x/y/z in red/green/blue, the scene camera as
-a frustum (unless looking through it), names, a caption and the world axes — each part switched
-by ``core.render.RenderSettings``. It draws onto any paint device: the ``Viewport`` widget, and a
+tick at each whole frame, each object as its model (``MODEL_MESHES``: by default a small dart,
+nose along its local forward −z, a fin along its local up +y; or a box, a sphere, its axes alone
+or nothing) in its colour and size with its local axes x/y/z in red/green/blue, the scene camera
+as a frustum (unless looking through it), names, a caption and the world axes — each part
+switched by ``core.render.RenderSettings``; an object (or camera) whose "visible" channel is 0 at
+the frame is not drawn, and the view through the camera takes its fov channel and clip
+(``camera_view``). It draws onto any paint device: the ``Viewport`` widget, and a
 ``QImage`` with no window at all (``app.render``), so the editor's view and a render are one
 drawing. Every pen is 1-px cosmetic (design.md §6).
 
@@ -42,10 +45,18 @@ from PySide6.QtGui import (
 from app import theme
 from app.views.projection import View, nice_step
 from core.curve import FloatArray
-from core.orientation import LOCAL_RIGHT, LOCAL_UP
+from core.orientation import LOCAL_RIGHT, LOCAL_UP, world_axes
 from core.quaternion import Quaternion, rotate_vectors
 from core.render import RenderSettings
-from core.scene import POSITION_CHANNELS, SCALE_CHANNEL, Scene
+from core.scene import (
+    DEFAULT_COLOUR,
+    POSITION_CHANNELS,
+    SCALE_CHANNEL,
+    VISIBLE_CHANNEL,
+    Camera,
+    Scene,
+    SceneObject,
+)
 
 __all__ = [
     "AXIS_LENGTH",
@@ -54,9 +65,11 @@ __all__ = [
     "MIN_GRID_EXTENT",
     "MIN_MODEL_PIXELS",
     "MODEL_LENGTH",
+    "MODEL_MESHES",
     "MODEL_TRIANGLES",
     "ScenePainter",
     "SceneSource",
+    "camera_view",
 ]
 
 MODEL_TRIANGLES = np.array(
@@ -68,6 +81,54 @@ MODEL_TRIANGLES = np.array(
 )
 """The object model in local coordinates (unit size × the object's world scale): a dart whose
 nose points along LOCAL_FORWARD (−z), wings along ±x, a fin along +y."""
+
+
+def _outward(triangles: FloatArray) -> FloatArray:
+    """The non-degenerate triangles (T, 3, 3) of a convex mesh about the origin, each wound so
+    that (b − a) × (c − a) points outwards (the side a face is seen from)."""
+    normal = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    kept = np.linalg.norm(normal, axis=1) > 1e-12
+    triangles, normal = triangles[kept], normal[kept]
+    inward = np.einsum("tj,tj->t", normal, triangles.mean(axis=1)) < 0.0
+    triangles[inward] = triangles[inward][:, ::-1]
+    return triangles
+
+
+def _box() -> FloatArray:
+    """A cube of side 1.2 about the origin: 12 triangles."""
+    corners = 0.6 * np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
+    quads = np.array(
+        [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    )
+    halves = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+    return _outward(corners[halves].astype(np.float64))
+
+
+def _sphere(rings: int = 6, segments: int = 12) -> FloatArray:
+    """A UV sphere of radius 0.7 about the origin (the pole rings as fans)."""
+    theta = np.linspace(0.0, math.pi, rings + 1)[:, None]
+    phi = np.linspace(0.0, 2.0 * math.pi, segments + 1)[None, :]
+    x, z = np.sin(theta) * np.cos(phi), -np.sin(theta) * np.sin(phi)
+    grid = 0.7 * np.stack([x, np.cos(theta) * np.ones_like(phi), z], axis=-1)
+    a, b, c, d = grid[:-1, :-1], grid[:-1, 1:], grid[1:, :-1], grid[1:, 1:]
+    quads = np.concatenate([np.stack([a, c, d], axis=2), np.stack([a, d, b], axis=2)])
+    return _outward(quads.reshape(-1, 3, 3))
+
+
+_EMPTY_MESH = np.empty((0, 3, 3))
+MODEL_MESHES: dict[str, tuple[FloatArray, FloatArray]] = {
+    "dart": (MODEL_TRIANGLES, np.array([0, 0, 1])),
+    "box": (_box(), np.full(12, 2)),
+    "sphere": (mesh := _sphere(), np.full(mesh.shape[0], 2)),
+    "axes": (_EMPTY_MESH, np.empty(0, dtype=np.intp)),
+    "none": (_EMPTY_MESH, np.empty(0, dtype=np.intp)),
+}
+"""Each model of ``core.scene.MODELS`` as local triangles (T, 3, 3) and each triangle's shading:
+0 a wing (lighter seen from the local up side), 1 the dart's fin, 2 a face of a closed model
+(drawn when it faces the eye, lit by ``_LIGHT``). "axes" is the local axes alone, drawn even
+when the axes are switched off; a model not here is drawn as "none" (its name only)."""
+_LIGHT = np.array([0.35, 1.0, 0.55]) / np.linalg.norm([0.35, 1.0, 0.55])
+_SHADES = 24  # lights of closed models are rounded to this many steps (brushes are cached)
 MODEL_LENGTH = 1.7
 """Nose-to-tail length of the model in local units."""
 MIN_MODEL_PIXELS = 30.0
@@ -85,8 +146,7 @@ TICK_PIXELS = 2.5
 """Half the length of a frame tick across its path, in pixels (less where the ticks are closer
 than about three pixels apart)."""
 
-_MODEL_FILL = "#8b9bb4"
-_CAMERA_COLOR = "#b8bcc6"
+_MODEL_FILL = DEFAULT_COLOUR
 _PATH_COLOR = "#5d6270"
 _TICK_COLOR = "#8a909c"
 
@@ -111,6 +171,25 @@ class SceneSource(Protocol):
 
     def poses(self, frame: float) -> dict[str, tuple[FloatArray, Quaternion]]:
         """World (position, orientation) of every object and the camera at frame."""
+
+
+def _shown(obj: SceneObject, frame: float) -> bool:
+    """Whether the object is drawn at frame (its "visible" channel; shown without one)."""
+    if VISIBLE_CHANNEL not in obj.tracks and VISIBLE_CHANNEL not in obj.expressions:
+        return True
+    return bool(obj.visible(frame))
+
+
+def camera_view(
+    camera: Camera, pose: tuple[FloatArray, Quaternion], frame: float, width: float, height: float
+) -> View:
+    """The projection through the scene camera at frame (its pose there, its fov channel, its
+    near and far clip) into a width × height image: the viewport's and every render's."""
+    position, q = pose
+    right, up, forward = world_axes(q)
+    far = math.inf if camera.far is None else camera.far
+    fov = float(camera.fov_at(frame))
+    return View(position, right, up, forward, fov, width, height, camera.near, far)
 
 
 def _make_pen(color: str | QColor, alpha: float = 1.0) -> QPen:
@@ -141,6 +220,11 @@ def _model_outline(color: str) -> QPen:
     return _make_pen(_shaded(color, 0.45))
 
 
+@cache
+def _face_outline(color: str, light: float) -> QPen:
+    return _make_pen(_shaded(color, light))
+
+
 _LABEL_COLOR = QColor(theme.TEXT_DIM)
 _LABEL_SELECTED = QColor(theme.SELECTION)
 _AXES_LOCAL = np.array([LOCAL_RIGHT, LOCAL_UP, (0.0, 0.0, 1.0)], dtype=np.float64)
@@ -151,7 +235,7 @@ _AXES_COLORS = (theme.X_COLOR, theme.Y_COLOR, theme.Z_COLOR)
 def _view_key(view: View) -> tuple:
     """Everything that fixes a view's projection, comparable with ==."""
     axes = np.concatenate([view.eye, view.right, view.up, view.forward]).tobytes()
-    return (axes, view.fov, view.width, view.height, view.near)
+    return (axes, view.fov, view.width, view.height, view.near, view.far)
 
 
 def _padded3(points: Any) -> FloatArray:
@@ -444,9 +528,10 @@ class ScenePainter:
         metrics = painter.fontMetrics()
         self._label_style = (painter.font().key(), metrics)
         camera = scene.camera
-        if camera is not None and not through_camera:
-            self._draw_camera(painter, view, *poses[camera.name], scales[camera.name], camera)
-        models = {n: poses[n] for n in scene.objects}
+        if camera is not None and not through_camera and _shown(camera, frame):
+            pose = poses[camera.name]
+            self._draw_camera(painter, view, *pose, scales[camera.name], camera, frame)
+        models = {n: poses[n] for n, obj in scene.objects.items() if _shown(obj, frame)}
         self._draw_models(painter, view, models, scales)
         if settings.labels:
             self._draw_hud(painter, frame, camera if through_camera else None)
@@ -615,10 +700,12 @@ class ScenePainter:
         q: Quaternion,
         scale: float,
         camera: Any,
+        frame: float,
     ) -> None:
         aspect = max(view.width, 1) / max(view.height, 1)
+        scale *= camera.size
         depth = FRUSTUM_DEPTH * scale * self._boost(view, position, FRUSTUM_DEPTH * scale)
-        hh = depth * math.tan(math.radians(camera.fov) / 2.0)
+        hh = depth * math.tan(math.radians(camera.fov_at(frame)) / 2.0)
         hw = hh * aspect
         local = np.array(
             [
@@ -638,7 +725,7 @@ class ScenePainter:
         idx = np.array(edges)
         pa, pb = view.clip_segments(world[idx[:, 0]], world[idx[:, 1]])
         selected = self.source.selected_object == camera.name
-        painter.setPen(_pen(theme.SELECTION if selected else _CAMERA_COLOR, 0.9))
+        painter.setPen(_pen(theme.SELECTION if selected else camera.colour, 0.9))
         if pa.shape[0]:
             painter.drawPath(_segments_path(pa, pb))
         ((x, y),) = view.project(np.asarray(position)[None])[0].tolist()
@@ -666,55 +753,84 @@ class ScenePainter:
         poses: dict[str, tuple[FloatArray, Quaternion]],
         scales: dict[str, float],
     ) -> None:
-        """Every object's model (depth-sorted triangles), local axes and label, in one batch."""
+        """Every object's model (``MODEL_MESHES``: depth-sorted triangles in its colour, × its
+        size), local axes and label, in one batch."""
         if not poses:
             return
         selected = self.source.selected_object
         names = list(poses)
         n = len(names)
+        objects = self.source.scene.objects
+        models = [objects[k].model if k in objects else "none" for k in names]
+        meshes = [MODEL_MESHES.get(model, MODEL_MESHES["none"]) for model in models]
         origins = np.array([poses[k][0] for k in names], dtype=np.float64).reshape(n, 3)
         rows = np.array([poses[k][1].as_array() for k in names])
-        world_scales = np.array([scales[k] for k in names])
+        own = np.array([objects[k].size if k in objects else 1.0 for k in names])
+        world_scales = np.array([scales[k] for k in names]) * own
         sizes = world_scales * self._boosts(view, origins, MODEL_LENGTH * world_scales)
-        # One rotation for the 9 model vertices and the 3 axis directions of every object.
+        counts = np.array([mesh.shape[0] for mesh, _ in meshes], dtype=np.intp)
+        owner = np.repeat(np.arange(n), counts)  # the object of each triangle
+        triangles = np.concatenate([mesh for mesh, _ in meshes]).reshape(-1, 3)
+        shading = np.concatenate([kinds for _, kinds in meshes]).astype(np.intp)
+        # One rotation for the model vertices and the 3 axis directions of every object.
+        vertex_owner = np.repeat(owner, 3)
         local = np.concatenate(
-            [
-                sizes[:, None, None] * MODEL_TRIANGLES.reshape(1, 9, 3),
-                np.broadcast_to(_AXES_LOCAL, (n, 3, 3)),
-            ],
-            axis=1,
+            [sizes[vertex_owner, None] * triangles, np.tile(_AXES_LOCAL, (n, 1))]
         )
-        turned = rotate_vectors(np.repeat(rows, 12, axis=0), local.reshape(-1, 3)).reshape(n, 12, 3)
-        world = origins[:, None, :] + turned[:, :9]
-        directions = turned[:, 9:]
+        row_of = np.concatenate([vertex_owner, np.repeat(np.arange(n), 3)])
+        turned = rotate_vectors(rows[row_of], local)
+        split = triangles.shape[0]
+        world = (origins[vertex_owner] + turned[:split]).reshape(-1, 3, 3)
+        directions = turned[split:].reshape(n, 3, 3)
         xy, depth = view.project(world.reshape(-1, 3))
-        xy = xy.reshape(n * 3, 3, 2)
-        depth = depth.reshape(n * 3, 3)
+        xy = xy.reshape(-1, 3, 2)
+        depth = depth.reshape(-1, 3)
         # Wings: the top (local up) side is lighter than the underside; the fin is in between.
-        first = world.reshape(n, 3, 3, 3)[:, :, 0, :]
-        facing = np.einsum("nj,ntj->nt", directions[:, 1], view.eye - first) > 0.0
+        first = world[:, 0, :]
+        to_eye = view.eye - first
+        facing = np.einsum("tj,tj->t", directions[owner, 1], to_eye) > 0.0
         light = np.where(facing, 1.0, 0.55)
-        light[:, 2] = 0.8
-        light = light.reshape(-1)
-        visible = np.flatnonzero(np.all(depth >= view.near, axis=1))
+        light[shading == 1] = 0.8
+        closed = shading == 2
+        front = np.ones(light.shape, dtype=bool)
+        if closed.any():
+            normal = np.cross(world[:, 1] - world[:, 0], world[:, 2] - world[:, 0])
+            lit = np.einsum("tj,j->t", normal, _LIGHT) / np.maximum(
+                np.linalg.norm(normal, axis=1), 1e-300
+            )
+            shade = np.round((0.45 + 0.55 * np.clip(lit, 0.0, 1.0)) * _SHADES) / _SHADES
+            light = np.where(closed, shade, light)
+            front = ~closed | (np.einsum("tj,tj->t", normal, to_eye) > 0.0)
+        inside = np.all(depth >= view.near, axis=1) & np.all(depth <= view.far, axis=1)
+        visible = np.flatnonzero(inside & front)
         order = visible[np.argsort(-depth[visible].mean(axis=1), kind="stable")]
-        bases = [theme.SELECTION if k == selected else _MODEL_FILL for k in names]
+        colours = [objects[k].colour if k in objects else _MODEL_FILL for k in names]
+        bases = [
+            theme.SELECTION if k == selected else c for k, c in zip(names, colours, strict=True)
+        ]
+        owners, faces = owner.tolist(), closed.tolist()
         corners, lights = xy.tolist(), light.tolist()
         brush = pen = None
         for t in order.tolist():
-            base = bases[t // 3]
+            base = bases[owners[t]]
             if (b := _model_brush(base, lights[t])) is not brush:
                 painter.setBrush(brush := b)
-            if (p := _model_outline(base)) is not pen:
+            # A closed model's faces are outlined in their own shade: a solid, not a wireframe.
+            p = _face_outline(base, lights[t]) if faces[t] else _model_outline(base)
+            if p is not pen:
                 painter.setPen(pen := p)
             (x0, y0), (x1, y1), (x2, y2) = corners[t]
             painter.drawPolygon([QPointF(x0, y0), QPointF(x1, y1), QPointF(x2, y2)])
         painter.setBrush(Qt.BrushStyle.NoBrush)
-        if self.settings.axes:
+        axes = np.array([self.settings.axes or m == "axes" for m in models]) & (
+            np.array(models) != "none"
+        )
+        if axes.any():
             tips = origins[:, None, :] + (AXIS_LENGTH * sizes)[:, None, None] * directions
             starts = np.repeat(origins[:, None, :], 3, axis=1)
+            tips, starts = tips[axes], starts[axes]
             pa, pb, kept = view.clip_segments_kept(starts.reshape(-1, 3), tips.reshape(-1, 3))
-            axis_of = np.tile(np.arange(3), n)[kept]
+            axis_of = np.tile(np.arange(3), int(axes.sum()))[kept]
             for axis, colour in enumerate(_AXES_COLORS):
                 mask = axis_of == axis
                 if mask.any():
@@ -778,7 +894,7 @@ class ScenePainter:
         painter.setFont(self.font)
         metrics = painter.fontMetrics()
         if camera is not None:
-            title = f"Camera “{camera.name}” · {camera.fov:g}° fov"
+            title = f"Camera “{camera.name}” · {camera.fov_at(frame):.4g}° fov"
         else:
             title = "Perspective"
         painter.setPen(QColor(theme.TEXT))

@@ -35,9 +35,8 @@ from PySide6.QtWidgets import QToolButton, QWidget
 
 from app.changes import DocumentChange
 from app.views.projection import OrbitCamera, View
-from app.views.scene_painter import MODEL_TRIANGLES, ScenePainter
+from app.views.scene_painter import MODEL_TRIANGLES, ScenePainter, camera_view
 from core.curve import FloatArray
-from core.orientation import world_axes
 from core.quaternion import Quaternion
 from core.render import RenderSettings
 from core.scene import POSITION_CHANNELS, SCALE_CHANNEL, Scene
@@ -150,9 +149,8 @@ class Viewport(QWidget):
         w, h = max(1, self.width()), max(1, self.height())
         camera = self._document.scene.camera
         if self._through_camera and camera is not None:
-            position, q = self._poses()[camera.name]
-            right, up, forward = world_axes(q)
-            return View(position, right, up, forward, camera.fov, w, h)
+            frame = self._document.current_frame
+            return camera_view(camera, self._poses()[camera.name], frame, w, h)
         orbit = self.orbit
         key = (orbit.target.tobytes(), orbit.yaw, orbit.pitch, orbit.distance, orbit.fov, w, h)
         if self._orbit_view is None or self._orbit_view[0] != key:
