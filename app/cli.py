@@ -25,7 +25,7 @@ import math
 import os
 import re
 import sys
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from typing import TYPE_CHECKING, Any, TextIO
 
 import core
@@ -362,10 +362,42 @@ def bake_frames(first: float, last: float, step: float = 1.0) -> np.ndarray:
     return frames
 
 
+def _baked_channels(scene: Scene, frames: np.ndarray) -> Iterator[tuple[str, str, np.ndarray]]:
+    """(object, channel, values (N,)) of every channel the bake writes, objects in scene order
+    then the camera: each keyed or expression channel ("visible" as the 0 or 1 it draws with, a
+    camera's "fov" as it zooms), a camera's constant fov when it has no fov channel, the
+    orientation mode's own bank track ("orientation.bank", degrees) and a distance-time track
+    timing ("timing", the arc-length fraction the path motion uses)."""
+    import numpy as np
+
+    from core.scene import FOV_CHANNEL, VISIBLE_CHANNEL, Camera
+    from core.timing import TrackTiming
+
+    channels = scene.channels(frames)  # keyed tracks and expression channels
+    for obj in scene.nodes():
+        for channel, values in channels[obj.name].items():
+            if channel == VISIBLE_CHANNEL:
+                values = obj.visible(frames).astype(np.float64)
+            elif channel == FOV_CHANNEL and isinstance(obj, Camera):
+                values = obj.fov_at(frames)
+            yield obj.name, channel, values
+        if isinstance(obj, Camera) and FOV_CHANNEL not in channels[obj.name]:
+            yield obj.name, FOV_CHANNEL, obj.fov_at(frames)
+        bank = getattr(obj.orientation, "bank", None)
+        if bank is not None:
+            values = np.asarray(bank.evaluate(frames), dtype=np.float64).reshape(frames.shape)
+            yield obj.name, "orientation.bank", values
+        timing = getattr(obj.position, "timing", None)
+        if isinstance(timing, TrackTiming):
+            values = np.asarray(timing.evaluate(frames), dtype=np.float64).reshape(frames.shape)
+            yield obj.name, "timing", values
+
+
 def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
     """The bake of ``scene`` at ``frames``: {"fps", "frames", "objects": {name: {"position" (N, 3),
     "orientation" (N, 4), "speed" (N,)}}, "tracks": {"NAME.CHANNEL": (N,)}} as numpy arrays;
-    objects in scene order, then the camera; a track name already taken gets "#2", "#3", …"""
+    objects in scene order, then the camera; "tracks" holds every channel (``_baked_channels``);
+    a track name already taken gets "#2", "#3", …"""
 
     baked = scene.bake(frames)
     objects = {
@@ -373,13 +405,11 @@ def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
         for name, values in baked.items()
     }
     tracks: dict[str, np.ndarray] = {}
-    channels = scene.channels(frames)  # keyed tracks and expression channels
-    for obj in scene.nodes():
-        for channel, values in channels[obj.name].items():
-            key, number = f"{obj.name}.{channel}", 2
-            while key in tracks:  # object "a.b" channel "c" and object "a" channel "b.c"
-                key, number = f"{obj.name}.{channel}#{number}", number + 1
-            tracks[key] = values
+    for name, channel, values in _baked_channels(scene, frames):
+        key, number = f"{name}.{channel}", 2
+        while key in tracks:  # object "a.b" channel "c" and object "a" channel "b.c"
+            key, number = f"{name}.{channel}#{number}", number + 1
+        tracks[key] = values
     return {"fps": scene.fps, "frames": frames, "objects": objects, "tracks": tracks}
 
 

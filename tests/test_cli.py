@@ -325,7 +325,9 @@ def test_bake_data_holds_world_transforms_speed_and_every_track():
     data = bake_data(scene, frames)
     assert data["fps"] == 24.0
     assert list(data["objects"]) == ["glider", "prop", "camera"]
-    assert list(data["tracks"]) == ["glider.bank", "glider.flap", "prop.z", "camera.x", "camera.z"]
+    assert list(data["tracks"]) == [
+        "glider.bank", "glider.flap", "prop.z", "camera.x", "camera.z", "camera.fov",
+    ]  # fmt: skip
     baked = scene.bake(frames)
     for name, values in data["objects"].items():
         assert set(values) == {"position", "orientation", "speed"}
@@ -385,6 +387,7 @@ def test_csv_bake_has_a_header_and_one_row_per_frame_with_exact_floats():
         "prop.tracks.z",
         "camera.tracks.x",
         "camera.tracks.z",
+        "camera.fov",
     ]
     assert header == expected
     assert len(body) == frames.size

@@ -224,3 +224,16 @@ def test_every_bad_look_in_one_file_is_listed():
         "camera.tracks.fov.values[0]",
         "camera.near",
     ]
+
+
+def test_gltf_export_writes_the_cameras_clip_and_its_first_frames_fov():
+    from core.gltf.convert import yfov_from_fov
+    from core.gltf.export import export_scene
+
+    scene = _rich()
+    perspective = export_scene(scene).document["cameras"][0]["perspective"]
+    first = scene.frame_range[0]
+    assert perspective == {"yfov": yfov_from_fov(35.0), "znear": 0.2, "zfar": 500.0}
+    assert scene.camera.fov_at(first) == 35.0
+    plain = export_scene(Scene(camera=Camera())).document["cameras"][0]["perspective"]
+    assert "zfar" not in plain and plain["znear"] == DEFAULT_NEAR
