@@ -48,6 +48,7 @@ __all__ = [
     "bake_frames",
     "build_editor_parser",
     "build_parser",
+    "checked_script_result",
     "format_bake_csv",
     "format_bake_json",
     "main",
@@ -990,7 +991,7 @@ def run_script(script: str, scene: Scene) -> Any:
     return namespace.get("scene")
 
 
-def _checked_result(result: Any, script: str) -> list[str]:
+def checked_script_result(result: Any, script: str) -> list[str]:
     """What is wrong with the scene a script left, as ``SCRIPT: json.path: reason`` lines."""
     from core.scene import Scene
     from core.scene_io import SceneFileError, scene_from_dict, scene_to_dict
@@ -1035,7 +1036,7 @@ def _run_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             return error.code
         print(error.code, file=err)
         return EXIT_INTERNAL
-    problems = _checked_result(result, args.script)
+    problems = checked_script_result(result, args.script)
     if problems:
         raise InputError(problems)
     if args.output is None:

@@ -32,6 +32,7 @@ save commits it.
 from __future__ import annotations
 
 import copy
+import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from os import PathLike
@@ -63,7 +64,7 @@ from app.selection import (
     remapped_handles,
 )
 from core import keytools, organise, validate
-from core.edits import ObjectEdit, SceneEdit, TrackEdit
+from core.edits import OBJECT_PARTS, ObjectEdit, SceneEdit, TrackEdit
 from core.organise import Arrangement, arrange
 from core.paths import insert_point, move_point, remove_point
 from core.render import RenderSettings
@@ -1050,3 +1051,65 @@ class Document(QObject):
     def reorder_object(self, name: str, index: int) -> None:
         """Move an object to position index in the scene's order: "Reorder 'a'"."""
         self._organise(f"Reorder {name!r}", lambda scene: organise.reorder(scene, name, index))
+
+    # -- scripts: ``inbetweener run``'s runner, on the current scene ---------------------------
+
+    def run_script(self, path: str | PathLike[str]) -> bool:
+        """Run the Python script at path on a copy of the scene with ``app.cli.run_script`` (as
+        ``inbetweener run`` does) and make what it leaves in ``scene`` the document's scene, as
+        one undo step "Run script NAME" (the scene before and after). A ``ScriptError`` (its
+        traceback; a non-zero ``sys.exit`` too) or a ValueError (what is wrong with the result,
+        a line each) leaves the document as it was. Returns whether the scene changed."""
+        from app.cli import ScriptError, checked_script_result, run_script
+        from core.scene_io import scene_to_dict
+
+        for edit in list(self._live):
+            edit.commit()
+        script = os.fspath(path)
+        before = scene_to_dict(self._scene)
+        try:
+            result = run_script(script, copy.deepcopy(self._scene))
+        except SystemExit as error:  # a non-zero exit code: the script gave up
+            raise ScriptError([f"the script exited with {error.code!r}\n"]) from error
+        problems = checked_script_result(result, script)
+        if problems:
+            raise ValueError("\n".join(problems))
+        if scene_to_dict(result) == before:
+            return False
+        self._adopt(f"Run script {Path(script).name}", result)
+        return True
+
+    def _adopt(self, text: str, result: Scene) -> None:
+        """Make result's objects, camera and settings the scene's, as one undo step."""
+        scene = self._scene
+        objects, camera = list(scene.objects.values()), scene.camera
+        settings_before: Settings = (scene.fps, scene.frame_range, scene.render)
+        settings_after: Settings = (result.fps, result.frame_range, result.render)
+        nodes, new_camera = list(result.objects.values()), result.camera
+        result.arrange([], None)  # the nodes leave the script's scene for the document's
+        scene.arrange(nodes, new_camera)
+        scene.fps, scene.frame_range, scene.render = settings_after
+        old_names = [node.name for node in (*objects, *([] if camera is None else [camera]))]
+        new_names = [node.name for node in scene.nodes()]
+        done = SceneEdit.make(
+            added=[name for name in new_names if name not in old_names],
+            removed=[name for name in old_names if name not in new_names],
+            reordered=True,
+            objects={name: ObjectEdit.make(OBJECT_PARTS) for name in new_names},
+        )
+        first, second = organise.arrangements(objects, camera, scene)
+        settings = None
+        if settings_after != settings_before:
+            settings = SettingsState(settings_before, settings_after)
+        command = EditCommand(
+            self,
+            text,
+            {},
+            settings=settings,
+            selection_before=self.selected_keys,
+            selection_after={},
+            structure=StructureState(first, second, done),
+        )
+        self.push(command)
+        change = DocumentChange(COMMIT, done.objects, settings=settings is not None, structure=done)
+        self.announce(change, {})

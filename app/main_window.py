@@ -145,6 +145,13 @@ VIEWS: tuple[ViewSpec, ...] = (
         "Frame range, current frame and playback",
         shares_frames=True,
     ),
+    ViewSpec(
+        "script",
+        "Script",
+        "app.views.script_dock",
+        "ScriptDock",
+        "Run a Python script on the scene (one undo step)",
+    ),
 )
 """The views, in the order of the View menu."""
 
@@ -378,6 +385,7 @@ class MainWindow(QMainWindow):
         self.splitDockWidget(docks["graph_editor"], docks["viewport"], across)
         self.splitDockWidget(docks["viewport"], docks["path_view"], down)
         self.tabifyDockWidget(docks["inspector"], docks["history"])
+        self.tabifyDockWidget(docks["inspector"], docks["script"])
         for dock in docks.values():
             dock.show()
         docks["inspector"].raise_()

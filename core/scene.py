@@ -378,7 +378,14 @@ class SceneObject:
         shown at every frame without the channel."""
         f, scalar = as_parameter(frames, "frames")
         computed = self._computed(f, 0, (VISIBLE_CHANNEL,))
-        values = _channel(self, VISIBLE_CHANNEL, f, 0, computed)
+        track = self._tracks.get(VISIBLE_CHANNEL)
+        values: FloatArray | None
+        if isinstance(track, Track) and any(i != "constant" for i in track.interpolations):
+            track = track.copy()  # put in the plain dict by hand: still read as constant keys
+            track.set_interpolation(range(len(track)), "constant")
+            values = np.asarray(track.evaluate(f), dtype=np.float64).reshape(f.shape)
+        else:
+            values = _channel(self, VISIBLE_CHANNEL, f, 0, computed)
         shown = np.ones(f.shape, dtype=bool) if values is None else values >= 0.5
         return bool(shown[0]) if scalar else shown
 
@@ -1090,6 +1097,8 @@ class Scene:
         except ValueError:
             self._objects, self._camera = before, camera_before
             raise
+        if camera is not None:
+            camera._scene = weakref.ref(self)  # a snapshot or another scene's camera joins this
 
     def remove_object(self, name: str) -> SceneObject:
         """Remove and return the object named name; refused while others depend on it."""

@@ -37,3 +37,9 @@ def test_the_examples_run_as_one_script_and_build_what_they_say(tmp_path, capsys
     np.testing.assert_allclose(
         baked["camera"]["position"][:, 1], 3 + baked["glider"]["position"][:, 1], atol=1e-12
     )
+    body, arm, camera = scene.objects["body"], scene.objects["arm"], scene.camera
+    assert (body.colour, body.model, body.size, arm.model) == ("#e05a47", "box", 1.5, "sphere")
+    assert arm.visible([29.0, 30.0]).tolist() == [True, False]
+    assert (camera.fov_at(1.0), camera.fov_at(48.0), camera.near, camera.far) == (
+        35.0, 20.0, 0.1, 200.0,
+    )  # fmt: skip

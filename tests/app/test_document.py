@@ -1278,8 +1278,9 @@ EDITS = {
         {("ball", "scale"): [0, 1], ("ball", "x"): [1], ("drone", "bank"): [0]}
     ),
 }
-EDITS_TESTED_ALONE = {"add_camera"}
-"""Edits that need a scene of their own (tested below, one undo step each too)."""
+EDITS_TESTED_ALONE = {"add_camera", "run_script"}
+"""Edits that need a scene of their own (tested below, one undo step each too; run_script in
+tests/app/test_script_dock.py)."""
 
 NOT_EDITS = {
     "scene",

@@ -157,7 +157,7 @@ def test_each_dock_can_be_hidden_and_brought_back_from_the_view_menu(main_window
         dock = window.docks[key]
         action = dock.toggleViewAction()
         assert action in window.view_menu.actions()
-        if key == "history":
+        if key in ("history", "script"):
             dock.raise_()
         action.trigger()
         qtbot.waitUntil(lambda dock=dock: not dock.isVisible())
@@ -180,12 +180,12 @@ def test_reset_layout_brings_back_hidden_and_moved_docks(main_window, qtbot):
     qtbot.waitUntil(docks["outliner"].isVisible)
     for key, dock in docks.items():
         assert not dock.isFloating(), key
-        if key != "history":
+        if key not in ("history", "script"):  # tabbed behind the inspector
             assert dock.isVisible(), key
     assert window.dockWidgetArea(docks["graph_editor"]) == Qt.DockWidgetArea.LeftDockWidgetArea
     assert window.dockWidgetArea(docks["timeline"]) == Qt.DockWidgetArea.LeftDockWidgetArea
     assert window.tabifiedDockWidgets(docks["timeline"]) == []
-    assert window.tabifiedDockWidgets(docks["inspector"]) == [docks["history"]]
+    assert window.tabifiedDockWidgets(docks["inspector"]) == [docks["history"], docks["script"]]
 
 
 def test_layout_is_kept_between_sessions_in_the_settings(main_window, temporary_settings):

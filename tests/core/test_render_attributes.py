@@ -96,6 +96,13 @@ def test_visible_channel_holds_each_key_until_the_next():
     assert SceneObject("b").visible(np.arange(5.0)).all()
 
 
+def test_a_visible_track_put_in_by_hand_is_still_read_as_constant_keys():
+    obj = SceneObject("a")
+    obj.tracks["visible"] = Track.from_keys([1.0, 10.0], [1.0, 0.0])  # the plain dict: no check
+    assert obj.tracks["visible"].interpolations == ("bezier", "bezier")
+    assert obj.visible([1.0, 9.0, 9.99, 10.0]).tolist() == [True, True, True, False]
+
+
 def test_visible_keys_other_than_zero_and_one_are_refused():
     with pytest.raises(ValueError, match=r"tracks\['visible'\]: expected values 0 \(hidden\)"):
         SceneObject("a", tracks={"visible": Track.from_keys([1.0, 2.0], [1.0, 0.3])})
