@@ -1113,3 +1113,37 @@ class Document(QObject):
         self.push(command)
         change = DocumentChange(COMMIT, done.objects, settings=settings is not None, structure=done)
         self.announce(change, {})
+
+    # -- how objects are drawn, and the camera's lens ------------------------------------------
+
+    def set_look(
+        self,
+        obj: str,
+        colour: str | None = None,
+        model: str | None = None,
+        size: float | None = None,
+    ) -> None:
+        """Change how obj is drawn (the arguments given, ``SceneObject.set_look``): "Set colour",
+        "Set model" or "Set size" (or "Set look" for several); refused whole if one is bad."""
+        given = [
+            n for n, v in (("colour", colour), ("model", model), ("size", size)) if v is not None
+        ]
+        if not given:
+            return
+        text = f"Set {given[0]}" if len(given) == 1 else "Set look"
+        self.apply_edit(text, obj, lambda o: o.set_look(colour, model, size))
+
+    def set_fov(self, fov: float) -> None:
+        """Set the camera's constant field of view in degrees (a fov channel still zooms over
+        it): "Set fov"."""
+        camera = self._scene.camera
+        if camera is None:
+            raise ValueError("camera: the scene has no camera")
+        self.apply_edit("Set fov", camera.name, lambda c: c.set_fov(fov))
+
+    def set_camera_clip(self, near: float, far: float | None) -> None:
+        """Set the camera's near and far clipping distances (far None: no far clip): "Set clip"."""
+        camera = self._scene.camera
+        if camera is None:
+            raise ValueError("camera: the scene has no camera")
+        self.apply_edit("Set clip", camera.name, lambda c: c.set_clip(near, far))

@@ -29,6 +29,7 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.changes import DocumentChange
 from app.describe import describe_orientation, describe_path, describe_timing
+from app.views.look_section import LookSection
 from core.track import INTERPOLATIONS, TANGENT_MODES, TrackEdit
 
 if TYPE_CHECKING:
@@ -169,6 +170,8 @@ class Inspector(QWidget):
         column.setContentsMargins(6, 6, 6, 6)
         column.addWidget(self.key_box)
         column.addWidget(self.object_box)
+        self.look_section = LookSection(document)
+        column.addWidget(self.look_section)
         column.addStretch(1)
         scroll = QScrollArea(self)
         scroll.setWidgetResizable(True)

@@ -1236,6 +1236,9 @@ def _live_object(document: Document) -> None:
 
 
 EDITS = {
+    "set_look": lambda d: d.set_look("ball", colour="#ff0000", size=2.0),
+    "set_fov": lambda d: d.set_fov(22.0),
+    "set_camera_clip": lambda d: d.set_camera_clip(0.5, 80.0),
     "insert_keys": lambda d: d.insert_keys([("ball", "x"), ("drone", "bank")], 12.0),
     "insert_key": lambda d: d.insert_key("ball", "y", 7.0),
     "insert_key_new_channel": lambda d: d.insert_key("cart", "bank", 3.0, 10.0),
