@@ -53,7 +53,7 @@ from app.selection import Selection
 from core.edits import OBJECT_PARTS, ObjectEdit, SceneEdit, TrackEdit
 from core.organise import Arrangement
 from core.render import RenderSettings
-from core.scene import Camera, Scene, SceneObject
+from core.scene import DEFAULT_NEAR, Camera, Scene, SceneObject
 from core.scene_io import (
     orientation_from_dict,
     orientation_to_dict,
@@ -192,6 +192,8 @@ def _object_form(obj: SceneObject, track_file: Callable[[str, Track], str]) -> d
     }
     if isinstance(obj, Camera):
         out["fov"] = obj.fov
+        out["clip"] = [obj.near, obj.far]
+    out["look"] = {"colour": obj.colour, "model": obj.model, "size": obj.size}
     offset = obj.parent_offset
     if not offset.is_identity:
         out["parent_offset"] = [offset.position.tolist(), offset.quaternion.tolist(), offset.scale]
@@ -216,11 +218,13 @@ def _object_from_form(data: Mapping[str, Any], track: Callable[[str], Track]) ->
     offset = None
     if "parent_offset" in data:
         offset = Transform(*data["parent_offset"])
+    look = dict(data.get("look", {}))  # older recovery files: the default look
     if data["camera"]:
+        near, far = data.get("clip", (DEFAULT_NEAR, None))
         return Camera(data["name"], data["parent"], position, orientation, tracks, data["scale"],
-                      data["fov"], offset)  # fmt: skip
+                      data["fov"], offset, near=near, far=far, **look)  # fmt: skip
     return SceneObject(data["name"], data["parent"], position, orientation, tracks, data["scale"],
-                       offset)  # fmt: skip
+                       offset, **look)  # fmt: skip
 
 
 def _selection_form(selection: Selection) -> list[list[Any]]:

@@ -249,3 +249,19 @@ def test_organising_steps_and_parent_offsets_survive_recovery(qtbot, tmp_path):
         again.redo()
         doc.redo()
         assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)
+
+
+def test_looks_clips_and_a_script_run_survive_recovery(qtbot, tmp_path):
+    doc = Document(build_scene())
+    start = scene_to_dict(doc.scene)
+    doc.set_look("ball", colour="#e05a47", model="sphere", size=2.0)
+    doc.set_camera_clip(0.5, 90.0)
+    script = tmp_path / "look.py"
+    script.write_text('scene.objects["cart"].set_look(model="box")\nscene.fps = 12\n', "utf-8")
+    assert doc.run_script(script)
+    again = _recovered(tmp_path / "recovery", doc)
+    assert scene_to_dict(again.scene) == scene_to_dict(doc.scene)
+    assert again.scene.objects["ball"].model == "sphere" and again.scene.camera.far == 90.0
+    while again.undo_stack.canUndo():
+        again.undo()
+    assert scene_to_dict(again.scene) == start
