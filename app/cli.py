@@ -30,6 +30,8 @@ from typing import TYPE_CHECKING, Any, TextIO
 
 import core
 from app.describe import describe_scene, frames_text
+from app.scripting import ScriptError, checked_script_result, run_script
+from app.scripting import problem_line as _problem_line
 
 if TYPE_CHECKING:
     import numpy as np
@@ -48,13 +50,11 @@ __all__ = [
     "bake_frames",
     "build_editor_parser",
     "build_parser",
-    "checked_script_result",
     "format_bake_csv",
     "format_bake_json",
     "main",
     "parse_frame_range",
     "parse_window_size",
-    "run_script",
 ]
 
 EXIT_OK = 0
@@ -288,10 +288,6 @@ def _add_run_command(commands: Any, debug: argparse.ArgumentParser) -> None:
 
 
 # -- scene files ------------------------------------------------------------------------------
-
-
-def _problem_line(file: str, json_path: str, reason: str) -> str:
-    return f"{file}: {json_path}: {reason}" if json_path else f"{file}: {reason}"
 
 
 def _os_reason(error: OSError) -> str:
@@ -933,79 +929,6 @@ def _run_render(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 
 # -- run --------------------------------------------------------------------------------------
-
-
-class ScriptError(Exception):
-    """The script raised: ``lines`` is its traceback, from its own first frame on."""
-
-    def __init__(self, lines: list[str]) -> None:
-        self.lines = lines
-        super().__init__("".join(lines))
-
-
-def _script_traceback(error: BaseException, script: str) -> list[str]:
-    """The traceback of error without the frames of this module and runpy before the script's."""
-    import traceback
-
-    summary = traceback.TracebackException.from_exception(error)
-    target = os.path.realpath(script)
-    stack = list(summary.stack)
-    start = next(
-        (i for i, frame in enumerate(stack) if os.path.realpath(frame.filename) == target),
-        len(stack),
-    )
-    summary.stack = traceback.StackSummary.from_list(stack[start:])
-    return list(summary.format())
-
-
-def run_script(script: str, scene: Scene) -> Any:
-    """Run the Python file script as ``python SCRIPT`` would (``__name__`` "__main__", its folder
-    first on sys.path, sys.argv = [SCRIPT]) with the global ``scene``; returns what it left in
-    ``scene``. ``sys.exit()`` or ``sys.exit(0)`` ends it normally; another exit code passes on
-    as SystemExit; any other exception raises ScriptError with the script's traceback."""
-    import builtins
-
-    with open(script, "rb") as file:
-        source = file.read()
-    namespace: dict[str, Any] = {
-        "__name__": "__main__",
-        "__file__": script,
-        "__builtins__": builtins,
-        "scene": scene,
-    }
-    saved_path, saved_argv = list(sys.path), list(sys.argv)
-    sys.path.insert(0, os.path.dirname(os.path.abspath(script)))
-    sys.argv = [script]
-    try:
-        code = compile(source, script, "exec", dont_inherit=True)
-        exec(code, namespace)  # the user's explicit act: ``inbetweener run``
-    except SystemExit as error:
-        if error.code not in (None, 0):
-            raise
-    except KeyboardInterrupt:
-        raise
-    except BaseException as error:
-        raise ScriptError(_script_traceback(error, script)) from error
-    finally:
-        sys.path[:], sys.argv[:] = saved_path, saved_argv
-    return namespace.get("scene")
-
-
-def checked_script_result(result: Any, script: str) -> list[str]:
-    """What is wrong with the scene a script left, as ``SCRIPT: json.path: reason`` lines."""
-    from core.scene import Scene
-    from core.scene_io import SceneFileError, scene_from_dict, scene_to_dict
-
-    if not isinstance(result, Scene):
-        return [_problem_line(script, "", f"'scene' is a {type(result).__name__}, not a Scene")]
-    try:
-        scene_from_dict(scene_to_dict(result))  # every check of a file load, with JSON paths
-        result.validate()
-    except SceneFileError as error:
-        return [_problem_line(script, p, r) for p, r in error.problems]
-    except ValueError as error:
-        return [_problem_line(script, "", line) for line in str(error).splitlines()]
-    return []
 
 
 def _run_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:

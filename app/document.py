@@ -1055,12 +1055,12 @@ class Document(QObject):
     # -- scripts: ``inbetweener run``'s runner, on the current scene ---------------------------
 
     def run_script(self, path: str | PathLike[str]) -> bool:
-        """Run the Python script at path on a copy of the scene with ``app.cli.run_script`` (as
+        """Run the Python script at path on a copy of the scene (``app.scripting.run_script``, as
         ``inbetweener run`` does) and make what it leaves in ``scene`` the document's scene, as
         one undo step "Run script NAME" (the scene before and after). A ``ScriptError`` (its
         traceback; a non-zero ``sys.exit`` too) or a ValueError (what is wrong with the result,
         a line each) leaves the document as it was. Returns whether the scene changed."""
-        from app.cli import ScriptError, checked_script_result, run_script
+        from app.scripting import ScriptError, checked_script_result, run_script
         from core.scene_io import scene_to_dict
 
         for edit in list(self._live):

@@ -127,7 +127,7 @@ class ScriptDock(QWidget):
     def run(self) -> bool:
         """Run the script on the current scene (the Run button): its output and any error are
         shown; returns whether the scene changed (a failure changes nothing)."""
-        from app.cli import ScriptError
+        from app.scripting import ScriptError
 
         path = self._path
         if path is None:

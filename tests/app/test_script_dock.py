@@ -120,7 +120,7 @@ def test_a_failing_script_shows_its_traceback_and_changes_nothing(dock, qtbot, t
     assert shown.startswith("about to fail\nTraceback (most recent call last):\n")
     assert f'File "{path}", line 3, in <module>' in shown
     assert shown.rstrip().endswith("ZeroDivisionError: division by zero")
-    assert "app/cli.py" not in shown  # the script's own frames only
+    assert "app/scripting.py" not in shown and "app/document.py" not in shown  # its own frames
     assert "failed: the scene is unchanged" in widget.status.text()
     assert scene_to_dict(document.scene) == before
     assert document.undo_stack.count() == 0
