@@ -45,6 +45,8 @@ from PySide6.QtGui import (
 from app import theme
 from app.views.projection import View, nice_step
 from core.curve import FloatArray
+from core.models import CLOSED_MODELS, DART
+from core.models import MODEL_TRIANGLES as MODEL_TRIANGLES_OF
 from core.orientation import LOCAL_RIGHT, LOCAL_UP, world_axes
 from core.quaternion import Quaternion, rotate_vectors
 from core.render import RenderSettings
@@ -72,56 +74,20 @@ __all__ = [
     "camera_view",
 ]
 
-MODEL_TRIANGLES = np.array(
-    [
-        [[0.0, 0.0, -1.0], [-0.8, 0.0, 0.7], [0.0, 0.0, 0.35]],  # left wing
-        [[0.0, 0.0, -1.0], [0.0, 0.0, 0.35], [0.8, 0.0, 0.7]],  # right wing
-        [[0.0, 0.0, -0.1], [0.0, 0.0, 0.7], [0.0, 0.5, 0.7]],  # fin, on the local up side
-    ]
-)
-"""The object model in local coordinates (unit size × the object's world scale): a dart whose
-nose points along LOCAL_FORWARD (−z), wings along ±x, a fin along +y."""
+MODEL_TRIANGLES = DART
+"""The default object model in local coordinates (unit size × the object's world scale): a dart
+whose nose points along LOCAL_FORWARD (−z), wings along ±x, a fin along +y (``core.models``)."""
 
 
-def _outward(triangles: FloatArray) -> FloatArray:
-    """The non-degenerate triangles (T, 3, 3) of a convex mesh about the origin, each wound so
-    that (b − a) × (c − a) points outwards (the side a face is seen from)."""
-    normal = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
-    kept = np.linalg.norm(normal, axis=1) > 1e-12
-    triangles, normal = triangles[kept], normal[kept]
-    inward = np.einsum("tj,tj->t", normal, triangles.mean(axis=1)) < 0.0
-    triangles[inward] = triangles[inward][:, ::-1]
-    return triangles
+def _shading(name: str, triangles: FloatArray) -> FloatArray:
+    """Each triangle's shading kind (``MODEL_MESHES``)."""
+    if name == "dart":
+        return np.array([0, 0, 1])
+    return np.full(triangles.shape[0], 2 if name in CLOSED_MODELS else 0)
 
 
-def _box() -> FloatArray:
-    """A cube of side 1.2 about the origin: 12 triangles."""
-    corners = 0.6 * np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
-    quads = np.array(
-        [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
-    )
-    halves = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
-    return _outward(corners[halves].astype(np.float64))
-
-
-def _sphere(rings: int = 6, segments: int = 12) -> FloatArray:
-    """A UV sphere of radius 0.7 about the origin (the pole rings as fans)."""
-    theta = np.linspace(0.0, math.pi, rings + 1)[:, None]
-    phi = np.linspace(0.0, 2.0 * math.pi, segments + 1)[None, :]
-    x, z = np.sin(theta) * np.cos(phi), -np.sin(theta) * np.sin(phi)
-    grid = 0.7 * np.stack([x, np.cos(theta) * np.ones_like(phi), z], axis=-1)
-    a, b, c, d = grid[:-1, :-1], grid[:-1, 1:], grid[1:, :-1], grid[1:, 1:]
-    quads = np.concatenate([np.stack([a, c, d], axis=2), np.stack([a, d, b], axis=2)])
-    return _outward(quads.reshape(-1, 3, 3))
-
-
-_EMPTY_MESH = np.empty((0, 3, 3))
 MODEL_MESHES: dict[str, tuple[FloatArray, FloatArray]] = {
-    "dart": (MODEL_TRIANGLES, np.array([0, 0, 1])),
-    "box": (_box(), np.full(12, 2)),
-    "sphere": (mesh := _sphere(), np.full(mesh.shape[0], 2)),
-    "axes": (_EMPTY_MESH, np.empty(0, dtype=np.intp)),
-    "none": (_EMPTY_MESH, np.empty(0, dtype=np.intp)),
+    name: (triangles, _shading(name, triangles)) for name, triangles in MODEL_TRIANGLES_OF.items()
 }
 """Each model of ``core.scene.MODELS`` as local triangles (T, 3, 3) and each triangle's shading:
 0 a wing (lighter seen from the local up side), 1 the dart's fin, 2 a face of a closed model

@@ -45,6 +45,7 @@ from core.gltf.sampling import (
     cubic_from_samples,
     fit_points,
 )
+from core.models import CLOSED_MODELS, MODEL_TRIANGLES
 from core.scene import Camera, Scene, SceneObject
 from core.track import Track
 
@@ -79,7 +80,6 @@ DART_TRIANGLES = np.array(
     ]
 )
 """The viewport's dart in the object's own axes (nose along −z, fin up +y)."""
-_DART_COLOR = [0x8B / 255, 0x9B / 255, 0xB4 / 255, 1.0]
 _STEP = 1e-3  # frames between the samples of a one-sided derivative (cubic tangents)
 _STILL = 1e-12  # a channel changing by less than this × (1 + its size) is not animated
 
@@ -255,6 +255,39 @@ def export_scene(
     return export
 
 
+def _write_meshes(
+    document: dict[str, Any], buffers: BufferBuilder, meshes: dict[tuple[str, str], int]
+) -> None:
+    """A mesh per (model, colour) in ``meshes`` (its index there), each with a material of
+    that colour (one-sided for a closed model), and one POSITION accessor per model."""
+    positions: dict[str, int] = {}
+    materials: dict[tuple[str, bool], int] = {}
+    document["meshes"] = []
+    document["materials"] = []
+    for (model, colour), _ in sorted(meshes.items(), key=lambda item: item[1]):
+        if model not in positions:
+            turned = MODEL_TRIANGLES[model].reshape(-1, 3) * [-1.0, 1.0, -1.0]  # +z front
+            positions[model] = buffers.floats(turned, bounds=True, target=ARRAY_BUFFER)
+        closed = model in CLOSED_MODELS
+        if (colour, closed) not in materials:
+            materials[colour, closed] = len(document["materials"])
+            rgb = [int(colour[i : i + 2], 16) / 255 for i in (1, 3, 5)]
+            document["materials"].append(
+                {
+                    "name": colour,
+                    "doubleSided": not closed,
+                    "pbrMetallicRoughness": {
+                        "baseColorFactor": [*rgb, 1.0],
+                        "metallicFactor": 0.0,
+                        "roughnessFactor": 0.8,
+                    },
+                }
+            )
+        material = materials[colour, closed]
+        primitive = {"attributes": {"POSITION": positions[model]}, "material": material}
+        document["meshes"].append({"name": model, "primitives": [primitive]})
+
+
 def _perspective(camera: Camera, first: float) -> dict[str, float]:
     """The camera's glTF perspective: its field of view at the first frame (glTF cannot key a
     yfov), its near and, when it has one, its far clipping distance."""
@@ -304,20 +337,21 @@ def _document(
             ]
         node["children"] = children
         gltf_nodes.append(node)
-    mesh_count = 0
+    meshes: dict[tuple[str, str], int] = {}  # (model, colour) → mesh index
     for obj in nodes:
-        if isinstance(obj, Camera):
+        if isinstance(obj, Camera) or not len(MODEL_TRIANGLES.get(obj.model, ())):
             continue
+        mesh = meshes.setdefault((obj.model, obj.colour), len(meshes))
         gltf_nodes[index[obj.name]]["children"].append(len(gltf_nodes))
-        gltf_nodes.append(
-            {
-                "name": f"{obj.name} model",
-                "mesh": 0,
-                "rotation": list(ASSET_TURN),
-                "extras": {"inbetweener": MODEL_MARK},
-            }
-        )
-        mesh_count += 1
+        model_node: dict[str, Any] = {
+            "name": f"{obj.name} model",
+            "mesh": mesh,
+            "rotation": list(ASSET_TURN),
+            "extras": {"inbetweener": MODEL_MARK},
+        }
+        if obj.size != 1.0:
+            model_node["scale"] = [obj.size] * 3
+        gltf_nodes.append(model_node)
     for node in gltf_nodes:
         if not node.get("children", True):
             del node["children"]
@@ -330,23 +364,8 @@ def _document(
             "extras": {"inbetweener": {"fps": fps, "frames": [first, last]}},
         }
     ]
-    if mesh_count:
-        turned = DART_TRIANGLES.reshape(-1, 3) * [-1.0, 1.0, -1.0]  # +z front, as glTF wants
-        positions = buffers.floats(turned, bounds=True, target=ARRAY_BUFFER)
-        document["meshes"] = [
-            {"name": "dart", "primitives": [{"attributes": {"POSITION": positions}, "material": 0}]}
-        ]
-        document["materials"] = [
-            {
-                "name": "dart",
-                "doubleSided": True,
-                "pbrMetallicRoughness": {
-                    "baseColorFactor": _DART_COLOR,
-                    "metallicFactor": 0.0,
-                    "roughnessFactor": 0.8,
-                },
-            }
-        ]
+    if meshes:
+        _write_meshes(document, buffers, meshes)
     if fits:
         samplers: list[dict[str, Any]] = []
         channels: list[dict[str, Any]] = []

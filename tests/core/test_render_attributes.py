@@ -244,3 +244,37 @@ def test_gltf_export_writes_the_cameras_clip_and_its_first_frames_fov():
     assert scene.camera.fov_at(first) == 35.0
     plain = export_scene(Scene(camera=Camera())).document["cameras"][0]["perspective"]
     assert "zfar" not in plain and plain["znear"] == DEFAULT_NEAR
+
+
+def test_gltf_export_draws_each_model_in_its_colour_and_size():
+    from core.gltf.export import MODEL_MARK, export_scene
+    from core.models import MODEL_TRIANGLES
+
+    objects = [
+        SceneObject("a", colour="#ff0000", model="box", size=2.0),
+        SceneObject("b", colour="#ff0000", model="box"),
+        SceneObject("c"),
+        SceneObject("d", model="axes"),
+        SceneObject("e", model="none"),
+    ]
+    document = export_scene(Scene(objects=objects)).document
+    models = {
+        node["name"]: node
+        for node in document["nodes"]
+        if node.get("extras", {}).get("inbetweener") == MODEL_MARK
+    }
+    assert sorted(models) == ["a model", "b model", "c model"]  # axes and none have no mesh
+    assert models["a model"]["scale"] == [2.0, 2.0, 2.0] and "scale" not in models["b model"]
+    assert models["a model"]["mesh"] == models["b model"]["mesh"] != models["c model"]["mesh"]
+    meshes, materials = document["meshes"], document["materials"]
+    box = meshes[models["a model"]["mesh"]]["primitives"][0]
+    dart = meshes[models["c model"]["mesh"]]["primitives"][0]
+    assert materials[box["material"]]["pbrMetallicRoughness"]["baseColorFactor"] == [1, 0, 0, 1]
+    assert (
+        not materials[box["material"]]["doubleSided"] and materials[dart["material"]]["doubleSided"]
+    )
+    expected = [0x8B / 255, 0x9B / 255, 0xB4 / 255, 1.0]
+    assert materials[dart["material"]]["pbrMetallicRoughness"]["baseColorFactor"] == expected
+    accessors = document["accessors"]
+    assert accessors[box["attributes"]["POSITION"]]["count"] == MODEL_TRIANGLES["box"].size // 3
+    assert accessors[dart["attributes"]["POSITION"]]["count"] == 9
