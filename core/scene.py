@@ -7,6 +7,11 @@ motion's position (an offset, e.g. a bob along a path), the "bank" track (degree
 orientation mode's own bank, and the "scale" track multiplies the constant ``scale``. Other
 channels ("wing_flap", …) are carried for scripts and files; the transforms ignore them.
 
+How an object is drawn is its colour, model (``MODELS``) and size, and its "visible" channel (0
+hidden, 1 shown, constant keys; shown without one); a camera's lens is its fov (a "fov" channel
+zooms over it) and its near and far clip. The transforms ignore them too; the drawing
+(``app.views.scene_painter``) and the bake read them.
+
 Hierarchy (the seed's order): a child's position, orientation and path live in its parent's
 space, so for the parent P (world position p_P, orientation q_P, uniform scale s_P)::
 

@@ -860,7 +860,7 @@ class ScenePainter:
         painter.setFont(self.font)
         metrics = painter.fontMetrics()
         if camera is not None:
-            title = f"Camera “{camera.name}” · {camera.fov_at(frame):.4g}° fov"
+            title = f"Camera “{camera.name}” · {camera.fov_at(frame):g}° fov"
         else:
             title = "Perspective"
         painter.setPen(QColor(theme.TEXT))
