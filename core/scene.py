@@ -85,7 +85,7 @@ from core.orientation import (
 from core.quaternion import Quaternion, multiply_rows, rotate_vectors
 from core.render import RenderSettings, is_colour
 from core.timing import PairTiming, TrackTiming
-from core.track import Track
+from core.track import INTERPOLATIONS, Track
 from core.transform import Transform
 
 __all__ = [
@@ -385,10 +385,9 @@ class SceneObject:
         computed = self._computed(f, 0, (VISIBLE_CHANNEL,))
         track = self._tracks.get(VISIBLE_CHANNEL)
         values: FloatArray | None
-        if isinstance(track, Track) and any(i != "constant" for i in track.interpolations):
-            track = track.copy()  # put in the plain dict by hand: still read as constant keys
-            track.set_interpolation(range(len(track)), "constant")
-            values = np.asarray(track.evaluate(f), dtype=np.float64).reshape(f.shape)
+        if isinstance(track, Track) and not _all_constant(track):
+            constant = _constant_keys(track)  # put in the plain dict by hand: constant all the same
+            values = np.asarray(constant.evaluate(f), dtype=np.float64).reshape(f.shape)
         else:
             values = _channel(self, VISIBLE_CHANNEL, f, 0, computed)
         shown = np.ones(f.shape, dtype=bool) if values is None else values >= 0.5
@@ -758,9 +757,22 @@ def _force_visible(track: Any) -> None:
             f"tracks[{VISIBLE_CHANNEL!r}]: expected values 0 (hidden) or 1 (shown), got "
             f"{float(values[bad[0]])!r} at key {int(bad[0])}"
         )
-    interpolations = getattr(track, "interpolations", ())
-    if isinstance(track, Track) and any(name != "constant" for name in interpolations):
-        track.set_interpolation(range(len(track)), "constant")
+    if isinstance(track, Track) and not _all_constant(track):
+        track.restore(_constant_keys(track))
+
+
+def _all_constant(track: Track) -> bool:
+    """Whether every key of the track has constant interpolation."""
+    codes, _ = track.stored_columns()
+    return bool(np.all(codes["interpolation"] == INTERPOLATIONS.index("constant")))
+
+
+def _constant_keys(track: Track) -> Track:
+    """The track's keys with constant interpolation (its extrapolation kept): a visible track."""
+    columns, _ = track.stored_columns()  # frames and values, without solving any handles
+    return Track.from_keys(
+        columns["frames"], columns["values"], "constant", extrapolation=track.extrapolation
+    )
 
 
 @dataclass

@@ -13,6 +13,8 @@ import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
+import numpy as np
+
 from core.expressions import Expression
 from core.render import RenderSettings, is_colour
 from core.scene import (
@@ -206,21 +208,22 @@ def _check_channel_values(
     reader: Reader, tracks: Mapping[str, Any], where: Where, camera: bool
 ) -> None:
     """A "visible" track's keys are 0 or 1; a camera's "fov" keys are degrees in (0, 180)."""
-    checks: list[tuple[str, str, Callable[[float], bool]]] = [
-        (VISIBLE_CHANNEL, "0 (hidden) or 1 (shown)", lambda v: v in (0.0, 1.0)),
+    checks: list[tuple[str, str, Callable[[Any], Any]]] = [
+        (VISIBLE_CHANNEL, "0 (hidden) or 1 (shown)", lambda v: (v == 0.0) | (v == 1.0)),
     ]
     if camera:
-        checks.append((FOV_CHANNEL, "degrees in (0, 180)", _field_of_view))
+        checks.append((FOV_CHANNEL, "degrees in (0, 180)", lambda v: (v > 0.0) & (v < 180.0)))
     for channel, what, check in checks:
         track = tracks.get(channel)
         if track is None:
             continue
-        for index, value in enumerate(track.values.tolist()):
-            if not check(value):
-                reader.problem(
-                    (*where, channel, "values", index), f"expected {what}, got {value!r}"
-                )
-                break
+        values = np.asarray(track.values, dtype=np.float64)
+        bad = np.flatnonzero(~check(values))
+        if bad.size:
+            index = int(bad[0])
+            reader.problem(
+                (*where, channel, "values", index), f"expected {what}, got {float(values[index])!r}"
+            )
 
 
 def _read_offset(reader: Reader, data: Any, where: Where) -> Transform | None:

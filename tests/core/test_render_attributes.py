@@ -278,3 +278,26 @@ def test_gltf_export_draws_each_model_in_its_colour_and_size():
     accessors = document["accessors"]
     assert accessors[box["attributes"]["POSITION"]]["count"] == MODEL_TRIANGLES["box"].size // 3
     assert accessors[dart["attributes"]["POSITION"]]["count"] == 9
+
+
+LOOKS = Path(__file__).resolve().parents[1] / "data" / "looks" / "render_attributes.json"
+"""A scene with every render attribute (outside data/good, whose files seed the fuzzer)."""
+
+
+def test_a_file_with_every_render_attribute_loads_round_trips_and_fits_the_schema(tmp_path):
+    from core.scene_io import save_scene
+    from tests.core.test_scene_io import SCHEMA, _schema_errors
+
+    data = json.loads(LOOKS.read_text("utf-8"))
+    assert _schema_errors(SCHEMA, data) == []
+    scene = load_scene(LOOKS)
+    ball, marker, cam = scene.objects["ball"], scene.objects["marker"], scene.camera
+    assert (ball.colour, ball.model, ball.size) == ("#e05a47", "sphere", 0.75)
+    assert ball.tracks["visible"].interpolations == ("constant",) * 3
+    assert ball.visible([29.0, 30.0, 40.0]).tolist() == [True, False, True]
+    assert marker.visible([23.0, 24.0]).tolist() == [True, False]
+    assert cam is not None and cam.fov_at([1.0, 48.0]).tolist() == [35.0, 20.0]
+    target = tmp_path / "again.json"
+    save_scene(scene, target)
+    assert scene_to_dict(load_scene(target)) == scene_to_dict(scene)
+    assert _schema_errors(SCHEMA, json.loads(target.read_text("utf-8"))) == []
