@@ -25,11 +25,13 @@ import math
 import os
 import re
 import sys
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from typing import TYPE_CHECKING, Any, TextIO
 
 import core
 from app.describe import describe_scene, frames_text
+from app.scripting import ScriptError, checked_script_result, run_script
+from app.scripting import problem_line as _problem_line
 
 if TYPE_CHECKING:
     import numpy as np
@@ -53,7 +55,6 @@ __all__ = [
     "main",
     "parse_frame_range",
     "parse_window_size",
-    "run_script",
 ]
 
 EXIT_OK = 0
@@ -289,10 +290,6 @@ def _add_run_command(commands: Any, debug: argparse.ArgumentParser) -> None:
 # -- scene files ------------------------------------------------------------------------------
 
 
-def _problem_line(file: str, json_path: str, reason: str) -> str:
-    return f"{file}: {json_path}: {reason}" if json_path else f"{file}: {reason}"
-
-
 def _os_reason(error: OSError) -> str:
     return error.strerror or str(error)
 
@@ -362,11 +359,43 @@ def bake_frames(first: float, last: float, step: float = 1.0) -> np.ndarray:
     return frames
 
 
+def _baked_channels(scene: Scene, frames: np.ndarray) -> Iterator[tuple[str, str, np.ndarray]]:
+    """(object, channel, values (N,)) of every channel the bake writes, objects in scene order
+    then the camera: each keyed or expression channel ("visible" as the 0 or 1 it draws with, a
+    camera's "fov" as it zooms), a camera's constant fov when it has no fov channel, the
+    orientation mode's own bank track ("orientation.bank", degrees) and a distance-time track
+    timing ("timing", the arc-length fraction the path motion uses)."""
+    import numpy as np
+
+    from core.scene import FOV_CHANNEL, VISIBLE_CHANNEL, Camera
+    from core.timing import TrackTiming
+
+    channels = scene.channels(frames)  # keyed tracks and expression channels
+    for obj in scene.nodes():
+        for channel, values in channels[obj.name].items():
+            if channel == VISIBLE_CHANNEL:
+                values = obj.visible(frames).astype(np.float64)
+            elif channel == FOV_CHANNEL and isinstance(obj, Camera):
+                values = obj.fov_at(frames)
+            yield obj.name, channel, values
+        if isinstance(obj, Camera) and FOV_CHANNEL not in channels[obj.name]:
+            yield obj.name, FOV_CHANNEL, obj.fov_at(frames)
+        bank = getattr(obj.orientation, "bank", None)
+        if bank is not None:
+            values = np.asarray(bank.evaluate(frames), dtype=np.float64).reshape(frames.shape)
+            yield obj.name, "orientation.bank", values
+        timing = getattr(obj.position, "timing", None)
+        if isinstance(timing, TrackTiming):
+            values = np.asarray(timing.evaluate(frames), dtype=np.float64).reshape(frames.shape)
+            yield obj.name, "timing", values
+
+
 def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
     """The bake of ``scene`` at ``frames``: {"fps", "frames", "objects": {name: {"position" (N, 3),
     "orientation" (N, 4), "speed" (N,), and "shape" (N, points, dim) for an object with key
     shapes}}, "tracks": {"NAME.CHANNEL": (N,)}} as numpy arrays;
-    objects in scene order, then the camera; a track name already taken gets "#2", "#3", …"""
+    objects in scene order, then the camera; "tracks" holds every channel (``_baked_channels``);
+    a track name already taken gets "#2", "#3", …"""
 
     baked = scene.bake(frames)
     objects = {
@@ -376,13 +405,11 @@ def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
     for name, outline in scene.shapes(frames).items():
         objects[name]["shape"] = outline  # (N, points, dim), in the object's own space
     tracks: dict[str, np.ndarray] = {}
-    channels = scene.channels(frames)  # keyed tracks and expression channels
-    for obj in scene.nodes():
-        for channel, values in channels[obj.name].items():
-            key, number = f"{obj.name}.{channel}", 2
-            while key in tracks:  # object "a.b" channel "c" and object "a" channel "b.c"
-                key, number = f"{obj.name}.{channel}#{number}", number + 1
-            tracks[key] = values
+    for name, channel, values in _baked_channels(scene, frames):
+        key, number = f"{name}.{channel}", 2
+        while key in tracks:  # object "a.b" channel "c" and object "a" channel "b.c"
+            key, number = f"{name}.{channel}#{number}", number + 1
+        tracks[key] = values
     return {"fps": scene.fps, "frames": frames, "objects": objects, "tracks": tracks}
 
 
@@ -914,79 +941,6 @@ def _run_render(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 # -- run --------------------------------------------------------------------------------------
 
 
-class ScriptError(Exception):
-    """The script raised: ``lines`` is its traceback, from its own first frame on."""
-
-    def __init__(self, lines: list[str]) -> None:
-        self.lines = lines
-        super().__init__("".join(lines))
-
-
-def _script_traceback(error: BaseException, script: str) -> list[str]:
-    """The traceback of error without the frames of this module and runpy before the script's."""
-    import traceback
-
-    summary = traceback.TracebackException.from_exception(error)
-    target = os.path.realpath(script)
-    stack = list(summary.stack)
-    start = next(
-        (i for i, frame in enumerate(stack) if os.path.realpath(frame.filename) == target),
-        len(stack),
-    )
-    summary.stack = traceback.StackSummary.from_list(stack[start:])
-    return list(summary.format())
-
-
-def run_script(script: str, scene: Scene) -> Any:
-    """Run the Python file script as ``python SCRIPT`` would (``__name__`` "__main__", its folder
-    first on sys.path, sys.argv = [SCRIPT]) with the global ``scene``; returns what it left in
-    ``scene``. ``sys.exit()`` or ``sys.exit(0)`` ends it normally; another exit code passes on
-    as SystemExit; any other exception raises ScriptError with the script's traceback."""
-    import builtins
-
-    with open(script, "rb") as file:
-        source = file.read()
-    namespace: dict[str, Any] = {
-        "__name__": "__main__",
-        "__file__": script,
-        "__builtins__": builtins,
-        "scene": scene,
-    }
-    saved_path, saved_argv = list(sys.path), list(sys.argv)
-    sys.path.insert(0, os.path.dirname(os.path.abspath(script)))
-    sys.argv = [script]
-    try:
-        code = compile(source, script, "exec", dont_inherit=True)
-        exec(code, namespace)  # the user's explicit act: ``inbetweener run``
-    except SystemExit as error:
-        if error.code not in (None, 0):
-            raise
-    except KeyboardInterrupt:
-        raise
-    except BaseException as error:
-        raise ScriptError(_script_traceback(error, script)) from error
-    finally:
-        sys.path[:], sys.argv[:] = saved_path, saved_argv
-    return namespace.get("scene")
-
-
-def _checked_result(result: Any, script: str) -> list[str]:
-    """What is wrong with the scene a script left, as ``SCRIPT: json.path: reason`` lines."""
-    from core.scene import Scene
-    from core.scene_io import SceneFileError, scene_from_dict, scene_to_dict
-
-    if not isinstance(result, Scene):
-        return [_problem_line(script, "", f"'scene' is a {type(result).__name__}, not a Scene")]
-    try:
-        scene_from_dict(scene_to_dict(result))  # every check of a file load, with JSON paths
-        result.validate()
-    except SceneFileError as error:
-        return [_problem_line(script, p, r) for p, r in error.problems]
-    except ValueError as error:
-        return [_problem_line(script, "", line) for line in str(error).splitlines()]
-    return []
-
-
 def _run_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from core.scene import Scene
 
@@ -1015,7 +969,7 @@ def _run_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             return error.code
         print(error.code, file=err)
         return EXIT_INTERNAL
-    problems = _checked_result(result, args.script)
+    problems = checked_script_result(result, args.script)
     if problems:
         raise InputError(problems)
     if args.output is None:

@@ -155,6 +155,13 @@ VIEWS: tuple[ViewSpec, ...] = (
         "Frame range, current frame and playback",
         shares_frames=True,
     ),
+    ViewSpec(
+        "script",
+        "Script",
+        "app.views.script_dock",
+        "ScriptDock",
+        "Run a Python script on the scene (one undo step)",
+    ),
 )
 """The views, in the order of the View menu."""
 
@@ -389,6 +396,7 @@ class MainWindow(QMainWindow):
         self.splitDockWidget(docks["viewport"], docks["path_view"], down)
         self.tabifyDockWidget(docks["inspector"], docks["history"])
         self.tabifyDockWidget(docks["path_view"], docks["shape_view"])
+        self.tabifyDockWidget(docks["inspector"], docks["script"])
         for dock in docks.values():
             dock.show()
         docks["inspector"].raise_()

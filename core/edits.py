@@ -365,18 +365,12 @@ class PathEdit:
 
 
 OBJECT_PARTS = (
-    "keys",
-    "channels",
-    "path",
-    "timing",
-    "orientation",
-    "scale",
-    "fov",
-    "parent",
-    "shape",
-)
+    "keys", "channels", "path", "timing", "orientation", "scale", "fov", "parent", "shape",
+    "look",
+)  # fmt: skip
 """What an object edit can change: the keys of existing tracks, the set of channels, the path, its
-timing, the orientation, the scale, a camera's field of view, the parent, the key shapes."""
+timing, the orientation, the scale, a camera's field of view, the parent, the key shapes, and how
+it is drawn (colour, model, size; a camera's near and far clip)."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -40,6 +40,7 @@ from app.changes import DocumentChange
 from app.describe import describe_orientation, describe_path, describe_timing
 from app.pose_edit import PoseEdit, channel_values
 from app.views import gizmo
+from app.views.look_section import LookSection
 from app.views.motion_panel import MotionPanel
 from core.expressions import ExpressionError, parse
 from core.scene import POSITION_CHANNELS
@@ -205,6 +206,8 @@ class Inspector(QWidget):
         column.addWidget(self.object_box)
         self.motion_panel = MotionPanel(document)  # timing and orientation, set up here
         column.addWidget(self.motion_panel)
+        self.look_section = LookSection(document)
+        column.addWidget(self.look_section)
         column.addStretch(1)
         scroll = QScrollArea(self)
         scroll.setWidgetResizable(True)

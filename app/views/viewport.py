@@ -48,10 +48,9 @@ from app.changes import DocumentChange
 from app.pose_edit import PoseEdit, key_position, moved_rest
 from app.views import gizmo
 from app.views.projection import OrbitCamera, View
-from app.views.scene_painter import MODEL_TRIANGLES, ScenePainter
+from app.views.scene_painter import MODEL_TRIANGLES, ScenePainter, camera_view
 from app.views.staged import big, key_count, next_turn
 from core.curve import FloatArray
-from core.orientation import world_axes
 from core.quaternion import Quaternion
 from core.render import RenderSettings
 from core.scene import POSITION_CHANNELS, SCALE_CHANNEL, Scene
@@ -174,9 +173,8 @@ class Viewport(QWidget):
         w, h = max(1, self.width()), max(1, self.height())
         camera = self._document.scene.camera
         if self._through_camera and camera is not None:
-            position, q = self._poses()[camera.name]
-            right, up, forward = world_axes(q)
-            return View(position, right, up, forward, camera.fov, w, h)
+            frame = self._document.current_frame
+            return camera_view(camera, self._poses()[camera.name], frame, w, h)
         orbit = self.orbit
         key = (orbit.target.tobytes(), orbit.yaw, orbit.pitch, orbit.distance, orbit.fov, w, h)
         if self._orbit_view is None or self._orbit_view[0] != key:

@@ -1237,6 +1237,9 @@ def _live_object(document: Document) -> None:
 
 
 EDITS = {
+    "set_look": lambda d: d.set_look("ball", colour="#ff0000", size=2.0),
+    "set_fov": lambda d: d.set_fov(22.0),
+    "set_camera_clip": lambda d: d.set_camera_clip(0.5, 80.0),
     "insert_keys": lambda d: d.insert_keys([("ball", "x"), ("drone", "bank")], 12.0),
     "insert_key": lambda d: d.insert_key("ball", "y", 7.0),
     "insert_key_new_channel": lambda d: d.insert_key("cart", "bank", 3.0, 10.0),
@@ -1292,9 +1295,9 @@ EDITS = {
 }
 EDITS["set_channel_value"] = lambda d: d.set_channel_value("cart", "glow", 0.5)
 EDITS["key_pending"] = lambda d: (d.set_pending({("ball", "x"): 3.0}), d.key_pending())
-EDITS_TESTED_ALONE = {"add_camera", "convert_to_keys", "rename_channel", "set_easing"}
-"""Edits that need a scene of their own (tested below or in test_channel_operations, one undo
-step each too)."""
+EDITS_TESTED_ALONE = {"add_camera", "convert_to_keys", "rename_channel", "set_easing", "run_script"}
+"""Edits that need a scene of their own (tested below, in test_channel_operations, or run_script
+in tests/app/test_script_dock.py; one undo step each too)."""
 
 NOT_EDITS = {
     "scene",
