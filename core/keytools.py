@@ -50,6 +50,7 @@ from numpy.typing import NDArray
 
 from core import validate
 from core.edits import TrackEdit
+from core.euler import EULER_ORDERS, continuous_euler
 from core.handles import align_opposite, compute_handles, correct_segment
 from core.track import INTERPOLATIONS, KEY_COLUMNS, KEY_MERGE, KEY_SNAP, KeyClipboard, Track
 
@@ -502,57 +503,21 @@ def paste_channels(
 # --- Euler rotations ---------------------------------------------------------------------------
 
 
-def _wrapped(angle: FloatArray) -> FloatArray:
-    """Angles in degrees folded into [−180, 180]: the turn between two angles."""
-    return np.abs((angle + 180.0) % 360.0 - 180.0)
-
-
-EULER_ORDERS = ("xyz", "xzy", "yxz", "yzx", "zxy", "zyx")
-"""Tait-Bryan orders of Euler angles, the first axis turning first (Blender's XYZ is "xyz")."""
-
-
 def euler_filter(
     tracks_xyz: Sequence[Track], order: str = "xyz"
 ) -> tuple[TrackEdit, TrackEdit, TrackEdit]:
     """Make three Euler-angle tracks (degrees, keys at the same frames) continuous: each key takes
     the equivalent triple closest to the previous key's, then each angle is unwrapped so it never
-    turns more than 180° between keys; the first key is the reference and stays.
-
-    Equivalent triples: the angles up to whole turns, and the flipped triple, where the order's
-    middle axis m goes to 180° − m and the other two gain 180° (the same rotation for that
-    Tait-Bryan order). At gimbal lock (m = ±90°) infinitely many triples are equivalent; only
-    these are tried. The choice at each key depends on the one before it: a two-state chain,
-    composed for all keys at once by doubling (no loop over keys).
+    turns more than 180° between keys; the first key is the reference and stays
+    (``core.euler.continuous_euler`` on the keys' values, which says which triples are tried).
     """
     validate.choice(order, EULER_ORDERS, "order")
-    middle = "xyz".index(order[1])
     x, y, z = tracks_xyz
     if not (np.array_equal(x.frames, y.frames) and np.array_equal(x.frames, z.frames)):
         raise ValueError("tracks_xyz: the three tracks need keys at the same frames")
     raw = np.stack([np.asarray(t.values) for t in tracks_xyz], axis=1)
-    flipped = raw + 180.0
-    flipped[:, middle] = 180.0 - raw[:, middle]
-    candidates = np.stack([raw, flipped])  # (2, k, 3): family, key, axis
+    unwrapped = continuous_euler(raw, order)
     k = raw.shape[0]
-    if k > 1:
-        # cost[a, b, i]: the turn from key i − 1 in family a to key i in family b
-        cost = _wrapped(candidates[np.newaxis, :, 1:] - candidates[:, np.newaxis, :-1]).sum(axis=3)
-        step = np.where(cost[:, 1] < cost[:, 0], 1, 0).astype(np.intp)  # (a, i): best b
-        # family[i] = step_i(step_{i−1}(… step_1(0))): compose the maps {0, 1} → {0, 1}.
-        maps = step.T.copy()  # maps[i] = (choice after family 0, after family 1)
-        shift = 1
-        while shift < maps.shape[0]:
-            earlier = maps[:-shift]
-            later = maps[shift:]
-            composed = np.take_along_axis(later, earlier, axis=1)
-            maps = np.concatenate([maps[:shift], composed])
-            shift *= 2
-        family = np.concatenate([[0], maps[:, 0]])
-    else:
-        family = np.zeros(1, dtype=np.intp)
-    chosen = candidates[family, np.arange(k)]
-    unwrapped = np.unwrap(chosen, period=360.0, axis=0)
-    unwrapped[0] = raw[0]
     records = []
     for axis, track in enumerate(tracks_xyz):
         records.append(track.set_keys(np.arange(k), values=unwrapped[:, axis]))
