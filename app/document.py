@@ -64,8 +64,10 @@ from app.selection import (
 )
 from core import keytools, organise, validate
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
+from core.euler import EULER_ORDERS, euler_curves, with_key_angles
 from core.expressions import parse
 from core.organise import Arrangement, arrange
+from core.orientation import KeyedOrientation
 from core.paths import insert_point, move_point, remove_point
 from core.render import RenderSettings
 from core.scene import (
@@ -116,6 +118,9 @@ class Document(QObject):
     activeChannelChanged = Signal()
     """The active channel (``active_channel``: the one the inspector's expression field edits)
     changed."""
+    rotationViewChanged = Signal()
+    """The selected rotation key or an object's Euler order changed (``selected_rotation_key``,
+    ``euler_order``: view state)."""
 
     def __init__(
         self, scene: Scene | None = None, parent: QObject | None = None, undo_limit: int = 0
@@ -138,6 +143,8 @@ class Document(QObject):
         self._selected_handles: HandleSelection = {}
         self._locked: set[TrackKey] = set()
         self._active_channel: TrackKey | None = None
+        self._rotation_key: tuple[str, int] | None = None
+        self._euler_orders: dict[str, str] = {}
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
         self._base = copy.deepcopy(self._scene)
@@ -451,6 +458,8 @@ class Document(QObject):
         had_locks = bool(self._locked)
         self._locked.clear()
         self._active_channel = None
+        self._rotation_key = None
+        self._euler_orders.clear()
         self._current_frame = float(scene.frame_range[0])
         self._undo_stack.clear()
         self._undo_stack.setUndoLimit(self._undo_limit)
@@ -552,6 +561,10 @@ class Document(QObject):
         if self._selected_object is not None:
             self._selected_object = names.get(self._selected_object, self._selected_object)
         self._locked = {(names.get(obj, obj), channel) for obj, channel in self._locked}
+        self._euler_orders = {names.get(k, k): v for k, v in self._euler_orders.items()}
+        if self._rotation_key is not None:
+            obj, index = self._rotation_key
+            self._rotation_key = (names.get(obj, obj), index)
         self._selected_handles = {
             (names.get(obj, obj), channel): handles
             for (obj, channel), handles in self._selected_handles.items()
@@ -1226,3 +1239,72 @@ class Document(QObject):
         self.apply_edit(f"Rename channel {obj}.{old} to {name}", obj, rename)
         if self._active_channel == (obj, old):
             self.set_active_channel((obj, name))
+
+    # -- keyed rotation as Euler angles (issue 10 §1) -------------------------------------------
+    # Keys stay quaternions (``KeyedOrientation``); the graph editor and the inspector show and
+    # take each key as Euler angles in degrees, in an order chosen per object (view state, not
+    # in the file). The selected rotation key is view state too (a key of the orientation, not
+    # of a track, so it lives beside the key selection).
+
+    def keyed_orientation(self, obj: str) -> KeyedOrientation | None:
+        """obj's orientation if it is keyed (mode "keys"), else None."""
+        mode = self.scene_object(obj).orientation
+        return mode if isinstance(mode, KeyedOrientation) else None
+
+    def euler_order(self, obj: str) -> str:
+        """The Euler order obj's rotation keys are shown and typed in ("xyz" unless chosen)."""
+        return self._euler_orders.get(obj, "xyz")
+
+    def set_euler_order(self, obj: str, order: str) -> None:
+        """Show and take obj's rotation keys in this order (``core.euler.EULER_ORDERS``): the
+        keys are unchanged, only how they read; emits rotationViewChanged."""
+        self.scene_object(obj)
+        validate.choice(order, EULER_ORDERS, "order")
+        if order != self.euler_order(obj):
+            self._euler_orders[obj] = order
+            self.rotationViewChanged.emit()
+
+    @property
+    def selected_rotation_key(self) -> tuple[str, int] | None:
+        """(object, key index) of the selected rotation key, or None (also once the key or the
+        keyed orientation is gone)."""
+        key = self._rotation_key
+        if key is None or not self._exists(key[0]):
+            return None
+        mode = self.keyed_orientation(key[0])
+        return key if mode is not None and key[1] < mode.frames.shape[0] else None
+
+    def set_selected_rotation_key(self, obj: str | None, index: int | None = None) -> None:
+        """Select key ``index`` of obj's keyed orientation (obj None: none); emits
+        rotationViewChanged when it changes."""
+        key: tuple[str, int] | None = None
+        if obj is not None:
+            mode = self.keyed_orientation(obj)
+            if mode is None:
+                raise ValueError(f"obj: {obj!r} has no keyed orientation")
+            key = (obj, validate.index(index, mode.frames.shape[0], "index"))
+        if key != self._rotation_key:
+            self._rotation_key = key
+            self.rotationViewChanged.emit()
+
+    def rotation_key_angles(self, obj: str, index: int) -> Any:
+        """Key ``index`` of obj's keyed orientation as Euler angles (x, y, z degrees, in obj's
+        order) as the graph editor's curves read it there (continuous from the first key)."""
+        mode = self.keyed_orientation(obj)
+        if mode is None:
+            raise ValueError(f"obj: {obj!r} has no keyed orientation")
+        i = validate.index(index, mode.frames.shape[0], "index")
+        return euler_curves(mode, self.euler_order(obj))[2][i]
+
+    def set_rotation_key(
+        self, obj: str, index: int, angles: Any, frame: float | None = None
+    ) -> None:
+        """Make key ``index`` of obj's keyed orientation the rotation of these Euler angles
+        (x, y, z degrees in obj's order), and move it to ``frame`` if given: one undo step
+        "Set rotation key"; refused (ValueError, nothing changed) for a frame past a
+        neighbour."""
+        mode = self.keyed_orientation(obj)
+        if mode is None:
+            raise ValueError(f"obj: {obj!r} has no keyed orientation")
+        edited = with_key_angles(mode, index, angles, self.euler_order(obj), frame)
+        self.apply_edit("Set rotation key", obj, lambda o: o.set_orientation(edited))

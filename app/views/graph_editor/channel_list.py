@@ -10,6 +10,10 @@ A double-click on a shown, unlocked row selects all its keys.
 Expression channels (``SceneObject.expressions``) are listed after an object's tracks, marked
 "ƒ" in italics with the expression as tooltip; they have no Lock toggle and no keys to select
 (``message`` says so). The current row becomes the Document's ``active_channel``.
+
+An object with a keyed orientation adds three rows "rotation.x/y/z" (its Euler curves in
+degrees, ``rotation_item``), in the axis colours, with no Lock toggle: one rotation key is a key
+of all three. They are not tracks (``keyed`` leaves them out; ``is_rotation`` says which).
 """
 
 from __future__ import annotations
@@ -21,7 +25,9 @@ from PySide6.QtGui import QColor, QFont, QIcon, QPixmap
 from PySide6.QtWidgets import QHeaderView, QTreeWidget, QTreeWidgetItem, QWidget
 
 from app.document import Document
-from app.theme import PANEL, TEXT, TEXT_DIM, channel_color
+from app.theme import AXIS_COLORS, PANEL, TEXT, TEXT_DIM, channel_color
+from app.views.graph_editor.rotation_item import ROTATION_AXES, rotation_channel
+from core.orientation import KeyedOrientation
 
 __all__ = ["ChannelList", "track_colours"]
 
@@ -48,6 +54,16 @@ def track_colours(tracks: Sequence[TrackKey]) -> dict[TrackKey, str]:
 def channel_tip(key: TrackKey, count: int) -> str:
     """A row's tooltip: the track's name and key count."""
     return f"{key[0]}.{key[1]}: {count} key{'' if count == 1 else 's'}"
+
+
+def rotation_keys(document: Document, obj: str) -> list[TrackKey]:
+    """The rotation rows of obj: (obj, "rotation.x/y/z") if its orientation is keyed (and no
+    track of its own has those names), else none."""
+    target = document.scene_object(obj)
+    if not isinstance(target.orientation, KeyedOrientation):
+        return []
+    names = [rotation_channel(axis) for axis in ROTATION_AXES]
+    return [] if set(names) & set(target.channels) else [(obj, name) for name in names]
 
 
 def expression_tip(key: TrackKey, text: str) -> str:
@@ -79,6 +95,7 @@ class ChannelList(QTreeWidget):
         self._hidden: set[TrackKey] = set()
         self._colours: dict[TrackKey, str] = {}
         self._expressions: set[TrackKey] = set()
+        self._rotations: set[TrackKey] = set()
         self._filling = False
         self.setColumnCount(3)
         self.setHeaderLabels(["Channel", "Show", "Lock"])
@@ -114,6 +131,11 @@ class ChannelList(QTreeWidget):
         self._expressions = {
             key for key in keys if key[1] in document.scene_object(key[0]).expressions
         }
+        rotations = [key for name in objects for key in rotation_keys(document, name)]
+        self._rotations = set(rotations)
+        keys += rotations
+        for key in rotations:
+            self._colours[key] = AXIS_COLORS[key[1][-1]]
         several = len(objects) > 1
         self._filling = True
         try:
@@ -128,7 +150,9 @@ class ChannelList(QTreeWidget):
                 row.setFlags(row.flags() | Qt.ItemFlag.ItemIsUserCheckable)
                 row.setCheckState(SHOW, _check(key not in self._hidden))
                 row.setToolTip(SHOW, "Show or hide this curve")
-                if expression:
+                if key in self._rotations:
+                    row.setToolTip(0, self._rotation_tip(key))
+                elif expression:
                     font = QFont(row.font(0))
                     font.setItalic(True)
                     row.setFont(0, font)
@@ -165,8 +189,27 @@ class ChannelList(QTreeWidget):
         return key in self._expressions
 
     def keyed(self) -> list[TrackKey]:
-        """The listed tracks that have keys (expression rows left out), in list order."""
-        return [key for key in self.listed() if key not in self._expressions]
+        """The listed tracks that have keys (expression and rotation rows left out), in list
+        order."""
+        return [key for key in self.listed() if key not in self._expressions | self._rotations]
+
+    def is_rotation(self, key: TrackKey) -> bool:
+        """Whether a listed row is an Euler curve of a keyed rotation ("rotation.x" …)."""
+        return key in self._rotations
+
+    def rotation_rows(self) -> list[TrackKey]:
+        """The listed rotation rows, in list order."""
+        return [key for key in self.listed() if key in self._rotations]
+
+    def _rotation_tip(self, key: TrackKey) -> str:
+        document = self._document
+        mode = document.scene_object(key[0]).orientation
+        count = len(getattr(mode, "frames", ()))
+        order = document.euler_order(key[0]).upper()
+        return (
+            f"{key[0]}.{key[1]}: {count} rotation key{'' if count == 1 else 's'} "
+            f"(degrees, Euler order {order})\nKeys are quaternions: a key moves on all three curves"
+        )
 
     def current(self) -> TrackKey | None:
         """The (object, channel) of the current row (the last clicked), or None."""
@@ -201,7 +244,9 @@ class ChannelList(QTreeWidget):
     def follow_key_count(self, key: TrackKey) -> None:
         """Bring a row's tooltip up to date with its track's key count."""
         row = self.row(key)
-        if row is not None and key not in self._expressions:
+        if row is not None and key in self._rotations:
+            row.setToolTip(0, self._rotation_tip(key))
+        elif row is not None and key not in self._expressions:
             row.setToolTip(0, channel_tip(key, len(self._document.track(*key))))
 
     def needed_width(self) -> int:
@@ -247,7 +292,7 @@ class ChannelList(QTreeWidget):
         self._filling = True
         try:
             for row, (obj, channel) in self._rows():
-                if (obj, channel) in self._expressions:
+                if (obj, channel) in self._expressions | self._rotations:
                     continue
                 state = _check(document.is_locked(obj, channel))
                 if row.checkState(LOCK) != state:
@@ -263,6 +308,11 @@ class ChannelList(QTreeWidget):
                 "(Channel ▸ Convert to Keys bakes it)"
             )
             return
+        if column == 0 and key in self._rotations:
+            self.message.emit(
+                f"{key[0]}.{key[1]} is a keyed rotation: click a diamond to select a key"
+            )
+            return
         if column != 0 or key in self._hidden or self._document.is_locked(*key):
             return
         count = len(self._document.track(*key))
@@ -272,4 +322,5 @@ class ChannelList(QTreeWidget):
         if self._filling or row is None:
             return
         key: TrackKey = row.data(0, _KEY_ROLE)
-        self._document.set_active_channel(key)
+        if key not in self._rotations:
+            self._document.set_active_channel(key)

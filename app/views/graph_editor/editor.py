@@ -32,6 +32,7 @@ from app.changes import DocumentChange
 from app.document import Document
 from app.selection import HandleSelection, Selection
 from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT_DIM
+from app.views.drag import Drag, key_snap
 from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.graph_editor import actions
 from app.views.graph_editor.channel_list import ChannelList
@@ -39,12 +40,15 @@ from app.views.graph_editor.curve_copies import CurveCopies
 from app.views.graph_editor.expression_item import ExpressionItem
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
+from app.views.graph_editor.rotation_drag import start_rotation_drag
+from app.views.graph_editor.rotation_item import ROTATION_AXES, RotationItem
 from app.views.graph_editor.slider_overlay import SliderController
 from app.views.graph_editor.sliders import SLIDER_TOOLS, slider_tool
 from app.views.graph_editor.velocity import VelocityOverlay
 from app.views.plot_items import skip_hover_while_dragging
 from app.views.staged import big, next_turn
 from core.edits import TrackEdit
+from core.euler import euler_curves
 from core.track import INTERPOLATIONS, KeyClipboard
 
 __all__ = ["GraphEditor"]
@@ -108,13 +112,13 @@ class _FrameLine(pg.InfiniteLine):
         )
 
     def hoverEvent(self, ev: Any) -> None:
-        if not ev.isExit() and self._editor._hit(ev.scenePos()) is not None:
+        if not ev.isExit() and self._editor._picks(ev.scenePos()):
             self.setMouseHover(False)
             return
         super().hoverEvent(ev)
 
     def mouseDragEvent(self, ev: Any) -> None:
-        if ev.isStart() and self._editor._hit(ev.buttonDownScenePos()) is not None:
+        if ev.isStart() and self._editor._picks(ev.buttonDownScenePos()):
             ev.ignore()
             return
         super().mouseDragEvent(ev)
@@ -159,6 +163,8 @@ class GraphEditor(QWidget):
         self._deferred: list[TrackItem] = []  # hidden curves a big rebuild shows a turn each
         self._frame_deferred = False
         self._expression_items: dict[TrackKey, ExpressionItem] = {}
+        self._rotation_items: dict[TrackKey, RotationItem] = {}
+        self._rotation_drag: Drag | None = None
         self.last_message = ""
         """The last ``statusMessage`` said (empty: none yet)."""
         self._clipboard: dict[TrackKey, tuple[KeyClipboard, float]] = {}
@@ -267,6 +273,7 @@ class GraphEditor(QWidget):
         document.selectionChanged.connect(self._selection_changed)
         document.currentFrameChanged.connect(self._current_frame_changed)
         document.locksChanged.connect(self._locks_changed)
+        document.rotationViewChanged.connect(self._refresh_rotations)
         self._rebuild()
         self._current_frame_changed(document.current_frame)
         if frame_axis is None:
@@ -832,6 +839,9 @@ class GraphEditor(QWidget):
         """Esc: abandon the drag (or slider) in progress and restore the state from before it."""
         self.slider.cancel()
         self._gestures.cancel()
+        if self._rotation_drag is not None:
+            self._rotation_drag.cancel()
+            self._rotation_drag = None
         self._show_box()
 
     # --- following the document ----------------------------------------------------------------
@@ -855,6 +865,11 @@ class GraphEditor(QWidget):
         if any("channels" in change.parts(name) for name in reshaped):
             self._rebuild()
             return
+        if any("orientation" in change.parts(name) for name in reshaped):
+            if self._rotation_rows_changed():
+                self._rebuild()
+                return
+            self._refresh_rotations()
         document = self.document
         for name, channel, record in change.key_edits():
             key = (name, channel)
@@ -935,6 +950,9 @@ class GraphEditor(QWidget):
         for expression in self._expression_items.values():
             self.view_box.removeItem(expression)
         self._expression_items = {}
+        for rotation in self._rotation_items.values():
+            self.view_box.removeItem(rotation)
+        self._rotation_items = {}
         self._sync_items()
         self._fit_channel_list()
         self.channelsChanged.emit()
@@ -946,7 +964,17 @@ class GraphEditor(QWidget):
         items: dict[TrackKey, TrackItem] = {}
         made: list[TrackItem] = []
         expressions: dict[TrackKey, ExpressionItem] = {}
+        rotations: dict[TrackKey, RotationItem] = {}
         for key in self.channel_list.shown():
+            if self.channel_list.is_rotation(key):
+                drawn_rotation = self._rotation_items.pop(key, None)
+                if drawn_rotation is None:
+                    axis = ROTATION_AXES.index(key[1][-1])
+                    drawn_rotation = RotationItem(key, axis, self.channel_list.colour(key))
+                    drawn_rotation.setZValue(10)
+                    self.view_box.addItem(drawn_rotation, ignoreBounds=True)
+                rotations[key] = drawn_rotation
+                continue
             if self.channel_list.is_expression(key):
                 drawn = self._expression_items.pop(key, None)
                 if drawn is None:
@@ -975,8 +1003,12 @@ class GraphEditor(QWidget):
             self.view_box.removeItem(item)
         for expression in self._expression_items.values():
             self.view_box.removeItem(expression)
+        for rotation in self._rotation_items.values():
+            self.view_box.removeItem(rotation)
         self._items = items
         self._expression_items = expressions
+        self._rotation_items = rotations
+        self._refresh_rotations()
         if big(sum(len(item.track) for item in made)):
             for item in made:
                 item.defer_sampling()
@@ -1063,6 +1095,8 @@ class GraphEditor(QWidget):
                 values = expression.values_between(first, last)
                 if values.size and np.all(np.isfinite(values)):
                     corners.append(np.array([[first, values.min()], [last, values.max()]]))
+        if selection is None:
+            corners += [item.bounds() for item in self._rotation_items.values()]
         if not corners:
             return None
         stacked = np.concatenate(corners)
@@ -1123,6 +1157,14 @@ class GraphEditor(QWidget):
         scene_pos = ev.scenePos()
         modifiers = _modifiers(ev.modifiers())
         hit = self._hit(scene_pos)
+        rotation = self._rotation_hit(scene_pos, hit)
+        if rotation is not None:
+            if not ev.double():
+                self.document.set_selected_keys({})
+                self.document.set_selected_rotation_key(rotation[0][0], rotation[1])
+            return
+        if not modifiers.shift and not modifiers.ctrl:
+            self.document.set_selected_rotation_key(None)
         if ev.double():
             if hit is None:
                 curve = self._curve_near(scene_pos)
@@ -1136,12 +1178,25 @@ class GraphEditor(QWidget):
         point = self._view_point(scene_pos)
         pixels = (scene_pos.x() - press.x(), scene_pos.y() - press.y())
         modifiers = _modifiers(ev.modifiers())
+        if self._rotation_drag is not None and not ev.isStart():
+            if ev.isFinish():
+                self._rotation_drag.move(point, pixels, modifiers)
+                self._rotation_drag.finish()
+                self._rotation_drag = None
+            else:
+                self._rotation_drag.move(point, pixels, modifiers)
+            return
         if ev.isStart():
             self.cancel_drag()
             self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
             if not self._objects:
                 return
             hit = self._hit(press)
+            rotation = self._rotation_hit(press, hit)
+            if rotation is not None:
+                self._start_rotation_drag(rotation, press)
+                self._rotation_drag_move(point, pixels, modifiers)
+                return
             curve = self._curve_near(press) if hit is None else None
             gestures.press(self._view_point(press), hit, modifiers, curve)
             gestures.move(point, pixels, modifiers)
@@ -1160,3 +1215,93 @@ class GraphEditor(QWidget):
         corners = QRectF(self.view_to_scene(*box[0]), self.view_to_scene(*box[1])).normalized()
         self._box.setRect(self.view_box.mapRectFromScene(corners))
         self._box.show()
+
+    # --- keyed rotations: three Euler curves per object (``rotation_item``) --------------------
+
+    def rotation_item(self, axis: str, obj: str | None = None) -> RotationItem | None:
+        """The item drawing obj's "rotation.<axis>" curve (obj None: the active object's), or
+        None if it is hidden or not listed."""
+        key = self._key(f"rotation.{axis}", obj)
+        return None if key is None else self._rotation_items.get(key)
+
+    def rotation_tracks(self) -> list[TrackKey]:
+        """The shown rotation rows, in list order."""
+        return list(self._rotation_items)
+
+    def _rotation_rows_changed(self) -> bool:
+        from app.views.graph_editor.channel_list import rotation_keys
+
+        wanted = [key for name in self._objects for key in rotation_keys(self.document, name)]
+        return wanted != self.channel_list.rotation_rows()
+
+    def _refresh_rotations(self) -> None:
+        """Sample each listed keyed rotation again (after an edit or another Euler order)."""
+        document = self.document
+        chosen = document.selected_rotation_key
+        by_object: dict[str, list[RotationItem]] = {}
+        for item in self._rotation_items.values():
+            by_object.setdefault(item.key[0], []).append(item)
+        for name, items in by_object.items():
+            mode = document.keyed_orientation(name)
+            if mode is None:
+                continue
+            frames, angles, at_keys = euler_curves(mode, document.euler_order(name))
+            for item in items:
+                a = item.axis
+                item.set_curve(frames, angles[:, a], np.asarray(mode.frames), at_keys[:, a])
+                item.set_selected(chosen[1] if chosen is not None and chosen[0] == name else None)
+        for key in self.channel_list.rotation_rows():
+            self.channel_list.follow_key_count(key)
+
+    def _picks(self, scene_pos: QPointF) -> bool:
+        """Whether a press there would pick a key, handle or rotation key."""
+        hit = self._hit(scene_pos)
+        return hit is not None or self._rotation_hit(scene_pos, None) is not None
+
+    def _rotation_hit(self, scene_pos: QPointF, hit: Hit | None) -> tuple[TrackKey, int] | None:
+        """(row, key index) of the rotation key nearest a scene position, if nearer than the
+        track key or handle ``hit`` (a tie goes to the track)."""
+        best: tuple[float, TrackKey, int] | None = None
+        for key, item in self._rotation_items.items():
+            found = item.hit(scene_pos)
+            if found is not None and (best is None or found[0] < best[0]):
+                best = (found[0], key, found[1])
+        if best is None:
+            return None
+        if hit is not None:
+            track = self._items[hit.track].hit(scene_pos)
+            if track is not None and track.distance <= best[0]:
+                return None
+        return best[1], best[2]
+
+    def _start_rotation_drag(self, rotation: tuple[TrackKey, int], press: QPointF) -> None:
+        (obj, channel), index = rotation
+        mode = self.document.keyed_orientation(obj)
+        if mode is None:
+            return
+        others = np.delete(np.asarray(mode.frames), index)
+
+        def snap(anchor: tuple[float, float]) -> Any:
+            return key_snap(
+                self.snapping,
+                anchor,
+                fps=self.document.scene.fps,
+                current_frame=float(self.document.current_frame),
+                key_frames=np.concatenate([self.key_frames({}), others]),
+                value_step=self.value_step(),
+            )
+
+        self.document.set_selected_keys({})
+        self._rotation_drag = start_rotation_drag(
+            self.document,
+            obj,
+            index,
+            ROTATION_AXES.index(channel[-1]),
+            self._view_point(press),
+            snap,
+            self.say,
+        )
+
+    def _rotation_drag_move(self, point: Point, pixels: Point, modifiers: Modifiers) -> None:
+        if self._rotation_drag is not None:
+            self._rotation_drag.move(point, pixels, modifiers)

@@ -1,0 +1,197 @@
+"""Keyed rotation in the graph editor (issue 10 §1): an orientation with keys is listed as three
+Euler curves "rotation.x/y/z" (degrees, in the object's order, filtered so they never jump by
+360°), its keys dragged there through real mouse events rebuild the stored quaternion (one undo
+step), and the key's frame moves on all three curves."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QMouseEvent
+from PySide6.QtWidgets import QApplication
+
+from app.document import Document
+from app.views.graph_editor import GraphEditor
+from core.euler import euler_to_quaternions, quaternions_to_euler
+from core.orientation import FixedOrientation, KeyedOrientation
+from core.scene import Scene, SceneObject
+from core.track import Track
+
+LEFT = Qt.MouseButton.LeftButton
+NO_BUTTON = Qt.MouseButton.NoButton
+NO_MOD = Qt.KeyboardModifier.NoModifier
+ANGLES = np.array([[0.0, 0.0, 0.0], [30.0, 20.0, 170.0], [60.0, -10.0, 340.0]])
+FRAMES = np.array([1.0, 12.0, 24.0])
+
+
+def _scene() -> Scene:
+    keys = euler_to_quaternions(ANGLES, "xyz")
+    spinner = SceneObject(
+        "spinner",
+        orientation=KeyedOrientation(FRAMES, keys, "slerp"),
+        tracks={"y": Track.from_keys([1.0, 24.0], [0.0, 2.0])},
+    )
+    return Scene(frame_range=(1.0, 30.0), objects=[spinner])
+
+
+@pytest.fixture
+def editor(qtbot):
+    document = Document(_scene())
+    document.set_selected_object("spinner")
+    widget = GraphEditor(document)
+    qtbot.addWidget(widget)
+    widget.resize(900, 480)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.frame_all()
+    QApplication.processEvents()
+    return widget
+
+
+def _send(editor: GraphEditor, kind, pixel: QPoint, button=LEFT, buttons=LEFT, mods=NO_MOD):
+    viewport = editor.plot.viewport()
+    event = QMouseEvent(
+        kind, QPointF(pixel), QPointF(viewport.mapToGlobal(pixel)), button, buttons, mods
+    )
+    QApplication.sendEvent(viewport, event)
+
+
+def _drag(qtbot, editor: GraphEditor, start: QPoint, end: QPoint, steps: int = 6) -> None:
+    _send(editor, QEvent.Type.MouseButtonPress, start)
+    for i in range(1, steps + 1):
+        qtbot.wait(10)
+        _send(editor, QEvent.Type.MouseMove, start + (end - start) * (i / steps), NO_BUTTON)
+    qtbot.wait(10)
+    _send(editor, QEvent.Type.MouseButtonRelease, end, buttons=NO_BUTTON)
+
+
+def _stored(editor: GraphEditor) -> KeyedOrientation:
+    mode = editor.document.scene_object("spinner").orientation
+    assert isinstance(mode, KeyedOrientation)
+    return mode
+
+
+def _rotation(q) -> np.ndarray:
+    """A quaternion as its rotation matrix (so q and −q compare equal)."""
+    w, x, y, z = np.asarray(q) / np.linalg.norm(q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)],
+            [2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)],
+            [2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def test_a_keyed_orientation_is_listed_as_three_filtered_euler_curves(editor):
+    rows = [key[1] for key in editor.listed_tracks()]
+    assert rows == ["y", "rotation.x", "rotation.y", "rotation.z"]
+    assert editor.channel_list.keyed() == [("spinner", "y")]
+    z = editor.rotation_item("z")
+    assert z is not None
+    frames, values = z.samples
+    key_frames, key_values = z.keys
+    np.testing.assert_array_equal(key_frames, FRAMES)
+    # 0 → 170 → 340 reads as one rising curve, not 170 → −20 (a jump of 360°).
+    np.testing.assert_allclose(key_values, [0.0, 170.0, 340.0], atol=1e-9)
+    assert np.all(np.abs(np.diff(values)) < 30.0)
+    for axis in "xy":
+        item = editor.rotation_item(axis)
+        assert item is not None
+        np.testing.assert_allclose(item.keys[1], ANGLES[:, "xyz".index(axis)], atol=1e-9)
+    # What is drawn is what plays: the samples are the orientation at the sampled frames.
+    angles = np.column_stack([editor.rotation_item(a).samples[1] for a in "xyz"])
+    played = _stored(editor).orientations(frames)
+    drawn = euler_to_quaternions(angles, "xyz")
+    np.testing.assert_allclose(
+        [_rotation(q) for q in drawn], [_rotation(q) for q in played], atol=1e-9
+    )
+
+
+def test_dragging_a_rotation_key_rebuilds_its_quaternion_and_undo_restores_it(qtbot, editor):
+    document = editor.document
+    before = np.array(_stored(editor).quaternions)
+    item = editor.rotation_item("x")
+    assert item is not None
+    start = editor.view_to_widget(12.0, 30.0)
+    end = editor.view_to_widget(12.0, 30.0 + 25.0)
+    end = QPoint(start.x(), end.y())
+    _drag(qtbot, editor, start, end)
+    assert document.selected_rotation_key == ("spinner", 1)
+    stored = _stored(editor)
+    np.testing.assert_array_equal(stored.frames, FRAMES)
+    new_x = float(item.keys[1][1])
+    assert new_x == pytest.approx(55.0, abs=1.5)  # 25° up, to a pixel
+    expected = euler_to_quaternions([new_x, 20.0, 170.0], "xyz")
+    np.testing.assert_allclose(_rotation(stored.quaternions[1]), _rotation(expected), atol=1e-9)
+    np.testing.assert_array_equal(stored.quaternions[[0, 2]], before[[0, 2]])
+    np.testing.assert_allclose(
+        quaternions_to_euler(stored.quaternions[1])[1:], [20, 170], atol=1e-9
+    )
+    assert document.undo_stack.count() == 1
+    assert document.undo_stack.undoText() == "Move rotation key"
+    document.undo()
+    np.testing.assert_array_equal(_stored(editor).quaternions, before)
+    np.testing.assert_allclose(editor.rotation_item("x").keys[1], ANGLES[:, 0], atol=1e-9)
+    document.redo()
+    np.testing.assert_allclose(
+        _rotation(_stored(editor).quaternions[1]), _rotation(expected), atol=1e-9
+    )
+
+
+def test_dragging_sideways_moves_the_key_on_all_three_curves(qtbot, editor):
+    start = editor.view_to_widget(12.0, 20.0)  # the key on the y curve
+    end = editor.view_to_widget(16.0, 20.0)
+    _drag(qtbot, editor, start, QPoint(end.x(), start.y()))
+    stored = _stored(editor)
+    np.testing.assert_array_equal(stored.frames, [1.0, 16.0, 24.0])  # snapped to whole frames
+    for axis in "xyz":
+        np.testing.assert_array_equal(editor.rotation_item(axis).keys[0], [1.0, 16.0, 24.0])
+    np.testing.assert_allclose(
+        _rotation(stored.quaternions[1]),
+        _rotation(euler_to_quaternions(ANGLES[1], "xyz")),
+        atol=1e-9,
+    )
+    # Past the next key: refused, said, and the key stays where it last could be.
+    start = editor.view_to_widget(16.0, 20.0)
+    beyond = editor.view_to_widget(27.0, 20.0)
+    _drag(qtbot, editor, start, QPoint(beyond.x(), start.y()))
+    assert 16.0 <= _stored(editor).frames[1] < 24.0
+    assert "between its neighbours" in editor.last_message
+    assert editor.document.undo_stack.count() == 2
+
+
+def test_another_euler_order_reads_the_same_keys_again(editor):
+    document = editor.document
+    before = np.array(_stored(editor).quaternions)
+    document.set_euler_order("spinner", "zyx")
+    values = np.column_stack([editor.rotation_item(a).keys[1] for a in "xyz"])
+    np.testing.assert_array_equal(_stored(editor).quaternions, before)
+    assert document.undo_stack.count() == 0
+    np.testing.assert_allclose(
+        [_rotation(q) for q in euler_to_quaternions(values, "zyx")],
+        [_rotation(q) for q in before],
+        atol=1e-9,
+    )
+    with pytest.raises(ValueError, match="order: expected one of"):
+        document.set_euler_order("spinner", "xxy")
+
+
+def test_rows_follow_the_orientation_mode(editor):
+    document = editor.document
+    document.apply_edit("Fix", "spinner", lambda o: o.set_orientation(FixedOrientation()))
+    assert [key[1] for key in editor.listed_tracks()] == ["y"]
+    assert editor.rotation_tracks() == []
+    document.undo()
+    assert len(editor.rotation_tracks()) == 3
+    one_key = KeyedOrientation([5.0], [[1.0, 0.0, 0.0, 0.0]])
+    document.apply_edit("Keys", "spinner", lambda o: o.set_orientation(one_key))
+    np.testing.assert_array_equal(editor.rotation_item("y").keys[0], [5.0])
+
+
+def test_a_screenshot_shows_the_three_curves(editor, tmp_path):
+    editor.document.set_selected_rotation_key("spinner", 1)
+    path = tmp_path / "rotation.png"
+    assert editor.grab().save(str(path))
+    assert editor.rotation_item("x").selected == 1
