@@ -11,6 +11,9 @@ channel (the Document's active channel if it is one, else the selected object's 
 live errors: as the text is typed it is parsed, and the column and reason are shown in red
 under the field; Enter applies a valid text as one undo step, never an invalid one (what the
 scene refuses — an unknown channel, a cycle — is shown the same way).
+
+The Rotation key section (``rotation_key_box``, shown while the selected object's orientation is
+keyed) has the selected rotation key's frame and Euler angles, in the object's Euler order.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.changes import DocumentChange
 from app.describe import describe_orientation, describe_path, describe_timing
+from app.views.rotation_key_box import RotationKeyBox
 from core.expressions import ExpressionError, parse
 from core.track import INTERPOLATIONS, TANGENT_MODES, TrackEdit
 
@@ -177,6 +181,8 @@ class Inspector(QWidget):
         column = QVBoxLayout(content)
         column.setContentsMargins(6, 6, 6, 6)
         column.addWidget(self.key_box)
+        self.rotation_box = RotationKeyBox(document, content)
+        column.addWidget(self.rotation_box)
         self._make_expression_box()
         column.addWidget(self.expression_box)
         column.addWidget(self.object_box)

@@ -195,3 +195,71 @@ def test_a_screenshot_shows_the_three_curves(editor, tmp_path):
     path = tmp_path / "rotation.png"
     assert editor.grab().save(str(path))
     assert editor.rotation_item("x").selected == 1
+
+
+# --- the inspector's Rotation key section ---------------------------------------------------------
+
+
+@pytest.fixture
+def both(qtbot, editor):
+    from app.views.inspector import Inspector
+
+    inspector = Inspector(editor.document)
+    qtbot.addWidget(inspector)
+    inspector.resize(320, 700)
+    inspector.show()
+    qtbot.waitExposed(inspector)
+    return editor, inspector
+
+
+def _type(qtbot, spin, text: str) -> None:
+    spin.lineEdit().selectAll()
+    qtbot.keyClicks(spin.lineEdit(), text)
+    qtbot.keyClick(spin.lineEdit(), Qt.Key.Key_Return)
+
+
+def test_the_inspector_shows_and_takes_the_clicked_keys_euler_angles(qtbot, both, tmp_path):
+    editor, inspector = both
+    box = inspector.rotation_box
+    assert box.isVisible() and box.shown_key is None
+    assert not box.angle_spins[0].isEnabled()
+    pixel = editor.view_to_widget(12.0, 170.0)  # the key on the z curve
+    qtbot.mouseClick(editor.plot.viewport(), LEFT, NO_MOD, pixel)
+    assert editor.document.selected_rotation_key == ("spinner", 1)
+    assert box.shown_key == ("spinner", 1)
+    np.testing.assert_allclose(box.angles(), ANGLES[1], atol=5e-4)
+    assert box.frame_spin.value() == 12.0
+    before = np.array(_stored(editor).quaternions)
+    _type(qtbot, box.angle_spins[1], "-35")
+    stored = _stored(editor)
+    expected = euler_to_quaternions([30.0, -35.0, 170.0], "xyz")
+    np.testing.assert_allclose(_rotation(stored.quaternions[1]), _rotation(expected), atol=1e-6)
+    assert editor.document.undo_stack.undoText() == "Set rotation key"
+    np.testing.assert_allclose(editor.rotation_item("y").keys[1][1], -35.0, atol=1e-6)
+    _type(qtbot, box.frame_spin, "30")  # past the last key: refused, said
+    assert "between its neighbours" in box.message_label.text()
+    assert box.message_label.isVisibleTo(box)
+    np.testing.assert_array_equal(_stored(editor).frames, FRAMES)
+    inspector.grab().save(str(tmp_path / "inspector.png"))
+    editor.document.undo()
+    np.testing.assert_array_equal(_stored(editor).quaternions, before)
+    np.testing.assert_allclose(box.angles(), ANGLES[1], atol=5e-4)
+
+
+def test_the_inspectors_order_is_the_graph_editors(qtbot, both):
+    editor, inspector = both
+    box = inspector.rotation_box
+    editor.document.set_selected_rotation_key("spinner", 2)
+    box.order_combo.setCurrentIndex(5)
+    box.order_combo.activated.emit(5)
+    assert editor.document.euler_order("spinner") == "zyx"
+    shown = np.array(box.angles())
+    np.testing.assert_allclose(
+        _rotation(euler_to_quaternions(shown, "zyx")),
+        _rotation(_stored(editor).quaternions[2]),
+        atol=1e-5,
+    )
+    np.testing.assert_allclose([editor.rotation_item(a).keys[1][2] for a in "xyz"], shown,
+                               atol=5e-4)  # fmt: skip
+    editor.document.set_selected_object(None)
+    assert not box.isVisible()
