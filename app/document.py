@@ -64,7 +64,13 @@ from app.selection import (
 )
 from core import keytools, organise, validate
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
-from core.euler import EULER_ORDERS, euler_curves, with_key_angles
+from core.euler import (
+    EULER_ORDERS,
+    euler_curves,
+    with_key_angles,
+    with_key_inserted,
+    without_key,
+)
 from core.expressions import parse
 from core.organise import Arrangement, arrange
 from core.orientation import KeyedOrientation
@@ -1308,3 +1314,26 @@ class Document(QObject):
             raise ValueError(f"obj: {obj!r} has no keyed orientation")
         edited = with_key_angles(mode, index, angles, self.euler_order(obj), frame)
         self.apply_edit("Set rotation key", obj, lambda o: o.set_orientation(edited))
+
+    def insert_rotation_key(self, obj: str, frame: float) -> int:
+        """Key obj's keyed rotation at frame with the rotation that plays there: one undo step
+        "Insert rotation key"; the key becomes the selected rotation key. Returns its index (a
+        key already within KEY_MERGE of frame is selected, nothing inserted)."""
+        mode = self.keyed_orientation(obj)
+        if mode is None:
+            raise ValueError(f"obj: {obj!r} has no keyed orientation")
+        edited, index = with_key_inserted(mode, frame)
+        if edited is not mode:
+            self.apply_edit("Insert rotation key", obj, lambda o: o.set_orientation(edited))
+        self.set_selected_rotation_key(obj, index)
+        return index
+
+    def delete_rotation_key(self, obj: str, index: int) -> None:
+        """Remove key ``index`` of obj's keyed rotation: one undo step "Delete rotation key"
+        (the last key leaves a fixed orientation at its rotation)."""
+        mode = self.keyed_orientation(obj)
+        if mode is None:
+            raise ValueError(f"obj: {obj!r} has no keyed orientation")
+        edited = without_key(mode, index)
+        self.apply_edit("Delete rotation key", obj, lambda o: o.set_orientation(edited))
+        self.set_selected_rotation_key(None)

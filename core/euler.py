@@ -12,7 +12,8 @@ and each angle is only defined up to whole turns, so angles read from quaternion
 Euler filter; ``core.keytools.euler_filter`` applies it to three tracks). ``euler_curves``
 samples a ``KeyedOrientation`` (slerp or squad, as it plays) and filters the samples together,
 so the keys' angles are the curves' values at the key frames and no curve jumps by 360°.
-``with_key_angles`` rebuilds one key's quaternion from three angles: keys stay quaternions.
+``with_key_angles`` rebuilds one key's quaternion from three angles: keys stay quaternions;
+``with_key_inserted`` and ``without_key`` add a key where the rotation plays and remove one.
 """
 
 from __future__ import annotations
@@ -22,8 +23,9 @@ from numpy.typing import ArrayLike
 
 from core import validate
 from core.curve import FloatArray
-from core.orientation import KeyedOrientation
+from core.orientation import FixedOrientation, KeyedOrientation, OrientationMode
 from core.quaternion import as_quaternion_array, multiply_rows, normalized_rows
+from core.track import KEY_MERGE
 
 __all__ = [
     "CURVE_SAMPLES",
@@ -33,6 +35,8 @@ __all__ = [
     "euler_to_quaternions",
     "quaternions_to_euler",
     "with_key_angles",
+    "with_key_inserted",
+    "without_key",
 ]
 
 EULER_ORDERS = ("xyz", "xzy", "yxz", "yzx", "zxy", "zyx")
@@ -218,3 +222,39 @@ def with_key_angles(
             )
         frames[i] = f
     return KeyedOrientation(frames, quaternions, orientation.method, orientation.bank)
+
+
+def with_key_inserted(orientation: KeyedOrientation, frame: float) -> tuple[KeyedOrientation, int]:
+    """(a copy with a key at ``frame`` holding the rotation that plays there, bank left out;
+    the new key's index). With slerp nothing else changes (a slerp arc split is the same arc);
+    squad passes through the same rotation there but reshapes the neighbouring segments. A
+    frame within KEY_MERGE of a key changes nothing (that key's index is returned)."""
+    if not isinstance(orientation, KeyedOrientation):
+        raise ValueError(f"orientation: expected a KeyedOrientation, got {orientation!r}")
+    f = validate.finite(frame, "frame")
+    frames = np.asarray(orientation.frames)
+    near = np.flatnonzero(np.abs(frames - f) <= KEY_MERGE)
+    if near.size:
+        return orientation, int(near[0])
+    at = int(np.searchsorted(frames, f))
+    q = np.asarray(_bare(orientation).orientations(np.array([f])))[0]
+    keys = np.insert(np.asarray(orientation.quaternions), at, q, axis=0)
+    edited = KeyedOrientation(np.insert(frames, at, f), keys, orientation.method, orientation.bank)
+    return edited, at
+
+
+def without_key(orientation: KeyedOrientation, index: int) -> OrientationMode:
+    """A copy without key ``index``; removing the only key leaves a fixed orientation at that
+    key's rotation (bank kept), as Blender removes an emptied curve and keeps the pose."""
+    if not isinstance(orientation, KeyedOrientation):
+        raise ValueError(f"orientation: expected a KeyedOrientation, got {orientation!r}")
+    k = orientation.frames.shape[0]
+    i = validate.index(index, k, "index")
+    if k == 1:
+        return FixedOrientation(orientation.quaternions[0], orientation.bank)
+    return KeyedOrientation(
+        np.delete(np.asarray(orientation.frames), i),
+        np.delete(np.asarray(orientation.quaternions), i, axis=0),
+        orientation.method,
+        orientation.bank,
+    )

@@ -263,3 +263,30 @@ def test_the_inspectors_order_is_the_graph_editors(qtbot, both):
                                atol=5e-4)  # fmt: skip
     editor.document.set_selected_object(None)
     assert not box.isVisible()
+
+
+def test_i_on_a_chosen_rotation_row_keys_the_rotation_and_delete_removes_it(qtbot, editor):
+    document = editor.document
+    before = _stored(editor)
+    listed = editor.channel_list
+    row = listed.row(("spinner", "rotation.y"))
+    qtbot.mouseClick(listed.viewport(), LEFT, NO_MOD, listed.visualItemRect(row).center())
+    document.set_current_frame(6.0)
+    qtbot.keyClick(editor.plot, Qt.Key.Key_I)
+    stored = _stored(editor)
+    np.testing.assert_array_equal(stored.frames, [1.0, 6.0, 12.0, 24.0])
+    assert document.undo_stack.undoText() == "Insert rotation key"
+    assert document.selected_rotation_key == ("spinner", 1)
+    assert len(document.track("spinner", "y")) == 2  # the chosen row only
+    frames = np.linspace(0.0, 30.0, 61)  # slerp: the new key changes nothing that plays
+    np.testing.assert_allclose(
+        [_rotation(q) for q in stored.orientations(frames)],
+        [_rotation(q) for q in before.orientations(frames)],
+        atol=1e-12,
+    )
+    qtbot.keyClick(editor.plot, Qt.Key.Key_Delete)
+    np.testing.assert_array_equal(_stored(editor).frames, FRAMES)
+    assert document.undo_stack.undoText() == "Delete rotation key"
+    assert document.selected_rotation_key is None
+    document.undo()
+    np.testing.assert_array_equal(_stored(editor).frames, [1.0, 6.0, 12.0, 24.0])

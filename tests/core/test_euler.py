@@ -17,8 +17,10 @@ from core.euler import (
     euler_to_quaternions,
     quaternions_to_euler,
     with_key_angles,
+    with_key_inserted,
+    without_key,
 )
-from core.orientation import KeyedOrientation
+from core.orientation import FixedOrientation, KeyedOrientation
 from core.quaternion import Quaternion, slerp
 
 
@@ -189,3 +191,27 @@ def test_a_key_rebuilt_from_angles_keeps_the_rest():
         with_key_angles(original, 3, [0, 0, 0])
     with pytest.raises(ValueError, match="angles: expected 3 angles"):
         with_key_angles(original, 0, [[0, 0, 0], [0, 0, 0]])
+
+
+def test_inserting_a_key_keeps_what_slerp_plays_and_removing_the_last_keeps_the_pose():
+    rng = np.random.default_rng(7)
+    original = KeyedOrientation([0.0, 10.0, 30.0], rng.normal(size=(3, 4)))
+    edited, at = with_key_inserted(original, 17.5)
+    assert at == 2
+    np.testing.assert_array_equal(edited.frames, [0.0, 10.0, 17.5, 30.0])
+    frames = np.linspace(-5.0, 35.0, 401)
+    assert _same_rotation(edited.orientations(frames), original.orientations(frames)) < 1e-12
+    same, at = with_key_inserted(original, 10.0 + 1e-9)
+    assert same is original and at == 1
+    squad = KeyedOrientation(original.frames, original.quaternions, "squad")
+    split, at = with_key_inserted(squad, 17.5)
+    assert _same_rotation(split.quaternions[at], squad.orientations(17.5).as_array()) < 1e-12
+    fewer = without_key(original, 1)
+    assert isinstance(fewer, KeyedOrientation)
+    np.testing.assert_array_equal(fewer.frames, [0.0, 30.0])
+    single = KeyedOrientation([4.0], [original.quaternions[2]])
+    fixed = without_key(single, 0)
+    assert isinstance(fixed, FixedOrientation)
+    np.testing.assert_allclose(fixed.quaternion.as_array(), original.quaternions[2])
+    with pytest.raises(ValueError, match="index: expected 0 ≤ index < 1"):
+        without_key(single, 1)

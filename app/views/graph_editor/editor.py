@@ -793,15 +793,25 @@ class GraphEditor(QWidget):
 
     def delete_selected(self) -> None:
         """Delete the selected keys of shown, unlocked channels; a track whose every key goes
-        is removed with them (``Document.delete_keys``, Blender's emptied F-curve)."""
+        is removed with them (``Document.delete_keys``, Blender's emptied F-curve). With no such
+        key selected, the selected rotation key goes."""
         selection = self._editable_selection()
         if selection:
             self.document.delete_keys(selection)
+        elif self._rotation_items and self.document.selected_rotation_key is not None:
+            self.document.delete_rotation_key(*self.document.selected_rotation_key)
 
     def insert_at_current_frame(self) -> None:
         """Insert a key at the current frame on the channels chosen in the list, else on the
-        active object's shown channels (Blender's "only selected channels"), else on all shown."""
+        active object's shown channels (Blender's "only selected channels"), else on all shown.
+        A chosen rotation row keys its object's rotation (one key of the three rows)."""
         chosen = self.channel_list.chosen()
+        rotations = dict.fromkeys(k[0] for k in chosen if self.channel_list.is_rotation(k))
+        for name in rotations:  # a rotation key is one key of its three rows
+            self.document.insert_rotation_key(name, float(self.document.current_frame))
+        chosen = [key for key in chosen if not self.channel_list.is_rotation(key)]
+        if rotations and not chosen:
+            return
         active = self.document.selected_object
         skipped = [key for key in chosen if self.channel_list.is_expression(key)]
         if not chosen:
