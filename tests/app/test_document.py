@@ -1282,8 +1282,9 @@ EDITS = {
     ),
 }
 EDITS_TESTED_ALONE = {"add_camera", "convert_to_keys", "rename_channel"}
-"""Edits that need a scene of their own (tested below or in test_channel_operations, one undo
-step each too)."""
+EDITS_TESTED_ALONE |= {"set_rotation_key", "insert_rotation_key", "delete_rotation_key"}
+"""Edits that need a scene of their own (tested below, in test_channel_operations or, the rotation
+keys, in test_graph_rotation; one undo step each too)."""
 
 NOT_EDITS = {
     "scene",
@@ -1328,6 +1329,13 @@ NOT_EDITS = {
     "set_active_channel",
     "activeChannelChanged",
     "is_builtin_channel",
+    "keyed_orientation",
+    "euler_order",
+    "set_euler_order",
+    "selected_rotation_key",
+    "set_selected_rotation_key",
+    "rotation_key_angles",
+    "rotationViewChanged",
 }
 """Public Document members that are not edits (queries, selection, files, the hosts' side)."""
 

@@ -290,3 +290,67 @@ def test_i_on_a_chosen_rotation_row_keys_the_rotation_and_delete_removes_it(qtbo
     assert document.selected_rotation_key is None
     document.undo()
     np.testing.assert_array_equal(_stored(editor).frames, [1.0, 6.0, 12.0, 24.0])
+
+
+# --- the Document's rotation key edits ------------------------------------------------------------
+
+
+def _keys_of(document: Document) -> tuple[list, list]:
+    mode = document.scene_object("spinner").orientation
+    return list(getattr(mode, "frames", [])), np.asarray(mode.quaternions).tolist()  # type: ignore
+
+
+@pytest.mark.parametrize(
+    "edit",
+    [
+        lambda d: d.set_rotation_key("spinner", 1, [10.0, 20.0, 30.0], 14.0),
+        lambda d: d.insert_rotation_key("spinner", 18.0),
+        lambda d: d.delete_rotation_key("spinner", 0),
+    ],
+    ids=["set_rotation_key", "insert_rotation_key", "delete_rotation_key"],
+)
+def test_each_rotation_key_edit_is_one_step_that_undo_and_redo_restore(edit):
+    document = Document(_scene())
+    before = _keys_of(document)
+    edit(document)
+    after = _keys_of(document)
+    assert after != before and document.undo_stack.count() == 1
+    for _ in range(2):
+        document.undo()
+        assert _keys_of(document) == before
+        document.redo()
+        assert _keys_of(document) == after
+
+
+def test_rotation_view_state_follows_renames_and_is_checked():
+    document = Document(_scene())
+    document.set_euler_order("spinner", "yzx")
+    document.set_selected_rotation_key("spinner", 2)
+    document.rename_object("spinner", "top")
+    assert document.euler_order("top") == "yzx"
+    assert document.selected_rotation_key == ("top", 2)
+    document.delete_rotation_key("top", 2)
+    assert document.selected_rotation_key is None
+    with pytest.raises(ValueError, match="index: expected 0 ≤ index < 2"):
+        document.set_selected_rotation_key("top", 5)
+    document.apply_edit("Fix", "top", lambda o: o.set_orientation(FixedOrientation()))
+    with pytest.raises(ValueError, match="obj: 'top' has no keyed orientation"):
+        document.set_rotation_key("top", 0, [0, 0, 0])
+    document.new_scene(_scene())
+    assert document.euler_order("spinner") == "xyz"
+
+
+def test_esc_during_a_rotation_key_drag_puts_the_key_back(qtbot, editor):
+    before = np.array(_stored(editor).quaternions)
+    start = editor.view_to_widget(24.0, 60.0)  # the last key on the x curve
+    end = editor.view_to_widget(20.0, 90.0)
+    _send(editor, QEvent.Type.MouseButtonPress, start)
+    for i in range(1, 5):
+        qtbot.wait(10)
+        _send(editor, QEvent.Type.MouseMove, start + (end - start) * (i / 4), NO_BUTTON)
+    assert not np.array_equal(_stored(editor).quaternions, before)  # live while dragging
+    qtbot.keyClick(editor.plot, Qt.Key.Key_Escape)
+    _send(editor, QEvent.Type.MouseButtonRelease, end, buttons=NO_BUTTON)
+    np.testing.assert_array_equal(_stored(editor).quaternions, before)
+    np.testing.assert_array_equal(_stored(editor).frames, FRAMES)
+    assert editor.document.undo_stack.count() == 0
