@@ -354,3 +354,26 @@ def test_esc_during_a_rotation_key_drag_puts_the_key_back(qtbot, editor):
     np.testing.assert_array_equal(_stored(editor).quaternions, before)
     np.testing.assert_array_equal(_stored(editor).frames, FRAMES)
     assert editor.document.undo_stack.count() == 0
+
+
+def test_the_channel_menus_euler_order_rereads_the_curves(editor):
+    menu = editor.euler_order_menu
+    assert menu in [a.menu() for a in editor.channel_menu.actions() if a.menu() is not None]
+    menu.aboutToShow.emit()
+    checked = [a.text() for a in menu.actions() if a.isChecked()]
+    assert checked == ["XYZ"]
+    before = np.array(_stored(editor).quaternions)
+    old = editor.rotation_item("z").samples[1].copy()
+    next(a for a in menu.actions() if a.text() == "YXZ").trigger()
+    assert editor.document.euler_order("spinner") == "yxz"
+    assert not np.allclose(editor.rotation_item("z").samples[1], old)
+    values = np.column_stack([editor.rotation_item(a).keys[1] for a in "xyz"])
+    np.testing.assert_allclose(
+        [_rotation(q) for q in euler_to_quaternions(values, "yxz")],
+        [_rotation(q) for q in before],
+        atol=1e-9,
+    )
+    np.testing.assert_array_equal(_stored(editor).quaternions, before)
+    editor.document.set_selected_object(None)
+    assert not editor.set_euler_order("xyz")
+    assert "no rotation keys" in editor.last_message

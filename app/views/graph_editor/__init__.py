@@ -11,6 +11,9 @@ How the pieces fit (each module says its own job):
 - ``expression_item.ExpressionItem`` — one per shown expression channel: its dashed curve over
   the visible frames, evaluated lazily, never picked (the key tools skip expression rows and
   say so; Channel ▸ Convert to Keys bakes one to a track);
+- ``rotation_item.RotationItem`` — one per shown "rotation.x/y/z" row of an object with a keyed
+  orientation: that Euler curve (degrees, ``core.euler``) and its key diamonds;
+  ``rotation_drag`` (Qt-free) drags a rotation key, rebuilding its quaternion, one undo step;
 - ``gestures.Gestures`` — Qt-free: what a click (keys and handles), a key, handle or curve
   (pin) drag, a box select and a double-click mean, as Document calls over (frame, value), on
   the one drag helper (``app.views.drag``);

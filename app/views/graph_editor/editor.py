@@ -48,7 +48,7 @@ from app.views.graph_editor.velocity import VelocityOverlay
 from app.views.plot_items import skip_hover_while_dragging
 from app.views.staged import big, next_turn
 from core.edits import TrackEdit
-from core.euler import euler_curves
+from core.euler import EULER_ORDERS, euler_curves
 from core.track import INTERPOLATIONS, KeyClipboard
 
 __all__ = ["GraphEditor"]
@@ -264,6 +264,7 @@ class GraphEditor(QWidget):
         self.extrapolation_menu.aboutToShow.connect(self._check_channel_menus)
         self.smoothing_menu.aboutToShow.connect(self._check_channel_menus)
         self._make_menus()
+        self._make_rotation_menu()
         self.channel_list.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
         self.channel_list.customContextMenuRequested.connect(self._channel_context_menu)
         self.plot.setToolTip(self._keymap.help_text())
@@ -1315,3 +1316,49 @@ class GraphEditor(QWidget):
     def _rotation_drag_move(self, point: Point, pixels: Point, modifiers: Modifiers) -> None:
         if self._rotation_drag is not None:
             self._rotation_drag.move(point, pixels, modifiers)
+
+    def _make_rotation_menu(self) -> None:
+        """Channel ▸ Euler Order (and the channel list's right click): the order the active
+        object's rotation keys read in (view state; the keys stay quaternions)."""
+        menu = QMenu("Euler &Order", self)
+        menu.setToolTipsVisible(True)
+        menu.setToolTip("How the active object's keyed rotation reads as three angles")
+        for order in EULER_ORDERS:
+            action = menu.addAction(order.upper())
+            action.setCheckable(True)
+            action.setData(order)
+            action.setToolTip(f"Read rotation keys as {order.upper()} (the {order[0]} turn first)")
+            action.triggered.connect(lambda _checked=False, o=order: self.set_euler_order(o))
+        menu.aboutToShow.connect(self._check_rotation_menu)
+        self.euler_order_menu = menu
+        self.channel_menu.addSeparator()
+        self.channel_menu.addMenu(menu)
+        self.channel_context_menu.addMenu(menu)
+
+    def _rotation_object(self) -> str | None:
+        """The object whose Euler order the menu sets: the selected channel's if it is a
+        rotation row, else the active object's if its orientation is keyed."""
+        key = self.selected_channel()
+        if key is not None and self.channel_list.is_rotation(key):
+            return key[0]
+        active = self.object_name
+        if active is not None and self.document.keyed_orientation(active) is not None:
+            return active
+        return None
+
+    def _check_rotation_menu(self) -> None:
+        name = self._rotation_object()
+        order = None if name is None else self.document.euler_order(name)
+        for action in self.euler_order_menu.actions():
+            action.setChecked(action.data() == order)
+            action.setEnabled(name is not None)
+
+    def set_euler_order(self, order: str) -> bool:
+        """Read the rotation keys of ``_rotation_object`` in this order; said and False if no
+        listed object has a keyed rotation."""
+        name = self._rotation_object()
+        if name is None:
+            self.say("Cannot set the Euler order: the active object has no rotation keys")
+            return False
+        self.document.set_euler_order(name, order)
+        return True
