@@ -46,6 +46,10 @@ CURVE_SAMPLES = 24
 """Samples per key segment of ``euler_curves`` (fewer for long key lists, see there)."""
 
 _MAX_SAMPLES = 20_000
+_LOCKED = 1.5e-8
+"""cos(middle angle) below which a rotation is read as gimbal-locked: there the first and last
+angles lose digits as eps / cos, the locked reading is off by about cos, and this balances the
+two (both about 1e-8 rad)."""
 
 
 def _axes(order: str) -> tuple[int, int, int]:
@@ -106,7 +110,7 @@ def quaternions_to_euler(q: ArrayLike, order: str = "xyz") -> FloatArray:
     s = 1.0 if (i, j, k) in ((0, 1, 2), (1, 2, 0), (2, 0, 1)) else -1.0
     cos_b = np.hypot(m[:, k, j], m[:, k, k])
     b = np.arctan2(-s * m[:, k, i], cos_b)  # (arcsin loses half the digits near ±90°)
-    locked = cos_b < 1e-9
+    locked = cos_b < _LOCKED
     a_angle = np.where(locked, 0.0, np.arctan2(s * m[:, k, j], m[:, k, k]))
     c_free = np.arctan2(s * m[:, j, i], m[:, i, i])
     # Locked: a = 0, so M = R_k(c) R_j(±90°); c from the columns R_j leaves alone.

@@ -98,11 +98,15 @@ def test_any_rotation_reads_back_as_itself_even_at_gimbal_lock(order, seed):
     q /= np.linalg.norm(q, axis=1)[:, None]
     locked = rng.uniform(-180.0, 180.0, size=(10, 3))
     locked[:, "xyz".index(order[1])] = rng.choice([-90.0, 90.0], size=10)
-    q = np.concatenate([q, euler_to_quaternions(locked, order)])
+    near = rng.uniform(-180.0, 180.0, size=(20, 3))  # within 1e-12° … 1e-3° of the lock
+    near[:, "xyz".index(order[1])] = rng.choice([-1.0, 1.0], 20) * (
+        90.0 - 10 ** rng.uniform(-12, -3, 20)
+    )
+    q = np.concatenate([q, euler_to_quaternions(locked, order), euler_to_quaternions(near, order)])
     angles = quaternions_to_euler(q, order)
     middle = angles[:, "xyz".index(order[1])]
     assert np.all(np.abs(middle) <= 90.0) and np.all(np.abs(angles) <= 180.0)
-    assert _same_rotation(euler_to_quaternions(angles, order), q) < 1e-7
+    assert _same_rotation(euler_to_quaternions(angles, order), q) < 5e-8
 
 
 def test_bad_input_is_refused_by_name():
