@@ -35,7 +35,7 @@ from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT_DIM
 from app.views.drag import Drag, key_snap
 from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.graph_editor import actions
-from app.views.graph_editor.channel_list import ChannelList
+from app.views.graph_editor.channel_list import ChannelList, rotation_keys
 from app.views.graph_editor.curve_copies import CurveCopies
 from app.views.graph_editor.expression_item import ExpressionItem
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
@@ -1240,8 +1240,6 @@ class GraphEditor(QWidget):
         return list(self._rotation_items)
 
     def _rotation_rows_changed(self) -> bool:
-        from app.views.graph_editor.channel_list import rotation_keys
-
         wanted = [key for name in self._objects for key in rotation_keys(self.document, name)]
         return wanted != self.channel_list.rotation_rows()
 
