@@ -297,7 +297,7 @@ def test_i_on_a_chosen_rotation_row_keys_the_rotation_and_delete_removes_it(qtbo
 
 def _keys_of(document: Document) -> tuple[list, list]:
     mode = document.scene_object("spinner").orientation
-    return list(getattr(mode, "frames", [])), np.asarray(mode.quaternions).tolist()  # type: ignore
+    return list(mode.frames), np.asarray(mode.quaternions).tolist()
 
 
 @pytest.mark.parametrize(

@@ -172,7 +172,7 @@ def test_a_single_key_is_one_sample_and_the_bank_is_left_out():
     np.testing.assert_array_equal(frames, [5.0])
     np.testing.assert_allclose(at_keys, [[10.0, 20.0, 30.0]], atol=1e-12)
     with pytest.raises(ValueError, match="orientation: expected a KeyedOrientation"):
-        euler_curves(None)  # type: ignore[arg-type]
+        euler_curves(None)
     with pytest.raises(ValueError, match="samples: expected a whole number"):
         euler_curves(KeyedOrientation([5.0], [q]), samples=0)
 
