@@ -377,3 +377,15 @@ def test_the_channel_menus_euler_order_rereads_the_curves(editor):
     editor.document.set_selected_object(None)
     assert not editor.set_euler_order("xyz")
     assert "no rotation keys" in editor.last_message
+
+
+def test_a_rotation_row_is_not_renamed_or_deleted_as_a_channel(qtbot, editor):
+    listed = editor.channel_list
+    row = listed.row(("spinner", "rotation.z"))
+    qtbot.mouseClick(listed.viewport(), LEFT, NO_MOD, listed.visualItemRect(row).center())
+    assert not editor.delete_channel()
+    assert "view of the keyed orientation" in editor.last_message
+    assert not editor.rename_channel("spin")
+    assert "Cannot rename spinner.rotation.z" in editor.last_message
+    assert editor.document.undo_stack.count() == 0
+    assert isinstance(editor.document.scene_object("spinner").orientation, KeyedOrientation)

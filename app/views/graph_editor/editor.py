@@ -729,6 +729,8 @@ class GraphEditor(QWidget):
             self.say("Cannot rename a channel: select one in the channel list")
             return False
         obj, old = key
+        if self._refused_rotation(key, "rename"):
+            return False
         if self.document.is_builtin_channel(obj, old):
             self.say(f"Cannot rename {obj}.{old}: built-in channels keep their names")
             return False
@@ -750,6 +752,8 @@ class GraphEditor(QWidget):
         key = self.selected_channel()
         if key is None:
             self.say("Cannot delete a channel: select one in the channel list")
+            return False
+        if self._refused_rotation(key, "delete"):
             return False
         return self._attempt("delete the channel", lambda: self.document.delete_channel(*key))
 
@@ -1359,4 +1363,15 @@ class GraphEditor(QWidget):
             self.say("Cannot set the Euler order: the active object has no rotation keys")
             return False
         self.document.set_euler_order(name, order)
+        return True
+
+    def _refused_rotation(self, key: TrackKey, doing: str) -> bool:
+        """Say why a rotation row cannot be renamed or deleted as a channel (it is a view of the
+        keyed orientation); True if key is one."""
+        if not self.channel_list.is_rotation(key):
+            return False
+        self.say(
+            f"Cannot {doing} {key[0]}.{key[1]}: it is a view of the keyed orientation "
+            "(Delete removes the selected rotation key)"
+        )
         return True
