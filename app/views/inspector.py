@@ -11,6 +11,9 @@ channel (the Document's active channel if it is one, else the selected object's 
 live errors: as the text is typed it is parsed, and the column and reason are shown in red
 under the field; Enter applies a valid text as one undo step, never an invalid one (what the
 scene refuses — an unknown channel, a cycle — is shown the same way).
+
+The Rotation key section (``rotation_key_box``, shown while the selected object's orientation is
+keyed) has the selected rotation key's frame and Euler angles, in the object's Euler order.
 """
 
 from __future__ import annotations
@@ -42,6 +45,7 @@ from app.pose_edit import PoseEdit, channel_values
 from app.views import gizmo
 from app.views.look_section import LookSection
 from app.views.motion_panel import MotionPanel
+from app.views.rotation_key_box import RotationKeyBox
 from core.expressions import ExpressionError, parse
 from core.scene import POSITION_CHANNELS
 from core.track import INTERPOLATIONS, TANGENT_MODES, TrackEdit
@@ -201,6 +205,8 @@ class Inspector(QWidget):
         column = QVBoxLayout(content)
         column.setContentsMargins(6, 6, 6, 6)
         column.addWidget(self.key_box)
+        self.rotation_box = RotationKeyBox(document, content)
+        column.addWidget(self.rotation_box)
         self._make_expression_box()
         column.addWidget(self.expression_box)
         column.addWidget(self.object_box)

@@ -1296,6 +1296,7 @@ EDITS = {
 EDITS["set_channel_value"] = lambda d: d.set_channel_value("cart", "glow", 0.5)
 EDITS["key_pending"] = lambda d: (d.set_pending({("ball", "x"): 3.0}), d.key_pending())
 EDITS_TESTED_ALONE = {"add_camera", "convert_to_keys", "rename_channel", "set_easing", "run_script"}
+EDITS_TESTED_ALONE |= {"set_rotation_key", "insert_rotation_key", "delete_rotation_key"}
 """Edits that need a scene of their own (tested below, in test_channel_operations, or run_script
 in tests/app/test_script_dock.py; one undo step each too)."""
 
@@ -1349,6 +1350,13 @@ NOT_EDITS = {
     "has_pending",
     "set_pending",
     "revert_pending",
+    "keyed_orientation",
+    "euler_order",
+    "set_euler_order",
+    "selected_rotation_key",
+    "set_selected_rotation_key",
+    "rotation_key_angles",
+    "rotationViewChanged",
 }
 """Public Document members that are not edits (queries, selection, files, the hosts' side)."""
 

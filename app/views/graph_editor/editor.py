@@ -41,20 +41,24 @@ from app.describe import number_text
 from app.document import Document
 from app.selection import HandleSelection, Selection
 from app.theme import ACCENT, BACKGROUND, GRID, SELECTION, TEXT_DIM
+from app.views.drag import Drag, key_snap
 from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.graph_editor import actions
-from app.views.graph_editor.channel_list import ChannelList
+from app.views.graph_editor.channel_list import ChannelList, rotation_keys
 from app.views.graph_editor.curve_copies import CurveCopies
 from app.views.graph_editor.expression_item import ExpressionItem
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
 from app.views.graph_editor.normalize import IDENTITY, ValueMap, maps, normalization
+from app.views.graph_editor.rotation_drag import start_rotation_drag
+from app.views.graph_editor.rotation_item import ROTATION_AXES, RotationItem
 from app.views.graph_editor.slider_overlay import SliderController
 from app.views.graph_editor.sliders import SLIDER_TOOLS, slider_tool
 from app.views.graph_editor.velocity import VelocityOverlay
 from app.views.plot_items import skip_hover_while_dragging
 from app.views.staged import big, next_turn
 from core.edits import TrackEdit
+from core.euler import EULER_ORDERS, euler_curves
 from core.track import INTERPOLATIONS, KeyClipboard
 
 __all__ = ["GraphEditor"]
@@ -153,13 +157,13 @@ class _FrameLine(pg.InfiniteLine):
         )
 
     def hoverEvent(self, ev: Any) -> None:
-        if not ev.isExit() and self._editor._hit(ev.scenePos()) is not None:
+        if not ev.isExit() and self._editor._picks(ev.scenePos()):
             self.setMouseHover(False)
             return
         super().hoverEvent(ev)
 
     def mouseDragEvent(self, ev: Any) -> None:
-        if ev.isStart() and self._editor._hit(ev.buttonDownScenePos()) is not None:
+        if ev.isStart() and self._editor._picks(ev.buttonDownScenePos()):
             ev.ignore()
             return
         super().mouseDragEvent(ev)
@@ -204,6 +208,8 @@ class GraphEditor(QWidget):
         self._deferred: list[TrackItem] = []  # hidden curves a big rebuild shows a turn each
         self._frame_deferred = False
         self._expression_items: dict[TrackKey, ExpressionItem] = {}
+        self._rotation_items: dict[TrackKey, RotationItem] = {}
+        self._rotation_drag: Drag | None = None
         self.last_message = ""
         """The last ``statusMessage`` said (empty: none yet)."""
         self._clipboard: dict[TrackKey, tuple[KeyClipboard, float]] = {}
@@ -314,6 +320,7 @@ class GraphEditor(QWidget):
         self.extrapolation_menu.aboutToShow.connect(self._check_channel_menus)
         self.smoothing_menu.aboutToShow.connect(self._check_channel_menus)
         self._make_menus()
+        self._make_rotation_menu()
         self.channel_list.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
         self.channel_list.customContextMenuRequested.connect(self._channel_context_menu)
         self.plot.setToolTip(self._keymap.help_text())
@@ -323,6 +330,7 @@ class GraphEditor(QWidget):
         document.selectionChanged.connect(self._selection_changed)
         document.currentFrameChanged.connect(self._current_frame_changed)
         document.locksChanged.connect(self._locks_changed)
+        document.rotationViewChanged.connect(self._refresh_rotations)
         self._rebuild()
         self._current_frame_changed(document.current_frame)
         if frame_axis is None:
@@ -933,6 +941,8 @@ class GraphEditor(QWidget):
             self.say("Cannot rename a channel: select one in the channel list")
             return False
         obj, old = key
+        if self._refused_rotation(key, "rename"):
+            return False
         if self.document.is_builtin_channel(obj, old):
             self.say(f"Cannot rename {obj}.{old}: built-in channels keep their names")
             return False
@@ -954,6 +964,8 @@ class GraphEditor(QWidget):
         key = self.selected_channel()
         if key is None:
             self.say("Cannot delete a channel: select one in the channel list")
+            return False
+        if self._refused_rotation(key, "delete"):
             return False
         return self._attempt("delete the channel", lambda: self.document.delete_channel(*key))
 
@@ -998,15 +1010,25 @@ class GraphEditor(QWidget):
 
     def delete_selected(self) -> None:
         """Delete the selected keys of shown, unlocked channels; a track whose every key goes
-        is removed with them (``Document.delete_keys``, Blender's emptied F-curve)."""
+        is removed with them (``Document.delete_keys``, Blender's emptied F-curve). With no such
+        key selected, the selected rotation key goes."""
         selection = self._editable_selection()
         if selection:
             self.document.delete_keys(selection)
+        elif self._rotation_items and self.document.selected_rotation_key is not None:
+            self.document.delete_rotation_key(*self.document.selected_rotation_key)
 
     def insert_at_current_frame(self) -> None:
         """Insert a key at the current frame on the channels chosen in the list, else on the
-        active object's shown channels (Blender's "only selected channels"), else on all shown."""
+        active object's shown channels (Blender's "only selected channels"), else on all shown.
+        A chosen rotation row keys its object's rotation (one key of the three rows)."""
         chosen = self.channel_list.chosen()
+        rotations = dict.fromkeys(k[0] for k in chosen if self.channel_list.is_rotation(k))
+        for name in rotations:  # a rotation key is one key of its three rows
+            self.document.insert_rotation_key(name, float(self.document.current_frame))
+        chosen = [key for key in chosen if not self.channel_list.is_rotation(key)]
+        if rotations and not chosen:
+            return
         active = self.document.selected_object
         skipped = [key for key in chosen if self.channel_list.is_expression(key)]
         if not chosen:
@@ -1044,6 +1066,9 @@ class GraphEditor(QWidget):
         """Esc: abandon the drag (or slider) in progress and restore the state from before it."""
         self.slider.cancel()
         self._gestures.cancel()
+        if self._rotation_drag is not None:
+            self._rotation_drag.cancel()
+            self._rotation_drag = None
         self._show_box()
 
     # --- following the document ----------------------------------------------------------------
@@ -1074,6 +1099,11 @@ class GraphEditor(QWidget):
         if any("channels" in change.parts(name) for name in reshaped):
             self._rebuild()
             return
+        if any("orientation" in change.parts(name) for name in reshaped):
+            if self._rotation_rows_changed():
+                self._rebuild()
+                return
+            self._refresh_rotations()
         document = self.document
         for name, channel, record in change.key_edits():
             key = (name, channel)
@@ -1154,6 +1184,9 @@ class GraphEditor(QWidget):
         for expression in self._expression_items.values():
             self.view_box.removeItem(expression)
         self._expression_items = {}
+        for rotation in self._rotation_items.values():
+            self.view_box.removeItem(rotation)
+        self._rotation_items = {}
         self._sync_items()
         self._fit_channel_list()
         self.channelsChanged.emit()
@@ -1165,7 +1198,17 @@ class GraphEditor(QWidget):
         items: dict[TrackKey, TrackItem] = {}
         made: list[TrackItem] = []
         expressions: dict[TrackKey, ExpressionItem] = {}
+        rotations: dict[TrackKey, RotationItem] = {}
         for key in self.channel_list.shown():
+            if self.channel_list.is_rotation(key):
+                drawn_rotation = self._rotation_items.pop(key, None)
+                if drawn_rotation is None:
+                    axis = ROTATION_AXES.index(key[1][-1])
+                    drawn_rotation = RotationItem(key, axis, self.channel_list.colour(key))
+                    drawn_rotation.setZValue(10)
+                    self.view_box.addItem(drawn_rotation, ignoreBounds=True)
+                rotations[key] = drawn_rotation
+                continue
             if self.channel_list.is_expression(key):
                 drawn = self._expression_items.pop(key, None)
                 if drawn is None:
@@ -1194,8 +1237,12 @@ class GraphEditor(QWidget):
             self.view_box.removeItem(item)
         for expression in self._expression_items.values():
             self.view_box.removeItem(expression)
+        for rotation in self._rotation_items.values():
+            self.view_box.removeItem(rotation)
         self._items = items
         self._expression_items = expressions
+        self._rotation_items = rotations
+        self._refresh_rotations()
         if big(sum(len(item.track) for item in made)):
             for item in made:
                 item.defer_sampling()
@@ -1289,6 +1336,8 @@ class GraphEditor(QWidget):
                 values = expression.values_between(first, last)
                 if values.size and np.all(np.isfinite(values)):
                     corners.append(np.array([[first, values.min()], [last, values.max()]]))
+        if selection is None:
+            corners += [item.bounds() for item in self._rotation_items.values()]
         if not corners:
             return None
         stacked = np.concatenate(corners)
@@ -1354,6 +1403,14 @@ class GraphEditor(QWidget):
         scene_pos = ev.scenePos()
         modifiers = _modifiers(ev.modifiers())
         hit = self._hit(scene_pos)
+        rotation = self._rotation_hit(scene_pos, hit)
+        if rotation is not None:
+            if not ev.double():
+                self.document.set_selected_keys({})
+                self.document.set_selected_rotation_key(rotation[0][0], rotation[1])
+            return
+        if not modifiers.shift and not modifiers.ctrl:
+            self.document.set_selected_rotation_key(None)
         if ev.double():
             if hit is None:
                 curve = self._curve_near(scene_pos)
@@ -1367,12 +1424,25 @@ class GraphEditor(QWidget):
         point = self._view_point(scene_pos)
         pixels = (scene_pos.x() - press.x(), scene_pos.y() - press.y())
         modifiers = _modifiers(ev.modifiers())
+        if self._rotation_drag is not None and not ev.isStart():
+            if ev.isFinish():
+                self._rotation_drag.move(point, pixels, modifiers)
+                self._rotation_drag.finish()
+                self._rotation_drag = None
+            else:
+                self._rotation_drag.move(point, pixels, modifiers)
+            return
         if ev.isStart():
             self.cancel_drag()
             self.plot.setFocus(Qt.FocusReason.MouseFocusReason)
             if not self._objects:
                 return
             hit = self._hit(press)
+            rotation = self._rotation_hit(press, hit)
+            if rotation is not None:
+                self._start_rotation_drag(rotation, press)
+                self._rotation_drag_move(point, pixels, modifiers)
+                return
             curve = self._curve_near(press) if hit is None else None
             gestures.press(self._view_point(press), hit, modifiers, curve)
             gestures.move(point, pixels, modifiers)
@@ -1391,3 +1461,148 @@ class GraphEditor(QWidget):
         corners = QRectF(self.view_to_scene(*box[0]), self.view_to_scene(*box[1])).normalized()
         self._box.setRect(self.view_box.mapRectFromScene(corners))
         self._box.show()
+
+    # --- keyed rotations: three Euler curves per object (``rotation_item``) --------------------
+
+    def rotation_item(self, axis: str, obj: str | None = None) -> RotationItem | None:
+        """The item drawing obj's "rotation.<axis>" curve (obj None: the active object's), or
+        None if it is hidden or not listed."""
+        key = self._key(f"rotation.{axis}", obj)
+        return None if key is None else self._rotation_items.get(key)
+
+    def rotation_tracks(self) -> list[TrackKey]:
+        """The shown rotation rows, in list order."""
+        return list(self._rotation_items)
+
+    def _rotation_rows_changed(self) -> bool:
+        wanted = [key for name in self._objects for key in rotation_keys(self.document, name)]
+        return wanted != self.channel_list.rotation_rows()
+
+    def _refresh_rotations(self) -> None:
+        """Sample each listed keyed rotation again (after an edit or another Euler order)."""
+        document = self.document
+        chosen = document.selected_rotation_key
+        by_object: dict[str, list[RotationItem]] = {}
+        for item in self._rotation_items.values():
+            by_object.setdefault(item.key[0], []).append(item)
+        for name, items in by_object.items():
+            mode = document.keyed_orientation(name)
+            if mode is None:
+                continue
+            frames, angles, at_keys = euler_curves(mode, document.euler_order(name))
+            for item in items:
+                a = item.axis
+                item.set_curve(frames, angles[:, a], np.asarray(mode.frames), at_keys[:, a])
+                item.set_selected(chosen[1] if chosen is not None and chosen[0] == name else None)
+        for key in self.channel_list.rotation_rows():
+            self.channel_list.follow_key_count(key)
+
+    def _picks(self, scene_pos: QPointF) -> bool:
+        """Whether a press there would pick a key, handle or rotation key."""
+        hit = self._hit(scene_pos)
+        return hit is not None or self._rotation_hit(scene_pos, None) is not None
+
+    def _rotation_hit(self, scene_pos: QPointF, hit: Hit | None) -> tuple[TrackKey, int] | None:
+        """(row, key index) of the rotation key nearest a scene position, if nearer than the
+        track key or handle ``hit`` (a tie goes to the track)."""
+        best: tuple[float, TrackKey, int] | None = None
+        for key, item in self._rotation_items.items():
+            found = item.hit(scene_pos)
+            if found is not None and (best is None or found[0] < best[0]):
+                best = (found[0], key, found[1])
+        if best is None:
+            return None
+        if hit is not None:
+            track = self._items[hit.track].hit(scene_pos)
+            if track is not None and track.distance <= best[0]:
+                return None
+        return best[1], best[2]
+
+    def _start_rotation_drag(self, rotation: tuple[TrackKey, int], press: QPointF) -> None:
+        (obj, channel), index = rotation
+        mode = self.document.keyed_orientation(obj)
+        if mode is None:
+            return
+        others = np.delete(np.asarray(mode.frames), index)
+
+        def snap(anchor: tuple[float, float]) -> Any:
+            return key_snap(
+                self.snapping,
+                anchor,
+                fps=self.document.scene.fps,
+                current_frame=float(self.document.current_frame),
+                key_frames=np.concatenate([self.key_frames({}), others]),
+                value_step=self.value_step(),
+            )
+
+        self.document.set_selected_keys({})
+        self._rotation_drag = start_rotation_drag(
+            self.document,
+            obj,
+            index,
+            ROTATION_AXES.index(channel[-1]),
+            self._view_point(press),
+            snap,
+            self.say,
+        )
+
+    def _rotation_drag_move(self, point: Point, pixels: Point, modifiers: Modifiers) -> None:
+        if self._rotation_drag is not None:
+            self._rotation_drag.move(point, pixels, modifiers)
+
+    def _make_rotation_menu(self) -> None:
+        """Channel ▸ Euler Order (and the channel list's right click): the order the active
+        object's rotation keys read in (view state; the keys stay quaternions)."""
+        menu = QMenu("Euler &Order", self)
+        menu.setToolTipsVisible(True)
+        menu.setToolTip("How the active object's keyed rotation reads as three angles")
+        for order in EULER_ORDERS:
+            action = menu.addAction(order.upper())
+            action.setCheckable(True)
+            action.setData(order)
+            action.setToolTip(f"Read rotation keys as {order.upper()} (the {order[0]} turn first)")
+            action.triggered.connect(lambda _checked=False, o=order: self.set_euler_order(o))
+        menu.aboutToShow.connect(self._check_rotation_menu)
+        self.euler_order_menu = menu
+        self.channel_menu.addSeparator()
+        self.channel_menu.addMenu(menu)
+        self.channel_context_menu.addMenu(menu)
+
+    def _rotation_object(self) -> str | None:
+        """The object whose Euler order the menu sets: the selected channel's if it is a
+        rotation row, else the active object's if its orientation is keyed."""
+        key = self.selected_channel()
+        if key is not None and self.channel_list.is_rotation(key):
+            return key[0]
+        active = self.object_name
+        if active is not None and self.document.keyed_orientation(active) is not None:
+            return active
+        return None
+
+    def _check_rotation_menu(self) -> None:
+        name = self._rotation_object()
+        order = None if name is None else self.document.euler_order(name)
+        for action in self.euler_order_menu.actions():
+            action.setChecked(action.data() == order)
+            action.setEnabled(name is not None)
+
+    def set_euler_order(self, order: str) -> bool:
+        """Read the rotation keys of ``_rotation_object`` in this order; said and False if no
+        listed object has a keyed rotation."""
+        name = self._rotation_object()
+        if name is None:
+            self.say("Cannot set the Euler order: the active object has no rotation keys")
+            return False
+        self.document.set_euler_order(name, order)
+        return True
+
+    def _refused_rotation(self, key: TrackKey, doing: str) -> bool:
+        """Say why a rotation row cannot be renamed or deleted as a channel (it is a view of the
+        keyed orientation); True if key is one."""
+        if not self.channel_list.is_rotation(key):
+            return False
+        self.say(
+            f"Cannot {doing} {key[0]}.{key[1]}: it is a view of the keyed orientation "
+            "(Delete removes the selected rotation key)"
+        )
+        return True
