@@ -22,13 +22,15 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass
+from functools import partial
 from os import PathLike
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from PySide6.QtCore import QEvent, QObject, QPointF, QSettings, Qt, QTimer
-from PySide6.QtGui import QAction, QGuiApplication, QKeySequence
+from PySide6.QtGui import QAction, QCursor, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import (
+    QApplication,
     QDockWidget,
     QFileDialog,
     QInputDialog,
@@ -66,6 +68,7 @@ if TYPE_CHECKING:
 __all__ = [
     "APPLICATION",
     "EXAMPLE_SCENE",
+    "LAYOUTS",
     "LAYOUT_VERSION",
     "MAX_RECENT_FILES",
     "ORGANIZATION",
@@ -86,6 +89,17 @@ MAX_RECENT_FILES = 10
 """How many files File → Open Recent lists."""
 EXAMPLE_SCENE = Path(__file__).resolve().parent.parent / "resources" / "examples" / "showcase.json"
 """The built-in example (every feature): what the editor opens when given no scene."""
+LAYOUTS = ("animation", "path", "review")
+"""The View → Layout presets (``MainWindow.apply_layout``)."""
+SIDE_SHARE = 0.15
+"""Share of the window's width the outliner and inspector column starts with."""
+RIGHT_SHARE = 0.25
+"""Share of the window's width the viewport and path view column starts with."""
+_LAYOUT_TIPS = {
+    "animation": "The graph editor first, the viewport and path view beside it",
+    "path": "The path view first, the viewport and graph editor beside it",
+    "review": "The viewport over the timeline, for watching the motion",
+}
 _SCENE_FILTER = "Scene files (*.json);;All files (*)"
 _MAX_PROBLEM_LINES = 30
 _GEOMETRY_EVENTS = (QEvent.Type.Move, QEvent.Type.Resize, QEvent.Type.Show, QEvent.Type.Hide)
@@ -209,6 +223,8 @@ class MainWindow(QMainWindow):
             self.autosaver = Autosaver(
                 document, lambda: self.display_name, self.preferences, parent=self
             )
+        self._maximized: tuple[str, Any] | None = None  # (key, the dock state before)
+        self._layout_name = "animation"
         self.docks: dict[str, QDockWidget] = {}
         """Dock of each view (and "history", the undo history), by key."""
         self.views: dict[str, QWidget | None] = {}
@@ -361,67 +377,143 @@ class MainWindow(QMainWindow):
         return super().eventFilter(watched, event)
 
     def reset_layout(self) -> None:
-        """Put every dock back where it starts: the outliner over the inspector (the undo history
-        tabbed with it) down the left; on the right the graph editor beside the viewport over
-        the path view, and under them the ease profile over the timeline, which share their
-        width and so their frame axis."""
+        """Put every dock back where it starts (the Animation layout): the outliner over the
+        inspector (the undo history tabbed with it) down the left; on the right the graph
+        editor, the largest view, beside the viewport over the path view, and under them the
+        ease profile over the timeline, which share their width and so their frame axis."""
+        self.apply_layout("animation")
+
+    def apply_layout(self, name: str) -> None:
+        """Arrange the docks by a preset of ``LAYOUTS``: "animation" (the graph editor first),
+        "path" (the path view first, the graph editor beside the viewport) or "review" (the
+        viewport over the timeline, the rest hidden); ends a maximised view."""
+        if name not in LAYOUTS:
+            raise ValueError(f"layout: expected one of {', '.join(LAYOUTS)}, got {name!r}")
+        self._maximized = None
         docks = self.docks
         for dock in docks.values():
             dock.setFloating(False)
             self.removeDockWidget(dock)
         across, down = Qt.Orientation.Horizontal, Qt.Orientation.Vertical
         self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, docks["outliner"])
-        self.splitDockWidget(docks["outliner"], docks["graph_editor"], across)
+        main = {"animation": "graph_editor", "path": "path_view", "review": "viewport"}[name]
+        self.splitDockWidget(docks["outliner"], docks[main], across)
         self.splitDockWidget(docks["outliner"], docks["inspector"], down)
-        self.splitDockWidget(docks["graph_editor"], docks["ease_view"], down)
+        self.splitDockWidget(docks[main], docks["ease_view"], down)
         self.splitDockWidget(docks["ease_view"], docks["timeline"], down)
-        self.splitDockWidget(docks["graph_editor"], docks["viewport"], across)
-        self.splitDockWidget(docks["viewport"], docks["path_view"], down)
+        if name == "animation":
+            self.splitDockWidget(docks["graph_editor"], docks["viewport"], across)
+            self.splitDockWidget(docks["viewport"], docks["path_view"], down)
+        elif name == "path":
+            self.splitDockWidget(docks["path_view"], docks["viewport"], across)
+            self.splitDockWidget(docks["viewport"], docks["graph_editor"], down)
+        else:
+            self.splitDockWidget(docks["viewport"], docks["path_view"], across)
+            self.splitDockWidget(docks["path_view"], docks["graph_editor"], down)
         self.tabifyDockWidget(docks["inspector"], docks["history"])
-        for dock in docks.values():
-            dock.show()
+        hidden = {"graph_editor", "path_view", "ease_view", "inspector", "history"}
+        for key, dock in docks.items():
+            dock.setVisible(name != "review" or key not in hidden)
         docks["inspector"].raise_()
+        self._layout_name = name
         self._size_docks()
 
+    @property
+    def layout_name(self) -> str:
+        """The preset the docks were last arranged by ("animation", "path" or "review")."""
+        return self._layout_name
+
+    # -- maximise one view -----------------------------------------------------------------------
+
+    @property
+    def maximized_view(self) -> str | None:
+        """The key of the view shown alone (View → Maximize View, Ctrl+Space), or None."""
+        return None if self._maximized is None else self._maximized[0]
+
+    def view_at_pointer(self) -> str | None:
+        """The key of the dock under the mouse, else the one holding the keyboard focus."""
+        for widget in (QApplication.widgetAt(QCursor.pos()), QApplication.focusWidget()):
+            while widget is not None:
+                for key, dock in self.docks.items():
+                    if widget is dock:
+                        return key
+                widget = widget.parentWidget()
+        return None
+
+    def toggle_maximized(self, key: str | None = None) -> str | None:
+        """Show one view alone in the window (``key``, or the view under the mouse or with the
+        focus), or, when one is, put the docks back as they were. Returns the maximised key."""
+        if self._maximized is not None:
+            _, state = self._maximized
+            self._maximized = None
+            self.restoreState(state, LAYOUT_VERSION)
+            return None
+        key = key if key is not None else self.view_at_pointer()
+        if key is None or key not in self.docks:
+            self.statusBar().showMessage("Maximize: point at a view (or click in it) first", 5000)
+            return None
+        state = self.saveState(LAYOUT_VERSION)
+        for other, dock in self.docks.items():
+            dock.setFloating(False)
+            dock.setVisible(other == key)
+        self._maximized = (key, state)
+        return key
+
     def _size_docks(self) -> None:
+        """Give the main view of the layout the room: the side column and the column beside
+        take what their controls need (``SIDE_SHARE``, ``RIGHT_SHARE`` of the width, within
+        limits) and the main view the rest."""
         width, height = max(self.width(), 900), max(self.height(), 600)
         docks = self.docks
+        down = Qt.Orientation.Vertical
 
         def least(*keys: str) -> int:
             return max(docks[k].minimumSizeHint().width() for k in keys)
 
-        side = max(240, round(0.2 * width), least("outliner", "inspector"))
-        right = max(round(0.4 * (width - side)), least("viewport", "path_view"))
+        main, beside, under = {
+            "animation": ("graph_editor", "viewport", "path_view"),
+            "path": ("path_view", "viewport", "graph_editor"),
+            "review": ("viewport", "path_view", "graph_editor"),
+        }[self._layout_name]
+        side = max(min(round(SIDE_SHARE * width), 280), 160, least("outliner", "inspector"))
+        right = max(min(round(RIGHT_SHARE * width), 560), 300, least(beside, under))
+        if self._layout_name == "path":
+            right = max(right, least("graph_editor") + 200)
         self.resizeDocks(
-            [docks["outliner"], docks["graph_editor"]],
+            [docks["outliner"], docks[main]],
             [side, width - side],
             Qt.Orientation.Horizontal,
         )
-        self.resizeDocks(
-            [docks["graph_editor"], docks["viewport"]],
-            [width - side - right, right],
-            Qt.Orientation.Horizontal,
-        )
+        if docks[beside].isVisibleTo(self):
+            self.resizeDocks(
+                [docks[main], docks[beside]],
+                [width - side - right, right],
+                Qt.Orientation.Horizontal,
+            )
         body = height - 50  # menu and status bars
         self.resizeDocks(
             [docks["outliner"], docks["inspector"]],
             [round(0.36 * body), round(0.64 * body)],
-            Qt.Orientation.Vertical,
+            down,
         )
         timeline = docks["timeline"]
         timeline_height = max(timeline.minimumSizeHint().height(), 60)
-        ease_height = round(0.28 * body)
+        ease_height = round(0.26 * body)
         top = body - ease_height - timeline_height
-        self.resizeDocks(
-            [docks["graph_editor"], docks["ease_view"], timeline],
-            [top, ease_height, timeline_height],
-            Qt.Orientation.Vertical,
-        )
-        self.resizeDocks(
-            [docks["viewport"], docks["path_view"]],
-            [round(0.5 * top), round(0.5 * top)],
-            Qt.Orientation.Vertical,
-        )
+        if docks["ease_view"].isVisibleTo(self):
+            self.resizeDocks(
+                [docks[main], docks["ease_view"], timeline],
+                [top, ease_height, timeline_height],
+                down,
+            )
+        else:
+            self.resizeDocks(
+                [docks[main], timeline], [body - timeline_height, timeline_height], down
+            )
+        if docks[under].isVisibleTo(self):
+            self.resizeDocks(
+                [docks[beside], docks[under]], [round(0.5 * top), round(0.5 * top)], down
+            )
 
     def _restore_layout(self) -> None:
         if self._settings is None:
@@ -506,6 +598,28 @@ class MainWindow(QMainWindow):
         self.reset_layout_action = self._action(
             "&Reset Layout", self.reset_layout, "Put every panel back where it starts"
         )
+        self.layout_actions: dict[str, QAction] = {}
+        """View → Layout: an action per preset of ``LAYOUTS`` (objectName ``layout_NAME``)."""
+        for number, name in enumerate(LAYOUTS, start=1):
+            preset = self._action(
+                f"&{name.title()}",
+                partial(self.apply_layout, name),
+                _LAYOUT_TIPS[name],
+                f"Ctrl+Alt+{number}",
+            )
+            preset.setObjectName(f"layout_{name}")
+            preset.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
+            self.addAction(preset)
+            self.layout_actions[name] = preset
+        self.maximize_action = self._action(
+            "&Maximize View",
+            self.toggle_maximized,
+            "Show the view under the mouse (or with the focus) alone; again to go back",
+            "Ctrl+Space",
+        )
+        self.maximize_action.setObjectName("maximize_view")
+        self.maximize_action.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
+        self.addAction(self.maximize_action)
         self.preferences_action = self._action(
             "&Preferences…", self.edit_preferences, "Autosave and undo settings"
         )
@@ -645,6 +759,11 @@ class MainWindow(QMainWindow):
         for key in [spec.key for spec in VIEWS] + ["history"]:
             view_menu.addAction(self.docks[key].toggleViewAction())
         view_menu.addSeparator()
+        layouts = view_menu.addMenu("&Layout")
+        layouts.setToolTipsVisible(True)
+        for preset in self.layout_actions.values():
+            layouts.addAction(preset)
+        view_menu.addAction(self.maximize_action)
         view_menu.addAction(self.reset_layout_action)
         self.view_menu = view_menu
         timeline = self.views.get("timeline")

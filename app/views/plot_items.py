@@ -23,12 +23,14 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QLayout,
+    QSizePolicy,
     QVBoxLayout,
     QWidget,
 )
 
 from app import theme
 from app.views.drag import Modifiers
+from app.views.elided import NAME_WIDTH_LIMIT
 
 __all__ = [
     "FINISH",
@@ -270,8 +272,16 @@ class SteadyLabel(QLabel):
         return QSize(width, height)
 
 
-def header_and_body(view: QWidget, left: list[QWidget], right: QWidget, body: QWidget) -> None:
-    """Lay a plot view out: a header row (``left`` widgets, a stretch, ``right``) over ``body``.
+def header_and_body(
+    view: QWidget,
+    left: list[QWidget],
+    right: QWidget,
+    body: QWidget,
+    second_row: list[QWidget] | None = None,
+) -> None:
+    """Lay a plot view out: a header row (``left`` widgets, a stretch, ``right``) over ``body``;
+    ``second_row`` widgets, if any, on a row of their own under it (a narrow dock keeps them all
+    visible).
 
     The first of ``left`` (the title) may be cut short down to the object's name
     (``keep_name``): a long title ("beacon has no motion path …") must not widen the dock for
@@ -292,14 +302,26 @@ def header_and_body(view: QWidget, left: list[QWidget], right: QWidget, body: QW
     layout.setContentsMargins(0, 0, 0, 0)
     layout.setSpacing(0)
     layout.addLayout(top)
+    if second_row:
+        holder = QWidget(view)
+        holder.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        row = QHBoxLayout(holder)
+        row.setContentsMargins(4, 0, 4, 2)
+        row.setSpacing(4)
+        for widget in second_row:
+            row.addWidget(widget)
+        row.addStretch(1)
+        layout.addWidget(holder)
     layout.addWidget(body, 1)
 
 
 def keep_name(title: QLabel, name: str | None) -> None:
-    """Let a view's title shrink no further than the object's name in bold (so it stays read)."""
+    """Let a view's title shrink no further than the object's name in bold (so it stays read),
+    or ``NAME_WIDTH_LIMIT`` pixels for a long name (an ``ElidedLabel`` then elides it)."""
     font = title.font()
     font.setBold(True)
     width = QFontMetrics(font).horizontalAdvance(name) + 4 if name else 1
+    width = min(width, NAME_WIDTH_LIMIT)
     if title.minimumWidth() != width:
         title.setMinimumWidth(width)
 

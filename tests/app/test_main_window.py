@@ -126,8 +126,8 @@ def test_default_layout_has_its_columns_with_nothing_squeezed(main_window, qtbot
     assert at["viewport"].left() == at["path_view"].left()
     assert at["viewport"].bottom() < at["path_view"].top() < at["ease_view"].top()
     assert at["graph_editor"].left() == at["ease_view"].left()
-    assert at["outliner"].width() >= 200
-    assert at["graph_editor"].width() >= 400
+    assert at["outliner"].width() >= 180
+    assert at["graph_editor"].width() >= 700
     assert at["graph_editor"].height() >= 300
     assert at["ease_view"].height() >= 150
 

@@ -518,14 +518,22 @@ def _path_pixel(view: PathView, name: str, fraction: float) -> QPoint:
 
 def _clear_frame(view: PathView, name: str, candidates) -> float:
     """The first candidate frame whose tick is more than 15 px from every control point (a press
-    on a point drags the point)."""
+    on a point drags the point) and 3 px from the ticks of frames 5 or more away (where the
+    object stands still or the path crosses itself, a press could take the other tick)."""
     from core.paths import control_points
 
-    path = _document(view).scene.objects[name].position.path
+    document = _document(view)
+    path = document.scene.objects[name].position.path
     points = [view.pixel_of(p) for p in control_points(path).points]
+    first, last = document.scene.frame_range
     for frame in candidates:
         tick = _tick_pixel(view, frame)
-        if all((tick - p).manhattanLength() > 15 for p in points):
+        others = [
+            _tick_pixel(view, f) for f in range(int(first), int(last) + 1) if abs(f - frame) >= 5
+        ]
+        if all((tick - p).manhattanLength() > 15 for p in points) and all(
+            (tick - p).manhattanLength() > 3 for p in others
+        ):
             return float(frame)
     raise AssertionError("no frame clear of the control points")
 
@@ -594,8 +602,12 @@ def test_a_tick_drag_on_a_distance_time_track_adds_its_key_at_that_frame(qtbot):
     _drag(qtbot, view.plot.viewport(), _tick_pixel(view, frame), end)
     after = document.scene.objects["balloon"].position
     keys = after.timing.track.frames
-    assert len(keys) == len(frames_before) + 1 and frame in keys
-    dropped = view.pixel_of(after.position(frame)) - end
+    assert len(keys) == len(frames_before) + 1
+    # The key goes at the frame of the tick pressed: where ticks lie a pixel apart, that may be
+    # the neighbour of the frame aimed at.
+    (added,) = set(keys.tolist()) - set(frames_before.tolist())
+    assert abs(added - frame) <= 1
+    dropped = view.pixel_of(after.position(added)) - end
     assert abs(dropped.x()) <= 2 and abs(dropped.y()) <= 2
     np.testing.assert_array_equal(track.frames, frames_before)  # the old timing's track kept
 

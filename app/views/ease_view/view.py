@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 from PySide6.QtCore import QPoint, QPointF, Qt, QTimer, Signal
-from PySide6.QtWidgets import QComboBox, QLabel, QWidget
+from PySide6.QtWidgets import QComboBox, QWidget
 
 from app import theme
 from app.changes import DocumentChange
@@ -44,6 +44,7 @@ from app.views.ease_view.model import (
     fastest,
     speed_range,
 )
+from app.views.elided import ElidedLabel
 from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.plot_items import (
     FINISH,
@@ -118,7 +119,7 @@ class EaseView(QWidget):
         self._settle.timeout.connect(self._fit_speed)
         self.frame_axis = frame_axis
 
-        self.title_label = QLabel()
+        self.title_label = ElidedLabel()
         self.preset_box = QComboBox()
         for key, label in PRESETS.items():
             self.preset_box.addItem(label, key)

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from PySide6.QtCore import Qt, Signal
-from PySide6.QtGui import QColor, QIcon, QPixmap
+from PySide6.QtCore import QRectF, Qt, Signal
+from PySide6.QtGui import QColor, QIcon, QPainter, QPen, QPixmap
 from PySide6.QtWidgets import QHeaderView, QTreeWidget, QTreeWidgetItem, QWidget
 
 from app.document import Document
@@ -24,6 +24,7 @@ __all__ = ["ChannelList", "track_colours"]
 TrackKey = tuple[str, str]
 SHOW, LOCK = 1, 2  # the check-box columns
 _KEY_ROLE = Qt.ItemDataRole.UserRole
+_TOGGLE_WIDTH = 22  # pixels of a Show or Lock column: a check box and its margin
 
 
 def track_colours(tracks: Sequence[TrackKey]) -> dict[TrackKey, str]:
@@ -50,6 +51,26 @@ def _swatch(colour: str) -> QIcon:
     return QIcon(pixmap)
 
 
+def _header_icon(kind: str) -> QIcon:
+    """The Show (an eye) or Lock (a padlock) column's header, drawn: narrow columns leave the
+    channel names the room."""
+    pixmap = QPixmap(14, 14)
+    pixmap.fill(Qt.GlobalColor.transparent)
+    painter = QPainter(pixmap)
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    painter.setPen(QPen(QColor(TEXT_DIM), 1.4))
+    if kind == "show":
+        painter.drawEllipse(QRectF(1.0, 3.5, 12.0, 7.0))
+        painter.setBrush(QColor(TEXT_DIM))
+        painter.drawEllipse(QRectF(5.0, 5.0, 4.0, 4.0))
+    else:
+        painter.drawArc(QRectF(4.0, 1.5, 6.0, 8.0), 0, 180 * 16)
+        painter.setBrush(QColor(TEXT_DIM))
+        painter.drawRect(QRectF(2.5, 6.0, 9.0, 6.5))
+    painter.end()
+    return QIcon(pixmap)
+
+
 def _check(on: bool) -> Qt.CheckState:
     return Qt.CheckState.Checked if on else Qt.CheckState.Unchecked
 
@@ -67,14 +88,21 @@ class ChannelList(QTreeWidget):
         self._colours: dict[TrackKey, str] = {}
         self._filling = False
         self.setColumnCount(3)
-        self.setHeaderLabels(["Channel", "Show", "Lock"])
+        self.setHeaderLabels(["Channel", "", ""])
+        head = self.headerItem()
+        for column, kind, tip in ((SHOW, "show", "Show"), (LOCK, "lock", "Lock")):
+            head.setIcon(column, _header_icon(kind))
+            head.setToolTip(column, tip)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.setRootIsDecorated(False)
         self.setSelectionMode(QTreeWidget.SelectionMode.ExtendedSelection)
         self.setTextElideMode(Qt.TextElideMode.ElideMiddle)  # keep ".channel"
         header = self.header()
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
-        header.setSectionResizeMode(SHOW, QHeaderView.ResizeMode.ResizeToContents)
-        header.setSectionResizeMode(LOCK, QHeaderView.ResizeMode.ResizeToContents)
+        header.setMinimumSectionSize(_TOGGLE_WIDTH)
+        for column in (SHOW, LOCK):
+            header.setSectionResizeMode(column, QHeaderView.ResizeMode.Fixed)
+            header.resizeSection(column, _TOGGLE_WIDTH)
         header.setStretchLastSection(False)
         self.setToolTip(
             "Tracks of the selected objects: Show hides a curve, Lock protects it from edits.\n"

@@ -48,8 +48,8 @@ __all__ = ["GraphEditor"]
 TrackKey = tuple[str, str]
 Point = tuple[float, float]
 _CURVE_PICK_PIXELS = 8.0  # a double-click this close (vertically) to a curve inserts on it
-_LIST_WIDTH = 170  # the channel list's starting width, pixels
-_LIST_MAX_SHARE = 0.4  # the list widens for long "object.channel" labels up to this share
+_LIST_WIDTH = 140  # the channel list's starting width, pixels
+_LIST_MAX_SHARE = 0.2  # the list widens for long "object.channel" labels up to this share
 
 
 def _modifiers(held: Any) -> Modifiers:
@@ -756,9 +756,9 @@ class GraphEditor(QWidget):
         self.velocity.set_keys(self.curve_targets())
 
     def _fit_channel_list(self) -> None:
-        """Size the channel list to its labels: at least _LIST_WIDTH, wider for long labels up
-        to _LIST_MAX_SHARE of the editor (the plot keeps the rest). Once the user drags the
-        splitter, the width is theirs."""
+        """Size the channel list to its labels: at least _LIST_WIDTH, wider for long labels,
+        never over _LIST_MAX_SHARE of the editor (the plot keeps the rest; labels elide). Once
+        the user drags the splitter, the width is theirs."""
         if self._list_sized_by_user or not self.isVisible():
             return
         sizes = self.splitter.sizes()
@@ -766,7 +766,7 @@ class GraphEditor(QWidget):
         if total <= 0 or self.channel_list.topLevelItemCount() == 0:
             return
         needed = self.channel_list.needed_width()
-        width = max(_LIST_WIDTH, min(needed, int(_LIST_MAX_SHARE * total)))
+        width = min(max(_LIST_WIDTH, needed), int(_LIST_MAX_SHARE * total))
         if width != sizes[0] and width < total:
             self.splitter.setSizes([width, total - width])
 

@@ -28,12 +28,13 @@ from typing import Any
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QPoint, QPointF, Qt
-from PySide6.QtWidgets import QCheckBox, QComboBox, QLabel, QWidget
+from PySide6.QtWidgets import QCheckBox, QComboBox, QWidget
 
 from app import theme
 from app.changes import DocumentChange
 from app.document import Document
 from app.views.drag import Drag, Modifiers
+from app.views.elided import ElidedLabel
 from app.views.path_view import gestures
 from app.views.path_view.actions import PathMenu, path_actions
 from app.views.path_view.geometry import (
@@ -122,7 +123,7 @@ class PathView(QWidget):
         self._retimed: float | None = None  # the frame a tick drag retimes
         self._tick_centres = np.zeros((0, 2))
 
-        self.title_label = QLabel()
+        self.title_label = ElidedLabel()
         self.projection_box = QComboBox()
         for key, label in PROJECTION_LABELS.items():
             self.projection_box.addItem(label, key)
@@ -164,7 +165,7 @@ class PathView(QWidget):
         self.handles_item = self.layers.handles
 
         options = [self.projection_box, self.equal_ticks_box, self.speed_colour_box]
-        header_and_body(self, [self.title_label, *options], self.length_label, self.plot)
+        header_and_body(self, [self.title_label], self.length_label, self.plot, options)
         self.key_actions = path_actions(self, self, [self.plot, self.plot.viewport()])
         self.menu = PathMenu(self, self.key_actions, self)
 

@@ -1,0 +1,165 @@
+"""The layout serves the curve editor: the graph editor's plot is wide at small window sizes,
+names never widen a dock, presets and a maximised view (through the real window)."""
+
+from __future__ import annotations
+
+import pytest
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtGui import QAction
+from PySide6.QtWidgets import QApplication
+
+from app.main_window import LAYOUTS, MainWindow
+from app.views.elided import ElidedLabel
+
+LONG = "a_glider_with_a_name_much_longer_than_any_dock_should_ever_be_made_wide_for_" * 2
+
+
+def _areas(window: MainWindow) -> dict[str, int]:
+    """Each dock on screen (a tab behind another is not) and its area in pixels."""
+    return {
+        key: dock.width() * dock.height()
+        for key, dock in window.docks.items()
+        if dock.isVisible() and not dock.visibleRegion().isEmpty()
+    }
+
+
+def _settled(qtbot, window: MainWindow) -> None:
+    def clipped() -> list[str]:
+        return [
+            key
+            for key, dock in window.docks.items()
+            if dock.isVisible()
+            and dock.widget().width() < dock.widget().minimumSizeHint().width() - 1
+        ]
+
+    qtbot.waitUntil(lambda: not clipped(), timeout=3000)
+    qtbot.wait(200)  # the docks are sized for the shown window once it has painted
+
+
+@pytest.mark.parametrize(("size", "least"), [((1024, 700), 400), ((1280, 800), 600)])
+def test_graph_plot_is_wide_and_every_control_fits_at_small_sizes(main_window, qtbot, size, least):
+    window = main_window(size=size)
+    _settled(qtbot, window)
+    plot = window.views["graph_editor"].plot
+    assert plot.isVisible()
+    assert plot.width() >= least, f"graph plot is {plot.width()} px wide at {size}"
+    areas = _areas(window)
+    assert max(areas, key=areas.__getitem__) == "graph_editor"
+    for key, dock in window.docks.items():
+        if not dock.isVisible():
+            continue
+        widget = dock.widget()
+        hint = widget.minimumSizeHint()
+        assert widget.width() >= hint.width() - 1, key
+        assert widget.height() >= hint.height() - 1, key
+        assert dock.geometry().right() <= window.width(), key
+    path_view = window.views["path_view"]
+    for control in (
+        path_view.projection_box,
+        path_view.equal_ticks_box,
+        path_view.speed_colour_box,
+    ):
+        right = control.mapTo(path_view, QPoint(control.width(), 0)).x()
+        assert control.isVisible() and right <= path_view.width(), control.text()
+
+
+def test_a_long_object_name_widens_no_dock_and_is_elided_with_a_tooltip(main_window, qtbot):
+    window = main_window(size=(1024, 700))
+    _settled(qtbot, window)
+    before = {key: dock.width() for key, dock in window.docks.items()}
+    window.document.rename_object("glider", LONG)
+    window.document.set_selected_object(LONG)
+    qtbot.wait(100)
+    after = {key: dock.width() for key, dock in window.docks.items()}
+    assert after == before, (before, after)
+    for key in ("path_view", "ease_view"):
+        title = window.views[key].title_label
+        assert isinstance(title, ElidedLabel)
+        assert title.is_elided()
+        assert title.shown_text().endswith("…") and len(title.shown_text()) < len(LONG)
+        assert LONG in title.hover_text()
+    assert window.views["graph_editor"].plot.width() >= 400
+
+
+def test_elided_label_shows_short_text_whole_and_keeps_its_own_tooltip(qtbot):
+    label = ElidedLabel("<b>ball</b> on a path")
+    qtbot.addWidget(label)
+    label.setToolTip("the view's hint")
+    label.resize(400, 20)
+    assert not label.is_elided()
+    assert label.shown_text() == "ball on a path"
+    assert label.hover_text() == "the view's hint"
+    label.resize(40, 20)
+    assert label.is_elided()
+    assert label.hover_text() == "ball on a path\nthe view's hint"
+    assert label.minimumSizeHint().width() == 1
+
+
+@pytest.mark.parametrize(
+    ("name", "largest"),
+    [("animation", "graph_editor"), ("path", "path_view"), ("review", "viewport")],
+)
+def test_each_layout_preset_from_the_view_menu_puts_its_view_first(
+    main_window, qtbot, name, largest
+):
+    window = main_window(size=(1280, 800))
+    found = window.findChild(QAction, f"layout_{name}")
+    assert found is not None
+    menus = [a for a in window.view_menu.actions() if a.menu() is not None]
+    assert any(found in a.menu().actions() for a in menus)
+    found.trigger()
+    assert window.layout_name == name
+    qtbot.wait(100)
+    areas = _areas(window)
+    assert max(areas, key=areas.__getitem__) == largest
+    assert window.docks["timeline"].isVisible()
+
+
+def test_an_unknown_layout_is_refused_by_name(main_window):
+    window = main_window(show=False)
+    with pytest.raises(ValueError, match="layout: expected one of animation, path, review"):
+        window.apply_layout("cinema")
+    assert LAYOUTS == ("animation", "path", "review")
+
+
+def test_maximize_shows_the_view_alone_and_again_puts_the_docks_back(main_window, qtbot):
+    window = main_window(size=(1280, 800))
+    _settled(qtbot, window)
+    visible = {key for key, dock in window.docks.items() if dock.isVisible()}
+    geometry = window.docks["graph_editor"].geometry()
+    assert window.toggle_maximized("path_view") == "path_view"
+    qtbot.wait(50)
+    assert window.maximized_view == "path_view"
+    assert [k for k, d in window.docks.items() if d.isVisible()] == ["path_view"]
+    assert window.docks["path_view"].width() >= window.width() - 4
+    assert window.toggle_maximized() is None
+    qtbot.wait(50)
+    assert window.maximized_view is None
+    assert {key for key, dock in window.docks.items() if dock.isVisible()} == visible
+    assert window.docks["graph_editor"].geometry() == geometry
+
+
+def test_ctrl_space_maximizes_the_view_with_the_focus(main_window, qtbot, monkeypatch):
+    window = main_window(size=(1280, 800))
+    window.activateWindow()
+    qtbot.waitActive(window)
+    # The pointer is away from every view, so the focus decides.
+    monkeypatch.setattr(QApplication, "widgetAt", staticmethod(lambda *_a: None))
+    plot = window.views["path_view"].plot
+    plot.setFocus(Qt.FocusReason.OtherFocusReason)
+    qtbot.waitUntil(lambda: QApplication.focusWidget() is plot)
+    action = window.findChild(QAction, "maximize_view")
+    assert action is not None and action.shortcut().toString() == "Ctrl+Space"
+    qtbot.keyClick(window.windowHandle(), Qt.Key.Key_Space, Qt.KeyboardModifier.ControlModifier)
+    assert window.maximized_view == "path_view"
+    qtbot.keyClick(window.windowHandle(), Qt.Key.Key_Space, Qt.KeyboardModifier.ControlModifier)
+    assert window.maximized_view is None
+    assert window.docks["graph_editor"].isVisible()
+
+
+def test_maximize_with_no_view_at_the_pointer_or_focus_says_so(main_window, monkeypatch):
+    window = main_window()
+    monkeypatch.setattr(QApplication, "widgetAt", staticmethod(lambda *_a: None))
+    monkeypatch.setattr(QApplication, "focusWidget", staticmethod(lambda: None))
+    assert window.toggle_maximized() is None
+    assert "point at a view" in window.statusBar().currentMessage()
