@@ -13,9 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 from PySide6.QtCore import QSignalBlocker, Qt
 from PySide6.QtWidgets import (
-    QAbstractSpinBox,
     QComboBox,
-    QDoubleSpinBox,
     QFormLayout,
     QGroupBox,
     QHBoxLayout,
@@ -29,6 +27,7 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.changes import DocumentChange
 from app.describe import describe_orientation, describe_path, describe_timing
+from app.views.number_field import NumberField
 from core.track import INTERPOLATIONS, TANGENT_MODES, TrackEdit
 
 if TYPE_CHECKING:
@@ -41,16 +40,13 @@ __all__ = ["Inspector"]
 
 _LIMIT = 1e9
 _SAME_FRAME = 1e-9
+_TYPING_TIP = "\nTakes arithmetic (2*3, 1e6) and changes (+=5, -=5, *=2)"
 
 
-def _spin(tooltip: str, decimals: int = 3) -> QDoubleSpinBox:
-    spin = QDoubleSpinBox()
+def _spin(tooltip: str, decimals: int = 3) -> NumberField:
+    spin = NumberField(tooltip + _TYPING_TIP)
     spin.setRange(-_LIMIT, _LIMIT)
     spin.setDecimals(decimals)
-    spin.setKeyboardTracking(False)
-    spin.setStepType(QAbstractSpinBox.StepType.AdaptiveDecimalStepType)
-    spin.setAccelerated(True)
-    spin.setToolTip(tooltip)
     spin.setMinimumWidth(56)
     return spin
 
@@ -135,8 +131,6 @@ class Inspector(QWidget):
             "Right handle: frame (Enter applies; the key becomes aligned)"
         )
         self.right_value_spin = _spin("Right handle: value (Enter applies)")
-        for spin in self._handle_spins():
-            spin.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
         self.message_label = QLabel()
         self.message_label.setWordWrap(True)
         self.message_label.setStyleSheet(f"color: {theme.X_COLOR};")
@@ -195,14 +189,6 @@ class Inspector(QWidget):
         document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._on_frame_changed)
         self._refresh_all()
-
-    def _handle_spins(self) -> tuple[QDoubleSpinBox, ...]:
-        return (
-            self.left_frame_spin,
-            self.left_value_spin,
-            self.right_frame_spin,
-            self.right_value_spin,
-        )
 
     # -- what is shown ---------------------------------------------------------------------------
 

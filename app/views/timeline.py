@@ -49,12 +49,9 @@ from PySide6.QtGui import (
     QPen,
     QPixmap,
     QPolygonF,
-    QValidator,
     QWheelEvent,
 )
 from PySide6.QtWidgets import (
-    QAbstractSpinBox,
-    QDoubleSpinBox,
     QHBoxLayout,
     QLabel,
     QLayout,
@@ -67,6 +64,7 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.changes import DocumentChange
 from app.views.frame_axis import FrameAxis
+from app.views.number_field import NumberField
 from app.views.projection import nice_step
 
 __all__ = ["FrameRuler", "Playback", "Timeline", "link_ruler", "object_key_frames"]
@@ -284,48 +282,22 @@ class Playback(QObject):
 # -- widgets ------------------------------------------------------------------------------------
 
 
-class _FrameSpinBox(QDoubleSpinBox):
-    """A frame number: shown without trailing zeros, changes only on Enter, focus-out or a step."""
+class _FrameSpinBox(NumberField):
+    """A frame number (``NumberField``): shown without trailing zeros, taken on Enter, focus-out
+    or Up/Down."""
 
     def __init__(self, tooltip: str, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
+        super().__init__(f"{tooltip}\nTakes arithmetic (12*2) and changes (+=10)", parent)
         self.setDecimals(3)
+        self.set_trim_zeros(True)
         self.setRange(-1e6, 1e6)
-        self.setKeyboardTracking(False)
-        self.setAccelerated(True)
-        self.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.UpDownArrows)
-        self.setAlignment(Qt.AlignmentFlag.AlignRight)
-        self.setToolTip(tooltip)
         self.setFocusPolicy(Qt.FocusPolicy.ClickFocus)  # arrows and Space stay with playback
-        self.editingFinished.connect(self.clearFocus)
-        self.setMinimumWidth(self.fontMetrics().horizontalAdvance("-00000.5") + 34)
+        self.editingFinished.connect(self._done)
+        self.setMinimumWidth(self.fontMetrics().horizontalAdvance("-00000.5") + 16)
 
-    def textFromValue(self, value: float) -> str:
-        return f"{value:.3f}".rstrip("0").rstrip(".")
-
-    def valueFromText(self, text: str) -> float:
-        try:
-            return float(text.strip().replace(",", "."))
-        except ValueError:
-            return self.value()
-
-    def validate(self, text: str, pos: int) -> Any:
-        stripped = text.strip().replace(",", ".")
-        if stripped in ("", "-", ".", "-."):
-            return QValidator.State.Intermediate, text, pos
-        try:
-            float(stripped)
-        except ValueError:
-            return QValidator.State.Invalid, text, pos
-        return QValidator.State.Acceptable, text, pos
-
-    def set_quietly(self, value: float) -> None:
-        """Show value without emitting valueChanged (the document already knows it)."""
-        self.blockSignals(True)
-        try:
-            self.setValue(value)
-        finally:
-            self.blockSignals(False)
+    def _done(self) -> None:
+        if not self.error:  # a refused text keeps the focus, to be corrected
+            self.clearFocus()
 
 
 def _icon(kind: str, palette: QPalette) -> QIcon:

@@ -32,11 +32,11 @@ def _track(document, key=BANK):
 
 
 def _type(qtbot, spin, text: str) -> None:
-    """Click into a spin box, replace its text and press Enter, as a user does."""
+    """Click into a number field, replace its text and press Enter, as a user does."""
     spin.setFocus()
-    spin.lineEdit().selectAll()
-    qtbot.keyClicks(spin.lineEdit(), text)
-    qtbot.keyClick(spin.lineEdit(), Qt.Key.Key_Return)
+    spin.selectAll()
+    qtbot.keyClicks(spin, text)
+    qtbot.keyClick(spin, Qt.Key.Key_Return)
 
 
 def test_the_selected_object_shows_its_basics(inspector):
