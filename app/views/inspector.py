@@ -190,6 +190,16 @@ class Inspector(QWidget):
         document.currentFrameChanged.connect(self._on_frame_changed)
         self._refresh_all()
 
+    def _number_fields(self) -> tuple[NumberField, ...]:
+        return (
+            self.frame_spin,
+            self.value_spin,
+            self.left_frame_spin,
+            self.left_value_spin,
+            self.right_frame_spin,
+            self.right_value_spin,
+        )
+
     # -- what is shown ---------------------------------------------------------------------------
 
     def shown_key(self) -> tuple[str, str, int] | None:
@@ -295,6 +305,11 @@ class Inspector(QWidget):
             widget.setEnabled(shown is not None)
         if shown is None:
             self.key_label.setText("No key selected (select keys in the graph editor).")
+            for field in self._number_fields():
+                field.clear_value()  # no old key's numbers left behind (File → New, …)
+            for combo in (self.interpolation_combo, self.tangent_combo):
+                with QSignalBlocker(combo):
+                    combo.setCurrentIndex(-1)
             return
         name, channel, index = shown
         track = self._track(name, channel)

@@ -120,6 +120,13 @@ class NumberField(QLineEdit):
         self._trim = bool(on)
         self._show()
 
+    def clear_value(self) -> None:
+        """Show nothing (no value to edit: the field is disabled); the next ``setValue`` shows
+        its value whatever it is."""
+        self._value = math.nan
+        self._set_error("")
+        self.setText("")
+
     def set_quietly(self, value: float) -> None:
         """Show value without emitting valueChanged (the timeline's name for ``setValue``)."""
         self.setValue(value)
@@ -169,9 +176,7 @@ class NumberField(QLineEdit):
             self._set_error(str(error))
             return False
         if not self._minimum <= value <= self._maximum:
-            self._set_error(
-                f"{value:g} is out of range ({self._minimum:g} to {self._maximum:g})"
-            )
+            self._set_error(f"{value:g} is out of range ({self._minimum:g} to {self._maximum:g})")
             return False
         self._set_error("")
         changed = value != self._value

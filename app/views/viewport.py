@@ -33,6 +33,7 @@ from PySide6.QtGui import (
 )
 from PySide6.QtWidgets import QToolButton, QWidget
 
+from app import theme
 from app.changes import DocumentChange
 from app.views.projection import OrbitCamera, View
 from app.views.scene_painter import MODEL_TRIANGLES, ScenePainter
@@ -119,12 +120,30 @@ class Viewport(QWidget):
         self._camera_button = QToolButton(self)
         self._camera_button.setDefaultAction(self.camera_action)
         self._camera_button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        # Checked, the button is lit (the theme's plain buttons look the same either way).
+        self._camera_button.setStyleSheet(
+            f"QToolButton:checked {{ background: {theme.ACCENT}; color: #ffffff;"
+            f" border: 1px solid {theme.ACCENT}; }}"
+        )
+        self.camera_action.toggled.connect(self._show_camera_state)
 
         document.currentFrameChanged.connect(self._frame_changed)
         document.changed.connect(self._on_change)
         document.sceneReplaced.connect(self._scene_replaced)
         document.selectionChanged.connect(self.update)
         self._scene_replaced()
+
+    def _show_camera_state(self, on: bool) -> None:
+        self.camera_action.setToolTip(
+            "Looking through the scene camera: C or click to leave it"
+            if on
+            else "Look through the scene camera (C)"
+        )
+
+    @property
+    def camera_button(self) -> QToolButton:
+        """The Camera view button (checkable: lit while looking through the camera)."""
+        return self._camera_button
 
     # -- public view state ------------------------------------------------------------------
 

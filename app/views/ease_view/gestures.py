@@ -29,6 +29,7 @@ __all__ = [
     "FREE_GAP",
     "KEY_TEXT",
     "MIN_GAP",
+    "check_in_range",
     "chosen_parameter",
     "key_drag",
     "line_text",
@@ -75,14 +76,32 @@ def retimed(timing: Any, name: str, dframe: float, free: bool) -> Any:
     return with_parameter(timing, chosen, frame, FREE_GAP if free else MIN_GAP)
 
 
+def check_in_range(frame: float, frame_range: tuple[float, float] | None) -> None:
+    """Refuse (ValueError) a line or key moved to a frame the scene never plays."""
+    if frame_range is None:
+        return
+    first, last = frame_range
+    if not first <= frame <= last:
+        raise ValueError(
+            f"frame {frame:g} is outside the scene's frames {first:g}–{last:g}: it would never play"
+        )
+
+
 def parameter_drag(
-    edit: Any, timing: Any, name: str, press: float, report: Report | None = None
+    edit: Any,
+    timing: Any,
+    name: str,
+    press: float,
+    report: Report | None = None,
+    frame_range: tuple[float, float] | None = None,
 ) -> Drag:
     """The drag of parameter ``name``'s line pressed at frame ``press``; the line's frame stays
-    whole unless Ctrl is held."""
+    whole unless Ctrl is held, and inside ``frame_range`` (the scene's) when given: a frame
+    outside is refused, the line stays at the last one it could take."""
     anchor = parameter_frame(timing, name)
 
     def make(dframe: float, _dvalue: float, modifiers: Modifiers) -> EditFn:
+        check_in_range(anchor + dframe, frame_range)
         return lambda target: target.set_timing(
             retimed(target.position.timing, name, dframe, modifiers.ctrl)
         )
@@ -96,11 +115,15 @@ def key_drag(
     index: int,
     press: tuple[float, float],
     report: Report | None = None,
+    frame_range: tuple[float, float] | None = None,
 ) -> Drag:
-    """The drag of key ``index`` of a distance-time track pressed at (frame, value) ``press``."""
+    """The drag of key ``index`` of a distance-time track pressed at (frame, value) ``press``;
+    a frame outside ``frame_range`` (the scene's), when given, is refused."""
     anchor = float(timing.track.frames[index])
 
     def make(dframe: float, dvalue: float, modifiers: Modifiers) -> EditFn:
+        check_in_range(anchor + dframe, frame_range)
+
         def move(target: Any) -> Any:
             track = target.position.timing.track
             moved = moved_timing_key(track, index, dframe, dvalue, modifiers.ctrl)

@@ -20,6 +20,8 @@ __all__ = [
     "PRESETS",
     "PRESET_TIPS",
     "SETTLE_MS",
+    "STILL_SPEED",
+    "backwards_span",
     "curve_samples",
     "fastest",
     "speed_range",
@@ -74,6 +76,20 @@ def fastest(frames: FloatArray, speed: FloatArray) -> tuple[float, float, float]
     return top, float(frames[at[0]]), float(frames[at[-1]])
 
 
+STILL_SPEED = 1e-12
+"""A peak speed (units per frame) at or under which the object stands still (a path with no
+length): the speed axis then runs 0 to 1 instead of fitting a rounding error."""
+
+
+def backwards_span(frames: np.ndarray, unit_speed: np.ndarray) -> tuple[float, float] | None:
+    """The first and last frame where the ease runs backwards (its distance falls: ds/dframe
+    below ``-STILL_SPEED``), or None when it never does."""
+    back = np.flatnonzero(np.asarray(unit_speed) < -STILL_SPEED)
+    if back.size == 0:
+        return None
+    return float(frames[back[0]]), float(frames[back[-1]])
+
+
 def speed_range(
     top: float, shown: tuple[float, float], holding: bool
 ) -> tuple[float, float] | None:
@@ -84,7 +100,9 @@ def speed_range(
     fills at least ``HOLD_FILL`` of it; one that must change then takes ``HOLD_ROOM`` more, so it
     need not change again at the next step.
     """
-    low, high = -0.04 * top, max(top, 1e-9) * 1.08
+    if not top > STILL_SPEED:  # a path with no length: a plain unit axis, not 1e-10 steps
+        return -0.04, 1.08
+    low, high = -0.04 * top, top * 1.08
     if holding:
         shown_low, shown_high = shown
         if shown_low <= low and HOLD_FILL * shown_high <= high <= shown_high:

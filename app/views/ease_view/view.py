@@ -40,6 +40,7 @@ from app.views.ease_view.model import (
     PRESET_TIPS,
     PRESETS,
     SETTLE_MS,
+    backwards_span,
     curve_samples,
     fastest,
     speed_range,
@@ -108,6 +109,7 @@ class EaseView(QWidget):
         self._lines_stale = False  # the parameters changed mid-drag: new lines after it
         self._drawn = False
         self._message = ""
+        self._backwards: tuple[float, float] | None = None  # frames where the ease runs back
         self._frames: FloatArray = np.zeros(0)
         self._s: FloatArray = np.zeros(0)
         self._unit_speed: FloatArray = np.zeros(0)
@@ -339,6 +341,7 @@ class EaseView(QWidget):
     def _draw_speed(self, motion: PathMotion) -> None:
         frames = self._frames
         speed = self._unit_speed * motion.length  # PathMotion.speed: L · ds/dframe
+        self._backwards = backwards_span(frames, self._unit_speed)
         self._top = fastest(frames, speed)
         top, at, _ = self._top
         self.layers.show_speed(frames, speed, (at, top))
@@ -346,8 +349,19 @@ class EaseView(QWidget):
 
     def _show_speed_text(self) -> None:
         top, at, until = self._top
+        motion = self._motion()
+        if motion is not None and not motion.length > 0.0:
+            dim = theme.TEXT_DIM
+            self.speed_label.setText(
+                f"<span style='color:{dim}'>the path has no length: nothing moves</span>"
+            )
+            return
         when = f"frame {at:.0f}" if until - at < 0.5 else f"frames {at:.0f}–{until:.0f}"
         text = f"max speed <b>{top:.3g}</b> /frame at <b>{when}</b>"
+        if self._backwards is not None:
+            a, b = self._backwards
+            warn = f"runs backwards at frames {a:.0f}–{b:.0f}"
+            text = f"<span style='color:{theme.X_COLOR}'>{warn}</span> · " + text
         if self._message:
             text = f"<span style='color:{theme.X_COLOR}'>{self._message}</span> · " + text
         self.speed_label.setText(text)
@@ -392,6 +406,10 @@ class EaseView(QWidget):
         self.layers.show_current(self._document.current_frame, self._motion() is not None)
 
     # -- gestures --------------------------------------------------------------------------------
+
+    def _scene_range(self) -> tuple[float, float]:
+        first, last = self._document.scene.frame_range
+        return float(first), float(last)
 
     def _say(self, message: str) -> None:
         if message != self._message:
@@ -443,7 +461,7 @@ class EaseView(QWidget):
                 return
             try:
                 self._drag = gestures.parameter_drag(
-                    edit, motion.timing, name, step.press[0], self._say
+                    edit, motion.timing, name, step.press[0], self._say, self._scene_range()
                 )
             except ValueError as error:  # the line is not (or no longer) a parameter's
                 edit.cancel()
@@ -457,7 +475,9 @@ class EaseView(QWidget):
                 return
             edit = self._start(gestures.KEY_TEXT)
             if edit is not None:
-                self._drag = gestures.key_drag(edit, motion.timing, index, step.press, self._say)
+                self._drag = gestures.key_drag(
+                    edit, motion.timing, index, step.press, self._say, self._scene_range()
+                )
         self._follow(step)
 
     def _on_scene_click(self, ev: Any) -> None:

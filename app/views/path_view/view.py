@@ -103,6 +103,10 @@ def layers_for(parts: Iterable[str], channels: Iterable[str] = ()) -> frozenset[
     return frozenset(layers)
 
 
+_TINY_EXTENT = 1e-9
+"""A path whose samples span no more than this (scene units) is framed as one unit around it."""
+
+
 class PathView(QWidget):
     """The selected object's motion path with live per-frame ticks (module doc)."""
 
@@ -230,7 +234,10 @@ class PathView(QWidget):
     def fit(self) -> None:
         """Frame the whole path (Home)."""
         items = self.layers.fit_items()
-        if len(self._samples_xy) and items:
+        if len(self._samples_xy) and np.ptp(self._samples_xy, axis=0).max() <= _TINY_EXTENT:
+            (x, y) = self._samples_xy[0]  # a path with no length: one unit around its spot
+            self.view_box.setRange(xRange=(x - 1.0, x + 1.0), yRange=(y - 1.0, y + 1.0))
+        elif len(self._samples_xy) and items:
             self.view_box.autoRange(padding=0.08, items=items)
 
     def delete_selected_point(self) -> None:
@@ -388,6 +395,8 @@ class PathView(QWidget):
         if motion is None:
             return
         text = f"Length <b>{motion.length:.2f}</b>"
+        if not motion.length > 0.0:
+            text = f"<span style='color:{theme.TEXT_DIM}'>the path has no length</span>"
         if self._message:
             text = f"<span style='color:{theme.X_COLOR}'>{self._message}</span> · " + text
         self.length_label.setText(text)
