@@ -52,6 +52,7 @@ from app.recovery import RecoveryInfo
 from app.render_dialog import add_render_actions
 from app.scene_loader import BACKGROUND_BYTES, SceneLoad
 from app.shortcuts_help import ShortcutsWindow, shortcut_rows
+from app.views.drag import Drag, Modifiers, drag_hint, watch_drags
 from app.views.frame_axis import FrameAxis
 
 if TYPE_CHECKING:
@@ -264,6 +265,10 @@ class MainWindow(QMainWindow):
         self.reset_layout()
         self._restore_layout()
 
+        unwatch = watch_drags(self._show_drag)
+        self.destroyed.connect(lambda *_: unwatch())  # (a lambda that holds no self)
+        self._drag_shown = False
+
         document.pathChanged.connect(self._update_title)
         document.modifiedChanged.connect(self._update_title)
         document.sceneReplaced.connect(self._update_title)
@@ -285,6 +290,15 @@ class MainWindow(QMainWindow):
     def _update_title(self, *_: Any) -> None:
         self.setWindowTitle(f"{self.display_name}[*] — {APPLICATION}")
         self.setWindowModified(bool(self._document.modified))
+
+    def _show_drag(self, drag: Drag | None, modifiers: Modifiers) -> None:
+        """While a drag runs, the status bar says what its modifiers do (``drag_hint``)."""
+        if drag is not None:
+            self.statusBar().showMessage(drag_hint(drag, modifiers))
+            self._drag_shown = True
+        elif self._drag_shown:
+            self._drag_shown = False
+            self.statusBar().clearMessage()
 
     # -- docks -----------------------------------------------------------------------------------
 

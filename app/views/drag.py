@@ -14,6 +14,10 @@ edit as one undo step, ``cancel`` restores the before-state. An edit the documen
 setting): whole frames, nearest second, the current frame, the nearest other key, whole frames
 with the value on the grid, or none.
 
+While a drag that edits runs, whoever called ``watch_drags`` (the main window) is told of each
+move with its modifiers and of the end, to show them (``drag_hint``: "Shift: axis lock · Ctrl: no
+snap · Esc: cancel", the held ones marked).
+
 ``EditSteps`` is the ``apply`` of a drag over one object edit: an offset the model refuses (a
 ``ValueError``: two path points on one spot, …) keeps the last offset it took, so the object stays
 where it last could be instead of jumping back to the press, and the reason is reported once.
@@ -38,8 +42,10 @@ __all__ = [
     "EditFn",
     "EditSteps",
     "Modifiers",
+    "drag_hint",
     "key_snap",
     "snap_to_whole",
+    "watch_drags",
 ]
 
 SNAP_MODES = ("frame", "second", "current-frame", "nearest-key", "value-grid", "none")
@@ -64,6 +70,38 @@ class Edit(Protocol):
     def commit(self) -> bool: ...
 
     def cancel(self) -> bool: ...
+
+
+DragListener = Callable[["Drag | None", Modifiers], None]
+"""Told of a move of a drag that edits (the drag and its modifiers) and, with None, of its end."""
+_listeners: list[DragListener] = []
+
+
+def watch_drags(listener: DragListener) -> Callable[[], None]:
+    """Tell ``listener`` of every editing drag's moves and end; returns the function that stops
+    telling it."""
+    _listeners.append(listener)
+
+    def unwatch() -> None:
+        if listener in _listeners:
+            _listeners.remove(listener)
+
+    return unwatch
+
+
+def _tell(drag: Drag | None, modifiers: Modifiers) -> None:
+    for listener in list(_listeners):
+        listener(drag, modifiers)
+
+
+def drag_hint(drag: Drag, modifiers: Modifiers) -> str:
+    """What the modifiers do during a drag, the held ones marked: "Shift: axis lock · Ctrl: no
+    snap · Esc: cancel" (with Shift held and an axis chosen, "[Shift: axis lock on x]")."""
+    lock = "Shift: axis lock"
+    if modifiers.shift:
+        lock = f"[{lock} on {drag.axis}]" if drag.axis else f"[{lock}]"
+    snap = "[Ctrl: no snap]" if modifiers.ctrl else "Ctrl: no snap"
+    return f"Dragging · {lock} · {snap} · Esc: cancel"
 
 
 Snap = Callable[[float, float], tuple[float, float]]
@@ -215,21 +253,29 @@ class Drag:
             return False
         offset = self.offset_for(point, pixels, modifiers)
         if self._edit is not None and not self._edit.active:
-            self._active = False
+            self._end()
             return False
         if not self._apply(self._edit, offset[0], offset[1], modifiers):
-            self._active = False
+            self._end()
             return False
         self._offset = offset
         self._moved = True
+        if self._edit is not None:
+            _tell(self, modifiers)
         return True
+
+    def _end(self) -> None:
+        was_told = self._active and self._moved and self._edit is not None
+        self._active = False
+        if was_told:
+            _tell(None, Modifiers())
 
     def finish(self) -> bool:
         """Release: commit the edit (one undo step) if a move was applied, else cancel it.
         Returns whether an undo step was made."""
         if not self._active:
             return False
-        self._active = False
+        self._end()
         if self._edit is None:
             return False
         if self._moved:
@@ -241,7 +287,7 @@ class Drag:
         """Esc: abandon the drag, the before-state comes back. False if it had ended."""
         if not self._active:
             return False
-        self._active = False
+        self._end()
         if self._edit is not None:
             self._edit.cancel()
         return True

@@ -133,3 +133,58 @@ def test_key_snap_refuses_bad_settings():
     with pytest.raises(ValueError, match="value_step"):
         key_snap("value-grid", (0.0, 0.0), value_step=float("nan"))
     assert SNAP_MODES == ("frame", "second", "current-frame", "nearest-key", "value-grid", "none")
+
+
+class _Live:
+    """A stand-in live edit: active until committed or cancelled."""
+
+    def __init__(self) -> None:
+        self.active = True
+
+    def commit(self) -> bool:
+        self.active = False
+        return True
+
+    def cancel(self) -> bool:
+        self.active = False
+        return True
+
+
+def test_watchers_hear_each_move_of_an_editing_drag_and_its_end():
+    from app.views.drag import watch_drags
+
+    heard: list[tuple[object, Modifiers]] = []
+    unwatch = watch_drags(lambda drag, mods: heard.append((drag, mods)))
+    try:
+        drag = Drag(_Live(), (0.0, 0.0), lambda *_: True)
+        shift = Modifiers(shift=True)
+        drag.move((5.0, 1.0), (10.0, 1.0), shift)
+        drag.move((6.0, 1.0), (12.0, 1.0), Modifiers(ctrl=True))
+        assert heard == [(drag, shift), (drag, Modifiers(ctrl=True))]
+        drag.finish()
+        assert heard[-1] == (None, Modifiers())
+        cancelled = Drag(_Live(), (0.0, 0.0), lambda *_: True)
+        cancelled.move((1.0, 0.0))
+        cancelled.cancel()
+        assert heard[-1] == (None, Modifiers()) and len(heard) == 5
+        box = Drag(None, (0.0, 0.0), lambda *_: True)  # a box select edits nothing: not told
+        box.move((1.0, 1.0))
+        box.finish()
+        assert len(heard) == 5
+    finally:
+        unwatch()
+    Drag(_Live(), (0.0, 0.0), lambda *_: True).move((1.0, 0.0))
+    assert len(heard) == 5  # unwatched
+
+
+def test_the_drag_hint_marks_the_held_modifiers():
+    from app.views.drag import drag_hint
+
+    drag = Drag(_Live(), (0.0, 0.0), lambda *_: True)
+    assert drag_hint(drag, Modifiers()) == (
+        "Dragging · Shift: axis lock · Ctrl: no snap · Esc: cancel"
+    )
+    drag.move((5.0, 0.0), (10.0, 0.0), Modifiers(shift=True))
+    assert drag_hint(drag, Modifiers(shift=True, ctrl=True)) == (
+        "Dragging · [Shift: axis lock on x] · [Ctrl: no snap] · Esc: cancel"
+    )

@@ -3,13 +3,15 @@ names never widen a dock, presets and a maximised view (through the real window)
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QEvent, QPoint, Qt
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QApplication
 
 from app.main_window import LAYOUTS, MainWindow
 from app.views.elided import ElidedLabel
+from tests.app._gui import send_mouse
 
 LONG = "a_glider_with_a_name_much_longer_than_any_dock_should_ever_be_made_wide_for_" * 2
 
@@ -163,3 +165,33 @@ def test_maximize_with_no_view_at_the_pointer_or_focus_says_so(main_window, monk
     monkeypatch.setattr(QApplication, "focusWidget", staticmethod(lambda: None))
     assert window.toggle_maximized() is None
     assert "point at a view" in window.statusBar().currentMessage()
+
+
+def test_the_status_bar_shows_a_drags_modifiers_while_it_runs(main_window, qtbot):
+    window = main_window(size=(1280, 800))
+    _settled(qtbot, window)
+    view = window.views["path_view"]
+    window.document.set_selected_object("glider")
+    qtbot.wait(50)
+    point = window.document.scene.objects["glider"].position.path.points[3]
+    start = view.pixel_of(np.asarray(point, dtype=float))
+    viewport = view.plot.viewport()
+    shift = Qt.KeyboardModifier.ShiftModifier
+    qtbot.mousePress(viewport, Qt.MouseButton.LeftButton, shift, start)
+    for i in range(1, 5):
+        qtbot.wait(15)
+        send_mouse(
+            viewport,
+            QEvent.Type.MouseMove,
+            start + QPoint(10 * i, 1),
+            Qt.MouseButton.NoButton,
+            Qt.MouseButton.LeftButton,
+            shift,
+        )
+    message = window.statusBar().currentMessage()
+    assert message == "Dragging · [Shift: axis lock on x] · Ctrl: no snap · Esc: cancel"
+    window.grab().save("/tmp/drag_status.png")
+    qtbot.wait(15)
+    qtbot.mouseRelease(viewport, Qt.MouseButton.LeftButton, shift, start + QPoint(40, 1))
+    assert window.statusBar().currentMessage() == ""
+    assert window.document.undo_stack.count() == 1
