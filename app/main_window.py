@@ -489,7 +489,7 @@ class MainWindow(QMainWindow):
             "path": ("path_view", "viewport", "graph_editor"),
             "review": ("viewport", "path_view", "graph_editor"),
         }[self._layout_name]
-        side = max(min(round(SIDE_SHARE * width), 280), 160, least("outliner", "inspector"))
+        side = max(min(round(SIDE_SHARE * width), 280), 172, least("outliner", "inspector"))
         right = max(min(round(RIGHT_SHARE * width), 560), 300, least(beside, under))
         if self._layout_name == "path":
             right = max(right, least("graph_editor") + 200)

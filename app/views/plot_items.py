@@ -304,6 +304,8 @@ def header_and_body(
     layout.addLayout(top)
     if second_row:
         holder = QWidget(view)
+        # A widget of its own with a fixed least width (not a nested layout asked again on
+        # every change): a path edit then repaints the view, not the docks around it.
         holder.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
         row = QHBoxLayout(holder)
         row.setContentsMargins(4, 0, 4, 2)
@@ -311,6 +313,7 @@ def header_and_body(
         for widget in second_row:
             row.addWidget(widget)
         row.addStretch(1)
+        holder.setMinimumWidth(row.minimumSize().width())
         layout.addWidget(holder)
     layout.addWidget(body, 1)
 
