@@ -789,7 +789,19 @@ class MainWindow(QMainWindow):
             "previous_key_action",
             "next_key_action",
             "loop_action",
+            None,
+            "preview_start_action",
+            "preview_end_action",
+            "clear_preview_action",
+            None,
+            "add_marker_action",
+            "delete_marker_action",
+            "previous_marker_action",
+            "next_marker_action",
         ):
+            if attribute is None:
+                self.playback_menu.addSeparator()
+                continue
             action = getattr(timeline, attribute, None)
             if action is not None:
                 self.playback_menu.addAction(action)

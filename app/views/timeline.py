@@ -9,11 +9,15 @@ achieved rate (frames actually shown per second over the last second).
 
 ``Timeline``: a scrubbable ruler the timeline's full width, with the selected object's keys as
 ticks; under it the transport buttons (stop, previous key, previous frame, play/pause, next frame,
-next key, loop), the editable start and end frames (one undo step per edit), the current frame and
-the achieved frame rate. Shortcuts (window-wide): Space play/pause, ← → one frame, Alt+← Alt+→
-previous/next key, Shift+← stop. The ruler's visible range (the scene's range unless told
-another; wheel zooms, middle/right drag pans) is reported, so the main window can share it with
-the ease profile's frame axis.
+next key, loop), the editable start and end frames and fps (``NumberField``s; one undo step per
+edit), the current frame and the achieved frame rate. A preview range (Playback → Preview Start /
+End Here, Alt+P clears it) keeps playback and its loop inside it, shaded outside on the ruler;
+named markers (M adds one at the current frame, Ctrl+M deletes it, Ctrl+Alt+← → jump, a drag of
+a marker's triangle moves it, a double-click renames it). Both are editor state, like the visible
+range: not saved with the scene and never an undo step. Shortcuts (window-wide): Space
+play/pause, ← → one frame, Alt+← Alt+→ previous/next key, Shift+← stop. The ruler's visible
+range (the scene's range unless told another; wheel zooms, middle/right drag pans) is reported,
+so the main window can share it with the ease profile's frame axis.
 """
 
 from __future__ import annotations
@@ -69,6 +73,10 @@ from app.views.projection import nice_step
 
 __all__ = ["FrameRuler", "Playback", "Timeline", "link_ruler", "object_key_frames"]
 
+PREVIEW_COLOUR = "#e0a030"
+"""The preview range's edges on the ruler."""
+MARKER_COLOUR = "#d8d8d8"
+"""The markers' triangles and names on the ruler."""
 FPS_WINDOW = 1.0
 """Seconds of shown frames the achieved frame rate is measured over."""
 FPS_REPORT_INTERVAL = 0.25
@@ -113,6 +121,7 @@ class Playback(QObject):
     playingChanged = Signal(bool)
     loopChanged = Signal(bool)
     achievedFpsChanged = Signal(float)
+    previewRangeChanged = Signal()
 
     def __init__(self, document: Any, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -133,9 +142,11 @@ class Playback(QObject):
         self._shown: deque[float] = deque()
         self._achieved = 0.0
         self._last_report = -math.inf
+        self._preview: tuple[float, float] | None = None
         document.currentFrameChanged.connect(self._frame_changed)
         document.changed.connect(self._on_change)
         document.sceneReplaced.connect(self.pause)
+        document.sceneReplaced.connect(lambda: self.set_preview_range(None))
 
     def _on_change(self, change: DocumentChange) -> None:
         if change.settings:
@@ -168,16 +179,46 @@ class Playback(QObject):
         """Frames shown per second over the last second of playback (0 when stopped)."""
         return self._achieved
 
-    def frame_count(self) -> int:
-        """Whole frames of the scene's frame grid: first, first + 1, … ≤ last."""
+    @property
+    def preview_range(self) -> tuple[float, float] | None:
+        """The frames playback keeps to (first, last), or None for the scene's whole range."""
+        return self._preview
+
+    def set_preview_range(self, frames: tuple[float, float] | None) -> None:
+        """Play (and loop) inside ``frames`` only (first < last, whole frames of the scene's
+        grid are shown), or, with None, the scene's whole range. It is editor state: not part
+        of the scene, no undo step."""
+        if frames is not None:
+            first, last = float(frames[0]), float(frames[1])
+            if not (math.isfinite(first) and math.isfinite(last) and first < last):
+                raise ValueError(
+                    f"preview range: expected finite first < last, got {frames[0]!r}, {frames[1]!r}"
+                )
+            frames = (first, last)
+        if frames != self._preview:
+            self._preview = frames
+            self._settings_changed()
+            self.previewRangeChanged.emit()
+
+    def play_range(self) -> tuple[float, float]:
+        """The frames played: the preview range within the scene's, else the scene's."""
         first, last = self._document.scene.frame_range
+        if self._preview is not None:
+            low, high = max(first, self._preview[0]), min(last, self._preview[1])
+            if low <= high:
+                return low, high
+        return first, last
+
+    def frame_count(self) -> int:
+        """Whole frames of the played frame grid: first, first + 1, … ≤ last."""
+        first, last = self.play_range()
         return math.floor(last - first + _EPS) + 1
 
     def frame_at(self, elapsed: float) -> float:
         """The frame shown ``elapsed`` seconds after play (or the last rebase): whole frames of
         the grid, wrapped when looping, held on the last frame otherwise."""
         scene = self._document.scene
-        first = scene.frame_range[0]
+        first = self.play_range()[0]
         count = self.frame_count()
         index = self._origin_index + math.floor(max(elapsed, 0.0) * scene.fps + _EPS)
         index = index % count if self._loop else min(index, count - 1)
@@ -217,9 +258,9 @@ class Playback(QObject):
             self.play()
 
     def stop(self) -> None:
-        """Pause and go back to the first frame of the range."""
+        """Pause and go back to the first frame of the range (the preview range's if set)."""
         self.pause()
-        self._document.set_current_frame(float(self._document.scene.frame_range[0]))
+        self._document.set_current_frame(float(self.play_range()[0]))
 
     def advance(self) -> None:
         """Show the frame the clock says, then wake up just after the next frame boundary."""
@@ -247,7 +288,7 @@ class Playback(QObject):
 
     def _rebase(self) -> None:
         """Restart the clock at the current frame (snapped into the frame grid)."""
-        first = self._document.scene.frame_range[0]
+        first = self.play_range()[0]
         index = round(float(self._document.current_frame) - first)
         if not 0 <= index < self.frame_count():
             index = 0
@@ -377,6 +418,10 @@ class FrameRuler(QWidget):
 
     visibleRangeChanged = Signal(float, float)
     """(first, last): the frames now at the ends of the axis span."""
+    markerMoved = Signal(str, float)
+    """(name, frame): a marker dragged to a whole frame."""
+    markerDoubleClicked = Signal(str)
+    """A marker double-clicked (to rename it)."""
 
     MIN_VISIBLE_FRAMES = 1.0
     """The narrowest visible range the wheel zooms to, in frames."""
@@ -394,6 +439,9 @@ class FrameRuler(QWidget):
         self._reported = self.visible_range()
         self._key_path: tuple[tuple[float, ...], QPainterPath] | None = None  # (geometry, path)
         self._text_widths: dict[str, float] = {}
+        self._preview: tuple[float, float] | None = None
+        self._markers: dict[str, float] = {}
+        self._marker_drag: str | None = None
         self.setMinimumWidth(160)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.setMaximumHeight(72)  # a taller timeline dock gets a taller ruler, up to this
@@ -428,6 +476,50 @@ class FrameRuler(QWidget):
         self._keys = keys
         self._key_path = None
         self.update()
+
+    def set_preview_range(self, frames: tuple[float, float] | None) -> None:
+        """Shade the frames outside the preview range (None: no preview range)."""
+        if frames != self._preview:
+            self._preview = frames
+            self.update()
+
+    def set_markers(self, markers: dict[str, float]) -> None:
+        """The named markers to draw (name → frame)."""
+        self._markers = dict(markers)
+        self.update()
+
+    def marker_at(self, x: float, slack: float = 6.0) -> str | None:
+        """The marker drawn nearest pixel x, within ``slack`` pixels, or None."""
+        best, name = slack, None
+        for marker, frame in self._markers.items():
+            distance = abs(self.frame_to_x(frame) - x)
+            if distance <= best:
+                best, name = distance, marker
+        return name
+
+    def _paint_preview_and_markers(self, painter: QPainter, w: float, h: float) -> None:
+        if self._preview is not None:
+            shade = QColor(0, 0, 0, 110)
+            a, b = (self.frame_to_x(f) for f in self._preview)
+            if a > 0.0:
+                painter.fillRect(QRectF(0.0, 0.0, a, h), shade)
+            if b < w:
+                painter.fillRect(QRectF(b, 0.0, w - b, h), shade)
+            pen = QPen(QColor(PREVIEW_COLOUR), 2.0)
+            painter.setPen(pen)
+            for x in (a, b):
+                painter.drawLine(QPointF(x, 0.0), QPointF(x, h))
+        if self._markers:
+            painter.setPen(Qt.PenStyle.NoPen)
+            for name, frame in self._markers.items():
+                x = self.frame_to_x(frame)
+                painter.setBrush(QColor(MARKER_COLOUR))
+                painter.drawPolygon(
+                    QPolygonF([QPointF(x - 4.0, 0.0), QPointF(x + 4.0, 0.0), QPointF(x, 6.0)])
+                )
+                painter.setPen(QColor(MARKER_COLOUR))
+                painter.drawText(QPointF(x + 5.0, h - 12.0), name)
+                painter.setPen(Qt.PenStyle.NoPen)
 
     # -- the frame axis -----------------------------------------------------------------------
 
@@ -588,6 +680,7 @@ class FrameRuler(QWidget):
                 painter.setPen(QColor(theme.TEXT_DIM))
                 rect = QRectF(x - label_w / 2, 2.0, label_w, metrics.height())
                 painter.drawText(rect, Qt.AlignmentFlag.AlignCenter, text)
+        self._paint_preview_and_markers(painter, float(w), float(h))
         # Keys of the selected object.
         painter.setPen(Qt.PenStyle.NoPen)
         painter.setBrush(QColor(theme.SELECTION))
@@ -620,7 +713,11 @@ class FrameRuler(QWidget):
 
     def mousePressEvent(self, event: QMouseEvent) -> None:
         button = event.button()
-        if button == Qt.MouseButton.LeftButton and self._pan is None:
+        marker = self.marker_at(event.position().x())
+        if button == Qt.MouseButton.LeftButton and marker is not None and self._pan is None:
+            self._marker_drag = marker  # a marker's triangle: drag it along the frames
+            event.accept()
+        elif button == Qt.MouseButton.LeftButton and self._pan is None:
             self._scrubbing = True
             self._scrub_to(event)
             event.accept()
@@ -631,8 +728,22 @@ class FrameRuler(QWidget):
         else:
             super().mousePressEvent(event)
 
+    def mouseDoubleClickEvent(self, event: QMouseEvent) -> None:
+        """A double-click on a marker asks for its new name."""
+        marker = self.marker_at(event.position().x())
+        if event.button() == Qt.MouseButton.LeftButton and marker is not None:
+            self._marker_drag = None
+            self.markerDoubleClicked.emit(marker)
+            event.accept()
+        else:
+            super().mouseDoubleClickEvent(event)
+
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
-        if self._scrubbing:
+        if self._marker_drag is not None:
+            frame = float(round(self.x_to_frame(event.position().x())))
+            self.markerMoved.emit(self._marker_drag, frame)
+            event.accept()
+        elif self._scrubbing:
             self._scrub_to(event)
             event.accept()
         elif self._pan is not None:
@@ -646,7 +757,10 @@ class FrameRuler(QWidget):
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
         button = event.button()
-        if self._scrubbing and button == Qt.MouseButton.LeftButton:
+        if self._marker_drag is not None and button == Qt.MouseButton.LeftButton:
+            self._marker_drag = None
+            event.accept()
+        elif self._scrubbing and button == Qt.MouseButton.LeftButton:
             self._scrubbing = False
             event.accept()
         elif self._pan is not None and button in (
@@ -708,12 +822,56 @@ class Timeline(QWidget):
         self.loop_action.setChecked(self.playback.loop)
         self.loop_action.toggled.connect(self.playback.set_loop)
 
+        self.markers: dict[str, float] = {}
+        """Named timeline markers (name → frame): editor state, not saved with the scene."""
+        plain = self._plain_action
+        self.add_marker_action = plain("Add Marker", "M", "Add a marker at the current frame (M)")
+        self.add_marker_action.triggered.connect(lambda: self.add_marker())
+        self.delete_marker_action = plain(
+            "Delete Marker", "Ctrl+M", "Delete the marker at the current frame (Ctrl+M)"
+        )
+        self.delete_marker_action.triggered.connect(self._delete_marker_here)
+        self.next_marker_action = plain(
+            "Next Marker", "Ctrl+Alt+Right", "Jump to the next marker (Ctrl+Alt+→)"
+        )
+        self.next_marker_action.triggered.connect(lambda: self.jump_to_marker(1))
+        self.previous_marker_action = plain(
+            "Previous Marker", "Ctrl+Alt+Left", "Jump to the previous marker (Ctrl+Alt+←)"
+        )
+        self.previous_marker_action.triggered.connect(lambda: self.jump_to_marker(-1))
+        self.preview_start_action = plain(
+            "Preview Start Here", "Ctrl+Alt+Home", "Playback starts the preview range here"
+        )
+        self.preview_start_action.triggered.connect(lambda: self._preview_here(start=True))
+        self.preview_end_action = plain(
+            "Preview End Here", "Ctrl+Alt+End", "Playback ends the preview range here"
+        )
+        self.preview_end_action.triggered.connect(lambda: self._preview_here(start=False))
+        self.clear_preview_action = plain(
+            "Clear Preview Range", "Alt+P", "Play the scene's whole range again (Alt+P)"
+        )
+        self.clear_preview_action.triggered.connect(lambda: self.playback.set_preview_range(None))
+        for action, name in (
+            (self.add_marker_action, "add_marker"),
+            (self.delete_marker_action, "delete_marker"),
+            (self.next_marker_action, "next_marker"),
+            (self.previous_marker_action, "previous_marker"),
+            (self.preview_start_action, "preview_start"),
+            (self.preview_end_action, "preview_end"),
+            (self.clear_preview_action, "clear_preview"),
+        ):
+            action.setObjectName(name)
+
         self.start_spin = _FrameSpinBox("First frame of the scene (one undo step per change)")
         self.end_spin = _FrameSpinBox("Last frame of the scene (one undo step per change)")
         self.frame_spin = _FrameSpinBox("Current frame")
         self.ruler = FrameRuler(document)
         if frame_axis is not None:
             link_ruler(frame_axis, self.ruler)
+        self.fps_field = _FrameSpinBox("Frames per second of the scene (one undo step)")
+        self.fps_field.setRange(0.001, 1000.0)
+        self.fps_field.setMinimumWidth(self.fontMetrics().horizontalAdvance("000.00") + 16)
+        self.fps_field.setMaximumWidth(self.fontMetrics().horizontalAdvance("0000.000") + 16)
         self.fps_label = QLabel()
         self.fps_label.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
         self.fps_label.setMinimumWidth(self.fontMetrics().horizontalAdvance("000.0 / 000 fps") + 8)
@@ -757,11 +915,20 @@ class Timeline(QWidget):
         row.addWidget(self._caption("Frame"))
         row.addWidget(self.frame_spin)
         row.addSpacing(10)
+        row.addWidget(self._caption("fps"))
+        row.addWidget(self.fps_field)
         row.addWidget(self.fps_label)
 
         self.start_spin.valueChanged.connect(self._start_edited)
         self.end_spin.valueChanged.connect(self._end_edited)
         self.frame_spin.valueChanged.connect(self._frame_edited)
+        self.fps_field.valueChanged.connect(self._fps_edited)
+        self.ruler.markerMoved.connect(self.move_marker)
+        self.ruler.markerDoubleClicked.connect(self._ask_marker_name)
+        self.playback.previewRangeChanged.connect(
+            lambda: self.ruler.set_preview_range(self.playback.preview_range)
+        )
+        document.sceneReplaced.connect(self._forget_markers)
         self.playback.playingChanged.connect(self._playing_changed)
         self.playback.achievedFpsChanged.connect(self._show_fps)
         self.playback.loopChanged.connect(self.loop_action.setChecked)
@@ -779,6 +946,105 @@ class Timeline(QWidget):
         action.setToolTip(tip)
         self.addAction(action)
         return action
+
+    def _plain_action(self, text: str, shortcut: str, tip: str) -> QAction:
+        action = QAction(text, self)
+        action.setShortcut(QKeySequence(shortcut))
+        action.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
+        action.setToolTip(tip)
+        self.addAction(action)
+        return action
+
+    # -- markers and the preview range (editor state) -------------------------------------------
+
+    def add_marker(self, frame: float | None = None, name: str | None = None) -> str:
+        """A marker at ``frame`` (the current frame) named ``name`` (``F_<frame>``, made unique);
+        returns its name. A name in use is refused."""
+        at = float(self._document.current_frame if frame is None else frame)
+        if not math.isfinite(at):
+            raise ValueError(f"frame: expected a finite number, got {frame!r}")
+        if name is None:
+            base = f"F_{at:g}"
+            name, n = base, 1
+            while name in self.markers:
+                n += 1
+                name = f"{base}.{n}"
+        self._check_name(name)
+        self.markers[name] = at
+        self._show_markers()
+        return name
+
+    def _check_name(self, name: str, old: str | None = None) -> None:
+        if not isinstance(name, str) or not name.strip():
+            raise ValueError("marker name: expected some text")
+        if name in self.markers and name != old:
+            raise ValueError(f"marker name: {name!r} is taken")
+
+    def rename_marker(self, old: str, new: str) -> None:
+        """Rename marker ``old`` to ``new`` (refused if ``new`` names another marker)."""
+        if old not in self.markers:
+            raise ValueError(f"marker: no marker {old!r}")
+        self._check_name(new, old)
+        self.markers = {(new if k == old else k): v for k, v in self.markers.items()}
+        self._show_markers()
+
+    def move_marker(self, name: str, frame: float) -> None:
+        """Put marker ``name`` at ``frame``."""
+        if name not in self.markers:
+            raise ValueError(f"marker: no marker {name!r}")
+        self.markers[name] = float(frame)
+        self._show_markers()
+
+    def delete_marker(self, name: str) -> None:
+        """Remove marker ``name``."""
+        if self.markers.pop(name, None) is None:
+            raise ValueError(f"marker: no marker {name!r}")
+        self._show_markers()
+
+    def _delete_marker_here(self) -> None:
+        frame = float(self._document.current_frame)
+        for name, at in list(self.markers.items()):
+            if abs(at - frame) < 0.5:
+                self.delete_marker(name)
+
+    def jump_to_marker(self, direction: int) -> str | None:
+        """Go to the next (+1) or previous (−1) marker; returns its name (None if none)."""
+        frame = float(self._document.current_frame)
+        if direction > 0:
+            later = [(f, n) for n, f in self.markers.items() if f > frame + _EPS]
+            target = min(later) if later else None
+        else:
+            earlier = [(f, n) for n, f in self.markers.items() if f < frame - _EPS]
+            target = max(earlier) if earlier else None
+        if target is None:
+            return None
+        self.playback.pause()
+        self._document.set_current_frame(target[0])
+        return target[1]
+
+    def _ask_marker_name(self, name: str) -> None:
+        from PySide6.QtWidgets import QInputDialog
+
+        text, ok = QInputDialog.getText(self, "Rename marker", f"New name of {name!r}:", text=name)
+        if ok and text != name:
+            try:
+                self.rename_marker(name, text)
+            except ValueError as error:
+                self.ruler.setToolTip(str(error))
+
+    def _show_markers(self) -> None:
+        self.ruler.set_markers(self.markers)
+
+    def _forget_markers(self) -> None:
+        self.markers = {}
+        self._show_markers()
+
+    def _preview_here(self, *, start: bool) -> None:
+        frame = float(self._document.current_frame)
+        first, last = self.playback.preview_range or self._document.scene.frame_range
+        frames = (frame, last) if start else (first, frame)
+        if frames[0] < frames[1]:
+            self.playback.set_preview_range(frames)
 
     def button_for(self, action: QAction) -> QToolButton:
         """The transport button showing one of the actions (play_action, stop_action, …)."""
@@ -828,6 +1094,10 @@ class Timeline(QWidget):
             self._document.set_frame_range(start, end)
         self._settings_changed()  # the document may have said no change: show what is
 
+    def _fps_edited(self, value: float) -> None:
+        if value != self._document.scene.fps:
+            self._document.set_fps(value)
+
     def _frame_edited(self, value: float) -> None:
         self._document.set_current_frame(value)
 
@@ -867,6 +1137,7 @@ class Timeline(QWidget):
         first, last = self._document.scene.frame_range
         self.start_spin.set_quietly(first)
         self.end_spin.set_quietly(last)
+        self.fps_field.set_quietly(self._document.scene.fps)
         self._show_fps(self.playback.achieved_fps)
         self.ruler.update()
 
