@@ -751,14 +751,16 @@ def test_screenshot_of_two_showcase_objects(qtbot):
 def test_the_channel_list_widens_for_object_labels_but_keeps_a_width_the_user_drags(qtbot, two):
     tree = two.channel_list
     assert tree.columnWidth(0) >= tree.sizeHintForColumn(0)  # "cube.bank" is not elided
-    assert two.splitter.sizes()[0] > 170  # wider than it starts
+    from app.views.graph_editor.editor import _LIST_WIDTH
+
+    assert two.splitter.sizes()[0] > _LIST_WIDTH  # wider than it starts
     handle = two.splitter.handle(1)
     centre = handle.rect().center()
     qtbot.mousePress(handle, LEFT, NO_MOD, centre)
     qtbot.mouseMove(handle, centre + QPoint(-60, 0))
     qtbot.mouseRelease(handle, LEFT, NO_MOD, centre + QPoint(-60, 0))
     width = two.splitter.sizes()[0]
-    assert width < 170
+    assert width < _LIST_WIDTH
     two.document.set_selected_objects(["cube", "ball"])
     two.resize(950, 480)
     QApplication.processEvents()
