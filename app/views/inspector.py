@@ -24,9 +24,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from PySide6.QtCore import QSignalBlocker, Qt
 from PySide6.QtWidgets import (
-    QAbstractSpinBox,
     QComboBox,
-    QDoubleSpinBox,
     QFormLayout,
     QGroupBox,
     QHBoxLayout,
@@ -45,6 +43,7 @@ from app.pose_edit import PoseEdit, channel_values
 from app.views import gizmo
 from app.views.look_section import LookSection
 from app.views.motion_panel import MotionPanel
+from app.views.number_field import NumberField
 from app.views.rotation_key_box import RotationKeyBox
 from core.expressions import ExpressionError, parse
 from core.scene import POSITION_CHANNELS
@@ -60,16 +59,13 @@ __all__ = ["Inspector"]
 
 _LIMIT = 1e9
 _SAME_FRAME = 1e-9
+_TYPING_TIP = "\nTakes arithmetic (2*3, 1e6) and changes (+=5, -=5, *=2)"
 
 
-def _spin(tooltip: str, decimals: int = 3) -> QDoubleSpinBox:
-    spin = QDoubleSpinBox()
+def _spin(tooltip: str, decimals: int = 3) -> NumberField:
+    spin = NumberField(tooltip + _TYPING_TIP)
     spin.setRange(-_LIMIT, _LIMIT)
     spin.setDecimals(decimals)
-    spin.setKeyboardTracking(False)
-    spin.setStepType(QAbstractSpinBox.StepType.AdaptiveDecimalStepType)
-    spin.setAccelerated(True)
-    spin.setToolTip(tooltip)
     spin.setMinimumWidth(56)
     return spin
 
@@ -143,7 +139,6 @@ class Inspector(QWidget):
         position_layout.setContentsMargins(0, 0, 0, 0)
         position_layout.setSpacing(4)
         for channel, spin in self.channel_spins.items():
-            spin.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
             spin.valueChanged.connect(lambda value, c=channel: self._on_channel_value(c, value))
             position_layout.addWidget(spin, 1)
         form.addRow("Place", position_row)
@@ -172,8 +167,6 @@ class Inspector(QWidget):
             "Right handle: frame (Enter applies; the key becomes aligned)"
         )
         self.right_value_spin = _spin("Right handle: value (Enter applies)")
-        for spin in self._handle_spins():
-            spin.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
         self.message_label = QLabel()
         self.message_label.setWordWrap(True)
         self.message_label.setStyleSheet(f"color: {theme.X_COLOR};")
@@ -243,8 +236,10 @@ class Inspector(QWidget):
         document.pendingChanged.connect(self._on_pending_changed)
         self._refresh_all()
 
-    def _handle_spins(self) -> tuple[QDoubleSpinBox, ...]:
+    def _number_fields(self) -> tuple[NumberField, ...]:
         return (
+            self.frame_spin,
+            self.value_spin,
             self.left_frame_spin,
             self.left_value_spin,
             self.right_frame_spin,
@@ -430,6 +425,11 @@ class Inspector(QWidget):
             widget.setEnabled(shown is not None)
         if shown is None:
             self.key_label.setText("No key selected (select keys in the graph editor).")
+            for field in self._number_fields():
+                field.clear_value()  # no old key's numbers left behind (File → New, …)
+            for combo in (self.interpolation_combo, self.tangent_combo):
+                with QSignalBlocker(combo):
+                    combo.setCurrentIndex(-1)
             return
         name, channel, index = shown
         track = self._track(name, channel)

@@ -42,10 +42,8 @@ from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
     QDoubleSpinBox,
-    QHBoxLayout,
-    QLabel,
-    QLayout,
     QToolButton,
+    QVBoxLayout,
     QWidget,
 )
 
@@ -53,6 +51,7 @@ from app import theme
 from app.changes import DocumentChange
 from app.document import Document
 from app.views.drag import Drag, Modifiers
+from app.views.elided import ElidedLabel
 from app.views.path_view import gestures
 from app.views.path_view.actions import PathMenu, path_actions
 from app.views.path_view.geometry import (
@@ -76,6 +75,7 @@ from app.views.plot_items import (
     SteadyLabel,
     header_and_body,
     keep_name,
+    row_widget,
     skip_hover_while_dragging,
     style_plot,
 )
@@ -133,11 +133,15 @@ def _point_spin(axis: str) -> QDoubleSpinBox:
     spin.setKeyboardTracking(False)
     spin.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
     spin.setPrefix(f"{axis} ")
-    spin.setMinimumWidth(56)
+    spin.setMinimumWidth(44)
     spin.setMaximumWidth(104)
     spin.setToolTip(f"The selected path point's {axis} (Enter applies; one undo step)")
     spin.setEnabled(False)
     return spin
+
+
+_TINY_EXTENT = 1e-9
+"""A path whose samples span no more than this (scene units) is framed as one unit around it."""
 
 
 class PathView(QWidget):
@@ -162,7 +166,7 @@ class PathView(QWidget):
         self._drawing: list[np.ndarray] | None = None  # the points of a path being drawn
         self._draw_kind = _DRAW_KIND
 
-        self.title_label = QLabel()
+        self.title_label = ElidedLabel()
         self.projection_box = QComboBox()
         for key, label in PROJECTION_LABELS.items():
             self.projection_box.addItem(label, key)
@@ -218,13 +222,12 @@ class PathView(QWidget):
             "Draw a new path: click points in this projection (at the depth of the object's "
             "plane); Enter, a double-click or Draw again ends, Esc cancels"
         )
-        self.point_label = QLabel("Point")
         self.point_spins: tuple[QDoubleSpinBox, ...] = tuple(
             _point_spin(axis) for axis in AXIS_NAMES
         )
 
         options = [self.projection_box, self.equal_ticks_box, self.speed_colour_box]
-        header_and_body(self, [self.title_label, *options], self.length_label, self.plot)
+        header_and_body(self, [self.title_label], self.length_label, self.plot, options)
         self._add_path_row()
         self.key_actions = path_actions(self, self, [self.plot, self.plot.viewport()])
         self.menu = PathMenu(self, self.key_actions, self)
@@ -294,7 +297,10 @@ class PathView(QWidget):
     def fit(self) -> None:
         """Frame the whole path (Home)."""
         items = self.layers.fit_items()
-        if len(self._samples_xy) and items:
+        if len(self._samples_xy) and np.ptp(self._samples_xy, axis=0).max() <= _TINY_EXTENT:
+            (x, y) = self._samples_xy[0]  # a path with no length: one unit around its spot
+            self.view_box.setRange(xRange=(x - 1.0, x + 1.0), yRange=(y - 1.0, y + 1.0))
+        elif len(self._samples_xy) and items:
             self.view_box.autoRange(padding=0.08, items=items)
 
     def delete_selected_point(self) -> None:
@@ -524,19 +530,11 @@ class PathView(QWidget):
         self._say("")
 
     def _add_path_row(self) -> None:
-        """The row under the header: the kind, Draw, the selected point's numbers."""
-        row = QHBoxLayout()
-        row.setContentsMargins(6, 0, 6, 2)
-        row.setSpacing(6)
-        row.addWidget(self.kind_box)
-        row.addWidget(self.draw_button)
-        row.addStretch(1)
-        row.addWidget(self.point_label)
-        for spin in self.point_spins:
-            row.addWidget(spin)
+        """The row under the options: the kind, Draw, the selected point's x, y, z."""
+        row = row_widget(self, [self.kind_box, self.draw_button, None, *self.point_spins])
         layout = self.layout()
-        assert isinstance(layout, QLayout) and hasattr(layout, "insertLayout")
-        layout.insertLayout(1, row)
+        assert isinstance(layout, QVBoxLayout)
+        layout.insertWidget(layout.count() - 1, row)  # just above the plot
 
     # -- document signals ------------------------------------------------------------------------
 
@@ -679,7 +677,11 @@ class PathView(QWidget):
 
     def _show_length(self) -> None:
         motion = self._motion()
-        parts = [] if motion is None else [f"Length <b>{motion.length:.2f}</b>"]
+        parts: list[str] = []
+        if motion is not None:
+            parts.append(f"Length <b>{motion.length:.2f}</b>")
+            if not motion.length > 0.0:
+                parts[0] = f"<span style='color:{theme.TEXT_DIM}'>the path has no length</span>"
         if self._message:
             parts.insert(0, f"<span style='color:{theme.X_COLOR}'>{self._message}</span>")
         self.length_label.setText(" · ".join(parts))

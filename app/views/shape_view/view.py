@@ -28,8 +28,8 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QLayout,
-    QPushButton,
     QSlider,
+    QToolButton,
     QVBoxLayout,
     QWidget,
 )
@@ -44,6 +44,7 @@ from app.views.plot_items import (
     DragPoints,
     PointerDrag,
     cosmetic_pen,
+    row_widget,
     skip_hover_while_dragging,
     style_plot,
 )
@@ -63,6 +64,13 @@ _ONION = "#7a7f8a"
 _CURRENT = "#ffa94d"
 _NEXT = "#5fa8ff"
 _INBETWEEN = "#f4f4f4"
+
+
+def _button(text: str) -> QToolButton:
+    """A compact text button (the dock stays as narrow as the path view beside it)."""
+    button = QToolButton()
+    button.setText(text)
+    return button
 
 
 class ShapeView(QWidget):
@@ -90,19 +98,20 @@ class ShapeView(QWidget):
             "linear: straight lines · spline: Catmull-Rom through the keys · intrinsic: edge "
             "lengths and turning angles (keeps the size of a turning shape; 2-D only)"
         )
-        self.new_button = QPushButton("New key")
+        self.new_button = _button("New key")
         self.new_button.setToolTip("Draw a key shape at the current frame")
-        self.close_button = QPushButton("Close")
+        self.close_button = _button("Close")
         self.close_button.setToolTip("Finish the shape being drawn as a closed outline")
-        self.open_button = QPushButton("Open end")
+        self.open_button = _button("Open end")
         self.open_button.setToolTip("Finish the shape being drawn as an open stroke")
-        self.delete_key_button = QPushButton("Delete key")
+        self.delete_key_button = _button("Delete key")
         self.hints_box = QCheckBox("Hints")
         self.hints_box.setToolTip("Show the next key and set the hints between the two")
         self.frame_slider = QSlider(Qt.Orientation.Horizontal)
         self.frame_slider.setToolTip("Scrub the current frame")
         self.message_label = QLabel()
         self.message_label.setStyleSheet(f"color: {theme.TEXT_DIM};")
+        self.message_label.setMinimumWidth(1)  # a long message never widens the dock
 
         self.plot = pg.PlotWidget(background=theme.BACKGROUND)
         skip_hover_while_dragging(self.plot.scene())
@@ -131,20 +140,14 @@ class ShapeView(QWidget):
             item.addItem(shown)
             shown.setZValue(10)
 
-        top = QHBoxLayout()
-        top.setContentsMargins(6, 4, 6, 2)
-        for widget in (
-            self.title_label,
-            self.key_box,
-            self.interpolation_box,
-            self.new_button,
-            self.close_button,
-            self.open_button,
-            self.delete_key_button,
-            self.hints_box,
-        ):
-            top.addWidget(widget)
-        top.addStretch(1)
+        # Two rows of controls, each a widget of its least width: the dock shares its column
+        # with the path view and must stay as narrow as it.
+        rows = [
+            row_widget(self, [self.title_label, self.key_box, self.interpolation_box,
+                              self.hints_box]),
+            row_widget(self, [self.new_button, self.close_button, self.open_button,
+                              self.delete_key_button]),
+        ]  # fmt: skip
         bottom = QHBoxLayout()
         bottom.setContentsMargins(6, 2, 6, 4)
         bottom.addWidget(self.frame_slider, 1)
@@ -155,7 +158,8 @@ class ShapeView(QWidget):
         layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(0)
-        layout.addLayout(top)
+        for row in rows:
+            layout.addWidget(row)
         layout.addWidget(self.plot, 1)
         layout.addLayout(bottom)
 
