@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, QRect, Qt
 from PySide6.QtGui import QMouseEvent, QWheelEvent
 from PySide6.QtWidgets import QApplication, QWidget
@@ -91,3 +93,21 @@ def type_number(qtbot, spin, text: str) -> None:
     qtbot.keyClick(field, _Qt.Key.Key_A, _Qt.KeyboardModifier.ControlModifier)
     qtbot.keyClicks(field, text)
     qtbot.keyClick(field, _Qt.Key.Key_Return)
+
+
+def shown_graph_editor(qtbot: Any, scene: Any, selected: str) -> Any:
+    """A GraphEditor on a new Document of scene with the object selected, shown at 900×480 and
+    framed (the graph-editor tests' common start)."""
+    from app.document import Document
+    from app.views.graph_editor import GraphEditor
+
+    document = Document(scene)
+    document.set_selected_object(selected)
+    widget = GraphEditor(document)
+    qtbot.addWidget(widget)
+    widget.resize(900, 480)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.frame_all()
+    QApplication.processEvents()
+    return widget

@@ -10,12 +10,11 @@ import pytest
 from PySide6.QtCore import QEvent, QPoint, Qt
 from PySide6.QtWidgets import QApplication
 
-from app.document import Document
 from app.views.graph_editor import GraphEditor
 from core import keytools
 from core.scene import Scene, SceneObject
 from core.track import Track
-from tests.app._gui import send_mouse
+from tests.app._gui import send_mouse, shown_graph_editor
 
 NO_MOD = Qt.KeyboardModifier.NoModifier
 LEFT = Qt.MouseButton.LeftButton
@@ -39,16 +38,7 @@ def _scene() -> Scene:
 
 @pytest.fixture
 def editor(qtbot):
-    document = Document(_scene())
-    document.set_selected_object("ball")
-    widget = GraphEditor(document)
-    qtbot.addWidget(widget)
-    widget.resize(900, 480)
-    widget.show()
-    qtbot.waitExposed(widget)
-    widget.frame_all()
-    QApplication.processEvents()
-    return widget
+    return shown_graph_editor(qtbot, _scene(), "ball")
 
 
 def _pixel(editor: GraphEditor, frame: float, value: float) -> QPoint:

@@ -16,6 +16,7 @@ from app.views.graph_editor.channel_list import EXPRESSION_MARK
 from app.views.graph_editor.expression_item import EXPRESSION_DASHES, ExpressionItem
 from core.scene import Scene, SceneObject
 from core.track import Track
+from tests.app._gui import shown_graph_editor
 
 LEFT = Qt.MouseButton.LeftButton
 NO_BUTTON = Qt.MouseButton.NoButton
@@ -34,16 +35,7 @@ def _scene() -> Scene:
 
 @pytest.fixture
 def editor(qtbot):
-    document = Document(_scene())
-    document.set_selected_object("ball")
-    widget = GraphEditor(document)
-    qtbot.addWidget(widget)
-    widget.resize(900, 480)
-    widget.show()
-    qtbot.waitExposed(widget)
-    widget.frame_all()
-    QApplication.processEvents()
-    return widget
+    return shown_graph_editor(qtbot, _scene(), "ball")
 
 
 def _send(editor: GraphEditor, kind, pixel: QPoint, button=LEFT, buttons=LEFT) -> None:

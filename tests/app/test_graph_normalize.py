@@ -11,11 +11,11 @@ from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QAction, QMouseEvent
 from PySide6.QtWidgets import QApplication
 
-from app.document import Document
 from app.views.graph_editor import GraphEditor
 from app.views.graph_editor.normalize import BAND, IDENTITY, ValueMap, maps, normalization
 from core.scene import Scene, SceneObject
 from core.track import Track
+from tests.app._gui import shown_graph_editor
 
 X, BANK = ("ball", "x"), ("ball", "bank")
 LEFT = Qt.MouseButton.LeftButton
@@ -90,16 +90,7 @@ def _scene() -> Scene:
 
 @pytest.fixture
 def editor(qtbot) -> GraphEditor:
-    document = Document(_scene())
-    document.set_selected_object("ball")
-    widget = GraphEditor(document)
-    qtbot.addWidget(widget)
-    widget.resize(900, 480)
-    widget.show()
-    qtbot.waitExposed(widget)
-    widget.frame_all()
-    QApplication.processEvents()
-    return widget
+    return shown_graph_editor(qtbot, _scene(), "ball")
 
 
 def _send(editor, kind, pixel: QPoint, button=LEFT, buttons=LEFT, modifiers=NO_MOD) -> None:

@@ -17,6 +17,7 @@ from core.euler import euler_to_quaternions, quaternions_to_euler
 from core.orientation import FixedOrientation, KeyedOrientation
 from core.scene import Scene, SceneObject
 from core.track import Track
+from tests.app._gui import shown_graph_editor
 
 LEFT = Qt.MouseButton.LeftButton
 NO_BUTTON = Qt.MouseButton.NoButton
@@ -37,16 +38,7 @@ def _scene() -> Scene:
 
 @pytest.fixture
 def editor(qtbot):
-    document = Document(_scene())
-    document.set_selected_object("spinner")
-    widget = GraphEditor(document)
-    qtbot.addWidget(widget)
-    widget.resize(900, 480)
-    widget.show()
-    qtbot.waitExposed(widget)
-    widget.frame_all()
-    QApplication.processEvents()
-    return widget
+    return shown_graph_editor(qtbot, _scene(), "spinner")
 
 
 def _send(editor: GraphEditor, kind, pixel: QPoint, button=LEFT, buttons=LEFT, mods=NO_MOD):
