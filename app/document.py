@@ -255,6 +255,17 @@ class Document(QObject):
         """
         return self._selected_object
 
+    def active_node(self) -> Any:
+        """The active object (``selected_object``) itself, or None when there is none (or it is
+        gone)."""
+        name = self._selected_object
+        if name is None:
+            return None
+        try:
+            return self.scene_object(name)
+        except ValueError:
+            return None
+
     @property
     def selected_objects(self) -> tuple[str, ...]:
         """The names of every selected object, in selection order; the active one among them."""

@@ -106,13 +106,7 @@ class LookSection(QGroupBox):
         self.refresh()
 
     def _object(self) -> Any:
-        name = self._document.selected_object
-        if name is None:
-            return None
-        try:
-            return self._document.scene_object(name)
-        except ValueError:
-            return None
+        return self._document.active_node()
 
     def refresh(self, *_: Any) -> None:
         """Show the selected object's look (and the camera's lens) now."""

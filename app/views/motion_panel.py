@@ -351,13 +351,7 @@ class MotionPanel(QWidget):
     # -- what is shown ---------------------------------------------------------------------------
 
     def _object(self) -> Any:
-        name = self._document.selected_object
-        if name is None:
-            return None
-        try:
-            return self._document.scene_object(name)
-        except ValueError:
-            return None
+        return self._document.active_node()
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow the edits of the selected object that change what is shown (a drag step of a

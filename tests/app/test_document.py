@@ -1313,6 +1313,7 @@ NOT_EDITS = {
     "set_current_frame",
     "selected_object",
     "selected_objects",
+    "active_node",
     "set_selected_object",
     "set_selected_objects",
     "selected_keys",
