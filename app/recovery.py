@@ -63,6 +63,8 @@ from core.scene_io import (
     render_to_dict,
     scene_from_dict,
     scene_to_dict,
+    shape_from_dict,
+    shape_to_dict,
     timing_from_dict,
     timing_to_dict,
     write_atomic,
@@ -194,6 +196,10 @@ def _object_form(obj: SceneObject, track_file: Callable[[str, Track], str]) -> d
         out["fov"] = obj.fov
         out["clip"] = [obj.near, obj.far]
     out["look"] = {"colour": obj.colour, "model": obj.model, "size": obj.size}
+    if obj.expressions:
+        out["expressions"] = {channel: e.text for channel, e in obj.expressions.items()}
+    if obj.shape is not None:
+        out["shape"] = shape_to_dict(obj.shape)
     offset = obj.parent_offset
     if not offset.is_identity:
         out["parent_offset"] = [offset.position.tolist(), offset.quaternion.tolist(), offset.scale]
@@ -219,12 +225,18 @@ def _object_from_form(data: Mapping[str, Any], track: Callable[[str], Track]) ->
     if "parent_offset" in data:
         offset = Transform(*data["parent_offset"])
     look = dict(data.get("look", {}))  # older recovery files: the default look
+    expressions = data.get("expressions")
+    node: SceneObject
     if data["camera"]:
         near, far = data.get("clip", (DEFAULT_NEAR, None))
-        return Camera(data["name"], data["parent"], position, orientation, tracks, data["scale"],
-                      data["fov"], offset, near=near, far=far, **look)  # fmt: skip
-    return SceneObject(data["name"], data["parent"], position, orientation, tracks, data["scale"],
-                       offset, **look)  # fmt: skip
+        node = Camera(data["name"], data["parent"], position, orientation, tracks, data["scale"],
+                      data["fov"], offset, expressions, near=near, far=far, **look)  # fmt: skip
+    else:
+        node = SceneObject(data["name"], data["parent"], position, orientation, tracks,
+                           data["scale"], offset, expressions, **look)  # fmt: skip
+    if "shape" in data:
+        node.shape = shape_from_dict(data["shape"])
+    return node
 
 
 def _selection_form(selection: Selection) -> list[list[Any]]:

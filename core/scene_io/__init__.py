@@ -69,6 +69,7 @@ from core.scene_io.orientations import orientation_from_dict, orientation_to_dic
 from core.scene_io.paths import path_from_dict, path_to_dict
 from core.scene_io.render import render_from_dict, render_to_dict
 from core.scene_io.scene import FORMAT_NAME, FORMAT_VERSION, scene_from_dict, scene_to_dict
+from core.scene_io.shapes import shape_from_dict, shape_to_dict
 from core.scene_io.timings import TIMING_KINDS, timing_from_dict, timing_to_dict
 from core.scene_io.tracks import track_from_dict, track_to_dict
 
@@ -96,6 +97,8 @@ __all__ = [
     "scene_from_json",
     "scene_to_dict",
     "scene_to_json",
+    "shape_from_dict",
+    "shape_to_dict",
     "timing_from_dict",
     "timing_to_dict",
     "track_from_dict",

@@ -18,7 +18,14 @@ from typing import Any
 from core.scene_io.checks import Problems, Reader, Where, show
 from core.shape import INTERPOLATIONS, MAX_SHAPE_POINTS, Shape, ShapeKeys
 
-__all__ = ["KEY_FIELDS", "SHAPE_FIELDS", "read_shape", "write_shape"]
+__all__ = [
+    "KEY_FIELDS",
+    "SHAPE_FIELDS",
+    "read_shape",
+    "shape_from_dict",
+    "shape_to_dict",
+    "write_shape",
+]
 
 SHAPE_FIELDS = ("keys", "correspondences", "interpolation", "count")
 """The fields of an object's "shape", in file order ("keys" required)."""
@@ -176,3 +183,19 @@ def write_shape(keys: Any, problems: Problems, where: Where) -> dict[str, Any] |
     if keys.requested_count is not None:
         out["count"] = keys.requested_count
     return out
+
+
+def shape_to_dict(keys: Any) -> dict[str, Any]:
+    """The file form of key shapes; a ``SceneFileError`` if they cannot be stored."""
+    problems = Problems()
+    out = write_shape(keys, problems, ())
+    result: dict[str, Any] = problems.result(out)
+    return result
+
+
+def shape_from_dict(data: Any) -> ShapeKeys:
+    """Key shapes from their file form, or a ``SceneFileError`` naming each problem."""
+    reader = Reader()
+    keys = read_shape(reader, data, ())
+    result: ShapeKeys = reader.result(keys)
+    return result

@@ -265,3 +265,29 @@ def test_looks_clips_and_a_script_run_survive_recovery(qtbot, tmp_path):
     while again.undo_stack.canUndo():
         again.undo()
     assert scene_to_dict(again.scene) == start
+
+
+def test_expression_channels_and_key_shapes_survive_recovery_with_their_steps(qtbot, tmp_path):
+    """Object snapshots (an organising step, a channel edit) keep an object's expression
+    channels and key shapes: recovered work has them, and undoing step by step gives each back."""
+    from core.shape import Shape, ShapeKeys
+
+    doc = Document(build_scene())
+    start = scene_to_dict(doc.scene)
+    doc.add_expression_channel("ball", "wobble", "0.5*sin(frame/8) + cart.y")
+    square = Shape([[0, 0], [1, 0], [1, 1], [0, 1]], closed=True)
+    diamond = Shape([[0.5, -0.2], [1.2, 0.5], [0.5, 1.2], [-0.2, 0.5]], closed=True)
+    doc.set_shape("ball", ShapeKeys([1, 24], [square, diamond], interpolation="intrinsic"))
+    doc.rename_object("ball", "puck")  # an organising step: snapshots of the object
+    doc.set_expression("puck", "wobble", "cart.y * 2")
+    middle = scene_to_dict(doc.scene)
+    again = _recovered(tmp_path / "recovery", doc)
+    assert scene_to_dict(again.scene) == middle
+    assert again.scene.objects["puck"].expressions["wobble"].text == "cart.y * 2"
+    assert again.scene.objects["puck"].shape is not None
+    seen = [scene_to_dict(again.scene)]
+    while again.undo_stack.canUndo():
+        again.undo()
+        seen.append(scene_to_dict(again.scene))
+    assert seen[-1] == start
+    assert any("wobble" in obj.get("tracks", {}) for s in seen for obj in s["objects"])
