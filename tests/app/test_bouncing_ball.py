@@ -6,13 +6,14 @@ Oracles: a scene built by hand from the same numbers (keys at 1, 12, 24 on y; qu
 the camera's place and look-at) must bake the same as the saved file (≤ 1e-9), the reopened file
 bakes as the edited scene did, and the camera's forward axis points at the ball at every frame.
 
-The look-at is set through the model API (``Document.apply_edit`` with a ``LookAtOrientation``):
-the inspector's orientation panel is another branch's work and does not exist in this one.
+The look-at is chosen in the inspector's motion panel (Orientation: Look at, target "ball"),
+with the mouse.
 """
 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import shiboken6
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QAction
@@ -22,7 +23,7 @@ from app.pose_edit import moved_rest
 from core.orientation import LookAtOrientation, world_axes
 from core.scene import Camera, Scene, SceneObject
 from core.track import Track
-from tests.app._gui import send_mouse, send_wheel
+from tests.app._gui import choose_in_combo, send_mouse, send_wheel
 
 LEFT = Qt.MouseButton.LeftButton
 NONE = Qt.MouseButton.NoButton
@@ -120,6 +121,7 @@ def _hand_made(step: float) -> Scene:
     return scene
 
 
+@pytest.mark.qt_log_ignore("This plugin does not support")  # the combo lists, offscreen
 def test_a_bouncing_ball_made_with_auto_key_and_the_gizmo_saves_and_reopens(
     main_window, qtbot, monkeypatch, tmp_path
 ):
@@ -173,9 +175,10 @@ def test_a_bouncing_ball_made_with_auto_key_and_the_gizmo_saves_and_reopens(
     _gizmo_drag(qtbot, window, "x", 4 * step)
     _gizmo_drag(qtbot, window, "z", 4 * step)
     assert document.scene.camera.tracks == {}  # moved its rest place, not keyed
-    document.apply_edit(  # no look-at UI in this branch (module doc)
-        "Look at 'ball'", "camera", lambda o: o.set_orientation(LookAtOrientation("ball"))
-    )
+    panel = window.views["inspector"].motion_panel  # the camera is the active object
+    choose_in_combo(qtbot, panel.orientation_combo, "look-at")
+    choose_in_combo(qtbot, panel.target_combo, "ball")
+    assert document.scene.camera.orientation == LookAtOrientation("ball")
     window.grab().save("/tmp/bouncing_ball_window.png")
 
     frames = np.linspace(1.0, 24.0, 93)
