@@ -167,6 +167,11 @@ def _make_pen(color: str | QColor, alpha: float = 1.0) -> QPen:
 
 
 @cache
+def outlines_closed(obj: Any) -> bool:
+    """Whether the object's key shapes are closed loops (an outline drawn back to its start)."""
+    return bool(obj.shape is not None and obj.shape.closed)
+
+
 def _pen(color: str, alpha: float = 1.0) -> QPen:
     return _make_pen(color, alpha)
 
@@ -234,6 +239,8 @@ class ScenePainter:
         self.layer_paths: tuple[str, ...] = ()
         """The paths in the cached layer; every other path is drawn on top of it at each paint."""
         self.drawn_poses: dict[str, tuple[FloatArray, Quaternion]] = {}
+        self.drawn_shapes: dict[str, FloatArray] = {}
+        """Object name → the in-between outline as drawn by the last paint, (points, 2) pixels."""
         """Object name → (world position, orientation) as drawn by the last paint."""
         self.drawn_frame: float | None = None
         """The frame the last paint showed."""
@@ -420,8 +427,27 @@ class ScenePainter:
             sizes = np.array([scales[name] for name in poses]).reshape(-1, 1, 1)
             box = np.concatenate([np.eye(3), -np.eye(3)]) * AXIS_LENGTH  # room for models
             around = (positions + sizes * box).reshape(-1, 3)
-            self._pose_points = np.concatenate([np.zeros((1, 3)), around])
+            outlines = [  # an object with key shapes: room for every key outline
+                self._placed_outline(obj, poses[name], scales[name])
+                for name, obj in self.source.scene.objects.items()
+                if obj.shape is not None and name in poses
+            ]
+            self._pose_points = np.concatenate([np.zeros((1, 3)), around, *outlines])
         return self._pose_points
+
+    @staticmethod
+    def _placed_outline(
+        obj: Any, pose: tuple[FloatArray, Quaternion], scale: float, points: Any = None
+    ) -> FloatArray:
+        """Shape points of obj (None: every key shape's) in the world, placed by its pose × its
+        size and world scale, (M, 3)."""
+        if points is None:
+            points = np.concatenate([np.asarray(k.points) for k in obj.shape.shapes])
+        points = np.asarray(points, dtype=np.float64)
+        local = np.zeros((points.shape[0], 3))
+        local[:, : points.shape[1]] = points
+        origin, turn = pose
+        return np.asarray(origin) + rotate_vectors(turn.as_array(), obj.size * scale * local)
 
     def _root_paths(self) -> dict[str, FloatArray]:
         """The samples of every root object's path (its parent's space is the world)."""
@@ -511,6 +537,7 @@ class ScenePainter:
             self._draw_camera(painter, view, *pose, scales[camera.name], camera, frame)
         models = {n: poses[n] for n, obj in scene.objects.items() if _shown(obj, frame)}
         self._draw_models(painter, view, models, scales)
+        self._draw_shapes(painter, view, models, scales, frame)
         if settings.labels:
             self._draw_hud(painter, frame, camera if through_camera else None)
         if settings.axes:
@@ -816,6 +843,36 @@ class ScenePainter:
                     painter.drawPath(_segments_path(pa[mask], pb[mask]))
         for name, (x, y) in zip(names, view.project(origins)[0].tolist(), strict=True):
             self._label(painter, name, x, y, name == selected)
+
+    def _draw_shapes(
+        self,
+        painter: QPainter,
+        view: View,
+        poses: dict[str, tuple[FloatArray, Quaternion]],
+        scales: dict[str, float],
+        frame: float,
+    ) -> None:
+        """Each shown object's key-shape in-between at frame (``Scene.shapes``), in its own
+        space (× its size and world scale, turned and placed by its pose), in its colour."""
+        self.drawn_shapes = {}
+        objects = self.source.scene.objects
+        shaped = [n for n in poses if n in objects and objects[n].shape is not None]
+        if not shaped:
+            return
+        outlines = self.source.scene.shapes(frame)
+        selected = self.source.selected_object
+        for name in shaped:
+            obj = objects[name]
+            world = self._placed_outline(obj, poses[name], scales[name], outlines[name])
+            xy, depth = view.project(world)
+            if not np.all(depth >= view.near):
+                continue  # behind the eye in part: not drawn (as a model's triangle would not)
+            self.drawn_shapes[name] = xy
+            ring = [QPointF(x, y) for x, y in xy.tolist()]
+            if outlines_closed(obj) and ring:
+                ring.append(ring[0])
+            painter.setPen(_pen(theme.SELECTION if name == selected else obj.colour))
+            painter.drawPolyline(ring)
 
     def _label(self, painter: QPainter, name: str, x: float, y: float, selected: bool) -> None:
         """The object's name beside its projected origin (x, y) (NaN: not drawn), nudged down past

@@ -122,3 +122,30 @@ def test_near_and_far_clip_what_the_camera_sees():
     assert not _drawn(_picture(_scene(10.0, model="box", near=12.0))).any()
     view = FrameRenderer(_scene(far=50.0), BARE, "cam").view(1.0)
     assert (view.near, view.far) == (0.05, 50.0)
+
+
+def test_an_objects_key_shape_is_drawn_in_its_own_space_at_the_in_between():
+    """A 2×2 square key shape turning into a 4×4 one (linear): at the middle frame the drawn
+    outline is the 3×3 square, projected as a pinhole camera 10 units away sees it (by hand:
+    f = (H/2)/tan(fov/2), x' = W/2 + f·x/10, y' = H/2 − f·y/10), in the object's colour."""
+    from core.shape import Shape, ShapeKeys
+
+    def square(half: float) -> Shape:
+        return Shape([[-half, -half], [half, -half], [half, half], [-half, half]], closed=True)
+
+    scene = _scene(colour="#00ff00", model="none")
+    scene.objects["thing"].set_shape(
+        ShapeKeys([1.0, 47.0], [square(1.0), square(2.0)], interpolation="linear")
+    )
+    renderer = FrameRenderer(scene, BARE, "cam")
+    picture = image_array(renderer.render(24.0))
+    drawn = renderer.painter.drawn_shapes["thing"]
+    focal = (SIZE[1] / 2) / math.tan(math.radians(40.0) / 2)
+    corner = 1.5 * focal / 10.0
+    low, high = drawn.min(axis=0), drawn.max(axis=0)
+    np.testing.assert_allclose(low, [SIZE[0] / 2 - corner, SIZE[1] / 2 - corner], atol=1e-6)
+    np.testing.assert_allclose(high, [SIZE[0] / 2 + corner, SIZE[1] / 2 + corner], atol=1e-6)
+    on_edge = np.minimum(np.abs(drawn - low), np.abs(drawn - high)).min(axis=1)
+    assert on_edge.max() < 1e-6  # every outline point on the square's boundary
+    pixels = picture[_drawn(picture)]
+    assert ((pixels[:, 1] > 150) & (pixels[:, 0] < 60)).sum() > 4 * corner  # the green outline
