@@ -28,7 +28,7 @@ import tempfile
 import time
 import zlib
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from fractions import Fraction
@@ -60,6 +60,7 @@ __all__ = [
     "frame_lattice",
     "image_array",
     "render_frames",
+    "render_to_folder",
 ]
 
 MOVIE_KINDS = ("gif", "mp4")
@@ -513,6 +514,37 @@ class RenderJob:
     def abort(self) -> None:
         """Give up: the output's unfinished part goes."""
         self.output.abort()
+
+
+def render_to_folder(
+    scene: Scene,
+    frames: Iterable[float],
+    folder: str | os.PathLike[str],
+    *,
+    perspective: bool = False,
+    settings: RenderSettings | None = None,
+) -> list[Path]:
+    """Render frames of scene as PNG files in folder (made if missing), named as
+    ``inbetweener render --out`` names them, through the scene's camera (or the framed
+    perspective view when it has none or ``perspective``); the files in frame order. The
+    animation language's "producing and storing frames", for scripts."""
+    chosen = [float(f) for f in frames]
+    if not chosen:
+        raise ValueError("frames: expected at least one frame")
+    target = Path(folder)
+    target.mkdir(parents=True, exist_ok=True)
+    camera = None if perspective or scene.camera is None else scene.camera.name
+    renderer = FrameRenderer(scene, settings, camera)
+    digits = 0 if all(f.is_integer() for f in chosen) else 3
+    output = FramesOutput(target, digits)
+    try:
+        for frame in chosen:
+            output.write(frame, renderer.render(frame))
+    except BaseException:
+        output.abort()
+        raise
+    output.close()
+    return [output.path(frame) for frame in chosen]
 
 
 def image_array(image: QImage) -> np.ndarray:

@@ -13,15 +13,22 @@ from core.scene_io import load_scene
 DOC = Path(__file__).resolve().parent.parent / "docs" / "scripting.md"
 
 
-def test_the_examples_run_as_one_script_and_build_what_they_say(tmp_path, capsys) -> None:
+def test_the_examples_run_as_one_script_and_build_what_they_say(
+    tmp_path, capsys, monkeypatch
+) -> None:
     blocks = re.findall(r"```python\n(.*?)```", DOC.read_text("utf-8"), flags=re.DOTALL)
     assert len(blocks) >= 10
     script = tmp_path / "doc.py"
     script.write_text("\n".join(blocks), "utf-8")
     out = tmp_path / "out.json"
+    monkeypatch.chdir(tmp_path)  # the rendering example writes its frames/ here
     code = main(["run", str(script), "-o", str(out)])
     printed = capsys.readouterr()
     assert code == 0, printed.err
+    assert "rendered 3 frames" in printed.out
+    pictures = sorted(p.name for p in (tmp_path / "frames").iterdir())
+    assert pictures == ["frame_0001.png", "frame_0024.png", "frame_0048.png"]
+    assert (tmp_path / "frames" / "frame_0024.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert printed.out.startswith("glider fastest at frame ")
     scene = load_scene(out)
     assert list(scene.objects) == ["body", "arm", "follower", "glider", "flag"]

@@ -113,3 +113,20 @@ def test_a_frame_off_the_lattice_is_evaluated_alone_and_looks_the_same(showcase)
 def test_an_unknown_camera_is_refused(showcase):
     with pytest.raises(ValueError, match="no camera named 'eye'"):
         FrameRenderer(showcase, camera="eye")
+
+
+def test_render_to_folder_writes_the_pictures_the_renderer_draws_named_as_the_cli_names_them(
+    tmp_path,
+):
+    from app.render import render_to_folder
+
+    scene = load_scene(Path(__file__).resolve().parents[2] / "resources/examples/robot_arm.json")
+    settings = RenderSettings(width=160, height=90)
+    files = render_to_folder(scene, [2.5, 1.0], tmp_path / "out", settings=settings)
+    assert [f.name for f in files] == ["frame_0002.500.png", "frame_0001.000.png"]
+    camera = scene.camera.name if scene.camera is not None else None
+    for frame, file in zip((2.5, 1.0), files, strict=True):
+        expected = encode_png(FrameRenderer(scene, settings, camera).render(frame))
+        assert file.read_bytes() == expected
+    with pytest.raises(ValueError, match="at least one frame"):
+        render_to_folder(scene, [], tmp_path / "none")
