@@ -4,7 +4,8 @@ the glTF export's meshes. Pure numpy.
 
 The dart's nose points along the local forward (−z), its wings along ±x and its fin up (+y);
 the box (side 1.2) and the sphere (radius 0.7, 6 rings of 12) are closed, each triangle wound so
-that (b − a) × (c − a) points outwards; "axes" and "none" have no triangles.
+that (b − a) × (c − a) points outwards; "axes", "none" and "shape" (the outline is drawn from
+the object's key shapes) have no triangles.
 """
 
 from __future__ import annotations
@@ -63,7 +64,14 @@ def _sphere(rings: int = 6, segments: int = 12) -> FloatArray:
 
 _NONE = np.empty((0, 3, 3))
 MODEL_TRIANGLES: Mapping[str, FloatArray] = MappingProxyType(
-    {"dart": DART, "box": _box(), "sphere": _sphere(), "axes": _NONE, "none": _NONE}
+    {
+        "dart": DART,
+        "box": _box(),
+        "sphere": _sphere(),
+        "axes": _NONE,
+        "none": _NONE,
+        "shape": _NONE,
+    }
 )
 """Each model's triangles (T, 3, 3) at unit size (a model not here has none)."""
 for _triangles in MODEL_TRIANGLES.values():

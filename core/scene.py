@@ -136,9 +136,10 @@ FOV_CHANNEL = "fov"
 VISIBLE_CHANNEL = "visible"
 """Track channel of visibility: 0 hidden, 1 shown, keys forced to constant interpolation (no
 channel: shown)."""
-MODELS = ("dart", "box", "sphere", "axes", "none")
+MODELS = ("dart", "box", "sphere", "axes", "none", "shape")
 """What an object can be drawn as (the viewport's and every render's drawing); "none" draws only
-its name."""
+its name, "shape" its key-shape in-between alone (an object with key shapes draws that outline
+over any other model too)."""
 DEFAULT_MODEL = "dart"
 """The model of an object that names none."""
 DEFAULT_COLOUR = "#8b9bb4"

@@ -377,7 +377,7 @@ LETTER_POINTS = 160
 
 def shape_morph() -> Scene:
     """A letter L morphing into a T (intrinsic, with five shape hints), eased by a "morph"
-    track from frame 12 to frame 60; drawn as its outline alone (model none)."""
+    track from frame 12 to frame 60; drawn as its outline alone (model shape)."""
     start, end = LETTER_MORPH
     keys = ShapeKeys(
         [start, end],
@@ -387,7 +387,7 @@ def shape_morph() -> Scene:
         count=LETTER_POINTS,
     )
     morph = Track.from_keys([start, end], [0.0, 1.0], interpolation="sine-in-out")
-    letter = SceneObject("letter", tracks={MORPH_CHANNEL: morph}, shape=keys, model="none")
+    letter = SceneObject("letter", tracks={MORPH_CHANNEL: morph}, shape=keys, model="shape")
     return Scene(fps=24, frame_range=(1, 72), objects=[letter])
 
 

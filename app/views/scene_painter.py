@@ -827,8 +827,8 @@ class ScenePainter:
             (x0, y0), (x1, y1), (x2, y2) = corners[t]
             painter.drawPolygon([QPointF(x0, y0), QPointF(x1, y1), QPointF(x2, y2)])
         painter.setBrush(Qt.BrushStyle.NoBrush)
-        axes = np.array([self.settings.axes or m == "axes" for m in models]) & (
-            np.array(models) != "none"
+        axes = np.array([self.settings.axes or m == "axes" for m in models]) & ~np.isin(
+            models, ("none", "shape")
         )
         if axes.any():
             tips = origins[:, None, :] + (AXIS_LENGTH * sizes)[:, None, None] * directions

@@ -133,7 +133,7 @@ def test_an_objects_key_shape_is_drawn_in_its_own_space_at_the_in_between():
     def square(half: float) -> Shape:
         return Shape([[-half, -half], [half, -half], [half, half], [-half, half]], closed=True)
 
-    scene = _scene(colour="#00ff00", model="none")
+    scene = _scene(colour="#00ff00", model="shape")  # the outline alone
     scene.objects["thing"].set_shape(
         ShapeKeys([1.0, 47.0], [square(1.0), square(2.0)], interpolation="linear")
     )
