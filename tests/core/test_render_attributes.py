@@ -195,10 +195,15 @@ def test_defaults_are_not_written_so_old_files_keep_their_text():
 
 
 @pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.json")), ids=lambda p: p.name)
-def test_every_example_scene_loads_with_the_default_look(path):
+def test_every_example_scene_loads_with_the_default_look_unless_it_names_one(path):
+    """Files written before objects had a look draw as before; a field given is kept."""
     scene = load_scene(path)
+    data = json.loads(path.read_text("utf-8"))
+    written = {o["name"]: o for o in [*data["objects"], *filter(None, [data.get("camera")])]}
     for obj in scene.nodes():
-        assert obj.colour == obj.default_colour and obj.model == "dart" and obj.size == 1.0
+        given = written[obj.name]
+        assert obj.colour == given.get("colour", obj.default_colour)
+        assert obj.model == given.get("model", "dart") and obj.size == given.get("size", 1.0)
 
 
 def test_a_visible_track_read_from_a_file_gets_constant_keys():
