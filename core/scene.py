@@ -955,17 +955,16 @@ def expression_problems(nodes: Mapping[str, SceneObject]) -> list[ExpressionProb
         return found
     try:
         _topological(_dependencies(nodes), nodes)
-    except _CycleError as error:
+    except _CycleError as error:  # a cycle of parents or look-ats alone is validate's to name
         first = next((node for node in error.cycle if node[0] == "expr"), None)
         if first is not None:
             found.append(ExpressionProblem(first[1], first[2], None, str(error)))
-    except ValueError:
-        pass  # a parent or look-at loop: not the expressions' problem (validate names it)
     return found
 
 
 def _dependencies(nodes: Mapping[str, SceneObject]) -> dict[Node, list[Node]]:
-    """Each evaluation node → the nodes it needs (references already checked)."""
+    """Each evaluation node → the nodes it needs (expression references already checked; a
+    parent or look-at target missing from nodes is left out: ``Scene._graph`` refuses it)."""
     depends: dict[Node, list[Node]] = {}
     for name, obj in nodes.items():
         computed = obj.expressions
@@ -973,15 +972,16 @@ def _dependencies(nodes: Mapping[str, SceneObject]) -> dict[Node, list[Node]]:
         local: list[Node] = [("path", name)]
         local += [("expr", name, c) for c in (*POSITION_CHANNELS, SCALE_CHANNEL) if c in computed]
         depends["local", name] = local
+        parent = obj.parent if obj.parent in nodes else None
         up: list[Node] = []
-        if obj.parent is not None:
-            up += [("pos", obj.parent), ("ori", obj.parent)]
+        if parent is not None:
+            up += [("pos", parent), ("ori", parent)]
         depends["pos", name] = [("local", name), *up]
         own: list[Node] = [("pos", name)]
-        if obj.parent is not None:
-            own.append(("ori", obj.parent))
+        if parent is not None:
+            own.append(("ori", parent))
         target = obj.look_at_target
-        if target is not None:
+        if target is not None and target in nodes:
             own.append(("pos", target))
         if BANK_CHANNEL in computed:
             own.append(("expr", name, BANK_CHANNEL))

@@ -128,7 +128,8 @@ def test_a_big_scene_is_shown_a_piece_per_turn_and_ends_as_one_shown_at_once(
     qtbot.wait(50)
 
     assert shown_before == [0, 1, 2]  # x, y and bank: one curve more per turn
-    assert True in waiting and waiting[-1] is False  # background first, the scene at the end
+    assert any(waiting), "no paint showed the background while the framing waited"
+    assert not waiting[-1], "the last paint still waited for the framing"
     reference = at_once.views["graph_editor"]
     assert sorted(editor._items) == sorted(reference._items)
     for key, item in editor._items.items():

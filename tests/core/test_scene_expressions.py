@@ -341,3 +341,17 @@ def test_expression_values_evaluates_only_what_the_targets_read() -> None:
     )
     with pytest.raises(ValueError, match=r"lone\.x is not an expression channel"):
         scene.expression_values([("lone", "x")], frames)
+
+
+def test_expression_problems_of_objects_whose_parent_or_target_is_missing_are_still_reported():
+    """expression_problems looks at expressions only: an unknown parent or look-at target (the
+    scene's validate refuses it) neither hides their problems nor breaks the check."""
+    from core.scene import expression_problems
+
+    orphan = SceneObject("a", parent="ghost", expressions={"x": "b.nothing + frame"})
+    lost = SceneObject("b", orientation=LookAtOrientation("nobody"), expressions={"y": "frame"})
+    problems = expression_problems({"a": orphan, "b": lost})
+    assert [(p.object, p.channel) for p in problems] == [("a", "x")]
+    assert expression_problems({"b": lost}) == []
+    with pytest.raises(ValueError, match="parent 'ghost' is not in the scene"):
+        Scene(objects=[SceneObject("a", parent="ghost")]).validate()
