@@ -356,3 +356,27 @@ def test_the_column_envelope_keeps_each_pixel_columns_first_lowest_highest_and_l
         assert theirs.sum() <= 4
         assert {mine[0], mine[-1]} <= set(kept)
         assert ey[theirs].min() == y[mine].min() and ey[theirs].max() == y[mine].max()
+
+
+def test_keys_denser_than_a_pixel_cover_their_whole_band_not_its_edges_alone(qtbot):
+    """20,000 keys of noise seen whole: every pixel column's bar spans its lowest to highest key
+    (the bars' outlines once painted the background over their neighbours, leaving the middle
+    of the band empty)."""
+    from PySide6.QtGui import QColor
+
+    from app.theme import BACKGROUND
+    from core.scene import Scene, SceneObject
+    from tests.app._gui import shown_graph_editor
+
+    frames = np.arange(20_000, dtype=float)
+    values = np.random.default_rng(4).normal(size=frames.size)
+    scene = Scene(24.0, (0.0, 19_999.0), [SceneObject("dancer", tracks={
+        "x": Track.from_keys(frames, values)})])  # fmt: skip
+    editor = shown_graph_editor(qtbot, scene, "dancer")
+    image = editor.plot.grab().toImage()
+    background = QColor(BACKGROUND)
+    box = editor.view_box
+    for frame in (5_000.0, 10_000.0, 15_000.0):
+        point = editor.plot.mapFromScene(box.mapViewToScene(pg.Point(frame, 0.0)))
+        pixel = image.pixelColor(point.x(), point.y())
+        assert pixel.lightness() > background.lightness() + 40, (frame, pixel.name())

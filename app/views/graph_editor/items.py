@@ -202,6 +202,9 @@ def _map(transform: QTransform, x: Any, y: Any) -> tuple[Any, Any]:
     )
 
 
+_DENSE_KEY_ALPHA = 0.35  # keys denser than a pixel: see-through bars over the curves
+
+
 def column_envelope(x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
     """A polyline whose x runs one way, reduced to at most four points per device pixel column
     (the first, lowest, highest and last: M4, Jugel et al. 2014), which light the same pixels:
@@ -803,9 +806,19 @@ class TrackItem(pg.GraphicsObject):
             rects[:, 1] = low - half
             rects[:, 2] = KEY_SIZE + 1.0
             rects[:, 3] = high - low + KEY_SIZE
+            # Upright bars a pixel apart: no antialiasing and no outline (each bar's outline,
+            # in the background colour, would paint over the bars beside it, hiding the keys),
+            # see-through so the curves under them still show.
             smooth = painter.testRenderHint(QPainter.RenderHint.Antialiasing)
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)  # upright bars
+            pen, brush = painter.pen(), painter.brush()
+            faint = QColor(brush.color())
+            faint.setAlphaF(faint.alphaF() * _DENSE_KEY_ALPHA)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)
+            painter.setPen(Qt.PenStyle.NoPen)
+            painter.setBrush(faint)
             painter.drawRects(*self._rects.drawargs())
+            painter.setPen(pen)
+            painter.setBrush(brush)
             painter.setRenderHint(QPainter.RenderHint.Antialiasing, smooth)
             return
         self._rects.resize(x.size)
