@@ -40,7 +40,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QObject, Signal
+from PySide6.QtCore import QObject, QTimer, Signal
 from PySide6.QtGui import QUndoStack
 
 from app.changes import COMMIT, DocumentChange
@@ -111,6 +111,9 @@ from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDel
 
 __all__ = ["Document", "History", "LiveEdit", "Selection", "SelectionInput"]
 
+POSE_WORK_SECONDS = 0.004
+"""The most one idle-time turn spends evaluating planned frames (``Document.plan_poses``)."""
+
 SelectionInput = Mapping[tuple[str, str], Iterable[int]]
 HandleInput = Mapping[tuple[str, str], Iterable[tuple[int, str]]]
 TrackKey = tuple[str, str]
@@ -179,6 +182,9 @@ class Document(QObject):
         self._euler_orders: dict[str, str] = {}
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
+        self._pose_work = QTimer(self)  # evaluates planned frames in idle moments
+        self._pose_work.setInterval(0)
+        self._pose_work.timeout.connect(self._work_on_poses)
         self._base = copy.deepcopy(self._scene)
         self._base_serial = 0
         self._history: list[EditCommand] = []  # the stack's commands, bottom first
@@ -236,6 +242,17 @@ class Document(QObject):
         if f == self._current_frame and (self._pending or self._pending_orientation):
             return dict(self._poses_with_pending())
         return self._poses.poses(self._scene, f)
+
+    def plan_poses(self, frames: Sequence[float]) -> None:
+        """The frames about to be shown, in order (playback's next ones): evaluated ahead, a
+        few milliseconds at a time when the editor is idle (``app.pose_cache``)."""
+        self._poses.plan(self._scene, frames)
+        if not self._pose_work.isActive():
+            self._pose_work.start()
+
+    def _work_on_poses(self) -> None:
+        if not self._poses.work(POSE_WORK_SECONDS):
+            self._pose_work.stop()
 
     def set_current_frame(self, frame: float) -> None:
         """Set the current frame (not clamped to the frame range); emits if it changed."""

@@ -53,7 +53,7 @@ from __future__ import annotations
 import copy
 import math
 import weakref
-from collections.abc import Collection, Iterable, Iterator, Mapping
+from collections.abc import Collection, Generator, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from itertools import pairwise
 from os import PathLike
@@ -856,6 +856,19 @@ class _World:
         else:
             self.orientation[name] = other.orientation[name]
 
+    def row(self, i: int) -> _World:
+        """The results at the i-th frame alone (views of this one's arrays)."""
+        cut = slice(i, i + 1)
+        return _World(
+            {k: v[cut] for k, v in self.position.items()},
+            {k: v[cut] for k, v in self.orientation.items()},
+            {k: v[cut] for k, v in self.scale.items()},
+            {k: v[cut] for k, v in self.local_position.items()},
+            {k: v[cut] for k, v in self.local_scale.items()},
+            {k: v[cut] for k, v in self.channels.items()},
+            {k: (p[cut], None if u is None else u[cut]) for k, (p, u) in self.path.items()},
+        )
+
 
 Node = tuple[str, ...]
 """("path" | "local" | "pos" | "ori", object name), or ("expr", object name, channel): a path
@@ -1258,9 +1271,23 @@ class Scene:
         """World transforms (and expression channels) at frames; with ``known`` (the same
         frames' results), only the nodes of the objects in ``changed``, those missing from
         ``known`` and what depends on them are evaluated again, the rest is taken from ``known``."""
+        world = _World({}, {}, {}, {}, {}, {}, {})
+        for _ in self._world_steps(frames, graph, world, known, changed):
+            pass
+        return world
+
+    def _world_steps(
+        self,
+        frames: FloatArray,
+        graph: tuple[list[Node], dict[Node, list[Node]]],
+        world: _World,
+        known: _World | None = None,
+        changed: Collection[str] = (),
+    ) -> Iterator[None]:
+        """``_world`` into ``world``, a node at a time: it yields after each evaluated node (so a
+        long evaluation can be spread over an editor's idle moments)."""
         order, depends = graph
         nodes = self._lookup()
-        world = _World({}, {}, {}, {}, {}, {}, {})
         redo: set[Node] = set()
         for node in order:
             kind, name = node[0], node[1]
@@ -1278,9 +1305,11 @@ class Scene:
                 redo.add(node)
             if kind == "expr":
                 world.channels[name, node[2]] = self._run_expression(obj, node[2], frames, world)
+                yield
                 continue
             if kind == "path":
                 world.path[name] = obj._path_position(frames)
+                yield
                 continue
             computed = _computed_of(world, obj)
             offset = obj.parent_offset
@@ -1291,6 +1320,7 @@ class Scene:
                 if not offset.is_identity:
                     p, s = offset.apply(p), offset.scale * s
                 world.local_position[name], world.local_scale[name] = p, s
+                yield
                 continue
             if kind == "pos":
                 p, s = world.local_position[name], world.local_scale[name]
@@ -1301,6 +1331,7 @@ class Scene:
                     )
                     s = ps * s
                 world.position[name], world.scale[name] = p, s
+                yield
                 continue
             # The space the orientation mode works in: the parent's, turned by the offset.
             frame_q = None if parent is None else world.orientation[parent]
@@ -1321,7 +1352,7 @@ class Scene:
             if frame_q is not None:
                 q = multiply_rows(q, frame_q)
             world.orientation[name] = q
-        return world
+            yield
 
     def _run_expression(
         self, obj: SceneObject, channel: str, frames: FloatArray, world: _World
@@ -1465,6 +1496,27 @@ class Scene:
             known = previous._world
         world = self._world(f, self._graph(), known, frozenset(changed))
         return WorldState(float(f[0]), world)
+
+    def world_states(self, frames: ArrayLike) -> tuple[WorldState, ...]:
+        """``world_state`` of each frame, evaluated together in one vectorised pass (playback
+        asks for the frames ahead at once); each equals the single frame's state."""
+        steps = self.world_states_in_steps(frames)
+        while True:
+            try:
+                next(steps)
+            except StopIteration as done:
+                states: tuple[WorldState, ...] = done.value
+                return states
+
+    def world_states_in_steps(
+        self, frames: ArrayLike
+    ) -> Generator[None, None, tuple[WorldState, ...]]:
+        """``world_states(frames)`` a step (an object's part) at a time: each ``next`` does one,
+        the generator's return value is the states. The scene must not change meanwhile."""
+        f, _ = as_parameter(frames, "frames")
+        world = _World({}, {}, {}, {}, {}, {}, {})
+        yield from self._world_steps(f, self._graph(), world)
+        return tuple(WorldState(float(v), world.row(i)) for i, v in enumerate(f.tolist()))
 
     def bake(self, frames: ArrayLike | None = None) -> dict[str, dict[str, FloatArray]]:
         """World "position" (N, 3), "orientation" (N, 4), "speed" (N,) in units per frame and

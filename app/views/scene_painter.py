@@ -217,6 +217,16 @@ def _padded3(points: Any) -> FloatArray:
     return a
 
 
+_LABEL_CELL = 48.0  # pixels: the side of the cells labels are filed under for overlap tests
+
+
+def _cells_of(box: tuple[float, float, float, float]) -> list[tuple[int, int]]:
+    """The label cells a box (left, top, right, bottom) covers."""
+    x0, x1 = math.floor(box[0] / _LABEL_CELL), math.floor(box[2] / _LABEL_CELL)
+    y0, y1 = math.floor(box[1] / _LABEL_CELL), math.floor(box[3] / _LABEL_CELL)
+    return [(i, j) for i in range(x0, x1 + 1) for j in range(y0, y1 + 1)]
+
+
 def _segments_path(a: FloatArray, b: FloatArray) -> Any:
     """One QPainterPath of the 2-D segments a[i]–b[i] (pyqtgraph builds it from the arrays)."""
     xy = np.empty((2 * a.shape[0], 2))
@@ -265,7 +275,7 @@ class ScenePainter:
         self._pose_points: FloatArray | None = None
         self._path_boxes: dict[str, tuple[int, FloatArray, FloatArray]] = {}
         self._static_texts: dict[str, QStaticText] = {}
-        self._label_rects: list[QRectF] = []
+        self._label_cells: dict[tuple[int, int], list[tuple[float, float, float, float]]] = {}
         self._size = (1.0, 1.0)
 
     # -- cached geometry ----------------------------------------------------------------------
@@ -523,7 +533,7 @@ class ScenePainter:
         painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
         self.last_view = view
         self.screen_origins = {}
-        self._label_rects = []
+        self._label_cells = {}
         if settings.paths:
             self._draw_paths(painter, view, self._moving_paths(nodes, poses, scales, cached))
         if settings.ticks:
@@ -892,23 +902,34 @@ class ScenePainter:
             if len(self._text_widths) > 256:
                 self._text_widths.clear()
             advance = self._text_widths[font_key, name] = metrics.horizontalAdvance(name)
-        line = metrics.height()
-        rect = QRectF(x + 9, y - 7 - metrics.ascent(), advance, line)
-        if rect.right() > width - 2:  # keep it inside: put it left of the object
-            rect.moveRight(x - 9)
-        if rect.top() < 2:
-            rect.moveTop(2)
+        line = float(metrics.height())
+        left, top = x + 9.0, y - 7.0 - metrics.ascent()
+        if left + advance > width - 2:  # keep it inside: put it left of the object
+            left = x - 9.0 - advance
+        top = max(top, 2.0)
+        box = (left, top, left + advance, top + line)
         for _ in range(4):
-            if not any(rect.intersects(r) for r in self._label_rects):
+            if not self._label_overlaps(box):
                 break
-            rect.translate(0, line)
-        self._label_rects.append(rect)
+            top += line
+            box = (left, top, left + advance, top + line)
+        for cell in _cells_of(box):
+            self._label_cells.setdefault(cell, []).append(box)
         text = self._static_text(name)
-        corner = rect.topLeft()
         painter.setPen(QColor(self.settings.background))  # a shadow keeps it legible
-        painter.drawStaticText(corner + QPointF(1, 1), text)
+        painter.drawStaticText(QPointF(left + 1.0, top + 1.0), text)
         painter.setPen(_LABEL_SELECTED if selected else _LABEL_COLOR)
-        painter.drawStaticText(corner, text)
+        painter.drawStaticText(QPointF(left, top), text)
+
+    def _label_overlaps(self, box: tuple[float, float, float, float]) -> bool:
+        """Whether box (left, top, right, bottom) meets a label drawn already (looked for in the
+        cells it covers only: a crowd's labels are many)."""
+        left, top, right, bottom = box
+        for cell in _cells_of(box):
+            for a, b, c, d in self._label_cells.get(cell, ()):
+                if a < right and left < c and b < bottom and top < d:
+                    return True
+        return False
 
     def _static_text(self, text: str) -> QStaticText:
         """A laid-out text kept for the next paints (labels and titles repeat every paint)."""

@@ -77,6 +77,9 @@ PREVIEW_COLOUR = "#e0a030"
 """The preview range's edges on the ruler."""
 MARKER_COLOUR = "#d8d8d8"
 """The markers' triangles and names on the ruler."""
+AHEAD_FRAMES = 256
+"""Frames playback asks the document to evaluate ahead of the one it shows."""
+
 FPS_WINDOW = 1.0
 """Seconds of shown frames the achieved frame rate is measured over."""
 FPS_REPORT_INTERVAL = 0.25
@@ -224,6 +227,17 @@ class Playback(QObject):
         index = index % count if self._loop else min(index, count - 1)
         return float(first + index)
 
+    def upcoming(self, frame: float, count: int = AHEAD_FRAMES) -> list[float]:
+        """The frames playback shows after ``frame``, in order: the next ``count`` of the grid
+        (wrapping when looping), what the pose cache evaluates ahead."""
+        first = self.play_range()[0]
+        total = self.frame_count()
+        index = round(frame - first)
+        steps = range(index + 1, index + 1 + min(count, total - 1))
+        if self._loop:
+            return [float(first + i % total) for i in steps]
+        return [float(first + i) for i in steps if i < total]
+
     # -- control ----------------------------------------------------------------------------
 
     def play(self) -> None:
@@ -276,6 +290,7 @@ class Playback(QObject):
             finally:
                 self._setting_frame = False
             self._record_shown(now)
+        self._document.plan_poses(self.upcoming(frame))
         fps = self._document.scene.fps
         steps = math.floor(max(elapsed, 0.0) * fps + _EPS)
         if not self._loop and self._origin_index + steps >= self.frame_count() - 1:

@@ -1310,6 +1310,7 @@ NOT_EDITS = {
     "modified",
     "current_frame",
     "world_poses",
+    "plan_poses",
     "set_current_frame",
     "selected_object",
     "selected_objects",

@@ -112,6 +112,40 @@ def test_playback_frame_is_first_plus_elapsed_times_fps_wrapped_when_looping(tim
     assert not playback.playing
 
 
+def test_playback_says_which_frames_come_next_and_they_are_evaluated_ahead_when_idle(
+    qtbot, timeline, document, monkeypatch
+):
+    playback = timeline.playback
+    assert playback.upcoming(238.0, 5) == [239.0, 240.0, 1.0, 2.0, 3.0]  # grid 1…240, looping
+    playback.set_loop(False)
+    assert playback.upcoming(238.0, 5) == [239.0, 240.0]
+    playback.set_loop(True)
+    playback.set_preview_range((10.0, 20.0))
+    assert playback.upcoming(19.0, 4) == [20.0, 10.0, 11.0, 12.0]
+    assert len(playback.upcoming(12.0)) == 10  # never a frame twice
+    playback.set_preview_range(None)
+    clock = FakeClock()
+    playback.clock = clock
+    document.set_current_frame(30.0)
+    playback.play()
+    qtbot.waitUntil(lambda: document._poses.ahead >= 64, timeout=10_000)
+    expected = {f: document.scene.evaluate(f) for f in (31.0, 32.0, 60.0)}
+
+    def refuse(*_args, **_kwargs):
+        raise AssertionError(f"a frame played was evaluated on its own: {_args[1:]}")
+
+    monkeypatch.setattr(type(document.scene), "world_state", refuse)
+    for frame, poses in expected.items():
+        clock.now = 100.0 + (frame - 30.0) / 24.0
+        playback.advance()
+        assert document.current_frame == frame
+        shown = document.world_poses()
+        for name, (position, orientation) in poses.items():
+            np.testing.assert_array_equal(shown[name][0], position)
+            assert shown[name][1] == orientation
+    playback.pause()
+
+
 def test_playback_without_loop_stops_on_the_last_frame(qtbot, timeline, document):
     playback = timeline.playback
     clock = FakeClock()

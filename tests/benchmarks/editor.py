@@ -14,7 +14,8 @@ timed over the same frames; the scene's frame range is widened to 1…1,000, so 
   and every step is checked to have changed the model. Targets: median ≤ 16 ms, p95 ≤ 33 ms.
 - Playback: the timeline's ``Playback`` on a hand-driven clock that advances one frame per step
   (so it shows every frame), each frame followed by the same processing and full repaint; the
-  rate achieved, target ≥ 30 fps (ratio = 30 / fps).
+  rate achieved, target ≥ 30 fps (ratio = 30 / fps). Then the same for a scene of 100 animated
+  objects (``build_crowd``: paths, keys, look-ats, banks), target ≥ 60 fps (issue 10 §6).
 - Organising: adding an object, duplicating "dense" (its 1,000 keys copied) and deleting one,
   each through the Document with the views following (timed as a drag step); target ≤ 50 ms.
 - Start to first paint: a fresh interpreter (timed from just before it is spawned) builds the
@@ -44,8 +45,9 @@ from PySide6.QtWidgets import QApplication
 from app import theme
 from app.document import Document
 from app.main_window import EXAMPLE_SCENE, MainWindow
+from core.orientation import LookAtOrientation, PathOrientation
 from core.paths import make_path
-from core.scene import Scene, SceneObject
+from core.scene import Camera, Scene, SceneObject
 from core.scene_io import load_scene
 from core.timing import EaseTiming, PathMotion
 from core.track import Track
@@ -83,6 +85,53 @@ def build_scene():
     dense = SceneObject(OBJECT, position=motion, tracks={CHANNEL: Track.from_keys(frames, values)})
     objects = [*scene.objects.values(), dense]
     return Scene(fps=scene.fps, frame_range=(1.0, float(KEYS)), objects=objects)
+
+
+CROWD = 100
+CROWD_FPS_TARGET = 60.0
+
+
+def build_crowd() -> Scene:
+    """100 animated objects over frames 1…240 at the showcase's fps, a camera on the middle: 50
+    on Catmull-Rom paths (eased, turned by the path, every fifth rotation-minimising, every
+    seventh banking), 50 keyed on x/y/z and bank (12 keys each; every tenth looks at the first)."""
+    showcase = load_scene(EXAMPLE_SCENE)
+    rng = np.random.default_rng(7)
+    objects = []
+    for i in range(CROWD // 2):
+        angles = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False) + rng.uniform(0, 1)
+        radius = rng.uniform(5.0, 30.0)
+        points = np.column_stack(
+            [radius * np.cos(angles), rng.uniform(-4, 4, 8) + 6.0, radius * np.sin(angles)]
+        )
+        timing = EaseTiming("sine", 1.0 + i % 10, 240.0 - i % 7)
+        mode = "rotation-minimizing" if i % 5 == 0 else "frenet"
+        up = None if mode == "rotation-minimizing" else (0.0, 1.0, 0.0)
+        tracks = {}
+        if i % 7 == 0:
+            tracks["bank"] = Track.from_keys([1.0, 120.0, 240.0], [0.0, 30.0, -10.0])
+        objects.append(
+            SceneObject(
+                f"flyer_{i:02d}",
+                position=PathMotion(make_path("catmull-rom", points, alpha=0.5), timing),
+                orientation=PathOrientation(mode, up=up),
+                tracks=tracks,
+            )
+        )
+    frames = np.linspace(1.0, 240.0, 12)
+    for i in range(CROWD // 2):
+        tracks = {
+            axis: Track.from_keys(frames, rng.uniform(-20.0, 20.0, frames.size))
+            for axis in ("x", "y", "z")
+        }
+        tracks["bank"] = Track.from_keys(frames, rng.uniform(-45.0, 45.0, frames.size))
+        orientation = LookAtOrientation("flyer_00") if i % 10 == 0 else None
+        objects.append(SceneObject(f"walker_{i:02d}", orientation=orientation, tracks=tracks))
+    at = {
+        axis: Track.from_keys([1.0], [v]) for axis, v in zip("xyz", (0.0, 25.0, 60.0), strict=True)
+    }
+    camera = Camera("camera", orientation=LookAtOrientation((0.0, 5.0, 0.0)), tracks=at)
+    return Scene(fps=showcase.fps, frame_range=(1.0, 240.0), objects=objects, camera=camera)
 
 
 def _run_for(milliseconds: int) -> None:
@@ -205,7 +254,7 @@ def bench_path_drag(window: MainWindow, steps: int, full: bool) -> dict:
     return {"ticks": ticks, **_figures(times)}
 
 
-def bench_playback(window: MainWindow, frames: int, full: bool) -> dict:
+def bench_playback(window: MainWindow, frames: int, full: bool, target: float = FPS_TARGET) -> dict:
     """The timeline's Playback on a clock advanced one frame per step; every view repainted."""
     document = window.document
     playback = window.views["timeline"].playback
@@ -238,8 +287,20 @@ def bench_playback(window: MainWindow, frames: int, full: bool) -> dict:
         "fps": achieved,
         "median_frame_ms": 1e3 * statistics.median(times),
         "max_frame_ms": 1e3 * max(times),
-        "fps_ratio": FPS_TARGET / achieved,
+        "fps_ratio": target / achieved,
+        "target_fps": target,
     }
+
+
+def bench_crowd_playback(window: MainWindow, frames: int, full: bool) -> dict:
+    """Playback (as ``bench_playback``) of the 100-object crowd, "flyer_00" selected."""
+    document = window.document
+    document.new_scene(build_crowd())
+    document.set_selected_object("flyer_00")
+    _run_for(150)
+    if len(document.scene.objects) != CROWD:
+        raise RuntimeError(f"the crowd has {len(document.scene.objects)} objects")
+    return {"objects": CROWD, **bench_playback(window, frames, full, CROWD_FPS_TARGET)}
 
 
 def bench_organise(window: MainWindow, repeats: int, full: bool) -> dict:
@@ -447,8 +508,10 @@ def main(scale: float = 1.0) -> dict:
             runs["key_drag" + suffix] = bench_key_drag(window, steps, full)
             runs["path_drag" + suffix] = bench_path_drag(window, steps, full)
             runs["playback" + suffix] = bench_playback(window, frames, full)
-        for full, suffix in ((False, ""), (True, "_full_repaint")):  # last: it undoes steps
+        for full, suffix in ((False, ""), (True, "_full_repaint")):  # it undoes steps
             runs["organise" + suffix] = bench_organise(window, max(3, steps // 10), full)
+        for full, suffix in ((False, ""), (True, "_full_repaint")):  # last: a new scene
+            runs["crowd_playback" + suffix] = bench_crowd_playback(window, frames, full)
     finally:
         _close(window)
         del window
@@ -463,6 +526,7 @@ def main(scale: float = 1.0) -> dict:
         result["path_drag_p95_ratio" + suffix] = path["p95_ratio"]
         result["playback_ratio" + suffix] = play["fps_ratio"]
         result["organise_ratio" + suffix] = runs["organise" + suffix]["median_ratio"]
+        result["crowd_playback_ratio" + suffix] = runs["crowd_playback" + suffix]["fps_ratio"]
     result["startup_ratio"] = startup["first_paint_ratio"]
 
     print(
@@ -486,6 +550,12 @@ def main(scale: float = 1.0) -> dict:
             f"    {'playback':21s} {f['fps']:7.1f} fps (ratio 30 / fps {f['fps_ratio']:5.2f})"
             f"  median frame {f['median_frame_ms']:.2f} ms, {f['frames']} frames"
         )
+        f = runs["crowd_playback" + suffix]
+        print(
+            f"    {'playback, 100 objects':21s} {f['fps']:7.1f} fps"
+            f" (ratio 60 / fps {f['fps_ratio']:5.2f})"
+            f"  median frame {f['median_frame_ms']:.2f} ms, {f['frames']} frames"
+        )
         f = runs["organise" + suffix]
         timed = "  ".join(f"{k} {f[k]['median_ms']:.2f} ms" for k in ("add", "duplicate", "delete"))
         print(f"    {'organise (median)':21s} {timed} (ratio {f['median_ratio']:5.2f})")
@@ -495,7 +565,8 @@ def main(scale: float = 1.0) -> dict:
         f"{startup['screenshot_command_s']:.3f} s (best of {startup['repeats']})"
     )
     print(
-        "  targets: drag median ≤ 16 ms, p95 ≤ 33 ms; playback ≥ 30 fps; first paint ≤ 1.5 s;"
+        "  targets: drag median ≤ 16 ms, p95 ≤ 33 ms; playback ≥ 30 fps, 100 objects ≥ 60 fps;"
+        " first paint ≤ 1.5 s;"
         " add/duplicate/delete an object ≤ 50 ms"
     )
     return result

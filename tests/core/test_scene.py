@@ -321,6 +321,36 @@ def test_world_state_evaluates_objects_new_since_the_previous_state_and_drops_re
     _assert_same_poses(scene.world_state(3.0, before).poses(), scene.evaluate(3.0))
 
 
+def test_world_states_of_many_frames_are_each_single_frame_state():
+    scene = rich_scene()
+    frames = [3.0, 1.0, 12.5, 40.25, -2.0]
+    states = scene.world_states(frames)
+    assert [s.frame for s in states] == frames
+    for state, frame in zip(states, frames, strict=True):
+        _assert_same_poses(state.poses(), scene.evaluate(frame))
+        assert state.scale("wing") == scene.world_state(frame).scale("wing")
+    # a block's row is a full state: an edit re-evaluates from it as from a single frame's
+    nodes = {**scene.objects, "camera": scene.camera}
+    nodes["plane"].tracks = {**nodes["plane"].tracks, "y": line(3.0, -0.25)}
+    _assert_same_poses(scene.world_state(12.5, states[2], ["plane"]).poses(), scene.evaluate(12.5))
+
+
+def test_world_states_in_steps_does_one_node_a_step_and_returns_the_states():
+    scene = rich_scene()
+    steps = scene.world_states_in_steps([2.0, 4.0])
+    count = 0
+    while True:
+        try:
+            next(steps)
+            count += 1
+        except StopIteration as done:
+            states = done.value
+            break
+    assert count == len(scene._graph()[0])  # every node evaluated, one per step
+    for state, frame in zip(states, (2.0, 4.0), strict=True):
+        _assert_same_poses(state.poses(), scene.evaluate(frame))
+
+
 def test_world_state_refuses_a_previous_state_of_another_frame():
     scene = rich_scene()
     with pytest.raises(ValueError, match="previous: a state of frame 2, not of frame 3"):
