@@ -14,6 +14,10 @@ along its path at a given frame (the path view's frame-tick drag, issue 13 §3).
 - a distance-time track gets its key at frame moved to the fraction, or a key added there
   (``Track.insert_key``: a key within ``KEY_MERGE`` is updated), on a copy;
 - position-time pairs are refused (their frames are edited on the pairs, in the ease view).
+
+``fraction_nearest(motion, samples_u, samples_xy, point)`` is where a dragged tick lands: the
+arc-length fraction of the path point nearest a 2-D point on the drawn (projected) path — the
+path view's plot coordinates or the viewport's pixels, where samples behind the eye are NaN.
 """
 
 from __future__ import annotations
@@ -21,11 +25,12 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from core import validate
-from core.timing import EaseTiming, PairTiming, TrackTiming, timing_parameters
+from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming, timing_parameters
 
-__all__ = ["FAMILY_OF", "timing_through"]
+__all__ = ["FAMILY_OF", "fraction_nearest", "timing_through"]
 
 FAMILY_OF = {
     "linear": ("constant_acceleration", (0.0, 1.0)),
@@ -75,6 +80,45 @@ def timing_through(timing: Any, frame: float, fraction: float) -> Any:
     if solved is not None:
         return EaseTiming(kind, start, end, **dict(zip(names, solved.tolist(), strict=True)))
     return _through_track(timing, f, s)
+
+
+def fraction_nearest(
+    motion: PathMotion, samples_u: ArrayLike, samples_xy: ArrayLike, point: ArrayLike
+) -> float:
+    """The arc-length fraction (0 … 1) of the path point nearest a 2-D ``point``: the nearest
+    point of the drawn polyline (``samples_xy`` (N, 2), the path at parameters ``samples_u``;
+    segments with a non-finite end are left out), its parameter interpolated along its segment,
+    measured by the path's arc-length table."""
+    u = np.asarray(samples_u, dtype=np.float64).reshape(-1)
+    xy = np.asarray(samples_xy, dtype=np.float64)
+    at = np.asarray(point, dtype=np.float64).reshape(-1)
+    if xy.ndim != 2 or xy.shape != (u.size, 2):
+        raise ValueError(
+            f"samples_xy: expected ({u.size}, 2) points, one per parameter, got {xy.shape}"
+        )
+    if at.shape != (2,) or not np.isfinite(at).all():
+        raise ValueError(f"point: expected 2 finite numbers, got {point!r}")
+    good = np.isfinite(xy).all(axis=1) & np.isfinite(u)
+    if not good.any():
+        raise ValueError("samples_xy: no drawn sample of the path is finite (all behind the eye?)")
+    if u.size == 1 or not (good[:-1] & good[1:]).any():
+        index = int(np.flatnonzero(good)[np.argmin(np.hypot(*(xy[good] - at).T))])
+        best_u = float(u[index])
+    else:
+        a, b = xy[:-1], xy[1:]
+        ab = b - a
+        length2 = np.einsum("ij,ij->i", ab, ab)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(length2 > 0.0, np.einsum("ij,ij->i", at - a, ab) / length2, 0.0)
+        t = np.clip(np.nan_to_num(t), 0.0, 1.0)
+        distance = np.hypot(*(a + t[:, np.newaxis] * ab - at).T)
+        distance[~(good[:-1] & good[1:])] = np.inf
+        j = int(np.argmin(distance))
+        best_u = float(u[j] + t[j] * (u[j + 1] - u[j]))
+    length = motion.length
+    if not length > 0.0:
+        return 0.0
+    return float(np.clip(float(motion.table.length_at(best_u)) / length, 0.0, 1.0))
 
 
 def _inside(p: np.ndarray) -> np.ndarray:

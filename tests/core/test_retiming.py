@@ -1,6 +1,7 @@
 """``core.retiming.timing_through``: the timing re-solved so the object is at a fraction of its
 path at a frame. Checked by evaluating the result, against scipy's constrained minimiser for the
-least change, and by hand for the kinds and the refusals."""
+least change, and by hand for the kinds and the refusals. ``fraction_nearest`` (where a dragged
+tick lands) against exact cases and a brute-force search of the polyline."""
 
 from __future__ import annotations
 
@@ -11,8 +12,8 @@ from hypothesis import strategies as st
 from scipy.optimize import minimize
 
 from core.paths import make_path
-from core.retiming import timing_through
-from core.timing import EaseTiming, PairTiming, TrackTiming
+from core.retiming import fraction_nearest, timing_through
+from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
 from core.track import Track
 
 FAMILIES = {"sine_cruise": ("k1", "k2"), "constant_acceleration": ("t1", "t2")}
@@ -120,3 +121,77 @@ def test_refusals_name_the_reason():
     path = make_path("linear", [[0.0, 0.0], [1.0, 0.0], [2.0, 1.0]])
     with pytest.raises(ValueError, match="position-time pairs"):
         timing_through(PairTiming(path, [0.0, 10.0, 20.0]), 5.0, 0.3)
+
+
+def _motion(points) -> PathMotion:
+    return PathMotion(make_path("catmull-rom", points), EaseTiming("linear", 0.0, 10.0))
+
+
+def _drawn(motion: PathMotion, count: int = 300):
+    u0, u1 = motion.path.domain
+    u = np.linspace(u0, u1, count)
+    return u, np.asarray(motion.path.evaluate(u))[:, :2]
+
+
+def test_fraction_nearest_by_hand_on_a_straight_path():
+    # (0, 0) → (1, 0) → (2, 1): length 1 + √2; (0.5, −3) is nearest (0.5, 0).
+    motion = PathMotion(
+        make_path("linear", [[0.0, 0.0], [1.0, 0.0], [2.0, 1.0]]), EaseTiming("linear", 0, 10)
+    )
+    u, xy = _drawn(motion, 41)
+    length = 1.0 + np.sqrt(2.0)
+    assert fraction_nearest(motion, u, xy, (0.5, -3.0)) == pytest.approx(0.5 / length, abs=1e-9)
+    # past the last point: the end; (2, 0) is nearest (1.5, 0.5) on the slanted segment
+    assert fraction_nearest(motion, u, xy, (9.0, 9.0)) == pytest.approx(1.0)
+    assert fraction_nearest(motion, u, xy, (-4.0, 0.0)) == 0.0
+    expected = (1.0 + np.sqrt(0.5)) / length
+    assert fraction_nearest(motion, u, xy, (2.0, 0.0)) == pytest.approx(expected, abs=1e-9)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.floats(-3.0, 3.0), min_size=8, max_size=8),
+    st.floats(-5.0, 5.0),
+    st.floats(-5.0, 5.0),
+)
+def test_fraction_nearest_is_the_nearest_point_of_the_drawn_path(coords, px, py):
+    points = np.array(coords).reshape(4, 2) + np.arange(4)[:, None] * [2.0, 0.0]
+    motion = _motion(points)
+    u, xy = _drawn(motion)
+    fraction = fraction_nearest(motion, u, xy, (px, py))
+    back = float(motion.table.u_at_length(fraction * motion.length))
+    found = np.array([np.interp(back, u, xy[:, 0]), np.interp(back, u, xy[:, 1])])
+    # brute force: every segment cut into 400 pieces
+    t = np.linspace(0.0, 1.0, 401)[None, :, None]
+    dense = (xy[:-1, None, :] + t * (xy[1:, None, :] - xy[:-1, None, :])).reshape(-1, 2)
+    best = float(np.min(np.hypot(*(dense - [px, py]).T)))
+    found_distance = float(np.hypot(*(found - [px, py])))
+    assert found_distance <= best + 1e-7
+    assert found_distance >= best - 2e-3 * float(np.max(np.hypot(*np.diff(xy, axis=0).T)))
+
+
+def test_fraction_nearest_leaves_out_samples_behind_the_eye():
+    motion = _motion([[0.0, 0.0], [2.0, 1.0], [4.0, -1.0], [6.0, 0.0]])
+    u, xy = _drawn(motion)
+    target = xy[200] + [0.0, 0.01]
+    whole = fraction_nearest(motion, u, xy, target)
+    hidden = xy.copy()
+    hidden[:120] = np.nan  # the first part of the path is behind the eye
+    hidden[250] = np.nan
+    assert fraction_nearest(motion, u, hidden, target) == pytest.approx(whole, abs=1e-12)
+    # a point nearest a hidden part lands on the nearest drawn one
+    assert (
+        fraction_nearest(motion, u, hidden, xy[0])
+        >= float(motion.table.length_at(u[120]) / motion.length) - 1e-12
+    )
+
+
+def test_fraction_nearest_refuses_bad_input_with_the_reason():
+    motion = _motion([[0.0, 0.0], [2.0, 1.0], [4.0, -1.0], [6.0, 0.0]])
+    u, xy = _drawn(motion, 20)
+    with pytest.raises(ValueError, match=r"samples_xy: expected \(20, 2\)"):
+        fraction_nearest(motion, u, xy[:5], (0.0, 0.0))
+    with pytest.raises(ValueError, match="point: expected 2 finite"):
+        fraction_nearest(motion, u, xy, (np.nan, 0.0))
+    with pytest.raises(ValueError, match="behind the eye"):
+        fraction_nearest(motion, u, np.full_like(xy, np.nan), (0.0, 0.0))

@@ -26,7 +26,6 @@ __all__ = [
     "control_layout",
     "curve_samples",
     "equal_ticks",
-    "fraction_at",
     "frame_ticks",
     "nearest_edge",
     "nearest_sample",
@@ -170,32 +169,6 @@ def tick_centres(motion: PathMotion, frames: FloatArray, projection: tuple[int, 
     centres (what a tick drag grabs)."""
     u = np.asarray(motion.u_at(frames), dtype=np.float64)
     return project(motion.path.evaluate(u), projection)
-
-
-def fraction_at(
-    motion: PathMotion, samples_u: FloatArray, samples_xy: FloatArray, point: Any
-) -> float:
-    """The arc-length fraction (0 … 1) of the path's point nearest a 2-D view point: the
-    drawn polyline's nearest point (on the segments either side of the nearest sample), its
-    parameter interpolated, measured by the path's arc-length table."""
-    at = np.asarray(point, dtype=np.float64).reshape(2)
-    index, _ = nearest_sample(samples_xy, at)
-    best_u, best_distance = float(samples_u[index]), np.inf
-    for j in (index - 1, index):
-        if not 0 <= j < len(samples_xy) - 1:
-            continue
-        a, b = samples_xy[j], samples_xy[j + 1]
-        ab = b - a
-        length2 = float(ab @ ab)
-        t = float(np.clip((at - a) @ ab / length2, 0.0, 1.0)) if length2 > 0.0 else 0.0
-        distance = float(np.hypot(*(a + t * ab - at)))
-        if distance < best_distance:
-            best_distance = distance
-            best_u = float(samples_u[j] + t * (samples_u[j + 1] - samples_u[j]))
-    length = motion.length
-    if not length > 0.0:
-        return 0.0
-    return float(np.clip(float(motion.table.length_at(best_u)) / length, 0.0, 1.0))
 
 
 def equal_ticks(

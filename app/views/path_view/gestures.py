@@ -10,9 +10,10 @@ as a new end. Delete removes the selected point; on a bezier-chain a selected ha
 since a handle only comes and goes with its anchor.
 
 A drag of the tick of frame f along the path retimes the motion so the object is where the
-pointer is (its nearest path point) at f (``core.retiming.timing_through``: an ease re-solved
-keeping its kind when it can, a distance-time track's key at f moved or added), re-solved from
-the timing at the press at every move: one live edit, the other ticks following.
+pointer is (its nearest path point) at f (``app.views.tick_drag``, which the viewport's tick
+drag shares: an ease re-solved keeping its kind when it can, a distance-time track's key at f
+moved or added), re-solved from the timing at the press at every move: one live edit, the
+other ticks following.
 
 Drawing a path: each click puts a point where it was clicked in the projection's plane, at the
 depth of the plane through the object (``drawn_point``); the points become a path of the chosen
@@ -28,17 +29,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from app.views.drag import Drag, EditFn, EditSteps, Modifiers
-from app.views.path_view.geometry import (
-    fraction_at,
-    nearest_edge,
-    nearest_sample,
-    padded,
-    project,
-)
+from app.views.path_view.geometry import nearest_edge, nearest_sample, padded, project
+from app.views.tick_drag import retime_text, tick_drag
 from core.curve import FloatArray
 from core.paths import ControlPoints, insertion_index, move_point, set_tangent
-from core.retiming import timing_through
-from core.timing import PathMotion
 
 __all__ = [
     "PATH_KIND_LABELS",
@@ -137,34 +131,6 @@ def handle_drag(
     def make(dx: float, dy: float, _modifiers: Modifiers) -> EditFn:
         tangent = side * 3.0 * (moved_in_plane(handle, projection, dx, dy) - base)
         return lambda target: target.set_path(*set_tangent(target.position.path, point, tangent))
-
-    return Drag(edit, press, EditSteps(make, report))
-
-
-def retime_text(frame: float) -> str:
-    """The undo text of a tick drag: "Retime frame 12"."""
-    return f"Retime frame {frame:g}"
-
-
-def tick_drag(
-    edit: Any,
-    motion: PathMotion,
-    frame: float,
-    samples: tuple[FloatArray, FloatArray],
-    centre: tuple[float, float],
-    press: tuple[float, float],
-    report: Report | None = None,
-) -> Drag:
-    """The drag of frame ``frame``'s tick (its centre at ``centre``, plot coordinates) pressed
-    at ``press``: the object is at the path point nearest the tick's new place at that frame
-    (module doc). ``samples``: the drawn path's (u, projected points)."""
-    timing = motion.timing
-    samples_u, samples_xy = samples
-
-    def make(dx: float, dy: float, _modifiers: Modifiers) -> EditFn:
-        fraction = fraction_at(motion, samples_u, samples_xy, (centre[0] + dx, centre[1] + dy))
-        retimed = timing_through(timing, frame, fraction)
-        return lambda target: target.set_timing(retimed)
 
     return Drag(edit, press, EditSteps(make, report))
 
