@@ -25,6 +25,7 @@ same pictures as one run.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from functools import cache
 from typing import Any, Protocol
 
@@ -43,6 +44,8 @@ from PySide6.QtGui import (
 )
 
 from app import theme
+from app.views.path_view.geometry import SPEED_BINS, curve_samples
+from app.views.path_view.items import SPEED_COLOURS
 from app.views.projection import View, nice_step
 from core.curve import FloatArray
 from core.models import CLOSED_MODELS, DART
@@ -71,6 +74,7 @@ __all__ = [
     "MODEL_TRIANGLES",
     "ScenePainter",
     "SceneSource",
+    "TimingTicks",
     "camera_view",
 ]
 
@@ -118,6 +122,35 @@ _TICK_COLOR = "#8a909c"
 
 _TRACK_PATH_SAMPLES = 1000  # samples of a path drawn from x/y/z tracks (two per frame, at most)
 _TICK_DELTA = 0.25  # frames either side of a tick that give its direction along the path
+TIMING_TICK_PIXELS = 4.0
+"""Half the length of a timing tick (the selected timed path's, ``timing_ticks``) in pixels;
+every 10th frame's is twice as long."""
+_TIMING_DU = 1e-3  # of the path's domain either side of a timing tick: its direction
+
+
+@dataclass(frozen=True)
+class TimingTicks:
+    """The frame ticks of the selected object's timed path as one paint drew them (pixels):
+    where the object is at each frame, the spacing coloured by speed (as the path view's)."""
+
+    name: str
+    frames: FloatArray
+    """(F,) the frames ticked: every whole frame of the scene (every k-th past ``MAX_TICKS``)."""
+    centres: FloatArray
+    """(F, 2) the object's place on its path at each frame (NaN behind the eye)."""
+    ends: FloatArray
+    """(2F, 2) each tick's two ends, across the path."""
+    bins: Any
+    """(F,) each tick's speed colour, 0 (slow) … ``SPEED_BINS`` − 1 (the fastest)."""
+
+
+@cache
+def _speed_pens() -> tuple[QPen, ...]:
+    """The path view's speed colours (``SPEED_COLOURS`` over ``SPEED_BINS`` steps) as pens."""
+    colours = pg.ColorMap(np.linspace(0.0, 1.0, len(SPEED_COLOURS)), list(SPEED_COLOURS))
+    return tuple(
+        _make_pen(colour) for colour in colours.map(np.linspace(0.0, 1.0, SPEED_BINS), "qcolor")
+    )
 
 
 class SceneSource(Protocol):
@@ -250,6 +283,7 @@ class ScenePainter:
         """The view of the last paint."""
         self._local_paths: dict[str, FloatArray | None] = {}
         self._local_ticks: dict[str, FloatArray | None] = {}
+        self._timing_local: dict[str, tuple[FloatArray, FloatArray, Any] | None] = {}
         self._path_serials: dict[str, int] = {}
         self._serial = 0
         self._live_paths: set[str] = set()
@@ -276,10 +310,12 @@ class ScenePainter:
         if name is None:
             self._local_paths.clear()
             self._local_ticks.clear()
+            self._timing_local.clear()
             self._live_paths.clear()
         else:
             self._local_paths.pop(name, None)
             self._local_ticks.pop(name, None)
+            self._timing_local.pop(name, None)
             self._live_paths.add(name)
         self.forget_scale(name)
         self.forget_bounds()
@@ -291,6 +327,7 @@ class ScenePainter:
     def forget_ticks(self, name: str) -> None:
         """Place the object's frame ticks again (its timing changed, not its path)."""
         self._local_ticks.pop(name, None)
+        self._timing_local.pop(name, None)
 
     def forget_scale(self, name: str | None) -> None:
         """Evaluate the object's local scale (None: every one's) again; world scales follow."""
@@ -696,6 +733,95 @@ class ScenePainter:
                 painter.drawPath(
                     _segments_path(centre[mask] - across[mask], centre[mask] + across[mask])
                 )
+
+    def _timing_ticks_local(self, obj: Any) -> tuple[FloatArray, FloatArray, Any] | None:
+        """(frames (F,), points (F, 3, 3): on the path at each frame and a little before and
+        after it along the path, in the parent's space, speed bins (F,)) of a timed path's
+        ticks, kept until the object or its timing changes; None without a timed path."""
+        if obj.name in self._timing_local:
+            return self._timing_local[obj.name]
+        out = None
+        motion = getattr(obj, "position", None)
+        first, last = self.source.scene.frame_range
+        start, stop = math.ceil(first), math.floor(last)
+        if motion is not None and stop >= start:
+            every = max(1, math.ceil((stop - start + 1) / MAX_TICKS))
+            frames = np.arange(start, stop + 1, every, dtype=np.float64)
+            u0, u1 = (float(v) for v in motion.path.domain)
+            u = np.asarray(motion.u_at(frames), dtype=np.float64)
+            du = _TIMING_DU * (u1 - u0)
+            around = np.stack([u, np.maximum(u - du, u0), np.minimum(u + du, u1)], axis=1)
+            points = _padded3(motion.path.evaluate(around.reshape(-1)))
+            offset = obj.parent_offset
+            if not offset.is_identity:
+                points = offset.apply(points)
+            speed = np.abs(np.asarray(motion.speed(frames), dtype=np.float64))
+            top = float(speed.max(initial=0.0))
+            scaled = speed / top if top > 0.0 else np.zeros_like(speed)
+            bins = np.clip((scaled * SPEED_BINS).astype(np.intp), 0, SPEED_BINS - 1)
+            out = (frames, points.reshape(-1, 3, 3), bins)
+        self._timing_local[obj.name] = out
+        return out
+
+    def timing_ticks(self, view: View, frame: float) -> TimingTicks | None:
+        """The selected object's timed-path ticks through view at frame (its parent's pose
+        carries them), or None (no selection, no timed path, no whole frame in the range)."""
+        name = self.source.selected_object
+        obj = self.source.scene.objects.get(name) if name is not None else None
+        local = None if obj is None else self._timing_ticks_local(obj)
+        if obj is None or local is None:
+            return None
+        frames, points, bins = local
+        poses = self.source.poses(frame)
+        world = self._carried(obj, points, poses, self.world_scales(frame, self.nodes()))
+        xy, _ = view.project(world.reshape(-1, 3))
+        xy = xy.reshape(-1, 3, 2)
+        along = xy[:, 2] - xy[:, 1]
+        length = np.hypot(along[:, 0], along[:, 1])
+        half = np.where(np.round(frames) % 10 == 0, 2.0, 1.0) * TIMING_TICK_PIXELS
+        with np.errstate(divide="ignore", invalid="ignore"):
+            across = np.stack([-along[:, 1], along[:, 0]], axis=1) * (half / length)[:, None]
+        across[~(length > 1e-9)] = np.nan  # seen end-on: no direction across
+        centres = xy[:, 0]
+        ends = np.empty((2 * frames.size, 2))
+        ends[0::2], ends[1::2] = centres - across, centres + across
+        return TimingTicks(obj.name, frames, centres, ends, bins)
+
+    def path_samples(self, view: View, name: str, frame: float) -> tuple[FloatArray, FloatArray]:
+        """(u (N,), pixels (N, 2)) of object name's timed path through view at frame: what a
+        tick drag projects the pointer onto (NaN behind the eye)."""
+        obj = self.source.scene.objects[name]
+        motion = obj.position
+        if motion is None:
+            raise ValueError(f"object {name!r}: has no motion path")
+        u, points = curve_samples(motion.path)
+        offset = obj.parent_offset
+        if not offset.is_identity:
+            points = offset.apply(points)
+        poses = self.source.poses(frame)
+        world = self._carried(obj, points, poses, self.world_scales(frame, self.nodes()))
+        xy, _ = view.project(world)
+        return u, xy
+
+    def draw_timing_ticks(
+        self, painter: QPainter, ticks: TimingTicks, marked: float | None = None
+    ) -> None:
+        """Draw the ticks, a batch of 1-px segments per speed colour, and a ring on the tick of
+        frame ``marked`` (the one a drag retimes)."""
+        ends = ticks.ends.reshape(-1, 2, 2)
+        keep = np.isfinite(ends).all(axis=(1, 2))
+        pens = _speed_pens()
+        for index in np.unique(ticks.bins[keep]):
+            mask = keep & (ticks.bins == index)
+            painter.setPen(pens[int(index)])
+            painter.drawPath(_segments_path(ends[mask, 0], ends[mask, 1]))
+        if marked is None:
+            return
+        at = np.flatnonzero(np.abs(ticks.frames - marked) < 1e-9)
+        if at.size and np.isfinite(ticks.centres[at[0]]).all():
+            painter.setPen(_pen(theme.SELECTION))
+            painter.setBrush(Qt.BrushStyle.NoBrush)
+            painter.drawEllipse(QPointF(*ticks.centres[at[0]]), 5.0, 5.0)
 
     def _draw_camera(
         self,

@@ -4,13 +4,21 @@ The widget is the interactive part; a ``ScenePainter`` over the document (its po
 frame, shared through ``document.world_poses()``, and its selection) does the drawing — the same
 one every render makes, so what the animator sees is what a render shows. Poses drawn by the last
 paint are kept in ``drawn_poses``. The widget draws every part of a render but the frame ticks
-(a render's default; they would halve the editor's playback rate).
+(a render's default; they would halve the editor's playback rate) — except the selected object's
+timed path's: a tick at every frame, coloured by speed as the path view colours its path
+(``ScenePainter.timing_ticks``, one batch of segments per colour).
 
 Mouse: left drag orbits, middle drag (or Shift + left drag) pans, the wheel zooms, a click on an
 object selects it. The selected object carries the move/rotate gizmo (``app.views.gizmo``): a drag
 of an arrow, a plane handle or a ring moves or turns it through ``app.pose_edit.PoseEdit`` (one
 undo step; keyed at the current frame with auto-key on; Ctrl snaps; Esc or a right click cancels;
-the status bar says so while it runs). Unkeyed values (auto-key off) show at the object as an
+the status bar says so while it runs). A drag of one of those frame ticks (pressed within
+``TICK_RADIUS`` pixels, where the gizmo is not) retimes that frame so the object is at the path
+point nearest the pointer then (``app.views.tick_drag``, the path view's tick drag: an ease
+re-solved keeping its kind when it can, a distance-time track's key there moved or added), live,
+the other ticks following; one undo step, Esc or a right click cancels, the status bar shows the
+drag's hint. A press on a tick that does not move is a click (it picks the object there). Unkeyed
+values (auto-key off) show at the object as an
 orange ring. A right click elsewhere opens the menu of what applies there (``context_menu``).
 ``C`` (or the Camera button) looks through the scene camera; orbiting, panning
 or zooming from there leaves the camera view where the camera stands. Home frames the scene.
@@ -47,18 +55,23 @@ from app import theme
 from app.changes import DocumentChange
 from app.pose_edit import PoseEdit, key_position, moved_rest
 from app.views import gizmo
+from app.views.drag import Drag, Modifiers
 from app.views.projection import OrbitCamera, View
-from app.views.scene_painter import MODEL_TRIANGLES, ScenePainter, camera_view
+from app.views.scene_painter import MODEL_TRIANGLES, ScenePainter, TimingTicks, camera_view
 from app.views.staged import big, key_count, next_turn
+from app.views.tick_drag import retime_text, tick_drag
 from core.curve import FloatArray
 from core.quaternion import Quaternion
 from core.render import RenderSettings
+from core.retiming import fraction_nearest, timing_through
 from core.scene import POSITION_CHANNELS, SCALE_CHANNEL, Scene
 
-__all__ = ["MODEL_TRIANGLES", "Viewport"]
+__all__ = ["MODEL_TRIANGLES", "TICK_RADIUS", "Viewport"]
 
 CLICK_RADIUS = 12.0
 """A click this close (pixels) to an object's projected origin selects it."""
+TICK_RADIUS = 5.0
+"""A press this close (pixels) to a frame tick of the selected timed path grabs it."""
 DRAG_THRESHOLD = 3
 
 """A press that moves less than this many pixels is a click."""
@@ -119,6 +132,12 @@ class Viewport(QWidget):
         """The objects the last paint marked as having unkeyed values."""
         self.gizmo_handle: str | None = None
         """The gizmo handle being dragged, or None."""
+        self.drawn_ticks: TimingTicks | None = None
+        """The selected timed path's frame ticks the last paint drew, or None."""
+        self._tick_press: tuple[int, QPointF] | None = None  # a press on a tick, not yet a drag
+        self._tick_drag: Drag | None = None
+        self.retimed_frame: float | None = None
+        """The frame a tick drag retimes while it runs, or None."""
 
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.setMinimumSize(240, 160)
@@ -342,8 +361,15 @@ class Viewport(QWidget):
             painter.end()
 
     def _paint_overlay(self, painter: QPainter, view: View) -> None:
-        """The unkeyed markers and the selected object's gizmo, over the scene."""
+        """The selected timed path's frame ticks, the unkeyed markers and the selected object's
+        gizmo, over the scene."""
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        ticks = None
+        if self.painter.settings.paths:
+            ticks = self.painter.timing_ticks(view, float(self._document.current_frame))
+            if ticks is not None:
+                self.painter.draw_timing_ticks(painter, ticks, self.retimed_frame)
+        self.drawn_ticks = ticks
         poses = self._poses()
         document = self._document
         unkeyed = tuple(name for name in poses if document.has_pending(name))
@@ -417,10 +443,22 @@ class Viewport(QWidget):
                 self._no_menu = True
             event.accept()
             return
+        if self._tick_press is not None:
+            if button == Qt.MouseButton.RightButton:
+                self.cancel_tick_drag()
+                self._no_menu = True
+            event.accept()
+            return
         if button == Qt.MouseButton.LeftButton and self._start_gizmo_drag(event.position()):
             event.accept()
             return
         shift = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        if button == Qt.MouseButton.LeftButton and not shift:
+            index = self.tick_at(event.position())
+            if index is not None:
+                self._tick_press = (index, QPointF(event.position()))
+                event.accept()
+                return
         if button == Qt.MouseButton.LeftButton:
             self._drag = "pan" if shift else "orbit"
         elif button == Qt.MouseButton.MiddleButton:
@@ -437,6 +475,10 @@ class Viewport(QWidget):
         if self._gizmo_drag is not None:
             ctrl = bool(event.modifiers() & Qt.KeyboardModifier.ControlModifier)
             self._gizmo_move(event.position(), ctrl)
+            event.accept()
+            return
+        if self._tick_press is not None:
+            self._tick_move(event)
             event.accept()
             return
         if self._drag is None or self._press is None:
@@ -463,6 +505,11 @@ class Viewport(QWidget):
         if self._gizmo_drag is not None:
             if event.button() == Qt.MouseButton.LeftButton:
                 self._end_gizmo_drag(commit=True)
+            event.accept()
+            return
+        if self._tick_press is not None:
+            if event.button() == Qt.MouseButton.LeftButton:
+                self._end_tick_drag(event.position())
             event.accept()
             return
         if self._drag is None:
@@ -589,7 +636,101 @@ class Viewport(QWidget):
             self.cancel_gizmo_drag()
             event.accept()
             return
+        if self._tick_press is not None and event.key() == Qt.Key.Key_Escape:
+            self.cancel_tick_drag()
+            event.accept()
+            return
         super().keyPressEvent(event)
+
+    # -- the frame ticks -----------------------------------------------------------------------
+
+    def tick_at(self, pos: QPointF) -> int | None:
+        """The index (into ``drawn_ticks.frames``) of the drawn frame tick nearest pos within
+        ``TICK_RADIUS`` pixels, or None."""
+        ticks = self.drawn_ticks
+        if ticks is None or ticks.frames.size == 0:
+            return None
+        distance = np.hypot(ticks.centres[:, 0] - pos.x(), ticks.centres[:, 1] - pos.y())
+        distance[~np.isfinite(distance)] = np.inf
+        index = int(np.argmin(distance))
+        return index if distance[index] <= TICK_RADIUS else None
+
+    def _tick_move(self, event: QMouseEvent) -> None:
+        """Start the tick drag once the press has moved (``DRAG_THRESHOLD``), then follow it."""
+        assert self._tick_press is not None
+        index, press = self._tick_press
+        pos = event.position()
+        if self._tick_drag is None:
+            offset = pos - press
+            if abs(offset.x()) + abs(offset.y()) < DRAG_THRESHOLD:
+                return
+            self._tick_drag = self._start_tick_drag(index, press)
+            if self._tick_drag is None:  # refused: the rest of this press does nothing
+                self._tick_press = (-1, press)
+                return
+        drag = self._tick_drag
+        if not drag.active:
+            return
+        keys = event.modifiers()
+        modifiers = Modifiers(
+            shift=bool(keys & Qt.KeyboardModifier.ShiftModifier),
+            ctrl=bool(keys & Qt.KeyboardModifier.ControlModifier),
+            alt=bool(keys & Qt.KeyboardModifier.AltModifier),
+        )
+        offset = pos - press
+        if not drag.move((pos.x(), pos.y()), (offset.x(), offset.y()), modifiers):
+            self.retimed_frame = None  # the document ended the edit (an undo mid-drag)
+        self.update()
+
+    def _start_tick_drag(self, index: int, press: QPointF) -> Drag | None:
+        """The drag of the pressed tick (``app.views.tick_drag``), or None with the reason in
+        the status bar when that frame cannot be retimed (position-time pairs, a frame where an
+        ease rests)."""
+        ticks = self.drawn_ticks
+        name = None if ticks is None else ticks.name
+        motion = None if name is None else self._document.path_motion(name)
+        if ticks is None or name is None or motion is None or not 0 <= index < ticks.frames.size:
+            return None
+        frame = float(ticks.frames[index])
+        centre = (float(ticks.centres[index, 0]), float(ticks.centres[index, 1]))
+        view = self.current_view()
+        samples = self.painter.path_samples(view, name, float(self._document.current_frame))
+        try:  # the timing's own refusal, before any edit is opened
+            timing_through(motion.timing, frame, fraction_nearest(motion, *samples, centre))
+        except ValueError as error:
+            self._status(f"Cannot retime frame {frame:g}: {error}")
+            return None
+        edit = self._document.begin_edit(retime_text(frame), name)
+        self.retimed_frame = frame
+        self._status(f"{retime_text(frame)}: drag along the path · Esc or right-click: cancel")
+        return tick_drag(edit, motion, frame, samples, centre, (press.x(), press.y()), self._say)
+
+    def _say(self, message: str) -> None:
+        """A tick drag's step refused (the model's reason), in the status bar."""
+        if message:
+            self._status(f"Cannot retime: {message}")
+
+    def _end_tick_drag(self, pos: QPointF) -> None:
+        """Release: commit the tick drag (one undo step); a press that never moved is a click."""
+        drag, pressed = self._tick_drag, self._tick_press
+        self._tick_press = self._tick_drag = None
+        self.retimed_frame = None
+        if drag is not None:
+            drag.finish()
+            self._status("")
+        elif pressed is not None and pressed[0] >= 0:
+            self._select_at(pos)
+        self.update()
+
+    def cancel_tick_drag(self) -> None:
+        """Abandon a tick drag (Esc, a right click): the timing goes back to what it was."""
+        drag = self._tick_drag
+        self._tick_press = self._tick_drag = None
+        self.retimed_frame = None
+        if drag is not None:
+            drag.cancel()
+            self._status("")
+        self.update()
 
     # -- the right-click menu -------------------------------------------------------------------
 
@@ -668,7 +809,7 @@ class Viewport(QWidget):
         self.update()
 
     def contextMenuEvent(self, event: QContextMenuEvent) -> None:
-        if self._no_menu or self._gizmo_drag is not None:
+        if self._no_menu or self._gizmo_drag is not None or self._tick_press is not None:
             self._no_menu = False
             event.accept()
             return

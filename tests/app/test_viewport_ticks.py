@@ -1,0 +1,312 @@
+"""The selected timed path's frame ticks in the 3-D viewport, drawn and dragged with real mouse
+and key events (issue 13 §3).
+
+Oracles: the scene's own evaluation (each drawn tick is the projection of the object's world
+position at its frame; after a drag the object is under the pointer at the dragged frame), the
+path's arc length (the object moved further along), the undo stack, and the timing before the
+drag (undo and Esc give it back exactly).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, QPoint, Qt
+
+from app.document import Document
+from app.pose_edit import moved_rest
+from app.views import gizmo
+from app.views.drag import watch_drags
+from app.views.viewport import TICK_RADIUS, Viewport
+from core.paths import make_path
+from core.scene import Scene, SceneObject
+from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
+from core.track import Track
+from tests.app._gui import send_mouse
+
+SIZE = (800, 500)
+LEFT = Qt.MouseButton.LeftButton
+RIGHT = Qt.MouseButton.RightButton
+NONE = Qt.MouseButton.NoButton
+NO_KEYS = Qt.KeyboardModifier.NoModifier
+GROUND = [[-9.0, 0.0, 3.0], [-4.0, 0.0, -2.0], [0.0, 0.0, -2.5], [4.0, 0.0, -2.0], [9.0, 0.0, 3.0]]
+HIGH = [[-8.0, 0.0, 6.0], [-2.0, 1.0, 8.0], [3.0, 0.0, 7.0], [8.0, 1.0, 9.0]]
+
+
+@pytest.fixture
+def document():
+    ground = make_path("catmull-rom", GROUND)
+    high = make_path("catmull-rom", HIGH)
+    cart = make_path("linear", [[-6.0, 0.0, -7.0], [0.0, 0.0, -8.0], [6.0, 0.0, -7.0]])
+    track = Track.from_keys([1.0, 20.0, 48.0], [0.0, 0.3, 1.0], tangent="auto-clamped")
+    scene = Scene(
+        frame_range=(1.0, 48.0),
+        objects=[
+            SceneObject(
+                "glider",
+                position=PathMotion(ground, EaseTiming("sine_cruise", 1, 48, k1=0.3, k2=0.7)),
+            ),
+            SceneObject("stand"),
+            SceneObject("balloon", parent="stand", position=PathMotion(high, TrackTiming(track))),
+            SceneObject("cart", position=PathMotion(cart, PairTiming(cart, [1, 20, 48]))),
+        ],
+    )
+    doc = Document(scene)
+    doc.apply_edit("Move 'stand'", "stand", lambda o: moved_rest(o, np.array([0.0, 2.0, 0.0])))
+    doc.undo_stack.clear()
+    doc.set_selected_object("glider")
+    return doc
+
+
+def _show(qtbot, document) -> Viewport:
+    viewport = Viewport(document)
+    qtbot.addWidget(viewport)
+    viewport.resize(*SIZE)
+    viewport.show()
+    qtbot.waitExposed(viewport)
+    qtbot.waitUntil(lambda: viewport.drawn_ticks is not None)
+    return viewport
+
+
+def _repaint(viewport: Viewport) -> None:
+    viewport.repaint()
+
+
+def _point(xy) -> QPoint:
+    return QPoint(round(float(xy[0])), round(float(xy[1])))
+
+
+def _press(viewport, at, button=LEFT) -> None:
+    send_mouse(viewport, QEvent.Type.MouseButtonPress, _point(at), button, button, NO_KEYS)
+
+
+def _moves(viewport, start, end, steps=6) -> None:
+    for t in np.linspace(0.0, 1.0, steps + 1)[1:]:
+        at = np.asarray(start, dtype=float) + t * (np.asarray(end) - np.asarray(start))
+        send_mouse(viewport, QEvent.Type.MouseMove, _point(at), NONE, LEFT, NO_KEYS)
+        _repaint(viewport)
+
+
+def _release(viewport, at) -> None:
+    send_mouse(viewport, QEvent.Type.MouseButtonRelease, _point(at), LEFT, NONE, NO_KEYS)
+
+
+def _world(document, name: str, frame: float) -> np.ndarray:
+    return np.asarray(document.scene.evaluate(frame)[name][0])
+
+
+def _path_pixel(viewport, document, name: str, fraction: float) -> np.ndarray:
+    """The pixel of the point ``fraction`` of the way along the object's path (its parent's
+    pose at frame 1)."""
+    obj = document.scene.objects[name]
+    motion = obj.position
+    local = np.asarray(motion.path.evaluate(motion.table.u_at_length(fraction * motion.length)))
+    if obj.parent is not None:
+        local = local + _world(document, obj.parent, 1.0)
+    return viewport.project(local)[0]
+
+
+def _clear_frame(viewport, candidates) -> float:
+    """The first candidate frame whose tick is off the gizmo and over 3 px from the ticks of
+    frames 5 or more away (a press there takes this tick)."""
+    ticks = viewport.drawn_ticks
+    for frame in candidates:
+        (index,) = np.flatnonzero(ticks.frames == frame)
+        centre = ticks.centres[index]
+        far = np.abs(ticks.frames - frame) >= 5
+        gap = np.hypot(*(ticks.centres[far] - centre).T).min()
+        if gizmo.hit_handle(viewport.drawn_gizmo, centre) is None and gap > 3.0:
+            return float(frame)
+    raise AssertionError("no frame clear of the gizmo")
+
+
+def _tick(viewport, frame: float) -> np.ndarray:
+    ticks = viewport.drawn_ticks
+    return ticks.centres[int(np.flatnonzero(ticks.frames == frame)[0])]
+
+
+def test_the_selected_timed_paths_ticks_are_where_the_object_is_at_each_frame(qtbot, document):
+    viewport = _show(qtbot, document)
+    ticks = viewport.drawn_ticks
+    assert ticks.name == "glider"
+    np.testing.assert_array_equal(ticks.frames, np.arange(1.0, 49.0))
+    expected = np.array([viewport.project(_world(document, "glider", f))[0] for f in ticks.frames])
+    np.testing.assert_allclose(ticks.centres, expected, atol=1e-6)
+    # the ease's ends are slow, its cruise fast: the colours say so
+    assert ticks.bins[0] < ticks.bins[24] and ticks.bins[-1] < ticks.bins[24]
+    # a child's ticks are carried by its parent; only the selected object's are drawn
+    document.set_selected_object("balloon")
+    _repaint(viewport)
+    ticks = viewport.drawn_ticks
+    assert ticks.name == "balloon"
+    expected = np.array([viewport.project(_world(document, "balloon", f))[0] for f in ticks.frames])
+    np.testing.assert_allclose(ticks.centres, expected, atol=1e-6)
+    document.set_selected_object("stand")  # placed, not timed along a path
+    _repaint(viewport)
+    assert viewport.drawn_ticks is None
+
+
+def test_dragging_a_tick_retimes_that_frame_keeping_the_ease_in_one_undo_step(qtbot, document):
+    viewport = _show(qtbot, document)
+    motion = document.scene.objects["glider"].position
+    frame = _clear_frame(viewport, range(30, 44, 3))
+    here = float(motion.distance(frame)) / motion.length
+    start = _tick(viewport, frame)
+    end = _path_pixel(viewport, document, "glider", here + 0.06)
+    before = viewport.drawn_ticks.centres.copy()
+    told = []
+    unwatch = watch_drags(lambda drag, _modifiers: told.append(drag))
+    try:
+        _press(viewport, start)
+        _moves(viewport, start, end)
+        live = document.scene.objects["glider"].position
+        assert live.timing != motion.timing  # live: the timing follows the pointer
+        assert viewport.retimed_frame == frame
+        assert not np.allclose(viewport.drawn_ticks.centres, before)  # the ticks follow
+        viewport.grab().save("/tmp/shots/viewport_retime_live.png")
+        _release(viewport, end)
+    finally:
+        unwatch()
+    assert told and told[0] is not None and told[-1] is None  # the status bar's drag hint
+    after = document.scene.objects["glider"].position
+    assert document.undo_stack.count() == 1
+    assert document.undo_stack.undoText() == f"Retime frame {frame:g}"
+    assert isinstance(after.timing, EaseTiming) and after.timing.kind == "sine_cruise"
+    assert after.timing.frame_range == (1.0, 48.0)
+    dropped = viewport.project(_world(document, "glider", frame))[0] - end
+    assert np.hypot(*dropped) <= 2.0  # the object is where the tick was dropped, at that frame
+    assert float(after.distance(frame)) / after.length > here + 0.05
+    _repaint(viewport)
+    np.testing.assert_allclose(_tick(viewport, frame), end, atol=2.0)
+    assert viewport.retimed_frame is None
+    document.undo()
+    assert document.scene.objects["glider"].position.timing == motion.timing
+
+
+def test_a_tick_drag_on_a_distance_time_track_adds_its_key_at_that_frame(qtbot, document):
+    document.set_selected_object("balloon")
+    viewport = _show(qtbot, document)
+    qtbot.waitUntil(lambda: viewport.drawn_ticks.name == "balloon")
+    track = document.scene.objects["balloon"].position.timing.track
+    frames_before = np.array(track.frames)
+    frame = _clear_frame(viewport, range(30, 44, 3))
+    motion = document.scene.objects["balloon"].position
+    here = float(motion.distance(frame)) / motion.length
+    start = _tick(viewport, frame)
+    end = _path_pixel(viewport, document, "balloon", here - 0.08)
+    _press(viewport, start)
+    _moves(viewport, start, end)
+    _release(viewport, end)
+    after = document.scene.objects["balloon"].position
+    assert document.undo_stack.count() == 1
+    np.testing.assert_array_equal(after.timing.track.frames, np.sort([*frames_before, frame]))
+    dropped = viewport.project(_world(document, "balloon", frame))[0] - end
+    assert np.hypot(*dropped) <= 2.0
+    np.testing.assert_array_equal(track.frames, frames_before)  # the old timing's track kept
+    # a second drag of the same tick moves the key just added (no new one)
+    start, end = _tick(viewport, frame), _path_pixel(viewport, document, "balloon", here)
+    _press(viewport, start)
+    _moves(viewport, start, end)
+    _release(viewport, end)
+    assert document.undo_stack.count() == 2
+    assert len(document.scene.objects["balloon"].position.timing.track.frames) == 4
+    document.undo()
+    document.undo()
+    assert document.scene.objects["balloon"].position.timing.track == track
+
+
+def test_esc_or_a_right_click_during_a_tick_drag_restores_the_timing(qtbot, document):
+    viewport = _show(qtbot, document)
+    before = document.scene.objects["glider"].position.timing
+    frame = _clear_frame(viewport, range(12, 30, 3))
+    start = _tick(viewport, frame)
+    _press(viewport, start)
+    _moves(viewport, start, _path_pixel(viewport, document, "glider", 0.7))
+    assert document.scene.objects["glider"].position.timing != before
+    qtbot.keyClick(viewport, Qt.Key.Key_Escape)
+    assert document.scene.objects["glider"].position.timing == before
+    assert viewport.retimed_frame is None
+    _release(viewport, start)
+    assert document.undo_stack.count() == 0
+    _repaint(viewport)
+    np.testing.assert_allclose(_tick(viewport, frame), start)  # the tick is back
+    # a right click cancels too, and opens no menu
+    _press(viewport, start)
+    _moves(viewport, start, _path_pixel(viewport, document, "glider", 0.7))
+    assert document.scene.objects["glider"].position.timing != before
+    _press(viewport, start, RIGHT)
+    assert document.scene.objects["glider"].position.timing == before
+    assert document.undo_stack.count() == 0
+    assert document.selected_object == "glider"
+
+
+def test_in_the_window_the_status_bar_gives_the_drag_hint_and_a_refusals_reason(
+    qtbot, document, main_window, tmp_path
+):
+    document.scene.save(tmp_path / "ticks.json")
+    window = main_window(scene=tmp_path / "ticks.json", size=(1280, 800))
+    viewport = window.findChild(Viewport)
+    document = window.document
+    document.set_selected_object("cart")
+    qtbot.waitUntil(
+        lambda: viewport.drawn_ticks is not None and viewport.drawn_ticks.name == "cart"
+    )
+    before = document.scene.objects["cart"].position.timing
+    frame = _clear_frame(viewport, range(25, 44, 3))
+    start = _tick(viewport, frame)
+    _press(viewport, start)
+    _moves(viewport, start, _path_pixel(viewport, document, "cart", 0.2))
+    _release(viewport, _path_pixel(viewport, document, "cart", 0.2))
+    assert document.scene.objects["cart"].position.timing is before
+    assert document.undo_stack.count() == 0
+    status = window.statusBar().currentMessage()
+    assert f"Cannot retime frame {frame:g}" in status and "position-time pairs" in status
+    # an ease's last frame: the object rests there
+    document.set_selected_object("glider")
+    _repaint(viewport)
+    end = _tick(viewport, 48.0)
+    _press(viewport, end)
+    _moves(viewport, end, end + np.array([-30.0, 0.0]))
+    _release(viewport, end + np.array([-30.0, 0.0]))
+    assert document.undo_stack.count() == 0
+    assert "the object rests there" in window.statusBar().currentMessage()
+    # a drag that retimes: the drags' hint while it runs, nothing once released
+    frame = _clear_frame(viewport, range(25, 44, 3))
+    start = _tick(viewport, frame)
+    _press(viewport, start)
+    _moves(viewport, start, start + np.array([12.0, 4.0]))
+    assert "Esc: cancel" in window.statusBar().currentMessage()
+    _release(viewport, start + np.array([12.0, 4.0]))
+    assert document.undo_stack.count() == 1
+    assert window.statusBar().currentMessage() == ""
+
+
+def test_a_click_on_a_tick_picks_as_before_and_the_gizmo_wins_where_they_overlap(qtbot, document):
+    viewport = _show(qtbot, document)
+    frame = _clear_frame(viewport, range(20, 30, 2))
+    _press(viewport, _tick(viewport, frame))
+    _release(viewport, _tick(viewport, frame))
+    assert document.selected_object is None  # a click on empty ground deselects
+    assert document.undo_stack.count() == 0
+    document.set_selected_object("glider")
+    document.set_current_frame(24.0)
+    _repaint(viewport)
+    ticks, shape = viewport.drawn_ticks, viewport.drawn_gizmo
+    under = [
+        c
+        for c in ticks.centres
+        if gizmo.hit_handle(shape, c) in gizmo.ARROWS
+        and np.hypot(*(c - viewport.project(_world(document, "glider", 24.0))[0])) > 15.0
+    ]
+    assert under, "no tick lies on a gizmo arrow"
+    grip = under[0]
+    assert viewport.tick_at(_point(grip).toPointF()) is not None
+    before = document.scene.objects["glider"].position.timing
+    _press(viewport, grip)
+    assert viewport.gizmo_handle is not None
+    _moves(viewport, grip, grip + np.array([25.0, 10.0]))
+    _release(viewport, grip + np.array([25.0, 10.0]))
+    assert document.scene.objects["glider"].position.timing == before
+    assert document.undo_stack.count() == 1
+    assert document.undo_stack.undoText().startswith("Move")
+    assert TICK_RADIUS < 12.0  # a tick is grabbed closer than an object is picked
