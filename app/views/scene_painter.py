@@ -142,6 +142,8 @@ class TimingTicks:
     """(2F, 2) each tick's two ends, across the path."""
     bins: Any
     """(F,) each tick's speed colour, 0 (slow) … ``SPEED_BINS`` − 1 (the fastest)."""
+    batches: tuple[tuple[int, Any], ...] = ()
+    """(speed colour, QPainterPath of its drawn ticks) for each colour used: what is drawn."""
 
 
 @cache
@@ -284,6 +286,7 @@ class ScenePainter:
         self._local_paths: dict[str, FloatArray | None] = {}
         self._local_ticks: dict[str, FloatArray | None] = {}
         self._timing_local: dict[str, tuple[FloatArray, FloatArray, Any] | None] = {}
+        self._timing_drawn: tuple[tuple, Any, TimingTicks] | None = None
         self._path_serials: dict[str, int] = {}
         self._serial = 0
         self._live_paths: set[str] = set()
@@ -773,7 +776,16 @@ class ScenePainter:
             return None
         frames, points, bins = local
         poses = self.source.poses(frame)
-        world = self._carried(obj, points, poses, self.world_scales(frame, self.nodes()))
+        scales = self.world_scales(frame, self.nodes())
+        carrier = None  # what places the ticks besides the view: the parent's pose
+        if obj.parent is not None:
+            p, q = poses[obj.parent]
+            carrier = (np.asarray(p).tobytes(), q.as_array().tobytes(), scales[obj.parent])
+        key = (_view_key(view), obj.name, carrier)
+        cached = self._timing_drawn
+        if cached is not None and cached[0] == key and cached[1] is local:
+            return cached[2]  # playback with a still view: nothing to place again
+        world = self._carried(obj, points, poses, scales)
         xy, _ = view.project(world.reshape(-1, 3))
         xy = xy.reshape(-1, 3, 2)
         along = xy[:, 2] - xy[:, 1]
@@ -785,7 +797,15 @@ class ScenePainter:
         centres = xy[:, 0]
         ends = np.empty((2 * frames.size, 2))
         ends[0::2], ends[1::2] = centres - across, centres + across
-        return TimingTicks(obj.name, frames, centres, ends, bins)
+        keep = np.isfinite(ends.reshape(-1, 4)).all(axis=1)
+        batches = tuple(
+            (int(index), _segments_path(ends[0::2][mask], ends[1::2][mask]))
+            for index in np.unique(bins[keep])
+            for mask in [keep & (bins == index)]
+        )
+        ticks = TimingTicks(obj.name, frames, centres, ends, bins, batches)
+        self._timing_drawn = (key, local, ticks)
+        return ticks
 
     def path_samples(self, view: View, name: str, frame: float) -> tuple[FloatArray, FloatArray]:
         """(u (N,), pixels (N, 2)) of object name's timed path through view at frame: what a
@@ -808,13 +828,10 @@ class ScenePainter:
     ) -> None:
         """Draw the ticks, a batch of 1-px segments per speed colour, and a ring on the tick of
         frame ``marked`` (the one a drag retimes)."""
-        ends = ticks.ends.reshape(-1, 2, 2)
-        keep = np.isfinite(ends).all(axis=(1, 2))
         pens = _speed_pens()
-        for index in np.unique(ticks.bins[keep]):
-            mask = keep & (ticks.bins == index)
-            painter.setPen(pens[int(index)])
-            painter.drawPath(_segments_path(ends[mask, 0], ends[mask, 1]))
+        for index, path in ticks.batches:
+            painter.setPen(pens[index])
+            painter.drawPath(path)
         if marked is None:
             return
         at = np.flatnonzero(np.abs(ticks.frames - marked) < 1e-9)
