@@ -19,7 +19,9 @@ paths can be drawn into a cached pixmap (``layered``), redrawn only when they ch
 bounds, selection, a path); a path that just changed, and every child's path (carried by its
 moving parent), is drawn over it at each paint, with the models. Every frame depends only on the
 scene and the frame (never on what was drawn before): a render of frames in two halves draws the
-same pictures as one run.
+same pictures as one run. For the viewport, ``timing_ticks`` places the selected timed path's
+frame ticks (coloured by speed; placed again only when the view, the timing or the parent's pose
+changed) and ``draw_timing_ticks`` draws them; ``path_samples`` is the path a tick drag follows.
 """
 
 from __future__ import annotations

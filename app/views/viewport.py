@@ -437,14 +437,9 @@ class Viewport(QWidget):
         self._frame_if_pending()
         button = event.button()
         self._no_menu = False  # only the right click that cancels a drag opens no menu
-        if self._gizmo_drag is not None:
-            if button == Qt.MouseButton.RightButton:
+        if self._gizmo_drag is not None or self._tick_press is not None:
+            if button == Qt.MouseButton.RightButton:  # cancels the drag, opens no menu
                 self.cancel_gizmo_drag()
-                self._no_menu = True
-            event.accept()
-            return
-        if self._tick_press is not None:
-            if button == Qt.MouseButton.RightButton:
                 self.cancel_tick_drag()
                 self._no_menu = True
             event.accept()

@@ -23,8 +23,8 @@ from core.scene import Scene, SceneObject
 from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
 from core.track import Track
 from tests.app._gui import send_mouse
+from tests.app.test_viewport import _show as show_viewport
 
-SIZE = (800, 500)
 LEFT = Qt.MouseButton.LeftButton
 RIGHT = Qt.MouseButton.RightButton
 NONE = Qt.MouseButton.NoButton
@@ -59,11 +59,7 @@ def document():
 
 
 def _show(qtbot, document) -> Viewport:
-    viewport = Viewport(document)
-    qtbot.addWidget(viewport)
-    viewport.resize(*SIZE)
-    viewport.show()
-    qtbot.waitExposed(viewport)
+    viewport = show_viewport(qtbot, document)
     qtbot.waitUntil(lambda: viewport.drawn_ticks is not None)
     return viewport
 
@@ -134,6 +130,17 @@ def test_the_selected_timed_paths_ticks_are_where_the_object_is_at_each_frame(qt
     np.testing.assert_allclose(ticks.centres, expected, atol=1e-6)
     # the ease's ends are slow, its cruise fast: the colours say so
     assert ticks.bins[0] < ticks.bins[24] and ticks.bins[-1] < ticks.bins[24]
+    # playback with a still view draws the ticks placed once; a new timing places them again
+    document.set_current_frame(20.0)
+    _repaint(viewport)
+    assert viewport.drawn_ticks is ticks
+    document.apply_edit(
+        "Retime", "glider", lambda o: o.set_timing(EaseTiming("sine_cruise", 1, 48, k1=0.1, k2=0.9))
+    )
+    _repaint(viewport)
+    assert viewport.drawn_ticks is not ticks
+    expected = np.array([viewport.project(_world(document, "glider", f))[0] for f in ticks.frames])
+    np.testing.assert_allclose(viewport.drawn_ticks.centres, expected, atol=1e-6)
     # a child's ticks are carried by its parent; only the selected object's are drawn
     document.set_selected_object("balloon")
     _repaint(viewport)
