@@ -213,6 +213,14 @@ def _pen(color: str, alpha: float = 1.0) -> QPen:
     return _make_pen(color, alpha)
 
 
+@cache
+def _selected_path_pen() -> QPen:
+    """The selected path's: opaque and wider than the layer's plain 1-px line it is drawn over."""
+    pen = _make_pen(theme.ACCENT)
+    pen.setWidthF(1.6)
+    return pen
+
+
 def _shaded(color: str, factor: float) -> QColor:
     c = QColor(color)
     return QColor.fromRgbF(c.redF() * factor, c.greenF() * factor, c.blueF() * factor)
@@ -577,7 +585,11 @@ class ScenePainter:
         self.screen_origins = {}
         self._label_cells = {}
         if settings.paths:
-            self._draw_paths(painter, view, self._moving_paths(nodes, poses, scales, cached))
+            moving = self._moving_paths(nodes, poses, scales, cached)
+            selected = self.source.selected_object
+            if selected in cached and (local := self._local_path(nodes[selected])) is not None:
+                moving[selected] = local  # a still root path: the layer's, highlighted over it
+            self._draw_paths(painter, view, moving)
         if settings.ticks:
             self._draw_ticks(painter, view, nodes, poses, scales)
         painter.setFont(self._small_font())
@@ -600,7 +612,7 @@ class ScenePainter:
     def _layer_for(self, view: View, nodes: dict[str, Any], dpr: float) -> QPixmap:
         """The background, ground grid and still root paths as seen through ``view``, redrawn
         only when the view, the size, the bounds, the selection or one of those paths changed."""
-        key = (_view_key(view), dpr, self.grid_spec(), self.source.selected_object, self.settings)
+        key = (_view_key(view), dpr, self.grid_spec(), self.settings)
         if key != self._layer_key:
             self._live_paths.clear()  # redrawn anyway: every root path goes into the layer
         paths: dict[str, FloatArray] = {}
@@ -630,7 +642,7 @@ class ScenePainter:
             painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
             if self.settings.grid:
                 self._draw_grid(painter, view)
-            self._draw_paths(painter, view, paths)
+            self._draw_paths(painter, view, paths, highlight=False)
         finally:
             painter.end()
         self.layer_renders += 1
@@ -692,16 +704,19 @@ class ScenePainter:
                     painter.setPen(_pen(colour, strength[code] * (0.25 + 0.25 * level)))
                     painter.drawPath(_segments_path(pa[mask], pb[mask]))
 
-    def _draw_paths(self, painter: QPainter, view: View, paths: dict[str, FloatArray]) -> None:
-        """Every path as one batch of clipped segments (the selected one in the accent colour)."""
-        selected = self.source.selected_object
+    def _draw_paths(
+        self, painter: QPainter, view: View, paths: dict[str, FloatArray], highlight: bool = True
+    ) -> None:
+        """Every path as one batch of clipped segments (with ``highlight``, the selected one in
+        the accent colour, a little wider: drawn over the layer's plain line it hides it)."""
+        selected = self.source.selected_object if highlight else None
         plain: list[tuple[FloatArray, FloatArray]] = []
         for name, points in paths.items():
             pa, pb = view.clip_polyline(points)
             if pa.shape[0] == 0:
                 continue
             if name == selected:
-                painter.setPen(_pen(theme.ACCENT, 0.9))
+                painter.setPen(_selected_path_pen())
                 painter.drawPath(_segments_path(pa, pb))
             else:
                 plain.append((pa, pb))

@@ -482,7 +482,6 @@ def _new_scene(qtbot, viewport):
         _wheel_zoom,
         _resize,
         _camera_key,
-        _select_by_click,
         _frame_range,
         _new_scene,
     ],
@@ -498,6 +497,15 @@ def _assert_layer_redrawn(qtbot, viewport, document, change) -> None:
     after = _pixels(viewport)
     assert viewport.layer_renders > renders
     assert after != before
+    assert after == _fresh(qtbot, viewport, document)
+
+
+def test_selecting_keeps_the_layer_and_highlights_the_path_over_it(qtbot, viewport, document):
+    before, renders = _pixels(viewport), viewport.layer_renders
+    _select_by_click(qtbot, viewport)
+    after = _pixels(viewport)
+    assert viewport.layer_renders == renders  # the still paths are the same, plain, in the layer
+    assert after != before  # the balloon's path in the accent colour now
     assert after == _fresh(qtbot, viewport, document)
 
 
