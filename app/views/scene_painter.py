@@ -33,6 +33,7 @@ from typing import Any, Protocol
 
 import numpy as np
 import pyqtgraph as pg
+import pyqtgraph.functions as fn
 from PySide6.QtCore import QPointF, QRectF, QSize, Qt
 from PySide6.QtGui import (
     QBrush,
@@ -42,6 +43,7 @@ from PySide6.QtGui import (
     QPainter,
     QPen,
     QPixmap,
+    QPolygonF,
     QStaticText,
 )
 
@@ -213,6 +215,13 @@ def _pen(color: str, alpha: float = 1.0) -> QPen:
     return _make_pen(color, alpha)
 
 
+def polygon_of(points: FloatArray) -> QPolygonF:
+    """Pixel points (N, 2) as a QPolygonF, filled from the array in one copy (no QPointF each)."""
+    polygon = fn.create_qpolygonf(points.shape[0])
+    fn.ndarray_from_qpolygonf(polygon)[:] = points
+    return polygon
+
+
 @cache
 def _selected_path_pen() -> QPen:
     """The selected path's: opaque and wider than the layer's plain 1-px line it is drawn over."""
@@ -262,6 +271,8 @@ def _padded3(points: Any) -> FloatArray:
     return a
 
 
+LABEL_NUDGES = 4
+"""Lines a label is moved down past the labels drawn before it; one still covered is not drawn."""
 _LABEL_CELL = 48.0  # pixels: the side of the cells labels are filed under for overlap tests
 
 
@@ -323,6 +334,8 @@ class ScenePainter:
         self._path_boxes: dict[str, tuple[int, FloatArray, FloatArray]] = {}
         self._static_texts: dict[str, QStaticText] = {}
         self._label_cells: dict[tuple[int, int], list[tuple[float, float, float, float]]] = {}
+        self.drawn_labels: dict[str, tuple[float, float, float, float]] = {}
+        """Name → (left, top, right, bottom) of each label the last paint drew."""
         self._size = (1.0, 1.0)
 
     # -- cached geometry ----------------------------------------------------------------------
@@ -584,6 +597,7 @@ class ScenePainter:
         self.last_view = view
         self.screen_origins = {}
         self._label_cells = {}
+        self.drawn_labels = {}
         if settings.paths:
             moving = self._moving_paths(nodes, poses, scales, cached)
             selected = self.source.selected_object
@@ -1011,7 +1025,11 @@ class ScenePainter:
                 if mask.any():
                     painter.setPen(_pen(colour))
                     painter.drawPath(_segments_path(pa[mask], pb[mask]))
-        for name, (x, y) in zip(names, view.project(origins)[0].tolist(), strict=True):
+        labels = list(zip(names, view.project(origins)[0].tolist(), strict=True))
+        labels.sort(
+            key=lambda label: label[0] != selected
+        )  # the selected one's is never crowded out
+        for name, (x, y) in labels:
             self._label(painter, name, x, y, name == selected)
 
     def _draw_shapes(
@@ -1046,8 +1064,9 @@ class ScenePainter:
 
     def _label(self, painter: QPainter, name: str, x: float, y: float, selected: bool) -> None:
         """The object's name beside its projected origin (x, y) (NaN: not drawn), nudged down past
-        labels already drawn; the painter's font is ``_small_font`` (see ``_label_style``). The
-        origin is kept in ``screen_origins`` (for clicks) even when labels are off."""
+        labels already drawn (left out if ``LABEL_NUDGES`` lines do not clear them); the
+        painter's font is ``_small_font`` (see ``_label_style``). The origin is kept in
+        ``screen_origins`` (for clicks) even when labels are off."""
         if not (math.isfinite(x) and math.isfinite(y)):
             return
         width, height = self._size
@@ -1068,13 +1087,16 @@ class ScenePainter:
             left = x - 9.0 - advance
         top = max(top, 2.0)
         box = (left, top, left + advance, top + line)
-        for _ in range(4):
+        for _ in range(LABEL_NUDGES):
             if not self._label_overlaps(box):
                 break
             top += line
             box = (left, top, left + advance, top + line)
+        else:
+            return  # crowded out: a pile of names is unreadable anyway
         for cell in _cells_of(box):
             self._label_cells.setdefault(cell, []).append(box)
+        self.drawn_labels[name] = box
         text = self._static_text(name)
         painter.setPen(QColor(self.settings.background))  # a shadow keeps it legible
         painter.drawStaticText(QPointF(left + 1.0, top + 1.0), text)

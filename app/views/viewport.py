@@ -45,7 +45,6 @@ from PySide6.QtGui import (
     QPainter,
     QPaintEvent,
     QPen,
-    QPolygonF,
     QResizeEvent,
     QWheelEvent,
 )
@@ -57,7 +56,13 @@ from app.pose_edit import PoseEdit, key_position, moved_rest
 from app.views import gizmo
 from app.views.drag import Drag, Modifiers
 from app.views.projection import OrbitCamera, View
-from app.views.scene_painter import MODEL_TRIANGLES, ScenePainter, TimingTicks, camera_view
+from app.views.scene_painter import (
+    MODEL_TRIANGLES,
+    ScenePainter,
+    TimingTicks,
+    camera_view,
+    polygon_of,
+)
 from app.views.staged import big, key_count, next_turn
 from app.views.tick_drag import retime_text, tick_drag
 from core.curve import FloatArray
@@ -390,7 +395,7 @@ class Viewport(QWidget):
             colour = QColor(theme.SELECTION) if name == grabbed else colours[name[1]]
             painter.setPen(QPen(colour, 2.0 if name == grabbed else 1.0))
             finite = np.all(np.isfinite(line), axis=1)
-            painter.drawPolyline(QPolygonF([QPointF(x, y) for x, y in line[finite]]))
+            painter.drawPolyline(polygon_of(line[finite]))
         for name, corners in shape.planes.items():
             colour = QColor(colours[next(a for a in "xyz" if a not in name)])
             if name == grabbed:
@@ -399,7 +404,7 @@ class Viewport(QWidget):
             fill = QColor(colour)
             fill.setAlpha(110)
             painter.setBrush(fill)
-            painter.drawPolygon(QPolygonF([QPointF(x, y) for x, y in corners]))
+            painter.drawPolygon(polygon_of(corners))
         painter.setBrush(Qt.BrushStyle.NoBrush)
         for name, ends in shape.arrows.items():
             colour = QColor(theme.SELECTION) if name == grabbed else colours[name]

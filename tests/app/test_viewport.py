@@ -604,3 +604,21 @@ def test_a_path_reaching_past_the_bounds_redraws_the_grid(qtbot, paths_document)
     assert viewport._bounds()[0][0] < low[0] and np.array_equal(viewport._bounds()[1], high)
     assert viewport.layer_renders > renders  # the grid spans the new bounds
     assert after == _fresh(qtbot, viewport, document)
+
+
+def test_crowded_labels_are_left_out_but_never_the_selected_ones_and_none_overlap(qtbot):
+    from app.views.scene_painter import LABEL_NUDGES
+
+    crowd = [SceneObject(f"walker_{i:02d}", tracks=_at(0.01 * i, 0.0, 0.0)) for i in range(30)]
+    document = Document(Scene(frame_range=(1.0, 10.0), objects=crowd))
+    document.set_selected_object("walker_17")
+    viewport = _show(qtbot, document)
+    viewport.repaint()
+    drawn = viewport.painter.drawn_labels
+    assert "walker_17" in drawn
+    assert len(drawn) <= 1 + LABEL_NUDGES  # one in place, the others a line lower each
+    boxes = list(drawn.values())
+    for i, (left, top, right, bottom) in enumerate(boxes):
+        for a, b, c, d in boxes[i + 1 :]:
+            assert not (a < right and left < c and b < bottom and top < d)
+    assert len(viewport.painter.screen_origins) == 30  # every one still clickable
