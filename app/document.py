@@ -18,11 +18,11 @@ show it), and the selected keys, which follow every edit by its records (``app.s
 Names that leave the scene leave the selection. A locked track (``set_locked``) refuses every
 edit, from whichever view it comes.
 
-Object operations (``add_object``, ``add_camera``, ``duplicate_objects``, ``delete_objects``,
-``rename_object``, ``reparent_object``, ``move_objects``, ``reorder_object``) change the set of
-objects through ``core.organise``; each is one undo step that keeps the scene's arrangement
-before and after, and its ``DocumentChange`` carries the ``SceneEdit`` (renames carry the
-selection and the locks along).
+Object operations (``add_object``, ``add_shape``, ``add_camera``, ``duplicate_objects``,
+``delete_objects``, ``rename_object``, ``reparent_object``, ``move_objects``, ``reorder_object``)
+change the set of objects through ``core.organise``; each is one undo step that keeps the
+scene's arrangement before and after, and its ``DocumentChange`` carries the ``SceneEdit``
+(renames carry the selection and the locks along).
 
 Live edits end early when the document needs a consistent state: an undo or redo, new/open
 cancel every open edit (the before-state comes back), a new edit of an overlapping target or a
@@ -1193,6 +1193,18 @@ class Document(QObject):
         parent (None: the world) and select it: "Add object". Returns its name."""
         done = self._organise(
             "Add object", lambda scene: organise.add_object(scene, name, parent), select=True
+        )
+        return done.added[0]
+
+    def add_shape(self, name: str = "shape", parent: str | None = None) -> str:
+        """Add an object drawn as its key shape, with a first key shape (a closed 12-point
+        circle of radius 1 in its x-y plane) at the current frame, for the Shape view to edit,
+        and select it: "Add shape" (names as ``add_object``). Returns its name."""
+        frame = self._current_frame
+        done = self._organise(
+            "Add shape",
+            lambda scene: organise.add_shape(scene, frame, name, parent),
+            select=True,
         )
         return done.added[0]
 

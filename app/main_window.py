@@ -689,6 +689,8 @@ class MainWindow(QMainWindow):
             ("select_all", "Select &All", self.select_all, "Select every object", "Ctrl+A"),
             ("select_none", "Select &None", self.select_none, "Select no object or key", "Alt+A"),
             ("add_object", "Add &Object", self.add_object, "Add an empty object", "Shift+A"),
+            ("add_shape", "Add &Shape", self.add_shape, "Add an object drawn as a key shape (a "
+             "circle keyed at the current frame, to reshape in the Shape view)", None),
             ("add_camera", "Add &Camera", self.add_camera, "Add the scene's camera", None),
             ("duplicate", "&Duplicate", self.duplicate, "Duplicate the selected objects",
              "Shift+D"),
@@ -781,6 +783,7 @@ class MainWindow(QMainWindow):
             "&Object",
             [
                 "add_object",
+                "add_shape",
                 "add_camera",
                 None,
                 "duplicate",
@@ -912,6 +915,14 @@ class MainWindow(QMainWindow):
         active = document.selected_object
         parent = None if active is None else document.scene_object(active).parent
         return self._organise("add an object", lambda: document.add_object("object", parent))
+
+    def add_shape(self) -> bool:
+        """Object → Add Shape: a shape object beside the active one (same parent), keyed at the
+        current frame, selected (the Shape view shows it)."""
+        document = self._document
+        active = document.selected_object
+        parent = None if active is None else document.scene_object(active).parent
+        return self._organise("add a shape", lambda: document.add_shape("shape", parent))
 
     def add_camera(self) -> bool:
         """Object → Add Camera (a scene has one camera: refused if it has it)."""

@@ -27,6 +27,7 @@ from core import validate
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
 from core.orientation import FixedOrientation, LookAtOrientation
 from core.scene import Camera, Scene, SceneObject, WorldState
+from core.shape import Shape, ShapeKeys
 from core.transform import Transform
 
 __all__ = [
@@ -34,6 +35,7 @@ __all__ = [
     "Arrangement",
     "add_camera",
     "add_object",
+    "add_shape",
     "arrange",
     "arrangements",
     "delete",
@@ -151,6 +153,21 @@ def add_object(scene: Scene, name: str = "object", parent: str | None = None) ->
     if parent is not None:
         _node(scene, parent, "parent")
     obj = SceneObject(unique_name(scene, name), parent)
+    scene.arrange([*scene.objects.values(), obj], scene.camera)
+    return SceneEdit.make(added=(obj.name,))
+
+
+def add_shape(
+    scene: Scene, frame: float, name: str = "shape", parent: str | None = None
+) -> SceneEdit:
+    """Add an object drawn as its key shape (model "shape") with a first key at frame: a closed
+    12-point circle of radius 1 in its own x-y plane (``Shape.circle``), ready to be reshaped
+    and keyed again; named and placed as ``add_object``."""
+    f = validate.finite(frame, "frame")
+    if parent is not None:
+        _node(scene, parent, "parent")
+    keys = ShapeKeys([f], [Shape.circle()])
+    obj = SceneObject(unique_name(scene, name), parent, shape=keys, model="shape")
     scene.arrange([*scene.objects.values(), obj], scene.camera)
     return SceneEdit.make(added=(obj.name,))
 

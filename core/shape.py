@@ -142,6 +142,18 @@ class Shape:
         fraction = np.divide(lengths - start, span, out=np.zeros_like(lengths), where=span > 0)
         return ring[edge] + fraction[..., np.newaxis] * (ring[edge + 1] - ring[edge])
 
+    @classmethod
+    def circle(cls, count: int = 12, radius: float = 1.0) -> Self:
+        """A closed regular polygon of count points on a circle of radius about the origin in
+        the x-y plane, counter-clockwise from (radius, 0): a new shape object's first key."""
+        if isinstance(count, bool) or not isinstance(count, int | np.integer) or count < 3:
+            raise ValueError(f"count: expected a whole number of points ≥ 3, got {count!r}")
+        r = validate.finite(radius, "radius")
+        if not r > 0.0:
+            raise ValueError(f"radius: expected a radius above 0, got {radius!r}")
+        angles = np.arange(int(count)) * (2.0 * math.pi / int(count))
+        return cls(r * np.column_stack([np.cos(angles), np.sin(angles)]), closed=True)
+
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Shape):
             return NotImplemented

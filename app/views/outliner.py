@@ -187,6 +187,7 @@ class Outliner(QWidget):
         the window-wide keys; Delete here deletes objects, while the tree has the focus)."""
         specs: list[tuple[str, str, Callable[[], object], str | None]] = [
             ("add_object", "Add object", self.add_object, None),
+            ("add_shape", "Add shape", self.add_shape, None),
             ("add_camera", "Add camera", self.add_camera, None),
             ("duplicate", "Duplicate", self.duplicate_selected, None),
             ("delete", "Delete", self.delete_selected, "Delete"),
@@ -208,7 +209,7 @@ class Outliner(QWidget):
         """The right-click menu, with what applies to the selection enabled."""
         menu = QMenu(self)
         has_objects = bool(self._document.selected_objects)
-        for key in ("add_object", "add_camera", None, "duplicate", "delete", "rename"):
+        for key in ("add_object", "add_shape", "add_camera", None, "duplicate", "delete", "rename"):
             if key is None:
                 menu.addSeparator()
                 continue
@@ -247,6 +248,13 @@ class Outliner(QWidget):
         active = document.selected_object
         parent = None if active is None else document.scene_object(active).parent
         return self._attempt(lambda: document.add_object("object", parent))
+
+    def add_shape(self) -> bool:
+        """Add a shape object (a circle keyed at the current frame) beside the active object."""
+        document = self._document
+        active = document.selected_object
+        parent = None if active is None else document.scene_object(active).parent
+        return self._attempt(lambda: document.add_shape("shape", parent))
 
     def add_camera(self) -> bool:
         """Add the scene's camera (refused, visibly, if it has one)."""

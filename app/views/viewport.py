@@ -626,6 +626,10 @@ class Viewport(QWidget):
         add.setObjectName("viewport_add_object")
         add.setEnabled(ground is not None)
         add.triggered.connect(lambda: self.add_object_at(ground))
+        shape = menu.addAction("Add Shape Here")
+        shape.setObjectName("viewport_add_shape")
+        shape.setEnabled(ground is not None)
+        shape.triggered.connect(lambda: self.add_object_at(ground, shape=True))
         menu.addSeparator()
         has = document.has_pending()
         for name, text, slot, enabled in (
@@ -675,13 +679,14 @@ class Viewport(QWidget):
         self.context_menu(QPointF(event.pos())).exec(event.globalPos())
         event.accept()
 
-    def add_object_at(self, point: np.ndarray | None) -> str | None:
-        """Add an object standing at a ground point (its rest place; two undo steps: the add
-        and the move, so the name it took is kept if the move is undone)."""
+    def add_object_at(self, point: np.ndarray | None, shape: bool = False) -> str | None:
+        """Add an object (shape: a shape object, ``Document.add_shape``) standing at a ground
+        point (its rest place; two undo steps: the add and the move, so the name it took is
+        kept if the move is undone)."""
         if point is None:
             return None
         document = self._document
-        name: str = document.add_object("object")
+        name: str = document.add_shape("shape") if shape else document.add_object("object")
         document.apply_edit(f"Move {name!r}", name, lambda o: moved_rest(o, point))
         return name
 

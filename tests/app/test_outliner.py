@@ -313,7 +313,7 @@ def test_the_right_click_menu_adds_duplicates_renames_and_deletes(outliner, qtbo
     _click(qtbot, view, view.object_item("drone"))
     menu = view.context_menu()
     texts = [a.text() for a in menu.actions() if a.text()]
-    assert texts == ["Add object", "Add camera", "Duplicate", "Delete", "Rename…"]
+    assert texts == ["Add object", "Add shape", "Add camera", "Duplicate", "Delete", "Rename…"]
     actions = {a.text(): a for a in menu.actions()}
     assert not actions["Add camera"].isEnabled()  # the showcase has its camera
     actions["Duplicate"].trigger()

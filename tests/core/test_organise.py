@@ -209,6 +209,30 @@ def test_adding_objects_and_the_camera():
     assert list(scene.objects) == ["object", "object.001"]
 
 
+def test_adding_a_shape_gives_an_object_drawn_as_a_circle_keyed_at_the_frame():
+    scene = Scene(objects=[SceneObject("shape"), SceneObject("arm")])
+    edit = organise.add_shape(scene, 12.5, parent="arm")
+    assert edit.added == ("shape.001",) and list(scene.objects) == ["shape", "arm", "shape.001"]
+    made = scene.objects["shape.001"]
+    assert made.parent == "arm" and made.model == "shape" and made.tracks == {}
+    keys = made.shape
+    assert keys is not None and keys.frames.tolist() == [12.5] and keys.closed
+    points = keys.shapes[0].points
+    assert points.shape == (12, 2)
+    np.testing.assert_allclose(np.hypot(*points.T), 1.0)
+    outline = scene.shapes(40.0)["shape.001"]  # one key holds at every frame
+    np.testing.assert_allclose(np.hypot(*outline[:, :2].T), 1.0, atol=1e-12)
+    before = list(scene.objects)
+    for bad, message in (
+        (lambda: organise.add_shape(scene, 1.0, parent="nobody"), "parent: no object named"),
+        (lambda: organise.add_shape(scene, float("inf")), "frame"),
+        (lambda: organise.add_shape(scene, 1.0, ""), "name"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            bad()
+    assert list(scene.objects) == before
+
+
 # -- duplicating ----------------------------------------------------------------------------------
 
 

@@ -416,3 +416,40 @@ def test_intrinsic_ignores_the_direction_of_an_edge_of_no_length():
     for kind in ("linear", "spline"):
         other = ShapeKeys(keys.frames, keys.shapes, keys.correspondences, kind)
         assert np.allclose(other.at([0.0, 1.0]), [doubled, square], atol=1e-12)
+
+
+@given(st.integers(3, 64), st.floats(1e-3, 1e3))
+def test_a_circle_shape_is_a_closed_regular_polygon_on_its_circle(count, radius):
+    shape = Shape.circle(count, radius)
+    assert shape.closed and shape.count == count and shape.dim == 2
+    np.testing.assert_allclose(np.hypot(*shape.points.T), radius, rtol=1e-12)
+    edges = np.diff(np.vstack([shape.points, shape.points[:1]]), axis=0)
+    chord = 2.0 * radius * math.sin(math.pi / count)  # every edge is one chord of the circle
+    np.testing.assert_allclose(np.hypot(*edges.T), chord, rtol=1e-9)
+    np.testing.assert_allclose(shape.points[0], [radius, 0.0])
+    after = np.roll(edges, -1, axis=0)
+    turn = edges[:, 0] * after[:, 1] - edges[:, 1] * after[:, 0]
+    assert np.all(turn > 0.0)  # counter-clockwise, convex
+    np.testing.assert_allclose(shape.points.mean(axis=0), [0.0, 0.0], atol=1e-12 * radius)
+
+
+def test_the_default_circle_has_twelve_points_of_radius_one():
+    shape = Shape.circle()
+    np.testing.assert_allclose(shape.points[3], [0.0, 1.0], atol=1e-15)
+    assert shape.count == 12 and shape.length == pytest.approx(24.0 * math.sin(math.pi / 12))
+
+
+@pytest.mark.parametrize(
+    ("count", "radius", "message"),
+    [
+        (2, 1.0, r"count: expected a whole number of points ≥ 3, got 2"),
+        (True, 1.0, r"count: expected a whole number"),
+        (12.0, 1.0, r"count: expected a whole number"),
+        (12, 0.0, r"radius: expected a radius above 0, got 0.0"),
+        (12, -1.0, r"radius: expected a radius above 0"),
+        (12, float("nan"), r"radius"),
+    ],
+)
+def test_a_circle_shape_refuses_a_bad_count_or_radius(count, radius, message):
+    with pytest.raises(ValueError, match=message):
+        Shape.circle(count, radius)
