@@ -33,7 +33,8 @@ from __future__ import annotations
 
 import copy
 import os
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from os import PathLike
 from pathlib import Path
@@ -186,6 +187,7 @@ class Document(QObject):
         self._pending: dict[TrackKey, float] = {}
         self._pending_orientation: dict[str, Quaternion] = {}
         self._pending_poses: dict[str, tuple[Any, Any]] | None = None
+        self._showing_unkeyed = False
 
     # -- state --------------------------------------------------------------------------------
 
@@ -1558,9 +1560,24 @@ class Document(QObject):
         back (the scene is the same before and after)."""
         if self._pending_poses is not None:
             return self._pending_poses
+        with self.showing_unkeyed():
+            poses = self._scene.world_state(self._current_frame).poses()
+        self._pending_poses = poses
+        return poses
+
+    @contextmanager
+    def showing_unkeyed(self) -> Iterator[None]:
+        """While inside, the scene shows the unkeyed values at the current frame: each pending
+        channel's track is a constant of its value, each pending orientation fixed (the views
+        draw a scale, a bank or a camera's zoom so); everything is put back on leaving, so the
+        scene, its file and the undo history never hold them. Re-entrant."""
+        if self._showing_unkeyed or not (self._pending or self._pending_orientation):
+            yield
+            return
         frame = self._current_frame
         swapped: list[tuple[SceneObject, str, Any]] = []
         turned: list[tuple[SceneObject, OrientationMode]] = []
+        self._showing_unkeyed = True
         try:
             for (obj, channel), value in self._pending.items():
                 target = self.scene_object(obj)
@@ -1570,14 +1587,32 @@ class Document(QObject):
                 target = self.scene_object(obj)
                 turned.append((target, target.orientation))
                 target.orientation = FixedOrientation(q, bank=target.orientation.bank)
-            poses = self._scene.world_state(frame).poses()
+            yield
         finally:
             for target, channel, track in swapped:
                 target.tracks[channel] = track
             for target, mode in turned:
                 target.orientation = mode
-        self._pending_poses = poses
-        return poses
+            self._showing_unkeyed = False
+
+    def channel_value(self, obj: str, channel: str) -> float:
+        """obj's channel at the current frame as it shows: its unkeyed value, else its track's
+        value, else its rest value (1 for scale, a camera's constant fov for
+        fov, else 0): what the inspector's channel fields show."""
+        target = self.scene_object(obj)
+        pending = self._pending.get((obj, channel))
+        if pending is not None:
+            return pending
+        frame = self._current_frame
+        if channel in target.tracks:
+            return float(np.asarray(target.tracks[channel].evaluate(frame)).reshape(-1)[0])
+        if channel in target.expressions:
+            raise ValueError(f"channel: {obj}.{channel} is an expression, not a value")
+        if channel == SCALE_CHANNEL:
+            return 1.0
+        if channel == FOV_CHANNEL and isinstance(target, Camera):
+            return float(target.fov)
+        return 0.0
 
     def set_channel_value(self, obj: str, channel: str, value: float) -> None:
         """A value of obj's channel (its track's value) at the current frame: keyed there with

@@ -41,6 +41,7 @@ from app.changes import DocumentChange
 from app.describe import describe_orientation, describe_path, describe_timing
 from app.pose_edit import PoseEdit, channel_values
 from app.views import gizmo
+from app.views.channel_section import ChannelSection
 from app.views.look_section import LookSection
 from app.views.motion_panel import MotionPanel
 from app.views.number_field import NumberField
@@ -203,6 +204,8 @@ class Inspector(QWidget):
         self._make_expression_box()
         column.addWidget(self.expression_box)
         column.addWidget(self.object_box)
+        self.channel_section = ChannelSection(document)  # scale, bank, fov, custom: typed
+        column.addWidget(self.channel_section)
         self.motion_panel = MotionPanel(document)  # timing and orientation, set up here
         column.addWidget(self.motion_panel)
         self.look_section = LookSection(document)
@@ -381,14 +384,14 @@ class Inspector(QWidget):
             spin.setEnabled(place is not None)
             if place is None or obj is None:
                 continue
+            if spin.value() != round(float(place[i]), spin.decimals()):
+                with QSignalBlocker(spin):
+                    spin.setValue(float(place[i]))  # (clears the field's style: set after)
             unkeyed = (obj.name, channel) in pending
             spin.setStyleSheet(
                 f"background: {gizmo.UNKEYED_COLOR}; color: black;" if unkeyed else ""
             )
             spin.setProperty("unkeyed", unkeyed)
-            if spin.value() != round(float(place[i]), spin.decimals()):
-                with QSignalBlocker(spin):
-                    spin.setValue(float(place[i]))
 
     def _on_channel_value(self, channel: str, value: float) -> None:
         """A typed place: the object moves there as a gizmo drag would (keyed with auto-key on,

@@ -152,8 +152,13 @@ class Viewport(QWidget):
         document.changed.connect(self._on_change)
         document.sceneReplaced.connect(self._scene_replaced)
         document.selectionChanged.connect(self.update)
-        document.pendingChanged.connect(self.update)
+        document.pendingChanged.connect(self._pending_changed)
         self._scene_replaced()
+
+    def _pending_changed(self) -> None:
+        """Unkeyed values came or went: scales are evaluated again (one may be unkeyed)."""
+        self.painter.forget_scale(None)
+        self.update()
 
     def _show_camera_state(self, on: bool) -> None:
         self.camera_action.setToolTip(
@@ -192,7 +197,8 @@ class Viewport(QWidget):
         camera = self._document.scene.camera
         if self._through_camera and camera is not None:
             frame = self._document.current_frame
-            return camera_view(camera, self._poses()[camera.name], frame, w, h)
+            with self._document.showing_unkeyed():  # an unkeyed fov zooms
+                return camera_view(camera, self._poses()[camera.name], frame, w, h)
         orbit = self.orbit
         key = (orbit.target.tobytes(), orbit.yaw, orbit.pitch, orbit.distance, orbit.fov, w, h)
         if self._orbit_view is None or self._orbit_view[0] != key:
@@ -329,14 +335,15 @@ class Viewport(QWidget):
         self.painter.font = self.font()
         painter = QPainter(self)
         try:
-            self.painter.paint(
-                painter,
-                view,
-                float(self._document.current_frame),
-                through_camera=self._through_camera,
-                layered=True,
-                dpr=self.devicePixelRatioF(),
-            )
+            with self._document.showing_unkeyed():  # an unkeyed scale draws so
+                self.painter.paint(
+                    painter,
+                    view,
+                    float(self._document.current_frame),
+                    through_camera=self._through_camera,
+                    layered=True,
+                    dpr=self.devicePixelRatioF(),
+                )
             self._paint_overlay(painter, view)
         finally:
             painter.end()
