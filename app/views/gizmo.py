@@ -1,13 +1,15 @@
 """The viewport's move and rotate gizmo: its handles on screen, hit-testing and drag math. Qt-free.
 
 Drawn over the selected object at a fixed screen size (``SIZE`` pixels), along the world axes
-(Blender's "Global" orientation): three axis arrows (drag along one axis), three plane handles
-(small squares between two arrows: drag in that plane) and three rotation rings (turn about one
-axis). Every handle works in the current projection: an axis drag takes the point of the axis
-nearest to the pointer's ray, a plane drag the ray's hit on the plane through the object, a ring
-drag the angle the pointer turned about the object's image (its sign from whether the axis faces
-the viewer, so the object turns the way the pointer does). Ctrl snaps a move to the grid step per
-axis and a turn to ``ANGLE_SNAP``.
+(Blender's "Global" transform orientation) or the object's own axes at the current frame ("Local":
+``local_axes`` of its world orientation; every function takes the gizmo's ``axes``, rows x, y, z,
+the world axes when None): three axis arrows (drag along one axis), three plane handles (small
+squares between two arrows: drag in that plane) and three rotation rings (turn about one axis).
+Every handle works in the current projection: an axis drag takes the point of the axis nearest to
+the pointer's ray, a plane drag the ray's hit on the plane through the object, a ring drag the
+angle the pointer turned about the object's image (its sign from whether the axis faces the viewer,
+so the object turns the way the pointer does). Ctrl snaps a move to the grid step per axis (along
+the gizmo's axes) and a turn to ``ANGLE_SNAP``.
 """
 
 from __future__ import annotations
@@ -20,11 +22,13 @@ from numpy.typing import ArrayLike
 
 from app.views.projection import View
 from core.curve import FloatArray
+from core.quaternion import Quaternion
 
 __all__ = [
     "ANGLE_SNAP",
     "ARROWS",
     "HANDLES",
+    "ORIENTATIONS",
     "PLANES",
     "RINGS",
     "SIZE",
@@ -32,6 +36,7 @@ __all__ = [
     "GizmoShape",
     "axis_of",
     "hit_handle",
+    "local_axes",
     "pointer_ray",
     "ring_angle",
     "shape",
@@ -56,18 +61,38 @@ ARROWS = ("x", "y", "z")
 PLANES = ("xy", "yz", "xz")
 RINGS = ("rx", "ry", "rz")
 HANDLES = (*ARROWS, *PLANES, *RINGS)
+ORIENTATIONS = ("global", "local")
+"""The gizmo's transform orientations (Blender's): the world axes, or the object's own."""
 _AXES = np.eye(3)
 
 
-def axis_of(handle: str) -> FloatArray:
-    """The world axis of an arrow or a ring ("x", "rz", …), or the normal of a plane handle."""
+def local_axes(orientation: Quaternion) -> FloatArray:
+    """The object's own x, y, z axes in the world (rows, (3, 3)) for a world orientation: the
+    gizmo's axes in the "local" orientation."""
+    return np.array([orientation.rotate(e) for e in _AXES], dtype=np.float64)
+
+
+def _checked_axes(axes: ArrayLike | None) -> FloatArray:
+    """The gizmo's axes (rows x, y, z; None: the world's), checked orthonormal."""
+    if axes is None:
+        return _AXES
+    rows = np.asarray(axes, dtype=np.float64)
+    if rows.shape != (3, 3) or not np.allclose(rows @ rows.T, _AXES, atol=1e-9):
+        raise ValueError(f"axes: expected three orthonormal rows (3, 3), got {rows.tolist()!r}")
+    return rows
+
+
+def axis_of(handle: str, axes: ArrayLike | None = None) -> FloatArray:
+    """The world direction of an arrow or a ring ("x", "rz", …), or the normal of a plane
+    handle, along the gizmo's axes (None: the world axes)."""
+    rows = _checked_axes(axes)
     if handle in ARROWS:
-        return _AXES["xyz".index(handle)].copy()
+        return rows["xyz".index(handle)].copy()
     if handle in RINGS:
-        return _AXES["xyz".index(handle[1])].copy()
+        return rows["xyz".index(handle[1])].copy()
     if handle in PLANES:
         missing = next(a for a in "xyz" if a not in handle)
-        return _AXES["xyz".index(missing)].copy()
+        return rows["xyz".index(missing)].copy()
     raise ValueError(f"handle: expected one of {HANDLES}, got {handle!r}")
 
 
@@ -83,19 +108,23 @@ class GizmoShape:
     rings: dict[str, FloatArray]
 
 
-def shape(view: View, pivot: ArrayLike, rings: bool = True) -> GizmoShape | None:
-    """The gizmo of an object at pivot (world) as seen in view; None if pivot is behind the eye."""
+def shape(
+    view: View, pivot: ArrayLike, rings: bool = True, axes: ArrayLike | None = None
+) -> GizmoShape | None:
+    """The gizmo of an object at pivot (world) as seen in view, along axes (rows; None: the
+    world's); None if pivot is behind the eye."""
     p = np.asarray(pivot, dtype=np.float64).reshape(3)
+    rows = _checked_axes(axes)
     xy, depth = view.project(p[None, :])
     if not np.all(np.isfinite(xy)):
         return None
     length = SIZE * view.units_per_pixel(float(depth[0]))
-    ends, _ = view.project(p + length * _AXES)
+    ends, _ = view.project(p + length * rows)
     arrows = {axis: np.stack([xy[0], ends[i]]) for i, axis in enumerate(ARROWS)}
     low, high = PLANE_AT
     planes = {}
     for name in PLANES:
-        a, b = (_AXES["xyz".index(c)] for c in name)
+        a, b = (rows["xyz".index(c)] for c in name)
         corners = p + length * np.array([low * a + low * b, high * a + low * b,
                                          high * a + high * b, low * a + high * b])  # fmt: skip
         planes[name] = view.project(corners)[0]
@@ -104,7 +133,7 @@ def shape(view: View, pivot: ArrayLike, rings: bool = True) -> GizmoShape | None
         t = np.linspace(0.0, 2.0 * math.pi, RING_SAMPLES + 1)
         for name in RINGS:
             i = "xyz".index(name[1])
-            u, v = _AXES[(i + 1) % 3], _AXES[(i + 2) % 3]
+            u, v = rows[(i + 1) % 3], rows[(i + 2) % 3]
             points = p + length * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * v)
             circles[name] = view.project(points)[0]
     return GizmoShape(xy[0], length, arrows, planes, circles)
@@ -184,17 +213,23 @@ def _plane_hit(view: View, pivot: FloatArray, normal: FloatArray, pos: ArrayLike
 
 
 def translation(
-    view: View, pivot: ArrayLike, handle: str, press: ArrayLike, pos: ArrayLike
+    view: View,
+    pivot: ArrayLike,
+    handle: str,
+    press: ArrayLike,
+    pos: ArrayLike,
+    axes: ArrayLike | None = None,
 ) -> FloatArray:
-    """The world move (3,) of an arrow or plane drag from the press to pos (pixels); zero where
-    the projection cannot tell (an axis pointing at the eye, a plane seen edge-on)."""
+    """The world move (3,) of an arrow or plane drag from the press to pos (pixels), along the
+    gizmo's axes (None: the world's); zero where the projection cannot tell (an axis pointing
+    at the eye, a plane seen edge-on)."""
     p = np.asarray(pivot, dtype=np.float64).reshape(3)
     if handle in ARROWS:
-        axis = axis_of(handle)
+        axis = axis_of(handle, axes)
         t = _axis_parameter(view, p, axis, pos) - _axis_parameter(view, p, axis, press)
         return axis * t if math.isfinite(t) else np.zeros(3)
     if handle in PLANES:
-        normal = axis_of(handle)
+        normal = axis_of(handle, axes)
         move = _plane_hit(view, p, normal, pos) - _plane_hit(view, p, normal, press)
         move -= normal * float(move @ normal) if np.all(np.isfinite(move)) else 0.0
         return move if np.all(np.isfinite(move)) else np.zeros(3)
@@ -202,12 +237,17 @@ def translation(
 
 
 def ring_angle(
-    view: View, pivot: ArrayLike, handle: str, press: ArrayLike, pos: ArrayLike
+    view: View,
+    pivot: ArrayLike,
+    handle: str,
+    press: ArrayLike,
+    pos: ArrayLike,
+    axes: ArrayLike | None = None,
 ) -> float:
-    """The turn (radians, right-handed about the ring's axis) of a ring drag from the press to
-    pos: the angle the pointer went round the object's image, counter-clockwise on screen being
-    positive when the axis faces the viewer."""
-    axis = axis_of(handle) if handle in RINGS else None
+    """The turn (radians, right-handed about the ring's axis, ``axis_of(handle, axes)``) of a
+    ring drag from the press to pos: the angle the pointer went round the object's image,
+    counter-clockwise on screen being positive when the axis faces the viewer."""
+    axis = axis_of(handle, axes) if handle in RINGS else None
     if axis is None:
         raise ValueError(f"handle: expected a ring, got {handle!r}")
     p = np.asarray(pivot, dtype=np.float64).reshape(3)
@@ -220,11 +260,14 @@ def ring_angle(
     return turned if facing else -turned
 
 
-def snap_step(move: ArrayLike, step: float) -> FloatArray:
-    """A move with each component rounded to a multiple of step (the grid's)."""
+def snap_step(move: ArrayLike, step: float, axes: ArrayLike | None = None) -> FloatArray:
+    """A move with each component along the gizmo's axes (None: the world's) rounded to a
+    multiple of step (the grid's)."""
     if not step > 0.0:
         raise ValueError(f"step: expected a positive grid step, got {step!r}")
-    return np.round(np.asarray(move, dtype=np.float64) / step) * step
+    rows = _checked_axes(axes)
+    along = rows @ np.asarray(move, dtype=np.float64).reshape(3)
+    return rows.T @ (np.round(along / step) * step)
 
 
 def snap_angle(angle: float, step: float = ANGLE_SNAP) -> float:

@@ -10,9 +10,11 @@ Mouse: left drag orbits, middle drag (or Shift + left drag) pans, the wheel zoom
 object selects it. The selected object carries the move/rotate gizmo (``app.views.gizmo``): a drag
 of an arrow, a plane handle or a ring moves or turns it through ``app.pose_edit.PoseEdit`` (one
 undo step; keyed at the current frame with auto-key on; Ctrl snaps; Esc or a right click cancels;
-the status bar says so while it runs). Unkeyed values (auto-key off) show at the object as an
-orange ring. A right click elsewhere opens the menu of what applies there (``context_menu``).
-``C`` (or the Camera button) looks through the scene camera; orbiting, panning
+the status bar says so while it runs). The gizmo runs along the world axes (Global) or, with the
+Local button (or the right-click menu's Local Gizmo Axes) on, along the object's own axes at
+the current frame, as Blender's transform orientations. Unkeyed values (auto-key off) show at
+the object as an orange ring. A right click elsewhere opens the menu of what applies there
+(``context_menu``). ``C`` (or the Camera button) looks through the scene camera; orbiting, panning
 or zooming from there leaves the camera view where the camera stands. Home frames the scene.
 QOpenGLWidget cannot render offscreen, hence QPainter (design.md §6). The background, ground grid
 and root paths are drawn into a cached pixmap that is redrawn only when they change (view, size,
@@ -111,7 +113,8 @@ class Viewport(QWidget):
         self._last_pos = QPointF()
         self._drag: str | None = None
         self._moved = False
-        self._gizmo_drag: tuple[str, PoseEdit, np.ndarray, QPointF] | None = None
+        self._gizmo_drag: tuple[str, PoseEdit, np.ndarray, QPointF, np.ndarray] | None = None
+        self._gizmo_orientation = "global"
         self._no_menu = False
         self.drawn_gizmo: gizmo.GizmoShape | None = None
         """The gizmo the last paint drew (over the selected object), or None."""
@@ -137,6 +140,25 @@ class Viewport(QWidget):
         self.frame_action.setToolTip("Frame the whole scene (Home)")
         self.frame_action.triggered.connect(self.frame_all)
         self.addAction(self.frame_action)
+
+        self.local_axes_action = QAction("Local Gizmo Axes", self)
+        self.local_axes_action.setObjectName("viewport_local_axes")
+        self.local_axes_action.setCheckable(True)
+        self.local_axes_action.setToolTip(
+            "Gizmo orientation: on, Local (the selected object's own axes at the current frame);"
+            " off, Global (the world axes)"
+        )
+        self.local_axes_action.toggled.connect(
+            lambda on: self.set_gizmo_orientation("local" if on else "global")
+        )
+        self._local_button = QToolButton(self)
+        self.local_axes_action.setIconText("Local")  # the button's text; the menu's is longer
+        self._local_button.setDefaultAction(self.local_axes_action)
+        self._local_button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self._local_button.setStyleSheet(
+            f"QToolButton:checked {{ background: {theme.ACCENT}; color: #ffffff;"
+            f" border: 1px solid {theme.ACCENT}; }}"
+        )
 
         self._camera_button = QToolButton(self)
         self._camera_button.setDefaultAction(self.camera_action)
@@ -397,10 +419,40 @@ class Viewport(QWidget):
         poses = self._poses()
         if name is None or name not in poses or self._through_camera:
             return None
-        pivot = self._gizmo_drag[2] if self._gizmo_drag is not None else poses[name][0]
+        if self._gizmo_drag is not None:  # the axes and pivot of the press, while it drags
+            pivot, axes = self._gizmo_drag[2], self._gizmo_drag[4]
+        else:
+            pivot, axes = poses[name][0], self.gizmo_axes()
         mode = self._document.scene_object(name).orientation
         turns = type(mode).__name__ in ("FixedOrientation", "KeyedOrientation")
-        return gizmo.shape(view, pivot, rings=turns)
+        return gizmo.shape(view, pivot, rings=turns, axes=axes)
+
+    @property
+    def gizmo_orientation(self) -> str:
+        """The gizmo's transform orientation (``gizmo.ORIENTATIONS``): "global" (the world
+        axes) or "local" (the selected object's own axes at the current frame); view state,
+        kept while the viewport lives."""
+        return self._gizmo_orientation
+
+    def set_gizmo_orientation(self, name: str) -> None:
+        """Draw and drag the gizmo along the world axes ("global") or the selected object's own
+        ("local"); the Local button and menu item follow."""
+        if name not in gizmo.ORIENTATIONS:
+            raise ValueError(f"orientation: expected one of {gizmo.ORIENTATIONS}, got {name!r}")
+        self._gizmo_orientation = name
+        if self.local_axes_action.isChecked() != (name == "local"):
+            self.local_axes_action.setChecked(name == "local")
+        self.update()
+
+    def gizmo_axes(self) -> np.ndarray:
+        """The gizmo's axes now (rows x, y, z in the world): the world's, or in the local
+        orientation the selected object's world orientation at the current frame (its unkeyed
+        one while it has one)."""
+        name = self._document.selected_object
+        poses = self._poses()
+        if self._gizmo_orientation == "global" or name is None or name not in poses:
+            return np.eye(3)
+        return gizmo.local_axes(poses[name][1])
 
     # -- layout -----------------------------------------------------------------------------
 
@@ -409,6 +461,8 @@ class Viewport(QWidget):
         hint = self._camera_button.sizeHint()
         x = self.width() - hint.width() - 6
         self._camera_button.setGeometry(x, 6, hint.width(), hint.height())
+        local = self._local_button.sizeHint()
+        self._local_button.setGeometry(x - local.width() - 4, 6, local.width(), hint.height())
         if not self._view_touched:
             self._frame_bounds()  # keep the scene framed until the user moves the view
 
@@ -531,7 +585,7 @@ class Viewport(QWidget):
             self._status(f"Cannot {doing.lower()}: {error}")
             return False
         pivot = np.asarray(self._poses()[name][0], dtype=np.float64)
-        self._gizmo_drag = (handle, edit, pivot, QPointF(pos))
+        self._gizmo_drag = (handle, edit, pivot, QPointF(pos), self.gizmo_axes())
         self.gizmo_handle = handle
         self._show_drag_status(handle, None, ctrl=False)
         self.update()
@@ -539,22 +593,23 @@ class Viewport(QWidget):
 
     def _gizmo_move(self, pos: QPointF, ctrl: bool) -> None:
         assert self._gizmo_drag is not None
-        handle, edit, pivot, press = self._gizmo_drag
+        handle, edit, pivot, press, axes = self._gizmo_drag
         view = self.current_view()
         a, b = (press.x(), press.y()), (pos.x(), pos.y())
         try:
             if handle in gizmo.RINGS:
-                angle = gizmo.ring_angle(view, pivot, handle, a, b)
+                angle = gizmo.ring_angle(view, pivot, handle, a, b, axes)
                 if ctrl:
                     angle = gizmo.snap_angle(angle)
-                alive = edit.turn(gizmo.axis_of(handle), angle)
+                alive = edit.turn(gizmo.axis_of(handle, axes), angle)
                 amount = f"{math.degrees(angle):.1f}°"
             else:
-                move = gizmo.translation(view, pivot, handle, a, b)
+                move = gizmo.translation(view, pivot, handle, a, b, axes)
                 if ctrl:
-                    move = gizmo.snap_step(move, self._grid_spec()[0])
+                    move = gizmo.snap_step(move, self._grid_spec()[0], axes)
                 alive = edit.move(move)
-                amount = ", ".join(f"{v:+.3f}" for v in move if v != 0.0) or "0"
+                along = axes @ move  # the amounts along the gizmo's axes
+                amount = ", ".join(f"{v:+.3f}" for v in along if abs(v) > 1e-12) or "0"
         except ValueError as error:
             self._status(f"Cannot drag: {error}")
             return
@@ -567,7 +622,10 @@ class Viewport(QWidget):
         self.update()
 
     def _show_drag_status(self, handle: str, amount: str | None, ctrl: bool) -> None:
-        doing = f"Rotate about {handle[1]}" if handle in gizmo.RINGS else f"Move along {handle}"
+        axis = handle[1] if handle in gizmo.RINGS else handle
+        if self._gizmo_orientation == "local":
+            axis = f"local {axis}"
+        doing = f"Rotate about {axis}" if handle in gizmo.RINGS else f"Move along {axis}"
         snap = "15°" if handle in gizmo.RINGS else f"grid step {self._grid_spec()[0]:g}"
         held = f"Ctrl held: snapping to {snap}" if ctrl else f"Ctrl: snap to {snap}"
         key = "auto-key on" if self._document.auto_key else "auto-key off"
@@ -577,7 +635,7 @@ class Viewport(QWidget):
     def _end_gizmo_drag(self, commit: bool) -> None:
         if self._gizmo_drag is None:
             return
-        _, edit, _, _ = self._gizmo_drag
+        edit = self._gizmo_drag[1]
         self._gizmo_drag = None
         self.gizmo_handle = None
         if commit:
@@ -659,6 +717,7 @@ class Viewport(QWidget):
         framing.setEnabled(selected is not None)
         framing.triggered.connect(self.frame_selected)
         menu.addAction(self.camera_action)
+        menu.addAction(self.local_axes_action)
         return menu
 
     def frame_selected(self) -> None:

@@ -17,6 +17,7 @@ from scipy.spatial.transform import Rotation
 
 from app.views import gizmo
 from app.views.projection import OrbitCamera, View
+from core.quaternion import Quaternion
 
 W, H = 800.0, 500.0
 
@@ -126,3 +127,90 @@ def test_snapping_rounds_moves_to_the_grid_and_turns_to_15_degrees():
         gizmo.axis_of("w")
     with pytest.raises(ValueError, match="handle: expected a ring"):
         gizmo.ring_angle(_view(0, 0), np.zeros(3), "x", (0, 0), (1, 1))
+
+
+# -- the Local orientation: the object's own axes ---------------------------------------------
+
+quaternions = st.tuples(*(st.floats(-1.0, 1.0, allow_nan=False) for _ in range(4))).filter(
+    lambda q: sum(c * c for c in q) > 0.1
+)
+
+
+def _rotation(q) -> tuple[Quaternion, Rotation]:
+    """A quaternion and scipy's rotation of the same turn, matched on the basis vectors (the
+    conventions differ: checked, not assumed)."""
+    quaternion = Quaternion(*q).normalized()
+    turned = np.array([quaternion.rotate(v) for v in np.eye(3)])
+    rotation, _ = Rotation.align_vectors(turned, np.eye(3))
+    return quaternion, rotation
+
+
+@settings(max_examples=100, deadline=None)
+@given(quaternions)
+def test_local_axes_are_the_objects_own_axes_in_the_world(q):
+    quaternion, rotation = _rotation(q)
+    axes = gizmo.local_axes(quaternion)
+    np.testing.assert_allclose(axes, rotation.as_matrix().T, atol=1e-9)  # rows: R·e_i
+    np.testing.assert_allclose(axes @ axes.T, np.eye(3), atol=1e-12)
+    assert np.linalg.det(axes) == pytest.approx(1.0)  # right-handed: x × y = z
+
+
+@settings(max_examples=200, deadline=None)
+@given(quaternions, angles, pitches, st.sampled_from("xyz"), amounts)
+def test_a_local_axis_drag_gives_back_the_move_along_the_turned_axis(q, yaw, pitch, axis, amount):
+    quaternion, _ = _rotation(q)
+    axes = gizmo.local_axes(quaternion)
+    pivot = np.array([2.0, -1.0, 0.5])
+    view = _view(yaw, pitch, pivot)
+    direction = gizmo.axis_of(axis, axes)
+    np.testing.assert_allclose(direction, quaternion.rotate(np.eye(3)["xyz".index(axis)]))
+    assume(abs(float(direction @ view.forward)) < 0.97)
+    press = _pixel(view, pivot)
+    pos = _pixel(view, pivot + amount * direction)
+    move = gizmo.translation(view, pivot, axis, press, pos, axes)
+    np.testing.assert_allclose(move, amount * direction, atol=1e-6 * (1 + abs(amount)))
+    world = gizmo.translation(view, pivot, axis, press, pos)  # global: along the world axis
+    assert np.count_nonzero(np.abs(world) > 1e-12) <= 1
+
+
+@settings(max_examples=100, deadline=None)
+@given(quaternions, angles, pitches, st.sampled_from(gizmo.PLANES), amounts, amounts)
+def test_a_local_plane_drag_stays_in_the_objects_plane(q, yaw, pitch, plane, a, b):
+    quaternion, _ = _rotation(q)
+    axes = gizmo.local_axes(quaternion)
+    pivot = np.array([0.0, 1.0, 0.0])
+    view = _view(yaw, pitch, pivot)
+    normal = gizmo.axis_of(plane, axes)
+    assume(abs(float(normal @ view.forward)) > 0.2)
+    first, second = (axes["xyz".index(c)] for c in plane)
+    target = pivot + a * first + b * second
+    move = gizmo.translation(view, pivot, plane, _pixel(view, pivot), _pixel(view, target), axes)
+    np.testing.assert_allclose(move, a * first + b * second, atol=1e-6 * (1 + abs(a) + abs(b)))
+
+
+@settings(max_examples=100, deadline=None)
+@given(quaternions, st.lists(amounts, min_size=3, max_size=3), st.sampled_from([0.5, 1.0, 2.0]))
+def test_snapping_along_local_axes_rounds_the_amount_along_each(q, amounts_along, step):
+    quaternion, _ = _rotation(q)
+    axes = gizmo.local_axes(quaternion)
+    move = axes.T @ np.array(amounts_along)
+    snapped = gizmo.snap_step(move, step, axes)
+    along = axes @ snapped
+    np.testing.assert_allclose(along, np.round(np.array(amounts_along) / step) * step, atol=1e-9)
+
+
+def test_the_local_ring_turns_about_the_objects_axis_and_bad_axes_are_refused():
+    quarter = Quaternion.from_axis_angle([0.0, 1.0, 0.0], math.pi / 2)
+    axes = gizmo.local_axes(quarter)
+    np.testing.assert_allclose(gizmo.axis_of("rx", axes), quarter.rotate([1.0, 0.0, 0.0]))
+    np.testing.assert_allclose(gizmo.axis_of("xy", axes), quarter.rotate([0.0, 0.0, 1.0]))
+    view = _view(0.3, 0.4)
+    shape = gizmo.shape(view, [0.0, 0.0, 0.0], axes=axes)
+    assert shape is not None
+    tip = _pixel(view, shape.length * quarter.rotate([1.0, 0.0, 0.0]))
+    np.testing.assert_allclose(shape.arrows["x"][1], tip, atol=1e-9)
+    for bad in (np.eye(3) * 2.0, np.ones((3, 3)), np.eye(2)):
+        with pytest.raises(ValueError, match="axes: expected three orthonormal rows"):
+            gizmo.axis_of("x", bad)
+    with pytest.raises(ValueError, match="axes"):
+        gizmo.snap_step([1.0, 0.0, 0.0], 1.0, np.zeros((3, 3)))
