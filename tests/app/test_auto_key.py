@@ -232,3 +232,53 @@ def test_insert_position_key_on_a_path_keys_the_offsets_it_has_as_offsets():
     glider = document.scene.objects["glider"]
     assert set(glider.tracks) == {"y"} and 12.0 in glider.tracks["y"].frames
     np.testing.assert_allclose(document.world_poses()["glider"][0], before, atol=1e-12)
+
+
+def test_showing_unkeyed_puts_the_values_in_the_scene_only_while_inside():
+    from core.scene import Camera
+
+    scale = Track.from_keys([1.0, 24.0], [1.0, 3.0])
+    fov = Track.from_keys([1.0, 24.0], [40.0, 40.0])
+    camera = Camera("cam", tracks={"fov": fov})
+    document = Document(
+        Scene(frame_range=(1.0, 24.0), objects=[SceneObject("ball", tracks={"scale": scale})],
+              camera=camera)
+    )  # fmt: skip
+    document.set_current_frame(12.5)
+    saved = scene_to_dict(document.scene)
+    with document.showing_unkeyed():  # nothing pending: the scene as it is
+        assert float(document.scene_object("ball").local_scale(12.5)) == pytest.approx(2.0)
+    document.set_pending({("ball", "scale"): 5.0, ("cam", "fov"): 20.0})
+    assert document.channel_value("ball", "scale") == 5.0
+    with document.showing_unkeyed():
+        assert float(document.scene_object("ball").local_scale(12.5)) == 5.0
+        assert document.scene.camera.fov_at(12.5) == 20.0
+        with document.showing_unkeyed():  # re-entrant
+            assert document.scene.camera.fov_at(12.5) == 20.0
+        assert float(document.scene_object("ball").local_scale(12.5)) == 5.0
+    assert scene_to_dict(document.scene) == saved
+    with pytest.raises(RuntimeError), document.showing_unkeyed():
+        raise RuntimeError("a paint that failed")
+    assert scene_to_dict(document.scene) == saved  # put back all the same
+    assert document.scene.camera.fov_at(12.5) == 40.0
+
+
+def test_a_channel_value_is_the_unkeyed_then_the_keyed_then_the_rest_value():
+    from core.scene import Camera
+
+    y = Track.from_keys([1.0, 24.0], [0.0, 23.0], interpolation="linear")
+    document = Document(
+        Scene(frame_range=(1.0, 24.0), objects=[SceneObject("ball", tracks={"y": y},
+              expressions={"glow": "frame * 2"})], camera=Camera("cam", fov=35.0))
+    )  # fmt: skip
+    document.set_current_frame(5.0)
+    assert document.channel_value("ball", "y") == pytest.approx(4.0)
+    document.set_pending({("ball", "y"): -1.0})
+    assert document.channel_value("ball", "y") == -1.0
+    rest = [document.channel_value(*key) for key in (("ball", "scale"), ("ball", "bank"))]
+    assert rest == [1.0, 0.0]
+    assert document.channel_value("cam", "fov") == 35.0
+    with pytest.raises(ValueError, match=r"channel: ball\.glow is an expression"):
+        document.channel_value("ball", "glow")
+    with pytest.raises(ValueError, match="obj: no object named 'nobody'"):
+        document.channel_value("nobody", "x")

@@ -1294,6 +1294,7 @@ EDITS = {
     ),
 }
 EDITS["set_channel_value"] = lambda d: d.set_channel_value("cart", "glow", 0.5)
+EDITS["add_shape"] = lambda d: d.add_shape("ball", parent="drone")
 EDITS["key_pending"] = lambda d: (d.set_pending({("ball", "x"): 3.0}), d.key_pending())
 EDITS_TESTED_ALONE = {"add_camera", "convert_to_keys", "rename_channel", "set_easing", "run_script"}
 EDITS_TESTED_ALONE |= {"set_rotation_key", "insert_rotation_key", "delete_rotation_key"}
@@ -1358,6 +1359,8 @@ NOT_EDITS = {
     "set_selected_rotation_key",
     "rotation_key_angles",
     "rotationViewChanged",
+    "showing_unkeyed",
+    "channel_value",
 }
 """Public Document members that are not edits (queries, selection, files, the hosts' side)."""
 
