@@ -10,16 +10,18 @@ Mouse: left drag orbits, middle drag (or Shift + left drag) pans, the wheel zoom
 object selects it. The selected object carries the move/rotate gizmo (``app.views.gizmo``): a drag
 of an arrow, a plane handle or a ring moves or turns it through ``app.pose_edit.PoseEdit`` (one
 undo step; keyed at the current frame with auto-key on; Ctrl snaps; Esc or a right click cancels;
-the status bar says so while it runs). The gizmo runs along the world axes (Global) or, with the
-Local button (or the right-click menu's Local Gizmo Axes) on, along the object's own axes at
-the current frame, as Blender's transform orientations. Unkeyed values (auto-key off) show at
-the object as an orange ring. A right click elsewhere opens the menu of what applies there
-(``context_menu``). ``C`` (or the Camera button) looks through the scene camera; orbiting, panning
+the status bar says so while it runs). Unkeyed values (auto-key off) show at the object as an
+orange ring. A right click elsewhere opens the menu of what applies there (``context_menu``).
+``C`` (or the Camera button) looks through the scene camera; orbiting, panning
 or zooming from there leaves the camera view where the camera stands. Home frames the scene.
 QOpenGLWidget cannot render offscreen, hence QPainter (design.md §6). The background, ground grid
 and root paths are drawn into a cached pixmap that is redrawn only when they change (view, size,
 bounds, selection, a path); a path that just changed, and every child's path (carried by its
 moving parent), is drawn over it at each paint, with the models.
+
+The gizmo runs along the world axes (Global) or, with the Local button (or the right-click menu's
+Local Gizmo Axes) on, along the selected object's own axes at the current frame, as Blender's
+transform orientations (``gizmo_orientation``).
 """
 
 from __future__ import annotations
