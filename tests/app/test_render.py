@@ -48,9 +48,11 @@ def test_the_viewport_widget_and_a_render_draw_the_same_picture(qtbot, showcase)
     image = renderer.render(40.0, viewport.current_view())
     a, b = image_array(widget), image_array(image)
     assert a.shape == b.shape == (200, 320, 3)
-    button = viewport._camera_button.geometry()  # a child widget over the drawing
     outside = np.ones(a.shape[:2], dtype=bool)
-    outside[button.top() : button.bottom() + 1, button.left() : button.right() + 1] = False
+    for child in (viewport._camera_button, viewport._local_button):  # widgets over the drawing
+        button = child.geometry()
+        outside[button.top() : button.bottom() + 1, button.left() : button.right() + 1] = False
+    assert outside.mean() > 0.85
     assert np.array_equal(a[outside], b[outside])
     assert _drawn(image).mean() > 0.05  # and it is not an empty picture
 
