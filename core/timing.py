@@ -593,6 +593,9 @@ def _pchip_end(h0: float, h1: float, m0: float, m1: float) -> float:
 # --- motion along a path ----------------------------------------------------------------------
 
 
+_REMEMBERED_QUERY = 64  # frames: a PathMotion remembers its last u query at least this large
+
+
 class PathMotion:
     """Motion along ``path`` timed by ``timing``: position(frame) = path(G⁻¹(s(frame) · L)).
 
@@ -601,10 +604,11 @@ class PathMotion:
     tangent, or the direction of P'' where P'(u) = 0 (e.g. a Bézier end on its own handle).
     """
 
-    __slots__ = ("_length", "_path", "_table", "_timing")
+    __slots__ = ("_last_u", "_length", "_path", "_table", "_timing")
 
     def __init__(self, path: Curve, timing: Timing, tolerance: float = 1e-9) -> None:
         _check_path(path)
+        self._last_u: tuple[FloatArray, FloatArray] | None = None
         if not callable(getattr(timing, "evaluate", None)) or not hasattr(timing, "frame_range"):
             raise ValueError(
                 "timing: expected a timing (evaluate(frames, n), frame_range), "
@@ -668,8 +672,16 @@ class PathMotion:
         return np.asarray(self._timing.evaluate(frames, n), dtype=np.float64).reshape(frames.shape)
 
     def _u(self, frames: FloatArray) -> FloatArray:
+        # The editor's views ask the same many frames (their ticks) of one motion in turn: the
+        # last large query is remembered (the motion is immutable).
+        last = self._last_u
+        if last is not None and last[0].shape == frames.shape and np.array_equal(last[0], frames):
+            return last[1].copy()
         distance = self._timing_at(frames, 0) * self._length
-        return np.atleast_1d(np.asarray(self._table.u_at_length(distance), dtype=np.float64))
+        u = np.atleast_1d(np.asarray(self._table.u_at_length(distance), dtype=np.float64))
+        if frames.size >= _REMEMBERED_QUERY:
+            self._last_u = (frames.copy(), u.copy())
+        return u
 
     def distance(self, frames: ArrayLike) -> float | FloatArray:
         """Arc length travelled from the path's start, s(frame) · L, in path units."""

@@ -660,3 +660,15 @@ def test_on_path_keeps_the_arc_length_tolerance_and_moves_pairs_with_their_joint
     assert motion.on_path(removed, edit.joint_map).timing.frames == [0.0, None, 30.0]
     ease = PathMotion(path, EaseTiming("sine", 0, 10), tolerance=1e-7)
     assert ease.on_path(moved).table.tolerance == 1e-7
+
+
+def test_a_motion_asked_the_same_many_frames_again_answers_the_same_and_its_copy_is_its_own():
+    frames = np.arange(1.0, 301.0)
+    first = PathMotion(LECTURE_PATH, EaseTiming.from_speed_constraints(22, 34, 67))
+    fresh = PathMotion(LECTURE_PATH, EaseTiming.from_speed_constraints(22, 34, 67))
+    u = first.u_at(frames)
+    u[:] = -1.0  # the caller's array: the remembered one is not touched
+    again = first.u_at(frames)
+    np.testing.assert_array_equal(again, fresh.u_at(frames))
+    np.testing.assert_array_equal(first.u_at(frames + 0.5), fresh.u_at(frames + 0.5))
+    np.testing.assert_array_equal(first.position(frames), fresh.position(frames))
