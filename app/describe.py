@@ -195,10 +195,15 @@ def describe_orientation(mode: Any) -> str:
     return name + details
 
 
+def _frame_of(marker: Any) -> float:
+    return float(marker.frame)
+
+
 def describe_scene(scene: Scene, title: str | None = None) -> str:
-    """A person's summary of a scene (``inbetweener info``): fps and frame range; per object its
-    parent, position kind, orientation mode and path length; per track its keys and frames; per
-    expression channel its expression; per shaped object its keys, points and interpolation."""
+    """A person's summary of a scene (``inbetweener info``): fps, frame range, preview range and
+    markers (by frame); per object its parent, position kind, orientation mode and path length;
+    per track its keys and frames; per expression channel its expression; per shaped object its
+    keys, points and interpolation."""
     first, last = scene.frame_range
     lines = [] if title is None else [f"scene: {title}"]
     lines.append(f"fps: {number_text(scene.fps)}")
@@ -206,6 +211,13 @@ def describe_scene(scene: Scene, title: str | None = None) -> str:
     lines.append(
         f"frame range: {frames_text(first, last)} ({count} frame{'s' if count != 1 else ''})"
     )
+    if scene.preview_range is not None:
+        lines.append(f"preview range: {frames_text(*scene.preview_range)}")
+    if scene.markers:
+        lines.append(f"markers: {len(scene.markers)}")
+        rows = [["name", "frame"]]
+        rows += [[m.name, number_text(m.frame)] for m in sorted(scene.markers, key=_frame_of)]
+        lines += _table(rows)
     nodes = scene.nodes()
     lines.append(f"objects: {len(nodes)}")
     if nodes:

@@ -108,6 +108,7 @@ __all__ = [
     "VISIBLE_CHANNEL",
     "Camera",
     "ExpressionProblem",
+    "Marker",
     "Scene",
     "SceneObject",
     "WorldState",
@@ -1031,9 +1032,24 @@ class WorldState:
         return float(self._world.scale[name][0])
 
 
+@dataclass(frozen=True)
+class Marker:
+    """A named timeline marker at a frame, kept with the scene (as Blender's) so a file
+    reopens with its markers."""
+
+    name: str
+    frame: float
+
+    def __post_init__(self) -> None:
+        validate.name(self.name, "marker name")
+        frame = validate.finite(self.frame, f"marker {self.name!r} frame")
+        validate.bounded(frame, f"marker {self.name!r} frame", validate.MAX_FRAME, "the frames")
+        object.__setattr__(self, "frame", frame)
+
+
 class Scene:
-    """Objects by name (insertion ordered), an optional camera, fps, a frame range and the
-    render settings."""
+    """Objects by name (insertion ordered), an optional camera, fps, a frame range, the
+    render settings, the timeline's markers and the preview range."""
 
     def __init__(
         self,
@@ -1042,12 +1058,17 @@ class Scene:
         objects: Iterable[SceneObject] | Mapping[str, SceneObject] = (),
         camera: Camera | None = None,
         render: RenderSettings | None = None,
+        markers: Iterable[Marker] = (),
+        preview_range: tuple[float, float] | None = None,
     ) -> None:
         """objects: SceneObjects (or a name → object mapping) in any order; validated as a whole.
-        render: how its frames are drawn to pictures (default: ``RenderSettings()``)."""
+        render: how its frames are drawn to pictures (default: ``RenderSettings()``).
+        markers: named frames (unique names); preview_range: the frames playback keeps to."""
         self.fps = fps
         self.render = RenderSettings() if render is None else render
         self.frame_range = frame_range
+        self.markers = tuple(markers)
+        self.preview_range = preview_range
         self._objects: dict[str, SceneObject] = {}
         items = objects.values() if isinstance(objects, Mapping) else objects
         for obj in items:
@@ -1094,6 +1115,40 @@ class Scene:
         if not isinstance(value, RenderSettings):
             raise ValueError(f"render: expected RenderSettings, got {value!r}")
         self._render = value
+
+    @property
+    def markers(self) -> tuple[Marker, ...]:
+        """The timeline's named markers, in the order kept (names unique)."""
+        return self._markers
+
+    @markers.setter
+    def markers(self, value: Iterable[Marker]) -> None:
+        markers = tuple(value)
+        seen: set[str] = set()
+        for i, marker in enumerate(markers):
+            if not isinstance(marker, Marker):
+                raise ValueError(f"markers[{i}]: expected a Marker, got {marker!r}")
+            if marker.name in seen:
+                raise ValueError(f"markers[{i}]: duplicate marker name {marker.name!r}")
+            seen.add(marker.name)
+        self._markers = markers
+
+    @property
+    def preview_range(self) -> tuple[float, float] | None:
+        """(first, last) frames playback keeps to (first < last), or None: the whole range."""
+        return self._preview_range
+
+    @preview_range.setter
+    def preview_range(self, value: tuple[float, float] | None) -> None:
+        if value is None:
+            self._preview_range: tuple[float, float] | None = None
+            return
+        pair = validate.vector(value, 2, "preview_range")
+        validate.bounded(pair, "preview_range", validate.MAX_FRAME, "the frames")
+        first, last = float(pair[0]), float(pair[1])
+        if not first < last:
+            raise ValueError(f"preview_range: expected first < last, got {value!r}")
+        self._preview_range = (first, last)
 
     @property
     def objects(self) -> Mapping[str, SceneObject]:

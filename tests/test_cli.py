@@ -31,7 +31,7 @@ from app.describe import describe_scene
 from core.orientation import KeyedOrientation, LookAtOrientation, PathOrientation
 from core.paths import make_path
 from core.quaternion import Quaternion
-from core.scene import Camera, Scene, SceneObject
+from core.scene import Camera, Marker, Scene, SceneObject
 from core.splines import linear
 from core.timing import EaseTiming, PathMotion
 from core.track import Track
@@ -463,6 +463,25 @@ def test_info_of_an_empty_scene_says_so():
     text = describe_scene(Scene(fps=25, frame_range=(0, 0)))
     assert "objects: 0" in text and "tracks: 0" in text
     assert "frame range: 0:0 (1 frame)" in text
+
+
+def test_info_prints_the_preview_range_and_the_markers_in_frame_order(tmp_path, capsys):
+    scene = Scene(frame_range=(1, 48), markers=[Marker("land", 40), Marker("take off", 4.5)])
+    scene.preview_range = (10.0, 30.0)
+    path = _save(scene, tmp_path / "marked.json")
+    code, out, err = _run(["info", str(path)], capsys)
+    assert code == 0, err
+    lines = out.splitlines()
+    at = lines.index("markers: 2")
+    assert lines[at - 1] == "preview range: 10:30"
+    assert lines[at + 1].split() == ["name", "frame"]
+    assert lines[at + 2].split() == ["take", "off", "4.5"]
+    assert lines[at + 3].split() == ["land", "40"]
+
+
+def test_info_says_nothing_of_markers_a_scene_has_none_of():
+    text = describe_scene(Scene())
+    assert "markers" not in text and "preview range" not in text
 
 
 # -- the commands on files -------------------------------------------------------------------

@@ -3,7 +3,7 @@
 The format is described for people in ``docs/scene-format.md`` and for tools by the JSON Schema
 ``resources/schema/inbetweener-scene-1.schema.json``: one JSON object ``{"format":
 "inbetweener-scene", "version": 1, "fps", "frame_range", "objects": [...], "camera": {...},
-"render": {...}}``.
+"render": {...}, "markers": [...], "preview_range": [first, last]}``.
 Tracks are stored as COLUMNS, which the standard library parses at several million numbers per
 second.
 
@@ -25,8 +25,8 @@ The package, one module per concern:
 - ``kinds``: ``Kind`` and ``KindTable``, how a codec declares its kinds;
 - one codec per part of a scene: ``tracks`` (columns derived from ``core.track.KEY_COLUMNS``),
   ``paths``, ``timings`` and ``orientations`` (a ``KindTable`` each), ``render`` (the render
-  settings), and ``scene`` (the header, versions and migrations, objects, the camera, names,
-  parent cycles);
+  settings), ``markers`` (the timeline's markers and preview range), and ``scene`` (the
+  header, versions and migrations, objects, the camera, names, parent cycles);
 - ``files``: text and files (load, save, validate).
 
 A new kind is one model class, one ``Kind`` in its codec's table and one schema entry. A timing
@@ -65,6 +65,7 @@ from core.scene_io.files import (
     validate_file,
 )
 from core.scene_io.json_text import MAX_CONTAINERS, MAX_DEPTH, MAX_SCENE_BYTES
+from core.scene_io.markers import markers_from_list, markers_to_list
 from core.scene_io.orientations import orientation_from_dict, orientation_to_dict
 from core.scene_io.paths import path_from_dict, path_to_dict
 from core.scene_io.render import render_from_dict, render_to_dict
@@ -85,6 +86,8 @@ __all__ = [
     "SceneFileError",
     "format_problems",
     "load_scene",
+    "markers_from_list",
+    "markers_to_list",
     "orientation_from_dict",
     "orientation_to_dict",
     "path_from_dict",

@@ -38,6 +38,7 @@ from core.scene_io.checks import (
     show,
     text_problem,
 )
+from core.scene_io.markers import markers_to_list, read_markers, read_preview_range
 from core.scene_io.orientations import Scope, read_orientation, write_orientation
 from core.scene_io.paths import PATHS
 from core.scene_io.render import read_render, render_to_dict
@@ -72,8 +73,12 @@ CAMERA_FIELDS = ("fov", "near", "far")
 """A camera's own fields: the vertical field of view and the clipping distances."""
 OFFSET_FIELDS = ("position", "orientation", "scale")
 """The fields of an object's "parent_offset", each optional (the identity's by default)."""
-SCENE_FIELDS = ("format", "version", "fps", "frame_range", "objects", "camera", "render")
-"""The top-level fields, in file order ("camera" and "render" optional)."""
+SCENE_FIELDS = (
+    "format", "version", "fps", "frame_range", "objects", "camera", "render", "markers",
+    "preview_range",
+)  # fmt: skip
+"""The top-level fields, in file order ("camera", "render", "markers" and "preview_range"
+optional)."""
 
 # One migration per version: _MIGRATIONS[n] turns a version-n document into version n + 1.
 _MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {}
@@ -414,6 +419,12 @@ def _read_scene(reader: Reader, data: Any) -> Scene | None:
     render_settings = None
     if "render" in data:
         render_settings = read_render(reader, data["render"], ("render",))
+    markers = None
+    if "markers" in data:
+        markers = read_markers(reader, data["markers"], ("markers",))
+    preview = None
+    if "preview_range" in data:
+        preview = read_preview_range(reader, data["preview_range"], ("preview_range",))
     if reader.count:
         return None
     _expression_problems(reader, objects, camera, names)
@@ -425,6 +436,9 @@ def _read_scene(reader: Reader, data: Any) -> Scene | None:
     )
     if built is not None and render_settings is not None:
         built.render = render_settings
+    if built is not None:
+        built.markers = markers or ()
+        built.preview_range = preview
     return built
 
 
@@ -521,5 +535,9 @@ def scene_to_dict(scene: Scene, *, arrays: bool = False) -> dict[str, Any]:
         out["camera"] = _write_object(scene.camera, problems, ("camera",))
     if scene.render != RenderSettings():
         out["render"] = render_to_dict(scene.render)
+    if scene.markers:
+        out["markers"] = markers_to_list(scene.markers, problems)
+    if scene.preview_range is not None:
+        out["preview_range"] = list(scene.preview_range)
     result: dict[str, Any] = problems.result(out)
     return result

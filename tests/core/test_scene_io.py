@@ -28,7 +28,7 @@ from core.orientation import (
     PathOrientation,
 )
 from core.paths import PATH_KINDS, SplinePath, make_path
-from core.scene import Camera, Scene, SceneObject
+from core.scene import Camera, Marker, Scene, SceneObject
 from core.scene_io import (
     FORMAT_VERSION,
     MAX_CONTAINERS,
@@ -169,7 +169,9 @@ def _rich_scene() -> Scene:
         tracks={"x": Track.from_keys([1], [3.0]), "y": Track.from_keys([1, 9], [2.0, 4.0])},
         fov=35.0,
     )
-    return Scene(30, (1, 60), [plane, hand, walker, flat, curvy, raw, high], camera)
+    markers = [Marker("take off", 1.0), Marker("loop", 33.5), Marker("land", -4.0)]
+    objects = [plane, hand, walker, flat, curvy, raw, high]
+    return Scene(30, (1, 60), objects, camera, markers=markers, preview_range=(12.0, 48.5))
 
 
 # --- good files and round trips ---------------------------------------------------------------
@@ -203,6 +205,7 @@ def test_rich_scene_round_trips_to_equal_dicts_and_identical_bakes(tmp_path):
     assert scene_to_dict(again) == scene_to_dict(scene)
     assert list(again.objects) == list(scene.objects)
     assert again.camera is not None and again.camera.fov == 35.0
+    assert again.markers == scene.markers and again.preview_range == (12.0, 48.5)
     assert again.objects["plane"].tracks["wing flap"] == scene.objects["plane"].tracks["wing flap"]
     _assert_same_bake(scene, again)
     frames = np.linspace(-5.0, 70.0, 301)
