@@ -27,7 +27,7 @@ from app.selection import HandleSelection, Selection
 from core.edits import ObjectEdit, SceneEdit
 from core.organise import Arrangement, arrange
 from core.render import RenderSettings
-from core.scene import Scene, SceneObject
+from core.scene import Marker, Scene, SceneObject
 from core.track import TrackDelta
 
 __all__ = [
@@ -38,6 +38,8 @@ __all__ = [
     "SettingsState",
     "StructureState",
     "TrackState",
+    "put_settings",
+    "scene_settings",
 ]
 
 
@@ -60,13 +62,26 @@ class ObjectState:
     after: SceneObject
 
 
-Settings = tuple[float, tuple[float, float], RenderSettings]
-"""The scene settings: fps, (first, last) frame and the render settings."""
+Settings = tuple[
+    float, tuple[float, float], RenderSettings, tuple[Marker, ...], tuple[float, float] | None
+]
+"""The scene settings: fps, (first, last) frame, the render settings, the timeline's markers and
+the preview range (None: none)."""
+
+
+def scene_settings(scene: Scene) -> Settings:
+    """The scene's settings as an undo step keeps them."""
+    return (scene.fps, scene.frame_range, scene.render, scene.markers, scene.preview_range)
+
+
+def put_settings(scene: Scene, settings: Settings) -> None:
+    """Give the scene these settings (each validated by the scene)."""
+    scene.fps, scene.frame_range, scene.render, scene.markers, scene.preview_range = settings
 
 
 @dataclass(frozen=True)
 class SettingsState:
-    """The scene settings (fps, (first, last) frame, render settings) before and after an edit."""
+    """The scene settings (``Settings``) before and after an edit."""
 
     before: Settings
     after: Settings
@@ -155,10 +170,7 @@ class EditCommand(QUndoCommand):
         for obj in self.objects:
             scene.node(obj.obj).restore(obj.after if after else obj.before)
         if self.settings is not None:
-            fps, frame_range, render = self.settings.after if after else self.settings.before
-            scene.fps = fps
-            scene.frame_range = frame_range
-            scene.render = render
+            put_settings(scene, self.settings.after if after else self.settings.before)
 
     def redo(self) -> None:
         """Re-apply the after-state (nothing on the push itself: the edit is already live)."""

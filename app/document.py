@@ -44,7 +44,14 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
 from app.changes import COMMIT, DocumentChange
-from app.commands import EditCommand, Settings, SettingsState, StructureState
+from app.commands import (
+    EditCommand,
+    Settings,
+    SettingsState,
+    StructureState,
+    put_settings,
+    scene_settings,
+)
 from app.describe import (
     extrapolation_text,
     interpolation_label,
@@ -101,6 +108,7 @@ from core.scene import (
     POSITION_CHANNELS,
     SCALE_CHANNEL,
     Camera,
+    Marker,
     Scene,
     SceneObject,
 )
@@ -565,10 +573,7 @@ class Document(QObject):
         for name, obj in objects:
             self.scene_object(name).restore(obj)
         if settings is not None:
-            fps, frame_range, render = settings
-            self._scene.fps = fps
-            self._scene.frame_range = frame_range
-            self._scene.render = render
+            put_settings(self._scene, settings)
 
     def announce(
         self, change: DocumentChange, selection: Selection, handles: HandleSelection | None = None
@@ -979,19 +984,24 @@ class Document(QObject):
         fps: float,
         frame_range: tuple[float, float],
         render: RenderSettings | None = None,
+        timeline: tuple[tuple[Marker, ...], tuple[float, float] | None] | None = None,
     ) -> None:
+        """One undo step to these settings (timeline: the markers and the preview range);
+        nothing when they are the same."""
         for edit in list(self._live):
             edit.commit()
         scene = self._scene
-        before: Settings = (scene.fps, scene.frame_range, scene.render)
-        scene.fps = fps  # validates; nothing else changed yet
+        before = scene_settings(scene)
         try:
+            scene.fps = fps
             scene.frame_range = frame_range
             scene.render = scene.render if render is None else render
+            if timeline is not None:
+                scene.markers, scene.preview_range = timeline
         except ValueError:
-            scene.fps, scene.frame_range = before[0], before[1]
+            put_settings(scene, before)
             raise
-        after: Settings = (scene.fps, scene.frame_range, scene.render)
+        after = scene_settings(scene)
         if after == before:
             return
         selection = self.selected_keys
@@ -1018,6 +1028,76 @@ class Document(QObject):
     def set_fps(self, fps: float) -> None:
         """Set the frames per second (> 0): "Set frame rate"."""
         self._set_settings("Set frame rate", validate.finite(fps, "fps"), self._scene.frame_range)
+
+    # -- the timeline's markers and preview range (kept in the scene, each edit one step) ------
+
+    def _set_timeline(
+        self, text: str, markers: Iterable[Marker], preview: tuple[float, float] | None
+    ) -> None:
+        scene = self._scene
+        timeline = (tuple(markers), preview)
+        self._set_settings(text, scene.fps, scene.frame_range, None, timeline)
+
+    def _marker_index(self, name: str) -> int:
+        for i, marker in enumerate(self._scene.markers):
+            if marker.name == name:
+                return i
+        raise ValueError(f"marker: no marker {name!r}")
+
+    def _free_marker_name(self, name: Any, old: str | None = None) -> str:
+        if not isinstance(name, str) or not name.strip():
+            raise ValueError(f"marker name: expected some text, got {name!r}")
+        if name != old and any(m.name == name for m in self._scene.markers):
+            raise ValueError(f"marker name: {name!r} is taken")
+        return name
+
+    def add_marker(self, frame: float | None = None, name: str | None = None) -> str:
+        """A marker at ``frame`` (the current frame) named ``name`` (``F_<frame>`` made unique
+        when None; a name in use is refused): "Add marker"; returns its name."""
+        at = validate.finite(self._current_frame if frame is None else frame, "marker frame")
+        if name is None:
+            taken = {m.name for m in self._scene.markers}
+            name = base = f"F_{at:g}"
+            number = 1
+            while name in taken:
+                number += 1
+                name = f"{base}.{number}"
+        name = self._free_marker_name(name)
+        markers = (*self._scene.markers, Marker(name, at))
+        self._set_timeline(f"Add marker {name}", markers, self._scene.preview_range)
+        return name
+
+    def rename_marker(self, old: str, new: str) -> None:
+        """Rename marker ``old`` to ``new`` (refused if another marker has it): "Rename marker"."""
+        index = self._marker_index(old)
+        new = self._free_marker_name(new, old)
+        markers = list(self._scene.markers)
+        markers[index] = Marker(new, markers[index].frame)
+        self._set_timeline(f"Rename marker {old}", markers, self._scene.preview_range)
+
+    def move_marker(self, name: str, frame: float) -> None:
+        """Put marker ``name`` at ``frame``: "Move marker"."""
+        index = self._marker_index(name)
+        markers = list(self._scene.markers)
+        markers[index] = Marker(name, validate.finite(frame, "marker frame"))
+        self._set_timeline(f"Move marker {name}", markers, self._scene.preview_range)
+
+    def delete_marker(self, name: str) -> None:
+        """Remove marker ``name``: "Delete marker"."""
+        index = self._marker_index(name)
+        markers = [m for i, m in enumerate(self._scene.markers) if i != index]
+        self._set_timeline(f"Delete marker {name}", markers, self._scene.preview_range)
+
+    def set_preview_range(self, frames: tuple[float, float] | None) -> None:
+        """Play (and loop) inside ``frames`` (first < last) or, with None, the whole frame range:
+        "Set preview range" / "Clear preview range"."""
+        text = "Clear preview range" if frames is None else "Set preview range"
+        if frames is not None:
+            frames = (validate.finite(frames[0], "preview start"),
+                      validate.finite(frames[1], "preview end"))  # fmt: skip
+            if not frames[0] < frames[1]:
+                raise ValueError(f"preview range: expected first < last, got {frames!r}")
+        self._set_timeline(text, self._scene.markers, frames)
 
     def _path_edit(self, text: str, obj: str, edit: Callable[[Any], tuple[Any, Any]]) -> None:
         def apply(o: SceneObject) -> ObjectEdit:
@@ -1615,12 +1695,12 @@ class Document(QObject):
         """Make result's objects, camera and settings the scene's, as one undo step."""
         scene = self._scene
         objects, camera = list(scene.objects.values()), scene.camera
-        settings_before: Settings = (scene.fps, scene.frame_range, scene.render)
-        settings_after: Settings = (result.fps, result.frame_range, result.render)
+        settings_before: Settings = scene_settings(scene)
+        settings_after: Settings = scene_settings(result)
         nodes, new_camera = list(result.objects.values()), result.camera
         result.arrange([], None)  # the nodes leave the script's scene for the document's
         scene.arrange(nodes, new_camera)
-        scene.fps, scene.frame_range, scene.render = settings_after
+        put_settings(scene, settings_after)
         old_names = [node.name for node in (*objects, *([] if camera is None else [camera]))]
         new_names = [node.name for node in scene.nodes()]
         done = SceneEdit.make(

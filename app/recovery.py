@@ -55,6 +55,8 @@ from core.organise import Arrangement
 from core.render import RenderSettings
 from core.scene import DEFAULT_NEAR, Camera, Scene, SceneObject
 from core.scene_io import (
+    markers_from_list,
+    markers_to_list,
     orientation_from_dict,
     orientation_to_dict,
     path_from_dict,
@@ -248,19 +250,25 @@ def _selection_from_form(data: Iterable[Any]) -> Selection:
 
 
 def _settings_form(settings: Settings) -> list[Any]:
-    fps, frame_range, render = settings
-    return [fps, list(frame_range), render_to_dict(render)]
+    fps, frame_range, render, markers, preview = settings
+    timeline = [markers_to_list(markers), None if preview is None else list(preview)]
+    return [fps, list(frame_range), render_to_dict(render), *timeline]
 
 
 def _settings_from_form(data: Any) -> tuple[Settings, Settings] | None:
-    """Settings before and after a step; the render settings of a file from before they were
-    kept (two entries per side) are the defaults."""
+    """Settings before and after a step; what a file from before they were kept lacks (the
+    render settings, the markers and preview range) takes the defaults."""
     if data is None:
         return None
 
     def side(form: Sequence[Any]) -> Settings:
         render = render_from_dict(form[2]) if len(form) > 2 else RenderSettings()
-        return (float(form[0]), (float(form[1][0]), float(form[1][1])), render)
+        markers = markers_from_list(form[3]) if len(form) > 3 else ()
+        preview = None
+        if len(form) > 4 and form[4] is not None:
+            preview = (float(form[4][0]), float(form[4][1]))
+        frames = (float(form[1][0]), float(form[1][1]))
+        return (float(form[0]), frames, render, markers, preview)
 
     return side(data[0]), side(data[1])
 

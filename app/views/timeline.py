@@ -13,8 +13,10 @@ next key, loop), the editable start and end frames and fps (``NumberField``s; on
 edit), the current frame and the achieved frame rate. A preview range (Playback → Preview Start /
 End Here, Alt+P clears it) keeps playback and its loop inside it, shaded outside on the ruler;
 named markers (M adds one at the current frame, Ctrl+M deletes it, Ctrl+Alt+← → jump, a drag of
-a marker's triangle moves it, a double-click renames it). Both are editor state, like the visible
-range: not saved with the scene and never an undo step. Shortcuts (window-wide): Space
+a marker's triangle moves it, a double-click renames it). Both belong to the scene
+(``Scene.markers``, ``Scene.preview_range``: saved in its file, as Blender's) and each edit is a
+Document edit, one undo step (a marker's drag is one, on release); the timeline shows what the
+document's scene holds, so File → Open shows the file's markers. Shortcuts (window-wide): Space
 play/pause, ← → one frame, Alt+← Alt+→ previous/next key, Shift+← stop. The ruler's visible
 range (the scene's range unless told another; wheel zooms, middle/right drag pans) is reported,
 so the main window can share it with the ease profile's frame axis.
@@ -44,6 +46,7 @@ from PySide6.QtGui import (
     QAction,
     QColor,
     QIcon,
+    QKeyEvent,
     QKeySequence,
     QMouseEvent,
     QPainter,
@@ -56,6 +59,7 @@ from PySide6.QtGui import (
     QWheelEvent,
 )
 from PySide6.QtWidgets import (
+    QApplication,
     QHBoxLayout,
     QLabel,
     QLayout,
@@ -142,15 +146,22 @@ class Playback(QObject):
         self._shown: deque[float] = deque()
         self._achieved = 0.0
         self._last_report = -math.inf
-        self._preview: tuple[float, float] | None = None
+        self._preview = document.scene.preview_range  # as last announced
         document.currentFrameChanged.connect(self._frame_changed)
         document.changed.connect(self._on_change)
         document.sceneReplaced.connect(self.pause)
-        document.sceneReplaced.connect(lambda: self.set_preview_range(None))
+        document.sceneReplaced.connect(self._follow_preview)
 
     def _on_change(self, change: DocumentChange) -> None:
         if change.settings:
             self._settings_changed()
+            self._follow_preview()
+
+    def _follow_preview(self) -> None:
+        preview = self._document.scene.preview_range
+        if preview != self._preview:
+            self._preview = preview
+            self.previewRangeChanged.emit()
 
     def _wall_clock(self) -> float:
         return self._elapsed.nsecsElapsed() * 1e-9
@@ -181,30 +192,23 @@ class Playback(QObject):
 
     @property
     def preview_range(self) -> tuple[float, float] | None:
-        """The frames playback keeps to (first, last), or None for the scene's whole range."""
-        return self._preview
+        """The frames playback keeps to (first, last), or None for the scene's whole range: the
+        scene's ``preview_range``."""
+        return self._document.scene.preview_range  # type: ignore[no-any-return]
 
     def set_preview_range(self, frames: tuple[float, float] | None) -> None:
         """Play (and loop) inside ``frames`` only (first < last, whole frames of the scene's
-        grid are shown), or, with None, the scene's whole range. It is editor state: not part
-        of the scene, no undo step."""
-        if frames is not None:
-            first, last = float(frames[0]), float(frames[1])
-            if not (math.isfinite(first) and math.isfinite(last) and first < last):
-                raise ValueError(
-                    f"preview range: expected finite first < last, got {frames[0]!r}, {frames[1]!r}"
-                )
-            frames = (first, last)
-        if frames != self._preview:
-            self._preview = frames
-            self._settings_changed()
-            self.previewRangeChanged.emit()
+        grid are shown), or, with None, the scene's whole range: the document's
+        ``set_preview_range``, one undo step (nothing when it is the same)."""
+        if frames != self.preview_range:
+            self._document.set_preview_range(frames)
 
     def play_range(self) -> tuple[float, float]:
         """The frames played: the preview range within the scene's, else the scene's."""
         first, last = self._document.scene.frame_range
-        if self._preview is not None:
-            low, high = max(first, self._preview[0]), min(last, self._preview[1])
+        preview = self._document.scene.preview_range
+        if preview is not None:
+            low, high = max(first, preview[0]), min(last, preview[1])
             if low <= high:
                 return low, high
         return first, last
@@ -444,7 +448,7 @@ class FrameRuler(QWidget):
     visibleRangeChanged = Signal(float, float)
     """(first, last): the frames now at the ends of the axis span."""
     markerMoved = Signal(str, float)
-    """(name, frame): a marker dragged to a whole frame."""
+    """(name, frame): a marker dragged to a whole frame (once, on release; Esc cancels)."""
     markerDoubleClicked = Signal(str)
     """A marker double-clicked (to rename it)."""
 
@@ -467,6 +471,7 @@ class FrameRuler(QWidget):
         self._preview: tuple[float, float] | None = None
         self._markers: dict[str, float] = {}
         self._marker_drag: str | None = None
+        self._marker_from = 0.0  # the dragged marker's frame at the press
         self.setMinimumWidth(160)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.setMaximumHeight(72)  # a taller timeline dock gets a taller ruler, up to this
@@ -741,6 +746,8 @@ class FrameRuler(QWidget):
         marker = self.marker_at(event.position().x())
         if button == Qt.MouseButton.LeftButton and marker is not None and self._pan is None:
             self._marker_drag = marker  # a marker's triangle: drag it along the frames
+            self._marker_from = self._markers[marker]
+            self._watch_keys(True)  # for Esc (the ruler takes no focus)
             event.accept()
         elif button == Qt.MouseButton.LeftButton and self._pan is None:
             self._scrubbing = True
@@ -766,7 +773,9 @@ class FrameRuler(QWidget):
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
         if self._marker_drag is not None:
             frame = float(round(self.x_to_frame(event.position().x())))
-            self.markerMoved.emit(self._marker_drag, frame)
+            if frame != self._markers[self._marker_drag]:
+                self._markers[self._marker_drag] = frame  # drawn here until the release
+                self.update()
             event.accept()
         elif self._scrubbing:
             self._scrub_to(event)
@@ -783,7 +792,10 @@ class FrameRuler(QWidget):
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
         button = event.button()
         if self._marker_drag is not None and button == Qt.MouseButton.LeftButton:
-            self._marker_drag = None
+            name, self._marker_drag = self._marker_drag, None
+            self._watch_keys(False)
+            if self._markers[name] != self._marker_from:
+                self.markerMoved.emit(name, self._markers[name])
             event.accept()
         elif self._scrubbing and button == Qt.MouseButton.LeftButton:
             self._scrubbing = False
@@ -796,6 +808,28 @@ class FrameRuler(QWidget):
             event.accept()
         else:
             super().mouseReleaseEvent(event)
+
+    def _watch_keys(self, on: bool) -> None:
+        app = QApplication.instance()
+        if app is not None and on:
+            app.installEventFilter(self)
+        elif app is not None:
+            app.removeEventFilter(self)
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        """Esc (wherever the keyboard focus is) during a marker's drag puts the marker back."""
+        if (
+            event.type() == QEvent.Type.KeyPress
+            and isinstance(event, QKeyEvent)
+            and event.key() == Qt.Key.Key_Escape
+            and self._marker_drag is not None
+        ):
+            self._markers[self._marker_drag] = self._marker_from
+            self._marker_drag = None
+            self._watch_keys(False)
+            self.update()
+            return True
+        return super().eventFilter(watched, event)
 
     def wheelEvent(self, event: QWheelEvent) -> None:
         """Zoom the visible range about the frame under the pointer (like the ease profile)."""
@@ -858,8 +892,6 @@ class Timeline(QWidget):
         self.auto_key_action.toggled.connect(document.set_auto_key)
         document.autoKeyChanged.connect(self.auto_key_action.setChecked)
 
-        self.markers: dict[str, float] = {}
-        """Named timeline markers (name → frame): editor state, not saved with the scene."""
         plain = self._plain_action
         self.add_marker_action = plain("Add Marker", "M", "Add a marker at the current frame (M)")
         self.add_marker_action.triggered.connect(lambda: self.add_marker())
@@ -965,7 +997,6 @@ class Timeline(QWidget):
         self.playback.previewRangeChanged.connect(
             lambda: self.ruler.set_preview_range(self.playback.preview_range)
         )
-        document.sceneReplaced.connect(self._forget_markers)
         self.playback.playingChanged.connect(self._playing_changed)
         self.playback.achievedFpsChanged.connect(self._show_fps)
         self.playback.loopChanged.connect(self.loop_action.setChecked)
@@ -992,51 +1023,30 @@ class Timeline(QWidget):
         self.addAction(action)
         return action
 
-    # -- markers and the preview range (editor state) -------------------------------------------
+    # -- markers and the preview range (the scene's, edited through the document) -------------
+
+    @property
+    def markers(self) -> dict[str, float]:
+        """The scene's markers, name → frame (a copy: edit them with the methods below)."""
+        return {m.name: m.frame for m in self._document.scene.markers}
 
     def add_marker(self, frame: float | None = None, name: str | None = None) -> str:
         """A marker at ``frame`` (the current frame) named ``name`` (``F_<frame>``, made unique);
-        returns its name. A name in use is refused."""
-        at = float(self._document.current_frame if frame is None else frame)
-        if not math.isfinite(at):
-            raise ValueError(f"frame: expected a finite number, got {frame!r}")
-        if name is None:
-            base = f"F_{at:g}"
-            name, n = base, 1
-            while name in self.markers:
-                n += 1
-                name = f"{base}.{n}"
-        self._check_name(name)
-        self.markers[name] = at
-        self._show_markers()
-        return name
-
-    def _check_name(self, name: str, old: str | None = None) -> None:
-        if not isinstance(name, str) or not name.strip():
-            raise ValueError("marker name: expected some text")
-        if name in self.markers and name != old:
-            raise ValueError(f"marker name: {name!r} is taken")
+        returns its name. A name in use is refused. One undo step."""
+        added: str = self._document.add_marker(frame, name)
+        return added
 
     def rename_marker(self, old: str, new: str) -> None:
         """Rename marker ``old`` to ``new`` (refused if ``new`` names another marker)."""
-        if old not in self.markers:
-            raise ValueError(f"marker: no marker {old!r}")
-        self._check_name(new, old)
-        self.markers = {(new if k == old else k): v for k, v in self.markers.items()}
-        self._show_markers()
+        self._document.rename_marker(old, new)
 
     def move_marker(self, name: str, frame: float) -> None:
-        """Put marker ``name`` at ``frame``."""
-        if name not in self.markers:
-            raise ValueError(f"marker: no marker {name!r}")
-        self.markers[name] = float(frame)
-        self._show_markers()
+        """Put marker ``name`` at ``frame`` (one undo step)."""
+        self._document.move_marker(name, frame)
 
     def delete_marker(self, name: str) -> None:
-        """Remove marker ``name``."""
-        if self.markers.pop(name, None) is None:
-            raise ValueError(f"marker: no marker {name!r}")
-        self._show_markers()
+        """Remove marker ``name`` (one undo step)."""
+        self._document.delete_marker(name)
 
     def _delete_marker_here(self) -> None:
         frame = float(self._document.current_frame)
@@ -1071,10 +1081,6 @@ class Timeline(QWidget):
 
     def _show_markers(self) -> None:
         self.ruler.set_markers(self.markers)
-
-    def _forget_markers(self) -> None:
-        self.markers = {}
-        self._show_markers()
 
     def _preview_here(self, *, start: bool) -> None:
         frame = float(self._document.current_frame)
@@ -1180,6 +1186,8 @@ class Timeline(QWidget):
 
     def _scene_replaced(self) -> None:
         self._settings_changed()
+        self._show_markers()
+        self.ruler.set_preview_range(self.playback.preview_range)
         self.frame_spin.set_quietly(float(self._document.current_frame))
         self._refresh_keys()
 
@@ -1189,5 +1197,6 @@ class Timeline(QWidget):
     def _on_change(self, change: DocumentChange) -> None:
         if change.settings:
             self._settings_changed()
+            self._show_markers()
         if change.redraws and change.touches(self._document.selected_object or ""):
             self._refresh_keys()

@@ -1260,6 +1260,8 @@ EDITS = {
     "paste_keys": lambda d: d.paste_keys("ball", "x", _clipboard(d), 21.0),
     "set_frame_range": lambda d: d.set_frame_range(0.0, 60.0),
     "set_fps": lambda d: d.set_fps(30.0),
+    "add_marker": lambda d: d.add_marker(12.0, "contact"),
+    "set_preview_range": lambda d: d.set_preview_range((5.0, 20.0)),
     "set_render_settings": lambda d: d.set_render_settings(
         RenderSettings(width=640, height=480, background="#000000", grid=False)
     ),
@@ -1297,6 +1299,7 @@ EDITS["set_channel_value"] = lambda d: d.set_channel_value("cart", "glow", 0.5)
 EDITS["key_pending"] = lambda d: (d.set_pending({("ball", "x"): 3.0}), d.key_pending())
 EDITS_TESTED_ALONE = {"add_camera", "convert_to_keys", "rename_channel", "set_easing", "run_script"}
 EDITS_TESTED_ALONE |= {"set_rotation_key", "insert_rotation_key", "delete_rotation_key"}
+EDITS_TESTED_ALONE |= {"rename_marker", "move_marker", "delete_marker"}  # test_timeline_settings
 """Edits that need a scene of their own (tested below, in test_channel_operations, or run_script
 in tests/app/test_script_dock.py; one undo step each too)."""
 

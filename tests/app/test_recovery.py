@@ -19,6 +19,7 @@ from app.document import Document
 from app.preferences import Preferences
 from app.recovery import RecoveryWriter, find_recoveries
 from core.render import RenderSettings
+from core.scene import Marker
 from core.scene_io import load_scene, scene_to_dict
 from core.timing import EaseTiming
 from tests import kill_editor
@@ -291,3 +292,35 @@ def test_expression_channels_and_key_shapes_survive_recovery_with_their_steps(qt
         seen.append(scene_to_dict(again.scene))
     assert seen[-1] == start
     assert any("wobble" in obj.get("tracks", {}) for s in seen for obj in s["objects"])
+
+
+def test_markers_and_the_preview_range_survive_recovery_with_their_steps(qtbot, tmp_path):
+    scene = build_scene()
+    scene.markers = [Marker("start", 1.0)]
+    doc = Document(scene)
+    start = scene_to_dict(doc.scene)
+    doc.add_marker(12.0, "contact")
+    doc.move_marker("start", 4.0)
+    doc.rename_marker("contact", "hit")
+    doc.set_preview_range((5.0, 30.0))
+    doc.delete_marker("start")
+    again = _recovered(tmp_path / "recovery", doc)
+    assert again.scene.markers == (Marker("hit", 12.0),)
+    assert again.scene.preview_range == (5.0, 30.0)
+    texts = [doc.undo_stack.text(i) for i in range(doc.undo_stack.count())]
+    assert [again.undo_stack.text(i) for i in range(again.undo_stack.count())] == texts
+    while again.undo_stack.canUndo():
+        doc.undo()
+        again.undo()
+        assert again.scene.markers == doc.scene.markers
+        assert again.scene.preview_range == doc.scene.preview_range
+    assert scene_to_dict(again.scene) == start
+
+
+def test_a_recovery_step_written_before_markers_were_kept_reads_with_none():
+    from app.recovery import _settings_from_form
+
+    render = {"size": [1280, 720]}
+    before, after = _settings_from_form([[24, [1, 9], render], [30, [1, 9]]])
+    assert before[3:] == ((), None) and after[3:] == ((), None)
+    assert after[0] == 30.0 and after[2] == RenderSettings()

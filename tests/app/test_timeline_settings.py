@@ -1,6 +1,6 @@
-"""The timeline's scene settings and editor state, as an animator uses them: fps typed in (one
-undo step), a preview range that playback loops inside, named markers (add, rename, move by
-drag, delete, jump)."""
+"""The timeline's scene settings, as an animator uses them: fps typed in (one undo step), a
+preview range that playback loops inside, named markers (add, rename, move by drag, delete,
+jump); the markers and the preview range are the scene's, each edit one undo step."""
 
 from __future__ import annotations
 
@@ -71,9 +71,12 @@ def test_playback_loops_inside_the_preview_range(timeline):
 
 
 def test_a_bad_preview_range_is_refused(timeline):
-    with pytest.raises(ValueError, match="preview range: expected finite first < last"):
+    with pytest.raises(ValueError, match="preview range: expected first < last"):
         timeline.playback.set_preview_range((20.0, 10.0))
+    with pytest.raises(ValueError, match="preview start: expected a finite number"):
+        timeline.playback.set_preview_range((float("nan"), 10.0))
     assert timeline.playback.preview_range is None
+    assert timeline._document.undo_stack.count() == 0
 
 
 def test_the_preview_range_is_set_at_the_current_frame_and_drawn(timeline, qtbot):
@@ -90,7 +93,19 @@ def test_the_preview_range_is_set_at_the_current_frame_and_drawn(timeline, qtbot
     assert shaded.pixelColor(x, 3).lightness() < plain.pixelColor(x, 3).lightness()
     timeline.clear_preview_action.trigger()
     assert timeline.playback.preview_range is None
-    assert document.undo_stack.count() == 0  # editor state: no undo step
+    stack = document.undo_stack
+    texts = [stack.text(i) for i in range(stack.count())]
+    assert texts == ["Set preview range", "Set preview range", "Clear preview range"]
+    document.undo()
+    assert timeline.playback.preview_range == (50.0, 120.0) == document.scene.preview_range
+    assert timeline.ruler.grab().toImage().pixelColor(x, 3).lightness() < (
+        plain.pixelColor(x, 3).lightness()
+    ), "undo shades the ruler again"
+    document.undo()
+    assert timeline.playback.preview_range == (50.0, 240.0)
+    document.redo()
+    document.redo()
+    assert timeline.playback.preview_range is None
 
 
 def test_markers_are_added_renamed_moved_by_drag_jumped_to_and_deleted(
@@ -127,4 +142,44 @@ def test_markers_are_added_renamed_moved_by_drag_jumped_to_and_deleted(
     assert timeline.markers == {"impact": 90.0}
     with pytest.raises(ValueError, match="no marker 'gone'"):
         timeline.rename_marker("gone", "x")
-    assert document.undo_stack.count() == 0
+    stack = document.undo_stack
+    assert [stack.text(i) for i in range(stack.count())] == [
+        "Add marker F_30",
+        "Add marker impact",
+        "Rename marker F_30",
+        "Move marker anticipation",
+        "Delete marker anticipation",
+    ], "one undo step per edit; the drag is one step"
+    for expected in (
+        {"anticipation": 40.0, "impact": 90.0},
+        {"anticipation": 30.0, "impact": 90.0},
+        {"F_30": 30.0, "impact": 90.0},
+        {"F_30": 30.0},
+        {},
+    ):
+        document.undo()
+        assert timeline.markers == expected == timeline.ruler._markers
+    document.redo()
+    assert timeline.markers == {"F_30": 30.0}
+
+
+def test_the_document_refuses_bad_marker_edits_naming_the_reason_and_adds_no_step():
+    document = Document(Scene.load(EXAMPLES / "showcase.json"))
+    document.add_marker(10.0, "hit")
+    for call, message in (
+        (lambda: document.add_marker(12.0, "hit"), "marker name: 'hit' is taken"),
+        (lambda: document.add_marker(12.0, "  "), "marker name: expected some text"),
+        (lambda: document.add_marker(float("inf")), "marker frame: expected a finite number"),
+        (lambda: document.rename_marker("miss", "x"), "marker: no marker 'miss'"),
+        (lambda: document.move_marker("hit", float("nan")), "marker frame: expected a finite"),
+        (lambda: document.delete_marker("miss"), "marker: no marker 'miss'"),
+        (lambda: document.add_marker(2e9, "far"), "marker 'far' frame: 2e\\+09 is outside"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            call()
+    assert document.undo_stack.count() == 1
+    assert [(m.name, m.frame) for m in document.scene.markers] == [("hit", 10.0)]
+    document.add_marker(10.0)
+    assert document.add_marker(10.0) == "F_10.2", "a generated name is made unique"
+    document.move_marker("hit", 10.0)  # no change: no step
+    assert document.undo_stack.count() == 3
