@@ -81,7 +81,7 @@ class ScriptDock(QWidget):
         buttons = QHBoxLayout()
         buttons.addWidget(self.open_button)
         buttons.addWidget(self.run_button)
-        buttons.addWidget(self.path_label, 1)
+        buttons.addStretch(1)
         split = QSplitter(Qt.Orientation.Vertical)
         split.addWidget(self.source)
         split.addWidget(self.output)
@@ -91,6 +91,7 @@ class ScriptDock(QWidget):
         layout.setContentsMargins(4, 4, 4, 4)
         layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)  # the dock sizes it
         layout.addLayout(buttons)
+        layout.addWidget(self.path_label)  # a row of its own: the dock is often narrow
         layout.addWidget(split, 1)
         layout.addWidget(self.status)
 

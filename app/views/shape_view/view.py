@@ -38,12 +38,14 @@ from app import theme
 from app.changes import DocumentChange
 from app.document import Document
 from app.views.drag import Drag, EditSteps, Modifiers
+from app.views.elided import ElidedLabel
 from app.views.plot_items import (
     FINISH,
     START,
     DragPoints,
     PointerDrag,
     cosmetic_pen,
+    keep_name,
     row_widget,
     skip_hover_while_dragging,
     style_plot,
@@ -87,8 +89,7 @@ class ShapeView(QWidget):
         self._drag: Drag | None = None
         self._message = ""
 
-        self.title_label = QLabel()
-        self.title_label.setMinimumWidth(1)
+        self.title_label = ElidedLabel()
         self.key_box = QComboBox()
         self.key_box.setToolTip("The key shape to edit")
         self.key_box.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
@@ -534,11 +535,14 @@ class ShapeView(QWidget):
         if name is None:
             self.title_label.setText("No object selected")
         elif keys is None:
-            self.title_label.setText(f"<b>{name}</b> has no shape: New key draws one")
+            self.title_label.setText(f"<b>{name}</b> has no shape")
+            self.title_label.setToolTip(f"{name} has no key shape: New key draws one")
         else:
             timing = " (morph track)" if MORPH_CHANNEL in self._channels() else ""
             self.title_label.setText(f"<b>{name}</b> · {keys.point_count} points{timing}")
         self._fill_key_box(keys)
+        self.key_box.setVisible(keys is not None)  # an empty list would only crowd the title
+        keep_name(self.title_label, name)
         for widget in (self.close_button, self.open_button):
             widget.setEnabled(self._draft is not None)
         self.new_button.setEnabled(name is not None and self._draft is None)
