@@ -17,7 +17,7 @@ from PySide6.QtWidgets import QFormLayout, QGroupBox, QLabel, QWidget
 
 from app import theme
 from app.views import gizmo
-from app.views.number_field import NumberField
+from app.views.number_field import FIELD_MIN_WIDTH, NumberField
 from core.scene import BANK_CHANNEL, FOV_CHANNEL, POSITION_CHANNELS, SCALE_CHANNEL, Camera
 
 if TYPE_CHECKING:
@@ -116,7 +116,7 @@ class ChannelSection(QGroupBox):
             field = NumberField(_TIPS.get(channel, f"{channel} at the current frame") + _HOW)
             field.setRange(-_LIMIT, _LIMIT)
             field.setDecimals(4)
-            field.setMinimumWidth(56)
+            field.setMinimumWidth(FIELD_MIN_WIDTH)
             field.valueChanged.connect(lambda value, c=channel: self._on_value(c, value))
             self._form.insertRow(row, channel, field)
             self.fields[channel] = field

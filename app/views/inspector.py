@@ -44,7 +44,7 @@ from app.views import gizmo
 from app.views.channel_section import ChannelSection
 from app.views.look_section import LookSection
 from app.views.motion_panel import MotionPanel
-from app.views.number_field import NumberField
+from app.views.number_field import FIELD_MIN_WIDTH, TYPING_TIP, NumberField
 from app.views.rotation_key_box import RotationKeyBox
 from core.expressions import ExpressionError, parse
 from core.scene import POSITION_CHANNELS
@@ -58,16 +58,17 @@ if TYPE_CHECKING:
 
 __all__ = ["Inspector"]
 
+COMBO_MIN_CHARACTERS = 3
+"""Characters the inspector's choice boxes may shrink to (the full choice shows when open)."""
 _LIMIT = 1e9
 _SAME_FRAME = 1e-9
-_TYPING_TIP = "\nTakes arithmetic (2*3, 1e6) and changes (+=5, -=5, *=2)"
 
 
 def _spin(tooltip: str, decimals: int = 3) -> NumberField:
-    spin = NumberField(tooltip + _TYPING_TIP)
+    spin = NumberField(tooltip + TYPING_TIP)
     spin.setRange(-_LIMIT, _LIMIT)
     spin.setDecimals(decimals)
-    spin.setMinimumWidth(56)
+    spin.setMinimumWidth(FIELD_MIN_WIDTH)
     return spin
 
 
@@ -142,7 +143,8 @@ class Inspector(QWidget):
         for channel, spin in self.channel_spins.items():
             spin.valueChanged.connect(lambda value, c=channel: self._on_channel_value(c, value))
             position_layout.addWidget(spin, 1)
-        form.addRow("Place", position_row)
+        form.addRow(QLabel("Place"))
+        form.addRow(position_row)  # three fields: a row of their own
 
         # -- key -----------------------------------------------------------------------------
         self.key_box = QGroupBox("Key")
@@ -197,7 +199,7 @@ class Inspector(QWidget):
 
         content = QWidget()
         column = QVBoxLayout(content)
-        column.setContentsMargins(6, 6, 6, 6)
+        column.setContentsMargins(3, 6, 3, 6)
         column.addWidget(self.key_box)
         self.rotation_box = RotationKeyBox(document, content)
         column.addWidget(self.rotation_box)
@@ -211,10 +213,15 @@ class Inspector(QWidget):
         self.look_section = LookSection(document)
         column.addWidget(self.look_section)
         column.addStretch(1)
+        for combo in content.findChildren(QComboBox):  # the longest choice must not widen it
+            combo.setSizeAdjustPolicy(
+                QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
+            )
+            combo.setMinimumContentsLength(COMBO_MIN_CHARACTERS)
         scroll = QScrollArea(self)
         scroll.setWidgetResizable(True)
         scroll.setFrameShape(QScrollArea.Shape.NoFrame)
-        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded)
         scroll.setWidget(content)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)

@@ -10,10 +10,8 @@ from typing import TYPE_CHECKING, Any
 from PySide6.QtCore import QRegularExpression, QSignalBlocker
 from PySide6.QtGui import QColor, QRegularExpressionValidator
 from PySide6.QtWidgets import (
-    QAbstractSpinBox,
     QColorDialog,
     QComboBox,
-    QDoubleSpinBox,
     QFormLayout,
     QGroupBox,
     QHBoxLayout,
@@ -24,6 +22,7 @@ from PySide6.QtWidgets import (
 )
 
 from app import theme
+from app.views.number_field import FIELD_MIN_WIDTH, TYPING_TIP, NumberField
 from core.scene import FOV_CHANNEL, MODELS, VISIBLE_CHANNEL, Camera
 
 if TYPE_CHECKING:
@@ -32,13 +31,12 @@ if TYPE_CHECKING:
 __all__ = ["LookSection"]
 
 
-def _spin(tooltip: str, low: float, high: float, decimals: int = 3) -> QDoubleSpinBox:
-    spin = QDoubleSpinBox()
+def _spin(tooltip: str, low: float, high: float, decimals: int = 3) -> NumberField:
+    spin = NumberField(tooltip + TYPING_TIP)
     spin.setRange(low, high)
     spin.setDecimals(decimals)
-    spin.setKeyboardTracking(False)
-    spin.setStepType(QAbstractSpinBox.StepType.AdaptiveDecimalStepType)
-    spin.setToolTip(tooltip)
+    spin.set_trim_zeros(True)
+    spin.setMinimumWidth(FIELD_MIN_WIDTH)
     return spin
 
 

@@ -24,10 +24,8 @@ import numpy as np
 from PySide6.QtCore import QSignalBlocker, Qt
 from PySide6.QtGui import QActionGroup
 from PySide6.QtWidgets import (
-    QAbstractSpinBox,
     QCheckBox,
     QComboBox,
-    QDoubleSpinBox,
     QGridLayout,
     QGroupBox,
     QLabel,
@@ -40,6 +38,7 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.changes import DocumentChange
 from app.views.ease_view.model import PRESET_TIPS, PRESETS
+from app.views.number_field import FIELD_MIN_WIDTH, TYPING_TIP, NumberField
 from core.orientation import (
     WORLD_UP,
     FixedOrientation,
@@ -231,14 +230,12 @@ def orientation_for(
 # --- the widget --------------------------------------------------------------------------------
 
 
-def _frame_spin(tooltip: str) -> QDoubleSpinBox:
-    spin = QDoubleSpinBox()
+def _frame_spin(tooltip: str) -> NumberField:
+    spin = NumberField(tooltip + TYPING_TIP)
     spin.setRange(-_FIELD_LIMIT, _FIELD_LIMIT)
     spin.setDecimals(2)
-    spin.setKeyboardTracking(False)
-    spin.setButtonSymbols(QAbstractSpinBox.ButtonSymbols.NoButtons)
-    spin.setMinimumWidth(56)
-    spin.setToolTip(tooltip)
+    spin.set_trim_zeros(True)
+    spin.setMinimumWidth(FIELD_MIN_WIDTH)
     return spin
 
 
@@ -261,11 +258,11 @@ class MotionPanel(QWidget):
                 self.timing_combo.count() - 1, _TIPS[key], Qt.ItemDataRole.ToolTipRole
             )
         self.timing_combo.setToolTip("How the object moves along its path (one undo step)")
-        grid.addWidget(QLabel("Kind"), 0, 0)
-        grid.addWidget(self.timing_combo, 0, 1)
+        grid.addWidget(QLabel("Kind"), 0, 0, 1, 2)
+        grid.addWidget(self.timing_combo, 1, 0, 1, 2)  # a row of its own: the name reads whole
         self.field_labels: dict[str, QLabel] = {}
-        self.field_spins: dict[str, QDoubleSpinBox] = {}
-        for row, (name, label) in enumerate(FIELD_LABELS.items(), start=1):
+        self.field_spins: dict[str, NumberField] = {}
+        for row, (name, label) in enumerate(FIELD_LABELS.items(), start=2):
             self.field_labels[name] = QLabel(label)
             tip = _FIELD_TIPS[name].capitalize()
             spin = _frame_spin(f"{tip} this frame (Enter or Apply sets the timing)")
@@ -276,10 +273,10 @@ class MotionPanel(QWidget):
         self.apply_button = QPushButton("Apply")
         self.apply_button.setToolTip("Set the timing to the frames typed (one undo step)")
         self.apply_button.clicked.connect(self.apply_timing)
-        grid.addWidget(self.apply_button, len(FIELD_LABELS) + 1, 1)
+        grid.addWidget(self.apply_button, len(FIELD_LABELS) + 2, 0, 1, 2)
         self.timing_note = QLabel()
         self.timing_note.setWordWrap(True)
-        grid.addWidget(self.timing_note, len(FIELD_LABELS) + 2, 0, 1, 2)
+        grid.addWidget(self.timing_note, len(FIELD_LABELS) + 3, 0, 1, 2)
         grid.setColumnStretch(1, 1)
         column.addWidget(self.timing_box)
 
@@ -313,14 +310,14 @@ class MotionPanel(QWidget):
         )
         self.bank_label = QLabel()
         self.bank_label.setWordWrap(True)
-        form.addWidget(QLabel("Mode"), 0, 0)
-        form.addWidget(self.orientation_combo, 0, 1)
-        form.addWidget(self.upright_box, 1, 1)
-        form.addWidget(self.target_label, 2, 0)
-        form.addWidget(self.target_combo, 2, 1)
-        form.addWidget(self.pick_button, 3, 1)
-        form.addWidget(self.bank_button, 4, 1)
-        form.addWidget(self.bank_label, 5, 0, 1, 2)
+        form.addWidget(QLabel("Mode"), 0, 0, 1, 2)
+        form.addWidget(self.orientation_combo, 1, 0, 1, 2)  # a row of its own, as the kind's
+        form.addWidget(self.upright_box, 2, 1)
+        form.addWidget(self.target_label, 3, 0)
+        form.addWidget(self.target_combo, 3, 1)
+        form.addWidget(self.pick_button, 4, 1)
+        form.addWidget(self.bank_button, 5, 0, 1, 2)
+        form.addWidget(self.bank_label, 6, 0, 1, 2)
         form.setColumnStretch(1, 1)
         column.addWidget(self.orientation_box)
 
@@ -470,6 +467,9 @@ class MotionPanel(QWidget):
         if obj is None or not isinstance(obj.position, PathMotion) or kind is None:
             return
         names = [name for name, spin in self.field_spins.items() if spin.isVisibleTo(self)]
+        taken = [self.field_spins[name].take_text() for name in names]  # each, even after a no
+        if not all(taken):
+            return  # a field refused its text and shows why (Enter comes before its own take)
         fields = {name: self.field_spins[name].value() for name in names}
         try:
             timing = timing_from_fields(str(kind), fields)

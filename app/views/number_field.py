@@ -62,6 +62,12 @@ def evaluate_number(text: str, current: float = 0.0) -> float:
     return value
 
 
+TYPING_TIP = "\nTakes arithmetic (2*3, 1e6) and changes (+=5, -=5, *=2)"
+"""Appended to a number field's tooltip: what it takes besides a plain number."""
+FIELD_MIN_WIDTH = 40
+"""Pixels a number field may shrink to: side columns stay narrow and the graph editor wide."""
+
+
 class NumberField(QLineEdit):
     """A number entry that takes arithmetic and relative changes (module doc)."""
 
@@ -76,6 +82,7 @@ class NumberField(QLineEdit):
         self._decimals = 3
         self._step = 1.0
         self._trim = False
+        self._special = ""
         self._tip = tooltip
         self._error = ""
         self.setToolTip(tooltip)
@@ -120,6 +127,16 @@ class NumberField(QLineEdit):
         self._trim = bool(on)
         self._show()
 
+    def setSpecialValueText(self, text: str) -> None:
+        """Show ``text`` for the minimum value (e.g. "none" for a far clip of 0), and take it
+        typed back as the minimum, as a spin box does."""
+        self._special = str(text)
+        self._show()
+
+    def lineEdit(self) -> NumberField:
+        """The field itself (it is the line edit; spin boxes have one inside)."""
+        return self
+
     def clear_value(self) -> None:
         """Show nothing (no value to edit: the field is disabled); the next ``setValue`` shows
         its value whatever it is."""
@@ -138,6 +155,8 @@ class NumberField(QLineEdit):
 
     def text_for(self, value: float) -> str:
         """How a value is shown."""
+        if self._special and value == self._minimum:
+            return self._special
         text = f"{value:.{self._decimals}f}"
         if self._trim and "." in text:
             text = text.rstrip("0").rstrip(".")
@@ -171,7 +190,8 @@ class NumberField(QLineEdit):
             self._set_error("")
             return True
         try:
-            value = evaluate_number(text, self._value)
+            special = self._special and text.strip().lower() == self._special.lower()
+            value = self._minimum if special else evaluate_number(text, self._value)
         except ValueError as error:
             self._set_error(str(error))
             return False

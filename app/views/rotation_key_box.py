@@ -16,9 +16,7 @@ from typing import Any
 import numpy as np
 from PySide6.QtCore import QSignalBlocker
 from PySide6.QtWidgets import (
-    QAbstractSpinBox,
     QComboBox,
-    QDoubleSpinBox,
     QFormLayout,
     QGroupBox,
     QLabel,
@@ -28,6 +26,7 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.changes import DocumentChange
 from app.document import Document
+from app.views.number_field import FIELD_MIN_WIDTH, TYPING_TIP, NumberField
 from core.euler import EULER_ORDERS
 
 __all__ = ["RotationKeyBox"]
@@ -35,15 +34,12 @@ __all__ = ["RotationKeyBox"]
 _LIMIT = 1e6
 
 
-def _degrees(tooltip: str) -> QDoubleSpinBox:
-    spin = QDoubleSpinBox()
+def _degrees(tooltip: str) -> NumberField:
+    spin = NumberField(tooltip + TYPING_TIP)
     spin.setRange(-_LIMIT, _LIMIT)
     spin.setDecimals(3)
-    spin.setSuffix("°")
-    spin.setKeyboardTracking(False)
-    spin.setStepType(QAbstractSpinBox.StepType.AdaptiveDecimalStepType)
-    spin.setToolTip(tooltip)
-    spin.setMinimumWidth(56)
+    spin.set_trim_zeros(True)
+    spin.setMinimumWidth(FIELD_MIN_WIDTH)
     return spin
 
 
@@ -66,7 +62,6 @@ class RotationKeyBox(QGroupBox):
             "stay quaternions, so changing it changes no key"
         )
         self.frame_spin = _degrees("The rotation key's frame (Enter applies; one undo step)")
-        self.frame_spin.setSuffix("")
         self.angle_spins = tuple(
             _degrees(f"Rotation about {axis} in degrees (Enter applies; one undo step)")
             for axis in "XYZ"
@@ -79,7 +74,7 @@ class RotationKeyBox(QGroupBox):
         form.addRow("Order", self.order_combo)
         form.addRow("Frame", self.frame_spin)
         for axis, spin in zip("XYZ", self.angle_spins, strict=True):
-            form.addRow(axis, spin)
+            form.addRow(f"{axis} °", spin)
         form.addRow(self.message_label)
 
         self.order_combo.activated.connect(self._on_order)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QEvent, QPoint, Qt
 from PySide6.QtGui import QAction
-from PySide6.QtWidgets import QApplication
+from PySide6.QtWidgets import QApplication, QScrollArea
 
 from app.main_window import LAYOUTS, MainWindow
 from app.views.elided import ElidedLabel
@@ -55,6 +55,11 @@ def test_graph_plot_is_wide_and_every_control_fits_at_small_sizes(main_window, q
         assert widget.width() >= hint.width() - 1, key
         assert widget.height() >= hint.height() - 1, key
         assert dock.geometry().right() <= window.width(), key
+        for scroll in widget.findChildren(QScrollArea):  # the inspector's column, …
+            if scroll.isVisible() and scroll.widget() is not None:
+                need = scroll.widget().minimumSizeHint().width()
+                room = scroll.viewport().width()
+                assert need <= room, f"{key}: its content needs {need} px of {room}: cut off"
     path_view = window.views["path_view"]
     for control in (
         path_view.projection_box,
