@@ -174,3 +174,17 @@ def test_the_timeline_frame_fields_take_arithmetic_and_refuse_words(qtbot):
     qtbot.keyClick(timeline.start_spin, Qt.Key.Key_Return)
     assert document.scene.frame_range[0] == 1.0
     assert timeline.start_spin.text() == "start" and timeline.start_spin.error
+
+
+def test_a_special_text_shows_the_minimum_and_typed_back_is_the_minimum(field, qtbot):
+    field.setRange(0.0, 1e6)
+    field.setSpecialValueText("none")
+    field.setValue(0.0)
+    assert field.text() == "none"
+    taken: list[float] = []
+    field.valueChanged.connect(taken.append)
+    _type(qtbot, field, "300")
+    assert field.value() == 300.0 and field.text() == "300.000"
+    _type(qtbot, field, "None")
+    assert field.value() == 0.0 and taken == [300.0, 0.0] and field.text() == "none"
+    assert field.lineEdit() is field  # what spin-box code types into
