@@ -276,8 +276,16 @@ class Viewport(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``)."""
-        if change.structure is not None:  # objects came, went or changed names or parents
-            self._invalidate(None)
+        structure = change.structure
+        if structure is not None:  # objects came, went or changed names or parents
+            if structure.renamed or structure.reordered or set(structure.objects) - {
+                *structure.added,
+                *structure.removed,
+            }:
+                self._invalidate(None)  # a rename or re-parent moves what others draw
+            else:
+                for name in (*structure.added, *structure.removed):
+                    self._invalidate(name)  # the rest keep their paths (and the cached layer)
             has_camera = self._document.scene.camera is not None
             self.camera_action.setEnabled(has_camera)
             if not has_camera:

@@ -622,3 +622,23 @@ def test_crowded_labels_are_left_out_but_never_the_selected_ones_and_none_overla
         for a, b, c, d in boxes[i + 1 :]:
             assert not (a < right and left < c and b < bottom and top < d)
     assert len(viewport.painter.screen_origins) == 30  # every one still clickable
+
+
+def test_adding_an_object_keeps_the_layer_and_deleting_one_draws_it_without_its_path(
+    qtbot, paths_document
+):
+    document = paths_document
+    viewport = _show(qtbot, document)
+    viewport.repaint()
+    renders = viewport.layer_renders
+    document.add_object("newcomer")  # no path: nothing in the layer changes
+    after = _pixels(viewport)
+    assert viewport.layer_renders == renders
+    assert "newcomer" in viewport.drawn_poses
+    assert after == _fresh(qtbot, viewport, document)
+    document.delete_objects(["rail"])  # its path leaves the layer
+    gone = _pixels(viewport)
+    assert "rail" not in viewport.layer_paths
+    assert gone == _fresh(qtbot, viewport, document)
+    document.undo()
+    assert _pixels(viewport) == after
