@@ -278,10 +278,15 @@ class Viewport(QWidget):
         """Follow an edit by its records (``app.changes``)."""
         structure = change.structure
         if structure is not None:  # objects came, went or changed names or parents
-            if structure.renamed or structure.reordered or set(structure.objects) - {
-                *structure.added,
-                *structure.removed,
-            }:
+            if (
+                structure.renamed
+                or structure.reordered
+                or set(structure.objects)
+                - {
+                    *structure.added,
+                    *structure.removed,
+                }
+            ):
                 self._invalidate(None)  # a rename or re-parent moves what others draw
             else:
                 for name in (*structure.added, *structure.removed):
