@@ -12,6 +12,7 @@ Where pasted keys go (``paste_targets``) is a plain rule, kept here with the key
 from __future__ import annotations
 
 from collections.abc import Callable, Collection, Iterable, Mapping
+from functools import cache
 from typing import TypeVar, cast
 
 import numpy as np
@@ -266,8 +267,10 @@ def menu_action(menu: QMenu, name: str) -> QAction:
     raise KeyError(name)
 
 
+@cache
 def interpolation_icon(name: str, size: tuple[int, int] = (28, 18)) -> QIcon:
-    """A small picture of a segment interpolation: its curve from (0, 0) to (1, 1)."""
+    """A small picture of a segment interpolation: its curve from (0, 0) to (1, 1) (drawn once:
+    the graph editor's and the window's Key menus show the same)."""
     width, height = size
     pixmap = QPixmap(width, height)
     pixmap.fill(QColor(0, 0, 0, 0))
