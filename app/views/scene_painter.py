@@ -997,19 +997,30 @@ class ScenePainter:
         bases = [
             theme.SELECTION if k == selected else c for k, c in zip(names, colours, strict=True)
         ]
-        owners, faces = owner.tolist(), closed.tolist()
-        corners, lights = xy.tolist(), light.tolist()
-        brush = pen = None
-        for t in order.tolist():
-            base = bases[owners[t]]
-            if (b := _model_brush(base, lights[t])) is not brush:
-                painter.setBrush(brush := b)
+        # Each triangle's style (its object's base colour, its light, closed or not), the few
+        # distinct ones made into a brush and pen once; then one draw per triangle, in depth order.
+        base_names = list(dict.fromkeys(bases))
+        base_of = np.array([base_names.index(b) for b in bases], dtype=np.intp)[owner]
+        combos, style = np.unique(
+            np.column_stack([base_of, light, closed]), axis=0, return_inverse=True
+        )
+        styles = []
+        for b, shade, face in combos.tolist():
+            base = base_names[int(b)]
             # A closed model's faces are outlined in their own shade: a solid, not a wireframe.
-            p = _face_outline(base, lights[t]) if faces[t] else _model_outline(base)
-            if p is not pen:
-                painter.setPen(pen := p)
-            (x0, y0), (x1, y1), (x2, y2) = corners[t]
-            painter.drawPolygon([QPointF(x0, y0), QPointF(x1, y1), QPointF(x2, y2)])
+            outline = _face_outline(base, shade) if face else _model_outline(base)
+            styles.append((_model_brush(base, shade), outline))
+        polygon = fn.create_qpolygonf(3)
+        corners = fn.ndarray_from_qpolygonf(polygon)
+        last = -1
+        style = style.reshape(-1)
+        for t in order.tolist():
+            if (k := int(style[t])) != last:
+                last = k
+                painter.setBrush(styles[k][0])
+                painter.setPen(styles[k][1])
+            corners[:] = xy[t]
+            painter.drawPolygon(polygon)
         painter.setBrush(Qt.BrushStyle.NoBrush)
         axes = np.array([self.settings.axes or m == "axes" for m in models]) & ~np.isin(
             models, ("none", "shape")
