@@ -200,6 +200,8 @@ _COLUMN = {column.name: column for column in KEY_COLUMNS}
 _PARAMETERS = tuple(c for c in KEY_COLUMNS if c.kind == "number" and c.default is not None)
 _TANGENT = _COLUMN["tangent"]
 _INTERPOLATION = _COLUMN["interpolation"]
+_NATURAL_CODE = _TANGENT.code("natural")
+_LOCAL_MIN_KEYS = 64  # shorter tracks recompute their handles and tables whole
 
 
 @dataclass(frozen=True)
@@ -330,6 +332,16 @@ class _KeysView(Sequence[Key]):
         return f"<{len(self)} keys of {self._track!r}>"
 
 
+@dataclass(frozen=True)
+class _Local:
+    """What a local edit leaves reusable (``Track._invalidate``): the keys whose columns may
+    differ from the state before it (its own keys until the handles are computed, then also
+    the neighbours whose handles were recomputed), and that state's tables, if built."""
+
+    rows: IndexArray
+    segments: _Segments | None
+
+
 class _Segments:
     """Per-segment evaluation tables of a track, built once per edit."""
 
@@ -380,6 +392,33 @@ class _Segments:
         self.cells = np.empty(0, dtype=np.complex128)
         self.tabled = not self.needs_solve
 
+    def spliced(self, track: Track, rows: IndexArray) -> _Segments:
+        """The tables of ``track``, which differs from the track of these tables only in the
+        keys ``rows`` (same count, same order): the segments touching them built again, the
+        others copied; each row is computed alone, so the bits are those of a whole build."""
+        m = self.x0.size
+        s0, s1 = max(int(rows[0]) - 1, 0), min(int(rows[-1]), m - 1)
+        if m != len(track) - 1 or s1 < s0:
+            return _Segments(track)
+        part = Track()
+        part._columns = {name: data[s0 : s1 + 2] for name, data in track._columns.items()}
+        part._dirty = False
+        fresh = _Segments(part)
+        out = _Segments.__new__(_Segments)
+        for name, value in vars(self).items():
+            if name not in _WHOLE_TABLES and isinstance(value, np.ndarray):
+                value = value.copy()
+                value[s0 : s1 + 1] = getattr(fresh, name)
+            setattr(out, name, value)
+        out.kinds = np.unique(out.code).tolist()
+        out.needs_solve = bool(np.any(out.solve))
+        out.cells = np.empty(0, dtype=np.complex128)
+        out.tabled = not out.needs_solve
+        before = np.append(self.x0[s0 : s1 + 1], self.x1[s1])
+        same = np.array_equal(track._frames[s0 : s1 + 2], before)
+        out.grid = self.grid if same else _bucket_grid(track._frames)
+        return out
+
     def use_table(self, count: int) -> bool:
         """Whether a solve of count samples starts from the inverse table (building it once).
 
@@ -419,6 +458,10 @@ class _Segments:
         self.cells.imag[flat] = beta.ravel()
 
 
+_WHOLE_TABLES = frozenset({"cells", "cell_base", "grid", "kinds", "needs_solve", "tabled"})
+"""``_Segments`` fields of the whole track, not of one segment each (``spliced`` redoes them)."""
+
+
 def _x_coefficients(a: Any, c: Any) -> tuple[Any, Any, Any]:
     """Power-basis (u³, u², u) coefficients of x(u) on [0, 1] with handle frames a and c there."""
     return 1.0 + 3.0 * (a - c), 3.0 * c - 6.0 * a, 3.0 * a
@@ -451,7 +494,15 @@ class Track:
     ``TrackEdit``.
     """
 
-    __slots__ = ("_columns", "_dirty", "_extrapolation", "_names", "_segments", "_smoothing")
+    __slots__ = (
+        "_columns",
+        "_dirty",
+        "_extrapolation",
+        "_local",
+        "_names",
+        "_segments",
+        "_smoothing",
+    )
 
     def __init__(self) -> None:
         """An empty shell: build tracks with ``from_keys`` or ``from_columns``."""
@@ -462,6 +513,7 @@ class Track:
         self._smoothing = "none"
         self._dirty = True
         self._segments: _Segments | None = None
+        self._local: _Local | None = None
         self._names: dict[str, tuple[str, ...]] = {}
 
     # --- construction ------------------------------------------------------------------------
@@ -623,6 +675,7 @@ class Track:
         self._extrapolation = delta.extrapolation[1 if forward else 0]
         self._smoothing = delta.smoothing[1 if forward else 0]
         self._segments = None
+        self._local = None
         self._dirty = False  # the stored handles are the computed ones of that state
         return record
 
@@ -643,6 +696,7 @@ class Track:
         other._names = dict(self._names)
         other._dirty = self._dirty
         other._segments = self._segments
+        other._local = self._local
         return other
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Track:
@@ -1235,14 +1289,24 @@ class Track:
         else:
             keep[:] = True
         rows = np.flatnonzero(keep)
-        order = rows[np.argsort(frames[rows], kind="stable")]
-        if np.any(np.diff(frames[order]) <= 0.0):
-            raise ValueError(f"dframe: moving by {df!r} makes keys share a frame")
-        columns = {name: data[order] for name, data in self._columns.items()}
-        columns.update(
-            frames=frames[order], values=values[order], left=left[order], right=right[order]
-        )
-        self._assign(columns)
+        if rows.size == keep.size and bool(np.all(np.diff(frames) > 0.0)):
+            # Every key kept, in order: the other columns stay shared, only the moved keys
+            # changed (handles and tables are then redone next to them alone).
+            order = rows
+            columns = dict(self._columns)
+            if df != 0.0:
+                columns["frames"] = frames
+            columns.update(values=values, left=left, right=right)
+            self._assign(columns, chosen)
+        else:
+            order = rows[np.argsort(frames[rows], kind="stable")]
+            if np.any(np.diff(frames[order]) <= 0.0):
+                raise ValueError(f"dframe: moving by {df!r} makes keys share a frame")
+            columns = {name: data[order] for name, data in self._columns.items()}
+            columns.update(
+                frames=frames[order], values=values[order], left=left[order], right=right[order]
+            )
+            self._assign(columns)
         index_map = np.full(len(moved), -1, dtype=np.intp)
         index_map[order] = np.arange(order.size)
         return self._record(start, index_map, index_map[chosen])
@@ -1424,8 +1488,12 @@ class Track:
                 fields[column.field] = float(item)
         return Key(**fields)
 
-    def _assign(self, columns: Mapping[str, ArrayLike]) -> None:
-        """Replace every column (fresh read-only copies) and mark the handles for recomputation."""
+    def _assign(self, columns: Mapping[str, ArrayLike], changed: IndexArray | None = None) -> None:
+        """Replace every column (fresh read-only copies) and mark the handles for recomputation.
+
+        ``changed``: the only keys whose columns differ (same keys, same order): the handles and
+        tables are then recomputed next to them alone where that gives the same bits (``_Local``).
+        """
         validate.bounded(columns["frames"], "frames", validate.MAX_FRAME, "the frames")
         for name in ("values", "left", "right"):
             validate.bounded(columns[name], name, validate.MAX_MAGNITUDE, "the values")
@@ -1438,7 +1506,7 @@ class Track:
             for column in KEY_COLUMNS
         }
         self._names = {}
-        self._invalidate()
+        self._invalidate(changed)
 
     def _replace(self, **columns: Any) -> None:
         """_assign with some columns changed and the others kept."""
@@ -1449,7 +1517,16 @@ class Track:
     def _select(self, rows: IndexArray) -> None:
         self._assign({name: data[rows] for name, data in self._columns.items()})
 
-    def _invalidate(self) -> None:
+    def _invalidate(self, changed: IndexArray | None = None) -> None:
+        """Mark handles and tables stale; with ``changed`` (the keys an edit changed, the others
+        as they were), keep what the next recomputation needs to redo only their neighbourhood."""
+        local = None
+        if changed is not None and changed.size:
+            if not self._dirty:
+                local = _Local(changed, self._segments)
+            elif self._local is not None:  # a second edit before the handles were computed
+                local = _Local(np.union1d(self._local.rows, changed), self._local.segments)
+        self._local = local
         self._dirty = True
         self._segments = None
 
@@ -1457,6 +1534,10 @@ class Track:
         """Recompute the handles of the computed tangent modes if the keys changed."""
         if not self._dirty:
             return
+        local = self._local
+        if local is not None and self._local_handles(local.rows):
+            return
+        self._local = None  # handles anywhere may change: the tables are built whole
         # The stored codes (``_TANGENT`` indexes TANGENT_MODES): no names made and read back.
         left, right = compute_handles(
             self._frames,
@@ -1472,9 +1553,53 @@ class Track:
         self._columns["right"] = _frozen(right)
         self._dirty = False
 
+    def _local_handles(self, rows: IndexArray) -> bool:
+        """Recompute only the handles that keys ``rows`` can reach (theirs and their neighbours'),
+        from a window two keys wider, if every key's handles depend on its neighbours alone (no
+        natural runs, no smoothing, no wrap through cycles); False where they may not."""
+        k = len(self)
+        lo, hi = int(rows[0]) - 2, int(rows[-1]) + 2
+        if (
+            k < _LOCAL_MIN_KEYS
+            or hi - lo > k // 4
+            or self._smoothing != "none"
+            or any(m in _CYCLES for m in self._extrapolation)
+            or bool(np.any(self._columns["tangent"] == _NATURAL_CODE))
+        ):
+            return False
+        lo, hi = max(lo, 0), min(hi, k - 1)
+        window = slice(lo, hi + 1)
+        left, right = compute_handles(
+            self._frames[window],
+            self._values[window],
+            self._columns["tangent"][window],
+            self._columns["interpolation"][window] == _INTERPOLATION.code("bezier"),
+            self._left[window],
+            self._right[window],
+            self._extrapolation,
+            self._smoothing,
+        )
+        # Keys next to the window's cut ends saw a phantom neighbour: only the inner ones count
+        # (a window end at the track's end is a true end).
+        a = lo if lo == 0 else lo + 1
+        b = hi if hi == k - 1 else hi - 1
+        out_left, out_right = self._left.copy(), self._right.copy()
+        out_left[a : b + 1] = left[a - lo : b - lo + 1]
+        out_right[a : b + 1] = right[a - lo : b - lo + 1]
+        self._columns["left"] = _frozen(out_left)
+        self._columns["right"] = _frozen(out_right)
+        self._dirty = False
+        self._local = _Local(np.arange(a, b + 1), self._local.segments if self._local else None)
+        return True
+
     def _tables(self) -> _Segments:
         if self._segments is None:
-            self._segments = _Segments(self)
+            local = self._local
+            if local is not None and local.segments is not None and not self._dirty:
+                self._segments = local.segments.spliced(self, local.rows)
+            else:
+                self._segments = _Segments(self)
+            self._local = None
         return self._segments
 
     def _start(self) -> tuple[Columns, tuple[str, str]]:

@@ -2,9 +2,10 @@
 
 Run as ``python -m tests.benchmarks.editor`` (Qt renders offscreen unless QT_QPA_PLATFORM says
 otherwise). The main window is 1280×800 with every dock visible, on the showcase scene plus an
-object "dense" whose "bank" track has 1,000 keys (frames 1…1,000) and whose Catmull-Rom path is
-timed over the same frames; the scene's frame range is widened to 1…1,000, so the path view draws
-1,000 live ticks. "dense" and its middle key are selected through the document.
+object "dense" whose "bank" track has 10,000 keys, one per whole frame over 1…10,000 (a baked or
+motion-captured channel: seven minutes at 24 fps), and whose Catmull-Rom path is timed over frames
+1…1,000; the scene's frame range is widened to 1…1,000, so the path view draws 1,000 live ticks.
+"dense" and one of its keys are selected through the document.
 
 - Drag step: a real mouse move on a view's plot viewport during a drag (pressed on the on-screen
   pixel of a key in the graph editor, or of a path control point in the path view), then
@@ -12,6 +13,9 @@ timed over the same frames; the scene's frame range is widened to 1…1,000, so 
   visible dock painted, synchronously: an upper bound on what the app repaints). pyqtgraph drops
   moves closer than 10 ms, so each step starts ≥ 11 ms after the last (that wait is not timed),
   and every step is checked to have changed the model. Targets: median ≤ 16 ms, p95 ≤ 33 ms.
+  The key (frame 501) is dragged twice: with the graph editor (and the frames it shares with the
+  timeline) framed on all 10,000 keys, the worst case, whose figures are the key drag's; and on a
+  200-frame window around the key, as an animator works ("zoomed"). The framing is put back after.
 - Playback: the timeline's ``Playback`` on a hand-driven clock that advances one frame per step
   (so it shows every frame), each frame followed by the same processing and full repaint; the
   rate achieved, target ≥ 30 fps (ratio = 30 / fps).
@@ -53,7 +57,10 @@ from tests.app._gui import PaintLog
 
 ROOT = Path(__file__).resolve().parents[2]
 SIZE = (1280, 800)
-KEYS = 1_000
+KEYS = 10_000  # the dense track's keys, one per frame from frame 1
+PATH_FRAMES = 1_000  # the path's timing and the scene's frame range: frames 1…1,000
+DRAGGED_KEY = 500  # frame 501: inside the scene's frames
+ZOOMED_FRAMES = 200
 OBJECT, CHANNEL = "dense", "bank"
 DRAG_STEPS = 100
 PLAYBACK_FRAMES = 120
@@ -68,7 +75,8 @@ NO_MODIFIER = Qt.KeyboardModifier.NoModifier
 
 
 def build_scene():
-    """The showcase scene plus "dense": 1,000 "bank" keys and a path, over frames 1…1,000."""
+    """The showcase scene plus "dense": 10,000 "bank" keys over frames 1…10,000 and a path
+    timed over frames 1…1,000, the scene's frame range."""
     scene = load_scene(EXAMPLE_SCENE)
     rng = np.random.default_rng(4)
     frames = np.arange(1.0, KEYS + 1.0)
@@ -78,11 +86,11 @@ def build_scene():
         [25.0 * np.cos(angles), 8.0 + 3.0 * np.sin(3 * angles), 18.0 * np.sin(angles)]
     )
     motion = PathMotion(
-        make_path("catmull-rom", points, alpha=0.5), EaseTiming("sine", 1.0, float(KEYS))
+        make_path("catmull-rom", points, alpha=0.5), EaseTiming("sine", 1.0, float(PATH_FRAMES))
     )
     dense = SceneObject(OBJECT, position=motion, tracks={CHANNEL: Track.from_keys(frames, values)})
     objects = [*scene.objects.values(), dense]
-    return Scene(fps=scene.fps, frame_range=(1.0, float(KEYS)), objects=objects)
+    return Scene(fps=scene.fps, frame_range=(1.0, float(PATH_FRAMES)), objects=objects)
 
 
 def _run_for(milliseconds: int) -> None:
@@ -158,15 +166,36 @@ def _drag(window: MainWindow, widget, start: QPoint, steps: int, probe, full: bo
 
 
 def bench_key_drag(window: MainWindow, steps: int, full: bool) -> dict:
-    """Drag the selected key of the 1,000-key track in the graph editor."""
+    """Drag key ``DRAGGED_KEY`` of the 10,000-key track in the graph editor, framed on all keys
+    (these figures) and on a 200-frame window around it (``zoomed``); the framing put back."""
+    editor = window.views["graph_editor"]
+    view_box = editor.view_box
+    shown = view_box.viewRange()
+    try:
+        editor.frame_all()
+        QApplication.processEvents()
+        framed_all = _key_drag_steps(window, steps, full)
+        frame = float(window.document.track(OBJECT, CHANNEL).frames[DRAGGED_KEY])
+        half = ZOOMED_FRAMES / 2.0
+        view_box.setXRange(frame - half, frame + half, padding=0.0)
+        QApplication.processEvents()
+        zoomed = _key_drag_steps(window, steps, full)
+    finally:
+        view_box.setRange(xRange=shown[0], yRange=shown[1], padding=0.0)
+        QApplication.processEvents()
+    return {**framed_all, "zoomed": zoomed}
+
+
+def _key_drag_steps(window: MainWindow, steps: int, full: bool) -> dict:
+    """One drag of key ``DRAGGED_KEY`` in the graph editor as it is framed; its figures."""
     document = window.document
     editor = window.views["graph_editor"]
-    # Another key selected: at 1,000 keys a selected key's handles lie within a pixel of it and
+    # Another key selected: at 10,000 keys a selected key's handles lie within a pixel of it and
     # the press could grab a handle instead; pressing the unselected key selects and drags it.
-    document.set_selected_keys({(OBJECT, CHANNEL): frozenset({KEYS // 10})})
+    document.set_selected_keys({(OBJECT, CHANNEL): frozenset({DRAGGED_KEY + 500})})
     QApplication.processEvents()
     track = document.track(OBJECT, CHANNEL)
-    index = KEYS // 2
+    index = DRAGGED_KEY
     start = editor.view_to_widget(float(track.frames[index]), float(track.values[index]))
     viewport = editor.plot.viewport()
     if not viewport.rect().contains(start):

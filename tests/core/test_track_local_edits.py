@@ -1,0 +1,127 @@
+"""A key moved on a long track recomputes handles and evaluation tables next to it alone: the
+result must be bit for bit what recomputing the whole track gives (the drawn curve, the played
+one and an undone one agree), whatever the tangent modes, interpolations, extrapolation and
+smoothing around it."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from core.track import EXTRAPOLATIONS, INTERPOLATIONS, TANGENT_MODES, Track, _Segments
+
+
+def _whole(track: Track) -> Track:
+    """The same stored keys with handles and tables computed from scratch."""
+    fresh = track.copy()
+    fresh._local = None
+    fresh._dirty = True
+    fresh._segments = None
+    fresh._ensure()
+    return fresh
+
+
+def _assert_same(track: Track) -> None:
+    fresh = _whole(track)
+    np.testing.assert_array_equal(track.left_handles, fresh.left_handles)
+    np.testing.assert_array_equal(track.right_handles, fresh.right_handles)
+    mine, theirs = vars(track._tables()), vars(_Segments(fresh))
+    assert mine.keys() == theirs.keys()
+    for name, value in theirs.items():
+        if name in ("cells", "tabled"):  # the lazy inverse table: built when a call needs it
+            continue
+        if name == "grid":
+            assert (value is None) == (mine[name] is None)
+            if value is not None:
+                for a, b in zip(mine[name], value, strict=True):
+                    np.testing.assert_array_equal(a, b)
+            continue
+        np.testing.assert_array_equal(mine[name], value, err_msg=name)
+    frames = np.linspace(track.frames[0] - 3.0, track.frames[-1] + 3.0, 5_001)
+    np.testing.assert_array_equal(track.evaluate(frames), fresh.evaluate(frames))
+
+
+@st.composite
+def long_tracks(draw, plain: bool = False):
+    k = draw(st.integers(64, 160))
+    gaps = draw(st.lists(st.floats(0.25, 4.0), min_size=k - 1, max_size=k - 1))
+    frames = np.concatenate([[0.0], np.cumsum(gaps)])
+    values = np.array(draw(st.lists(st.floats(-50.0, 50.0), min_size=k, max_size=k)))
+    modes = [m for m in TANGENT_MODES if m != "natural"] if plain else list(TANGENT_MODES)
+    tangent = draw(st.lists(st.sampled_from(modes), min_size=k, max_size=k))
+    interpolation = draw(
+        st.lists(st.sampled_from(["bezier"] * 6 + list(INTERPOLATIONS)), min_size=k, max_size=k)
+    )
+    extrapolation = draw(st.tuples(*[st.sampled_from(EXTRAPOLATIONS)] * 2))
+    smoothing = "none" if plain else draw(st.sampled_from(["none", "continuous-acceleration"]))
+    offsets = np.array(draw(st.lists(st.floats(0.1, 3.0), min_size=k, max_size=k)))
+    left = np.column_stack([frames - offsets, values + 2.0])
+    right = np.column_stack([frames + offsets[::-1], values - 1.0])
+    return Track.from_keys(
+        frames,
+        values,
+        interpolation=interpolation,
+        tangent=tangent,
+        extrapolation=list(extrapolation),
+        left=left,
+        right=right,
+        smoothing=smoothing,
+    )
+
+
+moves = st.lists(
+    st.tuples(
+        st.lists(st.integers(0, 10_000), min_size=1, max_size=3),
+        st.sampled_from([0.0, 0.0, 0.01, -0.05, 2.5]),
+        st.floats(-20.0, 20.0),
+    ),
+    min_size=1,
+    max_size=4,
+)
+
+
+@settings(deadline=None, max_examples=80)
+@given(long_tracks(), moves)
+def test_moved_keys_recompute_as_the_whole_track(track, steps):
+    track.evaluate(0.0)  # tables built, as a drawn track has them
+    for picks, dframe, dvalue in steps:
+        keys = sorted({p % len(track) for p in picks})
+        try:
+            track.move_keys(keys, dframe, dvalue)
+        except ValueError:
+            continue  # keys made to share a frame: refused, the track unchanged
+        _assert_same(track)
+
+
+@settings(deadline=None, max_examples=40)
+@given(long_tracks(plain=True), moves)
+def test_a_drag_restored_and_moved_each_step_matches_the_whole_track(track, steps):
+    """A live drag's pattern: the before-state put back, then the total move, every step; then
+    the before-state itself (a cancel) is the original bit for bit."""
+    track.evaluate(0.0)
+    before = track.copy()
+    keys = sorted({p % len(track) for p in steps[0][0]})
+    for _, _, dvalue in steps:
+        track.restore(before)
+        track.move_keys(keys, 0.0, dvalue)
+        _assert_same(track)
+        track.evaluate(np.linspace(0.0, 10.0, 7))
+    track.restore(before)
+    _assert_same(track)
+    np.testing.assert_array_equal(track.values, before.values)
+
+
+def test_a_local_move_is_used_on_a_long_plain_track():
+    """The shortcut is taken (tables spliced, not rebuilt) where it applies, so the test above
+    checks it and not only the whole recomputation."""
+    frames = np.arange(1_000.0)
+    track = Track.from_keys(frames, np.sin(frames / 9.0))
+    track.evaluate(3.0)
+    old = track._tables()
+    track.move_keys([500], 0.0, 2.0)
+    assert track._local is not None and track._local.segments is old
+    assert track._local.rows.tolist() == [499, 500, 501]  # the moved key and its neighbours
+    new = track._tables()
+    assert new is not old and new.grid is old.grid
+    np.testing.assert_array_equal(new.ay[:498], old.ay[:498])
+    assert not np.array_equal(new.ay[498:501], old.ay[498:501])
+    _assert_same(track)
