@@ -1094,6 +1094,21 @@ class Track:
     def _snap(self, t: FloatArray, rows: _Rows, sorted_: bool, out: FloatArray) -> None:
         """Frames within KEY_SNAP of a key take its value exactly (the nearest key's)."""
         f, v = self._frames, self._values
+        if sorted_ and 4 * t.size < f.size:
+            # Few samples on many keys: per sample, the two keys around it (the same windows).
+            k = f.size
+            above = np.searchsorted(f, t)
+            for j in (np.minimum(above, k - 1), np.maximum(above - 1, 0)):
+                key = f[j]
+                previous = np.where(j > 0, f[np.maximum(j - 1, 0)], -np.inf)
+                following = np.where(j < k - 1, f[np.minimum(j + 1, k - 1)], np.inf)
+                low = np.maximum(key - KEY_SNAP, np.where(j > 0, 0.5 * (key + previous), -np.inf))
+                high = np.minimum(
+                    key + KEY_SNAP, np.where(j < k - 1, 0.5 * (following + key), np.inf)
+                )
+                close = np.flatnonzero((t > low) & (t < high))
+                out[close] = v[j[close]]
+            return
         if sorted_:
             middle = 0.5 * (f[1:] + f[:-1])
             low = np.maximum(f - KEY_SNAP, np.concatenate([[-np.inf], middle]))
@@ -1626,7 +1641,7 @@ class Track:
             before = old[name]
             if identity and before is data:
                 continue
-            differ = before[kept] != data[rows]
+            differ = before != data if identity else before[kept] != data[rows]
             if differ.ndim > 1:
                 differ = differ.any(axis=1)
             if name == "tangent":

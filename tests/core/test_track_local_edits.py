@@ -125,3 +125,19 @@ def test_a_local_move_is_used_on_a_long_plain_track():
     np.testing.assert_array_equal(new.ay[:498], old.ay[:498])
     assert not np.array_equal(new.ay[498:501], old.ay[498:501])
     _assert_same(track)
+
+
+@settings(deadline=None, max_examples=60)
+@given(long_tracks(), st.lists(st.integers(0, 10_000), min_size=1, max_size=8), st.data())
+def test_a_few_samples_snap_to_keys_as_many_do(track, picks, data):
+    """Frames within KEY_SNAP of a key give its value: found per sample when the samples are
+    few, per key when they are many; both ways agree bit for bit."""
+    near = [-2e-4, -1e-4, -0.99e-4, -1e-6, 0.0, 1e-6, 0.99e-4, 1e-4, 2e-4]
+    frames = track.frames
+    few = np.sort(
+        [frames[p % len(track)] + data.draw(st.sampled_from(near)) for p in picks]
+        + [frames[0] - 5.0, frames[-1] + 5.0, 0.5 * (frames[3] + frames[4])]
+    )
+    many = np.sort(np.concatenate([few, np.linspace(frames[0], frames[-1], 4 * len(track))]))
+    at = np.searchsorted(many, few)
+    np.testing.assert_array_equal(track.evaluate(few), track.evaluate(many)[at])
