@@ -158,10 +158,11 @@ def compute_handles(
 
     out_left = np.zeros((k, 2))
     out_right = np.zeros((k, 2))
-    out_left[kept] = stored_left[kept]
-    out_right[kept] = stored_right[kept]
-    out_left[kept, 0] = np.minimum(out_left[kept, 0], f[kept])
-    out_right[kept, 0] = np.maximum(out_right[kept, 0], f[kept])
+    if np.any(kept):  # (each masked step below is skipped where its mode is absent)
+        out_left[kept] = stored_left[kept]
+        out_right[kept] = stored_right[kept]
+        out_left[kept, 0] = np.minimum(out_left[kept, 0], f[kept])
+        out_right[kept, 0] = np.maximum(out_right[kept, 0], f[kept])
 
     computed = ~kept
     if k == 1:
@@ -192,17 +193,22 @@ def compute_handles(
     auto_right[ends_flat, 1] = v[ends_flat]
 
     flat = modes["flat"]
-    auto_left[flat, 1] = v[flat]
-    auto_right[flat, 1] = v[flat]
+    if np.any(flat):
+        auto_left[flat, 1] = v[flat]
+        auto_right[flat, 1] = v[flat]
     use_auto = is_auto | flat
-    out_left[use_auto] = auto_left[use_auto]
-    out_right[use_auto] = auto_right[use_auto]
+    if np.all(use_auto):
+        out_left, out_right = auto_left, auto_right
+    else:
+        out_left[use_auto] = auto_left[use_auto]
+        out_right[use_auto] = auto_right[use_auto]
 
     vector = modes["linear"]
-    out_left[vector, 0] = (f - (f - px) / 3.0)[vector]
-    out_left[vector, 1] = (v - (v - py) / 3.0)[vector]
-    out_right[vector, 0] = (f + (nx - f) / 3.0)[vector]
-    out_right[vector, 1] = (v + (ny - v) / 3.0)[vector]
+    if np.any(vector):
+        out_left[vector, 0] = (f - (f - px) / 3.0)[vector]
+        out_left[vector, 1] = (v - (v - py) / 3.0)[vector]
+        out_right[vector, 0] = (f + (nx - f) / 3.0)[vector]
+        out_right[vector, 1] = (v + (ny - v) / 3.0)[vector]
 
     natural = modes["natural"]
     if np.any(natural):

@@ -338,14 +338,16 @@ class _Local:
     differ from the state before it (its own keys until the handles are computed, then also
     the neighbours whose handles were recomputed), and that state's tables, if built."""
 
-    rows: IndexArray
+    rows: IndexArray | None  # None: any key may differ (the frames may be compared)
     segments: _Segments | None
 
 
 class _Segments:
     """Per-segment evaluation tables of a track, built once per edit."""
 
-    def __init__(self, track: Track) -> None:
+    def __init__(self, track: Track, before: _Segments | None = None) -> None:
+        """The tables of the track's keys and computed handles; ``before``: the tables of an
+        earlier state of it, whose bucket grid is kept if the key frames are the same."""
         f, v = track._frames, track._values
         left, right = track._left, track._right
         self.x0 = f[:-1].copy()
@@ -362,7 +364,19 @@ class _Segments:
         self.amplitude = track.amplitudes[:-1].copy()
         self.period = track.periods[:-1].copy()
         self._bezier(np.column_stack([self.x0, self.v0]), right[:-1], left[1:])
-        self.grid = _bucket_grid(f)
+        self.grid: _Grid | None
+        if before is not None and before.same_frames(f):
+            self.grid = before.grid
+        else:
+            self.grid = _bucket_grid(f)
+
+    def same_frames(self, frames: FloatArray) -> bool:
+        """Whether ``frames`` are the key frames of these tables."""
+        return bool(
+            frames.size == self.x0.size + 1
+            and frames[-1] == self.x1[-1]
+            and np.array_equal(frames[:-1], self.x0)
+        )
 
     def _bezier(self, p0: FloatArray, h0: FloatArray, h1: FloatArray) -> None:
         p1 = np.column_stack([self.x1, self.v1])
@@ -467,7 +481,10 @@ def _x_coefficients(a: Any, c: Any) -> tuple[Any, Any, Any]:
     return 1.0 + 3.0 * (a - c), 3.0 * c - 6.0 * a, 3.0 * a
 
 
-def _bucket_grid(f: FloatArray) -> tuple[float, IndexArray, int, FloatArray] | None:
+_Grid = tuple[float, IndexArray, int, FloatArray]
+
+
+def _bucket_grid(f: FloatArray) -> _Grid | None:
     """Buckets over the keyed range for unsorted segment lookups, or None if keys cluster.
 
     Returns (buckets per frame, first candidate segment per bucket, forward steps needed, segment
@@ -1364,7 +1381,7 @@ class Track:
         merged = {**self._columns, **out}
         k = len(self)
         if "frames" not in given:
-            self._assign(merged)
+            self._assign(merged, chosen)
             return self._record(start, np.arange(k), chosen)
         frames = merged["frames"]
         moved = np.zeros(k, dtype=bool)
@@ -1540,7 +1557,9 @@ class Track:
             if not self._dirty:
                 local = _Local(changed, self._segments)
             elif self._local is not None:  # a second edit before the handles were computed
-                local = _Local(np.union1d(self._local.rows, changed), self._local.segments)
+                rows = self._local.rows
+                merged = None if rows is None else np.union1d(rows, changed)
+                local = _Local(merged, self._local.segments)
         self._local = local
         self._dirty = True
         self._segments = None
@@ -1550,9 +1569,10 @@ class Track:
         if not self._dirty:
             return
         local = self._local
-        if local is not None and self._local_handles(local.rows):
+        if local is not None and local.rows is not None and self._local_handles(local.rows):
             return
-        self._local = None  # handles anywhere may change: the tables are built whole
+        if local is not None:  # handles anywhere may change: the tables are built whole
+            self._local = _Local(None, local.segments)
         # The stored codes (``_TANGENT`` indexes TANGENT_MODES): no names made and read back.
         left, right = compute_handles(
             self._frames,
@@ -1610,10 +1630,12 @@ class Track:
     def _tables(self) -> _Segments:
         if self._segments is None:
             local = self._local
-            if local is not None and local.segments is not None and not self._dirty:
-                self._segments = local.segments.spliced(self, local.rows)
-            else:
+            if local is None or local.segments is None or self._dirty:
                 self._segments = _Segments(self)
+            elif local.rows is None:
+                self._segments = _Segments(self, local.segments)
+            else:
+                self._segments = local.segments.spliced(self, local.rows)
             self._local = None
         return self._segments
 

@@ -141,3 +141,25 @@ def test_a_few_samples_snap_to_keys_as_many_do(track, picks, data):
     many = np.sort(np.concatenate([few, np.linspace(frames[0], frames[-1], 4 * len(track))]))
     at = np.searchsorted(many, few)
     np.testing.assert_array_equal(track.evaluate(few), track.evaluate(many)[at])
+
+
+@settings(deadline=None, max_examples=40)
+@given(long_tracks(), st.lists(st.tuples(st.integers(0, 10_000), st.integers(1, 200)), max_size=4))
+def test_values_set_on_few_or_many_keys_recompute_as_the_whole_track(track, runs):
+    """``set_keys`` of values (a slider tool's step): a few keys take the local way, many the
+    whole one (the bucket grid of the unchanged frames kept); both as a whole recomputation."""
+    track.evaluate(0.0)
+    for first, count in runs:
+        start = first % len(track)
+        keys = np.arange(start, min(start + count, len(track)))
+        track.set_keys(keys, values=track.values[keys] * 0.5 + 1.0)
+        _assert_same(track)
+
+
+def test_many_values_set_keep_the_grid_of_unchanged_frames():
+    frames = np.arange(1_000.0)
+    track = Track.from_keys(frames, np.sin(frames / 9.0))
+    grid = track._tables().grid
+    track.set_keys(range(100, 900), values=np.zeros(800))
+    assert track._tables().grid is grid
+    _assert_same(track)

@@ -35,6 +35,7 @@ __all__ = [
     "HIT_RADIUS",
     "ItemHit",
     "TrackItem",
+    "column_runs",
     "judge_continuity",
     "key_continuity",
     "map_points",
@@ -242,10 +243,24 @@ def _merged(a: NDArray[Any], b: NDArray[Any]) -> NDArray[Any]:
     return merged[keep]
 
 
+def _dense_lines(lines: FloatArray, height: float) -> tuple[FloatArray, FloatArray]:
+    """Device lines (x0, y0, x1, y1) to draw as they are, and upright ones at pixel centres:
+    where many nearly upright lines (within a pixel across) share pixel columns, those become
+    one upright line per run they make in a column (the same pixels lit, thousands fewer)."""
+    upright = np.abs(lines[:, 2] - lines[:, 0]) < 1.0
+    columns = np.floor(0.5 * (lines[upright, 0] + lines[upright, 2])) + 0.5
+    if not _dense(columns):
+        return lines, np.zeros((0, 4))
+    margin = 2.0 * HANDLE_RADIUS + 2.0
+    ys = np.clip(lines[upright][:, [1, 3]], -margin, height + margin)
+    columns, low, high = column_runs(columns, ys.min(axis=1), ys.max(axis=1))
+    return lines[~upright], np.column_stack([columns, low, columns, high])
+
+
 def _one_per_pixel(points: FloatArray, width: float, height: float) -> FloatArray:
-    """Device points inside a width × height device (a margin around it kept), those denser
-    than one per pixel (a long track seen whole) merged to one per whole pixel: the same
-    picture, thousands of stamps fewer (a raster of the pixels hit, not a sort)."""
+    """Device points inside a width × height device (a margin around it kept); more than a
+    few hundred (a long track's selected keys seen whole) are merged to one per whole pixel
+    hit: the same picture to half a pixel, thousands of stamps fewer (a raster, not a sort)."""
     margin = 2.0 * HANDLE_RADIUS + 2.0
     inside = (
         (points[:, 0] > -margin)
@@ -260,9 +275,36 @@ def _one_per_pixel(points: FloatArray, width: float, height: float) -> FloatArra
     hit = np.zeros((int(height + 2 * margin) + 2, int(width + 2 * margin) + 2), dtype=bool)
     hit[cells[:, 1], cells[:, 0]] = True
     rows, columns = np.nonzero(hit)
-    if rows.size * 2 > points.shape[0]:
-        return points  # sparse enough: drawn where they are
     return np.column_stack([columns, rows]).astype(np.float64) - margin
+
+
+_DENSE_PER_COLUMN = 2.0  # more dots or near-upright lines per pixel column: drawn as runs
+_DENSE_LEAST = 256  # fewer are always drawn one by one
+_RUN_SHIFT = 1e7  # pixels between columns in ``column_runs``' running maximum (> any height)
+
+
+def column_runs(
+    columns: FloatArray, low: FloatArray, high: FloatArray, gap: float = 1.0
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Upright spans low…high (device pixels, low ≤ high) at whole pixel columns, merged where
+    they overlap or lie within ``gap`` pixels of each other in the same column: (column, low,
+    high) of each run, by column then height. Thousands of handle dots or lines in a few
+    hundred columns (a long track's selected keys seen whole) light what a few runs light."""
+    shift = (columns - columns.min()) * _RUN_SHIFT  # each column's running maximum afresh
+    order = np.argsort(shift + low, kind="stable")  # by column, then low (marks come nearly so)
+    c, lo, hi, shift = columns[order], low[order], high[order], shift[order]
+    reach = np.maximum.accumulate(hi + shift) - shift
+    new = np.ones(c.size, dtype=bool)
+    new[1:] = (c[1:] != c[:-1]) | (lo[1:] > reach[:-1] + gap)
+    starts = np.flatnonzero(new)
+    return c[starts], lo[starts], np.maximum.reduceat(hi, starts)
+
+
+def _dense(columns: FloatArray) -> bool:
+    """Whether marks at these whole pixel columns are many more than the columns."""
+    if columns.size < _DENSE_LEAST:
+        return False
+    return columns.size > _DENSE_PER_COLUMN * np.unique(columns).size
 
 
 _DOTS: dict[tuple[str, float], QPixmap] = {}
@@ -308,6 +350,7 @@ class TrackItem(pg.GraphicsObject):
         self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         self._colour = QColor(colour)
         self._selected: frozenset[int] = frozenset()
+        self._selected_rows: IndexArray = np.zeros(0, dtype=np.intp)
         self._handles: frozenset[tuple[int, str]] = frozenset()
         self._locked = False
         self._grid: FloatArray = np.zeros(0)
@@ -383,12 +426,21 @@ class TrackItem(pg.GraphicsObject):
         chosen = frozenset(i for i in indices if 0 <= i < k)
         picked = frozenset((i, side) for i, side in handles if 0 <= i < k)
         if (chosen, picked) != (self._selected, self._handles):
-            self._selected, self._handles = chosen, picked
+            self._set_selection(chosen, picked)
             self.update()
+
+    def _set_selection(self, chosen: frozenset[int], picked: frozenset[tuple[int, str]]) -> None:
+        """Keep the selection, and its keys as a sorted array (painting reads it every time)."""
+        rows = np.fromiter(chosen, dtype=np.intp, count=len(chosen))
+        rows.sort()
+        self._selected_rows = rows
+        self._selected, self._handles = chosen, picked
 
     def handle_rows(self) -> IndexArray:
         """The keys whose handles are drawn and pickable: the selected ones and those with a
         selected handle, sorted."""
+        if not self._handles:
+            return self._selected_rows.copy()
         rows = self._selected | {i for i, _ in self._handles}
         return np.array(sorted(rows), dtype=np.intp)
 
@@ -439,8 +491,10 @@ class TrackItem(pg.GraphicsObject):
         self._labels = [""] * len(track)
         self._judged = np.zeros(len(track), dtype=bool)
         self._scale = float("nan")
-        self._selected = frozenset(i for i in self._selected if i < len(track))
-        self._handles = frozenset(h for h in self._handles if h[0] < len(track))
+        self._set_selection(
+            frozenset(i for i in self._selected if i < len(track)),
+            frozenset(h for h in self._handles if h[0] < len(track)),
+        )
         self.resample()
         self._measure()
 
@@ -769,8 +823,8 @@ class TrackItem(pg.GraphicsObject):
         selected = self._selected
         chosen = np.zeros(0, dtype=np.intp)
         if selected:
-            chosen = np.fromiter(selected, dtype=np.intp, count=len(selected))
-            chosen = np.sort(chosen[chosen < len(keys)])
+            chosen = self._selected_rows
+            chosen = chosen[chosen < len(keys)]
             mask = np.ones(len(keys), dtype=bool)
             mask[chosen] = False
             rows = rows[mask[rows]]
@@ -840,7 +894,7 @@ class TrackItem(pg.GraphicsObject):
         k = len(track)
         selected = np.zeros(k, dtype=bool)
         if self._selected:  # (the selection may still name keys an edit just removed)
-            rows_selected = np.fromiter(self._selected, dtype=np.intp, count=len(self._selected))
+            rows_selected = self._selected_rows
             selected[rows_selected[rows_selected < k]] = True
         starts, ends, lit, covered = [], [], [], []
         for side, handles, shaping in self._sides():
@@ -867,17 +921,20 @@ class TrackItem(pg.GraphicsObject):
         # A selected key's square is drawn over its handles: a dot within half a pixel of
         # it is hidden under it (a long track seen whole), and is not drawn.
         shown = ~(short & np.concatenate(covered))
-        lines = np.hstack([key_px, handle_px])[~short]
-        if lines.shape[0]:
-            line = QPen(QColor(TEXT), 1.0)
-            line.setCosmetic(True)
-            painter.setPen(line)
-            self._lines.resize(lines.shape[0])
-            self._lines.ndarray()[:] = lines
-            painter.drawLines(*self._lines.drawargs())
         device = painter.device()
         width = float(device.width()) if device is not None else 1e4
         height = float(device.height()) if device is not None else 1e4
+        slanted, upright = _dense_lines(np.hstack([key_px, handle_px])[~short], height)
+        line = QPen(QColor(TEXT), 1.0)
+        line.setCosmetic(True)
+        painter.setPen(line)
+        for lines, smooth in ((slanted, True), (upright, False)):  # upright: whole pixels
+            if lines.shape[0]:
+                painter.setRenderHint(QPainter.RenderHint.Antialiasing, smooth)
+                self._lines.resize(lines.shape[0])
+                self._lines.ndarray()[:] = lines
+                painter.drawLines(*self._lines.drawargs())
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
         for colour, wanted in ((TEXT, False), (SELECTION, True)):
             centres = _one_per_pixel(handle_px[shown & (highlighted == wanted)], width, height)
             if centres.shape[0]:
