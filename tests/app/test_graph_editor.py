@@ -16,7 +16,7 @@ from core.scene import Scene, SceneObject
 from core.scene_io import scene_to_dict
 from core.timing import EaseTiming
 from core.track import Track
-from tests.app._gui import PaintLog, send_wheel
+from tests.app._gui import PaintLog, send_wheel, shown_graph_editor
 
 NO_MOD = Qt.KeyboardModifier.NoModifier
 LEFT = Qt.MouseButton.LeftButton
@@ -959,3 +959,53 @@ def test_the_value_gutter_starts_wide_and_never_narrows(qtbot, editor):
     qtbot.wait(20)
     editor.grab()
     assert axis.width() == wide  # and it does not narrow again
+
+
+def test_a_long_tracks_key_dragged_then_undone_and_redone_draws_as_a_fresh_sample(qtbot):
+    """A drag on a 2,000-key track recomputes handles, tables and samples next to the key
+    alone; after each step, the undo and the redo, the drawn curve is bit for bit what a fresh
+    item samples and what evaluating the track gives (no stale piece of the curve)."""
+    from app.views.graph_editor.items import TrackItem
+
+    NO_BUTTON = Qt.MouseButton.NoButton
+    frames = np.arange(2_000.0)
+    original = Track.from_keys(frames, np.sin(frames / 25.0) * 10.0)
+    scene = Scene(24.0, (0.0, 1_999.0), [SceneObject("long", tracks={"x": original.copy()})])
+    editor = shown_graph_editor(qtbot, scene, "long")
+    editor.view_box.setRange(xRange=(900.0, 1_100.0), yRange=(-15.0, 15.0), padding=0.0)
+    QApplication.processEvents()
+    document = editor.document
+    item = editor.track_item("x")
+
+    def drawn_as_fresh() -> None:
+        track = document.track("long", "x")
+        fresh = TrackItem(track, "#ffffff")
+        editor.view_box.addItem(fresh, ignoreBounds=True)
+        fresh.resample()
+        editor.view_box.removeItem(fresh)
+        sampled, values = item.samples
+        np.testing.assert_array_equal(sampled, fresh.samples[0])
+        np.testing.assert_array_equal(values, fresh.samples[1])
+        np.testing.assert_array_equal(values, track.evaluate(sampled))
+        rebuilt = Track.from_columns(track.to_columns())  # handles and tables from scratch
+        np.testing.assert_array_equal(values, rebuilt.evaluate(sampled))
+
+    start = editor.view_to_widget(1_000.0, float(original.values[1_000]))
+    _send(editor, QEvent.Type.MouseButtonPress, start)
+    for i in range(1, 6):
+        qtbot.wait(15)
+        _send(editor, QEvent.Type.MouseMove, start + QPoint(0, -12 * i), button=NO_BUTTON)
+        drawn_as_fresh()
+    qtbot.wait(15)
+    _send(editor, QEvent.Type.MouseButtonRelease, start + QPoint(0, -60), buttons=NO_BUTTON)
+    moved = document.track("long", "x").values
+    assert moved[1_000] > original.values[1_000] + 1.0
+    np.testing.assert_array_equal(np.delete(moved, 1_000), np.delete(original.values, 1_000))
+    document.undo()
+    QApplication.processEvents()
+    assert document.track("long", "x") == original
+    drawn_as_fresh()
+    document.redo()
+    QApplication.processEvents()
+    np.testing.assert_array_equal(document.track("long", "x").values, moved)
+    drawn_as_fresh()

@@ -380,3 +380,103 @@ def test_keys_denser_than_a_pixel_cover_their_whole_band_not_its_edges_alone(qtb
         point = editor.plot.mapFromScene(box.mapViewToScene(pg.Point(frame, 0.0)))
         pixel = image.pixelColor(point.x(), point.y())
         assert pixel.lightness() > background.lightness() + 40, (frame, pixel.name())
+
+
+# --- dense handles -----------------------------------------------------------------------------
+
+
+@settings(deadline=None, max_examples=60)
+@given(
+    st.lists(
+        st.tuples(st.integers(0, 6), st.floats(-50.0, 50.0), st.floats(0.0, 20.0)),
+        min_size=1,
+        max_size=60,
+    ),
+    st.sampled_from([0.0, 1.0, 2.0]),
+)
+def test_column_runs_are_the_union_of_each_columns_spans(spans, gap):
+    """Against a plain merge per column: sort its spans, join those within gap of the run."""
+    columns = np.array([float(c) for c, _, _ in spans])
+    low = np.array([lo for _, lo, _ in spans])
+    high = low + np.array([h for _, _, h in spans])
+    expected = []
+    for column in sorted(set(columns.tolist())):
+        rows = sorted(zip(low[columns == column], high[columns == column], strict=True))
+        run = list(rows[0])
+        for lo, hi in rows[1:]:
+            if lo > run[1] + gap:
+                expected.append((column, *run))
+                run = [lo, hi]
+            else:
+                run[1] = max(run[1], hi)
+        expected.append((column, *run))
+    got = items_module.column_runs(columns, low, high, gap)
+    assert list(zip(*(a.tolist() for a in got), strict=True)) == expected
+
+
+def test_dense_selected_handles_light_the_pixels_drawing_each_one_lights(qtbot, monkeypatch):
+    """10,000 selected keys of a wavy curve seen whole: their handle lines merged per pixel
+    column and their dots one per pixel hit draw (to a pixel) the picture of every line and
+    dot drawn one by one."""
+    from PySide6.QtGui import QImage, QPainter
+    from PySide6.QtWidgets import QStyleOptionGraphicsItem
+
+    frames = np.arange(10_000.0)
+    track = Track.from_keys(frames, np.sin(frames / 30.0) + 0.5 * np.sin(frames / 2.3))
+    widget = pg.PlotWidget()
+    qtbot.addWidget(widget)
+    widget.resize(700, 400)
+    widget.show()
+    qtbot.waitExposed(widget)
+    box = widget.getPlotItem().getViewBox()
+    box.disableAutoRange()
+    item = _shown(widget, track, x_range=(-50.0, 10_050.0), y_range=(-2.0, 2.0))
+    item.set_selected(frozenset(range(len(track))))
+    for _ in range(2):  # laid out, the axes sized to their labels
+        widget.grab()
+        QApplication.processEvents()
+
+    def picture() -> np.ndarray:
+        image = QImage(widget.viewport().size(), QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(0)
+        painter = QPainter(image)
+        painter.setTransform(item.deviceTransform(widget.viewportTransform()))
+        option = QStyleOptionGraphicsItem()
+        option.exposedRect = item.boundingRect()
+        item.paint(painter, option)
+        painter.end()
+        bits = np.frombuffer(image.constBits(), dtype=np.uint8)
+        return bits.reshape(image.height(), image.width(), 4)[..., 3] > 0
+
+    merged = []
+    original = items_module._dense_lines
+    monkeypatch.setattr(
+        items_module, "_dense_lines", lambda *a: merged.append(original(*a)) or merged[-1]
+    )
+    # The key squares cover most of the handles: left out, so that lines and dots are seen.
+    monkeypatch.setattr(TrackItem, "_draw_squares", lambda *a: None)
+    stamp = TrackItem._stamp
+    shown = {}
+    for exact in (False, True):
+        if exact:
+            monkeypatch.setattr(items_module, "_DENSE_LEAST", 10**9)
+            monkeypatch.setattr(items_module, "_one_per_pixel", lambda points, w, h: points)
+        monkeypatch.setattr(TrackItem, "_stamp", lambda *a: None)
+        lines = picture()
+        monkeypatch.setattr(TrackItem, "_stamp", stamp)
+        shown[exact] = (lines, picture())
+        if not exact:
+            assert merged and merged[-1][1].shape[0] < 0.5 * len(track)  # runs were drawn
+
+    def widened(mask: np.ndarray) -> np.ndarray:  # a pixel's row neighbours count as it
+        out = mask.copy()
+        out[:, 1:] |= mask[:, :-1]
+        out[:, :-1] |= mask[:, 1:]
+        return out
+
+    for dense, exact in zip(shown[False], shown[True], strict=True):
+        assert exact.sum() > 10_000
+        # Every pixel either lights has one the other lights within a pixel across (a line's
+        # antialiased fringe at a fraction of a pixel, a dot's centre rounded to a pixel).
+        assert np.count_nonzero(dense & ~widened(exact)) < 0.002 * dense.sum()
+        assert np.count_nonzero(exact & ~widened(dense)) < 0.002 * exact.sum()

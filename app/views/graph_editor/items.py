@@ -278,9 +278,8 @@ def _one_per_pixel(points: FloatArray, width: float, height: float) -> FloatArra
     return np.column_stack([columns, rows]).astype(np.float64) - margin
 
 
-_DENSE_PER_COLUMN = 2.0  # more dots or near-upright lines per pixel column: drawn as runs
+_DENSE_PER_COLUMN = 2.0  # more near-upright handle lines per pixel column: drawn as runs
 _DENSE_LEAST = 256  # fewer are always drawn one by one
-_RUN_SHIFT = 1e7  # pixels between columns in ``column_runs``' running maximum (> any height)
 
 
 def column_runs(
@@ -290,21 +289,30 @@ def column_runs(
     they overlap or lie within ``gap`` pixels of each other in the same column: (column, low,
     high) of each run, by column then height. Thousands of handle dots or lines in a few
     hundred columns (a long track's selected keys seen whole) light what a few runs light."""
-    shift = (columns - columns.min()) * _RUN_SHIFT  # each column's running maximum afresh
-    order = np.argsort(shift + low, kind="stable")  # by column, then low (marks come nearly so)
-    c, lo, hi, shift = columns[order], low[order], high[order], shift[order]
-    reach = np.maximum.accumulate(hi + shift) - shift
-    new = np.ones(c.size, dtype=bool)
-    new[1:] = (c[1:] != c[:-1]) | (lo[1:] > reach[:-1] + gap)
+    order = np.lexsort((low, columns))
+    c, lo, hi = columns[order], low[order], high[order]
+    n = c.size
+    column_start = np.ones(n, dtype=bool)
+    column_start[1:] = c[1:] != c[:-1]
+    # Each column's running maximum of high, exactly: over ranks of high, each column's ranks
+    # lifted above every earlier column's (integers: no rounding).
+    by_high = np.argsort(hi, kind="stable")
+    rank = np.empty(n, dtype=np.int64)
+    rank[by_high] = np.arange(n)
+    lift = (np.cumsum(column_start) - 1) * n
+    reach = hi[by_high][np.maximum.accumulate(rank + lift) - lift]
+    new = column_start.copy()
+    new[1:] |= lo[1:] > reach[:-1] + gap
     starts = np.flatnonzero(new)
     return c[starts], lo[starts], np.maximum.reduceat(hi, starts)
 
 
 def _dense(columns: FloatArray) -> bool:
-    """Whether marks at these whole pixel columns are many more than the columns."""
+    """Whether marks at these whole pixel columns are many more than the columns they span
+    (at least as many as the columns they are in: no sort needed)."""
     if columns.size < _DENSE_LEAST:
         return False
-    return columns.size > _DENSE_PER_COLUMN * np.unique(columns).size
+    return columns.size > _DENSE_PER_COLUMN * (float(np.ptp(columns)) + 1.0)
 
 
 _DOTS: dict[tuple[str, float], QPixmap] = {}
