@@ -385,39 +385,10 @@ def test_keys_denser_than_a_pixel_cover_their_whole_band_not_its_edges_alone(qtb
 # --- dense handles -----------------------------------------------------------------------------
 
 
-@settings(deadline=None, max_examples=60)
-@given(
-    st.lists(
-        st.tuples(st.integers(0, 6), st.floats(-50.0, 50.0), st.floats(0.0, 20.0)),
-        min_size=1,
-        max_size=60,
-    ),
-    st.sampled_from([0.0, 1.0, 2.0]),
-)
-def test_column_runs_are_the_union_of_each_columns_spans(spans, gap):
-    """Against a plain merge per column: sort its spans, join those within gap of the run."""
-    columns = np.array([float(c) for c, _, _ in spans])
-    low = np.array([lo for _, lo, _ in spans])
-    high = low + np.array([h for _, _, h in spans])
-    expected = []
-    for column in sorted(set(columns.tolist())):
-        rows = sorted(zip(low[columns == column], high[columns == column], strict=True))
-        run = list(rows[0])
-        for lo, hi in rows[1:]:
-            if lo > run[1] + gap:
-                expected.append((column, *run))
-                run = [lo, hi]
-            else:
-                run[1] = max(run[1], hi)
-        expected.append((column, *run))
-    got = items_module.column_runs(columns, low, high, gap)
-    assert list(zip(*(a.tolist() for a in got), strict=True)) == expected
-
-
 def test_dense_selected_handles_light_the_pixels_drawing_each_one_lights(qtbot, monkeypatch):
-    """10,000 selected keys of a wavy curve seen whole: their handle lines merged per pixel
-    column and their dots one per pixel hit draw (to a pixel) the picture of every line and
-    dot drawn one by one."""
+    """10,000 selected keys of a wavy curve seen whole: their handle lines drawn upright through
+    pixel centres and their dots one per pixel hit draw (to a pixel) the picture of every line
+    and dot drawn as it is."""
     from PySide6.QtGui import QImage, QPainter
     from PySide6.QtWidgets import QStyleOptionGraphicsItem
 
@@ -466,7 +437,7 @@ def test_dense_selected_handles_light_the_pixels_drawing_each_one_lights(qtbot, 
         monkeypatch.setattr(TrackItem, "_stamp", stamp)
         shown[exact] = (lines, picture())
         if not exact:
-            assert merged and merged[-1][1].shape[0] < 0.5 * len(track)  # runs were drawn
+            assert merged and merged[-1][1].shape[0] > len(track)  # drawn upright
 
     def widened(mask: np.ndarray) -> np.ndarray:  # a pixel's row neighbours count as it
         out = mask.copy()

@@ -35,7 +35,6 @@ __all__ = [
     "HIT_RADIUS",
     "ItemHit",
     "TrackItem",
-    "column_runs",
     "judge_continuity",
     "key_continuity",
     "map_points",
@@ -244,17 +243,18 @@ def _merged(a: NDArray[Any], b: NDArray[Any]) -> NDArray[Any]:
 
 
 def _dense_lines(lines: FloatArray, height: float) -> tuple[FloatArray, FloatArray]:
-    """Device lines (x0, y0, x1, y1) to draw as they are, and upright ones at pixel centres:
-    where many nearly upright lines (within a pixel across) share pixel columns, those become
-    one upright line per run they make in a column (the same pixels lit, thousands fewer)."""
+    """Device lines (x0, y0, x1, y1) to draw antialiased, and upright ones to draw without:
+    where many nearly upright lines (within a pixel across) share pixel columns (a long
+    track's selected keys seen whole), those are drawn upright through their column's pixel
+    centres, which the raster fills several times faster and which light the same pixels to
+    a pixel across."""
     upright = np.abs(lines[:, 2] - lines[:, 0]) < 1.0
     columns = np.floor(0.5 * (lines[upright, 0] + lines[upright, 2])) + 0.5
     if not _dense(columns):
         return lines, np.zeros((0, 4))
     margin = 2.0 * HANDLE_RADIUS + 2.0
     ys = np.clip(lines[upright][:, [1, 3]], -margin, height + margin)
-    columns, low, high = column_runs(columns, ys.min(axis=1), ys.max(axis=1))
-    return lines[~upright], np.column_stack([columns, low, columns, high])
+    return lines[~upright], np.column_stack([columns, ys[:, 0], columns, ys[:, 1]])
 
 
 def _one_per_pixel(points: FloatArray, width: float, height: float) -> FloatArray:
@@ -278,33 +278,8 @@ def _one_per_pixel(points: FloatArray, width: float, height: float) -> FloatArra
     return np.column_stack([columns, rows]).astype(np.float64) - margin
 
 
-_DENSE_PER_COLUMN = 2.0  # more near-upright handle lines per pixel column: drawn as runs
+_DENSE_PER_COLUMN = 2.0  # more near-upright handle lines per pixel column: drawn upright
 _DENSE_LEAST = 256  # fewer are always drawn one by one
-
-
-def column_runs(
-    columns: FloatArray, low: FloatArray, high: FloatArray, gap: float = 1.0
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Upright spans low…high (device pixels, low ≤ high) at whole pixel columns, merged where
-    they overlap or lie within ``gap`` pixels of each other in the same column: (column, low,
-    high) of each run, by column then height. Thousands of handle dots or lines in a few
-    hundred columns (a long track's selected keys seen whole) light what a few runs light."""
-    order = np.lexsort((low, columns))
-    c, lo, hi = columns[order], low[order], high[order]
-    n = c.size
-    column_start = np.ones(n, dtype=bool)
-    column_start[1:] = c[1:] != c[:-1]
-    # Each column's running maximum of high, exactly: over ranks of high, each column's ranks
-    # lifted above every earlier column's (integers: no rounding).
-    by_high = np.argsort(hi, kind="stable")
-    rank = np.empty(n, dtype=np.int64)
-    rank[by_high] = np.arange(n)
-    lift = (np.cumsum(column_start) - 1) * n
-    reach = hi[by_high][np.maximum.accumulate(rank + lift) - lift]
-    new = column_start.copy()
-    new[1:] |= lo[1:] > reach[:-1] + gap
-    starts = np.flatnonzero(new)
-    return c[starts], lo[starts], np.maximum.reduceat(hi, starts)
 
 
 def _dense(columns: FloatArray) -> bool:
