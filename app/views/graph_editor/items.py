@@ -814,7 +814,7 @@ class TrackItem(pg.GraphicsObject):
         self._draw_squares(painter, x[rows], y[rows])
         handle_rows = self.handle_rows() if self._handles else chosen
         if handle_rows.size:
-            self._paint_handles(painter, transform, handle_rows, span)
+            self._paint_handles(painter, transform, handle_rows, span, (x, y))
         if chosen.size:
             chosen = chosen[(keys[chosen] >= lo) & (keys[chosen] <= hi)]
             painter.setPen(outline)
@@ -866,44 +866,53 @@ class TrackItem(pg.GraphicsObject):
         painter.drawRects(*self._rects.drawargs())
 
     def _paint_handles(
-        self, painter: QPainter, transform: QTransform, rows: IndexArray, span: tuple[float, float]
+        self,
+        painter: QPainter,
+        transform: QTransform,
+        rows: IndexArray,
+        span: tuple[float, float],
+        keys_px: tuple[FloatArray, FloatArray],
     ) -> None:
-        """The shaping handles of the keys rows whose line from the key crosses frames span:
-        the lines first (one call; those shorter than half a pixel are left out), then the dots
-        (highlighted: a selected key's, or selected on its own; the others plain), each kind
-        stamped from one picture in one call, denser than one per pixel drawn once per pixel."""
+        """The shaping handles of the keys rows whose line from the key crosses frames span
+        (``keys_px``: every key's device x and y): the lines first (one call; those shorter
+        than half a pixel are left out), then the dots (highlighted: a selected key's, or
+        selected on its own; the others plain), each kind stamped from one picture in one
+        call, denser than one per pixel drawn once per pixel."""
         track = self._track
         lo, hi = span
         k = len(track)
+        frames = track.frames
         selected = np.zeros(k, dtype=bool)
         if self._selected:  # (the selection may still name keys an edit just removed)
             rows_selected = self._selected_rows
             selected[rows_selected[rows_selected < k]] = True
-        starts, ends, lit, covered = [], [], [], []
+        owners, ends, lit = [], [], []
         for side, handles, shaping in self._sides():
             chosen = rows[shaping[rows]]
-            keys = np.column_stack([track.frames[chosen], track.values[chosen]])
             reach = handles[chosen]
-            near = (np.maximum(keys[:, 0], reach[:, 0]) >= lo) & (
-                np.minimum(keys[:, 0], reach[:, 0]) <= hi
+            key_frames = frames[chosen]
+            near = (np.maximum(key_frames, reach[:, 0]) >= lo) & (
+                np.minimum(key_frames, reach[:, 0]) <= hi
             )
-            marked = selected.copy()
+            if not near.all():
+                chosen, reach = chosen[near], reach[near]
+            marked = selected[chosen]
             picked = [i for i, s in self._handles if s == side and i < k]
             if picked:
-                marked[np.array(picked, dtype=np.intp)] = True
-            starts.append(keys[near])
-            ends.append(reach[near])
-            lit.append(marked[chosen[near]])
-            covered.append(selected[chosen[near]])
+                marked |= np.isin(chosen, np.array(picked, dtype=np.intp))
+            owners.append(chosen)
+            ends.append(reach)
+            lit.append(marked)
         handle_px = map_points(transform, np.concatenate(ends))
         if handle_px.shape[0] == 0:
             return
-        key_px = map_points(transform, np.concatenate(starts))
+        owner = np.concatenate(owners)
+        key_px = np.column_stack([keys_px[0][owner], keys_px[1][owner]])
         highlighted = np.concatenate(lit)
         short = np.hypot(*(handle_px - key_px).T) < 0.5
         # A selected key's square is drawn over its handles: a dot within half a pixel of
         # it is hidden under it (a long track seen whole), and is not drawn.
-        shown = ~(short & np.concatenate(covered))
+        shown = ~(short & selected[owner])
         device = painter.device()
         width = float(device.width()) if device is not None else 1e4
         height = float(device.height()) if device is not None else 1e4
