@@ -488,6 +488,8 @@ def main(scale: float = 1.0) -> dict:
         key, path, play = (runs[name + suffix] for name in ("key_drag", "path_drag", "playback"))
         result["drag_median_ratio" + suffix] = key["median_ratio"]
         result["drag_p95_ratio" + suffix] = key["p95_ratio"]
+        result["drag_zoomed_median_ratio" + suffix] = key["zoomed"]["median_ratio"]
+        result["drag_zoomed_p95_ratio" + suffix] = key["zoomed"]["p95_ratio"]
         result["path_drag_median_ratio" + suffix] = path["median_ratio"]
         result["path_drag_p95_ratio" + suffix] = path["p95_ratio"]
         result["playback_ratio" + suffix] = play["fps_ratio"]
@@ -503,8 +505,12 @@ def main(scale: float = 1.0) -> dict:
         ("_full_repaint", "then window.repaint() (every dock again: upper bound)"),
     ):
         print(f"  {how}:")
-        for name, label in (("key_drag", "key drag step"), ("path_drag", "path point drag step")):
-            f = runs[name + suffix]
+        drags = (
+            ("key drag, all keys", runs["key_drag" + suffix]),
+            ("key drag, 200 frames", runs["key_drag" + suffix]["zoomed"]),
+            ("path point drag step", runs["path_drag" + suffix]),
+        )
+        for label, f in drags:
             print(
                 f"    {label:21s} median {f['median_ms']:7.2f} ms (ratio {f['median_ratio']:5.2f})"
                 f"  p95 {f['p95_ms']:7.2f} ms (ratio {f['p95_ratio']:5.2f})"
