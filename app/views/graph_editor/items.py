@@ -350,6 +350,8 @@ class TrackItem(pg.GraphicsObject):
         self._stale = False
         self._deferred = False
         self._reach: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
+        self._measured: FloatArray = np.zeros(0)  # the key frames _reach and _gap are of
+        self._sampled: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))  # keys, grid
         self._gap = 0.0
         self.reset(track)
 
@@ -492,8 +494,9 @@ class TrackItem(pg.GraphicsObject):
             raise ValueError(
                 f"record: describes {record.count} keys, the track has {len(self._track)}"
             )
+        in_place = record.mapping is None  # every key kept where it was (a drag step, a tool)
         self._judged = _still_judged(record, self._judged)
-        if record.count != record.old_count or np.any(record.index_map != np.arange(record.count)):
+        if not in_place:
             labels = np.array([*self._labels, ""], dtype=object)  # the "" for added keys
             old = np.full(record.count, len(self._labels), dtype=np.intp)
             kept = np.flatnonzero(record.index_map >= 0)
@@ -502,9 +505,9 @@ class TrackItem(pg.GraphicsObject):
         if record.span is None:
             return  # only tangent modes changed: nothing drawn differs
         self._shaping = self._track.shaping_handles()
-        before = self._reach_of(self._old_rows(record))
+        before = self._reach_of(record.changed if in_place else self._old_rows(record))
         gap_before = self._gap
-        self._measure()
+        self._measure(record.changed if in_place else None)
         after = self._reach_of(record.touched)
         lo, hi = record.span
         lo = min(lo, before[0], after[0])
@@ -525,12 +528,20 @@ class TrackItem(pg.GraphicsObject):
         mapped = np.flatnonzero(record.index_map >= 0)
         return _merged(record.removed, mapped[changed[record.index_map[mapped]]])
 
-    def _measure(self) -> None:
+    def _measure(self, rows: IndexArray | None = None) -> None:
         """Note how far each key's square and handles reach in frames, and the smallest gap
-        between keys: what the next edit must repaint, and whether badges could show."""
+        between keys: what the next edit must repaint, and whether badges could show.
+        ``rows``: after an edit that kept every key in place, the only keys that changed."""
         track = self._track
         frames = track.frames
         left, right = track.left_handles[:, 0], track.right_handles[:, 0]
+        if rows is not None and frames is self._measured and self._reach[0].size == frames.size:
+            low, high = self._reach[0].copy(), self._reach[1].copy()
+            low[rows] = np.minimum(np.minimum(frames[rows], left[rows]), right[rows])
+            high[rows] = np.maximum(np.maximum(frames[rows], left[rows]), right[rows])
+            self._reach = (low, high)  # the frames, so the smallest gap, as they were
+            return
+        self._measured = frames
         self._reach = (
             np.minimum(np.minimum(frames, left), right),
             np.maximum(np.maximum(frames, left), right),
@@ -671,6 +682,7 @@ class TrackItem(pg.GraphicsObject):
 
     def _fresh_samples(self) -> tuple[FloatArray, FloatArray]:
         if self._stale:
+            self._sampled = (self._track.frames, self._grid)
             frames = self._sample_frames()
             self._samples = (frames, self._curve_values(frames))
             self._stale = False
@@ -701,6 +713,18 @@ class TrackItem(pg.GraphicsObject):
     def _patch_samples(self, lo: float, hi: float) -> None:
         """Sample again where the curve changed (frames lo…hi), keeping the other samples."""
         old_frames, old_values = self._samples
+        keys, grid = self._sampled
+        if keys is self._track.frames and grid is self._grid and old_frames.size:
+            # The same key frames on the same grid: the same sample frames, values redone
+            # between lo and hi alone.
+            a = int(np.searchsorted(old_frames, lo))
+            b = int(np.searchsorted(old_frames, hi, side="right"))
+            values = old_values.copy()
+            if b > a:
+                values[a:b] = self._curve_values(old_frames[a:b])
+            self._samples = (old_frames, values)
+            return
+        self._sampled = (self._track.frames, self._grid)
         frames = self._sample_frames()
         redo = (frames >= lo) & (frames <= hi)
         kept = np.flatnonzero(~redo)
