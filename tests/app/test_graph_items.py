@@ -380,3 +380,74 @@ def test_keys_denser_than_a_pixel_cover_their_whole_band_not_its_edges_alone(qtb
         point = editor.plot.mapFromScene(box.mapViewToScene(pg.Point(frame, 0.0)))
         pixel = image.pixelColor(point.x(), point.y())
         assert pixel.lightness() > background.lightness() + 40, (frame, pixel.name())
+
+
+# --- dense handles -----------------------------------------------------------------------------
+
+
+def test_dense_selected_handles_light_the_pixels_drawing_each_one_lights(qtbot, monkeypatch):
+    """10,000 selected keys of a wavy curve seen whole: their handle lines drawn upright through
+    pixel centres and their dots one per pixel hit draw (to a pixel) the picture of every line
+    and dot drawn as it is."""
+    from PySide6.QtGui import QImage, QPainter
+    from PySide6.QtWidgets import QStyleOptionGraphicsItem
+
+    frames = np.arange(10_000.0)
+    track = Track.from_keys(frames, np.sin(frames / 30.0) + 0.5 * np.sin(frames / 2.3))
+    widget = pg.PlotWidget()
+    qtbot.addWidget(widget)
+    widget.resize(700, 400)
+    widget.show()
+    qtbot.waitExposed(widget)
+    box = widget.getPlotItem().getViewBox()
+    box.disableAutoRange()
+    item = _shown(widget, track, x_range=(-50.0, 10_050.0), y_range=(-2.0, 2.0))
+    item.set_selected(frozenset(range(len(track))))
+    for _ in range(2):  # laid out, the axes sized to their labels
+        widget.grab()
+        QApplication.processEvents()
+
+    def picture() -> np.ndarray:
+        image = QImage(widget.viewport().size(), QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(0)
+        painter = QPainter(image)
+        painter.setTransform(item.deviceTransform(widget.viewportTransform()))
+        option = QStyleOptionGraphicsItem()
+        option.exposedRect = item.boundingRect()
+        item.paint(painter, option)
+        painter.end()
+        bits = np.frombuffer(image.constBits(), dtype=np.uint8)
+        return bits.reshape(image.height(), image.width(), 4)[..., 3] > 0
+
+    merged = []
+    original = items_module._dense_lines
+    monkeypatch.setattr(
+        items_module, "_dense_lines", lambda *a: merged.append(original(*a)) or merged[-1]
+    )
+    # The key squares cover most of the handles: left out, so that lines and dots are seen.
+    monkeypatch.setattr(TrackItem, "_draw_squares", lambda *a: None)
+    stamp = TrackItem._stamp
+    shown = {}
+    for exact in (False, True):
+        if exact:
+            monkeypatch.setattr(items_module, "_DENSE_LEAST", 10**9)
+            monkeypatch.setattr(items_module, "_one_per_pixel", lambda points, w, h: points)
+        monkeypatch.setattr(TrackItem, "_stamp", lambda *a: None)
+        lines = picture()
+        monkeypatch.setattr(TrackItem, "_stamp", stamp)
+        shown[exact] = (lines, picture())
+        if not exact:
+            assert merged and merged[-1][1].shape[0] > len(track)  # drawn upright
+
+    def widened(mask: np.ndarray) -> np.ndarray:  # a pixel's row neighbours count as it
+        out = mask.copy()
+        out[:, 1:] |= mask[:, :-1]
+        out[:, :-1] |= mask[:, 1:]
+        return out
+
+    for dense, exact in zip(shown[False], shown[True], strict=True):
+        assert exact.sum() > 10_000
+        # Every pixel either lights has one the other lights within a pixel across (a line's
+        # antialiased fringe at a fraction of a pixel, a dot's centre rounded to a pixel).
+        assert np.count_nonzero(dense & ~widened(exact)) < 0.002 * dense.sum()
+        assert np.count_nonzero(exact & ~widened(dense)) < 0.002 * exact.sum()

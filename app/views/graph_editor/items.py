@@ -242,10 +242,25 @@ def _merged(a: NDArray[Any], b: NDArray[Any]) -> NDArray[Any]:
     return merged[keep]
 
 
+def _dense_lines(lines: FloatArray, height: float) -> tuple[FloatArray, FloatArray]:
+    """Device lines (x0, y0, x1, y1) to draw antialiased, and upright ones to draw without:
+    where many nearly upright lines (within a pixel across) share pixel columns (a long
+    track's selected keys seen whole), those are drawn upright through their column's pixel
+    centres, which the raster fills several times faster and which light the same pixels to
+    a pixel across."""
+    upright = np.abs(lines[:, 2] - lines[:, 0]) < 1.0
+    columns = np.floor(0.5 * (lines[upright, 0] + lines[upright, 2])) + 0.5
+    if not _dense(columns):
+        return lines, np.zeros((0, 4))
+    margin = 2.0 * HANDLE_RADIUS + 2.0
+    ys = np.clip(lines[upright][:, [1, 3]], -margin, height + margin)
+    return lines[~upright], np.column_stack([columns, ys[:, 0], columns, ys[:, 1]])
+
+
 def _one_per_pixel(points: FloatArray, width: float, height: float) -> FloatArray:
-    """Device points inside a width × height device (a margin around it kept), those denser
-    than one per pixel (a long track seen whole) merged to one per whole pixel: the same
-    picture, thousands of stamps fewer (a raster of the pixels hit, not a sort)."""
+    """Device points inside a width × height device (a margin around it kept); more than a
+    few hundred (a long track's selected keys seen whole) are merged to one per whole pixel
+    hit: the same picture to half a pixel, thousands of stamps fewer (a raster, not a sort)."""
     margin = 2.0 * HANDLE_RADIUS + 2.0
     inside = (
         (points[:, 0] > -margin)
@@ -260,9 +275,19 @@ def _one_per_pixel(points: FloatArray, width: float, height: float) -> FloatArra
     hit = np.zeros((int(height + 2 * margin) + 2, int(width + 2 * margin) + 2), dtype=bool)
     hit[cells[:, 1], cells[:, 0]] = True
     rows, columns = np.nonzero(hit)
-    if rows.size * 2 > points.shape[0]:
-        return points  # sparse enough: drawn where they are
     return np.column_stack([columns, rows]).astype(np.float64) - margin
+
+
+_DENSE_PER_COLUMN = 2.0  # more near-upright handle lines per pixel column: drawn upright
+_DENSE_LEAST = 256  # fewer are always drawn one by one
+
+
+def _dense(columns: FloatArray) -> bool:
+    """Whether marks at these whole pixel columns are many more than the columns they span
+    (at least as many as the columns they are in: no sort needed)."""
+    if columns.size < _DENSE_LEAST:
+        return False
+    return columns.size > _DENSE_PER_COLUMN * (float(np.ptp(columns)) + 1.0)
 
 
 _DOTS: dict[tuple[str, float], QPixmap] = {}
@@ -308,6 +333,7 @@ class TrackItem(pg.GraphicsObject):
         self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         self._colour = QColor(colour)
         self._selected: frozenset[int] = frozenset()
+        self._selected_rows: IndexArray = np.zeros(0, dtype=np.intp)
         self._handles: frozenset[tuple[int, str]] = frozenset()
         self._locked = False
         self._grid: FloatArray = np.zeros(0)
@@ -324,6 +350,8 @@ class TrackItem(pg.GraphicsObject):
         self._stale = False
         self._deferred = False
         self._reach: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
+        self._measured: FloatArray = np.zeros(0)  # the key frames _reach and _gap are of
+        self._sampled: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))  # keys, grid
         self._gap = 0.0
         self.reset(track)
 
@@ -383,12 +411,21 @@ class TrackItem(pg.GraphicsObject):
         chosen = frozenset(i for i in indices if 0 <= i < k)
         picked = frozenset((i, side) for i, side in handles if 0 <= i < k)
         if (chosen, picked) != (self._selected, self._handles):
-            self._selected, self._handles = chosen, picked
+            self._set_selection(chosen, picked)
             self.update()
+
+    def _set_selection(self, chosen: frozenset[int], picked: frozenset[tuple[int, str]]) -> None:
+        """Keep the selection, and its keys as a sorted array (painting reads it every time)."""
+        rows = np.fromiter(chosen, dtype=np.intp, count=len(chosen))
+        rows.sort()
+        self._selected_rows = rows
+        self._selected, self._handles = chosen, picked
 
     def handle_rows(self) -> IndexArray:
         """The keys whose handles are drawn and pickable: the selected ones and those with a
         selected handle, sorted."""
+        if not self._handles:
+            return self._selected_rows.copy()
         rows = self._selected | {i for i, _ in self._handles}
         return np.array(sorted(rows), dtype=np.intp)
 
@@ -439,8 +476,10 @@ class TrackItem(pg.GraphicsObject):
         self._labels = [""] * len(track)
         self._judged = np.zeros(len(track), dtype=bool)
         self._scale = float("nan")
-        self._selected = frozenset(i for i in self._selected if i < len(track))
-        self._handles = frozenset(h for h in self._handles if h[0] < len(track))
+        self._set_selection(
+            frozenset(i for i in self._selected if i < len(track)),
+            frozenset(h for h in self._handles if h[0] < len(track)),
+        )
         self.resample()
         self._measure()
 
@@ -455,8 +494,9 @@ class TrackItem(pg.GraphicsObject):
             raise ValueError(
                 f"record: describes {record.count} keys, the track has {len(self._track)}"
             )
+        in_place = record.mapping is None  # every key kept where it was (a drag step, a tool)
         self._judged = _still_judged(record, self._judged)
-        if record.count != record.old_count or np.any(record.index_map != np.arange(record.count)):
+        if not in_place:
             labels = np.array([*self._labels, ""], dtype=object)  # the "" for added keys
             old = np.full(record.count, len(self._labels), dtype=np.intp)
             kept = np.flatnonzero(record.index_map >= 0)
@@ -465,9 +505,9 @@ class TrackItem(pg.GraphicsObject):
         if record.span is None:
             return  # only tangent modes changed: nothing drawn differs
         self._shaping = self._track.shaping_handles()
-        before = self._reach_of(self._old_rows(record))
+        before = self._reach_of(record.changed if in_place else self._old_rows(record))
         gap_before = self._gap
-        self._measure()
+        self._measure(record.changed if in_place else None)
         after = self._reach_of(record.touched)
         lo, hi = record.span
         lo = min(lo, before[0], after[0])
@@ -488,12 +528,20 @@ class TrackItem(pg.GraphicsObject):
         mapped = np.flatnonzero(record.index_map >= 0)
         return _merged(record.removed, mapped[changed[record.index_map[mapped]]])
 
-    def _measure(self) -> None:
+    def _measure(self, rows: IndexArray | None = None) -> None:
         """Note how far each key's square and handles reach in frames, and the smallest gap
-        between keys: what the next edit must repaint, and whether badges could show."""
+        between keys: what the next edit must repaint, and whether badges could show.
+        ``rows``: after an edit that kept every key in place, the only keys that changed."""
         track = self._track
         frames = track.frames
         left, right = track.left_handles[:, 0], track.right_handles[:, 0]
+        if rows is not None and frames is self._measured and self._reach[0].size == frames.size:
+            low, high = self._reach[0].copy(), self._reach[1].copy()
+            low[rows] = np.minimum(np.minimum(frames[rows], left[rows]), right[rows])
+            high[rows] = np.maximum(np.maximum(frames[rows], left[rows]), right[rows])
+            self._reach = (low, high)  # the frames, so the smallest gap, as they were
+            return
+        self._measured = frames
         self._reach = (
             np.minimum(np.minimum(frames, left), right),
             np.maximum(np.maximum(frames, left), right),
@@ -634,6 +682,7 @@ class TrackItem(pg.GraphicsObject):
 
     def _fresh_samples(self) -> tuple[FloatArray, FloatArray]:
         if self._stale:
+            self._sampled = (self._track.frames, self._grid)
             frames = self._sample_frames()
             self._samples = (frames, self._curve_values(frames))
             self._stale = False
@@ -664,6 +713,18 @@ class TrackItem(pg.GraphicsObject):
     def _patch_samples(self, lo: float, hi: float) -> None:
         """Sample again where the curve changed (frames lo…hi), keeping the other samples."""
         old_frames, old_values = self._samples
+        keys, grid = self._sampled
+        if keys is self._track.frames and grid is self._grid and old_frames.size:
+            # The same key frames on the same grid: the same sample frames, values redone
+            # between lo and hi alone.
+            a = int(np.searchsorted(old_frames, lo))
+            b = int(np.searchsorted(old_frames, hi, side="right"))
+            values = old_values.copy()
+            if b > a:
+                values[a:b] = self._curve_values(old_frames[a:b])
+            self._samples = (old_frames, values)
+            return
+        self._sampled = (self._track.frames, self._grid)
         frames = self._sample_frames()
         redo = (frames >= lo) & (frames <= hi)
         kept = np.flatnonzero(~redo)
@@ -769,15 +830,15 @@ class TrackItem(pg.GraphicsObject):
         selected = self._selected
         chosen = np.zeros(0, dtype=np.intp)
         if selected:
-            chosen = np.fromiter(selected, dtype=np.intp, count=len(selected))
-            chosen = np.sort(chosen[chosen < len(keys)])
+            chosen = self._selected_rows
+            chosen = chosen[chosen < len(keys)]
             mask = np.ones(len(keys), dtype=bool)
             mask[chosen] = False
             rows = rows[mask[rows]]
         self._draw_squares(painter, x[rows], y[rows])
         handle_rows = self.handle_rows() if self._handles else chosen
         if handle_rows.size:
-            self._paint_handles(painter, transform, handle_rows, span)
+            self._paint_handles(painter, transform, handle_rows, span, (x, y))
         if chosen.size:
             chosen = chosen[(keys[chosen] >= lo) & (keys[chosen] <= hi)]
             painter.setPen(outline)
@@ -829,55 +890,67 @@ class TrackItem(pg.GraphicsObject):
         painter.drawRects(*self._rects.drawargs())
 
     def _paint_handles(
-        self, painter: QPainter, transform: QTransform, rows: IndexArray, span: tuple[float, float]
+        self,
+        painter: QPainter,
+        transform: QTransform,
+        rows: IndexArray,
+        span: tuple[float, float],
+        keys_px: tuple[FloatArray, FloatArray],
     ) -> None:
-        """The shaping handles of the keys rows whose line from the key crosses frames span:
-        the lines first (one call; those shorter than half a pixel are left out), then the dots
-        (highlighted: a selected key's, or selected on its own; the others plain), each kind
-        stamped from one picture in one call, denser than one per pixel drawn once per pixel."""
+        """The shaping handles of the keys rows whose line from the key crosses frames span
+        (``keys_px``: every key's device x and y): the lines first (one call; those shorter
+        than half a pixel are left out), then the dots (highlighted: a selected key's, or
+        selected on its own; the others plain), each kind stamped from one picture in one
+        call, denser than one per pixel drawn once per pixel."""
         track = self._track
         lo, hi = span
         k = len(track)
+        frames = track.frames
         selected = np.zeros(k, dtype=bool)
         if self._selected:  # (the selection may still name keys an edit just removed)
-            rows_selected = np.fromiter(self._selected, dtype=np.intp, count=len(self._selected))
+            rows_selected = self._selected_rows
             selected[rows_selected[rows_selected < k]] = True
-        starts, ends, lit, covered = [], [], [], []
+        owners, ends, lit = [], [], []
         for side, handles, shaping in self._sides():
             chosen = rows[shaping[rows]]
-            keys = np.column_stack([track.frames[chosen], track.values[chosen]])
             reach = handles[chosen]
-            near = (np.maximum(keys[:, 0], reach[:, 0]) >= lo) & (
-                np.minimum(keys[:, 0], reach[:, 0]) <= hi
+            key_frames = frames[chosen]
+            near = (np.maximum(key_frames, reach[:, 0]) >= lo) & (
+                np.minimum(key_frames, reach[:, 0]) <= hi
             )
-            marked = selected.copy()
+            if not near.all():
+                chosen, reach = chosen[near], reach[near]
+            marked = selected[chosen]
             picked = [i for i, s in self._handles if s == side and i < k]
             if picked:
-                marked[np.array(picked, dtype=np.intp)] = True
-            starts.append(keys[near])
-            ends.append(reach[near])
-            lit.append(marked[chosen[near]])
-            covered.append(selected[chosen[near]])
+                marked |= np.isin(chosen, np.array(picked, dtype=np.intp))
+            owners.append(chosen)
+            ends.append(reach)
+            lit.append(marked)
         handle_px = map_points(transform, np.concatenate(ends))
         if handle_px.shape[0] == 0:
             return
-        key_px = map_points(transform, np.concatenate(starts))
+        owner = np.concatenate(owners)
+        key_px = np.column_stack([keys_px[0][owner], keys_px[1][owner]])
         highlighted = np.concatenate(lit)
         short = np.hypot(*(handle_px - key_px).T) < 0.5
         # A selected key's square is drawn over its handles: a dot within half a pixel of
         # it is hidden under it (a long track seen whole), and is not drawn.
-        shown = ~(short & np.concatenate(covered))
-        lines = np.hstack([key_px, handle_px])[~short]
-        if lines.shape[0]:
-            line = QPen(QColor(TEXT), 1.0)
-            line.setCosmetic(True)
-            painter.setPen(line)
-            self._lines.resize(lines.shape[0])
-            self._lines.ndarray()[:] = lines
-            painter.drawLines(*self._lines.drawargs())
+        shown = ~(short & selected[owner])
         device = painter.device()
         width = float(device.width()) if device is not None else 1e4
         height = float(device.height()) if device is not None else 1e4
+        slanted, upright = _dense_lines(np.hstack([key_px, handle_px])[~short], height)
+        line = QPen(QColor(TEXT), 1.0)
+        line.setCosmetic(True)
+        painter.setPen(line)
+        for lines, smooth in ((slanted, True), (upright, False)):  # upright: whole pixels
+            if lines.shape[0]:
+                painter.setRenderHint(QPainter.RenderHint.Antialiasing, smooth)
+                self._lines.resize(lines.shape[0])
+                self._lines.ndarray()[:] = lines
+                painter.drawLines(*self._lines.drawargs())
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
         for colour, wanted in ((TEXT, False), (SELECTION, True)):
             centres = _one_per_pixel(handle_px[shown & (highlighted == wanted)], width, height)
             if centres.shape[0]:
