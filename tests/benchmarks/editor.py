@@ -20,7 +20,7 @@ motion-captured channel: seven minutes at 24 fps), and whose Catmull-Rom path is
   (so it shows every frame), each frame followed by the same processing and full repaint; the
   rate achieved, target ≥ 30 fps (ratio = 30 / fps). Then the same for a scene of 100 animated
   objects (``build_crowd``: paths, keys, look-ats, banks), target ≥ 60 fps (issue 10 §6).
-- Organising: adding an object, duplicating "dense" (its 1,000 keys copied) and deleting one,
+- Organising: adding an object, duplicating "dense" (its 10,000 keys copied) and deleting one,
   each through the Document with the views following (timed as a drag step); target ≤ 50 ms.
 - Start to first paint: a fresh interpreter (timed from just before it is spawned) builds the
   window the way ``run_editor`` does and notes the first Paint event of the window; target ≤ 1.5 s.
@@ -333,7 +333,7 @@ def bench_crowd_playback(window: MainWindow, frames: int, full: bool) -> dict:
 
 
 def bench_organise(window: MainWindow, repeats: int, full: bool) -> dict:
-    """Add, duplicate (the 1,000-key "dense") and delete an object through the Document, each
+    """Add, duplicate (the 10,000-key "dense") and delete an object through the Document, each
     with the views following (as a drag step is timed); undone between runs, untimed."""
     document = window.document
     operations = {
@@ -508,7 +508,7 @@ def _prepare(window: MainWindow) -> None:
     if hidden - {"history"}:  # the undo history is tabbed behind the inspector by design
         raise RuntimeError(f"docks not visible: {sorted(hidden)}")
     if window.views["graph_editor"].object_name != OBJECT:
-        raise RuntimeError("the graph editor does not show the 1,000-key object")
+        raise RuntimeError("the graph editor does not show the 10,000-key object")
     if (window.width(), window.height()) != SIZE:
         raise RuntimeError(f"the window is {window.width()}×{window.height()}, not 1280×800")
 
