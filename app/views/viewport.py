@@ -73,7 +73,15 @@ from core.curve import FloatArray
 from core.quaternion import Quaternion
 from core.render import RenderSettings
 from core.retiming import fraction_nearest, timing_through
-from core.scene import POSITION_CHANNELS, SCALE_CHANNEL, Scene
+from core.scene import (
+    FOV_CHANNEL,
+    MORPH_CHANNEL,
+    POSITION_CHANNELS,
+    SCALE_CHANNEL,
+    VISIBLE_CHANNEL,
+    Scene,
+)
+from core.timing import TrackTiming
 
 __all__ = ["MODEL_TRIANGLES", "TICK_RADIUS", "Viewport"]
 
@@ -84,6 +92,19 @@ TICK_RADIUS = 5.0
 DRAG_THRESHOLD = 3
 
 """A press that moves less than this many pixels is a click."""
+
+
+_DRAWN_CHANNELS = frozenset({SCALE_CHANNEL, VISIBLE_CHANNEL, FOV_CHANNEL, MORPH_CHANNEL})
+"""Channels drawn otherwise than by the poses they give (a size, a visibility, a zoom, a shape)."""
+
+
+def _same_poses(
+    drawn: dict[str, tuple[FloatArray, Quaternion]], now: dict[str, tuple[Any, Any]]
+) -> bool:
+    """Whether every object's world pose is the one drawn (exactly)."""
+    if drawn.keys() != now.keys():
+        return False
+    return all(np.array_equal(drawn[n][0], p) and drawn[n][1] == q for n, (p, q) in now.items())
 
 
 class _DocumentSource:
@@ -196,10 +217,11 @@ class Viewport(QWidget):
         )
         self.camera_action.toggled.connect(self._show_camera_state)
 
+        self._selection_drawn = (document.selected_object, document.selected_objects)
         document.currentFrameChanged.connect(self._frame_changed)
         document.changed.connect(self._on_change)
         document.sceneReplaced.connect(self._scene_replaced)
-        document.selectionChanged.connect(self.update)
+        document.selectionChanged.connect(self._selection_changed)
         document.pendingChanged.connect(self._pending_changed)
         self._scene_replaced()
 
@@ -298,15 +320,45 @@ class Viewport(QWidget):
             return
         change.dispatch(self._track_changed, self._object_changed, self._settings_changed)
 
+    def _selection_changed(self) -> None:
+        """Repaint when the selected objects changed (keys chosen in the graph editor draw
+        nothing here)."""
+        document = self._document
+        shown = (document.selected_object, document.selected_objects)
+        if shown != self._selection_drawn:
+            self._selection_drawn = shown
+            self.update()
+
     def _track_changed(self, name: str, channel: str) -> None:
         if channel in POSITION_CHANNELS:
             self._invalidate(name)
-        else:  # the path stays; a scale or a parent's rotation may move the bounds
-            self.painter.forget_bounds()
-            self.painter.forget_ticks(name)  # a track may time the motion along the path
-            if channel == SCALE_CHANNEL:
-                self.painter.forget_scale(name)
+            return
+        # The path stays; a scale or a parent's rotation may move the bounds.
+        self.painter.forget_bounds()
+        self.painter.forget_ticks(name)  # a track may time the motion along the path
+        if channel == SCALE_CHANNEL:
+            self.painter.forget_scale(name)
+        obj = self._document.scene_object(name)
+        timed = isinstance(getattr(obj.position, "timing", None), TrackTiming)  # ticks may move
+        if channel in _DRAWN_CHANNELS or timed or self._read_by_expression(name, channel):
             self.update()
+            return
+        # A bank or a custom channel only turns things: unchanged where the current frame is
+        # (a slider editing other keys), the picture is too.
+        drawn, frame = self.painter.drawn_poses, self.painter.drawn_frame
+        if frame != self._document.current_frame or not _same_poses(drawn, self._poses()):
+            self.update()
+
+    def _read_by_expression(self, name: str, channel: str) -> bool:
+        """Whether an expression channel of the scene reads obj.channel (it may draw anything)."""
+        scene = self._document.scene
+        nodes = [*scene.objects.values(), *([scene.camera] if scene.camera is not None else [])]
+        return any(
+            r.object == name and (r.channel == channel or r.world)
+            for obj in nodes
+            for expression in obj.expressions.values()
+            for r in expression.references
+        )
 
     def _object_changed(self, name: str) -> None:
         self._invalidate(name)

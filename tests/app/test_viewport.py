@@ -642,3 +642,22 @@ def test_adding_an_object_keeps_the_layer_and_deleting_one_draws_it_without_its_
     assert gone == _fresh(qtbot, viewport, document)
     document.undo()
     assert _pixels(viewport) == after
+
+
+def test_a_bank_key_edit_that_leaves_the_current_pose_repaints_nothing(qtbot):
+    from tests.app._gui import PaintLog
+
+    bank = Track.from_keys([1.0, 10.0, 20.0, 30.0], [0.0, 40.0, -20.0, 10.0])
+    spinner = SceneObject("spinner", tracks={**_at(0.0, 1.0, 0.0), "bank": bank})
+    document = Document(Scene(frame_range=(1.0, 30.0), objects=[spinner]))
+    viewport = _show(qtbot, document)
+    viewport.repaint()
+    paints = PaintLog(viewport)
+    document.insert_key("spinner", "bank", 25.0, 90.0)  # frame 1 is on its own key: unmoved
+    qtbot.wait(30)
+    assert paints.count(viewport) == 0
+    document.insert_key("spinner", "bank", 1.0, 45.0)  # the pose shown turns
+    qtbot.waitUntil(lambda: paints.count(viewport) > 0)
+    paints.stop()
+    _, turned = viewport.drawn_poses["spinner"]
+    assert turned == document.scene.evaluate(1.0)["spinner"][1]
