@@ -273,6 +273,7 @@ def _padded3(points: Any) -> FloatArray:
 
 LABEL_NUDGES = 4
 """Lines a label is moved down past the labels drawn before it; one still covered is not drawn."""
+_LABEL_GAP = 4.0  # pixels kept clear between two labels side by side
 _LABEL_CELL = 48.0  # pixels: the side of the cells labels are filed under for overlap tests
 
 
@@ -1118,7 +1119,8 @@ class ScenePainter:
         """Whether box (left, top, right, bottom) meets a label drawn already (looked for in the
         cells it covers only: a crowd's labels are many)."""
         left, top, right, bottom = box
-        for cell in _cells_of(box):
+        left, right = left - _LABEL_GAP, right + _LABEL_GAP  # two names never run together
+        for cell in _cells_of((left, top, right, bottom)):
             for a, b, c, d in self._label_cells.get(cell, ()):
                 if a < right and left < c and b < bottom and top < d:
                     return True
