@@ -89,6 +89,7 @@ class LookSection(QGroupBox):
         form.addRow(self.message_label)
         self._form = form
         self._camera_rows = (self.fov_spin, self.zoom_label, self.near_spin, self.far_spin)
+        self._camera_shown: bool | None = None
 
         self.colour_edit.editingFinished.connect(self._on_colour_text)
         self.colour_button.clicked.connect(self._choose_colour)
@@ -111,9 +112,11 @@ class LookSection(QGroupBox):
         obj = self._object()
         self.setEnabled(obj is not None)
         camera = isinstance(obj, Camera)
-        for widget in self._camera_rows:
-            self._form.setRowVisible(widget, camera)
-        self._form.setRowVisible(self.model_combo, not camera)
+        if camera != self._camera_shown:  # (setting it again lays the inspector out again)
+            self._camera_shown = camera
+            for widget in self._camera_rows:
+                self._form.setRowVisible(widget, camera)
+            self._form.setRowVisible(self.model_combo, not camera)
         if obj is None:
             self.visible_label.setText("—")
             return
@@ -121,8 +124,11 @@ class LookSection(QGroupBox):
             QSignalBlocker(w)
             for w in (self.colour_edit, self.model_combo, self.size_spin, *self._camera_rows)
         ]
-        self.colour_edit.setText(obj.colour)
-        self.colour_button.setStyleSheet(f"background: {obj.colour};")
+        if self.colour_edit.text() != obj.colour:
+            self.colour_edit.setText(obj.colour)
+        sheet = f"background: {obj.colour};"
+        if self.colour_button.styleSheet() != sheet:  # (a new sheet lays the inspector out)
+            self.colour_button.setStyleSheet(sheet)
         self.model_combo.setCurrentText(obj.model)
         self.size_spin.setValue(obj.size)
         frame = self._document.current_frame
