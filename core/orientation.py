@@ -470,7 +470,8 @@ class PathOrientation(OrientationMode):
 
     Forward is always the path tangent at the object's parameter u_at(frame). Up:
     * "frenet", up=None: the Frenet normal (leans fully into turns; flips at inflections, and on
-      straight stretches it is carried from the nearest curved sample of the same query);
+      straight stretches it is carried from the last curved point before, found on a fixed grid:
+      a frame never depends on the other frames asked with it);
     * "frenet", up=a vector: that vector made ⟂ the tangent (stays upright: yaw and pitch only,
       like Maya's motion path with a world up vector; look_at's fallback where they are parallel);
     * "rotation-minimizing": the rotation-minimising normal (no twist about the tangent), starting
