@@ -95,11 +95,11 @@ class ChannelSection(QGroupBox):
             value = self._document.channel_value(obj.name, channel)
             if field.value() != round(value, field.decimals()):
                 with QSignalBlocker(field):
-                    field.setValue(value)  # (clears the field's style: set after)
+                    field.setValue(value)
             unkeyed = (obj.name, channel) in pending
-            field.setStyleSheet(
-                f"background: {gizmo.UNKEYED_COLOR}; color: black;" if unkeyed else ""
-            )
+            sheet = f"background: {gizmo.UNKEYED_COLOR}; color: black;" if unkeyed else ""
+            if field.styleSheet() != sheet:  # (a new sheet restyles and lays the column out)
+                field.setStyleSheet(sheet)
             field.setProperty("unkeyed", unkeyed)
 
     def showEvent(self, event: Any) -> None:

@@ -393,11 +393,11 @@ class Inspector(QWidget):
                 continue
             if spin.value() != round(float(place[i]), spin.decimals()):
                 with QSignalBlocker(spin):
-                    spin.setValue(float(place[i]))  # (clears the field's style: set after)
+                    spin.setValue(float(place[i]))
             unkeyed = (obj.name, channel) in pending
-            spin.setStyleSheet(
-                f"background: {gizmo.UNKEYED_COLOR}; color: black;" if unkeyed else ""
-            )
+            sheet = f"background: {gizmo.UNKEYED_COLOR}; color: black;" if unkeyed else ""
+            if spin.styleSheet() != sheet:  # (a new sheet restyles and lays the column out)
+                spin.setStyleSheet(sheet)
             spin.setProperty("unkeyed", unkeyed)
 
     def _on_channel_value(self, channel: str, value: float) -> None:

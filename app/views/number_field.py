@@ -83,6 +83,7 @@ class NumberField(QLineEdit):
         self._step = 1.0
         self._trim = False
         self._special = ""
+        self._styled = False  # whether the refusal's red sheet is on
         self._tip = tooltip
         self._error = ""
         self.setToolTip(tooltip)
@@ -172,7 +173,10 @@ class NumberField(QLineEdit):
             self._set_error("")  # typing again: judged on Enter
 
     def _set_error(self, reason: str) -> None:
+        if reason == self._error == "" and not self._styled:
+            return  # nothing to undo: setting the sheet again would restyle the field
         self._error = reason
+        self._styled = bool(reason)
         if reason:
             self.setStyleSheet(
                 f"QLineEdit {{ border: 1px solid {theme.X_COLOR}; background: #3a2020; }}"

@@ -1177,12 +1177,11 @@ class Timeline(QWidget):
 
     def _show_fps(self, fps: float) -> None:
         target = self._document.scene.fps
-        if self.playback.playing and fps > 0.0:
-            self.fps_label.setText(f"{fps:.1f} / {target:g} fps")
-            self.fps_label.setStyleSheet(f"color: {theme.TEXT};")
-        else:
-            self.fps_label.setText(f"{target:g} fps")
-            self.fps_label.setStyleSheet(f"color: {theme.TEXT_DIM};")
+        playing = self.playback.playing and fps > 0.0
+        self.fps_label.setText(f"{fps:.1f} / {target:g} fps" if playing else f"{target:g} fps")
+        sheet = f"color: {theme.TEXT if playing else theme.TEXT_DIM};"
+        if self.fps_label.styleSheet() != sheet:  # (a new sheet restyles the label)
+            self.fps_label.setStyleSheet(sheet)
         self.fps_label.setToolTip(
             f"Achieved playback rate while playing; the scene plays at {target:g} fps"
         )

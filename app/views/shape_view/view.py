@@ -57,6 +57,9 @@ from core.shape import INTERPOLATIONS, ShapeKeys
 
 __all__ = ["ShapeView"]
 
+_SHOWN_PARTS = frozenset({"shape", "channels", "look"})
+"""The parts of an object edit the Shape view shows (besides its morph channel's keys)."""
+
 _HINT = (
     "New key draws a shape at the current frame (click points, then Close or Open end) · drag "
     "a point to move it · double-click an edge to insert a point · Delete removes the selected "
@@ -348,6 +351,13 @@ class ShapeView(QWidget):
             self._update_slider()
         if edit is None and not change.settings:
             return
+        if (
+            edit is not None
+            and not change.settings
+            and not edit.parts & _SHOWN_PARTS
+            and MORPH_CHANNEL not in edit.tracks
+        ):
+            return  # another track's keys, the path, the timing…: nothing here changes
         if edit is not None and "shape" in edit.parts:
             self._pending = None
             keys = self.shape_keys()
