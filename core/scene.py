@@ -1636,6 +1636,16 @@ class Scene:
             out[obj.name] = values
         return out
 
+    def read_by_expression(self, name: str, channel: str) -> bool:
+        """Whether an expression channel of the scene reads ``name.channel`` (or name's world
+        place): an edit of that channel may then change anything the expression drives."""
+        return any(
+            r.object == name and (r.channel == channel or r.world)
+            for obj in self._lookup().values()
+            for expression in obj.expressions.values()
+            for r in expression.references
+        )
+
     def expression_values(
         self, targets: Iterable[tuple[str, str]], frames: ArrayLike
     ) -> dict[tuple[str, str], FloatArray]:

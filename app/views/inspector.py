@@ -490,7 +490,15 @@ class Inspector(QWidget):
             shown is None and (name, channel) in self._document.selected_keys
         ):
             self._refresh_key()
-        if name == self._document.selected_object and self.isVisible():
+        # The world place moves with the place channels (or what an expression makes of any).
+        if (
+            name == self._document.selected_object
+            and self.isVisible()
+            and (
+                channel in POSITION_CHANNELS
+                or self._document.scene.read_by_expression(name, channel)
+            )
+        ):
             self._refresh_world()
 
     def _on_frame_changed(self, _frame: float) -> None:

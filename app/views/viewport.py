@@ -340,7 +340,11 @@ class Viewport(QWidget):
             self.painter.forget_scale(name)
         obj = self._document.scene_object(name)
         timed = isinstance(getattr(obj.position, "timing", None), TrackTiming)  # ticks may move
-        if channel in _DRAWN_CHANNELS or timed or self._read_by_expression(name, channel):
+        if (
+            channel in _DRAWN_CHANNELS
+            or timed
+            or self._document.scene.read_by_expression(name, channel)
+        ):
             self.update()
             return
         # A bank or a custom channel only turns things: unchanged where the current frame is
@@ -348,17 +352,6 @@ class Viewport(QWidget):
         drawn, frame = self.painter.drawn_poses, self.painter.drawn_frame
         if frame != self._document.current_frame or not _same_poses(drawn, self._poses()):
             self.update()
-
-    def _read_by_expression(self, name: str, channel: str) -> bool:
-        """Whether an expression channel of the scene reads obj.channel (it may draw anything)."""
-        scene = self._document.scene
-        nodes = [*scene.objects.values(), *([scene.camera] if scene.camera is not None else [])]
-        return any(
-            r.object == name and (r.channel == channel or r.world)
-            for obj in nodes
-            for expression in obj.expressions.values()
-            for r in expression.references
-        )
 
     def _object_changed(self, name: str) -> None:
         self._invalidate(name)

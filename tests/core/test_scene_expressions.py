@@ -355,3 +355,12 @@ def test_expression_problems_of_objects_whose_parent_or_target_is_missing_are_st
     assert expression_problems({"b": lost}) == []
     with pytest.raises(ValueError, match="parent 'ghost' is not in the scene"):
         Scene(objects=[SceneObject("a", parent="ghost")]).validate()
+
+
+def test_read_by_expression_names_exactly_the_channels_expressions_read() -> None:
+    scene = emitter_scene()
+    assert scene.read_by_expression("emit", "x") and scene.read_by_expression("emit", "wing")
+    assert not scene.read_by_expression("emit", "bank")  # nothing reads it
+    assert scene.read_by_expression("shape", "x")  # watcher.x reads it
+    assert scene.read_by_expression("shape", "bank")  # shape.world.y: its whole pose is read
+    assert not scene.read_by_expression("watcher", "z")
