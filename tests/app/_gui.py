@@ -111,3 +111,25 @@ def shown_graph_editor(qtbot: Any, scene: Any, selected: str) -> Any:
     widget.frame_all()
     QApplication.processEvents()
     return widget
+
+
+def ring_turn(shape: Any, ring: str, degrees: float) -> tuple[Any, Any]:
+    """(grip, drop) pixels for turning a gizmo ring: the ring's point farthest from the arrows,
+    and it turned ``degrees`` counter-clockwise on screen (y down) about the gizmo's centre."""
+    import math
+
+    import numpy as np
+
+    centre = shape.centre
+    line = shape.rings[ring][:-1]
+    arrows = [p for ends in shape.arrows.values() for p in ends]
+    grip = max(line, key=lambda p: min(np.hypot(*(p - q)) for q in arrows))
+    a = grip - centre
+    turn = math.radians(degrees)
+    drop = centre + np.array(
+        [
+            a[0] * math.cos(turn) + a[1] * math.sin(turn),
+            -a[0] * math.sin(turn) + a[1] * math.cos(turn),
+        ]
+    )
+    return grip, drop

@@ -21,7 +21,7 @@ from app.views.viewport import Viewport
 from core.orientation import FixedOrientation
 from core.quaternion import Quaternion
 from core.scene import Scene, SceneObject
-from tests.app._gui import send_mouse
+from tests.app._gui import ring_turn, send_mouse
 
 LEFT, NONE = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
 NO_KEYS, CTRL = Qt.KeyboardModifier.NoModifier, Qt.KeyboardModifier.ControlModifier
@@ -144,19 +144,7 @@ def test_a_local_plane_drag_stays_in_the_objects_own_plane(qtbot, document):
 def test_a_local_ring_turns_the_object_about_its_own_axis(qtbot, document):
     viewport = _show(qtbot, document)
     _local(qtbot, viewport)
-    shape = viewport.drawn_gizmo
-    centre = shape.centre
-    line = shape.rings["rz"][:-1]
-    arrows = [p for ends in shape.arrows.values() for p in ends]
-    grip = max(line, key=lambda p: min(np.hypot(*(p - q)) for q in arrows))
-    a = grip - centre
-    turn = math.radians(30.0)
-    rotated = centre + np.array(
-        [
-            a[0] * math.cos(turn) + a[1] * math.sin(turn),
-            -a[0] * math.sin(turn) + a[1] * math.cos(turn),
-        ]
-    )
+    grip, rotated = ring_turn(viewport.drawn_gizmo, "rz", 30.0)
     _drag(viewport, grip, rotated, modifiers=CTRL, steps=8)
     after = document.scene_object("top").orientation
     assert isinstance(after, FixedOrientation)

@@ -20,7 +20,7 @@ from app.views.viewport import Viewport
 from core.orientation import FixedOrientation
 from core.scene import Scene, SceneObject
 from core.track import Track
-from tests.app._gui import send_mouse
+from tests.app._gui import ring_turn, send_mouse
 
 SIZE = (800, 500)
 LEFT = Qt.MouseButton.LeftButton
@@ -144,19 +144,7 @@ def test_esc_and_a_right_click_cancel_a_drag(qtbot, document):
 
 def test_a_ring_drag_turns_a_fixed_orientation_and_ctrl_snaps_to_15_degrees(qtbot, document):
     viewport = _show(qtbot, document)
-    shape = viewport.drawn_gizmo
-    centre = shape.centre
-    line = shape.rings["ry"][:-1]
-    arrows = [p for ends in shape.arrows.values() for p in ends]
-    grip = max(line, key=lambda p: min(np.hypot(*(p - q)) for q in arrows))
-    a = grip - centre
-    turn = math.radians(40.0)
-    rotated = centre + np.array(
-        [
-            a[0] * math.cos(turn) + a[1] * math.sin(turn),
-            -a[0] * math.sin(turn) + a[1] * math.cos(turn),
-        ]
-    )  # 40° counter-clockwise on screen (y down)
+    grip, rotated = ring_turn(viewport.drawn_gizmo, "ry", 40.0)
     _drag(viewport, grip, rotated, modifiers=CTRL, steps=8)
     mode = document.scene.objects["ball"].orientation
     assert isinstance(mode, FixedOrientation)
