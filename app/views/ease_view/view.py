@@ -46,6 +46,7 @@ from app.views.ease_view.model import (
     speed_range,
 )
 from app.views.elided import ElidedLabel
+from app.views.follow_selection import ShowsSelectedObject
 from app.views.frame_axis import FrameAxis, link_view_box
 from app.views.plot_items import (
     FINISH,
@@ -90,7 +91,7 @@ def layers_for(parts: Iterable[str], timing: Any) -> frozenset[str]:
     return frozenset()
 
 
-class EaseView(QWidget):
+class EaseView(ShowsSelectedObject, QWidget):
     """Distance-time and speed of the selected object's timing, with draggable parameters."""
 
     plot_area_resized = Signal()
@@ -152,8 +153,7 @@ class EaseView(QWidget):
 
         self.preset_box.activated.connect(self._on_preset)
         self.plots.scene().sigMouseClicked.connect(self._on_scene_click)
-        document.sceneReplaced.connect(self._on_scene_replaced)
-        document.selectionChanged.connect(self._on_selection)
+        self.follow_selection()
         document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._update_current)
         if frame_axis is not None:
@@ -239,14 +239,6 @@ class EaseView(QWidget):
         self.fit()
 
     # -- document signals ------------------------------------------------------------------------
-
-    def _on_scene_replaced(self) -> None:
-        self._show_object(self._document.selected_object)
-
-    def _on_selection(self) -> None:
-        name = self._document.selected_object
-        if name != self._object:
-            self._show_object(name)
 
     def _show_object(self, name: str | None) -> None:
         """Show another object (or the same one in a new scene): the gesture and message end."""

@@ -52,6 +52,7 @@ from app.changes import DocumentChange
 from app.document import Document
 from app.views.drag import Drag, Modifiers
 from app.views.elided import ElidedLabel
+from app.views.follow_selection import ShowsSelectedObject
 from app.views.path_view import gestures
 from app.views.path_view.actions import PathMenu, path_actions
 from app.views.path_view.geometry import (
@@ -144,7 +145,7 @@ _TINY_EXTENT = 1e-9
 """A path whose samples span no more than this (scene units) is framed as one unit around it."""
 
 
-class PathView(QWidget):
+class PathView(ShowsSelectedObject, QWidget):
     """The selected object's motion path with live per-frame ticks (module doc)."""
 
     def __init__(self, document: Document, parent: QWidget | None = None) -> None:
@@ -241,8 +242,7 @@ class PathView(QWidget):
         for axis, spin in enumerate(self.point_spins):
             spin.valueChanged.connect(lambda value, axis=axis: self._on_point_value(axis, value))
 
-        document.sceneReplaced.connect(self._on_scene_replaced)
-        document.selectionChanged.connect(self._on_selection)
+        self.follow_selection()
         document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._update_current)
         self._object = document.selected_object
@@ -537,14 +537,6 @@ class PathView(QWidget):
         layout.insertWidget(layout.count() - 1, row)  # just above the plot
 
     # -- document signals ------------------------------------------------------------------------
-
-    def _on_scene_replaced(self) -> None:
-        self._show_object(self._document.selected_object)
-
-    def _on_selection(self) -> None:
-        name = self._document.selected_object
-        if name != self._object:
-            self._show_object(name)
 
     def _show_object(self, name: str | None) -> None:
         """Show another object (or the same one in a new scene): the gesture, a drawing and the

@@ -39,6 +39,7 @@ from app.changes import DocumentChange
 from app.document import Document
 from app.views.drag import Drag, EditSteps, Modifiers
 from app.views.elided import ElidedLabel
+from app.views.follow_selection import ShowsSelectedObject
 from app.views.plot_items import (
     FINISH,
     START,
@@ -78,7 +79,7 @@ def _button(text: str) -> QToolButton:
     return button
 
 
-class ShapeView(QWidget):
+class ShapeView(ShowsSelectedObject, QWidget):
     """The selected object's key shapes and its in-between at the current frame (module doc)."""
 
     def __init__(self, document: Document, parent: QWidget | None = None) -> None:
@@ -177,8 +178,7 @@ class ShapeView(QWidget):
         self.frame_slider.valueChanged.connect(self._on_slider)
         self.plot.scene().sigMouseClicked.connect(self._on_scene_click)
 
-        document.sceneReplaced.connect(self._on_scene_replaced)
-        document.selectionChanged.connect(self._on_selection)
+        self.follow_selection()
         document.changed.connect(self._on_change)
         document.currentFrameChanged.connect(self._on_frame)
         self._show_object(document.selected_object)
@@ -322,14 +322,6 @@ class ShapeView(QWidget):
         return list(keys.correspondences[self._key])
 
     # -- document signals ------------------------------------------------------------------------
-
-    def _on_scene_replaced(self) -> None:
-        self._show_object(self._document.selected_object)
-
-    def _on_selection(self) -> None:
-        name = self._document.selected_object
-        if name != self._object:
-            self._show_object(name)
 
     def _show_object(self, name: str | None) -> None:
         self._end_gesture()
