@@ -13,11 +13,11 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from PySide6.QtCore import QSignalBlocker
-from PySide6.QtWidgets import QFormLayout, QGroupBox, QLabel, QWidget
+from PySide6.QtWidgets import QFormLayout, QGroupBox, QWidget
 
-from app import theme
 from app.views import gizmo
-from app.views.number_field import FIELD_MIN_WIDTH, NumberField
+from app.views.elided import message_label
+from app.views.number_field import NumberField, inspector_field
 from core.scene import BANK_CHANNEL, FOV_CHANNEL, POSITION_CHANNELS, SCALE_CHANNEL, Camera
 
 if TYPE_CHECKING:
@@ -58,10 +58,7 @@ class ChannelSection(QGroupBox):
         """The field of each shown channel, by channel name."""
         self._shown: tuple[str | None, tuple[str, ...]] = (None, ())
         self._dirty = True
-        self.message_label = QLabel()
-        self.message_label.setWordWrap(True)
-        self.message_label.setStyleSheet(f"color: {theme.X_COLOR};")
-        self.message_label.hide()
+        self.message_label = message_label()
         self._form.addRow(self.message_label)
         for signal in (
             document.sceneReplaced,
@@ -113,10 +110,8 @@ class ChannelSection(QGroupBox):
             self._form.removeRow(field)
         self.fields = {}
         for row, channel in enumerate(channels):
-            field = NumberField(_TIPS.get(channel, f"{channel} at the current frame") + _HOW)
-            field.setRange(-_LIMIT, _LIMIT)
-            field.setDecimals(4)
-            field.setMinimumWidth(FIELD_MIN_WIDTH)
+            tip = _TIPS.get(channel, f"{channel} at the current frame")
+            field = inspector_field(tip, 4, (-_LIMIT, _LIMIT), typing_tip=_HOW)
             field.valueChanged.connect(lambda value, c=channel: self._on_value(c, value))
             self._form.insertRow(row, channel, field)
             self.fields[channel] = field

@@ -15,7 +15,9 @@ from PySide6.QtCore import QEvent, QPoint, QRect, QSize, Qt
 from PySide6.QtGui import QFont, QFontMetrics, QPainter, QPaintEvent, QTextDocument
 from PySide6.QtWidgets import QLabel, QToolTip, QWidget
 
-__all__ = ["NAME_WIDTH_LIMIT", "ElidedLabel", "plain_text"]
+from app import theme
+
+__all__ = ["NAME_WIDTH_LIMIT", "ElidedLabel", "message_label", "plain_text"]
 
 NAME_WIDTH_LIMIT = 120
 """The most pixels a view's title keeps for an object's name before eliding it."""
@@ -108,3 +110,14 @@ class ElidedLabel(QLabel):
             QToolTip.showText(self.mapToGlobal(QPoint(0, self.height())), self.hover_text(), self)
             return True
         return super().event(event)
+
+
+def message_label(hidden: bool = True) -> QLabel:
+    """The wrapped, red line a panel says why an edit was refused in (hidden until it says,
+    unless ``hidden`` is False: then as a new widget is, shown with its parent)."""
+    label = QLabel()
+    label.setWordWrap(True)
+    label.setStyleSheet(f"color: {theme.X_COLOR};")
+    if hidden:
+        label.hide()
+    return label

@@ -42,9 +42,10 @@ from app.describe import describe_orientation, describe_path, describe_timing
 from app.pose_edit import PoseEdit, channel_values
 from app.views import gizmo
 from app.views.channel_section import ChannelSection
+from app.views.elided import message_label
 from app.views.look_section import LookSection
 from app.views.motion_panel import MotionPanel
-from app.views.number_field import FIELD_MIN_WIDTH, TYPING_TIP, NumberField
+from app.views.number_field import NumberField, inspector_field
 from app.views.rotation_key_box import RotationKeyBox
 from core.expressions import ExpressionError, parse
 from core.scene import POSITION_CHANNELS
@@ -65,11 +66,7 @@ _SAME_FRAME = 1e-9
 
 
 def _spin(tooltip: str, decimals: int = 3) -> NumberField:
-    spin = NumberField(tooltip + TYPING_TIP)
-    spin.setRange(-_LIMIT, _LIMIT)
-    spin.setDecimals(decimals)
-    spin.setMinimumWidth(FIELD_MIN_WIDTH)
-    return spin
+    return inspector_field(tooltip, decimals, (-_LIMIT, _LIMIT))
 
 
 def _pair(first: QWidget, second: QWidget) -> QWidget:
@@ -170,9 +167,7 @@ class Inspector(QWidget):
             "Right handle: frame (Enter applies; the key becomes aligned)"
         )
         self.right_value_spin = _spin("Right handle: value (Enter applies)")
-        self.message_label = QLabel()
-        self.message_label.setWordWrap(True)
-        self.message_label.setStyleSheet(f"color: {theme.X_COLOR};")
+        self.message_label = message_label(hidden=False)
         key_column.addWidget(self.key_label)
         key_column.addLayout(key_form)
         handles = QLabel("Handles: frame, value")
@@ -580,10 +575,7 @@ class Inspector(QWidget):
             "+ - * / % **, comparisons, a if c else b, sin cos … noise. Enter applies "
             "(one undo step)."
         )
-        self.expression_error = QLabel()
-        self.expression_error.setWordWrap(True)
-        self.expression_error.setStyleSheet(f"color: {theme.X_COLOR};")
-        self.expression_error.hide()
+        self.expression_error = message_label()
         self.expression_hint = QLabel("Enter applies; Channel ▸ Convert to Keys bakes it.")
         self.expression_hint.setWordWrap(True)
         self.expression_hint.setStyleSheet(f"color: {theme.TEXT_DIM};")

@@ -21,8 +21,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app import theme
-from app.views.number_field import FIELD_MIN_WIDTH, TYPING_TIP, NumberField
+from app.views.elided import message_label
+from app.views.number_field import NumberField, inspector_field
 from core.scene import FOV_CHANNEL, MODELS, VISIBLE_CHANNEL, Camera
 
 if TYPE_CHECKING:
@@ -32,12 +32,7 @@ __all__ = ["LookSection"]
 
 
 def _spin(tooltip: str, low: float, high: float, decimals: int = 3) -> NumberField:
-    spin = NumberField(tooltip + TYPING_TIP)
-    spin.setRange(low, high)
-    spin.setDecimals(decimals)
-    spin.set_trim_zeros(True)
-    spin.setMinimumWidth(FIELD_MIN_WIDTH)
-    return spin
+    return inspector_field(tooltip, decimals, (low, high), trim=True)
 
 
 class LookSection(QGroupBox):
@@ -74,10 +69,7 @@ class LookSection(QGroupBox):
         self.near_spin = _spin("Near clipping distance (scene units)", 0.001, 1e6, 4)
         self.far_spin = _spin("Far clipping distance (scene units; 0: none)", 0.0, 1e9)
         self.far_spin.setSpecialValueText("none")
-        self.message_label = QLabel()
-        self.message_label.setWordWrap(True)
-        self.message_label.setStyleSheet(f"color: {theme.X_COLOR};")
-        self.message_label.hide()
+        self.message_label = message_label()
         form.addRow("Colour", colour_row)
         form.addRow("Model", self.model_combo)
         form.addRow("Size", self.size_spin)

@@ -35,10 +35,10 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app import theme
 from app.changes import DocumentChange
 from app.views.ease_view.model import PRESET_TIPS, PRESETS
-from app.views.number_field import FIELD_MIN_WIDTH, TYPING_TIP, NumberField
+from app.views.elided import message_label
+from app.views.number_field import NumberField, inspector_field
 from core.orientation import (
     WORLD_UP,
     FixedOrientation,
@@ -231,12 +231,7 @@ def orientation_for(
 
 
 def _frame_spin(tooltip: str) -> NumberField:
-    spin = NumberField(tooltip + TYPING_TIP)
-    spin.setRange(-_FIELD_LIMIT, _FIELD_LIMIT)
-    spin.setDecimals(2)
-    spin.set_trim_zeros(True)
-    spin.setMinimumWidth(FIELD_MIN_WIDTH)
-    return spin
+    return inspector_field(tooltip, 2, (-_FIELD_LIMIT, _FIELD_LIMIT), trim=True)
 
 
 class MotionPanel(QWidget):
@@ -321,10 +316,7 @@ class MotionPanel(QWidget):
         form.setColumnStretch(1, 1)
         column.addWidget(self.orientation_box)
 
-        self.message_label = QLabel()
-        self.message_label.setWordWrap(True)
-        self.message_label.setStyleSheet(f"color: {theme.X_COLOR};")
-        self.message_label.hide()
+        self.message_label = message_label()
         column.addWidget(self.message_label)
         column.addStretch(1)
         for box in (self.timing_combo, self.orientation_combo, self.target_combo):

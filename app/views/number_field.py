@@ -233,3 +233,22 @@ class NumberField(QLineEdit):
             event.accept()
         else:
             super().keyPressEvent(event)
+
+
+def inspector_field(
+    tooltip: str,
+    decimals: int = 3,
+    limits: tuple[float, float] = (-1e9, 1e9),
+    trim: bool = False,
+    typing_tip: str = TYPING_TIP,
+) -> NumberField:
+    """A side-panel number field: the range, the decimals, trailing zeros trimmed or not, the
+    typing hint after the tooltip, and shrinkable to ``FIELD_MIN_WIDTH`` (one recipe for the
+    inspector's sections)."""
+    field = NumberField(tooltip + typing_tip)
+    field.setRange(*limits)
+    field.setDecimals(decimals)
+    if trim:
+        field.set_trim_zeros(True)
+    field.setMinimumWidth(FIELD_MIN_WIDTH)
+    return field

@@ -23,10 +23,10 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app import theme
 from app.changes import DocumentChange
 from app.document import Document
-from app.views.number_field import FIELD_MIN_WIDTH, TYPING_TIP, NumberField
+from app.views.elided import message_label
+from app.views.number_field import NumberField, inspector_field
 from core.euler import EULER_ORDERS
 
 __all__ = ["RotationKeyBox"]
@@ -35,12 +35,7 @@ _LIMIT = 1e6
 
 
 def _degrees(tooltip: str) -> NumberField:
-    spin = NumberField(tooltip + TYPING_TIP)
-    spin.setRange(-_LIMIT, _LIMIT)
-    spin.setDecimals(3)
-    spin.set_trim_zeros(True)
-    spin.setMinimumWidth(FIELD_MIN_WIDTH)
-    return spin
+    return inspector_field(tooltip, 3, (-_LIMIT, _LIMIT), trim=True)
 
 
 class RotationKeyBox(QGroupBox):
@@ -66,10 +61,7 @@ class RotationKeyBox(QGroupBox):
             _degrees(f"Rotation about {axis} in degrees (Enter applies; one undo step)")
             for axis in "XYZ"
         )
-        self.message_label = QLabel()
-        self.message_label.setWordWrap(True)
-        self.message_label.setStyleSheet(f"color: {theme.X_COLOR};")
-        self.message_label.hide()
+        self.message_label = message_label()
         form.addRow(self.key_label)
         form.addRow("Order", self.order_combo)
         form.addRow("Frame", self.frame_spin)
