@@ -109,7 +109,7 @@ class PoseCache:
         new = new[: max(MOST_AHEAD - len(planned), 0)]
         if planned and len(new) < MIN_BLOCK and not jump:
             return  # a block of a few frames costs nearly as much as a big one: wait
-        sizes = iter(CHUNKS[len(self._blocks) :] if len(self._blocks) < len(CHUNKS) else ())
+        sizes = iter(CHUNKS[len(self._blocks) :])  # past the first blocks: the last size
         while new:
             size = next(sizes, CHUNKS[-1])
             self._blocks.append(_Block(scene, new[:size]))

@@ -871,6 +871,11 @@ class _World:
         )
 
 
+def _states_of(frames: FloatArray, world: _World) -> tuple[WorldState, ...]:
+    """One WorldState a frame, out of a world evaluated at all of them."""
+    return tuple(WorldState(float(v), world.row(i)) for i, v in enumerate(frames.tolist()))
+
+
 Node = tuple[str, ...]
 """("path" | "local" | "pos" | "ori", object name), or ("expr", object name, channel): a path
 motion's positions, the local position and scale, the world position and scale, the world
@@ -1555,13 +1560,8 @@ class Scene:
     def world_states(self, frames: ArrayLike) -> tuple[WorldState, ...]:
         """``world_state`` of each frame, evaluated together in one vectorised pass (playback
         asks for the frames ahead at once); each equals the single frame's state."""
-        steps = self.world_states_in_steps(frames)
-        while True:
-            try:
-                next(steps)
-            except StopIteration as done:
-                states: tuple[WorldState, ...] = done.value
-                return states
+        f, _ = as_parameter(frames, "frames")
+        return _states_of(f, self._world(f, self._graph()))
 
     def world_states_in_steps(
         self, frames: ArrayLike
@@ -1571,7 +1571,7 @@ class Scene:
         f, _ = as_parameter(frames, "frames")
         world = _World({}, {}, {}, {}, {}, {}, {})
         yield from self._world_steps(f, self._graph(), world)
-        return tuple(WorldState(float(v), world.row(i)) for i, v in enumerate(f.tolist()))
+        return _states_of(f, world)
 
     def bake(self, frames: ArrayLike | None = None) -> dict[str, dict[str, FloatArray]]:
         """World "position" (N, 3), "orientation" (N, 4), "speed" (N,) in units per frame and
