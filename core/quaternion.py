@@ -56,6 +56,18 @@ class Quaternion:
         for slot, value in zip(self.__slots__, (w, x, y, z), strict=True):
             object.__setattr__(self, slot, _real(value, slot[1]))
 
+    @classmethod
+    def _of_finite(cls, w: float, x: float, y: float, z: float) -> Quaternion:
+        """A quaternion of Python floats the caller has checked finite (in bulk, with numpy):
+        the per-component checks of ``__init__`` are what a scene's poses spend most on."""
+        q = object.__new__(cls)
+        setter = object.__setattr__
+        setter(q, "_w", w)
+        setter(q, "_x", x)
+        setter(q, "_y", y)
+        setter(q, "_z", z)
+        return q
+
     def __setattr__(self, name: str, value: object) -> None:
         raise AttributeError(f"Quaternion is immutable: cannot set {name!r}")
 

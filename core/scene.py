@@ -1040,9 +1040,16 @@ class WorldState:
     def poses(self) -> dict[str, tuple[FloatArray, Quaternion]]:
         """Name → (world position (3,), orientation Quaternion), as ``Scene.evaluate`` gives."""
         w = self._world
+        names = list(w.position)
+        if not names:
+            return {}
+        rows = np.concatenate([w.orientation[name] for name in names])
+        if not np.isfinite(rows).all():  # Quaternion says which component is wrong
+            return {n: (w.position[n][0].copy(), Quaternion(*w.orientation[n][0])) for n in names}
+        places = np.concatenate([w.position[name] for name in names])
         return {
-            name: (w.position[name][0].copy(), Quaternion(*w.orientation[name][0].tolist()))
-            for name in w.position
+            name: (place, Quaternion._of_finite(*q))
+            for name, place, q in zip(names, places, rows.tolist(), strict=True)
         }
 
     def scale(self, name: str) -> float:

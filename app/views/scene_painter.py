@@ -27,6 +27,7 @@ changed) and ``draw_timing_ticks`` draws them; ``path_samples`` is the path a ti
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cache
 from typing import Any, Protocol
@@ -277,11 +278,23 @@ _LABEL_GAP = 4.0  # pixels kept clear between two labels side by side
 _LABEL_CELL = 48.0  # pixels: the side of the cells labels are filed under for overlap tests
 
 
-def _cells_of(box: tuple[float, float, float, float]) -> list[tuple[int, int]]:
-    """The label cells a box (left, top, right, bottom) covers."""
-    x0, x1 = math.floor(box[0] / _LABEL_CELL), math.floor(box[2] / _LABEL_CELL)
-    y0, y1 = math.floor(box[1] / _LABEL_CELL), math.floor(box[3] / _LABEL_CELL)
-    return [(i, j) for i in range(x0, x1 + 1) for j in range(y0, y1 + 1)]
+def _meets(
+    cells: dict[tuple[int, int], list[tuple[float, float, float, float]]],
+    columns: range,
+    left: float,
+    top: float,
+    right: float,
+    bottom: float,
+) -> bool:
+    """Whether the box (left, top, right, bottom), which lies in the cell ``columns``, meets a
+    label filed in ``cells`` (looked for in the cells it covers only)."""
+    rows = range(math.floor(top / _LABEL_CELL), math.floor(bottom / _LABEL_CELL) + 1)
+    for i in columns:
+        for j in rows:
+            for a, b, c, d in cells.get((i, j), ()):
+                if a < right and left < c and b < bottom and top < d:
+                    return True
+    return False
 
 
 def _segments_path(a: FloatArray, b: FloatArray) -> Any:
@@ -919,7 +932,7 @@ class ScenePainter:
         if pa.shape[0]:
             painter.drawPath(_segments_path(pa, pb))
         ((x, y),) = view.project(np.asarray(position)[None])[0].tolist()
-        self._label(painter, camera.name, x, y, selected)
+        self._draw_labels(painter, [(camera.name, x, y)], camera.name if selected else None)
 
     def _boost(self, view: View, position: FloatArray, size: float) -> float:
         """How much to enlarge a mark of world size ``size`` at ``position`` so that it spans at
@@ -954,7 +967,7 @@ class ScenePainter:
         models = [objects[k].model if k in objects else "none" for k in names]
         meshes = [MODEL_MESHES.get(model, MODEL_MESHES["none"]) for model in models]
         origins = np.array([poses[k][0] for k in names], dtype=np.float64).reshape(n, 3)
-        rows = np.array([poses[k][1].as_array() for k in names])
+        rows = np.array([tuple(poses[k][1]) for k in names], dtype=np.float64).reshape(n, 4)
         own = np.array([objects[k].size if k in objects else 1.0 for k in names])
         world_scales = np.array([scales[k] for k in names]) * own
         sizes = world_scales * self._boosts(view, origins, MODEL_LENGTH * world_scales)
@@ -1002,25 +1015,28 @@ class ScenePainter:
         # distinct ones made into a brush and pen once; then one draw per triangle, in depth order.
         base_names = list(dict.fromkeys(bases))
         base_of = np.array([base_names.index(b) for b in bases], dtype=np.intp)[owner]
-        combos, style = np.unique(
-            np.column_stack([base_of, light, closed]), axis=0, return_inverse=True
+        shades, shade_of = np.unique(light, return_inverse=True)
+        codes, style = np.unique(
+            (base_of * 2 + closed) * shades.shape[0] + shade_of.reshape(-1), return_inverse=True
         )
         styles = []
-        for b, shade, face in combos.tolist():
-            base = base_names[int(b)]
+        for code in codes.tolist():
+            b, face = divmod(code // shades.shape[0], 2)
+            shade = float(shades[code % shades.shape[0]])
+            base = base_names[b]
             # A closed model's faces are outlined in their own shade: a solid, not a wireframe.
             outline = _face_outline(base, shade) if face else _model_outline(base)
             styles.append((_model_brush(base, shade), outline))
         polygon = fn.create_qpolygonf(3)
         corners = fn.ndarray_from_qpolygonf(polygon)
         last = -1
-        style = style.reshape(-1)
-        for t in order.tolist():
-            if (k := int(style[t])) != last:
+        drawn = xy[order]
+        for t, k in enumerate(style.reshape(-1)[order].tolist()):
+            if k != last:
                 last = k
                 painter.setBrush(styles[k][0])
                 painter.setPen(styles[k][1])
-            corners[:] = xy[t]
+            corners[:] = drawn[t]
             painter.drawPolygon(polygon)
         painter.setBrush(Qt.BrushStyle.NoBrush)
         axes = np.array([self.settings.axes or m == "axes" for m in models]) & ~np.isin(
@@ -1037,12 +1053,10 @@ class ScenePainter:
                 if mask.any():
                     painter.setPen(_pen(colour))
                     painter.drawPath(_segments_path(pa[mask], pb[mask]))
-        labels = list(zip(names, view.project(origins)[0].tolist(), strict=True))
-        labels.sort(
-            key=lambda label: label[0] != selected
-        )  # the selected one's is never crowded out
-        for name, (x, y) in labels:
-            self._label(painter, name, x, y, name == selected)
+        placed = zip(names, view.project(origins)[0].tolist(), strict=True)
+        labels = [(name, x, y) for name, (x, y) in placed]
+        labels.sort(key=lambda label: label[0] != selected)  # the selected one's always shows
+        self._draw_labels(painter, labels, selected)
 
     def _draw_shapes(
         self,
@@ -1074,57 +1088,62 @@ class ScenePainter:
             painter.setPen(_pen(theme.SELECTION if name == selected else obj.colour))
             painter.drawPolyline(ring)
 
-    def _label(self, painter: QPainter, name: str, x: float, y: float, selected: bool) -> None:
-        """The object's name beside its projected origin (x, y) (NaN: not drawn), nudged down past
-        labels already drawn (left out if ``LABEL_NUDGES`` lines do not clear them); the
-        painter's font is ``_small_font`` (see ``_label_style``). The origin is kept in
-        ``screen_origins`` (for clicks) even when labels are off."""
-        if not (math.isfinite(x) and math.isfinite(y)):
-            return
+    def _draw_labels(
+        self, painter: QPainter, labels: Iterable[tuple[str, float, float]], selected: str | None
+    ) -> None:
+        """Each object's name beside its projected origin (x, y) (NaN: not drawn), in order,
+        nudged down past labels already drawn (left out if ``LABEL_NUDGES`` lines do not clear
+        them); the painter's font is ``_small_font`` (see ``_label_style``). The origins are
+        kept in ``screen_origins`` (for clicks) even when labels are off. A crowd has a hundred
+        labels a paint: the loop keeps what it looks up in locals."""
         width, height = self._size
-        if not (-50 < x < width + 50 and -50 < y < height + 50):
-            return
-        self.screen_origins[name] = (x, y)
-        if not self.settings.labels:
-            return
+        origins = self.screen_origins
+        show = self.settings.labels
         font_key, metrics = self._label_style
-        advance = self._text_widths.get((font_key, name))
-        if advance is None:
-            if len(self._text_widths) > 256:
-                self._text_widths.clear()
-            advance = self._text_widths[font_key, name] = metrics.horizontalAdvance(name)
         line = float(metrics.height())
-        left, top = x + 9.0, y - 7.0 - metrics.ascent()
-        if left + advance > width - 2:  # keep it inside: put it left of the object
-            left = x - 9.0 - advance
-        top = max(top, 2.0)
-        box = (left, top, left + advance, top + line)
-        for _ in range(LABEL_NUDGES):
-            if not self._label_overlaps(box):
-                break
-            top += line
-            box = (left, top, left + advance, top + line)
-        else:
-            return  # crowded out: a pile of names is unreadable anyway
-        for cell in _cells_of(box):
-            self._label_cells.setdefault(cell, []).append(box)
-        self.drawn_labels[name] = box
-        text = self._static_text(name)
-        painter.setPen(QColor(self.settings.background))  # a shadow keeps it legible
-        painter.drawStaticText(QPointF(left + 1.0, top + 1.0), text)
-        painter.setPen(_LABEL_SELECTED if selected else _LABEL_COLOR)
-        painter.drawStaticText(QPointF(left, top), text)
-
-    def _label_overlaps(self, box: tuple[float, float, float, float]) -> bool:
-        """Whether box (left, top, right, bottom) meets a label drawn already (looked for in the
-        cells it covers only: a crowd's labels are many)."""
-        left, top, right, bottom = box
-        left, right = left - _LABEL_GAP, right + _LABEL_GAP  # two names never run together
-        for cell in _cells_of((left, top, right, bottom)):
-            for a, b, c, d in self._label_cells.get(cell, ()):
-                if a < right and left < c and b < bottom and top < d:
-                    return True
-        return False
+        rise = 7.0 + metrics.ascent()
+        widths = self._text_widths
+        cells = self._label_cells
+        drawn = self.drawn_labels
+        shadow = QColor(self.settings.background)
+        floor = math.floor
+        for name, x, y in labels:
+            if not (math.isfinite(x) and math.isfinite(y)):
+                continue
+            if not (-50 < x < width + 50 and -50 < y < height + 50):
+                continue
+            origins[name] = (x, y)
+            if not show:
+                continue
+            advance = widths.get((font_key, name))
+            if advance is None:
+                if len(widths) > 256:
+                    widths.clear()
+                advance = widths[font_key, name] = metrics.horizontalAdvance(name)
+            left, top = x + 9.0, y - rise
+            if left + advance > width - 2:  # keep it inside: put it left of the object
+                left = x - 9.0 - advance
+            top = max(top, 2.0)
+            right = left + advance
+            near_left, near_right = left - _LABEL_GAP, right + _LABEL_GAP  # never run together
+            columns = range(floor(near_left / _LABEL_CELL), floor(near_right / _LABEL_CELL) + 1)
+            for _ in range(LABEL_NUDGES):
+                if not _meets(cells, columns, near_left, top, near_right, top + line):
+                    break
+                top += line
+            else:
+                continue  # crowded out: a pile of names is unreadable anyway
+            box = (left, top, right, top + line)
+            rows = range(floor(top / _LABEL_CELL), floor(box[3] / _LABEL_CELL) + 1)
+            for i in range(floor(left / _LABEL_CELL), floor(right / _LABEL_CELL) + 1):
+                for j in rows:
+                    cells.setdefault((i, j), []).append(box)
+            drawn[name] = box
+            text = self._static_text(name)
+            painter.setPen(shadow)  # a shadow keeps it legible
+            painter.drawStaticText(QPointF(left + 1.0, top + 1.0), text)
+            painter.setPen(_LABEL_SELECTED if name == selected else _LABEL_COLOR)
+            painter.drawStaticText(QPointF(left, top), text)
 
     def _static_text(self, text: str) -> QStaticText:
         """A laid-out text kept for the next paints (labels and titles repeat every paint)."""

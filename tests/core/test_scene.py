@@ -553,3 +553,20 @@ def test_a_vertical_track_at_a_key_bakes_a_finite_rate_the_chord_over_the_next_f
     end = steep.bake(np.array([10.0]))["b"]["speed"][0]
     assert end == pytest.approx(abs(last.evaluate(10.0) - last.evaluate(9.0)))
     assert speed[5] == pytest.approx(abs(x.evaluate(5.0, 1)))  # elsewhere: the derivative
+
+
+def test_poses_are_the_baked_transforms_as_independent_arrays_and_quaternions():
+    scene = rich_scene()
+    baked = scene.bake([12.5])
+    poses = scene.world_state(12.5).poses()
+    assert poses.keys() == baked.keys()
+    for name, (position, orientation) in poses.items():
+        np.testing.assert_array_equal(position, baked[name]["position"][0], err_msg=name)
+        expected = Quaternion(*baked[name]["orientation"][0])
+        assert orientation == expected and type(orientation) is Quaternion, name
+    first, second = list(poses)[:2]
+    poses[first][0][:] = 1e9  # a caller's scribble stays its own
+    assert not np.shares_memory(poses[first][0], poses[second][0])
+    np.testing.assert_array_equal(
+        scene.world_state(12.5).poses()[first][0], baked[first]["position"][0]
+    )
