@@ -17,12 +17,13 @@ from core.scene import Scene, WorldState
 
 __all__ = ["PoseCache"]
 
-CHUNKS = (64, 128)
+CHUNKS = (256,)
 """Sizes of the blocks a plan is cut into, the last repeated. An evaluation costs about the same
-for 1 or 128 frames (its cost is mostly per object), so blocks are big: each must be evaluated,
-a few milliseconds a frame, while the one before it is shown."""
-MIN_BLOCK = 64
-"""With frames already planned, new ones are queued once there are this many."""
+for 1 or 256 frames (100 animated objects: ~0.25 s either way; its cost is mostly per object), so
+a playback's look-ahead is one block: evaluated in one pass, not in several that each pay it."""
+MIN_BLOCK = 128
+"""With frames already planned, new ones are queued once there are this many (a top-up block
+is big for the same reason)."""
 MOST_AHEAD = 512
 """Frames kept evaluated ahead at most."""
 

@@ -141,8 +141,12 @@ def test_playback_says_which_frames_come_next_and_they_are_evaluated_ahead_when_
         assert document.current_frame == frame
         shown = document.world_poses()
         for name, (position, orientation) in poses.items():
-            np.testing.assert_array_equal(shown[name][0], position)
-            assert shown[name][1] == orientation
+            # A block of many frames may start a Bézier solve from its inverse table, a single
+            # frame from halvings: the last bits may differ (core.track), nothing more.
+            np.testing.assert_allclose(shown[name][0], position, rtol=1e-13, atol=1e-13)
+            np.testing.assert_allclose(
+                shown[name][1].as_array(), orientation.as_array(), rtol=1e-13, atol=1e-13
+            )
     playback.pause()
 
 
