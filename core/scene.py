@@ -830,18 +830,9 @@ class _World:
 
     def has(self, node: Node) -> bool:
         """Whether the node's result is here."""
-        kind, name = node[0], node[1]
-        if kind == "expr":
-            return (name, node[2]) in self.channels
-        table: dict[str, Mapping[str, Any]] = {
-            "path": self.path,
-            "local": self.local_position,
-            "pos": self.position,
-            "ori": self.orientation,
-        }
-        return name in table[kind]
+        return _has(self, node)
 
-    def take(self, node: Node, other: _World) -> None:
+    def take(self, node: Node, other: _World | _WorldRow) -> None:
         """Copy the node's result from other."""
         kind, name = node[0], node[1]
         if kind == "expr":
@@ -857,18 +848,77 @@ class _World:
         else:
             self.orientation[name] = other.orientation[name]
 
-    def row(self, i: int) -> _World:
-        """The results at the i-th frame alone (views of this one's arrays)."""
-        cut = slice(i, i + 1)
-        return _World(
-            {k: v[cut] for k, v in self.position.items()},
-            {k: v[cut] for k, v in self.orientation.items()},
-            {k: v[cut] for k, v in self.scale.items()},
-            {k: v[cut] for k, v in self.local_position.items()},
-            {k: v[cut] for k, v in self.local_scale.items()},
-            {k: v[cut] for k, v in self.channels.items()},
-            {k: (p[cut], None if u is None else u[cut]) for k, (p, u) in self.path.items()},
+    def row(self, i: int) -> _WorldRow:
+        """The results at the i-th frame alone (sliced from this one's arrays when looked up)."""
+        return _WorldRow(self, slice(i, i + 1))
+
+
+class _Sliced(Mapping[Any, Any]):
+    """A mapping of per-frame arrays (or path (points, u) pairs) seen at some frames: each value
+    is sliced when looked up, so a block's hundreds of states cost nothing until read."""
+
+    __slots__ = ("_cut", "_pairs", "_source")
+
+    def __init__(self, source: Mapping[Any, Any], cut: slice, pairs: bool = False) -> None:
+        self._source, self._cut, self._pairs = source, cut, pairs
+
+    def __getitem__(self, key: Any) -> Any:
+        value, cut = self._source[key], self._cut
+        if self._pairs:
+            points, u = value
+            return points[cut], None if u is None else u[cut]
+        return value[cut]
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._source
+
+    def __iter__(self) -> Iterator[Any]:
+        return iter(self._source)
+
+    def __len__(self) -> int:
+        return len(self._source)
+
+
+class _WorldRow:
+    """One frame of a ``_World`` evaluated at many (its arrays are sliced when read)."""
+
+    __slots__ = (
+        "channels",
+        "local_position",
+        "local_scale",
+        "orientation",
+        "path",
+        "position",
+        "scale",
+    )
+
+    def __init__(self, world: _World, cut: slice) -> None:
+        self.position: Mapping[str, FloatArray] = _Sliced(world.position, cut)
+        self.orientation: Mapping[str, FloatArray] = _Sliced(world.orientation, cut)
+        self.scale: Mapping[str, FloatArray] = _Sliced(world.scale, cut)
+        self.local_position: Mapping[str, FloatArray] = _Sliced(world.local_position, cut)
+        self.local_scale: Mapping[str, FloatArray] = _Sliced(world.local_scale, cut)
+        self.channels: Mapping[tuple[str, str], FloatArray] = _Sliced(world.channels, cut)
+        self.path: Mapping[str, tuple[FloatArray, FloatArray | None]] = _Sliced(
+            world.path, cut, pairs=True
         )
+
+    def has(self, node: Node) -> bool:
+        """Whether the node's result is here."""
+        return _has(self, node)
+
+
+def _has(world: _World | _WorldRow, node: Node) -> bool:
+    kind, name = node[0], node[1]
+    if kind == "expr":
+        return (name, node[2]) in world.channels
+    table: dict[str, Mapping[str, Any]] = {
+        "path": world.path,
+        "local": world.local_position,
+        "pos": world.position,
+        "ori": world.orientation,
+    }
+    return name in table[kind]
 
 
 def _states_of(frames: FloatArray, world: _World) -> tuple[WorldState, ...]:
@@ -1023,7 +1073,7 @@ class WorldState:
     """Every object's (and the camera's) world transform at one frame, from
     ``Scene.world_state``; read-only, and the base of a cheaper re-evaluation after an edit."""
 
-    def __init__(self, frame: float, world: _World) -> None:
+    def __init__(self, frame: float, world: _World | _WorldRow) -> None:
         self._frame = frame
         self._world = world
 
@@ -1332,7 +1382,7 @@ class Scene:
         self,
         frames: FloatArray,
         graph: tuple[list[Node], dict[Node, list[Node]]],
-        known: _World | None = None,
+        known: _World | _WorldRow | None = None,
         changed: Collection[str] = (),
     ) -> _World:
         """World transforms (and expression channels) at frames; with ``known`` (the same
@@ -1348,7 +1398,7 @@ class Scene:
         frames: FloatArray,
         graph: tuple[list[Node], dict[Node, list[Node]]],
         world: _World,
-        known: _World | None = None,
+        known: _World | _WorldRow | None = None,
         changed: Collection[str] = (),
     ) -> Iterator[None]:
         """``_world`` into ``world``, a node at a time: it yields after each evaluated node (so a
