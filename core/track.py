@@ -153,6 +153,9 @@ _BLOCK = 1 << 16  # samples per evaluation block: keeps the temporaries in cache
 _MAX_SAMPLED_KEYS = 10_000_000  # Track.from_function: a typo in step should not exhaust memory
 _LAZY_RATIO = 64  # samples per segment a call needs before it uses (and builds) the table
 _GUESS_HALVINGS = 7  # without the table: halvings of [0, 1] that give Newton its first guess
+_GUESS_CELLS = 2**_GUESS_HALVINGS
+_GUESS_GRID = np.arange(1, _GUESS_CELLS, dtype=np.float64) / _GUESS_CELLS  # the points halved at
+_GRID_GUESS_MOST = 16  # samples up to which _halve counts grid points instead of halving
 
 IndexArray = NDArray[np.intp]
 Columns = dict[str, NDArray[Any]]
@@ -2025,7 +2028,19 @@ def _newton_steps(
 
 
 def _halve(a: FloatArray, b: FloatArray, c: FloatArray, s: FloatArray) -> FloatArray:
-    """A guess within 2^-(_GUESS_HALVINGS + 1) of the root in [0, 1] of ((a u + b) u + c) u = s."""
+    """A guess within 2^-(_GUESS_HALVINGS + 1) of the root in [0, 1] of ((a u + b) u + c) u = s.
+
+    x is increasing, so the halvings end at the midpoint of the grid cell (of 2^-_GUESS_HALVINGS)
+    where x crosses s: for a few samples (an editor's frame) that cell is found by counting the
+    grid points below s, all at once (the same points, the same arithmetic: the same guess)."""
+    if s.size <= _GRID_GUESS_MOST:
+        x = _GUESS_GRID * a[:, None]
+        x += b[:, None]
+        x *= _GUESS_GRID
+        x += c[:, None]
+        x *= _GUESS_GRID
+        below = np.count_nonzero(x < s[:, None], axis=1)
+        return (2.0 * below + 1.0) * (0.5 / _GUESS_CELLS)
     u = np.full_like(s, 0.5)
     x = np.empty_like(s)
     step = 0.25

@@ -1092,3 +1092,30 @@ def test_frames_at_keys_are_solved_without_the_bisection_fallback(monkeypatch):
     assert bisected == []
     np.testing.assert_allclose(got, track.values, rtol=0, atol=1e-12)
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(0.0, 1.0)),
+        min_size=1,
+        max_size=16,
+    ),
+    st.booleans(),
+)
+def test_a_few_samples_get_the_guess_of_the_halvings_by_counting_grid_points(rows, on_grid):
+    """``_halve`` counts grid points below s for a few samples: the same guess as halving."""
+    import core.track as track_module
+
+    h1, h2, s = (np.array(column) for column in zip(*rows, strict=True))
+    if on_grid:  # a sample exactly on a grid point: the halvings' ties go left
+        s = np.round(s * 128.0) / 128.0
+    c, b, a = 3.0 * h1, 3.0 * h2 - 6.0 * h1, 1.0 - 3.0 * h2 + 3.0 * h1  # x(0) = 0, x(1) = 1
+    counted = track_module._halve(a, b, c, s)
+    halved = np.full_like(s, 0.5)
+    step = 0.25
+    for _ in range(track_module._GUESS_HALVINGS):
+        x = ((a * halved + b) * halved + c) * halved
+        halved += np.where(x < s, step, -step)
+        step *= 0.5
+    np.testing.assert_array_equal(counted, halved)
