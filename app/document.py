@@ -191,6 +191,7 @@ class Document(QObject):
         self._euler_orders: dict[str, str] = {}
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
+        self._at_frame: dict[tuple[str, str], Any] = {}  # values at the current frame (below)
         self._pose_work = QTimer(self)  # evaluates planned frames in idle moments
         self._pose_work.setInterval(0)
         self._pose_work.timeout.connect(self._work_on_poses)
@@ -264,12 +265,37 @@ class Document(QObject):
         if not self._poses.work(POSE_WORK_SECONDS):
             self._pose_work.stop()
 
+    def local_position(self, name: str) -> Any:
+        """The object's ``local_position`` at the current frame (3,), keyed values only; the
+        path view, the inspector and others ask for it at every frame: evaluated once until
+        the frame or anything in the scene changes. Treat it as read-only."""
+        key = ("local", name)
+        place = self._at_frame.get(key)
+        if place is None:
+            place = self._at_frame[key] = self.scene_object(name).local_position(
+                self._current_frame
+            )
+        return place
+
+    def keyed_value(self, name: str, channel: str) -> float:
+        """The object's track ``channel`` at the current frame (its keys, not an unkeyed value),
+        remembered as ``local_position`` is."""
+        key = (name, channel)
+        value = self._at_frame.get(key)
+        if value is None:
+            track = self.scene_object(name).tracks[channel]
+            value = self._at_frame[key] = float(
+                np.asarray(track.evaluate(self._current_frame)).reshape(-1)[0]
+            )
+        return value
+
     def set_current_frame(self, frame: float) -> None:
         """Set the current frame (not clamped to the frame range); emits if it changed."""
         value = validate.finite(frame, "frame")
         if value != self._current_frame:
             self.revert_pending()  # as Blender: a frame change shows the keyed values again
             self._current_frame = value
+            self._at_frame.clear()
             self.currentFrameChanged.emit(value)
 
     # -- selection ----------------------------------------------------------------------------
@@ -527,6 +553,7 @@ class Document(QObject):
         old_path, old_frame = self._file_path, self._current_frame
         self._scene = scene
         self._poses.changed()
+        self._at_frame.clear()
         self._drop_pending(lambda _key: True, emit=False)
         self._file_path = path
         self._selected_object = None
@@ -622,6 +649,7 @@ class Document(QObject):
             self._poses.changed()
         elif change.objects:
             self._poses.changed(change.objects)
+        self._at_frame.clear()
         self._pending_poses = None
         self._follow_pending(change)
         self.changed.emit(change)
@@ -1700,9 +1728,8 @@ class Document(QObject):
         pending = self._pending.get((obj, channel))
         if pending is not None:
             return pending
-        frame = self._current_frame
         if channel in target.tracks:
-            return float(np.asarray(target.tracks[channel].evaluate(frame)).reshape(-1)[0])
+            return self.keyed_value(obj, channel)
         if channel in target.expressions:
             raise ValueError(f"channel: {obj}.{channel} is an expression, not a value")
         if channel == SCALE_CHANNEL:

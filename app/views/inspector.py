@@ -365,11 +365,11 @@ class Inspector(QWidget):
     def _place(self, obj: Any) -> Any:
         """obj's place in its parent's space at the current frame as it shows (unkeyed values
         in, its rest place applied)."""
-        frame = float(self._document.current_frame)
-        local = np.array(obj.local_position(frame), dtype=np.float64)
-        for i, (channel, value) in enumerate(channel_values(self._document, obj.name).items()):
-            track = obj.tracks.get(channel)
-            local[i] += value - (0.0 if track is None else float(track.evaluate(frame)))
+        document = self._document
+        local = np.array(document.local_position(obj.name), dtype=np.float64)
+        for i, (channel, value) in enumerate(channel_values(document, obj.name).items()):
+            keyed = document.keyed_value(obj.name, channel) if channel in obj.tracks else 0.0
+            local[i] += value - keyed
         return obj.parent_offset.apply(local)
 
     def _refresh_channel_values(self) -> None:

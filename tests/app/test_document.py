@@ -1143,6 +1143,38 @@ def test_world_poses_is_evaluated_once_per_frame_and_change(doc, monkeypatch):
     assert calls == [1.0, 2.0]
 
 
+def test_local_position_and_keyed_value_follow_frames_edits_undo_and_new_scenes(doc):
+    def fresh():
+        ball = doc.scene.objects["ball"]
+        frame = doc.current_frame
+        return ball.local_position(frame), float(ball.tracks["x"].evaluate(frame))
+
+    def shown():
+        return doc.local_position("ball"), doc.keyed_value("ball", "x")
+
+    def same():
+        (place, x), (expected_place, expected_x) = shown(), fresh()
+        np.testing.assert_array_equal(place, expected_place)
+        assert x == expected_x
+
+    doc.set_current_frame(10.0)
+    same()
+    before = shown()
+    doc.set_current_frame(11.0)
+    same()
+    assert shown()[1] != before[1]
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    edit.apply(lambda t: t.move_keys([1], 0.0, 5.0))
+    same()  # a live step is announced: not the value before it
+    edit.apply(lambda t: t.move_keys([1], 0.0, 2.0))
+    same()
+    edit.commit()
+    doc.undo()
+    same()
+    doc.new_scene(build_scene())
+    same()
+
+
 def test_world_poses_after_an_edit_re_evaluates_only_what_changed(doc, monkeypatch):
     doc.set_current_frame(10.0)
     doc.world_poses()
@@ -1314,6 +1346,8 @@ NOT_EDITS = {
     "modified",
     "current_frame",
     "world_poses",
+    "local_position",
+    "keyed_value",
     "plan_poses",
     "set_current_frame",
     "selected_object",

@@ -713,8 +713,7 @@ class PathView(ShowsSelectedObject, QWidget):
             self.layers.show_marker(None)
             return
         # Where the object is: the path's point plus any x/y/z offset tracks (a bob along it).
-        obj = self._document.scene_object(self._object)
-        here = project(obj.local_position(self._document.current_frame)[None], self._axes())
+        here = project(self._document.local_position(self._object)[None], self._axes())
         if self._current_at is None or not np.array_equal(here, self._current_at):
             self._current_at = here
             self.layers.show_marker(here)
