@@ -487,6 +487,7 @@ class FrameRuler(QWidget):
         self._markers: dict[str, float] = {}
         self._marker_drag: str | None = None
         self._marker_from = 0.0  # the dragged marker's frame at the press
+        self._background: tuple[tuple[Any, ...], QPixmap] | None = None  # (key, all but the frame)
         self.setMinimumWidth(160)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.setMaximumHeight(72)  # a taller timeline dock gets a taller ruler, up to this
@@ -650,6 +651,16 @@ class FrameRuler(QWidget):
             self._text_widths.clear()
         super().changeEvent(event)
 
+    def update(self, *args: Any) -> None:
+        """Repaint, the ticks, range, keys and markers drawn again (anything but the frame
+        changed: every setter calls it)."""
+        self._background = None
+        super().update(*args)
+
+    def show_current_frame(self) -> None:
+        """Repaint for a new current frame: the rest is drawn from the last paint's pixmap."""
+        super().update()
+
     def _text_width(self, text: str) -> float:
         """horizontalAdvance of text in the ruler's font, remembered (labels repeat every paint)."""
         width = self._text_widths.get(text)
@@ -689,6 +700,23 @@ class FrameRuler(QWidget):
             painter.end()
 
     def _paint(self, painter: QPainter) -> None:
+        dpr = self.devicePixelRatioF()
+        key = (self.width(), self.height(), dpr, self.font().key())
+        if self._background is None or self._background[0] != key:
+            pixmap = QPixmap(math.ceil(key[0] * dpr), math.ceil(key[1] * dpr))
+            pixmap.setDevicePixelRatio(dpr)
+            under = QPainter(pixmap)
+            try:
+                under.setFont(self.font())
+                self._paint_background(under)
+            finally:
+                under.end()
+            self._background = (key, pixmap)
+        painter.drawPixmap(0, 0, self._background[1])
+        self._paint_current_frame(painter)
+
+    def _paint_background(self, painter: QPainter) -> None:
+        """Everything but the current frame: the ticks, the scene's range, keys and markers."""
         w, h = self.width(), self.height()
         painter.fillRect(self.rect(), QColor(theme.BACKGROUND))
         first, last = self._document.scene.frame_range
@@ -731,7 +759,10 @@ class FrameRuler(QWidget):
         painter.setBrush(QColor(theme.SELECTION))
         if self._keys.size:
             painter.drawPath(self._key_diamonds(float(w), baseline - 4.0))
-        # The current frame.
+
+    def _paint_current_frame(self, painter: QPainter) -> None:
+        w, h = self.width(), self.height()
+        metrics = self.fontMetrics()
         frame = float(self._document.current_frame)
         x = self.frame_to_x(frame)
         accent = QColor(theme.ACCENT)
@@ -1188,7 +1219,7 @@ class Timeline(QWidget):
 
     def _frame_changed(self, frame: float) -> None:
         self.frame_spin.set_quietly(frame)
-        self.ruler.update()
+        self.ruler.show_current_frame()
 
     def _settings_changed(self) -> None:
         first, last = self._document.scene.frame_range

@@ -462,3 +462,41 @@ def test_the_ruler_fills_every_key_diamond_dense_or_sparse_and_follows_new_keys(
     assert drawn([60.0, 70.0, 80.0, 20.0]) == [False, True, False, False]
     ruler.set_visible_range(60.0, 80.0)  # a new range moves the cached ticks
     assert drawn([70.0, 65.0]) == [True, False]
+
+
+def test_the_ruler_redraws_only_the_current_frame_over_what_it_drew_and_nothing_goes_stale(
+    timeline, document, monkeypatch
+):
+    ruler = timeline.ruler
+    backgrounds = []
+    paint_background = ruler._paint_background
+    monkeypatch.setattr(
+        ruler, "_paint_background", lambda p: backgrounds.append(1) or paint_background(p)
+    )
+
+    def as_drawn():
+        return ruler.grab().toImage()
+
+    def as_drawn_afresh():
+        ruler.update()  # every setter's path: all drawn again
+        return ruler.grab().toImage()
+
+    def check(change):
+        change()
+        assert as_drawn() == as_drawn_afresh(), change
+
+    as_drawn()
+    backgrounds.clear()
+    for frame in (17.0, 18.0, 42.5):
+        document.set_current_frame(frame)
+        assert as_drawn() == as_drawn_afresh()
+    drawn = len(backgrounds)
+    document.set_current_frame(43.0)
+    as_drawn()
+    assert len(backgrounds) == drawn  # a new frame: the ticks, keys and markers were not drawn
+    check(lambda: ruler.set_key_frames(np.array([5.0, 50.0, 90.0])))
+    check(lambda: ruler.set_markers({"hit": 30.0}))
+    check(lambda: ruler.set_preview_range((10.0, 60.0)))
+    check(lambda: ruler.set_visible_range(20.0, 80.0))
+    check(lambda: timeline.resize(900, 70))
+    check(lambda: document.set_current_frame(44.0))
