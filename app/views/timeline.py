@@ -488,6 +488,7 @@ class FrameRuler(QWidget):
         self._marker_drag: str | None = None
         self._marker_from = 0.0  # the dragged marker's frame at the press
         self._background: tuple[tuple[Any, ...], QPixmap] | None = None  # (key, all but the frame)
+        self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent)  # it fills itself: the dock
         self.setMinimumWidth(160)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.setMaximumHeight(72)  # a taller timeline dock gets a taller ruler, up to this
