@@ -897,6 +897,7 @@ class Timeline(QWidget):
         """frame_axis: the frames shared with the other views over frames; the ruler's visible
         range follows it and drives it."""
         super().__init__(parent)
+        self.setAutoFillBackground(True)  # its own background: the dock is not painted under it
         self._document = document
         self.frame_axis = frame_axis
         self.playback = Playback(document, self)
