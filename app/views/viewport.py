@@ -466,7 +466,9 @@ class Viewport(QWidget):
         self.drawn_ticks = ticks
         poses = self._poses()
         document = self._document
-        unkeyed = tuple(name for name in poses if document.has_pending(name))
+        unkeyed: tuple[str, ...] = ()
+        if document.has_pending():  # (a crowd's hundred names are not asked for nothing)
+            unkeyed = tuple(name for name in poses if document.has_pending(name))
         painter.setBrush(Qt.BrushStyle.NoBrush)
         painter.setPen(QPen(QColor(gizmo.UNKEYED_COLOR), 2.0))
         for name in unkeyed:
