@@ -13,6 +13,7 @@ import sys
 import time
 from pathlib import Path
 
+from pyqtgraph.util.garbage_collector import GarbageCollector
 from PySide6.QtCore import QEvent, QEventLoop, QObject, QTimer
 from PySide6.QtWidgets import QApplication
 
@@ -26,12 +27,23 @@ from app.main_window import (
     problem_lines,
 )
 
-__all__ = ["DEFAULT_SIZE", "EXAMPLE_SCENE", "run_editor"]
+__all__ = ["DEFAULT_SIZE", "EXAMPLE_SCENE", "collect_garbage_between_events", "run_editor"]
 
 DEFAULT_SIZE = (1280, 800)
 """Window size (pixels) of a screenshot when no size is given."""
 _PAINT_TIMEOUT = 5.0  # seconds to wait for the first paint in screenshot mode
 _SETTLE_MS = 100  # event-loop time after the first paint (deferred view updates, timers at 0)
+_collector: GarbageCollector | None = None
+
+
+def collect_garbage_between_events(interval: float = 1.0) -> GarbageCollector:
+    """Python's cyclic garbage collected from a timer of the event loop, never in the middle of
+    a paint (automatic collection off): a Qt item's wrapper freed while a view paints it crashes
+    Qt (pyqtgraph's advice for Qt programs; it also keeps collection pauses out of drag steps)."""
+    global _collector
+    if _collector is None:
+        _collector = GarbageCollector(interval=interval)
+    return _collector
 
 
 class _PaintWatcher(QObject):
@@ -56,6 +68,7 @@ def _application() -> QApplication:
     app.setOrganizationName(ORGANIZATION)
     app.setApplicationName(APPLICATION)
     theme.apply_theme(app)
+    collect_garbage_between_events()
     return app
 
 

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 import shiboken6
+from pyqtgraph.util.garbage_collector import GarbageCollector
 from PySide6.QtCore import QCoreApplication, QEvent, QSettings
 from PySide6.QtWidgets import QApplication, QMessageBox, QWidget
 
@@ -23,6 +24,19 @@ def temporary_settings(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Pat
     for scope in (QSettings.Scope.UserScope, QSettings.Scope.SystemScope):
         QSettings.setPath(QSettings.Format.IniFormat, scope, str(folder))
     yield folder
+
+
+@pytest.fixture(autouse=True, scope="package")
+def garbage_collected_between_events(qapp: QApplication) -> Iterator[GarbageCollector]:
+    """As in the editor (``app.editor.collect_garbage_between_events``): the GUI tests' cyclic
+    garbage is collected from a timer of the event loop, never inside a paint, where freeing a
+    Qt item's wrapper crashes Qt; automatic collection is back on after them."""
+    was_on = gc.isenabled()
+    collector = GarbageCollector(interval=0.25)
+    yield collector
+    collector.timer.stop()
+    if was_on:
+        gc.enable()
 
 
 def flush_deletions() -> None:

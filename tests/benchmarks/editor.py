@@ -48,6 +48,7 @@ from PySide6.QtWidgets import QApplication
 
 from app import theme
 from app.document import Document
+from app.editor import collect_garbage_between_events
 from app.main_window import EXAMPLE_SCENE, MainWindow
 from core.orientation import LookAtOrientation, PathOrientation
 from core.paths import make_path
@@ -477,6 +478,7 @@ def _application() -> tuple[QApplication, tuple]:
         {name: pg.getConfigOption(name) for name in ("background", "foreground")},
     )
     theme.apply_theme(app)
+    collect_garbage_between_events()  # as the editor does
     return app, look
 
 
