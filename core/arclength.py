@@ -105,8 +105,7 @@ class ArcLengthTable:
         # Curve-backed: row k holds coefficient k of G on every interval, in x ∈ [-1, 1].
         self._series: FloatArray | None = None
         self._tolerance: float | None = None
-        uniform = np.allclose(steps, steps[0], rtol=1e-9, atol=0.0)
-        self._uniform_step: float | None = float(steps[0]) if uniform else None
+        self._uniform_step: float | None = _uniform_step(steps)
 
     @classmethod
     def from_curve(cls, curve: Curve, tolerance: float = 1e-9) -> ArcLengthTable:
@@ -129,10 +128,22 @@ class ArcLengthTable:
         edges[-1] = u1
         starts, series = _adaptive_intervals(curve, edges, tolerance / (u1 - u0))
         lengths = series.sum(axis=0)  # G at x = 1, since T_k(1) = 1
-        table = cls(np.append(starts, u1), _cumulative_sum(lengths))
+        table = cls._trusted(np.append(starts, u1), _cumulative_sum(lengths))
         series.flags.writeable = False
         table._series = series
         table._tolerance = tolerance
+        return table
+
+    @classmethod
+    def _trusted(cls, u: FloatArray, s: FloatArray) -> ArcLengthTable:
+        """A table of samples built here (strictly increasing u, non-decreasing s from 0): the
+        constructor's checks and copies skipped, its fields the same."""
+        table = cls.__new__(cls)
+        u.flags.writeable = False
+        s.flags.writeable = False
+        table._u, table._s = u, s
+        table._series, table._tolerance = None, None
+        table._uniform_step = _uniform_step(np.diff(u))
         return table
 
     @property
@@ -241,19 +252,16 @@ class ArcLengthTable:
 
     def _length_from_series(self, u: FloatArray) -> FloatArray:
         index = np.clip(np.searchsorted(self._u, u, side="right") - 1, 0, self._u.size - 2)
-        return self._length_in(u, index)[0]
+        return self._length_in(u, _Intervals(self, index))[0]
 
-    def _length_in(self, u: FloatArray, index: IndexArray) -> tuple[FloatArray, FloatArray]:
-        """(G(u), G'(u)) for u inside interval ``index`` of a curve-backed table."""
-        assert self._series is not None
-        start = self._u[index]
-        width = self._u[index + 1] - start
-        x = np.clip(2.0 * (u - start) / width - 1.0, -1.0, 1.0)
-        value, slope = _clenshaw(self._series, index, x)
+    def _length_in(self, u: FloatArray, at: _Intervals) -> tuple[FloatArray, FloatArray]:
+        """(G(u), G'(u)) for u inside the intervals ``at`` (one per u) of a curve-backed table."""
+        x = np.clip(2.0 * (u - at.start) / at.width - 1.0, -1.0, 1.0)
+        value, slope = _clenshaw(at.series, x)
         # The entries themselves exactly, so that G(u0) = 0 and G(u_end) = total_length.
-        length = np.where(x <= -1.0, self._s[index], self._s[index] + value)
-        length = np.where(x >= 1.0, self._s[index + 1], length)
-        return length, slope * (2.0 / width)
+        length = np.where(x <= -1.0, at.s0, at.s0 + value)
+        length = np.where(x >= 1.0, at.s1, length)
+        return length, slope * (2.0 / at.width)
 
     def _invert_linear(self, s: FloatArray) -> FloatArray:
         # The first entry with s_j ≥ s: the interval before it rises strictly, so the smallest u.
@@ -276,9 +284,13 @@ class ArcLengthTable:
         with np.errstate(divide="ignore", invalid="ignore"):
             fraction = np.where(rise > 0.0, (s - self._s[index]) / rise, 0.0)
         u = lo + np.clip(fraction, 0.0, 1.0) * (hi - lo)
+        every = _Intervals(self, index)
+        at = every
         active = np.arange(s.size)
         for _ in range(_MAX_NEWTON):
-            length, speed = self._length_in(u[active], index[active])
+            if at.size != active.size:
+                at = every.subset(active)
+            length, speed = self._length_in(u[active], at)
             error = length - s[active]
             keep = np.abs(error) > goal
             active, error, speed = active[keep], error[keep], speed[keep]
@@ -347,6 +359,34 @@ class ArcLengthTable:
         return u
 
 
+class _Intervals:
+    """What a query needs of its table interval, gathered once for many queries: the interval's
+    start, width, end lengths and G's series (one column per query)."""
+
+    __slots__ = ("s0", "s1", "series", "size", "start", "width")
+
+    def __init__(self, table: ArcLengthTable | None, index: IndexArray) -> None:
+        if table is None:
+            return
+        assert table._series is not None
+        u, s = table._u, table._s
+        self.start = u[index]
+        self.width = u[index + 1] - self.start
+        self.s0 = s[index]
+        self.s1 = s[index + 1]
+        self.series = table._series[:, index]
+        self.size = index.size
+
+    def subset(self, keep: IndexArray) -> _Intervals:
+        """The intervals of the queries ``keep`` (indices into these)."""
+        out = _Intervals(None, keep)
+        out.start, out.width = self.start[keep], self.width[keep]
+        out.s0, out.s1 = self.s0[keep], self.s1[keep]
+        out.series = self.series[:, keep]
+        out.size = keep.size
+        return out
+
+
 def _as_samples(values: ArrayLike, name: str) -> FloatArray:
     array = np.array(values, dtype=np.float64)
     if array.ndim != 1 or array.size < 2:
@@ -357,6 +397,12 @@ def _as_samples(values: ArrayLike, name: str) -> FloatArray:
         bad = int(np.argmax(~np.isfinite(array)))
         raise ValueError(f"{name}[{bad}]: expected a finite number, got {array[bad]!r}")
     return array
+
+
+def _uniform_step(steps: FloatArray) -> float | None:
+    """The step of evenly spaced entries (all within 1e-9 of the first, relatively), or None."""
+    first = steps[0]
+    return float(first) if bool(np.all(np.abs(steps - first) <= 1e-9 * abs(first))) else None
 
 
 def _as_tolerance(tolerance: float) -> float:
@@ -405,35 +451,42 @@ def _adaptive_intervals(
     """
     starts, ends = edges[:-1], edges[1:]
     done_starts: list[FloatArray] = []
-    done_series: list[FloatArray] = []
+    done_speeds: list[FloatArray] = []  # the speed's Chebyshev coefficients, a row per interval
+    done_halves: list[FloatArray] = []
     floor = 0.0
     for level in range(_MAX_LEVELS + 1):
         half = 0.5 * (ends - starts)
         middles = starts + half
-        samples = _speed(curve, (middles[:, None] + half[:, None] * _NODES).reshape(-1))
-        coefficients = samples.reshape(-1, _ORDER) @ _TO_COEFFICIENTS.T
-        checks = middles[:, None] + half[:, None] * _CHECKS
+        # The nodes and the check points of every interval, evaluated in one call.
+        at = np.empty((starts.size, 2 * _ORDER + 1))
+        at[:, :_ORDER] = middles[:, None] + half[:, None] * _NODES
+        checks = at[:, _ORDER:]
+        checks[:] = middles[:, None] + half[:, None] * _CHECKS
         # Stay inside the interval at its ends: a C0 joint's derivative belongs to the neighbour.
         checks[:, 0] = np.nextafter(starts, ends)
         checks[:, -1] = np.nextafter(ends, starts)
-        actual = _speed(curve, checks.reshape(-1)).reshape(checks.shape)
+        speeds = _speed(curve, at.reshape(-1)).reshape(at.shape)
+        coefficients = np.ascontiguousarray(speeds[:, :_ORDER]) @ _TO_COEFFICIENTS.T
+        actual = speeds[:, _ORDER:]
         error = np.max(np.abs(actual - coefficients @ _AT_CHECKS), axis=1)
         if level == 0:
             # Near a cusp the derivative is a sum of terms much larger than itself: the round-off
             # of the speed scales with the curve's top speed, not the local one.
             floor = _NOISE * float(np.max(actual, initial=0.0))
-        # A float u carries an error of ~eps·|u|, which moves the speed by eps·|u|·|speed'|.
-        with np.errstate(divide="ignore", invalid="ignore"):  # checks a few ulps apart coincide
-            slope = np.max(np.abs(np.diff(actual, axis=1)) / np.diff(checks, axis=1), axis=1)
-        slope[~np.isfinite(slope)] = np.inf
-        resolution = 4.0 * _EPS * np.maximum(np.abs(starts), np.abs(ends)) * slope
-        allowed = np.maximum(speed_tolerance, floor + resolution)
-        accept = (error <= allowed) | (middles <= starts) | (middles >= ends)
+        accept = error <= speed_tolerance  # the allowance below is never smaller
+        if not accept.all():
+            # A float u carries an error of ~eps·|u|, which moves the speed by eps·|u|·|speed'|.
+            with np.errstate(divide="ignore", invalid="ignore"):  # checks ulps apart coincide
+                slope = np.max(np.abs(np.diff(actual, axis=1)) / np.diff(checks, axis=1), axis=1)
+            slope[~np.isfinite(slope)] = np.inf
+            resolution = 4.0 * _EPS * np.maximum(np.abs(starts), np.abs(ends)) * slope
+            accept = error <= np.maximum(speed_tolerance, floor + resolution)
+        accept |= (middles <= starts) | (middles >= ends)
         if level == _MAX_LEVELS:
             accept[:] = True
-        integral = np.polynomial.chebyshev.chebint(coefficients[accept], lbnd=-1.0, axis=1)
         done_starts.append(starts[accept])
-        done_series.append(integral * half[accept, None])
+        done_speeds.append(coefficients[accept])
+        done_halves.append(half[accept])
         split = ~accept
         if not split.any():
             break
@@ -441,13 +494,30 @@ def _adaptive_intervals(
         starts, ends = np.concatenate([starts, middles]), np.concatenate([middles, ends])
     all_starts = np.concatenate(done_starts)
     order = np.argsort(all_starts, kind="stable")
-    return all_starts[order], np.ascontiguousarray(np.concatenate(done_series)[order].T)
+    speeds = np.concatenate(done_speeds)[order]
+    return all_starts[order], _integrated(speeds.T) * np.concatenate(done_halves)[order]
 
 
-def _clenshaw(
-    series: FloatArray, index: IndexArray, x: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Σ_k series[k, index]·T_k(x) and its derivative in x, by Clenshaw's recurrence."""
+def _integrated(series: FloatArray) -> FloatArray:
+    """The Chebyshev series (one column per interval) of the integral from x = -1 of the given
+    ones: numpy's ``chebint(series, lbnd=-1)`` term for term (the same roundings), without its
+    per-term Python loop."""
+    count, columns = series.shape
+    out = np.zeros((count + 1, columns))
+    out[1] = series[0]
+    if count > 1:
+        out[2] = series[1] / 4
+    if count > 2:
+        j = np.arange(2, count, dtype=np.float64)[:, np.newaxis]
+        out[3:] = series[2:] / (2 * (j + 1))
+        out[1 : count - 1] -= series[2:] / (2 * (j - 1))
+    out[0] += 0 - np.polynomial.chebyshev.chebval(-1.0, out)
+    return out
+
+
+def _clenshaw(series: FloatArray, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Σ_k series[k, i]·T_k(x[i]) and its derivative in x, by Clenshaw's recurrence (one column
+    of coefficients per x)."""
     b1 = np.zeros(x.size)
     b2 = np.zeros(x.size)
     d1 = np.zeros(x.size)
@@ -455,8 +525,8 @@ def _clenshaw(
     twice = 2.0 * x
     for k in range(series.shape[0] - 1, 0, -1):
         d1, d2 = 2.0 * b1 + twice * d1 - d2, d1
-        b1, b2 = np.take(series[k], index) + twice * b1 - b2, b1
-    value = np.take(series[0], index) + x * b1 - b2
+        b1, b2 = series[k] + twice * b1 - b2, b1
+    value = series[0] + x * b1 - b2
     slope = b1 + x * d1 - d2
     return value, slope
 

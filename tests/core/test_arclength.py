@@ -514,3 +514,17 @@ def test_few_queries_invert_exactly_like_a_batch() -> None:
     assert batch.size > 4
     np.testing.assert_array_equal(singles, batch)
     np.testing.assert_array_equal(pairs, batch[:1000])
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.integers(min_value=1, max_value=20),
+    st.integers(min_value=1, max_value=6),
+    st.integers(min_value=0, max_value=2**32 - 1),
+)
+def test_series_integral_is_numpys_chebint_bit_for_bit(terms: int, columns: int, seed: int) -> None:
+    from core.arclength import _integrated
+
+    series = np.random.default_rng(seed).normal(size=(terms, columns)) * 10.0
+    expected = np.polynomial.chebyshev.chebint(series, lbnd=-1.0, axis=0)
+    np.testing.assert_array_equal(_integrated(series), expected)
