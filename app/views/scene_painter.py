@@ -27,14 +27,15 @@ changed) and ``draw_timing_ticks`` draws them; ``path_samples`` is the path a ti
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from typing import Any, Protocol
 
 import numpy as np
 import pyqtgraph as pg
 import pyqtgraph.functions as fn
-from PySide6.QtCore import QPointF, QRectF, QSize, Qt
+import shiboken6
+from PySide6.QtCore import QLineF, QPointF, QRectF, QSize, Qt
 from PySide6.QtGui import (
     QBrush,
     QColor,
@@ -146,8 +147,11 @@ class TimingTicks:
     """(2F, 2) each tick's two ends, across the path."""
     bins: Any
     """(F,) each tick's speed colour, 0 (slow) … ``SPEED_BINS`` − 1 (the fastest)."""
-    batches: tuple[tuple[int, Any], ...] = ()
-    """(speed colour, QPainterPath of its drawn ticks) for each colour used: what is drawn."""
+    lines: FloatArray = field(default_factory=lambda: np.zeros((0, 4)))
+    """(K, 4) the drawn ticks (x1, y1, x2, y2), those seen end-on or behind the eye left out,
+    grouped by speed colour (frame order within a colour)."""
+    batches: tuple[tuple[int, int, int], ...] = ()
+    """(speed colour, first, end) of each colour's rows of ``lines``: what is drawn, in order."""
 
 
 @cache
@@ -290,6 +294,14 @@ def _segments_path(a: FloatArray, b: FloatArray) -> Any:
     xy[0::2] = a
     xy[1::2] = b
     return pg.arrayToQPath(xy[:, 0], xy[:, 1], connect="pairs", finiteCheck=False)
+
+
+def draw_lines(painter: QPainter, lines: FloatArray) -> None:
+    """Draw segments (K, 4) rows x1, y1, x2, y2 with the painter's pen, straight from the array
+    (no QPainterPath built; with a cosmetic pen the same pixels as a path of the segments)."""
+    rows = np.ascontiguousarray(lines, dtype=np.float64)
+    if rows.shape[0]:
+        painter.drawLines(shiboken6.wrapInstance(rows.ctypes.data, QLineF), rows.shape[0])
 
 
 class ScenePainter:
@@ -839,13 +851,16 @@ class ScenePainter:
         centres = xy[:, 0]
         ends = np.empty((2 * frames.size, 2))
         ends[0::2], ends[1::2] = centres - across, centres + across
-        keep = np.isfinite(ends.reshape(-1, 4)).all(axis=1)
+        rows = ends.reshape(-1, 4)
+        kept = np.flatnonzero(np.isfinite(rows).all(axis=1))
+        kept = kept[np.argsort(bins[kept], kind="stable")]
+        counts = np.bincount(bins[kept], minlength=SPEED_BINS)
+        stops = np.cumsum(counts)
         batches = tuple(
-            (int(index), _segments_path(ends[0::2][mask], ends[1::2][mask]))
-            for index in np.unique(bins[keep])
-            for mask in [keep & (bins == index)]
+            (int(index), int(stops[index] - counts[index]), int(stops[index]))
+            for index in np.flatnonzero(counts)
         )
-        ticks = TimingTicks(obj.name, frames, centres, ends, bins, batches)
+        ticks = TimingTicks(obj.name, frames, centres, ends, bins, rows[kept], batches)
         self._timing_drawn = (key, local, ticks)
         return ticks
 
@@ -871,9 +886,9 @@ class ScenePainter:
         """Draw the ticks, a batch of 1-px segments per speed colour, and a ring on the tick of
         frame ``marked`` (the one a drag retimes)."""
         pens = _speed_pens()
-        for index, path in ticks.batches:
+        for index, first, end in ticks.batches:
             painter.setPen(pens[index])
-            painter.drawPath(path)
+            draw_lines(painter, ticks.lines[first:end])
         if marked is None:
             return
         at = np.flatnonzero(np.abs(ticks.frames - marked) < 1e-9)

@@ -317,3 +317,42 @@ def test_a_click_on_a_tick_picks_as_before_and_the_gizmo_wins_where_they_overlap
     assert document.undo_stack.count() == 1
     assert document.undo_stack.undoText().startswith("Move")
     assert TICK_RADIUS < 12.0  # a tick is grabbed closer than an object is picked
+
+
+def test_the_ticks_are_drawn_from_their_line_rows_with_the_pixels_of_one_path_per_colour(
+    qtbot, document
+):
+    from PySide6.QtGui import QImage, QPainter
+
+    from app.views.scene_painter import _segments_path, _speed_pens
+
+    viewport = _show(qtbot, document)
+    ticks = viewport.drawn_ticks
+    finite = np.isfinite(ticks.ends.reshape(-1, 4)).all(axis=1)
+    # every drawn tick once, in its speed colour, frames in order within a colour
+    drawn = [(index, row) for index, first, end in ticks.batches for row in range(first, end)]
+    assert len(drawn) == int(finite.sum()) == len(ticks.lines)
+    expected_rows = []
+    for index in np.unique(ticks.bins[finite]):
+        chosen = np.flatnonzero(finite & (ticks.bins == index))
+        expected_rows.append(ticks.ends.reshape(-1, 4)[chosen])
+    np.testing.assert_array_equal(ticks.lines, np.concatenate(expected_rows))
+    assert [b[0] for b in ticks.batches] == sorted(set(ticks.bins[finite].tolist()))
+
+    def image(draw) -> QImage:
+        out = QImage(viewport.width(), viewport.height(), QImage.Format.Format_ARGB32_Premultiplied)
+        out.fill(0)
+        painter = QPainter(out)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        draw(painter)
+        painter.end()
+        return out
+
+    def as_paths(painter: QPainter) -> None:
+        pens = _speed_pens()
+        for index in np.unique(ticks.bins[finite]):
+            mask = finite & (ticks.bins == index)
+            painter.setPen(pens[int(index)])
+            painter.drawPath(_segments_path(ticks.ends[0::2][mask], ticks.ends[1::2][mask]))
+
+    assert image(lambda p: viewport.painter.draw_timing_ticks(p, ticks)) == image(as_paths)
