@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cache
-from typing import Any, Protocol
+from typing import Any, Protocol, cast
 
 import numpy as np
 import pyqtgraph as pg
@@ -301,7 +301,8 @@ def draw_lines(painter: QPainter, lines: FloatArray) -> None:
     (no QPainterPath built; with a cosmetic pen the same pixels as a path of the segments)."""
     rows = np.ascontiguousarray(lines, dtype=np.float64)
     if rows.shape[0]:
-        painter.drawLines(shiboken6.wrapInstance(rows.ctypes.data, QLineF), rows.shape[0])
+        first = cast(QLineF, shiboken6.wrapInstance(rows.ctypes.data, QLineF))  # views rows[0]
+        painter.drawLines(first, int(rows.shape[0]))
 
 
 class ScenePainter:
