@@ -591,11 +591,12 @@ def test_esc_during_a_tick_drag_restores_the_timing(qtbot):
     assert document.scene.objects["shuttle"].position.timing != before
     # the retimed frame is marked where the object now is at that frame
     marked = view.layers.retimed.getData()
-    assert len(marked[0]) == 1
+    assert len(marked[0]) == 1 and view.layers.retimed.isVisible()
     view.grab().save("/tmp/shots/path_retime_live.png")
     qtbot.keyClick(view.plot, Qt.Key.Key_Escape)
     assert document.scene.objects["shuttle"].position.timing == before
     assert len(view.layers.retimed.getData()[0]) == 0
+    assert not view.layers.retimed.isVisible()  # nothing to mark: not painted
     qtbot.mouseRelease(view.plot.viewport(), Qt.MouseButton.LeftButton)
     assert document.undo_stack.count() == 0
 
@@ -632,3 +633,28 @@ def test_a_tick_drag_on_position_time_pairs_is_refused_with_the_reason(qtbot):
     assert document.scene.objects["cart"].position.timing == before
     assert document.undo_stack.count() == 0
     assert "position-time pairs" in view.length_label.text()
+
+
+def test_ticks_and_tangent_lines_drawn_as_lines_have_the_pixels_of_one_path_of_them(qtbot):
+    import pyqtgraph as pg
+
+    view = _view(qtbot, "drone", "top")
+    view.equal_ticks_box.setChecked(True)
+    layers = view.layers
+    for item in (layers.ticks, layers.equal_ticks, layers.tangent_lines):
+        assert item.opts["segmentedLineMode"] == "on" and len(item.getData()[0]) > 0
+        x, y = item.getData()
+        as_path = pg.PlotCurveItem(x, y, pen=item.opts["pen"], connect="pairs")
+        as_path.opts["segmentedLineMode"] = "off"
+        as_path.setZValue(item.zValue())
+        drawn = view.plot.grab().toImage()
+        item.hide()
+        view.plot.addItem(as_path)
+        reference = view.plot.grab().toImage()
+        view.plot.removeItem(as_path)
+        item.show()
+        assert drawn == reference
+        blank = view.plot.grab().toImage()
+        item.hide()
+        assert view.plot.grab().toImage() != blank, "the layer draws something"
+        item.show()

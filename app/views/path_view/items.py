@@ -74,6 +74,10 @@ class PathLayers:
         self.tangent_lines = pg.PlotCurveItem(pen=cosmetic_pen(theme.TEXT_DIM), connect="pairs")
         self.ticks = pg.PlotCurveItem(pen=cosmetic_pen(TICK_COLOUR), connect="pairs")
         self.equal_ticks = pg.PlotCurveItem(pen=cosmetic_pen(EQUAL_COLOUR), connect="pairs")
+        for separate in (self.tangent_lines, self.ticks, self.equal_ticks):
+            # 1-px segments drawn as lines from the arrays: the pixels of one path of them,
+            # without building that path after every change.
+            separate.setSegmentedLineMode("on")
         self.marker = Marker(
             size=15, symbol="o", pen=pg.mkPen(theme.SELECTION, width=2.5), brush=None
         )
@@ -197,11 +201,14 @@ class PathLayers:
         self.tick_grips.setData(pos=centres)
 
     def show_retimed(self, xy: FloatArray | None) -> None:
-        """Where the object is at the frame a tick drag retimes ((1, 2)), or none."""
+        """Where the object is at the frame a tick drag retimes ((1, 2)), or none (hidden: an
+        empty scatter paints too)."""
         if xy is None:
-            self.retimed.setData([], [])
+            if len(self.retimed.getData()[0]):
+                self.retimed.setData([], [])
         else:
             self.retimed.setData(pos=xy)
+        self.retimed.setVisible(xy is not None)
 
     def show_sketch(self, xy: FloatArray | None) -> None:
         """The points of a path being drawn ((k, 2) plot coordinates), or none."""
