@@ -8,6 +8,8 @@ parameter u ∈ [0, segments], segment i spanning [i, i + 1].
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -120,12 +122,30 @@ class PiecewiseCubic:
         """Return the n-th derivative with respect to u: scalar u → (dim,), (N,) → (N, dim)."""
         order = as_derivative_order(n)
         values, scalar = as_parameter(u)
+        if values.shape[0] == 1 and order <= 3:
+            one = np.array([self._evaluate_one(float(values[0]), order)])
+            return one[0] if scalar else one
         out = np.empty((values.shape[0], self.dim), dtype=np.float64)
         if order > 3:
             out.fill(0.0)
         else:
             self._evaluate_into(values, self._derivative_columns(order), out)
         return out[0] if scalar else out
+
+    def _evaluate_one(self, u: float, order: int) -> list[float]:
+        """``_evaluate_into`` for one parameter in Python floats: the same operations in the same
+        order (so the same bits), without the set-up of many one-element arrays."""
+        segment = min(max(float(math.floor(u)), 0.0), float(self.segment_count - 1))
+        index = int(segment)
+        columns = self._derivative_columns(order)
+        rows = [column[index].tolist() for column in columns]
+        out = rows[0]
+        if len(rows) == 1:
+            return out
+        t = u - segment
+        for row in rows[1:]:
+            out = [value * t + term for value, term in zip(out, row, strict=True)]
+        return out
 
     def derivative(self) -> PiecewiseCubic:
         """Return the derivative as a PiecewiseCubic (leading row zero, still cubic-shaped)."""

@@ -274,3 +274,25 @@ def test_evaluation_agrees_with_ppoly_for_any_coefficients(coefficients, fractio
     curve = PiecewiseCubic(coefficients)
     u = np.array(fractions) * curve.segment_count
     np.testing.assert_allclose(curve.evaluate(u, n), ppoly(curve)(u, n), rtol=1e-12, atol=1e-9)
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    st.integers(min_value=1, max_value=12),
+    st.integers(min_value=1, max_value=3),
+    st.integers(min_value=0, max_value=2**32 - 1),
+)
+def test_one_parameter_is_evaluated_to_the_bits_of_a_batch(segments, dim, seed):
+    rng = np.random.default_rng(seed)
+    curve = PiecewiseCubic(rng.normal(size=(segments, 4, dim)) * 10.0 ** rng.uniform(-3, 3))
+    u = np.concatenate(
+        [rng.uniform(-1.0, segments + 1.0, 20), np.arange(segments + 1.0), [-0.0, segments - 1e-15]]
+    )
+    for order in range(5):
+        batch = curve.evaluate(u, order)
+        for i, value in enumerate(u):
+            one = curve.evaluate(float(value), order)
+            single = curve.evaluate(np.array([value]), order)
+            assert one.shape == (dim,) and single.shape == (1, dim)
+            np.testing.assert_array_equal(one, batch[i])
+            np.testing.assert_array_equal(single[0], batch[i])
