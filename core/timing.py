@@ -594,6 +594,7 @@ def _pchip_end(h0: float, h1: float, m0: float, m1: float) -> float:
 
 
 _REMEMBERED_QUERY = 64  # frames: a PathMotion remembers its last u query at least this large
+# (and the positions there, once asked: the path view's and the viewport's ticks share them)
 
 
 class PathMotion:
@@ -604,11 +605,12 @@ class PathMotion:
     tangent, or the direction of P'' where P'(u) = 0 (e.g. a Bézier end on its own handle).
     """
 
-    __slots__ = ("_last_u", "_length", "_path", "_table", "_timing")
+    __slots__ = ("_last_position", "_last_u", "_length", "_path", "_table", "_timing")
 
     def __init__(self, path: Curve, timing: Timing, tolerance: float = 1e-9) -> None:
         _check_path(path)
         self._last_u: tuple[FloatArray, FloatArray] | None = None
+        self._last_position: FloatArray | None = None  # at the frames of ``_last_u``
         if not callable(getattr(timing, "evaluate", None)) or not hasattr(timing, "frame_range"):
             raise ValueError(
                 "timing: expected a timing (evaluate(frames, n), frame_range), "
@@ -674,14 +676,22 @@ class PathMotion:
     def _u(self, frames: FloatArray) -> FloatArray:
         # The editor's views ask the same many frames (their ticks) of one motion in turn: the
         # last large query is remembered (the motion is immutable).
-        last = self._last_u
-        if last is not None and last[0].shape == frames.shape and np.array_equal(last[0], frames):
-            return last[1].copy()
+        if self._remembers(frames):
+            assert self._last_u is not None
+            return self._last_u[1].copy()
         distance = self._timing_at(frames, 0) * self._length
         u = np.atleast_1d(np.asarray(self._table.u_at_length(distance), dtype=np.float64))
         if frames.size >= _REMEMBERED_QUERY:
             self._last_u = (frames.copy(), u.copy())
+            self._last_position = None
         return u
+
+    def _remembers(self, frames: FloatArray) -> bool:
+        """Whether ``frames`` are those of the remembered u query."""
+        last = self._last_u
+        return (
+            last is not None and last[0].shape == frames.shape and np.array_equal(last[0], frames)
+        )
 
     def distance(self, frames: ArrayLike) -> float | FloatArray:
         """Arc length travelled from the path's start, s(frame) · L, in path units."""
@@ -698,7 +708,11 @@ class PathMotion:
     def position(self, frames: ArrayLike) -> FloatArray:
         """Points on the path: scalar frame → (dim,), (N,) → (N, dim)."""
         values, scalar = as_parameter(frames, "frames")
+        if self._last_position is not None and self._remembers(values):
+            return self._last_position.copy()
         out = np.asarray(self._path.evaluate(self._u(values)), dtype=np.float64)
+        if values.size >= _REMEMBERED_QUERY:  # these frames' u is the one remembered now
+            self._last_position = out.copy()
         return out[0] if scalar else out
 
     def speed(self, frames: ArrayLike) -> float | FloatArray:

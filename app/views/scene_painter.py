@@ -808,16 +808,19 @@ class ScenePainter:
             u0, u1 = (float(v) for v in motion.path.domain)
             u = np.asarray(motion.u_at(frames), dtype=np.float64)
             du = _TIMING_DU * (u1 - u0)
-            around = np.stack([u, np.maximum(u - du, u0), np.minimum(u + du, u1)], axis=1)
-            points = _padded3(motion.path.evaluate(around.reshape(-1)))
+            sides = np.stack([np.maximum(u - du, u0), np.minimum(u + du, u1)], axis=1)
+            points = np.empty((frames.size, 3, 3))
+            # On the path at each frame (as the path view's ticks: computed once), then either side.
+            points[:, 0] = _padded3(motion.position(frames))
+            points[:, 1:] = _padded3(motion.path.evaluate(sides.reshape(-1))).reshape(-1, 2, 3)
             offset = obj.parent_offset
             if not offset.is_identity:
-                points = offset.apply(points)
+                points = offset.apply(points.reshape(-1, 3)).reshape(-1, 3, 3)
             speed = np.abs(np.asarray(motion.speed(frames), dtype=np.float64))
             top = float(speed.max(initial=0.0))
             scaled = speed / top if top > 0.0 else np.zeros_like(speed)
             bins = np.clip((scaled * SPEED_BINS).astype(np.intp), 0, SPEED_BINS - 1)
-            out = (frames, points.reshape(-1, 3, 3), bins)
+            out = (frames, points, bins)
         self._timing_local[obj.name] = out
         return out
 

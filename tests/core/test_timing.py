@@ -672,3 +672,32 @@ def test_a_motion_asked_the_same_many_frames_again_answers_the_same_and_its_copy
     np.testing.assert_array_equal(again, fresh.u_at(frames))
     np.testing.assert_array_equal(first.u_at(frames + 0.5), fresh.u_at(frames + 0.5))
     np.testing.assert_array_equal(first.position(frames), fresh.position(frames))
+
+
+def test_a_motion_remembers_the_positions_of_its_remembered_frames_and_forgets_them_with_them():
+    frames = np.arange(1.0, 301.0)
+    motion = PathMotion(LECTURE_PATH, EaseTiming.from_speed_constraints(22, 34, 67))
+    fresh = PathMotion(LECTURE_PATH, EaseTiming.from_speed_constraints(22, 34, 67))
+    expected = np.asarray(LECTURE_PATH.evaluate(fresh.u_at(frames)))
+    first = motion.position(frames)
+    np.testing.assert_array_equal(first, expected)
+    first[:] = -1.0  # the caller's array: the remembered one is not touched
+    np.testing.assert_array_equal(motion.position(frames), expected)
+    # other many frames replace the remembered u, and the positions with it
+    np.testing.assert_array_equal(motion.u_at(frames + 0.5), fresh.u_at(frames + 0.5))
+    np.testing.assert_array_equal(
+        motion.position(frames + 0.5), np.asarray(LECTURE_PATH.evaluate(fresh.u_at(frames + 0.5)))
+    )
+    np.testing.assert_array_equal(
+        motion.position(frames), np.asarray(LECTURE_PATH.evaluate(fresh.u_at(frames)))
+    )
+    np.testing.assert_array_equal(
+        motion.position(frames + 0.25),
+        np.asarray(LECTURE_PATH.evaluate(fresh.u_at(frames + 0.25))),
+    )
+    # u asked first, positions after: the positions are those of that u
+    other = PathMotion(LECTURE_PATH, EaseTiming.from_speed_constraints(22, 34, 67))
+    other.u_at(frames)
+    np.testing.assert_array_equal(other.position(frames), expected)
+    np.testing.assert_array_equal(other.position(frames[:1]), expected[:1])
+    assert other.position(float(frames[0])).shape == expected[0].shape

@@ -155,10 +155,9 @@ def frame_ticks(
     """(2F, 2) ticks across the path where the object is at each frame (their spacing is the
     speed), sized by the extent of ``extent_of`` (the drawn samples); every 10th frame twice as
     long. one_sided: on one side only (the other is for ``equal_ticks``)."""
-    path = motion.path
     u = np.asarray(motion.u_at(frames), dtype=np.float64)
-    centres = project(path.evaluate(u), projection)
-    directions = unit_directions(project(path.evaluate(u, 1), projection))
+    centres = project(motion.position(frames), projection)  # remembered: the viewport's too
+    directions = unit_directions(project(motion.path.evaluate(u, 1), projection))
     # (tick_centres gives the same centres on their own: where a tick is grabbed)
     half = np.where(np.round(frames) % 10 == 0, 2.0, 1.0) * TICK_SIZE * _extent(extent_of)
     return tick_segments(centres, directions, half, one_sided=one_sided)
@@ -167,8 +166,7 @@ def frame_ticks(
 def tick_centres(motion: PathMotion, frames: FloatArray, projection: tuple[int, int]) -> FloatArray:
     """(F, 2) where the object is on its path at each frame, projected: the frame ticks'
     centres (what a tick drag grabs)."""
-    u = np.asarray(motion.u_at(frames), dtype=np.float64)
-    return project(motion.path.evaluate(u), projection)
+    return project(motion.position(frames), projection)
 
 
 def equal_ticks(
