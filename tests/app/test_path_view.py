@@ -658,3 +658,22 @@ def test_ticks_and_tangent_lines_drawn_as_lines_have_the_pixels_of_one_path_of_t
         item.hide()
         assert view.plot.grab().toImage() != blank, "the layer draws something"
         item.show()
+
+
+def test_layers_with_nothing_to_show_are_emptied_once_not_on_every_drag_step(qtbot, monkeypatch):
+    view = _view(qtbot, "shuttle", "top")  # a Bézier chain: a control polygon, no tangents
+    layers = view.layers
+    assert len(layers.polygon.getData()[0]) > 0
+    _document(view).set_selected_object("glider")  # Catmull-Rom: neither polygon nor tangents
+    _settle(qtbot, view)
+    for item in (layers.polygon, layers.handles, layers.tangent_lines, layers.equal_ticks):
+        x = item.getData()[0]
+        assert x is None or len(x) == 0
+    cleared = []
+    for item in (layers.polygon, layers.handles, layers.tangent_lines, layers.equal_ticks):
+        monkeypatch.setattr(item, "setData", lambda *a, _i=item, **k: cleared.append(_i))
+    points = _points(view, "glider")
+    start = view.pixel_of(points[2])
+    _drag(qtbot, view.plot.viewport(), start, start + QPoint(30, 20))
+    assert not np.array_equal(_points(view, "glider"), points)
+    assert cleared == []

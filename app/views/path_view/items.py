@@ -171,7 +171,10 @@ class PathLayers:
             pen=[self._handle_pen if h else self._outline for h in handles],
         )
         polygon = layout.polygon
-        self.polygon.setData(polygon[:, 0], polygon[:, 1])
+        if len(polygon):
+            self.polygon.setData(polygon[:, 0], polygon[:, 1])
+        else:
+            _empty(self.polygon)
         tangents = len(layout.tangent_ends) > 0
         if tangents:
             self.handles.setData(
@@ -184,15 +187,15 @@ class PathLayers:
             lines = layout.tangent_lines
             self.tangent_lines.setData(lines[:, 0], lines[:, 1], connect="pairs")
         else:
-            self.handles.setData([], [])
-            self.tangent_lines.setData([], [])
+            _empty(self.handles)
+            _empty(self.tangent_lines)
         self.handles.setVisible(tangents)  # an empty scatter paints too
 
     def show_ticks(self, segments: FloatArray, equal: FloatArray | None) -> None:
         """The frame ticks and, if given, the equal-length ticks ((2N, 2) segment ends)."""
         self.ticks.setData(segments[:, 0], segments[:, 1], connect="pairs")
         if equal is None:
-            self.equal_ticks.setData([], [])
+            _empty(self.equal_ticks)
         else:
             self.equal_ticks.setData(equal[:, 0], equal[:, 1], connect="pairs")
 
@@ -204,8 +207,7 @@ class PathLayers:
         """Where the object is at the frame a tick drag retimes ((1, 2)), or none (hidden: an
         empty scatter paints too)."""
         if xy is None:
-            if len(self.retimed.getData()[0]):
-                self.retimed.setData([], [])
+            _empty(self.retimed)
         else:
             self.retimed.setData(pos=xy)
         self.retimed.setVisible(xy is not None)
@@ -245,6 +247,14 @@ class PathLayers:
             curve.setData([], [])
         for scatter in (self.marker, self.handles, self.points, self.tick_grips, self.retimed):
             scatter.setData([], [])
+
+
+def _empty(item: Any) -> None:
+    """Clear a layer's data unless it has none already (clearing it again costs a redraw of
+    nothing)."""
+    x = item.getData()[0]
+    if x is not None and len(x):
+        item.setData([], [])
 
 
 class _UnseenPoints(DragPoints):
