@@ -605,12 +605,13 @@ class PathMotion:
     tangent, or the direction of P'' where P'(u) = 0 (e.g. a Bézier end on its own handle).
     """
 
-    __slots__ = ("_last_position", "_last_u", "_length", "_path", "_table", "_timing")
+    __slots__ = ("_last_one", "_last_position", "_last_u", "_length", "_path", "_table", "_timing")
 
     def __init__(self, path: Curve, timing: Timing, tolerance: float = 1e-9) -> None:
         _check_path(path)
         self._last_u: tuple[FloatArray, FloatArray] | None = None
         self._last_position: FloatArray | None = None  # at the frames of ``_last_u``
+        self._last_one: tuple[float, float] | None = None  # (frame, u) of the last single frame
         if not callable(getattr(timing, "evaluate", None)) or not hasattr(timing, "frame_range"):
             raise ValueError(
                 "timing: expected a timing (evaluate(frames, n), frame_range), "
@@ -676,6 +677,12 @@ class PathMotion:
     def _u(self, frames: FloatArray) -> FloatArray:
         # The editor's views ask the same many frames (their ticks) of one motion in turn: the
         # last large query is remembered (the motion is immutable).
+        # So is the last single frame (the current frame, asked by the scene's evaluation and
+        # by each view that shows where the object is).
+        if frames.size == 1 and self._last_one is not None:
+            frame, u_one = self._last_one
+            if frame == float(frames[0]):
+                return np.array([u_one])
         if self._remembers(frames):
             assert self._last_u is not None
             return self._last_u[1].copy()
@@ -684,6 +691,8 @@ class PathMotion:
         if frames.size >= _REMEMBERED_QUERY:
             self._last_u = (frames.copy(), u.copy())
             self._last_position = None
+        elif frames.size == 1:
+            self._last_one = (float(frames[0]), float(u[0]))
         return u
 
     def _remembers(self, frames: FloatArray) -> bool:

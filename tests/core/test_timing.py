@@ -701,3 +701,19 @@ def test_a_motion_remembers_the_positions_of_its_remembered_frames_and_forgets_t
     np.testing.assert_array_equal(other.position(frames), expected)
     np.testing.assert_array_equal(other.position(frames[:1]), expected[:1])
     assert other.position(float(frames[0])).shape == expected[0].shape
+
+
+def test_a_motion_remembers_its_last_single_frame_and_answers_another_afresh():
+    motion = PathMotion(LECTURE_PATH, EaseTiming.from_speed_constraints(22, 34, 67))
+    fresh = PathMotion(LECTURE_PATH, EaseTiming.from_speed_constraints(22, 34, 67))
+    frames = np.arange(1.0, 301.0)
+    expected = fresh.u_at(frames)
+    for i in (10, 10, 11, 10, 250):
+        assert motion.u_at(float(frames[i])) == expected[i]
+        np.testing.assert_array_equal(motion.u_at(frames[i : i + 1]), expected[i : i + 1])
+        np.testing.assert_array_equal(
+            motion.position(float(frames[i])), np.asarray(LECTURE_PATH.evaluate(expected[i]))
+        )
+    answer = motion.u_at(frames[250:251])
+    answer[:] = -1.0  # the caller's array: the remembered u is not touched
+    assert motion.u_at(float(frames[250])) == expected[250]
