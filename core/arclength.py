@@ -517,15 +517,21 @@ def _integrated(series: FloatArray) -> FloatArray:
 
 def _clenshaw(series: FloatArray, x: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Σ_k series[k, i]·T_k(x[i]) and its derivative in x, by Clenshaw's recurrence (one column
-    of coefficients per x)."""
-    b1 = np.zeros(x.size)
-    b2 = np.zeros(x.size)
-    d1 = np.zeros(x.size)
-    d2 = np.zeros(x.size)
+    of coefficients per x), in a few reused buffers."""
+    b1, b2, d1, d2 = (np.zeros(x.size) for _ in range(4))
+    spare, term = np.empty(x.size), np.empty(x.size)
     twice = 2.0 * x
     for k in range(series.shape[0] - 1, 0, -1):
-        d1, d2 = 2.0 * b1 + twice * d1 - d2, d1
-        b1, b2 = series[k] + twice * b1 - b2, b1
+        # d ← 2·b1 + twice·d1 − d2 and b ← series[k] + twice·b1 − b2, both from the old b1
+        np.multiply(b1, 2.0, out=spare)
+        np.multiply(twice, d1, out=term)
+        spare += term
+        spare -= d2
+        d1, d2, spare = spare, d1, d2
+        np.multiply(twice, b1, out=term)
+        term += series[k]
+        term -= b2
+        b1, b2, term = term, b1, b2
     value = series[0] + x * b1 - b2
     slope = b1 + x * d1 - d2
     return value, slope
