@@ -334,16 +334,7 @@ class Outliner(QWidget):
             self._tracks.clear()
             nodes = self._nodes()
             for obj in nodes:
-                item = QTreeWidgetItem()
-                item.setData(0, ROLE, ("object", obj.name, None))
-                item.setFlags(
-                    Qt.ItemFlag.ItemIsSelectable
-                    | Qt.ItemFlag.ItemIsEnabled
-                    | Qt.ItemFlag.ItemIsEditable
-                    | Qt.ItemFlag.ItemIsDragEnabled
-                    | Qt.ItemFlag.ItemIsDropEnabled
-                )
-                self._objects[obj.name] = item
+                item = self._objects[obj.name] = self._object_item(obj.name)
                 self._fill_object(item, obj)
             for obj in nodes:
                 item = self._objects[obj.name]
@@ -356,6 +347,20 @@ class Outliner(QWidget):
             for item in self._objects.values():
                 item.setExpanded(True)
         self._sync_selection()
+
+    @staticmethod
+    def _object_item(name: str) -> QTreeWidgetItem:
+        """An object's row, empty (``_fill_object`` fills it)."""
+        item = QTreeWidgetItem()
+        item.setData(0, ROLE, ("object", name, None))
+        item.setFlags(
+            Qt.ItemFlag.ItemIsSelectable
+            | Qt.ItemFlag.ItemIsEnabled
+            | Qt.ItemFlag.ItemIsEditable
+            | Qt.ItemFlag.ItemIsDragEnabled
+            | Qt.ItemFlag.ItemIsDropEnabled
+        )
+        return item
 
     def _fill_object(self, item: QTreeWidgetItem, obj: SceneObject) -> None:
         """(Re)make an object's own rows (path, timing, orientation, tracks); child objects stay.
@@ -423,9 +428,95 @@ class Outliner(QWidget):
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``)."""
         if change.structure is not None:
-            self._rebuild()  # objects came, went, or changed names, parents or order
+            self._restructure(change)  # objects came, went, or changed names, parents or order
             return
         change.dispatch(self._on_track_changed, self._on_object_changed)
+
+    def _restructure(self, change: DocumentChange) -> None:
+        """Follow an organising edit row by row, as ``_rebuild`` would show it: the rows of
+        objects removed go, those of objects added are made, renamed ones take their new
+        names, the touched ones are filled again, and only the parents whose object rows are
+        no longer in the scene's order (or under another parent) have them put in place."""
+        edit = change.structure
+        assert edit is not None
+        nodes = {obj.name: obj for obj in self._nodes()}
+        with QSignalBlocker(self.tree):
+            renamed = {old: self._objects.pop(old) for old in edit.renamed if old in self._objects}
+            for old, item in renamed.items():
+                self._objects[edit.renamed[old]] = item
+                item.setData(0, ROLE, ("object", edit.renamed[old], None))
+            gone = [self._objects.pop(name) for name in edit.removed if name in self._objects]
+            gone += [self._objects.pop(name) for name in set(self._objects) - set(nodes)]
+            for item in gone:  # rows kept alive here until the children that stay are out
+                for child in [item.child(i) for i in range(item.childCount())]:
+                    if child is not None and self._name_of(child) in self._objects:
+                        item.removeChild(child)
+                _detach(self.tree, item)
+            for key in [k for k in self._tracks if k[0] not in nodes or k[0] in renamed]:
+                del self._tracks[key]
+            for name, obj in nodes.items():
+                item = self._objects.get(name)
+                if item is None:
+                    item = self._objects[name] = self._object_item(name)
+                    self._fill_object(item, obj)
+                elif name in change.objects or name in edit.objects:
+                    self._fill_object(item, obj)
+            self._place(nodes)
+        self._sync_selection()
+
+    def _place(self, nodes: dict[str, SceneObject]) -> None:
+        """Put object rows under their parents (the top level for none) in the scene's order,
+        moving only the rows of parents whose object rows differ from it."""
+        wanted: dict[str | None, list[str]] = {None: []}
+        for name, obj in nodes.items():
+            parent = obj.parent if obj.parent in self._objects else None
+            wanted.setdefault(parent, []).append(name)
+        shown: dict[str | None, list[str]] = {
+            None: [
+                self._name_of(self.tree.topLevelItem(i))
+                for i in range(self.tree.topLevelItemCount())
+            ]
+        }
+        for name, item in self._objects.items():
+            shown[name] = [
+                self._name_of(child)
+                for child in (item.child(i) for i in range(item.childCount()))
+                if child is not None and child.data(0, ROLE)[0] == "object"
+            ]
+        moved = [
+            key for key in set(wanted) | set(shown) if wanted.get(key, []) != shown.get(key, [])
+        ]
+        if not moved:
+            return
+        for key in moved:
+            for name in wanted.get(key, []):
+                _detach(self.tree, self._objects[name])
+        placed: list[QTreeWidgetItem] = []
+        for key in moved:
+            items = [self._objects[name] for name in wanted.get(key, [])]
+            if not items:
+                continue
+            if key is None:
+                self.tree.insertTopLevelItems(self.tree.topLevelItemCount(), items)
+            else:
+                parent = self._objects[key]
+                parent.insertChildren(parent.childCount(), items)
+            placed += items
+        for item in placed:
+            self._expand(item)
+
+    def _expand(self, item: QTreeWidgetItem) -> None:
+        """Expand an object row and the object rows under it (as ``_rebuild`` shows them)."""
+        item.setExpanded(True)
+        for i in range(item.childCount()):
+            child = item.child(i)
+            if child is not None and child.data(0, ROLE)[0] == "object":
+                self._expand(child)
+
+    @staticmethod
+    def _name_of(item: QTreeWidgetItem | None) -> str:
+        assert item is not None
+        return str(item.data(0, ROLE)[1])
 
     def _on_object_changed(self, name: str) -> None:
         item = self._objects.get(name)
@@ -518,6 +609,17 @@ class Outliner(QWidget):
             active = names[-1] if names else None
         if (tuple(names), active) != (document.selected_objects, document.selected_object):
             document.set_selected_objects(names, active)
+
+
+def _detach(tree: QTreeWidget, item: QTreeWidgetItem) -> None:
+    """Take a row out of wherever it is (under a row, at the tree's top level, or nowhere)."""
+    parent = item.parent()
+    if parent is not None:
+        parent.removeChild(item)
+        return
+    index = tree.indexOfTopLevelItem(item)
+    if index >= 0:
+        tree.takeTopLevelItem(index)
 
 
 def _set_text(item: QTreeWidgetItem, column: int, text: str) -> None:

@@ -342,3 +342,69 @@ def test_deleting_what_the_camera_looks_at_is_refused_in_the_message_line(outlin
     assert not view.delete_selected()
     assert "'bird' looks at 'balloon'" in view.message.text() and view.message.isVisible()
     assert "balloon" in document.scene.objects
+
+
+def _tree_state(view: Outliner) -> list:
+    """Every row of the tree, nested, with what it shows and holds (for comparing two trees)."""
+
+    def row(item) -> tuple:
+        return (
+            item.text(0),
+            item.text(1),
+            item.toolTip(0),
+            item.toolTip(1),
+            item.data(0, ROLE),
+            item.foreground(0).color().name(),
+            item.foreground(1).color().name(),
+            item.font(0).bold(),
+            int(item.flags().value),
+            item.isExpanded(),
+            item.isSelected(),
+            [row(item.child(i)) for i in range(item.childCount())],
+        )
+
+    tree = view.tree
+    rows = [row(tree.topLevelItem(i)) for i in range(tree.topLevelItemCount())]
+    current = tree.currentItem()
+    objects = {name: item.data(0, ROLE) for name, item in view._objects.items()}
+    tracks = {key: item.data(0, ROLE) for key, item in view._tracks.items()}
+    for name, item in view._objects.items():
+        assert item.treeWidget() is tree, name  # every row held is in the tree
+    return [rows, None if current is None else current.data(0, ROLE), objects, tracks]
+
+
+def test_an_organising_edit_leaves_the_tree_as_a_fresh_outliner_shows_it(outliner, qtbot):
+    """The outliner follows add, duplicate, delete (with and without children), rename,
+    re-parent and reorder row by row; after each, and through undo and redo, its tree is the
+    one a new outliner builds from the scene (the oracle)."""
+    view, document = outliner
+
+    def check(step: str) -> None:
+        fresh = Outliner(document)
+        qtbot.addWidget(fresh)
+        assert _tree_state(view) == _tree_state(fresh), step
+        fresh.deleteLater()
+
+    document.set_selected_objects(["drone"])
+    steps = [
+        ("add", lambda: document.add_object()),
+        ("add child", lambda: document.add_object("kid", parent="drone")),
+        ("duplicate parent", lambda: document.duplicate_objects(["drone", "glider"])),
+        ("rename", lambda: document.rename_object("drone", "quad")),
+        ("reparent", lambda: document.reparent_object("kid", "glider")),
+        ("move", lambda: document.move_objects(["object", "beacon"], "quad", 0)),
+        ("reorder", lambda: document.reorder_object("cart", 0)),
+        ("delete keep", lambda: document.delete_objects(["quad"], children="keep")),
+        ("add grandchild", lambda: document.add_object("kid", parent="glider.001")),
+        ("delete all", lambda: document.delete_objects(["glider.001"], children="delete")),
+        ("key", lambda: document.insert_key("kid", "y", 5.0, 1.0)),
+    ]
+    for name, step in steps:
+        step()
+        check(name)
+    while document.undo_stack.canUndo():
+        document.undo()
+        check(f"undo {document.undo_stack.index()}")
+    while document.undo_stack.canRedo():
+        document.redo()
+        check(f"redo {document.undo_stack.index()}")
