@@ -26,6 +26,8 @@ class FrameAxis(QObject):
         self._range = (float(first), float(last))
         self._setting = False
         self._again = False
+        self._held = 0
+        self._pending = False
 
     @property
     def range(self) -> tuple[float, float]:
@@ -41,6 +43,9 @@ class FrameAxis(QObject):
         a, b = float(first), float(last)
         if not (math.isfinite(a) and math.isfinite(b) and a < b):
             raise ValueError(f"first, last: expected finite first < last, got {first!r}, {last!r}")
+        if self._held:
+            self._range, self._pending = (a, b), True
+            return
         if (a, b) == self._range:
             return
         self._range = (a, b)
@@ -56,6 +61,24 @@ class FrameAxis(QObject):
         finally:
             self._setting = False
             self._again = False
+
+    def hold(self) -> None:
+        """Hold the range back: until the matching ``release``, set_range only notes the last
+        range asked for, so several views that frame in turn (a new selection) move the others
+        once, to where the last one put it, not through every range in between."""
+        self._held += 1
+
+    def release(self) -> None:
+        """End a ``hold``; the outermost one announces the range last asked for, if any was."""
+        if not self._held:
+            return
+        self._held -= 1
+        if self._held or not self._pending:
+            return
+        self._pending = False
+        first, last = self._range
+        self._range = (math.nan, math.nan)  # announced even if it is the range held from
+        self.set_range(first, last)
 
 
 def link_view_box(axis: FrameAxis, box: Any) -> None:

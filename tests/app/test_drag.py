@@ -103,6 +103,30 @@ def test_the_frame_axis_is_shared_without_loops(qtbot):
         axis.set_range(3.0, 3.0)
 
 
+def test_a_held_frame_axis_announces_the_last_range_once_on_release(qtbot):
+    axis = FrameAxis(0.0, 100.0)
+    heard = []
+    axis.rangeChanged.connect(lambda a, b: heard.append((a, b)))
+    axis.release()  # not held: nothing
+    axis.hold()
+    axis.set_range(10.0, 50.0)
+    axis.hold()  # nested: only the outermost release announces
+    axis.set_range(20.0, 30.0)
+    axis.release()
+    assert heard == [] and axis.range == (20.0, 30.0)
+    axis.release()
+    assert heard == [(20.0, 30.0)]
+    axis.hold()
+    axis.release()  # nothing asked for while held: nothing to say
+    axis.hold()
+    axis.set_range(-5.0, 5.0)
+    axis.set_range(20.0, 30.0)  # back to where it was held from: still announced, since a
+    axis.release()  # view may have moved on its own meanwhile and must be put back
+    assert heard == [(20.0, 30.0), (20.0, 30.0)]
+    axis.set_range(1.0, 2.0)  # released: announced at once again
+    assert heard[-1] == (1.0, 2.0)
+
+
 # --- key snapping modes --------------------------------------------------------------------------
 
 

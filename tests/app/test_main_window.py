@@ -743,3 +743,36 @@ def test_the_graph_editor_shares_the_frame_axis_with_the_ruler_and_the_ease_prof
     framed = tuple(graph_box.viewRange()[0])
     assert ruler.visible_range() == pytest.approx(framed)
     assert tuple(box.viewRange()[0]) == pytest.approx(framed)
+
+
+def test_a_new_selection_moves_the_shared_frames_once_to_where_the_last_view_framed(
+    main_window, qtbot
+):
+    """The graph editor frames its keys and then the ease profile its timing, in turn, on a
+    new active object: the frames shown are the ease profile's fit (the last), reached without
+    the views over frames passing through the graph editor's (``FrameAxis.hold``); a new
+    selection with the same active object leaves the graph editor's framing."""
+    window = main_window()
+    doc = window.document
+    _ease, ruler, box = _frame_axes(window)
+    graph = window.views["graph_editor"]
+    moves: list[tuple[float, float]] = []
+    box.sigXRangeChanged.connect(lambda _box, r: moves.append(tuple(r)))
+    doc.set_selected_objects(["cart"])
+    motion = doc.path_motion("cart")
+    assert motion is not None
+    first, last = doc.scene.frame_range
+    first, last = min(first, motion.frame_range[0]), max(last, motion.frame_range[1])
+    pad = 0.03 * (last - first)
+    fitted = (first - pad, last + pad)
+    for shown in (ruler.visible_range(), box.viewRange()[0], graph.view_box.viewRange()[0]):
+        assert tuple(shown) == pytest.approx(fitted)
+    assert len(moves) <= 1, moves  # straight to the fit, never through the graph editor's
+    doc.set_selected_objects(["cart", "glider"], "cart")  # the same active object
+    x_range = graph.view_box.viewRange()[0]
+    bounds = graph._bounds(None)
+    assert bounds is not None
+    span = bounds[1][0] - bounds[0][0]
+    x_pad = max(span * 0.05, 1.0)
+    assert tuple(x_range) == pytest.approx((bounds[0][0] - x_pad, bounds[1][0] + x_pad))
+    assert ruler.visible_range() == pytest.approx(tuple(x_range))

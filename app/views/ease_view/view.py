@@ -373,7 +373,10 @@ class EaseView(ShowsSelectedObject, QWidget):
 
     def _fit_frames(self, first: float, last: float) -> None:
         pad = 0.03 * (last - first)
-        self.distance_plot.setXRange(first - pad, last + pad, padding=0.0)
+        if self.frame_axis is None:
+            self.distance_plot.setXRange(first - pad, last + pad, padding=0.0)
+        else:  # through the shared axis (it may be held: ``FrameAxis.hold``)
+            self.frame_axis.set_range(first - pad, last + pad)
 
     def _clear(self) -> None:
         keep_name(self.title_label, self._object)

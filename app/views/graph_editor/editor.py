@@ -1363,8 +1363,13 @@ class GraphEditor(QWidget):
             y_range, padding = (lo[1] - y_pad, hi[1] + y_pad), 0.0
         if values_only:
             self.view_box.setYRange(*y_range, padding=padding)
-        else:
+        elif self.frame_axis is None:
             self.view_box.setRange(xRange=x_range, yRange=y_range, padding=padding)
+        else:  # the frames through the shared axis (it may be held: ``FrameAxis.hold``)
+            self.view_box.setYRange(*y_range, padding=padding)
+            first, last = x_range
+            pad = (last - first) * padding  # as ViewBox.setRange pads
+            self.frame_axis.set_range(first - pad, last + pad)
 
     # --- mouse ---------------------------------------------------------------------------------
 
