@@ -37,6 +37,7 @@ class ElidedLabel(QLabel):
         super().__init__(text, parent)
         self.setMinimumWidth(1)
         self.setWordWrap(False)
+        self._measured: tuple[tuple[str, str, int], int] | None = None
 
     def set_min_width(self, pixels: int) -> None:
         """The width the label asks for at least (its text may need more: then it elides)."""
@@ -55,13 +56,22 @@ class ElidedLabel(QLabel):
         return QSize(max(self._text_width(), self.minimumWidth()), self.minimumSizeHint().height())
 
     def _text_width(self) -> int:
-        if self.textFormat() == Qt.TextFormat.PlainText or "<" not in self.text():
-            return QFontMetrics(self.font()).horizontalAdvance(self.text())
-        document = QTextDocument()
-        document.setDocumentMargin(0.0)
-        document.setDefaultFont(self.font())
-        document.setHtml(self.text())
-        return int(document.idealWidth() + 0.999)
+        """The whole text's width in pixels, measured again only when the text, the font or
+        the text format changed (a paint, a hover and a layout each ask)."""
+        text, font, text_format = self.text(), self.font(), self.textFormat()
+        key = (text, font.key(), int(text_format.value))
+        if self._measured is not None and self._measured[0] == key:
+            return self._measured[1]
+        if text_format == Qt.TextFormat.PlainText or "<" not in text:
+            width = QFontMetrics(font).horizontalAdvance(text)
+        else:
+            document = QTextDocument()
+            document.setDocumentMargin(0.0)
+            document.setDefaultFont(font)
+            document.setHtml(text)
+            width = int(document.idealWidth() + 0.999)
+        self._measured = (key, width)
+        return width
 
     def is_elided(self) -> bool:
         """Whether the text is cut short at the label's width now."""

@@ -102,6 +102,31 @@ def test_elided_label_shows_short_text_whole_and_keeps_its_own_tooltip(qtbot):
     assert label.minimumSizeHint().width() == 1
 
 
+def test_elided_label_measures_its_text_again_when_the_text_font_or_format_changes(qtbot):
+    """The measured width is kept between paints; each input of it measures anew (against a
+    fresh label of the same text and font, the oracle)."""
+    label = ElidedLabel("<b>ball</b> on a path")
+    qtbot.addWidget(label)
+
+    def fresh_width() -> int:
+        other = ElidedLabel(label.text())
+        qtbot.addWidget(other)
+        other.setFont(label.font())
+        other.setTextFormat(label.textFormat())
+        return other.sizeHint().width()
+
+    short = label.sizeHint().width()
+    assert short == fresh_width()
+    label.setText("<b>ball</b> on a much longer path than before")
+    assert label.sizeHint().width() == fresh_width() > short
+    font = label.font()
+    font.setPointSizeF(font.pointSizeF() * 2)
+    label.setFont(font)
+    assert label.sizeHint().width() == fresh_width()
+    label.setTextFormat(Qt.TextFormat.PlainText)  # the tags are now drawn as text
+    assert label.sizeHint().width() == fresh_width()
+
+
 @pytest.mark.parametrize(
     ("name", "largest"),
     [("animation", "graph_editor"), ("path", "path_view"), ("review", "viewport")],
