@@ -62,6 +62,12 @@ class FrameAxis(QObject):
             self._setting = False
             self._again = False
 
+    @property
+    def held(self) -> bool:
+        """Whether the range is held back (``hold``): a view then frames through ``set_range``,
+        not its own box, so its box moves once, on release."""
+        return self._held > 0
+
     def hold(self) -> None:
         """Hold the range back: until the matching ``release``, set_range only notes the last
         range asked for, so several views that frame in turn (a new selection) move the others

@@ -108,7 +108,9 @@ def test_a_held_frame_axis_announces_the_last_range_once_on_release(qtbot):
     heard = []
     axis.rangeChanged.connect(lambda a, b: heard.append((a, b)))
     axis.release()  # not held: nothing
+    assert not axis.held
     axis.hold()
+    assert axis.held
     axis.set_range(10.0, 50.0)
     axis.hold()  # nested: only the outermost release announces
     axis.set_range(20.0, 30.0)

@@ -373,9 +373,9 @@ class EaseView(ShowsSelectedObject, QWidget):
 
     def _fit_frames(self, first: float, last: float) -> None:
         pad = 0.03 * (last - first)
-        if self.frame_axis is None:
+        if self.frame_axis is None or not self.frame_axis.held:
             self.distance_plot.setXRange(first - pad, last + pad, padding=0.0)
-        else:  # through the shared axis (it may be held: ``FrameAxis.hold``)
+        else:  # through the held shared axis (``FrameAxis.hold``): moved once, on release
             self.frame_axis.set_range(first - pad, last + pad)
 
     def _clear(self) -> None:

@@ -1363,9 +1363,9 @@ class GraphEditor(QWidget):
             y_range, padding = (lo[1] - y_pad, hi[1] + y_pad), 0.0
         if values_only:
             self.view_box.setYRange(*y_range, padding=padding)
-        elif self.frame_axis is None:
+        elif self.frame_axis is None or not self.frame_axis.held:
             self.view_box.setRange(xRange=x_range, yRange=y_range, padding=padding)
-        else:  # the frames through the shared axis (it may be held: ``FrameAxis.hold``)
+        else:  # the frames through the held shared axis (``FrameAxis.hold``): moved once
             self.view_box.setYRange(*y_range, padding=padding)
             first, last = x_range
             pad = (last - first) * padding  # as ViewBox.setRange pads
