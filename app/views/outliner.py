@@ -455,12 +455,12 @@ class Outliner(QWidget):
             for key in [k for k in self._tracks if k[0] not in nodes or k[0] in renamed]:
                 del self._tracks[key]
             for name, obj in nodes.items():
-                item = self._objects.get(name)
-                if item is None:
-                    item = self._objects[name] = self._object_item(name)
-                    self._fill_object(item, obj)
+                row = self._objects.get(name)
+                if row is None:
+                    row = self._objects[name] = self._object_item(name)
+                    self._fill_object(row, obj)
                 elif name in change.objects or name in edit.objects:
-                    self._fill_object(item, obj)
+                    self._fill_object(row, obj)
             self._place(nodes)
         self._sync_selection()
 
@@ -483,9 +483,8 @@ class Outliner(QWidget):
                 for child in (item.child(i) for i in range(item.childCount()))
                 if child is not None and child.data(0, ROLE)[0] == "object"
             ]
-        moved = [
-            key for key in set(wanted) | set(shown) if wanted.get(key, []) != shown.get(key, [])
-        ]
+        keys = [*wanted, *(key for key in shown if key not in wanted)]
+        moved = [key for key in keys if wanted.get(key, []) != shown.get(key, [])]
         if not moved:
             return
         for key in moved:
@@ -499,8 +498,8 @@ class Outliner(QWidget):
             if key is None:
                 self.tree.insertTopLevelItems(self.tree.topLevelItemCount(), items)
             else:
-                parent = self._objects[key]
-                parent.insertChildren(parent.childCount(), items)
+                row = self._objects[key]
+                row.insertChildren(row.childCount(), items)
             placed += items
         for item in placed:
             self._expand(item)
