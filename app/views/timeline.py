@@ -589,6 +589,8 @@ class FrameRuler(QWidget):
             raise ValueError(f"visible range: frames must be finite, got {first!r}, {last!r}")
         if not first < last:
             raise ValueError(f"visible range: first ({first:g}) must be before last ({last:g})")
+        if self._range == (first, last):
+            return  # shown already: the drawing kept stays right
         self._range = (first, last)
         self._report_range()
 

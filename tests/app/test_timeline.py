@@ -498,5 +498,11 @@ def test_the_ruler_redraws_only_the_current_frame_over_what_it_drew_and_nothing_
     check(lambda: ruler.set_markers({"hit": 30.0}))
     check(lambda: ruler.set_preview_range((10.0, 60.0)))
     check(lambda: ruler.set_visible_range(20.0, 80.0))
+    as_drawn()
+    drawn = len(backgrounds)
+    ruler.set_visible_range(20.0, 80.0)  # the range it shows: nothing to draw again
+    as_drawn()
+    assert len(backgrounds) == drawn
+    check(lambda: ruler.set_visible_range(20.0, 81.0))
     check(lambda: timeline.resize(900, 70))
     check(lambda: document.set_current_frame(44.0))
