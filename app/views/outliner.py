@@ -466,7 +466,7 @@ class Outliner(QWidget):
 
     def _place(self, nodes: dict[str, SceneObject]) -> None:
         """Put object rows under their parents (the top level for none) in the scene's order,
-        moving only the rows of parents whose object rows differ from it."""
+        moving only the rows out of place (a duplicate's row goes in; the others stay)."""
         wanted: dict[str | None, list[str]] = {None: []}
         for name, obj in nodes.items():
             parent = obj.parent if obj.parent in self._objects else None
@@ -485,22 +485,27 @@ class Outliner(QWidget):
             ]
         keys = [*wanted, *(key for key in shown if key not in wanted)]
         moved = [key for key in keys if wanted.get(key, []) != shown.get(key, [])]
-        if not moved:
-            return
-        for key in moved:
-            for name in wanted.get(key, []):
-                _detach(self.tree, self._objects[name])
         placed: list[QTreeWidgetItem] = []
         for key in moved:
-            items = [self._objects[name] for name in wanted.get(key, [])]
-            if not items:
-                continue
-            if key is None:
-                self.tree.insertTopLevelItems(self.tree.topLevelItemCount(), items)
-            else:
-                row = self._objects[key]
-                row.insertChildren(row.childCount(), items)
-            placed += items
+            holder = None if key is None else self._objects[key]
+            count = self.tree.topLevelItemCount() if holder is None else holder.childCount()
+            own = 0  # an object's own rows (path, timing, tracks) come first
+            while holder is not None and own < count:
+                row = holder.child(own)
+                if row is None or row.data(0, ROLE)[0] == "object":
+                    break
+                own += 1
+            for index, name in enumerate(wanted.get(key, []), start=own):
+                item = self._objects[name]
+                there = self.tree.topLevelItem(index) if holder is None else holder.child(index)
+                if there is item:
+                    continue
+                _detach(self.tree, item)  # from later in this row's list, or from elsewhere
+                if holder is None:
+                    self.tree.insertTopLevelItem(index, item)
+                else:
+                    holder.insertChild(index, item)
+                placed.append(item)
         for item in placed:
             self._expand(item)
 
