@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from PySide6.QtCore import QItemSelectionModel, QPoint, QSignalBlocker, Qt
+from PySide6.QtCore import QItemSelectionModel, QModelIndex, QPoint, QSignalBlocker, Qt
 from PySide6.QtGui import QAction, QBrush, QColor, QDropEvent, QFont, QKeySequence
 from PySide6.QtWidgets import (
     QAbstractItemView,
@@ -462,7 +462,27 @@ class Outliner(QWidget):
                 elif name in change.objects or name in edit.objects:
                     self._fill_object(row, obj)
             self._place(nodes)
+            self._settle_scroll()
         self._sync_selection()
+        if self._document.selected_object is None:  # a tree built afresh has no current row
+            with QSignalBlocker(self.tree):
+                self.tree.selectionModel().setCurrentIndex(
+                    QModelIndex(), QItemSelectionModel.SelectionFlag.NoUpdate
+                )
+
+    def _settle_scroll(self) -> None:
+        """Scroll as a tree built afresh does: its first layout, with only the top-level rows
+        expanded, holds the offset to that tree's end; nested rows open after it."""
+        nested = [
+            item
+            for item in self._objects.values()
+            if item.parent() is not None and item.childCount() and item.isExpanded()
+        ]
+        for item in nested:
+            item.setExpanded(False)
+        self.tree.executeDelayedItemsLayout()
+        for item in nested:
+            item.setExpanded(True)
 
     def _place(self, nodes: dict[str, SceneObject]) -> None:
         """Put object rows under their parents (the top level for none) in the scene's order,

@@ -370,23 +370,42 @@ def _tree_state(view: Outliner) -> list:
     tracks = {key: item.data(0, ROLE) for key, item in view._tracks.items()}
     for name, item in view._objects.items():
         assert item.treeWidget() is tree, name  # every row held is in the tree
-    return [rows, None if current is None else current.data(0, ROLE), objects, tracks]
+    scrolled = tree.verticalScrollBar().value()
+    return [rows, None if current is None else current.data(0, ROLE), objects, tracks, scrolled]
 
 
 def test_an_organising_edit_leaves_the_tree_as_a_fresh_outliner_shows_it(outliner, qtbot):
     """The outliner follows add, duplicate, delete (with and without children), rename,
-    re-parent and reorder row by row; after each, and through undo and redo, its tree is the
-    one a new outliner builds from the scene (the oracle)."""
+    re-parent and reorder row by row; after each, and through undo and redo, its tree (rows,
+    selection, expansion, scrolling) is the one an outliner that builds its whole tree afresh
+    on every such edit shows beside it (the oracle)."""
     view, document = outliner
+    rebuilt = Outliner(document)
+    qtbot.addWidget(rebuilt)
+    rebuilt._restructure = lambda _change: rebuilt._rebuild()  # type: ignore[method-assign]
+    for shown in (view, rebuilt):
+        shown.resize(360, 300)  # rows to scroll through
+        shown.show()
+    qtbot.waitExposed(rebuilt)
+    QApplication.processEvents()
+    assert rebuilt.tree.viewport().size() == view.tree.viewport().size()
 
     def check(step: str) -> None:
-        fresh = Outliner(document)
-        qtbot.addWidget(fresh)
-        assert _tree_state(view) == _tree_state(fresh), step
-        fresh.deleteLater()
+        QApplication.processEvents()
+        assert _tree_state(view) == _tree_state(rebuilt), step
 
-    document.set_selected_objects(["drone"])
+    def scroll_to_the_end() -> None:  # as the user may
+        for shown in (view, rebuilt):
+            bar = shown.tree.verticalScrollBar()
+            bar.setValue(bar.maximum())
+
+    last = list(document.scene.objects)[-1]
+    document.set_selected_objects([last])  # the tree scrolled to its end
     steps = [
+        ("add at the end", lambda: document.add_object()),
+        ("scroll to the end", scroll_to_the_end),
+        ("undo: the selection goes", document.undo),  # the rows shrink under the offset
+        ("select", lambda: document.set_selected_objects(["drone"])),
         ("add", lambda: document.add_object()),
         ("add child", lambda: document.add_object("kid", parent="drone")),
         ("duplicate parent", lambda: document.duplicate_objects(["drone", "glider"])),
