@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from PySide6.QtCore import QItemSelectionModel, QPoint, QSignalBlocker, Qt
+from PySide6.QtCore import QItemSelectionModel, QModelIndex, QPoint, QSignalBlocker, Qt
 from PySide6.QtGui import QAction, QBrush, QColor, QDropEvent, QFont, QKeySequence
 from PySide6.QtWidgets import (
     QAbstractItemView,
@@ -334,16 +334,7 @@ class Outliner(QWidget):
             self._tracks.clear()
             nodes = self._nodes()
             for obj in nodes:
-                item = QTreeWidgetItem()
-                item.setData(0, ROLE, ("object", obj.name, None))
-                item.setFlags(
-                    Qt.ItemFlag.ItemIsSelectable
-                    | Qt.ItemFlag.ItemIsEnabled
-                    | Qt.ItemFlag.ItemIsEditable
-                    | Qt.ItemFlag.ItemIsDragEnabled
-                    | Qt.ItemFlag.ItemIsDropEnabled
-                )
-                self._objects[obj.name] = item
+                item = self._objects[obj.name] = self._object_item(obj.name)
                 self._fill_object(item, obj)
             for obj in nodes:
                 item = self._objects[obj.name]
@@ -356,6 +347,20 @@ class Outliner(QWidget):
             for item in self._objects.values():
                 item.setExpanded(True)
         self._sync_selection()
+
+    @staticmethod
+    def _object_item(name: str) -> QTreeWidgetItem:
+        """An object's row, empty (``_fill_object`` fills it)."""
+        item = QTreeWidgetItem()
+        item.setData(0, ROLE, ("object", name, None))
+        item.setFlags(
+            Qt.ItemFlag.ItemIsSelectable
+            | Qt.ItemFlag.ItemIsEnabled
+            | Qt.ItemFlag.ItemIsEditable
+            | Qt.ItemFlag.ItemIsDragEnabled
+            | Qt.ItemFlag.ItemIsDropEnabled
+        )
+        return item
 
     def _fill_object(self, item: QTreeWidgetItem, obj: SceneObject) -> None:
         """(Re)make an object's own rows (path, timing, orientation, tracks); child objects stay.
@@ -423,9 +428,119 @@ class Outliner(QWidget):
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``)."""
         if change.structure is not None:
-            self._rebuild()  # objects came, went, or changed names, parents or order
+            self._restructure(change)  # objects came, went, or changed names, parents or order
             return
         change.dispatch(self._on_track_changed, self._on_object_changed)
+
+    def _restructure(self, change: DocumentChange) -> None:
+        """Follow an organising edit row by row, as ``_rebuild`` would show it: the rows of
+        objects removed go, those of objects added are made, renamed ones take their new
+        names, the touched ones are filled again, and only the parents whose object rows are
+        no longer in the scene's order (or under another parent) have them put in place."""
+        edit = change.structure
+        assert edit is not None
+        nodes = {obj.name: obj for obj in self._nodes()}
+        with QSignalBlocker(self.tree):
+            renamed = {old: self._objects.pop(old) for old in edit.renamed if old in self._objects}
+            for old, item in renamed.items():
+                self._objects[edit.renamed[old]] = item
+                item.setData(0, ROLE, ("object", edit.renamed[old], None))
+            gone = [self._objects.pop(name) for name in edit.removed if name in self._objects]
+            gone += [self._objects.pop(name) for name in set(self._objects) - set(nodes)]
+            for item in gone:  # rows kept alive here until the children that stay are out
+                for child in [item.child(i) for i in range(item.childCount())]:
+                    if child is not None and self._name_of(child) in self._objects:
+                        item.removeChild(child)
+                _detach(self.tree, item)
+            for key in [k for k in self._tracks if k[0] not in nodes or k[0] in renamed]:
+                del self._tracks[key]
+            for name, obj in nodes.items():
+                row = self._objects.get(name)
+                if row is None:
+                    row = self._objects[name] = self._object_item(name)
+                    self._fill_object(row, obj)
+                elif name in change.objects or name in edit.objects:
+                    self._fill_object(row, obj)
+            self._place(nodes)
+            self._settle_scroll()
+        self._sync_selection()
+        if self._document.selected_object is None:  # a tree built afresh has no current row
+            with QSignalBlocker(self.tree):
+                self.tree.selectionModel().setCurrentIndex(
+                    QModelIndex(), QItemSelectionModel.SelectionFlag.NoUpdate
+                )
+
+    def _settle_scroll(self) -> None:
+        """Scroll as a tree built afresh does: its first layout, with only the top-level rows
+        expanded, holds the offset to that tree's end; nested rows open after it."""
+        nested = [
+            item
+            for item in self._objects.values()
+            if item.parent() is not None and item.childCount() and item.isExpanded()
+        ]
+        for item in nested:
+            item.setExpanded(False)
+        self.tree.executeDelayedItemsLayout()
+        for item in nested:
+            item.setExpanded(True)
+
+    def _place(self, nodes: dict[str, SceneObject]) -> None:
+        """Put object rows under their parents (the top level for none) in the scene's order,
+        moving only the rows out of place (a duplicate's row goes in; the others stay)."""
+        wanted: dict[str | None, list[str]] = {None: []}
+        for name, obj in nodes.items():
+            parent = obj.parent if obj.parent in self._objects else None
+            wanted.setdefault(parent, []).append(name)
+        shown: dict[str | None, list[str]] = {
+            None: [
+                self._name_of(self.tree.topLevelItem(i))
+                for i in range(self.tree.topLevelItemCount())
+            ]
+        }
+        for name, item in self._objects.items():
+            shown[name] = [
+                self._name_of(child)
+                for child in (item.child(i) for i in range(item.childCount()))
+                if child is not None and child.data(0, ROLE)[0] == "object"
+            ]
+        keys = [*wanted, *(key for key in shown if key not in wanted)]
+        moved = [key for key in keys if wanted.get(key, []) != shown.get(key, [])]
+        placed: list[QTreeWidgetItem] = []
+        for key in moved:
+            holder = None if key is None else self._objects[key]
+            count = self.tree.topLevelItemCount() if holder is None else holder.childCount()
+            own = 0  # an object's own rows (path, timing, tracks) come first
+            while holder is not None and own < count:
+                row = holder.child(own)
+                if row is None or row.data(0, ROLE)[0] == "object":
+                    break
+                own += 1
+            for index, name in enumerate(wanted.get(key, []), start=own):
+                item = self._objects[name]
+                there = self.tree.topLevelItem(index) if holder is None else holder.child(index)
+                if there is item:
+                    continue
+                _detach(self.tree, item)  # from later in this row's list, or from elsewhere
+                if holder is None:
+                    self.tree.insertTopLevelItem(index, item)
+                else:
+                    holder.insertChild(index, item)
+                placed.append(item)
+        for item in placed:
+            self._expand(item)
+
+    def _expand(self, item: QTreeWidgetItem) -> None:
+        """Expand an object row and the object rows under it (as ``_rebuild`` shows them)."""
+        item.setExpanded(True)
+        for i in range(item.childCount()):
+            child = item.child(i)
+            if child is not None and child.data(0, ROLE)[0] == "object":
+                self._expand(child)
+
+    @staticmethod
+    def _name_of(item: QTreeWidgetItem | None) -> str:
+        assert item is not None
+        return str(item.data(0, ROLE)[1])
 
     def _on_object_changed(self, name: str) -> None:
         item = self._objects.get(name)
@@ -518,6 +633,17 @@ class Outliner(QWidget):
             active = names[-1] if names else None
         if (tuple(names), active) != (document.selected_objects, document.selected_object):
             document.set_selected_objects(names, active)
+
+
+def _detach(tree: QTreeWidget, item: QTreeWidgetItem) -> None:
+    """Take a row out of wherever it is (under a row, at the tree's top level, or nowhere)."""
+    parent = item.parent()
+    if parent is not None:
+        parent.removeChild(item)
+        return
+    index = tree.indexOfTopLevelItem(item)
+    if index >= 0:
+        tree.takeTopLevelItem(index)
 
 
 def _set_text(item: QTreeWidgetItem, column: int, text: str) -> None:
