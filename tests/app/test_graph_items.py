@@ -358,6 +358,81 @@ def test_the_column_envelope_keeps_each_pixel_columns_first_lowest_highest_and_l
         assert ey[theirs].min() == y[mine].min() and ey[theirs].max() == y[mine].max()
 
 
+@settings(deadline=None, max_examples=60)
+@given(st.integers(8, 3000), st.floats(0.01, 3.0), st.integers(0, 4), st.integers(0, 2**32 - 1))
+def test_the_column_envelope_keeps_the_points_a_sort_by_column_and_value_picks(
+    count, spacing, levels, seed
+):
+    """The envelope keeps, per column, exactly the points a stable sort by (column, value)
+    puts first and last (the first of tied lowest points, the last of tied highest), with or
+    without NaN values: the same polyline whichever way it is computed."""
+    rng = np.random.default_rng(seed)
+    x = 3.7 + np.cumsum(rng.uniform(0.0, 2.0 * spacing, count))
+    y = rng.normal(size=count) * 100.0
+    if levels:
+        y = np.round(y / 100.0 * levels)  # many ties
+    if seed % 5 == 0:
+        y[rng.integers(0, count, 3)] = np.nan
+    ex, ey = items_module.column_envelope(x, y)
+    columns = np.floor(x)
+    starts = np.flatnonzero(np.diff(columns, prepend=-np.inf))
+    if count <= 4 * (np.ptp(columns) + 1):
+        return
+    counts = np.diff(np.append(starts, count))
+    order = np.lexsort((y, np.repeat(np.arange(starts.size), counts)))
+    ends = starts + counts - 1
+    keep = np.unique(np.concatenate([starts, order[starts], order[ends], ends]))
+    np.testing.assert_array_equal(ex, x[keep])
+    np.testing.assert_array_equal(ey, y[keep])
+
+
+@settings(deadline=None, max_examples=60)
+@given(st.integers(0, 5000), st.floats(0.0, 60.0), st.integers(0, 2**32 - 1))
+def test_handle_dots_merge_to_the_whole_pixels_they_round_to_in_row_order(count, spread, seed):
+    """Dots inside the device and its margin are kept as they are when few, and when many
+    are the distinct whole pixels they round to, row by row (the order they are stamped)."""
+    rng = np.random.default_rng(seed)
+    width, height = 300.0, 200.0
+    x = rng.uniform(-spread, width + spread, count)
+    y = rng.uniform(-spread, height + spread, count)
+    cx, cy = items_module._one_per_pixel(x, y, width, height)
+    margin = 2.0 * items_module.HANDLE_RADIUS + 2.0
+    inside = (x > -margin) & (x < width + margin) & (y > -margin) & (y < height + margin)
+    if inside.sum() < 256:
+        np.testing.assert_array_equal(cx, x[inside])
+        np.testing.assert_array_equal(cy, y[inside])
+        return
+    cells = np.unique(np.column_stack([np.round(y[inside]), np.round(x[inside])]), axis=0)
+    np.testing.assert_array_equal(cy, cells[:, 0])
+    np.testing.assert_array_equal(cx, cells[:, 1])
+
+
+@settings(deadline=None, max_examples=40)
+@given(st.integers(0, 3000), st.floats(0.05, 4.0), st.integers(0, 2**32 - 1))
+def test_dense_handle_lines_are_split_into_slanted_and_upright_ones_in_order(count, slant, seed):
+    """Handle lines: kept as they are unless many nearly upright ones share pixel columns;
+    then those are drawn through their column's pixel centre (ends held near the device)
+    and the slanted ones as they are, each kind in the order given."""
+    rng = np.random.default_rng(seed)
+    x0 = np.sort(rng.uniform(0.0, 100.0, count))
+    x1 = x0 + rng.normal(size=count) * slant
+    y0, y1 = rng.uniform(-50.0, 250.0, (2, count))
+    slanted, upright = items_module._dense_lines(x0, y0, x1, y1, 200.0)
+    lines = np.column_stack([x0, y0, x1, y1])
+    near = np.abs(x1 - x0) < 1.0
+    columns = np.floor(0.5 * (x0[near] + x1[near])) + 0.5
+    if columns.size < 256 or columns.size <= 2.0 * (np.ptp(columns) + 1.0):
+        np.testing.assert_array_equal(slanted, lines)
+        assert upright.shape == (0, 4)
+        return
+    np.testing.assert_array_equal(slanted, lines[~near])
+    margin = 2.0 * items_module.HANDLE_RADIUS + 2.0
+    ends = np.clip(lines[near][:, [1, 3]], -margin, 200.0 + margin)
+    np.testing.assert_array_equal(
+        upright, np.column_stack([columns, ends[:, 0], columns, ends[:, 1]])
+    )
+
+
 def test_keys_denser_than_a_pixel_cover_their_whole_band_not_its_edges_alone(qtbot):
     """20,000 keys of noise seen whole: every pixel column's bar spans its lowest to highest key
     (the bars' outlines once painted the background over their neighbours, leaving the middle
@@ -431,7 +506,7 @@ def test_dense_selected_handles_light_the_pixels_drawing_each_one_lights(qtbot, 
     for exact in (False, True):
         if exact:
             monkeypatch.setattr(items_module, "_DENSE_LEAST", 10**9)
-            monkeypatch.setattr(items_module, "_one_per_pixel", lambda points, w, h: points)
+            monkeypatch.setattr(items_module, "_one_per_pixel", lambda x, y, w, h: (x, y))
         monkeypatch.setattr(TrackItem, "_stamp", lambda *a: None)
         lines = picture()
         monkeypatch.setattr(TrackItem, "_stamp", stamp)

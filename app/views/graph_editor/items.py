@@ -216,12 +216,25 @@ def column_envelope(x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArra
         return x, y
     starts = np.flatnonzero(np.diff(columns, prepend=-np.inf))
     counts = np.diff(np.append(starts, x.size))
-    group = np.repeat(np.arange(starts.size), counts)
-    order = np.lexsort((y, group))  # within each column, lowest first and highest last
     ends = starts + counts - 1
-    keep = np.sort(np.column_stack([starts, order[starts], order[ends], ends]), axis=1).ravel()
+    if np.isnan(y).any():
+        group = np.repeat(np.arange(starts.size), counts)
+        order = np.lexsort((y, group))  # within each column, lowest first and highest last
+        lowest, highest = order[starts], order[ends]
+    else:  # the first lowest and last highest of each column, with no sort
+        lowest = _first_in_groups(y == np.repeat(np.minimum.reduceat(y, starts), counts), starts)
+        top = y == np.repeat(np.maximum.reduceat(y, starts), counts)
+        highest = x.size - 1 - _first_in_groups(top[::-1], x.size - 1 - ends[::-1])[::-1]
+    keep = np.sort(np.column_stack([starts, lowest, highest, ends]), axis=1).ravel()
     keep = keep[np.diff(keep, prepend=-1) > 0]
     return x[keep], y[keep]
+
+
+def _first_in_groups(hit: NDArray[np.bool_], starts: IndexArray) -> IndexArray:
+    """Per group of consecutive entries (starting at ``starts``), the index of its first
+    True entry; every group must hold one."""
+    found = np.flatnonzero(hit)
+    return found[np.searchsorted(found, starts)]
 
 
 def map_points(transform: QTransform, points: FloatArray) -> FloatArray:
@@ -242,40 +255,55 @@ def _merged(a: NDArray[Any], b: NDArray[Any]) -> NDArray[Any]:
     return merged[keep]
 
 
-def _dense_lines(lines: FloatArray, height: float) -> tuple[FloatArray, FloatArray]:
-    """Device lines (x0, y0, x1, y1) to draw antialiased, and upright ones to draw without:
-    where many nearly upright lines (within a pixel across) share pixel columns (a long
-    track's selected keys seen whole), those are drawn upright through their column's pixel
-    centres, which the raster fills several times faster and which light the same pixels to
-    a pixel across."""
-    upright = np.abs(lines[:, 2] - lines[:, 0]) < 1.0
-    columns = np.floor(0.5 * (lines[upright, 0] + lines[upright, 2])) + 0.5
+def _dense_lines(
+    x0: FloatArray, y0: FloatArray, x1: FloatArray, y1: FloatArray, height: float
+) -> tuple[FloatArray, FloatArray]:
+    """Device lines (x0, y0) → (x1, y1), as (N, 4) rows to draw antialiased and upright ones
+    to draw without: where many nearly upright lines (within a pixel across) share pixel
+    columns (a long track's selected keys seen whole), those are drawn upright through their
+    column's pixel centres, which the raster fills several times faster and which light the
+    same pixels to a pixel across."""
+    upright = np.abs(x1 - x0) < 1.0
+    columns = np.floor(0.5 * (x0[upright] + x1[upright])) + 0.5
     if not _dense(columns):
-        return lines, np.zeros((0, 4))
+        return _rows(x0, y0, x1, y1), np.zeros((0, 4))
     margin = 2.0 * HANDLE_RADIUS + 2.0
-    ys = np.clip(lines[upright][:, [1, 3]], -margin, height + margin)
-    return lines[~upright], np.column_stack([columns, ys[:, 0], columns, ys[:, 1]])
-
-
-def _one_per_pixel(points: FloatArray, width: float, height: float) -> FloatArray:
-    """Device points inside a width × height device (a margin around it kept); more than a
-    few hundred (a long track's selected keys seen whole) are merged to one per whole pixel
-    hit: the same picture to half a pixel, thousands of stamps fewer (a raster, not a sort)."""
-    margin = 2.0 * HANDLE_RADIUS + 2.0
-    inside = (
-        (points[:, 0] > -margin)
-        & (points[:, 0] < width + margin)
-        & (points[:, 1] > -margin)
-        & (points[:, 1] < height + margin)
+    tops = np.clip(y0[upright], -margin, height + margin)
+    bottoms = np.clip(y1[upright], -margin, height + margin)
+    slanted = ~upright
+    return (
+        _rows(x0[slanted], y0[slanted], x1[slanted], y1[slanted]),
+        _rows(columns, tops, columns, bottoms),
     )
-    points = points[inside]
-    if points.shape[0] < 256:
-        return points
-    cells = np.round(points + margin).astype(np.intp)
-    hit = np.zeros((int(height + 2 * margin) + 2, int(width + 2 * margin) + 2), dtype=bool)
-    hit[cells[:, 1], cells[:, 0]] = True
-    rows, columns = np.nonzero(hit)
-    return np.column_stack([columns, rows]).astype(np.float64) - margin
+
+
+def _rows(*columns: FloatArray) -> FloatArray:
+    """Equal-length 1-D arrays as the columns of one (N, len(columns)) array (a column of
+    the result at a time: several times faster than stacking rows)."""
+    out = np.empty((columns[0].size, len(columns)))
+    for i, column in enumerate(columns):
+        out[:, i] = column
+    return out
+
+
+def _one_per_pixel(
+    x: FloatArray, y: FloatArray, width: float, height: float
+) -> tuple[FloatArray, FloatArray]:
+    """Device points (x, y) inside a width × height device (a margin around it kept); more
+    than a few hundred (a long track's selected keys seen whole) are merged to one per whole
+    pixel hit, in row order: the same picture to half a pixel, thousands of stamps fewer (a
+    raster, not a sort)."""
+    margin = 2.0 * HANDLE_RADIUS + 2.0
+    inside = (x > -margin) & (x < width + margin) & (y > -margin) & (y < height + margin)
+    x, y = x[inside], y[inside]
+    if x.size < 256:
+        return x, y
+    across = int(width + 2 * margin) + 2
+    cells = np.round(y + margin).astype(np.intp) * across + np.round(x + margin).astype(np.intp)
+    hit = np.zeros((int(height + 2 * margin) + 2) * across, dtype=bool)
+    hit[cells] = True
+    rows, columns = np.divmod(np.flatnonzero(hit), across)
+    return columns.astype(np.float64) - margin, rows.astype(np.float64) - margin
 
 
 _DENSE_PER_COLUMN = 2.0  # more near-upright handle lines per pixel column: drawn upright
@@ -856,8 +884,10 @@ class TrackItem(pg.GraphicsObject):
         half = KEY_SIZE / 2.0
         columns = np.floor(x)
         if x.size > 2 * (float(np.ptp(columns)) + 1.0):
-            order = np.argsort(columns, kind="stable")
-            columns, heights = columns[order], y[order]
+            heights = y
+            if np.any(columns[1:] < columns[:-1]):  # (keys left to right are in order)
+                order = np.argsort(columns, kind="stable")
+                columns, heights = columns[order], y[order]
             starts = np.flatnonzero(np.diff(columns, prepend=-np.inf))
             low = np.minimum.reduceat(heights, starts)
             high = np.maximum.reduceat(heights, starts)
@@ -910,37 +940,37 @@ class TrackItem(pg.GraphicsObject):
         if self._selected:  # (the selection may still name keys an edit just removed)
             rows_selected = self._selected_rows
             selected[rows_selected[rows_selected < k]] = True
-        owners, ends, lit = [], [], []
+        owners, handle_frames, handle_values, lit = [], [], [], []
         for side, handles, shaping in self._sides():
             chosen = rows[shaping[rows]]
-            reach = handles[chosen]
+            reach, value = handles[chosen, 0], handles[chosen, 1]  # columns: faster than rows
             key_frames = frames[chosen]
-            near = (np.maximum(key_frames, reach[:, 0]) >= lo) & (
-                np.minimum(key_frames, reach[:, 0]) <= hi
-            )
+            near = (np.maximum(key_frames, reach) >= lo) & (np.minimum(key_frames, reach) <= hi)
             if not near.all():
-                chosen, reach = chosen[near], reach[near]
+                chosen, reach, value = chosen[near], reach[near], value[near]
             marked = selected[chosen]
             picked = [i for i, s in self._handles if s == side and i < k]
             if picked:
                 marked |= np.isin(chosen, np.array(picked, dtype=np.intp))
             owners.append(chosen)
-            ends.append(reach)
+            handle_frames.append(reach)
+            handle_values.append(value)
             lit.append(marked)
-        handle_px = map_points(transform, np.concatenate(ends))
-        if handle_px.shape[0] == 0:
-            return
         owner = np.concatenate(owners)
-        key_px = np.column_stack([keys_px[0][owner], keys_px[1][owner]])
+        if owner.size == 0:
+            return
+        hx, hy = _map(transform, np.concatenate(handle_frames), np.concatenate(handle_values))
+        kx, ky = keys_px[0][owner], keys_px[1][owner]
         highlighted = np.concatenate(lit)
-        short = np.hypot(*(handle_px - key_px).T) < 0.5
+        short = np.hypot(hx - kx, hy - ky) < 0.5
         # A selected key's square is drawn over its handles: a dot within half a pixel of
         # it is hidden under it (a long track seen whole), and is not drawn.
         shown = ~(short & selected[owner])
         device = painter.device()
         width = float(device.width()) if device is not None else 1e4
         height = float(device.height()) if device is not None else 1e4
-        slanted, upright = _dense_lines(np.hstack([key_px, handle_px])[~short], height)
+        long = ~short
+        slanted, upright = _dense_lines(kx[long], ky[long], hx[long], hy[long], height)
         line = QPen(QColor(TEXT), 1.0)
         line.setCosmetic(True)
         painter.setPen(line)
@@ -952,16 +982,19 @@ class TrackItem(pg.GraphicsObject):
                 painter.drawLines(*self._lines.drawargs())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
         for colour, wanted in ((TEXT, False), (SELECTION, True)):
-            centres = _one_per_pixel(handle_px[shown & (highlighted == wanted)], width, height)
-            if centres.shape[0]:
-                self._stamp(painter, _dot(colour, painter), centres)
+            pick = shown & (highlighted == wanted)
+            cx, cy = _one_per_pixel(hx[pick], hy[pick], width, height)
+            if cx.size:
+                self._stamp(painter, _dot(colour, painter), cx, cy)
 
-    def _stamp(self, painter: QPainter, picture: QPixmap, centres: FloatArray) -> None:
-        """Draw the picture centred on each device point, in one drawPixmapFragments call."""
+    def _stamp(self, painter: QPainter, picture: QPixmap, x: FloatArray, y: FloatArray) -> None:
+        """Draw the picture centred on each device point (x, y), in one drawPixmapFragments
+        call."""
         ratio = picture.devicePixelRatio()
-        self._fragments.resize(centres.shape[0])
+        self._fragments.resize(x.size)
         fragments = self._fragments.ndarray()
-        fragments[:, 0:2] = centres
+        fragments[:, 0] = x
+        fragments[:, 1] = y
         fragments[:, 2:4] = 0.0
         fragments[:, 4] = picture.width()
         fragments[:, 5] = picture.height()
