@@ -94,6 +94,24 @@ def pruned_handles(
     return out
 
 
+_BOUNDS: dict[int, tuple[frozenset[int], int, int]] = {}
+_BOUNDS_KEPT = 8
+
+
+def _bounds(indices: frozenset[int]) -> tuple[int, int]:
+    """The smallest and largest of a set of key indices, remembered for the last few sets
+    (each step of a drag or slider checks the same long selection: found once, not each step;
+    a set is immutable and held while remembered, so its entry cannot go stale)."""
+    found = _BOUNDS.get(id(indices))
+    if found is not None and found[0] is indices:
+        return found[1], found[2]
+    low, high = min(indices), max(indices)
+    if len(_BOUNDS) >= _BOUNDS_KEPT:
+        del _BOUNDS[next(iter(_BOUNDS))]
+    _BOUNDS[id(indices)] = (indices, low, high)
+    return low, high
+
+
 def pruned(
     selection: Mapping[tuple[str, str], Iterable[int]], count: Callable[[str, str], int | None]
 ) -> Selection:
@@ -104,9 +122,11 @@ def pruned(
         size = count(*key)
         if size is None:
             continue
-        if isinstance(indices, frozenset) and indices and min(indices) >= 0 and max(indices) < size:
-            out[key] = indices  # all still there (a long selection is not rebuilt)
-            continue
+        if isinstance(indices, frozenset) and indices:
+            low, high = _bounds(indices)
+            if low >= 0 and high < size:
+                out[key] = indices  # all still there (a long selection is not rebuilt)
+                continue
         valid = frozenset(i for i in indices if 0 <= i < size)
         if valid:
             out[key] = valid

@@ -199,10 +199,12 @@ class TrackEdit:
             rows = np.fromiter(keys, dtype=np.intp, count=len(keys))
         else:
             rows = np.fromiter((int(i) for i in keys), dtype=np.intp)
-        rows = rows[(rows >= 0) & (rows < self.old_count)]
+        kept = rows[(rows >= 0) & (rows < self.old_count)]
         if self.mapping is None:
-            return frozenset(rows.tolist())
-        return frozenset(_mapped(self.mapping, rows).tolist())
+            if isinstance(keys, frozenset) and kept.size == rows.size:
+                return keys  # every key kept where it was (a long selection is not rebuilt)
+            return frozenset(kept.tolist())
+        return frozenset(_mapped(self.mapping, kept).tolist())
 
     def then(self, later: TrackEdit) -> TrackEdit:
         """This edit followed by ``later`` (which starts from this edit's result), as one."""

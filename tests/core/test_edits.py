@@ -242,6 +242,18 @@ def test_remap_follows_moved_keys_and_drops_deleted_ones():
     assert deleted.removed.tolist() == [1]
 
 
+def test_an_edit_in_place_keeps_a_selection_that_is_all_still_there_as_it_is():
+    """A value edit keeps every key in place: a frozen selection inside the track comes back
+    as the same set (not rebuilt), one naming keys that do not exist loses those."""
+    track = Track.from_keys(np.arange(0.0, 50.0, 10.0), [0, 1, 2, 3, 4])
+    record = track.move_keys([2], 0.0, 0.5)
+    assert record.mapping is None
+    keys = frozenset({1, 2, 4})
+    assert record.remap(keys) is keys
+    assert record.remap(frozenset({1, 5, -1})) == {1}
+    assert record.remap([4, 0]) == {0, 4}
+
+
 def test_a_value_edit_spans_the_neighbouring_keys_and_an_end_key_reaches_infinity():
     track = Track.from_keys(np.arange(0.0, 60.0, 10.0), [0, 1, 2, 3, 4, 5])
     inner = track.move_keys([3], 0.0, 0.5)
