@@ -22,6 +22,7 @@ __all__ = [
     "HandleSelection",
     "Selection",
     "combined",
+    "index_bounds",
     "pruned",
     "pruned_handles",
     "remapped",
@@ -98,7 +99,7 @@ _BOUNDS: dict[int, tuple[frozenset[int], int, int]] = {}
 _BOUNDS_KEPT = 8
 
 
-def _bounds(indices: frozenset[int]) -> tuple[int, int]:
+def index_bounds(indices: frozenset[int]) -> tuple[int, int]:
     """The smallest and largest of a set of key indices, remembered for the last few sets
     (each step of a drag or slider checks the same long selection: found once, not each step;
     a set is immutable and held while remembered, so its entry cannot go stale)."""
@@ -123,7 +124,7 @@ def pruned(
         if size is None:
             continue
         if isinstance(indices, frozenset) and indices:
-            low, high = _bounds(indices)
+            low, high = index_bounds(indices)
             if low >= 0 and high < size:
                 out[key] = indices  # all still there (a long selection is not rebuilt)
                 continue

@@ -40,6 +40,7 @@ from app import theme
 from app.changes import DocumentChange
 from app.describe import describe_orientation, describe_path, describe_timing
 from app.pose_edit import PoseEdit, channel_values
+from app.selection import index_bounds
 from app.views import gizmo
 from app.views.channel_section import ChannelSection
 from app.views.elided import message_label
@@ -281,8 +282,9 @@ class Inspector(QWidget):
             if track is None:
                 continue
             count = len(track)
-            if indices and min(indices) >= 0 and max(indices) < count:
-                valid = frozenset(indices)  # all exist (the usual case: no rebuild, long ones)
+            low, high = index_bounds(indices) if indices else (0, -1)
+            if indices and low >= 0 and high < count:
+                valid = indices  # all exist (the usual case: no rebuild, long ones)
             else:
                 valid = frozenset(i for i in indices if 0 <= i < count)
             if valid:
@@ -296,7 +298,7 @@ class Inspector(QWidget):
         active = self._document.selected_object
         name, channel = min(selection, key=lambda k: (k[0] != active, k[0], k[1]))
         count = sum(len(v) for v in selection.values())
-        return (name, channel, min(selection[(name, channel)])), count
+        return (name, channel, index_bounds(selection[(name, channel)])[0]), count
 
     # -- refresh ---------------------------------------------------------------------------------
 
