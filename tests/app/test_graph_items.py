@@ -417,7 +417,9 @@ def test_dense_handle_lines_are_split_into_slanted_and_upright_ones_in_order(cou
     x0 = np.sort(rng.uniform(0.0, 100.0, count))
     x1 = x0 + rng.normal(size=count) * slant
     y0, y1 = rng.uniform(-50.0, 250.0, (2, count))
-    slanted, upright = items_module._dense_lines(x0, y0, x1, y1, 200.0)
+    slanted, upright = (
+        np.column_stack(k) for k in items_module._dense_lines(x0, y0, x1, y1, 200.0)
+    )
     lines = np.column_stack([x0, y0, x1, y1])
     near = np.abs(x1 - x0) < 1.0
     columns = np.floor(0.5 * (x0[near] + x1[near])) + 0.5
@@ -512,7 +514,7 @@ def test_dense_selected_handles_light_the_pixels_drawing_each_one_lights(qtbot, 
         monkeypatch.setattr(TrackItem, "_stamp", stamp)
         shown[exact] = (lines, picture())
         if not exact:
-            assert merged and merged[-1][1].shape[0] > len(track)  # drawn upright
+            assert merged and merged[-1][1][0].size > len(track)  # drawn upright
 
     def widened(mask: np.ndarray) -> np.ndarray:  # a pixel's row neighbours count as it
         out = mask.copy()

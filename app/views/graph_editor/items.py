@@ -255,35 +255,29 @@ def _merged(a: NDArray[Any], b: NDArray[Any]) -> NDArray[Any]:
     return merged[keep]
 
 
+Lines = tuple[FloatArray, FloatArray, FloatArray, FloatArray]  # x0, y0, x1, y1
+
+
 def _dense_lines(
     x0: FloatArray, y0: FloatArray, x1: FloatArray, y1: FloatArray, height: float
-) -> tuple[FloatArray, FloatArray]:
-    """Device lines (x0, y0) → (x1, y1), as (N, 4) rows to draw antialiased and upright ones
-    to draw without: where many nearly upright lines (within a pixel across) share pixel
-    columns (a long track's selected keys seen whole), those are drawn upright through their
-    column's pixel centres, which the raster fills several times faster and which light the
-    same pixels to a pixel across."""
+) -> tuple[Lines, Lines]:
+    """Device lines (x0, y0) → (x1, y1) to draw antialiased, and upright ones to draw
+    without: where many nearly upright lines (within a pixel across) share pixel columns (a
+    long track's selected keys seen whole), those are drawn upright through their column's
+    pixel centres, which the raster fills several times faster and which light the same
+    pixels to a pixel across."""
     upright = np.abs(x1 - x0) < 1.0
     columns = np.floor(0.5 * (x0[upright] + x1[upright])) + 0.5
     if not _dense(columns):
-        return _rows(x0, y0, x1, y1), np.zeros((0, 4))
+        return (x0, y0, x1, y1), _NO_LINES
     margin = 2.0 * HANDLE_RADIUS + 2.0
     tops = np.clip(y0[upright], -margin, height + margin)
     bottoms = np.clip(y1[upright], -margin, height + margin)
     slanted = ~upright
-    return (
-        _rows(x0[slanted], y0[slanted], x1[slanted], y1[slanted]),
-        _rows(columns, tops, columns, bottoms),
-    )
+    return (x0[slanted], y0[slanted], x1[slanted], y1[slanted]), (columns, tops, columns, bottoms)
 
 
-def _rows(*columns: FloatArray) -> FloatArray:
-    """Equal-length 1-D arrays as the columns of one (N, len(columns)) array (a column of
-    the result at a time: several times faster than stacking rows)."""
-    out = np.empty((columns[0].size, len(columns)))
-    for i, column in enumerate(columns):
-        out[:, i] = column
-    return out
+_NO_LINES: Lines = (np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0))
 
 
 def _one_per_pixel(
@@ -962,7 +956,9 @@ class TrackItem(pg.GraphicsObject):
         hx, hy = _map(transform, np.concatenate(handle_frames), np.concatenate(handle_values))
         kx, ky = keys_px[0][owner], keys_px[1][owner]
         highlighted = np.concatenate(lit)
-        short = np.hypot(hx - kx, hy - ky) < 0.5
+        dx, dy = hx - kx, hy - ky
+        short = (np.abs(dx) < 0.5) & (np.abs(dy) < 0.5)  # (a hypot is no shorter than either)
+        short[short] = np.hypot(dx[short], dy[short]) < 0.5
         # A selected key's square is drawn over its handles: a dot within half a pixel of
         # it is hidden under it (a long track seen whole), and is not drawn.
         shown = ~(short & selected[owner])
@@ -975,10 +971,12 @@ class TrackItem(pg.GraphicsObject):
         line.setCosmetic(True)
         painter.setPen(line)
         for lines, smooth in ((slanted, True), (upright, False)):  # upright: whole pixels
-            if lines.shape[0]:
+            if lines[0].size:
                 painter.setRenderHint(QPainter.RenderHint.Antialiasing, smooth)
-                self._lines.resize(lines.shape[0])
-                self._lines.ndarray()[:] = lines
+                self._lines.resize(lines[0].size)
+                buffer = self._lines.ndarray()  # (the same memory each time: no new array)
+                for i, column in enumerate(lines):
+                    buffer[:, i] = column
                 painter.drawLines(*self._lines.drawargs())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
         for colour, wanted in ((TEXT, False), (SELECTION, True)):
