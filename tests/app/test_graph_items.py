@@ -129,6 +129,47 @@ def test_after_any_edit_the_item_draws_what_a_fresh_item_draws(plot):
         assert item.labels == key_continuity(track)
 
 
+def test_slider_steps_then_a_retime_sample_what_a_fresh_item_samples(plot):
+    """Value edits of the same keys again and again (a slider's steps: which samples are keys
+    is remembered from the last step), then edits of other spans and of key frames: the
+    samples are always a fresh item's (a remembered answer of other frames is never used)."""
+    frames = np.arange(0.0, 50.0, 2.0)
+    track = Track.from_keys(frames, np.cos(frames))
+    item = _shown(plot, track)
+    rows = np.arange(3, 20)
+    edits = [lambda f=f: track.set_keys(rows, values=np.cos(frames[rows] * f)) for f in (1, 2, 3)]
+    edits.append(lambda: track.move_keys([10], 0.5, 0.0))  # key frames change, not their count
+    # The same span as the steps before the move: the same range of (other) sample frames.
+    edits.extend(lambda f=f: track.set_keys(rows, values=np.cos(frames[rows] * f)) for f in (4, 5))
+    edits.append(lambda: track.set_keys([7], values=[4.0]))  # a narrower span
+    for edit in edits:
+        item.follow(edit())
+        fresh = _fresh(plot, track)
+        np.testing.assert_array_equal(item.samples[0], fresh.samples[0])
+        np.testing.assert_allclose(item.samples[1], fresh.samples[1], rtol=0, atol=1e-9)
+        at = np.searchsorted(item.samples[0], track.frames)
+        np.testing.assert_array_equal(item.samples[1][at], track.values)  # keys: their values
+
+
+@settings(deadline=None, max_examples=80)
+@given(st.integers(0, 40), st.integers(0, 2**32 - 1))
+def test_labels_still_judged_after_an_edit_in_place_are_those_the_general_rule_keeps(k, seed):
+    """An edit that kept every key in place (no index map stored) keeps the labels the rule
+    for any edit keeps when given that map spelled out as the identity."""
+    import dataclasses
+
+    from core.edits import TrackEdit
+
+    rng = np.random.default_rng(seed)
+    judged = rng.random(k) < 0.7
+    touched = np.flatnonzero(rng.random(k) < 0.2)
+    record = TrackEdit.make(None, k, changed=touched, span=(0.0, 1.0))
+    spelled = dataclasses.replace(record, mapping=np.arange(k, dtype=np.intp))
+    np.testing.assert_array_equal(
+        items_module._still_judged(record, judged), items_module._still_judged(spelled, judged)
+    )
+
+
 def test_a_partial_repaint_paints_what_a_full_repaint_paints(qtbot, plot):
     rng = np.random.default_rng(3)
     track = _random_track(rng, 40)

@@ -177,6 +177,10 @@ def _still_judged(record: TrackEdit, judged: NDArray[np.bool_]) -> NDArray[np.bo
     valid = np.zeros(k, dtype=bool)
     if k < 3 or judged.size != record.old_count:
         return valid
+    if record.mapping is None:  # every key where it was: each interior key's own label
+        valid[1:-1] = judged[1:-1]
+        _unjudge_touched(valid, record.touched)
+        return valid
     old = np.full(k, -1, dtype=np.intp)
     kept = np.flatnonzero(record.index_map >= 0)
     old[record.index_map[kept]] = kept
@@ -185,10 +189,15 @@ def _still_judged(record: TrackEdit, judged: NDArray[np.bool_]) -> NDArray[np.bo
     ok = (o >= 1) & (o <= record.old_count - 2) & (old[j - 1] == o - 1) & (old[j + 1] == o + 1)
     ok[ok] = judged[o[ok]]
     valid[j] = ok
-    touched = record.touched
-    near = (touched[:, np.newaxis] + np.array([-1, 0, 1])).ravel()
-    valid[near[(near >= 0) & (near < k)]] = False
+    _unjudge_touched(valid, record.touched)
     return valid
+
+
+def _unjudge_touched(valid: NDArray[np.bool_], touched: IndexArray) -> None:
+    """The labels of the touched keys and of their neighbours no longer hold."""
+    valid[touched] = False
+    valid[touched[touched > 0] - 1] = False
+    valid[touched[touched < valid.size - 1] + 1] = False
 
 
 # --- geometry --------------------------------------------------------------------------------
@@ -201,6 +210,8 @@ def _map(transform: QTransform, x: Any, y: Any) -> tuple[Any, Any]:
         transform.m12() * x + transform.m22() * y + transform.dy(),
     )
 
+
+_OnKeys = tuple[NDArray[np.bool_], IndexArray, FloatArray]  # on a key?, its keys, the others
 
 _DENSE_KEY_ALPHA = 0.35  # keys denser than a pixel: see-through bars over the curves
 
@@ -374,6 +385,13 @@ class TrackItem(pg.GraphicsObject):
         self._reach: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
         self._measured: FloatArray = np.zeros(0)  # the key frames _reach and _gap are of
         self._sampled: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))  # keys, grid
+        # The sample frames, key frames and range of the last patch, and their _on_keys.
+        self._patched: tuple[FloatArray, FloatArray, tuple[int, int], _OnKeys] = (
+            np.zeros(0),
+            np.zeros(0),
+            (0, 0),
+            (np.zeros(0, dtype=bool), np.zeros(0, dtype=np.intp), np.zeros(0)),
+        )
         self._gap = 0.0
         self.reset(track)
 
@@ -710,20 +728,24 @@ class TrackItem(pg.GraphicsObject):
             self._stale = False
         return self._samples
 
-    def _curve_values(self, frames: FloatArray) -> FloatArray:
+    def _curve_values(self, frames: FloatArray, where: _OnKeys | None = None) -> FloatArray:
         """The curve at sorted frames: a key's own value at its frame (what evaluating there
-        gives), the others evaluated."""
+        gives), the others evaluated. ``where``: ``_on_keys(frames)``, if known."""
+        on_key, rows, between = self._on_keys(frames) if where is None else where
+        if rows.size == 0:
+            return np.asarray(self._track.evaluate(frames), dtype=np.float64)
+        values = np.empty_like(frames)
+        values[on_key] = self._track.values[rows]
+        if between.size:
+            values[~on_key] = self._track.evaluate(between)
+        return values
+
+    def _on_keys(self, frames: FloatArray) -> _OnKeys:
+        """Which sorted frames are key frames, those keys, and the frames between keys."""
         keys = self._track.frames
         at = np.minimum(np.searchsorted(keys, frames), keys.size - 1)
         on_key = keys[at] == frames
-        if not np.any(on_key):
-            return np.asarray(self._track.evaluate(frames), dtype=np.float64)
-        values = np.empty_like(frames)
-        values[on_key] = self._track.values[at[on_key]]
-        between = ~on_key
-        if np.any(between):
-            values[between] = self._track.evaluate(frames[between])
-        return values
+        return on_key, at[on_key], frames[~on_key]
 
     def _sample_frames(self) -> FloatArray:
         """The grid of the visible range with the keys inside it."""
@@ -743,7 +765,13 @@ class TrackItem(pg.GraphicsObject):
             b = int(np.searchsorted(old_frames, hi, side="right"))
             values = old_values.copy()
             if b > a:
-                values[a:b] = self._curve_values(old_frames[a:b])
+                # Which of those samples are keys, as the last patch found, if of the same
+                # frames (a slider's steps: the arrays held, so the same objects are the same).
+                found = self._patched
+                if found[0] is not old_frames or found[1] is not keys or found[2] != (a, b):
+                    found = (old_frames, keys, (a, b), self._on_keys(old_frames[a:b]))
+                    self._patched = found
+                values[a:b] = self._curve_values(old_frames[a:b], found[3])
             self._samples = (old_frames, values)
             return
         self._sampled = (self._track.frames, self._grid)
