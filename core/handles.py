@@ -315,15 +315,17 @@ def correct_segment(
     reach1 = d[..., 0] - c[..., 0]
     long0 = reach0 > span
     long1 = reach1 > span
-    fac0 = np.ones_like(span)
-    fac1 = np.ones_like(span)
-    np.divide(span, reach0, out=fac0, where=long0)
-    np.divide(span, reach1, out=fac1, where=long1)
-    b = np.where(long0[..., None], a + fac0[..., None] * (b - a), b)
-    c = np.where(long1[..., None], d + fac1[..., None] * (c - d), c)
-    # A shortened handle ends exactly on the other key's frame, free of rounding.
-    b[..., 0] = np.where(long0, d[..., 0], b[..., 0])
-    c[..., 0] = np.where(long1, a[..., 0], c[..., 0])
+    if np.any(long0):  # (most curves have none: nothing to scale)
+        fac0 = np.ones_like(span)
+        np.divide(span, reach0, out=fac0, where=long0)
+        b = np.where(long0[..., None], a + fac0[..., None] * (b - a), b)
+        # A shortened handle ends exactly on the other key's frame, free of rounding.
+        b[..., 0] = np.where(long0, d[..., 0], b[..., 0])
+    if np.any(long1):
+        fac1 = np.ones_like(span)
+        np.divide(span, reach1, out=fac1, where=long1)
+        c = np.where(long1[..., None], d + fac1[..., None] * (c - d), c)
+        c[..., 0] = np.where(long1, a[..., 0], c[..., 0])
     return b, c
 
 

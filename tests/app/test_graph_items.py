@@ -503,6 +503,107 @@ def test_keys_denser_than_a_pixel_cover_their_whole_band_not_its_edges_alone(qtb
 # --- dense handles -----------------------------------------------------------------------------
 
 
+@settings(deadline=None, max_examples=40)
+@given(st.lists(st.tuples(st.integers(2, 40), st.floats(3.0, 44.0), st.floats(3.0, 44.0),
+                          st.integers(0, 47)), min_size=1, max_size=30))  # fmt: skip
+def test_an_upright_unsmoothed_line_lights_only_the_rows_its_ends_floor_to(qapp, lines):
+    """The raster rule ``_under_own_dots`` relies on: a cosmetic line drawn without
+    antialiasing through a pixel column's centre, its ends three pixels or more from the
+    image's edges (and from a clip's, which an upright clip edge cannot cut), lights that
+    column only, between the rows its ends round down to, either way up."""
+    from PySide6.QtCore import QLineF, QRect
+    from PySide6.QtGui import QColor, QImage, QPainter, QPen
+
+    for column, y0, y1, cut in lines:
+        image = QImage(48, 48, QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(0)
+        painter = QPainter(image)
+        if cut % 2:
+            painter.setClipRect(QRect(cut, 0, 48 - cut, 48))  # an upright clip edge
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)
+        pen = QPen(QColor("white"), 1.0)
+        pen.setCosmetic(True)
+        painter.setPen(pen)
+        painter.drawLines([QLineF(column + 0.5, y0, column + 0.5, y1)])
+        painter.end()
+        alpha = np.frombuffer(image.constBits(), dtype=np.uint8).reshape(48, 48, 4)[..., 3]
+        rows, columns = np.nonzero(alpha)
+        assert np.all(columns == column)
+        if cut % 2 and column < cut:
+            assert rows.size == 0
+        assert np.all(rows >= np.floor(min(y0, y1))) and np.all(rows <= np.floor(max(y0, y1)))
+
+
+def test_a_dot_picture_is_found_opaque_at_its_core_only_if_it_is(qapp):
+    from PySide6.QtGui import QColor, QPainter, QPixmap
+
+    from app.theme import SELECTION, TEXT
+
+    item = TrackItem(Track.from_keys([0.0, 1.0], [0.0, 1.0]), RED)
+    probe = QPixmap(4, 4)
+    painter = QPainter(probe)
+    for colour in (TEXT, SELECTION):
+        assert items_module._opaque_core(items_module._dot(colour, painter), item._stamp)
+    painter.end()
+    faint = QPixmap(9, 9)
+    faint.fill(QColor(255, 255, 255, 200))
+    assert not items_module._opaque_core(faint, item._stamp)
+
+
+def test_handle_lines_left_out_under_their_dots_change_no_pixel(qtbot, monkeypatch):
+    """10,000 selected keys seen whole: most upright handle lines lie under their own
+    handle's dot and are not drawn; the picture is bit for bit the one with every line, also
+    when a clip's edges cross the band of handles (a part of the plot painted)."""
+    from PySide6.QtCore import QRect
+    from PySide6.QtGui import QImage, QPainter
+    from PySide6.QtWidgets import QStyleOptionGraphicsItem
+
+    frames = np.arange(10_000.0)
+    track = Track.from_keys(frames, np.sin(frames / 30.0) + 0.3 * np.sin(frames / 7.0))
+    widget = pg.PlotWidget()
+    qtbot.addWidget(widget)
+    widget.resize(700, 400)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.getPlotItem().getViewBox().disableAutoRange()
+    item = _shown(widget, track, x_range=(-50.0, 10_050.0), y_range=(-2.0, 2.0))
+    item.set_selected(frozenset(range(len(track))))
+    for _ in range(2):
+        widget.grab()
+        QApplication.processEvents()
+
+    def picture(clip: QRect | None) -> np.ndarray:
+        image = QImage(widget.viewport().size(), QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(0xFF202020)
+        painter = QPainter(image)
+        if clip is not None:
+            painter.setClipRect(clip)
+        painter.setTransform(item.deviceTransform(widget.viewportTransform()))
+        option = QStyleOptionGraphicsItem()
+        option.exposedRect = item.boundingRect()
+        item.paint(painter, option)
+        painter.end()
+        bits = np.frombuffer(image.constBits(), dtype=np.uint8)
+        return bits.reshape(image.height(), image.width(), 4).copy()
+
+    drawn = []
+    visible = TrackItem._visible_upright
+
+    def counted(self, painter, upright, *rest):
+        out = visible(self, painter, upright, *rest)
+        drawn.append((upright[0].size, out[0].size))
+        return out
+
+    height = widget.viewport().height()
+    for clip in (None, QRect(40, height // 3, 500, height // 3)):
+        monkeypatch.setattr(TrackItem, "_visible_upright", counted)
+        fewer = picture(clip)
+        every, left = drawn[-1]
+        assert left < 0.8 * every  # most are left out
+        monkeypatch.setattr(TrackItem, "_visible_upright", lambda self, p, upright, *a: upright)
+        np.testing.assert_array_equal(fewer, picture(clip))
+
+
 def test_dense_selected_handles_light_the_pixels_drawing_each_one_lights(qtbot, monkeypatch):
     """10,000 selected keys of a wavy curve seen whole: their handle lines drawn upright through
     pixel centres and their dots one per pixel hit draw (to a pixel) the picture of every line

@@ -1093,6 +1093,19 @@ def test_correct_segment_leaves_valid_segments_unchanged(seg):
     np.testing.assert_array_equal(c1[valid], h1[valid])
 
 
+@settings(deadline=None)
+@given(segments())
+def test_correct_segment_corrects_each_segment_of_a_batch_as_it_would_alone(seg):
+    """A batch with long and valid handles mixed (or none long: nothing scaled) gives each
+    segment the bits it gets corrected on its own."""
+    p0, h0, h1, p1 = seg
+    c0, c1 = correct_segment(p0, h0, h1, p1)
+    for i in range(p0.shape[0]):
+        alone = correct_segment(p0[i], h0[i], h1[i], p1[i])
+        np.testing.assert_array_equal(c0[i], alone[0])
+        np.testing.assert_array_equal(c1[i], alone[1])
+
+
 def test_correct_segment_accepts_single_segments_and_rejects_reversed_ones():
     h0, h1 = correct_segment([0, 0], [1, 1], [2, 2], [3, 3])
     assert h0.shape == h1.shape == (2,)

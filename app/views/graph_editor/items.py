@@ -20,7 +20,7 @@ import pyqtgraph as pg
 from numpy.typing import NDArray
 from pyqtgraph.Qt.internals import PrimitiveArray
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QTransform
+from PySide6.QtGui import QColor, QFont, QImage, QPainter, QPen, QPixmap, QTransform
 from PySide6.QtWidgets import QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 from app.theme import BACKGROUND, SELECTION, TEXT
@@ -289,6 +289,17 @@ def _dense_lines(
 
 
 _NO_LINES: Lines = (np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0))
+_DOT_KINDS = ((TEXT, False), (SELECTION, True))  # the handle dots' colours: plain, highlighted
+
+
+_DOT_MARGIN = 2.0 * HANDLE_RADIUS + 2.0  # device pixels around the device where dots are kept
+_MERGED_DOTS = 256  # this many dots of a kind or more are merged one per whole pixel
+
+
+def _inside(x: FloatArray, y: FloatArray, width: float, height: float) -> NDArray[np.bool_]:
+    """Which device points lie inside a width × height device and the dots' margin around it."""
+    m = _DOT_MARGIN
+    return (x > -m) & (x < width + m) & (y > -m) & (y < height + m)
 
 
 def _one_per_pixel(
@@ -298,10 +309,10 @@ def _one_per_pixel(
     than a few hundred (a long track's selected keys seen whole) are merged to one per whole
     pixel hit, in row order: the same picture to half a pixel, thousands of stamps fewer (a
     raster, not a sort)."""
-    margin = 2.0 * HANDLE_RADIUS + 2.0
-    inside = (x > -margin) & (x < width + margin) & (y > -margin) & (y < height + margin)
+    margin = _DOT_MARGIN
+    inside = _inside(x, y, width, height)
     x, y = x[inside], y[inside]
-    if x.size < 256:
+    if x.size < _MERGED_DOTS:
         return x, y
     across = int(width + 2 * margin) + 2
     cells = np.round(y + margin).astype(np.intp) * across + np.round(x + margin).astype(np.intp)
@@ -346,6 +357,59 @@ def _dot(colour: str, painter: QPainter) -> QPixmap:
         dot.end()
         _DOTS[key] = found
     return found
+
+
+_CORE = 2  # a dot stamped on a whole pixel covers that pixel ± this many, each way, opaquely
+_CORES: dict[int, bool] = {}
+
+
+def _opaque_core(picture: QPixmap, stamp: Any) -> bool:
+    """Whether the dot picture, stamped (by ``stamp(painter, picture, x, y)``) centred on a
+    whole pixel, paints that pixel and the ``_CORE`` pixels around it each way fully opaque:
+    found once per picture by stamping it on a clear image, as the raster will."""
+    key = int(picture.cacheKey())
+    found = _CORES.get(key)
+    if found is None:
+        side = 32
+        image = QImage(side, side, QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(0)
+        probe = QPainter(image)
+        probe.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        stamp(probe, picture, np.array([16.0]), np.array([16.0]))
+        probe.end()
+        bits = np.frombuffer(image.constBits(), dtype=np.uint8).reshape(side, side, 4)
+        core = bits[16 - _CORE : 17 + _CORE, 16 - _CORE : 17 + _CORE, 3]
+        found = picture.devicePixelRatio() == 1.0 and bool(np.all(core == 255))
+        _CORES[key] = found
+    return found
+
+
+def _under_own_dots(
+    lines: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+    dot_x: FloatArray,
+    dot_y: FloatArray,
+    stamped: NDArray[np.bool_],
+    edges: Sequence[float],
+) -> NDArray[np.bool_]:
+    """Which upright lines (drawn unsmoothed through pixel centres: the raster lights column
+    ⌊x⌋, rows ⌊top⌋ … ⌊bottom⌋ at most) lie wholly inside the opaque core of their own handle's
+    dot, stamped later on the whole pixel (dot_x, dot_y) where ``stamped``: lines that leave no
+    trace, so they are not drawn. ``edges``: the rows where the device or the painter's clip
+    ends across (lines near one are kept)."""
+    columns, tops, _, bottoms = lines
+    low = np.floor(np.minimum(tops, bottoms))
+    high = np.floor(np.maximum(tops, bottoms))
+    hidden = (
+        stamped
+        & (dot_x >= 5.0)  # (placed away from the device's edge, as the core was found)
+        & (dot_y >= 5.0)
+        & (np.abs(np.floor(columns) - dot_x) <= _CORE)
+        & (low >= dot_y - _CORE)
+        & (high <= dot_y + _CORE)
+    )
+    for edge in edges:  # a line cut by an edge may light other pixels: drawn as it is
+        hidden &= (high + 2.0 < edge) | (low - 2.0 > edge)
+    return hidden
 
 
 # --- the item --------------------------------------------------------------------------------
@@ -995,6 +1059,11 @@ class TrackItem(pg.GraphicsObject):
         height = float(device.height()) if device is not None else 1e4
         long = ~short
         slanted, upright = _dense_lines(kx[long], ky[long], hx[long], hy[long], height)
+        dots = [(colour, shown & (highlighted == wanted)) for colour, wanted in _DOT_KINDS]
+        if upright[0].size and painter.opacity() == 1.0:
+            upright = self._visible_upright(
+                painter, upright, long, (kx, hx, hy), dots, width, height
+            )
         line = QPen(QColor(TEXT), 1.0)
         line.setCosmetic(True)
         painter.setPen(line)
@@ -1007,11 +1076,47 @@ class TrackItem(pg.GraphicsObject):
                     buffer[:, i] = column
                 painter.drawLines(*self._lines.drawargs())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        for colour, wanted in ((TEXT, False), (SELECTION, True)):
-            pick = shown & (highlighted == wanted)
+        for colour, pick in dots:
             cx, cy = _one_per_pixel(hx[pick], hy[pick], width, height)
             if cx.size:
                 self._stamp(painter, _dot(colour, painter), cx, cy)
+
+    def _visible_upright(
+        self,
+        painter: QPainter,
+        upright: Lines,
+        long: NDArray[np.bool_],
+        ends: tuple[FloatArray, FloatArray, FloatArray],
+        dots: list[tuple[str, NDArray[np.bool_]]],
+        width: float,
+        height: float,
+    ) -> Lines:
+        """The upright handle lines (``_dense_lines``' of the handles ``long``) less those
+        wholly under their own handle's dot (``_under_own_dots``): where the dots are merged
+        one per whole pixel, and each dot picture is opaque at its core."""
+        key_x, hx, hy = ends
+        stamped = np.zeros(hx.size, dtype=bool)
+        inside = _inside(hx, hy, width, height)
+        for colour, pick in dots:
+            kind = pick & inside
+            if np.count_nonzero(kind) >= _MERGED_DOTS and _opaque_core(
+                _dot(colour, painter), self._stamp
+            ):
+                stamped |= kind
+        if not stamped.any():
+            return upright
+        rows = np.flatnonzero(long)
+        rows = rows[np.abs(hx[rows] - key_x[rows]) < 1.0]  # the upright ones, as _dense_lines
+        m = _DOT_MARGIN
+        dot_x = np.round(hx[rows] + m) - m  # where _one_per_pixel puts their dots
+        dot_y = np.round(hy[rows] + m) - m
+        edges = [0.0, height]
+        if painter.hasClipping():  # (device pixels: the painter's transform was reset)
+            for rect in painter.clipRegion():
+                edges += [float(rect.top()), float(rect.bottom() + 1)]
+        keep = ~_under_own_dots(upright, dot_x, dot_y, stamped[rows], edges)
+        x0, y0, x1, y1 = upright
+        return x0[keep], y0[keep], x1[keep], y1[keep]
 
     def _stamp(self, painter: QPainter, picture: QPixmap, x: FloatArray, y: FloatArray) -> None:
         """Draw the picture centred on each device point (x, y), in one drawPixmapFragments
