@@ -1112,7 +1112,7 @@ class TrackItem(pg.GraphicsObject):
         dot_y = np.round(hy[rows] + m) - m
         edges = [0.0, height]
         if painter.hasClipping():  # (device pixels: the painter's transform was reset)
-            for rect in painter.clipRegion():
+            for rect in painter.clipRegion():  # type: ignore[attr-defined]  # (it iterates)
                 edges += [float(rect.top()), float(rect.bottom() + 1)]
         keep = ~_under_own_dots(upright, dot_x, dot_y, stamped[rows], edges)
         x0, y0, x1, y1 = upright
