@@ -25,6 +25,33 @@ def temporary_settings(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Pat
     yield folder
 
 
+@pytest.fixture(autouse=True)
+def widgets_kept_until_closed(request, qtbot, monkeypatch) -> None:
+    """Widgets given to ``qtbot.addWidget`` stay referenced until pytest-qt has closed them at
+    teardown (``pytest_runtest_teardown`` below lets go). pytest-qt keeps only a weak
+    reference: a parentless view whose test has returned is garbage, and a garbage collection
+    while it paints (pytest-qt runs the event loop after the test) deletes it in the middle of
+    its own paint event, which crashes."""
+    kept: list[object] = []
+    request.node.widgets_kept = kept
+    add = qtbot.addWidget
+
+    def add_and_keep(widget, *args, **kwargs):  # type: ignore[no-untyped-def]
+        kept.append(widget)
+        return add(widget, *args, **kwargs)
+
+    monkeypatch.setattr(qtbot, "addWidget", add_and_keep)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_teardown(item: pytest.Item) -> None:
+    """Let go of the kept widgets once pytest-qt has closed them (its teardown wrapper runs
+    first) and before the fixtures' teardown, whose leak check must not find them held."""
+    kept = getattr(item, "widgets_kept", None)
+    if kept:
+        kept.clear()
+
+
 def flush_deletions() -> None:
     """Run pending deleteLater()s and collect garbage, so only live widgets remain."""
     QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
