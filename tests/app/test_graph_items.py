@@ -129,6 +129,47 @@ def test_after_any_edit_the_item_draws_what_a_fresh_item_draws(plot):
         assert item.labels == key_continuity(track)
 
 
+def test_slider_steps_then_a_retime_sample_what_a_fresh_item_samples(plot):
+    """Value edits of the same keys again and again (a slider's steps: which samples are keys
+    is remembered from the last step), then edits of other spans and of key frames: the
+    samples are always a fresh item's (a remembered answer of other frames is never used)."""
+    frames = np.arange(0.0, 50.0, 2.0)
+    track = Track.from_keys(frames, np.cos(frames))
+    item = _shown(plot, track)
+    rows = np.arange(3, 20)
+    edits = [lambda f=f: track.set_keys(rows, values=np.cos(frames[rows] * f)) for f in (1, 2, 3)]
+    edits.append(lambda: track.move_keys([10], 0.5, 0.0))  # key frames change, not their count
+    # The same span as the steps before the move: the same range of (other) sample frames.
+    edits.extend(lambda f=f: track.set_keys(rows, values=np.cos(frames[rows] * f)) for f in (4, 5))
+    edits.append(lambda: track.set_keys([7], values=[4.0]))  # a narrower span
+    for edit in edits:
+        item.follow(edit())
+        fresh = _fresh(plot, track)
+        np.testing.assert_array_equal(item.samples[0], fresh.samples[0])
+        np.testing.assert_allclose(item.samples[1], fresh.samples[1], rtol=0, atol=1e-9)
+        at = np.searchsorted(item.samples[0], track.frames)
+        np.testing.assert_array_equal(item.samples[1][at], track.values)  # keys: their values
+
+
+@settings(deadline=None, max_examples=80)
+@given(st.integers(0, 40), st.integers(0, 2**32 - 1))
+def test_labels_still_judged_after_an_edit_in_place_are_those_the_general_rule_keeps(k, seed):
+    """An edit that kept every key in place (no index map stored) keeps the labels the rule
+    for any edit keeps when given that map spelled out as the identity."""
+    import dataclasses
+
+    from core.edits import TrackEdit
+
+    rng = np.random.default_rng(seed)
+    judged = rng.random(k) < 0.7
+    touched = np.flatnonzero(rng.random(k) < 0.2)
+    record = TrackEdit.make(None, k, changed=touched, span=(0.0, 1.0))
+    spelled = dataclasses.replace(record, mapping=np.arange(k, dtype=np.intp))
+    np.testing.assert_array_equal(
+        items_module._still_judged(record, judged), items_module._still_judged(spelled, judged)
+    )
+
+
 def test_a_partial_repaint_paints_what_a_full_repaint_paints(qtbot, plot):
     rng = np.random.default_rng(3)
     track = _random_track(rng, 40)
@@ -358,6 +399,83 @@ def test_the_column_envelope_keeps_each_pixel_columns_first_lowest_highest_and_l
         assert ey[theirs].min() == y[mine].min() and ey[theirs].max() == y[mine].max()
 
 
+@settings(deadline=None, max_examples=60)
+@given(st.integers(8, 3000), st.floats(0.01, 3.0), st.integers(0, 4), st.integers(0, 2**32 - 1))
+def test_the_column_envelope_keeps_the_points_a_sort_by_column_and_value_picks(
+    count, spacing, levels, seed
+):
+    """The envelope keeps, per column, exactly the points a stable sort by (column, value)
+    puts first and last (the first of tied lowest points, the last of tied highest), with or
+    without NaN values: the same polyline whichever way it is computed."""
+    rng = np.random.default_rng(seed)
+    x = 3.7 + np.cumsum(rng.uniform(0.0, 2.0 * spacing, count))
+    y = rng.normal(size=count) * 100.0
+    if levels:
+        y = np.round(y / 100.0 * levels)  # many ties
+    if seed % 5 == 0:
+        y[rng.integers(0, count, 3)] = np.nan
+    ex, ey = items_module.column_envelope(x, y)
+    columns = np.floor(x)
+    starts = np.flatnonzero(np.diff(columns, prepend=-np.inf))
+    if count <= 4 * (np.ptp(columns) + 1):
+        return
+    counts = np.diff(np.append(starts, count))
+    order = np.lexsort((y, np.repeat(np.arange(starts.size), counts)))
+    ends = starts + counts - 1
+    keep = np.unique(np.concatenate([starts, order[starts], order[ends], ends]))
+    np.testing.assert_array_equal(ex, x[keep])
+    np.testing.assert_array_equal(ey, y[keep])
+
+
+@settings(deadline=None, max_examples=60)
+@given(st.integers(0, 5000), st.floats(0.0, 60.0), st.integers(0, 2**32 - 1))
+def test_handle_dots_merge_to_the_whole_pixels_they_round_to_in_row_order(count, spread, seed):
+    """Dots inside the device and its margin are kept as they are when few, and when many
+    are the distinct whole pixels they round to, row by row (the order they are stamped)."""
+    rng = np.random.default_rng(seed)
+    width, height = 300.0, 200.0
+    x = rng.uniform(-spread, width + spread, count)
+    y = rng.uniform(-spread, height + spread, count)
+    cx, cy = items_module._one_per_pixel(x, y, width, height)
+    margin = 2.0 * items_module.HANDLE_RADIUS + 2.0
+    inside = (x > -margin) & (x < width + margin) & (y > -margin) & (y < height + margin)
+    if inside.sum() < 256:
+        np.testing.assert_array_equal(cx, x[inside])
+        np.testing.assert_array_equal(cy, y[inside])
+        return
+    cells = np.unique(np.column_stack([np.round(y[inside]), np.round(x[inside])]), axis=0)
+    np.testing.assert_array_equal(cy, cells[:, 0])
+    np.testing.assert_array_equal(cx, cells[:, 1])
+
+
+@settings(deadline=None, max_examples=40)
+@given(st.integers(0, 3000), st.floats(0.05, 4.0), st.integers(0, 2**32 - 1))
+def test_dense_handle_lines_are_split_into_slanted_and_upright_ones_in_order(count, slant, seed):
+    """Handle lines: kept as they are unless many nearly upright ones share pixel columns;
+    then those are drawn through their column's pixel centre (ends held near the device)
+    and the slanted ones as they are, each kind in the order given."""
+    rng = np.random.default_rng(seed)
+    x0 = np.sort(rng.uniform(0.0, 100.0, count))
+    x1 = x0 + rng.normal(size=count) * slant
+    y0, y1 = rng.uniform(-50.0, 250.0, (2, count))
+    slanted, upright = (
+        np.column_stack(k) for k in items_module._dense_lines(x0, y0, x1, y1, 200.0)
+    )
+    lines = np.column_stack([x0, y0, x1, y1])
+    near = np.abs(x1 - x0) < 1.0
+    columns = np.floor(0.5 * (x0[near] + x1[near])) + 0.5
+    if columns.size < 256 or columns.size <= 2.0 * (np.ptp(columns) + 1.0):
+        np.testing.assert_array_equal(slanted, lines)
+        assert upright.shape == (0, 4)
+        return
+    np.testing.assert_array_equal(slanted, lines[~near])
+    margin = 2.0 * items_module.HANDLE_RADIUS + 2.0
+    ends = np.clip(lines[near][:, [1, 3]], -margin, 200.0 + margin)
+    np.testing.assert_array_equal(
+        upright, np.column_stack([columns, ends[:, 0], columns, ends[:, 1]])
+    )
+
+
 def test_keys_denser_than_a_pixel_cover_their_whole_band_not_its_edges_alone(qtbot):
     """20,000 keys of noise seen whole: every pixel column's bar spans its lowest to highest key
     (the bars' outlines once painted the background over their neighbours, leaving the middle
@@ -383,6 +501,107 @@ def test_keys_denser_than_a_pixel_cover_their_whole_band_not_its_edges_alone(qtb
 
 
 # --- dense handles -----------------------------------------------------------------------------
+
+
+@settings(deadline=None, max_examples=40)
+@given(st.lists(st.tuples(st.integers(2, 40), st.floats(3.0, 44.0), st.floats(3.0, 44.0),
+                          st.integers(0, 47)), min_size=1, max_size=30))  # fmt: skip
+def test_an_upright_unsmoothed_line_lights_only_the_rows_its_ends_floor_to(qapp, lines):
+    """The raster rule ``_under_own_dots`` relies on: a cosmetic line drawn without
+    antialiasing through a pixel column's centre, its ends three pixels or more from the
+    image's edges (and from a clip's, which an upright clip edge cannot cut), lights that
+    column only, between the rows its ends round down to, either way up."""
+    from PySide6.QtCore import QLineF, QRect
+    from PySide6.QtGui import QColor, QImage, QPainter, QPen
+
+    for column, y0, y1, cut in lines:
+        image = QImage(48, 48, QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(0)
+        painter = QPainter(image)
+        if cut % 2:
+            painter.setClipRect(QRect(cut, 0, 48 - cut, 48))  # an upright clip edge
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)
+        pen = QPen(QColor("white"), 1.0)
+        pen.setCosmetic(True)
+        painter.setPen(pen)
+        painter.drawLines([QLineF(column + 0.5, y0, column + 0.5, y1)])
+        painter.end()
+        alpha = np.frombuffer(image.constBits(), dtype=np.uint8).reshape(48, 48, 4)[..., 3]
+        rows, columns = np.nonzero(alpha)
+        assert np.all(columns == column)
+        if cut % 2 and column < cut:
+            assert rows.size == 0
+        assert np.all(rows >= np.floor(min(y0, y1))) and np.all(rows <= np.floor(max(y0, y1)))
+
+
+def test_a_dot_picture_is_found_opaque_at_its_core_only_if_it_is(qapp):
+    from PySide6.QtGui import QColor, QPainter, QPixmap
+
+    from app.theme import SELECTION, TEXT
+
+    item = TrackItem(Track.from_keys([0.0, 1.0], [0.0, 1.0]), RED)
+    probe = QPixmap(4, 4)
+    painter = QPainter(probe)
+    for colour in (TEXT, SELECTION):
+        assert items_module._opaque_core(items_module._dot(colour, painter), item._stamp)
+    painter.end()
+    faint = QPixmap(9, 9)
+    faint.fill(QColor(255, 255, 255, 200))
+    assert not items_module._opaque_core(faint, item._stamp)
+
+
+def test_handle_lines_left_out_under_their_dots_change_no_pixel(qtbot, monkeypatch):
+    """10,000 selected keys seen whole: most upright handle lines lie under their own
+    handle's dot and are not drawn; the picture is bit for bit the one with every line, also
+    when a clip's edges cross the band of handles (a part of the plot painted)."""
+    from PySide6.QtCore import QRect
+    from PySide6.QtGui import QImage, QPainter
+    from PySide6.QtWidgets import QStyleOptionGraphicsItem
+
+    frames = np.arange(10_000.0)
+    track = Track.from_keys(frames, np.sin(frames / 30.0) + 0.3 * np.sin(frames / 7.0))
+    widget = pg.PlotWidget()
+    qtbot.addWidget(widget)
+    widget.resize(700, 400)
+    widget.show()
+    qtbot.waitExposed(widget)
+    widget.getPlotItem().getViewBox().disableAutoRange()
+    item = _shown(widget, track, x_range=(-50.0, 10_050.0), y_range=(-2.0, 2.0))
+    item.set_selected(frozenset(range(len(track))))
+    for _ in range(2):
+        widget.grab()
+        QApplication.processEvents()
+
+    def picture(clip: QRect | None) -> np.ndarray:
+        image = QImage(widget.viewport().size(), QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(0xFF202020)
+        painter = QPainter(image)
+        if clip is not None:
+            painter.setClipRect(clip)
+        painter.setTransform(item.deviceTransform(widget.viewportTransform()))
+        option = QStyleOptionGraphicsItem()
+        option.exposedRect = item.boundingRect()
+        item.paint(painter, option)
+        painter.end()
+        bits = np.frombuffer(image.constBits(), dtype=np.uint8)
+        return bits.reshape(image.height(), image.width(), 4).copy()
+
+    drawn = []
+    visible = TrackItem._visible_upright
+
+    def counted(self, painter, upright, *rest):
+        out = visible(self, painter, upright, *rest)
+        drawn.append((upright[0].size, out[0].size))
+        return out
+
+    height = widget.viewport().height()
+    for clip in (None, QRect(40, height // 3, 500, height // 3)):
+        monkeypatch.setattr(TrackItem, "_visible_upright", counted)
+        fewer = picture(clip)
+        every, left = drawn[-1]
+        assert left < 0.8 * every  # most are left out
+        monkeypatch.setattr(TrackItem, "_visible_upright", lambda self, p, upright, *a: upright)
+        np.testing.assert_array_equal(fewer, picture(clip))
 
 
 def test_dense_selected_handles_light_the_pixels_drawing_each_one_lights(qtbot, monkeypatch):
@@ -431,13 +650,13 @@ def test_dense_selected_handles_light_the_pixels_drawing_each_one_lights(qtbot, 
     for exact in (False, True):
         if exact:
             monkeypatch.setattr(items_module, "_DENSE_LEAST", 10**9)
-            monkeypatch.setattr(items_module, "_one_per_pixel", lambda points, w, h: points)
+            monkeypatch.setattr(items_module, "_one_per_pixel", lambda x, y, w, h: (x, y))
         monkeypatch.setattr(TrackItem, "_stamp", lambda *a: None)
         lines = picture()
         monkeypatch.setattr(TrackItem, "_stamp", stamp)
         shown[exact] = (lines, picture())
         if not exact:
-            assert merged and merged[-1][1].shape[0] > len(track)  # drawn upright
+            assert merged and merged[-1][1][0].size > len(track)  # drawn upright
 
     def widened(mask: np.ndarray) -> np.ndarray:  # a pixel's row neighbours count as it
         out = mask.copy()

@@ -20,7 +20,7 @@ import pyqtgraph as pg
 from numpy.typing import NDArray
 from pyqtgraph.Qt.internals import PrimitiveArray
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QTransform
+from PySide6.QtGui import QColor, QFont, QImage, QPainter, QPen, QPixmap, QTransform
 from PySide6.QtWidgets import QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 from app.theme import BACKGROUND, SELECTION, TEXT
@@ -177,6 +177,10 @@ def _still_judged(record: TrackEdit, judged: NDArray[np.bool_]) -> NDArray[np.bo
     valid = np.zeros(k, dtype=bool)
     if k < 3 or judged.size != record.old_count:
         return valid
+    if record.mapping is None:  # every key where it was: each interior key's own label
+        valid[1:-1] = judged[1:-1]
+        _unjudge_touched(valid, record.touched)
+        return valid
     old = np.full(k, -1, dtype=np.intp)
     kept = np.flatnonzero(record.index_map >= 0)
     old[record.index_map[kept]] = kept
@@ -185,10 +189,15 @@ def _still_judged(record: TrackEdit, judged: NDArray[np.bool_]) -> NDArray[np.bo
     ok = (o >= 1) & (o <= record.old_count - 2) & (old[j - 1] == o - 1) & (old[j + 1] == o + 1)
     ok[ok] = judged[o[ok]]
     valid[j] = ok
-    touched = record.touched
-    near = (touched[:, np.newaxis] + np.array([-1, 0, 1])).ravel()
-    valid[near[(near >= 0) & (near < k)]] = False
+    _unjudge_touched(valid, record.touched)
     return valid
+
+
+def _unjudge_touched(valid: NDArray[np.bool_], touched: IndexArray) -> None:
+    """The labels of the touched keys and of their neighbours no longer hold."""
+    valid[touched] = False
+    valid[touched[touched > 0] - 1] = False
+    valid[touched[touched < valid.size - 1] + 1] = False
 
 
 # --- geometry --------------------------------------------------------------------------------
@@ -201,6 +210,8 @@ def _map(transform: QTransform, x: Any, y: Any) -> tuple[Any, Any]:
         transform.m12() * x + transform.m22() * y + transform.dy(),
     )
 
+
+_OnKeys = tuple[NDArray[np.bool_], IndexArray, FloatArray]  # on a key?, its keys, the others
 
 _DENSE_KEY_ALPHA = 0.35  # keys denser than a pixel: see-through bars over the curves
 
@@ -216,12 +227,25 @@ def column_envelope(x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArra
         return x, y
     starts = np.flatnonzero(np.diff(columns, prepend=-np.inf))
     counts = np.diff(np.append(starts, x.size))
-    group = np.repeat(np.arange(starts.size), counts)
-    order = np.lexsort((y, group))  # within each column, lowest first and highest last
     ends = starts + counts - 1
-    keep = np.sort(np.column_stack([starts, order[starts], order[ends], ends]), axis=1).ravel()
+    if np.isnan(y).any():
+        group = np.repeat(np.arange(starts.size), counts)
+        order = np.lexsort((y, group))  # within each column, lowest first and highest last
+        lowest, highest = order[starts], order[ends]
+    else:  # the first lowest and last highest of each column, with no sort
+        lowest = _first_in_groups(y == np.repeat(np.minimum.reduceat(y, starts), counts), starts)
+        top = y == np.repeat(np.maximum.reduceat(y, starts), counts)
+        highest = x.size - 1 - _first_in_groups(top[::-1], x.size - 1 - ends[::-1])[::-1]
+    keep = np.sort(np.column_stack([starts, lowest, highest, ends]), axis=1).ravel()
     keep = keep[np.diff(keep, prepend=-1) > 0]
     return x[keep], y[keep]
+
+
+def _first_in_groups(hit: NDArray[np.bool_], starts: IndexArray) -> IndexArray:
+    """Per group of consecutive entries (starting at ``starts``), the index of its first
+    True entry; every group must hold one."""
+    found = np.flatnonzero(hit)
+    return found[np.searchsorted(found, starts)]
 
 
 def map_points(transform: QTransform, points: FloatArray) -> FloatArray:
@@ -242,40 +266,60 @@ def _merged(a: NDArray[Any], b: NDArray[Any]) -> NDArray[Any]:
     return merged[keep]
 
 
-def _dense_lines(lines: FloatArray, height: float) -> tuple[FloatArray, FloatArray]:
-    """Device lines (x0, y0, x1, y1) to draw antialiased, and upright ones to draw without:
-    where many nearly upright lines (within a pixel across) share pixel columns (a long
-    track's selected keys seen whole), those are drawn upright through their column's pixel
-    centres, which the raster fills several times faster and which light the same pixels to
-    a pixel across."""
-    upright = np.abs(lines[:, 2] - lines[:, 0]) < 1.0
-    columns = np.floor(0.5 * (lines[upright, 0] + lines[upright, 2])) + 0.5
+Lines = tuple[FloatArray, FloatArray, FloatArray, FloatArray]  # x0, y0, x1, y1
+
+
+def _dense_lines(
+    x0: FloatArray, y0: FloatArray, x1: FloatArray, y1: FloatArray, height: float
+) -> tuple[Lines, Lines]:
+    """Device lines (x0, y0) → (x1, y1) to draw antialiased, and upright ones to draw
+    without: where many nearly upright lines (within a pixel across) share pixel columns (a
+    long track's selected keys seen whole), those are drawn upright through their column's
+    pixel centres, which the raster fills several times faster and which light the same
+    pixels to a pixel across."""
+    upright = np.abs(x1 - x0) < 1.0
+    columns = np.floor(0.5 * (x0[upright] + x1[upright])) + 0.5
     if not _dense(columns):
-        return lines, np.zeros((0, 4))
+        return (x0, y0, x1, y1), _NO_LINES
     margin = 2.0 * HANDLE_RADIUS + 2.0
-    ys = np.clip(lines[upright][:, [1, 3]], -margin, height + margin)
-    return lines[~upright], np.column_stack([columns, ys[:, 0], columns, ys[:, 1]])
+    tops = np.clip(y0[upright], -margin, height + margin)
+    bottoms = np.clip(y1[upright], -margin, height + margin)
+    slanted = ~upright
+    return (x0[slanted], y0[slanted], x1[slanted], y1[slanted]), (columns, tops, columns, bottoms)
 
 
-def _one_per_pixel(points: FloatArray, width: float, height: float) -> FloatArray:
-    """Device points inside a width × height device (a margin around it kept); more than a
-    few hundred (a long track's selected keys seen whole) are merged to one per whole pixel
-    hit: the same picture to half a pixel, thousands of stamps fewer (a raster, not a sort)."""
-    margin = 2.0 * HANDLE_RADIUS + 2.0
-    inside = (
-        (points[:, 0] > -margin)
-        & (points[:, 0] < width + margin)
-        & (points[:, 1] > -margin)
-        & (points[:, 1] < height + margin)
-    )
-    points = points[inside]
-    if points.shape[0] < 256:
-        return points
-    cells = np.round(points + margin).astype(np.intp)
-    hit = np.zeros((int(height + 2 * margin) + 2, int(width + 2 * margin) + 2), dtype=bool)
-    hit[cells[:, 1], cells[:, 0]] = True
-    rows, columns = np.nonzero(hit)
-    return np.column_stack([columns, rows]).astype(np.float64) - margin
+_NO_LINES: Lines = (np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0))
+_DOT_KINDS = ((TEXT, False), (SELECTION, True))  # the handle dots' colours: plain, highlighted
+
+
+_DOT_MARGIN = 2.0 * HANDLE_RADIUS + 2.0  # device pixels around the device where dots are kept
+_MERGED_DOTS = 256  # this many dots of a kind or more are merged one per whole pixel
+
+
+def _inside(x: FloatArray, y: FloatArray, width: float, height: float) -> NDArray[np.bool_]:
+    """Which device points lie inside a width × height device and the dots' margin around it."""
+    m = _DOT_MARGIN
+    return (x > -m) & (x < width + m) & (y > -m) & (y < height + m)
+
+
+def _one_per_pixel(
+    x: FloatArray, y: FloatArray, width: float, height: float
+) -> tuple[FloatArray, FloatArray]:
+    """Device points (x, y) inside a width × height device (a margin around it kept); more
+    than a few hundred (a long track's selected keys seen whole) are merged to one per whole
+    pixel hit, in row order: the same picture to half a pixel, thousands of stamps fewer (a
+    raster, not a sort)."""
+    margin = _DOT_MARGIN
+    inside = _inside(x, y, width, height)
+    x, y = x[inside], y[inside]
+    if x.size < _MERGED_DOTS:
+        return x, y
+    across = int(width + 2 * margin) + 2
+    cells = np.round(y + margin).astype(np.intp) * across + np.round(x + margin).astype(np.intp)
+    hit = np.zeros((int(height + 2 * margin) + 2) * across, dtype=bool)
+    hit[cells] = True
+    rows, columns = np.divmod(np.flatnonzero(hit), across)
+    return columns.astype(np.float64) - margin, rows.astype(np.float64) - margin
 
 
 _DENSE_PER_COLUMN = 2.0  # more near-upright handle lines per pixel column: drawn upright
@@ -315,6 +359,59 @@ def _dot(colour: str, painter: QPainter) -> QPixmap:
     return found
 
 
+_CORE = 2  # a dot stamped on a whole pixel covers that pixel ± this many, each way, opaquely
+_CORES: dict[int, bool] = {}
+
+
+def _opaque_core(picture: QPixmap, stamp: Any) -> bool:
+    """Whether the dot picture, stamped (by ``stamp(painter, picture, x, y)``) centred on a
+    whole pixel, paints that pixel and the ``_CORE`` pixels around it each way fully opaque:
+    found once per picture by stamping it on a clear image, as the raster will."""
+    key = int(picture.cacheKey())
+    found = _CORES.get(key)
+    if found is None:
+        side = 32
+        image = QImage(side, side, QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(0)
+        probe = QPainter(image)
+        probe.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        stamp(probe, picture, np.array([16.0]), np.array([16.0]))
+        probe.end()
+        bits = np.frombuffer(image.constBits(), dtype=np.uint8).reshape(side, side, 4)
+        core = bits[16 - _CORE : 17 + _CORE, 16 - _CORE : 17 + _CORE, 3]
+        found = picture.devicePixelRatio() == 1.0 and bool(np.all(core == 255))
+        _CORES[key] = found
+    return found
+
+
+def _under_own_dots(
+    lines: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+    dot_x: FloatArray,
+    dot_y: FloatArray,
+    stamped: NDArray[np.bool_],
+    edges: Sequence[float],
+) -> NDArray[np.bool_]:
+    """Which upright lines (drawn unsmoothed through pixel centres: the raster lights column
+    ⌊x⌋, rows ⌊top⌋ … ⌊bottom⌋ at most) lie wholly inside the opaque core of their own handle's
+    dot, stamped later on the whole pixel (dot_x, dot_y) where ``stamped``: lines that leave no
+    trace, so they are not drawn. ``edges``: the rows where the device or the painter's clip
+    ends across (lines near one are kept)."""
+    columns, tops, _, bottoms = lines
+    low = np.floor(np.minimum(tops, bottoms))
+    high = np.floor(np.maximum(tops, bottoms))
+    hidden = (
+        stamped
+        & (dot_x >= 5.0)  # (placed away from the device's edge, as the core was found)
+        & (dot_y >= 5.0)
+        & (np.abs(np.floor(columns) - dot_x) <= _CORE)
+        & (low >= dot_y - _CORE)
+        & (high <= dot_y + _CORE)
+    )
+    for edge in edges:  # a line cut by an edge may light other pixels: drawn as it is
+        hidden &= (high + 2.0 < edge) | (low - 2.0 > edge)
+    return hidden
+
+
 # --- the item --------------------------------------------------------------------------------
 
 
@@ -352,6 +449,13 @@ class TrackItem(pg.GraphicsObject):
         self._reach: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
         self._measured: FloatArray = np.zeros(0)  # the key frames _reach and _gap are of
         self._sampled: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))  # keys, grid
+        # The sample frames, key frames and range of the last patch, and their _on_keys.
+        self._patched: tuple[FloatArray, FloatArray, tuple[int, int], _OnKeys] = (
+            np.zeros(0),
+            np.zeros(0),
+            (0, 0),
+            (np.zeros(0, dtype=bool), np.zeros(0, dtype=np.intp), np.zeros(0)),
+        )
         self._gap = 0.0
         self.reset(track)
 
@@ -688,20 +792,24 @@ class TrackItem(pg.GraphicsObject):
             self._stale = False
         return self._samples
 
-    def _curve_values(self, frames: FloatArray) -> FloatArray:
+    def _curve_values(self, frames: FloatArray, where: _OnKeys | None = None) -> FloatArray:
         """The curve at sorted frames: a key's own value at its frame (what evaluating there
-        gives), the others evaluated."""
+        gives), the others evaluated. ``where``: ``_on_keys(frames)``, if known."""
+        on_key, rows, between = self._on_keys(frames) if where is None else where
+        if rows.size == 0:
+            return np.asarray(self._track.evaluate(frames), dtype=np.float64)
+        values = np.empty_like(frames)
+        values[on_key] = self._track.values[rows]
+        if between.size:
+            values[~on_key] = self._track.evaluate(between)
+        return values
+
+    def _on_keys(self, frames: FloatArray) -> _OnKeys:
+        """Which sorted frames are key frames, those keys, and the frames between keys."""
         keys = self._track.frames
         at = np.minimum(np.searchsorted(keys, frames), keys.size - 1)
         on_key = keys[at] == frames
-        if not np.any(on_key):
-            return np.asarray(self._track.evaluate(frames), dtype=np.float64)
-        values = np.empty_like(frames)
-        values[on_key] = self._track.values[at[on_key]]
-        between = ~on_key
-        if np.any(between):
-            values[between] = self._track.evaluate(frames[between])
-        return values
+        return on_key, at[on_key], frames[~on_key]
 
     def _sample_frames(self) -> FloatArray:
         """The grid of the visible range with the keys inside it."""
@@ -721,7 +829,13 @@ class TrackItem(pg.GraphicsObject):
             b = int(np.searchsorted(old_frames, hi, side="right"))
             values = old_values.copy()
             if b > a:
-                values[a:b] = self._curve_values(old_frames[a:b])
+                # Which of those samples are keys, as the last patch found, if of the same
+                # frames (a slider's steps: the arrays held, so the same objects are the same).
+                found = self._patched
+                if found[0] is not old_frames or found[1] is not keys or found[2] != (a, b):
+                    found = (old_frames, keys, (a, b), self._on_keys(old_frames[a:b]))
+                    self._patched = found
+                values[a:b] = self._curve_values(old_frames[a:b], found[3])
             self._samples = (old_frames, values)
             return
         self._sampled = (self._track.frames, self._grid)
@@ -856,8 +970,10 @@ class TrackItem(pg.GraphicsObject):
         half = KEY_SIZE / 2.0
         columns = np.floor(x)
         if x.size > 2 * (float(np.ptp(columns)) + 1.0):
-            order = np.argsort(columns, kind="stable")
-            columns, heights = columns[order], y[order]
+            heights = y
+            if np.any(columns[1:] < columns[:-1]):  # (keys left to right are in order)
+                order = np.argsort(columns, kind="stable")
+                columns, heights = columns[order], y[order]
             starts = np.flatnonzero(np.diff(columns, prepend=-np.inf))
             low = np.minimum.reduceat(heights, starts)
             high = np.maximum.reduceat(heights, starts)
@@ -910,58 +1026,106 @@ class TrackItem(pg.GraphicsObject):
         if self._selected:  # (the selection may still name keys an edit just removed)
             rows_selected = self._selected_rows
             selected[rows_selected[rows_selected < k]] = True
-        owners, ends, lit = [], [], []
+        owners, handle_frames, handle_values, lit = [], [], [], []
         for side, handles, shaping in self._sides():
             chosen = rows[shaping[rows]]
-            reach = handles[chosen]
+            reach, value = handles[chosen, 0], handles[chosen, 1]  # columns: faster than rows
             key_frames = frames[chosen]
-            near = (np.maximum(key_frames, reach[:, 0]) >= lo) & (
-                np.minimum(key_frames, reach[:, 0]) <= hi
-            )
+            near = (np.maximum(key_frames, reach) >= lo) & (np.minimum(key_frames, reach) <= hi)
             if not near.all():
-                chosen, reach = chosen[near], reach[near]
+                chosen, reach, value = chosen[near], reach[near], value[near]
             marked = selected[chosen]
             picked = [i for i, s in self._handles if s == side and i < k]
             if picked:
                 marked |= np.isin(chosen, np.array(picked, dtype=np.intp))
             owners.append(chosen)
-            ends.append(reach)
+            handle_frames.append(reach)
+            handle_values.append(value)
             lit.append(marked)
-        handle_px = map_points(transform, np.concatenate(ends))
-        if handle_px.shape[0] == 0:
-            return
         owner = np.concatenate(owners)
-        key_px = np.column_stack([keys_px[0][owner], keys_px[1][owner]])
+        if owner.size == 0:
+            return
+        hx, hy = _map(transform, np.concatenate(handle_frames), np.concatenate(handle_values))
+        kx, ky = keys_px[0][owner], keys_px[1][owner]
         highlighted = np.concatenate(lit)
-        short = np.hypot(*(handle_px - key_px).T) < 0.5
+        dx, dy = hx - kx, hy - ky
+        short = (np.abs(dx) < 0.5) & (np.abs(dy) < 0.5)  # (a hypot is no shorter than either)
+        short[short] = np.hypot(dx[short], dy[short]) < 0.5
         # A selected key's square is drawn over its handles: a dot within half a pixel of
         # it is hidden under it (a long track seen whole), and is not drawn.
         shown = ~(short & selected[owner])
         device = painter.device()
         width = float(device.width()) if device is not None else 1e4
         height = float(device.height()) if device is not None else 1e4
-        slanted, upright = _dense_lines(np.hstack([key_px, handle_px])[~short], height)
+        long = ~short
+        slanted, upright = _dense_lines(kx[long], ky[long], hx[long], hy[long], height)
+        dots = [(colour, shown & (highlighted == wanted)) for colour, wanted in _DOT_KINDS]
+        if upright[0].size and painter.opacity() == 1.0:
+            upright = self._visible_upright(
+                painter, upright, long, (kx, hx, hy), dots, width, height
+            )
         line = QPen(QColor(TEXT), 1.0)
         line.setCosmetic(True)
         painter.setPen(line)
         for lines, smooth in ((slanted, True), (upright, False)):  # upright: whole pixels
-            if lines.shape[0]:
+            if lines[0].size:
                 painter.setRenderHint(QPainter.RenderHint.Antialiasing, smooth)
-                self._lines.resize(lines.shape[0])
-                self._lines.ndarray()[:] = lines
+                self._lines.resize(lines[0].size)
+                buffer = self._lines.ndarray()  # (the same memory each time: no new array)
+                for i, column in enumerate(lines):
+                    buffer[:, i] = column
                 painter.drawLines(*self._lines.drawargs())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        for colour, wanted in ((TEXT, False), (SELECTION, True)):
-            centres = _one_per_pixel(handle_px[shown & (highlighted == wanted)], width, height)
-            if centres.shape[0]:
-                self._stamp(painter, _dot(colour, painter), centres)
+        for colour, pick in dots:
+            cx, cy = _one_per_pixel(hx[pick], hy[pick], width, height)
+            if cx.size:
+                self._stamp(painter, _dot(colour, painter), cx, cy)
 
-    def _stamp(self, painter: QPainter, picture: QPixmap, centres: FloatArray) -> None:
-        """Draw the picture centred on each device point, in one drawPixmapFragments call."""
+    def _visible_upright(
+        self,
+        painter: QPainter,
+        upright: Lines,
+        long: NDArray[np.bool_],
+        ends: tuple[FloatArray, FloatArray, FloatArray],
+        dots: list[tuple[str, NDArray[np.bool_]]],
+        width: float,
+        height: float,
+    ) -> Lines:
+        """The upright handle lines (``_dense_lines``' of the handles ``long``) less those
+        wholly under their own handle's dot (``_under_own_dots``): where the dots are merged
+        one per whole pixel, and each dot picture is opaque at its core."""
+        key_x, hx, hy = ends
+        stamped = np.zeros(hx.size, dtype=bool)
+        inside = _inside(hx, hy, width, height)
+        for colour, pick in dots:
+            kind = pick & inside
+            if np.count_nonzero(kind) >= _MERGED_DOTS and _opaque_core(
+                _dot(colour, painter), self._stamp
+            ):
+                stamped |= kind
+        if not stamped.any():
+            return upright
+        rows = np.flatnonzero(long)
+        rows = rows[np.abs(hx[rows] - key_x[rows]) < 1.0]  # the upright ones, as _dense_lines
+        m = _DOT_MARGIN
+        dot_x = np.round(hx[rows] + m) - m  # where _one_per_pixel puts their dots
+        dot_y = np.round(hy[rows] + m) - m
+        edges = [0.0, height]
+        if painter.hasClipping():  # (device pixels: the painter's transform was reset)
+            for rect in painter.clipRegion():  # type: ignore[attr-defined]  # (it iterates)
+                edges += [float(rect.top()), float(rect.bottom() + 1)]
+        keep = ~_under_own_dots(upright, dot_x, dot_y, stamped[rows], edges)
+        x0, y0, x1, y1 = upright
+        return x0[keep], y0[keep], x1[keep], y1[keep]
+
+    def _stamp(self, painter: QPainter, picture: QPixmap, x: FloatArray, y: FloatArray) -> None:
+        """Draw the picture centred on each device point (x, y), in one drawPixmapFragments
+        call."""
         ratio = picture.devicePixelRatio()
-        self._fragments.resize(centres.shape[0])
+        self._fragments.resize(x.size)
         fragments = self._fragments.ndarray()
-        fragments[:, 0:2] = centres
+        fragments[:, 0] = x
+        fragments[:, 1] = y
         fragments[:, 2:4] = 0.0
         fragments[:, 4] = picture.width()
         fragments[:, 5] = picture.height()
