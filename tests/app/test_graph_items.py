@@ -4,6 +4,8 @@ a fresh item draws; it hit-tests its keys and handles."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pyqtgraph as pg
 import pytest
@@ -550,16 +552,8 @@ def test_a_dot_picture_is_found_opaque_at_its_core_only_if_it_is(qapp):
     assert not items_module._opaque_core(faint, item._stamp)
 
 
-def test_handle_lines_left_out_under_their_dots_change_no_pixel(qtbot, monkeypatch):
-    """10,000 selected keys seen whole: most upright handle lines lie under their own
-    handle's dot and are not drawn; the picture is bit for bit the one with every line, also
-    when a clip's edges cross the band of handles (a part of the plot painted)."""
-    from PySide6.QtCore import QRect
-    from PySide6.QtGui import QImage, QPainter
-    from PySide6.QtWidgets import QStyleOptionGraphicsItem
-
-    frames = np.arange(10_000.0)
-    track = Track.from_keys(frames, np.sin(frames / 30.0) + 0.3 * np.sin(frames / 7.0))
+def _dense_selection_shown(qtbot, track: Track) -> tuple[pg.PlotWidget, TrackItem]:
+    """A plot showing the whole of ``track`` with every key selected, laid out and painted."""
     widget = pg.PlotWidget()
     qtbot.addWidget(widget)
     widget.resize(700, 400)
@@ -568,23 +562,44 @@ def test_handle_lines_left_out_under_their_dots_change_no_pixel(qtbot, monkeypat
     widget.getPlotItem().getViewBox().disableAutoRange()
     item = _shown(widget, track, x_range=(-50.0, 10_050.0), y_range=(-2.0, 2.0))
     item.set_selected(frozenset(range(len(track))))
-    for _ in range(2):
+    for _ in range(2):  # laid out, the axes sized to their labels
         widget.grab()
         QApplication.processEvents()
+    return widget, item
+
+
+def _painted(widget: pg.PlotWidget, item: TrackItem, fill: int, clip: Any = None) -> np.ndarray:
+    """The item alone painted onto an image of the plot's size filled with ``fill`` (ARGB),
+    through ``clip`` if given: (height, width, 4) bytes."""
+    from PySide6.QtGui import QImage, QPainter
+    from PySide6.QtWidgets import QStyleOptionGraphicsItem
+
+    image = QImage(widget.viewport().size(), QImage.Format.Format_ARGB32_Premultiplied)
+    image.fill(fill)
+    painter = QPainter(image)
+    if clip is not None:
+        painter.setClipRect(clip)
+    painter.setTransform(item.deviceTransform(widget.viewportTransform()))
+    option = QStyleOptionGraphicsItem()
+    option.exposedRect = item.boundingRect()
+    item.paint(painter, option)
+    painter.end()
+    bits = np.frombuffer(image.constBits(), dtype=np.uint8)
+    return bits.reshape(image.height(), image.width(), 4).copy()
+
+
+def test_handle_lines_left_out_under_their_dots_change_no_pixel(qtbot, monkeypatch):
+    """10,000 selected keys seen whole: most upright handle lines lie under their own
+    handle's dot and are not drawn; the picture is bit for bit the one with every line, also
+    when a clip's edges cross the band of handles (a part of the plot painted)."""
+    from PySide6.QtCore import QRect
+
+    frames = np.arange(10_000.0)
+    track = Track.from_keys(frames, np.sin(frames / 30.0) + 0.3 * np.sin(frames / 7.0))
+    widget, item = _dense_selection_shown(qtbot, track)
 
     def picture(clip: QRect | None) -> np.ndarray:
-        image = QImage(widget.viewport().size(), QImage.Format.Format_ARGB32_Premultiplied)
-        image.fill(0xFF202020)
-        painter = QPainter(image)
-        if clip is not None:
-            painter.setClipRect(clip)
-        painter.setTransform(item.deviceTransform(widget.viewportTransform()))
-        option = QStyleOptionGraphicsItem()
-        option.exposedRect = item.boundingRect()
-        item.paint(painter, option)
-        painter.end()
-        bits = np.frombuffer(image.constBits(), dtype=np.uint8)
-        return bits.reshape(image.height(), image.width(), 4).copy()
+        return _painted(widget, item, 0xFF202020, clip)
 
     drawn = []
     visible = TrackItem._visible_upright
@@ -608,35 +623,13 @@ def test_dense_selected_handles_light_the_pixels_drawing_each_one_lights(qtbot, 
     """10,000 selected keys of a wavy curve seen whole: their handle lines drawn upright through
     pixel centres and their dots one per pixel hit draw (to a pixel) the picture of every line
     and dot drawn as it is."""
-    from PySide6.QtGui import QImage, QPainter
-    from PySide6.QtWidgets import QStyleOptionGraphicsItem
 
     frames = np.arange(10_000.0)
     track = Track.from_keys(frames, np.sin(frames / 30.0) + 0.5 * np.sin(frames / 2.3))
-    widget = pg.PlotWidget()
-    qtbot.addWidget(widget)
-    widget.resize(700, 400)
-    widget.show()
-    qtbot.waitExposed(widget)
-    box = widget.getPlotItem().getViewBox()
-    box.disableAutoRange()
-    item = _shown(widget, track, x_range=(-50.0, 10_050.0), y_range=(-2.0, 2.0))
-    item.set_selected(frozenset(range(len(track))))
-    for _ in range(2):  # laid out, the axes sized to their labels
-        widget.grab()
-        QApplication.processEvents()
+    widget, item = _dense_selection_shown(qtbot, track)
 
     def picture() -> np.ndarray:
-        image = QImage(widget.viewport().size(), QImage.Format.Format_ARGB32_Premultiplied)
-        image.fill(0)
-        painter = QPainter(image)
-        painter.setTransform(item.deviceTransform(widget.viewportTransform()))
-        option = QStyleOptionGraphicsItem()
-        option.exposedRect = item.boundingRect()
-        item.paint(painter, option)
-        painter.end()
-        bits = np.frombuffer(image.constBits(), dtype=np.uint8)
-        return bits.reshape(image.height(), image.width(), 4)[..., 3] > 0
+        return _painted(widget, item, 0)[..., 3] > 0
 
     merged = []
     original = items_module._dense_lines
