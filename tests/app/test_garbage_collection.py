@@ -30,8 +30,8 @@ def test_the_editor_collects_cycles_from_its_event_loop_not_whenever_python_like
         junk = [[] for _ in range(5_000)]  # past the youngest generation's threshold
         assert gone() is not None
         assert collector.timer.isActive() and collector.timer.interval() == 50
-        with qtbot.waitSignal(collector.timer.timeout, timeout=5_000):
-            pass  # the event loop's next tick: the collector's check runs before this returns
+        tick = qtbot.waitSignal(collector.timer.timeout, timeout=5_000)
+        tick.wait()  # the event loop's next tick: the collector's check ran before this returns
         assert gone() is None
         del junk
     finally:

@@ -62,15 +62,20 @@ def _random_edit(rng: np.random.Generator, track: Track) -> TrackEdit | None:
         return None
 
 
-@pytest.fixture
-def plot(qtbot):
+def _new_plot(qtbot, width: int = 800) -> pg.PlotWidget:
+    """A shown plot, width × 400 pixels, that ranges only where a test says."""
     widget = pg.PlotWidget()
     qtbot.addWidget(widget)
-    widget.resize(800, 400)
+    widget.resize(width, 400)
     widget.show()
     qtbot.waitExposed(widget)
     widget.getPlotItem().getViewBox().disableAutoRange()
     return widget
+
+
+@pytest.fixture
+def plot(qtbot):
+    return _new_plot(qtbot)
 
 
 def _shown(plot, track: Track, x_range=(-10.0, 60.0), y_range=(-20.0, 20.0)) -> TrackItem:
@@ -554,12 +559,7 @@ def test_a_dot_picture_is_found_opaque_at_its_core_only_if_it_is(qapp):
 
 def _dense_selection_shown(qtbot, track: Track) -> tuple[pg.PlotWidget, TrackItem]:
     """A plot showing the whole of ``track`` with every key selected, laid out and painted."""
-    widget = pg.PlotWidget()
-    qtbot.addWidget(widget)
-    widget.resize(700, 400)
-    widget.show()
-    qtbot.waitExposed(widget)
-    widget.getPlotItem().getViewBox().disableAutoRange()
+    widget = _new_plot(qtbot, 700)
     item = _shown(widget, track, x_range=(-50.0, 10_050.0), y_range=(-2.0, 2.0))
     item.set_selected(frozenset(range(len(track))))
     for _ in range(2):  # laid out, the axes sized to their labels
