@@ -301,12 +301,10 @@ def _meets(
     return False
 
 
-def _segments_path(a: FloatArray, b: FloatArray) -> Any:
-    """One QPainterPath of the 2-D segments a[i]–b[i] (pyqtgraph builds it from the arrays)."""
-    xy = np.empty((2 * a.shape[0], 2))
-    xy[0::2] = a
-    xy[1::2] = b
-    return pg.arrayToQPath(xy[:, 0], xy[:, 1], connect="pairs", finiteCheck=False)
+def draw_segments(painter: QPainter, a: FloatArray, b: FloatArray) -> None:
+    """Draw the 2-D segments a[i]–b[i] with the painter's (cosmetic) pen: ``draw_lines``, the
+    same pixels as a QPainterPath of them, without building one."""
+    draw_lines(painter, np.concatenate([a, b], axis=1))
 
 
 def draw_lines(painter: QPainter, lines: FloatArray) -> None:
@@ -743,7 +741,7 @@ class ScenePainter:
                 mask = (kinds == code) & (levels == level)
                 if mask.any():
                     painter.setPen(_pen(colour, strength[code] * (0.25 + 0.25 * level)))
-                    painter.drawPath(_segments_path(pa[mask], pb[mask]))
+                    draw_segments(painter, pa[mask], pb[mask])
 
     def _draw_paths(
         self, painter: QPainter, view: View, paths: dict[str, FloatArray], highlight: bool = True
@@ -758,13 +756,13 @@ class ScenePainter:
                 continue
             if name == selected:
                 painter.setPen(_selected_path_pen())
-                painter.drawPath(_segments_path(pa, pb))
+                draw_segments(painter, pa, pb)
             else:
                 plain.append((pa, pb))
         if plain:
             painter.setPen(_pen(_PATH_COLOR, 1.0))
             starts, ends = zip(*plain, strict=True)
-            painter.drawPath(_segments_path(np.concatenate(starts), np.concatenate(ends)))
+            draw_segments(painter, np.concatenate(starts), np.concatenate(ends))
 
     def _draw_ticks(
         self,
@@ -801,9 +799,7 @@ class ScenePainter:
             mask = keep & (chosen == highlighted)
             if mask.any():
                 painter.setPen(_pen(colour, 0.6))
-                painter.drawPath(
-                    _segments_path(centre[mask] - across[mask], centre[mask] + across[mask])
-                )
+                draw_segments(painter, centre[mask] - across[mask], centre[mask] + across[mask])
 
     def _timing_ticks_local(self, obj: Any) -> tuple[FloatArray, FloatArray, Any] | None:
         """(frames (F,), points (F, 3, 3): on the path at each frame and a little before and
@@ -949,7 +945,7 @@ class ScenePainter:
         selected = self.source.selected_object == camera.name
         painter.setPen(_pen(theme.SELECTION if selected else camera.colour, 0.9))
         if pa.shape[0]:
-            painter.drawPath(_segments_path(pa, pb))
+            draw_segments(painter, pa, pb)
         ((x, y),) = view.project(np.asarray(position)[None])[0].tolist()
         self._draw_labels(painter, [(camera.name, x, y)], camera.name if selected else None)
 
@@ -1071,7 +1067,7 @@ class ScenePainter:
                 mask = axis_of == axis
                 if mask.any():
                     painter.setPen(_pen(colour))
-                    painter.drawPath(_segments_path(pa[mask], pb[mask]))
+                    draw_segments(painter, pa[mask], pb[mask])
         placed = zip(names, view.project(origins)[0].tolist(), strict=True)
         labels = [(name, x, y) for name, (x, y) in placed]
         labels.sort(key=lambda label: label[0] != selected)  # the selected one's always shows

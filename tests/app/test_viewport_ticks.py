@@ -324,7 +324,7 @@ def test_the_ticks_are_drawn_from_their_line_rows_with_the_pixels_of_one_path_pe
 ):
     from PySide6.QtGui import QImage, QPainter
 
-    from app.views.scene_painter import _segments_path, _speed_pens
+    from app.views.scene_painter import _speed_pens
 
     viewport = _show(qtbot, document)
     ticks = viewport.drawn_ticks
@@ -353,6 +353,50 @@ def test_the_ticks_are_drawn_from_their_line_rows_with_the_pixels_of_one_path_pe
         for index in np.unique(ticks.bins[finite]):
             mask = finite & (ticks.bins == index)
             painter.setPen(pens[int(index)])
-            painter.drawPath(_segments_path(ticks.ends[0::2][mask], ticks.ends[1::2][mask]))
+            painter.drawPath(_path_of_segments(ticks.ends[0::2][mask], ticks.ends[1::2][mask]))
 
     assert image(lambda p: viewport.painter.draw_timing_ticks(p, ticks)) == image(as_paths)
+
+
+def _path_of_segments(a: np.ndarray, b: np.ndarray):
+    """The oracle: one QPainterPath of the segments a[i]–b[i] (pyqtgraph builds it)."""
+    import pyqtgraph as pg
+
+    xy = np.empty((2 * a.shape[0], 2))
+    xy[0::2], xy[1::2] = a, b
+    return pg.arrayToQPath(xy[:, 0], xy[:, 1], connect="pairs", finiteCheck=False)
+
+
+@pytest.mark.parametrize("width, alpha", [(1.0, 1.0), (1.0, 0.45), (1.6, 1.0)])
+def test_segments_are_drawn_with_the_pixels_of_one_path_of_them(qtbot, width, alpha):
+    """The viewport draws grid, axes, paths, ticks and the camera with ``draw_segments``:
+    antialiased, crossing, touching end to end and sub-pixel short, each pixel as a stroked
+    path of the same segments lights it."""
+    from app.views.scene_painter import _make_pen, draw_segments
+
+    rng = np.random.default_rng(7)
+    pen = _make_pen("#e06060", alpha)
+    pen.setWidthF(width)
+    for trial in range(30):
+        if trial % 2:
+            points = np.cumsum(rng.normal(0.0, 9.0, (60, 2)), axis=0) + 120.0
+            a, b = points[:-1], points[1:]
+        else:
+            a = rng.uniform(-40.0, 280.0, (40, 2))
+            b = a + rng.normal(0.0, 30.0 if trial % 4 else 0.8, (40, 2))
+        as_path = _segments_image(pen, lambda p, a=a, b=b: p.drawPath(_path_of_segments(a, b)))
+        as_lines = _segments_image(pen, lambda p, a=a, b=b: draw_segments(p, a, b))
+        assert as_path == as_lines, trial
+
+
+def _segments_image(pen, draw):
+    from PySide6.QtGui import QColor, QImage, QPainter
+
+    image = QImage(240, 240, QImage.Format.Format_RGB32)
+    image.fill(QColor("#202225"))
+    painter = QPainter(image)
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    painter.setPen(pen)
+    draw(painter)
+    painter.end()
+    return image
