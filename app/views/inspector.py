@@ -48,6 +48,7 @@ from app.views.look_section import LookSection
 from app.views.motion_panel import MotionPanel
 from app.views.number_field import NumberField, inspector_field
 from app.views.rotation_key_box import RotationKeyBox
+from app.views.value_label import ValueLabel
 from core.expressions import ExpressionError, parse
 from core.scene import POSITION_CHANNELS
 from core.track import INTERPOLATIONS, TANGENT_MODES, TrackEdit
@@ -99,13 +100,15 @@ class Inspector(QWidget):
         form = QFormLayout(self.object_box)
         form.setRowWrapPolicy(QFormLayout.RowWrapPolicy.WrapLongRows)
         form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
-        self.name_label = QLabel()
-        self.parent_label = QLabel()
-        self.position_label = QLabel()
-        self.timing_label = QLabel()
-        self.orientation_label = QLabel()
-        self.length_label = QLabel()
-        self.world_label = QLabel()
+        # Their texts change at every frame or drag step: labels that are laid out again only
+        # when the new text needs other room.
+        self.name_label = ValueLabel()
+        self.parent_label = ValueLabel()
+        self.position_label = ValueLabel()
+        self.timing_label = ValueLabel()
+        self.orientation_label = ValueLabel()
+        self.length_label = ValueLabel()
+        self.world_label = ValueLabel()
         self._object_labels = (
             self.name_label,
             self.parent_label,
@@ -115,9 +118,6 @@ class Inspector(QWidget):
             self.length_label,
             self.world_label,
         )
-        for label in self._object_labels:
-            label.setWordWrap(True)
-            label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         form.addRow("Name", self.name_label)
         form.addRow("Parent", self.parent_label)
         form.addRow("Position", self.position_label)
