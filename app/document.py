@@ -121,6 +121,9 @@ from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDel
 __all__ = ["Document", "History", "LiveEdit", "Selection", "SelectionInput"]
 
 POSE_WORK_SECONDS = 0.004
+VALUES_AHEAD = 256
+"""While playing, an object's place or track asked for at the current frame is evaluated for
+this many of the planned frames in one vectorised pass (it costs about what one frame does)."""
 """The most one idle-time turn spends evaluating planned frames (``Document.plan_poses``)."""
 
 SelectionInput = Mapping[tuple[str, str], Iterable[int]]
@@ -192,6 +195,8 @@ class Document(QObject):
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
         self._at_frame: dict[tuple[str, str], Any] = {}  # values at the current frame (below)
+        self._ahead: dict[tuple[str, str], dict[float, Any]] = {}  # at the planned frames
+        self._upcoming: tuple[float, ...] = ()  # playback's plan (``plan_poses``)
         self._pose_work = QTimer(self)  # evaluates planned frames in idle moments
         self._pose_work.setInterval(0)
         self._pose_work.timeout.connect(self._work_on_poses)
@@ -258,6 +263,7 @@ class Document(QObject):
         """The frames about to be shown, in order (playback's next ones): evaluated ahead, a
         few milliseconds at a time when the editor is idle (``app.pose_cache``)."""
         self._poses.plan(self._scene, frames)
+        self._upcoming = tuple(float(f) for f in frames)
         if not self._pose_work.isActive():
             self._pose_work.start()
 
@@ -268,25 +274,37 @@ class Document(QObject):
     def local_position(self, name: str) -> Any:
         """The object's ``local_position`` at the current frame (3,), keyed values only; the
         path view, the inspector and others ask for it at every frame: evaluated once until
-        the frame or anything in the scene changes. Treat it as read-only."""
-        key = ("local", name)
-        place = self._at_frame.get(key)
-        if place is None:
-            place = self._at_frame[key] = self.scene_object(name).local_position(
-                self._current_frame
-            )
-        return place
+        the frame or anything in the scene changes (while playing, for the planned frames at
+        once: ``VALUES_AHEAD``). Treat it as read-only."""
+        obj = self.scene_object(name)
+        return self._at_current(("local", name), obj.local_position)
 
     def keyed_value(self, name: str, channel: str) -> float:
         """The object's track ``channel`` at the current frame (its keys, not an unkeyed value),
         remembered as ``local_position`` is."""
-        key = (name, channel)
+        track = self.scene_object(name).tracks[channel]
+        return float(self._at_current((name, channel), track.evaluate).reshape(-1)[0])
+
+    def _at_current(self, key: tuple[str, str], evaluate: Callable[[Any], Any]) -> Any:
+        """evaluate(current frame), remembered under key until the frame or the scene changes.
+        A frame playback planned is evaluated with the planned frames after it, in one pass."""
         value = self._at_frame.get(key)
-        if value is None:
-            track = self.scene_object(name).tracks[channel]
-            value = self._at_frame[key] = float(
-                np.asarray(track.evaluate(self._current_frame)).reshape(-1)[0]
-            )
+        if value is not None:
+            return value
+        frame = self._current_frame
+        ahead = self._ahead.get(key)
+        if ahead is None or frame not in ahead:
+            frames = self._upcoming
+            if frame in frames:
+                start = frames.index(frame)
+                frames = frames[start : start + VALUES_AHEAD]
+                values = np.asarray(evaluate(np.array(frames)))
+                if len(self._ahead) > 64:  # objects selected one after another while playing
+                    self._ahead.clear()
+                ahead = self._ahead[key] = dict(zip(frames, values, strict=True))
+            else:
+                ahead = {frame: np.asarray(evaluate(frame))}
+        value = self._at_frame[key] = ahead[frame]
         return value
 
     def set_current_frame(self, frame: float) -> None:
@@ -554,6 +572,7 @@ class Document(QObject):
         self._scene = scene
         self._poses.changed()
         self._at_frame.clear()
+        self._ahead.clear()
         self._drop_pending(lambda _key: True, emit=False)
         self._file_path = path
         self._selected_object = None
@@ -650,6 +669,7 @@ class Document(QObject):
         elif change.objects:
             self._poses.changed(change.objects)
         self._at_frame.clear()
+        self._ahead.clear()
         self._pending_poses = None
         self._follow_pending(change)
         self.changed.emit(change)

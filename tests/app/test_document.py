@@ -1175,6 +1175,42 @@ def test_local_position_and_keyed_value_follow_frames_edits_undo_and_new_scenes(
     same()
 
 
+def test_while_playing_local_position_and_keyed_value_are_evaluated_for_the_planned_frames(
+    doc, monkeypatch
+):
+    """Playback plans frames 11…40 at frame 10: the ball's place and x track are evaluated for
+    the planned frames in one pass each, not once a frame, to a single frame's evaluation's
+    values; an edit while playing is shown at the next frame."""
+    ball = doc.scene.objects["ball"]
+    track = ball.tracks["x"]
+    frames = [float(f) for f in range(11, 41)]
+    places = [ball.local_position(f) for f in frames]
+    xs = [float(track.evaluate(f)) for f in frames]
+    sizes: list[int] = []
+    evaluate = type(track).evaluate
+
+    def counted(self, at, *args, **kwargs):
+        sizes.append(int(np.size(at)))
+        return evaluate(self, at, *args, **kwargs)
+
+    monkeypatch.setattr(type(track), "evaluate", counted)
+    doc.set_current_frame(10.0)
+    doc.plan_poses(frames)
+    for frame, place, x in zip(frames, places, xs, strict=True):
+        doc.set_current_frame(frame)
+        np.testing.assert_allclose(doc.local_position("ball"), place, rtol=1e-12, atol=1e-12)
+        assert doc.keyed_value("ball", "x") == pytest.approx(x, rel=1e-12, abs=1e-12)
+    assert sizes and set(sizes) == {len(frames)}  # tracks evaluated once, for every frame planned
+    monkeypatch.undo()
+    edit = doc.begin_edit("Move 1 key", "ball", "x")
+    edit.apply(lambda t: t.move_keys([1], 0.0, 5.0))
+    edit.commit()
+    moved = doc.scene.objects["ball"]
+    doc.set_current_frame(12.0)  # planned before the edit: evaluated again, with it
+    np.testing.assert_allclose(doc.local_position("ball"), moved.local_position(12.0), atol=1e-12)
+    assert doc.keyed_value("ball", "x") == pytest.approx(float(moved.tracks["x"].evaluate(12.0)))
+
+
 def test_world_poses_after_an_edit_re_evaluates_only_what_changed(doc, monkeypatch):
     doc.set_current_frame(10.0)
     doc.world_poses()
