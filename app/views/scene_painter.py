@@ -346,6 +346,10 @@ class ScenePainter:
         self._path_serials: dict[str, int] = {}
         self._serial = 0
         self._live_paths: set[str] = set()
+        # name → (view key, points, their clipped segments): a path that did not move or change
+        # is not clipped again while the view stays (a still, selected path at every frame).
+        self._clipped: dict[str, tuple[tuple, FloatArray, tuple[FloatArray, FloatArray]]] = {}
+        self._camera_drawn: tuple[tuple, FloatArray, FloatArray, float, float] | None = None
         self._layer: QPixmap | None = None
         self._layer_key: tuple | None = None
         self._layer_contents: tuple = ()
@@ -750,8 +754,17 @@ class ScenePainter:
         the accent colour, a little wider: drawn over the layer's plain line it hides it)."""
         selected = self.source.selected_object if highlight else None
         plain: list[tuple[FloatArray, FloatArray]] = []
+        key = _view_key(view)
+        clipped = self._clipped
+        if len(clipped) > 4 * len(paths) + 64:  # names gone from the scene
+            clipped.clear()
         for name, points in paths.items():
-            pa, pb = view.clip_polyline(points)
+            kept = clipped.get(name)
+            if kept is not None and kept[1] is points and kept[0] == key:
+                pa, pb = kept[2]
+            else:
+                pa, pb = view.clip_polyline(points)
+                clipped[name] = (key, points, (pa, pb))
             if pa.shape[0] == 0:
                 continue
             if name == selected:
@@ -920,33 +933,39 @@ class ScenePainter:
         camera: Any,
         frame: float,
     ) -> None:
-        aspect = max(view.width, 1) / max(view.height, 1)
-        scale *= camera.size
-        depth = FRUSTUM_DEPTH * scale * self._boost(view, position, FRUSTUM_DEPTH * scale)
-        hh = depth * math.tan(math.radians(camera.fov_at(frame)) / 2.0)
-        hw = hh * aspect
-        local = np.array(
-            [
-                [0.0, 0.0, 0.0],
-                [-hw, -hh, -depth],
-                [hw, -hh, -depth],
-                [hw, hh, -depth],
-                [-hw, hh, -depth],
-                [-0.5 * hw, 1.15 * hh, -depth],
-                [0.5 * hw, 1.15 * hh, -depth],
-                [0.0, 1.6 * hh, -depth],
-            ]
-        )
-        world = position + rotate_vectors(q.as_array(), local)
-        edges = [(0, 1), (0, 2), (0, 3), (0, 4), (1, 2), (2, 3), (3, 4), (4, 1)]
-        edges += [(5, 6), (6, 7), (7, 5)]  # the "up" triangle above the frame
-        idx = np.array(edges)
-        pa, pb = view.clip_segments(world[idx[:, 0]], world[idx[:, 1]])
+        fov = camera.fov_at(frame)
+        key = (_view_key(view), np.asarray(position).tobytes(), tuple(q), scale, camera.size, fov)
+        drawn = self._camera_drawn
+        if drawn is None or drawn[0] != key:  # else a still camera in a still view: as before
+            aspect = max(view.width, 1) / max(view.height, 1)
+            scale *= camera.size
+            depth = FRUSTUM_DEPTH * scale * self._boost(view, position, FRUSTUM_DEPTH * scale)
+            hh = depth * math.tan(math.radians(fov) / 2.0)
+            hw = hh * aspect
+            local = np.array(
+                [
+                    [0.0, 0.0, 0.0],
+                    [-hw, -hh, -depth],
+                    [hw, -hh, -depth],
+                    [hw, hh, -depth],
+                    [-hw, hh, -depth],
+                    [-0.5 * hw, 1.15 * hh, -depth],
+                    [0.5 * hw, 1.15 * hh, -depth],
+                    [0.0, 1.6 * hh, -depth],
+                ]
+            )
+            world = position + rotate_vectors(q.as_array(), local)
+            edges = [(0, 1), (0, 2), (0, 3), (0, 4), (1, 2), (2, 3), (3, 4), (4, 1)]
+            edges += [(5, 6), (6, 7), (7, 5)]  # the "up" triangle above the frame
+            idx = np.array(edges)
+            pa, pb = view.clip_segments(world[idx[:, 0]], world[idx[:, 1]])
+            ((x, y),) = view.project(np.asarray(position)[None])[0].tolist()
+            self._camera_drawn = drawn = (key, pa, pb, x, y)
+        _, pa, pb, x, y = drawn
         selected = self.source.selected_object == camera.name
         painter.setPen(_pen(theme.SELECTION if selected else camera.colour, 0.9))
         if pa.shape[0]:
             draw_segments(painter, pa, pb)
-        ((x, y),) = view.project(np.asarray(position)[None])[0].tolist()
         self._draw_labels(painter, [(camera.name, x, y)], camera.name if selected else None)
 
     def _boost(self, view: View, position: FloatArray, size: float) -> float:

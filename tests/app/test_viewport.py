@@ -661,3 +661,42 @@ def test_a_bank_key_edit_that_leaves_the_current_pose_repaints_nothing(qtbot):
     paints.stop()
     _, turned = viewport.drawn_poses["spinner"]
     assert turned == document.scene.evaluate(1.0)["spinner"][1]
+
+
+def test_kept_clipped_paths_and_camera_lines_are_never_stale(qtbot, viewport, document):
+    """A still path's clipped segments and the camera's frustum are kept while neither they
+    nor the view move: after frame changes, a selection, an orbit and edits of a path and of
+    the camera, what the viewport drew them from is what a new viewport of the same view
+    computes. (Whole images are not compared: the timed path's ticks of a viewport that has
+    played frames may differ from a new one's in the last bits of a few tick ends.)"""
+    import dataclasses
+
+    from core.scene import FOV_CHANNEL
+
+    def same_as_a_new_viewport() -> None:
+        fresh = _show(qtbot, document)
+        fresh.orbit = dataclasses.replace(viewport.orbit)
+        for view in (viewport, fresh):
+            view.repaint()
+        kept, new = viewport.painter, fresh.painter
+        assert kept._camera_drawn is not None
+        np.testing.assert_array_equal(kept._camera_drawn[1], new._camera_drawn[1])
+        np.testing.assert_array_equal(kept._camera_drawn[2], new._camera_drawn[2])
+        assert kept._camera_drawn[3:] == new._camera_drawn[3:]
+        assert kept._clipped["cart"][0] == new._clipped["cart"][0]
+        for ours, theirs in zip(kept._clipped["cart"][2], new._clipped["cart"][2], strict=True):
+            np.testing.assert_array_equal(ours, theirs)
+        fresh.close()
+
+    document.set_selected_object("cart")  # a still root path, drawn highlighted
+    for frame in (10.0, 11.0):
+        document.set_current_frame(frame)
+        same_as_a_new_viewport()
+    viewport.orbit.orbit(40.0, 10.0)
+    same_as_a_new_viewport()
+    first = np.asarray(document.scene.objects["cart"].position.path.points[0], dtype=float)
+    document.move_path_point("cart", 0, first + np.array([3.0, 0.0, 1.0]))
+    same_as_a_new_viewport()
+    camera = document.scene.camera.name
+    document.set_channel_value(camera, FOV_CHANNEL, 25.0)
+    same_as_a_new_viewport()
