@@ -5,7 +5,9 @@ A QLabel asks its parent's layout to update on every new text, even when the new
 same room: in the inspector that re-lays out the whole column, ~1.4 ms a frame of playback. This
 label paints its text itself and asks for a new layout only when the new text may take other room:
 its size hints are those of the selectable QLabel it replaces, measured by one never shown.
-Right click → Copy puts the text on the clipboard (it is not selectable by mouse).
+Right click → Copy puts the text on the clipboard (it is not selectable by mouse). (A one-line
+value over a plot, which may keep a fixed size, is ``app.views.plot_items.SteadyLabel``; this one
+wraps and narrows with its column.)
 """
 
 from __future__ import annotations
