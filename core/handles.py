@@ -70,6 +70,7 @@ __all__ = [
     "EXTRAPOLATIONS",
     "SMOOTHINGS",
     "TANGENT_MODES",
+    "HandleCache",
     "align_opposite",
     "clamp_handle_frame",
     "compute_handles",
@@ -111,6 +112,7 @@ def compute_handles(
     right: ArrayLike,
     extrapolation: tuple[str, str] | str = ("constant", "constant"),
     smoothing: str = "none",
+    cache: HandleCache | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """Return the (left, right) handles, each (k, 2) as (frame, value), of every key of a track.
 
@@ -121,7 +123,8 @@ def compute_handles(
     Keys are computed per their tangent mode (module docstring); aligned/free keys keep ``left`` and
     ``right`` (only their rows are read). Frames must be non-decreasing (equal frames count as a gap
     of 1 in auto handles, as in Blender). ``smoothing`` is one of ``SMOOTHINGS``: "none" (the
-    classic auto handles) or "continuous-acceleration" (module docstring).
+    classic auto handles) or "continuous-acceleration" (module docstring). ``cache``: what an
+    earlier call on the same key frames found from the frames alone, reused (``HandleCache``).
     """
     f = _as_column(frames, "frames")
     k = f.size
@@ -147,10 +150,11 @@ def compute_handles(
 
     modes = {name: codes == code for code, name in enumerate(TANGENT_MODES)}
     kept = modes["aligned"] | modes["free"]
+    rows = np.flatnonzero(kept)  # (only their stored handles are read)
     for name, stored in (("left", stored_left), ("right", stored_right)):
-        finite = np.isfinite(stored).all(axis=1)
-        if np.any(kept & ~finite):
-            bad = int(np.argmax(kept & ~finite))
+        finite = np.isfinite(stored[rows]).all(axis=1)
+        if not finite.all():
+            bad = int(rows[np.argmin(finite)])
             raise ValueError(
                 f"{name}[{bad}]: expected finite handles for an aligned or free key, "
                 f"got {stored[bad].tolist()}"
@@ -172,13 +176,15 @@ def compute_handles(
 
     is_auto = modes["auto"] | modes["auto-clamped"]
     wrap = before in _CYCLIC and after in _CYCLIC and bool(is_auto[0] and is_auto[-1])
-    px, py, nx, ny = _neighbours(f, v, wrap)
+    spacing = cache.spacing(f, wrap, smooth) if cache is not None else _Spacing(f, wrap, smooth)
+    px, nx = spacing.px, spacing.nx
+    py, ny = _neighbour_values(v, wrap)
     has_both = np.ones(k, dtype=bool)
     if not wrap:
         has_both[[0, -1]] = False
 
     auto_left, auto_right, extremum = _auto_handles(
-        f, v, px, py, nx, ny, modes["auto-clamped"] & has_both, smooth
+        spacing, v, py, ny, modes["auto-clamped"] & has_both
     )
 
     ends_flat = np.zeros(k, dtype=bool)
@@ -332,85 +338,149 @@ def correct_segment(
 # --- helpers -----------------------------------------------------------------------------------
 
 
-def _neighbours(
-    f: FloatArray, v: FloatArray, wrap: bool
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Previous and next key of every key: real ones, wrapped ones or mirrored phantoms."""
-    px = np.empty_like(f)
+class HandleCache:
+    """What ``compute_handles`` found from a track's key frames alone (the neighbours' frames,
+    the gaps, the auto handles' frame reach), kept for its next call on the same frames: the
+    steps of a value edit (a slider, a value drag) redo only what the values decide.
+
+    The frames are compared with a copy kept here, so a changed frame is never served stale.
+    """
+
+    __slots__ = ("_entry",)
+
+    def __init__(self) -> None:
+        self._entry: tuple[FloatArray, bool, bool, _Spacing] | None = None
+
+    def spacing(self, frames: FloatArray, wrap: bool, smooth: bool) -> _Spacing:
+        """The frame-only part of the handles for these frames (found again if they differ)."""
+        entry = self._entry
+        if entry is not None:
+            kept, kept_wrap, kept_smooth, found = entry
+            if (kept_wrap, kept_smooth) == (wrap, smooth) and np.array_equal(kept, frames):
+                return found
+        found = _Spacing(frames, wrap, smooth)
+        self._entry = (frames.copy(), wrap, smooth, found)
+        return found
+
+
+class _Spacing:
+    """Per key, from the frames alone: the previous and next key's frames (real, wrapped or
+    mirrored phantoms) and the auto handles' frame geometry (``_auto_handles``)."""
+
+    __slots__ = (
+        "f",
+        "gap_a",
+        "gap_b",
+        "left_x",
+        "nx",
+        "px",
+        "reach_a",
+        "reach_b",
+        "reach_left",
+        "reach_right",
+        "right_x",
+        "usable",
+    )
+
+    def __init__(self, f: FloatArray, wrap: bool, smooth: bool) -> None:
+        px = np.empty_like(f)
+        nx = np.empty_like(f)
+        px[1:] = f[:-1]
+        nx[:-1] = f[1:]
+        if wrap:
+            shift_x = f[-1] - f[0]
+            px[0] = f[-2] - shift_x
+            nx[-1] = f[1] + shift_x
+        else:
+            px[0] = 2.0 * f[0] - f[1]
+            nx[-1] = 2.0 * f[-1] - f[-2]
+        ax = f - px
+        bx = nx - f
+        gap_a = np.where(ax == 0.0, 1.0, ax)
+        gap_b = np.where(bx == 0.0, 1.0, bx)
+        tx = bx / gap_b + ax / gap_a
+        if smooth:
+            norm = np.full_like(f, 6.0)
+            capped_a, capped_b = gap_a, gap_b
+        else:
+            norm = tx * _AUTO_FACTOR
+            capped_a = np.minimum(gap_a, _GAP_CAP * gap_b)
+            capped_b = np.minimum(gap_b, _GAP_CAP * capped_a)
+        reach_a = np.zeros_like(f)
+        reach_b = np.zeros_like(f)
+        usable = norm != 0.0  # both gaps zero: zero-length handles (Blender keeps the old ones)
+        np.divide(capped_a, norm, out=reach_a, where=usable)
+        np.divide(capped_b, norm, out=reach_b, where=usable)
+        self.f, self.px, self.nx = f, px, nx
+        self.gap_a, self.gap_b = gap_a, gap_b  # (uncapped: the direction's secants)
+        self.reach_a, self.reach_b, self.usable = reach_a, reach_b, usable
+        self.left_x = f - tx * reach_a
+        self.right_x = f + tx * reach_b
+        self.reach_left = self.left_x - f  # negative
+        self.reach_right = f - self.right_x  # negative
+
+
+def _neighbour_values(v: FloatArray, wrap: bool) -> tuple[FloatArray, FloatArray]:
+    """The previous and next key's values of every key, as ``_Spacing`` finds their frames."""
     py = np.empty_like(v)
-    nx = np.empty_like(f)
     ny = np.empty_like(v)
-    px[1:], py[1:] = f[:-1], v[:-1]
-    nx[:-1], ny[:-1] = f[1:], v[1:]
+    py[1:] = v[:-1]
+    ny[:-1] = v[1:]
     if wrap:
-        shift_x, shift_y = f[-1] - f[0], v[-1] - v[0]
-        px[0], py[0] = f[-2] - shift_x, v[-2] - shift_y
-        nx[-1], ny[-1] = f[1] + shift_x, v[1] + shift_y
+        shift_y = v[-1] - v[0]
+        py[0] = v[-2] - shift_y
+        ny[-1] = v[1] + shift_y
     else:
-        px[0], py[0] = 2.0 * f[0] - f[1], 2.0 * v[0] - v[1]
-        nx[-1], ny[-1] = 2.0 * f[-1] - f[-2], 2.0 * v[-1] - v[-2]
-    return px, py, nx, ny
+        py[0] = 2.0 * v[0] - v[1]
+        ny[-1] = 2.0 * v[-1] - v[-2]
+    return py, ny
 
 
 def _auto_handles(
-    f: FloatArray,
-    v: FloatArray,
-    px: FloatArray,
-    py: FloatArray,
-    nx: FloatArray,
-    ny: FloatArray,
-    clamp: BoolArray,
-    smooth: bool = False,
+    spacing: _Spacing, v: FloatArray, py: FloatArray, ny: FloatArray, clamp: BoolArray
 ) -> tuple[FloatArray, FloatArray, BoolArray]:
     """Blender's auto handles for every key, clamped where ``clamp`` (auto-clamped, two neighbours).
 
-    With ``smooth`` (continuous acceleration) the direction is the same but each handle's frame
-    length is a third of its own gap, uncapped (calchandleNurb_intern's len = 6): the solve of
-    ``_smooth`` then sets the values. Returns (left, right, extremum): extremum marks the
-    auto-clamped keys flattened as extrema.
+    With smoothing (continuous acceleration, in ``spacing``) the direction is the same but each
+    handle's frame length is a third of its own gap, uncapped (calchandleNurb_intern's len = 6):
+    the solve of ``_smooth`` then sets the values. Returns (left, right, extremum): extremum
+    marks the auto-clamped keys flattened as extrema.
     """
-    ax, ay = f - px, v - py
-    bx, by = nx - f, ny - v
-    gap_a = np.where(ax == 0.0, 1.0, ax)
-    gap_b = np.where(bx == 0.0, 1.0, bx)
-    tx = bx / gap_b + ax / gap_a
-    ty = by / gap_b + ay / gap_a
-    if smooth:
-        norm = np.full_like(f, 6.0)
-    else:
-        norm = tx * _AUTO_FACTOR
-        gap_a = np.minimum(gap_a, _GAP_CAP * gap_b)
-        gap_b = np.minimum(gap_b, _GAP_CAP * gap_a)
-    reach_a = np.zeros_like(f)
-    reach_b = np.zeros_like(f)
-    usable = norm != 0.0  # both gaps zero: zero-length handles (Blender keeps the old ones)
-    np.divide(gap_a, norm, out=reach_a, where=usable)
-    np.divide(gap_b, norm, out=reach_b, where=usable)
-    left = np.stack([f - tx * reach_a, v - ty * reach_a], axis=1)
-    right = np.stack([f + tx * reach_b, v + ty * reach_b], axis=1)
+    ay = v - py
+    by = ny - v
+    ty = by / spacing.gap_b + ay / spacing.gap_a
+    left = np.empty((v.size, 2))
+    right = np.empty((v.size, 2))
+    left[:, 0] = spacing.left_x
+    right[:, 0] = spacing.right_x
+    left_y = v - ty * spacing.reach_a
+    right_y = v + ty * spacing.reach_b
 
-    clamped = clamp & usable
-    below_a, below_b = py - v, ny - v
-    extremum = clamped & (
-        ((below_a <= 0.0) & (below_b <= 0.0)) | ((below_a >= 0.0) & (below_b >= 0.0))
-    )
-    slope_key = clamped & ~extremum
-    rising = below_a <= 0.0
-    left_y, right_y = left[:, 1], right[:, 1]
-    left_over = slope_key & np.where(rising, py > left_y, py < left_y)
-    right_over = slope_key & np.where(rising, ny < right_y, ny > right_y)
-    left_y = np.where(left_over, py, left_y)
-    right_y = np.where(right_over, ny, right_y)
-    reach_left = left[:, 0] - f  # negative
-    reach_right = f - right[:, 0]  # negative
-    realign_right = np.zeros_like(f)
-    realign_left = np.zeros_like(f)
-    np.divide(v - left_y, reach_left, out=realign_right, where=left_over)
-    np.divide(v - right_y, reach_right, out=realign_left, where=right_over)
-    right_y = np.where(left_over, v + realign_right * reach_right, right_y)
-    left_y = np.where(right_over & ~left_over, v + realign_left * reach_left, left_y)
-    left[:, 1] = np.where(extremum, v, left_y)
-    right[:, 1] = np.where(extremum, v, right_y)
+    clamped = clamp & spacing.usable
+    if clamped.any():
+        below_a, below_b = py - v, ny - v
+        extremum = clamped & (
+            ((below_a <= 0.0) & (below_b <= 0.0)) | ((below_a >= 0.0) & (below_b >= 0.0))
+        )
+        slope_key = clamped & ~extremum
+        rising = below_a <= 0.0
+        left_over = slope_key & np.where(rising, py > left_y, py < left_y)
+        right_over = slope_key & np.where(rising, ny < right_y, ny > right_y)
+        left_y = np.where(left_over, py, left_y)
+        right_y = np.where(right_over, ny, right_y)
+        reach_left, reach_right = spacing.reach_left, spacing.reach_right
+        realign_right = np.zeros_like(v)
+        realign_left = np.zeros_like(v)
+        np.divide(v - left_y, reach_left, out=realign_right, where=left_over)
+        np.divide(v - right_y, reach_right, out=realign_left, where=right_over)
+        right_y = np.where(left_over, v + realign_right * reach_right, right_y)
+        left_y = np.where(right_over & ~left_over, v + realign_left * reach_left, left_y)
+        left_y = np.where(extremum, v, left_y)
+        right_y = np.where(extremum, v, right_y)
+    else:
+        extremum = clamped
+    left[:, 1] = left_y
+    right[:, 1] = right_y
     return left, right, extremum
 
 

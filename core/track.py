@@ -109,6 +109,7 @@ from core.handles import (
     EXTRAPOLATIONS,
     SMOOTHINGS,
     TANGENT_MODES,
+    HandleCache,
     align_opposite,
     clamp_handle_frame,
     compute_handles,
@@ -204,6 +205,8 @@ _PARAMETERS = tuple(c for c in KEY_COLUMNS if c.kind == "number" and c.default i
 _TANGENT = _COLUMN["tangent"]
 _INTERPOLATION = _COLUMN["interpolation"]
 _NATURAL_CODE = _TANGENT.code("natural")
+_ALIGNED_CODE = _TANGENT.code("aligned")
+_FREE_CODE = _TANGENT.code("free")
 _LOCAL_MIN_KEYS = 64  # shorter tracks recompute their handles and tables whole
 
 
@@ -518,6 +521,7 @@ class Track:
         "_columns",
         "_dirty",
         "_extrapolation",
+        "_handle_cache",
         "_local",
         "_names",
         "_segments",
@@ -535,6 +539,7 @@ class Track:
         self._segments: _Segments | None = None
         self._local: _Local | None = None
         self._names: dict[str, tuple[str, ...]] = {}
+        self._handle_cache = HandleCache()  # shared by copies: it checks the frames it is given
 
     # --- construction ------------------------------------------------------------------------
 
@@ -717,6 +722,7 @@ class Track:
         other._dirty = self._dirty
         other._segments = self._segments
         other._local = self._local
+        other._handle_cache = self._handle_cache
         return other
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Track:
@@ -1370,17 +1376,23 @@ class Track:
         start = self._start()
         out: Columns = {}
         for name, data in self._columns.items():
-            if name in given or name in ("left", "right"):
+            if name in given:
                 out[name] = data.copy()
-                if name in given:
-                    out[name][chosen] = given[name]
-        shift = np.zeros((count, 2))
+                out[name][chosen] = given[name]
+        # Only stored handles carry a shift: computed ones are computed again (same bits).
+        tangent = out.get("tangent", self._columns["tangent"])[chosen]
+        carried = (tangent == _ALIGNED_CODE) | (tangent == _FREE_CODE)
+        if "frames" in given:
+            carried[:] = True  # (handles must follow keys that are re-sorted or merged)
+        rows = chosen[carried]
+        shift = np.zeros((rows.size, 2))
         for axis, name in enumerate(("frames", "values")):
             if name in given:
-                shift[:, axis] = given[name] - self._columns[name][chosen]
+                shift[:, axis] = given[name][carried] - self._columns[name][rows]
         for side in ("left", "right"):
-            if side not in given:
-                out[side][chosen] += shift
+            if side not in given and rows.size and np.any(shift):
+                out[side] = self._columns[side].copy()
+                out[side][rows] += shift
         merged = {**self._columns, **out}
         k = len(self)
         if "frames" not in given:
@@ -1529,10 +1541,13 @@ class Track:
         ``changed``: the only keys whose columns differ (same keys, same order): the handles and
         tables are then recomputed next to them alone where that gives the same bits (``_Local``).
         """
-        validate.bounded(columns["frames"], "frames", validate.MAX_FRAME, "the frames")
-        for name in ("values", "left", "right"):
-            validate.bounded(columns[name], name, validate.MAX_MAGNITUDE, "the values")
         current = self._columns
+        # (a column passed back as it is was checked when it came in)
+        if columns["frames"] is not current.get("frames"):
+            validate.bounded(columns["frames"], "frames", validate.MAX_FRAME, "the frames")
+        for name in ("values", "left", "right"):
+            if columns[name] is not current.get(name):
+                validate.bounded(columns[name], name, validate.MAX_MAGNITUDE, "the values")
         # A column passed back unchanged stays shared (its record then skips comparing it).
         self._columns = {
             column.name: current[column.name]
@@ -1586,6 +1601,7 @@ class Track:
             self._right,
             self._extrapolation,
             self._smoothing,
+            self._handle_cache,
         )
         self._columns["left"] = _frozen(left)
         self._columns["right"] = _frozen(right)

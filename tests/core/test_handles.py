@@ -13,6 +13,7 @@ from scipy.interpolate import CubicSpline
 from core.handles import (
     SMOOTHINGS,
     TANGENT_MODES,
+    HandleCache,
     _solve_cyclic_tridiagonal,
     _solve_tridiagonal,
     align_opposite,
@@ -1213,3 +1214,66 @@ def test_one_extrapolation_name_means_both_sides():
         two = handles(f, v, "auto", (name, name))
         np.testing.assert_array_equal(one[0], two[0])
         np.testing.assert_array_equal(one[1], two[1])
+
+
+def _bits(pair):
+    return [np.ascontiguousarray(side).tobytes() for side in pair]
+
+
+@settings(deadline=None, max_examples=200)
+@given(
+    blender_tracks(),
+    blender_tracks(),
+    st.sampled_from(SMOOTHINGS),
+    st.sampled_from(SMOOTHINGS),
+    st.sampled_from(["same object", "equal copy", "last key moved", "other frames"]),
+)
+def test_a_handle_cache_gives_the_bits_of_an_uncached_call(first, second, smooth_1, smooth_2, how):
+    """A cache filled by one call, then used for another (the same frames with other values,
+    modes and extrapolation, or other frames), gives exactly what no cache gives, each time."""
+    f1, v1, m1, l1, r1, ex1 = first
+    f2, v2, m2, l2, r2, ex2 = second
+    k = min(len(f1), len(f2))
+    if how != "other frames":
+        f1, v1, m1, l1, r1 = f1[:k], v1[:k], m1[:k], l1[:k], r1[:k]
+        v2, m2, l2, r2 = v2[:k], m2[:k], l2[:k], r2[:k]
+        f2 = f1 if how == "same object" else f1.copy()
+        if how == "last key moved":
+            f2[-1] += 0.25
+    cache = HandleCache()
+    calls = [
+        (f1, v1, m1, ["bezier"] * len(f1), l1, r1, ex1, smooth_1),
+        (f2, v2, m2, ["bezier"] * len(f2), l2, r2, ex2, smooth_2),
+    ]
+    for args in [*calls, calls[0]]:
+        assert _bits(compute_handles(*args, cache=cache)) == _bits(compute_handles(*args))
+
+
+def test_a_handle_cache_sees_frames_changed_in_place():
+    """The cache compares the frames with its own copy: an array changed in place after a call
+    is not taken for the frames it held."""
+    frames = np.array([0.0, 1.0, 3.0, 4.0, 8.0])
+    values = np.array([0.0, 2.0, 1.0, 3.0, 0.0])
+    args = (["auto"] * 5, ["bezier"] * 5, np.zeros((5, 2)), np.zeros((5, 2)))
+    cache = HandleCache()
+    before = compute_handles(frames, values, *args, cache=cache)
+    frames[2] = 2.0
+    got = compute_handles(frames, values, *args, cache=cache)
+    assert _bits(got) == _bits(compute_handles(frames.copy(), values, *args))
+    assert not np.array_equal(got[0], before[0])
+
+
+def test_track_copies_share_a_handle_cache_without_seeing_each_others_frames():
+    """A copy whose keys moved in frame and the original edited in value alone: each gets the
+    handles a fresh track of its own keys gets (the shared cache never serves the other's)."""
+    frames = np.arange(12.0) ** 1.2
+    values = np.sin(frames)
+    track = Track.from_keys(frames, values)
+    other = track.copy()
+    other.move_keys([3, 4], 0.3, 0.0)
+    assert other.left_handles.shape == (12, 2)  # (handles computed for the moved frames)
+    track.set_keys([2, 3, 4, 5], values=[1.0, -1.0, 2.0, 0.5])
+    for live in (track, other):
+        fresh = Track.from_keys(live.frames, live.values)
+        assert live.left_handles.tobytes() == fresh.left_handles.tobytes()
+        assert live.right_handles.tobytes() == fresh.right_handles.tobytes()

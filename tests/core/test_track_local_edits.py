@@ -163,3 +163,34 @@ def test_many_values_set_keep_the_grid_of_unchanged_frames():
     track.set_keys(range(100, 900), values=np.zeros(800))
     assert track._tables().grid is grid
     _assert_same(track)
+
+
+@settings(deadline=None, max_examples=40)
+@given(long_tracks(), st.data())
+def test_values_set_carry_the_stored_handles_of_free_and_aligned_keys(track, data):
+    """``set_keys`` of values (and tangent modes) moves each given key's stored handles with
+    it: what a rebuild of the keys gives with every given key's handles shifted by hand (the
+    computed ones are computed again, whatever was stored)."""
+    k = len(track)
+    start = data.draw(st.integers(0, k - 1))
+    keys = np.arange(start, min(k, start + data.draw(st.integers(1, k))))
+    values = np.array(data.draw(st.lists(st.floats(-50.0, 50.0), min_size=keys.size,
+                                         max_size=keys.size)))  # fmt: skip
+    columns = track.to_columns()
+    left, right = np.array(columns["left"]), np.array(columns["right"])
+    shift = values - track.values[keys]
+    left[keys, 1] += shift
+    right[keys, 1] += shift
+    given = {"values": values}
+    if data.draw(st.booleans()):
+        given["tangent"] = data.draw(st.sampled_from(TANGENT_MODES))
+        for i in keys.tolist():
+            columns["tangent"][i] = given["tangent"]
+    track.set_keys(keys, **given)
+    columns["values"] = np.array(columns["values"])
+    columns["values"][keys] = values
+    columns.update(left=left, right=right)
+    expected = Track.from_columns(columns)
+    np.testing.assert_array_equal(track.left_handles, expected.left_handles)
+    np.testing.assert_array_equal(track.right_handles, expected.right_handles)
+    _assert_same(track)
