@@ -8,6 +8,7 @@ returns 0 without entering the event loop; it neither reads nor writes the saved
 
 from __future__ import annotations
 
+import ctypes
 import os
 import sys
 import time
@@ -27,13 +28,22 @@ from app.main_window import (
     problem_lines,
 )
 
-__all__ = ["DEFAULT_SIZE", "EXAMPLE_SCENE", "collect_garbage_between_events", "run_editor"]
+__all__ = [
+    "DEFAULT_SIZE",
+    "EXAMPLE_SCENE",
+    "collect_garbage_between_events",
+    "keep_freed_memory",
+    "run_editor",
+]
 
 DEFAULT_SIZE = (1280, 800)
 """Window size (pixels) of a screenshot when no size is given."""
 _PAINT_TIMEOUT = 5.0  # seconds to wait for the first paint in screenshot mode
 _SETTLE_MS = 100  # event-loop time after the first paint (deferred view updates, timers at 0)
 _collector: GarbageCollector | None = None
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3  # glibc's mallopt parameters
+_KEPT_FREE = 64 << 20  # bytes of freed heap kept for reuse, not given back to the system
+_HEAP_LARGEST = 16 << 20  # blocks up to this size come from the heap, not from fresh mappings
 
 
 def collect_garbage_between_events(interval: float = 1.0) -> GarbageCollector:
@@ -44,6 +54,21 @@ def collect_garbage_between_events(interval: float = 1.0) -> GarbageCollector:
     if _collector is None:
         _collector = GarbageCollector(interval=interval)
     return _collector
+
+
+def keep_freed_memory() -> bool:
+    """Keep freed memory in the process for the next edit step (glibc's malloc; elsewhere
+    nothing is done): by default it hands the top of the heap back after every step and takes
+    it again in the next, a few thousand fresh pages zeroed by the kernel per drag or slider
+    step on a long track (its numpy arrays of a few hundred kB). True if it was set."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (AttributeError, OSError):  # not glibc
+        return False
+    done = mallopt(_M_MMAP_THRESHOLD, _HEAP_LARGEST) == 1
+    return bool(mallopt(_M_TRIM_THRESHOLD, _KEPT_FREE) == 1 and done)
 
 
 class _PaintWatcher(QObject):
@@ -69,6 +94,7 @@ def _application() -> QApplication:
     app.setApplicationName(APPLICATION)
     theme.apply_theme(app)
     collect_garbage_between_events()
+    keep_freed_memory()
     return app
 
 

@@ -48,7 +48,7 @@ from PySide6.QtWidgets import QApplication
 
 from app import theme
 from app.document import Document
-from app.editor import collect_garbage_between_events
+from app.editor import collect_garbage_between_events, keep_freed_memory
 from app.main_window import EXAMPLE_SCENE, MainWindow
 from core.orientation import LookAtOrientation, PathOrientation
 from core.paths import make_path
@@ -479,6 +479,7 @@ def _application() -> tuple[QApplication, tuple]:
     )
     theme.apply_theme(app)
     collect_garbage_between_events()  # as the editor does
+    keep_freed_memory()
     return app, look
 
 
