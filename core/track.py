@@ -1683,8 +1683,8 @@ class Track:
             if identity and before is data:
                 continue
             differ = before != data if identity else before[kept] != data[rows]
-            if differ.ndim > 1:
-                differ = differ.any(axis=1)
+            if differ.ndim > 1:  # (handles: two columns, or-ed faster than by any)
+                differ = differ[:, 0] | differ[:, 1] if differ.shape[1] == 2 else differ.any(1)
             if name == "tangent":
                 mode |= differ
             else:
