@@ -557,6 +557,43 @@ def test_a_dot_picture_is_found_opaque_at_its_core_only_if_it_is(qapp):
     assert not items_module._opaque_core(faint, item._stamp)
 
 
+def test_stamps_after_other_pictures_and_counts_draw_what_a_fresh_item_draws(qapp):
+    """The stamps' buffer keeps each picture's columns between calls: stamping after another
+    picture (another size or pixel ratio) or more points than before draws, bit for bit, what
+    a fresh item stamping them alone draws."""
+    from PySide6.QtGui import QColor, QImage, QPainter, QPixmap
+
+    def picture(side: int, ratio: float, colour: str) -> QPixmap:
+        found = QPixmap(side, side)
+        found.setDevicePixelRatio(ratio)
+        found.fill(QColor(colour))
+        return found
+
+    def stamped(item: TrackItem, dots: QPixmap, count: int) -> np.ndarray:
+        image = QImage(120, 90, QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(0)
+        painter = QPainter(image)
+        rng = np.random.default_rng(count)
+        item._stamp(painter, dots, rng.uniform(5, 115, count), rng.uniform(5, 85, count))
+        painter.end()
+        return np.frombuffer(image.constBits(), dtype=np.uint8).copy()
+
+    def track_item() -> TrackItem:
+        return TrackItem(Track.from_keys([0.0, 1.0], [0.0, 1.0]), RED)
+
+    kept = track_item()
+    small, large, fine = picture(5, 1.0, RED), picture(9, 1.0, "#30a46c"), picture(9, 2.0, RED)
+    for dots, count in [
+        (large, 40),
+        (small, 10),
+        (small, 60),
+        (large, 30),
+        (fine, 20),
+        (large, 50),
+    ]:
+        assert np.array_equal(stamped(kept, dots, count), stamped(track_item(), dots, count))
+
+
 def _dense_selection_shown(qtbot, track: Track) -> tuple[pg.PlotWidget, TrackItem]:
     """A plot showing the whole of ``track`` with every key selected, laid out and painted."""
     widget = _new_plot(qtbot, 700)

@@ -438,6 +438,7 @@ class TrackItem(pg.GraphicsObject):
         self._rects = PrimitiveArray(QRectF, 4)
         self._lines = PrimitiveArray(QLineF, 4)
         self._fragments = PrimitiveArray(QPainter.PixmapFragment, 10)
+        self._stamped: tuple[tuple[int, int, float], int] = ((0, 0, 0.0), 0)  # (_stamp)
         self._track = track
         self._shaping = track.shaping_handles()
         self._labels: list[str] = []
@@ -1126,10 +1127,15 @@ class TrackItem(pg.GraphicsObject):
         fragments = self._fragments.ndarray()
         fragments[:, 0] = x
         fragments[:, 1] = y
-        fragments[:, 2:4] = 0.0
-        fragments[:, 4] = picture.width()
-        fragments[:, 5] = picture.height()
-        fragments[:, 6:10] = [1.0 / ratio, 1.0 / ratio, 0.0, 1.0]
+        # The other columns are the picture's: written again only for another picture's size
+        # or rows never written (the buffer is kept, its rows as last written).
+        size = (picture.width(), picture.height(), ratio)
+        if size != self._stamped[0] or x.size > self._stamped[1]:
+            fragments[:, 2:4] = 0.0
+            fragments[:, 4] = picture.width()
+            fragments[:, 5] = picture.height()
+            fragments[:, 6:10] = [1.0 / ratio, 1.0 / ratio, 0.0, 1.0]
+            self._stamped = (size, x.size)
         painter.drawPixmapFragments(*self._fragments.drawargs(), picture)  # type: ignore[call-arg]
 
     def _paint_badges(
