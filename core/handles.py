@@ -340,16 +340,18 @@ def correct_segment(
 
 class HandleCache:
     """What ``compute_handles`` found from a track's key frames alone (the neighbours' frames,
-    the gaps, the auto handles' frame reach), kept for its next call on the same frames: the
+    the gaps, the auto handles' frame reach), kept for its next calls on the same frames: the
     steps of a value edit (a slider, a value drag) redo only what the values decide.
 
-    The frames are compared with a copy kept here, so a changed frame is never served stale.
+    The frames are compared with a copy kept here, so a changed frame is never served stale;
+    the rest is kept only once the same frames came twice (a track computed once, as a loaded
+    scene's are, holds just that copy).
     """
 
     __slots__ = ("_entry",)
 
     def __init__(self) -> None:
-        self._entry: tuple[FloatArray, bool, bool, _Spacing] | None = None
+        self._entry: tuple[FloatArray, bool, bool, _Spacing | None] | None = None
 
     def spacing(self, frames: FloatArray, wrap: bool, smooth: bool) -> _Spacing:
         """The frame-only part of the handles for these frames (found again if they differ)."""
@@ -357,10 +359,12 @@ class HandleCache:
         if entry is not None:
             kept, kept_wrap, kept_smooth, found = entry
             if (kept_wrap, kept_smooth) == (wrap, smooth) and np.array_equal(kept, frames):
+                if found is None:
+                    found = _Spacing(frames, wrap, smooth)
+                    self._entry = (kept, wrap, smooth, found)
                 return found
-        found = _Spacing(frames, wrap, smooth)
-        self._entry = (frames.copy(), wrap, smooth, found)
-        return found
+        self._entry = (frames.copy(), wrap, smooth, None)
+        return _Spacing(frames, wrap, smooth)
 
 
 class _Spacing:

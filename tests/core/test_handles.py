@@ -1277,3 +1277,20 @@ def test_track_copies_share_a_handle_cache_without_seeing_each_others_frames():
         fresh = Track.from_keys(live.frames, live.values)
         assert live.left_handles.tobytes() == fresh.left_handles.tobytes()
         assert live.right_handles.tobytes() == fresh.right_handles.tobytes()
+
+
+def test_a_handle_cache_keeps_more_than_the_frames_only_once_they_came_twice():
+    """A track computed once (a loaded scene's) keeps only a copy of its frames; the frames'
+    own results are kept from their second call on, and dropped when other frames come."""
+    frames = np.array([0.0, 1.0, 3.0, 4.0])
+    args = ([0.0, 1.0, 0.0, 2.0], ["auto"] * 4, ["bezier"] * 4, np.zeros((4, 2)), np.zeros((4, 2)))
+    cache = HandleCache()
+    compute_handles(frames, *args, cache=cache)
+    assert cache._entry is not None and cache._entry[3] is None
+    compute_handles(frames.copy(), *args, cache=cache)
+    kept = cache._entry[3]
+    assert kept is not None
+    compute_handles(frames, *args, cache=cache)
+    assert cache._entry[3] is kept
+    compute_handles(frames + 1.0, *args, cache=cache)
+    assert cache._entry[3] is None
