@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QColor, QImage
 
@@ -700,3 +702,93 @@ def test_kept_clipped_paths_and_camera_lines_are_never_stale(qtbot, viewport, do
     camera = document.scene.camera.name
     document.set_channel_value(camera, FOV_CHANNEL, 25.0)
     same_as_a_new_viewport()
+
+
+def _labels_by_hand(labels, width, height, advance, line, rise):
+    """The labels' placement by its rules, every box against every one placed before: beside
+    the origin (left of it if it would leave the view), moved down a line at a time past boxes
+    it meets with _LABEL_GAP on either side, left out after LABEL_NUDGES tries."""
+    from app.views.scene_painter import _LABEL_GAP, LABEL_NUDGES
+
+    placed: dict[str, tuple[float, float, float, float]] = {}
+    for name, x, y in labels:
+        if not (-50 < x < width + 50 and -50 < y < height + 50):
+            continue
+        left = x + 9.0
+        if left + advance[name] > width - 2:
+            left = x - 9.0 - advance[name]
+        top, right = max(y - rise, 2.0), left + advance[name]
+        for _ in range(LABEL_NUDGES):
+            bottom = top + line
+            meets = [
+                box
+                for box in placed.values()
+                if box[0] < right + _LABEL_GAP
+                and left - _LABEL_GAP < box[2]
+                and box[1] < bottom
+                and top < box[3]
+            ]
+            if not meets:
+                placed[name] = (left, top, right, bottom)
+                break
+            top += line
+    return placed
+
+
+_SPREAD = st.tuples(
+    st.floats(-80.0, 480.0) | st.just(math.nan),
+    st.floats(-80.0, 330.0) | st.just(math.inf),
+    st.integers(1, 12),
+)
+_PILED = st.tuples(st.floats(150.0, 190.0), st.floats(60.0, 140.0), st.integers(1, 6))
+
+
+def _placed_labels(labels):
+    """(drawn boxes, kept origins, placement by hand) of labels drawn by a 400×250 painter."""
+    from PySide6.QtGui import QFontMetrics, QPainter
+
+    from app.views.scene_painter import ScenePainter
+
+    painter = ScenePainter(Document(Scene()))
+    font = painter._small_font()
+    metrics = QFontMetrics(font)
+    painter._size = (400.0, 250.0)
+    painter._label_style = (font.key(), metrics)
+    painter.screen_origins, painter._label_cells, painter.drawn_labels = {}, {}, {}
+    image = QImage(400, 250, QImage.Format.Format_RGB32)
+    drawing = QPainter(image)
+    drawing.setFont(font)
+    painter._draw_labels(drawing, labels, None)
+    drawing.end()
+    advance = {name: metrics.horizontalAdvance(name) for name, _, _ in labels}
+    expected = _labels_by_hand(
+        labels, 400.0, 250.0, advance, float(metrics.height()), 7.0 + metrics.ascent()
+    )
+    return painter.drawn_labels, painter.screen_origins, expected
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(_SPREAD | _PILED, max_size=80))
+def test_labels_are_placed_as_their_rules_say(qapp, points):
+    """The viewport's label placement (cells of boxes, nudges) against the rules checked
+    box by box: the same labels drawn, in the same boxes; every origin in view kept."""
+    labels = [(f"n{i}_" + "w" * length, x, y) for i, (x, y, length) in enumerate(points)]
+    drawn, origins, expected = _placed_labels(labels)
+    assert drawn == expected
+    assert set(origins) == {name for name, x, y in labels if -50 < x < 450 and -50 < y < 300}
+
+
+@pytest.mark.parametrize("apart", [-0.25, 0.0, 0.25])
+def test_a_label_a_fraction_of_a_pixel_into_another_moves_down(qapp, apart):
+    """Two labels one line apart but for ``apart`` pixels: overlapping by a quarter pixel the
+    lower one moves down a line; touching or a quarter pixel clear, it stays."""
+    from PySide6.QtGui import QFontMetrics
+
+    from app.views.scene_painter import ScenePainter
+
+    line = float(QFontMetrics(ScenePainter(Document(Scene()))._small_font()).height())
+    labels = [("upper", 150.0, 120.0), ("lower", 150.0, 120.0 + line + apart)]
+    drawn, _, expected = _placed_labels(labels)
+    assert drawn == expected
+    moved = drawn["lower"][1] - drawn["upper"][1]
+    assert moved == pytest.approx(line + apart + (line if apart < 0 else 0.0))
