@@ -40,6 +40,7 @@ __all__ = [
     "DragLine",
     "DragPoints",
     "KeyActions",
+    "PointGestures",
     "PointerDrag",
     "SteadyLabel",
     "cosmetic_pen",
@@ -128,8 +129,9 @@ def cosmetic_pen(colour: str, width: float = 1.0, style: Qt.PenStyle | None = No
     return pen
 
 
-class DragPoints(pg.ScatterPlotItem):
-    """Scatter points that report drags and clicks on a point by its index.
+class PointGestures:
+    """Drags and clicks on a point reported by its index, for an item with ``index_at`` (the
+    index of the topmost point under a position in data coordinates, or None).
 
     A press on empty space is ignored, so the view box pans or zooms as usual.
     """
@@ -144,10 +146,7 @@ class DragPoints(pg.ScatterPlotItem):
 
     def index_at(self, pos: QPointF) -> int | None:
         """The index of the topmost point under pos (data coordinates), or None."""
-        spots = self.pointsAt(pos)
-        if len(spots) == 0:
-            return None
-        return int(spots[0].index())
+        raise NotImplementedError
 
     def mouseDragEvent(self, ev: Any) -> None:
         """Start a drag on a point; report every step of it to the callback."""
@@ -182,6 +181,17 @@ class DragPoints(pg.ScatterPlotItem):
             return
         ev.accept()
         self._on_click(index, modifiers_of(ev.modifiers()))
+
+
+class DragPoints(PointGestures, pg.ScatterPlotItem):
+    """Scatter points that report drags and clicks on a point by its index (``PointGestures``)."""
+
+    def index_at(self, pos: QPointF) -> int | None:
+        """The index of the topmost point under pos (data coordinates), or None."""
+        spots = self.pointsAt(pos)
+        if len(spots) == 0:
+            return None
+        return int(spots[0].index())
 
 
 class DragLine(pg.InfiniteLine):

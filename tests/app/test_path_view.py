@@ -677,3 +677,40 @@ def test_layers_with_nothing_to_show_are_emptied_once_not_on_every_drag_step(qtb
     _drag(qtbot, view.plot.viewport(), start, start + QPoint(30, 20))
     assert not np.array_equal(_points(view, "glider"), points)
     assert cleared == []
+
+
+def test_tick_grips_take_the_presses_a_scatter_of_the_same_grips_would(qtbot):
+    """The grips are hit-tested from arrays: the oracle is a scatter item of unseen 10-px
+    symbols (what they were) over the same centres, asked at pixels around the ticks, at two
+    zooms (the reach in data units follows the zoom)."""
+    import pyqtgraph as pg
+    from PySide6.QtCore import QPointF
+
+    view = _view(qtbot, "glider", "top")
+    grips = view.layers.tick_grips
+    x, y = grips.getData()
+    assert len(x) == len(view._document.scene.default_frames()) > 100
+    oracle = pg.ScatterPlotItem(pxMode=True, size=10, pen=None, brush=pg.mkBrush(0, 0, 0, 0))
+    oracle.setData(pos=np.column_stack([x, y]))
+    view.plot.addItem(oracle)
+    rng = np.random.default_rng(7)
+    for zoom in (1.0, 0.25):
+        view.view_box.scaleBy((zoom, zoom))
+        _settle(qtbot, view)
+        rect, expected = grips.boundingRect(), oracle.boundingRect()
+        for got, want in zip(rect.getRect(), expected.getRect(), strict=True):
+            assert got == pytest.approx(want, rel=1e-9, abs=1e-9)
+        (px, py) = (v.length() for v in grips.pixelVectors())
+        picks = rng.choice(len(x), 60)
+        offsets = rng.uniform(-9.0, 9.0, (60, 2))
+        hits = 0
+        for index, (dx, dy) in zip(picks, offsets, strict=True):
+            at = QPointF(x[index] + dx * px, y[index] + dy * py)
+            spots = oracle.pointsAt(at)
+            want = int(spots[0].index()) if len(spots) else None
+            assert grips.index_at(at) == want
+            hits += want is not None
+        assert 10 < hits < 60  # both sides of the edge were asked
+    view.plot.removeItem(oracle)
+    grips.setData()
+    assert len(grips.getData()[0]) == 0 and grips.index_at(QPointF(x[0], y[0])) is None

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pyqtgraph as pg
 from numpy.typing import NDArray
-from PySide6.QtCore import QEvent, QObject, Qt
+from PySide6.QtCore import QEvent, QObject, QPointF, QRectF, Qt
 from PySide6.QtWidgets import QLabel, QWidget
 
 from app import theme
@@ -22,12 +22,13 @@ from app.views.plot_items import (
     ClickCallback,
     DragPoints,
     PointerDrag,
+    PointGestures,
     PointsCallback,
     cosmetic_pen,
 )
 from core.curve import FloatArray
 
-__all__ = ["SPEED_COLOURS", "Marker", "PathLayers", "SpeedLegend"]
+__all__ = ["GRIP_PIXELS", "SPEED_COLOURS", "Marker", "PathLayers", "SpeedLegend", "TickGrips"]
 
 SPEED_COLOURS = ("#4c9aff", "#2ec8b8", "#f5d90a", "#f76b15", "#e5484d")
 """Slow to fast (the speed-coloured path is drawn 2 px wide over the ticks: it is optional)."""
@@ -82,14 +83,7 @@ class PathLayers:
             size=15, symbol="o", pen=pg.mkPen(theme.SELECTION, width=2.5), brush=None
         )
         # Each frame tick's centre, unseen: a press there drags the tick (retimes the frame).
-        self.tick_grips = _UnseenPoints(
-            on_tick_drag if on_tick_drag is not None else _no_drag,
-            None,
-            pxMode=True,
-            size=10,
-            pen=None,
-            brush=pg.mkBrush(0, 0, 0, 0),
-        )
+        self.tick_grips = TickGrips(on_tick_drag if on_tick_drag is not None else _no_drag)
         # The frame being retimed by a tick drag: where the object is at that frame.
         self.retimed = Marker(
             size=11, symbol="d", pen=pg.mkPen(theme.SELECTION, width=1.5), brush=None
@@ -245,8 +239,9 @@ class PathLayers:
         )
         for curve in curves:
             curve.setData([], [])
-        for scatter in (self.marker, self.handles, self.points, self.tick_grips, self.retimed):
+        for scatter in (self.marker, self.handles, self.points, self.retimed):
             scatter.setData([], [])
+        self.tick_grips.setData()
 
 
 def _empty(item: Any) -> None:
@@ -257,11 +252,90 @@ def _empty(item: Any) -> None:
         item.setData([], [])
 
 
-class _UnseenPoints(DragPoints):
-    """Drag points that are hit-tested but never drawn (the frame ticks' grips: a thousand
-    transparent symbols would be painted on every repaint for nothing)."""
+GRIP_PIXELS = 11.0
+"""The side of a tick grip's square, in pixels: a press within half of it of a tick's centre (in
+x and in y) takes the tick (the square a 10-px scatter symbol of the same use covered)."""
+
+
+_HALF_DIAGONAL = 0.7072  # pyqtgraph's scatter pads its symbols by 0.7072 of their side
+
+
+class TickGrips(PointGestures, pg.GraphicsObject):
+    """Each frame tick's centre, hit-tested but never drawn: a press near one drags that tick.
+
+    It keeps the centres as two arrays, so a new set costs a copy (a scatter item of a thousand
+    invisible symbols spent milliseconds styling them on every redraw of the ticks).
+    """
+
+    def __init__(self, on_drag: PointsCallback) -> None:
+        super().__init__(on_drag)
+        self._x = np.zeros(0)
+        self._y = np.zeros(0)
+        self._extent: tuple[float, float, float, float] | None = None  # x0, x1, y0, y1
+
+    def setData(self, pos: FloatArray | Sequence[Any] = ()) -> None:
+        """Grip these centres ((F, 2) data coordinates; empty: none)."""
+        xy = np.asarray(pos, dtype=np.float64).reshape(-1, 2)
+        self.prepareGeometryChange()
+        self._x, self._y = xy[:, 0].copy(), xy[:, 1].copy()
+        self._extent = None
+        if len(xy):
+            (x0, y0), (x1, y1) = np.nanmin(xy, axis=0), np.nanmax(xy, axis=0)
+            self._extent = float(x0), float(x1), float(y0), float(y1)
+        self.informViewBoundsChanged()
+
+    def getData(self) -> tuple[FloatArray, FloatArray]:
+        """The centres' x and y."""
+        return self._x, self._y
+
+    def index_at(self, pos: QPointF) -> int | None:
+        """The last centre whose grip square holds pos (data coordinates), or None."""
+        half_x, half_y = self._half_grip()
+        hit = (np.abs(self._x - pos.x()) < half_x) & (np.abs(self._y - pos.y()) < half_y)
+        found = np.flatnonzero(hit)
+        return int(found[-1]) if len(found) else None
+
+    def _half_grip(self) -> tuple[float, float]:
+        """Half a grip's side in data units along x and y (0 while the view has no size)."""
+        px, py = self.pixelVectors()
+        lengths = [0.0 if v is None else v.length() for v in (px, py)]
+        return GRIP_PIXELS / 2 * lengths[0], GRIP_PIXELS / 2 * lengths[1]
+
+    def dataBounds(
+        self, ax: int, frac: float = 1.0, orthoRange: Sequence[float] | None = None
+    ) -> tuple[float | None, float | None]:
+        """The centres' extent along axis ax (for a view box ranging over its items)."""
+        values, other = (self._x, self._y) if ax == 0 else (self._y, self._x)
+        if orthoRange is not None:
+            values = values[(other >= orthoRange[0]) & (other <= orthoRange[1])]
+        if len(values) == 0:
+            return None, None
+        if frac >= 1.0:
+            return float(np.nanmin(values)), float(np.nanmax(values))
+        low, high = np.nanpercentile(values, [50 * (1 - frac), 50 * (1 + frac)])
+        return float(low), float(high)
+
+    def pixelPadding(self) -> float:
+        """The grips reach past the centres by half a grip's diagonal (rounded up as
+        pyqtgraph's scatter rounds it), in pixels."""
+        return GRIP_PIXELS * _HALF_DIAGONAL
+
+    def boundingRect(self) -> QRectF:
+        """The centres' extent, padded by half a grip's diagonal on screen."""
+        if self._extent is None:
+            return QRectF()
+        x0, x1, y0, y1 = self._extent
+        half_x, half_y = self._half_grip()
+        pad_x, pad_y = 2 * half_x * _HALF_DIAGONAL, 2 * half_y * _HALF_DIAGONAL
+        return QRectF(x0 - pad_x, y0 - pad_y, x1 - x0 + 2 * pad_x, y1 - y0 + 2 * pad_y)
+
+    def viewTransformChanged(self) -> None:
+        """A zoom changes how far the grips reach in data units."""
+        self.prepareGeometryChange()
+        super().viewTransformChanged()
 
     def paint(self, *args: Any) -> None:
+        """Nothing to draw: the ticks are drawn by their own layer."""
         return None
 
 
