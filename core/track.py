@@ -515,6 +515,7 @@ class Track:
     """
 
     __slots__ = (
+        "_bounds",
         "_columns",
         "_dirty",
         "_extrapolation",
@@ -535,6 +536,8 @@ class Track:
         self._segments: _Segments | None = None
         self._local: _Local | None = None
         self._names: dict[str, tuple[str, ...]] = {}
+        # bounds() of every key by (handles, samples), read-only; emptied by every change.
+        self._bounds: dict[tuple[bool, int], FloatArray] = {}
 
     # --- construction ------------------------------------------------------------------------
 
@@ -696,6 +699,7 @@ class Track:
         self._smoothing = delta.smoothing[1 if forward else 0]
         self._segments = None
         self._local = None
+        self._bounds = {}
         self._dirty = False  # the stored handles are the computed ones of that state
         return record
 
@@ -717,6 +721,7 @@ class Track:
         other._dirty = self._dirty
         other._segments = self._segments
         other._local = self._local
+        other._bounds = dict(self._bounds)  # read-only corners of the same keys
         return other
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Track:
@@ -865,8 +870,12 @@ class Track:
 
         keys None: every key and the curve between the first and last key (easing overshoots
         included, from ``samples`` evaluations); else just those keys. With ``handles``, the
-        chosen keys' shaping handles too (``shaping_handles``).
+        chosen keys' shaping handles too (``shaping_handles``). The corners of every key are
+        remembered until the track changes (a copy keeps them: its keys are the same).
         """
+        whole = (bool(handles), max(int(samples), 2)) if keys is None else None
+        if whole is not None and whole in self._bounds:
+            return self._bounds[whole].copy()
         self._ensure()
         frames, values = self._columns["frames"], self._columns["values"]
         rows = np.arange(len(self)) if keys is None else self._indices(keys)
@@ -884,7 +893,10 @@ class Track:
         # one-dimensional reductions: a min over axis 0 of (N, 2) rows is several times slower
         low = [min(float(a.min()) for a in axis if a.size) for axis in (xs, ys)]
         high = [max(float(a.max()) for a in axis if a.size) for axis in (xs, ys)]
-        return np.array([low, high])
+        corners = np.array([low, high])
+        if whole is not None:
+            self._bounds[whole] = _frozen(corners)
+        return corners
 
     # The columns under the names the evaluation code reads them by.
     @property
@@ -1566,6 +1578,7 @@ class Track:
         self._local = local
         self._dirty = True
         self._segments = None
+        self._bounds = {}
 
     def _ensure(self) -> None:
         """Recompute the handles of the computed tangent modes if the keys changed."""

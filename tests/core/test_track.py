@@ -28,6 +28,7 @@ from core.track import (
     Key,
     KeyClipboard,
     Track,
+    TrackDelta,
 )
 
 # --- helpers -----------------------------------------------------------------------------------
@@ -1119,3 +1120,69 @@ def test_a_few_samples_get_the_guess_of_the_halvings_by_counting_grid_points(row
         halved += np.where(x < s, step, -step)
         step *= 0.5
     np.testing.assert_array_equal(counted, halved)
+
+
+# --- bounds remembered (a copy keeps them; every change forgets them) ------------------------
+
+
+def _fresh_bounds(track: Track, **options) -> np.ndarray:
+    """The oracle: bounds of an independent track rebuilt from the plain columns (nothing
+    remembered)."""
+    return Track.from_columns(track.to_columns()).bounds(**options)
+
+
+_BOUNDS_EDITS = [
+    ("move", lambda t: t.move_keys([1, 2], 0.25, 3.0)),
+    ("set value", lambda t: t.set_keys([len(t) - 1], values=[-7.5])),
+    ("insert", lambda t: t.insert_key(float(t.frames[-1]) + 4.0, 12.0)),
+    ("delete", lambda t: t.delete_keys([len(t) - 1])),
+    ("handle", lambda t: t.set_handle(1, "right", (float(t.frames[1]) + 0.5, 40.0))),
+    ("interpolation", lambda t: t.set_interpolation([2], "linear")),  # key 3's handle goes
+    ("tangent", lambda t: t.set_tangent([3], "flat")),
+    ("parameters", lambda t: t.set_parameters([3], amplitude=20.0)),
+    ("extrapolation", lambda t: t.set_extrapolation("linear")),
+    ("smoothing", lambda t: t.set_smoothing("continuous-acceleration")),
+]
+
+
+@pytest.mark.parametrize(("name", "edit"), _BOUNDS_EDITS, ids=[e[0] for e in _BOUNDS_EDITS])
+def test_remembered_bounds_are_forgotten_by_every_edit_and_its_undo(name, edit):
+    track = Track.from_keys([0, 10, 20, 30, 40], [0.0, 5.0, 6.0, 8.0, 1.0], tangent="auto")
+    track.set_interpolation([3], "elastic-out")  # bounds from the keys, handles and samples
+    before = track.bounds()
+    assert np.array_equal(track.bounds(), before)
+    snapshot = track.copy()
+    record = edit(track)
+    after = track.bounds()
+    assert not np.array_equal(after, before), f"{name}: the edit moves the bounds"
+    assert np.array_equal(after, _fresh_bounds(track))
+    assert np.array_equal(track.bounds(handles=False), _fresh_bounds(track, handles=False))
+    delta = TrackDelta.between(snapshot, track, record)
+    track.apply_delta(delta, forward=False)
+    assert np.array_equal(track.bounds(), before)
+    track.apply_delta(delta, forward=True)
+    assert np.array_equal(track.bounds(), after)
+    track.restore(snapshot)
+    assert np.array_equal(track.bounds(), before)
+
+
+def test_a_copy_keeps_the_remembered_bounds_until_either_is_edited(monkeypatch):
+    track = Track.from_keys(np.arange(1.0, 2001.0), np.sin(np.arange(2000) / 40.0))
+    corners = track.bounds()
+    corners[:] = 0.0  # the caller's array: the remembered corners are not it
+    before = track.bounds()
+    assert np.array_equal(before, _fresh_bounds(track))
+    evaluations = []
+    original = Track._evaluate
+    monkeypatch.setattr(
+        Track, "_evaluate", lambda self, *a: evaluations.append(1) or original(self, *a)
+    )
+    twin = copy.deepcopy(track)
+    assert np.array_equal(twin.bounds(), before) and evaluations == []  # not sampled again
+    twin.move_keys([5], 0.0, 50.0)
+    assert np.array_equal(twin.bounds(), _fresh_bounds(twin))
+    assert twin.bounds()[1, 1] == pytest.approx(50.0 + math.sin(5 / 40.0))
+    assert np.array_equal(track.bounds(), before)  # the original is not the copy
+    track.move_keys([7], 0.0, -60.0)
+    assert np.array_equal(track.bounds(), _fresh_bounds(track))
+    assert np.array_equal(twin.bounds(), _fresh_bounds(twin))
