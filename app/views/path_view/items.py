@@ -228,20 +228,23 @@ class PathLayers:
             self.marker.setData(pos=xy)
 
     def clear(self) -> None:
-        """Draw nothing (no object, or no path)."""
-        curves: Sequence[Any] = (
+        """Draw nothing (no object, or no path); layers empty already are left alone."""
+        layers: Sequence[Any] = (
             self.curve,
             *self.speed_curves,
             self.polygon,
             self.tangent_lines,
             self.ticks,
             self.equal_ticks,
+            self.marker,
+            self.handles,
+            self.points,
+            self.retimed,
         )
-        for curve in curves:
-            curve.setData([], [])
-        for scatter in (self.marker, self.handles, self.points, self.retimed):
-            scatter.setData([], [])
-        self.tick_grips.setData()
+        for layer in layers:
+            _empty(layer)
+        if len(self.tick_grips.getData()[0]):
+            self.tick_grips.setData()
 
 
 def _empty(item: Any) -> None:
