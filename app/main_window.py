@@ -273,11 +273,13 @@ class MainWindow(QMainWindow):
         first, last = document.scene.frame_range
         self.frame_axis = FrameAxis(first, last if last > first else first + 1.0, self)
         """The frames the timeline, the graph editor and the ease profile share."""
-        # The views that frame on a new selection move the shared frames once (first slot
-        # holds the axis, the last releases it: ``FrameAxis.hold``).
-        document.selectionChanged.connect(self.frame_axis.hold)
+        # The views that frame on a new selection or a new scene move the shared frames once
+        # (first slot holds the axis, the last releases it: ``FrameAxis.hold``).
+        for signal in (document.selectionChanged, document.sceneReplaced):
+            signal.connect(self.frame_axis.hold)
         self._make_docks()
-        document.selectionChanged.connect(self.frame_axis.release)
+        for signal in (document.selectionChanged, document.sceneReplaced):
+            signal.connect(self.frame_axis.release)
         self._watch_frame_axes()
         self._make_actions()
         self._make_menus()

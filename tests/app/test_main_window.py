@@ -776,3 +776,29 @@ def test_a_new_selection_moves_the_shared_frames_once_to_where_the_last_view_fra
     x_pad = max(span * 0.05, 1.0)
     assert tuple(x_range) == pytest.approx((bounds[0][0] - x_pad, bounds[1][0] + x_pad))
     assert ruler.visible_range() == pytest.approx(tuple(x_range))
+
+
+@pytest.mark.parametrize("opened", ["new", "example"])
+def test_a_new_scene_moves_the_shared_frames_once_to_where_the_last_view_framed(
+    main_window, qtbot, opened
+):
+    """File → New (and the example opened anew) makes the graph editor frame its keys and the
+    ease profile fit its timing, in turn: the frames shown are the ease profile's fit (the
+    last), reached in one move of the views over frames (``FrameAxis.hold``)."""
+    window = main_window()
+    doc = window.document
+    _ease, ruler, box = _frame_axes(window)
+    graph = window.views["graph_editor"]
+    doc.set_selected_objects(["cart"])
+    moves: list[tuple[float, float]] = []
+    box.sigXRangeChanged.connect(lambda _box, r: moves.append(tuple(r)))
+    window.new_document() if opened == "new" else window.load_example()
+    first, last = doc.scene.frame_range
+    motion = doc.path_motion(doc.selected_object)
+    if motion is not None:
+        first, last = min(first, motion.frame_range[0]), max(last, motion.frame_range[1])
+    pad = 0.03 * (last - first)
+    fitted = (first - pad, last + pad)
+    for shown in (ruler.visible_range(), box.viewRange()[0], graph.view_box.viewRange()[0]):
+        assert tuple(shown) == pytest.approx(fitted)
+    assert len(moves) <= 1, moves
