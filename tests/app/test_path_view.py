@@ -714,3 +714,41 @@ def test_tick_grips_take_the_presses_a_scatter_of_the_same_grips_would(qtbot):
     view.plot.removeItem(oracle)
     grips.setData()
     assert len(grips.getData()[0]) == 0 and grips.index_at(QPointF(x[0], y[0])) is None
+
+
+def test_a_copy_with_the_same_path_shown_next_leaves_every_layer_as_it_is(qtbot, monkeypatch):
+    """Duplicating the shown object shows the copy: its path, ticks and points are those drawn
+    already, so no layer is set again (nor repainted), and the plot's pixels are the same; an
+    edit of the copy's path then redraws."""
+    view = _view(qtbot, "glider", "top")
+    document = _document(view)
+    layers = view.layers
+    items = [
+        layers.curve,
+        *layers.speed_curves,
+        layers.polygon,
+        layers.tangent_lines,
+        layers.ticks,
+        layers.equal_ticks,
+        layers.tick_grips,
+        layers.handles,
+        layers.points,
+    ]
+    before = view.plot.grab().toImage()
+    set_again = []
+    for item in items:
+        original = item.setData
+        monkeypatch.setattr(
+            item,
+            "setData",
+            lambda *a, _i=item, _f=original, **k: set_again.append(_i) or _f(*a, **k),
+        )
+    (copy,) = document.duplicate_objects(["glider"])
+    _settle(qtbot, view)
+    assert view._object == copy and view.title_label.text() == f"<b>{copy}</b>"
+    assert set_again == []
+    assert view.plot.grab().toImage() == before
+    points = _points(view, copy)
+    document.move_path_point(copy, 2, points[2] + np.array([1.0, 2.0, 0.0]))
+    assert layers.points in set_again and layers.curve in set_again
+    assert view.plot.grab().toImage() != before

@@ -107,6 +107,8 @@ class PathLayers:
         self._selected_brush = pg.mkBrush(theme.SELECTION)
         self._outline = pg.mkPen(theme.BACKGROUND, width=1)
         self._handle_pen = pg.mkPen(theme.TEXT, width=1)
+        # How the control points are styled now: (which are handles, the selected, editable).
+        self._controls: tuple[Any, ...] | None = None
         layers = [
             self.curve,
             self.polygon,
@@ -132,7 +134,7 @@ class PathLayers:
 
     def show_curve(self, xy: FloatArray) -> None:
         """The path in one colour."""
-        self.curve.setData(xy[:, 0], xy[:, 1])
+        _set_curve(self.curve, xy)
         self.curve.setVisible(True)
         for curve in self.speed_curves:
             curve.setVisible(False)
@@ -142,44 +144,50 @@ class PathLayers:
         for index, curve in enumerate(self.speed_curves):
             connect = np.zeros(len(xy), dtype=bool)
             connect[:-1] = bins == index
-            curve.setData(xy[:, 0], xy[:, 1], connect=connect)
+            _set_curve(curve, xy, connect)
             curve.setVisible(bool(connect.any()))
         # The plain curve stays (hidden) so fitting the view has one item with all samples.
-        self.curve.setData(xy[:, 0], xy[:, 1])
+        _set_curve(self.curve, xy)
         self.curve.setVisible(False)
 
     def show_controls(self, layout: ControlLayout, selected: int | None, editable: bool) -> None:
         """The control points (the selected one highlighted, read-only ones dimmed), the control
-        polygon and the Hermite handles with their lines."""
+        polygon and the Hermite handles with their lines. Layers given what they show already
+        are left alone (every layer here: a layer set again repaints for the same pixels)."""
         count = layout.points.shape[0]
         handles = layout.handles
-        point_brush = self._point_brush if editable else self._fixed_brush
-        brushes = [self._handle_brush if h else point_brush for h in handles]
-        if selected is not None and 0 <= selected < count:
-            brushes[selected] = self._selected_brush
-        self.points.setData(
-            pos=layout.points,
-            symbol=["d" if h else "o" for h in handles],
-            size=[9 if h else 10 for h in handles],
-            brush=brushes,
-            pen=[self._handle_pen if h else self._outline for h in handles],
-        )
+        if selected is not None and not 0 <= selected < count:
+            selected = None
+        styled = (tuple(handles), selected, editable)
+        if styled != self._controls or not _holds(self.points, layout.points):
+            self._controls = styled
+            point_brush = self._point_brush if editable else self._fixed_brush
+            brushes = [self._handle_brush if h else point_brush for h in handles]
+            if selected is not None:
+                brushes[selected] = self._selected_brush
+            self.points.setData(
+                pos=layout.points,
+                symbol=["d" if h else "o" for h in handles],
+                size=[9 if h else 10 for h in handles],
+                brush=brushes,
+                pen=[self._handle_pen if h else self._outline for h in handles],
+            )
         polygon = layout.polygon
         if len(polygon):
-            self.polygon.setData(polygon[:, 0], polygon[:, 1])
+            _set_curve(self.polygon, polygon)
         else:
             _empty(self.polygon)
         tangents = len(layout.tangent_ends) > 0
         if tangents:
-            self.handles.setData(
-                pos=layout.tangent_ends,
-                symbol="d",
-                size=8,
-                brush=self._handle_brush,
-                pen=self._handle_pen,
-            )
-            lines = layout.tangent_lines
-            self.tangent_lines.setData(lines[:, 0], lines[:, 1], connect="pairs")
+            if not _holds(self.handles, layout.tangent_ends):
+                self.handles.setData(
+                    pos=layout.tangent_ends,
+                    symbol="d",
+                    size=8,
+                    brush=self._handle_brush,
+                    pen=self._handle_pen,
+                )
+            _set_curve(self.tangent_lines, layout.tangent_lines, "pairs")
         else:
             _empty(self.handles)
             _empty(self.tangent_lines)
@@ -187,15 +195,16 @@ class PathLayers:
 
     def show_ticks(self, segments: FloatArray, equal: FloatArray | None) -> None:
         """The frame ticks and, if given, the equal-length ticks ((2N, 2) segment ends)."""
-        self.ticks.setData(segments[:, 0], segments[:, 1], connect="pairs")
+        _set_curve(self.ticks, segments, "pairs")
         if equal is None:
             _empty(self.equal_ticks)
         else:
-            self.equal_ticks.setData(equal[:, 0], equal[:, 1], connect="pairs")
+            _set_curve(self.equal_ticks, equal, "pairs")
 
     def show_tick_grips(self, centres: FloatArray) -> None:
         """Where the frame ticks can be grabbed: their centres ((F, 2) plot coordinates)."""
-        self.tick_grips.setData(pos=centres)
+        if not _holds(self.tick_grips, centres):
+            self.tick_grips.setData(pos=centres)
 
     def show_retimed(self, xy: FloatArray | None) -> None:
         """Where the object is at the frame a tick drag retimes ((1, 2)), or none (hidden: an
@@ -245,6 +254,27 @@ class PathLayers:
             _empty(layer)
         if len(self.tick_grips.getData()[0]):
             self.tick_grips.setData()
+
+
+def _set_curve(item: Any, xy: FloatArray, connect: Any = "all") -> None:
+    """Give a curve layer the points xy ((N, 2)) joined by ``connect``, unless it shows just
+    those already (setting them again repaints the layer for the same pixels)."""
+    shown = item.opts.get("connect", "all")
+    same_connect = (
+        np.array_equal(shown, connect)
+        if isinstance(connect, np.ndarray) or isinstance(shown, np.ndarray)
+        else shown == connect
+    )
+    if not (same_connect and _holds(item, xy)):
+        item.setData(xy[:, 0], xy[:, 1], connect=connect)
+
+
+def _holds(item: Any, xy: FloatArray) -> bool:
+    """Whether a layer's points are xy ((N, 2)) exactly."""
+    x, y = item.getData()
+    if x is None or y is None or len(x) != len(xy):
+        return False
+    return bool(np.array_equal(x, xy[:, 0]) and np.array_equal(y, xy[:, 1]))
 
 
 def _empty(item: Any) -> None:
