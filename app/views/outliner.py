@@ -569,14 +569,19 @@ class Outliner(QWidget):
         if row.toolTip(1) != details:
             row.setToolTip(1, details)
 
+    def _selected_rows_objects(self) -> set[str]:
+        """The objects of the selected rows (a track or path row stands for its object)."""
+        return {item.data(0, ROLE)[1] for item in self.tree.selectedItems()}
+
     def _tree_objects(self) -> list[str]:
-        """The objects of the selected rows (a track or path row stands for its object), in
-        tree order."""
+        """The objects of the selected rows (``_selected_rows_objects``), in tree order."""
         names: list[str] = []
         for item in self.tree.selectedItems():
             name = item.data(0, ROLE)[1]
             if name not in names:
                 names.append(name)
+        if len(names) < 2:
+            return names
         order = {name: i for i, name in enumerate(self._tree_order())}
         return sorted(names, key=lambda name: order.get(name, len(order)))
 
@@ -604,7 +609,7 @@ class Outliner(QWidget):
         document = self._document
         wanted = set(document.selected_objects)
         active = document.selected_object
-        if set(self._tree_objects()) == wanted and (
+        if self._selected_rows_objects() == wanted and (
             active is None or self._current_object() == active
         ):
             return
