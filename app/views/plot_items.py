@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QKeyCombination, QObject, QPointF, QSize, Qt
 from PySide6.QtGui import QAction, QFontMetrics, QKeyEvent, QKeySequence, QPen, QTextDocument
@@ -45,6 +46,7 @@ __all__ = [
     "SteadyLabel",
     "cosmetic_pen",
     "header_and_body",
+    "holds_points",
     "keep_name",
     "modifiers_of",
     "skip_hover_while_dragging",
@@ -127,6 +129,15 @@ def cosmetic_pen(colour: str, width: float = 1.0, style: Qt.PenStyle | None = No
     if style is not None:
         pen.setStyle(style)
     return pen
+
+
+def holds_points(item: Any, x: Any, y: Any) -> bool:
+    """Whether a pyqtgraph curve or scatter item's points are (x, y) exactly: setting them
+    again would repaint it for the same pixels."""
+    shown_x, shown_y = item.getData()
+    if shown_x is None or shown_y is None or len(shown_x) != len(x) or len(shown_y) != len(y):
+        return False
+    return bool(np.array_equal(shown_x, x) and np.array_equal(shown_y, y))
 
 
 class PointGestures:

@@ -461,3 +461,34 @@ def test_the_context_menu_converts_the_timing(qtbot):
     assert (timing.kind, timing.start, timing.end) == ("sine", 22.0, 67.0)
     assert view.preset_box.currentData() == "sine"
     assert document.undo_stack.text(0) == "Change ease"
+
+
+def test_a_copy_with_the_same_timing_shown_next_leaves_the_curves_as_they_are(qtbot, monkeypatch):
+    """Duplicating the shown object shows the copy: its s-curve, speed curve, keys and peak are
+    those drawn already, so none is set again (nor repainted) and the plots' pixels stay; a new
+    timing of the copy then redraws them."""
+    view = _view(qtbot, Scene.load(EXAMPLES / "showcase.json"), "balloon")  # a keyed timing
+    document = view._document
+    layers = view.layers
+    items = [layers.distance_curve, layers.speed_curve, layers.keys, layers.peak]
+    assert all(len(item.getData()[0]) for item in items)
+    view.fit()  # at the settled size (the padding of a fit follows the plot's size)
+    _settle(qtbot, view)
+    before = view.plots.grab().toImage()
+    set_again = []
+    for item in items:
+        original = item.setData
+        monkeypatch.setattr(
+            item,
+            "setData",
+            lambda *a, _i=item, _f=original, **k: set_again.append(_i) or _f(*a, **k),
+        )
+    (copy,) = document.duplicate_objects(["balloon"])
+    _settle(qtbot, view)
+    assert view._object == copy
+    assert set_again == []
+    assert view.plots.grab().toImage() == before
+    motion = document.path_motion(copy)
+    document.set_timing(copy, EaseTiming("sine", *motion.frame_range))
+    assert layers.distance_curve in set_again and layers.speed_curve in set_again
+    assert view.plots.grab().toImage() != before

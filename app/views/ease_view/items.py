@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
 import pyqtgraph as pg
 
 from app import theme
@@ -20,6 +21,7 @@ from app.views.plot_items import (
     LineCallback,
     PointsCallback,
     cosmetic_pen,
+    holds_points,
     skip_hover_while_dragging,
     style_plot,
 )
@@ -154,20 +156,24 @@ class EaseLayers:
         self.lines = ParameterLines((distance_plot, speed_plot), on_line_drag)
 
     def show_distance(self, frames: FloatArray, s: FloatArray) -> None:
-        """The distance-time curve s(frame)."""
-        self.distance_curve.setData(frames, s)
+        """The distance-time curve s(frame) (left alone if it shows just that: no repaint)."""
+        if not holds_points(self.distance_curve, frames, s):
+            self.distance_curve.setData(frames, s)
 
     def show_keys(self, frames: FloatArray | None, values: FloatArray | None) -> None:
         """A custom track's keys on the s-curve (None: the timing has none)."""
         if frames is None or values is None:
-            self.keys.setData([], [])
-        else:
+            frames = values = np.zeros(0)
+        if not holds_points(self.keys, frames, values):
             self.keys.setData(frames, values)
 
     def show_speed(self, frames: FloatArray, speed: FloatArray, peak: tuple[float, float]) -> None:
-        """The speed curve and its (first) fastest point (frame, speed)."""
-        self.speed_curve.setData(frames, speed)
-        self.peak.setData([peak[0]], [peak[1]])
+        """The speed curve and its (first) fastest point (frame, speed); each left alone if it
+        shows just that."""
+        if not holds_points(self.speed_curve, frames, speed):
+            self.speed_curve.setData(frames, speed)
+        if not holds_points(self.peak, [peak[0]], [peak[1]]):
+            self.peak.setData([peak[0]], [peak[1]])
 
     def show_current(self, frame: float, visible: bool) -> None:
         """The current frame as a line in both plots."""
@@ -178,5 +184,6 @@ class EaseLayers:
     def clear(self, x_range: tuple[float, float]) -> None:
         """Draw no timing."""
         for item in (self.distance_curve, self.speed_curve, self.keys, self.peak):
-            item.setData([], [])
+            if not holds_points(item, (), ()):
+                item.setData([], [])
         self.lines.show([], x_range)

@@ -25,6 +25,7 @@ from app.views.plot_items import (
     PointGestures,
     PointsCallback,
     cosmetic_pen,
+    holds_points,
 )
 from core.curve import FloatArray
 
@@ -271,10 +272,7 @@ def _set_curve(item: Any, xy: FloatArray, connect: Any = "all") -> None:
 
 def _holds(item: Any, xy: FloatArray) -> bool:
     """Whether a layer's points are xy ((N, 2)) exactly."""
-    x, y = item.getData()
-    if x is None or y is None or len(x) != len(xy):
-        return False
-    return bool(np.array_equal(x, xy[:, 0]) and np.array_equal(y, xy[:, 1]))
+    return holds_points(item, xy[:, 0], xy[:, 1])
 
 
 def _empty(item: Any) -> None:
