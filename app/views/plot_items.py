@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QKeyCombination, QObject, QPointF, QSize, Qt
 from PySide6.QtGui import QAction, QFontMetrics, QKeyEvent, QKeySequence, QPen, QTextDocument
@@ -40,10 +41,12 @@ __all__ = [
     "DragLine",
     "DragPoints",
     "KeyActions",
+    "PointGestures",
     "PointerDrag",
     "SteadyLabel",
     "cosmetic_pen",
     "header_and_body",
+    "holds_points",
     "keep_name",
     "modifiers_of",
     "skip_hover_while_dragging",
@@ -128,8 +131,18 @@ def cosmetic_pen(colour: str, width: float = 1.0, style: Qt.PenStyle | None = No
     return pen
 
 
-class DragPoints(pg.ScatterPlotItem):
-    """Scatter points that report drags and clicks on a point by its index.
+def holds_points(item: Any, x: Any, y: Any) -> bool:
+    """Whether a pyqtgraph curve or scatter item's points are (x, y) exactly: setting them
+    again would repaint it for the same pixels."""
+    shown_x, shown_y = item.getData()
+    if shown_x is None or shown_y is None or len(shown_x) != len(x) or len(shown_y) != len(y):
+        return False
+    return bool(np.array_equal(shown_x, x) and np.array_equal(shown_y, y))
+
+
+class PointGestures:
+    """Drags and clicks on a point reported by its index, for an item with ``index_at`` (the
+    index of the topmost point under a position in data coordinates, or None).
 
     A press on empty space is ignored, so the view box pans or zooms as usual.
     """
@@ -144,10 +157,7 @@ class DragPoints(pg.ScatterPlotItem):
 
     def index_at(self, pos: QPointF) -> int | None:
         """The index of the topmost point under pos (data coordinates), or None."""
-        spots = self.pointsAt(pos)
-        if len(spots) == 0:
-            return None
-        return int(spots[0].index())
+        raise NotImplementedError
 
     def mouseDragEvent(self, ev: Any) -> None:
         """Start a drag on a point; report every step of it to the callback."""
@@ -182,6 +192,17 @@ class DragPoints(pg.ScatterPlotItem):
             return
         ev.accept()
         self._on_click(index, modifiers_of(ev.modifiers()))
+
+
+class DragPoints(PointGestures, pg.ScatterPlotItem):
+    """Scatter points that report drags and clicks on a point by its index (``PointGestures``)."""
+
+    def index_at(self, pos: QPointF) -> int | None:
+        """The index of the topmost point under pos (data coordinates), or None."""
+        spots = self.pointsAt(pos)
+        if len(spots) == 0:
+            return None
+        return int(spots[0].index())
 
 
 class DragLine(pg.InfiniteLine):
