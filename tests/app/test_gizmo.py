@@ -191,6 +191,9 @@ def test_a_local_plane_drag_stays_in_the_objects_plane(q, yaw, pitch, plane, a, 
 @settings(max_examples=100, deadline=None)
 @given(quaternions, st.lists(amounts, min_size=3, max_size=3), st.sampled_from([0.5, 1.0, 2.0]))
 def test_snapping_along_local_axes_rounds_the_amount_along_each(q, amounts_along, step):
+    # Half a step exactly is a tie either rounding may take: the turn's rounding picks the side.
+    steps = np.array(amounts_along) / step
+    assume(np.all(np.abs(np.abs(steps - np.floor(steps)) - 0.5) > 1e-6))
     quaternion, _ = _rotation(q)
     axes = gizmo.local_axes(quaternion)
     move = axes.T @ np.array(amounts_along)
