@@ -86,7 +86,7 @@ from core.quaternion import Quaternion, multiply_rows, rotate_vectors
 from core.render import RenderSettings, is_colour
 from core.shape import ShapeKeys
 from core.timing import PairTiming, TrackTiming
-from core.track import INTERPOLATIONS, Track
+from core.track import INTERPOLATIONS, Track, evaluate_tracks
 from core.transform import Transform
 
 __all__ = [
@@ -162,9 +162,11 @@ def _channel(
     frames: FloatArray,
     n: int,
     computed: Mapping[str, FloatArray] | None = None,
+    given: Mapping[str, FloatArray] | None = None,
 ) -> FloatArray | None:
     """Values (or n-th derivatives) of obj.tracks[channel] at frames, None if there is no track;
-    an expression channel's come from ``computed`` (the scene evaluated them)."""
+    an expression channel's come from ``computed`` (the scene evaluated them), a track's values
+    (n = 0) from ``given`` if there (the scene evaluated many tracks together)."""
     if channel in obj.expressions:
         if computed is None or channel not in computed:
             raise ValueError(
@@ -175,7 +177,10 @@ def _channel(
     track = obj.tracks.get(channel)
     if track is None:
         return None
-    values = np.asarray(track.evaluate(frames, n), dtype=np.float64).reshape(-1)
+    if given is not None and n == 0 and channel in given:
+        values = given[channel]
+    else:
+        values = np.asarray(track.evaluate(frames, n), dtype=np.float64).reshape(-1)
     if n == 1 and values.shape == frames.shape and np.any(np.isinf(values)):
         # A vertical curve at a key: the chord over the next frame (the last key: the one before),
         # as a key's rate is its outgoing segment's.
@@ -676,10 +681,11 @@ class SceneObject:
         frames: FloatArray,
         n: int,
         computed: Mapping[str, FloatArray] | None = None,
+        given: Mapping[str, FloatArray] | None = None,
     ) -> None:
         """Add the x/y/z tracks (or their derivatives) to out (N, 3) in place."""
         for axis, channel in enumerate(POSITION_CHANNELS):
-            values = _channel(self, channel, frames, n, computed)
+            values = _channel(self, channel, frames, n, computed, given)
             if values is not None:
                 out[:, axis] += values
 
@@ -690,9 +696,13 @@ class SceneObject:
         return out[0] if scalar else out
 
     def _scaled(
-        self, frames: FloatArray, n: int, computed: Mapping[str, FloatArray] | None = None
+        self,
+        frames: FloatArray,
+        n: int,
+        computed: Mapping[str, FloatArray] | None = None,
+        given: Mapping[str, FloatArray] | None = None,
     ) -> FloatArray:
-        values = _channel(self, SCALE_CHANNEL, frames, n, computed)
+        values = _channel(self, SCALE_CHANNEL, frames, n, computed, given)
         if values is None:
             return np.full(frames.shape, self._scale if n == 0 else 0.0)
         return self._scale * values
@@ -919,6 +929,42 @@ def _has(world: _World | _WorldRow, node: Node) -> bool:
         "ori": world.orientation,
     }
     return name in table[kind]
+
+
+TRACKS_AT_ONCE = 64
+"""Tracks a scene's evaluation of many frames evaluates together (``core.track.evaluate_tracks``)
+in one step: a step stays short for an editor's idle moments, and the pass still pays numpy's
+set-up once for many tracks."""
+
+
+def _evaluate_tracks(
+    order: Iterable[Node],
+    nodes: Mapping[str, SceneObject],
+    frames: FloatArray,
+    given: dict[str, dict[str, FloatArray]],
+) -> Iterator[None]:
+    """The tracks the local and orientation nodes of ``order`` read (x, y, z, scale, bank) at
+    frames, into given[object][channel], ``TRACKS_AT_ONCE`` at a time (a step each)."""
+    wanted: list[tuple[str, str, Track]] = []
+    for node in order:
+        channels = (
+            (*POSITION_CHANNELS, SCALE_CHANNEL)
+            if node[0] == "local"
+            else (BANK_CHANNEL,)
+            if node[0] == "ori"
+            else ()
+        )
+        obj = nodes[node[1]]
+        for channel in channels:
+            track = obj.tracks.get(channel)
+            if isinstance(track, Track) and channel not in obj.expressions:
+                wanted.append((node[1], channel, track))
+    for start in range(0, len(wanted), TRACKS_AT_ONCE):
+        chunk = wanted[start : start + TRACKS_AT_ONCE]
+        values = evaluate_tracks([track for _, _, track in chunk], frames)
+        for (name, channel, _), v in zip(chunk, values, strict=True):
+            given.setdefault(name, {})[channel] = v
+        yield
 
 
 def _states_of(frames: FloatArray, world: _World) -> tuple[WorldState, ...]:
@@ -1406,6 +1452,9 @@ class Scene:
         order, depends = graph
         nodes = self._lookup()
         redo: set[Node] = set()
+        given: dict[str, dict[str, FloatArray]] = {}
+        if known is None and frames.size > 1:
+            yield from _evaluate_tracks(order, nodes, frames, given)
         for node in order:
             kind, name = node[0], node[1]
             obj = nodes[name]
@@ -1432,8 +1481,8 @@ class Scene:
             offset = obj.parent_offset
             if kind == "local":
                 p = world.path[name][0].copy()
-                obj._offset(p, frames, 0, computed)
-                s = obj._scaled(frames, 0, computed)
+                obj._offset(p, frames, 0, computed, given.get(name))
+                s = obj._scaled(frames, 0, computed, given.get(name))
                 if not offset.is_identity:
                     p, s = offset.apply(p), offset.scale * s
                 world.local_position[name], world.local_scale[name] = p, s
@@ -1463,7 +1512,7 @@ class Scene:
                 u=world.path[name][1],  # the path parameters behind the position
             )
             q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
-            bank = _channel(obj, BANK_CHANNEL, frames, 0, computed)
+            bank = _channel(obj, BANK_CHANNEL, frames, 0, computed, given.get(name))
             if bank is not None:
                 q = apply_bank(q, bank)
             if frame_q is not None:

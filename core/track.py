@@ -129,6 +129,7 @@ __all__ = [
     "Track",
     "TrackDelta",
     "TrackEdit",
+    "evaluate_tracks",
 ]
 
 INTERPOLATIONS: tuple[str, ...] = ("constant", "linear", "bezier", *EASING_NAMES)
@@ -2070,6 +2071,152 @@ def _bisect(a: FloatArray, b: FloatArray, c: FloatArray, s: FloatArray) -> Float
     miss_low = np.abs(((a * low + b) * low + c) * low - s)
     miss_high = np.abs(((a * high + b) * high + c) * high - s)
     return np.where(miss_low <= miss_high, low, high)
+
+
+def evaluate_tracks(tracks: Sequence[Track], frames: ArrayLike) -> list[FloatArray]:
+    """The values of several tracks at the same frames (a 1-D array), each bit for bit its
+    ``track.evaluate(frames)``: the Bézier solves of all of them are done together, in one pass
+    (a scene's hundreds of short tracks would each pay numpy's set-up for a few hundred samples).
+
+    Tracks a joint pass does not fit (unsorted frames, other interpolations, long blocks) are
+    evaluated alone, by the same code ``evaluate`` runs.
+    """
+    t, scalar, sorted_, low, high = _as_query(frames)
+    if scalar:
+        raise ValueError("frames: expected a 1-D array of frames, got a scalar")
+    results: list[FloatArray | None] = [None] * len(tracks)
+    joint: list[tuple[int, Track, _Segments, int, int, _Gather]] = []
+    for i, track in enumerate(tracks):
+        track._ensure()
+        part = _joint_part(track, t, sorted_) if t.size else None
+        if part is None:
+            results[i] = track._evaluate(t, 0, sorted_, low, high)
+        else:
+            joint.append((i, track, *part))
+    if joint:
+        for (i, track, _, start, stop, _), values in zip(
+            joint, _joint_bezier(t, joint), strict=True
+        ):
+            out = np.empty_like(t)
+            out[start:stop] = values
+            if start:
+                out[:start] = track._extrapolate(t[:start], 0, 0)
+            if stop < t.size:
+                out[stop:] = track._extrapolate(t[stop:], 0, 1)
+            results[i] = out
+    return [r for r in results if r is not None]
+
+
+def _joint_part(
+    track: Track, t: FloatArray, sorted_: bool
+) -> tuple[_Segments, int, int, _Gather] | None:
+    """Where a track's samples take the joint pass: its tables, the slice of t inside its keyed
+    range and that slice's gather, or None if ``_inside`` would take another way there (a single
+    or no sample inside, few samples on many keys, the inverse table, a second block, non-Bézier
+    segments, a single key)."""
+    k = len(track)
+    if not sorted_ or k < 2:
+        return None
+    segments = track._tables()
+    if segments.kinds != [_BEZIER]:
+        return None
+    first, last = track.frame_range
+    start = int(np.searchsorted(t, first, side="left"))
+    stop = int(np.searchsorted(t, last, side="right"))
+    count = stop - start
+    if count <= _GRID_GUESS_MOST or 4 * count < k or count > _BLOCK:
+        return None
+    if segments.needs_solve and count >= _LAZY_RATIO * segments.x0.size:
+        return None  # that call uses (and builds) the inverse table
+    rows = track._segment_rows(t[start:stop], True)
+    return segments, start, stop, rows.gather(0, count)
+
+
+def _joint_bezier(
+    t: FloatArray, joint: Sequence[tuple[int, Track, _Segments, int, int, _Gather]]
+) -> list[FloatArray]:
+    """``_bezier`` then ``_snap`` of each track's inside samples (``_joint_part``), the samples
+    of all of them in one array: the same operations on each sample, so the same bits."""
+    ids, counts, solving = [], [], []
+    offset = 0
+    for _, _, segments, _, _, gather in joint:
+        if gather.counts is None:
+            ids.append(gather.rows + offset)
+            counts.append(np.ones(gather.rows.size, dtype=np.intp))
+        else:
+            ids.append(np.arange(offset + gather.low, offset + gather.low + gather.counts.size))
+            counts.append(gather.counts)
+        solving.append(segments.needs_solve and gather.any(segments.solve))
+        offset += segments.x0.size
+    tables = [segments for _, _, segments, _, _, _ in joint]
+
+    def column(name: str) -> FloatArray:
+        return np.concatenate([getattr(s, name) for s in tables])
+
+    sizes = np.array([stop - start for _, _, _, start, stop, _ in joint], dtype=np.intp)
+    seg = np.repeat(np.concatenate(ids), np.concatenate(counts))
+    tt = np.concatenate([t[start:stop] for _, _, _, start, stop, _ in joint])
+    s = tt - np.take(column("x0"), seg, mode="clip")
+    s *= np.take(column("inv_dx"), seg, mode="clip")
+    np.minimum(s, 1.0, out=s)
+    ax, bx, cx = column("ax"), column("bx"), column("cx")
+    bad = _NO_ROWS
+    targets = np.empty(0)
+    if any(solving):
+        chosen = np.flatnonzero(np.repeat(np.array(solving), sizes))
+        if chosen.size == s.size:
+            chosen = slice(None)
+        rows = seg[chosen]
+        a, b, c = np.take(ax, rows), np.take(bx, rows), np.take(cx, rows)
+        part = s[chosen]
+        u = _halve(a, b, c, part)
+        step = _newton_steps(a, b, c, part, u, _NEWTON_STEPS)
+        ends = part <= 0.0
+        ends |= part >= 1.0
+        u[ends] = np.where(part[ends] <= 0.0, 0.0, 1.0)
+        step[ends] = 0.0
+        converged = np.abs(step) <= _STEP_TOLERANCE
+        converged &= u >= 0.0
+        converged &= u <= 1.0
+        again = np.flatnonzero(~converged)
+        if again.size:
+            a, b, c, target, guess = a[again], b[again], c[again], part[again], u[again]
+            step = _newton_steps(a, b, c, target, guess, _MORE_STEPS)
+            u[again] = guess
+            missed = ~(np.abs(step) <= _STEP_TOLERANCE) | (guess < 0.0) | (guess > 1.0)
+            bad = np.arange(s.size)[chosen][again[missed]]
+            targets = target[missed]
+        s[chosen] = u
+    out = np.empty_like(s)
+    _bezier_y_at(column("ay"), column("by"), column("cy"), column("dy"), s, seg, out)
+    if bad.size:
+        rows = seg[bad]
+        u = _bisect(ax[rows], bx[rows], cx[rows], targets)
+        part = np.empty(bad.size)
+        _bezier_y_at(column("ay"), column("by"), column("cy"), column("dy"), u, rows, part)
+        out[bad] = part
+    pieces = np.split(out, np.cumsum(sizes)[:-1])
+    for (_, track, _, start, stop, _), piece in zip(joint, pieces, strict=True):
+        track._snap(t[start:stop], _Rows(None, True, None), True, piece)
+    return pieces
+
+
+def _bezier_y_at(
+    ay: FloatArray,
+    by: FloatArray,
+    cy: FloatArray,
+    dy: FloatArray,
+    u: FloatArray,
+    rows: Any,
+    out: FloatArray,
+) -> None:
+    """``_bezier_y`` (n = 0) with the segment columns gathered by rows."""
+    np.multiply(np.take(ay, rows), u, out=out)
+    out += np.take(by, rows)
+    out *= u
+    out += np.take(cy, rows)
+    out *= u
+    out += np.take(dy, rows)
 
 
 # --- validation and small helpers --------------------------------------------------------------

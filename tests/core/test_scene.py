@@ -346,7 +346,8 @@ def test_world_states_in_steps_does_one_node_a_step_and_returns_the_states():
         except StopIteration as done:
             states = done.value
             break
-    assert count == len(scene._graph()[0])  # every node evaluated, one per step
+    # the tracks the nodes read first (together: one step per TRACKS_AT_ONCE), then every node
+    assert count == 1 + len(scene._graph()[0])
     for state, frame in zip(states, (2.0, 4.0), strict=True):
         _assert_same_poses(state.poses(), scene.evaluate(frame))
 

@@ -1,0 +1,124 @@
+"""Evaluating many tracks together (``core.track.evaluate_tracks``, the scene's block pass) gives
+each track's own ``evaluate`` bit for bit, and the joint pass is really the one taken."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from core.scene import TRACKS_AT_ONCE, Scene, SceneObject
+from core.track import KEY_SNAP, Track, evaluate_tracks
+from tests.core.test_track import editable_tracks, free_tracks
+
+
+@st.composite
+def query_frames(draw, tracks):
+    """Sorted frames over (and past) the tracks' keys, some on keys or within KEY_SNAP of one,
+    or the same frames shuffled."""
+    keys = np.concatenate([t.frames for t in tracks])
+    low, high = keys.min() - draw(st.floats(0.0, 5.0)), keys.max() + draw(st.floats(0.0, 5.0))
+    count = draw(st.integers(1, 400))
+    frames = np.linspace(low, high, count)
+    near = draw(st.lists(st.sampled_from(keys.tolist()), max_size=6))
+    jitter = draw(st.sampled_from([0.0, 0.5 * KEY_SNAP, -0.5 * KEY_SNAP, 2.0 * KEY_SNAP]))
+    frames = np.sort(np.concatenate([frames, np.array(near) + jitter]))
+    if draw(st.booleans()):
+        frames = np.random.default_rng(draw(st.integers(0, 99))).permutation(frames)
+    return frames
+
+
+@st.composite
+def tracks_and_frames(draw):
+    tracks = draw(st.lists(st.one_of(editable_tracks(), free_tracks()), min_size=1, max_size=6))
+    return tracks, draw(query_frames(tracks))
+
+
+@settings(deadline=None, max_examples=150)
+@given(tracks_and_frames())
+def test_tracks_evaluated_together_give_each_tracks_own_values_bit_for_bit(case):
+    tracks, frames = case
+    together = evaluate_tracks(tracks, frames)
+    assert len(together) == len(tracks)
+    for track, values in zip(tracks, together, strict=True):
+        alone = track.evaluate(frames)
+        assert values.shape == alone.shape
+        assert values.tobytes() == alone.tobytes()
+
+
+def _walker_tracks(count=40, keys=12, seed=5):
+    rng = np.random.default_rng(seed)
+    frames = np.linspace(1.0, 240.0, keys)
+    return [Track.from_keys(frames, rng.uniform(-20, 20, keys)) for _ in range(count)]
+
+
+def test_the_joint_pass_solves_every_track_without_evaluating_any_alone(monkeypatch):
+    tracks = _walker_tracks()
+    frames = np.arange(-3.0, 256.0)  # past both ends: extrapolated parts too
+    expected = [t.evaluate(frames) for t in tracks]
+
+    def alone(*args, **kwargs):
+        raise AssertionError("a track was evaluated alone")
+
+    monkeypatch.setattr(Track, "_inside", alone)
+    got = evaluate_tracks(tracks, frames)
+    for a, b in zip(got, expected, strict=True):
+        assert a.tobytes() == b.tobytes()
+
+
+def test_tracks_a_joint_pass_does_not_fit_are_evaluated_alone_among_the_others():
+    tracks = [
+        *_walker_tracks(3),
+        Track.from_keys([0.0], [4.0]),  # a single key
+        Track.from_keys([0.0, 10.0, 20.0], [0.0, 5.0, 1.0], interpolation="linear"),
+        Track.from_keys([0.0, 10.0, 20.0], [0.0, 5.0, 1.0], interpolation="sine-in-out"),
+        Track.from_keys([0.0, 3.0], [0.0, 1.0], extrapolation="cycle"),
+    ]
+    frames = np.linspace(-10.0, 250.0, 300)
+    for track, values in zip(tracks, evaluate_tracks(tracks, frames), strict=True):
+        assert values.tobytes() == track.evaluate(frames).tobytes()
+
+
+def test_evaluating_tracks_together_names_bad_frames():
+    tracks = _walker_tracks(2)
+    with pytest.raises(ValueError, match="frames: expected finite numbers"):
+        evaluate_tracks(tracks, [1.0, np.nan])
+    with pytest.raises(ValueError, match="frames: expected a 1-D array of frames, got a scalar"):
+        evaluate_tracks(tracks, 3.0)
+    assert evaluate_tracks([], [1.0, 2.0]) == []
+    assert [v.size for v in evaluate_tracks(tracks, [])] == [0, 0]
+
+
+def test_a_scene_block_evaluates_its_tracks_together_a_step_per_chunk(monkeypatch):
+    tracks = _walker_tracks(2 * TRACKS_AT_ONCE)
+    objects = [
+        SceneObject(f"w{i}", tracks={"x": tracks[2 * i], "bank": tracks[2 * i + 1]})
+        for i in range(TRACKS_AT_ONCE)
+    ]
+    scene = Scene(objects=objects)
+    frames = np.arange(1.0, 100.0)
+    expected = {f: scene.evaluate(f) for f in frames[::7]}
+    calls = []
+    original = evaluate_tracks
+
+    def counting(chunk, f):
+        calls.append(len(chunk))
+        return original(chunk, f)
+
+    monkeypatch.setattr("core.scene.evaluate_tracks", counting)
+    steps = scene.world_states_in_steps(frames)
+    count = 0
+    while True:
+        try:
+            next(steps)
+            count += 1
+        except StopIteration as done:
+            states = done.value
+            break
+    assert calls == [TRACKS_AT_ONCE, TRACKS_AT_ONCE]
+    assert count == len(scene._graph()[0]) + 2
+    by_frame = {s.frame: s for s in states}
+    for frame, poses in expected.items():
+        got = by_frame[frame].poses()
+        for name, (position, orientation) in poses.items():
+            assert got[name][0].tobytes() == position.tobytes()
+            assert got[name][1] == orientation
