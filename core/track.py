@@ -2163,9 +2163,8 @@ def _joint_bezier(
     bad = _NO_ROWS
     targets = np.empty(0)
     if any(solving):
-        chosen = np.flatnonzero(np.repeat(np.array(solving), sizes))
-        if chosen.size == s.size:
-            chosen = slice(None)
+        picked = np.flatnonzero(np.repeat(np.array(solving), sizes))
+        chosen: IndexArray | slice = slice(None) if picked.size == s.size else picked
         rows = seg[chosen]
         a, b, c = np.take(ax, rows), np.take(bx, rows), np.take(cx, rows)
         part = s[chosen]
