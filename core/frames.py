@@ -18,6 +18,7 @@ from core.curve import Curve, FloatArray, as_parameter
 
 __all__ = [
     "frenet_frames",
+    "frenet_tangents",
     "look_at",
     "rotation_minimizing_frames",
     "rotation_minimizing_frames_from",
@@ -200,6 +201,19 @@ def frenet_frames(curve: Curve, u: ArrayLike, *, tolerance: float = TOLERANCE) -
     frames = np.empty_like(sorted_frames)
     frames[order] = sorted_frames
     return frames[0] if scalar else frames
+
+
+def frenet_tangents(curve: Curve, u: ArrayLike, *, tolerance: float = TOLERANCE) -> FloatArray:
+    """The unit tangents T of ``frenet_frames`` (its rows [..., 0], bit for bit) without the
+    normals: a frame whose up comes from elsewhere needs only the direction of travel."""
+    tolerance = _check_tolerance(tolerance)
+    values, scalar = as_parameter(u)
+    order = np.argsort(values, kind="stable")
+    tangent, defined, _, _ = _tangent_data(curve, values[order], tolerance)
+    tangent = _fill_tangents(tangent, defined)
+    out = np.empty_like(tangent)
+    out[order] = tangent
+    return out[0] if scalar else out
 
 
 def _unit(

@@ -47,6 +47,7 @@ from numpy.typing import ArrayLike
 from core.curve import FloatArray, as_parameter
 from core.frames import (
     frenet_frames,
+    frenet_tangents,
     look_at,
     rotation_minimizing_frames,
     rotation_minimizing_frames_from,
@@ -512,10 +513,9 @@ class PathOrientation(OrientationMode):
         if u.shape != frames.shape:
             raise ValueError(f"context.u: expected {frames.shape[0]} values, got {u.shape}")
         if self.mode == "frenet":
-            rows = frenet_frames(path, u)
             if self._up is None:
-                return frame_orientations(rows)
-            return _look_orientations(rows[:, 0], self._up)
+                return frame_orientations(frenet_frames(path, u))
+            return _look_orientations(frenet_tangents(path, u), self._up)
         try:
             rows = self._rotation_minimizing(path, u)
         except ValueError as error:

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from numpy.typing import ArrayLike
 
 from core.curve import Curve
-from core.frames import frenet_frames, look_at, rotation_minimizing_frames
+from core.frames import frenet_frames, frenet_tangents, look_at, rotation_minimizing_frames
 from core.splines import bezier_chain, catmull_rom, linear, natural_cubic
 
 
@@ -108,6 +108,22 @@ def test_frenet_frames_are_orthonormal_and_right_handed(seed: int, kind: str) ->
     speed = np.linalg.norm(d1, axis=1)
     moving = speed > 1e-6 * speed.max()
     np.testing.assert_allclose(frames[moving, 0], d1[moving] / speed[moving, None], atol=1e-9)
+
+
+@settings(deadline=None, max_examples=40)
+@given(_seeds, st.sampled_from(["natural", "catmull_rom", "centripetal", "bezier", "stationary"]))
+def test_frenet_tangents_are_the_frames_tangent_rows_bit_for_bit(seed: int, kind: str) -> None:
+    if kind == "stationary":  # zero speed, straight and stationary stretches
+        curve = linear([[0, 0, 0], [1, 0, 0], [1, 0, 0], [1, 1, 0], [1, 2, 0]])
+    else:
+        curve = _random_curve(seed, kind)
+    rng = np.random.default_rng(seed)
+    u = rng.permutation(
+        np.concatenate([np.linspace(*curve.domain, 97), rng.uniform(*curve.domain, 9)])
+    )
+    assert frenet_tangents(curve, u).tobytes() == frenet_frames(curve, u)[:, 0].tobytes()
+    one = float(u[3])
+    assert frenet_tangents(curve, one).tobytes() == frenet_frames(curve, one)[0].tobytes()
 
 
 def test_unsorted_queries_give_the_frames_of_the_sorted_ones() -> None:
