@@ -368,11 +368,19 @@ class _Segments:
         self.amplitude = track.amplitudes[:-1].copy()
         self.period = track.periods[:-1].copy()
         self._bezier(np.column_stack([self.x0, self.v0]), right[:-1], left[1:])
-        self.grid: _Grid | None
+        # The bucket grid serves unsorted lookups only: built when one first comes.
+        self._grid: _Grid | None = None
+        self._grid_built = False
         if before is not None and before.same_frames(f):
-            self.grid = before.grid
-        else:
-            self.grid = _bucket_grid(f)
+            self._grid, self._grid_built = before._grid, before._grid_built
+
+    @property
+    def grid(self) -> _Grid | None:
+        """The bucket grid of the key frames (``_bucket_grid``), built on first use."""
+        if not self._grid_built:
+            self._grid = _bucket_grid(np.append(self.x0, self.x1[-1:]))
+            self._grid_built = True
+        return self._grid
 
     def same_frames(self, frames: FloatArray) -> bool:
         """Whether ``frames`` are the key frames of these tables."""
@@ -434,7 +442,7 @@ class _Segments:
         out.tabled = not out.needs_solve
         before = np.append(self.x0[s0 : s1 + 1], self.x1[s1])
         same = np.array_equal(track._frames[s0 : s1 + 2], before)
-        out.grid = self.grid if same else _bucket_grid(track._frames)
+        out._grid, out._grid_built = (self._grid, self._grid_built) if same else (None, False)
         return out
 
     def use_table(self, count: int) -> bool:
@@ -476,7 +484,9 @@ class _Segments:
         self.cells.imag[flat] = beta.ravel()
 
 
-_WHOLE_TABLES = frozenset({"cells", "cell_base", "grid", "kinds", "needs_solve", "tabled"})
+_WHOLE_TABLES = frozenset(
+    {"cells", "cell_base", "_grid", "_grid_built", "kinds", "needs_solve", "tabled"}
+)
 """``_Segments`` fields of the whole track, not of one segment each (``spliced`` redoes them)."""
 
 

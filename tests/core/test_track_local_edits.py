@@ -24,18 +24,19 @@ def _assert_same(track: Track) -> None:
     fresh = _whole(track)
     np.testing.assert_array_equal(track.left_handles, fresh.left_handles)
     np.testing.assert_array_equal(track.right_handles, fresh.right_handles)
-    mine, theirs = vars(track._tables()), vars(_Segments(fresh))
+    tables, fresh_tables = track._tables(), _Segments(fresh)
+    mine, theirs = vars(tables), vars(fresh_tables)
     assert mine.keys() == theirs.keys()
     for name, value in theirs.items():
-        if name in ("cells", "tabled"):  # the lazy inverse table: built when a call needs it
-            continue
-        if name == "grid":
-            assert (value is None) == (mine[name] is None)
-            if value is not None:
-                for a, b in zip(mine[name], value, strict=True):
-                    np.testing.assert_array_equal(a, b)
+        # the lazy inverse table and bucket grid: built when a call needs them (the grid below)
+        if name in ("cells", "tabled", "_grid", "_grid_built"):
             continue
         np.testing.assert_array_equal(mine[name], value, err_msg=name)
+    grid, fresh_grid = tables.grid, fresh_tables.grid
+    assert (grid is None) == (fresh_grid is None)
+    if fresh_grid is not None:
+        for a, b in zip(grid, fresh_grid, strict=True):
+            np.testing.assert_array_equal(a, b)
     frames = np.linspace(track.frames[0] - 3.0, track.frames[-1] + 3.0, 5_001)
     np.testing.assert_array_equal(track.evaluate(frames), fresh.evaluate(frames))
 
@@ -163,3 +164,21 @@ def test_many_values_set_keep_the_grid_of_unchanged_frames():
     track.set_keys(range(100, 900), values=np.zeros(800))
     assert track._tables().grid is grid
     _assert_same(track)
+
+
+def test_the_bucket_grid_is_built_for_the_first_unsorted_lookup_and_follows_moved_frames():
+    """Sorted lookups never need the grid (it is not built for them); an edit that moves key
+    frames, whole or local, leaves it to be built again from the new frames."""
+    frames = np.arange(200.0)
+    for keys in ([7], range(0, 200, 3)):  # a local edit (spliced tables) and a whole one
+        track = Track.from_keys(frames, np.cos(frames / 7.0))
+        track.evaluate(np.linspace(0.0, 199.0, 500))
+        assert not track._tables()._grid_built
+        shuffled = np.random.default_rng(1).permutation(np.linspace(-1.0, 201.0, 3_000))
+        track.evaluate(shuffled)
+        assert track._tables()._grid_built
+        track.move_keys(list(keys), 0.4, 0.0)
+        assert not track._tables()._grid_built
+        got = track.evaluate(shuffled)
+        np.testing.assert_array_equal(got, _whole(track).evaluate(shuffled))
+        _assert_same(track)
