@@ -349,30 +349,73 @@ class _Local:
 class _Segments:
     """Per-segment evaluation tables of a track, built once per edit."""
 
+    _grid: _Grid | None
+    _grid_built: bool
+
     def __init__(self, track: Track, before: _Segments | None = None) -> None:
         """The tables of the track's keys and computed handles; ``before``: the tables of an
         earlier state of it, whose bucket grid is kept if the key frames are the same."""
-        f, v = track._frames, track._values
-        left, right = track._left, track._right
-        self.x0 = f[:-1].copy()
-        self.x1 = f[1:].copy()
+        self._fill(*_segment_columns(track))
+        self._whole()
+        if before is not None and before.same_frames(track._frames):
+            self._grid, self._grid_built = before._grid, before._grid_built
+
+    @classmethod
+    def many(cls, tracks: Sequence[Track]) -> list[_Segments]:
+        """``_Segments(track)`` of each track (of two keys or more), the arithmetic of all of
+        them done at once on their segments side by side (each segment's alone: same bits)."""
+        whole = cls.__new__(cls)
+        whole._fill(*(np.concatenate(c) for c in zip(*map(_segment_columns, tracks), strict=True)))
+        out = []
+        low = 0
+        for track in tracks:
+            high = low + len(track) - 1
+            piece = cls.__new__(cls)
+            for name, value in vars(whole).items():
+                setattr(piece, name, value[low:high])
+            piece._whole()
+            out.append(piece)
+            low = high
+        return out
+
+    def _fill(
+        self,
+        x0: FloatArray,
+        x1: FloatArray,
+        v0: FloatArray,
+        v1: FloatArray,
+        code: NDArray[Any],
+        back: FloatArray,
+        amplitude: FloatArray,
+        period: FloatArray,
+        h0: FloatArray,
+        h1: FloatArray,
+    ) -> None:
+        """The per-segment tables from the segments' key columns (``_segment_columns``)."""
+        self.x0 = x0.copy()
+        self.x1 = x1.copy()
         self.dx = self.x1 - self.x0
         self.inv_dx = 1.0 / self.dx
-        self.v0 = v[:-1].copy()
-        self.v1 = v[1:].copy()
+        self.v0 = v0.copy()
+        self.v1 = v1.copy()
         self.dv = self.v1 - self.v0
         self.slope = self.dv * self.inv_dx
-        self.code = track._columns["interpolation"][:-1].astype(np.intp)
+        self.code = code.astype(np.intp)
+        self.back = back.copy()
+        self.amplitude = amplitude.copy()
+        self.period = period.copy()
+        self._bezier(np.column_stack([self.x0, self.v0]), h0, h1)
+
+    def _whole(self) -> None:
+        """The fields of the whole track, not of one segment each (``_WHOLE_TABLES``)."""
         self.kinds = sorted(set(self.code.tolist()))
-        self.back = track.backs[:-1].copy()
-        self.amplitude = track.amplitudes[:-1].copy()
-        self.period = track.periods[:-1].copy()
-        self._bezier(np.column_stack([self.x0, self.v0]), right[:-1], left[1:])
+        self.cell_base = np.arange(self.x0.size, dtype=np.intp) * (_CELLS + 1)
+        self.needs_solve = bool(np.any(self.solve))
+        self.cells = np.empty(0, dtype=np.complex128)
+        self.tabled = not self.needs_solve
         # The bucket grid serves unsorted lookups only: built when one first comes.
-        self._grid: _Grid | None = None
+        self._grid = None
         self._grid_built = False
-        if before is not None and before.same_frames(f):
-            self._grid, self._grid_built = before._grid, before._grid_built
 
     @property
     def grid(self) -> _Grid | None:
@@ -413,10 +456,6 @@ class _Segments:
         self.ay, self.by, self.cy, self.dy = ay, by, cy, dy
         bezier = self.code == _BEZIER
         self.solve = bezier & ~self.linear_x
-        self.cell_base = np.arange(self.x0.size, dtype=np.intp) * (_CELLS + 1)
-        self.needs_solve = bool(np.any(self.solve))
-        self.cells = np.empty(0, dtype=np.complex128)
-        self.tabled = not self.needs_solve
 
     def spliced(self, track: Track, rows: IndexArray) -> _Segments:
         """The tables of ``track``, which differs from the track of these tables only in the
@@ -488,6 +527,24 @@ _WHOLE_TABLES = frozenset(
     {"cells", "cell_base", "_grid", "_grid_built", "kinds", "needs_solve", "tabled"}
 )
 """``_Segments`` fields of the whole track, not of one segment each (``spliced`` redoes them)."""
+
+
+def _segment_columns(track: Track) -> tuple[NDArray[Any], ...]:
+    """A track's key columns as seen by its segments (``_Segments._fill``'s arguments): frames,
+    values, interpolation codes, easing parameters at each segment's ends, its two handles."""
+    f, v = track._frames, track._values
+    return (
+        f[:-1],
+        f[1:],
+        v[:-1],
+        v[1:],
+        track._columns["interpolation"][:-1],
+        track.backs[:-1],
+        track.amplitudes[:-1],
+        track.periods[:-1],
+        track._right[:-1],
+        track._left[1:],
+    )
 
 
 def _x_coefficients(a: Any, c: Any) -> tuple[Any, Any, Any]:
@@ -2096,8 +2153,13 @@ def evaluate_tracks(tracks: Sequence[Track], frames: ArrayLike) -> list[FloatArr
         raise ValueError("frames: expected a 1-D array of frames, got a scalar")
     results: list[FloatArray | None] = [None] * len(tracks)
     joint: list[tuple[int, Track, _Segments, int, int, _Gather]] = []
-    for i, track in enumerate(tracks):
+    for track in tracks:
         track._ensure()
+    # Tables built whole (``Track._tables``'s first case) are built together.
+    unbuilt = [t for t in tracks if t._segments is None and t._local is None and len(t) > 1]
+    for track, tables in zip(unbuilt, _Segments.many(unbuilt) if unbuilt else (), strict=True):
+        track._segments = tables
+    for i, track in enumerate(tracks):
         part = _joint_part(track, t, sorted_) if t.size else None
         if part is None:
             results[i] = track._evaluate(t, 0, sorted_, low, high)

@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core.scene import TRACKS_AT_ONCE, Scene, SceneObject
-from core.track import KEY_SNAP, Track, evaluate_tracks
+from core.track import KEY_SNAP, Track, _Segments, evaluate_tracks
 from tests.core.test_track import editable_tracks, free_tracks
 
 
@@ -122,3 +122,44 @@ def test_a_scene_block_evaluates_its_tracks_together_a_step_per_chunk(monkeypatc
         for name, (position, orientation) in poses.items():
             assert got[name][0].tobytes() == position.tobytes()
             assert got[name][1] == orientation
+
+
+@settings(deadline=None, max_examples=60)
+@given(st.lists(st.one_of(editable_tracks(), free_tracks()), min_size=1, max_size=6))
+def test_tables_built_together_are_each_tracks_own_tables(tracks):
+    for track in tracks:
+        track._ensure()
+    for track, together in zip(tracks, _Segments.many(tracks), strict=True):
+        alone = _Segments(track)
+        mine, theirs = vars(together), vars(alone)
+        assert mine.keys() == theirs.keys()
+        for name, value in theirs.items():
+            if isinstance(value, np.ndarray):
+                assert mine[name].tobytes() == value.tobytes(), name
+                assert mine[name].shape == value.shape, name
+            else:
+                assert mine[name] == value, name
+
+
+def test_fresh_tracks_get_their_tables_built_together_and_edits_still_rebuild_them(monkeypatch):
+    tracks = _walker_tracks(5)
+    frames = np.arange(1.0, 250.0)
+    copies = [t.copy() for t in tracks]
+    expected = [t.evaluate(frames) for t in copies]
+    built_alone = []
+    original = _Segments.__init__
+
+    def alone(self, track, before=None):
+        built_alone.append(track)
+        original(self, track, before)
+
+    monkeypatch.setattr(_Segments, "__init__", alone)
+    got = evaluate_tracks(tracks, frames)
+    assert built_alone == []
+    assert [g.tobytes() for g in got] == [e.tobytes() for e in expected]
+    tracks[2].move_keys([4], 3.0, 7.5)  # the tables built together go stale for this track
+    copies[2].move_keys([4], 3.0, 7.5)
+    again = evaluate_tracks(tracks, frames)
+    assert again[2].tobytes() == copies[2].evaluate(frames).tobytes()
+    assert again[2].tobytes() != got[2].tobytes()
+    assert [a.tobytes() for a in again[:2]] == [g.tobytes() for g in got[:2]]
