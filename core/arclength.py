@@ -24,7 +24,7 @@ u is clamped to the table's domain and s to [0, total_length].
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from numbers import Integral
 
 import numpy as np
@@ -34,7 +34,7 @@ from core.curve import Curve, FloatArray, as_parameter
 
 IndexArray = NDArray[np.intp]
 
-__all__ = ["LECTURE_TABLE", "ArcLengthTable"]
+__all__ = ["LECTURE_TABLE", "ArcLengthTable", "u_at_lengths"]
 
 LECTURE_TABLE: tuple[tuple[float, ...], tuple[float, ...]] = (
     tuple(round(0.05 * i, 2) for i in range(21)),
@@ -252,16 +252,7 @@ class ArcLengthTable:
 
     def _length_from_series(self, u: FloatArray) -> FloatArray:
         index = np.clip(np.searchsorted(self._u, u, side="right") - 1, 0, self._u.size - 2)
-        return self._length_in(u, _Intervals(self, index))[0]
-
-    def _length_in(self, u: FloatArray, at: _Intervals) -> tuple[FloatArray, FloatArray]:
-        """(G(u), G'(u)) for u inside the intervals ``at`` (one per u) of a curve-backed table."""
-        x = np.clip(2.0 * (u - at.start) / at.width - 1.0, -1.0, 1.0)
-        value, slope = _clenshaw(at.series, x)
-        # The entries themselves exactly, so that G(u0) = 0 and G(u_end) = total_length.
-        length = np.where(x <= -1.0, at.s0, at.s0 + value)
-        length = np.where(x >= 1.0, at.s1, length)
-        return length, slope * (2.0 / at.width)
+        return _length_in(u, _Intervals(self, index))[0]
 
     def _invert_linear(self, s: FloatArray) -> FloatArray:
         # The first entry with s_j ≥ s: the interval before it rises strictly, so the smallest u.
@@ -276,42 +267,12 @@ class ArcLengthTable:
 
     def _invert_newton(self, s: FloatArray) -> FloatArray:
         assert self._tolerance is not None
-        goal = _NEWTON_SHARE * self._tolerance
-        index = np.clip(np.searchsorted(self._s, s, side="left") - 1, 0, self._u.size - 2)
-        lo = self._u[index].copy()
-        hi = self._u[index + 1].copy()
-        rise = self._s[index + 1] - self._s[index]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            fraction = np.where(rise > 0.0, (s - self._s[index]) / rise, 0.0)
-        u = lo + np.clip(fraction, 0.0, 1.0) * (hi - lo)
-        every = _Intervals(self, index)
-        at = every
-        active = np.arange(s.size)
-        for _ in range(_MAX_NEWTON):
-            if at.size != active.size:
-                at = every.subset(active)
-            length, speed = self._length_in(u[active], at)
-            error = length - s[active]
-            keep = np.abs(error) > goal
-            active, error, speed = active[keep], error[keep], speed[keep]
-            if active.size == 0:
-                break
-            here = u[active]
-            low = error < 0.0
-            lo[active[low]] = here[low]
-            hi[active[~low]] = here[~low]
-            a, b = lo[active], hi[active]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                step = here - error / speed
-            bisect = ~((step > a) & (step < b))  # also catches speed ≤ 0 (inf / nan)
-            step[bisect] = 0.5 * (a[bisect] + b[bisect])
-            u[active] = step
-            # A bracket at float resolution cannot get better: stop there.
-            moving = (b - a) > 4.0 * _EPS * np.maximum(1.0, np.abs(here))
-            active = active[moving]
-            if active.size == 0:
-                break
-        return u
+        return _newton_inverse(s, _Intervals(self, self._interval_of(s)), self._tolerance)
+
+    def _interval_of(self, s: FloatArray) -> IndexArray:
+        """The interval each length s (clamped to the table's) falls in: the one ending at the
+        first entry with s_j ≥ s."""
+        return np.clip(np.searchsorted(self._s, s, side="left") - 1, 0, self._u.size - 2)
 
     def _invert_one(self, s: float) -> float:
         """``_invert_newton`` for one query in Python floats: the same operations in the same
@@ -361,26 +322,37 @@ class ArcLengthTable:
 
 class _Intervals:
     """What a query needs of its table interval, gathered once for many queries: the interval's
-    start, width, end lengths and G's series (one column per query)."""
+    start, end, width, end lengths and G's series (one column per query)."""
 
-    __slots__ = ("s0", "s1", "series", "size", "start", "width")
+    __slots__ = ("end", "s0", "s1", "series", "size", "start", "width")
 
     def __init__(self, table: ArcLengthTable | None, index: IndexArray) -> None:
         if table is None:
             return
         assert table._series is not None
-        u, s = table._u, table._s
-        self.start = u[index]
-        self.width = u[index + 1] - self.start
-        self.s0 = s[index]
-        self.s1 = s[index + 1]
-        self.series = table._series[:, index]
-        self.size = index.size
+        self._gather(table._u, table._s, table._series, index, index)
+
+    def _gather(
+        self,
+        u: FloatArray,
+        s: FloatArray,
+        series: FloatArray,
+        entry: IndexArray,
+        column: IndexArray,
+    ) -> None:
+        """The intervals starting at entries ``entry`` of u and s, series columns ``column``."""
+        self.start = u[entry]
+        self.end = u[entry + 1]
+        self.width = self.end - self.start
+        self.s0 = s[entry]
+        self.s1 = s[entry + 1]
+        self.series = series[:, column]
+        self.size = entry.size
 
     def subset(self, keep: IndexArray) -> _Intervals:
         """The intervals of the queries ``keep`` (indices into these)."""
         out = _Intervals(None, keep)
-        out.start, out.width = self.start[keep], self.width[keep]
+        out.start, out.end, out.width = self.start[keep], self.end[keep], self.width[keep]
         out.s0, out.s1 = self.s0[keep], self.s1[keep]
         out.series = self.series[:, keep]
         out.size = keep.size
@@ -496,6 +468,105 @@ def _adaptive_intervals(
     order = np.argsort(all_starts, kind="stable")
     speeds = np.concatenate(done_speeds)[order]
     return all_starts[order], _integrated(speeds.T) * np.concatenate(done_halves)[order]
+
+
+def u_at_lengths(
+    tables: Sequence[ArcLengthTable], lengths: Sequence[ArrayLike]
+) -> list[FloatArray]:
+    """``table.u_at_length(s)`` of each table and 1-D array of lengths, bit for bit: the Newton
+    inversions of all curve-backed tables of one tolerance done together, in one pass (a scene's
+    many short paths would each pay numpy's set-up for every step of a few hundred queries)."""
+    if len(tables) != len(lengths):
+        raise ValueError(
+            f"lengths: expected {len(tables)} arrays (one a table), got {len(lengths)}"
+        )
+    out: list[FloatArray | None] = [None] * len(tables)
+    groups: dict[float, list[tuple[int, ArcLengthTable, FloatArray]]] = {}
+    for i, (table, s) in enumerate(zip(tables, lengths, strict=True)):
+        values, scalar = as_parameter(s, f"lengths[{i}]")
+        if scalar:
+            raise ValueError(f"lengths[{i}]: expected a 1-D array of lengths, got a scalar")
+        values = np.clip(values, 0.0, table._s[-1])
+        if table._series is None or table._tolerance is None or values.size <= _SCALAR_QUERIES:
+            out[i] = np.asarray(table.u_at_length(values), dtype=np.float64)
+        else:
+            groups.setdefault(table._tolerance, []).append((i, table, values))
+    for tolerance, group in groups.items():
+        every = _Intervals(None, np.empty(0, dtype=np.intp))
+        entries, columns = [], []
+        entry_base = column_base = 0
+        for _, table, values in group:
+            local = table._interval_of(values)
+            entries.append(local + entry_base)
+            columns.append(local + column_base)
+            entry_base += table._u.size
+            column_base += table._u.size - 1
+        every._gather(
+            np.concatenate([table._u for _, table, _ in group]),
+            np.concatenate([table._s for _, table, _ in group]),
+            np.concatenate([table._series for _, table, _ in group], axis=1),
+            np.concatenate(entries),
+            np.concatenate(columns),
+        )
+        s = np.concatenate([values for _, _, values in group])
+        u = np.empty_like(s)
+        for start in range(0, s.size, _BLOCK):
+            block = slice(start, start + _BLOCK)
+            part = every if s.size <= _BLOCK else every.subset(np.arange(s.size)[block])
+            u[block] = _newton_inverse(s[block], part, tolerance)
+        pieces = np.split(u, np.cumsum([values.size for _, _, values in group])[:-1])
+        for (i, _, _), piece in zip(group, pieces, strict=True):
+            out[i] = piece
+    return [u for u in out if u is not None]
+
+
+def _newton_inverse(s: FloatArray, every: _Intervals, tolerance: float) -> FloatArray:
+    """u with G(u) = s (within ``_NEWTON_SHARE`` × tolerance) in the intervals ``every`` (one
+    per query): linear guess, then safeguarded Newton (``ArcLengthTable.u_at_length``)."""
+    goal = _NEWTON_SHARE * tolerance
+    lo = every.start.copy()
+    hi = every.end.copy()
+    rise = every.s1 - every.s0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fraction = np.where(rise > 0.0, (s - every.s0) / rise, 0.0)
+    u = lo + np.clip(fraction, 0.0, 1.0) * (hi - lo)
+    at = every
+    active = np.arange(s.size)
+    for _ in range(_MAX_NEWTON):
+        if at.size != active.size:
+            at = every.subset(active)
+        length, speed = _length_in(u[active], at)
+        error = length - s[active]
+        keep = np.abs(error) > goal
+        active, error, speed = active[keep], error[keep], speed[keep]
+        if active.size == 0:
+            break
+        here = u[active]
+        low = error < 0.0
+        lo[active[low]] = here[low]
+        hi[active[~low]] = here[~low]
+        a, b = lo[active], hi[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = here - error / speed
+        bisect = ~((step > a) & (step < b))  # also catches speed ≤ 0 (inf / nan)
+        step[bisect] = 0.5 * (a[bisect] + b[bisect])
+        u[active] = step
+        # A bracket at float resolution cannot get better: stop there.
+        moving = (b - a) > 4.0 * _EPS * np.maximum(1.0, np.abs(here))
+        active = active[moving]
+        if active.size == 0:
+            break
+    return u
+
+
+def _length_in(u: FloatArray, at: _Intervals) -> tuple[FloatArray, FloatArray]:
+    """(G(u), G'(u)) for u inside the intervals ``at`` (one per u) of a curve-backed table."""
+    x = np.clip(2.0 * (u - at.start) / at.width - 1.0, -1.0, 1.0)
+    value, slope = _clenshaw(at.series, x)
+    # The entries themselves exactly, so that G(u0) = 0 and G(u_end) = total_length.
+    length = np.where(x <= -1.0, at.s0, at.s0 + value)
+    length = np.where(x >= 1.0, at.s1, length)
+    return length, slope * (2.0 / at.width)
 
 
 def _integrated(series: FloatArray) -> FloatArray:

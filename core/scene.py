@@ -85,7 +85,7 @@ from core.orientation import (
 from core.quaternion import Quaternion, multiply_rows, rotate_vectors
 from core.render import RenderSettings, is_colour
 from core.shape import ShapeKeys
-from core.timing import PairTiming, TrackTiming
+from core.timing import PairTiming, PathMotion, TrackTiming, path_parameters
 from core.track import INTERPOLATIONS, Track, evaluate_tracks
 from core.transform import Transform
 
@@ -662,14 +662,19 @@ class SceneObject:
         self._offset(out, frames, 0, computed)
         return out, u
 
-    def _path_position(self, frames: FloatArray) -> tuple[FloatArray, FloatArray | None]:
-        """The path motion's positions (N, 3) (zeros without one) and its parameters u."""
+    def _path_position(
+        self, frames: FloatArray, given: FloatArray | None = None
+    ) -> tuple[FloatArray, FloatArray | None]:
+        """The path motion's positions (N, 3) (zeros without one) and its parameters u (those
+        ``given``, if the scene found them already)."""
         motion = self._position
         u = None
         if motion is None:
             out = np.zeros((frames.shape[0], 3))
         elif hasattr(motion, "u_at") and hasattr(motion, "path"):
-            u = np.asarray(motion.u_at(frames), dtype=np.float64).reshape(-1)
+            if given is None:
+                given = motion.u_at(frames)
+            u = np.asarray(given, dtype=np.float64).reshape(-1)
             out = _padded(motion.path.evaluate(u), frames.shape[0], "position")
         else:
             out = _padded(motion.position(frames), frames.shape[0], "position")
@@ -964,6 +969,25 @@ def _evaluate_tracks(
         values = evaluate_tracks([track for _, _, track in chunk], frames)
         for (name, channel, _), v in zip(chunk, values, strict=True):
             given.setdefault(name, {})[channel] = v
+        yield
+
+
+def _path_parameters(
+    order: Iterable[Node],
+    nodes: Mapping[str, SceneObject],
+    frames: FloatArray,
+    given: dict[str, FloatArray],
+) -> Iterator[None]:
+    """The path parameters u at frames of the path motions of the path nodes of ``order``,
+    found together (``core.timing.path_parameters``) into given[object], in one step."""
+    wanted = [
+        (node[1], motion)
+        for node in order
+        if node[0] == "path" and isinstance(motion := nodes[node[1]].position, PathMotion)
+    ]
+    if wanted:
+        found = path_parameters([motion for _, motion in wanted], frames)
+        given.update((name, u) for (name, _), u in zip(wanted, found, strict=True))
         yield
 
 
@@ -1453,8 +1477,10 @@ class Scene:
         nodes = self._lookup()
         redo: set[Node] = set()
         given: dict[str, dict[str, FloatArray]] = {}
+        given_u: dict[str, FloatArray] = {}
         if known is None and frames.size > 1:
             yield from _evaluate_tracks(order, nodes, frames, given)
+            yield from _path_parameters(order, nodes, frames, given_u)
         for node in order:
             kind, name = node[0], node[1]
             obj = nodes[name]
@@ -1474,7 +1500,7 @@ class Scene:
                 yield
                 continue
             if kind == "path":
-                world.path[name] = obj._path_position(frames)
+                world.path[name] = obj._path_position(frames, given_u.get(name))
                 yield
                 continue
             computed = _computed_of(world, obj)

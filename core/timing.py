@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from core import ease, validate
-from core.arclength import ArcLengthTable
+from core.arclength import ArcLengthTable, u_at_lengths
 from core.curve import Curve, FloatArray, as_derivative_order, as_parameter
 
 __all__ = [
@@ -48,6 +48,7 @@ __all__ = [
     "convert_timing",
     "moved_timing_key",
     "parameters_at",
+    "path_parameters",
     "preset_of",
     "timing_parameters",
     "timing_span",
@@ -597,6 +598,23 @@ _REMEMBERED_QUERY = 64  # frames: a PathMotion remembers its last u query at lea
 # (and the positions there, once asked: the path view's and the viewport's ticks share them)
 
 
+def path_parameters(motions: Sequence[PathMotion], frames: ArrayLike) -> list[FloatArray]:
+    """``motion.u_at(frames)`` of each motion at the same frames (a 1-D array), bit for bit and
+    remembered as ``u_at`` remembers them: the arc-length inversions of all of them are done
+    together (``core.arclength.u_at_lengths``), as a scene evaluating many frames needs them."""
+    values, scalar = as_parameter(frames, "frames")
+    if scalar:
+        raise ValueError("frames: expected a 1-D array of frames, got a scalar")
+    out: list[FloatArray | None] = [motion._known_u(values) for motion in motions]
+    todo = [(i, motion) for i, motion in enumerate(motions) if out[i] is None]
+    distances = [motion._timing_at(values, 0) * motion._length for _, motion in todo]
+    found = u_at_lengths([motion._table for _, motion in todo], distances)
+    for (i, motion), u in zip(todo, found, strict=True):
+        motion._remember(values, u)
+        out[i] = u
+    return [u for u in out if u is not None]
+
+
 class PathMotion:
     """Motion along ``path`` timed by ``timing``: position(frame) = path(G⁻¹(s(frame) · L)).
 
@@ -675,10 +693,19 @@ class PathMotion:
         return np.asarray(self._timing.evaluate(frames, n), dtype=np.float64).reshape(frames.shape)
 
     def _u(self, frames: FloatArray) -> FloatArray:
-        # The editor's views ask the same many frames (their ticks) of one motion in turn: the
-        # last large query is remembered (the motion is immutable).
-        # So is the last single frame (the current frame, asked by the scene's evaluation and
-        # by each view that shows where the object is).
+        known = self._known_u(frames)
+        if known is not None:
+            return known
+        distance = self._timing_at(frames, 0) * self._length
+        u = np.atleast_1d(np.asarray(self._table.u_at_length(distance), dtype=np.float64))
+        self._remember(frames, u)
+        return u
+
+    def _known_u(self, frames: FloatArray) -> FloatArray | None:
+        """u at frames if remembered. The editor's views ask the same many frames (their ticks)
+        of one motion in turn: the last large query is remembered (the motion is immutable).
+        So is the last single frame (the current frame, asked by the scene's evaluation and by
+        each view that shows where the object is)."""
         if frames.size == 1 and self._last_one is not None:
             frame, u_one = self._last_one
             if frame == float(frames[0]):
@@ -686,14 +713,14 @@ class PathMotion:
         if self._remembers(frames):
             assert self._last_u is not None
             return self._last_u[1].copy()
-        distance = self._timing_at(frames, 0) * self._length
-        u = np.atleast_1d(np.asarray(self._table.u_at_length(distance), dtype=np.float64))
+        return None
+
+    def _remember(self, frames: FloatArray, u: FloatArray) -> None:
         if frames.size >= _REMEMBERED_QUERY:
             self._last_u = (frames.copy(), u.copy())
             self._last_position = None
         elif frames.size == 1:
             self._last_one = (float(frames[0]), float(u[0]))
-        return u
 
     def _remembers(self, frames: FloatArray) -> bool:
         """Whether ``frames`` are those of the remembered u query."""

@@ -6,7 +6,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from core.arclength import LECTURE_TABLE, ArcLengthTable, u_at_lengths
 from core.scene import TRACKS_AT_ONCE, Scene, SceneObject
+from core.splines import bezier_chain, catmull_rom, natural_cubic
+from core.timing import EaseTiming, PathMotion, path_parameters
 from core.track import KEY_SNAP, Track, _Segments, evaluate_tracks
 from tests.core.test_track import editable_tracks, free_tracks
 
@@ -163,3 +166,83 @@ def test_fresh_tracks_get_their_tables_built_together_and_edits_still_rebuild_th
     assert again[2].tobytes() == copies[2].evaluate(frames).tobytes()
     assert again[2].tobytes() != got[2].tobytes()
     assert [a.tobytes() for a in again[:2]] == [g.tobytes() for g in got[:2]]
+
+
+def _random_path(seed, kind):
+    rng = np.random.default_rng(seed)
+    points = rng.uniform(-10.0, 10.0, (int(rng.integers(4, 9)), 3))
+    if kind == "stop":  # a point repeated: speed zero where the path stands still
+        points[2] = points[1]
+        return bezier_chain(points[:4])
+    return {"catmull": catmull_rom, "natural": natural_cubic, "bezier": bezier_chain}[kind](
+        points[: 3 * ((len(points) - 1) // 3) + 1] if kind == "bezier" else points
+    )
+
+
+@settings(deadline=None, max_examples=60)
+@given(
+    st.lists(
+        st.tuples(
+            st.integers(0, 10_000),
+            st.sampled_from(["catmull", "natural", "bezier", "stop", "samples"]),
+            st.sampled_from([1e-9, 1e-6]),
+            st.integers(0, 300),
+        ),
+        min_size=1,
+        max_size=6,
+    )
+)
+def test_lengths_inverted_together_give_each_tables_own_parameters_bit_for_bit(cases):
+    tables, lengths = [], []
+    for seed, kind, tolerance, count in cases:
+        if kind == "samples":
+            table = ArcLengthTable(*LECTURE_TABLE)
+        else:
+            table = ArcLengthTable.from_curve(_random_path(seed, kind), tolerance)
+        rng = np.random.default_rng(seed)
+        # past both ends too (clamped), and on the table's own entries
+        s = rng.uniform(-0.1, 1.1, count) * table.total_length
+        s[: min(count, 3)] = table.cumulative_lengths[: min(count, 3)]
+        tables.append(table)
+        lengths.append(s)
+    together = u_at_lengths(tables, lengths)
+    for table, s, u in zip(tables, lengths, together, strict=True):
+        assert u.tobytes() == np.asarray(table.u_at_length(s)).tobytes()
+
+
+def test_lengths_inverted_together_are_one_newton_pass_and_checked(monkeypatch):
+    tables = [ArcLengthTable.from_curve(_random_path(i, "catmull")) for i in range(4)]
+    lengths = [np.linspace(0.0, t.total_length, 300) for t in tables]
+    expected = [t.u_at_length(s) for t, s in zip(tables, lengths, strict=True)]
+
+    def alone(self, s):
+        raise AssertionError("a table was inverted alone")
+
+    monkeypatch.setattr(ArcLengthTable, "_invert_newton", alone)
+    got = u_at_lengths(tables, lengths)
+    assert [g.tobytes() for g in got] == [e.tobytes() for e in expected]
+    with pytest.raises(ValueError, match=r"lengths: expected 4 arrays \(one a table\), got 1"):
+        u_at_lengths(tables, lengths[:1])
+    with pytest.raises(ValueError, match=r"lengths\[1\]: expected a 1-D array of lengths"):
+        u_at_lengths(tables[:2], [lengths[0], 3.0])
+    with pytest.raises(ValueError, match=r"lengths\[0\]"):
+        u_at_lengths(tables[:1], [[np.nan, 1.0]])
+
+
+def test_path_parameters_are_each_motions_own_and_remembered_as_u_at_remembers_them():
+    motions = [
+        PathMotion(_random_path(i, "catmull"), EaseTiming("sine", 1.0 + i, 90.0)) for i in range(5)
+    ]
+    frames = np.arange(-5.0, 100.0)  # ≥ the remembered size: u_at keeps these
+    alone = [PathMotion(m.path, m.timing) for m in motions]
+    motions[3].u_at(frames)  # one has them remembered already
+    got = path_parameters(motions, frames)
+    for motion, twin, u in zip(motions, alone, got, strict=True):
+        assert u.tobytes() == twin.u_at(frames).tobytes()
+        assert motion._last_u is not None and motion._last_u[1].tobytes() == u.tobytes()
+    few = np.array([3.0, 7.5])  # fewer: not remembered, as u_at does not
+    for motion, twin, u in zip(motions, alone, path_parameters(motions, few), strict=True):
+        assert u.tobytes() == twin.u_at(few).tobytes()
+        assert motion._last_u[0].tobytes() == frames.tobytes()
+    with pytest.raises(ValueError, match="frames: expected a 1-D array of frames, got a scalar"):
+        path_parameters(motions, 4.0)

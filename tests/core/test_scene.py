@@ -301,7 +301,7 @@ def test_world_state_after_an_edit_re_evaluates_only_the_edited_and_their_depend
         position, mode = obj._path_position, obj.orientation
         assert sum(o.orientation is mode for o in nodes.values()) == 1  # one mode per object
         monkeypatch.setattr(
-            obj, "_path_position", lambda f, o=position, k=name: placed.add(k) or o(f)
+            obj, "_path_position", lambda f, u=None, o=position, k=name: placed.add(k) or o(f, u)
         )
         monkeypatch.setattr(
             mode, "orientations", lambda f, c, o=mode.orientations, k=name: turned.add(k) or o(f, c)
@@ -346,8 +346,9 @@ def test_world_states_in_steps_does_one_node_a_step_and_returns_the_states():
         except StopIteration as done:
             states = done.value
             break
-    # the tracks the nodes read first (together: one step per TRACKS_AT_ONCE), then every node
-    assert count == 1 + len(scene._graph()[0])
+    # first the tracks the nodes read (together: one step per TRACKS_AT_ONCE) and the path
+    # motions' parameters (together: one step), then every node
+    assert count == 2 + len(scene._graph()[0])
     for state, frame in zip(states, (2.0, 4.0), strict=True):
         _assert_same_poses(state.poses(), scene.evaluate(frame))
 
