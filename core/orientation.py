@@ -77,6 +77,7 @@ __all__ = [
     "apply_bank",
     "frame_orientations",
     "orientation_from_axes",
+    "path_orientations",
     "world_axes",
 ]
 
@@ -247,6 +248,26 @@ def apply_bank(orientations: ArrayLike, degrees: ArrayLike) -> FloatArray:
     # from_axis_angle(LOCAL_FORWARD, θ) = (cos θ/2, −sin θ/2 · (0, 0, −1)).
     bank[:, 1:] = np.sin(half)[:, None] * -np.asarray(LOCAL_FORWARD)
     return multiply_rows(bank, q)
+
+
+def path_orientations(
+    modes: Sequence[PathOrientation], paths: Sequence[Any], u: Sequence[ArrayLike]
+) -> list[FloatArray]:
+    """``mode.orientations(frames, context)`` of upright path modes (``PathOrientation.upright``)
+    on each path at its parameters u (the context's), bit for bit: the tangents are each path's,
+    the orientations from them of all of them are computed together, row by row as alone."""
+    tangents, ups = [], []
+    for i, (mode, path, values) in enumerate(zip(modes, paths, u, strict=True)):
+        if not (isinstance(mode, PathOrientation) and mode.upright):
+            raise ValueError(f"modes[{i}]: expected a frenet path orientation with an up vector")
+        assert mode._up is not None
+        t = frenet_tangents(path, np.asarray(values, dtype=np.float64).reshape(-1))
+        tangents.append(t)
+        ups.append(np.broadcast_to(mode._up, t.shape))
+    if not tangents:
+        return []
+    rows = _look_orientations(np.concatenate(tangents), np.concatenate(ups))
+    return np.split(rows, np.cumsum([t.shape[0] for t in tangents])[:-1])
 
 
 def _track_values(track: TrackLike, frames: FloatArray, name: str) -> FloatArray:
@@ -523,6 +544,12 @@ class PathOrientation(OrientationMode):
                 raise ValueError(f"up: {error}".replace("initial_normal: ", "")) from error
             raise
         return frame_orientations(rows)
+
+    @property
+    def upright(self) -> bool:
+        """Whether this is a Frenet mode with an up vector and no bank of its own: its
+        orientations are those of its path's tangents and the up vector alone."""
+        return self._path_mode == "frenet" and self._up is not None and self.bank is None
 
     def _rotation_minimizing(self, path: Any, u: FloatArray) -> FloatArray:
         # The integration is reused per path object (paths are immutable); a strong reference

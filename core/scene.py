@@ -80,7 +80,9 @@ from core.orientation import (
     LookAtOrientation,
     OrientationContext,
     OrientationMode,
+    PathOrientation,
     apply_bank,
+    path_orientations,
 )
 from core.quaternion import Quaternion, multiply_rows, rotate_vectors
 from core.render import RenderSettings, is_colour
@@ -991,6 +993,36 @@ def _path_parameters(
         yield
 
 
+def _upright_orientations(
+    order: Iterable[Node],
+    nodes: Mapping[str, SceneObject],
+    given_u: Mapping[str, FloatArray],
+    given: dict[str, FloatArray],
+) -> Iterator[None]:
+    """The orientation modes' orientations of the objects of ``order``'s orientation nodes
+    whose mode is upright (``PathOrientation.upright``) on a path whose u are in given_u,
+    computed together (``core.orientation.path_orientations``) into given[object], in one step."""
+    wanted: list[tuple[str, PathOrientation, Any]] = []
+    for node in order:
+        obj = nodes[node[1]]
+        mode = obj.orientation
+        if (
+            node[0] == "ori"
+            and node[1] in given_u
+            and isinstance(mode, PathOrientation)
+            and mode.upright
+        ):
+            wanted.append((node[1], mode, obj.position.path))
+    if wanted:
+        found = path_orientations(
+            [mode for _, mode, _ in wanted],
+            [path for _, _, path in wanted],
+            [given_u[name] for name, _, _ in wanted],
+        )
+        given.update((name, q) for (name, _, _), q in zip(wanted, found, strict=True))
+        yield
+
+
 def _states_of(frames: FloatArray, world: _World) -> tuple[WorldState, ...]:
     """One WorldState a frame, out of a world evaluated at all of them."""
     return tuple(WorldState(float(v), world.row(i)) for i, v in enumerate(frames.tolist()))
@@ -1478,9 +1510,11 @@ class Scene:
         redo: set[Node] = set()
         given: dict[str, dict[str, FloatArray]] = {}
         given_u: dict[str, FloatArray] = {}
+        given_q: dict[str, FloatArray] = {}
         if known is None and frames.size > 1:
             yield from _evaluate_tracks(order, nodes, frames, given)
             yield from _path_parameters(order, nodes, frames, given_u)
+            yield from _upright_orientations(order, nodes, given_u, given_q)
         for node in order:
             kind, name = node[0], node[1]
             obj = nodes[name]
@@ -1537,7 +1571,9 @@ class Scene:
                 parent_orientations=frame_q,
                 u=world.path[name][1],  # the path parameters behind the position
             )
-            q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
+            q = given_q.get(name)
+            if q is None:
+                q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
             bank = _channel(obj, BANK_CHANNEL, frames, 0, computed, given.get(name))
             if bank is not None:
                 q = apply_bank(q, bank)

@@ -7,6 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core.arclength import LECTURE_TABLE, ArcLengthTable, u_at_lengths
+from core.orientation import OrientationContext, PathOrientation, path_orientations
 from core.scene import TRACKS_AT_ONCE, Scene, SceneObject
 from core.splines import bezier_chain, catmull_rom, natural_cubic
 from core.timing import EaseTiming, PathMotion, path_parameters
@@ -246,3 +247,72 @@ def test_path_parameters_are_each_motions_own_and_remembered_as_u_at_remembers_t
         assert motion._last_u[0].tobytes() == frames.tobytes()
     with pytest.raises(ValueError, match="frames: expected a 1-D array of frames, got a scalar"):
         path_parameters(motions, 4.0)
+
+
+_ups = st.sampled_from([(0.0, 1.0, 0.0), (0.0, 0.0, 2.0), (1.0, -3.0, 0.5), (1e-9, 1.0, 0.0)])
+
+
+@settings(deadline=None, max_examples=60)
+@given(
+    st.lists(
+        st.tuples(st.integers(0, 10_000), st.sampled_from(["catmull", "bezier", "stop"]), _ups),
+        min_size=1,
+        max_size=5,
+    )
+)
+def test_upright_path_orientations_together_are_each_modes_own_bit_for_bit(cases):
+    modes, motions, us, frames_of = [], [], [], []
+    for seed, kind, up in cases:
+        path = _random_path(seed, kind)
+        if seed % 3 == 0:  # a path straight up: the tangent parallel to the up vector somewhere
+            path = bezier_chain([[0, 0, 0], [0, 1, 0], [0, 2, 0], [0, 3, 0]])
+        count = 1 + seed % 200
+        motion = PathMotion(path, EaseTiming("sine", 1.0, 50.0))
+        frames = np.linspace(0.0, 51.0, count)
+        modes.append(PathOrientation("frenet", up=up))
+        motions.append(motion)
+        us.append(motion.u_at(frames))
+        frames_of.append(frames)
+    together = path_orientations(modes, [m.path for m in motions], us)
+    for mode, motion, u, frames, q in zip(modes, motions, us, frames_of, together, strict=True):
+        alone = mode.orientations(frames, OrientationContext(motion=motion, u=u))
+        assert q.tobytes() == np.asarray(alone).tobytes()
+
+
+def test_only_upright_modes_are_oriented_together():
+    path = _random_path(1, "catmull")
+    u = np.linspace(*path.domain, 20)
+    for mode in (PathOrientation("frenet"), PathOrientation("rotation-minimizing", up=(0, 1, 0))):
+        assert not mode.upright
+        with pytest.raises(ValueError, match=r"modes\[0\]: expected a frenet path orientation"):
+            path_orientations([mode], [path], [u])
+    banked = PathOrientation("frenet", up=(0, 1, 0), bank=Track.from_keys([0.0, 9.0], [0.0, 5.0]))
+    assert not banked.upright
+    assert PathOrientation("frenet", up=(0, 1, 0)).upright
+    assert path_orientations([], [], []) == []
+
+
+def test_a_scene_block_orients_its_upright_path_objects_together(monkeypatch):
+    objects = [
+        SceneObject(
+            f"flyer{i}",
+            position=PathMotion(_random_path(i, "catmull"), EaseTiming("sine", 1.0, 80.0)),
+            orientation=PathOrientation("frenet", up=(0.0, 1.0, 0.0)),
+            tracks={"bank": Track.from_keys([1.0, 40.0, 80.0], [0.0, 20.0 * i, 5.0])},
+        )
+        for i in range(6)
+    ]
+    scene = Scene(objects=objects)
+    frames = np.arange(1.0, 90.0)
+    expected = {f: scene.evaluate(f) for f in frames[::11]}
+
+    def alone(self, f, context):
+        raise AssertionError("an upright mode was evaluated alone")
+
+    monkeypatch.setattr(PathOrientation, "_orientations", alone)
+    by_frame = {s.frame: s for s in scene.world_states(frames)}
+    for frame, poses in expected.items():
+        got = by_frame[frame].poses()
+        for name, (position, orientation) in poses.items():
+            assert got[name][0].tobytes() == position.tobytes()
+            assert got[name][1] == orientation
