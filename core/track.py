@@ -2266,10 +2266,31 @@ def _joint_bezier(
         part = np.empty(bad.size)
         _bezier_y_at(column("ay"), column("by"), column("cy"), column("dy"), u, rows, part)
         out[bad] = part
-    pieces = np.split(out, np.cumsum(sizes)[:-1])
-    for (_, track, _, start, stop, _), piece in zip(joint, pieces, strict=True):
-        track._snap(t[start:stop], _Rows(None, True, None), True, piece)
-    return pieces
+    _joint_snap([track for _, track, _, _, _, _ in joint], tt, seg, sizes, out)
+    return np.split(out, np.cumsum(sizes)[:-1])
+
+
+def _joint_snap(
+    tracks: Sequence[Track], t: FloatArray, seg: IndexArray, sizes: IndexArray, out: FloatArray
+) -> None:
+    """``Track._snap`` (sorted samples, the per-key windows) of each track's samples, side by
+    side in t (``sizes`` each, their segments ``seg`` counted over all the tracks): a sample in
+    segment i can only be in the window of key i or i + 1, windows are disjoint."""
+    f = np.concatenate([track._frames for track in tracks])
+    v = np.concatenate([track._values for track in tracks])
+    ends = np.cumsum([len(track) for track in tracks])
+    middle = 0.5 * (f[1:] + f[:-1])
+    before = np.concatenate([[-np.inf], middle])
+    before[ends[:-1]] = -np.inf  # each track's first key
+    after = np.concatenate([middle, [np.inf]])
+    after[ends - 1] = np.inf  # and last
+    low = np.maximum(f - KEY_SNAP, before)
+    high = np.minimum(f + KEY_SNAP, after)
+    key = seg + np.repeat(np.arange(len(tracks)), sizes)  # the key starting each one's segment
+    for _ in range(2):
+        close = np.flatnonzero((t > np.take(low, key)) & (t < np.take(high, key)))
+        out[close] = v[key[close]]
+        key += 1
 
 
 def _bezier_y_at(
