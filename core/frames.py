@@ -86,9 +86,10 @@ def _carry_index(good: NDArray[np.bool_]) -> NDArray[np.intp] | None:
 
 
 def _tangent_data(
-    curve: Curve, u: FloatArray, tolerance: float
+    curve: Curve, u: FloatArray, tolerance: float, bend_too: bool = True
 ) -> tuple[FloatArray, NDArray[np.bool_], FloatArray, FloatArray]:
-    """Return (unit tangents, which are defined, bend vectors, bend scales) at u.
+    """Return (unit tangents, which are defined, bend vectors, bend scales) at u (without
+    ``bend_too``, the bend vectors are zero rows: the tangents alone are wanted).
 
     Where P' vanishes (|P'| ≤ tolerance·|P''|) the tangent is the one-sided limit from the higher
     derivatives: +P'' (the limit from above), −P'' at or past the domain end (the limit from
@@ -101,7 +102,7 @@ def _tangent_data(
     speed = _length(d1)
     accel = _length(d2)
     tangent = d1.copy()
-    bend = np.cross(d1, d2)
+    bend = np.cross(d1, d2) if bend_too else np.zeros_like(d1)
     scale = speed * (speed + accel)
     slow = speed <= tolerance * accel
     if slow.any():
@@ -111,7 +112,8 @@ def _tangent_data(
         sign = np.where(u[slow] >= float(curve.domain[1]), -1.0, 1.0)
         use_second = (a2 > tolerance * a3) & (a2 > 0.0)
         tangent[slow] = np.where(use_second[:, None], sign[:, None] * d2s, d3)
-        bend[slow] = np.where(use_second[:, None], np.cross(d2s, d3), 0.0)
+        if bend_too:
+            bend[slow] = np.where(use_second[:, None], np.cross(d2s, d3), 0.0)
         scale[slow] = a2 * (a2 + a3)
     size = _length(tangent)
     defined = size > 0.0
@@ -209,7 +211,7 @@ def frenet_tangents(curve: Curve, u: ArrayLike, *, tolerance: float = TOLERANCE)
     tolerance = _check_tolerance(tolerance)
     values, scalar = as_parameter(u)
     order = np.argsort(values, kind="stable")
-    tangent, defined, _, _ = _tangent_data(curve, values[order], tolerance)
+    tangent, defined, _, _ = _tangent_data(curve, values[order], tolerance, bend_too=False)
     tangent = _fill_tangents(tangent, defined)
     out = np.empty_like(tangent)
     out[order] = tangent
