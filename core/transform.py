@@ -91,10 +91,11 @@ class Transform:
     @property
     def is_identity(self) -> bool:
         """Whether it changes nothing (exactly)."""
+        # Python floats: the scene asks this of every object at every evaluation.
         return (
             self._scale == 1.0
-            and not np.any(self._position)
-            and bool(np.array_equal(self._orientation, [1.0, 0.0, 0.0, 0.0]))
+            and self._position.tolist() == [0.0, 0.0, 0.0]
+            and self._orientation.tolist() == [1.0, 0.0, 0.0, 0.0]
         )
 
     def apply(self, points: ArrayLike) -> FloatArray:

@@ -479,3 +479,11 @@ def test_scene_arrange_is_all_or_nothing():
     lone = SceneObject("lone", tracks={"x": line(0.0, 1.0), "y": constant(2.0)})
     scene.arrange([lone], None)
     assert list(scene.objects) == ["lone"] and scene.camera is None
+
+
+def test_a_transform_is_the_identity_exactly_when_it_changes_nothing():
+    assert Transform().is_identity
+    assert Transform((-0.0, 0.0, -0.0), (1.0, -0.0, 0.0, 0.0), 1.0).is_identity
+    assert not Transform((0.0, 1e-300, 0.0)).is_identity
+    assert not Transform(orientation=(1.0, 1e-12, 0.0, 0.0)).is_identity
+    assert not Transform(scale=1.0 + 2e-16).is_identity
