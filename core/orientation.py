@@ -75,6 +75,7 @@ __all__ = [
     "OrientationMode",
     "PathOrientation",
     "apply_bank",
+    "bank_rotations",
     "frame_orientations",
     "orientation_from_axes",
     "path_orientations",
@@ -242,12 +243,22 @@ def apply_bank(orientations: ArrayLike, degrees: ArrayLike) -> FloatArray:
         raise ValueError(f"degrees: expected {q.shape[0]} bank angles, got {angle.shape[0]}")
     if not np.all(np.isfinite(angle)):
         raise ValueError("degrees: expected finite bank angles")
+    return multiply_rows(bank_rotations(angle), q)
+
+
+def bank_rotations(degrees: ArrayLike) -> FloatArray:
+    """The turns (N, 4) by ``degrees`` (N,) about the local forward axis that ``apply_bank``
+    applies (``apply_bank(q, d)`` is ``multiply_rows(bank_rotations(d), q)``): each row from its
+    angle alone, so many objects' banks can be turned into rotations in one pass."""
+    angle = np.asarray(degrees, dtype=np.float64).reshape(-1)
+    if not np.all(np.isfinite(angle)):
+        raise ValueError("degrees: expected finite bank angles")
     half = np.radians(angle) / 2.0
-    bank = np.zeros_like(q)
+    bank = np.zeros((angle.shape[0], 4))
     bank[:, 0] = np.cos(half)
     # from_axis_angle(LOCAL_FORWARD, θ) = (cos θ/2, −sin θ/2 · (0, 0, −1)).
     bank[:, 1:] = np.sin(half)[:, None] * -np.asarray(LOCAL_FORWARD)
-    return multiply_rows(bank, q)
+    return bank
 
 
 def path_orientations(

@@ -82,9 +82,10 @@ from core.orientation import (
     OrientationMode,
     PathOrientation,
     apply_bank,
+    bank_rotations,
     path_orientations,
 )
-from core.quaternion import Quaternion, multiply_rows, rotate_vectors
+from core.quaternion import Quaternion, as_quaternion_array, multiply_rows, rotate_vectors
 from core.render import RenderSettings, is_colour
 from core.shape import ShapeKeys
 from core.timing import PairTiming, PathMotion, TrackTiming, path_parameters
@@ -1023,6 +1024,21 @@ def _upright_orientations(
         yield
 
 
+def _bank_rotations(
+    given: Mapping[str, Mapping[str, FloatArray]], rotations: dict[str, FloatArray]
+) -> Iterator[None]:
+    """The bank channels' turns (``core.orientation.bank_rotations``) of the objects whose bank
+    values are given, found together into rotations[object], in one step."""
+    wanted = [
+        (name, values[BANK_CHANNEL]) for name, values in given.items() if BANK_CHANNEL in values
+    ]
+    if wanted:
+        found = bank_rotations(np.concatenate([angles for _, angles in wanted]))
+        pieces = np.split(found, np.cumsum([angles.size for _, angles in wanted])[:-1])
+        rotations.update((name, rows) for (name, _), rows in zip(wanted, pieces, strict=True))
+        yield
+
+
 def _states_of(frames: FloatArray, world: _World) -> tuple[WorldState, ...]:
     """One WorldState a frame, out of a world evaluated at all of them."""
     return tuple(WorldState(float(v), world.row(i)) for i, v in enumerate(frames.tolist()))
@@ -1511,10 +1527,12 @@ class Scene:
         given: dict[str, dict[str, FloatArray]] = {}
         given_u: dict[str, FloatArray] = {}
         given_q: dict[str, FloatArray] = {}
+        given_bank: dict[str, FloatArray] = {}
         if known is None and frames.size > 1:
             yield from _evaluate_tracks(order, nodes, frames, given)
             yield from _path_parameters(order, nodes, frames, given_u)
             yield from _upright_orientations(order, nodes, given_u, given_q)
+            yield from _bank_rotations(given, given_bank)
         for node in order:
             kind, name = node[0], node[1]
             obj = nodes[name]
@@ -1575,7 +1593,9 @@ class Scene:
             if q is None:
                 q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
             bank = _channel(obj, BANK_CHANNEL, frames, 0, computed, given.get(name))
-            if bank is not None:
+            if name in given_bank:
+                q = multiply_rows(given_bank[name], as_quaternion_array(q, "orientations"))
+            elif bank is not None:
                 q = apply_bank(q, bank)
             if frame_q is not None:
                 q = multiply_rows(q, frame_q)

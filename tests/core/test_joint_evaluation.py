@@ -7,7 +7,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core.arclength import LECTURE_TABLE, ArcLengthTable, u_at_lengths
-from core.orientation import OrientationContext, PathOrientation, path_orientations
+from core.orientation import (
+    OrientationContext,
+    PathOrientation,
+    apply_bank,
+    bank_rotations,
+    path_orientations,
+)
+from core.quaternion import multiply_rows
 from core.scene import TRACKS_AT_ONCE, Scene, SceneObject
 from core.splines import bezier_chain, catmull_rom, natural_cubic
 from core.timing import EaseTiming, PathMotion, path_parameters
@@ -119,7 +126,7 @@ def test_a_scene_block_evaluates_its_tracks_together_a_step_per_chunk(monkeypatc
             states = done.value
             break
     assert calls == [TRACKS_AT_ONCE, TRACKS_AT_ONCE]
-    assert count == len(scene._graph()[0]) + 2
+    assert count == len(scene._graph()[0]) + 2 + 1  # the track chunks, the bank rotations
     by_frame = {s.frame: s for s in states}
     for frame, poses in expected.items():
         got = by_frame[frame].poses()
@@ -316,3 +323,27 @@ def test_a_scene_block_orients_its_upright_path_objects_together(monkeypatch):
         for name, (position, orientation) in poses.items():
             assert got[name][0].tobytes() == position.tobytes()
             assert got[name][1] == orientation
+
+
+_angles = st.lists(
+    st.one_of(
+        st.floats(-1e4, 1e4), st.sampled_from([0.0, -0.0, 90.0, -180.0, 360.0, 1e-300, 7.5e15])
+    ),
+    max_size=70,
+)
+
+
+@settings(deadline=None, max_examples=100)
+@given(st.lists(_angles, min_size=1, max_size=6))
+def test_bank_rotations_together_are_each_banks_own_bit_for_bit(banks):
+    arrays = [np.array(b, dtype=np.float64) for b in banks]
+    together = bank_rotations(np.concatenate(arrays))
+    start = 0
+    for angles in arrays:
+        alone = bank_rotations(angles)
+        assert together[start : start + angles.size].tobytes() == alone.tobytes()
+        start += angles.size
+        q = np.random.default_rng(angles.size).normal(size=(angles.size, 4))
+        assert apply_bank(q, angles).tobytes() == multiply_rows(alone, q).tobytes()
+    with pytest.raises(ValueError, match="degrees: expected finite bank angles"):
+        bank_rotations([1.0, np.inf])
