@@ -47,6 +47,7 @@ from numpy.typing import ArrayLike
 from core.curve import FloatArray, as_parameter
 from core.frames import (
     frenet_frames,
+    frenet_tangents,
     look_at,
     rotation_minimizing_frames,
     rotation_minimizing_frames_from,
@@ -74,8 +75,10 @@ __all__ = [
     "OrientationMode",
     "PathOrientation",
     "apply_bank",
+    "bank_rotations",
     "frame_orientations",
     "orientation_from_axes",
+    "path_orientations",
     "world_axes",
 ]
 
@@ -240,12 +243,42 @@ def apply_bank(orientations: ArrayLike, degrees: ArrayLike) -> FloatArray:
         raise ValueError(f"degrees: expected {q.shape[0]} bank angles, got {angle.shape[0]}")
     if not np.all(np.isfinite(angle)):
         raise ValueError("degrees: expected finite bank angles")
+    return multiply_rows(bank_rotations(angle), q)
+
+
+def bank_rotations(degrees: ArrayLike) -> FloatArray:
+    """The turns (N, 4) by ``degrees`` (N,) about the local forward axis that ``apply_bank``
+    applies (``apply_bank(q, d)`` is ``multiply_rows(bank_rotations(d), q)``): each row from its
+    angle alone, so many objects' banks can be turned into rotations in one pass."""
+    angle = np.asarray(degrees, dtype=np.float64).reshape(-1)
+    if not np.all(np.isfinite(angle)):
+        raise ValueError("degrees: expected finite bank angles")
     half = np.radians(angle) / 2.0
-    bank = np.zeros_like(q)
+    bank = np.zeros((angle.shape[0], 4))
     bank[:, 0] = np.cos(half)
     # from_axis_angle(LOCAL_FORWARD, θ) = (cos θ/2, −sin θ/2 · (0, 0, −1)).
     bank[:, 1:] = np.sin(half)[:, None] * -np.asarray(LOCAL_FORWARD)
-    return multiply_rows(bank, q)
+    return bank
+
+
+def path_orientations(
+    modes: Sequence[PathOrientation], paths: Sequence[Any], u: Sequence[ArrayLike]
+) -> list[FloatArray]:
+    """``mode.orientations(frames, context)`` of upright path modes (``PathOrientation.upright``)
+    on each path at its parameters u (the context's), bit for bit: the tangents are each path's,
+    the orientations from them of all of them are computed together, row by row as alone."""
+    tangents, ups = [], []
+    for i, (mode, path, values) in enumerate(zip(modes, paths, u, strict=True)):
+        if not (isinstance(mode, PathOrientation) and mode.upright):
+            raise ValueError(f"modes[{i}]: expected a frenet path orientation with an up vector")
+        assert mode._up is not None
+        t = frenet_tangents(path, np.asarray(values, dtype=np.float64).reshape(-1))
+        tangents.append(t)
+        ups.append(np.broadcast_to(mode._up, t.shape))
+    if not tangents:
+        return []
+    rows = _look_orientations(np.concatenate(tangents), np.concatenate(ups))
+    return np.split(rows, np.cumsum([t.shape[0] for t in tangents])[:-1])
 
 
 def _track_values(track: TrackLike, frames: FloatArray, name: str) -> FloatArray:
@@ -512,10 +545,9 @@ class PathOrientation(OrientationMode):
         if u.shape != frames.shape:
             raise ValueError(f"context.u: expected {frames.shape[0]} values, got {u.shape}")
         if self.mode == "frenet":
-            rows = frenet_frames(path, u)
             if self._up is None:
-                return frame_orientations(rows)
-            return _look_orientations(rows[:, 0], self._up)
+                return frame_orientations(frenet_frames(path, u))
+            return _look_orientations(frenet_tangents(path, u), self._up)
         try:
             rows = self._rotation_minimizing(path, u)
         except ValueError as error:
@@ -523,6 +555,12 @@ class PathOrientation(OrientationMode):
                 raise ValueError(f"up: {error}".replace("initial_normal: ", "")) from error
             raise
         return frame_orientations(rows)
+
+    @property
+    def upright(self) -> bool:
+        """Whether this is a Frenet mode with an up vector and no bank of its own: its
+        orientations are those of its path's tangents and the up vector alone."""
+        return self._path_mode == "frenet" and self._up is not None and self.bank is None
 
     def _rotation_minimizing(self, path: Any, u: FloatArray) -> FloatArray:
         # The integration is reused per path object (paths are immutable); a strong reference

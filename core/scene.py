@@ -80,13 +80,16 @@ from core.orientation import (
     LookAtOrientation,
     OrientationContext,
     OrientationMode,
+    PathOrientation,
     apply_bank,
+    bank_rotations,
+    path_orientations,
 )
-from core.quaternion import Quaternion, multiply_rows, rotate_vectors
+from core.quaternion import Quaternion, as_quaternion_array, multiply_rows, rotate_vectors
 from core.render import RenderSettings, is_colour
 from core.shape import ShapeKeys
-from core.timing import PairTiming, TrackTiming
-from core.track import INTERPOLATIONS, Track
+from core.timing import PairTiming, PathMotion, TrackTiming, path_parameters
+from core.track import INTERPOLATIONS, Track, evaluate_tracks
 from core.transform import Transform
 
 __all__ = [
@@ -162,9 +165,11 @@ def _channel(
     frames: FloatArray,
     n: int,
     computed: Mapping[str, FloatArray] | None = None,
+    given: Mapping[str, FloatArray] | None = None,
 ) -> FloatArray | None:
     """Values (or n-th derivatives) of obj.tracks[channel] at frames, None if there is no track;
-    an expression channel's come from ``computed`` (the scene evaluated them)."""
+    an expression channel's come from ``computed`` (the scene evaluated them), a track's values
+    (n = 0) from ``given`` if there (the scene evaluated many tracks together)."""
     if channel in obj.expressions:
         if computed is None or channel not in computed:
             raise ValueError(
@@ -175,7 +180,10 @@ def _channel(
     track = obj.tracks.get(channel)
     if track is None:
         return None
-    values = np.asarray(track.evaluate(frames, n), dtype=np.float64).reshape(-1)
+    if given is not None and n == 0 and channel in given:
+        values = given[channel]
+    else:
+        values = np.asarray(track.evaluate(frames, n), dtype=np.float64).reshape(-1)
     if n == 1 and values.shape == frames.shape and np.any(np.isinf(values)):
         # A vertical curve at a key: the chord over the next frame (the last key: the one before),
         # as a key's rate is its outgoing segment's.
@@ -657,14 +665,19 @@ class SceneObject:
         self._offset(out, frames, 0, computed)
         return out, u
 
-    def _path_position(self, frames: FloatArray) -> tuple[FloatArray, FloatArray | None]:
-        """The path motion's positions (N, 3) (zeros without one) and its parameters u."""
+    def _path_position(
+        self, frames: FloatArray, given: FloatArray | None = None
+    ) -> tuple[FloatArray, FloatArray | None]:
+        """The path motion's positions (N, 3) (zeros without one) and its parameters u (those
+        ``given``, if the scene found them already)."""
         motion = self._position
         u = None
         if motion is None:
             out = np.zeros((frames.shape[0], 3))
         elif hasattr(motion, "u_at") and hasattr(motion, "path"):
-            u = np.asarray(motion.u_at(frames), dtype=np.float64).reshape(-1)
+            if given is None:
+                given = motion.u_at(frames)
+            u = np.asarray(given, dtype=np.float64).reshape(-1)
             out = _padded(motion.path.evaluate(u), frames.shape[0], "position")
         else:
             out = _padded(motion.position(frames), frames.shape[0], "position")
@@ -676,10 +689,11 @@ class SceneObject:
         frames: FloatArray,
         n: int,
         computed: Mapping[str, FloatArray] | None = None,
+        given: Mapping[str, FloatArray] | None = None,
     ) -> None:
         """Add the x/y/z tracks (or their derivatives) to out (N, 3) in place."""
         for axis, channel in enumerate(POSITION_CHANNELS):
-            values = _channel(self, channel, frames, n, computed)
+            values = _channel(self, channel, frames, n, computed, given)
             if values is not None:
                 out[:, axis] += values
 
@@ -690,9 +704,13 @@ class SceneObject:
         return out[0] if scalar else out
 
     def _scaled(
-        self, frames: FloatArray, n: int, computed: Mapping[str, FloatArray] | None = None
+        self,
+        frames: FloatArray,
+        n: int,
+        computed: Mapping[str, FloatArray] | None = None,
+        given: Mapping[str, FloatArray] | None = None,
     ) -> FloatArray:
-        values = _channel(self, SCALE_CHANNEL, frames, n, computed)
+        values = _channel(self, SCALE_CHANNEL, frames, n, computed, given)
         if values is None:
             return np.full(frames.shape, self._scale if n == 0 else 0.0)
         return self._scale * values
@@ -919,6 +937,106 @@ def _has(world: _World | _WorldRow, node: Node) -> bool:
         "ori": world.orientation,
     }
     return name in table[kind]
+
+
+TRACKS_AT_ONCE = 64
+"""Tracks a scene's evaluation of many frames evaluates together (``core.track.evaluate_tracks``)
+in one step: a step stays short for an editor's idle moments, and the pass still pays numpy's
+set-up once for many tracks."""
+
+
+def _evaluate_tracks(
+    order: Iterable[Node],
+    nodes: Mapping[str, SceneObject],
+    frames: FloatArray,
+    given: dict[str, dict[str, FloatArray]],
+) -> Iterator[None]:
+    """The tracks the local and orientation nodes of ``order`` read (x, y, z, scale, bank) at
+    frames, into given[object][channel], ``TRACKS_AT_ONCE`` at a time (a step each)."""
+    wanted: list[tuple[str, str, Track]] = []
+    for node in order:
+        channels = (
+            (*POSITION_CHANNELS, SCALE_CHANNEL)
+            if node[0] == "local"
+            else (BANK_CHANNEL,)
+            if node[0] == "ori"
+            else ()
+        )
+        obj = nodes[node[1]]
+        for channel in channels:
+            track = obj.tracks.get(channel)
+            if isinstance(track, Track) and channel not in obj.expressions:
+                wanted.append((node[1], channel, track))
+    for start in range(0, len(wanted), TRACKS_AT_ONCE):
+        chunk = wanted[start : start + TRACKS_AT_ONCE]
+        values = evaluate_tracks([track for _, _, track in chunk], frames)
+        for (name, channel, _), v in zip(chunk, values, strict=True):
+            given.setdefault(name, {})[channel] = v
+        yield
+
+
+def _path_parameters(
+    order: Iterable[Node],
+    nodes: Mapping[str, SceneObject],
+    frames: FloatArray,
+    given: dict[str, FloatArray],
+) -> Iterator[None]:
+    """The path parameters u at frames of the path motions of the path nodes of ``order``,
+    found together (``core.timing.path_parameters``) into given[object], in one step."""
+    wanted = [
+        (node[1], motion)
+        for node in order
+        if node[0] == "path" and isinstance(motion := nodes[node[1]].position, PathMotion)
+    ]
+    if wanted:
+        found = path_parameters([motion for _, motion in wanted], frames)
+        given.update((name, u) for (name, _), u in zip(wanted, found, strict=True))
+        yield
+
+
+def _upright_orientations(
+    order: Iterable[Node],
+    nodes: Mapping[str, SceneObject],
+    given_u: Mapping[str, FloatArray],
+    given: dict[str, FloatArray],
+) -> Iterator[None]:
+    """The orientation modes' orientations of the objects of ``order``'s orientation nodes
+    whose mode is upright (``PathOrientation.upright``) on a path whose u are in given_u,
+    computed together (``core.orientation.path_orientations``) into given[object], in one step."""
+    wanted: list[tuple[str, PathOrientation, Any]] = []
+    for node in order:
+        obj = nodes[node[1]]
+        mode = obj.orientation
+        if (
+            node[0] == "ori"
+            and node[1] in given_u
+            and isinstance(mode, PathOrientation)
+            and mode.upright
+        ):
+            wanted.append((node[1], mode, obj.position.path))
+    if wanted:
+        found = path_orientations(
+            [mode for _, mode, _ in wanted],
+            [path for _, _, path in wanted],
+            [given_u[name] for name, _, _ in wanted],
+        )
+        given.update((name, q) for (name, _, _), q in zip(wanted, found, strict=True))
+        yield
+
+
+def _bank_rotations(
+    given: Mapping[str, Mapping[str, FloatArray]], rotations: dict[str, FloatArray]
+) -> Iterator[None]:
+    """The bank channels' turns (``core.orientation.bank_rotations``) of the objects whose bank
+    values are given, found together into rotations[object], in one step."""
+    wanted = [
+        (name, values[BANK_CHANNEL]) for name, values in given.items() if BANK_CHANNEL in values
+    ]
+    if wanted:
+        found = bank_rotations(np.concatenate([angles for _, angles in wanted]))
+        pieces = np.split(found, np.cumsum([angles.size for _, angles in wanted])[:-1])
+        rotations.update((name, rows) for (name, _), rows in zip(wanted, pieces, strict=True))
+        yield
 
 
 def _states_of(frames: FloatArray, world: _World) -> tuple[WorldState, ...]:
@@ -1406,6 +1524,15 @@ class Scene:
         order, depends = graph
         nodes = self._lookup()
         redo: set[Node] = set()
+        given: dict[str, dict[str, FloatArray]] = {}
+        given_u: dict[str, FloatArray] = {}
+        given_q: dict[str, FloatArray] = {}
+        given_bank: dict[str, FloatArray] = {}
+        if known is None and frames.size > 1:
+            yield from _evaluate_tracks(order, nodes, frames, given)
+            yield from _path_parameters(order, nodes, frames, given_u)
+            yield from _upright_orientations(order, nodes, given_u, given_q)
+            yield from _bank_rotations(given, given_bank)
         for node in order:
             kind, name = node[0], node[1]
             obj = nodes[name]
@@ -1425,15 +1552,15 @@ class Scene:
                 yield
                 continue
             if kind == "path":
-                world.path[name] = obj._path_position(frames)
+                world.path[name] = obj._path_position(frames, given_u.get(name))
                 yield
                 continue
             computed = _computed_of(world, obj)
             offset = obj.parent_offset
             if kind == "local":
                 p = world.path[name][0].copy()
-                obj._offset(p, frames, 0, computed)
-                s = obj._scaled(frames, 0, computed)
+                obj._offset(p, frames, 0, computed, given.get(name))
+                s = obj._scaled(frames, 0, computed, given.get(name))
                 if not offset.is_identity:
                     p, s = offset.apply(p), offset.scale * s
                 world.local_position[name], world.local_scale[name] = p, s
@@ -1462,9 +1589,13 @@ class Scene:
                 parent_orientations=frame_q,
                 u=world.path[name][1],  # the path parameters behind the position
             )
-            q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
-            bank = _channel(obj, BANK_CHANNEL, frames, 0, computed)
-            if bank is not None:
+            q = given_q.get(name)
+            if q is None:
+                q = np.asarray(obj.orientation.orientations(frames, context), dtype=np.float64)
+            bank = _channel(obj, BANK_CHANNEL, frames, 0, computed, given.get(name))
+            if name in given_bank:
+                q = multiply_rows(given_bank[name], as_quaternion_array(q, "orientations"))
+            elif bank is not None:
                 q = apply_bank(q, bank)
             if frame_q is not None:
                 q = multiply_rows(q, frame_q)

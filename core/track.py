@@ -130,6 +130,7 @@ __all__ = [
     "Track",
     "TrackDelta",
     "TrackEdit",
+    "evaluate_tracks",
 ]
 
 INTERPOLATIONS: tuple[str, ...] = ("constant", "linear", "bezier", *EASING_NAMES)
@@ -351,30 +352,81 @@ class _Local:
 class _Segments:
     """Per-segment evaluation tables of a track, built once per edit."""
 
+    _grid: _Grid | None
+    _grid_built: bool
+
     def __init__(self, track: Track, before: _Segments | None = None) -> None:
         """The tables of the track's keys and computed handles; ``before``: the tables of an
         earlier state of it, whose bucket grid is kept if the key frames are the same."""
-        f, v = track._frames, track._values
-        left, right = track._left, track._right
-        self.x0 = f[:-1].copy()
-        self.x1 = f[1:].copy()
+        self._fill(*_segment_columns(track))
+        self._whole()
+        if before is not None and before.same_frames(track._frames):
+            self._grid, self._grid_built = before._grid, before._grid_built
+
+    @classmethod
+    def many(cls, tracks: Sequence[Track]) -> list[_Segments]:
+        """``_Segments(track)`` of each track (of two keys or more), the arithmetic of all of
+        them done at once on their segments side by side (each segment's alone: same bits)."""
+        whole = cls.__new__(cls)
+        whole._fill(*(np.concatenate(c) for c in zip(*map(_segment_columns, tracks), strict=True)))
+        out = []
+        low = 0
+        for track in tracks:
+            high = low + len(track) - 1
+            piece = cls.__new__(cls)
+            for name, value in vars(whole).items():
+                setattr(piece, name, value[low:high])
+            piece._whole()
+            out.append(piece)
+            low = high
+        return out
+
+    def _fill(
+        self,
+        x0: FloatArray,
+        x1: FloatArray,
+        v0: FloatArray,
+        v1: FloatArray,
+        code: NDArray[Any],
+        back: FloatArray,
+        amplitude: FloatArray,
+        period: FloatArray,
+        h0: FloatArray,
+        h1: FloatArray,
+    ) -> None:
+        """The per-segment tables from the segments' key columns (``_segment_columns``)."""
+        self.x0 = x0.copy()
+        self.x1 = x1.copy()
         self.dx = self.x1 - self.x0
         self.inv_dx = 1.0 / self.dx
-        self.v0 = v[:-1].copy()
-        self.v1 = v[1:].copy()
+        self.v0 = v0.copy()
+        self.v1 = v1.copy()
         self.dv = self.v1 - self.v0
         self.slope = self.dv * self.inv_dx
-        self.code = track._columns["interpolation"][:-1].astype(np.intp)
+        self.code = code.astype(np.intp)
+        self.back = back.copy()
+        self.amplitude = amplitude.copy()
+        self.period = period.copy()
+        self._bezier(np.column_stack([self.x0, self.v0]), h0, h1)
+
+    def _whole(self) -> None:
+        """The fields of the whole track, not of one segment each (``_WHOLE_TABLES``)."""
         self.kinds = sorted(set(self.code.tolist()))
-        self.back = track.backs[:-1].copy()
-        self.amplitude = track.amplitudes[:-1].copy()
-        self.period = track.periods[:-1].copy()
-        self._bezier(np.column_stack([self.x0, self.v0]), right[:-1], left[1:])
-        self.grid: _Grid | None
-        if before is not None and before.same_frames(f):
-            self.grid = before.grid
-        else:
-            self.grid = _bucket_grid(f)
+        self.cell_base = np.arange(self.x0.size, dtype=np.intp) * (_CELLS + 1)
+        self.needs_solve = bool(np.any(self.solve))
+        self.cells = np.empty(0, dtype=np.complex128)
+        self.tabled = not self.needs_solve
+        # The bucket grid serves unsorted lookups only: built when one first comes.
+        self._grid = None
+        self._grid_built = False
+
+    @property
+    def grid(self) -> _Grid | None:
+        """The bucket grid of the key frames (``_bucket_grid``), built on first use."""
+        if not self._grid_built:
+            self._grid = _bucket_grid(np.append(self.x0, self.x1[-1:]))
+            self._grid_built = True
+        return self._grid
 
     def same_frames(self, frames: FloatArray) -> bool:
         """Whether ``frames`` are the key frames of these tables."""
@@ -407,10 +459,6 @@ class _Segments:
         self.ay, self.by, self.cy, self.dy = ay, by, cy, dy
         bezier = self.code == _BEZIER
         self.solve = bezier & ~self.linear_x
-        self.cell_base = np.arange(self.x0.size, dtype=np.intp) * (_CELLS + 1)
-        self.needs_solve = bool(np.any(self.solve))
-        self.cells = np.empty(0, dtype=np.complex128)
-        self.tabled = not self.needs_solve
 
     def spliced(self, track: Track, rows: IndexArray) -> _Segments:
         """The tables of ``track``, which differs from the track of these tables only in the
@@ -436,7 +484,7 @@ class _Segments:
         out.tabled = not out.needs_solve
         before = np.append(self.x0[s0 : s1 + 1], self.x1[s1])
         same = np.array_equal(track._frames[s0 : s1 + 2], before)
-        out.grid = self.grid if same else _bucket_grid(track._frames)
+        out._grid, out._grid_built = (self._grid, self._grid_built) if same else (None, False)
         return out
 
     def use_table(self, count: int) -> bool:
@@ -478,8 +526,28 @@ class _Segments:
         self.cells.imag[flat] = beta.ravel()
 
 
-_WHOLE_TABLES = frozenset({"cells", "cell_base", "grid", "kinds", "needs_solve", "tabled"})
+_WHOLE_TABLES = frozenset(
+    {"cells", "cell_base", "_grid", "_grid_built", "kinds", "needs_solve", "tabled"}
+)
 """``_Segments`` fields of the whole track, not of one segment each (``spliced`` redoes them)."""
+
+
+def _segment_columns(track: Track) -> tuple[NDArray[Any], ...]:
+    """A track's key columns as seen by its segments (``_Segments._fill``'s arguments): frames,
+    values, interpolation codes, easing parameters at each segment's ends, its two handles."""
+    f, v = track._frames, track._values
+    return (
+        f[:-1],
+        f[1:],
+        v[:-1],
+        v[1:],
+        track._columns["interpolation"][:-1],
+        track.backs[:-1],
+        track.amplitudes[:-1],
+        track.periods[:-1],
+        track._right[:-1],
+        track._left[1:],
+    )
 
 
 def _x_coefficients(a: Any, c: Any) -> tuple[Any, Any, Any]:
@@ -2099,6 +2167,177 @@ def _bisect(a: FloatArray, b: FloatArray, c: FloatArray, s: FloatArray) -> Float
     miss_low = np.abs(((a * low + b) * low + c) * low - s)
     miss_high = np.abs(((a * high + b) * high + c) * high - s)
     return np.where(miss_low <= miss_high, low, high)
+
+
+def evaluate_tracks(tracks: Sequence[Track], frames: ArrayLike) -> list[FloatArray]:
+    """The values of several tracks at the same frames (a 1-D array), each bit for bit its
+    ``track.evaluate(frames)``: the Bézier solves of all of them are done together, in one pass
+    (a scene's hundreds of short tracks would each pay numpy's set-up for a few hundred samples).
+
+    Tracks a joint pass does not fit (unsorted frames, other interpolations, long blocks) are
+    evaluated alone, by the same code ``evaluate`` runs.
+    """
+    t, scalar, sorted_, low, high = _as_query(frames)
+    if scalar:
+        raise ValueError("frames: expected a 1-D array of frames, got a scalar")
+    results: list[FloatArray | None] = [None] * len(tracks)
+    joint: list[tuple[int, Track, _Segments, int, int, _Gather]] = []
+    for track in tracks:
+        track._ensure()
+    # Tables built whole (``Track._tables``'s first case) are built together.
+    unbuilt = [t for t in tracks if t._segments is None and t._local is None and len(t) > 1]
+    for track, tables in zip(unbuilt, _Segments.many(unbuilt) if unbuilt else (), strict=True):
+        track._segments = tables
+    for i, track in enumerate(tracks):
+        part = _joint_part(track, t, sorted_) if t.size else None
+        if part is None:
+            results[i] = track._evaluate(t, 0, sorted_, low, high)
+        else:
+            joint.append((i, track, *part))
+    if joint:
+        for (i, track, _, start, stop, _), values in zip(
+            joint, _joint_bezier(t, joint), strict=True
+        ):
+            out = np.empty_like(t)
+            out[start:stop] = values
+            if start:
+                out[:start] = track._extrapolate(t[:start], 0, 0)
+            if stop < t.size:
+                out[stop:] = track._extrapolate(t[stop:], 0, 1)
+            results[i] = out
+    return [r for r in results if r is not None]
+
+
+def _joint_part(
+    track: Track, t: FloatArray, sorted_: bool
+) -> tuple[_Segments, int, int, _Gather] | None:
+    """Where a track's samples take the joint pass: its tables, the slice of t inside its keyed
+    range and that slice's gather, or None if ``_inside`` would take another way there (a single
+    or no sample inside, few samples on many keys, the inverse table, a second block, non-Bézier
+    segments, a single key)."""
+    k = len(track)
+    if not sorted_ or k < 2:
+        return None
+    segments = track._tables()
+    if segments.kinds != [_BEZIER]:
+        return None
+    first, last = track.frame_range
+    start = int(np.searchsorted(t, first, side="left"))
+    stop = int(np.searchsorted(t, last, side="right"))
+    count = stop - start
+    if count <= _GRID_GUESS_MOST or 4 * count < k or count > _BLOCK:
+        return None
+    if segments.needs_solve and count >= _LAZY_RATIO * segments.x0.size:
+        return None  # that call uses (and builds) the inverse table
+    rows = track._segment_rows(t[start:stop], True)
+    return segments, start, stop, rows.gather(0, count)
+
+
+def _joint_bezier(
+    t: FloatArray, joint: Sequence[tuple[int, Track, _Segments, int, int, _Gather]]
+) -> list[FloatArray]:
+    """``_bezier`` then ``_snap`` of each track's inside samples (``_joint_part``), the samples
+    of all of them in one array: the same operations on each sample, so the same bits."""
+    ids, counts, solving = [], [], []
+    offset = 0
+    for _, _, segments, _, _, gather in joint:
+        if gather.counts is None:
+            ids.append(gather.rows + offset)
+            counts.append(np.ones(gather.rows.size, dtype=np.intp))
+        else:
+            ids.append(np.arange(offset + gather.low, offset + gather.low + gather.counts.size))
+            counts.append(gather.counts)
+        solving.append(segments.needs_solve and gather.any(segments.solve))
+        offset += segments.x0.size
+    tables = [segments for _, _, segments, _, _, _ in joint]
+
+    def column(name: str) -> FloatArray:
+        return np.concatenate([getattr(s, name) for s in tables])
+
+    sizes = np.array([stop - start for _, _, _, start, stop, _ in joint], dtype=np.intp)
+    seg = np.repeat(np.concatenate(ids), np.concatenate(counts))
+    tt = np.concatenate([t[start:stop] for _, _, _, start, stop, _ in joint])
+    s = tt - np.take(column("x0"), seg, mode="clip")
+    s *= np.take(column("inv_dx"), seg, mode="clip")
+    np.minimum(s, 1.0, out=s)
+    ax, bx, cx = column("ax"), column("bx"), column("cx")
+    bad = _NO_ROWS
+    targets = np.empty(0)
+    if any(solving):
+        picked = np.flatnonzero(np.repeat(np.array(solving), sizes))
+        chosen: IndexArray | slice = slice(None) if picked.size == s.size else picked
+        rows = seg[chosen]
+        a, b, c = np.take(ax, rows), np.take(bx, rows), np.take(cx, rows)
+        part = s[chosen]
+        u = _halve(a, b, c, part)
+        step = _newton_steps(a, b, c, part, u, _NEWTON_STEPS)
+        ends = part <= 0.0
+        ends |= part >= 1.0
+        u[ends] = np.where(part[ends] <= 0.0, 0.0, 1.0)
+        step[ends] = 0.0
+        converged = np.abs(step) <= _STEP_TOLERANCE
+        converged &= u >= 0.0
+        converged &= u <= 1.0
+        again = np.flatnonzero(~converged)
+        if again.size:
+            a, b, c, target, guess = a[again], b[again], c[again], part[again], u[again]
+            step = _newton_steps(a, b, c, target, guess, _MORE_STEPS)
+            u[again] = guess
+            missed = ~(np.abs(step) <= _STEP_TOLERANCE) | (guess < 0.0) | (guess > 1.0)
+            bad = np.arange(s.size)[chosen][again[missed]]
+            targets = target[missed]
+        s[chosen] = u
+    out = np.empty_like(s)
+    _bezier_y_at(column("ay"), column("by"), column("cy"), column("dy"), s, seg, out)
+    if bad.size:
+        rows = seg[bad]
+        u = _bisect(ax[rows], bx[rows], cx[rows], targets)
+        part = np.empty(bad.size)
+        _bezier_y_at(column("ay"), column("by"), column("cy"), column("dy"), u, rows, part)
+        out[bad] = part
+    _joint_snap([track for _, track, _, _, _, _ in joint], tt, seg, sizes, out)
+    return np.split(out, np.cumsum(sizes)[:-1])
+
+
+def _joint_snap(
+    tracks: Sequence[Track], t: FloatArray, seg: IndexArray, sizes: IndexArray, out: FloatArray
+) -> None:
+    """``Track._snap`` (sorted samples, the per-key windows) of each track's samples, side by
+    side in t (``sizes`` each, their segments ``seg`` counted over all the tracks): a sample in
+    segment i can only be in the window of key i or i + 1, windows are disjoint."""
+    f = np.concatenate([track._frames for track in tracks])
+    v = np.concatenate([track._values for track in tracks])
+    ends = np.cumsum([len(track) for track in tracks])
+    middle = 0.5 * (f[1:] + f[:-1])
+    before = np.concatenate([[-np.inf], middle])
+    before[ends[:-1]] = -np.inf  # each track's first key
+    after = np.concatenate([middle, [np.inf]])
+    after[ends - 1] = np.inf  # and last
+    low = np.maximum(f - KEY_SNAP, before)
+    high = np.minimum(f + KEY_SNAP, after)
+    key = seg + np.repeat(np.arange(len(tracks)), sizes)  # the key starting each one's segment
+    for _ in range(2):
+        close = np.flatnonzero((t > np.take(low, key)) & (t < np.take(high, key)))
+        out[close] = v[key[close]]
+        key += 1
+
+
+def _bezier_y_at(
+    ay: FloatArray,
+    by: FloatArray,
+    cy: FloatArray,
+    dy: FloatArray,
+    u: FloatArray,
+    rows: Any,
+    out: FloatArray,
+) -> None:
+    """``_bezier_y`` (n = 0) with the segment columns gathered by rows."""
+    np.multiply(np.take(ay, rows), u, out=out)
+    out += np.take(by, rows)
+    out *= u
+    out += np.take(cy, rows)
+    out *= u
+    out += np.take(dy, rows)
 
 
 # --- validation and small helpers --------------------------------------------------------------
