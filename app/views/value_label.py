@@ -12,7 +12,7 @@ wraps and narrows with its column.)
 
 from __future__ import annotations
 
-from PySide6.QtCore import QEvent, QSize, Qt
+from PySide6.QtCore import QSize, Qt
 from PySide6.QtGui import (
     QAction,
     QFontMetricsF,
@@ -40,12 +40,12 @@ class ValueLabel(QWidget):
     def __init__(self, text: str = "", parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self._text = text
-        # Measures the room (never shown): the hints of the selectable, word-wrapped QLabel
-        # this replaces, whose text layout differs from QFontMetrics' for long texts.
-        self._measure = QLabel(text)
+        # Measures the room (a hidden child, in the label's font): the hints of the selectable,
+        # word-wrapped QLabel this replaces, whose text layout differs from QFontMetrics'.
+        self._measure = QLabel(text, self)
+        self._measure.hide()
         self._measure.setWordWrap(True)
         self._measure.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-        self._measure.setFont(self.font())
         self._digits_key: str | None = None
         self._digits_tabular = False
         policy = QSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Preferred)
@@ -103,8 +103,3 @@ class ValueLabel(QWidget):
             self._text,
             QPalette.ColorRole.WindowText,
         )
-
-    def changeEvent(self, event: QEvent) -> None:
-        if event.type() == QEvent.Type.FontChange:  # (Qt lays the label out again)
-            self._measure.setFont(self.font())
-        super().changeEvent(event)
