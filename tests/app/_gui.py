@@ -1,4 +1,5 @@
-"""Helpers the GUI tests (and the editor benchmark) share: real wheel events, a paint log."""
+"""Helpers the GUI tests (and the editor benchmark) share: real wheel events, a paint log, a
+layout-request count, a log of the data set on plot items."""
 
 from __future__ import annotations
 
@@ -133,3 +134,29 @@ def ring_turn(shape: Any, ring: str, degrees: float) -> tuple[Any, Any]:
         ]
     )
     return grip, drop
+
+
+class LayoutRequests(QObject):
+    """Counts the LayoutRequest events of the widgets it is installed on."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.count = 0
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.LayoutRequest:
+            self.count += 1
+        return False
+
+
+def log_set_data(monkeypatch: Any, items: list[Any]) -> list[Any]:
+    """The items given data (``setData``) from now on, in order, each call still made."""
+    set_again: list[Any] = []
+    for item in items:
+        original = item.setData
+        monkeypatch.setattr(
+            item,
+            "setData",
+            lambda *a, _i=item, _f=original, **k: set_again.append(_i) or _f(*a, **k),
+        )
+    return set_again

@@ -20,7 +20,7 @@ from core.edits import ObjectEdit
 from core.paths import move_point
 from core.scene import Scene
 from core.timing import EaseTiming, PairTiming, PathMotion
-from tests.app._gui import send_wheel
+from tests.app._gui import log_set_data, send_wheel
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
 
@@ -475,14 +475,7 @@ def test_a_copy_with_the_same_timing_shown_next_leaves_the_curves_as_they_are(qt
     view.fit()  # at the settled size (the padding of a fit follows the plot's size)
     _settle(qtbot, view)
     before = view.plots.grab().toImage()
-    set_again = []
-    for item in items:
-        original = item.setData
-        monkeypatch.setattr(
-            item,
-            "setData",
-            lambda *a, _i=item, _f=original, **k: set_again.append(_i) or _f(*a, **k),
-        )
+    set_again = log_set_data(monkeypatch, items)
     (copy,) = document.duplicate_objects(["balloon"])
     _settle(qtbot, view)
     assert view._object == copy

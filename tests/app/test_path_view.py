@@ -17,6 +17,7 @@ from app.views.path_view.view import layers_for
 from core.edits import ObjectEdit
 from core.scene import Scene
 from core.timing import EaseTiming
+from tests.app._gui import log_set_data
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
 
@@ -735,14 +736,7 @@ def test_a_copy_with_the_same_path_shown_next_leaves_every_layer_as_it_is(qtbot,
         layers.points,
     ]
     before = view.plot.grab().toImage()
-    set_again = []
-    for item in items:
-        original = item.setData
-        monkeypatch.setattr(
-            item,
-            "setData",
-            lambda *a, _i=item, _f=original, **k: set_again.append(_i) or _f(*a, **k),
-        )
+    set_again = log_set_data(monkeypatch, items)
     (copy,) = document.duplicate_objects(["glider"])
     _settle(qtbot, view)
     assert view._object == copy and view.title_label.text() == f"<b>{copy}</b>"

@@ -3,21 +3,10 @@
 from __future__ import annotations
 
 import pytest
-from PySide6.QtCore import QEvent, QObject
 from PySide6.QtWidgets import QApplication, QHBoxLayout, QLabel, QWidget
 
 from app.views.plot_items import SteadyLabel
-
-
-class _LayoutRequests(QObject):
-    def __init__(self) -> None:
-        super().__init__()
-        self.count = 0
-
-    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
-        if event.type() == QEvent.Type.LayoutRequest:
-            self.count += 1
-        return False
+from tests.app._gui import LayoutRequests
 
 
 def _header(qtbot, label: QLabel) -> tuple[QWidget, QWidget]:
@@ -43,7 +32,7 @@ def _header(qtbot, label: QLabel) -> tuple[QWidget, QWidget]:
 def test_a_new_value_of_the_same_length_asks_for_no_new_layout(qtbot, kind, steady):
     label = kind()
     _window, header = _header(qtbot, label)
-    requests = _LayoutRequests()
+    requests = LayoutRequests()
     header.installEventFilter(requests)
     for value in ("139.24", "141.07", "138.90"):
         label.setText(f"Length <b>{value}</b>")

@@ -4,11 +4,12 @@ text that takes the same room (the inspector's world position at every frame).""
 from __future__ import annotations
 
 import pytest
-from PySide6.QtCore import QEvent, QObject, Qt
+from PySide6.QtCore import Qt
 from PySide6.QtGui import QGuiApplication
 from PySide6.QtWidgets import QApplication, QFormLayout, QLabel, QWidget
 
 from app.views.value_label import ValueLabel
+from tests.app._gui import LayoutRequests
 
 pytestmark = pytest.mark.qt_log_ignore("This plugin does not support")  # shown windows, offscreen
 
@@ -26,17 +27,6 @@ def _qlabel(text: str) -> QLabel:
     label.setWordWrap(True)
     label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
     return label
-
-
-class _LayoutRequests(QObject):
-    def __init__(self) -> None:
-        super().__init__()
-        self.count = 0
-
-    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
-        if event.type() == QEvent.Type.LayoutRequest:
-            self.count += 1
-        return False
 
 
 def _form(qtbot, label: QWidget) -> QWidget:
@@ -72,7 +62,7 @@ def test_it_draws_the_pixels_of_the_selectable_qlabel_it_replaced(qtbot):
 def test_a_new_text_of_the_same_shape_is_not_laid_out_again_and_shows(qtbot):
     label = ValueLabel("(15.639, 6.324, 20.912)\nat frame 37")
     host = _form(qtbot, label)
-    requests = _LayoutRequests()
+    requests = LayoutRequests()
     host.installEventFilter(requests)
     geometry = label.geometry()
     label.setText("(25.107, 1.998, 30.004)\nat frame 38")

@@ -19,6 +19,7 @@ from core.scene import TRACKS_AT_ONCE, Scene, SceneObject
 from core.splines import bezier_chain, catmull_rom, natural_cubic
 from core.timing import EaseTiming, PathMotion, path_parameters
 from core.track import KEY_SNAP, Track, _Segments, evaluate_tracks
+from tests.core._steps import run_steps
 from tests.core.test_track import editable_tracks, free_tracks
 
 
@@ -116,15 +117,7 @@ def test_a_scene_block_evaluates_its_tracks_together_a_step_per_chunk(monkeypatc
         return original(chunk, f)
 
     monkeypatch.setattr("core.scene.evaluate_tracks", counting)
-    steps = scene.world_states_in_steps(frames)
-    count = 0
-    while True:
-        try:
-            next(steps)
-            count += 1
-        except StopIteration as done:
-            states = done.value
-            break
+    count, states = run_steps(scene.world_states_in_steps(frames))
     assert calls == [TRACKS_AT_ONCE, TRACKS_AT_ONCE]
     assert count == len(scene._graph()[0]) + 2 + 1  # the track chunks, the bank rotations
     by_frame = {s.frame: s for s in states}

@@ -22,6 +22,7 @@ from core.scene import ANGULAR_STEP, Camera, Scene, SceneObject
 from core.splines import catmull_rom, linear, natural_cubic
 from core.timing import EaseTiming, PathMotion
 from core.track import Track
+from tests.core._steps import run_steps
 from tests.core.test_orientation import Helix, PolynomialTrack, linear_motion
 
 
@@ -337,15 +338,7 @@ def test_world_states_of_many_frames_are_each_single_frame_state():
 
 def test_world_states_in_steps_does_one_node_a_step_and_returns_the_states():
     scene = rich_scene()
-    steps = scene.world_states_in_steps([2.0, 4.0])
-    count = 0
-    while True:
-        try:
-            next(steps)
-            count += 1
-        except StopIteration as done:
-            states = done.value
-            break
+    count, states = run_steps(scene.world_states_in_steps([2.0, 4.0]))
     # first the tracks the nodes read (together: one step per TRACKS_AT_ONCE) and the path
     # motions' parameters (together: one step), then every node
     assert count == 2 + len(scene._graph()[0])
