@@ -22,7 +22,7 @@ import re
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from PySide6.QtCore import QCoreApplication, QEvent, QSignalBlocker, Qt
+from PySide6.QtCore import QSignalBlocker, Qt
 from PySide6.QtWidgets import (
     QComboBox,
     QFormLayout,
@@ -83,22 +83,6 @@ def _pair(first: QWidget, second: QWidget) -> QWidget:
 
 def _vector_text(values: Any) -> str:
     return "(" + ", ".join(f"{float(v):.3f}" for v in values) + ")"
-
-
-class _Column(QWidget):
-    """The inspector's scrolled column, which tells its scroll area whenever it is laid out
-    again. Qt does not when no size hint changed, only the column's height for its width (a
-    label wrapping onto a line more or less, a box of one line fewer): the area kept the old
-    height, a gap below the last box or the last box squeezed."""
-
-    def event(self, event: QEvent) -> bool:
-        handled = super().event(event)
-        if event.type() == QEvent.Type.LayoutRequest:
-            viewport = self.parentWidget()
-            area = viewport.parentWidget() if viewport is not None else None
-            if isinstance(area, QScrollArea):
-                QCoreApplication.sendEvent(area, QEvent(QEvent.Type.LayoutRequest))
-        return handled
 
 
 class Inspector(QWidget):
@@ -209,7 +193,7 @@ class Inspector(QWidget):
             self.right_value_spin,
         )
 
-        content = _Column()
+        content = QWidget()
         column = QVBoxLayout(content)
         column.setContentsMargins(3, 6, 3, 6)
         column.addWidget(self.key_box)

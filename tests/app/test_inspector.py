@@ -188,33 +188,3 @@ def test_an_edit_made_elsewhere_shows_at_once(inspector):
     assert view.value_spin.value() == 25.0
     document.undo()
     assert view.value_spin.value() == 20.0
-
-
-def test_the_scrolled_column_keeps_the_height_its_boxes_take_as_the_selection_changes(
-    qtbot, main_window, tmp_path
-):
-    """Two objects of the 100-object crowd whose Object boxes differ by one wrapped line (a
-    rotation-minimizing and a Frenet flyer) and whose other rows keep their widgets: after
-    each selection the scrolled column is exactly as tall as its boxes take at its width (Qt
-    alone left the old height: a gap below the last box, or the last box squeezed)."""
-    from PySide6.QtWidgets import QScrollArea
-
-    from core.scene_io import save_scene
-    from tests.benchmarks.editor import build_crowd
-
-    path = tmp_path / "crowd.json"
-    save_scene(build_crowd(), path)
-    window = main_window(scene=path)
-    window.resize(1280, 800)
-    inspector = window.views["inspector"]
-    qtbot.waitUntil(inspector.isVisible)
-    area = inspector.findChild(QScrollArea)
-    column = area.widget()
-    heights = set()
-    for name in ("flyer_00", "flyer_07", "flyer_00", "flyer_07"):
-        window.document.set_selected_object(name)
-        qtbot.wait(50)
-        wanted = max(column.heightForWidth(column.width()), area.viewport().height())
-        assert column.height() == wanted, name
-        heights.add(inspector.object_box.height())
-    assert len(heights) == 2  # the boxes did differ
