@@ -26,6 +26,7 @@ from PySide6.QtWidgets import QLabel, QSizePolicy, QWidget
 __all__ = ["ValueLabel"]
 
 _FLAGS = Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter | Qt.TextFlag.TextWordWrap
+_OVERFLOWING = Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop | Qt.TextFlag.TextWordWrap
 _DIGITS = str.maketrans("123456789", "000000000")
 
 
@@ -93,11 +94,14 @@ class ValueLabel(QWidget):
         return self._measure.heightForWidth(width)
 
     def paintEvent(self, event: QPaintEvent) -> None:
+        room = self.contentsRect()
+        # Given less height than it needs, the text shows from its first line, as QLabel's.
+        fits = self.heightForWidth(room.width()) <= room.height()
         painter = QPainter(self)
         self.style().drawItemText(
             painter,
-            self.contentsRect(),
-            int(_FLAGS.value),
+            room,
+            int((_FLAGS if fits else _OVERFLOWING).value),
             self.palette(),
             self.isEnabled(),
             self._text,

@@ -94,3 +94,15 @@ def test_copy_puts_the_text_on_the_clipboard(qtbot):
     assert label.contextMenuPolicy() == Qt.ContextMenuPolicy.ActionsContextMenu
     copy.trigger()
     assert QGuiApplication.clipboard().text() == label.text()
+
+
+def test_given_less_height_than_it_needs_it_shows_the_first_lines_as_the_qlabel(qtbot):
+    """A wrapped text in a box a line high (Qt's form layout can leave one so) shows its first
+    line, as the selectable QLabel it replaced does, not the middle of its lines."""
+    text = "path: catmull-rom, 8 points"
+    ours, theirs = ValueLabel(text), _qlabel(text)
+    for label in (ours, theirs):
+        qtbot.addWidget(label)
+        label.resize(76, 14)
+    assert ours.heightForWidth(76) > 14
+    assert ours.grab().toImage() == theirs.grab().toImage()
