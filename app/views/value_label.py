@@ -62,13 +62,16 @@ class ValueLabel(QWidget):
 
     def setText(self, text: str) -> None:
         """Show text; the layout is asked again unless the new text takes the same room at
-        every width (the same text but for its digits, in a font whose digits are all as wide)."""
+        every width (the same text but for its digits, in a font whose digits are all as wide)
+        and the label already has the room it needs."""
         if text == self._text:
             return
         same_room = self._tabular_digits() and _shape(text) == _shape(self._text)
         self._text = text
         self._measure.setText(text)
-        if not same_room:
+        # A label given less height than it needs (Qt's form layout can leave one so after
+        # a new scene) asks again at each text until it has it, as a QLabel always does.
+        if not same_room or self.height() < self.heightForWidth(self.width()):
             self.updateGeometry()
         self.update()
 

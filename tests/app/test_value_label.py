@@ -106,3 +106,24 @@ def test_given_less_height_than_it_needs_it_shows_the_first_lines_as_the_qlabel(
         label.resize(76, 14)
     assert ours.heightForWidth(76) > 14
     assert ours.grab().toImage() == theirs.grab().toImage()
+
+
+def test_a_label_short_of_room_asks_for_a_layout_at_each_new_text_until_it_has_it(qtbot):
+    """Same-shape texts ask for no layout, unless the label has less height than it needs:
+    then each new text asks again (as a QLabel's always do), so a clipped row gets repaired."""
+    host = QWidget()
+    qtbot.addWidget(host)
+    label = ValueLabel("(15.639, 6.324, 20.912)\nat frame 37", host)
+    host.resize(200, 120)
+    host.show()
+    qtbot.waitExposed(host)
+    requests = LayoutRequests()
+    host.installEventFilter(requests)
+    label.resize(76, label.heightForWidth(76))
+    label.setText("(25.107, 1.998, 30.004)\nat frame 38")
+    QApplication.processEvents()
+    assert requests.count == 0
+    label.resize(76, 14)
+    label.setText("(35.107, 2.998, 40.004)\nat frame 39")
+    QApplication.processEvents()
+    assert requests.count == 1
