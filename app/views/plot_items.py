@@ -155,9 +155,9 @@ class PointGestures:
         self._on_click = None if on_click is None else weak_callable(on_click)
         self._dragging: int | None = None
 
-    def index_at(self, pos: QPointF) -> int | None:
-        """The index of the topmost point under pos (data coordinates), or None."""
-        raise NotImplementedError
+    index_at: Callable[[QPointF], int | None]
+    """The index of the topmost point under a position (data coordinates), or None: each item
+    class mixing this in defines it from its own points."""
 
     def mouseDragEvent(self, ev: Any) -> None:
         """Start a drag on a point; report every step of it to the callback."""
