@@ -157,6 +157,9 @@ MIN_FOV, MAX_FOV = 1e-3, 180.0 - 1e-3
 MORPH_CHANNEL = "morph"
 """Channel (a track or an expression) of a shaped object's key parameter: value k + t is t of the
 way from shape key k to key k+1 (``core.shape``); without it the key frames time the morph."""
+_KEY_FRAME_PARTS = frozenset({"keys", "channels", "timing", "orientation", "shape"})
+"""The ``OBJECT_PARTS`` whose edit can change ``SceneObject.key_frames`` (with "path" where
+position-time pairs ride on the path)."""
 
 
 def _channel(
@@ -615,6 +618,14 @@ class SceneObject:
         if self._shape is not None and MORPH_CHANNEL not in self.channels:
             chunks.append(np.asarray(self._shape.frames, dtype=np.float64))
         return np.unique(np.concatenate(chunks))
+
+    def key_frames_change_with(self, parts: frozenset[str]) -> bool:
+        """Whether an edit of these ``OBJECT_PARTS`` (already made) can have changed
+        ``key_frames``: not a path edit alone, unless position-time pairs follow the path, nor a
+        look, scale or parent edit (a view showing the ticks skips recomputing them then)."""
+        if parts & _KEY_FRAME_PARTS:
+            return True
+        return "path" in parts and isinstance(getattr(self._position, "timing", None), PairTiming)
 
     def local_position(self, frames: ArrayLike, n: int = 0) -> FloatArray:
         """Position (n = 0) or velocity per frame (n = 1) in the object's own space (the parent's

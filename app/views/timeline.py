@@ -1247,5 +1247,10 @@ class Timeline(QWidget):
         if change.settings:
             self._settings_changed()
             self._show_markers()
-        if change.redraws and change.touches(self._document.selected_object or ""):
+        obj = _selected_object(self._document)
+        if (
+            obj is not None
+            and change.redraws
+            and obj.key_frames_change_with(change.parts(obj.name))
+        ):
             self._refresh_keys()

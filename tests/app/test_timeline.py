@@ -22,8 +22,10 @@ from app import theme
 from app.document import Document
 from app.views.timeline import Timeline, object_key_frames
 from app.views.viewport import Viewport
-from core.scene import Scene
+from core.paths import make_path
+from core.scene import Scene, SceneObject
 from core.scene_io import scene_to_dict
+from core.timing import PairTiming, PathMotion
 from tests.app._gui import send_wheel
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
@@ -506,3 +508,19 @@ def test_the_ruler_redraws_only_the_current_frame_over_what_it_drew_and_nothing_
     check(lambda: ruler.set_visible_range(20.0, 81.0))
     check(lambda: timeline.resize(900, 70))
     check(lambda: document.set_current_frame(44.0))
+
+
+def test_the_ruler_follows_a_path_edit_that_moves_position_time_pairs(qtbot, timeline, document):
+    points = [[0.0, 0.0, 0.0], [4.0, 1.0, 0.0], [8.0, 0.0, 2.0], [12.0, 2.0, 0.0]]
+    path = make_path("catmull-rom", points)
+    timing = PairTiming(path, [1.0, 10.0, 30.0, 48.0])
+    obj = SceneObject("paired", position=PathMotion(path, timing))
+    document.new_scene(Scene(fps=24.0, frame_range=(1.0, 48.0), objects=[obj]))
+    document.set_selected_object("paired")
+    assert timeline.ruler.key_frames.tolist() == [1.0, 10.0, 30.0, 48.0]
+    document.move_path_point("paired", 2, [8.0, 3.0, 2.0])  # the pairs stay on their joints
+    assert timeline.ruler.key_frames.tolist() == [1.0, 10.0, 30.0, 48.0]
+    document.delete_path_point("paired", 1)  # the pair on that joint goes with it
+    assert timeline.ruler.key_frames.tolist() == [1.0, 30.0, 48.0]
+    document.undo()
+    assert timeline.ruler.key_frames.tolist() == [1.0, 10.0, 30.0, 48.0]
