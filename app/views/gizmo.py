@@ -119,15 +119,15 @@ def shape(
     if not np.all(np.isfinite(xy)):
         return None
     length = SIZE * view.units_per_pixel(float(depth[0]))
-    ends, _ = view.project(p + length * rows)
-    arrows = {axis: np.stack([xy[0], ends[i]]) for i, axis in enumerate(ARROWS)}
     low, high = PLANE_AT
-    planes = {}
+    points = [p + length * rows]  # the arrows' tips, then each plane handle's four corners
     for name in PLANES:
         a, b = (rows["xyz".index(c)] for c in name)
-        corners = p + length * np.array([low * a + low * b, high * a + low * b,
-                                         high * a + high * b, low * a + high * b])  # fmt: skip
-        planes[name] = view.project(corners)[0]
+        points.append(p + length * np.array([low * a + low * b, high * a + low * b,
+                                             high * a + high * b, low * a + high * b]))  # fmt: skip
+    pixels = view.project(np.concatenate(points))[0]  # one projection for them all
+    arrows = {axis: np.stack([xy[0], pixels[i]]) for i, axis in enumerate(ARROWS)}
+    planes = {name: pixels[3 + 4 * k : 7 + 4 * k] for k, name in enumerate(PLANES)}
     circles = {}
     if rings:
         t = np.linspace(0.0, 2.0 * math.pi, RING_SAMPLES + 1)
