@@ -141,4 +141,3 @@ def test_the_frame_label_shows_a_sub_frame(both):
     assert editor.frame_line.label.toPlainText() == "33.5"
     document.set_current_frame(34.0)
     assert editor.frame_line.label.toPlainText() == "34"
-    editor.grab().save("/tmp/ge/frame_label.png")

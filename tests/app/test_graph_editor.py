@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtCore import QEvent, QPoint, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QMouseEvent
 from PySide6.QtWidgets import QApplication, QStyle, QStyleOptionViewItem
 
@@ -202,6 +202,28 @@ def test_esc_cancels_a_drag_and_leaves_no_undo_step(qtbot, editor):
     _send(editor, QEvent.Type.MouseButtonRelease, end, buttons=Qt.MouseButton.NoButton)
     assert _track(editor) == before
     assert editor.document.undo_stack.count() == 0
+
+
+def test_the_frame_line_followed_at_playback_is_the_line_set_from_scratch(qtbot, editor):
+    """``follow`` keeps the line's bounds and its label's place (valid for a still view): each
+    frame shows what pyqtgraph's ``setValue`` shows, pixel for pixel."""
+    line = editor.frame_line
+    editor.document.set_current_frame(2.0)
+    QApplication.processEvents()
+    for frame in (3.0, 4.5, 9.0, 17.0, 18.0, 1.0):  # across the middle of the view and back
+        editor.document.set_current_frame(frame)
+        QApplication.processEvents()
+        followed = (line.value(), QRectF(line.boundingRect()), line.label.toPlainText())
+        label_at = line.label.scenePos()
+        shown = editor.grab().toImage()
+        line.setValue(frame + 1.0)  # pyqtgraph's own way: bounds and label placed again
+        line.setValue(frame)
+        QApplication.processEvents()
+        assert line.pos() == QPointF(frame, 0.0)
+        assert (line.value(), line.boundingRect(), line.label.toPlainText()) == followed
+        assert line.label.scenePos() == label_at
+        assert editor.grab().toImage() == shown, f"frame {frame}"
+    assert line.value() == 1.0
 
 
 def test_dragging_the_current_frame_line_scrubs(qtbot, editor):

@@ -26,6 +26,7 @@ from PySide6.QtGui import (
 )
 from PySide6.QtWidgets import (
     QGraphicsItem,
+    QGraphicsObject,
     QGraphicsRectItem,
     QInputDialog,
     QLayout,
@@ -155,6 +156,20 @@ class _FrameLine(pg.InfiniteLine):
         self.label = _FrameLabel(
             self, text="{value}", position=0.97, color=ACCENT, anchors=[(0, 0.5), (0, 0.5)]
         )
+
+    def follow(self, frame: float) -> None:
+        """Move to frame as ``setValue`` does, cheaply while the view stands still (playback):
+        moved along x, the vertical line keeps its bounds in its own coordinates and its label
+        keeps its place on it, so only the position and the label's text change."""
+        if self._boundingRect is None or self.maxRange != [None, None] or self.moving:
+            self.setValue(frame)
+            return
+        if self.p != [frame, 0]:
+            self.p = [frame, 0]
+            QGraphicsObject.setPos(self, QPointF(frame, 0.0))
+        text = number_text(frame)
+        if self.label.isVisible() and self.label.toPlainText() != text:
+            self.label.setText(text)
 
     def hoverEvent(self, ev: Any) -> None:
         if not ev.isExit() and self._editor._picks(ev.scenePos()):
@@ -1148,7 +1163,7 @@ class GraphEditor(QWidget):
 
     def _current_frame_changed(self, frame: float) -> None:
         if not self.frame_line.moving:
-            self.frame_line.setValue(float(frame))
+            self.frame_line.follow(float(frame))
 
     def _view_resized(self) -> None:
         for item in self._items.values():
