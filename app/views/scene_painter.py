@@ -155,6 +155,25 @@ class TimingTicks:
     """(speed colour, first, end) of each colour's rows of ``lines``: what is drawn, in order."""
 
 
+@dataclass(frozen=True, eq=False)
+class _ModelBatch:
+    """The parts of the models' batch that a frame does not change (``_model_batch``): per
+    object its own size; per triangle its object, its local corners, its shading kind and its
+    base colour (an index into ``base_names``); the rows to rotate; which objects show axes."""
+
+    own: FloatArray
+    owner: Any
+    triangles: FloatArray
+    shading: Any
+    closed: Any
+    vertex_owner: Any
+    row_of: Any
+    axes_local: FloatArray
+    base_names: list[str]
+    base_of: Any
+    axes: Any
+
+
 @cache
 def _speed_pens() -> tuple[QPen, ...]:
     """The path view's speed colours (``SPEED_COLOURS`` over ``SPEED_BINS`` steps) as pens."""
@@ -350,6 +369,7 @@ class ScenePainter:
         # is not clipped again while the view stays (a still, selected path at every frame).
         self._clipped: dict[str, tuple[tuple, FloatArray, tuple[FloatArray, FloatArray]]] = {}
         self._camera_drawn: tuple[tuple, FloatArray, FloatArray, float, float] | None = None
+        self._models_batch: tuple[tuple, _ModelBatch] | None = None
         self._layer: QPixmap | None = None
         self._layer_key: tuple | None = None
         self._layer_contents: tuple = ()
@@ -997,25 +1017,20 @@ class ScenePainter:
         selected = self.source.selected_object
         names = list(poses)
         n = len(names)
-        objects = self.source.scene.objects
-        models = [objects[k].model if k in objects else "none" for k in names]
-        meshes = [MODEL_MESHES.get(model, MODEL_MESHES["none"]) for model in models]
+        batch = self._model_batch(names, selected)
+        owner, triangles, shading, vertex_owner = (
+            batch.owner,
+            batch.triangles,
+            batch.shading,
+            batch.vertex_owner,
+        )
         origins = np.array([poses[k][0] for k in names], dtype=np.float64).reshape(n, 3)
         rows = np.array([tuple(poses[k][1]) for k in names], dtype=np.float64).reshape(n, 4)
-        own = np.array([objects[k].size if k in objects else 1.0 for k in names])
-        world_scales = np.array([scales[k] for k in names]) * own
+        world_scales = np.array([scales[k] for k in names]) * batch.own
         sizes = world_scales * self._boosts(view, origins, MODEL_LENGTH * world_scales)
-        counts = np.array([mesh.shape[0] for mesh, _ in meshes], dtype=np.intp)
-        owner = np.repeat(np.arange(n), counts)  # the object of each triangle
-        triangles = np.concatenate([mesh for mesh, _ in meshes]).reshape(-1, 3)
-        shading = np.concatenate([kinds for _, kinds in meshes]).astype(np.intp)
         # One rotation for the model vertices and the 3 axis directions of every object.
-        vertex_owner = np.repeat(owner, 3)
-        local = np.concatenate(
-            [sizes[vertex_owner, None] * triangles, np.tile(_AXES_LOCAL, (n, 1))]
-        )
-        row_of = np.concatenate([vertex_owner, np.repeat(np.arange(n), 3)])
-        turned = rotate_vectors(rows[row_of], local)
+        local = np.concatenate([sizes[vertex_owner, None] * triangles, batch.axes_local])
+        turned = rotate_vectors(rows[batch.row_of], local)
         split = triangles.shape[0]
         world = (origins[vertex_owner] + turned[:split]).reshape(-1, 3, 3)
         directions = turned[split:].reshape(n, 3, 3)
@@ -1028,7 +1043,7 @@ class ScenePainter:
         facing = np.einsum("tj,tj->t", directions[owner, 1], to_eye) > 0.0
         light = np.where(facing, 1.0, 0.55)
         light[shading == 1] = 0.8
-        closed = shading == 2
+        closed = batch.closed
         front = np.ones(light.shape, dtype=bool)
         if closed.any():
             normal = np.cross(world[:, 1] - world[:, 0], world[:, 2] - world[:, 0])
@@ -1041,14 +1056,9 @@ class ScenePainter:
         inside = np.all(depth >= view.near, axis=1) & np.all(depth <= view.far, axis=1)
         visible = np.flatnonzero(inside & front)
         order = visible[np.argsort(-depth[visible].mean(axis=1), kind="stable")]
-        colours = [objects[k].colour if k in objects else _MODEL_FILL for k in names]
-        bases = [
-            theme.SELECTION if k == selected else c for k, c in zip(names, colours, strict=True)
-        ]
         # Each triangle's style (its object's base colour, its light, closed or not), the few
         # distinct ones made into a brush and pen once; then one draw per triangle, in depth order.
-        base_names = list(dict.fromkeys(bases))
-        base_of = np.array([base_names.index(b) for b in bases], dtype=np.intp)[owner]
+        base_names, base_of = batch.base_names, batch.base_of
         shades, shade_of = np.unique(light, return_inverse=True)
         codes, style = np.unique(
             (base_of * 2 + closed) * shades.shape[0] + shade_of.reshape(-1), return_inverse=True
@@ -1073,9 +1083,7 @@ class ScenePainter:
             corners[:] = drawn[t]
             painter.drawPolygon(polygon)
         painter.setBrush(Qt.BrushStyle.NoBrush)
-        axes = np.array([self.settings.axes or m == "axes" for m in models]) & ~np.isin(
-            models, ("none", "shape")
-        )
+        axes = batch.axes
         if axes.any():
             tips = origins[:, None, :] + (AXIS_LENGTH * sizes)[:, None, None] * directions
             starts = np.repeat(origins[:, None, :], 3, axis=1)
@@ -1091,6 +1099,52 @@ class ScenePainter:
         labels = [(name, x, y) for name, (x, y) in placed]
         labels.sort(key=lambda label: label[0] != selected)  # the selected one's always shows
         self._draw_labels(painter, labels, selected)
+
+    def _model_batch(self, names: list[str], selected: str | None) -> _ModelBatch:
+        """What drawing the models of these objects takes besides their poses (meshes, owners,
+        base colours, axes), kept until one of their looks, the selection or the axes setting
+        changes: a played frame only places and sorts the triangles."""
+        objects = self.source.scene.objects
+        looks = tuple(
+            (k, o.model, o.colour, o.size) if (o := objects.get(k)) is not None else (k,)
+            for k in names
+        )
+        key = (looks, selected, self.settings.axes)
+        cached = self._models_batch
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        n = len(names)
+        models = [objects[k].model if k in objects else "none" for k in names]
+        meshes = [MODEL_MESHES.get(model, MODEL_MESHES["none"]) for model in models]
+        own = np.array([objects[k].size if k in objects else 1.0 for k in names])
+        counts = np.array([mesh.shape[0] for mesh, _ in meshes], dtype=np.intp)
+        owner = np.repeat(np.arange(n), counts)  # the object of each triangle
+        triangles = np.concatenate([mesh for mesh, _ in meshes]).reshape(-1, 3)
+        shading = np.concatenate([kinds for _, kinds in meshes]).astype(np.intp)
+        vertex_owner = np.repeat(owner, 3)
+        colours = [objects[k].colour if k in objects else _MODEL_FILL for k in names]
+        bases = [
+            theme.SELECTION if k == selected else c for k, c in zip(names, colours, strict=True)
+        ]
+        base_names = list(dict.fromkeys(bases))
+        axes = np.array([self.settings.axes or m == "axes" for m in models]) & ~np.isin(
+            models, ("none", "shape")
+        )
+        batch = _ModelBatch(
+            own=own,
+            owner=owner,
+            triangles=triangles,
+            shading=shading,
+            closed=shading == 2,
+            vertex_owner=vertex_owner,
+            row_of=np.concatenate([vertex_owner, np.repeat(np.arange(n), 3)]),
+            axes_local=np.tile(_AXES_LOCAL, (n, 1)),
+            base_names=base_names,
+            base_of=np.array([base_names.index(b) for b in bases], dtype=np.intp)[owner],
+            axes=axes,
+        )
+        self._models_batch = (key, batch)
+        return batch
 
     def _draw_shapes(
         self,

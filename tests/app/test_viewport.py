@@ -167,6 +167,31 @@ def test_selected_object_is_drawn_in_the_selection_colour(qtbot, viewport, docum
     assert colour.hue() == pytest.approx(selection.hue(), abs=3)
 
 
+def test_a_look_edit_redraws_the_model_in_its_new_colour_and_the_selection_moves(
+    qtbot, viewport, document
+):
+    """The models' batch kept between paints follows the looks and the selection."""
+    viewport.orbit.target = viewport.drawn_poses["glider"][0].copy()
+    viewport.orbit.distance = 6.0
+    viewport.orbit.pitch = math.radians(80)
+    document.set_selected_object("beacon")
+    viewport.repaint()
+    position, q = viewport.drawn_poses["glider"]
+    x, y = viewport.project((position + q.rotate((0.25, 0.0, -0.3)))[None])[0]
+
+    def hue() -> int:
+        viewport.repaint()
+        return viewport.grab().toImage().pixelColor(round(x), round(y)).hue()
+
+    document.set_look("glider", colour="#00ff00")
+    assert hue() == pytest.approx(QColor("#00ff00").hue(), abs=3)
+    document.set_selected_object("glider")
+    assert hue() == pytest.approx(QColor(theme.SELECTION).hue(), abs=3)
+    document.set_selected_object("beacon")
+    document.undo()  # the colour back
+    assert hue() == pytest.approx(QColor(document.scene.objects["glider"].colour).hue(), abs=3)
+
+
 # -- view navigation -----------------------------------------------------------------------
 
 
