@@ -376,6 +376,7 @@ class ScenePainter:
         self._scales_key: tuple | None = None
         self._scales: dict[str, float] | None = None
         self._local_scales: dict[str, float] = {}
+        self._tracked_scales: set[str] = set()  # local scales that a "scale" track varies
         self._text_widths: dict[tuple[str, str], int] = {}
         self._label_style: tuple[str, QFontMetrics] = ("", QFontMetrics(self.font))
         self._box: tuple[FloatArray, FloatArray] | None = None
@@ -418,8 +419,10 @@ class ScenePainter:
         """Evaluate the object's local scale (None: every one's) again; world scales follow."""
         if name is None:
             self._local_scales.clear()
+            self._tracked_scales.clear()
         else:
             self._local_scales.pop(name, None)
+            self._tracked_scales.discard(name)
         self._scales = None
 
     def nodes(self) -> dict[str, Any]:
@@ -480,13 +483,20 @@ class ScenePainter:
         return ticks
 
     def world_scales(self, frame: float, nodes: dict[str, Any]) -> dict[str, float]:
-        """Every object's world scale at ``frame``; each local scale is kept until the frame
-        changes or the object does (evaluating a "scale" track is the costly part)."""
+        """Every object's world scale at ``frame``; a local scale is kept until the object
+        changes, or the frame does where a "scale" track varies it (evaluating it is the costly
+        part): without one anywhere, a new frame keeps the world scales as they are."""
         key = (frame, id(self.source.scene))
         if key != self._scales_key:
-            self._local_scales.clear()
-            self._scales_key, self._scales = key, None
-        if self._scales is not None:
+            if key[1] != (self._scales_key or (None, None))[1]:
+                self.forget_scale(None)
+            elif self._tracked_scales:
+                for name in self._tracked_scales:
+                    self._local_scales.pop(name, None)
+                self._tracked_scales.clear()
+                self._scales = None
+            self._scales_key = key
+        if self._scales is not None and self._scales.keys() == nodes.keys():
             return self._scales
         local, scales = self._local_scales, {}
 
@@ -498,6 +508,8 @@ class ScenePainter:
                     tracked = SCALE_CHANNEL in obj.tracks
                     own = float(obj.local_scale(frame)) if tracked else obj.scale
                     own = local[name] = own * obj.parent_offset.scale
+                    if tracked:
+                        self._tracked_scales.add(name)
                 scales[name] = own if obj.parent is None else own * scale_of(obj.parent)
             return scales[name]
 

@@ -192,6 +192,32 @@ def test_a_look_edit_redraws_the_model_in_its_new_colour_and_the_selection_moves
     assert hue() == pytest.approx(QColor(document.scene.objects["glider"].colour).hue(), abs=3)
 
 
+def _world_scale(scene, name: str, frame: float) -> float:
+    """An object's world scale from core alone: its local scale times its parents'."""
+    obj = scene.objects[name]
+    own = float(obj.local_scale(frame)) * obj.parent_offset.scale
+    return own if obj.parent is None else own * _world_scale(scene, obj.parent, frame)
+
+
+def test_world_scales_follow_the_frame_where_a_scale_track_varies_them(viewport, document):
+    """Local scales are kept across frames where no track varies them: what is drawn at each
+    frame is still every object's world scale then, a track added later included."""
+    scene = document.scene
+    names = list(scene.objects)
+    for step, frame in enumerate((1.0, 20.0, 40.0, 90.0, 20.0)):
+        if step == 3:  # a child (of the glider) gets a scale track of its own
+            child = next(n for n in names if scene.objects[n].parent is not None)
+            document.insert_key(child, "scale", 1.0, 0.5)
+            document.insert_key(child, "scale", 100.0, 3.0)
+        document.set_current_frame(frame)
+        viewport.repaint()
+        drawn = viewport.painter.world_scales(frame, viewport.painter.nodes())
+        for name in names:
+            assert drawn[name] == pytest.approx(_world_scale(scene, name, frame)), (name, frame)
+    varied = [n for n in names if "scale" in scene.objects[n].tracks]
+    assert len(varied) >= 2  # the balloon's, and the child's
+
+
 # -- view navigation -----------------------------------------------------------------------
 
 
