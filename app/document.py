@@ -263,7 +263,7 @@ class Document(QObject):
         """The frames about to be shown, in order (playback's next ones): evaluated ahead, a
         few milliseconds at a time when the editor is idle (``app.pose_cache``)."""
         self._poses.plan(self._scene, frames)
-        self._upcoming = tuple(float(f) for f in frames)
+        self._upcoming = tuple(map(float, frames))
         if not self._pose_work.isActive():
             self._pose_work.start()
 

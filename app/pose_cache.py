@@ -66,6 +66,7 @@ class PoseCache:
         self._scene: Scene | None = None
         self._ahead: dict[float, WorldState] = {}
         self._blocks: list[_Block] = []  # planned, not yet evaluated; the first may be started
+        self._order: tuple[float, ...] = ()  # the frames of the last plan, while it holds
 
     def poses(self, scene: Scene, frame: float) -> dict[str, tuple[Any, Any]]:
         """name → (world position, world orientation) at frame (a copy of the mapping)."""
@@ -85,6 +86,7 @@ class PoseCache:
         ahead is dropped."""
         self._ahead.clear()
         self._blocks.clear()
+        self._order = ()
         if names is None or self._stale is None:
             self._stale = None
         else:
@@ -94,9 +96,10 @@ class PoseCache:
         """The frames that will be asked for next, in order: those neither evaluated nor
         planned yet are queued for ``work``."""
         self._check_scene(scene)
-        order = list(dict.fromkeys(float(f) for f in frames))
-        if not order:
-            return
+        order = list(dict.fromkeys(map(float, frames)))
+        if not order or tuple(order) == self._order:
+            return  # planned as asked already (playback's timer waking on the same frame)
+        self._order = tuple(order)
         jump = order[0] not in self._ahead and not any(order[0] in b.frames for b in self._blocks)
         if jump:
             self._blocks.clear()  # what was queued comes later than what is needed now

@@ -65,6 +65,23 @@ def test_an_edit_drops_the_frames_evaluated_ahead():
     _same(cache.poses(scene, 2.0), scene.evaluate(2.0))
 
 
+def test_the_same_plan_again_is_kept_until_an_edit_drops_it():
+    scene = rich_scene()
+    cache = PoseCache()
+    frames = [float(f) for f in range(1, 41)]
+    cache.plan(scene, frames)
+    blocks = list(cache._blocks)
+    cache.plan(scene, frames)  # playback's timer waking on the same frame
+    assert cache._blocks == blocks
+    cache.work(10.0)
+    assert cache.ahead == 40
+    cache.changed(["plane"])
+    cache.plan(scene, frames)  # planned again after the edit, evaluated again
+    assert cache.ahead == 0 and cache.work(10.0) is False
+    assert cache.ahead == 40
+    _same(cache.poses(scene, 20.0), scene.evaluate(20.0))
+
+
 def test_a_few_new_frames_wait_for_a_block_but_a_jump_plans_at_once(monkeypatch):
     scene = rich_scene()
     cache = PoseCache()
