@@ -54,7 +54,7 @@ import copy
 import math
 import weakref
 from collections.abc import Collection, Generator, Iterable, Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from itertools import pairwise
 from os import PathLike
 from types import MappingProxyType
@@ -856,10 +856,23 @@ class _World:
     local_scale: dict[str, FloatArray]
     channels: dict[tuple[str, str], FloatArray]
     path: dict[str, tuple[FloatArray, FloatArray | None]]
+    _poses: tuple[list[str], FloatArray, FloatArray] | None = field(
+        default=None, repr=False, compare=False
+    )
 
     def has(self, node: Node) -> bool:
         """Whether the node's result is here."""
         return _has(self, node)
+
+    def poses_table(self) -> tuple[list[str], FloatArray, FloatArray]:
+        """(names, positions (F, n, 3), orientations (F, n, 4)) of the complete world, stacked
+        once: its rows' poses are then a slice each (a played frame of a block)."""
+        if self._poses is None:
+            names = list(self.position)
+            places = np.stack([self.position[name] for name in names], axis=1)
+            turns = np.stack([self.orientation[name] for name in names], axis=1)
+            self._poses = (names, places, turns)
+        return self._poses
 
     def take(self, node: Node, other: _World | _WorldRow) -> None:
         """Copy the node's result from other."""
@@ -879,7 +892,7 @@ class _World:
 
     def row(self, i: int) -> _WorldRow:
         """The results at the i-th frame alone (sliced from this one's arrays when looked up)."""
-        return _WorldRow(self, slice(i, i + 1))
+        return _WorldRow(self, i)
 
 
 class _Sliced(Mapping[Any, Any]):
@@ -913,15 +926,19 @@ class _WorldRow:
 
     __slots__ = (
         "channels",
+        "index",
         "local_position",
         "local_scale",
         "orientation",
         "path",
         "position",
         "scale",
+        "world",
     )
 
-    def __init__(self, world: _World, cut: slice) -> None:
+    def __init__(self, world: _World, index: int) -> None:
+        self.world, self.index = world, index
+        cut = slice(index, index + 1)
         self.position: Mapping[str, FloatArray] = _Sliced(world.position, cut)
         self.orientation: Mapping[str, FloatArray] = _Sliced(world.orientation, cut)
         self.scale: Mapping[str, FloatArray] = _Sliced(world.scale, cut)
@@ -1219,13 +1236,19 @@ class WorldState:
     def poses(self) -> dict[str, tuple[FloatArray, Quaternion]]:
         """Name → (world position (3,), orientation Quaternion), as ``Scene.evaluate`` gives."""
         w = self._world
-        names = list(w.position)
+        if isinstance(w, _WorldRow):  # a frame of a block: a slice of its stacked poses
+            names, table, turns = w.world.poses_table()
+            rows, places = turns[w.index], table[w.index].copy()
+        else:
+            names = list(w.position)
+            rows = places = None
         if not names:
             return {}
-        rows = np.concatenate([w.orientation[name] for name in names])
+        if rows is None or places is None:
+            rows = np.concatenate([w.orientation[name] for name in names])
+            places = np.concatenate([w.position[name] for name in names])
         if not np.isfinite(rows).all():  # Quaternion says which component is wrong
             return {n: (w.position[n][0].copy(), Quaternion(*w.orientation[n][0])) for n in names}
-        places = np.concatenate([w.position[name] for name in names])
         return {
             name: (place, Quaternion._of_finite(*q))
             for name, place, q in zip(names, places, rows.tolist(), strict=True)

@@ -336,6 +336,19 @@ def test_world_states_of_many_frames_are_each_single_frame_state():
     _assert_same_poses(scene.world_state(12.5, states[2], ["plane"]).poses(), scene.evaluate(12.5))
 
 
+def test_a_block_states_poses_are_the_callers_own():
+    """A block's rows share one stacked table of poses: what one caller does to the positions
+    it was given reaches no other state nor a later call."""
+    scene = rich_scene()
+    states = scene.world_states([1.0, 2.0, 3.0])
+    expected = [state.poses() for state in states]
+    for poses in expected[1].values():
+        poses[0][:] = 99.0
+    assert all(float(np.abs(p).max()) != 99.0 for p, _ in states[1].poses().values())
+    for state, frame in zip(states, (1.0, 2.0, 3.0), strict=True):
+        _assert_same_poses(state.poses(), scene.evaluate(frame))
+
+
 def test_world_states_in_steps_does_one_node_a_step_and_returns_the_states():
     scene = rich_scene()
     count, states = run_steps(scene.world_states_in_steps([2.0, 4.0]))
