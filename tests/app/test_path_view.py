@@ -212,6 +212,19 @@ def test_alt_click_adds_a_point_and_delete_removes_it(qtbot):
     assert view.selected_point is None
 
 
+def test_a_click_on_the_position_marker_selects_the_point_under_it(qtbot):
+    view = _view(qtbot, "glider", "front")
+    document = _document(view)
+    first = document.scene.objects["glider"].position.frame_range[0]
+    document.set_current_frame(first)  # the glider on its first point, the marker over it
+    points = _points(view, "glider")
+    x, y = view.layers.marker.getData()
+    assert view.layers.marker.isVisible()
+    np.testing.assert_allclose([x[0], y[0]], points[0, :2], atol=1e-9)
+    qtbot.mouseClick(view.plot.viewport(), Qt.MouseButton.LeftButton, pos=view.pixel_of(points[0]))
+    assert view.selected_point == 0
+
+
 def test_clicking_a_point_selects_it_and_delete_removes_that_one(qtbot):
     view = _view(qtbot, "glider", "front")
     document = _document(view)

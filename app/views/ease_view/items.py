@@ -15,6 +15,7 @@ import numpy as np
 import pyqtgraph as pg
 
 from app import theme
+from app.views.cursor_items import FrameCursor
 from app.views.plot_items import (
     DragLine,
     DragPoints,
@@ -143,12 +144,11 @@ class EaseLayers:
         )
         self.keys.setZValue(30)
         distance_plot.addItem(self.keys)
-        self.current_lines: list[Any] = []
-        for plot in (distance_plot, speed_plot):
-            line = pg.InfiniteLine(angle=90, movable=False, pen=cosmetic_pen(theme.ACCENT))
-            line.setZValue(20)
-            plot.addItem(line, ignoreBounds=True)
-            self.current_lines.append(line)
+        # The current frame, moved at every played frame: Qt's own lines (no Python paint).
+        self.current_lines = [
+            FrameCursor(plot.getViewBox(), cosmetic_pen(theme.ACCENT), z=20.0)
+            for plot in (distance_plot, speed_plot)
+        ]
         self.peak = pg.ScatterPlotItem(
             size=8, symbol="o", pen=pg.mkPen(theme.BACKGROUND), brush=pg.mkBrush(theme.SELECTION)
         )

@@ -17,6 +17,7 @@ from PySide6.QtCore import QEvent, QObject, QPointF, QRectF, Qt
 from PySide6.QtWidgets import QLabel, QWidget
 
 from app import theme
+from app.views.cursor_items import PositionDot
 from app.views.path_view.geometry import SPEED_BINS, ControlLayout
 from app.views.plot_items import (
     ClickCallback,
@@ -80,9 +81,6 @@ class PathLayers:
             # 1-px segments drawn as lines from the arrays: the pixels of one path of them,
             # without building that path after every change.
             separate.setSegmentedLineMode("on")
-        self.marker = Marker(
-            size=15, symbol="o", pen=pg.mkPen(theme.SELECTION, width=2.5), brush=None
-        )
         # Each frame tick's centre, unseen: a press there drags the tick (retimes the frame).
         self.tick_grips = TickGrips(on_tick_drag if on_tick_drag is not None else _no_drag)
         # The frame being retimed by a tick drag: where the object is at that frame.
@@ -121,12 +119,15 @@ class PathLayers:
             self.retimed,
             self.handles,
             self.points,
-            self.marker,
             self.sketch,
         ]
         for z, layer in enumerate(layers):
-            layer.setZValue(z)
+            layer.setZValue(z if layer is not self.sketch else z + 1)
             plot.addItem(layer)
+        # Where the object is: moved at every played frame, so Qt's own item (no Python paint).
+        marker_z = layers.index(self.sketch)
+        pen = pg.mkPen(theme.SELECTION, width=2.5)
+        self.marker = PositionDot(plot.getViewBox(), "o", 15, pen, marker_z)
 
     def fit_items(self) -> list[Any]:
         """The layers a view range that frames the path must hold (those with data)."""
@@ -232,10 +233,7 @@ class PathLayers:
 
     def show_marker(self, xy: FloatArray | None) -> None:
         """The object's position ((1, 2)), or none."""
-        if xy is None:
-            self.marker.setData([], [])
-        else:
-            self.marker.setData(pos=xy)
+        self.marker.show_at(xy)
 
     def clear(self) -> None:
         """Draw nothing (no object, or no path); layers empty already are left alone."""
@@ -246,13 +244,13 @@ class PathLayers:
             self.tangent_lines,
             self.ticks,
             self.equal_ticks,
-            self.marker,
             self.handles,
             self.points,
             self.retimed,
         )
         for layer in layers:
             _empty(layer)
+        self.marker.show_at(None)
         if len(self.tick_grips.getData()[0]):
             self.tick_grips.setData()
 
