@@ -164,8 +164,9 @@ class _FrameLine(pg.InfiniteLine):
         if self._boundingRect is None or self.maxRange != [None, None] or self.moving:
             self.setValue(frame)
             return
-        if self.p != [frame, 0]:
-            self.p = [frame, 0]
+        place: list[float] = [frame, 0.0]
+        if self.getPos() != place:
+            self.p = place  # pyqtgraph's record of the position, as its setPos keeps it
             QGraphicsObject.setPos(self, QPointF(frame, 0.0))
         text = number_text(frame)
         if self.label.isVisible() and self.label.toPlainText() != text:
