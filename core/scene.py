@@ -1562,7 +1562,7 @@ class Scene:
         given_u: dict[str, FloatArray] = {}
         given_q: dict[str, FloatArray] = {}
         given_bank: dict[str, FloatArray] = {}
-        if known is None and frames.size > 1:
+        if known is None:
             yield from _evaluate_tracks(order, nodes, frames, given)
             yield from _path_parameters(order, nodes, frames, given_u)
             yield from _upright_orientations(order, nodes, given_u, given_q)

@@ -349,6 +349,20 @@ def test_a_block_states_poses_are_the_callers_own():
         _assert_same_poses(state.poses(), scene.evaluate(frame))
 
 
+def test_a_single_frame_joint_passes_equal_each_nodes_own_evaluation():
+    """One frame's state takes the joint passes (all tracks, path parameters, orientations and
+    banks together) as a block does; re-evaluating every node on its own gives the same bits."""
+    scene = rich_scene()
+    names = [*scene.objects, scene.camera.name]
+    for frame in (1.0, 12.5, 40.25, -2.0):
+        state = scene.world_state(frame)
+        alone = scene.world_state(frame, state, names)  # each node again, by itself
+        for name, (p, q) in state.poses().items():
+            p2, q2 = alone.poses()[name]
+            assert np.array_equal(p, p2) and q.as_array().tobytes() == q2.as_array().tobytes()
+            assert state.scale(name) == alone.scale(name)
+
+
 def test_world_states_in_steps_does_one_node_a_step_and_returns_the_states():
     scene = rich_scene()
     count, states = run_steps(scene.world_states_in_steps([2.0, 4.0]))
