@@ -2212,11 +2212,12 @@ def _joint_part(
     track: Track, t: FloatArray, sorted_: bool
 ) -> tuple[_Segments, int, int, _Gather] | None:
     """Where a track's samples take the joint pass: its tables, the slice of t inside its keyed
-    range and that slice's gather, or None if ``_inside`` would take another way there (a single
-    or no sample inside, few samples on many keys, the inverse table, a second block, non-Bézier
-    segments, a single key)."""
+    range and that slice's gather, or None if ``_inside`` would take another way there (unsorted
+    frames, no sample inside, the inverse table, a second block, non-Bézier segments, a single
+    key). A few samples (one scrubbed frame) take it too: their halving guess, Newton steps and
+    snap to a key are the same operations as alone (``_halve``: the same guess either way)."""
     k = len(track)
-    if not sorted_ or k < 2:
+    if not (sorted_ or t.size == 1) or k < 2:  # one frame is in order
         return None
     segments = track._tables()
     if segments.kinds != [_BEZIER]:
@@ -2225,7 +2226,7 @@ def _joint_part(
     start = int(np.searchsorted(t, first, side="left"))
     stop = int(np.searchsorted(t, last, side="right"))
     count = stop - start
-    if count <= _GRID_GUESS_MOST or 4 * count < k or count > _BLOCK:
+    if count < 1 or count > _BLOCK:
         return None
     if segments.needs_solve and count >= _LAZY_RATIO * segments.x0.size:
         return None  # that call uses (and builds) the inverse table

@@ -57,6 +57,32 @@ def test_tracks_evaluated_together_give_each_tracks_own_values_bit_for_bit(case)
         assert values.tobytes() == alone.tobytes()
 
 
+@st.composite
+def tracks_and_few_frames(draw):
+    """Tracks of many keys and a few frames (one frame scrubbed, a few scripted): each track's
+    samples fewer than its keys, as a single frame of a scene asks."""
+    tracks = draw(st.lists(st.one_of(editable_tracks(), free_tracks()), min_size=1, max_size=8))
+    keys = np.concatenate([t.frames for t in tracks])
+    picks = draw(st.lists(st.sampled_from(keys.tolist()), min_size=1, max_size=4))
+    shifts = draw(
+        st.lists(
+            st.sampled_from([0.0, 0.5 * KEY_SNAP, -2.0 * KEY_SNAP, 0.37, -1.5, 40.0]),
+            min_size=len(picks),
+            max_size=len(picks),
+        )
+    )
+    frames = np.sort(np.array(picks) + np.array(shifts))
+    return tracks, frames
+
+
+@settings(deadline=None, max_examples=300)
+@given(tracks_and_few_frames())
+def test_a_few_frames_evaluated_together_are_each_tracks_own_bit_for_bit(case):
+    tracks, frames = case
+    for track, values in zip(tracks, evaluate_tracks(tracks, frames), strict=True):
+        assert values.tobytes() == track.evaluate(frames).tobytes()
+
+
 def _walker_tracks(count=40, keys=12, seed=5):
     rng = np.random.default_rng(seed)
     frames = np.linspace(1.0, 240.0, keys)
@@ -74,6 +100,21 @@ def test_the_joint_pass_solves_every_track_without_evaluating_any_alone(monkeypa
     monkeypatch.setattr(Track, "_inside", alone)
     got = evaluate_tracks(tracks, frames)
     for a, b in zip(got, expected, strict=True):
+        assert a.tobytes() == b.tobytes()
+
+
+@pytest.mark.parametrize("frame", [1.0, 37.25, 120.0, 240.0])
+def test_one_frame_of_many_tracks_is_one_joint_pass(monkeypatch, frame):
+    """A scrubbed frame of a crowd: its hundreds of one-sample solves done together."""
+    tracks = _walker_tracks(keys=30)
+    frames = np.array([frame])
+    expected = [t.evaluate(frames) for t in tracks]
+
+    def alone(*args, **kwargs):
+        raise AssertionError("a track was evaluated alone")
+
+    monkeypatch.setattr(Track, "_inside", alone)
+    for a, b in zip(evaluate_tracks(tracks, frames), expected, strict=True):
         assert a.tobytes() == b.tobytes()
 
 
