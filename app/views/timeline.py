@@ -36,6 +36,7 @@ from PySide6.QtCore import (
     QEvent,
     QObject,
     QPointF,
+    QRect,
     QRectF,
     QSize,
     Qt,
@@ -488,6 +489,7 @@ class FrameRuler(QWidget):
         self._marker_drag: str | None = None
         self._marker_from = 0.0  # the dragged marker's frame at the press
         self._background: tuple[tuple[Any, ...], QPixmap] | None = None  # (key, all but the frame)
+        self._cursor_drawn: QRect | None = None  # where the last paint drew the current frame
         self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent)  # it fills itself: the dock
         self.setMinimumWidth(160)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
@@ -661,8 +663,13 @@ class FrameRuler(QWidget):
         super().update(*args)
 
     def show_current_frame(self) -> None:
-        """Repaint for a new current frame: the rest is drawn from the last paint's pixmap."""
-        super().update()
+        """Repaint for a new current frame: where it was drawn and where it goes (the rest
+        comes from the last paint's pixmap, unchanged there)."""
+        drawn = self._cursor_drawn
+        if drawn is None or self._background is None:
+            super().update()
+            return
+        super().update(drawn.united(self._cursor_rect()))
 
     def _text_width(self, text: str) -> float:
         """horizontalAdvance of text in the ruler's font, remembered (labels repeat every paint)."""
@@ -717,6 +724,7 @@ class FrameRuler(QWidget):
             self._background = (key, pixmap)
         painter.drawPixmap(0, 0, self._background[1])
         self._paint_current_frame(painter)
+        self._cursor_drawn = self._cursor_rect()
 
     def _paint_background(self, painter: QPainter) -> None:
         """Everything but the current frame: the ticks, the scene's range, keys and markers."""
@@ -763,19 +771,30 @@ class FrameRuler(QWidget):
         if self._keys.size:
             painter.drawPath(self._key_diamonds(float(w), baseline - 4.0))
 
-    def _paint_current_frame(self, painter: QPainter) -> None:
-        w, h = self.width(), self.height()
-        metrics = self.fontMetrics()
+    def _cursor_box(self) -> tuple[float, QRectF, str]:
+        """(x, label box, label) of the current frame's line and number."""
         frame = float(self._document.current_frame)
         x = self.frame_to_x(frame)
+        text = f"{frame:.3f}".rstrip("0").rstrip(".")
+        box_w = self._text_width(text) + 8
+        height = self.fontMetrics().height() + 1
+        box = QRectF(min(max(x - box_w / 2, 0.0), self.width() - box_w), 1.0, box_w, height)
+        return x, box, text
+
+    def _cursor_rect(self) -> QRect:
+        """The pixels the current frame's line and number cover (with a pixel to spare)."""
+        x, box, _ = self._cursor_box()
+        line = QRectF(x - 1.0, 0.0, 2.0, float(self.height()))
+        return box.united(line).toAlignedRect().adjusted(-2, -2, 2, 2)
+
+    def _paint_current_frame(self, painter: QPainter) -> None:
+        h = self.height()
+        x, box, text = self._cursor_box()
         accent = QColor(theme.ACCENT)
         line = QPen(accent, 1.0)
         line.setCosmetic(True)
         painter.setPen(line)
         painter.drawLine(QPointF(x, 0.0), QPointF(x, h))
-        text = f"{frame:.3f}".rstrip("0").rstrip(".")
-        box_w = self._text_width(text) + 8
-        box = QRectF(min(max(x - box_w / 2, 0.0), w - box_w), 1.0, box_w, metrics.height() + 1)
         painter.setPen(Qt.PenStyle.NoPen)
         painter.setBrush(accent)
         painter.drawRoundedRect(box, 2.0, 2.0)

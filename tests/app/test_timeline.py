@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, QRect, Qt
 from PySide6.QtGui import QColor
-from PySide6.QtWidgets import QLayout, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QApplication, QLayout, QVBoxLayout, QWidget
 
 from app import theme
 from app.document import Document
@@ -524,3 +524,36 @@ def test_the_ruler_follows_a_path_edit_that_moves_position_time_pairs(qtbot, tim
     assert timeline.ruler.key_frames.tolist() == [1.0, 30.0, 48.0]
     document.undo()
     assert timeline.ruler.key_frames.tolist() == [1.0, 10.0, 30.0, 48.0]
+
+
+def test_a_new_frame_repaints_the_ruler_where_it_was_and_goes(qtbot, timeline, document):
+    """The ruler repaints the old and the new current frame's strips, not its width; what is
+    on screen then is what a whole repaint draws."""
+    ruler = timeline.ruler
+    document.set_current_frame(10.0)
+    QApplication.processEvents()
+    regions: list = []
+
+    class Spy(QObject):
+        def eventFilter(self, watched, event):
+            if event.type() == QEvent.Type.Paint:
+                regions.append(event.region().boundingRect())
+            return False
+
+    spy = Spy()
+    ruler.installEventFilter(spy)
+    for frame in (11.0, 12.0, 99.5, 100.0, 240.0, 1.0):
+        regions.clear()
+        old = ruler._cursor_rect() & ruler.rect()
+        document.set_current_frame(frame)
+        QApplication.processEvents()
+        assert len(regions) == 1, frame
+        painted = regions[0]
+        assert painted.contains(old) and painted.contains(ruler._cursor_rect() & ruler.rect())
+        if frame in (11.0, 12.0, 100.0):  # a frame or so from the last: two narrow strips
+            assert painted.width() < ruler.width() / 4, frame
+    ruler.removeEventFilter(spy)
+    window = ruler.window()
+    shown = ruler.screen().grabWindow(window.winId()).toImage()
+    place = ruler.mapTo(window, QPoint(0, 0))
+    assert shown.copy(QRect(place, ruler.size())) == ruler.grab().toImage()
