@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from numbers import Integral
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -69,7 +70,7 @@ class ArcLengthTable:
     ``from_curve`` (adaptive Chebyshev interpolation of the speed, exact to an absolute tolerance).
     """
 
-    __slots__ = ("_s", "_series", "_tolerance", "_u", "_uniform_step")
+    __slots__ = ("_end_speeds", "_s", "_series", "_tolerance", "_u", "_uniform_step")
 
     def __init__(self, u_samples: ArrayLike, s_samples: ArrayLike) -> None:
         """Table of G from samples: u strictly increasing, s non-decreasing from 0, same length ≥ 2.
@@ -104,6 +105,8 @@ class ArcLengthTable:
         self._s: FloatArray = s
         # Curve-backed: row k holds coefficient k of G on every interval, in x ∈ [-1, 1].
         self._series: FloatArray | None = None
+        # Curve-backed: the speed |P'| at the start (row 0) and end (row 1) of every interval.
+        self._end_speeds: FloatArray | None = None
         self._tolerance: float | None = None
         self._uniform_step: float | None = _uniform_step(steps)
 
@@ -126,11 +129,13 @@ class ArcLengthTable:
             count = _INITIAL_INTERVALS
         edges = np.linspace(u0, u1, int(count) + 1)
         edges[-1] = u1
-        starts, series = _adaptive_intervals(curve, edges, tolerance / (u1 - u0))
+        starts, series, end_speeds = _adaptive_intervals(curve, edges, tolerance / (u1 - u0))
         lengths = series.sum(axis=0)  # G at x = 1, since T_k(1) = 1
         table = cls._trusted(np.append(starts, u1), _cumulative_sum(lengths))
         series.flags.writeable = False
+        end_speeds.flags.writeable = False
         table._series = series
+        table._end_speeds = end_speeds
         table._tolerance = tolerance
         return table
 
@@ -142,7 +147,7 @@ class ArcLengthTable:
         u.flags.writeable = False
         s.flags.writeable = False
         table._u, table._s = u, s
-        table._series, table._tolerance = None, None
+        table._series, table._tolerance, table._end_speeds = None, None, None
         table._uniform_step = _uniform_step(np.diff(u))
         return table
 
@@ -209,8 +214,9 @@ class ArcLengthTable:
         """Inverse G⁻¹(s): the parameter at arc length s; s is clamped to [0, total_length].
 
         Where G is flat (a stretch of zero speed) the smallest such u is returned. Given samples:
-        inverse linear interpolation. Curve-backed: table lookup, linear guess, then safeguarded
-        Newton (bisection when a step leaves the bracket) until |G(u) − s| ≤ tolerance / 100.
+        inverse linear interpolation. Curve-backed: table lookup, a cubic Hermite guess of u(s)
+        on the interval (from the speeds at its ends), then safeguarded Newton (bisection when a
+        step leaves the bracket) until |G(u) − s| ≤ tolerance / 100.
         """
         values, scalar = as_parameter(s, "s")
         values = np.clip(values, 0.0, self._s[-1])
@@ -278,6 +284,7 @@ class ArcLengthTable:
         """``_invert_newton`` for one query in Python floats: the same operations in the same
         order (so bit-identical), without the per-call overhead of many tiny numpy arrays."""
         assert self._tolerance is not None and self._series is not None
+        assert self._end_speeds is not None
         goal = _NEWTON_SHARE * self._tolerance
         last = self._u.size - 2
         index = min(max(int(np.searchsorted(self._s, s, side="left")) - 1, 0), last)
@@ -288,7 +295,8 @@ class ArcLengthTable:
         lo, hi = start, end
         rise = s1 - s0
         fraction = (s - s0) / rise if rise > 0.0 else 0.0
-        u = lo + min(max(fraction, 0.0), 1.0) * (hi - lo)
+        v0, v1 = float(self._end_speeds[0, index]), float(self._end_speeds[1, index])
+        u = lo + _hermite_share(min(max(fraction, 0.0), 1.0), rise, v0, v1, width) * (hi - lo)
         for _ in range(_MAX_NEWTON):
             x = min(max(2.0 * (u - start) / width - 1.0, -1.0), 1.0)
             b1 = b2 = d1 = d2 = 0.0
@@ -324,29 +332,33 @@ class _Intervals:
     """What a query needs of its table interval, gathered once for many queries: the interval's
     start, end, width, end lengths and G's series (one column per query)."""
 
-    __slots__ = ("end", "s0", "s1", "series", "size", "start", "width")
+    __slots__ = ("end", "s0", "s1", "series", "size", "start", "v0", "v1", "width")
 
     def __init__(self, table: ArcLengthTable | None, index: IndexArray) -> None:
         if table is None:
             return
-        assert table._series is not None
-        self._gather(table._u, table._s, table._series, index, index)
+        assert table._series is not None and table._end_speeds is not None
+        self._gather(table._u, table._s, table._series, table._end_speeds, index, index)
 
     def _gather(
         self,
         u: FloatArray,
         s: FloatArray,
         series: FloatArray,
+        end_speeds: FloatArray,
         entry: IndexArray,
         column: IndexArray,
     ) -> None:
-        """The intervals starting at entries ``entry`` of u and s, series columns ``column``."""
+        """The intervals starting at entries ``entry`` of u and s, series (and end speed)
+        columns ``column``."""
         self.start = u[entry]
         self.end = u[entry + 1]
         self.width = self.end - self.start
         self.s0 = s[entry]
         self.s1 = s[entry + 1]
         self.series = series[:, column]
+        self.v0 = end_speeds[0, column]
+        self.v1 = end_speeds[1, column]
         self.size = entry.size
 
     def subset(self, keep: IndexArray) -> _Intervals:
@@ -355,6 +367,7 @@ class _Intervals:
         out.start, out.end, out.width = self.start[keep], self.end[keep], self.width[keep]
         out.s0, out.s1 = self.s0[keep], self.s1[keep]
         out.series = self.series[:, keep]
+        out.v0, out.v1 = self.v0[keep], self.v1[keep]
         out.size = keep.size
         return out
 
@@ -414,10 +427,12 @@ def _speed(curve: Curve, u: FloatArray) -> FloatArray:
 
 def _adaptive_intervals(
     curve: Curve, edges: FloatArray, speed_tolerance: float
-) -> tuple[FloatArray, FloatArray]:
-    """(starts, series) of the accepted intervals, sorted; one vectorised pass per level.
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(starts, series, end speeds) of the accepted intervals, sorted; one vectorised pass per
+    level.
 
-    ``series[k, j]`` is Chebyshev coefficient k of G − G(start_j) on interval j, in x ∈ [-1, 1].
+    ``series[k, j]`` is Chebyshev coefficient k of G − G(start_j) on interval j, in x ∈ [-1, 1];
+    ``end speeds[:, j]`` the speed just inside interval j's start and end (rows 0 and 1).
     An interval is accepted when its speed interpolant is within ``speed_tolerance`` at the
     extrema of T_ORDER (between the nodes, where the interpolation error peaks, and at the ends).
     """
@@ -425,6 +440,7 @@ def _adaptive_intervals(
     done_starts: list[FloatArray] = []
     done_speeds: list[FloatArray] = []  # the speed's Chebyshev coefficients, a row per interval
     done_halves: list[FloatArray] = []
+    done_ends: list[FloatArray] = []
     floor = 0.0
     for level in range(_MAX_LEVELS + 1):
         half = 0.5 * (ends - starts)
@@ -459,6 +475,7 @@ def _adaptive_intervals(
         done_starts.append(starts[accept])
         done_speeds.append(coefficients[accept])
         done_halves.append(half[accept])
+        done_ends.append(actual[accept][:, [0, -1]])
         split = ~accept
         if not split.any():
             break
@@ -467,7 +484,9 @@ def _adaptive_intervals(
     all_starts = np.concatenate(done_starts)
     order = np.argsort(all_starts, kind="stable")
     speeds = np.concatenate(done_speeds)[order]
-    return all_starts[order], _integrated(speeds.T) * np.concatenate(done_halves)[order]
+    end_speeds = np.ascontiguousarray(np.concatenate(done_ends)[order].T)
+    series = _integrated(speeds.T) * np.concatenate(done_halves)[order]
+    return all_starts[order], series, end_speeds
 
 
 def u_at_lengths(
@@ -505,6 +524,7 @@ def u_at_lengths(
             np.concatenate([table._u for _, table, _ in group]),
             np.concatenate([table._s for _, table, _ in group]),
             np.concatenate([table._series for _, table, _ in group], axis=1),
+            np.concatenate([table._end_speeds for _, table, _ in group], axis=1),
             np.concatenate(entries),
             np.concatenate(columns),
         )
@@ -522,14 +542,15 @@ def u_at_lengths(
 
 def _newton_inverse(s: FloatArray, every: _Intervals, tolerance: float) -> FloatArray:
     """u with G(u) = s (within ``_NEWTON_SHARE`` × tolerance) in the intervals ``every`` (one
-    per query): linear guess, then safeguarded Newton (``ArcLengthTable.u_at_length``)."""
+    per query): Hermite guess, then safeguarded Newton (``ArcLengthTable.u_at_length``)."""
     goal = _NEWTON_SHARE * tolerance
     lo = every.start.copy()
     hi = every.end.copy()
     rise = every.s1 - every.s0
     with np.errstate(divide="ignore", invalid="ignore"):
         fraction = np.where(rise > 0.0, (s - every.s0) / rise, 0.0)
-    u = lo + np.clip(fraction, 0.0, 1.0) * (hi - lo)
+    share = _hermite_share(np.clip(fraction, 0.0, 1.0), rise, every.v0, every.v1, every.width)
+    u = lo + share * (hi - lo)
     at = every
     active = np.arange(s.size)
     for _ in range(_MAX_NEWTON):
@@ -557,6 +578,30 @@ def _newton_inverse(s: FloatArray, every: _Intervals, tolerance: float) -> Float
         if active.size == 0:
             break
     return u
+
+
+def _hermite_share(t: Any, rise: Any, v0: Any, v1: Any, width: Any) -> Any:
+    """The first guess of G⁻¹ as a share of its interval, at a share t of the interval's rise in
+    length: the monotone cubic Hermite through (0, 0) and (1, 1) whose end slopes are
+    rise / (width · speed) there, capped at 3 (a zero speed too) so it never leaves [0, 1]
+    (Fritsch–Carlson). Floats or arrays alike, the same operations in the same order."""
+    if isinstance(t, float):
+        a0 = rise / (v0 * width) if v0 * width > 0.0 else math.nan
+        a1 = rise / (v1 * width) if v1 * width > 0.0 else math.nan
+        a0 = a0 if a0 <= 3.0 else 3.0
+        a1 = a1 if a1 <= 3.0 else 3.0
+    else:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a0 = rise / (v0 * width)
+            a1 = rise / (v1 * width)
+        a0 = np.where(a0 <= 3.0, a0, 3.0)
+        a1 = np.where(a1 <= 3.0, a1, 3.0)
+    rest = 1.0 - t
+    square = t * t
+    share = square * (3.0 - 2.0 * t) + a0 * t * (rest * rest) - a1 * square * rest
+    if isinstance(share, float):
+        return min(max(share, 0.0), 1.0)
+    return np.clip(share, 0.0, 1.0)
 
 
 def _length_in(u: FloatArray, at: _Intervals) -> tuple[FloatArray, FloatArray]:
@@ -588,21 +633,22 @@ def _integrated(series: FloatArray) -> FloatArray:
 
 def _clenshaw(series: FloatArray, x: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Σ_k series[k, i]·T_k(x[i]) and its derivative in x, by Clenshaw's recurrence (one column
-    of coefficients per x), in a few reused buffers."""
-    b1, b2, d1, d2 = (np.zeros(x.size) for _ in range(4))
-    spare, term = np.empty(x.size), np.empty(x.size)
+    of coefficients per x). The value's and the derivative's recurrences run side by side as
+    the rows of (2, N) buffers, five array operations a term, each rounding as in
+    b ← (twice·b1 + series[k]) − b2 and d ← (twice·d1 + 2·b1) − d2."""
+    size = x.size
+    now, before, spare = np.zeros((2, size)), np.zeros((2, size)), np.empty((2, size))
+    double = np.empty(size)
     twice = 2.0 * x
     for k in range(series.shape[0] - 1, 0, -1):
-        # d ← 2·b1 + twice·d1 − d2 and b ← series[k] + twice·b1 − b2, both from the old b1
-        np.multiply(b1, 2.0, out=spare)
-        np.multiply(twice, d1, out=term)
-        spare += term
-        spare -= d2
-        d1, d2, spare = spare, d1, d2
-        np.multiply(twice, b1, out=term)
-        term += series[k]
-        term -= b2
-        b1, b2, term = term, b1, b2
+        np.multiply(twice, now, out=spare)
+        spare[0] += series[k]
+        np.multiply(now[0], 2.0, out=double)
+        spare[1] += double
+        spare -= before
+        now, before, spare = spare, now, before
+    b1, d1 = now
+    b2, d2 = before
     value = series[0] + x * b1 - b2
     slope = b1 + x * d1 - d2
     return value, slope
