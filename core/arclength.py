@@ -60,6 +60,16 @@ _NOISE = 64.0 * _EPS  # round-off floor, relative to the curve's top speed
 _NEWTON_SHARE = 0.01  # Newton stops at |G(u) − s| ≤ this × tolerance
 _MAX_NEWTON = 100
 _SCALAR_QUERIES = 4  # up to this many queries are inverted one by one in Python floats
+_GUIDE_PIECES = 8  # equal pieces of each table interval where G is kept for the first guess
+_GUIDE_SHARES = np.arange(_GUIDE_PIECES + 1) / _GUIDE_PIECES
+_GUIDE_X = 2.0 * _GUIDE_SHARES - 1.0
+# G's series (ORDER + 1 terms) → its values and x-derivatives at the pieces' ends.
+_GUIDE_VALUES = np.polynomial.chebyshev.chebvander(_GUIDE_X, _ORDER)
+_GUIDE_SLOPES = np.stack(
+    [np.polynomial.chebyshev.chebval(_GUIDE_X, np.polynomial.chebyshev.chebder(row))
+     for row in np.eye(_ORDER + 1)],
+    axis=1,
+)  # fmt: skip
 _BLOCK = 8192  # queries per block: fresh-page temporaries make one huge batch slower
 
 
@@ -70,7 +80,7 @@ class ArcLengthTable:
     ``from_curve`` (adaptive Chebyshev interpolation of the speed, exact to an absolute tolerance).
     """
 
-    __slots__ = ("_end_speeds", "_s", "_series", "_tolerance", "_u", "_uniform_step")
+    __slots__ = ("_guide", "_s", "_series", "_tolerance", "_u", "_uniform_step")
 
     def __init__(self, u_samples: ArrayLike, s_samples: ArrayLike) -> None:
         """Table of G from samples: u strictly increasing, s non-decreasing from 0, same length ≥ 2.
@@ -105,8 +115,8 @@ class ArcLengthTable:
         self._s: FloatArray = s
         # Curve-backed: row k holds coefficient k of G on every interval, in x ∈ [-1, 1].
         self._series: FloatArray | None = None
-        # Curve-backed: the speed |P'| at the start (row 0) and end (row 1) of every interval.
-        self._end_speeds: FloatArray | None = None
+        # Curve-backed: G on _GUIDE_PIECES equal pieces of every interval (``_Guide``).
+        self._guide: _Guide | None = None
         self._tolerance: float | None = None
         self._uniform_step: float | None = _uniform_step(steps)
 
@@ -129,14 +139,13 @@ class ArcLengthTable:
             count = _INITIAL_INTERVALS
         edges = np.linspace(u0, u1, int(count) + 1)
         edges[-1] = u1
-        starts, series, end_speeds = _adaptive_intervals(curve, edges, tolerance / (u1 - u0))
+        starts, series = _adaptive_intervals(curve, edges, tolerance / (u1 - u0))
         lengths = series.sum(axis=0)  # G at x = 1, since T_k(1) = 1
         table = cls._trusted(np.append(starts, u1), _cumulative_sum(lengths))
         series.flags.writeable = False
-        end_speeds.flags.writeable = False
         table._series = series
-        table._end_speeds = end_speeds
         table._tolerance = tolerance
+        table._guide = _Guide(table._u, table._s, series)
         return table
 
     @classmethod
@@ -147,7 +156,7 @@ class ArcLengthTable:
         u.flags.writeable = False
         s.flags.writeable = False
         table._u, table._s = u, s
-        table._series, table._tolerance, table._end_speeds = None, None, None
+        table._series, table._tolerance, table._guide = None, None, None
         table._uniform_step = _uniform_step(np.diff(u))
         return table
 
@@ -214,9 +223,10 @@ class ArcLengthTable:
         """Inverse G⁻¹(s): the parameter at arc length s; s is clamped to [0, total_length].
 
         Where G is flat (a stretch of zero speed) the smallest such u is returned. Given samples:
-        inverse linear interpolation. Curve-backed: table lookup, a cubic Hermite guess of u(s)
-        on the interval (from the speeds at its ends), then safeguarded Newton (bisection when a
-        step leaves the bracket) until |G(u) − s| ≤ tolerance / 100.
+        inverse linear interpolation. Curve-backed: lookup in G at eight equal pieces of every
+        table interval, a cubic Hermite guess of u(s) on the piece (from G' at its ends), then
+        safeguarded Newton (bisection when a step leaves the bracket) until
+        |G(u) − s| ≤ tolerance / 100.
         """
         values, scalar = as_parameter(s, "s")
         values = np.clip(values, 0.0, self._s[-1])
@@ -272,31 +282,30 @@ class ArcLengthTable:
         return result
 
     def _invert_newton(self, s: FloatArray) -> FloatArray:
-        assert self._tolerance is not None
-        return _newton_inverse(s, _Intervals(self, self._interval_of(s)), self._tolerance)
-
-    def _interval_of(self, s: FloatArray) -> IndexArray:
-        """The interval each length s (clamped to the table's) falls in: the one ending at the
-        first entry with s_j ≥ s."""
-        return np.clip(np.searchsorted(self._s, s, side="left") - 1, 0, self._u.size - 2)
+        assert self._tolerance is not None and self._guide is not None
+        piece = self._guide.piece_of(s)
+        return _newton_inverse(s, _Intervals(self, piece // _GUIDE_PIECES, piece), self._tolerance)
 
     def _invert_one(self, s: float) -> float:
         """``_invert_newton`` for one query in Python floats: the same operations in the same
         order (so bit-identical), without the per-call overhead of many tiny numpy arrays."""
         assert self._tolerance is not None and self._series is not None
-        assert self._end_speeds is not None
+        guide = self._guide
+        assert guide is not None
         goal = _NEWTON_SHARE * self._tolerance
-        last = self._u.size - 2
-        index = min(max(int(np.searchsorted(self._s, s, side="left")) - 1, 0), last)
+        piece = min(max(int(np.searchsorted(guide.s, s, side="left")) - 1, 0), guide.pieces - 1)
+        index = piece // _GUIDE_PIECES
         start, end = float(self._u[index]), float(self._u[index + 1])
         s0, s1 = float(self._s[index]), float(self._s[index + 1])
         coefficients = self._series[:, index].tolist()
         width = end - start
-        lo, hi = start, end
-        rise = s1 - s0
-        fraction = (s - s0) / rise if rise > 0.0 else 0.0
-        v0, v1 = float(self._end_speeds[0, index]), float(self._end_speeds[1, index])
-        u = lo + _hermite_share(min(max(fraction, 0.0), 1.0), rise, v0, v1, width) * (hi - lo)
+        lo, hi = float(guide.u[piece]), float(guide.u[piece + 1])
+        g0, g1 = float(guide.s[piece]), float(guide.s[piece + 1])
+        v0, v1 = float(guide.slopes[0, piece]), float(guide.slopes[1, piece])
+        rise = g1 - g0
+        fraction = (s - g0) / rise if rise > 0.0 else 0.0
+        share = _hermite_share(min(max(fraction, 0.0), 1.0), rise, v0, v1, hi - lo)
+        u = lo + share * (hi - lo)
         for _ in range(_MAX_NEWTON):
             x = min(max(2.0 * (u - start) / width - 1.0, -1.0), 1.0)
             b1 = b2 = d1 = d2 = 0.0
@@ -328,38 +337,89 @@ class ArcLengthTable:
         return u
 
 
+class _Guide:
+    """G at ``_GUIDE_PIECES`` equal pieces of every interval of a curve-backed table: the pieces'
+    ends u and lengths s (made non-decreasing against round-off; a table entry at every
+    ``_GUIDE_PIECES``-th), and G' just inside each piece's start and end (``slopes`` rows 0
+    and 1). A query's piece brackets its u and gives a first guess within ~1e-6 of the
+    interval's length, so Newton mostly needs one step."""
+
+    __slots__ = ("pieces", "s", "slopes", "u")
+
+    def __init__(self, u: FloatArray, s: FloatArray, series: FloatArray) -> None:
+        count = u.size - 1
+        width = u[1:] - u[:-1]
+        ends = u[:-1, np.newaxis] + width[:, np.newaxis] * _GUIDE_SHARES
+        length = s[:-1, np.newaxis] + (_GUIDE_VALUES @ series).T
+        length[:, 0], length[:, -1] = s[:-1], s[1:]
+        slope = (_GUIDE_SLOPES @ series).T * (2.0 / width)[:, np.newaxis]
+        self.u = np.append(ends[:, :-1].reshape(-1), u[-1])
+        self.s = np.maximum.accumulate(np.append(length[:, :-1].reshape(-1), s[-1]))
+        self.slopes = np.stack([slope[:, :-1].reshape(-1), slope[:, 1:].reshape(-1)])
+        self.pieces = count * _GUIDE_PIECES
+        for array in (self.u, self.s, self.slopes):
+            array.flags.writeable = False
+
+    def piece_of(self, s: FloatArray) -> IndexArray:
+        """The piece each length s (clamped to the table's) falls in: the one ending at the first
+        piece end with G ≥ s."""
+        return np.clip(np.searchsorted(self.s, s, side="left") - 1, 0, self.pieces - 1)
+
+
 class _Intervals:
     """What a query needs of its table interval, gathered once for many queries: the interval's
-    start, end, width, end lengths and G's series (one column per query)."""
+    start, end, width, end lengths and G's series (one column per query); and of its guide
+    piece (``_Guide``): its ends lo, hi, their lengths g0, g1 and G' there, v0, v1."""
 
-    __slots__ = ("end", "s0", "s1", "series", "size", "start", "v0", "v1", "width")
+    __slots__ = (
+        "end",
+        "g0",
+        "g1",
+        "hi",
+        "lo",
+        "s0",
+        "s1",
+        "series",
+        "size",
+        "start",
+        "v0",
+        "v1",
+        "width",
+    )
 
-    def __init__(self, table: ArcLengthTable | None, index: IndexArray) -> None:
+    def __init__(
+        self, table: ArcLengthTable | None, index: IndexArray, piece: IndexArray | None = None
+    ) -> None:
+        """Table intervals ``index``, and guide pieces ``piece`` if given (None: no guide)."""
         if table is None:
             return
-        assert table._series is not None and table._end_speeds is not None
-        self._gather(table._u, table._s, table._series, table._end_speeds, index, index)
+        assert table._series is not None
+        self._gather(table._u, table._s, table._series, table._guide, index, index, piece)
 
     def _gather(
         self,
         u: FloatArray,
         s: FloatArray,
         series: FloatArray,
-        end_speeds: FloatArray,
+        guide: _Guide | None,
         entry: IndexArray,
         column: IndexArray,
+        piece: IndexArray | None,
     ) -> None:
-        """The intervals starting at entries ``entry`` of u and s, series (and end speed)
-        columns ``column``."""
+        """The intervals starting at entries ``entry`` of u and s, series columns ``column``,
+        and the guide's pieces ``piece`` (if given)."""
         self.start = u[entry]
         self.end = u[entry + 1]
         self.width = self.end - self.start
         self.s0 = s[entry]
         self.s1 = s[entry + 1]
         self.series = series[:, column]
-        self.v0 = end_speeds[0, column]
-        self.v1 = end_speeds[1, column]
         self.size = entry.size
+        if guide is None or piece is None:
+            return
+        self.lo, self.hi = guide.u[piece], guide.u[piece + 1]
+        self.g0, self.g1 = guide.s[piece], guide.s[piece + 1]
+        self.v0, self.v1 = guide.slopes[0, piece], guide.slopes[1, piece]
 
     def subset(self, keep: IndexArray) -> _Intervals:
         """The intervals of the queries ``keep`` (indices into these)."""
@@ -367,6 +427,8 @@ class _Intervals:
         out.start, out.end, out.width = self.start[keep], self.end[keep], self.width[keep]
         out.s0, out.s1 = self.s0[keep], self.s1[keep]
         out.series = self.series[:, keep]
+        out.lo, out.hi = self.lo[keep], self.hi[keep]
+        out.g0, out.g1 = self.g0[keep], self.g1[keep]
         out.v0, out.v1 = self.v0[keep], self.v1[keep]
         out.size = keep.size
         return out
@@ -427,12 +489,10 @@ def _speed(curve: Curve, u: FloatArray) -> FloatArray:
 
 def _adaptive_intervals(
     curve: Curve, edges: FloatArray, speed_tolerance: float
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """(starts, series, end speeds) of the accepted intervals, sorted; one vectorised pass per
-    level.
+) -> tuple[FloatArray, FloatArray]:
+    """(starts, series) of the accepted intervals, sorted; one vectorised pass per level.
 
-    ``series[k, j]`` is Chebyshev coefficient k of G − G(start_j) on interval j, in x ∈ [-1, 1];
-    ``end speeds[:, j]`` the speed just inside interval j's start and end (rows 0 and 1).
+    ``series[k, j]`` is Chebyshev coefficient k of G − G(start_j) on interval j, in x ∈ [-1, 1].
     An interval is accepted when its speed interpolant is within ``speed_tolerance`` at the
     extrema of T_ORDER (between the nodes, where the interpolation error peaks, and at the ends).
     """
@@ -440,7 +500,6 @@ def _adaptive_intervals(
     done_starts: list[FloatArray] = []
     done_speeds: list[FloatArray] = []  # the speed's Chebyshev coefficients, a row per interval
     done_halves: list[FloatArray] = []
-    done_ends: list[FloatArray] = []
     floor = 0.0
     for level in range(_MAX_LEVELS + 1):
         half = 0.5 * (ends - starts)
@@ -475,7 +534,6 @@ def _adaptive_intervals(
         done_starts.append(starts[accept])
         done_speeds.append(coefficients[accept])
         done_halves.append(half[accept])
-        done_ends.append(actual[accept][:, [0, -1]])
         split = ~accept
         if not split.any():
             break
@@ -484,9 +542,7 @@ def _adaptive_intervals(
     all_starts = np.concatenate(done_starts)
     order = np.argsort(all_starts, kind="stable")
     speeds = np.concatenate(done_speeds)[order]
-    end_speeds = np.ascontiguousarray(np.concatenate(done_ends)[order].T)
-    series = _integrated(speeds.T) * np.concatenate(done_halves)[order]
-    return all_starts[order], series, end_speeds
+    return all_starts[order], _integrated(speeds.T) * np.concatenate(done_halves)[order]
 
 
 def u_at_lengths(
@@ -512,21 +568,35 @@ def u_at_lengths(
             groups.setdefault(table._tolerance, []).append((i, table, values))
     for tolerance, group in groups.items():
         every = _Intervals(None, np.empty(0, dtype=np.intp))
-        entries, columns = [], []
-        entry_base = column_base = 0
+        entries, columns, guided = [], [], []
+        entry_base = column_base = piece_base = 0
+        guides: list[_Guide] = []
         for _, table, values in group:
-            local = table._interval_of(values)
+            assert table._guide is not None
+            guides.append(table._guide)
+            piece = table._guide.piece_of(values)
+            local = piece // _GUIDE_PIECES
             entries.append(local + entry_base)
             columns.append(local + column_base)
+            guided.append(piece + piece_base)
             entry_base += table._u.size
             column_base += table._u.size - 1
+            piece_base += table._guide.u.size
+        guide = _Guide.__new__(_Guide)
+        guide.u = np.concatenate([g.u for g in guides])
+        guide.s = np.concatenate([g.s for g in guides])
+        # Slopes padded with a column a table: a piece has one index into u, s and slopes.
+        guide.slopes = np.concatenate(
+            [np.append(g.slopes, np.zeros((2, 1)), axis=1) for g in guides], axis=1
+        )
         every._gather(
             np.concatenate([table._u for _, table, _ in group]),
             np.concatenate([table._s for _, table, _ in group]),
             np.concatenate([table._series for _, table, _ in group], axis=1),
-            np.concatenate([table._end_speeds for _, table, _ in group], axis=1),
+            guide,
             np.concatenate(entries),
             np.concatenate(columns),
+            np.concatenate(guided),
         )
         s = np.concatenate([values for _, _, values in group])
         u = np.empty_like(s)
@@ -534,9 +604,9 @@ def u_at_lengths(
             block = slice(start, start + _BLOCK)
             part = every if s.size <= _BLOCK else every.subset(np.arange(s.size)[block])
             u[block] = _newton_inverse(s[block], part, tolerance)
-        pieces = np.split(u, np.cumsum([values.size for _, _, values in group])[:-1])
-        for (i, _, _), piece in zip(group, pieces, strict=True):
-            out[i] = piece
+        parts = np.split(u, np.cumsum([values.size for _, _, values in group])[:-1])
+        for (i, _, _), part_u in zip(group, parts, strict=True):
+            out[i] = part_u
     return [u for u in out if u is not None]
 
 
@@ -544,12 +614,12 @@ def _newton_inverse(s: FloatArray, every: _Intervals, tolerance: float) -> Float
     """u with G(u) = s (within ``_NEWTON_SHARE`` × tolerance) in the intervals ``every`` (one
     per query): Hermite guess, then safeguarded Newton (``ArcLengthTable.u_at_length``)."""
     goal = _NEWTON_SHARE * tolerance
-    lo = every.start.copy()
-    hi = every.end.copy()
-    rise = every.s1 - every.s0
+    lo = every.lo.copy()
+    hi = every.hi.copy()
+    rise = every.g1 - every.g0
     with np.errstate(divide="ignore", invalid="ignore"):
-        fraction = np.where(rise > 0.0, (s - every.s0) / rise, 0.0)
-    share = _hermite_share(np.clip(fraction, 0.0, 1.0), rise, every.v0, every.v1, every.width)
+        fraction = np.where(rise > 0.0, (s - every.g0) / rise, 0.0)
+    share = _hermite_share(np.clip(fraction, 0.0, 1.0), rise, every.v0, every.v1, hi - lo)
     u = lo + share * (hi - lo)
     at = every
     active = np.arange(s.size)
@@ -581,19 +651,20 @@ def _newton_inverse(s: FloatArray, every: _Intervals, tolerance: float) -> Float
 
 
 def _hermite_share(t: Any, rise: Any, v0: Any, v1: Any, width: Any) -> Any:
-    """The first guess of G⁻¹ as a share of its interval, at a share t of the interval's rise in
-    length: the monotone cubic Hermite through (0, 0) and (1, 1) whose end slopes are
-    rise / (width · speed) there, capped at 3 (a zero speed too) so it never leaves [0, 1]
+    """The first guess of G⁻¹ as a share of its piece, at a share t of the piece's rise in length:
+    the monotone cubic Hermite through (0, 0) and (1, 1) whose end slopes are
+    rise / (width · G') there, capped at 3 (G' ≤ 0, a stop in round-off, too) so it never
+    leaves [0, 1]
     (Fritsch–Carlson). Floats or arrays alike, the same operations in the same order."""
     if isinstance(t, float):
-        a0 = rise / (v0 * width) if v0 * width > 0.0 else math.nan
-        a1 = rise / (v1 * width) if v1 * width > 0.0 else math.nan
+        a0 = rise / (v0 * width) if v0 * width > 0.0 else 3.0
+        a1 = rise / (v1 * width) if v1 * width > 0.0 else 3.0
         a0 = a0 if a0 <= 3.0 else 3.0
         a1 = a1 if a1 <= 3.0 else 3.0
     else:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            a0 = rise / (v0 * width)
-            a1 = rise / (v1 * width)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            a0 = np.where(v0 * width > 0.0, rise / (v0 * width), 3.0)
+            a1 = np.where(v1 * width > 0.0, rise / (v1 * width), 3.0)
         a0 = np.where(a0 <= 3.0, a0, 3.0)
         a1 = np.where(a1 <= 3.0, a1, 3.0)
     rest = 1.0 - t

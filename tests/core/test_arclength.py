@@ -528,3 +528,70 @@ def test_series_integral_is_numpys_chebint_bit_for_bit(terms: int, columns: int,
     series = np.random.default_rng(seed).normal(size=(terms, columns)) * 10.0
     expected = np.polynomial.chebyshev.chebint(series, lbnd=-1.0, axis=0)
     np.testing.assert_array_equal(_integrated(series), expected)
+
+
+def _inverse_curve(kind: int, seed: int) -> tuple[Curve, tuple[float, ...]]:
+    """(curve, its cusps) for the inverse's guarantee: a random Catmull-Rom, a Bézier chain that
+    stops at its ends and joints (coincident control points) or a cubic with a cusp."""
+    rng = np.random.default_rng(seed)
+    if kind == 0:
+        return random_catmull_rom(seed, count=int(rng.integers(3, 9))), ()
+    if kind == 1:
+        points = np.cumsum(rng.normal(size=(7, 2)), axis=0)
+        points[1], points[5] = points[0], points[6]  # zero speed at both ends
+        points[2] = points[3]  # and at the joint's side
+        return bezier_chain(points), ()
+    c = float(rng.uniform(0.0, 1.0))
+    return cusp_cubic(c), (c,)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.integers(min_value=0, max_value=2),
+    st.integers(min_value=0, max_value=2**32 - 1),
+    st.sampled_from([1e-6, 1e-9, 1e-11]),
+    st.lists(st.floats(0.0, 1.0), min_size=5, max_size=12),
+)
+def test_inverse_meets_a_hundredth_of_the_tolerance_and_matches_quad(
+    kind: int, seed: int, tolerance: float, fractions: list[float]
+) -> None:
+    # The guess (Hermite on the guide's pieces) only starts Newton: the stop rule is the bound.
+    curve, cusps = _inverse_curve(kind, seed)
+    table = ArcLengthTable.from_curve(curve, tolerance=tolerance)
+    s = np.array(fractions) * table.total_length
+    u = np.asarray(table.u_at_length(s))
+    assert np.all(np.abs(np.asarray(table.length_at(u)) - s) <= tolerance / 100)
+    singles = np.array([table.u_at_length(float(v)) for v in s])
+    np.testing.assert_array_equal(singles, u)
+    for value, at in zip(s[:4], u[:4], strict=True):
+        truth = quad_length(curve, float(at), cusps=cusps)
+        assert truth == pytest.approx(value, abs=tolerance * 1.01 + 1e-12)
+
+
+def test_inverse_mostly_needs_one_newton_step_on_a_smooth_path(monkeypatch) -> None:
+    # The guide's Hermite guess lands within ~1e-6 of a length: one step and one check for
+    # nearly all queries (a linear guess on the table's intervals took three or four).
+    import core.arclength as arclength
+
+    calls: list[int] = []
+    measure = arclength._length_in
+
+    def counted(u, at):
+        calls.append(u.size)
+        return measure(u, at)
+
+    table = ArcLengthTable.from_curve(random_catmull_rom(11, count=12), tolerance=1e-9)
+    monkeypatch.setattr(arclength, "_length_in", counted)
+    table.u_at_length(np.linspace(0.0, table.total_length, 1000))
+    assert calls[0] == 1000 and len(calls) <= 3 and sum(calls[2:]) <= 50
+
+
+@pytest.mark.parametrize("seed", [0, 42, 54, 106])
+def test_few_queries_invert_like_a_batch_where_the_speed_stops(seed: int) -> None:
+    # G' at a stop comes out of the series as ±round-off: both paths cap its guess slope alike.
+    curve, _ = _inverse_curve(1, seed)
+    table = ArcLengthTable.from_curve(curve, tolerance=1e-6)
+    s = np.concatenate([np.random.default_rng(seed + 7).uniform(0, 1, 8), [0.0, 1.0]])
+    s *= table.total_length
+    batch = np.asarray(table.u_at_length(s))
+    np.testing.assert_array_equal([table.u_at_length(float(v)) for v in s], batch)
