@@ -204,6 +204,20 @@ class DragPoints(PointGestures, pg.ScatterPlotItem):
             return None
         return int(spots[0].index())
 
+    def move_points(self, x: Any, y: Any) -> None:
+        """Put the points at (x, y), as many as there are, each keeping its style: a drag step
+        moves points without ``setData`` restyling every one (brushes, pens, symbol atlas)."""
+        data = self.data
+        if len(x) != len(data) or len(y) != len(data):
+            raise ValueError(f"x, y: expected {len(data)} points each, got {len(x)}, {len(y)}")
+        data["x"] = x
+        data["y"] = y
+        self.prepareGeometryChange()
+        self.informViewBoundsChanged()
+        self.bounds = [None, None]
+        self.invalidate()
+        self.sigPlotChanged.emit(self)
+
 
 class DragLine(pg.InfiniteLine):
     """A vertical line the user drags along x; reports each step with its name (x in frames)."""

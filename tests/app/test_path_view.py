@@ -737,6 +737,11 @@ def test_a_copy_with_the_same_path_shown_next_leaves_every_layer_as_it_is(qtbot,
     ]
     before = view.plot.grab().toImage()
     set_again = log_set_data(monkeypatch, items)
+    for item in (layers.points, layers.handles):  # points moved in place count as set again
+        moved = item.move_points
+        monkeypatch.setattr(
+            item, "move_points", lambda *a, _i=item, _f=moved: set_again.append(_i) or _f(*a)
+        )
     (copy,) = document.duplicate_objects(["glider"])
     _settle(qtbot, view)
     assert view._object == copy and view.title_label.text() == f"<b>{copy}</b>"

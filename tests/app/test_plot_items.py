@@ -52,3 +52,47 @@ def test_a_steady_label_grows_for_a_longer_text_and_gives_room_back_for_a_much_s
     label.setText("Length <b>139.21</b>")
     QApplication.processEvents()
     assert label.width() == short
+
+
+def _points_plot(qtbot, xy, brushes):
+    import pyqtgraph as pg
+
+    from app.views.plot_items import DragPoints
+
+    plot = pg.PlotWidget()
+    plot.resize(240, 180)
+    for side in ("left", "bottom"):
+        plot.hideAxis(side)  # nothing but the points: the two plots' layouts match
+    plot.setXRange(-1.0, 5.0, padding=0.0)
+    plot.setYRange(-1.0, 5.0, padding=0.0)
+    points = DragPoints(lambda index, step: None, pxMode=True)
+    points.setData(pos=xy, size=[10, 14, 10], symbol=["o", "d", "o"], brush=brushes)
+    plot.addItem(points)
+    qtbot.addWidget(plot)
+    plot.show()
+    qtbot.waitExposed(plot)
+    return plot, points
+
+
+def test_moved_points_keep_their_styles_and_draw_as_points_set_there(qtbot):
+    import numpy as np
+    import pyqtgraph as pg
+    from PySide6.QtCore import QPointF
+
+    brushes = [pg.mkBrush("#ff0000"), pg.mkBrush("#00ff00"), pg.mkBrush("#0000ff")]
+    start = np.array([[0.0, 0.0], [1.0, 1.0], [2.0, 0.5]])
+    moved = np.array([[0.5, 3.0], [3.5, 1.5], [2.0, 4.0]])
+    plot, points = _points_plot(qtbot, start, brushes)
+    QApplication.processEvents()
+    points.move_points(moved[:, 0], moved[:, 1])
+    QApplication.processEvents()
+    x, y = points.getData()
+    np.testing.assert_array_equal(np.column_stack([x, y]), moved)
+    assert [p.brush().color().name() for p in points.points()] == ["#ff0000", "#00ff00", "#0000ff"]
+    assert points.index_at(QPointF(3.5, 1.5)) == 1 and points.index_at(QPointF(1.0, 1.0)) is None
+    assert points.dataBounds(0) == (0.5, 3.5)
+    fresh, _ = _points_plot(qtbot, moved, brushes)
+    QApplication.processEvents()
+    assert plot.grab().toImage() == fresh.grab().toImage()
+    with pytest.raises(ValueError, match="expected 3 points"):
+        points.move_points(moved[:2, 0], moved[:2, 1])

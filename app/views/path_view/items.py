@@ -160,7 +160,10 @@ class PathLayers:
         if selected is not None and not 0 <= selected < count:
             selected = None
         styled = (tuple(handles), selected, editable)
-        if styled != self._controls or not _holds(self.points, layout.points):
+        if styled == self._controls and len(self.points.data) == count:
+            if not _holds(self.points, layout.points):  # a drag step: the same points moved
+                self.points.move_points(layout.points[:, 0], layout.points[:, 1])
+        else:
             self._controls = styled
             point_brush = self._point_brush if editable else self._fixed_brush
             brushes = [self._handle_brush if h else point_brush for h in handles]
@@ -180,7 +183,11 @@ class PathLayers:
             _empty(self.polygon)
         tangents = len(layout.tangent_ends) > 0
         if tangents:
-            if not _holds(self.handles, layout.tangent_ends):
+            ends = layout.tangent_ends
+            if len(self.handles.data) == len(ends):  # one style for all: only places change
+                if not _holds(self.handles, ends):
+                    self.handles.move_points(ends[:, 0], ends[:, 1])
+            else:
                 self.handles.setData(
                     pos=layout.tangent_ends,
                     symbol="d",
