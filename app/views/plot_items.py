@@ -18,7 +18,15 @@ from typing import Any
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QKeyCombination, QObject, QPointF, QSize, Qt
-from PySide6.QtGui import QAction, QFontMetrics, QKeyEvent, QKeySequence, QPen, QTextDocument
+from PySide6.QtGui import (
+    QAction,
+    QFont,
+    QFontMetrics,
+    QKeyEvent,
+    QKeySequence,
+    QPen,
+    QTextDocument,
+)
 from PySide6.QtWidgets import (
     QGraphicsItem,
     QHBoxLayout,
@@ -278,6 +286,7 @@ class SteadyLabel(QLabel):
         self.setAutoFillBackground(True)
         self._measure = QTextDocument(self)  # lays each text out to measure it, reused
         self._measure.setDocumentMargin(0.0)
+        self._measure_font: QFont | None = None  # the font given to it last (setting it costs)
 
     def setText(self, text: str) -> None:
         """Show ``text``; resize only if it no longer fits or fills well under SHRINK_BELOW."""
@@ -294,7 +303,10 @@ class SteadyLabel(QLabel):
     def natural_size(self) -> QSize:
         """The room the text needs on one line (a fixed size makes QLabel's own hint that)."""
         document = self._measure
-        document.setDefaultFont(self.font())
+        font = self.font()
+        if font != self._measure_font:
+            document.setDefaultFont(font)
+            self._measure_font = font
         if self.textFormat() == Qt.TextFormat.PlainText:
             document.setPlainText(self.text())
         else:
@@ -348,6 +360,9 @@ def row_widget(parent: QWidget, widgets: Sequence[QWidget | None]) -> QWidget:
     change: an edit then repaints the view, not the docks around it."""
     holder = QWidget(parent)
     holder.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+    # Opaque: a field's new value (a spin box mid-drag) repaints the row, not the view and the
+    # dock behind it (whose title bar the style redraws at a cost).
+    holder.setAutoFillBackground(True)
     row = QHBoxLayout(holder)
     row.setContentsMargins(4, 0, 4, 2)
     row.setSpacing(4)

@@ -751,3 +751,28 @@ def test_a_copy_with_the_same_path_shown_next_leaves_every_layer_as_it_is(qtbot,
     document.move_path_point(copy, 2, points[2] + np.array([1.0, 2.0, 0.0]))
     assert layers.points in set_again and layers.curve in set_again
     assert view.plot.grab().toImage() != before
+
+
+def test_a_drag_repaints_the_point_fields_not_the_view_behind_them(qtbot):
+    """The selected point's x, y, z change every drag step: their row is opaque, so the view
+    (and the dock it sits in) is not repainted under them; the plot and the fields are."""
+    from tests.app._gui import PaintLog
+
+    view = _view(qtbot, "glider", "top")
+    start = view.pixel_of(_points(view, "glider")[3])
+    viewport = view.plot.viewport()
+    qtbot.mousePress(viewport, Qt.MouseButton.LeftButton, pos=start)
+    qtbot.wait(15)
+    qtbot.mouseMove(viewport, start + QPoint(4, -4))
+    qtbot.wait(15)
+    QApplication.processEvents()
+    paints = PaintLog(view, viewport, *view.point_spins)
+    for i in range(2, 5):
+        qtbot.mouseMove(viewport, start + QPoint(4 * i, -4 * i))
+        qtbot.wait(15)
+        QApplication.processEvents()
+    paints.stop()
+    qtbot.mouseRelease(viewport, Qt.MouseButton.LeftButton, pos=start + QPoint(16, -16))
+    x, _, z = view.point_spins
+    assert paints.count(viewport) >= 3 and paints.count(x) >= 3 and paints.count(z) >= 3
+    assert paints.count(view) == 0
