@@ -57,6 +57,7 @@ __all__ = [
     "holds_points",
     "keep_name",
     "modifiers_of",
+    "move_scatter_points",
     "skip_hover_while_dragging",
     "style_plot",
     "weak_callable",
@@ -148,6 +149,21 @@ def holds_points(item: Any, x: Any, y: Any) -> bool:
     return bool(np.array_equal(shown_x, x) and np.array_equal(shown_y, y))
 
 
+def move_scatter_points(item: pg.ScatterPlotItem, x: Any, y: Any) -> None:
+    """Put a scatter item's points at (x, y), as many as it has, each keeping its style: a drag
+    step moves points without ``setData`` restyling every one (brushes, pens, symbol atlas)."""
+    data = item.data
+    if len(x) != len(data) or len(y) != len(data):
+        raise ValueError(f"x, y: expected {len(data)} points each, got {len(x)}, {len(y)}")
+    data["x"] = x
+    data["y"] = y
+    item.prepareGeometryChange()
+    item.informViewBoundsChanged()
+    item.bounds = [None, None]
+    item.invalidate()
+    item.sigPlotChanged.emit(item)
+
+
 class PointGestures:
     """Drags and clicks on a point reported by its index, for an item with ``index_at`` (the
     index of the topmost point under a position in data coordinates, or None).
@@ -213,18 +229,8 @@ class DragPoints(PointGestures, pg.ScatterPlotItem):
         return int(spots[0].index())
 
     def move_points(self, x: Any, y: Any) -> None:
-        """Put the points at (x, y), as many as there are, each keeping its style: a drag step
-        moves points without ``setData`` restyling every one (brushes, pens, symbol atlas)."""
-        data = self.data
-        if len(x) != len(data) or len(y) != len(data):
-            raise ValueError(f"x, y: expected {len(data)} points each, got {len(x)}, {len(y)}")
-        data["x"] = x
-        data["y"] = y
-        self.prepareGeometryChange()
-        self.informViewBoundsChanged()
-        self.bounds = [None, None]
-        self.invalidate()
-        self.sigPlotChanged.emit(self)
+        """Put the points at (x, y) (``move_scatter_points``)."""
+        move_scatter_points(self, x, y)
 
 
 class DragLine(pg.InfiniteLine):

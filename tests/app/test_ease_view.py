@@ -485,3 +485,23 @@ def test_a_copy_with_the_same_timing_shown_next_leaves_the_curves_as_they_are(qt
     document.set_timing(copy, EaseTiming("sine", *motion.frame_range))
     assert layers.distance_curve in set_again and layers.speed_curve in set_again
     assert view.plots.grab().toImage() != before
+
+
+def test_a_path_edit_moves_the_peak_to_the_new_top_speed_in_its_style(qtbot):
+    view = _view(qtbot, Scene.load(EXAMPLES / "showcase.json"), "glider")
+    document = view._document
+    peak = view.layers.peak
+    style = (peak.opts["size"], peak.opts["symbol"], peak.opts["brush"].color().name())
+    (x0,), (y0,) = peak.getData()
+    point = np.array(document.scene.objects["glider"].position.path.points[2], dtype=float)
+    document.move_path_point("glider", 2, tuple(point + np.array([3.0, 0.0, 2.0])))
+    _settle(qtbot, view)
+    motion = document.path_motion("glider")
+    frames = view._frames
+    speed = np.asarray(motion.speed(frames))
+    (x1,), (y1,) = peak.getData()
+    assert y1 == pytest.approx(speed.max(), rel=1e-12) and y1 != y0
+    assert x1 == frames[np.argmax(speed >= speed.max() * (1 - 1e-9))] == x0  # s(frame) kept
+    assert peak.dataBounds(1) == (y1, y1)
+    assert [p.size() for p in peak.points()] == [style[0]]
+    assert (peak.opts["size"], peak.opts["symbol"], peak.opts["brush"].color().name()) == style

@@ -22,6 +22,7 @@ from app.views.plot_items import (
     PointsCallback,
     cosmetic_pen,
     holds_points,
+    move_scatter_points,
     skip_hover_while_dragging,
     style_plot,
 )
@@ -172,7 +173,10 @@ class EaseLayers:
         shows just that."""
         if not holds_points(self.speed_curve, frames, speed):
             self.speed_curve.setData(frames, speed)
-        if not holds_points(self.peak, [peak[0]], [peak[1]]):
+        if len(self.peak.data) == 1:  # one style: the peak only moves
+            if not holds_points(self.peak, [peak[0]], [peak[1]]):
+                move_scatter_points(self.peak, [peak[0]], [peak[1]])
+        else:
             self.peak.setData([peak[0]], [peak[1]])
 
     def show_current(self, frame: float, visible: bool) -> None:
