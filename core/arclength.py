@@ -53,6 +53,7 @@ _TO_COEFFICIENTS[0] /= 2.0
 # Check points between and outside the nodes (the extrema of T_ORDER) and the series there.
 _CHECKS = np.cos(np.pi * np.arange(_ORDER + 1) / _ORDER)[::-1]
 _AT_CHECKS = np.cos(np.outer(np.arange(_ORDER), np.arccos(_CHECKS)))
+_SAMPLES = np.concatenate([_NODES, _CHECKS])  # where an interval's speed is evaluated
 _INITIAL_INTERVALS = 8  # for a curve without ``segment_count``
 _MAX_LEVELS = 60
 _EPS = float(np.finfo(np.float64).eps)
@@ -505,10 +506,9 @@ def _adaptive_intervals(
         half = 0.5 * (ends - starts)
         middles = starts + half
         # The nodes and the check points of every interval, evaluated in one call.
-        at = np.empty((starts.size, 2 * _ORDER + 1))
-        at[:, :_ORDER] = middles[:, None] + half[:, None] * _NODES
+        at = np.multiply(half[:, None], _SAMPLES)
+        at += middles[:, None]
         checks = at[:, _ORDER:]
-        checks[:] = middles[:, None] + half[:, None] * _CHECKS
         # Stay inside the interval at its ends: a C0 joint's derivative belongs to the neighbour.
         checks[:, 0] = np.nextafter(starts, ends)
         checks[:, -1] = np.nextafter(ends, starts)
@@ -624,9 +624,13 @@ def _newton_inverse(s: FloatArray, every: _Intervals, tolerance: float) -> Float
     at = every
     active = np.arange(s.size)
     for _ in range(_MAX_NEWTON):
-        if at.size != active.size:
-            at = every.subset(active)
-        length, speed = _length_in(u[active], at)
+        if 4 * active.size >= 3 * s.size:  # most still open: all of them, no gathering
+            length, speed = _length_in(u, every)
+            length, speed = length[active], speed[active]
+        else:
+            if at.size != active.size:
+                at = every.subset(active)
+            length, speed = _length_in(u[active], at)
         error = length - s[active]
         keep = np.abs(error) > goal
         active, error, speed = active[keep], error[keep], speed[keep]
