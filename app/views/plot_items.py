@@ -18,7 +18,15 @@ from typing import Any
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QKeyCombination, QObject, QPointF, QSize, Qt
-from PySide6.QtGui import QAction, QFontMetrics, QKeyEvent, QKeySequence, QPen, QTextDocument
+from PySide6.QtGui import (
+    QAction,
+    QFont,
+    QFontMetrics,
+    QKeyEvent,
+    QKeySequence,
+    QPen,
+    QTextDocument,
+)
 from PySide6.QtWidgets import (
     QGraphicsItem,
     QHBoxLayout,
@@ -49,6 +57,7 @@ __all__ = [
     "holds_points",
     "keep_name",
     "modifiers_of",
+    "move_scatter_points",
     "skip_hover_while_dragging",
     "style_plot",
     "weak_callable",
@@ -140,6 +149,21 @@ def holds_points(item: Any, x: Any, y: Any) -> bool:
     return bool(np.array_equal(shown_x, x) and np.array_equal(shown_y, y))
 
 
+def move_scatter_points(item: pg.ScatterPlotItem, x: Any, y: Any) -> None:
+    """Put a scatter item's points at (x, y), as many as it has, each keeping its style: a drag
+    step moves points without ``setData`` restyling every one (brushes, pens, symbol atlas)."""
+    data = item.data
+    if len(x) != len(data) or len(y) != len(data):
+        raise ValueError(f"x, y: expected {len(data)} points each, got {len(x)}, {len(y)}")
+    data["x"] = x
+    data["y"] = y
+    item.prepareGeometryChange()
+    item.informViewBoundsChanged()
+    item.bounds = [None, None]
+    item.invalidate()
+    item.sigPlotChanged.emit(item)
+
+
 class PointGestures:
     """Drags and clicks on a point reported by its index, for an item with ``index_at`` (the
     index of the topmost point under a position in data coordinates, or None).
@@ -204,6 +228,10 @@ class DragPoints(PointGestures, pg.ScatterPlotItem):
             return None
         return int(spots[0].index())
 
+    def move_points(self, x: Any, y: Any) -> None:
+        """Put the points at (x, y) (``move_scatter_points``)."""
+        move_scatter_points(self, x, y)
+
 
 class DragLine(pg.InfiniteLine):
     """A vertical line the user drags along x; reports each step with its name (x in frames)."""
@@ -264,6 +292,7 @@ class SteadyLabel(QLabel):
         self.setAutoFillBackground(True)
         self._measure = QTextDocument(self)  # lays each text out to measure it, reused
         self._measure.setDocumentMargin(0.0)
+        self._measure_font: QFont | None = None  # the font given to it last (setting it costs)
 
     def setText(self, text: str) -> None:
         """Show ``text``; resize only if it no longer fits or fills well under SHRINK_BELOW."""
@@ -280,7 +309,10 @@ class SteadyLabel(QLabel):
     def natural_size(self) -> QSize:
         """The room the text needs on one line (a fixed size makes QLabel's own hint that)."""
         document = self._measure
-        document.setDefaultFont(self.font())
+        font = self.font()
+        if font != self._measure_font:
+            document.setDefaultFont(font)
+            self._measure_font = font
         if self.textFormat() == Qt.TextFormat.PlainText:
             document.setPlainText(self.text())
         else:
@@ -334,6 +366,9 @@ def row_widget(parent: QWidget, widgets: Sequence[QWidget | None]) -> QWidget:
     change: an edit then repaints the view, not the docks around it."""
     holder = QWidget(parent)
     holder.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+    # Opaque: a field's new value (a spin box mid-drag) repaints the row, not the view and the
+    # dock behind it (whose title bar the style redraws at a cost).
+    holder.setAutoFillBackground(True)
     row = QHBoxLayout(holder)
     row.setContentsMargins(4, 0, 4, 2)
     row.setSpacing(4)
