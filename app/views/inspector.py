@@ -44,6 +44,7 @@ from app.selection import index_bounds
 from app.views import gizmo
 from app.views.channel_section import ChannelSection
 from app.views.elided import message_label
+from app.views.form_layout import FormLayout
 from app.views.look_section import LookSection
 from app.views.motion_panel import MotionPanel
 from app.views.number_field import NumberField, inspector_field
@@ -97,7 +98,7 @@ class Inspector(QWidget):
 
         # -- object --------------------------------------------------------------------------
         self.object_box = QGroupBox("Object")
-        form = QFormLayout(self.object_box)
+        form = FormLayout(self.object_box)  # rows at the heights for its width (Qt's may not be)
         form.setRowWrapPolicy(QFormLayout.RowWrapPolicy.WrapLongRows)
         form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
         # Their texts change at every frame or drag step: labels that are laid out again only
