@@ -66,6 +66,7 @@ COMBO_MIN_CHARACTERS = 3
 """Characters the inspector's choice boxes may shrink to (the full choice shows when open)."""
 _LIMIT = 1e9
 _SAME_FRAME = 1e-9
+_MOTION_PARTS = frozenset({"path", "timing"})  # what changes only the object's motion rows
 
 
 def _spin(tooltip: str, decimals: int = 3) -> NumberField:
@@ -329,6 +330,11 @@ class Inspector(QWidget):
             name += f"  scale {obj.scale:g}"
         self.name_label.setText(name)
         self.parent_label.setText(obj.parent or "—")
+        self.orientation_label.setText(describe_orientation(obj.orientation))
+        self._refresh_motion(obj)
+
+    def _refresh_motion(self, obj: Any) -> None:
+        """The rows a path or timing edit changes: position, timing, path length and world."""
         motion = obj.position
         if motion is None:
             channels = [c for c in ("x", "y", "z") if c in obj.tracks]
@@ -341,7 +347,6 @@ class Inspector(QWidget):
             self.position_label.setText(f"path: {describe_path(motion.path)}{offset}")
             self.timing_label.setText(describe_timing(motion.timing))
             self.length_label.setText(f"{float(motion.length):.4f}")
-        self.orientation_label.setText(describe_orientation(obj.orientation))
         self._refresh_world()
 
     def _refresh_world(self) -> None:
@@ -470,9 +475,19 @@ class Inspector(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``)."""
-        change.dispatch(self._on_track_changed, self._on_object_changed)
+        change.dispatch(
+            self._on_track_changed, lambda name: self._on_object_changed(name, change.parts(name))
+        )
 
-    def _on_object_changed(self, name: str) -> None:
+    def _on_object_changed(self, name: str, parts: frozenset[str]) -> None:
+        if parts <= _MOTION_PARTS:  # a path or timing edit (a drag step): only its rows
+            obj = self._object(name)
+            if name == self._document.selected_object and obj is not None:
+                if self.isVisible() and not self._object_dirty:
+                    self._refresh_motion(obj)
+                else:
+                    self._refresh_object()
+            return
         if name == self._document.selected_object:
             self._refresh_object()
         if name == self._document.selected_object or (

@@ -188,3 +188,34 @@ def test_an_edit_made_elsewhere_shows_at_once(inspector):
     assert view.value_spin.value() == 25.0
     document.undo()
     assert view.value_spin.value() == 20.0
+
+
+def test_a_path_drag_updates_the_motion_rows_and_leaves_the_key_box_alone(inspector):
+    """Each live step of a path point drag shows the new path length and world place; the key
+    box (its shown key's numbers, a refusal message) is left as it is: a path edit changes no
+    key."""
+    from core.paths import move_point
+
+    view, document = inspector
+    document.set_selected_object("glider")
+    document.set_current_frame(60.0)
+    document.set_selected_keys({BANK: frozenset({0})})
+    view.message_label.setText("refused")
+    view.message_label.show()
+    fields = {spin: spin.text() for spin in view._number_fields()}
+    glider = document.scene.objects["glider"]
+    points = np.array(glider.position.path.points)
+    edit = document.begin_edit("Move path point", "glider")
+    for step in (1.0, 2.0, 3.0):
+        edit.apply(lambda o, s=step: o.set_path(*move_point(o.position.path, 2, points[2] + s)))
+        glider = document.scene.objects["glider"]
+        assert view.length_label.text() == f"{float(glider.position.length):.4f}"
+        position, _ = document.scene.evaluate(60.0)["glider"]
+        assert view.world_label.text().startswith("(" + ", ".join(f"{v:.3f}" for v in position))
+        assert view.message_label.isVisible() and view.message_label.text() == "refused"
+        assert {spin: spin.text() for spin in view._number_fields()} == fields
+    edit.commit()
+    assert view.shown_key() == ("glider", "bank", 0)
+    document.undo()
+    length = float(document.scene.objects["glider"].position.length)
+    assert view.length_label.text() == f"{length:.4f}"
