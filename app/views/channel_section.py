@@ -56,7 +56,8 @@ class ChannelSection(QGroupBox):
         self._form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
         self.fields: dict[str, NumberField] = {}
         """The field of each shown channel, by channel name."""
-        self._shown: tuple[str | None, tuple[str, ...]] = (None, ())
+        self._shown: tuple[str, ...] | None = None  # the channels the fields are for
+        self._shown_object: str | None = None
         self._dirty = True
         self.message_label = message_label()
         self._form.addRow(self.message_label)
@@ -79,10 +80,13 @@ class ChannelSection(QGroupBox):
         self._dirty = False
         obj = self._document.active_node()
         channels = () if obj is None else shown_channels(obj)
-        wanted = (None if obj is None else obj.name, channels)
-        if wanted != self._shown:
+        rebuilt = channels != self._shown  # another object's scale and bank keep their fields
+        if rebuilt:
             self._rebuild(channels)
-            self._shown = wanted
+            self._shown = channels
+        name = None if obj is None else obj.name
+        if rebuilt or name != self._shown_object:
+            self._shown_object = name
             self.message_label.hide()
         self.setEnabled(obj is not None)
         if obj is None:

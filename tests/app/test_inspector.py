@@ -219,3 +219,42 @@ def test_a_path_drag_updates_the_motion_rows_and_leaves_the_key_box_alone(inspec
     document.undo()
     length = float(document.scene.objects["glider"].position.length)
     assert view.length_label.text() == f"{length:.4f}"
+
+
+def test_the_scrolled_column_keeps_the_height_its_boxes_take_as_the_selection_changes(
+    qtbot, main_window, tmp_path
+):
+    """Two objects of the 100-object crowd whose Object boxes differ by one wrapped line (a
+    rotation-minimizing and a Frenet flyer) and whose channel rows keep their fields: once the
+    layout requests are through (a few event loops, some 100 ms here under load), the scrolled
+    column is exactly as tall as its boxes take at its width, and stays so."""
+    from PySide6.QtWidgets import QScrollArea
+
+    from core.scene_io import save_scene
+    from tests.benchmarks.editor import build_crowd
+
+    path = tmp_path / "crowd.json"
+    save_scene(build_crowd(), path)
+    window = main_window(scene=path)
+    window.resize(1280, 800)
+    inspector = window.views["inspector"]
+    qtbot.waitUntil(inspector.isVisible)
+    area = inspector.findChild(QScrollArea)
+    column = area.widget()
+    section = inspector.channel_section
+
+    def fitted() -> bool:
+        wanted = max(column.heightForWidth(column.width()), area.viewport().height())
+        return column.height() == wanted
+
+    heights = set()
+    for name in ("flyer_00", "flyer_07", "flyer_00", "flyer_07"):
+        fields = dict(section.fields)
+        window.document.set_selected_object(name)
+        qtbot.waitUntil(fitted, timeout=5000)
+        qtbot.wait(300)
+        assert fitted(), name
+        if fields:
+            assert section.fields == fields  # scale and bank kept their fields
+        heights.add(inspector.object_box.height())
+    assert len(heights) == 2  # the boxes did differ

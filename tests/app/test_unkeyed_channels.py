@@ -84,6 +84,40 @@ def test_the_section_shows_scale_bank_and_custom_channels_at_the_frame(
     assert section.fields["fov"].value() == 40.0
 
 
+def test_another_object_with_the_same_channels_keeps_the_fields_and_shows_its_values(
+    qtbot, main_window, tmp_path
+):
+    """Selecting another object whose channels are the same (scale, bank) reuses the fields
+    (no rows built again, as adding or duplicating selects one) with its values, its own
+    unkeyed state and no message left from the object before."""
+    objects = [
+        SceneObject("twin", tracks={"bank": _flat(30.0)}),
+        SceneObject("other", tracks={"scale": _flat(3.0)}),
+        SceneObject("glowing", tracks={"glow": _flat(0.5)}),
+    ]
+    path = tmp_path / "twins.json"
+    save_scene(Scene(frame_range=(1.0, 24.0), objects=objects), path)
+    window = main_window(scene=path)
+    document = window.document
+    document.set_current_frame(12.0)
+    section = window.views["inspector"].channel_section
+    document.set_selected_object("twin")
+    fields = dict(section.fields)
+    assert list(fields) == ["scale", "bank"] and fields["bank"].value() == 30.0
+    _type(qtbot, fields["bank"], "45")  # auto-key off, a keyed channel: unkeyed, orange
+    assert _orange(fields["bank"])
+    section.message_label.setText("refused")
+    section.message_label.show()
+    document.set_selected_object("other")
+    assert section.fields == fields  # the same widgets
+    assert [f.value() for f in fields.values()] == [3.0, 0.0]
+    assert not _orange(fields["bank"]) and not _orange(fields["scale"])
+    assert section.message_label.isHidden()
+    document.set_selected_object("glowing")
+    assert list(section.fields) == ["scale", "bank", "glow"]  # other channels: built anew
+    assert section.fields["glow"].value() == 0.5
+
+
 def test_an_unkeyed_scale_is_orange_drawn_as_keyed_and_keyed_by_insert_key(
     qtbot, main_window, tmp_path
 ):
