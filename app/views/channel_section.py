@@ -17,7 +17,6 @@ from PySide6.QtWidgets import QFormLayout, QGroupBox, QWidget
 
 from app.views import gizmo
 from app.views.elided import message_label
-from app.views.form_layout import FormLayout
 from app.views.number_field import NumberField, inspector_field
 from core.scene import BANK_CHANNEL, FOV_CHANNEL, POSITION_CHANNELS, SCALE_CHANNEL, Camera
 
@@ -53,7 +52,7 @@ class ChannelSection(QGroupBox):
     def __init__(self, document: Document, parent: QWidget | None = None) -> None:
         super().__init__("Channels", parent)
         self._document = document
-        self._form = FormLayout(self)
+        self._form = QFormLayout(self)
         self._form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
         self.fields: dict[str, NumberField] = {}
         """The field of each shown channel, by channel name."""

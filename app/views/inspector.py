@@ -149,7 +149,7 @@ class Inspector(QWidget):
         # -- key -----------------------------------------------------------------------------
         self.key_box = QGroupBox("Key")
         key_column = QVBoxLayout(self.key_box)
-        key_form = FormLayout()
+        key_form = QFormLayout()
         key_form.setRowWrapPolicy(QFormLayout.RowWrapPolicy.WrapLongRows)
         key_form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
         self.key_label = QLabel()

@@ -22,7 +22,6 @@ from PySide6.QtWidgets import (
 )
 
 from app.views.elided import message_label
-from app.views.form_layout import FormLayout
 from app.views.number_field import NumberField, inspector_field
 from core.scene import FOV_CHANNEL, MODELS, VISIBLE_CHANNEL, Camera
 
@@ -42,7 +41,7 @@ class LookSection(QGroupBox):
     def __init__(self, document: Document, parent: QWidget | None = None) -> None:
         super().__init__("Look", parent)
         self._document = document
-        form = FormLayout(self)
+        form = QFormLayout(self)
         form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
         self.colour_edit = QLineEdit()
         self.colour_edit.setValidator(

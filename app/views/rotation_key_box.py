@@ -26,7 +26,6 @@ from PySide6.QtWidgets import (
 from app.changes import DocumentChange
 from app.document import Document
 from app.views.elided import message_label
-from app.views.form_layout import FormLayout
 from app.views.number_field import NumberField, inspector_field
 from core.euler import EULER_ORDERS
 
@@ -47,7 +46,7 @@ class RotationKeyBox(QGroupBox):
         self._document = document
         self._obj: str | None = None
         self._index: int | None = None
-        form = FormLayout(self)
+        form = QFormLayout(self)
         form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
         self.key_label = QLabel()
         self.key_label.setWordWrap(True)
