@@ -1236,15 +1236,13 @@ class WorldState:
     def poses(self) -> dict[str, tuple[FloatArray, Quaternion]]:
         """Name → (world position (3,), orientation Quaternion), as ``Scene.evaluate`` gives."""
         w = self._world
+        if not w.position:  # a scene without objects (nothing to stack)
+            return {}
         if isinstance(w, _WorldRow):  # a frame of a block: a slice of its stacked poses
             names, table, turns = w.world.poses_table()
             rows, places = turns[w.index], table[w.index].copy()
         else:
             names = list(w.position)
-            rows = places = None
-        if not names:
-            return {}
-        if rows is None or places is None:
             rows = np.concatenate([w.orientation[name] for name in names])
             places = np.concatenate([w.position[name] for name in names])
         if not np.isfinite(rows).all():  # Quaternion says which component is wrong

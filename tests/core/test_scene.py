@@ -336,6 +336,12 @@ def test_world_states_of_many_frames_are_each_single_frame_state():
     _assert_same_poses(scene.world_state(12.5, states[2], ["plane"]).poses(), scene.evaluate(12.5))
 
 
+def test_the_states_of_a_scene_without_objects_have_no_poses():
+    """An empty scene played (File → New, then Play) evaluates blocks of nothing."""
+    for state in (*Scene().world_states([1.0, 2.0, 3.0]), Scene().world_state(1.0)):
+        assert state.poses() == {}
+
+
 def test_a_block_states_poses_are_the_callers_own():
     """A block's rows share one stacked table of poses: what one caller does to the positions
     it was given reaches no other state nor a later call."""
