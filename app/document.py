@@ -121,10 +121,10 @@ from core.track import EXTRAPOLATIONS, SMOOTHINGS, KeyClipboard, Track, TrackDel
 __all__ = ["Document", "History", "LiveEdit", "Selection", "SelectionInput"]
 
 POSE_WORK_SECONDS = 0.004
+"""The most one idle-time turn spends evaluating planned frames (``Document.plan_poses``)."""
 VALUES_AHEAD = 256
 """While playing, an object's place or track asked for at the current frame is evaluated for
 this many of the planned frames in one vectorised pass (it costs about what one frame does)."""
-"""The most one idle-time turn spends evaluating planned frames (``Document.plan_poses``)."""
 
 SelectionInput = Mapping[tuple[str, str], Iterable[int]]
 HandleInput = Mapping[tuple[str, str], Iterable[tuple[int, str]]]

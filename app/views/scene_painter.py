@@ -488,7 +488,7 @@ class ScenePainter:
         part): without one anywhere, a new frame keeps the world scales as they are."""
         key = (frame, id(self.source.scene))
         if key != self._scales_key:
-            if key[1] != (self._scales_key or (None, None))[1]:
+            if self._scales_key is None or key[1] != self._scales_key[1]:  # another scene
                 self.forget_scale(None)
             elif self._tracked_scales:
                 for name in self._tracked_scales:

@@ -88,6 +88,9 @@ class PathLayers:
             size=11, symbol="d", pen=pg.mkPen(theme.SELECTION, width=1.5), brush=None
         )
         self.retimed.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
+        # Where the object is: moved at every played frame, so Qt's own item (no Python paint).
+        pen = pg.mkPen(theme.SELECTION, width=2.5)
+        self.marker = PositionDot(plot.getViewBox(), "o", 15, pen, z=0.0)
         # The points of a path being drawn, joined in the order they were clicked.
         self.sketch = pg.PlotDataItem(
             pen=cosmetic_pen(theme.SELECTION, style=Qt.PenStyle.DashLine),
@@ -119,15 +122,13 @@ class PathLayers:
             self.retimed,
             self.handles,
             self.points,
+            self.marker,
             self.sketch,
         ]
         for z, layer in enumerate(layers):
-            layer.setZValue(z if layer is not self.sketch else z + 1)
-            plot.addItem(layer)
-        # Where the object is: moved at every played frame, so Qt's own item (no Python paint).
-        marker_z = layers.index(self.sketch)
-        pen = pg.mkPen(theme.SELECTION, width=2.5)
-        self.marker = PositionDot(plot.getViewBox(), "o", 15, pen, marker_z)
+            layer.setZValue(z)
+            if layer is not self.marker:  # (the marker is in the view already, unbounded)
+                plot.addItem(layer)
 
     def fit_items(self) -> list[Any]:
         """The layers a view range that frames the path must hold (those with data)."""
