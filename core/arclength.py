@@ -361,6 +361,20 @@ class _Guide:
         for array in (self.u, self.s, self.slopes):
             array.flags.writeable = False
 
+    @classmethod
+    def joined(cls, guides: Sequence[_Guide]) -> _Guide:
+        """Several tables' guides end to end (queries of many tables inverted together). The
+        slopes get a column of padding a table, so that a piece has one index into u, s and
+        slopes alike (``piece_of`` is for one table's guide: the seams count as pieces here)."""
+        out = cls.__new__(cls)
+        out.u = np.concatenate([g.u for g in guides])
+        out.s = np.concatenate([g.s for g in guides])
+        out.slopes = np.concatenate(
+            [np.append(g.slopes, np.zeros((2, 1)), axis=1) for g in guides], axis=1
+        )
+        out.pieces = out.u.size - 1
+        return out
+
     def piece_of(self, s: FloatArray) -> IndexArray:
         """The piece each length s (clamped to the table's) falls in: the one ending at the first
         piece end with G ≥ s."""
@@ -582,13 +596,7 @@ def u_at_lengths(
             entry_base += table._u.size
             column_base += table._u.size - 1
             piece_base += table._guide.u.size
-        guide = _Guide.__new__(_Guide)
-        guide.u = np.concatenate([g.u for g in guides])
-        guide.s = np.concatenate([g.s for g in guides])
-        # Slopes padded with a column a table: a piece has one index into u, s and slopes.
-        guide.slopes = np.concatenate(
-            [np.append(g.slopes, np.zeros((2, 1)), axis=1) for g in guides], axis=1
-        )
+        guide = _Guide.joined(guides)
         every._gather(
             np.concatenate([table._u for _, table, _ in group]),
             np.concatenate([table._s for _, table, _ in group]),
