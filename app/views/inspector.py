@@ -474,10 +474,25 @@ class Inspector(QWidget):
             self._refresh_object()
 
     def _on_change(self, change: DocumentChange) -> None:
-        """Follow an edit by its records (``app.changes``)."""
+        """Follow an edit by its records (``app.changes``); the world place also follows an
+        edit of a parent (further up), which carries the selected object with it."""
         change.dispatch(
             self._on_track_changed, lambda name: self._on_object_changed(name, change.parts(name))
         )
+        if change.redraws and change.objects:
+            obj = self._object(self._document.selected_object)
+            parent = None if obj is None else obj.parent
+            seen: set[str] = set()
+            while parent is not None and parent not in seen:
+                if change.touches(parent):
+                    if self.isVisible():
+                        self._refresh_world()
+                    else:
+                        self._object_dirty = True
+                    break
+                seen.add(parent)
+                above = self._object(parent)
+                parent = None if above is None else above.parent
 
     def _on_object_changed(self, name: str, parts: frozenset[str]) -> None:
         if parts <= _MOTION_PARTS:  # a path or timing edit (a drag step): only its rows

@@ -258,3 +258,17 @@ def test_the_scrolled_column_keeps_the_height_its_boxes_take_as_the_selection_ch
             assert section.fields == fields  # scale and bank kept their fields
         heights.add(inspector.object_box.height())
     assert len(heights) == 2  # the boxes did differ
+
+
+def test_the_world_place_follows_an_edit_of_a_parent(inspector):
+    """The propeller rides on the glider: moving a point of the glider's path moves it too."""
+    view, document = inspector
+    document.set_selected_object("propeller")
+    document.set_current_frame(60.0)
+    points = np.array(document.scene.objects["glider"].position.path.points)
+    document.move_path_point("glider", 2, points[2] + 5.0)
+    position, _ = document.scene.evaluate(60.0)["propeller"]
+    assert view.world_label.text().startswith("(" + ", ".join(f"{v:.3f}" for v in position))
+    document.undo()
+    position, _ = document.scene.evaluate(60.0)["propeller"]
+    assert view.world_label.text().startswith("(" + ", ".join(f"{v:.3f}" for v in position))
