@@ -1169,13 +1169,17 @@ class Track:
         return out
 
     def _segment_rows(self, t: FloatArray, sorted_: bool) -> _Rows:
-        """The segment of each frame: for sorted frames, where each segment's frames start."""
-        if sorted_:
+        """The segment of each frame: for sorted frames, where each segment's frames start
+        (unless they are few on many keys: then a search per frame, as unsorted ones)."""
+        if sorted_ and 4 * t.size >= len(self):
             starts = np.empty(len(self), dtype=np.intp)
             starts[0] = 0
             starts[1:-1] = np.searchsorted(t, self._frames[1:-1], side="left")
             starts[-1] = t.size
             return _Rows(None, True, starts)
+        if sorted_:
+            seg = np.searchsorted(self._frames[1:-1], t, side="right")
+            return _Rows(seg, True)
         return _Rows(self._segment_index(t), False)
 
     def _segment_index(self, t: FloatArray) -> IndexArray:

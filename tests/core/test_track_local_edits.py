@@ -144,6 +144,27 @@ def test_a_few_samples_snap_to_keys_as_many_do(track, picks, data):
     np.testing.assert_array_equal(track.evaluate(few), track.evaluate(many)[at])
 
 
+@settings(deadline=None, max_examples=60)
+@given(
+    long_tracks(),
+    st.lists(st.floats(0.0, 1.0), max_size=8),
+    st.lists(st.integers(0, 10_000), min_size=1, max_size=4),
+    st.integers(0, 2),
+)
+def test_a_few_sorted_frames_on_many_keys_evaluate_as_among_many(track, shares, picks, n):
+    """A few sorted frames on many keys find their segments by a search each (not by where
+    every key falls among them); value and derivatives agree bit for bit with the same frames
+    among a dense sorted query, for every interpolation kind on the track, on keys too (a key's
+    frame belongs to the segment it starts)."""
+    frames = track.frames
+    on_keys = frames[np.asarray(picks) % len(track)]
+    few = np.sort(np.concatenate([frames[0] + np.asarray(shares) * np.ptp(frames), on_keys]))
+    assert 4 * few.size < len(track)  # the per-frame search, which the dense query does not take
+    many = np.sort(np.concatenate([few, np.linspace(frames[0], frames[-1], 4 * len(track))]))
+    at = np.searchsorted(many, few)
+    np.testing.assert_array_equal(track.evaluate(few, n), track.evaluate(many, n)[at])
+
+
 @settings(deadline=None, max_examples=40)
 @given(long_tracks(), st.lists(st.tuples(st.integers(0, 10_000), st.integers(1, 200)), max_size=4))
 def test_values_set_on_few_or_many_keys_recompute_as_the_whole_track(track, runs):
