@@ -182,7 +182,7 @@ class LiveEdit:
         try:
             total = self._records(fn(self.target))
         except BaseException:
-            self._restore()
+            self._restore(whole=True)
             if self._touched:
                 self._touched = False
                 undone, self._total = _inverse(self._total), {}
@@ -305,9 +305,12 @@ class LiveEdit:
             out[name] = out[name].then(piece) if name in out else piece
         return out
 
-    def _restore(self) -> None:
+    def _restore(self, whole: bool = False) -> None:
+        """Put the before-state back: the parts the edit's record says it changed so far, or
+        (whole: after fn raised, its changes unrecorded) everything."""
         if self._object is not None and self._object_before is not None:
-            self._object.restore(self._object_before)
+            changed = None if whole else self._total.get(self._object.name)
+            self._object.restore(self._object_before, changed)
         for key, live in self._tracks.items():
             live.restore(self._tracks_before[key])
 

@@ -160,6 +160,32 @@ way from shape key k to key k+1 (``core.shape``); without it the key frames time
 _KEY_FRAME_PARTS = frozenset({"keys", "channels", "timing", "orientation", "shape"})
 """The ``OBJECT_PARTS`` whose edit can change ``SceneObject.key_frames`` (with "path" where
 position-time pairs ride on the path)."""
+_PART_FIELDS = {
+    "path": ("_position",),
+    "timing": ("_position",),
+    "orientation": ("_orientation",),
+    "scale": ("_scale",),
+    "fov": ("_fov",),
+    "parent": ("_parent", "_parent_offset"),
+    "shape": ("_shape",),
+    "look": ("_colour", "_model", "_size", "_near", "_far"),
+}
+"""The fields of a ``SceneObject`` (or a camera) that an edit of each ``OBJECT_PARTS`` entry can
+change, besides the tracks ("keys": the tracks its record names; "channels": which tracks and
+expressions there are)."""
+
+
+def _deep_copy(value: Any) -> Any:
+    """``copy.deepcopy``, numpy arrays as read-only as the original's (the model's columns are
+    read-only so that nobody edits them in place)."""
+    memo: dict[int, Any] = {}
+    out = copy.deepcopy(value, memo)
+    for original in memo.get(id(memo), ()):
+        if isinstance(original, np.ndarray) and not original.flags.writeable:
+            twin = memo.get(id(original))
+            if isinstance(twin, np.ndarray):
+                twin.flags.writeable = False
+    return out
 
 
 def _channel(
@@ -473,14 +499,7 @@ class SceneObject:
     def copy(self) -> SceneObject:
         """An independent deep copy (path, timing, orientation, tracks, scale, fov), numpy
         columns as read-only as the original's: an undo snapshot."""
-        memo: dict[int, Any] = {}
-        out = copy.deepcopy(self, memo)
-        for original in memo.get(id(memo), ()):
-            if isinstance(original, np.ndarray) and not original.flags.writeable:
-                twin = memo.get(id(original))
-                if isinstance(twin, np.ndarray):
-                    twin.flags.writeable = False
-        return out
+        return _deep_copy(self)
 
     def renamed(self, name: str) -> SceneObject:
         """An independent copy (``copy``) called name."""
@@ -490,14 +509,18 @@ class SceneObject:
             raise ValueError(f"name: object {name!r} cannot be its own parent")
         return out
 
-    def restore(self, snapshot: SceneObject) -> ObjectEdit:
+    def restore(self, snapshot: SceneObject, changed: ObjectEdit | None = None) -> ObjectEdit:
         """Put a snapshot's state into this object in place (the snapshot stays untouched), so
-        whoever holds the object, or one of its tracks, sees the restored state."""
+        whoever holds the object, or one of its tracks, sees the restored state. Given the
+        record of what ``changed`` since the snapshot, only those parts are put back (a drag's
+        step: its path, not the object's 10,000 keys); without one, everything."""
         if type(self) is not type(snapshot) or self._name != snapshot.name:
             raise ValueError(
                 f"snapshot: a {type(snapshot).__name__} {snapshot.name!r} cannot restore "
                 f"{type(self).__name__} {self._name!r}"
             )
+        if changed is not None and self._restore_parts(snapshot, changed):
+            return changed
         before = {channel: len(track) for channel, track in self._tracks.items()}
         live = dict(self._tracks)
         fresh = snapshot.copy()
@@ -516,6 +539,22 @@ class SceneObject:
             for channel in before.keys() | after.keys()
         }
         return ObjectEdit.make(OBJECT_PARTS, tracks)
+
+    def _restore_parts(self, snapshot: SceneObject, changed: ObjectEdit) -> bool:
+        """``restore`` of the parts ``changed`` names alone; False (nothing done) where that
+        cannot be done part by part: which channels there are changed."""
+        tracks, before = self._tracks, snapshot._tracks
+        if "channels" in changed.parts or any(
+            not isinstance(tracks.get(c), Track) or not isinstance(before.get(c), Track)
+            for c in changed.tracks
+        ):
+            return False
+        fields = {f for part in changed.parts for f in _PART_FIELDS.get(part, ())}
+        for name in fields & snapshot.__dict__.keys():
+            self.__dict__[name] = _deep_copy(snapshot.__dict__[name])
+        for channel in changed.tracks:
+            tracks[channel].restore(before[channel])
+        return True
 
     # -- edits that say what they changed (core.edits.ObjectEdit) ------------------------------
 

@@ -630,6 +630,27 @@ def test_an_object_drag_is_one_step_and_undo_restores_the_object_in_place(doc, r
     assert state(doc) == after
 
 
+def test_a_drag_step_that_raises_puts_back_what_it_changed_unrecorded(doc, rec):
+    """Steps restore the parts their records name; a step that raises has no record, so the
+    whole object is restored (here it had keyed x before failing), and the edit stays open."""
+    cart = doc.scene_object("cart")
+    before = state(doc)
+    edit = doc.begin_edit("Move path point", "cart")
+    edit.apply(lambda o: set_path_point(o, 2, [3.0, 5.0, 0.0]))
+
+    def fails(o: SceneObject) -> None:
+        o.set_track("x", Track.from_keys([1.0, 5.0], [0.0, 9.0]))
+        raise RuntimeError("half done")
+
+    with pytest.raises(RuntimeError, match="half done"):
+        edit.apply(fails)
+    assert state(doc) == before and "x" not in cart.tracks
+    edit.apply(lambda o: set_path_point(o, 2, [3.0, 6.0, 0.0]))
+    assert edit.commit()
+    doc.undo()
+    assert state(doc) == before
+
+
 @pytest.mark.parametrize("name", ["drone", "cart", "shuttle", "balloon", "comet", "camera"])
 def test_path_point_edits_keep_the_kind_and_timing_and_undo_exactly(doc, name):
     obj = doc.scene_object(name)
