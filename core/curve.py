@@ -38,8 +38,9 @@ def as_parameter(u: ArrayLike, name: str = "u") -> tuple[FloatArray, bool]:
     scalar = array.ndim == 0
     if array.ndim > 1:
         raise ValueError(f"{name}: expected a scalar or a 1-D array, got shape {array.shape}")
-    array = np.atleast_1d(array)
-    if not np.all(np.isfinite(array)):
+    if scalar:
+        array = array.reshape(1)
+    if not np.isfinite(array).all():
         raise ValueError(f"{name}: expected finite numbers, got {array[~np.isfinite(array)][:3]}")
     return array, scalar
 
