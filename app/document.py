@@ -146,6 +146,16 @@ class History:
     clean: int
 
 
+def _changed_value(key: tuple[str, str], change: DocumentChange) -> bool:
+    """Whether a value ``Document._at_current`` keeps under key (object, channel) or ("local",
+    object) can differ after change (``Document._forget_values``)."""
+    name, channel = key
+    if name == "local":
+        return True
+    edit = change.objects.get(name)
+    return edit is not None and ("channels" in edit.parts or channel in edit.tracks)
+
+
 class Document(QObject):
     """The open scene with its undo stack, file path, selection, locks and current frame."""
 
@@ -668,8 +678,7 @@ class Document(QObject):
             self._poses.changed()
         elif change.objects:
             self._poses.changed(change.objects)
-        self._at_frame.clear()
-        self._ahead.clear()
+        self._forget_values(change)
         self._pending_poses = None
         self._follow_pending(change)
         self.changed.emit(change)
@@ -681,6 +690,21 @@ class Document(QObject):
         )
         if after != before:
             self.selectionChanged.emit()
+
+    def _forget_values(self, change: DocumentChange) -> None:
+        """Drop the values remembered at the current frame (``_at_current``) that a change can
+        have changed: a track's keyed value goes with an edit of that track (or of its object's
+        channels), every local position with any object's edit (an expression on x, y or z may
+        read any object), everything with the settings or the objects' arrangement."""
+        if change.settings or change.structure is not None:
+            self._at_frame.clear()
+            self._ahead.clear()
+            return
+        if not change.objects:
+            return
+        for cache in (self._at_frame, self._ahead):
+            for key in [key for key in cache if _changed_value(key, change)]:
+                del cache[key]
 
     def _follow_renames(self, edit: SceneEdit) -> None:
         """The selected objects, handles and the locks under the names a rename gave them."""

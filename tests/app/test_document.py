@@ -1196,6 +1196,49 @@ def test_local_position_and_keyed_value_follow_frames_edits_undo_and_new_scenes(
     same()
 
 
+def _moved_key(track: Track) -> TrackEdit:
+    return track.move_keys([1], 0.0, 1.0)
+
+
+def test_a_keyed_value_is_kept_through_edits_of_other_tracks_and_paths(doc, monkeypatch):
+    """``keyed_value`` remembers a track's value at the current frame until that track (or its
+    object's channels, the settings, the arrangement) changes; what it shows after every kind
+    of edit, and its undo, is the track's value then."""
+    doc.set_current_frame(12.0)
+    evaluated: list[int] = []
+    evaluate = Track.evaluate
+
+    def counted(self, at, *args, **kwargs):
+        evaluated.append(id(self))
+        return evaluate(self, at, *args, **kwargs)
+
+    monkeypatch.setattr(Track, "evaluate", counted)
+
+    def shown_after(edit) -> bool:
+        """Apply edit, check the shown x against the track's, undo, check again; whether the
+        value was evaluated again after the edit."""
+        doc.keyed_value("ball", "x")
+        evaluated.clear()
+        edit()
+        x = doc.keyed_value("ball", "x")
+        again = bool(evaluated)
+        assert x == float(evaluate(doc.scene.objects["ball"].tracks["x"], 12.0))
+        doc.undo()
+        assert doc.keyed_value("ball", "x") == float(evaluate(doc.track("ball", "x"), 12.0))
+        return again
+
+    assert not shown_after(lambda: doc.move_path_point("cart", 1, [3.0, 1.0, 0.0]))
+    assert not shown_after(lambda: doc.apply_edit("Key y", "ball", _moved_key, "y"))
+    assert shown_after(lambda: doc.apply_edit("Key x", "ball", _moved_key, "x"))
+    assert shown_after(
+        lambda: doc.apply_edit(
+            "Replace x", "ball", lambda o: o.set_track("x", Track.from_keys([1, 20], [7.0, 8.0]))
+        )
+    )
+    assert shown_after(lambda: doc.apply_edit("Remove y", "ball", lambda o: o.remove_track("y")))
+    assert shown_after(lambda: doc.set_fps(30.0))
+
+
 def test_while_playing_local_position_and_keyed_value_are_evaluated_for_the_planned_frames(
     doc, monkeypatch
 ):
