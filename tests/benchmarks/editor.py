@@ -57,6 +57,7 @@ from core.scene_io import load_scene
 from core.timing import EaseTiming, PathMotion
 from core.track import Track
 from tests.app._gui import PaintLog
+from tests.benchmarks._timing import host_reference, machine
 
 ROOT = Path(__file__).resolve().parents[2]
 SIZE = (1280, 800)
@@ -530,6 +531,7 @@ def main(scale: float = 1.0) -> dict:
     (1 below scale 0.5); print and return the figures."""
     steps = max(5, int(DRAG_STEPS * scale))
     frames = max(10, int(PLAYBACK_FRAMES * scale))
+    host = {"machine": machine(), "reference_ms_before": host_reference()}
     app, look = _application()
     window = MainWindow(Document(), persist_layout=False)
     runs: dict[str, dict] = {}
@@ -549,7 +551,8 @@ def main(scale: float = 1.0) -> dict:
         del window
         _restore_look(app, look)
     startup = bench_startup(3 if scale >= 0.5 else 1)
-    result: dict = {"window": f"{size[0]}x{size[1]}", **runs, "startup": startup}
+    host["reference_ms_after"] = host_reference()
+    result: dict = {"window": f"{size[0]}x{size[1]}", **runs, "startup": startup, "host": host}
     for suffix in ("", "_full_repaint"):
         key, path, play = (runs[name + suffix] for name in ("key_drag", "path_drag", "playback"))
         result["drag_median_ratio" + suffix] = key["median_ratio"]
@@ -606,6 +609,12 @@ def main(scale: float = 1.0) -> dict:
         "  targets: drag median ≤ 16 ms, p95 ≤ 33 ms; playback ≥ 30 fps, 100 objects ≥ 60 fps;"
         " first paint ≤ 1.5 s;"
         " add/duplicate/delete an object ≤ 50 ms"
+    )
+    before, after = host["reference_ms_before"], host["reference_ms_after"]
+    print(
+        f"  machine: {host['machine']} (at the start); host reference workload {before:.1f} ms"
+        f" before the runs, {after:.1f} ms after (best of 5, no code of ours: figures of runs"
+        " at other times scale with it)"
     )
     return result
 
