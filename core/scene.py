@@ -1560,6 +1560,29 @@ class Scene:
         depends = _dependencies(nodes)
         return _topological(depends, nodes), depends
 
+    def position_sources(self, name: str) -> frozenset[str]:
+        """The objects whose edit can move name's world position: name itself, its parent (and
+        further up), the objects its or their expressions read and, transitively, theirs (a
+        view showing where name is follows their edits). Raises as evaluation does on a bad
+        scene (an unknown reference, a cycle)."""
+        nodes = self._lookup()
+        if name not in nodes:
+            raise ValueError(f"name: no object or camera {name!r} in the scene")
+        _, depends = self._graph()
+        out: set[str] = set()
+        seen: set[Node] = set()
+        todo: list[Node] = [("pos", name)]
+        while todo:
+            node = todo.pop()
+            if node in seen:
+                continue
+            seen.add(node)
+            out.add(node[1])
+            if node[0] == "expr":  # a keyed channel it reads is no node: its object counts
+                out.update(r.object for r in nodes[node[1]].expressions[node[2]].references)
+            todo.extend(depends[node])
+        return frozenset(out)
+
     # -- evaluation ---------------------------------------------------------------------------
 
     def default_frames(self) -> FloatArray:

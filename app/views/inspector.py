@@ -475,24 +475,25 @@ class Inspector(QWidget):
 
     def _on_change(self, change: DocumentChange) -> None:
         """Follow an edit by its records (``app.changes``); the world place also follows an
-        edit of a parent (further up), which carries the selected object with it."""
+        edit of another object it depends on: a parent (further up), which carries the selected
+        object with it, or an object an expression on its place reads."""
         change.dispatch(
             self._on_track_changed, lambda name: self._on_object_changed(name, change.parts(name))
         )
-        if change.redraws and change.objects:
-            obj = self._object(self._document.selected_object)
-            parent = None if obj is None else obj.parent
-            seen: set[str] = set()
-            while parent is not None and parent not in seen:
-                if change.touches(parent):
-                    if self.isVisible():
-                        self._refresh_world()
-                    else:
-                        self._object_dirty = True
-                    break
-                seen.add(parent)
-                above = self._object(parent)
-                parent = None if above is None else above.parent
+        name = self._document.selected_object
+        if not (change.redraws and change.objects) or name is None or change.touches(name):
+            return  # (an edit of the object itself refreshes its rows above)
+        if self._object(name) is None:
+            return
+        try:
+            sources = self._document.scene.position_sources(name)
+        except ValueError:  # a scene evaluation refuses: the row says why
+            sources = frozenset(change.objects)
+        if any(change.touches(source) for source in sources):
+            if self.isVisible():
+                self._refresh_world()
+            else:
+                self._object_dirty = True
 
     def _on_object_changed(self, name: str, parts: frozenset[str]) -> None:
         if parts <= _MOTION_PARTS:  # a path or timing edit (a drag step): only its rows

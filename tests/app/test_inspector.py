@@ -272,3 +272,31 @@ def test_the_world_place_follows_an_edit_of_a_parent(inspector):
     document.undo()
     position, _ = document.scene.evaluate(60.0)["propeller"]
     assert view.world_label.text().startswith("(" + ", ".join(f"{v:.3f}" for v in position))
+
+
+@pytest.mark.parametrize(
+    "text", ["bird.y * 2", "glider.world.x + 1"], ids=["keyed channel", "world place"]
+)
+def test_the_world_place_follows_an_edit_of_an_object_its_expression_reads(inspector, text):
+    """The beacon's x made an expression reading the bird's keyed y (or the glider's world
+    place): editing the bird's keys (or the glider's path) moves the beacon, and its row."""
+    view, document = inspector
+    document.apply_edit("Expression", "beacon", lambda o: o.remove_track("x"))
+    assert document.set_expression("beacon", "x", text)
+    document.set_selected_object("beacon")
+    document.set_current_frame(30.0)
+
+    def shown() -> bool:
+        position, _ = document.scene.evaluate(30.0)["beacon"]
+        return view.world_label.text().startswith("(" + ", ".join(f"{v:.3f}" for v in position))
+
+    assert shown()
+    before = view.world_label.text()
+    if text.startswith("bird"):
+        document.apply_edit("Move keys", "bird", lambda t: t.move_keys([0, 1], 0.0, 3.0), "y")
+    else:
+        points = np.array(document.scene.objects["glider"].position.path.points)
+        document.move_path_point("glider", 2, points[2] + 4.0)
+    assert view.world_label.text() != before and shown()
+    document.undo()
+    assert view.world_label.text() == before and shown()

@@ -364,3 +364,24 @@ def test_read_by_expression_names_exactly_the_channels_expressions_read() -> Non
     assert scene.read_by_expression("shape", "x")  # watcher.x reads it
     assert scene.read_by_expression("shape", "bank")  # shape.world.y: its whole pose is read
     assert not scene.read_by_expression("watcher", "z")
+
+
+def test_position_sources_are_the_objects_whose_edit_can_move_an_object():
+    """Itself, its parents further up, what its and their expressions read (keyed channels and
+    world places alike), transitively; not an object it only looks at, nor one reading it."""
+    a = SceneObject("a", tracks={"y": Track.from_keys([1.0, 9.0], [0.0, 1.0])})
+    b = SceneObject("b", expressions={"x": "a.y * 2"})
+    parent = SceneObject("parent", expressions={"z": "b.world.x"})
+    child = SceneObject("child", parent="parent")
+    target = SceneObject("target")
+    watcher = SceneObject(
+        "watcher", orientation=LookAtOrientation("child"), expressions={"y": "child.world.y"}
+    )
+    looker = SceneObject("looker", orientation=LookAtOrientation("target"))
+    scene = Scene(objects=[a, b, parent, child, target, watcher, looker])
+    assert scene.position_sources("child") == {"child", "parent", "b", "a"}
+    assert scene.position_sources("a") == {"a"}
+    assert scene.position_sources("looker") == {"looker"}
+    assert scene.position_sources("watcher") == {"watcher", "child", "parent", "b", "a"}
+    with pytest.raises(ValueError, match="no object or camera 'nobody'"):
+        scene.position_sources("nobody")
