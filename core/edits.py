@@ -444,7 +444,8 @@ class SceneEdit:
     ``renamed`` (old → new name), whether the order of the objects changed, and ``objects``: the
     ``ObjectEdit`` of every name the edit touched (an added, removed or renamed object — under its
     old and its new name — with every part; a child re-parented with "parent"; an object whose
-    look-at target was renamed with "orientation")."""
+    look-at target was renamed with "orientation", one whose expressions read it with
+    "channels")."""
 
     added: tuple[str, ...] = ()
     removed: tuple[str, ...] = ()

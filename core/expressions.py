@@ -30,6 +30,7 @@ no seed), 0 at whole numbers, twice continuously differentiable, and not periodi
 from __future__ import annotations
 
 import ast
+import keyword
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
@@ -53,6 +54,7 @@ __all__ = [
     "connection_text",
     "noise",
     "parse",
+    "with_object_renamed",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -571,6 +573,27 @@ def parse(text: str) -> Expression:
     parser = _Parser(body, shift)
     root = parser.build(tree.body)
     return Expression(text, root, tuple(parser.references))
+
+
+def with_object_renamed(expression: Expression, old: str, new: str) -> Expression:
+    """The expression reading object ``new`` wherever it read object ``old`` (a rename's
+    follow-up, as a look-at target follows); the same expression if it does not read ``old``.
+    A ValueError if ``new`` cannot be written in an expression (not an identifier, or a
+    keyword, variable, constant or function name)."""
+    places = [r.column - 1 for r in expression.references if r.object == old]
+    if not places:
+        return expression
+    reserved = keyword.iskeyword(new) or new in CONSTANTS or new in VARIABLES or new in FUNCTIONS
+    if not new.isidentifier() or reserved:
+        raise ValueError(
+            f"new: an expression names an object as an identifier, {new!r} cannot be written "
+            f"there (the expression {expression.text!r} reads {old!r})"
+        )
+    text = expression.text
+    for start in sorted(places, reverse=True):
+        assert text[start : start + len(old)] == old, (text, start, old)
+        text = text[:start] + new + text[start + len(old) :]
+    return parse(text)
 
 
 class Expression:

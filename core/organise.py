@@ -25,6 +25,7 @@ from types import MappingProxyType
 
 from core import validate
 from core.edits import ObjectEdit, SceneEdit, TrackEdit
+from core.expressions import Expression, with_object_renamed
 from core.orientation import FixedOrientation, LookAtOrientation
 from core.scene import Camera, Scene, SceneObject, WorldState
 from core.shape import Shape, ShapeKeys
@@ -332,9 +333,20 @@ def delete_keys(scene: Scene, chosen: Mapping[tuple[str, str], Iterable[int]]) -
 # -- renaming ---------------------------------------------------------------------------------
 
 
+def _reading_renamed(obj: SceneObject, old: str, new: str) -> dict[str, Expression]:
+    """obj's expressions that read object ``old``, made to read ``new`` (channel → new one)."""
+    out: dict[str, Expression] = {}
+    for channel, expression in obj.expressions.items():
+        moved = with_object_renamed(expression, old, new)
+        if moved is not expression:
+            out[channel] = moved
+    return out
+
+
 def rename(scene: Scene, old: str, new: str) -> SceneEdit:
-    """Rename an object (or the camera): its children's parent and every look-at target naming
-    it follow. Refused if another object has the name; the same name changes nothing."""
+    """Rename an object (or the camera): its children's parent, every look-at target naming
+    it and every expression reading it follow. Refused if another object has the name (or an
+    expression reading it could not write the new one); the same name changes nothing."""
     _node(scene, old, "old")
     if not isinstance(new, str) or not new.strip():
         raise ValueError(f"new: expected a non-empty name, got {new!r}")
@@ -361,10 +373,19 @@ def rename(scene: Scene, old: str, new: str) -> SceneEdit:
             assert isinstance(mode, LookAtOrientation)
             changed.orientation = mode.retargeted(new)
             parts.append("orientation")
+        read = _reading_renamed(changed, old, new)
+        if read:
+            changed = changed if parts else node.copy()
+            changed.expressions = {**changed.expressions, **read}
+            parts.append("channels")
         if parts:
             replace[node.name] = changed
-            edits[node.name] = ObjectEdit.make(parts)
+            records = {channel: TrackEdit.replaced(0, 0) for channel in read}
+            edits[node.name] = ObjectEdit.make(parts, records)
     renamed = scene.node(old).renamed(new)
+    read = _reading_renamed(renamed, old, new)  # its own expressions may read it too
+    if read:
+        renamed.expressions = {**renamed.expressions, **read}
     objects = [
         renamed if name == old else replace.get(name, obj) for name, obj in scene.objects.items()
     ]

@@ -1777,3 +1777,14 @@ def test_handle_selection_is_checked_and_follows_its_keys_through_edits(doc):
     assert doc.selected_handles == {("ball", "x"): frozenset({(1, "right")})}
     doc.new_scene(build_scene())
     assert doc.selected_handles == {}
+
+
+def test_renaming_an_object_an_expression_reads_rewrites_it_and_undo_puts_it_back(doc):
+    doc.apply_edit("Clear x", "ball", lambda o: o.remove_track("x"))
+    assert doc.set_expression("ball", "x", "cart.world.x + 1")
+    before = state(doc)
+    doc.rename_object("cart", "wagon")
+    assert doc.scene.objects["ball"].expressions["x"].text == "wagon.world.x + 1"
+    doc.undo()
+    assert state(doc) == before
+    assert doc.scene.objects["ball"].expressions["x"].text == "cart.world.x + 1"

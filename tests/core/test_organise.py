@@ -487,3 +487,43 @@ def test_a_transform_is_the_identity_exactly_when_it_changes_nothing():
     assert not Transform((0.0, 1e-300, 0.0)).is_identity
     assert not Transform(orientation=(1.0, 1e-12, 0.0, 0.0)).is_identity
     assert not Transform(scale=1.0 + 2e-16).is_identity
+
+
+def _reading_scene() -> Scene:
+    from core.track import Track
+
+    bird = SceneObject(
+        "bird",
+        tracks={"y": Track.from_keys([1.0, 24.0], [0.0, 3.0])},
+        expressions={"x": "bird.y * 0.5"},  # it reads itself
+    )
+    beacon = SceneObject("beacon", expressions={"x": "bird.y * 2 + bird.world.x", "z": "bird2.y"})
+    bird2 = SceneObject("bird2", tracks={"y": Track.from_keys([1.0, 24.0], [1.0, 2.0])})
+    return Scene(frame_range=(1.0, 24.0), objects=[bird, beacon, bird2])
+
+
+def test_a_rename_rewrites_every_expression_reading_the_object():
+    """As a look-at target follows a rename, so does an expression's OBJECT (Blender's driver
+    targets follow theirs): the scene evaluates as before, nothing else is touched."""
+    scene = _reading_scene()
+    before = scene.bake()
+    edit = organise.rename(scene, "bird", "robin")
+    assert scene.objects["beacon"].expressions["x"].text == "robin.y * 2 + robin.world.x"
+    assert scene.objects["beacon"].expressions["z"].text == "bird2.y"  # another object
+    assert scene.objects["robin"].expressions["x"].text == "robin.y * 0.5"
+    assert "channels" in edit.objects["beacon"].parts and set(edit.objects["beacon"].tracks) == {
+        "x"
+    }
+    after = scene.bake()
+    for name, new in (("bird", "robin"), ("beacon", "beacon"), ("bird2", "bird2")):
+        for key, values in before[name].items():
+            np.testing.assert_array_equal(after[new][key], values)
+
+
+@pytest.mark.parametrize("new", ["my bird", "pi", "frame", "lambda", "sin"])
+def test_a_rename_an_expression_could_not_write_is_refused_and_changes_nothing(new):
+    scene = _reading_scene()
+    before = scene_to_dict(scene)
+    with pytest.raises(ValueError, match=f"{new!r} cannot be written there"):
+        organise.rename(scene, "bird", new)
+    assert scene_to_dict(scene) == before
