@@ -379,6 +379,7 @@ class Outliner(QWidget):
             specs.append(("timing", "timing", describe_timing(motion.timing), None))
         specs.append(("orientation", "orientation", describe_orientation(obj.orientation), None))
         specs += [("track", ch, _track_details(track), ch) for ch, track in obj.tracks.items()]
+        specs += [("expression", ch, f"= {e.text}", ch) for ch, e in obj.expressions.items()]
         children = [item.child(i) for i in range(item.childCount())]
         own = [row for row in children if row is not None and row.data(0, ROLE)[0] != "object"]
         shown = [(row.data(0, ROLE)[0], row.text(0), row.data(0, ROLE)[2]) for row in own]
@@ -402,12 +403,13 @@ class Outliner(QWidget):
         item.setText(1, kind)
         item.setToolTip(0, f"{obj.name}: click to select, Ctrl+click to add to the selection")
         rows: list[QTreeWidgetItem] = []
-        colours = theme.track_colours(obj.name, obj.tracks)
+        colours = theme.track_colours(obj.name, obj.channels)  # tracks', then expressions'
         for row_kind, label, details, channel in specs:
             row = self._row(row_kind, obj.name, label, details, channel)
+            if channel is not None:
+                row.setForeground(0, QBrush(QColor(colours[channel])))
             if row_kind == "track":
                 assert channel is not None
-                row.setForeground(0, QBrush(QColor(colours[channel])))
                 self._tracks[(obj.name, channel)] = row
             rows.append(row)
         item.insertChildren(0, rows)

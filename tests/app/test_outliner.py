@@ -10,6 +10,7 @@ from PySide6.QtWidgets import QApplication
 from app import theme
 from app.document import Document
 from app.main_window import EXAMPLE_SCENE
+from app.views.graph_editor.channel_list import track_colours
 from app.views.outliner import ROLE, Outliner
 from core.scene import Scene, SceneObject
 from core.scene_io import load_scene
@@ -68,6 +69,26 @@ def test_tracks_are_coloured_by_channel(outliner):
     view, _ = outliner
     z = view.track_item("propeller", "z")
     assert z.foreground(0).color().name() == theme.Z_COLOR
+
+
+def test_an_expression_channel_is_listed_with_its_text_in_the_graph_editors_colour(outliner):
+    """After the tracks, each expression channel: its text, coloured as the graph editor's
+    channel list colours it; it follows a new text and goes with the expression."""
+    view, document = outliner
+    document.apply_edit("Clear x", "beacon", lambda o: o.remove_track("x"))
+    assert document.set_expression("beacon", "x", "bird.y * 2")
+    beacon = view.object_item("beacon")
+    rows = _rows(beacon)
+    assert rows[-1] == ("x", "= bird.y * 2")
+    last = beacon.child(beacon.childCount() - 1)
+    channels = [("beacon", c) for c in document.scene.objects["beacon"].channels]
+    assert last.foreground(0).color().name() == track_colours(channels)["beacon", "x"]
+    assert document.set_expression("beacon", "x", "bird.y * 3 + 1")
+    assert _rows(view.object_item("beacon"))[-1] == ("x", "= bird.y * 3 + 1")
+    document.undo()
+    assert _rows(view.object_item("beacon"))[-1] == ("x", "= bird.y * 2")
+    document.undo()
+    assert "= " not in "".join(text for _, text in _rows(view.object_item("beacon")))
 
 
 def test_clicking_an_object_selects_it(outliner, qtbot):
