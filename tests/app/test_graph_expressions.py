@@ -14,6 +14,7 @@ from app.document import Document
 from app.views.graph_editor import GraphEditor
 from app.views.graph_editor.channel_list import EXPRESSION_MARK
 from app.views.graph_editor.expression_item import EXPRESSION_DASHES, ExpressionItem
+from app.views.graph_editor.normalize import BAND
 from core.scene import Scene, SceneObject
 from core.track import Track
 from tests.app._gui import shown_graph_editor
@@ -274,3 +275,41 @@ def test_the_window_channel_menu_and_the_list_menu_hold_the_channel_commands(mai
 
 def test_screenshot_of_expression_curves(editor):
     editor.grab().save("/tmp/graph_expressions.png")
+
+
+def test_under_normalize_an_expression_curve_is_drawn_in_minus_one_to_one(editor):
+    """View ▸ Normalize scales an expression curve as it does a track's (its values over the
+    scene's frames to −1…1), Stacked puts it in the band after the tracks' in list order, and
+    off draws it as it is; the pixels follow (x = frame / 10: 0.1 at frame 1, 4.8 at 48)."""
+    editor.set_channel_visible("y", False)
+    editor.set_channel_visible("wobble", False)
+    item = editor.expression_item("x")
+    editor.set_normalized(True)
+    scale, offset = item.value_map
+    assert scale * 0.1 + offset == pytest.approx(-1.0) and scale * 4.8 + offset == pytest.approx(
+        1.0
+    )
+    editor.frame_all()
+    QApplication.processEvents()
+    image = editor.plot.viewport().grab().toImage()
+    colour = item.colour
+    for frame in (5.0, 24.0, 40.0):
+        drawn = scale * frame / 10.0 + offset
+        near = []
+        for f in np.linspace(frame - 1.0, frame + 1.0, 41):
+            pixel = editor.plot.mapFromScene(editor.view_to_scene(f, scale * f / 10.0 + offset))
+            near += [image.pixelColor(pixel.x(), pixel.y() + dy) for dy in (-1, 0, 1)]
+        assert any(
+            abs(c.red() - colour.red()) + abs(c.green() - colour.green()) < 80 and c.red() > 120
+            for c in near
+        ), (frame, drawn)
+    editor.set_channel_visible("y", True)
+    editor.set_stacked(True)
+    x_map = editor.value_map(("ball", "x"))  # the y track takes band 0, wobble is hidden
+    assert item.value_map == (x_map.scale, x_map.offset)
+    assert x_map.drawn(0.1) == pytest.approx(-1.0 - BAND) and x_map.drawn(4.8) == pytest.approx(
+        1.0 - BAND
+    )
+    editor.set_stacked(False)
+    editor.set_normalized(False)
+    assert item.value_map == (1.0, 0.0)

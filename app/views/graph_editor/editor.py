@@ -50,7 +50,13 @@ from app.views.graph_editor.curve_copies import CurveCopies
 from app.views.graph_editor.expression_item import ExpressionItem
 from app.views.graph_editor.gestures import Gestures, Hit, Modifiers
 from app.views.graph_editor.items import TrackItem
-from app.views.graph_editor.normalize import IDENTITY, ValueMap, maps, normalization
+from app.views.graph_editor.normalize import (
+    IDENTITY,
+    ValueMap,
+    maps,
+    normalization,
+    range_normalization,
+)
 from app.views.graph_editor.rotation_drag import start_rotation_drag
 from app.views.graph_editor.rotation_item import ROTATION_AXES, RotationItem
 from app.views.graph_editor.slider_overlay import SliderController
@@ -660,6 +666,7 @@ class GraphEditor(QWidget):
         (or auto-normalize on): measure every normalization again, else only new tracks'."""
         mode = self.value_mode
         tracks = {key: item.track for key, item in self._items.items()}
+        others: dict[TrackKey, ValueMap] = {}
         if mode == "off":
             self._normals = {}
         else:
@@ -667,13 +674,25 @@ class GraphEditor(QWidget):
             self._normals = {
                 key: kept.get(key) or normalization(track) for key, track in tracks.items()
             }
-        new = maps(tracks, mode, order=list(self._items), fixed=self._normals)
+            first, last = self.document.scene.frame_range
+            for key, expression in self._expression_items.items():
+                normal = kept.get(key)
+                if normal is None:  # measured over the scene's frames, as Home frames it
+                    values = expression.values_between(first, last)
+                    low, high = (values.min(), values.max()) if values.size else (0.0, 0.0)
+                    normal = range_normalization(float(low), float(high))
+                others[key] = self._normals[key] = normal
+        shown = [key for key in self.channel_list.shown() if key in tracks or key in others]
+        new = maps(tracks, mode, order=shown, fixed=self._normals, others=others)
         if new == self._maps:
             return
         self._maps = new
         for key, item in self._items.items():
             value_map = new[key]
             item.set_value_map(value_map.scale, value_map.offset)
+        for key, expression in self._expression_items.items():
+            value_map = new.get(key, IDENTITY)
+            expression.set_value_map(value_map.scale, value_map.offset)
         self.copies.redraw()
 
     def _value_transform(self, key: TrackKey) -> QTransform:
@@ -1348,8 +1367,10 @@ class GraphEditor(QWidget):
             corners.append(bounds)
         if selection is None and self._expression_items:
             first, last = self.document.scene.frame_range
-            for expression in self._expression_items.values():
-                values = expression.values_between(first, last)
+            for key, expression in self._expression_items.items():
+                values = np.asarray(
+                    self.value_map(key).drawn(expression.values_between(first, last))
+                )
                 if values.size and np.all(np.isfinite(values)):
                     corners.append(np.array([[first, values.min()], [last, values.max()]]))
         if selection is None:

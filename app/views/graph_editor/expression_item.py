@@ -49,6 +49,7 @@ class ExpressionItem(pg.GraphicsObject):
         self._samples: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
         self._error: str | None = None
         self._stale = True
+        self._map = (1.0, 0.0)  # drawn = scale · value + offset (normalized or stacked)
 
     @property
     def key(self) -> tuple[str, str]:
@@ -85,6 +86,19 @@ class ExpressionItem(pg.GraphicsObject):
             return np.asarray(self._sample(np.linspace(first, last, count)), dtype=np.float64)
         except ValueError:
             return np.zeros(0)
+
+    def set_value_map(self, scale: float, offset: float) -> None:
+        """Draw the values as scale · value + offset (normalized or stacked; 1, 0: as they are),
+        as a ``TrackItem`` draws its track's."""
+        value_map = (float(scale), float(offset))
+        if value_map != self._map:
+            self._map = value_map
+            self.update()
+
+    @property
+    def value_map(self) -> tuple[float, float]:
+        """(scale, offset) of the drawn values (``set_value_map``)."""
+        return self._map
 
     def refresh(self) -> None:
         """The scene changed: evaluate again when next drawn."""
@@ -138,6 +152,9 @@ class ExpressionItem(pg.GraphicsObject):
         frames, values = self._fresh_samples()
         if frames.size < 2:
             return
+        scale, offset = self._map
+        if (scale, offset) != (1.0, 0.0):
+            values = scale * values + offset
         transform = painter.transform()
         x = transform.m11() * frames + transform.m21() * values + transform.dx()
         y = transform.m12() * frames + transform.m22() * values + transform.dy()

@@ -19,7 +19,15 @@ import numpy as np
 
 from core.track import Track
 
-__all__ = ["BAND", "IDENTITY", "MODES", "ValueMap", "maps", "normalization"]
+__all__ = [
+    "BAND",
+    "IDENTITY",
+    "MODES",
+    "ValueMap",
+    "maps",
+    "normalization",
+    "range_normalization",
+]
 
 TrackKey = tuple[str, str]
 MODES = ("off", "normalize", "stacked")
@@ -60,7 +68,14 @@ def normalization(track: Track) -> ValueMap:
     """The map that draws the track's lowest point at −1 and its highest at 1 (module doc); a
     flat track is drawn at 0 unscaled."""
     (_, low), (_, high) = track.bounds()
-    low, high = float(low), float(high)
+    return range_normalization(float(low), float(high))
+
+
+def range_normalization(low: float, high: float) -> ValueMap:
+    """The map that draws low at −1 and high at 1 (a curve that is no track, an expression's,
+    by its values); a flat range is drawn at 0 unscaled, a range that is not finite as it is."""
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return IDENTITY
     span = high - low
     if not np.isfinite(span) or span <= _FLAT * max(1.0, abs(low), abs(high)):
         return ValueMap(1.0, -0.5 * (low + high))
@@ -73,17 +88,22 @@ def maps(
     mode: str,
     order: Iterable[TrackKey] | None = None,
     fixed: Mapping[TrackKey, ValueMap] | None = None,
+    others: Mapping[TrackKey, ValueMap] | None = None,
 ) -> dict[TrackKey, ValueMap]:
-    """The map of each track for the display mode (``MODES``); ``order``: the tracks top to
-    bottom for the stacked bands (default: the mapping's order); ``fixed``: normalizations to
-    keep instead of measuring again (auto-normalize off), where a track has one."""
+    """The map of each track for the display mode (``MODES``); ``order``: the curves top to
+    bottom for the stacked bands (default: the mapping's order, then ``others``'); ``fixed``:
+    normalizations to keep instead of measuring again (auto-normalize off), where a track has
+    one; ``others``: the normalizations of curves that are no tracks (expressions), drawn
+    with the tracks in every mode."""
     if mode not in MODES:
         raise ValueError(f"mode: expected one of {', '.join(MODES)}, got {mode!r}")
+    more = dict(others or {})
     if mode == "off":
-        return dict.fromkeys(tracks, IDENTITY)
+        return dict.fromkeys([*tracks, *more], IDENTITY)
     kept = fixed or {}
     normal = {key: kept.get(key) or normalization(track) for key, track in tracks.items()}
+    normal.update({key: kept.get(key) or value_map for key, value_map in more.items()})
     if mode == "normalize":
         return normal
-    rows = [key for key in (tracks if order is None else order) if key in normal]
+    rows = [key for key in (normal if order is None else order) if key in normal]
     return {key: normal[key].shifted(-BAND * band) for band, key in enumerate(rows)}
