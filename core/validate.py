@@ -94,15 +94,26 @@ def indices(values: Any, count: int, label: str = "indices") -> IndexArray:
             raise ValueError(f"{label}[{bad}]: expected 0 ≤ index < {count}, got {values[bad]}")
         if values.size:  # an integer array: checked at once, sorted only if it is not
             rows = values.astype(np.intp)
-            return rows if bool(np.all(rows[1:] > rows[:-1])) else np.unique(rows)
+            return rows if bool(np.all(rows[1:] > rows[:-1])) else _sorted_distinct(rows)
     if isinstance(values, Iterable) and not isinstance(values, str | bytes):
         items = list(values)
     else:
         items = [values]
     if not items:
         raise ValueError(f"{label}: expected at least one key index")
+    if all(type(item) is int for item in items) and -(2**62) < min(items) <= max(items) < 2**62:
+        return indices(np.array(items, dtype=np.int64), count, label)  # checked as an array
     out = [index(item, count, f"{label}[{n}]") for n, item in enumerate(items)]
-    return np.unique(np.array(out, dtype=np.intp))
+    return _sorted_distinct(np.array(out, dtype=np.intp))
+
+
+def _sorted_distinct(rows: IndexArray) -> IndexArray:
+    """np.unique of integer rows by a sort (numpy's hashing unique is ~20x slower on 500,000)."""
+    out = np.sort(rows)
+    keep = np.empty(out.size, dtype=bool)
+    keep[:1] = True
+    np.not_equal(out[1:], out[:-1], out=keep[1:])
+    return out[keep]
 
 
 def _numeric(data: Any, label: str, what: str) -> NDArray[Any]:
