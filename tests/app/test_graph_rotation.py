@@ -381,3 +381,29 @@ def test_a_rotation_row_is_not_renamed_or_deleted_as_a_channel(qtbot, editor):
     assert "Cannot rename spinner.rotation.z" in editor.last_message
     assert editor.document.undo_stack.count() == 0
     assert isinstance(editor.document.scene_object("spinner").orientation, KeyedOrientation)
+
+
+def test_under_normalize_the_rotation_curves_are_drawn_in_minus_one_to_one_and_drag_in_degrees(
+    qtbot, editor
+):
+    """View ▸ Normalize draws each Euler curve scaled to −1…1 as a track's (its keys and the
+    curve between), so degrees do not dwarf the normalized tracks; a key dragged there moves by
+    the pointer's offset in degrees (the drawn offset over the curve's scale)."""
+    item = editor.rotation_item("x")
+    editor.set_normalized(True)
+    editor.frame_all()
+    QApplication.processEvents()
+    value_map = editor.value_map(("spinner", "rotation.x"))
+    _, degrees = item.samples
+    drawn = value_map.drawn(degrees)
+    assert drawn.min() == pytest.approx(-1.0) and drawn.max() == pytest.approx(1.0)
+    assert item.transform().m22() == pytest.approx(value_map.scale)
+    start = editor.view_to_widget(12.0, value_map.drawn(30.0))
+    end = editor.view_to_widget(12.0, value_map.drawn(30.0) + 0.25)
+    _drag(qtbot, editor, start, QPoint(start.x(), end.y()))
+    assert editor.document.selected_rotation_key == ("spinner", 1)
+    moved = float(item.keys[1][1])
+    step = 0.25 / value_map.scale
+    assert moved == pytest.approx(30.0 + step, abs=max(0.06 * step, 0.5))  # to a pixel or two
+    editor.set_normalized(False)
+    assert item.transform().isIdentity()

@@ -232,6 +232,7 @@ class GraphEditor(QWidget):
         self._expression_items: dict[TrackKey, ExpressionItem] = {}
         self._rotation_items: dict[TrackKey, RotationItem] = {}
         self._rotation_drag: Drag | None = None
+        self._rotation_dragged: TrackKey | None = None  # the row of the rotation key dragged
         self.last_message = ""
         """The last ``statusMessage`` said (empty: none yet)."""
         self._clipboard: dict[TrackKey, tuple[KeyClipboard, float]] = {}
@@ -682,6 +683,12 @@ class GraphEditor(QWidget):
                     low, high = (values.min(), values.max()) if values.size else (0.0, 0.0)
                     normal = range_normalization(float(low), float(high))
                 others[key] = self._normals[key] = normal
+            for key, rotation in self._rotation_items.items():
+                normal = kept.get(key)
+                if normal is None and rotation.samples[1].size:  # its keys and curve between
+                    (_, low), (_, high) = rotation.bounds()
+                    normal = range_normalization(float(low), float(high))
+                others[key] = self._normals[key] = normal or IDENTITY
         shown = [key for key in self.channel_list.shown() if key in tracks or key in others]
         new = maps(tracks, mode, order=shown, fixed=self._normals, others=others)
         if new == self._maps:
@@ -693,6 +700,9 @@ class GraphEditor(QWidget):
         for key, expression in self._expression_items.items():
             value_map = new.get(key, IDENTITY)
             expression.set_value_map(value_map.scale, value_map.offset)
+        for key, rotation in self._rotation_items.items():
+            value_map = new.get(key, IDENTITY)
+            rotation.set_value_map(value_map.scale, value_map.offset)
         self.copies.redraw()
 
     def _value_transform(self, key: TrackKey) -> QTransform:
@@ -1374,7 +1384,10 @@ class GraphEditor(QWidget):
                 if values.size and np.all(np.isfinite(values)):
                     corners.append(np.array([[first, values.min()], [last, values.max()]]))
         if selection is None:
-            corners += [item.bounds() for item in self._rotation_items.values()]
+            for key, rotation in self._rotation_items.items():
+                bounds = rotation.bounds()
+                bounds[:, 1] = self.value_map(key).drawn(bounds[:, 1])
+                corners.append(bounds)
         if not corners:
             return None
         stacked = np.concatenate(corners)
@@ -1467,12 +1480,10 @@ class GraphEditor(QWidget):
         pixels = (scene_pos.x() - press.x(), scene_pos.y() - press.y())
         modifiers = _modifiers(ev.modifiers())
         if self._rotation_drag is not None and not ev.isStart():
+            self._rotation_drag_move(point, pixels, modifiers)
             if ev.isFinish():
-                self._rotation_drag.move(point, pixels, modifiers)
                 self._rotation_drag.finish()
                 self._rotation_drag = None
-            else:
-                self._rotation_drag.move(point, pixels, modifiers)
             return
         if ev.isStart():
             self.cancel_drag()
@@ -1578,19 +1589,27 @@ class GraphEditor(QWidget):
             )
 
         self.document.set_selected_keys({})
+        self._rotation_dragged = (obj, channel)
         self._rotation_drag = start_rotation_drag(
             self.document,
             obj,
             index,
             ROTATION_AXES.index(channel[-1]),
-            self._view_point(press),
+            self._in_degrees(self._view_point(press)),
             snap,
             self.say,
         )
 
     def _rotation_drag_move(self, point: Point, pixels: Point, modifiers: Modifiers) -> None:
         if self._rotation_drag is not None:
-            self._rotation_drag.move(point, pixels, modifiers)
+            self._rotation_drag.move(self._in_degrees(point), pixels, modifiers)
+
+    def _in_degrees(self, point: Point) -> Point:
+        """A view point (frame, drawn value) on the dragged rotation curve as (frame, degrees):
+        the curve may be drawn normalized or stacked."""
+        key = self._rotation_dragged
+        value_map = IDENTITY if key is None else self.value_map(key)
+        return (point[0], value_map.value(point[1]))
 
     def _make_rotation_menu(self) -> None:
         """Channel ▸ Euler Order (and the channel list's right click): the order the active

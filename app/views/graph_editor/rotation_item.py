@@ -14,7 +14,7 @@ import numpy as np
 import pyqtgraph as pg
 from numpy.typing import NDArray
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QBrush, QColor, QPainter, QPen, QPolygonF
+from PySide6.QtGui import QBrush, QColor, QPainter, QPen, QPolygonF, QTransform
 from PySide6.QtWidgets import QStyleOptionGraphicsItem, QWidget
 
 from app.theme import SELECTION
@@ -86,6 +86,13 @@ class RotationItem(pg.GraphicsObject):
         self._key_frames = np.asarray(key_frames, dtype=np.float64)
         self._key_values = np.asarray(key_values, dtype=np.float64)
         self.update()
+
+    def set_value_map(self, scale: float, offset: float) -> None:
+        """Draw the degrees as scale · value + offset (normalized or stacked; 1, 0: as they
+        are), by the item's own transform, as a ``TrackItem`` does: hits follow it."""
+        transform = QTransform(1.0, 0.0, 0.0, float(scale), 0.0, float(offset))
+        if transform != self.transform():
+            self.setTransform(transform)
 
     def set_selected(self, index: int | None) -> None:
         """Highlight the selected rotation key (None: none)."""
