@@ -48,6 +48,11 @@ def _frames_text(first: float, last: float) -> str:
     return f"{first:g}" if first == last else f"{first:g}–{last:g}"
 
 
+def _path_details(motion: Any) -> str:
+    """A path row's details: its kind, points and length ("catmull-rom, 9 points · 141.3")."""
+    return f"{describe_path(motion.path)} · {float(motion.length):.4g}"
+
+
 def _track_details(track: Any) -> str:
     count = len(track)
     first, last = (float(f) for f in track.frame_range)
@@ -373,10 +378,8 @@ class Outliner(QWidget):
             kind += f" · scale {obj.scale:g}"
         specs: list[tuple[str, str, str, str | None]] = []
         if obj.position is not None:
-            motion = obj.position
-            length = float(motion.length)
-            specs.append(("path", "path", f"{describe_path(motion.path)} · {length:.4g}", None))
-            specs.append(("timing", "timing", describe_timing(motion.timing), None))
+            specs.append(("path", "path", _path_details(obj.position), None))
+            specs.append(("timing", "timing", describe_timing(obj.position.timing), None))
         specs.append(("orientation", "orientation", describe_orientation(obj.orientation), None))
         specs += [("track", ch, _track_details(track), ch) for ch, track in obj.tracks.items()]
         specs += [("expression", ch, f"= {e.text}", ch) for ch, e in obj.expressions.items()]
@@ -432,7 +435,9 @@ class Outliner(QWidget):
         if change.structure is not None:
             self._restructure(change)  # objects came, went, or changed names, parents or order
             return
-        change.dispatch(self._on_track_changed, self._on_object_changed)
+        change.dispatch(
+            self._on_track_changed, lambda name: self._on_object_changed(name, change.parts(name))
+        )
 
     def _restructure(self, change: DocumentChange) -> None:
         """Follow an organising edit row by row, as ``_rebuild`` would show it: the rows of
@@ -544,7 +549,9 @@ class Outliner(QWidget):
         assert item is not None
         return str(item.data(0, ROLE)[1])
 
-    def _on_object_changed(self, name: str) -> None:
+    def _on_object_changed(self, name: str, parts: frozenset[str] = frozenset()) -> None:
+        if parts and parts <= _MOTION_PARTS and self._refresh_motion_rows(name):
+            return
         item = self._objects.get(name)
         nodes = {obj.name: obj for obj in self._nodes()}
         obj = nodes.get(name)
@@ -559,6 +566,38 @@ class Outliner(QWidget):
         with QSignalBlocker(self.tree):
             self._fill_object(item, obj)
         self._sync_selection()
+
+    def _refresh_motion_rows(self, name: str) -> bool:
+        """A path or timing edit (a drag step): the texts of the object's path and timing rows
+        alone (as ``_fill_object`` makes them); False if it has no such rows to update."""
+        item = self._objects.get(name)
+        obj = self._document.scene.objects.get(name)
+        if obj is None and self._document.scene.camera is not None:
+            camera = self._document.scene.camera
+            obj = camera if camera.name == name else None
+        motion = None if obj is None else obj.position
+        if item is None or motion is None:
+            return False
+        rows: dict[str, QTreeWidgetItem] = {}
+        for i in range(item.childCount()):
+            row = item.child(i)
+            if row is None:
+                continue
+            kind = row.data(0, ROLE)[0]
+            if kind in ("path", "timing"):
+                rows[kind] = row
+            elif kind != "object":
+                break  # the path and timing rows come first
+        if len(rows) != 2:
+            return False
+        texts = {"path": _path_details(motion), "timing": describe_timing(motion.timing)}
+        with QSignalBlocker(self.tree):
+            for kind, row in rows.items():
+                _set_text(row, 1, texts[kind])
+                if row.toolTip(1) != texts[kind]:
+                    row.setToolTip(1, texts[kind])
+        self._sync_selection()
+        return True
 
     def _on_track_changed(self, name: str, channel: str) -> None:
         row = self._tracks.get((name, channel))
@@ -651,6 +690,10 @@ def _detach(tree: QTreeWidget, item: QTreeWidgetItem) -> None:
     index = tree.indexOfTopLevelItem(item)
     if index >= 0:
         tree.takeTopLevelItem(index)
+
+
+_MOTION_PARTS = frozenset({"path", "timing"})
+"""An edit of only these parts changes only an object's path and timing rows."""
 
 
 def _set_text(item: QTreeWidgetItem, column: int, text: str) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import shiboken6
 from PySide6.QtCore import Qt
@@ -14,6 +15,7 @@ from app.views.graph_editor.channel_list import track_colours
 from app.views.outliner import ROLE, Outliner
 from core.scene import Scene, SceneObject
 from core.scene_io import load_scene
+from core.timing import EaseTiming
 from core.track import Track
 
 
@@ -138,6 +140,35 @@ def test_moving_a_path_point_updates_the_path_length(outliner):
     # The same rows with a new text (a drag step repaints one cell, not a rebuilt tree).
     assert [glider.child(i) for i in range(glider.childCount())] == rows
     assert view.track_item("glider", "bank") is rows[3]
+
+
+def test_a_path_or_timing_edit_sets_those_rows_texts_alone_as_a_fresh_tree_shows_them(
+    outliner, monkeypatch
+):
+    """A path drag's step and a retiming touch only the object's path and timing rows (no
+    row of its tracks is looked at again); what they show is what a new outliner shows."""
+    view, document = outliner
+    filled: list[str] = []
+    fill = Outliner._fill_object
+    monkeypatch.setattr(
+        Outliner,
+        "_fill_object",
+        lambda self, item, obj: (filled.append(obj.name), fill(self, item, obj)),
+    )
+    points = np.array(document.scene.objects["glider"].position.path.points)
+    document.move_path_point("glider", 2, points[2] + 3.0)
+    document.set_timing("glider", EaseTiming("sine", 5.0, 200.0))
+    assert filled == []
+    fresh = Outliner(document)
+    for name in ("glider", "propeller"):
+        assert _rows(view.object_item(name)) == _rows(fresh.object_item(name))
+    assert dict(_rows(view.object_item("glider")))["timing"] == "sine 5:200"
+    document.undo()
+    document.undo()
+    fresh.deleteLater()
+    fresh = Outliner(document)
+    assert _rows(view.object_item("glider")) == _rows(fresh.object_item("glider"))
+    fresh.deleteLater()
 
 
 def test_an_edit_that_changes_the_rows_rebuilds_them_in_order(outliner):
