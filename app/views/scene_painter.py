@@ -365,6 +365,7 @@ class ScenePainter:
         self._path_serials: dict[str, int] = {}
         self._serial = 0
         self._live_paths: set[str] = set()
+        self._edited_paths: set[str] = set()  # paths changed since the last paint
         # name → (view key, points, their clipped segments): a path that did not move or change
         # is not clipped again while the view stays (a still, selected path at every frame).
         self._clipped: dict[str, tuple[tuple, FloatArray, tuple[FloatArray, FloatArray]]] = {}
@@ -398,11 +399,13 @@ class ScenePainter:
             self._local_ticks.clear()
             self._timing_local.clear()
             self._live_paths.clear()
+            self._edited_paths.clear()
         else:
             self._local_paths.pop(name, None)
             self._local_ticks.pop(name, None)
             self._timing_local.pop(name, None)
             self._live_paths.add(name)
+            self._edited_paths.add(name)
         self.forget_scale(name)
         self.forget_bounds()
 
@@ -683,13 +686,16 @@ class ScenePainter:
             self._draw_axes_gizmo(painter, view)
         self.drawn_poses = {n: (np.array(p), q) for n, (p, q) in poses.items()}
         self.drawn_frame = frame
+        self._edited_paths.clear()
 
     def _layer_for(self, view: View, nodes: dict[str, Any], dpr: float) -> QPixmap:
         """The background, ground grid and still root paths as seen through ``view``, redrawn
-        only when the view, the size, the bounds, the selection or one of those paths changed."""
+        only when the view, the size, the bounds, the selection or one of those paths changed.
+        Redrawn anyway, it takes back every root path but those changed since the last paint
+        (a path being dragged, which may move the grid's bounds at any step, stays over it)."""
         key = (_view_key(view), dpr, self.grid_spec(), self.settings)
         if key != self._layer_key:
-            self._live_paths.clear()  # redrawn anyway: every root path goes into the layer
+            self._live_paths &= self._edited_paths
         paths: dict[str, FloatArray] = {}
         if self.settings.paths:
             for name, obj in nodes.items():

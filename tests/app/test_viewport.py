@@ -8,6 +8,7 @@ they were.
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 
@@ -656,6 +657,37 @@ def test_a_path_reaching_past_the_bounds_redraws_the_grid(qtbot, paths_document)
     after = _pixels(viewport)
     assert viewport._bounds()[0][0] < low[0] and np.array_equal(viewport._bounds()[1], high)
     assert viewport.layer_renders > renders  # the grid spans the new bounds
+    assert after == _fresh(qtbot, viewport, document)
+
+
+def test_a_path_dragged_past_the_bounds_stays_over_the_layer_the_grid_redraws(
+    qtbot, paths_document
+):
+    document = paths_document
+    viewport = _show(qtbot, document)
+    document.move_path_point("arc", 1, (-2.0, 6.0, -5.0))  # "arc" is now drawn over the layer
+    _pixels(viewport)
+    inside = tuple(document.scene.objects["arc"].position.path.points[0])
+    grids, renders = [viewport._grid_spec()], viewport.layer_renders
+    for point in ((-45.0, 3.0, 0.0), inside, (-45.0, 3.0, 0.0)):  # out, back, out: as a drag
+        document.move_path_point("arc", 0, point)
+        after = _pixels(viewport)
+        grids.append(viewport._grid_spec())
+        assert "arc" not in viewport.layer_paths  # still being edited: drawn over the layer
+        assert after == _fresh(qtbot, viewport, document)
+    assert all(a != b for a, b in itertools.pairwise(grids))  # the grid moved each time
+    assert viewport.layer_renders == renders + 3  # once a grid, not again for the path
+
+
+def test_a_new_view_takes_a_path_no_longer_edited_back_into_the_layer(qtbot, paths_document):
+    document = paths_document
+    viewport = _show(qtbot, document)
+    document.move_path_point("arc", 1, (-2.0, 6.0, -5.0))
+    _pixels(viewport)
+    assert "arc" not in viewport.layer_paths
+    _orbit(qtbot, viewport)
+    after = _pixels(viewport)
+    assert "arc" in viewport.layer_paths
     assert after == _fresh(qtbot, viewport, document)
 
 
