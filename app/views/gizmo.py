@@ -64,6 +64,12 @@ HANDLES = (*ARROWS, *PLANES, *RINGS)
 ORIENTATIONS = ("global", "local")
 """The gizmo's transform orientations (Blender's): the world axes, or the object's own."""
 _AXES = np.eye(3)
+_ORTHONORMAL = 1e-9 + 1e-5 * _AXES  # allclose's tolerance of rows @ rows.T against _AXES
+_RING_TURN = np.linspace(0.0, 2.0 * math.pi, RING_SAMPLES + 1)
+_RING_COS = np.cos(_RING_TURN)[None, :, None]
+_RING_SIN = np.sin(_RING_TURN)[None, :, None]
+_RING_U = [("xyz".index(name[1]) + 1) % 3 for name in RINGS]  # a ring's plane: rows u, v
+_RING_V = [("xyz".index(name[1]) + 2) % 3 for name in RINGS]
 
 
 def local_axes(orientation: Quaternion) -> FloatArray:
@@ -77,7 +83,8 @@ def _checked_axes(axes: ArrayLike | None) -> FloatArray:
     if axes is None:
         return _AXES
     rows = np.asarray(axes, dtype=np.float64)
-    if rows.shape != (3, 3) or not np.allclose(rows @ rows.T, _AXES, atol=1e-9):
+    # np.allclose(rows @ rows.T, _AXES, atol=1e-9) (its default rtol 1e-5), without its overhead
+    if rows.shape != (3, 3) or not bool(np.all(np.abs(rows @ rows.T - _AXES) <= _ORTHONORMAL)):
         raise ValueError(f"axes: expected three orthonormal rows (3, 3), got {rows.tolist()!r}")
     return rows
 
@@ -125,17 +132,17 @@ def shape(
         a, b = (rows["xyz".index(c)] for c in name)
         points.append(p + length * np.array([low * a + low * b, high * a + low * b,
                                              high * a + high * b, low * a + high * b]))  # fmt: skip
+    if rings:  # each ring's samples round its axis, in the plane of the other two
+        circle = _RING_COS * rows[_RING_U][:, None, :] + _RING_SIN * rows[_RING_V][:, None, :]
+        points.append((p + length * circle).reshape(-1, 3))
     pixels = view.project(np.concatenate(points))[0]  # one projection for them all
     arrows = {axis: np.stack([xy[0], pixels[i]]) for i, axis in enumerate(ARROWS)}
     planes = {name: pixels[3 + 4 * k : 7 + 4 * k] for k, name in enumerate(PLANES)}
     circles = {}
     if rings:
-        t = np.linspace(0.0, 2.0 * math.pi, RING_SAMPLES + 1)
-        for name in RINGS:
-            i = "xyz".index(name[1])
-            u, v = rows[(i + 1) % 3], rows[(i + 2) % 3]
-            points = p + length * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * v)
-            circles[name] = view.project(points)[0]
+        samples = RING_SAMPLES + 1
+        for k, name in enumerate(RINGS):
+            circles[name] = pixels[15 + samples * k : 15 + samples * (k + 1)]
     return GizmoShape(xy[0], length, arrows, planes, circles)
 
 
