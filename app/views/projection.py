@@ -66,6 +66,8 @@ class View:
     near: float = NEAR
     far: float = math.inf
     _rotation: FloatArray = field(init=False, repr=False, compare=False)
+    _focal: float = field(init=False, repr=False, compare=False)
+    _clip: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not (0.0 < self.fov < 180.0):
@@ -83,11 +85,14 @@ class View:
         object.__setattr__(self, "up", _unit(self.up, "up"))
         object.__setattr__(self, "forward", _unit(self.forward, "forward"))
         object.__setattr__(self, "_rotation", np.stack([self.right, self.up, self.forward]))
+        focal = 0.5 * self.height / math.tan(math.radians(self.fov) / 2.0)
+        object.__setattr__(self, "_focal", focal)
+        object.__setattr__(self, "_clip", self._planes())
 
     @property
     def focal(self) -> float:
         """Pixels per unit of camera x/z (and y/z) at the image centre."""
-        return 0.5 * self.height / math.tan(math.radians(self.fov) / 2.0)
+        return self._focal
 
     def to_camera(self, points: ArrayLike) -> FloatArray:
         """Camera coordinates (N, 3) (right, up, depth) of world points (N, 3) or (3,)."""
@@ -95,27 +100,37 @@ class View:
         return (p - self.eye) @ self._rotation.T
 
     def _pixels(self, cam: FloatArray) -> FloatArray:
-        f = self.focal
+        """Pixels (…, 2) of camera points (…, 3): x = w/2 + f·cx/cz, y = h/2 − f·cy/cz, each
+        written in place into the result in that order of operations."""
+        f = self._focal
+        out = np.empty((*cam.shape[:-1], 2))
+        x, y, depth = out[..., 0], out[..., 1], cam[..., 2]
         with np.errstate(divide="ignore", invalid="ignore"):
-            x = 0.5 * self.width + f * cam[..., 0] / cam[..., 2]
-            y = 0.5 * self.height - f * cam[..., 1] / cam[..., 2]
-        return np.stack([x, y], axis=-1)
+            np.multiply(f, cam[..., 0], out=x)
+            np.divide(x, depth, out=x)
+            np.add(0.5 * self.width, x, out=x)
+            np.multiply(f, cam[..., 1], out=y)
+            np.divide(y, depth, out=y)
+            np.subtract(0.5 * self.height, y, out=y)
+        return out
 
     def project(self, points: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """(pixels (N, 2), depths (N,)) of world points; pixels are NaN before the near plane or
         beyond the far one."""
         cam = self.to_camera(points)
         xy = self._pixels(cam)
-        outside = cam[..., 2] < self.near
+        depth = cam[..., 2]
+        outside = depth < self.near
         if self.far < math.inf:
-            outside |= cam[..., 2] > self.far
-        xy[outside] = np.nan
-        return xy, cam[..., 2]
+            outside |= depth > self.far
+        if outside.any():
+            xy[outside] = np.nan
+        return xy, depth
 
     def _planes(self) -> FloatArray:
         """Clip planes (5, 4), or (6, 4) with a far plane, in camera space: (a, b, c, d), inside
         where a·x + b·y + c·z + d ≥ 0."""
-        f = self.focal
+        f = self._focal
         hw = 0.5 * self.width * (1.0 + 2.0 * GUARD)
         hh = 0.5 * self.height * (1.0 + 2.0 * GUARD)
         planes = [
@@ -142,10 +157,13 @@ class View:
         ca = self.to_camera(np.asarray(a, dtype=np.float64).reshape(-1, 3))
         cb = self.to_camera(np.asarray(b, dtype=np.float64).reshape(-1, 3))
         # Liang-Barsky against every plane at once: (5, N) signed distances of both ends.
-        planes = self._planes()
+        planes = self._clip
         da = planes[:, :3] @ ca.T + planes[:, 3:]
         db = planes[:, :3] @ cb.T + planes[:, 3:]
         inside_a, inside_b = da >= 0.0, db >= 0.0
+        if inside_a.all() and inside_b.all():  # nothing to cut: t0 = 0 and t1 = 1 everywhere
+            d = cb - ca
+            return self._pixels(ca + 0.0 * d), self._pixels(ca + d), np.ones(ca.shape[0], bool)
         keep = np.all(inside_a | inside_b, axis=0)
         denom = da - db
         with np.errstate(divide="ignore", invalid="ignore"):
