@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, lru_cache
 from typing import Any, Protocol, cast
 
 import numpy as np
@@ -235,7 +235,9 @@ def outlines_closed(obj: Any) -> bool:
     return bool(obj.shape is not None and obj.shape.closed)
 
 
+@lru_cache(maxsize=256)
 def _pen(color: str, alpha: float = 1.0) -> QPen:
+    """A 1-px cosmetic pen of color (a name or #rgb) at alpha, made once (painters copy it)."""
     return _make_pen(color, alpha)
 
 
@@ -331,7 +333,8 @@ def draw_lines(painter: QPainter, lines: FloatArray) -> None:
     (no QPainterPath built; with a cosmetic pen the same pixels as a path of the segments)."""
     rows = np.ascontiguousarray(lines, dtype=np.float64)
     if rows.shape[0]:
-        first = cast(QLineF, shiboken6.wrapInstance(rows.ctypes.data, QLineF))  # views rows[0]
+        address = rows.__array_interface__["data"][0]  # (``rows.ctypes`` imports ctypes each call)
+        first = cast(QLineF, shiboken6.wrapInstance(address, QLineF))  # views rows[0]
         painter.drawLines(first, int(rows.shape[0]))
 
 
@@ -388,6 +391,7 @@ class ScenePainter:
         self.drawn_labels: dict[str, tuple[float, float, float, float]] = {}
         """Name → (left, top, right, bottom) of each label the last paint drew."""
         self._size = (1.0, 1.0)
+        self._small: tuple[QFont, QFont] | None = None
 
     # -- cached geometry ----------------------------------------------------------------------
 
@@ -1261,9 +1265,14 @@ class ScenePainter:
         return static
 
     def _small_font(self) -> QFont:
-        font = QFont(self.font)
-        font.setPointSizeF(max(7.0, font.pointSizeF() - 1.0))
-        return font
+        """The names' and axis letters' font: ``font`` a point smaller (made again only when
+        ``font`` changed)."""
+        kept = self._small
+        if kept is None or kept[0] != self.font:
+            font = QFont(self.font)
+            font.setPointSizeF(max(7.0, font.pointSizeF() - 1.0))
+            self._small = kept = (QFont(self.font), font)
+        return kept[1]
 
     def _draw_hud(self, painter: QPainter, frame: float, camera: Any) -> None:
         """The caption (the camera looked through, or "Perspective") and the frame number."""
