@@ -363,7 +363,8 @@ class ScenePainter:
         """The view of the last paint."""
         self._local_paths: dict[str, FloatArray | None] = {}
         self._local_ticks: dict[str, FloatArray | None] = {}
-        self._timing_local: dict[str, tuple[FloatArray, FloatArray, Any] | None] = {}
+        self._timing_local: dict[str, tuple[FloatArray, FloatArray, Any, FloatArray, Any] | None]
+        self._timing_local = {}
         self._timing_drawn: tuple[tuple, Any, TimingTicks] | None = None
         self._path_serials: dict[str, int] = {}
         self._serial = 0
@@ -856,10 +857,13 @@ class ScenePainter:
                 painter.setPen(_pen(colour, 0.6))
                 draw_segments(painter, centre[mask] - across[mask], centre[mask] + across[mask])
 
-    def _timing_ticks_local(self, obj: Any) -> tuple[FloatArray, FloatArray, Any] | None:
+    def _timing_ticks_local(
+        self, obj: Any
+    ) -> tuple[FloatArray, FloatArray, Any, FloatArray, Any] | None:
         """(frames (F,), points (F, 3, 3): on the path at each frame and a little before and
-        after it along the path, in the parent's space, speed bins (F,)) of a timed path's
-        ticks, kept until the object or its timing changes; None without a timed path."""
+        after it along the path, in the parent's space, speed bins (F,), half lengths in pixels
+        (F,), the frames' order by bin (F,)) of a timed path's ticks, kept until the object or
+        its timing changes; None without a timed path."""
         if obj.name in self._timing_local:
             return self._timing_local[obj.name]
         out = None
@@ -884,7 +888,8 @@ class ScenePainter:
             top = float(speed.max(initial=0.0))
             scaled = speed / top if top > 0.0 else np.zeros_like(speed)
             bins = np.clip((scaled * SPEED_BINS).astype(np.intp), 0, SPEED_BINS - 1)
-            out = (frames, points, bins)
+            half = np.where(np.round(frames) % 10 == 0, 2.0, 1.0) * TIMING_TICK_PIXELS
+            out = (frames, points, bins, half, np.argsort(bins, kind="stable"))
         self._timing_local[obj.name] = out
         return out
 
@@ -896,7 +901,7 @@ class ScenePainter:
         local = None if obj is None else self._timing_ticks_local(obj)
         if obj is None or local is None:
             return None
-        frames, points, bins = local
+        frames, points, bins, half, by_bin = local
         poses = self.source.poses(frame)
         scales = self.world_scales(frame, self.nodes())
         carrier = None  # what places the ticks besides the view: the parent's pose
@@ -912,7 +917,6 @@ class ScenePainter:
         xy = xy.reshape(-1, 3, 2)
         along = xy[:, 2] - xy[:, 1]
         length = np.hypot(along[:, 0], along[:, 1])
-        half = np.where(np.round(frames) % 10 == 0, 2.0, 1.0) * TIMING_TICK_PIXELS
         with np.errstate(divide="ignore", invalid="ignore"):
             across = np.stack([-along[:, 1], along[:, 0]], axis=1) * (half / length)[:, None]
         across[~(length > 1e-9)] = np.nan  # seen end-on: no direction across
@@ -920,8 +924,8 @@ class ScenePainter:
         ends = np.empty((2 * frames.size, 2))
         ends[0::2], ends[1::2] = centres - across, centres + across
         rows = ends.reshape(-1, 4)
-        kept = np.flatnonzero(np.isfinite(rows).all(axis=1))
-        kept = kept[np.argsort(bins[kept], kind="stable")]
+        finite = np.all(np.isfinite(rows), axis=1)
+        kept = by_bin[finite[by_bin]]  # by colour, in frame order within one
         counts = np.bincount(bins[kept], minlength=SPEED_BINS)
         stops = np.cumsum(counts)
         batches = tuple(
@@ -1081,15 +1085,14 @@ class ScenePainter:
         # Each triangle's style (its object's base colour, its light, closed or not), the few
         # distinct ones made into a brush and pen once; then one draw per triangle, in depth order.
         base_names, base_of = batch.base_names, batch.base_of
-        shades, shade_of = np.unique(light, return_inverse=True)
-        codes, style = np.unique(
-            (base_of * 2 + closed) * shades.shape[0] + shade_of.reshape(-1), return_inverse=True
+        # A drawn triangle's style as one number: 2·(2·base + closed) + light, light in (0, 1].
+        kind = base_of[order] * 2 + closed[order]
+        _, first, style = np.unique(
+            kind * 2.0 + light[order], return_index=True, return_inverse=True
         )
         styles = []
-        for code in codes.tolist():
-            b, face = divmod(code // shades.shape[0], 2)
-            shade = float(shades[code % shades.shape[0]])
-            base = base_names[b]
+        for t in order[first].tolist():
+            base, face, shade = base_names[base_of[t]], closed[t], float(light[t])
             # A closed model's faces are outlined in their own shade: a solid, not a wireframe.
             outline = _face_outline(base, shade) if face else _model_outline(base)
             styles.append((_model_brush(base, shade), outline))
@@ -1097,7 +1100,7 @@ class ScenePainter:
         corners = fn.ndarray_from_qpolygonf(polygon)
         last = -1
         drawn = xy[order]
-        for t, k in enumerate(style.reshape(-1)[order].tolist()):
+        for t, k in enumerate(style.reshape(-1).tolist()):
             if k != last:
                 last = k
                 painter.setBrush(styles[k][0])
