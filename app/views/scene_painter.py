@@ -68,6 +68,7 @@ from core.scene import (
     Scene,
     SceneObject,
 )
+from core.timing import EaseTiming
 
 __all__ = [
     "AXIS_LENGTH",
@@ -393,6 +394,7 @@ class ScenePainter:
         """Name → (left, top, right, bottom) of each label the last paint drew."""
         self._size = (1.0, 1.0)
         self._small: tuple[QFont, QFont] | None = None
+        self._ease_rate: tuple[EaseTiming, FloatArray, FloatArray] | None = None
 
     # -- cached geometry ----------------------------------------------------------------------
 
@@ -884,7 +886,7 @@ class ScenePainter:
             offset = obj.parent_offset
             if not offset.is_identity:
                 points = offset.apply(points.reshape(-1, 3)).reshape(-1, 3, 3)
-            speed = np.abs(np.asarray(motion.speed(frames), dtype=np.float64))
+            speed = np.abs(self._speed(motion, frames))
             top = float(speed.max(initial=0.0))
             scaled = speed / top if top > 0.0 else np.zeros_like(speed)
             bins = np.clip((scaled * SPEED_BINS).astype(np.intp), 0, SPEED_BINS - 1)
@@ -892,6 +894,18 @@ class ScenePainter:
             out = (frames, points, bins, half, np.argsort(bins, kind="stable"))
         self._timing_local[obj.name] = out
         return out
+
+    def _speed(self, motion: Any, frames: FloatArray) -> FloatArray:
+        """``motion.speed(frames)``: L · ds/dframe. An ease (immutable) keeps its ds/dframe at
+        these frames for the next motion with it: a path edit keeps the timing, not L."""
+        timing = motion.timing
+        if not isinstance(timing, EaseTiming):
+            return np.asarray(motion.speed(frames), dtype=np.float64)
+        kept = self._ease_rate
+        if kept is None or kept[0] is not timing or not np.array_equal(kept[1], frames):
+            rate = np.asarray(timing.evaluate(frames, 1), dtype=np.float64).reshape(frames.shape)
+            self._ease_rate = kept = (timing, frames, rate)
+        return kept[2] * motion.length  # as PathMotion.speed computes it
 
     def timing_ticks(self, view: View, frame: float) -> TimingTicks | None:
         """The selected object's timed-path ticks through view at frame (its parent's pose

@@ -400,3 +400,38 @@ def _segments_image(pen, draw):
     draw(painter)
     painter.end()
     return image
+
+
+def _speed_bins_of(motion, frames) -> np.ndarray:
+    """The ticks' speed colours from the motion's own speed (``PathMotion.speed``)."""
+    from app.views.path_view.geometry import SPEED_BINS
+
+    speed = np.abs(np.asarray(motion.speed(frames), dtype=np.float64))
+    scaled = speed / speed.max()
+    return np.clip((scaled * SPEED_BINS).astype(np.intp), 0, SPEED_BINS - 1)
+
+
+def test_the_ticks_speed_colours_follow_path_edits_a_new_ease_and_a_new_frame_range(
+    qtbot, document
+):
+    viewport = show_viewport(qtbot, document)
+    shown = []
+
+    def drawn_bins() -> np.ndarray:
+        viewport.repaint()
+        ticks = viewport.drawn_ticks
+        assert ticks is not None
+        motion = document.scene.objects["glider"].position
+        assert np.array_equal(ticks.bins, _speed_bins_of(motion, ticks.frames))
+        shown.append(ticks.bins.copy())
+        return ticks.bins
+
+    drawn_bins()
+    for k, point in enumerate(([-4.0, 0.0, -6.0], [-3.0, 2.0, -9.0], [-5.0, 0.0, 1.0])):
+        document.move_path_point("glider", 1 + k, point)  # the same ease, another length
+        drawn_bins()
+    document.set_timing("glider", EaseTiming("constant_acceleration", 1, 48, t1=0.1, t2=0.2))
+    drawn_bins()
+    document.set_frame_range(1.0, 30.0)
+    assert drawn_bins().size == 30
+    assert not np.array_equal(shown[-3], shown[-2])  # the new ease has other speeds
