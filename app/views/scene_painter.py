@@ -311,16 +311,18 @@ def _meets(
     top: float,
     right: float,
     bottom: float,
-) -> bool:
-    """Whether the box (left, top, right, bottom), which lies in the cell ``columns``, meets a
-    label filed in ``cells`` (looked for in the cells it covers only)."""
+) -> tuple[float, float, float, float] | None:
+    """A label filed in ``cells`` that the box (left, top, right, bottom), which lies in the
+    cell ``columns``, meets (looked for in the cells it covers only), or None. A label meets a
+    box only where both are filed: in a cell the box covers."""
     rows = range(math.floor(top / _LABEL_CELL), math.floor(bottom / _LABEL_CELL) + 1)
     for i in columns:
         for j in rows:
-            for a, b, c, d in cells.get((i, j), ()):
+            for box in cells.get((i, j), ()):
+                a, b, c, d = box
                 if a < right and left < c and b < bottom and top < d:
-                    return True
-    return False
+                    return box
+    return None
 
 
 def draw_segments(painter: QPainter, a: FloatArray, b: FloatArray) -> None:
@@ -1254,9 +1256,15 @@ class ScenePainter:
             right = left + advance
             near_left, near_right = left - _LABEL_GAP, right + _LABEL_GAP  # never run together
             columns = range(floor(near_left / _LABEL_CELL), floor(near_right / _LABEL_CELL) + 1)
+            met = None
             for _ in range(LABEL_NUDGES):
-                if not _meets(cells, columns, near_left, top, near_right, top + line):
-                    break
+                bottom = top + line
+                # The label met last still meets this place if it reaches below it (it is
+                # across it already): then no other need be looked for.
+                if met is None or not (met[1] < bottom and top < met[3]):
+                    met = _meets(cells, columns, near_left, top, near_right, bottom)
+                    if met is None:
+                        break
                 top += line
             else:
                 continue  # crowded out: a pile of names is unreadable anyway
