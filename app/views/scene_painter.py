@@ -381,6 +381,8 @@ class ScenePainter:
         self._layer: QPixmap | None = None
         self._layer_key: tuple | None = None
         self._layer_contents: tuple = ()
+        self._layer_version: tuple = ()  # (paths version, path serial, node names) of it
+        self._paths_version = 0  # counts invalidate calls (what the layer's paths depend on)
         self._scales_key: tuple | None = None
         self._scales: dict[str, float] | None = None
         self._local_scales: dict[str, float] = {}
@@ -403,6 +405,7 @@ class ScenePainter:
     def invalidate(self, name: str | None) -> None:
         """Forget cached geometry: one object's path (name) or everything (None). A path that
         changed is drawn over the cached layer (not into it) until the layer is next redrawn."""
+        self._paths_version += 1
         if name is None:
             self._local_paths.clear()
             self._local_ticks.clear()
@@ -703,6 +706,19 @@ class ScenePainter:
         Redrawn anyway, it takes back every root path but those changed since the last paint
         (a path being dragged, which may move the grid's bounds at any step, stays over it)."""
         key = (_view_key(view), dpr, self.grid_spec(), self.settings)
+        layer = self._layer
+        names = tuple(nodes)
+        if (
+            layer is not None
+            and key == self._layer_key
+            and self._layer_version
+            == (
+                self._paths_version,
+                self._serial,
+                names,
+            )
+        ):
+            return layer  # no path came, went or changed since: the same contents
         if key != self._layer_key:
             self._live_paths &= self._edited_paths
         paths: dict[str, FloatArray] = {}
@@ -713,10 +729,10 @@ class ScenePainter:
                     if points is not None:
                         paths[name] = points
         contents = tuple((name, self._path_serials[name]) for name in paths)
-        layer = self._layer
         if layer is None or key != self._layer_key or contents != self._layer_contents:
             layer = self._render_layer(view, dpr, paths)
             self._layer_key, self._layer_contents = key, contents
+        self._layer_version = (self._paths_version, self._serial, names)
         return layer
 
     def _render_layer(self, view: View, dpr: float, paths: dict[str, FloatArray]) -> QPixmap:
