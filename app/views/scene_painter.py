@@ -377,7 +377,7 @@ class ScenePainter:
         # is not clipped again while the view stays (a still, selected path at every frame).
         self._clipped: dict[str, tuple[tuple, FloatArray, tuple[FloatArray, FloatArray]]] = {}
         self._camera_drawn: tuple[tuple, FloatArray, FloatArray, float, float] | None = None
-        self._models_batch: tuple[tuple, _ModelBatch] | None = None
+        self._models_batch: tuple[tuple, _ModelBatch, tuple] | None = None
         self._layer: QPixmap | None = None
         self._layer_key: tuple | None = None
         self._layer_contents: tuple = ()
@@ -1160,15 +1160,20 @@ class ScenePainter:
     def _model_batch(self, names: list[str], selected: str | None) -> _ModelBatch:
         """What drawing the models of these objects takes besides their poses (meshes, owners,
         base colours, axes), kept until one of their looks, the selection or the axes setting
-        changes: a played frame only places and sorts the triangles."""
+        changes (the looks are compared again only after an ``invalidate``: every edit of an
+        object calls it): a played frame only places and sorts the triangles."""
         objects = self.source.scene.objects
+        seen = (self._paths_version, tuple(names), selected, self.settings.axes)
+        cached = self._models_batch
+        if cached is not None and cached[2] == seen:
+            return cached[1]  # nothing invalidated since: the same looks
         looks = tuple(
             (k, o.model, o.colour, o.size) if (o := objects.get(k)) is not None else (k,)
             for k in names
         )
         key = (looks, selected, self.settings.axes)
-        cached = self._models_batch
         if cached is not None and cached[0] == key:
+            self._models_batch = (key, cached[1], seen)
             return cached[1]
         n = len(names)
         models = [objects[k].model if k in objects else "none" for k in names]
@@ -1200,7 +1205,7 @@ class ScenePainter:
             base_of=np.array([base_names.index(b) for b in bases], dtype=np.intp)[owner],
             axes=axes,
         )
-        self._models_batch = (key, batch)
+        self._models_batch = (key, batch, seen)
         return batch
 
     def _draw_shapes(
