@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, lru_cache
 from typing import Any, Protocol, cast
 
 import numpy as np
@@ -68,6 +68,7 @@ from core.scene import (
     Scene,
     SceneObject,
 )
+from core.timing import EaseTiming
 
 __all__ = [
     "AXIS_LENGTH",
@@ -235,7 +236,9 @@ def outlines_closed(obj: Any) -> bool:
     return bool(obj.shape is not None and obj.shape.closed)
 
 
+@lru_cache(maxsize=256)
 def _pen(color: str, alpha: float = 1.0) -> QPen:
+    """A 1-px cosmetic pen of color (a name or #rgb) at alpha, made once (painters copy it)."""
     return _make_pen(color, alpha)
 
 
@@ -308,16 +311,18 @@ def _meets(
     top: float,
     right: float,
     bottom: float,
-) -> bool:
-    """Whether the box (left, top, right, bottom), which lies in the cell ``columns``, meets a
-    label filed in ``cells`` (looked for in the cells it covers only)."""
+) -> tuple[float, float, float, float] | None:
+    """A label filed in ``cells`` that the box (left, top, right, bottom), which lies in the
+    cell ``columns``, meets (looked for in the cells it covers only), or None. A label meets a
+    box only where both are filed: in a cell the box covers."""
     rows = range(math.floor(top / _LABEL_CELL), math.floor(bottom / _LABEL_CELL) + 1)
     for i in columns:
         for j in rows:
-            for a, b, c, d in cells.get((i, j), ()):
+            for box in cells.get((i, j), ()):
+                a, b, c, d = box
                 if a < right and left < c and b < bottom and top < d:
-                    return True
-    return False
+                    return box
+    return None
 
 
 def draw_segments(painter: QPainter, a: FloatArray, b: FloatArray) -> None:
@@ -331,7 +336,8 @@ def draw_lines(painter: QPainter, lines: FloatArray) -> None:
     (no QPainterPath built; with a cosmetic pen the same pixels as a path of the segments)."""
     rows = np.ascontiguousarray(lines, dtype=np.float64)
     if rows.shape[0]:
-        first = cast(QLineF, shiboken6.wrapInstance(rows.ctypes.data, QLineF))  # views rows[0]
+        address = rows.__array_interface__["data"][0]  # (``rows.ctypes`` imports ctypes each call)
+        first = cast(QLineF, shiboken6.wrapInstance(address, QLineF))  # views rows[0]
         painter.drawLines(first, int(rows.shape[0]))
 
 
@@ -360,19 +366,23 @@ class ScenePainter:
         """The view of the last paint."""
         self._local_paths: dict[str, FloatArray | None] = {}
         self._local_ticks: dict[str, FloatArray | None] = {}
-        self._timing_local: dict[str, tuple[FloatArray, FloatArray, Any] | None] = {}
+        self._timing_local: dict[str, tuple[FloatArray, FloatArray, Any, FloatArray, Any] | None]
+        self._timing_local = {}
         self._timing_drawn: tuple[tuple, Any, TimingTicks] | None = None
         self._path_serials: dict[str, int] = {}
         self._serial = 0
         self._live_paths: set[str] = set()
+        self._edited_paths: set[str] = set()  # paths changed since the last paint
         # name → (view key, points, their clipped segments): a path that did not move or change
         # is not clipped again while the view stays (a still, selected path at every frame).
         self._clipped: dict[str, tuple[tuple, FloatArray, tuple[FloatArray, FloatArray]]] = {}
         self._camera_drawn: tuple[tuple, FloatArray, FloatArray, float, float] | None = None
-        self._models_batch: tuple[tuple, _ModelBatch] | None = None
+        self._models_batch: tuple[tuple, _ModelBatch, tuple] | None = None
         self._layer: QPixmap | None = None
         self._layer_key: tuple | None = None
         self._layer_contents: tuple = ()
+        self._layer_version: tuple = ()  # (paths version, path serial, node names) of it
+        self._paths_version = 0  # counts invalidate calls (what the layer's paths depend on)
         self._scales_key: tuple | None = None
         self._scales: dict[str, float] | None = None
         self._local_scales: dict[str, float] = {}
@@ -387,22 +397,27 @@ class ScenePainter:
         self.drawn_labels: dict[str, tuple[float, float, float, float]] = {}
         """Name → (left, top, right, bottom) of each label the last paint drew."""
         self._size = (1.0, 1.0)
+        self._small: tuple[QFont, QFont] | None = None
+        self._ease_rate: tuple[EaseTiming, FloatArray, FloatArray] | None = None
 
     # -- cached geometry ----------------------------------------------------------------------
 
     def invalidate(self, name: str | None) -> None:
         """Forget cached geometry: one object's path (name) or everything (None). A path that
         changed is drawn over the cached layer (not into it) until the layer is next redrawn."""
+        self._paths_version += 1
         if name is None:
             self._local_paths.clear()
             self._local_ticks.clear()
             self._timing_local.clear()
             self._live_paths.clear()
+            self._edited_paths.clear()
         else:
             self._local_paths.pop(name, None)
             self._local_ticks.pop(name, None)
             self._timing_local.pop(name, None)
             self._live_paths.add(name)
+            self._edited_paths.add(name)
         self.forget_scale(name)
         self.forget_bounds()
 
@@ -683,13 +698,29 @@ class ScenePainter:
             self._draw_axes_gizmo(painter, view)
         self.drawn_poses = {n: (np.array(p), q) for n, (p, q) in poses.items()}
         self.drawn_frame = frame
+        self._edited_paths.clear()
 
     def _layer_for(self, view: View, nodes: dict[str, Any], dpr: float) -> QPixmap:
         """The background, ground grid and still root paths as seen through ``view``, redrawn
-        only when the view, the size, the bounds, the selection or one of those paths changed."""
+        only when the view, the size, the bounds, the selection or one of those paths changed.
+        Redrawn anyway, it takes back every root path but those changed since the last paint
+        (a path being dragged, which may move the grid's bounds at any step, stays over it)."""
         key = (_view_key(view), dpr, self.grid_spec(), self.settings)
+        layer = self._layer
+        names = tuple(nodes)
+        if (
+            layer is not None
+            and key == self._layer_key
+            and self._layer_version
+            == (
+                self._paths_version,
+                self._serial,
+                names,
+            )
+        ):
+            return layer  # no path came, went or changed since: the same contents
         if key != self._layer_key:
-            self._live_paths.clear()  # redrawn anyway: every root path goes into the layer
+            self._live_paths &= self._edited_paths
         paths: dict[str, FloatArray] = {}
         if self.settings.paths:
             for name, obj in nodes.items():
@@ -698,10 +729,10 @@ class ScenePainter:
                     if points is not None:
                         paths[name] = points
         contents = tuple((name, self._path_serials[name]) for name in paths)
-        layer = self._layer
         if layer is None or key != self._layer_key or contents != self._layer_contents:
             layer = self._render_layer(view, dpr, paths)
             self._layer_key, self._layer_contents = key, contents
+        self._layer_version = (self._paths_version, self._serial, names)
         return layer
 
     def _render_layer(self, view: View, dpr: float, paths: dict[str, FloatArray]) -> QPixmap:
@@ -846,10 +877,13 @@ class ScenePainter:
                 painter.setPen(_pen(colour, 0.6))
                 draw_segments(painter, centre[mask] - across[mask], centre[mask] + across[mask])
 
-    def _timing_ticks_local(self, obj: Any) -> tuple[FloatArray, FloatArray, Any] | None:
+    def _timing_ticks_local(
+        self, obj: Any
+    ) -> tuple[FloatArray, FloatArray, Any, FloatArray, Any] | None:
         """(frames (F,), points (F, 3, 3): on the path at each frame and a little before and
-        after it along the path, in the parent's space, speed bins (F,)) of a timed path's
-        ticks, kept until the object or its timing changes; None without a timed path."""
+        after it along the path, in the parent's space, speed bins (F,), half lengths in pixels
+        (F,), the frames' order by bin (F,)) of a timed path's ticks, kept until the object or
+        its timing changes; None without a timed path."""
         if obj.name in self._timing_local:
             return self._timing_local[obj.name]
         out = None
@@ -870,13 +904,26 @@ class ScenePainter:
             offset = obj.parent_offset
             if not offset.is_identity:
                 points = offset.apply(points.reshape(-1, 3)).reshape(-1, 3, 3)
-            speed = np.abs(np.asarray(motion.speed(frames), dtype=np.float64))
+            speed = np.abs(self._speed(motion, frames))
             top = float(speed.max(initial=0.0))
             scaled = speed / top if top > 0.0 else np.zeros_like(speed)
             bins = np.clip((scaled * SPEED_BINS).astype(np.intp), 0, SPEED_BINS - 1)
-            out = (frames, points, bins)
+            half = np.where(np.round(frames) % 10 == 0, 2.0, 1.0) * TIMING_TICK_PIXELS
+            out = (frames, points, bins, half, np.argsort(bins, kind="stable"))
         self._timing_local[obj.name] = out
         return out
+
+    def _speed(self, motion: Any, frames: FloatArray) -> FloatArray:
+        """``motion.speed(frames)``: L · ds/dframe. An ease (immutable) keeps its ds/dframe at
+        these frames for the next motion with it: a path edit keeps the timing, not L."""
+        timing = motion.timing
+        if not isinstance(timing, EaseTiming):
+            return np.asarray(motion.speed(frames), dtype=np.float64)
+        kept = self._ease_rate
+        if kept is None or kept[0] is not timing or not np.array_equal(kept[1], frames):
+            rate = np.asarray(timing.evaluate(frames, 1), dtype=np.float64).reshape(frames.shape)
+            self._ease_rate = kept = (timing, frames, rate)
+        return kept[2] * motion.length  # as PathMotion.speed computes it
 
     def timing_ticks(self, view: View, frame: float) -> TimingTicks | None:
         """The selected object's timed-path ticks through view at frame (its parent's pose
@@ -886,7 +933,7 @@ class ScenePainter:
         local = None if obj is None else self._timing_ticks_local(obj)
         if obj is None or local is None:
             return None
-        frames, points, bins = local
+        frames, points, bins, half, by_bin = local
         poses = self.source.poses(frame)
         scales = self.world_scales(frame, self.nodes())
         carrier = None  # what places the ticks besides the view: the parent's pose
@@ -902,7 +949,6 @@ class ScenePainter:
         xy = xy.reshape(-1, 3, 2)
         along = xy[:, 2] - xy[:, 1]
         length = np.hypot(along[:, 0], along[:, 1])
-        half = np.where(np.round(frames) % 10 == 0, 2.0, 1.0) * TIMING_TICK_PIXELS
         with np.errstate(divide="ignore", invalid="ignore"):
             across = np.stack([-along[:, 1], along[:, 0]], axis=1) * (half / length)[:, None]
         across[~(length > 1e-9)] = np.nan  # seen end-on: no direction across
@@ -910,8 +956,8 @@ class ScenePainter:
         ends = np.empty((2 * frames.size, 2))
         ends[0::2], ends[1::2] = centres - across, centres + across
         rows = ends.reshape(-1, 4)
-        kept = np.flatnonzero(np.isfinite(rows).all(axis=1))
-        kept = kept[np.argsort(bins[kept], kind="stable")]
+        finite = np.all(np.isfinite(rows), axis=1)
+        kept = by_bin[finite[by_bin]]  # by colour, in frame order within one
         counts = np.bincount(bins[kept], minlength=SPEED_BINS)
         stops = np.cumsum(counts)
         batches = tuple(
@@ -1071,15 +1117,14 @@ class ScenePainter:
         # Each triangle's style (its object's base colour, its light, closed or not), the few
         # distinct ones made into a brush and pen once; then one draw per triangle, in depth order.
         base_names, base_of = batch.base_names, batch.base_of
-        shades, shade_of = np.unique(light, return_inverse=True)
-        codes, style = np.unique(
-            (base_of * 2 + closed) * shades.shape[0] + shade_of.reshape(-1), return_inverse=True
+        # A drawn triangle's style as one number: 2·(2·base + closed) + light, light in (0, 1].
+        kind = base_of[order] * 2 + closed[order]
+        _, first, style = np.unique(
+            kind * 2.0 + light[order], return_index=True, return_inverse=True
         )
         styles = []
-        for code in codes.tolist():
-            b, face = divmod(code // shades.shape[0], 2)
-            shade = float(shades[code % shades.shape[0]])
-            base = base_names[b]
+        for t in order[first].tolist():
+            base, face, shade = base_names[base_of[t]], closed[t], float(light[t])
             # A closed model's faces are outlined in their own shade: a solid, not a wireframe.
             outline = _face_outline(base, shade) if face else _model_outline(base)
             styles.append((_model_brush(base, shade), outline))
@@ -1087,7 +1132,7 @@ class ScenePainter:
         corners = fn.ndarray_from_qpolygonf(polygon)
         last = -1
         drawn = xy[order]
-        for t, k in enumerate(style.reshape(-1)[order].tolist()):
+        for t, k in enumerate(style.reshape(-1).tolist()):
             if k != last:
                 last = k
                 painter.setBrush(styles[k][0])
@@ -1115,15 +1160,20 @@ class ScenePainter:
     def _model_batch(self, names: list[str], selected: str | None) -> _ModelBatch:
         """What drawing the models of these objects takes besides their poses (meshes, owners,
         base colours, axes), kept until one of their looks, the selection or the axes setting
-        changes: a played frame only places and sorts the triangles."""
+        changes (the looks are compared again only after an ``invalidate``: every edit of an
+        object calls it): a played frame only places and sorts the triangles."""
         objects = self.source.scene.objects
+        seen = (self._paths_version, tuple(names), selected, self.settings.axes)
+        cached = self._models_batch
+        if cached is not None and cached[2] == seen:
+            return cached[1]  # nothing invalidated since: the same looks
         looks = tuple(
             (k, o.model, o.colour, o.size) if (o := objects.get(k)) is not None else (k,)
             for k in names
         )
         key = (looks, selected, self.settings.axes)
-        cached = self._models_batch
         if cached is not None and cached[0] == key:
+            self._models_batch = (key, cached[1], seen)
             return cached[1]
         n = len(names)
         models = [objects[k].model if k in objects else "none" for k in names]
@@ -1155,7 +1205,7 @@ class ScenePainter:
             base_of=np.array([base_names.index(b) for b in bases], dtype=np.intp)[owner],
             axes=axes,
         )
-        self._models_batch = (key, batch)
+        self._models_batch = (key, batch, seen)
         return batch
 
     def _draw_shapes(
@@ -1227,9 +1277,15 @@ class ScenePainter:
             right = left + advance
             near_left, near_right = left - _LABEL_GAP, right + _LABEL_GAP  # never run together
             columns = range(floor(near_left / _LABEL_CELL), floor(near_right / _LABEL_CELL) + 1)
+            met = None
             for _ in range(LABEL_NUDGES):
-                if not _meets(cells, columns, near_left, top, near_right, top + line):
-                    break
+                bottom = top + line
+                # The label met last still meets this place if it reaches below it (it is
+                # across it already): then no other need be looked for.
+                if met is None or not (met[1] < bottom and top < met[3]):
+                    met = _meets(cells, columns, near_left, top, near_right, bottom)
+                    if met is None:
+                        break
                 top += line
             else:
                 continue  # crowded out: a pile of names is unreadable anyway
@@ -1255,9 +1311,14 @@ class ScenePainter:
         return static
 
     def _small_font(self) -> QFont:
-        font = QFont(self.font)
-        font.setPointSizeF(max(7.0, font.pointSizeF() - 1.0))
-        return font
+        """The names' and axis letters' font: ``font`` a point smaller (made again only when
+        ``font`` changed)."""
+        kept = self._small
+        if kept is None or kept[0] != self.font:
+            font = QFont(self.font)
+            font.setPointSizeF(max(7.0, font.pointSizeF() - 1.0))
+            self._small = kept = (QFont(self.font), font)
+        return kept[1]
 
     def _draw_hud(self, painter: QPainter, frame: float, camera: Any) -> None:
         """The caption (the camera looked through, or "Perspective") and the frame number."""
