@@ -1807,17 +1807,31 @@ class Document(QObject):
         one undo step "Run script NAME" (the scene before and after). A ``ScriptError`` (its
         traceback; a non-zero ``sys.exit`` too) or a ValueError (what is wrong with the result,
         a line each) leaves the document as it was. Returns whether the scene changed."""
-        from app.scripting import ScriptError, checked_script_result, run_script
+        from app.scripting import ScriptError, run_script
+
+        script, before, scene = self.prepare_script(path)
+        try:
+            result = run_script(script, scene)
+        except SystemExit as error:  # a non-zero exit code: the script gave up
+            raise ScriptError([f"the script exited with {error.code!r}\n"]) from error
+        return self.finish_script(script, before, result)
+
+    def prepare_script(self, path: str | PathLike[str]) -> tuple[str, dict[str, Any], Scene]:
+        """``run_script``'s first half: live edits committed, the script's path, the scene as it
+        is (to compare the result with) and the copy the script runs on (in a worker thread,
+        as the Script dock runs it, the document waiting; ``finish_script`` takes the result)."""
         from core.scene_io import scene_to_dict
 
         for edit in list(self._live):
             edit.commit()
-        script = os.fspath(path)
-        before = scene_to_dict(self._scene)
-        try:
-            result = run_script(script, copy.deepcopy(self._scene))
-        except SystemExit as error:  # a non-zero exit code: the script gave up
-            raise ScriptError([f"the script exited with {error.code!r}\n"]) from error
+        return os.fspath(path), scene_to_dict(self._scene), copy.deepcopy(self._scene)
+
+    def finish_script(self, script: str, before: dict[str, Any], result: Any) -> bool:
+        """``run_script``'s second half: the scene the script left, checked (a ValueError, a line
+        a problem), made the document's scene as one undo step; whether it changed anything."""
+        from app.scripting import checked_script_result
+        from core.scene_io import scene_to_dict
+
         problems = checked_script_result(result, script)
         if problems:
             raise ValueError("\n".join(problems))

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from core.scene import Scene
 
-__all__ = ["ScriptError", "checked_script_result", "problem_line", "run_script"]
+__all__ = ["ScriptError", "ScriptStopped", "checked_script_result", "problem_line", "run_script"]
 
 
 def problem_line(file: str, json_path: str, reason: str) -> str:
@@ -30,6 +30,10 @@ class ScriptError(Exception):
     def __init__(self, lines: list[str]) -> None:
         self.lines = lines
         super().__init__("".join(lines))
+
+
+class ScriptStopped(Exception):
+    """Raised inside a running script to stop it (the Script dock's Stop)."""
 
 
 def _script_traceback(error: BaseException, script: str) -> list[str]:
@@ -71,7 +75,7 @@ def run_script(script: str, scene: Scene) -> Any:
     except SystemExit as error:
         if error.code not in (None, 0):
             raise
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ScriptStopped):
         raise
     except BaseException as error:
         raise ScriptError(_script_traceback(error, script)) from error

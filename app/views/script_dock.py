@@ -7,23 +7,32 @@ with an error or leaves a scene that is not valid leaves the document as it was.
 prints (stdout and stderr) is shown below it, then its traceback (with the script's own file and
 line) or the problems of its result. The file is read again at each run, so an edit in another
 editor is what the next click runs; the text shown is the file as last opened or run.
+
+The script runs in a thread of its own: one that runs long shows a "Running…" box whose Stop
+ends it (a runaway loop no longer freezes the editor for good), the scene left as it was.
 """
 
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import io
+import sys
+import threading
+import time
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QEventLoop, Qt
 from PySide6.QtGui import QFont, QFontDatabase
 from PySide6.QtWidgets import (
+    QApplication,
     QFileDialog,
     QHBoxLayout,
     QLabel,
     QLayout,
     QPlainTextEdit,
+    QProgressDialog,
     QPushButton,
     QSizePolicy,
     QSplitter,
@@ -36,13 +45,72 @@ from app import theme
 if TYPE_CHECKING:
     from app.document import Document
 
-__all__ = ["ScriptDock"]
+__all__ = ["QUIET_SECONDS", "ScriptDock", "ScriptWorker"]
 
 _MAX_OUTPUT = 200_000  # characters of output kept (a script printing in a loop stays readable)
 
 
 def _fixed_font() -> QFont:
     return QFontDatabase.systemFont(QFontDatabase.SystemFont.FixedFont)
+
+
+QUIET_SECONDS = 0.3
+"""A script still running after this long shows the Running box (a quick one never does)."""
+
+
+class ScriptWorker(threading.Thread):
+    """``app.scripting.run_script`` in a thread of its own; ``stop`` raises ``ScriptStopped``
+    in it (at its next Python step, again until it ends: a script may catch one)."""
+
+    def __init__(self, script: str, scene: Any) -> None:
+        super().__init__(name="inbetweener-script", daemon=True)
+        self._script, self._scene = script, scene
+        self._result: Any = None
+        self._error: BaseException | None = None
+        self._stopping = False
+        self._asked = 0.0  # when ScriptStopped was last raised in it
+
+    def run(self) -> None:
+        from app.scripting import ScriptError, run_script
+
+        saved_path, saved_argv = list(sys.path), list(sys.argv)
+        try:
+            self._result = run_script(self._script, self._scene)
+        except SystemExit as error:  # a non-zero exit code: the script gave up
+            self._error = ScriptError([f"the script exited with {error.code!r}\n"])
+        except BaseException as error:  # handed to the waiting thread (``outcome``)
+            self._error = error
+        finally:  # (a stop may land in run_script's own restoring)
+            sys.path[:], sys.argv[:] = saved_path, saved_argv
+
+    def stop(self) -> None:
+        """Ask the script to stop (``ScriptStopped`` raised in its thread)."""
+        from app.scripting import ScriptStopped
+
+        self._stopping = True
+        ident = self.ident
+        if ident is not None and self.is_alive():
+            self._asked = time.monotonic()
+            ctypes.pythonapi.PyThreadState_SetAsyncExc(
+                ctypes.c_ulong(ident), ctypes.py_object(ScriptStopped)
+            )
+
+    def join(self, timeout: float | None = None) -> None:
+        """Wait for the script (at most timeout seconds); after ``stop``, ask again each half
+        second it goes on (a script may catch the first)."""
+        super().join(timeout)
+        if self._stopping and self.is_alive() and time.monotonic() - self._asked > 0.5:
+            self.stop()
+
+    def outcome(self) -> Any:
+        """The scene the script left; or its error raised (``ScriptStopped`` if stopped)."""
+        from app.scripting import ScriptStopped
+
+        if self._stopping and not isinstance(self._error, ScriptStopped):
+            self._error = ScriptStopped()  # stopped, whatever it did after the request
+        if self._error is not None:
+            raise self._error
+        return self._result
 
 
 class ScriptDock(QWidget):
@@ -52,6 +120,10 @@ class ScriptDock(QWidget):
         super().__init__(parent)
         self._document = document
         self._path: Path | None = None
+        self.worker: ScriptWorker | None = None
+        """The script running now, or None."""
+        self.running_box: QProgressDialog | None = None
+        """The Running box with its Stop while a script runs past ``QUIET_SECONDS``."""
         self.open_button = QPushButton("Open…")
         self.open_button.setToolTip("Choose a Python script to run on the scene")
         self.open_button.clicked.connect(self._choose)
@@ -127,11 +199,15 @@ class ScriptDock(QWidget):
 
     def run(self) -> bool:
         """Run the script on the current scene (the Run button): its output and any error are
-        shown; returns whether the scene changed (a failure changes nothing)."""
-        from app.scripting import ScriptError
+        shown; returns whether the scene changed (a failure, or Stop, changes nothing).
+
+        The script runs in a worker thread on a copy of the scene; one still running after
+        ``QUIET_SECONDS`` shows a window-modal "Running…" box whose Stop ends it (the editor
+        repaints meanwhile, and takes no edit that the script's result would overwrite)."""
+        from app.scripting import ScriptError, ScriptStopped
 
         path = self._path
-        if path is None:
+        if path is None or self.worker is not None:
             return False
         with contextlib.suppress(OSError, UnicodeDecodeError):
             self.source.setPlainText(path.read_text("utf-8"))
@@ -139,8 +215,14 @@ class ScriptDock(QWidget):
         failure = None
         changed = False
         try:
+            script, before, scene = self._document.prepare_script(path)
             with contextlib.redirect_stdout(captured), contextlib.redirect_stderr(captured):
-                changed = self._document.run_script(path)
+                result = self._run_in_worker(script, scene, path.name)
+            changed = self._document.finish_script(script, before, result)
+        except ScriptStopped:
+            self._show(captured.getvalue())
+            self._say(f"{path.name} was stopped: the scene is unchanged", error=True)
+            return False
         except ScriptError as error:
             failure = "".join(error.lines)
         except (OSError, ValueError) as error:
@@ -156,6 +238,39 @@ class ScriptDock(QWidget):
         else:
             self._say(f"Ran {path.name}: the scene did not change")
         return changed
+
+    def stop(self) -> None:
+        """Stop the running script (the Running box's Stop): it raises ``ScriptStopped`` at
+        its next Python step; nothing it did is kept."""
+        if self.worker is not None:
+            self.worker.stop()
+
+    def _run_in_worker(self, script: str, scene: Any, name: str) -> Any:
+        """What the script leaves in ``scene``, run in a worker thread while this one waits
+        (repainting, behind a window-modal box with Stop, once ``QUIET_SECONDS`` have passed)."""
+        worker = self.worker = ScriptWorker(script, scene)
+        try:
+            worker.start()
+            worker.join(QUIET_SECONDS)
+            if worker.is_alive():
+                self._say(f"Running {name}…")
+                box = self.running_box = QProgressDialog(f"Running {name}…", "Stop", 0, 0, self)
+                box.setWindowTitle("Script")
+                box.setWindowModality(Qt.WindowModality.WindowModal)
+                box.setMinimumDuration(0)
+                box.canceled.connect(self.stop)
+                box.show()
+                while worker.is_alive():
+                    QApplication.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 20)
+                    worker.join(0.02)
+                box.canceled.disconnect(self.stop)
+                box.close()
+                box.deleteLater()
+                self.running_box = None
+            worker.join()
+        finally:
+            self.worker = None
+        return worker.outcome()
 
     def _show(self, text: str) -> None:
         if len(text) > _MAX_OUTPUT:

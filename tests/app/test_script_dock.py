@@ -7,10 +7,11 @@ import textwrap
 from pathlib import Path
 
 import pytest
-from PySide6.QtCore import Qt
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtWidgets import QProgressDialog, QPushButton
 
 from app.document import Document
-from app.views.script_dock import ScriptDock
+from app.views.script_dock import QUIET_SECONDS, ScriptDock
 from core.scene import Scene, SceneObject
 from core.scene_io import scene_to_dict
 from core.track import Track
@@ -195,3 +196,54 @@ def test_the_main_window_has_the_script_dock(main_window):
     window = main_window()
     assert isinstance(window.views["script"], ScriptDock)
     assert window.docks["script"].objectName() == "script_dock"
+
+
+RUNAWAY = """\
+scene.objects["box"].scale = 3.0
+print("looping")
+while True:
+    pass
+"""
+
+
+def test_a_runaway_script_shows_the_running_box_and_stop_ends_it_changing_nothing(
+    dock, qtbot, tmp_path
+):
+    """A script still running after QUIET_SECONDS shows a window-modal Running box; the editor
+    keeps painting (a timer of this thread ticks meanwhile); clicking Stop ends the script at
+    its next step, and the scene is as before, no undo step, the dock ready to run again."""
+    widget, document = dock
+    before = scene_to_dict(document.scene)
+    widget.open_script(_script(tmp_path, "runaway.py", RUNAWAY))
+    ticks: list[int] = []
+    timer = QTimer()
+    timer.timeout.connect(lambda: ticks.append(1))
+    timer.start(20)
+    clicked: list[bool] = []
+
+    def press_stop() -> None:
+        box = widget.running_box
+        if box is None:
+            QTimer.singleShot(50, press_stop)
+            return
+        assert box.isVisible() and box.windowModality() == Qt.WindowModality.WindowModal
+        stop = box.findChild(QPushButton)
+        qtbot.mouseClick(stop, Qt.MouseButton.LeftButton)
+        clicked.append(True)
+
+    QTimer.singleShot(int(1000 * QUIET_SECONDS) + 300, press_stop)
+    assert widget.run() is False
+    timer.stop()
+    assert clicked and len(ticks) >= 5  # the GUI thread ran its events while the script ran
+    assert widget.worker is None and widget.running_box is None
+    assert "stopped" in widget.status.text() and "looping" in widget.output.toPlainText()
+    assert scene_to_dict(document.scene) == before and document.undo_stack.count() == 0
+    widget.open_script(_script(tmp_path, "add_ball.py", ADD_BALL))
+    assert widget.run() is True  # ready again
+
+
+def test_a_quick_script_shows_no_running_box(dock, tmp_path):
+    widget, _ = dock
+    widget.open_script(_script(tmp_path, "add_ball.py", ADD_BALL))
+    assert widget.run() is True
+    assert widget.findChildren(QProgressDialog) == []
