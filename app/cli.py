@@ -413,6 +413,33 @@ def bake_data(scene: Scene, frames: np.ndarray) -> dict[str, Any]:
     return {"fps": scene.fps, "frames": frames, "objects": objects, "tracks": tracks}
 
 
+def non_finite_bake(data: Mapping[str, Any]) -> list[tuple[str, str]]:
+    """(JSON path, reason) of each baked array holding a value that is not finite (neither a
+    JSON nor a CSV bake can hold one): the first such frame named. A speed is infinite where
+    its timing's distance-time curve is vertical (a circ ease's end, or its middle in-out)."""
+    import numpy as np
+
+    frames = np.asarray(data["frames"], dtype=np.float64)
+    arrays = [
+        (f"objects.{name}.{field}", values)
+        for name, baked in data["objects"].items()
+        for field, values in baked.items()
+    ]
+    arrays += [(f"tracks.{key}", values) for key, values in data["tracks"].items()]
+    problems = []
+    for place, values in arrays:
+        rows = np.asarray(values, dtype=np.float64).reshape(frames.size, -1)
+        bad = ~np.isfinite(rows).all(axis=1)
+        if bad.any():
+            i = int(np.argmax(bad))
+            value = float(rows[i][~np.isfinite(rows[i])][0])
+            reason = f"{value!r} at frame {frames[i]:g}: a bake holds finite numbers only"
+            if place.endswith(".speed"):
+                reason += " (the timing's distance-time curve is vertical there: a circ ease)"
+            problems.append((place, reason))
+    return problems
+
+
 def _json(value: Any, pad: str = "") -> str:
     """Mappings one entry per line (indented), arrays and numbers on one line each."""
     import json
@@ -502,6 +529,9 @@ def _run_bake(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     last = scene_last if last is None else last
     frames = bake_frames(first, last, args.step)
     data = bake_data(scene, frames)
+    problems = non_finite_bake(data)
+    if problems:
+        raise InputError(_problem_line(args.scene, p, r) for p, r in problems)
     text = format_bake_csv(data) if args.format == "csv" else format_bake_json(data)
     if args.output == "-":
         out.write(text)

@@ -778,3 +778,35 @@ def test_a_file_name_that_is_not_utf8_is_printed_escaped_as_utf8(command, locale
     assert result.returncode == 0, result.stderr
     text = result.stdout.decode("utf-8")  # raises if any byte is not UTF-8
     assert "sc\\udcffene.json" in text
+
+
+def _vertical_ease_scene(tmp_path: Path) -> Path:
+    """An object whose track timing eases in with circ to frame 1: its distance-time curve is
+    vertical there, so its speed at frame 1 is infinite."""
+    from core.scene_io import save_scene
+    from core.timing import PathMotion, TrackTiming
+    from core.track import Track
+
+    path = make_path("natural", [[0.0, 0.0, 0.0], [1.0, 0.5, 0.25]])
+    timing = TrackTiming(Track.from_keys([0.0, 1.0], [0.0, 1.0], ["circ-in", "constant"]))
+    scene = Scene(
+        frame_range=(0.0, 10.0), objects=[SceneObject("o0", position=PathMotion(path, timing))]
+    )
+    target = tmp_path / "vertical.json"
+    save_scene(scene, target)
+    return target
+
+
+@pytest.mark.parametrize("form", ["json", "csv"])
+def test_a_bake_with_an_infinite_speed_is_refused_naming_the_place_and_frame(
+    tmp_path, capsys, form
+):
+    """Neither format can hold inf: the bake is bad input naming the value, its place and its
+    frame (it was an internal error); frames that avoid it bake."""
+    scene = _vertical_ease_scene(tmp_path)
+    code, out, err = _run(["bake", str(scene), "--format", form], capsys)
+    assert code == 2 and out == ""
+    assert f"{scene}: objects.o0.speed: inf at frame 1: a bake holds finite numbers only" in err
+    assert "internal error" not in err
+    code, out, _ = _run(["bake", str(scene), "--frames", "2:10", "--format", form], capsys)
+    assert code == 0 and out
