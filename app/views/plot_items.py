@@ -218,7 +218,73 @@ class PointGestures:
         self._on_click(index, modifiers_of(ev.modifiers()))
 
 
-class DragPoints(PointGestures, pg.ScatterPlotItem):
+_COORDINATE_LIMIT = 2.0**30
+"""Device coordinates are clipped to ± this before Qt draws them (as pyqtgraph does)."""
+
+
+class LeanScatter(pg.ScatterPlotItem):
+    """A scatter item whose usual paint (symbols of a fixed pixel size from the symbol atlas)
+    runs a few array operations instead of pyqtgraph's general ones.
+
+    It draws the very fragments pyqtgraph's paint draws (the same device coordinates, bit for
+    bit, the same atlas rectangles) for the points whose symbols can reach the view box, which
+    clips its items; any other case (scaled symbols, no atlas, an export, a new pixel ratio) is
+    pyqtgraph's own paint.
+    """
+
+    def paint(self, p: Any, option: Any, widget: Any) -> None:
+        """Draw the visible points' symbols from the atlas in one ``drawPixmapFragments``."""
+        opts = self.opts
+        atlas = self.fragmentAtlas
+        plain = opts["pxMode"] is True and opts["useCache"] and opts["compositionMode"] is None
+        if (
+            not plain
+            or self._exportOpts is not False
+            or widget is None
+            or widget.devicePixelRatioF() != atlas.devicePixelRatio()
+        ):
+            super().paint(p, option, widget)
+            return
+        data = self.data
+        if len(data) == 0:
+            return
+        t = p.transform()
+        x, y = data["x"], data["y"]
+        with np.errstate(invalid="ignore", over="ignore"):  # NaN and inf points draw nothing
+            dx = np.clip(t.m11() * x + t.m21() * y + t.m31(), -_COORDINATE_LIMIT, _COORDINATE_LIMIT)
+            dy = np.clip(t.m12() * x + t.m22() * y + t.m32(), -_COORDINATE_LIMIT, _COORDINATE_LIMIT)
+        rects = data["sourceRect"]
+        view = self.viewRect()
+        if view is None:
+            shown = data["visible"]
+        else:
+            # Conservative: a symbol reaching into the view by any part of a pixel is drawn (the
+            # view box clips the rest); one wholly outside draws nothing either way.
+            box = t.mapRect(view)
+            dpr = atlas.devicePixelRatio()
+            reach = (np.maximum(rects["w"], rects["h"]) / (2.0 * dpr)) * 1.5 + 1.0
+            with np.errstate(invalid="ignore"):
+                shown = (
+                    data["visible"]
+                    & (dx + reach > box.left())
+                    & (dx - reach < box.right())
+                    & (dy + reach > box.top())
+                    & (dy - reach < box.bottom())
+                )
+        dx, dy, rects = dx[shown], dy[shown], rects[shown]  # (a copy: the rectangles contiguous)
+        p.resetTransform()
+        dpr = atlas.devicePixelRatio()
+        fragments = self._pixmapFragments
+        fragments.resize(rects.size)
+        frags = fragments.ndarray()
+        frags[:, 0] = dx
+        frags[:, 1] = dy
+        frags[:, 2:6] = np.frombuffer(rects, dtype=int).reshape((-1, 4))
+        frags[:, 6:10] = [1 / dpr, 1 / dpr, 0.0, 1.0]  # scale x, scale y, rotation, opacity
+        p.drawPixmapFragments(*fragments.drawargs(), atlas.pixmap)
+
+
+class DragPoints(PointGestures, LeanScatter):
     """Scatter points that report drags and clicks on a point by its index (``PointGestures``)."""
 
     def index_at(self, pos: QPointF) -> int | None:

@@ -19,6 +19,7 @@ from app.views.cursor_items import FrameCursor
 from app.views.plot_items import (
     DragLine,
     DragPoints,
+    LeanScatter,
     LineCallback,
     PointsCallback,
     cosmetic_pen,
@@ -150,7 +151,7 @@ class EaseLayers:
             FrameCursor(plot.getViewBox(), cosmetic_pen(theme.ACCENT), z=20.0)
             for plot in (distance_plot, speed_plot)
         ]
-        self.peak = pg.ScatterPlotItem(
+        self.peak = LeanScatter(
             size=8, symbol="o", pen=pg.mkPen(theme.BACKGROUND), brush=pg.mkBrush(theme.SELECTION)
         )
         speed_plot.addItem(self.peak)

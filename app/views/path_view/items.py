@@ -22,6 +22,7 @@ from app.views.path_view.geometry import SPEED_BINS, ControlLayout
 from app.views.plot_items import (
     ClickCallback,
     DragPoints,
+    LeanScatter,
     PointerDrag,
     PointGestures,
     PointsCallback,
@@ -38,7 +39,7 @@ TICK_COLOUR = "#b8bcc4"
 EQUAL_COLOUR = theme.CHANNEL_COLORS[0]
 
 
-class Marker(pg.ScatterPlotItem):
+class Marker(LeanScatter):
     """A marker drawn over the control points that lets clicks through to them."""
 
     def mouseClickEvent(self, ev: Any) -> None:
