@@ -250,36 +250,34 @@ class LeanScatter(pg.ScatterPlotItem):
             return
         t = p.transform()
         x, y = data["x"], data["y"]
-        with np.errstate(invalid="ignore", over="ignore"):  # NaN and inf points draw nothing
-            dx = np.clip(t.m11() * x + t.m21() * y + t.m31(), -_COORDINATE_LIMIT, _COORDINATE_LIMIT)
-            dy = np.clip(t.m12() * x + t.m22() * y + t.m32(), -_COORDINATE_LIMIT, _COORDINATE_LIMIT)
         rects = data["sourceRect"]
+        dpr = atlas.devicePixelRatio()
         view = self.viewRect()
-        if view is None:
+        limit = _COORDINATE_LIMIT
+        with np.errstate(invalid="ignore", over="ignore"):  # NaN and inf points draw nothing
+            # np.clip's result, as pyqtgraph clips them (min of max: the same for NaN and inf)
+            dx = np.minimum(np.maximum(t.m11() * x + t.m21() * y + t.m31(), -limit), limit)
+            dy = np.minimum(np.maximum(t.m12() * x + t.m22() * y + t.m32(), -limit), limit)
             shown = data["visible"]
-        else:
-            # Conservative: a symbol reaching into the view by any part of a pixel is drawn (the
-            # view box clips the rest); one wholly outside draws nothing either way.
-            box = t.mapRect(view)
-            dpr = atlas.devicePixelRatio()
-            reach = (np.maximum(rects["w"], rects["h"]) / (2.0 * dpr)) * 1.5 + 1.0
-            with np.errstate(invalid="ignore"):
+            if view is not None:
+                # Conservative: a symbol reaching into the view by any part of a pixel is drawn
+                # (the view box clips the rest); one wholly outside draws nothing either way.
+                box = t.mapRect(view)
+                reach = np.maximum(rects["w"], rects["h"]) * (0.75 / dpr) + 1.0
+                centre = box.center()
                 shown = (
-                    data["visible"]
-                    & (dx + reach > box.left())
-                    & (dx - reach < box.right())
-                    & (dy + reach > box.top())
-                    & (dy - reach < box.bottom())
+                    shown
+                    & (np.abs(dx - centre.x()) < reach + 0.5 * box.width())
+                    & (np.abs(dy - centre.y()) < reach + 0.5 * box.height())
                 )
         dx, dy, rects = dx[shown], dy[shown], rects[shown]  # (a copy: the rectangles contiguous)
         p.resetTransform()
-        dpr = atlas.devicePixelRatio()
         fragments = self._pixmapFragments
         fragments.resize(rects.size)
         frags = fragments.ndarray()
         frags[:, 0] = dx
         frags[:, 1] = dy
-        frags[:, 2:6] = np.frombuffer(rects, dtype=int).reshape((-1, 4))
+        frags[:, 2:6] = rects.view(np.int64).reshape(-1, 4)
         frags[:, 6:10] = [1 / dpr, 1 / dpr, 0.0, 1.0]  # scale x, scale y, rotation, opacity
         p.drawPixmapFragments(*fragments.drawargs(), atlas.pixmap)
 
