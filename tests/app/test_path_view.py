@@ -351,6 +351,23 @@ def test_tick_geometry_is_perpendicular_to_the_path():
     np.testing.assert_array_equal(one, [[0, 0], [0, -0.5], [1, 0], [1, -0.5]])
 
 
+def test_unit_directions_divide_each_row_by_its_length_with_or_without_zero_rows():
+    rng = np.random.default_rng(7)
+    vectors = rng.normal(size=(500, 2)) * rng.uniform(1e-6, 1e6, (500, 1))
+    with_zeros = vectors.copy()
+    with_zeros[[0, 17, 499]] = 0.0
+    for rows in (vectors, with_zeros):
+        norm = np.hypot(rows[:, 0], rows[:, 1])
+        directions = unit_directions(rows)
+        kept = norm > 0.0
+        np.testing.assert_array_equal(directions[kept], rows[kept] / norm[kept, np.newaxis])
+    np.testing.assert_array_equal(
+        unit_directions(with_zeros)[[0, 17, 499]],
+        with_zeros[[1, 18, 498]] / np.hypot(*with_zeros[[1, 18, 498]].T)[:, np.newaxis],
+    )
+    assert unit_directions(np.zeros((0, 2))).shape == (0, 2)
+
+
 def test_speed_along_the_path_matches_the_timing():
     scene = Scene.load(EXAMPLES / "accelerate_then_stop.json")
     motion = scene.objects["puck"].position

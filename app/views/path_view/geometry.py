@@ -108,6 +108,8 @@ def unit_directions(vectors: FloatArray) -> FloatArray:
     """Rows normalised to unit length; zero rows take the nearest non-zero row's direction."""
     norm = np.hypot(vectors[:, 0], vectors[:, 1])
     good = norm > 1e-12 * max(float(norm.max(initial=0.0)), 1e-300)
+    if good.all():  # the usual case: every row divided as below, without gathering them
+        return vectors / norm[:, np.newaxis]
     out = np.zeros_like(vectors)
     if not good.any():
         out[:, 0] = 1.0
