@@ -17,15 +17,20 @@ from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QEvent, QKeyCombination, QObject, QPointF, QSize, Qt
+from PySide6.QtCore import QEvent, QKeyCombination, QObject, QPointF, QRect, QRectF, QSize, Qt
 from PySide6.QtGui import (
+    QAbstractTextDocumentLayout,
     QAction,
     QFont,
     QFontMetrics,
     QKeyEvent,
     QKeySequence,
+    QPainter,
+    QPaintEvent,
+    QPalette,
     QPen,
     QTextDocument,
+    QTextOption,
 )
 from PySide6.QtWidgets import (
     QGraphicsItem,
@@ -347,6 +352,11 @@ class SteadyLabel(QLabel):
     Its size is fixed and only grows with a longer text (or shrinks for a much shorter one), so
     a new value repaints the label alone: a QLabel free to resize asks the whole window for a
     new layout on every text, which costs milliseconds a drag step does not have.
+
+    One document of its own measures each text and draws it, laid out as QLabel lays out its
+    rich text (the label's font and alignment, no wrapping, no margin, the contents' width) and
+    painted as QLabel paints it (the same pixels, tested): a new value is parsed and laid out
+    once, not once to measure it and again in QLabel's own document to paint it.
     """
 
     def __init__(self, *args: Any) -> None:
@@ -354,9 +364,14 @@ class SteadyLabel(QLabel):
         # Opaque: a new value repaints the label alone, not the dock behind it (whose title
         # bar the style redraws at a cost).
         self.setAutoFillBackground(True)
-        self._measure = QTextDocument(self)  # lays each text out to measure it, reused
-        self._measure.setDocumentMargin(0.0)
-        self._measure_font: QFont | None = None  # the font given to it last (setting it costs)
+        self._document = QTextDocument(self)  # measures and draws each text, reused
+        self._document.setDocumentMargin(0.0)
+        self._document.setUndoRedoEnabled(False)
+        # What the document was given last (setting any of them again costs a layout).
+        self._document_font: QFont | None = None
+        self._document_alignment: Qt.AlignmentFlag | None = None
+        self._document_width: int | None = None
+        self._document_text: tuple[str, Qt.TextFormat] | None = None
 
     def setText(self, text: str) -> None:
         """Show ``text``; resize only if it no longer fits or fills well under SHRINK_BELOW."""
@@ -372,21 +387,69 @@ class SteadyLabel(QLabel):
 
     def natural_size(self) -> QSize:
         """The room the text needs on one line (a fixed size makes QLabel's own hint that)."""
-        document = self._measure
-        font = self.font()
-        if font != self._measure_font:
-            document.setDefaultFont(font)
-            self._measure_font = font
-        if self.textFormat() == Qt.TextFormat.PlainText:
-            document.setPlainText(self.text())
-        else:
-            document.setHtml(self.text())
+        document = self._laid_out()
         margins = self.contentsMargins()
         extra = 2 * max(self.margin(), 0)
         width = math.ceil(document.idealWidth()) + margins.left() + margins.right() + extra
         text_height = max(math.ceil(document.size().height()), self.fontMetrics().height())
         height = text_height + margins.top() + margins.bottom() + extra
         return QSize(width, height)
+
+    def _text_rect(self) -> QRect:
+        """The contents rectangle less the label's margin (where QLabel lays its text out)."""
+        margin = self.margin()
+        return self.contentsRect().adjusted(margin, margin, -margin, -margin)
+
+    def _laid_out(self) -> QTextDocument:
+        """The document holding the text, laid out at the label's width as QLabel lays it."""
+        document = self._document
+        font = self.font()
+        if font != self._document_font:
+            document.setDefaultFont(font)
+            self._document_font = font
+        alignment = self.alignment()
+        if alignment != self._document_alignment:
+            option = document.defaultTextOption()
+            option.setAlignment(alignment)
+            option.setWrapMode(QTextOption.WrapMode.ManualWrap)
+            document.setDefaultTextOption(option)
+            self._document_alignment = alignment
+        width = self._text_rect().width()
+        if width != self._document_width:
+            document.setTextWidth(width)
+            self._document_width = width
+        shown = (self.text(), self.textFormat())
+        if shown != self._document_text:
+            if shown[1] == Qt.TextFormat.PlainText:
+                document.setPlainText(shown[0])
+            else:
+                document.setHtml(shown[0])
+            self._document_text = shown
+        return document
+
+    def paintEvent(self, _event: QPaintEvent) -> None:
+        """Draw the text from the label's own document, placed and coloured as QLabel does."""
+        document = self._laid_out()
+        painter = QPainter(self)
+        self.drawFrame(painter)
+        rect = self._text_rect()
+        alignment = self.alignment()
+        height = document.documentLayout().documentSize().height()
+        offset = 0.0
+        if alignment & Qt.AlignmentFlag.AlignVCenter:
+            offset = max((rect.height() - height) / 2, 0.0)
+        elif alignment & Qt.AlignmentFlag.AlignBottom:
+            offset = max(rect.height() - height, 0.0)
+        placed = QRectF(rect.x(), rect.y() + offset, rect.width(), rect.height()).toAlignedRect()
+        context = QAbstractTextDocumentLayout.PaintContext()
+        palette = self.palette()
+        if self.foregroundRole() != QPalette.ColorRole.Text and self.isEnabled():
+            palette.setColor(QPalette.ColorRole.Text, palette.color(self.foregroundRole()))
+        context.palette = palette
+        painter.translate(placed.topLeft())
+        painter.setClipRect(placed.translated(-placed.x(), -placed.y()))
+        document.documentLayout().draw(painter, context)
+        painter.end()
 
 
 def header_and_body(

@@ -96,3 +96,66 @@ def test_moved_points_keep_their_styles_and_draw_as_points_set_there(qtbot):
     assert plot.grab().toImage() == fresh.grab().toImage()
     with pytest.raises(ValueError, match="expected 3 points"):
         points.move_points(moved[:2, 0], moved[:2, 1])
+
+
+_TEXTS = (
+    "Length <b>12.34</b>",
+    "Length <b>139.21</b>",
+    "<span style='color:#e5484d'>path: two points coincide</span> · Length <b>1.00</b>",
+    "max speed <b>0.123</b> /frame at <b>frame 34</b>",
+    "<span style='color:#e5484d'>runs backwards at frames 3–9</span> · max speed <b>1.2e+03</b>",
+    "<span style='color:#9a9fa8'>the path has no length</span>",
+    "plain &amp; <i>italic</i>",
+)
+
+
+def _pixels(widget: QWidget):
+    import numpy as np
+    from PySide6.QtGui import QImage
+
+    image = widget.grab().toImage().convertToFormat(QImage.Format.Format_ARGB32)
+    bits = np.frombuffer(image.constBits(), np.uint8)
+    return bits.reshape(image.height(), image.bytesPerLine()).copy()
+
+
+@pytest.mark.parametrize("right", [True, False])
+@pytest.mark.parametrize("room", [0, 9])
+def test_a_steady_label_draws_its_text_as_a_qlabel_of_its_size_does(qtbot, right, room):
+    import numpy as np
+    from PySide6.QtCore import Qt
+    from PySide6.QtGui import QFont, QPalette
+
+    align = (
+        Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter
+        if right
+        else Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop
+    )
+    window = QWidget()
+    window.resize(720, 120)
+    labels = (SteadyLabel(window), QLabel(window))
+    for place, label in enumerate(labels):
+        label.setTextFormat(Qt.TextFormat.RichText)
+        label.setAlignment(align)
+        label.setAutoFillBackground(True)
+        label.move(10, 10 + 50 * place)
+    qtbot.addWidget(window)
+    window.show()
+    qtbot.waitExposed(window)
+    steady, reference = labels
+    for index, text in enumerate(_TEXTS):
+        if index == 4:  # another font and text colour: the document follows both
+            font = QFont(steady.font())
+            font.setPointSizeF(font.pointSizeF() + 3.0)
+            palette = QPalette(steady.palette())
+            palette.setColor(QPalette.ColorRole.WindowText, "#36c36c")
+            for label in labels:
+                label.setFont(font)
+                label.setPalette(palette)
+        steady.setText(text)
+        steady.setFixedSize(steady.width() + room, steady.height() + room // 3)
+        reference.setText(text)
+        reference.setFixedSize(steady.size())
+        QApplication.processEvents()
+        drawn = _pixels(steady)
+        np.testing.assert_array_equal(drawn, _pixels(reference), err_msg=text)
+        assert drawn.std() > 0  # (the text was there to see)
