@@ -1433,8 +1433,9 @@ EDITS["key_pending"] = lambda d: (d.set_pending({("ball", "x"): 3.0}), d.key_pen
 EDITS_TESTED_ALONE = {"add_camera", "convert_to_keys", "rename_channel", "set_easing", "run_script"}
 EDITS_TESTED_ALONE |= {"set_rotation_key", "insert_rotation_key", "delete_rotation_key"}
 EDITS_TESTED_ALONE |= {"rename_marker", "move_marker", "delete_marker"}  # test_timeline_settings
+EDITS_TESTED_ALONE |= {"finish_script"}  # run_script's second half, as the Script dock runs it
 """Edits that need a scene of their own (tested below, in test_channel_operations, or run_script
-in tests/app/test_script_dock.py; one undo step each too)."""
+and finish_script in tests/app/test_script_dock.py; one undo step each too)."""
 
 NOT_EDITS = {
     "scene",
@@ -1499,6 +1500,7 @@ NOT_EDITS = {
     "rotationViewChanged",
     "showing_unkeyed",
     "channel_value",
+    "prepare_script",
 }
 """Public Document members that are not edits (queries, selection, files, the hosts' side)."""
 
