@@ -260,6 +260,12 @@ class ArcLengthTable:
             raise ValueError(f"count: expected an integer ≥ 2, got {count!r}")
         return np.asarray(self.u_at_length(np.linspace(0.0, self._s[-1], int(count))))
 
+    def __copy__(self) -> ArcLengthTable:
+        return self  # immutable (its arrays read-only): a copy (an undo snapshot) may share it
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> ArcLengthTable:
+        return self
+
     def __repr__(self) -> str:
         source = "given samples" if self._series is None else f"tolerance={self._tolerance:g}"
         return (

@@ -58,6 +58,12 @@ class Bezier:
         """Parameter range (0, 1)."""
         return (0.0, 1.0)
 
+    def __copy__(self) -> Bezier:
+        return self  # immutable (its arrays read-only): a copy (an undo snapshot) may share it
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Bezier:
+        return self
+
     def __repr__(self) -> str:
         return f"Bezier({self._points.tolist()!r})"
 

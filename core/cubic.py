@@ -9,6 +9,7 @@ parameter u ∈ [0, segments], segment i spanning [i, i + 1].
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -101,6 +102,12 @@ class PiecewiseCubic:
     def domain(self) -> tuple[float, float]:
         """Parameter range (0, segments)."""
         return (0.0, float(self.segment_count))
+
+    def __copy__(self) -> PiecewiseCubic:
+        return self  # immutable (its arrays read-only): a copy (an undo snapshot) may share it
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> PiecewiseCubic:
+        return self
 
     def __repr__(self) -> str:
         return f"PiecewiseCubic(segments={self.segment_count}, dim={self.dim})"

@@ -134,3 +134,25 @@ def test_a_step_of_a_path_drag_leaves_the_tracks_alone():
     record = EDITS["move a path point"](obj)
     obj.restore(snapshot, record)
     assert obj.tracks["bank"] is bank and bank.frames is columns
+
+
+def test_paths_and_their_tables_are_shared_by_copies_their_arrays_read_only():
+    """A path and its arc-length table never change once made (an edit makes new ones), so an
+    undo snapshot or a drag step's restore shares them instead of copying every array."""
+    import copy
+
+    from core.bezier import Bezier
+
+    obj = _mover()
+    motion = obj.position
+    twin = obj.copy()
+    assert twin.position is not motion
+    assert twin.position.path is motion.path and twin.position.table is motion.table
+    for path in (motion.path, Bezier([[0.0, 0.0], [1.0, 2.0], [3.0, 0.0]])):
+        assert copy.copy(path) is path and copy.deepcopy(path) is path
+        arrays = [
+            getattr(path, name)
+            for name in ("points", "coefficients", "control_points")
+            if hasattr(path, name)
+        ]
+        assert arrays and not any(np.asarray(a).flags.writeable for a in arrays)
