@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from core.validate import sorted_distinct
+
 __all__ = ["OBJECT_PARTS", "ObjectEdit", "PathEdit", "SceneEdit", "TrackEdit", "union_span"]
 
 IndexArray = NDArray[np.intp]
@@ -35,10 +37,7 @@ def _frozen_indices(values: Any) -> IndexArray:
 
 
 def _sorted_unique(values: Any) -> IndexArray:
-    array = np.asarray(values, dtype=np.intp).reshape(-1)
-    if array.size > 1 and not bool(np.all(array[1:] > array[:-1])):
-        array = np.unique(array)
-    return _frozen_indices(array)  # already increasing (the usual case): no sort
+    return _frozen_indices(sorted_distinct(np.asarray(values, dtype=np.intp).reshape(-1)))
 
 
 def union_span(a: Span | None, b: Span | None) -> Span | None:

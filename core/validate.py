@@ -33,6 +33,7 @@ __all__ = [
     "names_per_key",
     "numbers_per_key",
     "positive",
+    "sorted_distinct",
     "vector",
 ]
 
@@ -93,8 +94,7 @@ def indices(values: Any, count: int, label: str = "indices") -> IndexArray:
             bad = int(np.argmax((values < 0) | (values >= count)))
             raise ValueError(f"{label}[{bad}]: expected 0 ≤ index < {count}, got {values[bad]}")
         if values.size:  # an integer array: checked at once, sorted only if it is not
-            rows = values.astype(np.intp)
-            return rows if bool(np.all(rows[1:] > rows[:-1])) else _sorted_distinct(rows)
+            return sorted_distinct(values.astype(np.intp))
     if isinstance(values, Iterable) and not isinstance(values, str | bytes):
         items = list(values)
     else:
@@ -104,11 +104,14 @@ def indices(values: Any, count: int, label: str = "indices") -> IndexArray:
     if all(type(item) is int for item in items) and -(2**62) < min(items) <= max(items) < 2**62:
         return indices(np.array(items, dtype=np.int64), count, label)  # checked as an array
     out = [index(item, count, f"{label}[{n}]") for n, item in enumerate(items)]
-    return _sorted_distinct(np.array(out, dtype=np.intp))
+    return sorted_distinct(np.array(out, dtype=np.intp))
 
 
-def _sorted_distinct(rows: IndexArray) -> IndexArray:
-    """np.unique of integer rows by a sort (numpy's hashing unique is ~20x slower on 500,000)."""
+def sorted_distinct(rows: IndexArray) -> IndexArray:
+    """``np.unique`` of 1-D integer rows: themselves when already increasing (the usual case),
+    else by a sort (numpy's hashing unique took ~17x as long on 500,000 rows)."""
+    if rows.size < 2 or bool(np.all(rows[1:] > rows[:-1])):
+        return rows
     out = np.sort(rows)
     keep = np.empty(out.size, dtype=bool)
     keep[:1] = True

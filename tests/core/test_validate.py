@@ -36,3 +36,9 @@ def test_bad_indices_in_a_list_are_refused_naming_the_first(items, message):
     with pytest.raises(ValueError) as caught:
         validate.indices(items, 200)
     assert str(caught.value) == message
+
+
+@given(st.lists(st.integers(-5, 50), max_size=40))
+def test_sorted_distinct_is_numpys_unique(items):
+    rows = np.array(items, dtype=np.intp)
+    np.testing.assert_array_equal(validate.sorted_distinct(rows), np.unique(rows))
