@@ -23,7 +23,15 @@ from numpy.typing import NDArray
 
 from core.validate import sorted_distinct
 
-__all__ = ["OBJECT_PARTS", "ObjectEdit", "PathEdit", "SceneEdit", "TrackEdit", "union_span"]
+__all__ = [
+    "MOTION_PARTS",
+    "OBJECT_PARTS",
+    "ObjectEdit",
+    "PathEdit",
+    "SceneEdit",
+    "TrackEdit",
+    "union_span",
+]
 
 IndexArray = NDArray[np.intp]
 Span = tuple[float, float]
@@ -372,6 +380,9 @@ OBJECT_PARTS = (
 """What an object edit can change: the keys of existing tracks, the set of channels, the path, its
 timing, the orientation, the scale, a camera's field of view, the parent, the key shapes, and how
 it is drawn (colour, model, size; a camera's near and far clip)."""
+MOTION_PARTS = frozenset({"path", "timing"})
+"""The ``OBJECT_PARTS`` of an object's motion: an edit of only these (a path drag's step, a
+retiming) leaves the rest of the object as it was, so a view refreshes its motion alone."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -50,6 +50,7 @@ from app.views.motion_panel import MotionPanel
 from app.views.number_field import NumberField, inspector_field
 from app.views.rotation_key_box import RotationKeyBox
 from app.views.value_label import ValueLabel
+from core.edits import MOTION_PARTS
 from core.expressions import ExpressionError, parse
 from core.scene import POSITION_CHANNELS
 from core.track import INTERPOLATIONS, TANGENT_MODES, TrackEdit
@@ -66,7 +67,6 @@ COMBO_MIN_CHARACTERS = 3
 """Characters the inspector's choice boxes may shrink to (the full choice shows when open)."""
 _LIMIT = 1e9
 _SAME_FRAME = 1e-9
-_MOTION_PARTS = frozenset({"path", "timing"})  # what changes only the object's motion rows
 
 
 def _spin(tooltip: str, decimals: int = 3) -> NumberField:
@@ -496,7 +496,7 @@ class Inspector(QWidget):
                 self._object_dirty = True
 
     def _on_object_changed(self, name: str, parts: frozenset[str]) -> None:
-        if parts <= _MOTION_PARTS:  # a path or timing edit (a drag step): only its rows
+        if parts <= MOTION_PARTS:  # a path or timing edit (a drag step): only its rows
             obj = self._object(name)
             if name == self._document.selected_object and obj is not None:
                 if self.isVisible() and not self._object_dirty:

@@ -32,6 +32,7 @@ from PySide6.QtWidgets import (
 from app import theme
 from app.changes import DocumentChange
 from app.describe import describe_orientation, describe_path, describe_timing
+from core.edits import MOTION_PARTS
 
 if TYPE_CHECKING:
     from app.document import Document
@@ -40,8 +41,8 @@ if TYPE_CHECKING:
 __all__ = ["Outliner", "ask_children"]
 
 ROLE = Qt.ItemDataRole.UserRole
-"""Item data: (kind, object name, channel or None); kind is object, path, timing, orientation or
-track."""
+"""Item data: (kind, object name, channel or None); kind is object, path, timing, orientation,
+track or expression."""
 
 
 def _frames_text(first: float, last: float) -> str:
@@ -550,7 +551,7 @@ class Outliner(QWidget):
         return str(item.data(0, ROLE)[1])
 
     def _on_object_changed(self, name: str, parts: frozenset[str] = frozenset()) -> None:
-        if parts and parts <= _MOTION_PARTS and self._refresh_motion_rows(name):
+        if parts and parts <= MOTION_PARTS and self._refresh_motion_rows(name):
             return
         item = self._objects.get(name)
         nodes = {obj.name: obj for obj in self._nodes()}
@@ -571,11 +572,10 @@ class Outliner(QWidget):
         """A path or timing edit (a drag step): the texts of the object's path and timing rows
         alone (as ``_fill_object`` makes them); False if it has no such rows to update."""
         item = self._objects.get(name)
-        obj = self._document.scene.objects.get(name)
-        if obj is None and self._document.scene.camera is not None:
-            camera = self._document.scene.camera
-            obj = camera if camera.name == name else None
-        motion = None if obj is None else obj.position
+        try:
+            motion = self._document.scene.node(name).position
+        except ValueError:  # gone: the full refresh rebuilds the tree
+            return False
         if item is None or motion is None:
             return False
         rows: dict[str, QTreeWidgetItem] = {}
@@ -690,10 +690,6 @@ def _detach(tree: QTreeWidget, item: QTreeWidgetItem) -> None:
     index = tree.indexOfTopLevelItem(item)
     if index >= 0:
         tree.takeTopLevelItem(index)
-
-
-_MOTION_PARTS = frozenset({"path", "timing"})
-"""An edit of only these parts changes only an object's path and timing rows."""
 
 
 def _set_text(item: QTreeWidgetItem, column: int, text: str) -> None:
