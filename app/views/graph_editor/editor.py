@@ -685,10 +685,12 @@ class GraphEditor(QWidget):
                 others[key] = self._normals[key] = normal
             for key, rotation in self._rotation_items.items():
                 normal = kept.get(key)
-                if normal is None and rotation.samples[1].size:  # its keys and curve between
-                    (_, low), (_, high) = rotation.bounds()
-                    normal = range_normalization(float(low), float(high))
-                others[key] = self._normals[key] = normal or IDENTITY
+                if normal is None:  # its keys and the curve between
+                    normal = IDENTITY
+                    if rotation.samples[1].size:
+                        (_, low), (_, high) = rotation.bounds()
+                        normal = range_normalization(float(low), float(high))
+                others[key] = self._normals[key] = normal
         shown = [key for key in self.channel_list.shown() if key in tracks or key in others]
         new = maps(tracks, mode, order=shown, fixed=self._normals, others=others)
         if new == self._maps:

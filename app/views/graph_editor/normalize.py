@@ -93,8 +93,8 @@ def maps(
     """The map of each track for the display mode (``MODES``); ``order``: the curves top to
     bottom for the stacked bands (default: the mapping's order, then ``others``'); ``fixed``:
     normalizations to keep instead of measuring again (auto-normalize off), where a track has
-    one; ``others``: the normalizations of curves that are no tracks (expressions), drawn
-    with the tracks in every mode."""
+    one; ``others``: the normalizations of curves that are no tracks (expressions, Euler
+    curves), measured by the caller and used as given, drawn with the tracks in every mode."""
     if mode not in MODES:
         raise ValueError(f"mode: expected one of {', '.join(MODES)}, got {mode!r}")
     more = dict(others or {})
@@ -102,7 +102,7 @@ def maps(
         return dict.fromkeys([*tracks, *more], IDENTITY)
     kept = fixed or {}
     normal = {key: kept.get(key) or normalization(track) for key, track in tracks.items()}
-    normal.update({key: kept.get(key) or value_map for key, value_map in more.items()})
+    normal.update(more)
     if mode == "normalize":
         return normal
     rows = [key for key in (normal if order is None else order) if key in normal]
