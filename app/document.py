@@ -146,12 +146,12 @@ class History:
     clean: int
 
 
-def _changed_value(key: tuple[str, str], change: DocumentChange) -> bool:
-    """Whether a value ``Document._at_current`` keeps under key (object, channel) or ("local",
-    object) can differ after change (``Document._forget_values``)."""
-    name, channel = key
-    if name == "local":
+def _changed_value(key: tuple[str, ...], change: DocumentChange) -> bool:
+    """Whether a value ``Document._at_current`` keeps under key ("place", object) or ("keys",
+    object, channel) can differ after change (``Document._forget_values``)."""
+    if key[0] == "place":
         return True
+    _, name, channel = key
     edit = change.objects.get(name)
     return edit is not None and ("channels" in edit.parts or channel in edit.tracks)
 
@@ -204,8 +204,9 @@ class Document(QObject):
         self._euler_orders: dict[str, str] = {}
         self._live: list[LiveEdit] = []
         self._poses = PoseCache()
-        self._at_frame: dict[tuple[str, str], Any] = {}  # values at the current frame (below)
-        self._ahead: dict[tuple[str, str], dict[float, Any]] = {}  # at the planned frames
+        # Values at the current frame (below), by ("place", object) or ("keys", object, channel).
+        self._at_frame: dict[tuple[str, ...], Any] = {}
+        self._ahead: dict[tuple[str, ...], dict[float, Any]] = {}  # at the planned frames
         self._upcoming: tuple[float, ...] = ()  # playback's plan (``plan_poses``)
         self._pose_work = QTimer(self)  # evaluates planned frames in idle moments
         self._pose_work.setInterval(0)
@@ -287,15 +288,15 @@ class Document(QObject):
         the frame or anything in the scene changes (while playing, for the planned frames at
         once: ``VALUES_AHEAD``). Treat it as read-only."""
         obj = self.scene_object(name)
-        return self._at_current(("local", name), obj.local_position)
+        return self._at_current(("place", name), obj.local_position)
 
     def keyed_value(self, name: str, channel: str) -> float:
         """The object's track ``channel`` at the current frame (its keys, not an unkeyed value),
         remembered as ``local_position`` is."""
         track = self.scene_object(name).tracks[channel]
-        return float(self._at_current((name, channel), track.evaluate).reshape(-1)[0])
+        return float(self._at_current(("keys", name, channel), track.evaluate).reshape(-1)[0])
 
-    def _at_current(self, key: tuple[str, str], evaluate: Callable[[Any], Any]) -> Any:
+    def _at_current(self, key: tuple[str, ...], evaluate: Callable[[Any], Any]) -> Any:
         """evaluate(current frame), remembered under key until the frame or the scene changes.
         A frame playback planned is evaluated with the planned frames after it, in one pass."""
         value = self._at_frame.get(key)

@@ -1196,6 +1196,25 @@ def test_local_position_and_keyed_value_follow_frames_edits_undo_and_new_scenes(
     same()
 
 
+def test_an_object_called_local_keeps_its_keyed_values_apart_from_another_objects_place():
+    """The remembered values of an object "local"'s track x and of an object "x"'s place are
+    two (they once shared a key: the place of "x" read back as local.x's value)."""
+    scene = Scene(
+        frame_range=(1.0, 10.0),
+        objects=[
+            SceneObject("local", tracks={"x": Track.from_keys([1.0, 10.0], [7.0, 7.0])}),
+            SceneObject("x", tracks={"y": Track.from_keys([1.0, 10.0], [2.0, 2.0])}),
+        ],
+    )
+    document = Document(scene)
+    try:
+        assert document.keyed_value("local", "x") == 7.0
+        np.testing.assert_array_equal(document.local_position("x"), [0.0, 2.0, 0.0])
+        assert document.keyed_value("local", "x") == 7.0
+    finally:
+        document.deleteLater()
+
+
 def _moved_key(track: Track) -> TrackEdit:
     return track.move_keys([1], 0.0, 1.0)
 
