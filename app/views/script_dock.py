@@ -41,6 +41,7 @@ from PySide6.QtWidgets import (
 )
 
 from app import theme
+from app.scripting import ScriptError, ScriptStopped, run_script
 
 if TYPE_CHECKING:
     from app.document import Document
@@ -71,8 +72,6 @@ class ScriptWorker(threading.Thread):
         self._asked = 0.0  # when ScriptStopped was last raised in it
 
     def run(self) -> None:
-        from app.scripting import ScriptError, run_script
-
         saved_path, saved_argv = list(sys.path), list(sys.argv)
         try:
             self._result = run_script(self._script, self._scene)
@@ -85,8 +84,6 @@ class ScriptWorker(threading.Thread):
 
     def stop(self) -> None:
         """Ask the script to stop (``ScriptStopped`` raised in its thread)."""
-        from app.scripting import ScriptStopped
-
         self._stopping = True
         ident = self.ident
         if ident is not None and self.is_alive():
@@ -104,8 +101,6 @@ class ScriptWorker(threading.Thread):
 
     def outcome(self) -> Any:
         """The scene the script left; or its error raised (``ScriptStopped`` if stopped)."""
-        from app.scripting import ScriptStopped
-
         if self._stopping and not isinstance(self._error, ScriptStopped):
             self._error = ScriptStopped()  # stopped, whatever it did after the request
         if self._error is not None:
@@ -204,8 +199,6 @@ class ScriptDock(QWidget):
         The script runs in a worker thread on a copy of the scene; one still running after
         ``QUIET_SECONDS`` shows a window-modal "Running…" box whose Stop ends it (the editor
         repaints meanwhile, and takes no edit that the script's result would overwrite)."""
-        from app.scripting import ScriptError, ScriptStopped
-
         path = self._path
         if path is None or self.worker is not None:
             return False
