@@ -1350,7 +1350,13 @@ class MainWindow(QMainWindow):
     # -- window events ---------------------------------------------------------------------------
 
     def closeEvent(self, event: QCloseEvent) -> None:
-        """Ask about unsaved changes; keep the layout for next time."""
+        """Ask about unsaved changes; keep the layout for next time. A running script is
+        stopped first, and the window closes once it has ended (``ScriptDock.stop_then``)."""
+        stop_then = getattr(self.views.get("script"), "stop_then", None)
+        if stop_then is not None and stop_then(self.close):
+            event.ignore()
+            self.statusBar().showMessage("Stopping the script: the editor closes once it ends")
+            return
         if not self.confirm_discard("closing"):
             event.ignore()
             return

@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from PySide6.QtCore import QEventLoop, Qt
+from PySide6.QtCore import QEventLoop, Qt, QTimer
 from PySide6.QtGui import QFont, QFontDatabase
 from PySide6.QtWidgets import (
     QApplication,
@@ -44,6 +44,8 @@ from app import theme
 from app.scripting import ScriptError, ScriptStopped, run_script
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from app.document import Document
 
 __all__ = ["QUIET_SECONDS", "ScriptDock", "ScriptWorker"]
@@ -119,6 +121,7 @@ class ScriptDock(QWidget):
         """The script running now, or None."""
         self.running_box: QProgressDialog | None = None
         """The Running box with its Stop while a script runs past ``QUIET_SECONDS``."""
+        self._after_run: list[Callable[[], object]] = []
         self.open_button = QPushButton("Open…")
         self.open_button.setToolTip("Choose a Python script to run on the scene")
         self.open_button.clicked.connect(self._choose)
@@ -238,6 +241,16 @@ class ScriptDock(QWidget):
         if self.worker is not None:
             self.worker.stop()
 
+    def stop_then(self, then: Callable[[], object]) -> bool:
+        """Stop the running script and call ``then`` once it has ended (from the event loop);
+        False, and nothing called, when no script runs. Closing the editor waits so: its
+        window must not go while the script's thread and the wait for it go on."""
+        if self.worker is None:
+            return False
+        self._after_run.append(then)
+        self.stop()
+        return True
+
     def _run_in_worker(self, script: str, scene: Any, name: str) -> Any:
         """What the script leaves in ``scene``, run in a worker thread while this one waits
         (repainting, behind a window-modal box with Stop, once ``QUIET_SECONDS`` have passed)."""
@@ -263,6 +276,9 @@ class ScriptDock(QWidget):
             worker.join()
         finally:
             self.worker = None
+            waiting, self._after_run = self._after_run, []
+            for then in waiting:
+                QTimer.singleShot(0, then)
         return worker.outcome()
 
     def _show(self, text: str) -> None:

@@ -247,3 +247,33 @@ def test_a_quick_script_shows_no_running_box(dock, tmp_path):
     widget.open_script(_script(tmp_path, "add_ball.py", ADD_BALL))
     assert widget.run() is True
     assert widget.findChildren(QProgressDialog) == []
+
+
+def test_closing_the_editor_while_a_script_runs_stops_it_then_closes(main_window, qtbot, tmp_path):
+    """The window's close while the Running box shows: the script is stopped (the scene as it
+    was) and the window closes once it has ended, not while its thread and wait go on."""
+    from core.scene_io import save_scene
+
+    scene_path = tmp_path / "box.json"
+    save_scene(_scene(), scene_path)
+    window = main_window(scene=scene_path)
+    widget = window.views["script"]
+    before = scene_to_dict(window.document.scene)
+    widget.open_script(_script(tmp_path, "runaway.py", RUNAWAY))
+    asked: list[bool] = []
+
+    def close_window() -> None:
+        if widget.running_box is None:
+            QTimer.singleShot(50, close_window)
+            return
+        asked.append(window.close())
+        QTimer.singleShot(2000, widget.stop)  # (without the wait the script would run on)
+
+    QTimer.singleShot(int(1000 * QUIET_SECONDS) + 300, close_window)
+    assert widget.run() is False
+    assert asked == [False]  # refused while the script ran: the window stayed
+    assert "stopped" in widget.status.text()
+    qtbot.waitUntil(lambda: not window.isVisible(), timeout=3000)
+    assert widget.worker is None
+    assert scene_to_dict(window.document.scene) == before
+    assert window.document.undo_stack.count() == 0
