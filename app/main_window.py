@@ -281,6 +281,7 @@ class MainWindow(QMainWindow):
         for signal in (document.selectionChanged, document.sceneReplaced):
             signal.connect(self.frame_axis.release)
         self._watch_frame_axes()
+        self._watch_playback()
         self._make_actions()
         self._make_menus()
         self.statusBar().setSizeGripEnabled(False)
@@ -371,6 +372,17 @@ class MainWindow(QMainWindow):
         if isinstance(ease, EaseView) and isinstance(timeline, Timeline):
             return ease, timeline.ruler
         return None
+
+    def _watch_playback(self) -> None:
+        """While playback runs, the plots draw their still curves from pixmaps
+        (``app.views.playback_pixmaps``): only the playheads move then."""
+        playback = getattr(self.views.get("timeline"), "playback", None)
+        if playback is None:
+            return
+        from app.views.playback_pixmaps import PlaybackPixmaps  # with the views: pyqtgraph
+
+        self.playback_pixmaps = PlaybackPixmaps(self)
+        playback.playingChanged.connect(self.playback_pixmaps.set_playing)
 
     def _watch_frame_axes(self) -> None:
         """Re-align the ruler's pixels with the ease profile's whenever either moves (the range
