@@ -9,6 +9,7 @@ returns 0 without entering the event loop; it neither reads nor writes the saved
 from __future__ import annotations
 
 import ctypes
+import gc
 import os
 import sys
 import time
@@ -49,9 +50,15 @@ _HEAP_LARGEST = 16 << 20  # blocks up to this size come from the heap, not from 
 def collect_garbage_between_events(interval: float = 1.0) -> GarbageCollector:
     """Python's cyclic garbage collected from a timer of the event loop, never in the middle of
     a paint (automatic collection off): a Qt item's wrapper freed while a view paints it crashes
-    Qt (pyqtgraph's advice for Qt programs; it also keeps collection pauses out of drag steps)."""
+    Qt (pyqtgraph's advice for Qt programs; it also keeps collection pauses out of drag steps).
+
+    The first call also sets aside what is alive then (``gc.freeze``): the imported modules, their
+    classes and functions, ~75,000 objects that live as long as the program. A full collection
+    then walks only what was made since: ~2-8 ms here instead of ~85 ms, a pause the timer could
+    otherwise put in the middle of a drag every minute or two."""
     global _collector
     if _collector is None:
+        gc.freeze()
         _collector = GarbageCollector(interval=interval)
     return _collector
 
