@@ -1808,14 +1808,10 @@ class Document(QObject):
         one undo step "Run script NAME" (the scene before and after). A ``ScriptError`` (its
         traceback; a non-zero ``sys.exit`` too) or a ValueError (what is wrong with the result,
         a line each) leaves the document as it was. Returns whether the scene changed."""
-        from app.scripting import ScriptError, run_script
+        from app.scripting import run_script_in_editor
 
         script, before, scene = self.prepare_script(path)
-        try:
-            result = run_script(script, scene)
-        except SystemExit as error:  # a non-zero exit code: the script gave up
-            raise ScriptError([f"the script exited with {error.code!r}\n"]) from error
-        return self.finish_script(script, before, result)
+        return self.finish_script(script, before, run_script_in_editor(script, scene))
 
     def prepare_script(self, path: str | PathLike[str]) -> tuple[str, dict[str, Any], Scene]:
         """``run_script``'s first half: live edits committed, the script's path, the scene as it

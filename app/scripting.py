@@ -16,7 +16,14 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from core.scene import Scene
 
-__all__ = ["ScriptError", "ScriptStopped", "checked_script_result", "problem_line", "run_script"]
+__all__ = [
+    "ScriptError",
+    "ScriptStopped",
+    "checked_script_result",
+    "problem_line",
+    "run_script",
+    "run_script_in_editor",
+]
 
 
 def problem_line(file: str, json_path: str, reason: str) -> str:
@@ -82,6 +89,15 @@ def run_script(script: str, scene: Scene) -> Any:
     finally:
         sys.path[:], sys.argv[:] = saved_path, saved_argv
     return namespace.get("scene")
+
+
+def run_script_in_editor(script: str, scene: Scene) -> Any:
+    """``run_script`` as the editor runs it: it has no exit code to pass on, so a non-zero
+    ``sys.exit`` is a ScriptError saying the code (the Script dock and ``Document.run_script``)."""
+    try:
+        return run_script(script, scene)
+    except SystemExit as error:
+        raise ScriptError([f"the script exited with {error.code!r}\n"]) from error
 
 
 def checked_script_result(result: Any, script: str) -> list[str]:

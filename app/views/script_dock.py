@@ -41,7 +41,7 @@ from PySide6.QtWidgets import (
 )
 
 from app import theme
-from app.scripting import ScriptError, ScriptStopped, run_script
+from app.scripting import ScriptError, ScriptStopped, run_script_in_editor
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -76,9 +76,7 @@ class ScriptWorker(threading.Thread):
     def run(self) -> None:
         saved_path, saved_argv = list(sys.path), list(sys.argv)
         try:
-            self._result = run_script(self._script, self._scene)
-        except SystemExit as error:  # a non-zero exit code: the script gave up
-            self._error = ScriptError([f"the script exited with {error.code!r}\n"])
+            self._result = run_script_in_editor(self._script, self._scene)
         except BaseException as error:  # handed to the waiting thread (``outcome``)
             self._error = error
         finally:  # (a stop may land in run_script's own restoring)

@@ -277,3 +277,22 @@ def test_closing_the_editor_while_a_script_runs_stops_it_then_closes(main_window
     assert widget.worker is None
     assert scene_to_dict(window.document.scene) == before
     assert window.document.undo_stack.count() == 0
+
+
+@pytest.mark.parametrize("code", ["sys.exit()", "sys.exit(0)"])
+def test_document_run_script_takes_a_clean_exit_as_the_end(tmp_path, code):
+    document = Document(_scene())
+    path = _script(tmp_path, "leave.py", f"import sys\nscene.fps = 30\n{code}\n")
+    assert document.run_script(path) is True and document.scene.fps == 30
+
+
+def test_document_run_script_reports_a_non_zero_exit_and_changes_nothing(tmp_path):
+    from app.scripting import ScriptError
+
+    document = Document(_scene())
+    before = scene_to_dict(document.scene)
+    path = _script(tmp_path, "give_up.py", "import sys\nscene.fps = 30\nsys.exit(3)\n")
+    with pytest.raises(ScriptError) as raised:
+        document.run_script(path)
+    assert raised.value.lines == ["the script exited with 3\n"]
+    assert scene_to_dict(document.scene) == before and document.undo_stack.count() == 0
