@@ -11,6 +11,7 @@ from PySide6.QtGui import QPixmapCache
 from PySide6.QtWidgets import QApplication, QGraphicsItem
 
 from app.views.playback_pixmaps import CACHED_KINDS
+from core.timing import EaseTiming
 
 PLOTS = ("graph_editor", "path_view", "ease_view")
 CACHED = QGraphicsItem.CacheMode.DeviceCoordinateCache
@@ -74,19 +75,24 @@ def test_playing_draws_the_plots_from_pixmaps_with_the_same_pixels(main_window, 
 
 
 def test_an_edit_while_playing_is_drawn_as_it_would_be_without_pixmaps(main_window, qtbot):
-    """A key moved while playing shows at once (Qt drops an item's pixmap when the item
-    changes), as the plots show it once playback stops."""
+    """A path point and a timing changed while playing show at once in the cached curves (Qt
+    drops an item's pixmap when the item changes), as the plots show them once playback stops."""
     window = _showcase(main_window, qtbot)
     document = window.document
     name = document.selected_object
-    channel = next(iter(document.scene.objects[name].tracks))
     playback = _held_playback(window, 30.0)
+    cached = list(window.playback_pixmaps.cached)
     before = _grabs(window)
-    document.move_keys({(name, channel): [0]}, 0.0, 3.0)
+    point = np.array(document.scene.objects[name].position.path.points[2])
+    document.move_path_point(name, 2, point + 4.0)
+    moved = _grabs(window)
+    assert moved["path_view"] != before["path_view"]  # the new path shows
+    document.set_timing(name, EaseTiming("sine", 10.0, 200.0))
     playing = _grabs(window)
-    assert playing["graph_editor"] != before["graph_editor"]  # the move shows
+    assert playing["ease_view"] != moved["ease_view"]  # and the new ease
+    assert all(item.cacheMode() == CACHED for item in cached)  # (cached all along)
     playback.pause()
-    window.document.set_current_frame(30.0)
+    document.set_current_frame(30.0)
     assert _grabs(window) == playing
 
 
