@@ -62,8 +62,9 @@ QUIET_SECONDS = 0.3
 
 
 class ScriptWorker(threading.Thread):
-    """``app.scripting.run_script`` in a thread of its own; ``stop`` raises ``ScriptStopped``
-    in it (at its next Python step, again until it ends: a script may catch one)."""
+    """``app.scripting.run_script_in_editor`` in a thread of its own; ``stop`` raises
+    ``ScriptStopped`` in it (at its next Python step, again until it ends: a script may catch
+    one)."""
 
     def __init__(self, script: str, scene: Any) -> None:
         super().__init__(name="inbetweener-script", daemon=True)
