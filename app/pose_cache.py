@@ -4,7 +4,9 @@ After an edit only the edited objects and what depends on them are evaluated aga
 (``core.scene.Scene.world_state``); a new frame or a settings change evaluates everything.
 Playback says which frames come next (``plan``): they are evaluated ahead, many at once in one
 vectorised pass (``Scene.world_states_in_steps``), a step at a time in the editor's idle moments
-(``work``), as a cached playback does; the frames are then looked up, not computed. Qt-free.
+(``work``), as a cached playback does; the frames are then looked up, not computed. Paused,
+the timeline plans the frames around the one moved to (a scrub's next ones), and the frame a view
+leaves is kept with them until an edit, so a scrub back looks it up too. Qt-free.
 """
 
 from __future__ import annotations
@@ -77,6 +79,10 @@ class PoseCache:
         elif stale:
             state = scene.world_state(frame, state, stale)
         if state is not self._state:
+            left = self._state
+            kept = stale is not None and not stale and len(self._ahead) < MOST_AHEAD
+            if left is not None and kept:
+                self._ahead.setdefault(left.frame, left)  # still true: a scrub back finds it
             self._state, self._stale = state, set()
             self._poses = state.poses()
         return dict(self._poses)

@@ -5,7 +5,9 @@ elapsed seconds e after play it shows the whole frame ``first + wrap(k0 + ⌊e �
 scene's frame grid (first, first + 1, … ≤ last), where k0 is the frame play started from. So a
 slow redraw makes it skip frames, and it never drifts. Looping wraps to the first frame; without
 loop it stops on the last. A QTimer wakes it just after each frame boundary. It reports the
-achieved rate (frames actually shown per second over the last second).
+achieved rate (frames actually shown per second over the last second). Paused, a frame the user
+moves to has the frames around it evaluated in the editor's idle moments (``nearby``), so a scrub
+looks its frames up as playback does, instead of evaluating the scene once per frame.
 
 ``Timeline``: a scrubbable ruler the timeline's full width, with the selected object's keys as
 ticks; under it the transport buttons (stop, previous key, previous frame, play/pause, next frame,
@@ -83,7 +85,8 @@ PREVIEW_COLOUR = "#e0a030"
 MARKER_COLOUR = "#d8d8d8"
 """The markers' triangles and names on the ruler."""
 AHEAD_FRAMES = 256
-"""Frames playback asks the document to evaluate ahead of the one it shows."""
+"""Frames playback asks the document to evaluate ahead of the one it shows (and, paused, around
+the one the user moved to: ``Playback.nearby``)."""
 
 FPS_WINDOW = 1.0
 """Seconds of shown frames the achieved frame rate is measured over."""
@@ -243,6 +246,19 @@ class Playback(QObject):
             return [float(first + i % total) for i in steps]
         return [float(first + i) for i in steps if i < total]
 
+    def nearby(self, frame: float, count: int = AHEAD_FRAMES) -> list[float]:
+        """The ``count`` whole frames of the played grid nearest ``frame`` (itself left out),
+        nearest first, the later of two as near first: those a scrub from ``frame`` shows next.
+        The scene's evaluation costs about as much for a block of them as for one frame (its
+        cost is per object and per track), so paused they are evaluated ahead as one block."""
+        first = self.play_range()[0]
+        total = self.frame_count()
+        at = min(max(round(frame - first), 0), total - 1)  # the grid's frame nearest frame
+        candidates = range(max(at - count - 1, 0), min(at + count + 2, total))
+        grid = [first + i for i in candidates if first + i != frame]
+        grid.sort(key=lambda f: (abs(f - frame), -f))
+        return [float(f) for f in grid[:count]]
+
     # -- control ----------------------------------------------------------------------------
 
     def play(self) -> None:
@@ -315,8 +331,10 @@ class Playback(QObject):
         self._origin_index = index
         self._origin_time = self.clock()
 
-    def _frame_changed(self, _frame: float) -> None:
-        if self._playing and not self._setting_frame:
+    def _frame_changed(self, frame: float) -> None:
+        if not self._playing:
+            self._document.plan_poses(self.nearby(frame))  # a scrub's next frames
+        elif not self._setting_frame:
             self._rebase()  # scrubbed or stepped while playing: continue from there
 
     def _settings_changed(self) -> None:

@@ -123,3 +123,27 @@ def test_a_plan_of_nothing_new_queues_nothing(frames):
     cache.plan(scene, frames)
     cache.plan(scene, frames)
     assert cache.work(1.0) is False
+
+
+def test_the_frame_left_is_kept_until_an_edit(monkeypatch):
+    """A scrub back to a frame evaluated on its own looks it up; an edit drops it (the edit may
+    have moved it), and the frame evaluated after the edit is kept again."""
+    scene = rich_scene()
+    cache = PoseCache()
+    before = scene.evaluate(3.0)
+    cache.poses(scene, 3.0)
+    cache.poses(scene, 4.0)
+    assert cache.ahead == 1
+    single = Scene.world_state
+    _no_single_frames(monkeypatch)
+    _same(cache.poses(scene, 3.0), before)
+    monkeypatch.setattr(Scene, "world_state", single)
+    scene.objects["plane"].tracks = {**scene.objects["plane"].tracks, "y": line(3.0, -0.25)}
+    cache.changed(["plane"])
+    assert cache.ahead == 0
+    edited = scene.evaluate(3.0)
+    assert not np.array_equal(edited["plane"][0], before["plane"][0])
+    _same(cache.poses(scene, 3.0), edited)  # the edited objects evaluated again
+    cache.poses(scene, 4.0)
+    _no_single_frames(monkeypatch)
+    _same(cache.poses(scene, 3.0), edited)

@@ -284,6 +284,49 @@ def test_dragging_on_the_ruler_scrubs_whole_frames(qtbot, timeline, document):
     assert document.undo_stack.count() == 0  # scrubbing is not an edit
 
 
+def test_paused_a_scrub_looks_up_the_frames_around_the_one_it_started_on(
+    qtbot, timeline, document, monkeypatch
+):
+    """Paused, the frames nearest the one moved to are evaluated in the editor's idle moments,
+    in one block (the scene's evaluation costs about as much for many frames as for one): the
+    rest of the scrub, and a scrub back, look their frames up instead of evaluating each."""
+    playback = timeline.playback
+    assert playback.nearby(10.0, 4) == [11.0, 9.0, 12.0, 8.0]  # nearest first, the later first
+    assert playback.nearby(1.0, 3) == [2.0, 3.0, 4.0]  # the grid 1…240 only
+    assert playback.nearby(12.5, 3) == [13.0, 12.0, 14.0]  # a sub-frame: both sides are frames
+    assert playback.nearby(-20.0, 2) == [1.0, 2.0]
+    assert len(playback.nearby(100.0)) == 239  # the whole grid but the frame itself
+    playback.set_preview_range((10.0, 20.0))
+    assert playback.nearby(19.0, 4) == [20.0, 18.0, 17.0, 16.0]  # inside the preview range
+    playback.set_preview_range(None)
+    frames = [50.0, 51.0, 52.0, 53.0, 60.0, 49.0, 50.0, 120.0]
+    expected = {f: document.scene.evaluate(f) for f in frames}
+    ruler = timeline.ruler
+    y = ruler.height() // 2
+    qtbot.mousePress(ruler, Qt.MouseButton.LeftButton, pos=QPoint(round(ruler.frame_to_x(50)), y))
+    assert document.current_frame == 50.0
+    document.world_poses()  # the frame shown: evaluated on its own, as before
+    qtbot.waitUntil(lambda: document._poses.ahead >= 239, timeout=10_000)  # idle moments
+
+    def refuse(*_args, **_kwargs):
+        raise AssertionError(f"a scrubbed frame was evaluated on its own: {_args[1:]}")
+
+    monkeypatch.setattr(type(document.scene), "world_state", refuse)
+    for frame in frames[1:]:
+        qtbot.mouseMove(ruler, QPoint(round(ruler.frame_to_x(frame)), y))
+        assert document.current_frame == frame
+        shown = document.world_poses()
+        for name, (position, orientation) in expected[frame].items():
+            # (a block's last bits may differ from a single frame's: see playback's test)
+            np.testing.assert_allclose(shown[name][0], position, rtol=1e-13, atol=1e-13)
+            np.testing.assert_allclose(
+                shown[name][1].as_array(), orientation.as_array(), rtol=1e-13, atol=1e-13
+            )
+    release = QPoint(round(ruler.frame_to_x(120)), y)
+    qtbot.mouseRelease(ruler, Qt.MouseButton.LeftButton, pos=release)
+    assert not playback.playing
+
+
 def _type_into(qtbot, spin, text: str) -> None:
     qtbot.mouseClick(spin, Qt.MouseButton.LeftButton)
     spin.selectAll()

@@ -20,6 +20,10 @@ motion-captured channel: seven minutes at 24 fps), and whose Catmull-Rom path is
   (so it shows every frame), each frame followed by the same processing and full repaint; the
   rate achieved, target ≥ 30 fps (ratio = 30 / fps). Then the same for a scene of 100 animated
   objects (``build_crowd``: paths, keys, look-ats, banks), target ≥ 60 fps (issue 10 §6).
+- Scrub: the timeline's ruler pressed on frame 60 of the crowd just after an edit (nothing
+  evaluated ahead), then dragged a frame a step, timed as a drag step; no target of its own
+  (60 fps playback's frame, 16.7 ms, is the yardstick). Its first step finishes the block of
+  frames planned around the press (there is no idle moment between the steps): the max.
 - Organising: adding an object, duplicating "dense" (its 10,000 keys copied) and deleting one,
   each through the Document with the views following (timed as a drag step); target ≤ 50 ms.
 - Start to first paint: a fresh interpreter (timed from just before it is spawned) builds the
@@ -99,6 +103,7 @@ def build_scene():
 
 CROWD = 100
 CROWD_FPS_TARGET = 60.0
+SCRUB_FROM = 60.0  # the crowd's scrub starts here and moves a frame a step (100 steps: to 160)
 
 
 def build_crowd() -> Scene:
@@ -334,6 +339,41 @@ def bench_crowd_playback(window: MainWindow, frames: int, full: bool) -> dict:
     return {"objects": CROWD, **bench_playback(window, frames, full, CROWD_FPS_TARGET)}
 
 
+def bench_crowd_scrub(window: MainWindow, steps: int, full: bool) -> dict:
+    """The timeline's ruler pressed and dragged a frame a step over the 100-object crowd,
+    paused, just after an edit (nothing evaluated ahead: the press evaluates its frame, the
+    frames around it are then evaluated in one block, ``Playback.nearby``, which the first step
+    finishes, there being no idle moment between the steps)."""
+    document = window.document
+    document.new_scene(build_crowd())
+    document.set_selected_object("flyer_00")
+    _run_for(150)  # (its first frames are evaluated ahead meanwhile: the edit drops them)
+    document.rename_object("flyer_00", "flyer_00_renamed")
+    document.undo()
+    ruler = window.views["timeline"].ruler
+    first = SCRUB_FROM
+    y = ruler.height() // 2
+    QTest.mousePress(ruler, LEFT, NO_MODIFIER, QPoint(round(ruler.frame_to_x(first)), y))
+    _refresh(window, full)
+    times = []
+    last_move = time.perf_counter()
+    for i in range(1, steps + 1):
+        wait = last_move + MOVE_GAP_S - time.perf_counter()
+        if wait > 0:
+            time.sleep(wait)
+        begin = time.perf_counter()
+        last_move = begin
+        QTest.mouseMove(ruler, QPoint(round(ruler.frame_to_x(first + i)), y))
+        _refresh(window, full)
+        times.append(time.perf_counter() - begin)
+        if document.current_frame != first + i:
+            raise RuntimeError(f"the scrub showed frame {document.current_frame}, not {first + i}")
+    QTest.mouseRelease(ruler, LEFT, NO_MODIFIER, QPoint(round(ruler.frame_to_x(first + steps)), y))
+    _refresh(window, full)
+    figures = {k: v for k, v in _figures(times).items() if "ratio" not in k}  # no target
+    return {"objects": CROWD, **figures}
+
+
 def bench_organise(window: MainWindow, repeats: int, full: bool) -> dict:
     """Add, duplicate (the 10,000-key "dense") and delete an object through the Document, each
     with the views following (as a drag step is timed); undone between runs, untimed."""
@@ -546,6 +586,7 @@ def main(scale: float = 1.0) -> dict:
             runs["organise" + suffix] = bench_organise(window, max(3, steps // 10), full)
         for full, suffix in ((False, ""), (True, "_full_repaint")):  # last: a new scene
             runs["crowd_playback" + suffix] = bench_crowd_playback(window, frames, full)
+            runs["crowd_scrub" + suffix] = bench_crowd_scrub(window, steps, full)
     finally:
         _close(window)
         del window
@@ -596,6 +637,12 @@ def main(scale: float = 1.0) -> dict:
             f"    {'playback, 100 objects':21s} {f['fps']:7.1f} fps"
             f" (ratio 60 / fps {f['fps_ratio']:5.2f})"
             f"  median frame {f['median_frame_ms']:.2f} ms, {f['frames']} frames"
+        )
+        f = runs["crowd_scrub" + suffix]
+        print(
+            f"    {'scrub, 100 objects':21s} median {f['median_ms']:7.2f} ms"
+            f"  p95 {f['p95_ms']:7.2f} ms  max {f['max_ms']:7.2f} ms, {f['steps']} frames"
+            f" (no target of its own; 60 fps playback is {1e3 / CROWD_FPS_TARGET:.1f} ms a frame)"
         )
         f = runs["organise" + suffix]
         timed = "  ".join(f"{k} {f[k]['median_ms']:.2f} ms" for k in ("add", "duplicate", "delete"))
