@@ -318,6 +318,13 @@ class DragLine(pg.InfiniteLine):
         self.label.setPosition(0.92)
         self.setCursor(Qt.CursorShape.SizeHorCursor)
 
+    def restyle(self, name: str, colour: str) -> None:
+        """Stand for another parameter: its name and colour (a view showing another timing
+        reuses its lines: a new line and its label cost a millisecond or more to make)."""
+        self.name = name
+        self.setPen(cosmetic_pen(colour, 1.0))
+        self.label.setColor(colour)
+
     def mouseDragEvent(self, ev: Any) -> None:
         """Drag along x: report the press and the pointer as frames of the plot."""
         if not self.movable or ev.button() != Qt.MouseButton.LeftButton:

@@ -175,6 +175,36 @@ def test_dragging_a_pair_frame_retimes_the_joint(qtbot):
     assert view._document.undo_stack.text(0) == "Change timing"
 
 
+def test_another_objects_timing_reuses_the_lines_and_draws_as_new_lines_would(qtbot):
+    """Selecting an object of another timing restyles the lines there (only missing ones are
+    made, surplus ones removed): the plots show what new lines would show, and a drag of a
+    reused line moves the new parameter."""
+    view = _view(qtbot, Scene.load(EXAMPLES / "showcase.json"), "glider")  # sine with cruise
+    assert view.line_names() == ["start", "a", "b", "end"]
+    first = view.line("start", 0), view.line("start", 1)
+    for name, names in (
+        ("cart", ["joint0", "joint1", "joint2", "joint3"]),
+        ("comet", ["start", "end"]),
+    ):
+        view._document.set_selected_object(name)
+        _settle(qtbot, view)
+        assert view.line_names() == names
+        assert (view.line(names[0], 0), view.line(names[0], 1)) == first  # the same lines
+        lines = [i for i in view.speed_plot.items if hasattr(i, "restyle")]
+        assert len(lines) == len(names)  # none left over from the longer timing
+        reused = view.plots.grab().toImage()
+        view.layers.lines.show([], view._x_range())  # every line dropped: new ones made
+        view._redraw(ease_module.ALL_LAYERS)
+        _settle(qtbot, view)
+        assert view.line(names[0], 0) is not first[0]
+        assert view.plots.grab().toImage() == reused, name
+        first = view.line(names[0], 0), view.line(names[0], 1)
+    view._document.set_selected_object("cart")
+    _settle(qtbot, view)
+    _drag_line(qtbot, view, "joint1", 100.0)
+    assert _timing(view, "cart").frames == [1.0, 100.0, 160.0, 240.0]
+
+
 def test_the_preset_selector_converts_the_timing(qtbot):
     scene = Scene.load(EXAMPLES / "showcase.json")
     view = _view(qtbot, scene, "comet")

@@ -90,21 +90,28 @@ class ParameterLines:
         return [p.name for p in parameters] == list(self._lines)
 
     def show(self, parameters: Sequence[TimingParameter], x_range: tuple[float, float]) -> None:
-        """Lines at the parameters' frames with their labels (new lines if the names changed)."""
+        """Lines at the parameters' frames with their labels (if the names changed, the lines
+        there are restyled for the new ones, in order, and only the missing ones made)."""
         if not self.shows(parameters):
-            for pair in self._lines.values():
+            kept = list(self._lines.values())
+            for pair in kept[len(parameters) :]:
                 for plot, line in zip(self._plots, pair, strict=True):
                     plot.removeItem(line)
             self._lines = {}
-            for parameter in parameters:
+            for i, parameter in enumerate(parameters):
                 colour = LINE_COLOURS.get(parameter.name, theme.CHANNEL_COLORS[2])
-                pair = (
-                    DragLine(parameter.name, self._on_drag, colour, parameter.label),
-                    DragLine(parameter.name, self._on_drag, colour),
-                )
-                for z, (plot, line) in enumerate(zip(self._plots, pair, strict=True)):
-                    line.setZValue(10 + z)
-                    plot.addItem(line, ignoreBounds=True)
+                if i < len(kept):
+                    pair = kept[i]
+                    for line in pair:
+                        line.restyle(parameter.name, colour)
+                else:
+                    pair = (
+                        DragLine(parameter.name, self._on_drag, colour, parameter.label),
+                        DragLine(parameter.name, self._on_drag, colour),
+                    )
+                    for z, (plot, line) in enumerate(zip(self._plots, pair, strict=True)):
+                        line.setZValue(10 + z)
+                        plot.addItem(line, ignoreBounds=True)
                 self._lines[parameter.name] = pair
         for rank, parameter in enumerate(parameters):
             for line in self._lines[parameter.name]:
