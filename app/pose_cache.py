@@ -20,11 +20,11 @@ from core.scene import Scene, WorldState
 __all__ = ["PoseCache"]
 
 CHUNKS = (256,)
-"""Sizes of the blocks a plan is cut into, the last repeated. An evaluation of 256 frames costs
-no more than one of a single frame (100 animated objects: ~0.08 s against ~0.15 s of CPU here;
-its cost is mostly per object and per track, and a block does its tracks, path parameters and
-upright orientations for all objects together), so a playback's look-ahead is one block:
-evaluated in one pass, not in several that each pay it."""
+"""Sizes of the blocks a plan is cut into, the last repeated. An evaluation of a block costs
+less than two of a single frame (the 240 frames of 100 animated objects: 83 ms against 49 ms
+for one here, best of 5; its cost is mostly per object and per track, and a block does its
+tracks, path parameters and upright orientations for all objects together), so a playback's
+look-ahead is one block: evaluated in one pass, not in several that each pay it."""
 MIN_BLOCK = 128
 """With frames already planned, new ones are queued once there are this many (a top-up block
 is big for the same reason)."""

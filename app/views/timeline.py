@@ -249,8 +249,9 @@ class Playback(QObject):
     def nearby(self, frame: float, count: int = AHEAD_FRAMES) -> list[float]:
         """The ``count`` whole frames of the played grid nearest ``frame`` (itself left out),
         nearest first, the later of two as near first: those a scrub from ``frame`` shows next.
-        The scene's evaluation costs about as much for a block of them as for one frame (its
-        cost is per object and per track), so paused they are evaluated ahead as one block."""
+        A block of them costs the scene's evaluation less than two single frames (its cost is
+        per object and per track: ``app.pose_cache.CHUNKS``), so paused they are evaluated
+        ahead as one block."""
         first = self.play_range()[0]
         total = self.frame_count()
         at = min(max(round(frame - first), 0), total - 1)  # the grid's frame nearest frame
