@@ -306,21 +306,17 @@ class DragLine(pg.InfiniteLine):
     """A vertical line the user drags along x; reports each step with its name (x in frames)."""
 
     def __init__(self, name: str, on_drag: LineCallback, colour: str, label: str = "") -> None:
-        pen = cosmetic_pen(colour, 1.0)
-        hover = cosmetic_pen(theme.SELECTION, 2.0)
-        super().__init__(angle=90, movable=True, pen=pen, hoverPen=hover)
-        self.name = name
+        super().__init__(angle=90, movable=True, hoverPen=cosmetic_pen(theme.SELECTION, 2.0))
         self._on_drag = weak_callable(on_drag)
         self._dragging = False
-        self.label = pg.InfLineLabel(
-            self, text=label, position=0.92, anchors=[(0, 0), (0, 0)], color=colour
-        )
+        self.label = pg.InfLineLabel(self, text=label, position=0.92, anchors=[(0, 0), (0, 0)])
         self.label.setPosition(0.92)
         self.setCursor(Qt.CursorShape.SizeHorCursor)
+        self.restyle(name, colour)
 
     def restyle(self, name: str, colour: str) -> None:
-        """Stand for another parameter: its name and colour (a view showing another timing
-        reuses its lines: a new line and its label cost a millisecond or more to make)."""
+        """Stand for a parameter: its name and colour (a view showing another timing restyles
+        its lines: a new line and its label cost a millisecond or more to make)."""
         self.name = name
         self.setPen(cosmetic_pen(colour, 1.0))
         self.label.setColor(colour)
