@@ -207,7 +207,7 @@ class Document(QObject):
         # Values at the current frame (below), by ("place", object) or ("keys", object, channel).
         self._at_frame: dict[tuple[str, ...], Any] = {}
         self._ahead: dict[tuple[str, ...], dict[float, Any]] = {}  # at the planned frames
-        self._upcoming: tuple[float, ...] = ()  # playback's plan (``plan_poses``)
+        self._upcoming: tuple[float, ...] = ()  # the last plan (``plan_poses``)
         self._pose_work = QTimer(self)  # evaluates planned frames in idle moments
         self._pose_work.setInterval(0)
         self._pose_work.timeout.connect(self._work_on_poses)
@@ -271,8 +271,9 @@ class Document(QObject):
         return self._poses.poses(self._scene, f)
 
     def plan_poses(self, frames: Sequence[float]) -> None:
-        """The frames about to be shown, in order (playback's next ones): evaluated ahead, a
-        few milliseconds at a time when the editor is idle (``app.pose_cache``)."""
+        """The frames about to be shown, likeliest first (playback's next ones, or paused those
+        around the one moved to: ``Playback.nearby``): evaluated ahead, a few milliseconds at a
+        time when the editor is idle (``app.pose_cache``)."""
         self._poses.plan(self._scene, frames)
         self._upcoming = tuple(map(float, frames))
         if not self._pose_work.isActive():
