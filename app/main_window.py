@@ -99,6 +99,13 @@ SIDE_SHARE = 0.15
 """Share of the window's width the outliner and inspector column starts with."""
 RIGHT_SHARE = 0.25
 """Share of the window's width the viewport and path view column starts with."""
+EASE_SHARE = 0.26
+"""Share of the window's height (below the menus) the ease profile starts with…"""
+EASE_LEAST = 220
+"""…but at least this many pixels (while the main view stays larger): its two plots stay tall
+enough to read in a small window."""
+UNDER_ROOM = 70
+"""Pixels the view under the one beside the main view keeps over its controls' least height."""
 _LAYOUT_TIPS = {
     "animation": "The graph editor first, the viewport and path view beside it",
     "path": "The path view first, the viewport and graph editor beside it",
@@ -550,7 +557,10 @@ class MainWindow(QMainWindow):
         )
         timeline = docks["timeline"]
         timeline_height = max(timeline.minimumSizeHint().height(), 60)
-        ease_height = round(0.26 * body)
+        # The main view stays the largest: the ease profile spans it and the column beside.
+        main_width = width - side - (right if docks[beside].isVisibleTo(self) else 0)
+        largest = (body - timeline_height) * main_width // (width - side + main_width) - 4
+        ease_height = max(round(EASE_SHARE * body), min(EASE_LEAST, largest))
         top = body - ease_height - timeline_height
         if docks["ease_view"].isVisibleTo(self):
             self.resizeDocks(
@@ -563,9 +573,9 @@ class MainWindow(QMainWindow):
                 [docks[main], timeline], [body - timeline_height, timeline_height], down
             )
         if docks[under].isVisibleTo(self):
-            self.resizeDocks(
-                [docks[beside], docks[under]], [round(0.5 * top), round(0.5 * top)], down
-            )
+            # Halves, but the lower view's plot keeps UNDER_ROOM pixels over its controls.
+            lower = max(round(0.5 * top), docks[under].minimumSizeHint().height() + UNDER_ROOM)
+            self.resizeDocks([docks[beside], docks[under]], [top - lower, lower], down)
 
     def _restore_layout(self) -> None:
         if self._settings is None:

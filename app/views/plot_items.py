@@ -54,6 +54,7 @@ __all__ = [
     "DragLine",
     "DragPoints",
     "KeyActions",
+    "LegibleAxis",
     "PointGestures",
     "PointerDrag",
     "SteadyLabel",
@@ -61,6 +62,7 @@ __all__ = [
     "header_and_body",
     "holds_points",
     "keep_name",
+    "legible_spacing",
     "modifiers_of",
     "move_scatter_points",
     "skip_hover_while_dragging",
@@ -134,6 +136,69 @@ def style_plot(plot: Any) -> None:
     plot.showGrid(x=True, y=True, alpha=0.18)
     plot.setMenuEnabled(False)
     plot.hideButtons()
+
+
+LABEL_SPACING = 1.8
+"""On a ``LegibleAxis`` the major tick labels stand at least this many text heights apart."""
+
+
+def legible_spacing(
+    levels: Sequence[tuple[float, float]], low: float, high: float, room: float, half: float
+) -> list[tuple[float, float]]:
+    """pyqtgraph's tick levels [(spacing, offset), …] for the axis low…high, the major spacing
+    grown in 1-2-5 steps until at most ``room`` labels fall on it, but only while a major tick
+    stays ``half`` (half a label) inside its ends, where its label shows. Grown, the old major
+    spacing stays below it as the finer grid and the finer ones go."""
+    span = high - low
+    if not levels or not (span > 0.0 and math.isfinite(span)):
+        return list(levels)
+    first, offset = levels[0]
+    major = first
+    while major > 0.0 and span / major + 1.0 > room:
+        power = 10.0 ** math.floor(math.log10(major))
+        mantissa = round(major / power)
+        coarser = (2.0 if mantissa < 2 else 5.0 if mantissa < 5 else 10.0) * power
+        tick = math.ceil((low + half - offset) / coarser) * coarser + offset
+        if tick > high - half:
+            break
+        major = coarser
+    if major == first:
+        return list(levels)
+    return [(major, offset % major), (first, offset)]
+
+
+class LegibleAxis(pg.AxisItem):
+    """A vertical axis that stays readable when short (a small window's plot): its major labels
+    stand ``LABEL_SPACING`` text heights apart (``legible_spacing``), and its title is the
+    first of ``titles`` that fits along it (say "speed /frame", then "speed")."""
+
+    def __init__(self, orientation: str, titles: Sequence[str] = (), **kwargs: Any) -> None:
+        super().__init__(orientation, **kwargs)
+        self._titles = tuple(titles)
+
+    def tickSpacing(self, minVal: float, maxVal: float, size: float) -> list:
+        levels = super().tickSpacing(minVal, maxVal, size)
+        if self.orientation not in ("left", "right"):
+            return levels
+        font = self.style["tickFont"] or self.font()
+        text = QFontMetrics(font).height()
+        low, high = sorted((minVal, maxVal))
+        half = 0.5 * text * (high - low) / size if size > 0.0 else 0.0
+        legible = legible_spacing(levels, low, high, size / (LABEL_SPACING * text), half)
+        # Grown, only the major ticks are labelled: the finer ones are grid lines.
+        self.style["maxTextLevel"] = 2 if legible == list(levels) else 0
+        return legible
+
+    def resizeEvent(self, ev: Any = None) -> None:
+        titles = getattr(self, "_titles", ())  # (pyqtgraph's constructor resizes it first)
+        if self.label is not None and titles:
+            length = self.size().height() if self.orientation in ("left", "right") else 1e9
+            for title in titles:
+                self.labelText = title
+                self.label.setHtml(self.labelString())
+                if self.label.boundingRect().width() <= length:
+                    break
+        super().resizeEvent(ev)
 
 
 def cosmetic_pen(colour: str, width: float = 1.0, style: Qt.PenStyle | None = None) -> QPen:

@@ -171,7 +171,7 @@ class Viewport(QWidget):
         """The frame a tick drag retimes while it runs, or None."""
 
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
-        self.setMinimumSize(240, 160)
+        self.setMinimumSize(240, 120)
         self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent)
 
         self.camera_action = QAction("Camera view", self)

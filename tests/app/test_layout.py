@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from PySide6.QtCore import QEvent, QPoint, Qt
-from PySide6.QtGui import QAction
+from PySide6.QtGui import QAction, QFontMetrics, QImage, QPainter
 from PySide6.QtWidgets import QApplication, QScrollArea
 
 from app.main_window import LAYOUTS, MainWindow
@@ -225,3 +225,51 @@ def test_the_status_bar_shows_a_drags_modifiers_while_it_runs(main_window, qtbot
     qtbot.mouseRelease(viewport, Qt.MouseButton.LeftButton, shift, start + QPoint(40, 1))
     assert window.statusBar().currentMessage() == ""
     assert window.document.undo_stack.count() == 1
+
+
+def _drawn_labels(axis) -> list[tuple[float, str]]:
+    """(centre along the axis, text) of each tick label the axis draws now."""
+    image = QImage(8, 8, QImage.Format.Format_ARGB32)
+    painter = QPainter(image)
+    try:
+        _, _, texts = axis.generateDrawSpecs(painter)
+    finally:
+        painter.end()
+    return [(rect.center().y(), text) for rect, _, text in texts]
+
+
+@pytest.mark.parametrize("size", [(1024, 700), (1280, 800), (1920, 1080)])
+def test_the_ease_and_path_plots_stay_readable_in_a_small_window(main_window, qtbot, size):
+    window = main_window(size=size)
+    _settled(qtbot, window)
+    ease, path = window.views["ease_view"], window.views["path_view"]
+    plots = {
+        "distance": ease.distance_plot,
+        "speed": ease.speed_plot,
+        "path": path.plot.getPlotItem(),
+    }
+    for name, plot in plots.items():
+        height = plot.getViewBox().height()
+        assert height >= 50, f"the {name} plot is {height:.0f} px tall at {size}"
+        axis = plot.getAxis("left")
+        labels = _drawn_labels(axis)
+        assert labels, f"the {name} plot's values have no label at {size}"
+        apart = QFontMetrics(axis.font()).height()
+        centres = sorted(y for y, _ in labels)
+        gaps = np.diff(centres)
+        assert np.all(gaps >= apart), f"{name}: labels {labels} crowd ({apart} px a text)"
+    speed_axis = ease.speed_plot.getAxis("left")
+    assert speed_axis.label.boundingRect().width() <= speed_axis.height()
+    areas = _areas(window)
+    assert max(areas, key=areas.__getitem__) == "graph_editor"
+
+
+def test_a_tall_speed_plot_names_its_unit_and_a_short_one_only_the_quantity(main_window, qtbot):
+    window = main_window(size=(1920, 1080))
+    _settled(qtbot, window)
+    axis = window.views["ease_view"].speed_plot.getAxis("left")
+    assert axis.labelText == "speed"  # "speed /frame" is longer than the plot is tall
+    dock = window.docks["ease_view"]
+    window.resizeDocks([dock], [420], Qt.Orientation.Vertical)
+    qtbot.waitUntil(lambda: axis.labelText == "speed /frame", timeout=3000)
+    assert axis.label.boundingRect().width() <= axis.height()

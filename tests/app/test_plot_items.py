@@ -159,3 +159,24 @@ def test_a_steady_label_draws_its_text_as_a_qlabel_of_its_size_does(qtbot, right
         drawn = _pixels(steady)
         np.testing.assert_array_equal(drawn, _pixels(reference), err_msg=text)
         assert drawn.std() > 0  # (the text was there to see)
+
+
+def test_legible_spacing_grows_the_major_step_in_1_2_5_steps_until_the_labels_fit():
+    from app.views.plot_items import legible_spacing
+
+    levels = [(0.2, 0.0), (0.1, 0.0)]
+    # Speed 0…0.65 on a short axis: 0.2 would put ~4.7 labels where 1.7 fit; 0.5 puts 2.4, and
+    # 1.0 would have no tick inside the axis (its label would not show): 0.5, over a 0.2 grid.
+    assert legible_spacing(levels, -0.03, 0.71, 1.7, 0.09) == [(0.5, 0.0), (0.2, 0.0)]
+    # s 0…1: 1.0 ticks only at the ends, where labels do not show; 0.5 stays inside.
+    assert legible_spacing(levels, -0.02, 1.02, 1.5, 0.12) == [(0.5, 0.0), (0.2, 0.0)]
+    assert legible_spacing([(1.0, 0.0)], 0.0, 100.0, 3.0, 2.0) == [(50.0, 0.0), (1.0, 0.0)]
+    assert legible_spacing([(10.0, 0.0), (5.0, 0.0)], -12.0, 23.0, 2.8, 4.0) == [
+        (20.0, 0.0),
+        (10.0, 0.0),
+    ]
+    assert legible_spacing([(10.0, 3.0)], -12.0, 23.0, 2.8, 4.0) == [(20.0, 3.0), (10.0, 3.0)]
+    assert legible_spacing(levels, -0.03, 0.71, 10.0, 0.01) == levels  # room: pyqtgraph's own
+    assert legible_spacing(levels, 0.0, 0.0, 1.0, 0.0) == levels
+    assert legible_spacing(levels, 0.0, float("inf"), 1.0, 0.0) == levels
+    assert legible_spacing([], 0.0, 1.0, 1.0, 0.0) == []

@@ -103,15 +103,18 @@ def _path_pixel(viewport, document, name: str, fraction: float) -> np.ndarray:
 
 
 def _clear_frame(viewport, candidates) -> float:
-    """The first candidate frame whose tick is off the gizmo and over 3 px from the ticks of
-    frames 5 or more away (a press there takes this tick)."""
+    """The first candidate frame whose tick's pixel (where ``_press`` presses) is off the gizmo
+    and whose tick is over 3 px from the ticks of frames 5 or more away (a press there takes
+    this tick)."""
     ticks = viewport.drawn_ticks
     for frame in candidates:
         (index,) = np.flatnonzero(ticks.frames == frame)
         centre = ticks.centres[index]
         far = np.abs(ticks.frames - frame) >= 5
         gap = np.hypot(*(ticks.centres[far] - centre).T).min()
-        if gizmo.hit_handle(viewport.drawn_gizmo, centre) is None and gap > 3.0:
+        pixel = _point(centre)
+        off_gizmo = gizmo.hit_handle(viewport.drawn_gizmo, (pixel.x(), pixel.y())) is None
+        if off_gizmo and gap > 3.0:
             return float(frame)
     raise AssertionError("no frame clear of the gizmo")
 

@@ -20,6 +20,7 @@ from app.views.plot_items import (
     DragLine,
     DragPoints,
     LeanScatter,
+    LegibleAxis,
     LineCallback,
     PointsCallback,
     cosmetic_pen,
@@ -46,15 +47,33 @@ LABEL_FLIP = 0.82
 """A label right of its line unless the line is in this much of the plot's width from the left."""
 
 
+FRAME_TITLE_LEAST = 190
+"""The plots' widget shows the frame axis's title from this height in pixels; shorter, the room
+goes to the plots (the frame numbers stay, and the timeline's ruler lines up below)."""
+
+
+class _EasePlots(pg.GraphicsLayoutWidget):
+    """The two plots' widget: it drops the frame axis's title when it is short."""
+
+    frame_axis: Any = None  # the speed plot's bottom axis, once made
+
+    def resizeEvent(self, ev: Any) -> None:
+        if self.frame_axis is not None:
+            self.frame_axis.showLabel(self.height() >= FRAME_TITLE_LEAST)
+        super().resizeEvent(ev)
+
+
 def ease_plots(hint: str) -> tuple[Any, Any, Any]:
     """(the plots' widget, the distance plot, the speed plot): themed, x-linked, panned and zoomed
     along the frames only."""
-    plots = pg.GraphicsLayoutWidget()
+    plots = _EasePlots()
     skip_hover_while_dragging(plots.scene())
     plots.setBackground(theme.BACKGROUND)
     plots.setToolTip(hint)
-    distance = plots.addPlot(row=0, col=0)
-    speed = plots.addPlot(row=1, col=0)
+    distance = plots.addPlot(row=0, col=0, axisItems={"left": LegibleAxis("left")})
+    speed = plots.addPlot(
+        row=1, col=0, axisItems={"left": LegibleAxis("left", ("speed /frame", "speed"))}
+    )
     speed.setXLink(distance)
     for plot in (distance, speed):
         style_plot(plot)
@@ -63,6 +82,7 @@ def ease_plots(hint: str) -> tuple[Any, Any, Any]:
     distance.setLabel("left", "s", color=theme.TEXT_DIM)
     speed.setLabel("left", "speed /frame", color=theme.TEXT_DIM)
     speed.setLabel("bottom", "frame", color=theme.TEXT_DIM)
+    plots.frame_axis = speed.getAxis("bottom")
     distance.getAxis("bottom").setStyle(showValues=False)
     speed.getAxis("left").enableAutoSIPrefix(False)
     return plots, distance, speed

@@ -72,6 +72,7 @@ from app.views.path_view.items import PathLayers, SpeedLegend
 from app.views.plot_items import (
     FINISH,
     START,
+    LegibleAxis,
     PointerDrag,
     SteadyLabel,
     header_and_body,
@@ -185,7 +186,9 @@ class PathView(ShowsSelectedObject, QWidget):
         self.length_label.setToolTip("Total arc length of the path, in scene units")
         for rich in (self.title_label, self.length_label):
             rich.setTextFormat(Qt.TextFormat.RichText)
-        self.plot = pg.PlotWidget(background=theme.BACKGROUND)
+        self.plot = pg.PlotWidget(
+            background=theme.BACKGROUND, axisItems={"left": LegibleAxis("left")}
+        )
         skip_hover_while_dragging(self.plot.scene())
         self.legend_label = SpeedLegend(self.plot)
 

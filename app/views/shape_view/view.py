@@ -44,6 +44,7 @@ from app.views.plot_items import (
     FINISH,
     START,
     DragPoints,
+    LegibleAxis,
     PointerDrag,
     cosmetic_pen,
     keep_name,
@@ -118,7 +119,9 @@ class ShapeView(ShowsSelectedObject, QWidget):
         self.message_label.setStyleSheet(f"color: {theme.TEXT_DIM};")
         self.message_label.setMinimumWidth(1)  # a long message never widens the dock
 
-        self.plot = pg.PlotWidget(background=theme.BACKGROUND)
+        self.plot = pg.PlotWidget(
+            background=theme.BACKGROUND, axisItems={"left": LegibleAxis("left")}
+        )
         skip_hover_while_dragging(self.plot.scene())
         self.plot.setToolTip(_HINT)
         item = self.plot.getPlotItem()
