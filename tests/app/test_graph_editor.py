@@ -1031,3 +1031,20 @@ def test_a_long_tracks_key_dragged_then_undone_and_redone_draws_as_a_fresh_sampl
     QApplication.processEvents()
     np.testing.assert_array_equal(document.track("long", "x").values, moved)
     drawn_as_fresh()
+
+
+def test_a_narrow_channel_list_keeps_the_start_of_a_channels_name(qtbot):
+    from PySide6.QtGui import QFontMetrics
+
+    document = Document(Scene.load("resources/examples/showcase.json"))
+    document.set_selected_object("glider")
+    widget = _shown(qtbot, document, (525, 360))  # the graph editor's size at 1024×700
+    tree = widget.channel_list
+    metrics = QFontMetrics(tree.font())
+    room = metrics.horizontalAdvance("wing_flap") * 2 // 3
+    shown = metrics.elidedText("wing_flap", tree.textElideMode(), room)
+    assert shown != "wing_flap" and shown.startswith("win"), shown  # "win…", not "w…p"
+    document.set_selected_objects(["glider", "propeller"])
+    QApplication.processEvents()
+    # "object.channel" labels keep both ends ("pro…ank"): the object's and the channel's.
+    assert tree.textElideMode() == Qt.TextElideMode.ElideMiddle

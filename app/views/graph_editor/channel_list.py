@@ -128,7 +128,6 @@ class ChannelList(QTreeWidget):
         self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.setRootIsDecorated(False)
         self.setSelectionMode(QTreeWidget.SelectionMode.ExtendedSelection)
-        self.setTextElideMode(Qt.TextElideMode.ElideMiddle)  # keep ".channel"
         header = self.header()
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
         header.setMinimumSectionSize(_TOGGLE_WIDTH)
@@ -166,6 +165,9 @@ class ChannelList(QTreeWidget):
         for key in rotations:
             self._colours[key] = AXIS_COLORS[key[1][-1]]
         several = len(objects) > 1
+        # A channel's name reads from its start; an "object.channel" label keeps both ends.
+        mode = Qt.TextElideMode.ElideMiddle if several else Qt.TextElideMode.ElideRight
+        self.setTextElideMode(mode)
         self._filling = True
         try:
             self.clear()
