@@ -359,7 +359,7 @@ class MainWindow(QMainWindow):
         history = QUndoView(self._document.undo_stack)
         history.setEmptyLabel("<original>")
         history.setObjectName("undoHistory")
-        self._add_dock("history", "Undo History", history, "Every edit, in order: click to go back")
+        self._add_dock("history", "History", history, "Every edit, in order: click to go back")
 
     def _add_dock(self, key: str, title: str, widget: QWidget, tooltip: str) -> None:
         dock = QDockWidget(title, self)
@@ -468,7 +468,8 @@ class MainWindow(QMainWindow):
             self.splitDockWidget(docks["path_view"], docks["graph_editor"], down)
         self.tabifyDockWidget(docks["inspector"], docks["history"])
         self.tabifyDockWidget(docks["path_view"], docks["shape_view"])
-        self.tabifyDockWidget(docks["inspector"], docks["script"])
+        # The script's code wants width: beside the path view, not in the narrow side column.
+        self.tabifyDockWidget(docks["shape_view"], docks["script"])
         hidden = {"graph_editor", "path_view", "ease_view", "inspector", "history"}
         for key, dock in docks.items():
             dock.setVisible(name != "review" or key not in hidden)

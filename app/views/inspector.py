@@ -22,7 +22,7 @@ import re
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtCore import QSignalBlocker, QSize, Qt
 from PySide6.QtWidgets import (
     QComboBox,
     QFormLayout,
@@ -216,7 +216,7 @@ class Inspector(QWidget):
                 QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
             )
             combo.setMinimumContentsLength(COMBO_MIN_CHARACTERS)
-        scroll = QScrollArea(self)
+        self._scroll = scroll = QScrollArea(self)
         scroll.setWidgetResizable(True)
         scroll.setFrameShape(QScrollArea.Shape.NoFrame)
         scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded)
@@ -243,6 +243,16 @@ class Inspector(QWidget):
         document.activeChannelChanged.connect(self._refresh_expression)
         document.pendingChanged.connect(self._on_pending_changed)
         self._refresh_all()
+
+    def minimumSizeHint(self) -> QSize:
+        """Wide enough for its column beside a vertical scroll bar: nothing is cut off sideways
+        (the dock, and so the side column, never gets narrower)."""
+        hint = super().minimumSizeHint()
+        scroll = self._scroll
+        content = scroll.widget()
+        column = 0 if content is None else content.minimumSizeHint().width()
+        column += scroll.verticalScrollBar().sizeHint().width() + 2 * scroll.frameWidth()
+        return QSize(max(hint.width(), column), hint.height())
 
     def _number_fields(self) -> tuple[NumberField, ...]:
         return (

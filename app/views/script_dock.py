@@ -154,6 +154,8 @@ class ScriptDock(QWidget):
         split = QSplitter(Qt.Orientation.Vertical)
         split.addWidget(self.source)
         split.addWidget(self.output)
+        for text in (self.source, self.output):  # a few lines each: the dock sits in a tab group
+            text.setMinimumHeight(3 * text.fontMetrics().lineSpacing())
         split.setStretchFactor(0, 3)
         split.setStretchFactor(1, 2)
         layout = QVBoxLayout(self)

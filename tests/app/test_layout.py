@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QEvent, QPoint, Qt
 from PySide6.QtGui import QAction, QFontMetrics, QImage, QPainter
-from PySide6.QtWidgets import QApplication, QScrollArea
+from PySide6.QtWidgets import QApplication, QScrollArea, QTabBar
 
 from app.main_window import LAYOUTS, MainWindow
 from app.views.elided import ElidedLabel
@@ -239,7 +239,7 @@ def _drawn_labels(axis) -> list[tuple[float, str]]:
 
 
 @pytest.mark.parametrize("size", [(1024, 700), (1280, 800), (1920, 1080)])
-def test_the_ease_and_path_plots_stay_readable_in_a_small_window(main_window, qtbot, size):
+def test_plots_and_dock_tabs_stay_readable_in_a_small_window(main_window, qtbot, size):
     window = main_window(size=size)
     _settled(qtbot, window)
     ease, path = window.views["ease_view"], window.views["path_view"]
@@ -260,6 +260,14 @@ def test_the_ease_and_path_plots_stay_readable_in_a_small_window(main_window, qt
         assert np.all(gaps >= apart), f"{name}: labels {labels} crowd ({apart} px a text)"
     speed_axis = ease.speed_plot.getAxis("left")
     assert speed_axis.label.boundingRect().width() <= speed_axis.height()
+    tree = window.views["outliner"].tree  # its details elide ("…") inside the view, not cut
+    assert tree.header().length() <= tree.viewport().width()
+    tabs = [bar for bar in window.findChildren(QTabBar) if bar.isVisible()]
+    assert len(tabs) == 2  # the side column's and the path view's tabbed docks
+    for bar in tabs:
+        for i in range(bar.count()):
+            wanted, shown = bar.tabSizeHint(i).width(), bar.tabRect(i).width()
+            assert shown >= wanted, f"the {bar.tabText(i)!r} tab is cut short at {size}"
     areas = _areas(window)
     assert max(areas, key=areas.__getitem__) == "graph_editor"
 

@@ -180,12 +180,13 @@ def test_reset_layout_brings_back_hidden_and_moved_docks(main_window, qtbot):
     qtbot.waitUntil(docks["outliner"].isVisible)
     for key, dock in docks.items():
         assert not dock.isFloating(), key
-        if key not in ("history", "script"):  # tabbed behind the inspector
+        if key not in ("history", "shape_view", "script"):  # tabbed behind another
             assert dock.isVisible(), key
     assert window.dockWidgetArea(docks["graph_editor"]) == Qt.DockWidgetArea.LeftDockWidgetArea
     assert window.dockWidgetArea(docks["timeline"]) == Qt.DockWidgetArea.LeftDockWidgetArea
     assert window.tabifiedDockWidgets(docks["timeline"]) == []
-    assert window.tabifiedDockWidgets(docks["inspector"]) == [docks["history"], docks["script"]]
+    assert window.tabifiedDockWidgets(docks["inspector"]) == [docks["history"]]
+    assert window.tabifiedDockWidgets(docks["path_view"]) == [docks["shape_view"], docks["script"]]
 
 
 def test_layout_is_kept_between_sessions_in_the_settings(main_window, temporary_settings):
