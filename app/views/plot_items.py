@@ -175,6 +175,7 @@ class LegibleAxis(pg.AxisItem):
     def __init__(self, orientation: str, titles: Sequence[str] = (), **kwargs: Any) -> None:
         super().__init__(orientation, **kwargs)
         self._titles = tuple(titles)
+        self._text_levels = self.style["maxTextLevel"]
 
     def tickSpacing(self, minVal: float, maxVal: float, size: float) -> list:
         levels = super().tickSpacing(minVal, maxVal, size)
@@ -186,7 +187,7 @@ class LegibleAxis(pg.AxisItem):
         half = 0.5 * text * (high - low) / size if size > 0.0 else 0.0
         legible = legible_spacing(levels, low, high, size / (LABEL_SPACING * text), half)
         # Grown, only the major ticks are labelled: the finer ones are grid lines.
-        self.style["maxTextLevel"] = 2 if legible == list(levels) else 0
+        self.style["maxTextLevel"] = self._text_levels if legible == list(levels) else 0
         return legible
 
     def resizeEvent(self, ev: Any = None) -> None:
