@@ -47,6 +47,8 @@ LABEL_FLIP = 0.82
 """A label right of its line unless the line is in this much of the plot's width from the left."""
 
 
+SPEED_TITLES = ("speed /frame", "speed")
+"""The speed axis's title, the first that fits along it (``LegibleAxis``)."""
 FRAME_TITLE_LEAST = 190
 """The plots' widget shows the frame axis's title from this height in pixels; shorter, the room
 goes to the plots (the frame numbers stay, and the timeline's ruler lines up below)."""
@@ -71,16 +73,14 @@ def ease_plots(hint: str) -> tuple[Any, Any, Any]:
     plots.setBackground(theme.BACKGROUND)
     plots.setToolTip(hint)
     distance = plots.addPlot(row=0, col=0, axisItems={"left": LegibleAxis("left")})
-    speed = plots.addPlot(
-        row=1, col=0, axisItems={"left": LegibleAxis("left", ("speed /frame", "speed"))}
-    )
+    speed = plots.addPlot(row=1, col=0, axisItems={"left": LegibleAxis("left", SPEED_TITLES)})
     speed.setXLink(distance)
     for plot in (distance, speed):
         style_plot(plot)
         plot.getAxis("left").setWidth(46)
         plot.getViewBox().setMouseEnabled(x=True, y=False)
     distance.setLabel("left", "s", color=theme.TEXT_DIM)
-    speed.setLabel("left", "speed /frame", color=theme.TEXT_DIM)
+    speed.setLabel("left", SPEED_TITLES[0], color=theme.TEXT_DIM)
     speed.setLabel("bottom", "frame", color=theme.TEXT_DIM)
     plots.frame_axis = speed.getAxis("bottom")
     distance.getAxis("bottom").setStyle(showValues=False)
