@@ -47,6 +47,7 @@ from PySide6.QtWidgets import (
 
 from app import theme
 from app.autosave import Autosaver, offer_recovery
+from app.dock_title import install_title
 from app.gltf_dialog import add_gltf_actions
 from app.preferences import Preferences, PreferencesDialog
 from app.recovery import RecoveryInfo
@@ -365,6 +366,7 @@ class MainWindow(QMainWindow):
         dock = QDockWidget(title, self)
         dock.setObjectName(f"{key}_dock")
         dock.setWidget(widget)
+        install_title(dock)
         dock.toggleViewAction().setToolTip(f"Show or hide the {title.lower()}: {tooltip.lower()}")
         self.docks[key] = dock
 
