@@ -28,7 +28,6 @@ class DockTitle(QWidget):
     def __init__(self, dock: QDockWidget) -> None:
         super().__init__(dock)
         self.setObjectName(f"{dock.objectName()}_title")
-        self._dock = dock
         layout = QHBoxLayout(self)
         layout.setContentsMargins(10, 3, 3, 3)  # where Qt's own bar put its text and buttons
         layout.setSpacing(6)
