@@ -4,7 +4,8 @@ to float), without the style being asked for every dock's title in each layout p
 from __future__ import annotations
 
 import pytest
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QPoint, Qt, QTimer
+from PySide6.QtGui import QContextMenuEvent
 from PySide6.QtWidgets import QApplication, QDockWidget, QProxyStyle, QStyle, QStyleFactory
 
 from app.dock_title import DockTitle
@@ -15,7 +16,7 @@ DOCK_TITLE_METRICS = (
     QStyle.PixelMetric.PM_DockWidgetTitleBarButtonMargin,
     QStyle.PixelMetric.PM_DockWidgetFrameWidth,
 )
-FLOATS = pytest.mark.qt_log_ignore("This plugin does not support")  # a floated dock, offscreen
+OWN_WINDOWS = pytest.mark.qt_log_ignore("This plugin does not support")  # floated, a menu
 
 
 class CountingStyle(QProxyStyle):
@@ -44,7 +45,7 @@ def test_every_dock_shows_its_title_and_buttons(main_window):
     assert dock.titleBarWidget().label.text() == "Scene Outline"
 
 
-@FLOATS
+@OWN_WINDOWS
 def test_float_and_close_buttons_act_on_their_dock(main_window, qtbot):
     window = main_window()
     dock = window.docks["timeline"]
@@ -60,7 +61,28 @@ def test_float_and_close_buttons_act_on_their_dock(main_window, qtbot):
     qtbot.waitUntil(dock.isVisible, timeout=2000)
 
 
-@FLOATS
+@OWN_WINDOWS
+def test_right_clicking_the_title_lists_the_views_as_before(main_window, qtbot):
+    window = main_window()
+    label = window.docks["outliner"].titleBarWidget().label
+    shown: list[list[str]] = []
+
+    def read_and_close() -> None:  # the window's menu runs its own loop: look from inside it
+        popup = QApplication.activePopupWidget()
+        if popup is not None:
+            shown.append([action.text() for action in popup.actions()])
+            popup.close()
+
+    QTimer.singleShot(100, read_and_close)
+    at = QPoint(5, label.height() // 2)
+    event = QContextMenuEvent(QContextMenuEvent.Reason.Mouse, at, label.mapToGlobal(at))
+    QApplication.sendEvent(label, event)
+    qtbot.waitUntil(lambda: bool(shown), timeout=2000)
+    titles = {dock.windowTitle() for dock in window.docks.values()}
+    assert titles <= set(shown[0])
+
+
+@OWN_WINDOWS
 def test_double_clicking_the_title_floats_the_dock_as_before(main_window, qtbot):
     window = main_window()
     dock = window.docks["outliner"]
