@@ -1,6 +1,7 @@
-"""DockTitle: a dock's title bar, the title then its float and close buttons.
+"""DockTitle: a dock's title bar, the title then its float and close buttons (their padding is
+``app.theme.STYLESHEET``'s; the bar paints its own background in the theme's colours).
 
-Qt's own title bar, drawn through the style sheet, asks the style for its height and least width
+Qt's own title bar, drawn through a style sheet, asks the style for its height and least width
 each time the main window lays its docks out, several thousand times a pass (about a third of
 adding an object went there). This bar is an ordinary widget: its layout computes its size once,
 until its font or text changes. Mouse presses it does not take go to the dock as before, so it
@@ -58,7 +59,6 @@ class DockTitle(QWidget):
         button.setAutoRaise(True)
         button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         button.setToolTip(tooltip)
-        button.setStyleSheet("QToolButton { padding: 0px; border: none; }")
         return button
 
     def _show_buttons(self, features: QDockWidget.DockWidgetFeature) -> None:

@@ -74,9 +74,7 @@ STYLESHEET = f"""
 QMainWindow::separator {{ background: {BACKGROUND}; width: 4px; height: 4px; }}
 QMainWindow::separator:hover {{ background: {ACCENT}; }}
 QDockWidget {{ color: {TEXT}; }}
-QDockWidget::title {{
-    background: {PANEL_LIGHT}; padding: 3px 6px; border-bottom: 1px solid {BACKGROUND};
-}}
+DockTitle QToolButton {{ padding: 0px; border: none; }}
 QToolTip {{
     color: {TEXT}; background-color: {PANEL_LIGHT}; border: 1px solid {GRID}; padding: 3px;
 }}
@@ -85,7 +83,8 @@ QGroupBox {{ border: 1px solid {GRID}; border-radius: 3px; margin-top: 1.2em; pa
 QGroupBox::title {{ subcontrol-origin: margin; left: 8px; padding: 0 3px; color: {TEXT_DIM}; }}
 QStatusBar {{ color: {TEXT_DIM}; }}
 """
-"""A small stylesheet on top of the palette: dock titles, splitters, tooltips, group boxes."""
+"""A small stylesheet on top of the palette: dock title buttons (the bars themselves are
+``app.dock_title.DockTitle``), splitters, tooltips, group boxes."""
 
 
 def qcolor(value: str) -> QColor:

@@ -45,8 +45,6 @@ LABEL_HEIGHTS = {"start": 0.9, "a": 0.9, "b": 0.6, "end": 0.1}
 """Where each line's label sits (0 bottom, 1 top of the distance plot): clear of the s-curve."""
 LABEL_FLIP = 0.82
 """A label right of its line unless the line is in this much of the plot's width from the left."""
-
-
 SPEED_TITLES = ("speed /frame", "speed")
 """The speed axis's title, the first that fits along it (``LegibleAxis``)."""
 FRAME_TITLE_LEAST = 190
