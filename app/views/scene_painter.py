@@ -133,6 +133,15 @@ TIMING_TICK_PIXELS = 4.0
 """Half the length of a timing tick (the selected timed path's, ``timing_ticks``) in pixels;
 every 10th frame's is twice as long."""
 _TIMING_DU = 1e-3  # of the path's domain either side of a timing tick: its direction
+MIN_TIMING_TICK_GAP = 3.0
+"""Timing ticks closer than this many pixels apart on average along the path as seen are
+thinned to every 2nd, 5th, 10th, 20th… frame (as the graph editor's velocity ticks stop under
+3 px): a band of ticks shows no spacing, and their spacing is the speed."""
+
+
+def _frame_step(start: int, stop: int) -> int:
+    """Frames between ticks over the whole frames start…stop: 1, or k past ``MAX_TICKS``."""
+    return max(1, math.ceil((stop - start + 1) / MAX_TICKS))
 
 
 @dataclass(frozen=True)
@@ -142,7 +151,9 @@ class TimingTicks:
 
     name: str
     frames: FloatArray
-    """(F,) the frames ticked: every whole frame of the scene (every k-th past ``MAX_TICKS``)."""
+    """(F,) the frames ticked: every whole frame of the scene (every k-th past ``MAX_TICKS``), or
+    where those stand under ``MIN_TIMING_TICK_GAP`` px apart, the multiples of a step of 2, 5,
+    10, 20… frames."""
     centres: FloatArray
     """(F, 2) the object's place on its path at each frame (NaN behind the eye)."""
     ends: FloatArray
@@ -366,8 +377,10 @@ class ScenePainter:
         """The view of the last paint."""
         self._local_paths: dict[str, FloatArray | None] = {}
         self._local_ticks: dict[str, FloatArray | None] = {}
-        self._timing_local: dict[str, tuple[FloatArray, FloatArray, Any, FloatArray, Any] | None]
-        self._timing_local = {}
+        self._timing_local: dict[
+            str, tuple[int, tuple[FloatArray, FloatArray, Any, FloatArray, Any] | None]
+        ] = {}  # name → (the frames' step, the ticks' local data)
+        self._tick_step: tuple[tuple, int, int] | None = None  # (view key, path serial, step)
         self._timing_drawn: tuple[tuple, Any, TimingTicks] | None = None
         self._path_serials: dict[str, int] = {}
         self._serial = 0
@@ -486,7 +499,7 @@ class ScenePainter:
             first, last = self.source.scene.frame_range
             start, stop = math.ceil(first), math.floor(last)
             if stop >= start:
-                every = max(1, math.ceil((stop - start + 1) / MAX_TICKS))
+                every = _frame_step(start, stop)
                 frames = np.arange(start, stop + 1, every, dtype=np.float64)
                 around = frames[:, None] + np.array([0.0, -_TICK_DELTA, _TICK_DELTA])[None, :]
                 points = _padded3(obj.local_position(around.reshape(-1)))
@@ -878,28 +891,42 @@ class ScenePainter:
                 draw_segments(painter, centre[mask] - across[mask], centre[mask] + across[mask])
 
     def _timing_ticks_local(
-        self, obj: Any
+        self, obj: Any, step: int
     ) -> tuple[FloatArray, FloatArray, Any, FloatArray, Any] | None:
         """(frames (F,), points (F, 3, 3): on the path at each frame and a little before and
         after it along the path, in the parent's space, speed bins (F,), half lengths in pixels
-        (F,), the frames' order by bin (F,)) of a timed path's ticks, kept until the object or
-        its timing changes; None without a timed path."""
-        if obj.name in self._timing_local:
-            return self._timing_local[obj.name]
+        (F,), the frames' order by bin (F,)) of a timed path's ticks ``step`` frames apart
+        (``_timing_tick_step``), kept until the object, its timing or the step changes; None
+        without a timed path."""
+        kept = self._timing_local.get(obj.name)
+        if kept is not None and kept[0] == step:
+            return kept[1]
         out = None
         motion = getattr(obj, "position", None)
         first, last = self.source.scene.frame_range
         start, stop = math.ceil(first), math.floor(last)
         if motion is not None and stop >= start:
-            every = max(1, math.ceil((stop - start + 1) / MAX_TICKS))
+            every = _frame_step(start, stop)
             frames = np.arange(start, stop + 1, every, dtype=np.float64)
-            u0, u1 = (float(v) for v in motion.path.domain)
+            # On the path at each frame (as the path view's ticks: computed once), then either side.
             u = np.asarray(motion.u_at(frames), dtype=np.float64)
+            placed = motion.position(frames)
+            long_every = 10
+            if step != every:  # thinned: the multiples of the step, every 10th tick long
+                long_every = 10 * step
+                if every == 1:  # picked from the frames the path view asks too
+                    pick = np.flatnonzero(frames % step == 0)
+                    frames, u, placed = frames[pick], u[pick], placed[pick]
+                else:
+                    first_tick = math.ceil(start / step) * step
+                    frames = np.arange(first_tick, stop + 1, step, dtype=np.float64)
+                    u = np.asarray(motion.u_at(frames), dtype=np.float64)
+                    placed = motion.position(frames)
+            u0, u1 = (float(v) for v in motion.path.domain)
             du = _TIMING_DU * (u1 - u0)
             sides = np.stack([np.maximum(u - du, u0), np.minimum(u + du, u1)], axis=1)
             points = np.empty((frames.size, 3, 3))
-            # On the path at each frame (as the path view's ticks: computed once), then either side.
-            points[:, 0] = _padded3(motion.position(frames))
+            points[:, 0] = _padded3(placed)
             points[:, 1:] = _padded3(motion.path.evaluate(sides.reshape(-1))).reshape(-1, 2, 3)
             offset = obj.parent_offset
             if not offset.is_identity:
@@ -908,10 +935,41 @@ class ScenePainter:
             top = float(speed.max(initial=0.0))
             scaled = speed / top if top > 0.0 else np.zeros_like(speed)
             bins = np.clip((scaled * SPEED_BINS).astype(np.intp), 0, SPEED_BINS - 1)
-            half = np.where(np.round(frames) % 10 == 0, 2.0, 1.0) * TIMING_TICK_PIXELS
+            long = np.round(frames) % long_every == 0
+            half = np.where(long, 2.0, 1.0) * TIMING_TICK_PIXELS
             out = (frames, points, bins, half, np.argsort(bins, kind="stable"))
-        self._timing_local[obj.name] = out
+        self._timing_local[obj.name] = (step, out)
         return out
+
+    def _timing_tick_step(
+        self,
+        obj: Any,
+        view: View,
+        key: tuple,
+        poses: dict[str, tuple[FloatArray, Quaternion]],
+        scales: dict[str, float],
+    ) -> int:
+        """Frames between the timing ticks drawn through view: the frame range's own step
+        (``MAX_TICKS``), or the first of 2, 5, 10, 20… frames past it at which the ticks stand
+        ``MIN_TIMING_TICK_GAP`` px apart on average along the path as seen; kept while the
+        view (``key``: it holds the parent's pose) and the path stay."""
+        first, last = self.source.scene.frame_range
+        start, stop = math.ceil(first), math.floor(last)
+        every = _frame_step(start, stop)
+        local = self._local_path(obj)
+        if local is None or stop < start:
+            return every
+        serial = self._path_serials[obj.name]
+        kept = self._tick_step
+        if kept is not None and kept[0] == key and kept[1] == serial:
+            return kept[2]
+        xy, _ = view.project(self._carried(obj, local, poses, scales))
+        gaps = np.hypot(*np.diff(xy, axis=0).T)
+        length = float(gaps[np.isfinite(gaps)].sum())
+        needed = MIN_TIMING_TICK_GAP * (stop - start + 1) / length if length > 0.0 else 0.0
+        step = every if needed <= every else max(every, round(nice_step(needed, 1.0)))
+        self._tick_step = (key, serial, step)
+        return step
 
     def _speed(self, motion: Any, frames: FloatArray) -> FloatArray:
         """``motion.speed(frames)``: L · ds/dframe. An ease (immutable) keeps its ds/dframe at
@@ -930,10 +988,8 @@ class ScenePainter:
         carries them), or None (no selection, no timed path, no whole frame in the range)."""
         name = self.source.selected_object
         obj = self.source.scene.objects.get(name) if name is not None else None
-        local = None if obj is None else self._timing_ticks_local(obj)
-        if obj is None or local is None:
+        if obj is None or getattr(obj, "position", None) is None:
             return None
-        frames, points, bins, half, by_bin = local
         poses = self.source.poses(frame)
         scales = self.world_scales(frame, self.nodes())
         carrier = None  # what places the ticks besides the view: the parent's pose
@@ -941,6 +997,10 @@ class ScenePainter:
             p, q = poses[obj.parent]
             carrier = (np.asarray(p).tobytes(), q.as_array().tobytes(), scales[obj.parent])
         key = (_view_key(view), obj.name, carrier)
+        local = self._timing_ticks_local(obj, self._timing_tick_step(obj, view, key, poses, scales))
+        if local is None:
+            return None
+        frames, points, bins, half, by_bin = local
         cached = self._timing_drawn
         if cached is not None and cached[0] == key and cached[1] is local:
             return cached[2]  # playback with a still view: nothing to place again

@@ -24,6 +24,7 @@ from core.timing import EaseTiming, PairTiming, PathMotion, TrackTiming
 from core.track import Track
 from tests.app._gui import send_mouse
 from tests.app.test_viewport import _show as show_viewport
+from tests.app.test_viewport import _wheel
 
 LEFT = Qt.MouseButton.LeftButton
 RIGHT = Qt.MouseButton.RightButton
@@ -103,12 +104,15 @@ def _path_pixel(viewport, document, name: str, fraction: float) -> np.ndarray:
 
 
 def _clear_frame(viewport, candidates) -> float:
-    """The first candidate frame whose tick's pixel (where ``_press`` presses) is off the gizmo
-    and whose tick is over 3 px from the ticks of frames 5 or more away (a press there takes
-    this tick)."""
+    """The first candidate frame with a drawn tick (dense ticks are thinned) whose pixel (where
+    ``_press`` presses) is off the gizmo and which is over 3 px from the ticks of frames 5 or
+    more away (a press there takes this tick)."""
     ticks = viewport.drawn_ticks
     for frame in candidates:
-        (index,) = np.flatnonzero(ticks.frames == frame)
+        drawn = np.flatnonzero(ticks.frames == frame)
+        if drawn.size == 0:
+            continue
+        index = int(drawn[0])
         centre = ticks.centres[index]
         far = np.abs(ticks.frames - frame) >= 5
         gap = np.hypot(*(ticks.centres[far] - centre).T).min()
@@ -438,3 +442,58 @@ def test_the_ticks_speed_colours_follow_path_edits_a_new_ease_and_a_new_frame_ra
     document.set_frame_range(1.0, 30.0)
     assert drawn_bins().size == 30
     assert not np.array_equal(shown[-3], shown[-2])  # the new ease has other speeds
+
+
+def _mean_gap(viewport, document, name: str, frames) -> float:
+    """The mean pixel distance between the object's places at consecutive frames of ``frames``
+    (its scene evaluation projected: the oracle of what the ticks' spacing is)."""
+    places = np.array([viewport.project(_world(document, name, f))[0] for f in frames])
+    return float(np.mean(np.hypot(*np.diff(places, axis=0).T)))
+
+
+def test_ticks_too_dense_to_read_are_thinned_to_round_frames_until_zoomed_in(qtbot):
+    """Ticks under 3 px apart on average (a long range seen small) are drawn every 2nd, 5th,
+    10th, 20th… frame, the first step at which they stand 3 px apart (the spacing shows the
+    speed again), on the multiples of the step, every 10th tick long; zoomed in, every frame."""
+    frames = (1.0, 600.0)
+    scene = Scene(
+        frame_range=frames,
+        objects=[
+            SceneObject(
+                "glider",
+                position=PathMotion(make_path("catmull-rom", GROUND), EaseTiming("sine", *frames)),
+            )
+        ],
+    )
+    document = Document(scene)
+    document.set_selected_object("glider")
+    viewport = _show(qtbot, document)
+    ticks = viewport.drawn_ticks
+    step = ticks.frames[1] - ticks.frames[0]
+    assert step in (2.0, 5.0, 10.0, 20.0, 50.0)
+    np.testing.assert_array_equal(ticks.frames, np.arange(step, 601.0, step))
+    mean_gap = (np.hypot(*np.diff(ticks.centres, axis=0).T)).mean()
+    assert mean_gap >= 3.0
+    finer = {2.0: 1.0, 5.0: 2.0, 10.0: 5.0, 20.0: 10.0, 50.0: 20.0}[step]
+    assert _mean_gap(viewport, document, "glider", np.arange(finer, 601.0, finer)) < 3.0
+    np.testing.assert_allclose(
+        ticks.centres,
+        [viewport.project(_world(document, "glider", f))[0] for f in ticks.frames],
+        atol=1e-6,
+    )
+    # every 10th tick (the multiples of 10 steps) twice as long as the others
+    lengths = np.hypot(*(ticks.ends[1::2] - ticks.ends[0::2]).T)
+    long = ticks.frames % (10 * step) == 0
+    assert long.any() and not long.all()
+    np.testing.assert_allclose(lengths[long], 2.0 * lengths[~long].max(), rtol=1e-6)
+    # the wheel brings the path closer: fewer frames between ticks, at last every one
+    steps = [step]
+    for _ in range(40):
+        _wheel(viewport, 1)
+        _repaint(viewport)
+        ticks = viewport.drawn_ticks
+        steps.append(ticks.frames[1] - ticks.frames[0])
+        if steps[-1] == 1.0:
+            break
+    assert steps[-1] == 1.0 and steps == sorted(steps, reverse=True)
+    np.testing.assert_array_equal(viewport.drawn_ticks.frames, np.arange(1.0, 601.0))
