@@ -34,6 +34,7 @@ from PySide6.QtGui import (
 )
 from PySide6.QtWidgets import (
     QGraphicsItem,
+    QGraphicsScene,
     QHBoxLayout,
     QLabel,
     QLayout,
@@ -68,6 +69,7 @@ __all__ = [
     "skip_hover_while_dragging",
     "style_plot",
     "weak_callable",
+    "without_index",
 ]
 
 START, MOVE, FINISH = "start", "move", "finish"
@@ -607,6 +609,13 @@ def skip_hover_while_dragging(scene: Any) -> None:
         search(live, ev, exitOnly)
 
     scene.sendHoverEvents = send
+
+
+def without_index(scene: QGraphicsScene) -> None:
+    """Keep no BSP index in a plot's scene. Its few dozen items change at every step of a drag
+    (a curve set again, a point moved) and Qt files each changed item in the index again at the
+    next paint, while the look-ups an index speeds up would only scan those few items."""
+    scene.setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
 
 
 def _always() -> bool:

@@ -2,11 +2,21 @@
 
 from __future__ import annotations
 
-import pytest
-from PySide6.QtWidgets import QApplication, QHBoxLayout, QLabel, QWidget
+from pathlib import Path
 
+import pyqtgraph as pg
+import pytest
+from PySide6.QtWidgets import QApplication, QGraphicsScene, QHBoxLayout, QLabel, QWidget
+
+from app.document import Document
+from app.views.ease_view import EaseView
+from app.views.path_view import PathView
 from app.views.plot_items import SteadyLabel
+from app.views.shape_view import ShapeView
+from core.scene import Scene
 from tests.app._gui import LayoutRequests
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
 
 
 def _header(qtbot, label: QLabel) -> tuple[QWidget, QWidget]:
@@ -180,3 +190,24 @@ def test_legible_spacing_grows_the_major_step_in_1_2_5_steps_until_the_labels_fi
     assert legible_spacing(levels, 0.0, 0.0, 1.0, 0.0) == levels
     assert legible_spacing(levels, 0.0, float("inf"), 1.0, 0.0) == levels
     assert legible_spacing([], 0.0, 1.0, 1.0, 0.0) == []
+
+
+@pytest.mark.parametrize("kind", ["path", "ease", "shape"])
+def test_the_plots_a_drag_redraws_keep_no_index_and_still_find_their_items(qtbot, kind):
+    """The path view's, the ease profile's and the shape view's scenes keep no BSP index (their
+    items change at every drag step, each filed again at the next paint): items are still found
+    under a point and drawn where they are."""
+    document = Document(Scene.load(EXAMPLES / "showcase.json"))
+    view = {"path": PathView, "ease": EaseView, "shape": ShapeView}[kind](document)
+    qtbot.addWidget(view)
+    view.resize(640, 400)
+    view.show()
+    qtbot.waitExposed(view)
+    document.set_selected_object("glider")
+    QApplication.processEvents()
+    for plot in view.findChildren(pg.GraphicsView):
+        scene = plot.scene()
+        assert scene.itemIndexMethod() == QGraphicsScene.ItemIndexMethod.NoIndex
+        for box in [i for i in scene.items() if isinstance(i, pg.ViewBox) and i.isVisible()]:
+            centre = box.sceneBoundingRect().center()
+            assert box in scene.items(centre)  # a look-up without the index finds it

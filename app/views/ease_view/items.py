@@ -28,6 +28,7 @@ from app.views.plot_items import (
     move_scatter_points,
     skip_hover_while_dragging,
     style_plot,
+    without_index,
 )
 from core.curve import FloatArray
 from core.timing import TimingParameter
@@ -68,6 +69,7 @@ def ease_plots(hint: str) -> tuple[Any, Any, Any]:
     along the frames only."""
     plots = _EasePlots()
     skip_hover_while_dragging(plots.scene())
+    without_index(plots.scene())
     plots.setBackground(theme.BACKGROUND)
     plots.setToolTip(hint)
     distance = plots.addPlot(row=0, col=0, axisItems={"left": LegibleAxis("left")})

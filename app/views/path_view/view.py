@@ -80,6 +80,7 @@ from app.views.plot_items import (
     row_widget,
     skip_hover_while_dragging,
     style_plot,
+    without_index,
 )
 from core.edits import PathEdit
 from core.paths import ControlPoints, control_points, kind_of
@@ -190,6 +191,7 @@ class PathView(ShowsSelectedObject, QWidget):
             background=theme.BACKGROUND, axisItems={"left": LegibleAxis("left")}
         )
         skip_hover_while_dragging(self.plot.scene())
+        without_index(self.plot.scene())
         self.legend_label = SpeedLegend(self.plot)
 
         self.plot.setToolTip(_HINT)

@@ -51,6 +51,7 @@ from app.views.plot_items import (
     row_widget,
     skip_hover_while_dragging,
     style_plot,
+    without_index,
 )
 from app.views.shape_view import geometry
 from core.edits import ObjectEdit
@@ -123,6 +124,7 @@ class ShapeView(ShowsSelectedObject, QWidget):
             background=theme.BACKGROUND, axisItems={"left": LegibleAxis("left")}
         )
         skip_hover_while_dragging(self.plot.scene())
+        without_index(self.plot.scene())
         self.plot.setToolTip(_HINT)
         item = self.plot.getPlotItem()
         style_plot(item)
