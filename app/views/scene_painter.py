@@ -908,20 +908,17 @@ class ScenePainter:
         if motion is not None and stop >= start:
             every = _frame_step(start, stop)
             frames = np.arange(start, stop + 1, every, dtype=np.float64)
+            thinned = step != every  # the multiples of the step, every 10th tick long
+            if thinned and every > 1:
+                first_tick = math.ceil(start / step) * step
+                frames = np.arange(first_tick, stop + 1, step, dtype=np.float64)
             # On the path at each frame (as the path view's ticks: computed once), then either side.
             u = np.asarray(motion.u_at(frames), dtype=np.float64)
             placed = motion.position(frames)
-            long_every = 10
-            if step != every:  # thinned: the multiples of the step, every 10th tick long
-                long_every = 10 * step
-                if every == 1:  # picked from the frames the path view asks too
-                    pick = np.flatnonzero(frames % step == 0)
-                    frames, u, placed = frames[pick], u[pick], placed[pick]
-                else:
-                    first_tick = math.ceil(start / step) * step
-                    frames = np.arange(first_tick, stop + 1, step, dtype=np.float64)
-                    u = np.asarray(motion.u_at(frames), dtype=np.float64)
-                    placed = motion.position(frames)
+            if thinned and every == 1:  # picked from the frames the path view asks too
+                pick = np.flatnonzero(frames % step == 0)
+                frames, u, placed = frames[pick], u[pick], placed[pick]
+            long_every = 10 * step if thinned else 10
             u0, u1 = (float(v) for v in motion.path.domain)
             du = _TIMING_DU * (u1 - u0)
             sides = np.stack([np.maximum(u - du, u0), np.minimum(u + du, u1)], axis=1)
@@ -967,7 +964,7 @@ class ScenePainter:
         gaps = np.hypot(*np.diff(xy, axis=0).T)
         length = float(gaps[np.isfinite(gaps)].sum())
         needed = MIN_TIMING_TICK_GAP * (stop - start + 1) / length if length > 0.0 else 0.0
-        step = every if needed <= every else max(every, round(nice_step(needed, 1.0)))
+        step = every if needed <= every else round(nice_step(needed, 1.0))  # (past every)
         self._tick_step = (key, serial, step)
         return step
 

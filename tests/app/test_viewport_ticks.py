@@ -497,3 +497,33 @@ def test_ticks_too_dense_to_read_are_thinned_to_round_frames_until_zoomed_in(qtb
             break
     assert steps[-1] == 1.0 and steps == sorted(steps, reverse=True)
     np.testing.assert_array_equal(viewport.drawn_ticks.frames, np.arange(1.0, 601.0))
+
+
+def test_past_max_ticks_the_thinned_ticks_are_round_frames_too_and_zoomed_in_every_kth(qtbot):
+    """A range of more frames than ``MAX_TICKS`` ticks every k-th frame from its first (k = 3
+    for 3,000 frames); too dense for that, its ticks are the multiples of a step of 5, 10, 20…
+    frames past k, as a short range's are."""
+    frames = (1.0, 3000.0)
+    scene = Scene(
+        frame_range=frames,
+        objects=[
+            SceneObject(
+                "glider",
+                position=PathMotion(make_path("catmull-rom", GROUND), EaseTiming("sine", *frames)),
+            )
+        ],
+    )
+    document = Document(scene)
+    document.set_selected_object("glider")
+    viewport = _show(qtbot, document)
+    ticks = viewport.drawn_ticks
+    step = ticks.frames[1] - ticks.frames[0]
+    assert step in (5.0, 10.0, 20.0, 50.0, 100.0)
+    np.testing.assert_array_equal(ticks.frames, np.arange(step, 3001.0, step))
+    assert (np.hypot(*np.diff(ticks.centres, axis=0).T)).mean() >= 3.0
+    for _ in range(60):
+        _wheel(viewport, 1)
+        _repaint(viewport)
+        if viewport.drawn_ticks.frames[0] == 1.0:
+            break
+    np.testing.assert_array_equal(viewport.drawn_ticks.frames, np.arange(1.0, 3001.0, 3.0))
