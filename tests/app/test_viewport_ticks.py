@@ -451,23 +451,21 @@ def _mean_gap(viewport, document, name: str, frames) -> float:
     return float(np.mean(np.hypot(*np.diff(places, axis=0).T)))
 
 
+def _long_range(qtbot, last: float) -> tuple[Viewport, Document]:
+    """The viewport on "glider" eased along the ground path over frames 1…last (and the scene's
+    frame range the same), selected."""
+    frames = (1.0, last)
+    motion = PathMotion(make_path("catmull-rom", GROUND), EaseTiming("sine", *frames))
+    document = Document(Scene(frame_range=frames, objects=[SceneObject("glider", position=motion)]))
+    document.set_selected_object("glider")
+    return _show(qtbot, document), document
+
+
 def test_ticks_too_dense_to_read_are_thinned_to_round_frames_until_zoomed_in(qtbot):
     """Ticks under 3 px apart on average (a long range seen small) are drawn every 2nd, 5th,
     10th, 20th… frame, the first step at which they stand 3 px apart (the spacing shows the
     speed again), on the multiples of the step, every 10th tick long; zoomed in, every frame."""
-    frames = (1.0, 600.0)
-    scene = Scene(
-        frame_range=frames,
-        objects=[
-            SceneObject(
-                "glider",
-                position=PathMotion(make_path("catmull-rom", GROUND), EaseTiming("sine", *frames)),
-            )
-        ],
-    )
-    document = Document(scene)
-    document.set_selected_object("glider")
-    viewport = _show(qtbot, document)
+    viewport, document = _long_range(qtbot, 600.0)
     ticks = viewport.drawn_ticks
     step = ticks.frames[1] - ticks.frames[0]
     assert step in (2.0, 5.0, 10.0, 20.0, 50.0)
@@ -503,19 +501,7 @@ def test_past_max_ticks_the_thinned_ticks_are_round_frames_too_and_zoomed_in_eve
     """A range of more frames than ``MAX_TICKS`` ticks every k-th frame from its first (k = 3
     for 3,000 frames); too dense for that, its ticks are the multiples of a step of 5, 10, 20…
     frames past k, as a short range's are."""
-    frames = (1.0, 3000.0)
-    scene = Scene(
-        frame_range=frames,
-        objects=[
-            SceneObject(
-                "glider",
-                position=PathMotion(make_path("catmull-rom", GROUND), EaseTiming("sine", *frames)),
-            )
-        ],
-    )
-    document = Document(scene)
-    document.set_selected_object("glider")
-    viewport = _show(qtbot, document)
+    viewport, _ = _long_range(qtbot, 3000.0)
     ticks = viewport.drawn_ticks
     step = ticks.frames[1] - ticks.frames[0]
     assert step in (5.0, 10.0, 20.0, 50.0, 100.0)
