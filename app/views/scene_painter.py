@@ -139,9 +139,11 @@ thinned to every 2nd, 5th, 10th, 20th… frame (as the graph editor's velocity t
 3 px): a band of ticks shows no spacing, and their spacing is the speed."""
 
 
-def _frame_step(start: int, stop: int) -> int:
-    """Frames between ticks over the whole frames start…stop: 1, or k past ``MAX_TICKS``."""
-    return max(1, math.ceil((stop - start + 1) / MAX_TICKS))
+def _ticked_range(frame_range: tuple[float, float]) -> tuple[int, int, int]:
+    """(first, last, step): the whole frames of a frame range that get a tick, every one (step
+    1) or every k-th past ``MAX_TICKS``; last < first when the range holds no whole frame."""
+    start, stop = math.ceil(frame_range[0]), math.floor(frame_range[1])
+    return start, stop, max(1, math.ceil((stop - start + 1) / MAX_TICKS))
 
 
 @dataclass(frozen=True)
@@ -496,10 +498,8 @@ class ScenePainter:
             return self._local_ticks[obj.name]
         ticks: FloatArray | None = None
         if self._local_path(obj) is not None:
-            first, last = self.source.scene.frame_range
-            start, stop = math.ceil(first), math.floor(last)
+            start, stop, every = _ticked_range(self.source.scene.frame_range)
             if stop >= start:
-                every = _frame_step(start, stop)
                 frames = np.arange(start, stop + 1, every, dtype=np.float64)
                 around = frames[:, None] + np.array([0.0, -_TICK_DELTA, _TICK_DELTA])[None, :]
                 points = _padded3(obj.local_position(around.reshape(-1)))
@@ -903,10 +903,8 @@ class ScenePainter:
             return kept[1]
         out = None
         motion = getattr(obj, "position", None)
-        first, last = self.source.scene.frame_range
-        start, stop = math.ceil(first), math.floor(last)
+        start, stop, every = _ticked_range(self.source.scene.frame_range)
         if motion is not None and stop >= start:
-            every = _frame_step(start, stop)
             frames = np.arange(start, stop + 1, every, dtype=np.float64)
             thinned = step != every  # the multiples of the step, every 10th tick long
             if thinned and every > 1:
@@ -950,9 +948,7 @@ class ScenePainter:
         (``MAX_TICKS``), or the first of 2, 5, 10, 20… frames past it at which the ticks stand
         ``MIN_TIMING_TICK_GAP`` px apart on average along the path as seen; kept while the
         view (``key``: it holds the parent's pose) and the path stay."""
-        first, last = self.source.scene.frame_range
-        start, stop = math.ceil(first), math.floor(last)
-        every = _frame_step(start, stop)
+        start, stop, every = _ticked_range(self.source.scene.frame_range)
         local = self._local_path(obj)
         if local is None or stop < start:
             return every
